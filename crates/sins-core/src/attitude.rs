@@ -1,0 +1,219 @@
+//! Attitude: elementary rotations, roll/pitch/heading, rotation vectors.
+//!
+//! Conventions (DESIGN.md): n is East-North-Up, b is right-forward-up. The attitude is
+//! C_b^n = R_z(−ψ) · R_x(θ) · R_y(φ), with
+//! - heading ψ clockwise from north (a right turn increases it), reported in [0°, 360°);
+//! - pitch θ about the body x (right) axis, nose up positive, in [−90°, 90°];
+//! - roll φ about the body y (forward) axis, right wing down positive, in (−180°, 180°].
+//!
+//! `R_x`, `R_y`, `R_z` here are *active* rotations by a positive angle about the axis
+//! (right-hand rule): `R_z(a) = [[cos a, −sin a, 0], [sin a, cos a, 0], [0, 0, 1]]`.
+
+use crate::frames::{Frame, Quat, Rot, Vec3, B, N};
+use crate::math::{asin, atan2, cos, sin, sin_cos, sqrt, wrap_pi, PI};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+
+/// Active rotation about x by `a` radians.
+#[inline]
+pub fn rot_x(a: f64) -> Matrix3<f64> {
+    let (s, c) = sin_cos(a);
+    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+}
+
+/// Active rotation about y by `a` radians.
+#[inline]
+pub fn rot_y(a: f64) -> Matrix3<f64> {
+    let (s, c) = sin_cos(a);
+    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+}
+
+/// Active rotation about z by `a` radians (eq. 1 of the paper is `rot_z(Ω t)`).
+#[inline]
+pub fn rot_z(a: f64) -> Matrix3<f64> {
+    let (s, c) = sin_cos(a);
+    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// The skew-symmetric (cross-product) matrix: `skew(a) · b = a × b`.
+#[inline]
+pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+}
+
+/// Roll, pitch and heading in radians (see the module doc for the convention).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Euler {
+    /// Roll φ, rad, right wing down positive.
+    pub roll: f64,
+    /// Pitch θ, rad, nose up positive.
+    pub pitch: f64,
+    /// Heading ψ, rad, clockwise from north.
+    pub heading: f64,
+}
+
+impl Euler {
+    /// Angles in radians.
+    pub const fn new(roll: f64, pitch: f64, heading: f64) -> Self {
+        Self {
+            roll,
+            pitch,
+            heading,
+        }
+    }
+
+    /// C_b^n = R_z(−ψ) R_x(θ) R_y(φ), written out.
+    pub fn to_c_b_n(&self) -> Rot<B, N> {
+        let (sr, cr) = sin_cos(self.roll);
+        let (sp, cp) = sin_cos(self.pitch);
+        let (sh, ch) = sin_cos(self.heading);
+        // R_x(θ) R_y(φ) = [[cφ, 0, sφ], [sθ sφ, cθ, −sθ cφ], [−cθ sφ, sθ, cθ cφ]]
+        // R_z(−ψ) = [[cψ, sψ, 0], [−sψ, cψ, 0], [0, 0, 1]]
+        let m = Matrix3::new(
+            ch * cr + sh * sp * sr,
+            sh * cp,
+            ch * sr - sh * sp * cr,
+            -sh * cr + ch * sp * sr,
+            ch * cp,
+            -sh * sr - ch * sp * cr,
+            -cp * sr,
+            sp,
+            cp * cr,
+        );
+        Rot::from_matrix_unchecked(m)
+    }
+
+    /// Roll, pitch, heading of C_b^n; heading in [0, 2π), roll in (−π, π].
+    pub fn from_c_b_n(c: &Rot<B, N>) -> Self {
+        let m = &c.m;
+        let pitch = asin(m[(2, 1)].clamp(-1.0, 1.0));
+        let roll = atan2(-m[(2, 0)], m[(2, 2)]);
+        let mut heading = atan2(m[(0, 1)], m[(1, 1)]);
+        if heading < 0.0 {
+            heading += 2.0 * PI;
+        }
+        if heading >= 2.0 * PI {
+            heading -= 2.0 * PI;
+        }
+        Self {
+            roll,
+            pitch,
+            heading,
+        }
+    }
+
+    /// Body angular rate of b against n, in b, for these angles and their time derivatives.
+    ///
+    /// ω_nb^b = R_y(φ)ᵀ R_x(θ)ᵀ [0, 0, −ψ̇] + R_y(φ)ᵀ [θ̇, 0, 0] + [0, φ̇, 0]
+    /// (heading turns about −z because it is clockwise from north).
+    pub fn rates_to_omega_nb_b(&self, roll_rate: f64, pitch_rate: f64, heading_rate: f64) -> Vec3<B> {
+        let (sr, cr) = sin_cos(self.roll);
+        let (sp, cp) = sin_cos(self.pitch);
+        // R_x(θ)ᵀ [0,0,−ψ̇] = [0, −sθ ψ̇, −cθ ψ̇]; then R_y(φ)ᵀ [x, y, z] = [cφ x − sφ z, y, sφ x + cφ z].
+        let hx = 0.0;
+        let hy = -sp * heading_rate;
+        let hz = -cp * heading_rate;
+        let x = cr * (hx + pitch_rate) - sr * hz;
+        let y = hy + roll_rate;
+        let z = sr * (hx + pitch_rate) + cr * hz;
+        Vec3::new(x, y, z)
+    }
+}
+
+/// Difference of two angles wrapped to (−π, π] (for errors: `a − b`).
+#[inline]
+pub fn angle_diff(a: f64, b: f64) -> f64 {
+    wrap_pi(a - b)
+}
+
+/// The quaternion of a rotation vector `phi` (axis · angle, rad), exact for any angle.
+#[inline]
+pub fn quat_from_rotvec(phi: &Vector3<f64>) -> UnitQuaternion<f64> {
+    let n2 = phi.norm_squared();
+    let (s, c) = if n2 < 1e-16 {
+        // Taylor series keeps full precision for the tiny angles of one IMU interval.
+        (0.5 - n2 / 48.0, 1.0 - n2 / 8.0)
+    } else {
+        let n = sqrt(n2);
+        let (sh, ch) = sin_cos(0.5 * n);
+        (sh / n, ch)
+    };
+    UnitQuaternion::new_unchecked(Quaternion::new(c, s * phi.x, s * phi.y, s * phi.z))
+}
+
+/// The rotation vector of a unit quaternion (inverse of [`quat_from_rotvec`]), angle in [0, π].
+pub fn rotvec_from_quat(q: &UnitQuaternion<f64>) -> Vector3<f64> {
+    let mut w = q.w;
+    let mut v = q.imag();
+    if w < 0.0 {
+        w = -w;
+        v = -v;
+    }
+    let s = v.norm();
+    if s < 1e-12 {
+        return v * 2.0;
+    }
+    let angle = 2.0 * atan2(s, w);
+    v * (angle / s)
+}
+
+/// The small-angle attitude error φ of a computed rotation against the true one, resolved in
+/// the destination frame: `C_computed = (I − φ×) C_true` to first order (φ = rotation vector of
+/// C_true · C_computedᵀ).
+pub fn rot_error<A: Frame, To: Frame>(computed: &Rot<A, To>, truth: &Rot<A, To>) -> Vec3<To> {
+    let m = truth.m * computed.m.transpose();
+    let q = UnitQuaternion::from_matrix(&m);
+    Vec3::from_raw(rotvec_from_quat(&q))
+}
+
+/// Builds a tagged attitude quaternion from roll/pitch/heading.
+pub fn quat_b_n(e: &Euler) -> Quat<B, N> {
+    e.to_c_b_n().to_quat()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::DEG;
+
+    #[test]
+    fn euler_round_trip_and_axes() {
+        let e = Euler::new(10.0 * DEG, -20.0 * DEG, 300.0 * DEG);
+        let c = e.to_c_b_n();
+        // Exact composition of the elementary rotations.
+        let direct = rot_z(-e.heading) * rot_x(e.pitch) * rot_y(e.roll);
+        assert!((c.m - direct).norm() < 1e-15);
+        let back = Euler::from_c_b_n(&c);
+        assert!((back.roll - e.roll).abs() < 1e-14);
+        assert!((back.pitch - e.pitch).abs() < 1e-14);
+        assert!((back.heading - e.heading).abs() < 1e-13);
+        // Heading 90°, level: the forward axis points east.
+        let east = Euler::new(0.0, 0.0, 90.0 * DEG).to_c_b_n() * Vec3::<B>::new(0.0, 1.0, 0.0);
+        assert!((east.v - Vector3::new(1.0, 0.0, 0.0)).norm() < 1e-15);
+        // Roll positive: the right wing (x) goes down.
+        let wing = Euler::new(30.0 * DEG, 0.0, 0.0).to_c_b_n() * Vec3::<B>::new(1.0, 0.0, 0.0);
+        assert!(wing.z() < 0.0);
+    }
+
+    #[test]
+    fn euler_rates_match_numerical_derivative() {
+        // ω_nb^b from the formula against ω× = C_n^b Ċ_b^n by central difference;
+        // the difference is O(h²) ≈ 1e-10 for h = 1e-5 and unit-order rates.
+        let e = Euler::new(0.3, -0.2, 1.0);
+        let (rr, pr, hr) = (0.05, -0.03, 0.07);
+        let h = 1e-5;
+        let at = |t: f64| Euler::new(e.roll + rr * t, e.pitch + pr * t, e.heading + hr * t).to_c_b_n().m;
+        let cdot = (at(h) - at(-h)) / (2.0 * h);
+        let w = at(0.0).transpose() * cdot;
+        let omega = e.rates_to_omega_nb_b(rr, pr, hr);
+        assert!((Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)]) - omega.v).norm() < 1e-9);
+    }
+
+    #[test]
+    fn rotvec_quat_round_trip() {
+        let phi = Vector3::new(0.3, -1.2, 0.7);
+        let q = quat_from_rotvec(&phi);
+        assert!((rotvec_from_quat(&q) - phi).norm() < 1e-14);
+        let tiny = Vector3::new(1e-9, 2e-9, -3e-9);
+        assert!((rotvec_from_quat(&quat_from_rotvec(&tiny)) - tiny).norm() < 1e-22);
+    }
+}

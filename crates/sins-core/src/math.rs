@@ -1,0 +1,130 @@
+//! Elementary functions that work with and without `std`.
+//!
+//! With `std` the platform's libm is used (it is faster); without it the pure-Rust `libm`
+//! crate. Both are correctly rounded to within an ulp, which is far below every tolerance
+//! in this crate; results are reproducible for a given build.
+
+#[cfg(feature = "std")]
+mod imp {
+    #[inline]
+    pub fn sin(x: f64) -> f64 {
+        x.sin()
+    }
+    #[inline]
+    pub fn cos(x: f64) -> f64 {
+        x.cos()
+    }
+    #[inline]
+    pub fn sin_cos(x: f64) -> (f64, f64) {
+        x.sin_cos()
+    }
+    #[inline]
+    pub fn tan(x: f64) -> f64 {
+        x.tan()
+    }
+    #[inline]
+    pub fn sqrt(x: f64) -> f64 {
+        x.sqrt()
+    }
+    #[inline]
+    pub fn atan2(y: f64, x: f64) -> f64 {
+        y.atan2(x)
+    }
+    #[inline]
+    pub fn asin(x: f64) -> f64 {
+        x.asin()
+    }
+    #[inline]
+    pub fn exp(x: f64) -> f64 {
+        x.exp()
+    }
+    #[inline]
+    pub fn ln(x: f64) -> f64 {
+        x.ln()
+    }
+    #[inline]
+    pub fn floor(x: f64) -> f64 {
+        x.floor()
+    }
+}
+
+#[cfg(not(feature = "std"))]
+mod imp {
+    #[inline]
+    pub fn sin(x: f64) -> f64 {
+        libm::sin(x)
+    }
+    #[inline]
+    pub fn cos(x: f64) -> f64 {
+        libm::cos(x)
+    }
+    #[inline]
+    pub fn sin_cos(x: f64) -> (f64, f64) {
+        libm::sincos(x)
+    }
+    #[inline]
+    pub fn tan(x: f64) -> f64 {
+        libm::tan(x)
+    }
+    #[inline]
+    pub fn sqrt(x: f64) -> f64 {
+        libm::sqrt(x)
+    }
+    #[inline]
+    pub fn atan2(y: f64, x: f64) -> f64 {
+        libm::atan2(y, x)
+    }
+    #[inline]
+    pub fn asin(x: f64) -> f64 {
+        libm::asin(x)
+    }
+    #[inline]
+    pub fn exp(x: f64) -> f64 {
+        libm::exp(x)
+    }
+    #[inline]
+    pub fn ln(x: f64) -> f64 {
+        libm::log(x)
+    }
+    #[inline]
+    pub fn floor(x: f64) -> f64 {
+        libm::floor(x)
+    }
+}
+
+pub use imp::*;
+
+/// π.
+pub const PI: f64 = core::f64::consts::PI;
+/// Degrees to radians.
+pub const DEG: f64 = PI / 180.0;
+/// Arc seconds to radians.
+pub const ARCSEC: f64 = DEG / 3600.0;
+/// Standard gravity used for `_ug` units, m/s² (1 g = 9.80665 m/s²).
+pub const G0: f64 = 9.80665;
+/// One micro-g in m/s².
+pub const UG: f64 = 1e-6 * G0;
+/// One degree per hour in rad/s.
+pub const DPH: f64 = DEG / 3600.0;
+
+/// `sin(x)/x`, accurate near zero.
+#[inline]
+pub fn sinc(x: f64) -> f64 {
+    if x.abs() < 1e-4 {
+        1.0 - x * x / 6.0
+    } else {
+        sin(x) / x
+    }
+}
+
+/// Wraps an angle in radians to (−π, π].
+#[inline]
+pub fn wrap_pi(x: f64) -> f64 {
+    let two_pi = 2.0 * PI;
+    let mut y = x - two_pi * floor((x + PI) / two_pi);
+    // floor maps x = π to −π; the convention is (−π, π].
+    if y <= -PI {
+        y += two_pi;
+    }
+    y
+}

@@ -1,0 +1,60 @@
+//! Navigation computer configuration (placeholder: mechanization follows).
+
+/// How the sensors' measurements reach the navigation computer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum FidelityMode {
+    /// The paper's model: body increments = ideal + sensor errors carried into b through the
+    /// true geometry (eq. 7 and 10, exact matrices).
+    Equivalent,
+    /// Each sensor measures its own layer's true motion along its own axis; the computer
+    /// rebuilds increments from the encoder angle and the assumed geometry.
+    Physical,
+}
+
+/// Vertical channel of the mechanization.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum VerticalChannel {
+    /// Pure inertial (diverges with a time constant of about √(R/2g) ≈ 9.5 min).
+    Free,
+    /// Height and vertical velocity held at truth.
+    Fixed,
+    /// Damped by a perfect height reference (second-order loop, see the mechanization).
+    Damped,
+}
+
+/// Initial navigation errors (navigation minus truth at t = 0).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct InitialErrors {
+    /// Roll, pitch, heading errors, rad.
+    pub attitude_rad: [f64; 3],
+    /// East, north, up velocity errors, m/s.
+    pub velocity_mps: [f64; 3],
+    /// North, east, up position errors, m.
+    pub position_m: [f64; 3],
+}
+
+/// Navigation computer settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NavConfig {
+    /// Fidelity mode.
+    pub mode: FidelityMode,
+    /// Vertical channel.
+    pub vertical: VerticalChannel,
+    /// Initial errors.
+    pub initial_errors: InitialErrors,
+}
+
+impl Default for NavConfig {
+    fn default() -> Self {
+        Self {
+            mode: FidelityMode::Equivalent,
+            vertical: VerticalChannel::Fixed,
+            initial_errors: InitialErrors::default(),
+        }
+    }
+}

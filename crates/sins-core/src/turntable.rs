@@ -1,0 +1,457 @@
+//! The turntable: its rotation schedule and its geometry.
+//!
+//! Frames (see [`crate::frames`]): the table turns the rotating layer s against the bearing
+//! frame r by the angle θ(t) about z (C_s^r = R_z(θ), the paper's eq. 1); r is tilted against
+//! the fixed layer f by the paper's s-f angles a, b, c (eq. 10); the sensor frame g is tilted
+//! against s by the g-s angles α, β, γ (eq. 6); f is mounted in the body b by three small
+//! angles. Hence the sensor-to-body rotation
+//!
+//! C_g^b(θ) = C_f^b · C_r^f(a, b, c) · R_z(θ) · C_g^s(α, β, γ).
+//!
+//! Where does the turntable rate get into the x gyro? A sensor on the rotating layer feels
+//! ω_ig^g = C_b^g ω_ib^b + C_s^g · [0, 0, θ̇]ᵀ: with α, β ≠ 0 the second term has x and y
+//! components αθ̇ and −βθ̇ (to first order). That term is [`Geometry::spin_axis_g`] times the
+//! table rate; the IMU assembly (`imu.rs`) adds it.
+
+use crate::attitude::rot_z;
+use crate::frames::{Rot, Vec3, B, F, G, R, S};
+use crate::math::{sin_cos, sinc};
+use nalgebra::Matrix3;
+
+/// The paper's tilt matrix, exactly as printed in eq. (6) and (10):
+/// C = [[cos α, 0, −sin α], [0, 1, 0], [sin α, 0, cos α]] · [[1, 0, 0], [0, cos β, sin β],
+/// [0, −sin β, cos β]] · [[cos γ, sin γ, 0], [−sin γ, cos γ, 0], [0, 0, 1]].
+pub fn paper_tilt_matrix(alpha: f64, beta: f64, gamma: f64) -> Matrix3<f64> {
+    let (sa, ca) = sin_cos(alpha);
+    let (sb, cb) = sin_cos(beta);
+    let (sg, cg) = sin_cos(gamma);
+    let ry = Matrix3::new(ca, 0.0, -sa, 0.0, 1.0, 0.0, sa, 0.0, ca);
+    let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, cb, sb, 0.0, -sb, cb);
+    let rz = Matrix3::new(cg, sg, 0.0, -sg, cg, 0.0, 0.0, 0.0, 1.0);
+    ry * rx * rz
+}
+
+/// Which sensors sit on which layer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum Structure {
+    /// The paper's modified structure (§1.2): x and y gyros and accelerometers on the rotating
+    /// layer, the z gyro and z accelerometer on the fixed layer.
+    Modified,
+    /// All six sensors on the rotating layer (§1.1).
+    Traditional,
+}
+
+/// The geometry of the turntable: tilts and mounting. All angles in radians.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Geometry {
+    /// g-s misalignment (α, β, γ) of eq. (6), rad.
+    pub tilt_gs: [f64; 3],
+    /// s-f misalignment (a, b, c) of eq. (10), rad.
+    pub tilt_sf: [f64; 3],
+    /// Mounting of the fixed layer in the body: C_f^b = R_z(z)·R_x(x)·R_y(y) for these small
+    /// angles [x, y, z], rad.
+    pub fixed_to_body: [f64; 3],
+}
+
+impl Geometry {
+    /// Coincident frames: every tilt zero.
+    pub fn nominal() -> Self {
+        Self::default()
+    }
+    /// C_g^s, eq. (6).
+    pub fn c_g_s(&self) -> Rot<G, S> {
+        let [a, b, c] = self.tilt_gs;
+        Rot::from_matrix_unchecked(paper_tilt_matrix(a, b, c))
+    }
+    /// C_r^f, the s-f tilt of eq. (10).
+    pub fn c_r_f(&self) -> Rot<R, F> {
+        let [a, b, c] = self.tilt_sf;
+        Rot::from_matrix_unchecked(paper_tilt_matrix(a, b, c))
+    }
+    /// C_f^b.
+    pub fn c_f_b(&self) -> Rot<F, B> {
+        let [x, y, z] = self.fixed_to_body;
+        Rot::from_matrix_unchecked(rot_z(z) * crate::attitude::rot_x(x) * crate::attitude::rot_y(y))
+    }
+    /// The table's spin axis resolved in g: C_s^g · [0, 0, 1]. Times θ̇ it is the turntable
+    /// rate that the rotating-layer sensors feel.
+    pub fn spin_axis_g(&self) -> Vec3<G> {
+        self.c_g_s().transpose() * Vec3::<S>::new(0.0, 0.0, 1.0)
+    }
+    /// Precomputed matrices of this geometry.
+    pub fn matrices(&self) -> GeometryMatrices {
+        GeometryMatrices {
+            c_g_s: self.c_g_s(),
+            c_r_b: self.c_f_b() * self.c_r_f(),
+            c_f_b: self.c_f_b(),
+        }
+    }
+}
+
+/// The constant matrices of a geometry, so that the per-sample work is one R_z(θ).
+#[derive(Clone, Copy, Debug)]
+pub struct GeometryMatrices {
+    /// C_g^s.
+    pub c_g_s: Rot<G, S>,
+    /// C_r^b = C_f^b C_r^f.
+    pub c_r_b: Rot<R, B>,
+    /// C_f^b.
+    pub c_f_b: Rot<F, B>,
+}
+
+impl GeometryMatrices {
+    /// C_s^r = R_z(θ).
+    #[inline]
+    pub fn c_s_r(theta: f64) -> Rot<S, R> {
+        Rot::from_matrix_unchecked(rot_z(theta))
+    }
+    /// C_g^b(θ) = C_r^b R_z(θ) C_g^s.
+    #[inline]
+    pub fn c_g_b(&self, theta: f64) -> Rot<G, B> {
+        self.c_r_b * Self::c_s_r(theta) * self.c_g_s
+    }
+    /// ∫ C_g^b(θ(t)) dt / T over an interval in which θ moves linearly from θ₀ to θ₁:
+    /// the z block is unchanged and the x-y block of R_z is R_z(θ_mid) scaled by
+    /// sinc((θ₁ − θ₀)/2). This carries a constant sensor error of g into b exactly.
+    #[inline]
+    pub fn c_g_b_mean(&self, theta0: f64, theta1: f64) -> Rot<G, B> {
+        let mut rz = rot_z(0.5 * (theta0 + theta1));
+        let k = sinc(0.5 * (theta1 - theta0));
+        for i in 0..2 {
+            for j in 0..2 {
+                rz[(i, j)] *= k;
+            }
+        }
+        self.c_r_b * Rot::<S, R>::from_matrix_unchecked(rz) * self.c_g_s
+    }
+}
+
+/// One phase of a periodic rotation schedule: turn at a constant rate for a duration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Phase {
+    /// Duration of the phase, s (> 0).
+    pub duration_s: f64,
+    /// Commanded table rate during the phase, rad/s (0 = dwell).
+    pub rate_rps: f64,
+}
+
+/// The commanded rotation of the table.
+///
+/// Every schedule is a periodic sequence of constant-rate [`Phase`]s, so θ(t) is piecewise
+/// linear and the engine needs no special case for any of them. A two-axis sequence will add
+/// a second axis with its own phases; the single-axis interface stays as it is.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Schedule {
+    /// The table does not turn.
+    None,
+    /// Continuous rotation at a constant rate (either sign), rad/s.
+    Continuous {
+        /// Table rate Ω, rad/s.
+        rate_rps: f64,
+    },
+    /// Turn +amplitude at `rate_rps`, then back −amplitude, and repeat.
+    Reciprocating {
+        /// Table rate magnitude, rad/s (> 0).
+        rate_rps: f64,
+        /// Angle swept each way, rad (> 0).
+        amplitude_rad: f64,
+    },
+    /// Rotate by `step_rad` at `rate_rps`, dwell for `dwell_s`, repeat (rotate-dwell).
+    Indexed {
+        /// Table rate during a step, rad/s (either sign).
+        rate_rps: f64,
+        /// Angle of one step, rad (> 0).
+        step_rad: f64,
+        /// Dwell after each step, s (≥ 0).
+        dwell_s: f64,
+    },
+}
+
+impl Schedule {
+    /// The phases of one period, or an empty list for a table that never turns and a single
+    /// unbounded phase for continuous rotation.
+    pub fn phases(&self) -> alloc::vec::Vec<Phase> {
+        use alloc::vec;
+        match *self {
+            Schedule::None => vec![],
+            Schedule::Continuous { rate_rps } => vec![Phase {
+                duration_s: f64::INFINITY,
+                rate_rps,
+            }],
+            Schedule::Reciprocating {
+                rate_rps,
+                amplitude_rad,
+            } => {
+                let d = amplitude_rad / rate_rps.abs();
+                vec![
+                    Phase {
+                        duration_s: d,
+                        rate_rps: rate_rps.abs(),
+                    },
+                    Phase {
+                        duration_s: d,
+                        rate_rps: -rate_rps.abs(),
+                    },
+                ]
+            }
+            Schedule::Indexed {
+                rate_rps,
+                step_rad,
+                dwell_s,
+            } => {
+                let mut p = vec![Phase {
+                    duration_s: step_rad / rate_rps.abs(),
+                    rate_rps,
+                }];
+                if dwell_s > 0.0 {
+                    p.push(Phase {
+                        duration_s: dwell_s,
+                        rate_rps: 0.0,
+                    });
+                }
+                p
+            }
+        }
+    }
+}
+
+/// The true motion of the table: the commanded schedule with a rate error.
+///
+/// θ(t) is evaluated in closed form from the phase list (no accumulation over time), so a
+/// 10-hour run has the same angle accuracy as a 10-second one.
+#[derive(Clone, Debug)]
+pub struct TableMotion {
+    phases: alloc::vec::Vec<Phase>,
+    period_s: f64,
+    angle_per_period: f64,
+    /// Phase start times and start angles within one period.
+    starts: alloc::vec::Vec<(f64, f64)>,
+}
+
+impl TableMotion {
+    /// The true table motion for `schedule` with rate error `rate_error_rps` added to the
+    /// magnitude of every non-zero commanded rate (in the direction of that rate); the phase
+    /// durations are those commanded.
+    pub fn new(schedule: &Schedule, rate_error_rps: f64) -> Self {
+        let mut phases = schedule.phases();
+        for p in phases.iter_mut() {
+            if p.rate_rps != 0.0 {
+                p.rate_rps += rate_error_rps * p.rate_rps.signum();
+            }
+        }
+        let mut starts = alloc::vec::Vec::with_capacity(phases.len());
+        let (mut t, mut a) = (0.0, 0.0);
+        for p in &phases {
+            starts.push((t, a));
+            t += p.duration_s;
+            a += p.duration_s * p.rate_rps;
+        }
+        Self {
+            phases,
+            period_s: t,
+            angle_per_period: a,
+            starts,
+        }
+    }
+
+    /// Locates `t` (s, ≥ 0): the phase index, the time into it and the angle at its start.
+    #[inline]
+    fn locate(&self, t: f64) -> Option<(usize, f64, f64)> {
+        match self.phases.len() {
+            0 => None,
+            1 if self.period_s.is_infinite() => Some((0, t, 0.0)),
+            _ => {
+                let n = crate::math::floor(t / self.period_s);
+                let tp = t - n * self.period_s;
+                let base = n * self.angle_per_period;
+                // A handful of phases: a linear scan is fastest.
+                let mut i = self.phases.len() - 1;
+                for (k, s) in self.starts.iter().enumerate().skip(1) {
+                    if tp < s.0 {
+                        i = k - 1;
+                        break;
+                    }
+                }
+                let (ts, a0) = self.starts[i];
+                Some((i, tp - ts, base + a0))
+            }
+        }
+    }
+
+    /// True table angle θ(t), rad (θ(0) = 0).
+    #[inline]
+    pub fn angle(&self, t: f64) -> f64 {
+        match self.locate(t) {
+            None => 0.0,
+            Some((i, dt, a0)) => a0 + self.phases[i].rate_rps * dt,
+        }
+    }
+
+    /// True table rate θ̇(t), rad/s.
+    #[inline]
+    pub fn rate(&self, t: f64) -> f64 {
+        match self.locate(t) {
+            None => 0.0,
+            Some((i, _, _)) => self.phases[i].rate_rps,
+        }
+    }
+
+    /// Whether θ(t) is linear on [t0, t1] (no phase change strictly inside).
+    pub fn is_linear_on(&self, t0: f64, t1: f64) -> bool {
+        match self.locate(t0) {
+            None => true,
+            Some((i, dt, _)) => dt + (t1 - t0) <= self.phases[i].duration_s + 1e-12,
+        }
+    }
+
+    /// The times in (t0, t1) where the rate changes, in order (at most `out.len()`).
+    pub fn breakpoints(&self, t0: f64, t1: f64, out: &mut alloc::vec::Vec<f64>) {
+        out.clear();
+        let Some((mut i, dt, _)) = self.locate(t0) else {
+            return;
+        };
+        let mut t = t0 - dt + self.phases[i].duration_s;
+        while t < t1 {
+            if t > t0 {
+                out.push(t);
+            }
+            i = (i + 1) % self.phases.len();
+            t += self.phases[i].duration_s;
+        }
+    }
+}
+
+/// Encoder: what the navigation computer reads of the table angle.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Encoder {
+    /// Constant offset of the reading, rad.
+    pub bias_rad: f64,
+    /// Scale-factor error of the reading, dimensionless.
+    pub scale_factor: f64,
+}
+
+impl Encoder {
+    /// The reading for true angle `theta`, rad.
+    #[inline]
+    pub fn read(&self, theta: f64) -> f64 {
+        theta * (1.0 + self.scale_factor) + self.bias_rad
+    }
+}
+
+/// Which geometry the navigation computer assumes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum AssumedGeometry {
+    /// Coincident frames (an uncalibrated turntable).
+    Nominal,
+    /// The true geometry (a perfectly calibrated turntable).
+    True,
+}
+
+/// Everything about the turntable, SI units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TurntableConfig {
+    /// Commanded rotation schedule.
+    pub schedule: Schedule,
+    /// Rotation-rate error δΩ, rad/s, added to the magnitude of the commanded rate.
+    pub rate_error_rps: f64,
+    /// Sensor placement.
+    pub structure: Structure,
+    /// The true geometry.
+    pub geometry: Geometry,
+    /// What the navigation computer assumes of the geometry.
+    pub assumed: AssumedGeometry,
+    /// Encoder errors.
+    pub encoder: Encoder,
+}
+
+impl Default for TurntableConfig {
+    fn default() -> Self {
+        Self {
+            schedule: Schedule::None,
+            rate_error_rps: 0.0,
+            structure: Structure::Modified,
+            geometry: Geometry::nominal(),
+            assumed: AssumedGeometry::Nominal,
+            encoder: Encoder::default(),
+        }
+    }
+}
+
+impl TurntableConfig {
+    /// The geometry the navigation computer uses.
+    pub fn assumed_geometry(&self) -> Geometry {
+        match self.assumed {
+            AssumedGeometry::Nominal => Geometry::nominal(),
+            AssumedGeometry::True => self.geometry,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::DEG;
+
+    #[test]
+    fn paper_matrix_is_the_printed_product() {
+        // Linearized, eq. (6) is I + [[0, γ, −α], [−γ, 0, β], [α, −β, 0]] (the paper's eq. 8).
+        let (a, b, c) = (1e-6, 2e-6, 3e-6);
+        let m = paper_tilt_matrix(a, b, c);
+        let lin = Matrix3::new(1.0, c, -a, -c, 1.0, b, a, -b, 1.0);
+        // The neglected terms are products of two angles: each |entry| ≤ (|α|+|β|+|γ|)²/2.
+        let bound = 3.0 * (a + b + c) * (a + b + c) / 2.0;
+        assert!((m - lin).norm() < bound);
+        assert!((m * m.transpose() - Matrix3::identity()).norm() < 1e-15);
+    }
+
+    #[test]
+    fn schedules_give_piecewise_linear_angles() {
+        let w = 6.0 * DEG;
+        let cont = TableMotion::new(&Schedule::Continuous { rate_rps: -w }, 0.0);
+        assert!((cont.angle(10.0) + 60.0 * DEG).abs() < 1e-15);
+        let rec = TableMotion::new(&Schedule::Reciprocating { rate_rps: w, amplitude_rad: 180.0 * DEG }, 0.0);
+        assert!((rec.angle(30.0) - 180.0 * DEG).abs() < 1e-12);
+        assert!((rec.angle(45.0) - 90.0 * DEG).abs() < 1e-12);
+        assert!(rec.angle(60.0).abs() < 1e-12);
+        assert!((rec.rate(40.0) + w).abs() < 1e-15);
+        let idx = TableMotion::new(
+            &Schedule::Indexed { rate_rps: w, step_rad: 90.0 * DEG, dwell_s: 5.0 },
+            0.0,
+        );
+        assert!((idx.angle(17.0) - 90.0 * DEG).abs() < 1e-12);
+        assert!((idx.angle(20.0 + 15.0) - 180.0 * DEG).abs() < 1e-12);
+        let mut bp = alloc::vec::Vec::new();
+        idx.breakpoints(14.0, 21.0, &mut bp);
+        assert_eq!(bp.len(), 2);
+        assert!((bp[0] - 15.0).abs() < 1e-12 && (bp[1] - 20.0).abs() < 1e-12);
+        assert!(!idx.is_linear_on(14.9, 15.1) && idx.is_linear_on(15.0, 16.0));
+        // Rate error adds to the magnitude.
+        let err = TableMotion::new(&Schedule::Continuous { rate_rps: -w }, 0.01 * DEG);
+        assert!((err.rate(1.0) + w + 0.01 * DEG).abs() < 1e-15);
+    }
+
+    #[test]
+    fn mean_rotation_integrates_exactly() {
+        // (1/T)∫R_z(θ0 + θ̇t)dt for θ swept by Δ has x-y block R_z(θ_mid)·sin(Δ/2)/(Δ/2):
+        // compare with a 2000-point midpoint rule (error ≈ Δ²/(24·2000²)).
+        let g = Geometry { tilt_gs: [0.02, -0.01, 0.03], tilt_sf: [0.01, 0.02, -0.02], fixed_to_body: [0.001, 0.0, 0.002] };
+        let m = g.matrices();
+        let (t0, t1) = (0.4, 1.3);
+        let n = 2000;
+        let mut acc = Matrix3::zeros();
+        for k in 0..n {
+            let th = t0 + (t1 - t0) * (k as f64 + 0.5) / n as f64;
+            acc += m.c_g_b(th).m;
+        }
+        acc /= n as f64;
+        assert!((acc - m.c_g_b_mean(t0, t1).m).norm() < 1e-7);
+    }
+}

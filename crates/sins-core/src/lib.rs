@@ -11,3 +11,7 @@ pub mod trajectory;
 pub mod turntable;
 pub mod nav;
 pub mod sim;
+pub mod rng;
+pub mod equivalent;
+#[cfg(feature = "std")]
+pub mod scenario;

@@ -1,0 +1,1 @@
+//! The paper equivalent-error functions (being written).

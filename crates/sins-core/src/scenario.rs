@@ -1,1 +1,0 @@
-//! TOML scenarios (being written).

@@ -1,0 +1,524 @@
+//! TOML scenario files: reading, validating, overriding, writing, and converting to SI.
+//!
+//! A scenario file is TOML in human units with the unit in each key's name (`lat_deg`,
+//! `bias_dph`, `vrw_ugpsHz`, …; DESIGN.md "Conventions"). `scenarios/README.md` documents
+//! every key, its unit, range and default. This module is the one place where those units
+//! are converted to the SI types the engine runs on ([`Scenario::to_sim_config`]).
+//!
+//! Reading is strict: unknown keys, wrong types, wrong array lengths, non-finite numbers,
+//! out-of-range values, unknown words and inconsistent combinations are all errors, and every
+//! [`ScenarioError`] names the full key path (`imu.gyro.bias_dph[2]`, `segment[1].duration_s`),
+//! the value as written and what is allowed. The text is parsed into a `toml::Table` and
+//! walked by hand so that those messages are ours, not serde's.
+//!
+//! Overrides (`sinsrot run --set key.path=value`) are applied to the scenario's TOML tree,
+//! which is then validated again as a whole; see [`Scenario::with_override`].
+//!
+//! Conventions (DESIGN.md): the navigation frame is East-North-Up, the body frame
+//! right-forward-up; heading is clockwise from north; roll is right wing down positive,
+//! pitch nose up positive.
+
+mod error;
+mod overrides;
+mod parse;
+mod presets;
+mod write;
+
+#[cfg(test)]
+mod tests;
+
+pub use error::{ScenarioError, ScenarioErrorKind};
+pub use presets::{Preset, PresetValues};
+
+use crate::attitude::Euler;
+use crate::earth::Position;
+use crate::math::{ARCSEC, DEG, DPH, UG};
+use crate::nav::{FidelityMode, InitialErrors, NavConfig, VerticalChannel};
+use crate::sensor::{ImuErrors, SensorErrors};
+use crate::sim::{ImuConfig, SimConfig};
+use crate::trajectory::{Segment, StartState, Trajectory};
+use crate::turntable::{AssumedGeometry, Encoder, Geometry, Schedule, Structure, TurntableConfig};
+
+/// A complete scenario in file units (degrees, °/h, µg, ppm, arcsec, …), mirroring the file.
+///
+/// Values produced by [`Scenario::from_toml_str`], [`Scenario::from_file`] and the override
+/// methods have been validated. The serde derives are for embedding a scenario in other
+/// documents (e.g. run metadata); deserializing through serde does NOT validate, so call
+/// [`Scenario::validate`] on such a value before running it.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Scenario {
+    /// Run name, 1-64 characters of `[A-Za-z0-9_.-]` (used in output file names).
+    pub name: String,
+    /// Duration of the run, s.
+    pub duration_s: f64,
+    /// Random seed (0 ≤ seed ≤ 2⁶³−1, the range of a TOML integer).
+    pub seed: u64,
+    /// `[start]`: the start state.
+    pub start: StartSpec,
+    /// `[[segment]]`: the trajectory segments, in order (may be empty).
+    #[cfg_attr(feature = "serde", serde(rename = "segment"))]
+    pub segments: Vec<SegmentSpec>,
+    /// `[imu]`, `[imu.gyro]`, `[imu.accel]`.
+    pub imu: ImuSpec,
+    /// `[turntable]`.
+    pub turntable: TurntableSpec,
+    /// `[nav]`.
+    pub nav: NavSpec,
+    /// `[output] log_rate_hz`: rate of the logged (MCAP) records, Hz. Not part of
+    /// [`SimConfig`]: the sinks read it from here.
+    pub log_rate_hz: f64,
+}
+
+/// `[start]`: position, attitude and speed at t = 0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct StartSpec {
+    /// Geodetic latitude, °.
+    pub lat_deg: f64,
+    /// Longitude, °.
+    pub lon_deg: f64,
+    /// Height above the WGS-84 ellipsoid, m.
+    pub height_m: f64,
+    /// Roll, °, right wing down positive.
+    pub roll_deg: f64,
+    /// Pitch, °, nose up positive.
+    pub pitch_deg: f64,
+    /// Heading, °, clockwise from north.
+    pub heading_deg: f64,
+    /// Speed along the body forward axis, m/s.
+    pub speed_mps: f64,
+}
+
+/// `[[segment]]`: constant Euler-angle rates and along-track acceleration for a duration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct SegmentSpec {
+    /// Duration, s (required in the file).
+    pub duration_s: f64,
+    /// Roll rate, °/s.
+    pub roll_rate_dps: f64,
+    /// Pitch rate, °/s.
+    pub pitch_rate_dps: f64,
+    /// Heading rate, °/s (must be 0 in a coordinated turn).
+    pub heading_rate_dps: f64,
+    /// Along-track acceleration, m/s².
+    pub accel_mps2: f64,
+    /// Coordinated turn: the engine sets the heading rate to g·tan(roll)/speed.
+    pub coordinated_turn: bool,
+}
+
+/// `[imu]`: sample rate, preset and the resolved per-sensor errors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ImuSpec {
+    /// Sample rate, Hz.
+    pub rate_hz: f64,
+    /// The preset the error values started from (kept so that summaries can name it).
+    pub preset: Preset,
+    /// `[imu.gyro]`, the preset's values with the file's keys applied.
+    pub gyro: GyroSpec,
+    /// `[imu.accel]`, the preset's values with the file's keys applied.
+    pub accel: AccelSpec,
+}
+
+/// `[imu.gyro]`: per-axis `[x, y, z]` gyro errors in file units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct GyroSpec {
+    /// Constant bias, °/h.
+    pub bias_dph: [f64; 3],
+    /// 1σ of the turn-on bias (drawn once per run), °/h.
+    pub turn_on_dph: [f64; 3],
+    /// Stationary 1σ of the first-order Gauss-Markov bias, °/h.
+    pub markov_sigma_dph: [f64; 3],
+    /// Correlation time of the Gauss-Markov bias, s.
+    pub markov_tau_s: [f64; 3],
+    /// Angle random walk, °/√h.
+    pub arw_dpsh: [f64; 3],
+    /// Bias (rate) random walk, °/h/√h.
+    pub bias_rw_dphpsh: [f64; 3],
+    /// Scale-factor error, ppm.
+    pub scale_factor_ppm: [f64; 3],
+    /// Axis misalignment, arcsec: for sensor k the tilt towards axis (k+1)%3 then (k+2)%3,
+    /// i.e. `[[xy, xz], [yz, yx], [zx, zy]]` (as [`SensorErrors::misalignment`]).
+    pub misalignment_arcsec: [[f64; 2]; 3],
+}
+
+/// `[imu.accel]`: per-axis `[x, y, z]` accelerometer errors in file units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct AccelSpec {
+    /// Constant bias, µg.
+    pub bias_ug: [f64; 3],
+    /// 1σ of the turn-on bias (drawn once per run), µg.
+    pub turn_on_ug: [f64; 3],
+    /// Stationary 1σ of the first-order Gauss-Markov bias, µg.
+    pub markov_sigma_ug: [f64; 3],
+    /// Correlation time of the Gauss-Markov bias, s.
+    pub markov_tau_s: [f64; 3],
+    /// Velocity random walk (white noise density), µg/√Hz (file key `vrw_ugpsHz`).
+    #[cfg_attr(feature = "serde", serde(rename = "vrw_ugpsHz"))]
+    pub vrw_ugpshz: [f64; 3],
+    /// Bias random walk, µg/√h.
+    pub bias_rw_ugpsh: [f64; 3],
+    /// Scale-factor error, ppm.
+    pub scale_factor_ppm: [f64; 3],
+    /// Axis misalignment, arcsec, same layout as [`GyroSpec::misalignment_arcsec`].
+    pub misalignment_arcsec: [[f64; 2]; 3],
+}
+
+/// `[turntable] schedule`: how the table turns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum ScheduleKind {
+    /// The table does not turn.
+    None,
+    /// Continuous rotation at `rate_dps` (either sign).
+    Continuous,
+    /// +`amplitude_deg` at `rate_dps`, back −`amplitude_deg`, repeat.
+    Reciprocating,
+    /// Turn `step_deg` at `rate_dps`, dwell `dwell_s`, repeat.
+    Indexed,
+}
+
+impl ScheduleKind {
+    /// The words of the file and their values.
+    pub(crate) const WORDS: [(&'static str, ScheduleKind); 4] = [
+        ("none", ScheduleKind::None),
+        ("continuous", ScheduleKind::Continuous),
+        ("reciprocating", ScheduleKind::Reciprocating),
+        ("indexed", ScheduleKind::Indexed),
+    ];
+}
+
+/// `[turntable]`: schedule, rate error, structure, true geometry and encoder.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct TurntableSpec {
+    /// Rotation schedule.
+    pub schedule: ScheduleKind,
+    /// Commanded table rate, °/s.
+    pub rate_dps: f64,
+    /// Rate error δΩ added to the magnitude of the commanded rate, °/s.
+    pub rate_error_dps: f64,
+    /// Reciprocating: angle swept each way, °.
+    pub amplitude_deg: f64,
+    /// Indexed: angle of one step, °.
+    pub step_deg: f64,
+    /// Indexed: dwell after each step, s.
+    pub dwell_s: f64,
+    /// Sensor placement.
+    pub structure: Structure,
+    /// g-s misalignment [α, β, γ] of the paper's eq. (6), °.
+    pub tilt_gs_deg: [f64; 3],
+    /// s-f misalignment [a, b, c] of the paper's eq. (10), °.
+    pub tilt_sf_deg: [f64; 3],
+    /// Mounting of the fixed layer in the body [x, y, z] (see [`Geometry::fixed_to_body`]), °.
+    pub fixed_to_body_deg: [f64; 3],
+    /// Encoder offset, arcsec.
+    pub encoder_bias_arcsec: f64,
+    /// Encoder scale-factor error, ppm.
+    pub encoder_scale_ppm: f64,
+}
+
+/// `[nav]`: fidelity mode, assumed geometry, vertical channel and initial errors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct NavSpec {
+    /// Fidelity mode.
+    pub mode: FidelityMode,
+    /// The turntable geometry the navigation computer assumes.
+    pub assumed_geometry: AssumedGeometry,
+    /// Vertical channel.
+    pub vertical: VerticalChannel,
+    /// Initial attitude error [roll, pitch, heading], °.
+    pub init_att_err_deg: [f64; 3],
+    /// Initial velocity error [east, north, up], m/s.
+    pub init_vel_err_mps: [f64; 3],
+    /// Initial position error [north, east, up], m.
+    pub init_pos_err_m: [f64; 3],
+}
+
+impl Default for StartSpec {
+    fn default() -> Self {
+        Self {
+            lat_deg: 20.0,
+            lon_deg: 110.0,
+            height_m: 500.0,
+            roll_deg: 0.0,
+            pitch_deg: 0.0,
+            heading_deg: 0.0,
+            speed_mps: 0.0,
+        }
+    }
+}
+
+impl Default for SegmentSpec {
+    /// A zero-rate segment of 1 s (the file has no default duration: it is required).
+    fn default() -> Self {
+        Self {
+            duration_s: 1.0,
+            roll_rate_dps: 0.0,
+            pitch_rate_dps: 0.0,
+            heading_rate_dps: 0.0,
+            accel_mps2: 0.0,
+            coordinated_turn: false,
+        }
+    }
+}
+
+impl Default for ImuSpec {
+    fn default() -> Self {
+        let v = Preset::Ideal.values();
+        Self {
+            rate_hz: 50.0,
+            preset: Preset::Ideal,
+            gyro: v.gyro,
+            accel: v.accel,
+        }
+    }
+}
+
+impl Default for TurntableSpec {
+    fn default() -> Self {
+        Self {
+            schedule: ScheduleKind::None,
+            rate_dps: 6.0,
+            rate_error_dps: 0.0,
+            amplitude_deg: 360.0,
+            step_deg: 180.0,
+            dwell_s: 0.0,
+            structure: Structure::Modified,
+            tilt_gs_deg: [0.0; 3],
+            tilt_sf_deg: [0.0; 3],
+            fixed_to_body_deg: [0.0; 3],
+            encoder_bias_arcsec: 0.0,
+            encoder_scale_ppm: 0.0,
+        }
+    }
+}
+
+impl Default for NavSpec {
+    fn default() -> Self {
+        Self {
+            mode: FidelityMode::Equivalent,
+            assumed_geometry: AssumedGeometry::Nominal,
+            vertical: VerticalChannel::Fixed,
+            init_att_err_deg: [0.0; 3],
+            init_vel_err_mps: [0.0; 3],
+            init_pos_err_m: [0.0; 3],
+        }
+    }
+}
+
+impl Default for Scenario {
+    /// The scenario of an empty file: every key at its default.
+    fn default() -> Self {
+        Self {
+            name: "run".to_string(),
+            duration_s: 3600.0,
+            seed: 0,
+            start: StartSpec::default(),
+            segments: Vec::new(),
+            imu: ImuSpec::default(),
+            turntable: TurntableSpec::default(),
+            nav: NavSpec::default(),
+            log_rate_hz: 10.0,
+        }
+    }
+}
+
+impl Scenario {
+    /// Parses and validates scenario text.
+    pub fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
+        let table: toml::Table =
+            toml::from_str(text).map_err(|e| ScenarioError::syntax(text, &e))?;
+        parse::parse_table(&table)
+    }
+
+    /// Reads, parses and validates a scenario file. Every error carries the path.
+    pub fn from_file(path: &std::path::Path) -> Result<Scenario, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::io(path, &e))?;
+        Self::from_toml_str(&text).map_err(|e| e.in_file(path))
+    }
+
+    /// This scenario with one key replaced; see [`Scenario::with_overrides`].
+    pub fn with_override(&self, key_path: &str, value: &str) -> Result<Scenario, ScenarioError> {
+        self.with_overrides(&[(key_path.to_string(), value.to_string())])
+    }
+
+    /// This scenario with keys replaced, in order, then validated as a whole.
+    ///
+    /// - `key_path` is dotted: `imu.gyro.bias_dph`, `nav.mode`, `duration_s`. Array elements
+    ///   are addressed by a 0-based index, as a path component or in brackets:
+    ///   `segment.2.duration_s` = `segment[2].duration_s` is the third `[[segment]]`;
+    ///   `imu.gyro.bias_dph.2` = `imu.gyro.bias_dph[2]` is the z gyro's bias. The index one
+    ///   past the last segment appends a new segment (which then needs its `duration_s`).
+    /// - `value` is a TOML literal (`6.0`, `[0.1, 0.1, 0.1]`, `"physical"`, `true`); text
+    ///   that is not a TOML literal is taken as a bare string, so `nav.mode=physical` works.
+    ///   (A string that looks like a number, e.g. a name `2024`, must be quoted.)
+    /// - Overrides are applied to this scenario's TOML tree, in which the IMU error keys
+    ///   equal to the preset's values are left out: so `imu.preset=mems` replaces every
+    ///   error value that the scenario did not set differently from its preset.
+    /// - A key the scenario does not have is an error like any unknown key, and the result
+    ///   is validated exactly as a file is, so every error names the key path and value.
+    pub fn with_overrides(&self, pairs: &[(String, String)]) -> Result<Scenario, ScenarioError> {
+        let mut tree = write::to_table(self, true);
+        let full = write::to_table(self, false);
+        for (key, value) in pairs {
+            overrides::apply(&mut tree, &full, key, value)?;
+        }
+        parse::parse_table(&tree)
+    }
+
+    /// Checks a scenario built by hand or deserialized through serde exactly as a file is
+    /// checked.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        // The one value that the TOML tree cannot carry: a u64 seed beyond i64.
+        if i64::try_from(self.seed).is_err() {
+            return Err(ScenarioError::not_allowed_text(
+                "seed",
+                self.seed.to_string(),
+                format!("an integer in [0, {}]", i64::MAX),
+            ));
+        }
+        parse::parse_table(&write::to_table(self, false)).map(|_| ())
+    }
+
+    /// The fully resolved scenario as TOML: the preset expanded into explicit values and
+    /// every key written. `from_toml_str(&s.to_toml())` gives back `s`.
+    pub fn to_toml(&self) -> String {
+        write::to_toml(self)
+    }
+
+    /// Flat `(dotted key, value)` pairs of every key, in file order, for summary rows. The
+    /// keys use the override syntax (`segment.0.duration_s`) and the values are valid
+    /// override values (numbers in shortest exact form, words unquoted).
+    pub fn parameters(&self) -> Vec<(String, String)> {
+        write::parameters(self)
+    }
+
+    /// The engine configuration in SI units. This is the one place where file units are
+    /// converted: ° → rad, °/h → rad/s, °/√h → rad/√s, °/h/√h → rad/s/√s, µg → m/s²,
+    /// µg/√Hz → m/s/√s, µg/√h → m/s²/√s, ppm → 1, arcsec → rad.
+    ///
+    /// Infallible because a scenario from this module is validated; a hand-built one is
+    /// converted as it is (see [`Scenario::validate`]).
+    pub fn to_sim_config(&self) -> SimConfig {
+        let s = &self.start;
+        let start = StartState {
+            position: Position {
+                lat: s.lat_deg * DEG,
+                lon: s.lon_deg * DEG,
+                height: s.height_m,
+            },
+            attitude: Euler::new(s.roll_deg * DEG, s.pitch_deg * DEG, s.heading_deg * DEG),
+            speed_mps: s.speed_mps,
+        };
+        let segments = self
+            .segments
+            .iter()
+            .map(|g| Segment {
+                duration_s: g.duration_s,
+                roll_rate_rps: g.roll_rate_dps * DEG,
+                pitch_rate_rps: g.pitch_rate_dps * DEG,
+                heading_rate_rps: g.heading_rate_dps * DEG,
+                accel_mps2: g.accel_mps2,
+                coordinated_turn: g.coordinated_turn,
+            })
+            .collect();
+        let t = &self.turntable;
+        let schedule = match t.schedule {
+            ScheduleKind::None => Schedule::None,
+            ScheduleKind::Continuous => Schedule::Continuous {
+                rate_rps: t.rate_dps * DEG,
+            },
+            ScheduleKind::Reciprocating => Schedule::Reciprocating {
+                rate_rps: t.rate_dps * DEG,
+                amplitude_rad: t.amplitude_deg * DEG,
+            },
+            ScheduleKind::Indexed => Schedule::Indexed {
+                rate_rps: t.rate_dps * DEG,
+                step_rad: t.step_deg * DEG,
+                dwell_s: t.dwell_s,
+            },
+        };
+        let n = &self.nav;
+        SimConfig {
+            name: self.name.clone(),
+            duration_s: self.duration_s,
+            seed: self.seed,
+            trajectory: Trajectory { start, segments },
+            imu: ImuConfig {
+                rate_hz: self.imu.rate_hz,
+                errors: ImuErrors {
+                    gyro: gyro_si(&self.imu.gyro),
+                    accel: accel_si(&self.imu.accel),
+                },
+            },
+            turntable: TurntableConfig {
+                schedule,
+                rate_error_rps: t.rate_error_dps * DEG,
+                structure: t.structure,
+                geometry: Geometry {
+                    tilt_gs: t.tilt_gs_deg.map(|x| x * DEG),
+                    tilt_sf: t.tilt_sf_deg.map(|x| x * DEG),
+                    fixed_to_body: t.fixed_to_body_deg.map(|x| x * DEG),
+                },
+                assumed: n.assumed_geometry,
+                encoder: Encoder {
+                    bias_rad: t.encoder_bias_arcsec * ARCSEC,
+                    scale_factor: t.encoder_scale_ppm * PPM,
+                },
+            },
+            nav: NavConfig {
+                mode: n.mode,
+                vertical: n.vertical,
+                initial_errors: InitialErrors {
+                    attitude_rad: n.init_att_err_deg.map(|x| x * DEG),
+                    velocity_mps: n.init_vel_err_mps,
+                    position_m: n.init_pos_err_m,
+                },
+            },
+        }
+    }
+}
+
+/// One part per million.
+const PPM: f64 = 1e-6;
+/// √h in √s: a density per √h is 1/60 of the same density per √s.
+const SQRT_HOUR_S: f64 = 60.0;
+
+/// Gyro errors in SI: rad/s, rad/√s, rad/s/√s, rad.
+fn gyro_si(g: &GyroSpec) -> [SensorErrors; 3] {
+    core::array::from_fn(|k| SensorErrors {
+        bias: g.bias_dph[k] * DPH,
+        turn_on_sigma: g.turn_on_dph[k] * DPH,
+        markov_sigma: g.markov_sigma_dph[k] * DPH,
+        markov_tau_s: g.markov_tau_s[k],
+        // 1 °/√h = DEG rad / √(3600 s) = DEG/60 rad/√s.
+        white_density: g.arw_dpsh[k] * DEG / SQRT_HOUR_S,
+        // 1 °/h/√h = DPH rad/s / √(3600 s).
+        bias_rw: g.bias_rw_dphpsh[k] * DPH / SQRT_HOUR_S,
+        scale_factor: g.scale_factor_ppm[k] * PPM,
+        misalignment: g.misalignment_arcsec[k].map(|x| x * ARCSEC),
+    })
+}
+
+/// Accelerometer errors in SI: m/s², m/s/√s, m/s²/√s, rad.
+fn accel_si(a: &AccelSpec) -> [SensorErrors; 3] {
+    core::array::from_fn(|k| SensorErrors {
+        bias: a.bias_ug[k] * UG,
+        turn_on_sigma: a.turn_on_ug[k] * UG,
+        markov_sigma: a.markov_sigma_ug[k] * UG,
+        markov_tau_s: a.markov_tau_s[k],
+        // 1 µg/√Hz = UG m/s² · √s = UG m/s/√s.
+        white_density: a.vrw_ugpshz[k] * UG,
+        // 1 µg/√h = UG m/s² / √(3600 s).
+        bias_rw: a.bias_rw_ugpsh[k] * UG / SQRT_HOUR_S,
+        scale_factor: a.scale_factor_ppm[k] * PPM,
+        misalignment: a.misalignment_arcsec[k].map(|x| x * ARCSEC),
+    })
+}

@@ -1,0 +1,900 @@
+//! Validation: walks the TOML tree with its key path and builds a [`Scenario`].
+//!
+//! Each section first checks that it has only known keys, then reads its keys one by one
+//! (type, array length, finiteness, range), then checks combinations. The first problem
+//! found is returned; nothing here can panic on any tree.
+
+use super::error::{fmt_value, suggest, ScenarioError};
+use super::{
+    AccelSpec, GyroSpec, ImuSpec, NavSpec, Preset, Scenario, ScheduleKind, SegmentSpec, StartSpec,
+    TurntableSpec,
+};
+use crate::nav::{FidelityMode, VerticalChannel};
+use crate::turntable::{AssumedGeometry, Structure};
+use toml::{Table, Value};
+
+type Result<T> = core::result::Result<T, ScenarioError>;
+
+/// An interval of allowed values with its unit, for checks and for messages.
+#[derive(Clone, Copy)]
+pub(crate) struct Range {
+    lo: f64,
+    lo_open: bool,
+    hi: f64,
+    hi_open: bool,
+    unit: &'static str,
+}
+
+impl Range {
+    const fn closed(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Self {
+            lo,
+            lo_open: false,
+            hi,
+            hi_open: false,
+            unit,
+        }
+    }
+    const fn sym(hi: f64, unit: &'static str) -> Self {
+        Self::closed(-hi, hi, unit)
+    }
+    const fn pos(hi: f64, unit: &'static str) -> Self {
+        Self {
+            lo: 0.0,
+            lo_open: true,
+            hi,
+            hi_open: false,
+            unit,
+        }
+    }
+    const fn open_hi(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Self {
+            lo,
+            lo_open: false,
+            hi,
+            hi_open: true,
+            unit,
+        }
+    }
+    const fn open_lo(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Self {
+            lo,
+            lo_open: true,
+            hi,
+            hi_open: false,
+            unit,
+        }
+    }
+
+    fn contains(&self, x: f64) -> bool {
+        let lo_ok = if self.lo_open {
+            x > self.lo
+        } else {
+            x >= self.lo
+        };
+        let hi_ok = if self.hi_open {
+            x < self.hi
+        } else {
+            x <= self.hi
+        };
+        lo_ok && hi_ok
+    }
+
+    /// "[-3600, 3600] °/h".
+    fn interval(&self) -> String {
+        let unit = if self.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", self.unit)
+        };
+        format!(
+            "{}{}, {}{}{unit}",
+            if self.lo_open { "(" } else { "[" },
+            self.lo,
+            self.hi,
+            if self.hi_open { ")" } else { "]" },
+        )
+    }
+
+    /// "a finite number in [-3600, 3600] °/h".
+    fn describe(&self) -> String {
+        format!("a finite number in {}", self.interval())
+    }
+}
+
+// Ranges of every numeric key (README.md tabulates the same). Where the brief gives only a
+// lower bound (noise densities, turn-on σ, …) a generous upper bound catches unit mistakes
+// (a value in °/s typed into a °/h key) without limiting any real sensor.
+const RUN_DURATION: Range = Range::pos(2_592_000.0, "s");
+const LAT: Range = Range::closed(-89.0, 89.0, "°");
+const LON: Range = Range::closed(-180.0, 180.0, "°");
+const HEIGHT: Range = Range::closed(-1000.0, 100_000.0, "m");
+const ROLL: Range = Range::open_lo(-180.0, 180.0, "°");
+const PITCH: Range = Range::closed(-89.0, 89.0, "°");
+const HEADING: Range = Range::open_hi(0.0, 360.0, "°");
+const SPEED: Range = Range::closed(0.0, 2000.0, "m/s");
+const SEG_DURATION: Range = Range::pos(2_592_000.0, "s");
+const SEG_RATE: Range = Range::sym(200.0, "°/s");
+const SEG_ACCEL: Range = Range::sym(200.0, "m/s²");
+const IMU_RATE: Range = Range::closed(1.0, 10_000.0, "Hz");
+const G_BIAS: Range = Range::sym(3600.0, "°/h");
+const G_SIGMA: Range = Range::closed(0.0, 3600.0, "°/h");
+const G_ARW: Range = Range::closed(0.0, 100.0, "°/√h");
+const G_RW: Range = Range::closed(0.0, 3600.0, "°/h/√h");
+const A_BIAS: Range = Range::sym(1e6, "µg");
+const A_SIGMA: Range = Range::closed(0.0, 1e6, "µg");
+const A_VRW: Range = Range::closed(0.0, 1e5, "µg/√Hz");
+const A_RW: Range = Range::closed(0.0, 1e6, "µg/√h");
+const TAU: Range = Range::closed(0.0, 1e7, "s");
+const SCALE: Range = Range::sym(1e5, "ppm");
+const MISALIGN: Range = Range::sym(36_000.0, "arcsec");
+const TABLE_RATE: Range = Range::sym(360.0, "°/s");
+const TABLE_RATE_ERR: Range = Range::sym(1.0, "°/s");
+const AMPLITUDE: Range = Range::pos(3600.0, "°");
+const STEP: Range = Range::pos(360.0, "°");
+const DWELL: Range = Range::closed(0.0, 3600.0, "s");
+const TILT: Range = Range::sym(10.0, "°");
+const ENC_BIAS: Range = Range::sym(36_000.0, "arcsec");
+const ENC_SCALE: Range = Range::sym(1e5, "ppm");
+const INIT_ATT: Range = Range::sym(10.0, "°");
+const INIT_VEL: Range = Range::sym(100.0, "m/s");
+const INIT_POS: Range = Range::sym(1e5, "m");
+const LOG_RATE: Range = Range::pos(1000.0, "Hz");
+
+/// Slack for the chained segment checks: end states are sums of products such as 2.5 · 4,
+/// exact in binary for the shipped files but not in general.
+const CHAIN_EPS: f64 = 1e-9;
+
+pub(crate) const ROOT_KEYS: &[&str] = &[
+    "name",
+    "duration_s",
+    "seed",
+    "start",
+    "segment",
+    "imu",
+    "turntable",
+    "nav",
+    "output",
+];
+pub(crate) const START_KEYS: &[&str] = &[
+    "lat_deg",
+    "lon_deg",
+    "height_m",
+    "roll_deg",
+    "pitch_deg",
+    "heading_deg",
+    "speed_mps",
+];
+pub(crate) const SEGMENT_KEYS: &[&str] = &[
+    "duration_s",
+    "roll_rate_dps",
+    "pitch_rate_dps",
+    "heading_rate_dps",
+    "accel_mps2",
+    "coordinated_turn",
+];
+pub(crate) const IMU_KEYS: &[&str] = &["rate_hz", "preset", "gyro", "accel"];
+pub(crate) const GYRO_KEYS: &[&str] = &[
+    "bias_dph",
+    "turn_on_dph",
+    "markov_sigma_dph",
+    "markov_tau_s",
+    "arw_dpsh",
+    "bias_rw_dphpsh",
+    "scale_factor_ppm",
+    "misalignment_arcsec",
+];
+pub(crate) const ACCEL_KEYS: &[&str] = &[
+    "bias_ug",
+    "turn_on_ug",
+    "markov_sigma_ug",
+    "markov_tau_s",
+    "vrw_ugpsHz",
+    "bias_rw_ugpsh",
+    "scale_factor_ppm",
+    "misalignment_arcsec",
+];
+pub(crate) const TURNTABLE_KEYS: &[&str] = &[
+    "schedule",
+    "rate_dps",
+    "rate_error_dps",
+    "amplitude_deg",
+    "step_deg",
+    "dwell_s",
+    "structure",
+    "tilt_gs_deg",
+    "tilt_sf_deg",
+    "fixed_to_body_deg",
+    "encoder_bias_arcsec",
+    "encoder_scale_ppm",
+];
+pub(crate) const NAV_KEYS: &[&str] = &[
+    "mode",
+    "assumed_geometry",
+    "vertical",
+    "init_att_err_deg",
+    "init_vel_err_mps",
+    "init_pos_err_m",
+];
+pub(crate) const OUTPUT_KEYS: &[&str] = &["log_rate_hz"];
+
+const STRUCTURE_WORDS: [(&str, Structure); 2] = [
+    ("modified", Structure::Modified),
+    ("traditional", Structure::Traditional),
+];
+const MODE_WORDS: [(&str, FidelityMode); 2] = [
+    ("equivalent", FidelityMode::Equivalent),
+    ("physical", FidelityMode::Physical),
+];
+const ASSUMED_WORDS: [(&str, AssumedGeometry); 2] = [
+    ("nominal", AssumedGeometry::Nominal),
+    ("true", AssumedGeometry::True),
+];
+const VERTICAL_WORDS: [(&str, VerticalChannel); 3] = [
+    ("free", VerticalChannel::Free),
+    ("fixed", VerticalChannel::Fixed),
+    ("damped", VerticalChannel::Damped),
+];
+
+/// Names of the three axes and of the misalignment pairs, for messages.
+const AXES: &str = "[x, y, z]";
+const PAIRS: &str = "[[xy, xz], [yz, yx], [zx, zy]]";
+
+/// A section of the tree being read: its table (absent = all defaults), its dotted path
+/// and how messages name it.
+struct Sec<'a> {
+    t: Option<&'a Table>,
+    path: String,
+    label: String,
+}
+
+impl<'a> Sec<'a> {
+    fn root(t: &'a Table) -> Self {
+        Self {
+            t: Some(t),
+            path: String::new(),
+            label: "the top level".to_string(),
+        }
+    }
+
+    /// The full path of key `k` of this section.
+    fn key(&self, k: &str) -> String {
+        if self.path.is_empty() {
+            k.to_string()
+        } else {
+            format!("{}.{k}", self.path)
+        }
+    }
+
+    fn get(&self, k: &str) -> Option<&'a Value> {
+        self.t.and_then(|t| t.get(k))
+    }
+
+    /// Every key of the table must be in `allowed`.
+    fn check_keys(&self, allowed: &[&str]) -> Result<()> {
+        if let Some(t) = self.t {
+            for k in t.keys() {
+                if !allowed.contains(&k.as_str()) {
+                    return Err(ScenarioError::unknown_key(
+                        &self.key(k),
+                        k,
+                        &self.label,
+                        allowed,
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The sub-table `k` (e.g. `[imu.gyro]`), its keys checked against `allowed`.
+    fn sub(&self, k: &str, allowed: &[&str]) -> Result<Sec<'a>> {
+        let path = self.key(k);
+        let t = match self.get(k) {
+            None => None,
+            Some(Value::Table(t)) => Some(t),
+            Some(v) => {
+                return Err(ScenarioError::wrong_type(
+                    &path,
+                    v,
+                    format!("a table (a [{path}] section)"),
+                ))
+            }
+        };
+        let s = Sec {
+            t,
+            label: format!("[{path}]"),
+            path,
+        };
+        s.check_keys(allowed)?;
+        Ok(s)
+    }
+
+    /// A number with a default.
+    fn num(&self, k: &str, default: f64, r: &Range) -> Result<f64> {
+        match self.get(k) {
+            None => Ok(default),
+            Some(v) => number(&self.key(k), v, r),
+        }
+    }
+
+    /// A required number.
+    fn num_required(&self, k: &str, r: &Range, why: &str) -> Result<f64> {
+        match self.get(k) {
+            None => Err(ScenarioError::missing(
+                &self.key(k),
+                format!("{} ({why})", r.describe()),
+            )),
+            Some(v) => number(&self.key(k), v, r),
+        }
+    }
+
+    /// A per-axis `[x, y, z]` array with a default.
+    fn arr3(&self, k: &str, default: [f64; 3], r: &Range) -> Result<[f64; 3]> {
+        match self.get(k) {
+            None => Ok(default),
+            Some(v) => array3(&self.key(k), v, r, AXES),
+        }
+    }
+
+    /// A three-element array whose elements are named `names` in messages.
+    fn arr3_named(&self, k: &str, default: [f64; 3], r: &Range, names: &str) -> Result<[f64; 3]> {
+        match self.get(k) {
+            None => Ok(default),
+            Some(v) => array3(&self.key(k), v, r, names),
+        }
+    }
+
+    /// A misalignment array of three pairs with a default.
+    fn pairs3(&self, k: &str, default: [[f64; 2]; 3], r: &Range) -> Result<[[f64; 2]; 3]> {
+        let Some(v) = self.get(k) else {
+            return Ok(default);
+        };
+        let key = self.key(k);
+        let expected = format!(
+            "an array of 3 pairs {PAIRS} (sensor k tilted towards axis k+1, then k+2), each {}",
+            r.describe()
+        );
+        let items = fixed_array(&key, v, 3, &expected)?;
+        let mut out = [[0.0; 2]; 3];
+        for (i, item) in items.iter().enumerate() {
+            let ekey = format!("{key}[{i}]");
+            let pair_names = ["[xy, xz]", "[yz, yx]", "[zx, zy]"];
+            let pexp = format!("a pair {} of numbers, each {}", pair_names[i], r.describe());
+            let pair = fixed_array(&ekey, item, 2, &pexp)?;
+            for (j, x) in pair.iter().enumerate() {
+                out[i][j] = number(&format!("{ekey}[{j}]"), x, r)?;
+            }
+        }
+        Ok(out)
+    }
+
+    /// One of `words` with a default.
+    fn word<T: Copy>(&self, k: &str, default: T, words: &[(&str, T)]) -> Result<T> {
+        let Some(v) = self.get(k) else {
+            return Ok(default);
+        };
+        let list: Vec<&str> = words.iter().map(|(w, _)| *w).collect();
+        let expected = one_of(&list);
+        // `assumed_geometry = true` (a TOML boolean) means the word "true": that is what
+        // `--set nav.assumed_geometry=true` gives, the value being a valid TOML literal.
+        let s = match v {
+            Value::String(s) => s.clone(),
+            Value::Boolean(b) if words.iter().any(|(w, _)| *w == b.to_string()) => b.to_string(),
+            _ => return Err(ScenarioError::wrong_type(&self.key(k), v, expected)),
+        };
+        match words.iter().find(|(w, _)| *w == s) {
+            Some((_, t)) => Ok(*t),
+            None => Err(ScenarioError::not_allowed(
+                &self.key(k),
+                v,
+                with_suggestion(expected, &s, &list),
+            )),
+        }
+    }
+
+    fn boolean(&self, k: &str, default: bool) -> Result<bool> {
+        match self.get(k) {
+            None => Ok(default),
+            Some(Value::Boolean(b)) => Ok(*b),
+            Some(v) => Err(ScenarioError::wrong_type(&self.key(k), v, "true or false")),
+        }
+    }
+
+    /// The value of key `k` for a message about a combination: as written if it is written,
+    /// otherwise the value in force (a default or a preset's).
+    fn shown(&self, k: &str, x: f64) -> Value {
+        self.get(k).cloned().unwrap_or(Value::Float(x))
+    }
+
+    /// As [`Sec::shown`] for element `i` of an array key.
+    fn shown_elem(&self, k: &str, i: usize, x: f64) -> Value {
+        match self.get(k) {
+            Some(Value::Array(a)) => a.get(i).cloned().unwrap_or(Value::Float(x)),
+            _ => Value::Float(x),
+        }
+    }
+}
+
+/// `"a", "b" or "c"` → `one of "a", "b", "c"`.
+fn one_of(words: &[&str]) -> String {
+    let q: Vec<String> = words.iter().map(|w| format!("\"{w}\"")).collect();
+    format!("one of {}", q.join(", "))
+}
+
+/// `expected` with a "did you mean" for a near miss of a word: other case, an abbreviation
+/// of at least three letters, or a typo.
+fn with_suggestion(expected: String, got: &str, words: &[&str]) -> String {
+    let lower = got.to_ascii_lowercase();
+    let near = words
+        .iter()
+        .copied()
+        .find(|w| *w == lower || (lower.len() >= 3 && w.starts_with(lower.as_str())))
+        .or_else(|| suggest(&lower, words));
+    match near {
+        Some(w) => format!("{expected} (did you mean \"{w}\"?)"),
+        None => expected,
+    }
+}
+
+/// A finite number in `r` (a TOML integer is accepted where a float is expected).
+fn number(key: &str, v: &Value, r: &Range) -> Result<f64> {
+    let x = match v {
+        Value::Float(x) => *x,
+        Value::Integer(i) => *i as f64,
+        _ => return Err(ScenarioError::wrong_type(key, v, r.describe())),
+    };
+    if x.is_finite() && r.contains(x) {
+        Ok(x)
+    } else {
+        Err(ScenarioError::not_allowed(key, v, r.describe()))
+    }
+}
+
+/// The elements of an array of exactly `n` elements.
+fn fixed_array<'v>(key: &str, v: &'v Value, n: usize, expected: &str) -> Result<&'v [Value]> {
+    match v {
+        Value::Array(a) if a.len() == n => Ok(a.as_slice()),
+        Value::Array(a) => Err(ScenarioError::wrong_length(
+            key,
+            v,
+            a.len(),
+            expected.to_string(),
+        )),
+        _ => Err(ScenarioError::wrong_type(key, v, expected.to_string())),
+    }
+}
+
+/// `[a, b, c]`, each in `r`; errors name the element as `key[i]`.
+fn array3(key: &str, v: &Value, r: &Range, names: &str) -> Result<[f64; 3]> {
+    let expected = format!("an array of 3 numbers {names}, each {}", r.describe());
+    let items = fixed_array(key, v, 3, &expected)?;
+    let mut out = [0.0; 3];
+    for (i, item) in items.iter().enumerate() {
+        out[i] = number(&format!("{key}[{i}]"), item, r)?;
+    }
+    Ok(out)
+}
+
+/// Wraps degrees to (−180, 180].
+fn wrap180(x: f64) -> f64 {
+    let y = (x + 180.0).rem_euclid(360.0) - 180.0;
+    if y <= -180.0 {
+        y + 360.0
+    } else {
+        y
+    }
+}
+
+/// Validates the whole tree and builds the scenario.
+pub(crate) fn parse_table(root: &Table) -> Result<Scenario> {
+    let top = Sec::root(root);
+    top.check_keys(ROOT_KEYS)?;
+    let d = Scenario::default();
+
+    let name = match top.get("name") {
+        None => d.name.clone(),
+        Some(v) => name_value(v)?,
+    };
+    let duration_s = top.num("duration_s", d.duration_s, &RUN_DURATION)?;
+    let seed = match top.get("seed") {
+        None => d.seed,
+        Some(v) => seed_value(v)?,
+    };
+
+    let start = parse_start(&top.sub("start", START_KEYS)?)?;
+    let segments = parse_segments(&top, &start)?;
+    let imu = parse_imu(&top.sub("imu", IMU_KEYS)?)?;
+    let turntable = parse_turntable(&top.sub("turntable", TURNTABLE_KEYS)?)?;
+    let nav = parse_nav(&top.sub("nav", NAV_KEYS)?)?;
+
+    let out = top.sub("output", OUTPUT_KEYS)?;
+    let log_rate_hz = out.num("log_rate_hz", d.log_rate_hz, &LOG_RATE)?;
+    if log_rate_hz > imu.rate_hz {
+        return Err(ScenarioError::not_allowed(
+            &out.key("log_rate_hz"),
+            &out.shown("log_rate_hz", log_rate_hz),
+            format!(
+                "{} and not above imu.rate_hz = {} (there is nothing to log between IMU samples)",
+                LOG_RATE.describe(),
+                imu.rate_hz
+            ),
+        ));
+    }
+
+    Ok(Scenario {
+        name,
+        duration_s,
+        seed,
+        start,
+        segments,
+        imu,
+        turntable,
+        nav,
+        log_rate_hz,
+    })
+}
+
+fn name_value(v: &Value) -> Result<String> {
+    let expected =
+        "a string of 1-64 characters from A-Z a-z 0-9 _ . -, not \".\" or \"..\" (it names output files)";
+    let Value::String(s) = v else {
+        return Err(ScenarioError::wrong_type("name", v, expected));
+    };
+    let ok_char = |c: char| c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '-');
+    // "." and ".." would be path components, not file names.
+    let dots = s == "." || s == "..";
+    if s.is_empty() || s.chars().count() > 64 || !s.chars().all(ok_char) || dots {
+        return Err(ScenarioError::not_allowed("name", v, expected));
+    }
+    Ok(s.clone())
+}
+
+fn seed_value(v: &Value) -> Result<u64> {
+    // TOML integers are i64, so the upper limit 2^63 − 1 holds by construction.
+    let expected = format!("an integer in [0, {}]", i64::MAX);
+    match v {
+        Value::Integer(i) => {
+            u64::try_from(*i).map_err(|_| ScenarioError::not_allowed("seed", v, expected))
+        }
+        _ => Err(ScenarioError::wrong_type("seed", v, expected)),
+    }
+}
+
+fn parse_start(s: &Sec) -> Result<StartSpec> {
+    let d = StartSpec::default();
+    Ok(StartSpec {
+        lat_deg: s.num("lat_deg", d.lat_deg, &LAT)?,
+        lon_deg: s.num("lon_deg", d.lon_deg, &LON)?,
+        height_m: s.num("height_m", d.height_m, &HEIGHT)?,
+        roll_deg: s.num("roll_deg", d.roll_deg, &ROLL)?,
+        pitch_deg: s.num("pitch_deg", d.pitch_deg, &PITCH)?,
+        heading_deg: s.num("heading_deg", d.heading_deg, &HEADING)?,
+        speed_mps: s.num("speed_mps", d.speed_mps, &SPEED)?,
+    })
+}
+
+/// The `[[segment]]` array, and the checks that need the state along the trajectory: pitch
+/// stays within ±89°, speed within [0, 2000] m/s, and a coordinated turn has no heading
+/// rate of its own, speed > 0 and |roll| < 89° throughout. Within a segment pitch, roll
+/// and speed are linear in time, so checking both ends of each segment covers every instant.
+fn parse_segments(top: &Sec, start: &StartSpec) -> Result<Vec<SegmentSpec>> {
+    let Some(v) = top.get("segment") else {
+        return Ok(Vec::new());
+    };
+    let expected = "an array of tables ([[segment]] sections)";
+    let Value::Array(items) = v else {
+        return Err(ScenarioError::wrong_type("segment", v, expected));
+    };
+    let (mut pitch, mut roll, mut speed) = (start.pitch_deg, start.roll_deg, start.speed_mps);
+    let mut out = Vec::with_capacity(items.len());
+    for (i, item) in items.iter().enumerate() {
+        let path = format!("segment[{i}]");
+        let Value::Table(t) = item else {
+            return Err(ScenarioError::wrong_type(
+                &path,
+                item,
+                "a table (a [[segment]] section)",
+            ));
+        };
+        let s = Sec {
+            t: Some(t),
+            label: "[[segment]]".to_string(),
+            path,
+        };
+        s.check_keys(SEGMENT_KEYS)?;
+        let seg = SegmentSpec {
+            duration_s: s.num_required(
+                "duration_s",
+                &SEG_DURATION,
+                "every [[segment]] needs one",
+            )?,
+            roll_rate_dps: s.num("roll_rate_dps", 0.0, &SEG_RATE)?,
+            pitch_rate_dps: s.num("pitch_rate_dps", 0.0, &SEG_RATE)?,
+            heading_rate_dps: s.num("heading_rate_dps", 0.0, &SEG_RATE)?,
+            accel_mps2: s.num("accel_mps2", 0.0, &SEG_ACCEL)?,
+            coordinated_turn: s.boolean("coordinated_turn", false)?,
+        };
+        let dt = seg.duration_s;
+
+        if seg.coordinated_turn && seg.heading_rate_dps != 0.0 {
+            return Err(ScenarioError::not_allowed(
+                &s.key("heading_rate_dps"),
+                &s.shown("heading_rate_dps", seg.heading_rate_dps),
+                "0 when coordinated_turn = true (a coordinated turn sets its heading rate to \
+                 g·tan(roll)/speed); set one or the other",
+            ));
+        }
+
+        let pitch_end = pitch + seg.pitch_rate_dps * dt;
+        if pitch_end.abs() > PITCH.hi + CHAIN_EPS {
+            return Err(ScenarioError::not_allowed(
+                &s.key("pitch_rate_dps"),
+                &s.shown("pitch_rate_dps", seg.pitch_rate_dps),
+                format!(
+                    "a rate that keeps the pitch within [-89, 89] ° (over this segment's \
+                     {dt} s it goes from {pitch:.4}° to {pitch_end:.4}°)"
+                ),
+            ));
+        }
+
+        let speed_end = speed + seg.accel_mps2 * dt;
+        if !(-CHAIN_EPS..=SPEED.hi + CHAIN_EPS).contains(&speed_end) {
+            return Err(ScenarioError::not_allowed(
+                &s.key("accel_mps2"),
+                &s.shown("accel_mps2", seg.accel_mps2),
+                format!(
+                    "an acceleration that keeps the speed within [0, 2000] m/s (over this \
+                     segment's {dt} s it goes from {speed:.4} to {speed_end:.4} m/s)"
+                ),
+            ));
+        }
+
+        let roll0 = wrap180(roll);
+        let roll_end = roll0 + seg.roll_rate_dps * dt;
+        if seg.coordinated_turn {
+            let turn = Value::Boolean(true);
+            if speed <= CHAIN_EPS || speed_end <= CHAIN_EPS {
+                return Err(ScenarioError::not_allowed(
+                    &s.key("coordinated_turn"),
+                    &turn,
+                    format!(
+                        "false here: a coordinated turn needs speed > 0 throughout (heading \
+                         rate = g·tan(roll)/speed) but the speed goes from {speed:.4} to \
+                         {speed_end:.4} m/s"
+                    ),
+                ));
+            }
+            if roll0.abs() >= 89.0 || roll_end.abs() >= 89.0 {
+                return Err(ScenarioError::not_allowed(
+                    &s.key("coordinated_turn"),
+                    &turn,
+                    format!(
+                        "false here: a coordinated turn needs |roll| < 89° throughout but \
+                         the roll goes from {roll0:.4}° to {roll_end:.4}°"
+                    ),
+                ));
+            }
+        }
+
+        pitch = pitch_end;
+        roll = wrap180(roll_end);
+        speed = speed_end.max(0.0);
+        out.push(seg);
+    }
+    Ok(out)
+}
+
+fn parse_imu(s: &Sec) -> Result<ImuSpec> {
+    let d = ImuSpec::default();
+    let rate_hz = s.num("rate_hz", d.rate_hz, &IMU_RATE)?;
+    let preset = match s.get("preset") {
+        None => d.preset,
+        Some(v) => {
+            let words: Vec<&str> = Preset::ALL.iter().map(|p| p.word()).collect();
+            let expected = one_of(&words);
+            let Value::String(w) = v else {
+                return Err(ScenarioError::wrong_type(&s.key("preset"), v, expected));
+            };
+            match Preset::from_word(w) {
+                Some(p) => p,
+                None => {
+                    return Err(ScenarioError::not_allowed(
+                        &s.key("preset"),
+                        v,
+                        with_suggestion(expected, w, &words),
+                    ))
+                }
+            }
+        }
+    };
+    // A copy: the preset constants are never touched.
+    let base = preset.values();
+    let g = s.sub("gyro", GYRO_KEYS)?;
+    let p = base.gyro;
+    let gyro = GyroSpec {
+        bias_dph: g.arr3("bias_dph", p.bias_dph, &G_BIAS)?,
+        turn_on_dph: g.arr3("turn_on_dph", p.turn_on_dph, &G_SIGMA)?,
+        markov_sigma_dph: g.arr3("markov_sigma_dph", p.markov_sigma_dph, &G_SIGMA)?,
+        markov_tau_s: g.arr3("markov_tau_s", p.markov_tau_s, &TAU)?,
+        arw_dpsh: g.arr3("arw_dpsh", p.arw_dpsh, &G_ARW)?,
+        bias_rw_dphpsh: g.arr3("bias_rw_dphpsh", p.bias_rw_dphpsh, &G_RW)?,
+        scale_factor_ppm: g.arr3("scale_factor_ppm", p.scale_factor_ppm, &SCALE)?,
+        misalignment_arcsec: g.pairs3("misalignment_arcsec", p.misalignment_arcsec, &MISALIGN)?,
+    };
+    check_tau(
+        &g,
+        "markov_sigma_dph",
+        &gyro.markov_sigma_dph,
+        &gyro.markov_tau_s,
+    )?;
+    let a = s.sub("accel", ACCEL_KEYS)?;
+    let p = base.accel;
+    let accel = AccelSpec {
+        bias_ug: a.arr3("bias_ug", p.bias_ug, &A_BIAS)?,
+        turn_on_ug: a.arr3("turn_on_ug", p.turn_on_ug, &A_SIGMA)?,
+        markov_sigma_ug: a.arr3("markov_sigma_ug", p.markov_sigma_ug, &A_SIGMA)?,
+        markov_tau_s: a.arr3("markov_tau_s", p.markov_tau_s, &TAU)?,
+        vrw_ugpshz: a.arr3("vrw_ugpsHz", p.vrw_ugpshz, &A_VRW)?,
+        bias_rw_ugpsh: a.arr3("bias_rw_ugpsh", p.bias_rw_ugpsh, &A_RW)?,
+        scale_factor_ppm: a.arr3("scale_factor_ppm", p.scale_factor_ppm, &SCALE)?,
+        misalignment_arcsec: a.pairs3("misalignment_arcsec", p.misalignment_arcsec, &MISALIGN)?,
+    };
+    check_tau(
+        &a,
+        "markov_sigma_ug",
+        &accel.markov_sigma_ug,
+        &accel.markov_tau_s,
+    )?;
+    Ok(ImuSpec {
+        rate_hz,
+        preset,
+        gyro,
+        accel,
+    })
+}
+
+/// τ > 0 on every axis whose Markov σ is > 0 (τ = 0 would be white noise of infinite power).
+fn check_tau(s: &Sec, sigma_key: &str, sigma: &[f64; 3], tau: &[f64; 3]) -> Result<()> {
+    for k in 0..3 {
+        if sigma[k] > 0.0 && tau[k] <= 0.0 {
+            return Err(ScenarioError::not_allowed(
+                &format!("{}[{k}]", s.key("markov_tau_s")),
+                &s.shown_elem("markov_tau_s", k, tau[k]),
+                format!(
+                    "a finite number in (0, 10000000] s on this axis, because {sigma_key}[{k}] \
+                     = {} > 0{}",
+                    fmt_value(&s.shown_elem(sigma_key, k, sigma[k])),
+                    if s.get("markov_tau_s").is_none() {
+                        " (markov_tau_s is not written, so it is the preset's; set it)"
+                    } else {
+                        ""
+                    }
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn parse_turntable(s: &Sec) -> Result<TurntableSpec> {
+    let d = TurntableSpec::default();
+    let t = TurntableSpec {
+        schedule: s.word("schedule", d.schedule, &ScheduleKind::WORDS)?,
+        rate_dps: s.num("rate_dps", d.rate_dps, &TABLE_RATE)?,
+        rate_error_dps: s.num("rate_error_dps", d.rate_error_dps, &TABLE_RATE_ERR)?,
+        amplitude_deg: s.num("amplitude_deg", d.amplitude_deg, &AMPLITUDE)?,
+        step_deg: s.num("step_deg", d.step_deg, &STEP)?,
+        dwell_s: s.num("dwell_s", d.dwell_s, &DWELL)?,
+        structure: s.word("structure", d.structure, &STRUCTURE_WORDS)?,
+        tilt_gs_deg: s.arr3_named("tilt_gs_deg", d.tilt_gs_deg, &TILT, "[α, β, γ]")?,
+        tilt_sf_deg: s.arr3_named("tilt_sf_deg", d.tilt_sf_deg, &TILT, "[a, b, c]")?,
+        fixed_to_body_deg: s.arr3("fixed_to_body_deg", d.fixed_to_body_deg, &TILT)?,
+        encoder_bias_arcsec: s.num("encoder_bias_arcsec", d.encoder_bias_arcsec, &ENC_BIAS)?,
+        encoder_scale_ppm: s.num("encoder_scale_ppm", d.encoder_scale_ppm, &ENC_SCALE)?,
+    };
+    if t.schedule == ScheduleKind::None {
+        return Ok(t);
+    }
+    let word = schedule_word(t.schedule);
+    let rate = s.shown("rate_dps", t.rate_dps);
+    if t.schedule == ScheduleKind::Reciprocating && t.rate_dps <= 0.0 {
+        // The engine sweeps + first whatever the sign; a negative rate would mislead.
+        return Err(ScenarioError::not_allowed(
+            &s.key("rate_dps"),
+            &rate,
+            "a rate in (0, 360] °/s with schedule = \"reciprocating\" (the table always \
+             sweeps + first, then back)",
+        ));
+    }
+    if t.rate_dps == 0.0 {
+        return Err(ScenarioError::not_allowed(
+            &s.key("rate_dps"),
+            &rate,
+            format!(
+                "a non-zero rate in [-360, 360] °/s with schedule = \"{word}\" (use schedule \
+                 = \"none\" for a table that does not turn)"
+            ),
+        ));
+    }
+    if t.rate_dps.abs() + t.rate_error_dps <= 0.0 {
+        return Err(ScenarioError::not_allowed(
+            &s.key("rate_error_dps"),
+            &s.shown("rate_error_dps", t.rate_error_dps),
+            format!(
+                "{} with |rate_dps| + rate_error_dps > 0 (the error is added to the rate's \
+                 magnitude; here rate_dps = {})",
+                TABLE_RATE_ERR.describe(),
+                t.rate_dps
+            ),
+        ));
+    }
+    Ok(t)
+}
+
+fn parse_nav(s: &Sec) -> Result<NavSpec> {
+    let d = NavSpec::default();
+    Ok(NavSpec {
+        mode: s.word("mode", d.mode, &MODE_WORDS)?,
+        assumed_geometry: s.word("assumed_geometry", d.assumed_geometry, &ASSUMED_WORDS)?,
+        vertical: s.word("vertical", d.vertical, &VERTICAL_WORDS)?,
+        init_att_err_deg: s.arr3_named(
+            "init_att_err_deg",
+            d.init_att_err_deg,
+            &INIT_ATT,
+            "[roll, pitch, heading]",
+        )?,
+        init_vel_err_mps: s.arr3_named(
+            "init_vel_err_mps",
+            d.init_vel_err_mps,
+            &INIT_VEL,
+            "[east, north, up]",
+        )?,
+        init_pos_err_m: s.arr3_named(
+            "init_pos_err_m",
+            d.init_pos_err_m,
+            &INIT_POS,
+            "[north, east, up]",
+        )?,
+    })
+}
+
+/// The words of the enum keys, for the writer (exhaustive matches, so that a new variant
+/// cannot be forgotten; the round-trip tests check that they agree with the tables above).
+pub(crate) fn structure_word(x: Structure) -> &'static str {
+    match x {
+        Structure::Modified => "modified",
+        Structure::Traditional => "traditional",
+    }
+}
+/// See [`structure_word`].
+pub(crate) fn mode_word(x: FidelityMode) -> &'static str {
+    match x {
+        FidelityMode::Equivalent => "equivalent",
+        FidelityMode::Physical => "physical",
+    }
+}
+/// See [`structure_word`].
+pub(crate) fn assumed_word(x: AssumedGeometry) -> &'static str {
+    match x {
+        AssumedGeometry::Nominal => "nominal",
+        AssumedGeometry::True => "true",
+    }
+}
+/// See [`structure_word`].
+pub(crate) fn vertical_word(x: VerticalChannel) -> &'static str {
+    match x {
+        VerticalChannel::Free => "free",
+        VerticalChannel::Fixed => "fixed",
+        VerticalChannel::Damped => "damped",
+    }
+}
+/// See [`structure_word`].
+pub(crate) fn schedule_word(x: ScheduleKind) -> &'static str {
+    match x {
+        ScheduleKind::None => "none",
+        ScheduleKind::Continuous => "continuous",
+        ScheduleKind::Reciprocating => "reciprocating",
+        ScheduleKind::Indexed => "indexed",
+    }
+}

@@ -1,0 +1,323 @@
+//! Writing a scenario back out: as TOML text, as a TOML tree (for overrides) and as flat
+//! `(key, value)` parameters. All three come from one list of sections, so they cannot
+//! disagree about a key's name or order.
+
+use super::error::{fmt_float, fmt_value, quote};
+use super::overrides::parse_literal;
+use super::parse::{assumed_word, mode_word, schedule_word, structure_word, vertical_word};
+use super::{AccelSpec, GyroSpec, Scenario};
+use toml::{Table, Value};
+
+/// Where a section lives in the tree.
+enum Place {
+    /// Top-level keys.
+    Root,
+    /// A (nested) table, e.g. `["imu", "gyro"]`.
+    Table(&'static [&'static str]),
+    /// Element `i` of the `[[segment]]` array.
+    Segment(usize),
+}
+
+struct Section {
+    place: Place,
+    keys: Vec<(&'static str, Value)>,
+}
+
+fn f(x: f64) -> Value {
+    Value::Float(x)
+}
+
+fn s(x: &str) -> Value {
+    Value::String(x.to_string())
+}
+
+fn a3(x: &[f64; 3]) -> Value {
+    Value::Array(x.iter().map(|v| f(*v)).collect())
+}
+
+fn a32(x: &[[f64; 2]; 3]) -> Value {
+    Value::Array(
+        x.iter()
+            .map(|p| Value::Array(p.iter().map(|v| f(*v)).collect()))
+            .collect(),
+    )
+}
+
+/// The gyro keys; with `skip` = the preset's values, keys equal to them are left out.
+fn gyro_keys(g: &GyroSpec, skip: Option<&GyroSpec>) -> Vec<(&'static str, Value)> {
+    let mut k = Vec::new();
+    let mut put3 = |name, v: &[f64; 3], p: Option<&[f64; 3]>| {
+        if p != Some(v) {
+            k.push((name, a3(v)));
+        }
+    };
+    put3("bias_dph", &g.bias_dph, skip.map(|p| &p.bias_dph));
+    put3("turn_on_dph", &g.turn_on_dph, skip.map(|p| &p.turn_on_dph));
+    put3(
+        "markov_sigma_dph",
+        &g.markov_sigma_dph,
+        skip.map(|p| &p.markov_sigma_dph),
+    );
+    put3(
+        "markov_tau_s",
+        &g.markov_tau_s,
+        skip.map(|p| &p.markov_tau_s),
+    );
+    put3("arw_dpsh", &g.arw_dpsh, skip.map(|p| &p.arw_dpsh));
+    put3(
+        "bias_rw_dphpsh",
+        &g.bias_rw_dphpsh,
+        skip.map(|p| &p.bias_rw_dphpsh),
+    );
+    put3(
+        "scale_factor_ppm",
+        &g.scale_factor_ppm,
+        skip.map(|p| &p.scale_factor_ppm),
+    );
+    if skip.map(|p| &p.misalignment_arcsec) != Some(&g.misalignment_arcsec) {
+        k.push(("misalignment_arcsec", a32(&g.misalignment_arcsec)));
+    }
+    k
+}
+
+/// As [`gyro_keys`] for the accelerometers.
+fn accel_keys(a: &AccelSpec, skip: Option<&AccelSpec>) -> Vec<(&'static str, Value)> {
+    let mut k = Vec::new();
+    let mut put3 = |name, v: &[f64; 3], p: Option<&[f64; 3]>| {
+        if p != Some(v) {
+            k.push((name, a3(v)));
+        }
+    };
+    put3("bias_ug", &a.bias_ug, skip.map(|p| &p.bias_ug));
+    put3("turn_on_ug", &a.turn_on_ug, skip.map(|p| &p.turn_on_ug));
+    put3(
+        "markov_sigma_ug",
+        &a.markov_sigma_ug,
+        skip.map(|p| &p.markov_sigma_ug),
+    );
+    put3(
+        "markov_tau_s",
+        &a.markov_tau_s,
+        skip.map(|p| &p.markov_tau_s),
+    );
+    put3("vrw_ugpsHz", &a.vrw_ugpshz, skip.map(|p| &p.vrw_ugpshz));
+    put3(
+        "bias_rw_ugpsh",
+        &a.bias_rw_ugpsh,
+        skip.map(|p| &p.bias_rw_ugpsh),
+    );
+    put3(
+        "scale_factor_ppm",
+        &a.scale_factor_ppm,
+        skip.map(|p| &p.scale_factor_ppm),
+    );
+    if skip.map(|p| &p.misalignment_arcsec) != Some(&a.misalignment_arcsec) {
+        k.push(("misalignment_arcsec", a32(&a.misalignment_arcsec)));
+    }
+    k
+}
+
+/// Every section in file order. With `minimal_imu`, IMU error keys equal to the preset's
+/// are left out (see [`Scenario::with_overrides`] for why).
+fn sections(sc: &Scenario, minimal_imu: bool) -> Vec<Section> {
+    let st = &sc.start;
+    let mut out = vec![
+        Section {
+            place: Place::Root,
+            keys: vec![
+                ("name", s(&sc.name)),
+                ("duration_s", f(sc.duration_s)),
+                // A validated seed fits in i64; saturate rather than wrap a hand-built one.
+                (
+                    "seed",
+                    Value::Integer(i64::try_from(sc.seed).unwrap_or(i64::MAX)),
+                ),
+            ],
+        },
+        Section {
+            place: Place::Table(&["start"]),
+            keys: vec![
+                ("lat_deg", f(st.lat_deg)),
+                ("lon_deg", f(st.lon_deg)),
+                ("height_m", f(st.height_m)),
+                ("roll_deg", f(st.roll_deg)),
+                ("pitch_deg", f(st.pitch_deg)),
+                ("heading_deg", f(st.heading_deg)),
+                ("speed_mps", f(st.speed_mps)),
+            ],
+        },
+    ];
+    for (i, g) in sc.segments.iter().enumerate() {
+        out.push(Section {
+            place: Place::Segment(i),
+            keys: vec![
+                ("duration_s", f(g.duration_s)),
+                ("roll_rate_dps", f(g.roll_rate_dps)),
+                ("pitch_rate_dps", f(g.pitch_rate_dps)),
+                ("heading_rate_dps", f(g.heading_rate_dps)),
+                ("accel_mps2", f(g.accel_mps2)),
+                ("coordinated_turn", Value::Boolean(g.coordinated_turn)),
+            ],
+        });
+    }
+    let preset = sc.imu.preset.values();
+    out.push(Section {
+        place: Place::Table(&["imu"]),
+        keys: vec![
+            ("rate_hz", f(sc.imu.rate_hz)),
+            ("preset", s(sc.imu.preset.word())),
+        ],
+    });
+    out.push(Section {
+        place: Place::Table(&["imu", "gyro"]),
+        keys: gyro_keys(&sc.imu.gyro, minimal_imu.then_some(&preset.gyro)),
+    });
+    out.push(Section {
+        place: Place::Table(&["imu", "accel"]),
+        keys: accel_keys(&sc.imu.accel, minimal_imu.then_some(&preset.accel)),
+    });
+    let t = &sc.turntable;
+    out.push(Section {
+        place: Place::Table(&["turntable"]),
+        keys: vec![
+            ("schedule", s(schedule_word(t.schedule))),
+            ("rate_dps", f(t.rate_dps)),
+            ("rate_error_dps", f(t.rate_error_dps)),
+            ("amplitude_deg", f(t.amplitude_deg)),
+            ("step_deg", f(t.step_deg)),
+            ("dwell_s", f(t.dwell_s)),
+            ("structure", s(structure_word(t.structure))),
+            ("tilt_gs_deg", a3(&t.tilt_gs_deg)),
+            ("tilt_sf_deg", a3(&t.tilt_sf_deg)),
+            ("fixed_to_body_deg", a3(&t.fixed_to_body_deg)),
+            ("encoder_bias_arcsec", f(t.encoder_bias_arcsec)),
+            ("encoder_scale_ppm", f(t.encoder_scale_ppm)),
+        ],
+    });
+    let n = &sc.nav;
+    out.push(Section {
+        place: Place::Table(&["nav"]),
+        keys: vec![
+            ("mode", s(mode_word(n.mode))),
+            ("assumed_geometry", s(assumed_word(n.assumed_geometry))),
+            ("vertical", s(vertical_word(n.vertical))),
+            ("init_att_err_deg", a3(&n.init_att_err_deg)),
+            ("init_vel_err_mps", a3(&n.init_vel_err_mps)),
+            ("init_pos_err_m", a3(&n.init_pos_err_m)),
+        ],
+    });
+    out.push(Section {
+        place: Place::Table(&["output"]),
+        keys: vec![("log_rate_hz", f(sc.log_rate_hz))],
+    });
+    out
+}
+
+/// The fully resolved TOML text.
+pub(crate) fn to_toml(sc: &Scenario) -> String {
+    let mut text = String::from(
+        "# Fully resolved sinsrot scenario: every key written, the IMU preset expanded (the\n\
+         # [imu.gyro] and [imu.accel] values below are in force; `preset` records their origin).\n",
+    );
+    for sec in sections(sc, false) {
+        match sec.place {
+            Place::Root => {}
+            Place::Table(path) => text.push_str(&format!("\n[{}]\n", path.join("."))),
+            Place::Segment(i) => text.push_str(&format!("\n# segment {i}\n[[segment]]\n")),
+        }
+        for (k, v) in &sec.keys {
+            text.push_str(&format!("{k} = {}\n", fmt_value(v)));
+        }
+    }
+    text
+}
+
+/// The scenario as a TOML tree (what a file with [`to_toml`]'s text parses to, or with
+/// `minimal_imu` the same without the IMU keys that equal the preset's).
+pub(crate) fn to_table(sc: &Scenario, minimal_imu: bool) -> Table {
+    let mut root = Table::new();
+    let mut segments = Vec::new();
+    for sec in sections(sc, minimal_imu) {
+        let mut t = Table::new();
+        for (k, v) in sec.keys {
+            t.insert(k.to_string(), v);
+        }
+        match sec.place {
+            Place::Root => root.extend(t),
+            Place::Segment(_) => segments.push(Value::Table(t)),
+            Place::Table(path) => insert_at(&mut root, path, t),
+        }
+    }
+    if !segments.is_empty() {
+        root.insert("segment".to_string(), Value::Array(segments));
+    }
+    root
+}
+
+/// Puts `t` at `path` under `root`, creating the parent tables.
+fn insert_at(root: &mut Table, path: &[&str], t: Table) {
+    let Some((last, parents)) = path.split_last() else {
+        return;
+    };
+    let mut cur = root;
+    for p in parents {
+        let entry = cur
+            .entry(p.to_string())
+            .or_insert_with(|| Value::Table(Table::new()));
+        if !entry.is_table() {
+            *entry = Value::Table(Table::new());
+        }
+        let Value::Table(next) = entry else {
+            return;
+        };
+        cur = next;
+    }
+    // The parent (e.g. [imu]) may already hold keys; merge rather than replace.
+    match cur.get_mut(*last) {
+        Some(Value::Table(existing)) => existing.extend(t),
+        _ => {
+            cur.insert(last.to_string(), Value::Table(t));
+        }
+    }
+}
+
+/// Flat `(key, value)` pairs in override syntax.
+pub(crate) fn parameters(sc: &Scenario) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for sec in sections(sc, false) {
+        let prefix = match sec.place {
+            Place::Root => String::new(),
+            Place::Table(path) => format!("{}.", path.join(".")),
+            Place::Segment(i) => format!("segment.{i}."),
+        };
+        for (k, v) in &sec.keys {
+            out.push((format!("{prefix}{k}"), param_value(v)));
+        }
+    }
+    out
+}
+
+/// A value for a summary cell that is also a valid override value: numbers in Rust's
+/// shortest exact decimal form without exponent (`3600`, `0.1`), words unquoted.
+fn param_value(v: &Value) -> String {
+    match v {
+        // Unquoted only where the text cannot be read as another TOML literal (`true`,
+        // `2024` stay quoted so that they come back as strings).
+        Value::String(x)
+            if !x.is_empty()
+                && x.chars()
+                    .all(|c| c.is_ascii_alphanumeric() || "_.-".contains(c))
+                && parse_literal(x).is_none() =>
+        {
+            x.clone()
+        }
+        Value::String(x) => quote(x),
+        Value::Float(x) if x.is_finite() => format!("{x}"),
+        Value::Float(x) => fmt_float(*x),
+        Value::Array(a) => {
+            let items: Vec<String> = a.iter().map(param_value).collect();
+            format!("[{}]", items.join(", "))
+        }
+        other => fmt_value(other),
+    }
+}

@@ -1,1 +1,36 @@
-fn main() {}
+//! Throughput of the full chain (truth, sensors, navigation computer, mechanization, errors)
+//! for a 1 h, 50 Hz run: static and air, the paper's 0.1°/h preset, 6°/s rotation, in both
+//! fidelity modes. Reported as IMU samples per second (criterion's "elements").
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use sins_core::scenario::Scenario;
+use sins_core::sim::{run, NullSink, SimConfig};
+use std::hint::black_box;
+
+fn config(stem: &str, mode: &str) -> SimConfig {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(format!("{stem}.toml"));
+    let sc = Scenario::from_file(&path)
+        .and_then(|s| s.with_override("nav.mode", mode))
+        .unwrap_or_else(|e| panic!("{e}"));
+    sc.to_sim_config()
+}
+
+fn chain(c: &mut Criterion) {
+    let mut group = c.benchmark_group("chain_1h_50Hz");
+    group.sample_size(10);
+    for stem in ["static", "air"] {
+        for mode in ["equivalent", "physical"] {
+            let cfg = config(stem, mode);
+            group.throughput(Throughput::Elements(cfg.steps()));
+            group.bench_function(format!("{stem}/{mode}"), |b| {
+                b.iter(|| black_box(run(black_box(&cfg), 10.0, &mut NullSink)))
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, chain);
+criterion_main!(benches);

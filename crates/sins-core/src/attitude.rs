@@ -10,7 +10,7 @@
 //! (right-hand rule): `R_z(a) = [[cos a, −sin a, 0], [sin a, cos a, 0], [0, 0, 1]]`.
 
 use crate::frames::{Frame, Quat, Rot, Vec3, B, N};
-use crate::math::{asin, atan2, cos, sin, sin_cos, sqrt, wrap_pi, PI};
+use crate::math::{asin, atan2, sin_cos, sqrt, wrap_pi, PI};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 /// Active rotation about x by `a` radians.

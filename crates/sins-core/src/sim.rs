@@ -1,8 +1,23 @@
-//! The simulation driver: one run from configuration to summary (placeholder for interfaces).
+//! The simulation driver: one run from configuration to summary, streaming.
+//!
+//! truth interval → each sensor's measurement → navigation computer → mechanization → error
+//! against truth → statistics and (decimated) sinks. Memory does not grow with the duration.
+//!
+//! A [`RunChain`] is everything of one run downstream of the truth, so several runs that share
+//! a trajectory and IMU rate can be driven in lockstep by one [`TruthGenerator`].
 
-use crate::nav::NavConfig;
+use crate::attitude::Euler;
+use crate::earth::{EarthState, Position};
+use crate::errors::{ErrorSample, Summary};
+use crate::frames::{Vec3, B, G, N};
+use crate::imu::TurntableImu;
+use crate::math::DEG;
+use crate::mechanization::{HeightReference, Mechanization, NavState};
+use crate::nav::{FidelityMode, NavConfig, VerticalChannel};
+use crate::navcomputer::NavComputer;
 use crate::sensor::ImuErrors;
 use crate::trajectory::Trajectory;
+use crate::truth::{TruthGenerator, TruthInterval, TruthState};
 use crate::turntable::TurntableConfig;
 use alloc::string::String;
 
@@ -32,4 +47,272 @@ pub struct SimConfig {
     pub turntable: TurntableConfig,
     /// Navigation computer.
     pub nav: NavConfig,
+}
+
+impl SimConfig {
+    /// IMU interval, s.
+    pub fn dt_s(&self) -> f64 {
+        1.0 / self.imu.rate_hz
+    }
+    /// Number of IMU intervals: the duration rounded to whole intervals.
+    pub fn steps(&self) -> u64 {
+        let n = crate::math::floor(self.duration_s * self.imu.rate_hz + 0.5);
+        if n < 1.0 {
+            1
+        } else {
+            n as u64
+        }
+    }
+}
+
+/// One logged instant of a run (SI units).
+#[derive(Clone, Copy, Debug)]
+pub struct Sample {
+    /// Errors (reporting units, see [`crate::errors::QUANTITIES`]).
+    pub errors: ErrorSample,
+    /// The truth.
+    pub truth: TruthState,
+    /// Navigated attitude of the body.
+    pub nav_euler: Euler,
+    /// Navigated velocity, m/s (ENU).
+    pub nav_v_n: Vec3<N>,
+    /// Navigated position.
+    pub nav_pos: Position,
+    /// True table angle, rad.
+    pub table_angle_rad: f64,
+    /// True table rate, rad/s.
+    pub table_rate_rps: f64,
+    /// Encoder reading, rad.
+    pub encoder_rad: f64,
+    /// Angle increment the mechanization used in the last interval (navigated frame), rad.
+    pub delta_theta: [f64; 3],
+    /// Velocity increment the mechanization used in the last interval, m/s.
+    pub delta_v: [f64; 3],
+}
+
+/// Receives the decimated samples of a run.
+pub trait SampleSink {
+    /// Called at t = 0, every log interval and at the end.
+    fn sample(&mut self, s: &Sample);
+}
+
+/// A sink that drops every sample.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NullSink;
+
+impl SampleSink for NullSink {
+    fn sample(&mut self, _: &Sample) {}
+}
+
+impl<F: FnMut(&Sample)> SampleSink for F {
+    fn sample(&mut self, s: &Sample) {
+        self(s)
+    }
+}
+
+/// The navigator of one fidelity mode.
+#[derive(Clone, Debug)]
+enum Navigator {
+    /// Navigates the body frame with the equivalent body increments.
+    Equivalent(Mechanization<B>),
+    /// Navigates the sensor frame with rebuilt increments.
+    Physical(Mechanization<G>, NavComputer),
+}
+
+/// Everything of one run downstream of the truth.
+#[derive(Clone, Debug)]
+pub struct RunChain {
+    imu: TurntableImu,
+    nav: Navigator,
+    vertical: VerticalChannel,
+    summary: Summary,
+    last: Option<Sample>,
+}
+
+/// Applies the initial errors of `nav` to the true start state.
+fn initial_nav_state(truth: &TruthState, nav: &NavConfig) -> (Euler, Vec3<N>, Position) {
+    let ie = &nav.initial_errors;
+    let e = truth.euler;
+    let euler = Euler::new(
+        e.roll + ie.attitude_rad[0],
+        e.pitch + ie.attitude_rad[1],
+        e.heading + ie.attitude_rad[2],
+    );
+    let v = truth.v_n + Vec3::new(ie.velocity_mps[0], ie.velocity_mps[1], ie.velocity_mps[2]);
+    let earth = EarthState::new(&truth.pos, &truth.v_n);
+    let p = truth.pos;
+    let pos = Position {
+        lat: p.lat + ie.position_m[0] / earth.r_mh,
+        lon: p.lon + ie.position_m[1] / (earth.r_nh * earth.cos_lat),
+        height: p.height + ie.position_m[2],
+    };
+    (euler, v, pos)
+}
+
+impl RunChain {
+    /// A chain for `cfg`, starting from the true state `start` (t = 0).
+    pub fn new(cfg: &SimConfig, start: &TruthState) -> Self {
+        let dt = cfg.dt_s();
+        let imu = TurntableImu::new(&cfg.turntable, &cfg.imu.errors, dt, cfg.seed);
+        let (euler, v_n, pos) = initial_nav_state(start, &cfg.nav);
+        let c_b_n = euler.to_c_b_n();
+        let vertical = cfg.nav.vertical;
+        let nav = match cfg.nav.mode {
+            FidelityMode::Equivalent => Navigator::Equivalent(Mechanization::new(
+                NavState {
+                    q_x_n: c_b_n.to_quat(),
+                    v_n,
+                    pos,
+                },
+                dt,
+                vertical,
+            )),
+            FidelityMode::Physical => {
+                let comp = NavComputer::new(cfg.turntable.structure, &cfg.turntable.assumed_geometry());
+                let q = comp.sensor_attitude(&c_b_n, imu.encoder_angle(0.0));
+                Navigator::Physical(
+                    Mechanization::new(NavState { q_x_n: q, v_n, pos }, dt, vertical),
+                    comp,
+                )
+            }
+        };
+        let mut chain = Self {
+            imu,
+            nav,
+            vertical,
+            summary: Summary::default(),
+            last: None,
+        };
+        let s = chain.make_sample(start, [0.0; 3], [0.0; 3]);
+        chain.summary.push(&s.errors);
+        chain.last = Some(s);
+        chain
+    }
+
+    fn make_sample(&self, truth: &TruthState, dth: [f64; 3], dv: [f64; 3]) -> Sample {
+        let t = truth.t;
+        let (c_b_n, v_n, pos) = match &self.nav {
+            Navigator::Equivalent(m) => {
+                let s = m.state();
+                (s.q_x_n.to_rot(), s.v_n, s.pos)
+            }
+            Navigator::Physical(m, comp) => {
+                let s = m.state();
+                (comp.body_attitude(&s.q_x_n, self.imu.encoder_angle(t)), s.v_n, s.pos)
+            }
+        };
+        let nav_euler = Euler::from_c_b_n(&c_b_n);
+        Sample {
+            errors: ErrorSample::new(t, &nav_euler, &v_n, &pos, &truth.euler, &truth.v_n, &truth.pos),
+            truth: *truth,
+            nav_euler,
+            nav_v_n: v_n,
+            nav_pos: pos,
+            table_angle_rad: self.imu.table_angle(t),
+            table_rate_rps: self.imu.table_rate(t),
+            encoder_rad: self.imu.encoder_angle(t),
+            delta_theta: dth,
+            delta_v: dv,
+        }
+    }
+
+    /// Advances by one truth interval; returns the new sample.
+    #[inline]
+    pub fn step(&mut self, iv: &TruthInterval) -> Sample {
+        let reference = match self.vertical {
+            VerticalChannel::Free => None,
+            _ => Some(HeightReference {
+                height_m: iv.end.pos.height,
+                v_up_mps: iv.end.v_n.z(),
+            }),
+        };
+        let (dth, dv) = match &mut self.nav {
+            Navigator::Equivalent(m) => {
+                let (dth, dv) = self.imu.equivalent_body_increments(iv);
+                m.update(&dth, &dv, reference);
+                (dth.v, dv.v)
+            }
+            Navigator::Physical(m, comp) => {
+                let raw = self.imu.sense(iv);
+                let (dth, dv) = comp.increments(&raw);
+                m.update(&dth, &dv, reference);
+                (dth.v, dv.v)
+            }
+        };
+        let s = self.make_sample(&iv.end, dth.into(), dv.into());
+        self.summary.push(&s.errors);
+        self.last = Some(s);
+        s
+    }
+
+    /// The statistics so far.
+    pub fn summary(&self) -> &Summary {
+        &self.summary
+    }
+
+    /// The latest sample.
+    pub fn last_sample(&self) -> Option<&Sample> {
+        self.last.as_ref()
+    }
+}
+
+/// Why a run stopped early.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Interrupted {
+    /// IMU intervals completed.
+    pub steps_done: u64,
+}
+
+/// Runs `cfg` to the end; `sink` receives a sample at t = 0, about every 1/`log_rate_hz`
+/// seconds, and at the end.
+pub fn run(cfg: &SimConfig, log_rate_hz: f64, sink: &mut dyn SampleSink) -> Summary {
+    match run_until(cfg, log_rate_hz, sink, &|| false) {
+        Ok(s) => s,
+        Err(_) => Summary::default(),
+    }
+}
+
+/// As [`run`], polling `stop` every 4096 intervals; returns `Err` if it asked to stop.
+pub fn run_until(
+    cfg: &SimConfig,
+    log_rate_hz: f64,
+    sink: &mut dyn SampleSink,
+    stop: &dyn Fn() -> bool,
+) -> Result<Summary, Interrupted> {
+    let mut truth = TruthGenerator::new(&cfg.trajectory, cfg.dt_s());
+    let mut chain = RunChain::new(cfg, &truth.state());
+    if let Some(s) = chain.last_sample() {
+        sink.sample(s);
+    }
+    let n = cfg.steps();
+    let decim = log_decimation(cfg.imu.rate_hz, log_rate_hz);
+    for k in 1..=n {
+        if k % 4096 == 0 && stop() {
+            return Err(Interrupted { steps_done: k - 1 });
+        }
+        let iv = truth.next_interval();
+        let s = chain.step(&iv);
+        if k % decim == 0 || k == n {
+            sink.sample(&s);
+        }
+    }
+    Ok(*chain.summary())
+}
+
+/// IMU intervals per logged sample for a log rate (at least 1).
+pub fn log_decimation(imu_rate_hz: f64, log_rate_hz: f64) -> u64 {
+    if !(log_rate_hz > 0.0) || !(imu_rate_hz > 0.0) {
+        return 1;
+    }
+    let d = crate::math::floor(imu_rate_hz / log_rate_hz + 0.5);
+    if d < 1.0 {
+        1
+    } else {
+        d as u64
+    }
+}
+
+/// Unit helper for docs and tests: degrees to radians.
+pub const fn deg(x: f64) -> f64 {
+    x * DEG
 }

@@ -1,0 +1,198 @@
+//! Navigation errors against truth: per-sample values and running statistics.
+//!
+//! Error = navigation − truth. Attitude errors are differences of roll, pitch and heading,
+//! wrapped to (−180°, 180°]; latitude and longitude errors in degrees and as metres north and
+//! east (δL·(R_M + h), δλ·(R_N + h)·cos L at the true position); up = δh; horizontal =
+//! √(north² + east²); velocity errors east, north, up. The statistics keep O(1) memory.
+
+use crate::attitude::{angle_diff, Euler};
+use crate::earth::{EarthState, Position};
+use crate::frames::{Vec3, N};
+use crate::math::{sqrt, DEG};
+use alloc::format;
+use alloc::string::String;
+use alloc::vec::Vec;
+
+/// Number of error quantities.
+pub const N_QUANTITIES: usize = 12;
+
+/// The error quantities: (name, unit) in the order of [`ErrorSample::values`]. Summary keys
+/// are `max_<name>_err_<unit>`, `time_of_max_<name>_err_s`, `final_<name>_err_<unit>` and
+/// `rms_<name>_err_<unit>`.
+pub const QUANTITIES: [(&str, &str); N_QUANTITIES] = [
+    ("roll", "deg"),
+    ("pitch", "deg"),
+    ("heading", "deg"),
+    ("lat", "deg"),
+    ("lon", "deg"),
+    ("north", "m"),
+    ("east", "m"),
+    ("up", "m"),
+    ("horiz", "m"),
+    ("vel_east", "mps"),
+    ("vel_north", "mps"),
+    ("vel_up", "mps"),
+];
+
+/// Index of a quantity by name.
+pub fn quantity_index(name: &str) -> Option<usize> {
+    QUANTITIES.iter().position(|(n, _)| *n == name)
+}
+
+/// The errors at one instant, in the reporting units of [`QUANTITIES`] (deg, m, m/s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ErrorSample {
+    /// Time, s.
+    pub t: f64,
+    /// Error values in the order of [`QUANTITIES`].
+    pub values: [f64; N_QUANTITIES],
+}
+
+impl ErrorSample {
+    /// The errors of a navigated state against the truth.
+    pub fn new(
+        t: f64,
+        nav_att: &Euler,
+        nav_v: &Vec3<N>,
+        nav_pos: &Position,
+        true_att: &Euler,
+        true_v: &Vec3<N>,
+        true_pos: &Position,
+    ) -> Self {
+        let e = EarthState::new(true_pos, true_v);
+        let dlat = nav_pos.lat - true_pos.lat;
+        let dlon = angle_diff(nav_pos.lon, true_pos.lon);
+        let north = dlat * e.r_mh;
+        let east = dlon * e.r_nh * e.cos_lat;
+        let dv = *nav_v - *true_v;
+        Self {
+            t,
+            values: [
+                angle_diff(nav_att.roll, true_att.roll) / DEG,
+                (nav_att.pitch - true_att.pitch) / DEG,
+                angle_diff(nav_att.heading, true_att.heading) / DEG,
+                dlat / DEG,
+                dlon / DEG,
+                north,
+                east,
+                nav_pos.height - true_pos.height,
+                sqrt(north * north + east * east),
+                dv.x(),
+                dv.y(),
+                dv.z(),
+            ],
+        }
+    }
+
+    /// The value of a quantity by name.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        quantity_index(name).map(|i| self.values[i])
+    }
+}
+
+/// Running statistics of one quantity.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct QuantityStats {
+    /// The signed value where |error| was largest.
+    pub max: f64,
+    /// Time of that value, s.
+    pub time_of_max_s: f64,
+    /// Last value.
+    pub last: f64,
+    sum_sq: f64,
+    n: u64,
+}
+
+impl QuantityStats {
+    /// Root mean square over all samples so far.
+    pub fn rms(&self) -> f64 {
+        if self.n == 0 {
+            0.0
+        } else {
+            sqrt(self.sum_sq / self.n as f64)
+        }
+    }
+    #[inline]
+    fn push(&mut self, t: f64, x: f64) {
+        if self.n == 0 || x.abs() > self.max.abs() {
+            self.max = x;
+            self.time_of_max_s = t;
+        }
+        self.last = x;
+        self.sum_sq += x * x;
+        self.n += 1;
+    }
+}
+
+/// Summary statistics of every error quantity over a run, in O(1) memory.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Summary {
+    /// Per-quantity statistics in the order of [`QUANTITIES`].
+    pub stats: [QuantityStats; N_QUANTITIES],
+    /// Number of samples that entered the statistics (the start and every IMU interval).
+    pub samples: u64,
+}
+
+impl Summary {
+    /// Adds one sample.
+    #[inline]
+    pub fn push(&mut self, s: &ErrorSample) {
+        for (st, &x) in self.stats.iter_mut().zip(s.values.iter()) {
+            st.push(s.t, x);
+        }
+        self.samples += 1;
+    }
+
+    /// The statistics as (key, value) pairs: every `max_…`, then `time_of_max_…`, `final_…`,
+    /// `rms_…`, each in the order of [`QUANTITIES`].
+    pub fn entries(&self) -> Vec<(String, f64)> {
+        let mut out = Vec::with_capacity(4 * N_QUANTITIES);
+        for (st, (q, u)) in self.stats.iter().zip(QUANTITIES.iter()) {
+            out.push((format!("max_{q}_err_{u}"), st.max));
+        }
+        for (st, (q, _)) in self.stats.iter().zip(QUANTITIES.iter()) {
+            out.push((format!("time_of_max_{q}_err_s"), st.time_of_max_s));
+        }
+        for (st, (q, u)) in self.stats.iter().zip(QUANTITIES.iter()) {
+            out.push((format!("final_{q}_err_{u}"), st.last));
+        }
+        for (st, (q, u)) in self.stats.iter().zip(QUANTITIES.iter()) {
+            out.push((format!("rms_{q}_err_{u}"), st.rms()));
+        }
+        out
+    }
+
+    /// One statistic by its key (e.g. `max_horiz_err_m`).
+    pub fn get(&self, key: &str) -> Option<f64> {
+        self.entries().into_iter().find(|(k, _)| k == key).map(|(_, v)| v)
+    }
+
+    /// Statistics of a quantity by name.
+    pub fn quantity(&self, name: &str) -> Option<&QuantityStats> {
+        quantity_index(name).map(|i| &self.stats[i])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn statistics_keep_the_signed_extreme() {
+        let mut s = Summary::default();
+        for (t, x) in [(0.0, 1.0), (1.0, -3.0), (2.0, 2.0)] {
+            let mut v = [0.0; N_QUANTITIES];
+            v[0] = x;
+            s.push(&ErrorSample { t, values: v });
+        }
+        let r = s.quantity("roll").unwrap();
+        assert_eq!(r.max, -3.0);
+        assert_eq!(r.time_of_max_s, 1.0);
+        assert_eq!(r.last, 2.0);
+        // rms = √((1 + 9 + 4)/3)
+        assert!((r.rms() - (14.0f64 / 3.0).sqrt()).abs() < 1e-15);
+        assert_eq!(s.get("max_roll_err_deg"), Some(-3.0));
+        assert_eq!(s.get("time_of_max_horiz_err_s"), Some(0.0));
+        assert_eq!(s.entries().len(), 48);
+    }
+}

@@ -1,0 +1,239 @@
+//! The IMU on the turntable: what each single-axis sensor measures.
+//!
+//! Each sensor has a sensitive axis in the frame of the layer it sits on: g for the rotating
+//! layer, f for the fixed layer (the z gyro and z accelerometer in the `modified` structure).
+//! Its true input over an IMU interval is the increment of its layer's motion along that
+//! (misaligned) axis:
+//!
+//! - rotating layer: Δθ^g = ∫ C_b^g(θ(t)) ω_ib^b dt + C_s^g [0, 0, Δθ_table]ᵀ (the table's own
+//!   turn, which leaks into x and y through the g-s tilt) and Δv^g = ∫ C_b^g(θ(t)) f^b dt;
+//! - fixed layer: Δθ^f = C_b^f Δθ^b, Δv^f = C_b^f Δv^b.
+//!
+//! The sensors sit at the centre of rotation (no lever arm). The integrals over the turning
+//! C_b^g use the exact body increment and Simpson's rule for the part that turns during the
+//! interval: ∫ C ω dt = C_m Δθ^b + (T/6)[(C₀ − C_m) ω₀ + (C₁ − C_m) ω₁], exact when the
+//! table stands still and O(T⁵) otherwise.
+//!
+//! Two outputs, one per fidelity mode:
+//! - [`TurntableImu::sense`] (physical): the raw measurements of the six sensors and the
+//!   encoder readings, for the navigation computer to rebuild increments from.
+//! - [`TurntableImu::equivalent_body_increments`] (equivalent, the paper's model): the ideal
+//!   body increments plus each sensor's error carried into b through the true geometry,
+//!   C_g^b for the rotating layer (averaged exactly over the interval) and C_f^b for the fixed
+//!   layer — eq. (7) and (10) with exact matrices.
+
+use crate::frames::{Rot, Vec3, B, F, G};
+use crate::sensor::{sensitive_axis, ImuErrors, ImuModel, SensorModel};
+use crate::truth::TruthInterval;
+use crate::turntable::{Encoder, GeometryMatrices, Structure, TableMotion, TurntableConfig};
+use nalgebra::Vector3;
+
+/// The six measurements of one interval and the encoder readings at its ends.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RawImu {
+    /// Gyro outputs x, y, z: angle increments along each sensor's own axis, rad.
+    pub gyro: [f64; 3],
+    /// Accelerometer outputs x, y, z: velocity increments, m/s.
+    pub accel: [f64; 3],
+    /// Encoder reading at the start and the end of the interval, rad.
+    pub encoder: [f64; 2],
+}
+
+/// True layer-frame increments of one interval.
+#[derive(Clone, Copy, Debug)]
+struct LayerIncrements {
+    dtheta_g: Vec3<G>,
+    dv_g: Vec3<G>,
+    dtheta_f: Vec3<F>,
+    dv_f: Vec3<F>,
+}
+
+/// The sensors, where they sit, and the true turntable.
+#[derive(Clone, Debug)]
+pub struct TurntableImu {
+    structure: Structure,
+    geo: GeometryMatrices,
+    c_b_f: Rot<B, F>,
+    spin_g: Vec3<G>,
+    motion: TableMotion,
+    commanded: TableMotion,
+    encoder: Encoder,
+    sensors: ImuModel,
+    /// Sensitive axis of each gyro, then each accelerometer, in its layer's frame.
+    axes: [Vector3<f64>; 6],
+    /// Whether every sensor axis is exactly its layer's axis (skips the projections).
+    aligned: bool,
+    dt: f64,
+}
+
+impl TurntableImu {
+    /// The IMU for this turntable and these sensor errors, interval `dt_s`, run seed `seed`.
+    pub fn new(table: &TurntableConfig, errors: &ImuErrors, dt_s: f64, seed: u64) -> Self {
+        let g = &table.geometry;
+        let mut axes = [Vector3::zeros(); 6];
+        for k in 0..3 {
+            axes[k] = Vector3::from(sensitive_axis(k, errors.gyro[k].misalignment));
+            axes[k + 3] = Vector3::from(sensitive_axis(k, errors.accel[k].misalignment));
+        }
+        let aligned = errors
+            .gyro
+            .iter()
+            .chain(errors.accel.iter())
+            .all(|e| e.misalignment == [0.0, 0.0]);
+        Self {
+            structure: table.structure,
+            geo: g.matrices(),
+            c_b_f: g.c_f_b().transpose(),
+            spin_g: g.spin_axis_g(),
+            motion: TableMotion::new(&table.schedule, table.rate_error_rps),
+            commanded: TableMotion::new(&table.schedule, 0.0),
+            encoder: table.encoder,
+            sensors: ImuModel::new(errors, dt_s, seed),
+            axes,
+            aligned,
+            dt: dt_s,
+        }
+    }
+
+    /// True table angle at `t`, rad.
+    #[inline]
+    pub fn table_angle(&self, t: f64) -> f64 {
+        self.motion.angle(t)
+    }
+
+    /// True table rate at `t`, rad/s.
+    #[inline]
+    pub fn table_rate(&self, t: f64) -> f64 {
+        self.motion.rate(t)
+    }
+
+    /// Encoder reading at `t`, rad.
+    #[inline]
+    pub fn encoder_angle(&self, t: f64) -> f64 {
+        self.encoder.read(self.motion.angle(t))
+    }
+
+    /// The true increments of the two layers over the interval ending at `iv.end.t`.
+    fn layer_increments(&self, iv: &TruthInterval) -> LayerIncrements {
+        let t1 = iv.end.t;
+        let t0 = t1 - self.dt;
+        let th0 = self.motion.angle(t0);
+        let th1 = self.motion.angle(t1);
+        let dtheta_f = self.c_b_f * iv.delta_theta_b;
+        let dv_f = self.c_b_f * iv.delta_v_b;
+        let (dtheta_g, dv_g) = if th0 == th1 {
+            let c_b_g = self.geo.c_g_b(th0).transpose();
+            (c_b_g * iv.delta_theta_b, c_b_g * iv.delta_v_b)
+        } else {
+            let thm = self.motion.angle(0.5 * (t0 + t1));
+            let c0 = self.geo.c_g_b(th0).transpose().m;
+            let cm = self.geo.c_g_b(thm).transpose().m;
+            let c1 = self.geo.c_g_b(th1).transpose().m;
+            let w = self.dt / 6.0;
+            let [o0, _, o1] = iv.omega_ib_b;
+            let [f0, _, f1] = iv.f_b;
+            let dth = cm * iv.delta_theta_b.v + ((c0 - cm) * o0.v + (c1 - cm) * o1.v) * w;
+            let dv = cm * iv.delta_v_b.v + ((c0 - cm) * f0.v + (c1 - cm) * f1.v) * w;
+            (
+                Vec3::from_raw(dth) + self.spin_g * (th1 - th0),
+                Vec3::from_raw(dv),
+            )
+        };
+        LayerIncrements {
+            dtheta_g,
+            dv_g,
+            dtheta_f,
+            dv_f,
+        }
+    }
+
+    /// Whether sensor axis `k` (0..2) sits on the rotating layer.
+    #[inline]
+    fn on_rotating_layer(&self, k: usize) -> bool {
+        k < 2 || self.structure == Structure::Traditional
+    }
+
+    /// The true inputs along each sensor's nominal axis and its (misaligned) sensitive axis.
+    #[inline]
+    fn inputs(&self, li: &LayerIncrements) -> ([f64; 3], [f64; 3], [f64; 3], [f64; 3]) {
+        let mut nominal_g = [0.0; 3];
+        let mut nominal_a = [0.0; 3];
+        let mut along_g = [0.0; 3];
+        let mut along_a = [0.0; 3];
+        for k in 0..3 {
+            let (w, v) = if self.on_rotating_layer(k) {
+                (li.dtheta_g.v, li.dv_g.v)
+            } else {
+                (li.dtheta_f.v, li.dv_f.v)
+            };
+            nominal_g[k] = w[k];
+            nominal_a[k] = v[k];
+            if self.aligned {
+                along_g[k] = w[k];
+                along_a[k] = v[k];
+            } else {
+                along_g[k] = self.axes[k].dot(&w);
+                along_a[k] = self.axes[k + 3].dot(&v);
+            }
+        }
+        (nominal_g, nominal_a, along_g, along_a)
+    }
+
+    /// Physical mode: the six sensors' outputs and the encoder readings.
+    pub fn sense(&mut self, iv: &TruthInterval) -> RawImu {
+        let li = self.layer_increments(iv);
+        let (_, _, along_g, along_a) = self.inputs(&li);
+        let mut out = RawImu::default();
+        for k in 0..3 {
+            out.gyro[k] = self.sensors.gyro[k].measure(along_g[k]);
+            out.accel[k] = self.sensors.accel[k].measure(along_a[k]);
+        }
+        let t1 = iv.end.t;
+        out.encoder = [self.encoder_angle(t1 - self.dt), self.encoder_angle(t1)];
+        out
+    }
+
+    /// Equivalent mode: ideal body increments plus the sensor errors carried into b through
+    /// the true geometry. Returns (Δθ^b, Δv^b) as the navigation computer receives them.
+    pub fn equivalent_body_increments(&mut self, iv: &TruthInterval) -> (Vec3<B>, Vec3<B>) {
+        let li = self.layer_increments(iv);
+        let (nom_g, nom_a, along_g, along_a) = self.inputs(&li);
+        // Each sensor's error = its output − the true increment along its nominal axis.
+        let err = |m: &mut SensorModel, along: f64, nominal: f64| m.measure(along) - nominal;
+        let mut eg_rot = Vector3::zeros();
+        let mut ea_rot = Vector3::zeros();
+        let mut eg_fix = Vector3::zeros();
+        let mut ea_fix = Vector3::zeros();
+        for k in 0..3 {
+            let dg = err(&mut self.sensors.gyro[k], along_g[k], nom_g[k]);
+            let da = err(&mut self.sensors.accel[k], along_a[k], nom_a[k]);
+            if self.on_rotating_layer(k) {
+                eg_rot[k] = dg;
+                ea_rot[k] = da;
+            } else {
+                eg_fix[k] = dg;
+                ea_fix[k] = da;
+            }
+        }
+        let t1 = iv.end.t;
+        let t0 = t1 - self.dt;
+        let th0 = self.motion.angle(t0);
+        let th1 = self.motion.angle(t1);
+        let c_mean = self.geo.c_g_b_mean(th0, th1);
+        let c_f_b = self.geo.c_f_b;
+        let mut dtheta = iv.delta_theta_b
+            + c_mean * Vec3::<G>::from_raw(eg_rot)
+            + c_f_b * Vec3::<F>::from_raw(eg_fix);
+        let dv = iv.delta_v_b + c_mean * Vec3::<G>::from_raw(ea_rot) + c_f_b * Vec3::<F>::from_raw(ea_fix);
+        if self.structure == Structure::Traditional {
+            // Eq. (2): the computer removes the commanded table turn from the rotating z gyro,
+            // so the rate error δΩ stays in it, along the spin axis.
+            let turn_err = (th1 - th0) - (self.commanded.angle(t1) - self.commanded.angle(t0));
+            if turn_err != 0.0 {
+                let spin_b = self.geo.c_r_b * crate::frames::Vec3::<crate::frames::R>::new(0.0, 0.0, 1.0);
+                dtheta += spin_b * turn_err;
+            }
+        }
+        (dtheta, dv)
+    }
+}

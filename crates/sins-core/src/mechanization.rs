@@ -1,0 +1,161 @@
+//! Strapdown mechanization in the ENU navigation frame.
+//!
+//! The navigated frame `X` is the frame the increments are resolved in: the body b in the
+//! `equivalent` fidelity mode, the (assumed) sensor frame g of the rotating layer in the
+//! `physical` mode. One update per IMU interval of length T, after Savage ("Strapdown
+//! inertial navigation integration algorithm design", JGCD 1998) as used by PSINS:
+//!
+//! 1. Coning and sculling, two-sample (this interval and the previous one):
+//!    φ = Δθ + (1/12) Δθ₋ × Δθ;
+//!    Δv′ = Δv + ½ Δθ × Δv + (1/6) Δθ × (Δθ × Δv) + (1/12)(Δθ₋ × Δv + Δv₋ × Δθ).
+//!    The third-order rotation term (1/6) Δθ × (Δθ × Δv) = ½∫α × (α × f) dτ for constant ω
+//!    and f is negligible for a body frame, but not for the sensor frame of a rotating table:
+//!    without it, a frame spinning at Ω about the axis of f sees a constant velocity error
+//!    (1/6)(ΩT)·g·ω_ie,h·T in n — 0.5 µg, a 5e-10 rad tilt, at 6°/s and 50 Hz.
+//! 2. Earth quantities at the interval's middle, extrapolated from the last velocity change
+//!    (v + ½ a T, and the position half a step on).
+//! 3. Velocity: v⁺ = v + (I − ½ ζ×) C_x^n Δv′ + [g^n − (2ω_ie^n + ω_en^n) × v_mid] T, with
+//!    ζ = ω_in^n T (the navigation frame turns during the interval).
+//! 4. Position by the trapezoid rule on (v + v⁺)/2; latitude and longitude in radians.
+//! 5. Attitude: q_x^n⁺ = q(−ζ) ⊗ q_x^n ⊗ q(φ), with exact rotation-vector quaternions.
+//!
+//! Vertical channel: `free` (pure inertial), `fixed` (height and vertical velocity reset to
+//! the reference after every update) or `damped` (a second-order loop on the height
+//! difference to the reference; see [`DAMPING_OMEGA_RPS`]).
+
+use crate::attitude::{quat_from_rotvec, skew};
+use crate::earth::{EarthState, Position};
+use crate::frames::{Frame, Quat, Vec3, N};
+use crate::nav::VerticalChannel;
+use nalgebra::{UnitQuaternion, Vector3};
+
+/// Natural frequency of the damped vertical loop, rad/s (period ≈ 10.5 min).
+pub const DAMPING_OMEGA_RPS: f64 = 0.01;
+/// Damping ratio of the damped vertical loop.
+pub const DAMPING_ZETA: f64 = 0.707;
+
+/// The navigation solution.
+#[derive(Clone, Copy, Debug)]
+pub struct NavState<X: Frame> {
+    /// Attitude of the navigated frame: C_x^n as a quaternion.
+    pub q_x_n: Quat<X, N>,
+    /// Velocity in n (ENU), m/s.
+    pub v_n: Vec3<N>,
+    /// Geodetic position (lat, lon in rad; height in m).
+    pub pos: Position,
+}
+
+/// Height reference for the `fixed` and `damped` vertical channels.
+#[derive(Clone, Copy, Debug)]
+pub struct HeightReference {
+    /// Reference height, m.
+    pub height_m: f64,
+    /// Reference vertical velocity, m/s.
+    pub v_up_mps: f64,
+}
+
+/// The strapdown integrator for navigated frame `X`.
+#[derive(Clone, Debug)]
+pub struct Mechanization<X: Frame> {
+    state: NavState<X>,
+    dt: f64,
+    vertical: VerticalChannel,
+    prev_dtheta: Option<(Vector3<f64>, Vector3<f64>)>,
+    /// Last acceleration of the velocity solution dv/dt, m/s², for extrapolating to mid-step.
+    accel_n: Vector3<f64>,
+}
+
+impl<X: Frame> Mechanization<X> {
+    /// Starts from `init` with IMU interval `dt_s`.
+    pub fn new(init: NavState<X>, dt_s: f64, vertical: VerticalChannel) -> Self {
+        Self {
+            state: init,
+            dt: dt_s,
+            vertical,
+            prev_dtheta: None,
+            accel_n: Vector3::zeros(),
+        }
+    }
+
+    /// The current solution.
+    #[inline]
+    pub fn state(&self) -> &NavState<X> {
+        &self.state
+    }
+
+    /// Advances by one interval with increments `dtheta` (rad) and `dv` (m/s) resolved in x.
+    /// `reference` is required for the `fixed` and `damped` vertical channels (truth at the
+    /// end of the interval) and ignored for `free`.
+    pub fn update(&mut self, dtheta: &Vec3<X>, dv: &Vec3<X>, reference: Option<HeightReference>) {
+        let t = self.dt;
+        let dth = dtheta.v;
+        let dvb = dv.v;
+        let (pth, pdv) = self.prev_dtheta.unwrap_or((dth, dvb));
+        self.prev_dtheta = Some((dth, dvb));
+
+        // 1. coning and sculling
+        let phi = dth + pth.cross(&dth) * (1.0 / 12.0);
+        let rot = dth.cross(&dvb);
+        let dv_comp = dvb
+            + rot * 0.5
+            + dth.cross(&rot) * (1.0 / 6.0)
+            + (pth.cross(&dvb) + pdv.cross(&dth)) * (1.0 / 12.0);
+
+        // 2. mid-interval Earth quantities
+        let s = &self.state;
+        let v_mid = s.v_n.v + self.accel_n * (0.5 * t);
+        let e0 = EarthState::new(&s.pos, &s.v_n);
+        let (dl, dlam, dh) = e0.position_rate(&Vec3::from_raw((s.v_n.v + v_mid) * 0.5));
+        let pos_mid = Position {
+            lat: s.pos.lat + 0.5 * t * dl,
+            lon: s.pos.lon + 0.5 * t * dlam,
+            height: s.pos.height + 0.5 * t * dh,
+        };
+        let em = EarthState::new(&pos_mid, &Vec3::from_raw(v_mid));
+        let zeta = em.omega_in_n().v * t;
+
+        // 3. velocity
+        let c = s.q_x_n.q.to_rotation_matrix();
+        let dv_n = c * dv_comp;
+        let dv_sf = dv_n - skew(&zeta) * (c * dvb) * 0.5;
+        let cor = (em.omega_ie_n.v * 2.0 + em.omega_en_n.v).cross(&v_mid);
+        let mut v_new = s.v_n.v + dv_sf + (em.g_n.v - cor) * t;
+
+        // 4. position (trapezoid), with the radii at the mid point
+        let v_avg = (s.v_n.v + v_new) * 0.5;
+        let mut pos = Position {
+            lat: s.pos.lat + v_avg.y / em.r_mh * t,
+            lon: s.pos.lon + v_avg.x / (em.r_nh * em.cos_lat) * t,
+            height: s.pos.height + v_avg.z * t,
+        };
+
+        // vertical channel
+        match (self.vertical, reference) {
+            (VerticalChannel::Fixed, Some(r)) => {
+                pos.height = r.height_m;
+                v_new.z = r.v_up_mps;
+            }
+            (VerticalChannel::Damped, Some(r)) => {
+                let dh = pos.height - r.height_m;
+                let k1 = 2.0 * DAMPING_ZETA * DAMPING_OMEGA_RPS;
+                let k2 = DAMPING_OMEGA_RPS * DAMPING_OMEGA_RPS;
+                pos.height -= k1 * dh * t;
+                v_new.z -= k2 * dh * t;
+            }
+            _ => {}
+        }
+
+        // 5. attitude
+        let q_n = quat_from_rotvec(&(-zeta));
+        let q_b = quat_from_rotvec(&phi);
+        let q = q_n * s.q_x_n.q * q_b;
+        let q = UnitQuaternion::new_normalize(q.into_inner());
+
+        self.accel_n = (v_new - s.v_n.v) / t;
+        self.state = NavState {
+            q_x_n: Quat::from_unit_unchecked(q),
+            v_n: Vec3::from_raw(v_new),
+            pos,
+        };
+    }
+}

@@ -1,0 +1,236 @@
+//! Physics tests of the whole chain (truth → sensors → navigation computer → mechanization →
+//! errors). Every tolerance is derived from the theory stated beside it, never from the
+//! output under test.
+
+use sins_core::earth::{gravity, EarthState, Position, OMEGA_IE};
+use sins_core::frames::Vec3;
+use sins_core::math::{DEG, DPH, UG};
+use sins_core::nav::FidelityMode;
+use sins_core::sim::{run, NullSink, Sample, SimConfig};
+use sins_core::errors::Summary;
+use sins_core::turntable::AssumedGeometry;
+use sinsrot_workspace::{base_config, rotating, with_mode};
+
+fn summary(cfg: &SimConfig) -> Summary {
+    run(cfg, 10.0, &mut NullSink)
+}
+
+fn max_abs(s: &Summary, q: &str) -> f64 {
+    s.quantity(q).unwrap().max.abs()
+}
+
+fn max_attitude(s: &Summary) -> f64 {
+    ["roll", "pitch", "heading"].iter().map(|q| max_abs(s, q)).fold(0.0, f64::max)
+}
+
+fn paper_position() -> Position {
+    Position {
+        lat: 20.0 * DEG,
+        lon: 110.0 * DEG,
+        height: 500.0,
+    }
+}
+
+/// Ideal sensors navigate back onto the truth: static and land, 1 h at 50 Hz, both fidelity
+/// modes, with and without 6°/s rotation. The bound 0.01 m / 1e-6° is the issue's: it allows
+/// for round-off (1e-16 per step × 1.8e5 steps) and the O(T³) truncation of the two-sample
+/// algorithms, which is zero for the constant rates of these motions.
+#[test]
+fn ideal_sensors_static_and_land_navigate_onto_truth() {
+    for speed in [0.0, 10.0] {
+        for mode in [FidelityMode::Equivalent, FidelityMode::Physical] {
+            for rate in [0.0, 6.0] {
+                let cfg = with_mode(rotating(base_config(speed), rate), mode);
+                let s = summary(&cfg);
+                let h = max_abs(&s, "horiz");
+                let a = max_attitude(&s);
+                assert!(
+                    h < 0.01 && a < 1e-6,
+                    "speed {speed} m/s, {mode:?}, {rate}°/s: max horiz {h} m, attitude {a}°"
+                );
+            }
+        }
+    }
+}
+
+/// Constant 100 µg accelerometer bias on x (east) and y (north), static, level, heading north,
+/// no rotation. Horizontal error z = δE + i·δN obeys z̈ + 2iω_f ż + ω_s² z = b (b = b_x + i b_y,
+/// ω_f = ω_ie sin L the Foucault rate, ω_s = √(g/R) the Schuler rate), whose solution from rest
+/// z = (b/ω_s²)[1 − e^{−iω_f t}(cos ωt + i(ω_f/ω) sin ωt)], ω = √(ω_s² + ω_f²), has |z| peaking
+/// at t = π/ω ≈ π√(R/g) with |z| = 2|b|R/g. Tolerances: ±1% on the time (the mix of R_M and R_N
+/// in R shifts it by < 0.3%, the Earth-rate coupling of tilt and azimuth by less), ±2% on
+/// the amplitude per axis against this closed form (the R_M/R_N anisotropy is 0.6%; the
+/// azimuth error that tilt and Earth rate build up adds < 1%).
+#[test]
+fn accelerometer_bias_gives_the_schuler_oscillation() {
+    let mut cfg = base_config(0.0);
+    let b = 100.0 * UG;
+    cfg.imu.errors.accel[0].bias = b;
+    cfg.imu.errors.accel[1].bias = b;
+    let mut peak_t = 0.0;
+    let mut peak_h = 0.0;
+    let mut sink = |s: &Sample| {
+        let h = s.errors.get("horiz").unwrap();
+        if h > peak_h {
+            peak_h = h;
+            peak_t = s.errors.t;
+        }
+    };
+    let s = run(&cfg, 50.0, &mut sink);
+    let pos = paper_position();
+    let e = EarthState::new(&pos, &Vec3::zeros());
+    let g = gravity(pos.lat, pos.height);
+    let r = (e.r_m * e.r_n).sqrt() + pos.height;
+    let ws = (g / r).sqrt();
+    let wf = OMEGA_IE * pos.lat.sin();
+    let w = (ws * ws + wf * wf).sqrt();
+    let t_peak = std::f64::consts::PI / w;
+    assert!((peak_t - t_peak).abs() < 0.01 * t_peak, "peak at {peak_t} s, theory {t_peak} s");
+    // Per-axis extremes of the closed form, sampled at 1 s.
+    let (mut th_e, mut th_n) = (0.0f64, 0.0f64);
+    for k in 0..=3600 {
+        let t = k as f64;
+        let (sf, cf) = (wf * t).sin_cos();
+        // 1 − e^{−iω_f t}(cos ωt + i(ω_f/ω) sin ωt), times b/ω_s² with b = b(1 + i)
+        let (c, sn) = ((w * t).cos(), (wf / w) * (w * t).sin());
+        let (re, im) = (1.0 - (cf * c + sf * sn), -(cf * sn - sf * c));
+        let k0 = b / (ws * ws);
+        let (ze, zn) = (k0 * (re - im), k0 * (re + im));
+        th_e = th_e.max(ze.abs());
+        th_n = th_n.max(zn.abs());
+    }
+    let (east, north) = (max_abs(&s, "east"), max_abs(&s, "north"));
+    assert!((east - th_e).abs() < 0.02 * th_e, "east {east} m, theory {th_e} m");
+    assert!((north - th_n).abs() < 0.02 * th_n, "north {north} m, theory {th_n} m");
+    // And the textbook amplitude without Foucault: 2(b/g)R per axis, |z| = 2√2(b/g)R.
+    let amp = 2.0 * b / g * r * 2f64.sqrt();
+    assert!((peak_h - amp).abs() < 0.02 * amp, "peak {peak_h} m, theory {amp} m");
+}
+
+/// Rotation modulates the x and y gyro biases: 0.1°/h on each, 1 h static. Without rotation a
+/// level gyro bias ε makes a position error growing like R ε t (≈ 10 km in an hour); with the
+/// table at Ω = 6°/s the bias turns with the table and its integral stays below ε/Ω, a tilt
+/// of 5e-6 rad whose position effect is ~ (ε/Ω)(g/Ω²)... far below metres. The issue asks for at
+/// least a factor 100.
+#[test]
+fn rotation_modulates_horizontal_gyro_bias() {
+    for mode in [FidelityMode::Equivalent, FidelityMode::Physical] {
+        let mut cfg = with_mode(base_config(0.0), mode);
+        cfg.imu.errors.gyro[0].bias = 0.1 * DPH;
+        cfg.imu.errors.gyro[1].bias = 0.1 * DPH;
+        let still = max_abs(&summary(&cfg), "horiz");
+        let turning = max_abs(&summary(&rotating(cfg, 6.0)), "horiz");
+        assert!(still > 100.0 * turning, "{mode:?}: {still} m still, {turning} m turning");
+    }
+}
+
+/// The fixed-layer z gyro is not modulated. Static, 0.1°/h on z: the azimuth error of a static
+/// INS driven by an up-gyro bias ε is φ_U = (ε/ω_ie) sin(ω_ie t) (the Earth-rate loop), and the
+/// heading error is −φ_U (heading is clockwise, φ_U counter-clockwise). At t = 1 h this differs
+/// from ε t by 1.1%, so the ±2% tolerance tells the two apart only in the sign of the curvature;
+/// the Schuler-coupled terms are O(ε tan L/ω_ie · ω_ie/ω_s) ≈ 0.1% of it.
+#[test]
+fn fixed_layer_z_gyro_drift_is_not_modulated() {
+    let eps = 0.1 * DPH;
+    let t = 3600.0;
+    let expect = -(eps / OMEGA_IE) * (OMEGA_IE * t).sin() / DEG;
+    for mode in [FidelityMode::Equivalent, FidelityMode::Physical] {
+        for rate in [0.0, 6.0] {
+            let mut cfg = with_mode(rotating(base_config(0.0), rate), mode);
+            cfg.imu.errors.gyro[2].bias = eps;
+            let s = summary(&cfg);
+            let got = s.quantity("heading").unwrap().last;
+            assert!(
+                (got - expect).abs() < 0.02 * expect.abs(),
+                "{mode:?} {rate}°/s: heading error {got}°, theory {expect}°"
+            );
+        }
+    }
+}
+
+/// With coincident frames and nominal geometry the physical mode sees exactly what the
+/// equivalent mode assumes, so the two agree to the discretisation difference between
+/// navigating b and navigating g (both O(T³) per step). The issue's bound: 1e-6 relative or
+/// 1 mm (for angles: the angle 1 mm subtends at the Earth's radius; velocities 1 µm/s).
+#[test]
+fn physical_mode_without_tilts_matches_equivalent_mode() {
+    let mut cfg = rotating(base_config(10.0), 6.0);
+    for k in 0..3 {
+        cfg.imu.errors.gyro[k].bias = 0.1 * DPH;
+        cfg.imu.errors.accel[k].bias = 500.0 * UG;
+        cfg.imu.errors.accel[k].scale_factor = 50e-6;
+        cfg.imu.errors.accel[k].misalignment = [4.0 * sins_core::math::ARCSEC; 2];
+    }
+    let eq = summary(&cfg);
+    let ph = summary(&with_mode(cfg, FidelityMode::Physical));
+    let mm_deg = 1e-3 / 6.371e6 / DEG;
+    for ((k, a), (_, b)) in eq.entries().iter().zip(ph.entries().iter()) {
+        if !(k.starts_with("max_") || k.starts_with("final_")) {
+            continue;
+        }
+        let floor = if k.ends_with("_m") {
+            1e-3
+        } else if k.ends_with("_mps") {
+            1e-6
+        } else {
+            mm_deg
+        };
+        let tol = (1e-6 * a.abs()).max(floor);
+        assert!((a - b).abs() <= tol, "{k}: equivalent {a}, physical {b}, tol {tol}");
+    }
+}
+
+/// An uncalibrated g-s tilt: the computer takes g for s, so the body attitude it reports is
+/// off by the tilt as seen from the body, C_s^b(θ) C_g^s C_s^b(θ)ᵀ, minus its value at t = 0
+/// (the alignment absorbs that). The tilt's rotation vector is (−β, −α, −γ) to first order
+/// (eq. 6 linearised: C_g^s ≈ I + [[0, γ, −α], [−γ, 0, β], [α, −β, 0]]), turned by θ = Ωt
+/// about z: roll and pitch errors oscillate at the table frequency with amplitude
+/// A = √(α² + β²). Tolerance ±10% (second-order terms are O(A²) ≈ 1% of A at these tilts).
+#[test]
+fn uncalibrated_tilt_makes_level_oscillation_at_table_rate() {
+    let (alpha, beta, gamma) = (0.5 * DEG, 0.3 * DEG, 0.4 * DEG);
+    let mut cfg = with_mode(rotating(base_config(0.0), 6.0), FidelityMode::Physical);
+    cfg.duration_s = 240.0; // four table periods
+    cfg.turntable.geometry.tilt_gs = [alpha, beta, gamma];
+    cfg.turntable.assumed = AssumedGeometry::Nominal;
+    let (mut rmin, mut rmax, mut pmin, mut pmax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    let mut sink = |s: &Sample| {
+        let r = s.errors.get("roll").unwrap();
+        let p = s.errors.get("pitch").unwrap();
+        rmin = rmin.min(r);
+        rmax = rmax.max(r);
+        pmin = pmin.min(p);
+        pmax = pmax.max(p);
+    };
+    run(&cfg, 50.0, &mut sink);
+    let amp = (alpha * alpha + beta * beta).sqrt() / DEG;
+    for (name, lo, hi) in [("roll", rmin, rmax), ("pitch", pmin, pmax)] {
+        let a = 0.5 * (hi - lo);
+        assert!((a - amp).abs() < 0.1 * amp, "{name}: amplitude {a}°, theory {amp}°");
+    }
+    // With the true geometry assumed (calibrated table) the oscillation disappears: what is
+    // left is the O(Ω T)² reconstruction error, far below 1e-6°.
+    cfg.turntable.assumed = AssumedGeometry::True;
+    let s = summary(&cfg);
+    assert!(max_attitude(&s) < 1e-6, "calibrated: {}°", max_attitude(&s));
+}
+
+/// Same configuration and seed ⇒ bit-identical summaries, whichever thread runs them.
+#[test]
+fn same_seed_gives_bit_identical_summaries() {
+    let mut cfg = rotating(base_config(10.0), 6.0);
+    cfg.duration_s = 600.0;
+    for k in 0..3 {
+        cfg.imu.errors.gyro[k].white_density = 0.01 * DEG / 60.0;
+        cfg.imu.errors.accel[k].markov_sigma = 100.0 * UG;
+        cfg.imu.errors.accel[k].markov_tau_s = 300.0;
+        cfg.imu.errors.gyro[k].turn_on_sigma = 0.05 * DPH;
+    }
+    let a = summary(&cfg);
+    let c2 = cfg.clone();
+    let b = std::thread::spawn(move || summary(&c2)).join().unwrap();
+    let bits = |s: &Summary| s.entries().iter().map(|(_, v)| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&a), bits(&b));
+    cfg.seed += 1;
+    assert_ne!(bits(&a), bits(&summary(&cfg)), "a different seed must change the noise");
+}

@@ -9,7 +9,8 @@ use sins_core::nav::FidelityMode;
 use sins_core::sim::{run, NullSink, Sample, SimConfig};
 use sins_core::errors::Summary;
 use sins_core::turntable::AssumedGeometry;
-use sinsrot_workspace::{base_config, rotating, with_mode};
+use sins_core::scenario::Scenario;
+use sinsrot_workspace::{base_config, rotating, scenario_text, with_mode};
 
 fn summary(cfg: &SimConfig) -> Summary {
     run(cfg, 10.0, &mut NullSink)
@@ -47,6 +48,40 @@ fn ideal_sensors_static_and_land_navigate_onto_truth() {
                 assert!(
                     h < 0.01 && a < 1e-6,
                     "speed {speed} m/s, {mode:?}, {rate}°/s: max horiz {h} m, attitude {a}°"
+                );
+            }
+        }
+    }
+}
+
+/// Every shipped scenario with ideal sensors, in both modes, with and without rotation, and in
+/// the physical mode both with coincident frames and with the scenario's tilts calibrated
+/// (assumed = true). Static and land as above; air < 0.5 m and < 1e-3° (the bound):
+/// the manoeuvres' smooth rate transitions leave O(T³) truncation in the two-sample algorithms.
+#[test]
+fn ideal_sensors_navigate_onto_truth_on_every_shipped_scenario() {
+    for (stem, h_max, a_max) in [("static", 0.01, 1e-6), ("land", 0.01, 1e-6), ("air", 0.5, 1e-3)] {
+        let base = Scenario::from_toml_str(&scenario_text(stem))
+            .and_then(|s| s.with_override("imu.preset", "ideal"))
+            .unwrap_or_else(|e| panic!("{stem}: {e}"));
+        for schedule in ["none", "continuous"] {
+            for (mode, geometry) in [
+                ("equivalent", None),
+                ("physical", Some(("turntable.tilt_gs_deg", "[0, 0, 0]"))),
+                ("physical", Some(("nav.assumed_geometry", "true"))),
+            ] {
+                let mut sc = base
+                    .with_override("turntable.schedule", schedule)
+                    .and_then(|s| s.with_override("nav.mode", mode))
+                    .unwrap();
+                if let Some((k, v)) = geometry {
+                    sc = sc.with_override(k, v).unwrap();
+                }
+                let s = summary(&sc.to_sim_config());
+                let (h, a) = (max_abs(&s, "horiz"), max_attitude(&s));
+                assert!(
+                    h < h_max && a < a_max,
+                    "{stem} {schedule} {mode} {geometry:?}: max horiz {h} m, attitude {a}°"
                 );
             }
         }

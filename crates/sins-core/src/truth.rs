@@ -9,8 +9,8 @@
 //! Δv = ∫ f^b dt,     f^b = C_n^b (v̇^n + (2 ω_ie^n + ω_en^n) × v^n − g^n),
 //!
 //! and the whole system is integrated with the classical fourth-order Runge-Kutta method,
-//! with sub-steps split at every segment boundary so that no step straddles a jump in the
-//! rates. (RK4 applied to a pure quadrature is Simpson's rule, so Δθ and Δv are the Simpson
+//! with sub-steps split wherever the commands change form (see [`TRANSITION_S`] for how the
+//! rates pass from one segment to the next). (RK4 applied to a pure quadrature is Simpson's rule, so Δθ and Δv are the Simpson
 //! integrals of the exact rate and specific force.) Its local error is O(h⁵): at 50 Hz and
 //! the rates of an aircraft it is below 1e-15 rad per interval, negligible against the
 //! mechanization's. The increments are integrated, never differenced from Euler angles, so
@@ -96,8 +96,19 @@ struct Deriv {
     f_b: Vector3<f64>,
 }
 
-/// Constant commands of the segment in force (or of the final hold).
-#[derive(Clone, Copy, Debug, Default)]
+/// Duration of the smooth transition between the rates of consecutive segments, s.
+///
+/// A real vehicle cannot step its angular rate; a step also breaks the two-sample coning
+/// correction (which takes the previous interval as representative), leaving an attitude
+/// error of about (1/12)·|Δω|·T·|ω|·T per step. The rates therefore change from one segment's
+/// to the next along a raised sine, S(u) = ½(1 + sin πu) for u ∈ [−½, ½], centred on the
+/// boundary. S − ½ is odd, so every angle and speed reached at the end of a transition is
+/// exactly what the piecewise-constant commands give: "roll to 30° at 5°/s" still ends at 30°.
+/// The width is this value, or half the shorter of the two segments if that is less.
+pub const TRANSITION_S: f64 = 0.5;
+
+/// Constant commands of a segment (or of the final hold).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Command {
     roll_rate: f64,
     pitch_rate: f64,
@@ -129,35 +140,110 @@ impl Command {
                 self.heading_rate == 0.0
             }
     }
+
+    /// The heading rate this command gives in state `y`, rad/s.
+    #[inline]
+    fn heading_rate_at(&self, y: &Kin) -> f64 {
+        if self.coordinated {
+            // Coordinated turn: the lift's horizontal component supplies the centripetal
+            // force. Standard gravity is used so that the command does not depend on position.
+            if y.speed > 0.0 {
+                G0 * tan(y.roll) / y.speed
+            } else {
+                0.0
+            }
+        } else {
+            self.heading_rate
+        }
+    }
 }
 
-/// Evaluates the motion ODE. `c_cache` holds C_b^n when the attitude is frozen.
-#[inline]
-fn eval(cmd: &Command, y: &Kin, c_cache: Option<&Rot<B, N>>) -> Deriv {
-    let heading_rate = if cmd.coordinated {
-        // Coordinated turn: the lift's horizontal component supplies the centripetal force.
-        // Standard gravity is used so that the command does not depend on the position.
-        if y.speed > 0.0 {
-            G0 * tan(y.roll) / y.speed
-        } else {
-            0.0
+/// The commands on one stretch of time, smooth within it.
+#[derive(Clone, Copy, Debug)]
+enum Piece {
+    /// One segment's constant commands.
+    Constant(Command),
+    /// The transition from one segment's commands to the next, centred on `t_mid`.
+    Blend {
+        from: Command,
+        to: Command,
+        t_mid: f64,
+        width: f64,
+    },
+}
+
+/// Rates in force: (roll, pitch, heading, along-track acceleration), SI.
+#[derive(Clone, Copy, Debug)]
+struct Rates {
+    roll: f64,
+    pitch: f64,
+    heading: f64,
+    accel: f64,
+}
+
+impl Piece {
+    #[inline]
+    fn rates(&self, t: f64, y: &Kin) -> Rates {
+        match self {
+            Piece::Constant(c) => Rates {
+                roll: c.roll_rate,
+                pitch: c.pitch_rate,
+                heading: c.heading_rate_at(y),
+                accel: c.accel,
+            },
+            Piece::Blend {
+                from,
+                to,
+                t_mid,
+                width,
+            } => {
+                let u = ((t - t_mid) / width).clamp(-0.5, 0.5);
+                let w = 0.5 * (1.0 + crate::math::sin(core::f64::consts::PI * u));
+                let mix = |a: f64, b: f64| a + (b - a) * w;
+                Rates {
+                    roll: mix(from.roll_rate, to.roll_rate),
+                    pitch: mix(from.pitch_rate, to.pitch_rate),
+                    heading: mix(from.heading_rate_at(y), to.heading_rate_at(y)),
+                    accel: mix(from.accel, to.accel),
+                }
+            }
         }
-    } else {
-        cmd.heading_rate
-    };
+    }
+
+    /// Whether C_b^n stays constant on this piece from state `y`.
+    fn attitude_frozen(&self, y: &Kin) -> bool {
+        match self {
+            Piece::Constant(c) => c.attitude_frozen(y.roll),
+            Piece::Blend { .. } => false,
+        }
+    }
+
+    /// Whether a vehicle at rest stays at rest on this piece.
+    fn keeps_rest(&self, y: &Kin) -> bool {
+        match self {
+            Piece::Constant(c) => y.speed == 0.0 && c.accel == 0.0 && c.attitude_frozen(y.roll),
+            Piece::Blend { .. } => false,
+        }
+    }
+}
+
+/// Evaluates the motion ODE at time `t`. `c_cache` holds C_b^n when the attitude is frozen.
+#[inline]
+fn eval(piece: &Piece, t: f64, y: &Kin, c_cache: Option<&Rot<B, N>>) -> Deriv {
+    let r = piece.rates(t, y);
     let euler = Euler::new(y.roll, y.pitch, y.heading);
     let c = match c_cache {
         Some(c) => *c,
         None => euler.to_c_b_n(),
     };
-    let omega_nb_b = euler.rates_to_omega_nb_b(cmd.roll_rate, cmd.pitch_rate, heading_rate);
+    let omega_nb_b = euler.rates_to_omega_nb_b(r.roll, r.pitch, r.heading);
     // v^n = s · C e_y; v̇^n = ṡ C e_y + s C (ω_nb^b × e_y).
     let fwd_n = Vector3::new(c.m[(0, 1)], c.m[(1, 1)], c.m[(2, 1)]);
     let v_n = Vec3::<N>::from_raw(fwd_n * y.speed);
     let w = omega_nb_b.v;
     // ω × e_y = [−ω_z, 0, ω_x]
     let turn_b = Vector3::new(-w.z, 0.0, w.x);
-    let vdot_n = fwd_n * cmd.accel + c.m * turn_b * y.speed;
+    let vdot_n = fwd_n * r.accel + c.m * turn_b * y.speed;
     let pos = Position {
         lat: y.lat,
         lon: y.lon,
@@ -170,10 +256,10 @@ fn eval(cmd: &Command, y: &Kin, c_cache: Option<&Rot<B, N>>) -> Deriv {
     let f_n = vdot_n + cor - earth.g_n.v;
     let ct = c.m.transpose();
     Deriv {
-        roll: cmd.roll_rate,
-        pitch: cmd.pitch_rate,
-        heading: heading_rate,
-        speed: cmd.accel,
+        roll: r.roll,
+        pitch: r.pitch,
+        heading: r.heading,
+        speed: r.accel,
         lat: dlat,
         lon: dlon,
         h: dh,
@@ -182,35 +268,67 @@ fn eval(cmd: &Command, y: &Kin, c_cache: Option<&Rot<B, N>>) -> Deriv {
     }
 }
 
+/// The command timeline: pieces with their end times, the last one unbounded.
+fn timeline(segments: &[Segment]) -> Vec<(f64, Piece)> {
+    let n = segments.len();
+    let cmds: Vec<Command> = segments.iter().map(Command::from).collect();
+    let cmd = |i: usize| cmds.get(i).copied().unwrap_or_default();
+    let dur = |i: usize| segments.get(i).map_or(f64::INFINITY, |s| s.duration_s);
+    let mut out = Vec::with_capacity(2 * n + 1);
+    let mut t_start = 0.0; // start of the current constant stretch
+    let mut t_boundary = 0.0;
+    for i in 0..n {
+        t_boundary += dur(i);
+        let (a, b) = (cmd(i), cmd(i + 1));
+        let width = if a == b {
+            0.0
+        } else {
+            TRANSITION_S.min(0.5 * dur(i)).min(0.5 * dur(i + 1))
+        };
+        let lo = t_boundary - 0.5 * width;
+        if lo > t_start {
+            out.push((lo, Piece::Constant(a)));
+        }
+        if width > 0.0 {
+            out.push((
+                t_boundary + 0.5 * width,
+                Piece::Blend {
+                    from: a,
+                    to: b,
+                    t_mid: t_boundary,
+                    width,
+                },
+            ));
+        }
+        t_start = t_boundary + 0.5 * width;
+    }
+    out.push((f64::INFINITY, Piece::Constant(cmd(n))));
+    out
+}
+
 /// Streams the truth of a trajectory, one IMU interval at a time.
 ///
-/// Memory is constant: the generator holds only the current state.
+/// Memory is constant: the generator holds only the current state and the (small) command
+/// timeline.
 #[derive(Clone, Debug)]
 pub struct TruthGenerator {
-    commands: Vec<Command>,
-    /// End time of each segment, s.
-    seg_end: Vec<f64>,
+    /// Pieces of the command timeline with their end times.
+    pieces: Vec<(f64, Piece)>,
+    piece: usize,
     dt: f64,
     k: u64,
     y: Kin,
-    seg: usize,
-    /// A static vehicle (no speed, no commands) has the same interval every time.
+    /// A vehicle at rest has the same interval every time.
     static_cache: Option<TruthInterval>,
 }
 
 impl TruthGenerator {
     /// A generator for `traj` with IMU interval `dt_s`.
     pub fn new(traj: &Trajectory, dt_s: f64) -> Self {
-        let mut seg_end = Vec::with_capacity(traj.segments.len());
-        let mut t = 0.0;
-        for s in &traj.segments {
-            t += s.duration_s;
-            seg_end.push(t);
-        }
         let s = &traj.start;
         Self {
-            commands: traj.segments.iter().map(Command::from).collect(),
-            seg_end,
+            pieces: timeline(&traj.segments),
+            piece: 0,
             dt: dt_s,
             k: 0,
             y: Kin {
@@ -222,7 +340,6 @@ impl TruthGenerator {
                 lon: s.position.lon,
                 h: s.position.height,
             },
-            seg: 0,
             static_cache: None,
         }
     }
@@ -254,13 +371,14 @@ impl TruthGenerator {
         }
     }
 
-    /// The command in force at time `t` (just after it), advancing `self.seg`.
+    /// The piece in force just after `t` and its end time, advancing `self.piece`.
     #[inline]
-    fn command_at(&mut self, t: f64) -> Command {
-        while self.seg < self.seg_end.len() && t >= self.seg_end[self.seg] - 1e-9 {
-            self.seg += 1;
+    fn piece_at(&mut self, t: f64) -> (Piece, f64) {
+        while self.piece + 1 < self.pieces.len() && t >= self.pieces[self.piece].0 - 1e-9 {
+            self.piece += 1;
         }
-        self.commands.get(self.seg).copied().unwrap_or_default()
+        let (end, p) = self.pieces[self.piece];
+        (p, end)
     }
 
     /// Integrates the next IMU interval and returns it.
@@ -268,10 +386,9 @@ impl TruthGenerator {
         let t0 = self.k as f64 * self.dt;
         let t1 = (self.k + 1) as f64 * self.dt;
         self.k += 1;
-        let cmd0 = self.command_at(t0);
-        let at_rest = self.y.speed == 0.0 && cmd0.accel == 0.0 && cmd0.attitude_frozen(self.y.roll);
-        let next_boundary = self.seg_end.get(self.seg).copied().unwrap_or(f64::INFINITY);
-        if at_rest && next_boundary >= t1 {
+        let (piece0, end0) = self.piece_at(t0);
+        let at_rest = piece0.keeps_rest(&self.y) && end0 >= t1;
+        if at_rest {
             if let Some(mut c) = self.static_cache {
                 c.end.t = t1;
                 return c;
@@ -288,33 +405,30 @@ impl TruthGenerator {
         let mut ta = t0;
         let mut first = true;
         while ta < t1 - 1e-12 {
-            let cmd = self.command_at(ta);
-            let boundary = self.seg_end.get(self.seg).copied().unwrap_or(f64::INFINITY);
-            let tb = if boundary < t1 - 1e-9 { boundary } else { t1 };
+            let (piece, end) = self.piece_at(ta);
+            let tb = if end < t1 - 1e-9 { end } else { t1 };
             let h = tb - ta;
-            let frozen = cmd.attitude_frozen(self.y.roll);
-            let c_fixed = if frozen {
+            let c_fixed = if piece.attitude_frozen(&self.y) {
                 Some(Euler::new(self.y.roll, self.y.pitch, self.y.heading).to_c_b_n())
             } else {
                 None
             };
             let cc = c_fixed.as_ref();
             let y = self.y;
-            let k1 = eval(&cmd, &y, cc);
-            let k2 = eval(&cmd, &y.add(&k1, 0.5 * h), cc);
-            let k3 = eval(&cmd, &y.add(&k2, 0.5 * h), cc);
-            let y4 = y.add(&k3, h);
-            let k4 = eval(&cmd, &y4, cc);
+            let k1 = eval(&piece, ta, &y, cc);
+            let k2 = eval(&piece, ta + 0.5 * h, &y.add(&k1, 0.5 * h), cc);
+            let k3 = eval(&piece, ta + 0.5 * h, &y.add(&k2, 0.5 * h), cc);
+            let k4 = eval(&piece, tb, &y.add(&k3, h), cc);
             let w = h / 6.0;
+            let rk = |a: f64, b: f64, c: f64, d: f64| w * (a + 2.0 * b + 2.0 * c + d);
             self.y = Kin {
-                roll: y.roll + w * (k1.roll + 2.0 * k2.roll + 2.0 * k3.roll + k4.roll),
-                pitch: y.pitch + w * (k1.pitch + 2.0 * k2.pitch + 2.0 * k3.pitch + k4.pitch),
-                heading: y.heading
-                    + w * (k1.heading + 2.0 * k2.heading + 2.0 * k3.heading + k4.heading),
-                speed: y.speed + w * (k1.speed + 2.0 * k2.speed + 2.0 * k3.speed + k4.speed),
-                lat: y.lat + w * (k1.lat + 2.0 * k2.lat + 2.0 * k3.lat + k4.lat),
-                lon: y.lon + w * (k1.lon + 2.0 * k2.lon + 2.0 * k3.lon + k4.lon),
-                h: y.h + w * (k1.h + 2.0 * k2.h + 2.0 * k3.h + k4.h),
+                roll: y.roll + rk(k1.roll, k2.roll, k3.roll, k4.roll),
+                pitch: y.pitch + rk(k1.pitch, k2.pitch, k3.pitch, k4.pitch),
+                heading: y.heading + rk(k1.heading, k2.heading, k3.heading, k4.heading),
+                speed: y.speed + rk(k1.speed, k2.speed, k3.speed, k4.speed),
+                lat: y.lat + rk(k1.lat, k2.lat, k3.lat, k4.lat),
+                lon: y.lon + rk(k1.lon, k2.lon, k3.lon, k4.lon),
+                h: y.h + rk(k1.h, k2.h, k3.h, k4.h),
             };
             theta += (k1.omega_ib_b + (k2.omega_ib_b + k3.omega_ib_b) * 2.0 + k4.omega_ib_b) * w;
             vel += (k1.f_b + (k2.f_b + k3.f_b) * 2.0 + k4.f_b) * w;
@@ -324,7 +438,7 @@ impl TruthGenerator {
                 first = false;
             }
             if ta <= tm + 1e-12 && tb >= tm - 1e-12 {
-                if (tb - ta - (t1 - t0)).abs() < 1e-12 {
+                if (h - (t1 - t0)).abs() < 1e-12 {
                     // One sub-step over the whole interval: its mid stages are the mid node.
                     omega_nodes[1] = (k2.omega_ib_b + k3.omega_ib_b) * 0.5;
                     f_nodes[1] = (k2.f_b + k3.f_b) * 0.5;
@@ -346,7 +460,7 @@ impl TruthGenerator {
             omega_ib_b: omega_nodes.map(Vec3::from_raw),
             f_b: f_nodes.map(Vec3::from_raw),
         };
-        if at_rest && next_boundary >= t1 {
+        if at_rest {
             self.static_cache = Some(out);
         }
         out
@@ -425,6 +539,12 @@ mod tests {
             g.next_interval();
         }
         let s = g.state();
-        assert!((s.euler.pitch - 10.0 * DEG).abs() < 1e-12);
+        // The rate leaves the segment along the raised sine of TRANSITION_S, whose integral
+        // is exactly the step's: the end pitch is 10°, up to RK4's (Simpson's) error over the
+        // transition, ≤ (w/2880)·h⁴·max|θ⁽⁵⁾| with θ⁽⁵⁾ = r·(π/2w)(π/w)⁴ for w = 0.5 s, h = 0.03 s.
+        let (w, h, r): (f64, f64, f64) = (TRANSITION_S, 0.03, 2.5 * DEG);
+        let pi = core::f64::consts::PI;
+        let bound = w / 2880.0 * h.powi(4) * r * (pi / (2.0 * w)) * (pi / w).powi(4);
+        assert!((s.euler.pitch - 10.0 * DEG).abs() < bound, "{} vs bound {bound}", s.euler.pitch - 10.0 * DEG);
     }
 }

@@ -105,7 +105,12 @@ impl Euler {
     ///
     /// ω_nb^b = R_y(φ)ᵀ R_x(θ)ᵀ [0, 0, −ψ̇] + R_y(φ)ᵀ [θ̇, 0, 0] + [0, φ̇, 0]
     /// (heading turns about −z because it is clockwise from north).
-    pub fn rates_to_omega_nb_b(&self, roll_rate: f64, pitch_rate: f64, heading_rate: f64) -> Vec3<B> {
+    pub fn rates_to_omega_nb_b(
+        &self,
+        roll_rate: f64,
+        pitch_rate: f64,
+        heading_rate: f64,
+    ) -> Vec3<B> {
         let (sr, cr) = sin_cos(self.roll);
         let (sp, cp) = sin_cos(self.pitch);
         // R_x(θ)ᵀ [0,0,−ψ̇] = [0, −sθ ψ̇, −cθ ψ̇]; then R_y(φ)ᵀ [x, y, z] = [cφ x − sφ z, y, sφ x + cφ z].
@@ -201,7 +206,11 @@ mod tests {
         let e = Euler::new(0.3, -0.2, 1.0);
         let (rr, pr, hr) = (0.05, -0.03, 0.07);
         let h = 1e-5;
-        let at = |t: f64| Euler::new(e.roll + rr * t, e.pitch + pr * t, e.heading + hr * t).to_c_b_n().m;
+        let at = |t: f64| {
+            Euler::new(e.roll + rr * t, e.pitch + pr * t, e.heading + hr * t)
+                .to_c_b_n()
+                .m
+        };
         let cdot = (at(h) - at(-h)) / (2.0 * h);
         let w = at(0.0).transpose() * cdot;
         let omega = e.rates_to_omega_nb_b(rr, pr, hr);

@@ -149,7 +149,14 @@ mod tests {
         let grad = (gravity(45.0 * DEG, 1000.0) - gravity(45.0 * DEG, 0.0)) / 1000.0;
         assert!((grad + 3.086e-6).abs() < 0.005e-6);
         // Radii at the equator: R_N = a, R_M = a(1 − e²).
-        let st = EarthState::new(&Position { lat: 0.0, lon: 0.0, height: 0.0 }, &Vec3::zeros());
+        let st = EarthState::new(
+            &Position {
+                lat: 0.0,
+                lon: 0.0,
+                height: 0.0,
+            },
+            &Vec3::zeros(),
+        );
         assert!((st.r_n - A_M).abs() < 1e-6);
         assert!((st.r_m - A_M * (1.0 - E2)).abs() < 1e-6);
     }

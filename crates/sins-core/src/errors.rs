@@ -164,7 +164,10 @@ impl Summary {
 
     /// One statistic by its key (e.g. `max_horiz_err_m`).
     pub fn get(&self, key: &str) -> Option<f64> {
-        self.entries().into_iter().find(|(k, _)| k == key).map(|(_, v)| v)
+        self.entries()
+            .into_iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v)
     }
 
     /// Statistics of a quantity by name.

@@ -224,13 +224,16 @@ impl TurntableImu {
         let mut dtheta = iv.delta_theta_b
             + c_mean * Vec3::<G>::from_raw(eg_rot)
             + c_f_b * Vec3::<F>::from_raw(eg_fix);
-        let dv = iv.delta_v_b + c_mean * Vec3::<G>::from_raw(ea_rot) + c_f_b * Vec3::<F>::from_raw(ea_fix);
+        let dv = iv.delta_v_b
+            + c_mean * Vec3::<G>::from_raw(ea_rot)
+            + c_f_b * Vec3::<F>::from_raw(ea_fix);
         if self.structure == Structure::Traditional {
             // Eq. (2): the computer removes the commanded table turn from the rotating z gyro,
             // so the rate error δΩ stays in it, along the spin axis.
             let turn_err = (th1 - th0) - (self.commanded.angle(t1) - self.commanded.angle(t0));
             if turn_err != 0.0 {
-                let spin_b = self.geo.c_r_b * crate::frames::Vec3::<crate::frames::R>::new(0.0, 0.0, 1.0);
+                let spin_b =
+                    self.geo.c_r_b * crate::frames::Vec3::<crate::frames::R>::new(0.0, 0.0, 1.0);
                 dtheta += spin_b * turn_err;
             }
         }

@@ -1,22 +1,71 @@
-//! placeholder
+//! # sins-core — the rotation-modulated SINS simulation engine
+//!
+//! sins-core simulates a strapdown inertial navigation system whose IMU turns on a turntable
+//! (a rotation-modulated INS), with the turntable's frames not quite coincident, and reports
+//! the navigation error against truth. It follows Zhang, Lai, Liu and Lü, "Analysis of
+//! un-coincide coordinate error in single-axis rotating fiber optic SINS" (Trans. NUAA, 2011).
+//!
+//! ## The chain, one module per idea
+//! Data flows one way, one IMU interval at a time, with memory independent of duration:
+//!
+//! | step | module |
+//! |---|---|
+//! | the vehicle's commanded motion | [`trajectory`] |
+//! | truth: attitude, velocity, position and exact body increments Δθ, Δv | [`truth`] |
+//! | the Earth: WGS-84 radii, normal gravity, Earth and transport rates | [`earth`] |
+//! | the turntable: schedule, rate error, tilts (eq. 6, 10), encoder | [`turntable`] |
+//! | each single-axis sensor's errors | [`sensor`] (noise from [`rng`]) |
+//! | what each sensor on its layer measures; the equivalent-mode body increments | [`imu`] |
+//! | the navigation computer: encoder + assumed geometry → navigated-frame increments | [`navcomputer`] |
+//! | strapdown update in ENU | [`mechanization`] |
+//! | errors against truth and their running statistics | [`errors`] |
+//! | one run, streaming, with sinks | [`sim`] |
+//! | the paper's equivalent-error equations (2)-(12) | [`equivalent`] |
+//! | TOML scenarios, presets, overrides (with `std`) | `scenario` |
+//!
+//! *Where does the turntable rate get into the x gyro?* In [`imu`]: a rotating-layer sensor
+//! feels its layer's rate ω_ig^g = C_b^g ω_ib^b + C_s^g [0, 0, θ̇]ᵀ, and with a g-s tilt the
+//! second term has x and y components ([`turntable::Geometry::spin_axis_g`]).
+//!
+//! ## Frames and conventions
+//! Frames are types ([`frames`]): `Rot<G, S>` is C_g^s and only takes a `Vec3<G>`. The
+//! navigation frame n is East-North-Up; the body b is right-forward-up; the turntable adds
+//! f (fixed layer), r (bearing), s (rotating layer) and g (sensor frame). Attitude is reported
+//! as roll, pitch and heading (clockwise from north), see [`attitude`]. Everything inside is SI
+//! (rad, m, s); human units (°, °/h, µg, ppm, arcsec) exist only in the scenario files and in
+//! the reported statistics, whose names carry their unit (`max_heading_err_deg`).
+//!
+//! ## Two fidelity modes
+//! - `equivalent` (the paper's model): body increments = ideal + each sensor's error carried
+//!   into b through the true geometry, with exact matrices.
+//! - `physical`: every sensor measures its own layer's true motion along its own axis, and the
+//!   navigation computer rebuilds increments from the encoder angle and the *assumed*
+//!   geometry, navigating the sensor frame as a real rotating INS does. This shows what an
+//!   uncalibrated turntable costs.
+//!
+//! ## Features
+//! `std` (default) adds the TOML scenario reader; `serde` (default) derives Serialize and
+//! Deserialize. Without default features the crate is `no_std` + `alloc`, with nalgebra on
+//! `libm`.
 #![cfg_attr(not(feature = "std"), no_std)]
+#![warn(missing_docs)]
 extern crate alloc;
 
 pub mod attitude;
 pub mod earth;
+pub mod equivalent;
+pub mod errors;
 pub mod frames;
 pub mod imu;
 pub mod math;
 pub mod mechanization;
+pub mod nav;
 pub mod navcomputer;
+pub mod rng;
+#[cfg(feature = "std")]
+pub mod scenario;
 pub mod sensor;
+pub mod sim;
 pub mod trajectory;
 pub mod truth;
 pub mod turntable;
-pub mod nav;
-pub mod sim;
-pub mod rng;
-pub mod equivalent;
-pub mod errors;
-#[cfg(feature = "std")]
-pub mod scenario;

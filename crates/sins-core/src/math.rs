@@ -4,95 +4,136 @@
 //! crate. Both are correctly rounded to within an ulp, which is far below every tolerance
 //! in this crate; results are reproducible for a given build.
 
-#[cfg(feature = "std")]
-mod imp {
-    #[inline]
-    pub fn sin(x: f64) -> f64 {
+/// Sine of `x` (rad).
+#[inline]
+pub fn sin(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
         x.sin()
     }
-    #[inline]
-    pub fn cos(x: f64) -> f64 {
-        x.cos()
-    }
-    #[inline]
-    pub fn sin_cos(x: f64) -> (f64, f64) {
-        x.sin_cos()
-    }
-    #[inline]
-    pub fn tan(x: f64) -> f64 {
-        x.tan()
-    }
-    #[inline]
-    pub fn sqrt(x: f64) -> f64 {
-        x.sqrt()
-    }
-    #[inline]
-    pub fn atan2(y: f64, x: f64) -> f64 {
-        y.atan2(x)
-    }
-    #[inline]
-    pub fn asin(x: f64) -> f64 {
-        x.asin()
-    }
-    #[inline]
-    pub fn exp(x: f64) -> f64 {
-        x.exp()
-    }
-    #[inline]
-    pub fn ln(x: f64) -> f64 {
-        x.ln()
-    }
-    #[inline]
-    pub fn floor(x: f64) -> f64 {
-        x.floor()
+    #[cfg(not(feature = "std"))]
+    {
+        libm::sin(x)
     }
 }
 
-#[cfg(not(feature = "std"))]
-mod imp {
-    #[inline]
-    pub fn sin(x: f64) -> f64 {
-        libm::sin(x)
+/// Cosine of `x` (rad).
+#[inline]
+pub fn cos(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.cos()
     }
-    #[inline]
-    pub fn cos(x: f64) -> f64 {
+    #[cfg(not(feature = "std"))]
+    {
         libm::cos(x)
     }
-    #[inline]
-    pub fn sin_cos(x: f64) -> (f64, f64) {
+}
+
+/// Sine and cosine of `x` (rad).
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    #[cfg(feature = "std")]
+    {
+        x.sin_cos()
+    }
+    #[cfg(not(feature = "std"))]
+    {
         libm::sincos(x)
     }
-    #[inline]
-    pub fn tan(x: f64) -> f64 {
+}
+
+/// Tangent of `x` (rad).
+#[inline]
+pub fn tan(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.tan()
+    }
+    #[cfg(not(feature = "std"))]
+    {
         libm::tan(x)
     }
-    #[inline]
-    pub fn sqrt(x: f64) -> f64 {
+}
+
+/// Square root.
+#[inline]
+pub fn sqrt(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.sqrt()
+    }
+    #[cfg(not(feature = "std"))]
+    {
         libm::sqrt(x)
     }
-    #[inline]
-    pub fn atan2(y: f64, x: f64) -> f64 {
-        libm::atan2(y, x)
+}
+
+/// Arc sine, rad.
+#[inline]
+pub fn asin(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.asin()
     }
-    #[inline]
-    pub fn asin(x: f64) -> f64 {
+    #[cfg(not(feature = "std"))]
+    {
         libm::asin(x)
     }
-    #[inline]
-    pub fn exp(x: f64) -> f64 {
+}
+
+/// Exponential.
+#[inline]
+pub fn exp(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.exp()
+    }
+    #[cfg(not(feature = "std"))]
+    {
         libm::exp(x)
     }
-    #[inline]
-    pub fn ln(x: f64) -> f64 {
+}
+
+/// Natural logarithm.
+#[inline]
+pub fn ln(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.ln()
+    }
+    #[cfg(not(feature = "std"))]
+    {
         libm::log(x)
     }
-    #[inline]
-    pub fn floor(x: f64) -> f64 {
+}
+
+/// Largest integer not above `x`.
+#[inline]
+pub fn floor(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.floor()
+    }
+    #[cfg(not(feature = "std"))]
+    {
         libm::floor(x)
     }
 }
 
-pub use imp::*;
+/// Four-quadrant arc tangent of `y/x`, rad.
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        y.atan2(x)
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::atan2(y, x)
+    }
+}
+
 
 /// π.
 pub const PI: f64 = core::f64::consts::PI;

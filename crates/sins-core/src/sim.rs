@@ -111,6 +111,8 @@ impl<F: FnMut(&Sample)> SampleSink for F {
 }
 
 /// The navigator of one fidelity mode.
+// One per run, stepped in the hot loop: keeping it inline beats boxing the larger variant.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug)]
 enum Navigator {
     /// Navigates the body frame with the equivalent body increments.
@@ -168,7 +170,8 @@ impl RunChain {
                 vertical,
             )),
             FidelityMode::Physical => {
-                let comp = NavComputer::new(cfg.turntable.structure, &cfg.turntable.assumed_geometry());
+                let comp =
+                    NavComputer::new(cfg.turntable.structure, &cfg.turntable.assumed_geometry());
                 let q = comp.sensor_attitude(&c_b_n, imu.encoder_angle(0.0));
                 Navigator::Physical(
                     Mechanization::new(NavState { q_x_n: q, v_n, pos }, dt, vertical),
@@ -198,12 +201,24 @@ impl RunChain {
             }
             Navigator::Physical(m, comp) => {
                 let s = m.state();
-                (comp.body_attitude(&s.q_x_n, self.imu.encoder_angle(t)), s.v_n, s.pos)
+                (
+                    comp.body_attitude(&s.q_x_n, self.imu.encoder_angle(t)),
+                    s.v_n,
+                    s.pos,
+                )
             }
         };
         let nav_euler = Euler::from_c_b_n(&c_b_n);
         Sample {
-            errors: ErrorSample::new(t, &nav_euler, &v_n, &pos, &truth.euler, &truth.v_n, &truth.pos),
+            errors: ErrorSample::new(
+                t,
+                &nav_euler,
+                &v_n,
+                &pos,
+                &truth.euler,
+                &truth.v_n,
+                &truth.pos,
+            ),
             truth: *truth,
             nav_euler,
             nav_v_n: v_n,
@@ -266,10 +281,8 @@ pub struct Interrupted {
 /// Runs `cfg` to the end; `sink` receives a sample at t = 0, about every 1/`log_rate_hz`
 /// seconds, and at the end.
 pub fn run(cfg: &SimConfig, log_rate_hz: f64, sink: &mut dyn SampleSink) -> Summary {
-    match run_until(cfg, log_rate_hz, sink, &|| false) {
-        Ok(s) => s,
-        Err(_) => Summary::default(),
-    }
+    // `stop` never asks to stop, so the run always completes.
+    run_until(cfg, log_rate_hz, sink, &|| false).unwrap_or_default()
 }
 
 /// As [`run`], polling `stop` every 4096 intervals; returns `Err` if it asked to stop.
@@ -301,7 +314,7 @@ pub fn run_until(
 
 /// IMU intervals per logged sample for a log rate (at least 1).
 pub fn log_decimation(imu_rate_hz: f64, log_rate_hz: f64) -> u64 {
-    if !(log_rate_hz > 0.0) || !(imu_rate_hz > 0.0) {
+    if log_rate_hz.is_nan() || imu_rate_hz.is_nan() || log_rate_hz <= 0.0 || imu_rate_hz <= 0.0 {
         return 1;
     }
     let d = crate::math::floor(imu_rate_hz / log_rate_hz + 0.5);

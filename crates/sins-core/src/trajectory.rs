@@ -5,8 +5,8 @@
 //! (in a coordinated turn the heading rate is g·tan(roll)/speed instead). After the last
 //! segment the vehicle holds its attitude rates at zero and its speed constant.
 
-use crate::earth::Position;
 use crate::attitude::Euler;
+use crate::earth::Position;
 use alloc::vec::Vec;
 
 /// Start state of the vehicle, SI units.

@@ -545,6 +545,10 @@ mod tests {
         let (w, h, r): (f64, f64, f64) = (TRANSITION_S, 0.03, 2.5 * DEG);
         let pi = core::f64::consts::PI;
         let bound = w / 2880.0 * h.powi(4) * r * (pi / (2.0 * w)) * (pi / w).powi(4);
-        assert!((s.euler.pitch - 10.0 * DEG).abs() < bound, "{} vs bound {bound}", s.euler.pitch - 10.0 * DEG);
+        assert!(
+            (s.euler.pitch - 10.0 * DEG).abs() < bound,
+            "{} vs bound {bound}",
+            s.euler.pitch - 10.0 * DEG
+        );
     }
 }

@@ -417,13 +417,23 @@ mod tests {
         let w = 6.0 * DEG;
         let cont = TableMotion::new(&Schedule::Continuous { rate_rps: -w }, 0.0);
         assert!((cont.angle(10.0) + 60.0 * DEG).abs() < 1e-15);
-        let rec = TableMotion::new(&Schedule::Reciprocating { rate_rps: w, amplitude_rad: 180.0 * DEG }, 0.0);
+        let rec = TableMotion::new(
+            &Schedule::Reciprocating {
+                rate_rps: w,
+                amplitude_rad: 180.0 * DEG,
+            },
+            0.0,
+        );
         assert!((rec.angle(30.0) - 180.0 * DEG).abs() < 1e-12);
         assert!((rec.angle(45.0) - 90.0 * DEG).abs() < 1e-12);
         assert!(rec.angle(60.0).abs() < 1e-12);
         assert!((rec.rate(40.0) + w).abs() < 1e-15);
         let idx = TableMotion::new(
-            &Schedule::Indexed { rate_rps: w, step_rad: 90.0 * DEG, dwell_s: 5.0 },
+            &Schedule::Indexed {
+                rate_rps: w,
+                step_rad: 90.0 * DEG,
+                dwell_s: 5.0,
+            },
             0.0,
         );
         assert!((idx.angle(17.0) - 90.0 * DEG).abs() < 1e-12);
@@ -442,7 +452,11 @@ mod tests {
     fn mean_rotation_integrates_exactly() {
         // (1/T)∫R_z(θ0 + θ̇t)dt for θ swept by Δ has x-y block R_z(θ_mid)·sin(Δ/2)/(Δ/2):
         // compare with a 2000-point midpoint rule (error ≈ Δ²/(24·2000²)).
-        let g = Geometry { tilt_gs: [0.02, -0.01, 0.03], tilt_sf: [0.01, 0.02, -0.02], fixed_to_body: [0.001, 0.0, 0.002] };
+        let g = Geometry {
+            tilt_gs: [0.02, -0.01, 0.03],
+            tilt_sf: [0.01, 0.02, -0.02],
+            fixed_to_body: [0.001, 0.0, 0.002],
+        };
         let m = g.matrices();
         let (t0, t1) = (0.4, 1.3);
         let n = 2000;

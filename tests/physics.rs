@@ -3,13 +3,13 @@
 //! output under test.
 
 use sins_core::earth::{gravity, EarthState, Position, OMEGA_IE};
+use sins_core::errors::Summary;
 use sins_core::frames::Vec3;
 use sins_core::math::{DEG, DPH, UG};
 use sins_core::nav::FidelityMode;
-use sins_core::sim::{run, NullSink, Sample, SimConfig};
-use sins_core::errors::Summary;
-use sins_core::turntable::AssumedGeometry;
 use sins_core::scenario::Scenario;
+use sins_core::sim::{run, NullSink, Sample, SimConfig};
+use sins_core::turntable::AssumedGeometry;
 use sinsrot_workspace::{base_config, rotating, scenario_text, with_mode};
 
 fn summary(cfg: &SimConfig) -> Summary {
@@ -21,7 +21,10 @@ fn max_abs(s: &Summary, q: &str) -> f64 {
 }
 
 fn max_attitude(s: &Summary) -> f64 {
-    ["roll", "pitch", "heading"].iter().map(|q| max_abs(s, q)).fold(0.0, f64::max)
+    ["roll", "pitch", "heading"]
+        .iter()
+        .map(|q| max_abs(s, q))
+        .fold(0.0, f64::max)
 }
 
 fn paper_position() -> Position {
@@ -60,7 +63,11 @@ fn ideal_sensors_static_and_land_navigate_onto_truth() {
 /// the manoeuvres' smooth rate transitions leave O(T³) truncation in the two-sample algorithms.
 #[test]
 fn ideal_sensors_navigate_onto_truth_on_every_shipped_scenario() {
-    for (stem, h_max, a_max) in [("static", 0.01, 1e-6), ("land", 0.01, 1e-6), ("air", 0.5, 1e-3)] {
+    for (stem, h_max, a_max) in [
+        ("static", 0.01, 1e-6),
+        ("land", 0.01, 1e-6),
+        ("air", 0.5, 1e-3),
+    ] {
         let base = Scenario::from_toml_str(&scenario_text(stem))
             .and_then(|s| s.with_override("imu.preset", "ideal"))
             .unwrap_or_else(|e| panic!("{stem}: {e}"));
@@ -120,7 +127,10 @@ fn accelerometer_bias_gives_the_schuler_oscillation() {
     let wf = OMEGA_IE * pos.lat.sin();
     let w = (ws * ws + wf * wf).sqrt();
     let t_peak = std::f64::consts::PI / w;
-    assert!((peak_t - t_peak).abs() < 0.01 * t_peak, "peak at {peak_t} s, theory {t_peak} s");
+    assert!(
+        (peak_t - t_peak).abs() < 0.01 * t_peak,
+        "peak at {peak_t} s, theory {t_peak} s"
+    );
     // Per-axis extremes of the closed form, sampled at 1 s.
     let (mut th_e, mut th_n) = (0.0f64, 0.0f64);
     for k in 0..=3600 {
@@ -135,11 +145,20 @@ fn accelerometer_bias_gives_the_schuler_oscillation() {
         th_n = th_n.max(zn.abs());
     }
     let (east, north) = (max_abs(&s, "east"), max_abs(&s, "north"));
-    assert!((east - th_e).abs() < 0.02 * th_e, "east {east} m, theory {th_e} m");
-    assert!((north - th_n).abs() < 0.02 * th_n, "north {north} m, theory {th_n} m");
+    assert!(
+        (east - th_e).abs() < 0.02 * th_e,
+        "east {east} m, theory {th_e} m"
+    );
+    assert!(
+        (north - th_n).abs() < 0.02 * th_n,
+        "north {north} m, theory {th_n} m"
+    );
     // And the textbook amplitude without Foucault: 2(b/g)R per axis, |z| = 2√2(b/g)R.
     let amp = 2.0 * b / g * r * 2f64.sqrt();
-    assert!((peak_h - amp).abs() < 0.02 * amp, "peak {peak_h} m, theory {amp} m");
+    assert!(
+        (peak_h - amp).abs() < 0.02 * amp,
+        "peak {peak_h} m, theory {amp} m"
+    );
 }
 
 /// Rotation modulates the x and y gyro biases: 0.1°/h on each, 1 h static. Without rotation a
@@ -155,7 +174,10 @@ fn rotation_modulates_horizontal_gyro_bias() {
         cfg.imu.errors.gyro[1].bias = 0.1 * DPH;
         let still = max_abs(&summary(&cfg), "horiz");
         let turning = max_abs(&summary(&rotating(cfg, 6.0)), "horiz");
-        assert!(still > 100.0 * turning, "{mode:?}: {still} m still, {turning} m turning");
+        assert!(
+            still > 100.0 * turning,
+            "{mode:?}: {still} m still, {turning} m turning"
+        );
     }
 }
 
@@ -211,7 +233,10 @@ fn physical_mode_without_tilts_matches_equivalent_mode() {
             mm_deg
         };
         let tol = (1e-6 * a.abs()).max(floor);
-        assert!((a - b).abs() <= tol, "{k}: equivalent {a}, physical {b}, tol {tol}");
+        assert!(
+            (a - b).abs() <= tol,
+            "{k}: equivalent {a}, physical {b}, tol {tol}"
+        );
     }
 }
 
@@ -241,7 +266,10 @@ fn uncalibrated_tilt_makes_level_oscillation_at_table_rate() {
     let amp = (alpha * alpha + beta * beta).sqrt() / DEG;
     for (name, lo, hi) in [("roll", rmin, rmax), ("pitch", pmin, pmax)] {
         let a = 0.5 * (hi - lo);
-        assert!((a - amp).abs() < 0.1 * amp, "{name}: amplitude {a}°, theory {amp}°");
+        assert!(
+            (a - amp).abs() < 0.1 * amp,
+            "{name}: amplitude {a}°, theory {amp}°"
+        );
     }
     // With the true geometry assumed (calibrated table) the oscillation disappears: what is
     // left is the O(Ω T)² reconstruction error, far below 1e-6°.
@@ -264,8 +292,17 @@ fn same_seed_gives_bit_identical_summaries() {
     let a = summary(&cfg);
     let c2 = cfg.clone();
     let b = std::thread::spawn(move || summary(&c2)).join().unwrap();
-    let bits = |s: &Summary| s.entries().iter().map(|(_, v)| v.to_bits()).collect::<Vec<_>>();
+    let bits = |s: &Summary| {
+        s.entries()
+            .iter()
+            .map(|(_, v)| v.to_bits())
+            .collect::<Vec<_>>()
+    };
     assert_eq!(bits(&a), bits(&b));
     cfg.seed += 1;
-    assert_ne!(bits(&a), bits(&summary(&cfg)), "a different seed must change the noise");
+    assert_ne!(
+        bits(&a),
+        bits(&summary(&cfg)),
+        "a different seed must change the noise"
+    );
 }

@@ -62,24 +62,43 @@ impl Euler {
     }
 
     /// C_b^n = R_z(−ψ) R_x(θ) R_y(φ), written out.
+    #[inline]
     pub fn to_c_b_n(&self) -> Rot<B, N> {
+        self.trig().c_b_n()
+    }
+
+    /// The sines and cosines of the three angles (computed once, shared by every use).
+    #[inline]
+    pub fn trig(&self) -> EulerTrig {
         let (sr, cr) = sin_cos(self.roll);
         let (sp, cp) = sin_cos(self.pitch);
         let (sh, ch) = sin_cos(self.heading);
-        // R_x(θ) R_y(φ) = [[cφ, 0, sφ], [sθ sφ, cθ, −sθ cφ], [−cθ sφ, sθ, cθ cφ]]
-        // R_z(−ψ) = [[cψ, sψ, 0], [−sψ, cψ, 0], [0, 0, 1]]
-        let m = Matrix3::new(
-            ch * cr + sh * sp * sr,
-            sh * cp,
-            ch * sr - sh * sp * cr,
-            -sh * cr + ch * sp * sr,
-            ch * cp,
-            -sh * sr - ch * sp * cr,
-            -cp * sr,
+        EulerTrig {
+            sr,
+            cr,
             sp,
-            cp * cr,
-        );
-        Rot::from_matrix_unchecked(m)
+            cp,
+            sh,
+            ch,
+        }
+    }
+
+    /// The same attitude with roll in (−π, π] and heading in [0, 2π); pitch is kept (it is
+    /// validated to stay within ±89°, where no other representation is needed).
+    #[inline]
+    pub fn normalized(&self) -> Self {
+        let mut heading = wrap_pi(self.heading);
+        if heading < 0.0 {
+            heading += 2.0 * PI;
+        }
+        if heading >= 2.0 * PI {
+            heading -= 2.0 * PI;
+        }
+        Self {
+            roll: wrap_pi(self.roll),
+            pitch: self.pitch,
+            heading,
+        }
     }
 
     /// Roll, pitch, heading of C_b^n; heading in [0, 2π), roll in (−π, π].
@@ -102,25 +121,79 @@ impl Euler {
     }
 
     /// Body angular rate of b against n, in b, for these angles and their time derivatives.
-    ///
-    /// ω_nb^b = R_y(φ)ᵀ R_x(θ)ᵀ [0, 0, −ψ̇] + R_y(φ)ᵀ [θ̇, 0, 0] + [0, φ̇, 0]
-    /// (heading turns about −z because it is clockwise from north).
     pub fn rates_to_omega_nb_b(
         &self,
         roll_rate: f64,
         pitch_rate: f64,
         heading_rate: f64,
     ) -> Vec3<B> {
-        let (sr, cr) = sin_cos(self.roll);
-        let (sp, cp) = sin_cos(self.pitch);
+        self.trig().omega_nb_b(roll_rate, pitch_rate, heading_rate)
+    }
+}
+
+/// Sines and cosines of roll (r), pitch (p) and heading (h).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EulerTrig {
+    /// sin φ.
+    pub sr: f64,
+    /// cos φ.
+    pub cr: f64,
+    /// sin θ.
+    pub sp: f64,
+    /// cos θ.
+    pub cp: f64,
+    /// sin ψ.
+    pub sh: f64,
+    /// cos ψ.
+    pub ch: f64,
+}
+
+impl EulerTrig {
+    /// C_b^n = R_z(−ψ) R_x(θ) R_y(φ).
+    #[inline]
+    pub fn c_b_n(&self) -> Rot<B, N> {
+        let EulerTrig {
+            sr,
+            cr,
+            sp,
+            cp,
+            sh,
+            ch,
+        } = *self;
+        // R_x(θ) R_y(φ) = [[cφ, 0, sφ], [sθ sφ, cθ, −sθ cφ], [−cθ sφ, sθ, cθ cφ]]
+        // R_z(−ψ) = [[cψ, sψ, 0], [−sψ, cψ, 0], [0, 0, 1]]
+        let m = Matrix3::new(
+            ch * cr + sh * sp * sr,
+            sh * cp,
+            ch * sr - sh * sp * cr,
+            -sh * cr + ch * sp * sr,
+            ch * cp,
+            -sh * sr - ch * sp * cr,
+            -cp * sr,
+            sp,
+            cp * cr,
+        );
+        Rot::from_matrix_unchecked(m)
+    }
+
+    /// The body forward axis in n: C_b^n · [0, 1, 0]ᵀ = [sin ψ cos θ, cos ψ cos θ, sin θ].
+    #[inline]
+    pub fn forward_n(&self) -> Vec3<N> {
+        Vec3::new(self.sh * self.cp, self.ch * self.cp, self.sp)
+    }
+
+    /// ω_nb^b = R_y(φ)ᵀ R_x(θ)ᵀ [0, 0, −ψ̇] + R_y(φ)ᵀ [θ̇, 0, 0] + [0, φ̇, 0]
+    /// (heading turns about −z because it is clockwise from north), rad/s.
+    #[inline]
+    pub fn omega_nb_b(&self, roll_rate: f64, pitch_rate: f64, heading_rate: f64) -> Vec3<B> {
         // R_x(θ)ᵀ [0,0,−ψ̇] = [0, −sθ ψ̇, −cθ ψ̇]; then R_y(φ)ᵀ [x, y, z] = [cφ x − sφ z, y, sφ x + cφ z].
-        let hx = 0.0;
-        let hy = -sp * heading_rate;
-        let hz = -cp * heading_rate;
-        let x = cr * (hx + pitch_rate) - sr * hz;
-        let y = hy + roll_rate;
-        let z = sr * (hx + pitch_rate) + cr * hz;
-        Vec3::new(x, y, z)
+        let hy = -self.sp * heading_rate;
+        let hz = -self.cp * heading_rate;
+        Vec3::new(
+            self.cr * pitch_rate - self.sr * hz,
+            hy + roll_rate,
+            self.sr * pitch_rate + self.cr * hz,
+        )
     }
 }
 
@@ -134,9 +207,15 @@ pub fn angle_diff(a: f64, b: f64) -> f64 {
 #[inline]
 pub fn quat_from_rotvec(phi: &Vector3<f64>) -> UnitQuaternion<f64> {
     let n2 = phi.norm_squared();
-    let (s, c) = if n2 < 1e-16 {
-        // Taylor series keeps full precision for the tiny angles of one IMU interval.
-        (0.5 - n2 / 48.0, 1.0 - n2 / 8.0)
+    let (s, c) = if n2 < 1e-4 {
+        // Below 0.01 rad (every IMU interval of a vehicle) the series is exact to well under
+        // an ulp — the first neglected terms are n⁸/(2⁹·9!) and n⁸/(2⁸·8!), < 1e-20 — and
+        // avoids a sine, a cosine and a square root per update.
+        // (Products by reciprocal constants: a division costs ten times a product here.)
+        let s = 0.5
+            * (1.0 - n2 * (1.0 / 24.0) * (1.0 - n2 * (1.0 / 80.0) * (1.0 - n2 * (1.0 / 168.0))));
+        let c = 1.0 - n2 * 0.125 * (1.0 - n2 * (1.0 / 48.0) * (1.0 - n2 * (1.0 / 120.0)));
+        (s, c)
     } else {
         let n = sqrt(n2);
         let (sh, ch) = sin_cos(0.5 * n);
@@ -224,5 +303,13 @@ mod tests {
         assert!((rotvec_from_quat(&q) - phi).norm() < 1e-14);
         let tiny = Vector3::new(1e-9, 2e-9, -3e-9);
         assert!((rotvec_from_quat(&quat_from_rotvec(&tiny)) - tiny).norm() < 1e-22);
+        // The series branch (|φ| < 0.01) agrees with the closed form to rounding.
+        for n in [1e-6, 1e-4, 3e-3, 9.9e-3] {
+            let phi = Vector3::new(0.6, -0.48, 0.64) * n;
+            let q = quat_from_rotvec(&phi);
+            let (sh, ch) = (0.5 * n).sin_cos();
+            assert!((q.w - ch).abs() < 2.0 * f64::EPSILON, "{n}");
+            assert!((q.i - 0.6 * sh).abs() < 2.0 * f64::EPSILON * sh, "{n}");
+        }
     }
 }

@@ -48,6 +48,10 @@ pub struct EarthState {
     pub r_mh: f64,
     /// R_N + h, m.
     pub r_nh: f64,
+    /// 1/(R_M + h), 1/m.
+    pub inv_r_mh: f64,
+    /// 1/((R_N + h) cos L), 1/m.
+    pub inv_lon_radius: f64,
     /// Earth rate in n, rad/s: [0, ω cos L, ω sin L].
     pub omega_ie_n: Vec3<N>,
     /// Transport rate in n, rad/s: [−v_N/(R_M+h), v_E/(R_N+h), v_E tan L/(R_N+h)].
@@ -61,18 +65,28 @@ impl EarthState {
     #[inline]
     pub fn new(pos: &Position, v_n: &Vec3<N>) -> Self {
         let (s, c) = sin_cos(pos.lat);
+        Self::with_sin_cos(pos, v_n, s, c)
+    }
+
+    /// As [`EarthState::new`] with sin L and cos L already known (see [`LatTrig`]).
+    #[inline]
+    pub fn with_sin_cos(pos: &Position, v_n: &Vec3<N>, s: f64, c: f64) -> Self {
+        // Evaluated several times per IMU interval: four divisions and one square root.
         let s2 = s * s;
         let w = 1.0 - E2 * s2;
-        let sw = sqrt(w);
-        let r_n = A_M / sw;
-        let r_m = r_n * (1.0 - E2) / w;
+        let inv_sw = 1.0 / sqrt(w);
+        let r_n = A_M * inv_sw;
+        let r_m = r_n * (1.0 - E2) * inv_sw * inv_sw;
         let r_mh = r_m + pos.height;
         let r_nh = r_n + pos.height;
+        let inv_r_mh = 1.0 / r_mh;
+        let inv_r_nh = 1.0 / r_nh;
+        let inv_cos = 1.0 / c;
         let omega_ie_n = Vec3::new(0.0, OMEGA_IE * c, OMEGA_IE * s);
         let ve = v_n.x();
         let vn = v_n.y();
-        let omega_en_n = Vec3::new(-vn / r_mh, ve / r_nh, ve * s / (c * r_nh));
-        let g = normal_gravity(s2, sw, pos.height);
+        let omega_en_n = Vec3::new(-vn * inv_r_mh, ve * inv_r_nh, ve * s * inv_cos * inv_r_nh);
+        let g = normal_gravity(s2, inv_sw, pos.height);
         Self {
             sin_lat: s,
             cos_lat: c,
@@ -80,6 +94,8 @@ impl EarthState {
             r_n,
             r_mh,
             r_nh,
+            inv_r_mh,
+            inv_lon_radius: inv_r_nh * inv_cos,
             omega_ie_n,
             omega_en_n,
             g_n: Vec3::new(0.0, 0.0, -g),
@@ -96,10 +112,57 @@ impl EarthState {
     #[inline]
     pub fn position_rate(&self, v_n: &Vec3<N>) -> (f64, f64, f64) {
         (
-            v_n.y() / self.r_mh,
-            v_n.x() / (self.r_nh * self.cos_lat),
+            v_n.y() * self.inv_r_mh,
+            v_n.x() * self.inv_lon_radius,
             v_n.z(),
         )
+    }
+}
+
+/// sin L and cos L for latitudes that change little from call to call.
+///
+/// Navigation and truth evaluate the Earth several times per IMU interval at latitudes that
+/// differ by less than 1e-6 rad; a full sine and cosine each time dominated the run time.
+/// From a reference L₀ the values follow by the addition theorem with the Taylor series of
+/// sin d and cos d, d = L − L₀; for |d| ≤ 1e-3 the first neglected terms (d⁷/5040, d⁶/720) are
+/// below 2e-22, far under one ulp, so the result is as exact as a direct evaluation. A farther
+/// latitude becomes the new reference.
+#[derive(Clone, Copy, Debug)]
+pub struct LatTrig {
+    lat0: f64,
+    s0: f64,
+    c0: f64,
+}
+
+impl LatTrig {
+    /// Largest |L − L₀| served by the series, rad.
+    const MAX_STEP: f64 = 1e-3;
+
+    /// A reference at latitude `lat` (rad).
+    pub fn new(lat: f64) -> Self {
+        let (s0, c0) = sin_cos(lat);
+        Self { lat0: lat, s0, c0 }
+    }
+
+    /// (sin L, cos L).
+    #[inline]
+    pub fn sin_cos(&mut self, lat: f64) -> (f64, f64) {
+        let d = lat - self.lat0;
+        if d.abs() > Self::MAX_STEP {
+            *self = Self::new(lat);
+            return (self.s0, self.c0);
+        }
+        let d2 = d * d;
+        let sd = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0)));
+        let cd = 1.0 - d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0)));
+        (self.s0 * cd + self.c0 * sd, self.c0 * cd - self.s0 * sd)
+    }
+
+    /// The Earth quantities at `pos` and `v_n`, using this reference for the latitude's trig.
+    #[inline]
+    pub fn earth(&mut self, pos: &Position, v_n: &Vec3<N>) -> EarthState {
+        let (s, c) = self.sin_cos(pos.lat);
+        EarthState::with_sin_cos(pos, v_n, s, c)
     }
 }
 
@@ -107,18 +170,21 @@ impl EarthState {
 ///
 /// γ(L, 0) = γ_e (1 + k sin²L) / √(1 − e² sin²L);
 /// γ(L, h) = γ(L, 0) [1 − 2/a (1 + f + m − 2 f sin²L) h + 3 h²/a²].
+/// `inv_sqrt_w` is 1/√(1 − e² sin²L).
 #[inline]
-fn normal_gravity(sin2_lat: f64, sqrt_w: f64, h: f64) -> f64 {
-    let g0 = GAMMA_E * (1.0 + SOMIGLIANA_K * sin2_lat) / sqrt_w;
-    g0 * (1.0 - 2.0 / A_M * (1.0 + FLATTENING + M_RATIO - 2.0 * FLATTENING * sin2_lat) * h
-        + 3.0 * h * h / (A_M * A_M))
+fn normal_gravity(sin2_lat: f64, inv_sqrt_w: f64, h: f64) -> f64 {
+    let g0 = GAMMA_E * (1.0 + SOMIGLIANA_K * sin2_lat) * inv_sqrt_w;
+    const TWO_OVER_A: f64 = 2.0 / A_M;
+    const THREE_OVER_A2: f64 = 3.0 / (A_M * A_M);
+    g0 * (1.0 - TWO_OVER_A * (1.0 + FLATTENING + M_RATIO - 2.0 * FLATTENING * sin2_lat) * h
+        + THREE_OVER_A2 * h * h)
 }
 
 /// Normal gravity magnitude at latitude `lat` (rad) and height `h` (m), m/s².
 pub fn gravity(lat: f64, h: f64) -> f64 {
     let (s, _) = sin_cos(lat);
     let s2 = s * s;
-    normal_gravity(s2, sqrt(1.0 - E2 * s2), h)
+    normal_gravity(s2, 1.0 / sqrt(1.0 - E2 * s2), h)
 }
 
 /// Schuler angular frequency √(g/R) at `lat`, `h`, with R the geometric mean radius
@@ -159,6 +225,21 @@ mod tests {
         );
         assert!((st.r_n - A_M).abs() < 1e-6);
         assert!((st.r_m - A_M * (1.0 - E2)).abs() < 1e-6);
+    }
+
+    #[test]
+    fn lat_trig_matches_direct_evaluation() {
+        // Within the series' range the result is the correctly rounded value to a few ulps.
+        let mut t = LatTrig::new(0.35);
+        for k in 0..200 {
+            let lat = 0.35 + (k as f64 - 100.0) * 1e-5;
+            let (s, c) = t.sin_cos(lat);
+            assert!((s - lat.sin()).abs() < 4.0 * f64::EPSILON);
+            assert!((c - lat.cos()).abs() < 4.0 * f64::EPSILON);
+        }
+        // A far latitude rebases.
+        let (s, _) = t.sin_cos(1.2);
+        assert_eq!(s, 1.2f64.sin());
     }
 
     #[test]

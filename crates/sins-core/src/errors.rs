@@ -13,6 +13,9 @@ use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
 
+/// Radians to degrees (a product is cheaper than five divisions per sample).
+const TO_DEG: f64 = 1.0 / DEG;
+
 /// Number of error quantities.
 pub const N_QUANTITIES: usize = 12;
 
@@ -60,6 +63,22 @@ impl ErrorSample {
         true_pos: &Position,
     ) -> Self {
         let e = EarthState::new(true_pos, true_v);
+        Self::with_earth(t, nav_att, nav_v, nav_pos, true_att, true_v, true_pos, &e)
+    }
+
+    /// As [`ErrorSample::new`] with the Earth quantities at the true position given.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn with_earth(
+        t: f64,
+        nav_att: &Euler,
+        nav_v: &Vec3<N>,
+        nav_pos: &Position,
+        true_att: &Euler,
+        true_v: &Vec3<N>,
+        true_pos: &Position,
+        e: &EarthState,
+    ) -> Self {
         let dlat = nav_pos.lat - true_pos.lat;
         let dlon = angle_diff(nav_pos.lon, true_pos.lon);
         let north = dlat * e.r_mh;
@@ -68,11 +87,11 @@ impl ErrorSample {
         Self {
             t,
             values: [
-                angle_diff(nav_att.roll, true_att.roll) / DEG,
-                (nav_att.pitch - true_att.pitch) / DEG,
-                angle_diff(nav_att.heading, true_att.heading) / DEG,
-                dlat / DEG,
-                dlon / DEG,
+                angle_diff(nav_att.roll, true_att.roll) * TO_DEG,
+                (nav_att.pitch - true_att.pitch) * TO_DEG,
+                angle_diff(nav_att.heading, true_att.heading) * TO_DEG,
+                dlat * TO_DEG,
+                dlon * TO_DEG,
                 north,
                 east,
                 nav_pos.height - true_pos.height,

@@ -23,7 +23,7 @@
 //!   layer — eq. (7) and (10) with exact matrices.
 
 use crate::frames::{Rot, Vec3, B, F, G};
-use crate::sensor::{sensitive_axis, ImuErrors, ImuModel, SensorModel};
+use crate::sensor::{sensitive_axis, ImuErrors, ImuModel, SensorErrors, SensorModel};
 use crate::truth::TruthInterval;
 use crate::turntable::{Encoder, GeometryMatrices, Structure, TableMotion, TurntableConfig};
 use nalgebra::Vector3;
@@ -63,6 +63,11 @@ pub struct TurntableImu {
     axes: [Vector3<f64>; 6],
     /// Whether every sensor axis is exactly its layer's axis (skips the projections).
     aligned: bool,
+    /// Whether any gyro / any accelerometer has an error that depends on its input.
+    input_dependent: [bool; 2],
+    /// The last two table angles and their (sin, cos): an interval's start is the previous
+    /// interval's end.
+    trig: [(f64, f64, f64); 2],
     dt: f64,
 }
 
@@ -80,7 +85,13 @@ impl TurntableImu {
             .iter()
             .chain(errors.accel.iter())
             .all(|e| e.misalignment == [0.0, 0.0]);
+        let dependent = |e: &[SensorErrors; 3]| {
+            e.iter()
+                .any(|s| s.scale_factor != 0.0 || s.misalignment != [0.0, 0.0])
+        };
         Self {
+            trig: [(f64::NAN, 0.0, 0.0); 2],
+            input_dependent: [dependent(&errors.gyro), dependent(&errors.accel)],
             structure: table.structure,
             geo: g.matrices(),
             c_b_f: g.c_f_b().transpose(),
@@ -113,38 +124,71 @@ impl TurntableImu {
         self.encoder.read(self.motion.angle(t))
     }
 
-    /// The true increments of the two layers over the interval ending at `iv.end.t`.
-    fn layer_increments(&self, iv: &TruthInterval) -> LayerIncrements {
+    /// (sin θ, cos θ), remembered for the next interval.
+    #[inline]
+    fn sin_cos(&mut self, theta: f64) -> (f64, f64) {
+        for &(t, s, c) in &self.trig {
+            if t == theta {
+                return (s, c);
+            }
+        }
+        let (s, c) = crate::math::sin_cos(theta);
+        self.trig = [self.trig[1], (theta, s, c)];
+        (s, c)
+    }
+
+    /// The true increments of the two layers over the interval ending at `iv.end.t`; the
+    /// angular ones only if `gyro`, the velocity ones only if `accel` (zero otherwise).
+    fn layer_increments(&mut self, iv: &TruthInterval, gyro: bool, accel: bool) -> LayerIncrements {
         let t1 = iv.end.t;
         let t0 = t1 - self.dt;
         let th0 = self.motion.angle(t0);
         let th1 = self.motion.angle(t1);
-        let dtheta_f = self.c_b_f * iv.delta_theta_b;
-        let dv_f = self.c_b_f * iv.delta_v_b;
-        let (dtheta_g, dv_g) = if th0 == th1 {
-            let c_b_g = self.geo.c_g_b(th0).transpose();
-            (c_b_g * iv.delta_theta_b, c_b_g * iv.delta_v_b)
+        let mut li = LayerIncrements {
+            dtheta_g: Vec3::zeros(),
+            dv_g: Vec3::zeros(),
+            dtheta_f: Vec3::zeros(),
+            dv_f: Vec3::zeros(),
+        };
+        if gyro {
+            li.dtheta_f = self.c_b_f * iv.delta_theta_b;
+        }
+        if accel {
+            li.dv_f = self.c_b_f * iv.delta_v_b;
+        }
+        if !(gyro || accel) {
+            return li;
+        }
+        if th0 == th1 {
+            let (s0, c0) = self.sin_cos(th0);
+            let c_b_g = self.geo.c_g_b_sc(s0, c0).transpose();
+            if gyro {
+                li.dtheta_g = c_b_g * iv.delta_theta_b;
+            }
+            if accel {
+                li.dv_g = c_b_g * iv.delta_v_b;
+            }
         } else {
             let thm = self.motion.angle(0.5 * (t0 + t1));
-            let c0 = self.geo.c_g_b(th0).transpose().m;
-            let cm = self.geo.c_g_b(thm).transpose().m;
-            let c1 = self.geo.c_g_b(th1).transpose().m;
+            let (s0, k0) = self.sin_cos(th0);
+            let (s1, k1) = self.sin_cos(th1);
+            let (sm, km) = crate::math::sin_cos(thm);
+            let c0 = self.geo.c_g_b_sc(s0, k0).transpose().m;
+            let cm = self.geo.c_g_b_sc(sm, km).transpose().m;
+            let c1 = self.geo.c_g_b_sc(s1, k1).transpose().m;
             let w = self.dt / 6.0;
-            let [o0, _, o1] = iv.omega_ib_b;
-            let [f0, _, f1] = iv.f_b;
-            let dth = cm * iv.delta_theta_b.v + ((c0 - cm) * o0.v + (c1 - cm) * o1.v) * w;
-            let dv = cm * iv.delta_v_b.v + ((c0 - cm) * f0.v + (c1 - cm) * f1.v) * w;
-            (
-                Vec3::from_raw(dth) + self.spin_g * (th1 - th0),
-                Vec3::from_raw(dv),
-            )
-        };
-        LayerIncrements {
-            dtheta_g,
-            dv_g,
-            dtheta_f,
-            dv_f,
+            if gyro {
+                let [o0, _, o1] = iv.omega_ib_b;
+                let dth = cm * iv.delta_theta_b.v + ((c0 - cm) * o0.v + (c1 - cm) * o1.v) * w;
+                li.dtheta_g = Vec3::from_raw(dth) + self.spin_g * (th1 - th0);
+            }
+            if accel {
+                let [f0, _, f1] = iv.f_b;
+                let dv = cm * iv.delta_v_b.v + ((c0 - cm) * f0.v + (c1 - cm) * f1.v) * w;
+                li.dv_g = Vec3::from_raw(dv);
+            }
         }
+        li
     }
 
     /// Whether sensor axis `k` (0..2) sits on the rotating layer.
@@ -181,7 +225,7 @@ impl TurntableImu {
 
     /// Physical mode: the six sensors' outputs and the encoder readings.
     pub fn sense(&mut self, iv: &TruthInterval) -> RawImu {
-        let li = self.layer_increments(iv);
+        let li = self.layer_increments(iv, true, true);
         let (_, _, along_g, along_a) = self.inputs(&li);
         let mut out = RawImu::default();
         for k in 0..3 {
@@ -193,10 +237,31 @@ impl TurntableImu {
         out
     }
 
+    /// ∫ C_g^b dt / T over [t0, t1], split where the table rate changes inside it.
+    fn mean_c_g_b(&mut self, t0: f64, t1: f64, th0: f64, th1: f64) -> Rot<G, B> {
+        if self.motion.is_linear_on(t0, t1) {
+            let (sc0, sc1) = (self.sin_cos(th0), self.sin_cos(th1));
+            return self.geo.c_g_b_mean_sc(th0, sc0, th1, sc1);
+        }
+        let mut cuts = alloc::vec::Vec::with_capacity(4);
+        self.motion.breakpoints(t0, t1, &mut cuts);
+        cuts.push(t1);
+        let mut acc = nalgebra::Matrix3::zeros();
+        let (mut ta, mut tha) = (t0, th0);
+        for &tb in &cuts {
+            let thb = self.motion.angle(tb);
+            acc += self.geo.c_g_b_mean(tha, thb).m * (tb - ta);
+            (ta, tha) = (tb, thb);
+        }
+        Rot::from_matrix_unchecked(acc / (t1 - t0))
+    }
+
     /// Equivalent mode: ideal body increments plus the sensor errors carried into b through
     /// the true geometry. Returns (Δθ^b, Δv^b) as the navigation computer receives them.
     pub fn equivalent_body_increments(&mut self, iv: &TruthInterval) -> (Vec3<B>, Vec3<B>) {
-        let li = self.layer_increments(iv);
+        // A sensor without scale-factor or axis error adds the same error whatever it senses,
+        // so its input need not be computed.
+        let li = self.layer_increments(iv, self.input_dependent[0], self.input_dependent[1]);
         let (nom_g, nom_a, along_g, along_a) = self.inputs(&li);
         // Each sensor's error = its output − the true increment along its nominal axis.
         let err = |m: &mut SensorModel, along: f64, nominal: f64| m.measure(along) - nominal;
@@ -219,7 +284,7 @@ impl TurntableImu {
         let t0 = t1 - self.dt;
         let th0 = self.motion.angle(t0);
         let th1 = self.motion.angle(t1);
-        let c_mean = self.geo.c_g_b_mean(th0, th1);
+        let c_mean = self.mean_c_g_b(t0, t1, th0, th1);
         let c_f_b = self.geo.c_f_b;
         let mut dtheta = iv.delta_theta_b
             + c_mean * Vec3::<G>::from_raw(eg_rot)

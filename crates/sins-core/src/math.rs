@@ -134,7 +134,6 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     }
 }
 
-
 /// π.
 pub const PI: f64 = core::f64::consts::PI;
 /// Degrees to radians.
@@ -151,8 +150,10 @@ pub const DPH: f64 = DEG / 3600.0;
 /// `sin(x)/x`, accurate near zero.
 #[inline]
 pub fn sinc(x: f64) -> f64 {
-    if x.abs() < 1e-4 {
-        1.0 - x * x / 6.0
+    if x.abs() < 1e-2 {
+        // Series to x⁶: the first neglected term x⁸/9! is below 3e-22.
+        let x2 = x * x;
+        1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0)))
     } else {
         sin(x) / x
     }

@@ -24,7 +24,7 @@
 //! difference to the reference; see [`DAMPING_OMEGA_RPS`]).
 
 use crate::attitude::{quat_from_rotvec, skew};
-use crate::earth::{EarthState, Position};
+use crate::earth::{EarthState, LatTrig, Position};
 use crate::frames::{Frame, Quat, Vec3, N};
 use crate::nav::VerticalChannel;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -59,10 +59,16 @@ pub struct HeightReference {
 pub struct Mechanization<X: Frame> {
     state: NavState<X>,
     dt: f64,
+    inv_dt: f64,
     vertical: VerticalChannel,
     prev_dtheta: Option<(Vector3<f64>, Vector3<f64>)>,
     /// Last acceleration of the velocity solution dv/dt, m/s², for extrapolating to mid-step.
     accel_n: Vector3<f64>,
+    lat_trig: LatTrig,
+    /// 1/(R_M + h) and 1/((R_N + h)·cos L) at the last mid point: the half step to the next mid point
+    /// needs them only to first order (a 1e-9 relative change per step shifts the mid point
+    /// by nanometres), which saves an Earth evaluation per update.
+    radii: (f64, f64),
 }
 
 impl<X: Frame> Mechanization<X> {
@@ -71,9 +77,15 @@ impl<X: Frame> Mechanization<X> {
         Self {
             state: init,
             dt: dt_s,
+            inv_dt: 1.0 / dt_s,
             vertical,
             prev_dtheta: None,
             accel_n: Vector3::zeros(),
+            lat_trig: LatTrig::new(init.pos.lat),
+            radii: {
+                let e = EarthState::new(&init.pos, &init.v_n);
+                (e.inv_r_mh, e.inv_lon_radius)
+            },
         }
     }
 
@@ -104,14 +116,15 @@ impl<X: Frame> Mechanization<X> {
         // 2. mid-interval Earth quantities
         let s = &self.state;
         let v_mid = s.v_n.v + self.accel_n * (0.5 * t);
-        let e0 = EarthState::new(&s.pos, &s.v_n);
-        let (dl, dlam, dh) = e0.position_rate(&Vec3::from_raw((s.v_n.v + v_mid) * 0.5));
+        let v_half = (s.v_n.v + v_mid) * 0.5;
+        let (dl, dlam, dh) = (v_half.y * self.radii.0, v_half.x * self.radii.1, v_half.z);
         let pos_mid = Position {
             lat: s.pos.lat + 0.5 * t * dl,
             lon: s.pos.lon + 0.5 * t * dlam,
             height: s.pos.height + 0.5 * t * dh,
         };
-        let em = EarthState::new(&pos_mid, &Vec3::from_raw(v_mid));
+        let em = self.lat_trig.earth(&pos_mid, &Vec3::from_raw(v_mid));
+        self.radii = (em.inv_r_mh, em.inv_lon_radius);
         let zeta = em.omega_in_n().v * t;
 
         // 3. velocity
@@ -123,10 +136,11 @@ impl<X: Frame> Mechanization<X> {
 
         // 4. position (trapezoid), with the radii at the mid point
         let v_avg = (s.v_n.v + v_new) * 0.5;
+        let (dl, dlam, dh) = em.position_rate(&Vec3::from_raw(v_avg));
         let mut pos = Position {
-            lat: s.pos.lat + v_avg.y / em.r_mh * t,
-            lon: s.pos.lon + v_avg.x / (em.r_nh * em.cos_lat) * t,
-            height: s.pos.height + v_avg.z * t,
+            lat: s.pos.lat + dl * t,
+            lon: s.pos.lon + dlam * t,
+            height: s.pos.height + dh * t,
         };
 
         // vertical channel
@@ -149,9 +163,11 @@ impl<X: Frame> Mechanization<X> {
         let q_n = quat_from_rotvec(&(-zeta));
         let q_b = quat_from_rotvec(&phi);
         let q = q_n * s.q_x_n.q * q_b;
-        let q = UnitQuaternion::new_normalize(q.into_inner());
+        // Renormalise by one reciprocal and four products (nalgebra's divides four times).
+        let q = q.into_inner();
+        let q = UnitQuaternion::new_unchecked(q * (1.0 / q.norm()));
 
-        self.accel_n = (v_new - s.v_n.v) / t;
+        self.accel_n = (v_new - s.v_n.v) * self.inv_dt;
         self.state = NavState {
             q_x_n: Quat::from_unit_unchecked(q),
             v_n: Vec3::from_raw(v_new),

@@ -7,9 +7,9 @@
 //! a trajectory and IMU rate can be driven in lockstep by one [`TruthGenerator`].
 
 use crate::attitude::Euler;
-use crate::earth::{EarthState, Position};
+use crate::earth::{EarthState, LatTrig, Position};
 use crate::errors::{ErrorSample, Summary};
-use crate::frames::{Vec3, B, G, N};
+use crate::frames::{Rot, Vec3, B, G, N};
 use crate::imu::TurntableImu;
 use crate::math::DEG;
 use crate::mechanization::{HeightReference, Mechanization, NavState};
@@ -128,7 +128,13 @@ pub struct RunChain {
     nav: Navigator,
     vertical: VerticalChannel,
     summary: Summary,
-    last: Option<Sample>,
+    lat_trig: LatTrig,
+    /// The latest instant: truth, navigated attitude, errors and the increments that led to it.
+    truth: TruthState,
+    nav_euler: Euler,
+    errors: ErrorSample,
+    delta_theta: [f64; 3],
+    delta_v: [f64; 3],
 }
 
 /// Applies the initial errors of `nav` to the true start state.
@@ -184,56 +190,57 @@ impl RunChain {
             nav,
             vertical,
             summary: Summary::default(),
-            last: None,
+            lat_trig: LatTrig::new(start.pos.lat),
+            truth: *start,
+            nav_euler: euler,
+            errors: ErrorSample {
+                t: 0.0,
+                values: [0.0; crate::errors::N_QUANTITIES],
+            },
+            delta_theta: [0.0; 3],
+            delta_v: [0.0; 3],
         };
-        let s = chain.make_sample(start, [0.0; 3], [0.0; 3]);
-        chain.summary.push(&s.errors);
-        chain.last = Some(s);
+        chain.evaluate(start);
         chain
     }
 
-    fn make_sample(&self, truth: &TruthState, dth: [f64; 3], dv: [f64; 3]) -> Sample {
-        let t = truth.t;
-        let (c_b_n, v_n, pos) = match &self.nav {
+    /// The navigated body attitude, velocity and position now.
+    fn nav_solution(&self) -> (Rot<B, N>, Vec3<N>, Position) {
+        match &self.nav {
             Navigator::Equivalent(m) => {
                 let s = m.state();
                 (s.q_x_n.to_rot(), s.v_n, s.pos)
             }
             Navigator::Physical(m, comp) => {
                 let s = m.state();
-                (
-                    comp.body_attitude(&s.q_x_n, self.imu.encoder_angle(t)),
-                    s.v_n,
-                    s.pos,
-                )
+                let theta = self.imu.encoder_angle(self.truth.t);
+                (comp.body_attitude(&s.q_x_n, theta), s.v_n, s.pos)
             }
-        };
-        let nav_euler = Euler::from_c_b_n(&c_b_n);
-        Sample {
-            errors: ErrorSample::new(
-                t,
-                &nav_euler,
-                &v_n,
-                &pos,
-                &truth.euler,
-                &truth.v_n,
-                &truth.pos,
-            ),
-            truth: *truth,
-            nav_euler,
-            nav_v_n: v_n,
-            nav_pos: pos,
-            table_angle_rad: self.imu.table_angle(t),
-            table_rate_rps: self.imu.table_rate(t),
-            encoder_rad: self.imu.encoder_angle(t),
-            delta_theta: dth,
-            delta_v: dv,
         }
     }
 
-    /// Advances by one truth interval; returns the new sample.
+    /// Errors against `truth` (the state at the end of the last update) into the statistics.
+    fn evaluate(&mut self, truth: &TruthState) {
+        self.truth = *truth;
+        let (c_b_n, v_n, pos) = self.nav_solution();
+        self.nav_euler = Euler::from_c_b_n(&c_b_n);
+        let earth = self.lat_trig.earth(&truth.pos, &truth.v_n);
+        self.errors = ErrorSample::with_earth(
+            truth.t,
+            &self.nav_euler,
+            &v_n,
+            &pos,
+            &truth.euler,
+            &truth.v_n,
+            &truth.pos,
+            &earth,
+        );
+        self.summary.push(&self.errors);
+    }
+
+    /// Advances by one truth interval; returns the errors at its end.
     #[inline]
-    pub fn step(&mut self, iv: &TruthInterval) -> Sample {
+    pub fn step(&mut self, iv: &TruthInterval) -> &ErrorSample {
         let reference = match self.vertical {
             VerticalChannel::Free => None,
             _ => Some(HeightReference {
@@ -254,20 +261,33 @@ impl RunChain {
                 (dth.v, dv.v)
             }
         };
-        let s = self.make_sample(&iv.end, dth.into(), dv.into());
-        self.summary.push(&s.errors);
-        self.last = Some(s);
-        s
+        self.delta_theta = dth.into();
+        self.delta_v = dv.into();
+        self.evaluate(&iv.end);
+        &self.errors
+    }
+
+    /// The full sample of the latest instant (built on demand: only logged instants need it).
+    pub fn sample(&self) -> Sample {
+        let t = self.truth.t;
+        let (_, v_n, pos) = self.nav_solution();
+        Sample {
+            errors: self.errors,
+            truth: self.truth,
+            nav_euler: self.nav_euler,
+            nav_v_n: v_n,
+            nav_pos: pos,
+            table_angle_rad: self.imu.table_angle(t),
+            table_rate_rps: self.imu.table_rate(t),
+            encoder_rad: self.imu.encoder_angle(t),
+            delta_theta: self.delta_theta,
+            delta_v: self.delta_v,
+        }
     }
 
     /// The statistics so far.
     pub fn summary(&self) -> &Summary {
         &self.summary
-    }
-
-    /// The latest sample.
-    pub fn last_sample(&self) -> Option<&Sample> {
-        self.last.as_ref()
     }
 }
 
@@ -294,9 +314,7 @@ pub fn run_until(
 ) -> Result<Summary, Interrupted> {
     let mut truth = TruthGenerator::new(&cfg.trajectory, cfg.dt_s());
     let mut chain = RunChain::new(cfg, &truth.state());
-    if let Some(s) = chain.last_sample() {
-        sink.sample(s);
-    }
+    sink.sample(&chain.sample());
     let n = cfg.steps();
     let decim = log_decimation(cfg.imu.rate_hz, log_rate_hz);
     for k in 1..=n {
@@ -304,9 +322,9 @@ pub fn run_until(
             return Err(Interrupted { steps_done: k - 1 });
         }
         let iv = truth.next_interval();
-        let s = chain.step(&iv);
+        chain.step(&iv);
         if k % decim == 0 || k == n {
-            sink.sample(&s);
+            sink.sample(&chain.sample());
         }
     }
     Ok(*chain.summary())

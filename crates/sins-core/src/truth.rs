@@ -16,23 +16,21 @@
 //! mechanization's. The increments are integrated, never differenced from Euler angles, so
 //! ideal sensors navigate back onto this truth.
 
-use crate::attitude::Euler;
-use crate::earth::{EarthState, Position};
+use crate::attitude::{Euler, EulerTrig};
+use crate::earth::{LatTrig, Position};
 use crate::frames::{Rot, Vec3, B, N};
 use crate::math::{tan, G0};
 use crate::trajectory::{Segment, Trajectory};
 use alloc::vec::Vec;
 use nalgebra::Vector3;
 
-/// The true navigation state at one instant.
+/// The true navigation state at one instant (C_b^n is `euler.to_c_b_n()`).
 #[derive(Clone, Copy, Debug)]
 pub struct TruthState {
     /// Time since the start, s.
     pub t: f64,
-    /// Attitude as roll, pitch, heading (rad).
+    /// Attitude as roll, pitch, heading (rad; roll in (−π, π], heading in [0, 2π)).
     pub euler: Euler,
-    /// Attitude C_b^n.
-    pub c_b_n: Rot<B, N>,
     /// Velocity in n (ENU), m/s.
     pub v_n: Vec3<N>,
     /// Geodetic position.
@@ -210,14 +208,6 @@ impl Piece {
         }
     }
 
-    /// Whether C_b^n stays constant on this piece from state `y`.
-    fn attitude_frozen(&self, y: &Kin) -> bool {
-        match self {
-            Piece::Constant(c) => c.attitude_frozen(y.roll),
-            Piece::Blend { .. } => false,
-        }
-    }
-
     /// Whether a vehicle at rest stays at rest on this piece.
     fn keeps_rest(&self, y: &Kin) -> bool {
         match self {
@@ -227,18 +217,38 @@ impl Piece {
     }
 }
 
-/// Evaluates the motion ODE at time `t`. `c_cache` holds C_b^n when the attitude is frozen.
+/// What [`eval`] can reuse between calls: the attitude trig of the last Euler angles (the
+/// two mid-step RK4 stages often share them) and the latitude's trig reference.
+#[derive(Clone, Debug)]
+struct EvalCache {
+    euler: Option<(Euler, EulerTrig, Rot<B, N>)>,
+    lat: LatTrig,
+}
+
+impl EvalCache {
+    #[inline]
+    fn attitude(&mut self, e: &Euler) -> (EulerTrig, Rot<B, N>) {
+        if let Some((last, trig, c)) = &self.euler {
+            if last == e {
+                return (*trig, *c);
+            }
+        }
+        let trig = e.trig();
+        let c = trig.c_b_n();
+        self.euler = Some((*e, trig, c));
+        (trig, c)
+    }
+}
+
+/// Evaluates the motion ODE at time `t`.
 #[inline]
-fn eval(piece: &Piece, t: f64, y: &Kin, c_cache: Option<&Rot<B, N>>) -> Deriv {
+fn eval(piece: &Piece, t: f64, y: &Kin, cache: &mut EvalCache) -> Deriv {
     let r = piece.rates(t, y);
     let euler = Euler::new(y.roll, y.pitch, y.heading);
-    let c = match c_cache {
-        Some(c) => *c,
-        None => euler.to_c_b_n(),
-    };
-    let omega_nb_b = euler.rates_to_omega_nb_b(r.roll, r.pitch, r.heading);
+    let (trig, c) = cache.attitude(&euler);
+    let omega_nb_b = trig.omega_nb_b(r.roll, r.pitch, r.heading);
     // v^n = s · C e_y; v̇^n = ṡ C e_y + s C (ω_nb^b × e_y).
-    let fwd_n = Vector3::new(c.m[(0, 1)], c.m[(1, 1)], c.m[(2, 1)]);
+    let fwd_n = trig.forward_n().v;
     let v_n = Vec3::<N>::from_raw(fwd_n * y.speed);
     let w = omega_nb_b.v;
     // ω × e_y = [−ω_z, 0, ω_x]
@@ -249,7 +259,7 @@ fn eval(piece: &Piece, t: f64, y: &Kin, c_cache: Option<&Rot<B, N>>) -> Deriv {
         lon: y.lon,
         height: y.h,
     };
-    let earth = EarthState::new(&pos, &v_n);
+    let earth = cache.lat.earth(&pos, &v_n);
     let (dlat, dlon, dh) = earth.position_rate(&v_n);
     let omega_in_n = earth.omega_in_n().v;
     let cor = (earth.omega_ie_n.v * 2.0 + earth.omega_en_n.v).cross(&v_n.v);
@@ -320,6 +330,7 @@ pub struct TruthGenerator {
     y: Kin,
     /// A vehicle at rest has the same interval every time.
     static_cache: Option<TruthInterval>,
+    cache: EvalCache,
 }
 
 impl TruthGenerator {
@@ -341,6 +352,10 @@ impl TruthGenerator {
                 h: s.position.height,
             },
             static_cache: None,
+            cache: EvalCache {
+                euler: None,
+                lat: LatTrig::new(s.position.lat),
+            },
         }
     }
 
@@ -355,13 +370,11 @@ impl TruthGenerator {
     }
 
     fn state_of(&self, t: f64, y: &Kin) -> TruthState {
-        let euler = Euler::new(y.roll, y.pitch, y.heading);
-        let c_b_n = euler.to_c_b_n();
-        let v_n = c_b_n * Vec3::<B>::new(0.0, y.speed, 0.0);
+        let euler = Euler::new(y.roll, y.pitch, y.heading).normalized();
+        let v_n = euler.trig().forward_n() * y.speed;
         TruthState {
             t,
-            euler: Euler::from_c_b_n(&c_b_n),
-            c_b_n,
+            euler,
             v_n,
             pos: Position {
                 lat: y.lat,
@@ -408,17 +421,12 @@ impl TruthGenerator {
             let (piece, end) = self.piece_at(ta);
             let tb = if end < t1 - 1e-9 { end } else { t1 };
             let h = tb - ta;
-            let c_fixed = if piece.attitude_frozen(&self.y) {
-                Some(Euler::new(self.y.roll, self.y.pitch, self.y.heading).to_c_b_n())
-            } else {
-                None
-            };
-            let cc = c_fixed.as_ref();
             let y = self.y;
-            let k1 = eval(&piece, ta, &y, cc);
-            let k2 = eval(&piece, ta + 0.5 * h, &y.add(&k1, 0.5 * h), cc);
-            let k3 = eval(&piece, ta + 0.5 * h, &y.add(&k2, 0.5 * h), cc);
-            let k4 = eval(&piece, tb, &y.add(&k3, h), cc);
+            let c = &mut self.cache;
+            let k1 = eval(&piece, ta, &y, c);
+            let k2 = eval(&piece, ta + 0.5 * h, &y.add(&k1, 0.5 * h), c);
+            let k3 = eval(&piece, ta + 0.5 * h, &y.add(&k2, 0.5 * h), c);
+            let k4 = eval(&piece, tb, &y.add(&k3, h), c);
             let w = h / 6.0;
             let rk = |a: f64, b: f64, c: f64, d: f64| w * (a + 2.0 * b + 2.0 * c + d);
             self.y = Kin {
@@ -470,6 +478,7 @@ impl TruthGenerator {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::earth::EarthState;
     use crate::math::DEG;
     use crate::trajectory::StartState;
 

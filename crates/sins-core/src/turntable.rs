@@ -83,15 +83,24 @@ impl Geometry {
     }
     /// Precomputed matrices of this geometry.
     pub fn matrices(&self) -> GeometryMatrices {
+        let c_g_s = self.c_g_s();
+        let c_r_b = self.c_f_b() * self.c_r_f();
+        // R_z(θ) = cos θ·P + sin θ·Q + e_z e_zᵀ, so C_g^b(θ) = cos θ·A + sin θ·B + D.
+        let p = Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0);
+        let q = Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let zz = Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0);
         GeometryMatrices {
-            c_g_s: self.c_g_s(),
-            c_r_b: self.c_f_b() * self.c_r_f(),
+            c_g_s,
+            c_r_b,
             c_f_b: self.c_f_b(),
+            a: c_r_b.m * p * c_g_s.m,
+            b: c_r_b.m * q * c_g_s.m,
+            d: c_r_b.m * zz * c_g_s.m,
         }
     }
 }
 
-/// The constant matrices of a geometry, so that the per-sample work is one R_z(θ).
+/// The constant matrices of a geometry, so that the per-sample work is one sine and cosine.
 #[derive(Clone, Copy, Debug)]
 pub struct GeometryMatrices {
     /// C_g^s.
@@ -100,6 +109,10 @@ pub struct GeometryMatrices {
     pub c_r_b: Rot<R, B>,
     /// C_f^b.
     pub c_f_b: Rot<F, B>,
+    /// C_g^b(θ) = cos θ·a + sin θ·b + d.
+    a: Matrix3<f64>,
+    b: Matrix3<f64>,
+    d: Matrix3<f64>,
 }
 
 impl GeometryMatrices {
@@ -111,21 +124,42 @@ impl GeometryMatrices {
     /// C_g^b(θ) = C_r^b R_z(θ) C_g^s.
     #[inline]
     pub fn c_g_b(&self, theta: f64) -> Rot<G, B> {
-        self.c_r_b * Self::c_s_r(theta) * self.c_g_s
+        let (s, c) = sin_cos(theta);
+        self.c_g_b_sc(s, c)
+    }
+    /// C_g^b for sin θ = `s`, cos θ = `c`.
+    #[inline]
+    pub fn c_g_b_sc(&self, s: f64, c: f64) -> Rot<G, B> {
+        Rot::from_matrix_unchecked(self.a * c + self.b * s + self.d)
     }
     /// ∫ C_g^b(θ(t)) dt / T over an interval in which θ moves linearly from θ₀ to θ₁:
     /// the z block is unchanged and the x-y block of R_z is R_z(θ_mid) scaled by
     /// sinc((θ₁ − θ₀)/2). This carries a constant sensor error of g into b exactly.
     #[inline]
     pub fn c_g_b_mean(&self, theta0: f64, theta1: f64) -> Rot<G, B> {
-        let mut rz = rot_z(0.5 * (theta0 + theta1));
+        let (s, c) = sin_cos(0.5 * (theta0 + theta1));
         let k = sinc(0.5 * (theta1 - theta0));
-        for i in 0..2 {
-            for j in 0..2 {
-                rz[(i, j)] *= k;
-            }
-        }
-        self.c_r_b * Rot::<S, R>::from_matrix_unchecked(rz) * self.c_g_s
+        self.c_g_b_sc(k * s, k * c)
+    }
+    /// [`Self::c_g_b_mean`] from the sines and cosines at the ends, by the chord:
+    /// (1/Δ)∫cos θ dθ = (sin θ₁ − sin θ₀)/Δ and (1/Δ)∫sin θ dθ = (cos θ₀ − cos θ₁)/Δ.
+    /// For |Δ| < 1e-6 the mean of the ends is used (error Δ²/8 < 2e-13 relative); above, the
+    /// cancellation costs ε/Δ relative, both far below anything this matrix is applied to.
+    #[inline]
+    pub fn c_g_b_mean_sc(
+        &self,
+        theta0: f64,
+        sc0: (f64, f64),
+        theta1: f64,
+        sc1: (f64, f64),
+    ) -> Rot<G, B> {
+        let d = theta1 - theta0;
+        let (s, c) = if d.abs() < 1e-6 {
+            (0.5 * (sc0.0 + sc1.0), 0.5 * (sc0.1 + sc1.1))
+        } else {
+            ((sc0.1 - sc1.1) / d, (sc1.0 - sc0.0) / d)
+        };
+        self.c_g_b_sc(s, c)
     }
 }
 
@@ -467,5 +501,9 @@ mod tests {
         }
         acc /= n as f64;
         assert!((acc - m.c_g_b_mean(t0, t1).m).norm() < 1e-7);
+        let sc = |t: f64| t.sin_cos();
+        assert!(
+            (m.c_g_b_mean_sc(t0, sc(t0), t1, sc(t1)).m - m.c_g_b_mean(t0, t1).m).norm() < 1e-14
+        );
     }
 }

@@ -306,3 +306,55 @@ fn same_seed_gives_bit_identical_summaries() {
         "a different seed must change the noise"
     );
 }
+
+/// The paper's eq. (2) against eq. (4): in the traditional structure the rotation-rate error
+/// δΩ stays in the z channel (the computer removes the commanded turn from the rotating z gyro),
+/// so it drives the heading like an up-gyro bias ε = δΩ: heading error −(δΩ/ω_ie) sin(ω_ie t)
+/// (±2%, as for the z gyro above). In the modified structure the z gyro sits on the fixed layer
+/// and δΩ only changes the modulation phase: the heading error stays below the O(δΩ·t·ε/Ω)
+/// residue of modulated x/y errors — zero here, as the sensors are ideal — so below 1e-6°.
+#[test]
+fn rotation_rate_error_leaks_into_z_only_in_the_traditional_structure() {
+    use sins_core::turntable::Structure;
+    let d_omega = 0.1 * DPH;
+    let t = 3600.0;
+    let mut cfg = rotating(base_config(0.0), 6.0);
+    cfg.turntable.rate_error_rps = d_omega;
+    cfg.turntable.structure = Structure::Traditional;
+    let got = summary(&cfg).quantity("heading").unwrap().last;
+    let expect = -(d_omega / OMEGA_IE) * (OMEGA_IE * t).sin() / DEG;
+    assert!((got - expect).abs() < 0.02 * expect.abs(), "traditional: {got}°, theory {expect}°");
+    cfg.turntable.structure = Structure::Modified;
+    let got = max_attitude(&summary(&cfg));
+    assert!(got < 1e-6, "modified: {got}°");
+}
+
+/// The free vertical channel is unstable: a vertical accelerometer bias b gives
+/// δḧ = (2g/R) δh + b, so δh = (b/k²)(cosh(kt) − 1) with k = √(2g/R) (time constant ≈ 9.5 min).
+/// 20 µg for 30 min: δh ≈ 240 m. The tolerance ±3% covers the neglected Coriolis and
+/// horizontal couplings (the horizontal channels stay at rest to < 1e-3 of this). The damped
+/// channel must hold it to metres: its loop (ω₀ = 0.01 rad/s) leaves a steady offset of
+/// b/ω₀² — 2 m — and the fixed channel none at all.
+#[test]
+fn vertical_channel_modes() {
+    use sins_core::nav::VerticalChannel;
+    let b = 20.0 * UG;
+    let mut cfg = base_config(0.0);
+    cfg.duration_s = 1800.0;
+    cfg.imu.errors.accel[2].bias = b;
+    cfg.nav.vertical = VerticalChannel::Free;
+    let pos = paper_position();
+    let e = EarthState::new(&pos, &Vec3::zeros());
+    let g = gravity(pos.lat, pos.height);
+    let k = (2.0 * g / ((e.r_m * e.r_n).sqrt() + pos.height)).sqrt();
+    let expect = b / (k * k) * ((k * 1800.0).cosh() - 1.0);
+    let got = summary(&cfg).quantity("up").unwrap().last;
+    assert!((got - expect).abs() < 0.03 * expect, "free: {got} m, theory {expect} m");
+    cfg.nav.vertical = VerticalChannel::Damped;
+    let omega0 = sins_core::mechanization::DAMPING_OMEGA_RPS;
+    let steady = b / (omega0 * omega0 - k * k);
+    let got = summary(&cfg).quantity("up").unwrap().last;
+    assert!((got - steady).abs() < 0.05 * steady, "damped: {got} m, theory {steady} m");
+    cfg.nav.vertical = VerticalChannel::Fixed;
+    assert_eq!(summary(&cfg).quantity("up").unwrap().max, 0.0);
+}

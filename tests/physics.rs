@@ -323,7 +323,10 @@ fn rotation_rate_error_leaks_into_z_only_in_the_traditional_structure() {
     cfg.turntable.structure = Structure::Traditional;
     let got = summary(&cfg).quantity("heading").unwrap().last;
     let expect = -(d_omega / OMEGA_IE) * (OMEGA_IE * t).sin() / DEG;
-    assert!((got - expect).abs() < 0.02 * expect.abs(), "traditional: {got}°, theory {expect}°");
+    assert!(
+        (got - expect).abs() < 0.02 * expect.abs(),
+        "traditional: {got}°, theory {expect}°"
+    );
     cfg.turntable.structure = Structure::Modified;
     let got = max_attitude(&summary(&cfg));
     assert!(got < 1e-6, "modified: {got}°");
@@ -349,12 +352,18 @@ fn vertical_channel_modes() {
     let k = (2.0 * g / ((e.r_m * e.r_n).sqrt() + pos.height)).sqrt();
     let expect = b / (k * k) * ((k * 1800.0).cosh() - 1.0);
     let got = summary(&cfg).quantity("up").unwrap().last;
-    assert!((got - expect).abs() < 0.03 * expect, "free: {got} m, theory {expect} m");
+    assert!(
+        (got - expect).abs() < 0.03 * expect,
+        "free: {got} m, theory {expect} m"
+    );
     cfg.nav.vertical = VerticalChannel::Damped;
     let omega0 = sins_core::mechanization::DAMPING_OMEGA_RPS;
     let steady = b / (omega0 * omega0 - k * k);
     let got = summary(&cfg).quantity("up").unwrap().last;
-    assert!((got - steady).abs() < 0.05 * steady, "damped: {got} m, theory {steady} m");
+    assert!(
+        (got - steady).abs() < 0.05 * steady,
+        "damped: {got} m, theory {steady} m"
+    );
     cfg.nav.vertical = VerticalChannel::Fixed;
     assert_eq!(summary(&cfg).quantity("up").unwrap().max, 0.0);
 }

@@ -66,6 +66,8 @@ pub mod rng;
 pub mod scenario;
 pub mod sensor;
 pub mod sim;
+#[cfg(feature = "std")]
+pub mod sweep;
 pub mod trajectory;
 pub mod truth;
 pub mod turntable;

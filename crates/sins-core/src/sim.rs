@@ -347,3 +347,50 @@ pub fn log_decimation(imu_rate_hz: f64, log_rate_hz: f64) -> u64 {
 pub const fn deg(x: f64) -> f64 {
     x * DEG
 }
+
+/// Runs several configurations that share one trajectory, IMU rate and duration in lockstep
+/// over a single truth stream (the truth is generated once instead of once per run).
+/// `sinks[i]` receives run `i`'s samples. Results equal those of [`run`] for each
+/// configuration, bit for bit: each chain sees the same truth intervals either way.
+///
+/// Returns `None` if the configurations do not share trajectory, rate and duration, or if the
+/// number of sinks differs from the number of configurations.
+pub fn run_group(
+    cfgs: &[SimConfig],
+    log_rate_hz: f64,
+    sinks: &mut [&mut dyn SampleSink],
+    stop: &dyn Fn() -> bool,
+) -> Option<Result<alloc::vec::Vec<Summary>, Interrupted>> {
+    let first = cfgs.first()?;
+    if sinks.len() != cfgs.len()
+        || cfgs.iter().any(|c| {
+            c.trajectory != first.trajectory
+                || c.imu.rate_hz != first.imu.rate_hz
+                || c.duration_s != first.duration_s
+        })
+    {
+        return None;
+    }
+    let mut truth = TruthGenerator::new(&first.trajectory, first.dt_s());
+    let start = truth.state();
+    let mut chains: alloc::vec::Vec<RunChain> =
+        cfgs.iter().map(|c| RunChain::new(c, &start)).collect();
+    for (chain, sink) in chains.iter().zip(sinks.iter_mut()) {
+        sink.sample(&chain.sample());
+    }
+    let n = first.steps();
+    let decim = log_decimation(first.imu.rate_hz, log_rate_hz);
+    for k in 1..=n {
+        if k % 4096 == 0 && stop() {
+            return Some(Err(Interrupted { steps_done: k - 1 }));
+        }
+        let iv = truth.next_interval();
+        for (chain, sink) in chains.iter_mut().zip(sinks.iter_mut()) {
+            chain.step(&iv);
+            if k % decim == 0 || k == n {
+                sink.sample(&chain.sample());
+            }
+        }
+    }
+    Some(Ok(chains.iter().map(|c| *c.summary()).collect()))
+}

@@ -74,6 +74,18 @@ impl ScenarioError {
         }
     }
 
+    /// A value given outside a file (a sweep list, a command-line flag mapped to `key`) that
+    /// is not allowed: `value` as the user wrote it, `allowed` what would be.
+    pub fn custom(key: &str, value: &str, allowed: &str) -> Self {
+        Self {
+            file: None,
+            key: key.to_string(),
+            value: Some(value.to_string()),
+            allowed: allowed.to_string(),
+            kind: ScenarioErrorKind::NotAllowed,
+        }
+    }
+
     /// The file could not be read.
     pub(crate) fn io(path: &std::path::Path, err: &std::io::Error) -> Self {
         Self {

@@ -1,0 +1,413 @@
+//! Sweeps: the Cartesian product of parameter lists over the shipped scenarios, with a
+//! coincident-frame twin per run, and the rows of the summary table. Shared by the CLI and
+//! the Python package so that both expand a sweep identically.
+
+use crate::errors::Summary;
+use crate::nav::FidelityMode;
+use crate::scenario::{Scenario, ScenarioError};
+use crate::turntable::Structure;
+use std::collections::BTreeMap;
+use std::string::{String, ToString};
+use std::vec::Vec;
+
+/// The shipped scenarios, compiled in so that the tool works from any directory.
+pub const SHIPPED: [(&str, &str); 3] = [
+    ("static", include_str!("../../../scenarios/static.toml")),
+    ("land", include_str!("../../../scenarios/land.toml")),
+    ("air", include_str!("../../../scenarios/air.toml")),
+];
+
+/// The text of a shipped scenario by name (`static`, `land`, `air`).
+pub fn shipped_scenario(name: &str) -> Option<&'static str> {
+    SHIPPED.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+/// Where the runs of a sweep start from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Base {
+    /// Shipped scenarios by name, one motion each.
+    Motions(Vec<String>),
+    /// One scenario (e.g. read from a file), reported under `label` in the `motion` column.
+    Scenario {
+        /// Name for the `motion` column.
+        label: String,
+        /// The scenario.
+        scenario: Scenario,
+    },
+}
+
+/// A sweep: every combination of the lists, `runs` Monte Carlo seeds each.
+///
+/// Empty lists leave that parameter as the base scenario has it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepSpec {
+    /// The base scenarios.
+    pub base: Base,
+    /// Constant bias of every gyro, °/h, set on top of the scenario's preset (the paper's,
+    /// for the shipped scenarios).
+    pub gyro_dph: Vec<f64>,
+    /// g-s tilts (α, β, γ), °.
+    pub tilt_gs_deg: Vec<[f64; 3]>,
+    /// s-f tilts (a, b, c), °.
+    pub tilt_sf_deg: Vec<[f64; 3]>,
+    /// Table rates, °/s (0 means no rotation).
+    pub rate_dps: Vec<f64>,
+    /// Fidelity modes.
+    pub modes: Vec<FidelityMode>,
+    /// Sensor placements.
+    pub structures: Vec<Structure>,
+    /// Monte Carlo runs per combination (seeds `seed`, `seed + 1`, …).
+    pub runs: u32,
+    /// First seed.
+    pub seed: u64,
+    /// Duration override, s.
+    pub duration_s: Option<f64>,
+    /// IMU rate override, Hz.
+    pub imu_rate_hz: Option<f64>,
+    /// Further `key.path=value` overrides, applied to every run before the sweep's own.
+    pub overrides: Vec<(String, String)>,
+}
+
+impl Default for SweepSpec {
+    /// The paper's §3.2 set-up: static, land and air; 0.1°/h gyros; g-s tilts
+    /// [1.2°, 1.3°, 1.5°]; 6°/s; modified structure; equivalent mode; one run, seed 0.
+    fn default() -> Self {
+        Self {
+            base: Base::Motions(
+                ["static", "land", "air"]
+                    .iter()
+                    .map(|s| s.to_string())
+                    .collect(),
+            ),
+            gyro_dph: vec![0.1],
+            tilt_gs_deg: vec![[1.2, 1.3, 1.5]],
+            tilt_sf_deg: vec![],
+            rate_dps: vec![],
+            modes: vec![],
+            structures: vec![],
+            runs: 1,
+            seed: 0,
+            duration_s: None,
+            imu_rate_hz: None,
+            overrides: vec![],
+        }
+    }
+}
+
+/// One run of a sweep and its coincident-frame twin.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSpec {
+    /// Stable identifier derived from the resolved scenario: `<motion>-<16 hex digits>`.
+    pub run_id: String,
+    /// Motion label (shipped scenario name or the `--scenario` label).
+    pub motion: String,
+    /// The run.
+    pub scenario: Scenario,
+    /// The same run with every tilt zero: what the misalignment itself costs is run − twin.
+    pub twin: Scenario,
+}
+
+/// FNV-1a, 64 bit: a stable hash (the std hasher may change between releases).
+fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// The stable identifier of a resolved scenario.
+pub fn run_id(motion: &str, scenario: &Scenario) -> String {
+    format!("{motion}-{:016x}", fnv1a(scenario.to_toml().as_bytes()))
+}
+
+fn triple(v: [f64; 3]) -> String {
+    format!("[{}, {}, {}]", lit(v[0]), lit(v[1]), lit(v[2]))
+}
+
+/// A TOML float literal that round-trips.
+fn lit(x: f64) -> String {
+    let s = format!("{x:?}");
+    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+fn mode_word(m: FidelityMode) -> &'static str {
+    match m {
+        FidelityMode::Equivalent => "equivalent",
+        FidelityMode::Physical => "physical",
+    }
+}
+
+fn structure_word(s: Structure) -> &'static str {
+    match s {
+        Structure::Modified => "modified",
+        Structure::Traditional => "traditional",
+    }
+}
+
+/// Expands a sweep into its runs, in a fixed order (base, gyro, tilt, tilt-sf, rate, mode,
+/// structure, seed). Every value is validated by the scenario reader, so a bad value is an
+/// error naming the key it went to.
+pub fn expand(spec: &SweepSpec) -> Result<Vec<RunSpec>, ScenarioError> {
+    let bases: Vec<(String, Scenario)> = match &spec.base {
+        Base::Motions(names) => names
+            .iter()
+            .map(|n| {
+                let text = shipped_scenario(n).ok_or_else(|| {
+                    ScenarioError::custom(
+                        "motion",
+                        n,
+                        "one of the shipped scenarios: static, land, air",
+                    )
+                })?;
+                Ok((n.clone(), Scenario::from_toml_str(text)?))
+            })
+            .collect::<Result<_, ScenarioError>>()?,
+        Base::Scenario { label, scenario } => vec![(label.clone(), scenario.clone())],
+    };
+    fn or_keep<T: Clone>(v: &[T]) -> Vec<Option<T>> {
+        if v.is_empty() {
+            vec![None]
+        } else {
+            v.iter().cloned().map(Some).collect()
+        }
+    }
+    let mut out = Vec::new();
+    for (motion, base) in &bases {
+        let mut b = base.with_overrides(&spec.overrides)?;
+        if let Some(d) = spec.duration_s {
+            b = b.with_override("duration_s", &lit(d))?;
+        }
+        if let Some(r) = spec.imu_rate_hz {
+            b = b.with_override("imu.rate_hz", &lit(r))?;
+        }
+        for gyro in or_keep(&spec.gyro_dph) {
+            for tilt in or_keep(&spec.tilt_gs_deg) {
+                for tilt_sf in or_keep(&spec.tilt_sf_deg) {
+                    for rate in or_keep(&spec.rate_dps) {
+                        for mode in or_keep(&spec.modes) {
+                            for structure in or_keep(&spec.structures) {
+                                for k in 0..spec.runs.max(1) {
+                                    let mut s = b.clone();
+                                    let mut set =
+                                        |key: &str, v: String| -> Result<(), ScenarioError> {
+                                            s = s.with_override(key, &v)?;
+                                            Ok(())
+                                        };
+                                    if let Some(g) = gyro {
+                                        set("imu.gyro.bias_dph", triple([g, g, g]))?;
+                                    }
+                                    if let Some(t) = tilt {
+                                        set("turntable.tilt_gs_deg", triple(t))?;
+                                    }
+                                    if let Some(t) = tilt_sf {
+                                        set("turntable.tilt_sf_deg", triple(t))?;
+                                    }
+                                    if let Some(r) = rate {
+                                        if r == 0.0 {
+                                            set("turntable.schedule", "\"none\"".into())?;
+                                        } else {
+                                            set("turntable.schedule", "\"continuous\"".into())?;
+                                            set("turntable.rate_dps", lit(r))?;
+                                        }
+                                    }
+                                    if let Some(m) = mode {
+                                        set("nav.mode", format!("\"{}\"", mode_word(m)))?;
+                                    }
+                                    if let Some(st) = structure {
+                                        set(
+                                            "turntable.structure",
+                                            format!("\"{}\"", structure_word(st)),
+                                        )?;
+                                    }
+                                    let seed =
+                                        spec.seed.checked_add(u64::from(k)).ok_or_else(|| {
+                                            ScenarioError::custom(
+                                                "seed",
+                                                &spec.seed.to_string(),
+                                                "a seed that leaves room for --runs",
+                                            )
+                                        })?;
+                                    set("seed", seed.to_string())?;
+                                    let twin = s
+                                        .with_override("turntable.tilt_gs_deg", "[0.0, 0.0, 0.0]")?
+                                        .with_override(
+                                            "turntable.tilt_sf_deg",
+                                            "[0.0, 0.0, 0.0]",
+                                        )?;
+                                    out.push(RunSpec {
+                                        run_id: run_id(motion, &s),
+                                        motion: motion.clone(),
+                                        scenario: s,
+                                        twin,
+                                    });
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// One cell of a summary row.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Cell {
+    /// Text.
+    Text(String),
+    /// A number.
+    Number(f64),
+    /// An integer.
+    Integer(u64),
+}
+
+impl Cell {
+    /// As CSV text (numbers in Rust's shortest round-trip form).
+    pub fn to_csv(&self) -> String {
+        match self {
+            Cell::Text(s) => {
+                if s.contains([',', '"', '\n']) {
+                    format!("\"{}\"", s.replace('"', "\"\""))
+                } else {
+                    s.clone()
+                }
+            }
+            Cell::Number(x) => format!("{x:?}"),
+            Cell::Integer(i) => i.to_string(),
+        }
+    }
+}
+
+/// The parameter columns of a run, in the order of the summary table.
+pub fn parameter_cells(run_id: &str, motion: &str, s: &Scenario) -> Vec<(String, Cell)> {
+    let t = &s.turntable;
+    let rate = match t.schedule {
+        crate::scenario::ScheduleKind::None => 0.0,
+        _ => t.rate_dps,
+    };
+    let g = s.imu.gyro.bias_dph;
+    // A sweep sets all three gyros alike; a scenario that does not is reported by its x gyro
+    // in `gyro_dph` (the full arrays are in the MCAP's scenario metadata).
+    let mut v = vec![
+        ("run_id".to_string(), Cell::Text(run_id.to_string())),
+        ("motion".into(), Cell::Text(motion.to_string())),
+        (
+            "structure".into(),
+            Cell::Text(structure_word(t.structure).into()),
+        ),
+        ("mode".into(), Cell::Text(mode_word(s.nav.mode).into())),
+        ("gyro_dph".into(), Cell::Number(g[0])),
+    ];
+    for (k, x) in ["tilt_alpha_deg", "tilt_beta_deg", "tilt_gamma_deg"]
+        .iter()
+        .zip(t.tilt_gs_deg)
+    {
+        v.push((k.to_string(), Cell::Number(x)));
+    }
+    for (k, x) in ["tilt_a_deg", "tilt_b_deg", "tilt_c_deg"]
+        .iter()
+        .zip(t.tilt_sf_deg)
+    {
+        v.push((k.to_string(), Cell::Number(x)));
+    }
+    v.push(("rotation_rate_dps".into(), Cell::Number(rate)));
+    v.push(("imu_rate_hz".into(), Cell::Number(s.imu.rate_hz)));
+    v.push(("duration_s".into(), Cell::Number(s.duration_s)));
+    v.push(("seed".into(), Cell::Integer(s.seed)));
+    v
+}
+
+/// The full summary row of a run: parameters, the run's statistics, then `delta_<stat>` =
+/// run − twin for every statistic.
+pub fn summary_row(run: &RunSpec, summary: &Summary, twin: &Summary) -> Vec<(String, Cell)> {
+    let mut row = parameter_cells(&run.run_id, &run.motion, &run.scenario);
+    let ours = summary.entries();
+    let theirs = twin.entries();
+    for (k, x) in &ours {
+        row.push((k.clone(), Cell::Number(*x)));
+    }
+    for ((k, a), (_, b)) in ours.iter().zip(theirs.iter()) {
+        row.push((format!("delta_{k}"), Cell::Number(a - b)));
+    }
+    row
+}
+
+/// Groups runs whose scenarios are identical (e.g. twins shared by several tilts), so each
+/// distinct scenario is simulated once: resolved TOML → indices into `scenarios`.
+pub fn distinct(scenarios: &[&Scenario]) -> BTreeMap<String, Vec<usize>> {
+    let mut m: BTreeMap<String, Vec<usize>> = BTreeMap::new();
+    for (i, s) in scenarios.iter().enumerate() {
+        m.entry(s.to_toml()).or_default().push(i);
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_sweep_is_the_papers_three_motions() {
+        let runs = expand(&SweepSpec::default()).unwrap();
+        assert_eq!(runs.len(), 3);
+        assert_eq!(
+            runs.iter().map(|r| r.motion.as_str()).collect::<Vec<_>>(),
+            ["static", "land", "air"]
+        );
+        for r in &runs {
+            assert_eq!(r.scenario.turntable.tilt_gs_deg, [1.2, 1.3, 1.5]);
+            assert_eq!(r.twin.turntable.tilt_gs_deg, [0.0, 0.0, 0.0]);
+            assert_eq!(r.scenario.imu.gyro.bias_dph, [0.1, 0.1, 0.1]);
+            assert!(r.run_id.starts_with(&r.motion));
+        }
+        // Stable and distinct identifiers.
+        let again = expand(&SweepSpec::default()).unwrap();
+        assert_eq!(runs[0].run_id, again[0].run_id);
+        assert_ne!(runs[0].run_id, runs[1].run_id);
+    }
+
+    #[test]
+    fn product_and_seeds() {
+        let spec = SweepSpec {
+            base: Base::Motions(vec!["static".into()]),
+            gyro_dph: vec![0.1, 1.0],
+            tilt_gs_deg: vec![[1.2, 1.3, 1.5], [0.0, 0.0, 0.0]],
+            rate_dps: vec![0.0, 6.0],
+            runs: 3,
+            seed: 7,
+            ..SweepSpec::default()
+        };
+        let runs = expand(&spec).unwrap();
+        assert_eq!(runs.len(), 2 * 2 * 2 * 3);
+        let seeds: Vec<u64> = runs.iter().take(3).map(|r| r.scenario.seed).collect();
+        assert_eq!(seeds, [7, 8, 9]);
+        let ids: std::collections::BTreeSet<_> = runs.iter().map(|r| r.run_id.clone()).collect();
+        assert_eq!(ids.len(), runs.len());
+        // Twins of runs that differ only in tilt coincide.
+        let twins: Vec<&Scenario> = runs.iter().map(|r| &r.twin).collect();
+        assert_eq!(distinct(&twins).len(), runs.len() / 2);
+    }
+
+    #[test]
+    fn bad_values_name_their_key() {
+        let spec = SweepSpec {
+            gyro_dph: vec![f64::NAN],
+            ..SweepSpec::default()
+        };
+        let e = expand(&spec).unwrap_err().to_string();
+        assert!(e.contains("imu.gyro.bias_dph"), "{e}");
+        let spec = SweepSpec {
+            base: Base::Motions(vec!["sea".into()]),
+            ..SweepSpec::default()
+        };
+        let e = expand(&spec).unwrap_err().to_string();
+        assert!(e.contains("sea") && e.contains("static"), "{e}");
+    }
+}

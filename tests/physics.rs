@@ -367,3 +367,35 @@ fn vertical_channel_modes() {
     cfg.nav.vertical = VerticalChannel::Fixed;
     assert_eq!(summary(&cfg).quantity("up").unwrap().max, 0.0);
 }
+
+/// Runs that share a trajectory can be driven in lockstep over one truth stream; each chain
+/// sees the same truth intervals as alone, so the summaries are bit-identical.
+#[test]
+fn lockstep_group_equals_separate_runs() {
+    use sins_core::sim::{run_group, SampleSink};
+    let mut a = rotating(base_config(10.0), 6.0);
+    a.duration_s = 300.0;
+    a.imu.errors.gyro[0].bias = 0.1 * DPH;
+    a.imu.errors.accel[1].markov_sigma = 50.0 * UG;
+    a.imu.errors.accel[1].markov_tau_s = 100.0;
+    let mut b = with_mode(a.clone(), FidelityMode::Physical);
+    b.turntable.geometry.tilt_gs = [0.01, 0.02, 0.03];
+    let (mut s1, mut s2) = (NullSink, NullSink);
+    let mut sinks: Vec<&mut dyn SampleSink> = vec![&mut s1, &mut s2];
+    let group = run_group(&[a.clone(), b.clone()], 10.0, &mut sinks, &|| false)
+        .expect("same trajectory")
+        .expect("not stopped");
+    let bits = |s: &Summary| {
+        s.entries()
+            .iter()
+            .map(|(_, v)| v.to_bits())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(bits(&group[0]), bits(&summary(&a)));
+    assert_eq!(bits(&group[1]), bits(&summary(&b)));
+    // A different trajectory cannot join the group.
+    let c = base_config(0.0);
+    let mut s3 = NullSink;
+    let mut sinks: Vec<&mut dyn SampleSink> = vec![&mut s1, &mut s3];
+    assert!(run_group(&[a, c], 10.0, &mut sinks, &|| false).is_none());
+}

@@ -63,3 +63,50 @@ pub fn scenario_text(stem: &str) -> String {
         .join(format!("{stem}.toml"));
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
+
+/// The `sinsrot` binary built by this `cargo test` invocation (cargo builds the binaries of
+/// every package it tests before running any test).
+pub fn sinsrot_bin() -> std::path::PathBuf {
+    let exe = std::env::current_exe().expect("test executable path");
+    // target/<profile>/deps/<test> → target/<profile>/sinsrot
+    let dir = exe
+        .parent()
+        .and_then(|d| d.parent())
+        .expect("target/<profile>");
+    let bin = dir.join(format!("sinsrot{}", std::env::consts::EXE_SUFFIX));
+    assert!(
+        bin.exists(),
+        "{} not built: run `cargo test` from the workspace root (it builds sins-cli)",
+        bin.display()
+    );
+    bin
+}
+
+/// Runs `sinsrot` with `args` in `dir`; returns (status, stdout, stderr).
+pub fn sinsrot(dir: &std::path::Path, args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(sinsrot_bin())
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run sinsrot");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A fresh empty directory under the target directory (kept for inspection after a failure).
+pub fn scratch_dir(name: &str) -> std::path::PathBuf {
+    // target/<profile>/deps/<test> → target/tmp/<name>
+    let exe = std::env::current_exe().expect("test executable path");
+    let target = exe
+        .ancestors()
+        .nth(3)
+        .expect("target directory")
+        .to_path_buf();
+    let d = target.join("tmp").join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("scratch dir");
+    d
+}

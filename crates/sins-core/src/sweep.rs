@@ -32,7 +32,7 @@ pub enum Base {
         /// Name for the `motion` column.
         label: String,
         /// The scenario.
-        scenario: Scenario,
+        scenario: Box<Scenario>,
     },
 }
 
@@ -168,7 +168,7 @@ pub fn expand(spec: &SweepSpec) -> Result<Vec<RunSpec>, ScenarioError> {
                 Ok((n.clone(), Scenario::from_toml_str(text)?))
             })
             .collect::<Result<_, ScenarioError>>()?,
-        Base::Scenario { label, scenario } => vec![(label.clone(), scenario.clone())],
+        Base::Scenario { label, scenario } => vec![(label.clone(), (**scenario).clone())],
     };
     fn or_keep<T: Clone>(v: &[T]) -> Vec<Option<T>> {
         if v.is_empty() {

@@ -1,0 +1,263 @@
+//! Command-line arguments and their value parsers. Every parser's message names what is
+//! allowed; clap adds the flag and the value.
+
+use clap::{Args, Parser, Subcommand};
+use sins_core::nav::FidelityMode;
+use sins_core::turntable::Structure;
+use std::path::PathBuf;
+
+/// Rotation-modulated strapdown INS error analysis.
+#[derive(Parser, Debug)]
+#[command(name = "sinsrot", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// One run of a scenario: summary.json, summary.csv and an MCAP log.
+    Run(RunArgs),
+    /// The Cartesian product of parameter lists, in parallel, each run with a coincident-frame twin.
+    Sweep(Box<SweepArgs>),
+    /// SVG figures of error histories (like the paper's Figs. 3-6) from MCAP logs or sweep directories.
+    Plot(PlotArgs),
+    /// Run the paper's §3.2 experiments and write table1.md beside the paper's Table 1, with figures.
+    Reproduce(ReproduceArgs),
+    /// Convert a gnss-ins-sim motion_def CSV file into a scenario TOML (on stdout).
+    ImportMotion(ImportArgs),
+}
+
+/// Options shared by the commands that write MCAP logs.
+#[derive(Args, Debug, Clone)]
+pub struct LogArgs {
+    /// Rate of the logged samples in the MCAP files, Hz.
+    #[arg(long = "log-rate", value_name = "HZ", default_value_t = 10.0, value_parser = positive_hz)]
+    pub log_rate_hz: f64,
+    /// Log the IMU increments at the full IMU rate (every sample; large files).
+    #[arg(long = "imu-full-rate")]
+    pub imu_full_rate: bool,
+    /// Write no MCAP files.
+    #[arg(long = "no-mcap")]
+    pub no_mcap: bool,
+}
+
+/// `sinsrot run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// The scenario file (TOML), or the name of a shipped scenario: static, land, air.
+    #[arg(value_name = "SCENARIO.toml")]
+    pub scenario: String,
+    /// Override a scenario key: `--set imu.gyro.bias_dph=[0.1,0.1,0.1]` (value as a TOML literal).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = key_value)]
+    pub set: Vec<(String, String)>,
+    /// Output directory (default: out/<scenario name>).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Overwrite a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+    #[command(flatten)]
+    pub log: LogArgs,
+}
+
+/// `sinsrot sweep`.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// Shipped scenarios to sweep over: static, land, air (comma-separated).
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = ["static", "land", "air"])]
+    pub motion: Vec<String>,
+    /// A scenario file to sweep instead of the shipped ones.
+    #[arg(long, value_name = "FILE", conflicts_with = "motion")]
+    pub scenario: Option<PathBuf>,
+    /// Gyro grades: every gyro's constant bias, °/h (comma-separated, each in [0, 3600]).
+    #[arg(long, value_name = "LIST", value_delimiter = ',', allow_negative_numbers = true, value_parser = gyro_dph)]
+    pub gyro: Vec<f64>,
+    /// A g-s tilt triple α,β,γ in degrees (repeatable; each |x| ≤ 10).
+    #[arg(long, value_name = "A,B,C", allow_hyphen_values = true, value_parser = tilt_deg)]
+    pub tilt: Vec<[f64; 3]>,
+    /// An s-f tilt triple a,b,c in degrees (repeatable; each |x| ≤ 10).
+    #[arg(long = "tilt-sf", value_name = "A,B,C", allow_hyphen_values = true, value_parser = tilt_deg)]
+    pub tilt_sf: Vec<[f64; 3]>,
+    /// Table rates, °/s (comma-separated; 0 = no rotation; each |x| ≤ 360).
+    #[arg(long, value_name = "LIST", value_delimiter = ',', allow_negative_numbers = true, value_parser = rate_dps)]
+    pub rate: Vec<f64>,
+    /// Fidelity modes: equivalent, physical (comma-separated).
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = mode)]
+    pub mode: Vec<FidelityMode>,
+    /// Sensor placements: modified, traditional (comma-separated).
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = structure)]
+    pub structure: Vec<Structure>,
+    /// Monte Carlo runs per combination (seeds SEED, SEED+1, …).
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=10000))]
+    pub runs: u32,
+    /// First random seed.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub seed: u64,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub jobs: Option<u16>,
+    /// Duration of every run, s.
+    #[arg(long, value_name = "S", value_parser = positive_s)]
+    pub duration: Option<f64>,
+    /// IMU rate of every run, Hz.
+    #[arg(long = "imu-rate", value_name = "HZ", value_parser = positive_hz)]
+    pub imu_rate: Option<f64>,
+    /// Override a scenario key in every run (value as a TOML literal).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = key_value)]
+    pub set: Vec<(String, String)>,
+    /// Skip runs whose results are already in the output directory.
+    #[arg(long, conflicts_with = "force")]
+    pub resume: bool,
+    /// Overwrite a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+    /// Output directory.
+    #[arg(long, value_name = "DIR", default_value = "out/sweep")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub log: LogArgs,
+}
+
+/// `sinsrot plot`.
+#[derive(Args, Debug)]
+pub struct PlotArgs {
+    /// MCAP logs or sweep directories (their runs/*.mcap).
+    #[arg(value_name = "RUN.mcap|SWEEP_DIR", required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// Directory for the SVG files.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+/// `sinsrot reproduce`.
+#[derive(Args, Debug)]
+pub struct ReproduceArgs {
+    /// Output directory.
+    #[arg(long, value_name = "DIR", default_value = "out/reproduce")]
+    pub out: PathBuf,
+    /// Overwrite a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub jobs: Option<u16>,
+    /// Duration of every run, s (the paper: 3600).
+    #[arg(long, value_name = "S", value_parser = positive_s, default_value_t = 3600.0)]
+    pub duration: f64,
+}
+
+/// `sinsrot import-motion`.
+#[derive(Args, Debug)]
+pub struct ImportArgs {
+    /// A gnss-ins-sim motion definition file.
+    #[arg(value_name = "FILE.csv")]
+    pub file: PathBuf,
+}
+
+fn number(s: &str) -> Result<f64, String> {
+    let x: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number"))?;
+    if !x.is_finite() {
+        return Err(format!("`{s}` is not finite"));
+    }
+    Ok(x)
+}
+
+fn in_range(s: &str, lo: f64, hi: f64, what: &str) -> Result<f64, String> {
+    let x = number(s)?;
+    if x < lo || x > hi {
+        return Err(format!("{x} is outside [{lo}, {hi}] {what}"));
+    }
+    Ok(x)
+}
+
+fn gyro_dph(s: &str) -> Result<f64, String> {
+    in_range(s, 0.0, 3600.0, "°/h (a gyro grade is a non-negative bias)")
+}
+
+fn rate_dps(s: &str) -> Result<f64, String> {
+    in_range(s, -360.0, 360.0, "°/s")
+}
+
+fn positive(s: &str, unit: &str) -> Result<f64, String> {
+    let x = number(s)?;
+    if x <= 0.0 {
+        return Err(format!("{x} is not allowed: expected a number > 0 {unit}"));
+    }
+    Ok(x)
+}
+
+fn positive_s(s: &str) -> Result<f64, String> {
+    positive(s, "s")
+}
+
+fn positive_hz(s: &str) -> Result<f64, String> {
+    positive(s, "Hz")
+}
+
+fn tilt_deg(s: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    if parts.len() != 3 {
+        return Err(format!(
+            "expected three angles A,B,C in degrees, got {} value(s)",
+            parts.len()
+        ));
+    }
+    let mut out = [0.0; 3];
+    for (o, p) in out.iter_mut().zip(parts) {
+        *o = in_range(p, -10.0, 10.0, "° (each tilt angle)")?;
+    }
+    Ok(out)
+}
+
+fn mode(s: &str) -> Result<FidelityMode, String> {
+    match s.trim() {
+        "equivalent" => Ok(FidelityMode::Equivalent),
+        "physical" => Ok(FidelityMode::Physical),
+        _ => Err("allowed: equivalent, physical".into()),
+    }
+}
+
+fn structure(s: &str) -> Result<Structure, String> {
+    match s.trim() {
+        "modified" => Ok(Structure::Modified),
+        "traditional" => Ok(Structure::Traditional),
+        _ => Err("allowed: modified, traditional".into()),
+    }
+}
+
+fn key_value(s: &str) -> Result<(String, String), String> {
+    match s.split_once('=') {
+        Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_string(), v.trim().to_string())),
+        _ => Err("expected KEY=VALUE, e.g. nav.mode=physical".into()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parsers_accept_good_and_name_what_is_allowed() {
+        assert_eq!(tilt_deg("1.2,1.3,1.5").unwrap(), [1.2, 1.3, 1.5]);
+        assert!(tilt_deg("1.2,abc,1")
+            .unwrap_err()
+            .contains("`abc` is not a number"));
+        assert!(tilt_deg("1,2").unwrap_err().contains("three angles"));
+        assert!(tilt_deg("1,2,11").unwrap_err().contains("[-10, 10]"));
+        assert!(gyro_dph("-1").unwrap_err().contains("[0, 3600]"));
+        assert!(gyro_dph("nan").unwrap_err().contains("not finite"));
+        assert_eq!(
+            key_value("a.b=[1, 2]").unwrap(),
+            ("a.b".into(), "[1, 2]".into())
+        );
+        assert!(key_value("novalue").is_err());
+        assert!(mode("fast").unwrap_err().contains("equivalent, physical"));
+        assert!(positive_s("0").is_err());
+    }
+}

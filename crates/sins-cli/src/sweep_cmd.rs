@@ -1,0 +1,347 @@
+//! `sinsrot sweep` and the machinery `reproduce` shares with it.
+
+use crate::args::SweepArgs;
+use crate::error::{CliError, EXIT_INTERRUPTED};
+use crate::exec::{check_limits, interrupted, run_members, Member, MAX_RUNS};
+use crate::output::{csv, json_text, prepare_dir, row_from_json, row_json, write_atomic, Existing};
+use crate::plot::{table1_markdown, table1_text, Table1Row};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde_json::{json, Value};
+use sins_core::scenario::Scenario;
+use sins_core::sweep::{expand, summary_row, Base, Cell, RunSpec, SweepSpec};
+use std::path::{Path, PathBuf};
+
+/// How the paper's set-up is read where it leaves a choice open (printed in table1.md).
+pub const INTERPRETATIONS: &[&str] = &[
+    "Gyro accuracy 1°/h or 0.1°/h is a constant bias of that size on each of the three gyros (positive); no gyro noise.",
+    "Accelerometers: constant bias 5e-4 g and first-order Gauss-Markov 5e-4 g (1σ) with τ = 1800 s (the paper gives no τ), scale factor 50 ppm, installation error 4″ on every misalignment entry.",
+    "Tilts [1.2°, 1.3°, 1.5°] are the g-s Euler angles α, β, γ of eq. (6); the s-f tilt is zero; the fixed layer is mounted without error.",
+    "Modified structure (z gyro and z accelerometer on the fixed layer), continuous rotation at +6°/s, 50 Hz, 1 h, start 110°E 20°N 500 m (air: 5000 m, so that the dive stays above ground).",
+    "Land motion: 10 m/s straight and level, heading north. Air motion: the manoeuvre sequence of scenarios/air.toml, every open choice written there.",
+    "Equivalent fidelity mode (the paper's model: sensor errors carried into the body frame through the true geometry), vertical channel held at truth, navigation initialised at truth.",
+    "Maximum = the signed error of largest magnitude over the hour; `delta` = this run minus its coincident-frame twin (same everything, zero tilts), i.e. what the misalignment itself adds.",
+];
+
+/// The sweep's specification from the command line (empty lists keep the scenario's values;
+/// with no flags the shipped scenarios are the paper's §3.2 set-up).
+fn spec_from_args(a: &SweepArgs) -> Result<SweepSpec, CliError> {
+    let base = match &a.scenario {
+        Some(path) => {
+            let scenario = Scenario::from_file(path)?;
+            let label = path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| scenario.name.clone());
+            Base::Scenario {
+                label,
+                scenario: Box::new(scenario),
+            }
+        }
+        None if a.motion.is_empty() => {
+            Base::Motions(vec!["static".into(), "land".into(), "air".into()])
+        }
+        None => Base::Motions(a.motion.clone()),
+    };
+    Ok(SweepSpec {
+        base,
+        gyro_dph: a.gyro.clone(),
+        tilt_gs_deg: a.tilt.clone(),
+        tilt_sf_deg: a.tilt_sf.clone(),
+        rate_dps: a.rate.clone(),
+        modes: a.mode.clone(),
+        structures: a.structure.clone(),
+        runs: a.runs,
+        seed: a.seed,
+        duration_s: a.duration,
+        imu_rate_hz: a.imu_rate,
+        overrides: a.set.clone(),
+    })
+}
+
+/// One summary row: (column, value) in table order.
+pub type Row = Vec<(String, Cell)>;
+
+/// What a sweep wrote, for `reproduce`.
+pub struct SweepResult {
+    /// The runs, in expansion order.
+    pub runs: Vec<RunSpec>,
+    /// Their summary rows, in the same order.
+    pub rows: Vec<Row>,
+}
+
+/// Options of one sweep execution.
+pub struct SweepOptions<'a> {
+    /// Output directory.
+    pub out: &'a Path,
+    /// How to treat an existing output directory.
+    pub existing: Existing,
+    /// Threads (None: all cores).
+    pub jobs: Option<u16>,
+    /// MCAP log rate, Hz.
+    pub log_rate_hz: f64,
+    /// Log every IMU sample.
+    pub imu_full_rate: bool,
+    /// Write MCAP files of the runs.
+    pub mcap: bool,
+    /// Also write the twins' MCAP files (`<run_id>.twin.mcap`).
+    pub twin_mcap: bool,
+}
+
+/// `sinsrot sweep`: returns the exit status.
+pub fn sweep(a: &SweepArgs) -> Result<i32, CliError> {
+    let spec = spec_from_args(a)?;
+    let existing = if a.resume {
+        Existing::Resume
+    } else if a.force {
+        Existing::Overwrite
+    } else {
+        Existing::Refuse
+    };
+    let opts = SweepOptions {
+        out: &a.out,
+        existing,
+        jobs: a.jobs,
+        log_rate_hz: a.log.log_rate_hz,
+        imu_full_rate: a.log.imu_full_rate,
+        mcap: !a.log.no_mcap,
+        twin_mcap: false,
+    };
+    let Some(result) = execute(&spec, &opts)? else {
+        return Ok(EXIT_INTERRUPTED);
+    };
+    let table = table_rows(&result);
+    write_atomic(
+        &a.out.join("table1.md"),
+        table1_markdown(&table, &paper_labels(), &interpretations()).as_bytes(),
+    )?;
+    print!("{}", table1_text(&table));
+    Ok(0)
+}
+
+/// The paper's row labels.
+pub fn paper_labels() -> Vec<&'static str> {
+    crate::plot::PAPER_TABLE1.iter().map(|(l, _)| *l).collect()
+}
+
+/// The interpretations as owned strings.
+pub fn interpretations() -> Vec<String> {
+    INTERPRETATIONS.iter().map(|s| s.to_string()).collect()
+}
+
+/// Expands and runs a sweep, writing `summary.csv`, `summary.json` and `runs/`; `Ok(None)`
+/// after Ctrl-C (finished runs keep their files; nothing that looks complete is written).
+pub fn execute(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Option<SweepResult>, CliError> {
+    let runs = expand(spec)?;
+    if runs.len() > MAX_RUNS {
+        return Err(CliError::usage(format!(
+            "the sweep expands to {} runs: more than the limit of {MAX_RUNS}; shorten the lists or --runs",
+            runs.len()
+        )));
+    }
+    for r in &runs {
+        check_limits(&r.scenario, o.log_rate_hz)?;
+    }
+    prepare_dir(o.out, o.existing)?;
+    let runs_dir = o.out.join("runs");
+    std::fs::create_dir_all(&runs_dir).map_err(|e| CliError::write(&runs_dir, &e))?;
+
+    let bar = ProgressBar::new(runs.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(j) = o.jobs {
+        builder = builder.num_threads(usize::from(j));
+    }
+    let pool = builder
+        .build()
+        .map_err(|e| CliError::failure(format!("cannot start worker threads: {e}")))?;
+    let results: Vec<Result<Option<Row>, CliError>> = pool.install(|| {
+        runs.par_iter()
+            .map(|r| {
+                let out = one(r, &runs_dir, o);
+                bar.inc(1);
+                out
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    let mut rows = Vec::with_capacity(runs.len());
+    let mut unfinished = 0;
+    for r in results {
+        match r? {
+            Some(row) => rows.push(row),
+            None => unfinished += 1,
+        }
+    }
+    if unfinished > 0 || interrupted() {
+        eprintln!(
+            "interrupted: {} of {} runs finished (their rows and logs are in {}); run the same command with --resume to finish",
+            rows.len(),
+            runs.len(),
+            runs_dir.display()
+        );
+        return Ok(None);
+    }
+    write_atomic(&o.out.join("summary.csv"), csv(&rows).as_bytes())?;
+    let doc = json!({
+        "runs": rows.iter().map(|r| row_json(r)).collect::<Vec<Value>>(),
+        "sweep": sweep_json(spec),
+    });
+    write_atomic(&o.out.join("summary.json"), json_text(&doc).as_bytes())?;
+    Ok(Some(SweepResult { runs, rows }))
+}
+
+/// The sweep's own parameters for `summary.json`.
+fn sweep_json(spec: &SweepSpec) -> Value {
+    let base = match &spec.base {
+        Base::Motions(m) => json!({ "motions": m }),
+        Base::Scenario { label, .. } => json!({ "scenario": label }),
+    };
+    json!({
+        "base": base,
+        "gyro_dph": spec.gyro_dph,
+        "tilt_gs_deg": spec.tilt_gs_deg,
+        "tilt_sf_deg": spec.tilt_sf_deg,
+        "rate_dps": spec.rate_dps,
+        "modes": spec.modes.iter().map(|m| format!("{m:?}").to_lowercase()).collect::<Vec<_>>(),
+        "structures": spec.structures.iter().map(|m| format!("{m:?}").to_lowercase()).collect::<Vec<_>>(),
+        "runs": spec.runs,
+        "seed": spec.seed,
+        "duration_s": spec.duration_s,
+        "imu_rate_hz": spec.imu_rate_hz,
+        "overrides": spec.overrides,
+        "version": env!("CARGO_PKG_VERSION"),
+    })
+}
+
+/// Runs one sweep member with its twin (in lockstep) and writes its row file; with
+/// `--resume`, a finished run is read back instead.
+fn one(
+    r: &RunSpec,
+    runs_dir: &Path,
+    o: &SweepOptions<'_>,
+) -> Result<Option<Vec<(String, Cell)>>, CliError> {
+    if interrupted() {
+        return Ok(None);
+    }
+    let row_path = runs_dir.join(format!("{}.json", r.run_id));
+    if o.existing == Existing::Resume && row_path.exists() {
+        let text = std::fs::read_to_string(&row_path).map_err(|e| CliError::read(&row_path, &e))?;
+        if let Some(row) = serde_json::from_str::<Value>(&text)
+            .ok()
+            .as_ref()
+            .and_then(row_from_json)
+        {
+            return Ok(Some(row));
+        }
+        // An unreadable row file is recomputed.
+    }
+    let mcap = |suffix: &str| -> Option<PathBuf> {
+        o.mcap
+            .then(|| runs_dir.join(format!("{}{suffix}.mcap", r.run_id)))
+    };
+    let same = r.twin == r.scenario;
+    let mut members = vec![Member {
+        scenario: &r.scenario,
+        name: r.run_id.clone(),
+        mcap: mcap(""),
+    }];
+    if !same {
+        members.push(Member {
+            scenario: &r.twin,
+            name: format!("{} twin", r.run_id),
+            mcap: if o.twin_mcap { mcap(".twin") } else { None },
+        });
+    }
+    let Some(summaries) = run_members(&members, o.log_rate_hz, o.imu_full_rate)? else {
+        return Ok(None);
+    };
+    let twin = if same { summaries[0] } else { summaries[1] };
+    let row = summary_row(r, &summaries[0], &twin);
+    write_atomic(&row_path, json_text(&row_json(&row)).as_bytes())?;
+    Ok(Some(row))
+}
+
+fn number(row: &[(String, Cell)], key: &str) -> f64 {
+    row.iter()
+        .find(|(k, _)| k == key)
+        .and_then(|(_, c)| match c {
+            Cell::Number(x) => Some(*x),
+            Cell::Integer(i) => Some(*i as f64),
+            Cell::Text(_) => None,
+        })
+        .unwrap_or(f64::NAN)
+}
+
+fn text(row: &[(String, Cell)], key: &str) -> String {
+    row.iter()
+        .find(|(k, _)| k == key)
+        .map(|(_, c)| match c {
+            Cell::Text(s) => s.clone(),
+            other => other.to_csv(),
+        })
+        .unwrap_or_default()
+}
+
+/// The paper's label for a motion.
+fn paper_label(motion: &str) -> Option<&'static str> {
+    match motion {
+        "static" => Some("Static motion"),
+        "land" => Some("Land-motion"),
+        "air" => Some("Air-motion"),
+        _ => None,
+    }
+}
+
+/// Table-1 rows of a sweep: per run its maximum errors and, as a second row, the part the
+/// misalignment adds (`delta_`). Labels name the parameters that vary across the sweep.
+pub fn table_rows(res: &SweepResult) -> Vec<Table1Row> {
+    let varying: Vec<&str> = [
+        "structure",
+        "mode",
+        "gyro_dph",
+        "tilt_alpha_deg",
+        "tilt_beta_deg",
+        "tilt_gamma_deg",
+        "tilt_a_deg",
+        "tilt_b_deg",
+        "tilt_c_deg",
+        "rotation_rate_dps",
+        "imu_rate_hz",
+        "duration_s",
+        "seed",
+    ]
+    .into_iter()
+    .filter(|k| {
+        let first = res.rows.first().map(|r| text(r, k));
+        res.rows.iter().any(|r| Some(text(r, k)) != first)
+    })
+    .collect();
+    let mut out = Vec::with_capacity(2 * res.rows.len());
+    for row in &res.rows {
+        let motion = text(row, "motion");
+        let mut label = if varying.is_empty() {
+            paper_label(&motion).map_or(motion.clone(), str::to_string)
+        } else {
+            motion.clone()
+        };
+        for k in &varying {
+            label.push_str(&format!(" {k}={}", text(row, k)));
+        }
+        let get = |p: &str, q: &str| number(row, &format!("{p}max_{q}"));
+        for (prefix, suffix) in [("", ""), ("delta_", " (misalignment only)")] {
+            out.push(Table1Row {
+                label: format!("{label}{suffix}"),
+                max_roll_err_deg: get(prefix, "roll_err_deg"),
+                max_pitch_err_deg: get(prefix, "pitch_err_deg"),
+                max_heading_err_deg: get(prefix, "heading_err_deg"),
+                max_lat_err_deg: get(prefix, "lat_err_deg"),
+                max_lon_err_deg: get(prefix, "lon_err_deg"),
+            });
+        }
+    }
+    out
+}

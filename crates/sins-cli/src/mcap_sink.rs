@@ -335,7 +335,10 @@ fn open_writer(
         ))
         // The CLI runs many runs in parallel and a 10 Hz log is small: one compressor thread
         // per file, not one per CPU per file.
-        .compression_threads(0);
+        .compression_threads(0)
+        // Level 1: the logs are small and regular; the default level spent more time in the
+        // compressor than the whole simulation.
+        .compression_level(1);
     let mut w = options.create(BufWriter::new(file))?;
     let mut channels = [0u16; TOPICS.len()];
     for (id, (topic, schema_name, schema)) in channels.iter_mut().zip(TOPICS.iter()) {

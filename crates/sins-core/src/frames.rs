@@ -26,7 +26,7 @@
 
 use core::marker::PhantomData;
 use core::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 /// A coordinate frame marker.
 pub trait Frame: Copy + Clone + core::fmt::Debug + 'static {
@@ -203,10 +203,48 @@ impl<A: Frame, B2: Frame> Rot<A, B2> {
     pub fn transpose(&self) -> Rot<B2, A> {
         Rot::from_matrix_unchecked(self.m.transpose())
     }
-    /// As a unit quaternion.
+    /// As a unit quaternion, by Shepperd's method (closed form, exact for an orthonormal
+    /// matrix; nalgebra's `from_matrix` iterates and was a hot spot of the MCAP writer).
     #[inline]
     pub fn to_quat(&self) -> Quat<A, B2> {
-        Quat::from_unit_unchecked(UnitQuaternion::from_matrix(&self.m))
+        let m = &self.m;
+        let (m00, m11, m22) = (m[(0, 0)], m[(1, 1)], m[(2, 2)]);
+        let tr = m00 + m11 + m22;
+        // Pivot on the largest of 4w², 4x², 4y², 4z² so the square root is never small.
+        let q = if tr >= m00 && tr >= m11 && tr >= m22 {
+            let s = 2.0 * crate::math::sqrt(1.0 + tr);
+            Quaternion::new(
+                0.25 * s,
+                (m[(2, 1)] - m[(1, 2)]) / s,
+                (m[(0, 2)] - m[(2, 0)]) / s,
+                (m[(1, 0)] - m[(0, 1)]) / s,
+            )
+        } else if m00 >= m11 && m00 >= m22 {
+            let s = 2.0 * crate::math::sqrt(1.0 + m00 - m11 - m22);
+            Quaternion::new(
+                (m[(2, 1)] - m[(1, 2)]) / s,
+                0.25 * s,
+                (m[(0, 1)] + m[(1, 0)]) / s,
+                (m[(0, 2)] + m[(2, 0)]) / s,
+            )
+        } else if m11 >= m22 {
+            let s = 2.0 * crate::math::sqrt(1.0 + m11 - m00 - m22);
+            Quaternion::new(
+                (m[(0, 2)] - m[(2, 0)]) / s,
+                (m[(0, 1)] + m[(1, 0)]) / s,
+                0.25 * s,
+                (m[(1, 2)] + m[(2, 1)]) / s,
+            )
+        } else {
+            let s = 2.0 * crate::math::sqrt(1.0 + m22 - m00 - m11);
+            Quaternion::new(
+                (m[(1, 0)] - m[(0, 1)]) / s,
+                (m[(0, 2)] + m[(2, 0)]) / s,
+                (m[(1, 2)] + m[(2, 1)]) / s,
+                0.25 * s,
+            )
+        };
+        Quat::from_unit_unchecked(UnitQuaternion::new_normalize(q))
     }
 }
 
@@ -261,5 +299,30 @@ impl<A: Frame, B2: Frame, C: Frame> Mul<Quat<C, A>> for Quat<A, B2> {
     #[inline]
     fn mul(self, o: Quat<C, A>) -> Quat<C, B2> {
         Quat::from_unit_unchecked(self.q * o.q)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shepperd_quaternion_matches_the_matrix() {
+        // Rotations through every pivot branch: the quaternion's matrix equals the input to
+        // rounding (a few ulps of unit-size entries).
+        let axes = [
+            Vector3::new(0.3, -0.5, 0.8),
+            Vector3::new(1.0, 0.0, 0.0),
+            Vector3::new(0.0, 1.0, 0.0),
+            Vector3::new(0.0, 0.0, 1.0),
+        ];
+        for a in axes {
+            for angle in [0.0, 0.3, 2.0, 3.1, core::f64::consts::PI] {
+                let q0 = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(a), angle);
+                let r: Rot<B, N> = Rot::from_matrix_unchecked(*q0.to_rotation_matrix().matrix());
+                let back = r.to_quat().to_rot();
+                assert!((back.m - r.m).norm() < 1e-14, "{a:?} {angle}");
+            }
+        }
     }
 }

@@ -1,0 +1,292 @@
+//! The commands of `sinsrot`, one function each.
+
+use crate::args::{Command, PlotArgs, ReproduceArgs, RunArgs};
+use crate::error::{CliError, EXIT_INTERRUPTED};
+use crate::exec::{check_limits, run_members, Member};
+use crate::output::{csv, json_text, prepare_dir, row_json, write_atomic, Existing};
+use crate::{import_motion, mcap_sink, plot, sweep_cmd};
+use sins_core::errors::{Summary, QUANTITIES};
+use sins_core::scenario::Scenario;
+use sins_core::sweep::{parameter_cells, run_id, shipped_scenario, Base, Cell, SweepSpec};
+use std::path::{Path, PathBuf};
+
+/// Runs a parsed command; returns the exit status.
+pub fn dispatch(c: &Command) -> Result<i32, CliError> {
+    match c {
+        Command::Run(a) => run_cmd(a),
+        Command::Sweep(a) => sweep_cmd::sweep(a),
+        Command::Plot(a) => plot_cmd(a),
+        Command::Reproduce(a) => reproduce_cmd(a),
+        Command::ImportMotion(a) => {
+            print!("{}", import_motion::import_motion(&a.file)?);
+            Ok(0)
+        }
+    }
+}
+
+/// A scenario file, or a shipped scenario by name.
+fn load_scenario(arg: &str) -> Result<(String, Scenario), CliError> {
+    let path = Path::new(arg);
+    if !path.exists() {
+        if let Some(text) = shipped_scenario(arg) {
+            return Ok((arg.to_string(), Scenario::from_toml_str(text)?));
+        }
+    }
+    let label = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| arg.to_string());
+    Ok((label, Scenario::from_file(path)?))
+}
+
+/// `sinsrot run`.
+fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
+    let (label, base) = load_scenario(&a.scenario)?;
+    let scenario = base.with_overrides(&a.set)?;
+    check_limits(&scenario, a.log.log_rate_hz)?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
+    prepare_dir(
+        &out,
+        if a.force {
+            Existing::Overwrite
+        } else {
+            Existing::Refuse
+        },
+    )?;
+    let mcap = (!a.log.no_mcap).then(|| out.join(format!("{}.mcap", scenario.name)));
+    let members = [Member {
+        scenario: &scenario,
+        name: scenario.name.clone(),
+        mcap: mcap.clone(),
+    }];
+    let Some(summaries) = run_members(&members, a.log.log_rate_hz, a.log.imu_full_rate)? else {
+        eprintln!("interrupted: nothing written");
+        return Ok(EXIT_INTERRUPTED);
+    };
+    let summary = &summaries[0];
+    let mut row = parameter_cells(&run_id(&label, &scenario), &label, &scenario);
+    row.extend(
+        summary
+            .entries()
+            .into_iter()
+            .map(|(k, v)| (k, Cell::Number(v))),
+    );
+    write_atomic(
+        &out.join("summary.csv"),
+        csv(std::slice::from_ref(&row)).as_bytes(),
+    )?;
+    write_atomic(
+        &out.join("summary.json"),
+        json_text(&row_json(&row)).as_bytes(),
+    )?;
+    print!("{}", summary_table(summary));
+    match mcap {
+        Some(p) => println!(
+            "wrote {} and summary.json, summary.csv in {}",
+            p.display(),
+            out.display()
+        ),
+        None => println!("wrote summary.json, summary.csv in {}", out.display()),
+    }
+    Ok(0)
+}
+
+/// The short terminal table of a run.
+fn summary_table(s: &Summary) -> String {
+    let mut t = format!(
+        "{:<10} {:>6} {:>14} {:>12} {:>14} {:>14}\n",
+        "error", "unit", "max", "at (s)", "final", "rms"
+    );
+    for (st, (q, u)) in s.stats.iter().zip(QUANTITIES.iter()) {
+        t.push_str(&format!(
+            "{:<10} {:>6} {:>14.6e} {:>12.2} {:>14.6e} {:>14.6e}\n",
+            q,
+            u,
+            st.max,
+            st.time_of_max_s,
+            st.last,
+            st.rms()
+        ));
+    }
+    t
+}
+
+/// The MCAP files named on the command line (a directory stands for its runs/*.mcap).
+fn mcap_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
+    let mut files = Vec::new();
+    for p in inputs {
+        if p.is_dir() {
+            let dir = if p.join("runs").is_dir() {
+                p.join("runs")
+            } else {
+                p.clone()
+            };
+            let mut found: Vec<PathBuf> = std::fs::read_dir(&dir)
+                .map_err(|e| CliError::read(&dir, &e))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.extension().is_some_and(|x| x == "mcap"))
+                .collect();
+            found.sort();
+            if found.is_empty() {
+                return Err(CliError::usage(format!(
+                    "`{}`: no .mcap files in it; allowed: MCAP files or sweep directories written by sinsrot",
+                    p.display()
+                )));
+            }
+            files.extend(found);
+        } else if p.exists() {
+            files.push(p.clone());
+        } else {
+            return Err(CliError::usage(format!(
+                "`{}`: no such file or directory",
+                p.display()
+            )));
+        }
+    }
+    Ok(files)
+}
+
+/// The `/errors` channel of an MCAP file as a plot series.
+fn error_series(path: &Path, label: &str) -> Result<plot::Series, CliError> {
+    let topics = mcap_sink::read_topics(path)?;
+    let msgs = topics.get("/errors").ok_or_else(|| {
+        CliError::usage(format!(
+            "`{}`: no /errors channel (not written by sinsrot?)",
+            path.display()
+        ))
+    })?;
+    let mut s = plot::Series {
+        label: label.to_string(),
+        time_s: Vec::with_capacity(msgs.len()),
+        values: Default::default(),
+    };
+    for (t, m) in msgs {
+        s.time_s.push(*t);
+        if let Some(obj) = m.as_object() {
+            for (k, v) in obj {
+                if let Some(x) = v.as_f64() {
+                    s.values.entry(k.clone()).or_default().push(x);
+                }
+            }
+        }
+    }
+    Ok(s)
+}
+
+/// `sinsrot plot`.
+fn plot_cmd(a: &PlotArgs) -> Result<i32, CliError> {
+    let files = mcap_inputs(&a.inputs)?;
+    let mut series = Vec::with_capacity(files.len());
+    for f in &files {
+        // The run's name as recorded in the file, else the file name.
+        let label = mcap_sink::read_metadata(f)?
+            .get("scenario")
+            .and_then(|m| m.get("name").cloned())
+            .unwrap_or_else(|| {
+                f.file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default()
+            });
+        series.push(error_series(f, &label)?);
+    }
+    std::fs::create_dir_all(&a.out).map_err(|e| CliError::write(&a.out, &e))?;
+    for p in plot::write_figures(&series, &a.out)? {
+        println!("{}", p.display());
+    }
+    Ok(0)
+}
+
+/// `sinsrot reproduce`: the paper's §3.2 experiments.
+fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
+    prepare_dir(
+        &a.out,
+        if a.force {
+            Existing::Overwrite
+        } else {
+            Existing::Refuse
+        },
+    )?;
+    fn opts(dir: &Path, jobs: Option<u16>) -> sweep_cmd::SweepOptions<'_> {
+        sweep_cmd::SweepOptions {
+            out: dir,
+            existing: Existing::Overwrite,
+            jobs,
+            log_rate_hz: 10.0,
+            imu_full_rate: false,
+            mcap: true,
+            twin_mcap: false,
+        }
+    }
+    // Experiment 1 (Figs. 3-6): static, gyros of 1°/h and 0.1°/h.
+    let grades = SweepSpec {
+        base: Base::Motions(vec!["static".into()]),
+        gyro_dph: vec![1.0, 0.1],
+        tilt_gs_deg: vec![],
+        duration_s: Some(a.duration),
+        ..SweepSpec::default()
+    };
+    let dir1 = a.out.join("static-grades");
+    let Some(exp1) = sweep_cmd::execute(&grades, &opts(&dir1, a.jobs))? else {
+        return Ok(EXIT_INTERRUPTED);
+    };
+    // Experiment 2 (Table 1): static, land and air at 0.1°/h.
+    let motions = SweepSpec {
+        gyro_dph: vec![0.1],
+        tilt_gs_deg: vec![],
+        duration_s: Some(a.duration),
+        ..SweepSpec::default()
+    };
+    let dir2 = a.out.join("motions");
+    let Some(exp2) = sweep_cmd::execute(&motions, &opts(&dir2, a.jobs))? else {
+        return Ok(EXIT_INTERRUPTED);
+    };
+    let mut table = sweep_cmd::table_rows(&exp2);
+    let mut grade_rows = sweep_cmd::table_rows(&exp1);
+    for (r, g) in grade_rows
+        .iter_mut()
+        .zip(["1°/h", "1°/h", "0.1°/h", "0.1°/h"])
+    {
+        r.label = format!(
+            "Static, gyro {g}{}",
+            if r.label.contains("misalignment") {
+                " (misalignment only)"
+            } else {
+                ""
+            }
+        );
+    }
+    table.extend(grade_rows);
+    let mut interp = sweep_cmd::interpretations();
+    if a.duration != 3600.0 {
+        interp.push(format!(
+            "Duration {} s instead of the paper's 1 h.",
+            a.duration
+        ));
+    }
+    write_atomic(
+        &a.out.join("table1.md"),
+        plot::table1_markdown(&table, &sweep_cmd::paper_labels(), &interp).as_bytes(),
+    )?;
+    // Figures: the two gyro grades overlaid, as in the paper.
+    let mut series = Vec::new();
+    for (run, g) in exp1.runs.iter().zip(["gyro 1°/h", "gyro 0.1°/h"]) {
+        series.push(error_series(
+            &dir1.join("runs").join(format!("{}.mcap", run.run_id)),
+            g,
+        )?);
+    }
+    let figs = a.out.join("figures");
+    std::fs::create_dir_all(&figs).map_err(|e| CliError::write(&figs, &e))?;
+    let written = plot::write_figures(&series, &figs)?;
+    print!("{}", plot::table1_text(&table));
+    println!(
+        "wrote {} and {} figures in {}",
+        a.out.join("table1.md").display(),
+        written.len(),
+        figs.display()
+    );
+    Ok(0)
+}

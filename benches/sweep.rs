@@ -21,7 +21,10 @@ fn sweep(c: &mut Criterion) {
     let spec = spec();
     let runs = expand(&spec).expect("sweep expands");
     // Each run simulates itself and its twin over one shared truth.
-    let samples: u64 = runs.iter().map(|r| 2 * r.scenario.to_sim_config().steps()).sum();
+    let samples: u64 = runs
+        .iter()
+        .map(|r| 2 * r.scenario.to_sim_config().steps())
+        .sum();
     let dir = std::env::temp_dir().join("sinsrot-bench-sweep");
     let mut group = c.benchmark_group("sweep_6runs_10min_50Hz");
     group.sample_size(10);

@@ -39,4 +39,3 @@ fn main() {
     };
     std::process::exit(status);
 }
-

@@ -24,7 +24,11 @@ else
 fi
 
 step "Rust tests (unit, physics, end-to-end)"
-cargo test --release
+log=$(mktemp)
+trap 'rm -f "$log"' EXIT
+cargo test --release 2>&1 | tee "$log"
+rust_passed=$(awk '/^test result:/ {s += $4} END {print s + 0}' "$log")
+rust_failed=$(awk '/^test result:/ {s += $6} END {print s + 0}' "$log")
 
 step "benchmarks compile"
 cargo bench --no-run -q
@@ -39,3 +43,7 @@ if [ -d crates/sins-py/tests ]; then
   .venv/bin/python -m pip install -q ./crates/sins-py
   .venv/bin/python -m pytest -q crates/sins-py/tests
 fi
+
+# One closing line over every Rust test binary (the last cargo line is a doc-test summary).
+echo
+echo "rust: ${rust_passed} passed, ${rust_failed} failed"

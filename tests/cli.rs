@@ -335,3 +335,35 @@ fn reproduce_writes_table1_beside_the_paper() {
         assert!(d.join("rep/figures").join(f).exists(), "{f}");
     }
 }
+
+/// `import-motion` turns gnss-ins-sim's 90° turn demo into a scenario that `run` accepts: a
+/// −15°/s yaw rate for 6 s from heading 90° ends at heading 0°, at the start's 10 m/s.
+#[test]
+fn import_motion_output_runs() {
+    let d = scratch_dir("cli_import");
+    let csv = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("crates/sins-cli/tests/data/motion_def-90deg_turn.csv");
+    let (code, toml, err) = sinsrot(&d, &["import-motion", csv.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(toml.contains("heading_rate_dps = -15.0"), "{toml}");
+    fs::write(d.join("turn.toml"), &toml).unwrap();
+    let (code, _, err) = sinsrot(&d, &["run", "turn.toml", "--out", "r", "--no-mcap"]);
+    assert_eq!(code, 0, "{err}");
+    let sc = sins_core::scenario::Scenario::from_toml_str(&toml).unwrap();
+    assert_eq!(sc.start.heading_deg, 90.0);
+    assert_eq!(sc.start.speed_mps, 10.0);
+    let turned: f64 = sc
+        .segments
+        .iter()
+        .map(|s| s.heading_rate_dps * s.duration_s)
+        .sum();
+    assert_eq!(sc.start.heading_deg + turned, 0.0);
+    // A file that is not a motion definition is a usage error naming it.
+    fs::write(d.join("bad.csv"), "a,b\n1,2\n").unwrap();
+    let (code, _, err) = sinsrot(&d, &["import-motion", "bad.csv"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("bad.csv") && err.trim_end().lines().count() == 1,
+        "{err}"
+    );
+}

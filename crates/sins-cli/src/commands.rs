@@ -7,7 +7,7 @@ use crate::output::{csv, json_text, prepare_dir, row_json, write_atomic, Existin
 use crate::{import_motion, mcap_sink, plot, sweep_cmd};
 use sins_core::errors::{Summary, QUANTITIES};
 use sins_core::scenario::Scenario;
-use sins_core::sweep::{parameter_cells, run_id, shipped_scenario, Base, Cell, SweepSpec};
+use sins_core::sweep::{run_row, shipped_scenario, Base, SweepSpec};
 use std::path::{Path, PathBuf};
 
 /// Runs a parsed command; returns the exit status.
@@ -67,13 +67,7 @@ fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
         return Ok(EXIT_INTERRUPTED);
     };
     let summary = &summaries[0];
-    let mut row = parameter_cells(&run_id(&label, &scenario), &label, &scenario);
-    row.extend(
-        summary
-            .entries()
-            .into_iter()
-            .map(|(k, v)| (k, Cell::Number(v))),
-    );
+    let row = run_row(&label, &scenario, summary);
     write_atomic(
         &out.join("summary.csv"),
         csv(std::slice::from_ref(&row)).as_bytes(),

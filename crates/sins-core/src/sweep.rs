@@ -339,6 +339,49 @@ pub fn summary_row(run: &RunSpec, summary: &Summary, twin: &Summary) -> Vec<(Str
     row
 }
 
+/// The summary row of a single run (`sinsrot run`, `sinsrot.run` in Python): parameters, then
+/// the statistics; `label` fills the `motion` column and prefixes the run id.
+pub fn run_row(label: &str, scenario: &Scenario, summary: &Summary) -> Vec<(String, Cell)> {
+    let mut row = parameter_cells(&run_id(label, scenario), label, scenario);
+    row.extend(
+        summary
+            .entries()
+            .into_iter()
+            .map(|(k, v)| (k, Cell::Number(v))),
+    );
+    row
+}
+
+/// Simulates a sweep run and its twin in lockstep over one truth, without logging, and
+/// returns its summary row. `stop` is polled as in [`crate::sim::run_until`].
+pub fn simulate_row(
+    run: &RunSpec,
+    stop: &dyn Fn() -> bool,
+) -> Result<Vec<(String, Cell)>, crate::sim::Interrupted> {
+    use crate::sim::{run_group, NullSink, SampleSink};
+    let same = run.twin == run.scenario;
+    let mut cfgs = vec![run.scenario.to_sim_config()];
+    if !same {
+        cfgs.push(run.twin.to_sim_config());
+    }
+    let mut nulls = vec![NullSink; cfgs.len()];
+    let mut sinks: Vec<&mut dyn SampleSink> =
+        nulls.iter_mut().map(|n| n as &mut dyn SampleSink).collect();
+    // A run and its twin differ only in the tilts, so they always share the trajectory.
+    let summaries = match run_group(&cfgs, 1.0, &mut sinks, stop) {
+        Some(r) => r?,
+        None => {
+            let mut v = Vec::with_capacity(cfgs.len());
+            for c in &cfgs {
+                v.push(crate::sim::run_until(c, 1.0, &mut NullSink, stop)?);
+            }
+            v
+        }
+    };
+    let twin = if same { summaries[0] } else { summaries[1] };
+    Ok(summary_row(run, &summaries[0], &twin))
+}
+
 /// Groups runs whose scenarios are identical (e.g. twins shared by several tilts), so each
 /// distinct scenario is simulated once: resolved TOML → indices into `scenarios`.
 pub fn distinct(scenarios: &[&Scenario]) -> BTreeMap<String, Vec<usize>> {
@@ -393,6 +436,30 @@ mod tests {
         // Twins of runs that differ only in tilt coincide.
         let twins: Vec<&Scenario> = runs.iter().map(|r| &r.twin).collect();
         assert_eq!(distinct(&twins).len(), runs.len() / 2);
+    }
+
+    #[test]
+    fn simulated_row_has_parameters_statistics_and_deltas() {
+        let spec = SweepSpec {
+            base: Base::Motions(vec!["static".into()]),
+            duration_s: Some(30.0),
+            ..SweepSpec::default()
+        };
+        let runs = expand(&spec).unwrap();
+        let row = simulate_row(&runs[0], &|| false).unwrap();
+        let keys: Vec<&str> = row.iter().map(|(k, _)| k.as_str()).collect();
+        assert_eq!(keys[0], "run_id");
+        assert!(keys.contains(&"max_horiz_err_m") && keys.contains(&"delta_max_horiz_err_m"));
+        // 15 parameter columns, 48 statistics, 48 deltas.
+        assert_eq!(row.len(), 15 + 48 + 48);
+        // A run whose twin is itself has zero deltas.
+        let mut same = runs[0].clone();
+        same.scenario = same.twin.clone();
+        let row = simulate_row(&same, &|| false).unwrap();
+        assert!(row
+            .iter()
+            .filter(|(k, _)| k.starts_with("delta_"))
+            .all(|(_, c)| *c == Cell::Number(0.0)));
     }
 
     #[test]

@@ -20,9 +20,13 @@
 //! - [`TurntableImu::equivalent_body_increments`] (equivalent, the paper's model): the ideal
 //!   body increments plus each sensor's error carried into b through the true geometry,
 //!   C_g^b for the rotating layer (averaged exactly over the interval) and C_f^b for the fixed
-//!   layer — eq. (7) and (10) with exact matrices.
+//!   layer — eq. (7) and (10) with exact matrices. A sensor's error is its output minus the
+//!   true increment along its nominal axis, computed from what it physically senses, so the
+//!   scale-factor and axis errors act on the turntable rate too (50 ppm of 6°/s is 1.1°/h on
+//!   a rotating z gyro of the traditional structure); what the equivalent mode leaves out is
+//!   only the geometric effect of the tilts on the true signal.
 
-use crate::frames::{Rot, Vec3, B, F, G};
+use crate::frames::{Rot, Vec3, B, F, G, R};
 use crate::sensor::{sensitive_axis, ImuErrors, ImuModel, SensorErrors, SensorModel};
 use crate::truth::TruthInterval;
 use crate::turntable::{Encoder, GeometryMatrices, Structure, TableMotion, TurntableConfig};
@@ -297,8 +301,7 @@ impl TurntableImu {
             // so the rate error δΩ stays in it, along the spin axis.
             let turn_err = (th1 - th0) - (self.commanded.angle(t1) - self.commanded.angle(t0));
             if turn_err != 0.0 {
-                let spin_b =
-                    self.geo.c_r_b * crate::frames::Vec3::<crate::frames::R>::new(0.0, 0.0, 1.0);
+                let spin_b = self.geo.c_r_b * Vec3::<R>::new(0.0, 0.0, 1.0);
                 dtheta += spin_b * turn_err;
             }
         }

@@ -11,7 +11,6 @@ use crate::earth::{EarthState, LatTrig, Position};
 use crate::errors::{ErrorSample, Summary};
 use crate::frames::{Rot, Vec3, B, G, N};
 use crate::imu::TurntableImu;
-use crate::math::DEG;
 use crate::mechanization::{HeightReference, Mechanization, NavState};
 use crate::nav::{FidelityMode, NavConfig, VerticalChannel};
 use crate::navcomputer::NavComputer;
@@ -341,11 +340,6 @@ pub fn log_decimation(imu_rate_hz: f64, log_rate_hz: f64) -> u64 {
     } else {
         d as u64
     }
-}
-
-/// Unit helper for docs and tests: degrees to radians.
-pub const fn deg(x: f64) -> f64 {
-    x * DEG
 }
 
 /// Runs several configurations that share one trajectory, IMU rate and duration in lockstep

@@ -4,7 +4,8 @@
 #   bash scripts/test.sh
 #
 # It needs only a Rust toolchain (cargo) and python3; it fetches the Rust crates and creates
-# the Python virtual environment it uses (.venv, with maturin, numpy, pytest and mcap).
+# the Python virtual environment it uses (.venv, with maturin, numpy, pytest, mcap, dask and
+# pandas) and builds the Python package into it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -33,17 +34,20 @@ rust_failed=$(awk '/^test result:/ {s += $6} END {print s + 0}' "$log")
 step "benchmarks compile"
 cargo bench --no-run -q
 
-if [ -d crates/sins-py/tests ]; then
-  step "Python package (maturin) and pytest"
-  if [ ! -x .venv/bin/python ]; then
-    python3 -m venv .venv
-  fi
-  .venv/bin/python -m pip install -q --upgrade pip
-  .venv/bin/python -m pip install -q maturin numpy pytest mcap
-  .venv/bin/python -m pip install -q ./crates/sins-py
-  .venv/bin/python -m pytest -q crates/sins-py/tests
-fi
-
 # One closing line over every Rust test binary (the last cargo line is a doc-test summary).
 echo
 echo "rust: ${rust_passed} passed, ${rust_failed} failed"
+
+step "Python package (maturin) and pytest"
+# The virtual environment is created on a fresh clone and reused after; the package is
+# rebuilt from this checkout every time (pip keeps an installed sinsrot of the same version).
+if [ ! -x .venv/bin/python ]; then
+  python3 -m venv .venv
+fi
+.venv/bin/python -m pip install -q --upgrade pip
+.venv/bin/python -m pip install -q "maturin>=1.9.4,<2" numpy pytest mcap "dask[distributed]" pandas
+.venv/bin/python -m pip uninstall -q -y sinsrot >/dev/null 2>&1 || true
+.venv/bin/python -m pip install -q ./crates/sins-py
+# The tests compare with target/release/sinsrot, built by `cargo test --release` above.
+# The last line is pytest's summary.
+.venv/bin/python -m pytest -q crates/sins-py/tests

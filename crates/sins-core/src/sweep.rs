@@ -128,6 +128,10 @@ fn triple(v: [f64; 3]) -> String {
 
 /// A TOML float literal that round-trips.
 fn lit(x: f64) -> String {
+    if x.is_nan() {
+        // TOML spells it `nan`; the reader then rejects it naming the key.
+        return "nan".into();
+    }
     let s = format!("{x:?}");
     if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
         s

@@ -1,6 +1,57 @@
+//! `sinsrot._core`: the native part of the `sinsrot` Python package (pyo3, abi3, CPython ≥
+//! 3.9). The public API is the pure-Python package in `python/sinsrot`, which wraps this.
+//!
+//! - [`scenario`]: `Scenario` (from a file, TOML text or a shipped name; overrides).
+//! - [`run`]: one run with the GIL released: the CLI's summary row and the logged series.
+//! - [`sweep`]: a `sins_core::sweep::SweepSpec` from Python arguments, expanded by the core;
+//!   simulated on threads, or as one task per run for a cluster (`simulate_row_toml`).
+//! - [`equivalent`]: the paper's equivalent-error functions over NumPy arrays.
+//!
+//! Every error of the core becomes a `ValueError` with the core's one-line message (the
+//! CLI's message without its `sinsrot: ` prefix).
+
+mod convert;
+mod equivalent;
+mod run;
+mod scenario;
+mod sweep;
+
 use pyo3::prelude::*;
+
+/// Native core of sinsrot (use the `sinsrot` package, not this module).
 #[pymodule]
-fn sinsrot(m: &Bound<'_, PyModule>) -> PyResult<()> {
+#[pyo3(name = "_core")]
+fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("MAX_STEPS_PER_RUN", convert::MAX_STEPS_PER_RUN)?;
+    m.add("MAX_LOGGED_PER_RUN", convert::MAX_LOGGED_PER_RUN)?;
+    m.add("MAX_RUNS", convert::MAX_RUNS)?;
+    m.add_class::<scenario::PyScenario>()?;
+    m.add_class::<sweep::SweepPlan>()?;
+    m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_function(wrap_pyfunction!(run::series_columns, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::plan_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::simulate_row_toml, m)?)?;
+    for f in [
+        wrap_pyfunction!(equivalent::eq_traditional_gyro, m)?,
+        wrap_pyfunction!(equivalent::eq_traditional_accel, m)?,
+        wrap_pyfunction!(equivalent::eq_modified_gyro, m)?,
+        wrap_pyfunction!(equivalent::eq_modified_accel, m)?,
+        wrap_pyfunction!(equivalent::eq_case1, m)?,
+        wrap_pyfunction!(equivalent::eq_case1_linear, m)?,
+        wrap_pyfunction!(equivalent::eq_case1_period, m)?,
+        wrap_pyfunction!(equivalent::eq_case1_period_linear, m)?,
+        wrap_pyfunction!(equivalent::eq_case2, m)?,
+        wrap_pyfunction!(equivalent::eq_case2_linear, m)?,
+        wrap_pyfunction!(equivalent::eq_case2_period, m)?,
+        wrap_pyfunction!(equivalent::eq_case2_period_linear, m)?,
+        wrap_pyfunction!(equivalent::eq_general, m)?,
+        wrap_pyfunction!(equivalent::eq_general_terms, m)?,
+        wrap_pyfunction!(equivalent::eq_general_period, m)?,
+        wrap_pyfunction!(equivalent::eq_rotation_period, m)?,
+        wrap_pyfunction!(equivalent::eq_linearization_bound, m)?,
+    ] {
+        m.add_function(f)?;
+    }
     Ok(())
 }

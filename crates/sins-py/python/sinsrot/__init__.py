@@ -1,0 +1,37 @@
+"""sinsrot: error analysis of rotation-modulated strapdown inertial navigation systems.
+
+The Python face of the sinsrot engine (Rust): the same scenarios, runs and sweeps as the
+``sinsrot`` command, with results as dicts and NumPy arrays.
+
+- :class:`Scenario`: a validated scenario (``from_file``, ``from_toml``, ``shipped``,
+  ``with_overrides``, ``to_toml``). Scenario values are in the file's units (°, °/h, µg,
+  ppm, arcsec, s, m), with the unit in each key's name.
+- :func:`run`: one run; ``Result.summary`` is the CLI's ``summary.json``,
+  ``Result.series`` the logged error, truth, navigation and turntable histories.
+- :func:`sweep`: the rows of the CLI's ``summary.csv`` for a parameter sweep, on local
+  threads or on a ``dask.distributed`` cluster.
+- :func:`read_mcap`: the MCAP logs the CLI writes, as NumPy arrays per topic and field.
+- :mod:`sinsrot.equivalent`: the paper's equivalent-error equations (2)-(12), vectorized
+  over NumPy arrays, in SI units (rad, rad/s, m/s², s).
+
+Every error of the engine raises ``ValueError`` with the message the CLI prints (without its
+``sinsrot: `` prefix): it names the key, the value and what is allowed.
+"""
+
+from . import equivalent
+from ._core import Scenario, __version__
+from ._mcap import read_mcap, read_mcap_metadata
+from ._run import Result, run, series_columns
+from ._sweep import sweep
+
+__all__ = [
+    "Result",
+    "Scenario",
+    "__version__",
+    "equivalent",
+    "read_mcap",
+    "read_mcap_metadata",
+    "run",
+    "series_columns",
+    "sweep",
+]

@@ -1,0 +1,424 @@
+"""The paper's equivalent-error model (Zhang, Lai, Liu, Lü 2011, eqs. 2-12), vectorized.
+
+Constant sensor errors carried into the body frame b through the turntable geometry, as
+functions of the table angle θ = Ωt. These wrap ``sins_core::equivalent`` (the same code
+the simulator's tests check): each time-dependent function takes θ as a scalar or an array
+of any shape and returns an array of shape ``θ.shape + (3,)`` (``(N, 3)`` for N angles),
+the x, y, z components in b; the one-period integrals return shape ``(3,)``.
+
+Units are SI throughout:
+
+- angles (θ = Ωt, tilts α β γ and a b c, mountings): rad; the table rate Ω: rad/s, either
+  sign; time: s;
+- gyro errors δω: rad/s (their integrals: rad); for the accelerometer counterparts pass δf
+  in m/s² (integrals: m/s), the matrices are the same.
+
+Frames: g sensor frame (rotating layer), s rotating layer, r bearing frame, f fixed layer, b
+body. ``tilt_gs`` = [α, β, γ] is the g-s misalignment of eq. (6), ``tilt_sf`` = [a, b, c]
+the s-f misalignment of eq. (10), ``c_f_b`` the 3×3 matrix C_f^b (None: identity, the
+paper's assumption), ``fixed_to_body`` = [x, y, z] the fixed layer's mounting angles, with
+C_f^b = R_z(z)·R_x(x)·R_y(y).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _core
+
+__all__ = [
+    "traditional_gyro",
+    "traditional_accel",
+    "modified_gyro",
+    "modified_accel",
+    "case1",
+    "case1_linear",
+    "case1_period",
+    "case1_period_linear",
+    "case2",
+    "case2_linear",
+    "case2_period",
+    "case2_period_linear",
+    "general",
+    "general_terms",
+    "general_period",
+    "rotation_period",
+    "linearization_bound",
+]
+
+ArrayLike = Union[float, Sequence[float], np.ndarray]
+Vec3 = Union[Sequence[float], np.ndarray]
+
+
+def _vec3(name: str, v: Vec3) -> Tuple[float, float, float]:
+    a = np.asarray(v, dtype=np.float64)
+    if a.shape != (3,):
+        raise ValueError(f"{name}: expected three numbers, got shape {a.shape}")
+    return (float(a[0]), float(a[1]), float(a[2]))
+
+
+def _matrix(name: str, m: Optional[Any]) -> Optional[List[List[float]]]:
+    if m is None:
+        return None
+    a = np.asarray(m, dtype=np.float64)
+    if a.shape != (3, 3):
+        raise ValueError(f"{name}: expected a 3×3 matrix, got shape {a.shape}")
+    return [[float(x) for x in row] for row in a]
+
+
+def _over(theta: ArrayLike, f: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
+    """Applies a native function over the angles, keeping their shape (+ a last axis of 3)."""
+    a = np.asarray(theta, dtype=np.float64)
+    flat = np.ascontiguousarray(a.reshape(-1))
+    return f(flat).reshape(a.shape + (3,))
+
+
+def _structure(structure: str) -> str:
+    if not isinstance(structure, str):
+        raise TypeError(f"structure: expected 'modified' or 'traditional', got {structure!r}")
+    return structure
+
+
+# --- Coincident frames: eqs. (2)-(5) ---------------------------------------------------------
+
+
+def traditional_gyro(dw_s: Vec3, d_omega: float, omega_t: ArrayLike) -> np.ndarray:
+    """Eq. (2), traditional structure, coincident frames.
+
+    δω^b = C_s^b(Ωt) [δω_sx, δω_sy, δω_sz + δΩ]ᵀ.
+
+    Args:
+        dw_s: [δω_sx, δω_sy, δω_sz], rad/s: the three gyros, all on the rotating layer.
+        d_omega: δΩ, the table-rate error, rad/s.
+        omega_t: table angle Ωt, rad (scalar or array).
+
+    Returns:
+        δω^b, rad/s, shape ``omega_t.shape + (3,)``.
+    """
+    w = _vec3("dw_s", dw_s)
+    return _over(omega_t, lambda t: _core.eq_traditional_gyro(w, float(d_omega), t))
+
+
+def traditional_accel(df_s: Vec3, omega_t: ArrayLike) -> np.ndarray:
+    """Eq. (3), traditional structure accelerometers: δf^b = C_s^b(Ωt) δf^s.
+
+    Args:
+        df_s: [δf_sx, δf_sy, δf_sz], m/s².
+        omega_t: table angle Ωt, rad.
+
+    Returns:
+        δf^b, m/s², shape ``omega_t.shape + (3,)``.
+    """
+    f = _vec3("df_s", df_s)
+    return _over(omega_t, lambda t: _core.eq_traditional_accel(f, t))
+
+
+def modified_gyro(d_gx: float, d_gy: float, d_fz: float, omega_t: ArrayLike) -> np.ndarray:
+    """Eq. (4), modified structure, coincident frames.
+
+    δω^b = [δω_gx cos Ωt − δω_gy sin Ωt, δω_gx sin Ωt + δω_gy cos Ωt, δω_fz]: the x, y
+    gyros rotate, the z gyro sits on the fixed layer, so δΩ does not enter.
+
+    Args:
+        d_gx, d_gy: errors of the rotating x, y gyros, rad/s.
+        d_fz: error of the fixed-layer z gyro, rad/s.
+        omega_t: table angle Ωt, rad.
+
+    Returns:
+        δω^b, rad/s, shape ``omega_t.shape + (3,)``.
+    """
+    args = (float(d_gx), float(d_gy), float(d_fz))
+    return _over(omega_t, lambda t: _core.eq_modified_gyro(*args, t))
+
+
+def modified_accel(df_gx: float, df_gy: float, df_fz: float, omega_t: ArrayLike) -> np.ndarray:
+    """Eq. (5), modified structure accelerometers (the form of eq. 4), m/s².
+
+    Args:
+        df_gx, df_gy: errors of the rotating x, y accelerometers, m/s².
+        df_fz: error of the fixed-layer z accelerometer, m/s².
+        omega_t: table angle Ωt, rad.
+
+    Returns:
+        δf^b, m/s², shape ``omega_t.shape + (3,)``.
+    """
+    args = (float(df_gx), float(df_gy), float(df_fz))
+    return _over(omega_t, lambda t: _core.eq_modified_accel(*args, t))
+
+
+# --- Case 1: g tilted against s by α, β, γ (eqs. 6-9) ------------------------------------------
+
+
+def case1(
+    d_gx: float,
+    d_gy: float,
+    d_fz: float,
+    omega_t: ArrayLike,
+    tilt_gs: Vec3,
+    c_f_b: Optional[Any] = None,
+) -> np.ndarray:
+    """Eq. (7), exact: δω^b = C_f^b (R_z(Ωt) C_g^s(α, β, γ) [δω_gx, δω_gy, 0]ᵀ + [0, 0, δω_fz]ᵀ).
+
+    Args:
+        d_gx, d_gy: errors of the rotating-layer x, y sensors along the g axes, rad/s (m/s²).
+        d_fz: error of the fixed-layer z sensor, rad/s (m/s²).
+        omega_t: table angle Ωt, rad.
+        tilt_gs: [α, β, γ], rad (C_g^s as printed in eq. 6).
+        c_f_b: C_f^b (3×3), None for the identity.
+
+    Returns:
+        δω^b, rad/s (m/s²), shape ``omega_t.shape + (3,)``.
+    """
+    args = (float(d_gx), float(d_gy), float(d_fz))
+    tilt = _vec3("tilt_gs", tilt_gs)
+    m = _matrix("c_f_b", c_f_b)
+    return _over(omega_t, lambda t: _core.eq_case1(*args, t, tilt, m))
+
+
+def case1_linear(
+    d_gx: float, d_gy: float, d_fz: float, omega_t: ArrayLike, tilt_gs: Vec3
+) -> np.ndarray:
+    """Eq. (8), the paper's linearization of eq. (7) (C_f^b = I), exactly as printed.
+
+    [δω_gx (cos Ωt + γ sin Ωt) + δω_gy (γ cos Ωt − sin Ωt),
+    δω_gx (sin Ωt − γ cos Ωt) + δω_gy (γ sin Ωt + cos Ωt),
+    α δω_gx − β δω_gy + δω_fz]; its error is at most :func:`linearization_bound`.
+
+    Args and units as :func:`case1`.
+    """
+    args = (float(d_gx), float(d_gy), float(d_fz))
+    tilt = _vec3("tilt_gs", tilt_gs)
+    return _over(omega_t, lambda t: _core.eq_case1_linear(*args, t, tilt))
+
+
+def case1_period(
+    d_gx: float,
+    d_gy: float,
+    d_fz: float,
+    tilt_gs: Vec3,
+    omega: float,
+    c_f_b: Optional[Any] = None,
+) -> np.ndarray:
+    """The exact one-period integral of eq. (7), the exact counterpart of eq. (9).
+
+    ∫₀ᵀ δω^b dt = C_f^b [0, 0, T·((sin α cos γ + cos α sin β sin γ) δω_gx
+    + (sin α sin γ − cos α sin β cos γ) δω_gy + δω_fz)]ᵀ, T = 2π/|Ω|: the x, y parts
+    average out over a full turn, whatever the start phase and the sign of Ω.
+
+    Args:
+        d_gx, d_gy, d_fz, tilt_gs, c_f_b: as :func:`case1`.
+        omega: table rate Ω, rad/s (non-zero).
+
+    Returns:
+        The integral in b, rad (m/s for accelerometer errors), shape (3,).
+
+    Raises:
+        ValueError: Ω = 0 or not finite (no period).
+    """
+    return _core.eq_case1_period(
+        float(d_gx),
+        float(d_gy),
+        float(d_fz),
+        _vec3("tilt_gs", tilt_gs),
+        float(omega),
+        _matrix("c_f_b", c_f_b),
+    )
+
+
+def case1_period_linear(
+    d_gx: float, d_gy: float, d_fz: float, tilt_gs: Vec3, omega: float
+) -> np.ndarray:
+    """Eq. (9) as printed: [0, 0, (α δω_gx − β δω_gy + δω_fz)·T], T = 2π/|Ω|.
+
+    Args as :func:`case1_period` (no C_f^b); returns rad (m/s), shape (3,).
+
+    Raises:
+        ValueError: Ω = 0 or not finite.
+    """
+    return _core.eq_case1_period_linear(
+        float(d_gx), float(d_gy), float(d_fz), _vec3("tilt_gs", tilt_gs), float(omega)
+    )
+
+
+# --- Case 2: s tilted against f by a, b, c (eqs. 10-12) ----------------------------------------
+
+
+def case2(
+    d_gx: float,
+    d_gy: float,
+    d_fz: float,
+    omega_t: ArrayLike,
+    tilt_sf: Vec3,
+    c_f_b: Optional[Any] = None,
+) -> np.ndarray:
+    """Eq. (10), exact: δω^b = C_f^b (C(a, b, c) R_z(Ωt) [δω_gx, δω_gy, 0]ᵀ + [0, 0, δω_fz]ᵀ).
+
+    The tilt acts after the rotation.
+
+    Args:
+        d_gx, d_gy, d_fz: as :func:`case1`, rad/s (m/s²).
+        omega_t: table angle Ωt, rad.
+        tilt_sf: [a, b, c], rad (the tilt matrix printed in eq. 10).
+        c_f_b: C_f^b (3×3), None for the identity.
+
+    Returns:
+        δω^b, rad/s (m/s²), shape ``omega_t.shape + (3,)``.
+    """
+    args = (float(d_gx), float(d_gy), float(d_fz))
+    tilt = _vec3("tilt_sf", tilt_sf)
+    m = _matrix("c_f_b", c_f_b)
+    return _over(omega_t, lambda t: _core.eq_case2(*args, t, tilt, m))
+
+
+def case2_linear(
+    d_gx: float, d_gy: float, d_fz: float, omega_t: ArrayLike, tilt_sf: Vec3
+) -> np.ndarray:
+    """Eq. (11), the paper's linearization of eq. (10) (C_f^b = I), exactly as printed.
+
+    Args and units as :func:`case2`; its error is at most :func:`linearization_bound`.
+    """
+    args = (float(d_gx), float(d_gy), float(d_fz))
+    tilt = _vec3("tilt_sf", tilt_sf)
+    return _over(omega_t, lambda t: _core.eq_case2_linear(*args, t, tilt))
+
+
+def case2_period(d_fz: float, omega: float, c_f_b: Optional[Any] = None) -> np.ndarray:
+    """The exact one-period integral of eq. (10): C_f^b [0, 0, δω_fz·T]ᵀ, T = 2π/|Ω|.
+
+    A tilt after the rotation adds no drift at any order, so d_gx, d_gy and the tilts do
+    not appear (the x, y integrals are exactly zero).
+
+    Args:
+        d_fz: error of the fixed-layer z sensor, rad/s (m/s²).
+        omega: table rate Ω, rad/s (non-zero).
+        c_f_b: C_f^b (3×3), None for the identity.
+
+    Returns:
+        The integral in b, rad (m/s), shape (3,).
+
+    Raises:
+        ValueError: Ω = 0 or not finite.
+    """
+    return _core.eq_case2_period(float(d_fz), float(omega), _matrix("c_f_b", c_f_b))
+
+
+def case2_period_linear(d_fz: float, omega: float) -> np.ndarray:
+    """Eq. (12) as printed: [0, 0, δω_fz·T], T = 2π/|Ω|; rad (m/s), shape (3,).
+
+    Raises:
+        ValueError: Ω = 0 or not finite.
+    """
+    return _core.eq_case2_period_linear(float(d_fz), float(omega))
+
+
+# --- The general model: both tilts, either structure -------------------------------------------
+
+
+def general(
+    structure: str,
+    tilt_gs: Vec3,
+    tilt_sf: Vec3,
+    err: Vec3,
+    rate_error: float,
+    theta: ArrayLike,
+    fixed_to_body: Vec3 = (0.0, 0.0, 0.0),
+) -> np.ndarray:
+    """The general exact equivalent error at table angle θ (eqs. 2, 4, 7, 10 combined).
+
+    δ^b(θ) = C_f^b C_r^f(a, b, c) R_z(θ) C_g^s(α, β, γ) δ^g_rot + C_f^b δ^f_fixed
+    + C_f^b C_r^f e_z δΩ. Modified structure: δ^g_rot = [δ_x, δ_y, 0], δ^f_fixed =
+    [0, 0, δ_z], no δΩ term. Traditional: δ^g_rot = [δ_x, δ_y, δ_z], δ^f_fixed = 0, δΩ about
+    the spin axis.
+
+    Args:
+        structure: "modified" or "traditional".
+        tilt_gs: [α, β, γ], rad.
+        tilt_sf: [a, b, c], rad.
+        err: [δ_x, δ_y, δ_z] of the x, y, z sensors, rad/s (gyros) or m/s² (accelerometers).
+        rate_error: δΩ, rad/s (traditional gyros only; pass 0 otherwise).
+        theta: table angle θ = Ωt, rad.
+        fixed_to_body: the fixed layer's mounting [x, y, z], rad.
+
+    Returns:
+        δ^b, rad/s (m/s²), shape ``theta.shape + (3,)``.
+
+    Raises:
+        ValueError: an unknown structure.
+    """
+    st = _structure(structure)
+    g = _vec3("tilt_gs", tilt_gs)
+    s = _vec3("tilt_sf", tilt_sf)
+    e = _vec3("err", err)
+    fb = _vec3("fixed_to_body", fixed_to_body)
+    return _over(theta, lambda t: _core.eq_general(st, g, s, e, float(rate_error), t, fb))
+
+
+def general_terms(
+    structure: str,
+    tilt_gs: Vec3,
+    tilt_sf: Vec3,
+    err: Vec3,
+    rate_error: float,
+    fixed_to_body: Vec3 = (0.0, 0.0, 0.0),
+) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The general model as δ^b(θ) = mean + cos θ·cos_coef + sin θ·sin_coef.
+
+    Args as :func:`general`. Returns (mean, cos_coef, sin_coef), each shape (3,) in b, in the
+    unit of ``err``; T·mean is the one-period integral.
+    """
+    return _core.eq_general_terms(
+        _structure(structure),
+        _vec3("tilt_gs", tilt_gs),
+        _vec3("tilt_sf", tilt_sf),
+        _vec3("err", err),
+        float(rate_error),
+        _vec3("fixed_to_body", fixed_to_body),
+    )
+
+
+def general_period(
+    structure: str,
+    tilt_gs: Vec3,
+    tilt_sf: Vec3,
+    err: Vec3,
+    rate_error: float,
+    omega: float,
+    fixed_to_body: Vec3 = (0.0, 0.0, 0.0),
+) -> np.ndarray:
+    """The exact integral of :func:`general` over one full turn at rate Ω: T·mean.
+
+    Args as :func:`general`, with ``omega`` = Ω in rad/s (non-zero) instead of θ. Returns rad
+    (gyro) or m/s (accelerometer), shape (3,).
+
+    Raises:
+        ValueError: an unknown structure, or Ω = 0 or not finite.
+    """
+    return _core.eq_general_period(
+        _structure(structure),
+        _vec3("tilt_gs", tilt_gs),
+        _vec3("tilt_sf", tilt_sf),
+        _vec3("err", err),
+        float(rate_error),
+        float(omega),
+        _vec3("fixed_to_body", fixed_to_body),
+    )
+
+
+def rotation_period(omega: float) -> float:
+    """T = 2π/|Ω|, s, for a table rate Ω in rad/s.
+
+    Raises:
+        ValueError: Ω = 0 or not finite (no period).
+    """
+    return _core.eq_rotation_period(float(omega))
+
+
+def linearization_bound(tilt: Vec3, d_gx: float, d_gy: float) -> float:
+    """(s²/2)(1 + s/3)·√(d_gx² + d_gy²), s = |t₀| + |t₁| + |t₂| (rad).
+
+    Bounds |exact − linearized| of eqs. (8) and (11) with C_f^b = I, in the unit of the
+    errors (rad/s or m/s²); times T it bounds the difference of the period integrals.
+    """
+    return _core.eq_linearization_bound(_vec3("tilt", tilt), float(d_gx), float(d_gy))

@@ -1,0 +1,276 @@
+//! Conversions between Python values and the core's types: errors, TOML literals for
+//! overrides, summary-row cells, and the signal polling that lets Ctrl-C stop a run.
+
+use pyo3::exceptions::{PyKeyboardInterrupt, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use sins_core::scenario::ScenarioError;
+use sins_core::sweep::Cell;
+use std::fmt::Write as _;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+/// Most IMU samples one run may have: the CLI's limit (`sins-cli` `MAX_STEPS_PER_RUN`).
+pub const MAX_STEPS_PER_RUN: u64 = 1_000_000_000;
+/// Most logged instants one `run()` may return (the CLI's per-MCAP-file limit): 2·10⁶
+/// samples of 34 float64 columns are about 540 MB.
+pub const MAX_LOGGED_PER_RUN: u64 = 2_000_000;
+/// Most runs one sweep may expand to: the CLI's limit (`sins-cli` `MAX_RUNS`).
+pub const MAX_RUNS: usize = 100_000;
+
+/// A `ValueError` whose message is the error's one-line Display (the CLI's message without
+/// its `sinsrot: ` prefix).
+pub fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// Deepest nesting of lists and dicts accepted in an override value (a list that contains
+/// itself would otherwise recurse until the stack overflows).
+const MAX_DEPTH: usize = 32;
+
+/// The TOML literal of a Python override value for `key`: bool → `true`/`false`, int →
+/// integer, float → float (`nan`, `inf` included, so the core names the key in its error),
+/// str → basic string, list/tuple → array, dict → inline table; NumPy scalars and arrays
+/// through their `tolist()`.
+pub fn toml_literal(key: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
+    let mut out = String::new();
+    write_literal(key, v, &mut out, 0)?;
+    Ok(out)
+}
+
+fn write_literal(key: &str, v: &Bound<'_, PyAny>, out: &mut String, depth: usize) -> PyResult<()> {
+    if depth > MAX_DEPTH {
+        return Err(value_error(ScenarioError::custom(
+            key,
+            "…",
+            &format!("a value nested at most {MAX_DEPTH} levels deep"),
+        )));
+    }
+    if v.is_instance_of::<PyBool>() {
+        out.push_str(if v.is_truthy()? { "true" } else { "false" });
+    } else if v.is_instance_of::<PyInt>() {
+        match v.extract::<i64>() {
+            Ok(i) => {
+                let _ = write!(out, "{i}");
+            }
+            Err(_) => {
+                return Err(value_error(ScenarioError::custom(
+                    key,
+                    &v.str()?.to_string_lossy(),
+                    "an integer in [-9223372036854775808, 9223372036854775807] (a TOML integer)",
+                )))
+            }
+        }
+    } else if v.is_instance_of::<PyFloat>() {
+        out.push_str(&float_literal(v.extract::<f64>()?));
+    } else if let Ok(s) = v.cast::<PyString>() {
+        push_basic_string(&s.to_cow()?, out);
+    } else if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+        out.push('[');
+        for (i, item) in v.try_iter()?.enumerate() {
+            if i > 0 {
+                out.push_str(", ");
+            }
+            write_literal(key, &item?, out, depth + 1)?;
+        }
+        out.push(']');
+    } else if let Ok(d) = v.cast::<PyDict>() {
+        out.push('{');
+        for (i, (k, item)) in d.iter().enumerate() {
+            let k = k.cast::<PyString>().map_err(|_| {
+                PyTypeError::new_err(format!(
+                    "key `{key}`: the keys of a table value must be str, not {}",
+                    type_name(&k)
+                ))
+            })?;
+            out.push_str(if i > 0 { ", " } else { " " });
+            push_basic_string(&k.to_cow()?, out);
+            out.push_str(" = ");
+            write_literal(key, &item, out, depth + 1)?;
+        }
+        out.push_str(if d.is_empty() { "}" } else { " }" });
+    } else if v.hasattr("tolist")? && v.hasattr("dtype")? {
+        // A NumPy scalar or array: its Python equivalent (a 0-d value gives a scalar).
+        let plain = v.call_method0("tolist")?;
+        if plain.hasattr("dtype")? {
+            return Err(unsupported(key, v));
+        }
+        write_literal(key, &plain, out, depth + 1)?;
+    } else {
+        return Err(unsupported(key, v));
+    }
+    Ok(())
+}
+
+fn type_name(v: &Bound<'_, PyAny>) -> String {
+    v.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "object".into())
+}
+
+fn unsupported(key: &str, v: &Bound<'_, PyAny>) -> PyErr {
+    PyTypeError::new_err(format!(
+        "key `{key}`: a value of type {} cannot be written as TOML; allowed: bool, int, float, str, list, tuple, dict (and NumPy numbers and arrays)",
+        type_name(v)
+    ))
+}
+
+/// A TOML float literal that round-trips: Rust's shortest form, with `.0` added to integral
+/// values; `nan`, `inf` and `-inf` as TOML spells them.
+pub fn float_literal(x: f64) -> String {
+    if x.is_nan() {
+        return "nan".into();
+    }
+    if x.is_infinite() {
+        return if x > 0.0 { "inf".into() } else { "-inf".into() };
+    }
+    let s = format!("{x:?}");
+    if s.contains(['.', 'e', 'E']) {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+/// `s` as a TOML basic string: `"`, `\` and control characters escaped.
+fn push_basic_string(s: &str, out: &mut String) {
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            '\r' => out.push_str("\\r"),
+            '\u{8}' => out.push_str("\\b"),
+            '\u{c}' => out.push_str("\\f"),
+            c if c.is_control() => {
+                let _ = write!(out, "\\u{:04X}", c as u32);
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+}
+
+/// `(key, TOML literal)` pairs from a dict (or any mapping with `items()`, or an iterable of
+/// pairs), in iteration order; `None` gives none.
+pub fn override_pairs(overrides: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<(String, String)>> {
+    let Some(obj) = overrides else {
+        return Ok(Vec::new());
+    };
+    if obj.is_none() {
+        return Ok(Vec::new());
+    }
+    let items = if obj.hasattr("items")? {
+        obj.call_method0("items")?
+    } else {
+        obj.clone()
+    };
+    let mut pairs = Vec::new();
+    for item in items.try_iter()? {
+        let item = item?;
+        let (k, v): (Bound<'_, PyAny>, Bound<'_, PyAny>) = item.extract().map_err(|_| {
+            PyTypeError::new_err(
+                "overrides: expected a dict {\"key.path\": value} (or (key, value) pairs)",
+            )
+        })?;
+        let k = k.cast::<PyString>().map_err(|_| {
+            PyTypeError::new_err(format!(
+                "overrides: keys are dotted key paths (str), not {}",
+                type_name(&k)
+            ))
+        })?;
+        let key = k.to_cow()?.into_owned();
+        let literal = toml_literal(&key, &v)?;
+        pairs.push((key, literal));
+    }
+    Ok(pairs)
+}
+
+/// A summary row as a dict in column order, as the CLI's `summary.json` has it: text → str,
+/// the seed → int, numbers → float, NaN and ±inf → None (JSON null).
+pub fn row_dict<'py>(py: Python<'py>, row: &[(String, Cell)]) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (k, c) in row {
+        match c {
+            Cell::Text(s) => d.set_item(k, s)?,
+            Cell::Integer(i) => d.set_item(k, *i)?,
+            Cell::Number(x) if x.is_finite() => d.set_item(k, *x)?,
+            Cell::Number(_) => d.set_item(k, py.None())?,
+        }
+    }
+    Ok(d)
+}
+
+/// How often the running simulation takes the GIL to look for Ctrl-C, at most.
+const POLL_INTERVAL: Duration = Duration::from_millis(50);
+
+/// Ctrl-C for code that runs with the GIL released.
+///
+/// Python runs signal handlers only on its main thread, so only a call made from the main
+/// thread polls: at most every [`POLL_INTERVAL`] it briefly takes the GIL and calls
+/// `check_signals()` (which runs the handler: KeyboardInterrupt for SIGINT). The exception
+/// is kept and raised once the simulation has stopped. Workers of a parallel sweep only read
+/// [`SignalPoll::stopped`].
+pub struct SignalPoll {
+    main_thread: bool,
+    last: Mutex<Instant>,
+    stopped: AtomicBool,
+    error: Mutex<Option<PyErr>>,
+}
+
+impl SignalPoll {
+    /// A poller for a call made on the current thread.
+    pub fn new(py: Python<'_>) -> PyResult<Self> {
+        let threading = py.import("threading")?;
+        let main = threading.call_method0("main_thread")?;
+        let current = threading.call_method0("current_thread")?;
+        Ok(Self {
+            main_thread: main.is(&current),
+            last: Mutex::new(Instant::now()),
+            stopped: AtomicBool::new(false),
+            error: Mutex::new(None),
+        })
+    }
+
+    /// Whether a signal handler raised (from any thread's point of view).
+    pub fn stopped(&self) -> bool {
+        self.stopped.load(Ordering::SeqCst)
+    }
+
+    /// On the calling (main) thread, with the GIL released: runs pending signal handlers
+    /// if the last look was long enough ago; returns whether to stop.
+    pub fn poll(&self) -> bool {
+        if self.stopped() {
+            return true;
+        }
+        if !self.main_thread {
+            return false;
+        }
+        {
+            let mut last = self.last.lock().unwrap_or_else(|e| e.into_inner());
+            if last.elapsed() < POLL_INTERVAL {
+                return false;
+            }
+            *last = Instant::now();
+        }
+        if let Err(e) = Python::attach(|py| py.check_signals()) {
+            *self.error.lock().unwrap_or_else(|e| e.into_inner()) = Some(e);
+            self.stopped.store(true, Ordering::SeqCst);
+            return true;
+        }
+        false
+    }
+
+    /// The exception to raise after a stop (KeyboardInterrupt if none was kept).
+    pub fn take_error(&self) -> PyErr {
+        self.error
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .take()
+            .unwrap_or_else(|| PyKeyboardInterrupt::new_err("interrupted"))
+    }
+}

@@ -1,0 +1,190 @@
+//! `sinsrot.Scenario`: a validated scenario and the label its summary rows carry.
+
+use crate::convert::{override_pairs, value_error};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString, PyType};
+use sins_core::scenario::Scenario;
+use sins_core::sweep::{shipped_scenario, SHIPPED};
+use std::hash::{Hash, Hasher};
+use std::path::PathBuf;
+
+/// A validated sinsrot scenario (the TOML file format of `scenarios/README.md`, in its file
+/// units: degrees, °/h, µg, ppm, arcsec, seconds, metres).
+///
+/// Build one with `Scenario.from_file(path)`, `Scenario.from_toml(text)` or
+/// `Scenario.shipped(name)`; `with_overrides({...})` returns a modified copy. Scenarios are
+/// immutable, comparable and picklable.
+///
+/// The `label` fills the `motion` column of summary rows and prefixes the run id, as in the
+/// CLI: the file stem for `from_file`, the shipped name for `shipped`, and the scenario's
+/// `name` for `from_toml`. Overrides keep the label.
+#[pyclass(name = "Scenario", module = "sinsrot", frozen)]
+#[derive(Clone, Debug)]
+pub struct PyScenario {
+    /// The validated scenario.
+    pub inner: Scenario,
+    /// The label; `None` means the scenario's current `name`.
+    pub label: Option<String>,
+}
+
+impl PyScenario {
+    /// The label summary rows use.
+    pub fn effective_label(&self) -> String {
+        self.label
+            .clone()
+            .unwrap_or_else(|| self.inner.name.clone())
+    }
+}
+
+/// What `__reduce__` returns: the restoring callable and its arguments (TOML, label).
+type Reduced<'py> = (Bound<'py, PyAny>, (String, Option<String>));
+
+/// The names of the shipped scenarios, comma-separated.
+fn shipped_names() -> String {
+    SHIPPED
+        .iter()
+        .map(|(n, _)| *n)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+#[pymethods]
+impl PyScenario {
+    /// Reads and validates a scenario file (TOML). The label is the file stem, as for
+    /// `sinsrot run FILE`. Raises ValueError with the CLI's message (which names the file,
+    /// the key, the value and what is allowed).
+    #[staticmethod]
+    fn from_file(path: PathBuf) -> PyResult<Self> {
+        let inner = Scenario::from_file(&path).map_err(value_error)?;
+        let label = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| path.display().to_string());
+        Ok(Self {
+            inner,
+            label: Some(label),
+        })
+    }
+
+    /// Parses and validates scenario text (TOML). The label is the scenario's `name`.
+    #[staticmethod]
+    fn from_toml(text: &str) -> PyResult<Self> {
+        let inner = Scenario::from_toml_str(text).map_err(value_error)?;
+        Ok(Self { inner, label: None })
+    }
+
+    /// One of the shipped scenarios, the paper's three cases: "static", "land" or "air"
+    /// (the same text as `sinsrot run static`). The label is the name.
+    #[staticmethod]
+    fn shipped(name: &str) -> PyResult<Self> {
+        let text = shipped_scenario(name).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "`{name}` is not a shipped scenario; allowed: {}",
+                shipped_names()
+            ))
+        })?;
+        let inner = Scenario::from_toml_str(text).map_err(value_error)?;
+        Ok(Self {
+            inner,
+            label: Some(name.to_string()),
+        })
+    }
+
+    /// The names of the shipped scenarios.
+    #[staticmethod]
+    fn shipped_names() -> Vec<&'static str> {
+        SHIPPED.iter().map(|(n, _)| *n).collect()
+    }
+
+    /// A copy with keys replaced, in order, then validated as a whole (as `--set` does).
+    ///
+    /// `overrides` maps dotted key paths (`"duration_s"`, `"imu.gyro.bias_dph"`,
+    /// `"segment[1].duration_s"`, `"imu.gyro.bias_dph.2"`) to Python values: bool, int,
+    /// float, str, (nested) list or tuple, dict (an inline table), NumPy numbers and arrays.
+    /// A str is always a TOML string. Values are in the file's units (the unit is in the key's
+    /// name). Raises ValueError with the CLI's message for an unknown key or a bad value.
+    fn with_overrides(&self, overrides: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let pairs = override_pairs(Some(overrides))?;
+        let inner = self.inner.with_overrides(&pairs).map_err(value_error)?;
+        Ok(Self {
+            inner,
+            label: self.label.clone(),
+        })
+    }
+
+    /// The fully resolved scenario as TOML text: the IMU preset expanded and every key
+    /// written. `Scenario.from_toml(s.to_toml())` gives back the same scenario.
+    fn to_toml(&self) -> String {
+        self.inner.to_toml()
+    }
+
+    /// Every key and its value as `{dotted key: value text}`, in file order (values in the
+    /// override syntax: numbers in shortest exact form, words unquoted).
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (k, v) in self.inner.parameters() {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
+    }
+
+    /// The scenario's `name` key.
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.name.clone()
+    }
+
+    /// The label of its summary rows (`motion` column, run-id prefix).
+    #[getter]
+    fn label(&self) -> String {
+        self.effective_label()
+    }
+
+    /// Duration of the run, s.
+    #[getter]
+    fn duration_s(&self) -> f64 {
+        self.inner.duration_s
+    }
+
+    /// IMU sample rate, Hz.
+    #[getter]
+    fn imu_rate_hz(&self) -> f64 {
+        self.inner.imu.rate_hz
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let name = PyString::new(py, &self.inner.name).repr()?;
+        let label = PyString::new(py, &self.effective_label()).repr()?;
+        Ok(format!(
+            "Scenario(name={name}, label={label}, duration_s={:?})",
+            self.inner.duration_s
+        ))
+    }
+
+    /// Equal scenarios have the same resolved TOML and label.
+    fn __eq__(&self, other: PyRef<'_, Self>) -> bool {
+        self.label == other.label && self.inner.to_toml() == other.inner.to_toml()
+    }
+
+    fn __hash__(&self) -> u64 {
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        self.inner.to_toml().hash(&mut h);
+        self.label.hash(&mut h);
+        h.finish()
+    }
+
+    /// Pickling: the resolved TOML and the label.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
+        let me = slf.get();
+        let restore = slf.get_type().getattr("_restore")?;
+        Ok((restore, (me.inner.to_toml(), me.label.clone())))
+    }
+
+    /// Rebuilds a pickled scenario.
+    #[classmethod]
+    fn _restore(_cls: &Bound<'_, PyType>, toml: &str, label: Option<String>) -> PyResult<Self> {
+        let inner = Scenario::from_toml_str(toml).map_err(value_error)?;
+        Ok(Self { inner, label })
+    }
+}

@@ -1,0 +1,299 @@
+//! `sinsrot.sweep`: a `sins_core::sweep::SweepSpec` from Python arguments, expanded by the
+//! core, simulated here on threads (GIL released) or handed out as TOML tasks for a cluster.
+
+use crate::convert::{override_pairs, row_dict, value_error, SignalPoll, MAX_RUNS};
+use crate::run::check_steps;
+use crate::scenario::PyScenario;
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyInt};
+use sins_core::nav::FidelityMode;
+use sins_core::scenario::{Scenario, ScenarioError};
+use sins_core::sweep::{expand, simulate_row, Base, Cell, RunSpec, SweepSpec};
+use sins_core::turntable::Structure;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc;
+use std::time::Duration;
+
+/// Most Monte Carlo runs per combination (the CLI's `--runs` range).
+const MAX_RUNS_PER_COMBINATION: i64 = 10_000;
+
+/// A `ValueError` in the core's words: key, value, what is allowed.
+fn not_allowed(key: &str, value: &str, allowed: &str) -> PyErr {
+    value_error(ScenarioError::custom(key, value, allowed))
+}
+
+/// Triples from lists of three numbers.
+fn triples(key: &str, v: Vec<Vec<f64>>) -> PyResult<Vec<[f64; 3]>> {
+    v.into_iter()
+        .map(|t| {
+            <[f64; 3]>::try_from(t.as_slice()).map_err(|_| {
+                let shown: Vec<String> = t.iter().map(|x| x.to_string()).collect();
+                not_allowed(
+                    key,
+                    &format!("[{}]", shown.join(", ")),
+                    "three angles [x, y, z] in degrees",
+                )
+            })
+        })
+        .collect()
+}
+
+/// An integer argument in [lo, hi].
+fn int_in(key: &str, v: &Bound<'_, PyAny>, lo: i64, hi: i64) -> PyResult<i64> {
+    let allowed = format!("an integer in [{lo}, {hi}]");
+    let i = match v.extract::<i64>() {
+        Ok(i) => i,
+        Err(_) if v.is_instance_of::<PyInt>() => {
+            return Err(not_allowed(key, &v.str()?.to_cow()?, &allowed))
+        }
+        Err(_) => return Err(PyTypeError::new_err(format!("{key}: expected an integer"))),
+    };
+    if i < lo || i > hi {
+        return Err(not_allowed(key, &i.to_string(), &allowed));
+    }
+    Ok(i)
+}
+
+/// The planned runs of a sweep, in expansion order (from `plan_sweep`).
+#[pyclass(module = "sinsrot._core", frozen)]
+pub struct SweepPlan {
+    runs: Vec<RunSpec>,
+}
+
+/// Expands a sweep in the core (`sins_core::sweep::expand`) after the checks the CLI makes on
+/// its flags; see `sinsrot.sweep` for the arguments and their units.
+#[pyfunction]
+#[pyo3(signature = (
+    *, gyro, tilt, tilt_sf, motion, rate_dps, duration_s, runs, seed, overrides,
+    mode, structure, imu_rate_hz, scenario
+))]
+#[allow(clippy::too_many_arguments)]
+pub fn plan_sweep(
+    gyro: Vec<f64>,
+    tilt: Vec<Vec<f64>>,
+    tilt_sf: Vec<Vec<f64>>,
+    motion: Vec<String>,
+    rate_dps: Vec<f64>,
+    duration_s: Option<f64>,
+    runs: &Bound<'_, PyAny>,
+    seed: &Bound<'_, PyAny>,
+    overrides: Option<&Bound<'_, PyAny>>,
+    mode: Vec<String>,
+    structure: Vec<String>,
+    imu_rate_hz: Option<f64>,
+    scenario: Option<PyRef<'_, PyScenario>>,
+) -> PyResult<SweepPlan> {
+    // The CLI's `--gyro` range; a NaN goes on to the core, which names the key it reaches.
+    if let Some(g) = gyro.iter().find(|g| **g < 0.0 || **g > 3600.0) {
+        return Err(not_allowed(
+            "gyro",
+            &g.to_string(),
+            "a number in [0, 3600] °/h (a gyro grade is a non-negative bias)",
+        ));
+    }
+    let tilt_gs_deg = triples("tilt", tilt)?;
+    let tilt_sf_deg = triples("tilt_sf", tilt_sf)?;
+    let modes = mode
+        .iter()
+        .map(|m| match m.as_str() {
+            "equivalent" => Ok(FidelityMode::Equivalent),
+            "physical" => Ok(FidelityMode::Physical),
+            _ => Err(not_allowed("mode", m, "equivalent, physical")),
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let structures = structure
+        .iter()
+        .map(|s| match s.as_str() {
+            "modified" => Ok(Structure::Modified),
+            "traditional" => Ok(Structure::Traditional),
+            _ => Err(not_allowed("structure", s, "modified, traditional")),
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let runs = int_in("runs", runs, 1, MAX_RUNS_PER_COMBINATION)? as u32;
+    let seed = int_in("seed", seed, 0, i64::MAX)? as u64;
+    let base = match scenario {
+        Some(s) => Base::Scenario {
+            label: s.effective_label(),
+            scenario: Box::new(s.inner.clone()),
+        },
+        None if motion.is_empty() => {
+            return Err(not_allowed(
+                "motion",
+                "()",
+                "one or more of the shipped scenarios: static, land, air",
+            ))
+        }
+        None => Base::Motions(motion),
+    };
+    let spec = SweepSpec {
+        base,
+        gyro_dph: gyro,
+        tilt_gs_deg,
+        tilt_sf_deg,
+        rate_dps,
+        modes,
+        structures,
+        runs,
+        seed,
+        duration_s,
+        imu_rate_hz,
+        overrides: override_pairs(overrides)?,
+    };
+    // The size of the product, before expanding it.
+    let n_bases = match &spec.base {
+        Base::Motions(m) => m.len(),
+        Base::Scenario { .. } => 1,
+    };
+    let count = [
+        n_bases,
+        spec.gyro_dph.len().max(1),
+        spec.tilt_gs_deg.len().max(1),
+        spec.tilt_sf_deg.len().max(1),
+        spec.rate_dps.len().max(1),
+        spec.modes.len().max(1),
+        spec.structures.len().max(1),
+        spec.runs as usize,
+    ]
+    .iter()
+    .fold(1usize, |a, b| a.saturating_mul(*b));
+    if count > MAX_RUNS {
+        return Err(PyValueError::new_err(format!(
+            "the sweep expands to {count} runs: more than the limit of {MAX_RUNS}; shorten the lists or runs"
+        )));
+    }
+    let planned = expand(&spec).map_err(value_error)?;
+    for r in &planned {
+        check_steps(&r.scenario, &r.scenario.to_sim_config())?;
+    }
+    Ok(SweepPlan { runs: planned })
+}
+
+/// One finished run: its index in the plan and its row (or the stop).
+type Finished = (
+    usize,
+    Result<Vec<(String, Cell)>, sins_core::sim::Interrupted>,
+);
+
+#[pymethods]
+impl SweepPlan {
+    fn __len__(&self) -> usize {
+        self.runs.len()
+    }
+
+    /// The run ids, in expansion order.
+    fn run_ids(&self) -> Vec<String> {
+        self.runs.iter().map(|r| r.run_id.clone()).collect()
+    }
+
+    /// One task per run for a cluster: (run TOML, twin TOML, run id, motion), the resolved
+    /// scenarios that `simulate_row_toml` rebuilds the run from.
+    fn tasks(&self) -> Vec<(String, String, String, String)> {
+        self.runs
+            .iter()
+            .map(|r| {
+                (
+                    r.scenario.to_toml(),
+                    r.twin.to_toml(),
+                    r.run_id.clone(),
+                    r.motion.clone(),
+                )
+            })
+            .collect()
+    }
+
+    /// Simulates every run with its twin on `jobs` threads (default: all cores) with the GIL
+    /// released; rows in expansion order. Ctrl-C stops every thread (KeyboardInterrupt).
+    #[pyo3(signature = (jobs = None))]
+    fn run<'py>(&self, py: Python<'py>, jobs: Option<usize>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let n = self.runs.len();
+        if n == 0 {
+            return Ok(Vec::new());
+        }
+        if jobs == Some(0) {
+            return Err(not_allowed(
+                "jobs",
+                "0",
+                "an integer >= 1 (or None: all cores)",
+            ));
+        }
+        let threads = jobs
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()))
+            .clamp(1, n);
+        let poll = SignalPoll::new(py)?;
+        let runs = &self.runs;
+        let rows = py.detach(|| {
+            let next = AtomicUsize::new(0);
+            let mut rows: Vec<Option<Vec<(String, Cell)>>> = vec![None; n];
+            let (tx, rx) = mpsc::channel::<Finished>();
+            std::thread::scope(|s| {
+                for _ in 0..threads {
+                    let tx = tx.clone();
+                    let (next, poll) = (&next, &poll);
+                    s.spawn(move || loop {
+                        if poll.stopped() {
+                            break;
+                        }
+                        let i = next.fetch_add(1, Ordering::SeqCst);
+                        if i >= n {
+                            break;
+                        }
+                        let r = simulate_row(&runs[i], &|| poll.stopped());
+                        if tx.send((i, r)).is_err() {
+                            break;
+                        }
+                    });
+                }
+                drop(tx);
+                // This thread looks for Ctrl-C while the workers run.
+                loop {
+                    match rx.recv_timeout(Duration::from_millis(20)) {
+                        Ok((i, Ok(row))) => rows[i] = Some(row),
+                        Ok((_, Err(_))) => {}
+                        Err(mpsc::RecvTimeoutError::Timeout) => {}
+                        Err(mpsc::RecvTimeoutError::Disconnected) => break,
+                    }
+                    poll.poll();
+                }
+            });
+            rows
+        });
+        if poll.stopped() {
+            return Err(poll.take_error());
+        }
+        rows.into_iter()
+            .map(|r| match r {
+                Some(row) => row_dict(py, &row),
+                None => Err(PyValueError::new_err("a sweep run did not finish")),
+            })
+            .collect()
+    }
+}
+
+/// Simulates one sweep run and its twin, rebuilt from their resolved TOML texts (as
+/// `SweepPlan.tasks()` gives them), and returns its summary row; the GIL is released meanwhile.
+/// This is the task a cluster worker runs: the row equals that of a local sweep.
+#[pyfunction]
+pub fn simulate_row_toml<'py>(
+    py: Python<'py>,
+    run_toml: &str,
+    twin_toml: &str,
+    run_id: String,
+    motion: String,
+) -> PyResult<Bound<'py, PyDict>> {
+    let scenario = Scenario::from_toml_str(run_toml).map_err(value_error)?;
+    let twin = Scenario::from_toml_str(twin_toml).map_err(value_error)?;
+    check_steps(&scenario, &scenario.to_sim_config())?;
+    check_steps(&twin, &twin.to_sim_config())?;
+    let spec = RunSpec {
+        run_id,
+        motion,
+        scenario,
+        twin,
+    };
+    let poll = SignalPoll::new(py)?;
+    let row = py
+        .detach(|| simulate_row(&spec, &|| poll.poll()))
+        .map_err(|_| poll.take_error())?;
+    row_dict(py, &row)
+}

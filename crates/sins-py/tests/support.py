@@ -1,0 +1,73 @@
+"""Helpers shared by the tests: running the CLI, reading its outputs, exact comparisons."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import struct
+import subprocess
+from pathlib import Path
+from typing import Any, Dict, List, Sequence, Tuple
+
+
+def run_cli(cli: Path, args: Sequence[str], cwd: Path, expect: int = 0) -> Tuple[str, str]:
+    """Runs the CLI; returns (stdout, stderr) after checking the exit status."""
+    p = subprocess.run([str(cli), *args], cwd=cwd, capture_output=True, text=True, timeout=600)
+    assert p.returncode == expect, (
+        f"sinsrot {' '.join(args)} exited {p.returncode}, expected {expect}\n"
+        f"stdout: {p.stdout}\nstderr: {p.stderr}"
+    )
+    return p.stdout, p.stderr
+
+
+def cli_error(cli: Path, args: Sequence[str], cwd: Path) -> str:
+    """The one-line message of a CLI user error (exit 2) without its `sinsrot: ` prefix."""
+    _, err = run_cli(cli, args, cwd, expect=2)
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, f"expected one line on stderr, got {err!r}"
+    assert lines[0].startswith("sinsrot: "), lines[0]
+    return lines[0][len("sinsrot: ") :]
+
+
+def load_json(path: Path) -> Any:
+    with open(path, encoding="utf-8") as f:
+        return json.load(f)
+
+
+def load_csv(path: Path) -> List[Dict[str, str]]:
+    with open(path, newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+def bits(x: float) -> bytes:
+    return struct.pack("<d", x)
+
+
+def assert_same_row(got: Dict[str, Any], want: Dict[str, Any]) -> None:
+    """Same keys in the same order; same types; floats bit for bit (NaN, ±0 included)."""
+    assert list(got) == list(want), "keys or their order differ"
+    for k in want:
+        a, b = got[k], want[k]
+        assert type(a) is type(b), f"{k}: {type(a).__name__} != {type(b).__name__}"
+        if isinstance(a, float):
+            assert bits(a) == bits(b), f"{k}: {a!r} != {b!r}"
+        else:
+            assert a == b, f"{k}: {a!r} != {b!r}"
+
+
+def assert_row_matches_csv(row: Dict[str, Any], cells: Dict[str, str]) -> None:
+    """A Python sweep row against a parsed summary.csv row, every number exactly."""
+    assert list(row) == list(cells), "columns or their order differ"
+    for k, text in cells.items():
+        v = row[k]
+        if isinstance(v, str):
+            assert v == text, f"{k}: {v!r} != {text!r}"
+        elif isinstance(v, bool):
+            raise AssertionError(f"{k}: unexpected bool")
+        elif isinstance(v, int):
+            assert v == int(text), f"{k}: {v} != {text}"
+        elif v is None:
+            assert math.isnan(float(text)) or math.isinf(float(text)), f"{k}: None vs {text}"
+        else:
+            assert bits(v) == bits(float(text)), f"{k}: {v!r} != {text}"

@@ -8,14 +8,7 @@ use sins_core::sim::{log_decimation, run_group, NullSink, SampleSink, SimConfig}
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// Most IMU samples one run may have (≈ 10 minutes of compute at 1.5 M samples/s): a guard
-/// against a typo such as `duration_s = 3600000` with `rate_hz = 1000`.
-pub const MAX_STEPS_PER_RUN: u64 = 1_000_000_000;
-/// Most logged instants one MCAP file may hold (each is seven messages, ≈ 1.5 kB before
-/// compression): keeps a file under a few GB.
-pub const MAX_LOGGED_PER_RUN: u64 = 2_000_000;
-/// Most runs one sweep may expand to.
-pub const MAX_RUNS: usize = 100_000;
+pub use sins_core::sweep::{MAX_LOGGED_PER_RUN, MAX_RUNS, MAX_STEPS_PER_RUN};
 
 /// Set by the Ctrl-C handler; every running simulation polls it.
 pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);

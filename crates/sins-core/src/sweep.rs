@@ -10,6 +10,16 @@ use std::collections::BTreeMap;
 use std::string::{String, ToString};
 use std::vec::Vec;
 
+/// Most IMU samples one run may have (≈ 10 minutes of compute at 1.5 M samples/s): a guard
+/// against a typo such as `duration_s = 3600000` with `rate_hz = 1000`. The CLI and the
+/// Python package both enforce it.
+pub const MAX_STEPS_PER_RUN: u64 = 1_000_000_000;
+/// Most logged instants one run may keep (an MCAP file or a Python series of that many
+/// samples is already gigabytes).
+pub const MAX_LOGGED_PER_RUN: u64 = 2_000_000;
+/// Most runs one sweep may expand to.
+pub const MAX_RUNS: usize = 100_000;
+
 /// The shipped scenarios, compiled in so that the tool works from any directory.
 pub const SHIPPED: [(&str, &str); 3] = [
     ("static", include_str!("../../../scenarios/static.toml")),
@@ -158,6 +168,16 @@ fn structure_word(s: Structure) -> &'static str {
 /// structure, seed). Every value is validated by the scenario reader, so a bad value is an
 /// error naming the key it went to.
 pub fn expand(spec: &SweepSpec) -> Result<Vec<RunSpec>, ScenarioError> {
+    // A gyro grade is a bias magnitude; the scenario key would accept a negative bias.
+    for &g in &spec.gyro_dph {
+        if !(0.0..=3600.0).contains(&g) {
+            return Err(ScenarioError::custom(
+                "gyro",
+                &format!("{g}"),
+                "a number in [0, 3600] °/h (a gyro grade is a non-negative bias)",
+            ));
+        }
+    }
     let bases: Vec<(String, Scenario)> = match &spec.base {
         Base::Motions(names) => names
             .iter()
@@ -473,7 +493,16 @@ mod tests {
             ..SweepSpec::default()
         };
         let e = expand(&spec).unwrap_err().to_string();
-        assert!(e.contains("imu.gyro.bias_dph"), "{e}");
+        assert!(e.contains("gyro") && e.contains("NaN"), "{e}");
+        let spec = SweepSpec {
+            gyro_dph: vec![-1.0],
+            ..SweepSpec::default()
+        };
+        let e = expand(&spec).unwrap_err().to_string();
+        assert!(
+            e.contains("`gyro`") && e.contains("-1") && e.contains("[0, 3600]"),
+            "{e}"
+        );
         let spec = SweepSpec {
             base: Base::Motions(vec!["sea".into()]),
             ..SweepSpec::default()

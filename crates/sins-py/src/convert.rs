@@ -11,13 +11,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-/// Most IMU samples one run may have: the CLI's limit (`sins-cli` `MAX_STEPS_PER_RUN`).
-pub const MAX_STEPS_PER_RUN: u64 = 1_000_000_000;
-/// Most logged instants one `run()` may return (the CLI's per-MCAP-file limit): 2·10⁶
-/// samples of 34 float64 columns are about 540 MB.
-pub const MAX_LOGGED_PER_RUN: u64 = 2_000_000;
-/// Most runs one sweep may expand to: the CLI's limit (`sins-cli` `MAX_RUNS`).
-pub const MAX_RUNS: usize = 100_000;
+pub use sins_core::sweep::{MAX_LOGGED_PER_RUN, MAX_RUNS, MAX_STEPS_PER_RUN};
 
 /// A `ValueError` whose message is the error's one-line Display (the CLI's message without
 /// its `sinsrot: ` prefix).

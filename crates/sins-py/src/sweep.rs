@@ -84,14 +84,7 @@ pub fn plan_sweep(
     imu_rate_hz: Option<f64>,
     scenario: Option<PyRef<'_, PyScenario>>,
 ) -> PyResult<SweepPlan> {
-    // The CLI's `--gyro` range; a NaN goes on to the core, which names the key it reaches.
-    if let Some(g) = gyro.iter().find(|g| **g < 0.0 || **g > 3600.0) {
-        return Err(not_allowed(
-            "gyro",
-            &g.to_string(),
-            "a number in [0, 3600] °/h (a gyro grade is a non-negative bias)",
-        ));
-    }
+    // The gyro grades' range is checked by the core's `expand`.
     let tilt_gs_deg = triples("tilt", tilt)?;
     let tilt_sf_deg = triples("tilt_sf", tilt_sf)?;
     let modes = mode

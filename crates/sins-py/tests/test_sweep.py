@@ -158,15 +158,15 @@ def test_simulate_row_toml_rebuilds_the_run(small_local):
 
 def test_validation_errors():
     base = dict(motion="static", tilt=[1.2, 1.3, 1.5], duration_s=10)
-    # The CLI's --gyro range (the core accepts negative biases; a grade is not).
+    # The core's sweep expansion checks the grade range (a grade is not a signed bias).
     with pytest.raises(ValueError) as e:
         sinsrot.sweep(gyro=[-1], **base)
     assert str(e.value) == (
         "key `gyro`: value -1 is not allowed: expected a number in "
         "[0, 3600] °/h (a gyro grade is a non-negative bias)"
     )
-    # A NaN reaches the core, which names the key it went to.
-    with pytest.raises(ValueError, match=r"imu\.gyro\.bias_dph"):
+    # So is a NaN.
+    with pytest.raises(ValueError, match=r"key `gyro`: value NaN"):
         sinsrot.sweep(gyro=[math.nan], **base)
     with pytest.raises(ValueError) as e:
         sinsrot.sweep(gyro=[0.1], motion="sea", tilt=[1, 1, 1])

@@ -226,6 +226,16 @@ fn sweep_is_identical_for_any_thread_count_and_reports_deltas() {
         })
         .count();
     assert_eq!(mcaps, 8);
+    // The logs too are byte-identical whatever the thread count.
+    for e in fs::read_dir(d.join("j1/runs")).unwrap() {
+        let p = e.unwrap().path();
+        let twin = d.join("j2/runs").join(p.file_name().unwrap());
+        assert!(
+            fs::read(&p).unwrap() == fs::read(&twin).unwrap(),
+            "{} differs",
+            p.display()
+        );
+    }
     // The delta of a run is run − twin: with tilts, the heading delta is not zero.
     let json: serde_json::Value = serde_json::from_str(&read(&d.join("j1/summary.json"))).unwrap();
     let runs = json["runs"].as_array().unwrap();

@@ -158,24 +158,33 @@ pub fn execute(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Option<SweepRes
     let pool = builder
         .build()
         .map_err(|e| CliError::failure(format!("cannot start worker threads: {e}")))?;
-    let results: Vec<Result<Option<Row>, CliError>> = pool.install(|| {
-        runs.par_iter()
-            .map(|r| {
-                let out = one(r, &runs_dir, o);
-                bar.inc(1);
+    // Finished runs of an earlier, interrupted sweep are read back.
+    let mut done: Vec<Option<Row>> = vec![None; runs.len()];
+    if o.existing == Existing::Resume {
+        for (slot, r) in done.iter_mut().zip(&runs) {
+            *slot = finished_row(&runs_dir.join(format!("{}.json", r.run_id)))?;
+        }
+    }
+    bar.inc(done.iter().filter(|d| d.is_some()).count() as u64);
+    let chunks = truth_chunks(&runs, &done, pool.current_num_threads());
+    let results: Vec<Result<Vec<(usize, Row)>, CliError>> = pool.install(|| {
+        chunks
+            .par_iter()
+            .map(|c| {
+                let out = chunk(c, &runs, &runs_dir, o);
+                bar.inc(c.len() as u64);
                 out
             })
             .collect()
     });
     bar.finish_and_clear();
-    let mut rows = Vec::with_capacity(runs.len());
-    let mut unfinished = 0;
     for r in results {
-        match r? {
-            Some(row) => rows.push(row),
-            None => unfinished += 1,
+        for (i, row) in r? {
+            done[i] = Some(row);
         }
     }
+    let unfinished = done.iter().filter(|d| d.is_none()).count();
+    let rows: Vec<Row> = done.into_iter().flatten().collect();
     if unfinished > 0 || interrupted() {
         eprintln!(
             "interrupted: {} of {} runs finished (their rows and logs are in {}); run the same command with --resume to finish",
@@ -217,52 +226,106 @@ fn sweep_json(spec: &SweepSpec) -> Value {
     })
 }
 
-/// Runs one sweep member with its twin (in lockstep) and writes its row file; with
-/// `--resume`, a finished run is read back instead.
-fn one(
-    r: &RunSpec,
+/// A finished run's row, if its row file is there and readable (an unreadable one is rerun).
+fn finished_row(path: &Path) -> Result<Option<Row>, CliError> {
+    if !path.exists() {
+        return Ok(None);
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| CliError::read(path, &e))?;
+    Ok(serde_json::from_str::<Value>(&text)
+        .ok()
+        .as_ref()
+        .and_then(row_from_json))
+}
+
+/// Most runs driven over one truth: enough to amortise it, few enough to keep every core busy.
+const MAX_RUNS_PER_TRUTH: usize = 8;
+
+/// Splits the unfinished runs into chunks that share one truth (same trajectory, IMU rate and
+/// duration), sized so that `threads` workers all have work. The results do not depend on the
+/// chunking: each chain sees the same truth intervals whichever chunk it is in.
+fn truth_chunks(runs: &[RunSpec], done: &[Option<Row>], threads: usize) -> Vec<Vec<usize>> {
+    let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+    for (i, r) in runs.iter().enumerate() {
+        if done[i].is_some() {
+            continue;
+        }
+        let c = r.scenario.to_sim_config();
+        let key = format!("{:?}|{}|{}", c.trajectory, c.imu.rate_hz, c.duration_s);
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, v)) => v.push(i),
+            None => groups.push((key, vec![i])),
+        }
+    }
+    let mut chunks = Vec::new();
+    for (_, members) in groups {
+        let size = members
+            .len()
+            .div_ceil(threads.max(1))
+            .clamp(1, MAX_RUNS_PER_TRUTH);
+        chunks.extend(members.chunks(size).map(<[usize]>::to_vec));
+    }
+    chunks
+}
+
+/// Simulates a chunk of runs and their twins in lockstep over one truth (twins shared by
+/// several runs are simulated once) and writes each run's row file. An interrupted chunk
+/// returns no rows.
+fn chunk(
+    indices: &[usize],
+    runs: &[RunSpec],
     runs_dir: &Path,
     o: &SweepOptions<'_>,
-) -> Result<Option<Vec<(String, Cell)>>, CliError> {
+) -> Result<Vec<(usize, Row)>, CliError> {
     if interrupted() {
-        return Ok(None);
+        return Ok(Vec::new());
     }
-    let row_path = runs_dir.join(format!("{}.json", r.run_id));
-    if o.existing == Existing::Resume && row_path.exists() {
-        let text = std::fs::read_to_string(&row_path).map_err(|e| CliError::read(&row_path, &e))?;
-        if let Some(row) = serde_json::from_str::<Value>(&text)
-            .ok()
-            .as_ref()
-            .and_then(row_from_json)
-        {
-            return Ok(Some(row));
-        }
-        // An unreadable row file is recomputed.
-    }
-    let mcap = |suffix: &str| -> Option<PathBuf> {
-        o.mcap
-            .then(|| runs_dir.join(format!("{}{suffix}.mcap", r.run_id)))
+    let mcap = |id: &str, suffix: &str| -> Option<PathBuf> {
+        o.mcap.then(|| runs_dir.join(format!("{id}{suffix}.mcap")))
     };
-    let same = r.twin == r.scenario;
-    let mut members = vec![Member {
-        scenario: &r.scenario,
-        name: r.run_id.clone(),
-        mcap: mcap(""),
-    }];
-    if !same {
+    let mut members: Vec<Member<'_>> = Vec::new();
+    // For each run: the index of its own member and of its twin's.
+    let mut slots: Vec<(usize, usize)> = Vec::with_capacity(indices.len());
+    for &i in indices {
+        let r = &runs[i];
+        let own = members.len();
         members.push(Member {
-            scenario: &r.twin,
-            name: format!("{} twin", r.run_id),
-            mcap: if o.twin_mcap { mcap(".twin") } else { None },
+            scenario: &r.scenario,
+            name: r.run_id.clone(),
+            mcap: mcap(&r.run_id, ""),
         });
+        let twin = if r.twin == r.scenario {
+            own
+        } else if let Some(k) = members.iter().position(|m| *m.scenario == r.twin) {
+            k
+        } else {
+            members.push(Member {
+                scenario: &r.twin,
+                name: format!("{} twin", r.run_id),
+                mcap: if o.twin_mcap {
+                    mcap(&r.run_id, ".twin")
+                } else {
+                    None
+                },
+            });
+            members.len() - 1
+        };
+        slots.push((own, twin));
     }
     let Some(summaries) = run_members(&members, o.log_rate_hz, o.imu_full_rate)? else {
-        return Ok(None);
+        return Ok(Vec::new());
     };
-    let twin = if same { summaries[0] } else { summaries[1] };
-    let row = summary_row(r, &summaries[0], &twin);
-    write_atomic(&row_path, json_text(&row_json(&row)).as_bytes())?;
-    Ok(Some(row))
+    let mut out = Vec::with_capacity(indices.len());
+    for (&i, &(own, twin)) in indices.iter().zip(&slots) {
+        let r = &runs[i];
+        let row = summary_row(r, &summaries[own], &summaries[twin]);
+        write_atomic(
+            &runs_dir.join(format!("{}.json", r.run_id)),
+            json_text(&row_json(&row)).as_bytes(),
+        )?;
+        out.push((i, row));
+    }
+    Ok(out)
 }
 
 fn number(row: &[(String, Cell)], key: &str) -> f64 {

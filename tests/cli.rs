@@ -158,22 +158,24 @@ fn bad_input_exits_2_with_one_line_and_no_output() {
     }
 }
 
+/// The small sweep of these tests: 2 motions × 2 grades × 2 tilts, 120 s each.
+const SMALL_SWEEP: &[&str] = &[
+    "sweep",
+    "--motion",
+    "static,land",
+    "--gyro",
+    "0.1,1",
+    "--tilt",
+    "1.2,1.3,1.5",
+    "--tilt",
+    "0.5,0.5,0.5",
+    "--duration",
+    "120",
+];
+
 fn small_sweep(d: &Path, out: &str, extra: &[&str]) -> (i32, String, String) {
-    let mut args = vec![
-        "sweep",
-        "--motion",
-        "static,land",
-        "--gyro",
-        "0.1,1",
-        "--tilt",
-        "1.2,1.3,1.5",
-        "--tilt",
-        "0.5,0.5,0.5",
-        "--duration",
-        "120",
-        "--out",
-        out,
-    ];
+    let mut args = SMALL_SWEEP.to_vec();
+    args.extend_from_slice(&["--out", out]);
     args.extend_from_slice(extra);
     sinsrot(d, &args)
 }
@@ -257,24 +259,8 @@ fn resume_after_interruption_gives_the_uninterrupted_files() {
     // Interrupt a sweep for real with SIGINT once some runs are done.
     let bin = sinsrot_workspace::sinsrot_bin();
     let mut child = std::process::Command::new(&bin)
-        .args([
-            "sweep",
-            "--motion",
-            "static,land",
-            "--gyro",
-            "0.1,1",
-            "--tilt",
-            "1.2,1.3,1.5",
-            "--tilt",
-            "0.5,0.5,0.5",
-            "--duration",
-            "120",
-            "--out",
-            "part",
-            "--no-mcap",
-            "--jobs",
-            "1",
-        ])
+        .args(SMALL_SWEEP)
+        .args(["--out", "part", "--no-mcap", "--jobs", "1"])
         .current_dir(&d)
         .stderr(std::process::Stdio::piped())
         .spawn()

@@ -8,7 +8,7 @@ use sins_core::sim::{log_decimation, run_group, NullSink, SampleSink, SimConfig}
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-pub use sins_core::sweep::{MAX_LOGGED_PER_RUN, MAX_RUNS, MAX_STEPS_PER_RUN};
+pub use sins_core::sweep::{MAX_LOGGED_PER_RUN, MAX_RUNS};
 
 /// Set by the Ctrl-C handler; every running simulation polls it.
 pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
@@ -26,14 +26,8 @@ pub fn interrupted() -> bool {
 
 /// Checks a scenario against the run limits; the error names the keys.
 pub fn check_limits(s: &Scenario, log_rate_hz: f64) -> Result<(), CliError> {
+    let steps = sins_core::sweep::checked_steps(s).map_err(CliError::usage)?;
     let cfg = s.to_sim_config();
-    let steps = cfg.steps();
-    if steps > MAX_STEPS_PER_RUN {
-        return Err(CliError::usage(format!(
-            "duration_s × imu.rate_hz = {} × {} = {steps} IMU samples: more than the limit of {MAX_STEPS_PER_RUN} per run",
-            s.duration_s, s.imu.rate_hz
-        )));
-    }
     let logged = steps / log_decimation(cfg.imu.rate_hz, log_rate_hz);
     if logged > MAX_LOGGED_PER_RUN {
         return Err(CliError::usage(format!(

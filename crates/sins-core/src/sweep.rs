@@ -20,6 +20,19 @@ pub const MAX_LOGGED_PER_RUN: u64 = 2_000_000;
 /// Most runs one sweep may expand to.
 pub const MAX_RUNS: usize = 100_000;
 
+/// The number of IMU intervals of `s`, or the one-line message (naming the keys) of a run
+/// beyond [`MAX_STEPS_PER_RUN`]. The CLI and the Python package both use it.
+pub fn checked_steps(s: &Scenario) -> Result<u64, String> {
+    let steps = s.to_sim_config().steps();
+    if steps > MAX_STEPS_PER_RUN {
+        return Err(format!(
+            "duration_s × imu.rate_hz = {} × {} = {steps} IMU samples: more than the limit of {MAX_STEPS_PER_RUN} per run",
+            s.duration_s, s.imu.rate_hz
+        ));
+    }
+    Ok(steps)
+}
+
 /// The shipped scenarios, compiled in so that the tool works from any directory.
 pub const SHIPPED: [(&str, &str); 3] = [
     ("static", include_str!("../../../scenarios/static.toml")),

@@ -1,6 +1,6 @@
 //! `sinsrot.run`: one scenario, its summary row and its logged series.
 
-use crate::convert::{row_dict, SignalPoll, MAX_LOGGED_PER_RUN, MAX_STEPS_PER_RUN};
+use crate::convert::{row_dict, SignalPoll, MAX_LOGGED_PER_RUN};
 use crate::scenario::PyScenario;
 use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sins_core::errors::{N_QUANTITIES, QUANTITIES};
 use sins_core::scenario::Scenario;
-use sins_core::sim::{log_decimation, run_until, Sample, SimConfig};
+use sins_core::sim::{log_decimation, run_until, Sample};
 use sins_core::sweep::run_row;
 
 /// Radians to degrees, as the CLI's MCAP writer converts (so the series equal its fields).
@@ -94,16 +94,9 @@ impl Columns {
     }
 }
 
-/// The run limit of the CLI (IMU samples per run), with a message naming the keys.
-pub fn check_steps(s: &Scenario, cfg: &SimConfig) -> PyResult<u64> {
-    let steps = cfg.steps();
-    if steps > MAX_STEPS_PER_RUN {
-        return Err(PyValueError::new_err(format!(
-            "duration_s × imu.rate_hz = {} × {} = {steps} IMU samples: more than the limit of {MAX_STEPS_PER_RUN} per run",
-            s.duration_s, s.imu.rate_hz
-        )));
-    }
-    Ok(steps)
+/// The core's run limit (IMU samples per run), as a ValueError with the CLI's message.
+pub fn check_steps(s: &Scenario) -> PyResult<u64> {
+    sins_core::sweep::checked_steps(s).map_err(PyValueError::new_err)
 }
 
 /// Runs `scenario`, logging a sample about every 1/`log_rate_hz` s (and at t = 0 and the
@@ -123,7 +116,7 @@ pub fn run<'py>(
     }
     let sc = &scenario.inner;
     let cfg = sc.to_sim_config();
-    let steps = check_steps(sc, &cfg)?;
+    let steps = check_steps(sc)?;
     let decim = log_decimation(cfg.imu.rate_hz, log_rate_hz);
     // t = 0, every `decim` intervals, and the end if it is not on the grid.
     let logged = 1 + steps / decim + u64::from(steps % decim != 0);

@@ -157,7 +157,7 @@ pub fn plan_sweep(
     }
     let planned = expand(&spec).map_err(value_error)?;
     for r in &planned {
-        check_steps(&r.scenario, &r.scenario.to_sim_config())?;
+        check_steps(&r.scenario)?;
     }
     Ok(SweepPlan { runs: planned })
 }
@@ -276,8 +276,8 @@ pub fn simulate_row_toml<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let scenario = Scenario::from_toml_str(run_toml).map_err(value_error)?;
     let twin = Scenario::from_toml_str(twin_toml).map_err(value_error)?;
-    check_steps(&scenario, &scenario.to_sim_config())?;
-    check_steps(&twin, &twin.to_sim_config())?;
+    check_steps(&scenario)?;
+    check_steps(&twin)?;
     let spec = RunSpec {
         run_id,
         motion,

@@ -51,6 +51,7 @@
 #![warn(missing_docs)]
 extern crate alloc;
 
+pub mod analytic;
 pub mod attitude;
 pub mod earth;
 pub mod equivalent;

@@ -389,6 +389,37 @@ pub fn run_row(label: &str, scenario: &Scenario, summary: &Summary) -> Vec<(Stri
     row
 }
 
+/// The `pred_` columns of a prediction (see [`crate::analytic::Prediction::entries`]), to be
+/// appended to a summary row.
+pub fn prediction_cells(p: &crate::analytic::Prediction) -> Vec<(String, Cell)> {
+    p.entries()
+        .into_iter()
+        .map(|(k, v)| (k, Cell::Number(v)))
+        .collect()
+}
+
+/// [`simulate_row`], followed by the `pred_` columns of the run's analytic prediction when
+/// `analytic` is set. The prediction does not depend on the seed (the random errors enter it
+/// only through their statistics), so Monte Carlo runs of one combination share it.
+pub fn simulate_row_with(
+    run: &RunSpec,
+    analytic: bool,
+    stop: &dyn Fn() -> bool,
+) -> Result<Vec<(String, Cell)>, crate::sim::Interrupted> {
+    let mut row = simulate_row(run, stop)?;
+    if analytic {
+        let cfg = run.scenario.to_sim_config();
+        let p = crate::analytic::predict(
+            &cfg,
+            1.0,
+            &mut crate::analytic::NullPredictionSink,
+            stop,
+        )?;
+        row.extend(prediction_cells(&p));
+    }
+    Ok(row)
+}
+
 /// Simulates a sweep run and its twin in lockstep over one truth, without logging, and
 /// returns its summary row. `stop` is polled as in [`crate::sim::run_until`].
 pub fn simulate_row(

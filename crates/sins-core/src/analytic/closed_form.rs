@@ -1,0 +1,1 @@
+//! Closed-form static responses (being written).

@@ -260,51 +260,119 @@ impl TurntableImu {
         Rot::from_matrix_unchecked(acc / (t1 - t0))
     }
 
-    /// Equivalent mode: ideal body increments plus the sensor errors carried into b through
-    /// the true geometry. Returns (Δθ^b, Δv^b) as the navigation computer receives them.
-    pub fn equivalent_body_increments(&mut self, iv: &TruthInterval) -> (Vec3<B>, Vec3<B>) {
+    /// Each sensor's error over the interval (its output − the true increment along its
+    /// nominal axis) and where those errors point in b, for the equivalent mode and the
+    /// analytic model.
+    fn equivalent_parts(&mut self, iv: &TruthInterval) -> EquivalentParts {
         // A sensor without scale-factor or axis error adds the same error whatever it senses,
         // so its input need not be computed.
         let li = self.layer_increments(iv, self.input_dependent[0], self.input_dependent[1]);
         let (nom_g, nom_a, along_g, along_a) = self.inputs(&li);
         // Each sensor's error = its output − the true increment along its nominal axis.
         let err = |m: &mut SensorModel, along: f64, nominal: f64| m.measure(along) - nominal;
-        let mut eg_rot = Vector3::zeros();
-        let mut ea_rot = Vector3::zeros();
-        let mut eg_fix = Vector3::zeros();
-        let mut ea_fix = Vector3::zeros();
+        let mut p = EquivalentParts {
+            gyro_rot: Vector3::zeros(),
+            accel_rot: Vector3::zeros(),
+            gyro_fix: Vector3::zeros(),
+            accel_fix: Vector3::zeros(),
+            c_mean: Rot::identity(),
+            turn_err: 0.0,
+        };
         for k in 0..3 {
             let dg = err(&mut self.sensors.gyro[k], along_g[k], nom_g[k]);
             let da = err(&mut self.sensors.accel[k], along_a[k], nom_a[k]);
             if self.on_rotating_layer(k) {
-                eg_rot[k] = dg;
-                ea_rot[k] = da;
+                p.gyro_rot[k] = dg;
+                p.accel_rot[k] = da;
             } else {
-                eg_fix[k] = dg;
-                ea_fix[k] = da;
+                p.gyro_fix[k] = dg;
+                p.accel_fix[k] = da;
             }
         }
         let t1 = iv.end.t;
         let t0 = t1 - self.dt;
         let th0 = self.motion.angle(t0);
         let th1 = self.motion.angle(t1);
-        let c_mean = self.mean_c_g_b(t0, t1, th0, th1);
-        let c_f_b = self.geo.c_f_b;
-        let mut dtheta = iv.delta_theta_b
-            + c_mean * Vec3::<G>::from_raw(eg_rot)
-            + c_f_b * Vec3::<F>::from_raw(eg_fix);
-        let dv = iv.delta_v_b
-            + c_mean * Vec3::<G>::from_raw(ea_rot)
-            + c_f_b * Vec3::<F>::from_raw(ea_fix);
+        p.c_mean = self.mean_c_g_b(t0, t1, th0, th1);
         if self.structure == Structure::Traditional {
             // Eq. (2): the computer removes the commanded table turn from the rotating z gyro,
             // so the rate error δΩ stays in it, along the spin axis.
-            let turn_err = (th1 - th0) - (self.commanded.angle(t1) - self.commanded.angle(t0));
-            if turn_err != 0.0 {
-                let spin_b = self.geo.c_r_b * Vec3::<R>::new(0.0, 0.0, 1.0);
-                dtheta += spin_b * turn_err;
-            }
+            p.turn_err = (th1 - th0) - (self.commanded.angle(t1) - self.commanded.angle(t0));
+        }
+        p
+    }
+
+    /// Equivalent mode: ideal body increments plus the sensor errors carried into b through
+    /// the true geometry. Returns (Δθ^b, Δv^b) as the navigation computer receives them.
+    pub fn equivalent_body_increments(&mut self, iv: &TruthInterval) -> (Vec3<B>, Vec3<B>) {
+        let p = self.equivalent_parts(iv);
+        let c_f_b = self.geo.c_f_b;
+        let mut dtheta = iv.delta_theta_b
+            + p.c_mean * Vec3::<G>::from_raw(p.gyro_rot)
+            + c_f_b * Vec3::<F>::from_raw(p.gyro_fix);
+        let dv = iv.delta_v_b
+            + p.c_mean * Vec3::<G>::from_raw(p.accel_rot)
+            + c_f_b * Vec3::<F>::from_raw(p.accel_fix);
+        if p.turn_err != 0.0 {
+            dtheta += self.spin_b() * p.turn_err;
         }
         (dtheta, dv)
     }
+
+    /// The spin axis in b, C_r^b e_z.
+    fn spin_b(&self) -> Vec3<B> {
+        self.geo.c_r_b * Vec3::<R>::new(0.0, 0.0, 1.0)
+    }
+
+    /// The errors the equivalent mode adds to the body increments of this interval, and the
+    /// interval's mean map from the sensors' axes to b: column k (gyros and accelerometers
+    /// alike) is the direction in b of sensor axis k, C̄_g^b e_k on the rotating layer
+    /// (averaged over the interval) and C_f^b e_k on the fixed one. The analytic model uses
+    /// the first for its deterministic drive and the second to carry random errors into b.
+    pub fn equivalent_errors(&mut self, iv: &TruthInterval) -> EquivalentDrive {
+        let p = self.equivalent_parts(iv);
+        let c_f_b = self.geo.c_f_b;
+        let mut dtheta =
+            p.c_mean * Vec3::<G>::from_raw(p.gyro_rot) + c_f_b * Vec3::<F>::from_raw(p.gyro_fix);
+        let dv =
+            p.c_mean * Vec3::<G>::from_raw(p.accel_rot) + c_f_b * Vec3::<F>::from_raw(p.accel_fix);
+        if p.turn_err != 0.0 {
+            dtheta += self.spin_b() * p.turn_err;
+        }
+        let mut sensor_to_b = p.c_mean.m;
+        for k in 0..3 {
+            if !self.on_rotating_layer(k) {
+                sensor_to_b.set_column(k, &c_f_b.m.column(k));
+            }
+        }
+        EquivalentDrive {
+            dtheta_b: dtheta,
+            dv_b: dv,
+            sensor_to_b,
+        }
+    }
+}
+
+/// The sensor errors of one interval by layer, the interval's mean C_g^b and the table-turn
+/// error left in the rotating z gyro (traditional structure), rad.
+struct EquivalentParts {
+    gyro_rot: Vector3<f64>,
+    accel_rot: Vector3<f64>,
+    gyro_fix: Vector3<f64>,
+    accel_fix: Vector3<f64>,
+    c_mean: Rot<G, B>,
+    turn_err: f64,
+}
+
+/// What the equivalent mode adds to one interval's body increments (see
+/// [`TurntableImu::equivalent_errors`]).
+#[derive(Clone, Copy, Debug)]
+pub struct EquivalentDrive {
+    /// Angle-increment error in b, rad.
+    pub dtheta_b: Vec3<B>,
+    /// Velocity-increment error in b, m/s.
+    pub dv_b: Vec3<B>,
+    /// Mean map from sensor axis k (column k; g or f by the sensor's layer) to b over the
+    /// interval, dimensionless.
+    pub sensor_to_b: nalgebra::Matrix3<f64>,
 }

@@ -409,12 +409,8 @@ pub fn simulate_row_with(
     let mut row = simulate_row(run, stop)?;
     if analytic {
         let cfg = run.scenario.to_sim_config();
-        let p = crate::analytic::predict(
-            &cfg,
-            1.0,
-            &mut crate::analytic::NullPredictionSink,
-            stop,
-        )?;
+        let p =
+            crate::analytic::predict(&cfg, 1.0, &mut crate::analytic::NullPredictionSink, stop)?;
         row.extend(prediction_cells(&p));
     }
     Ok(row)

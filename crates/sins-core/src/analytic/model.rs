@@ -13,11 +13,11 @@
 //! gravity of [`crate::earth::gravity`]: the free-air term −∂γ/∂h ≈ 2γ/R makes the free
 //! vertical channel unstable with time constant √(R/2g).
 
+use crate::attitude::skew;
 use crate::earth::{gravity, EarthState, Position};
 use crate::frames::{Vec3, N};
 use crate::mechanization::{DAMPING_OMEGA_RPS, DAMPING_ZETA};
 use crate::nav::VerticalChannel;
-use crate::attitude::skew;
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
 /// Number of error states.
@@ -76,7 +76,8 @@ const DIFF_LAT_RAD: f64 = 1e-4;
 /// ∂γ/∂L (m/s² per rad) and ∂γ/∂h (1/s²) of the normal gravity at `pos`.
 pub fn gravity_gradient(pos: &Position) -> (f64, f64) {
     let (l, h) = (pos.lat, pos.height);
-    let d_lat = (gravity(l + DIFF_LAT_RAD, h) - gravity(l - DIFF_LAT_RAD, h)) / (2.0 * DIFF_LAT_RAD);
+    let d_lat =
+        (gravity(l + DIFF_LAT_RAD, h) - gravity(l - DIFF_LAT_RAD, h)) / (2.0 * DIFF_LAT_RAD);
     let d_h = (gravity(l, h + DIFF_H_M) - gravity(l, h - DIFF_H_M)) / (2.0 * DIFF_H_M);
     (d_lat, d_h)
 }
@@ -98,19 +99,37 @@ pub fn system_matrix(op: &OperatingPoint, vertical: VerticalChannel) -> StateMat
 
     // ∂δω_en/∂δv and ∂(δω_ie, δω_en)/∂(δL, δλ, δh).
     let m_v = Matrix3::new(
-        0.0, -1.0 / rm, 0.0, //
-        1.0 / rn, 0.0, 0.0, //
-        tan_l / rn, 0.0, 0.0,
+        0.0,
+        -1.0 / rm,
+        0.0, //
+        1.0 / rn,
+        0.0,
+        0.0, //
+        tan_l / rn,
+        0.0,
+        0.0,
     );
     let ie_p = Matrix3::new(
-        0.0, 0.0, 0.0, //
-        -w * s, 0.0, 0.0, //
-        w * c, 0.0, 0.0,
+        0.0,
+        0.0,
+        0.0, //
+        -w * s,
+        0.0,
+        0.0, //
+        w * c,
+        0.0,
+        0.0,
     );
     let en_p = Matrix3::new(
-        0.0, 0.0, vn / (rm * rm), //
-        0.0, 0.0, -ve / (rn * rn), //
-        ve * sec_l * sec_l / rn, 0.0, -ve * tan_l / (rn * rn),
+        0.0,
+        0.0,
+        vn / (rm * rm), //
+        0.0,
+        0.0,
+        -ve / (rn * rn), //
+        ve * sec_l * sec_l / rn,
+        0.0,
+        -ve * tan_l / (rn * rn),
     );
     let (dg_dl, dg_dh) = gravity_gradient(&op.pos);
     let g_p = Matrix3::new(
@@ -123,12 +142,16 @@ pub fn system_matrix(op: &OperatingPoint, vertical: VerticalChannel) -> StateMat
     let w_cor: Vector3<f64> = e.omega_ie_n.v * 2.0 + e.omega_en_n.v;
 
     let mut f = StateMatrix::zeros();
-    f.fixed_view_mut::<3, 3>(PHI, PHI).copy_from(&(-skew(&w_in)));
+    f.fixed_view_mut::<3, 3>(PHI, PHI)
+        .copy_from(&(-skew(&w_in)));
     f.fixed_view_mut::<3, 3>(PHI, VEL).copy_from(&m_v);
     f.fixed_view_mut::<3, 3>(PHI, POS).copy_from(&(ie_p + en_p));
-    f.fixed_view_mut::<3, 3>(VEL, PHI).copy_from(&skew(&op.f_n.v));
-    f.fixed_view_mut::<3, 3>(VEL, VEL).copy_from(&(-skew(&w_cor) + v * m_v));
-    f.fixed_view_mut::<3, 3>(VEL, POS).copy_from(&(v * (ie_p * 2.0 + en_p) + g_p));
+    f.fixed_view_mut::<3, 3>(VEL, PHI)
+        .copy_from(&skew(&op.f_n.v));
+    f.fixed_view_mut::<3, 3>(VEL, VEL)
+        .copy_from(&(-skew(&w_cor) + v * m_v));
+    f.fixed_view_mut::<3, 3>(VEL, POS)
+        .copy_from(&(v * (ie_p * 2.0 + en_p) + g_p));
     let (lat, lon, hgt) = (POS, POS + 1, POS + 2);
     f[(lat, VEL + 1)] = 1.0 / rm;
     f[(lat, hgt)] = -vn / (rm * rm);
@@ -222,13 +245,19 @@ mod tests {
         let ws_lo = (g / st.r_n).sqrt();
         let ws_hi = (g / st.r_m).sqrt();
         // Earth-rate pair.
-        assert!((w[0] - om).abs() < 1e-3 * om && (w[1] - om).abs() < 1e-3 * om, "{w:?}");
+        assert!(
+            (w[0] - om).abs() < 1e-3 * om && (w[1] - om).abs() < 1e-3 * om,
+            "{w:?}"
+        );
         // Schuler ± Foucault: √(ω_s² + ω_f²) ∓ ω_f with ω_s between the two radii' values
         // (widened by ω_f²/ω_s ≈ 1e-7 rad/s of the second-order coupling).
         for (k, sign) in [(2usize, -1.0), (4, 1.0)] {
             let lo = (ws_lo * ws_lo + wf * wf).sqrt() + sign * wf - 1e-6;
             let hi = (ws_hi * ws_hi + wf * wf).sqrt() + sign * wf + 1e-6;
-            assert!(w[k] > lo && w[k] < hi && w[k + 1] > lo && w[k + 1] < hi, "{w:?}");
+            assert!(
+                w[k] > lo && w[k] < hi && w[k + 1] > lo && w[k + 1] < hi,
+                "{w:?}"
+            );
         }
     }
 

@@ -1,42 +1,480 @@
-//! The linear model stepped along a truth stream (implementation follows).
+//! The linear model stepped along a truth stream: the mean error from the deterministic
+//! sensor errors and the covariance from the random ones.
+//!
+//! Every IMU interval adds to an accumulator what the interval contributes, exactly as the
+//! simulation sees it:
+//! - the deterministic drive u = [−Σ C_b^n δθ^b, Σ C_b^n δv^b], with δθ^b, δv^b the errors
+//!   the `equivalent` mode adds to the interval's increments (constant bias, scale factor,
+//!   axis error, table-rate error; computed by [`TurntableImu::equivalent_errors`] with the
+//!   random terms off), so the modulation C_g^b(θ(t)) is in it interval by interval;
+//! - for each random bias state j (turn-on, Gauss-Markov, random walk of one sensor) its
+//!   drive column Γ_j = Σ_i ±C_b^n S e_k dt·ρ_j^i, S the interval's sensor-to-body map and
+//!   ρ_j^i the decay of a Gauss-Markov state over the i intervals since the step began (1 for
+//!   the others): the sensor applies the bias at the start of each interval;
+//! - the white-noise covariance W = Σ (C_b^n S) diag(N² dt) (C_b^n S)ᵀ (rad², (m/s)²);
+//! - Σ C_b^n Δv^b, whose mean over the step is the specific force f^n of F.
+//!
+//! About once a second (a fixed grid of whole intervals, [`GRID_S`]) the step is closed with
+//! F at the step's mean operating point: x ← Φ x + Φ̄ u and, for the augmented state
+//! y = [x, r] (r the random bias states),
+//!
+//! P ← A P Aᵀ + Q,  A = [[Φ, Φ̄ Γ], [0, D]],
+//!
+//! D = 1 (turn-on, random walk) or e^{−h/τ} (Gauss-Markov); Q holds Φ̄ W Φ̄ᵀ and the bias
+//! states' own noise q_j (σ²(1 − D²) or q²h) with its first-order effect on x inside the step
+//! (cross terms Φ̄Γ_j q_j/2 and Φ̄Γ_jΓ_jᵀΦ̄ᵀ q_j/3, the moments of a bias that grows linearly
+//! over the step). A prediction asked for between grid points propagates a copy to that
+//! instant; the statistics use the grid points and the end, so they do not depend on how
+//! often the run logs.
 
+use super::model::{
+    held, system_matrix, transition, OperatingPoint, StateMatrix, N_STATES, POS, VEL,
+};
 use super::{Prediction, PredictionSample};
-use crate::errors::N_QUANTITIES;
+use crate::attitude::Euler;
+use crate::earth::{EarthState, Position};
+use crate::errors::{ErrorSample, Summary, N_QUANTITIES};
+use crate::frames::{Vec3, N};
+use crate::imu::TurntableImu;
+use crate::math::{sqrt, DEG};
+use crate::nav::{InitialErrors, VerticalChannel};
+use crate::sensor::ImuErrors;
 use crate::sim::SimConfig;
 use crate::truth::{TruthInterval, TruthState};
+use alloc::vec::Vec;
+use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, Vector3};
+
+/// Length of the model's propagation step, s (rounded to whole IMU intervals, at least one).
+/// Against the shortest time constant of the model (the 84-min Schuler period, the 100-s
+/// damped vertical loop) a second is tiny; the drive is summed interval by interval anyway.
+pub const GRID_S: f64 = 1.0;
+
+type State = SVector<f64, N_STATES>;
+/// The map from the error state to the twelve reported quantities.
+type Report = SMatrix<f64, N_QUANTITIES, N_STATES>;
+
+/// What a random bias state does between steps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum BiasKind {
+    /// A random constant (turn-on bias).
+    Constant,
+    /// First-order Gauss-Markov with stationary σ (unit) and correlation time τ (s).
+    Markov { sigma: f64, tau_s: f64 },
+    /// Random walk with coefficient q (unit/√s).
+    Walk { q: f64 },
+}
+
+/// One random bias state: of sensor `sensor` (0..=2 gyros, 3..=5 accelerometers).
+#[derive(Clone, Copy, Debug)]
+struct RandomBias {
+    sensor: usize,
+    kind: BiasKind,
+    /// Decay over one IMU interval (1 unless Gauss-Markov).
+    decay_dt: f64,
+}
+
+/// What the intervals since the last grid point contribute.
+#[derive(Clone, Debug)]
+struct Accumulator {
+    intervals: u32,
+    /// Deterministic drive [φ; δv] rows, rad and m/s.
+    u: SVector<f64, 6>,
+    /// Drive columns of the random bias states ([φ; δv] rows, per unit bias).
+    gamma: DMatrix<f64>,
+    /// The decay ρ_j^i of each bias state since the step began.
+    weight: Vec<f64>,
+    /// White-noise covariance of the attitude and velocity rows.
+    w: SMatrix<f64, 6, 6>,
+    /// Σ C_b^n Δv^b, m/s.
+    dv_n: Vector3<f64>,
+}
+
+impl Accumulator {
+    fn new(n_random: usize) -> Self {
+        Self {
+            intervals: 0,
+            u: SVector::zeros(),
+            gamma: DMatrix::zeros(6, n_random),
+            weight: alloc::vec![1.0; n_random],
+            w: SMatrix::zeros(),
+            dv_n: Vector3::zeros(),
+        }
+    }
+}
 
 /// The error-state model of one configuration, stepped interval by interval along the truth.
 #[derive(Clone, Debug)]
 pub struct Predictor {
-    t: f64,
-    done: Prediction,
+    vertical: VerticalChannel,
+    dt: f64,
+    grid: u32,
+    /// The sensors with their deterministic errors only, on the true turntable.
+    imu: TurntableImu,
+    random: Vec<RandomBias>,
+    /// White-noise densities² of the gyros (rad²/s) and accelerometers ((m/s²)²·s).
+    white: [f64; 6],
+    /// Whether any random error is on (else the covariance stays zero).
+    stochastic: bool,
+    /// Mean error state at the last grid point.
+    x: State,
+    /// Covariance of [x, r] at the last grid point.
+    p: DMatrix<f64>,
+    acc: Accumulator,
+    /// Truth at the last grid point and now.
+    step_start: TruthState,
+    now: TruthState,
+    /// C_b^n at the end of the last interval.
+    c_b_n_prev: Matrix3<f64>,
+    summary: Summary,
+    sigma_final: [f64; N_QUANTITIES],
+    sigma_max: [f64; N_QUANTITIES],
+}
+
+/// The deterministic part of the sensor errors (the random terms off).
+fn deterministic(e: &ImuErrors) -> ImuErrors {
+    let mut d = *e;
+    for s in d.gyro.iter_mut().chain(d.accel.iter_mut()) {
+        s.turn_on_sigma = 0.0;
+        s.markov_sigma = 0.0;
+        s.white_density = 0.0;
+        s.bias_rw = 0.0;
+    }
+    d
+}
+
+/// The random bias states of `e`, their initial variances, and the white-noise densities².
+fn random_states(e: &ImuErrors, dt: f64) -> (Vec<RandomBias>, Vec<f64>, [f64; 6]) {
+    let mut states = Vec::new();
+    let mut var0 = Vec::new();
+    let mut white = [0.0; 6];
+    for (k, s) in e.gyro.iter().chain(e.accel.iter()).enumerate() {
+        white[k] = s.white_density * s.white_density;
+        if s.turn_on_sigma != 0.0 {
+            states.push(RandomBias {
+                sensor: k,
+                kind: BiasKind::Constant,
+                decay_dt: 1.0,
+            });
+            var0.push(s.turn_on_sigma * s.turn_on_sigma);
+        }
+        if s.markov_sigma != 0.0 {
+            states.push(RandomBias {
+                sensor: k,
+                kind: BiasKind::Markov {
+                    sigma: s.markov_sigma,
+                    tau_s: s.markov_tau_s,
+                },
+                decay_dt: crate::math::exp(-dt / s.markov_tau_s),
+            });
+            // The sensor starts the process stationary.
+            var0.push(s.markov_sigma * s.markov_sigma);
+        }
+        if s.bias_rw != 0.0 {
+            states.push(RandomBias {
+                sensor: k,
+                kind: BiasKind::Walk { q: s.bias_rw },
+                decay_dt: 1.0,
+            });
+            var0.push(0.0);
+        }
+    }
+    (states, var0, white)
+}
+
+/// E_b: body rate ω_nb^b = E_b · [roll, pitch, heading rates] at attitude `e`.
+fn euler_rate_matrix(e: &Euler) -> Matrix3<f64> {
+    let t = e.trig();
+    let mut m = Matrix3::zeros();
+    for k in 0..3 {
+        let mut r = [0.0; 3];
+        r[k] = 1.0;
+        m.set_column(k, &t.omega_nb_b(r[0], r[1], r[2]).v);
+    }
+    m
+}
+
+/// The map from the error state to the reported quantities at the true state `truth`.
+///
+/// Attitude: the computed C̃_b^n = (I − φ×)C_b^n = C_b^n (I − (C_n^b φ)×), and a change δe of
+/// roll, pitch, heading turns b by E_b δe, so δe = −E_b⁻¹ C_n^b φ (E_b is singular only at
+/// ±90° pitch, where the angles themselves are). Position: north = (R_M + h) δL, east =
+/// (R_N + h) cos L δλ, as the simulation reports them.
+fn report_matrix(truth: &TruthState) -> Report {
+    let to_deg = 1.0 / DEG;
+    let c_b_n = truth.euler.to_c_b_n().m;
+    let e_b = euler_rate_matrix(&truth.euler);
+    let att = e_b
+        .try_inverse()
+        .map(|inv| -(inv * c_b_n.transpose()) * to_deg)
+        .unwrap_or_else(|| Matrix3::from_element(f64::NAN));
+    let earth = EarthState::new(&truth.pos, &truth.v_n);
+    let mut j = Report::zeros();
+    j.fixed_view_mut::<3, 3>(0, 0).copy_from(&att);
+    j[(3, POS)] = to_deg;
+    j[(4, POS + 1)] = to_deg;
+    j[(5, POS)] = earth.r_mh;
+    j[(6, POS + 1)] = earth.r_nh * earth.cos_lat;
+    j[(7, POS + 2)] = 1.0;
+    // Row 8 (horiz) is not linear; it is filled from north and east.
+    for k in 0..3 {
+        j[(9 + k, VEL + k)] = 1.0;
+    }
+    j
+}
+
+/// The initial error state of `ie` at the true start `truth` (the inverse of the report map;
+/// see `sim::initial_nav_state`).
+fn initial_state(ie: &InitialErrors, truth: &TruthState, vertical: VerticalChannel) -> State {
+    let mut x = State::zeros();
+    let c_b_n = truth.euler.to_c_b_n().m;
+    let e_b = euler_rate_matrix(&truth.euler);
+    let phi = -(c_b_n * e_b * Vector3::from(ie.attitude_rad));
+    let earth = EarthState::new(&truth.pos, &truth.v_n);
+    x.fixed_rows_mut::<3>(0).copy_from(&phi);
+    x.fixed_rows_mut::<3>(VEL)
+        .copy_from(&Vector3::from(ie.velocity_mps));
+    x[POS] = ie.position_m[0] / earth.r_mh;
+    x[POS + 1] = ie.position_m[1] / (earth.r_nh * earth.cos_lat);
+    x[POS + 2] = ie.position_m[2];
+    for i in 0..N_STATES {
+        if held(i, vertical) {
+            x[i] = 0.0;
+        }
+    }
+    x
+}
+
+/// The operating point of a step: the mean of its end states and its mean specific force.
+fn operating_point(a: &TruthState, b: &TruthState, dv_n: &Vector3<f64>, h: f64) -> OperatingPoint {
+    OperatingPoint {
+        pos: Position {
+            lat: 0.5 * (a.pos.lat + b.pos.lat),
+            lon: 0.5 * (a.pos.lon + b.pos.lon),
+            height: 0.5 * (a.pos.height + b.pos.height),
+        },
+        v_n: Vec3::from_raw((a.v_n.v + b.v_n.v) * 0.5),
+        f_n: Vec3::<N>::from_raw(dv_n / h),
+    }
 }
 
 impl Predictor {
-    /// The model of `cfg` starting from the true state `start` (t = 0).
-    pub fn new(_cfg: &SimConfig, start: &TruthState) -> Self {
-        Self {
-            t: start.t,
-            done: Prediction::default(),
+    /// The model of `cfg` starting from the true state `start` (t = 0). It does not depend
+    /// on `cfg.seed`: random errors enter only through their statistics.
+    pub fn new(cfg: &SimConfig, start: &TruthState) -> Self {
+        let dt = cfg.dt_s();
+        let imu = TurntableImu::new(&cfg.turntable, &deterministic(&cfg.imu.errors), dt, 0);
+        let (random, var0, white) = random_states(&cfg.imu.errors, dt);
+        let n = N_STATES + random.len();
+        let mut p = DMatrix::zeros(n, n);
+        for (j, v) in var0.iter().enumerate() {
+            p[(N_STATES + j, N_STATES + j)] = *v;
         }
+        let stochastic = !random.is_empty() || white.iter().any(|&w| w != 0.0);
+        let grid = crate::math::floor(GRID_S / dt + 0.5).max(1.0) as u32;
+        let vertical = cfg.nav.vertical;
+        let mut pr = Self {
+            vertical,
+            dt,
+            grid,
+            imu,
+            white,
+            stochastic,
+            x: initial_state(&cfg.nav.initial_errors, start, vertical),
+            p,
+            acc: Accumulator::new(random.len()),
+            random,
+            step_start: *start,
+            now: *start,
+            c_b_n_prev: start.euler.to_c_b_n().m,
+            summary: Summary::default(),
+            sigma_final: [0.0; N_QUANTITIES],
+            sigma_max: [0.0; N_QUANTITIES],
+        };
+        let s = pr.report(&pr.x.clone(), &pr.p.clone(), start);
+        pr.record(&s);
+        pr
     }
 
     /// Advances by one truth interval.
     pub fn step(&mut self, iv: &TruthInterval) {
-        self.t = iv.end.t;
-    }
-
-    /// The prediction at the end of the last interval.
-    pub fn sample(&mut self) -> PredictionSample {
-        PredictionSample {
-            t: self.t,
-            mean: [0.0; N_QUANTITIES],
-            sigma: [0.0; N_QUANTITIES],
+        let drive = self.imu.equivalent_errors(iv);
+        let c_end = iv.end.euler.to_c_b_n().m;
+        // C_b^n over the interval: the mean of its ends (second order in the turn per interval).
+        let c = (self.c_b_n_prev + c_end) * 0.5;
+        self.c_b_n_prev = c_end;
+        let a = &mut self.acc;
+        let dth_n = c * drive.dtheta_b.v;
+        let dv_n = c * drive.dv_b.v;
+        for k in 0..3 {
+            a.u[k] -= dth_n[k];
+            a.u[3 + k] += dv_n[k];
+        }
+        a.dv_n += c * iv.delta_v_b.v;
+        if self.stochastic {
+            let cs = c * drive.sensor_to_b;
+            for (j, rb) in self.random.iter().enumerate() {
+                let col = cs.column(rb.sensor % 3) * (self.dt * a.weight[j]);
+                let (row, sign) = if rb.sensor < 3 { (0, -1.0) } else { (3, 1.0) };
+                for k in 0..3 {
+                    a.gamma[(row + k, j)] += sign * col[k];
+                }
+                a.weight[j] *= rb.decay_dt;
+            }
+            for (block, off) in [(0usize, 0usize), (3, 3)] {
+                let d = Matrix3::from_diagonal(&Vector3::new(
+                    self.white[off],
+                    self.white[off + 1],
+                    self.white[off + 2],
+                ));
+                let q = cs * d * cs.transpose() * self.dt;
+                let mut v = a.w.fixed_view_mut::<3, 3>(block, block);
+                v += q;
+            }
+        }
+        a.intervals += 1;
+        self.now = iv.end;
+        if a.intervals >= self.grid {
+            self.close_step();
         }
     }
 
-    /// The statistics of the prediction over the run so far.
+    /// Propagates the state and covariance from the last grid point over the accumulated
+    /// intervals.
+    fn propagated(&self) -> (State, DMatrix<f64>) {
+        let a = &self.acc;
+        if a.intervals == 0 {
+            return (self.x, self.p.clone());
+        }
+        let h = a.intervals as f64 * self.dt;
+        let op = operating_point(&self.step_start, &self.now, &a.dv_n, h);
+        let f: StateMatrix = system_matrix(&op, self.vertical);
+        let (phi, mean) = transition(&f, h);
+        let mut u = State::zeros();
+        u.fixed_rows_mut::<6>(0).copy_from(&a.u);
+        let mut x = phi * self.x + mean * u;
+        let mut p = self.p.clone();
+        if self.stochastic {
+            p = self.propagate_covariance(&phi, &mean, h);
+        }
+        for i in 0..N_STATES {
+            if held(i, self.vertical) {
+                x[i] = 0.0;
+                p.row_mut(i).fill(0.0);
+                p.column_mut(i).fill(0.0);
+            }
+        }
+        (x, p)
+    }
+
+    /// P ← A P Aᵀ + Q over a step of `h` s (see the module documentation).
+    fn propagate_covariance(&self, phi: &StateMatrix, mean: &StateMatrix, h: f64) -> DMatrix<f64> {
+        let a = &self.acc;
+        let nr = self.random.len();
+        let n = N_STATES + nr;
+        // Φ̄ Γ: the bias states' effect on x over the step (Γ has only φ and δv rows).
+        let mean6 = mean.fixed_view::<N_STATES, 6>(0, 0).into_owned();
+        let mg = DMatrix::from_fn(N_STATES, nr, |i, j| {
+            (0..6).map(|k| mean6[(i, k)] * a.gamma[(k, j)]).sum()
+        });
+        let mut big_a = DMatrix::zeros(n, n);
+        big_a.view_mut((0, 0), (N_STATES, N_STATES)).copy_from(phi);
+        big_a.view_mut((0, N_STATES), (N_STATES, nr)).copy_from(&mg);
+        let mut q = DMatrix::zeros(n, n);
+        let qw = mean6 * a.w * mean6.transpose();
+        q.view_mut((0, 0), (N_STATES, N_STATES)).copy_from(&qw);
+        for (j, rb) in self.random.iter().enumerate() {
+            let (d, qj) = match rb.kind {
+                BiasKind::Constant => (1.0, 0.0),
+                BiasKind::Markov { sigma, tau_s } => {
+                    let d = crate::math::exp(-h / tau_s);
+                    (d, sigma * sigma * (1.0 - d * d))
+                }
+                BiasKind::Walk { q } => (1.0, q * q * h),
+            };
+            let r = N_STATES + j;
+            big_a[(r, r)] = d;
+            if qj != 0.0 {
+                q[(r, r)] += qj;
+                let g = mg.column(j);
+                for i in 0..N_STATES {
+                    q[(i, r)] += g[i] * qj * 0.5;
+                    q[(r, i)] += g[i] * qj * 0.5;
+                    for k in 0..N_STATES {
+                        q[(i, k)] += g[i] * g[k] * qj / 3.0;
+                    }
+                }
+            }
+        }
+        let mut p = &big_a * &self.p * big_a.transpose() + q;
+        // Keep P symmetric against rounding.
+        p = (&p + p.transpose()) * 0.5;
+        p
+    }
+
+    /// Closes the current step at a grid point (or at the end).
+    fn close_step(&mut self) {
+        let (x, p) = self.propagated();
+        self.x = x;
+        self.p = p;
+        self.acc = Accumulator::new(self.random.len());
+        self.step_start = self.now;
+        let s = self.report(&x, &self.p.clone(), &self.now);
+        self.record(&s);
+    }
+
+    /// Adds a grid-point prediction to the statistics.
+    fn record(&mut self, s: &PredictionSample) {
+        self.summary.push(&ErrorSample {
+            t: s.t,
+            values: s.mean,
+        });
+        self.sigma_final = s.sigma;
+        for (m, &v) in self.sigma_max.iter_mut().zip(s.sigma.iter()) {
+            if v > *m || v.is_nan() {
+                *m = v;
+            }
+        }
+    }
+
+    /// The reported mean and 1σ of state `x` with covariance `p` at the true state `truth`.
+    fn report(&self, x: &State, p: &DMatrix<f64>, truth: &TruthState) -> PredictionSample {
+        let j = report_matrix(truth);
+        let mut mean: [f64; N_QUANTITIES] = (j * x).into();
+        mean[8] = sqrt(mean[5] * mean[5] + mean[6] * mean[6]);
+        let mut sigma = [0.0; N_QUANTITIES];
+        if self.stochastic {
+            let pxx = p.view((0, 0), (N_STATES, N_STATES));
+            for (i, s) in sigma.iter_mut().enumerate() {
+                let row = j.row(i);
+                let v: f64 = (0..N_STATES)
+                    .map(|a| row[a] * (0..N_STATES).map(|b| pxx[(a, b)] * row[b]).sum::<f64>())
+                    .sum();
+                *s = sqrt(v.max(0.0));
+            }
+            sigma[8] = sqrt(sigma[5] * sigma[5] + sigma[6] * sigma[6]);
+        }
+        PredictionSample {
+            t: truth.t,
+            mean,
+            sigma,
+        }
+    }
+
+    /// The prediction at the end of the last interval.
+    pub fn sample(&self) -> PredictionSample {
+        let (x, p) = self.propagated();
+        self.report(&x, &p, &self.now)
+    }
+
+    /// The statistics of the prediction over the run so far, the current instant included.
     pub fn finish(&mut self) -> Prediction {
-        self.done
+        if self.acc.intervals > 0 {
+            self.close_step();
+        }
+        Prediction {
+            mean: self.summary,
+            sigma_final: self.sigma_final,
+            sigma_max: self.sigma_max,
+        }
     }
 }

@@ -5,9 +5,10 @@
 use sins_core::analytic::{predict, run_with_prediction, NullPredictionSink, PredictionSample};
 use sins_core::errors::{quantity_index, N_QUANTITIES, QUANTITIES};
 use sins_core::math::{ARCSEC, DEG, DPH, UG};
-use sins_core::nav::VerticalChannel;
+use sins_core::nav::{FidelityMode, VerticalChannel};
 use sins_core::scenario::Scenario;
 use sins_core::sim::{run_until, NullSink, Sample, SimConfig};
+use sins_core::turntable::AssumedGeometry;
 use sinsrot_workspace::scenario_text;
 
 /// Runs `cfg` and its prediction over one truth, both logged at 1 Hz.
@@ -132,6 +133,32 @@ fn prediction_follows_a_free_vertical_channel() {
     let cfg = deterministic("static", VerticalChannel::Free, 1200.0);
     let (sim, pred) = both(&cfg);
     assert_follows(&sim, &pred, 1e-3);
+}
+
+#[test]
+fn prediction_follows_a_calibrated_physical_computer_on_land() {
+    // The physical mode navigates g with the computer's rebuilt increments; with the true
+    // geometry assumed, their errors are the sensors' errors through the rebuild map K(θ̂)
+    // (the fixed z gyro's and the tilted x, y gyros' errors reach the rebuilt z by the
+    // geometry), and that is the model's drive in this mode.
+    let mut cfg = deterministic("land", VerticalChannel::Fixed, 3600.0);
+    cfg.nav.mode = FidelityMode::Physical;
+    cfg.turntable.assumed = AssumedGeometry::True;
+    assert_eq!(sins_core::analytic::caveat(&cfg), None);
+    let (sim, pred) = both(&cfg);
+    assert_follows(&sim, &pred, 1e-3);
+}
+
+#[test]
+fn an_uncalibrated_physical_computer_is_flagged_as_outside_the_model() {
+    let mut cfg = deterministic("static", VerticalChannel::Fixed, 60.0);
+    cfg.nav.mode = FidelityMode::Physical;
+    cfg.turntable.assumed = AssumedGeometry::Nominal;
+    let note = sins_core::analytic::caveat(&cfg).expect("a caveat");
+    assert!(note.contains("assumed_geometry"), "{note}");
+    // Without tilts nominal is the truth: no caveat.
+    cfg.turntable.geometry = sins_core::turntable::Geometry::nominal();
+    assert_eq!(sins_core::analytic::caveat(&cfg), None);
 }
 
 #[test]

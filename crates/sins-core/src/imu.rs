@@ -345,10 +345,14 @@ impl TurntableImu {
                 sensor_to_b.set_column(k, &c_f_b.m.column(k));
             }
         }
+        let e = |a: Vector3<f64>, b: Vector3<f64>| a + b;
+        let (eg, ea) = (e(p.gyro_rot, p.gyro_fix), e(p.accel_rot, p.accel_fix));
         EquivalentDrive {
             dtheta_b: dtheta,
             dv_b: dv,
             sensor_to_b,
+            sensor_errors: [eg.x, eg.y, eg.z, ea.x, ea.y, ea.z],
+            c_mean_g_b: p.c_mean.m,
         }
     }
 }
@@ -375,4 +379,9 @@ pub struct EquivalentDrive {
     /// Mean map from sensor axis k (column k; g or f by the sensor's layer) to b over the
     /// interval, dimensionless.
     pub sensor_to_b: nalgebra::Matrix3<f64>,
+    /// Each sensor's own error over the interval (output − true increment along its nominal
+    /// axis): gyros x, y, z (rad), then accelerometers x, y, z (m/s).
+    pub sensor_errors: [f64; 6],
+    /// The true C_g^b averaged over the interval, dimensionless.
+    pub c_mean_g_b: nalgebra::Matrix3<f64>,
 }

@@ -63,6 +63,36 @@ impl NavComputer {
         (*c_b_n * self.c_g_b(theta)).to_quat()
     }
 
+    /// The linear map from the sensors' own errors (x, y on the rotating layer; z on its
+    /// layer) to the errors of the increments [`Self::increments`] rebuilds, at encoder angle
+    /// `theta`: the identity for the traditional structure and for nominal geometry; for the
+    /// modified structure with tilts the z row is ĉ_z^T M⁻¹ (the rebuilt z increment is
+    /// (Ĉ_f^g)_z · ω^f with ω^f = M⁻¹[x, y, z_f]). The same map serves the gyros and the
+    /// accelerometers (the table-rate term is not a sensor error).
+    pub fn error_map(&self, theta: f64) -> Matrix3<f64> {
+        if self.structure == Structure::Traditional || self.nominal {
+            return Matrix3::identity();
+        }
+        let (c_f_g, m) = self.rebuild_matrices(theta);
+        let Some(m_inv) = m.try_inverse() else {
+            return Matrix3::identity();
+        };
+        let mut k = Matrix3::identity();
+        k.set_row(2, &(c_f_g.row(2) * m_inv));
+        k
+    }
+
+    /// Ĉ_f^g(θ) and the matrix M whose rows are its x and y rows and e_zᵀ.
+    fn rebuild_matrices(&self, theta: f64) -> (Matrix3<f64>, Matrix3<f64>) {
+        // Ĉ_f^g(θ) = Ĉ_b^g(θ) Ĉ_f^b.
+        let c_f_g: Matrix3<f64> = self.geo.c_g_b(theta).m.transpose() * self.geo.c_f_b.m;
+        let mut m = Matrix3::zeros();
+        m.set_row(0, &c_f_g.row(0));
+        m.set_row(1, &c_f_g.row(1));
+        m[(2, 2)] = 1.0;
+        (c_f_g, m)
+    }
+
     /// Increments of the navigated g frame: (Δθ^g, Δv^g).
     pub fn increments(&self, raw: &RawImu) -> (Vec3<G>, Vec3<G>) {
         let [g0, g1, g2] = raw.gyro;
@@ -75,12 +105,7 @@ impl NavComputer {
             return (Vec3::new(g0, g1, g2 + dtable), Vec3::new(a0, a1, a2));
         }
         let thm = 0.5 * (raw.encoder[0] + raw.encoder[1]);
-        // Ĉ_f^g(θ) = Ĉ_b^g(θ) Ĉ_f^b.
-        let c_f_g: Matrix3<f64> = self.geo.c_g_b(thm).m.transpose() * self.geo.c_f_b.m;
-        let mut m = Matrix3::zeros();
-        m.set_row(0, &c_f_g.row(0));
-        m.set_row(1, &c_f_g.row(1));
-        m[(2, 2)] = 1.0;
+        let (c_f_g, m) = self.rebuild_matrices(thm);
         let Some(m_inv) = m.try_inverse() else {
             // Unreachable for tilts within the validated ±10°: M is then near a rotation.
             return (Vec3::new(g0, g1, g2 + dtable), Vec3::new(a0, a1, a2));

@@ -17,6 +17,10 @@
 //! damped by the same loop). The drive δω_ib^b, δf^b is the equivalent sensor error of the
 //! turntable model, C_g^b(θ(t))·δ^g for the rotating layer and C_f^b·δ^f for the fixed one,
 //! computed by the same code as the `equivalent` fidelity mode, so the modulation is in it.
+//! In the `physical` mode the drive is the error of the computer's rebuilt sensor-frame
+//! increments, C_b^n C_g^b K(θ̂) e (see [`crate::navcomputer::NavComputer::error_map`]); that
+//! mode's geometric errors of an uncalibrated turntable are not sensor errors and are not
+//! modelled (see [`caveat`]).
 //!
 //! - [`Predictor`]: the model stepped along a truth stream, interval by interval.
 //! - [`predict`]: one scenario's prediction on its own; [`run_with_prediction`]: a run and its
@@ -101,6 +105,22 @@ impl Prediction {
         }
         out
     }
+}
+
+/// Why the prediction for `cfg` may not describe its simulation, if it may not: the model
+/// is driven by sensor errors, and a `physical`-mode computer that assumes coincident frames
+/// on a tilted turntable has geometric errors besides (a level oscillation of the tilt's size
+/// and a heading drift of about Ω(α² + β²)/2), which are neither sensor errors nor small.
+pub fn caveat(cfg: &SimConfig) -> Option<&'static str> {
+    let t = &cfg.turntable;
+    let uncalibrated =
+        cfg.nav.mode == crate::nav::FidelityMode::Physical && t.assumed_geometry() != t.geometry;
+    uncalibrated.then_some(
+        "the prediction covers the sensor errors only: with nav.mode = \"physical\" and \
+         nav.assumed_geometry = \"nominal\" on a tilted turntable, the uncalibrated tilts add \
+         geometric errors that the linear model does not contain (set \
+         nav.assumed_geometry = \"true\" or nav.mode = \"equivalent\" to compare)",
+    )
 }
 
 /// The prediction for `cfg` on its own (a truth stream of its own); `sink` receives a

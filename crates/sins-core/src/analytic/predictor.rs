@@ -37,7 +37,8 @@ use crate::errors::{ErrorSample, Summary, N_QUANTITIES};
 use crate::frames::{Vec3, N};
 use crate::imu::TurntableImu;
 use crate::math::{sqrt, DEG};
-use crate::nav::{InitialErrors, VerticalChannel};
+use crate::nav::{FidelityMode, InitialErrors, VerticalChannel};
+use crate::navcomputer::NavComputer;
 use crate::sensor::ImuErrors;
 use crate::sim::SimConfig;
 use crate::truth::{TruthInterval, TruthState};
@@ -110,6 +111,8 @@ pub struct Predictor {
     grid: u32,
     /// The sensors with their deterministic errors only, on the true turntable.
     imu: TurntableImu,
+    /// The navigation computer of the `physical` mode (`None` in the `equivalent` mode).
+    computer: Option<NavComputer>,
     random: Vec<RandomBias>,
     /// White-noise densities² of the gyros (rad²/s) and accelerometers ((m/s²)²·s).
     white: [f64; 6],
@@ -123,7 +126,8 @@ pub struct Predictor {
     /// Truth at the last grid point and now.
     step_start: TruthState,
     now: TruthState,
-    /// C_b^n at the end of the last interval.
+    /// The attitude and C_b^n at the end of the last interval.
+    euler_prev: Euler,
     c_b_n_prev: Matrix3<f64>,
     summary: Summary,
     sigma_final: [f64; N_QUANTITIES],
@@ -272,7 +276,15 @@ impl Predictor {
         let stochastic = !random.is_empty() || white.iter().any(|&w| w != 0.0);
         let grid = crate::math::floor(GRID_S / dt + 0.5).max(1.0) as u32;
         let vertical = cfg.nav.vertical;
+        let computer = match cfg.nav.mode {
+            FidelityMode::Equivalent => None,
+            FidelityMode::Physical => Some(NavComputer::new(
+                cfg.turntable.structure,
+                &cfg.turntable.assumed_geometry(),
+            )),
+        };
         let mut pr = Self {
+            computer,
             vertical,
             dt,
             grid,
@@ -285,6 +297,7 @@ impl Predictor {
             random,
             step_start: *start,
             now: *start,
+            euler_prev: start.euler,
             c_b_n_prev: start.euler.to_c_b_n().m,
             summary: Summary::default(),
             sigma_final: [0.0; N_QUANTITIES],
@@ -297,8 +310,25 @@ impl Predictor {
 
     /// Advances by one truth interval.
     pub fn step(&mut self, iv: &TruthInterval) {
-        let drive = self.imu.equivalent_errors(iv);
-        let c_end = iv.end.euler.to_c_b_n().m;
+        let mut drive = self.imu.equivalent_errors(iv);
+        if let Some(comp) = &self.computer {
+            // Physical mode: the computer navigates g with its rebuilt increments, whose errors
+            // are K(θ̂)·e; in n they are C_b^n C̄_g^b K e (the table-rate error is no sensor
+            // error there: the encoder measures the real angle).
+            let theta = self.imu.encoder_angle(iv.end.t - 0.5 * self.dt);
+            let map = drive.c_mean_g_b * comp.error_map(theta);
+            let e = &drive.sensor_errors;
+            drive.dtheta_b = Vec3::from_raw(map * Vector3::new(e[0], e[1], e[2]));
+            drive.dv_b = Vec3::from_raw(map * Vector3::new(e[3], e[4], e[5]));
+            drive.sensor_to_b = map;
+        }
+        // A vehicle at rest keeps its attitude: skip the six sines and cosines.
+        let c_end = if iv.end.euler == self.euler_prev {
+            self.c_b_n_prev
+        } else {
+            iv.end.euler.to_c_b_n().m
+        };
+        self.euler_prev = iv.end.euler;
         // C_b^n over the interval: the mean of its ends (second order in the turn per interval).
         let c = (self.c_b_n_prev + c_end) * 0.5;
         self.c_b_n_prev = c_end;

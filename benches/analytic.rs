@@ -1,0 +1,42 @@
+//! Throughput of the analytic prediction for a 1 h, 50 Hz run (static and air, the paper's
+//! 0.1°/h preset with its Gauss-Markov accelerometer bias, 6°/s rotation): its own truth,
+//! the deterministic drive of every IMU interval and the covariance step once a second.
+//! Reported as IMU samples per second (criterion's "elements"), beside `chain`.
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use sins_core::analytic::{predict, NullPredictionSink};
+use sins_core::scenario::Scenario;
+use sins_core::sim::SimConfig;
+use std::hint::black_box;
+
+fn config(stem: &str) -> SimConfig {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(format!("{stem}.toml"));
+    Scenario::from_file(&path)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .to_sim_config()
+}
+
+fn prediction(c: &mut Criterion) {
+    let mut group = c.benchmark_group("predict_1h_50Hz");
+    group.sample_size(10);
+    for stem in ["static", "air"] {
+        let cfg = config(stem);
+        group.throughput(Throughput::Elements(cfg.steps()));
+        group.bench_function(stem, |b| {
+            b.iter(|| {
+                black_box(predict(
+                    black_box(&cfg),
+                    10.0,
+                    &mut NullPredictionSink,
+                    &|| false,
+                ))
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, prediction);
+criterion_main!(benches);

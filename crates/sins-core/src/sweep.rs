@@ -2,12 +2,14 @@
 //! coincident-frame twin per run, and the rows of the summary table. Shared by the CLI and
 //! the Python package so that both expand a sweep identically.
 
+use crate::analytic::Prediction;
 use crate::errors::Summary;
 use crate::nav::FidelityMode;
 use crate::scenario::{Scenario, ScenarioError};
 use crate::turntable::Structure;
 use std::collections::BTreeMap;
 use std::string::{String, ToString};
+use std::sync::Mutex;
 use std::vec::Vec;
 
 /// Most IMU samples one run may have (≈ 10 minutes of compute at 1.5 M samples/s): a guard
@@ -364,6 +366,17 @@ pub fn parameter_cells(run_id: &str, motion: &str, s: &Scenario) -> Vec<(String,
 /// The full summary row of a run: parameters, the run's statistics, then `delta_<stat>` =
 /// run − twin for every statistic.
 pub fn summary_row(run: &RunSpec, summary: &Summary, twin: &Summary) -> Vec<(String, Cell)> {
+    summary_row_with(run, summary, twin, None)
+}
+
+/// [`summary_row`], followed by the `pred_` columns of `prediction` (the run's analytic
+/// prediction, see [`prediction_cells`]) if there is one.
+pub fn summary_row_with(
+    run: &RunSpec,
+    summary: &Summary,
+    twin: &Summary,
+    prediction: Option<&Prediction>,
+) -> Vec<(String, Cell)> {
     let mut row = parameter_cells(&run.run_id, &run.motion, &run.scenario);
     let ours = summary.entries();
     let theirs = twin.entries();
@@ -373,12 +386,26 @@ pub fn summary_row(run: &RunSpec, summary: &Summary, twin: &Summary) -> Vec<(Str
     for ((k, a), (_, b)) in ours.iter().zip(theirs.iter()) {
         row.push((format!("delta_{k}"), Cell::Number(a - b)));
     }
+    if let Some(p) = prediction {
+        row.extend(prediction_cells(p));
+    }
     row
 }
 
 /// The summary row of a single run (`sinsrot run`, `sinsrot.run` in Python): parameters, then
 /// the statistics; `label` fills the `motion` column and prefixes the run id.
 pub fn run_row(label: &str, scenario: &Scenario, summary: &Summary) -> Vec<(String, Cell)> {
+    run_row_with(label, scenario, summary, None)
+}
+
+/// [`run_row`], followed by the `pred_` columns of `prediction` if there is one
+/// (`sinsrot run --analytic`, `sinsrot.run(..., analytic=True)`).
+pub fn run_row_with(
+    label: &str,
+    scenario: &Scenario,
+    summary: &Summary,
+    prediction: Option<&Prediction>,
+) -> Vec<(String, Cell)> {
     let mut row = parameter_cells(&run_id(label, scenario), label, scenario);
     row.extend(
         summary
@@ -386,38 +413,143 @@ pub fn run_row(label: &str, scenario: &Scenario, summary: &Summary) -> Vec<(Stri
             .into_iter()
             .map(|(k, v)| (k, Cell::Number(v))),
     );
+    if let Some(p) = prediction {
+        row.extend(prediction_cells(p));
+    }
     row
 }
 
 /// The `pred_` columns of a prediction (see [`crate::analytic::Prediction::entries`]), to be
 /// appended to a summary row.
-pub fn prediction_cells(p: &crate::analytic::Prediction) -> Vec<(String, Cell)> {
+pub fn prediction_cells(p: &Prediction) -> Vec<(String, Cell)> {
     p.entries()
         .into_iter()
         .map(|(k, v)| (k, Cell::Number(v)))
         .collect()
 }
 
+/// Whether a summary row has the `pred_` columns (was made with the analytic prediction).
+pub fn has_prediction(row: &[(String, Cell)]) -> bool {
+    row.iter().any(|(k, _)| k.starts_with("pred_"))
+}
+
+/// The key under which runs share one analytic prediction: the resolved scenario with the
+/// seed set to 0. The prediction does not depend on the seed (the random errors enter it
+/// only through their statistics), so the Monte Carlo runs of one combination have one key.
+pub fn prediction_key(s: &Scenario) -> String {
+    let mut s = s.clone();
+    s.seed = 0;
+    s.to_toml()
+}
+
+/// The predictions a sweep has made so far, by [`prediction_key`], shared by its worker
+/// threads so that Monte Carlo runs of one combination compute their prediction once.
+/// A value is the same whoever computed it, so the results do not depend on which thread
+/// got there first (at worst two threads compute the same prediction at the same time).
+#[derive(Debug, Default)]
+pub struct PredictionCache {
+    done: Mutex<BTreeMap<String, Prediction>>,
+}
+
+impl PredictionCache {
+    /// An empty cache.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The prediction under `key`, if one was made.
+    pub fn get(&self, key: &str) -> Option<Prediction> {
+        self.lock().get(key).copied()
+    }
+
+    /// Keeps `p` under `key`.
+    pub fn insert(&self, key: String, p: Prediction) {
+        self.lock().insert(key, p);
+    }
+
+    /// Number of predictions kept.
+    pub fn len(&self) -> usize {
+        self.lock().len()
+    }
+
+    /// Whether no prediction is kept.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, BTreeMap<String, Prediction>> {
+        // A poisoned lock only means another thread panicked; the map itself is whole.
+        self.done.lock().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
 /// [`simulate_row`], followed by the `pred_` columns of the run's analytic prediction when
-/// `analytic` is set. The prediction does not depend on the seed (the random errors enter it
-/// only through their statistics), so Monte Carlo runs of one combination share it.
+/// `analytic` is set: run, twin and prediction in lockstep over one truth.
 pub fn simulate_row_with(
     run: &RunSpec,
     analytic: bool,
     stop: &dyn Fn() -> bool,
 ) -> Result<Vec<(String, Cell)>, crate::sim::Interrupted> {
-    let mut row = simulate_row(run, stop)?;
-    if analytic {
-        let cfg = run.scenario.to_sim_config();
-        let p = crate::analytic::predict(
-            &cfg,
-            1.0,
-            &mut crate::analytic::NullPredictionSink,
-            stop,
-        )?;
-        row.extend(prediction_cells(&p));
+    simulate_row_cached(run, analytic, None, stop)
+}
+
+/// [`simulate_row_with`], taking the prediction from `cache` if it holds the run's
+/// [`prediction_key`], and putting a prediction it makes there. The row is the same with or
+/// without a cache.
+pub fn simulate_row_cached(
+    run: &RunSpec,
+    analytic: bool,
+    cache: Option<&PredictionCache>,
+    stop: &dyn Fn() -> bool,
+) -> Result<Vec<(String, Cell)>, crate::sim::Interrupted> {
+    use crate::analytic::{predict, run_group_with_predictions, NullPredictionSink, RunSink};
+    use crate::sim::{run_until, NullSink};
+    let same = run.twin == run.scenario;
+    let mut cfgs = vec![run.scenario.to_sim_config()];
+    if !same {
+        cfgs.push(run.twin.to_sim_config());
     }
-    Ok(row)
+    let key = analytic.then(|| prediction_key(&run.scenario));
+    let cached = match (&key, cache) {
+        (Some(k), Some(c)) => c.get(k),
+        _ => None,
+    };
+    let predicted = if analytic && cached.is_none() {
+        vec![cfgs[0].clone()]
+    } else {
+        Vec::new()
+    };
+    let of = vec![None; cfgs.len()];
+    let mut nulls = vec![NullSink; cfgs.len()];
+    let mut sinks: Vec<&mut dyn RunSink> =
+        nulls.iter_mut().map(|n| n as &mut dyn RunSink).collect();
+    // A run and its twin differ only in the tilts, so they always share the trajectory.
+    let (summaries, made) =
+        match run_group_with_predictions(&cfgs, &predicted, &of, 1.0, &mut sinks, stop) {
+            Some(r) => r?,
+            None => {
+                let mut s = Vec::with_capacity(cfgs.len());
+                for c in &cfgs {
+                    s.push(run_until(c, 1.0, &mut NullSink, stop)?);
+                }
+                let mut p = Vec::with_capacity(predicted.len());
+                for c in &predicted {
+                    p.push(predict(c, 1.0, &mut NullPredictionSink, stop)?);
+                }
+                (s, p)
+            }
+        };
+    if let (Some(k), Some(c), Some(p)) = (key, cache, made.first()) {
+        c.insert(k, *p);
+    }
+    let prediction = cached.or(made.first().copied());
+    let twin = if same { summaries[0] } else { summaries[1] };
+    Ok(summary_row_with(
+        run,
+        &summaries[0],
+        &twin,
+        prediction.as_ref(),
+    ))
 }
 
 /// Simulates a sweep run and its twin in lockstep over one truth, without logging, and
@@ -426,28 +558,7 @@ pub fn simulate_row(
     run: &RunSpec,
     stop: &dyn Fn() -> bool,
 ) -> Result<Vec<(String, Cell)>, crate::sim::Interrupted> {
-    use crate::sim::{run_group, NullSink, SampleSink};
-    let same = run.twin == run.scenario;
-    let mut cfgs = vec![run.scenario.to_sim_config()];
-    if !same {
-        cfgs.push(run.twin.to_sim_config());
-    }
-    let mut nulls = vec![NullSink; cfgs.len()];
-    let mut sinks: Vec<&mut dyn SampleSink> =
-        nulls.iter_mut().map(|n| n as &mut dyn SampleSink).collect();
-    // A run and its twin differ only in the tilts, so they always share the trajectory.
-    let summaries = match run_group(&cfgs, 1.0, &mut sinks, stop) {
-        Some(r) => r?,
-        None => {
-            let mut v = Vec::with_capacity(cfgs.len());
-            for c in &cfgs {
-                v.push(crate::sim::run_until(c, 1.0, &mut NullSink, stop)?);
-            }
-            v
-        }
-    };
-    let twin = if same { summaries[0] } else { summaries[1] };
-    Ok(summary_row(run, &summaries[0], &twin))
+    simulate_row_cached(run, false, None, stop)
 }
 
 /// Groups runs whose scenarios are identical (e.g. twins shared by several tilts), so each
@@ -528,6 +639,106 @@ mod tests {
             .iter()
             .filter(|(k, _)| k.starts_with("delta_"))
             .all(|(_, c)| *c == Cell::Number(0.0)));
+    }
+
+    /// A row as (column, CSV text): the text is Rust's shortest round-trip form, so equal
+    /// texts are equal bits (NaN included).
+    fn texts(row: &[(String, Cell)]) -> Vec<(String, String)> {
+        row.iter().map(|(k, c)| (k.clone(), c.to_csv())).collect()
+    }
+
+    fn mc_runs() -> Vec<RunSpec> {
+        let spec = SweepSpec {
+            base: Base::Motions(vec!["static".into()]),
+            gyro_dph: vec![0.1, 1.0],
+            runs: 2,
+            seed: 3,
+            duration_s: Some(30.0),
+            ..SweepSpec::default()
+        };
+        expand(&spec).unwrap()
+    }
+
+    #[test]
+    fn an_analytic_row_is_the_row_then_the_separate_prediction() {
+        use crate::analytic::{predict, NullPredictionSink};
+        use crate::sim::{run_until, NullSink};
+        let runs = mc_runs();
+        let r = &runs[0];
+        let row = simulate_row_with(r, true, &|| false).unwrap();
+        let own = run_until(&r.scenario.to_sim_config(), 1.0, &mut NullSink, &|| false).unwrap();
+        let twin = run_until(&r.twin.to_sim_config(), 1.0, &mut NullSink, &|| false).unwrap();
+        // The prediction on its own truth and at another log rate.
+        let p = predict(
+            &r.scenario.to_sim_config(),
+            10.0,
+            &mut NullPredictionSink,
+            &|| false,
+        )
+        .unwrap();
+        let mut want = summary_row(r, &own, &twin);
+        want.extend(prediction_cells(&p));
+        assert_eq!(texts(&row), texts(&want));
+        assert_eq!(
+            texts(&row),
+            texts(&summary_row_with(r, &own, &twin, Some(&p)))
+        );
+        // 15 parameters, 48 statistics, 48 deltas, then 48 + 12 + 12 predicted.
+        assert_eq!(row.len(), 15 + 48 + 48 + 72);
+        assert!(has_prediction(&row));
+        let keys: Vec<&str> = row.iter().map(|(k, _)| k.as_str()).collect();
+        assert_eq!(keys[111], "pred_max_roll_err_deg");
+        assert_eq!(keys[182], "pred_sigma_max_vel_up_err_mps");
+        // Without the flag: the plain row, no pred_ columns.
+        let plain = simulate_row_with(r, false, &|| false).unwrap();
+        assert_eq!(texts(&plain), texts(&simulate_row(r, &|| false).unwrap()));
+        assert_eq!(texts(&plain), texts(&row[..111]));
+        assert!(!has_prediction(&plain));
+    }
+
+    #[test]
+    fn monte_carlo_runs_share_one_cached_prediction() {
+        let runs = mc_runs();
+        // Expansion order: gyro 0.1 seeds 3, 4; gyro 1 seeds 3, 4.
+        let keys: Vec<String> = runs.iter().map(|r| prediction_key(&r.scenario)).collect();
+        assert_eq!(keys[0], keys[1]);
+        assert_eq!(keys[2], keys[3]);
+        assert_ne!(keys[0], keys[2]);
+        assert_ne!(runs[0].scenario.to_toml(), runs[1].scenario.to_toml());
+        let cache = PredictionCache::new();
+        for r in &runs {
+            let cached = simulate_row_cached(r, true, Some(&cache), &|| false).unwrap();
+            let alone = simulate_row_with(r, true, &|| false).unwrap();
+            assert_eq!(texts(&cached), texts(&alone), "{}", r.run_id);
+        }
+        assert_eq!(cache.len(), 2, "one prediction per combination");
+        // A row without the flag neither reads nor fills the cache.
+        let empty = PredictionCache::new();
+        let row = simulate_row_cached(&runs[0], false, Some(&empty), &|| false).unwrap();
+        assert!(empty.is_empty() && !has_prediction(&row));
+    }
+
+    /// What the cache and the CLI's shared predictions rely on: the prediction depends on
+    /// neither the seed nor the log rate.
+    #[test]
+    fn the_prediction_depends_on_neither_seed_nor_log_rate() {
+        use crate::analytic::{predict, NullPredictionSink};
+        let runs = mc_runs();
+        let bits = |r: &RunSpec, rate: f64| -> Vec<u64> {
+            predict(
+                &r.scenario.to_sim_config(),
+                rate,
+                &mut NullPredictionSink,
+                &|| false,
+            )
+            .unwrap()
+            .entries()
+            .iter()
+            .map(|(_, x)| x.to_bits())
+            .collect()
+        };
+        assert_eq!(bits(&runs[0], 1.0), bits(&runs[1], 10.0));
+        assert_eq!(bits(&runs[0], 1.0), bits(&runs[0], 50.0));
     }
 
     #[test]

@@ -20,7 +20,8 @@
 //!
 //! - [`Predictor`]: the model stepped along a truth stream, interval by interval.
 //! - [`predict`]: one scenario's prediction on its own; [`run_with_prediction`]: a run and its
-//!   prediction over one truth.
+//!   prediction over one truth; [`run_group_with_predictions`]: several runs and predictions
+//!   over one truth (a sweep's runs that share a trajectory).
 //! - [`closed_form`]: the static responses to constant equivalent drifts and biases.
 
 pub mod closed_form;
@@ -36,7 +37,7 @@ pub use model::{State, N_STATES};
 pub use predictor::Predictor;
 
 use crate::errors::{Summary, N_QUANTITIES, QUANTITIES};
-use crate::sim::{log_decimation, Interrupted, RunChain, SampleSink, SimConfig};
+use crate::sim::{log_decimation, Interrupted, NullSink, RunChain, SampleSink, SimConfig};
 use crate::truth::TruthGenerator;
 use alloc::format;
 use alloc::string::String;
@@ -74,6 +75,17 @@ impl<F: FnMut(&PredictionSample)> PredictionSink for F {
         self(p)
     }
 }
+
+/// [`NullSink`] drops predicted samples too, so it can stand for a [`RunSink`].
+impl PredictionSink for NullSink {
+    fn prediction(&mut self, _: &PredictionSample) {}
+}
+
+/// A sink for a run's samples and for the predicted samples that go with them (one log file
+/// that holds both, for example). Every type that is both sinks is one.
+pub trait RunSink: SampleSink + PredictionSink {}
+
+impl<T: SampleSink + PredictionSink + ?Sized> RunSink for T {}
 
 /// The prediction's statistics over a run.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -166,4 +178,273 @@ pub fn run_with_prediction(
         }
     }
     Ok((*chain.summary(), pred.finish()))
+}
+
+/// What [`run_group_with_predictions`] returns: the runs' summaries and the predictions.
+pub type GroupResults = (Vec<Summary>, Vec<Prediction>);
+
+/// Several runs and several predictions over one truth stream, in lockstep: the truth is
+/// generated once for all of them.
+///
+/// `sinks[i]` receives run `i`'s samples and, if `of[i]` is `Some(j)`, prediction `j`'s
+/// samples at the same instants (each instant: the run's sample, then the predicted one).
+/// Several runs may receive the same prediction: Monte Carlo runs of one combination differ
+/// only in the seed, which the prediction does not depend on. Returns the runs' summaries
+/// and the predictions, in the order of `cfgs` and `predicted`; each equals, bit for bit,
+/// what [`crate::sim::run_until`] and [`predict`] give on their own (each chain and each
+/// model sees the same truth intervals, and is sampled at the same instants).
+///
+/// Returns `None` if the configurations (runs and predictions) do not share trajectory,
+/// IMU rate and duration, if there are no configurations at all, if `sinks` or `of` differ
+/// in length from `cfgs`, or if `of` names a prediction that is not in `predicted`.
+pub fn run_group_with_predictions(
+    cfgs: &[SimConfig],
+    predicted: &[SimConfig],
+    of: &[Option<usize>],
+    log_rate_hz: f64,
+    sinks: &mut [&mut dyn RunSink],
+    stop: &dyn Fn() -> bool,
+) -> Option<Result<GroupResults, Interrupted>> {
+    let first = cfgs.first().or(predicted.first())?;
+    let shares_truth = |c: &SimConfig| {
+        c.trajectory == first.trajectory
+            && c.imu.rate_hz == first.imu.rate_hz
+            && c.duration_s == first.duration_s
+    };
+    if sinks.len() != cfgs.len()
+        || of.len() != cfgs.len()
+        || of.iter().flatten().any(|&j| j >= predicted.len())
+        || !cfgs.iter().chain(predicted).all(shares_truth)
+    {
+        return None;
+    }
+    let mut truth = TruthGenerator::new(&first.trajectory, first.dt_s());
+    let start = truth.state();
+    let mut chains: Vec<RunChain> = cfgs.iter().map(|c| RunChain::new(c, &start)).collect();
+    let mut models: Vec<Predictor> = predicted
+        .iter()
+        .map(|c| Predictor::new(c, &start))
+        .collect();
+    // Every model is sampled at every logged instant, whether a sink takes it or not, so
+    // that it is driven exactly as `predict` drives it.
+    let mut samples: Vec<PredictionSample> = models.iter_mut().map(|m| m.sample()).collect();
+    let deliver =
+        |chains: &[RunChain], samples: &[PredictionSample], sinks: &mut [&mut dyn RunSink]| {
+            for ((chain, sink), j) in chains.iter().zip(sinks.iter_mut()).zip(of) {
+                sink.sample(&chain.sample());
+                if let Some(j) = j {
+                    sink.prediction(&samples[*j]);
+                }
+            }
+        };
+    deliver(&chains, &samples, sinks);
+    let n = first.steps();
+    let decim = log_decimation(first.imu.rate_hz, log_rate_hz);
+    for k in 1..=n {
+        if k % 4096 == 0 && stop() {
+            return Some(Err(Interrupted { steps_done: k - 1 }));
+        }
+        let iv = truth.next_interval();
+        for chain in chains.iter_mut() {
+            chain.step(&iv);
+        }
+        for model in models.iter_mut() {
+            model.step(&iv);
+        }
+        if k % decim == 0 || k == n {
+            for (s, model) in samples.iter_mut().zip(models.iter_mut()) {
+                *s = model.sample();
+            }
+            deliver(&chains, &samples, sinks);
+        }
+    }
+    Some(Ok((
+        chains.iter().map(|c| *c.summary()).collect(),
+        models.iter_mut().map(Predictor::finish).collect(),
+    )))
+}
+
+#[cfg(all(test, feature = "std"))]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+    use crate::sim::{run_until, Sample};
+    use crate::sweep::shipped_scenario;
+
+    /// Everything a sink was given, as bits (NaN compares equal to itself).
+    #[derive(Default, Debug, PartialEq)]
+    struct Recorder {
+        samples: Vec<Vec<u64>>,
+        predictions: Vec<Vec<u64>>,
+    }
+
+    fn sample_bits(s: &Sample) -> Vec<u64> {
+        let mut v = vec![s.truth.t.to_bits(), s.errors.t.to_bits()];
+        v.extend(s.errors.values.iter().map(|x| x.to_bits()));
+        v
+    }
+
+    fn prediction_bits(p: &PredictionSample) -> Vec<u64> {
+        let mut v = vec![p.t.to_bits()];
+        v.extend(p.mean.iter().chain(&p.sigma).map(|x| x.to_bits()));
+        v
+    }
+
+    impl SampleSink for Recorder {
+        fn sample(&mut self, s: &Sample) {
+            self.samples.push(sample_bits(s));
+        }
+    }
+
+    impl PredictionSink for Recorder {
+        fn prediction(&mut self, p: &PredictionSample) {
+            self.predictions.push(prediction_bits(p));
+        }
+    }
+
+    fn stats_bits(p: &Prediction) -> Vec<u64> {
+        p.entries().iter().map(|(_, x)| x.to_bits()).collect()
+    }
+
+    /// The static scenario for 100 s (5000 intervals: past the 4096-step stop poll) with
+    /// `overrides`.
+    fn config(overrides: &[(&str, &str)]) -> SimConfig {
+        let mut s = Scenario::from_toml_str(shipped_scenario("static").unwrap())
+            .unwrap()
+            .with_override("duration_s", "100.0")
+            .unwrap();
+        for (k, v) in overrides {
+            s = s.with_override(k, v).unwrap();
+        }
+        s.to_sim_config()
+    }
+
+    #[test]
+    fn a_group_with_predictions_equals_separate_runs_and_predictions() {
+        let seed1 = config(&[("seed", "1")]);
+        let seed2 = config(&[("seed", "2")]);
+        let twin = config(&[("seed", "1"), ("turntable.tilt_gs_deg", "[0.0, 0.0, 0.0]")]);
+        let other = config(&[("imu.gyro.bias_dph", "[1.0, 1.0, 1.0]")]);
+        let cfgs = [seed1.clone(), seed2.clone(), twin.clone()];
+        // Both seeds take prediction 0; the twin none; prediction 1 goes to no sink.
+        let predicted = [seed1.clone(), other.clone()];
+        let of = [Some(0), Some(0), None];
+        let log_rate = 7.0;
+        let mut recs: Vec<Recorder> = (0..3).map(|_| Recorder::default()).collect();
+        let (summaries, predictions) = {
+            let mut sinks: Vec<&mut dyn RunSink> =
+                recs.iter_mut().map(|r| r as &mut dyn RunSink).collect();
+            run_group_with_predictions(&cfgs, &predicted, &of, log_rate, &mut sinks, &|| false)
+                .expect("the configurations share the truth")
+                .expect("not stopped")
+        };
+        // Each run on its own.
+        for (i, c) in cfgs.iter().enumerate() {
+            let mut alone = Recorder::default();
+            let s = run_until(c, log_rate, &mut alone, &|| false).unwrap();
+            assert_eq!(s, summaries[i], "summary of run {i}");
+            assert_eq!(alone.samples, recs[i].samples, "samples of run {i}");
+        }
+        // Each prediction on its own, and its samples where `of` sends them.
+        for (j, c) in predicted.iter().enumerate() {
+            let mut alone = Recorder::default();
+            let p = predict(c, log_rate, &mut alone, &|| false).unwrap();
+            assert_eq!(
+                stats_bits(&p),
+                stats_bits(&predictions[j]),
+                "prediction {j}"
+            );
+            for (i, o) in of.iter().enumerate() {
+                if *o == Some(j) {
+                    assert_eq!(alone.predictions, recs[i].predictions, "run {i}");
+                }
+            }
+        }
+        assert!(
+            recs[2].predictions.is_empty(),
+            "the twin takes no prediction"
+        );
+        // Predicted samples at the run's instants: t = 0, every log interval, the end.
+        assert_eq!(recs[0].samples.len(), recs[0].predictions.len());
+        for (s, p) in recs[0].samples.iter().zip(&recs[0].predictions) {
+            assert_eq!(s[0], p[0], "same instant");
+        }
+        // And the run-and-prediction pair of `run_with_prediction`.
+        let mut run_rec = Recorder::default();
+        let mut pred_rec = Recorder::default();
+        let (s, p) =
+            run_with_prediction(&seed2, log_rate, &mut run_rec, &mut pred_rec, &|| false).unwrap();
+        assert_eq!(s, summaries[1]);
+        assert_eq!(stats_bits(&p), stats_bits(&predictions[0]));
+        assert_eq!(run_rec.samples, recs[1].samples);
+        assert_eq!(pred_rec.predictions, recs[1].predictions);
+    }
+
+    #[test]
+    fn predictions_alone_and_mismatched_groups() {
+        let a = config(&[]);
+        // Only predictions: no runs.
+        let (s, p) =
+            run_group_with_predictions(&[], std::slice::from_ref(&a), &[], 10.0, &mut [], &|| {
+                false
+            })
+            .unwrap()
+            .unwrap();
+        assert!(s.is_empty());
+        let alone = predict(&a, 10.0, &mut NullPredictionSink, &|| false).unwrap();
+        assert_eq!(stats_bits(&p[0]), stats_bits(&alone));
+        // Nothing at all, another trajectory, a bad index, too few sinks: None.
+        assert!(run_group_with_predictions(&[], &[], &[], 10.0, &mut [], &|| false).is_none());
+        let moving = config(&[("start.speed_mps", "10.0")]);
+        let mut n1 = NullSink;
+        let mut n2 = NullSink;
+        {
+            let mut sinks: Vec<&mut dyn RunSink> = vec![&mut n1];
+            assert!(run_group_with_predictions(
+                std::slice::from_ref(&a),
+                &[moving],
+                &[None],
+                10.0,
+                &mut sinks,
+                &|| false
+            )
+            .is_none());
+            assert!(run_group_with_predictions(
+                std::slice::from_ref(&a),
+                std::slice::from_ref(&a),
+                &[Some(1)],
+                10.0,
+                &mut sinks,
+                &|| false
+            )
+            .is_none());
+        }
+        let mut sinks: Vec<&mut dyn RunSink> = vec![&mut n1, &mut n2];
+        assert!(run_group_with_predictions(
+            std::slice::from_ref(&a),
+            &[],
+            &[None],
+            10.0,
+            &mut sinks,
+            &|| false
+        )
+        .is_none());
+    }
+
+    #[test]
+    fn a_stop_interrupts_the_group() {
+        let a = config(&[]);
+        let mut n = NullSink;
+        let mut sinks: Vec<&mut dyn RunSink> = vec![&mut n];
+        let r = run_group_with_predictions(
+            std::slice::from_ref(&a),
+            std::slice::from_ref(&a),
+            &[Some(0)],
+            10.0,
+            &mut sinks,
+            &|| true,
+        )
+        .unwrap();
+        assert_eq!(r.unwrap_err(), Interrupted { steps_done: 4095 });
+    }
 }

@@ -41,6 +41,7 @@ fn sweep(c: &mut Criterion) {
                     imu_full_rate: false,
                     mcap,
                     twin_mcap: false,
+                    analytic: false,
                 };
                 black_box(execute(&spec, &opts).expect("sweep runs"))
             })

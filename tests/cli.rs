@@ -91,6 +91,111 @@ fn run_writes_summary_and_mcap() {
     assert_eq!(code, 0);
 }
 
+/// `sinsrot run --analytic`: the plain run's columns, then the pred_ columns of the core's
+/// prediction; the prediction beside the simulated values in the table; `/analytic` in the
+/// MCAP at the `/errors` instants, bit for bit the core's predicted samples.
+#[test]
+fn run_with_analytic_adds_the_prediction() {
+    use sins_core::analytic::{predict, PredictionSample};
+    use sins_core::errors::QUANTITIES;
+    let d = scratch_dir("cli_run_analytic");
+    let base = ["run", "static", "--set", "duration_s=60", "--log-rate", "5"];
+    let (code, plain_out, err) = sinsrot(&d, &[&base[..], &["--out", "plain"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = sinsrot(&d, &[&base[..], &["--out", "a", "--analytic"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let plain: serde_json::Value =
+        serde_json::from_str(&read(&d.join("plain/summary.json"))).unwrap();
+    let row: serde_json::Value = serde_json::from_str(&read(&d.join("a/summary.json"))).unwrap();
+    let (plain, row) = (plain.as_object().unwrap(), row.as_object().unwrap());
+    let keys: Vec<&String> = row.keys().collect();
+    assert_eq!(keys[..plain.len()], plain.keys().collect::<Vec<_>>()[..]);
+    for (k, v) in plain {
+        assert_eq!(&row[k], v, "{k}");
+    }
+    // The core's prediction of the same scenario, on its own truth.
+    let scenario = sins_core::scenario::Scenario::from_toml_str(
+        sins_core::sweep::shipped_scenario("static").unwrap(),
+    )
+    .unwrap()
+    .with_override("duration_s", "60")
+    .unwrap();
+    let cfg = scenario.to_sim_config();
+    let mut samples: Vec<PredictionSample> = Vec::new();
+    let mut keep = |p: &PredictionSample| samples.push(*p);
+    let p = predict(&cfg, 5.0, &mut keep, &|| false).unwrap();
+    let entries = p.entries();
+    assert_eq!(row.len(), plain.len() + entries.len());
+    for ((k, v), key) in entries.iter().zip(&keys[plain.len()..]) {
+        assert_eq!(k, *key);
+        match row[k].as_f64() {
+            Some(x) => assert_eq!(x.to_bits(), v.to_bits(), "{k}"),
+            None => assert!(row[k].is_null() && !v.is_finite(), "{k}"),
+        }
+    }
+    let csv = read(&d.join("a/summary.csv"));
+    assert!(csv
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with(",pred_sigma_max_vel_up_err_mps"));
+    assert_eq!(csv.lines().count(), 2);
+    // The table: the simulated columns as before, the prediction after them.
+    let head = out.lines().next().unwrap();
+    assert!(
+        head.starts_with(plain_out.lines().next().unwrap()),
+        "{head}"
+    );
+    assert!(
+        head.ends_with("pred max     pred final       1σ final"),
+        "{head}"
+    );
+    for (a, b) in out
+        .lines()
+        .zip(plain_out.lines())
+        .skip(1)
+        .take(QUANTITIES.len())
+    {
+        assert!(a.starts_with(b), "{a}");
+    }
+    // The log: /analytic at the /errors instants, the core's samples.
+    let mcap = d.join("a/static.mcap");
+    let topics = sins_cli::mcap_sink::read_topics(&mcap).unwrap();
+    let (errors, predicted) = (&topics["/errors"], &topics["/analytic"]);
+    assert_eq!(predicted.len(), samples.len());
+    assert_eq!(predicted.len(), 1 + 60 * 5);
+    for (((t, e), (tp, m)), s) in errors.iter().zip(predicted).zip(&samples) {
+        assert_eq!(t, tp);
+        assert_eq!(e["timestamp"], m["timestamp"]);
+        for (k, (q, u)) in QUANTITIES.iter().enumerate() {
+            for (key, x) in [
+                (format!("{q}_err_{u}"), s.mean[k]),
+                (format!("{q}_err_{u}_sigma"), s.sigma[k]),
+            ] {
+                match m.get(&key) {
+                    Some(v) => assert_eq!(v.as_f64().unwrap().to_bits(), x.to_bits(), "{key}"),
+                    None => assert!(!x.is_finite(), "{key} missing"),
+                }
+            }
+        }
+    }
+    let plain_topics = sins_cli::mcap_sink::read_topics(&d.join("plain/static.mcap")).unwrap();
+    assert!(!plain_topics.contains_key("/analytic"));
+    assert_eq!(plain_topics["/errors"], topics["/errors"]);
+    // The plot overlays the prediction.
+    let (code, _, err) = sinsrot(&d, &["plot", "a/static.mcap", "--out", "figs"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(read(&d.join("figs/horiz_err.svg")).contains(">static (predicted)</text>"));
+    // With --no-mcap: the same summary, no log.
+    let (code, _, err) = sinsrot(
+        &d,
+        &[&base[..], &["--out", "n", "--analytic", "--no-mcap"]].concat(),
+    );
+    assert_eq!(code, 0, "{err}");
+    assert_same(&d.join("a/summary.json"), &d.join("n/summary.json"));
+    assert!(!d.join("n/static.mcap").exists());
+}
+
 #[test]
 fn bad_input_exits_2_with_one_line_and_no_output() {
     let d = scratch_dir("cli_bad");
@@ -139,6 +244,34 @@ fn bad_input_exits_2_with_one_line_and_no_output() {
             &["limit"],
         ),
         (&["plot", "nothing.mcap", "--out", "o"], &["nothing.mcap"]),
+        (
+            &["reproduce", "--analytic", "--out", "o"],
+            &["--analytic", "unexpected"],
+        ),
+        (
+            &["plot", "nothing.mcap", "--analytic", "--out", "o"],
+            &["--analytic"],
+        ),
+        (
+            &["run", "static", "--analytic=yes", "--out", "o"],
+            &["--analytic"],
+        ),
+        (
+            &[
+                "run",
+                "static",
+                "--analytic",
+                "--set",
+                "nav.mode=fast",
+                "--out",
+                "o",
+            ],
+            &["nav.mode", "fast"],
+        ),
+        (
+            &["sweep", "--analytic", "--gyro", "-1", "--out", "o"],
+            &["--gyro", "-1"],
+        ),
     ];
     for (args, needles) in cases {
         let (code, _, err) = sinsrot(&d, args);
@@ -248,18 +381,115 @@ fn sweep_is_identical_for_any_thread_count_and_reports_deltas() {
     let (code, out, err) = sinsrot(&d, &["plot", "j1", "--out", "figs"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("roll_err.svg"), "{out}");
-    assert!(read(&d.join("figs/roll_err.svg")).contains("</svg>"));
+    let svg = read(&d.join("figs/roll_err.svg"));
+    assert!(svg.contains("</svg>") && !svg.contains("(predicted)"));
+    for e in fs::read_dir(d.join("j1/runs")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "mcap") {
+            let topics = sins_cli::mcap_sink::read_topics(&p).unwrap();
+            assert!(!topics.contains_key("/analytic"), "{}", p.display());
+        }
+    }
+
+    // With --analytic, two Monte Carlo runs each (they share one prediction): byte-identical
+    // again, logs included; the seed-0 runs are the runs above plus the pred_ columns.
+    let analytic = ["--analytic", "--runs", "2"];
+    let (c1, out1, e1) = small_sweep(&d, "a1", &[&analytic[..], &["--jobs", "1"]].concat());
+    assert_eq!(c1, 0, "{e1}");
+    let (c2, out2, e2) = small_sweep(&d, "a2", &[&analytic[..], &["--jobs", "2"]].concat());
+    assert_eq!(c2, 0, "{e2}");
+    assert_eq!(out1, out2, "stdout tables");
+    assert!(out1.contains("(predicted)"), "{out1}");
+    for f in ["summary.csv", "summary.json", "table1.md"] {
+        assert_same(&d.join("a1").join(f), &d.join("a2").join(f));
+    }
+    let mut logs = 0;
+    for e in fs::read_dir(d.join("a1/runs")).unwrap() {
+        let p = e.unwrap().path();
+        let other = d.join("a2/runs").join(p.file_name().unwrap());
+        assert!(
+            fs::read(&p).unwrap() == fs::read(&other).unwrap(),
+            "{} differs",
+            p.display()
+        );
+        if p.extension().is_some_and(|x| x == "mcap") {
+            logs += 1;
+            let topics = sins_cli::mcap_sink::read_topics(&p).unwrap();
+            let (errors, predicted) = (&topics["/errors"], &topics["/analytic"]);
+            assert_eq!(errors.len(), predicted.len(), "{}", p.display());
+            for ((t, e), (tp, a)) in errors.iter().zip(predicted) {
+                assert_eq!((t, &e["timestamp"]), (tp, &a["timestamp"]));
+            }
+        }
+    }
+    assert_eq!(logs, 16);
+    let doc: serde_json::Value = serde_json::from_str(&read(&d.join("a1/summary.json"))).unwrap();
+    assert_eq!(doc["sweep"]["analytic"], true);
+    assert_eq!(json["sweep"]["analytic"], false);
+    let rows = doc["runs"].as_array().unwrap();
+    assert_eq!(rows.len(), 16);
+    let plain = runs;
+    for pair in rows.chunks(2) {
+        let (a, b) = (pair[0].as_object().unwrap(), pair[1].as_object().unwrap());
+        assert_eq!((&a["seed"], &b["seed"]), (&0.into(), &1.into()));
+        assert_ne!(a["run_id"], b["run_id"]);
+        // The seed-0 run: the plain sweep's row, then the pred_ columns.
+        let want = plain
+            .iter()
+            .find(|r| r["run_id"] == a["run_id"])
+            .expect("the seed-0 run is in the plain sweep")
+            .as_object()
+            .unwrap();
+        let keys: Vec<&String> = a.keys().collect();
+        assert_eq!(keys[..want.len()], want.keys().collect::<Vec<_>>()[..]);
+        for (k, v) in want {
+            assert_eq!(&a[k], v, "{k}");
+        }
+        assert_eq!(a.len(), want.len() + 72);
+        assert!(keys[want.len()..].iter().all(|k| k.starts_with("pred_")));
+        // One prediction for both seeds.
+        for k in &keys[want.len()..] {
+            assert_eq!(a[k.as_str()], b[k.as_str()], "{k}");
+        }
+    }
+    let csv = read(&d.join("a1/summary.csv"));
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert_eq!(header.len(), 15 + 96 + 72);
+    assert_eq!(header[15 + 96], "pred_max_roll_err_deg");
+    // The plot overlays the predictions.
+    let (code, _, err) = sinsrot(&d, &["plot", "a1", "--out", "afigs"]);
+    assert_eq!(code, 0, "{err}");
+    let svg = read(&d.join("afigs/roll_err.svg"));
+    assert_eq!(svg.matches(r#"class="predicted""#).count(), 16);
+    assert!(svg.contains(" (predicted)</text>"));
 }
 
 #[test]
 fn resume_after_interruption_gives_the_uninterrupted_files() {
-    let d = scratch_dir("cli_resume");
-    let (c, _, e) = small_sweep(&d, "full", &["--jobs", "2", "--no-mcap"]);
+    resume_case("cli_resume", &[]);
+}
+
+#[test]
+fn resume_with_analytic_gives_the_uninterrupted_files() {
+    // Two runs per combination (they share a prediction); without logs a run whose
+    // prediction another chunk made takes it from the sweep's cache.
+    resume_case("cli_resume_analytic", &["--analytic", "--runs", "2"]);
+}
+
+/// A sweep with `extra` flags, interrupted and resumed, against the same sweep run at once.
+fn resume_case(name: &str, extra: &[&str]) {
+    let d = scratch_dir(name);
+    fn joined<'a>(a: &[&'a str], b: &[&'a str]) -> Vec<&'a str> {
+        [a, b].concat()
+    }
+    let with = |more: &[&'static str]| joined(extra, more);
+    let (c, _, e) = small_sweep(&d, "full", &with(&["--jobs", "2", "--no-mcap"]));
     assert_eq!(c, 0, "{e}");
     // Interrupt a sweep for real with SIGINT once some runs are done.
     let bin = sinsrot_workspace::sinsrot_bin();
     let mut child = std::process::Command::new(&bin)
         .args(SMALL_SWEEP)
+        .args(extra)
         .args(["--out", "part", "--no-mcap", "--jobs", "1"])
         .current_dir(&d)
         .stderr(std::process::Stdio::piped())
@@ -289,7 +519,7 @@ fn resume_after_interruption_gives_the_uninterrupted_files() {
     let status = child.wait().unwrap();
     let done = rows(&d.join("part/runs"));
     if status.code() == Some(130) {
-        assert!(done < 8, "interrupted before the end");
+        assert!(done < 8 * 2, "interrupted before the end");
         assert!(
             !d.join("part/summary.csv").exists(),
             "no summary after an interrupt"
@@ -298,11 +528,28 @@ fn resume_after_interruption_gives_the_uninterrupted_files() {
         // The sweep finished before the signal arrived; resume must still work.
         assert_eq!(status.code(), Some(0));
     }
-    let (c, _, e) = small_sweep(&d, "part", &["--jobs", "2", "--no-mcap", "--resume"]);
+    let (c, _, e) = small_sweep(&d, "part", &with(&["--jobs", "2", "--no-mcap", "--resume"]));
     assert_eq!(c, 0, "{e}");
     for f in ["summary.csv", "summary.json", "table1.md"] {
         assert_same(&d.join("full").join(f), &d.join("part").join(f));
     }
+    // Resuming with the other --analytic setting is refused, naming the flag; nothing
+    // changes.
+    let before = read(&d.join("part/summary.csv"));
+    let flip: Vec<&str> = if extra.contains(&"--analytic") {
+        vec!["--runs", "2"]
+    } else {
+        vec!["--analytic"]
+    };
+    let flip = [&flip[..], &["--no-mcap", "--resume"]].concat();
+    let (c, _, e) = small_sweep(&d, "part", &flip);
+    assert_eq!(c, 2, "{e}");
+    assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+    assert!(
+        e.contains("--analytic") && e.contains("--force") && e.contains("part"),
+        "{e}"
+    );
+    assert_eq!(read(&d.join("part/summary.csv")), before);
 }
 
 #[test]

@@ -59,6 +59,11 @@ pub struct RunArgs {
     /// Overwrite a non-empty output directory.
     #[arg(long)]
     pub force: bool,
+    /// Also predict the errors with the analytic model: pred_ columns in the summaries, the
+    /// prediction and its 1σ beside the simulated values in the table, an /analytic channel
+    /// in the MCAP log.
+    #[arg(long)]
+    pub analytic: bool,
     #[command(flatten)]
     pub log: LogArgs,
 }
@@ -117,6 +122,12 @@ pub struct SweepArgs {
     /// Output directory.
     #[arg(long, value_name = "DIR", default_value = "out/sweep")]
     pub out: PathBuf,
+    /// Also predict every run's errors with the analytic model: pred_ columns in the summary
+    /// rows, a "(predicted)" row in the table, an /analytic channel in each run's MCAP log.
+    /// Monte Carlo runs of one combination share one prediction (it does not depend on the
+    /// seed).
+    #[arg(long)]
+    pub analytic: bool,
     #[command(flatten)]
     pub log: LogArgs,
 }

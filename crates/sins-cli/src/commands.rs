@@ -5,9 +5,10 @@ use crate::error::{CliError, EXIT_INTERRUPTED};
 use crate::exec::{check_limits, run_members, Member};
 use crate::output::{csv, json_text, prepare_dir, row_json, write_atomic, Existing};
 use crate::{import_motion, mcap_sink, plot, sweep_cmd};
+use sins_core::analytic::Prediction;
 use sins_core::errors::{Summary, QUANTITIES};
 use sins_core::scenario::Scenario;
-use sins_core::sweep::{run_row, shipped_scenario, Base, SweepSpec};
+use sins_core::sweep::{run_row_with, shipped_scenario, Base, SweepSpec};
 use std::path::{Path, PathBuf};
 
 /// Runs a parsed command; returns the exit status.
@@ -57,17 +58,27 @@ fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
         },
     )?;
     let mcap = (!a.log.no_mcap).then(|| out.join(format!("{}.mcap", scenario.name)));
+    // With --analytic the run's own scenario is predicted over the run's truth.
     let members = [Member {
         scenario: &scenario,
         name: scenario.name.clone(),
         mcap: mcap.clone(),
+        prediction: a.analytic.then_some(0),
     }];
-    let Some(summaries) = run_members(&members, a.log.log_rate_hz, a.log.imu_full_rate)? else {
+    let predicted: Vec<&Scenario> = if a.analytic {
+        vec![&scenario]
+    } else {
+        Vec::new()
+    };
+    let Some((summaries, predictions)) =
+        run_members(&members, &predicted, a.log.log_rate_hz, a.log.imu_full_rate)?
+    else {
         eprintln!("interrupted: nothing written");
         return Ok(EXIT_INTERRUPTED);
     };
     let summary = &summaries[0];
-    let row = run_row(&label, &scenario, summary);
+    let prediction = predictions.first();
+    let row = run_row_with(&label, &scenario, summary, prediction);
     write_atomic(
         &out.join("summary.csv"),
         csv(std::slice::from_ref(&row)).as_bytes(),
@@ -76,7 +87,7 @@ fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
         &out.join("summary.json"),
         json_text(&row_json(&row)).as_bytes(),
     )?;
-    print!("{}", summary_table(summary));
+    print!("{}", summary_table(summary, prediction));
     match mcap {
         Some(p) => println!(
             "wrote {} and summary.json, summary.csv in {}",
@@ -88,15 +99,23 @@ fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
     Ok(0)
 }
 
-/// The short terminal table of a run.
-fn summary_table(s: &Summary) -> String {
+/// The short terminal table of a run; with a prediction, its maximum and final value and
+/// the final 1σ follow the simulated ones on each line.
+fn summary_table(s: &Summary, p: Option<&Prediction>) -> String {
     let mut t = format!(
-        "{:<10} {:>6} {:>14} {:>12} {:>14} {:>14}\n",
+        "{:<10} {:>6} {:>14} {:>12} {:>14} {:>14}",
         "error", "unit", "max", "at (s)", "final", "rms"
     );
-    for (st, (q, u)) in s.stats.iter().zip(QUANTITIES.iter()) {
+    if p.is_some() {
         t.push_str(&format!(
-            "{:<10} {:>6} {:>14.6e} {:>12.2} {:>14.6e} {:>14.6e}\n",
+            " {:>14} {:>14} {:>14}",
+            "pred max", "pred final", "1σ final"
+        ));
+    }
+    t.push('\n');
+    for (k, (st, (q, u))) in s.stats.iter().zip(QUANTITIES.iter()).enumerate() {
+        t.push_str(&format!(
+            "{:<10} {:>6} {:>14.6e} {:>12.2} {:>14.6e} {:>14.6e}",
             q,
             u,
             st.max,
@@ -104,6 +123,14 @@ fn summary_table(s: &Summary) -> String {
             st.last,
             st.rms()
         ));
+        if let Some(p) = p {
+            let m = &p.mean.stats[k];
+            t.push_str(&format!(
+                " {:>14.6e} {:>14.6e} {:>14.6e}",
+                m.max, m.last, p.sigma_final[k]
+            ));
+        }
+        t.push('\n');
     }
     t
 }
@@ -143,7 +170,20 @@ fn mcap_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
     Ok(files)
 }
 
-/// The `/errors` channel of an MCAP file as a plot series.
+/// The field `key` of every message as numbers; a missing or null field (how the logs
+/// write NaN) is NaN.
+fn field(msgs: &[(f64, serde_json::Value)], key: &str) -> Vec<f64> {
+    msgs.iter()
+        .map(|(_, m)| {
+            m.get(key)
+                .and_then(serde_json::Value::as_f64)
+                .unwrap_or(f64::NAN)
+        })
+        .collect()
+}
+
+/// The `/errors` channel of an MCAP file as a plot series, with the `/analytic` channel as
+/// its prediction if the file has one (written with `--analytic`).
 fn error_series(path: &Path, label: &str) -> Result<plot::Series, CliError> {
     let topics = mcap_sink::read_topics(path)?;
     let msgs = topics.get("/errors").ok_or_else(|| {
@@ -152,22 +192,26 @@ fn error_series(path: &Path, label: &str) -> Result<plot::Series, CliError> {
             path.display()
         ))
     })?;
-    let mut s = plot::Series {
+    let names: Vec<String> = QUANTITIES
+        .iter()
+        .map(|(q, u)| format!("{q}_err_{u}"))
+        .collect();
+    let prediction = topics
+        .get(mcap_sink::ANALYTIC_TOPIC.0)
+        .map(|p| plot::PredictedSeries {
+            time_s: p.iter().map(|(t, _)| *t).collect(),
+            mean: names.iter().map(|k| (k.clone(), field(p, k))).collect(),
+            sigma: names
+                .iter()
+                .map(|k| (k.clone(), field(p, &format!("{k}_sigma"))))
+                .collect(),
+        });
+    Ok(plot::Series {
         label: label.to_string(),
-        time_s: Vec::with_capacity(msgs.len()),
-        values: Default::default(),
-    };
-    for (t, m) in msgs {
-        s.time_s.push(*t);
-        if let Some(obj) = m.as_object() {
-            for (k, v) in obj {
-                if let Some(x) = v.as_f64() {
-                    s.values.entry(k.clone()).or_default().push(x);
-                }
-            }
-        }
-    }
-    Ok(s)
+        time_s: msgs.iter().map(|(t, _)| *t).collect(),
+        values: names.iter().map(|k| (k.clone(), field(msgs, k))).collect(),
+        prediction,
+    })
 }
 
 /// `sinsrot plot`.
@@ -212,6 +256,7 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
             imu_full_rate: false,
             mcap: true,
             twin_mcap: false,
+            analytic: false,
         }
     }
     // Experiment 1 (Figs. 3-6): static, gyros of 1°/h and 0.1°/h.

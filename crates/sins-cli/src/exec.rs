@@ -1,10 +1,13 @@
-//! Running scenarios: limits, MCAP sinks, lockstep groups, Ctrl-C.
+//! Running scenarios: limits, MCAP sinks, lockstep groups (with analytic predictions), Ctrl-C.
 
 use crate::error::CliError;
 use crate::mcap_sink::McapSink;
+use sins_core::analytic::{
+    predict, run_group_with_predictions, NullPredictionSink, Prediction, RunSink,
+};
 use sins_core::errors::Summary;
 use sins_core::scenario::Scenario;
-use sins_core::sim::{log_decimation, run_group, NullSink, SampleSink, SimConfig};
+use sins_core::sim::{log_decimation, NullSink, SimConfig};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -46,17 +49,33 @@ pub struct Member<'a> {
     pub name: String,
     /// The MCAP file to write, if any.
     pub mcap: Option<PathBuf>,
+    /// The prediction (an index into the group's predicted scenarios) whose samples go on
+    /// this member's `/analytic` channel; `None`: no such channel.
+    pub prediction: Option<usize>,
 }
 
-/// Simulates scenarios that share trajectory, rate and duration in lockstep (one truth) or,
-/// if they do not, one after the other. `Ok(None)` if Ctrl-C stopped it (no MCAP of this
-/// group is left behind).
+/// What a group of members gives: their summaries and the predictions, in order.
+pub type Outcome = (Vec<Summary>, Vec<Prediction>);
+
+/// Simulates scenarios that share trajectory, rate and duration in lockstep (one truth),
+/// with the analytic predictions of `predicted` over the same truth, or, if they do not
+/// share it, one after the other. `Ok(None)` if Ctrl-C stopped it (no MCAP of this group is
+/// left behind).
 pub fn run_members(
     members: &[Member<'_>],
+    predicted: &[&Scenario],
     log_rate_hz: f64,
     imu_full_rate: bool,
-) -> Result<Option<Vec<Summary>>, CliError> {
+) -> Result<Option<Outcome>, CliError> {
     let cfgs: Vec<SimConfig> = members.iter().map(|m| m.scenario.to_sim_config()).collect();
+    let pcfgs: Vec<SimConfig> = predicted.iter().map(|s| s.to_sim_config()).collect();
+    let of: Vec<Option<usize>> = members.iter().map(|m| m.prediction).collect();
+    if let Some(j) = of.iter().flatten().find(|&&j| j >= pcfgs.len()) {
+        return Err(CliError::failure(format!(
+            "internal error: a run takes prediction {j} of {}",
+            pcfgs.len()
+        )));
+    }
     let log_rate = if imu_full_rate {
         cfgs.iter()
             .map(|c| c.imu.rate_hz)
@@ -72,6 +91,7 @@ pub fn run_members(
                 &m.scenario.to_toml(),
                 &m.name,
                 imu_full_rate,
+                m.prediction.is_some(),
             )?),
             None => None,
         });
@@ -79,41 +99,78 @@ pub fn run_members(
     let mut nulls: Vec<NullSink> = vec![NullSink; members.len()];
     let stop = || interrupted();
     let result = {
-        let mut dyn_sinks: Vec<&mut dyn SampleSink> = sinks
+        let mut dyn_sinks: Vec<&mut dyn RunSink> = sinks
             .iter_mut()
             .zip(nulls.iter_mut())
             .map(|(s, n)| match s {
-                Some(s) => s as &mut dyn SampleSink,
-                None => n as &mut dyn SampleSink,
+                Some(s) => s as &mut dyn RunSink,
+                None => n as &mut dyn RunSink,
             })
             .collect();
-        match run_group(&cfgs, log_rate, &mut dyn_sinks, &stop) {
+        match run_group_with_predictions(&cfgs, &pcfgs, &of, log_rate, &mut dyn_sinks, &stop) {
             Some(r) => r.ok(),
-            None => {
-                // Different trajectories: one at a time.
-                let mut out = Vec::with_capacity(cfgs.len());
-                let mut done = true;
-                for (cfg, sink) in cfgs.iter().zip(dyn_sinks.iter_mut()) {
-                    match sins_core::sim::run_until(cfg, log_rate, *sink, &stop) {
-                        Ok(s) => out.push(s),
-                        Err(_) => {
-                            done = false;
-                            break;
-                        }
-                    }
-                }
-                done.then_some(out)
-            }
+            None => one_by_one(&cfgs, &pcfgs, &of, log_rate, &mut dyn_sinks, &stop)?,
         }
     };
     match result {
-        Some(summaries) => {
+        Some(outcome) => {
             for s in sinks.into_iter().flatten() {
                 s.finish()?;
             }
-            Ok(Some(summaries))
+            Ok(Some(outcome))
         }
         // Dropping the sinks removes their temporary files.
         None => Ok(None),
     }
+}
+
+/// Runs that do not share a trajectory: each on its own truth, with its prediction over the
+/// same truth (a prediction has its run's trajectory: it is the run's scenario); predictions
+/// no run takes, on their own. `Ok(None)` if stopped.
+fn one_by_one(
+    cfgs: &[SimConfig],
+    pcfgs: &[SimConfig],
+    of: &[Option<usize>],
+    log_rate: f64,
+    sinks: &mut [&mut dyn RunSink],
+    stop: &dyn Fn() -> bool,
+) -> Result<Option<Outcome>, CliError> {
+    let mut summaries = Vec::with_capacity(cfgs.len());
+    let mut predictions: Vec<Option<Prediction>> = vec![None; pcfgs.len()];
+    for ((cfg, sink), j) in cfgs.iter().zip(sinks.iter_mut()).zip(of) {
+        let (pred, one_of): (&[SimConfig], [Option<usize>; 1]) = match j {
+            Some(j) => (std::slice::from_ref(&pcfgs[*j]), [Some(0)]),
+            None => (&[], [None]),
+        };
+        let mut one: [&mut dyn RunSink; 1] = [&mut **sink];
+        let r = run_group_with_predictions(
+            std::slice::from_ref(cfg),
+            pred,
+            &one_of,
+            log_rate,
+            &mut one,
+            stop,
+        )
+        .ok_or_else(|| {
+            CliError::failure("internal error: a run and its prediction do not share the truth")
+        })?;
+        let Ok((s, p)) = r else {
+            return Ok(None);
+        };
+        summaries.push(s[0]);
+        if let (Some(j), Some(p)) = (j, p.first()) {
+            predictions[*j] = Some(*p);
+        }
+    }
+    let mut out = Vec::with_capacity(pcfgs.len());
+    for (c, p) in pcfgs.iter().zip(predictions) {
+        match p {
+            Some(p) => out.push(p),
+            None => match predict(c, log_rate, &mut NullPredictionSink, stop) {
+                Ok(p) => out.push(p),
+                Err(_) => return Ok(None),
+            },
+        }
+    }
+    Ok(Some((summaries, out)))
 }

@@ -10,7 +10,12 @@
 //! | `/truth/pose`, `/nav/pose` | `foxglove.FrameTransform` | attitude and local position (3D panel) |
 //! | `/turntable` | `sinsrot.Turntable` | table angle, rate and encoder reading |
 //! | `/imu` | `sinsrot.ImuIncrements` | the Δθ, Δv the mechanization used |
+//! | `/analytic` | `sinsrot.Analytic` | with `--analytic` only: the predicted mean error and 1σ of every quantity |
 //!
+//! `/analytic` has one message per logged instant, with the same log time and `timestamp`
+//! as `/errors`: `<name>_err_<unit>` (mean) and `<name>_err_<unit>_sigma` (1σ). JSON has no
+//! NaN, and Foxglove's JSON-schema reader takes only one type per field, so a value that is
+//! not finite is left out of the message (the schema requires only `timestamp`).
 //! Log and publish times are the simulation time in nanoseconds, and every message's
 //! `timestamp` is the same instant, so the file's timeline is the run's.
 //! Two metadata records describe the run: `scenario` (`toml`, `name`) and `sinsrot`
@@ -24,6 +29,7 @@ use mcap::records::{MessageHeader, Metadata, Record};
 use mcap::{Compression, McapError, WriteOptions, Writer};
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
+use sins_core::analytic::{PredictionSample, PredictionSink};
 use sins_core::attitude::{angle_diff, Euler};
 use sins_core::earth::{EarthState, Position};
 use sins_core::errors::{N_QUANTITIES, QUANTITIES};
@@ -49,6 +55,12 @@ pub const FRAME_TRANSFORM_SCHEMA: &str = include_str!("../schemas/FrameTransform
 pub const TURNTABLE_SCHEMA: &str = include_str!("../schemas/Turntable.json");
 /// JSON schema of `/imu`.
 pub const IMU_SCHEMA: &str = include_str!("../schemas/ImuIncrements.json");
+/// JSON schema of `/analytic`.
+pub const ANALYTIC_SCHEMA: &str = include_str!("../schemas/Analytic.json");
+
+/// The channel of the analytic prediction (topic, schema name, schema text), written after
+/// the channels of [`TOPICS`] by a sink created with `analytic` set.
+pub const ANALYTIC_TOPIC: (&str, &str, &str) = ("/analytic", "sinsrot.Analytic", ANALYTIC_SCHEMA);
 
 /// Every channel the sink writes: (topic, schema name, schema text), in writing order.
 pub const TOPICS: [(&str, &str, &str); 7] = [
@@ -192,6 +204,33 @@ impl Serialize for Errors<'_> {
     }
 }
 
+/// `sinsrot.Analytic`: the predicted mean and 1σ of every quantity; a value that is not
+/// finite is left out (JSON has no NaN).
+struct Analytic<'a> {
+    timestamp: Time,
+    mean_keys: &'a [String],
+    sigma_keys: &'a [String],
+    p: &'a PredictionSample,
+}
+
+impl Serialize for Analytic<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(None)?;
+        m.serialize_entry("timestamp", &self.timestamp)?;
+        for (keys, values) in [
+            (self.mean_keys, &self.p.mean),
+            (self.sigma_keys, &self.p.sigma),
+        ] {
+            for (k, v) in keys.iter().zip(values.iter()) {
+                if v.is_finite() {
+                    m.serialize_entry(k, v)?;
+                }
+            }
+        }
+        m.end()
+    }
+}
+
 /// The origin of the `enu` frame: the true position of the first sample and the Earth radii
 /// there, for the local tangent-plane approximation.
 #[derive(Clone, Copy, Debug)]
@@ -289,8 +328,14 @@ pub struct McapSink {
     tmp_path: PathBuf,
     /// Channel ids in the order of `TOPICS`.
     channels: [u16; TOPICS.len()],
-    /// `/errors` field names, built once.
+    /// `/errors` field names, built once (also the mean fields of `/analytic`).
     error_keys: Vec<String>,
+    /// The `/analytic` channel id, if the sink was created with `analytic`.
+    analytic: Option<u16>,
+    /// `/analytic` 1σ field names, `<name>_err_<unit>_sigma`.
+    sigma_keys: Vec<String>,
+    /// Number of predicted samples written (their sequence number).
+    predictions: u32,
     /// The first write error; later samples are ignored and `finish` returns it.
     error: Option<CliError>,
     /// Number of samples written (the messages' sequence number).
@@ -319,13 +364,17 @@ fn temp_path(path: &Path) -> PathBuf {
     PathBuf::from(s)
 }
 
+/// The channel ids of a new file: those of [`TOPICS`], and `/analytic` if asked for.
+type Channels = ([u16; TOPICS.len()], Option<u16>);
+
 /// Writes the header, schemas, channels and metadata.
 fn open_writer(
     file: File,
     scenario_toml: &str,
     run_name: &str,
     imu_full_rate: bool,
-) -> Result<(Writer<BufWriter<File>>, [u16; TOPICS.len()]), McapError> {
+    analytic: bool,
+) -> Result<(Writer<BufWriter<File>>, Channels), McapError> {
     let options = WriteOptions::new()
         .compression(Some(Compression::Zstd))
         .library(format!(
@@ -346,6 +395,14 @@ fn open_writer(
         let schema_id = w.add_schema(schema_name, SCHEMA_ENCODING, schema.as_bytes())?;
         *id = w.add_channel(schema_id, topic, MESSAGE_ENCODING, &BTreeMap::new())?;
     }
+    // After the others, so that a file without it is what it was before `--analytic` existed.
+    let analytic = if analytic {
+        let (topic, schema_name, schema) = ANALYTIC_TOPIC;
+        let schema_id = w.add_schema(schema_name, SCHEMA_ENCODING, schema.as_bytes())?;
+        Some(w.add_channel(schema_id, topic, MESSAGE_ENCODING, &BTreeMap::new())?)
+    } else {
+        None
+    };
     w.write_metadata(&Metadata {
         name: "scenario".into(),
         metadata: BTreeMap::from([
@@ -360,23 +417,26 @@ fn open_writer(
             ("imu_full_rate".to_string(), imu_full_rate.to_string()),
         ]),
     })?;
-    Ok((w, channels))
+    Ok((w, (channels, analytic)))
 }
 
 impl McapSink {
     /// Starts the MCAP file of a run at `path` (written as `<path>.tmp` until
     /// [`finish`](Self::finish)), recording the scenario text and run name as metadata.
     /// `imu_full_rate` says that the caller will call `sample` at every IMU interval
-    /// rather than at the log rate; it is recorded in the `sinsrot` metadata.
+    /// rather than at the log rate; it is recorded in the `sinsrot` metadata. `analytic`
+    /// adds the `/analytic` channel, which the sink's [`PredictionSink`] side writes.
     pub fn create(
         path: &Path,
         scenario_toml: &str,
         run_name: &str,
         imu_full_rate: bool,
+        analytic: bool,
     ) -> Result<McapSink, CliError> {
         let tmp_path = temp_path(path);
         let file = File::create(&tmp_path).map_err(|e| CliError::write(path, &e))?;
-        let (writer, channels) = match open_writer(file, scenario_toml, run_name, imu_full_rate) {
+        let opened = open_writer(file, scenario_toml, run_name, imu_full_rate, analytic);
+        let (writer, (channels, analytic)) = match opened {
             Ok(x) => x,
             Err(e) => {
                 // Best effort: the error being reported matters more than a failed cleanup.
@@ -393,6 +453,12 @@ impl McapSink {
                 .iter()
                 .map(|(q, u)| format!("{q}_err_{u}"))
                 .collect(),
+            analytic,
+            sigma_keys: QUANTITIES
+                .iter()
+                .map(|(q, u)| format!("{q}_err_{u}_sigma"))
+                .collect(),
+            predictions: 0,
             error: None,
             samples: 0,
             origin: None,
@@ -446,24 +512,33 @@ impl McapSink {
         }
     }
 
-    /// Serializes `msg` and writes it on channel `ch` at `ns`.
+    /// Serializes `msg` and writes it on channel `ch` (of [`TOPICS`]) at `ns`.
     fn put<T: Serialize>(&mut self, ch: usize, ns: u64, msg: &T) -> Result<(), CliError> {
-        self.buf.clear();
-        serde_json::to_writer(&mut self.buf, msg).map_err(|e| {
-            CliError::failure(format!(
-                "cannot write `{}`: encoding a {} message: {e}",
-                self.path.display(),
-                TOPICS[ch].0
-            ))
-        })?;
-        let Some(w) = self.writer.as_mut() else {
-            return Ok(());
-        };
         let header = MessageHeader {
             channel_id: self.channels[ch],
             sequence: self.samples,
             log_time: ns,
             publish_time: ns,
+        };
+        self.put_on(TOPICS[ch].0, header, msg)
+    }
+
+    /// Serializes `msg` and writes it with `header` (`topic` names it in errors).
+    fn put_on<T: Serialize>(
+        &mut self,
+        topic: &str,
+        header: MessageHeader,
+        msg: &T,
+    ) -> Result<(), CliError> {
+        self.buf.clear();
+        serde_json::to_writer(&mut self.buf, msg).map_err(|e| {
+            CliError::failure(format!(
+                "cannot write `{}`: encoding a {topic} message: {e}",
+                self.path.display(),
+            ))
+        })?;
+        let Some(w) = self.writer.as_mut() else {
+            return Ok(());
         };
         w.write_to_known_channel(&header, &self.buf)
             .map_err(|e| write_error(&self.path, e))
@@ -556,6 +631,56 @@ impl SampleSink for McapSink {
             return;
         }
         if let Err(e) = self.write_sample(s) {
+            self.fail(e);
+        }
+    }
+}
+
+impl McapSink {
+    /// Writes one `/analytic` message.
+    fn write_prediction(&mut self, p: &PredictionSample) -> Result<(), CliError> {
+        let Some(channel_id) = self.analytic else {
+            return Err(CliError::failure(format!(
+                "cannot write `{}`: a predicted sample for a log created without the /analytic channel",
+                self.path.display()
+            )));
+        };
+        let ns = sim_time_ns(p.t);
+        let header = MessageHeader {
+            channel_id,
+            sequence: self.predictions,
+            log_time: ns,
+            publish_time: ns,
+        };
+        let (means, sigmas) = (
+            std::mem::take(&mut self.error_keys),
+            std::mem::take(&mut self.sigma_keys),
+        );
+        let r = self.put_on(
+            ANALYTIC_TOPIC.0,
+            header,
+            &Analytic {
+                timestamp: Time::from_ns(ns),
+                mean_keys: &means,
+                sigma_keys: &sigmas,
+                p,
+            },
+        );
+        (self.error_keys, self.sigma_keys) = (means, sigmas);
+        r?;
+        self.predictions = self.predictions.wrapping_add(1);
+        Ok(())
+    }
+}
+
+impl PredictionSink for McapSink {
+    /// Writes the predicted sample on `/analytic` (called right after the run's sample of
+    /// the same instant).
+    fn prediction(&mut self, p: &PredictionSample) {
+        if self.error.is_some() || self.writer.is_none() {
+            return;
+        }
+        if let Err(e) = self.write_prediction(p) {
             self.fail(e);
         }
     }
@@ -678,7 +803,7 @@ mod tests {
     /// Runs the test scenario into `path`, returning the samples the sink was given.
     fn write_run(path: &Path) -> Vec<Sample> {
         let cfg = config();
-        let mut sink = McapSink::create(path, SCENARIO, &cfg.name, false).expect("create");
+        let mut sink = McapSink::create(path, SCENARIO, &cfg.name, false, false).expect("create");
         let mut samples = Vec::new();
         {
             let mut tee = |s: &Sample| {
@@ -951,6 +1076,159 @@ mod tests {
         assert_eq!(md.len(), 2);
     }
 
+    /// A predicted sample with every value distinct, so that a field written under the
+    /// wrong name shows.
+    fn synthetic_prediction(t: f64, i: usize) -> PredictionSample {
+        let mut mean = [0.0; N_QUANTITIES];
+        let mut sigma = [0.0; N_QUANTITIES];
+        for k in 0..N_QUANTITIES {
+            mean[k] = (i * 100 + k) as f64 * 1.25e-3 - 0.1;
+            sigma[k] = (i * 100 + k) as f64 * 0.5e-3 + 1e-9;
+        }
+        PredictionSample { t, mean, sigma }
+    }
+
+    #[test]
+    fn an_analytic_run_has_the_prediction_beside_the_errors() {
+        use sins_core::analytic::run_with_prediction;
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("analytic.mcap");
+        let cfg = config();
+        let mut sink = McapSink::create(&path, SCENARIO, &cfg.name, false, true).expect("create");
+        // The run through the sink; the predicted samples replaced by synthetic ones (the
+        // predictor may give zeros), with NaN and ∞ in one of them, which must be left out.
+        let mut times = Vec::new();
+        let mut given = Vec::new();
+        {
+            let sink = std::cell::RefCell::new(&mut sink);
+            let mut run_side = |s: &Sample| {
+                times.push(s.truth.t);
+                sink.borrow_mut().sample(s);
+            };
+            let mut pred_side = |p: &PredictionSample| {
+                let mut q = synthetic_prediction(p.t, given.len());
+                if given.len() == 3 {
+                    q.mean[2] = f64::NAN;
+                    q.sigma[8] = f64::INFINITY;
+                }
+                given.push(q);
+                sink.borrow_mut().prediction(&q);
+            };
+            run_with_prediction(&cfg, LOG_RATE_HZ, &mut run_side, &mut pred_side, &|| false)
+                .expect("runs");
+        }
+        sink.finish().expect("finish");
+        let n = expected_samples(&cfg);
+        assert_eq!((times.len(), given.len()), (n, n));
+
+        // The channel, its schema, after the others.
+        let bytes = fs::read(&path).expect("read back");
+        let summary = mcap::Summary::read(&bytes)
+            .expect("summary")
+            .expect("has one");
+        assert_eq!(summary.channels.len(), TOPICS.len() + 1);
+        let ch = summary
+            .channels
+            .values()
+            .find(|c| c.topic == "/analytic")
+            .expect("an /analytic channel");
+        let sc = ch.schema.as_ref().expect("schema");
+        assert_eq!(
+            (
+                sc.name.as_str(),
+                sc.encoding.as_str(),
+                ch.message_encoding.as_str()
+            ),
+            ("sinsrot.Analytic", "jsonschema", "json")
+        );
+        assert_eq!(&sc.data[..], ANALYTIC_SCHEMA.as_bytes());
+        assert!(summary
+            .channels
+            .values()
+            .all(|c| c.topic == "/analytic" || c.id < ch.id));
+        let schema: Value = serde_json::from_str(ANALYTIC_SCHEMA).expect("json");
+
+        // Same instants as /errors (log time and timestamp); every value as given.
+        let topics = read_topics(&path).expect("read_topics");
+        let errors = &topics["/errors"];
+        let analytic = &topics["/analytic"];
+        assert_eq!(analytic.len(), n);
+        for (i, ((t, v), (te, e))) in analytic.iter().zip(errors).enumerate() {
+            assert_eq!(t, te, "log time at {i}");
+            assert_eq!(v["timestamp"], e["timestamp"], "timestamp at {i}");
+            assert_eq!(*t, sim_time_ns(times[i]) as f64 * 1e-9);
+            validate(v, &schema, "/analytic").unwrap_or_else(|e| panic!("{e}\n{v}"));
+            for (k, (q, u)) in QUANTITIES.iter().enumerate() {
+                for (key, x) in [
+                    (format!("{q}_err_{u}"), given[i].mean[k]),
+                    (format!("{q}_err_{u}_sigma"), given[i].sigma[k]),
+                ] {
+                    if x.is_finite() {
+                        assert_eq!(num(v, &key).to_bits(), x.to_bits(), "{key} at {i}");
+                    } else {
+                        assert!(v.get(&key).is_none(), "{key} at {i} is left out: {v}");
+                    }
+                }
+            }
+        }
+        assert_eq!(
+            analytic[3].1.as_object().expect("object").len(),
+            1 + 2 * N_QUANTITIES - 2
+        );
+        // Sequence numbers count the predicted samples.
+        let seqs: Vec<u32> = mcap::MessageStream::new(&bytes)
+            .expect("stream")
+            .map(|m| m.expect("message"))
+            .filter(|m| m.channel.topic == "/analytic")
+            .map(|m| m.sequence)
+            .collect();
+        assert_eq!(seqs, (0..n as u32).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn a_prediction_for_a_log_without_the_channel_is_an_error_and_leaves_no_file() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("plain.mcap");
+        let mut sink = McapSink::create(&path, SCENARIO, "p", false, false).expect("create");
+        sink.prediction(&synthetic_prediction(0.0, 0));
+        let e = sink.finish().expect_err("refused");
+        assert!(
+            e.message.contains("/analytic") && e.message.contains("plain.mcap"),
+            "{}",
+            e.message
+        );
+        assert_eq!(fs::read_dir(dir.path()).expect("dir").count(), 0);
+    }
+
+    #[test]
+    fn the_analytic_schema_has_a_mean_and_a_sigma_per_quantity_in_types_foxglove_reads() {
+        let v: Value = serde_json::from_str(ANALYTIC_SCHEMA).expect("json");
+        assert_eq!(v["title"], ANALYTIC_TOPIC.1);
+        let props = v["properties"].as_object().expect("properties");
+        let mut want = vec!["timestamp".to_string()];
+        want.extend(QUANTITIES.iter().map(|(q, u)| format!("{q}_err_{u}")));
+        want.extend(QUANTITIES.iter().map(|(q, u)| format!("{q}_err_{u}_sigma")));
+        let got: Vec<&String> = props.keys().collect();
+        let mut sorted_want = want.clone();
+        sorted_want.sort();
+        let mut sorted_got: Vec<String> = got.into_iter().cloned().collect();
+        sorted_got.sort();
+        assert_eq!(sorted_got, sorted_want);
+        // Foxglove's JSON-schema reader takes a single type name per field (a list such as
+        // ["number", "null"] makes it reject the channel): NaN is left out instead.
+        for k in &want[1..] {
+            assert_eq!(props[k]["type"], "number", "{k}");
+        }
+        for k in &want[1 + N_QUANTITIES..] {
+            assert_eq!(props[k]["minimum"], 0, "{k}");
+        }
+        assert_eq!(v["required"], serde_json::json!(["timestamp"]));
+        assert_eq!(
+            props["timestamp"],
+            serde_json::from_str::<Value>(ERRORS_SCHEMA).expect("json")["properties"]["timestamp"]
+        );
+    }
+
     /// v rotated by the unit quaternion q = (x, y, z, w), written out so that the test does
     /// not share the code it checks.
     fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
@@ -1074,7 +1352,8 @@ mod tests {
         let path = dir.path().join("partial.mcap");
         let cfg = config();
         {
-            let mut sink = McapSink::create(&path, SCENARIO, &cfg.name, true).expect("create");
+            let mut sink =
+                McapSink::create(&path, SCENARIO, &cfg.name, true, false).expect("create");
             assert!(
                 temp_path(&path).is_file(),
                 "written under the temporary name"
@@ -1092,7 +1371,7 @@ mod tests {
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("failed.mcap");
         let cfg = config();
-        let mut sink = McapSink::create(&path, SCENARIO, &cfg.name, false).expect("create");
+        let mut sink = McapSink::create(&path, SCENARIO, &cfg.name, false, false).expect("create");
         sink.fail(CliError::failure("first"));
         sink.fail(CliError::failure("second"));
         run(&cfg, LOG_RATE_HZ, &mut sink);
@@ -1106,7 +1385,7 @@ mod tests {
     fn create_in_a_missing_directory_fails_naming_the_file() {
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("no/such/dir/run.mcap");
-        let e = match McapSink::create(&path, SCENARIO, "x", false) {
+        let e = match McapSink::create(&path, SCENARIO, "x", false, false) {
             Ok(_) => panic!("created in a missing directory"),
             Err(e) => e,
         };
@@ -1122,7 +1401,7 @@ mod tests {
         let missing = dir.path().join("missing.mcap");
         // An unfinished file: the temporary one of a live sink.
         let partial = dir.path().join("partial.mcap");
-        let mut sink = McapSink::create(&partial, SCENARIO, "p", false).expect("create");
+        let mut sink = McapSink::create(&partial, SCENARIO, "p", false, false).expect("create");
         run(&config(), LOG_RATE_HZ, &mut sink);
         let tmp = temp_path(&partial);
         // Flush what is written so far so that the file has content to reject.
@@ -1147,7 +1426,7 @@ mod tests {
 
     #[test]
     fn the_embedded_schemas_are_json_and_named_as_their_channels() {
-        for (topic, name, text) in TOPICS {
+        for (topic, name, text) in TOPICS.into_iter().chain([ANALYTIC_TOPIC]) {
             let v: Value = serde_json::from_str(text).unwrap_or_else(|e| panic!("{topic}: {e}"));
             assert_eq!(v["title"], name, "{topic}");
             assert_eq!(v["type"], "object", "{topic}");

@@ -3,6 +3,9 @@
 //! Section 1, figures: hand-written SVG 1.1 (no plotting crate) of error histories like the
 //! paper's Figs. 3-6: roll, pitch and heading error, latitude and longitude error in two stacked
 //! panels, and the horizontal position error in metres, several runs overlaid with a legend.
+//! A run with an analytic prediction (`/analytic`, from `--analytic`) also gets, in its
+//! colour, the predicted mean as a dashed line and the mean ± 1σ envelope as thin dotted
+//! lines on every panel, with a legend entry "label (predicted)".
 //!
 //! Section 2, the Table-1 report: the paper's Table 1 (maximum errors for the static, land and
 //! air motion states) beside ours, as Markdown for a file and as an aligned text table for the
@@ -37,7 +40,28 @@ pub struct Series {
     pub time_s: Vec<f64>,
     /// Error values by column name, each as long as `time_s`.
     pub values: BTreeMap<String, Vec<f64>>,
+    /// The run's analytic prediction, drawn over it if present.
+    pub prediction: Option<PredictedSeries>,
 }
+
+/// A run's analytic prediction: for every plotted column (the names of [`Series::values`];
+/// `horiz_err_m` must be present itself) the predicted mean and its 1σ, one value per entry
+/// of `time_s`. NaN marks a missing value and breaks the drawn line there.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PredictedSeries {
+    /// Times of the predicted samples, s, non-decreasing.
+    pub time_s: Vec<f64>,
+    /// Predicted mean error by column name.
+    pub mean: BTreeMap<String, Vec<f64>>,
+    /// Predicted 1σ by column name.
+    pub sigma: BTreeMap<String, Vec<f64>>,
+}
+
+/// Dash pattern of a predicted mean.
+const PREDICTED_DASH: &str = "6 4";
+/// Dash pattern and width of the ±1σ envelope lines.
+const SIGMA_DASH: &str = "1 3";
+const SIGMA_WIDTH: f64 = 0.9;
 
 /// The file names [`write_figures`] writes, in this order.
 pub const FIGURE_FILES: [&str; 5] = [
@@ -192,42 +216,128 @@ fn render_figures(series: &[Series]) -> Result<Vec<(&'static str, String)>, CliE
     // Resolve every column of every figure first, so that a missing one is reported before
     // any drawing work.
     let mut columns: Vec<Vec<Vec<Cow<'_, [f64]>>>> = Vec::with_capacity(FIGURES.len());
+    let mut overlays: Vec<Vec<Vec<Option<Overlay>>>> = Vec::with_capacity(FIGURES.len());
     for fig in &FIGURES {
         let mut per_panel = Vec::with_capacity(fig.panels.len());
+        let mut over_panel = Vec::with_capacity(fig.panels.len());
         for panel in fig.panels {
             let cols = series
                 .iter()
                 .map(|s| column(s, panel.column))
                 .collect::<Result<Vec<_>, _>>()?;
             per_panel.push(cols);
+            let over = series
+                .iter()
+                .map(|s| overlay(s, panel.column))
+                .collect::<Result<Vec<_>, _>>()?;
+            over_panel.push(over);
         }
         columns.push(per_panel);
+        overlays.push(over_panel);
     }
 
     // One time axis for all figures: same unit and range, so figures line up side by side.
-    let (t_min, t_max) = finite_range(series.iter().flat_map(|s| s.time_s.iter().copied()));
+    let (t_min, t_max) = finite_range(series.iter().flat_map(|s| {
+        let predicted = s.prediction.iter().flat_map(|p| p.time_s.iter());
+        s.time_s.iter().chain(predicted).copied()
+    }));
     let (t_scale, x_label) = if t_max - t_min > MINUTES_ABOVE_S {
         (1.0 / 60.0, "Time (min)")
     } else {
         (1.0, "Time (s)")
     };
-    let times: Vec<Vec<f64>> = series
+    let scaled = |t: &[f64]| -> Vec<f64> { t.iter().map(|t| t * t_scale).collect() };
+    let times: Vec<Vec<f64>> = series.iter().map(|s| scaled(&s.time_s)).collect();
+    let pred_times: Vec<Option<Vec<f64>>> = series
         .iter()
-        .map(|s| s.time_s.iter().map(|t| t * t_scale).collect())
+        .map(|s| s.prediction.as_ref().map(|p| scaled(&p.time_s)))
         .collect();
     let x_ticks = Ticks::time(t_min * t_scale, t_max * t_scale);
-    let labels: Vec<&str> = series.iter().map(|s| s.label.as_str()).collect();
+    let mut legend = Vec::with_capacity(2 * series.len());
+    for (i, s) in series.iter().enumerate() {
+        let (colour, dash) = style(i);
+        legend.push(LegendEntry {
+            label: s.label.clone(),
+            colour,
+            dash,
+            width: 2.0,
+        });
+        if s.prediction.is_some() {
+            legend.push(LegendEntry {
+                label: format!("{} (predicted)", s.label),
+                colour,
+                dash: PREDICTED_DASH,
+                width: 2.0,
+            });
+        }
+    }
 
     Ok(FIGURES
         .iter()
-        .zip(&columns)
-        .map(|(fig, cols)| {
+        .zip(columns.iter().zip(&overlays))
+        .map(|(fig, (cols, over))| {
+            let data = FigureData {
+                columns: cols,
+                overlays: over,
+                times: &times,
+                pred_times: &pred_times,
+            };
             (
                 fig.file,
-                render_figure(fig, cols, &times, &labels, &x_ticks, x_label),
+                render_figure(fig, &data, &legend, &x_ticks, x_label),
             )
         })
         .collect())
+}
+
+/// What one figure draws: per panel and series the column, and the prediction if any.
+struct FigureData<'a, 'b> {
+    columns: &'a [Vec<Cow<'b, [f64]>>],
+    overlays: &'a [Vec<Option<Overlay>>],
+    times: &'a [Vec<f64>],
+    pred_times: &'a [Option<Vec<f64>>],
+}
+
+/// One entry of the legend.
+struct LegendEntry {
+    label: String,
+    colour: &'static str,
+    dash: &'static str,
+    width: f64,
+}
+
+/// A predicted column ready to draw: the mean and the envelope mean − σ, mean + σ.
+struct Overlay {
+    mean: Vec<f64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+/// The prediction of column `name` of `s`, checked, if `s` has a prediction.
+fn overlay(s: &Series, name: &str) -> Result<Option<Overlay>, CliError> {
+    let Some(p) = &s.prediction else {
+        return Ok(None);
+    };
+    let get = |map: &BTreeMap<String, Vec<f64>>, what: &str| -> Result<Vec<f64>, CliError> {
+        match map.get(name) {
+            Some(v) if v.len() == p.time_s.len() => Ok(v.clone()),
+            Some(v) => Err(CliError::usage(format!(
+                "cannot plot the prediction of run `{}`: its {what} of `{name}` has {} values but its `time_s` has {}",
+                s.label,
+                v.len(),
+                p.time_s.len()
+            ))),
+            None => Err(CliError::usage(format!(
+                "cannot plot the prediction of run `{}`: it has no {what} of `{name}`",
+                s.label
+            ))),
+        }
+    };
+    let mean = get(&p.mean, "mean")?;
+    let sigma = get(&p.sigma, "1σ")?;
+    let lo = mean.iter().zip(&sigma).map(|(m, s)| m - s).collect();
+    let hi = mean.iter().zip(&sigma).map(|(m, s)| m + s).collect();
+    Ok(Some(Overlay { mean, lo, hi }))
 }
 
 /// The column `name` of `s`, checked; `horiz_err_m` falls back to √(north² + east²).
@@ -519,7 +629,7 @@ fn text_width(s: &str) -> f64 {
     s.chars().count() as f64 * 7.5
 }
 
-/// Legend layout: rows of (series index, x) entries flowing left to right.
+/// Legend layout: rows of (entry index, x) entries flowing left to right.
 fn legend_rows(labels: &[&str]) -> Vec<Vec<(usize, f64)>> {
     let mut rows: Vec<Vec<(usize, f64)>> = vec![Vec::new()];
     let mut x = MARGIN_L;
@@ -541,9 +651,8 @@ fn legend_rows(labels: &[&str]) -> Vec<Vec<(usize, f64)>> {
 /// One complete SVG document.
 fn render_figure(
     fig: &FigureSpec,
-    columns: &[Vec<Cow<'_, [f64]>>],
-    times: &[Vec<f64>],
-    labels: &[&str],
+    data: &FigureData<'_, '_>,
+    entries: &[LegendEntry],
     x_ticks: &Ticks,
     x_label: &str,
 ) -> String {
@@ -551,7 +660,8 @@ fn render_figure(
     let top0 = if multi { TOP_MULTI } else { TOP_SINGLE };
     let n_panels = fig.panels.len() as f64;
     let plots_bottom = top0 + n_panels * PANEL_H + (n_panels - 1.0) * PANEL_GAP;
-    let legend = legend_rows(labels);
+    let labels: Vec<&str> = entries.iter().map(|e| e.label.as_str()).collect();
+    let legend = legend_rows(&labels);
     let legend_top = plots_bottom + 64.0;
     let height = (legend_top + legend.len() as f64 * 20.0 + 8.0).ceil();
 
@@ -577,7 +687,12 @@ fn render_figure(
         WIDTH / 2.0
     );
 
-    for (p, (panel, cols)) in fig.panels.iter().zip(columns).enumerate() {
+    for (p, (panel, (cols, over))) in fig
+        .panels
+        .iter()
+        .zip(data.columns.iter().zip(data.overlays))
+        .enumerate()
+    {
         let top = top0 + p as f64 * (PANEL_H + PANEL_GAP);
         let last = p + 1 == fig.panels.len();
         render_panel(
@@ -585,8 +700,8 @@ fn render_figure(
             p,
             top,
             panel,
-            cols,
-            times,
+            (cols, over),
+            (data.times, data.pred_times),
             x_ticks,
             last.then_some(x_label),
         );
@@ -595,12 +710,14 @@ fn render_figure(
     for (r, row) in legend.iter().enumerate() {
         let y = legend_top + r as f64 * 20.0;
         for &(i, x) in row {
-            let (colour, dash) = style(i);
+            let e = &entries[i];
             let _ = writeln!(
                 s,
-                r#"<line x1="{x:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{colour}" stroke-width="2"{}/>"#,
+                r#"<line x1="{x:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{}" stroke-width="{}"{}/>"#,
                 x + 28.0,
-                dash_attr(dash)
+                e.colour,
+                e.width,
+                dash_attr(e.dash)
             );
             let _ = writeln!(
                 s,
@@ -615,26 +732,65 @@ fn render_figure(
     s
 }
 
-/// Grid, axes, ticks, labels and one path per series for one panel.
+/// The `d` of an SVG path through the finite points of `t`, `v` (a new subpath after each gap,
+/// a dot for a lone point), in pixels.
+fn path_d(
+    t: &[f64],
+    v: &[f64],
+    (x0, x1): (f64, f64),
+    px: &dyn Fn(f64) -> f64,
+    py: &dyn Fn(f64) -> f64,
+) -> String {
+    let mut d = String::new();
+    for seg in segments(t, v, x0, x1, PLOT_W as usize) {
+        let mut pts = seg.iter();
+        if let Some(&(x, y)) = pts.next() {
+            let _ = write!(d, "M{:.2} {:.2}", px(x), py(y));
+        }
+        if seg.len() == 1 {
+            // A lone point between gaps: a zero-length subpath, drawn as a dot by the
+            // round line cap.
+            d.push_str("l0 0");
+        }
+        for &(x, y) in pts {
+            let _ = write!(d, "L{:.2} {:.2}", px(x), py(y));
+        }
+    }
+    d
+}
+
+/// Grid, axes, ticks, labels and one path per series for one panel; for a series with a
+/// prediction also its dashed mean and dotted ±1σ envelope.
 #[allow(clippy::too_many_arguments)]
 fn render_panel(
     s: &mut String,
     index: usize,
     top: f64,
     panel: &PanelSpec,
-    cols: &[Cow<'_, [f64]>],
-    times: &[Vec<f64>],
+    (cols, overlays): (&[Cow<'_, [f64]>], &[Option<Overlay>]),
+    (times, pred_times): (&[Vec<f64>], &[Option<Vec<f64>>]),
     x_ticks: &Ticks,
     x_label: Option<&str>,
 ) {
     let (x0, x1) = (x_ticks.first(), x_ticks.last());
     let y_ticks = {
-        let (lo, hi) = finite_range(
-            cols.iter()
-                .zip(times)
-                .flat_map(|(v, t)| v.iter().zip(t).filter(|(_, t)| t.is_finite()))
-                .map(|(v, _)| *v),
-        );
+        let finite_t = |(v, t): (&f64, &f64)| t.is_finite().then_some(*v);
+        let simulated = cols
+            .iter()
+            .zip(times)
+            .flat_map(|(v, t)| v.iter().zip(t).filter_map(finite_t));
+        // The envelope is in the range too; mean ± σ brackets the mean unless σ is NaN.
+        let predicted = overlays
+            .iter()
+            .zip(pred_times)
+            .filter_map(|(o, t)| o.as_ref().zip(t.as_ref()))
+            .flat_map(|(o, t)| {
+                let mean = o.mean.iter().zip(t).filter_map(finite_t);
+                let lo = o.lo.iter().zip(t).filter_map(finite_t);
+                let hi = o.hi.iter().zip(t).filter_map(finite_t);
+                mean.chain(lo).chain(hi)
+            });
+        let (lo, hi) = finite_range(simulated.chain(predicted));
         Ticks::new(lo, hi)
     };
     let (y0, y1) = (y_ticks.first(), y_ticks.last());
@@ -689,25 +845,32 @@ fn render_panel(
     );
     for (i, (v, t)) in cols.iter().zip(times).enumerate() {
         let (colour, dash) = style(i);
-        let mut d = String::new();
-        for seg in segments(t, v, x0, x1, PLOT_W as usize) {
-            let mut pts = seg.iter();
-            if let Some(&(x, y)) = pts.next() {
-                let _ = write!(d, "M{:.2} {:.2}", px(x), py(y));
-            }
-            if seg.len() == 1 {
-                // A lone point between gaps: a zero-length subpath, drawn as a dot by the
-                // round line cap.
-                d.push_str("l0 0");
-            }
-            for &(x, y) in pts {
-                let _ = write!(d, "L{:.2} {:.2}", px(x), py(y));
-            }
-        }
+        let d = path_d(t, v, (x0, x1), &px, &py);
         let _ = writeln!(
             s,
             r#"<path class="series" d="{d}" stroke="{colour}"{}/>"#,
             dash_attr(dash)
+        );
+    }
+    // Predictions over the simulated lines, in the run's colour.
+    for (i, (o, t)) in overlays.iter().zip(pred_times).enumerate() {
+        let (Some(o), Some(t)) = (o, t) else {
+            continue;
+        };
+        let (colour, _) = style(i);
+        for v in [&o.lo, &o.hi] {
+            let d = path_d(t, v, (x0, x1), &px, &py);
+            let _ = writeln!(
+                s,
+                r#"<path class="sigma" d="{d}" stroke="{colour}" stroke-width="{SIGMA_WIDTH}"{}/>"#,
+                dash_attr(SIGMA_DASH)
+            );
+        }
+        let d = path_d(t, &o.mean, (x0, x1), &px, &py);
+        let _ = writeln!(
+            s,
+            r#"<path class="predicted" d="{d}" stroke="{colour}"{}/>"#,
+            dash_attr(PREDICTED_DASH)
         );
     }
     s.push_str("</g>\n");
@@ -1079,6 +1242,7 @@ mod tests {
             label: label.to_string(),
             time_s,
             values,
+            prediction: None,
         }
     }
 
@@ -1325,6 +1489,177 @@ mod tests {
         let d = &d[..d.find('"').unwrap()];
         assert_eq!(d.matches('M').count(), 3, "{d}");
         assert!(d.contains("l0 0"), "{d}");
+    }
+
+    /// `synthetic` with a prediction: every column's mean `m(t)` and 1σ `sd(t)`.
+    fn with_prediction(mut s: Series, m: impl Fn(f64) -> f64, sd: impl Fn(f64) -> f64) -> Series {
+        let t = s.time_s.clone();
+        let mut p = PredictedSeries {
+            time_s: t.clone(),
+            ..PredictedSeries::default()
+        };
+        for c in s.values.keys() {
+            p.mean.insert(c.clone(), t.iter().map(|&t| m(t)).collect());
+            p.sigma
+                .insert(c.clone(), t.iter().map(|&t| sd(t)).collect());
+        }
+        s.prediction = Some(p);
+        s
+    }
+
+    /// The `d` attributes of the paths of `class` in `svg`, in order.
+    fn paths<'a>(svg: &'a str, class: &str) -> Vec<(&'a str, &'a str)> {
+        let open = format!(r#"<path class="{class}" d=""#);
+        svg.split(open.as_str())
+            .skip(1)
+            .map(|rest| {
+                let d = &rest[..rest.find('"').unwrap()];
+                let tag = &rest[..rest.find("/>").unwrap()];
+                (d, tag)
+            })
+            .collect()
+    }
+
+    /// The y pixel coordinates of a path's points.
+    fn ys(d: &str) -> Vec<f64> {
+        d.split(['M', 'L'])
+            .filter(|p| !p.is_empty())
+            .map(|p| p.split_whitespace().nth(1).unwrap().parse().unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn plot_overlays_the_prediction_dashed_with_a_dotted_envelope() {
+        let dir = tempfile::tempdir().unwrap();
+        // The first run with a prediction far above its own values (the axis must take it
+        // in), the second without.
+        let a = with_prediction(
+            synthetic("run a", 600, 1.0, |t| 1e-3 * (t / 60.0).sin()),
+            |t| 5e-3 + 1e-6 * t,
+            |t| 1e-3 + 1e-6 * t,
+        );
+        let b = synthetic("run b", 600, 1.0, |t| -1e-3 * (t / 90.0).cos());
+        let paths_written = write_figures(&[a, b], dir.path()).unwrap();
+        for (path, fig) in paths_written.iter().zip(&FIGURES) {
+            let svg = fs::read_to_string(path).unwrap();
+            check_xml(&svg);
+            let n = fig.panels.len();
+            assert_eq!(paths(&svg, "series").len(), 2 * n, "{}", fig.file);
+            let predicted = paths(&svg, "predicted");
+            let sigma = paths(&svg, "sigma");
+            assert_eq!(
+                predicted.len(),
+                n,
+                "one predicted mean per panel: {}",
+                fig.file
+            );
+            assert_eq!(
+                sigma.len(),
+                2 * n,
+                "mean − σ and mean + σ per panel: {}",
+                fig.file
+            );
+            // In the colour of run a (the first), dashed; the envelope thin and dotted.
+            for (_, tag) in &predicted {
+                assert!(
+                    tag.contains(&format!(r#"stroke="{}""#, PALETTE[0])),
+                    "{tag}"
+                );
+                assert!(tag.contains(r#"stroke-dasharray="6 4""#), "{tag}");
+            }
+            for (_, tag) in &sigma {
+                assert!(
+                    tag.contains(&format!(r#"stroke="{}""#, PALETTE[0])),
+                    "{tag}"
+                );
+                assert!(tag.contains(r#"stroke-dasharray="1 3""#), "{tag}");
+                assert!(tag.contains(r#"stroke-width="0.9""#), "{tag}");
+            }
+            // Every predicted point inside its panel: the y axis covers mean ± σ.
+            let top0 = if n > 1 { TOP_MULTI } else { TOP_SINGLE };
+            for (p, (mean, env)) in predicted.iter().zip(sigma.chunks(2)).enumerate() {
+                let top = top0 + p as f64 * (PANEL_H + PANEL_GAP);
+                let (mean, lo, hi) = (ys(mean.0), ys(env[0].0), ys(env[1].0));
+                let all: Vec<f64> = mean.iter().chain(&lo).chain(&hi).copied().collect();
+                assert_eq!(all.len(), 3 * 600);
+                assert!(
+                    all.iter()
+                        .all(|y| (top - 1e-6..=top + PANEL_H + 1e-6).contains(y)),
+                    "{}: a predicted point outside panel {p}",
+                    fig.file
+                );
+                // mean + σ is above (smaller y) the mean, mean − σ below.
+                assert!(lo[0] > mean[0] && hi[0] < mean[0]);
+            }
+            // Legend: run a, "run a (predicted)" with a dashed sample line, run b; no entry
+            // for a prediction run b does not have.
+            assert!(svg.contains(">run a</text>") && svg.contains(">run b</text>"));
+            assert!(svg.contains(">run a (predicted)</text>"));
+            assert!(!svg.contains("run b (predicted)"));
+            assert_eq!(svg.matches("(predicted)").count(), 1);
+            assert!(svg.contains(&format!(
+                r#"stroke="{}" stroke-width="2" stroke-dasharray="6 4"/>"#,
+                PALETTE[0]
+            )));
+        }
+    }
+
+    #[test]
+    fn plot_without_a_prediction_has_no_overlay() {
+        let dir = tempfile::tempdir().unwrap();
+        let series = [synthetic("plain", 100, 1.0, |t| t)];
+        for path in write_figures(&series, dir.path()).unwrap() {
+            let svg = fs::read_to_string(&path).unwrap();
+            assert!(!svg.contains(r#"class="predicted""#), "{}", path.display());
+            assert!(!svg.contains(r#"class="sigma""#), "{}", path.display());
+            assert!(!svg.contains("(predicted)"), "{}", path.display());
+            assert!(
+                !svg.contains(r#"stroke-dasharray="6 4""#),
+                "{}",
+                path.display()
+            );
+        }
+    }
+
+    #[test]
+    fn plot_a_prediction_with_gaps_and_bad_columns() {
+        // NaN in σ breaks the envelope, not the mean.
+        let dir = tempfile::tempdir().unwrap();
+        let s = with_prediction(
+            synthetic("gappy", 10, 1.0, |t| t),
+            |t| t,
+            |t| if t == 4.0 { f64::NAN } else { 1.0 },
+        );
+        write_figures(&[s], dir.path()).unwrap();
+        let svg = fs::read_to_string(dir.path().join("roll_err.svg")).unwrap();
+        assert_eq!(paths(&svg, "predicted")[0].0.matches('M').count(), 1);
+        for (d, _) in paths(&svg, "sigma") {
+            assert_eq!(d.matches('M').count(), 2, "{d}");
+        }
+        // A missing or short predicted column is an error naming the run and the column,
+        // found before anything is written.
+        let dir = tempfile::tempdir().unwrap();
+        let mut s = with_prediction(synthetic("odd", 10, 1.0, |t| t), |t| t, |_| 1.0);
+        let p = s.prediction.as_mut().unwrap();
+        p.mean.remove("heading_err_deg");
+        let e = write_figures(std::slice::from_ref(&s), dir.path()).unwrap_err();
+        assert_eq!(e.code, crate::error::EXIT_USAGE);
+        assert!(
+            e.message.contains("prediction of run `odd`")
+                && e.message.contains("mean of `heading_err_deg`"),
+            "{}",
+            e.message
+        );
+        let p = s.prediction.as_mut().unwrap();
+        p.mean.insert("heading_err_deg".into(), vec![0.0; 10]);
+        p.sigma.insert("lat_err_deg".into(), vec![0.0; 3]);
+        let e = write_figures(&[s], dir.path()).unwrap_err();
+        assert!(
+            e.message.contains("1σ of `lat_err_deg` has 3 values") && e.message.contains("has 10"),
+            "{}",
+            e.message
+        );
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 0);
     }
 
     #[test]

@@ -8,8 +8,12 @@ use crate::plot::{table1_markdown, table1_text, Table1Row};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::{json, Value};
+use sins_core::analytic::Prediction;
 use sins_core::scenario::Scenario;
-use sins_core::sweep::{expand, summary_row, Base, Cell, RunSpec, SweepSpec};
+use sins_core::sweep::{
+    expand, has_prediction, prediction_key, summary_row_with, Base, Cell, PredictionCache, RunSpec,
+    SweepSpec,
+};
 use std::path::{Path, PathBuf};
 
 /// How the paper's set-up is read where it leaves a choice open (printed in table1.md).
@@ -86,6 +90,8 @@ pub struct SweepOptions<'a> {
     pub mcap: bool,
     /// Also write the twins' MCAP files (`<run_id>.twin.mcap`).
     pub twin_mcap: bool,
+    /// Predict every run with the analytic model (`pred_` columns, `/analytic` channels).
+    pub analytic: bool,
 }
 
 /// `sinsrot sweep`: returns the exit status.
@@ -106,6 +112,7 @@ pub fn sweep(a: &SweepArgs) -> Result<i32, CliError> {
         imu_full_rate: a.log.imu_full_rate,
         mcap: !a.log.no_mcap,
         twin_mcap: false,
+        analytic: a.analytic,
     };
     let Some(result) = execute(&spec, &opts)? else {
         return Ok(EXIT_INTERRUPTED);
@@ -164,14 +171,16 @@ pub fn execute(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Option<SweepRes
         for (slot, r) in done.iter_mut().zip(&runs) {
             *slot = finished_row(&runs_dir.join(format!("{}.json", r.run_id)))?;
         }
+        check_resumed_rows(&done, o.analytic, &runs_dir)?;
     }
     bar.inc(done.iter().filter(|d| d.is_some()).count() as u64);
     let chunks = truth_chunks(&runs, &done, pool.current_num_threads());
+    let cache = PredictionCache::new();
     let results: Vec<Result<Vec<(usize, Row)>, CliError>> = pool.install(|| {
         chunks
             .par_iter()
             .map(|c| {
-                let out = chunk(c, &runs, &runs_dir, o);
+                let out = chunk(c, &runs, &runs_dir, o, &cache);
                 bar.inc(c.len() as u64);
                 out
             })
@@ -197,14 +206,14 @@ pub fn execute(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Option<SweepRes
     write_atomic(&o.out.join("summary.csv"), csv(&rows).as_bytes())?;
     let doc = json!({
         "runs": rows.iter().map(|r| row_json(r)).collect::<Vec<Value>>(),
-        "sweep": sweep_json(spec),
+        "sweep": sweep_json(spec, o.analytic),
     });
     write_atomic(&o.out.join("summary.json"), json_text(&doc).as_bytes())?;
     Ok(Some(SweepResult { runs, rows }))
 }
 
 /// The sweep's own parameters for `summary.json`.
-fn sweep_json(spec: &SweepSpec) -> Value {
+fn sweep_json(spec: &SweepSpec, analytic: bool) -> Value {
     let base = match &spec.base {
         Base::Motions(m) => json!({ "motions": m }),
         Base::Scenario { label, .. } => json!({ "scenario": label }),
@@ -222,8 +231,35 @@ fn sweep_json(spec: &SweepSpec) -> Value {
         "duration_s": spec.duration_s,
         "imu_rate_hz": spec.imu_rate_hz,
         "overrides": spec.overrides,
+        "analytic": analytic,
         "version": env!("CARGO_PKG_VERSION"),
     })
+}
+
+/// Refuses to resume into rows made with the other `--analytic` setting: the table would mix
+/// rows with and without the `pred_` columns.
+fn check_resumed_rows(
+    done: &[Option<Row>],
+    analytic: bool,
+    runs_dir: &Path,
+) -> Result<(), CliError> {
+    if let Some(row) = done
+        .iter()
+        .flatten()
+        .find(|r| has_prediction(r) != analytic)
+    {
+        let id = text(row, "run_id");
+        let (was, now) = if analytic {
+            ("without", "drop --analytic to resume them")
+        } else {
+            ("with", "add --analytic to resume them")
+        };
+        return Err(CliError::usage(format!(
+            "--analytic: the finished runs in `{}` (e.g. {id}) were made {was} --analytic; {now}, or start over with --force",
+            runs_dir.display()
+        )));
+    }
+    Ok(())
 }
 
 /// A finished run's row, if its row file is there and readable (an unreadable one is rerun).
@@ -268,14 +304,27 @@ fn truth_chunks(runs: &[RunSpec], done: &[Option<Row>], threads: usize) -> Vec<V
     chunks
 }
 
+/// Where a run's prediction comes from.
+enum Predicted {
+    /// No prediction (no `--analytic`).
+    No,
+    /// Made in this chunk, the `j`-th of its predicted scenarios.
+    Here(usize),
+    /// Made earlier by another chunk (the run writes no log, so only the numbers matter).
+    Cached(Box<Prediction>),
+}
+
 /// Simulates a chunk of runs and their twins in lockstep over one truth (twins shared by
-/// several runs are simulated once) and writes each run's row file. An interrupted chunk
-/// returns no rows.
+/// several runs are simulated once) and writes each run's row file. With `--analytic` the
+/// runs' predictions go over the same truth, one per [`prediction_key`] (Monte Carlo runs of
+/// one combination share it), unless `cache` has it and no log needs its samples. An
+/// interrupted chunk returns no rows.
 fn chunk(
     indices: &[usize],
     runs: &[RunSpec],
     runs_dir: &Path,
     o: &SweepOptions<'_>,
+    cache: &PredictionCache,
 ) -> Result<Vec<(usize, Row)>, CliError> {
     if interrupted() {
         return Ok(Vec::new());
@@ -286,14 +335,38 @@ fn chunk(
     let mut members: Vec<Member<'_>> = Vec::new();
     // For each run: the index of its own member and of its twin's.
     let mut slots: Vec<(usize, usize)> = Vec::with_capacity(indices.len());
+    let mut keys: Vec<String> = Vec::new();
+    let mut predicted: Vec<&Scenario> = Vec::new();
+    let mut sources: Vec<Predicted> = Vec::with_capacity(indices.len());
     for &i in indices {
         let r = &runs[i];
+        let source = if o.analytic {
+            let key = prediction_key(&r.scenario);
+            match keys.iter().position(|k| *k == key) {
+                Some(j) => Predicted::Here(j),
+                None => match cache.get(&key).filter(|_| !o.mcap) {
+                    Some(p) => Predicted::Cached(Box::new(p)),
+                    None => {
+                        keys.push(key);
+                        predicted.push(&r.scenario);
+                        Predicted::Here(predicted.len() - 1)
+                    }
+                },
+            }
+        } else {
+            Predicted::No
+        };
         let own = members.len();
         members.push(Member {
             scenario: &r.scenario,
             name: r.run_id.clone(),
             mcap: mcap(&r.run_id, ""),
+            prediction: match source {
+                Predicted::Here(j) => Some(j),
+                _ => None,
+            },
         });
+        sources.push(source);
         let twin = if r.twin == r.scenario {
             own
         } else if let Some(k) = members.iter().position(|m| *m.scenario == r.twin) {
@@ -307,18 +380,29 @@ fn chunk(
                 } else {
                     None
                 },
+                prediction: None,
             });
             members.len() - 1
         };
         slots.push((own, twin));
     }
-    let Some(summaries) = run_members(&members, o.log_rate_hz, o.imu_full_rate)? else {
+    let Some((summaries, predictions)) =
+        run_members(&members, &predicted, o.log_rate_hz, o.imu_full_rate)?
+    else {
         return Ok(Vec::new());
     };
+    for (k, p) in keys.into_iter().zip(&predictions) {
+        cache.insert(k, *p);
+    }
     let mut out = Vec::with_capacity(indices.len());
-    for (&i, &(own, twin)) in indices.iter().zip(&slots) {
+    for ((&i, &(own, twin)), source) in indices.iter().zip(&slots).zip(&sources) {
         let r = &runs[i];
-        let row = summary_row(r, &summaries[own], &summaries[twin]);
+        let prediction = match source {
+            Predicted::No => None,
+            Predicted::Here(j) => Some(&predictions[*j]),
+            Predicted::Cached(p) => Some(p.as_ref()),
+        };
+        let row = summary_row_with(r, &summaries[own], &summaries[twin], prediction);
         write_atomic(
             &runs_dir.join(format!("{}.json", r.run_id)),
             json_text(&row_json(&row)).as_bytes(),
@@ -360,7 +444,8 @@ fn paper_label(motion: &str) -> Option<&'static str> {
 }
 
 /// Table-1 rows of a sweep: per run its maximum errors and, as a second row, the part the
-/// misalignment adds (`delta_`). Labels name the parameters that vary across the sweep.
+/// misalignment adds (`delta_`); with `--analytic` a third, the predicted maxima (`pred_`).
+/// Labels name the parameters that vary across the sweep.
 pub fn table_rows(res: &SweepResult) -> Vec<Table1Row> {
     let varying: Vec<&str> = [
         "structure",
@@ -395,7 +480,15 @@ pub fn table_rows(res: &SweepResult) -> Vec<Table1Row> {
             label.push_str(&format!(" {k}={}", text(row, k)));
         }
         let get = |p: &str, q: &str| number(row, &format!("{p}max_{q}"));
-        for (prefix, suffix) in [("", ""), ("delta_", " (misalignment only)")] {
+        let predicted = has_prediction(row);
+        for (prefix, suffix) in [
+            ("", ""),
+            ("delta_", " (misalignment only)"),
+            ("pred_", " (predicted)"),
+        ] {
+            if prefix == "pred_" && !predicted {
+                continue;
+            }
             out.push(Table1Row {
                 label: format!("{label}{suffix}"),
                 max_roll_err_deg: get(prefix, "roll_err_deg"),

@@ -2,7 +2,8 @@
 //! 3.9). The public API is the pure-Python package in `python/sinsrot`, which wraps this.
 //!
 //! - [`scenario`]: `Scenario` (from a file, TOML text or a shipped name; overrides).
-//! - [`run`]: one run with the GIL released: the CLI's summary row and the logged series.
+//! - [`run`]: one run with the GIL released: the CLI's summary row and the logged series
+//!   (with its analytic prediction over the same truth if asked); the prediction alone.
 //! - [`sweep`]: a `sins_core::sweep::SweepSpec` from Python arguments, expanded by the core;
 //!   simulated on threads, or as one task per run for a cluster (`simulate_row_toml`).
 //! - [`equivalent`]: the paper's equivalent-error functions over NumPy arrays.
@@ -30,6 +31,8 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sweep::SweepPlan>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::series_columns, m)?)?;
+    m.add_function(wrap_pyfunction!(run::predict, m)?)?;
+    m.add_function(wrap_pyfunction!(run::prediction_columns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::plan_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::simulate_row_toml, m)?)?;
     for f in [

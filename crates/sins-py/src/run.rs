@@ -1,4 +1,5 @@
-//! `sinsrot.run`: one scenario, its summary row and its logged series.
+//! `sinsrot.run`: one scenario, its summary row and its logged series (and, with `analytic`,
+//! its analytic prediction over the same truth); `sinsrot.predict`: the prediction alone.
 
 use crate::convert::{row_dict, SignalPoll, MAX_LOGGED_PER_RUN};
 use crate::scenario::PyScenario;
@@ -6,10 +7,11 @@ use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use sins_core::analytic::{predict as core_predict, run_with_prediction, PredictionSample};
 use sins_core::errors::{N_QUANTITIES, QUANTITIES};
 use sins_core::scenario::Scenario;
-use sins_core::sim::{log_decimation, run_until, Sample};
-use sins_core::sweep::run_row;
+use sins_core::sim::{log_decimation, run_until, Sample, SimConfig};
+use sins_core::sweep::{prediction_cells, run_row_with};
 
 /// Radians to degrees, as the CLI's MCAP writer converts (so the series equal its fields).
 const TO_DEG: f64 = 180.0 / std::f64::consts::PI;
@@ -94,31 +96,63 @@ impl Columns {
     }
 }
 
+/// Names of the predicted series, in column order: time, the predicted mean of every
+/// quantity of `sins_core::errors::QUANTITIES`, then its 1σ (the fields of the CLI's
+/// `/analytic` channel).
+pub fn prediction_names() -> Vec<String> {
+    let mut names = vec!["time_s".to_string()];
+    names.extend(QUANTITIES.iter().map(|(q, u)| format!("{q}_err_{u}")));
+    names.extend(QUANTITIES.iter().map(|(q, u)| format!("{q}_err_{u}_sigma")));
+    names
+}
+
+/// The predicted samples of a run, one vector per column (order of [`prediction_names`]).
+struct PredictedColumns {
+    cols: Vec<Vec<f64>>,
+}
+
+impl PredictedColumns {
+    fn with_capacity(n: usize) -> Self {
+        Self {
+            cols: (0..1 + 2 * N_QUANTITIES)
+                .map(|_| Vec::with_capacity(n))
+                .collect(),
+        }
+    }
+
+    fn push(&mut self, p: &PredictionSample) {
+        let values = std::iter::once(&p.t).chain(&p.mean).chain(&p.sigma);
+        for (c, x) in self.cols.iter_mut().zip(values) {
+            c.push(*x);
+        }
+    }
+
+    /// `{column: float64 array}`.
+    fn into_dict(self, py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+        let d = PyDict::new(py);
+        for (name, col) in prediction_names().into_iter().zip(self.cols) {
+            d.set_item(name, PyArray1::from_vec(py, col))?;
+        }
+        Ok(d)
+    }
+}
+
 /// The core's run limit (IMU samples per run), as a ValueError with the CLI's message.
 pub fn check_steps(s: &Scenario) -> PyResult<u64> {
     sins_core::sweep::checked_steps(s).map_err(PyValueError::new_err)
 }
 
-/// Runs `scenario`, logging a sample about every 1/`log_rate_hz` s (and at t = 0 and the
-/// end), with the GIL released; Ctrl-C stops it with KeyboardInterrupt.
-/// Returns (summary dict as the CLI's summary.json, {column: float64 array}).
-#[pyfunction]
-#[pyo3(signature = (scenario, log_rate_hz = 10.0))]
-pub fn run<'py>(
-    py: Python<'py>,
-    scenario: PyRef<'py, PyScenario>,
-    log_rate_hz: f64,
-) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+/// Checks `log_rate_hz` and the run limits; returns the configuration and the number of
+/// logged instants (t = 0, every `decim` intervals, and the end if it is not on the grid).
+fn checked_log(sc: &Scenario, log_rate_hz: f64) -> PyResult<(SimConfig, u64)> {
     if !(log_rate_hz.is_finite() && log_rate_hz > 0.0) {
         return Err(PyValueError::new_err(format!(
             "log_rate_hz: {log_rate_hz} is not allowed: expected a finite number > 0 Hz"
         )));
     }
-    let sc = &scenario.inner;
     let cfg = sc.to_sim_config();
     let steps = check_steps(sc)?;
     let decim = log_decimation(cfg.imu.rate_hz, log_rate_hz);
-    // t = 0, every `decim` intervals, and the end if it is not on the grid.
     let logged = 1 + steps / decim + u64::from(steps % decim != 0);
     if logged > MAX_LOGGED_PER_RUN {
         return Err(PyValueError::new_err(format!(
@@ -126,20 +160,98 @@ pub fn run<'py>(
             sc.duration_s
         )));
     }
+    Ok((cfg, logged))
+}
+
+/// What `run` returns: (summary dict as the CLI's summary.json, {column: float64 array},
+/// and with `analytic` the prediction as `predict` returns it).
+type RunOutput<'py> = (
+    Bound<'py, PyDict>,
+    Bound<'py, PyDict>,
+    Option<(Bound<'py, PyDict>, Bound<'py, PyDict>)>,
+);
+
+/// Runs `scenario`, logging a sample about every 1/`log_rate_hz` s (and at t = 0 and the
+/// end), with the GIL released; Ctrl-C stops it with KeyboardInterrupt. With `analytic`,
+/// the analytic prediction runs over the same truth (`sins_core::analytic::
+/// run_with_prediction`): the summary gains the `pred_` columns (as `sinsrot run
+/// --analytic`) and the predicted series come back at the same instants.
+#[pyfunction]
+#[pyo3(signature = (scenario, log_rate_hz = 10.0, analytic = false))]
+pub fn run<'py>(
+    py: Python<'py>,
+    scenario: PyRef<'py, PyScenario>,
+    log_rate_hz: f64,
+    analytic: bool,
+) -> PyResult<RunOutput<'py>> {
+    let sc = &scenario.inner;
+    let (cfg, logged) = checked_log(sc, log_rate_hz)?;
     let poll = SignalPoll::new(py)?;
-    let (result, columns) = py.detach(|| {
+    let (result, columns, predicted) = py.detach(|| {
         let mut columns = Columns::with_capacity(logged as usize);
+        let mut predicted =
+            PredictedColumns::with_capacity(if analytic { logged as usize } else { 0 });
         let mut sink = |s: &Sample| columns.push(s);
-        let r = run_until(&cfg, log_rate_hz, &mut sink, &|| poll.poll());
-        (r, columns)
+        let stop = || poll.poll();
+        let r = if analytic {
+            let mut psink = |p: &PredictionSample| predicted.push(p);
+            run_with_prediction(&cfg, log_rate_hz, &mut sink, &mut psink, &stop)
+                .map(|(s, p)| (s, Some(p)))
+        } else {
+            run_until(&cfg, log_rate_hz, &mut sink, &stop).map(|s| (s, None))
+        };
+        (r, columns, predicted)
     });
-    let summary = result.map_err(|_| poll.take_error())?;
-    let row = run_row(&scenario.effective_label(), sc, &summary);
+    let (summary, prediction) = result.map_err(|_| poll.take_error())?;
+    let row = run_row_with(
+        &scenario.effective_label(),
+        sc,
+        &summary,
+        prediction.as_ref(),
+    );
     let series = PyDict::new(py);
     for (name, col) in series_names().into_iter().zip(columns.cols) {
         series.set_item(name, PyArray1::from_vec(py, col))?;
     }
-    Ok((row_dict(py, &row)?, series))
+    let prediction = match prediction {
+        Some(p) => Some((
+            row_dict(py, &prediction_cells(&p))?,
+            predicted.into_dict(py)?,
+        )),
+        None => None,
+    };
+    Ok((row_dict(py, &row)?, series, prediction))
+}
+
+/// The analytic prediction of `scenario` on its own (`sins_core::analytic::predict`), with a
+/// sample at the instants `run` would log at `log_rate_hz`, with the GIL released; Ctrl-C
+/// stops it with KeyboardInterrupt. Returns ({pred_ key: value}, {column: float64 array}).
+#[pyfunction]
+#[pyo3(signature = (scenario, log_rate_hz = 10.0))]
+pub fn predict<'py>(
+    py: Python<'py>,
+    scenario: PyRef<'py, PyScenario>,
+    log_rate_hz: f64,
+) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+    let (cfg, logged) = checked_log(&scenario.inner, log_rate_hz)?;
+    let poll = SignalPoll::new(py)?;
+    let (result, predicted) = py.detach(|| {
+        let mut predicted = PredictedColumns::with_capacity(logged as usize);
+        let mut psink = |p: &PredictionSample| predicted.push(p);
+        let r = core_predict(&cfg, log_rate_hz, &mut psink, &|| poll.poll());
+        (r, predicted)
+    });
+    let p = result.map_err(|_| poll.take_error())?;
+    Ok((
+        row_dict(py, &prediction_cells(&p))?,
+        predicted.into_dict(py)?,
+    ))
+}
+
+/// The names of `predict()`'s series, in order.
+#[pyfunction]
+pub fn prediction_columns() -> Vec<String> {
+    prediction_names()
 }
 
 /// The names of `run()`'s series, in order.

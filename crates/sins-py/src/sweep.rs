@@ -9,7 +9,9 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyInt};
 use sins_core::nav::FidelityMode;
 use sins_core::scenario::{Scenario, ScenarioError};
-use sins_core::sweep::{expand, simulate_row, Base, Cell, RunSpec, SweepSpec};
+use sins_core::sweep::{
+    expand, simulate_row_cached, simulate_row_with, Base, Cell, PredictionCache, RunSpec, SweepSpec,
+};
 use sins_core::turntable::Structure;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
@@ -196,9 +198,16 @@ impl SweepPlan {
     }
 
     /// Simulates every run with its twin on `jobs` threads (default: all cores) with the GIL
-    /// released; rows in expansion order. Ctrl-C stops every thread (KeyboardInterrupt).
-    #[pyo3(signature = (jobs = None))]
-    fn run<'py>(&self, py: Python<'py>, jobs: Option<usize>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    /// released; rows in expansion order. With `analytic`, every row gains the `pred_`
+    /// columns; Monte Carlo runs of one combination share one prediction (the threads share
+    /// a `sins_core::sweep::PredictionCache`). Ctrl-C stops every thread (KeyboardInterrupt).
+    #[pyo3(signature = (jobs = None, analytic = false))]
+    fn run<'py>(
+        &self,
+        py: Python<'py>,
+        jobs: Option<usize>,
+        analytic: bool,
+    ) -> PyResult<Vec<Bound<'py, PyDict>>> {
         let n = self.runs.len();
         if n == 0 {
             return Ok(Vec::new());
@@ -215,6 +224,7 @@ impl SweepPlan {
             .clamp(1, n);
         let poll = SignalPoll::new(py)?;
         let runs = &self.runs;
+        let cache = PredictionCache::new();
         let rows = py.detach(|| {
             let next = AtomicUsize::new(0);
             let mut rows: Vec<Option<Vec<(String, Cell)>>> = vec![None; n];
@@ -222,7 +232,7 @@ impl SweepPlan {
             std::thread::scope(|s| {
                 for _ in 0..threads {
                     let tx = tx.clone();
-                    let (next, poll) = (&next, &poll);
+                    let (next, poll, cache) = (&next, &poll, &cache);
                     s.spawn(move || loop {
                         if poll.stopped() {
                             break;
@@ -231,7 +241,9 @@ impl SweepPlan {
                         if i >= n {
                             break;
                         }
-                        let r = simulate_row(&runs[i], &|| poll.stopped());
+                        let r = simulate_row_cached(&runs[i], analytic, Some(cache), &|| {
+                            poll.stopped()
+                        });
                         if tx.send((i, r)).is_err() {
                             break;
                         }
@@ -264,15 +276,18 @@ impl SweepPlan {
 }
 
 /// Simulates one sweep run and its twin, rebuilt from their resolved TOML texts (as
-/// `SweepPlan.tasks()` gives them), and returns its summary row; the GIL is released meanwhile.
-/// This is the task a cluster worker runs: the row equals that of a local sweep.
+/// `SweepPlan.tasks()` gives them), and returns its summary row (with the `pred_` columns if
+/// `analytic`); the GIL is released meanwhile. This is the task a cluster worker runs: the
+/// row equals that of a local sweep.
 #[pyfunction]
+#[pyo3(signature = (run_toml, twin_toml, run_id, motion, analytic = false))]
 pub fn simulate_row_toml<'py>(
     py: Python<'py>,
     run_toml: &str,
     twin_toml: &str,
     run_id: String,
     motion: String,
+    analytic: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let scenario = Scenario::from_toml_str(run_toml).map_err(value_error)?;
     let twin = Scenario::from_toml_str(twin_toml).map_err(value_error)?;
@@ -286,7 +301,7 @@ pub fn simulate_row_toml<'py>(
     };
     let poll = SignalPoll::new(py)?;
     let row = py
-        .detach(|| simulate_row(&spec, &|| poll.poll()))
+        .detach(|| simulate_row_with(&spec, analytic, &|| poll.poll()))
         .map_err(|_| poll.take_error())?;
     row_dict(py, &row)
 }

@@ -235,6 +235,11 @@ INTERRUPTED = {
         print("started", flush=True)
         sinsrot.run(s, log_rate_hz=0.01)
     """,
+    "predict": """
+        s = sinsrot.Scenario.shipped("air").with_overrides({"duration_s": 2000000})
+        print("started", flush=True)
+        sinsrot.predict(s, log_rate_hz=0.01)
+    """,
     "sweep": """
         print("started", flush=True)
         sinsrot.sweep(motion="air", gyro=[0.1, 0.2, 0.3], tilt=[1.2, 1.3, 1.5],
@@ -246,7 +251,7 @@ INTERRUPTED = {
 @pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child is POSIX")
 @pytest.mark.parametrize("what", sorted(INTERRUPTED))
 def test_ctrl_c_interrupts(what):
-    """SIGINT stops a long run or sweep (≈ 60 s each) quickly with KeyboardInterrupt."""
+    """SIGINT stops a long run, prediction or sweep quickly with KeyboardInterrupt."""
     code = "import sinsrot\n" + textwrap.dedent(INTERRUPTED[what]) + "print('finished')\n"
     p = subprocess.Popen(
         [sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True

@@ -7,7 +7,10 @@ The Python face of the sinsrot engine (Rust): the same scenarios, runs and sweep
   ``with_overrides``, ``to_toml``). Scenario values are in the file's units (°, °/h, µg,
   ppm, arcsec, s, m), with the unit in each key's name.
 - :func:`run`: one run; ``Result.summary`` is the CLI's ``summary.json``,
-  ``Result.series`` the logged error, truth, navigation and turntable histories.
+  ``Result.series`` the logged error, truth, navigation and turntable histories;
+  ``analytic=True`` adds the analytic prediction (``Result.prediction``, ``pred_`` columns).
+- :func:`predict`: the analytic prediction alone: predicted mean error and 1σ of every
+  quantity over time, as the CLI's ``/analytic`` MCAP channel, and its ``pred_`` statistics.
 - :func:`sweep`: the rows of the CLI's ``summary.csv`` for a parameter sweep, on local
   threads or on a ``dask.distributed`` cluster.
 - :func:`read_mcap`: the MCAP logs the CLI writes, as NumPy arrays per topic and field.
@@ -21,7 +24,7 @@ Every error of the engine raises ``ValueError`` with the message the CLI prints 
 from . import equivalent
 from ._core import Scenario, __version__
 from ._mcap import read_mcap, read_mcap_metadata
-from ._run import Result, run, series_columns
+from ._run import Result, predict, prediction_columns, run, series_columns
 from ._sweep import sweep
 
 __all__ = [
@@ -29,6 +32,8 @@ __all__ = [
     "Scenario",
     "__version__",
     "equivalent",
+    "predict",
+    "prediction_columns",
     "read_mcap",
     "read_mcap_metadata",
     "run",

@@ -65,14 +65,28 @@ class SweepPlan:
         """The run ids, in expansion order."""
     def tasks(self) -> List[Tuple[str, str, str, str]]:
         """(run TOML, twin TOML, run id, motion) per run."""
-    def run(self, jobs: Optional[int] = None) -> List[Dict[str, Any]]:
-        """Simulates every run on ``jobs`` threads (default: all cores), GIL released."""
+    def run(self, jobs: Optional[int] = None, analytic: bool = False) -> List[Dict[str, Any]]:
+        """Simulates every run on ``jobs`` threads (default: all cores), GIL released; with
+        ``analytic`` the rows gain the ``pred_`` columns."""
 
-def run(scenario: Scenario, log_rate_hz: float = 10.0) -> Tuple[Dict[str, Any], Dict[str, _F64]]:
-    """One run: (summary dict as the CLI's summary.json, {column: float64 array})."""
+def run(
+    scenario: Scenario, log_rate_hz: float = 10.0, analytic: bool = False
+) -> Tuple[
+    Dict[str, Any], Dict[str, _F64], Optional[Tuple[Dict[str, Optional[float]], Dict[str, _F64]]]
+]:
+    """One run: (summary dict as the CLI's summary.json, {column: float64 array}, and with
+    ``analytic`` the prediction's (pred_ dict, {column: float64 array}), else None)."""
 
 def series_columns() -> List[str]:
     """The names of ``run()``'s series, in order."""
+
+def predict(
+    scenario: Scenario, log_rate_hz: float = 10.0
+) -> Tuple[Dict[str, Optional[float]], Dict[str, _F64]]:
+    """The analytic prediction alone: ({pred_ key: value}, {column: float64 array})."""
+
+def prediction_columns() -> List[str]:
+    """The names of ``predict()``'s series, in order."""
 
 def plan_sweep(
     *,
@@ -92,8 +106,11 @@ def plan_sweep(
 ) -> SweepPlan:
     """Expands a sweep in the core after the CLI's flag checks."""
 
-def simulate_row_toml(run_toml: str, twin_toml: str, run_id: str, motion: str) -> Dict[str, Any]:
-    """One sweep run and its twin from their resolved TOML: the summary row."""
+def simulate_row_toml(
+    run_toml: str, twin_toml: str, run_id: str, motion: str, analytic: bool = False
+) -> Dict[str, Any]:
+    """One sweep run and its twin from their resolved TOML: the summary row (with the
+    ``pred_`` columns if ``analytic``)."""
 
 _V3 = Tuple[float, float, float]
 _M3 = Optional[List[List[float]]]

@@ -60,6 +60,17 @@ def _column(values: List[Any]) -> np.ndarray:
     return out
 
 
+def _numeric_fields(schema: Any) -> List[str]:
+    """The top-level ``number`` fields a JSON schema declares (none for other encodings)."""
+    if schema is None or getattr(schema, "encoding", None) != "jsonschema":
+        return []
+    try:
+        props = json.loads(schema.data).get("properties", {})
+    except (ValueError, AttributeError):
+        return []
+    return [k for k, v in props.items() if isinstance(v, dict) and v.get("type") == "number"]
+
+
 def read_mcap(path: PathLike) -> Dict[str, Dict[str, np.ndarray]]:
     """Every topic of an MCAP file written by ``sinsrot run`` or ``sinsrot sweep``.
 
@@ -76,13 +87,21 @@ def read_mcap(path: PathLike) -> Dict[str, Dict[str, np.ndarray]]:
     - ``/truth/pose``, ``/nav/pose``: foxglove.FrameTransform, ``translation`` (m, ENU from the
       start point) and ``rotation`` (quaternion x, y, z, w of C_b^n);
     - ``/turntable``: ``angle_deg``, ``rate_dps``, ``encoder_deg``;
-    - ``/imu``: ``delta_theta_rad``, ``delta_v_mps`` (the increments the mechanization used).
+    - ``/imu``: ``delta_theta_rad``, ``delta_v_mps`` (the increments the mechanization used);
+    - ``/analytic`` (``--analytic`` only): the analytic prediction at the ``/errors`` instants,
+      ``<name>_err_<unit>`` (predicted mean) and ``<name>_err_<unit>_sigma`` (1σ), the
+      arrays of :func:`sinsrot.predict`.
+
+    JSON has no NaN: the CLI writes a NaN error as null and leaves a NaN prediction out of
+    its ``/analytic`` message. Both read back as NaN: a ``number`` field that the channel's
+    schema declares is a float64 column even where (or when every message) leaves it out.
 
     Raises:
         ValueError: the file is not MCAP, or a channel's messages are not JSON.
         OSError: the file cannot be read.
     """
     rows: Dict[str, List[Dict[str, Any]]] = {}
+    declared: Dict[str, List[str]] = {}
     with open(os.fspath(path), "rb") as f:
         try:
             reader = _reader(f)
@@ -90,7 +109,10 @@ def read_mcap(path: PathLike) -> Dict[str, Dict[str, np.ndarray]]:
             if summary is not None:
                 for ch in sorted(summary.channels.values(), key=lambda c: c.id):
                     rows.setdefault(ch.topic, [])
-            for _schema, channel, message in reader.iter_messages(log_time_order=True):
+                    declared[ch.topic] = _numeric_fields(summary.schemas.get(ch.schema_id))
+            for schema, channel, message in reader.iter_messages(log_time_order=True):
+                if channel.topic not in declared:
+                    declared[channel.topic] = _numeric_fields(schema)
                 if channel.message_encoding != "json":
                     raise ValueError(
                         f"`{os.fspath(path)}`: topic `{channel.topic}` has message encoding "
@@ -114,7 +136,11 @@ def read_mcap(path: PathLike) -> Dict[str, Dict[str, np.ndarray]]:
         keys: Dict[str, None] = {"log_time_s": None}
         for m in msgs:
             keys.update(dict.fromkeys(m))
-        out[topic] = {k: _column([m.get(k) for m in msgs]) for k in keys}
+        columns = {k: _column([m.get(k) for m in msgs]) for k in keys}
+        for k in declared.get(topic, []):
+            if k not in columns:
+                columns[k] = np.full(len(msgs), np.nan)
+        out[topic] = columns
     return out
 
 

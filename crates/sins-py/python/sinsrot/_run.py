@@ -1,8 +1,8 @@
-"""One run: :func:`run` and its :class:`Result`."""
+"""One run: :func:`run` and its :class:`Result`; the analytic prediction: :func:`predict`."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Dict, List, Union
+from typing import TYPE_CHECKING, Any, Dict, List, Optional, Union
 
 import numpy as np
 
@@ -12,7 +12,7 @@ from ._core import Scenario
 if TYPE_CHECKING:  # pragma: no cover
     import pandas  # type: ignore[import-untyped]
 
-__all__ = ["Result", "run", "series_columns"]
+__all__ = ["Result", "predict", "prediction_columns", "run", "series_columns"]
 
 
 def series_columns() -> List[str]:
@@ -30,6 +30,23 @@ def series_columns() -> List[str]:
     return list(_core.series_columns())
 
 
+def prediction_columns() -> List[str]:
+    """The names of the arrays of :func:`predict` (and :attr:`Result.prediction`), in order.
+
+    ``time_s`` (s); the predicted mean of every error quantity ``<name>_err_<unit>`` (the
+    names and units of :func:`series_columns`: °, m, m/s); then its 1σ,
+    ``<name>_err_<unit>_sigma``, in the same unit. These are the fields of the CLI's
+    ``/analytic`` MCAP channel.
+    """
+    return list(_core.prediction_columns())
+
+
+def _prediction(summary: Dict[str, Any], series: Dict[str, np.ndarray]) -> Dict[str, Any]:
+    out: Dict[str, Any] = dict(series)
+    out["summary"] = summary
+    return out
+
+
 class Result:
     """The outcome of :func:`run`.
 
@@ -38,24 +55,30 @@ class Result:
             scenario (same keys in the same order, same values): parameters (``run_id``,
             ``motion``, ``structure``, ``mode``, ``gyro_dph``, tilts in °, rates, ``seed``),
             then ``max_…``, ``time_of_max_…`` (s), ``final_…`` and ``rms_…`` of every error
-            quantity in its unit. A NaN or infinite statistic is ``None`` (JSON null).
+            quantity in its unit; with ``analytic=True`` then the ``pred_`` columns of
+            ``sinsrot run --analytic``. A NaN or infinite statistic is ``None`` (JSON null).
         series: ``{column: numpy.ndarray of float64}``, one value per logged instant
             (t = 0, every log interval, the end); columns and units as
             :func:`series_columns`.
         scenario: the :class:`Scenario` that ran.
+        prediction: with ``analytic=True``, the analytic prediction over the same truth, as
+            :func:`predict` returns it (arrays at the instants of ``series``, and
+            ``summary``); otherwise None.
     """
 
-    __slots__ = ("summary", "series", "scenario")
+    __slots__ = ("summary", "series", "scenario", "prediction")
 
     def __init__(
         self,
         summary: Dict[str, Any],
         series: Dict[str, np.ndarray],
         scenario: Scenario,
+        prediction: Optional[Dict[str, Any]] = None,
     ) -> None:
         self.summary = summary
         self.series = series
         self.scenario = scenario
+        self.prediction = prediction
 
     def __len__(self) -> int:
         """Number of logged instants."""
@@ -84,7 +107,29 @@ class Result:
         return frame.set_index("time_s")
 
 
-def run(scenario: Scenario, *, log_rate_hz: Union[float, int] = 10.0) -> Result:
+def _check_scenario(what: str, scenario: Any) -> None:
+    if not isinstance(scenario, Scenario):
+        raise TypeError(
+            f"{what}() expects a sinsrot.Scenario, not {type(scenario).__name__}; "
+            "build one with Scenario.shipped(), Scenario.from_file() or Scenario.from_toml()"
+        )
+
+
+def _check_flag(name: str, value: Any) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name}: expected True or False, got {value!r}")
+    return bool(value)
+
+
+def _log_rate(value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"log_rate_hz: expected a number of Hz (> 0), got {value!r}")
+    return float(value)
+
+
+def run(
+    scenario: Scenario, *, log_rate_hz: Union[float, int] = 10.0, analytic: bool = False
+) -> Result:
     """Runs one scenario to its end, as ``sinsrot run`` does.
 
     The simulation runs with the GIL released, so other Python threads carry on meanwhile;
@@ -98,19 +143,61 @@ def run(scenario: Scenario, *, log_rate_hz: Union[float, int] = 10.0) -> Result:
         log_rate_hz: rate of the logged series, Hz (> 0): a sample about every
             1/``log_rate_hz`` s, rounded to whole IMU intervals, plus t = 0 and the end. The
             summary does not depend on it (its statistics use every IMU interval).
+        analytic: also predict the errors with the analytic model over the same truth, as
+            ``sinsrot run --analytic``: ``summary`` gains the ``pred_`` columns and
+            :attr:`Result.prediction` holds the predicted series (see :func:`predict`).
 
     Returns:
-        The :class:`Result`: ``summary`` (the CLI's ``summary.json``) and ``series``.
+        The :class:`Result`: ``summary`` (the CLI's ``summary.json``), ``series`` and, with
+        ``analytic=True``, ``prediction``.
 
     Raises:
         ValueError: a run longer than 10⁹ IMU samples, more than 2·10⁶ logged samples, or a
             bad ``log_rate_hz``.
+        TypeError: ``scenario`` is not a :class:`Scenario`, ``analytic`` not a bool.
         KeyboardInterrupt: Ctrl-C.
     """
-    if not isinstance(scenario, Scenario):
-        raise TypeError(
-            f"run() expects a sinsrot.Scenario, not {type(scenario).__name__}; "
-            "build one with Scenario.shipped(), Scenario.from_file() or Scenario.from_toml()"
-        )
-    summary, series = _core.run(scenario, float(log_rate_hz))
-    return Result(summary, series, scenario)
+    _check_scenario("run", scenario)
+    analytic = _check_flag("analytic", analytic)
+    summary, series, prediction = _core.run(scenario, _log_rate(log_rate_hz), analytic)
+    return Result(
+        summary, series, scenario, None if prediction is None else _prediction(*prediction)
+    )
+
+
+def predict(
+    scenario: Scenario, log_rate_hz: Union[float, int, None] = None
+) -> Dict[str, Any]:
+    """The analytic prediction of a scenario's navigation errors, without simulating it.
+
+    A linear error-state model is propagated along the scenario's truth: the predicted mean
+    error (the response to the deterministic sensor and turntable errors) and its 1σ (from
+    the random errors) of every quantity. It does not depend on the seed. The values equal,
+    bit for bit, the ``/analytic`` channel that ``sinsrot run --analytic`` writes into its
+    MCAP log, and ``summary`` the ``pred_`` columns of its ``summary.json``.
+
+    The model runs with the GIL released; Ctrl-C (SIGINT) stops it and raises
+    ``KeyboardInterrupt``, as :func:`run`.
+
+    Args:
+        scenario: the scenario to predict.
+        log_rate_hz: rate of the predicted samples, Hz (> 0), at the instants :func:`run`
+            would log at that rate; None: 10 Hz, the CLI's default ``--log-rate``.
+
+    Returns:
+        ``{name: numpy.ndarray of float64}`` for every name of :func:`prediction_columns`
+        (``time_s``, ``<name>_err_<unit>``, ``<name>_err_<unit>_sigma``), plus ``summary``:
+        a dict of the ``pred_`` statistics (``pred_max_…``, ``pred_time_of_max_…``,
+        ``pred_final_…``, ``pred_rms_…``, ``pred_sigma_final_…``, ``pred_sigma_max_…``; None
+        where NaN or infinite).
+
+    Raises:
+        ValueError: a run longer than 10⁹ IMU samples, more than 2·10⁶ predicted samples, or
+            a bad ``log_rate_hz``.
+        TypeError: ``scenario`` is not a :class:`Scenario`.
+        KeyboardInterrupt: Ctrl-C.
+    """
+    _check_scenario("predict", scenario)
+    rate = 10.0 if log_rate_hz is None else _log_rate(log_rate_hz)
+    summary, series = _core.predict(scenario, rate)
+    return _prediction(summary, series)

@@ -8,6 +8,7 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
 
 from . import _core
 from ._core import Scenario
+from ._run import _check_flag
 
 __all__ = ["sweep"]
 
@@ -75,9 +76,11 @@ def _index(name: str, value: Any) -> int:
         raise TypeError(f"{name}: expected an integer, got {value!r}") from None
 
 
-def _simulate_task(run_toml: str, twin_toml: str, run_id: str, motion: str) -> Dict[str, Any]:
+def _simulate_task(
+    run_toml: str, twin_toml: str, run_id: str, motion: str, analytic: bool = False
+) -> Dict[str, Any]:
     """One sweep run on a cluster worker: its summary row (as a local sweep computes it)."""
-    return _core.simulate_row_toml(run_toml, twin_toml, run_id, motion)
+    return _core.simulate_row_toml(run_toml, twin_toml, run_id, motion, analytic)
 
 
 def sweep(
@@ -97,6 +100,7 @@ def sweep(
     imu_rate_hz: Optional[Number] = None,
     scenario: Optional[Scenario] = None,
     jobs: Optional[int] = None,
+    analytic: bool = False,
 ) -> List[Dict[str, Any]]:
     """The Cartesian product of parameter lists, each run with its coincident-frame twin.
 
@@ -129,6 +133,10 @@ def sweep(
         scenario: sweep this scenario instead of the shipped ones (rows labelled with its
             ``label``); ``--scenario``. Then ``motion`` must be left at its default.
         jobs: local threads (default: all cores); results do not depend on it.
+        analytic: also predict every run with the analytic model, as ``--analytic``: each
+            row gains the ``pred_`` columns after the others. Monte Carlo runs of one
+            combination share one prediction (it does not depend on the seed); local and
+            cluster sweeps give the same rows.
 
     Returns:
         One dict per run in expansion order, keys in the CSV's column order: ``run_id``,
@@ -140,6 +148,7 @@ def sweep(
             an unknown motion or key); more than 10⁵ runs.
         KeyboardInterrupt: Ctrl-C during a local sweep (every thread stops).
     """
+    analytic = _check_flag("analytic", analytic)
     if scenario is not None:
         if not isinstance(scenario, Scenario):
             raise TypeError(f"scenario: expected a sinsrot.Scenario, not {type(scenario).__name__}")
@@ -167,23 +176,26 @@ def sweep(
                 raise ValueError(
                     f"jobs: {jobs} is not allowed: expected an integer >= 1 (or None: all cores)"
                 )
-        return plan.run(jobs)
-    return _sweep_on(client, plan)
+        return plan.run(jobs, analytic)
+    return _sweep_on(client, plan, analytic)
 
 
-def _sweep_on(client: Any, plan: "_core.SweepPlan") -> List[Dict[str, Any]]:
+def _sweep_on(client: Any, plan: "_core.SweepPlan", analytic: bool) -> List[Dict[str, Any]]:
     """One task per run on ``client``'s workers; the rows in expansion order."""
     tasks = plan.tasks()
     if not tasks:
         return []
     run_tomls, twin_tomls, run_ids, motions = (list(c) for c in zip(*tasks))
+    # The key names what is computed: a run with and without the prediction are two tasks.
+    prefix = "sinsrot-analytic" if analytic else "sinsrot"
     futures = client.map(
         _simulate_task,
         run_tomls,
         twin_tomls,
         run_ids,
         motions,
-        key=[f"sinsrot-{rid}" for rid in run_ids],
+        [analytic] * len(run_ids),
+        key=[f"{prefix}-{rid}" for rid in run_ids],
     )
     try:
         return list(client.gather(futures))

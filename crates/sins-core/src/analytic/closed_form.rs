@@ -48,8 +48,6 @@ struct Cx {
 }
 
 impl Cx {
-    const ZERO: Cx = Cx { re: 0.0, im: 0.0 };
-
     #[inline]
     const fn new(re: f64, im: f64) -> Self {
         Self { re, im }
@@ -70,7 +68,8 @@ impl Cx {
     fn of(v: &Vector3<f64>) -> Self {
         Self::new(v.x, v.y)
     }
-    #[inline]
+    /// |self| (tests only).
+    #[cfg(test)]
     fn abs(self) -> f64 {
         sqrt(self.re * self.re + self.im * self.im)
     }
@@ -142,11 +141,7 @@ impl StaticInputs {
     /// ([`EquivalentError::period_integral`] = T·mean, the exact form of eqs. 9 and 12), so
     /// the static response to these inputs is the response of eq. (13) to eq. (9)/(12)'s
     /// drift, up to the oscillation within a period (of order |cos_coef|/|Ω_table|).
-    pub fn unmodulated(
-        c_b_n: &Rot<B, N>,
-        gyro: &EquivalentError,
-        accel: &EquivalentError,
-    ) -> Self {
+    pub fn unmodulated(c_b_n: &Rot<B, N>, gyro: &EquivalentError, accel: &EquivalentError) -> Self {
         Self::from_body(
             c_b_n,
             &Vec3::from_raw(gyro.mean),
@@ -303,7 +298,13 @@ impl StaticModel {
     /// evaluated at any time with [`StaticSolution::at`].
     pub fn solve(&self, initial: &StaticState, inp: &StaticInputs) -> StaticSolution {
         let (s, c) = (self.sin_lat, self.cos_lat);
-        let (r, g, w, ws2, wf) = (self.radius, self.g, self.w_ie, self.w_s * self.w_s, self.w_f);
+        let (r, g, w, ws2, wf) = (
+            self.radius,
+            self.g,
+            self.w_ie,
+            self.w_s * self.w_s,
+            self.w_f,
+        );
         let u = self.axis();
         let uu = u * u.transpose();
         let p = Matrix3::identity() - uu;
@@ -606,17 +607,41 @@ mod tests {
         // the homogeneous part fails by 1e-4 to 1e-2 of the peak.
         let m = StaticModel::new(LAT, 500.0);
         let init = StaticState {
-            phi_rad: [20.0 * crate::math::ARCSEC, -15.0 * crate::math::ARCSEC, 0.1 * DEG],
+            phi_rad: [
+                20.0 * crate::math::ARCSEC,
+                -15.0 * crate::math::ARCSEC,
+                0.1 * DEG,
+            ],
             d_vel_mps: [0.05, -0.02],
             d_lat_rad: 30.0 / m.radius,
             d_lon_rad: -50.0 / m.radius,
         };
         let cases = [
-            ("eps_E", inputs([DPH, 0.0, 0.0], [0.0; 2]), StaticState::ZERO),
-            ("eps_N", inputs([0.0, DPH, 0.0], [0.0; 2]), StaticState::ZERO),
-            ("eps_U", inputs([0.0, 0.0, DPH], [0.0; 2]), StaticState::ZERO),
-            ("bias_E", inputs([0.0; 3], [100.0 * UG, 0.0]), StaticState::ZERO),
-            ("bias_N", inputs([0.0; 3], [0.0, 100.0 * UG]), StaticState::ZERO),
+            (
+                "eps_E",
+                inputs([DPH, 0.0, 0.0], [0.0; 2]),
+                StaticState::ZERO,
+            ),
+            (
+                "eps_N",
+                inputs([0.0, DPH, 0.0], [0.0; 2]),
+                StaticState::ZERO,
+            ),
+            (
+                "eps_U",
+                inputs([0.0, 0.0, DPH], [0.0; 2]),
+                StaticState::ZERO,
+            ),
+            (
+                "bias_E",
+                inputs([0.0; 3], [100.0 * UG, 0.0]),
+                StaticState::ZERO,
+            ),
+            (
+                "bias_N",
+                inputs([0.0; 3], [0.0, 100.0 * UG]),
+                StaticState::ZERO,
+            ),
             (
                 "mixed+init",
                 inputs([0.3 * DPH, -0.2 * DPH, 0.5 * DPH], [50.0 * UG, -70.0 * UG]),
@@ -650,15 +675,506 @@ mod tests {
                 for (w, g) in want.iter().zip(&got) {
                     let e = (w[i] - g[i]).abs() / peak;
                     worst[i] = worst[i].max(e);
-                    assert!(e <= 2e-8, "{name} [{i}]: rk4 {} closed {} peak {peak:e}", w[i], g[i]);
+                    assert!(
+                        e <= 2e-8,
+                        "{name} [{i}]: rk4 {} closed {} peak {peak:e}",
+                        w[i],
+                        g[i]
+                    );
                 }
             }
             println!("{name}: worst relative error per component {worst:?}");
         }
     }
 
+    /// Times 0, 10 min, …, `hours`.
+    fn grid(hours: f64) -> impl Iterator<Item = f64> {
+        (0..=(hours * 6.0) as usize).map(|k| k as f64 * 600.0)
+    }
+
     #[test]
-    fn placeholder() {
-        let _ = Cx::ZERO.abs();
+    fn up_drift_longitude_grows_as_sin_lat_times_drift() {
+        // Exactly, δλ cos L = φ_N − ψ_N and ψ_N = −ε_U sin L cos L (t − sin Ωt/Ω), so
+        // δλ − ε_U sin L (t − sin Ωt/Ω) = φ_N/cos L. To first order in Ω/ω_s, ω_f/ω_s the tilt
+        // is φ_N ≈ (ε_U Ω cos L/ω_s²)(sin L sin Ωt + sin ω_f t cos ω_s t) (docs/analytic.md
+        // §4.6), so the difference is ≤ (1 + sin L) ε_U Ω/ω_s², with 10 % for the neglected
+        // relative terms (ω_f/ω_s ≈ 2e-2, Ω/ω_s ≈ 6e-2). The bound is ≈ 2e-3 of the −sin Ωt/Ω
+        // correction and ≈ 2e-3 of the secular term at 24 h, so both are checked; over 72 h
+        // the peak of sin ω_f t cos ω_s t comes within the 10-min grid, so at least 80 % of
+        // the bound must be reached (the derived tilt is really there).
+        let m = StaticModel::new(LAT, 0.0);
+        let (s, _) = sin_cos(LAT);
+        let (w, ws) = (m.earth_rate_rps(), m.schuler_rps());
+        let eu = DPH;
+        let sol = m.solve(&StaticState::ZERO, &inputs([0.0, 0.0, eu], [0.0; 2]));
+        let bound = (1.0 + s) * eu * w / (ws * ws);
+        let mut worst = 0.0f64;
+        for t in grid(72.0) {
+            let (sw, _) = sin_cos(w * t);
+            let secular = eu * s * (t - sw / w);
+            let d = (sol.at(t).d_lon_rad - secular).abs();
+            assert!(
+                d <= 1.1 * bound,
+                "t = {t}: |δλ − ε_U sin L (t − S)| = {d:e} > {bound:e}"
+            );
+            worst = worst.max(d);
+        }
+        assert!(worst >= 0.8 * bound, "{worst:e} vs {bound:e}");
+        // At 24 h the secular part is ε_U sin L·t = 0.142 rad for 1°/h.
+        let t = 86_400.0;
+        assert!((sol.at(t).d_lon_rad / (eu * s * t) - 1.0).abs() < 0.02);
+    }
+
+    #[test]
+    fn up_drift_heading_error_stays_bounded() {
+        // φ_U = ψ_U + sin L δλ = −ε_U sin Ωt/Ω + tan L φ_N exactly (ψ_U − tan L ψ_N = −ε_U S),
+        // so with the tilt bound of the previous test |φ_U + ε_U sin Ωt/Ω| ≤ tan L (1 + sin L)
+        // ε_U Ω/ω_s² (+10 %): the heading error is bounded by ε_U/Ω (plus that) for all time,
+        // while ψ_U alone grows as −ε_U sin²L·t and leaves that bound after ≈ 1/(Ω sin²L)
+        // (≈ 33 h at 20°). The amplitude ε_U/Ω is reached (at Ωt = π/2, within the grid).
+        let m = StaticModel::new(LAT, 0.0);
+        let (s, c) = sin_cos(LAT);
+        let (w, ws) = (m.earth_rate_rps(), m.schuler_rps());
+        let eu = -0.7 * DPH;
+        let sol = m.solve(&StaticState::ZERO, &inputs([0.0, 0.0, eu], [0.0; 2]));
+        let amp = eu.abs() / w;
+        let bound = 1.1 * (s / c) * (1.0 + s) * eu.abs() * w / (ws * ws);
+        let mut peak = 0.0f64;
+        for t in grid(96.0) {
+            let phi_u = sol.at(t).phi_rad[2];
+            let (sw, _) = sin_cos(w * t);
+            assert!((phi_u + eu * sw / w).abs() <= bound, "t = {t}");
+            assert!(phi_u.abs() <= amp + bound, "t = {t}: {phi_u:e} > {amp:e}");
+            peak = peak.max(phi_u.abs());
+        }
+        assert!(peak >= amp * 0.999, "{peak:e} vs {amp:e}");
+        let t = 96.0 * 3600.0;
+        assert!(sol.psi(t)[2].abs() > 2.0 * amp, "ψ_U should be secular");
+    }
+
+    #[test]
+    fn accel_bias_tilt_oscillates_about_bias_over_g() {
+        // For a bias alone ψ ≡ 0, z_p = ∇_c/ω_s², z(0) = ż(0) = 0, so exactly
+        // z = (∇_c/ω_s²)(1 − e^{−iω_f t}(cos ω₀t + i(ω_f/ω₀) sin ω₀t)) and, with φ_c = φ_E + iφ_N
+        // = iz/R and g = ω_s²R, φ_c − i∇_c/g = −i(∇_c/g) e^{−iω_f t}(cos ω₀t + i(ω_f/ω₀) sin ω₀t).
+        // Hence: the tilt oscillates about φ_N = ∇_E/g, φ_E = −∇_N/g; the distance from that
+        // centre is (|∇|/g)√(cos²ω₀t + (ω_f/ω₀)² sin²ω₀t) (checked to 1e-9 relative: the
+        // closed form's rounding is ~1e-16·|∇|/ω_s² over R), so it never exceeds |∇|/g and
+        // equals it at t = kπ/ω₀; its mean over one period 2π/ω₀ is the centre to within
+        // 2ρ|sin πρ|/(π(1 − ρ²))·|∇|/g ≈ 2ρ²|∇|/g, ρ = ω_f/ω₀: writing cos ω₀t + iρ sin ω₀t =
+        // ((1+ρ)/2)e^{iω₀t} + ((1−ρ)/2)e^{−iω₀t}, the first-order Foucault terms of the two
+        // exponentials cancel in the mean and this second-order remainder is left.
+        let m = StaticModel::new(LAT, 0.0);
+        let (g, w0, wf) = (m.gravity_mps2(), m.split_schuler_rps(), m.foucault_rps());
+        for bias in [
+            [100.0 * UG, 0.0],
+            [0.0, -100.0 * UG],
+            [60.0 * UG, 80.0 * UG],
+        ] {
+            let sol = m.solve(&StaticState::ZERO, &inputs([0.0; 3], bias));
+            let mag = sqrt(bias[0] * bias[0] + bias[1] * bias[1]) / g;
+            let centre = [-bias[1] / g, bias[0] / g];
+            let dist = |t: f64| {
+                let p = sol.at(t).phi_rad;
+                Cx::new(p[0] - centre[0], p[1] - centre[1]).abs()
+            };
+            for k in 0..2000 {
+                let t = k as f64 * 97.0;
+                let (s0, c0) = sin_cos(w0 * t);
+                let want = mag * sqrt(c0 * c0 + (wf / w0) * (wf / w0) * s0 * s0);
+                assert!((dist(t) - want).abs() <= 1e-9 * mag, "t = {t}");
+                assert!(dist(t) <= mag * (1.0 + 1e-9));
+            }
+            for k in 1..40 {
+                let t = k as f64 * core::f64::consts::PI / w0;
+                assert!((dist(t) / mag - 1.0).abs() < 1e-9, "t = kπ/ω₀");
+            }
+            // Mean over the first period 2π/ω₀ by the trapezoid rule, n = 4000: error ≤
+            // (T₀/n)²/12·max|φ̈| ≈ (2π/n)²/12·|∇|/g ≈ 2e-7·|∇|/g; allow 3e-7·|∇|/g against the
+            // offset ≈ 8e-4·|∇|/g (a first-order offset ρ|∇|/g would be 25 times larger).
+            let (n, tp) = (4000usize, 2.0 * core::f64::consts::PI / w0);
+            let mut mean = [0.0f64; 2];
+            for k in 0..=n {
+                let wk = if k == 0 || k == n { 0.5 } else { 1.0 } / n as f64;
+                let p = sol.at(tp * k as f64 / n as f64).phi_rad;
+                mean[0] += wk * p[0];
+                mean[1] += wk * p[1];
+            }
+            let off = Cx::new(mean[0] - centre[0], mean[1] - centre[1]).abs();
+            let rho = wf / w0;
+            let (spr, _) = sin_cos(core::f64::consts::PI * rho);
+            let want = mag * 2.0 * rho * spr.abs() / (core::f64::consts::PI * (1.0 - rho * rho));
+            assert!((off - want).abs() <= 3e-7 * mag, "{off:e} vs {want:e}");
+            // The centre is really where the bias says (a sign error would put it opposite).
+            assert!(Cx::new(mean[0], mean[1]).abs() > 0.9 * mag);
+        }
+    }
+
+    /// |φ(T) + Tε| ≤ B for zero initial error, ε constant: ψ(T) = −K(T)ε with
+    /// ‖K(T) − T·I‖ ≤ |sin ΩT/Ω − T| + (1 − cos ΩT)/Ω ≤ Ω²T³/6 + ΩT²/2 (‖I − uuᵀ‖ =
+    /// ‖[u×]‖ = 1), and φ − ψ = δθ = [−x_N, x_E, x_E tan L]/R with |z(T)| ≤ ∫₀ᵀ (T−s) g|ψ(s)| ds
+    /// ≤ g|ε|T³/6 (Green's function e^{−iω_f τ} sin(ω₀τ)/ω₀, |·| ≤ τ; |ψ(s)| ≤ |ε|s since
+    /// ‖K(s)‖ ≤ s), i.e. ≤ max(1, tan L)·ω_s²T³|ε|/6 in angle. For T = 60 s: ΩT/2 ≈ 2.2e-3,
+    /// ω_s²T²/6 ≈ 9e-4 relative to |ε|T.
+    fn one_period_bound(m: &StaticModel, eps: f64, t: f64) -> f64 {
+        let (s, c) = sin_cos(m.lat_rad());
+        let (w, ws) = (m.earth_rate_rps(), m.schuler_rps());
+        eps * t * (w * t / 2.0 + w * w * t * t / 6.0 + (s / c).max(1.0) * ws * ws * t * t / 6.0)
+    }
+
+    #[test]
+    fn one_period_response_reproduces_eq9_case1() {
+        // Case 1 (g-s tilts α, β, γ = 1.2°, 1.3°, 1.5°; modified structure; body level,
+        // heading 0 so C_b^n = I and ε^n = ε^b = EquivalentError::mean). Over one table period
+        // T = 60 s (6°/s) the closed-form attitude change is −T·mean to within
+        // one_period_bound, and T·mean is eq. (9)'s exact counterpart (case1_period_exact).
+        // Against the printed, linearized eq. (9) the difference may add T·linearization_bound.
+        // The exact and the linear third rows differ by (α + β)γ ≈ 1.1e-3 °/h per °/h of
+        // δω_gx = δω_gy, far beyond one_period_bound (≈ 3e-3 of |ε|T): the response follows the
+        // exact row, and for δω_fz = 0 it is visibly not the printed one.
+        use crate::equivalent::{
+            case1_period_exact, case1_period_linear, linearization_bound, rotation_period,
+        };
+        use crate::turntable::{Geometry, Structure};
+        let tilt = [1.2 * DEG, 1.3 * DEG, 1.5 * DEG];
+        let geo = Geometry {
+            tilt_gs: tilt,
+            ..Geometry::nominal()
+        };
+        let m = StaticModel::new(LAT, 500.0);
+        let c_b_n = Rot::<B, N>::identity();
+        for omega in [6.0 * DEG, -6.0 * DEG] {
+            let t = rotation_period(omega).unwrap();
+            for (gx, gy, fz) in [
+                (DPH, DPH, 0.0),
+                (DPH, DPH, DPH),
+                (DPH, -0.7 * DPH, 0.3 * DPH),
+            ] {
+                let gyro =
+                    EquivalentError::from_geometry(Structure::Modified, &geo, [gx, gy, fz], 0.0);
+                let accel =
+                    EquivalentError::from_geometry(Structure::Modified, &geo, [0.0; 3], 0.0);
+                let inp = StaticInputs::unmodulated(&c_b_n, &gyro, &accel);
+                let phi = Vector3::from(m.response(&inp, t).phi_rad);
+                let eps = gyro.mean.norm();
+                let b = one_period_bound(&m, eps, t);
+                let exact = case1_period_exact(gx, gy, fz, tilt, omega, None).unwrap();
+                let linear = case1_period_linear(gx, gy, fz, tilt, omega).unwrap();
+                let lin_b = t * linearization_bound(tilt, gx, gy);
+                let d_exact = (phi + exact).norm();
+                let d_linear = (phi + linear).norm();
+                assert!(
+                    d_exact <= b,
+                    "{gx} {gy} {fz}: |φ(T) + eq.9 exact| = {d_exact:e} > {b:e}"
+                );
+                assert!(d_linear <= b + lin_b, "{d_linear:e} > {b:e} + {lin_b:e}");
+                // The heading change is the z row of eq. (9), to within the bound.
+                assert!((phi.z + exact.z).abs() <= b);
+                if fz == 0.0 && gx == gy {
+                    assert!(
+                        d_linear > 100.0 * b,
+                        "linear eq. 9 should be distinguishable"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn one_period_response_reproduces_eq12_case2() {
+        // Case 2 (s-f tilts a, b, c; g-s none): EquivalentError::mean = [0, 0, δω_fz] exactly,
+        // so after one period φ(T) = −T·δω_fz e_U (eq. 12) to within one_period_bound, whatever
+        // δω_gx, δω_gy and the tilts; with δω_fz = 0 there is no response at all.
+        use crate::equivalent::{case2_period_exact, case2_period_linear, rotation_period};
+        use crate::turntable::{Geometry, Structure};
+        let geo = Geometry {
+            tilt_sf: [1.2 * DEG, 1.3 * DEG, 1.5 * DEG],
+            ..Geometry::nominal()
+        };
+        let m = StaticModel::new(LAT, 500.0);
+        let c_b_n = Rot::<B, N>::identity();
+        let omega = 6.0 * DEG;
+        let t = rotation_period(omega).unwrap();
+        let accel = EquivalentError::from_geometry(Structure::Modified, &geo, [0.0; 3], 0.0);
+        for fz in [DPH, -0.1 * DPH] {
+            let gyro =
+                EquivalentError::from_geometry(Structure::Modified, &geo, [DPH, DPH, fz], 0.0);
+            let inp = StaticInputs::unmodulated(&c_b_n, &gyro, &accel);
+            assert_eq!(inp.drift_n_rps[..2], [0.0, 0.0]);
+            let phi = Vector3::from(m.response(&inp, t).phi_rad);
+            let b = one_period_bound(&m, fz.abs(), t);
+            for want in [
+                case2_period_exact(fz, omega, None).unwrap(),
+                case2_period_linear(fz, omega).unwrap(),
+            ] {
+                assert!(
+                    (phi + want).norm() <= b,
+                    "{:e} > {b:e}",
+                    (phi + want).norm()
+                );
+            }
+        }
+        let gyro = EquivalentError::from_geometry(Structure::Modified, &geo, [DPH, DPH, 0.0], 0.0);
+        let inp = StaticInputs::unmodulated(&c_b_n, &gyro, &accel);
+        assert_eq!(m.response(&inp, t), StaticState::ZERO);
+    }
+
+    #[test]
+    fn classical_form_is_the_first_order_of_the_exact_one() {
+        // Both share ψ = −K(t)ε; they differ only in z. Exact z = z_p + z_h; classical
+        // z_a = (iRψ_c + ∇_c/ω_s²) + e^{−iω_f t}(d₀ₐ cos ω_s t + (d₁ₐ/ω_s) sin ω_s t) with
+        // d₀ₐ = −∇_c/ω_s², d₁ₐ = iRε_c. In angle units (|Δz|/R):
+        // - particular: z_p − z_pa = −2iω_f c₁/ω_s⁴ + Σ c±e^{±iΩt}(1/D± − 1/ω_s²) with |c₁| ≤ g|ε|,
+        //   |c±| ≤ g|ε|/Ω, |1/D± − 1/ω_s²| ≤ Ω²(1+2 sin L)/(ω_s²(ω_s² − 3Ω²)), so
+        //   E_p = |ε|Ω[2 sin L/ω_s² + 2(1 + 2 sin L)/(ω_s² − 3Ω²)];
+        // - homogeneous: exact e^{−iω_f t}(d₀ cos ω₀t + ((d₁ + iω_f d₀)/ω₀) sin ω₀t) with
+        //   |d₀ − d₀ₐ| ≤ R·E_p, |d₁ − d₁ₐ| ≤ ΩR·E_p, plus ω₀ ≠ ω_s: |cos ω₀t − cos ω_s t| ≤
+        //   (ω₀−ω_s)t, |sin ω₀t/ω₀ − sin ω_s t/ω_s| ≤ (ω₀−ω_s)(t/ω₀ + 1/(ω₀ω_s)), and the
+        //   dropped iω_f d₀/ω₀: E_h = E_p(1 + (Ω + ω_f)/ω₀) + (|∇|/g)((ω₀−ω_s)t + ω_f/ω₀)
+        //   + |ε_h|(ω₀−ω_s)(t/ω₀ + 1/(ω₀ω_s)).
+        // Then |Δφ_E|, |Δφ_N|, |ΔδL| ≤ E = E_p + E_h, |Δδλ| ≤ E/cos L, |Δφ_U| ≤ tan L·E. The
+        // velocity of the classical form must be the derivative of its position: central
+        // differences (h = 10 s) are off by ≤ h²/6·ω_max²·(sum of the velocity amplitudes ≤
+        // 3V, V = R(|ε| + ω_s|∇|/g)), ω_max = ω₀ + ω_f.
+        let m = StaticModel::new(LAT, 500.0);
+        let (s, c) = sin_cos(LAT);
+        let (r, g, w, ws, wf, w0) = (
+            m.radius_m(),
+            m.gravity_mps2(),
+            m.earth_rate_rps(),
+            m.schuler_rps(),
+            m.foucault_rps(),
+            m.split_schuler_rps(),
+        );
+        let cases = [
+            inputs([DPH, 0.0, 0.0], [0.0; 2]),
+            inputs([0.0, DPH, 0.0], [0.0; 2]),
+            inputs([0.0, 0.0, DPH], [0.0; 2]),
+            inputs([0.0; 3], [100.0 * UG, 0.0]),
+            inputs([0.0; 3], [0.0, 100.0 * UG]),
+            inputs([0.3 * DPH, -0.5 * DPH, 0.2 * DPH], [-40.0 * UG, 70.0 * UG]),
+        ];
+        for inp in cases {
+            let e = Vector3::from(inp.drift_n_rps);
+            let (en, eh) = (e.norm(), sqrt(e.x * e.x + e.y * e.y));
+            let bn = sqrt(inp.accel_bias_n_mps2[0].powi(2) + inp.accel_bias_n_mps2[1].powi(2)) / g;
+            let ep =
+                en * w * (2.0 * s / (ws * ws) + 2.0 * (1.0 + 2.0 * s) / (ws * ws - 3.0 * w * w));
+            let sol = m.solve(&StaticState::ZERO, &inp);
+            let v_scale = r * (en + ws * bn);
+            let h = 10.0;
+            let mut worst = 0.0f64;
+            for t in grid(24.0) {
+                let eh_t = ep * (1.0 + (w + wf) / w0)
+                    + bn * ((w0 - ws) * t + wf / w0)
+                    + eh * (w0 - ws) * (t / w0 + 1.0 / (w0 * ws));
+                let big_e = ep + eh_t;
+                let (a, x) = (m.classical(&inp, t), sol.at(t));
+                let d = [
+                    (a.phi_rad[0] - x.phi_rad[0]).abs() / big_e,
+                    (a.phi_rad[1] - x.phi_rad[1]).abs() / big_e,
+                    (a.d_lat_rad - x.d_lat_rad).abs() / big_e,
+                    (a.d_lon_rad - x.d_lon_rad).abs() * c / big_e,
+                    (a.phi_rad[2] - x.phi_rad[2]).abs() * c / (s * big_e),
+                ];
+                for (k, dk) in d.iter().enumerate() {
+                    assert!(*dk <= 1.0, "{inp:?} t = {t} component {k}: {dk}");
+                    worst = worst.max(*dk);
+                }
+                let (ap, am) = (m.classical(&inp, t + h), m.classical(&inp, t - h));
+                let fd = [
+                    (ap.d_lon_rad - am.d_lon_rad) * r * c / (2.0 * h),
+                    (ap.d_lat_rad - am.d_lat_rad) * r / (2.0 * h),
+                ];
+                let tol = h * h / 6.0 * (w0 + wf).powi(2) * 3.0 * v_scale;
+                for (k, (f, v)) in fd.iter().zip(a.d_vel_mps).enumerate() {
+                    assert!((f - v).abs() <= tol, "{inp:?} t = {t} v[{k}]");
+                }
+            }
+            assert!(worst > 0.05, "the bound is vacuous: {worst}");
+        }
+    }
+
+    #[test]
+    fn body_errors_are_carried_into_n() {
+        // Heading 90° (body forward = east, right = south): C_b^n maps b-x to −N, b-y to E.
+        use crate::attitude::Euler;
+        let c_b_n = Euler::new(0.0, 0.0, 90.0 * DEG).to_c_b_n();
+        let inp =
+            StaticInputs::from_body(&c_b_n, &Vec3::new(1.0, 2.0, 3.0), &Vec3::new(4.0, 5.0, 6.0));
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+        let [e, n, u] = inp.drift_n_rps;
+        assert!(close(e, 2.0) && close(n, -1.0) && close(u, 3.0), "{inp:?}");
+        let [be, bn] = inp.accel_bias_n_mps2;
+        assert!(close(be, 5.0) && close(bn, -4.0), "{inp:?}");
+    }
+
+    /// Peak |value| (with its sign) and its time (h) over [0, `hours`] on a 10-s grid.
+    fn peaks(sol: &StaticSolution, hours: f64) -> [(f64, f64); 5] {
+        let mut pk = [(0.0f64, 0.0f64); 5];
+        for k in 0..=(hours * 360.0) as usize {
+            let t = k as f64 * 10.0;
+            let st = sol.at(t);
+            let v = [
+                st.phi_rad[0],
+                st.phi_rad[1],
+                st.phi_rad[2],
+                st.d_lat_rad,
+                st.d_lon_rad,
+            ];
+            for (p, x) in pk.iter_mut().zip(v) {
+                if x.abs() > p.0.abs() {
+                    *p = (x, t / 3600.0);
+                }
+            }
+        }
+        pk
+    }
+
+    #[test]
+    fn paper_section_3_1_recomputation() {
+        // §3.1 of the paper: 1°/h gyros, g-s tilts [1.2°, 1.3°, 1.5°], 20°N (height 500 m as in
+        // §3.2), body level, heading 0 (ε^n = ε^b). The numbers printed here are the ones
+        // quoted in docs/analytic.md §5 (run with --nocapture); the asserts pin them to the
+        // quoted digits (relative 5e-3 unless said), so the document cannot drift from the code.
+        use crate::equivalent::{case1_period_exact, case1_period_linear, EquivalentError};
+        use crate::turntable::{Geometry, Structure};
+        let pin = |x: f64, want: f64, what: &str| {
+            assert!(
+                (x / want - 1.0).abs() < 5e-3,
+                "{what}: {x:e} vs quoted {want:e}"
+            );
+        };
+        let m = StaticModel::new(LAT, 500.0);
+        let (s, c) = sin_cos(LAT);
+        let (w, ws) = (m.earth_rate_rps(), m.schuler_rps());
+        let tilt = [1.2 * DEG, 1.3 * DEG, 1.5 * DEG];
+        let (w_table, t_table) = (6.0 * DEG, 60.0);
+        let lin = case1_period_linear(DPH, DPH, 0.0, tilt, w_table).unwrap().z / t_table;
+        let exact = case1_period_exact(DPH, DPH, 0.0, tilt, w_table, None)
+            .unwrap()
+            .z
+            / t_table;
+        let geo = Geometry {
+            tilt_gs: tilt,
+            ..Geometry::nominal()
+        };
+        let mean = EquivalentError::from_geometry(Structure::Modified, &geo, [DPH, DPH, 0.0], 0.0);
+        // The model's unmodulated drift is the exact row, not the linear one.
+        assert!((mean.mean.z - exact).abs() < 1e-15 * DPH && mean.mean.xy().norm() == 0.0);
+        println!(
+            "ε_U linear (α−β)·1°/h = {:.4e} °/h, exact row = {:.4e} °/h",
+            lin / DPH,
+            exact / DPH
+        );
+        pin(lin / DPH, -1.7453e-3, "linear row");
+        pin(exact / DPH, -5.974e-4, "exact row");
+        println!(
+            "R = {:.1} m, g = {:.6} m/s², ω_s = {:.6e}, ω_f = {:.4e}, ω₀ = {:.6e} rad/s",
+            m.radius_m(),
+            m.gravity_mps2(),
+            ws,
+            m.foucault_rps(),
+            m.split_schuler_rps()
+        );
+        // What the printed values imply for ε if they are the coefficients of eq. (13)'s terms
+        // (their ratio φ_z/δL = 0.3876 is tan L/cos L = 0.3873: both taken with factor 1).
+        let imp_dl = 0.0025 * DEG * w / c;
+        let imp_z = 9.69e-4 * DEG * w * c / s;
+        let imp_y = 8.33e-6 * DEG * ws * ws / (w * c);
+        let imp_x = 0.002 * ws * ws / c; // φ_x taken as ε cos L/ω_s² in SI, labelled °
+        println!(
+            "ε implied by δL {:.3e}, φ_z {:.3e}, φ_y {:.3e}, φ_x (SI slip) {:.3e} °/h",
+            imp_dl / DPH,
+            imp_z / DPH,
+            imp_y / DPH,
+            imp_x / DPH
+        );
+        pin(imp_dl / DPH, 6.98e-4, "implied by δL");
+        pin(imp_z / DPH, 6.99e-4, "implied by φ_z");
+        pin(imp_y / DPH, 6.73e-4, "implied by φ_y");
+        pin(imp_x / DPH, 6.75e-4, "implied by φ_x");
+        let readings = [
+            ("linear", lin),
+            ("exact", exact),
+            ("linear + δω_fz", lin + DPH),
+            ("exact + δω_fz", exact + DPH),
+        ];
+        let mut table = std::vec::Vec::new();
+        for (name, eu) in readings {
+            let sol = m.solve(&StaticState::ZERO, &inputs([0.0, 0.0, eu], [0.0; 2]));
+            let coef = [eu * c / w, eu / w, eu * s / (c * w), eu * w * c / (ws * ws)];
+            println!(
+                "--- {name}: ε_U = {:.4e} °/h; (ε/Ω)cos L = {:.3e}°, ε/Ω = {:.3e}°, \
+                 (ε/Ω)tan L = {:.3e}°, εΩ cos L/ω_s² = {:.3e}°",
+                eu / DPH,
+                coef[0] / DEG,
+                coef[1] / DEG,
+                coef[2] / DEG,
+                coef[3] / DEG
+            );
+            for hours in [1.0, 24.0] {
+                let p = peaks(&sol, hours);
+                println!(
+                    "  peaks over {hours} h (°, at h): φ_E {:.3e} @{:.2}, φ_N {:.3e} @{:.2}, \
+                     φ_U {:.3e} @{:.2}, δL {:.3e} @{:.2} ({:.1} m), δλ {:.3e} @{:.2}",
+                    p[0].0 / DEG,
+                    p[0].1,
+                    p[1].0 / DEG,
+                    p[1].1,
+                    p[2].0 / DEG,
+                    p[2].1,
+                    p[3].0 / DEG,
+                    p[3].1,
+                    p[3].0 * m.radius_m(),
+                    p[4].0 / DEG,
+                    p[4].1
+                );
+                table.push((name, hours, p));
+            }
+        }
+        // Pinned values of the table in docs/analytic.md (exact reading, then linear).
+        let get = |name: &str, hours: f64, k: usize| {
+            table
+                .iter()
+                .find(|r| r.0 == name && r.1 == hours)
+                .unwrap()
+                .2[k]
+                .0
+        };
+        for (name, hours, k, want) in [
+            ("exact", 1.0, 0, -1.473e-5),
+            ("exact", 1.0, 1, -7.883e-7),
+            ("exact", 1.0, 2, 5.903e-4),
+            ("exact", 1.0, 3, -6.420e-5),
+            ("exact", 1.0, 4, -3.178e-6),
+            ("exact", 24.0, 1, 9.958e-6),
+            ("exact", 24.0, 2, -2.275e-3),
+            ("exact", 24.0, 3, -4.277e-3),
+            ("exact", 24.0, 4, -4.897e-3),
+            ("linear", 1.0, 0, -4.303e-5),
+            ("linear", 1.0, 2, 1.725e-3),
+            ("linear", 1.0, 3, -1.876e-4),
+            ("linear", 24.0, 1, 2.909e-5),
+            ("linear", 24.0, 2, -6.647e-3),
+            ("linear", 24.0, 3, -1.250e-2),
+            ("linear", 24.0, 4, -1.431e-2),
+            ("exact + δω_fz", 1.0, 2, -9.875e-1),
+            ("exact + δω_fz", 1.0, 3, 1.074e-1),
+            ("exact + δω_fz", 24.0, 2, 3.806),
+            ("exact + δω_fz", 24.0, 3, 7.156),
+            ("exact + δω_fz", 24.0, 4, 8.192),
+        ] {
+            pin(get(name, hours, k) / DEG, want, name);
+        }
+        // Latitude arc lengths of the paper's numbers on this sphere.
+        println!(
+            "0.0025° = {:.1} m, 0.002° = {:.1} m, 180 m = {:.5}°",
+            0.0025 * DEG * m.radius_m(),
+            0.002 * DEG * m.radius_m(),
+            180.0 / m.radius_m() / DEG
+        );
+        pin(0.0025 * DEG * m.radius_m(), 277.6, "0.0025° in m");
+        pin(0.002 * DEG * m.radius_m(), 222.1, "0.002° in m");
     }
 }

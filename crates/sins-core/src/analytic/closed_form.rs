@@ -726,6 +726,34 @@ mod tests {
     }
 
     #[test]
+    fn up_drift_tilt_is_of_second_order() {
+        // The tilt under a pure up drift (the terms eq. 13's φ_x, φ_y try to print). With
+        // A = ε_U Ω cos L/ω_s², to first order in Ω/ω_s and ω_f/ω_s (docs/analytic.md §4.6):
+        //   φ_E ≈ A [cos Ωt − cos ω_f t cos ω_s t + 2 sin²L (1 − cos Ωt)],
+        //   φ_N ≈ A [sin L sin Ωt + sin ω_f t cos ω_s t].
+        // Neglected: relative Ω/ω_s ≈ 6e-2 (the sin ω_s t term of the start transient),
+        // Ω²/ω_s², and the phase drift (ω₀ − ω_s)t ≤ 2.2e-2 rad at 24 h. Allow 0.1·A over 24 h;
+        // dropping the 2 sin²L term (0.23·A) or the Foucault factor would fail.
+        let m = StaticModel::new(LAT, 0.0);
+        let (s, c) = sin_cos(LAT);
+        let (w, ws, wf) = (m.earth_rate_rps(), m.schuler_rps(), m.foucault_rps());
+        let eu = DPH;
+        let a = eu * w * c / (ws * ws);
+        let sol = m.solve(&StaticState::ZERO, &inputs([0.0, 0.0, eu], [0.0; 2]));
+        for k in 0..=8640 {
+            let t = k as f64 * 10.0;
+            let (sw, cw) = sin_cos(w * t);
+            let (sf, cf) = sin_cos(wf * t);
+            let (_, cs) = sin_cos(ws * t);
+            let pe = a * (cw - cf * cs + 2.0 * s * s * (1.0 - cw));
+            let pn = a * (s * sw + sf * cs);
+            let p = sol.at(t).phi_rad;
+            assert!((p[0] - pe).abs() <= 0.1 * a, "t = {t}: φ_E {:e} vs {pe:e}", p[0]);
+            assert!((p[1] - pn).abs() <= 0.1 * a, "t = {t}: φ_N {:e} vs {pn:e}", p[1]);
+        }
+    }
+
+    #[test]
     fn up_drift_heading_error_stays_bounded() {
         // φ_U = ψ_U + sin L δλ = −ε_U sin Ωt/Ω + tan L φ_N exactly (ψ_U − tan L ψ_N = −ε_U S),
         // so with the tilt bound of the previous test |φ_U + ε_U sin Ωt/Ω| ≤ tan L (1 + sin L)

@@ -188,6 +188,51 @@ impl StaticState {
         d_lat_rad: 0.0,
         d_lon_rad: 0.0,
     };
+
+    /// The start offset of continuous rotation: the initial error with which the static
+    /// solution for [`StaticInputs::unmodulated`] follows the period average of the response
+    /// to the full, modulated equivalent errors.
+    ///
+    /// With the table angle θ = θ₀ + Ω_T t (`theta0_rad`, `table_rate_rps` = Ω_T ≠ 0) the
+    /// modulated part u(t) = cos θ·cos_coef + sin θ·sin_coef of an [`EquivalentError`] has the
+    /// running integral I(t) = ∫₀ᵗ u, whose period mean is not zero but
+    /// m₀ = (cos θ₀·sin_coef − sin θ₀·cos_coef)/Ω_T (in b): the integral starts at 0 and
+    /// oscillates about m₀. For the linear error system ẋ = Fx + G(ū + u), writing
+    /// x = y + G·I gives ẏ = Fy + FG·m₀ + FG·(I − m₀); the last term is zero-mean at the table
+    /// rate, so to leading order in ‖F‖/Ω_T, x(t) ≈ e^{Ft}(x₀ + G m₀) + (response to ū) +
+    /// G·(I(t) − m₀). The period average is therefore the static solution from the extra
+    /// initial error G·m₀: φ₀ = −C_b^n m₀ (gyro, φ̇ = … − ε) and δv₀ = +C_b^n m₀ (accelerometer,
+    /// horizontal part), returned here. At whole periods (θ = θ₀ mod 2π) I − m₀ = −m₀, so
+    /// the response there is the static solution minus G·m₀, i.e. φ + C_b^n m₀_gyro and
+    /// δv − C_b^n m₀_accel. The next order in ‖F‖/Ω_T is an initial velocity error
+    /// ≤ g·|cos_coef_gyro|/Ω_T² and a position offset ≤ |cos_coef_accel|/Ω_T² (for these
+    /// models |m₀| = |cos_coef|/|Ω_T| exactly, |cos_coef| = |sin_coef|).
+    ///
+    /// Size: 1°/h on the x and y gyros at 6°/s gives |m₀| ≈ 6.5e-5 rad (13″), an initial
+    /// tilt whose Schuler oscillation moves the position by up to ≈ 2R|m₀| ≈ 800 m — more
+    /// than eq. (9)'s leak does in a day for the paper's tilts. `None` if Ω_T is zero or not
+    /// finite.
+    pub fn modulation_start_offset(
+        c_b_n: &Rot<B, N>,
+        gyro: &EquivalentError,
+        accel: &EquivalentError,
+        theta0_rad: f64,
+        table_rate_rps: f64,
+    ) -> Option<StaticState> {
+        if !(table_rate_rps.is_finite() && table_rate_rps != 0.0) {
+            return None;
+        }
+        let (s0, c0) = sin_cos(theta0_rad);
+        let m0 = |e: &EquivalentError| (e.sin_coef * c0 - e.cos_coef * s0) / table_rate_rps;
+        let phi = *c_b_n * Vec3::<B>::from_raw(-m0(gyro));
+        let dv = *c_b_n * Vec3::<B>::from_raw(m0(accel));
+        Some(StaticState {
+            phi_rad: [phi.x(), phi.y(), phi.z()],
+            d_vel_mps: [dv.x(), dv.y()],
+            d_lat_rad: 0.0,
+            d_lon_rad: 0.0,
+        })
+    }
 }
 
 /// The static error model at one latitude and height: the constants of the closed form.
@@ -524,6 +569,17 @@ mod tests {
     }
 
     fn rk4(m: &StaticModel, inp: &StaticInputs, y: &[f64; 7], h: f64) -> [f64; 7] {
+        rk4_tv(m, &|_| *inp, 0.0, y, h)
+    }
+
+    /// One RK4 step from t to t + h with time-varying inputs `inp(t)`.
+    fn rk4_tv(
+        m: &StaticModel,
+        inp: &dyn Fn(f64) -> StaticInputs,
+        t: f64,
+        y: &[f64; 7],
+        h: f64,
+    ) -> [f64; 7] {
         let add = |a: &[f64; 7], b: &[f64; 7], k: f64| {
             let mut o = *a;
             for i in 0..7 {
@@ -531,10 +587,11 @@ mod tests {
             }
             o
         };
-        let k1 = deriv(m, inp, y);
-        let k2 = deriv(m, inp, &add(y, &k1, 0.5 * h));
-        let k3 = deriv(m, inp, &add(y, &k2, 0.5 * h));
-        let k4 = deriv(m, inp, &add(y, &k3, h));
+        let (i0, i1, i2) = (inp(t), inp(t + 0.5 * h), inp(t + h));
+        let k1 = deriv(m, &i0, y);
+        let k2 = deriv(m, &i1, &add(y, &k1, 0.5 * h));
+        let k3 = deriv(m, &i1, &add(y, &k2, 0.5 * h));
+        let k4 = deriv(m, &i2, &add(y, &k3, h));
         let mut o = *y;
         for i in 0..7 {
             o[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
@@ -748,8 +805,16 @@ mod tests {
             let pe = a * (cw - cf * cs + 2.0 * s * s * (1.0 - cw));
             let pn = a * (s * sw + sf * cs);
             let p = sol.at(t).phi_rad;
-            assert!((p[0] - pe).abs() <= 0.1 * a, "t = {t}: φ_E {:e} vs {pe:e}", p[0]);
-            assert!((p[1] - pn).abs() <= 0.1 * a, "t = {t}: φ_N {:e} vs {pn:e}", p[1]);
+            assert!(
+                (p[0] - pe).abs() <= 0.1 * a,
+                "t = {t}: φ_E {:e} vs {pe:e}",
+                p[0]
+            );
+            assert!(
+                (p[1] - pn).abs() <= 0.1 * a,
+                "t = {t}: φ_N {:e} vs {pn:e}",
+                p[1]
+            );
         }
     }
 
@@ -1021,6 +1086,114 @@ mod tests {
             }
             assert!(worst > 0.05, "the bound is vacuous: {worst}");
         }
+    }
+
+    #[test]
+    fn modulated_drive_is_the_static_response_from_the_start_offset() {
+        // The full equivalent errors of case 1 (tilts 1.2°, 1.3°, 1.5°; gyros 1, −0.7, 0.3 °/h;
+        // accelerometers 100, 50, 0 µg; modified structure; table at −6°/s from θ₀ = 0.4 rad;
+        // heading 30°) integrated by RK4 (h = 0.1 s: Ω_T h = 0.01, per-step error
+        // (Ω_T h)⁵/120 ≈ 1e-12 of the ripple) over 6 h, against the closed form from
+        // StaticState::modulation_start_offset with StaticInputs::unmodulated, at whole table
+        // periods, where the response is the static solution minus G·m₀ (see that function).
+        // Tolerances from the next order in ‖F‖/Ω_T: the gyro's gives an initial velocity error
+        // v₁ ≤ g|m₁|, |m₁| = |cos_coef_gyro|/Ω_T² (≈ 5e-3 m/s here), the accelerometers' a
+        // position offset p₁ ≤ |cos_coef_accel|/Ω_T² (≈ 0.1 m), each with its Schuler
+        // response and a ripple: position 1.1·v₁/ω_s + g|m₁|/|Ω_T| + 3p₁, velocity 2.2·v₁ +
+        // 3ω_s p₁, tilt 1.1·v₁/(Rω_s) + 2Ω|m₁| + 3p₁/R, heading the tilt bound·(1 + tan L)
+        // (observed: up to ≈ 0.85 of each). The signal (the Schuler oscillation of the 13″ start
+        // tilt) is ≈ 800 m and ≈ 6e-5 rad: leaving the offset out fails by ~100 times these.
+        use crate::attitude::Euler;
+        use crate::equivalent::rotation_period;
+        use crate::turntable::{Geometry, Structure};
+        let m = StaticModel::new(LAT, 500.0);
+        let geo = Geometry {
+            tilt_gs: [1.2 * DEG, 1.3 * DEG, 1.5 * DEG],
+            ..Geometry::nominal()
+        };
+        let gyro = EquivalentError::from_geometry(
+            Structure::Modified,
+            &geo,
+            [DPH, -0.7 * DPH, 0.3 * DPH],
+            0.0,
+        );
+        let accel = EquivalentError::from_geometry(
+            Structure::Modified,
+            &geo,
+            [100.0 * UG, 50.0 * UG, 0.0],
+            0.0,
+        );
+        let c_b_n = Euler::new(0.0, 0.0, 30.0 * DEG).to_c_b_n();
+        let (wt, th0) = (-6.0 * DEG, 0.4);
+        let period = rotation_period(wt).unwrap();
+        let drive = |t: f64| {
+            let th = th0 + wt * t;
+            StaticInputs::from_body(
+                &c_b_n,
+                &Vec3::from_raw(gyro.at(th)),
+                &Vec3::from_raw(accel.at(th)),
+            )
+        };
+        let start = StaticState::modulation_start_offset(&c_b_n, &gyro, &accel, th0, wt).unwrap();
+        let sol = m.solve(&start, &StaticInputs::unmodulated(&c_b_n, &gyro, &accel));
+        // G·m₀ at whole periods: φ −= −C m₀_g → φ_whole = φ_static − φ₀; δv_whole = δv − δv₀.
+        let (g, w, ws, r) = (
+            m.gravity_mps2(),
+            m.earth_rate_rps(),
+            m.schuler_rps(),
+            m.radius_m(),
+        );
+        let m1 = gyro.cos_coef.norm() / (wt * wt);
+        let v1 = g * m1;
+        let p1 = accel.cos_coef.norm() / (wt * wt);
+        let tol_v = 2.2 * v1 + 3.0 * ws * p1;
+        let tol_x = 1.1 * v1 / ws + g * m1 / wt.abs() + 3.0 * p1;
+        let tol_tilt = 1.1 * v1 / (r * ws) + 2.0 * w * m1 + 3.0 * p1 / r;
+        let (s, c) = sin_cos(LAT);
+        let tol_head = tol_tilt * (1.0 + s / c);
+        let h = 0.1;
+        let steps_per_period = (period / h).round() as usize;
+        assert!((steps_per_period as f64 * h - period).abs() < 1e-9);
+        let mut y = [0.0; 7];
+        let mut peak_x = 0.0f64;
+        for k in 1..=(6 * 60 * steps_per_period) {
+            y = rk4_tv(&m, &drive, (k - 1) as f64 * h, &y, h);
+            if k % steps_per_period != 0 {
+                continue;
+            }
+            let t = k as f64 * h;
+            let st = sol.at(t);
+            let want = [
+                st.phi_rad[0] - start.phi_rad[0],
+                st.phi_rad[1] - start.phi_rad[1],
+                st.phi_rad[2] - start.phi_rad[2],
+                st.d_vel_mps[0] - start.d_vel_mps[0],
+                st.d_vel_mps[1] - start.d_vel_mps[1],
+            ];
+            let dx = Cx::new((y[6] - st.d_lon_rad) * r * c, (y[5] - st.d_lat_rad) * r);
+            peak_x = peak_x.max(Cx::new(st.d_lon_rad * r * c, st.d_lat_rad * r).abs());
+            assert!(
+                dx.abs() <= tol_x,
+                "t = {t}: position off by {:.3} m > {tol_x:.3}",
+                dx.abs()
+            );
+            for (i, tol) in [
+                (0, tol_tilt),
+                (1, tol_tilt),
+                (2, tol_head),
+                (3, tol_v),
+                (4, tol_v),
+            ] {
+                assert!(
+                    (y[i] - want[i]).abs() <= tol,
+                    "t = {t} [{i}]: {:e} vs {:e}",
+                    y[i],
+                    want[i]
+                );
+            }
+        }
+        // The start offset matters: its Schuler oscillation is far larger than the tolerance.
+        assert!(peak_x > 50.0 * tol_x, "{peak_x} vs {tol_x}");
     }
 
     #[test]

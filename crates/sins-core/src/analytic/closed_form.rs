@@ -1301,10 +1301,26 @@ mod tests {
             ("linear + δω_fz", lin + DPH),
             ("exact + δω_fz", exact + DPH),
         ];
+        let lb = crate::equivalent::linearization_bound(tilt, DPH, DPH) / DPH;
+        println!(
+            "linearization bound {lb:.4e} °/h; exact − linear {:.4e} °/h",
+            (exact - lin) / DPH
+        );
+        pin(lb, 3.527e-3, "linearization bound");
         let mut table = std::vec::Vec::new();
         for (name, eu) in readings {
             let sol = m.solve(&StaticState::ZERO, &inputs([0.0, 0.0, eu], [0.0; 2]));
             let coef = [eu * c / w, eu / w, eu * s / (c * w), eu * w * c / (ws * ws)];
+            let quoted = match name {
+                "exact" => Some([-2.138e-3, -2.276e-3, -8.282e-4, -7.393e-6]),
+                "linear" => Some([-6.248e-3, -6.648e-3, -2.420e-3, -2.160e-5]),
+                _ => None,
+            };
+            if let Some(q) = quoted {
+                for (x, want) in coef.iter().zip(q) {
+                    pin(x / DEG, want, "coefficient");
+                }
+            }
             println!(
                 "--- {name}: ε_U = {:.4e} °/h; (ε/Ω)cos L = {:.3e}°, ε/Ω = {:.3e}°, \
                  (ε/Ω)tan L = {:.3e}°, εΩ cos L/ω_s² = {:.3e}°",
@@ -1349,6 +1365,7 @@ mod tests {
             ("exact", 1.0, 2, 5.903e-4),
             ("exact", 1.0, 3, -6.420e-5),
             ("exact", 1.0, 4, -3.178e-6),
+            ("exact", 24.0, 0, -1.473e-5),
             ("exact", 24.0, 1, 9.958e-6),
             ("exact", 24.0, 2, -2.275e-3),
             ("exact", 24.0, 3, -4.277e-3),
@@ -1362,12 +1379,23 @@ mod tests {
             ("linear", 24.0, 4, -1.431e-2),
             ("exact + δω_fz", 1.0, 2, -9.875e-1),
             ("exact + δω_fz", 1.0, 3, 1.074e-1),
+            ("exact + δω_fz", 24.0, 0, 2.464e-2),
+            ("exact + δω_fz", 24.0, 1, -1.666e-2),
             ("exact + δω_fz", 24.0, 2, 3.806),
             ("exact + δω_fz", 24.0, 3, 7.156),
             ("exact + δω_fz", 24.0, 4, 8.192),
         ] {
             pin(get(name, hours, k) / DEG, want, name);
         }
+        // The latitude errors of the table in metres.
+        for (name, hours, want) in [
+            ("exact", 1.0, -7.1),
+            ("exact", 24.0, -474.9),
+            ("linear", 24.0, -1387.6),
+        ] {
+            pin(get(name, hours, 3) * m.radius_m(), want, "δL in m");
+        }
+        pin(2.138e-3 * DEG * m.radius_m(), 237.4, "coefficient in m");
         // Latitude arc lengths of the paper's numbers on this sphere.
         println!(
             "0.0025° = {:.1} m, 0.002° = {:.1} m, 180 m = {:.5}°",
@@ -1375,6 +1403,27 @@ mod tests {
             0.002 * DEG * m.radius_m(),
             180.0 / m.radius_m() / DEG
         );
+        // The start offset of the rotation (θ₀ = 0, +6°/s) for the same gyros, alone: an
+        // initial tilt of |m₀| = |cos_coef|/Ω_T whose Schuler oscillation dominates the first
+        // hours of position error.
+        let acc0 = EquivalentError::from_geometry(Structure::Modified, &geo, [0.0; 3], 0.0);
+        let c_b_n = Rot::<B, N>::identity();
+        let off = StaticState::modulation_start_offset(&c_b_n, &mean, &acc0, 0.0, w_table).unwrap();
+        let tilt0 = sqrt(off.phi_rad[0].powi(2) + off.phi_rad[1].powi(2));
+        let sol = m.solve(&off, &StaticInputs::default());
+        let mut peak_m = 0.0f64;
+        for k in 0..=8640 {
+            let x = sol.position_m(k as f64 * 10.0);
+            peak_m = peak_m.max(sqrt(x[0] * x[0] + x[1] * x[1]));
+        }
+        println!(
+            "start offset: tilt {:.3e} rad = {:.2}″, peak horizontal position over 24 h {:.1} m",
+            tilt0,
+            tilt0 / crate::math::ARCSEC,
+            peak_m
+        );
+        pin(tilt0 / crate::math::ARCSEC, 13.50, "start tilt");
+        pin(peak_m, 831.1, "start offset position");
         pin(0.0025 * DEG * m.radius_m(), 277.6, "0.0025° in m");
         pin(0.002 * DEG * m.radius_m(), 222.1, "0.002° in m");
     }

@@ -140,7 +140,8 @@ impl StaticInputs {
     /// period the modulated part integrates to zero and the mean is what remains
     /// ([`EquivalentError::period_integral`] = T·mean, the exact form of eqs. 9 and 12), so
     /// the static response to these inputs is the response of eq. (13) to eq. (9)/(12)'s
-    /// drift, up to the oscillation within a period (of order |cos_coef|/|Ω_table|).
+    /// drift, up to the ripple within a period and the start offset of
+    /// [`StaticState::modulation_start_offset`] (both of order |cos_coef|/|Ω_table|).
     pub fn unmodulated(c_b_n: &Rot<B, N>, gyro: &EquivalentError, accel: &EquivalentError) -> Self {
         Self::from_body(
             c_b_n,
@@ -208,8 +209,8 @@ impl StaticState {
     /// ≤ g·|cos_coef_gyro|/Ω_T² and a position offset ≤ |cos_coef_accel|/Ω_T² (for these
     /// models |m₀| = |cos_coef|/|Ω_T| exactly, |cos_coef| = |sin_coef|).
     ///
-    /// Size: 1°/h on the x and y gyros at 6°/s gives |m₀| ≈ 6.5e-5 rad (13″), an initial
-    /// tilt whose Schuler oscillation moves the position by up to ≈ 2R|m₀| ≈ 800 m — more
+    /// Size: 1°/h on the x and y gyros at 6°/s gives |m₀| ≈ 6.5e-5 rad (13.5″), an initial
+    /// tilt whose Schuler oscillation moves the position by up to ≈ 2R|m₀| ≈ 830 m — more
     /// than eq. (9)'s leak does in a day for the paper's tilts. `None` if Ω_T is zero or not
     /// finite.
     pub fn modulation_start_offset(

@@ -313,3 +313,121 @@ fn monte_carlo_spread_of_a_cli_sweep_lies_in_the_predicted_confidence_interval()
         );
     }
 }
+
+#[test]
+fn the_static_closed_form_agrees_with_the_linear_model() {
+    use sins_core::analytic::closed_form::{StaticInputs, StaticModel, StaticState};
+    use sins_core::earth::EarthState;
+    use sins_core::equivalent::EquivalentError;
+    use sins_core::frames::{Rot, Vec3};
+    // The paper's static case (level, heading 0, 20°N, 6°/s from θ₀ = 0, tilts [1.2°, 1.3°,
+    // 1.5°], modified structure) with constant biases only: the closed form is driven by
+    // their unmodulated part (eq. 9's exact row and the fixed z gyro) from the start offset
+    // of the rotation, the linear model by the full modulated drive along the truth.
+    let sc = Scenario::from_toml_str(&scenario_text("static")).unwrap();
+    let mut cfg = sc.to_sim_config();
+    cfg.duration_s = 4.0 * 3600.0;
+    cfg.imu.errors = Default::default();
+    let gyro = [0.05 * DPH, -0.03 * DPH, 0.01 * DPH];
+    let accel = [50.0 * UG, -30.0 * UG, 20.0 * UG];
+    for k in 0..3 {
+        cfg.imu.errors.gyro[k].bias = gyro[k];
+        cfg.imu.errors.accel[k].bias = accel[k];
+    }
+    let (st, geo) = (cfg.turntable.structure, cfg.turntable.geometry);
+    let ge = EquivalentError::from_geometry(st, &geo, gyro, 0.0);
+    let ae = EquivalentError::from_geometry(st, &geo, accel, 0.0);
+    let c_b_n = Rot::identity();
+    let p0 = cfg.trajectory.start.position;
+    let model = StaticModel::new(p0.lat, p0.height);
+    let omega_t = 6.0 * DEG;
+    let offset = StaticState::modulation_start_offset(&c_b_n, &ge, &ae, 0.0, omega_t).unwrap();
+    let sol = model.solve(&offset, &StaticInputs::unmodulated(&c_b_n, &ge, &ae));
+    let mut pred = Vec::new();
+    predict(
+        &cfg,
+        1.0,
+        &mut |p: &PredictionSample| pred.push(*p),
+        &|| false,
+    )
+    .unwrap();
+
+    // At whole table periods (θ = θ₀) the response is the static solution minus the offset
+    // (closed_form::StaticState::modulation_start_offset). Level at heading 0, E_b maps
+    // [roll, pitch, heading] rates to ω_nb^b = [pitch, roll, −heading] rates, so the
+    // reported δroll = −φ_N, δpitch = −φ_E, δheading = +φ_U.
+    let period = 2.0 * std::f64::consts::PI / omega_t;
+    let closed = |t: f64| {
+        let s = sol.at(t);
+        let phi = |k: usize| s.phi_rad[k] - offset.phi_rad[k];
+        [
+            -phi(1) / DEG,
+            -phi(0) / DEG,
+            phi(2) / DEG,
+            s.d_lat_rad / DEG,
+            s.d_lon_rad / DEG,
+            s.d_vel_mps[0] - offset.d_vel_mps[0],
+            s.d_vel_mps[1] - offset.d_vel_mps[1],
+        ]
+    };
+    let at_periods: Vec<&PredictionSample> = pred
+        .iter()
+        .filter(|p| (p.t / period - (p.t / period).round()).abs() < 1e-9)
+        .collect();
+    assert_eq!(at_periods.len(), 241);
+    let idx = [0usize, 1, 2, 3, 4, 9, 10];
+    let mut peak = [0.0f64; 7];
+    for p in &at_periods {
+        for (k, &q) in idx.iter().enumerate() {
+            peak[k] = peak[k].max(p.mean[q].abs());
+        }
+    }
+    // What the two leave out relative to each other:
+    // - the closed form's sphere: the model's north and east channels have the radii r_m and
+    //   r_n, δ = (r_n − r_m)/(2R) either side of the closed form's R = √(r_m r_n), so their
+    //   Schuler frequencies √(g/r) sit δ/2 either side of ω_s: the Schuler terms drift in
+    //   phase by (δ/2)·ω_s·t, and differ in amplitude and in the radius that turns metres
+    //   into δL, δλ by δ each: at most δ(2 + ω_s t/2) of a peak;
+    // - the next order of the start offset: an initial velocity error up to
+    //   v₁ = g|cos_coef_gyro|/Ω_T² (Schuler amplitude v₁ in velocity, v₁/(Rω_s) in tilt and
+    //   position angle) and a position offset |cos_coef_accel|/Ω_T².
+    let e = EarthState::new(&p0, &Vec3::zeros());
+    let r = model.radius_m();
+    let delta = (e.r_nh - e.r_mh) / (2.0 * r);
+    let ws = model.schuler_rps();
+    let v1 = model.gravity_mps2() * ge.cos_coef.norm() / (omega_t * omega_t);
+    let pos1 = (v1 / ws + ae.cos_coef.norm() / (omega_t * omega_t)) / r;
+    let next_order = [
+        v1 / (r * ws) / DEG,
+        v1 / (r * ws) / DEG,
+        v1 / (r * ws) / DEG,
+        pos1 / DEG,
+        pos1 / (DEG * e.cos_lat),
+        v1,
+        v1,
+    ];
+    let names = [
+        "roll",
+        "pitch",
+        "heading",
+        "lat",
+        "lon",
+        "vel_east",
+        "vel_north",
+    ];
+    for p in &at_periods {
+        let cf = closed(p.t);
+        for (k, &q) in idx.iter().enumerate() {
+            let tol = delta * (2.0 + 0.5 * ws * p.t) * peak[k] + next_order[k];
+            let d = (p.mean[q] - cf[k]).abs();
+            assert!(
+                d <= tol,
+                "{} at {} s: linear model {:.5e}, closed form {:.5e}, |Δ| {d:.2e} > {tol:.2e}",
+                names[k],
+                p.t,
+                p.mean[q],
+                cf[k]
+            );
+        }
+    }
+}

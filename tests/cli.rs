@@ -104,6 +104,25 @@ fn run_with_analytic_adds_the_prediction() {
     assert_eq!(code, 0, "{err}");
     let (code, out, err) = sinsrot(&d, &[&base[..], &["--out", "a", "--analytic"]].concat());
     assert_eq!(code, 0, "{err}");
+    assert!(
+        !err.contains("note:"),
+        "the equivalent mode is what the model describes: {err}"
+    );
+    // An uncalibrated physical computer is outside the model, and the user is told so.
+    let physical = [
+        "--set",
+        "nav.mode=physical",
+        "--out",
+        "p",
+        "--analytic",
+        "--no-mcap",
+    ];
+    let (code, _, err) = sinsrot(&d, &[&base[..], &physical[..]].concat());
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.starts_with("sinsrot: note: ") && err.contains("nav.assumed_geometry"),
+        "{err}"
+    );
     let plain: serde_json::Value =
         serde_json::from_str(&read(&d.join("plain/summary.json"))).unwrap();
     let row: serde_json::Value = serde_json::from_str(&read(&d.join("a/summary.json"))).unwrap();

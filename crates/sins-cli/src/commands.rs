@@ -66,6 +66,9 @@ fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
         prediction: a.analytic.then_some(0),
     }];
     let predicted: Vec<&Scenario> = if a.analytic {
+        if let Some(note) = sins_core::analytic::caveat(&scenario.to_sim_config()) {
+            eprintln!("sinsrot: note: {note}");
+        }
         vec![&scenario]
     } else {
         Vec::new()

@@ -174,6 +174,20 @@ pub fn execute(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Option<SweepRes
         check_resumed_rows(&done, o.analytic, &runs_dir)?;
     }
     bar.inc(done.iter().filter(|d| d.is_some()).count() as u64);
+    if o.analytic {
+        // Said once, before the work: which runs the model does not describe, and why.
+        let notes: Vec<&str> = runs
+            .iter()
+            .filter_map(|r| sins_core::analytic::caveat(&r.scenario.to_sim_config()))
+            .collect();
+        if let Some(note) = notes.first() {
+            eprintln!(
+                "sinsrot: note: {} of {} runs: {note}",
+                notes.len(),
+                runs.len()
+            );
+        }
+    }
     let chunks = truth_chunks(&runs, &done, pool.current_num_threads());
     let cache = PredictionCache::new();
     let results: Vec<Result<Vec<(usize, Row)>, CliError>> = pool.install(|| {

@@ -32,6 +32,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::series_columns, m)?)?;
     m.add_function(wrap_pyfunction!(run::predict, m)?)?;
+    m.add_function(wrap_pyfunction!(run::analytic_caveat, m)?)?;
     m.add_function(wrap_pyfunction!(run::prediction_columns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::plan_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::simulate_row_toml, m)?)?;

@@ -223,6 +223,13 @@ pub fn run<'py>(
     Ok((row_dict(py, &row)?, series, prediction))
 }
 
+/// Why the analytic prediction may not describe `scenario`'s simulation, if it may not
+/// (`sins_core::analytic::caveat`): the text the CLI prints as a note, or None.
+#[pyfunction]
+pub fn analytic_caveat(scenario: PyRef<'_, PyScenario>) -> Option<&'static str> {
+    sins_core::analytic::caveat(&scenario.inner.to_sim_config())
+}
+
 /// The analytic prediction of `scenario` on its own (`sins_core::analytic::predict`), with a
 /// sample at the instants `run` would log at `log_rate_hz`, with the GIL released; Ctrl-C
 /// stops it with KeyboardInterrupt. Returns ({pred_ key: value}, {column: float64 array}).

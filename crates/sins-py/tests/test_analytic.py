@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import threading
 import time
+import warnings
 
 import numpy as np
 import pytest
@@ -256,3 +257,26 @@ def test_predict_releases_the_gil():
     assert len(span["p"]["time_s"]) == 3601
     assert t1 - t0 > 0.02, "the prediction was too short to tell"
     assert len(during) > 1000, f"{len(during)} ticks in {t1 - t0:.3f} s"
+
+
+def test_an_uncalibrated_physical_computer_is_flagged_with_the_clis_note(cli, tmp_path):
+    physical = static(10).with_overrides({"nav.mode": "physical"})
+    with pytest.warns(UserWarning, match="nav.assumed_geometry") as caught:
+        sinsrot.predict(physical)
+    # The same text as the CLI's note.
+    out = tmp_path / "p"
+    _, err = run_cli(
+        cli,
+        ["run", "static", "--set", "duration_s=10", "--set", "nav.mode=physical",
+         "--analytic", "--no-mcap", "--out", str(out)],
+        tmp_path,
+    )
+    assert f"sinsrot: note: {caught[0].message}" in err
+    with pytest.warns(UserWarning, match="nav.assumed_geometry"):
+        sinsrot.run(physical, analytic=True)
+    # The equivalent mode, or a calibrated computer, is what the model describes: no warning.
+    calibrated = physical.with_overrides({"nav.assumed_geometry": "true"})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sinsrot.predict(static(10))
+        sinsrot.predict(calibrated)

@@ -85,6 +85,9 @@ def predict(
 ) -> Tuple[Dict[str, Optional[float]], Dict[str, _F64]]:
     """The analytic prediction alone: ({pred_ key: value}, {column: float64 array})."""
 
+def analytic_caveat(scenario: Scenario) -> Optional[str]:
+    """Why the prediction may not describe the scenario's simulation (the CLI's note), or None."""
+
 def prediction_columns() -> List[str]:
     """The names of ``predict()``'s series, in order."""
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from typing import TYPE_CHECKING, Any, Dict, List, Optional, Union
 
 import numpy as np
@@ -39,6 +40,14 @@ def prediction_columns() -> List[str]:
     ``/analytic`` MCAP channel.
     """
     return list(_core.prediction_columns())
+
+
+def _warn_outside_model(scenario: Scenario) -> None:
+    # The CLI prints the same text as a note: the model does not describe an uncalibrated
+    # physical-mode computer on a tilted turntable.
+    note = _core.analytic_caveat(scenario)
+    if note is not None:
+        warnings.warn(note, UserWarning, stacklevel=3)
 
 
 def _prediction(summary: Dict[str, Any], series: Dict[str, np.ndarray]) -> Dict[str, Any]:
@@ -159,6 +168,8 @@ def run(
     """
     _check_scenario("run", scenario)
     analytic = _check_flag("analytic", analytic)
+    if analytic:
+        _warn_outside_model(scenario)
     summary, series, prediction = _core.run(scenario, _log_rate(log_rate_hz), analytic)
     return Result(
         summary, series, scenario, None if prediction is None else _prediction(*prediction)
@@ -199,5 +210,6 @@ def predict(
     """
     _check_scenario("predict", scenario)
     rate = 10.0 if log_rate_hz is None else _log_rate(log_rate_hz)
+    _warn_outside_model(scenario)
     summary, series = _core.predict(scenario, rate)
     return _prediction(summary, series)

@@ -431,3 +431,55 @@ fn the_static_closed_form_agrees_with_the_linear_model() {
         }
     }
 }
+
+#[test]
+fn a_calibrated_physical_computer_removes_the_eq9_leak_and_the_model_says_so() {
+    use sins_core::equivalent::EquivalentError;
+    // The paper's static case, 1°/h on the rotating x and y gyros only, for 1 h. The
+    // equivalent mode (the paper's eq. 7) leaks the exact third row of eq. (9) into z:
+    // ε_U = (C_g^s [δω_gx, δω_gy, 0])_z, a heading error (−ε_U/Ω) sin Ωt at rest, level and
+    // north (δheading = φ_U there, φ̇_U ∋ −ε_U). A calibrated computer (physical mode with
+    // the true geometry) rebuilds the increments with the dual basis of the tilted axes, whose
+    // x and y vectors have no z component in case 1, so it does not leak: the heading
+    // difference between the two runs is the leak alone. Everything else is common to both
+    // (the start offset of the rotation, its coning ½a²Ω_T) and cancels in the difference, up
+    // to products of the leak with the other errors, ≤ ε·|leak| with ε the largest angular
+    // error (≈ 1e-4 rad here): 1% is far above that.
+    let sc = Scenario::from_toml_str(&scenario_text("static")).unwrap();
+    let mut cfg = sc.to_sim_config();
+    cfg.imu.errors = Default::default();
+    cfg.imu.errors.gyro[0].bias = DPH;
+    cfg.imu.errors.gyro[1].bias = DPH;
+    cfg.turntable.assumed = AssumedGeometry::True;
+    let heading = |mode| {
+        let mut c = cfg.clone();
+        c.nav.mode = mode;
+        let (sim, pred) = both(&c);
+        (
+            sim.last().unwrap().errors.values[2],
+            pred.last().unwrap().mean[2],
+        )
+    };
+    let (sim_eq, pred_eq) = heading(FidelityMode::Equivalent);
+    let (sim_phys, pred_phys) = heading(FidelityMode::Physical);
+    let eps_u = EquivalentError::from_geometry(
+        cfg.turntable.structure,
+        &cfg.turntable.geometry,
+        [DPH, DPH, 0.0],
+        0.0,
+    )
+    .mean
+    .z;
+    let w = sins_core::earth::OMEGA_IE;
+    let t = cfg.duration_s;
+    let leak_deg = -(eps_u / w) * (w * t).sin() / DEG;
+    for (what, d) in [
+        ("simulated", sim_eq - sim_phys),
+        ("predicted", pred_eq - pred_phys),
+    ] {
+        assert!(
+            (d - leak_deg).abs() <= 0.01 * leak_deg.abs(),
+            "{what}: heading(equivalent) − heading(calibrated physical) = {d:.4e}°, leak {leak_deg:.4e}°"
+        );
+    }
+}

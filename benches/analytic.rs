@@ -21,19 +21,23 @@ fn config(stem: &str) -> SimConfig {
 fn prediction(c: &mut Criterion) {
     let mut group = c.benchmark_group("predict_1h_50Hz");
     group.sample_size(10);
+    // At 10 Hz (the CLI's default log rate) nine samples in ten fall between the model's 1-s
+    // grid points and propagate a copy there; at 1 Hz (a sweep's rows) none does.
     for stem in ["static", "air"] {
         let cfg = config(stem);
         group.throughput(Throughput::Elements(cfg.steps()));
-        group.bench_function(stem, |b| {
-            b.iter(|| {
-                black_box(predict(
-                    black_box(&cfg),
-                    10.0,
-                    &mut NullPredictionSink,
-                    &|| false,
-                ))
-            })
-        });
+        for log_hz in [10.0, 1.0] {
+            group.bench_function(format!("{stem}/log_{log_hz}Hz"), |b| {
+                b.iter(|| {
+                    black_box(predict(
+                        black_box(&cfg),
+                        log_hz,
+                        &mut NullPredictionSink,
+                        &|| false,
+                    ))
+                })
+            });
+        }
     }
     group.finish();
 }

@@ -43,7 +43,7 @@ use crate::sensor::ImuErrors;
 use crate::sim::SimConfig;
 use crate::truth::{TruthInterval, TruthState};
 use alloc::vec::Vec;
-use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, Vector3};
+use nalgebra::{Const, DMatrix, Dyn, Matrix3, OMatrix, SMatrix, SVector, Vector3};
 
 /// Length of the model's propagation step, s (rounded to whole IMU intervals, at least one).
 /// Against the shortest time constant of the model (the 84-min Schuler period, the 100-s
@@ -53,6 +53,20 @@ pub const GRID_S: f64 = 1.0;
 type State = SVector<f64, N_STATES>;
 /// The map from the error state to the twelve reported quantities.
 type Report = SMatrix<f64, N_QUANTITIES, N_STATES>;
+
+/// A 9 × n_r matrix: one column per random bias state.
+type BiasColumns = OMatrix<f64, Const<N_STATES>, Dyn>;
+
+/// The covariance of the augmented state [x, r] by blocks.
+#[derive(Clone, Debug)]
+struct Covariance {
+    /// Of the error state, 9 × 9.
+    xx: StateMatrix,
+    /// Between the error state and the bias states, 9 × n_r.
+    xr: BiasColumns,
+    /// Of the bias states, n_r × n_r.
+    rr: DMatrix<f64>,
+}
 
 /// What a random bias state does between steps.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -121,7 +135,7 @@ pub struct Predictor {
     /// Mean error state at the last grid point.
     x: State,
     /// Covariance of [x, r] at the last grid point.
-    p: DMatrix<f64>,
+    p: Covariance,
     acc: Accumulator,
     /// Truth at the last grid point and now.
     step_start: TruthState,
@@ -268,10 +282,14 @@ impl Predictor {
         let dt = cfg.dt_s();
         let imu = TurntableImu::new(&cfg.turntable, &deterministic(&cfg.imu.errors), dt, 0);
         let (random, var0, white) = random_states(&cfg.imu.errors, dt);
-        let n = N_STATES + random.len();
-        let mut p = DMatrix::zeros(n, n);
+        let nr = random.len();
+        let mut p = Covariance {
+            xx: StateMatrix::zeros(),
+            xr: BiasColumns::zeros(nr),
+            rr: DMatrix::zeros(nr, nr),
+        };
         for (j, v) in var0.iter().enumerate() {
-            p[(N_STATES + j, N_STATES + j)] = *v;
+            p.rr[(j, j)] = *v;
         }
         let stochastic = !random.is_empty() || white.iter().any(|&w| w != 0.0);
         let grid = crate::math::floor(GRID_S / dt + 0.5).max(1.0) as u32;
@@ -303,7 +321,7 @@ impl Predictor {
             sigma_final: [0.0; N_QUANTITIES],
             sigma_max: [0.0; N_QUANTITIES],
         };
-        let s = pr.report(&pr.x.clone(), &pr.p.clone(), start);
+        let s = pr.report(&pr.x, &pr.p.xx, start);
         pr.record(&s);
         pr
     }
@@ -370,7 +388,7 @@ impl Predictor {
 
     /// Propagates the state and covariance from the last grid point over the accumulated
     /// intervals.
-    fn propagated(&self) -> (State, DMatrix<f64>) {
+    fn propagated(&self) -> (State, Covariance) {
         let a = &self.acc;
         if a.intervals == 0 {
             return (self.x, self.p.clone());
@@ -382,36 +400,41 @@ impl Predictor {
         let mut u = State::zeros();
         u.fixed_rows_mut::<6>(0).copy_from(&a.u);
         let mut x = phi * self.x + mean * u;
-        let mut p = self.p.clone();
-        if self.stochastic {
-            p = self.propagate_covariance(&phi, &mean, h);
-        }
+        let mut p = if self.stochastic {
+            self.propagate_covariance(&phi, &mean, h)
+        } else {
+            self.p.clone()
+        };
         for i in 0..N_STATES {
             if held(i, self.vertical) {
                 x[i] = 0.0;
-                p.row_mut(i).fill(0.0);
-                p.column_mut(i).fill(0.0);
+                p.xx.row_mut(i).fill(0.0);
+                p.xx.column_mut(i).fill(0.0);
+                p.xr.row_mut(i).fill(0.0);
             }
         }
         (x, p)
     }
 
-    /// P ← A P Aᵀ + Q over a step of `h` s (see the module documentation).
-    fn propagate_covariance(&self, phi: &StateMatrix, mean: &StateMatrix, h: f64) -> DMatrix<f64> {
+    /// P ← A P Aᵀ + Q over a step of `h` s (see the module documentation), by blocks: with
+    /// A = [[Φ, B], [0, D]], B = Φ̄Γ and D diagonal,
+    /// P_xx ← Φ P_xx Φᵀ + C Bᵀ + B Cᵀ + B P_rr Bᵀ, P_xr ← (C + B P_rr) D, P_rr ← D P_rr D,
+    /// C = Φ P_xr (each plus its part of Q).
+    fn propagate_covariance(&self, phi: &StateMatrix, mean: &StateMatrix, h: f64) -> Covariance {
         let a = &self.acc;
-        let nr = self.random.len();
-        let n = N_STATES + nr;
+        let p = &self.p;
         // Φ̄ Γ: the bias states' effect on x over the step (Γ has only φ and δv rows).
         let mean6 = mean.fixed_view::<N_STATES, 6>(0, 0).into_owned();
-        let mg = DMatrix::from_fn(N_STATES, nr, |i, j| {
-            (0..6).map(|k| mean6[(i, k)] * a.gamma[(k, j)]).sum()
-        });
-        let mut big_a = DMatrix::zeros(n, n);
-        big_a.view_mut((0, 0), (N_STATES, N_STATES)).copy_from(phi);
-        big_a.view_mut((0, N_STATES), (N_STATES, nr)).copy_from(&mg);
-        let mut q = DMatrix::zeros(n, n);
-        let qw = mean6 * a.w * mean6.transpose();
-        q.view_mut((0, 0), (N_STATES, N_STATES)).copy_from(&qw);
+        let b: BiasColumns = mean6 * &a.gamma;
+        let c: BiasColumns = phi * &p.xr;
+        let b_rr: BiasColumns = &b * &p.rr;
+        let mut xx = phi * p.xx * phi.transpose()
+            + &c * b.transpose()
+            + &b * c.transpose()
+            + &b_rr * b.transpose()
+            + mean6 * a.w * mean6.transpose();
+        let mut xr = c + b_rr;
+        let mut rr = p.rr.clone();
         for (j, rb) in self.random.iter().enumerate() {
             let (d, qj) = match rb.kind {
                 BiasKind::Constant => (1.0, 0.0),
@@ -421,24 +444,22 @@ impl Predictor {
                 }
                 BiasKind::Walk { q } => (1.0, q * q * h),
             };
-            let r = N_STATES + j;
-            big_a[(r, r)] = d;
+            if d != 1.0 {
+                xr.column_mut(j).scale_mut(d);
+                rr.row_mut(j).scale_mut(d);
+                rr.column_mut(j).scale_mut(d);
+            }
             if qj != 0.0 {
-                q[(r, r)] += qj;
-                let g = mg.column(j);
-                for i in 0..N_STATES {
-                    q[(i, r)] += g[i] * qj * 0.5;
-                    q[(r, i)] += g[i] * qj * 0.5;
-                    for k in 0..N_STATES {
-                        q[(i, k)] += g[i] * g[k] * qj / 3.0;
-                    }
-                }
+                let g = b.column(j);
+                rr[(j, j)] += qj;
+                xr.column_mut(j).axpy(0.5 * qj, &g, 1.0);
+                xx += g * g.transpose() * (qj / 3.0);
             }
         }
-        let mut p = &big_a * &self.p * big_a.transpose() + q;
         // Keep P symmetric against rounding.
-        p = (&p + p.transpose()) * 0.5;
-        p
+        xx = (xx + xx.transpose()) * 0.5;
+        rr = (&rr + rr.transpose()) * 0.5;
+        Covariance { xx, xr, rr }
     }
 
     /// Closes the current step at a grid point (or at the end).
@@ -448,7 +469,7 @@ impl Predictor {
         self.p = p;
         self.acc = Accumulator::new(self.random.len());
         self.step_start = self.now;
-        let s = self.report(&x, &self.p.clone(), &self.now);
+        let s = self.report(&x, &self.p.xx, &self.now);
         self.record(&s);
     }
 
@@ -467,13 +488,12 @@ impl Predictor {
     }
 
     /// The reported mean and 1σ of state `x` with covariance `p` at the true state `truth`.
-    fn report(&self, x: &State, p: &DMatrix<f64>, truth: &TruthState) -> PredictionSample {
+    fn report(&self, x: &State, pxx: &StateMatrix, truth: &TruthState) -> PredictionSample {
         let j = report_matrix(truth);
         let mut mean: [f64; N_QUANTITIES] = (j * x).into();
         mean[8] = sqrt(mean[5] * mean[5] + mean[6] * mean[6]);
         let mut sigma = [0.0; N_QUANTITIES];
         if self.stochastic {
-            let pxx = p.view((0, 0), (N_STATES, N_STATES));
             for (i, s) in sigma.iter_mut().enumerate() {
                 let row = j.row(i);
                 let v: f64 = (0..N_STATES)
@@ -493,7 +513,7 @@ impl Predictor {
     /// The prediction at the end of the last interval.
     pub fn sample(&self) -> PredictionSample {
         let (x, p) = self.propagated();
-        self.report(&x, &p, &self.now)
+        self.report(&x, &p.xx, &self.now)
     }
 
     /// The statistics of the prediction over the run so far, the current instant included.

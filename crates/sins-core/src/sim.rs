@@ -314,19 +314,34 @@ pub fn run_until(
     let mut truth = TruthGenerator::new(&cfg.trajectory, cfg.dt_s());
     let mut chain = RunChain::new(cfg, &truth.state());
     sink.sample(&chain.sample());
-    let n = cfg.steps();
     let decim = log_decimation(cfg.imu.rate_hz, log_rate_hz);
+    drive(&mut truth, cfg.steps(), decim, stop, |iv, logged| {
+        chain.step(iv);
+        if logged {
+            sink.sample(&chain.sample());
+        }
+    })?;
+    Ok(*chain.summary())
+}
+
+/// The clock of every driver of this crate: `n` intervals of `truth`, `stop` polled every
+/// 4096 intervals, and `step(interval, logged)` for each, `logged` at every `decim`-th
+/// interval and at the last (the instants a run logs).
+pub(crate) fn drive(
+    truth: &mut TruthGenerator,
+    n: u64,
+    decim: u64,
+    stop: &dyn Fn() -> bool,
+    mut step: impl FnMut(&TruthInterval, bool),
+) -> Result<(), Interrupted> {
     for k in 1..=n {
         if k % 4096 == 0 && stop() {
             return Err(Interrupted { steps_done: k - 1 });
         }
         let iv = truth.next_interval();
-        chain.step(&iv);
-        if k % decim == 0 || k == n {
-            sink.sample(&chain.sample());
-        }
+        step(&iv, k % decim == 0 || k == n);
     }
-    Ok(*chain.summary())
+    Ok(())
 }
 
 /// IMU intervals per logged sample for a log rate (at least 1).
@@ -372,19 +387,14 @@ pub fn run_group(
     for (chain, sink) in chains.iter().zip(sinks.iter_mut()) {
         sink.sample(&chain.sample());
     }
-    let n = first.steps();
     let decim = log_decimation(first.imu.rate_hz, log_rate_hz);
-    for k in 1..=n {
-        if k % 4096 == 0 && stop() {
-            return Some(Err(Interrupted { steps_done: k - 1 }));
-        }
-        let iv = truth.next_interval();
+    let done = drive(&mut truth, first.steps(), decim, stop, |iv, logged| {
         for (chain, sink) in chains.iter_mut().zip(sinks.iter_mut()) {
-            chain.step(&iv);
-            if k % decim == 0 || k == n {
+            chain.step(iv);
+            if logged {
                 sink.sample(&chain.sample());
             }
         }
-    }
-    Some(Ok(chains.iter().map(|c| *c.summary()).collect()))
+    });
+    Some(done.map(|()| chains.iter().map(|c| *c.summary()).collect()))
 }

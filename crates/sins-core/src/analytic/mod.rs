@@ -36,7 +36,7 @@ pub use model::{State, N_STATES};
 pub use predictor::Predictor;
 
 use crate::errors::{Summary, N_QUANTITIES, QUANTITIES};
-use crate::sim::{log_decimation, Interrupted, NullSink, RunChain, SampleSink, SimConfig};
+use crate::sim::{drive, log_decimation, Interrupted, NullSink, RunChain, SampleSink, SimConfig};
 use crate::truth::TruthGenerator;
 use alloc::format;
 use alloc::string::String;
@@ -147,18 +147,13 @@ pub fn predict(
     let mut truth = TruthGenerator::new(&cfg.trajectory, cfg.dt_s());
     let mut pred = Predictor::new(cfg, &truth.state());
     sink.prediction(&pred.sample());
-    let n = cfg.steps();
     let decim = log_decimation(cfg.imu.rate_hz, log_rate_hz);
-    for k in 1..=n {
-        if k % 4096 == 0 && stop() {
-            return Err(Interrupted { steps_done: k - 1 });
-        }
-        let iv = truth.next_interval();
-        pred.step(&iv);
-        if k % decim == 0 || k == n {
+    drive(&mut truth, cfg.steps(), decim, stop, |iv, logged| {
+        pred.step(iv);
+        if logged {
             sink.prediction(&pred.sample());
         }
-    }
+    })?;
     Ok(pred.finish())
 }
 
@@ -178,20 +173,15 @@ pub fn run_with_prediction(
     let mut pred = Predictor::new(cfg, &start);
     sink.sample(&chain.sample());
     psink.prediction(&pred.sample());
-    let n = cfg.steps();
     let decim = log_decimation(cfg.imu.rate_hz, log_rate_hz);
-    for k in 1..=n {
-        if k % 4096 == 0 && stop() {
-            return Err(Interrupted { steps_done: k - 1 });
-        }
-        let iv = truth.next_interval();
-        chain.step(&iv);
-        pred.step(&iv);
-        if k % decim == 0 || k == n {
+    drive(&mut truth, cfg.steps(), decim, stop, |iv, logged| {
+        chain.step(iv);
+        pred.step(iv);
+        if logged {
             sink.sample(&chain.sample());
             psink.prediction(&pred.sample());
         }
-    }
+    })?;
     Ok((*chain.summary(), pred.finish()))
 }
 
@@ -253,25 +243,23 @@ pub fn run_group_with_predictions(
             }
         };
     deliver(&chains, &samples, sinks);
-    let n = first.steps();
     let decim = log_decimation(first.imu.rate_hz, log_rate_hz);
-    for k in 1..=n {
-        if k % 4096 == 0 && stop() {
-            return Some(Err(Interrupted { steps_done: k - 1 }));
-        }
-        let iv = truth.next_interval();
+    let done = drive(&mut truth, first.steps(), decim, stop, |iv, logged| {
         for chain in chains.iter_mut() {
-            chain.step(&iv);
+            chain.step(iv);
         }
         for model in models.iter_mut() {
-            model.step(&iv);
+            model.step(iv);
         }
-        if k % decim == 0 || k == n {
+        if logged {
             for (s, model) in samples.iter_mut().zip(models.iter_mut()) {
                 *s = model.sample();
             }
             deliver(&chains, &samples, sinks);
         }
+    });
+    if let Err(e) = done {
+        return Some(Err(e));
     }
     Some(Ok((
         chains.iter().map(|c| *c.summary()).collect(),

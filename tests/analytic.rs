@@ -250,6 +250,7 @@ fn monte_carlo_spread_of_a_cli_sweep_lies_in_the_predicted_confidence_interval()
             "--runs",
             &runs,
             "--no-mcap",
+            "--analytic",
             "--out",
             "mc",
         ],
@@ -267,10 +268,12 @@ fn monte_carlo_spread_of_a_cli_sweep_lies_in_the_predicted_confidence_interval()
         .collect();
     assert_eq!(rows.len(), N);
 
+    // The predicted 1σ as the sweep reports it (`--analytic`), which must be the core's.
     let cfg = Scenario::from_toml_str(RANDOM_SCENARIO)
         .unwrap()
         .to_sim_config();
     let pred = predict(&cfg, 1.0, &mut NullPredictionSink, &|| false).unwrap();
+    let column = |key: &str| header.iter().position(|h| *h == key).unwrap();
 
     // Each final error at 1 h is a linear function of Gaussian errors (in the linear regime:
     // ε ~ 1e-4 rad here), so it is N(0, σ²) with σ the prediction; the N runs are
@@ -295,11 +298,15 @@ fn monte_carlo_spread_of_a_cli_sweep_lies_in_the_predicted_confidence_interval()
     ] {
         let qi = quantity_index(q).unwrap();
         let key = format!("final_{q}_err_{}", QUANTITIES[qi].1);
-        let col = header.iter().position(|h| *h == key).unwrap();
+        let col = column(&key);
         let x: Vec<f64> = rows.iter().map(|r| r[col]).collect();
         let m = x.iter().sum::<f64>() / N as f64;
         let s = (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / k).sqrt();
-        let sigma = pred.sigma_final[qi];
+        let sigma = rows[0][column(&format!("pred_sigma_final_{q}_err_{}", QUANTITIES[qi].1))];
+        assert_eq!(sigma.to_bits(), pred.sigma_final[qi].to_bits(), "{q}");
+        assert!(rows.iter().all(|r| r
+            [column(&format!("pred_sigma_final_{q}_err_{}", QUANTITIES[qi].1))]
+            == sigma));
         assert!(sigma > 0.0, "{q}: no predicted spread");
         let r = s / sigma;
         assert!(

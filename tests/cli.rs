@@ -264,10 +264,6 @@ fn bad_input_exits_2_with_one_line_and_no_output() {
         ),
         (&["plot", "nothing.mcap", "--out", "o"], &["nothing.mcap"]),
         (
-            &["reproduce", "--analytic", "--out", "o"],
-            &["--analytic", "unexpected"],
-        ),
-        (
             &["plot", "nothing.mcap", "--analytic", "--out", "o"],
             &["--analytic"],
         ),
@@ -596,6 +592,43 @@ fn reproduce_writes_table1_beside_the_paper() {
     ] {
         assert!(d.join("rep/figures").join(f).exists(), "{f}");
     }
+    assert!(
+        !md.contains("(predicted)"),
+        "no prediction without --analytic"
+    );
+
+    // With --analytic every run has its predicted row, labelled by grade, and the figures
+    // draw the prediction.
+    let (code, out, err) = sinsrot(
+        &d,
+        &[
+            "reproduce",
+            "--duration",
+            "120",
+            "--analytic",
+            "--out",
+            "rep-a",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let md = read(&d.join("rep-a/table1.md"));
+    for label in [
+        "| Static motion (predicted) |",
+        "| Land-motion (predicted) |",
+        "| Air-motion (predicted) |",
+        "| Static, gyro 1°/h (predicted) |",
+        "| Static, gyro 0.1°/h (predicted) |",
+        "| Static, gyro 1°/h (misalignment only) |",
+        "| Static, gyro 0.1°/h (misalignment only) |",
+    ] {
+        assert!(md.contains(label), "table1.md lacks {label}");
+    }
+    assert!(out.contains("Static, gyro 0.1°/h (predicted)"), "{out}");
+    let svg = read(&d.join("rep-a/figures/heading_err.svg"));
+    assert!(
+        svg.contains("(predicted)"),
+        "the figure draws the prediction"
+    );
 }
 
 /// `import-motion` turns gnss-ins-sim's 90° turn demo into a scenario that `run` accepts: a

@@ -158,6 +158,10 @@ pub struct ReproduceArgs {
     /// Duration of every run, s (the paper: 3600).
     #[arg(long, value_name = "S", value_parser = positive_s, default_value_t = 3600.0)]
     pub duration: f64,
+    /// Predict every run with the analytic model too: "(predicted)" rows in table1.md, the
+    /// prediction drawn in the figures.
+    #[arg(long)]
+    pub analytic: bool,
 }
 
 /// `sinsrot import-motion`.

@@ -250,7 +250,7 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
             Existing::Refuse
         },
     )?;
-    fn opts(dir: &Path, jobs: Option<u16>) -> sweep_cmd::SweepOptions<'_> {
+    fn opts(dir: &Path, jobs: Option<u16>, analytic: bool) -> sweep_cmd::SweepOptions<'_> {
         sweep_cmd::SweepOptions {
             out: dir,
             existing: Existing::Overwrite,
@@ -259,7 +259,7 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
             imu_full_rate: false,
             mcap: true,
             twin_mcap: false,
-            analytic: false,
+            analytic,
         }
     }
     // Experiment 1 (Figs. 3-6): static, gyros of 1°/h and 0.1°/h.
@@ -271,7 +271,7 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
         ..SweepSpec::default()
     };
     let dir1 = a.out.join("static-grades");
-    let Some(exp1) = sweep_cmd::execute(&grades, &opts(&dir1, a.jobs))? else {
+    let Some(exp1) = sweep_cmd::execute(&grades, &opts(&dir1, a.jobs, a.analytic))? else {
         return Ok(EXIT_INTERRUPTED);
     };
     // Experiment 2 (Table 1): static, land and air at 0.1°/h.
@@ -282,23 +282,21 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
         ..SweepSpec::default()
     };
     let dir2 = a.out.join("motions");
-    let Some(exp2) = sweep_cmd::execute(&motions, &opts(&dir2, a.jobs))? else {
+    let Some(exp2) = sweep_cmd::execute(&motions, &opts(&dir2, a.jobs, a.analytic))? else {
         return Ok(EXIT_INTERRUPTED);
     };
     let mut table = sweep_cmd::table_rows(&exp2);
     let mut grade_rows = sweep_cmd::table_rows(&exp1);
-    for (r, g) in grade_rows
-        .iter_mut()
-        .zip(["1°/h", "1°/h", "0.1°/h", "0.1°/h"])
-    {
-        r.label = format!(
-            "Static, gyro {g}{}",
-            if r.label.contains("misalignment") {
-                " (misalignment only)"
-            } else {
-                ""
-            }
-        );
+    // Each run gives the same number of rows (itself, its misalignment-only delta and, with
+    // --analytic, its prediction), in the order of the grades.
+    let per_run = grade_rows.len() / exp1.runs.len().max(1);
+    for (k, r) in grade_rows.iter_mut().enumerate() {
+        let g = ["1°/h", "0.1°/h"][(k / per_run.max(1)).min(1)];
+        let suffix = ["(misalignment only)", "(predicted)"]
+            .into_iter()
+            .find(|s| r.label.ends_with(s))
+            .map_or(String::new(), |s| format!(" {s}"));
+        r.label = format!("Static, gyro {g}{suffix}");
     }
     table.extend(grade_rows);
     let mut interp = sweep_cmd::interpretations();

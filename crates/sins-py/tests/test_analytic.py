@@ -232,7 +232,7 @@ def test_run_limit_is_the_clis_message(cli, tmp_path):
 
 
 def test_cli_refuses_analytic_where_it_has_no_meaning(cli, tmp_path):
-    msg = cli_error(cli, ["reproduce", "--analytic", "--out", str(tmp_path / "o")], tmp_path)
+    msg = cli_error(cli, ["plot", "x.mcap", "--analytic", "--out", str(tmp_path / "o")], tmp_path)
     assert "--analytic" in msg
 
 

@@ -127,6 +127,15 @@ fn prediction_follows_the_land_simulation_with_a_damped_vertical_channel() {
 }
 
 #[test]
+fn prediction_follows_the_air_simulation_through_its_manoeuvres() {
+    // Rolls to 30°, coordinated turns, climbs and a dive: F changes with f^n and the attitude
+    // report map with roll and pitch, interval by interval; the model follows.
+    let cfg = deterministic("air", VerticalChannel::Fixed, 3600.0);
+    let (sim, pred) = both(&cfg);
+    assert_follows(&sim, &pred, 1e-3);
+}
+
+#[test]
 fn prediction_follows_a_free_vertical_channel() {
     // Twenty minutes of the unstable channel: δh grows as cosh(t/τ), τ = √(R/2g) ≈ 9.5 min,
     // to ≈ (b/(2g/R))·(cosh(t/τ) − 1) ≈ 12 m for the 10 µg z bias — still linear.

@@ -136,6 +136,40 @@ fn prediction_follows_the_air_simulation_through_its_manoeuvres() {
 }
 
 #[test]
+fn prediction_follows_the_traditional_structure_and_other_schedules() {
+    use sins_core::turntable::{Schedule, Structure};
+    // The traditional structure (all sensors rotating) with a 2e-6 °/s table-rate error and
+    // 1 ppm gyro scale factors (both leak into z along the spin axis, eq. 2), and the
+    // reciprocating (±360° at 6°/s) and indexed (90° steps, 10 s dwell) schedules whose
+    // breakpoints the drive splits at, on land.
+    let schedules = [
+        Schedule::Continuous {
+            rate_rps: 6.0 * DEG,
+        },
+        Schedule::Reciprocating {
+            rate_rps: 6.0 * DEG,
+            amplitude_rad: 360.0 * DEG,
+        },
+        Schedule::Indexed {
+            rate_rps: 6.0 * DEG,
+            step_rad: 90.0 * DEG,
+            dwell_s: 10.0,
+        },
+    ];
+    for schedule in schedules {
+        let mut cfg = deterministic("land", VerticalChannel::Fixed, 3600.0);
+        cfg.turntable.structure = Structure::Traditional;
+        cfg.turntable.rate_error_rps = 2e-6 * DEG;
+        cfg.turntable.schedule = schedule;
+        for g in cfg.imu.errors.gyro.iter_mut() {
+            g.scale_factor = 1e-6;
+        }
+        let (sim, pred) = both(&cfg);
+        assert_follows(&sim, &pred, 1e-3);
+    }
+}
+
+#[test]
 fn prediction_follows_a_free_vertical_channel() {
     // Twenty minutes of the unstable channel: δh grows as cosh(t/τ), τ = √(R/2g) ≈ 9.5 min,
     // to ≈ (b/(2g/R))·(cosh(t/τ) − 1) ≈ 12 m for the 10 µg z bias — still linear.

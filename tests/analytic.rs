@@ -170,6 +170,22 @@ fn prediction_follows_the_traditional_structure_and_other_schedules() {
 }
 
 #[test]
+fn prediction_follows_initial_errors() {
+    use sins_core::nav::InitialErrors;
+    // Initial attitude, velocity and position errors at a non-zero attitude (land profile,
+    // heading north, with the sensor errors above): the model starts from the same state as
+    // the navigation (Euler offsets → φ₀ = −C_b^n E_b δe, metres → δL, δλ).
+    let mut cfg = deterministic("land", VerticalChannel::Damped, 3600.0);
+    cfg.nav.initial_errors = InitialErrors {
+        attitude_rad: [0.005 * DEG, -0.004 * DEG, 0.02 * DEG],
+        velocity_mps: [0.01, -0.02, 0.005],
+        position_m: [3.0, -2.0, 1.0],
+    };
+    let (sim, pred) = both(&cfg);
+    assert_follows(&sim, &pred, 1e-3);
+}
+
+#[test]
 fn prediction_follows_a_free_vertical_channel() {
     // Twenty minutes of the unstable channel: δh grows as cosh(t/τ), τ = √(R/2g) ≈ 9.5 min,
     // to ≈ (b/(2g/R))·(cosh(t/τ) − 1) ≈ 12 m for the 10 µg z bias — still linear.

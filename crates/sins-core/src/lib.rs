@@ -21,6 +21,7 @@
 //! | errors against truth and their running statistics | [`errors`] |
 //! | one run, streaming, with sinks | [`sim`] |
 //! | the paper's equivalent-error equations (2)-(12) | [`equivalent`] |
+//! | the prediction beside the run: linear error model, covariance, static closed form (eq. 13) | [`analytic`] |
 //! | TOML scenarios, presets, overrides (with `std`) | `scenario` |
 //!
 //! *Where does the turntable rate get into the x gyro?* In [`imu`]: a rotating-layer sensor

@@ -186,7 +186,8 @@ struct ImuIncrements {
     delta_v_mps: [f64; 3],
 }
 
-/// `sinsrot.Errors`: the field names are only known from `QUANTITIES`, so it is a map.
+/// `sinsrot.Errors`: the field names are only known from `QUANTITIES`, so it is a map; a
+/// value that is not finite is left out (JSON has no NaN).
 struct Errors<'a> {
     timestamp: Time,
     keys: &'a [String],
@@ -198,7 +199,10 @@ impl Serialize for Errors<'_> {
         let mut m = s.serialize_map(Some(1 + N_QUANTITIES))?;
         m.serialize_entry("timestamp", &self.timestamp)?;
         for (k, v) in self.keys.iter().zip(self.values.iter()) {
-            m.serialize_entry(k, v)?;
+            // As in `/analytic`: a diverged run's NaN is left out, not written as null.
+            if v.is_finite() {
+                m.serialize_entry(k, v)?;
+            }
         }
         m.end()
     }
@@ -1438,7 +1442,7 @@ mod tests {
     }
 
     #[test]
-    fn the_errors_schema_has_one_required_number_per_quantity() {
+    fn the_errors_schema_has_one_number_per_quantity_and_requires_only_the_time() {
         let v: Value = serde_json::from_str(ERRORS_SCHEMA).expect("json");
         let props = v["properties"].as_object().expect("properties");
         let mut want: Vec<String> = QUANTITIES
@@ -1461,7 +1465,30 @@ mod tests {
             .iter()
             .map(|x| x.as_str().expect("string").to_string())
             .collect();
-        assert_eq!(req, want);
+        // A value that is not finite is left out of a message (JSON has no NaN).
+        assert_eq!(req, ["timestamp"]);
+    }
+
+    #[test]
+    fn an_error_that_is_not_finite_is_left_out_of_its_message() {
+        let keys: Vec<String> = QUANTITIES
+            .iter()
+            .map(|(q, u)| format!("{q}_err_{u}"))
+            .collect();
+        let mut values = [0.5; N_QUANTITIES];
+        values[2] = f64::NAN;
+        values[7] = f64::NEG_INFINITY;
+        let e = Errors {
+            timestamp: Time::from_ns(1_500_000_000),
+            keys: &keys,
+            values: &values,
+        };
+        let v: Value = serde_json::to_value(&e).expect("serializes");
+        let m = v.as_object().expect("an object");
+        assert_eq!(m.len(), 1 + N_QUANTITIES - 2);
+        assert!(!m.contains_key("heading_err_deg") && !m.contains_key("up_err_m"));
+        assert_eq!(m["roll_err_deg"], 0.5);
+        assert_eq!(m["timestamp"]["sec"], 1);
     }
 
     #[test]

@@ -92,8 +92,8 @@ def read_mcap(path: PathLike) -> Dict[str, Dict[str, np.ndarray]]:
       ``<name>_err_<unit>`` (predicted mean) and ``<name>_err_<unit>_sigma`` (1σ), the
       arrays of :func:`sinsrot.predict`.
 
-    JSON has no NaN: the CLI writes a NaN error as null and leaves a NaN prediction out of
-    its ``/analytic`` message. Both read back as NaN: a ``number`` field that the channel's
+    JSON has no NaN: the CLI leaves a value that is not finite out of its ``/errors`` and
+    ``/analytic`` messages (older logs wrote a NaN error as null). Both read back as NaN: a ``number`` field that the channel's
     schema declares is a float64 column even where (or when every message) leaves it out.
 
     Raises:

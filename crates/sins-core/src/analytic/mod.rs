@@ -33,7 +33,7 @@ mod model;
 mod predictor;
 
 pub use model::{State, N_STATES};
-pub use predictor::Predictor;
+pub use predictor::{Predictor, GRID_S};
 
 use crate::errors::{Summary, N_QUANTITIES, QUANTITIES};
 use crate::sim::{drive, log_decimation, Interrupted, NullSink, RunChain, SampleSink, SimConfig};

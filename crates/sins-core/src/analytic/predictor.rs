@@ -6,7 +6,8 @@
 //! - the deterministic drive u = [−Σ C_b^n δθ^b, Σ C_b^n δv^b], with δθ^b, δv^b the errors
 //!   the `equivalent` mode adds to the interval's increments (constant bias, scale factor,
 //!   axis error, table-rate error; computed by [`TurntableImu::equivalent_errors`] with the
-//!   random terms off), so the modulation C_g^b(θ(t)) is in it interval by interval;
+//!   random terms off), so the modulation C_g^b(θ(t)) is in it interval by interval (in the
+//!   physical mode the errors of the computer's rebuilt increments, C̄_g^b K(θ̂) e);
 //! - for each random bias state j (turn-on, Gauss-Markov, random walk of one sensor) its
 //!   drive column Γ_j = Σ_i ±C_b^n S e_k dt·ρ_j^i, S the interval's sensor-to-body map and
 //!   ρ_j^i the decay of a Gauss-Markov state over the i intervals since the step began (1 for

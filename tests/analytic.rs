@@ -549,3 +549,61 @@ fn a_calibrated_physical_computer_removes_the_eq9_leak_and_the_model_says_so() {
         );
     }
 }
+
+#[test]
+fn a_gauss_markov_bias_shorter_than_the_model_step_is_predicted_too() {
+    use sins_core::sim::run;
+    // τ = 0.2 s against the predictor's 1-s step and 50-ms IMU interval: the bias decorrelates
+    // many times inside a step, so what it does to x comes from the noise it receives inside
+    // the step, accumulated interval by interval as the sensor draws it. Static, level, 20 min,
+    // 100 seeds; the same χ² interval as the sweep test (family-wise 1e-3 over 7 quantities ×
+    // 2 statistics, z = 3.89).
+    const N: usize = 100;
+    let mut cfg = sinsrot_workspace::rotating(sinsrot_workspace::base_config(0.0), 6.0);
+    cfg.duration_s = 1200.0;
+    cfg.imu.rate_hz = 20.0;
+    for k in 0..3 {
+        let g = &mut cfg.imu.errors.gyro[k];
+        g.markov_sigma = 5.0 * DPH;
+        g.markov_tau_s = 0.2;
+        let a = &mut cfg.imu.errors.accel[k];
+        a.markov_sigma = 2000.0 * UG;
+        a.markov_tau_s = 0.2;
+    }
+    let pred = predict(&cfg, 1.0, &mut NullPredictionSink, &|| false).unwrap();
+    let quantities = [
+        "roll",
+        "pitch",
+        "heading",
+        "north",
+        "east",
+        "vel_east",
+        "vel_north",
+    ];
+    let mut finals = vec![Vec::with_capacity(N); quantities.len()];
+    // Seeds 1000, 1001, … as in the sweep test (RANDOM_SCENARIO).
+    for seed in 0..N as u64 {
+        cfg.seed = 1000 + seed;
+        let s = run(&cfg, 1.0, &mut NullSink);
+        for (f, q) in finals.iter_mut().zip(quantities) {
+            f.push(s.quantity(q).unwrap().last);
+        }
+    }
+    let z = 3.89;
+    let k = (N - 1) as f64;
+    let (lo, hi) = (
+        (chi2_quantile(k, -z) / k).sqrt(),
+        (chi2_quantile(k, z) / k).sqrt(),
+    );
+    for (x, q) in finals.iter().zip(quantities) {
+        let m = x.iter().sum::<f64>() / N as f64;
+        let s = (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / k).sqrt();
+        let sigma = pred.sigma_final[quantity_index(q).unwrap()];
+        let r = s / sigma;
+        assert!(
+            r > lo && r < hi,
+            "{q}: Monte Carlo spread {s:.4e} is {r:.3} × the predicted 1σ {sigma:.4e}, outside [{lo:.3}, {hi:.3}]"
+        );
+        assert!(m.abs() < z * sigma / (N as f64).sqrt(), "{q}: mean {m:.3e}");
+    }
+}

@@ -12,7 +12,10 @@
 //!   drive column Γ_j = Σ_i ±C_b^n S e_k dt·ρ_j^i, S the interval's sensor-to-body map and
 //!   ρ_j^i the decay of a Gauss-Markov state over the i intervals since the step began (1 for
 //!   the others): the sensor applies the bias at the start of each interval;
-//! - the white-noise covariance W = Σ (C_b^n S) diag(N² dt) (C_b^n S)ᵀ (rad², (m/s)²);
+//! - the white-noise covariance W = Σ (C_b^n S) diag(N² dt) (C_b^n S)ᵀ (rad², (m/s)²), and
+//!   the effect on x of the noise the Gauss-Markov and random-walk states receive inside the
+//!   step, accumulated interval by interval as the sensor draws it (with the covariance of
+//!   that part of x with each state's new noise, and the noise's variance);
 //! - Σ C_b^n Δv^b, whose mean over the step is the specific force f^n of F.
 //!
 //! About once a second (a fixed grid of whole intervals, [`GRID_S`]) the step is closed with
@@ -21,10 +24,11 @@
 //!
 //! P ← A P Aᵀ + Q,  A = [[Φ, Φ̄ Γ], [0, D]],
 //!
-//! D = 1 (turn-on, random walk) or e^{−h/τ} (Gauss-Markov); Q holds Φ̄ W Φ̄ᵀ and the bias
-//! states' own noise q_j (σ²(1 − D²) or q²h) with its first-order effect on x inside the step
-//! (cross terms Φ̄Γ_j q_j/2 and Φ̄Γ_jΓ_jᵀΦ̄ᵀ q_j/3, the moments of a bias that grows linearly
-//! over the step). A prediction asked for between grid points propagates a copy to that
+//! D = 1 (turn-on, random walk) or e^{−h/τ} (Gauss-Markov); Q holds Φ̄ W Φ̄ᵀ, the bias
+//! states' noise inside the step (σ²(1 − D²) or q²h, as accumulated) and its covariance with
+//! x. Accumulating that noise interval by interval keeps the model exact for any τ against
+//! the step: a Gauss-Markov bias that decorrelates within a step (τ ≲ 1 s) acts through it
+//! alone. A prediction asked for between grid points propagates a copy to that
 //! instant; the statistics use the grid points and the end, so they do not depend on how
 //! often the run logs.
 
@@ -76,8 +80,8 @@ enum BiasKind {
     Constant,
     /// First-order Gauss-Markov with stationary σ (unit) and correlation time τ (s).
     Markov { sigma: f64, tau_s: f64 },
-    /// Random walk with coefficient q (unit/√s).
-    Walk { q: f64 },
+    /// Random walk.
+    Walk,
 }
 
 /// One random bias state: of sensor `sensor` (0..=2 gyros, 3..=5 accelerometers).
@@ -85,8 +89,12 @@ enum BiasKind {
 struct RandomBias {
     sensor: usize,
     kind: BiasKind,
-    /// Decay over one IMU interval (1 unless Gauss-Markov).
+    /// Decay over one IMU interval, φ (1 unless Gauss-Markov).
     decay_dt: f64,
+    /// Variance of the noise the state receives per interval, unit²: σ²(1 − φ²) for a
+    /// Gauss-Markov state, q²dt for a random walk, 0 for a turn-on bias (as the sensor model
+    /// draws them).
+    noise_dt: f64,
 }
 
 /// What the intervals since the last grid point contribute.
@@ -99,8 +107,13 @@ struct Accumulator {
     gamma: DMatrix<f64>,
     /// The decay ρ_j^i of each bias state since the step began.
     weight: Vec<f64>,
-    /// White-noise covariance of the attitude and velocity rows.
+    /// White-noise covariance of the attitude and velocity rows, plus the effect of the
+    /// noise the bias states received inside the step (see [`Predictor::step`]).
     w: SMatrix<f64, 6, 6>,
+    /// Per bias state: the covariance of the [φ; δv] rows' noise part with the state's noise
+    /// part n_j (the noise received since the step began), and the variance of n_j.
+    noise_xr: OMatrix<f64, Const<6>, Dyn>,
+    noise_rr: Vec<f64>,
     /// Σ C_b^n Δv^b, m/s.
     dv_n: Vector3<f64>,
 }
@@ -113,6 +126,8 @@ impl Accumulator {
             gamma: DMatrix::zeros(6, n_random),
             weight: alloc::vec![1.0; n_random],
             w: SMatrix::zeros(),
+            noise_xr: OMatrix::<f64, Const<6>, Dyn>::zeros(n_random),
+            noise_rr: alloc::vec![0.0; n_random],
             dv_n: Vector3::zeros(),
         }
     }
@@ -173,17 +188,20 @@ fn random_states(e: &ImuErrors, dt: f64) -> (Vec<RandomBias>, Vec<f64>, [f64; 6]
                 sensor: k,
                 kind: BiasKind::Constant,
                 decay_dt: 1.0,
+                noise_dt: 0.0,
             });
             var0.push(s.turn_on_sigma * s.turn_on_sigma);
         }
         if s.markov_sigma != 0.0 {
+            let phi = crate::math::exp(-dt / s.markov_tau_s);
             states.push(RandomBias {
                 sensor: k,
                 kind: BiasKind::Markov {
                     sigma: s.markov_sigma,
                     tau_s: s.markov_tau_s,
                 },
-                decay_dt: crate::math::exp(-dt / s.markov_tau_s),
+                decay_dt: phi,
+                noise_dt: s.markov_sigma * s.markov_sigma * (1.0 - phi * phi).max(0.0),
             });
             // The sensor starts the process stationary.
             var0.push(s.markov_sigma * s.markov_sigma);
@@ -191,8 +209,9 @@ fn random_states(e: &ImuErrors, dt: f64) -> (Vec<RandomBias>, Vec<f64>, [f64; 6]
         if s.bias_rw != 0.0 {
             states.push(RandomBias {
                 sensor: k,
-                kind: BiasKind::Walk { q: s.bias_rw },
+                kind: BiasKind::Walk,
                 decay_dt: 1.0,
+                noise_dt: s.bias_rw * s.bias_rw * dt,
             });
             var0.push(0.0);
         }
@@ -362,12 +381,24 @@ impl Predictor {
         if self.stochastic {
             let cs = c * drive.sensor_to_b;
             for (j, rb) in self.random.iter().enumerate() {
-                let col = cs.column(rb.sensor % 3) * (self.dt * a.weight[j]);
+                // The state's drive this interval, per unit bias: ±C_b^n S e_k dt.
+                let mut g = SVector::<f64, 6>::zeros();
                 let (row, sign) = if rb.sensor < 3 { (0, -1.0) } else { (3, 1.0) };
-                for k in 0..3 {
-                    a.gamma[(row + k, j)] += sign * col[k];
-                }
+                let col = cs.column(rb.sensor % 3) * (sign * self.dt);
+                g.fixed_rows_mut::<3>(row).copy_from(&col);
+                a.gamma.column_mut(j).axpy(a.weight[j], &g, 1.0);
                 a.weight[j] *= rb.decay_dt;
+                if rb.noise_dt != 0.0 {
+                    // The bias is m = (decayed start value) + n, n the noise received inside
+                    // the step; the sensor applies m_k this interval, then m_{k+1} = φ m_k + w_k.
+                    // So x's noise part e gains g·n: Cov(e) += g c̃ᵀ + c̃ gᵀ + g gᵀ Var(n), with
+                    // c̃ = Cov(e, n); then c̃ ← φ(c̃ + g Var(n)), Var(n) ← φ² Var(n) + noise.
+                    let vn = a.noise_rr[j];
+                    let c = a.noise_xr.column(j).into_owned();
+                    a.w += g * c.transpose() + c * g.transpose() + g * g.transpose() * vn;
+                    a.noise_xr.set_column(j, &((c + g * vn) * rb.decay_dt));
+                    a.noise_rr[j] = rb.decay_dt * rb.decay_dt * vn + rb.noise_dt;
+                }
             }
             for (block, off) in [(0usize, 0usize), (3, 3)] {
                 let d = Matrix3::from_diagonal(&Vector3::new(
@@ -437,26 +468,18 @@ impl Predictor {
         let mut xr = c + b_rr;
         let mut rr = p.rr.clone();
         for (j, rb) in self.random.iter().enumerate() {
-            let (d, qj) = match rb.kind {
-                BiasKind::Constant => (1.0, 0.0),
-                BiasKind::Markov { sigma, tau_s } => {
-                    let d = crate::math::exp(-h / tau_s);
-                    (d, sigma * sigma * (1.0 - d * d))
-                }
-                BiasKind::Walk { q } => (1.0, q * q * h),
-            };
-            if d != 1.0 {
+            if let BiasKind::Markov { tau_s, .. } = rb.kind {
+                // The start values decay over the step (D = e^{−h/τ} = φ^m).
+                let d = crate::math::exp(-h / tau_s);
                 xr.column_mut(j).scale_mut(d);
                 rr.row_mut(j).scale_mut(d);
                 rr.column_mut(j).scale_mut(d);
             }
-            if qj != 0.0 {
-                let g = b.column(j);
-                rr[(j, j)] += qj;
-                xr.column_mut(j).axpy(0.5 * qj, &g, 1.0);
-                xx += g * g.transpose() * (qj / 3.0);
-            }
+            // The noise the state received inside the step, exactly as accumulated; its
+            // effect on x is in a.w, hence in Φ̄ W Φ̄ᵀ above.
+            rr[(j, j)] += a.noise_rr[j];
         }
+        xr += mean6 * &a.noise_xr;
         // Keep P symmetric against rounding.
         xx = (xx + xx.transpose()) * 0.5;
         rr = (&rr + rr.transpose()) * 0.5;

@@ -381,12 +381,12 @@ impl Predictor {
         if self.stochastic {
             let cs = c * drive.sensor_to_b;
             for (j, rb) in self.random.iter().enumerate() {
-                // The state's drive this interval, per unit bias: ±C_b^n S e_k dt.
-                let mut g = SVector::<f64, 6>::zeros();
+                // The state's drive this interval, per unit bias: ±C_b^n S e_k dt, in the φ
+                // rows for a gyro, the δv rows for an accelerometer (and nowhere else).
                 let (row, sign) = if rb.sensor < 3 { (0, -1.0) } else { (3, 1.0) };
-                let col = cs.column(rb.sensor % 3) * (sign * self.dt);
-                g.fixed_rows_mut::<3>(row).copy_from(&col);
-                a.gamma.column_mut(j).axpy(a.weight[j], &g, 1.0);
+                let g = cs.column(rb.sensor % 3) * (sign * self.dt);
+                let mut gamma = a.gamma.fixed_view_mut::<3, 1>(row, j);
+                gamma += g * a.weight[j];
                 a.weight[j] *= rb.decay_dt;
                 if rb.noise_dt != 0.0 {
                     // The bias is m = (decayed start value) + n, n the noise received inside
@@ -394,9 +394,12 @@ impl Predictor {
                     // So x's noise part e gains g·n: Cov(e) += g c̃ᵀ + c̃ gᵀ + g gᵀ Var(n), with
                     // c̃ = Cov(e, n); then c̃ ← φ(c̃ + g Var(n)), Var(n) ← φ² Var(n) + noise.
                     let vn = a.noise_rr[j];
-                    let c = a.noise_xr.column(j).into_owned();
-                    a.w += g * c.transpose() + c * g.transpose() + g * g.transpose() * vn;
-                    a.noise_xr.set_column(j, &((c + g * vn) * rb.decay_dt));
+                    let c: Vector3<f64> = a.noise_xr.fixed_view::<3, 1>(row, j).into_owned();
+                    let mut w = a.w.fixed_view_mut::<3, 3>(row, row);
+                    w += g * c.transpose() + c * g.transpose() + g * g.transpose() * vn;
+                    a.noise_xr
+                        .fixed_view_mut::<3, 1>(row, j)
+                        .copy_from(&((c + g * vn) * rb.decay_dt));
                     a.noise_rr[j] = rb.decay_dt * rb.decay_dt * vn + rb.noise_dt;
                 }
             }

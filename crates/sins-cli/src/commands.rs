@@ -195,10 +195,8 @@ fn error_series(path: &Path, label: &str) -> Result<plot::Series, CliError> {
             path.display()
         ))
     })?;
-    let names: Vec<String> = QUANTITIES
-        .iter()
-        .map(|(q, u)| format!("{q}_err_{u}"))
-        .collect();
+    let names = sins_core::errors::field_names();
+    let sigmas = sins_core::analytic::sigma_field_names();
     let prediction = topics
         .get(mcap_sink::ANALYTIC_TOPIC.0)
         .map(|p| plot::PredictedSeries {
@@ -206,7 +204,8 @@ fn error_series(path: &Path, label: &str) -> Result<plot::Series, CliError> {
             mean: names.iter().map(|k| (k.clone(), field(p, k))).collect(),
             sigma: names
                 .iter()
-                .map(|k| (k.clone(), field(p, &format!("{k}_sigma"))))
+                .zip(&sigmas)
+                .map(|(k, s)| (k.clone(), field(p, s)))
                 .collect(),
         });
     Ok(plot::Series {

@@ -32,7 +32,7 @@ use serde::Serialize;
 use sins_core::analytic::{PredictionSample, PredictionSink};
 use sins_core::attitude::{angle_diff, Euler};
 use sins_core::earth::{EarthState, Position};
-use sins_core::errors::{N_QUANTITIES, QUANTITIES};
+use sins_core::errors::N_QUANTITIES;
 use sins_core::frames::{Vec3, N};
 use sins_core::sim::{Sample, SampleSink};
 use std::collections::BTreeMap;
@@ -453,15 +453,9 @@ impl McapSink {
             path: path.to_path_buf(),
             tmp_path,
             channels,
-            error_keys: QUANTITIES
-                .iter()
-                .map(|(q, u)| format!("{q}_err_{u}"))
-                .collect(),
+            error_keys: sins_core::errors::field_names(),
             analytic,
-            sigma_keys: QUANTITIES
-                .iter()
-                .map(|(q, u)| format!("{q}_err_{u}_sigma"))
-                .collect(),
+            sigma_keys: sins_core::analytic::sigma_field_names(),
             predictions: 0,
             error: None,
             samples: 0,
@@ -782,6 +776,7 @@ pub fn read_metadata(path: &Path) -> Result<BTreeMap<String, BTreeMap<String, St
 mod tests {
     use super::*;
     use serde_json::Value;
+    use sins_core::errors::QUANTITIES;
     use sins_core::scenario::Scenario;
     use sins_core::sim::{log_decimation, run, SimConfig};
 

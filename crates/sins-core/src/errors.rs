@@ -37,6 +37,16 @@ pub const QUANTITIES: [(&str, &str); N_QUANTITIES] = [
     ("vel_up", "mps"),
 ];
 
+/// The field name of each quantity as logged and returned, `<name>_err_<unit>`
+/// (`heading_err_deg`, …), in the order of [`QUANTITIES`]: the `/errors` MCAP fields, the
+/// Python series columns, the `/analytic` means.
+pub fn field_names() -> Vec<String> {
+    QUANTITIES
+        .iter()
+        .map(|(q, u)| format!("{q}_err_{u}"))
+        .collect()
+}
+
 /// Index of a quantity by name.
 pub fn quantity_index(name: &str) -> Option<usize> {
     QUANTITIES.iter().position(|(n, _)| *n == name)

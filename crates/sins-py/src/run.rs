@@ -8,7 +8,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sins_core::analytic::{predict as core_predict, run_with_prediction, PredictionSample};
-use sins_core::errors::{N_QUANTITIES, QUANTITIES};
+use sins_core::errors::N_QUANTITIES;
 use sins_core::scenario::Scenario;
 use sins_core::sim::{log_decimation, run_until, Sample, SimConfig};
 use sins_core::sweep::{prediction_cells, run_row_with};
@@ -20,7 +20,7 @@ const TO_DEG: f64 = 180.0 / std::f64::consts::PI;
 /// `sins_core::errors::QUANTITIES`, truth, navigation, turntable.
 pub fn series_names() -> Vec<String> {
     let mut names = vec!["time_s".to_string()];
-    names.extend(QUANTITIES.iter().map(|(q, u)| format!("{q}_err_{u}")));
+    names.extend(sins_core::errors::field_names());
     for who in ["truth", "nav"] {
         for col in [
             "lat_deg",
@@ -101,8 +101,8 @@ impl Columns {
 /// `/analytic` channel).
 pub fn prediction_names() -> Vec<String> {
     let mut names = vec!["time_s".to_string()];
-    names.extend(QUANTITIES.iter().map(|(q, u)| format!("{q}_err_{u}")));
-    names.extend(QUANTITIES.iter().map(|(q, u)| format!("{q}_err_{u}_sigma")));
+    names.extend(sins_core::errors::field_names());
+    names.extend(sins_core::analytic::sigma_field_names());
     names
 }
 

@@ -55,6 +55,16 @@ pub struct PredictionSample {
     pub sigma: [f64; N_QUANTITIES],
 }
 
+/// The field name of each quantity's predicted 1σ, `<name>_err_<unit>_sigma`, in the order of
+/// [`QUANTITIES`] (the means are [`crate::errors::field_names`]): the `/analytic` MCAP fields
+/// and the Python prediction columns.
+pub fn sigma_field_names() -> Vec<String> {
+    crate::errors::field_names()
+        .into_iter()
+        .map(|k| format!("{k}_sigma"))
+        .collect()
+}
+
 /// Receives the predicted samples, at the same instants as the run's [`SampleSink`].
 pub trait PredictionSink {
     /// Called at t = 0, every log interval and at the end.

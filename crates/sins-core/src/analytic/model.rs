@@ -95,7 +95,7 @@ pub fn system_matrix(op: &OperatingPoint, vertical: VerticalChannel) -> StateMat
     let tan_l = s / c;
     let sec_l = 1.0 / c;
     let (ve, vn) = (op.v_n.x(), op.v_n.y());
-    let w = OMEGA_IE_RPS;
+    let w = crate::earth::OMEGA_IE;
 
     // ∂δω_en/∂δv and ∂(δω_ie, δω_en)/∂(δL, δλ, δh).
     let m_v = Matrix3::new(
@@ -174,9 +174,6 @@ pub fn system_matrix(op: &OperatingPoint, vertical: VerticalChannel) -> StateMat
     }
     f
 }
-
-/// Earth rate, rad/s.
-const OMEGA_IE_RPS: f64 = crate::earth::OMEGA_IE;
 
 /// Whether state `i` is held at zero by the vertical channel.
 pub fn held(i: usize, vertical: VerticalChannel) -> bool {

@@ -55,7 +55,8 @@ use nalgebra::{Const, DMatrix, Dyn, Matrix3, OMatrix, SMatrix, SVector, Vector3}
 /// damped vertical loop) a second is tiny; the drive is summed interval by interval anyway.
 pub const GRID_S: f64 = 1.0;
 
-type State = SVector<f64, N_STATES>;
+/// The error state (the layout of [`super::State`]).
+type StateVector = SVector<f64, N_STATES>;
 /// The map from the error state to the twelve reported quantities.
 type Report = SMatrix<f64, N_QUANTITIES, N_STATES>;
 
@@ -119,6 +120,18 @@ struct Accumulator {
 }
 
 impl Accumulator {
+    /// Empties the accumulator for the next step, keeping its storage.
+    fn reset(&mut self) {
+        self.intervals = 0;
+        self.u.fill(0.0);
+        self.gamma.fill(0.0);
+        self.weight.fill(1.0);
+        self.w.fill(0.0);
+        self.noise_xr.fill(0.0);
+        self.noise_rr.fill(0.0);
+        self.dv_n.fill(0.0);
+    }
+
     fn new(n_random: usize) -> Self {
         Self {
             intervals: 0,
@@ -144,12 +157,13 @@ pub struct Predictor {
     /// The navigation computer of the `physical` mode (`None` in the `equivalent` mode).
     computer: Option<NavComputer>,
     random: Vec<RandomBias>,
-    /// White-noise densities² of the gyros (rad²/s) and accelerometers ((m/s²)²·s).
-    white: [f64; 6],
+    /// diag(N²) of the gyros (rad²/s) and of the accelerometers ((m/s)²/s); `None` for a
+    /// triple without white noise.
+    white_psd: [Option<Matrix3<f64>>; 2],
     /// Whether any random error is on (else the covariance stays zero).
     stochastic: bool,
     /// Mean error state at the last grid point.
-    x: State,
+    x: StateVector,
     /// Covariance of [x, r] at the last grid point.
     p: Covariance,
     acc: Accumulator,
@@ -262,8 +276,8 @@ fn report_matrix(truth: &TruthState) -> Report {
 
 /// The initial error state of `ie` at the true start `truth` (the inverse of the report map;
 /// see `sim::initial_nav_state`).
-fn initial_state(ie: &InitialErrors, truth: &TruthState, vertical: VerticalChannel) -> State {
-    let mut x = State::zeros();
+fn initial_state(ie: &InitialErrors, truth: &TruthState, vertical: VerticalChannel) -> StateVector {
+    let mut x = StateVector::zeros();
     let c_b_n = truth.euler.to_c_b_n().m;
     let e_b = euler_rate_matrix(&truth.euler);
     let phi = -(c_b_n * e_b * Vector3::from(ie.attitude_rad));
@@ -302,6 +316,10 @@ impl Predictor {
         let dt = cfg.dt_s();
         let imu = TurntableImu::new(&cfg.turntable, &deterministic(&cfg.imu.errors), dt, 0);
         let (random, var0, white) = random_states(&cfg.imu.errors, dt);
+        let white_psd = [0, 3].map(|k| {
+            let d = Vector3::new(white[k], white[k + 1], white[k + 2]);
+            (d != Vector3::zeros()).then(|| Matrix3::from_diagonal(&d))
+        });
         let nr = random.len();
         let mut p = Covariance {
             xx: StateMatrix::zeros(),
@@ -327,7 +345,7 @@ impl Predictor {
             dt,
             grid,
             imu,
-            white,
+            white_psd,
             stochastic,
             x: initial_state(&cfg.nav.initial_errors, start, vertical),
             p,
@@ -403,15 +421,11 @@ impl Predictor {
                     a.noise_rr[j] = rb.decay_dt * rb.decay_dt * vn + rb.noise_dt;
                 }
             }
-            for (block, off) in [(0usize, 0usize), (3, 3)] {
-                let d = Matrix3::from_diagonal(&Vector3::new(
-                    self.white[off],
-                    self.white[off + 1],
-                    self.white[off + 2],
-                ));
-                let q = cs * d * cs.transpose() * self.dt;
-                let mut v = a.w.fixed_view_mut::<3, 3>(block, block);
-                v += q;
+            for (block, d) in [(0usize, &self.white_psd[0]), (3, &self.white_psd[1])] {
+                if let Some(d) = d {
+                    let mut v = a.w.fixed_view_mut::<3, 3>(block, block);
+                    v += cs * d * cs.transpose() * self.dt;
+                }
             }
         }
         a.intervals += 1;
@@ -423,7 +437,7 @@ impl Predictor {
 
     /// Propagates the state and covariance from the last grid point over the accumulated
     /// intervals.
-    fn propagated(&self) -> (State, Covariance) {
+    fn propagated(&self) -> (StateVector, Covariance) {
         let a = &self.acc;
         if a.intervals == 0 {
             return (self.x, self.p.clone());
@@ -432,7 +446,7 @@ impl Predictor {
         let op = operating_point(&self.step_start, &self.now, &a.dv_n, h);
         let f: StateMatrix = system_matrix(&op, self.vertical);
         let (phi, mean) = transition(&f, h);
-        let mut u = State::zeros();
+        let mut u = StateVector::zeros();
         u.fixed_rows_mut::<6>(0).copy_from(&a.u);
         let mut x = phi * self.x + mean * u;
         let mut p = if self.stochastic {
@@ -494,7 +508,7 @@ impl Predictor {
         let (x, p) = self.propagated();
         self.x = x;
         self.p = p;
-        self.acc = Accumulator::new(self.random.len());
+        self.acc.reset();
         self.step_start = self.now;
         let s = self.report(&x, &self.p.xx, &self.now);
         self.record(&s);
@@ -515,7 +529,7 @@ impl Predictor {
     }
 
     /// The reported mean and 1σ of state `x` with covariance `p` at the true state `truth`.
-    fn report(&self, x: &State, pxx: &StateMatrix, truth: &TruthState) -> PredictionSample {
+    fn report(&self, x: &StateVector, pxx: &StateMatrix, truth: &TruthState) -> PredictionSample {
         let j = report_matrix(truth);
         let mut mean: [f64; N_QUANTITIES] = (j * x).into();
         mean[8] = sqrt(mean[5] * mean[5] + mean[6] * mean[6]);

@@ -51,14 +51,19 @@ fn deterministic(stem: &str, vertical: VerticalChannel, duration_s: f64) -> SimC
     cfg
 }
 
-/// Asserts that the prediction follows the simulation within 2% of each quantity's peak (the
-/// issue's bound), after checking that the run stays where theory says 2% must hold.
+/// The largest angular error (rad) for which [`assert_prediction_follows`]'s 2% is expected to
+/// hold (see there).
+const EPS_BOUND_RAD: f64 = 1e-3;
+
+/// Runs `cfg` with its prediction and asserts that the prediction follows the simulation within
+/// 2% of each quantity's peak (the bound), and that the run stays where theory says 2%
+/// must hold.
 ///
 /// The model is the simulation's first-order expansion, driven by the same per-interval
 /// sensor errors, so what it leaves out are products of two errors: each at most ε·X, with ε
 /// the largest angular error (attitude, δL, δλ cos L; rad) and X the quantity it multiplies.
 /// Relative to a quantity's peak X_q that is ε·X_max/X_q, X_max the largest error of the same
-/// kind, which for ε < `eps_bound` = 1e-3 rad and peak ratios below 20 (as here) stays under
+/// kind, which for ε < [`EPS_BOUND_RAD`] and peak ratios below 20 (as here) stays under
 /// 2%. One second-order term is worth naming: a rotating-layer axis error a tilts a sensor
 /// towards the spin axis, so it reads a·Ω_table, modulated in b; the attitude error it
 /// leaves circles at Ω_table with radius a and cones, drifting at ½a²Ω_table about the spin
@@ -66,7 +71,8 @@ fn deterministic(stem: &str, vertical: VerticalChannel, duration_s: f64) -> SimC
 /// approximations are far smaller: the 1-s step (Taylor truncation ~1e-9 relative), the mean
 /// C_b^n of an interval (second order in the body's turn per interval), the radii's
 /// dependence on δL (e²·δL).
-fn assert_follows(sim: &[Sample], pred: &[PredictionSample], eps_bound: f64) {
+fn assert_prediction_follows(cfg: &SimConfig) {
+    let (sim, pred) = both(cfg);
     assert_eq!(sim.len(), pred.len());
     let mut peak = [0.0f64; N_QUANTITIES];
     let mut diff = [0.0f64; N_QUANTITIES];
@@ -106,7 +112,7 @@ fn assert_follows(sim: &[Sample], pred: &[PredictionSample], eps_bound: f64) {
         .fold(0.0, f64::max)
         * DEG;
     assert!(
-        ang < eps_bound,
+        ang < EPS_BOUND_RAD,
         "largest angular error {ang:.2e} rad: outside the linear regime this test is for"
     );
 }
@@ -115,15 +121,13 @@ fn assert_follows(sim: &[Sample], pred: &[PredictionSample], eps_bound: f64) {
 fn prediction_follows_the_static_simulation() {
     // Four hours: most of a Schuler-Foucault beat and a sixth of the Earth-rate period.
     let cfg = deterministic("static", VerticalChannel::Fixed, 4.0 * 3600.0);
-    let (sim, pred) = both(&cfg);
-    assert_follows(&sim, &pred, 1e-3);
+    assert_prediction_follows(&cfg);
 }
 
 #[test]
 fn prediction_follows_the_land_simulation_with_a_damped_vertical_channel() {
     let cfg = deterministic("land", VerticalChannel::Damped, 3600.0);
-    let (sim, pred) = both(&cfg);
-    assert_follows(&sim, &pred, 1e-3);
+    assert_prediction_follows(&cfg);
 }
 
 #[test]
@@ -131,8 +135,7 @@ fn prediction_follows_the_air_simulation_through_its_manoeuvres() {
     // Rolls to 30°, coordinated turns, climbs and a dive: F changes with f^n and the attitude
     // report map with roll and pitch, interval by interval; the model follows.
     let cfg = deterministic("air", VerticalChannel::Fixed, 3600.0);
-    let (sim, pred) = both(&cfg);
-    assert_follows(&sim, &pred, 1e-3);
+    assert_prediction_follows(&cfg);
 }
 
 #[test]
@@ -164,8 +167,7 @@ fn prediction_follows_the_traditional_structure_and_other_schedules() {
         for g in cfg.imu.errors.gyro.iter_mut() {
             g.scale_factor = 1e-6;
         }
-        let (sim, pred) = both(&cfg);
-        assert_follows(&sim, &pred, 1e-3);
+        assert_prediction_follows(&cfg);
     }
 }
 
@@ -181,8 +183,7 @@ fn prediction_follows_initial_errors() {
         velocity_mps: [0.01, -0.02, 0.005],
         position_m: [3.0, -2.0, 1.0],
     };
-    let (sim, pred) = both(&cfg);
-    assert_follows(&sim, &pred, 1e-3);
+    assert_prediction_follows(&cfg);
 }
 
 #[test]
@@ -190,8 +191,7 @@ fn prediction_follows_a_free_vertical_channel() {
     // Twenty minutes of the unstable channel: δh grows as cosh(t/τ), τ = √(R/2g) ≈ 9.5 min,
     // to ≈ (b/(2g/R))·(cosh(t/τ) − 1) ≈ 12 m for the 10 µg z bias — still linear.
     let cfg = deterministic("static", VerticalChannel::Free, 1200.0);
-    let (sim, pred) = both(&cfg);
-    assert_follows(&sim, &pred, 1e-3);
+    assert_prediction_follows(&cfg);
 }
 
 #[test]
@@ -204,8 +204,7 @@ fn prediction_follows_a_calibrated_physical_computer_on_land() {
     cfg.nav.mode = FidelityMode::Physical;
     cfg.turntable.assumed = AssumedGeometry::True;
     assert_eq!(sins_core::analytic::caveat(&cfg), None);
-    let (sim, pred) = both(&cfg);
-    assert_follows(&sim, &pred, 1e-3);
+    assert_prediction_follows(&cfg);
 }
 
 #[test]

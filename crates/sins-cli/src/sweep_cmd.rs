@@ -12,7 +12,7 @@ use sins_core::analytic::Prediction;
 use sins_core::scenario::Scenario;
 use sins_core::sweep::{
     expand, has_prediction, prediction_key, summary_row_with, Base, Cell, PredictionCache, RunSpec,
-    SweepSpec,
+    SweepSpec, PARAMETER_COLUMNS,
 };
 use std::path::{Path, PathBuf};
 
@@ -461,27 +461,15 @@ fn paper_label(motion: &str) -> Option<&'static str> {
 /// misalignment adds (`delta_`); with `--analytic` a third, the predicted maxima (`pred_`).
 /// Labels name the parameters that vary across the sweep.
 pub fn table_rows(res: &SweepResult) -> Vec<Table1Row> {
-    let varying: Vec<&str> = [
-        "structure",
-        "mode",
-        "gyro_dph",
-        "tilt_alpha_deg",
-        "tilt_beta_deg",
-        "tilt_gamma_deg",
-        "tilt_a_deg",
-        "tilt_b_deg",
-        "tilt_c_deg",
-        "rotation_rate_dps",
-        "imu_rate_hz",
-        "duration_s",
-        "seed",
-    ]
-    .into_iter()
-    .filter(|k| {
-        let first = res.rows.first().map(|r| text(r, k));
-        res.rows.iter().any(|r| Some(text(r, k)) != first)
-    })
-    .collect();
+    // What a sweep can vary: the parameter columns after the run's identity.
+    let varying: Vec<&str> = PARAMETER_COLUMNS[2..]
+        .iter()
+        .copied()
+        .filter(|k| {
+            let first = res.rows.first().map(|r| text(r, k));
+            res.rows.iter().any(|r| Some(text(r, k)) != first)
+        })
+        .collect();
     let mut out = Vec::with_capacity(2 * res.rows.len());
     for row in &res.rows {
         let motion = text(row, "motion");

@@ -324,43 +324,59 @@ impl Cell {
     }
 }
 
-/// The parameter columns of a run, in the order of the summary table.
+/// The names of the parameter columns that open every summary row, in order (see
+/// [`parameter_cells`]): the run's identity (`run_id`, `motion`), then what a sweep can vary.
+pub const PARAMETER_COLUMNS: [&str; 15] = [
+    "run_id",
+    "motion",
+    "structure",
+    "mode",
+    "gyro_dph",
+    "tilt_alpha_deg",
+    "tilt_beta_deg",
+    "tilt_gamma_deg",
+    "tilt_a_deg",
+    "tilt_b_deg",
+    "tilt_c_deg",
+    "rotation_rate_dps",
+    "imu_rate_hz",
+    "duration_s",
+    "seed",
+];
+
+/// The parameter columns of a run ([`PARAMETER_COLUMNS`]), in the order of the summary table.
 pub fn parameter_cells(run_id: &str, motion: &str, s: &Scenario) -> Vec<(String, Cell)> {
     let t = &s.turntable;
     let rate = match t.schedule {
         crate::scenario::ScheduleKind::None => 0.0,
         _ => t.rate_dps,
     };
-    let g = s.imu.gyro.bias_dph;
+    let [a, b, c] = t.tilt_gs_deg;
+    let [sa, sb, sc] = t.tilt_sf_deg;
     // A sweep sets all three gyros alike; a scenario that does not is reported by its x gyro
     // in `gyro_dph` (the full arrays are in the MCAP's scenario metadata).
-    let mut v = vec![
-        ("run_id".to_string(), Cell::Text(run_id.to_string())),
-        ("motion".into(), Cell::Text(motion.to_string())),
-        (
-            "structure".into(),
-            Cell::Text(structure_word(t.structure).into()),
-        ),
-        ("mode".into(), Cell::Text(mode_word(s.nav.mode).into())),
-        ("gyro_dph".into(), Cell::Number(g[0])),
+    let values = [
+        Cell::Text(run_id.to_string()),
+        Cell::Text(motion.to_string()),
+        Cell::Text(structure_word(t.structure).into()),
+        Cell::Text(mode_word(s.nav.mode).into()),
+        Cell::Number(s.imu.gyro.bias_dph[0]),
+        Cell::Number(a),
+        Cell::Number(b),
+        Cell::Number(c),
+        Cell::Number(sa),
+        Cell::Number(sb),
+        Cell::Number(sc),
+        Cell::Number(rate),
+        Cell::Number(s.imu.rate_hz),
+        Cell::Number(s.duration_s),
+        Cell::Integer(s.seed),
     ];
-    for (k, x) in ["tilt_alpha_deg", "tilt_beta_deg", "tilt_gamma_deg"]
+    PARAMETER_COLUMNS
         .iter()
-        .zip(t.tilt_gs_deg)
-    {
-        v.push((k.to_string(), Cell::Number(x)));
-    }
-    for (k, x) in ["tilt_a_deg", "tilt_b_deg", "tilt_c_deg"]
-        .iter()
-        .zip(t.tilt_sf_deg)
-    {
-        v.push((k.to_string(), Cell::Number(x)));
-    }
-    v.push(("rotation_rate_dps".into(), Cell::Number(rate)));
-    v.push(("imu_rate_hz".into(), Cell::Number(s.imu.rate_hz)));
-    v.push(("duration_s".into(), Cell::Number(s.duration_s)));
-    v.push(("seed".into(), Cell::Integer(s.seed)));
-    v
+        .zip(values)
+        .map(|(k, v)| (k.to_string(), v))
+        .collect()
 }
 
 /// The full summary row of a run: parameters, the run's statistics, then `delta_<stat>` =

@@ -240,18 +240,30 @@ pub fn run_group_with_predictions(
         .iter()
         .map(|c| Predictor::new(c, &start))
         .collect();
-    // Every model is sampled at every logged instant, whether a sink takes it or not, so
-    // that it is driven exactly as `predict` drives it.
-    let mut samples: Vec<PredictionSample> = models.iter_mut().map(|m| m.sample()).collect();
-    let deliver =
-        |chains: &[RunChain], samples: &[PredictionSample], sinks: &mut [&mut dyn RunSink]| {
-            for ((chain, sink), j) in chains.iter().zip(sinks.iter_mut()).zip(of) {
-                sink.sample(&chain.sample());
-                if let Some(j) = j {
-                    sink.prediction(&samples[*j]);
-                }
+    // A model is sampled only where a sink takes its samples (sampling does not change it),
+    // once per logged instant however many sinks take it.
+    let wanted: Vec<bool> = (0..models.len()).map(|j| of.contains(&Some(j))).collect();
+    let sample_all = |models: &[Predictor], samples: &mut Vec<Option<PredictionSample>>| {
+        samples.clear();
+        samples.extend(
+            models
+                .iter()
+                .zip(&wanted)
+                .map(|(m, &w)| w.then(|| m.sample())),
+        );
+    };
+    let deliver = |chains: &[RunChain],
+                   samples: &[Option<PredictionSample>],
+                   sinks: &mut [&mut dyn RunSink]| {
+        for ((chain, sink), j) in chains.iter().zip(sinks.iter_mut()).zip(of) {
+            sink.sample(&chain.sample());
+            if let Some(p) = j.and_then(|j| samples[j].as_ref()) {
+                sink.prediction(p);
             }
-        };
+        }
+    };
+    let mut samples = Vec::with_capacity(models.len());
+    sample_all(&models, &mut samples);
     deliver(&chains, &samples, sinks);
     let decim = log_decimation(first.imu.rate_hz, log_rate_hz);
     let done = drive(&mut truth, first.steps(), decim, stop, |iv, logged| {
@@ -262,9 +274,7 @@ pub fn run_group_with_predictions(
             model.step(iv);
         }
         if logged {
-            for (s, model) in samples.iter_mut().zip(models.iter_mut()) {
-                *s = model.sample();
-            }
+            sample_all(&models, &mut samples);
             deliver(&chains, &samples, sinks);
         }
     });

@@ -553,6 +553,10 @@ impl Predictor {
 
     /// The prediction at the end of the last interval.
     pub fn sample(&self) -> PredictionSample {
+        if self.acc.intervals == 0 {
+            // At a grid point: nothing to propagate (and no copy to make).
+            return self.report(&self.x, &self.p.xx, &self.now);
+        }
         let (x, p) = self.propagated();
         self.report(&x, &p.xx, &self.now)
     }

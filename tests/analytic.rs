@@ -292,6 +292,49 @@ fn chi2_quantile(k: f64, z: f64) -> f64 {
     k * (1.0 - a + z * a.sqrt()).powi(3)
 }
 
+/// The quantities the Monte Carlo tests check (lat and lon repeat north and east; horiz and
+/// the vertical ones are not Gaussian or are held).
+const MC_QUANTITIES: [&str; 7] = [
+    "roll",
+    "pitch",
+    "heading",
+    "north",
+    "east",
+    "vel_east",
+    "vel_north",
+];
+
+/// Asserts that the final errors `x` of N independent runs of a quantity spread as the
+/// predicted 1σ `sigma` says.
+///
+/// Each final error is a linear function of Gaussian errors (in the linear regime), so it is
+/// N(0, σ²); then (N − 1)s²/σ² ~ χ²_{N−1} and √N·m/σ ~ N(0, 1) for the sample standard
+/// deviation s and mean m. The [`MC_QUANTITIES`] are tested with two statistics each: for a
+/// family-wise false-alarm rate of 1e-3 each two-sided test runs at α = 1e-3/14,
+/// z = Φ⁻¹(1 − α/2) = 3.89.
+fn assert_spread(q: &str, x: &[f64], sigma: f64) {
+    let z = 3.89;
+    let n = x.len() as f64;
+    let k = n - 1.0;
+    let (lo, hi) = (
+        (chi2_quantile(k, -z) / k).sqrt(),
+        (chi2_quantile(k, z) / k).sqrt(),
+    );
+    assert!(sigma > 0.0, "{q}: no predicted spread");
+    let m = x.iter().sum::<f64>() / n;
+    let s = (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / k).sqrt();
+    let r = s / sigma;
+    assert!(
+        r > lo && r < hi,
+        "{q}: Monte Carlo spread {s:.4e} is {r:.3} × the predicted 1σ {sigma:.4e}, outside [{lo:.3}, {hi:.3}]"
+    );
+    assert!(
+        m.abs() < z * sigma / n.sqrt(),
+        "{q}: Monte Carlo mean {m:.4e} against 1σ/√N = {:.4e}",
+        sigma / n.sqrt()
+    );
+}
+
 #[test]
 fn monte_carlo_spread_of_a_cli_sweep_lies_in_the_predicted_confidence_interval() {
     use sinsrot_workspace::{scratch_dir, sinsrot};
@@ -333,49 +376,20 @@ fn monte_carlo_spread_of_a_cli_sweep_lies_in_the_predicted_confidence_interval()
     let pred = predict(&cfg, 1.0, &mut NullPredictionSink, &|| false).unwrap();
     let column = |key: &str| header.iter().position(|h| *h == key).unwrap();
 
-    // Each final error at 1 h is a linear function of Gaussian errors (in the linear regime:
-    // ε ~ 1e-4 rad here), so it is N(0, σ²) with σ the prediction; the N runs are
-    // independent (different seeds). Then (N − 1)s²/σ² ~ χ²_{N−1} and √N·m/σ ~ N(0, 1) for
-    // the sample standard deviation s and mean m. Seven quantities are tested, two
-    // statistics each: for a family-wise false-alarm rate of 1e-3 each two-sided test runs
-    // at α = 1e-3/14, z = Φ⁻¹(1 − α/2) = 3.89.
-    let z = 3.89;
-    let k = (N - 1) as f64;
-    let (lo, hi) = (
-        (chi2_quantile(k, -z) / k).sqrt(),
-        (chi2_quantile(k, z) / k).sqrt(),
-    );
-    for q in [
-        "roll",
-        "pitch",
-        "heading",
-        "north",
-        "east",
-        "vel_east",
-        "vel_north",
-    ] {
+    // In the linear regime (ε ~ 1e-4 rad here), the seeds independent: see assert_spread.
+    for q in MC_QUANTITIES {
         let qi = quantity_index(q).unwrap();
-        let key = format!("final_{q}_err_{}", QUANTITIES[qi].1);
-        let col = column(&key);
+        let unit = QUANTITIES[qi].1;
+        let col = column(&format!("final_{q}_err_{unit}"));
         let x: Vec<f64> = rows.iter().map(|r| r[col]).collect();
-        let m = x.iter().sum::<f64>() / N as f64;
-        let s = (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / k).sqrt();
-        let sigma = rows[0][column(&format!("pred_sigma_final_{q}_err_{}", QUANTITIES[qi].1))];
+        let pred_col = column(&format!("pred_sigma_final_{q}_err_{unit}"));
+        let sigma = rows[0][pred_col];
         assert_eq!(sigma.to_bits(), pred.sigma_final[qi].to_bits(), "{q}");
-        assert!(rows.iter().all(|r| r
-            [column(&format!("pred_sigma_final_{q}_err_{}", QUANTITIES[qi].1))]
-            == sigma));
-        assert!(sigma > 0.0, "{q}: no predicted spread");
-        let r = s / sigma;
         assert!(
-            r > lo && r < hi,
-            "{q}: Monte Carlo spread {s:.4e} is {r:.3} × the predicted 1σ {sigma:.4e}, outside [{lo:.3}, {hi:.3}]"
+            rows.iter().all(|r| r[pred_col] == sigma),
+            "{q}: one prediction for all"
         );
-        assert!(
-            m.abs() < z * sigma / (N as f64).sqrt(),
-            "{q}: Monte Carlo mean {m:.4e} against 1σ/√N = {:.4e}",
-            sigma / (N as f64).sqrt()
-        );
+        assert_spread(q, &x, sigma);
     }
 }
 
@@ -555,8 +569,7 @@ fn a_gauss_markov_bias_shorter_than_the_model_step_is_predicted_too() {
     // τ = 0.2 s against the predictor's 1-s step and 50-ms IMU interval: the bias decorrelates
     // many times inside a step, so what it does to x comes from the noise it receives inside
     // the step, accumulated interval by interval as the sensor draws it. Static, level, 20 min,
-    // 100 seeds; the same χ² interval as the sweep test (family-wise 1e-3 over 7 quantities ×
-    // 2 statistics, z = 3.89).
+    // 100 seeds, checked as in the sweep test (assert_spread).
     const N: usize = 100;
     let mut cfg = sinsrot_workspace::rotating(sinsrot_workspace::base_config(0.0), 6.0);
     cfg.duration_s = 1200.0;
@@ -570,39 +583,16 @@ fn a_gauss_markov_bias_shorter_than_the_model_step_is_predicted_too() {
         a.markov_tau_s = 0.2;
     }
     let pred = predict(&cfg, 1.0, &mut NullPredictionSink, &|| false).unwrap();
-    let quantities = [
-        "roll",
-        "pitch",
-        "heading",
-        "north",
-        "east",
-        "vel_east",
-        "vel_north",
-    ];
-    let mut finals = vec![Vec::with_capacity(N); quantities.len()];
+    let mut finals = vec![Vec::with_capacity(N); MC_QUANTITIES.len()];
     // Seeds 1000, 1001, … as in the sweep test (RANDOM_SCENARIO).
     for seed in 0..N as u64 {
         cfg.seed = 1000 + seed;
         let s = run(&cfg, 1.0, &mut NullSink);
-        for (f, q) in finals.iter_mut().zip(quantities) {
+        for (f, q) in finals.iter_mut().zip(MC_QUANTITIES) {
             f.push(s.quantity(q).unwrap().last);
         }
     }
-    let z = 3.89;
-    let k = (N - 1) as f64;
-    let (lo, hi) = (
-        (chi2_quantile(k, -z) / k).sqrt(),
-        (chi2_quantile(k, z) / k).sqrt(),
-    );
-    for (x, q) in finals.iter().zip(quantities) {
-        let m = x.iter().sum::<f64>() / N as f64;
-        let s = (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / k).sqrt();
-        let sigma = pred.sigma_final[quantity_index(q).unwrap()];
-        let r = s / sigma;
-        assert!(
-            r > lo && r < hi,
-            "{q}: Monte Carlo spread {s:.4e} is {r:.3} × the predicted 1σ {sigma:.4e}, outside [{lo:.3}, {hi:.3}]"
-        );
-        assert!(m.abs() < z * sigma / (N as f64).sqrt(), "{q}: mean {m:.3e}");
+    for (x, q) in finals.iter().zip(MC_QUANTITIES) {
+        assert_spread(q, x, pred.sigma_final[quantity_index(q).unwrap()]);
     }
 }

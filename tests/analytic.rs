@@ -1,4 +1,4 @@
-//! The analytic model against the simulation (issue 5): the linear error-state model driven by
+//! The analytic model against the simulation: the linear error-state model driven by
 //! the equivalent sensor errors must predict what the engine simulates, where the
 //! linearization holds, and its covariance must predict the Monte Carlo spread.
 
@@ -56,15 +56,15 @@ fn deterministic(stem: &str, vertical: VerticalChannel, duration_s: f64) -> SimC
 const EPS_BOUND_RAD: f64 = 1e-3;
 
 /// Runs `cfg` with its prediction and asserts that the prediction follows the simulation within
-/// 2% of each quantity's peak (the issue's bound), and that the run stays where theory says 2%
-/// must hold.
+/// 2% of each quantity's peak, and that the run stays in the regime where that 2% is derived.
 ///
-/// The model is the simulation's first-order expansion, driven by the same per-interval
-/// sensor errors, so what it leaves out are products of two errors: each at most ε·X, with ε
-/// the largest angular error (attitude, δL, δλ cos L; rad) and X the quantity it multiplies.
-/// Relative to a quantity's peak X_q that is ε·X_max/X_q, X_max the largest error of the same
-/// kind, which for ε < [`EPS_BOUND_RAD`] and peak ratios below 20 (as here) stays under
-/// 2%. One second-order term is worth naming: a rotating-layer axis error a tilts a sensor
+/// The 2%: the model is the simulation's first-order expansion, driven by the same
+/// per-interval sensor errors, so what it leaves out are products of two errors: each at most
+/// ε·X, with ε the largest angular error (attitude, δL, δλ cos L; rad) and X the quantity it
+/// multiplies. Relative to a quantity's peak X_q that is ε·X_max/X_q, X_max the largest error
+/// of the same kind. With ε < [`EPS_BOUND_RAD`] = 1e-3 rad (asserted below) and peak ratios
+/// X_max/X_q below 20 (as here), the neglected terms stay under 1e-3 · 20 = 2% of every peak.
+/// One second-order term is worth naming: a rotating-layer axis error a tilts a sensor
 /// towards the spin axis, so it reads a·Ω_table, modulated in b; the attitude error it
 /// leaves circles at Ω_table with radius a and cones, drifting at ½a²Ω_table about the spin
 /// axis — 4e-6 °/h for 4″ at 6°/s, ~0.1% of the heading error here. The model's own

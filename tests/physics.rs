@@ -36,9 +36,33 @@ fn paper_position() -> Position {
 }
 
 /// Ideal sensors navigate back onto the truth: static and land, 1 h at 50 Hz, both fidelity
-/// modes, with and without 6°/s rotation. The bound 0.01 m / 1e-6° is the issue's: it allows
-/// for round-off (1e-16 per step × 1.8e5 steps) and the O(T³) truncation of the two-sample
-/// algorithms, which is zero for the constant rates of these motions.
+/// modes, with and without 6°/s rotation. What is left is round-off, and 0.01 m / 1e-6° bound it.
+///
+/// Truncation is nil. Navigating b, the body rate and specific force are constant, and the
+/// two-sample coning and sculling corrections are exact for increments linear in time.
+/// Navigating the spinning sensor frame g, the rate Ω_T e_z + R_z(−Ω_T t) ω^b is a steady
+/// coning motion, for which the two-sample algorithm's error is (Ω_T T)⁴/960 of the coning
+/// drift ½(|ω^b_⊥|/Ω_T)²Ω_T: below 1e-20 rad/s.
+///
+/// Round-off, with u = 2⁻⁵³ ≈ 1.1e-16 and N = 3600 s · 50 Hz = 1.8e5 updates of T = 0.02 s:
+/// - attitude: each update passes the unit quaternion through two Hamilton products (four-term
+///   sums, ≤ 4u per component each) and a renormalisation (≤ 6u): ≤ 14u per component, so
+///   |δq| ≤ 28u and the orientation moves by at most c·u, c = 56. Even if every rounding went
+///   the same way (as they nearly do for the quaternion of g, which turns by the same
+///   2.1e-3 rad every update), the drift is at most N·c·u = 1.1e-9 rad = 6.4e-8° after 1 h,
+///   a sixteenth of 1e-6°;
+/// - position through the attitude: that drift is about the vertical spin axis (a heading
+///   error δψ; the level components of the quaternion are small, and so are their roundings).
+///   The Earth rate turns it into a level error ψ ≤ Ω cos L ∫δψ dt ≤ Ω cos L·N·c·u·t/2
+///   (δψ growing linearly), 1.4e-10 rad at 1 h, which the position follows without overshoot
+///   (for ψ = a·t² the Schuler loop gives x = R·a·(t² − 2(1 − cos ω_s t)/ω_s²) ≤ R·ψ):
+///   ≤ 8.8e-4 m;
+/// - position directly: latitude and longitude (rad, below 2) are rounded by at most half an
+///   ulp, 1.1e-16 rad = 0.7 nm, at every update of the truth and of the navigation:
+///   ≤ 2·N·0.7 nm = 2.5e-4 m; velocity roundings (≤ u·(|v| + g·T) ≈ 1e-15 m/s per update)
+///   move the position by less than 1e-6 m.
+///
+/// Sum: 1.1e-3 m, a ninth of 0.01 m.
 #[test]
 fn ideal_sensors_static_and_land_navigate_onto_truth() {
     for speed in [0.0, 10.0] {
@@ -59,8 +83,34 @@ fn ideal_sensors_static_and_land_navigate_onto_truth() {
 
 /// Every shipped scenario with ideal sensors, in both modes, with and without rotation, and in
 /// the physical mode both with coincident frames and with the scenario's tilts calibrated
-/// (assumed = true). Static and land as above; air < 0.5 m and < 1e-3° (the issue's bound):
-/// the manoeuvres' smooth rate transitions leave O(T³) truncation in the two-sample algorithms.
+/// (assumed = true). Static and land as above (round-off: ≤ 1.1e-9 rad, ≤ 1.1e-3 m). The
+/// calibrated computer rebuilds the g-frame z increment at the mid-interval encoder angle,
+/// which errs by about (Ω_T T)²/24 · |tilt| · |ω^f| T ≈ 1e-14 rad per update, but along a
+/// direction that turns with the table, so that it stays below 1e-11 rad.
+///
+/// Air: < 0.5 m and < 1e-3°. Its manoeuvres change the rates along raised sines w = 0.5 s wide
+/// by Σ|Δω| = 0.70 rad/s over twelve transitions (eight pitch-rate changes of 2.5°/s, four
+/// roll-rate changes of 5°/s), plus 0.06 rad/s of coordinated-turn heading rate; the
+/// acceleration changes by ∫|ȧ| dt ≈ 90 m/s² (pull-ups and push-overs at 150-180 m/s, the
+/// ±1.5 m/s² segments, the turn's centripetal 5.7 m/s² turning through 180°), the specific
+/// force in the body by Σ|Δf| ≲ 110 m/s² (with gravity's turn in pitch and roll). Besides the
+/// round-off, with T = 0.02 s and Ω_T = 6°/s:
+/// - truth: RK4 is Simpson's rule on the rates, whose error over a transition is at most
+///   (w/2880)·T⁴·max|ω⁽⁴⁾| = (w/2880)·T⁴·(|Δω|/2)(π/w)⁴ = 2.2e-8·|Δω| rad: ≤ 1.5e-8 rad;
+/// - coning: the two-sample correction leaves (T⁴/24)·ω × ω̈ per update (it is exact for a
+///   rate linear in time). Navigating b this sums over a transition to (T³/24)·[ω × ω̇] = 0,
+///   ω̇ being zero at both ends. Navigating the spinning g frame, ω̈ also holds the term
+///   −2Ω_T e_z × ω̇^b, which leaves (T³/12)·Ω_T²·|Δω| per rate change whatever its width:
+///   ≤ 7.3e-9·0.76 = 5.6e-9 rad;
+/// - sculling: the same term with the specific force leaves (T³/24)·Ω_T²·|Δf| per change,
+///   ≤ 4e-7 m/s in all, which the Schuler loop keeps below δv/ω_s = 3e-4 m;
+/// - position: the trapezoid rule leaves (T³/12)·v̈ per update, summing to at most
+///   (T²/12)·∫|ȧ| dt = 3e-3 m.
+///
+/// (The kick formulas were checked against a fine integration of a single transition.)
+/// Attitude ≤ 2.2e-8 rad = 1.3e-6°, far inside 1e-3°. A level error reached during the
+/// manoeuvres moves the position by at most 2R times itself (the Schuler swing after a step
+/// tilt): ≤ 0.28 m, and with the rest ≤ 0.29 m, inside 0.5 m.
 #[test]
 fn ideal_sensors_navigate_onto_truth_on_every_shipped_scenario() {
     for (stem, h_max, a_max) in [
@@ -161,11 +211,15 @@ fn accelerometer_bias_gives_the_schuler_oscillation() {
     );
 }
 
-/// Rotation modulates the x and y gyro biases: 0.1°/h on each, 1 h static. Without rotation a
-/// level gyro bias ε makes a position error growing like R ε t (≈ 10 km in an hour); with the
-/// table at Ω = 6°/s the bias turns with the table and its integral stays below ε/Ω, a tilt
-/// of 5e-6 rad whose position effect is ~ (ε/Ω)(g/Ω²)... far below metres. The issue asks for at
-/// least a factor 100.
+/// Rotation modulates the x and y gyro biases: ε = 0.1°/h on each, 1 h static, level, heading
+/// north. Without rotation these are east and north drifts of a static INS
+/// (docs/analytic.md §4.6): δL ≈ −(ε/Ω) sin Ωt + (ε/ω_s) cos ω_f t sin ω_s t and the secular
+/// δλ ≈ ε·(cos L·t + sin²L sin Ωt/(Ω cos L)), about 13 km north and 11 km east at 1 h
+/// (17 km). With the table at Ω_T = 6°/s the biases turn with it, and what is left is the
+/// start offset of the modulated drive (docs/analytic.md §6.2): an initial tilt
+/// |m₀| = √2·ε/Ω_T = 6.5e-6 rad, whose Schuler oscillation moves the position by at most
+/// 2R·|m₀| = 84 m, plus a table-rate ripple of g·|m₀|/Ω_T² ≈ 6 mm. The ratio is at least
+/// 17 km / 84 m ≈ 200, so a factor 100 holds with a factor 2 to spare.
 #[test]
 fn rotation_modulates_horizontal_gyro_bias() {
     for mode in [FidelityMode::Equivalent, FidelityMode::Physical] {
@@ -205,10 +259,17 @@ fn fixed_layer_z_gyro_drift_is_not_modulated() {
     }
 }
 
-/// With coincident frames and nominal geometry the physical mode sees exactly what the
-/// equivalent mode assumes, so the two agree to the discretisation difference between
-/// navigating b and navigating g (both O(T³) per step). The issue's bound: 1e-6 relative or
-/// 1 mm (for angles: the angle 1 mm subtends at the Earth's radius; velocities 1 µm/s).
+/// With coincident frames and nominal geometry the physical mode sees exactly the errors the
+/// equivalent mode assumes, so the two differ only in the frame they navigate: b, which
+/// stands nearly still, or g, which turns 2.1e-3 rad every update. The rates are steady
+/// (10 m/s straight, constant table rate), so the truncation of the two-sample algorithms is
+/// nil in both, and what separates them is the round-off of the spinning quaternion derived in
+/// `ideal_sensors_static_and_land_navigate_onto_truth`: heading ≤ N·c·u = 1.1e-9 rad
+/// (6.4e-8°), level ≤ 1.4e-10 rad (7.9e-9°), north ≤ 8.8e-4 m and its rate
+/// R·Ω cos L·N·c·u = 4.9e-7 m/s, east ≤ 2.5e-4 m (latitude and longitude round-off). The
+/// tolerance, 1e-6 of the value or a floor of 1 mm, 1 µm/s and for angles the 9e-9° that 1 mm
+/// subtends at the Earth's radius, holds every one of these: heading 6.4e-8° against
+/// 1e-6·0.099° = 9.9e-8°, north 8.8e-4 m against 1e-6·1.2 km = 1.2e-3 m.
 #[test]
 fn physical_mode_without_tilts_matches_equivalent_mode() {
     let mut cfg = rotating(base_config(10.0), 6.0);

@@ -1,10 +1,10 @@
-//! Conversions between Python values and the core's types: errors, TOML literals for
-//! overrides, summary-row cells, and the signal polling that lets Ctrl-C stop a run.
+//! Conversions between Python values and the core's types: TOML literals for overrides,
+//! summary-row cells, and the signal polling that lets Ctrl-C stop a run.
 
-use pyo3::exceptions::{PyKeyboardInterrupt, PyTypeError, PyValueError};
+use crate::args::{not_allowed, type_name};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
-use sins_core::scenario::ScenarioError;
 use sins_core::sweep::Cell;
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -12,12 +12,6 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 pub use sins_core::sweep::{MAX_LOGGED_PER_RUN, MAX_RUNS, MAX_STEPS_PER_RUN};
-
-/// A `ValueError` whose message is the error's one-line Display (the CLI's message without
-/// its `sinsrot: ` prefix).
-pub fn value_error(e: impl std::fmt::Display) -> PyErr {
-    PyValueError::new_err(e.to_string())
-}
 
 /// Deepest nesting of lists and dicts accepted in an override value (a list that contains
 /// itself would otherwise recurse until the stack overflows).
@@ -35,11 +29,11 @@ pub fn toml_literal(key: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
 
 fn write_literal(key: &str, v: &Bound<'_, PyAny>, out: &mut String, depth: usize) -> PyResult<()> {
     if depth > MAX_DEPTH {
-        return Err(value_error(ScenarioError::custom(
+        return Err(not_allowed(
             key,
             "…",
             &format!("a value nested at most {MAX_DEPTH} levels deep"),
-        )));
+        ));
     }
     if v.is_instance_of::<PyBool>() {
         out.push_str(if v.is_truthy()? { "true" } else { "false" });
@@ -49,11 +43,11 @@ fn write_literal(key: &str, v: &Bound<'_, PyAny>, out: &mut String, depth: usize
                 let _ = write!(out, "{i}");
             }
             Err(_) => {
-                return Err(value_error(ScenarioError::custom(
+                return Err(not_allowed(
                     key,
                     &v.str()?.to_string_lossy(),
                     "an integer in [-9223372036854775808, 9223372036854775807] (a TOML integer)",
-                )))
+                ))
             }
         }
     } else if v.is_instance_of::<PyFloat>() {
@@ -97,13 +91,6 @@ fn write_literal(key: &str, v: &Bound<'_, PyAny>, out: &mut String, depth: usize
     Ok(())
 }
 
-fn type_name(v: &Bound<'_, PyAny>) -> String {
-    v.get_type()
-        .name()
-        .map(|n| n.to_string())
-        .unwrap_or_else(|_| "object".into())
-}
-
 fn unsupported(key: &str, v: &Bound<'_, PyAny>) -> PyErr {
     PyTypeError::new_err(format!(
         "key `{key}`: a value of type {} cannot be written as TOML; allowed: bool, int, float, str, list, tuple, dict (and NumPy numbers and arrays)",
@@ -129,6 +116,13 @@ pub fn float_literal(x: f64) -> String {
 }
 
 /// `s` as a TOML basic string: `"`, `\` and control characters escaped.
+pub fn basic_string(s: &str) -> String {
+    let mut out = String::new();
+    push_basic_string(s, &mut out);
+    out
+}
+
+/// [`basic_string`], appended to `out`.
 fn push_basic_string(s: &str, out: &mut String) {
     out.push('"');
     for c in s.chars() {
@@ -185,15 +179,14 @@ pub fn override_pairs(overrides: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<(Str
 }
 
 /// A summary row as a dict in column order, as the CLI's `summary.json` has it: text → str,
-/// the seed → int, numbers → float, NaN and ±inf → None (JSON null).
+/// the seed → int, numbers → float (NaN and ±inf too, which JSON writes as null).
 pub fn row_dict<'py>(py: Python<'py>, row: &[(String, Cell)]) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     for (k, c) in row {
         match c {
             Cell::Text(s) => d.set_item(k, s)?,
             Cell::Integer(i) => d.set_item(k, *i)?,
-            Cell::Number(x) if x.is_finite() => d.set_item(k, *x)?,
-            Cell::Number(_) => d.set_item(k, py.None())?,
+            Cell::Number(x) => d.set_item(k, *x)?,
         }
     }
     Ok(d)

@@ -2,15 +2,14 @@
 //! NumPy arrays of table angle θ = Ωt. SI units throughout: rad, rad/s (gyro errors) or m/s²
 //! (accelerometer errors), s. `sinsrot.equivalent` wraps these with shapes and docstrings.
 
-use nalgebra::{Matrix3, Vector3};
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
+use crate::args::{array, matrix3, read_word, vec3, word};
+use nalgebra::Vector3;
+use numpy::ndarray::{ArrayD, IxDyn};
+use numpy::{IntoPyArray, PyArray1, PyArrayDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use sins_core::equivalent as eq;
 use sins_core::turntable::{Geometry, Structure};
-
-type Mat3 = [[f64; 3]; 3];
 
 /// Three (3,) vectors: mean, cos θ and sin θ coefficients.
 type Terms<'py> = (
@@ -19,34 +18,30 @@ type Terms<'py> = (
     Bound<'py, PyArray1<f64>>,
 );
 
-/// `f(θ)` for every θ of `theta` as an (N, 3) array.
+/// `f(θ)` for every θ of the array-like `theta` (argument `name`): an array of shape
+/// `theta.shape + (3,)`, the x, y, z components last.
 fn map3<'py>(
-    py: Python<'py>,
-    theta: &PyReadonlyArray1<'py, f64>,
+    name: &str,
+    theta: &Bound<'py, PyAny>,
     f: impl Fn(f64) -> Vector3<f64>,
-) -> Bound<'py, PyArray2<f64>> {
-    let view = theta.as_array();
-    let mut out = Array2::<f64>::zeros((view.len(), 3));
-    for (mut row, &th) in out.rows_mut().into_iter().zip(view.iter()) {
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let angles = array(name, theta)?;
+    let view = angles.as_array();
+    let mut shape = view.shape().to_vec();
+    shape.push(3);
+    // Logical (row-major) order, whatever the input's strides: the output's layout.
+    let mut out = Vec::with_capacity(3 * view.len());
+    for &th in view.iter() {
         let v = f(th);
-        row[0] = v.x;
-        row[1] = v.y;
-        row[2] = v.z;
+        out.extend([v.x, v.y, v.z]);
     }
-    out.into_pyarray(py)
+    let out = ArrayD::from_shape_vec(IxDyn(&shape), out)
+        .map_err(|e| PyValueError::new_err(format!("{name}: {e}")))?;
+    Ok(out.into_pyarray(theta.py()))
 }
 
 fn vec_out<'py>(py: Python<'py>, v: Vector3<f64>) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, &[v.x, v.y, v.z])
-}
-
-/// C_f^b from its rows, `None` for the identity.
-fn c_f_b(rows: Option<Mat3>) -> Option<Matrix3<f64>> {
-    rows.map(|r| {
-        Matrix3::new(
-            r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
-        )
-    })
 }
 
 fn no_period(omega: f64) -> PyErr {
@@ -55,108 +50,109 @@ fn no_period(omega: f64) -> PyErr {
     ))
 }
 
-fn structure_of(word: &str) -> PyResult<Structure> {
-    match word {
-        "modified" => Ok(Structure::Modified),
-        "traditional" => Ok(Structure::Traditional),
-        _ => Err(PyValueError::new_err(format!(
-            "structure `{word}` is not allowed: expected modified, traditional"
-        ))),
-    }
+/// The sensor placement, a word read as the scenario reader reads `turntable.structure`.
+fn structure_of(v: &Bound<'_, PyAny>) -> PyResult<Structure> {
+    let w = word("structure", v)?;
+    read_word("turntable.structure", &w, |s| s.turntable.structure)
 }
 
-/// Eq. (2): traditional structure, coincident frames; (N, 3) in b, rad/s.
+/// Eq. (2): traditional structure, coincident frames; rad/s in b.
 #[pyfunction]
 pub fn eq_traditional_gyro<'py>(
-    py: Python<'py>,
-    dw_s: [f64; 3],
+    dw_s: &Bound<'py, PyAny>,
     d_omega: f64,
-    omega_t: PyReadonlyArray1<'py, f64>,
-) -> Bound<'py, PyArray2<f64>> {
-    map3(py, &omega_t, |th| eq::traditional_gyro(dw_s, d_omega, th))
-}
-
-/// Eq. (3): traditional structure accelerometers; (N, 3) in b, m/s².
-#[pyfunction]
-pub fn eq_traditional_accel<'py>(
-    py: Python<'py>,
-    df_s: [f64; 3],
-    omega_t: PyReadonlyArray1<'py, f64>,
-) -> Bound<'py, PyArray2<f64>> {
-    map3(py, &omega_t, |th| eq::traditional_accel(df_s, th))
-}
-
-/// Eq. (4): modified structure gyros; (N, 3) in b, rad/s.
-#[pyfunction]
-pub fn eq_modified_gyro<'py>(
-    py: Python<'py>,
-    d_gx: f64,
-    d_gy: f64,
-    d_fz: f64,
-    omega_t: PyReadonlyArray1<'py, f64>,
-) -> Bound<'py, PyArray2<f64>> {
-    map3(py, &omega_t, |th| eq::modified_gyro(d_gx, d_gy, d_fz, th))
-}
-
-/// Eq. (5): modified structure accelerometers; (N, 3) in b, m/s².
-#[pyfunction]
-pub fn eq_modified_accel<'py>(
-    py: Python<'py>,
-    d_gx: f64,
-    d_gy: f64,
-    d_fz: f64,
-    omega_t: PyReadonlyArray1<'py, f64>,
-) -> Bound<'py, PyArray2<f64>> {
-    map3(py, &omega_t, |th| eq::modified_accel(d_gx, d_gy, d_fz, th))
-}
-
-/// Eq. (7), exact; (N, 3) in b.
-#[pyfunction]
-#[pyo3(signature = (d_gx, d_gy, d_fz, omega_t, tilt_gs, c_f_b_rows = None))]
-pub fn eq_case1<'py>(
-    py: Python<'py>,
-    d_gx: f64,
-    d_gy: f64,
-    d_fz: f64,
-    omega_t: PyReadonlyArray1<'py, f64>,
-    tilt_gs: [f64; 3],
-    c_f_b_rows: Option<Mat3>,
-) -> Bound<'py, PyArray2<f64>> {
-    let m = c_f_b(c_f_b_rows);
-    map3(py, &omega_t, |th| {
-        eq::case1_exact(d_gx, d_gy, d_fz, th, tilt_gs, m.as_ref())
+    omega_t: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let w = vec3("dw_s", dw_s)?;
+    map3("omega_t", omega_t, |th| {
+        eq::traditional_gyro(w, d_omega, th)
     })
 }
 
-/// Eq. (8), the paper's linearization; (N, 3) in b.
+/// Eq. (3): traditional structure accelerometers; m/s² in b.
 #[pyfunction]
-pub fn eq_case1_linear<'py>(
-    py: Python<'py>,
+pub fn eq_traditional_accel<'py>(
+    df_s: &Bound<'py, PyAny>,
+    omega_t: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let f = vec3("df_s", df_s)?;
+    map3("omega_t", omega_t, |th| eq::traditional_accel(f, th))
+}
+
+/// Eq. (4): modified structure gyros; rad/s in b.
+#[pyfunction]
+pub fn eq_modified_gyro<'py>(
     d_gx: f64,
     d_gy: f64,
     d_fz: f64,
-    omega_t: PyReadonlyArray1<'py, f64>,
-    tilt_gs: [f64; 3],
-) -> Bound<'py, PyArray2<f64>> {
-    map3(py, &omega_t, |th| {
-        eq::case1_linear(d_gx, d_gy, d_fz, th, tilt_gs)
+    omega_t: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    map3("omega_t", omega_t, |th| {
+        eq::modified_gyro(d_gx, d_gy, d_fz, th)
+    })
+}
+
+/// Eq. (5): modified structure accelerometers; m/s² in b.
+#[pyfunction]
+pub fn eq_modified_accel<'py>(
+    df_gx: f64,
+    df_gy: f64,
+    df_fz: f64,
+    omega_t: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    map3("omega_t", omega_t, |th| {
+        eq::modified_accel(df_gx, df_gy, df_fz, th)
+    })
+}
+
+/// Eq. (7), exact; in b.
+#[pyfunction]
+#[pyo3(signature = (d_gx, d_gy, d_fz, omega_t, tilt_gs, c_f_b = None))]
+pub fn eq_case1<'py>(
+    d_gx: f64,
+    d_gy: f64,
+    d_fz: f64,
+    omega_t: &Bound<'py, PyAny>,
+    tilt_gs: &Bound<'py, PyAny>,
+    c_f_b: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let tilt = vec3("tilt_gs", tilt_gs)?;
+    let m = matrix3("c_f_b", c_f_b)?;
+    map3("omega_t", omega_t, |th| {
+        eq::case1_exact(d_gx, d_gy, d_fz, th, tilt, m.as_ref())
+    })
+}
+
+/// Eq. (8), the paper's linearization; in b.
+#[pyfunction]
+pub fn eq_case1_linear<'py>(
+    d_gx: f64,
+    d_gy: f64,
+    d_fz: f64,
+    omega_t: &Bound<'py, PyAny>,
+    tilt_gs: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let tilt = vec3("tilt_gs", tilt_gs)?;
+    map3("omega_t", omega_t, |th| {
+        eq::case1_linear(d_gx, d_gy, d_fz, th, tilt)
     })
 }
 
 /// Exact one-period integral of eq. (7); (3,) in b, rad (m/s for accelerometers).
 #[pyfunction]
-#[pyo3(signature = (d_gx, d_gy, d_fz, tilt_gs, omega, c_f_b_rows = None))]
+#[pyo3(signature = (d_gx, d_gy, d_fz, tilt_gs, omega, c_f_b = None))]
 pub fn eq_case1_period<'py>(
     py: Python<'py>,
     d_gx: f64,
     d_gy: f64,
     d_fz: f64,
-    tilt_gs: [f64; 3],
+    tilt_gs: &Bound<'py, PyAny>,
     omega: f64,
-    c_f_b_rows: Option<Mat3>,
+    c_f_b: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let m = c_f_b(c_f_b_rows);
-    eq::case1_period_exact(d_gx, d_gy, d_fz, tilt_gs, omega, m.as_ref())
+    let tilt = vec3("tilt_gs", tilt_gs)?;
+    let m = matrix3("c_f_b", c_f_b)?;
+    eq::case1_period_exact(d_gx, d_gy, d_fz, tilt, omega, m.as_ref())
         .map(|v| vec_out(py, v))
         .ok_or_else(|| no_period(omega))
 }
@@ -168,57 +164,58 @@ pub fn eq_case1_period_linear<'py>(
     d_gx: f64,
     d_gy: f64,
     d_fz: f64,
-    tilt_gs: [f64; 3],
+    tilt_gs: &Bound<'py, PyAny>,
     omega: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    eq::case1_period_linear(d_gx, d_gy, d_fz, tilt_gs, omega)
+    let tilt = vec3("tilt_gs", tilt_gs)?;
+    eq::case1_period_linear(d_gx, d_gy, d_fz, tilt, omega)
         .map(|v| vec_out(py, v))
         .ok_or_else(|| no_period(omega))
 }
 
-/// Eq. (10), exact; (N, 3) in b.
+/// Eq. (10), exact; in b.
 #[pyfunction]
-#[pyo3(signature = (d_gx, d_gy, d_fz, omega_t, tilt_sf, c_f_b_rows = None))]
+#[pyo3(signature = (d_gx, d_gy, d_fz, omega_t, tilt_sf, c_f_b = None))]
 pub fn eq_case2<'py>(
-    py: Python<'py>,
     d_gx: f64,
     d_gy: f64,
     d_fz: f64,
-    omega_t: PyReadonlyArray1<'py, f64>,
-    tilt_sf: [f64; 3],
-    c_f_b_rows: Option<Mat3>,
-) -> Bound<'py, PyArray2<f64>> {
-    let m = c_f_b(c_f_b_rows);
-    map3(py, &omega_t, |th| {
-        eq::case2_exact(d_gx, d_gy, d_fz, th, tilt_sf, m.as_ref())
+    omega_t: &Bound<'py, PyAny>,
+    tilt_sf: &Bound<'py, PyAny>,
+    c_f_b: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let tilt = vec3("tilt_sf", tilt_sf)?;
+    let m = matrix3("c_f_b", c_f_b)?;
+    map3("omega_t", omega_t, |th| {
+        eq::case2_exact(d_gx, d_gy, d_fz, th, tilt, m.as_ref())
     })
 }
 
-/// Eq. (11), the paper's linearization; (N, 3) in b.
+/// Eq. (11), the paper's linearization; in b.
 #[pyfunction]
 pub fn eq_case2_linear<'py>(
-    py: Python<'py>,
     d_gx: f64,
     d_gy: f64,
     d_fz: f64,
-    omega_t: PyReadonlyArray1<'py, f64>,
-    tilt_sf: [f64; 3],
-) -> Bound<'py, PyArray2<f64>> {
-    map3(py, &omega_t, |th| {
-        eq::case2_linear(d_gx, d_gy, d_fz, th, tilt_sf)
+    omega_t: &Bound<'py, PyAny>,
+    tilt_sf: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let tilt = vec3("tilt_sf", tilt_sf)?;
+    map3("omega_t", omega_t, |th| {
+        eq::case2_linear(d_gx, d_gy, d_fz, th, tilt)
     })
 }
 
 /// Exact one-period integral of eq. (10); (3,) in b.
 #[pyfunction]
-#[pyo3(signature = (d_fz, omega, c_f_b_rows = None))]
+#[pyo3(signature = (d_fz, omega, c_f_b = None))]
 pub fn eq_case2_period<'py>(
     py: Python<'py>,
     d_fz: f64,
     omega: f64,
-    c_f_b_rows: Option<Mat3>,
+    c_f_b: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let m = c_f_b(c_f_b_rows);
+    let m = matrix3("c_f_b", c_f_b)?;
     eq::case2_period_exact(d_fz, omega, m.as_ref())
         .map(|v| vec_out(py, v))
         .ok_or_else(|| no_period(omega))
@@ -236,53 +233,55 @@ pub fn eq_case2_period_linear<'py>(
         .ok_or_else(|| no_period(omega))
 }
 
-/// The general model's geometry (all angles rad).
-fn geometry(tilt_gs: [f64; 3], tilt_sf: [f64; 3], fixed_to_body: [f64; 3]) -> Geometry {
-    Geometry {
-        tilt_gs,
-        tilt_sf,
-        fixed_to_body,
-    }
+/// The general model's inputs: structure, geometry (all angles rad) and the error vector.
+fn general_inputs(
+    structure: &Bound<'_, PyAny>,
+    tilt_gs: &Bound<'_, PyAny>,
+    tilt_sf: &Bound<'_, PyAny>,
+    err: &Bound<'_, PyAny>,
+    fixed_to_body: &Bound<'_, PyAny>,
+) -> PyResult<(Structure, Geometry, [f64; 3])> {
+    let structure = structure_of(structure)?;
+    let geometry = Geometry {
+        tilt_gs: vec3("tilt_gs", tilt_gs)?,
+        tilt_sf: vec3("tilt_sf", tilt_sf)?,
+        fixed_to_body: vec3("fixed_to_body", fixed_to_body)?,
+    };
+    Ok((structure, geometry, vec3("err", err)?))
 }
 
-/// The general exact model (eqs. 2, 4, 7, 10 combined) at each θ; (N, 3) in b.
+/// The general exact model (eqs. 2, 4, 7, 10 combined) at each θ; in b.
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
 pub fn eq_general<'py>(
-    py: Python<'py>,
-    structure: &str,
-    tilt_gs: [f64; 3],
-    tilt_sf: [f64; 3],
-    err: [f64; 3],
+    structure: &Bound<'py, PyAny>,
+    tilt_gs: &Bound<'py, PyAny>,
+    tilt_sf: &Bound<'py, PyAny>,
+    err: &Bound<'py, PyAny>,
     rate_error: f64,
-    theta: PyReadonlyArray1<'py, f64>,
-    fixed_to_body: [f64; 3],
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let st = structure_of(structure)?;
-    let m = geometry(tilt_gs, tilt_sf, fixed_to_body).matrices();
-    Ok(map3(py, &theta, |th| {
+    theta: &Bound<'py, PyAny>,
+    fixed_to_body: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let (st, geometry, err) = general_inputs(structure, tilt_gs, tilt_sf, err, fixed_to_body)?;
+    let m = geometry.matrices();
+    map3("theta", theta, |th| {
         eq::general_exact(st, &m, err, rate_error, th)
-    }))
+    })
 }
 
 /// The general model as mean + cos θ·cos_coef + sin θ·sin_coef: the three (3,) vectors in b.
 #[pyfunction]
 pub fn eq_general_terms<'py>(
     py: Python<'py>,
-    structure: &str,
-    tilt_gs: [f64; 3],
-    tilt_sf: [f64; 3],
-    err: [f64; 3],
+    structure: &Bound<'py, PyAny>,
+    tilt_gs: &Bound<'py, PyAny>,
+    tilt_sf: &Bound<'py, PyAny>,
+    err: &Bound<'py, PyAny>,
     rate_error: f64,
-    fixed_to_body: [f64; 3],
+    fixed_to_body: &Bound<'py, PyAny>,
 ) -> PyResult<Terms<'py>> {
-    let st = structure_of(structure)?;
-    let e = eq::EquivalentError::from_geometry(
-        st,
-        &geometry(tilt_gs, tilt_sf, fixed_to_body),
-        err,
-        rate_error,
-    );
+    let (st, geometry, err) = general_inputs(structure, tilt_gs, tilt_sf, err, fixed_to_body)?;
+    let e = eq::EquivalentError::from_geometry(st, &geometry, err, rate_error);
     Ok((
         vec_out(py, e.mean),
         vec_out(py, e.cos_coef),
@@ -295,24 +294,19 @@ pub fn eq_general_terms<'py>(
 #[allow(clippy::too_many_arguments)]
 pub fn eq_general_period<'py>(
     py: Python<'py>,
-    structure: &str,
-    tilt_gs: [f64; 3],
-    tilt_sf: [f64; 3],
-    err: [f64; 3],
+    structure: &Bound<'py, PyAny>,
+    tilt_gs: &Bound<'py, PyAny>,
+    tilt_sf: &Bound<'py, PyAny>,
+    err: &Bound<'py, PyAny>,
     rate_error: f64,
     omega: f64,
-    fixed_to_body: [f64; 3],
+    fixed_to_body: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let st = structure_of(structure)?;
-    eq::EquivalentError::from_geometry(
-        st,
-        &geometry(tilt_gs, tilt_sf, fixed_to_body),
-        err,
-        rate_error,
-    )
-    .period_integral(omega)
-    .map(|v| vec_out(py, v))
-    .ok_or_else(|| no_period(omega))
+    let (st, geometry, err) = general_inputs(structure, tilt_gs, tilt_sf, err, fixed_to_body)?;
+    eq::EquivalentError::from_geometry(st, &geometry, err, rate_error)
+        .period_integral(omega)
+        .map(|v| vec_out(py, v))
+        .ok_or_else(|| no_period(omega))
 }
 
 /// T = 2π/|Ω|, s.
@@ -323,6 +317,6 @@ pub fn eq_rotation_period(omega: f64) -> PyResult<f64> {
 
 /// The bound on |exact − linearized| of eqs. (8) and (11), same unit as the errors.
 #[pyfunction]
-pub fn eq_linearization_bound(tilt: [f64; 3], d_gx: f64, d_gy: f64) -> f64 {
-    eq::linearization_bound(tilt, d_gx, d_gy)
+pub fn eq_linearization_bound(tilt: &Bound<'_, PyAny>, d_gx: f64, d_gy: f64) -> PyResult<f64> {
+    Ok(eq::linearization_bound(vec3("tilt", tilt)?, d_gx, d_gy))
 }

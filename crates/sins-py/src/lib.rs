@@ -1,18 +1,23 @@
 //! `sinsrot._core`: the native part of the `sinsrot` Python package (pyo3, abi3, CPython ≥
 //! 3.9). The public API is the pure-Python package in `python/sinsrot`, which wraps this.
 //!
-//! - [`scenario`]: `Scenario` (from a file, TOML text or a shipped name; overrides).
-//! - [`run`]: one run with the GIL released: the CLI's summary row and the logged series
+//! - `scenario`: `Scenario` (from a file, TOML text or a shipped name; overrides).
+//! - `run`: one run with the GIL released: the CLI's summary row and the logged series
 //!   (with its analytic prediction over the same truth if asked); the prediction alone.
-//! - [`sweep`]: a `sins_core::sweep::SweepSpec` from Python arguments, expanded by the core;
+//! - `sweep`: a `sins_core::sweep::SweepSpec` from Python arguments, expanded by the core;
 //!   simulated on threads, or as one task per run for a cluster (`simulate_row_toml`).
-//! - [`equivalent`]: the paper's equivalent-error functions over NumPy arrays.
+//! - `equivalent`: the paper's equivalent-error functions over NumPy arrays.
+//! - `args`: every Python argument checked and converted, once, naming the argument.
+//! - `error`: `sinsrot.ScenarioError`, the core's scenario error as a `ValueError`.
 //!
-//! Every error of the core becomes a `ValueError` with the core's one-line message (the
-//! CLI's message without its `sinsrot: ` prefix).
+//! The core's scenario errors become `sinsrot.ScenarioError` with the core's one-line
+//! message (the CLI's message without its `sinsrot: ` prefix) and its key, value and what is
+//! allowed as attributes; its other errors (run limits) a `ValueError` with its message.
 
+mod args;
 mod convert;
 mod equivalent;
+mod error;
 mod run;
 mod scenario;
 mod sweep;
@@ -27,12 +32,12 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MAX_STEPS_PER_RUN", convert::MAX_STEPS_PER_RUN)?;
     m.add("MAX_LOGGED_PER_RUN", convert::MAX_LOGGED_PER_RUN)?;
     m.add("MAX_RUNS", convert::MAX_RUNS)?;
+    error::register(m)?;
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<sweep::SweepPlan>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::series_columns, m)?)?;
     m.add_function(wrap_pyfunction!(run::predict, m)?)?;
-    m.add_function(wrap_pyfunction!(run::analytic_caveat, m)?)?;
     m.add_function(wrap_pyfunction!(run::prediction_columns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::plan_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::simulate_row_toml, m)?)?;

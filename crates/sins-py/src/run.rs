@@ -1,10 +1,10 @@
 //! `sinsrot.run`: one scenario, its summary row and its logged series (and, with `analytic`,
 //! its analytic prediction over the same truth); `sinsrot.predict`: the prediction alone.
 
+use crate::args;
 use crate::convert::{row_dict, SignalPoll, MAX_LOGGED_PER_RUN};
-use crate::scenario::PyScenario;
 use numpy::PyArray1;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sins_core::analytic::{predict as core_predict, run_with_prediction, PredictionSample};
@@ -12,6 +12,7 @@ use sins_core::errors::N_QUANTITIES;
 use sins_core::scenario::Scenario;
 use sins_core::sim::{log_decimation, run_until, Sample, SimConfig};
 use sins_core::sweep::{prediction_cells, run_row_with};
+use std::ffi::CString;
 
 /// Radians to degrees, as the CLI's MCAP writer converts (so the series equal its fields).
 const TO_DEG: f64 = 180.0 / std::f64::consts::PI;
@@ -142,6 +143,24 @@ pub fn check_steps(s: &Scenario) -> PyResult<u64> {
     sins_core::sweep::checked_steps(s).map_err(PyValueError::new_err)
 }
 
+/// The log rate, Hz, as given (checked with the run limits by [`checked_log`]); None is
+/// 10 Hz, the CLI's default `--log-rate`.
+fn log_rate(v: Option<&Bound<'_, PyAny>>) -> PyResult<f64> {
+    v.map_or(Ok(10.0), |v| args::number("log_rate_hz", "Hz, > 0", v))
+}
+
+/// Warns (UserWarning, attributed to the caller of the package's function) when the
+/// analytic model may not describe `sc`'s simulation (an uncalibrated physical-mode computer
+/// on a tilted turntable), with the text the CLI prints as a note.
+fn warn_outside_model(py: Python<'_>, sc: &Scenario) -> PyResult<()> {
+    let Some(note) = sins_core::analytic::caveat(&sc.to_sim_config()) else {
+        return Ok(());
+    };
+    let text = CString::new(note).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    // 1 is the package's Python function that called here; 2 its caller.
+    PyErr::warn(py, &py.get_type::<PyUserWarning>(), &text, 2)
+}
+
 /// Checks `log_rate_hz` and the run limits; returns the configuration and the number of
 /// logged instants (t = 0, every `decim` intervals, and the end if it is not on the grid).
 fn checked_log(sc: &Scenario, log_rate_hz: f64) -> PyResult<(SimConfig, u64)> {
@@ -172,20 +191,26 @@ type RunOutput<'py> = (
 );
 
 /// Runs `scenario`, logging a sample about every 1/`log_rate_hz` s (and at t = 0 and the
-/// end), with the GIL released; Ctrl-C stops it with KeyboardInterrupt. With `analytic`,
-/// the analytic prediction runs over the same truth (`sins_core::analytic::
+/// end; None: 10 Hz), with the GIL released; Ctrl-C stops it with KeyboardInterrupt. With
+/// `analytic`, the analytic prediction runs over the same truth (`sins_core::analytic::
 /// run_with_prediction`): the summary gains the `pred_` columns (as `sinsrot run
 /// --analytic`) and the predicted series come back at the same instants.
 #[pyfunction]
-#[pyo3(signature = (scenario, log_rate_hz = 10.0, analytic = false))]
+#[pyo3(signature = (scenario, log_rate_hz = None, analytic = None))]
 pub fn run<'py>(
     py: Python<'py>,
-    scenario: PyRef<'py, PyScenario>,
-    log_rate_hz: f64,
-    analytic: bool,
+    scenario: &Bound<'py, PyAny>,
+    log_rate_hz: Option<&Bound<'py, PyAny>>,
+    analytic: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<RunOutput<'py>> {
+    let scenario = args::scenario(scenario, "run() expects")?;
+    let log_rate_hz = log_rate(log_rate_hz)?;
+    let analytic = args::flag("analytic", analytic)?;
     let sc = &scenario.inner;
     let (cfg, logged) = checked_log(sc, log_rate_hz)?;
+    if analytic {
+        warn_outside_model(py, sc)?;
+    }
     let poll = SignalPoll::new(py)?;
     let (result, columns, predicted) = py.detach(|| {
         let mut columns = Columns::with_capacity(logged as usize);
@@ -223,24 +248,21 @@ pub fn run<'py>(
     Ok((row_dict(py, &row)?, series, prediction))
 }
 
-/// Why the analytic prediction may not describe `scenario`'s simulation, if it may not
-/// (`sins_core::analytic::caveat`): the text the CLI prints as a note, or None.
-#[pyfunction]
-pub fn analytic_caveat(scenario: PyRef<'_, PyScenario>) -> Option<&'static str> {
-    sins_core::analytic::caveat(&scenario.inner.to_sim_config())
-}
-
 /// The analytic prediction of `scenario` on its own (`sins_core::analytic::predict`), with a
-/// sample at the instants `run` would log at `log_rate_hz`, with the GIL released; Ctrl-C
-/// stops it with KeyboardInterrupt. Returns ({pred_ key: value}, {column: float64 array}).
+/// sample at the instants `run` would log at `log_rate_hz` (None: 10 Hz), with the GIL
+/// released; Ctrl-C stops it with KeyboardInterrupt. Returns ({pred_ key: value}, {column:
+/// float64 array}).
 #[pyfunction]
-#[pyo3(signature = (scenario, log_rate_hz = 10.0))]
+#[pyo3(signature = (scenario, log_rate_hz = None))]
 pub fn predict<'py>(
     py: Python<'py>,
-    scenario: PyRef<'py, PyScenario>,
-    log_rate_hz: f64,
+    scenario: &Bound<'py, PyAny>,
+    log_rate_hz: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+    let scenario = args::scenario(scenario, "predict() expects")?;
+    let log_rate_hz = log_rate(log_rate_hz)?;
     let (cfg, logged) = checked_log(&scenario.inner, log_rate_hz)?;
+    warn_outside_model(py, &scenario.inner)?;
     let poll = SignalPoll::new(py)?;
     let (result, predicted) = py.detach(|| {
         let mut predicted = PredictedColumns::with_capacity(logged as usize);

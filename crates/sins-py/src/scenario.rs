@@ -1,6 +1,7 @@
 //! `sinsrot.Scenario`: a validated scenario and the label its summary rows carry.
 
-use crate::convert::{override_pairs, value_error};
+use crate::convert::override_pairs;
+use crate::error::scenario_error;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyType};
@@ -52,11 +53,11 @@ fn shipped_names() -> String {
 #[pymethods]
 impl PyScenario {
     /// Reads and validates a scenario file (TOML). The label is the file stem, as for
-    /// `sinsrot run FILE`. Raises ValueError with the CLI's message (which names the file,
-    /// the key, the value and what is allowed).
+    /// `sinsrot run FILE`. Raises `sinsrot.ScenarioError` (a ValueError) with the CLI's
+    /// message, which names the file, the key, the value and what is allowed.
     #[staticmethod]
     fn from_file(path: PathBuf) -> PyResult<Self> {
-        let inner = Scenario::from_file(&path).map_err(value_error)?;
+        let inner = Scenario::from_file(&path).map_err(scenario_error)?;
         let label = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -70,7 +71,7 @@ impl PyScenario {
     /// Parses and validates scenario text (TOML). The label is the scenario's `name`.
     #[staticmethod]
     fn from_toml(text: &str) -> PyResult<Self> {
-        let inner = Scenario::from_toml_str(text).map_err(value_error)?;
+        let inner = Scenario::from_toml_str(text).map_err(scenario_error)?;
         Ok(Self { inner, label: None })
     }
 
@@ -84,7 +85,7 @@ impl PyScenario {
                 shipped_names()
             ))
         })?;
-        let inner = Scenario::from_toml_str(text).map_err(value_error)?;
+        let inner = Scenario::from_toml_str(text).map_err(scenario_error)?;
         Ok(Self {
             inner,
             label: Some(name.to_string()),
@@ -103,10 +104,11 @@ impl PyScenario {
     /// `"segment[1].duration_s"`, `"imu.gyro.bias_dph.2"`) to Python values: bool, int,
     /// float, str, (nested) list or tuple, dict (an inline table), NumPy numbers and arrays.
     /// A str is always a TOML string. Values are in the file's units (the unit is in the key's
-    /// name). Raises ValueError with the CLI's message for an unknown key or a bad value.
+    /// name). Raises `sinsrot.ScenarioError` (a ValueError) with the CLI's message for an
+    /// unknown key or a bad value.
     fn with_overrides(&self, overrides: &Bound<'_, PyAny>) -> PyResult<Self> {
         let pairs = override_pairs(Some(overrides))?;
-        let inner = self.inner.with_overrides(&pairs).map_err(value_error)?;
+        let inner = self.inner.with_overrides(&pairs).map_err(scenario_error)?;
         Ok(Self {
             inner,
             label: self.label.clone(),
@@ -184,7 +186,7 @@ impl PyScenario {
     /// Rebuilds a pickled scenario.
     #[classmethod]
     fn _restore(_cls: &Bound<'_, PyType>, toml: &str, label: Option<String>) -> PyResult<Self> {
-        let inner = Scenario::from_toml_str(toml).map_err(value_error)?;
+        let inner = Scenario::from_toml_str(toml).map_err(scenario_error)?;
         Ok(Self { inner, label })
     }
 }

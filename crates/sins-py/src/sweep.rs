@@ -1,18 +1,18 @@
 //! `sinsrot.sweep`: a `sins_core::sweep::SweepSpec` from Python arguments, expanded by the
 //! core, simulated here on threads (GIL released) or handed out as TOML tasks for a cluster.
 
-use crate::convert::{override_pairs, row_dict, value_error, SignalPoll, MAX_RUNS};
+use crate::args::{self, not_allowed, read_key, read_word};
+use crate::convert::{float_literal, override_pairs, row_dict, SignalPoll, MAX_RUNS};
+use crate::error::scenario_error;
 use crate::run::check_steps;
-use crate::scenario::PyScenario;
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyInt};
-use sins_core::nav::FidelityMode;
-use sins_core::scenario::{Scenario, ScenarioError};
+use pyo3::types::PyDict;
+use sins_core::scenario::Scenario;
 use sins_core::sweep::{
-    expand, simulate_row_cached, simulate_row_with, Base, Cell, PredictionCache, RunSpec, SweepSpec,
+    expand, simulate_row_cached, simulate_row_with, Base, Cell, PredictionCache, RunSpec,
+    SweepSpec, SHIPPED,
 };
-use sins_core::turntable::Structure;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
@@ -20,98 +20,73 @@ use std::time::Duration;
 /// Most Monte Carlo runs per combination (the CLI's `--runs` range).
 const MAX_RUNS_PER_COMBINATION: i64 = 10_000;
 
-/// A `ValueError` in the core's words: key, value, what is allowed.
-fn not_allowed(key: &str, value: &str, allowed: &str) -> PyErr {
-    value_error(ScenarioError::custom(key, value, allowed))
-}
-
-/// Triples from lists of three numbers.
-fn triples(key: &str, v: Vec<Vec<f64>>) -> PyResult<Vec<[f64; 3]>> {
-    v.into_iter()
+/// Angle triples, °, for the scenario key `key`, each read by the scenario reader (which
+/// checks their length and range) and taken back with `get`.
+fn triples(
+    key: &str,
+    lists: Vec<Vec<f64>>,
+    get: fn(&Scenario) -> [f64; 3],
+) -> PyResult<Vec<[f64; 3]>> {
+    lists
+        .iter()
         .map(|t| {
-            <[f64; 3]>::try_from(t.as_slice()).map_err(|_| {
-                let shown: Vec<String> = t.iter().map(|x| x.to_string()).collect();
-                not_allowed(
-                    key,
-                    &format!("[{}]", shown.join(", ")),
-                    "three angles [x, y, z] in degrees",
-                )
-            })
+            let items: Vec<String> = t.iter().map(|x| float_literal(*x)).collect();
+            read_key(key, &format!("[{}]", items.join(", ")), get)
         })
         .collect()
 }
 
-/// An integer argument in [lo, hi].
-fn int_in(key: &str, v: &Bound<'_, PyAny>, lo: i64, hi: i64) -> PyResult<i64> {
-    let allowed = format!("an integer in [{lo}, {hi}]");
-    let i = match v.extract::<i64>() {
-        Ok(i) => i,
-        Err(_) if v.is_instance_of::<PyInt>() => {
-            return Err(not_allowed(key, &v.str()?.to_cow()?, &allowed))
-        }
-        Err(_) => return Err(PyTypeError::new_err(format!("{key}: expected an integer"))),
-    };
-    if i < lo || i > hi {
-        return Err(not_allowed(key, &i.to_string(), &allowed));
-    }
-    Ok(i)
-}
-
-/// The planned runs of a sweep, in expansion order (from `plan_sweep`).
+/// The planned runs of a sweep, in expansion order (from `plan_sweep`), and how to run them.
 #[pyclass(module = "sinsrot._core", frozen)]
 pub struct SweepPlan {
     runs: Vec<RunSpec>,
+    /// Local threads; None: all cores.
+    jobs: Option<usize>,
+    /// Whether every row gains the `pred_` columns.
+    analytic: bool,
 }
 
-/// Expands a sweep in the core (`sins_core::sweep::expand`) after the checks the CLI makes on
-/// its flags; see `sinsrot.sweep` for the arguments and their units.
+/// Checks and converts every argument of `sinsrot.sweep` (see it for their meaning and
+/// units) and expands the sweep in the core (`sins_core::sweep::expand`).
 #[pyfunction]
 #[pyo3(signature = (
     *, gyro, tilt, tilt_sf, motion, rate_dps, duration_s, runs, seed, overrides,
-    mode, structure, imu_rate_hz, scenario
+    mode, structure, imu_rate_hz, scenario, jobs = None, analytic = None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan_sweep(
-    gyro: Vec<f64>,
-    tilt: Vec<Vec<f64>>,
-    tilt_sf: Vec<Vec<f64>>,
-    motion: Vec<String>,
-    rate_dps: Vec<f64>,
-    duration_s: Option<f64>,
+    gyro: Option<&Bound<'_, PyAny>>,
+    tilt: Option<&Bound<'_, PyAny>>,
+    tilt_sf: Option<&Bound<'_, PyAny>>,
+    motion: Option<&Bound<'_, PyAny>>,
+    rate_dps: Option<&Bound<'_, PyAny>>,
+    duration_s: Option<&Bound<'_, PyAny>>,
     runs: &Bound<'_, PyAny>,
     seed: &Bound<'_, PyAny>,
     overrides: Option<&Bound<'_, PyAny>>,
-    mode: Vec<String>,
-    structure: Vec<String>,
-    imu_rate_hz: Option<f64>,
-    scenario: Option<PyRef<'_, PyScenario>>,
+    mode: Option<&Bound<'_, PyAny>>,
+    structure: Option<&Bound<'_, PyAny>>,
+    imu_rate_hz: Option<&Bound<'_, PyAny>>,
+    scenario: Option<&Bound<'_, PyAny>>,
+    jobs: Option<&Bound<'_, PyAny>>,
+    analytic: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<SweepPlan> {
-    // The gyro grades' range is checked by the core's `expand`.
-    let tilt_gs_deg = triples("tilt", tilt)?;
-    let tilt_sf_deg = triples("tilt_sf", tilt_sf)?;
-    let modes = mode
-        .iter()
-        .map(|m| match m.as_str() {
-            "equivalent" => Ok(FidelityMode::Equivalent),
-            "physical" => Ok(FidelityMode::Physical),
-            _ => Err(not_allowed("mode", m, "equivalent, physical")),
-        })
-        .collect::<PyResult<Vec<_>>>()?;
-    let structures = structure
-        .iter()
-        .map(|s| match s.as_str() {
-            "modified" => Ok(Structure::Modified),
-            "traditional" => Ok(Structure::Traditional),
-            _ => Err(not_allowed("structure", s, "modified, traditional")),
-        })
-        .collect::<PyResult<Vec<_>>>()?;
-    let runs = int_in("runs", runs, 1, MAX_RUNS_PER_COMBINATION)? as u32;
-    let seed = int_in("seed", seed, 0, i64::MAX)? as u64;
+    let analytic = args::flag("analytic", analytic)?;
+    let motion = args::words("motion", motion)?;
     let base = match scenario {
-        Some(s) => Base::Scenario {
-            label: s.effective_label(),
-            scenario: Box::new(s.inner.clone()),
-        },
+        Some(s) => {
+            let s = args::scenario(s, "scenario: expected")?;
+            let shipped: Vec<&str> = SHIPPED.iter().map(|(n, _)| *n).collect();
+            if motion != shipped {
+                return Err(PyValueError::new_err(
+                    "pass either motion (shipped scenarios) or scenario, not both",
+                ));
+            }
+            Base::Scenario {
+                label: s.effective_label(),
+                scenario: Box::new(s.inner.clone()),
+            }
+        }
         None if motion.is_empty() => {
             return Err(not_allowed(
                 "motion",
@@ -121,9 +96,56 @@ pub fn plan_sweep(
         }
         None => Base::Motions(motion),
     };
+    // The gyro grades' range is checked by the core's `expand`.
+    let gyro_dph = args::numbers("gyro", "°/h", gyro)?;
+    let tilt_gs_deg = triples(
+        "turntable.tilt_gs_deg",
+        args::angle_lists("tilt", tilt)?,
+        |s| s.turntable.tilt_gs_deg,
+    )?;
+    let tilt_sf_deg = triples(
+        "turntable.tilt_sf_deg",
+        args::angle_lists("tilt_sf", tilt_sf)?,
+        |s| s.turntable.tilt_sf_deg,
+    )?;
+    let rate_dps = args::numbers("rate_dps", "°/s", rate_dps)?;
+    let duration_s = args::optional_number("duration_s", "s", duration_s)?;
+    let runs = args::integer(
+        "runs",
+        runs,
+        1,
+        MAX_RUNS_PER_COMBINATION,
+        &format!("an integer in [1, {MAX_RUNS_PER_COMBINATION}]"),
+    )? as u32;
+    let seed = args::integer(
+        "seed",
+        seed,
+        0,
+        i64::MAX,
+        &format!("an integer in [0, {}]", i64::MAX),
+    )? as u64;
+    let modes = args::words("mode", mode)?
+        .iter()
+        .map(|m| read_word("nav.mode", m, |s| s.nav.mode))
+        .collect::<PyResult<Vec<_>>>()?;
+    let structures = args::words("structure", structure)?
+        .iter()
+        .map(|w| read_word("turntable.structure", w, |s| s.turntable.structure))
+        .collect::<PyResult<Vec<_>>>()?;
+    let imu_rate_hz = args::optional_number("imu_rate_hz", "Hz", imu_rate_hz)?;
+    let jobs = match jobs {
+        None => None,
+        Some(j) => Some(args::integer(
+            "jobs",
+            j,
+            1,
+            i64::MAX,
+            "an integer >= 1 (or None: all cores)",
+        )? as usize),
+    };
     let spec = SweepSpec {
         base,
-        gyro_dph: gyro,
+        gyro_dph,
         tilt_gs_deg,
         tilt_sf_deg,
         rate_dps,
@@ -157,11 +179,15 @@ pub fn plan_sweep(
             "the sweep expands to {count} runs: more than the limit of {MAX_RUNS}; shorten the lists or runs"
         )));
     }
-    let planned = expand(&spec).map_err(value_error)?;
+    let planned = expand(&spec).map_err(scenario_error)?;
     for r in &planned {
         check_steps(&r.scenario)?;
     }
-    Ok(SweepPlan { runs: planned })
+    Ok(SweepPlan {
+        runs: planned,
+        jobs,
+        analytic,
+    })
 }
 
 /// One finished run: its index in the plan and its row (or the stop).
@@ -181,9 +207,15 @@ impl SweepPlan {
         self.runs.iter().map(|r| r.run_id.clone()).collect()
     }
 
-    /// One task per run for a cluster: (run TOML, twin TOML, run id, motion), the resolved
-    /// scenarios that `simulate_row_toml` rebuilds the run from.
-    fn tasks(&self) -> Vec<(String, String, String, String)> {
+    /// Whether every row gains the `pred_` columns.
+    #[getter]
+    fn analytic(&self) -> bool {
+        self.analytic
+    }
+
+    /// One task per run for a cluster: (run TOML, twin TOML, run id, motion, analytic), the
+    /// arguments of `simulate_row_toml` that rebuild the run from its resolved scenarios.
+    fn tasks(&self) -> Vec<(String, String, String, String, bool)> {
         self.runs
             .iter()
             .map(|r| {
@@ -192,34 +224,25 @@ impl SweepPlan {
                     r.twin.to_toml(),
                     r.run_id.clone(),
                     r.motion.clone(),
+                    self.analytic,
                 )
             })
             .collect()
     }
 
-    /// Simulates every run with its twin on `jobs` threads (default: all cores) with the GIL
-    /// released; rows in expansion order. With `analytic`, every row gains the `pred_`
-    /// columns; Monte Carlo runs of one combination share one prediction (the threads share
-    /// a `sins_core::sweep::PredictionCache`). Ctrl-C stops every thread (KeyboardInterrupt).
-    #[pyo3(signature = (jobs = None, analytic = false))]
-    fn run<'py>(
-        &self,
-        py: Python<'py>,
-        jobs: Option<usize>,
-        analytic: bool,
-    ) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    /// Simulates every run with its twin on the plan's `jobs` threads (default: all cores)
+    /// with the GIL released; rows in expansion order. With `analytic`, every row gains the
+    /// `pred_` columns; Monte Carlo runs of one combination share one prediction (the
+    /// threads share a `sins_core::sweep::PredictionCache`). Ctrl-C stops every thread
+    /// (KeyboardInterrupt).
+    fn run<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
         let n = self.runs.len();
         if n == 0 {
             return Ok(Vec::new());
         }
-        if jobs == Some(0) {
-            return Err(not_allowed(
-                "jobs",
-                "0",
-                "an integer >= 1 (or None: all cores)",
-            ));
-        }
-        let threads = jobs
+        let analytic = self.analytic;
+        let threads = self
+            .jobs
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |p| p.get()))
             .clamp(1, n);
         let poll = SignalPoll::new(py)?;
@@ -289,8 +312,8 @@ pub fn simulate_row_toml<'py>(
     motion: String,
     analytic: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let scenario = Scenario::from_toml_str(run_toml).map_err(value_error)?;
-    let twin = Scenario::from_toml_str(twin_toml).map_err(value_error)?;
+    let scenario = Scenario::from_toml_str(run_toml).map_err(scenario_error)?;
+    let twin = Scenario::from_toml_str(twin_toml).map_err(scenario_error)?;
     check_steps(&scenario)?;
     check_steps(&twin)?;
     let spec = RunSpec {

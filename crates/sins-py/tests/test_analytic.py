@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import threading
 import time
 import warnings
@@ -16,9 +17,11 @@ from sinsrot import Scenario
 from support import (
     assert_row_matches_csv,
     assert_same_row,
+    assert_same_table,
     cli_error,
     load_csv,
     load_json,
+    records,
     run_cli,
 )
 
@@ -172,23 +175,25 @@ def test_sweep_rows_equal_the_cli(cli, tmp_path, analytic_rows):
         tmp_path,
     )
     cells = load_csv(out / "summary.csv")
-    assert len(analytic_rows) == len(cells) == 4
-    for row, want in zip(analytic_rows, cells):
+    rows = records(analytic_rows)
+    assert len(rows) == len(cells) == 4
+    for row, want in zip(rows, cells):
         assert_row_matches_csv(row, want)
-    for row, want in zip(analytic_rows, load_json(out / "summary.json")["runs"]):
+    for row, want in zip(rows, load_json(out / "summary.json")["runs"]):
         assert_same_row(row, want)
     # The plain sweep's rows, then the prediction, shared by the two seeds of a combination.
-    plain = sinsrot.sweep(**SWEEP)
-    for row, p in zip(analytic_rows, plain):
+    plain = records(sinsrot.sweep(**SWEEP))
+    for row, p in zip(rows, plain):
         assert list(row)[: len(p)] == list(p) and len(row) == len(p) + N_PRED
         assert_same_row({k: row[k] for k in p}, p)
+
     def predicted(row):
         return {k: v for k, v in row.items() if k.startswith("pred_")}
 
-    for a, b in (analytic_rows[0:2], analytic_rows[2:4]):
+    for a, b in (rows[0:2], rows[2:4]):
         assert (a["seed"], b["seed"]) == (0, 1)
         assert_same_row(predicted(a), predicted(b))
-    assert sinsrot.sweep(analytic=True, jobs=1, **SWEEP) == analytic_rows
+    assert_same_table(sinsrot.sweep(analytic=True, jobs=1, **SWEEP), analytic_rows)
 
 
 def test_dask_cluster_equals_local_with_analytic(analytic_rows):
@@ -197,9 +202,9 @@ def test_dask_cluster_equals_local_with_analytic(analytic_rows):
         processes=True, n_workers=2, threads_per_worker=1, dashboard_address=None
     ) as cluster:
         with distributed.Client(cluster) as client:
-            assert sinsrot.sweep(client=client, analytic=True, **SWEEP) == analytic_rows
+            assert_same_table(sinsrot.sweep(client=client, analytic=True, **SWEEP), analytic_rows)
             # The same runs without the prediction are other tasks, not the cached ones.
-            assert sinsrot.sweep(client=client, **SWEEP) == sinsrot.sweep(**SWEEP)
+            assert_same_table(sinsrot.sweep(client=client, **SWEEP), sinsrot.sweep(**SWEEP))
 
 
 def test_bad_arguments():
@@ -267,8 +272,18 @@ def test_an_uncalibrated_physical_computer_is_flagged_with_the_clis_note(cli, tm
     out = tmp_path / "p"
     _, err = run_cli(
         cli,
-        ["run", "static", "--set", "duration_s=10", "--set", "nav.mode=physical",
-         "--analytic", "--no-mcap", "--out", str(out)],
+        [
+            "run",
+            "static",
+            "--set",
+            "duration_s=10",
+            "--set",
+            "nav.mode=physical",
+            "--analytic",
+            "--no-mcap",
+            "--out",
+            str(out),
+        ],
         tmp_path,
     )
     assert f"sinsrot: note: {caught[0].message}" in err
@@ -280,3 +295,47 @@ def test_an_uncalibrated_physical_computer_is_flagged_with_the_clis_note(cli, tm
         warnings.simplefilter("error")
         sinsrot.predict(static(10))
         sinsrot.predict(calibrated)
+
+
+def test_the_warning_points_at_the_callers_line():
+    physical = static(10).with_overrides({"nav.mode": "physical"})
+    for call in (lambda: sinsrot.predict(physical), lambda: sinsrot.run(physical, analytic=True)):
+        with pytest.warns(UserWarning, match="nav.assumed_geometry") as caught:
+            call()
+        assert caught[0].filename == __file__
+
+
+def test_statistics_that_are_not_finite_stay_floats(cli, tmp_path):
+    """A predicted statistic that overflows is inf in Python, null in summary.json."""
+    # A free vertical channel with a 1 g vertical accelerometer bias: the predicted height
+    # error is about (R/4)·exp(t/τ), τ = √(R/2g) ≈ 570 s, so the sum of its squares passes
+    # the largest float64, exp(709.8), once 2t/τ + 2 ln(R/4) ≈ 709.8, i.e. t ≈ 194 000 s;
+    # 250 000 s leaves a margin.
+    cli_keys = {
+        "imu.accel.bias_ug": "[0.0, 0.0, 1000000.0]",
+        "nav.vertical": "free",
+        "duration_s": "250000",
+        "imu.rate_hz": "1",
+        "output.log_rate_hz": "1",
+    }
+    out = tmp_path / "run"
+    sets = [a for k, v in cli_keys.items() for a in ("--set", f"{k}={v}")]
+    run_cli(cli, ["run", "static", *sets, "--analytic", "--no-mcap", "--out", str(out)], tmp_path)
+    s = Scenario.shipped("static").with_overrides(
+        {
+            "imu.accel.bias_ug": [0.0, 0.0, 1e6],
+            "nav.vertical": "free",
+            "duration_s": 250000,
+            "imu.rate_hz": 1,
+            "output.log_rate_hz": 1,
+        }
+    )
+    r = sinsrot.run(s, log_rate_hz=0.001, analytic=True)
+    want = load_json(out / "summary.json")
+    assert_same_row(r.summary, want)
+    (cells,) = load_csv(out / "summary.csv")
+    assert_row_matches_csv(r.summary, cells)
+    nulls = [k for k, v in want.items() if v is None]
+    assert "pred_rms_up_err_m" in nulls
+    assert all(r.summary[k] == math.inf for k in nulls)
+    assert_same_row(sinsrot.predict(s, log_rate_hz=0.001)["summary"], r.prediction["summary"])

@@ -12,6 +12,7 @@ import math
 import numpy as np
 import pytest
 
+import sinsrot
 from sinsrot import equivalent as eq
 
 DEG = math.pi / 180.0
@@ -145,3 +146,32 @@ def test_shapes_and_errors():
         eq.case1(D_GX, D_GY, D_FZ, 0.0, [1.0, 2.0])
     with pytest.raises(ValueError, match="3×3"):
         eq.case1(D_GX, D_GY, D_FZ, 0.0, TILT_GS, c_f_b=np.eye(2))
+
+
+def test_arguments_are_checked_once_naming_them():
+    # Anything numpy.asarray takes, in any shape: lists, tuples, int arrays, strided views.
+    a = eq.case1(
+        D_GX, D_GY, D_FZ, np.arange(6).reshape(2, 3)[:, ::2], (1, 2, 3), np.eye(3, dtype=int)
+    )
+    b = eq.case1(D_GX, D_GY, D_FZ, [[0.0, 2.0], [3.0, 5.0]], [1.0, 2.0, 3.0])
+    assert a.shape == (2, 2, 3) and np.array_equal(a, b)
+    with pytest.raises(ValueError, match=r"^tilt_gs: expected three numbers, got shape \(2,\)$"):
+        eq.case1(D_GX, D_GY, D_FZ, 0.0, [1.0, 2.0])
+    with pytest.raises(ValueError, match=r"^err: expected three numbers, got shape \(3, 1\)$"):
+        eq.general("modified", TILT_GS, TILT_SF, [[1.0], [2.0], [3.0]], 0.0, 0.0)
+    with pytest.raises(ValueError, match=r"^c_f_b: expected a 3×3 matrix, got shape \(2, 2\)$"):
+        eq.case2_period(1.0, OMEGA, c_f_b=np.eye(2))
+    with pytest.raises(ValueError, match=r"^omega_t: could not convert string to float"):
+        eq.modified_gyro(D_GX, D_GY, D_FZ, "abc")
+    with pytest.raises(TypeError, match="d_gx"):
+        eq.modified_gyro("abc", D_GY, D_FZ, 0.0)
+    with pytest.raises(TypeError, match="df_gy"):
+        eq.modified_accel(1.0, None, 1.0, 0.0)
+    with pytest.raises(TypeError, match=r"^structure: expected a word \(str\), got 1$"):
+        eq.general(1, TILT_GS, TILT_SF, [1.0, 2.0, 3.0], 0.0, 0.0)
+    # The structure is read as the scenario reader reads turntable.structure.
+    with pytest.raises(sinsrot.ScenarioError) as e:
+        eq.general_period("sideways", TILT_GS, TILT_SF, [1.0, 2.0, 3.0], 0.0, OMEGA)
+    with pytest.raises(sinsrot.ScenarioError) as direct:
+        sinsrot.Scenario.shipped("static").with_overrides({"turntable.structure": "sideways"})
+    assert str(e.value) == str(direct.value) and e.value.key == "turntable.structure"

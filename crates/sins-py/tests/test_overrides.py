@@ -148,3 +148,42 @@ def test_unsupported_values_are_type_errors():
         s.with_overrides({"imu.gyro.bias_dph": deep})
     with pytest.raises(ValueError, match="TOML integer"):
         s.with_overrides({"seed": 2**70})
+
+
+def test_scenario_errors_are_value_errors_with_key_value_and_allowed(tmp_path):
+    assert issubclass(sinsrot.ScenarioError, ValueError)
+    assert sinsrot.ScenarioError.__module__ == "sinsrot"
+    s = Scenario.shipped("static")
+    with pytest.raises(sinsrot.ScenarioError) as e:
+        s.with_overrides({"duration_s": -1.0})
+    assert (e.value.key, e.value.value) == ("duration_s", "-1.0")
+    assert (
+        str(e.value) == f"key `duration_s`: value -1.0 is not allowed: expected {e.value.allowed}"
+    )
+    # An element of an array is named by its index; the value is TOML text.
+    with pytest.raises(sinsrot.ScenarioError) as e:
+        s.with_overrides({"imu.gyro.bias_dph": [0.0, float("nan"), 0.0]})
+    assert (e.value.key, e.value.value) == ("imu.gyro.bias_dph[1]", "nan")
+    with pytest.raises(sinsrot.ScenarioError) as e:
+        s.with_overrides({"nav.mode": "fast"})
+    assert (e.value.key, e.value.value) == ("nav.mode", '"fast"')
+    assert e.value.allowed == 'one of "equivalent", "physical"'
+    # An unknown key has no value; what is allowed lists the keys.
+    with pytest.raises(sinsrot.ScenarioError) as e:
+        Scenario.from_toml("durations = 3.0")
+    assert (e.value.key, e.value.value) == ("durations", None)
+    assert "duration_s" in e.value.allowed
+    # A syntax error or an unreadable file has no key: `allowed` holds the reason.
+    with pytest.raises(sinsrot.ScenarioError) as e:
+        Scenario.from_toml("duration_s = = 3")
+    assert (e.value.key, e.value.value) == ("", None) and e.value.allowed
+    with pytest.raises(sinsrot.ScenarioError) as e:
+        Scenario.from_file(tmp_path / "nope.toml")
+    assert (e.value.key, e.value.value) == ("", None) and e.value.allowed
+    # A value checked before it reaches the reader, in the same form.
+    with pytest.raises(sinsrot.ScenarioError) as e:
+        s.with_overrides({"seed": 2**70})
+    assert (e.value.key, e.value.value) == ("seed", str(2**70))
+    # Raised by hand, it still has the attributes (their class defaults).
+    mine = sinsrot.ScenarioError("by hand")
+    assert (mine.key, mine.value, mine.allowed) == ("", None, "")

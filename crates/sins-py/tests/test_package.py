@@ -15,6 +15,7 @@ PKG = Path(__file__).resolve().parents[1]
 def test_public_api():
     for name in (
         "Scenario",
+        "ScenarioError",
         "Result",
         "run",
         "sweep",
@@ -27,6 +28,7 @@ def test_public_api():
         assert hasattr(sinsrot, name), name
     assert sinsrot.__version__ == "0.1.0"
     assert sinsrot.Scenario.__module__ == "sinsrot"
+    assert sinsrot.ScenarioError.__module__ == "sinsrot"
     installed = Path(sinsrot.__file__).parent
     assert (installed / "py.typed").is_file()
     assert (installed / "_core.pyi").is_file()

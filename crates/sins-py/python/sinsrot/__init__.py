@@ -12,17 +12,21 @@ The Python face of the sinsrot engine (Rust): the same scenarios, runs and sweep
 - :func:`predict`: the analytic prediction alone: predicted mean error and 1σ of every
   quantity over time, as the CLI's ``/analytic`` MCAP channel, and its ``pred_`` statistics.
 - :func:`sweep`: the rows of the CLI's ``summary.csv`` for a parameter sweep, on local
-  threads or on a ``dask.distributed`` cluster.
+  threads or on a ``dask.distributed`` cluster, as a ``pandas.DataFrame`` (without pandas,
+  a dict of NumPy columns).
 - :func:`read_mcap`: the MCAP logs the CLI writes, as NumPy arrays per topic and field.
 - :mod:`sinsrot.equivalent`: the paper's equivalent-error equations (2)-(12), vectorized
   over NumPy arrays, in SI units (rad, rad/s, m/s², s).
 
-Every error of the engine raises ``ValueError`` with the message the CLI prints (without its
-``sinsrot: `` prefix): it names the key, the value and what is allowed.
+A scenario key or argument value that the engine does not allow raises
+:class:`ScenarioError`, a ``ValueError`` with the message the CLI prints (without its
+``sinsrot: `` prefix), which names the key, the value and what is allowed; the three are its
+attributes ``key``, ``value`` and ``allowed``. The engine's other refusals (run limits) are
+``ValueError``; an argument of the wrong kind is a ``TypeError`` naming it.
 """
 
 from . import equivalent
-from ._core import Scenario, __version__
+from ._core import Scenario, ScenarioError, __version__
 from ._mcap import read_mcap, read_mcap_metadata
 from ._run import Result, predict, prediction_columns, run, series_columns
 from ._sweep import sweep
@@ -30,6 +34,7 @@ from ._sweep import sweep
 __all__ = [
     "Result",
     "Scenario",
+    "ScenarioError",
     "__version__",
     "equivalent",
     "predict",

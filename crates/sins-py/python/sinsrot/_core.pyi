@@ -6,12 +6,56 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union, f
 import numpy as np
 import numpy.typing as npt
 
+__all__ = [
+    "__version__",
+    "MAX_STEPS_PER_RUN",
+    "MAX_LOGGED_PER_RUN",
+    "MAX_RUNS",
+    "ScenarioError",
+    "Scenario",
+    "SweepPlan",
+    "run",
+    "series_columns",
+    "predict",
+    "prediction_columns",
+    "plan_sweep",
+    "simulate_row_toml",
+    "eq_traditional_gyro",
+    "eq_traditional_accel",
+    "eq_modified_gyro",
+    "eq_modified_accel",
+    "eq_case1",
+    "eq_case1_linear",
+    "eq_case1_period",
+    "eq_case1_period_linear",
+    "eq_case2",
+    "eq_case2_linear",
+    "eq_case2_period",
+    "eq_case2_period_linear",
+    "eq_general",
+    "eq_general_terms",
+    "eq_general_period",
+    "eq_rotation_period",
+    "eq_linearization_bound",
+]
+
 __version__: str
 MAX_STEPS_PER_RUN: int
 MAX_LOGGED_PER_RUN: int
 MAX_RUNS: int
 
 _F64 = npt.NDArray[np.float64]
+
+class ScenarioError(ValueError):
+    """A scenario key or an argument whose value the engine does not allow; the message is
+    the command's one-line message."""
+
+    key: str
+    """The dotted key path or argument name; empty for an unreadable file or a syntax error."""
+    value: Optional[str]
+    """The offending value in TOML syntax, or None."""
+    allowed: str
+    """What is allowed (for an unreadable file or a syntax error, the reason)."""
 
 @final
 class Scenario:
@@ -58,56 +102,57 @@ class Scenario:
 
 @final
 class SweepPlan:
-    """The planned runs of a sweep, in expansion order."""
+    """The planned runs of a sweep, in expansion order, and how to run them."""
 
     def __len__(self) -> int: ...
+    @property
+    def analytic(self) -> bool:
+        """Whether every row gains the ``pred_`` columns."""
     def run_ids(self) -> List[str]:
         """The run ids, in expansion order."""
-    def tasks(self) -> List[Tuple[str, str, str, str]]:
-        """(run TOML, twin TOML, run id, motion) per run."""
-    def run(self, jobs: Optional[int] = None, analytic: bool = False) -> List[Dict[str, Any]]:
-        """Simulates every run on ``jobs`` threads (default: all cores), GIL released; with
-        ``analytic`` the rows gain the ``pred_`` columns."""
+    def tasks(self) -> List[Tuple[str, str, str, str, bool]]:
+        """(run TOML, twin TOML, run id, motion, analytic) per run."""
+    def run(self) -> List[Dict[str, Any]]:
+        """Simulates every run on the plan's threads (default: all cores), GIL released."""
 
 def run(
-    scenario: Scenario, log_rate_hz: float = 10.0, analytic: bool = False
-) -> Tuple[
-    Dict[str, Any], Dict[str, _F64], Optional[Tuple[Dict[str, Optional[float]], Dict[str, _F64]]]
-]:
+    scenario: Any, log_rate_hz: Optional[Any] = None, analytic: Optional[Any] = None
+) -> Tuple[Dict[str, Any], Dict[str, _F64], Optional[Tuple[Dict[str, float], Dict[str, _F64]]]]:
     """One run: (summary dict as the CLI's summary.json, {column: float64 array}, and with
-    ``analytic`` the prediction's (pred_ dict, {column: float64 array}), else None)."""
+    ``analytic`` the prediction's (pred_ dict, {column: float64 array}), else None); every
+    argument is checked here (None: 10 Hz, not analytic)."""
 
 def series_columns() -> List[str]:
     """The names of ``run()``'s series, in order."""
 
 def predict(
-    scenario: Scenario, log_rate_hz: float = 10.0
-) -> Tuple[Dict[str, Optional[float]], Dict[str, _F64]]:
+    scenario: Any, log_rate_hz: Optional[Any] = None
+) -> Tuple[Dict[str, float], Dict[str, _F64]]:
     """The analytic prediction alone: ({pred_ key: value}, {column: float64 array})."""
-
-def analytic_caveat(scenario: Scenario) -> Optional[str]:
-    """Why the prediction may not describe the scenario's simulation (the CLI's note), or None."""
 
 def prediction_columns() -> List[str]:
     """The names of ``predict()``'s series, in order."""
 
 def plan_sweep(
     *,
-    gyro: List[float],
-    tilt: List[List[float]],
-    tilt_sf: List[List[float]],
-    motion: List[str],
-    rate_dps: List[float],
-    duration_s: Optional[float],
-    runs: int,
-    seed: int,
-    overrides: Optional[Mapping[str, Any]],
-    mode: List[str],
-    structure: List[str],
-    imu_rate_hz: Optional[float],
-    scenario: Optional[Scenario],
+    gyro: Optional[Any],
+    tilt: Optional[Any],
+    tilt_sf: Optional[Any],
+    motion: Optional[Any],
+    rate_dps: Optional[Any],
+    duration_s: Optional[Any],
+    runs: Any,
+    seed: Any,
+    overrides: Optional[Any],
+    mode: Optional[Any],
+    structure: Optional[Any],
+    imu_rate_hz: Optional[Any],
+    scenario: Optional[Any],
+    jobs: Optional[Any] = None,
+    analytic: Optional[Any] = None,
 ) -> SweepPlan:
-    """Expands a sweep in the core after the CLI's flag checks."""
+    """Checks and converts the arguments of ``sinsrot.sweep`` and expands the sweep in the
+    core."""
 
 def simulate_row_toml(
     run_toml: str, twin_toml: str, run_id: str, motion: str, analytic: bool = False
@@ -115,28 +160,29 @@ def simulate_row_toml(
     """One sweep run and its twin from their resolved TOML: the summary row (with the
     ``pred_`` columns if ``analytic``)."""
 
-_V3 = Tuple[float, float, float]
-_M3 = Optional[List[List[float]]]
+_V3 = npt.ArrayLike
+_M3 = Optional[npt.ArrayLike]
+_A = npt.ArrayLike
 
-def eq_traditional_gyro(dw_s: _V3, d_omega: float, omega_t: _F64) -> _F64: ...
-def eq_traditional_accel(df_s: _V3, omega_t: _F64) -> _F64: ...
-def eq_modified_gyro(d_gx: float, d_gy: float, d_fz: float, omega_t: _F64) -> _F64: ...
-def eq_modified_accel(d_gx: float, d_gy: float, d_fz: float, omega_t: _F64) -> _F64: ...
+def eq_traditional_gyro(dw_s: _V3, d_omega: float, omega_t: _A) -> _F64: ...
+def eq_traditional_accel(df_s: _V3, omega_t: _A) -> _F64: ...
+def eq_modified_gyro(d_gx: float, d_gy: float, d_fz: float, omega_t: _A) -> _F64: ...
+def eq_modified_accel(df_gx: float, df_gy: float, df_fz: float, omega_t: _A) -> _F64: ...
 def eq_case1(
-    d_gx: float, d_gy: float, d_fz: float, omega_t: _F64, tilt_gs: _V3, c_f_b_rows: _M3 = None
+    d_gx: float, d_gy: float, d_fz: float, omega_t: _A, tilt_gs: _V3, c_f_b: _M3 = None
 ) -> _F64: ...
-def eq_case1_linear(d_gx: float, d_gy: float, d_fz: float, omega_t: _F64, tilt_gs: _V3) -> _F64: ...
+def eq_case1_linear(d_gx: float, d_gy: float, d_fz: float, omega_t: _A, tilt_gs: _V3) -> _F64: ...
 def eq_case1_period(
-    d_gx: float, d_gy: float, d_fz: float, tilt_gs: _V3, omega: float, c_f_b_rows: _M3 = None
+    d_gx: float, d_gy: float, d_fz: float, tilt_gs: _V3, omega: float, c_f_b: _M3 = None
 ) -> _F64: ...
 def eq_case1_period_linear(
     d_gx: float, d_gy: float, d_fz: float, tilt_gs: _V3, omega: float
 ) -> _F64: ...
 def eq_case2(
-    d_gx: float, d_gy: float, d_fz: float, omega_t: _F64, tilt_sf: _V3, c_f_b_rows: _M3 = None
+    d_gx: float, d_gy: float, d_fz: float, omega_t: _A, tilt_sf: _V3, c_f_b: _M3 = None
 ) -> _F64: ...
-def eq_case2_linear(d_gx: float, d_gy: float, d_fz: float, omega_t: _F64, tilt_sf: _V3) -> _F64: ...
-def eq_case2_period(d_fz: float, omega: float, c_f_b_rows: _M3 = None) -> _F64: ...
+def eq_case2_linear(d_gx: float, d_gy: float, d_fz: float, omega_t: _A, tilt_sf: _V3) -> _F64: ...
+def eq_case2_period(d_fz: float, omega: float, c_f_b: _M3 = None) -> _F64: ...
 def eq_case2_period_linear(d_fz: float, omega: float) -> _F64: ...
 def eq_general(
     structure: str,
@@ -144,7 +190,7 @@ def eq_general(
     tilt_sf: _V3,
     err: _V3,
     rate_error: float,
-    theta: _F64,
+    theta: _A,
     fixed_to_body: _V3,
 ) -> _F64: ...
 def eq_general_terms(

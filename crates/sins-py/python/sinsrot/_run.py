@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import warnings
 from typing import TYPE_CHECKING, Any, Dict, List, Optional, Union
 
 import numpy as np
@@ -42,14 +41,6 @@ def prediction_columns() -> List[str]:
     return list(_core.prediction_columns())
 
 
-def _warn_outside_model(scenario: Scenario) -> None:
-    # The CLI prints the same text as a note: the model does not describe an uncalibrated
-    # physical-mode computer on a tilted turntable.
-    note = _core.analytic_caveat(scenario)
-    if note is not None:
-        warnings.warn(note, UserWarning, stacklevel=3)
-
-
 def _prediction(summary: Dict[str, Any], series: Dict[str, np.ndarray]) -> Dict[str, Any]:
     out: Dict[str, Any] = dict(series)
     out["summary"] = summary
@@ -65,7 +56,8 @@ class Result:
             ``motion``, ``structure``, ``mode``, ``gyro_dph``, tilts in °, rates, ``seed``),
             then ``max_…``, ``time_of_max_…`` (s), ``final_…`` and ``rms_…`` of every error
             quantity in its unit; with ``analytic=True`` then the ``pred_`` columns of
-            ``sinsrot run --analytic``. A NaN or infinite statistic is ``None`` (JSON null).
+            ``sinsrot run --analytic``. A statistic that is not finite stays a float NaN or
+            ±inf (``summary.json`` writes it as null).
         series: ``{column: numpy.ndarray of float64}``, one value per logged instant
             (t = 0, every log interval, the end); columns and units as
             :func:`series_columns`.
@@ -116,26 +108,6 @@ class Result:
         return frame.set_index("time_s")
 
 
-def _check_scenario(what: str, scenario: Any) -> None:
-    if not isinstance(scenario, Scenario):
-        raise TypeError(
-            f"{what}() expects a sinsrot.Scenario, not {type(scenario).__name__}; "
-            "build one with Scenario.shipped(), Scenario.from_file() or Scenario.from_toml()"
-        )
-
-
-def _check_flag(name: str, value: Any) -> bool:
-    if not isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{name}: expected True or False, got {value!r}")
-    return bool(value)
-
-
-def _log_rate(value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"log_rate_hz: expected a number of Hz (> 0), got {value!r}")
-    return float(value)
-
-
 def run(
     scenario: Scenario, *, log_rate_hz: Union[float, int] = 10.0, analytic: bool = False
 ) -> Result:
@@ -163,22 +135,21 @@ def run(
     Raises:
         ValueError: a run longer than 10⁹ IMU samples, more than 2·10⁶ logged samples, or a
             bad ``log_rate_hz``.
-        TypeError: ``scenario`` is not a :class:`Scenario`, ``analytic`` not a bool.
+        TypeError: ``scenario`` is not a :class:`Scenario`, ``analytic`` not a bool,
+            ``log_rate_hz`` not a number.
         KeyboardInterrupt: Ctrl-C.
+
+    Warns:
+        UserWarning: with ``analytic=True``, where the model may not describe the
+            simulation (the note ``sinsrot run --analytic`` prints).
     """
-    _check_scenario("run", scenario)
-    analytic = _check_flag("analytic", analytic)
-    if analytic:
-        _warn_outside_model(scenario)
-    summary, series, prediction = _core.run(scenario, _log_rate(log_rate_hz), analytic)
+    summary, series, prediction = _core.run(scenario, log_rate_hz, analytic)
     return Result(
         summary, series, scenario, None if prediction is None else _prediction(*prediction)
     )
 
 
-def predict(
-    scenario: Scenario, log_rate_hz: Union[float, int, None] = None
-) -> Dict[str, Any]:
+def predict(scenario: Scenario, log_rate_hz: Union[float, int, None] = None) -> Dict[str, Any]:
     """The analytic prediction of a scenario's navigation errors, without simulating it.
 
     A linear error-state model is propagated along the scenario's truth: the predicted mean
@@ -199,17 +170,18 @@ def predict(
         ``{name: numpy.ndarray of float64}`` for every name of :func:`prediction_columns`
         (``time_s``, ``<name>_err_<unit>``, ``<name>_err_<unit>_sigma``), plus ``summary``:
         a dict of the ``pred_`` statistics (``pred_max_…``, ``pred_time_of_max_…``,
-        ``pred_final_…``, ``pred_rms_…``, ``pred_sigma_final_…``, ``pred_sigma_max_…``; None
-        where NaN or infinite).
+        ``pred_final_…``, ``pred_rms_…``, ``pred_sigma_final_…``, ``pred_sigma_max_…``; NaN
+        or ±inf where not finite).
 
     Raises:
         ValueError: a run longer than 10⁹ IMU samples, more than 2·10⁶ predicted samples, or
             a bad ``log_rate_hz``.
-        TypeError: ``scenario`` is not a :class:`Scenario`.
+        TypeError: ``scenario`` is not a :class:`Scenario`, ``log_rate_hz`` not a number.
         KeyboardInterrupt: Ctrl-C.
+
+    Warns:
+        UserWarning: where the model may not describe the scenario's simulation (the note
+            ``sinsrot run --analytic`` prints).
     """
-    _check_scenario("predict", scenario)
-    rate = 10.0 if log_rate_hz is None else _log_rate(log_rate_hz)
-    _warn_outside_model(scenario)
-    summary, series = _core.predict(scenario, rate)
+    summary, series = _core.predict(scenario, log_rate_hz)
     return _prediction(summary, series)

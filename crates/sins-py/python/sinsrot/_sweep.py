@@ -2,78 +2,19 @@
 
 from __future__ import annotations
 
-import numbers
-import operator
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
 
 from . import _core
 from ._core import Scenario
-from ._run import _check_flag
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas  # type: ignore[import-untyped]
 
 __all__ = ["sweep"]
 
-_MOTIONS = ("static", "land", "air")
-
 Number = Union[float, int]
-
-
-def _floats(name: str, values: Any, unit: str) -> List[float]:
-    """A list of floats from None (empty), a number or an iterable of numbers."""
-    if values is None:
-        return []
-    if isinstance(values, (numbers.Real, str)):
-        values = [values]
-    out = []
-    for x in values:
-        if isinstance(x, bool) or not isinstance(x, numbers.Real):
-            raise TypeError(f"{name}: expected numbers ({unit}), got {x!r}")
-        out.append(float(x))
-    return out
-
-
-def _float(name: str, value: Any, unit: str) -> Optional[float]:
-    """None or one number."""
-    if value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{name}: expected a number ({unit}) or None, got {value!r}")
-    return float(value)
-
-
-def _triples(name: str, values: Any) -> List[List[float]]:
-    """A list of angle triples (°) from None, one triple or an iterable of triples."""
-    if values is None:
-        return []
-    values = list(values.tolist() if hasattr(values, "tolist") else values)
-    if values and all(isinstance(x, numbers.Real) for x in values):
-        values = [values]  # one triple
-    out = []
-    for t in values:
-        if isinstance(t, (str, bytes)) or not isinstance(t, Iterable):
-            raise TypeError(f"{name}: expected triples [x, y, z] of angles in degrees, got {t!r}")
-        out.append(_floats(name, list(t), "°"))
-    return out
-
-
-def _words(name: str, values: Any) -> List[str]:
-    """A list of str from None, a str or an iterable of str."""
-    if values is None:
-        return []
-    if isinstance(values, str):
-        return [values]
-    out = []
-    for w in values:
-        if not isinstance(w, str):
-            raise TypeError(f"{name}: expected words (str), got {w!r}")
-        out.append(w)
-    return out
-
-
-def _index(name: str, value: Any) -> int:
-    try:
-        return operator.index(value)
-    except TypeError:
-        raise TypeError(f"{name}: expected an integer, got {value!r}") from None
 
 
 def _simulate_task(
@@ -83,12 +24,43 @@ def _simulate_task(
     return _core.simulate_row_toml(run_toml, twin_toml, run_id, motion, analytic)
 
 
+def _columns(rows: List[Dict[str, Any]]) -> Dict[str, np.ndarray]:
+    """The rows as one array per column, in the rows' column order.
+
+    Text columns are object arrays of str, the seed int64, every other column float64.
+    """
+    if not rows:
+        return {}
+    out: Dict[str, np.ndarray] = {}
+    for name, first in rows[0].items():
+        values = [r[name] for r in rows]
+        if isinstance(first, str):
+            column = np.empty(len(values), dtype=object)
+            column[:] = values
+        elif isinstance(first, int):
+            column = np.array(values, dtype=np.int64)
+        else:
+            column = np.array(values, dtype=np.float64)
+        out[name] = column
+    return out
+
+
+def _table(rows: List[Dict[str, Any]]) -> Union["pandas.DataFrame", Dict[str, np.ndarray]]:
+    """A DataFrame of the rows if pandas is installed, else their columns."""
+    columns = _columns(rows)
+    try:
+        import pandas as pd
+    except ImportError:
+        return columns
+    return pd.DataFrame(columns)
+
+
 def sweep(
     *,
     gyro: Union[Number, Sequence[Number], None],
     tilt: Union[Sequence[Number], Sequence[Sequence[Number]], None],
     tilt_sf: Union[Sequence[Number], Sequence[Sequence[Number]], None] = None,
-    motion: Union[str, Sequence[str]] = _MOTIONS,
+    motion: Union[str, Sequence[str]] = ("static", "land", "air"),
     rate_dps: Union[Number, Sequence[Number], None] = (6.0,),
     duration_s: Optional[Number] = None,
     runs: int = 1,
@@ -101,7 +73,7 @@ def sweep(
     scenario: Optional[Scenario] = None,
     jobs: Optional[int] = None,
     analytic: bool = False,
-) -> List[Dict[str, Any]]:
+) -> Union["pandas.DataFrame", Dict[str, np.ndarray]]:
     """The Cartesian product of parameter lists, each run with its coincident-frame twin.
 
     The rows equal those of the CLI's ``summary.csv`` (and ``summary.json``) for the same
@@ -139,62 +111,61 @@ def sweep(
             cluster sweeps give the same rows.
 
     Returns:
-        One dict per run in expansion order, keys in the CSV's column order: ``run_id``,
-        ``motion``, ``structure``, ``mode`` (str), ``seed`` (int), every other value a float
-        (None where a statistic is NaN or infinite, as JSON null).
+        One row per run in expansion order, columns in the order of the CLI's
+        ``summary.csv``: ``run_id``, ``motion``, ``structure``, ``mode`` (text), ``seed``
+        (int64), every other column float64 (NaN or ±inf where a statistic is not finite;
+        the CLI's ``summary.json`` writes those as null).
+
+        With pandas installed, a ``pandas.DataFrame`` with a default integer index. Without
+        it, the same table as a dict ``{column: numpy.ndarray}`` in column order (text as
+        object arrays of str, ``seed`` int64, the rest float64), which
+        ``pandas.DataFrame(...)`` turns into the same frame.
 
     Raises:
-        ValueError: a value the CLI refuses, with the core's message (e.g. ``gyro=-1``, a NaN,
-            an unknown motion or key); more than 10⁵ runs.
+        ScenarioError: a value the CLI refuses (a ``ValueError``), with the core's message
+            and its ``key``, ``value`` and ``allowed`` (e.g. ``gyro=-1``, a NaN, an unknown
+            motion, mode or key, a tilt that is not three angles in [-10, 10]°).
+        ValueError: more than 10⁵ runs, a run beyond the IMU-sample limit, or both
+            ``motion`` and ``scenario``.
+        TypeError: an argument of the wrong kind (a str where numbers go, ``analytic`` not
+            a bool), naming it.
         KeyboardInterrupt: Ctrl-C during a local sweep (every thread stops).
     """
-    analytic = _check_flag("analytic", analytic)
-    if scenario is not None:
-        if not isinstance(scenario, Scenario):
-            raise TypeError(f"scenario: expected a sinsrot.Scenario, not {type(scenario).__name__}")
-        if tuple(_words("motion", motion)) != _MOTIONS:
-            raise ValueError("pass either motion (shipped scenarios) or scenario, not both")
     plan = _core.plan_sweep(
-        gyro=_floats("gyro", gyro, "°/h"),
-        tilt=_triples("tilt", tilt),
-        tilt_sf=_triples("tilt_sf", tilt_sf),
-        motion=_words("motion", motion),
-        rate_dps=_floats("rate_dps", rate_dps, "°/s"),
-        duration_s=_float("duration_s", duration_s, "s"),
-        runs=_index("runs", runs),
-        seed=_index("seed", seed),
+        gyro=gyro,
+        tilt=tilt,
+        tilt_sf=tilt_sf,
+        motion=motion,
+        rate_dps=rate_dps,
+        duration_s=duration_s,
+        runs=runs,
+        seed=seed,
         overrides=overrides,
-        mode=_words("mode", mode),
-        structure=_words("structure", structure),
-        imu_rate_hz=_float("imu_rate_hz", imu_rate_hz, "Hz"),
+        mode=mode,
+        structure=structure,
+        imu_rate_hz=imu_rate_hz,
         scenario=scenario,
+        jobs=jobs,
+        analytic=analytic,
     )
-    if client is None:
-        if jobs is not None:
-            jobs = _index("jobs", jobs)
-            if jobs < 1:
-                raise ValueError(
-                    f"jobs: {jobs} is not allowed: expected an integer >= 1 (or None: all cores)"
-                )
-        return plan.run(jobs, analytic)
-    return _sweep_on(client, plan, analytic)
+    return _table(plan.run() if client is None else _sweep_on(client, plan))
 
 
-def _sweep_on(client: Any, plan: "_core.SweepPlan", analytic: bool) -> List[Dict[str, Any]]:
+def _sweep_on(client: Any, plan: "_core.SweepPlan") -> List[Dict[str, Any]]:
     """One task per run on ``client``'s workers; the rows in expansion order."""
     tasks = plan.tasks()
     if not tasks:
         return []
-    run_tomls, twin_tomls, run_ids, motions = (list(c) for c in zip(*tasks))
+    run_tomls, twin_tomls, run_ids, motions, analytic = (list(c) for c in zip(*tasks))
     # The key names what is computed: a run with and without the prediction are two tasks.
-    prefix = "sinsrot-analytic" if analytic else "sinsrot"
+    prefix = "sinsrot-analytic" if plan.analytic else "sinsrot"
     futures = client.map(
         _simulate_task,
         run_tomls,
         twin_tomls,
         run_ids,
         motions,
-        [analytic] * len(run_ids),
+        analytic,
         key=[f"{prefix}-{rid}" for rid in run_ids],
     )
     try:

@@ -18,11 +18,15 @@ body. ``tilt_gs`` = [α, β, γ] is the g-s misalignment of eq. (6), ``tilt_sf``
 the s-f misalignment of eq. (10), ``c_f_b`` the 3×3 matrix C_f^b (None: identity, the
 paper's assumption), ``fixed_to_body`` = [x, y, z] the fixed layer's mounting angles, with
 C_f^b = R_z(z)·R_x(x)·R_y(y).
+
+Arguments: angles and matrices are anything ``numpy.asarray`` takes; a vector that is not
+three numbers, or a matrix that is not 3×3, is a ``ValueError`` naming the argument, a
+scalar that is not a number a ``TypeError`` naming it.
 """
 
 from __future__ import annotations
 
-from typing import Any, Callable, List, Optional, Sequence, Tuple, Union
+from typing import Any, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -52,35 +56,6 @@ ArrayLike = Union[float, Sequence[float], np.ndarray]
 Vec3 = Union[Sequence[float], np.ndarray]
 
 
-def _vec3(name: str, v: Vec3) -> Tuple[float, float, float]:
-    a = np.asarray(v, dtype=np.float64)
-    if a.shape != (3,):
-        raise ValueError(f"{name}: expected three numbers, got shape {a.shape}")
-    return (float(a[0]), float(a[1]), float(a[2]))
-
-
-def _matrix(name: str, m: Optional[Any]) -> Optional[List[List[float]]]:
-    if m is None:
-        return None
-    a = np.asarray(m, dtype=np.float64)
-    if a.shape != (3, 3):
-        raise ValueError(f"{name}: expected a 3×3 matrix, got shape {a.shape}")
-    return [[float(x) for x in row] for row in a]
-
-
-def _over(theta: ArrayLike, f: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
-    """Applies a native function over the angles, keeping their shape (+ a last axis of 3)."""
-    a = np.asarray(theta, dtype=np.float64)
-    flat = np.ascontiguousarray(a.reshape(-1))
-    return f(flat).reshape(a.shape + (3,))
-
-
-def _structure(structure: str) -> str:
-    if not isinstance(structure, str):
-        raise TypeError(f"structure: expected 'modified' or 'traditional', got {structure!r}")
-    return structure
-
-
 # --- Coincident frames: eqs. (2)-(5) ---------------------------------------------------------
 
 
@@ -97,8 +72,7 @@ def traditional_gyro(dw_s: Vec3, d_omega: float, omega_t: ArrayLike) -> np.ndarr
     Returns:
         δω^b, rad/s, shape ``omega_t.shape + (3,)``.
     """
-    w = _vec3("dw_s", dw_s)
-    return _over(omega_t, lambda t: _core.eq_traditional_gyro(w, float(d_omega), t))
+    return _core.eq_traditional_gyro(dw_s, d_omega, omega_t)
 
 
 def traditional_accel(df_s: Vec3, omega_t: ArrayLike) -> np.ndarray:
@@ -111,8 +85,7 @@ def traditional_accel(df_s: Vec3, omega_t: ArrayLike) -> np.ndarray:
     Returns:
         δf^b, m/s², shape ``omega_t.shape + (3,)``.
     """
-    f = _vec3("df_s", df_s)
-    return _over(omega_t, lambda t: _core.eq_traditional_accel(f, t))
+    return _core.eq_traditional_accel(df_s, omega_t)
 
 
 def modified_gyro(d_gx: float, d_gy: float, d_fz: float, omega_t: ArrayLike) -> np.ndarray:
@@ -129,8 +102,7 @@ def modified_gyro(d_gx: float, d_gy: float, d_fz: float, omega_t: ArrayLike) -> 
     Returns:
         δω^b, rad/s, shape ``omega_t.shape + (3,)``.
     """
-    args = (float(d_gx), float(d_gy), float(d_fz))
-    return _over(omega_t, lambda t: _core.eq_modified_gyro(*args, t))
+    return _core.eq_modified_gyro(d_gx, d_gy, d_fz, omega_t)
 
 
 def modified_accel(df_gx: float, df_gy: float, df_fz: float, omega_t: ArrayLike) -> np.ndarray:
@@ -144,8 +116,7 @@ def modified_accel(df_gx: float, df_gy: float, df_fz: float, omega_t: ArrayLike)
     Returns:
         δf^b, m/s², shape ``omega_t.shape + (3,)``.
     """
-    args = (float(df_gx), float(df_gy), float(df_fz))
-    return _over(omega_t, lambda t: _core.eq_modified_accel(*args, t))
+    return _core.eq_modified_accel(df_gx, df_gy, df_fz, omega_t)
 
 
 # --- Case 1: g tilted against s by α, β, γ (eqs. 6-9) ------------------------------------------
@@ -171,10 +142,7 @@ def case1(
     Returns:
         δω^b, rad/s (m/s²), shape ``omega_t.shape + (3,)``.
     """
-    args = (float(d_gx), float(d_gy), float(d_fz))
-    tilt = _vec3("tilt_gs", tilt_gs)
-    m = _matrix("c_f_b", c_f_b)
-    return _over(omega_t, lambda t: _core.eq_case1(*args, t, tilt, m))
+    return _core.eq_case1(d_gx, d_gy, d_fz, omega_t, tilt_gs, c_f_b)
 
 
 def case1_linear(
@@ -188,9 +156,7 @@ def case1_linear(
 
     Args and units as :func:`case1`.
     """
-    args = (float(d_gx), float(d_gy), float(d_fz))
-    tilt = _vec3("tilt_gs", tilt_gs)
-    return _over(omega_t, lambda t: _core.eq_case1_linear(*args, t, tilt))
+    return _core.eq_case1_linear(d_gx, d_gy, d_fz, omega_t, tilt_gs)
 
 
 def case1_period(
@@ -217,14 +183,7 @@ def case1_period(
     Raises:
         ValueError: Ω = 0 or not finite (no period).
     """
-    return _core.eq_case1_period(
-        float(d_gx),
-        float(d_gy),
-        float(d_fz),
-        _vec3("tilt_gs", tilt_gs),
-        float(omega),
-        _matrix("c_f_b", c_f_b),
-    )
+    return _core.eq_case1_period(d_gx, d_gy, d_fz, tilt_gs, omega, c_f_b)
 
 
 def case1_period_linear(
@@ -237,9 +196,7 @@ def case1_period_linear(
     Raises:
         ValueError: Ω = 0 or not finite.
     """
-    return _core.eq_case1_period_linear(
-        float(d_gx), float(d_gy), float(d_fz), _vec3("tilt_gs", tilt_gs), float(omega)
-    )
+    return _core.eq_case1_period_linear(d_gx, d_gy, d_fz, tilt_gs, omega)
 
 
 # --- Case 2: s tilted against f by a, b, c (eqs. 10-12) ----------------------------------------
@@ -266,10 +223,7 @@ def case2(
     Returns:
         δω^b, rad/s (m/s²), shape ``omega_t.shape + (3,)``.
     """
-    args = (float(d_gx), float(d_gy), float(d_fz))
-    tilt = _vec3("tilt_sf", tilt_sf)
-    m = _matrix("c_f_b", c_f_b)
-    return _over(omega_t, lambda t: _core.eq_case2(*args, t, tilt, m))
+    return _core.eq_case2(d_gx, d_gy, d_fz, omega_t, tilt_sf, c_f_b)
 
 
 def case2_linear(
@@ -279,9 +233,7 @@ def case2_linear(
 
     Args and units as :func:`case2`; its error is at most :func:`linearization_bound`.
     """
-    args = (float(d_gx), float(d_gy), float(d_fz))
-    tilt = _vec3("tilt_sf", tilt_sf)
-    return _over(omega_t, lambda t: _core.eq_case2_linear(*args, t, tilt))
+    return _core.eq_case2_linear(d_gx, d_gy, d_fz, omega_t, tilt_sf)
 
 
 def case2_period(d_fz: float, omega: float, c_f_b: Optional[Any] = None) -> np.ndarray:
@@ -301,7 +253,7 @@ def case2_period(d_fz: float, omega: float, c_f_b: Optional[Any] = None) -> np.n
     Raises:
         ValueError: Ω = 0 or not finite.
     """
-    return _core.eq_case2_period(float(d_fz), float(omega), _matrix("c_f_b", c_f_b))
+    return _core.eq_case2_period(d_fz, omega, c_f_b)
 
 
 def case2_period_linear(d_fz: float, omega: float) -> np.ndarray:
@@ -310,7 +262,7 @@ def case2_period_linear(d_fz: float, omega: float) -> np.ndarray:
     Raises:
         ValueError: Ω = 0 or not finite.
     """
-    return _core.eq_case2_period_linear(float(d_fz), float(omega))
+    return _core.eq_case2_period_linear(d_fz, omega)
 
 
 # --- The general model: both tilts, either structure -------------------------------------------
@@ -345,14 +297,9 @@ def general(
         δ^b, rad/s (m/s²), shape ``theta.shape + (3,)``.
 
     Raises:
-        ValueError: an unknown structure.
+        ScenarioError: an unknown structure (a ``ValueError``).
     """
-    st = _structure(structure)
-    g = _vec3("tilt_gs", tilt_gs)
-    s = _vec3("tilt_sf", tilt_sf)
-    e = _vec3("err", err)
-    fb = _vec3("fixed_to_body", fixed_to_body)
-    return _over(theta, lambda t: _core.eq_general(st, g, s, e, float(rate_error), t, fb))
+    return _core.eq_general(structure, tilt_gs, tilt_sf, err, rate_error, theta, fixed_to_body)
 
 
 def general_terms(
@@ -368,14 +315,7 @@ def general_terms(
     Args as :func:`general`. Returns (mean, cos_coef, sin_coef), each shape (3,) in b, in the
     unit of ``err``; T·mean is the one-period integral.
     """
-    return _core.eq_general_terms(
-        _structure(structure),
-        _vec3("tilt_gs", tilt_gs),
-        _vec3("tilt_sf", tilt_sf),
-        _vec3("err", err),
-        float(rate_error),
-        _vec3("fixed_to_body", fixed_to_body),
-    )
+    return _core.eq_general_terms(structure, tilt_gs, tilt_sf, err, rate_error, fixed_to_body)
 
 
 def general_period(
@@ -393,16 +333,11 @@ def general_period(
     (gyro) or m/s (accelerometer), shape (3,).
 
     Raises:
-        ValueError: an unknown structure, or Ω = 0 or not finite.
+        ScenarioError: an unknown structure (a ``ValueError``).
+        ValueError: Ω = 0 or not finite.
     """
     return _core.eq_general_period(
-        _structure(structure),
-        _vec3("tilt_gs", tilt_gs),
-        _vec3("tilt_sf", tilt_sf),
-        _vec3("err", err),
-        float(rate_error),
-        float(omega),
-        _vec3("fixed_to_body", fixed_to_body),
+        structure, tilt_gs, tilt_sf, err, rate_error, omega, fixed_to_body
     )
 
 
@@ -412,7 +347,7 @@ def rotation_period(omega: float) -> float:
     Raises:
         ValueError: Ω = 0 or not finite (no period).
     """
-    return _core.eq_rotation_period(float(omega))
+    return _core.eq_rotation_period(omega)
 
 
 def linearization_bound(tilt: Vec3, d_gx: float, d_gy: float) -> float:
@@ -421,4 +356,4 @@ def linearization_bound(tilt: Vec3, d_gx: float, d_gy: float) -> float:
     Bounds |exact − linearized| of eqs. (8) and (11) with C_f^b = I, in the unit of the
     errors (rad/s or m/s²); times T it bounds the difference of the period integrals.
     """
-    return _core.eq_linearization_bound(_vec3("tilt", tilt), float(d_gx), float(d_gy))
+    return _core.eq_linearization_bound(tilt, d_gx, d_gy)

@@ -93,8 +93,9 @@ def read_mcap(path: PathLike) -> Dict[str, Dict[str, np.ndarray]]:
       arrays of :func:`sinsrot.predict`.
 
     JSON has no NaN: the CLI leaves a value that is not finite out of its ``/errors`` and
-    ``/analytic`` messages (older logs wrote a NaN error as null). Both read back as NaN: a ``number`` field that the channel's
-    schema declares is a float64 column even where (or when every message) leaves it out.
+    ``/analytic`` messages (older logs wrote a NaN error as null). Both read back as NaN: a
+    ``number`` field that the channel's schema declares is a float64 column even where (or
+    when every message) leaves it out.
 
     Raises:
         ValueError: the file is not MCAP, or a channel's messages are not JSON.

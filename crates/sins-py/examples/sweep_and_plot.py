@@ -2,7 +2,8 @@
 
     python examples/sweep_and_plot.py [--mcap RUN.mcap] [--duration 3600] [--out sinsrot.png]
 
-Needs matplotlib (``pip install matplotlib``). Without ``--mcap`` the script writes one with
+Needs matplotlib and pandas (``pip install matplotlib pandas``): the sweep comes back as a
+``pandas.DataFrame``, one row per run. Without ``--mcap`` the script writes one with
 the ``sinsrot`` command (``sinsrot run static``), found on PATH or in the repository's
 ``target/release``; pass ``--mcap`` to plot a log you already have.
 """
@@ -15,7 +16,7 @@ import subprocess
 import sys
 import tempfile
 from pathlib import Path
-from typing import Any, Dict, List, Optional
+from typing import Optional
 
 import sinsrot
 
@@ -56,16 +57,14 @@ def write_mcap(duration_s: float, workdir: Path) -> Path:
     return workdir / "static.mcap"
 
 
-def print_table(rows: List[Dict[str, Any]]) -> None:
-    print(
-        f"{'motion':<8} {'gyro °/h':>8} {'max heading °':>14} {'of which tilt °':>16} "
-        f"{'max horiz m':>12}"
-    )
-    for r in rows:
-        print(
-            f"{r['motion']:<8} {r['gyro_dph']:>8} {r['max_heading_err_deg']:>14.5f} "
-            f"{r['delta_max_heading_err_deg']:>16.2e} {r['max_horiz_err_m']:>12.1f}"
-        )
+# The sweep's columns that the table prints, with their headings.
+TABLE = {
+    "motion": "motion",
+    "gyro_dph": "gyro °/h",
+    "max_heading_err_deg": "max heading °",
+    "delta_max_heading_err_deg": "of which tilt °",
+    "max_horiz_err_m": "max horiz m",
+}
 
 
 def main() -> None:
@@ -75,14 +74,17 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=Path("sinsrot.png"), help="PNG file to write")
     args = ap.parse_args()
 
-    # The paper's §3.2 set-up at two gyro grades; every run with its zero-tilt twin.
-    rows = sinsrot.sweep(
+    # The paper's §3.2 set-up at two gyro grades; every run with its zero-tilt twin. The
+    # delta_ columns are run − twin: what the tilts themselves cost.
+    runs = sinsrot.sweep(
         motion=("static", "land", "air"),
         gyro=[0.1, 1.0],
         tilt=[[1.2, 1.3, 1.5]],
         duration_s=args.duration,
     )
-    print_table(rows)
+    print(
+        runs[list(TABLE)].rename(columns=TABLE).to_string(index=False, float_format="{:.6g}".format)
+    )
 
     with tempfile.TemporaryDirectory() as tmp:
         path = args.mcap or write_mcap(args.duration, Path(tmp))
@@ -116,11 +118,9 @@ def main() -> None:
     ax[1, 0].ticklabel_format(useOffset=False)
     ax[1, 0].legend()
 
-    labels = [f"{r['motion']}\n{r['gyro_dph']}°/h" for r in rows]
-    ax[1, 1].bar(labels, [abs(r["max_heading_err_deg"]) for r in rows], label="total")
-    ax[1, 1].bar(
-        labels, [abs(r["delta_max_heading_err_deg"]) for r in rows], label="from the tilts"
-    )
+    labels = runs["motion"] + "\n" + runs["gyro_dph"].astype(str) + "°/h"
+    ax[1, 1].bar(labels, runs["max_heading_err_deg"].abs(), label="total")
+    ax[1, 1].bar(labels, runs["delta_max_heading_err_deg"].abs(), label="from the tilts")
     ax[1, 1].set(ylabel="|max heading error| (°)", yscale="log", title="sweep")
     ax[1, 1].legend()
 

@@ -52,8 +52,8 @@ fi
 # The stubs against the native module they describe, then the lints and the formatting of
 # the package, its tests and examples (configured in crates/sins-py/pyproject.toml).
 .venv/bin/python -m mypy.stubtest sinsrot._core
-.venv/bin/python -m ruff check crates/sins-py
-.venv/bin/python -m ruff format --check crates/sins-py
+.venv/bin/python -m ruff check --no-cache crates/sins-py
+.venv/bin/python -m ruff format --no-cache --check crates/sins-py
 # The tests compare with target/release/sinsrot, built by `cargo test --release` above.
 # The last line is pytest's summary.
 .venv/bin/python -m pytest -q crates/sins-py/tests

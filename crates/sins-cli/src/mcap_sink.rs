@@ -272,7 +272,7 @@ impl EnuOrigin {
 /// q and −q are the same attitude, and a sign flip between samples would make viewers that
 /// interpolate take the long way round.
 fn attitude_quat(euler: &Euler, prev: Option<Quaternion>) -> Quaternion {
-    let q = euler.to_c_b_n().to_quat().q;
+    let q = euler.to_c_b_n().to_quat().quaternion();
     let c = &q.as_ref().coords; // nalgebra stores (i, j, k, w)
     let mut out = Quaternion {
         x: c[0],
@@ -1254,7 +1254,7 @@ mod tests {
     fn assert_rotates_like(q: [f64; 4], euler: &Euler, what: &str) {
         let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
         assert!((n - 1.0).abs() < 1e-12, "{what}: unit quaternion");
-        let c = euler.to_c_b_n().m;
+        let c = euler.to_c_b_n().matrix();
         for axis in 0..3 {
             let mut e = [0.0; 3];
             e[axis] = 1.0;

@@ -103,7 +103,7 @@ impl Euler {
 
     /// Roll, pitch, heading of C_b^n; heading in [0, 2π), roll in (−π, π].
     pub fn from_c_b_n(c: &Rot<B, N>) -> Self {
-        let m = &c.m;
+        let m = c.matrix();
         let pitch = asin(m[(2, 1)].clamp(-1.0, 1.0));
         let roll = atan2(-m[(2, 0)], m[(2, 2)]);
         let mut heading = atan2(m[(0, 1)], m[(1, 1)]);
@@ -243,8 +243,11 @@ pub fn rotvec_from_quat(q: &UnitQuaternion<f64>) -> Vector3<f64> {
 /// The small-angle attitude error φ of a computed rotation against the true one, resolved in
 /// the destination frame: `C_computed = (I − φ×) C_true` to first order (φ = rotation vector of
 /// C_true · C_computedᵀ).
-pub fn rot_error<A: Frame, To: Frame>(computed: &Rot<A, To>, truth: &Rot<A, To>) -> Vec3<To> {
-    let m = truth.m * computed.m.transpose();
+pub fn rot_error<From: Frame, To: Frame>(
+    computed: &Rot<From, To>,
+    truth: &Rot<From, To>,
+) -> Vec3<To> {
+    let m = truth.matrix() * computed.matrix().transpose();
     let q = UnitQuaternion::from_matrix(&m);
     Vec3::from_raw(rotvec_from_quat(&q))
 }
@@ -265,14 +268,14 @@ mod tests {
         let c = e.to_c_b_n();
         // Exact composition of the elementary rotations.
         let direct = rot_z(-e.heading) * rot_x(e.pitch) * rot_y(e.roll);
-        assert!((c.m - direct).norm() < 1e-15);
+        assert!((c.matrix() - direct).norm() < 1e-15);
         let back = Euler::from_c_b_n(&c);
         assert!((back.roll - e.roll).abs() < 1e-14);
         assert!((back.pitch - e.pitch).abs() < 1e-14);
         assert!((back.heading - e.heading).abs() < 1e-13);
         // Heading 90°, level: the forward axis points east.
         let east = Euler::new(0.0, 0.0, 90.0 * DEG).to_c_b_n() * Vec3::<B>::new(0.0, 1.0, 0.0);
-        assert!((east.v - Vector3::new(1.0, 0.0, 0.0)).norm() < 1e-15);
+        assert!((east.raw() - Vector3::new(1.0, 0.0, 0.0)).norm() < 1e-15);
         // Roll positive: the right wing (x) goes down.
         let wing = Euler::new(30.0 * DEG, 0.0, 0.0).to_c_b_n() * Vec3::<B>::new(1.0, 0.0, 0.0);
         assert!(wing.z() < 0.0);
@@ -288,12 +291,12 @@ mod tests {
         let at = |t: f64| {
             Euler::new(e.roll + rr * t, e.pitch + pr * t, e.heading + hr * t)
                 .to_c_b_n()
-                .m
+                .matrix()
         };
         let cdot = (at(h) - at(-h)) / (2.0 * h);
         let w = at(0.0).transpose() * cdot;
         let omega = e.rates_to_omega_nb_b(rr, pr, hr);
-        assert!((Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)]) - omega.v).norm() < 1e-9);
+        assert!((Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)]) - omega.raw()).norm() < 1e-9);
     }
 
     #[test]

@@ -322,9 +322,9 @@ pub fn general_exact(
     theta: f64,
 ) -> Vector3<f64> {
     let (rot_g, fixed_z, d_omega) = placement(structure, err, rate_error);
-    let c_r_b = &geometry.c_r_b.m;
-    geometry.c_g_b(theta).m * rot_g
-        + geometry.c_f_b.m * Vector3::new(0.0, 0.0, fixed_z)
+    let c_r_b = geometry.c_r_b.matrix();
+    geometry.c_g_b(theta).matrix() * rot_g
+        + geometry.c_f_b.matrix() * Vector3::new(0.0, 0.0, fixed_z)
         + c_r_b * Vector3::new(0.0, 0.0, d_omega)
 }
 
@@ -357,11 +357,11 @@ impl EquivalentError {
         rate_error: f64,
     ) -> Self {
         let (rot_g, fixed_z, d_omega) = placement(structure, err, rate_error);
-        let v = geometry.c_g_s.m * rot_g;
-        let c_r_b = &geometry.c_r_b.m;
+        let v = geometry.c_g_s.matrix() * rot_g;
+        let c_r_b = geometry.c_r_b.matrix();
         Self {
             mean: c_r_b * Vector3::new(0.0, 0.0, v.z + d_omega)
-                + geometry.c_f_b.m * Vector3::new(0.0, 0.0, fixed_z),
+                + geometry.c_f_b.matrix() * Vector3::new(0.0, 0.0, fixed_z),
             cos_coef: c_r_b * Vector3::new(v.x, v.y, 0.0),
             sin_coef: c_r_b * Vector3::new(-v.y, v.x, 0.0),
         }
@@ -432,7 +432,7 @@ mod tests {
             ..Geometry::nominal()
         }
         .c_f_b()
-        .m
+        .matrix()
     }
 
     /// ∫₀ᵀ f(φ₀ + Ωt) dt by the periodic trapezoid rule with n equally spaced points
@@ -803,7 +803,7 @@ mod tests {
             (1.0, 1.0),
             (0.0, 3.0),
         ] {
-            let want = gm.c_g_b_mean(th0, th1).m * Vector3::from(err) * 0.02;
+            let want = gm.c_g_b_mean(th0, th1).matrix() * Vector3::from(err) * 0.02;
             close(
                 &m.interval_integral(th0, th1, 0.02),
                 &want,

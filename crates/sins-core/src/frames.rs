@@ -1,28 +1,288 @@
 //! Coordinate frames as types.
 //!
 //! Every vector knows the frame it is resolved in and every rotation knows which frame it maps
-//! from and to, so that a turntable matrix cannot be applied to a vector in the wrong frame:
+//! from and to, so that using a matrix on a vector of the wrong frame, or chaining two
+//! rotations in the wrong order, is a compile error instead of a wrong number.
 //!
-//! ```compile_fail
-//! use sins_core::frames::{Rot, Vec3, G, S, B};
-//! let c_g_s: Rot<G, S> = Rot::identity();
-//! let omega_b: Vec3<B> = Vec3::zeros();
-//! let _ = c_g_s * omega_b; // C_g^s takes vectors in g, not in b: does not compile
-//! ```
-//!
-//! The frames of this crate (DESIGN.md):
+//! # The frames
 //! - [`N`]: navigation frame, local level East-North-Up at the vehicle.
 //! - [`B`]: body frame, x right, y forward, z up.
-//! - [`F`]: fixed layer of the turntable (carries the z gyro and z accelerometer in the
-//!   paper's "modified" structure), related to b by the mounting of the turntable.
+//! - [`F`]: fixed layer of the turntable (it carries the z gyro and z accelerometer in the
+//!   paper's "modified" structure), mounted in b by three small angles.
 //! - [`R`]: bearing frame, fixed to f, whose z axis is the axis the table turns about; the
 //!   paper's s-f misalignment (a, b, c, eq. 10) is the rotation from r to f.
 //! - [`S`]: rotating layer, turned from r by the table angle θ about z (eq. 1).
 //! - [`G`]: gyro (sensor) frame on the rotating layer; the g-s misalignment (α, β, γ, eq. 6)
 //!   is the rotation from g to s.
 //!
-//! A rotation `Rot<A, B>` is the direction cosine matrix written C_a^b in the literature:
-//! `v_b = C_a^b · v_a`.
+//! # The types
+//! Every frame parameter is spelled the same way: a vector is `Vec3<In>`, a map is
+//! `<From, To>`, and a composition `<Mid, To> * <From, Mid>` gives `<From, To>`.
+//! - [`Vec3<In>`]: the components of a vector along the axes of frame `In`.
+//! - [`Rot<From, To>`]: a proper rotation, the direction cosine matrix written C_from^to in
+//!   the literature: `v_to = C · v_from`. It is orthonormal by construction (built from
+//!   angles in [`crate::attitude`] and [`crate::turntable`], from a unit quaternion, or by
+//!   [`Rot::from_matrix_unchecked`], whose caller promises it), so its inverse is its
+//!   transpose ([`Rot::transpose`] gives `Rot<To, From>`) and it has a quaternion.
+//! - [`Quat<From, To>`]: the same rotation as a unit quaternion.
+//! - [`LinearMap<From, To>`]: any linear map from vectors in `From` to vectors in `To`, such
+//!   as the mean of a turning rotation over an interval
+//!   ([`crate::turntable::GeometryMatrices::c_g_b_mean`]), whose turning columns are shortened
+//!   by sinc(Δθ/2). It maps vectors and composes with rotations, but it is not a rotation: it
+//!   has no transpose-as-inverse and no quaternion, and it does not convert into a [`Rot`].
+//!
+//! The matrices inside are reached by [`Vec3::raw`], [`Rot::matrix`], [`Quat::quaternion`]
+//! and [`LinearMap::matrix`]; the fields are private, so that the only way to make a `Rot` of
+//! a matrix is the constructor that says what its caller promises.
+//!
+//! # What does not compile
+//! Each misuse of this domain below is a `compile_fail` test, followed by its twin that must
+//! compile (so the failure is the misuse, not the setup).
+//!
+//! **A turntable matrix applied to a vector of another frame.** C_g^s takes vectors in g; a
+//! body rate is in b:
+//! ```compile_fail,E0277
+//! use sins_core::frames::{Vec3, B, S};
+//! use sins_core::turntable::Geometry;
+//! let geo = Geometry { tilt_gs: [1e-3, 2e-3, 3e-3], ..Geometry::nominal() };
+//! let omega_ib_b = Vec3::<B>::new(0.0, 0.0, 1e-4);
+//! let _: Vec3<S> = geo.c_g_s() * omega_ib_b;
+//! ```
+//! ```
+//! use sins_core::frames::{Vec3, G, S};
+//! use sins_core::turntable::Geometry;
+//! let geo = Geometry { tilt_gs: [1e-3, 2e-3, 3e-3], ..Geometry::nominal() };
+//! let omega_ig_g = Vec3::<G>::new(0.0, 0.0, 1e-4);
+//! let _: Vec3<S> = geo.c_g_s() * omega_ig_g;
+//! ```
+//!
+//! **The fixed layer's mounting applied to a rotating-layer vector.** C_f^b carries the
+//! fixed-layer sensors (f) into b, not the rotating ones (g):
+//! ```compile_fail,E0277
+//! use sins_core::frames::{Vec3, B, G};
+//! use sins_core::turntable::Geometry;
+//! let gm = Geometry::nominal().matrices();
+//! let _: Vec3<B> = gm.c_f_b * Vec3::<G>::new(0.0, 0.0, 1e-9);
+//! ```
+//! ```
+//! use sins_core::frames::{Vec3, B, F};
+//! use sins_core::turntable::Geometry;
+//! let gm = Geometry::nominal().matrices();
+//! let _: Vec3<B> = gm.c_f_b * Vec3::<F>::new(0.0, 0.0, 1e-9);
+//! ```
+//!
+//! **Composing in the wrong order.** C_s^n = C_b^n · C_s^b; the product C_s^b · C_b^n has
+//! no meaning (its inner frames s… b, b… n do not meet):
+//! ```compile_fail,E0277
+//! use sins_core::attitude::Euler;
+//! use sins_core::turntable::{Geometry, GeometryMatrices};
+//! let gm = Geometry::nominal().matrices();
+//! let c_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n();
+//! let c_s_b = gm.c_r_b * GeometryMatrices::c_s_r(0.5);
+//! let _ = c_s_b * c_b_n;
+//! ```
+//! ```
+//! use sins_core::attitude::Euler;
+//! use sins_core::frames::{Rot, N, S};
+//! use sins_core::turntable::{Geometry, GeometryMatrices};
+//! let gm = Geometry::nominal().matrices();
+//! let c_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n();
+//! let c_s_b = gm.c_r_b * GeometryMatrices::c_s_r(0.5);
+//! let _: Rot<S, N> = c_b_n * c_s_b;
+//! ```
+//!
+//! **The turntable chain out of order.** C_g^b(θ) = C_f^b C_r^f R_z(θ) C_g^s: the table turn
+//! R_z(θ) = C_s^r acts between r and s, so it cannot follow C_g^s:
+//! ```compile_fail,E0277
+//! use sins_core::turntable::{Geometry, GeometryMatrices};
+//! let geo = Geometry::nominal();
+//! let c_s_r = GeometryMatrices::c_s_r(0.5);
+//! let _ = geo.c_f_b() * geo.c_r_f() * geo.c_g_s() * c_s_r;
+//! ```
+//! ```
+//! use sins_core::frames::{Rot, B, G};
+//! use sins_core::turntable::{Geometry, GeometryMatrices};
+//! let geo = Geometry::nominal();
+//! let c_s_r = GeometryMatrices::c_s_r(0.5);
+//! let _: Rot<G, B> = geo.c_f_b() * geo.c_r_f() * c_s_r * geo.c_g_s();
+//! ```
+//!
+//! **Quaternions compose in the same order.** q_g^n = q_b^n ⊗ q_g^b, not q_g^b ⊗ q_b^n:
+//! ```compile_fail,E0308
+//! use sins_core::attitude::Euler;
+//! use sins_core::turntable::Geometry;
+//! let q_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n().to_quat();
+//! let q_g_b = Geometry::nominal().matrices().c_g_b(0.5).to_quat();
+//! let _ = q_g_b * q_b_n;
+//! ```
+//! ```
+//! use sins_core::attitude::Euler;
+//! use sins_core::frames::{Quat, G, N};
+//! use sins_core::turntable::Geometry;
+//! let q_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n().to_quat();
+//! let q_g_b = Geometry::nominal().matrices().c_g_b(0.5).to_quat();
+//! let _: Quat<G, N> = q_b_n * q_g_b;
+//! ```
+//!
+//! **Transposing gives the reverse type.** (C_g^s)ᵀ = C_s^g is a `Rot<S, G>`: it cannot be
+//! kept as a `Rot<G, S>`,
+//! ```compile_fail,E0308
+//! use sins_core::frames::{Rot, G, S};
+//! use sins_core::turntable::Geometry;
+//! let c_g_s = Geometry::nominal().c_g_s();
+//! let _: Rot<G, S> = c_g_s.transpose();
+//! ```
+//! nor applied to a vector in g;
+//! ```compile_fail,E0277
+//! use sins_core::frames::{Vec3, G};
+//! use sins_core::turntable::Geometry;
+//! let c_g_s = Geometry::nominal().c_g_s();
+//! let _ = c_g_s.transpose() * Vec3::<G>::new(0.0, 0.0, 1.0);
+//! ```
+//! it takes vectors in s, as the spin axis [`crate::turntable::Geometry::spin_axis_g`] needs:
+//! ```
+//! use sins_core::frames::{Rot, Vec3, G, S};
+//! use sins_core::turntable::Geometry;
+//! let c_g_s = Geometry::nominal().c_g_s();
+//! let c_s_g: Rot<S, G> = c_g_s.transpose();
+//! let _: Vec3<G> = c_s_g * Vec3::<S>::new(0.0, 0.0, 1.0);
+//! ```
+//!
+//! **An averaged map is not a rotation.** The mean of C_g^b(θ) over an interval in which the
+//! table turns has shortened columns: it cannot be kept as a rotation,
+//! ```compile_fail,E0308
+//! use sins_core::frames::{Rot, B, G};
+//! use sins_core::turntable::Geometry;
+//! let gm = Geometry::nominal().matrices();
+//! let _: Rot<G, B> = gm.c_g_b_mean(0.0, 0.5);
+//! ```
+//! nor inverted by its transpose,
+//! ```compile_fail,E0599
+//! use sins_core::turntable::Geometry;
+//! let gm = Geometry::nominal().matrices();
+//! let _ = gm.c_g_b_mean(0.0, 0.5).transpose();
+//! ```
+//! nor turned into a quaternion;
+//! ```compile_fail,E0599
+//! use sins_core::turntable::Geometry;
+//! let gm = Geometry::nominal().matrices();
+//! let _ = gm.c_g_b_mean(0.0, 0.5).to_quat();
+//! ```
+//! it carries a constant sensor error of g into b, and a rotation can be used as a linear map:
+//! ```
+//! use sins_core::frames::{LinearMap, Vec3, B, G};
+//! use sins_core::turntable::Geometry;
+//! let gm = Geometry::nominal().matrices();
+//! let drift_g = Vec3::<G>::new(1e-8, 0.0, 0.0);
+//! let _: Vec3<B> = gm.c_g_b_mean(0.0, 0.5) * drift_g;
+//! let _: LinearMap<G, B> = gm.c_g_b(0.5).to_linear_map();
+//! ```
+//!
+//! **Vectors of different frames do not add or cross.** ω_nb^b = ω_ib^b − C_n^b ω_in^n: the
+//! Earth and transport rates must be brought into b first,
+//! ```compile_fail,E0308
+//! use sins_core::earth::{EarthState, Position};
+//! use sins_core::frames::{Vec3, B};
+//! let earth = EarthState::new(&Position { lat: 0.5, lon: 0.0, height: 0.0 }, &Vec3::zeros());
+//! let omega_ib_b = Vec3::<B>::new(0.0, 0.0, 1e-4);
+//! let _ = omega_ib_b - earth.omega_in_n();
+//! ```
+//! ```
+//! use sins_core::attitude::Euler;
+//! use sins_core::earth::{EarthState, Position};
+//! use sins_core::frames::{Vec3, B};
+//! let earth = EarthState::new(&Position { lat: 0.5, lon: 0.0, height: 0.0 }, &Vec3::zeros());
+//! let c_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n();
+//! let omega_ib_b = Vec3::<B>::new(0.0, 0.0, 1e-4);
+//! let _: Vec3<B> = omega_ib_b - c_b_n.transpose() * earth.omega_in_n();
+//! ```
+//! and the Coriolis term (2ω_ie^n + ω_en^n) × v^n needs the velocity in n:
+//! ```compile_fail,E0308
+//! use sins_core::earth::{EarthState, Position};
+//! use sins_core::frames::{Vec3, B};
+//! let earth = EarthState::new(&Position { lat: 0.5, lon: 0.0, height: 0.0 }, &Vec3::zeros());
+//! let v_b = Vec3::<B>::new(0.0, 10.0, 0.0);
+//! let _ = (earth.omega_ie_n * 2.0 + earth.omega_en_n).cross(&v_b);
+//! ```
+//! ```
+//! use sins_core::attitude::Euler;
+//! use sins_core::earth::{EarthState, Position};
+//! use sins_core::frames::{Vec3, B, N};
+//! let earth = EarthState::new(&Position { lat: 0.5, lon: 0.0, height: 0.0 }, &Vec3::zeros());
+//! let v_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n() * Vec3::<B>::new(0.0, 10.0, 0.0);
+//! let _: Vec3<N> = (earth.omega_ie_n * 2.0 + earth.omega_en_n).cross(&v_n);
+//! ```
+//!
+//! **The mechanization of b takes increments in b.** [`crate::mechanization::Mechanization`]
+//! is generic over the navigated frame: the one of the equivalent mode navigates b and does not
+//! take the increments of the sensor frame g,
+//! ```compile_fail,E0308
+//! use sins_core::earth::Position;
+//! use sins_core::frames::{Quat, Vec3, B, G};
+//! use sins_core::mechanization::{Mechanization, NavState};
+//! use sins_core::nav::VerticalChannel;
+//! let pos = Position { lat: 0.5, lon: 0.0, height: 0.0 };
+//! let init = NavState::<B> { q_x_n: Quat::identity(), v_n: Vec3::zeros(), pos };
+//! let mut mech = Mechanization::new(init, 0.02, VerticalChannel::Free);
+//! let (dtheta_g, dv_g) = (Vec3::<G>::new(0.0, 0.0, 1e-6), Vec3::<G>::zeros());
+//! mech.update(&dtheta_g, &dv_g, None);
+//! ```
+//! while the one of the physical mode navigates g and takes them:
+//! ```
+//! use sins_core::earth::Position;
+//! use sins_core::frames::{Quat, Vec3, B, G};
+//! use sins_core::mechanization::{Mechanization, NavState};
+//! use sins_core::nav::VerticalChannel;
+//! let pos = Position { lat: 0.5, lon: 0.0, height: 0.0 };
+//! let init = NavState::<G> { q_x_n: Quat::identity(), v_n: Vec3::zeros(), pos };
+//! let mut mech = Mechanization::new(init, 0.02, VerticalChannel::Free);
+//! let (dtheta_g, dv_g) = (Vec3::<G>::new(0.0, 0.0, 1e-6), Vec3::<G>::zeros());
+//! mech.update(&dtheta_g, &dv_g, None);
+//! # let init_b = NavState::<B> { q_x_n: Quat::identity(), v_n: Vec3::zeros(), pos };
+//! # let mut mech_b = Mechanization::new(init_b, 0.02, VerticalChannel::Free);
+//! # mech_b.update(&Vec3::<B>::zeros(), &Vec3::<B>::zeros(), None);
+//! ```
+//!
+//! **The sensor frame does not start at the body attitude.** The physical mode navigates g,
+//! whose attitude is C_g^n = C_b^n C_g^b(θ̂), not C_b^n:
+//! ```compile_fail,E0308
+//! use sins_core::attitude::Euler;
+//! use sins_core::earth::Position;
+//! use sins_core::frames::{Vec3, G};
+//! use sins_core::mechanization::NavState;
+//! let c_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n();
+//! let pos = Position { lat: 0.5, lon: 0.0, height: 0.0 };
+//! let _ = NavState::<G> { q_x_n: c_b_n.to_quat(), v_n: Vec3::zeros(), pos };
+//! ```
+//! ```
+//! use sins_core::attitude::Euler;
+//! use sins_core::earth::Position;
+//! use sins_core::frames::{Vec3, G};
+//! use sins_core::mechanization::NavState;
+//! use sins_core::navcomputer::NavComputer;
+//! use sins_core::turntable::{Geometry, Structure};
+//! let c_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n();
+//! let comp = NavComputer::new(Structure::Modified, &Geometry::nominal());
+//! let pos = Position { lat: 0.5, lon: 0.0, height: 0.0 };
+//! let _ = NavState::<G> { q_x_n: comp.sensor_attitude(&c_b_n, 0.3), v_n: Vec3::zeros(), pos };
+//! ```
+//!
+//! **An attitude error compares like with like.** [`crate::attitude::rot_error`] takes the
+//! computed and the true rotation between the same two frames:
+//! ```compile_fail,E0308
+//! use sins_core::attitude::{rot_error, Euler};
+//! use sins_core::turntable::Geometry;
+//! let c_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n();
+//! let c_g_n = c_b_n * Geometry::nominal().matrices().c_g_b(0.5);
+//! let _ = rot_error(&c_g_n, &c_b_n);
+//! ```
+//! ```
+//! use sins_core::attitude::{rot_error, Euler};
+//! use sins_core::frames::{Vec3, N};
+//! let computed = Euler::new(0.0, 0.0, 1.0 + 1e-6).to_c_b_n();
+//! let truth = Euler::new(0.0, 0.0, 1.0).to_c_b_n();
+//! let _: Vec3<N> = rot_error(&computed, &truth);
+//! ```
 
 use core::marker::PhantomData;
 use core::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
@@ -76,16 +336,16 @@ frame!(
     "g"
 );
 
-/// A 3-vector resolved in frame `F`.
+/// A 3-vector resolved in frame `In`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Vec3<Fr: Frame> {
-    /// Components along the x, y, z axes of the frame.
-    pub v: Vector3<f64>,
-    _frame: PhantomData<Fr>,
+pub struct Vec3<In: Frame> {
+    /// Components along the x, y, z axes of `In`.
+    v: Vector3<f64>,
+    _frame: PhantomData<In>,
 }
 
-impl<Fr: Frame> Vec3<Fr> {
-    /// A vector from its components in `F`.
+impl<In: Frame> Vec3<In> {
+    /// A vector from its components in `In`.
     #[inline]
     pub const fn new(x: f64, y: f64, z: f64) -> Self {
         Self {
@@ -93,13 +353,18 @@ impl<Fr: Frame> Vec3<Fr> {
             _frame: PhantomData,
         }
     }
-    /// Wraps raw components that are known to be in `F`.
+    /// Wraps raw components; the caller promises that they are resolved in `In`.
     #[inline]
     pub const fn from_raw(v: Vector3<f64>) -> Self {
         Self {
             v,
             _frame: PhantomData,
         }
+    }
+    /// The components along the axes of `In`, untagged.
+    #[inline]
+    pub const fn raw(&self) -> Vector3<f64> {
+        self.v
     }
     /// The zero vector.
     #[inline]
@@ -138,40 +403,40 @@ impl<Fr: Frame> Vec3<Fr> {
     }
 }
 
-impl<Fr: Frame> Add for Vec3<Fr> {
+impl<In: Frame> Add for Vec3<In> {
     type Output = Self;
     #[inline]
     fn add(self, o: Self) -> Self {
         Self::from_raw(self.v + o.v)
     }
 }
-impl<Fr: Frame> Sub for Vec3<Fr> {
+impl<In: Frame> Sub for Vec3<In> {
     type Output = Self;
     #[inline]
     fn sub(self, o: Self) -> Self {
         Self::from_raw(self.v - o.v)
     }
 }
-impl<Fr: Frame> AddAssign for Vec3<Fr> {
+impl<In: Frame> AddAssign for Vec3<In> {
     #[inline]
     fn add_assign(&mut self, o: Self) {
         self.v += o.v;
     }
 }
-impl<Fr: Frame> SubAssign for Vec3<Fr> {
+impl<In: Frame> SubAssign for Vec3<In> {
     #[inline]
     fn sub_assign(&mut self, o: Self) {
         self.v -= o.v;
     }
 }
-impl<Fr: Frame> Neg for Vec3<Fr> {
+impl<In: Frame> Neg for Vec3<In> {
     type Output = Self;
     #[inline]
     fn neg(self) -> Self {
         Self::from_raw(-self.v)
     }
 }
-impl<Fr: Frame> Mul<f64> for Vec3<Fr> {
+impl<In: Frame> Mul<f64> for Vec3<In> {
     type Output = Self;
     #[inline]
     fn mul(self, k: f64) -> Self {
@@ -179,34 +444,49 @@ impl<Fr: Frame> Mul<f64> for Vec3<Fr> {
     }
 }
 
-/// A rotation from frame `A` to frame `B2`: the direction cosine matrix C_a^b.
+/// A rotation from frame `From` to frame `To`: the direction cosine matrix C_from^to,
+/// `v_to = C · v_from`, orthonormal with determinant +1.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Rot<A: Frame, B2: Frame> {
-    /// The orthonormal matrix; `v_b = m · v_a`.
-    pub m: Matrix3<f64>,
-    _f: PhantomData<(A, B2)>,
+pub struct Rot<From: Frame, To: Frame> {
+    /// The orthonormal matrix.
+    m: Matrix3<f64>,
+    _f: PhantomData<(From, To)>,
 }
 
-impl<A: Frame, B2: Frame> Rot<A, B2> {
-    /// Wraps a matrix that is known to be C_a^b. Orthonormality is the caller's promise.
+impl<From: Frame, To: Frame> Rot<From, To> {
+    /// Wraps a matrix as C_from^to without checking it. The caller promises that `m` is
+    /// orthonormal with determinant +1 to rounding (a product of exact rotations, or the
+    /// matrix of a unit quaternion) and that it maps components in `From` to components in
+    /// `To`; [`Rot::transpose`] and [`Rot::to_quat`] rely on the first. A matrix that is not
+    /// a rotation, such as an average of rotations, belongs in a [`LinearMap`].
     #[inline]
     pub const fn from_matrix_unchecked(m: Matrix3<f64>) -> Self {
         Self { m, _f: PhantomData }
     }
-    /// The identity: frames `A` and `B2` coincide.
+    /// The identity: frames `From` and `To` coincide.
     #[inline]
     pub fn identity() -> Self {
         Self::from_matrix_unchecked(Matrix3::identity())
     }
-    /// The inverse rotation C_b^a = (C_a^b)ᵀ.
+    /// The direction cosine matrix, dimensionless: `v_to = matrix() · v_from`.
     #[inline]
-    pub fn transpose(&self) -> Rot<B2, A> {
+    pub const fn matrix(&self) -> Matrix3<f64> {
+        self.m
+    }
+    /// The inverse rotation C_to^from = (C_from^to)ᵀ.
+    #[inline]
+    pub fn transpose(&self) -> Rot<To, From> {
         Rot::from_matrix_unchecked(self.m.transpose())
+    }
+    /// The same rotation as a linear map (forgetting that it is orthonormal).
+    #[inline]
+    pub const fn to_linear_map(&self) -> LinearMap<From, To> {
+        LinearMap::from_matrix(self.m)
     }
     /// As a unit quaternion, by Shepperd's method (closed form, exact for an orthonormal
     /// matrix; nalgebra's `from_matrix` iterates and was a hot spot of the MCAP writer).
     #[inline]
-    pub fn to_quat(&self) -> Quat<A, B2> {
+    pub fn to_quat(&self) -> Quat<From, To> {
         let m = &self.m;
         let (m00, m11, m22) = (m[(0, 0)], m[(1, 1)], m[(2, 2)]);
         let tr = m00 + m11 + m22;
@@ -248,31 +528,31 @@ impl<A: Frame, B2: Frame> Rot<A, B2> {
     }
 }
 
-impl<A: Frame, B2: Frame> Mul<Vec3<A>> for Rot<A, B2> {
-    type Output = Vec3<B2>;
+impl<From: Frame, To: Frame> Mul<Vec3<From>> for Rot<From, To> {
+    type Output = Vec3<To>;
     #[inline]
-    fn mul(self, v: Vec3<A>) -> Vec3<B2> {
+    fn mul(self, v: Vec3<From>) -> Vec3<To> {
         Vec3::from_raw(self.m * v.v)
     }
 }
-impl<A: Frame, B2: Frame, C: Frame> Mul<Rot<C, A>> for Rot<A, B2> {
-    type Output = Rot<C, B2>;
+impl<From: Frame, Mid: Frame, To: Frame> Mul<Rot<From, Mid>> for Rot<Mid, To> {
+    type Output = Rot<From, To>;
     #[inline]
-    fn mul(self, o: Rot<C, A>) -> Rot<C, B2> {
+    fn mul(self, o: Rot<From, Mid>) -> Rot<From, To> {
         Rot::from_matrix_unchecked(self.m * o.m)
     }
 }
 
-/// A rotation from frame `A` to frame `B2` as a unit quaternion (same meaning as [`Rot`]).
+/// A rotation from frame `From` to frame `To` as a unit quaternion (same meaning as [`Rot`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Quat<A: Frame, B2: Frame> {
-    /// The unit quaternion; `v_b = q ⊗ v_a ⊗ q*`.
-    pub q: UnitQuaternion<f64>,
-    _f: PhantomData<(A, B2)>,
+pub struct Quat<From: Frame, To: Frame> {
+    /// The unit quaternion; `v_to = q ⊗ v_from ⊗ q*`.
+    q: UnitQuaternion<f64>,
+    _f: PhantomData<(From, To)>,
 }
 
-impl<A: Frame, B2: Frame> Quat<A, B2> {
-    /// Wraps a quaternion that is known to rotate a into b.
+impl<From: Frame, To: Frame> Quat<From, To> {
+    /// Wraps a unit quaternion; the caller promises that it rotates `From` into `To`.
     #[inline]
     pub const fn from_unit_unchecked(q: UnitQuaternion<f64>) -> Self {
         Self { q, _f: PhantomData }
@@ -282,23 +562,89 @@ impl<A: Frame, B2: Frame> Quat<A, B2> {
     pub fn identity() -> Self {
         Self::from_unit_unchecked(UnitQuaternion::identity())
     }
+    /// The unit quaternion, untagged: `v_to = q ⊗ v_from ⊗ q*`.
+    #[inline]
+    pub const fn quaternion(&self) -> UnitQuaternion<f64> {
+        self.q
+    }
     /// As a direction cosine matrix.
     #[inline]
-    pub fn to_rot(&self) -> Rot<A, B2> {
+    pub fn to_rot(&self) -> Rot<From, To> {
         Rot::from_matrix_unchecked(*self.q.to_rotation_matrix().matrix())
     }
     /// The inverse rotation.
     #[inline]
-    pub fn inverse(&self) -> Quat<B2, A> {
+    pub fn inverse(&self) -> Quat<To, From> {
         Quat::from_unit_unchecked(self.q.inverse())
     }
 }
 
-impl<A: Frame, B2: Frame, C: Frame> Mul<Quat<C, A>> for Quat<A, B2> {
-    type Output = Quat<C, B2>;
+impl<From: Frame, Mid: Frame, To: Frame> Mul<Quat<From, Mid>> for Quat<Mid, To> {
+    type Output = Quat<From, To>;
     #[inline]
-    fn mul(self, o: Quat<C, A>) -> Quat<C, B2> {
+    fn mul(self, o: Quat<From, Mid>) -> Quat<From, To> {
         Quat::from_unit_unchecked(self.q * o.q)
+    }
+}
+
+/// A linear map from vectors in `From` to vectors in `To` that need not be a rotation:
+/// `v_to = M · v_from`, M any 3×3 matrix, dimensionless.
+///
+/// The mean of a turning rotation is one: ∫C_g^b(θ(t)) dt/T over an interval in which the
+/// table turns by Δθ has its x and y columns shortened by sinc(Δθ/2) (1 − 1.8e-7 at 6°/s and
+/// 50 Hz), so it carries a constant error of g into b exactly but is neither orthonormal nor
+/// invertible by its transpose. Hence this type has no `transpose` and no quaternion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearMap<From: Frame, To: Frame> {
+    m: Matrix3<f64>,
+    _f: PhantomData<(From, To)>,
+}
+
+impl<From: Frame, To: Frame> LinearMap<From, To> {
+    /// Wraps a matrix; the caller promises only that it maps components in `From` to
+    /// components in `To` (any matrix is a linear map).
+    #[inline]
+    pub const fn from_matrix(m: Matrix3<f64>) -> Self {
+        Self { m, _f: PhantomData }
+    }
+    /// The identity map.
+    #[inline]
+    pub fn identity() -> Self {
+        Self::from_matrix(Matrix3::identity())
+    }
+    /// The matrix, dimensionless: `v_to = matrix() · v_from`.
+    #[inline]
+    pub const fn matrix(&self) -> Matrix3<f64> {
+        self.m
+    }
+}
+
+impl<From: Frame, To: Frame> Mul<Vec3<From>> for LinearMap<From, To> {
+    type Output = Vec3<To>;
+    #[inline]
+    fn mul(self, v: Vec3<From>) -> Vec3<To> {
+        Vec3::from_raw(self.m * v.v)
+    }
+}
+impl<From: Frame, Mid: Frame, To: Frame> Mul<LinearMap<From, Mid>> for LinearMap<Mid, To> {
+    type Output = LinearMap<From, To>;
+    #[inline]
+    fn mul(self, o: LinearMap<From, Mid>) -> LinearMap<From, To> {
+        LinearMap::from_matrix(self.m * o.m)
+    }
+}
+impl<From: Frame, Mid: Frame, To: Frame> Mul<Rot<From, Mid>> for LinearMap<Mid, To> {
+    type Output = LinearMap<From, To>;
+    #[inline]
+    fn mul(self, o: Rot<From, Mid>) -> LinearMap<From, To> {
+        LinearMap::from_matrix(self.m * o.m)
+    }
+}
+impl<From: Frame, Mid: Frame, To: Frame> Mul<LinearMap<From, Mid>> for Rot<Mid, To> {
+    type Output = LinearMap<From, To>;
+    #[inline]
+    fn mul(self, o: LinearMap<From, Mid>) -> LinearMap<From, To> {
+        LinearMap::from_matrix(self.m * o.m)
     }
 }
 
@@ -321,7 +667,7 @@ mod tests {
                 let q0 = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(a), angle);
                 let r: Rot<B, N> = Rot::from_matrix_unchecked(*q0.to_rotation_matrix().matrix());
                 let back = r.to_quat().to_rot();
-                assert!((back.m - r.m).norm() < 1e-14, "{a:?} {angle}");
+                assert!((back.matrix() - r.matrix()).norm() < 1e-14, "{a:?} {angle}");
             }
         }
     }

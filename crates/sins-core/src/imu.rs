@@ -26,7 +26,7 @@
 //!   a rotating z gyro of the traditional structure); what the equivalent mode leaves out is
 //!   only the geometric effect of the tilts on the true signal.
 
-use crate::frames::{Rot, Vec3, B, F, G, R};
+use crate::frames::{LinearMap, Rot, Vec3, B, F, G, R};
 use crate::sensor::{sensitive_axis, ImuErrors, ImuModel, SensorErrors, SensorModel};
 use crate::truth::TruthInterval;
 use crate::turntable::{Encoder, GeometryMatrices, Structure, TableMotion, TurntableConfig};
@@ -177,18 +177,20 @@ impl TurntableImu {
             let (s0, k0) = self.sin_cos(th0);
             let (s1, k1) = self.sin_cos(th1);
             let (sm, km) = crate::math::sin_cos(thm);
-            let c0 = self.geo.c_g_b_sc(s0, k0).transpose().m;
-            let cm = self.geo.c_g_b_sc(sm, km).transpose().m;
-            let c1 = self.geo.c_g_b_sc(s1, k1).transpose().m;
+            let c0 = self.geo.c_g_b_sc(s0, k0).transpose().matrix();
+            let cm = self.geo.c_g_b_sc(sm, km).transpose().matrix();
+            let c1 = self.geo.c_g_b_sc(s1, k1).transpose().matrix();
             let w = self.dt / 6.0;
             if gyro {
                 let [o0, _, o1] = iv.omega_ib_b;
-                let dth = cm * iv.delta_theta_b.v + ((c0 - cm) * o0.v + (c1 - cm) * o1.v) * w;
+                let dth =
+                    cm * iv.delta_theta_b.raw() + ((c0 - cm) * o0.raw() + (c1 - cm) * o1.raw()) * w;
                 li.dtheta_g = Vec3::from_raw(dth) + self.spin_g * (th1 - th0);
             }
             if accel {
                 let [f0, _, f1] = iv.f_b;
-                let dv = cm * iv.delta_v_b.v + ((c0 - cm) * f0.v + (c1 - cm) * f1.v) * w;
+                let dv =
+                    cm * iv.delta_v_b.raw() + ((c0 - cm) * f0.raw() + (c1 - cm) * f1.raw()) * w;
                 li.dv_g = Vec3::from_raw(dv);
             }
         }
@@ -210,9 +212,9 @@ impl TurntableImu {
         let mut along_a = [0.0; 3];
         for k in 0..3 {
             let (w, v) = if self.on_rotating_layer(k) {
-                (li.dtheta_g.v, li.dv_g.v)
+                (li.dtheta_g.raw(), li.dv_g.raw())
             } else {
-                (li.dtheta_f.v, li.dv_f.v)
+                (li.dtheta_f.raw(), li.dv_f.raw())
             };
             nominal_g[k] = w[k];
             nominal_a[k] = v[k];
@@ -242,7 +244,7 @@ impl TurntableImu {
     }
 
     /// ∫ C_g^b dt / T over [t0, t1], split where the table rate changes inside it.
-    fn mean_c_g_b(&mut self, t0: f64, t1: f64, th0: f64, th1: f64) -> Rot<G, B> {
+    fn mean_c_g_b(&mut self, t0: f64, t1: f64, th0: f64, th1: f64) -> LinearMap<G, B> {
         if self.motion.is_linear_on(t0, t1) {
             let (sc0, sc1) = (self.sin_cos(th0), self.sin_cos(th1));
             return self.geo.c_g_b_mean_sc(th0, sc0, th1, sc1);
@@ -254,10 +256,10 @@ impl TurntableImu {
         let (mut ta, mut tha) = (t0, th0);
         for &tb in &cuts {
             let thb = self.motion.angle(tb);
-            acc += self.geo.c_g_b_mean(tha, thb).m * (tb - ta);
+            acc += self.geo.c_g_b_mean(tha, thb).matrix() * (tb - ta);
             (ta, tha) = (tb, thb);
         }
-        Rot::from_matrix_unchecked(acc / (t1 - t0))
+        LinearMap::from_matrix(acc / (t1 - t0))
     }
 
     /// Each sensor's error over the interval (its output − the true increment along its
@@ -275,7 +277,7 @@ impl TurntableImu {
             accel_rot: Vector3::zeros(),
             gyro_fix: Vector3::zeros(),
             accel_fix: Vector3::zeros(),
-            c_mean: Rot::identity(),
+            c_mean: LinearMap::identity(),
             turn_err: 0.0,
         };
         for k in 0..3 {
@@ -339,10 +341,10 @@ impl TurntableImu {
         if p.turn_err != 0.0 {
             dtheta += self.spin_b() * p.turn_err;
         }
-        let mut sensor_to_b = p.c_mean.m;
+        let mut sensor_to_b = p.c_mean.matrix();
         for k in 0..3 {
             if !self.on_rotating_layer(k) {
-                sensor_to_b.set_column(k, &c_f_b.m.column(k));
+                sensor_to_b.set_column(k, &c_f_b.matrix().column(k));
             }
         }
         let e = |a: Vector3<f64>, b: Vector3<f64>| a + b;
@@ -352,7 +354,7 @@ impl TurntableImu {
             dv_b: dv,
             sensor_to_b,
             sensor_errors: [eg.x, eg.y, eg.z, ea.x, ea.y, ea.z],
-            c_mean_g_b: p.c_mean.m,
+            c_mean_g_b: p.c_mean,
         }
     }
 }
@@ -364,7 +366,7 @@ struct EquivalentParts {
     accel_rot: Vector3<f64>,
     gyro_fix: Vector3<f64>,
     accel_fix: Vector3<f64>,
-    c_mean: Rot<G, B>,
+    c_mean: LinearMap<G, B>,
     turn_err: f64,
 }
 
@@ -382,6 +384,7 @@ pub struct EquivalentDrive {
     /// Each sensor's own error over the interval (output − true increment along its nominal
     /// axis): gyros x, y, z (rad), then accelerometers x, y, z (m/s).
     pub sensor_errors: [f64; 6],
-    /// The true C_g^b averaged over the interval, dimensionless.
-    pub c_mean_g_b: nalgebra::Matrix3<f64>,
+    /// The true C_g^b averaged over the interval (a linear map, not a rotation),
+    /// dimensionless.
+    pub c_mean_g_b: LinearMap<G, B>,
 }

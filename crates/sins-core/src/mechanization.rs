@@ -55,6 +55,10 @@ pub struct HeightReference {
 }
 
 /// The strapdown integrator for navigated frame `X`.
+///
+/// [`Mechanization::update`] takes increments in `X` only: the mechanization of b (the
+/// equivalent mode) cannot be given the sensor-frame increments of g, nor the reverse (see the
+/// `compile_fail` tests in [`crate::frames`]).
 #[derive(Clone, Debug)]
 pub struct Mechanization<X: Frame> {
     state: NavState<X>,
@@ -100,8 +104,8 @@ impl<X: Frame> Mechanization<X> {
     /// end of the interval) and ignored for `free`.
     pub fn update(&mut self, dtheta: &Vec3<X>, dv: &Vec3<X>, reference: Option<HeightReference>) {
         let t = self.dt;
-        let dth = dtheta.v;
-        let dvb = dv.v;
+        let dth = dtheta.raw();
+        let dvb = dv.raw();
         let (pth, pdv) = self.prev_dtheta.unwrap_or((dth, dvb));
         self.prev_dtheta = Some((dth, dvb));
 
@@ -115,8 +119,8 @@ impl<X: Frame> Mechanization<X> {
 
         // 2. mid-interval Earth quantities
         let s = &self.state;
-        let v_mid = s.v_n.v + self.accel_n * (0.5 * t);
-        let v_half = (s.v_n.v + v_mid) * 0.5;
+        let v_mid = s.v_n.raw() + self.accel_n * (0.5 * t);
+        let v_half = (s.v_n.raw() + v_mid) * 0.5;
         let (dl, dlam, dh) = (v_half.y * self.radii.0, v_half.x * self.radii.1, v_half.z);
         let pos_mid = Position {
             lat: s.pos.lat + 0.5 * t * dl,
@@ -125,17 +129,17 @@ impl<X: Frame> Mechanization<X> {
         };
         let em = self.lat_trig.earth(&pos_mid, &Vec3::from_raw(v_mid));
         self.radii = (em.inv_r_mh, em.inv_lon_radius);
-        let zeta = em.omega_in_n().v * t;
+        let zeta = em.omega_in_n().raw() * t;
 
         // 3. velocity
-        let c = s.q_x_n.q.to_rotation_matrix();
+        let c = s.q_x_n.quaternion().to_rotation_matrix();
         let dv_n = c * dv_comp;
         let dv_sf = dv_n - skew(&zeta) * (c * dvb) * 0.5;
-        let cor = (em.omega_ie_n.v * 2.0 + em.omega_en_n.v).cross(&v_mid);
-        let mut v_new = s.v_n.v + dv_sf + (em.g_n.v - cor) * t;
+        let cor = (em.omega_ie_n.raw() * 2.0 + em.omega_en_n.raw()).cross(&v_mid);
+        let mut v_new = s.v_n.raw() + dv_sf + (em.g_n.raw() - cor) * t;
 
         // 4. position (trapezoid), with the radii at the mid point
-        let v_avg = (s.v_n.v + v_new) * 0.5;
+        let v_avg = (s.v_n.raw() + v_new) * 0.5;
         let (dl, dlam, dh) = em.position_rate(&Vec3::from_raw(v_avg));
         let mut pos = Position {
             lat: s.pos.lat + dl * t,
@@ -162,12 +166,12 @@ impl<X: Frame> Mechanization<X> {
         // 5. attitude
         let q_n = quat_from_rotvec(&(-zeta));
         let q_b = quat_from_rotvec(&phi);
-        let q = q_n * s.q_x_n.q * q_b;
+        let q = q_n * s.q_x_n.quaternion() * q_b;
         // Renormalise by one reciprocal and four products (nalgebra's divides four times).
         let q = q.into_inner();
         let q = UnitQuaternion::new_unchecked(q * (1.0 / q.norm()));
 
-        self.accel_n = (v_new - s.v_n.v) * self.inv_dt;
+        self.accel_n = (v_new - s.v_n.raw()) * self.inv_dt;
         self.state = NavState {
             q_x_n: Quat::from_unit_unchecked(q),
             v_n: Vec3::from_raw(v_new),

@@ -41,7 +41,7 @@ impl NavComputer {
         Self {
             structure,
             geo: assumed.matrices(),
-            spin_g: assumed.spin_axis_g().v,
+            spin_g: assumed.spin_axis_g().raw(),
             nominal: *assumed == Geometry::nominal(),
         }
     }
@@ -85,7 +85,8 @@ impl NavComputer {
     /// Ĉ_f^g(θ) and the matrix M whose rows are its x and y rows and e_zᵀ.
     fn rebuild_matrices(&self, theta: f64) -> (Matrix3<f64>, Matrix3<f64>) {
         // Ĉ_f^g(θ) = Ĉ_b^g(θ) Ĉ_f^b.
-        let c_f_g: Matrix3<f64> = self.geo.c_g_b(theta).m.transpose() * self.geo.c_f_b.m;
+        let c_f_g: Matrix3<f64> =
+            self.geo.c_g_b(theta).matrix().transpose() * self.geo.c_f_b.matrix();
         let mut m = Matrix3::zeros();
         m.set_row(0, &c_f_g.row(0));
         m.set_row(1, &c_f_g.row(1));

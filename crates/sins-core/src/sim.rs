@@ -251,13 +251,13 @@ impl RunChain {
             Navigator::Equivalent(m) => {
                 let (dth, dv) = self.imu.equivalent_body_increments(iv);
                 m.update(&dth, &dv, reference);
-                (dth.v, dv.v)
+                (dth.raw(), dv.raw())
             }
             Navigator::Physical(m, comp) => {
                 let raw = self.imu.sense(iv);
                 let (dth, dv) = comp.increments(&raw);
                 m.update(&dth, &dv, reference);
-                (dth.v, dv.v)
+                (dth.raw(), dv.raw())
             }
         };
         self.delta_theta = dth.into();

@@ -248,12 +248,12 @@ fn eval(piece: &Piece, t: f64, y: &Kin, cache: &mut EvalCache) -> Deriv {
     let (trig, c) = cache.attitude(&euler);
     let omega_nb_b = trig.omega_nb_b(r.roll, r.pitch, r.heading);
     // v^n = s · C e_y; v̇^n = ṡ C e_y + s C (ω_nb^b × e_y).
-    let fwd_n = trig.forward_n().v;
+    let fwd_n = trig.forward_n().raw();
     let v_n = Vec3::<N>::from_raw(fwd_n * y.speed);
-    let w = omega_nb_b.v;
+    let w = omega_nb_b.raw();
     // ω × e_y = [−ω_z, 0, ω_x]
     let turn_b = Vector3::new(-w.z, 0.0, w.x);
-    let vdot_n = fwd_n * r.accel + c.m * turn_b * y.speed;
+    let vdot_n = fwd_n * r.accel + c.matrix() * turn_b * y.speed;
     let pos = Position {
         lat: y.lat,
         lon: y.lon,
@@ -261,10 +261,10 @@ fn eval(piece: &Piece, t: f64, y: &Kin, cache: &mut EvalCache) -> Deriv {
     };
     let earth = cache.lat.earth(&pos, &v_n);
     let (dlat, dlon, dh) = earth.position_rate(&v_n);
-    let omega_in_n = earth.omega_in_n().v;
-    let cor = (earth.omega_ie_n.v * 2.0 + earth.omega_en_n.v).cross(&v_n.v);
-    let f_n = vdot_n + cor - earth.g_n.v;
-    let ct = c.m.transpose();
+    let omega_in_n = earth.omega_in_n().raw();
+    let cor = (earth.omega_ie_n.raw() * 2.0 + earth.omega_en_n.raw()).cross(&v_n.raw());
+    let f_n = vdot_n + cor - earth.g_n.raw();
+    let ct = c.matrix().transpose();
     Deriv {
         roll: r.roll,
         pitch: r.pitch,
@@ -506,9 +506,9 @@ mod tests {
         let w = crate::earth::OMEGA_IE;
         let l = 20.0 * DEG;
         let expect = Vector3::new(0.0, w * l.cos(), w * l.sin()) * 0.02;
-        assert!((iv.delta_theta_b.v - expect).norm() < 1e-20);
+        assert!((iv.delta_theta_b.raw() - expect).norm() < 1e-20);
         let gam = crate::earth::gravity(l, 500.0);
-        assert!((iv.delta_v_b.v - Vector3::new(0.0, 0.0, gam * 0.02)).norm() < 1e-15);
+        assert!((iv.delta_v_b.raw() - Vector3::new(0.0, 0.0, gam * 0.02)).norm() < 1e-15);
         let iv2 = g.next_interval();
         assert!((iv2.end.t - 0.04).abs() < 1e-15);
     }

@@ -14,7 +14,7 @@
 //! table rate; the IMU assembly (`imu.rs`) adds it.
 
 use crate::attitude::rot_z;
-use crate::frames::{Rot, Vec3, B, F, G, R, S};
+use crate::frames::{LinearMap, Rot, Vec3, B, F, G, R, S};
 use crate::math::{sin_cos, sinc};
 use nalgebra::Matrix3;
 
@@ -93,9 +93,9 @@ impl Geometry {
             c_g_s,
             c_r_b,
             c_f_b: self.c_f_b(),
-            a: c_r_b.m * p * c_g_s.m,
-            b: c_r_b.m * q * c_g_s.m,
-            d: c_r_b.m * zz * c_g_s.m,
+            a: c_r_b.matrix() * p * c_g_s.matrix(),
+            b: c_r_b.matrix() * q * c_g_s.matrix(),
+            d: c_r_b.matrix() * zz * c_g_s.matrix(),
         }
     }
 }
@@ -127,19 +127,28 @@ impl GeometryMatrices {
         let (s, c) = sin_cos(theta);
         self.c_g_b_sc(s, c)
     }
-    /// C_g^b for sin θ = `s`, cos θ = `c`.
+    /// C_g^b for sin θ = `s`, cos θ = `c`; the caller promises s² + c² = 1 (to rounding),
+    /// which makes the result a rotation. For scaled (averaged) sines and cosines use
+    /// [`Self::c_g_b_mean`].
     #[inline]
     pub fn c_g_b_sc(&self, s: f64, c: f64) -> Rot<G, B> {
-        Rot::from_matrix_unchecked(self.a * c + self.b * s + self.d)
+        Rot::from_matrix_unchecked(self.turn(s, c))
+    }
+    /// cos θ·A + sin θ·B + D for any `s`, `c`: linear in R_z's entries, so also the mean of
+    /// C_g^b when given the means of sin θ and cos θ.
+    #[inline]
+    fn turn(&self, s: f64, c: f64) -> Matrix3<f64> {
+        self.a * c + self.b * s + self.d
     }
     /// ∫ C_g^b(θ(t)) dt / T over an interval in which θ moves linearly from θ₀ to θ₁:
     /// the z block is unchanged and the x-y block of R_z is R_z(θ_mid) scaled by
-    /// sinc((θ₁ − θ₀)/2). This carries a constant sensor error of g into b exactly.
+    /// sinc((θ₁ − θ₀)/2). This carries a constant sensor error of g into b exactly. It is a
+    /// [`LinearMap`], not a rotation: its turning columns are shorter than unit length.
     #[inline]
-    pub fn c_g_b_mean(&self, theta0: f64, theta1: f64) -> Rot<G, B> {
+    pub fn c_g_b_mean(&self, theta0: f64, theta1: f64) -> LinearMap<G, B> {
         let (s, c) = sin_cos(0.5 * (theta0 + theta1));
         let k = sinc(0.5 * (theta1 - theta0));
-        self.c_g_b_sc(k * s, k * c)
+        LinearMap::from_matrix(self.turn(k * s, k * c))
     }
     /// [`Self::c_g_b_mean`] from the sines and cosines at the ends, by the chord:
     /// (1/Δ)∫cos θ dθ = (sin θ₁ − sin θ₀)/Δ and (1/Δ)∫sin θ dθ = (cos θ₀ − cos θ₁)/Δ.
@@ -152,14 +161,14 @@ impl GeometryMatrices {
         sc0: (f64, f64),
         theta1: f64,
         sc1: (f64, f64),
-    ) -> Rot<G, B> {
+    ) -> LinearMap<G, B> {
         let d = theta1 - theta0;
         let (s, c) = if d.abs() < 1e-6 {
             (0.5 * (sc0.0 + sc1.0), 0.5 * (sc0.1 + sc1.1))
         } else {
             ((sc0.1 - sc1.1) / d, (sc1.0 - sc0.0) / d)
         };
-        self.c_g_b_sc(s, c)
+        LinearMap::from_matrix(self.turn(s, c))
     }
 }
 
@@ -497,13 +506,36 @@ mod tests {
         let mut acc = Matrix3::zeros();
         for k in 0..n {
             let th = t0 + (t1 - t0) * (k as f64 + 0.5) / n as f64;
-            acc += m.c_g_b(th).m;
+            acc += m.c_g_b(th).matrix();
         }
         acc /= n as f64;
-        assert!((acc - m.c_g_b_mean(t0, t1).m).norm() < 1e-7);
+        assert!((acc - m.c_g_b_mean(t0, t1).matrix()).norm() < 1e-7);
         let sc = |t: f64| t.sin_cos();
         assert!(
-            (m.c_g_b_mean_sc(t0, sc(t0), t1, sc(t1)).m - m.c_g_b_mean(t0, t1).m).norm() < 1e-14
+            (m.c_g_b_mean_sc(t0, sc(t0), t1, sc(t1)).matrix() - m.c_g_b_mean(t0, t1).matrix())
+                .norm()
+                < 1e-14
         );
+    }
+
+    #[test]
+    fn the_mean_map_is_not_a_rotation() {
+        // C̄_g^b = C_r^b · M · C_g^s with M = R_z(θ_mid) shortened by k = sinc(Δ/2) in x and y,
+        // so det C̄_g^b = k² exactly and its singular values are k, k, 1: the averaged map has
+        // to be a LinearMap. Rounding of unit-size 3×3 products: 1e-14. Over a dwell (Δ = 0)
+        // it is the rotation itself.
+        let g = Geometry {
+            tilt_gs: [0.02, -0.01, 0.03],
+            tilt_sf: [0.01, 0.02, -0.02],
+            fixed_to_body: [0.001, 0.0, 0.002],
+        };
+        let m = g.matrices();
+        let (t0, t1) = (0.4, 1.3);
+        let k = sinc(0.5 * (t1 - t0));
+        let mean = m.c_g_b_mean(t0, t1).matrix();
+        assert!((mean.determinant() - k * k).abs() < 1e-14);
+        assert!((mean.transpose() * mean - Matrix3::identity()).norm() > 0.5 * (1.0 - k * k));
+        let dwell = m.c_g_b_mean(t0, t0).matrix();
+        assert!((dwell - m.c_g_b(t0).matrix()).norm() < 1e-15);
     }
 }

@@ -137,9 +137,9 @@ pub fn system_matrix(op: &OperatingPoint, vertical: VerticalChannel) -> StateMat
         0.0, 0.0, 0.0, //
         -dg_dl, 0.0, -dg_dh,
     );
-    let v = skew(&op.v_n.v);
-    let w_in = e.omega_in_n().v;
-    let w_cor: Vector3<f64> = e.omega_ie_n.v * 2.0 + e.omega_en_n.v;
+    let v = skew(&op.v_n.raw());
+    let w_in = e.omega_in_n().raw();
+    let w_cor: Vector3<f64> = e.omega_ie_n.raw() * 2.0 + e.omega_en_n.raw();
 
     let mut f = StateMatrix::zeros();
     f.fixed_view_mut::<3, 3>(PHI, PHI)
@@ -147,7 +147,7 @@ pub fn system_matrix(op: &OperatingPoint, vertical: VerticalChannel) -> StateMat
     f.fixed_view_mut::<3, 3>(PHI, VEL).copy_from(&m_v);
     f.fixed_view_mut::<3, 3>(PHI, POS).copy_from(&(ie_p + en_p));
     f.fixed_view_mut::<3, 3>(VEL, PHI)
-        .copy_from(&skew(&op.f_n.v));
+        .copy_from(&skew(&op.f_n.raw()));
     f.fixed_view_mut::<3, 3>(VEL, VEL)
         .copy_from(&(-skew(&w_cor) + v * m_v));
     f.fixed_view_mut::<3, 3>(VEL, POS)

@@ -240,7 +240,7 @@ fn euler_rate_matrix(e: &Euler) -> Matrix3<f64> {
     for k in 0..3 {
         let mut r = [0.0; 3];
         r[k] = 1.0;
-        m.set_column(k, &t.omega_nb_b(r[0], r[1], r[2]).v);
+        m.set_column(k, &t.omega_nb_b(r[0], r[1], r[2]).raw());
     }
     m
 }
@@ -253,7 +253,7 @@ fn euler_rate_matrix(e: &Euler) -> Matrix3<f64> {
 /// (R_N + h) cos L δλ, as the simulation reports them.
 fn report_matrix(truth: &TruthState) -> Report {
     let to_deg = 1.0 / DEG;
-    let c_b_n = truth.euler.to_c_b_n().m;
+    let c_b_n = truth.euler.to_c_b_n().matrix();
     let e_b = euler_rate_matrix(&truth.euler);
     let att = e_b
         .try_inverse()
@@ -278,7 +278,7 @@ fn report_matrix(truth: &TruthState) -> Report {
 /// see `sim::initial_nav_state`).
 fn initial_state(ie: &InitialErrors, truth: &TruthState, vertical: VerticalChannel) -> StateVector {
     let mut x = StateVector::zeros();
-    let c_b_n = truth.euler.to_c_b_n().m;
+    let c_b_n = truth.euler.to_c_b_n().matrix();
     let e_b = euler_rate_matrix(&truth.euler);
     let phi = -(c_b_n * e_b * Vector3::from(ie.attitude_rad));
     let earth = EarthState::new(&truth.pos, &truth.v_n);
@@ -304,7 +304,7 @@ fn operating_point(a: &TruthState, b: &TruthState, dv_n: &Vector3<f64>, h: f64) 
             lon: 0.5 * (a.pos.lon + b.pos.lon),
             height: 0.5 * (a.pos.height + b.pos.height),
         },
-        v_n: Vec3::from_raw((a.v_n.v + b.v_n.v) * 0.5),
+        v_n: Vec3::from_raw((a.v_n.raw() + b.v_n.raw()) * 0.5),
         f_n: Vec3::<N>::from_raw(dv_n / h),
     }
 }
@@ -354,7 +354,7 @@ impl Predictor {
             step_start: *start,
             now: *start,
             euler_prev: start.euler,
-            c_b_n_prev: start.euler.to_c_b_n().m,
+            c_b_n_prev: start.euler.to_c_b_n().matrix(),
             summary: Summary::default(),
             sigma_final: [0.0; N_QUANTITIES],
             sigma_max: [0.0; N_QUANTITIES],
@@ -372,7 +372,7 @@ impl Predictor {
             // are K(θ̂)·e; in n they are C_b^n C̄_g^b K e (the table-rate error is no sensor
             // error there: the encoder measures the real angle).
             let theta = self.imu.encoder_angle(iv.end.t - 0.5 * self.dt);
-            let map = drive.c_mean_g_b * comp.error_map(theta);
+            let map = drive.c_mean_g_b.matrix() * comp.error_map(theta);
             let e = &drive.sensor_errors;
             drive.dtheta_b = Vec3::from_raw(map * Vector3::new(e[0], e[1], e[2]));
             drive.dv_b = Vec3::from_raw(map * Vector3::new(e[3], e[4], e[5]));
@@ -382,20 +382,20 @@ impl Predictor {
         let c_end = if iv.end.euler == self.euler_prev {
             self.c_b_n_prev
         } else {
-            iv.end.euler.to_c_b_n().m
+            iv.end.euler.to_c_b_n().matrix()
         };
         self.euler_prev = iv.end.euler;
         // C_b^n over the interval: the mean of its ends (second order in the turn per interval).
         let c = (self.c_b_n_prev + c_end) * 0.5;
         self.c_b_n_prev = c_end;
         let a = &mut self.acc;
-        let dth_n = c * drive.dtheta_b.v;
-        let dv_n = c * drive.dv_b.v;
+        let dth_n = c * drive.dtheta_b.raw();
+        let dv_n = c * drive.dv_b.raw();
         for k in 0..3 {
             a.u[k] -= dth_n[k];
             a.u[3 + k] += dv_n[k];
         }
-        a.dv_n += c * iv.delta_v_b.v;
+        a.dv_n += c * iv.delta_v_b.raw();
         if self.stochastic {
             let cs = c * drive.sensor_to_b;
             for (j, rb) in self.random.iter().enumerate() {

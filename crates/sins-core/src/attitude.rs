@@ -247,9 +247,8 @@ pub fn rot_error<From: Frame, To: Frame>(
     computed: &Rot<From, To>,
     truth: &Rot<From, To>,
 ) -> Vec3<To> {
-    let m = truth.matrix() * computed.matrix().transpose();
-    let q = UnitQuaternion::from_matrix(&m);
-    Vec3::from_raw(rotvec_from_quat(&q))
+    let c: Rot<To, To> = *truth * computed.transpose();
+    Vec3::from_raw(rotvec_from_quat(&c.to_quat().quaternion()))
 }
 
 /// Builds a tagged attitude quaternion from roll/pitch/heading.
@@ -297,6 +296,18 @@ mod tests {
         let w = at(0.0).transpose() * cdot;
         let omega = e.rates_to_omega_nb_b(rr, pr, hr);
         assert!((Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)]) - omega.raw()).norm() < 1e-9);
+    }
+
+    #[test]
+    fn rot_error_is_the_rotation_vector_between_the_two() {
+        // C_computed = exp(−φ×) C_true, so C_true C_computedᵀ = exp(φ×) and the error is φ,
+        // resolved in n; exact up to the rounding of unit-size products (1e-15).
+        let truth = Euler::new(10.0 * DEG, -20.0 * DEG, 300.0 * DEG).to_c_b_n();
+        let phi = Vector3::new(1e-3, -2e-3, 5e-4);
+        let tilt: Quat<N, N> = Quat::from_unit_unchecked(quat_from_rotvec(&-phi));
+        let computed = tilt.to_rot() * truth;
+        assert!((rot_error(&computed, &truth).raw() - phi).norm() < 1e-15);
+        assert!(rot_error(&truth, &truth).norm() < 1e-15);
     }
 
     #[test]

@@ -286,7 +286,7 @@
 
 use core::marker::PhantomData;
 use core::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 /// A coordinate frame marker.
 pub trait Frame: Copy + Clone + core::fmt::Debug + 'static {
@@ -483,47 +483,14 @@ impl<From: Frame, To: Frame> Rot<From, To> {
     pub const fn to_linear_map(&self) -> LinearMap<From, To> {
         LinearMap::from_matrix(self.m)
     }
-    /// As a unit quaternion, by Shepperd's method (closed form, exact for an orthonormal
-    /// matrix; nalgebra's `from_matrix` iterates and was a hot spot of the MCAP writer).
+    /// As a unit quaternion, by nalgebra's closed-form conversion (its iterative
+    /// `from_matrix` is for matrices that are not quite rotations, and far slower). The
+    /// result is renormalised, so that |q| = 1 to an ulp like every quaternion of the crate
+    /// (the conversion's own rounding leaves a few ulps).
     #[inline]
     pub fn to_quat(&self) -> Quat<From, To> {
-        let m = &self.m;
-        let (m00, m11, m22) = (m[(0, 0)], m[(1, 1)], m[(2, 2)]);
-        let tr = m00 + m11 + m22;
-        // Pivot on the largest of 4w², 4x², 4y², 4z² so the square root is never small.
-        let q = if tr >= m00 && tr >= m11 && tr >= m22 {
-            let s = 2.0 * crate::math::sqrt(1.0 + tr);
-            Quaternion::new(
-                0.25 * s,
-                (m[(2, 1)] - m[(1, 2)]) / s,
-                (m[(0, 2)] - m[(2, 0)]) / s,
-                (m[(1, 0)] - m[(0, 1)]) / s,
-            )
-        } else if m00 >= m11 && m00 >= m22 {
-            let s = 2.0 * crate::math::sqrt(1.0 + m00 - m11 - m22);
-            Quaternion::new(
-                (m[(2, 1)] - m[(1, 2)]) / s,
-                0.25 * s,
-                (m[(0, 1)] + m[(1, 0)]) / s,
-                (m[(0, 2)] + m[(2, 0)]) / s,
-            )
-        } else if m11 >= m22 {
-            let s = 2.0 * crate::math::sqrt(1.0 + m11 - m00 - m22);
-            Quaternion::new(
-                (m[(0, 2)] - m[(2, 0)]) / s,
-                (m[(0, 1)] + m[(1, 0)]) / s,
-                0.25 * s,
-                (m[(1, 2)] + m[(2, 1)]) / s,
-            )
-        } else {
-            let s = 2.0 * crate::math::sqrt(1.0 + m22 - m00 - m11);
-            Quaternion::new(
-                (m[(1, 0)] - m[(0, 1)]) / s,
-                (m[(0, 2)] + m[(2, 0)]) / s,
-                (m[(1, 2)] + m[(2, 1)]) / s,
-                0.25 * s,
-            )
-        };
+        let r = Rotation3::from_matrix_unchecked(self.m);
+        let q = UnitQuaternion::from_rotation_matrix(&r).into_inner();
         Quat::from_unit_unchecked(UnitQuaternion::new_normalize(q))
     }
 }
@@ -653,9 +620,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn shepperd_quaternion_matches_the_matrix() {
-        // Rotations through every pivot branch: the quaternion's matrix equals the input to
-        // rounding (a few ulps of unit-size entries).
+    fn quaternion_matches_the_matrix() {
+        // Rotations through every branch of the conversion (trace positive, or the largest
+        // diagonal entry x, y or z for angles near π): the quaternion's matrix equals the
+        // input to rounding (a few ulps of unit-size entries).
         let axes = [
             Vector3::new(0.3, -0.5, 0.8),
             Vector3::new(1.0, 0.0, 0.0),
@@ -666,8 +634,14 @@ mod tests {
             for angle in [0.0, 0.3, 2.0, 3.1, core::f64::consts::PI] {
                 let q0 = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(a), angle);
                 let r: Rot<B, N> = Rot::from_matrix_unchecked(*q0.to_rotation_matrix().matrix());
-                let back = r.to_quat().to_rot();
-                assert!((back.matrix() - r.matrix()).norm() < 1e-14, "{a:?} {angle}");
+                let q = r.to_quat();
+                assert!(
+                    (q.to_rot().matrix() - r.matrix()).norm() < 1e-14,
+                    "{a:?} {angle}"
+                );
+                // Renormalised: unit to an ulp or two.
+                let n = q.quaternion().into_inner().norm();
+                assert!((n - 1.0).abs() < 4.0 * f64::EPSILON, "{a:?} {angle}");
             }
         }
     }

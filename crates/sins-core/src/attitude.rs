@@ -34,12 +34,6 @@ pub fn rot_z(a: f64) -> Matrix3<f64> {
     Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
 }
 
-/// The skew-symmetric (cross-product) matrix: `skew(a) · b = a × b`.
-#[inline]
-pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
-}
-
 /// Roll, pitch and heading in radians (see the module doc for the convention).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Euler {

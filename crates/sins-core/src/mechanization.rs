@@ -23,7 +23,7 @@
 //! the reference after every update) or `damped` (a second-order loop on the height
 //! difference to the reference; see [`DAMPING_OMEGA_RPS`]).
 
-use crate::attitude::{quat_from_rotvec, skew};
+use crate::attitude::quat_from_rotvec;
 use crate::earth::{EarthState, LatTrig, Position};
 use crate::frames::{Frame, Quat, Vec3, N};
 use crate::nav::VerticalChannel;
@@ -134,7 +134,7 @@ impl<X: Frame> Mechanization<X> {
         // 3. velocity
         let c = s.q_x_n.quaternion().to_rotation_matrix();
         let dv_n = c * dv_comp;
-        let dv_sf = dv_n - skew(&zeta) * (c * dvb) * 0.5;
+        let dv_sf = dv_n - zeta.cross_matrix() * (c * dvb) * 0.5;
         let cor = (em.omega_ie_n.raw() * 2.0 + em.omega_en_n.raw()).cross(&v_mid);
         let mut v_new = s.v_n.raw() + dv_sf + (em.g_n.raw() - cor) * t;
 

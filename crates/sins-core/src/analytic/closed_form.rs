@@ -29,7 +29,6 @@
 //!
 //! Units: SI throughout (rad, rad/s, m/s², m, m/s, s). Every function is `no_std`.
 
-use crate::attitude::skew;
 use crate::earth::{gravity, EarthState, Position, OMEGA_IE};
 use crate::equivalent::EquivalentError;
 use crate::frames::{Rot, Vec3, B, N};
@@ -325,7 +324,7 @@ impl StaticModel {
         let u = self.axis();
         let uu = u * u.transpose();
         let (s, c) = sin_cos(self.w_ie * t_s);
-        uu + (Matrix3::identity() - uu) * c - skew(&u) * s
+        uu + (Matrix3::identity() - uu) * c - u.cross_matrix() * s
     }
 
     /// K(t) = ∫₀ᵗ R(−Ωs) ds = t uuᵀ + (sin Ωt/Ω)(I − uuᵀ) − ((1 − cos Ωt)/Ω)[u×], s: a
@@ -337,7 +336,7 @@ impl StaticModel {
         let w = self.w_ie;
         let (s, _) = sin_cos(w * t_s);
         let (sh, _) = sin_cos(0.5 * w * t_s);
-        uu * t_s + (Matrix3::identity() - uu) * (s / w) - skew(&u) * (2.0 * sh * sh / w)
+        uu * t_s + (Matrix3::identity() - uu) * (s / w) - u.cross_matrix() * (2.0 * sh * sh / w)
     }
 
     /// The solution for initial errors `initial` (at t = 0) and constant inputs `inp`, to be
@@ -354,7 +353,7 @@ impl StaticModel {
         let u = self.axis();
         let uu = u * u.transpose();
         let p = Matrix3::identity() - uu;
-        let ux = skew(&u);
+        let ux = u.cross_matrix();
         let eps = Vector3::from(inp.drift_n_rps);
         let dth0 = Vector3::new(
             -initial.d_lat_rad,

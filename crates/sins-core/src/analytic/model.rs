@@ -13,7 +13,6 @@
 //! gravity of [`crate::earth::gravity`]: the free-air term −∂γ/∂h ≈ 2γ/R makes the free
 //! vertical channel unstable with time constant √(R/2g).
 
-use crate::attitude::skew;
 use crate::earth::{gravity, EarthState, Position};
 use crate::frames::{Vec3, N};
 use crate::mechanization::{DAMPING_OMEGA_RPS, DAMPING_ZETA};
@@ -137,19 +136,19 @@ pub fn system_matrix(op: &OperatingPoint, vertical: VerticalChannel) -> StateMat
         0.0, 0.0, 0.0, //
         -dg_dl, 0.0, -dg_dh,
     );
-    let v = skew(&op.v_n.raw());
+    let v = op.v_n.raw().cross_matrix();
     let w_in = e.omega_in_n().raw();
     let w_cor: Vector3<f64> = e.omega_ie_n.raw() * 2.0 + e.omega_en_n.raw();
 
     let mut f = StateMatrix::zeros();
     f.fixed_view_mut::<3, 3>(PHI, PHI)
-        .copy_from(&(-skew(&w_in)));
+        .copy_from(&(-w_in.cross_matrix()));
     f.fixed_view_mut::<3, 3>(PHI, VEL).copy_from(&m_v);
     f.fixed_view_mut::<3, 3>(PHI, POS).copy_from(&(ie_p + en_p));
     f.fixed_view_mut::<3, 3>(VEL, PHI)
-        .copy_from(&skew(&op.f_n.raw()));
+        .copy_from(&op.f_n.raw().cross_matrix());
     f.fixed_view_mut::<3, 3>(VEL, VEL)
-        .copy_from(&(-skew(&w_cor) + v * m_v));
+        .copy_from(&(-w_cor.cross_matrix() + v * m_v));
     f.fixed_view_mut::<3, 3>(VEL, POS)
         .copy_from(&(v * (ie_p * 2.0 + en_p) + g_p));
     let (lat, lon, hgt) = (POS, POS + 1, POS + 2);

@@ -33,80 +33,32 @@ use crate::earth::{gravity, EarthState, Position, OMEGA_IE};
 use crate::equivalent::EquivalentError;
 use crate::frames::{Rot, Vec3, B, N};
 use crate::math::{sin_cos, sqrt};
-use core::ops::{Add, Mul, Sub};
 use nalgebra::{Matrix3, Vector3};
+use num_complex::Complex64;
 
 // ---------------------------------------------------------------------------------------
-// A minimal complex number for the horizontal oscillator (z = x_E + i x_N).
+// The horizontal oscillator in complex form (z = x_E + i x_N), with num-complex's Complex64.
 // ---------------------------------------------------------------------------------------
 
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Cx {
-    re: f64,
-    im: f64,
+/// e^{iθ}, with the crate's own sine and cosine ([`crate::math`] picks std or libm) rather
+/// than num-complex's `cis`, which needs a float backend feature of its own without std.
+#[inline]
+fn cis(theta: f64) -> Complex64 {
+    let (s, c) = sin_cos(theta);
+    Complex64::new(c, s)
 }
 
-impl Cx {
-    #[inline]
-    const fn new(re: f64, im: f64) -> Self {
-        Self { re, im }
-    }
-    /// e^{iθ}.
-    #[inline]
-    fn cis(theta: f64) -> Self {
-        let (s, c) = sin_cos(theta);
-        Self::new(c, s)
-    }
-    /// i·self.
-    #[inline]
-    fn i(self) -> Self {
-        Self::new(-self.im, self.re)
-    }
-    /// The first two components of a vector, as x + iy.
-    #[inline]
-    fn of(v: &Vector3<f64>) -> Self {
-        Self::new(v.x, v.y)
-    }
-    /// |self| (tests only).
-    #[cfg(test)]
-    fn abs(self) -> f64 {
-        sqrt(self.re * self.re + self.im * self.im)
-    }
+/// i·z, exactly: a quarter turn swaps the parts (a product by `Complex64::i()` would add
+/// 0·re and 0·im, which can flip the sign of a zero).
+#[inline]
+fn times_i(z: Complex64) -> Complex64 {
+    Complex64::new(-z.im, z.re)
 }
 
-impl Add for Cx {
-    type Output = Cx;
-    #[inline]
-    fn add(self, o: Cx) -> Cx {
-        Cx::new(self.re + o.re, self.im + o.im)
-    }
-}
-
-impl Sub for Cx {
-    type Output = Cx;
-    #[inline]
-    fn sub(self, o: Cx) -> Cx {
-        Cx::new(self.re - o.re, self.im - o.im)
-    }
-}
-
-impl Mul for Cx {
-    type Output = Cx;
-    #[inline]
-    fn mul(self, o: Cx) -> Cx {
-        Cx::new(
-            self.re * o.re - self.im * o.im,
-            self.re * o.im + self.im * o.re,
-        )
-    }
-}
-
-impl Mul<f64> for Cx {
-    type Output = Cx;
-    #[inline]
-    fn mul(self, k: f64) -> Cx {
-        Cx::new(self.re * k, self.im * k)
-    }
+/// The first two components of a vector in n, as x_E + i x_N.
+#[inline]
+fn horizontal(v: &Vector3<f64>) -> Complex64 {
+    Complex64::new(v.x, v.y)
 }
 
 // ---------------------------------------------------------------------------------------
@@ -367,25 +319,30 @@ impl StaticModel {
         let ac = p * psi0 - ux * eps / w;
         let as_ = -(ux * psi0) - p * eps / w;
         // Forcing F = i g ψ_c + ∇_c = c₀ + c₁t + c₊e^{iΩt} + c₋e^{−iΩt}.
-        let ig = Cx::new(0.0, g);
-        let (a0c, a1c, acc, asc) = (Cx::of(&a0), Cx::of(&a1), Cx::of(&ac), Cx::of(&as_));
-        let nabla = Cx::new(inp.accel_bias_n_mps2[0], inp.accel_bias_n_mps2[1]);
+        let ig = Complex64::new(0.0, g);
+        let (a0c, a1c, acc, asc) = (
+            horizontal(&a0),
+            horizontal(&a1),
+            horizontal(&ac),
+            horizontal(&as_),
+        );
+        let nabla = Complex64::new(inp.accel_bias_n_mps2[0], inp.accel_bias_n_mps2[1]);
         let c0 = ig * a0c + nabla;
         let c1 = ig * a1c;
-        let cp = ig * (acc - asc.i()) * 0.5;
-        let cm = ig * (acc + asc.i()) * 0.5;
+        let cp = ig * (acc - times_i(asc)) * 0.5;
+        let cm = ig * (acc + times_i(asc)) * 0.5;
         // Particular solution: z_p = p₀ + p₁t + p₊e^{iΩt} + p₋e^{−iΩt}.
         let d = |nu: f64| ws2 - nu * nu - 2.0 * wf * nu;
         let p1 = c1 * (1.0 / ws2);
-        let p0 = c0 * (1.0 / ws2) - p1.i() * (2.0 * wf / ws2);
+        let p0 = c0 * (1.0 / ws2) - times_i(p1) * (2.0 * wf / ws2);
         let pp = cp * (1.0 / d(w));
         let pm = cm * (1.0 / d(-w));
         // Homogeneous part e^{−iω_f t}(d₀ cos ω₀t + h₁ sin ω₀t) from z(0), ż(0).
-        let z0 = Cx::new(r * c * initial.d_lon_rad, r * initial.d_lat_rad);
-        let zd0 = Cx::new(initial.d_vel_mps[0], initial.d_vel_mps[1]);
+        let z0 = Complex64::new(r * c * initial.d_lon_rad, r * initial.d_lat_rad);
+        let zd0 = Complex64::new(initial.d_vel_mps[0], initial.d_vel_mps[1]);
         let d0 = z0 - (p0 + pp + pm);
-        let d1 = zd0 - (p1 + (pp - pm).i() * w);
-        let h1 = (d1 + d0.i() * wf) * (1.0 / self.w_0);
+        let d1 = zd0 - (p1 + times_i(pp - pm) * w);
+        let h1 = (d1 + times_i(d0) * wf) * (1.0 / self.w_0);
         StaticSolution {
             m: *self,
             psi0,
@@ -427,22 +384,23 @@ impl StaticModel {
         let eps = Vector3::from(inp.drift_n_rps);
         let psi = -(self.drift_kernel(t_s) * eps);
         let psi_dot = -(self.earth_rotation(t_s) * eps);
-        let nabla = Cx::new(inp.accel_bias_n_mps2[0], inp.accel_bias_n_mps2[1]);
-        let eps_c = Cx::of(&eps);
-        let rot = Cx::cis(-wf * t_s);
+        let nabla = Complex64::new(inp.accel_bias_n_mps2[0], inp.accel_bias_n_mps2[1]);
+        let eps_c = horizontal(&eps);
+        let rot = cis(-wf * t_s);
         let (ss, cs) = sin_cos(ws * t_s);
         let dn = nabla * (1.0 / (ws * ws));
-        let de = eps_c.i() * r;
-        let z = Cx::of(&psi).i() * r + dn + rot * (de * (ss / ws) - dn * cs);
+        let de = times_i(eps_c) * r;
+        let z = times_i(horizontal(&psi)) * r + dn + rot * (de * (ss / ws) - dn * cs);
         // d/dt of rot·(de sin/ω_s − dn cos) = rot·(−iω_f(…) + de cos + dn ω_s sin).
         let inner = de * (ss / ws) - dn * cs;
-        let zd = Cx::of(&psi_dot).i() * r + rot * (inner.i() * (-wf) + de * cs + dn * (ws * ss));
+        let zd = times_i(horizontal(&psi_dot)) * r
+            + rot * (times_i(inner) * (-wf) + de * cs + dn * (ws * ss));
         self.state_from(&psi, z, zd)
     }
 
     /// φ = ψ + δθ, δL = x_N/R, δλ = x_E/(R cos L), δv = ż.
     #[inline]
-    fn state_from(&self, psi: &Vector3<f64>, z: Cx, zd: Cx) -> StaticState {
+    fn state_from(&self, psi: &Vector3<f64>, z: Complex64, zd: Complex64) -> StaticState {
         let r = self.radius;
         let d_lat = z.im / r;
         let d_lon = z.re / (r * self.cos_lat);
@@ -470,12 +428,12 @@ pub struct StaticSolution {
     m: StaticModel,
     psi0: Vector3<f64>,
     eps: Vector3<f64>,
-    p0: Cx,
-    p1: Cx,
-    pp: Cx,
-    pm: Cx,
-    d0: Cx,
-    h1: Cx,
+    p0: Complex64,
+    p1: Complex64,
+    pp: Complex64,
+    pm: Complex64,
+    d0: Complex64,
+    h1: Complex64,
 }
 
 impl StaticSolution {
@@ -498,18 +456,18 @@ impl StaticSolution {
 
     /// z and ż at t.
     #[inline]
-    fn z(&self, t: f64) -> (Cx, Cx) {
+    fn z(&self, t: f64) -> (Complex64, Complex64) {
         let m = &self.m;
-        let ep = Cx::cis(m.w_ie * t);
-        let em = Cx::new(ep.re, -ep.im);
-        let rot = Cx::cis(-m.w_f * t);
+        let ep = cis(m.w_ie * t);
+        let em = ep.conj();
+        let rot = cis(-m.w_f * t);
         let (s0, c0) = sin_cos(m.w_0 * t);
         let osc = self.d0 * c0 + self.h1 * s0;
         let osc_dot = self.h1 * (m.w_0 * c0) - self.d0 * (m.w_0 * s0);
         let z = self.p0 + self.p1 * t + self.pp * ep + self.pm * em + rot * osc;
         let zd = self.p1
-            + (self.pp * ep - self.pm * em).i() * m.w_ie
-            + rot * (osc_dot - osc.i() * m.w_f);
+            + times_i(self.pp * ep - self.pm * em) * m.w_ie
+            + rot * (osc_dot - times_i(osc) * m.w_f);
         (z, zd)
     }
 
@@ -869,7 +827,7 @@ mod tests {
             let centre = [-bias[1] / g, bias[0] / g];
             let dist = |t: f64| {
                 let p = sol.at(t).phi_rad;
-                Cx::new(p[0] - centre[0], p[1] - centre[1]).abs()
+                Complex64::new(p[0] - centre[0], p[1] - centre[1]).norm()
             };
             for k in 0..2000 {
                 let t = k as f64 * 97.0;
@@ -893,13 +851,13 @@ mod tests {
                 mean[0] += wk * p[0];
                 mean[1] += wk * p[1];
             }
-            let off = Cx::new(mean[0] - centre[0], mean[1] - centre[1]).abs();
+            let off = Complex64::new(mean[0] - centre[0], mean[1] - centre[1]).norm();
             let rho = wf / w0;
             let (spr, _) = sin_cos(core::f64::consts::PI * rho);
             let want = mag * 2.0 * rho * spr.abs() / (core::f64::consts::PI * (1.0 - rho * rho));
             assert!((off - want).abs() <= 3e-7 * mag, "{off:e} vs {want:e}");
             // The centre is really where the bias says (a sign error would put it opposite).
-            assert!(Cx::new(mean[0], mean[1]).abs() > 0.9 * mag);
+            assert!(Complex64::new(mean[0], mean[1]).norm() > 0.9 * mag);
         }
     }
 
@@ -1170,12 +1128,12 @@ mod tests {
                 st.d_vel_mps[0] - start.d_vel_mps[0],
                 st.d_vel_mps[1] - start.d_vel_mps[1],
             ];
-            let dx = Cx::new((y[6] - st.d_lon_rad) * r * c, (y[5] - st.d_lat_rad) * r);
-            peak_x = peak_x.max(Cx::new(st.d_lon_rad * r * c, st.d_lat_rad * r).abs());
+            let dx = Complex64::new((y[6] - st.d_lon_rad) * r * c, (y[5] - st.d_lat_rad) * r);
+            peak_x = peak_x.max(Complex64::new(st.d_lon_rad * r * c, st.d_lat_rad * r).norm());
             assert!(
-                dx.abs() <= tol_x,
+                dx.norm() <= tol_x,
                 "t = {t}: position off by {:.3} m > {tol_x:.3}",
-                dx.abs()
+                dx.norm()
             );
             for (i, tol) in [
                 (0, tol_tilt),

@@ -1,6 +1,6 @@
 //! Attitude: elementary rotations, roll/pitch/heading, rotation vectors.
 //!
-//! Conventions (DESIGN.md): n is East-North-Up, b is right-forward-up. The attitude is
+//! Conventions of this crate: n is East-North-Up, b is right-forward-up. The attitude is
 //! C_b^n = R_z(−ψ) · R_x(θ) · R_y(φ), with
 //! - heading ψ clockwise from north (a right turn increases it), reported in [0°, 360°);
 //! - pitch θ about the body x (right) axis, nose up positive, in [−90°, 90°];

@@ -65,14 +65,17 @@ pub struct Mechanization<X: Frame> {
     dt: f64,
     inv_dt: f64,
     vertical: VerticalChannel,
-    prev_dtheta: Option<(Vector3<f64>, Vector3<f64>)>,
+    /// (Δθ, Δv) of the previous interval in x, rad and m/s, for the two-sample coning and
+    /// sculling terms; `None` before the first update.
+    prev_increments: Option<(Vector3<f64>, Vector3<f64>)>,
     /// Last acceleration of the velocity solution dv/dt, m/s², for extrapolating to mid-step.
     accel_n: Vector3<f64>,
     lat_trig: LatTrig,
-    /// 1/(R_M + h) and 1/((R_N + h)·cos L) at the last mid point: the half step to the next mid point
-    /// needs them only to first order (a 1e-9 relative change per step shifts the mid point
-    /// by nanometres), which saves an Earth evaluation per update.
-    radii: (f64, f64),
+    /// The reciprocal radii 1/(R_M + h) and 1/((R_N + h)·cos L) at the last mid point, 1/m:
+    /// the half step to the next mid point needs them only to first order (a 1e-9 relative
+    /// change per step shifts the mid point by nanometres), which saves an Earth evaluation
+    /// per update.
+    inv_radii: (f64, f64),
 }
 
 impl<X: Frame> Mechanization<X> {
@@ -83,10 +86,10 @@ impl<X: Frame> Mechanization<X> {
             dt: dt_s,
             inv_dt: 1.0 / dt_s,
             vertical,
-            prev_dtheta: None,
+            prev_increments: None,
             accel_n: Vector3::zeros(),
             lat_trig: LatTrig::new(init.pos.lat),
-            radii: {
+            inv_radii: {
                 let e = EarthState::new(&init.pos, &init.v_n);
                 (e.inv_r_mh, e.inv_lon_radius)
             },
@@ -106,8 +109,8 @@ impl<X: Frame> Mechanization<X> {
         let t = self.dt;
         let dth = dtheta.raw();
         let dvb = dv.raw();
-        let (pth, pdv) = self.prev_dtheta.unwrap_or((dth, dvb));
-        self.prev_dtheta = Some((dth, dvb));
+        let (pth, pdv) = self.prev_increments.unwrap_or((dth, dvb));
+        self.prev_increments = Some((dth, dvb));
 
         // 1. coning and sculling
         let phi = dth + pth.cross(&dth) * (1.0 / 12.0);
@@ -121,14 +124,15 @@ impl<X: Frame> Mechanization<X> {
         let s = &self.state;
         let v_mid = s.v_n.raw() + self.accel_n * (0.5 * t);
         let v_half = (s.v_n.raw() + v_mid) * 0.5;
-        let (dl, dlam, dh) = (v_half.y * self.radii.0, v_half.x * self.radii.1, v_half.z);
+        let (inv_r_mh, inv_lon_radius) = self.inv_radii;
+        let (dl, dlam, dh) = (v_half.y * inv_r_mh, v_half.x * inv_lon_radius, v_half.z);
         let pos_mid = Position {
             lat: s.pos.lat + 0.5 * t * dl,
             lon: s.pos.lon + 0.5 * t * dlam,
             height: s.pos.height + 0.5 * t * dh,
         };
         let em = self.lat_trig.earth(&pos_mid, &Vec3::from_raw(v_mid));
-        self.radii = (em.inv_r_mh, em.inv_lon_radius);
+        self.inv_radii = (em.inv_r_mh, em.inv_lon_radius);
         let zeta = em.omega_in_n().raw() * t;
 
         // 3. velocity

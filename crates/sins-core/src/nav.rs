@@ -1,4 +1,5 @@
-//! Navigation computer configuration (placeholder: mechanization follows).
+//! Navigation computer configuration: the fidelity mode, the vertical channel of the
+//! mechanization ([`crate::mechanization`]) and the initial navigation errors.
 
 /// How the sensors' measurements reach the navigation computer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

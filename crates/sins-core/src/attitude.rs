@@ -1,6 +1,6 @@
 //! Attitude: elementary rotations, roll/pitch/heading, rotation vectors.
 //!
-//! Conventions (DESIGN.md): n is East-North-Up, b is right-forward-up. The attitude is
+//! Conventions of this crate: n is East-North-Up, b is right-forward-up. The attitude is
 //! C_b^n = R_z(−ψ) · R_x(θ) · R_y(φ), with
 //! - heading ψ clockwise from north (a right turn increases it), reported in [0°, 360°);
 //! - pitch θ about the body x (right) axis, nose up positive, in [−90°, 90°];
@@ -32,12 +32,6 @@ pub fn rot_y(a: f64) -> Matrix3<f64> {
 pub fn rot_z(a: f64) -> Matrix3<f64> {
     let (s, c) = sin_cos(a);
     Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
-}
-
-/// The skew-symmetric (cross-product) matrix: `skew(a) · b = a × b`.
-#[inline]
-pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
 }
 
 /// Roll, pitch and heading in radians (see the module doc for the convention).
@@ -103,7 +97,7 @@ impl Euler {
 
     /// Roll, pitch, heading of C_b^n; heading in [0, 2π), roll in (−π, π].
     pub fn from_c_b_n(c: &Rot<B, N>) -> Self {
-        let m = &c.m;
+        let m = c.matrix();
         let pitch = asin(m[(2, 1)].clamp(-1.0, 1.0));
         let roll = atan2(-m[(2, 0)], m[(2, 2)]);
         let mut heading = atan2(m[(0, 1)], m[(1, 1)]);
@@ -243,10 +237,12 @@ pub fn rotvec_from_quat(q: &UnitQuaternion<f64>) -> Vector3<f64> {
 /// The small-angle attitude error φ of a computed rotation against the true one, resolved in
 /// the destination frame: `C_computed = (I − φ×) C_true` to first order (φ = rotation vector of
 /// C_true · C_computedᵀ).
-pub fn rot_error<A: Frame, To: Frame>(computed: &Rot<A, To>, truth: &Rot<A, To>) -> Vec3<To> {
-    let m = truth.m * computed.m.transpose();
-    let q = UnitQuaternion::from_matrix(&m);
-    Vec3::from_raw(rotvec_from_quat(&q))
+pub fn rot_error<From: Frame, To: Frame>(
+    computed: &Rot<From, To>,
+    truth: &Rot<From, To>,
+) -> Vec3<To> {
+    let c: Rot<To, To> = *truth * computed.transpose();
+    Vec3::from_raw(rotvec_from_quat(&c.to_quat().quaternion()))
 }
 
 /// Builds a tagged attitude quaternion from roll/pitch/heading.
@@ -265,14 +261,14 @@ mod tests {
         let c = e.to_c_b_n();
         // Exact composition of the elementary rotations.
         let direct = rot_z(-e.heading) * rot_x(e.pitch) * rot_y(e.roll);
-        assert!((c.m - direct).norm() < 1e-15);
+        assert!((c.matrix() - direct).norm() < 1e-15);
         let back = Euler::from_c_b_n(&c);
         assert!((back.roll - e.roll).abs() < 1e-14);
         assert!((back.pitch - e.pitch).abs() < 1e-14);
         assert!((back.heading - e.heading).abs() < 1e-13);
         // Heading 90°, level: the forward axis points east.
         let east = Euler::new(0.0, 0.0, 90.0 * DEG).to_c_b_n() * Vec3::<B>::new(0.0, 1.0, 0.0);
-        assert!((east.v - Vector3::new(1.0, 0.0, 0.0)).norm() < 1e-15);
+        assert!((east.raw() - Vector3::new(1.0, 0.0, 0.0)).norm() < 1e-15);
         // Roll positive: the right wing (x) goes down.
         let wing = Euler::new(30.0 * DEG, 0.0, 0.0).to_c_b_n() * Vec3::<B>::new(1.0, 0.0, 0.0);
         assert!(wing.z() < 0.0);
@@ -288,12 +284,24 @@ mod tests {
         let at = |t: f64| {
             Euler::new(e.roll + rr * t, e.pitch + pr * t, e.heading + hr * t)
                 .to_c_b_n()
-                .m
+                .matrix()
         };
         let cdot = (at(h) - at(-h)) / (2.0 * h);
         let w = at(0.0).transpose() * cdot;
         let omega = e.rates_to_omega_nb_b(rr, pr, hr);
-        assert!((Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)]) - omega.v).norm() < 1e-9);
+        assert!((Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)]) - omega.raw()).norm() < 1e-9);
+    }
+
+    #[test]
+    fn rot_error_is_the_rotation_vector_between_the_two() {
+        // C_computed = exp(−φ×) C_true, so C_true C_computedᵀ = exp(φ×) and the error is φ,
+        // resolved in n; exact up to the rounding of unit-size products (1e-15).
+        let truth = Euler::new(10.0 * DEG, -20.0 * DEG, 300.0 * DEG).to_c_b_n();
+        let phi = Vector3::new(1e-3, -2e-3, 5e-4);
+        let tilt: Quat<N, N> = Quat::from_unit_unchecked(quat_from_rotvec(&-phi));
+        let computed = tilt.to_rot() * truth;
+        assert!((rot_error(&computed, &truth).raw() - phi).norm() < 1e-15);
+        assert!(rot_error(&truth, &truth).norm() < 1e-15);
     }
 
     #[test]

@@ -23,7 +23,7 @@
 //! the reference after every update) or `damped` (a second-order loop on the height
 //! difference to the reference; see [`DAMPING_OMEGA_RPS`]).
 
-use crate::attitude::{quat_from_rotvec, skew};
+use crate::attitude::quat_from_rotvec;
 use crate::earth::{EarthState, LatTrig, Position};
 use crate::frames::{Frame, Quat, Vec3, N};
 use crate::nav::VerticalChannel;
@@ -55,20 +55,27 @@ pub struct HeightReference {
 }
 
 /// The strapdown integrator for navigated frame `X`.
+///
+/// [`Mechanization::update`] takes increments in `X` only: the mechanization of b (the
+/// equivalent mode) cannot be given the sensor-frame increments of g, nor the reverse (see the
+/// `compile_fail` tests in [`crate::frames`]).
 #[derive(Clone, Debug)]
 pub struct Mechanization<X: Frame> {
     state: NavState<X>,
     dt: f64,
     inv_dt: f64,
     vertical: VerticalChannel,
-    prev_dtheta: Option<(Vector3<f64>, Vector3<f64>)>,
+    /// (Δθ, Δv) of the previous interval in x, rad and m/s, for the two-sample coning and
+    /// sculling terms; `None` before the first update.
+    prev_increments: Option<(Vector3<f64>, Vector3<f64>)>,
     /// Last acceleration of the velocity solution dv/dt, m/s², for extrapolating to mid-step.
     accel_n: Vector3<f64>,
     lat_trig: LatTrig,
-    /// 1/(R_M + h) and 1/((R_N + h)·cos L) at the last mid point: the half step to the next mid point
-    /// needs them only to first order (a 1e-9 relative change per step shifts the mid point
-    /// by nanometres), which saves an Earth evaluation per update.
-    radii: (f64, f64),
+    /// The reciprocal radii 1/(R_M + h) and 1/((R_N + h)·cos L) at the last mid point, 1/m:
+    /// the half step to the next mid point needs them only to first order (a 1e-9 relative
+    /// change per step shifts the mid point by nanometres), which saves an Earth evaluation
+    /// per update.
+    inv_radii: (f64, f64),
 }
 
 impl<X: Frame> Mechanization<X> {
@@ -79,10 +86,10 @@ impl<X: Frame> Mechanization<X> {
             dt: dt_s,
             inv_dt: 1.0 / dt_s,
             vertical,
-            prev_dtheta: None,
+            prev_increments: None,
             accel_n: Vector3::zeros(),
             lat_trig: LatTrig::new(init.pos.lat),
-            radii: {
+            inv_radii: {
                 let e = EarthState::new(&init.pos, &init.v_n);
                 (e.inv_r_mh, e.inv_lon_radius)
             },
@@ -100,10 +107,10 @@ impl<X: Frame> Mechanization<X> {
     /// end of the interval) and ignored for `free`.
     pub fn update(&mut self, dtheta: &Vec3<X>, dv: &Vec3<X>, reference: Option<HeightReference>) {
         let t = self.dt;
-        let dth = dtheta.v;
-        let dvb = dv.v;
-        let (pth, pdv) = self.prev_dtheta.unwrap_or((dth, dvb));
-        self.prev_dtheta = Some((dth, dvb));
+        let dth = dtheta.raw();
+        let dvb = dv.raw();
+        let (pth, pdv) = self.prev_increments.unwrap_or((dth, dvb));
+        self.prev_increments = Some((dth, dvb));
 
         // 1. coning and sculling
         let phi = dth + pth.cross(&dth) * (1.0 / 12.0);
@@ -115,27 +122,28 @@ impl<X: Frame> Mechanization<X> {
 
         // 2. mid-interval Earth quantities
         let s = &self.state;
-        let v_mid = s.v_n.v + self.accel_n * (0.5 * t);
-        let v_half = (s.v_n.v + v_mid) * 0.5;
-        let (dl, dlam, dh) = (v_half.y * self.radii.0, v_half.x * self.radii.1, v_half.z);
+        let v_mid = s.v_n.raw() + self.accel_n * (0.5 * t);
+        let v_half = (s.v_n.raw() + v_mid) * 0.5;
+        let (inv_r_mh, inv_lon_radius) = self.inv_radii;
+        let (dl, dlam, dh) = (v_half.y * inv_r_mh, v_half.x * inv_lon_radius, v_half.z);
         let pos_mid = Position {
             lat: s.pos.lat + 0.5 * t * dl,
             lon: s.pos.lon + 0.5 * t * dlam,
             height: s.pos.height + 0.5 * t * dh,
         };
         let em = self.lat_trig.earth(&pos_mid, &Vec3::from_raw(v_mid));
-        self.radii = (em.inv_r_mh, em.inv_lon_radius);
-        let zeta = em.omega_in_n().v * t;
+        self.inv_radii = (em.inv_r_mh, em.inv_lon_radius);
+        let zeta = em.omega_in_n().raw() * t;
 
         // 3. velocity
-        let c = s.q_x_n.q.to_rotation_matrix();
+        let c = s.q_x_n.quaternion().to_rotation_matrix();
         let dv_n = c * dv_comp;
-        let dv_sf = dv_n - skew(&zeta) * (c * dvb) * 0.5;
-        let cor = (em.omega_ie_n.v * 2.0 + em.omega_en_n.v).cross(&v_mid);
-        let mut v_new = s.v_n.v + dv_sf + (em.g_n.v - cor) * t;
+        let dv_sf = dv_n - zeta.cross_matrix() * (c * dvb) * 0.5;
+        let cor = (em.omega_ie_n.raw() * 2.0 + em.omega_en_n.raw()).cross(&v_mid);
+        let mut v_new = s.v_n.raw() + dv_sf + (em.g_n.raw() - cor) * t;
 
         // 4. position (trapezoid), with the radii at the mid point
-        let v_avg = (s.v_n.v + v_new) * 0.5;
+        let v_avg = (s.v_n.raw() + v_new) * 0.5;
         let (dl, dlam, dh) = em.position_rate(&Vec3::from_raw(v_avg));
         let mut pos = Position {
             lat: s.pos.lat + dl * t,
@@ -162,12 +170,12 @@ impl<X: Frame> Mechanization<X> {
         // 5. attitude
         let q_n = quat_from_rotvec(&(-zeta));
         let q_b = quat_from_rotvec(&phi);
-        let q = q_n * s.q_x_n.q * q_b;
+        let q = q_n * s.q_x_n.quaternion() * q_b;
         // Renormalise by one reciprocal and four products (nalgebra's divides four times).
         let q = q.into_inner();
         let q = UnitQuaternion::new_unchecked(q * (1.0 / q.norm()));
 
-        self.accel_n = (v_new - s.v_n.v) * self.inv_dt;
+        self.accel_n = (v_new - s.v_n.raw()) * self.inv_dt;
         self.state = NavState {
             q_x_n: Quat::from_unit_unchecked(q),
             v_n: Vec3::from_raw(v_new),

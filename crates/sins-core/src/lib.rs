@@ -23,6 +23,8 @@
 //! | the paper's equivalent-error equations (2)-(12) | [`equivalent`] |
 //! | the prediction beside the run: linear error model, covariance, static closed form (eq. 13) | [`analytic`] |
 //! | TOML scenarios, presets, overrides (with `std`) | `scenario` |
+//! | beside the chain: a local ENU tangent plane at a fixed origin (the poses of a run's log) | [`local_enu`] |
+//! | beside the chain: gnss-ins-sim's command controller (importing its motion definitions) | [`motion_def`] |
 //!
 //! *Where does the turntable rate get into the x gyro?* In [`imu`]: a rotating-layer sensor
 //! feels its layer's rate ω_ig^g = C_b^g ω_ib^b + C_s^g [0, 0, θ̇]ᵀ, and with a g-s tilt the
@@ -59,8 +61,10 @@ pub mod equivalent;
 pub mod errors;
 pub mod frames;
 pub mod imu;
+pub mod local_enu;
 pub mod math;
 pub mod mechanization;
+pub mod motion_def;
 pub mod nav;
 pub mod navcomputer;
 pub mod rng;

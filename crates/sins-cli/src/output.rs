@@ -1,25 +1,88 @@
-//! Writing results: atomic files, the output directory rule, CSV and JSON summary tables.
+//! Writing results: files that appear whole, the output directory rule, CSV and JSON summary
+//! tables.
+//!
+//! Every file the CLI writes (summaries, the Table-1 report, figures, MCAP logs) goes through
+//! [`AtomicFile`]: it is written under a temporary name in the same directory and renamed
+//! once complete, so that a file under its final name is always a complete one, and a write
+//! that fails or is interrupted leaves nothing behind.
 
 use crate::error::CliError;
 use serde_json::{Map, Value};
 use sins_core::sweep::Cell;
-use std::fs;
+use std::fs::{self, File};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so
-/// that a file under its final name is always complete.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    let tmp = tmp_path(path);
-    let mut f = fs::File::create(&tmp).map_err(|e| CliError::write(&tmp, &e))?;
-    f.write_all(bytes)
-        .and_then(|_| f.sync_all())
-        .map_err(|e| CliError::write(&tmp, &e))?;
-    drop(f);
-    fs::rename(&tmp, path).map_err(|e| CliError::write(path, &e))
+/// A file being written under [`tmp_path`] until [`commit`](Self::commit) renames it to its
+/// final name. Dropped without a commit (an error, a panic, Ctrl-C unwinding), it removes the
+/// temporary file.
+#[derive(Debug)]
+pub struct AtomicFile {
+    /// The final name.
+    path: PathBuf,
+    /// Where the bytes go until the commit.
+    tmp: PathBuf,
+    /// Set once the file has its final name: then Drop must not remove anything.
+    committed: bool,
 }
 
-/// `<path>.tmp`.
+impl AtomicFile {
+    /// Creates the temporary file of `path`; returns the guard and the file to write into.
+    /// The error names `path`.
+    pub fn create(path: &Path) -> Result<(AtomicFile, File), CliError> {
+        let tmp = tmp_path(path);
+        let file = File::create(&tmp).map_err(|e| CliError::write(path, &e))?;
+        let guard = AtomicFile {
+            path: path.to_path_buf(),
+            tmp,
+            committed: false,
+        };
+        Ok((guard, file))
+    }
+
+    /// The final name.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Puts `file` (the one [`create`](Self::create) returned) on disk and renames it to
+    /// the final name. On an error the temporary file is removed.
+    pub fn commit(mut self, file: File) -> Result<(), CliError> {
+        // On disk before the rename, so that a file with the final name is a complete one.
+        file.sync_all()
+            .map_err(|e| CliError::write(&self.path, &e))?;
+        drop(file);
+        fs::rename(&self.tmp, &self.path).map_err(|e| {
+            CliError::failure(format!(
+                "cannot rename `{}` to `{}`: {e}",
+                self.tmp.display(),
+                self.path.display()
+            ))
+        })?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        if !self.committed {
+            // Nothing to report from a destructor, and the error that led here matters more;
+            // a leftover `.tmp` is harmless.
+            let _ = fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+/// Writes `bytes` to `path` through an [`AtomicFile`].
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    let (guard, mut file) = AtomicFile::create(path)?;
+    file.write_all(bytes)
+        .map_err(|e| CliError::write(path, &e))?;
+    guard.commit(file)
+}
+
+/// `<path>.tmp`: in the same directory, so that the final rename does not cross filesystems.
 pub fn tmp_path(path: &Path) -> PathBuf {
     let mut s = path.as_os_str().to_owned();
     s.push(".tmp");
@@ -92,20 +155,31 @@ pub fn row_from_json(v: &Value) -> Option<Vec<(String, Cell)>> {
     Some(row)
 }
 
-/// CSV text of rows that share their columns (the first row's keys are the header).
+/// CSV text of rows that share their columns (the first row's keys are the header), one
+/// record per line ending in `\n`. A field is quoted only where CSV needs it (a comma, a
+/// quote, a line break `\n` or `\r`); numbers are written as [`Cell::to_csv`] writes them.
 pub fn csv(rows: &[Vec<(String, Cell)>]) -> String {
-    let mut out = String::new();
+    // Rows of unequal length are written as they are, as before (`flexible`): the header
+    // comes from the first row only.
+    let mut w = ::csv::WriterBuilder::new()
+        .flexible(true)
+        .from_writer(Vec::new());
     if let Some(first) = rows.first() {
-        let header: Vec<&str> = first.iter().map(|(k, _)| k.as_str()).collect();
-        out.push_str(&header.join(","));
-        out.push('\n');
+        // Writing into a Vec cannot fail, and flexible records are never refused.
+        let _ = w.write_record(first.iter().map(|(k, _)| k.as_str()));
     }
     for row in rows {
-        let cells: Vec<String> = row.iter().map(|(_, c)| c.to_csv()).collect();
-        out.push_str(&cells.join(","));
-        out.push('\n');
+        for (_, c) in row {
+            let _ = match c {
+                Cell::Text(s) => w.write_field(s),
+                number => w.write_field(number.to_csv()),
+            };
+        }
+        let _ = w.write_record(None::<&[u8]>);
     }
-    out
+    // into_inner only flushes into the Vec; the fields were UTF-8 and CSV adds only ASCII.
+    let bytes = w.into_inner().unwrap_or_default();
+    String::from_utf8(bytes).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
 }
 
 /// Pretty JSON text with a trailing newline.
@@ -113,4 +187,104 @@ pub fn json_text(v: &Value) -> String {
     let mut s = serde_json::to_string_pretty(v).unwrap_or_else(|_| "null".into());
     s.push('\n');
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(cells: &[(&str, Cell)]) -> Vec<(String, Cell)> {
+        cells
+            .iter()
+            .map(|(k, c)| (k.to_string(), c.clone()))
+            .collect()
+    }
+
+    #[test]
+    fn csv_of_ordinary_rows_is_plain_comma_separated_text() {
+        let rows = [
+            row(&[
+                ("run_id", Cell::Text("static-g0.1".into())),
+                ("seed", Cell::Integer(7)),
+                ("max_heading_err_deg", Cell::Number(0.2021)),
+            ]),
+            row(&[
+                ("run_id", Cell::Text("land".into())),
+                ("seed", Cell::Integer(0)),
+                ("max_heading_err_deg", Cell::Number(f64::NAN)),
+            ]),
+        ];
+        assert_eq!(
+            csv(&rows),
+            "run_id,seed,max_heading_err_deg\nstatic-g0.1,7,0.2021\nland,0,NaN\n"
+        );
+        assert_eq!(csv(&[]), "");
+    }
+
+    #[test]
+    fn csv_quotes_what_csv_needs_quoted_and_reads_back() {
+        let texts = [
+            "a,b",
+            "say \"hi\"",
+            "two\nlines",
+            "carriage\rreturn",
+            "plain",
+        ];
+        let rows: Vec<Vec<(String, Cell)>> = texts
+            .iter()
+            .map(|t| {
+                row(&[
+                    ("label", Cell::Text(t.to_string())),
+                    ("x", Cell::Number(1.5)),
+                ])
+            })
+            .collect();
+        let text = csv(&rows);
+        assert!(text.contains("\"carriage\rreturn\",1.5\n"), "{text:?}");
+        assert!(text.contains("\"say \"\"hi\"\"\",1.5\n"), "{text:?}");
+        assert!(text.contains("\nplain,1.5\n"), "{text:?}");
+        let mut r = ::csv::Reader::from_reader(text.as_bytes());
+        let back: Vec<String> = r
+            .records()
+            .map(|rec| rec.expect("a record")[0].to_string())
+            .collect();
+        assert_eq!(back, texts);
+    }
+
+    #[test]
+    fn an_atomic_write_leaves_the_whole_file_or_nothing() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("summary.csv");
+        write_atomic(&path, b"a,b\n").expect("written");
+        assert_eq!(fs::read(&path).expect("read"), b"a,b\n");
+        write_atomic(&path, b"c\n").expect("replaced");
+        assert_eq!(fs::read(&path).expect("read"), b"c\n");
+        assert!(!tmp_path(&path).exists());
+        // Into a missing directory: an error naming the file, nothing left.
+        let missing = dir.path().join("no/such/summary.csv");
+        let e = write_atomic(&missing, b"x").expect_err("no directory");
+        assert_eq!(e.code, crate::error::EXIT_FAILURE);
+        assert!(e.message.contains("summary.csv"), "{}", e.message);
+        // Dropped before the commit: the temporary file goes.
+        let other = dir.path().join("fig.svg");
+        {
+            let (guard, mut file) = AtomicFile::create(&other).expect("created");
+            file.write_all(b"<svg").expect("written");
+            assert!(tmp_path(&other).is_file());
+            assert_eq!(guard.path(), other);
+        }
+        assert!(!tmp_path(&other).exists() && !other.exists());
+        // A rename that fails (the final name is a non-empty directory) cleans up too.
+        let blocked = dir.path().join("blocked");
+        fs::create_dir_all(blocked.join("inside")).expect("dir");
+        let e = write_atomic(&blocked, b"x").expect_err("cannot replace a directory");
+        assert!(e.message.contains("cannot rename"), "{}", e.message);
+        assert!(!tmp_path(&blocked).exists());
+        let mut names: Vec<String> = fs::read_dir(dir.path())
+            .expect("dir")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        assert_eq!(names, ["blocked", "summary.csv"]);
+    }
 }

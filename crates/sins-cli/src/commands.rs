@@ -4,7 +4,7 @@ use crate::args::{Command, PlotArgs, ReproduceArgs, RunArgs};
 use crate::error::{CliError, EXIT_INTERRUPTED};
 use crate::exec::{check_limits, run_members, Member};
 use crate::output::{csv, json_text, prepare_dir, row_json, write_atomic, Existing};
-use crate::{import_motion, mcap_sink, plot, sweep_cmd};
+use crate::{import_motion, mcap_sink, plot, sweep_cmd, table1};
 use sins_core::analytic::Prediction;
 use sins_core::errors::{Summary, QUANTITIES};
 use sins_core::scenario::Scenario;
@@ -307,7 +307,7 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
     }
     write_atomic(
         &a.out.join("table1.md"),
-        plot::table1_markdown(&table, &sweep_cmd::paper_labels(), &interp).as_bytes(),
+        table1::table1_markdown(&table, &sweep_cmd::paper_labels(), &interp).as_bytes(),
     )?;
     // Figures: the two gyro grades overlaid, as in the paper.
     let mut series = Vec::new();
@@ -320,7 +320,7 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
     let figs = a.out.join("figures");
     std::fs::create_dir_all(&figs).map_err(|e| CliError::write(&figs, &e))?;
     let written = plot::write_figures(&series, &figs)?;
-    print!("{}", plot::table1_text(&table));
+    print!("{}", table1::table1_text(&table));
     println!(
         "wrote {} and {} figures in {}",
         a.out.join("table1.md").display(),

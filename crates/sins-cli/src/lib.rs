@@ -14,3 +14,4 @@ pub mod mcap_sink;
 pub mod output;
 pub mod plot;
 pub mod sweep_cmd;
+pub mod table1;

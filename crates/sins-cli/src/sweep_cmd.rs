@@ -4,7 +4,7 @@ use crate::args::SweepArgs;
 use crate::error::{CliError, EXIT_INTERRUPTED};
 use crate::exec::{check_limits, interrupted, run_members, Member, MAX_RUNS};
 use crate::output::{csv, json_text, prepare_dir, row_from_json, row_json, write_atomic, Existing};
-use crate::plot::{table1_markdown, table1_text, Table1Row};
+use crate::table1::{table1_markdown, table1_text, Table1Row, PAPER_TABLE1};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::{json, Value};
@@ -128,7 +128,7 @@ pub fn sweep(a: &SweepArgs) -> Result<i32, CliError> {
 
 /// The paper's row labels.
 pub fn paper_labels() -> Vec<&'static str> {
-    crate::plot::PAPER_TABLE1.iter().map(|(l, _)| *l).collect()
+    PAPER_TABLE1.iter().map(|(l, _)| *l).collect()
 }
 
 /// The interpretations as owned strings.

@@ -179,7 +179,7 @@ fn run_with_analytic_adds_the_prediction() {
     }
     // The log: /analytic at the /errors instants, the core's samples.
     let mcap = d.join("a/static.mcap");
-    let topics = sins_cli::mcap_sink::read_topics(&mcap).unwrap();
+    let topics = sins_cli::mcap::read_topics(&mcap).unwrap();
     let (errors, predicted) = (&topics["/errors"], &topics["/analytic"]);
     assert_eq!(predicted.len(), samples.len());
     assert_eq!(predicted.len(), 1 + 60 * 5);
@@ -198,7 +198,7 @@ fn run_with_analytic_adds_the_prediction() {
             }
         }
     }
-    let plain_topics = sins_cli::mcap_sink::read_topics(&d.join("plain/static.mcap")).unwrap();
+    let plain_topics = sins_cli::mcap::read_topics(&d.join("plain/static.mcap")).unwrap();
     assert!(!plain_topics.contains_key("/analytic"));
     assert_eq!(plain_topics["/errors"], topics["/errors"]);
     // The plot overlays the prediction.
@@ -401,7 +401,7 @@ fn sweep_is_identical_for_any_thread_count_and_reports_deltas() {
     for e in fs::read_dir(d.join("j1/runs")).unwrap() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "mcap") {
-            let topics = sins_cli::mcap_sink::read_topics(&p).unwrap();
+            let topics = sins_cli::mcap::read_topics(&p).unwrap();
             assert!(!topics.contains_key("/analytic"), "{}", p.display());
         }
     }
@@ -429,7 +429,7 @@ fn sweep_is_identical_for_any_thread_count_and_reports_deltas() {
         );
         if p.extension().is_some_and(|x| x == "mcap") {
             logs += 1;
-            let topics = sins_cli::mcap_sink::read_topics(&p).unwrap();
+            let topics = sins_cli::mcap::read_topics(&p).unwrap();
             let (errors, predicted) = (&topics["/errors"], &topics["/analytic"]);
             assert_eq!(errors.len(), predicted.len(), "{}", p.display());
             for ((t, e), (tp, a)) in errors.iter().zip(predicted) {

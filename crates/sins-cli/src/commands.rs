@@ -4,7 +4,7 @@ use crate::args::{Command, PlotArgs, ReproduceArgs, RunArgs};
 use crate::error::{CliError, EXIT_INTERRUPTED};
 use crate::exec::{check_limits, run_members, Member};
 use crate::output::{csv, json_text, prepare_dir, row_json, write_atomic, Existing};
-use crate::{import_motion, mcap_sink, plot, sweep_cmd, table1};
+use crate::{import_motion, mcap, plot, sweep_cmd, table1};
 use sins_core::analytic::Prediction;
 use sins_core::errors::{Summary, QUANTITIES};
 use sins_core::scenario::Scenario;
@@ -188,7 +188,7 @@ fn field(msgs: &[(f64, serde_json::Value)], key: &str) -> Vec<f64> {
 /// The `/errors` channel of an MCAP file as a plot series, with the `/analytic` channel as
 /// its prediction if the file has one (written with `--analytic`).
 fn error_series(path: &Path, label: &str) -> Result<plot::Series, CliError> {
-    let topics = mcap_sink::read_topics(path)?;
+    let topics = mcap::read_topics(path)?;
     let msgs = topics.get("/errors").ok_or_else(|| {
         CliError::usage(format!(
             "`{}`: no /errors channel (not written by sinsrot?)",
@@ -198,7 +198,7 @@ fn error_series(path: &Path, label: &str) -> Result<plot::Series, CliError> {
     let names = sins_core::errors::field_names();
     let sigmas = sins_core::analytic::sigma_field_names();
     let prediction = topics
-        .get(mcap_sink::ANALYTIC_TOPIC.0)
+        .get(mcap::ANALYTIC_TOPIC.0)
         .map(|p| plot::PredictedSeries {
             time_s: p.iter().map(|(t, _)| *t).collect(),
             mean: names.iter().map(|k| (k.clone(), field(p, k))).collect(),
@@ -222,7 +222,7 @@ fn plot_cmd(a: &PlotArgs) -> Result<i32, CliError> {
     let mut series = Vec::with_capacity(files.len());
     for f in &files {
         // The run's name as recorded in the file, else the file name.
-        let label = mcap_sink::read_metadata(f)?
+        let label = mcap::read_metadata(f)?
             .get("scenario")
             .and_then(|m| m.get("name").cloned())
             .unwrap_or_else(|| {

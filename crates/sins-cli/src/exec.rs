@@ -1,7 +1,7 @@
 //! Running scenarios: limits, MCAP sinks, lockstep groups (with analytic predictions), Ctrl-C.
 
 use crate::error::CliError;
-use crate::mcap_sink::McapSink;
+use crate::mcap::McapSink;
 use sins_core::analytic::{
     predict, run_group_with_predictions, NullPredictionSink, Prediction, RunSink,
 };

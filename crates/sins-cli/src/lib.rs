@@ -10,7 +10,7 @@ pub mod commands;
 pub mod error;
 pub mod exec;
 pub mod import_motion;
-pub mod mcap_sink;
+pub mod mcap;
 pub mod output;
 pub mod plot;
 pub mod sweep_cmd;

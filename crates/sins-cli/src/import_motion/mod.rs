@@ -75,7 +75,7 @@
 //!   step in gnss-ins-sim and is left out. Non-zero vy/vz targets are rejected.
 //! - The GPS visibility column is checked to be a number and otherwise ignored (the output
 //!   says so).
-//! - Everything else ([imu], [turntable], [nav], [output]) is left to sinsrot's defaults.
+//! - Everything else (`[imu]`, `[turntable]`, `[nav]`, `[output]`) is left to sinsrot's defaults.
 //!
 //! The result is checked with [`Scenario::from_toml_str`]; its errors (e.g. a pitch beyond
 //! ±89°, a negative speed) come back prefixed with the source file and the row they come from.

@@ -1,0 +1,111 @@
+//! Helpers shared by the MCAP tests: the test run, number comparisons and an independent
+//! quaternion rotation.
+
+use super::McapSink;
+use serde_json::Value;
+use sins_core::analytic::PredictionSample;
+use sins_core::attitude::Euler;
+use sins_core::errors::N_QUANTITIES;
+use sins_core::scenario::Scenario;
+use sins_core::sim::{log_decimation, run, Sample, SampleSink, SimConfig};
+use std::path::Path;
+
+/// The test run: 20 s of continuous rotation.
+pub(super) const SCENARIO: &str = "duration_s = 20\n[turntable]\nschedule = \"continuous\"\n";
+/// Its log rate, Hz.
+pub(super) const LOG_RATE_HZ: f64 = 10.0;
+
+/// The test run's configuration.
+pub(super) fn config() -> SimConfig {
+    Scenario::from_toml_str(SCENARIO)
+        .expect("test scenario parses")
+        .to_sim_config()
+}
+
+/// Samples `run` delivers: the start, every `decim` intervals, and the end if it is not
+/// already one of those.
+pub(super) fn expected_samples(cfg: &SimConfig) -> usize {
+    let n = cfg.steps();
+    let d = log_decimation(cfg.imu.rate_hz, LOG_RATE_HZ);
+    1 + (n / d) as usize + usize::from(!n.is_multiple_of(d))
+}
+
+/// Runs the test scenario into `path`, returning the samples the sink was given.
+pub(super) fn write_run(path: &Path) -> Vec<Sample> {
+    let cfg = config();
+    let mut sink = McapSink::create(path, SCENARIO, &cfg.name, false, false).expect("create");
+    let mut samples = Vec::new();
+    {
+        let mut tee = |s: &Sample| {
+            sink.sample(s);
+            samples.push(*s);
+        };
+        run(&cfg, LOG_RATE_HZ, &mut tee);
+    }
+    sink.finish().expect("finish");
+    samples
+}
+
+/// `a` within `tol` of `b`, relative above 1 and absolute below.
+pub(super) fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * (1.0 + b.abs())
+}
+
+/// The number at `key` of a JSON object (a panic naming it otherwise).
+pub(super) fn num(v: &Value, key: &str) -> f64 {
+    v[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("`{key}` not a number in {v}"))
+}
+
+/// A predicted sample with every value distinct, so that a field written under the
+/// wrong name shows.
+pub(super) fn synthetic_prediction(t: f64, i: usize) -> PredictionSample {
+    let mut mean = [0.0; N_QUANTITIES];
+    let mut sigma = [0.0; N_QUANTITIES];
+    for k in 0..N_QUANTITIES {
+        mean[k] = (i * 100 + k) as f64 * 1.25e-3 - 0.1;
+        sigma[k] = (i * 100 + k) as f64 * 0.5e-3 + 1e-9;
+    }
+    PredictionSample { t, mean, sigma }
+}
+
+/// v rotated by the unit quaternion q = (x, y, z, w), written out so that the test does
+/// not share the code it checks.
+pub(super) fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
+    let [x, y, z, w] = q;
+    // v' = v + 2w (u × v) + 2 u × (u × v), u = (x, y, z)
+    let u = [x, y, z];
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let t = cross(u, v);
+    let tt = cross(u, t);
+    [
+        v[0] + 2.0 * (w * t[0] + tt[0]),
+        v[1] + 2.0 * (w * t[1] + tt[1]),
+        v[2] + 2.0 * (w * t[2] + tt[2]),
+    ]
+}
+
+/// `q` is a unit quaternion that takes each body axis to the column of C_b^n.
+pub(super) fn assert_rotates_like(q: [f64; 4], euler: &Euler, what: &str) {
+    let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+    assert!((n - 1.0).abs() < 1e-12, "{what}: unit quaternion");
+    let c = euler.to_c_b_n().m;
+    for axis in 0..3 {
+        let mut e = [0.0; 3];
+        e[axis] = 1.0;
+        let r = rotate(q, e);
+        for k in 0..3 {
+            assert!(
+                (r[k] - c[(k, axis)]).abs() < 1e-12,
+                "{what}: body axis {axis}"
+            );
+        }
+    }
+}

@@ -1,0 +1,485 @@
+//! A log end to end: written by a real run, read back, checked against its schemas and the
+//! samples the sink was given; the sink's failure paths; the embedded schemas.
+
+use super::channels::{
+    ANALYTIC_SCHEMA, ANALYTIC_TOPIC, ERRORS_SCHEMA, FRAME_TRANSFORM_SCHEMA, LOCATION_FIX_SCHEMA,
+    TOPICS,
+};
+use super::messages::{sim_time_ns, NS_PER_S, TO_DEG};
+use super::schema_check::validate;
+use super::test_support::*;
+use super::{read_metadata, read_topics, McapSink};
+use crate::output::tmp_path;
+use serde_json::Value;
+use sha2::{Digest, Sha256};
+use sins_core::analytic::{PredictionSample, PredictionSink};
+use sins_core::attitude::angle_diff;
+use sins_core::errors::{N_QUANTITIES, QUANTITIES};
+use sins_core::local_enu::LocalEnu;
+use sins_core::sim::{run, Sample, SampleSink};
+use std::collections::BTreeMap;
+use std::fs;
+
+#[test]
+fn a_real_run_round_trips() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("run.mcap");
+    let samples = write_run(&path);
+    let cfg = config();
+
+    // Complete file under its final name, no temporary left.
+    assert!(path.is_file());
+    assert!(!tmp_path(&path).exists());
+    let n = expected_samples(&cfg);
+    assert_eq!(samples.len(), n);
+    assert_eq!(n, 201, "20 s at 10 Hz, plus t = 0");
+
+    // Channels: schema names and encodings, from the summary section.
+    let bytes = fs::read(&path).expect("read back");
+    let summary = mcap::Summary::read(&bytes)
+        .expect("summary parses")
+        .expect("has a summary");
+    let mut schemas: BTreeMap<String, Value> = BTreeMap::new();
+    for (topic, name, text) in TOPICS {
+        let ch = summary
+            .channels
+            .values()
+            .find(|c| c.topic == topic)
+            .unwrap_or_else(|| panic!("no channel {topic}"));
+        assert_eq!(ch.message_encoding, "json", "{topic}");
+        let sc = ch.schema.as_ref().expect("channel has a schema");
+        assert_eq!(sc.name, name, "{topic}");
+        assert_eq!(sc.encoding, "jsonschema", "{topic}");
+        assert_eq!(&sc.data[..], text.as_bytes(), "{topic}");
+        schemas.insert(
+            topic.into(),
+            serde_json::from_slice(&sc.data).expect("json"),
+        );
+    }
+    assert_eq!(summary.channels.len(), TOPICS.len());
+    let stats = summary.stats.as_ref().expect("statistics");
+    assert_eq!(stats.message_count, (n * TOPICS.len()) as u64);
+    assert!(stats.chunk_count >= 1);
+    assert!(summary
+        .chunk_indexes
+        .iter()
+        .all(|c| c.compression == "zstd"));
+
+    // Raw headers: publish time = log time = the sample's time in ns, sequence = sample.
+    let mut per_topic: BTreeMap<String, Vec<(u64, u64, u32)>> = BTreeMap::new();
+    for m in mcap::MessageStream::new(&bytes).expect("stream") {
+        let m = m.expect("message");
+        per_topic.entry(m.channel.topic.clone()).or_default().push((
+            m.log_time,
+            m.publish_time,
+            m.sequence,
+        ));
+    }
+    for (topic, hs) in &per_topic {
+        for (i, &(log, publish, seq)) in hs.iter().enumerate() {
+            assert_eq!(log, publish, "{topic}");
+            assert_eq!(log, sim_time_ns(samples[i].truth.t), "{topic}");
+            assert_eq!(seq as usize, i, "{topic}");
+        }
+    }
+
+    let topics = read_topics(&path).expect("read_topics");
+    assert_eq!(topics.len(), TOPICS.len());
+    let origin = LocalEnu::new(&samples[0].truth.pos);
+    for (topic, msgs) in &topics {
+        assert_eq!(msgs.len(), n, "{topic}");
+        let schema = &schemas[topic];
+        let mut last = -1.0;
+        for (i, (t, v)) in msgs.iter().enumerate() {
+            assert!(*t > last, "{topic}: times increase");
+            last = *t;
+            validate(v, schema, topic).unwrap_or_else(|e| panic!("{e}\n{v}"));
+            let ts = &v["timestamp"];
+            let ns =
+                ts["sec"].as_u64().expect("sec") * NS_PER_S + ts["nsec"].as_u64().expect("nsec");
+            assert_eq!(ns, sim_time_ns(samples[i].truth.t), "{topic} timestamp");
+            assert_eq!(*t, ns as f64 * 1e-9, "{topic} log time");
+        }
+    }
+
+    // Contents against the samples the sink was given.
+    for (i, s) in samples.iter().enumerate() {
+        let e = &topics["/errors"][i].1;
+        for (k, (q, u)) in QUANTITIES.iter().enumerate() {
+            let got = num(e, &format!("{q}_err_{u}"));
+            assert!(close(got, s.errors.values[k], 1e-15), "{q} at {i}");
+        }
+        for (topic, pos, euler) in [
+            ("/truth/fix", s.truth.pos, s.truth.euler),
+            ("/nav/fix", s.nav_pos, s.nav_euler),
+        ] {
+            let f = &topics[topic][i].1;
+            assert_eq!(f["frame_id"], "wgs84");
+            assert!(close(num(f, "latitude"), pos.lat * TO_DEG, 1e-15));
+            assert!(close(num(f, "longitude"), pos.lon * TO_DEG, 1e-15));
+            assert!(close(num(f, "altitude"), pos.height, 1e-15));
+            let h = num(f, "heading");
+            assert!((0.0..2.0 * std::f64::consts::PI).contains(&h));
+            assert!(angle_diff(h, euler.heading).abs() < 1e-12);
+            assert_eq!(f["position_covariance"], Value::from(vec![0.0; 9]));
+            assert_eq!(f["position_covariance_type"], 0);
+        }
+        assert!(close(
+            num(&topics["/truth/fix"][i].1["velocity"], "x"),
+            s.truth.v_n.x(),
+            1e-15
+        ));
+        for (topic, child, pos, euler) in [
+            ("/truth/pose", "truth_body", s.truth.pos, s.truth.euler),
+            ("/nav/pose", "nav_body", s.nav_pos, s.nav_euler),
+        ] {
+            let p = &topics[topic][i].1;
+            assert_eq!(p["parent_frame_id"], "enu");
+            assert_eq!(p["child_frame_id"], child);
+            let tr = &p["translation"];
+            let [east, north, up] = origin.enu_m(&pos);
+            assert!((num(tr, "x") - east).abs() < 1e-9, "{topic} east");
+            assert!((num(tr, "y") - north).abs() < 1e-9, "{topic} north");
+            assert!((num(tr, "z") - up).abs() < 1e-9, "{topic} up");
+            // The quaternion is C_b^n: it takes body axes into ENU.
+            let r = &p["rotation"];
+            let q = [num(r, "x"), num(r, "y"), num(r, "z"), num(r, "w")];
+            assert_rotates_like(q, &euler, topic);
+        }
+        let tt = &topics["/turntable"][i].1;
+        assert!(close(
+            num(tt, "angle_deg"),
+            s.table_angle_rad * TO_DEG,
+            1e-15
+        ));
+        assert!(close(num(tt, "rate_dps"), s.table_rate_rps * TO_DEG, 1e-15));
+        assert!(close(num(tt, "encoder_deg"), s.encoder_rad * TO_DEG, 1e-15));
+        let imu = &topics["/imu"][i].1;
+        for k in 0..3 {
+            assert!(close(
+                imu["delta_theta_rad"][k].as_f64().expect("number"),
+                s.delta_theta[k],
+                1e-15
+            ));
+            assert!(close(
+                imu["delta_v_mps"][k].as_f64().expect("number"),
+                s.delta_v[k],
+                1e-15
+            ));
+        }
+    }
+
+    // The scenario's start: 20° N, pose at the origin of `enu`; the table turns.
+    let first = &topics["/truth/fix"][0];
+    assert_eq!(first.0, 0.0);
+    assert!((num(&first.1, "latitude") - 20.0).abs() < 1e-12);
+    let tr0 = &topics["/truth/pose"][0].1["translation"];
+    assert_eq!(
+        (num(tr0, "x"), num(tr0, "y"), num(tr0, "z")),
+        (0.0, 0.0, 0.0)
+    );
+    assert!(num(&topics["/turntable"][n - 1].1, "rate_dps").abs() > 0.0);
+
+    let md = read_metadata(&path).expect("read_metadata");
+    assert_eq!(md["scenario"]["toml"], SCENARIO);
+    assert_eq!(md["scenario"]["name"], cfg.name);
+    assert_eq!(md["sinsrot"]["version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(md["sinsrot"]["imu_full_rate"], "false");
+    assert_eq!(md.len(), 2);
+}
+
+#[test]
+fn an_analytic_run_has_the_prediction_beside_the_errors() {
+    use sins_core::analytic::run_with_prediction;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("analytic.mcap");
+    let cfg = config();
+    let mut sink = McapSink::create(&path, SCENARIO, &cfg.name, false, true).expect("create");
+    // The run through the sink; the predicted samples replaced by synthetic ones (the
+    // predictor may give zeros), with NaN and ∞ in one of them, which must be left out.
+    let mut times = Vec::new();
+    let mut given = Vec::new();
+    {
+        let sink = std::cell::RefCell::new(&mut sink);
+        let mut run_side = |s: &Sample| {
+            times.push(s.truth.t);
+            sink.borrow_mut().sample(s);
+        };
+        let mut pred_side = |p: &PredictionSample| {
+            let mut q = synthetic_prediction(p.t, given.len());
+            if given.len() == 3 {
+                q.mean[2] = f64::NAN;
+                q.sigma[8] = f64::INFINITY;
+            }
+            given.push(q);
+            sink.borrow_mut().prediction(&q);
+        };
+        run_with_prediction(&cfg, LOG_RATE_HZ, &mut run_side, &mut pred_side, &|| false)
+            .expect("runs");
+    }
+    sink.finish().expect("finish");
+    let n = expected_samples(&cfg);
+    assert_eq!((times.len(), given.len()), (n, n));
+
+    // The channel, its schema, after the others.
+    let bytes = fs::read(&path).expect("read back");
+    let summary = mcap::Summary::read(&bytes)
+        .expect("summary")
+        .expect("has one");
+    assert_eq!(summary.channels.len(), TOPICS.len() + 1);
+    let ch = summary
+        .channels
+        .values()
+        .find(|c| c.topic == "/analytic")
+        .expect("an /analytic channel");
+    let sc = ch.schema.as_ref().expect("schema");
+    assert_eq!(
+        (
+            sc.name.as_str(),
+            sc.encoding.as_str(),
+            ch.message_encoding.as_str()
+        ),
+        ("sinsrot.Analytic", "jsonschema", "json")
+    );
+    assert_eq!(&sc.data[..], ANALYTIC_SCHEMA.as_bytes());
+    assert!(summary
+        .channels
+        .values()
+        .all(|c| c.topic == "/analytic" || c.id < ch.id));
+    let schema: Value = serde_json::from_str(ANALYTIC_SCHEMA).expect("json");
+
+    // Same instants as /errors (log time and timestamp); every value as given.
+    let topics = read_topics(&path).expect("read_topics");
+    let errors = &topics["/errors"];
+    let analytic = &topics["/analytic"];
+    assert_eq!(analytic.len(), n);
+    for (i, ((t, v), (te, e))) in analytic.iter().zip(errors).enumerate() {
+        assert_eq!(t, te, "log time at {i}");
+        assert_eq!(v["timestamp"], e["timestamp"], "timestamp at {i}");
+        assert_eq!(*t, sim_time_ns(times[i]) as f64 * 1e-9);
+        validate(v, &schema, "/analytic").unwrap_or_else(|e| panic!("{e}\n{v}"));
+        for (k, (q, u)) in QUANTITIES.iter().enumerate() {
+            for (key, x) in [
+                (format!("{q}_err_{u}"), given[i].mean[k]),
+                (format!("{q}_err_{u}_sigma"), given[i].sigma[k]),
+            ] {
+                if x.is_finite() {
+                    assert_eq!(num(v, &key).to_bits(), x.to_bits(), "{key} at {i}");
+                } else {
+                    assert!(v.get(&key).is_none(), "{key} at {i} is left out: {v}");
+                }
+            }
+        }
+    }
+    assert_eq!(
+        analytic[3].1.as_object().expect("object").len(),
+        1 + 2 * N_QUANTITIES - 2
+    );
+    // Sequence numbers count the predicted samples.
+    let seqs: Vec<u32> = mcap::MessageStream::new(&bytes)
+        .expect("stream")
+        .map(|m| m.expect("message"))
+        .filter(|m| m.channel.topic == "/analytic")
+        .map(|m| m.sequence)
+        .collect();
+    assert_eq!(seqs, (0..n as u32).collect::<Vec<_>>());
+}
+
+#[test]
+fn a_prediction_for_a_log_without_the_channel_is_an_error_and_leaves_no_file() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("plain.mcap");
+    let mut sink = McapSink::create(&path, SCENARIO, "p", false, false).expect("create");
+    sink.prediction(&synthetic_prediction(0.0, 0));
+    let e = sink.finish().expect_err("refused");
+    assert!(
+        e.message.contains("/analytic") && e.message.contains("plain.mcap"),
+        "{}",
+        e.message
+    );
+    assert_eq!(fs::read_dir(dir.path()).expect("dir").count(), 0);
+}
+
+#[test]
+fn the_analytic_schema_has_a_mean_and_a_sigma_per_quantity_in_types_foxglove_reads() {
+    let v: Value = serde_json::from_str(ANALYTIC_SCHEMA).expect("json");
+    assert_eq!(v["title"], ANALYTIC_TOPIC.1);
+    let props = v["properties"].as_object().expect("properties");
+    let mut want = vec!["timestamp".to_string()];
+    want.extend(QUANTITIES.iter().map(|(q, u)| format!("{q}_err_{u}")));
+    want.extend(QUANTITIES.iter().map(|(q, u)| format!("{q}_err_{u}_sigma")));
+    let got: Vec<&String> = props.keys().collect();
+    let mut sorted_want = want.clone();
+    sorted_want.sort();
+    let mut sorted_got: Vec<String> = got.into_iter().cloned().collect();
+    sorted_got.sort();
+    assert_eq!(sorted_got, sorted_want);
+    // Foxglove's JSON-schema reader takes a single type name per field (a list such as
+    // ["number", "null"] makes it reject the channel): NaN is left out instead.
+    for k in &want[1..] {
+        assert_eq!(props[k]["type"], "number", "{k}");
+    }
+    for k in &want[1 + N_QUANTITIES..] {
+        assert_eq!(props[k]["minimum"], 0, "{k}");
+    }
+    assert_eq!(v["required"], serde_json::json!(["timestamp"]));
+    assert_eq!(
+        props["timestamp"],
+        serde_json::from_str::<Value>(ERRORS_SCHEMA).expect("json")["properties"]["timestamp"]
+    );
+}
+
+#[test]
+fn dropping_an_unfinished_sink_leaves_no_file() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("partial.mcap");
+    let cfg = config();
+    {
+        let mut sink = McapSink::create(&path, SCENARIO, &cfg.name, true, false).expect("create");
+        assert!(
+            tmp_path(&path).is_file(),
+            "written under the temporary name"
+        );
+        assert!(!path.exists(), "the final name only once finished");
+        run(&cfg, LOG_RATE_HZ, &mut sink);
+    }
+    assert!(!tmp_path(&path).exists());
+    assert!(!path.exists());
+    assert_eq!(fs::read_dir(dir.path()).expect("dir").count(), 0);
+}
+
+#[test]
+fn create_in_a_missing_directory_fails_naming_the_file() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("no/such/dir/run.mcap");
+    let e = match McapSink::create(&path, SCENARIO, "x", false, false) {
+        Ok(_) => panic!("created in a missing directory"),
+        Err(e) => e,
+    };
+    assert_eq!(e.code, crate::error::EXIT_FAILURE);
+    assert!(e.message.contains("run.mcap"), "{}", e.message);
+}
+
+#[test]
+fn the_embedded_schemas_are_json_and_named_as_their_channels() {
+    for (topic, name, text) in TOPICS.into_iter().chain([ANALYTIC_TOPIC]) {
+        let v: Value = serde_json::from_str(text).unwrap_or_else(|e| panic!("{topic}: {e}"));
+        assert_eq!(v["title"], name, "{topic}");
+        assert_eq!(v["type"], "object", "{topic}");
+        assert!(v["required"]
+            .as_array()
+            .expect("required")
+            .contains(&Value::from("timestamp")));
+    }
+}
+
+#[test]
+fn the_errors_schema_has_one_number_per_quantity_and_requires_only_the_time() {
+    let v: Value = serde_json::from_str(ERRORS_SCHEMA).expect("json");
+    let props = v["properties"].as_object().expect("properties");
+    let mut want: Vec<String> = QUANTITIES
+        .iter()
+        .map(|(q, u)| format!("{q}_err_{u}"))
+        .collect();
+    for k in &want {
+        assert_eq!(props[k]["type"], "number", "{k}");
+    }
+    want.insert(0, "timestamp".into());
+    let keys: Vec<&String> = props.keys().collect();
+    let mut sorted = want.clone();
+    sorted.sort();
+    let mut got: Vec<String> = keys.into_iter().cloned().collect();
+    got.sort();
+    assert_eq!(got, sorted);
+    let req: Vec<String> = v["required"]
+        .as_array()
+        .expect("required")
+        .iter()
+        .map(|x| x.as_str().expect("string").to_string())
+        .collect();
+    // A value that is not finite is left out of a message (JSON has no NaN).
+    assert_eq!(req, ["timestamp"]);
+}
+
+/// SHA-256 of Foxglove's published files, as hex. They are the JSON schemas of the
+/// foxglove-sdk repository (`schemas/jsonschema/LocationFix.json` and `FrameTransform.json`,
+/// commit ca8a1ced73b2737d03e2e3f282b57359a1a4cb72) and its `LICENSE`, hashed with
+/// `sha256sum`. An embedded copy that differs from upstream in one byte fails here.
+const FOXGLOVE_SHA256: [(&str, &str); 3] = [
+    (
+        "LocationFix.json",
+        "95f0593820c44c7b573c0038ab17670b972a1843ce1e7267cae68fb622e801c2",
+    ),
+    (
+        "FrameTransform.json",
+        "2e69a6dede05bd8f860ac8492cb482c01ced5038281b7e8909648dab2f203c7a",
+    ),
+    (
+        "LICENSE",
+        "da11235665c17d4c1634072dae92b8ba1b38d6fdde2ccf19a6bbede33253f58d",
+    ),
+];
+
+#[test]
+fn the_foxglove_schemas_are_unchanged() {
+    // Foxglove's panels recognise the schemas by name and content: the embedded copies must
+    // be byte-identical to the published files.
+    let embedded: [(&str, &[u8]); 3] = [
+        ("LocationFix.json", LOCATION_FIX_SCHEMA.as_bytes()),
+        ("FrameTransform.json", FRAME_TRANSFORM_SCHEMA.as_bytes()),
+        ("LICENSE", include_bytes!("../../schemas/LICENSE-foxglove")),
+    ];
+    for ((file, bytes), (upstream, want)) in embedded.iter().zip(FOXGLOVE_SHA256) {
+        assert_eq!(*file, upstream);
+        let got: String = Sha256::digest(bytes)
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        assert_eq!(got, want, "{file} differs from Foxglove's published file");
+    }
+}
+
+#[test]
+fn a_sink_can_move_to_a_worker_thread() {
+    // Sweeps run in parallel: each run's sink must be Send.
+    fn send<T: Send>() {}
+    send::<McapSink>();
+}
+
+#[test]
+fn the_reader_refuses_mangled_logs_without_panicking() {
+    use super::{metadata_from_bytes, topics_from_bytes};
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("run.mcap");
+    write_run(&path);
+    let good = fs::read(&path).expect("read back");
+    assert!(topics_from_bytes(&good, "run.mcap").is_ok());
+    assert_eq!(
+        metadata_from_bytes(&good, "run.mcap").expect("metadata")["scenario"]["toml"],
+        SCENARIO
+    );
+    // Every cut is an incomplete file: the footer and summary are at the end.
+    let n = good.len();
+    let cuts = (0..n).step_by(257).chain(n.saturating_sub(32)..n);
+    for cut in cuts {
+        let e = topics_from_bytes(&good[..cut], "cut.mcap").expect_err("a truncated log");
+        assert_eq!(e.code, crate::error::EXIT_USAGE, "{}", e.message);
+        assert!(e.message.contains("`cut.mcap`"), "{}", e.message);
+        let _ = metadata_from_bytes(&good[..cut], "cut.mcap");
+    }
+    // Flipped bytes may or may not be noticed (zstd and JSON payloads have no checksum of
+    // their own here); what matters is an answer, not a panic. Read through mcap's
+    // MessageStream, about half of these flips in the first 8 KB (the first at byte 1111)
+    // aborted the process: it allocated a corrupt record length of ~3e17 bytes.
+    let dense = n.min(16 * 1024);
+    for at in (0..dense).step_by(101).chain((dense..n).step_by(1009)) {
+        let mut bad = good.clone();
+        bad[at] ^= 0xA5;
+        let _ = topics_from_bytes(&bad, "flipped.mcap");
+        let _ = metadata_from_bytes(&bad, "flipped.mcap");
+    }
+    for bytes in [&b""[..], b"\x89MCAP0\r\n", b"not an mcap file"] {
+        assert!(topics_from_bytes(bytes, "x").is_err());
+        assert!(metadata_from_bytes(bytes, "x").is_err());
+    }
+}

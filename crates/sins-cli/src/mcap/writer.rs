@@ -1,0 +1,434 @@
+//! [`McapSink`]: a run's samples (and predictions) into an MCAP file, streaming.
+
+use super::channels::{
+    ANALYTIC_TOPIC, ENU_FRAME_ID, ERRORS, IMU, MESSAGE_ENCODING, NAV_BODY_FRAME_ID, NAV_FIX,
+    NAV_POSE, SCHEMA_ENCODING, TOPICS, TRUTH_BODY_FRAME_ID, TRUTH_FIX, TRUTH_POSE, TURNTABLE,
+};
+use super::messages::{
+    attitude_quat, location_fix, sim_time_ns, Analytic, Errors, FrameTransform, ImuIncrements,
+    Quaternion, Time, Turntable, Vector3, TO_DEG,
+};
+use crate::error::CliError;
+use crate::output::AtomicFile;
+use mcap::records::{MessageHeader, Metadata};
+use mcap::{Compression, McapError, WriteOptions, Writer};
+use serde::Serialize;
+use sins_core::analytic::{PredictionSample, PredictionSink};
+use sins_core::local_enu::LocalEnu;
+use sins_core::sim::{Sample, SampleSink};
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+/// Where a run's MCAP file is being written.
+///
+/// Create it with [`McapSink::create`], pass it to `sins_core::sim::run` as the sink, then
+/// call [`McapSink::finish`]. Memory stays bounded whatever the run length: messages stream
+/// into 1 MiB chunks that are compressed and written out as they fill (only one small index
+/// entry per chunk is kept until the end).
+///
+/// Every call to `sample` writes one message on every channel, `/imu` included; how often
+/// it is called is the caller's choice (the log rate, or every IMU interval when the user
+/// asked for full-rate IMU increments, recorded in the `sinsrot` metadata).
+pub struct McapSink {
+    /// `None` once finished (or handed back to be discarded).
+    writer: Option<Writer<BufWriter<File>>>,
+    /// The final name, used in error messages.
+    path: PathBuf,
+    /// The file under its temporary name; `None` once renamed. Dropped uncommitted (after an
+    /// error, or when the sink is dropped unfinished), it removes the temporary file.
+    target: Option<AtomicFile>,
+    /// Channel ids in the order of `TOPICS`.
+    channels: [u16; TOPICS.len()],
+    /// `/errors` field names, built once (also the mean fields of `/analytic`).
+    error_keys: Vec<String>,
+    /// The `/analytic` channel id, if the sink was created with `analytic`.
+    analytic: Option<u16>,
+    /// `/analytic` 1σ field names, `<name>_err_<unit>_sigma`.
+    sigma_keys: Vec<String>,
+    /// Number of predicted samples written (their sequence number).
+    predictions: u32,
+    /// The first write error; later samples are ignored and `finish` returns it.
+    error: Option<CliError>,
+    /// Number of samples written (the messages' sequence number).
+    samples: u32,
+    /// The tangent plane of the poses, at the first sample's true position.
+    origin: Option<LocalEnu>,
+    last_truth_q: Option<Quaternion>,
+    last_nav_q: Option<Quaternion>,
+    /// Reusable serialization buffer.
+    buf: Vec<u8>,
+}
+
+/// A writer failure as a CLI error naming the output file.
+fn write_error(path: &Path, e: McapError) -> CliError {
+    match e {
+        McapError::Io(io) => CliError::write(path, &io),
+        other => CliError::failure(format!("cannot write `{}`: {other}", path.display())),
+    }
+}
+
+/// The channel ids of a new file: those of [`TOPICS`], and `/analytic` if asked for.
+type Channels = ([u16; TOPICS.len()], Option<u16>);
+
+/// Writes the header, schemas, channels and metadata.
+fn open_writer(
+    file: File,
+    scenario_toml: &str,
+    run_name: &str,
+    imu_full_rate: bool,
+    analytic: bool,
+) -> Result<(Writer<BufWriter<File>>, Channels), McapError> {
+    let options = WriteOptions::new()
+        .compression(Some(Compression::Zstd))
+        .library(format!(
+            "sinsrot/{} {}",
+            env!("CARGO_PKG_VERSION"),
+            mcap::LIBRARY_IDENTIFIER
+        ))
+        // The CLI runs many runs in parallel and a 10 Hz log is small: one compressor thread
+        // per file, not one per CPU per file.
+        .compression_threads(0)
+        // Level 1: the logs are small and regular; the default level spent more time in the
+        // compressor than the whole simulation.
+        .compression_level(1);
+    let mut w = options.create(BufWriter::new(file))?;
+    let mut channels = [0u16; TOPICS.len()];
+    for (id, (topic, schema_name, schema)) in channels.iter_mut().zip(TOPICS.iter()) {
+        // add_schema returns the existing id for a schema already added (the fixes and poses).
+        let schema_id = w.add_schema(schema_name, SCHEMA_ENCODING, schema.as_bytes())?;
+        *id = w.add_channel(schema_id, topic, MESSAGE_ENCODING, &BTreeMap::new())?;
+    }
+    // After the others, so that a file without it is what it was before `--analytic` existed.
+    let analytic = if analytic {
+        let (topic, schema_name, schema) = ANALYTIC_TOPIC;
+        let schema_id = w.add_schema(schema_name, SCHEMA_ENCODING, schema.as_bytes())?;
+        Some(w.add_channel(schema_id, topic, MESSAGE_ENCODING, &BTreeMap::new())?)
+    } else {
+        None
+    };
+    w.write_metadata(&Metadata {
+        name: "scenario".into(),
+        metadata: BTreeMap::from([
+            ("toml".to_string(), scenario_toml.to_string()),
+            ("name".to_string(), run_name.to_string()),
+        ]),
+    })?;
+    w.write_metadata(&Metadata {
+        name: "sinsrot".into(),
+        metadata: BTreeMap::from([
+            ("version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
+            ("imu_full_rate".to_string(), imu_full_rate.to_string()),
+        ]),
+    })?;
+    Ok((w, (channels, analytic)))
+}
+
+impl McapSink {
+    /// Starts the MCAP file of a run at `path` (written as `<path>.tmp` until
+    /// [`finish`](Self::finish)), recording the scenario text and run name as metadata.
+    /// `imu_full_rate` says that the caller will call `sample` at every IMU interval
+    /// rather than at the log rate; it is recorded in the `sinsrot` metadata. `analytic`
+    /// adds the `/analytic` channel, which the sink's [`PredictionSink`] side writes.
+    pub fn create(
+        path: &Path,
+        scenario_toml: &str,
+        run_name: &str,
+        imu_full_rate: bool,
+        analytic: bool,
+    ) -> Result<McapSink, CliError> {
+        let (target, file) = AtomicFile::create(path)?;
+        // On an error `target` is dropped here, and with it the temporary file.
+        let (writer, (channels, analytic)) =
+            open_writer(file, scenario_toml, run_name, imu_full_rate, analytic)
+                .map_err(|e| write_error(path, e))?;
+        Ok(McapSink {
+            writer: Some(writer),
+            path: path.to_path_buf(),
+            target: Some(target),
+            channels,
+            error_keys: sins_core::errors::field_names(),
+            analytic,
+            sigma_keys: sins_core::analytic::sigma_field_names(),
+            predictions: 0,
+            error: None,
+            samples: 0,
+            origin: None,
+            last_truth_q: None,
+            last_nav_q: None,
+            buf: Vec::with_capacity(1024),
+        })
+    }
+
+    /// Completes the file and gives it its final name. Returns the first error met while
+    /// writing, if any; after an error the temporary file is removed and no file is left.
+    pub fn finish(mut self) -> Result<(), CliError> {
+        if let Some(e) = self.error.take() {
+            return Err(e); // Drop removes the temporary file.
+        }
+        let (Some(mut w), Some(target)) = (self.writer.take(), self.target.take()) else {
+            return Err(CliError::failure(format!(
+                "cannot write `{}`: the MCAP writer is gone",
+                self.path.display()
+            )));
+        };
+        if let Err(e) = w.finish() {
+            // into_inner, so that the writer's Drop does not try to finish again.
+            drop(w.into_inner());
+            return Err(write_error(&self.path, e));
+        }
+        let file = w
+            .into_inner()
+            .into_inner()
+            .map_err(|e| CliError::write(&self.path, e.error()))?;
+        target.commit(file)
+    }
+
+    /// Keeps the first error; from then on samples are ignored.
+    fn fail(&mut self, e: CliError) {
+        if self.error.is_none() {
+            self.error = Some(e);
+        }
+    }
+
+    /// Serializes `msg` and writes it on channel `ch` (of [`TOPICS`]) at `ns`.
+    fn put<T: Serialize>(&mut self, ch: usize, ns: u64, msg: &T) -> Result<(), CliError> {
+        let header = MessageHeader {
+            channel_id: self.channels[ch],
+            sequence: self.samples,
+            log_time: ns,
+            publish_time: ns,
+        };
+        self.put_on(TOPICS[ch].0, header, msg)
+    }
+
+    /// Serializes `msg` and writes it with `header` (`topic` names it in errors).
+    fn put_on<T: Serialize>(
+        &mut self,
+        topic: &str,
+        header: MessageHeader,
+        msg: &T,
+    ) -> Result<(), CliError> {
+        self.buf.clear();
+        serde_json::to_writer(&mut self.buf, msg).map_err(|e| {
+            CliError::failure(format!(
+                "cannot write `{}`: encoding a {topic} message: {e}",
+                self.path.display(),
+            ))
+        })?;
+        let Some(w) = self.writer.as_mut() else {
+            return Ok(());
+        };
+        w.write_to_known_channel(&header, &self.buf)
+            .map_err(|e| write_error(&self.path, e))
+    }
+
+    /// Writes every channel's message for one sample.
+    fn write_sample(&mut self, s: &Sample) -> Result<(), CliError> {
+        let ns = sim_time_ns(s.truth.t);
+        let ts = Time::from_ns(ns);
+        let origin = *self
+            .origin
+            .get_or_insert_with(|| LocalEnu::new(&s.truth.pos));
+
+        let keys = std::mem::take(&mut self.error_keys);
+        let r = self.put(
+            ERRORS,
+            ns,
+            &Errors {
+                timestamp: ts,
+                keys: &keys,
+                values: &s.errors.values,
+            },
+        );
+        self.error_keys = keys;
+        r?;
+
+        let t = &s.truth;
+        self.put(TRUTH_FIX, ns, &location_fix(ts, &t.euler, &t.v_n, &t.pos))?;
+        self.put(
+            NAV_FIX,
+            ns,
+            &location_fix(ts, &s.nav_euler, &s.nav_v_n, &s.nav_pos),
+        )?;
+
+        let q = attitude_quat(&t.euler, self.last_truth_q);
+        self.last_truth_q = Some(q);
+        self.put(
+            TRUTH_POSE,
+            ns,
+            &FrameTransform {
+                timestamp: ts,
+                parent_frame_id: ENU_FRAME_ID,
+                child_frame_id: TRUTH_BODY_FRAME_ID,
+                translation: Vector3::from(origin.enu_m(&t.pos)),
+                rotation: q,
+            },
+        )?;
+        let q = attitude_quat(&s.nav_euler, self.last_nav_q);
+        self.last_nav_q = Some(q);
+        self.put(
+            NAV_POSE,
+            ns,
+            &FrameTransform {
+                timestamp: ts,
+                parent_frame_id: ENU_FRAME_ID,
+                child_frame_id: NAV_BODY_FRAME_ID,
+                translation: Vector3::from(origin.enu_m(&s.nav_pos)),
+                rotation: q,
+            },
+        )?;
+
+        self.put(
+            TURNTABLE,
+            ns,
+            &Turntable {
+                timestamp: ts,
+                angle_deg: s.table_angle_rad * TO_DEG,
+                rate_dps: s.table_rate_rps * TO_DEG,
+                encoder_deg: s.encoder_rad * TO_DEG,
+            },
+        )?;
+        self.put(
+            IMU,
+            ns,
+            &ImuIncrements {
+                timestamp: ts,
+                delta_theta_rad: s.delta_theta,
+                delta_v_mps: s.delta_v,
+            },
+        )?;
+        self.samples = self.samples.wrapping_add(1);
+        Ok(())
+    }
+}
+
+impl SampleSink for McapSink {
+    fn sample(&mut self, s: &Sample) {
+        // `sample` cannot fail: keep the first error for `finish`.
+        if self.error.is_some() || self.writer.is_none() {
+            return;
+        }
+        if let Err(e) = self.write_sample(s) {
+            self.fail(e);
+        }
+    }
+}
+
+impl McapSink {
+    /// Writes one `/analytic` message.
+    fn write_prediction(&mut self, p: &PredictionSample) -> Result<(), CliError> {
+        let Some(channel_id) = self.analytic else {
+            return Err(CliError::failure(format!(
+                "cannot write `{}`: a predicted sample for a log created without the /analytic channel",
+                self.path.display()
+            )));
+        };
+        let ns = sim_time_ns(p.t);
+        let header = MessageHeader {
+            channel_id,
+            sequence: self.predictions,
+            log_time: ns,
+            publish_time: ns,
+        };
+        let (means, sigmas) = (
+            std::mem::take(&mut self.error_keys),
+            std::mem::take(&mut self.sigma_keys),
+        );
+        let r = self.put_on(
+            ANALYTIC_TOPIC.0,
+            header,
+            &Analytic {
+                timestamp: Time::from_ns(ns),
+                mean_keys: &means,
+                sigma_keys: &sigmas,
+                p,
+            },
+        );
+        (self.error_keys, self.sigma_keys) = (means, sigmas);
+        r?;
+        self.predictions = self.predictions.wrapping_add(1);
+        Ok(())
+    }
+}
+
+impl PredictionSink for McapSink {
+    /// Writes the predicted sample on `/analytic` (called right after the run's sample of
+    /// the same instant).
+    fn prediction(&mut self, p: &PredictionSample) {
+        if self.error.is_some() || self.writer.is_none() {
+            return;
+        }
+        if let Err(e) = self.write_prediction(p) {
+            self.fail(e);
+        }
+    }
+}
+
+impl Drop for McapSink {
+    /// An unfinished sink leaves no file: the writer is closed without completing the file,
+    /// then `target`, dropped uncommitted after this, removes the temporary file.
+    fn drop(&mut self) {
+        if let Some(w) = self.writer.take() {
+            // into_inner, not drop: the mcap Writer's Drop would complete the file.
+            drop(w.into_inner());
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_support::{config, LOG_RATE_HZ, SCENARIO};
+    use super::super::{read_metadata, read_topics};
+    use super::*;
+    use crate::output::tmp_path;
+    use sins_core::sim::run;
+    use std::fs;
+
+    #[test]
+    fn the_first_error_is_returned_by_finish_and_no_file_is_left() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("failed.mcap");
+        let cfg = config();
+        let mut sink = McapSink::create(&path, SCENARIO, &cfg.name, false, false).expect("create");
+        sink.fail(CliError::failure("first"));
+        sink.fail(CliError::failure("second"));
+        run(&cfg, LOG_RATE_HZ, &mut sink);
+        assert_eq!(sink.samples, 0, "samples after an error are ignored");
+        let e = sink.finish().expect_err("the kept error");
+        assert_eq!(e.message, "first");
+        assert_eq!(fs::read_dir(dir.path()).expect("dir").count(), 0);
+    }
+
+    #[test]
+    fn reading_what_is_not_mcap_is_a_usage_error_naming_the_file() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let text = dir.path().join("notes.txt");
+        fs::write(&text, "duration_s = 20\n").expect("write");
+        let missing = dir.path().join("missing.mcap");
+        // An unfinished file: the temporary one of a live sink.
+        let partial = dir.path().join("partial.mcap");
+        let mut sink = McapSink::create(&partial, SCENARIO, "p", false, false).expect("create");
+        run(&config(), LOG_RATE_HZ, &mut sink);
+        let tmp = tmp_path(&partial);
+        // Flush what is written so far so that the file has content to reject.
+        if let Some(w) = sink.writer.as_mut() {
+            w.flush().expect("flush");
+        }
+        for p in [&text, &missing, &tmp] {
+            for e in [
+                read_topics(p).map(|_| ()).expect_err("topics"),
+                read_metadata(p).map(|_| ()).expect_err("metadata"),
+            ] {
+                assert_eq!(e.code, crate::error::EXIT_USAGE, "{}", e.message);
+                assert!(
+                    e.message.contains(&p.display().to_string()),
+                    "{}",
+                    e.message
+                );
+            }
+        }
+        drop(sink);
+    }
+}

@@ -4,6 +4,19 @@
 //! every piece of physics and the sweep expansion live in the core. The binary is
 //! `src/main.rs`; this library exposes the same commands to the workspace's benchmarks and
 //! tests.
+//!
+//! | module | what |
+//! |---|---|
+//! | [`args`] | the command line and its value parsers |
+//! | [`commands`] | one function per command |
+//! | [`sweep_cmd`] | `sinsrot sweep`, and what `reproduce` shares with it |
+//! | [`exec`] | running scenarios: limits, MCAP sinks, lockstep groups, Ctrl-C |
+//! | [`mcap`] | a run's MCAP log: channels, messages, writer, reader |
+//! | [`plot`] | SVG figures of error histories |
+//! | [`table1`] | the Table-1 report beside the paper's numbers |
+//! | [`import_motion`] | a gnss-ins-sim motion definition as a scenario |
+//! | [`output`] | files that appear whole, the output directory, CSV and JSON tables |
+//! | [`error`] | the one error type and the exit statuses |
 
 pub mod args;
 pub mod commands;

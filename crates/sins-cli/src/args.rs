@@ -90,10 +90,10 @@ pub struct SweepArgs {
     #[arg(long, value_name = "LIST", value_delimiter = ',', allow_negative_numbers = true, value_parser = rate_dps)]
     pub rate: Vec<f64>,
     /// Fidelity modes: equivalent, physical (comma-separated).
-    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = mode)]
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_enum)]
     pub mode: Vec<FidelityMode>,
     /// Sensor placements: modified, traditional (comma-separated).
-    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = structure)]
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_enum)]
     pub structure: Vec<Structure>,
     /// Monte Carlo runs per combination (seeds SEED, SEED+1, …).
     #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=10000))]
@@ -230,22 +230,6 @@ fn tilt_deg(s: &str) -> Result<[f64; 3], String> {
     Ok(out)
 }
 
-fn mode(s: &str) -> Result<FidelityMode, String> {
-    match s.trim() {
-        "equivalent" => Ok(FidelityMode::Equivalent),
-        "physical" => Ok(FidelityMode::Physical),
-        _ => Err("allowed: equivalent, physical".into()),
-    }
-}
-
-fn structure(s: &str) -> Result<Structure, String> {
-    match s.trim() {
-        "modified" => Ok(Structure::Modified),
-        "traditional" => Ok(Structure::Traditional),
-        _ => Err("allowed: modified, traditional".into()),
-    }
-}
-
 fn key_value(s: &str) -> Result<(String, String), String> {
     match s.split_once('=') {
         Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_string(), v.trim().to_string())),
@@ -272,7 +256,15 @@ mod tests {
             ("a.b".into(), "[1, 2]".into())
         );
         assert!(key_value("novalue").is_err());
-        assert!(mode("fast").unwrap_err().contains("equivalent, physical"));
+        // The word-valued flags list their words (from the core's enums).
+        let e = Cli::try_parse_from(["sinsrot", "sweep", "--mode", "fast"])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("equivalent, physical"), "{e}");
+        let e = Cli::try_parse_from(["sinsrot", "sweep", "--structure", "sideways"])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("modified, traditional"), "{e}");
         assert!(positive_s("0").is_err());
     }
 }

@@ -22,6 +22,7 @@
 //! | one run, streaming, with sinks | [`sim`] |
 //! | the paper's equivalent-error equations (2)-(12) | [`equivalent`] |
 //! | the prediction beside the run: linear error model, covariance, static closed form (eq. 13) | [`analytic`] |
+//! | the words of the word-valued settings (mode, structure, schedule, …) | [`words`] |
 //! | TOML scenarios, presets, overrides (with `std`) | `scenario` |
 //!
 //! *Where does the turntable rate get into the x gyro?* In [`imu`]: a rotating-layer sensor
@@ -46,8 +47,9 @@
 //!
 //! ## Features
 //! `std` (default) adds the TOML scenario reader; `serde` (default) derives Serialize and
-//! Deserialize. Without default features the crate is `no_std` + `alloc`, with nalgebra on
-//! `libm`.
+//! Deserialize; `clap` implements `clap::ValueEnum` on the word-valued enums for
+//! command-line flags. Without default features the crate is `no_std` + `alloc`, with
+//! nalgebra on `libm`.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 extern crate alloc;
@@ -73,3 +75,4 @@ pub mod sweep;
 pub mod trajectory;
 pub mod truth;
 pub mod turntable;
+pub mod words;

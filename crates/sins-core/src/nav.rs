@@ -1,29 +1,32 @@
-//! Navigation computer configuration (placeholder: mechanization follows).
+//! Navigation computer configuration: the fidelity mode, the vertical channel and the
+//! initial errors.
 
-/// How the sensors' measurements reach the navigation computer.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
-pub enum FidelityMode {
-    /// The paper's model: body increments = ideal + sensor errors carried into b through the
-    /// true geometry (eq. 7 and 10, exact matrices).
-    Equivalent,
-    /// Each sensor measures its own layer's true motion along its own axis; the computer
-    /// rebuilds increments from the encoder angle and the assumed geometry.
-    Physical,
+use crate::words::word_enum;
+
+word_enum! {
+    /// How the sensors' measurements reach the navigation computer.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum FidelityMode: "fidelity modes" {
+        /// The paper's model: body increments = ideal + sensor errors carried into b through the
+        /// true geometry (eq. 7 and 10, exact matrices).
+        Equivalent => "equivalent",
+        /// Each sensor measures its own layer's true motion along its own axis; the computer
+        /// rebuilds increments from the encoder angle and the assumed geometry.
+        Physical => "physical",
+    }
 }
 
-/// Vertical channel of the mechanization.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
-pub enum VerticalChannel {
-    /// Pure inertial (diverges with a time constant of about √(R/2g) ≈ 9.5 min).
-    Free,
-    /// Height and vertical velocity held at truth.
-    Fixed,
-    /// Damped by a perfect height reference (second-order loop, see the mechanization).
-    Damped,
+word_enum! {
+    /// Vertical channel of the mechanization.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum VerticalChannel: "vertical channels" {
+        /// Pure inertial (diverges with a time constant of about √(R/2g) ≈ 9.5 min).
+        Free => "free",
+        /// Height and vertical velocity held at truth.
+        Fixed => "fixed",
+        /// Damped by a perfect height reference (second-order loop, see the mechanization).
+        Damped => "damped",
+    }
 }
 
 /// Initial navigation errors (navigation minus truth at t = 0).

@@ -5,7 +5,7 @@
 use crate::analytic::Prediction;
 use crate::errors::Summary;
 use crate::nav::FidelityMode;
-use crate::scenario::{Scenario, ScenarioError};
+use crate::scenario::{float_literal, Scenario, ScenarioError};
 use crate::turntable::Structure;
 use std::collections::BTreeMap;
 use std::string::{String, ToString};
@@ -148,35 +148,12 @@ pub fn run_id(motion: &str, scenario: &Scenario) -> String {
 }
 
 fn triple(v: [f64; 3]) -> String {
-    format!("[{}, {}, {}]", lit(v[0]), lit(v[1]), lit(v[2]))
-}
-
-/// A TOML float literal that round-trips.
-fn lit(x: f64) -> String {
-    if x.is_nan() {
-        // TOML spells it `nan`; the reader then rejects it naming the key.
-        return "nan".into();
-    }
-    let s = format!("{x:?}");
-    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
-        s
-    } else {
-        format!("{s}.0")
-    }
-}
-
-fn mode_word(m: FidelityMode) -> &'static str {
-    match m {
-        FidelityMode::Equivalent => "equivalent",
-        FidelityMode::Physical => "physical",
-    }
-}
-
-fn structure_word(s: Structure) -> &'static str {
-    match s {
-        Structure::Modified => "modified",
-        Structure::Traditional => "traditional",
-    }
+    format!(
+        "[{}, {}, {}]",
+        float_literal(v[0]),
+        float_literal(v[1]),
+        float_literal(v[2])
+    )
 }
 
 /// Expands a sweep into its runs, in a fixed order (base, gyro, tilt, tilt-sf, rate, mode,
@@ -220,10 +197,10 @@ pub fn expand(spec: &SweepSpec) -> Result<Vec<RunSpec>, ScenarioError> {
     for (motion, base) in &bases {
         let mut b = base.with_overrides(&spec.overrides)?;
         if let Some(d) = spec.duration_s {
-            b = b.with_override("duration_s", &lit(d))?;
+            b = b.with_override("duration_s", &float_literal(d))?;
         }
         if let Some(r) = spec.imu_rate_hz {
-            b = b.with_override("imu.rate_hz", &lit(r))?;
+            b = b.with_override("imu.rate_hz", &float_literal(r))?;
         }
         for gyro in or_keep(&spec.gyro_dph) {
             for tilt in or_keep(&spec.tilt_gs_deg) {
@@ -252,17 +229,14 @@ pub fn expand(spec: &SweepSpec) -> Result<Vec<RunSpec>, ScenarioError> {
                                             set("turntable.schedule", "\"none\"".into())?;
                                         } else {
                                             set("turntable.schedule", "\"continuous\"".into())?;
-                                            set("turntable.rate_dps", lit(r))?;
+                                            set("turntable.rate_dps", float_literal(r))?;
                                         }
                                     }
                                     if let Some(m) = mode {
-                                        set("nav.mode", format!("\"{}\"", mode_word(m)))?;
+                                        set("nav.mode", format!("\"{m}\""))?;
                                     }
                                     if let Some(st) = structure {
-                                        set(
-                                            "turntable.structure",
-                                            format!("\"{}\"", structure_word(st)),
-                                        )?;
+                                        set("turntable.structure", format!("\"{st}\""))?;
                                     }
                                     let seed =
                                         spec.seed.checked_add(u64::from(k)).ok_or_else(|| {
@@ -358,8 +332,8 @@ pub fn parameter_cells(run_id: &str, motion: &str, s: &Scenario) -> Vec<(String,
     let values = [
         Cell::Text(run_id.to_string()),
         Cell::Text(motion.to_string()),
-        Cell::Text(structure_word(t.structure).into()),
-        Cell::Text(mode_word(s.nav.mode).into()),
+        Cell::Text(t.structure.to_string()),
+        Cell::Text(s.nav.mode.to_string()),
         Cell::Number(s.imu.gyro.bias_dph[0]),
         Cell::Number(a),
         Cell::Number(b),

@@ -16,6 +16,7 @@
 use crate::attitude::rot_z;
 use crate::frames::{Rot, Vec3, B, F, G, R, S};
 use crate::math::{sin_cos, sinc};
+use crate::words::word_enum;
 use nalgebra::Matrix3;
 
 /// The paper's tilt matrix, exactly as printed in eq. (6) and (10):
@@ -31,16 +32,16 @@ pub fn paper_tilt_matrix(alpha: f64, beta: f64, gamma: f64) -> Matrix3<f64> {
     ry * rx * rz
 }
 
-/// Which sensors sit on which layer.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
-pub enum Structure {
-    /// The paper's modified structure (§1.2): x and y gyros and accelerometers on the rotating
-    /// layer, the z gyro and z accelerometer on the fixed layer.
-    Modified,
-    /// All six sensors on the rotating layer (§1.1).
-    Traditional,
+word_enum! {
+    /// Which sensors sit on which layer.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum Structure: "structures" {
+        /// The paper's modified structure (§1.2): x and y gyros and accelerometers on the rotating
+        /// layer, the z gyro and z accelerometer on the fixed layer.
+        Modified => "modified",
+        /// All six sensors on the rotating layer (§1.1).
+        Traditional => "traditional",
+    }
 }
 
 /// The geometry of the turntable: tilts and mounting. All angles in radians.
@@ -378,15 +379,15 @@ impl Encoder {
     }
 }
 
-/// Which geometry the navigation computer assumes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
-pub enum AssumedGeometry {
-    /// Coincident frames (an uncalibrated turntable).
-    Nominal,
-    /// The true geometry (a perfectly calibrated turntable).
-    True,
+word_enum! {
+    /// Which geometry the navigation computer assumes.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum AssumedGeometry: "assumed geometries" {
+        /// Coincident frames (an uncalibrated turntable).
+        Nominal => "nominal",
+        /// The true geometry (a perfectly calibrated turntable).
+        True => "true",
+    }
 }
 
 /// Everything about the turntable, SI units.

@@ -4,7 +4,7 @@
 use pyo3::exceptions::{PyKeyboardInterrupt, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
-use sins_core::scenario::ScenarioError;
+use sins_core::scenario::{float_literal, ScenarioError};
 use sins_core::sweep::Cell;
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -109,23 +109,6 @@ fn unsupported(key: &str, v: &Bound<'_, PyAny>) -> PyErr {
         "key `{key}`: a value of type {} cannot be written as TOML; allowed: bool, int, float, str, list, tuple, dict (and NumPy numbers and arrays)",
         type_name(v)
     ))
-}
-
-/// A TOML float literal that round-trips: Rust's shortest form, with `.0` added to integral
-/// values; `nan`, `inf` and `-inf` as TOML spells them.
-pub fn float_literal(x: f64) -> String {
-    if x.is_nan() {
-        return "nan".into();
-    }
-    if x.is_infinite() {
-        return if x > 0.0 { "inf".into() } else { "-inf".into() };
-    }
-    let s = format!("{x:?}");
-    if s.contains(['.', 'e', 'E']) {
-        s
-    } else {
-        format!("{s}.0")
-    }
 }
 
 /// `s` as a TOML basic string: `"`, `\` and control characters escaped.

@@ -56,13 +56,12 @@ fn no_period(omega: f64) -> PyErr {
 }
 
 fn structure_of(word: &str) -> PyResult<Structure> {
-    match word {
-        "modified" => Ok(Structure::Modified),
-        "traditional" => Ok(Structure::Traditional),
-        _ => Err(PyValueError::new_err(format!(
-            "structure `{word}` is not allowed: expected modified, traditional"
-        ))),
-    }
+    word.parse().map_err(|e: sins_core::words::UnknownWord| {
+        PyValueError::new_err(format!(
+            "structure `{word}` is not allowed: expected {}",
+            e.expected()
+        ))
+    })
 }
 
 /// Eq. (2): traditional structure, coincident frames; (N, 3) in b, rad/s.

@@ -7,12 +7,11 @@ use crate::scenario::PyScenario;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyInt};
-use sins_core::nav::FidelityMode;
 use sins_core::scenario::{Scenario, ScenarioError};
 use sins_core::sweep::{
     expand, simulate_row_cached, simulate_row_with, Base, Cell, PredictionCache, RunSpec, SweepSpec,
 };
-use sins_core::turntable::Structure;
+use sins_core::words::Word;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
@@ -37,6 +36,17 @@ fn triples(key: &str, v: Vec<Vec<f64>>) -> PyResult<Vec<[f64; 3]>> {
                     "three angles [x, y, z] in degrees",
                 )
             })
+        })
+        .collect()
+}
+
+/// The words of a list argument as the core's enum `T`; an unknown word is a `ValueError`
+/// naming `key` and the allowed words.
+fn words<T: Word>(key: &str, list: &[String]) -> PyResult<Vec<T>> {
+    list.iter()
+        .map(|w| {
+            sins_core::words::parse::<T>(w)
+                .map_err(|e| value_error(ScenarioError::unknown_word(key, &e)))
         })
         .collect()
 }
@@ -89,22 +99,8 @@ pub fn plan_sweep(
     // The gyro grades' range is checked by the core's `expand`.
     let tilt_gs_deg = triples("tilt", tilt)?;
     let tilt_sf_deg = triples("tilt_sf", tilt_sf)?;
-    let modes = mode
-        .iter()
-        .map(|m| match m.as_str() {
-            "equivalent" => Ok(FidelityMode::Equivalent),
-            "physical" => Ok(FidelityMode::Physical),
-            _ => Err(not_allowed("mode", m, "equivalent, physical")),
-        })
-        .collect::<PyResult<Vec<_>>>()?;
-    let structures = structure
-        .iter()
-        .map(|s| match s.as_str() {
-            "modified" => Ok(Structure::Modified),
-            "traditional" => Ok(Structure::Traditional),
-            _ => Err(not_allowed("structure", s, "modified, traditional")),
-        })
-        .collect::<PyResult<Vec<_>>>()?;
+    let modes = words("mode", &mode)?;
+    let structures = words("structure", &structure)?;
     let runs = int_in("runs", runs, 1, MAX_RUNS_PER_COMBINATION)? as u32;
     let seed = int_in("seed", seed, 0, i64::MAX)? as u64;
     let base = match scenario {

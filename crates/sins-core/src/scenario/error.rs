@@ -1,5 +1,7 @@
 //! The scenario error: one line naming the key path, the value as written and what is allowed.
 
+use super::literal::fmt_value;
+use crate::words::UnknownWord;
 use std::fmt;
 use std::path::PathBuf;
 use toml::Value;
@@ -84,6 +86,12 @@ impl ScenarioError {
             allowed: allowed.to_string(),
             kind: ScenarioErrorKind::NotAllowed,
         }
+    }
+
+    /// A word (a flag's or a list's, mapped to `key`) that is not one of the allowed words:
+    /// the word as given, and the allowed words as [`UnknownWord::expected`] lists them.
+    pub fn unknown_word(key: &str, e: &UnknownWord) -> Self {
+        Self::custom(key, &e.word, &e.expected())
     }
 
     /// The file could not be read.
@@ -273,43 +281,6 @@ pub(crate) fn type_name(v: &Value) -> &'static str {
     }
 }
 
-/// A float in TOML syntax that reads back to the same `f64` (Rust's `{:?}` is the shortest
-/// round-tripping form and always has a `.` or an exponent, as TOML floats need).
-pub(crate) fn fmt_float(x: f64) -> String {
-    if x.is_nan() {
-        "nan".to_string()
-    } else if x.is_infinite() {
-        if x > 0.0 { "inf" } else { "-inf" }.to_string()
-    } else {
-        format!("{x:?}")
-    }
-}
-
-/// A TOML value written inline, in TOML syntax.
-pub(crate) fn fmt_value(v: &Value) -> String {
-    match v {
-        Value::String(s) => quote(s),
-        Value::Integer(i) => i.to_string(),
-        Value::Float(x) => fmt_float(*x),
-        Value::Boolean(b) => b.to_string(),
-        Value::Datetime(d) => d.to_string(),
-        Value::Array(a) => {
-            let items: Vec<String> = a.iter().map(fmt_value).collect();
-            format!("[{}]", items.join(", "))
-        }
-        Value::Table(t) => {
-            if t.is_empty() {
-                return "{}".to_string();
-            }
-            let items: Vec<String> = t
-                .iter()
-                .map(|(k, v)| format!("{} = {}", quote_key(k), fmt_value(v)))
-                .collect();
-            format!("{{ {} }}", items.join(", "))
-        }
-    }
-}
-
 /// [`fmt_value`], shortened for messages.
 fn fmt_value_short(v: &Value) -> String {
     shorten(&fmt_value(v), MAX_VALUE_CHARS)
@@ -323,39 +294,6 @@ fn shorten(s: &str, max: usize) -> String {
         let mut t: String = s.chars().take(max).collect();
         t.push('…');
         t
-    }
-}
-
-/// A TOML basic string.
-pub(crate) fn quote(s: &str) -> String {
-    let mut out = String::with_capacity(s.len() + 2);
-    out.push('"');
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            '\t' => out.push_str("\\t"),
-            '\r' => out.push_str("\\r"),
-            c if (c as u32) < 0x20 || c as u32 == 0x7f => {
-                out.push_str(&format!("\\u{:04X}", c as u32))
-            }
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
-}
-
-/// A key, quoted only if it is not a bare TOML key.
-fn quote_key(k: &str) -> String {
-    let bare = !k.is_empty()
-        && k.chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
-    if bare {
-        k.to_string()
-    } else {
-        quote(k)
     }
 }
 

@@ -1,9 +1,10 @@
 //! TOML scenario files: reading, validating, overriding, writing, and converting to SI.
 //!
 //! A scenario file is TOML in human units with the unit in each key's name (`lat_deg`,
-//! `bias_dph`, `vrw_ugpsHz`, …; DESIGN.md "Conventions"). `scenarios/README.md` documents
-//! every key, its unit, range and default. This module is the one place where those units
-//! are converted to the SI types the engine runs on ([`Scenario::to_sim_config`]).
+//! `bias_dph`, `vrw_ugpsHz`, …, as the reported statistics carry theirs).
+//! `scenarios/README.md` documents every key, its unit, range and default. This module is the
+//! one place where those units are converted to the SI types the engine runs on
+//! ([`Scenario::to_sim_config`]).
 //!
 //! Reading is strict: unknown keys, wrong types, wrong array lengths, non-finite numbers,
 //! out-of-range values, unknown words and inconsistent combinations are all errors, and every
@@ -14,11 +15,12 @@
 //! Overrides (`sinsrot run --set key.path=value`) are applied to the scenario's TOML tree,
 //! which is then validated again as a whole; see [`Scenario::with_override`].
 //!
-//! Conventions (DESIGN.md): the navigation frame is East-North-Up, the body frame
-//! right-forward-up; heading is clockwise from north; roll is right wing down positive,
-//! pitch nose up positive.
+//! Conventions, as in the rest of the crate: the navigation frame is East-North-Up, the body
+//! frame right-forward-up; heading is clockwise from north; roll is right wing down
+//! positive, pitch nose up positive.
 
 mod error;
+mod literal;
 mod overrides;
 mod parse;
 mod presets;
@@ -28,6 +30,7 @@ mod write;
 mod tests;
 
 pub use error::{ScenarioError, ScenarioErrorKind};
+pub use literal::float_literal;
 pub use presets::{Preset, PresetValues};
 
 use crate::attitude::Euler;
@@ -38,6 +41,7 @@ use crate::sensor::{ImuErrors, SensorErrors};
 use crate::sim::{ImuConfig, SimConfig};
 use crate::trajectory::{Segment, StartState, Trajectory};
 use crate::turntable::{AssumedGeometry, Encoder, Geometry, Schedule, Structure, TurntableConfig};
+use crate::words::word_enum;
 
 /// A complete scenario in file units (degrees, °/h, µg, ppm, arcsec, …), mirroring the file.
 ///
@@ -168,29 +172,19 @@ pub struct AccelSpec {
     pub misalignment_arcsec: [[f64; 2]; 3],
 }
 
-/// `[turntable] schedule`: how the table turns.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
-pub enum ScheduleKind {
-    /// The table does not turn.
-    None,
-    /// Continuous rotation at `rate_dps` (either sign).
-    Continuous,
-    /// +`amplitude_deg` at `rate_dps`, back −`amplitude_deg`, repeat.
-    Reciprocating,
-    /// Turn `step_deg` at `rate_dps`, dwell `dwell_s`, repeat.
-    Indexed,
-}
-
-impl ScheduleKind {
-    /// The words of the file and their values.
-    pub(crate) const WORDS: [(&'static str, ScheduleKind); 4] = [
-        ("none", ScheduleKind::None),
-        ("continuous", ScheduleKind::Continuous),
-        ("reciprocating", ScheduleKind::Reciprocating),
-        ("indexed", ScheduleKind::Indexed),
-    ];
+word_enum! {
+    /// `[turntable] schedule`: how the table turns.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum ScheduleKind: "schedules" {
+        /// The table does not turn.
+        None => "none",
+        /// Continuous rotation at `rate_dps` (either sign).
+        Continuous => "continuous",
+        /// +`amplitude_deg` at `rate_dps`, back −`amplitude_deg`, repeat.
+        Reciprocating => "reciprocating",
+        /// Turn `step_deg` at `rate_dps`, dwell `dwell_s`, repeat.
+        Indexed => "indexed",
+    }
 }
 
 /// `[turntable]`: schedule, rate error, structure, true geometry and encoder.

@@ -4,13 +4,13 @@
 //! (type, array length, finiteness, range), then checks combinations. The first problem
 //! found is returned; nothing here can panic on any tree.
 
-use super::error::{fmt_value, suggest, ScenarioError};
+use super::error::{suggest, ScenarioError};
+use super::literal::fmt_value;
 use super::{
-    AccelSpec, GyroSpec, ImuSpec, NavSpec, Preset, Scenario, ScheduleKind, SegmentSpec, StartSpec,
+    AccelSpec, GyroSpec, ImuSpec, NavSpec, Scenario, ScheduleKind, SegmentSpec, StartSpec,
     TurntableSpec,
 };
-use crate::nav::{FidelityMode, VerticalChannel};
-use crate::turntable::{AssumedGeometry, Structure};
+use crate::words::{self, Word};
 use toml::{Table, Value};
 
 type Result<T> = core::result::Result<T, ScenarioError>;
@@ -102,9 +102,9 @@ impl Range {
     }
 }
 
-// Ranges of every numeric key (README.md tabulates the same). Where the brief gives only a
-// lower bound (noise densities, turn-on σ, …) a generous upper bound catches unit mistakes
-// (a value in °/s typed into a °/h key) without limiting any real sensor.
+// Ranges of every numeric key (scenarios/README.md tabulates the same). Where a quantity has
+// only a natural lower bound (noise densities, turn-on σ, …) a generous upper bound catches
+// unit mistakes (a value in °/s typed into a °/h key) without limiting any real sensor.
 const RUN_DURATION: Range = Range::pos(2_592_000.0, "s");
 const LAT: Range = Range::closed(-89.0, 89.0, "°");
 const LON: Range = Range::closed(-180.0, 180.0, "°");
@@ -217,24 +217,6 @@ pub(crate) const NAV_KEYS: &[&str] = &[
     "init_pos_err_m",
 ];
 pub(crate) const OUTPUT_KEYS: &[&str] = &["log_rate_hz"];
-
-const STRUCTURE_WORDS: [(&str, Structure); 2] = [
-    ("modified", Structure::Modified),
-    ("traditional", Structure::Traditional),
-];
-const MODE_WORDS: [(&str, FidelityMode); 2] = [
-    ("equivalent", FidelityMode::Equivalent),
-    ("physical", FidelityMode::Physical),
-];
-const ASSUMED_WORDS: [(&str, AssumedGeometry); 2] = [
-    ("nominal", AssumedGeometry::Nominal),
-    ("true", AssumedGeometry::True),
-];
-const VERTICAL_WORDS: [(&str, VerticalChannel); 3] = [
-    ("free", VerticalChannel::Free),
-    ("fixed", VerticalChannel::Fixed),
-    ("damped", VerticalChannel::Damped),
-];
 
 /// Names of the three axes and of the misalignment pairs, for messages.
 const AXES: &str = "[x, y, z]";
@@ -369,28 +351,22 @@ impl<'a> Sec<'a> {
         Ok(out)
     }
 
-    /// One of `words` with a default.
-    fn word<T: Copy>(&self, k: &str, default: T, words: &[(&str, T)]) -> Result<T> {
+    /// One of the words of `T` with a default.
+    fn word<T: Word>(&self, k: &str, default: T) -> Result<T> {
         let Some(v) = self.get(k) else {
             return Ok(default);
         };
-        let list: Vec<&str> = words.iter().map(|(w, _)| *w).collect();
-        let expected = one_of(&list);
+        let expected = one_of(T::WORDS);
         // `assumed_geometry = true` (a TOML boolean) means the word "true": that is what
         // `--set nav.assumed_geometry=true` gives, the value being a valid TOML literal.
         let s = match v {
             Value::String(s) => s.clone(),
-            Value::Boolean(b) if words.iter().any(|(w, _)| *w == b.to_string()) => b.to_string(),
+            Value::Boolean(b) if T::WORDS.contains(&b.to_string().as_str()) => b.to_string(),
             _ => return Err(ScenarioError::wrong_type(&self.key(k), v, expected)),
         };
-        match words.iter().find(|(w, _)| *w == s) {
-            Some((_, t)) => Ok(*t),
-            None => Err(ScenarioError::not_allowed(
-                &self.key(k),
-                v,
-                with_suggestion(expected, &s, &list),
-            )),
-        }
+        words::parse::<T>(&s).map_err(|_| {
+            ScenarioError::not_allowed(&self.key(k), v, with_suggestion(expected, &s, T::WORDS))
+        })
     }
 
     fn boolean(&self, k: &str, default: bool) -> Result<bool> {
@@ -688,26 +664,7 @@ fn parse_segments(top: &Sec, start: &StartSpec) -> Result<Vec<SegmentSpec>> {
 fn parse_imu(s: &Sec) -> Result<ImuSpec> {
     let d = ImuSpec::default();
     let rate_hz = s.num("rate_hz", d.rate_hz, &IMU_RATE)?;
-    let preset = match s.get("preset") {
-        None => d.preset,
-        Some(v) => {
-            let words: Vec<&str> = Preset::ALL.iter().map(|p| p.word()).collect();
-            let expected = one_of(&words);
-            let Value::String(w) = v else {
-                return Err(ScenarioError::wrong_type(&s.key("preset"), v, expected));
-            };
-            match Preset::from_word(w) {
-                Some(p) => p,
-                None => {
-                    return Err(ScenarioError::not_allowed(
-                        &s.key("preset"),
-                        v,
-                        with_suggestion(expected, w, &words),
-                    ))
-                }
-            }
-        }
-    };
+    let preset = s.word("preset", d.preset)?;
     // A copy: the preset constants are never touched.
     let base = preset.values();
     let g = s.sub("gyro", GYRO_KEYS)?;
@@ -780,13 +737,13 @@ fn check_tau(s: &Sec, sigma_key: &str, sigma: &[f64; 3], tau: &[f64; 3]) -> Resu
 fn parse_turntable(s: &Sec) -> Result<TurntableSpec> {
     let d = TurntableSpec::default();
     let t = TurntableSpec {
-        schedule: s.word("schedule", d.schedule, &ScheduleKind::WORDS)?,
+        schedule: s.word("schedule", d.schedule)?,
         rate_dps: s.num("rate_dps", d.rate_dps, &TABLE_RATE)?,
         rate_error_dps: s.num("rate_error_dps", d.rate_error_dps, &TABLE_RATE_ERR)?,
         amplitude_deg: s.num("amplitude_deg", d.amplitude_deg, &AMPLITUDE)?,
         step_deg: s.num("step_deg", d.step_deg, &STEP)?,
         dwell_s: s.num("dwell_s", d.dwell_s, &DWELL)?,
-        structure: s.word("structure", d.structure, &STRUCTURE_WORDS)?,
+        structure: s.word("structure", d.structure)?,
         tilt_gs_deg: s.arr3_named("tilt_gs_deg", d.tilt_gs_deg, &TILT, "[α, β, γ]")?,
         tilt_sf_deg: s.arr3_named("tilt_sf_deg", d.tilt_sf_deg, &TILT, "[a, b, c]")?,
         fixed_to_body_deg: s.arr3("fixed_to_body_deg", d.fixed_to_body_deg, &TILT)?,
@@ -796,7 +753,7 @@ fn parse_turntable(s: &Sec) -> Result<TurntableSpec> {
     if t.schedule == ScheduleKind::None {
         return Ok(t);
     }
-    let word = schedule_word(t.schedule);
+    let word = t.schedule.as_str();
     let rate = s.shown("rate_dps", t.rate_dps);
     if t.schedule == ScheduleKind::Reciprocating && t.rate_dps <= 0.0 {
         // The engine sweeps + first whatever the sign; a negative rate would mislead.
@@ -835,9 +792,9 @@ fn parse_turntable(s: &Sec) -> Result<TurntableSpec> {
 fn parse_nav(s: &Sec) -> Result<NavSpec> {
     let d = NavSpec::default();
     Ok(NavSpec {
-        mode: s.word("mode", d.mode, &MODE_WORDS)?,
-        assumed_geometry: s.word("assumed_geometry", d.assumed_geometry, &ASSUMED_WORDS)?,
-        vertical: s.word("vertical", d.vertical, &VERTICAL_WORDS)?,
+        mode: s.word("mode", d.mode)?,
+        assumed_geometry: s.word("assumed_geometry", d.assumed_geometry)?,
+        vertical: s.word("vertical", d.vertical)?,
         init_att_err_deg: s.arr3_named(
             "init_att_err_deg",
             d.init_att_err_deg,
@@ -857,44 +814,4 @@ fn parse_nav(s: &Sec) -> Result<NavSpec> {
             "[north, east, up]",
         )?,
     })
-}
-
-/// The words of the enum keys, for the writer (exhaustive matches, so that a new variant
-/// cannot be forgotten; the round-trip tests check that they agree with the tables above).
-pub(crate) fn structure_word(x: Structure) -> &'static str {
-    match x {
-        Structure::Modified => "modified",
-        Structure::Traditional => "traditional",
-    }
-}
-/// See [`structure_word`].
-pub(crate) fn mode_word(x: FidelityMode) -> &'static str {
-    match x {
-        FidelityMode::Equivalent => "equivalent",
-        FidelityMode::Physical => "physical",
-    }
-}
-/// See [`structure_word`].
-pub(crate) fn assumed_word(x: AssumedGeometry) -> &'static str {
-    match x {
-        AssumedGeometry::Nominal => "nominal",
-        AssumedGeometry::True => "true",
-    }
-}
-/// See [`structure_word`].
-pub(crate) fn vertical_word(x: VerticalChannel) -> &'static str {
-    match x {
-        VerticalChannel::Free => "free",
-        VerticalChannel::Fixed => "fixed",
-        VerticalChannel::Damped => "damped",
-    }
-}
-/// See [`structure_word`].
-pub(crate) fn schedule_word(x: ScheduleKind) -> &'static str {
-    match x {
-        ScheduleKind::None => "none",
-        ScheduleKind::Continuous => "continuous",
-        ScheduleKind::Reciprocating => "reciprocating",
-        ScheduleKind::Indexed => "indexed",
-    }
 }

@@ -8,30 +8,26 @@
 //! rounded; they are meant for trade studies, not as the specification of a product.
 
 use super::{AccelSpec, GyroSpec};
+use crate::words::word_enum;
 
-/// A named IMU error set.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub enum Preset {
-    /// Error-free sensors: every value zero.
-    #[default]
-    #[cfg_attr(feature = "serde", serde(rename = "ideal"))]
-    Ideal,
-    /// The paper's §3.2 set-up with the 1 °/h gyros.
-    #[cfg_attr(feature = "serde", serde(rename = "paper-1dph"))]
-    Paper1Dph,
-    /// The paper's §3.2 set-up with the 0.1 °/h gyros (Table 1).
-    #[cfg_attr(feature = "serde", serde(rename = "paper-0.1dph"))]
-    Paper01Dph,
-    /// Navigation grade (ring-laser or high-end fibre-optic gyros, ~1 nmi/h class).
-    #[cfg_attr(feature = "serde", serde(rename = "navigation"))]
-    Navigation,
-    /// Tactical grade (low-end fibre-optic or high-end MEMS gyros).
-    #[cfg_attr(feature = "serde", serde(rename = "tactical"))]
-    Tactical,
-    /// Industrial MEMS.
-    #[cfg_attr(feature = "serde", serde(rename = "mems"))]
-    Mems,
+word_enum! {
+    /// A named IMU error set.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+    pub enum Preset: "presets" {
+        /// Error-free sensors: every value zero.
+        #[default]
+        Ideal => "ideal",
+        /// The paper's §3.2 set-up with the 1 °/h gyros.
+        Paper1Dph => "paper-1dph",
+        /// The paper's §3.2 set-up with the 0.1 °/h gyros (Table 1).
+        Paper01Dph => "paper-0.1dph",
+        /// Navigation grade (ring-laser or high-end fibre-optic gyros, ~1 nmi/h class).
+        Navigation => "navigation",
+        /// Tactical grade (low-end fibre-optic or high-end MEMS gyros).
+        Tactical => "tactical",
+        /// Industrial MEMS.
+        Mems => "mems",
+    }
 }
 
 /// The `[imu.gyro]` and `[imu.accel]` values of a preset, file units.
@@ -44,33 +40,6 @@ pub struct PresetValues {
 }
 
 impl Preset {
-    /// Every preset, in the order the documentation lists them.
-    pub const ALL: [Preset; 6] = [
-        Preset::Ideal,
-        Preset::Paper1Dph,
-        Preset::Paper01Dph,
-        Preset::Navigation,
-        Preset::Tactical,
-        Preset::Mems,
-    ];
-
-    /// The word used in scenario files, e.g. `"paper-0.1dph"`.
-    pub fn word(self) -> &'static str {
-        match self {
-            Preset::Ideal => "ideal",
-            Preset::Paper1Dph => "paper-1dph",
-            Preset::Paper01Dph => "paper-0.1dph",
-            Preset::Navigation => "navigation",
-            Preset::Tactical => "tactical",
-            Preset::Mems => "mems",
-        }
-    }
-
-    /// The preset named `word`, if any.
-    pub fn from_word(word: &str) -> Option<Preset> {
-        Preset::ALL.into_iter().find(|p| p.word() == word)
-    }
-
     /// A copy of the preset's values.
     pub fn values(self) -> PresetValues {
         match self {

@@ -382,9 +382,9 @@ fn presets_are_as_documented() {
     assert_eq!(Preset::Tactical.values().accel.bias_ug, [200.0; 3]);
     assert_eq!(Preset::Mems.values().gyro.turn_on_dph, [5.0; 3]);
     for p in Preset::ALL {
-        assert_eq!(Preset::from_word(p.word()), Some(p));
+        assert_eq!(p.as_str().parse::<Preset>(), Ok(p));
         // Every preset passes the file's own checks (e.g. τ > 0 where σ > 0).
-        let text = format!("[imu]\npreset = \"{}\"", p.word());
+        let text = format!("[imu]\npreset = \"{}\"", p.as_str());
         assert_eq!(parse(&text).imu.gyro, p.values().gyro);
     }
 }
@@ -394,7 +394,7 @@ fn presets_are_as_documented() {
 fn accepted_imu_errors_pass_the_sensor_checks() {
     let mut texts: Vec<String> = Preset::ALL
         .iter()
-        .map(|p| format!("[imu]\npreset = \"{}\"", p.word()))
+        .map(|p| format!("[imu]\npreset = \"{}\"", p.as_str()))
         .collect();
     texts.push(EVERYTHING.to_string());
     texts.push(

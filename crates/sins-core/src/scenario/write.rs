@@ -2,9 +2,8 @@
 //! `(key, value)` parameters. All three come from one list of sections, so they cannot
 //! disagree about a key's name or order.
 
-use super::error::{fmt_float, fmt_value, quote};
+use super::literal::{float_literal, fmt_value, quote};
 use super::overrides::parse_literal;
-use super::parse::{assumed_word, mode_word, schedule_word, structure_word, vertical_word};
 use super::{AccelSpec, GyroSpec, Scenario};
 use toml::{Table, Value};
 
@@ -165,7 +164,7 @@ fn sections(sc: &Scenario, minimal_imu: bool) -> Vec<Section> {
         place: Place::Table(&["imu"]),
         keys: vec![
             ("rate_hz", f(sc.imu.rate_hz)),
-            ("preset", s(sc.imu.preset.word())),
+            ("preset", s(sc.imu.preset.as_str())),
         ],
     });
     out.push(Section {
@@ -180,13 +179,13 @@ fn sections(sc: &Scenario, minimal_imu: bool) -> Vec<Section> {
     out.push(Section {
         place: Place::Table(&["turntable"]),
         keys: vec![
-            ("schedule", s(schedule_word(t.schedule))),
+            ("schedule", s(t.schedule.as_str())),
             ("rate_dps", f(t.rate_dps)),
             ("rate_error_dps", f(t.rate_error_dps)),
             ("amplitude_deg", f(t.amplitude_deg)),
             ("step_deg", f(t.step_deg)),
             ("dwell_s", f(t.dwell_s)),
-            ("structure", s(structure_word(t.structure))),
+            ("structure", s(t.structure.as_str())),
             ("tilt_gs_deg", a3(&t.tilt_gs_deg)),
             ("tilt_sf_deg", a3(&t.tilt_sf_deg)),
             ("fixed_to_body_deg", a3(&t.fixed_to_body_deg)),
@@ -198,9 +197,9 @@ fn sections(sc: &Scenario, minimal_imu: bool) -> Vec<Section> {
     out.push(Section {
         place: Place::Table(&["nav"]),
         keys: vec![
-            ("mode", s(mode_word(n.mode))),
-            ("assumed_geometry", s(assumed_word(n.assumed_geometry))),
-            ("vertical", s(vertical_word(n.vertical))),
+            ("mode", s(n.mode.as_str())),
+            ("assumed_geometry", s(n.assumed_geometry.as_str())),
+            ("vertical", s(n.vertical.as_str())),
             ("init_att_err_deg", a3(&n.init_att_err_deg)),
             ("init_vel_err_mps", a3(&n.init_vel_err_mps)),
             ("init_pos_err_m", a3(&n.init_pos_err_m)),
@@ -313,7 +312,7 @@ fn param_value(v: &Value) -> String {
         }
         Value::String(x) => quote(x),
         Value::Float(x) if x.is_finite() => format!("{x}"),
-        Value::Float(x) => fmt_float(*x),
+        Value::Float(x) => float_literal(*x),
         Value::Array(a) => {
             let items: Vec<String> = a.iter().map(param_value).collect();
             format!("[{}]", items.join(", "))

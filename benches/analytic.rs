@@ -4,7 +4,8 @@
 //! Reported as IMU samples per second (criterion's "elements"), beside `chain`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use sins_core::analytic::{predict, NullPredictionSink};
+use sins_core::analytic::NullPredictionSink;
+use sins_core::lockstep::predict;
 use sins_core::scenario::Scenario;
 use sins_core::sim::SimConfig;
 use std::hint::black_box;

@@ -3,8 +3,9 @@
 //! fidelity modes. Reported as IMU samples per second (criterion's "elements").
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use sins_core::lockstep::run;
 use sins_core::scenario::Scenario;
-use sins_core::sim::{run, NullSink, SimConfig};
+use sins_core::sim::{NullSink, SimConfig};
 use std::hint::black_box;
 
 fn config(stem: &str, mode: &str) -> SimConfig {

@@ -5,12 +5,13 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use sins_cli::output::Existing;
 use sins_cli::sweep_cmd::{execute, SweepOptions};
+use sins_core::scenario::Shipped;
 use sins_core::sweep::{expand, Base, SweepSpec};
 use std::hint::black_box;
 
 fn spec() -> SweepSpec {
     SweepSpec {
-        base: Base::Motions(vec!["static".into(), "land".into(), "air".into()]),
+        base: Base::Motions(Shipped::ALL.to_vec()),
         gyro_dph: vec![0.1, 1.0],
         duration_s: Some(600.0),
         ..SweepSpec::default()
@@ -40,7 +41,6 @@ fn sweep(c: &mut Criterion) {
                     log_rate_hz: 10.0,
                     imu_full_rate: false,
                     mcap,
-                    twin_mcap: false,
                     analytic: false,
                 };
                 black_box(execute(&spec, &opts).expect("sweep runs"))

@@ -2,12 +2,13 @@
 //! the equivalent sensor errors must predict what the engine simulates, where the
 //! linearization holds, and its covariance must predict the Monte Carlo spread.
 
-use sins_core::analytic::{predict, run_with_prediction, NullPredictionSink, PredictionSample};
+use sins_core::analytic::{NullPredictionSink, PredictionSample};
 use sins_core::errors::{quantity_index, N_QUANTITIES, QUANTITIES};
+use sins_core::lockstep::{predict, run_until, run_with_prediction};
 use sins_core::math::{ARCSEC, DEG, DPH, UG};
 use sins_core::nav::{FidelityMode, VerticalChannel};
 use sins_core::scenario::Scenario;
-use sins_core::sim::{run_until, NullSink, Sample, SimConfig};
+use sins_core::sim::{NullSink, Sample, SimConfig};
 use sins_core::turntable::AssumedGeometry;
 use sinsrot_workspace::scenario_text;
 
@@ -565,7 +566,7 @@ fn a_calibrated_physical_computer_removes_the_eq9_leak_and_the_model_says_so() {
 
 #[test]
 fn a_gauss_markov_bias_shorter_than_the_model_step_is_predicted_too() {
-    use sins_core::sim::run;
+    use sins_core::lockstep::run;
     // τ = 0.2 s against the predictor's 1-s step and 50-ms IMU interval: the bias decorrelates
     // many times inside a step, so what it does to x comes from the noise it receives inside
     // the step, accumulated interval by interval as the sensor draws it. Static, level, 20 min,

@@ -96,8 +96,9 @@ fn run_writes_summary_and_mcap() {
 /// MCAP at the `/errors` instants, bit for bit the core's predicted samples.
 #[test]
 fn run_with_analytic_adds_the_prediction() {
-    use sins_core::analytic::{predict, PredictionSample};
+    use sins_core::analytic::PredictionSample;
     use sins_core::errors::QUANTITIES;
+    use sins_core::lockstep::predict;
     let d = scratch_dir("cli_run_analytic");
     let base = ["run", "static", "--set", "duration_s=60", "--log-rate", "5"];
     let (code, plain_out, err) = sinsrot(&d, &[&base[..], &["--out", "plain"]].concat());
@@ -133,12 +134,10 @@ fn run_with_analytic_adds_the_prediction() {
         assert_eq!(&row[k], v, "{k}");
     }
     // The core's prediction of the same scenario, on its own truth.
-    let scenario = sins_core::scenario::Scenario::from_toml_str(
-        sins_core::sweep::shipped_scenario("static").unwrap(),
-    )
-    .unwrap()
-    .with_override("duration_s", "60")
-    .unwrap();
+    let scenario = sins_core::scenario::Scenario::shipped("static")
+        .unwrap()
+        .with_override("duration_s", "60")
+        .unwrap();
     let cfg = scenario.to_sim_config();
     let mut samples: Vec<PredictionSample> = Vec::new();
     let mut keep = |p: &PredictionSample| samples.push(*p);

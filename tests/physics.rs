@@ -5,10 +5,11 @@
 use sins_core::earth::{gravity, EarthState, Position, OMEGA_IE};
 use sins_core::errors::Summary;
 use sins_core::frames::Vec3;
+use sins_core::lockstep::run;
 use sins_core::math::{DEG, DPH, UG};
 use sins_core::nav::FidelityMode;
 use sins_core::scenario::Scenario;
-use sins_core::sim::{run, NullSink, Sample, SimConfig};
+use sins_core::sim::{NullSink, Sample, SimConfig};
 use sins_core::turntable::AssumedGeometry;
 use sinsrot_workspace::{base_config, rotating, scenario_text, with_mode};
 
@@ -372,7 +373,7 @@ fn vertical_channel_modes() {
 /// sees the same truth intervals as alone, so the summaries are bit-identical.
 #[test]
 fn lockstep_group_equals_separate_runs() {
-    use sins_core::sim::{run_group, SampleSink};
+    use sins_core::lockstep::{run_group, Run};
     let mut a = rotating(base_config(10.0), 6.0);
     a.duration_s = 300.0;
     a.imu.errors.gyro[0].bias = 0.1 * DPH;
@@ -380,11 +381,21 @@ fn lockstep_group_equals_separate_runs() {
     a.imu.errors.accel[1].markov_tau_s = 100.0;
     let mut b = with_mode(a.clone(), FidelityMode::Physical);
     b.turntable.geometry.tilt_gs = [0.01, 0.02, 0.03];
+    fn run_of<'a>(cfg: &'a SimConfig, sink: &'a mut NullSink) -> Run<'a> {
+        Run {
+            cfg,
+            sink,
+            prediction: None,
+        }
+    }
     let (mut s1, mut s2) = (NullSink, NullSink);
-    let mut sinks: Vec<&mut dyn SampleSink> = vec![&mut s1, &mut s2];
-    let group = run_group(&[a.clone(), b.clone()], 10.0, &mut sinks, &|| false)
-        .expect("same trajectory")
-        .expect("not stopped");
+    let (group, _) = run_group(
+        &mut [run_of(&a, &mut s1), run_of(&b, &mut s2)],
+        &[],
+        10.0,
+        &|| false,
+    )
+    .expect("not stopped");
     let bits = |s: &Summary| {
         s.entries()
             .iter()
@@ -393,9 +404,18 @@ fn lockstep_group_equals_separate_runs() {
     };
     assert_eq!(bits(&group[0]), bits(&summary(&a)));
     assert_eq!(bits(&group[1]), bits(&summary(&b)));
-    // A different trajectory cannot join the group.
+    // A different trajectory cannot share the truth: the group drives it on its own, and
+    // every run's summary is still its run alone's.
     let c = base_config(0.0);
+    assert_ne!(c.trajectory, a.trajectory);
     let mut s3 = NullSink;
-    let mut sinks: Vec<&mut dyn SampleSink> = vec![&mut s1, &mut s3];
-    assert!(run_group(&[a, c], 10.0, &mut sinks, &|| false).is_none());
+    let (group, _) = run_group(
+        &mut [run_of(&a, &mut s1), run_of(&c, &mut s3)],
+        &[],
+        10.0,
+        &|| false,
+    )
+    .expect("not stopped");
+    assert_eq!(bits(&group[0]), bits(&summary(&a)));
+    assert_eq!(bits(&group[1]), bits(&summary(&c)));
 }

@@ -3,6 +3,7 @@
 
 use clap::{Args, Parser, Subcommand};
 use sins_core::nav::FidelityMode;
+use sins_core::scenario::Shipped;
 use sins_core::turntable::Structure;
 use std::path::PathBuf;
 
@@ -72,8 +73,8 @@ pub struct RunArgs {
 #[derive(Args, Debug)]
 pub struct SweepArgs {
     /// Shipped scenarios to sweep over: static, land, air (comma-separated).
-    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = ["static", "land", "air"])]
-    pub motion: Vec<String>,
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_enum)]
+    pub motion: Vec<Shipped>,
     /// A scenario file to sweep instead of the shipped ones.
     #[arg(long, value_name = "FILE", conflicts_with = "motion")]
     pub scenario: Option<PathBuf>,
@@ -265,6 +266,10 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("modified, traditional"), "{e}");
+        let e = Cli::try_parse_from(["sinsrot", "sweep", "--motion", "sea"])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("static, land, air"), "{e}");
         assert!(positive_s("0").is_err());
     }
 }

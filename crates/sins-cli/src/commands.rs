@@ -2,13 +2,16 @@
 
 use crate::args::{Command, PlotArgs, ReproduceArgs, RunArgs};
 use crate::error::{CliError, EXIT_INTERRUPTED};
-use crate::exec::{check_limits, run_members, Member};
+use crate::exec::{check_limits, finish_logs, interrupted, log_rate, open_logs, Log};
 use crate::output::{csv, json_text, prepare_dir, row_json, write_atomic, Existing};
 use crate::{import_motion, mcap_sink, plot, sweep_cmd};
-use sins_core::analytic::Prediction;
+use sins_core::analytic::{Prediction, RunSink};
 use sins_core::errors::{Summary, QUANTITIES};
-use sins_core::scenario::Scenario;
-use sins_core::sweep::{run_row_with, shipped_scenario, Base, SweepSpec};
+use sins_core::lockstep::{run_group, Run};
+use sins_core::row::Row;
+use sins_core::scenario::{Scenario, Shipped};
+use sins_core::sim::NullSink;
+use sins_core::sweep::{Base, SweepSpec};
 use std::path::{Path, PathBuf};
 
 /// Runs a parsed command; returns the exit status.
@@ -29,8 +32,8 @@ pub fn dispatch(c: &Command) -> Result<i32, CliError> {
 fn load_scenario(arg: &str) -> Result<(String, Scenario), CliError> {
     let path = Path::new(arg);
     if !path.exists() {
-        if let Some(text) = shipped_scenario(arg) {
-            return Ok((arg.to_string(), Scenario::from_toml_str(text)?));
+        if let Ok(which) = arg.parse::<Shipped>() {
+            return Ok((arg.to_string(), which.scenario()?));
         }
     }
     let label = path
@@ -58,30 +61,46 @@ fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
         },
     )?;
     let mcap = (!a.log.no_mcap).then(|| out.join(format!("{}.mcap", scenario.name)));
-    // With --analytic the run's own scenario is predicted over the run's truth.
-    let members = [Member {
-        scenario: &scenario,
-        name: scenario.name.clone(),
-        mcap: mcap.clone(),
-        prediction: a.analytic.then_some(0),
-    }];
-    let predicted: Vec<&Scenario> = if a.analytic {
+    if a.analytic {
         if let Some(note) = sins_core::analytic::caveat(&scenario.to_sim_config()) {
             eprintln!("sinsrot: note: {note}");
         }
-        vec![&scenario]
-    } else {
-        Vec::new()
+    }
+    let mut logs = open_logs(
+        &[mcap.clone().map(|path| Log {
+            path,
+            scenario: &scenario,
+            name: scenario.name.clone(),
+            analytic: a.analytic,
+        })],
+        a.log.imu_full_rate,
+    )?;
+    // With --analytic the run's own scenario is predicted over the run's truth.
+    let cfg = scenario.to_sim_config();
+    let predicted = if a.analytic { vec![&cfg] } else { Vec::new() };
+    let rate = log_rate(&[&scenario], a.log.log_rate_hz, a.log.imu_full_rate);
+    let result = {
+        let mut null = NullSink;
+        let sink: &mut dyn RunSink = match logs.first_mut().and_then(Option::as_mut) {
+            Some(s) => s,
+            None => &mut null,
+        };
+        let mut runs = [Run {
+            cfg: &cfg,
+            sink,
+            prediction: a.analytic.then_some(0),
+        }];
+        run_group(&mut runs, &predicted, rate, &interrupted)
     };
-    let Some((summaries, predictions)) =
-        run_members(&members, &predicted, a.log.log_rate_hz, a.log.imu_full_rate)?
-    else {
+    let Ok((summaries, predictions)) = result else {
+        // Dropping the log removes its temporary file.
         eprintln!("interrupted: nothing written");
         return Ok(EXIT_INTERRUPTED);
     };
+    finish_logs(logs)?;
     let summary = &summaries[0];
     let prediction = predictions.first();
-    let row = run_row_with(&label, &scenario, summary, prediction);
+    let row = Row::single(&label, &scenario, summary, prediction);
     write_atomic(
         &out.join("summary.csv"),
         csv(std::slice::from_ref(&row)).as_bytes(),
@@ -257,13 +276,12 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
             log_rate_hz: 10.0,
             imu_full_rate: false,
             mcap: true,
-            twin_mcap: false,
             analytic,
         }
     }
     // Experiment 1 (Figs. 3-6): static, gyros of 1°/h and 0.1°/h.
     let grades = SweepSpec {
-        base: Base::Motions(vec!["static".into()]),
+        base: Base::Motions(vec![Shipped::Static]),
         gyro_dph: vec![1.0, 0.1],
         tilt_gs_deg: vec![],
         duration_s: Some(a.duration),

@@ -1,17 +1,13 @@
-//! Running scenarios: limits, MCAP sinks, lockstep groups (with analytic predictions), Ctrl-C.
+//! Running scenarios: limits, MCAP logs, Ctrl-C.
 
 use crate::error::CliError;
 use crate::mcap_sink::McapSink;
-use sins_core::analytic::{
-    predict, run_group_with_predictions, NullPredictionSink, Prediction, RunSink,
-};
-use sins_core::errors::Summary;
 use sins_core::scenario::Scenario;
-use sins_core::sim::{log_decimation, NullSink, SimConfig};
+use sins_core::sim::log_decimation;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-pub use sins_core::sweep::{MAX_LOGGED_PER_RUN, MAX_RUNS};
+pub use sins_core::limits::{MAX_LOGGED_PER_RUN, MAX_RUNS};
 
 /// Set by the Ctrl-C handler; every running simulation polls it.
 pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
@@ -29,7 +25,7 @@ pub fn interrupted() -> bool {
 
 /// Checks a scenario against the run limits; the error names the keys.
 pub fn check_limits(s: &Scenario, log_rate_hz: f64) -> Result<(), CliError> {
-    let steps = sins_core::sweep::checked_steps(s).map_err(CliError::usage)?;
+    let steps = sins_core::limits::checked_steps(s).map_err(CliError::usage)?;
     let cfg = s.to_sim_config();
     let logged = steps / log_decimation(cfg.imu.rate_hz, log_rate_hz);
     if logged > MAX_LOGGED_PER_RUN {
@@ -41,136 +37,58 @@ pub fn check_limits(s: &Scenario, log_rate_hz: f64) -> Result<(), CliError> {
     Ok(())
 }
 
-/// One scenario to simulate, with where its log goes.
-pub struct Member<'a> {
-    /// The scenario.
+/// The MCAP log of one run.
+pub struct Log<'a> {
+    /// The file to write.
+    pub path: PathBuf,
+    /// The run's scenario (recorded in the file's metadata).
     pub scenario: &'a Scenario,
-    /// Name recorded in the MCAP metadata.
+    /// Name recorded in the metadata.
     pub name: String,
-    /// The MCAP file to write, if any.
-    pub mcap: Option<PathBuf>,
-    /// The prediction (an index into the group's predicted scenarios) whose samples go on
-    /// this member's `/analytic` channel; `None`: no such channel.
-    pub prediction: Option<usize>,
+    /// Whether the file has the `/analytic` channel (the run's prediction is logged).
+    pub analytic: bool,
 }
 
-/// What a group of members gives: their summaries and the predictions, in order.
-pub type Outcome = (Vec<Summary>, Vec<Prediction>);
-
-/// Simulates scenarios that share trajectory, rate and duration in lockstep (one truth),
-/// with the analytic predictions of `predicted` over the same truth, or, if they do not
-/// share it, one after the other. `Ok(None)` if Ctrl-C stopped it (no MCAP of this group is
-/// left behind).
-pub fn run_members(
-    members: &[Member<'_>],
-    predicted: &[&Scenario],
-    log_rate_hz: f64,
+/// The sinks of `logs`, in order (`None` where no log is written). A sink that is dropped
+/// unfinished (after Ctrl-C) removes its temporary file, so nothing incomplete is left.
+pub fn open_logs(
+    logs: &[Option<Log<'_>>],
     imu_full_rate: bool,
-) -> Result<Option<Outcome>, CliError> {
-    let cfgs: Vec<SimConfig> = members.iter().map(|m| m.scenario.to_sim_config()).collect();
-    let pcfgs: Vec<SimConfig> = predicted.iter().map(|s| s.to_sim_config()).collect();
-    let of: Vec<Option<usize>> = members.iter().map(|m| m.prediction).collect();
-    if let Some(j) = of.iter().flatten().find(|&&j| j >= pcfgs.len()) {
-        return Err(CliError::failure(format!(
-            "internal error: a run takes prediction {j} of {}",
-            pcfgs.len()
-        )));
+) -> Result<Vec<Option<McapSink>>, CliError> {
+    logs.iter()
+        .map(|log| {
+            log.as_ref()
+                .map(|l| {
+                    McapSink::create(
+                        &l.path,
+                        &l.scenario.to_toml(),
+                        &l.name,
+                        imu_full_rate,
+                        l.analytic,
+                    )
+                })
+                .transpose()
+        })
+        .collect()
+}
+
+/// Finishes every log of a complete run.
+pub fn finish_logs(sinks: Vec<Option<McapSink>>) -> Result<(), CliError> {
+    for s in sinks.into_iter().flatten() {
+        s.finish()?;
     }
-    let log_rate = if imu_full_rate {
-        cfgs.iter()
-            .map(|c| c.imu.rate_hz)
+    Ok(())
+}
+
+/// The rate runs are driven at: `log_rate_hz`, or with `--imu-full-rate` every IMU interval
+/// of the fastest of `scenarios`.
+pub fn log_rate(scenarios: &[&Scenario], log_rate_hz: f64, imu_full_rate: bool) -> f64 {
+    if imu_full_rate {
+        scenarios
+            .iter()
+            .map(|s| s.imu.rate_hz)
             .fold(log_rate_hz, f64::max)
     } else {
         log_rate_hz
-    };
-    let mut sinks: Vec<Option<McapSink>> = Vec::with_capacity(members.len());
-    for m in members {
-        sinks.push(match &m.mcap {
-            Some(p) => Some(McapSink::create(
-                p,
-                &m.scenario.to_toml(),
-                &m.name,
-                imu_full_rate,
-                m.prediction.is_some(),
-            )?),
-            None => None,
-        });
     }
-    let mut nulls: Vec<NullSink> = vec![NullSink; members.len()];
-    let stop = || interrupted();
-    let result = {
-        let mut dyn_sinks: Vec<&mut dyn RunSink> = sinks
-            .iter_mut()
-            .zip(nulls.iter_mut())
-            .map(|(s, n)| match s {
-                Some(s) => s as &mut dyn RunSink,
-                None => n as &mut dyn RunSink,
-            })
-            .collect();
-        match run_group_with_predictions(&cfgs, &pcfgs, &of, log_rate, &mut dyn_sinks, &stop) {
-            Some(r) => r.ok(),
-            None => one_by_one(&cfgs, &pcfgs, &of, log_rate, &mut dyn_sinks, &stop)?,
-        }
-    };
-    match result {
-        Some(outcome) => {
-            for s in sinks.into_iter().flatten() {
-                s.finish()?;
-            }
-            Ok(Some(outcome))
-        }
-        // Dropping the sinks removes their temporary files.
-        None => Ok(None),
-    }
-}
-
-/// Runs that do not share a trajectory: each on its own truth, with its prediction over the
-/// same truth (a prediction has its run's trajectory: it is the run's scenario); predictions
-/// no run takes, on their own. `Ok(None)` if stopped.
-fn one_by_one(
-    cfgs: &[SimConfig],
-    pcfgs: &[SimConfig],
-    of: &[Option<usize>],
-    log_rate: f64,
-    sinks: &mut [&mut dyn RunSink],
-    stop: &dyn Fn() -> bool,
-) -> Result<Option<Outcome>, CliError> {
-    let mut summaries = Vec::with_capacity(cfgs.len());
-    let mut predictions: Vec<Option<Prediction>> = vec![None; pcfgs.len()];
-    for ((cfg, sink), j) in cfgs.iter().zip(sinks.iter_mut()).zip(of) {
-        let (pred, one_of): (&[SimConfig], [Option<usize>; 1]) = match j {
-            Some(j) => (std::slice::from_ref(&pcfgs[*j]), [Some(0)]),
-            None => (&[], [None]),
-        };
-        let mut one: [&mut dyn RunSink; 1] = [&mut **sink];
-        let r = run_group_with_predictions(
-            std::slice::from_ref(cfg),
-            pred,
-            &one_of,
-            log_rate,
-            &mut one,
-            stop,
-        )
-        .ok_or_else(|| {
-            CliError::failure("internal error: a run and its prediction do not share the truth")
-        })?;
-        let Ok((s, p)) = r else {
-            return Ok(None);
-        };
-        summaries.push(s[0]);
-        if let (Some(j), Some(p)) = (j, p.first()) {
-            predictions[*j] = Some(*p);
-        }
-    }
-    let mut out = Vec::with_capacity(pcfgs.len());
-    for (c, p) in pcfgs.iter().zip(predictions) {
-        match p {
-            Some(p) => out.push(p),
-            None => match predict(c, log_rate, &mut NullPredictionSink, stop) {
-                Ok(p) => out.push(p),
-                Err(_) => return Ok(None),
-            },
-        }
-    }
-    Ok(Some((summaries, out)))
 }

@@ -315,10 +315,10 @@ fn location_fix(ts: Time, euler: &Euler, v_n: &Vec3<N>, pos: &Position) -> Locat
 
 /// Where a run's MCAP file is being written.
 ///
-/// Create it with [`McapSink::create`], pass it to `sins_core::sim::run` as the sink, then
-/// call [`McapSink::finish`]. Memory stays bounded whatever the run length: messages stream
-/// into 1 MiB chunks that are compressed and written out as they fill (only one small index
-/// entry per chunk is kept until the end).
+/// Create it with [`McapSink::create`], pass it to `sins_core::lockstep::run` as the sink,
+/// then call [`McapSink::finish`]. Memory stays bounded whatever the run length: messages
+/// stream into 1 MiB chunks that are compressed and written out as they fill (only one small
+/// index entry per chunk is kept until the end).
 ///
 /// Every call to `sample` writes one message on every channel, `/imu` included; how often
 /// it is called is the caller's choice (the log rate, or every IMU interval when the user
@@ -777,8 +777,9 @@ mod tests {
     use super::*;
     use serde_json::Value;
     use sins_core::errors::QUANTITIES;
+    use sins_core::lockstep::run;
     use sins_core::scenario::Scenario;
-    use sins_core::sim::{log_decimation, run, SimConfig};
+    use sins_core::sim::{log_decimation, SimConfig};
 
     const SCENARIO: &str = "duration_s = 20\n[turntable]\nschedule = \"continuous\"\n";
     const LOG_RATE_HZ: f64 = 10.0;
@@ -1089,7 +1090,7 @@ mod tests {
 
     #[test]
     fn an_analytic_run_has_the_prediction_beside_the_errors() {
-        use sins_core::analytic::run_with_prediction;
+        use sins_core::lockstep::run_with_prediction;
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("analytic.mcap");
         let cfg = config();

@@ -2,7 +2,7 @@
 
 use crate::error::CliError;
 use serde_json::{Map, Value};
-use sins_core::sweep::Cell;
+use sins_core::row::{Cell, Row};
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -76,7 +76,7 @@ pub fn row_json(row: &[(String, Cell)]) -> Value {
 }
 
 /// A row back from its JSON object (for `--resume`), given the column order.
-pub fn row_from_json(v: &Value) -> Option<Vec<(String, Cell)>> {
+pub fn row_from_json(v: &Value) -> Option<Row> {
     let m = v.as_object()?;
     let mut row = Vec::with_capacity(m.len());
     for (k, x) in m {
@@ -89,11 +89,11 @@ pub fn row_from_json(v: &Value) -> Option<Vec<(String, Cell)>> {
         };
         row.push((k.clone(), c));
     }
-    Some(row)
+    Some(Row::from(row))
 }
 
 /// CSV text of rows that share their columns (the first row's keys are the header).
-pub fn csv(rows: &[Vec<(String, Cell)>]) -> String {
+pub fn csv(rows: &[Row]) -> String {
     let mut out = String::new();
     if let Some(first) = rows.first() {
         let header: Vec<&str> = first.iter().map(|(k, _)| k.as_str()).collect();

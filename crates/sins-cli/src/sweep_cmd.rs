@@ -2,19 +2,18 @@
 
 use crate::args::SweepArgs;
 use crate::error::{CliError, EXIT_INTERRUPTED};
-use crate::exec::{check_limits, interrupted, run_members, Member, MAX_RUNS};
+use crate::exec::{check_limits, finish_logs, interrupted, log_rate, open_logs, Log};
 use crate::output::{csv, json_text, prepare_dir, row_from_json, row_json, write_atomic, Existing};
 use crate::plot::{table1_markdown, table1_text, Table1Row};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::{json, Value};
-use sins_core::analytic::Prediction;
-use sins_core::scenario::Scenario;
-use sins_core::sweep::{
-    expand, has_prediction, prediction_key, summary_row_with, Base, Cell, PredictionCache, RunSpec,
-    SweepSpec, PARAMETER_COLUMNS,
-};
-use std::path::{Path, PathBuf};
+use sins_core::analytic::RunSink;
+use sins_core::batch::{simulate_all, Job, Options, PredictionCache};
+use sins_core::row::{Cell, Row, PARAMETER_COLUMNS};
+use sins_core::scenario::{Scenario, Shipped};
+use sins_core::sweep::{expand, Base, RunSpec, SweepSpec};
+use std::path::Path;
 
 /// How the paper's set-up is read where it leaves a choice open (printed in table1.md).
 pub const INTERPRETATIONS: &[&str] = &[
@@ -42,9 +41,7 @@ fn spec_from_args(a: &SweepArgs) -> Result<SweepSpec, CliError> {
                 scenario: Box::new(scenario),
             }
         }
-        None if a.motion.is_empty() => {
-            Base::Motions(vec!["static".into(), "land".into(), "air".into()])
-        }
+        None if a.motion.is_empty() => Base::Motions(Shipped::ALL.to_vec()),
         None => Base::Motions(a.motion.clone()),
     };
     Ok(SweepSpec {
@@ -62,9 +59,6 @@ fn spec_from_args(a: &SweepArgs) -> Result<SweepSpec, CliError> {
         overrides: a.set.clone(),
     })
 }
-
-/// One summary row: (column, value) in table order.
-pub type Row = Vec<(String, Cell)>;
 
 /// What a sweep wrote, for `reproduce`.
 pub struct SweepResult {
@@ -88,8 +82,6 @@ pub struct SweepOptions<'a> {
     pub imu_full_rate: bool,
     /// Write MCAP files of the runs.
     pub mcap: bool,
-    /// Also write the twins' MCAP files (`<run_id>.twin.mcap`).
-    pub twin_mcap: bool,
     /// Predict every run with the analytic model (`pred_` columns, `/analytic` channels).
     pub analytic: bool,
 }
@@ -111,7 +103,6 @@ pub fn sweep(a: &SweepArgs) -> Result<i32, CliError> {
         log_rate_hz: a.log.log_rate_hz,
         imu_full_rate: a.log.imu_full_rate,
         mcap: !a.log.no_mcap,
-        twin_mcap: false,
         analytic: a.analytic,
     };
     let Some(result) = execute(&spec, &opts)? else {
@@ -139,13 +130,7 @@ pub fn interpretations() -> Vec<String> {
 /// Expands and runs a sweep, writing `summary.csv`, `summary.json` and `runs/`; `Ok(None)`
 /// after Ctrl-C (finished runs keep their files; nothing that looks complete is written).
 pub fn execute(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Option<SweepResult>, CliError> {
-    let runs = expand(spec)?;
-    if runs.len() > MAX_RUNS {
-        return Err(CliError::usage(format!(
-            "the sweep expands to {} runs: more than the limit of {MAX_RUNS}; shorten the lists or --runs",
-            runs.len()
-        )));
-    }
+    let runs = expand(spec).map_err(|e| CliError::usage(e.to_string()))?;
     for r in &runs {
         check_limits(&r.scenario, o.log_rate_hz)?;
     }
@@ -260,7 +245,7 @@ fn check_resumed_rows(
     if let Some(row) = done
         .iter()
         .flatten()
-        .find(|r| has_prediction(r) != analytic)
+        .find(|r| r.has_prediction() != analytic)
     {
         let id = text(row, "run_id");
         let (was, now) = if analytic {
@@ -318,20 +303,10 @@ fn truth_chunks(runs: &[RunSpec], done: &[Option<Row>], threads: usize) -> Vec<V
     chunks
 }
 
-/// Where a run's prediction comes from.
-enum Predicted {
-    /// No prediction (no `--analytic`).
-    No,
-    /// Made in this chunk, the `j`-th of its predicted scenarios.
-    Here(usize),
-    /// Made earlier by another chunk (the run writes no log, so only the numbers matter).
-    Cached(Box<Prediction>),
-}
-
 /// Simulates a chunk of runs and their twins in lockstep over one truth (twins shared by
 /// several runs are simulated once) and writes each run's row file. With `--analytic` the
-/// runs' predictions go over the same truth, one per [`prediction_key`] (Monte Carlo runs of
-/// one combination share it), unless `cache` has it and no log needs its samples. An
+/// runs' predictions go over the same truth, one per prediction key (Monte Carlo runs of one
+/// combination share it), unless `cache` has it and no log needs its samples. An
 /// interrupted chunk returns no rows.
 fn chunk(
     indices: &[usize],
@@ -343,82 +318,45 @@ fn chunk(
     if interrupted() {
         return Ok(Vec::new());
     }
-    let mcap = |id: &str, suffix: &str| -> Option<PathBuf> {
-        o.mcap.then(|| runs_dir.join(format!("{id}{suffix}.mcap")))
+    let logs: Vec<Option<Log<'_>>> = indices
+        .iter()
+        .map(|&i| {
+            let r = &runs[i];
+            o.mcap.then(|| Log {
+                path: runs_dir.join(format!("{}.mcap", r.run_id)),
+                scenario: &r.scenario,
+                name: r.run_id.clone(),
+                analytic: o.analytic,
+            })
+        })
+        .collect();
+    let mut sinks = open_logs(&logs, o.imu_full_rate)?;
+    let scenarios: Vec<&Scenario> = indices.iter().map(|&i| &runs[i].scenario).collect();
+    let rate = log_rate(&scenarios, o.log_rate_hz, o.imu_full_rate);
+    let options = Options {
+        analytic: o.analytic,
+        cache: Some(cache),
     };
-    let mut members: Vec<Member<'_>> = Vec::new();
-    // For each run: the index of its own member and of its twin's.
-    let mut slots: Vec<(usize, usize)> = Vec::with_capacity(indices.len());
-    let mut keys: Vec<String> = Vec::new();
-    let mut predicted: Vec<&Scenario> = Vec::new();
-    let mut sources: Vec<Predicted> = Vec::with_capacity(indices.len());
-    for &i in indices {
-        let r = &runs[i];
-        let source = if o.analytic {
-            let key = prediction_key(&r.scenario);
-            match keys.iter().position(|k| *k == key) {
-                Some(j) => Predicted::Here(j),
-                None => match cache.get(&key).filter(|_| !o.mcap) {
-                    Some(p) => Predicted::Cached(Box::new(p)),
-                    None => {
-                        keys.push(key);
-                        predicted.push(&r.scenario);
-                        Predicted::Here(predicted.len() - 1)
-                    }
-                },
-            }
-        } else {
-            Predicted::No
-        };
-        let own = members.len();
-        members.push(Member {
-            scenario: &r.scenario,
-            name: r.run_id.clone(),
-            mcap: mcap(&r.run_id, ""),
-            prediction: match source {
-                Predicted::Here(j) => Some(j),
-                _ => None,
-            },
-        });
-        sources.push(source);
-        let twin = if r.twin == r.scenario {
-            own
-        } else if let Some(k) = members.iter().position(|m| *m.scenario == r.twin) {
-            k
-        } else {
-            members.push(Member {
-                scenario: &r.twin,
-                name: format!("{} twin", r.run_id),
-                mcap: if o.twin_mcap {
-                    mcap(&r.run_id, ".twin")
-                } else {
-                    None
-                },
-                prediction: None,
-            });
-            members.len() - 1
-        };
-        slots.push((own, twin));
-    }
-    let Some((summaries, predictions)) =
-        run_members(&members, &predicted, o.log_rate_hz, o.imu_full_rate)?
-    else {
+    let rows = {
+        let mut jobs: Vec<Job<'_>> = indices
+            .iter()
+            .zip(sinks.iter_mut())
+            .map(|(&i, sink)| Job {
+                run: &runs[i],
+                sink: sink.as_mut().map(|s| s as &mut dyn RunSink),
+            })
+            .collect();
+        simulate_all(&mut jobs, &options, rate, &interrupted)
+    };
+    // After Ctrl-C: dropping the logs removes their temporary files.
+    let Ok(rows) = rows else {
         return Ok(Vec::new());
     };
-    for (k, p) in keys.into_iter().zip(&predictions) {
-        cache.insert(k, *p);
-    }
+    finish_logs(sinks)?;
     let mut out = Vec::with_capacity(indices.len());
-    for ((&i, &(own, twin)), source) in indices.iter().zip(&slots).zip(&sources) {
-        let r = &runs[i];
-        let prediction = match source {
-            Predicted::No => None,
-            Predicted::Here(j) => Some(&predictions[*j]),
-            Predicted::Cached(p) => Some(p.as_ref()),
-        };
-        let row = summary_row_with(r, &summaries[own], &summaries[twin], prediction);
+    for (&i, row) in indices.iter().zip(rows) {
         write_atomic(
-            &runs_dir.join(format!("{}.json", r.run_id)),
+            &runs_dir.join(format!("{}.json", runs[i].run_id)),
             json_text(&row_json(&row)).as_bytes(),
         )?;
         out.push((i, row));
@@ -482,7 +420,7 @@ pub fn table_rows(res: &SweepResult) -> Vec<Table1Row> {
             label.push_str(&format!(" {k}={}", text(row, k)));
         }
         let get = |p: &str, q: &str| number(row, &format!("{p}max_{q}"));
-        let predicted = has_prediction(row);
+        let predicted = row.has_prediction();
         for (prefix, suffix) in [
             ("", ""),
             ("delta_", " (misalignment only)"),

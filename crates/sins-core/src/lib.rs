@@ -19,11 +19,16 @@
 //! | the navigation computer: encoder + assumed geometry → navigated-frame increments | [`navcomputer`] |
 //! | strapdown update in ENU | [`mechanization`] |
 //! | errors against truth and their running statistics | [`errors`] |
-//! | one run, streaming, with sinks | [`sim`] |
+//! | one run downstream of the truth, its samples and sinks, the one clock | [`sim`] |
 //! | the paper's equivalent-error equations (2)-(12) | [`equivalent`] |
 //! | the prediction beside the run: linear error model, covariance, static closed form (eq. 13) | [`analytic`] |
+//! | the drivers: runs and predictions stepped in lockstep over one truth | [`lockstep`] |
 //! | the words of the word-valued settings (mode, structure, schedule, …) | [`words`] |
-//! | TOML scenarios, presets, overrides (with `std`) | `scenario` |
+//! | TOML scenarios, presets, overrides, the shipped scenarios (with `std`) | `scenario` |
+//! | the limits a run and a sweep are held to (with `std`) | `limits` |
+//! | sweeps: the parameter lists, their expansion into runs and twins, run ids (with `std`) | `sweep` |
+//! | the summary row of a run (with `std`) | `row` |
+//! | sweep runs to summary rows, predictions shared by Monte Carlo runs (with `std`) | `batch` |
 //!
 //! *Where does the turntable rate get into the x gyro?* In [`imu`]: a rotating-layer sensor
 //! feels its layer's rate ω_ig^g = C_b^g ω_ib^b + C_s^g [0, 0, θ̇]ᵀ, and with a g-s tilt the
@@ -46,26 +51,33 @@
 //!   uncalibrated turntable costs.
 //!
 //! ## Features
-//! `std` (default) adds the TOML scenario reader; `serde` (default) derives Serialize and
-//! Deserialize; `clap` implements `clap::ValueEnum` on the word-valued enums for
-//! command-line flags. Without default features the crate is `no_std` + `alloc`, with
-//! nalgebra on `libm`.
+//! `std` (default) adds the TOML scenario reader, sweeps and summary rows; `serde` (default)
+//! derives Serialize and Deserialize; `clap` implements `clap::ValueEnum` on the word-valued
+//! enums for command-line flags. Without default features the crate is `no_std` + `alloc`,
+//! with nalgebra on `libm`.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 extern crate alloc;
 
 pub mod analytic;
 pub mod attitude;
+#[cfg(feature = "std")]
+pub mod batch;
 pub mod earth;
 pub mod equivalent;
 pub mod errors;
 pub mod frames;
 pub mod imu;
+#[cfg(feature = "std")]
+pub mod limits;
+pub mod lockstep;
 pub mod math;
 pub mod mechanization;
 pub mod nav;
 pub mod navcomputer;
 pub mod rng;
+#[cfg(feature = "std")]
+pub mod row;
 #[cfg(feature = "std")]
 pub mod scenario;
 pub mod sensor;

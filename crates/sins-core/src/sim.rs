@@ -1,10 +1,13 @@
-//! The simulation driver: one run from configuration to summary, streaming.
+//! One run, streaming: its configuration, its chain downstream of the truth, its samples and
+//! the clock that drives it.
 //!
 //! truth interval → each sensor's measurement → navigation computer → mechanization → error
 //! against truth → statistics and (decimated) sinks. Memory does not grow with the duration.
 //!
 //! A [`RunChain`] is everything of one run downstream of the truth, so several runs that share
-//! a trajectory and IMU rate can be driven in lockstep by one [`TruthGenerator`].
+//! a trajectory and IMU rate can be driven in lockstep by one [`TruthGenerator`]: the drivers
+//! of [`crate::lockstep`] do that, with the analytic predictions beside the runs, on the one
+//! clock of this module.
 
 use crate::attitude::Euler;
 use crate::earth::{EarthState, LatTrig, Position};
@@ -297,33 +300,6 @@ pub struct Interrupted {
     pub steps_done: u64,
 }
 
-/// Runs `cfg` to the end; `sink` receives a sample at t = 0, about every 1/`log_rate_hz`
-/// seconds, and at the end.
-pub fn run(cfg: &SimConfig, log_rate_hz: f64, sink: &mut dyn SampleSink) -> Summary {
-    // `stop` never asks to stop, so the run always completes.
-    run_until(cfg, log_rate_hz, sink, &|| false).unwrap_or_default()
-}
-
-/// As [`run`], polling `stop` every 4096 intervals; returns `Err` if it asked to stop.
-pub fn run_until(
-    cfg: &SimConfig,
-    log_rate_hz: f64,
-    sink: &mut dyn SampleSink,
-    stop: &dyn Fn() -> bool,
-) -> Result<Summary, Interrupted> {
-    let mut truth = TruthGenerator::new(&cfg.trajectory, cfg.dt_s());
-    let mut chain = RunChain::new(cfg, &truth.state());
-    sink.sample(&chain.sample());
-    let decim = log_decimation(cfg.imu.rate_hz, log_rate_hz);
-    drive(&mut truth, cfg.steps(), decim, stop, |iv, logged| {
-        chain.step(iv);
-        if logged {
-            sink.sample(&chain.sample());
-        }
-    })?;
-    Ok(*chain.summary())
-}
-
 /// The clock of every driver of this crate: `n` intervals of `truth`, `stop` polled every
 /// 4096 intervals, and `step(interval, logged)` for each, `logged` at every `decim`-th
 /// interval and at the last (the instants a run logs).
@@ -355,46 +331,4 @@ pub fn log_decimation(imu_rate_hz: f64, log_rate_hz: f64) -> u64 {
     } else {
         d as u64
     }
-}
-
-/// Runs several configurations that share one trajectory, IMU rate and duration in lockstep
-/// over a single truth stream (the truth is generated once instead of once per run).
-/// `sinks[i]` receives run `i`'s samples. Results equal those of [`run`] for each
-/// configuration, bit for bit: each chain sees the same truth intervals either way.
-///
-/// Returns `None` if the configurations do not share trajectory, rate and duration, or if the
-/// number of sinks differs from the number of configurations.
-pub fn run_group(
-    cfgs: &[SimConfig],
-    log_rate_hz: f64,
-    sinks: &mut [&mut dyn SampleSink],
-    stop: &dyn Fn() -> bool,
-) -> Option<Result<alloc::vec::Vec<Summary>, Interrupted>> {
-    let first = cfgs.first()?;
-    if sinks.len() != cfgs.len()
-        || cfgs.iter().any(|c| {
-            c.trajectory != first.trajectory
-                || c.imu.rate_hz != first.imu.rate_hz
-                || c.duration_s != first.duration_s
-        })
-    {
-        return None;
-    }
-    let mut truth = TruthGenerator::new(&first.trajectory, first.dt_s());
-    let start = truth.state();
-    let mut chains: alloc::vec::Vec<RunChain> =
-        cfgs.iter().map(|c| RunChain::new(c, &start)).collect();
-    for (chain, sink) in chains.iter().zip(sinks.iter_mut()) {
-        sink.sample(&chain.sample());
-    }
-    let decim = log_decimation(first.imu.rate_hz, log_rate_hz);
-    let done = drive(&mut truth, first.steps(), decim, stop, |iv, logged| {
-        for (chain, sink) in chains.iter_mut().zip(sinks.iter_mut()) {
-            chain.step(iv);
-            if logged {
-                sink.sample(&chain.sample());
-            }
-        }
-    });
-    Some(done.map(|()| chains.iter().map(|c| *c.summary()).collect()))
 }

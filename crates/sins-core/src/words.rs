@@ -166,40 +166,63 @@ pub(crate) use word_enum;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nav::{FidelityMode, VerticalChannel};
-    use crate::turntable::{AssumedGeometry, Structure};
+    use alloc::string::ToString;
 
-    /// Every word reads back to its variant, and the words of an enum are distinct.
-    fn round_trip<T: Word + PartialEq + core::fmt::Debug + core::fmt::Display>() {
-        assert_eq!(T::ALL.len(), T::WORDS.len());
-        for (&v, &w) in T::ALL.iter().zip(T::WORDS) {
-            assert_eq!(v.word(), w);
-            assert_eq!(alloc::string::ToString::to_string(&v), w);
-            assert_eq!(parse::<T>(w), Ok(v));
-        }
-        for (i, w) in T::WORDS.iter().enumerate() {
-            assert!(!T::WORDS[..i].contains(w), "{w} twice");
+    word_enum! {
+        /// A test enum.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        enum Colour: "colours" {
+            /// Red.
+            Red => "red",
+            /// Light blue.
+            LightBlue => "light-blue",
         }
     }
 
     #[test]
-    fn every_word_reads_back() {
-        round_trip::<FidelityMode>();
-        round_trip::<VerticalChannel>();
-        round_trip::<Structure>();
-        round_trip::<AssumedGeometry>();
+    fn the_words_are_those_declared() {
+        assert_eq!(Colour::ALL, [Colour::Red, Colour::LightBlue]);
+        assert_eq!(Colour::WORDS, ["red", "light-blue"]);
+        assert_eq!(<Colour as Word>::WORDS, Colour::WORDS);
+        assert_eq!(<Colour as Word>::KIND, "colours");
+        assert_eq!(Colour::LightBlue.as_str(), "light-blue");
+        assert_eq!(Colour::LightBlue.word(), "light-blue");
+        assert_eq!(Colour::LightBlue.to_string(), "light-blue");
+        assert_eq!("light-blue".parse::<Colour>(), Ok(Colour::LightBlue));
+        assert_eq!(parse::<Colour>("red"), Ok(Colour::Red));
     }
 
     #[test]
     fn an_unknown_word_lists_the_allowed_ones() {
-        let e = "fast".parse::<FidelityMode>().unwrap_err();
-        assert_eq!(e.word, "fast");
+        let e = "blue".parse::<Colour>().unwrap_err();
         assert_eq!(
-            alloc::string::ToString::to_string(&e),
-            "\"fast\" is not allowed: expected one of the fidelity modes: equivalent, physical"
+            e,
+            UnknownWord {
+                word: "blue".into(),
+                kind: "colours",
+                allowed: &["red", "light-blue"],
+            }
+        );
+        assert_eq!(e.expected(), "one of the colours: red, light-blue");
+        assert_eq!(
+            e.to_string(),
+            "\"blue\" is not allowed: expected one of the colours: red, light-blue"
         );
         // Words are exact: no other case, no surrounding space.
-        assert!("Physical".parse::<FidelityMode>().is_err());
-        assert!(" modified".parse::<Structure>().is_err());
+        assert!("Red".parse::<Colour>().is_err());
+        assert!(" red".parse::<Colour>().is_err());
+    }
+
+    #[cfg(feature = "serde")]
+    #[test]
+    fn serde_writes_and_reads_the_word() {
+        let json = serde_json::to_string(&[Colour::LightBlue, Colour::Red]).unwrap();
+        assert_eq!(json, r#"["light-blue","red"]"#);
+        let back: alloc::vec::Vec<Colour> = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, [Colour::LightBlue, Colour::Red]);
+        let e = serde_json::from_str::<Colour>(r#""blue""#)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("one of the colours: red, light-blue"), "{e}");
     }
 }

@@ -4,14 +4,15 @@
 use pyo3::exceptions::{PyKeyboardInterrupt, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
-use sins_core::scenario::{float_literal, ScenarioError};
-use sins_core::sweep::Cell;
+use sins_core::row::Cell;
+use sins_core::scenario::float_literal;
+use sins_core::scenario::ScenarioError;
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-pub use sins_core::sweep::{MAX_LOGGED_PER_RUN, MAX_RUNS, MAX_STEPS_PER_RUN};
+pub use sins_core::limits::{MAX_LOGGED_PER_RUN, MAX_RUNS, MAX_STEPS_PER_RUN};
 
 /// A `ValueError` whose message is the error's one-line Display (the CLI's message without
 /// its `sinsrot: ` prefix).

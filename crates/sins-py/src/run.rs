@@ -7,11 +7,12 @@ use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sins_core::analytic::{predict as core_predict, run_with_prediction, PredictionSample};
+use sins_core::analytic::PredictionSample;
 use sins_core::errors::N_QUANTITIES;
+use sins_core::lockstep::{predict as core_predict, run_until, run_with_prediction};
+use sins_core::row::{prediction_cells, Row};
 use sins_core::scenario::Scenario;
-use sins_core::sim::{log_decimation, run_until, Sample, SimConfig};
-use sins_core::sweep::{prediction_cells, run_row_with};
+use sins_core::sim::{log_decimation, Sample, SimConfig};
 
 /// Radians to degrees, as the CLI's MCAP writer converts (so the series equal its fields).
 const TO_DEG: f64 = 180.0 / std::f64::consts::PI;
@@ -139,7 +140,7 @@ impl PredictedColumns {
 
 /// The core's run limit (IMU samples per run), as a ValueError with the CLI's message.
 pub fn check_steps(s: &Scenario) -> PyResult<u64> {
-    sins_core::sweep::checked_steps(s).map_err(PyValueError::new_err)
+    sins_core::limits::checked_steps(s).map_err(PyValueError::new_err)
 }
 
 /// Checks `log_rate_hz` and the run limits; returns the configuration and the number of
@@ -173,7 +174,7 @@ type RunOutput<'py> = (
 
 /// Runs `scenario`, logging a sample about every 1/`log_rate_hz` s (and at t = 0 and the
 /// end), with the GIL released; Ctrl-C stops it with KeyboardInterrupt. With `analytic`,
-/// the analytic prediction runs over the same truth (`sins_core::analytic::
+/// the analytic prediction runs over the same truth (`sins_core::lockstep::
 /// run_with_prediction`): the summary gains the `pred_` columns (as `sinsrot run
 /// --analytic`) and the predicted series come back at the same instants.
 #[pyfunction]
@@ -203,7 +204,7 @@ pub fn run<'py>(
         (r, columns, predicted)
     });
     let (summary, prediction) = result.map_err(|_| poll.take_error())?;
-    let row = run_row_with(
+    let row = Row::single(
         &scenario.effective_label(),
         sc,
         &summary,
@@ -230,7 +231,7 @@ pub fn analytic_caveat(scenario: PyRef<'_, PyScenario>) -> Option<&'static str> 
     sins_core::analytic::caveat(&scenario.inner.to_sim_config())
 }
 
-/// The analytic prediction of `scenario` on its own (`sins_core::analytic::predict`), with a
+/// The analytic prediction of `scenario` on its own (`sins_core::lockstep::predict`), with a
 /// sample at the instants `run` would log at `log_rate_hz`, with the GIL released; Ctrl-C
 /// stops it with KeyboardInterrupt. Returns ({pred_ key: value}, {column: float64 array}).
 #[pyfunction]

@@ -4,8 +4,7 @@ use crate::convert::{override_pairs, value_error};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyType};
-use sins_core::scenario::Scenario;
-use sins_core::sweep::{shipped_scenario, SHIPPED};
+use sins_core::scenario::{Scenario, Shipped};
 use std::hash::{Hash, Hasher};
 use std::path::PathBuf;
 
@@ -40,15 +39,6 @@ impl PyScenario {
 /// What `__reduce__` returns: the restoring callable and its arguments (TOML, label).
 type Reduced<'py> = (Bound<'py, PyAny>, (String, Option<String>));
 
-/// The names of the shipped scenarios, comma-separated.
-fn shipped_names() -> String {
-    SHIPPED
-        .iter()
-        .map(|(n, _)| *n)
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
 #[pymethods]
 impl PyScenario {
     /// Reads and validates a scenario file (TOML). The label is the file stem, as for
@@ -78,13 +68,13 @@ impl PyScenario {
     /// (the same text as `sinsrot run static`). The label is the name.
     #[staticmethod]
     fn shipped(name: &str) -> PyResult<Self> {
-        let text = shipped_scenario(name).ok_or_else(|| {
+        let which: Shipped = name.parse().map_err(|_| {
             PyValueError::new_err(format!(
                 "`{name}` is not a shipped scenario; allowed: {}",
-                shipped_names()
+                Shipped::WORDS.join(", ")
             ))
         })?;
-        let inner = Scenario::from_toml_str(text).map_err(value_error)?;
+        let inner = which.scenario().map_err(value_error)?;
         Ok(Self {
             inner,
             label: Some(name.to_string()),
@@ -94,7 +84,7 @@ impl PyScenario {
     /// The names of the shipped scenarios.
     #[staticmethod]
     fn shipped_names() -> Vec<&'static str> {
-        SHIPPED.iter().map(|(n, _)| *n).collect()
+        Shipped::WORDS.to_vec()
     }
 
     /// A copy with keys replaced, in order, then validated as a whole (as `--set` does).

@@ -1,16 +1,16 @@
 //! `sinsrot.sweep`: a `sins_core::sweep::SweepSpec` from Python arguments, expanded by the
 //! core, simulated here on threads (GIL released) or handed out as TOML tasks for a cluster.
 
-use crate::convert::{override_pairs, row_dict, value_error, SignalPoll, MAX_RUNS};
+use crate::convert::{override_pairs, row_dict, value_error, SignalPoll};
 use crate::run::check_steps;
 use crate::scenario::PyScenario;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyInt};
+use sins_core::batch::{simulate, Options, PredictionCache};
+use sins_core::row::Row;
 use sins_core::scenario::{Scenario, ScenarioError};
-use sins_core::sweep::{
-    expand, simulate_row_cached, simulate_row_with, Base, Cell, PredictionCache, RunSpec, SweepSpec,
-};
+use sins_core::sweep::{expand, Base, RunSpec, SweepSpec};
 use sins_core::words::Word;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
@@ -115,7 +115,7 @@ pub fn plan_sweep(
                 "one or more of the shipped scenarios: static, land, air",
             ))
         }
-        None => Base::Motions(motion),
+        None => Base::Motions(words("motion", &motion)?),
     };
     let spec = SweepSpec {
         base,
@@ -131,28 +131,7 @@ pub fn plan_sweep(
         imu_rate_hz,
         overrides: override_pairs(overrides)?,
     };
-    // The size of the product, before expanding it.
-    let n_bases = match &spec.base {
-        Base::Motions(m) => m.len(),
-        Base::Scenario { .. } => 1,
-    };
-    let count = [
-        n_bases,
-        spec.gyro_dph.len().max(1),
-        spec.tilt_gs_deg.len().max(1),
-        spec.tilt_sf_deg.len().max(1),
-        spec.rate_dps.len().max(1),
-        spec.modes.len().max(1),
-        spec.structures.len().max(1),
-        spec.runs as usize,
-    ]
-    .iter()
-    .fold(1usize, |a, b| a.saturating_mul(*b));
-    if count > MAX_RUNS {
-        return Err(PyValueError::new_err(format!(
-            "the sweep expands to {count} runs: more than the limit of {MAX_RUNS}; shorten the lists or runs"
-        )));
-    }
+    // The core refuses a sweep beyond the run limit before expanding it.
     let planned = expand(&spec).map_err(value_error)?;
     for r in &planned {
         check_steps(&r.scenario)?;
@@ -161,10 +140,7 @@ pub fn plan_sweep(
 }
 
 /// One finished run: its index in the plan and its row (or the stop).
-type Finished = (
-    usize,
-    Result<Vec<(String, Cell)>, sins_core::sim::Interrupted>,
-);
+type Finished = (usize, Result<Row, sins_core::sim::Interrupted>);
 
 #[pymethods]
 impl SweepPlan {
@@ -196,7 +172,7 @@ impl SweepPlan {
     /// Simulates every run with its twin on `jobs` threads (default: all cores) with the GIL
     /// released; rows in expansion order. With `analytic`, every row gains the `pred_`
     /// columns; Monte Carlo runs of one combination share one prediction (the threads share
-    /// a `sins_core::sweep::PredictionCache`). Ctrl-C stops every thread (KeyboardInterrupt).
+    /// a `sins_core::batch::PredictionCache`). Ctrl-C stops every thread (KeyboardInterrupt).
     #[pyo3(signature = (jobs = None, analytic = false))]
     fn run<'py>(
         &self,
@@ -223,7 +199,7 @@ impl SweepPlan {
         let cache = PredictionCache::new();
         let rows = py.detach(|| {
             let next = AtomicUsize::new(0);
-            let mut rows: Vec<Option<Vec<(String, Cell)>>> = vec![None; n];
+            let mut rows: Vec<Option<Row>> = vec![None; n];
             let (tx, rx) = mpsc::channel::<Finished>();
             std::thread::scope(|s| {
                 for _ in 0..threads {
@@ -237,9 +213,11 @@ impl SweepPlan {
                         if i >= n {
                             break;
                         }
-                        let r = simulate_row_cached(&runs[i], analytic, Some(cache), &|| {
-                            poll.stopped()
-                        });
+                        let options = Options {
+                            analytic,
+                            cache: Some(cache),
+                        };
+                        let r = simulate(&runs[i], &options, &|| poll.stopped());
                         if tx.send((i, r)).is_err() {
                             break;
                         }
@@ -297,7 +275,13 @@ pub fn simulate_row_toml<'py>(
     };
     let poll = SignalPoll::new(py)?;
     let row = py
-        .detach(|| simulate_row_with(&spec, analytic, &|| poll.poll()))
+        .detach(|| {
+            let options = Options {
+                analytic,
+                cache: None,
+            };
+            simulate(&spec, &options, &|| poll.poll())
+        })
         .map_err(|_| poll.take_error())?;
     row_dict(py, &row)
 }

@@ -24,6 +24,7 @@ mod literal;
 mod overrides;
 mod parse;
 mod presets;
+mod shipped;
 mod write;
 
 #[cfg(test)]
@@ -32,6 +33,7 @@ mod tests;
 pub use error::{ScenarioError, ScenarioErrorKind};
 pub use literal::float_literal;
 pub use presets::{Preset, PresetValues};
+pub use shipped::Shipped;
 
 use crate::attitude::Euler;
 use crate::earth::Position;

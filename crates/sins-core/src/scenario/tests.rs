@@ -44,6 +44,24 @@ fn close(a: f64, b: f64, rel: f64) -> bool {
 
 // ---------------------------------------------------------------- shipped scenarios
 
+/// The compiled-in scenarios are the repository's files, by their names; an unknown name
+/// names the key `motion` and lists the shipped ones.
+#[test]
+fn shipped_scenarios_are_the_files_by_name() {
+    assert_eq!(Shipped::WORDS, ["static", "land", "air"]);
+    for (which, text) in Shipped::ALL.into_iter().zip([STATIC, LAND, AIR]) {
+        assert_eq!(which.toml(), text);
+        assert_eq!(Scenario::shipped(which.as_str()), Ok(parse(text)));
+        assert_eq!(which.scenario(), Ok(parse(text)));
+    }
+    let e = Scenario::shipped("sea").unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "key `motion`: value sea is not allowed: expected one of the shipped scenarios: \
+         static, land, air"
+    );
+}
+
 #[test]
 fn shipped_scenarios_parse_and_convert() {
     for (text, name, speed, height, n_segments) in [
@@ -722,6 +740,38 @@ fn non_finite_and_out_of_range_numbers() {
         &format!("name = \"{}\"", "x".repeat(65)),
         "name",
         &format!("\"{}\"", "x".repeat(65)),
+    );
+}
+
+/// Every word of every word-valued setting reads back to its value, the words of one
+/// setting are distinct, and an unknown word's error lists them (the parser's messages,
+/// below, quote them as the file does).
+#[test]
+fn every_word_reads_back() {
+    use crate::words::{parse as word, Word};
+    fn check<T: Word + PartialEq + core::fmt::Debug + core::fmt::Display>() {
+        assert_eq!(T::ALL.len(), T::WORDS.len());
+        for (&v, &w) in T::ALL.iter().zip(T::WORDS) {
+            assert_eq!((v.word(), v.to_string()), (w, w.to_string()));
+            assert_eq!(word::<T>(w), Ok(v));
+        }
+        for (i, w) in T::WORDS.iter().enumerate() {
+            assert!(!T::WORDS[..i].contains(w), "{w} twice");
+        }
+        let e = word::<T>("no such word").unwrap_err();
+        assert_eq!(e.allowed, T::WORDS);
+        assert!(e.to_string().contains(&T::WORDS.join(", ")), "{e}");
+    }
+    check::<FidelityMode>();
+    check::<VerticalChannel>();
+    check::<Structure>();
+    check::<AssumedGeometry>();
+    check::<ScheduleKind>();
+    check::<Preset>();
+    check::<Shipped>();
+    assert_eq!(
+        "fast".parse::<FidelityMode>().unwrap_err().to_string(),
+        "\"fast\" is not allowed: expected one of the fidelity modes: equivalent, physical"
     );
 }
 

@@ -8,7 +8,7 @@
 
 use crate::error::CliError;
 use serde_json::{Map, Value};
-use sins_core::sweep::Cell;
+use sins_core::row::{Cell, Row};
 use std::fs::{self, File};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -139,7 +139,7 @@ pub fn row_json(row: &[(String, Cell)]) -> Value {
 }
 
 /// A row back from its JSON object (for `--resume`), given the column order.
-pub fn row_from_json(v: &Value) -> Option<Vec<(String, Cell)>> {
+pub fn row_from_json(v: &Value) -> Option<Row> {
     let m = v.as_object()?;
     let mut row = Vec::with_capacity(m.len());
     for (k, x) in m {
@@ -152,13 +152,13 @@ pub fn row_from_json(v: &Value) -> Option<Vec<(String, Cell)>> {
         };
         row.push((k.clone(), c));
     }
-    Some(row)
+    Some(Row::from(row))
 }
 
 /// CSV text of rows that share their columns (the first row's keys are the header), one
 /// record per line ending in `\n`. A field is quoted only where CSV needs it (a comma, a
 /// quote, a line break `\n` or `\r`); numbers are written as [`Cell::to_csv`] writes them.
-pub fn csv(rows: &[Vec<(String, Cell)>]) -> String {
+pub fn csv(rows: &[Row]) -> String {
     // Rows of unequal length are written as they are, as before (`flexible`): the header
     // comes from the first row only.
     let mut w = ::csv::WriterBuilder::new()
@@ -169,7 +169,7 @@ pub fn csv(rows: &[Vec<(String, Cell)>]) -> String {
         let _ = w.write_record(first.iter().map(|(k, _)| k.as_str()));
     }
     for row in rows {
-        for (_, c) in row {
+        for (_, c) in row.iter() {
             let _ = match c {
                 Cell::Text(s) => w.write_field(s),
                 number => w.write_field(number.to_csv()),
@@ -193,11 +193,13 @@ pub fn json_text(v: &Value) -> String {
 mod tests {
     use super::*;
 
-    fn row(cells: &[(&str, Cell)]) -> Vec<(String, Cell)> {
-        cells
-            .iter()
-            .map(|(k, c)| (k.to_string(), c.clone()))
-            .collect()
+    fn row(cells: &[(&str, Cell)]) -> Row {
+        Row::from(
+            cells
+                .iter()
+                .map(|(k, c)| (k.to_string(), c.clone()))
+                .collect::<Vec<_>>(),
+        )
     }
 
     #[test]
@@ -230,7 +232,7 @@ mod tests {
             "carriage\rreturn",
             "plain",
         ];
-        let rows: Vec<Vec<(String, Cell)>> = texts
+        let rows: Vec<Row> = texts
             .iter()
             .map(|t| {
                 row(&[

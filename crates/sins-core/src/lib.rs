@@ -19,10 +19,16 @@
 //! | the navigation computer: encoder + assumed geometry → navigated-frame increments | [`navcomputer`] |
 //! | strapdown update in ENU | [`mechanization`] |
 //! | errors against truth and their running statistics | [`errors`] |
-//! | one run, streaming, with sinks | [`sim`] |
+//! | one run downstream of the truth, its samples and sinks, the one clock | [`sim`] |
 //! | the paper's equivalent-error equations (2)-(12) | [`equivalent`] |
 //! | the prediction beside the run: linear error model, covariance, static closed form (eq. 13) | [`analytic`] |
-//! | TOML scenarios, presets, overrides (with `std`) | `scenario` |
+//! | the drivers: runs and predictions stepped in lockstep over one truth | [`lockstep`] |
+//! | the words of the word-valued settings (mode, structure, schedule, …) | [`words`] |
+//! | TOML scenarios, presets, overrides, the shipped scenarios (with `std`) | `scenario` |
+//! | the limits a run and a sweep are held to (with `std`) | `limits` |
+//! | sweeps: the parameter lists, their expansion into runs and twins, run ids (with `std`) | `sweep` |
+//! | the summary row of a run (with `std`) | `row` |
+//! | sweep runs to summary rows, predictions shared by Monte Carlo runs (with `std`) | `batch` |
 //! | beside the chain: a local ENU tangent plane at a fixed origin (the poses of a run's log) | [`local_enu`] |
 //! | beside the chain: gnss-ins-sim's command controller (importing its motion definitions) | [`motion_def`] |
 //!
@@ -47,27 +53,35 @@
 //!   uncalibrated turntable costs.
 //!
 //! ## Features
-//! `std` (default) adds the TOML scenario reader; `serde` (default) derives Serialize and
-//! Deserialize. Without default features the crate is `no_std` + `alloc`, with nalgebra on
-//! `libm`.
+//! `std` (default) adds the TOML scenario reader, sweeps and summary rows; `serde` (default)
+//! derives Serialize and Deserialize; `clap` implements `clap::ValueEnum` on the word-valued
+//! enums for command-line flags. Without default features the crate is `no_std` + `alloc`,
+//! with nalgebra on `libm`.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 extern crate alloc;
 
 pub mod analytic;
 pub mod attitude;
+#[cfg(feature = "std")]
+pub mod batch;
 pub mod earth;
 pub mod equivalent;
 pub mod errors;
 pub mod frames;
 pub mod imu;
+#[cfg(feature = "std")]
+pub mod limits;
 pub mod local_enu;
+pub mod lockstep;
 pub mod math;
 pub mod mechanization;
 pub mod motion_def;
 pub mod nav;
 pub mod navcomputer;
 pub mod rng;
+#[cfg(feature = "std")]
+pub mod row;
 #[cfg(feature = "std")]
 pub mod scenario;
 pub mod sensor;
@@ -77,3 +91,4 @@ pub mod sweep;
 pub mod trajectory;
 pub mod truth;
 pub mod turntable;
+pub mod words;

@@ -5,13 +5,14 @@ use crate::args::{not_allowed, type_name};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
-use sins_core::sweep::Cell;
+use sins_core::row::Cell;
+use sins_core::scenario::float_literal;
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
-pub use sins_core::sweep::{MAX_LOGGED_PER_RUN, MAX_RUNS, MAX_STEPS_PER_RUN};
+pub use sins_core::limits::{MAX_LOGGED_PER_RUN, MAX_RUNS, MAX_STEPS_PER_RUN};
 
 /// Deepest nesting of lists and dicts accepted in an override value (a list that contains
 /// itself would otherwise recurse until the stack overflows).
@@ -96,23 +97,6 @@ fn unsupported(key: &str, v: &Bound<'_, PyAny>) -> PyErr {
         "key `{key}`: a value of type {} cannot be written as TOML; allowed: bool, int, float, str, list, tuple, dict (and NumPy numbers and arrays)",
         type_name(v)
     ))
-}
-
-/// A TOML float literal that round-trips: Rust's shortest form, with `.0` added to integral
-/// values; `nan`, `inf` and `-inf` as TOML spells them.
-pub fn float_literal(x: f64) -> String {
-    if x.is_nan() {
-        return "nan".into();
-    }
-    if x.is_infinite() {
-        return if x > 0.0 { "inf".into() } else { "-inf".into() };
-    }
-    let s = format!("{x:?}");
-    if s.contains(['.', 'e', 'E']) {
-        s
-    } else {
-        format!("{s}.0")
-    }
 }
 
 /// `s` as a TOML basic string: `"`, `\` and control characters escaped.

@@ -50,10 +50,15 @@ fn no_period(omega: f64) -> PyErr {
     ))
 }
 
-/// The sensor placement, a word read as the scenario reader reads `turntable.structure`.
+/// The sensor placement, a word of `Structure`. A word that is not one goes through the
+/// scenario reader for its message (the one `turntable.structure` gives in a file); the
+/// common case parses directly, since the reader costs tens of µs per call.
 fn structure_of(v: &Bound<'_, PyAny>) -> PyResult<Structure> {
     let w = word("structure", v)?;
-    read_word("turntable.structure", &w, |s| s.turntable.structure)
+    match w.parse() {
+        Ok(s) => Ok(s),
+        Err(_) => read_word("turntable.structure", &w, |s| s.turntable.structure),
+    }
 }
 
 /// Eq. (2): traditional structure, coincident frames; rad/s in b.

@@ -2,17 +2,16 @@
 //! core, simulated here on threads (GIL released) or handed out as TOML tasks for a cluster.
 
 use crate::args::{self, not_allowed, read_key, read_word};
-use crate::convert::{float_literal, override_pairs, row_dict, SignalPoll, MAX_RUNS};
+use crate::convert::{override_pairs, row_dict, SignalPoll};
 use crate::error::scenario_error;
 use crate::run::check_steps;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sins_core::scenario::Scenario;
-use sins_core::sweep::{
-    expand, simulate_row_cached, simulate_row_with, Base, Cell, PredictionCache, RunSpec,
-    SweepSpec, SHIPPED,
-};
+use sins_core::batch::{simulate, Options, PredictionCache};
+use sins_core::row::Row;
+use sins_core::scenario::{float_literal, Scenario, ScenarioError, Shipped};
+use sins_core::sweep::{expand, Base, RunSpec, SweepError, SweepSpec};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
@@ -76,8 +75,7 @@ pub fn plan_sweep(
     let base = match scenario {
         Some(s) => {
             let s = args::scenario(s, "scenario: expected")?;
-            let shipped: Vec<&str> = SHIPPED.iter().map(|(n, _)| *n).collect();
-            if motion != shipped {
+            if motion != Shipped::WORDS {
                 return Err(PyValueError::new_err(
                     "pass either motion (shipped scenarios) or scenario, not both",
                 ));
@@ -94,7 +92,15 @@ pub fn plan_sweep(
                 "one or more of the shipped scenarios: static, land, air",
             ))
         }
-        None => Base::Motions(motion),
+        None => Base::Motions(
+            motion
+                .iter()
+                .map(|w| {
+                    w.parse::<Shipped>()
+                        .map_err(|e| scenario_error(ScenarioError::unknown_word("motion", &e)))
+                })
+                .collect::<PyResult<Vec<_>>>()?,
+        ),
     };
     // The gyro grades' range is checked by the core's `expand`.
     let gyro_dph = args::numbers("gyro", "°/h", gyro)?;
@@ -157,29 +163,11 @@ pub fn plan_sweep(
         imu_rate_hz,
         overrides: override_pairs(overrides)?,
     };
-    // The size of the product, before expanding it.
-    let n_bases = match &spec.base {
-        Base::Motions(m) => m.len(),
-        Base::Scenario { .. } => 1,
-    };
-    let count = [
-        n_bases,
-        spec.gyro_dph.len().max(1),
-        spec.tilt_gs_deg.len().max(1),
-        spec.tilt_sf_deg.len().max(1),
-        spec.rate_dps.len().max(1),
-        spec.modes.len().max(1),
-        spec.structures.len().max(1),
-        spec.runs as usize,
-    ]
-    .iter()
-    .fold(1usize, |a, b| a.saturating_mul(*b));
-    if count > MAX_RUNS {
-        return Err(PyValueError::new_err(format!(
-            "the sweep expands to {count} runs: more than the limit of {MAX_RUNS}; shorten the lists or runs"
-        )));
-    }
-    let planned = expand(&spec).map_err(scenario_error)?;
+    // The core refuses a sweep beyond the run limit before expanding it.
+    let planned = expand(&spec).map_err(|e| match e {
+        SweepError::Scenario(e) => scenario_error(e),
+        too_many @ SweepError::TooManyRuns { .. } => PyValueError::new_err(too_many.to_string()),
+    })?;
     for r in &planned {
         check_steps(&r.scenario)?;
     }
@@ -191,10 +179,7 @@ pub fn plan_sweep(
 }
 
 /// One finished run: its index in the plan and its row (or the stop).
-type Finished = (
-    usize,
-    Result<Vec<(String, Cell)>, sins_core::sim::Interrupted>,
-);
+type Finished = (usize, Result<Row, sins_core::sim::Interrupted>);
 
 #[pymethods]
 impl SweepPlan {
@@ -233,7 +218,7 @@ impl SweepPlan {
     /// Simulates every run with its twin on the plan's `jobs` threads (default: all cores)
     /// with the GIL released; rows in expansion order. With `analytic`, every row gains the
     /// `pred_` columns; Monte Carlo runs of one combination share one prediction (the
-    /// threads share a `sins_core::sweep::PredictionCache`). Ctrl-C stops every thread
+    /// threads share a `sins_core::batch::PredictionCache`). Ctrl-C stops every thread
     /// (KeyboardInterrupt).
     fn run<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
         let n = self.runs.len();
@@ -250,7 +235,7 @@ impl SweepPlan {
         let cache = PredictionCache::new();
         let rows = py.detach(|| {
             let next = AtomicUsize::new(0);
-            let mut rows: Vec<Option<Vec<(String, Cell)>>> = vec![None; n];
+            let mut rows: Vec<Option<Row>> = vec![None; n];
             let (tx, rx) = mpsc::channel::<Finished>();
             std::thread::scope(|s| {
                 for _ in 0..threads {
@@ -264,9 +249,11 @@ impl SweepPlan {
                         if i >= n {
                             break;
                         }
-                        let r = simulate_row_cached(&runs[i], analytic, Some(cache), &|| {
-                            poll.stopped()
-                        });
+                        let options = Options {
+                            analytic,
+                            cache: Some(cache),
+                        };
+                        let r = simulate(&runs[i], &options, &|| poll.stopped());
                         if tx.send((i, r)).is_err() {
                             break;
                         }
@@ -324,7 +311,13 @@ pub fn simulate_row_toml<'py>(
     };
     let poll = SignalPoll::new(py)?;
     let row = py
-        .detach(|| simulate_row_with(&spec, analytic, &|| poll.poll()))
+        .detach(|| {
+            let options = Options {
+                analytic,
+                cache: None,
+            };
+            simulate(&spec, &options, &|| poll.poll())
+        })
         .map_err(|_| poll.take_error())?;
     row_dict(py, &row)
 }

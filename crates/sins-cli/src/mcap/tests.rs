@@ -16,7 +16,8 @@ use sins_core::analytic::{PredictionSample, PredictionSink};
 use sins_core::attitude::angle_diff;
 use sins_core::errors::{N_QUANTITIES, QUANTITIES};
 use sins_core::local_enu::LocalEnu;
-use sins_core::sim::{run, Sample, SampleSink};
+use sins_core::lockstep::run;
+use sins_core::sim::{Sample, SampleSink};
 use std::collections::BTreeMap;
 use std::fs;
 
@@ -190,7 +191,7 @@ fn a_real_run_round_trips() {
 
 #[test]
 fn an_analytic_run_has_the_prediction_beside_the_errors() {
-    use sins_core::analytic::run_with_prediction;
+    use sins_core::lockstep::run_with_prediction;
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("analytic.mcap");
     let cfg = config();

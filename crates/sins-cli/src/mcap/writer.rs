@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 
 /// Where a run's MCAP file is being written.
 ///
-/// Create it with [`McapSink::create`], pass it to `sins_core::sim::run` as the sink, then
+/// Create it with [`McapSink::create`], pass it to `sins_core::lockstep::run` as the sink, then
 /// call [`McapSink::finish`]. Memory stays bounded whatever the run length: messages stream
 /// into 1 MiB chunks that are compressed and written out as they fill (only one small index
 /// entry per chunk is kept until the end).
@@ -383,7 +383,7 @@ mod tests {
     use super::super::{read_metadata, read_topics};
     use super::*;
     use crate::output::tmp_path;
-    use sins_core::sim::run;
+    use sins_core::lockstep::run;
     use std::fs;
 
     #[test]

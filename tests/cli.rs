@@ -661,3 +661,33 @@ fn import_motion_output_runs() {
         "{err}"
     );
 }
+
+/// `sinsrot run … | head` closes the pipe before the table is printed: that is the reader's
+/// choice, not a failure. The command ends normally with its files written, and nothing
+/// panics (Rust's `print!` would panic on the broken pipe).
+#[test]
+fn a_closed_stdout_pipe_is_not_a_failure() {
+    let d = scratch_dir("closed-pipe");
+    let mut child = std::process::Command::new(sinsrot_workspace::sinsrot_bin())
+        .args([
+            "run",
+            "static",
+            "--set",
+            "duration_s=2",
+            "--no-mcap",
+            "--out",
+            "o",
+        ])
+        .current_dir(&d)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run sinsrot");
+    // Close the read end before the child writes anything: every write then fails with EPIPE.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("wait for sinsrot");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(d.join("o/summary.csv").is_file() && d.join("o/summary.json").is_file());
+}

@@ -4,7 +4,7 @@ use crate::args::{Command, PlotArgs, ReproduceArgs, RunArgs};
 use crate::error::{CliError, EXIT_INTERRUPTED};
 use crate::exec::{check_limits, finish_logs, interrupted, log_rate, open_logs, Log};
 use crate::output::{csv, json_text, prepare_dir, row_json, write_atomic, Existing};
-use crate::{import_motion, mcap, plot, sweep_cmd, table1};
+use crate::{import_motion, mcap, output, plot, sweep_cmd, table1};
 use sins_core::analytic::{Prediction, RunSink};
 use sins_core::errors::{Summary, QUANTITIES};
 use sins_core::lockstep::{run_group, Run};
@@ -22,7 +22,7 @@ pub fn dispatch(c: &Command) -> Result<i32, CliError> {
         Command::Plot(a) => plot_cmd(a),
         Command::Reproduce(a) => reproduce_cmd(a),
         Command::ImportMotion(a) => {
-            print!("{}", import_motion::import_motion(&a.file)?);
+            output::print(&import_motion::import_motion(&a.file)?)?;
             Ok(0)
         }
     }
@@ -109,15 +109,15 @@ fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
         &out.join("summary.json"),
         json_text(&row_json(&row)).as_bytes(),
     )?;
-    print!("{}", summary_table(summary, prediction));
-    match mcap {
-        Some(p) => println!(
-            "wrote {} and summary.json, summary.csv in {}",
+    output::print(&summary_table(summary, prediction))?;
+    output::print(&match mcap {
+        Some(p) => format!(
+            "wrote {} and summary.json, summary.csv in {}\n",
             p.display(),
             out.display()
         ),
-        None => println!("wrote summary.json, summary.csv in {}", out.display()),
-    }
+        None => format!("wrote summary.json, summary.csv in {}\n", out.display()),
+    })?;
     Ok(0)
 }
 
@@ -253,7 +253,7 @@ fn plot_cmd(a: &PlotArgs) -> Result<i32, CliError> {
     }
     std::fs::create_dir_all(&a.out).map_err(|e| CliError::write(&a.out, &e))?;
     for p in plot::write_figures(&series, &a.out)? {
-        println!("{}", p.display());
+        output::print(&format!("{}\n", p.display()))?;
     }
     Ok(0)
 }
@@ -338,12 +338,12 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
     let figs = a.out.join("figures");
     std::fs::create_dir_all(&figs).map_err(|e| CliError::write(&figs, &e))?;
     let written = plot::write_figures(&series, &figs)?;
-    print!("{}", table1::table1_text(&table));
-    println!(
-        "wrote {} and {} figures in {}",
+    output::print(&table1::table1_text(&table))?;
+    output::print(&format!(
+        "wrote {} and {} figures in {}\n",
         a.out.join("table1.md").display(),
         written.len(),
         figs.display()
-    );
+    ))?;
     Ok(0)
 }

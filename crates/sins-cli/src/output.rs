@@ -182,6 +182,20 @@ pub fn csv(rows: &[Row]) -> String {
     String::from_utf8(bytes).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
 }
 
+/// Writes `text` to standard output. A closed pipe (`sinsrot run … | head`) is the reader's
+/// choice to stop reading, not a failure: the rest is dropped quietly, as a Unix tool does, and
+/// the command's files are written all the same. (Rust's `print!` panics there instead.) Any
+/// other write error is a failure (exit status 1).
+pub fn print(text: &str) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(CliError::failure(format!(
+            "cannot write to standard output: {e}"
+        ))),
+        _ => Ok(()),
+    }
+}
+
 /// Pretty JSON text with a trailing newline.
 pub fn json_text(v: &Value) -> String {
     let mut s = serde_json::to_string_pretty(v).unwrap_or_else(|_| "null".into());

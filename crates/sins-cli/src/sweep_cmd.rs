@@ -113,7 +113,7 @@ pub fn sweep(a: &SweepArgs) -> Result<i32, CliError> {
         &a.out.join("table1.md"),
         table1_markdown(&table, &paper_labels(), &interpretations()).as_bytes(),
     )?;
-    print!("{}", table1_text(&table));
+    crate::output::print(&table1_text(&table))?;
     Ok(0)
 }
 

@@ -15,6 +15,9 @@ step "format and lints"
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --release -- -D warnings
 
+step "API docs (no broken intra-doc links, no malformed doc comments)"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -q -p sins-core -p sins-cli -p sins-py
+
 step "no_std build of sins-core (alloc only, nalgebra with libm)"
 cargo build -p sins-core --no-default-features --release
 if rustup target list --installed 2>/dev/null | grep -qx thumbv7em-none-eabihf \

@@ -54,7 +54,7 @@ pub struct RunArgs {
     /// Override a scenario key: `--set imu.gyro.bias_dph=[0.1,0.1,0.1]` (value as a TOML literal).
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = key_value)]
     pub set: Vec<(String, String)>,
-    /// Output directory (default: out/<scenario name>).
+    /// Output directory (default: out/NAME, NAME being the scenario's name).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Overwrite a non-empty output directory.

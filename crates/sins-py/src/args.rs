@@ -3,7 +3,6 @@
 //! wrong kind, a `ValueError` for one of the right kind that is not allowed. Values bound
 //! for a scenario key are checked by the core's scenario reader ([`read_key`]).
 
-use crate::convert::basic_string;
 use crate::error::scenario_error;
 use crate::scenario::PyScenario;
 use nalgebra::Matrix3;
@@ -12,7 +11,7 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBool, PyBytes, PyString, PyType};
-use sins_core::scenario::{Scenario, ScenarioError};
+use sins_core::scenario::{string_literal, Scenario, ScenarioError};
 
 /// The name of `v`'s type, for messages.
 pub fn type_name(v: &Bound<'_, PyAny>) -> String {
@@ -292,5 +291,5 @@ pub fn read_key<T>(key: &str, literal: &str, get: impl FnOnce(&Scenario) -> T) -
 
 /// A word as the scenario reader reads it for `key` (e.g. `nav.mode`).
 pub fn read_word<T>(key: &str, word: &str, get: impl FnOnce(&Scenario) -> T) -> PyResult<T> {
-    read_key(key, &basic_string(word), get)
+    read_key(key, &string_literal(word), get)
 }

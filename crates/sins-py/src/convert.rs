@@ -6,7 +6,7 @@ use pyo3::exceptions::{PyKeyboardInterrupt, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use sins_core::row::Cell;
-use sins_core::scenario::float_literal;
+use sins_core::scenario::{float_literal, string_literal};
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
@@ -54,7 +54,7 @@ fn write_literal(key: &str, v: &Bound<'_, PyAny>, out: &mut String, depth: usize
     } else if v.is_instance_of::<PyFloat>() {
         out.push_str(&float_literal(v.extract::<f64>()?));
     } else if let Ok(s) = v.cast::<PyString>() {
-        push_basic_string(&s.to_cow()?, out);
+        out.push_str(&string_literal(&s.to_cow()?));
     } else if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
         out.push('[');
         for (i, item) in v.try_iter()?.enumerate() {
@@ -74,7 +74,7 @@ fn write_literal(key: &str, v: &Bound<'_, PyAny>, out: &mut String, depth: usize
                 ))
             })?;
             out.push_str(if i > 0 { ", " } else { " " });
-            push_basic_string(&k.to_cow()?, out);
+            out.push_str(&string_literal(&k.to_cow()?));
             out.push_str(" = ");
             write_literal(key, &item, out, depth + 1)?;
         }
@@ -97,34 +97,6 @@ fn unsupported(key: &str, v: &Bound<'_, PyAny>) -> PyErr {
         "key `{key}`: a value of type {} cannot be written as TOML; allowed: bool, int, float, str, list, tuple, dict (and NumPy numbers and arrays)",
         type_name(v)
     ))
-}
-
-/// `s` as a TOML basic string: `"`, `\` and control characters escaped.
-pub fn basic_string(s: &str) -> String {
-    let mut out = String::new();
-    push_basic_string(s, &mut out);
-    out
-}
-
-/// [`basic_string`], appended to `out`.
-fn push_basic_string(s: &str, out: &mut String) {
-    out.push('"');
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            '\t' => out.push_str("\\t"),
-            '\r' => out.push_str("\\r"),
-            '\u{8}' => out.push_str("\\b"),
-            '\u{c}' => out.push_str("\\f"),
-            c if c.is_control() => {
-                let _ = write!(out, "\\u{:04X}", c as u32);
-            }
-            c => out.push(c),
-        }
-    }
-    out.push('"');
 }
 
 /// `(key, TOML literal)` pairs from a dict (or any mapping with `items()`, or an iterable of

@@ -2,8 +2,9 @@
 //! read.
 
 use super::csv::MotionFile;
-use super::literal::{fmt_num, toml_string};
+use super::literal::fmt_num;
 use super::plan::Plan;
+use sins_core::scenario::string_literal;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -88,7 +89,7 @@ pub(super) fn render(file: &MotionFile, plan: &Plan, src: &str) -> String {
     }
     let duration: f64 = plan.segments.iter().map(|s| s.duration_s).sum();
     let _ = writeln!(w);
-    let _ = writeln!(w, "name = {}", toml_string(&scenario_name(src)));
+    let _ = writeln!(w, "name = {}", string_literal(&scenario_name(src)));
     let _ = writeln!(w, "# The sum of the segment durations.");
     let _ = writeln!(w, "duration_s = {}", fmt_num(duration));
     let _ = writeln!(w, "seed = 0");

@@ -20,7 +20,7 @@ pub fn float_literal(x: f64) -> String {
 /// A TOML value written inline, in TOML syntax.
 pub(crate) fn fmt_value(v: &Value) -> String {
     match v {
-        Value::String(s) => quote(s),
+        Value::String(s) => string_literal(s),
         Value::Integer(i) => i.to_string(),
         Value::Float(x) => float_literal(*x),
         Value::Boolean(b) => b.to_string(),
@@ -42,8 +42,10 @@ pub(crate) fn fmt_value(v: &Value) -> String {
     }
 }
 
-/// A TOML basic string.
-pub(crate) fn quote(s: &str) -> String {
+/// `s` as a TOML basic string: `"`, `\` and control characters escaped. The one string
+/// formatter of the scenario writer, the error messages, the import of motion files and the
+/// Python overrides.
+pub fn string_literal(s: &str) -> String {
     let mut out = String::with_capacity(s.len() + 2);
     out.push('"');
     for c in s.chars() {
@@ -71,7 +73,7 @@ fn quote_key(k: &str) -> String {
     if bare {
         k.to_string()
     } else {
-        quote(k)
+        string_literal(k)
     }
 }
 

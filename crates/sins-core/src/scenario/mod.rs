@@ -31,7 +31,7 @@ mod write;
 mod tests;
 
 pub use error::{ScenarioError, ScenarioErrorKind};
-pub use literal::float_literal;
+pub use literal::{float_literal, string_literal};
 pub use presets::{Preset, PresetValues};
 pub use shipped::Shipped;
 

@@ -2,7 +2,7 @@
 //! `(key, value)` parameters. All three come from one list of sections, so they cannot
 //! disagree about a key's name or order.
 
-use super::literal::{float_literal, fmt_value, quote};
+use super::literal::{float_literal, fmt_value, string_literal};
 use super::overrides::parse_literal;
 use super::{AccelSpec, GyroSpec, Scenario};
 use toml::{Table, Value};
@@ -310,7 +310,7 @@ fn param_value(v: &Value) -> String {
         {
             x.clone()
         }
-        Value::String(x) => quote(x),
+        Value::String(x) => string_literal(x),
         Value::Float(x) if x.is_finite() => format!("{x}"),
         Value::Float(x) => float_literal(*x),
         Value::Array(a) => {

@@ -4,6 +4,7 @@
 use clap::{Args, Parser, Subcommand};
 use sins_core::nav::FidelityMode;
 use sins_core::scenario::Shipped;
+use sins_core::sweep::Axis;
 use sins_core::turntable::Structure;
 use std::path::PathBuf;
 
@@ -114,6 +115,13 @@ pub struct SweepArgs {
     /// Override a scenario key in every run (value as a TOML literal).
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = key_value)]
     pub set: Vec<(String, String)>,
+    /// Vary any scenario key: `--vary turntable.rate_dps=3;6;9`, values as TOML literals
+    /// separated by `;` (one inside a quoted string or brackets does not separate; quote the
+    /// whole argument in the shell). Repeatable; Cartesian with the other lists, after the
+    /// structures and before the seeds. Each key becomes a summary column named after it. A
+    /// key that --set or a given list flag sets already is refused.
+    #[arg(long = "vary", value_name = "KEY=V1;V2;…", value_parser = Axis::parse)]
+    pub vary: Vec<Axis>,
     /// Skip runs whose results are already in the output directory.
     #[arg(long, conflicts_with = "force")]
     pub resume: bool,
@@ -271,5 +279,17 @@ mod tests {
             .to_string();
         assert!(e.contains("static, land, air"), "{e}");
         assert!(positive_s("0").is_err());
+        let a = Cli::try_parse_from(["sinsrot", "sweep", "--vary", "a.b=1;[2, 3]", "--vary", "c=x"])
+            .unwrap();
+        let Command::Sweep(s) = a.command else {
+            panic!("not a sweep")
+        };
+        assert_eq!(s.vary[0].key, "a.b");
+        assert_eq!(s.vary[0].values, ["1", "[2, 3]"]);
+        assert_eq!(s.vary[1].values, ["x"]);
+        let e = Cli::try_parse_from(["sinsrot", "sweep", "--vary", "novalue"])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("KEY=V1;V2"), "{e}");
     }
 }

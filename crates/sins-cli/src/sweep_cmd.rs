@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use serde_json::{json, Value};
 use sins_core::analytic::RunSink;
 use sins_core::batch::{simulate_all, Job, Options, PredictionCache};
-use sins_core::row::{Cell, Row, PARAMETER_COLUMNS};
+use sins_core::row::{varied_columns, Cell, Row, PARAMETER_COLUMNS};
 use sins_core::scenario::{Scenario, Shipped};
 use sins_core::sweep::{expand, Base, RunSpec, SweepSpec};
 use std::path::Path;
@@ -57,6 +57,7 @@ fn spec_from_args(a: &SweepArgs) -> Result<SweepSpec, CliError> {
         duration_s: a.duration,
         imu_rate_hz: a.imu_rate,
         overrides: a.set.clone(),
+        vary: a.vary.clone(),
     })
 }
 
@@ -157,6 +158,7 @@ pub fn execute(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Option<SweepRes
             *slot = finished_row(&runs_dir.join(format!("{}.json", r.run_id)))?;
         }
         check_resumed_rows(&done, o.analytic, &runs_dir)?;
+        check_resumed_vary(&done, &runs, &runs_dir)?;
     }
     bar.inc(done.iter().filter(|d| d.is_some()).count() as u64);
     if o.analytic {
@@ -217,7 +219,7 @@ fn sweep_json(spec: &SweepSpec, analytic: bool) -> Value {
         Base::Motions(m) => json!({ "motions": m }),
         Base::Scenario { label, .. } => json!({ "scenario": label }),
     };
-    json!({
+    let mut doc = json!({
         "base": base,
         "gyro_dph": spec.gyro_dph,
         "tilt_gs_deg": spec.tilt_gs_deg,
@@ -232,7 +234,16 @@ fn sweep_json(spec: &SweepSpec, analytic: bool) -> Value {
         "overrides": spec.overrides,
         "analytic": analytic,
         "version": env!("CARGO_PKG_VERSION"),
-    })
+    });
+    // Only a sweep that varies keys says so: the others keep their summary.json as it was.
+    if !spec.vary.is_empty() {
+        doc["vary"] = spec
+            .vary
+            .iter()
+            .map(|a| json!({ "key": a.key, "values": a.values }))
+            .collect();
+    }
+    doc
 }
 
 /// Refuses to resume into rows made with the other `--analytic` setting: the table would mix
@@ -256,6 +267,37 @@ fn check_resumed_rows(
         return Err(CliError::usage(format!(
             "--analytic: the finished runs in `{}` (e.g. {id}) were made {was} --analytic; {now}, or start over with --force",
             runs_dir.display()
+        )));
+    }
+    Ok(())
+}
+
+/// Refuses to resume into rows made with other varied keys (`--vary`): the rows would not
+/// have the same columns. (A different value list gives other runs, which are simply run.)
+fn check_resumed_vary(
+    done: &[Option<Row>],
+    runs: &[RunSpec],
+    runs_dir: &Path,
+) -> Result<(), CliError> {
+    let Some(first) = runs.first() else {
+        return Ok(());
+    };
+    let want = sins_core::row::varied_cells(&first.scenario, &first.varied);
+    let want: Vec<&str> = want.iter().map(|(k, _)| k.as_str()).collect();
+    if let Some(row) = done.iter().flatten().find(|r| varied_columns(r) != want) {
+        let list = |k: &[&str]| {
+            if k.is_empty() {
+                "no key".to_string()
+            } else {
+                k.join(", ")
+            }
+        };
+        return Err(CliError::usage(format!(
+            "--vary: the finished runs in `{}` (e.g. {}) were made varying {}, this sweep varies {}; resume with the same --vary keys, or start over with --force",
+            runs_dir.display(),
+            text(row, "run_id"),
+            list(&varied_columns(row)),
+            list(&want)
         )));
     }
     Ok(())
@@ -400,9 +442,11 @@ fn paper_label(motion: &str) -> Option<&'static str> {
 /// Labels name the parameters that vary across the sweep.
 pub fn table_rows(res: &SweepResult) -> Vec<Table1Row> {
     // What a sweep can vary: the parameter columns after the run's identity.
+    let varied = res.rows.first().map(|r| varied_columns(r)).unwrap_or_default();
     let varying: Vec<&str> = PARAMETER_COLUMNS[2..]
         .iter()
         .copied()
+        .chain(varied)
         .filter(|k| {
             let first = res.rows.first().map(|r| text(r, k));
             res.rows.iter().any(|r| Some(text(r, k)) != first)

@@ -5,7 +5,7 @@
 
 use crate::analytic::Prediction;
 use crate::errors::Summary;
-use crate::scenario::{Scenario, ScheduleKind};
+use crate::scenario::{KeyValue, Scenario, ScheduleKind};
 use crate::sweep::{run_id, RunSpec};
 use std::string::{String, ToString};
 use std::vec::Vec;
@@ -63,9 +63,10 @@ pub const PARAMETER_COLUMNS: [&str; 15] = [
 pub struct Row(Vec<(String, Cell)>);
 
 impl Row {
-    /// The row of a sweep run: [`PARAMETER_COLUMNS`], the run's statistics, `delta_<stat>` =
-    /// run − twin for every statistic, then the `pred_` columns of `prediction` (the run's
-    /// analytic prediction, see [`Prediction::entries`]) if there is one.
+    /// The row of a sweep run: [`PARAMETER_COLUMNS`], the varied keys' columns
+    /// ([`varied_cells`]), the run's statistics, `delta_<stat>` = run − twin for every
+    /// statistic, then the `pred_` columns of `prediction` (the run's analytic prediction,
+    /// see [`Prediction::entries`]) if there is one.
     pub fn sweep(
         run: &RunSpec,
         summary: &Summary,
@@ -76,6 +77,7 @@ impl Row {
             &run.run_id,
             &run.motion,
             &run.scenario,
+            &run.varied,
             summary,
             Some(twin),
             prediction,
@@ -95,6 +97,7 @@ impl Row {
             &run_id(label, scenario),
             label,
             scenario,
+            &[],
             summary,
             None,
             prediction,
@@ -105,11 +108,13 @@ impl Row {
         run_id: &str,
         motion: &str,
         scenario: &Scenario,
+        varied: &[String],
         summary: &Summary,
         twin: Option<&Summary>,
         prediction: Option<&Prediction>,
     ) -> Row {
         let mut row = parameter_cells(run_id, motion, scenario);
+        row.extend(varied_cells(scenario, varied));
         let ours = summary.entries();
         row.extend(ours.iter().map(|(k, x)| (k.clone(), Cell::Number(*x))));
         if let Some(twin) = twin {
@@ -185,6 +190,39 @@ pub fn parameter_cells(run_id: &str, motion: &str, s: &Scenario) -> Vec<(String,
         .iter()
         .zip(values)
         .map(|(k, v)| (k.to_string(), v))
+        .collect()
+}
+
+/// The columns of a sweep's varied keys (canonical key paths, see
+/// [`crate::scenario::canonical_key`]), in order: each named after its key and holding the
+/// value in force ([`Scenario::value_at`]): a number as a number, anything else as text (a
+/// word as the word, an array or a table as its TOML literal). A key that is a parameter
+/// column already (`duration_s`) is not repeated.
+pub fn varied_cells(s: &Scenario, varied: &[String]) -> Vec<(String, Cell)> {
+    varied
+        .iter()
+        .filter(|k| !PARAMETER_COLUMNS.contains(&k.as_str()))
+        .map(|k| {
+            let cell = match s.value_at(k) {
+                Ok(KeyValue::Number(x)) => Cell::Number(x),
+                Ok(KeyValue::Text(t)) => Cell::Text(t),
+                // A run's varied keys were applied to it, so it has them.
+                Err(_) => Cell::Text(String::new()),
+            };
+            (k.clone(), cell)
+        })
+        .collect()
+}
+
+/// The names of a row's varied columns: those between the parameter columns and the first
+/// statistic (for a row made by [`Row::sweep`], the varied keys'; for a row read back from
+/// a file, those it was made with).
+pub fn varied_columns(row: &[(String, Cell)]) -> Vec<&str> {
+    let first = Summary::default().entries().into_iter().next().map(|(k, _)| k);
+    row.iter()
+        .skip(PARAMETER_COLUMNS.len())
+        .map(|(k, _)| k.as_str())
+        .take_while(|k| Some(*k) != first.as_deref())
         .collect()
 }
 

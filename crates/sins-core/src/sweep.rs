@@ -5,7 +5,7 @@
 
 use crate::limits::MAX_RUNS;
 use crate::nav::FidelityMode;
-use crate::scenario::{float_literal, Scenario, ScenarioError, Shipped};
+use crate::scenario::{canonical_key, float_literal, Scenario, ScenarioError, Shipped};
 use crate::turntable::Structure;
 use std::collections::BTreeMap;
 use std::fmt;
@@ -24,6 +24,75 @@ pub enum Base {
         /// The scenario.
         scenario: Box<Scenario>,
     },
+}
+
+/// A generic sweep axis: one scenario key and the values it takes, each a TOML literal as
+/// an override takes it (`6.0`, `[10, 10, 10]`, `"physical"`; text that is not a literal is
+/// a bare string).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    /// The key path in override syntax (`turntable.rate_dps`, `imu.accel.bias_ug[2]`).
+    pub key: String,
+    /// The values, in order.
+    pub values: Vec<String>,
+}
+
+impl Axis {
+    /// An axis from `KEY=V1;V2;…`: the values split at each `;` that is outside a quoted
+    /// string and outside brackets or braces (see [`split_values`]).
+    pub fn parse(text: &str) -> Result<Axis, String> {
+        match text.split_once('=') {
+            Some((k, v)) if !k.trim().is_empty() => Ok(Axis {
+                key: k.trim().to_string(),
+                values: split_values(v),
+            }),
+            _ => Err("expected KEY=V1;V2;…, e.g. turntable.rate_dps=3;6;9".into()),
+        }
+    }
+}
+
+/// Splits `V1;V2;…` at each `;` that is outside a TOML string (`"…"`, `'…'`) and outside
+/// `[…]` and `{…}`, so that `["a;b"];[1, 2]` is two values; each is trimmed. An empty text
+/// gives no values; an empty item (`3;;6`, a trailing `;`) stays, as an empty string, for
+/// the sweep to refuse by name.
+pub fn split_values(text: &str) -> Vec<String> {
+    if text.trim().is_empty() {
+        return Vec::new();
+    }
+    let mut out = Vec::new();
+    let mut cur = String::new();
+    let mut depth = 0usize;
+    // The quote that opened the string we are in, and whether the last char was a `\`
+    // inside a basic string.
+    let mut quote: Option<char> = None;
+    let mut escaped = false;
+    for c in text.chars() {
+        match quote {
+            Some(q) => {
+                if escaped {
+                    escaped = false;
+                } else if q == '"' && c == '\\' {
+                    escaped = true;
+                } else if c == q {
+                    quote = None;
+                }
+            }
+            None => match c {
+                '"' | '\'' => quote = Some(c),
+                '[' | '{' => depth += 1,
+                ']' | '}' => depth = depth.saturating_sub(1),
+                ';' if depth == 0 => {
+                    out.push(cur.trim().to_string());
+                    cur.clear();
+                    continue;
+                }
+                _ => {}
+            },
+        }
+        cur.push(c);
+    }
+    out.push(cur.trim().to_string());
+    out
 }
 
 /// A sweep: every combination of the lists, `runs` Monte Carlo seeds each.
@@ -56,6 +125,10 @@ pub struct SweepSpec {
     pub imu_rate_hz: Option<f64>,
     /// Further `key.path=value` overrides, applied to every run before the sweep's own.
     pub overrides: Vec<(String, String)>,
+    /// Generic axes, any scenario key each, after the structures and before the seeds in
+    /// the expansion (the first axis outermost). A varied key may not be one that another
+    /// part of the sweep sets (an override, a dedicated list that is given, the seed).
+    pub vary: Vec<Axis>,
 }
 
 impl Default for SweepSpec {
@@ -75,6 +148,7 @@ impl Default for SweepSpec {
             duration_s: None,
             imu_rate_hz: None,
             overrides: vec![],
+            vary: vec![],
         }
     }
 }
@@ -90,6 +164,9 @@ pub struct RunSpec {
     pub scenario: Scenario,
     /// The same run with every tilt zero: what the misalignment itself costs is run − twin.
     pub twin: Scenario,
+    /// The sweep's varied keys in canonical form ([`canonical_key`]), in axis order: the
+    /// row shows each one's value in force after the parameter columns.
+    pub varied: Vec<String>,
 }
 
 /// FNV-1a, 64 bit: a stable hash (the std hasher may change between releases).
@@ -150,8 +227,9 @@ impl From<ScenarioError> for SweepError {
     }
 }
 
-/// The number of runs `spec` expands to (the product of the lists' lengths, an empty list
-/// counting once, times the bases and the Monte Carlo runs), saturated at `usize::MAX`.
+/// The number of runs `spec` expands to (the product of the lists' lengths, the varied
+/// axes' included, an empty list counting once, times the bases and the Monte Carlo runs),
+/// saturated at `usize::MAX`. (An empty varied axis is refused by [`expand`].)
 pub fn count(spec: &SweepSpec) -> usize {
     let bases = match &spec.base {
         Base::Motions(m) => m.len(),
@@ -165,17 +243,174 @@ pub fn count(spec: &SweepSpec) -> usize {
         spec.rate_dps.len().max(1),
         spec.modes.len().max(1),
         spec.structures.len().max(1),
-        usize::try_from(spec.runs.max(1)).unwrap_or(usize::MAX),
     ]
-    .iter()
-    .fold(1usize, |a, b| a.saturating_mul(*b))
+    .into_iter()
+    .chain(spec.vary.iter().map(|a| a.values.len().max(1)))
+    .chain([usize::try_from(spec.runs.max(1)).unwrap_or(usize::MAX)])
+    .fold(1usize, |a, b| a.saturating_mul(b))
+}
+
+/// Whether key paths `a` and `b` (canonical) are the same key or one holds the other
+/// (`imu.gyro` holds `imu.gyro.bias_dph`, which holds `imu.gyro.bias_dph[0]`).
+fn overlaps(a: &str, b: &str) -> bool {
+    let (short, long) = if a.len() <= b.len() { (a, b) } else { (b, a) };
+    long == short
+        || long
+            .strip_prefix(short)
+            .is_some_and(|rest| rest.starts_with('.') || rest.starts_with('['))
+}
+
+/// The keys that the sweep's other parts set, with who sets them: a varied key may not be
+/// one of them (a run would have two values for it, or the product would repeat runs).
+fn keys_set_elsewhere(spec: &SweepSpec) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = Vec::new();
+    let mut put = |given: bool, keys: &[&str], by: &str| {
+        if given {
+            for k in keys {
+                out.push((k.to_string(), by.to_string()));
+            }
+        }
+    };
+    put(
+        !spec.gyro_dph.is_empty(),
+        &["imu.gyro.bias_dph"],
+        "the gyro grades (--gyro, gyro=)",
+    );
+    put(
+        !spec.tilt_gs_deg.is_empty(),
+        &["turntable.tilt_gs_deg"],
+        "the g-s tilts (--tilt, tilt=)",
+    );
+    put(
+        !spec.tilt_sf_deg.is_empty(),
+        &["turntable.tilt_sf_deg"],
+        "the s-f tilts (--tilt-sf, tilt_sf=)",
+    );
+    put(
+        !spec.rate_dps.is_empty(),
+        &["turntable.rate_dps", "turntable.schedule"],
+        "the table rates (--rate, rate_dps=)",
+    );
+    put(
+        !spec.modes.is_empty(),
+        &["nav.mode"],
+        "the fidelity modes (--mode, mode=)",
+    );
+    put(
+        !spec.structures.is_empty(),
+        &["turntable.structure"],
+        "the structures (--structure, structure=)",
+    );
+    put(
+        true,
+        &["seed"],
+        "the Monte Carlo seeds (--seed and --runs, seed= and runs=)",
+    );
+    put(
+        spec.duration_s.is_some(),
+        &["duration_s"],
+        "the duration (--duration, duration_s=)",
+    );
+    put(
+        spec.imu_rate_hz.is_some(),
+        &["imu.rate_hz"],
+        "the IMU rate (--imu-rate, imu_rate_hz=)",
+    );
+    for (k, _) in &spec.overrides {
+        // A malformed override path is refused, naming it, where it is applied.
+        if let Ok(k) = canonical_key(k) {
+            out.push((k, "an override (--set, overrides=)".to_string()));
+        }
+    }
+    out
+}
+
+/// The varied axes with their keys in canonical form, after the checks that need no run:
+/// a well-formed key path, at least one value, no empty value, no key varied twice or set by
+/// another part of the sweep. (Whether the scenario has the key, and whether each value is
+/// allowed, the scenario reader says when the values are applied.)
+fn checked_axes(spec: &SweepSpec) -> Result<Vec<Axis>, SweepError> {
+    let elsewhere = keys_set_elsewhere(spec);
+    let mut axes: Vec<Axis> = Vec::with_capacity(spec.vary.len());
+    for a in &spec.vary {
+        let key = canonical_key(&a.key)?;
+        let given = a.values.join(";");
+        if a.values.is_empty() {
+            return Err(ScenarioError::custom(
+                &key,
+                "(none)",
+                "one or more values to vary the key over: V1;V2;… (TOML literals)",
+            )
+            .into());
+        }
+        if let Some(i) = a.values.iter().position(|v| v.trim().is_empty()) {
+            return Err(ScenarioError::custom(
+                &key,
+                &given,
+                &format!(
+                    "a TOML literal for every value, but value {} is empty (two `;` in a row \
+                     or a trailing `;`)",
+                    i + 1
+                ),
+            )
+            .into());
+        }
+        if let Some(other) = axes.iter().find(|b| overlaps(&b.key, &key)) {
+            return Err(ScenarioError::custom(
+                &key,
+                &given,
+                &format!(
+                    "a key varied once: `{}` is varied already (give all its values in one \
+                     axis)",
+                    other.key
+                ),
+            )
+            .into());
+        }
+        if let Some((k, by)) = elsewhere.iter().find(|(k, _)| overlaps(k, &key)) {
+            return Err(ScenarioError::custom(
+                &key,
+                &given,
+                &format!(
+                    "a key that no other part of the sweep sets: {by} set `{k}` (vary it or \
+                     give those, not both)"
+                ),
+            )
+            .into());
+        }
+        axes.push(Axis {
+            key,
+            values: a.values.clone(),
+        });
+    }
+    Ok(axes)
+}
+
+/// Every combination of the axes' values, the first axis outermost: (key, value) pairs.
+/// No axes give one empty combination.
+fn combinations(axes: &[Axis]) -> Vec<Vec<(&str, &str)>> {
+    let mut out: Vec<Vec<(&str, &str)>> = vec![Vec::new()];
+    for a in axes {
+        out = out
+            .iter()
+            .flat_map(|c| {
+                a.values.iter().map(move |v| {
+                    let mut c = c.clone();
+                    c.push((a.key.as_str(), v.as_str()));
+                    c
+                })
+            })
+            .collect();
+    }
+    out
 }
 
 /// Expands a sweep into its runs, in a fixed order (base, gyro, tilt, tilt-sf, rate, mode,
-/// structure, seed). A sweep of more than [`MAX_RUNS`] runs ([`count`]) is refused before any
-/// run is built. Every value is validated by the scenario reader, so a bad value is an error
-/// naming the key it went to.
+/// structure, the varied axes in their order, seed). A sweep of more than [`MAX_RUNS`] runs
+/// ([`count`]) is refused before any run is built. Every value is validated by the scenario
+/// reader, so a bad value (or an unknown varied key) is an error naming the key it went to.
 pub fn expand(spec: &SweepSpec) -> Result<Vec<RunSpec>, SweepError> {
+    let axes = checked_axes(spec)?;
     let n = count(spec);
     if n > MAX_RUNS {
         return Err(SweepError::TooManyRuns { count: n });
@@ -205,6 +440,8 @@ pub fn expand(spec: &SweepSpec) -> Result<Vec<RunSpec>, SweepError> {
             v.iter().cloned().map(Some).collect()
         }
     }
+    let combos = combinations(&axes);
+    let varied: Vec<String> = axes.iter().map(|a| a.key.clone()).collect();
     let mut out = Vec::new();
     for (motion, base) in &bases {
         let mut b = base.with_overrides(&spec.overrides)?;
@@ -220,57 +457,67 @@ pub fn expand(spec: &SweepSpec) -> Result<Vec<RunSpec>, SweepError> {
                     for rate in or_keep(&spec.rate_dps) {
                         for mode in or_keep(&spec.modes) {
                             for structure in or_keep(&spec.structures) {
-                                for k in 0..spec.runs.max(1) {
-                                    let mut s = b.clone();
-                                    let mut set =
-                                        |key: &str, v: String| -> Result<(), ScenarioError> {
-                                            s = s.with_override(key, &v)?;
-                                            Ok(())
-                                        };
-                                    if let Some(g) = gyro {
-                                        set("imu.gyro.bias_dph", triple([g, g, g]))?;
-                                    }
-                                    if let Some(t) = tilt {
-                                        set("turntable.tilt_gs_deg", triple(t))?;
-                                    }
-                                    if let Some(t) = tilt_sf {
-                                        set("turntable.tilt_sf_deg", triple(t))?;
-                                    }
-                                    if let Some(r) = rate {
-                                        if r == 0.0 {
-                                            set("turntable.schedule", "\"none\"".into())?;
-                                        } else {
-                                            set("turntable.schedule", "\"continuous\"".into())?;
-                                            set("turntable.rate_dps", float_literal(r))?;
+                                for combo in &combos {
+                                    for k in 0..spec.runs.max(1) {
+                                        let mut s = b.clone();
+                                        let mut set =
+                                            |key: &str, v: String| -> Result<(), ScenarioError> {
+                                                s = s.with_override(key, &v)?;
+                                                Ok(())
+                                            };
+                                        if let Some(g) = gyro {
+                                            set("imu.gyro.bias_dph", triple([g, g, g]))?;
                                         }
-                                    }
-                                    if let Some(m) = mode {
-                                        set("nav.mode", format!("\"{m}\""))?;
-                                    }
-                                    if let Some(st) = structure {
-                                        set("turntable.structure", format!("\"{st}\""))?;
-                                    }
-                                    let seed =
-                                        spec.seed.checked_add(u64::from(k)).ok_or_else(|| {
-                                            ScenarioError::custom(
-                                                "seed",
-                                                &spec.seed.to_string(),
-                                                "a seed that leaves room for --runs",
-                                            )
-                                        })?;
-                                    set("seed", seed.to_string())?;
-                                    let twin = s
-                                        .with_override("turntable.tilt_gs_deg", "[0.0, 0.0, 0.0]")?
-                                        .with_override(
-                                            "turntable.tilt_sf_deg",
-                                            "[0.0, 0.0, 0.0]",
+                                        if let Some(t) = tilt {
+                                            set("turntable.tilt_gs_deg", triple(t))?;
+                                        }
+                                        if let Some(t) = tilt_sf {
+                                            set("turntable.tilt_sf_deg", triple(t))?;
+                                        }
+                                        if let Some(r) = rate {
+                                            if r == 0.0 {
+                                                set("turntable.schedule", "\"none\"".into())?;
+                                            } else {
+                                                set("turntable.schedule", "\"continuous\"".into())?;
+                                                set("turntable.rate_dps", float_literal(r))?;
+                                            }
+                                        }
+                                        if let Some(m) = mode {
+                                            set("nav.mode", format!("\"{m}\""))?;
+                                        }
+                                        if let Some(st) = structure {
+                                            set("turntable.structure", format!("\"{st}\""))?;
+                                        }
+                                        for (key, v) in combo {
+                                            set(key, v.to_string())?;
+                                        }
+                                        let seed = spec.seed.checked_add(u64::from(k)).ok_or_else(
+                                            || {
+                                                ScenarioError::custom(
+                                                    "seed",
+                                                    &spec.seed.to_string(),
+                                                    "a seed that leaves room for --runs",
+                                                )
+                                            },
                                         )?;
-                                    out.push(RunSpec {
-                                        run_id: run_id(motion, &s),
-                                        motion: motion.clone(),
-                                        scenario: s,
-                                        twin,
-                                    });
+                                        set("seed", seed.to_string())?;
+                                        let twin = s
+                                            .with_override(
+                                                "turntable.tilt_gs_deg",
+                                                "[0.0, 0.0, 0.0]",
+                                            )?
+                                            .with_override(
+                                                "turntable.tilt_sf_deg",
+                                                "[0.0, 0.0, 0.0]",
+                                            )?;
+                                        out.push(RunSpec {
+                                            run_id: run_id(motion, &s),
+                                            motion: motion.clone(),
+                                            scenario: s,
+                                            twin,
+                                            varied: varied.clone(),
+                                        });
+                                    }
                                 }
                             }
                         }

@@ -2,16 +2,16 @@
 //! core, simulated here on threads (GIL released) or handed out as TOML tasks for a cluster.
 
 use crate::args::{self, not_allowed, read_key, read_word};
-use crate::convert::{override_pairs, row_dict, SignalPoll};
+use crate::convert::{override_pairs, row_dict, toml_literal, SignalPoll};
 use crate::error::scenario_error;
 use crate::run::check_steps;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList, PyTuple};
 use sins_core::batch::{simulate, Options, PredictionCache};
 use sins_core::row::Row;
 use sins_core::scenario::{float_literal, Scenario, ScenarioError, Shipped};
-use sins_core::sweep::{expand, Base, RunSpec, SweepError, SweepSpec};
+use sins_core::sweep::{expand, Axis, Base, RunSpec, SweepError, SweepSpec};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
@@ -35,6 +35,48 @@ fn triples(
         .collect()
 }
 
+/// The varied axes from `vary`: a dict `{key: [values]}` (or `(key, values)` pairs), each
+/// value written as a TOML literal by the override conversion; `None` gives none. A single
+/// value that is not a list or tuple is refused (a list value goes inside a list:
+/// `{"imu.accel.bias_ug": [[10, 10, 10]]}`).
+fn vary_axes(vary: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<Axis>> {
+    let Some(obj) = vary else {
+        return Ok(Vec::new());
+    };
+    if obj.is_none() {
+        return Ok(Vec::new());
+    }
+    let items = if obj.hasattr("items")? {
+        obj.call_method0("items")?
+    } else {
+        obj.clone()
+    };
+    let mut axes = Vec::new();
+    for item in items.try_iter()? {
+        let (k, values): (Bound<'_, PyAny>, Bound<'_, PyAny>) = item?.extract().map_err(|_| {
+            PyTypeError::new_err("vary: expected a dict {\"key.path\": [values]}")
+        })?;
+        let key: String = k.extract().map_err(|_| {
+            PyTypeError::new_err(format!(
+                "vary: keys are dotted key paths (str), not {}",
+                crate::args::type_name(&k)
+            ))
+        })?;
+        if !(values.is_instance_of::<PyList>() || values.is_instance_of::<PyTuple>()) {
+            return Err(PyTypeError::new_err(format!(
+                "vary: the values of `{key}` must be a list or tuple of values, not {}",
+                crate::args::type_name(&values)
+            )));
+        }
+        let values = values
+            .try_iter()?
+            .map(|v| toml_literal(&key, &v?))
+            .collect::<PyResult<Vec<_>>>()?;
+        axes.push(Axis { key, values });
+    }
+    Ok(axes)
+}
+
 /// The planned runs of a sweep, in expansion order (from `plan_sweep`), and how to run them.
 #[pyclass(module = "sinsrot._core", frozen)]
 pub struct SweepPlan {
@@ -50,7 +92,7 @@ pub struct SweepPlan {
 #[pyfunction]
 #[pyo3(signature = (
     *, gyro, tilt, tilt_sf, motion, rate_dps, duration_s, runs, seed, overrides,
-    mode, structure, imu_rate_hz, scenario, jobs = None, analytic = None
+    mode, structure, imu_rate_hz, scenario, jobs = None, analytic = None, vary = None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan_sweep(
@@ -69,6 +111,7 @@ pub fn plan_sweep(
     scenario: Option<&Bound<'_, PyAny>>,
     jobs: Option<&Bound<'_, PyAny>>,
     analytic: Option<&Bound<'_, PyAny>>,
+    vary: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<SweepPlan> {
     let analytic = args::flag("analytic", analytic)?;
     let motion = args::words("motion", motion)?;
@@ -162,6 +205,7 @@ pub fn plan_sweep(
         duration_s,
         imu_rate_hz,
         overrides: override_pairs(overrides)?,
+        vary: vary_axes(vary)?,
     };
     // The core refuses a sweep beyond the run limit before expanding it.
     let planned = expand(&spec).map_err(|e| match e {
@@ -198,9 +242,11 @@ impl SweepPlan {
         self.analytic
     }
 
-    /// One task per run for a cluster: (run TOML, twin TOML, run id, motion, analytic), the
-    /// arguments of `simulate_row_toml` that rebuild the run from its resolved scenarios.
-    fn tasks(&self) -> Vec<(String, String, String, String, bool)> {
+    /// One task per run for a cluster: (run TOML, twin TOML, run id, motion, analytic,
+    /// varied keys), the arguments of `simulate_row_toml` that rebuild the run from its
+    /// resolved scenarios.
+    #[allow(clippy::type_complexity)]
+    fn tasks(&self) -> Vec<(String, String, String, String, bool, Vec<String>)> {
         self.runs
             .iter()
             .map(|r| {
@@ -210,6 +256,7 @@ impl SweepPlan {
                     r.run_id.clone(),
                     r.motion.clone(),
                     self.analytic,
+                    r.varied.clone(),
                 )
             })
             .collect()
@@ -287,10 +334,10 @@ impl SweepPlan {
 
 /// Simulates one sweep run and its twin, rebuilt from their resolved TOML texts (as
 /// `SweepPlan.tasks()` gives them), and returns its summary row (with the `pred_` columns if
-/// `analytic`); the GIL is released meanwhile. This is the task a cluster worker runs: the
+/// `analytic`, and the columns of the `varied` keys); the GIL is released meanwhile. This is the task a cluster worker runs: the
 /// row equals that of a local sweep.
 #[pyfunction]
-#[pyo3(signature = (run_toml, twin_toml, run_id, motion, analytic = false))]
+#[pyo3(signature = (run_toml, twin_toml, run_id, motion, analytic = false, varied = Vec::new()))]
 pub fn simulate_row_toml<'py>(
     py: Python<'py>,
     run_toml: &str,
@@ -298,6 +345,7 @@ pub fn simulate_row_toml<'py>(
     run_id: String,
     motion: String,
     analytic: bool,
+    varied: Vec<String>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let scenario = Scenario::from_toml_str(run_toml).map_err(scenario_error)?;
     let twin = Scenario::from_toml_str(twin_toml).map_err(scenario_error)?;
@@ -308,6 +356,7 @@ pub fn simulate_row_toml<'py>(
         motion,
         scenario,
         twin,
+        varied,
     };
     let poll = SignalPoll::new(py)?;
     let row = py

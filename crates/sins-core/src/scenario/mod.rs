@@ -45,6 +45,22 @@ use crate::trajectory::{Segment, StartState, Trajectory};
 use crate::turntable::{AssumedGeometry, Encoder, Geometry, Schedule, Structure, TurntableConfig};
 use crate::words::word_enum;
 
+/// The canonical form of a key path in override syntax: keys joined by `.`, array indices
+/// in brackets (`segment.2.duration_s` → `segment[2].duration_s`), the form in which errors
+/// name keys. A malformed path is an error naming it.
+pub fn canonical_key(key_path: &str) -> Result<String, ScenarioError> {
+    overrides::canonical(key_path)
+}
+
+/// A key's value in force as [`Scenario::value_at`] gives it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum KeyValue {
+    /// A number.
+    Number(f64),
+    /// A word, or the TOML literal text of an array, a table or a boolean.
+    Text(String),
+}
+
 /// A complete scenario in file units (degrees, °/h, µg, ppm, arcsec, …), mirroring the file.
 ///
 /// Values produced by [`Scenario::from_toml_str`], [`Scenario::from_file`] and the override
@@ -394,6 +410,24 @@ impl Scenario {
     /// override values (numbers in shortest exact form, words unquoted).
     pub fn parameters(&self) -> Vec<(String, String)> {
         write::parameters(self)
+    }
+
+    /// The value in force at `key_path` (override syntax, e.g. `turntable.rate_dps`,
+    /// `imu.accel.bias_ug[2]`), as a summary cell shows it: a number as a number, a word
+    /// as the word, anything else (an array, a table, a boolean) as its TOML literal text.
+    /// An error names the key if the scenario has no such key.
+    pub fn value_at(&self, key_path: &str) -> Result<KeyValue, ScenarioError> {
+        let full = write::to_table(self, false);
+        let v = overrides::get(&full, key_path).ok_or_else(|| {
+            ScenarioError::bad_path(key_path, "the scenario has no such key".to_string())
+        })?;
+        Ok(match v {
+            toml::Value::Float(x) => KeyValue::Number(*x),
+            // No key in force is an integer but the seed; it reads as a number all the same.
+            toml::Value::Integer(i) => KeyValue::Number(*i as f64),
+            toml::Value::String(w) => KeyValue::Text(w.clone()),
+            other => KeyValue::Text(literal::fmt_value(other)),
+        })
     }
 
     /// The engine configuration in SI units. This is the one place where file units are

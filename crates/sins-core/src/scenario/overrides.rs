@@ -72,6 +72,34 @@ fn split_path(key_path: &str) -> Result<Vec<Step>> {
     Ok(steps)
 }
 
+/// The canonical form of a key path: keys joined by `.`, indices in brackets
+/// (`segment.2.duration_s` → `segment[2].duration_s`), as error messages name keys.
+pub(crate) fn canonical(key_path: &str) -> Result<String> {
+    let mut out = String::new();
+    for s in &split_path(key_path)? {
+        push_step(&mut out, s);
+    }
+    Ok(out)
+}
+
+/// The value at `key_path` in `full` (a scenario with every key written), if it has one.
+pub(crate) fn get<'a>(full: &'a Table, key_path: &str) -> Option<&'a Value> {
+    let steps = split_path(key_path).ok()?;
+    let (first, rest) = steps.split_first()?;
+    let Step::Key(k) = first else {
+        return None;
+    };
+    let mut v = full.get(k)?;
+    for s in rest {
+        v = match (s, v) {
+            (Step::Key(k), Value::Table(t)) => t.get(k)?,
+            (Step::Index(i), Value::Array(a)) => a.get(*i)?,
+            _ => return None,
+        };
+    }
+    Some(v)
+}
+
 /// Longest key path accepted by [`split_path`].
 const MAX_STEPS: usize = 8;
 
@@ -294,5 +322,23 @@ mod tests {
         assert_eq!(parse_literal("paper-0.1dph"), None);
         assert_eq!(parse_literal("1\nname = \"x\""), None);
         assert_eq!(parse_literal("1 # a comment"), Some(Value::Integer(1)));
+    }
+
+    #[test]
+    fn canonical_paths_and_values_in_force() {
+        assert_eq!(
+            canonical("segment.2.duration_s").ok().as_deref(),
+            Some("segment[2].duration_s")
+        );
+        assert_eq!(
+            canonical(" imu.gyro.bias_dph.1 ").ok().as_deref(),
+            Some("imu.gyro.bias_dph[1]")
+        );
+        let t: Table = toml::from_str("a = 1.5\n[b]\nc = [2.0, 3.0]\n").unwrap();
+        assert_eq!(get(&t, "a"), Some(&Value::Float(1.5)));
+        assert_eq!(get(&t, "b.c[1]"), Some(&Value::Float(3.0)));
+        assert_eq!(get(&t, "b.c.1"), Some(&Value::Float(3.0)));
+        assert_eq!(get(&t, "b.d"), None);
+        assert_eq!(get(&t, "a.x"), None);
     }
 }

@@ -17,11 +17,22 @@ __all__ = ["sweep"]
 Number = Union[float, int]
 
 
+# The default table rate; a `vary` of a key it sets replaces it (see `sweep`).
+_DEFAULT_RATE = (6.0,)
+# The keys the rate list sets (the core refuses to vary them beside a given rate list).
+_RATE_KEYS = ("turntable.rate_dps", "turntable.schedule", "turntable")
+
+
 def _simulate_task(
-    run_toml: str, twin_toml: str, run_id: str, motion: str, analytic: bool = False
+    run_toml: str,
+    twin_toml: str,
+    run_id: str,
+    motion: str,
+    analytic: bool = False,
+    varied: Sequence[str] = (),
 ) -> Dict[str, Any]:
     """One sweep run on a cluster worker: its summary row (as a local sweep computes it)."""
-    return _core.simulate_row_toml(run_toml, twin_toml, run_id, motion, analytic)
+    return _core.simulate_row_toml(run_toml, twin_toml, run_id, motion, analytic, list(varied))
 
 
 def _columns(rows: List[Dict[str, Any]]) -> Dict[str, np.ndarray]:
@@ -61,7 +72,7 @@ def sweep(
     tilt: Union[Sequence[Number], Sequence[Sequence[Number]], None],
     tilt_sf: Union[Sequence[Number], Sequence[Sequence[Number]], None] = None,
     motion: Union[str, Sequence[str]] = ("static", "land", "air"),
-    rate_dps: Union[Number, Sequence[Number], None] = (6.0,),
+    rate_dps: Union[Number, Sequence[Number], None] = _DEFAULT_RATE,
     duration_s: Optional[Number] = None,
     runs: int = 1,
     seed: int = 0,
@@ -73,15 +84,16 @@ def sweep(
     scenario: Optional[Scenario] = None,
     jobs: Optional[int] = None,
     analytic: bool = False,
+    vary: Optional[Mapping[str, Sequence[Any]]] = None,
 ) -> Union["pandas.DataFrame", Dict[str, np.ndarray]]:
     """The Cartesian product of parameter lists, each run with its coincident-frame twin.
 
     The rows equal those of the CLI's ``summary.csv`` (and ``summary.json``) for the same
     ``sinsrot sweep``: the core expands the sweep (``sins_core::sweep::expand``) in a fixed
-    order (motion, gyro, tilt, tilt_sf, rate, mode, structure, seed) and every row holds the
-    run's parameters, its statistics and ``delta_<stat>`` = run − twin (the twin has every
-    tilt zero: the delta is what the misalignment itself costs). An empty list (or None)
-    keeps the base scenario's value.
+    order (motion, gyro, tilt, tilt_sf, rate, mode, structure, the ``vary`` keys in their
+    order, seed) and every row holds the run's parameters, its varied keys, its statistics
+    and ``delta_<stat>`` = run − twin (the twin has every tilt zero: the delta is what the
+    misalignment itself costs). An empty list (or None) keeps the base scenario's value.
 
     Args:
         gyro: gyro grades, °/h: the constant bias of every gyro (each in [0, 3600]);
@@ -91,7 +103,9 @@ def sweep(
         tilt_sf: s-f tilt triples [a, b, c], °; ``--tilt-sf``.
         motion: shipped scenarios: "static", "land", "air"; ``--motion``.
         rate_dps: table rates, °/s (|x| ≤ 360): continuous rotation at that rate, 0 = no
-            rotation; ``--rate``.
+            rotation; ``--rate``. Left at its default, it gives way to a ``vary`` of
+            ``turntable.rate_dps`` or ``turntable.schedule`` (given explicitly, such a
+            ``vary`` is refused, as on the command line).
         duration_s: duration of every run, s; ``--duration``.
         runs: Monte Carlo runs per combination, seeds ``seed``, ``seed + 1``, …; ``--runs``.
         seed: the first seed; ``--seed``.
@@ -109,6 +123,18 @@ def sweep(
             row gains the ``pred_`` columns after the others. Monte Carlo runs of one
             combination share one prediction (it does not depend on the seed); local and
             cluster sweeps give the same rows.
+        vary: ``{dotted key: [values]}``: any scenario key swept over its values, as
+            ``--vary KEY=V1;V2;…`` (values converted as ``overrides`` converts them, so
+            ``{"imu.accel.bias_ug": [[10, 10, 10], [100, 100, 100]]}`` or
+            ``{"turntable.rate_dps": [3, 6, 9]}``); Cartesian with the other lists, the
+            first key outermost, after ``structure`` and before the seeds. Each key becomes
+            a column named after it in canonical form (``segment[1].duration_s``), after
+            the parameter columns, holding the value in force: a number as float64, any
+            other value as text (a word as the word, a list as its TOML literal, e.g.
+            ``"[10.0, 10.0, 10.0]"``); ``duration_s`` is a column already and is not
+            repeated. A key varied twice, also set by ``overrides`` or by a list given here
+            (e.g. ``imu.gyro.bias_dph`` beside ``gyro``), ``seed``, or an empty list of
+            values is refused.
 
     Returns:
         One row per run in expansion order, columns in the order of the CLI's
@@ -124,13 +150,18 @@ def sweep(
     Raises:
         ScenarioError: a value the CLI refuses (a ``ValueError``), with the core's message
             and its ``key``, ``value`` and ``allowed`` (e.g. ``gyro=-1``, a NaN, an unknown
-            motion, mode or key, a tilt that is not three angles in [-10, 10]°).
+            motion, mode or key, a tilt that is not three angles in [-10, 10]°, a ``vary``
+            key that is unknown, varied twice or set elsewhere, or has no values).
         ValueError: more than 10⁵ runs, a run beyond the IMU-sample limit, or both
             ``motion`` and ``scenario``.
         TypeError: an argument of the wrong kind (a str where numbers go, ``analytic`` not
             a bool), naming it.
         KeyboardInterrupt: Ctrl-C during a local sweep (every thread stops).
     """
+    if rate_dps is _DEFAULT_RATE and vary is not None:
+        keys = vary.keys() if hasattr(vary, "keys") else [k for k, _ in vary]
+        if any(isinstance(k, str) and k.strip() in _RATE_KEYS for k in keys):
+            rate_dps = None
     plan = _core.plan_sweep(
         gyro=gyro,
         tilt=tilt,
@@ -147,6 +178,7 @@ def sweep(
         scenario=scenario,
         jobs=jobs,
         analytic=analytic,
+        vary=vary,
     )
     return _table(plan.run() if client is None else _sweep_on(client, plan))
 
@@ -156,7 +188,7 @@ def _sweep_on(client: Any, plan: "_core.SweepPlan") -> List[Dict[str, Any]]:
     tasks = plan.tasks()
     if not tasks:
         return []
-    run_tomls, twin_tomls, run_ids, motions, analytic = (list(c) for c in zip(*tasks))
+    run_tomls, twin_tomls, run_ids, motions, analytic, varied = (list(c) for c in zip(*tasks))
     # The key names what is computed: a run with and without the prediction are two tasks.
     prefix = "sinsrot-analytic" if plan.analytic else "sinsrot"
     futures = client.map(
@@ -166,6 +198,7 @@ def _sweep_on(client: Any, plan: "_core.SweepPlan") -> List[Dict[str, Any]]:
         run_ids,
         motions,
         analytic,
+        varied,
         key=[f"{prefix}-{rid}" for rid in run_ids],
     )
     try:

@@ -286,6 +286,70 @@ fn bad_input_exits_2_with_one_line_and_no_output() {
             &["sweep", "--analytic", "--gyro", "-1", "--out", "o"],
             &["--gyro", "-1"],
         ),
+        (
+            &["sweep", "--vary", "turntable.rate_dpz=3;6", "--out", "o"],
+            &["turntable.rate_dpz", "did you mean `rate_dps`"],
+        ),
+        (
+            &["sweep", "--vary", "turntable.rate_dps=3;1e9", "--out", "o"],
+            &["turntable.rate_dps", "1000000000", "[-360, 360]"],
+        ),
+        (
+            &["sweep", "--vary", "imu.accel.bias_ug=[1, 2]", "--out", "o"],
+            &["imu.accel.bias_ug", "[1, 2]", "3"],
+        ),
+        (
+            &["sweep", "--vary", "turntable.rate_dps=", "--out", "o"],
+            &["turntable.rate_dps", "one or more values"],
+        ),
+        (
+            &["sweep", "--vary", "turntable.rate_dps=3;;6", "--out", "o"],
+            &["turntable.rate_dps", "3;;6", "empty"],
+        ),
+        (
+            &["sweep", "--vary", "3;6", "--out", "o"],
+            &["--vary", "KEY=V1;V2"],
+        ),
+        (
+            &[
+                "sweep",
+                "--vary",
+                "turntable.rate_dps=3",
+                "--vary",
+                "turntable.rate_dps=6",
+                "--out",
+                "o",
+            ],
+            &["turntable.rate_dps", "varied already"],
+        ),
+        (
+            &[
+                "sweep",
+                "--set",
+                "nav.mode=physical",
+                "--vary",
+                "nav.mode=physical;equivalent",
+                "--out",
+                "o",
+            ],
+            &["nav.mode", "--set"],
+        ),
+        (
+            &[
+                "sweep",
+                "--gyro",
+                "0.1",
+                "--vary",
+                "imu.gyro.bias_dph=[1,1,1];[2,2,2]",
+                "--out",
+                "o",
+            ],
+            &["imu.gyro.bias_dph", "--gyro"],
+        ),
+        (
+            &["sweep", "--vary", "seed=1;2", "--out", "o"],
+            &["seed", "--runs"],
+        ),
     ];
     for (args, needles) in cases {
         let (code, _, err) = sinsrot(&d, args);
@@ -490,8 +554,9 @@ fn resume_with_analytic_gives_the_uninterrupted_files() {
     resume_case("cli_resume_analytic", &["--analytic", "--runs", "2"]);
 }
 
-/// A sweep with `extra` flags, interrupted and resumed, against the same sweep run at once.
-fn resume_case(name: &str, extra: &[&str]) {
+/// A sweep with `extra` flags, interrupted and resumed, against the same sweep run at once;
+/// returns the directory (`full/` and `part/` in it).
+fn resume_case(name: &str, extra: &[&str]) -> std::path::PathBuf {
     let d = scratch_dir(name);
     fn joined<'a>(a: &[&'a str], b: &[&'a str]) -> Vec<&'a str> {
         [a, b].concat()
@@ -550,17 +615,200 @@ fn resume_case(name: &str, extra: &[&str]) {
     // Resuming with the other --analytic setting is refused, naming the flag; nothing
     // changes.
     let before = read(&d.join("part/summary.csv"));
-    let flip: Vec<&str> = if extra.contains(&"--analytic") {
-        vec!["--runs", "2"]
-    } else {
-        vec!["--analytic"]
-    };
+    // The same flags with the other --analytic setting.
+    let mut flip: Vec<&str> = extra
+        .iter()
+        .copied()
+        .filter(|a| *a != "--analytic")
+        .collect();
+    if !extra.contains(&"--analytic") {
+        flip.push("--analytic");
+    }
     let flip = [&flip[..], &["--no-mcap", "--resume"]].concat();
     let (c, _, e) = small_sweep(&d, "part", &flip);
     assert_eq!(c, 2, "{e}");
     assert_eq!(e.trim_end().lines().count(), 1, "{e}");
     assert!(
         e.contains("--analytic") && e.contains("--force") && e.contains("part"),
+        "{e}"
+    );
+    assert_eq!(read(&d.join("part/summary.csv")), before);
+    d
+}
+
+/// The cells of one CSV line (quoted cells unquoted, `""` inside them a `"`).
+fn csv_cells(line: &str) -> Vec<String> {
+    let (mut out, mut cur, mut quoted) = (Vec::new(), String::new(), false);
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' if quoted && chars.peek() == Some(&'"') => {
+                cur.push('"');
+                chars.next();
+            }
+            '"' => quoted = !quoted,
+            ',' if !quoted => out.push(std::mem::take(&mut cur)),
+            c => cur.push(c),
+        }
+    }
+    out.push(cur);
+    out
+}
+
+/// A summary.csv as rows of (column, text).
+fn csv_rows(p: &Path) -> Vec<Vec<(String, String)>> {
+    let text = read(p);
+    let mut lines = text.lines();
+    let header = csv_cells(lines.next().unwrap());
+    lines
+        .map(|l| header.iter().cloned().zip(csv_cells(l)).collect())
+        .collect()
+}
+
+/// `--vary` gives the rows of the same runs made one by one with `--set`: every parameter
+/// and statistic as the same text (Rust's shortest round-trip form, so the same bits), every
+/// delta the run's statistic minus its twin's (tilts zero) in f64; the varied keys are
+/// columns after the parameter columns, a list as its TOML literal. `--jobs` does not change
+/// the files.
+#[test]
+fn sweep_with_vary_equals_the_runs_one_by_one_with_set() {
+    let d = scratch_dir("cli_vary");
+    let sweep = |out: &str, jobs: &str| {
+        sinsrot(
+            &d,
+            &[
+                "sweep",
+                "--motion",
+                "land",
+                "--gyro",
+                "0.5",
+                "--tilt",
+                "1.2,1.3,1.5",
+                "--duration",
+                "60",
+                "--vary",
+                "turntable.rate_dps=3;6",
+                "--vary",
+                "imu.accel.bias_ug=[10,10,10];[100, 100, 100]",
+                "--no-mcap",
+                "--jobs",
+                jobs,
+                "--out",
+                out,
+            ],
+        )
+    };
+    let (c, table1, e) = sweep("v1", "1");
+    assert_eq!(c, 0, "{e}");
+    let (c, table2, e) = sweep("v2", "2");
+    assert_eq!(c, 0, "{e}");
+    assert_eq!(table1, table2);
+    for f in ["summary.csv", "summary.json", "table1.md"] {
+        assert_same(&d.join("v1").join(f), &d.join("v2").join(f));
+    }
+    // The table's labels name the varied keys.
+    assert!(
+        table1.contains("imu.accel.bias_ug=[100.0, 100.0, 100.0]"),
+        "{table1}"
+    );
+    let rows = csv_rows(&d.join("v1/summary.csv"));
+    assert_eq!(rows.len(), 4);
+    let names: Vec<&str> = rows[0].iter().map(|(k, _)| k.as_str()).collect();
+    assert_eq!(
+        names[13..18],
+        [
+            "duration_s",
+            "seed",
+            "turntable.rate_dps",
+            "imu.accel.bias_ug",
+            "max_roll_err_deg"
+        ]
+    );
+    assert_eq!(names.len(), 15 + 2 + 96);
+    let json: serde_json::Value = serde_json::from_str(&read(&d.join("v1/summary.json"))).unwrap();
+    assert_eq!(
+        json["runs"][3]["imu.accel.bias_ug"],
+        "[100.0, 100.0, 100.0]"
+    );
+    assert_eq!(json["runs"][3]["turntable.rate_dps"], 6.0);
+    assert_eq!(json["sweep"]["vary"][1]["key"], "imu.accel.bias_ug");
+    // Expansion order: the first axis outermost.
+    let mut i = 0;
+    for rate in ["3", "6"] {
+        for bias in ["[10,10,10]", "[100, 100, 100]"] {
+            let one = |out: &str, tilt: &str| {
+                let (c, _, e) = sinsrot(
+                    &d,
+                    &[
+                        "run",
+                        "land",
+                        "--set",
+                        "imu.gyro.bias_dph=[0.5, 0.5, 0.5]",
+                        "--set",
+                        &format!("turntable.tilt_gs_deg={tilt}"),
+                        "--set",
+                        "duration_s=60",
+                        "--set",
+                        &format!("turntable.rate_dps={rate}"),
+                        "--set",
+                        &format!("imu.accel.bias_ug={bias}"),
+                        "--no-mcap",
+                        "--out",
+                        out,
+                    ],
+                );
+                assert_eq!(c, 0, "{e}");
+                csv_rows(&d.join(out).join("summary.csv")).remove(0)
+            };
+            let run = one(&format!("r{i}"), "[1.2, 1.3, 1.5]");
+            let twin = one(&format!("t{i}"), "[0, 0, 0]");
+            let row = &rows[i];
+            let get = |r: &[(String, String)], k: &str| {
+                r.iter()
+                    .find(|(n, _)| n == k)
+                    .map(|(_, v)| v.clone())
+                    .unwrap()
+            };
+            for (k, v) in &run {
+                assert_eq!(&get(row, k), v, "run {i}: {k}");
+            }
+            for (k, v) in &run[15..] {
+                let delta: f64 = v.parse::<f64>().unwrap() - get(&twin, k).parse::<f64>().unwrap();
+                assert_eq!(
+                    get(row, &format!("delta_{k}")),
+                    format!("{delta:?}"),
+                    "run {i}: delta_{k}"
+                );
+            }
+            assert_eq!(get(row, "turntable.rate_dps"), format!("{rate}.0"));
+            assert!(get(row, "imu.accel.bias_ug").starts_with("[10"), "{row:?}");
+            i += 1;
+        }
+    }
+}
+
+/// `--vary` through an interrupted and resumed sweep; resuming with other varied keys is
+/// refused, naming the flag and the keys.
+#[test]
+fn resume_with_vary_gives_the_uninterrupted_files() {
+    let vary = ["--vary", "imu.accel.bias_ug=[10,10,10];[100,100,100]"];
+    let d = resume_case("cli_resume_vary", &vary);
+    let before = read(&d.join("part/summary.csv"));
+    // The same runs (the same scenarios) set with --set instead: the rows lack the column.
+    let (c, _, e) = small_sweep(
+        &d,
+        "part",
+        &[
+            "--set",
+            "imu.accel.bias_ug=[10,10,10]",
+            "--no-mcap",
+            "--resume",
+        ],
+    );
+    assert_eq!(c, 2, "{e}");
+    assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+    assert!(
+        e.contains("--vary") && e.contains("imu.accel.bias_ug") && e.contains("--force"),
         "{e}"
     );
     assert_eq!(read(&d.join("part/summary.csv")), before);

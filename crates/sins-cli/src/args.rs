@@ -279,8 +279,15 @@ mod tests {
             .to_string();
         assert!(e.contains("static, land, air"), "{e}");
         assert!(positive_s("0").is_err());
-        let a = Cli::try_parse_from(["sinsrot", "sweep", "--vary", "a.b=1;[2, 3]", "--vary", "c=x"])
-            .unwrap();
+        let a = Cli::try_parse_from([
+            "sinsrot",
+            "sweep",
+            "--vary",
+            "a.b=1;[2, 3]",
+            "--vary",
+            "c=x",
+        ])
+        .unwrap();
         let Command::Sweep(s) = a.command else {
             panic!("not a sweep")
         };

@@ -442,7 +442,11 @@ fn paper_label(motion: &str) -> Option<&'static str> {
 /// Labels name the parameters that vary across the sweep.
 pub fn table_rows(res: &SweepResult) -> Vec<Table1Row> {
     // What a sweep can vary: the parameter columns after the run's identity.
-    let varied = res.rows.first().map(|r| varied_columns(r)).unwrap_or_default();
+    let varied = res
+        .rows
+        .first()
+        .map(|r| varied_columns(r))
+        .unwrap_or_default();
     let varying: Vec<&str> = PARAMETER_COLUMNS[2..]
         .iter()
         .copied()

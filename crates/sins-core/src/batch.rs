@@ -249,6 +249,49 @@ mod tests {
             .all(|(_, c)| *c == Cell::Number(0.0)));
     }
 
+    /// The varied keys' columns follow the parameter columns, each holding the value in
+    /// force: a number as a number, a word as the word, an array as its TOML literal;
+    /// `duration_s` is a parameter column already.
+    #[test]
+    fn varied_keys_are_columns_after_the_parameters() {
+        use crate::row::{varied_columns, PARAMETER_COLUMNS};
+        use crate::sweep::Axis;
+        let axis = |key: &str, v: &str| Axis {
+            key: key.into(),
+            values: vec![v.into()],
+        };
+        let spec = SweepSpec {
+            base: Base::Motions(vec![Shipped::Static]),
+            vary: vec![
+                axis("turntable.rate_dps", "3"),
+                axis("imu.accel.bias_ug", "[10, 10, 10]"),
+                axis("nav.mode", "physical"),
+                axis("duration_s", "20"),
+            ],
+            ..SweepSpec::default()
+        };
+        let runs = expand(&spec).unwrap();
+        let row = simulate(&runs[0], &Options::default(), &|| false).unwrap();
+        assert_eq!(row.len(), 15 + 3 + 48 + 48);
+        let keys: Vec<&str> = row.iter().map(|(k, _)| k.as_str()).collect();
+        assert_eq!(keys[..15], PARAMETER_COLUMNS[..]);
+        assert_eq!(
+            varied_columns(&row),
+            ["turntable.rate_dps", "imu.accel.bias_ug", "nav.mode"]
+        );
+        assert_eq!(row.get("turntable.rate_dps"), Some(&Cell::Number(3.0)));
+        assert_eq!(
+            row.get("imu.accel.bias_ug"),
+            Some(&Cell::Text("[10.0, 10.0, 10.0]".into()))
+        );
+        assert_eq!(row.get("nav.mode"), Some(&Cell::Text("physical".into())));
+        assert_eq!(row.get("duration_s"), Some(&Cell::Number(20.0)));
+        assert_eq!(keys[18], "max_roll_err_deg");
+        // A row without varied keys has none.
+        let plain = simulate(&mc_runs()[0], &Options::default(), &|| false).unwrap();
+        assert!(varied_columns(&plain).is_empty());
+    }
+
     /// A row as (column, CSV text): the text is Rust's shortest round-trip form, so equal
     /// texts are equal bits (NaN included).
     fn texts(row: &[(String, Cell)]) -> Vec<(String, String)> {

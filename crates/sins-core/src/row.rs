@@ -218,7 +218,11 @@ pub fn varied_cells(s: &Scenario, varied: &[String]) -> Vec<(String, Cell)> {
 /// statistic (for a row made by [`Row::sweep`], the varied keys'; for a row read back from
 /// a file, those it was made with).
 pub fn varied_columns(row: &[(String, Cell)]) -> Vec<&str> {
-    let first = Summary::default().entries().into_iter().next().map(|(k, _)| k);
+    let first = Summary::default()
+        .entries()
+        .into_iter()
+        .next()
+        .map(|(k, _)| k);
     row.iter()
         .skip(PARAMETER_COLUMNS.len())
         .map(|(k, _)| k.as_str())

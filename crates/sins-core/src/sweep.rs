@@ -626,6 +626,168 @@ mod tests {
     }
 
     #[test]
+    fn values_split_at_semicolons_outside_strings_and_brackets() {
+        assert_eq!(split_values("3;6; 9"), ["3", "6", "9"]);
+        assert_eq!(
+            split_values("[10,10,10];[100, 100, 100]"),
+            ["[10,10,10]", "[100, 100, 100]"]
+        );
+        assert_eq!(
+            split_values(r#""a;b";'c;d';["e;f", "g\";h"];{ x = "1;2" };w"#),
+            [
+                r#""a;b""#,
+                "'c;d'",
+                r#"["e;f", "g\";h"]"#,
+                r#"{ x = "1;2" }"#,
+                "w"
+            ]
+        );
+        assert_eq!(split_values("3;;6;"), ["3", "", "6", ""]);
+        assert!(split_values("  ").is_empty());
+        let a = Axis::parse("turntable.rate_dps = 3;6").unwrap();
+        assert_eq!(
+            (a.key.as_str(), a.values),
+            ("turntable.rate_dps", vec!["3".into(), "6".into()])
+        );
+        assert!(Axis::parse("=3;6").is_err() && Axis::parse("3;6").is_err());
+    }
+
+    fn static_spec(vary: Vec<Axis>) -> SweepSpec {
+        SweepSpec {
+            base: Base::Motions(vec![Shipped::Static]),
+            gyro_dph: vec![0.1, 1.0],
+            runs: 2,
+            duration_s: Some(30.0),
+            vary,
+            ..SweepSpec::default()
+        }
+    }
+
+    fn axis(key: &str, values: &[&str]) -> Axis {
+        Axis {
+            key: key.to_string(),
+            values: values.iter().map(|v| v.to_string()).collect(),
+        }
+    }
+
+    /// The varied axes come after the dedicated ones and before the seeds, the first axis
+    /// outermost; each run is the base with the `--set` overrides of its values, its twin the
+    /// same with zero tilts; without axes the runs (and their ids) are those of before.
+    #[test]
+    fn varied_axes_expand_after_the_structures_and_before_the_seeds() {
+        let spec = static_spec(vec![
+            axis("turntable.rate_dps", &["3", "6.0", "9"]),
+            axis("imu.accel.bias_ug", &["[10, 10, 10]", "[100.0, 100, 100]"]),
+        ]);
+        assert_eq!(count(&spec), 2 * 3 * 2 * 2);
+        let runs = expand(&spec).unwrap();
+        assert_eq!(runs.len(), count(&spec));
+        let plain = expand(&static_spec(vec![])).unwrap();
+        let mut i = 0;
+        for g in [0.1, 1.0] {
+            for rate in ["3", "6.0", "9"] {
+                for bias in ["[10, 10, 10]", "[100.0, 100, 100]"] {
+                    for k in 0..2u64 {
+                        let r = &runs[i];
+                        let base = &plain[(i / 12) * 2 + usize::try_from(k).unwrap()];
+                        assert_eq!(r.scenario.imu.gyro.bias_dph, [g; 3]);
+                        assert_eq!(r.scenario.seed, k);
+                        let want = base
+                            .scenario
+                            .with_overrides(&[
+                                ("turntable.rate_dps".into(), rate.into()),
+                                ("imu.accel.bias_ug".into(), bias.into()),
+                            ])
+                            .unwrap();
+                        assert_eq!(r.scenario, want);
+                        let twin = want
+                            .with_override("turntable.tilt_gs_deg", "[0.0, 0.0, 0.0]")
+                            .unwrap();
+                        assert_eq!(r.twin, twin);
+                        assert_eq!(r.run_id, run_id("static", &want));
+                        assert_eq!(r.varied, ["turntable.rate_dps", "imu.accel.bias_ug"]);
+                        i += 1;
+                    }
+                }
+            }
+        }
+        // The key's canonical form names the column; `3` and `3.0` are one run.
+        let spec = static_spec(vec![axis("segment.0.duration_s", &["10", "20.0"])]);
+        let one = static_spec(vec![axis("segment[0].duration_s", &["10.0", "20"])]);
+        let (a, b) = (expand(&spec).unwrap(), expand(&one).unwrap());
+        assert_eq!(a, b);
+        assert_eq!(a[0].varied, ["segment[0].duration_s"]);
+        let a = expand(&static_spec(vec![axis("turntable.rate_dps", &["3"])])).unwrap();
+        let b = expand(&static_spec(vec![axis("turntable.rate_dps", &["3.0"])])).unwrap();
+        assert_eq!(a[0].run_id, b[0].run_id);
+        assert!(plain.iter().all(|r| r.varied.is_empty()));
+    }
+
+    /// A varied key the sweep sets elsewhere, twice, with no value or an empty one, or
+    /// unknown: an error naming the key (and, for a conflict, who sets it).
+    #[test]
+    fn bad_varied_axes_are_refused_naming_the_key() {
+        let err = |spec: SweepSpec| expand(&spec).unwrap_err().to_string();
+        let e = err(static_spec(vec![axis("turntable.rate_dpz", &["3"])]));
+        assert!(
+            e.contains("`turntable.rate_dpz`") && e.contains("did you mean `rate_dps`"),
+            "{e}"
+        );
+        let e = err(static_spec(vec![axis("turntable.rate_dps", &["3", "1e9"])]));
+        assert!(
+            e.contains("`turntable.rate_dps`") && e.contains("1000000000"),
+            "{e}"
+        );
+        let e = err(static_spec(vec![axis("turntable.rate_dps", &[])]));
+        assert!(
+            e.contains("`turntable.rate_dps`") && e.contains("one or more values"),
+            "{e}"
+        );
+        let e = err(static_spec(vec![axis("turntable.rate_dps", &["3", ""])]));
+        assert!(e.contains("value 2 is empty"), "{e}");
+        let e = err(static_spec(vec![
+            axis("imu.accel.bias_ug", &["[1, 1, 1]"]),
+            axis("imu.accel.bias_ug[0]", &["2"]),
+        ]));
+        assert!(
+            e.contains("`imu.accel.bias_ug[0]`") && e.contains("varied already"),
+            "{e}"
+        );
+        let e = err(static_spec(vec![axis("imu.gyro.bias_dph.0", &["2"])]));
+        assert!(
+            e.contains("`imu.gyro.bias_dph[0]`") && e.contains("--gyro"),
+            "{e}"
+        );
+        let e = err(static_spec(vec![axis("seed", &["1", "2"])]));
+        assert!(e.contains("`seed`") && e.contains("--runs"), "{e}");
+        let e = err(static_spec(vec![axis("duration_s", &["10", "20"])]));
+        assert!(
+            e.contains("`duration_s`") && e.contains("--duration"),
+            "{e}"
+        );
+        let mut spec = static_spec(vec![axis("nav", &["{ mode = \"physical\" }"])]);
+        spec.overrides = vec![("nav.mode".into(), "physical".into())];
+        let e = err(spec);
+        assert!(e.contains("`nav`") && e.contains("--set"), "{e}");
+        // Varying what no given list sets is allowed: the rate without --rate, the duration
+        // without --duration.
+        let mut spec = static_spec(vec![axis("duration_s", &["10", "20"])]);
+        spec.duration_s = None;
+        assert_eq!(expand(&spec).unwrap()[2].scenario.duration_s, 20.0);
+        // The run limit counts the varied axes, before any run is built.
+        let spec = SweepSpec {
+            base: Base::Motions(vec![Shipped::Air]),
+            gyro_dph: vec![0.1; 400],
+            vary: vec![axis("turntable.rate_dps", &["3"; 300])],
+            ..SweepSpec::default()
+        };
+        assert_eq!(
+            expand(&spec).unwrap_err(),
+            SweepError::TooManyRuns { count: 120_000 }
+        );
+    }
+
+    #[test]
     fn bad_values_name_their_key() {
         let spec = SweepSpec {
             gyro_dph: vec![f64::NAN],

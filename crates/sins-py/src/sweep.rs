@@ -53,9 +53,9 @@ fn vary_axes(vary: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<Axis>> {
     };
     let mut axes = Vec::new();
     for item in items.try_iter()? {
-        let (k, values): (Bound<'_, PyAny>, Bound<'_, PyAny>) = item?.extract().map_err(|_| {
-            PyTypeError::new_err("vary: expected a dict {\"key.path\": [values]}")
-        })?;
+        let (k, values): (Bound<'_, PyAny>, Bound<'_, PyAny>) = item?
+            .extract()
+            .map_err(|_| PyTypeError::new_err("vary: expected a dict {\"key.path\": [values]}"))?;
         let key: String = k.extract().map_err(|_| {
             PyTypeError::new_err(format!(
                 "vary: keys are dotted key paths (str), not {}",

@@ -122,6 +122,92 @@ def test_scenario_base_and_rates_equal_the_cli(cli, repo, tmp_path):
     assert [r["seed"] for r in rows[:2]] == [5, 6]
 
 
+VARY = {"turntable.rate_dps": [3, 6.0], "imu.accel.bias_ug": [[10, 10, 10], [100, 100, 100]]}
+
+
+def test_vary_equals_the_cli(cli, tmp_path):
+    """`vary=` gives the rows of `--vary`, the varied keys as columns after the parameters."""
+    out = tmp_path / "sweep"
+    run_cli(
+        cli,
+        [
+            "sweep",
+            "--motion",
+            "land",
+            "--gyro",
+            "0.5",
+            "--tilt",
+            "1.2,1.3,1.5",
+            "--duration",
+            "30",
+            "--vary",
+            "turntable.rate_dps=3;6",
+            "--vary",
+            "imu.accel.bias_ug=[10,10,10];[100,100,100]",
+            "--no-mcap",
+            "--out",
+            str(out),
+        ],
+        tmp_path,
+    )
+    # The default rate list gives way to a vary of the rate.
+    table = sinsrot.sweep(motion="land", gyro=0.5, tilt=[1.2, 1.3, 1.5], duration_s=30, vary=VARY)
+    rows = records(table)
+    cells = load_csv(out / "summary.csv")
+    assert len(rows) == len(cells) == 4
+    for row, want in zip(rows, cells):
+        assert_row_matches_csv(row, want)
+    for row, want in zip(rows, load_json(out / "summary.json")["runs"]):
+        assert_same_row(row, want)
+    assert list(rows[0])[15:17] == ["turntable.rate_dps", "imu.accel.bias_ug"]
+    assert [r["turntable.rate_dps"] for r in rows] == [3.0, 3.0, 6.0, 6.0]
+    assert rows[1]["imu.accel.bias_ug"] == "[100.0, 100.0, 100.0]"
+    assert str(table["turntable.rate_dps"].dtype) == "float64"
+    # A cluster's tasks carry the varied keys: each task rebuilds its row.
+    plan = sinsrot._core.plan_sweep(
+        gyro=[0.5],
+        tilt=[[1.2, 1.3, 1.5]],
+        tilt_sf=[],
+        motion=["land"],
+        rate_dps=[],
+        duration_s=30.0,
+        runs=1,
+        seed=0,
+        overrides=None,
+        mode=[],
+        structure=[],
+        imu_rate_hz=None,
+        scenario=None,
+        vary=VARY,
+    )
+    for task, want in zip(plan.tasks(), rows):
+        assert task[5] == ["turntable.rate_dps", "imu.accel.bias_ug"]
+        assert_same_row(sinsrot._core.simulate_row_toml(*task), want)
+
+
+def test_vary_errors_name_the_key():
+    base = dict(motion="static", gyro=0.1, tilt=[1.2, 1.3, 1.5], duration_s=10)
+    cases = [
+        ({"turntable.rate_dpz": [3]}, "turntable.rate_dpz", "did you mean `rate_dps`"),
+        ({"turntable.rate_dps": [3, 1e9]}, "turntable.rate_dps", "[-360, 360]"),
+        ({"turntable.rate_dps": []}, "turntable.rate_dps", "one or more values"),
+        ({"imu.gyro.bias_dph": [[1, 1, 1]]}, "imu.gyro.bias_dph", "gyro="),
+        ({"seed": [1, 2]}, "seed", "runs="),
+    ]
+    for vary, key, allowed in cases:
+        with pytest.raises(sinsrot.ScenarioError) as e:
+            sinsrot.sweep(vary=vary, **base)
+        assert e.value.key == key and allowed in e.value.allowed, str(e.value)
+    # An explicit rate list and a vary of the rate: refused, as on the command line.
+    with pytest.raises(sinsrot.ScenarioError, match="rate_dps="):
+        sinsrot.sweep(vary={"turntable.rate_dps": [3]}, rate_dps=[6], **base)
+    # The same key in `overrides` and `vary`.
+    with pytest.raises(sinsrot.ScenarioError, match="overrides="):
+        sinsrot.sweep(vary={"nav.mode": ["physical"]}, overrides={"nav.mode": "physical"}, **base)
+    with pytest.raises(TypeError, match="list or tuple"):
+        sinsrot.sweep(vary={"turntable.rate_dps": 3}, **base)
+
+
 def test_threads_do_not_change_the_rows(small_local):
     assert_same_table(sinsrot.sweep(jobs=1, **SMALL), small_local)
     # A run whose twin is itself (no tilt) has zero deltas.

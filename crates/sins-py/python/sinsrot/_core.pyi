@@ -110,8 +110,8 @@ class SweepPlan:
         """Whether every row gains the ``pred_`` columns."""
     def run_ids(self) -> List[str]:
         """The run ids, in expansion order."""
-    def tasks(self) -> List[Tuple[str, str, str, str, bool]]:
-        """(run TOML, twin TOML, run id, motion, analytic) per run."""
+    def tasks(self) -> List[Tuple[str, str, str, str, bool, List[str]]]:
+        """(run TOML, twin TOML, run id, motion, analytic, varied keys) per run."""
     def run(self) -> List[Dict[str, Any]]:
         """Simulates every run on the plan's threads (default: all cores), GIL released."""
 
@@ -150,15 +150,21 @@ def plan_sweep(
     scenario: Optional[Any],
     jobs: Optional[Any] = None,
     analytic: Optional[Any] = None,
+    vary: Optional[Any] = None,
 ) -> SweepPlan:
     """Checks and converts the arguments of ``sinsrot.sweep`` and expands the sweep in the
     core."""
 
 def simulate_row_toml(
-    run_toml: str, twin_toml: str, run_id: str, motion: str, analytic: bool = False
+    run_toml: str,
+    twin_toml: str,
+    run_id: str,
+    motion: str,
+    analytic: bool = False,
+    varied: List[str] = ...,
 ) -> Dict[str, Any]:
     """One sweep run and its twin from their resolved TOML: the summary row (with the
-    ``pred_`` columns if ``analytic``)."""
+    ``pred_`` columns if ``analytic``, and the columns of the ``varied`` keys)."""
 
 _V3 = npt.ArrayLike
 _M3 = Optional[npt.ArrayLike]

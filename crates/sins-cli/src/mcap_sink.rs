@@ -25,7 +25,8 @@
 //! so a run that fails or is interrupted never leaves a file that looks complete.
 
 use crate::error::CliError;
-use mcap::records::{MessageHeader, Metadata, Record};
+use mcap::records::{op, MessageHeader, Metadata, Record};
+use mcap::sans_io::{LinearReadEvent, LinearReaderOptions};
 use mcap::{Compression, McapError, WriteOptions, Writer};
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
@@ -698,23 +699,13 @@ impl Drop for McapSink {
     }
 }
 
-/// The bytes of an MCAP file, or a usage error naming it.
+/// The bytes of a file, or a usage error naming it.
 fn read_mcap(path: &Path) -> Result<Vec<u8>, CliError> {
-    let bytes = fs::read(path).map_err(|e| CliError::read(path, &e))?;
-    if !bytes.starts_with(mcap::MAGIC) {
-        return Err(CliError::usage(format!(
-            "`{}` is not an MCAP file",
-            path.display()
-        )));
-    }
-    Ok(bytes)
+    fs::read(path).map_err(|e| CliError::read(path, &e))
 }
 
-fn invalid(path: &Path, e: McapError) -> CliError {
-    CliError::usage(format!(
-        "`{}` is not a complete MCAP file: {e}",
-        path.display()
-    ))
+fn invalid(name: &str, e: McapError) -> CliError {
+    CliError::usage(format!("`{name}` is not a complete MCAP file: {e}"))
 }
 
 /// Every message of an MCAP file written by [`McapSink`]: topic → (log time in seconds,
@@ -723,27 +714,74 @@ fn invalid(path: &Path, e: McapError) -> CliError {
 pub fn read_topics(
     path: &Path,
 ) -> Result<BTreeMap<String, Vec<(f64, serde_json::Value)>>, CliError> {
-    let bytes = read_mcap(path)?;
-    let stream = mcap::MessageStream::new(&bytes).map_err(|e| invalid(path, e))?;
+    read_topics_bytes(&read_mcap(path)?, &path.display().to_string())
+}
+
+/// [`read_topics`] over the bytes of an MCAP file; `name` names the input in every error.
+/// Arbitrary bytes give an error, never a panic.
+///
+/// The messages are linked to their channels with the checks of mcap's `MessageStream`
+/// (a schema or channel redefined differently, a channel of an unknown schema, a message
+/// of an unknown channel are errors); the summary after the data end record is not
+/// re-checked.
+pub fn read_topics_bytes(
+    bytes: &[u8],
+    name: &str,
+) -> Result<BTreeMap<String, Vec<(f64, serde_json::Value)>>, CliError> {
+    check_chunk_framing(bytes, name)?;
+    let mut channels = mcap::read::ChannelAccumulator::default();
+    let mut past_data_end = false;
     let mut out: BTreeMap<String, Vec<(u64, serde_json::Value)>> = BTreeMap::new();
-    for m in stream {
-        let m = m.map_err(|e| invalid(path, e))?;
-        let topic = &m.channel.topic;
-        if m.channel.message_encoding != MESSAGE_ENCODING {
-            return Err(CliError::usage(format!(
-                "`{}`: topic `{topic}` has message encoding `{}`, expected `{MESSAGE_ENCODING}`",
-                path.display(),
-                m.channel.message_encoding
-            )));
+    for_each_record(bytes, name, true, |opcode, body| {
+        if past_data_end {
+            return Ok(());
         }
-        let v: serde_json::Value = serde_json::from_slice(&m.data).map_err(|e| {
-            CliError::usage(format!(
-                "`{}`: a message on `{topic}` is not JSON: {e}",
-                path.display()
-            ))
-        })?;
-        out.entry(topic.clone()).or_default().push((m.log_time, v));
-    }
+        let parse = || mcap::parse_record(opcode, body).map_err(|e| invalid(name, e));
+        match opcode {
+            // A chunk may not hold a data end record (MCAP specification).
+            op::DATA_END => past_data_end = true,
+            op::SCHEMA => {
+                if let Record::Schema { header, data } = parse()? {
+                    channels
+                        .add_schema_from_slice(header, &data)
+                        .map_err(|e| invalid(name, e))?;
+                }
+            }
+            op::CHANNEL => {
+                if let Record::Channel(c) = parse()? {
+                    channels.add_channel(c).map_err(|e| invalid(name, e))?;
+                }
+            }
+            op::MESSAGE => {
+                if let Record::Message { header, data } = parse()? {
+                    let channel = channels.get(header.channel_id).ok_or_else(|| {
+                        invalid(
+                            name,
+                            McapError::UnknownChannel(header.sequence, header.channel_id),
+                        )
+                    })?;
+                    let topic = &channel.topic;
+                    if channel.message_encoding != MESSAGE_ENCODING {
+                        return Err(CliError::usage(format!(
+                            "`{name}`: topic `{topic}` has message encoding `{}`, expected \
+                             `{MESSAGE_ENCODING}`",
+                            channel.message_encoding
+                        )));
+                    }
+                    let v: serde_json::Value = serde_json::from_slice(&data).map_err(|e| {
+                        CliError::usage(format!(
+                            "`{name}`: a message on `{topic}` is not JSON: {e}"
+                        ))
+                    })?;
+                    out.entry(topic.clone())
+                        .or_default()
+                        .push((header.log_time, v));
+                }
+            }
+            _ => {}
+        }
+        Ok(())
+    })?;
     Ok(out
         .into_iter()
         .map(|(topic, mut msgs)| {
@@ -761,15 +799,103 @@ pub fn read_topics(
 /// The metadata records of an MCAP file: name → key → value (a later record with the same
 /// name replaces an earlier one). A file that is not MCAP is a usage error naming it.
 pub fn read_metadata(path: &Path) -> Result<BTreeMap<String, BTreeMap<String, String>>, CliError> {
-    let bytes = read_mcap(path)?;
-    let reader = mcap::read::LinearReader::new(&bytes).map_err(|e| invalid(path, e))?;
+    read_metadata_bytes(&read_mcap(path)?, &path.display().to_string())
+}
+
+/// [`read_metadata`] over the bytes of an MCAP file; `name` names the input in every error.
+/// Arbitrary bytes give an error, never a panic.
+pub fn read_metadata_bytes(
+    bytes: &[u8],
+    name: &str,
+) -> Result<BTreeMap<String, BTreeMap<String, String>>, CliError> {
     let mut out = BTreeMap::new();
-    for r in reader {
-        if let Record::Metadata(m) = r.map_err(|e| invalid(path, e))? {
-            out.insert(m.name, m.metadata);
+    for_each_record(bytes, name, false, |opcode, body| {
+        if opcode == op::METADATA {
+            if let Record::Metadata(m) =
+                mcap::parse_record(opcode, body).map_err(|e| invalid(name, e))?
+            {
+                out.insert(m.name, m.metadata);
+            }
+        }
+        Ok(())
+    })?;
+    Ok(out)
+}
+
+/// Calls `f(opcode, body)` on every record of an MCAP file in file order, the records inside
+/// the chunks in place of the chunks if `flatten`; a usage error naming `name` if the file
+/// does not begin with the MCAP magic or its framing is broken (a record runs past the end
+/// of the file, the end magic is missing, ...).
+///
+/// This drives mcap's sans-io reader rather than its `MessageStream` and `LinearReader`
+/// because those cannot be given arbitrary bytes: `MessageStream` sets no bound on the
+/// length that a record inside a compressed chunk declares, and allocates that length
+/// before decompressing (a few corrupt bytes ask for exabytes), and both parse every record,
+/// where `parse_record` panics on an attachment shorter than its header. Here every record
+/// is bounded by the file's length, as mcap's `LinearReader` bounds them (the records of a
+/// sinsrot file, schemas and small JSON messages, are each far shorter than the file), and
+/// the callers parse only the records they read.
+fn for_each_record(
+    bytes: &[u8],
+    name: &str,
+    flatten: bool,
+    mut f: impl FnMut(u8, &[u8]) -> Result<(), CliError>,
+) -> Result<(), CliError> {
+    if !bytes.starts_with(mcap::MAGIC) {
+        return Err(CliError::usage(format!("`{name}` is not an MCAP file")));
+    }
+    let options = LinearReaderOptions::default()
+        .with_record_length_limit(bytes.len())
+        .with_emit_chunks(!flatten);
+    let mut reader = mcap::sans_io::LinearReader::new_with_options(options);
+    let mut rest = bytes;
+    while let Some(event) = reader.next_event() {
+        match event.map_err(|e| invalid(name, e))? {
+            LinearReadEvent::ReadRequest(need) => {
+                // Zero bytes at the end of the file tell the reader it has ended.
+                let n = need.min(rest.len());
+                reader.insert(n).copy_from_slice(&rest[..n]);
+                reader.notify_read(n);
+                rest = &rest[n..];
+            }
+            LinearReadEvent::Record { opcode, data } => f(opcode, data)?,
         }
     }
-    Ok(out)
+    Ok(())
+}
+
+/// A usage error naming `name` if a record inside an uncompressed chunk runs past the end of
+/// its chunk. mcap's sans-io reader, flattening a chunk, subtracts each such record's length
+/// from what is left of the chunk unchecked (an overflow on a corrupt file), so this is
+/// checked first, on the chunks whole.
+fn check_chunk_framing(bytes: &[u8], name: &str) -> Result<(), CliError> {
+    // Each record: opcode (1 byte), length (u64 LE), body.
+    const OPCODE_LEN: usize = 9;
+    for_each_record(bytes, name, false, |opcode, body| {
+        if opcode != op::CHUNK {
+            return Ok(());
+        }
+        let data = match mcap::parse_record(opcode, body).map_err(|e| invalid(name, e))? {
+            Record::Chunk { header, data } if header.compression.is_empty() => data,
+            _ => return Ok(()),
+        };
+        let mut rest: &[u8] = &data;
+        while !rest.is_empty() {
+            let len = rest
+                .get(1..OPCODE_LEN)
+                .and_then(|b| <[u8; 8]>::try_from(b).ok())
+                .map(u64::from_le_bytes)
+                .filter(|&len| len <= (rest.len() - OPCODE_LEN) as u64);
+            let Some(len) = len else {
+                return Err(CliError::usage(format!(
+                    "`{name}` is not a complete MCAP file: a record runs past the end of its \
+                     uncompressed chunk"
+                )));
+            };
+            rest = &rest[OPCODE_LEN + len as usize..];
+        }
+        Ok(())
+    })
 }
 
 #[cfg(test)]

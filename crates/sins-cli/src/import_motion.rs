@@ -529,6 +529,21 @@ fn type_words(kind: u8) -> &'static str {
     }
 }
 
+/// An error naming the last segment's row if `total_s`, the sum of the segment durations
+/// so far (s), is beyond the longest run.
+fn check_total(total_s: f64, segments: &[Seg], src: &str) -> Result<(), CliError> {
+    if total_s <= MAX_DURATION_S {
+        return Ok(());
+    }
+    let row = segments.last().map_or(0, |s| s.row);
+    Err(CliError::usage(format!(
+        "{src}: row {row}: the segments up to this row last more than {MAX_DURATION_S} s (at \
+         least {} s): expected a total duration in (0, {MAX_DURATION_S}] s (the scenario's \
+         duration_s is the sum of the segment durations)",
+        fmt_num(total_s),
+    )))
+}
+
 fn plan(file: &MotionFile, src: &str) -> Result<Plan, CliError> {
     let ini = &file.initial;
     // The imported trajectory's state, in gnss-ins-sim's terms: [yaw, pitch, roll] (°,
@@ -542,9 +557,18 @@ fn plan(file: &MotionFile, src: &str) -> Result<Plan, CliError> {
     };
     let mut segments = Vec::new();
     let mut skipped = Vec::new();
+    // The sum of the segment durations so far, s, summed in the order `render` sums them.
+    // The emulation of a type 2-5 row runs up to 2.6e8 steps, so a file is rejected as soon
+    // as this passes the longest run, and a row runs at most 2 steps past what is left of
+    // it: a row that does not complete within that leaves the sum beyond the limit whatever
+    // it would have done after, and the work for any file stays that of one longest row.
+    let mut total_s = 0.0;
     for cmd in &file.commands {
+        check_total(total_s, &segments, src)?;
+        let left_steps = ((MAX_DURATION_S - total_s) * GIS_FS_HZ).floor() as u64;
         let n = gis_steps(cmd.duration_s);
         if cmd.kind == 1 {
+            total_s += cmd.duration_s;
             gis.run_rates(cmd.att.map(|r| r * D2R), cmd.vx, n);
             for (a, r) in att.iter_mut().zip(cmd.att) {
                 *a += r * cmd.duration_s;
@@ -600,8 +624,9 @@ fn plan(file: &MotionFile, src: &str) -> Result<Plan, CliError> {
         });
         let gis_vel_com = if rel_vel { gis.vel + cmd.vx } else { cmd.vx };
         let before = gis;
-        let (steps, complete) = gis.run_target(gis_att_com, gis_vel_com, n);
+        let (steps, complete) = gis.run_target(gis_att_com, gis_vel_com, n.min(left_steps + 2));
         let duration_s = steps as f64 / GIS_FS_HZ;
+        total_s += duration_s;
         let reached = complete || gis.within(gis_att_com, gis_vel_com);
         let (end, end_speed, note) = if reached {
             let how = if complete {
@@ -659,6 +684,7 @@ fn plan(file: &MotionFile, src: &str) -> Result<Plan, CliError> {
         att = end;
         speed = end_speed;
     }
+    check_total(total_s, &segments, src)?;
     if segments.is_empty() {
         return Err(CliError::usage(format!(
             "{src}: row {}: no command row gives a segment (every one is shorter than the \

@@ -38,6 +38,19 @@ cargo bench --no-run -q
 echo
 echo "rust: ${rust_passed} passed, ${rust_failed} failed"
 
+step "fuzz targets, 20 s each (scripts/fuzz.sh)"
+# Optimised builds with overflow checks, seeded with fuzz/corpus and the past crash inputs;
+# the first target builds the instrumented crates (a few minutes). Without the nightly
+# toolchain or cargo-fuzz the step says so and passes.
+if cargo +nightly fuzz --version >/dev/null 2>&1; then
+  for t in fuzz/fuzz_targets/*.rs; do
+    bash scripts/fuzz.sh "$(basename "$t" .rs)" 20
+  done
+else
+  echo "skipped: fuzzing needs the nightly toolchain and cargo-fuzz" \
+    "(rustup toolchain install nightly; cargo install cargo-fuzz)"
+fi
+
 step "Python package (maturin) and pytest"
 # The virtual environment is created on a fresh clone and reused after; the package is
 # rebuilt from this checkout every time (pip keeps an installed sinsrot of the same version).

@@ -35,8 +35,9 @@ pub(super) const CMD_COLUMNS: [&str; N_COLUMNS] = [
     "GPS visibility",
 ];
 
-/// Longest segment sinsrot accepts, s (scenarios/README.md: `segment.duration_s`).
-const MAX_DURATION_S: f64 = 2_592_000.0;
+/// Longest segment, and longest run, sinsrot accepts, s (scenarios/README.md:
+/// `segment.duration_s`, `duration_s`).
+pub(super) const MAX_DURATION_S: f64 = 2_592_000.0;
 /// Longest cell echoed in a message.
 const MAX_CELL_CHARS: usize = 40;
 

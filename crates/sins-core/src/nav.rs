@@ -1,5 +1,6 @@
 //! Navigation computer configuration: the fidelity mode, the vertical channel of the
-//! mechanization ([`crate::mechanization`]) and the initial navigation errors.
+//! mechanization ([`crate::mechanization`]), how the computer is initialised and the initial
+//! navigation errors.
 
 use crate::words::word_enum;
 
@@ -29,6 +30,23 @@ word_enum! {
     }
 }
 
+word_enum! {
+    /// How the physical-mode computer starts the frame it navigates (the sensor frame g).
+    /// The equivalent mode navigates the body frame and starts it at the body's truth either
+    /// way.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum Initialisation: "initialisations" {
+        /// What an initial alignment establishes: the true attitude of g,
+        /// C_g^n(0) = C_b^n(0)·C_g^b(true geometry, true θ(0)), and the true velocity and
+        /// position. Geometry errors then act only through what the computer does afterwards.
+        Aligned => "aligned",
+        /// The true body attitude taken through the assumed geometry,
+        /// C_g^n(0) = C_b^n(0)·Ĉ_g^b(θ̂(0)): an uncalibrated computer starts g misaligned by
+        /// the geometry error.
+        Body => "body",
+    }
+}
+
 /// Initial navigation errors (navigation minus truth at t = 0).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -48,7 +66,9 @@ pub struct NavConfig {
     pub mode: FidelityMode,
     /// Vertical channel.
     pub vertical: VerticalChannel,
-    /// Initial errors.
+    /// How the physical-mode computer is initialised.
+    pub init: Initialisation,
+    /// Initial errors, applied on top of either initialisation.
     pub initial_errors: InitialErrors,
 }
 
@@ -57,6 +77,7 @@ impl Default for NavConfig {
         Self {
             mode: FidelityMode::Equivalent,
             vertical: VerticalChannel::Fixed,
+            init: Initialisation::Aligned,
             initial_errors: InitialErrors::default(),
         }
     }

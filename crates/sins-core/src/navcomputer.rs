@@ -22,7 +22,7 @@
 
 use crate::frames::{Quat, Rot, Vec3, B, G, N};
 use crate::imu::RawImu;
-use crate::turntable::{Geometry, GeometryMatrices, Structure};
+use crate::turntable::{Geometry, GeometryMatrices, Structure, TurntableConfig};
 use nalgebra::{Matrix3, Vector3};
 
 /// Rebuilds navigated-frame increments for the physical mode.
@@ -33,47 +33,68 @@ pub struct NavComputer {
     /// Assumed spin axis in g, ĉ = Ĉ_s^g e_z.
     spin_g: Vector3<f64>,
     nominal: bool,
+    /// The encoder offset the computer subtracts from each reading, rad.
+    encoder_offset_rad: f64,
 }
 
 impl NavComputer {
-    /// A computer that assumes `assumed` geometry for a table of `structure`.
+    /// A computer that assumes `assumed` geometry for a table of `structure` and takes the
+    /// encoder reading for the table angle (no offset).
     pub fn new(structure: Structure, assumed: &Geometry) -> Self {
         Self {
             structure,
             geo: assumed.matrices(),
             spin_g: assumed.spin_axis_g().raw(),
             nominal: *assumed == Geometry::nominal(),
+            encoder_offset_rad: 0.0,
         }
     }
 
-    /// The assumed C_g^b at encoder angle `theta`.
-    #[inline]
-    pub fn c_g_b(&self, theta: f64) -> Rot<G, B> {
-        self.geo.c_g_b(theta)
+    /// The computer of a turntable's configuration: its structure, the geometry it assumes
+    /// and the encoder offset it assumes ([`TurntableConfig::assumed_encoder_offset_rad`]).
+    pub fn for_table(table: &TurntableConfig) -> Self {
+        Self {
+            encoder_offset_rad: table.assumed_encoder_offset_rad(),
+            ..Self::new(table.structure, &table.assumed_geometry())
+        }
     }
 
-    /// Body attitude from the navigated g-frame attitude and the encoder angle.
+    /// The table angle the computer takes from an encoder reading, rad: the reading less the
+    /// offset it assumes.
     #[inline]
-    pub fn body_attitude(&self, q_g_n: &Quat<G, N>, theta: f64) -> Rot<B, N> {
-        q_g_n.to_rot() * self.c_g_b(theta).transpose()
+    pub fn table_angle(&self, reading: f64) -> f64 {
+        reading - self.encoder_offset_rad
     }
 
-    /// The navigated g-frame attitude that corresponds to body attitude `c_b_n` at `theta`.
-    pub fn sensor_attitude(&self, c_b_n: &Rot<B, N>, theta: f64) -> Quat<G, N> {
-        (*c_b_n * self.c_g_b(theta)).to_quat()
+    /// The assumed C_g^b at encoder reading `reading`.
+    #[inline]
+    pub fn c_g_b(&self, reading: f64) -> Rot<G, B> {
+        self.geo.c_g_b(self.table_angle(reading))
+    }
+
+    /// Body attitude from the navigated g-frame attitude and the encoder reading.
+    #[inline]
+    pub fn body_attitude(&self, q_g_n: &Quat<G, N>, reading: f64) -> Rot<B, N> {
+        q_g_n.to_rot() * self.c_g_b(reading).transpose()
+    }
+
+    /// The navigated g-frame attitude that corresponds to body attitude `c_b_n` at encoder
+    /// reading `reading` (the `body` initialisation).
+    pub fn sensor_attitude(&self, c_b_n: &Rot<B, N>, reading: f64) -> Quat<G, N> {
+        (*c_b_n * self.c_g_b(reading)).to_quat()
     }
 
     /// The linear map from the sensors' own errors (x, y on the rotating layer; z on its
     /// layer) to the errors of the increments [`Self::increments`] rebuilds, at encoder angle
-    /// `theta`: the identity for the traditional structure and for nominal geometry; for the
-    /// modified structure with tilts the z row is ĉ_z^T M⁻¹ (the rebuilt z increment is
-    /// (Ĉ_f^g)_z · ω^f with ω^f = M⁻¹[x, y, z_f]). The same map serves the gyros and the
-    /// accelerometers (the table-rate term is not a sensor error).
-    pub fn error_map(&self, theta: f64) -> Matrix3<f64> {
+    /// reading `reading`: the identity for the traditional structure and for nominal
+    /// geometry; for the modified structure with tilts the z row is ĉ_z^T M⁻¹ (the rebuilt z
+    /// increment is (Ĉ_f^g)_z · ω^f with ω^f = M⁻¹[x, y, z_f]). The same map serves the gyros
+    /// and the accelerometers (the table-rate term is not a sensor error).
+    pub fn error_map(&self, reading: f64) -> Matrix3<f64> {
         if self.structure == Structure::Traditional || self.nominal {
             return Matrix3::identity();
         }
-        let (c_f_g, m) = self.rebuild_matrices(theta);
+        let (c_f_g, m) = self.rebuild_matrices(self.table_angle(reading));
         let Some(m_inv) = m.try_inverse() else {
             return Matrix3::identity();
         };
@@ -82,7 +103,8 @@ impl NavComputer {
         k
     }
 
-    /// Ĉ_f^g(θ) and the matrix M whose rows are its x and y rows and e_zᵀ.
+    /// Ĉ_f^g(θ) and the matrix M whose rows are its x and y rows and e_zᵀ, at table angle
+    /// `theta` (offset already removed).
     fn rebuild_matrices(&self, theta: f64) -> (Matrix3<f64>, Matrix3<f64>) {
         // Ĉ_f^g(θ) = Ĉ_b^g(θ) Ĉ_f^b.
         let c_f_g: Matrix3<f64> =
@@ -105,7 +127,8 @@ impl NavComputer {
         if self.nominal {
             return (Vec3::new(g0, g1, g2 + dtable), Vec3::new(a0, a1, a2));
         }
-        let thm = 0.5 * (raw.encoder[0] + raw.encoder[1]);
+        // The table increment does not depend on the offset; the angle does.
+        let thm = self.table_angle(0.5 * (raw.encoder[0] + raw.encoder[1]));
         let (c_f_g, m) = self.rebuild_matrices(thm);
         let Some(m_inv) = m.try_inverse() else {
             // Unreachable for tilts within the validated ±10°: M is then near a rotation.

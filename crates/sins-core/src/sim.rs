@@ -15,7 +15,7 @@ use crate::errors::{ErrorSample, Summary};
 use crate::frames::{Rot, Vec3, B, G, N};
 use crate::imu::TurntableImu;
 use crate::mechanization::{HeightReference, Mechanization, NavState};
-use crate::nav::{FidelityMode, NavConfig, VerticalChannel};
+use crate::nav::{FidelityMode, Initialisation, NavConfig, VerticalChannel};
 use crate::navcomputer::NavComputer;
 use crate::sensor::ImuErrors;
 use crate::trajectory::Trajectory;
@@ -178,9 +178,20 @@ impl RunChain {
                 vertical,
             )),
             FidelityMode::Physical => {
-                let comp =
-                    NavComputer::new(cfg.turntable.structure, &cfg.turntable.assumed_geometry());
-                let q = comp.sensor_attitude(&c_b_n, imu.encoder_angle(0.0));
+                let comp = NavComputer::for_table(&cfg.turntable);
+                let q = match cfg.nav.init {
+                    // An alignment finds the attitude of the frame it navigates: the true g
+                    // (turned as the body by any initial attitude error).
+                    Initialisation::Aligned => {
+                        let c_g_b = cfg
+                            .turntable
+                            .geometry
+                            .matrices()
+                            .c_g_b(imu.table_angle(0.0));
+                        (c_b_n * c_g_b).to_quat()
+                    }
+                    Initialisation::Body => comp.sensor_attitude(&c_b_n, imu.encoder_angle(0.0)),
+                };
                 Navigator::Physical(
                     Mechanization::new(NavState { q_x_n: q, v_n, pos }, dt, vertical),
                     comp,

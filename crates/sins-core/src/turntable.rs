@@ -394,8 +394,34 @@ word_enum! {
     pub enum AssumedGeometry: "assumed geometries" {
         /// Coincident frames (an uncalibrated turntable).
         Nominal => "nominal",
-        /// The true geometry (a perfectly calibrated turntable).
+        /// The true geometry and encoder offset (a perfectly calibrated turntable).
         True => "true",
+        /// The true geometry and encoder offset less the calibration residuals
+        /// ([`TurntableConfig::residuals`]).
+        Calibrated => "calibrated",
+    }
+}
+
+/// What a calibration leaves: the true value of each angle minus the one the computer
+/// assumes (assumed = true − residual), rad. Only a [`AssumedGeometry::Calibrated`] computer
+/// uses them.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Residuals {
+    /// Residual of the g-s tilt [δα, δβ, δγ], rad.
+    pub tilt_gs: [f64; 3],
+    /// Residual of the s-f tilt [δa, δb, δc], rad.
+    pub tilt_sf: [f64; 3],
+    /// Residual of the mounting of f in b [δx, δy, δz], rad.
+    pub fixed_to_body: [f64; 3],
+    /// Residual of the encoder offset, one per table axis, rad.
+    pub encoder: [f64; 1],
+}
+
+impl Residuals {
+    /// Whether every residual is zero.
+    pub fn is_zero(&self) -> bool {
+        *self == Self::default()
     }
 }
 
@@ -412,6 +438,8 @@ pub struct TurntableConfig {
     pub geometry: Geometry,
     /// What the navigation computer assumes of the geometry.
     pub assumed: AssumedGeometry,
+    /// Calibration residuals (used only when `assumed` is [`AssumedGeometry::Calibrated`]).
+    pub residuals: Residuals,
     /// Encoder errors.
     pub encoder: Encoder,
 }
@@ -424,18 +452,48 @@ impl Default for TurntableConfig {
             structure: Structure::Modified,
             geometry: Geometry::nominal(),
             assumed: AssumedGeometry::Nominal,
+            residuals: Residuals::default(),
             encoder: Encoder::default(),
         }
     }
 }
 
 impl TurntableConfig {
-    /// The geometry the navigation computer uses.
+    /// The geometry the navigation computer uses: coincident frames, the true geometry, or
+    /// the true geometry less the residuals.
     pub fn assumed_geometry(&self) -> Geometry {
         match self.assumed {
             AssumedGeometry::Nominal => Geometry::nominal(),
             AssumedGeometry::True => self.geometry,
+            AssumedGeometry::Calibrated => {
+                let g = &self.geometry;
+                let r = &self.residuals;
+                let less = |t: [f64; 3], d: [f64; 3]| core::array::from_fn(|k| t[k] - d[k]);
+                Geometry {
+                    tilt_gs: less(g.tilt_gs, r.tilt_gs),
+                    tilt_sf: less(g.tilt_sf, r.tilt_sf),
+                    fixed_to_body: less(g.fixed_to_body, r.fixed_to_body),
+                }
+            }
         }
+    }
+
+    /// The encoder offset the navigation computer subtracts from each reading, rad: none when
+    /// uncalibrated, the true offset ([`Encoder::bias_rad`]) when calibrated exactly, the true
+    /// offset less its residual otherwise. (The encoder scale-factor error is not calibrated.)
+    pub fn assumed_encoder_offset_rad(&self) -> f64 {
+        match self.assumed {
+            AssumedGeometry::Nominal => 0.0,
+            AssumedGeometry::True => self.encoder.bias_rad,
+            AssumedGeometry::Calibrated => self.encoder.bias_rad - self.residuals.encoder[0],
+        }
+    }
+
+    /// Whether the computer knows the geometry and the encoder offset exactly (what it
+    /// assumes equals the truth), as a perfect calibration does.
+    pub fn computer_knows_the_table(&self) -> bool {
+        self.assumed_geometry() == self.geometry
+            && self.assumed_encoder_offset_rad() == self.encoder.bias_rad
     }
 }
 

@@ -37,6 +37,7 @@ pub use predictor::{Predictor, GRID_S};
 
 use crate::errors::{Summary, N_QUANTITIES, QUANTITIES};
 use crate::sim::{NullSink, SampleSink, SimConfig};
+use crate::turntable::AssumedGeometry;
 use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
@@ -129,17 +130,32 @@ impl Prediction {
 }
 
 /// Why the prediction for `cfg` may not describe its simulation, if it may not: the model
-/// is driven by sensor errors, and a `physical`-mode computer that assumes coincident frames
-/// on a tilted turntable has geometric errors besides (a level oscillation of the tilt's size
-/// and a heading drift of about Ω(α² + β²)/2), which are neither sensor errors nor small.
+/// is driven by sensor errors, and a `physical`-mode computer that does not know its table
+/// exactly has geometric errors besides: uncalibrated on a tilted turntable, a level
+/// oscillation of the tilt's size and a heading drift of about Ω(α² + β²)/2, which are neither
+/// sensor errors nor small; calibrated with non-zero residuals (or uncalibrated with only an
+/// encoder offset), the errors of what it assumes, which the model does not contain either.
 pub fn caveat(cfg: &SimConfig) -> Option<&'static str> {
     let t = &cfg.turntable;
-    let uncalibrated =
-        cfg.nav.mode == crate::nav::FidelityMode::Physical && t.assumed_geometry() != t.geometry;
-    uncalibrated.then_some(
-        "the prediction covers the sensor errors only: with nav.mode = \"physical\" and \
+    if cfg.nav.mode != crate::nav::FidelityMode::Physical || t.computer_knows_the_table() {
+        return None;
+    }
+    Some(
+        if t.assumed_geometry() != t.geometry && t.assumed == AssumedGeometry::Nominal {
+            "the prediction covers the sensor errors only: with nav.mode = \"physical\" and \
          nav.assumed_geometry = \"nominal\" on a tilted turntable, the uncalibrated tilts add \
          geometric errors that the linear model does not contain (set \
-         nav.assumed_geometry = \"true\" or nav.mode = \"equivalent\" to compare)",
+         nav.assumed_geometry = \"true\" or nav.mode = \"equivalent\" to compare)"
+        } else if t.assumed == AssumedGeometry::Nominal {
+            "the prediction covers the sensor errors only: with nav.mode = \"physical\" and \
+         nav.assumed_geometry = \"nominal\", the uncalibrated encoder offset adds geometric \
+         errors that the linear model does not contain (set nav.assumed_geometry = \"true\" \
+         or nav.mode = \"equivalent\" to compare)"
+        } else {
+            "the prediction covers the sensor errors only: with nav.assumed_geometry = \
+         \"calibrated\", the non-zero residuals of [nav.calibration] add geometric errors \
+         that the linear model does not contain (set them to zero or \
+         nav.assumed_geometry = \"true\" to compare)"
+        },
     )
 }

@@ -334,10 +334,7 @@ impl Predictor {
         let vertical = cfg.nav.vertical;
         let computer = match cfg.nav.mode {
             FidelityMode::Equivalent => None,
-            FidelityMode::Physical => Some(NavComputer::new(
-                cfg.turntable.structure,
-                &cfg.turntable.assumed_geometry(),
-            )),
+            FidelityMode::Physical => Some(NavComputer::for_table(&cfg.turntable)),
         };
         let mut pr = Self {
             computer,

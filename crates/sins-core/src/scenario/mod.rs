@@ -38,11 +38,13 @@ pub use shipped::Shipped;
 use crate::attitude::Euler;
 use crate::earth::Position;
 use crate::math::{ARCSEC, DEG, DPH, UG};
-use crate::nav::{FidelityMode, InitialErrors, NavConfig, VerticalChannel};
+use crate::nav::{FidelityMode, InitialErrors, Initialisation, NavConfig, VerticalChannel};
 use crate::sensor::{ImuErrors, SensorErrors};
 use crate::sim::{ImuConfig, SimConfig};
 use crate::trajectory::{Segment, StartState, Trajectory};
-use crate::turntable::{AssumedGeometry, Encoder, Geometry, Schedule, Structure, TurntableConfig};
+use crate::turntable::{
+    AssumedGeometry, Encoder, Geometry, Residuals, Schedule, Structure, TurntableConfig,
+};
 use crate::words::word_enum;
 
 /// A complete scenario in file units (degrees, °/h, µg, ppm, arcsec, …), mirroring the file.
@@ -219,14 +221,19 @@ pub struct TurntableSpec {
     pub encoder_scale_ppm: f64,
 }
 
-/// `[nav]`: fidelity mode, assumed geometry, vertical channel and initial errors.
+/// `[nav]`: fidelity mode, initialisation, assumed geometry and its calibration, vertical
+/// channel and initial errors.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct NavSpec {
     /// Fidelity mode.
     pub mode: FidelityMode,
+    /// How the physical-mode computer starts the frame it navigates.
+    pub init: Initialisation,
     /// The turntable geometry the navigation computer assumes.
     pub assumed_geometry: AssumedGeometry,
+    /// `[nav.calibration]`: present exactly when `assumed_geometry` is `calibrated`.
+    pub calibration: Option<CalibrationSpec>,
     /// Vertical channel.
     pub vertical: VerticalChannel,
     /// Initial attitude error [roll, pitch, heading], °.
@@ -235,6 +242,21 @@ pub struct NavSpec {
     pub init_vel_err_mps: [f64; 3],
     /// Initial position error [north, east, up], m.
     pub init_pos_err_m: [f64; 3],
+}
+
+/// `[nav.calibration]`: what the calibration left of each angle, arcsec (assumed = true −
+/// residual).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct CalibrationSpec {
+    /// Residual of the g-s tilt [δα, δβ, δγ], arcsec.
+    pub residual_gs_arcsec: [f64; 3],
+    /// Residual of the s-f tilt [δa, δb, δc], arcsec.
+    pub residual_sf_arcsec: [f64; 3],
+    /// Residual of the mounting of the fixed layer in the body [δx, δy, δz], arcsec.
+    pub residual_fixed_to_body_arcsec: [f64; 3],
+    /// Residual of the encoder offset, one per table axis, arcsec.
+    pub residual_encoder_arcsec: [f64; 1],
 }
 
 impl Default for StartSpec {
@@ -300,7 +322,9 @@ impl Default for NavSpec {
     fn default() -> Self {
         Self {
             mode: FidelityMode::Equivalent,
+            init: Initialisation::Aligned,
             assumed_geometry: AssumedGeometry::Nominal,
+            calibration: None,
             vertical: VerticalChannel::Fixed,
             init_att_err_deg: [0.0; 3],
             init_vel_err_mps: [0.0; 3],
@@ -464,6 +488,15 @@ impl Scenario {
                     fixed_to_body: t.fixed_to_body_deg.map(|x| x * DEG),
                 },
                 assumed: n.assumed_geometry,
+                residuals: {
+                    let c = n.calibration.unwrap_or_default();
+                    Residuals {
+                        tilt_gs: c.residual_gs_arcsec.map(|x| x * ARCSEC),
+                        tilt_sf: c.residual_sf_arcsec.map(|x| x * ARCSEC),
+                        fixed_to_body: c.residual_fixed_to_body_arcsec.map(|x| x * ARCSEC),
+                        encoder: c.residual_encoder_arcsec.map(|x| x * ARCSEC),
+                    }
+                },
                 encoder: Encoder {
                     bias_rad: t.encoder_bias_arcsec * ARCSEC,
                     scale_factor: t.encoder_scale_ppm * PPM,
@@ -472,6 +505,7 @@ impl Scenario {
             nav: NavConfig {
                 mode: n.mode,
                 vertical: n.vertical,
+                init: n.init,
                 initial_errors: InitialErrors {
                     attitude_rad: n.init_att_err_deg.map(|x| x * DEG),
                     velocity_mps: n.init_vel_err_mps,

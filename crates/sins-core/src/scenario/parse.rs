@@ -7,9 +7,10 @@
 use super::error::{suggest, ScenarioError};
 use super::literal::fmt_value;
 use super::{
-    AccelSpec, GyroSpec, ImuSpec, NavSpec, Scenario, ScheduleKind, SegmentSpec, StartSpec,
-    TurntableSpec,
+    AccelSpec, CalibrationSpec, GyroSpec, ImuSpec, NavSpec, Scenario, ScheduleKind, SegmentSpec,
+    StartSpec, TurntableSpec,
 };
+use crate::turntable::AssumedGeometry;
 use crate::words::{self, Word};
 use toml::{Table, Value};
 
@@ -139,6 +140,11 @@ const ENC_SCALE: Range = Range::sym(1e5, "ppm");
 const INIT_ATT: Range = Range::sym(10.0, "°");
 const INIT_VEL: Range = Range::sym(100.0, "m/s");
 const INIT_POS: Range = Range::sym(1e5, "m");
+// A residual is what a calibration leaves of an angle: arcseconds to arcminutes on a real
+// table. 1° (3600″) is already an uncalibrated tilt (the paper's are 1.2-1.5°), for which
+// `nominal` is the model, and keeps the assumed geometry within a degree of the true one,
+// where the small-angle rebuild stays well conditioned.
+const RESIDUAL: Range = Range::sym(3600.0, "arcsec");
 const LOG_RATE: Range = Range::pos(1000.0, "Hz");
 
 /// Slack for the chained segment checks: end states are sums of products such as 2.5 · 4,
@@ -210,11 +216,19 @@ pub(crate) const TURNTABLE_KEYS: &[&str] = &[
 ];
 pub(crate) const NAV_KEYS: &[&str] = &[
     "mode",
+    "init",
     "assumed_geometry",
+    "calibration",
     "vertical",
     "init_att_err_deg",
     "init_vel_err_mps",
     "init_pos_err_m",
+];
+pub(crate) const CALIBRATION_KEYS: &[&str] = &[
+    "residual_gs_arcsec",
+    "residual_sf_arcsec",
+    "residual_fixed_to_body_arcsec",
+    "residual_encoder_arcsec",
 ];
 pub(crate) const OUTPUT_KEYS: &[&str] = &["log_rate_hz"];
 
@@ -375,6 +389,11 @@ impl<'a> Sec<'a> {
             Some(Value::Boolean(b)) => Ok(*b),
             Some(v) => Err(ScenarioError::wrong_type(&self.key(k), v, "true or false")),
         }
+    }
+
+    /// As [`Sec::shown`] for a word-valued key.
+    fn shown_word(&self, k: &str, w: &str) -> Value {
+        self.get(k).cloned().unwrap_or(Value::String(w.to_string()))
     }
 
     /// The value of key `k` for a message about a combination: as written if it is written,
@@ -791,9 +810,36 @@ fn parse_turntable(s: &Sec) -> Result<TurntableSpec> {
 
 fn parse_nav(s: &Sec) -> Result<NavSpec> {
     let d = NavSpec::default();
+    let mode = s.word("mode", d.mode)?;
+    let init = s.word("init", d.init)?;
+    let assumed_geometry = s.word("assumed_geometry", d.assumed_geometry)?;
+    let calibration = match s.get("calibration") {
+        None => None,
+        Some(_) => Some(parse_calibration(&s.sub("calibration", CALIBRATION_KEYS)?)?),
+    };
+    let calibrated = assumed_geometry == AssumedGeometry::Calibrated;
+    if calibrated && calibration.is_none() {
+        return Err(ScenarioError::missing(
+            &s.key("calibration"),
+            "a [nav.calibration] table of residuals in arcsec (residual_gs_arcsec, \
+             residual_sf_arcsec, residual_fixed_to_body_arcsec, residual_encoder_arcsec) \
+             when assumed_geometry = \"calibrated\""
+                .to_string(),
+        ));
+    }
+    if !calibrated && calibration.is_some() {
+        return Err(ScenarioError::not_allowed(
+            &s.key("assumed_geometry"),
+            &s.shown_word("assumed_geometry", assumed_geometry.as_str()),
+            "\"calibrated\" when a [nav.calibration] table is given (its residuals apply only \
+             to a calibrated computer; remove the table for another assumed geometry)",
+        ));
+    }
     Ok(NavSpec {
-        mode: s.word("mode", d.mode)?,
-        assumed_geometry: s.word("assumed_geometry", d.assumed_geometry)?,
+        mode,
+        init,
+        assumed_geometry,
+        calibration,
         vertical: s.word("vertical", d.vertical)?,
         init_att_err_deg: s.arr3_named(
             "init_att_err_deg",
@@ -813,5 +859,40 @@ fn parse_nav(s: &Sec) -> Result<NavSpec> {
             &INIT_POS,
             "[north, east, up]",
         )?,
+    })
+}
+
+fn parse_calibration(s: &Sec) -> Result<CalibrationSpec> {
+    let d = CalibrationSpec::default();
+    Ok(CalibrationSpec {
+        residual_gs_arcsec: s.arr3_named(
+            "residual_gs_arcsec",
+            d.residual_gs_arcsec,
+            &RESIDUAL,
+            "[δα, δβ, δγ]",
+        )?,
+        residual_sf_arcsec: s.arr3_named(
+            "residual_sf_arcsec",
+            d.residual_sf_arcsec,
+            &RESIDUAL,
+            "[δa, δb, δc]",
+        )?,
+        residual_fixed_to_body_arcsec: s.arr3(
+            "residual_fixed_to_body_arcsec",
+            d.residual_fixed_to_body_arcsec,
+            &RESIDUAL,
+        )?,
+        residual_encoder_arcsec: match s.get("residual_encoder_arcsec") {
+            None => d.residual_encoder_arcsec,
+            Some(v) => {
+                let key = s.key("residual_encoder_arcsec");
+                let expected = format!(
+                    "an array of 1 number (one per table axis), {}",
+                    RESIDUAL.describe()
+                );
+                let items = fixed_array(&key, v, 1, &expected)?;
+                [number(&format!("{key}[0]"), &items[0], &RESIDUAL)?]
+            }
+        },
     })
 }

@@ -4,7 +4,7 @@
 
 use super::literal::{float_literal, fmt_value, string_literal};
 use super::overrides::parse_literal;
-use super::{AccelSpec, GyroSpec, Scenario};
+use super::{AccelSpec, GyroSpec, NavSpec, Scenario};
 use toml::{Table, Value};
 
 /// Where a section lives in the tree.
@@ -194,17 +194,40 @@ fn sections(sc: &Scenario, minimal_imu: bool) -> Vec<Section> {
         ],
     });
     let n = &sc.nav;
+    let mut nav = vec![("mode", s(n.mode.as_str()))];
+    // Run ids hash this text: the keys that came after the others are written only where they
+    // differ from their defaults, so that a scenario without them keeps its id.
+    if n.init != NavSpec::default().init {
+        nav.push(("init", s(n.init.as_str())));
+    }
+    nav.extend([
+        ("assumed_geometry", s(n.assumed_geometry.as_str())),
+        ("vertical", s(n.vertical.as_str())),
+        ("init_att_err_deg", a3(&n.init_att_err_deg)),
+        ("init_vel_err_mps", a3(&n.init_vel_err_mps)),
+        ("init_pos_err_m", a3(&n.init_pos_err_m)),
+    ]);
     out.push(Section {
         place: Place::Table(&["nav"]),
-        keys: vec![
-            ("mode", s(n.mode.as_str())),
-            ("assumed_geometry", s(n.assumed_geometry.as_str())),
-            ("vertical", s(n.vertical.as_str())),
-            ("init_att_err_deg", a3(&n.init_att_err_deg)),
-            ("init_vel_err_mps", a3(&n.init_vel_err_mps)),
-            ("init_pos_err_m", a3(&n.init_pos_err_m)),
-        ],
+        keys: nav,
     });
+    if let Some(c) = &n.calibration {
+        out.push(Section {
+            place: Place::Table(&["nav", "calibration"]),
+            keys: vec![
+                ("residual_gs_arcsec", a3(&c.residual_gs_arcsec)),
+                ("residual_sf_arcsec", a3(&c.residual_sf_arcsec)),
+                (
+                    "residual_fixed_to_body_arcsec",
+                    a3(&c.residual_fixed_to_body_arcsec),
+                ),
+                (
+                    "residual_encoder_arcsec",
+                    Value::Array(c.residual_encoder_arcsec.iter().map(|v| f(*v)).collect()),
+                ),
+            ],
+        });
+    }
     out.push(Section {
         place: Place::Table(&["output"]),
         keys: vec![("log_rate_hz", f(sc.log_rate_hz))],

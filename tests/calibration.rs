@@ -1,0 +1,430 @@
+//! How the physical-mode computer is initialised (`nav.init`) and what a calibrated computer
+//! assumes (`nav.assumed_geometry = "calibrated"` with `[nav.calibration]` residuals). Every
+//! tolerance is derived from the theory stated beside it.
+
+use sins_core::attitude::Euler;
+use sins_core::earth::OMEGA_IE;
+use sins_core::errors::Summary;
+use sins_core::frames::{Rot, Vec3, B, N};
+use sins_core::lockstep::run;
+use sins_core::math::DEG;
+use sins_core::nav::{FidelityMode, Initialisation};
+use sins_core::scenario::Scenario;
+use sins_core::sim::{NullSink, Sample, SimConfig};
+use sins_core::turntable::{AssumedGeometry, Structure};
+use sinsrot_workspace::{base_config, with_mode};
+
+fn summary(cfg: &SimConfig) -> Summary {
+    run(cfg, 10.0, &mut NullSink)
+}
+
+fn bits(s: &Summary) -> Vec<(String, u64)> {
+    s.entries()
+        .into_iter()
+        .map(|(k, v)| (k, v.to_bits()))
+        .collect()
+}
+
+fn max_abs(s: &Summary, q: &str) -> f64 {
+    s.quantity(q).unwrap().max.abs()
+}
+
+/// The g-s tilt of these tests, [α, β, γ]: distinct angles so that a swapped component shows.
+const TILT: [f64; 3] = [0.1 * DEG, 0.2 * DEG, 0.3 * DEG];
+
+/// Ideal sensors at rest (20°N, level, heading `heading_deg`), the table not turning, a g-s
+/// tilt, a physical-mode computer that assumes coincident frames, aligned.
+fn tilted_still(structure: Structure, heading_deg: f64) -> SimConfig {
+    let mut cfg = with_mode(base_config(0.0), FidelityMode::Physical);
+    cfg.trajectory.start.attitude = Euler::new(0.0, 0.0, heading_deg * DEG);
+    cfg.turntable.structure = structure;
+    cfg.turntable.geometry.tilt_gs = TILT;
+    cfg.turntable.assumed = AssumedGeometry::Nominal;
+    cfg.nav.init = Initialisation::Aligned;
+    cfg
+}
+
+/// Traditional structure: all six sensors on the tilted frame g, whose outputs are then exactly
+/// g's increments, and `aligned` starts g at its true attitude. The computer therefore
+/// navigates g as with ideal sensors and coincident frames, so position and velocity stay at
+/// the ideal floor of `ideal_sensors_static_and_land_navigate_onto_truth` (tests/physics.rs):
+/// round-off, ≤ 1.1e-3 m in position, asserted < 0.01 m as there; the velocity follows the
+/// position through the Schuler loop, ≤ ω_s·1.1e-3 m = 1.4e-6 m/s, asserted < 1e-5 m/s.
+///
+/// The reported body attitude is C_g^n·Ĉ_b^g with Ĉ_b^g = I (nominal, θ̂ = 0), i.e.
+/// C_b^n·C_g^b: the body attitude turned by the tilt, C_g^b = C_g^s(α, β, γ) of the paper's
+/// eq. (6). Exactly, the attitude error is Euler(C_b^n·C_g^s) − Euler(C_b^n), constant; to the
+/// same round-off (1e-6°, as there) the run must show it at every instant. To first order
+/// C_g^s = I + [[0, γ, −α], [−γ, 0, β], [α, −β, 0]] and C_b^n = I + [[0, ψ, φ], [−ψ, 0, −θ],
+/// [−φ, θ, 0]] for small roll φ, pitch θ, heading ψ (C_b^n = R_z(−ψ)R_x(θ)R_y(φ)) at a level,
+/// north-pointing start, so roll error −α, pitch error −β, heading error +γ; the neglected
+/// terms are products of two angles, bounded by s² with s = |α| + |β| + |γ| (3.3e-4 rad here).
+#[test]
+fn aligned_traditional_tilt_on_a_still_table_costs_only_the_reported_attitude() {
+    let cfg = tilted_still(Structure::Traditional, 0.0);
+    let c_g_b = cfg.turntable.geometry.matrices().c_g_b(0.0);
+    let truth = cfg.trajectory.start.attitude;
+    let c_b_n = truth.to_c_b_n();
+    // C_b^n·C_g^b taken for the body attitude: the frame g reported as b.
+    let exact = exact_error(&truth, Rot::from_matrix_unchecked((c_b_n * c_g_b).matrix()));
+    let (mut worst, mut first) = (0.0f64, None);
+    let mut sink = |s: &Sample| {
+        let e = [
+            s.errors.get("roll").unwrap(),
+            s.errors.get("pitch").unwrap(),
+            s.errors.get("heading").unwrap(),
+        ];
+        first.get_or_insert(e);
+        for k in 0..3 {
+            worst = worst.max((e[k] - exact[k]).abs());
+        }
+    };
+    let s = run(&cfg, 10.0, &mut sink);
+    assert!(
+        worst < 1e-6,
+        "attitude error off the exact tilt by {worst}°"
+    );
+    let h = max_abs(&s, "horiz");
+    let v = ["vel_east", "vel_north"].map(|q| max_abs(&s, q));
+    assert!(h < 0.01, "horizontal error {h} m");
+    assert!(v[0] < 1e-5 && v[1] < 1e-5, "velocity errors {v:?} m/s");
+    let [a, b, g] = TILT;
+    let first_order = [-a, -b, g];
+    let bound = (a.abs() + b.abs() + g.abs()).powi(2) / DEG;
+    let first = first.unwrap();
+    for k in 0..3 {
+        assert!(
+            (first[k] - first_order[k] / DEG).abs() < bound,
+            "component {k}: {}° against first order {}°",
+            first[k],
+            first_order[k] / DEG
+        );
+    }
+}
+
+/// Roll, pitch, heading error, °, of a reported attitude whose C_b^n is `m`, against `truth`
+/// (heading wrapped as the error quantities wrap it).
+fn exact_error(truth: &Euler, m: Rot<B, N>) -> [f64; 3] {
+    let got = Euler::from_c_b_n(&m);
+    let wrap = |x: f64| {
+        let y = (x + 180.0).rem_euclid(360.0) - 180.0;
+        if y <= -180.0 {
+            y + 360.0
+        } else {
+            y
+        }
+    };
+    [
+        wrap((got.roll - truth.roll) / DEG),
+        (got.pitch - truth.pitch) / DEG,
+        wrap((got.heading - truth.heading) / DEG),
+    ]
+}
+
+/// Modified structure: the x and y sensors sit on the tilted g, the z pair on the fixed layer f
+/// (= b here). A computer that assumes coincident frames rebuilds the g-frame z rate as the
+/// fixed z gyro's, ω̂_z = e_zᵀω^b, where g's true z rate is e_zᵀC_b^g ω^b: the triad it
+/// navigates is not orthogonal, and no alignment removes that. At rest ω^b is the Earth rate
+/// C_n^b·[0, Ω cos L, Ω sin L]ᵀ, so the rebuilt z increment errs by the constant
+///
+///   ε_z = e_zᵀ(I − C_b^g)ω^b ≈ (v × ω^b)_z = α ω^b_x − β ω^b_y
+///
+/// (C_g^b ≈ I + [v×], v = (−β, −α, −γ), the tilt's rotation vector): the Earth rate seen
+/// through the tilt. Heading north, ω^b_x = 0 and ε_z = −β Ω cos L; heading east (body x
+/// points south), ω^b_y = 0, ω^b_x = −Ω cos L and ε_z = −α Ω cos L. The test evaluates ε_z
+/// exactly from C_b^g and holds the first-order form to its remainder. It acts as an
+/// up-gyro bias of the navigated frame (whose z is within the tilt of the vertical), so the
+/// heading error grows from its aligned start value by −(ε_z/Ω) sin(Ω t), as for the fixed z
+/// gyro in `fixed_layer_z_gyro_drift_is_not_modulated` (tests/physics.rs), with the same ±2%
+/// (that formula against the full Earth-rate loop and the Schuler couplings, ≤ 1.1%); the z
+/// accelerometer's g(1 − cos tilt) ≈ 8 µg along the nearly vertical z is held by the fixed
+/// vertical channel and reaches the level by the tilt only (< 0.04 µg).
+#[test]
+fn aligned_modified_tilt_leaves_the_earth_rate_drift_of_a_non_orthogonal_triad() {
+    let t = 3600.0;
+    for heading_deg in [0.0, 90.0] {
+        let cfg = tilted_still(Structure::Modified, heading_deg);
+        let truth = cfg.trajectory.start.attitude;
+        let lat = cfg.trajectory.start.position.lat;
+        let w_n = Vec3::<N>::new(0.0, OMEGA_IE * lat.cos(), OMEGA_IE * lat.sin());
+        let w_b = truth.to_c_b_n().transpose() * w_n;
+        let c_b_g = cfg.turntable.geometry.matrices().c_g_b(0.0).transpose();
+        let eps = w_b.z() - (c_b_g * w_b).z();
+        let [a, b, g] = TILT;
+        // The first-order form, to its second-order remainder: the entries of C_b^g beyond
+        // I − [v×] are products of two angles, each ≤ s²/2 with s = |α| + |β| + |γ|, and the
+        // row e_zᵀ meets |ω^b| = Ω in at most two of them: ≤ s²·Ω.
+        let lin = a * w_b.x() - b * w_b.y();
+        let s2 = (a.abs() + b.abs() + g.abs()).powi(2);
+        assert!(
+            (eps - lin).abs() <= s2 * OMEGA_IE,
+            "ε {eps}, first order {lin}"
+        );
+        let expect = -(eps / OMEGA_IE) * (OMEGA_IE * t).sin() / DEG;
+        let mut start = None;
+        let mut last = 0.0;
+        let mut sink = |s: &Sample| {
+            let h = s.errors.get("heading").unwrap();
+            start.get_or_insert(h);
+            last = h;
+        };
+        run(&cfg, 10.0, &mut sink);
+        let got = last - start.unwrap();
+        assert!(
+            (got - expect).abs() < 0.02 * expect.abs(),
+            "heading {heading_deg}°: drift {got}°, theory {expect}° (ε = {} °/h)",
+            eps / sins_core::math::DPH
+        );
+    }
+}
+
+/// The shipped scenario `stem` with overrides, as the engine's configuration.
+fn shipped(stem: &str, overrides: &[(&str, &str)]) -> SimConfig {
+    let pairs: Vec<(String, String)> = overrides
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    Scenario::from_toml_str(&sinsrot_workspace::scenario_text(stem))
+        .and_then(|s| s.with_overrides(&pairs))
+        .unwrap_or_else(|e| panic!("{stem}: {e}"))
+        .to_sim_config()
+}
+
+/// Zero residuals are a perfect calibration: assumed = true − 0 is the true geometry and the
+/// true encoder offset to the bit (x − 0.0 = x), so the run is the `true` run bit for bit, in
+/// both structures and both initialisations, with every angle of the geometry non-zero.
+#[test]
+fn zero_residuals_are_the_true_geometry_bit_for_bit() {
+    let table = [
+        ("duration_s", "600"),
+        ("nav.mode", "physical"),
+        ("turntable.tilt_sf_deg", "[0.2, -0.1, 0.3]"),
+        ("turntable.fixed_to_body_deg", "[0.05, 0.1, -0.2]"),
+        ("turntable.encoder_bias_arcsec", "20"),
+    ];
+    for structure in ["modified", "traditional"] {
+        for init in ["aligned", "body"] {
+            let mut common = table.to_vec();
+            common.extend([("turntable.structure", structure), ("nav.init", init)]);
+            let mut t = common.clone();
+            t.push(("nav.assumed_geometry", "true"));
+            let mut c = common.clone();
+            c.extend([
+                ("nav.assumed_geometry", "calibrated"),
+                ("nav.calibration.residual_gs_arcsec", "[0, 0, 0]"),
+            ]);
+            let (a, b) = (summary(&shipped("land", &t)), summary(&shipped("land", &c)));
+            assert_eq!(bits(&a), bits(&b), "{structure} {init}");
+        }
+    }
+}
+
+/// A computer that knows its table starts g the same way under either initialisation
+/// (C_b^n·Ĉ_g^b(θ̂ − offset) = C_b^n·C_g^b(θ)), so `aligned` and `body` agree bit for bit.
+#[test]
+fn a_perfectly_calibrated_computer_is_initialised_alike_either_way() {
+    let common = [
+        ("duration_s", "600"),
+        ("nav.mode", "physical"),
+        ("nav.assumed_geometry", "true"),
+        ("turntable.encoder_bias_arcsec", "20"),
+    ];
+    let mut a = common.to_vec();
+    a.push(("nav.init", "aligned"));
+    let mut b = common.to_vec();
+    b.push(("nav.init", "body"));
+    assert_eq!(
+        bits(&summary(&shipped("static", &a))),
+        bits(&summary(&shipped("static", &b)))
+    );
+}
+
+/// A shipped scenario, its overrides, and summary values of its run.
+type Golden = (
+    &'static str,
+    Vec<(&'static str, &'static str)>,
+    [(&'static str, f64); 7],
+);
+
+/// `body` is the initialisation of the computer before `aligned` existed: these values are the
+/// summaries that computer gave for the same two runs (uncalibrated, the shipped
+/// [1.2°, 1.3°, 1.5°] g-s tilt; the second also with an s-f tilt, traditional structure, no
+/// rotation), written in Rust's shortest round-trip form, so equality is bit equality.
+#[test]
+fn body_initialisation_reproduces_the_earlier_computer() {
+    let cases: [Golden; 2] = [
+        (
+            "static",
+            vec![("nav.mode", "physical"), ("duration_s", "600")],
+            [
+                ("final_roll_err_deg", -0.3684719279344203),
+                ("final_pitch_err_deg", -0.38725074264388926),
+                ("final_heading_err_deg", -1.6671128457520616),
+                ("final_north_err_m", -36957.909682792444),
+                ("final_east_err_m", 35598.520471892945),
+                ("max_horiz_err_m", 51314.147638923365),
+                ("rms_vel_east_err_mps", 67.81142408760557),
+            ],
+        ),
+        (
+            "land",
+            vec![
+                ("nav.mode", "physical"),
+                ("duration_s", "600"),
+                ("turntable.structure", "traditional"),
+                ("turntable.schedule", "none"),
+                ("turntable.tilt_sf_deg", "[0.2,-0.1,0.3]"),
+            ],
+            [
+                ("final_roll_err_deg", -0.3872145703843839),
+                ("final_pitch_err_deg", -0.3365112074782925),
+                ("final_heading_err_deg", 0.07367851626441227),
+                ("final_north_err_m", -33128.30103031926),
+                ("final_east_err_m", 42649.084060497),
+                ("max_horiz_err_m", 54003.96930184661),
+                ("rms_vel_east_err_mps", 81.34954582831753),
+            ],
+        ),
+    ];
+    for (stem, mut overrides, expect) in cases {
+        overrides.push(("nav.init", "body"));
+        let s = summary(&shipped(stem, &overrides));
+        for (k, v) in expect {
+            let got = s.get(k).unwrap();
+            assert_eq!(got.to_bits(), v.to_bits(), "{stem} {k}: {got} against {v}");
+        }
+        // And `aligned` is another run: the initial misalignment is gone.
+        overrides.pop();
+        let a = summary(&shipped(stem, &overrides));
+        assert_ne!(bits(&a), bits(&s), "{stem}");
+    }
+}
+
+/// A residual moves the assumed geometry by exactly −residual, and the caveat of the
+/// prediction stays for any non-zero residual (the linear model does not contain them).
+#[test]
+fn residuals_shift_the_assumed_geometry_and_keep_the_caveat() {
+    let cfg = shipped(
+        "static",
+        &[
+            ("nav.mode", "physical"),
+            ("nav.assumed_geometry", "calibrated"),
+            ("nav.calibration.residual_gs_arcsec", "[10, -20, 30]"),
+        ],
+    );
+    let t = &cfg.turntable;
+    let arcsec = DEG / 3600.0;
+    let want = [
+        1.2 * DEG - 10.0 * arcsec,
+        1.3 * DEG + 20.0 * arcsec,
+        1.5 * DEG - 30.0 * arcsec,
+    ];
+    for (got, want) in t.assumed_geometry().tilt_gs.iter().zip(want) {
+        // Two roundings (deg → rad, arcsec → rad) and one subtraction: a few ulps of 0.03 rad.
+        assert!((got - want).abs() < 1e-17, "{got} against {want}");
+    }
+    assert!(sins_core::analytic::caveat(&cfg).is_some_and(|n| n.contains("residual")));
+    let enc = shipped(
+        "static",
+        &[
+            ("nav.mode", "physical"),
+            ("nav.assumed_geometry", "calibrated"),
+            ("nav.calibration.residual_encoder_arcsec", "[5]"),
+        ],
+    );
+    assert!(sins_core::analytic::caveat(&enc).is_some());
+    let zero = shipped(
+        "static",
+        &[
+            ("nav.mode", "physical"),
+            ("nav.assumed_geometry", "calibrated"),
+            ("nav.calibration.residual_encoder_arcsec", "[0]"),
+        ],
+    );
+    assert_eq!(sins_core::analytic::caveat(&zero), None);
+}
+
+/// Bad input is one line naming the key, the value and what is allowed.
+#[test]
+fn bad_calibration_input_names_key_value_and_allowed() {
+    let base = "[nav]\nmode = \"physical\"\n";
+    for (text, key, value, allowed) in [
+        (
+            "assumed_geometry = \"calibrated\"\n[nav.calibration]\nresidual_gs_arcsec = [0, 3601, 0]\n",
+            "nav.calibration.residual_gs_arcsec[1]",
+            "3601",
+            "[-3600, 3600] arcsec",
+        ),
+        (
+            "assumed_geometry = \"calibrated\"\n[nav.calibration]\nresidual_encoder_arcsec = [1, 2]\n",
+            "nav.calibration.residual_encoder_arcsec",
+            "[1, 2]",
+            "an array of 1 number",
+        ),
+        (
+            "assumed_geometry = \"calibrated\"\n",
+            "nav.calibration",
+            "missing",
+            "[nav.calibration] table",
+        ),
+        (
+            "assumed_geometry = \"nominal\"\n[nav.calibration]\nresidual_gs_arcsec = [1, 0, 0]\n",
+            "nav.assumed_geometry",
+            "\"nominal\"",
+            "\"calibrated\" when a [nav.calibration] table is given",
+        ),
+        (
+            "assumed_geometry = \"calibrated\"\n[nav.calibration]\nresidual_gs = [1, 0, 0]\n",
+            "nav.calibration.residual_gs",
+            "unknown key",
+            "residual_gs_arcsec, residual_sf_arcsec",
+        ),
+        (
+            "init = \"aligend\"\n",
+            "nav.init",
+            "\"aligend\"",
+            "one of \"aligned\", \"body\"",
+        ),
+    ] {
+        let e = Scenario::from_toml_str(&format!("{base}{text}"))
+            .expect_err(text)
+            .to_string();
+        assert!(!e.contains('\n'), "{e}");
+        for part in [key, value, allowed] {
+            assert!(e.contains(part), "`{part}` missing in: {e}");
+        }
+    }
+}
+
+/// The new keys round-trip through the resolved TOML, and a scenario that does not use them
+/// writes none of them, so its run id (the hash of that text) is the one it had before.
+#[test]
+fn the_new_keys_round_trip_and_stay_out_of_default_scenarios() {
+    let s = Scenario::from_toml_str(
+        "[nav]\nmode = \"physical\"\ninit = \"body\"\nassumed_geometry = \"calibrated\"\n\
+         [nav.calibration]\nresidual_gs_arcsec = [1, -2, 3]\nresidual_encoder_arcsec = [4]\n",
+    )
+    .unwrap();
+    let text = s.to_toml();
+    assert_eq!(
+        Scenario::from_toml_str(&text).ok(),
+        Some(s.clone()),
+        "{text}"
+    );
+    assert!(text.contains("init = \"body\"") && text.contains("[nav.calibration]"));
+    assert!(
+        text.contains("residual_sf_arcsec = [0.0, 0.0, 0.0]"),
+        "{text}"
+    );
+    let p = s.parameters();
+    assert!(p.contains(&(
+        "nav.calibration.residual_encoder_arcsec".into(),
+        "[4]".into()
+    )));
+    assert_eq!(Scenario::default().with_overrides(&p).ok(), Some(s));
+    let plain = Scenario::default().to_toml();
+    assert!(
+        !plain.contains("init =") && !plain.contains("calibration"),
+        "{plain}"
+    );
+}

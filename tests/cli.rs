@@ -286,6 +286,51 @@ fn bad_input_exits_2_with_one_line_and_no_output() {
             &["sweep", "--analytic", "--gyro", "-1", "--out", "o"],
             &["--gyro", "-1"],
         ),
+        (
+            &[
+                "run",
+                "static",
+                "--set",
+                "nav.assumed_geometry=calibrated",
+                "--set",
+                "nav.calibration.residual_gs_arcsec=[0, 3601, 0]",
+                "--out",
+                "o",
+            ],
+            &[
+                "nav.calibration.residual_gs_arcsec[1]",
+                "3601",
+                "[-3600, 3600]",
+            ],
+        ),
+        (
+            &[
+                "run",
+                "static",
+                "--set",
+                "nav.assumed_geometry=calibrated",
+                "--out",
+                "o",
+            ],
+            &["nav.calibration", "missing", "[nav.calibration] table"],
+        ),
+        (
+            &[
+                "run",
+                "static",
+                "--set",
+                "nav.assumed_geometry=calibrated",
+                "--set",
+                "nav.calibration.residual=1",
+                "--out",
+                "o",
+            ],
+            &[
+                "nav.calibration.residual",
+                "unknown key",
+                "residual_gs_arcsec",
+            ],
+        ),
     ];
     for (args, needles) in cases {
         let (code, _, err) = sinsrot(&d, args);

@@ -303,8 +303,9 @@ fn physical_mode_without_tilts_matches_equivalent_mode() {
 }
 
 /// An uncalibrated g-s tilt: the computer takes g for s, so the body attitude it reports is
-/// off by the tilt as seen from the body, C_s^b(θ) C_g^s C_s^b(θ)ᵀ, minus its value at t = 0
-/// (the alignment absorbs that). The tilt's rotation vector is (−β, −α, −γ) to first order
+/// off by the tilt as seen from the body, C_s^b(θ) C_g^s C_s^b(θ)ᵀ (aligned, the default
+/// initialisation; with `body` minus its value at t = 0, which leaves half the peak-to-peak
+/// measured here unchanged). The tilt's rotation vector is (−β, −α, −γ) to first order
 /// (eq. 6 linearised: C_g^s ≈ I + [[0, γ, −α], [−γ, 0, β], [α, −β, 0]]), turned by θ = Ωt
 /// about z: roll and pitch errors oscillate at the table frequency with amplitude
 /// A = √(α² + β²). Tolerance ±10% (second-order terms are O(A²) ≈ 1% of A at these tilts).

@@ -3,7 +3,8 @@
 //! and from the navigated attitude back to the body attitude.
 //!
 //! Like a real rotating INS it navigates the sensor frame g of the rotating layer with its own
-//! increments, and reports the body attitude as C_b^n = C_g^n · C_b^g(θ̂), θ̂ the encoder angle.
+//! increments, and reports the body attitude as C_b^n = C_g^n · C_b^g(θ̂), θ̂ the encoder
+//! reading less the encoder offset the computer assumes (none when uncalibrated).
 //! This avoids the trap of rotating each interval's increments into b with one angle, which
 //! turns the Earth rate by Ω·T/2 about z — an unmodulated error of ~0.015°/h at 6°/s, 50 Hz.
 //!

@@ -408,7 +408,10 @@ impl Scenario {
     }
 
     /// The fully resolved scenario as TOML: the preset expanded into explicit values and
-    /// every key written. `from_toml_str(&s.to_toml())` gives back `s`.
+    /// every key written, except `nav.init` at its default and `[nav.calibration]` for a
+    /// computer that is not `calibrated` (so that the run ids, hashes of this text, of
+    /// scenarios without them stay what they were). `from_toml_str(&s.to_toml())` gives back
+    /// `s`.
     pub fn to_toml(&self) -> String {
         write::to_toml(self)
     }

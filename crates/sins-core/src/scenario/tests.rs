@@ -766,6 +766,7 @@ fn every_word_reads_back() {
     check::<VerticalChannel>();
     check::<Structure>();
     check::<AssumedGeometry>();
+    check::<crate::nav::Initialisation>();
     check::<ScheduleKind>();
     check::<Preset>();
     check::<Shipped>();

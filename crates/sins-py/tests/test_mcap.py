@@ -10,7 +10,7 @@ from sinsrot import Scenario
 
 from support import run_cli
 
-# crates/sins-cli/src/mcap_sink.rs TOPICS
+# crates/sins-cli/src/mcap/channels.rs TOPICS
 TOPICS = ["/errors", "/truth/fix", "/nav/fix", "/truth/pose", "/nav/pose", "/turntable", "/imu"]
 
 

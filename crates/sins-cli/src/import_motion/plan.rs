@@ -1,7 +1,7 @@
 //! From commands to segments: one `[[segment]]` per command row, with the time gnss-ins-sim
 //! takes for it, and the comment lines that say where it comes from.
 
-use super::csv::MotionFile;
+use super::csv::{MotionFile, MAX_DURATION_S};
 use super::literal::fmt_num;
 use crate::error::CliError;
 use sins_core::motion_def::{steps, Controller, SIM_RATE_HZ};
@@ -48,6 +48,21 @@ fn type_words(kind: u8) -> &'static str {
     }
 }
 
+/// An error naming the last segment's row if `total_s`, the sum of the segment durations
+/// so far (s), is beyond the longest run.
+fn check_total(total_s: f64, segments: &[Seg], src: &str) -> Result<(), CliError> {
+    if total_s <= MAX_DURATION_S {
+        return Ok(());
+    }
+    let row = segments.last().map_or(0, |s| s.row);
+    Err(CliError::usage(format!(
+        "{src}: row {row}: the segments up to this row last more than {MAX_DURATION_S} s (at \
+         least {} s): expected a total duration in (0, {MAX_DURATION_S}] s (the scenario's \
+         duration_s is the sum of the segment durations)",
+        fmt_num(total_s),
+    )))
+}
+
 /// The segments of `file`, by running gnss-ins-sim's controller over all its commands (so
 /// that a command inherits the rates an earlier one left, as in pathgen).
 pub(super) fn plan(file: &MotionFile, src: &str) -> Result<Plan, CliError> {
@@ -59,9 +74,18 @@ pub(super) fn plan(file: &MotionFile, src: &str) -> Result<Plan, CliError> {
     let mut gis = Controller::new(att.map(|a| a * D2R), ini.vx_mps);
     let mut segments = Vec::new();
     let mut skipped = Vec::new();
+    // The sum of the segment durations so far, s, summed in the order `render` sums them.
+    // The emulation of a type 2-5 row runs up to 2.6e8 steps, so a file is rejected as soon
+    // as this passes the longest run, and a row runs at most 2 steps past what is left of
+    // it: a row that does not complete within that leaves the sum beyond the limit whatever
+    // it would have done after, and the work for any file stays that of one longest row.
+    let mut total_s = 0.0;
     for cmd in &file.commands {
+        check_total(total_s, &segments, src)?;
+        let left_steps = ((MAX_DURATION_S - total_s) * SIM_RATE_HZ).floor() as u64;
         let n = steps(cmd.duration_s);
         if cmd.kind == 1 {
+            total_s += cmd.duration_s;
             gis.run_rates(cmd.att.map(|r| r * D2R), cmd.vx, n);
             for (a, r) in att.iter_mut().zip(cmd.att) {
                 *a += r * cmd.duration_s;
@@ -117,8 +141,9 @@ pub(super) fn plan(file: &MotionFile, src: &str) -> Result<Plan, CliError> {
         });
         let gis_vel_com = if rel_vel { gis.vel + cmd.vx } else { cmd.vx };
         let before = gis;
-        let (taken, complete) = gis.run_target(gis_att_com, gis_vel_com, n);
+        let (taken, complete) = gis.run_target(gis_att_com, gis_vel_com, n.min(left_steps + 2));
         let duration_s = taken as f64 / SIM_RATE_HZ;
+        total_s += duration_s;
         let reached = complete || gis.within(gis_att_com, gis_vel_com);
         let (end, end_speed, note) = if reached {
             let how = if complete {
@@ -176,6 +201,7 @@ pub(super) fn plan(file: &MotionFile, src: &str) -> Result<Plan, CliError> {
         att = end;
         speed = end_speed;
     }
+    check_total(total_s, &segments, src)?;
     if segments.is_empty() {
         return Err(CliError::usage(format!(
             "{src}: row {}: no command row gives a segment (every one is shorter than the \

@@ -266,19 +266,27 @@ mod tests {
                 axis("turntable.rate_dps", "3"),
                 axis("imu.accel.bias_ug", "[10, 10, 10]"),
                 axis("nav.mode", "physical"),
+                // Written to the resolved TOML only where it is not the default.
+                axis("nav.init", "aligned"),
                 axis("duration_s", "20"),
             ],
             ..SweepSpec::default()
         };
         let runs = expand(&spec).unwrap();
         let row = simulate(&runs[0], &Options::default(), &|| false).unwrap();
-        assert_eq!(row.len(), 15 + 3 + 48 + 48);
+        assert_eq!(row.len(), 15 + 4 + 48 + 48);
         let keys: Vec<&str> = row.iter().map(|(k, _)| k.as_str()).collect();
         assert_eq!(keys[..15], PARAMETER_COLUMNS[..]);
         assert_eq!(
             varied_columns(&row),
-            ["turntable.rate_dps", "imu.accel.bias_ug", "nav.mode"]
+            [
+                "turntable.rate_dps",
+                "imu.accel.bias_ug",
+                "nav.mode",
+                "nav.init"
+            ]
         );
+        assert_eq!(row.get("nav.init"), Some(&Cell::Text("aligned".into())));
         assert_eq!(row.get("turntable.rate_dps"), Some(&Cell::Number(3.0)));
         assert_eq!(
             row.get("imu.accel.bias_ug"),
@@ -286,7 +294,7 @@ mod tests {
         );
         assert_eq!(row.get("nav.mode"), Some(&Cell::Text("physical".into())));
         assert_eq!(row.get("duration_s"), Some(&Cell::Number(20.0)));
-        assert_eq!(keys[18], "max_roll_err_deg");
+        assert_eq!(keys[19], "max_roll_err_deg");
         // A row without varied keys has none.
         let plain = simulate(&mc_runs()[0], &Options::default(), &|| false).unwrap();
         assert!(varied_columns(&plain).is_empty());

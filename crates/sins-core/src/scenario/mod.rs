@@ -444,7 +444,7 @@ impl Scenario {
     /// as the word, anything else (an array, a table, a boolean) as its TOML literal text.
     /// An error names the key if the scenario has no such key.
     pub fn value_at(&self, key_path: &str) -> Result<KeyValue, ScenarioError> {
-        let full = write::to_table(self, false);
+        let full = write::to_table_every_key(self);
         let v = overrides::get(&full, key_path).ok_or_else(|| {
             ScenarioError::bad_path(key_path, "the scenario has no such key".to_string())
         })?;

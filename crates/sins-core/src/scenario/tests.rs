@@ -1159,3 +1159,30 @@ fn unit_conversions_into_si() {
         Schedule::None
     );
 }
+
+/// The value in force of any key, also of one the writer leaves out at its default
+/// (`nav.init`): a number as a number, a word as the word, an array as its TOML literal.
+#[test]
+fn value_at_reports_the_value_in_force() {
+    let s = Shipped::Static.scenario().unwrap();
+    assert_eq!(s.value_at("duration_s"), Ok(KeyValue::Number(3600.0)));
+    assert_eq!(s.value_at("nav.init"), Ok(KeyValue::Text("aligned".into())));
+    assert_eq!(
+        s.value_at("nav.mode"),
+        Ok(KeyValue::Text("equivalent".into()))
+    );
+    assert_eq!(
+        s.value_at("turntable.tilt_gs_deg"),
+        Ok(KeyValue::Text("[1.2, 1.3, 1.5]".into()))
+    );
+    assert_eq!(
+        s.value_at("turntable.tilt_gs_deg.2"),
+        Ok(KeyValue::Number(1.5))
+    );
+    let e = s.value_at("turntable.rate_dpz").unwrap_err().to_string();
+    assert!(e.contains("turntable.rate_dpz"), "{e}");
+    assert_eq!(
+        canonical_key("segment.2.duration_s").as_deref(),
+        Ok("segment[2].duration_s")
+    );
+}

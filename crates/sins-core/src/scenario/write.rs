@@ -119,6 +119,12 @@ fn accel_keys(a: &AccelSpec, skip: Option<&AccelSpec>) -> Vec<(&'static str, Val
 /// Every section in file order. With `minimal_imu`, IMU error keys equal to the preset's
 /// are left out (see [`Scenario::with_overrides`] for why).
 fn sections(sc: &Scenario, minimal_imu: bool) -> Vec<Section> {
+    sections_with(sc, minimal_imu, false)
+}
+
+/// As [`sections`]; with `every_key`, also the keys written only where they differ from
+/// their defaults (for [`Scenario::value_at`], which reports the value in force of any key).
+fn sections_with(sc: &Scenario, minimal_imu: bool, every_key: bool) -> Vec<Section> {
     let st = &sc.start;
     let mut out = vec![
         Section {
@@ -197,7 +203,7 @@ fn sections(sc: &Scenario, minimal_imu: bool) -> Vec<Section> {
     let mut nav = vec![("mode", s(n.mode.as_str()))];
     // Run ids hash this text: the keys that came after the others are written only where they
     // differ from their defaults, so that a scenario without them keeps its id.
-    if n.init != NavSpec::default().init {
+    if every_key || n.init != NavSpec::default().init {
         nav.push(("init", s(n.init.as_str())));
     }
     nav.extend([
@@ -257,9 +263,19 @@ pub(crate) fn to_toml(sc: &Scenario) -> String {
 /// The scenario as a TOML tree (what a file with [`to_toml`]'s text parses to, or with
 /// `minimal_imu` the same without the IMU keys that equal the preset's).
 pub(crate) fn to_table(sc: &Scenario, minimal_imu: bool) -> Table {
+    table_of(sections(sc, minimal_imu))
+}
+
+/// The scenario as a TOML tree with every key in force, also those that [`to_table`] leaves
+/// out where they equal their defaults.
+pub(crate) fn to_table_every_key(sc: &Scenario) -> Table {
+    table_of(sections_with(sc, false, true))
+}
+
+fn table_of(sections: Vec<Section>) -> Table {
     let mut root = Table::new();
     let mut segments = Vec::new();
-    for sec in sections(sc, minimal_imu) {
+    for sec in sections {
         let mut t = Table::new();
         for (k, v) in sec.keys {
             t.insert(k.to_string(), v);

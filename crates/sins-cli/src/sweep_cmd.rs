@@ -441,7 +441,8 @@ fn paper_label(motion: &str) -> Option<&'static str> {
 /// misalignment adds (`delta_`); with `--analytic` a third, the predicted maxima (`pred_`).
 /// Labels name the parameters that vary across the sweep.
 pub fn table_rows(res: &SweepResult) -> Vec<Table1Row> {
-    // What a sweep can vary: the parameter columns after the run's identity.
+    // What a sweep can vary: the parameter columns after the run's identity, then the columns
+    // of its varied keys.
     let varied = res
         .rows
         .first()

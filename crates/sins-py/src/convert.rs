@@ -99,19 +99,23 @@ fn unsupported(key: &str, v: &Bound<'_, PyAny>) -> PyErr {
     ))
 }
 
+/// What iterates over the `(key, value)` items of `obj`: a dict's (or any mapping's)
+/// `items()`, or `obj` itself if it is an iterable of pairs; `None` for an absent argument
+/// or Python's None.
+pub fn items_of<'py>(obj: Option<&Bound<'py, PyAny>>) -> PyResult<Option<Bound<'py, PyAny>>> {
+    match obj {
+        None => Ok(None),
+        Some(o) if o.is_none() => Ok(None),
+        Some(o) if o.hasattr("items")? => Ok(Some(o.call_method0("items")?)),
+        Some(o) => Ok(Some(o.clone())),
+    }
+}
+
 /// `(key, TOML literal)` pairs from a dict (or any mapping with `items()`, or an iterable of
 /// pairs), in iteration order; `None` gives none.
 pub fn override_pairs(overrides: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<(String, String)>> {
-    let Some(obj) = overrides else {
+    let Some(items) = items_of(overrides)? else {
         return Ok(Vec::new());
-    };
-    if obj.is_none() {
-        return Ok(Vec::new());
-    }
-    let items = if obj.hasattr("items")? {
-        obj.call_method0("items")?
-    } else {
-        obj.clone()
     };
     let mut pairs = Vec::new();
     for item in items.try_iter()? {

@@ -40,16 +40,8 @@ fn triples(
 /// value that is not a list or tuple is refused (a list value goes inside a list:
 /// `{"imu.accel.bias_ug": [[10, 10, 10]]}`).
 fn vary_axes(vary: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<Axis>> {
-    let Some(obj) = vary else {
+    let Some(items) = crate::convert::items_of(vary)? else {
         return Ok(Vec::new());
-    };
-    if obj.is_none() {
-        return Ok(Vec::new());
-    }
-    let items = if obj.hasattr("items")? {
-        obj.call_method0("items")?
-    } else {
-        obj.clone()
     };
     let mut axes = Vec::new();
     for item in items.try_iter()? {

@@ -550,16 +550,21 @@ mod tests {
         assert!((err.rate(1.0) + w + 0.01 * DEG).abs() < 1e-15);
     }
 
+    /// A geometry with every tilt of the order of a degree, none zero: the interval-mean tests'
+    /// table.
+    fn tilted() -> Geometry {
+        Geometry {
+            tilt_gs: [0.02, -0.01, 0.03],
+            tilt_sf: [0.01, 0.02, -0.02],
+            fixed_to_body: [0.001, 0.0, 0.002],
+        }
+    }
+
     #[test]
     fn mean_rotation_integrates_exactly() {
         // (1/T)∫R_z(θ0 + θ̇t)dt for θ swept by Δ has x-y block R_z(θ_mid)·sin(Δ/2)/(Δ/2):
         // compare with a 2000-point midpoint rule (error ≈ Δ²/(24·2000²)).
-        let g = Geometry {
-            tilt_gs: [0.02, -0.01, 0.03],
-            tilt_sf: [0.01, 0.02, -0.02],
-            fixed_to_body: [0.001, 0.0, 0.002],
-        };
-        let m = g.matrices();
+        let m = tilted().matrices();
         let (t0, t1) = (0.4, 1.3);
         let n = 2000;
         let mut acc = Matrix3::zeros();
@@ -583,12 +588,7 @@ mod tests {
         // so det C̄_g^b = k² exactly and its singular values are k, k, 1: the averaged map has
         // to be a LinearMap. Rounding of unit-size 3×3 products: 1e-14. Over a dwell (Δ = 0)
         // it is the rotation itself.
-        let g = Geometry {
-            tilt_gs: [0.02, -0.01, 0.03],
-            tilt_sf: [0.01, 0.02, -0.02],
-            fixed_to_body: [0.001, 0.0, 0.002],
-        };
-        let m = g.matrices();
+        let m = tilted().matrices();
         let (t0, t1) = (0.4, 1.3);
         let k = sinc(0.5 * (t1 - t0));
         let mean = m.c_g_b_mean(t0, t1).matrix();

@@ -204,20 +204,31 @@ fn prediction_follows_a_calibrated_physical_computer_on_land() {
     let mut cfg = deterministic("land", VerticalChannel::Fixed, 3600.0);
     cfg.nav.mode = FidelityMode::Physical;
     cfg.turntable.assumed = AssumedGeometry::True;
-    assert_eq!(sins_core::analytic::caveat(&cfg), None);
     assert_prediction_follows(&cfg);
 }
 
+/// The regime note fires on the prediction's own size: the uncalibrated computer on the
+/// paper's tilts reports the body attitude off by the tilt at once, |C_g^s − I| ≈ 2.3° > the
+/// 1.15° of `LINEAR_LIMIT_RAD` (and drifts by Ω(α² + β²)/2 ≈ 10°/h besides); the calibrated
+/// one with the same sensors stays at the sensors' ~0.1° and gets no note.
 #[test]
-fn an_uncalibrated_physical_computer_is_flagged_as_outside_the_model() {
+fn a_prediction_past_the_linear_regime_is_flagged() {
+    use sins_core::analytic::{outside_linear_regime, LINEAR_LIMIT_RAD};
     let mut cfg = deterministic("static", VerticalChannel::Fixed, 60.0);
     cfg.nav.mode = FidelityMode::Physical;
     cfg.turntable.assumed = AssumedGeometry::Nominal;
-    let note = sins_core::analytic::caveat(&cfg).expect("a caveat");
-    assert!(note.contains("assumed_geometry"), "{note}");
-    // Without tilts nominal is the truth: no caveat.
-    cfg.turntable.geometry = sins_core::turntable::Geometry::nominal();
-    assert_eq!(sins_core::analytic::caveat(&cfg), None);
+    let p = predict(&cfg, 1.0, &mut NullPredictionSink, &|| false).unwrap();
+    assert!(
+        p.largest_angle_rad() > LINEAR_LIMIT_RAD,
+        "{}",
+        p.largest_angle_rad()
+    );
+    let note = outside_linear_regime(p.largest_angle_rad()).expect("a note");
+    assert!(note.contains("linear model's regime"), "{note}");
+    cfg.turntable.assumed = AssumedGeometry::True;
+    let p = predict(&cfg, 1.0, &mut NullPredictionSink, &|| false).unwrap();
+    assert_eq!(outside_linear_regime(p.largest_angle_rad()), None);
+    assert_eq!(outside_linear_regime(f64::NAN).is_some(), true);
 }
 
 #[test]
@@ -596,4 +607,64 @@ fn a_gauss_markov_bias_shorter_than_the_model_step_is_predicted_too() {
     for (x, q) in finals.iter().zip(MC_QUANTITIES) {
         assert_spread(q, x, pred.sigma_final[quantity_index(q).unwrap()]);
     }
+}
+
+/// Sets every calibration residual of `cfg` to `arcsec` (the encoder offset's too) and makes
+/// its computer a calibrated physical-mode one.
+fn calibrated_with_residuals(mut cfg: SimConfig, arcsec: f64) -> SimConfig {
+    cfg.nav.mode = FidelityMode::Physical;
+    cfg.turntable.assumed = AssumedGeometry::Calibrated;
+    let r = &mut cfg.turntable.residuals;
+    r.tilt_gs = [arcsec * ARCSEC; 3];
+    r.tilt_sf = [-arcsec * ARCSEC, arcsec * ARCSEC, -arcsec * ARCSEC];
+    r.fixed_to_body = [arcsec * ARCSEC, -arcsec * ARCSEC, arcsec * ARCSEC];
+    r.encoder = [arcsec * ARCSEC];
+    cfg
+}
+
+/// A calibrated computer with residuals on every angle (60″ each, the encoder offset's too):
+/// the errors of its assumed geometry are in the model's drive — the error of the increments it
+/// rebuilds from error-free outputs, exact in the residual, and the offset E = C_g^b Ĉ_b^g of
+/// the body attitude it reports — so the prediction follows as for the sensor errors, within
+/// the 2% derived at [`assert_prediction_follows`]. In the traditional structure the rotating
+/// z gyro's 50 ppm scale factor reads the table rate, 50e-6 · 6°/s = 1.1°/h, which takes the
+/// heading ~1° in the hour, past that derivation's ε < 1e-3 rad: it is left out there.
+#[test]
+fn prediction_follows_a_calibrated_computer_with_residuals() {
+    use sins_core::turntable::Structure;
+    for stem in ["static", "air"] {
+        for structure in [Structure::Modified, Structure::Traditional] {
+            let mut cfg = calibrated_with_residuals(
+                deterministic(stem, VerticalChannel::Fixed, 3600.0),
+                60.0,
+            );
+            cfg.turntable.structure = structure;
+            if structure == Structure::Traditional {
+                cfg.imu.errors.gyro[2].scale_factor = 0.0;
+            }
+            assert_prediction_follows(&cfg);
+        }
+    }
+}
+
+/// An uncalibrated computer (nominal geometry) on a slightly tilted table, aligned: the same
+/// drive, now with the whole tilt as the geometry error. Tilts of 0.01°-0.04° keep the
+/// reported-attitude offset (≈ the tilt, ≤ 7e-4 rad) and the heading drift Ω(α² + β²)/2
+/// (≈ 0.002° in the hour at 6°/s) inside ε < 1e-3 rad, so the 2% holds there as well.
+#[test]
+fn prediction_follows_an_uncalibrated_computer_on_a_slightly_tilted_table() {
+    let mut cfg = deterministic("static", VerticalChannel::Fixed, 3600.0);
+    cfg.nav.mode = FidelityMode::Physical;
+    cfg.turntable.assumed = AssumedGeometry::Nominal;
+    cfg.turntable.geometry.tilt_gs = [0.02 * DEG, 0.03 * DEG, 0.04 * DEG];
+    cfg.turntable.geometry.tilt_sf = [0.01 * DEG, -0.01 * DEG, 0.01 * DEG];
+    assert_prediction_follows(&cfg);
+    // The `body` start takes g through the assumed geometry: φ₀ = −C_b^n ε, which the model
+    // starts from, so the reported attitude starts at zero error and g is misaligned by the
+    // tilt, which the Schuler loop then works on: the level error swings to about twice the
+    // tilt, so half the tilts keep ε < 1e-3 rad.
+    cfg.nav.init = sins_core::nav::Initialisation::Body;
+    cfg.turntable.geometry.tilt_gs = [0.01 * DEG, 0.015 * DEG, 0.02 * DEG];
+    cfg.turntable.geometry.tilt_sf = [0.005 * DEG, -0.005 * DEG, 0.005 * DEG];
+    assert_prediction_follows(&cfg);
 }

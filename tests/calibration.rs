@@ -300,10 +300,9 @@ fn body_initialisation_reproduces_the_earlier_computer() {
     }
 }
 
-/// A residual moves the assumed geometry by exactly −residual, and the caveat of the
-/// prediction stays for any non-zero residual (the linear model does not contain them).
+/// A residual moves the assumed geometry by exactly −residual.
 #[test]
-fn residuals_shift_the_assumed_geometry_and_keep_the_caveat() {
+fn residuals_shift_the_assumed_geometry() {
     let cfg = shipped(
         "static",
         &[
@@ -323,7 +322,6 @@ fn residuals_shift_the_assumed_geometry_and_keep_the_caveat() {
         // Two roundings (deg → rad, arcsec → rad) and one subtraction: a few ulps of 0.03 rad.
         assert!((got - want).abs() < 1e-17, "{got} against {want}");
     }
-    assert!(sins_core::analytic::caveat(&cfg).is_some_and(|n| n.contains("residual")));
     let enc = shipped(
         "static",
         &[
@@ -332,16 +330,10 @@ fn residuals_shift_the_assumed_geometry_and_keep_the_caveat() {
             ("nav.calibration.residual_encoder_arcsec", "[5]"),
         ],
     );
-    assert!(sins_core::analytic::caveat(&enc).is_some());
-    let zero = shipped(
-        "static",
-        &[
-            ("nav.mode", "physical"),
-            ("nav.assumed_geometry", "calibrated"),
-            ("nav.calibration.residual_encoder_arcsec", "[0]"),
-        ],
+    assert_eq!(
+        enc.turntable.assumed_encoder_offset_rad(),
+        enc.turntable.encoder.bias_rad - 5.0 * arcsec
     );
-    assert_eq!(sins_core::analytic::caveat(&zero), None);
 }
 
 /// Bad input is one line naming the key, the value and what is allowed.

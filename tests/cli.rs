@@ -109,7 +109,8 @@ fn run_with_analytic_adds_the_prediction() {
         !err.contains("note:"),
         "the equivalent mode is what the model describes: {err}"
     );
-    // An uncalibrated physical computer is outside the model, and the user is told so.
+    // An uncalibrated physical computer on the paper's tilts is past the linear regime (its
+    // reported attitude is off by the tilt at once), and the user is told so.
     let physical = [
         "--set",
         "nav.mode=physical",
@@ -121,7 +122,7 @@ fn run_with_analytic_adds_the_prediction() {
     let (code, _, err) = sinsrot(&d, &[&base[..], &physical[..]].concat());
     assert_eq!(code, 0, "{err}");
     assert!(
-        err.starts_with("sinsrot: note: ") && err.contains("nav.assumed_geometry"),
+        err.starts_with("sinsrot: note: ") && err.contains("linear model's regime"),
         "{err}"
     );
     let plain: serde_json::Value =

@@ -61,11 +61,6 @@ fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
         },
     )?;
     let mcap = (!a.log.no_mcap).then(|| out.join(format!("{}.mcap", scenario.name)));
-    if a.analytic {
-        if let Some(note) = sins_core::analytic::caveat(&scenario.to_sim_config()) {
-            eprintln!("sinsrot: note: {note}");
-        }
-    }
     let mut logs = open_logs(
         &[mcap.clone().map(|path| Log {
             path,
@@ -100,6 +95,11 @@ fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
     finish_logs(logs)?;
     let summary = &summaries[0];
     let prediction = predictions.first();
+    if let Some(note) =
+        prediction.and_then(|p| sins_core::analytic::outside_linear_regime(p.largest_angle_rad()))
+    {
+        eprintln!("sinsrot: note: {note}");
+    }
     let row = Row::single(&label, &scenario, summary, prediction);
     write_atomic(
         &out.join("summary.csv"),

@@ -161,20 +161,6 @@ pub fn execute(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Option<SweepRes
         check_resumed_vary(&done, &runs, &runs_dir)?;
     }
     bar.inc(done.iter().filter(|d| d.is_some()).count() as u64);
-    if o.analytic {
-        // Said once, before the work: which runs the model does not describe, and why.
-        let notes: Vec<&str> = runs
-            .iter()
-            .filter_map(|r| sins_core::analytic::caveat(&r.scenario.to_sim_config()))
-            .collect();
-        if let Some(note) = notes.first() {
-            eprintln!(
-                "sinsrot: note: {} of {} runs: {note}",
-                notes.len(),
-                runs.len()
-            );
-        }
-    }
     let chunks = truth_chunks(&runs, &done, pool.current_num_threads());
     let cache = PredictionCache::new();
     let results: Vec<Result<Vec<(usize, Row)>, CliError>> = pool.install(|| {
@@ -203,6 +189,24 @@ pub fn execute(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Option<SweepRes
             runs_dir.display()
         );
         return Ok(None);
+    }
+    if o.analytic {
+        // Said once, after the work: how many predictions are past the linear regime (the
+        // note of the largest).
+        let eps: Vec<f64> = rows
+            .iter()
+            .map(|r| sins_core::analytic::largest_predicted_angle_rad(|k| r.number(k)))
+            .filter(|e| sins_core::analytic::outside_linear_regime(*e).is_some())
+            .collect();
+        if let Some(note) = sins_core::analytic::outside_linear_regime(
+            eps.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        ) {
+            eprintln!(
+                "sinsrot: note: {} of {} runs: {note}",
+                eps.len(),
+                rows.len()
+            );
+        }
     }
     write_atomic(&o.out.join("summary.csv"), csv(&rows).as_bytes())?;
     let doc = json!({

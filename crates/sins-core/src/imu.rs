@@ -243,6 +243,24 @@ impl TurntableImu {
         out
     }
 
+    /// What error-free sensors would output over the interval ending at `iv.end.t` (each
+    /// along its layer's nominal axis) with this table's encoder readings, and the true
+    /// increments of the sensor frame g they come from, (Δθ^g, Δv^g). The difference between
+    /// what a navigation computer rebuilds from the first and the second is the error of its
+    /// assumed geometry alone (the analytic model's geometric drive). Touches no sensor
+    /// state, so it may be called beside [`Self::equivalent_errors`] on the same interval.
+    pub fn ideal_sense(&mut self, iv: &TruthInterval) -> (RawImu, Vec3<G>, Vec3<G>) {
+        let li = self.layer_increments(iv, true, true);
+        let (nominal_g, nominal_a, _, _) = self.inputs(&li);
+        let t1 = iv.end.t;
+        let raw = RawImu {
+            gyro: nominal_g,
+            accel: nominal_a,
+            encoder: [self.encoder_angle(t1 - self.dt), self.encoder_angle(t1)],
+        };
+        (raw, li.dtheta_g, li.dv_g)
+    }
+
     /// ∫ C_g^b dt / T over [t0, t1], split where the table rate changes inside it.
     fn mean_c_g_b(&mut self, t0: f64, t1: f64, th0: f64, th1: f64) -> LinearMap<G, B> {
         if self.motion.is_linear_on(t0, t1) {

@@ -133,6 +133,15 @@ impl Row {
         self.0.iter().find(|(k, _)| k == key).map(|(_, c)| c)
     }
 
+    /// The numeric value of column `key`, if the row has it and it is a number.
+    pub fn number(&self, key: &str) -> Option<f64> {
+        match self.get(key)? {
+            Cell::Number(x) => Some(*x),
+            Cell::Integer(i) => Some(*i as f64),
+            Cell::Text(_) => None,
+        }
+    }
+
     /// Whether the row has the `pred_` columns (was made with the analytic prediction).
     pub fn has_prediction(&self) -> bool {
         self.0.iter().any(|(k, _)| k.starts_with("pred_"))

@@ -7,7 +7,7 @@ use numpy::PyArray1;
 use pyo3::exceptions::{PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sins_core::analytic::PredictionSample;
+use sins_core::analytic::{Prediction, PredictionSample};
 use sins_core::errors::N_QUANTITIES;
 use sins_core::lockstep::{predict as core_predict, run_until, run_with_prediction};
 use sins_core::row::{prediction_cells, Row};
@@ -150,11 +150,10 @@ fn log_rate(v: Option<&Bound<'_, PyAny>>) -> PyResult<f64> {
     v.map_or(Ok(10.0), |v| args::number("log_rate_hz", "Hz, > 0", v))
 }
 
-/// Warns (UserWarning, attributed to the caller of the package's function) when the
-/// analytic model may not describe `sc`'s simulation (an uncalibrated physical-mode computer
-/// on a tilted turntable), with the text the CLI prints as a note.
-fn warn_outside_model(py: Python<'_>, sc: &Scenario) -> PyResult<()> {
-    let Some(note) = sins_core::analytic::caveat(&sc.to_sim_config()) else {
+/// Warns (UserWarning, attributed to the caller of the package's function) when prediction
+/// `p` is past the linear model's regime, with the text the CLI prints as a note.
+fn warn_outside_model(py: Python<'_>, p: &Prediction) -> PyResult<()> {
+    let Some(note) = sins_core::analytic::outside_linear_regime(p.largest_angle_rad()) else {
         return Ok(());
     };
     let text = CString::new(note).map_err(|e| PyValueError::new_err(e.to_string()))?;
@@ -209,9 +208,6 @@ pub fn run<'py>(
     let analytic = args::flag("analytic", analytic)?;
     let sc = &scenario.inner;
     let (cfg, logged) = checked_log(sc, log_rate_hz)?;
-    if analytic {
-        warn_outside_model(py, sc)?;
-    }
     let poll = SignalPoll::new(py)?;
     let (result, columns, predicted) = py.detach(|| {
         let mut columns = Columns::with_capacity(logged as usize);
@@ -229,6 +225,9 @@ pub fn run<'py>(
         (r, columns, predicted)
     });
     let (summary, prediction) = result.map_err(|_| poll.take_error())?;
+    if let Some(p) = &prediction {
+        warn_outside_model(py, p)?;
+    }
     let row = Row::single(
         &scenario.effective_label(),
         sc,
@@ -263,7 +262,6 @@ pub fn predict<'py>(
     let scenario = args::scenario(scenario, "predict() expects")?;
     let log_rate_hz = log_rate(log_rate_hz)?;
     let (cfg, logged) = checked_log(&scenario.inner, log_rate_hz)?;
-    warn_outside_model(py, &scenario.inner)?;
     let poll = SignalPoll::new(py)?;
     let (result, predicted) = py.detach(|| {
         let mut predicted = PredictedColumns::with_capacity(logged as usize);
@@ -272,6 +270,7 @@ pub fn predict<'py>(
         (r, predicted)
     });
     let p = result.map_err(|_| poll.take_error())?;
+    warn_outside_model(py, &p)?;
     Ok((
         row_dict(py, &prediction_cells(&p))?,
         predicted.into_dict(py)?,

@@ -266,7 +266,7 @@ def test_predict_releases_the_gil():
 
 def test_an_uncalibrated_physical_computer_is_flagged_with_the_clis_note(cli, tmp_path):
     physical = static(10).with_overrides({"nav.mode": "physical"})
-    with pytest.warns(UserWarning, match="nav.assumed_geometry") as caught:
+    with pytest.warns(UserWarning, match="linear model's regime") as caught:
         sinsrot.predict(physical)
     # The same text as the CLI's note.
     out = tmp_path / "p"
@@ -287,9 +287,9 @@ def test_an_uncalibrated_physical_computer_is_flagged_with_the_clis_note(cli, tm
         tmp_path,
     )
     assert f"sinsrot: note: {caught[0].message}" in err
-    with pytest.warns(UserWarning, match="nav.assumed_geometry"):
+    with pytest.warns(UserWarning, match="linear model's regime"):
         sinsrot.run(physical, analytic=True)
-    # The equivalent mode, or a calibrated computer, is what the model describes: no warning.
+    # The equivalent mode, or a calibrated computer, stays inside the regime: no warning.
     calibrated = physical.with_overrides({"nav.assumed_geometry": "true"})
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -300,7 +300,7 @@ def test_an_uncalibrated_physical_computer_is_flagged_with_the_clis_note(cli, tm
 def test_the_warning_points_at_the_callers_line():
     physical = static(10).with_overrides({"nav.mode": "physical"})
     for call in (lambda: sinsrot.predict(physical), lambda: sinsrot.run(physical, analytic=True)):
-        with pytest.warns(UserWarning, match="nav.assumed_geometry") as caught:
+        with pytest.warns(UserWarning, match="linear model's regime") as caught:
             call()
         assert caught[0].filename == __file__
 

@@ -18,9 +18,11 @@
 //! turntable model, C_g^b(θ(t))·δ^g for the rotating layer and C_f^b·δ^f for the fixed one,
 //! computed by the same code as the `equivalent` fidelity mode, so the modulation is in it.
 //! In the `physical` mode the drive is the error of the computer's rebuilt sensor-frame
-//! increments, C_b^n C_g^b K(θ̂) e (see [`crate::navcomputer::NavComputer::error_map`]); that
-//! mode's geometric errors of an uncalibrated turntable are not sensor errors and are not
-//! modelled (see [`caveat`]).
+//! increments, C_b^n C_g^b K(θ̂) e (see [`crate::navcomputer::NavComputer::error_map`]), plus,
+//! when the computer does not know its table exactly (calibration residuals, an uncalibrated
+//! tilt or encoder offset, an encoder scale factor), the error its assumed geometry alone
+//! makes in the increments it rebuilds and the offset it puts in the body attitude it
+//! reports. Whether a prediction is inside the linear regime: [`outside_linear_regime`].
 //!
 //! - [`Predictor`]: the model stepped along a truth stream, interval by interval; the drivers
 //!   of [`crate::lockstep`] step it beside the runs ([`crate::lockstep::predict`]: one
@@ -36,8 +38,7 @@ pub use model::{State, N_STATES};
 pub use predictor::{Predictor, GRID_S};
 
 use crate::errors::{Summary, N_QUANTITIES, QUANTITIES};
-use crate::sim::{NullSink, SampleSink, SimConfig};
-use crate::turntable::AssumedGeometry;
+use crate::sim::{NullSink, SampleSink};
 use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
@@ -129,33 +130,58 @@ impl Prediction {
     }
 }
 
-/// Why the prediction for `cfg` may not describe its simulation, if it may not: the model
-/// is driven by sensor errors, and a `physical`-mode computer that does not know its table
-/// exactly has geometric errors besides: uncalibrated on a tilted turntable, a level
-/// oscillation of the tilt's size and a heading drift of about Ω(α² + β²)/2, which are neither
-/// sensor errors nor small; calibrated with non-zero residuals (or uncalibrated with only an
-/// encoder offset), the errors of what it assumes, which the model does not contain either.
-pub fn caveat(cfg: &SimConfig) -> Option<&'static str> {
-    let t = &cfg.turntable;
-    if cfg.nav.mode != crate::nav::FidelityMode::Physical || t.computer_knows_the_table() {
-        return None;
+/// The largest angular error (rad) up to which the model is taken to describe its
+/// simulation. What the linear model leaves out are products of two errors, each at most
+/// ε·X with ε the largest angular error (attitude; position as an angle, |δr|/R) and X the
+/// quantity it multiplies (`docs/analytic.md` §2.5): past ε = 0.02 rad (1.15°) they exceed
+/// 2% of the largest errors, and more of smaller ones.
+pub const LINEAR_LIMIT_RAD: f64 = 0.02;
+
+/// Mean Earth radius that turns a position error into an angle for [`LINEAR_LIMIT_RAD`], m.
+const EARTH_RADIUS_M: f64 = 6.371e6;
+
+/// The largest angular error of a prediction, rad: the largest of the predicted peak |mean|
+/// and the largest 1σ of roll, pitch and heading, and of the horizontal position error as an
+/// angle. `get` looks a statistic up by its key of [`Prediction::entries`] (`pred_max_…`,
+/// `pred_sigma_max_…`), so a summary row read back serves as well as a [`Prediction`].
+pub fn largest_predicted_angle_rad(get: impl Fn(&str) -> Option<f64>) -> f64 {
+    let mut eps = 0.0f64;
+    for kind in ["max", "sigma_max"] {
+        for q in ["roll", "pitch", "heading"] {
+            let v = get(&format!("pred_{kind}_{q}_err_deg")).unwrap_or(0.0);
+            eps = eps.max(v.abs() * crate::math::DEG);
+        }
+        let h = get(&format!("pred_{kind}_horiz_err_m")).unwrap_or(0.0);
+        eps = eps.max(h.abs() / EARTH_RADIUS_M);
     }
-    Some(
-        if t.assumed_geometry() != t.geometry && t.assumed == AssumedGeometry::Nominal {
-            "the prediction covers the sensor errors only: with nav.mode = \"physical\" and \
-         nav.assumed_geometry = \"nominal\" on a tilted turntable, the uncalibrated tilts add \
-         geometric errors that the linear model does not contain (set \
-         nav.assumed_geometry = \"true\" or nav.mode = \"equivalent\" to compare)"
-        } else if t.assumed == AssumedGeometry::Nominal {
-            "the prediction covers the sensor errors only: with nav.mode = \"physical\" and \
-         nav.assumed_geometry = \"nominal\", the uncalibrated encoder offset adds geometric \
-         errors that the linear model does not contain (set nav.assumed_geometry = \"true\" \
-         or nav.mode = \"equivalent\" to compare)"
-        } else {
-            "the prediction covers the sensor errors only: with nav.assumed_geometry = \
-         \"calibrated\", the non-zero residuals of [nav.calibration] add geometric errors \
-         that the linear model does not contain (set them to zero or \
-         nav.assumed_geometry = \"true\" to compare)"
-        },
-    )
+    eps
+}
+
+impl Prediction {
+    /// [`largest_predicted_angle_rad`] of this prediction.
+    pub fn largest_angle_rad(&self) -> f64 {
+        let entries = self.entries();
+        largest_predicted_angle_rad(|k| entries.iter().find(|(e, _)| e == k).map(|(_, v)| *v))
+    }
+}
+
+/// Why a prediction whose largest angular error is `eps_rad` (see
+/// [`largest_predicted_angle_rad`]) may not describe its simulation, if it may not: past
+/// [`LINEAR_LIMIT_RAD`] the products the linear model neglects exceed 2% of the errors.
+/// Everything the simulation contains is in the model's drive (sensor errors, the table
+/// rate error, and in the physical mode every error of the geometry and the encoder the
+/// computer assumes); only its size can put a run outside the model. Large errors come from
+/// an uncalibrated computer on a tilted table (a heading drift Ω(α² + β²)/2: ~10°/h at the
+/// paper's tilts), from coarse sensors, or from long runs.
+pub fn outside_linear_regime(eps_rad: f64) -> Option<String> {
+    (eps_rad > LINEAR_LIMIT_RAD || eps_rad.is_nan()).then(|| {
+        format!(
+            "the predicted errors reach {:.3}° (largest attitude error, or position error as an \
+             angle), past the linear model's regime of {:.2}°: the products of errors it \
+             neglects exceed 2% there, so compare with the simulation rather than the \
+             prediction",
+            eps_rad / crate::math::DEG,
+            LINEAR_LIMIT_RAD / crate::math::DEG
+        )
+    })
 }

@@ -42,11 +42,12 @@ use crate::errors::{ErrorSample, Summary, N_QUANTITIES};
 use crate::frames::{Vec3, N};
 use crate::imu::TurntableImu;
 use crate::math::{sqrt, DEG};
-use crate::nav::{FidelityMode, InitialErrors, VerticalChannel};
+use crate::nav::{FidelityMode, InitialErrors, Initialisation, VerticalChannel};
 use crate::navcomputer::NavComputer;
 use crate::sensor::ImuErrors;
 use crate::sim::SimConfig;
 use crate::truth::{TruthInterval, TruthState};
+use crate::turntable::GeometryMatrices;
 use alloc::vec::Vec;
 use nalgebra::{Const, DMatrix, Dyn, Matrix3, OMatrix, SMatrix, SVector, Vector3};
 
@@ -156,6 +157,11 @@ pub struct Predictor {
     imu: TurntableImu,
     /// The navigation computer of the `physical` mode (`None` in the `equivalent` mode).
     computer: Option<NavComputer>,
+    /// The true geometry, when the physical-mode computer does not know it exactly (a
+    /// calibration residual, an uncalibrated tilt or encoder offset, an encoder scale
+    /// factor): its increments then carry a geometric error and its reported body attitude
+    /// a geometric offset, both in the model (see [`Predictor::step`], [`Predictor::report`]).
+    true_geometry: Option<GeometryMatrices>,
     random: Vec<RandomBias>,
     /// diag(N²) of the gyros (rad²/s) and of the accelerometers ((m/s)²/s); `None` for a
     /// triple without white noise.
@@ -336,15 +342,21 @@ impl Predictor {
             FidelityMode::Equivalent => None,
             FidelityMode::Physical => Some(NavComputer::for_table(&cfg.turntable)),
         };
+        let table = &cfg.turntable;
+        let true_geometry = (computer.is_some()
+            && !(table.computer_knows_the_table() && table.encoder.scale_factor == 0.0))
+            .then(|| table.geometry.matrices());
+        let x = initial_state(&cfg.nav.initial_errors, start, vertical);
         let mut pr = Self {
             computer,
+            true_geometry,
             vertical,
             dt,
             grid,
             imu,
             white_psd,
             stochastic,
-            x: initial_state(&cfg.nav.initial_errors, start, vertical),
+            x,
             p,
             acc: Accumulator::new(random.len()),
             random,
@@ -356,9 +368,35 @@ impl Predictor {
             sigma_final: [0.0; N_QUANTITIES],
             sigma_max: [0.0; N_QUANTITIES],
         };
+        if cfg.nav.init == Initialisation::Body {
+            // The `body` start takes g through the assumed geometry, Ĉ_g^n = C_b^n Ĉ_g^b(θ̂):
+            // with E = C_g^b Ĉ_b^g = I − ε×, that is (I − φ×) C_g^n with φ = −C_b^n ε, which
+            // the reported body attitude then shows as zero error at t = 0.
+            let off = pr.reporting_offset_n(start);
+            for k in 0..3 {
+                pr.x[k] -= off[k];
+            }
+        }
         let s = pr.report(&pr.x, &pr.p.xx, start);
         pr.record(&s);
         pr
+    }
+
+    /// The geometric part of the reported body attitude's error at the true state `truth`,
+    /// as an attitude error in n (rad): the computer reports C̃_b^n = C̃_g^n Ĉ_b^g(θ̂), so
+    /// with E = C_g^b(θ) Ĉ_b^g(θ̂) = I − ε× (a small rotation when the computer knows its
+    /// table nearly) the body attitude is off by C_b^n ε on top of the navigated frame's φ.
+    /// Zero when the computer knows its table.
+    fn reporting_offset_n(&self, truth: &TruthState) -> Vector3<f64> {
+        let (Some(comp), Some(geo)) = (&self.computer, &self.true_geometry) else {
+            return Vector3::zeros();
+        };
+        let theta = self.imu.table_angle(truth.t);
+        let reading = self.imu.encoder_angle(truth.t);
+        let e = geo.c_g_b(theta).matrix() * comp.c_g_b(reading).matrix().transpose();
+        // E = exp(r×) ⇒ ε = −r (exact for any size; nalgebra's logarithm of a rotation).
+        let r = nalgebra::Rotation3::from_matrix_unchecked(e).scaled_axis();
+        truth.euler.to_c_b_n().matrix() * (-r)
     }
 
     /// Advances by one truth interval.
@@ -374,6 +412,16 @@ impl Predictor {
             drive.dtheta_b = Vec3::from_raw(map * Vector3::new(e[0], e[1], e[2]));
             drive.dv_b = Vec3::from_raw(map * Vector3::new(e[3], e[4], e[5]));
             drive.sensor_to_b = map;
+            if self.true_geometry.is_some() {
+                // What the computer's assumed geometry alone does to its increments: its
+                // rebuild of error-free outputs against the true increments of g. The model
+                // is linear in this drive; the drive itself is exact in the geometry error.
+                let (raw, dth_g, dv_g) = self.imu.ideal_sense(iv);
+                let (dth, dv) = comp.increments(&raw);
+                let c = drive.c_mean_g_b;
+                drive.dtheta_b += c * (dth - dth_g);
+                drive.dv_b += c * (dv - dv_g);
+            }
         }
         // A vehicle at rest keeps its attitude: skip the six sines and cosines.
         let c_end = if iv.end.euler == self.euler_prev {
@@ -528,6 +576,13 @@ impl Predictor {
     /// The reported mean and 1σ of state `x` with covariance `p` at the true state `truth`.
     fn report(&self, x: &StateVector, pxx: &StateMatrix, truth: &TruthState) -> PredictionSample {
         let j = report_matrix(truth);
+        let mut x = *x;
+        if self.true_geometry.is_some() {
+            let off = self.reporting_offset_n(truth);
+            for k in 0..3 {
+                x[k] += off[k];
+            }
+        }
         let mut mean: [f64; N_QUANTITIES] = (j * x).into();
         mean[8] = sqrt(mean[5] * mean[5] + mean[6] * mean[6]);
         let mut sigma = [0.0; N_QUANTITIES];

@@ -140,8 +140,8 @@ def run(
         KeyboardInterrupt: Ctrl-C.
 
     Warns:
-        UserWarning: with ``analytic=True``, where the model may not describe the
-            simulation (the note ``sinsrot run --analytic`` prints).
+        UserWarning: with ``analytic=True``, where the prediction is past the linear
+            model's regime (the note ``sinsrot run --analytic`` prints).
     """
     summary, series, prediction = _core.run(scenario, log_rate_hz, analytic)
     return Result(
@@ -180,7 +180,7 @@ def predict(scenario: Scenario, log_rate_hz: Union[float, int, None] = None) -> 
         KeyboardInterrupt: Ctrl-C.
 
     Warns:
-        UserWarning: where the model may not describe the scenario's simulation (the note
+        UserWarning: where the prediction is past the linear model's regime (the note
             ``sinsrot run --analytic`` prints).
     """
     summary, series = _core.predict(scenario, log_rate_hz)

@@ -228,7 +228,7 @@ fn a_prediction_past_the_linear_regime_is_flagged() {
     cfg.turntable.assumed = AssumedGeometry::True;
     let p = predict(&cfg, 1.0, &mut NullPredictionSink, &|| false).unwrap();
     assert_eq!(outside_linear_regime(p.largest_angle_rad()), None);
-    assert_eq!(outside_linear_regime(f64::NAN).is_some(), true);
+    assert!(outside_linear_regime(f64::NAN).is_some());
 }
 
 #[test]

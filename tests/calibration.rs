@@ -420,3 +420,174 @@ fn the_new_keys_round_trip_and_stay_out_of_default_scenarios() {
         "{plain}"
     );
 }
+
+/// Ideal sensors at rest (20°N, level, north), the paper's g-s tilts [1.2°, 1.3°, 1.5°] known
+/// to the computer up to the residual `residual_gs_arcsec`, modified structure, aligned,
+/// turning at `rate_dps` (0: still).
+fn calibrated_modified(residual_gs_arcsec: [f64; 3], rate_dps: f64) -> SimConfig {
+    let mut cfg = with_mode(base_config(0.0), FidelityMode::Physical);
+    if rate_dps != 0.0 {
+        cfg = sinsrot_workspace::rotating(cfg, rate_dps);
+    }
+    cfg.turntable.structure = Structure::Modified;
+    cfg.turntable.geometry.tilt_gs = [1.2 * DEG, 1.3 * DEG, 1.5 * DEG];
+    cfg.turntable.assumed = AssumedGeometry::Calibrated;
+    cfg.turntable.residuals.tilt_gs = residual_gs_arcsec.map(|r| r * DEG / 3600.0);
+    cfg.nav.init = Initialisation::Aligned;
+    cfg
+}
+
+/// The simulated heading error at the end less the one at the start, °.
+fn heading_drift_deg(cfg: &SimConfig) -> f64 {
+    let mut start = None;
+    let mut last = 0.0;
+    let mut sink = |s: &Sample| {
+        let h = s.errors.get("heading").unwrap();
+        start.get_or_insert(h);
+        last = h;
+    };
+    run(cfg, 10.0, &mut sink);
+    last - start.unwrap()
+}
+
+/// The heading response of the static closed form (docs/analytic.md §4, level at heading 0:
+/// δheading = +φ_U) to a constant drift `drift_b` (rad/s, body axes) after `t` s, °.
+fn closed_form_heading_deg(cfg: &SimConfig, drift_b: [f64; 3], t: f64) -> f64 {
+    use sins_core::analytic::closed_form::{StaticInputs, StaticModel};
+    let p = cfg.trajectory.start.position;
+    let c_b_n = cfg.trajectory.start.attitude.to_c_b_n();
+    let inp = StaticInputs::from_body(&c_b_n, &Vec3::<B>::from_raw(drift_b.into()), &Vec3::zeros());
+    StaticModel::new(p.lat, p.height).response(&inp, t).phi_rad[2] / DEG
+}
+
+/// The table-rate leak of a residual in the modified structure, exactly (docs/analytic.md
+/// §6.4): the computer rebuilds g's z increment from the x, y gyros (on g) and the fixed z gyro
+/// through its assumed geometry, and errs by δω_z = −q̂·d/q̂_z, d = (C_f^g − Ĉ_f^g)ω^f +
+/// (c − ĉ)θ̇, with q̂ the assumed fixed-z axis and c, ĉ the true and assumed spin axes in g.
+/// Without s-f tilt q̂ = ĉ, and the table-rate part is Ω(1 − ĉ·c)/ĉ_z ≈ Ωψ²/2, ψ the angle
+/// between the two spin axes: a constant drift about g's z, SECOND order in the residual — the
+/// same for +δ and −δ, four times as large for 2δ — while the Earth-rate part of d is first
+/// order but turns with the table (zero mean over a turn; ≤ |δ|Ω_e/Ω ≈ 1e-9 rad of heading).
+///
+/// Tolerance 2% of the closed form: the drift acts along g's z, which is tilted by ≤ 2° from
+/// the body z the closed form takes (its up part is short by 1 − cos 2° = 6e-4, its level part
+/// turns with the table); the linear model's neglected products are ε ≈ 1e-3 rad relative;
+/// the constant heading offset of the reported attitude (E's z component) cancels in the
+/// end-minus-start difference. The ± and 2δ relations hold to the third-order terms of
+/// 1 − ĉ·c (relative ~ |α|·... ≤ 2e-3 at these angles): asserted within 1%.
+#[test]
+fn a_residual_leaks_the_table_rate_at_second_order_only() {
+    let t = 3600.0;
+    let omega = 6.0 * DEG;
+    let drift = |r: [f64; 3]| {
+        let cfg = calibrated_modified(r, 6.0);
+        let c = cfg.turntable.geometry.spin_axis_g();
+        let c_hat = cfg.turntable.assumed_geometry().spin_axis_g();
+        let rate = omega * (1.0 - c_hat.raw().dot(&c.raw())) / c_hat.z();
+        let expect = closed_form_heading_deg(&cfg, [0.0, 0.0, rate], t);
+        (heading_drift_deg(&cfg), expect)
+    };
+    let (plus, expect) = drift([300.0, 0.0, 0.0]);
+    assert!(
+        (plus - expect).abs() < 0.02 * expect.abs(),
+        "δα = 300″: heading drift {plus}°, closed form {expect}°"
+    );
+    // Ωψ²/2 in the hour, ψ = 300″: 0.105 · (1.45e-3)²/2 · 3600 s = 4.0e-4 rad ≈ 0.023°.
+    let approx = omega * (300.0 * DEG / 3600.0_f64).powi(2) / 2.0 * t / DEG;
+    assert!(
+        (expect.abs() - approx).abs() < 0.02 * approx,
+        "{expect} against {approx}"
+    );
+    let (minus, _) = drift([-300.0, 0.0, 0.0]);
+    let (double, _) = drift([600.0, 0.0, 0.0]);
+    assert!(
+        (minus - plus).abs() < 0.01 * plus.abs(),
+        "±δ: {plus}° and {minus}°"
+    );
+    assert!(
+        (double - 4.0 * plus).abs() < 0.01 * 4.0 * plus.abs(),
+        "2δ: {double}° against 4 × {plus}°"
+    );
+    // δβ tilts the spin axis the other way in g; the leak depends on ψ only.
+    let (beta, expect_b) = drift([0.0, 300.0, 0.0]);
+    assert!(
+        (beta - expect_b).abs() < 0.02 * expect_b.abs(),
+        "δβ: {beta}° against {expect_b}°"
+    );
+    assert!(
+        (beta - plus).abs() < 0.01 * plus.abs(),
+        "δβ {beta}°, δα {plus}°"
+    );
+    // δγ turns g about the spin axis itself: ĉ = c, no leak (only a heading offset of the
+    // reported attitude, which the difference removes). Bound: the Earth-rate part's ripple.
+    let (gamma, _) = drift([0.0, 0.0, 300.0]);
+    assert!(gamma.abs() < 0.01 * plus.abs(), "δγ: {gamma}°");
+}
+
+/// On a still table the same rebuild error is first order: with θ̇ = 0, δω_z = −q̂·(C_f^g −
+/// Ĉ_f^g)ω_ie^f/q̂_z, the Earth rate seen through the residual, constant. It changes sign
+/// with the residual and scales with it until its second-order part, relative ≈ |δ| (1.5e-3
+/// for 300″), reaches 2% — at |δ| ≈ 0.02 rad, far past any calibration residual. The
+/// drift acts about g's z axis, fixed in b on a still table, and is given to the closed form
+/// so (about body z instead its 1.8° level part, ε_N tan L ≈ 1% of the heading, would be
+/// missing). What remains is ε ≈ 2e-4 rad of neglected products, and the Earth-rate part of
+/// the x/y rebuild, which is exact here: 2% is ample, and tighter than the 1% the level part
+/// would make.
+#[test]
+fn a_residual_on_a_still_table_costs_the_earth_rate_through_it_at_first_order() {
+    let t = 3600.0;
+    let cfg0 = calibrated_modified([0.0; 3], 0.0);
+    let lat = cfg0.trajectory.start.position.lat;
+    let w_n = Vec3::<N>::new(0.0, OMEGA_IE * lat.cos(), OMEGA_IE * lat.sin());
+    let w_b = cfg0.trajectory.start.attitude.to_c_b_n().transpose() * w_n;
+    let drift = |r: [f64; 3]| {
+        let cfg = calibrated_modified(r, 0.0);
+        // C_f^g at θ = 0 (f = b here: no mounting angles), true and assumed.
+        let c_f_g = cfg
+            .turntable
+            .geometry
+            .matrices()
+            .c_g_b(0.0)
+            .transpose()
+            .matrix();
+        let c_f_g_hat = cfg
+            .turntable
+            .assumed_geometry()
+            .matrices()
+            .c_g_b(0.0)
+            .transpose()
+            .matrix();
+        let q_hat = c_f_g_hat.column(2).into_owned();
+        let d = (c_f_g - c_f_g_hat) * w_b.raw();
+        let rate = -q_hat.dot(&d) / q_hat.z;
+        // About g's z axis, which the still table keeps fixed in b: C_g^b e_z.
+        let axis = c_f_g.transpose().column(2) * rate;
+        (
+            heading_drift_deg(&cfg),
+            closed_form_heading_deg(&cfg, axis.into(), t),
+        )
+    };
+    let (plus, expect) = drift([300.0, -200.0, 0.0]);
+    assert!(
+        (plus - expect).abs() < 0.02 * expect.abs(),
+        "heading drift {plus}°, closed form {expect}°"
+    );
+    let (minus, expect_m) = drift([-300.0, 200.0, 0.0]);
+    assert!(
+        (minus - expect_m).abs() < 0.02 * expect_m.abs(),
+        "{minus}° against {expect_m}°"
+    );
+    assert!(
+        minus * plus < 0.0,
+        "the sign follows the residual: {plus}°, {minus}°"
+    );
+    assert!(
+        (minus + plus).abs() < 0.02 * plus.abs(),
+        "±δ: {plus}°, {minus}°"
+    );
+    let (tenth, _) = drift([30.0, -20.0, 0.0]);
+    assert!(
+        (10.0 * tenth - plus).abs() < 0.02 * plus.abs(),
+        "δ/10: {tenth}° against {plus}°/10"
+    );
+}

@@ -985,3 +985,86 @@ fn a_closed_stdout_pipe_is_not_a_failure() {
     assert!(!err.contains("panicked"), "{err}");
     assert!(d.join("o/summary.csv").is_file() && d.join("o/summary.json").is_file());
 }
+
+/// `sinsrot tolerance`: every reported tolerance is confirmed by the simulation at that
+/// residual, whose cost must equal the budget within 5%: the model follows the simulation
+/// within 2% of a quantity's peak in this regime (tests/analytic.rs), and at a tolerance the
+/// cost's peak is the budget, so 2% plus the quadratic form's remainder (≤ r²/12 ≈ 3e-7
+/// relative, `sins_core::tolerance`) is inside 5%. Bad input is one line with exit status 2.
+#[test]
+fn tolerance_reports_confirmed_tolerances_and_refuses_bad_budgets() {
+    let d = scratch_dir("cli_tolerance");
+    let base = [
+        "tolerance",
+        "static",
+        "--set",
+        "nav.mode=physical",
+        "--set",
+        "duration_s=900",
+    ];
+    let (code, out, err) = sinsrot(
+        &d,
+        &[
+            &base[..],
+            &["--budget", "heading_err_deg=0.005", "--out", "t"],
+        ]
+        .concat(),
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("worst direction"), "{out}");
+    let doc: serde_json::Value = serde_json::from_str(&read(&d.join("t/tolerance.json"))).unwrap();
+    assert!(read(&d.join("t/tolerance.md")).contains("| g-s α"));
+    let limit = doc["budget"]["limit"].as_f64().unwrap();
+    let mut confirmed = 0;
+    let worst = doc["worst_direction"]["tolerance_arcsec"].as_f64().unwrap();
+    for row in doc["angles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .chain([&doc["worst_direction"]])
+    {
+        let Some(tol) = row["tolerance_arcsec"].as_f64() else {
+            continue;
+        };
+        // The worst direction is at most every single angle's tolerance.
+        assert!(worst <= tol * (1.0 + 1e-9), "worst {worst}″ above {tol}″");
+        let sim = row["simulated"].as_f64().unwrap();
+        assert!(
+            (sim - limit).abs() <= 0.05 * limit,
+            "{row}: simulated {sim} against {limit}"
+        );
+        confirmed += 1;
+    }
+    // The g-s γ residual turns the reported heading by itself: its tolerance is the budget,
+    // 0.005° = 18″, to first order (the product terms are ~1e-4 of it).
+    let gamma = doc["angles"][2]["tolerance_arcsec"].as_f64().unwrap();
+    assert!((gamma - 18.0).abs() < 0.05 * 18.0, "γ: {gamma}″");
+    assert!(confirmed >= 6, "{doc}");
+    for (args, want) in [
+        (&["--budget", "heading_err_dg=1"][..], "unknown quantity"),
+        (&["--budget", "rms_heading_err_deg=1"][..], "no maximum"),
+        (&["--budget", "heading_err_deg=-1"][..], "finite bound > 0"),
+    ] {
+        let (code, _, err) = sinsrot(&d, &[&base[..], args, &["--out", "bad"]].concat());
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains(want) && err.contains("allowed"), "{err}");
+    }
+    let (code, _, err) = sinsrot(
+        &d,
+        &[
+            "tolerance",
+            "static",
+            "--budget",
+            "heading_err_deg=1",
+            "--out",
+            "eq",
+        ],
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("nav.mode") && err.contains("physical"),
+        "{err}"
+    );
+    assert!(!d.join("bad").exists() && !d.join("eq").exists());
+}

@@ -30,6 +30,38 @@ pub enum Command {
     Reproduce(ReproduceArgs),
     /// Convert a gnss-ins-sim motion_def CSV file into a scenario TOML (on stdout).
     ImportMotion(ImportArgs),
+    /// Calibration tolerances: the largest residual of each turntable angle that keeps an error inside a budget.
+    Tolerance(ToleranceArgs),
+}
+
+/// `sinsrot tolerance`.
+#[derive(Args, Debug)]
+pub struct ToleranceArgs {
+    /// The scenario file (TOML), or the name of a shipped scenario: static, land, air. It must
+    /// be in the physical mode (`--set nav.mode=physical`).
+    #[arg(value_name = "SCENARIO.toml")]
+    pub scenario: String,
+    /// The budget: `<q>_err_<unit>=MAX` bounds the largest |error| over the run that the
+    /// residual adds, `final_<q>_err_<unit>=MAX` the one at the end (e.g. heading_err_deg=0.05).
+    #[arg(long, value_name = "KEY=MAX", value_parser = budget)]
+    pub budget: sins_core::tolerance::Budget,
+    /// Override a scenario key (value as a TOML literal).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = key_value)]
+    pub set: Vec<(String, String)>,
+    /// Output directory.
+    #[arg(long, value_name = "DIR", default_value = "out/tolerance")]
+    pub out: PathBuf,
+    /// Overwrite a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub jobs: Option<u16>,
+}
+
+/// A `--budget` value.
+fn budget(s: &str) -> Result<sins_core::tolerance::Budget, String> {
+    sins_core::tolerance::Budget::parse(s)
 }
 
 /// Options shared by the commands that write MCAP logs.

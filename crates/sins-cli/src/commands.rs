@@ -2,14 +2,16 @@
 
 use crate::args::{Command, PlotArgs, ReproduceArgs, RunArgs};
 use crate::error::{CliError, EXIT_INTERRUPTED};
-use crate::exec::{check_limits, finish_logs, interrupted, log_rate, open_logs, Log};
+use crate::exec::{
+    check_limits, finish_logs, interrupted, load_scenario, log_rate, open_logs, Log,
+};
 use crate::output::{csv, json_text, prepare_dir, row_json, write_atomic, Existing};
 use crate::{import_motion, mcap, output, plot, sweep_cmd, table1};
 use sins_core::analytic::{Prediction, RunSink};
 use sins_core::errors::{Summary, QUANTITIES};
 use sins_core::lockstep::{run_group, Run};
 use sins_core::row::Row;
-use sins_core::scenario::{Scenario, Shipped};
+use sins_core::scenario::Shipped;
 use sins_core::sim::NullSink;
 use sins_core::sweep::{Base, SweepSpec};
 use std::path::{Path, PathBuf};
@@ -25,22 +27,8 @@ pub fn dispatch(c: &Command) -> Result<i32, CliError> {
             output::print(&import_motion::import_motion(&a.file)?)?;
             Ok(0)
         }
+        Command::Tolerance(a) => crate::tolerance_cmd::tolerance(a),
     }
-}
-
-/// A scenario file, or a shipped scenario by name.
-fn load_scenario(arg: &str) -> Result<(String, Scenario), CliError> {
-    let path = Path::new(arg);
-    if !path.exists() {
-        if let Ok(which) = arg.parse::<Shipped>() {
-            return Ok((arg.to_string(), which.scenario()?));
-        }
-    }
-    let label = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| arg.to_string());
-    Ok((label, Scenario::from_file(path)?))
 }
 
 /// `sinsrot run`.

@@ -2,8 +2,9 @@
 
 use crate::error::CliError;
 use crate::mcap::McapSink;
-use sins_core::scenario::Scenario;
+use sins_core::scenario::{Scenario, Shipped};
 use sins_core::sim::log_decimation;
+use std::path::Path;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -91,4 +92,19 @@ pub fn log_rate(scenarios: &[&Scenario], log_rate_hz: f64, imu_full_rate: bool) 
     } else {
         log_rate_hz
     }
+}
+
+/// A scenario file, or a shipped scenario by name.
+pub fn load_scenario(arg: &str) -> Result<(String, Scenario), CliError> {
+    let path = Path::new(arg);
+    if !path.exists() {
+        if let Ok(which) = arg.parse::<Shipped>() {
+            return Ok((arg.to_string(), which.scenario()?));
+        }
+    }
+    let label = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| arg.to_string());
+    Ok((label, Scenario::from_file(path)?))
 }

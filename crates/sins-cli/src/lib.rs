@@ -14,6 +14,7 @@
 //! | [`mcap`] | a run's MCAP log: channels, messages, writer, reader |
 //! | [`plot`] | SVG figures of error histories |
 //! | [`table1`] | the Table-1 report beside the paper's numbers |
+//! | [`tolerance_cmd`] | `sinsrot tolerance`: calibration tolerances, tolerance.md and .json |
 //! | [`import_motion`] | a gnss-ins-sim motion definition as a scenario |
 //! | [`output`] | files that appear whole, the output directory, CSV and JSON tables |
 //! | [`error`] | the one error type and the exit statuses |
@@ -28,3 +29,4 @@ pub mod output;
 pub mod plot;
 pub mod sweep_cmd;
 pub mod table1;
+pub mod tolerance_cmd;

@@ -88,6 +88,7 @@ pub mod sensor;
 pub mod sim;
 #[cfg(feature = "std")]
 pub mod sweep;
+pub mod tolerance;
 pub mod trajectory;
 pub mod truth;
 pub mod turntable;

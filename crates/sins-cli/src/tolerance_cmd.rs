@@ -1,0 +1,249 @@
+//! `sinsrot tolerance`: the calibration tolerances of `sins_core::tolerance` on a scenario,
+//! computed on all cores, as a terminal table, `tolerance.md` and `tolerance.json`.
+
+use crate::args::ToleranceArgs;
+use crate::error::{CliError, EXIT_INTERRUPTED};
+use crate::exec::{interrupted, load_scenario};
+use crate::output::{json_text, prepare_dir, write_atomic, Existing};
+use rayon::prelude::*;
+use serde_json::{json, Value};
+use sins_core::analytic::LINEAR_LIMIT_RAD;
+use sins_core::errors::QUANTITIES;
+use sins_core::math::DEG;
+use sins_core::tolerance::{analyse, check, Confirmed, Series, Tolerances, ANGLES, MAX_ARCSEC};
+use std::fmt::Write as _;
+
+/// `sinsrot tolerance`: returns the exit status.
+pub fn tolerance(a: &ToleranceArgs) -> Result<i32, CliError> {
+    let (label, base) = load_scenario(&a.scenario)?;
+    let scenario = base.with_overrides(&a.set)?;
+    let cfg = scenario.to_sim_config();
+    check(&cfg).map_err(CliError::usage)?;
+    sins_core::limits::checked_steps(&scenario).map_err(CliError::usage)?;
+    prepare_dir(
+        &a.out,
+        if a.force {
+            Existing::Overwrite
+        } else {
+            Existing::Refuse
+        },
+    )?;
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(j) = a.jobs {
+        builder = builder.num_threads(usize::from(j));
+    }
+    let pool = builder
+        .build()
+        .map_err(|e| CliError::failure(format!("cannot start worker threads: {e}")))?;
+    let map = |n: usize, f: &(dyn Fn(usize) -> Series + Sync)| -> Vec<Series> {
+        pool.install(|| (0..n).into_par_iter().map(f).collect())
+    };
+    let stop = || interrupted();
+    let Some(t) = analyse(&cfg, &a.budget, &map, &stop) else {
+        eprintln!("interrupted: nothing written");
+        return Ok(EXIT_INTERRUPTED);
+    };
+    if t.baseline_largest_angle_rad > LINEAR_LIMIT_RAD {
+        eprintln!(
+            "sinsrot: note: {}",
+            sins_core::analytic::outside_linear_regime(t.baseline_largest_angle_rad)
+                .unwrap_or_default()
+        );
+    }
+    let md = markdown(&label, &t);
+    write_atomic(&a.out.join("tolerance.md"), md.as_bytes())?;
+    write_atomic(
+        &a.out.join("tolerance.json"),
+        json_text(&to_json(&label, &scenario.to_toml(), &t)).as_bytes(),
+    )?;
+    crate::output::print(&text(&t))?;
+    crate::output::print(&format!(
+        "wrote tolerance.md and tolerance.json in {}\n",
+        a.out.display()
+    ))?;
+    Ok(0)
+}
+
+/// The tolerance as text: `> 3600` where the budget is not reached in the searched range.
+fn arcsec(c: &Confirmed) -> String {
+    match c.tolerance_arcsec {
+        Some(t) => format!("{t:.1}"),
+        None => format!("> {MAX_ARCSEC:.0}"),
+    }
+}
+
+/// Simulated cost over the budget, as a ratio.
+fn ratio(c: &Confirmed, limit: f64) -> String {
+    c.simulated
+        .map_or("—".into(), |s| format!("{:.3}", s / limit))
+}
+
+/// The rows: label, tolerance, simulated cost, ratio.
+fn rows(t: &Tolerances) -> Vec<[String; 4]> {
+    let unit = QUANTITIES[t.budget.quantity].1;
+    let mut out: Vec<[String; 4]> = t
+        .angles
+        .iter()
+        .zip(ANGLES)
+        .map(|(c, (key, k, label))| {
+            let sign = c.residual_arcsec.map_or(String::new(), |r| {
+                if r[k_index(key, k)] < 0.0 {
+                    " (−)".into()
+                } else {
+                    " (+)".into()
+                }
+            });
+            [
+                format!("{label}{sign}"),
+                arcsec(c),
+                c.simulated
+                    .map_or("—".into(), |s| format!("{s:.4e} {unit}")),
+                ratio(c, t.budget.limit),
+            ]
+        })
+        .collect();
+    out.push([
+        "worst direction".into(),
+        arcsec(&t.worst),
+        t.worst
+            .simulated
+            .map_or("—".into(), |s| format!("{s:.4e} {unit}")),
+        ratio(&t.worst, t.budget.limit),
+    ]);
+    out
+}
+
+/// The index in the residual vector of ANGLES' (key, element).
+fn k_index(key: &str, k: usize) -> usize {
+    ANGLES
+        .iter()
+        .position(|(a, e, _)| *a == key && *e == k)
+        .unwrap_or(0)
+}
+
+const HEAD: [&str; 4] = [
+    "angle",
+    "tolerance (″)",
+    "simulated cost",
+    "simulated / budget",
+];
+
+/// The terminal table.
+fn text(t: &Tolerances) -> String {
+    let rows = rows(t);
+    let w: Vec<usize> = (0..4)
+        .map(|c| {
+            rows.iter()
+                .map(|r| r[c].chars().count())
+                .chain([HEAD[c].chars().count()])
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let mut s = format!("budget: {} ≤ {}\n", t.budget.key, t.budget.limit);
+    let line = |s: &mut String, r: [&str; 4]| {
+        let _ = write!(s, "{:<w0$}", r[0], w0 = w[0]);
+        for c in 1..4 {
+            let pad = w[c] - r[c].chars().count();
+            let _ = write!(s, "  {}{}", " ".repeat(pad), r[c]);
+        }
+        s.push('\n');
+    };
+    line(&mut s, HEAD);
+    s.push_str(&"-".repeat(w.iter().sum::<usize>() + 6));
+    s.push('\n');
+    for r in &rows {
+        line(&mut s, [&r[0], &r[1], &r[2], &r[3]]);
+    }
+    s
+}
+
+/// tolerance.md.
+fn markdown(label: &str, t: &Tolerances) -> String {
+    let mut s = format!(
+        "# Calibration tolerances: {label}\n\nBudget: `{}` ≤ {} — the {} |{} error| that a \
+         calibration residual adds to the run (the run with the residual less the perfectly \
+         calibrated one, same seed).\n\n",
+        t.budget.key,
+        t.budget.limit,
+        if t.budget.final_only {
+            "final"
+        } else {
+            "largest over the run of the"
+        },
+        QUANTITIES[t.budget.quantity].0,
+    );
+    s.push_str("| angle | scenario key | tolerance (″) | simulated cost | simulated / budget |\n");
+    s.push_str("|---|---|---:|---:|---:|\n");
+    let rows = rows(t);
+    for (r, (key, k, _)) in rows.iter().zip(ANGLES) {
+        let _ = writeln!(
+            s,
+            "| {} | `{key}[{k}]` | {} | {} | {} |",
+            r[0], r[1], r[2], r[3]
+        );
+    }
+    if let Some(last) = rows.last() {
+        let _ = writeln!(
+            s,
+            "| {} | all at once | {} | {} | {} |",
+            last[0], last[1], last[2], last[3]
+        );
+    }
+    s.push_str(
+        "\nEach tolerance is the smallest residual of that angle alone (either sign, all others \
+         zero) at which the linear model's cost reaches the budget; (+) or (−) is the sign that \
+         reaches it first. \"Worst direction\" is the smallest residual magnitude that reaches \
+         it with every angle free, searched over the ± axes, the directions of the linear \
+         response at its peak, the eigenvectors of its quadratic part and 400 fixed \
+         pseudo-random directions (an upper bound of the true worst case). \"Simulated\" is \
+         the full simulation at that residual; at a tolerance it equals the budget to the \
+         model's accuracy. `> 3600` means the budget is not reached inside the residuals' \
+         range.\n",
+    );
+    if let Some(r) = t.worst.residual_arcsec {
+        s.push_str("\nThe worst direction found (″):\n\n| angle | residual (″) |\n|---|---:|\n");
+        for (x, (_, _, label)) in r.iter().zip(ANGLES) {
+            let _ = writeln!(s, "| {label} | {x:.2} |");
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\nLargest predicted angle with a perfect calibration: {:.4}° (the model's regime ends at \
+         {:.2}°).",
+        t.baseline_largest_angle_rad / DEG,
+        LINEAR_LIMIT_RAD / DEG
+    );
+    s
+}
+
+/// tolerance.json.
+fn to_json(label: &str, scenario_toml: &str, t: &Tolerances) -> Value {
+    let row = |c: &Confirmed| {
+        json!({
+            "tolerance_arcsec": c.tolerance_arcsec,
+            "residual_arcsec": c.residual_arcsec.map(|r| r.to_vec()),
+            "simulated": c.simulated,
+        })
+    };
+    json!({
+        "scenario": label,
+        "budget": {
+            "key": t.budget.key,
+            "quantity": format!("{}_err_{}", QUANTITIES[t.budget.quantity].0, QUANTITIES[t.budget.quantity].1),
+            "final": t.budget.final_only,
+            "limit": t.budget.limit,
+        },
+        "angles": t.angles.iter().zip(ANGLES).map(|(c, (key, k, label))| {
+            let mut v = row(c);
+            v["key"] = json!(format!("{key}[{k}]"));
+            v["label"] = json!(label);
+            v
+        }).collect::<Vec<Value>>(),
+        "worst_direction": row(&t.worst),
+        "max_arcsec": MAX_ARCSEC,
+        "baseline_largest_angle_rad": t.baseline_largest_angle_rad,
+        "resolved_scenario": scenario_toml,
+        "version": env!("CARGO_PKG_VERSION"),
+    })
+}

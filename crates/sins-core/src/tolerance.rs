@@ -370,7 +370,7 @@ impl Response {
         out
     }
 
-    /// The worst direction: the smallest [`Self::tolerance_along`] over [`Self::directions`],
+    /// The worst direction: the smallest [`Self::tolerance_along`] over the searched directions,
     /// with its direction; `None` if no searched direction reaches the budget.
     pub fn worst(&self, budget: &Budget) -> Option<(f64, [f64; N_ANGLES])> {
         self.directions(budget)

@@ -246,6 +246,38 @@ fn the_prediction_does_not_depend_on_the_seed_or_the_log_rate() {
     assert_eq!(a, b);
 }
 
+#[test]
+fn prediction_follows_accelerometers_on_the_untilted_layer() {
+    use sins_core::turntable::{Structure, TiltedSensors};
+    // With `tilted_sensors = "gyros"` the rotating accelerometers sit on s: the equivalent
+    // mode carries their errors through C̄_s^b, a calibrated physical computer through
+    // C̄_g^b Ĉ_s^g (and, in the modified structure, the s rebuild of the fixed z), and the
+    // model's accelerometer drive and maps must follow, in both structures. (Here the gyro
+    // errors dominate, so this checks the whole at 2%; the accelerometer maps themselves are
+    // checked exactly by the unit tests of `imu` and `navcomputer`.)
+    for (mode, structure) in [
+        (FidelityMode::Equivalent, Structure::Modified),
+        (FidelityMode::Physical, Structure::Modified),
+        (FidelityMode::Physical, Structure::Traditional),
+    ] {
+        let mut cfg = deterministic("land", VerticalChannel::Fixed, 3600.0);
+        cfg.turntable.tilted_sensors = TiltedSensors::Gyros;
+        cfg.turntable.structure = structure;
+        cfg.nav.mode = mode;
+        cfg.turntable.assumed = AssumedGeometry::True;
+        if structure == Structure::Traditional {
+            // As in the traditional-structure test above: 50 ppm of the 6°/s table rate on
+            // the rotating z gyro would be a 1.1°/h unmodulated drift, out of the linear
+            // regime within the hour; 1 ppm keeps it in.
+            for g in cfg.imu.errors.gyro.iter_mut() {
+                g.scale_factor = 1e-6;
+            }
+        }
+        assert_eq!(sins_core::analytic::caveat(&cfg), None);
+        assert_prediction_follows(&cfg);
+    }
+}
+
 /// The random-error scenario of the Monte Carlo test: static, rotating at 6°/s with the
 /// paper's tilts, every random term on (white noise, turn-on bias, Gauss-Markov bias and, for
 /// the gyros, a bias random walk), no deterministic error.

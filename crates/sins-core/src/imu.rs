@@ -9,6 +9,11 @@
 //!   turn, which leaks into x and y through the g-s tilt) and Δv^g = ∫ C_b^g(θ(t)) f^b dt;
 //! - fixed layer: Δθ^f = C_b^f Δθ^b, Δv^f = C_b^f Δv^b.
 //!
+//! Where the rotating accelerometers sit is [`TiltedSensors`]: with `all` (the default) on g
+//! like the gyros; with `gyros` on the untilted rotating layer s, so that they sense
+//! Δv^s = ∫ C_b^s(θ(t)) f^b dt, C_s^b = C_r^b R_z(θ), and the g-s tilt moves the gyros alone.
+//! (No table-rate term there: a specific force has none.)
+//!
 //! The sensors sit at the centre of rotation (no lever arm). The integrals over the turning
 //! C_b^g use the exact body increment and Simpson's rule for the part that turns during the
 //! interval: ∫ C ω dt = C_m Δθ^b + (T/6)[(C₀ − C_m) ω₀ + (C₁ − C_m) ω₁], exact when the
@@ -19,17 +24,20 @@
 //!   encoder readings, for the navigation computer to rebuild increments from.
 //! - [`TurntableImu::equivalent_body_increments`] (equivalent, the paper's model): the ideal
 //!   body increments plus each sensor's error carried into b through the true geometry,
-//!   C_g^b for the rotating layer (averaged exactly over the interval) and C_f^b for the fixed
-//!   layer — eq. (7) and (10) with exact matrices. A sensor's error is its output minus the
+//!   C_g^b for the rotating layer (averaged exactly over the interval; C_s^b for rotating
+//!   accelerometers with `tilted_sensors = "gyros"`) and C_f^b for the fixed layer — eq. (7)
+//!   and (10) with exact matrices. A sensor's error is its output minus the
 //!   true increment along its nominal axis, computed from what it physically senses, so the
 //!   scale-factor and axis errors act on the turntable rate too (50 ppm of 6°/s is 1.1°/h on
 //!   a rotating z gyro of the traditional structure); what the equivalent mode leaves out is
 //!   only the geometric effect of the tilts on the true signal.
 
-use crate::frames::{LinearMap, Rot, Vec3, B, F, G, R};
+use crate::frames::{LinearMap, Rot, Vec3, B, F, G, R, S};
 use crate::sensor::{sensitive_axis, ImuErrors, ImuModel, SensorErrors, SensorModel};
 use crate::truth::TruthInterval;
-use crate::turntable::{Encoder, GeometryMatrices, Structure, TableMotion, TurntableConfig};
+use crate::turntable::{
+    Encoder, GeometryMatrices, Structure, TableMotion, TiltedSensors, TurntableConfig,
+};
 use nalgebra::Vector3;
 
 /// The six measurements of one interval and the encoder readings at its ends.
@@ -43,11 +51,14 @@ pub struct RawImu {
     pub encoder: [f64; 2],
 }
 
-/// True layer-frame increments of one interval.
+/// True layer-frame increments of one interval. The rotating accelerometers' increment is
+/// `dv_g` when they sit on g (`tilted_sensors = "all"`), `dv_s` when on s (`"gyros"`); the
+/// other one stays zero.
 #[derive(Clone, Copy, Debug)]
 struct LayerIncrements {
     dtheta_g: Vec3<G>,
     dv_g: Vec3<G>,
+    dv_s: Vec3<S>,
     dtheta_f: Vec3<F>,
     dv_f: Vec3<F>,
 }
@@ -56,6 +67,7 @@ struct LayerIncrements {
 #[derive(Clone, Debug)]
 pub struct TurntableImu {
     structure: Structure,
+    tilted: TiltedSensors,
     geo: GeometryMatrices,
     c_b_f: Rot<B, F>,
     spin_g: Vec3<G>,
@@ -97,6 +109,7 @@ impl TurntableImu {
             trig: [(f64::NAN, 0.0, 0.0); 2],
             input_dependent: [dependent(&errors.gyro), dependent(&errors.accel)],
             structure: table.structure,
+            tilted: table.tilted_sensors,
             geo: g.matrices(),
             c_b_f: g.c_f_b().transpose(),
             spin_g: g.spin_axis_g(),
@@ -151,6 +164,7 @@ impl TurntableImu {
         let mut li = LayerIncrements {
             dtheta_g: Vec3::zeros(),
             dv_g: Vec3::zeros(),
+            dv_s: Vec3::zeros(),
             dtheta_f: Vec3::zeros(),
             dv_f: Vec3::zeros(),
         };
@@ -163,13 +177,16 @@ impl TurntableImu {
         if !(gyro || accel) {
             return li;
         }
+        let accel_on_s = self.tilted == TiltedSensors::Gyros;
         if th0 == th1 {
             let (s0, c0) = self.sin_cos(th0);
             let c_b_g = self.geo.c_g_b_sc(s0, c0).transpose();
             if gyro {
                 li.dtheta_g = c_b_g * iv.delta_theta_b;
             }
-            if accel {
+            if accel && accel_on_s {
+                li.dv_s = self.geo.c_s_b_sc(s0, c0).transpose() * iv.delta_v_b;
+            } else if accel {
                 li.dv_g = c_b_g * iv.delta_v_b;
             }
         } else {
@@ -187,7 +204,16 @@ impl TurntableImu {
                     cm * iv.delta_theta_b.raw() + ((c0 - cm) * o0.raw() + (c1 - cm) * o1.raw()) * w;
                 li.dtheta_g = Vec3::from_raw(dth) + self.spin_g * (th1 - th0);
             }
-            if accel {
+            if accel && accel_on_s {
+                // The same Simpson rule on the turning C_b^s.
+                let c0 = self.geo.c_s_b_sc(s0, k0).transpose().matrix();
+                let cm = self.geo.c_s_b_sc(sm, km).transpose().matrix();
+                let c1 = self.geo.c_s_b_sc(s1, k1).transpose().matrix();
+                let [f0, _, f1] = iv.f_b;
+                let dv =
+                    cm * iv.delta_v_b.raw() + ((c0 - cm) * f0.raw() + (c1 - cm) * f1.raw()) * w;
+                li.dv_s = Vec3::from_raw(dv);
+            } else if accel {
                 let [f0, _, f1] = iv.f_b;
                 let dv =
                     cm * iv.delta_v_b.raw() + ((c0 - cm) * f0.raw() + (c1 - cm) * f1.raw()) * w;
@@ -212,7 +238,11 @@ impl TurntableImu {
         let mut along_a = [0.0; 3];
         for k in 0..3 {
             let (w, v) = if self.on_rotating_layer(k) {
-                (li.dtheta_g.raw(), li.dv_g.raw())
+                let v = match self.tilted {
+                    TiltedSensors::All => li.dv_g.raw(),
+                    TiltedSensors::Gyros => li.dv_s.raw(),
+                };
+                (li.dtheta_g.raw(), v)
             } else {
                 (li.dtheta_f.raw(), li.dv_f.raw())
             };
@@ -262,6 +292,25 @@ impl TurntableImu {
         LinearMap::from_matrix(acc / (t1 - t0))
     }
 
+    /// ∫ C_s^b dt / T over [t0, t1], as [`Self::mean_c_g_b`] (for accelerometers on s).
+    fn mean_c_s_b(&mut self, t0: f64, t1: f64, th0: f64, th1: f64) -> LinearMap<S, B> {
+        if self.motion.is_linear_on(t0, t1) {
+            let (sc0, sc1) = (self.sin_cos(th0), self.sin_cos(th1));
+            return self.geo.c_s_b_mean_sc(th0, sc0, th1, sc1);
+        }
+        let mut cuts = alloc::vec::Vec::with_capacity(4);
+        self.motion.breakpoints(t0, t1, &mut cuts);
+        cuts.push(t1);
+        let mut acc = nalgebra::Matrix3::zeros();
+        let (mut ta, mut tha) = (t0, th0);
+        for &tb in &cuts {
+            let thb = self.motion.angle(tb);
+            acc += self.geo.c_s_b_mean(tha, thb).matrix() * (tb - ta);
+            (ta, tha) = (tb, thb);
+        }
+        LinearMap::from_matrix(acc / (t1 - t0))
+    }
+
     /// Each sensor's error over the interval (its output − the true increment along its
     /// nominal axis) and where those errors point in b, for the equivalent mode and the
     /// analytic model.
@@ -278,6 +327,7 @@ impl TurntableImu {
             gyro_fix: Vector3::zeros(),
             accel_fix: Vector3::zeros(),
             c_mean: LinearMap::identity(),
+            c_mean_s: None,
             turn_err: 0.0,
         };
         for k in 0..3 {
@@ -296,6 +346,9 @@ impl TurntableImu {
         let th0 = self.motion.angle(t0);
         let th1 = self.motion.angle(t1);
         p.c_mean = self.mean_c_g_b(t0, t1, th0, th1);
+        if self.tilted == TiltedSensors::Gyros {
+            p.c_mean_s = Some(self.mean_c_s_b(t0, t1, th0, th1));
+        }
         if self.structure == Structure::Traditional {
             // Eq. (2): the computer removes the commanded table turn from the rotating z gyro,
             // so the rate error δΩ stays in it, along the spin axis.
@@ -312,9 +365,7 @@ impl TurntableImu {
         let mut dtheta = iv.delta_theta_b
             + p.c_mean * Vec3::<G>::from_raw(p.gyro_rot)
             + c_f_b * Vec3::<F>::from_raw(p.gyro_fix);
-        let dv = iv.delta_v_b
-            + p.c_mean * Vec3::<G>::from_raw(p.accel_rot)
-            + c_f_b * Vec3::<F>::from_raw(p.accel_fix);
+        let dv = iv.delta_v_b + p.accel_rot_b() + c_f_b * Vec3::<F>::from_raw(p.accel_fix);
         if p.turn_err != 0.0 {
             dtheta += self.spin_b() * p.turn_err;
         }
@@ -327,24 +378,26 @@ impl TurntableImu {
     }
 
     /// The errors the equivalent mode adds to the body increments of this interval, and the
-    /// interval's mean map from the sensors' axes to b: column k (gyros and accelerometers
-    /// alike) is the direction in b of sensor axis k, C̄_g^b e_k on the rotating layer
-    /// (averaged over the interval) and C_f^b e_k on the fixed one. The analytic model uses
-    /// the first for its deterministic drive and the second to carry random errors into b.
+    /// interval's mean maps from the sensors' axes to b: column k is the direction in b of
+    /// sensor axis k, C̄_g^b e_k on the rotating layer (averaged over the interval; C̄_s^b e_k
+    /// for a rotating accelerometer on s) and C_f^b e_k on the fixed one, one map for the
+    /// gyros and one for the accelerometers. The analytic model uses the errors for its
+    /// deterministic drive and the maps to carry random errors into b.
     pub fn equivalent_errors(&mut self, iv: &TruthInterval) -> EquivalentDrive {
         let p = self.equivalent_parts(iv);
         let c_f_b = self.geo.c_f_b;
         let mut dtheta =
             p.c_mean * Vec3::<G>::from_raw(p.gyro_rot) + c_f_b * Vec3::<F>::from_raw(p.gyro_fix);
-        let dv =
-            p.c_mean * Vec3::<G>::from_raw(p.accel_rot) + c_f_b * Vec3::<F>::from_raw(p.accel_fix);
+        let dv = p.accel_rot_b() + c_f_b * Vec3::<F>::from_raw(p.accel_fix);
         if p.turn_err != 0.0 {
             dtheta += self.spin_b() * p.turn_err;
         }
         let mut sensor_to_b = p.c_mean.matrix();
+        let mut accel_to_b = p.c_mean_s.map_or(sensor_to_b, |c| c.matrix());
         for k in 0..3 {
             if !self.on_rotating_layer(k) {
                 sensor_to_b.set_column(k, &c_f_b.matrix().column(k));
+                accel_to_b.set_column(k, &c_f_b.matrix().column(k));
             }
         }
         let e = |a: Vector3<f64>, b: Vector3<f64>| a + b;
@@ -353,21 +406,36 @@ impl TurntableImu {
             dtheta_b: dtheta,
             dv_b: dv,
             sensor_to_b,
+            accel_to_b,
             sensor_errors: [eg.x, eg.y, eg.z, ea.x, ea.y, ea.z],
             c_mean_g_b: p.c_mean,
         }
     }
 }
 
-/// The sensor errors of one interval by layer, the interval's mean C_g^b and the table-turn
-/// error left in the rotating z gyro (traditional structure), rad.
+/// The sensor errors of one interval by layer, the interval's mean C_g^b (and mean C_s^b for
+/// rotating accelerometers on s) and the table-turn error left in the rotating z gyro
+/// (traditional structure), rad.
 struct EquivalentParts {
     gyro_rot: Vector3<f64>,
     accel_rot: Vector3<f64>,
     gyro_fix: Vector3<f64>,
     accel_fix: Vector3<f64>,
     c_mean: LinearMap<G, B>,
+    /// `Some` exactly when the rotating accelerometers sit on s (`tilted_sensors = "gyros"`).
+    c_mean_s: Option<LinearMap<S, B>>,
     turn_err: f64,
+}
+
+impl EquivalentParts {
+    /// The rotating accelerometers' errors carried into b: through C̄_g^b when they sit on g,
+    /// through C̄_s^b when on s.
+    fn accel_rot_b(&self) -> Vec3<B> {
+        match self.c_mean_s {
+            None => self.c_mean * Vec3::<G>::from_raw(self.accel_rot),
+            Some(c) => c * Vec3::<S>::from_raw(self.accel_rot),
+        }
+    }
 }
 
 /// What the equivalent mode adds to one interval's body increments (see
@@ -378,13 +446,137 @@ pub struct EquivalentDrive {
     pub dtheta_b: Vec3<B>,
     /// Velocity-increment error in b, m/s.
     pub dv_b: Vec3<B>,
-    /// Mean map from sensor axis k (column k; g or f by the sensor's layer) to b over the
+    /// Mean map from gyro axis k (column k; g or f by the gyro's layer) to b over the
     /// interval, dimensionless.
     pub sensor_to_b: nalgebra::Matrix3<f64>,
+    /// The same for accelerometer axis k (g, s or f by where it sits): equal to
+    /// `sensor_to_b` unless `tilted_sensors = "gyros"` puts the rotating ones on s.
+    pub accel_to_b: nalgebra::Matrix3<f64>,
     /// Each sensor's own error over the interval (output − true increment along its nominal
     /// axis): gyros x, y, z (rad), then accelerometers x, y, z (m/s).
     pub sensor_errors: [f64; 6],
     /// The true C_g^b averaged over the interval (a linear map, not a rotation),
     /// dimensionless.
     pub c_mean_g_b: LinearMap<G, B>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::attitude::{rot_z, Euler};
+    use crate::earth::Position;
+    use crate::math::{sinc, DEG, UG};
+    use crate::trajectory::{StartState, Trajectory};
+    use crate::truth::TruthGenerator;
+    use crate::turntable::{Geometry, Schedule};
+    use nalgebra::Matrix3;
+
+    /// A modified-structure table turning at 6°/s with every angle of its geometry non-zero,
+    /// the accelerometers biased (x, y on the rotating layer, z on the fixed one), the gyros
+    /// ideal, and the 101st interval of a vehicle at rest.
+    fn biased(tilted: TiltedSensors) -> (TurntableImu, TruthInterval, Geometry, [f64; 3]) {
+        let geometry = Geometry {
+            tilt_gs: [1.2 * DEG, 1.3 * DEG, 1.5 * DEG],
+            tilt_sf: [0.5 * DEG, -0.3 * DEG, 0.2 * DEG],
+            fixed_to_body: [0.05 * DEG, 0.1 * DEG, -0.2 * DEG],
+        };
+        let table = TurntableConfig {
+            schedule: Schedule::Continuous {
+                rate_rps: 6.0 * DEG,
+            },
+            tilted_sensors: tilted,
+            geometry,
+            ..TurntableConfig::default()
+        };
+        let bias = [100.0 * UG, -50.0 * UG, 10.0 * UG];
+        let mut errors = ImuErrors::default();
+        for k in 0..3 {
+            errors.accel[k].bias = bias[k];
+        }
+        let dt = 0.02;
+        let mut imu = TurntableImu::new(&table, &errors, dt, 0);
+        let traj = Trajectory {
+            start: StartState {
+                position: Position {
+                    lat: 20.0 * DEG,
+                    lon: 110.0 * DEG,
+                    height: 500.0,
+                },
+                attitude: Euler::new(0.0, 0.0, 0.0),
+                speed_mps: 0.0,
+            },
+            segments: alloc::vec::Vec::new(),
+        };
+        let mut truth = TruthGenerator::new(&traj, dt);
+        let mut iv = truth.next_interval();
+        for _ in 0..100 {
+            iv = truth.next_interval();
+            // The imu is stepped as a run steps it (its sine cache follows the intervals).
+            imu.equivalent_errors(&iv);
+        }
+        (imu, iv, geometry, bias)
+    }
+
+    /// With `tilted_sensors = "gyros"` a rotating accelerometer sits on s, so the equivalent
+    /// mode carries its error through the interval mean of C_s^b = C_f^b C_r^f R_z(θ), without
+    /// the g-s tilt: for a constant bias b_k on rotating axis k over an interval [t₀, t₁] in
+    /// which θ goes linearly from θ₀ to θ₁,
+    ///
+    /// δv^b = C_f^b C_r^f R̄ (b_x T, b_y T, 0) + C_f^b (0, 0, b_z T),
+    ///
+    /// R̄ = R_z(θ_m) with its x-y block scaled by sinc((θ₁ − θ₀)/2), θ_m the mid angle (the
+    /// exact mean of R_z). The bias reaches the error exactly (the sensor adds b·T to an input
+    /// it need not compute, having no input-dependent error). Tolerance: the code takes R̄ by
+    /// the chord, (sin θ₁ − sin θ₀)/Δ, which costs ε/Δ relative (Δ = 0.12° = 2.1e-3 rad:
+    /// 1.1e-13), and the matrix products a few ε more; 1e-11 of |b|·T bounds both a hundred
+    /// times over. The same bias through C̄_g^b (the tilt on every sensor) is off by about the
+    /// 1.2-1.5° tilt, 2% of |b|·T, so the test tells the two apart.
+    #[test]
+    fn a_rotating_accelerometer_on_s_is_carried_through_c_s_b() {
+        let (mut imu, iv, geometry, bias) = biased(TiltedSensors::Gyros);
+        let dt = 0.02;
+        let drive = imu.equivalent_errors(&iv);
+        let (t1, omega) = (iv.end.t, 6.0 * DEG);
+        let (th0, th1) = (omega * (t1 - dt), omega * t1);
+        let k = sinc(0.5 * (th1 - th0));
+        let mut r_mean = rot_z(0.5 * (th0 + th1));
+        for i in 0..2 {
+            for j in 0..2 {
+                r_mean[(i, j)] *= k;
+            }
+        }
+        let c_r_b = geometry.c_f_b().matrix() * geometry.c_r_f().matrix();
+        let c_s_b_mean: Matrix3<f64> = c_r_b * r_mean;
+        let rot = Vector3::new(bias[0] * dt, bias[1] * dt, 0.0);
+        let fix = Vector3::new(0.0, 0.0, bias[2] * dt);
+        let want = c_s_b_mean * rot + geometry.c_f_b().matrix() * fix;
+        let scale = Vector3::from(bias).norm() * dt;
+        let got = drive.dv_b.raw();
+        assert!(
+            (got - want).norm() < 1e-11 * scale,
+            "δv^b {got:?}, expected {want:?}"
+        );
+        // The rotating columns of the accelerometers' map are C̄_s^b's, the fixed one C_f^b's;
+        // the gyros' map keeps C̄_g^b.
+        let tol = 1e-11;
+        for c in 0..2 {
+            let d = drive.accel_to_b.column(c) - c_s_b_mean.column(c);
+            assert!(d.norm() < tol, "column {c}: {d:?}");
+            let d = drive.sensor_to_b.column(c) - drive.c_mean_g_b.matrix().column(c);
+            assert!(d.norm() == 0.0, "gyro column {c}: {d:?}");
+        }
+        assert_eq!(
+            drive.accel_to_b.column(2),
+            geometry.c_f_b().matrix().column(2)
+        );
+        // Through C̄_g^b instead, the error would be off by the tilt.
+        let through_g = drive.c_mean_g_b.matrix() * rot + geometry.c_f_b().matrix() * fix;
+        assert!((through_g - want).norm() > 0.01 * scale);
+        // And with the tilt on every sensor it is.
+        let (mut imu, iv, _, _) = biased(TiltedSensors::All);
+        let drive = imu.equivalent_errors(&iv);
+        let all = drive.dv_b.raw();
+        assert!((all - through_g).norm() < 1e-11 * scale, "{all:?} {through_g:?}");
+        assert_eq!(drive.accel_to_b, drive.sensor_to_b);
+    }
 }

@@ -20,17 +20,40 @@
 //! without the table-rate term. The matrices are evaluated at the mid-interval encoder angle;
 //! they multiply only the small tilt-coupled terms, so the error of that is second order in
 //! the tilt and in Ω·T.
+//!
+//! Accelerometers on the untilted rotating layer (`tilted_sensors = "gyros"`): then the
+//! rotating accelerometers measure along s, not along the navigated g, and the two differ by
+//! the g-s tilt, C_s^g. Which layer frame each triad is mounted in is part of the design,
+//! like the structure, so the computer knows it; how far s is from g it takes from its
+//! assumed geometry, Ĉ_s^g. It navigates g (the gyros' frame, in which the attitude is
+//! integrated), so it turns the accelerometer increments into g:
+//!
+//! - traditional structure: Δv^g = Ĉ_s^g Δv^s, all three outputs being along s;
+//! - modified structure: x and y are along s and z along f, so the rebuild above is done
+//!   for s instead of g — solve [(Ĉ_f^s)_x; (Ĉ_f^s)_y; e_zᵀ] v^f = [a_x, a_y, a_z] with
+//!   Ĉ_f^s(θ) = R_z(−θ) Ĉ_f^r, complete Δv^s with its z row (Ĉ_f^s)_z v^f — and then
+//!   Δv^g = Ĉ_s^g Δv^s (= Ĉ_f^g v^f).
+//!
+//! Ĉ_s^g does not turn with the table (s and g turn together), so this rotation has no
+//! mid-interval trap: it is exact for any Ω·T. A computer that assumes coincident frames
+//! (`nominal`) takes s for g, Ĉ_s^g = I, and passes the outputs through as with `all`; an
+//! uncalibrated computer thereby ignores the tilt between its gyro and accelerometer triads.
+//! With a zero g-s tilt, s is g and the two placements give the same numbers.
 
 use crate::frames::{Quat, Rot, Vec3, B, G, N};
 use crate::imu::RawImu;
-use crate::turntable::{Geometry, GeometryMatrices, Structure, TurntableConfig};
+use crate::turntable::{Geometry, GeometryMatrices, Structure, TiltedSensors, TurntableConfig};
 use nalgebra::{Matrix3, Vector3};
 
 /// Rebuilds navigated-frame increments for the physical mode.
 #[derive(Clone, Debug)]
 pub struct NavComputer {
     structure: Structure,
+    /// Where the rotating accelerometers sit (g, or s).
+    tilted: TiltedSensors,
     geo: GeometryMatrices,
+    /// Assumed C_s^g: from the rotating accelerometers' frame s to g (used with `gyros`).
+    c_s_g: Matrix3<f64>,
     /// Assumed spin axis in g, ĉ = Ĉ_s^g e_z.
     spin_g: Vector3<f64>,
     nominal: bool,
@@ -40,11 +63,14 @@ pub struct NavComputer {
 
 impl NavComputer {
     /// A computer that assumes `assumed` geometry for a table of `structure` and takes the
-    /// encoder reading for the table angle (no offset).
+    /// encoder reading for the table angle (no offset), every rotating sensor on g.
     pub fn new(structure: Structure, assumed: &Geometry) -> Self {
+        let geo = assumed.matrices();
         Self {
             structure,
-            geo: assumed.matrices(),
+            tilted: TiltedSensors::All,
+            c_s_g: geo.c_g_s.matrix().transpose(),
+            geo,
             spin_g: assumed.spin_axis_g().raw(),
             nominal: *assumed == Geometry::nominal(),
             encoder_offset_rad: 0.0,
@@ -56,8 +82,15 @@ impl NavComputer {
     pub fn for_table(table: &TurntableConfig) -> Self {
         Self {
             encoder_offset_rad: table.assumed_encoder_offset_rad(),
+            tilted: table.tilted_sensors,
             ..Self::new(table.structure, &table.assumed_geometry())
         }
+    }
+
+    /// Whether the rotating accelerometers measure along s, to be turned into g.
+    #[inline]
+    fn accel_on_s(&self) -> bool {
+        self.tilted == TiltedSensors::Gyros && !self.nominal
     }
 
     /// The table angle the computer takes from an encoder reading, rad: the reading less the
@@ -90,7 +123,8 @@ impl NavComputer {
     /// reading `reading`: the identity for the traditional structure and for nominal
     /// geometry; for the modified structure with tilts the z row is ĉ_z^T M⁻¹ (the rebuilt z
     /// increment is (Ĉ_f^g)_z · ω^f with ω^f = M⁻¹[x, y, z_f]). The same map serves the gyros
-    /// and the accelerometers (the table-rate term is not a sensor error).
+    /// and, when they sit on g, the accelerometers (the table-rate term is not a sensor
+    /// error); see [`Self::accel_error_map`].
     pub fn error_map(&self, reading: f64) -> Matrix3<f64> {
         if self.structure == Structure::Traditional || self.nominal {
             return Matrix3::identity();
@@ -102,6 +136,39 @@ impl NavComputer {
         let mut k = Matrix3::identity();
         k.set_row(2, &(c_f_g.row(2) * m_inv));
         k
+    }
+
+    /// The map from the accelerometers' own errors to the errors of the g-frame velocity
+    /// increments [`Self::increments`] rebuilds, at encoder reading `reading`: the gyros' map
+    /// ([`Self::error_map`]) when the rotating accelerometers sit on g or the computer
+    /// assumes coincident frames; with them on s, Ĉ_s^g (traditional) or Ĉ_s^g K_s (modified,
+    /// K_s the identity with z row (Ĉ_f^s)_z M_s⁻¹, M_s = [(Ĉ_f^s)_x; (Ĉ_f^s)_y; e_zᵀ]).
+    pub fn accel_error_map(&self, reading: f64) -> Matrix3<f64> {
+        if !self.accel_on_s() {
+            return self.error_map(reading);
+        }
+        if self.structure == Structure::Traditional {
+            return self.c_s_g;
+        }
+        let (c_f_s, m) = self.rebuild_matrices_s(self.table_angle(reading));
+        let Some(m_inv) = m.try_inverse() else {
+            return self.c_s_g;
+        };
+        let mut k = Matrix3::identity();
+        k.set_row(2, &(c_f_s.row(2) * m_inv));
+        self.c_s_g * k
+    }
+
+    /// Ĉ_f^s(θ) and the matrix M_s whose rows are its x and y rows and e_zᵀ, at table angle
+    /// `theta` (offset already removed): [`Self::rebuild_matrices`] for accelerometers on s.
+    fn rebuild_matrices_s(&self, theta: f64) -> (Matrix3<f64>, Matrix3<f64>) {
+        let c_f_s: Matrix3<f64> =
+            self.geo.c_s_b(theta).matrix().transpose() * self.geo.c_f_b.matrix();
+        let mut m = Matrix3::zeros();
+        m.set_row(0, &c_f_s.row(0));
+        m.set_row(1, &c_f_s.row(1));
+        m[(2, 2)] = 1.0;
+        (c_f_s, m)
     }
 
     /// Ĉ_f^g(θ) and the matrix M whose rows are its x and y rows and e_zᵀ, at table angle
@@ -122,6 +189,10 @@ impl NavComputer {
         let [g0, g1, g2] = raw.gyro;
         let [a0, a1, a2] = raw.accel;
         if self.structure == Structure::Traditional {
+            if self.accel_on_s() {
+                let v_g = self.c_s_g * Vector3::new(a0, a1, a2);
+                return (Vec3::new(g0, g1, g2), Vec3::from_raw(v_g));
+            }
             return (Vec3::new(g0, g1, g2), Vec3::new(a0, a1, a2));
         }
         let dtable = raw.encoder[1] - raw.encoder[0];
@@ -138,8 +209,94 @@ impl NavComputer {
         let rhs_w = Vector3::new(g0 - self.spin_g.x * dtable, g1 - self.spin_g.y * dtable, g2);
         let w_f = m_inv * rhs_w;
         let gz = c_f_g.row(2).dot(&w_f.transpose()) + self.spin_g.z * dtable;
+        if self.accel_on_s() {
+            return (Vec3::new(g0, g1, gz), self.accel_increment_s(thm, [a0, a1, a2]));
+        }
         let v_f = m_inv * Vector3::new(a0, a1, a2);
         let az = c_f_g.row(2).dot(&v_f.transpose());
         (Vec3::new(g0, g1, gz), Vec3::new(a0, a1, az))
+    }
+
+    /// Modified structure, accelerometers x and y on s and z on f: Δv^g = Ĉ_s^g Δv^s with
+    /// Δv^s rebuilt as the module documentation says, at mid-interval table angle `thm`.
+    fn accel_increment_s(&self, thm: f64, a: [f64; 3]) -> Vec3<G> {
+        let (c_f_s, m) = self.rebuild_matrices_s(thm);
+        let v_s = match m.try_inverse() {
+            Some(m_inv) => {
+                let v_f = m_inv * Vector3::from(a);
+                Vector3::new(a[0], a[1], c_f_s.row(2).dot(&v_f.transpose()))
+            }
+            // Unreachable for tilts within the validated ±10°, as for the gyros.
+            None => Vector3::from(a),
+        };
+        Vec3::from_raw(self.c_s_g * v_s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::DEG;
+    use crate::turntable::Schedule;
+
+    /// The maps the analytic model uses are the computer's own rebuild: the rebuilt
+    /// increments are linear in the six outputs (the table-rate term aside), so for any
+    /// output perturbation δ, increments(raw + δ) − increments(raw) = K δ with K the gyro map
+    /// ([`NavComputer::error_map`]) for the gyro rows and the accelerometer map
+    /// ([`NavComputer::accel_error_map`]) for the velocity rows. Checked for both structures,
+    /// both placements of the accelerometers and a geometry with every angle non-zero. The
+    /// rebuild is exactly linear, so the two sides differ only by rounding: a few ulps of the
+    /// increments (size ≤ 0.2, ulp 2.8e-17) against |δ| = 1.3e-2, ~1e-14 relative, which
+    /// 1e-12 bounds a hundred times over.
+    #[test]
+    fn the_error_maps_are_the_rebuild_linearized() {
+        let geometry = Geometry {
+            tilt_gs: [1.2 * DEG, 1.3 * DEG, 1.5 * DEG],
+            tilt_sf: [0.5 * DEG, -0.3 * DEG, 0.2 * DEG],
+            fixed_to_body: [0.05 * DEG, 0.1 * DEG, -0.2 * DEG],
+        };
+        let raw = RawImu {
+            gyro: [1e-5, -2e-5, 2.1e-3],
+            accel: [0.03, -0.05, 0.196],
+            encoder: [0.7, 0.7 + 2.1e-3],
+        };
+        let delta = [3e-3, -1e-2, 7e-3];
+        for structure in [Structure::Modified, Structure::Traditional] {
+            for tilted in [TiltedSensors::All, TiltedSensors::Gyros] {
+                let table = TurntableConfig {
+                    schedule: Schedule::Continuous {
+                        rate_rps: 6.0 * DEG,
+                    },
+                    structure,
+                    tilted_sensors: tilted,
+                    geometry,
+                    assumed: crate::turntable::AssumedGeometry::True,
+                    ..TurntableConfig::default()
+                };
+                let comp = NavComputer::for_table(&table);
+                let (g0, v0) = comp.increments(&raw);
+                let mut moved = raw;
+                for k in 0..3 {
+                    moved.gyro[k] += delta[k];
+                    moved.accel[k] += delta[k];
+                }
+                let (g1, v1) = comp.increments(&moved);
+                let reading = 0.5 * (raw.encoder[0] + raw.encoder[1]);
+                let d = Vector3::from(delta);
+                let want_g = comp.error_map(reading) * d;
+                let want_v = comp.accel_error_map(reading) * d;
+                let what = format!("{structure:?} {tilted:?}");
+                assert!(((g1 - g0).raw() - want_g).norm() < 1e-12 * d.norm(), "{what}");
+                assert!(((v1 - v0).raw() - want_v).norm() < 1e-12 * d.norm(), "{what}");
+                // With the accelerometers on s the map differs from the gyros' by Ĉ_s^g,
+                // about the 1.2-1.5° tilt: the test would see the wrong one.
+                let gap = (comp.accel_error_map(reading) - comp.error_map(reading)).norm();
+                if tilted == TiltedSensors::Gyros {
+                    assert!(gap > 0.01, "{what}: {gap}");
+                } else {
+                    assert_eq!(gap, 0.0, "{what}");
+                }
+            }
+        }
     }
 }

@@ -44,6 +44,20 @@ word_enum! {
     }
 }
 
+word_enum! {
+    /// Which sensors of the rotating layer the g-s tilt moves: the frame of the rotating
+    /// accelerometers. (The rotating gyros are always on g; the fixed-layer sensors on f.)
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum TiltedSensors: "tilted-sensor sets" {
+        /// Gyros and accelerometers of the rotating layer alike sit on the tilted sensor
+        /// frame g.
+        All => "all",
+        /// Only the gyros are tilted: the rotating accelerometers sit on the untilted
+        /// rotating layer, so their frame is s, not g.
+        Gyros => "gyros",
+    }
+}
+
 /// The geometry of the turntable: tilts and mounting. All angles in radians.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -97,6 +111,9 @@ impl Geometry {
             a: c_r_b.matrix() * p * c_g_s.matrix(),
             b: c_r_b.matrix() * q * c_g_s.matrix(),
             d: c_r_b.matrix() * zz * c_g_s.matrix(),
+            a_s: c_r_b.matrix() * p,
+            b_s: c_r_b.matrix() * q,
+            d_s: c_r_b.matrix() * zz,
         }
     }
 }
@@ -114,6 +131,10 @@ pub struct GeometryMatrices {
     a: Matrix3<f64>,
     b: Matrix3<f64>,
     d: Matrix3<f64>,
+    /// C_s^b(θ) = cos θ·a_s + sin θ·b_s + d_s (the same without C_g^s).
+    a_s: Matrix3<f64>,
+    b_s: Matrix3<f64>,
+    d_s: Matrix3<f64>,
 }
 
 impl GeometryMatrices {
@@ -141,6 +162,39 @@ impl GeometryMatrices {
     fn turn(&self, s: f64, c: f64) -> Matrix3<f64> {
         self.a * c + self.b * s + self.d
     }
+    /// C_s^b = C_r^b R_z(θ) for sin θ = `s`, cos θ = `c` (the caller promises s² + c² = 1 to
+    /// rounding): where the untilted rotating layer points, for accelerometers that sit on
+    /// it ([`TiltedSensors::Gyros`]).
+    #[inline]
+    pub fn c_s_b_sc(&self, s: f64, c: f64) -> Rot<S, B> {
+        Rot::from_matrix_unchecked(self.a_s * c + self.b_s * s + self.d_s)
+    }
+    /// C_s^b(θ) = C_r^b R_z(θ).
+    #[inline]
+    pub fn c_s_b(&self, theta: f64) -> Rot<S, B> {
+        let (s, c) = sin_cos(theta);
+        self.c_s_b_sc(s, c)
+    }
+    /// ∫ C_s^b(θ(t)) dt / T over an interval in which θ moves linearly from θ₀ to θ₁, from
+    /// the sines and cosines at the ends: [`Self::c_g_b_mean_sc`] without C_g^s.
+    #[inline]
+    pub fn c_s_b_mean_sc(
+        &self,
+        theta0: f64,
+        sc0: (f64, f64),
+        theta1: f64,
+        sc1: (f64, f64),
+    ) -> LinearMap<S, B> {
+        let (s, c) = mean_sin_cos(theta0, sc0, theta1, sc1);
+        LinearMap::from_matrix(self.a_s * c + self.b_s * s + self.d_s)
+    }
+    /// [`Self::c_s_b_mean_sc`] from the angles alone (the sinc form of [`Self::c_g_b_mean`]).
+    #[inline]
+    pub fn c_s_b_mean(&self, theta0: f64, theta1: f64) -> LinearMap<S, B> {
+        let (s, c) = sin_cos(0.5 * (theta0 + theta1));
+        let k = sinc(0.5 * (theta1 - theta0));
+        LinearMap::from_matrix(self.a_s * (k * c) + self.b_s * (k * s) + self.d_s)
+    }
     /// ∫ C_g^b(θ(t)) dt / T over an interval in which θ moves linearly from θ₀ to θ₁:
     /// the z block is unchanged and the x-y block of R_z is R_z(θ_mid) scaled by
     /// sinc((θ₁ − θ₀)/2). This carries a constant sensor error of g into b exactly. It is a
@@ -163,13 +217,20 @@ impl GeometryMatrices {
         theta1: f64,
         sc1: (f64, f64),
     ) -> LinearMap<G, B> {
-        let d = theta1 - theta0;
-        let (s, c) = if d.abs() < 1e-6 {
-            (0.5 * (sc0.0 + sc1.0), 0.5 * (sc0.1 + sc1.1))
-        } else {
-            ((sc0.1 - sc1.1) / d, (sc1.0 - sc0.0) / d)
-        };
+        let (s, c) = mean_sin_cos(theta0, sc0, theta1, sc1);
         LinearMap::from_matrix(self.turn(s, c))
+    }
+}
+
+/// The means of sin θ and cos θ over θ moving linearly from θ₀ to θ₁, by the chord (see
+/// [`GeometryMatrices::c_g_b_mean_sc`]).
+#[inline]
+fn mean_sin_cos(theta0: f64, sc0: (f64, f64), theta1: f64, sc1: (f64, f64)) -> (f64, f64) {
+    let d = theta1 - theta0;
+    if d.abs() < 1e-6 {
+        (0.5 * (sc0.0 + sc1.0), 0.5 * (sc0.1 + sc1.1))
+    } else {
+        ((sc0.1 - sc1.1) / d, (sc1.0 - sc0.0) / d)
     }
 }
 
@@ -434,6 +495,9 @@ pub struct TurntableConfig {
     pub rate_error_rps: f64,
     /// Sensor placement.
     pub structure: Structure,
+    /// Which rotating sensors the g-s tilt moves (the frame of the rotating accelerometers:
+    /// g, or s). Like the structure, a fact of the design that the computer knows.
+    pub tilted_sensors: TiltedSensors,
     /// The true geometry.
     pub geometry: Geometry,
     /// What the navigation computer assumes of the geometry.
@@ -450,6 +514,7 @@ impl Default for TurntableConfig {
             schedule: Schedule::None,
             rate_error_rps: 0.0,
             structure: Structure::Modified,
+            tilted_sensors: TiltedSensors::All,
             geometry: Geometry::nominal(),
             assumed: AssumedGeometry::Nominal,
             residuals: Residuals::default(),

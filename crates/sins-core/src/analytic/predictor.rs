@@ -370,10 +370,12 @@ impl Predictor {
             // error there: the encoder measures the real angle).
             let theta = self.imu.encoder_angle(iv.end.t - 0.5 * self.dt);
             let map = drive.c_mean_g_b.matrix() * comp.error_map(theta);
+            let amap = drive.c_mean_g_b.matrix() * comp.accel_error_map(theta);
             let e = &drive.sensor_errors;
             drive.dtheta_b = Vec3::from_raw(map * Vector3::new(e[0], e[1], e[2]));
-            drive.dv_b = Vec3::from_raw(map * Vector3::new(e[3], e[4], e[5]));
+            drive.dv_b = Vec3::from_raw(amap * Vector3::new(e[3], e[4], e[5]));
             drive.sensor_to_b = map;
+            drive.accel_to_b = amap;
         }
         // A vehicle at rest keeps its attitude: skip the six sines and cosines.
         let c_end = if iv.end.euler == self.euler_prev {
@@ -395,11 +397,13 @@ impl Predictor {
         a.dv_n += c * iv.delta_v_b.raw();
         if self.stochastic {
             let cs = c * drive.sensor_to_b;
+            let ca = c * drive.accel_to_b;
             for (j, rb) in self.random.iter().enumerate() {
                 // The state's drive this interval, per unit bias: ±C_b^n S e_k dt, in the φ
                 // rows for a gyro, the δv rows for an accelerometer (and nowhere else).
                 let (row, sign) = if rb.sensor < 3 { (0, -1.0) } else { (3, 1.0) };
-                let g = cs.column(rb.sensor % 3) * (sign * self.dt);
+                let map = if rb.sensor < 3 { &cs } else { &ca };
+                let g = map.column(rb.sensor % 3) * (sign * self.dt);
                 let mut gamma = a.gamma.fixed_view_mut::<3, 1>(row, j);
                 gamma += g * a.weight[j];
                 a.weight[j] *= rb.decay_dt;
@@ -418,10 +422,10 @@ impl Predictor {
                     a.noise_rr[j] = rb.decay_dt * rb.decay_dt * vn + rb.noise_dt;
                 }
             }
-            for (block, d) in [(0usize, &self.white_psd[0]), (3, &self.white_psd[1])] {
+            for (block, d, m) in [(0usize, &self.white_psd[0], &cs), (3, &self.white_psd[1], &ca)] {
                 if let Some(d) = d {
                     let mut v = a.w.fixed_view_mut::<3, 3>(block, block);
-                    v += cs * d * cs.transpose() * self.dt;
+                    v += m * d * m.transpose() * self.dt;
                 }
             }
         }

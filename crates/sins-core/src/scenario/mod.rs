@@ -43,7 +43,8 @@ use crate::sensor::{ImuErrors, SensorErrors};
 use crate::sim::{ImuConfig, SimConfig};
 use crate::trajectory::{Segment, StartState, Trajectory};
 use crate::turntable::{
-    AssumedGeometry, Encoder, Geometry, Residuals, Schedule, Structure, TurntableConfig,
+    AssumedGeometry, Encoder, Geometry, Residuals, Schedule, Structure, TiltedSensors,
+    TurntableConfig,
 };
 use crate::words::word_enum;
 
@@ -225,6 +226,9 @@ pub struct TurntableSpec {
     pub dwell_s: f64,
     /// Sensor placement.
     pub structure: Structure,
+    /// Which rotating sensors the g-s tilt moves: all of them, or the gyros only (the
+    /// rotating accelerometers then sit on the untilted rotating layer s).
+    pub tilted_sensors: TiltedSensors,
     /// g-s misalignment [α, β, γ] of the paper's eq. (6), °.
     pub tilt_gs_deg: [f64; 3],
     /// s-f misalignment [a, b, c] of the paper's eq. (10), °.
@@ -325,6 +329,7 @@ impl Default for TurntableSpec {
             step_deg: 180.0,
             dwell_s: 0.0,
             structure: Structure::Modified,
+            tilted_sensors: TiltedSensors::All,
             tilt_gs_deg: [0.0; 3],
             tilt_sf_deg: [0.0; 3],
             fixed_to_body_deg: [0.0; 3],
@@ -424,9 +429,9 @@ impl Scenario {
     }
 
     /// The fully resolved scenario as TOML: the preset expanded into explicit values and
-    /// every key written, except `nav.init` at its default and `[nav.calibration]` for a
-    /// computer that is not `calibrated` (so that the run ids, hashes of this text, of
-    /// scenarios without them stay what they were). `from_toml_str(&s.to_toml())` gives back
+    /// every key written, except `turntable.tilted_sensors` and `nav.init` at their defaults
+    /// and `[nav.calibration]` for a computer that is not `calibrated` (so that the run ids,
+    /// hashes of this text, of scenarios without them stay what they were). `from_toml_str(&s.to_toml())` gives back
     /// `s`.
     pub fn to_toml(&self) -> String {
         write::to_toml(self)
@@ -519,6 +524,7 @@ impl Scenario {
                 schedule,
                 rate_error_rps: t.rate_error_dps * DEG,
                 structure: t.structure,
+                tilted_sensors: t.tilted_sensors,
                 geometry: Geometry {
                     tilt_gs: t.tilt_gs_deg.map(|x| x * DEG),
                     tilt_sf: t.tilt_sf_deg.map(|x| x * DEG),

@@ -1186,3 +1186,59 @@ fn value_at_reports_the_value_in_force() {
         Ok("segment[2].duration_s")
     );
 }
+
+/// `turntable.tilted_sensors`: "all" by default and then left out of the resolved text (so
+/// that the run ids of scenarios without it stay what they were), "gyros" written, read
+/// back and carried into the engine, reported by `value_at` either way, and a bad word an
+/// error naming the key, the value and the allowed words.
+#[test]
+fn tilted_sensors_reads_writes_and_converts() {
+    use crate::turntable::TiltedSensors;
+    use crate::words::{parse as word, Word};
+    assert_eq!(TiltedSensors::WORDS, ["all", "gyros"]);
+    assert_eq!(word::<TiltedSensors>("gyros"), Ok(TiltedSensors::Gyros));
+    assert_eq!(
+        <TiltedSensors as Word>::ALL,
+        [TiltedSensors::All, TiltedSensors::Gyros]
+    );
+    let land = parse(LAND);
+    assert_eq!(land.turntable.tilted_sensors, TiltedSensors::All);
+    assert!(!land.to_toml().contains("tilted_sensors"));
+    assert_eq!(
+        land.value_at("turntable.tilted_sensors"),
+        Ok(KeyValue::Text("all".into()))
+    );
+    // Written explicitly at its default, it is the same scenario (and so the same run id).
+    let explicit = land
+        .with_override("turntable.tilted_sensors", "all")
+        .unwrap();
+    assert_eq!(explicit.to_toml(), land.to_toml());
+    let gyros = land
+        .with_override("turntable.tilted_sensors", "gyros")
+        .unwrap();
+    assert_eq!(gyros.turntable.tilted_sensors, TiltedSensors::Gyros);
+    let text = gyros.to_toml();
+    assert!(text.contains("tilted_sensors = \"gyros\"\n"), "{text}");
+    assert_eq!(parse(&text), gyros);
+    assert_ne!(text, land.to_toml());
+    assert_eq!(
+        gyros.to_sim_config().turntable.tilted_sensors,
+        TiltedSensors::Gyros
+    );
+    assert_eq!(
+        land.to_sim_config().turntable.tilted_sensors,
+        TiltedSensors::All
+    );
+    let e = err(
+        "[turntable]\ntilted_sensors = \"accels\"",
+        "turntable.tilted_sensors",
+        "\"accels\"",
+    );
+    let msg = e.to_string();
+    assert!(msg.contains("\"all\"") && msg.contains("\"gyros\""), "{msg}");
+    err(
+        "[turntable]\ntilted_sensors = true",
+        "turntable.tilted_sensors",
+        "true",
+    );
+}

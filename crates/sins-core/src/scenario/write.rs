@@ -4,7 +4,7 @@
 
 use super::literal::{float_literal, fmt_value, string_literal};
 use super::overrides::parse_literal;
-use super::{AccelSpec, GyroSpec, NavSpec, Scenario};
+use super::{AccelSpec, GyroSpec, NavSpec, Scenario, TurntableSpec};
 use toml::{Table, Value};
 
 /// Where a section lives in the tree.
@@ -182,22 +182,30 @@ fn sections_with(sc: &Scenario, minimal_imu: bool, every_key: bool) -> Vec<Secti
         keys: accel_keys(&sc.imu.accel, minimal_imu.then_some(&preset.accel)),
     });
     let t = &sc.turntable;
+    let mut table = vec![
+        ("schedule", s(t.schedule.as_str())),
+        ("rate_dps", f(t.rate_dps)),
+        ("rate_error_dps", f(t.rate_error_dps)),
+        ("amplitude_deg", f(t.amplitude_deg)),
+        ("step_deg", f(t.step_deg)),
+        ("dwell_s", f(t.dwell_s)),
+        ("structure", s(t.structure.as_str())),
+    ];
+    // Written only where it differs from its default, like `nav.init` below: run ids hash
+    // this text.
+    if every_key || t.tilted_sensors != TurntableSpec::default().tilted_sensors {
+        table.push(("tilted_sensors", s(t.tilted_sensors.as_str())));
+    }
+    table.extend([
+        ("tilt_gs_deg", a3(&t.tilt_gs_deg)),
+        ("tilt_sf_deg", a3(&t.tilt_sf_deg)),
+        ("fixed_to_body_deg", a3(&t.fixed_to_body_deg)),
+        ("encoder_bias_arcsec", f(t.encoder_bias_arcsec)),
+        ("encoder_scale_ppm", f(t.encoder_scale_ppm)),
+    ]);
     out.push(Section {
         place: Place::Table(&["turntable"]),
-        keys: vec![
-            ("schedule", s(t.schedule.as_str())),
-            ("rate_dps", f(t.rate_dps)),
-            ("rate_error_dps", f(t.rate_error_dps)),
-            ("amplitude_deg", f(t.amplitude_deg)),
-            ("step_deg", f(t.step_deg)),
-            ("dwell_s", f(t.dwell_s)),
-            ("structure", s(t.structure.as_str())),
-            ("tilt_gs_deg", a3(&t.tilt_gs_deg)),
-            ("tilt_sf_deg", a3(&t.tilt_sf_deg)),
-            ("fixed_to_body_deg", a3(&t.fixed_to_body_deg)),
-            ("encoder_bias_arcsec", f(t.encoder_bias_arcsec)),
-            ("encoder_scale_ppm", f(t.encoder_scale_ppm)),
-        ],
+        keys: table,
     });
     let n = &sc.nav;
     let mut nav = vec![("mode", s(n.mode.as_str()))];

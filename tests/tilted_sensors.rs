@@ -19,10 +19,7 @@ fn summary(cfg: &SimConfig) -> Summary {
 }
 
 fn bits(entries: Vec<(String, f64)>) -> Vec<(String, u64)> {
-    entries
-        .into_iter()
-        .map(|(k, v)| (k, v.to_bits()))
-        .collect()
+    entries.into_iter().map(|(k, v)| (k, v.to_bits())).collect()
 }
 
 fn max_abs(s: &Summary, q: &str) -> f64 {
@@ -59,7 +56,10 @@ fn gyros_with_zero_tilt_is_all_bit_for_bit() {
     ];
     let computers: [&[(&str, &str)]; 4] = [
         &[("nav.mode", "equivalent")],
-        &[("nav.mode", "physical"), ("nav.assumed_geometry", "nominal")],
+        &[
+            ("nav.mode", "physical"),
+            ("nav.assumed_geometry", "nominal"),
+        ],
         &[("nav.mode", "physical"), ("nav.assumed_geometry", "true")],
         &[
             ("nav.mode", "physical"),
@@ -106,7 +106,11 @@ fn gyros_with_zero_tilt_is_all_bit_for_bit() {
 /// horizontal bias of 2% of g, kilometres in the hour.
 #[test]
 fn a_calibrated_computer_with_ideal_sensors_on_s_navigates_onto_truth() {
-    for (stem, h_max, a_max) in [("static", 0.01, 1e-6), ("land", 0.01, 1e-6), ("air", 0.5, 1e-3)] {
+    for (stem, h_max, a_max) in [
+        ("static", 0.01, 1e-6),
+        ("land", 0.01, 1e-6),
+        ("air", 0.5, 1e-3),
+    ] {
         for structure in ["modified", "traditional"] {
             for schedule in ["none", "continuous"] {
                 let sc = shipped(

@@ -161,6 +161,9 @@ pub struct ReproduceArgs {
     /// Overwrite a non-empty output directory.
     #[arg(long)]
     pub force: bool,
+    /// Skip runs whose results are already in the output directory (after an interruption).
+    #[arg(long, conflicts_with = "force")]
+    pub resume: bool,
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
     pub jobs: Option<u16>,

@@ -4,7 +4,7 @@ use crate::args::{Command, PlotArgs, ReproduceArgs, RunArgs};
 use crate::error::{CliError, EXIT_INTERRUPTED};
 use crate::exec::{check_limits, finish_logs, interrupted, log_rate, open_logs, Log};
 use crate::output::{csv, json_text, prepare_dir, row_json, write_atomic, Existing};
-use crate::{import_motion, mcap, output, plot, sweep_cmd, table1};
+use crate::{import_motion, mcap, output, plot, reproduce, sweep_cmd, table1};
 use sins_core::analytic::{Prediction, RunSink};
 use sins_core::errors::{Summary, QUANTITIES};
 use sins_core::lockstep::{run_group, Run};
@@ -258,24 +258,34 @@ fn plot_cmd(a: &PlotArgs) -> Result<i32, CliError> {
     Ok(0)
 }
 
-/// `sinsrot reproduce`: the paper's §3.2 experiments.
+/// `sinsrot reproduce`: the paper's §3.2 experiments, and Table 1 under every reading of
+/// its set-up ([`reproduce`]).
 fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
-    prepare_dir(
-        &a.out,
-        if a.force {
-            Existing::Overwrite
-        } else {
-            Existing::Refuse
-        },
-    )?;
-    fn opts(dir: &Path, jobs: Option<u16>, analytic: bool) -> sweep_cmd::SweepOptions<'_> {
+    let (top, sub) = if a.resume {
+        (Existing::Resume, Existing::Resume)
+    } else if a.force {
+        (Existing::Overwrite, Existing::Overwrite)
+    } else {
+        (Existing::Refuse, Existing::Overwrite)
+    };
+    // The readings are checked (every value through the scenario reader) before anything
+    // runs, so a bad one cannot leave half a report.
+    let readings = reproduce::sweeps(a.duration)?;
+    prepare_dir(&a.out, top)?;
+    fn opts(
+        dir: &Path,
+        existing: Existing,
+        jobs: Option<u16>,
+        analytic: bool,
+        mcap: bool,
+    ) -> sweep_cmd::SweepOptions<'_> {
         sweep_cmd::SweepOptions {
             out: dir,
-            existing: Existing::Overwrite,
+            existing,
             jobs,
             log_rate_hz: 10.0,
             imu_full_rate: false,
-            mcap: true,
+            mcap,
             analytic,
         }
     }
@@ -288,7 +298,8 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
         ..SweepSpec::default()
     };
     let dir1 = a.out.join("static-grades");
-    let Some(exp1) = sweep_cmd::execute(&grades, &opts(&dir1, a.jobs, a.analytic))? else {
+    let Some(exp1) = sweep_cmd::execute(&grades, &opts(&dir1, sub, a.jobs, a.analytic, true))?
+    else {
         return Ok(EXIT_INTERRUPTED);
     };
     // Experiment 2 (Table 1): static, land and air at 0.1°/h.
@@ -299,9 +310,22 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
         ..SweepSpec::default()
     };
     let dir2 = a.out.join("motions");
-    let Some(exp2) = sweep_cmd::execute(&motions, &opts(&dir2, a.jobs, a.analytic))? else {
+    let Some(exp2) = sweep_cmd::execute(&motions, &opts(&dir2, sub, a.jobs, a.analytic, true))?
+    else {
         return Ok(EXIT_INTERRUPTED);
     };
+    // Table 1 under every reading of the set-up (no logs: 56 hour-long MCAP files would be
+    // most of a gigabyte).
+    let mut readings_rows = Vec::new();
+    for (name, spec) in &readings {
+        let dir = a.out.join("interpretations").join(name);
+        let Some(res) = sweep_cmd::execute(spec, &opts(&dir, sub, a.jobs, a.analytic, false))?
+        else {
+            return Ok(EXIT_INTERRUPTED);
+        };
+        readings_rows.extend(reproduce::rows(&res)?);
+    }
+    let readings_rows = reproduce::ordered(readings_rows);
     let mut table = sweep_cmd::table_rows(&exp2);
     let mut grade_rows = sweep_cmd::table_rows(&exp1);
     // Each run gives the same number of rows (itself, its misalignment-only delta and, with
@@ -323,9 +347,11 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
             a.duration
         ));
     }
+    let extra = table1::interpretations_markdown(&readings_rows, &reproduce::notes());
     write_atomic(
         &a.out.join("table1.md"),
-        table1::table1_markdown(&table, &sweep_cmd::paper_labels(), &interp).as_bytes(),
+        table1::table1_markdown_with(&table, &sweep_cmd::paper_labels(), &interp, Some(&extra))
+            .as_bytes(),
     )?;
     // Figures: the two gyro grades overlaid, as in the paper.
     let mut series = Vec::new();
@@ -339,6 +365,8 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
     std::fs::create_dir_all(&figs).map_err(|e| CliError::write(&figs, &e))?;
     let written = plot::write_figures(&series, &figs)?;
     output::print(&table1::table1_text(&table))?;
+    output::print("\nTable 1 under every interpretation (details in table1.md):\n")?;
+    output::print(&table1::interpretations_text(&readings_rows))?;
     output::print(&format!(
         "wrote {} and {} figures in {}\n",
         a.out.join("table1.md").display(),

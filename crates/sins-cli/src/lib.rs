@@ -14,6 +14,7 @@
 //! | [`mcap`] | a run's MCAP log: channels, messages, writer, reader |
 //! | [`plot`] | SVG figures of error histories |
 //! | [`table1`] | the Table-1 report beside the paper's numbers |
+//! | [`reproduce`] | the readings of the paper's set-up that `reproduce` runs |
 //! | [`import_motion`] | a gnss-ins-sim motion definition as a scenario |
 //! | [`output`] | files that appear whole, the output directory, CSV and JSON tables |
 //! | [`error`] | the one error type and the exit statuses |
@@ -26,5 +27,6 @@ pub mod import_motion;
 pub mod mcap;
 pub mod output;
 pub mod plot;
+pub mod reproduce;
 pub mod sweep_cmd;
 pub mod table1;

@@ -576,7 +576,10 @@ mod tests {
         let (mut imu, iv, _, _) = biased(TiltedSensors::All);
         let drive = imu.equivalent_errors(&iv);
         let all = drive.dv_b.raw();
-        assert!((all - through_g).norm() < 1e-11 * scale, "{all:?} {through_g:?}");
+        assert!(
+            (all - through_g).norm() < 1e-11 * scale,
+            "{all:?} {through_g:?}"
+        );
         assert_eq!(drive.accel_to_b, drive.sensor_to_b);
     }
 }

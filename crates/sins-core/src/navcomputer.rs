@@ -210,7 +210,10 @@ impl NavComputer {
         let w_f = m_inv * rhs_w;
         let gz = c_f_g.row(2).dot(&w_f.transpose()) + self.spin_g.z * dtable;
         if self.accel_on_s() {
-            return (Vec3::new(g0, g1, gz), self.accel_increment_s(thm, [a0, a1, a2]));
+            return (
+                Vec3::new(g0, g1, gz),
+                self.accel_increment_s(thm, [a0, a1, a2]),
+            );
         }
         let v_f = m_inv * Vector3::new(a0, a1, a2);
         let az = c_f_g.row(2).dot(&v_f.transpose());
@@ -286,8 +289,14 @@ mod tests {
                 let want_g = comp.error_map(reading) * d;
                 let want_v = comp.accel_error_map(reading) * d;
                 let what = format!("{structure:?} {tilted:?}");
-                assert!(((g1 - g0).raw() - want_g).norm() < 1e-12 * d.norm(), "{what}");
-                assert!(((v1 - v0).raw() - want_v).norm() < 1e-12 * d.norm(), "{what}");
+                assert!(
+                    ((g1 - g0).raw() - want_g).norm() < 1e-12 * d.norm(),
+                    "{what}"
+                );
+                assert!(
+                    ((v1 - v0).raw() - want_v).norm() < 1e-12 * d.norm(),
+                    "{what}"
+                );
                 // With the accelerometers on s the map differs from the gyros' by Ĉ_s^g,
                 // about the 1.2-1.5° tilt: the test would see the wrong one.
                 let gap = (comp.accel_error_map(reading) - comp.error_map(reading)).norm();

@@ -422,7 +422,10 @@ impl Predictor {
                     a.noise_rr[j] = rb.decay_dt * rb.decay_dt * vn + rb.noise_dt;
                 }
             }
-            for (block, d, m) in [(0usize, &self.white_psd[0], &cs), (3, &self.white_psd[1], &ca)] {
+            for (block, d, m) in [
+                (0usize, &self.white_psd[0], &cs),
+                (3, &self.white_psd[1], &ca),
+            ] {
                 if let Some(d) = d {
                     let mut v = a.w.fixed_view_mut::<3, 3>(block, block);
                     v += m * d * m.transpose() * self.dt;

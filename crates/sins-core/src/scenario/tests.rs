@@ -1235,7 +1235,10 @@ fn tilted_sensors_reads_writes_and_converts() {
         "\"accels\"",
     );
     let msg = e.to_string();
-    assert!(msg.contains("\"all\"") && msg.contains("\"gyros\""), "{msg}");
+    assert!(
+        msg.contains("\"all\"") && msg.contains("\"gyros\""),
+        "{msg}"
+    );
     err(
         "[turntable]\ntilted_sensors = true",
         "turntable.tilted_sensors",

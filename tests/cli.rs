@@ -923,6 +923,129 @@ fn reproduce_writes_table1_beside_the_paper() {
     );
 }
 
+/// `reproduce` also runs Table 1 under every reading of the paper's set-up: each of the seven
+/// computers with the tilt on all sensors and on the gyros only, on static, land straight,
+/// land with turns and air, in its own sweep directories, with a row each in table1.md, the
+/// closest reading of every paper cell and what the numbers imply; the rows of the
+/// equivalent model stay as they were. `--resume` finishes nothing new and writes the same
+/// report; `--analytic` adds the predicted column.
+#[test]
+fn reproduce_writes_every_interpretation() {
+    let d = scratch_dir("cli_reproduce_interpretations");
+    let (code, out, err) = sinsrot(&d, &["reproduce", "--duration", "60", "--out", "rep"]);
+    assert_eq!(code, 0, "{err}");
+    let md = read(&d.join("rep/table1.md"));
+    let readings = [
+        "equivalent (the paper's model)",
+        "physical, calibrated exactly",
+        "physical, calibrated, residuals 10″",
+        "physical, calibrated, residuals 60″",
+        "physical, calibrated, residuals 300″",
+        "physical, uncalibrated, aligned",
+        "physical, uncalibrated, body-initialised",
+    ];
+    // The tables by motion state come before the closest readings, which repeat some rows.
+    let tables = md.split("### Closest").next().unwrap();
+    for r in readings {
+        for tilt in ["all sensors", "gyros only"] {
+            for motion in ["static", "land, straight", "land, turns", "air"] {
+                let row = format!("| {r} | {tilt} | {motion} |");
+                assert_eq!(tables.matches(&row).count(), 1, "table1.md: {row}");
+            }
+            assert!(out.contains(&format!("{r}; tilt on {tilt}")), "{out}");
+        }
+    }
+    // The equivalent model's rows of before, with their labels.
+    assert!(md.contains("| Static motion | Roll error | 0.0131 | Static motion |"));
+    assert!(md.contains("| Static, gyro 1°/h (misalignment only) |"));
+    // One closest reading per paper cell, and the paragraph on what they imply.
+    let closest = md
+        .split("### Closest interpretation of each paper cell")
+        .nth(1)
+        .and_then(|t| t.split("###").next())
+        .expect("closest table");
+    assert_eq!(closest.lines().filter(|l| l.starts_with("| ")).count(), 16);
+    assert!(md.contains("### What the paper's numbers imply"));
+    assert!(md.contains("Land, turns: the same with a 90° right turn every 5 min"));
+    assert!(md.contains("Duration 60 s instead of the paper's 1 h."));
+    assert!(!md.contains("pred."), "no prediction without --analytic");
+    // Each sweep in its directory: 3 motions × 14 readings, and 14 with turns.
+    for (dir, runs) in [("motions", 42), ("land-turns", 14)] {
+        let csv = read(&d.join("rep/interpretations").join(dir).join("summary.csv"));
+        assert_eq!(csv.lines().count(), runs + 1, "{dir}");
+        assert!(csv.contains("turntable.tilted_sensors"), "{dir}");
+    }
+    assert!(
+        out.contains("closest interpretation of each paper cell"),
+        "{out}"
+    );
+
+    // Resumed: every run is there, so the report is the same.
+    let before = read(&d.join("rep/table1.md"));
+    let (code, _, err) = sinsrot(
+        &d,
+        &["reproduce", "--duration", "60", "--out", "rep", "--resume"],
+    );
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(read(&d.join("rep/table1.md")), before);
+
+    let (code, _, err) = sinsrot(
+        &d,
+        &[
+            "reproduce",
+            "--duration",
+            "60",
+            "--analytic",
+            "--out",
+            "rep-a",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let md = read(&d.join("rep-a/table1.md"));
+    assert!(
+        md.contains("| Roll error (°) | pred. |"),
+        "predicted column"
+    );
+}
+
+/// A bad `turntable.tilted_sensors` is refused with exit status 2 and one line naming the
+/// key, the value and the allowed words, from a file and from `--set`.
+#[test]
+fn a_bad_tilted_sensors_value_exits_2_naming_it() {
+    let d = scratch_dir("cli_tilted_sensors");
+    fs::write(
+        d.join("bad.toml"),
+        "[turntable]\ntilted_sensors = \"accels\"\n",
+    )
+    .unwrap();
+    for args in [
+        &["run", "bad.toml", "--out", "o"][..],
+        &[
+            "run",
+            "static",
+            "--set",
+            "turntable.tilted_sensors=accels",
+            "--out",
+            "o",
+        ],
+        &[
+            "sweep",
+            "--vary",
+            "turntable.tilted_sensors=all;accels",
+            "--out",
+            "o",
+        ],
+    ] {
+        let (code, _, err) = sinsrot(&d, args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err:?}");
+        for n in ["turntable.tilted_sensors", "accels", "\"all\"", "\"gyros\""] {
+            assert!(err.contains(n), "{args:?}: `{n}` missing from {err:?}");
+        }
+        assert!(!d.join("o").join("summary.csv").exists(), "{args:?}");
+    }
+}
+
 /// `import-motion` turns gnss-ins-sim's 90° turn demo into a scenario that `run` accepts: a
 /// −15°/s yaw rate for 6 s from heading 90° ends at heading 0°, at the start's 10 m/s.
 #[test]

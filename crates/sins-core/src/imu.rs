@@ -490,8 +490,8 @@ mod tests {
         };
         let bias = [100.0 * UG, -50.0 * UG, 10.0 * UG];
         let mut errors = ImuErrors::default();
-        for k in 0..3 {
-            errors.accel[k].bias = bias[k];
+        for (a, b) in errors.accel.iter_mut().zip(bias) {
+            a.bias = b;
         }
         let dt = 0.02;
         let mut imu = TurntableImu::new(&table, &errors, dt, 0);

@@ -279,9 +279,9 @@ mod tests {
                 let comp = NavComputer::for_table(&table);
                 let (g0, v0) = comp.increments(&raw);
                 let mut moved = raw;
-                for k in 0..3 {
-                    moved.gyro[k] += delta[k];
-                    moved.accel[k] += delta[k];
+                for (k, d) in delta.iter().enumerate() {
+                    moved.gyro[k] += d;
+                    moved.accel[k] += d;
                 }
                 let (g1, v1) = comp.increments(&moved);
                 let reading = 0.5 * (raw.encoder[0] + raw.encoder[1]);

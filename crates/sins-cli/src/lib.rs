@@ -15,6 +15,7 @@
 //! | [`plot`] | SVG figures of error histories |
 //! | [`table1`] | the Table-1 report beside the paper's numbers |
 //! | [`tolerance_cmd`] | `sinsrot tolerance`: calibration tolerances, tolerance.md and .json |
+//! | [`reproduce`] | the readings of the paper's set-up that `reproduce` runs |
 //! | [`import_motion`] | a gnss-ins-sim motion definition as a scenario |
 //! | [`output`] | files that appear whole, the output directory, CSV and JSON tables |
 //! | [`error`] | the one error type and the exit statuses |
@@ -27,6 +28,7 @@ pub mod import_motion;
 pub mod mcap;
 pub mod output;
 pub mod plot;
+pub mod reproduce;
 pub mod sweep_cmd;
 pub mod table1;
 pub mod tolerance_cmd;

@@ -81,44 +81,24 @@ fn ratio(c: &Confirmed, limit: f64) -> String {
 /// The rows: label, tolerance, simulated cost, ratio.
 fn rows(t: &Tolerances) -> Vec<[String; 4]> {
     let unit = QUANTITIES[t.budget.quantity].1;
-    let mut out: Vec<[String; 4]> = t
-        .angles
+    t.rows()
         .iter()
-        .zip(ANGLES)
-        .map(|(c, (key, k, label))| {
-            let sign = c.residual_arcsec.map_or(String::new(), |r| {
-                if r[k_index(key, k)] < 0.0 {
-                    " (−)".into()
-                } else {
-                    " (+)".into()
-                }
-            });
+        .map(|r| {
+            let sign = match r.sign {
+                Some(s) if s < 0.0 => " (−)",
+                Some(_) => " (+)",
+                None => "",
+            };
+            let c = &r.confirmed;
             [
-                format!("{label}{sign}"),
+                format!("{}{sign}", r.label),
                 arcsec(c),
                 c.simulated
                     .map_or("—".into(), |s| format!("{s:.4e} {unit}")),
                 ratio(c, t.budget.limit),
             ]
         })
-        .collect();
-    out.push([
-        "worst direction".into(),
-        arcsec(&t.worst),
-        t.worst
-            .simulated
-            .map_or("—".into(), |s| format!("{s:.4e} {unit}")),
-        ratio(&t.worst, t.budget.limit),
-    ]);
-    out
-}
-
-/// The index in the residual vector of ANGLES' (key, element).
-fn k_index(key: &str, k: usize) -> usize {
-    ANGLES
-        .iter()
-        .position(|(a, e, _)| *a == key && *e == k)
-        .unwrap_or(0)
+        .collect()
 }
 
 const HEAD: [&str; 4] = [
@@ -175,20 +155,13 @@ fn markdown(label: &str, t: &Tolerances) -> String {
     );
     s.push_str("| angle | scenario key | tolerance (″) | simulated cost | simulated / budget |\n");
     s.push_str("|---|---|---:|---:|---:|\n");
-    let rows = rows(t);
-    for (r, (key, k, _)) in rows.iter().zip(ANGLES) {
-        let _ = writeln!(
-            s,
-            "| {} | `{key}[{k}]` | {} | {} | {} |",
-            r[0], r[1], r[2], r[3]
-        );
-    }
-    if let Some(last) = rows.last() {
-        let _ = writeln!(
-            s,
-            "| {} | all at once | {} | {} | {} |",
-            last[0], last[1], last[2], last[3]
-        );
+    for (r, row) in rows(t).iter().zip(t.rows()) {
+        let key = if row.key == "all" {
+            "all at once".to_string()
+        } else {
+            format!("`{}`", row.key)
+        };
+        let _ = writeln!(s, "| {} | {key} | {} | {} | {} |", r[0], r[1], r[2], r[3]);
     }
     s.push_str(
         "\nEach tolerance is the smallest residual of that angle alone (either sign, all others \
@@ -234,10 +207,11 @@ fn to_json(label: &str, scenario_toml: &str, t: &Tolerances) -> Value {
             "final": t.budget.final_only,
             "limit": t.budget.limit,
         },
-        "angles": t.angles.iter().zip(ANGLES).map(|(c, (key, k, label))| {
-            let mut v = row(c);
-            v["key"] = json!(format!("{key}[{k}]"));
-            v["label"] = json!(label);
+        "angles": t.rows().iter().take(ANGLES.len()).map(|r| {
+            let mut v = row(&r.confirmed);
+            v["key"] = json!(r.key);
+            v["label"] = json!(r.label);
+            v["sign"] = json!(r.sign);
             v
         }).collect::<Vec<Value>>(),
         "worst_direction": row(&t.worst),

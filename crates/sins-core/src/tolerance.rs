@@ -456,6 +456,49 @@ pub struct Tolerances {
     pub baseline_largest_angle_rad: f64,
 }
 
+/// One reported row: an angle (or the worst direction) and its confirmed tolerance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ToleranceRow {
+    /// A short label (`g-s α`, `worst direction`).
+    pub label: &'static str,
+    /// The scenario key and element (`nav.calibration.residual_gs_arcsec[0]`), or `all` for
+    /// the worst direction.
+    pub key: String,
+    /// The sign of the residual that reaches the budget first (+1, −1); `None` where it is
+    /// not reached, and for the worst direction.
+    pub sign: Option<f64>,
+    /// The tolerance with its confirming simulation.
+    pub confirmed: Confirmed,
+}
+
+impl Tolerances {
+    /// The rows the CLI and Python report: each angle in the order of [`ANGLES`], then the
+    /// worst direction.
+    pub fn rows(&self) -> Vec<ToleranceRow> {
+        let mut out: Vec<ToleranceRow> = self
+            .angles
+            .iter()
+            .zip(ANGLES)
+            .enumerate()
+            .map(|(i, (c, (key, k, label)))| ToleranceRow {
+                label,
+                key: format!("{key}[{k}]"),
+                sign: c
+                    .residual_arcsec
+                    .map(|r| if r[i] < 0.0 { -1.0 } else { 1.0 }),
+                confirmed: c.clone(),
+            })
+            .collect();
+        out.push(ToleranceRow {
+            label: "worst direction",
+            key: "all".into(),
+            sign: None,
+            confirmed: self.worst.clone(),
+        });
+        out
+    }
+}
+
 /// The predicted error series of `cfg` at [`LOG_RATE_HZ`].
 fn predicted(cfg: &SimConfig, stop: &(dyn Fn() -> bool + Sync)) -> Series {
     let mut out = Vec::new();

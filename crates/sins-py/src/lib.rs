@@ -6,6 +6,7 @@
 //!   (with its analytic prediction over the same truth if asked); the prediction alone.
 //! - `sweep`: a `sins_core::sweep::SweepSpec` from Python arguments, expanded by the core;
 //!   simulated on threads, or as one task per run for a cluster (`simulate_row_toml`).
+//! - `tolerance`: calibration tolerances (`sins_core::tolerance`) on threads.
 //! - `equivalent`: the paper's equivalent-error functions over NumPy arrays.
 //! - `args`: every Python argument checked and converted, once, naming the argument.
 //! - `error`: `sinsrot.ScenarioError`, the core's scenario error as a `ValueError`.
@@ -21,6 +22,7 @@ mod error;
 mod run;
 mod scenario;
 mod sweep;
+mod tolerance;
 
 use pyo3::prelude::*;
 
@@ -41,6 +43,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::prediction_columns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::plan_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::simulate_row_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(tolerance::tolerance, m)?)?;
     for f in [
         wrap_pyfunction!(equivalent::eq_traditional_gyro, m)?,
         wrap_pyfunction!(equivalent::eq_traditional_accel, m)?,

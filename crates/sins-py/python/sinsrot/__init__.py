@@ -14,6 +14,8 @@ The Python face of the sinsrot engine (Rust): the same scenarios, runs and sweep
 - :func:`sweep`: the rows of the CLI's ``summary.csv`` for a parameter sweep, on local
   threads or on a ``dask.distributed`` cluster, as a ``pandas.DataFrame`` (without pandas,
   a dict of NumPy columns).
+- :func:`tolerance`: calibration tolerances, as ``sinsrot tolerance``: the largest residual of
+  each turntable angle that keeps an error inside a budget, each confirmed by simulation.
 - :func:`read_mcap`: the MCAP logs the CLI writes, as NumPy arrays per topic and field.
 - :mod:`sinsrot.equivalent`: the paper's equivalent-error equations (2)-(12), vectorized
   over NumPy arrays, in SI units (rad, rad/s, m/s², s).
@@ -30,6 +32,7 @@ from ._core import Scenario, ScenarioError, __version__
 from ._mcap import read_mcap, read_mcap_metadata
 from ._run import Result, predict, prediction_columns, run, series_columns
 from ._sweep import sweep
+from ._tolerance import tolerance
 
 __all__ = [
     "Result",
@@ -44,4 +47,5 @@ __all__ = [
     "run",
     "series_columns",
     "sweep",
+    "tolerance",
 ]

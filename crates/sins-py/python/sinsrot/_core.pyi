@@ -20,6 +20,7 @@ __all__ = [
     "prediction_columns",
     "plan_sweep",
     "simulate_row_toml",
+    "tolerance",
     "eq_traditional_gyro",
     "eq_traditional_accel",
     "eq_modified_gyro",
@@ -213,3 +214,7 @@ def eq_general_period(
 ) -> _F64: ...
 def eq_rotation_period(omega: float) -> float: ...
 def eq_linearization_bound(tilt: _V3, d_gx: float, d_gy: float) -> float: ...
+def tolerance(
+    scenario: Scenario, budget: str, jobs: Optional[Any] = None
+) -> Tuple[List[Dict[str, Any]], Dict[str, Any]]:
+    """Calibration tolerances: (rows, {budget and baseline})."""

@@ -330,7 +330,9 @@ def test_statistics_that_are_not_finite_stay_floats(cli, tmp_path):
             "output.log_rate_hz": 1,
         }
     )
-    r = sinsrot.run(s, log_rate_hz=0.001, analytic=True)
+    # A prediction that overflows is past any linear regime, and says so.
+    with pytest.warns(UserWarning, match="reach inf°"):
+        r = sinsrot.run(s, log_rate_hz=0.001, analytic=True)
     want = load_json(out / "summary.json")
     assert_same_row(r.summary, want)
     (cells,) = load_csv(out / "summary.csv")
@@ -338,4 +340,6 @@ def test_statistics_that_are_not_finite_stay_floats(cli, tmp_path):
     nulls = [k for k, v in want.items() if v is None]
     assert "pred_rms_up_err_m" in nulls
     assert all(r.summary[k] == math.inf for k in nulls)
-    assert_same_row(sinsrot.predict(s, log_rate_hz=0.001)["summary"], r.prediction["summary"])
+    with pytest.warns(UserWarning, match="reach inf°"):
+        p = sinsrot.predict(s, log_rate_hz=0.001)
+    assert_same_row(p["summary"], r.prediction["summary"])

@@ -1,6 +1,7 @@
 //! Command-line arguments and their value parsers. Every parser's message names what is
 //! allowed; clap adds the flag and the value.
 
+use crate::mcap::Encoding;
 use clap::{Args, Parser, Subcommand};
 use sins_core::nav::FidelityMode;
 use sins_core::scenario::Shipped;
@@ -35,15 +36,21 @@ pub enum Command {
 /// Options shared by the commands that write MCAP logs.
 #[derive(Args, Debug, Clone)]
 pub struct LogArgs {
-    /// Rate of the logged samples in the MCAP files, Hz.
-    #[arg(long = "log-rate", value_name = "HZ", default_value_t = 10.0, value_parser = positive_hz)]
-    pub log_rate_hz: f64,
+    /// Rate of the logged samples in the MCAP files, Hz, at most the IMU rate [default: 10,
+    /// or the IMU rate if slower].
+    #[arg(long = "log-rate", value_name = "HZ", value_parser = positive_hz)]
+    pub log_rate_hz: Option<f64>,
     /// Log the IMU increments at the full IMU rate (every sample; large files).
     #[arg(long = "imu-full-rate")]
     pub imu_full_rate: bool,
     /// Write no MCAP files.
     #[arg(long = "no-mcap")]
     pub no_mcap: bool,
+    /// How the MCAP messages are encoded: protobuf (Foxglove's schemas for the fixes and
+    /// poses; the smaller, faster log) or json (JSON schemas). Both open in Foxglove and read
+    /// back alike.
+    #[arg(long = "mcap-encoding", value_name = "ENCODING", value_enum, default_value_t = Encoding::Protobuf)]
+    pub mcap_encoding: Encoding,
 }
 
 /// `sinsrot run`.
@@ -171,6 +178,9 @@ pub struct ReproduceArgs {
     /// prediction drawn in the figures.
     #[arg(long)]
     pub analytic: bool,
+    /// How the runs' MCAP messages are encoded (see `sinsrot run --help`).
+    #[arg(long = "mcap-encoding", value_name = "ENCODING", value_enum, default_value_t = Encoding::Protobuf)]
+    pub mcap_encoding: Encoding,
 }
 
 /// `sinsrot import-motion`.

@@ -72,6 +72,7 @@ fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
             scenario: &scenario,
             name: scenario.name.clone(),
             analytic: a.analytic,
+            encoding: a.log.mcap_encoding,
         })],
         a.log.imu_full_rate,
     )?;
@@ -268,17 +269,24 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
             Existing::Refuse
         },
     )?;
-    fn opts(dir: &Path, jobs: Option<u16>, analytic: bool) -> sweep_cmd::SweepOptions<'_> {
+    fn opts(
+        dir: &Path,
+        jobs: Option<u16>,
+        analytic: bool,
+        encoding: mcap::Encoding,
+    ) -> sweep_cmd::SweepOptions<'_> {
         sweep_cmd::SweepOptions {
             out: dir,
             existing: Existing::Overwrite,
             jobs,
-            log_rate_hz: 10.0,
+            log_rate_hz: Some(10.0),
             imu_full_rate: false,
             mcap: true,
             analytic,
+            encoding,
         }
     }
+    let enc = a.mcap_encoding;
     // Experiment 1 (Figs. 3-6): static, gyros of 1°/h and 0.1°/h.
     let grades = SweepSpec {
         base: Base::Motions(vec![Shipped::Static]),
@@ -288,7 +296,7 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
         ..SweepSpec::default()
     };
     let dir1 = a.out.join("static-grades");
-    let Some(exp1) = sweep_cmd::execute(&grades, &opts(&dir1, a.jobs, a.analytic))? else {
+    let Some(exp1) = sweep_cmd::execute(&grades, &opts(&dir1, a.jobs, a.analytic, enc))? else {
         return Ok(EXIT_INTERRUPTED);
     };
     // Experiment 2 (Table 1): static, land and air at 0.1°/h.
@@ -299,7 +307,7 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
         ..SweepSpec::default()
     };
     let dir2 = a.out.join("motions");
-    let Some(exp2) = sweep_cmd::execute(&motions, &opts(&dir2, a.jobs, a.analytic))? else {
+    let Some(exp2) = sweep_cmd::execute(&motions, &opts(&dir2, a.jobs, a.analytic, enc))? else {
         return Ok(EXIT_INTERRUPTED);
     };
     let mut table = sweep_cmd::table_rows(&exp2);

@@ -1,7 +1,7 @@
 //! Running scenarios: limits, MCAP logs, Ctrl-C.
 
 use crate::error::CliError;
-use crate::mcap::McapSink;
+use crate::mcap::{Encoding, McapSink};
 use sins_core::scenario::Scenario;
 use sins_core::sim::log_decimation;
 use std::path::PathBuf;
@@ -23,9 +23,30 @@ pub fn interrupted() -> bool {
     INTERRUPTED.load(Ordering::SeqCst)
 }
 
-/// Checks a scenario against the run limits; the error names the keys.
-pub fn check_limits(s: &Scenario, log_rate_hz: f64) -> Result<(), CliError> {
+/// The log rate when `--log-rate` is not given, Hz (or the IMU rate if that is slower).
+pub const DEFAULT_LOG_RATE_HZ: f64 = 10.0;
+
+/// The rate a run of `s` logs at: `--log-rate` if given, else [`DEFAULT_LOG_RATE_HZ`] or
+/// the scenario's IMU rate, whichever is slower.
+pub fn effective_log_rate(s: &Scenario, log_rate_hz: Option<f64>) -> f64 {
+    log_rate_hz.unwrap_or(DEFAULT_LOG_RATE_HZ.min(s.imu.rate_hz))
+}
+
+/// Checks a scenario against the run limits and `--log-rate` (if given) against its IMU
+/// rate; the error names the keys or the flag.
+pub fn check_limits(s: &Scenario, log_rate_hz: Option<f64>) -> Result<(), CliError> {
     let steps = sins_core::limits::checked_steps(s).map_err(CliError::usage)?;
+    if let Some(r) = log_rate_hz {
+        // As the scenario's `output.log_rate_hz`: there is nothing to log between IMU
+        // samples, and a faster rate used to be lowered to the IMU rate without a word.
+        if r > s.imu.rate_hz {
+            return Err(CliError::usage(format!(
+                "invalid value '{r}' for '--log-rate <HZ>': allowed (0, {}] Hz, not above imu.rate_hz = {} of scenario `{}` (there is nothing to log between IMU samples)",
+                s.imu.rate_hz, s.imu.rate_hz, s.name
+            )));
+        }
+    }
+    let log_rate_hz = effective_log_rate(s, log_rate_hz);
     let cfg = s.to_sim_config();
     let logged = steps / log_decimation(cfg.imu.rate_hz, log_rate_hz);
     if logged > MAX_LOGGED_PER_RUN {
@@ -47,6 +68,8 @@ pub struct Log<'a> {
     pub name: String,
     /// Whether the file has the `/analytic` channel (the run's prediction is logged).
     pub analytic: bool,
+    /// How its messages are encoded.
+    pub encoding: Encoding,
 }
 
 /// The sinks of `logs`, in order (`None` where no log is written). A sink that is dropped
@@ -65,6 +88,7 @@ pub fn open_logs(
                         &l.name,
                         imu_full_rate,
                         l.analytic,
+                        l.encoding,
                     )
                 })
                 .transpose()
@@ -80,15 +104,22 @@ pub fn finish_logs(sinks: Vec<Option<McapSink>>) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The rate runs are driven at: `log_rate_hz`, or with `--imu-full-rate` every IMU interval
-/// of the fastest of `scenarios`.
-pub fn log_rate(scenarios: &[&Scenario], log_rate_hz: f64, imu_full_rate: bool) -> f64 {
-    if imu_full_rate {
-        scenarios
-            .iter()
-            .map(|s| s.imu.rate_hz)
-            .fold(log_rate_hz, f64::max)
+/// The rate runs over one truth (so of one IMU rate) are driven at: `--log-rate` if given
+/// (see [`effective_log_rate`]), or with `--imu-full-rate` every IMU interval of the fastest
+/// of `scenarios`.
+pub fn log_rate(scenarios: &[&Scenario], log_rate_hz: Option<f64>, imu_full_rate: bool) -> f64 {
+    let rate = scenarios
+        .iter()
+        .map(|s| effective_log_rate(s, log_rate_hz))
+        .fold(f64::NAN, f64::max);
+    let rate = if rate.is_nan() {
+        log_rate_hz.unwrap_or(DEFAULT_LOG_RATE_HZ)
     } else {
-        log_rate_hz
+        rate
+    };
+    if imu_full_rate {
+        scenarios.iter().map(|s| s.imu.rate_hz).fold(rate, f64::max)
+    } else {
+        rate
     }
 }

@@ -3,6 +3,7 @@
 use crate::args::SweepArgs;
 use crate::error::{CliError, EXIT_INTERRUPTED};
 use crate::exec::{check_limits, finish_logs, interrupted, log_rate, open_logs, Log};
+use crate::mcap::Encoding;
 use crate::output::{csv, json_text, prepare_dir, row_from_json, row_json, write_atomic, Existing};
 use crate::table1::{table1_markdown, table1_text, Table1Row, PAPER_TABLE1};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -77,14 +78,16 @@ pub struct SweepOptions<'a> {
     pub existing: Existing,
     /// Threads (None: all cores).
     pub jobs: Option<u16>,
-    /// MCAP log rate, Hz.
-    pub log_rate_hz: f64,
+    /// MCAP log rate, Hz (`None`: the default, see [`crate::exec::effective_log_rate`]).
+    pub log_rate_hz: Option<f64>,
     /// Log every IMU sample.
     pub imu_full_rate: bool,
     /// Write MCAP files of the runs.
     pub mcap: bool,
     /// Predict every run with the analytic model (`pred_` columns, `/analytic` channels).
     pub analytic: bool,
+    /// How the MCAP messages are encoded.
+    pub encoding: Encoding,
 }
 
 /// `sinsrot sweep`: returns the exit status.
@@ -105,6 +108,7 @@ pub fn sweep(a: &SweepArgs) -> Result<i32, CliError> {
         imu_full_rate: a.log.imu_full_rate,
         mcap: !a.log.no_mcap,
         analytic: a.analytic,
+        encoding: a.log.mcap_encoding,
     };
     let Some(result) = execute(&spec, &opts)? else {
         return Ok(EXIT_INTERRUPTED);
@@ -369,6 +373,7 @@ fn chunk(
                 scenario: &r.scenario,
                 name: r.run_id.clone(),
                 analytic: o.analytic,
+                encoding: o.encoding,
             })
         })
         .collect();

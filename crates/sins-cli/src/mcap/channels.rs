@@ -1,9 +1,55 @@
 //! The channels of a run's log: topics, their schemas (embedded from `schemas/`), the
 //! encodings and the frame names the messages use.
 
-/// Schema encoding of every channel.
+use super::descriptor::descriptor_set;
+use super::messages::{Analytic, Errors, ImuIncrements, Time, Turntable};
+use sins_core::analytic::PredictionSample;
+use sins_core::errors::N_QUANTITIES;
+
+/// How the messages of a log are encoded. Both open in Foxglove and read back alike
+/// ([`read_topics`](super::read_topics)).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum Encoding {
+    /// Protobuf messages, each channel's schema a `google.protobuf.FileDescriptorSet`
+    /// (Foxglove's own for its message types): a third of the JSON file, written several
+    /// times faster.
+    #[default]
+    Protobuf,
+    /// JSON messages with JSON schemas.
+    Json,
+}
+
+impl Encoding {
+    /// The channels' schema encoding (MCAP's well-known name).
+    pub fn schema_encoding(self) -> &'static str {
+        match self {
+            Encoding::Protobuf => PROTOBUF_ENCODING,
+            Encoding::Json => SCHEMA_ENCODING,
+        }
+    }
+
+    /// The channels' message encoding (MCAP's well-known name).
+    pub fn message_encoding(self) -> &'static str {
+        match self {
+            Encoding::Protobuf => PROTOBUF_ENCODING,
+            Encoding::Json => MESSAGE_ENCODING,
+        }
+    }
+
+    /// The word of the `--mcap-encoding` flag.
+    pub fn word(self) -> &'static str {
+        match self {
+            Encoding::Protobuf => "protobuf",
+            Encoding::Json => "json",
+        }
+    }
+}
+
+/// Schema and message encoding of a protobuf log.
+pub const PROTOBUF_ENCODING: &str = "protobuf";
+/// Schema encoding of a JSON log.
 pub const SCHEMA_ENCODING: &str = "jsonschema";
-/// Message encoding of every channel.
+/// Message encoding of a JSON log.
 pub const MESSAGE_ENCODING: &str = "json";
 
 /// JSON schema of `/errors`.
@@ -18,12 +64,71 @@ pub const TURNTABLE_SCHEMA: &str = include_str!("../../schemas/Turntable.json");
 pub const IMU_SCHEMA: &str = include_str!("../../schemas/ImuIncrements.json");
 /// JSON schema of `/analytic`.
 pub const ANALYTIC_SCHEMA: &str = include_str!("../../schemas/Analytic.json");
+/// Foxglove's `foxglove.LocationFix` descriptor set, unchanged (MIT, see
+/// `schemas/LICENSE-foxglove`).
+pub const LOCATION_FIX_DESCRIPTOR: &[u8] = include_bytes!("../../schemas/LocationFix.bin");
+/// Foxglove's `foxglove.FrameTransform` descriptor set, unchanged (MIT, see
+/// `schemas/LICENSE-foxglove`).
+pub const FRAME_TRANSFORM_DESCRIPTOR: &[u8] = include_bytes!("../../schemas/FrameTransform.bin");
 
-/// The channel of the analytic prediction (topic, schema name, schema text), written after
+/// The protobuf schema (a serialized `FileDescriptorSet`) of the channels whose schema is
+/// `schema_name`, one of those of [`TOPICS`] and [`ANALYTIC_TOPIC`]: Foxglove's published
+/// descriptor set for its messages, for this project's the one built from the message's
+/// field list. `None` for another name.
+pub fn protobuf_schema(schema_name: &str) -> Option<Vec<u8>> {
+    let keys = sins_core::errors::field_names();
+    let ts = Time { sec: 0, nsec: 0 };
+    // The values are not used: only the field lists.
+    Some(match schema_name {
+        "foxglove.LocationFix" => LOCATION_FIX_DESCRIPTOR.to_vec(),
+        "foxglove.FrameTransform" => FRAME_TRANSFORM_DESCRIPTOR.to_vec(),
+        "sinsrot.Errors" => descriptor_set(
+            schema_name,
+            &Errors {
+                timestamp: ts,
+                keys: &keys,
+                values: &[0.0; N_QUANTITIES],
+            },
+        ),
+        "sinsrot.Turntable" => descriptor_set(
+            schema_name,
+            &Turntable {
+                timestamp: ts,
+                angle_deg: 0.0,
+                rate_dps: 0.0,
+                encoder_deg: 0.0,
+            },
+        ),
+        "sinsrot.ImuIncrements" => descriptor_set(
+            schema_name,
+            &ImuIncrements {
+                timestamp: ts,
+                delta_theta_rad: [0.0; 3],
+                delta_v_mps: [0.0; 3],
+            },
+        ),
+        "sinsrot.Analytic" => descriptor_set(
+            schema_name,
+            &Analytic {
+                timestamp: ts,
+                mean_keys: &keys,
+                sigma_keys: &sins_core::analytic::sigma_field_names(),
+                p: &PredictionSample {
+                    t: 0.0,
+                    mean: [0.0; N_QUANTITIES],
+                    sigma: [0.0; N_QUANTITIES],
+                },
+            },
+        ),
+        _ => return None,
+    })
+}
+
+/// The channel of the analytic prediction (topic, schema name, JSON schema), written after
 /// the channels of [`TOPICS`] by a sink created with `analytic` set.
 pub const ANALYTIC_TOPIC: (&str, &str, &str) = ("/analytic", "sinsrot.Analytic", ANALYTIC_SCHEMA);
 
-/// Every channel the sink writes: (topic, schema name, schema text), in writing order.
+/// Every channel the sink writes: (topic, schema name, JSON schema), in writing order.
 pub const TOPICS: [(&str, &str, &str); 7] = [
     ("/errors", "sinsrot.Errors", ERRORS_SCHEMA),
     ("/truth/fix", "foxglove.LocationFix", LOCATION_FIX_SCHEMA),

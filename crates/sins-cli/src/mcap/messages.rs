@@ -1,9 +1,17 @@
-//! The messages, as they are serialized to JSON: Foxglove's `time`, `LocationFix` and
-//! `FrameTransform`, and this project's `Turntable`, `ImuIncrements`, `Errors` and `Analytic`.
+//! The messages: Foxglove's `LocationFix` and `FrameTransform` (with their `Vector3`,
+//! `Quaternion` and timestamp) and this project's `Turntable`, `ImuIncrements`, `Errors` and
+//! `Analytic`.
+//!
+//! Each message lists its fields once, in [`Message::fields`]: name, protobuf field number,
+//! type and value. That one list is walked by the JSON writer ([`encode_json`]), the
+//! protobuf writer ([`encode_protobuf`]) and, for this project's messages, the builder of the
+//! protobuf descriptor (`descriptor`), so the two encodings cannot name a field differently.
+//! Foxglove's messages use Foxglove's field numbers, which a test checks against Foxglove's
+//! published descriptors.
 
 use super::channels::FIX_FRAME_ID;
-use serde::ser::{SerializeMap, Serializer};
-use serde::Serialize;
+use super::wire::{finish_len_delimited, put_tag, put_varint, start_len_delimited, I64, LEN, VARINT};
+use serde_json::ser::{CompactFormatter, Formatter};
 use sins_core::analytic::PredictionSample;
 use sins_core::attitude::Euler;
 use sins_core::earth::Position;
@@ -25,8 +33,9 @@ pub fn sim_time_ns(t: f64) -> u64 {
     }
 }
 
-/// A Foxglove `time`: seconds and nanoseconds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+/// A timestamp: Foxglove's `time` in JSON (`sec`, `nsec`), `google.protobuf.Timestamp` in
+/// protobuf (`seconds`, `nanos`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) struct Time {
     pub(super) sec: u32,
     pub(super) nsec: u32,
@@ -43,8 +52,41 @@ impl Time {
     }
 }
 
+/// Full name of the protobuf timestamp message.
+pub(super) const TIMESTAMP_TYPE: &str = "google.protobuf.Timestamp";
+/// Full name of Foxglove's vector message.
+const VECTOR3_TYPE: &str = "foxglove.Vector3";
+/// Full name of Foxglove's quaternion message.
+const QUATERNION_TYPE: &str = "foxglove.Quaternion";
+
+/// What a message's field list is written to: one method per kind of field, each given the
+/// field's name (the JSON key), its protobuf field number and its value.
+pub(super) trait FieldSink {
+    /// A timestamp (a nested message).
+    fn time(&mut self, name: &str, number: u32, t: Time);
+    /// A double with proto3's implicit presence: protobuf leaves out +0.0, JSON a value that
+    /// is not finite.
+    fn double(&mut self, name: &str, number: u32, x: f64);
+    /// A double declared `optional` (explicit presence): protobuf writes it even when 0.
+    fn optional_double(&mut self, name: &str, number: u32, x: f64);
+    /// A repeated double, packed in protobuf, an array in JSON.
+    fn doubles(&mut self, name: &str, number: u32, xs: &[f64]);
+    /// A string.
+    fn string(&mut self, name: &str, number: u32, s: &str);
+    /// An enum value.
+    fn enumeration(&mut self, name: &str, number: u32, v: i32);
+    /// A nested message of type `type_name`, whose fields `body` writes.
+    fn message<F: Fn(&mut Self)>(&mut self, name: &str, number: u32, type_name: &str, body: F);
+}
+
+/// A message of a channel.
+pub(super) trait Message {
+    /// Writes every field, in declaration order.
+    fn fields<S: FieldSink>(&self, s: &mut S);
+}
+
 /// A Foxglove `Vector3`.
-#[derive(Clone, Copy, Debug, Serialize)]
+#[derive(Clone, Copy, Debug)]
 pub(super) struct Vector3 {
     pub(super) x: f64,
     pub(super) y: f64,
@@ -57,8 +99,19 @@ impl From<[f64; 3]> for Vector3 {
     }
 }
 
+impl Vector3 {
+    /// As the field `name` = `number` of the enclosing message.
+    fn field<S: FieldSink>(&self, s: &mut S, name: &str, number: u32) {
+        s.message(name, number, VECTOR3_TYPE, |s| {
+            s.double("x", 1, self.x);
+            s.double("y", 2, self.y);
+            s.double("z", 3, self.z);
+        });
+    }
+}
+
 /// A Foxglove `Quaternion`.
-#[derive(Clone, Copy, Debug, Serialize)]
+#[derive(Clone, Copy, Debug)]
 pub(super) struct Quaternion {
     pub(super) x: f64,
     pub(super) y: f64,
@@ -67,7 +120,6 @@ pub(super) struct Quaternion {
 }
 
 /// `foxglove.LocationFix`.
-#[derive(Serialize)]
 pub(super) struct LocationFix {
     pub(super) timestamp: Time,
     pub(super) frame_id: &'static str,
@@ -75,13 +127,27 @@ pub(super) struct LocationFix {
     pub(super) longitude: f64,
     pub(super) altitude: f64,
     pub(super) position_covariance: [f64; 9],
-    pub(super) position_covariance_type: u8,
+    pub(super) position_covariance_type: i32,
     pub(super) heading: f64,
     pub(super) velocity: Vector3,
 }
 
+impl Message for LocationFix {
+    fn fields<S: FieldSink>(&self, s: &mut S) {
+        // Foxglove's field numbers (LocationFix.proto), in its declaration order.
+        s.time("timestamp", 6, self.timestamp);
+        s.string("frame_id", 7, self.frame_id);
+        s.double("latitude", 1, self.latitude);
+        s.double("longitude", 2, self.longitude);
+        s.double("altitude", 3, self.altitude);
+        s.doubles("position_covariance", 4, &self.position_covariance);
+        s.enumeration("position_covariance_type", 5, self.position_covariance_type);
+        s.optional_double("heading", 10, self.heading);
+        self.velocity.field(s, "velocity", 11);
+    }
+}
+
 /// `foxglove.FrameTransform`.
-#[derive(Serialize)]
 pub(super) struct FrameTransform {
     pub(super) timestamp: Time,
     pub(super) parent_frame_id: &'static str,
@@ -90,8 +156,23 @@ pub(super) struct FrameTransform {
     pub(super) rotation: Quaternion,
 }
 
+impl Message for FrameTransform {
+    fn fields<S: FieldSink>(&self, s: &mut S) {
+        s.time("timestamp", 1, self.timestamp);
+        s.string("parent_frame_id", 2, self.parent_frame_id);
+        s.string("child_frame_id", 3, self.child_frame_id);
+        self.translation.field(s, "translation", 4);
+        let q = self.rotation;
+        s.message("rotation", 5, QUATERNION_TYPE, |s| {
+            s.double("x", 1, q.x);
+            s.double("y", 2, q.y);
+            s.double("z", 3, q.z);
+            s.double("w", 4, q.w);
+        });
+    }
+}
+
 /// `sinsrot.Turntable`.
-#[derive(Serialize)]
 pub(super) struct Turntable {
     pub(super) timestamp: Time,
     pub(super) angle_deg: f64,
@@ -99,38 +180,49 @@ pub(super) struct Turntable {
     pub(super) encoder_deg: f64,
 }
 
+impl Message for Turntable {
+    fn fields<S: FieldSink>(&self, s: &mut S) {
+        s.time("timestamp", 1, self.timestamp);
+        s.double("angle_deg", 2, self.angle_deg);
+        s.double("rate_dps", 3, self.rate_dps);
+        s.double("encoder_deg", 4, self.encoder_deg);
+    }
+}
+
 /// `sinsrot.ImuIncrements`.
-#[derive(Serialize)]
 pub(super) struct ImuIncrements {
     pub(super) timestamp: Time,
     pub(super) delta_theta_rad: [f64; 3],
     pub(super) delta_v_mps: [f64; 3],
 }
 
-/// `sinsrot.Errors`: the field names are only known from `QUANTITIES`, so it is a map; a
-/// value that is not finite is left out (JSON has no NaN).
+impl Message for ImuIncrements {
+    fn fields<S: FieldSink>(&self, s: &mut S) {
+        s.time("timestamp", 1, self.timestamp);
+        s.doubles("delta_theta_rad", 2, &self.delta_theta_rad);
+        s.doubles("delta_v_mps", 3, &self.delta_v_mps);
+    }
+}
+
+/// `sinsrot.Errors`: one double per quantity, named by `keys`
+/// ([`sins_core::errors::field_names`]), numbered from 2 in their order.
 pub(super) struct Errors<'a> {
     pub(super) timestamp: Time,
     pub(super) keys: &'a [String],
     pub(super) values: &'a [f64; N_QUANTITIES],
 }
 
-impl Serialize for Errors<'_> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut m = s.serialize_map(Some(1 + N_QUANTITIES))?;
-        m.serialize_entry("timestamp", &self.timestamp)?;
-        for (k, v) in self.keys.iter().zip(self.values.iter()) {
-            // As in `/analytic`: a diverged run's NaN is left out, not written as null.
-            if v.is_finite() {
-                m.serialize_entry(k, v)?;
-            }
+impl Message for Errors<'_> {
+    fn fields<S: FieldSink>(&self, s: &mut S) {
+        s.time("timestamp", 1, self.timestamp);
+        for ((k, v), number) in self.keys.iter().zip(self.values).zip(2..) {
+            s.double(k, number, *v);
         }
-        m.end()
     }
 }
 
-/// `sinsrot.Analytic`: the predicted mean and 1σ of every quantity; a value that is not
-/// finite is left out (JSON has no NaN).
+/// `sinsrot.Analytic`: the predicted mean of every quantity (named as in `/errors`, numbered
+/// from 2), then its 1σ (`<name>_sigma`, numbered on from there).
 pub(super) struct Analytic<'a> {
     pub(super) timestamp: Time,
     pub(super) mean_keys: &'a [String],
@@ -138,21 +230,184 @@ pub(super) struct Analytic<'a> {
     pub(super) p: &'a PredictionSample,
 }
 
-impl Serialize for Analytic<'_> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut m = s.serialize_map(None)?;
-        m.serialize_entry("timestamp", &self.timestamp)?;
-        for (keys, values) in [
-            (self.mean_keys, &self.p.mean),
-            (self.sigma_keys, &self.p.sigma),
-        ] {
-            for (k, v) in keys.iter().zip(values.iter()) {
-                if v.is_finite() {
-                    m.serialize_entry(k, v)?;
-                }
-            }
+impl Message for Analytic<'_> {
+    fn fields<S: FieldSink>(&self, s: &mut S) {
+        s.time("timestamp", 1, self.timestamp);
+        let means = self.mean_keys.iter().zip(&self.p.mean);
+        let sigmas = self.sigma_keys.iter().zip(&self.p.sigma);
+        for ((k, v), number) in means.chain(sigmas).zip(2..) {
+            s.double(k, number, *v);
         }
-        m.end()
+    }
+}
+
+/// Appends the JSON object of `msg` to `buf`. A double that is not finite is left out of
+/// its object (JSON has no NaN, and Foxglove's JSON-schema reader takes one type per field);
+/// inside an array it is `null`, as serde_json writes it. Numbers are written by
+/// serde_json's formatter: shortest round-trip form, so a file read back gives the same
+/// doubles.
+pub(super) fn encode_json<M: Message>(buf: &mut Vec<u8>, msg: &M) {
+    buf.push(b'{');
+    msg.fields(&mut JsonOut { buf, first: true });
+    buf.push(b'}');
+}
+
+/// Appends the protobuf encoding of `msg` to `buf`.
+pub(super) fn encode_protobuf<M: Message>(buf: &mut Vec<u8>, msg: &M) {
+    msg.fields(&mut ProtoOut { buf });
+}
+
+/// The JSON writer: `"name":value` pairs, comma-separated.
+struct JsonOut<'a> {
+    buf: &'a mut Vec<u8>,
+    /// No field written yet in the current object.
+    first: bool,
+}
+
+// Writing into a Vec<u8> cannot fail: the formatter's io::Result is always Ok here.
+impl JsonOut<'_> {
+    fn key(&mut self, name: &str) {
+        if !self.first {
+            self.buf.push(b',');
+        }
+        self.first = false;
+        // The names are identifiers (a test checks): nothing to escape.
+        self.buf.push(b'"');
+        self.buf.extend_from_slice(name.as_bytes());
+        self.buf.extend_from_slice(b"\":");
+    }
+
+    fn number(&mut self, x: f64) {
+        if x.is_finite() {
+            let _ = CompactFormatter.write_f64(self.buf, x);
+        } else {
+            self.buf.extend_from_slice(b"null");
+        }
+    }
+
+    fn object(&mut self, body: impl FnOnce(&mut Self)) {
+        self.buf.push(b'{');
+        let outer = std::mem::replace(&mut self.first, true);
+        body(self);
+        self.first = outer;
+        self.buf.push(b'}');
+    }
+}
+
+impl FieldSink for JsonOut<'_> {
+    fn time(&mut self, name: &str, _: u32, t: Time) {
+        self.key(name);
+        self.object(|o| {
+            o.key("sec");
+            let _ = CompactFormatter.write_u32(o.buf, t.sec);
+            o.key("nsec");
+            let _ = CompactFormatter.write_u32(o.buf, t.nsec);
+        });
+    }
+
+    fn double(&mut self, name: &str, _: u32, x: f64) {
+        if x.is_finite() {
+            self.key(name);
+            self.number(x);
+        }
+    }
+
+    fn optional_double(&mut self, name: &str, number: u32, x: f64) {
+        self.double(name, number, x);
+    }
+
+    fn doubles(&mut self, name: &str, _: u32, xs: &[f64]) {
+        self.key(name);
+        self.buf.push(b'[');
+        for (i, &x) in xs.iter().enumerate() {
+            if i > 0 {
+                self.buf.push(b',');
+            }
+            self.number(x);
+        }
+        self.buf.push(b']');
+    }
+
+    fn string(&mut self, name: &str, _: u32, s: &str) {
+        self.key(name);
+        let _ = serde_json::to_writer(&mut *self.buf, s);
+    }
+
+    fn enumeration(&mut self, name: &str, _: u32, v: i32) {
+        self.key(name);
+        let _ = CompactFormatter.write_i32(self.buf, v);
+    }
+
+    fn message<F: Fn(&mut Self)>(&mut self, name: &str, _: u32, _: &str, body: F) {
+        self.key(name);
+        self.object(body);
+    }
+}
+
+/// The protobuf writer. Scalars with implicit presence equal to their default are left
+/// out, as proto3 prescribes; a double counts as default only when its bits are all zero,
+/// so −0.0 is written and reads back as −0.0.
+struct ProtoOut<'a> {
+    buf: &'a mut Vec<u8>,
+}
+
+impl FieldSink for ProtoOut<'_> {
+    fn time(&mut self, _: &str, number: u32, t: Time) {
+        let at = start_len_delimited(self.buf, number);
+        if t.sec != 0 {
+            put_tag(self.buf, 1, VARINT);
+            put_varint(self.buf, u64::from(t.sec));
+        }
+        if t.nsec != 0 {
+            put_tag(self.buf, 2, VARINT);
+            put_varint(self.buf, u64::from(t.nsec));
+        }
+        finish_len_delimited(self.buf, at);
+    }
+
+    fn double(&mut self, name: &str, number: u32, x: f64) {
+        if x.to_bits() != 0 {
+            self.optional_double(name, number, x);
+        }
+    }
+
+    fn optional_double(&mut self, _: &str, number: u32, x: f64) {
+        put_tag(self.buf, number, I64);
+        self.buf.extend_from_slice(&x.to_le_bytes());
+    }
+
+    fn doubles(&mut self, _: &str, number: u32, xs: &[f64]) {
+        if xs.is_empty() {
+            return;
+        }
+        put_tag(self.buf, number, LEN);
+        put_varint(self.buf, 8 * xs.len() as u64);
+        for x in xs {
+            self.buf.extend_from_slice(&x.to_le_bytes());
+        }
+    }
+
+    fn string(&mut self, _: &str, number: u32, s: &str) {
+        if s.is_empty() {
+            return;
+        }
+        put_tag(self.buf, number, LEN);
+        put_varint(self.buf, s.len() as u64);
+        self.buf.extend_from_slice(s.as_bytes());
+    }
+
+    fn enumeration(&mut self, _: &str, number: u32, v: i32) {
+        if v != 0 {
+            put_tag(self.buf, number, VARINT);
+            // Negative enum values are sign-extended to ten bytes, as for int32.
+            put_varint(self.buf, i64::from(v) as u64);
+        }
+    }
+
+    fn message<F: Fn(&mut Self)>(&mut self, _: &str, number: u32, _: &str, body: F) {
+        let at = start_len_delimited(self.buf, number);
+        body(self);
+        finish_len_delimited(self.buf, at);
     }
 }
 
@@ -210,6 +465,12 @@ mod tests {
     use serde_json::Value;
     use sins_core::errors::QUANTITIES;
 
+    fn json<M: Message>(m: &M) -> Value {
+        let mut buf = Vec::new();
+        encode_json(&mut buf, m);
+        serde_json::from_slice(&buf).expect("valid JSON")
+    }
+
     #[test]
     fn the_pose_quaternion_is_c_b_n_and_keeps_its_sign() {
         let d = std::f64::consts::PI / 180.0;
@@ -249,13 +510,12 @@ mod tests {
         assert_eq!(f.altitude, 12.0);
         assert!((f.heading - 230.0 * d).abs() < 1e-12, "{}", f.heading);
         assert_eq!((f.velocity.x, f.velocity.y, f.velocity.z), (1.0, 2.0, 3.0));
-        let json = serde_json::to_value(&f).expect("serializes");
         let schema: Value = serde_json::from_str(LOCATION_FIX_SCHEMA).expect("json");
-        validate(&json, &schema, "fix").expect("valid LocationFix");
+        validate(&json(&f), &schema, "fix").expect("valid LocationFix");
     }
 
     #[test]
-    fn an_error_that_is_not_finite_is_left_out_of_its_message() {
+    fn an_error_that_is_not_finite_is_left_out_of_its_json_message() {
         let keys: Vec<String> = QUANTITIES
             .iter()
             .map(|(q, u)| format!("{q}_err_{u}"))
@@ -268,12 +528,80 @@ mod tests {
             keys: &keys,
             values: &values,
         };
-        let v: Value = serde_json::to_value(&e).expect("serializes");
+        let v = json(&e);
         let m = v.as_object().expect("an object");
         assert_eq!(m.len(), 1 + N_QUANTITIES - 2);
         assert!(!m.contains_key("heading_err_deg") && !m.contains_key("up_err_m"));
         assert_eq!(m["roll_err_deg"], 0.5);
         assert_eq!(m["timestamp"]["sec"], 1);
+        assert_eq!(m["timestamp"]["nsec"], 500_000_000);
+    }
+
+    #[test]
+    fn json_is_what_serde_json_writes_for_the_same_values() {
+        // The hand-written JSON writer against serde_json's own serialization of the same
+        // object (serde_json::json! builds it independently), byte for byte: the files keep
+        // the form earlier versions wrote with serde.
+        let f = FrameTransform {
+            timestamp: Time { sec: 3, nsec: 7 },
+            parent_frame_id: "enu",
+            child_frame_id: "nav_body",
+            translation: Vector3::from([-0.0, 1e-300, 12345.678]),
+            rotation: Quaternion {
+                x: 0.1,
+                y: -0.2,
+                z: 1.0 / 3.0,
+                w: 0.9,
+            },
+        };
+        let want = serde_json::json!({
+            "timestamp": {"sec": 3, "nsec": 7},
+            "parent_frame_id": "enu",
+            "child_frame_id": "nav_body",
+            "translation": {"x": -0.0, "y": 1e-300, "z": 12345.678},
+            "rotation": {"x": 0.1, "y": -0.2, "z": 1.0 / 3.0, "w": 0.9},
+        });
+        let mut buf = Vec::new();
+        encode_json(&mut buf, &f);
+        assert_eq!(
+            String::from_utf8(buf).expect("utf-8"),
+            serde_json::to_string(&want).expect("serializes")
+        );
+        let imu = ImuIncrements {
+            timestamp: Time { sec: 0, nsec: 0 },
+            delta_theta_rad: [f64::NAN, 2.5, -1e-17],
+            delta_v_mps: [0.0; 3],
+        };
+        let mut buf = Vec::new();
+        encode_json(&mut buf, &imu);
+        let want = serde_json::json!({
+            "timestamp": {"sec": 0, "nsec": 0},
+            "delta_theta_rad": [f64::NAN, 2.5, -1e-17],
+            "delta_v_mps": [0.0, 0.0, 0.0],
+        });
+        assert_eq!(
+            String::from_utf8(buf).expect("utf-8"),
+            serde_json::to_string(&want).expect("serializes")
+        );
+    }
+
+    #[test]
+    fn protobuf_leaves_out_positive_zeros_and_keeps_negative_ones() {
+        let t = Turntable {
+            timestamp: Time { sec: 0, nsec: 0 },
+            angle_deg: 0.0,
+            rate_dps: -0.0,
+            encoder_deg: f64::NAN,
+        };
+        let mut buf = Vec::new();
+        encode_protobuf(&mut buf, &t);
+        // timestamp: field 1, empty message; rate_dps: field 3 fixed64 −0.0; encoder_deg:
+        // field 4 fixed64 NaN; angle_deg (+0.0) not written.
+        let mut want = vec![0x0a, 0x00, 0x19];
+        want.extend_from_slice(&(-0.0f64).to_le_bytes());
+        want.push(0x21);
+        want.extend_from_slice(&f64::NAN.to_le_bytes());
+        assert_eq!(buf, want);
     }
 
     #[test]

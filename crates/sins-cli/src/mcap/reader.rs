@@ -1,16 +1,23 @@
 //! Reading a log back: every message by topic, and the metadata records.
 //!
+//! Messages are read in either encoding the sink writes, JSON or protobuf, into the same
+//! JSON values: a protobuf message is decoded with its channel's descriptor set into the
+//! value its JSON encoding has (see [`Schema::decode`]), so a run logged either way reads
+//! back equal, every double bit for bit.
+//!
 //! The in-memory forms take any bytes and return an error for anything that is not a
-//! complete MCAP file of JSON messages; they do not panic.
+//! complete MCAP file of JSON or protobuf messages; they do not panic.
 
-use super::channels::MESSAGE_ENCODING;
+use super::channels::{MESSAGE_ENCODING, PROTOBUF_ENCODING, SCHEMA_ENCODING};
+use super::descriptor::Schema;
 use crate::error::CliError;
 use mcap::records::{op, Record};
 use mcap::sans_io::{LinearReadEvent, LinearReaderOptions};
 use mcap::McapError;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::fs;
 use std::path::Path;
+use std::sync::Arc;
 
 /// Every message of a log by topic: topic → (log time in seconds, message as JSON), in
 /// log-time order.
@@ -18,6 +25,19 @@ pub type Topics = BTreeMap<String, Vec<(f64, serde_json::Value)>>;
 
 /// The metadata records of a log: record name → key → value.
 pub type MetadataRecords = BTreeMap<String, BTreeMap<String, String>>;
+
+/// One topic of a log, as [`log_from_bytes`] reads it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TopicLog {
+    /// The topic.
+    pub topic: String,
+    /// The top-level number fields its schema declares (a JSON schema's `"type": "number"`
+    /// properties, a protobuf message's singular `double` and `float` fields): a message
+    /// may leave one out (a value that is not finite), and a reader of columns fills it.
+    pub number_fields: Vec<String>,
+    /// (log time in seconds, message as JSON), in log-time order.
+    pub messages: Vec<(f64, serde_json::Value)>,
+}
 
 /// The longest record the reader accepts, bytes, if the file is shorter. No record can be
 /// longer than its file except inside a compressed chunk; there the sink writes messages of
@@ -36,7 +56,9 @@ fn check_magic(bytes: &[u8], name: &str) -> Result<(), CliError> {
     if bytes.starts_with(mcap::MAGIC) {
         Ok(())
     } else {
-        Err(CliError::usage(format!("`{name}` is not an MCAP file")))
+        Err(CliError::usage(format!(
+            "`{name}` is not a complete MCAP file: it does not begin with the MCAP magic bytes"
+        )))
     }
 }
 
@@ -46,23 +68,55 @@ fn invalid(name: &str, e: McapError) -> CliError {
 
 /// Every message of an MCAP file written by [`McapSink`](super::McapSink), by topic (see
 /// [`Topics`]). The file is read whole. A file that is not MCAP, is incomplete, or has a
-/// message that is not JSON is a usage error naming it.
+/// message that is neither JSON nor protobuf with its descriptor set is a usage error
+/// naming it.
 pub fn read_topics(path: &Path) -> Result<Topics, CliError> {
     topics_from_bytes(&read_file(path)?, &path.display().to_string())
 }
 
 /// [`read_topics`] of a log held in memory; `name` names it in errors. Any bytes are
-/// accepted: what is not a complete MCAP file of JSON messages is an error, not a panic.
+/// accepted: what is not a complete MCAP file of JSON or protobuf messages is an error, not
+/// a panic.
+pub fn topics_from_bytes(bytes: &[u8], name: &str) -> Result<Topics, CliError> {
+    Ok(log_from_bytes(bytes, name)?
+        .into_iter()
+        .filter(|t| !t.messages.is_empty())
+        .map(|t| (t.topic, t.messages))
+        .collect())
+}
+
+/// Every topic of an MCAP file (see [`TopicLog`]), in the order of their first channel's
+/// id, a topic without messages included. Errors as [`read_topics`].
+pub fn read_log(path: &Path) -> Result<Vec<TopicLog>, CliError> {
+    log_from_bytes(&read_file(path)?, &path.display().to_string())
+}
+
+/// How the messages of one channel are decoded.
+enum Decoder {
+    Json,
+    /// The descriptor set and the message's full name.
+    Protobuf(Arc<Schema>, String),
+    /// Not at all: the error a message on the channel is (a channel without messages is
+    /// not an error).
+    Refuse(CliError),
+}
+
+/// [`read_log`] of a log held in memory; `name` names it in errors. Any bytes are accepted.
 ///
 /// The messages are linked to their channels with the checks of mcap's `MessageStream`
 /// (a schema or channel redefined differently, a channel of an unknown schema, a message
 /// of an unknown channel are errors); the summary after the data end record is not
 /// re-checked.
-pub fn topics_from_bytes(bytes: &[u8], name: &str) -> Result<Topics, CliError> {
+pub fn log_from_bytes(bytes: &[u8], name: &str) -> Result<Vec<TopicLog>, CliError> {
     check_chunk_framing(bytes, name)?;
     let mut channels = mcap::read::ChannelAccumulator::default();
     let mut past_data_end = false;
-    let mut out: BTreeMap<String, Vec<(u64, serde_json::Value)>> = BTreeMap::new();
+    // Per topic: its first channel id, the number fields of its schema, its messages.
+    let mut topics: Vec<(u16, TopicLog, Vec<(u64, serde_json::Value)>)> = Vec::new();
+    let mut topic_index: HashMap<String, usize> = HashMap::new();
+    // Per channel id: its topic's index and its decoder. Per schema id: the parsed schema.
+    let mut decoders: HashMap<u16, (usize, Decoder)> = HashMap::new();
+    let mut schemas: HashMap<u16, Arc<Schema>> = HashMap::new();
     for_each_record(bytes, name, true, |opcode, body| {
         if past_data_end {
             return Ok(());
@@ -80,51 +134,149 @@ pub fn topics_from_bytes(bytes: &[u8], name: &str) -> Result<Topics, CliError> {
             }
             op::CHANNEL => {
                 if let Record::Channel(c) = parse()? {
+                    let id = c.id;
                     channels.add_channel(c).map_err(|e| invalid(name, e))?;
+                    if decoders.contains_key(&id) {
+                        return Ok(()); // the same channel again (checked equal above)
+                    }
+                    let Some(channel) = channels.get(id) else {
+                        return Ok(());
+                    };
+                    let topic = channel.topic.clone();
+                    let (decoder, numbers) = decoder(&channel, &mut schemas, name)
+                        .unwrap_or_else(|e| (Decoder::Refuse(e), Vec::new()));
+                    let i = *topic_index.entry(topic.clone()).or_insert_with(|| {
+                        topics.push((
+                            id,
+                            TopicLog {
+                                topic,
+                                number_fields: numbers,
+                                messages: Vec::new(),
+                            },
+                            Vec::new(),
+                        ));
+                        topics.len() - 1
+                    });
+                    topics[i].0 = topics[i].0.min(id);
+                    decoders.insert(id, (i, decoder));
                 }
             }
             op::MESSAGE => {
                 if let Record::Message { header, data } = parse()? {
-                    let channel = channels.get(header.channel_id).ok_or_else(|| {
-                        invalid(
+                    let Some((i, decoder)) = decoders.get(&header.channel_id) else {
+                        return Err(invalid(
                             name,
                             McapError::UnknownChannel(header.sequence, header.channel_id),
-                        )
-                    })?;
-                    let topic = &channel.topic;
-                    if channel.message_encoding != MESSAGE_ENCODING {
-                        return Err(CliError::usage(format!(
-                            "`{name}`: topic `{topic}` has message encoding `{}`, expected \
-                             `{MESSAGE_ENCODING}`",
-                            channel.message_encoding
-                        )));
-                    }
-                    let v: serde_json::Value = serde_json::from_slice(&data).map_err(|e| {
-                        CliError::usage(format!(
-                            "`{name}`: a message on `{topic}` is not JSON: {e}"
-                        ))
-                    })?;
-                    out.entry(topic.clone())
-                        .or_default()
-                        .push((header.log_time, v));
+                        ));
+                    };
+                    let topic = &topics[*i].1.topic;
+                    let v = match decoder {
+                        Decoder::Json => serde_json::from_slice(&data).map_err(|e| {
+                            CliError::usage(format!(
+                                "`{name}`: a message on `{topic}` is not JSON: {e}"
+                            ))
+                        })?,
+                        Decoder::Protobuf(schema, message) => {
+                            schema.decode(message, &data).map_err(|e| {
+                                CliError::usage(format!(
+                                    "`{name}`: a message on `{topic}` is not a valid \
+                                     protobuf `{message}`: {e}"
+                                ))
+                            })?
+                        }
+                        Decoder::Refuse(e) => return Err(e.clone()),
+                    };
+                    topics[*i].2.push((header.log_time, v));
                 }
             }
             _ => {}
         }
         Ok(())
     })?;
-    Ok(out
+    topics.sort_by_key(|(id, _, _)| *id);
+    Ok(topics
         .into_iter()
-        .map(|(topic, mut msgs)| {
+        .map(|(_, mut t, mut msgs)| {
             // The sink writes in time order; a stable sort keeps that and orders other files.
-            msgs.sort_by_key(|(t, _)| *t);
-            let msgs = msgs
+            msgs.sort_by_key(|(ns, _)| *ns);
+            t.messages = msgs
                 .into_iter()
                 .map(|(ns, v)| (ns as f64 * 1e-9, v))
                 .collect();
-            (topic, msgs)
+            t
         })
         .collect())
+}
+
+/// The decoder of `channel`'s messages and the number fields of its schema; a usage error
+/// naming `name` for an encoding the reader does not read or a protobuf channel without a
+/// valid descriptor set.
+fn decoder(
+    channel: &mcap::Channel<'_>,
+    schemas: &mut HashMap<u16, Arc<Schema>>,
+    name: &str,
+) -> Result<(Decoder, Vec<String>), CliError> {
+    let topic = &channel.topic;
+    match channel.message_encoding.as_str() {
+        MESSAGE_ENCODING => {
+            let numbers = channel
+                .schema
+                .as_ref()
+                .filter(|s| s.encoding == SCHEMA_ENCODING)
+                .map(|s| json_number_fields(&s.data))
+                .unwrap_or_default();
+            Ok((Decoder::Json, numbers))
+        }
+        PROTOBUF_ENCODING => {
+            let bad = |why: String| {
+                CliError::usage(format!("`{name}`: topic `{topic}`: {why}"))
+            };
+            let s = channel
+                .schema
+                .as_ref()
+                .filter(|s| s.encoding == PROTOBUF_ENCODING)
+                .ok_or_else(|| bad("protobuf messages without a protobuf schema".into()))?;
+            let schema = match schemas.get(&s.id) {
+                Some(p) => p.clone(),
+                None => {
+                    let p = Arc::new(Schema::parse(&s.data).map_err(|e| {
+                        bad(format!("its schema is not a FileDescriptorSet: {e}"))
+                    })?);
+                    schemas.insert(s.id, p.clone());
+                    p
+                }
+            };
+            if !schema.has(&s.name) {
+                return Err(bad(format!(
+                    "its schema does not define the message `{}`",
+                    s.name
+                )));
+            }
+            let numbers = schema.number_fields(&s.name);
+            Ok((Decoder::Protobuf(schema, s.name.clone()), numbers))
+        }
+        other => Err(CliError::usage(format!(
+            "`{name}`: topic `{topic}` has message encoding `{other}`, expected \
+             `{PROTOBUF_ENCODING}` or `{MESSAGE_ENCODING}`"
+        ))),
+    }
+}
+
+/// The top-level `"type": "number"` properties of a JSON schema (none if it is not one).
+fn json_number_fields(schema: &[u8]) -> Vec<String> {
+    let Ok(v) = serde_json::from_slice::<serde_json::Value>(schema) else {
+        return Vec::new();
+    };
+    v.get("properties")
+        .and_then(serde_json::Value::as_object)
+        .map(|props| {
+            props
+                .iter()
+                .filter(|(_, p)| p.get("type").and_then(serde_json::Value::as_str) == Some("number"))
+                .map(|(k, _)| k.clone())
+                .collect()
+        })
+        .unwrap_or_default()
 }
 
 /// The metadata records of an MCAP file (see [`MetadataRecords`]; a later record with the same name

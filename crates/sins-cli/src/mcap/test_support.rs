@@ -1,7 +1,7 @@
 //! Helpers shared by the MCAP tests: the test run, number comparisons and an independent
 //! quaternion rotation.
 
-use super::McapSink;
+use super::{Encoding, McapSink};
 use serde_json::Value;
 use sins_core::analytic::PredictionSample;
 use sins_core::attitude::Euler;
@@ -31,10 +31,12 @@ pub(super) fn expected_samples(cfg: &SimConfig) -> usize {
     1 + (n / d) as usize + usize::from(!n.is_multiple_of(d))
 }
 
-/// Runs the test scenario into `path`, returning the samples the sink was given.
-pub(super) fn write_run(path: &Path) -> Vec<Sample> {
+/// Runs the test scenario into `path` in `encoding`, returning the samples the sink was
+/// given.
+pub(super) fn write_run(path: &Path, encoding: Encoding) -> Vec<Sample> {
     let cfg = config();
-    let mut sink = McapSink::create(path, SCENARIO, &cfg.name, false, false).expect("create");
+    let mut sink =
+        McapSink::create(path, SCENARIO, &cfg.name, false, false, encoding).expect("create");
     let mut samples = Vec::new();
     {
         let mut tee = |s: &Sample| {
@@ -45,6 +47,37 @@ pub(super) fn write_run(path: &Path) -> Vec<Sample> {
     }
     sink.finish().expect("finish");
     samples
+}
+
+/// Both encodings, the default first.
+pub(super) const ENCODINGS: [Encoding; 2] = [Encoding::Protobuf, Encoding::Json];
+
+/// `a` and `b` are the same JSON value: the same keys in the same order, every number of
+/// the same kind (integer or not) and every double with the same bits (−0.0 is not 0.0).
+pub(super) fn assert_identical(a: &Value, b: &Value, at: &str) {
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            let (kx, ky): (Vec<&String>, Vec<&String>) = (x.keys().collect(), y.keys().collect());
+            assert_eq!(kx, ky, "{at}: keys");
+            for (k, v) in x {
+                assert_identical(v, &y[k], &format!("{at}.{k}"));
+            }
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            assert_eq!(x.len(), y.len(), "{at}: length");
+            for (i, (v, w)) in x.iter().zip(y).enumerate() {
+                assert_identical(v, w, &format!("{at}[{i}]"));
+            }
+        }
+        (Value::Number(x), Value::Number(y)) => {
+            assert_eq!(x.is_f64(), y.is_f64(), "{at}: {x} vs {y}");
+            match (x.as_f64(), y.as_f64()) {
+                (Some(p), Some(q)) if x.is_f64() => assert_eq!(p.to_bits(), q.to_bits(), "{at}"),
+                _ => assert_eq!(x, y, "{at}"),
+            }
+        }
+        _ => assert_eq!(a, b, "{at}"),
+    }
 }
 
 /// `a` within `tol` of `b`, relative above 1 and absolute below.

@@ -2,13 +2,13 @@
 //! samples the sink was given; the sink's failure paths; the embedded schemas.
 
 use super::channels::{
-    ANALYTIC_SCHEMA, ANALYTIC_TOPIC, ERRORS_SCHEMA, FRAME_TRANSFORM_SCHEMA, LOCATION_FIX_SCHEMA,
-    TOPICS,
+    protobuf_schema, ANALYTIC_SCHEMA, ANALYTIC_TOPIC, ERRORS_SCHEMA, FRAME_TRANSFORM_DESCRIPTOR,
+    FRAME_TRANSFORM_SCHEMA, LOCATION_FIX_DESCRIPTOR, LOCATION_FIX_SCHEMA, TOPICS,
 };
 use super::messages::{sim_time_ns, NS_PER_S, TO_DEG};
 use super::schema_check::validate;
 use super::test_support::*;
-use super::{read_metadata, read_topics, McapSink};
+use super::{read_metadata, read_topics, Encoding, McapSink};
 use crate::output::tmp_path;
 use serde_json::Value;
 use sha2::{Digest, Sha256};
@@ -17,16 +17,25 @@ use sins_core::attitude::angle_diff;
 use sins_core::errors::{N_QUANTITIES, QUANTITIES};
 use sins_core::local_enu::LocalEnu;
 use sins_core::lockstep::run;
+use sins_core::frames::Vec3;
 use sins_core::sim::{Sample, SampleSink};
 use std::collections::BTreeMap;
 use std::fs;
 
 #[test]
-fn a_real_run_round_trips() {
+fn a_real_run_round_trips_in_either_encoding() {
+    for encoding in ENCODINGS {
+        round_trip(encoding);
+    }
+}
+
+/// The test run written in `encoding`, read back and checked against the samples.
+fn round_trip(encoding: Encoding) {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("run.mcap");
-    let samples = write_run(&path);
+    let samples = write_run(&path, encoding);
     let cfg = config();
+    let e = encoding.word();
 
     // Complete file under its final name, no temporary left.
     assert!(path.is_file());
@@ -47,15 +56,18 @@ fn a_real_run_round_trips() {
             .values()
             .find(|c| c.topic == topic)
             .unwrap_or_else(|| panic!("no channel {topic}"));
-        assert_eq!(ch.message_encoding, "json", "{topic}");
+        assert_eq!(ch.message_encoding, encoding.message_encoding(), "{topic}");
         let sc = ch.schema.as_ref().expect("channel has a schema");
         assert_eq!(sc.name, name, "{topic}");
-        assert_eq!(sc.encoding, "jsonschema", "{topic}");
-        assert_eq!(&sc.data[..], text.as_bytes(), "{topic}");
-        schemas.insert(
-            topic.into(),
-            serde_json::from_slice(&sc.data).expect("json"),
-        );
+        assert_eq!(sc.encoding, encoding.schema_encoding(), "{topic}");
+        let want = match encoding {
+            Encoding::Json => text.as_bytes().to_vec(),
+            Encoding::Protobuf => protobuf_schema(name).expect("a descriptor set"),
+        };
+        assert_eq!(&sc.data[..], &want[..], "{topic}");
+        // The messages read back are checked against the JSON schema in either encoding:
+        // a protobuf message decodes to the value its JSON encoding has.
+        schemas.insert(topic.into(), serde_json::from_str(text).expect("json"));
     }
     assert_eq!(summary.channels.len(), TOPICS.len());
     let stats = summary.stats.as_ref().expect("statistics");
@@ -78,7 +90,7 @@ fn a_real_run_round_trips() {
     }
     for (topic, hs) in &per_topic {
         for (i, &(log, publish, seq)) in hs.iter().enumerate() {
-            assert_eq!(log, publish, "{topic}");
+            assert_eq!(log, publish, "{e} {topic}");
             assert_eq!(log, sim_time_ns(samples[i].truth.t), "{topic}");
             assert_eq!(seq as usize, i, "{topic}");
         }
@@ -94,7 +106,7 @@ fn a_real_run_round_trips() {
         for (i, (t, v)) in msgs.iter().enumerate() {
             assert!(*t > last, "{topic}: times increase");
             last = *t;
-            validate(v, schema, topic).unwrap_or_else(|e| panic!("{e}\n{v}"));
+            validate(v, schema, topic).unwrap_or_else(|err| panic!("{e}: {err}\n{v}"));
             let ts = &v["timestamp"];
             let ns =
                 ts["sec"].as_u64().expect("sec") * NS_PER_S + ts["nsec"].as_u64().expect("nsec");
@@ -191,11 +203,18 @@ fn a_real_run_round_trips() {
 
 #[test]
 fn an_analytic_run_has_the_prediction_beside_the_errors() {
+    for encoding in ENCODINGS {
+        analytic_run(encoding);
+    }
+}
+
+fn analytic_run(encoding: Encoding) {
     use sins_core::lockstep::run_with_prediction;
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("analytic.mcap");
     let cfg = config();
-    let mut sink = McapSink::create(&path, SCENARIO, &cfg.name, false, true).expect("create");
+    let mut sink =
+        McapSink::create(&path, SCENARIO, &cfg.name, false, true, encoding).expect("create");
     // The run through the sink; the predicted samples replaced by synthetic ones (the
     // predictor may give zeros), with NaN and ∞ in one of them, which must be left out.
     let mut times = Vec::new();
@@ -240,9 +259,17 @@ fn an_analytic_run_has_the_prediction_beside_the_errors() {
             sc.encoding.as_str(),
             ch.message_encoding.as_str()
         ),
-        ("sinsrot.Analytic", "jsonschema", "json")
+        (
+            "sinsrot.Analytic",
+            encoding.schema_encoding(),
+            encoding.message_encoding()
+        )
     );
-    assert_eq!(&sc.data[..], ANALYTIC_SCHEMA.as_bytes());
+    let want = match encoding {
+        Encoding::Json => ANALYTIC_SCHEMA.as_bytes().to_vec(),
+        Encoding::Protobuf => protobuf_schema("sinsrot.Analytic").expect("a descriptor set"),
+    };
+    assert_eq!(&sc.data[..], &want[..]);
     assert!(summary
         .channels
         .values()
@@ -290,7 +317,7 @@ fn an_analytic_run_has_the_prediction_beside_the_errors() {
 fn a_prediction_for_a_log_without_the_channel_is_an_error_and_leaves_no_file() {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("plain.mcap");
-    let mut sink = McapSink::create(&path, SCENARIO, "p", false, false).expect("create");
+    let mut sink = McapSink::create(&path, SCENARIO, "p", false, false, Encoding::Protobuf).expect("create");
     sink.prediction(&synthetic_prediction(0.0, 0));
     let e = sink.finish().expect_err("refused");
     assert!(
@@ -336,7 +363,7 @@ fn dropping_an_unfinished_sink_leaves_no_file() {
     let path = dir.path().join("partial.mcap");
     let cfg = config();
     {
-        let mut sink = McapSink::create(&path, SCENARIO, &cfg.name, true, false).expect("create");
+        let mut sink = McapSink::create(&path, SCENARIO, &cfg.name, true, false, Encoding::Protobuf).expect("create");
         assert!(
             tmp_path(&path).is_file(),
             "written under the temporary name"
@@ -353,7 +380,7 @@ fn dropping_an_unfinished_sink_leaves_no_file() {
 fn create_in_a_missing_directory_fails_naming_the_file() {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("no/such/dir/run.mcap");
-    let e = match McapSink::create(&path, SCENARIO, "x", false, false) {
+    let e = match McapSink::create(&path, SCENARIO, "x", false, false, Encoding::Protobuf) {
         Ok(_) => panic!("created in a missing directory"),
         Err(e) => e,
     };
@@ -404,9 +431,12 @@ fn the_errors_schema_has_one_number_per_quantity_and_requires_only_the_time() {
 
 /// SHA-256 of Foxglove's published files, as hex. They are the JSON schemas of the
 /// foxglove-sdk repository (`schemas/jsonschema/LocationFix.json` and `FrameTransform.json`,
-/// commit ca8a1ced73b2737d03e2e3f282b57359a1a4cb72) and its `LICENSE`, hashed with
-/// `sha256sum`. An embedded copy that differs from upstream in one byte fails here.
-const FOXGLOVE_SHA256: [(&str, &str); 3] = [
+/// commit ca8a1ced73b2737d03e2e3f282b57359a1a4cb72), the protobuf descriptor sets the
+/// Foxglove SDK writes for the same messages (`rust/foxglove/src/messages/data/
+/// LocationFix.bin` and `FrameTransform.bin`, same commit; byte-identical in the `foxglove`
+/// crate 0.30.3) and its `LICENSE`, hashed with `sha256sum`. An embedded copy that differs
+/// from upstream in one byte fails here.
+const FOXGLOVE_SHA256: [(&str, &str); 5] = [
     (
         "LocationFix.json",
         "95f0593820c44c7b573c0038ab17670b972a1843ce1e7267cae68fb622e801c2",
@@ -414,6 +444,14 @@ const FOXGLOVE_SHA256: [(&str, &str); 3] = [
     (
         "FrameTransform.json",
         "2e69a6dede05bd8f860ac8492cb482c01ced5038281b7e8909648dab2f203c7a",
+    ),
+    (
+        "LocationFix.bin",
+        "a4213392ac9030972d2a9d19df002349840ae37d60786a2fb5ae98336f6de0c5",
+    ),
+    (
+        "FrameTransform.bin",
+        "9fea4f3a750674751115b9c7c37f1928a1c6a5f768797fe1d570b162166b460c",
     ),
     (
         "LICENSE",
@@ -425,9 +463,11 @@ const FOXGLOVE_SHA256: [(&str, &str); 3] = [
 fn the_foxglove_schemas_are_unchanged() {
     // Foxglove's panels recognise the schemas by name and content: the embedded copies must
     // be byte-identical to the published files.
-    let embedded: [(&str, &[u8]); 3] = [
+    let embedded: [(&str, &[u8]); 5] = [
         ("LocationFix.json", LOCATION_FIX_SCHEMA.as_bytes()),
         ("FrameTransform.json", FRAME_TRANSFORM_SCHEMA.as_bytes()),
+        ("LocationFix.bin", LOCATION_FIX_DESCRIPTOR),
+        ("FrameTransform.bin", FRAME_TRANSFORM_DESCRIPTOR),
         ("LICENSE", include_bytes!("../../schemas/LICENSE-foxglove")),
     ];
     for ((file, bytes), (upstream, want)) in embedded.iter().zip(FOXGLOVE_SHA256) {
@@ -449,10 +489,16 @@ fn a_sink_can_move_to_a_worker_thread() {
 
 #[test]
 fn the_reader_refuses_mangled_logs_without_panicking() {
+    for encoding in ENCODINGS {
+        mangled(encoding);
+    }
+}
+
+fn mangled(encoding: Encoding) {
     use super::{metadata_from_bytes, topics_from_bytes};
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("run.mcap");
-    write_run(&path);
+    write_run(&path, encoding);
     let good = fs::read(&path).expect("read back");
     assert!(topics_from_bytes(&good, "run.mcap").is_ok());
     assert_eq!(
@@ -483,4 +529,125 @@ fn the_reader_refuses_mangled_logs_without_panicking() {
         assert!(topics_from_bytes(bytes, "x").is_err());
         assert!(metadata_from_bytes(bytes, "x").is_err());
     }
+}
+
+
+/// One run written both ways reads back identical: every topic, every message, every key
+/// in the same order, every double bit for bit. The samples are the test run's with values
+/// the encodings treat differently put in: −0.0 (protobuf leaves +0.0 out, not −0.0), NaN
+/// and ±∞ (protobuf writes them, JSON leaves them out of an object and writes `null` in an
+/// array), and a prediction with NaN.
+#[test]
+fn the_same_run_reads_back_identical_in_both_encodings() {
+    let cfg = config();
+    let mut samples = Vec::new();
+    run(&cfg, LOG_RATE_HZ, &mut |s: &Sample| samples.push(*s));
+    samples[3].errors.values[0] = -0.0;
+    samples[3].errors.values[1] = f64::NAN;
+    samples[4].errors.values[2] = f64::INFINITY;
+    samples[5].delta_theta[1] = f64::NAN;
+    samples[5].delta_v[2] = -0.0;
+    samples[6].table_rate_rps = f64::NEG_INFINITY;
+    samples[7].nav_v_n = Vec3::new(-0.0, 0.0, f64::NAN);
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut topics = Vec::new();
+    for encoding in ENCODINGS {
+        let path = dir.path().join(format!("{}.mcap", encoding.word()));
+        let mut sink =
+            McapSink::create(&path, SCENARIO, &cfg.name, false, true, encoding).expect("create");
+        for (i, s) in samples.iter().enumerate() {
+            sink.sample(s);
+            let mut p = synthetic_prediction(s.truth.t, i);
+            if i == 2 {
+                p.mean[0] = f64::NAN;
+                p.sigma[1] = -0.0;
+            }
+            sink.prediction(&p);
+        }
+        sink.finish().expect("finish");
+        topics.push(read_topics(&path).expect("read back"));
+    }
+    let (pb, js) = (&topics[0], &topics[1]);
+    assert_eq!(pb.keys().collect::<Vec<_>>(), js.keys().collect::<Vec<_>>());
+    assert_eq!(pb.len(), TOPICS.len() + 1);
+    for (topic, msgs) in pb {
+        assert_eq!(msgs.len(), samples.len(), "{topic}");
+        for (i, ((t, a), (u, b))) in msgs.iter().zip(&js[topic]).enumerate() {
+            assert_eq!(t.to_bits(), u.to_bits(), "{topic}[{i}] time");
+            assert_identical(a, b, &format!("{topic}[{i}]"));
+        }
+    }
+    // The values put in came through as each encoding can carry them.
+    let e3 = &pb["/errors"][3].1;
+    assert!(e3["roll_err_deg"].as_f64().expect("−0.0").is_sign_negative());
+    assert!(e3.get("pitch_err_deg").is_none(), "NaN is left out");
+    assert!(pb["/errors"][4].1.get("heading_err_deg").is_none(), "∞ is left out");
+    assert!(pb["/imu"][5].1["delta_theta_rad"][1].is_null(), "NaN in an array is null");
+    assert!(pb["/turntable"][6].1.get("rate_dps").is_none());
+    assert!(pb["/analytic"][2].1.get("roll_err_deg").is_none());
+}
+
+/// The container's own bookkeeping, read back through the `mcap` crate's indexed access:
+/// every message index entry leads to a message of its channel at its log time, the chunk
+/// indexes cover their chunks, the statistics count each channel, the metadata indexes
+/// lead to the metadata and both CRCs are those of the bytes they cover.
+#[test]
+fn the_indexes_statistics_and_crcs_of_a_log_are_right() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("run.mcap");
+    // Every IMU interval of 2 min at 50 Hz: 6001 samples, about 5 MB of records, 5 chunks.
+    let cfg = sins_core::scenario::Scenario::from_toml_str(
+        "duration_s = 120\n[turntable]\nschedule = \"continuous\"\n",
+    )
+    .expect("parses")
+    .to_sim_config();
+    let mut sink = McapSink::create(&path, SCENARIO, "x", true, false, Encoding::Protobuf)
+        .expect("create");
+    run(&cfg, cfg.imu.rate_hz, &mut sink);
+    sink.finish().expect("finish");
+    let bytes = fs::read(&path).expect("read");
+    let summary = mcap::Summary::read(&bytes).expect("summary").expect("has one");
+    assert!(summary.chunk_indexes.len() >= 3, "{} chunks", summary.chunk_indexes.len());
+    let stats = summary.stats.as_ref().expect("statistics");
+    let mut counted = BTreeMap::new();
+    let mut total = 0;
+    for ci in &summary.chunk_indexes {
+        assert_eq!(ci.compression, "zstd");
+        let indexes = summary.read_message_indexes(&bytes, ci).expect("message indexes");
+        for (channel, entries) in &indexes {
+            *counted.entry(channel.id).or_insert(0u64) += entries.len() as u64;
+            for entry in entries {
+                let m = summary.seek_message(&bytes, ci, entry).expect("the message");
+                assert_eq!(m.channel.id, channel.id);
+                assert_eq!(m.log_time, entry.log_time);
+                assert!((ci.message_start_time..=ci.message_end_time).contains(&m.log_time));
+                total += 1;
+            }
+        }
+    }
+    assert_eq!(total, stats.message_count);
+    assert_eq!(counted, stats.channel_message_counts);
+    assert_eq!(stats.chunk_count as usize, summary.chunk_indexes.len());
+    assert_eq!(stats.message_count, TOPICS.len() as u64 * (cfg.steps() + 1));
+    // Every message read in file order, with each chunk's CRC checked.
+    let streamed = mcap::MessageStream::new(&bytes).expect("stream").count();
+    assert_eq!(streamed as u64, stats.message_count);
+    // Metadata through its index.
+    assert_eq!(summary.metadata_indexes.len(), 2);
+    for mi in &summary.metadata_indexes {
+        let m = mcap::read::metadata(&bytes, mi).expect("metadata");
+        assert_eq!(m.name, mi.name);
+    }
+    // Data end: the CRC of everything before it; footer: that of the summary through the
+    // footer's offsets.
+    let footer_at = bytes.len() - 8 - (1 + 8 + 20);
+    let f = &bytes[footer_at..];
+    assert_eq!(f[0], 0x02);
+    let summary_start = u64::from_le_bytes(f[9..17].try_into().expect("8")) as usize;
+    let summary_crc = u32::from_le_bytes(f[25..29].try_into().expect("4"));
+    assert_eq!(crc32fast::hash(&bytes[summary_start..footer_at + 25]), summary_crc);
+    let data_end = summary_start - (1 + 8 + 4);
+    assert_eq!(bytes[data_end], 0x0F);
+    let data_crc = u32::from_le_bytes(bytes[data_end + 9..data_end + 13].try_into().expect("4"));
+    assert_eq!(crc32fast::hash(&bytes[..data_end]), data_crc);
 }

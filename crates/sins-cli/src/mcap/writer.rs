@@ -1,18 +1,16 @@
 //! [`McapSink`]: a run's samples (and predictions) into an MCAP file, streaming.
 
 use super::channels::{
-    ANALYTIC_TOPIC, ENU_FRAME_ID, ERRORS, IMU, MESSAGE_ENCODING, NAV_BODY_FRAME_ID, NAV_FIX,
-    NAV_POSE, SCHEMA_ENCODING, TOPICS, TRUTH_BODY_FRAME_ID, TRUTH_FIX, TRUTH_POSE, TURNTABLE,
+    protobuf_schema, Encoding, ANALYTIC_TOPIC, ENU_FRAME_ID, ERRORS, IMU, NAV_BODY_FRAME_ID,
+    NAV_FIX, NAV_POSE, TOPICS, TRUTH_BODY_FRAME_ID, TRUTH_FIX, TRUTH_POSE, TURNTABLE,
 };
 use super::messages::{
-    attitude_quat, location_fix, sim_time_ns, Analytic, Errors, FrameTransform, ImuIncrements,
-    Quaternion, Time, Turntable, Vector3, TO_DEG,
+    attitude_quat, encode_json, encode_protobuf, location_fix, sim_time_ns, Analytic, Errors,
+    FrameTransform, ImuIncrements, Message, Quaternion, Time, Turntable, Vector3, TO_DEG,
 };
 use crate::error::CliError;
 use crate::output::AtomicFile;
-use mcap::records::{MessageHeader, Metadata};
-use mcap::{Compression, McapError, WriteOptions, Writer};
-use serde::Serialize;
+use super::container::{Container, Options};
 use sins_core::analytic::{PredictionSample, PredictionSink};
 use sins_core::local_enu::LocalEnu;
 use sins_core::sim::{Sample, SampleSink};
@@ -33,7 +31,7 @@ use std::path::{Path, PathBuf};
 /// asked for full-rate IMU increments, recorded in the `sinsrot` metadata).
 pub struct McapSink {
     /// `None` once finished (or handed back to be discarded).
-    writer: Option<Writer<BufWriter<File>>>,
+    writer: Option<Container<BufWriter<File>>>,
     /// The final name, used in error messages.
     path: PathBuf,
     /// The file under its temporary name; `None` once renamed. Dropped uncommitted (after an
@@ -57,20 +55,46 @@ pub struct McapSink {
     origin: Option<LocalEnu>,
     last_truth_q: Option<Quaternion>,
     last_nav_q: Option<Quaternion>,
+    /// How the messages are encoded.
+    encoding: Encoding,
     /// Reusable serialization buffer.
     buf: Vec<u8>,
 }
 
 /// A writer failure as a CLI error naming the output file.
-fn write_error(path: &Path, e: McapError) -> CliError {
-    match e {
-        McapError::Io(io) => CliError::write(path, &io),
-        other => CliError::failure(format!("cannot write `{}`: {other}", path.display())),
-    }
+fn write_error(path: &Path, e: std::io::Error) -> CliError {
+    CliError::write(path, &e)
+}
+
+/// A message's header: its channel, sequence number and time (log = publish time).
+#[derive(Clone, Copy)]
+struct MessageHeader {
+    channel_id: u16,
+    sequence: u32,
+    log_time: u64,
 }
 
 /// The channel ids of a new file: those of [`TOPICS`], and `/analytic` if asked for.
 type Channels = ([u16; TOPICS.len()], Option<u16>);
+
+/// The schema of the channels of `schema_name` in `encoding`.
+fn schema_data(schema_name: &str, json_schema: &str, encoding: Encoding) -> Vec<u8> {
+    match encoding {
+        Encoding::Json => json_schema.as_bytes().to_vec(),
+        // Every channel's schema name has a descriptor set (a test checks).
+        Encoding::Protobuf => protobuf_schema(schema_name).unwrap_or_default(),
+    }
+}
+
+/// zstd level of the chunks. Level 1 one-shot (measured on a 1 h log, 29 MB of records):
+/// 380 MB/s to 8.6 MB; level 3 is 2.5 times slower for a 1% larger file, and the negative
+/// (fast) levels trade 5-20% more file for less time that the compressor thread hides anyway.
+const ZSTD_LEVEL: i32 = 1;
+
+/// A chunk is closed at 1 MiB of records (the `mcap` crate's default): large enough for
+/// zstd, small enough that the last chunk, which nothing overlaps, is compressed in a few
+/// milliseconds.
+const CHUNK_BYTES: usize = 1 << 20;
 
 /// Writes the header, schemas, channels and metadata.
 fn open_writer(
@@ -79,49 +103,62 @@ fn open_writer(
     run_name: &str,
     imu_full_rate: bool,
     analytic: bool,
-) -> Result<(Writer<BufWriter<File>>, Channels), McapError> {
-    let options = WriteOptions::new()
-        .compression(Some(Compression::Zstd))
-        .library(format!(
-            "sinsrot/{} {}",
-            env!("CARGO_PKG_VERSION"),
-            mcap::LIBRARY_IDENTIFIER
-        ))
-        // The CLI runs many runs in parallel and a 10 Hz log is small: one compressor thread
-        // per file, not one per CPU per file.
-        .compression_threads(0)
-        // Level 1: the logs are small and regular; the default level spent more time in the
-        // compressor than the whole simulation.
-        .compression_level(1);
-    let mut w = options.create(BufWriter::new(file))?;
+    encoding: Encoding,
+) -> std::io::Result<(Container<BufWriter<File>>, Channels)> {
+    let mut w = Container::new(
+        BufWriter::new(file),
+        &format!("sinsrot/{}", env!("CARGO_PKG_VERSION")),
+        Options {
+            level: ZSTD_LEVEL,
+            chunk_bytes: CHUNK_BYTES,
+        },
+    )?;
+    let (schema_encoding, message_encoding) =
+        (encoding.schema_encoding(), encoding.message_encoding());
+    // Schema ids from 1 (0 means none), one per schema name; channel ids from 0.
+    let mut schema_ids: Vec<&str> = Vec::new();
+    let mut next_channel = 0u16;
+    let mut add = |w: &mut Container<BufWriter<File>>,
+                   (topic, schema_name, schema): (&str, &'static str, &str)|
+     -> std::io::Result<u16> {
+        let schema_id = match schema_ids.iter().position(|n| *n == schema_name) {
+            Some(i) => i as u16 + 1,
+            None => {
+                schema_ids.push(schema_name);
+                let id = schema_ids.len() as u16;
+                w.schema(id, schema_name, schema_encoding, &schema_data(schema_name, schema, encoding))?;
+                id
+            }
+        };
+        let id = next_channel;
+        next_channel += 1;
+        w.channel(id, schema_id, topic, message_encoding)?;
+        Ok(id)
+    };
     let mut channels = [0u16; TOPICS.len()];
-    for (id, (topic, schema_name, schema)) in channels.iter_mut().zip(TOPICS.iter()) {
-        // add_schema returns the existing id for a schema already added (the fixes and poses).
-        let schema_id = w.add_schema(schema_name, SCHEMA_ENCODING, schema.as_bytes())?;
-        *id = w.add_channel(schema_id, topic, MESSAGE_ENCODING, &BTreeMap::new())?;
+    for (id, t) in channels.iter_mut().zip(TOPICS) {
+        *id = add(&mut w, t)?;
     }
     // After the others, so that a file without it is what it was before `--analytic` existed.
     let analytic = if analytic {
-        let (topic, schema_name, schema) = ANALYTIC_TOPIC;
-        let schema_id = w.add_schema(schema_name, SCHEMA_ENCODING, schema.as_bytes())?;
-        Some(w.add_channel(schema_id, topic, MESSAGE_ENCODING, &BTreeMap::new())?)
+        Some(add(&mut w, ANALYTIC_TOPIC)?)
     } else {
         None
     };
-    w.write_metadata(&Metadata {
-        name: "scenario".into(),
-        metadata: BTreeMap::from([
+    w.metadata(
+        "scenario",
+        &BTreeMap::from([
             ("toml".to_string(), scenario_toml.to_string()),
             ("name".to_string(), run_name.to_string()),
         ]),
-    })?;
-    w.write_metadata(&Metadata {
-        name: "sinsrot".into(),
-        metadata: BTreeMap::from([
+    )?;
+    w.metadata(
+        "sinsrot",
+        &BTreeMap::from([
             ("version".to_string(), env!("CARGO_PKG_VERSION").to_string()),
             ("imu_full_rate".to_string(), imu_full_rate.to_string()),
         ]),
-    })?;
+    )?;
     Ok((w, (channels, analytic)))
 }
 
@@ -131,18 +168,26 @@ impl McapSink {
     /// `imu_full_rate` says that the caller will call `sample` at every IMU interval
     /// rather than at the log rate; it is recorded in the `sinsrot` metadata. `analytic`
     /// adds the `/analytic` channel, which the sink's [`PredictionSink`] side writes.
+    /// `encoding` is how the messages are encoded.
     pub fn create(
         path: &Path,
         scenario_toml: &str,
         run_name: &str,
         imu_full_rate: bool,
         analytic: bool,
+        encoding: Encoding,
     ) -> Result<McapSink, CliError> {
         let (target, file) = AtomicFile::create(path)?;
         // On an error `target` is dropped here, and with it the temporary file.
-        let (writer, (channels, analytic)) =
-            open_writer(file, scenario_toml, run_name, imu_full_rate, analytic)
-                .map_err(|e| write_error(path, e))?;
+        let (writer, (channels, analytic)) = open_writer(
+            file,
+            scenario_toml,
+            run_name,
+            imu_full_rate,
+            analytic,
+            encoding,
+        )
+        .map_err(|e| write_error(path, e))?;
         Ok(McapSink {
             writer: Some(writer),
             path: path.to_path_buf(),
@@ -157,6 +202,7 @@ impl McapSink {
             origin: None,
             last_truth_q: None,
             last_nav_q: None,
+            encoding,
             buf: Vec::with_capacity(1024),
         })
     }
@@ -167,19 +213,15 @@ impl McapSink {
         if let Some(e) = self.error.take() {
             return Err(e); // Drop removes the temporary file.
         }
-        let (Some(mut w), Some(target)) = (self.writer.take(), self.target.take()) else {
+        let (Some(w), Some(target)) = (self.writer.take(), self.target.take()) else {
             return Err(CliError::failure(format!(
                 "cannot write `{}`: the MCAP writer is gone",
                 self.path.display()
             )));
         };
-        if let Err(e) = w.finish() {
-            // into_inner, so that the writer's Drop does not try to finish again.
-            drop(w.into_inner());
-            return Err(write_error(&self.path, e));
-        }
         let file = w
-            .into_inner()
+            .finish()
+            .map_err(|e| write_error(&self.path, e))?
             .into_inner()
             .map_err(|e| CliError::write(&self.path, e.error()))?;
         target.commit(file)
@@ -192,36 +234,34 @@ impl McapSink {
         }
     }
 
-    /// Serializes `msg` and writes it on channel `ch` (of [`TOPICS`]) at `ns`.
-    fn put<T: Serialize>(&mut self, ch: usize, ns: u64, msg: &T) -> Result<(), CliError> {
+    /// Encodes `msg` and writes it on channel `ch` (of [`TOPICS`]) at `ns`.
+    fn put<M: Message>(&mut self, ch: usize, ns: u64, msg: &M) -> Result<(), CliError> {
         let header = MessageHeader {
             channel_id: self.channels[ch],
             sequence: self.samples,
             log_time: ns,
-            publish_time: ns,
         };
-        self.put_on(TOPICS[ch].0, header, msg)
+        self.put_on(header, msg)
     }
 
-    /// Serializes `msg` and writes it with `header` (`topic` names it in errors).
-    fn put_on<T: Serialize>(
-        &mut self,
-        topic: &str,
-        header: MessageHeader,
-        msg: &T,
-    ) -> Result<(), CliError> {
+    /// Encodes `msg` into the reused buffer and writes it with `header`.
+    fn put_on<M: Message>(&mut self, header: MessageHeader, msg: &M) -> Result<(), CliError> {
         self.buf.clear();
-        serde_json::to_writer(&mut self.buf, msg).map_err(|e| {
-            CliError::failure(format!(
-                "cannot write `{}`: encoding a {topic} message: {e}",
-                self.path.display(),
-            ))
-        })?;
+        match self.encoding {
+            Encoding::Protobuf => encode_protobuf(&mut self.buf, msg),
+            Encoding::Json => encode_json(&mut self.buf, msg),
+        }
         let Some(w) = self.writer.as_mut() else {
             return Ok(());
         };
-        w.write_to_known_channel(&header, &self.buf)
-            .map_err(|e| write_error(&self.path, e))
+        w.message(
+            header.channel_id,
+            header.sequence,
+            header.log_time,
+            header.log_time,
+            &self.buf,
+        )
+        .map_err(|e| write_error(&self.path, e))
     }
 
     /// Writes every channel's message for one sample.
@@ -330,14 +370,12 @@ impl McapSink {
             channel_id,
             sequence: self.predictions,
             log_time: ns,
-            publish_time: ns,
         };
         let (means, sigmas) = (
             std::mem::take(&mut self.error_keys),
             std::mem::take(&mut self.sigma_keys),
         );
         let r = self.put_on(
-            ANALYTIC_TOPIC.0,
             header,
             &Analytic {
                 timestamp: Time::from_ns(ns),
@@ -367,13 +405,11 @@ impl PredictionSink for McapSink {
 }
 
 impl Drop for McapSink {
-    /// An unfinished sink leaves no file: the writer is closed without completing the file,
-    /// then `target`, dropped uncommitted after this, removes the temporary file.
+    /// An unfinished sink leaves no file: the writer is closed without completing the file
+    /// (its compressor thread stopped first), then `target`, dropped uncommitted after this,
+    /// removes the temporary file.
     fn drop(&mut self) {
-        if let Some(w) = self.writer.take() {
-            // into_inner, not drop: the mcap Writer's Drop would complete the file.
-            drop(w.into_inner());
-        }
+        drop(self.writer.take());
     }
 }
 
@@ -391,7 +427,7 @@ mod tests {
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("failed.mcap");
         let cfg = config();
-        let mut sink = McapSink::create(&path, SCENARIO, &cfg.name, false, false).expect("create");
+        let mut sink = McapSink::create(&path, SCENARIO, &cfg.name, false, false, Encoding::Protobuf).expect("create");
         sink.fail(CliError::failure("first"));
         sink.fail(CliError::failure("second"));
         run(&cfg, LOG_RATE_HZ, &mut sink);
@@ -409,13 +445,9 @@ mod tests {
         let missing = dir.path().join("missing.mcap");
         // An unfinished file: the temporary one of a live sink.
         let partial = dir.path().join("partial.mcap");
-        let mut sink = McapSink::create(&partial, SCENARIO, "p", false, false).expect("create");
+        let mut sink = McapSink::create(&partial, SCENARIO, "p", false, false, Encoding::Protobuf).expect("create");
         run(&config(), LOG_RATE_HZ, &mut sink);
         let tmp = tmp_path(&partial);
-        // Flush what is written so far so that the file has content to reject.
-        if let Some(w) = sink.writer.as_mut() {
-            w.flush().expect("flush");
-        }
         for p in [&text, &missing, &tmp] {
             for e in [
                 read_topics(p).map(|_| ()).expect_err("topics"),

@@ -237,13 +237,19 @@ impl<W: Write + Send + 'static> Container<W> {
     /// The writer before the first chunk; an error after it (schemas, channels and metadata
     /// all come first).
     fn head(&mut self) -> io::Result<&mut Counting<W>> {
-        self.out
-            .as_mut()
-            .ok_or_else(|| io::Error::other("a schema, channel or metadata record after the first message"))
+        self.out.as_mut().ok_or_else(|| {
+            io::Error::other("a schema, channel or metadata record after the first message")
+        })
     }
 
     /// Writes schema `id`.
-    pub(super) fn schema(&mut self, id: u16, name: &str, encoding: &str, data: &[u8]) -> io::Result<()> {
+    pub(super) fn schema(
+        &mut self,
+        id: u16,
+        name: &str,
+        encoding: &str,
+        data: &[u8],
+    ) -> io::Result<()> {
         let mut body = id.to_le_bytes().to_vec();
         put_str(&mut body, name);
         put_str(&mut body, encoding);
@@ -257,7 +263,13 @@ impl<W: Write + Send + 'static> Container<W> {
     }
 
     /// Writes channel `id` of `topic` with schema `schema_id`.
-    pub(super) fn channel(&mut self, id: u16, schema_id: u16, topic: &str, message_encoding: &str) -> io::Result<()> {
+    pub(super) fn channel(
+        &mut self,
+        id: u16,
+        schema_id: u16,
+        topic: &str,
+        message_encoding: &str,
+    ) -> io::Result<()> {
         let mut body = id.to_le_bytes().to_vec();
         body.extend_from_slice(&schema_id.to_le_bytes());
         put_str(&mut body, topic);
@@ -272,7 +284,11 @@ impl<W: Write + Send + 'static> Container<W> {
     }
 
     /// Writes a metadata record.
-    pub(super) fn metadata(&mut self, name: &str, entries: &BTreeMap<String, String>) -> io::Result<()> {
+    pub(super) fn metadata(
+        &mut self,
+        name: &str,
+        entries: &BTreeMap<String, String>,
+    ) -> io::Result<()> {
         let mut body = Vec::new();
         put_str(&mut body, name);
         put_str_map(&mut body, entries);
@@ -281,14 +297,24 @@ impl<W: Write + Send + 'static> Container<W> {
         let out = self.head()?;
         let offset = out.pos;
         out.put(&rec)?;
-        self.metadata.push((offset, rec.len() as u64, name.to_string()));
+        self.metadata
+            .push((offset, rec.len() as u64, name.to_string()));
         Ok(())
     }
 
     /// Appends a message on `channel` (one written by [`channel`](Self::channel)).
-    pub(super) fn message(&mut self, channel: u16, sequence: u32, log_time: u64, publish_time: u64, data: &[u8]) -> io::Result<()> {
+    pub(super) fn message(
+        &mut self,
+        channel: u16,
+        sequence: u32,
+        log_time: u64,
+        publish_time: u64,
+        data: &[u8],
+    ) -> io::Result<()> {
         let Some(n) = self.counts.get_mut(&channel) else {
-            return Err(io::Error::other(format!("a message on unknown channel {channel}")));
+            return Err(io::Error::other(format!(
+                "a message on unknown channel {channel}"
+            )));
         };
         *n += 1;
         let c = &mut self.chunk;
@@ -351,7 +377,10 @@ impl<W: Write + Send + 'static> Container<W> {
         let sent = self.jobs.as_ref().map(|j| j.send(full));
         if !matches!(sent, Some(Ok(()))) {
             // The thread has stopped: its error comes with the join.
-            return Err(self.join().err().unwrap_or_else(|| io::Error::other("the MCAP compressor stopped")));
+            return Err(self
+                .join()
+                .err()
+                .unwrap_or_else(|| io::Error::other("the MCAP compressor stopped")));
         }
         Ok(())
     }

@@ -177,7 +177,14 @@ fn json_name(name: &str) -> String {
 }
 
 /// Appends a FileDescriptorProto holding one proto3 message `name` with `fields`.
-fn put_file(buf: &mut Vec<u8>, file: &str, package: &str, deps: &[&str], name: &str, fields: &[FieldDef]) {
+fn put_file(
+    buf: &mut Vec<u8>,
+    file: &str,
+    package: &str,
+    deps: &[&str],
+    name: &str,
+    fields: &[FieldDef],
+) {
     let at = start_len_delimited(buf, SET_FILE);
     put_string(buf, FILE_NAME, file);
     put_string(buf, FILE_PACKAGE, package);
@@ -193,7 +200,11 @@ fn put_file(buf: &mut Vec<u8>, file: &str, package: &str, deps: &[&str], name: &
         put_uint(
             buf,
             FIELD_LABEL,
-            if f.repeated { LABEL_REPEATED } else { LABEL_OPTIONAL },
+            if f.repeated {
+                LABEL_REPEATED
+            } else {
+                LABEL_OPTIONAL
+            },
         );
         put_uint(buf, FIELD_TYPE, f.ty);
         if !f.type_name.is_empty() {
@@ -238,7 +249,14 @@ pub(super) fn descriptor_set<M: Message>(full_name: &str, msg: &M) -> Vec<u8> {
             oneof: false,
         },
     ];
-    put_file(&mut buf, TIMESTAMP_FILE, "google.protobuf", &[], "Timestamp", &ts_fields);
+    put_file(
+        &mut buf,
+        TIMESTAMP_FILE,
+        "google.protobuf",
+        &[],
+        "Timestamp",
+        &ts_fields,
+    );
     let file = format!("{}/{name}.proto", package.replace('.', "/"));
     put_file(&mut buf, &file, package, &[TIMESTAMP_FILE], name, &d.0);
     buf
@@ -321,7 +339,13 @@ impl Schema {
         Ok(())
     }
 
-    fn add_message(&mut self, scope: &str, bytes: &[u8], proto3: bool, depth: usize) -> Result<(), String> {
+    fn add_message(
+        &mut self,
+        scope: &str,
+        bytes: &[u8],
+        proto3: bool,
+        depth: usize,
+    ) -> Result<(), String> {
         if depth > MAX_DEPTH {
             return Err("message types nested too deeply".into());
         }
@@ -332,7 +356,9 @@ impl Schema {
         while !r.is_empty() {
             let (n, v) = r.field()?;
             match n {
-                MESSAGE_NAME => name = utf8(expect_len(v, "a message name")?, "a message name")?.into(),
+                MESSAGE_NAME => {
+                    name = utf8(expect_len(v, "a message name")?, "a message name")?.into()
+                }
                 MESSAGE_FIELD => fields.push(parse_field(expect_len(v, "a field")?)?),
                 MESSAGE_NESTED_TYPE => nested.push(expect_len(v, "a nested type")?),
                 _ => {}
@@ -346,8 +372,11 @@ impl Schema {
         for m in nested {
             self.add_message(&full, m, proto3, depth + 1)?;
         }
-        let mut by_number: Vec<(u32, usize)> =
-            fields.iter().enumerate().map(|(i, f)| (f.number, i)).collect();
+        let mut by_number: Vec<(u32, usize)> = fields
+            .iter()
+            .enumerate()
+            .map(|(i, f)| (f.number, i))
+            .collect();
         by_number.sort_unstable();
         let implicit = fields
             .iter()
@@ -595,7 +624,10 @@ fn parse_field(bytes: &[u8]) -> Result<FieldDef, String> {
         return Err(format!("field `{}` has no known type", f.name));
     }
     if f.ty == TYPE_GROUP {
-        return Err(format!("field `{}` is a group, which is not supported", f.name));
+        return Err(format!(
+            "field `{}` is a group, which is not supported",
+            f.name
+        ));
     }
     Ok(f)
 }
@@ -644,7 +676,11 @@ mod tests {
         }
         let mut out = Vec::new();
         for f in &set.file {
-            out.extend(f.enum_type.iter().map(|e| format!("{}.{}", f.package(), e.name())));
+            out.extend(
+                f.enum_type
+                    .iter()
+                    .map(|e| format!("{}.{}", f.package(), e.name())),
+            );
             for m in &f.message_type {
                 walk(f.package(), m, &mut out);
             }
@@ -659,15 +695,23 @@ mod tests {
     fn every_channel_schema_is_a_complete_file_descriptor_set() {
         for (topic, name, _) in TOPICS.into_iter().chain([ANALYTIC_TOPIC]) {
             let bytes = protobuf_schema(name).unwrap_or_else(|| panic!("{topic}: no schema"));
-            let set = FileDescriptorSet::decode(&bytes[..]).unwrap_or_else(|e| panic!("{topic}: {e}"));
+            let set =
+                FileDescriptorSet::decode(&bytes[..]).unwrap_or_else(|e| panic!("{topic}: {e}"));
             let msgs = messages(&set);
             let enums = enums(&set);
-            assert!(msgs.contains_key(name), "{topic}: `{name}` is not in its set");
+            assert!(
+                msgs.contains_key(name),
+                "{topic}: `{name}` is not in its set"
+            );
             let mut seen = Vec::new();
             for f in &set.file {
                 assert_eq!(f.syntax(), "proto3", "{topic}: {}", f.name());
                 for d in &f.dependency {
-                    assert!(seen.contains(&d.as_str()), "{topic}: {} needs {d} first", f.name());
+                    assert!(
+                        seen.contains(&d.as_str()),
+                        "{topic}: {} needs {d} first",
+                        f.name()
+                    );
                 }
                 seen.push(f.name());
             }
@@ -675,7 +719,11 @@ mod tests {
                 let mut numbers: Vec<i32> = d.field.iter().map(|f| f.number()).collect();
                 numbers.sort_unstable();
                 numbers.dedup();
-                assert_eq!(numbers.len(), d.field.len(), "{topic}: {m} repeats a number");
+                assert_eq!(
+                    numbers.len(),
+                    d.field.len(),
+                    "{topic}: {m} repeats a number"
+                );
                 for f in &d.field {
                     if let Some(t) = f.type_name.as_deref() {
                         let t = t.strip_prefix('.').expect("fully qualified");
@@ -716,14 +764,22 @@ mod tests {
             assert_eq!(fields, props, "{topic}");
             for (k, f) in m.field.iter().enumerate() {
                 assert_eq!(f.number(), k as i32 + 1, "{topic}: {}", f.name());
-                assert!(f.proto3_optional.is_none() && f.oneof_index.is_none(), "{topic}");
+                assert!(
+                    f.proto3_optional.is_none() && f.oneof_index.is_none(),
+                    "{topic}"
+                );
                 if f.name() == "timestamp" {
                     assert_eq!(f.r#type(), Type::Message);
                     assert_eq!(f.type_name(), format!(".{TIMESTAMP_TYPE}"));
                 } else {
                     assert_eq!(f.r#type(), Type::Double, "{topic}: {}", f.name());
                     let repeated = f.name().starts_with("delta_");
-                    assert_eq!(f.label() == Label::Repeated, repeated, "{topic}: {}", f.name());
+                    assert_eq!(
+                        f.label() == Label::Repeated,
+                        repeated,
+                        "{topic}: {}",
+                        f.name()
+                    );
                 }
                 assert_eq!(f.json_name(), json_name(f.name()));
             }
@@ -766,8 +822,8 @@ mod tests {
             ("foxglove.FrameTransform", described_fields(&pose)),
         ];
         for (name, (top, nested)) in lists {
-            let set =
-                FileDescriptorSet::decode(&protobuf_schema(name).expect("schema")[..]).expect("set");
+            let set = FileDescriptorSet::decode(&protobuf_schema(name).expect("schema")[..])
+                .expect("set");
             let msgs = messages(&set);
             let check = |type_name: &str, list: &[DescribedField]| {
                 let m = &msgs[type_name];
@@ -778,7 +834,11 @@ mod tests {
                         .find(|f| f.name() == fname)
                         .unwrap_or_else(|| panic!("{type_name} has no field `{fname}`"));
                     assert_eq!(f.number(), *number as i32, "{type_name}.{fname}");
-                    assert_eq!(f.label() == Label::Repeated, *repeated, "{type_name}.{fname}");
+                    assert_eq!(
+                        f.label() == Label::Repeated,
+                        *repeated,
+                        "{type_name}.{fname}"
+                    );
                     assert_eq!(f.r#type() as i32 as u64, *ty, "{type_name}.{fname}");
                     if *ty == TYPE_MESSAGE {
                         assert_eq!(f.type_name(), format!(".{tname}"), "{type_name}.{fname}");

@@ -10,7 +10,9 @@
 //! published descriptors.
 
 use super::channels::FIX_FRAME_ID;
-use super::wire::{finish_len_delimited, put_tag, put_varint, start_len_delimited, I64, LEN, VARINT};
+use super::wire::{
+    finish_len_delimited, put_tag, put_varint, start_len_delimited, I64, LEN, VARINT,
+};
 use serde_json::ser::{CompactFormatter, Formatter};
 use sins_core::analytic::PredictionSample;
 use sins_core::attitude::Euler;

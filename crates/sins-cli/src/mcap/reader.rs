@@ -228,9 +228,7 @@ fn decoder(
             Ok((Decoder::Json, numbers))
         }
         PROTOBUF_ENCODING => {
-            let bad = |why: String| {
-                CliError::usage(format!("`{name}`: topic `{topic}`: {why}"))
-            };
+            let bad = |why: String| CliError::usage(format!("`{name}`: topic `{topic}`: {why}"));
             let s = channel
                 .schema
                 .as_ref()
@@ -239,9 +237,10 @@ fn decoder(
             let schema = match schemas.get(&s.id) {
                 Some(p) => p.clone(),
                 None => {
-                    let p = Arc::new(Schema::parse(&s.data).map_err(|e| {
-                        bad(format!("its schema is not a FileDescriptorSet: {e}"))
-                    })?);
+                    let p =
+                        Arc::new(Schema::parse(&s.data).map_err(|e| {
+                            bad(format!("its schema is not a FileDescriptorSet: {e}"))
+                        })?);
                     schemas.insert(s.id, p.clone());
                     p
                 }
@@ -272,7 +271,9 @@ fn json_number_fields(schema: &[u8]) -> Vec<String> {
         .map(|props| {
             props
                 .iter()
-                .filter(|(_, p)| p.get("type").and_then(serde_json::Value::as_str) == Some("number"))
+                .filter(|(_, p)| {
+                    p.get("type").and_then(serde_json::Value::as_str) == Some("number")
+                })
                 .map(|(k, _)| k.clone())
                 .collect()
         })

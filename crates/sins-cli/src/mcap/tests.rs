@@ -15,9 +15,9 @@ use sha2::{Digest, Sha256};
 use sins_core::analytic::{PredictionSample, PredictionSink};
 use sins_core::attitude::angle_diff;
 use sins_core::errors::{N_QUANTITIES, QUANTITIES};
+use sins_core::frames::Vec3;
 use sins_core::local_enu::LocalEnu;
 use sins_core::lockstep::run;
-use sins_core::frames::Vec3;
 use sins_core::sim::{Sample, SampleSink};
 use std::collections::BTreeMap;
 use std::fs;
@@ -317,7 +317,8 @@ fn analytic_run(encoding: Encoding) {
 fn a_prediction_for_a_log_without_the_channel_is_an_error_and_leaves_no_file() {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("plain.mcap");
-    let mut sink = McapSink::create(&path, SCENARIO, "p", false, false, Encoding::Protobuf).expect("create");
+    let mut sink =
+        McapSink::create(&path, SCENARIO, "p", false, false, Encoding::Protobuf).expect("create");
     sink.prediction(&synthetic_prediction(0.0, 0));
     let e = sink.finish().expect_err("refused");
     assert!(
@@ -363,7 +364,9 @@ fn dropping_an_unfinished_sink_leaves_no_file() {
     let path = dir.path().join("partial.mcap");
     let cfg = config();
     {
-        let mut sink = McapSink::create(&path, SCENARIO, &cfg.name, true, false, Encoding::Protobuf).expect("create");
+        let mut sink =
+            McapSink::create(&path, SCENARIO, &cfg.name, true, false, Encoding::Protobuf)
+                .expect("create");
         assert!(
             tmp_path(&path).is_file(),
             "written under the temporary name"
@@ -531,7 +534,6 @@ fn mangled(encoding: Encoding) {
     }
 }
 
-
 /// One run written both ways reads back identical: every topic, every message, every key
 /// in the same order, every double bit for bit. The samples are the test run's with values
 /// the encodings treat differently put in: −0.0 (protobuf leaves +0.0 out, not −0.0), NaN
@@ -579,10 +581,19 @@ fn the_same_run_reads_back_identical_in_both_encodings() {
     }
     // The values put in came through as each encoding can carry them.
     let e3 = &pb["/errors"][3].1;
-    assert!(e3["roll_err_deg"].as_f64().expect("−0.0").is_sign_negative());
+    assert!(e3["roll_err_deg"]
+        .as_f64()
+        .expect("−0.0")
+        .is_sign_negative());
     assert!(e3.get("pitch_err_deg").is_none(), "NaN is left out");
-    assert!(pb["/errors"][4].1.get("heading_err_deg").is_none(), "∞ is left out");
-    assert!(pb["/imu"][5].1["delta_theta_rad"][1].is_null(), "NaN in an array is null");
+    assert!(
+        pb["/errors"][4].1.get("heading_err_deg").is_none(),
+        "∞ is left out"
+    );
+    assert!(
+        pb["/imu"][5].1["delta_theta_rad"][1].is_null(),
+        "NaN in an array is null"
+    );
     assert!(pb["/turntable"][6].1.get("rate_dps").is_none());
     assert!(pb["/analytic"][2].1.get("roll_err_deg").is_none());
 }
@@ -601,27 +612,51 @@ fn the_indexes_statistics_and_crcs_of_a_log_are_right() {
     )
     .expect("parses")
     .to_sim_config();
-    let mut sink = McapSink::create(&path, SCENARIO, "x", true, false, Encoding::Protobuf)
-        .expect("create");
+    let mut sink =
+        McapSink::create(&path, SCENARIO, "x", true, false, Encoding::Protobuf).expect("create");
     run(&cfg, cfg.imu.rate_hz, &mut sink);
     sink.finish().expect("finish");
     let bytes = fs::read(&path).expect("read");
-    let summary = mcap::Summary::read(&bytes).expect("summary").expect("has one");
-    assert!(summary.chunk_indexes.len() >= 3, "{} chunks", summary.chunk_indexes.len());
+    let summary = mcap::Summary::read(&bytes)
+        .expect("summary")
+        .expect("has one");
+    assert!(
+        summary.chunk_indexes.len() >= 3,
+        "{} chunks",
+        summary.chunk_indexes.len()
+    );
     let stats = summary.stats.as_ref().expect("statistics");
     let mut counted = BTreeMap::new();
     let mut total = 0;
     for ci in &summary.chunk_indexes {
         assert_eq!(ci.compression, "zstd");
-        let indexes = summary.read_message_indexes(&bytes, ci).expect("message indexes");
+        // The chunk's messages per channel, in order, against its message indexes.
+        let mut in_chunk: BTreeMap<u16, Vec<u64>> = BTreeMap::new();
+        for m in summary.stream_chunk(&bytes, ci).expect("chunk") {
+            let m = m.expect("message");
+            assert!((ci.message_start_time..=ci.message_end_time).contains(&m.log_time));
+            in_chunk.entry(m.channel.id).or_default().push(m.log_time);
+        }
+        let indexes = summary
+            .read_message_indexes(&bytes, ci)
+            .expect("message indexes");
+        assert_eq!(
+            indexes.len(),
+            in_chunk.len(),
+            "one index per channel in the chunk"
+        );
         for (channel, entries) in &indexes {
             *counted.entry(channel.id).or_insert(0u64) += entries.len() as u64;
-            for entry in entries {
-                let m = summary.seek_message(&bytes, ci, entry).expect("the message");
-                assert_eq!(m.channel.id, channel.id);
-                assert_eq!(m.log_time, entry.log_time);
-                assert!((ci.message_start_time..=ci.message_end_time).contains(&m.log_time));
-                total += 1;
+            let times: Vec<u64> = entries.iter().map(|e| e.log_time).collect();
+            assert_eq!(times, in_chunk[&channel.id], "channel {}", channel.id);
+            total += entries.len() as u64;
+            // Each index's first and last offset lead to that message (a seek decompresses
+            // the chunk: not for every entry).
+            for entry in [&entries[0], &entries[entries.len() - 1]] {
+                let m = summary
+                    .seek_message(&bytes, ci, entry)
+                    .expect("the message");
+                assert_eq!((m.channel.id, m.log_time), (channel.id, entry.log_time));
             }
         }
     }
@@ -645,7 +680,10 @@ fn the_indexes_statistics_and_crcs_of_a_log_are_right() {
     assert_eq!(f[0], 0x02);
     let summary_start = u64::from_le_bytes(f[9..17].try_into().expect("8")) as usize;
     let summary_crc = u32::from_le_bytes(f[25..29].try_into().expect("4"));
-    assert_eq!(crc32fast::hash(&bytes[summary_start..footer_at + 25]), summary_crc);
+    assert_eq!(
+        crc32fast::hash(&bytes[summary_start..footer_at + 25]),
+        summary_crc
+    );
     let data_end = summary_start - (1 + 8 + 4);
     assert_eq!(bytes[data_end], 0x0F);
     let data_crc = u32::from_le_bytes(bytes[data_end + 9..data_end + 13].try_into().expect("4"));

@@ -127,13 +127,17 @@ impl<'a> Reader<'a> {
     /// The next eight bytes, little-endian.
     pub(super) fn fixed64(&mut self) -> Result<u64, String> {
         let b = self.take(8)?;
-        Ok(u64::from_le_bytes(b.try_into().map_err(|_| "short fixed64")?))
+        Ok(u64::from_le_bytes(
+            b.try_into().map_err(|_| "short fixed64")?,
+        ))
     }
 
     /// The next four bytes, little-endian.
     pub(super) fn fixed32(&mut self) -> Result<u32, String> {
         let b = self.take(4)?;
-        Ok(u32::from_le_bytes(b.try_into().map_err(|_| "short fixed32")?))
+        Ok(u32::from_le_bytes(
+            b.try_into().map_err(|_| "short fixed32")?,
+        ))
     }
 
     /// The next field: its number and value.
@@ -151,7 +155,11 @@ impl<'a> Reader<'a> {
                 WireValue::Len(self.take(n)?)
             }
             I32 => WireValue::I32(self.fixed32()?),
-            w => return Err(format!("field {number} has wire type {w}, which is not supported")),
+            w => {
+                return Err(format!(
+                    "field {number} has wire type {w}, which is not supported"
+                ))
+            }
         };
         Ok((number, value))
     }
@@ -175,9 +183,11 @@ mod tests {
         }
         assert!(Reader::new(&[0x80, 0x80]).varint().is_err(), "unterminated");
         assert!(Reader::new(&[0xff; 10]).varint().is_err(), "beyond 64 bits");
-        assert!(Reader::new(&[0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0x02])
-            .varint()
-            .is_err());
+        assert!(
+            Reader::new(&[0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0x02])
+                .varint()
+                .is_err()
+        );
     }
 
     #[test]

@@ -4,13 +4,13 @@ use super::channels::{
     protobuf_schema, Encoding, ANALYTIC_TOPIC, ENU_FRAME_ID, ERRORS, IMU, NAV_BODY_FRAME_ID,
     NAV_FIX, NAV_POSE, TOPICS, TRUTH_BODY_FRAME_ID, TRUTH_FIX, TRUTH_POSE, TURNTABLE,
 };
+use super::container::{Container, Options};
 use super::messages::{
     attitude_quat, encode_json, encode_protobuf, location_fix, sim_time_ns, Analytic, Errors,
     FrameTransform, ImuIncrements, Message, Quaternion, Time, Turntable, Vector3, TO_DEG,
 };
 use crate::error::CliError;
 use crate::output::AtomicFile;
-use super::container::{Container, Options};
 use sins_core::analytic::{PredictionSample, PredictionSink};
 use sins_core::local_enu::LocalEnu;
 use sins_core::sim::{Sample, SampleSink};
@@ -23,8 +23,9 @@ use std::path::{Path, PathBuf};
 ///
 /// Create it with [`McapSink::create`], pass it to `sins_core::lockstep::run` as the sink, then
 /// call [`McapSink::finish`]. Memory stays bounded whatever the run length: messages stream
-/// into 1 MiB chunks that are compressed and written out as they fill (only one small index
-/// entry per chunk is kept until the end).
+/// into 1 MiB chunks that a thread of the sink's own compresses and writes out as they fill
+/// (at most three chunks in memory; only one small index entry per chunk is kept until the
+/// end). Each message is encoded into one reused buffer: no allocation per message.
 ///
 /// Every call to `sample` writes one message on every channel, `/imu` included; how often
 /// it is called is the caller's choice (the log rate, or every IMU interval when the user
@@ -126,7 +127,12 @@ fn open_writer(
             None => {
                 schema_ids.push(schema_name);
                 let id = schema_ids.len() as u16;
-                w.schema(id, schema_name, schema_encoding, &schema_data(schema_name, schema, encoding))?;
+                w.schema(
+                    id,
+                    schema_name,
+                    schema_encoding,
+                    &schema_data(schema_name, schema, encoding),
+                )?;
                 id
             }
         };
@@ -427,7 +433,9 @@ mod tests {
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("failed.mcap");
         let cfg = config();
-        let mut sink = McapSink::create(&path, SCENARIO, &cfg.name, false, false, Encoding::Protobuf).expect("create");
+        let mut sink =
+            McapSink::create(&path, SCENARIO, &cfg.name, false, false, Encoding::Protobuf)
+                .expect("create");
         sink.fail(CliError::failure("first"));
         sink.fail(CliError::failure("second"));
         run(&cfg, LOG_RATE_HZ, &mut sink);
@@ -445,7 +453,8 @@ mod tests {
         let missing = dir.path().join("missing.mcap");
         // An unfinished file: the temporary one of a live sink.
         let partial = dir.path().join("partial.mcap");
-        let mut sink = McapSink::create(&partial, SCENARIO, "p", false, false, Encoding::Protobuf).expect("create");
+        let mut sink = McapSink::create(&partial, SCENARIO, "p", false, false, Encoding::Protobuf)
+            .expect("create");
         run(&config(), LOG_RATE_HZ, &mut sink);
         let tmp = tmp_path(&partial);
         for p in [&text, &missing, &tmp] {

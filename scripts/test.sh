@@ -4,8 +4,8 @@
 #   bash scripts/test.sh
 #
 # It needs only a Rust toolchain (cargo) and python3; it fetches the Rust crates and creates
-# the Python virtual environment it uses (.venv, with maturin, numpy, pytest, mcap, dask,
-# pandas, mypy and ruff) and builds the Python package into it.
+# the Python virtual environment it uses (.venv, with maturin, numpy, pytest, mcap,
+# mcap-protobuf-support, dask, pandas, mypy and ruff) and builds the Python package into it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -61,8 +61,8 @@ if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q "maturin>=1.9.4,<2" numpy pytest mcap "dask[distributed]" pandas \
-  "mypy>=2,<3" "ruff>=0.17,<0.18"
+.venv/bin/python -m pip install -q "maturin>=1.9.4,<2" numpy pytest mcap mcap-protobuf-support \
+  "dask[distributed]" pandas "mypy>=2,<3" "ruff>=0.17,<0.18"
 .venv/bin/python -m pip uninstall -q -y sinsrot >/dev/null 2>&1 || true
 .venv/bin/python -m pip install -q ./crates/sins-py
 # The stubs against the native module they describe, then the lints and the formatting of

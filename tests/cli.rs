@@ -214,6 +214,52 @@ fn run_with_analytic_adds_the_prediction() {
     assert!(!d.join("n/static.mcap").exists());
 }
 
+/// `--mcap-encoding`: protobuf by default, JSON on request, and both read back alike by
+/// the reader `sinsrot plot` uses; `--log-rate` may be the IMU rate itself.
+#[test]
+fn run_logs_protobuf_by_default_and_json_on_request() {
+    let d = scratch_dir("cli_encodings");
+    let base = ["run", "static", "--set", "duration_s=60"];
+    for (out, extra) in [
+        ("pb", &[][..]),
+        ("js", &["--mcap-encoding", "json"][..]),
+        ("full", &["--log-rate", "50"][..]),
+    ] {
+        let (code, _, err) = sinsrot(&d, &[&base[..], &["--out", out], extra].concat());
+        assert_eq!(code, 0, "{out}: {err}");
+    }
+    let summary = |dir: &str| {
+        let bytes = fs::read(d.join(dir).join("static.mcap")).unwrap();
+        let s = mcap::Summary::read(&bytes).unwrap().unwrap();
+        let mut enc: Vec<(String, String)> = s
+            .channels
+            .values()
+            .map(|c| {
+                let schema = c.schema.as_ref().unwrap();
+                (schema.encoding.clone(), c.message_encoding.clone())
+            })
+            .collect();
+        enc.dedup();
+        (enc, s.stats.unwrap().message_count)
+    };
+    let p = ("protobuf".to_string(), "protobuf".to_string());
+    let j = ("jsonschema".to_string(), "json".to_string());
+    assert_eq!(summary("pb"), (vec![p.clone()], 7 * 601));
+    assert_eq!(summary("js"), (vec![j], 7 * 601));
+    assert_eq!(summary("full"), (vec![p], 7 * 3001));
+    let pb = sins_cli::mcap::read_topics(&d.join("pb/static.mcap")).unwrap();
+    let js = sins_cli::mcap::read_topics(&d.join("js/static.mcap")).unwrap();
+    assert_eq!(pb.keys().collect::<Vec<_>>(), js.keys().collect::<Vec<_>>());
+    for (topic, msgs) in &pb {
+        for (i, ((t, a), (u, b))) in msgs.iter().zip(&js[topic]).enumerate() {
+            assert_eq!(t, u, "{topic}[{i}]");
+            // Text of the values: key order and every digit of every double (−0.0 included).
+            assert_eq!(a.to_string(), b.to_string(), "{topic}[{i}]");
+        }
+    }
+    assert_same(&d.join("pb/summary.json"), &d.join("js/summary.json"));
+}
+
 #[test]
 fn bad_input_exits_2_with_one_line_and_no_output() {
     let d = scratch_dir("cli_bad");
@@ -394,6 +440,31 @@ fn bad_input_exits_2_with_one_line_and_no_output() {
                 "unknown key",
                 "residual_gs_arcsec",
             ],
+        ),
+        // A log rate above the IMU rate: the flag, the value and the allowed range, as the
+        // scenario key `output.log_rate_hz` says it (the flag used to be lowered to the IMU
+        // rate without a word).
+        (
+            &["run", "static", "--log-rate", "100", "--out", "o"],
+            &["--log-rate", "'100'", "(0, 50] Hz", "imu.rate_hz = 50"],
+        ),
+        (
+            &[
+                "sweep",
+                "--motion",
+                "static",
+                "--imu-rate",
+                "20",
+                "--log-rate",
+                "25",
+                "--out",
+                "o",
+            ],
+            &["--log-rate", "'25'", "(0, 20] Hz"],
+        ),
+        (
+            &["run", "static", "--mcap-encoding", "xml", "--out", "o"],
+            &["--mcap-encoding", "xml", "protobuf, json"],
         ),
     ];
     for (args, needles) in cases {

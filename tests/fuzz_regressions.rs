@@ -53,23 +53,35 @@ fn corrupt_mcap_files_are_usage_errors() {
     }
 }
 
-/// The byte readers read what sinsrot writes: the fuzz seed (a 5 s static run with its
-/// prediction, 1 Hz log) has its channels and its scenario.
+/// The byte readers read what sinsrot writes: the fuzz seeds (a 5 s static run with its
+/// prediction, 1 Hz log, written as JSON by an earlier version and as protobuf by this one)
+/// have their channels and their scenario, and the two the same instants.
 #[test]
 fn the_byte_readers_read_a_sinsrot_file() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/fuzz/corpus/mcap_reader/static-5s.mcap"
-    );
-    let bytes = std::fs::read(path).expect("the fuzz seed");
-    let topics = topics_from_bytes(&bytes, "static-5s.mcap").expect("topics");
-    // 5 s at 1 Hz: the start and one sample a second.
-    for topic in ["/errors", "/analytic"] {
-        assert_eq!(topics.get(topic).map(Vec::len), Some(6), "{topic}");
+    let mut errors = Vec::new();
+    for file in ["static-5s.mcap", "static-5s-protobuf.mcap"] {
+        let path = format!(
+            "{}/fuzz/corpus/mcap_reader/{file}",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let bytes = std::fs::read(&path).expect("the fuzz seed");
+        let topics = topics_from_bytes(&bytes, file).expect("topics");
+        // 5 s at 1 Hz: the start and one sample a second.
+        for topic in ["/errors", "/analytic"] {
+            assert_eq!(topics.get(topic).map(Vec::len), Some(6), "{file} {topic}");
+        }
+        let meta = metadata_from_bytes(&bytes, file).expect("metadata");
+        let name = meta.get("scenario").and_then(|m| m.get("name"));
+        assert_eq!(name.map(String::as_str), Some("static"), "{file}");
+        errors.push(topics["/errors"].clone());
     }
-    let meta = metadata_from_bytes(&bytes, "static-5s.mcap").expect("metadata");
-    let name = meta.get("scenario").and_then(|m| m.get("name"));
-    assert_eq!(name.map(String::as_str), Some("static"));
+    // The same log instants and timestamps (the values may differ: the JSON seed is from
+    // an earlier version of the simulation).
+    assert_eq!(errors[0].len(), errors[1].len());
+    for ((t, a), (u, b)) in errors[0].iter().zip(&errors[1]) {
+        assert_eq!(t, u);
+        assert_eq!(a["timestamp"], b["timestamp"]);
+    }
 }
 
 /// gnss-ins-sim's header rows, then `rows` as command rows.

@@ -7,6 +7,8 @@
 //! - `sweep`: a `sins_core::sweep::SweepSpec` from Python arguments, expanded by the core;
 //!   simulated on threads, or as one task per run for a cluster (`simulate_row_toml`).
 //! - `equivalent`: the paper's equivalent-error functions over NumPy arrays.
+//! - `mcap`: the CLI's MCAP logs (JSON or protobuf) read by the CLI's reader into NumPy
+//!   columns, and their metadata.
 //! - `args`: every Python argument checked and converted, once, naming the argument.
 //! - `error`: `sinsrot.ScenarioError`, the core's scenario error as a `ValueError`.
 //!
@@ -18,6 +20,7 @@ mod args;
 mod convert;
 mod equivalent;
 mod error;
+mod mcap;
 mod run;
 mod scenario;
 mod sweep;
@@ -41,6 +44,8 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::prediction_columns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::plan_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::simulate_row_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(mcap::read_mcap, m)?)?;
+    m.add_function(wrap_pyfunction!(mcap::read_mcap_metadata, m)?)?;
     for f in [
         wrap_pyfunction!(equivalent::eq_traditional_gyro, m)?,
         wrap_pyfunction!(equivalent::eq_traditional_accel, m)?,

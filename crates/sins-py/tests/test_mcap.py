@@ -77,3 +77,74 @@ def test_not_an_mcap_file(tmp_path):
         sinsrot.read_mcap(p)
     with pytest.raises(OSError):
         sinsrot.read_mcap(tmp_path / "missing.mcap")
+
+
+@pytest.fixture(scope="module")
+def land_json_mcap(cli, tmp_path_factory):
+    out = tmp_path_factory.mktemp("cli_land_json")
+    args = ["run", "land", "--set", "duration_s=30", "--out", str(out), "--force"]
+    run_cli(cli, [*args, "--mcap-encoding", "json"], out)
+    return out / "land.mcap"
+
+
+def encodings(path):
+    """{topic: (schema encoding, message encoding)} of a file, read with the mcap package."""
+    from mcap.reader import make_reader
+
+    with open(path, "rb") as f:
+        summary = make_reader(f).get_summary()
+    return {
+        c.topic: (summary.schemas[c.schema_id].encoding, c.message_encoding)
+        for c in summary.channels.values()
+    }
+
+
+def test_a_protobuf_log_reads_back_as_its_json_twin(land_mcap, land_json_mcap):
+    """The default log is protobuf; the same run logged as JSON gives the same arrays: the
+    same topics, fields in the same order, dtypes and every double's bits."""
+    assert set(encodings(land_mcap).values()) == {("protobuf", "protobuf")}
+    assert set(encodings(land_json_mcap).values()) == {("jsonschema", "json")}
+    pb, js = sinsrot.read_mcap(land_mcap), sinsrot.read_mcap(land_json_mcap)
+    assert list(pb) == list(js)
+    for topic in pb:
+        assert list(pb[topic]) == list(js[topic]), topic
+        for k, a in pb[topic].items():
+            b = js[topic][k]
+            assert a.dtype == b.dtype and a.shape == b.shape, f"{topic} {k}"
+            if a.dtype == object:
+                assert list(a) == list(b), f"{topic} {k}"
+            else:
+                # Bits, so that -0.0 against 0.0 or a last-digit difference would show.
+                assert a.tobytes() == b.tobytes(), f"{topic} {k}"
+
+
+def test_a_protobuf_log_decodes_with_googles_protobuf(land_mcap):
+    """An independent decoder, the one Python's MCAP tooling uses (mcap-protobuf-support over
+    Google's protobuf runtime), reads every message through the file's descriptor sets and
+    gets the values read_mcap gives."""
+    from mcap.reader import make_reader
+    from mcap_protobuf.decoder import DecoderFactory
+
+    m = sinsrot.read_mcap(land_mcap)
+    got = {t: [] for t in m}
+    with open(land_mcap, "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        for schema, channel, _, proto in reader.iter_decoded_messages(log_time_order=True):
+            assert type(proto).DESCRIPTOR.full_name == schema.name
+            got[channel.topic].append(proto)
+    errors = got["/errors"]
+    assert len(errors) == len(m["/errors"]["log_time_s"])
+    np.testing.assert_array_equal(
+        [e.heading_err_deg for e in errors], m["/errors"]["heading_err_deg"]
+    )
+    np.testing.assert_array_equal(
+        [e.timestamp.nanos for e in errors], m["/errors"]["timestamp.nsec"]
+    )
+    fixes = got["/nav/fix"]
+    np.testing.assert_array_equal([f.latitude for f in fixes], m["/nav/fix"]["latitude"])
+    np.testing.assert_array_equal([f.velocity.y for f in fixes], m["/nav/fix"]["velocity.y"])
+    assert {f.frame_id for f in fixes} == {"wgs84"}
+    poses = got["/truth/pose"]
+    np.testing.assert_array_equal([p.rotation.w for p in poses], m["/truth/pose"]["rotation.w"])
+    imu = got["/imu"]
+    np.testing.assert_array_equal([list(i.delta_v_mps) for i in imu], m["/imu"]["delta_v_mps"])

@@ -262,6 +262,16 @@ pub(super) fn descriptor_set<M: Message>(full_name: &str, msg: &M) -> Vec<u8> {
     buf
 }
 
+/// What a message being decoded has of one field.
+enum Slot {
+    /// Nothing (yet).
+    Absent,
+    /// A double or float that is not finite: left out.
+    NotFinite,
+    /// The value (a repeated field's elements as an array).
+    Value(Value),
+}
+
 /// A message type of a parsed descriptor set.
 #[derive(Debug)]
 struct MessageDef {
@@ -440,9 +450,10 @@ impl Schema {
             .messages
             .get(full_name)
             .ok_or_else(|| format!("the schema does not define `{full_name}`"))?;
-        // Per field: None = absent; Some(None) = present but not finite (left out).
-        let mut single: Vec<Option<Option<Value>>> = vec![None; m.fields.len()];
-        let mut lists: Vec<Vec<Value>> = vec![Vec::new(); m.fields.len()];
+        // One slot per field, one allocation per message (the decoding of a log is mostly
+        // allocation): a repeated field collects its elements in an array in its slot.
+        let mut slots: Vec<Slot> = Vec::with_capacity(m.fields.len());
+        slots.resize_with(m.fields.len(), || Slot::Absent);
         let mut r = Reader::new(bytes);
         while !r.is_empty() {
             let (number, v) = r.field()?;
@@ -453,6 +464,12 @@ impl Schema {
             let f = &m.fields[i];
             let what = || format!("field `{}` of `{full_name}`", f.name);
             if f.repeated {
+                if !matches!(slots[i], Slot::Value(Value::Array(_))) {
+                    slots[i] = Slot::Value(Value::Array(Vec::new()));
+                }
+                let Slot::Value(Value::Array(list)) = &mut slots[i] else {
+                    continue;
+                };
                 match (v, packable(f.ty)) {
                     (WireValue::Len(b), true) => {
                         let mut pr = Reader::new(b);
@@ -462,42 +479,46 @@ impl Schema {
                                 I64 => WireValue::I64(pr.fixed64()?),
                                 _ => WireValue::I32(pr.fixed32()?),
                             };
-                            lists[i].push(self.value(f, x, depth, &what)?.unwrap_or(Value::Null));
+                            list.push(self.value(f, x, depth, &what)?.unwrap_or(Value::Null));
                         }
                     }
-                    _ => lists[i].push(self.value(f, v, depth, &what)?.unwrap_or(Value::Null)),
+                    _ => list.push(self.value(f, v, depth, &what)?.unwrap_or(Value::Null)),
                 }
             } else {
-                single[i] = Some(self.value(f, v, depth, &what)?);
+                slots[i] = match self.value(f, v, depth, &what)? {
+                    Some(v) => Slot::Value(v),
+                    None => Slot::NotFinite,
+                };
             }
         }
-        let mut out = Map::new();
-        for (i, f) in m.fields.iter().enumerate() {
-            if f.repeated {
-                if !lists[i].is_empty() {
-                    out.insert(f.name.clone(), Value::Array(std::mem::take(&mut lists[i])));
-                }
-                continue;
+        if full_name == TIMESTAMP_TYPE || full_name == "google.protobuf.Duration" {
+            // Foxglove's `time`: {sec, nsec}, each 0 when absent.
+            let mut t = Map::with_capacity(2);
+            for (k, field) in [("sec", "seconds"), ("nsec", "nanos")] {
+                let slot = m.fields.iter().position(|f| f.name == field);
+                let v = match slot.map(|i| std::mem::replace(&mut slots[i], Slot::Absent)) {
+                    Some(Slot::Value(v)) => v,
+                    _ => Value::from(0),
+                };
+                t.insert(k.to_string(), v);
             }
-            match single[i].take() {
-                Some(Some(v)) => {
+            return Ok(Value::Object(t));
+        }
+        let mut out = Map::with_capacity(m.fields.len());
+        for ((f, slot), implicit) in m.fields.iter().zip(slots).zip(&m.implicit) {
+            match slot {
+                Slot::Value(Value::Array(a)) if f.repeated && a.is_empty() => {}
+                Slot::Value(v) => {
                     out.insert(f.name.clone(), v);
                 }
-                Some(None) => {}
-                None if m.implicit[i] => {
+                Slot::NotFinite => {}
+                Slot::Absent if *implicit => {
                     if let Some(v) = default_value(f.ty) {
                         out.insert(f.name.clone(), v);
                     }
                 }
-                None => {}
+                Slot::Absent => {}
             }
-        }
-        if full_name == TIMESTAMP_TYPE || full_name == "google.protobuf.Duration" {
-            let get = |k: &str| out.get(k).cloned().unwrap_or(Value::from(0));
-            let mut t = Map::new();
-            t.insert("sec".into(), get("seconds"));
-            t.insert("nsec".into(), get("nanos"));
-            return Ok(Value::Object(t));
         }
         Ok(Value::Object(out))
     }

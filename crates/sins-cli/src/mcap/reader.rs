@@ -35,8 +35,8 @@ pub struct TopicLog {
     /// properties, a protobuf message's singular `double` and `float` fields): a message
     /// may leave one out (a value that is not finite), and a reader of columns fills it.
     pub number_fields: Vec<String>,
-    /// (log time in seconds, message as JSON), in log-time order.
-    pub messages: Vec<(f64, serde_json::Value)>,
+    /// (log time in nanoseconds, message as JSON), in log-time order.
+    pub messages: Vec<(u64, serde_json::Value)>,
 }
 
 /// The longest record the reader accepts, bytes, if the file is shorter. No record can be
@@ -81,7 +81,14 @@ pub fn topics_from_bytes(bytes: &[u8], name: &str) -> Result<Topics, CliError> {
     Ok(log_from_bytes(bytes, name)?
         .into_iter()
         .filter(|t| !t.messages.is_empty())
-        .map(|t| (t.topic, t.messages))
+        .map(|t| {
+            let msgs = t
+                .messages
+                .into_iter()
+                .map(|(ns, v)| (ns as f64 * 1e-9, v))
+                .collect();
+            (t.topic, msgs)
+        })
         .collect())
 }
 
@@ -112,7 +119,7 @@ pub fn log_from_bytes(bytes: &[u8], name: &str) -> Result<Vec<TopicLog>, CliErro
     let mut channels = mcap::read::ChannelAccumulator::default();
     let mut past_data_end = false;
     // Per topic: its first channel id, the number fields of its schema, its messages.
-    let mut topics: Vec<(u16, TopicLog, Vec<(u64, serde_json::Value)>)> = Vec::new();
+    let mut topics: Vec<(u16, TopicLog)> = Vec::new();
     let mut topic_index: HashMap<String, usize> = HashMap::new();
     // Per channel id: its topic's index and its decoder. Per schema id: the parsed schema.
     let mut decoders: HashMap<u16, (usize, Decoder)> = HashMap::new();
@@ -153,7 +160,6 @@ pub fn log_from_bytes(bytes: &[u8], name: &str) -> Result<Vec<TopicLog>, CliErro
                                 number_fields: numbers,
                                 messages: Vec::new(),
                             },
-                            Vec::new(),
                         ));
                         topics.len() - 1
                     });
@@ -186,23 +192,19 @@ pub fn log_from_bytes(bytes: &[u8], name: &str) -> Result<Vec<TopicLog>, CliErro
                         }
                         Decoder::Refuse(e) => return Err(e.clone()),
                     };
-                    topics[*i].2.push((header.log_time, v));
+                    topics[*i].1.messages.push((header.log_time, v));
                 }
             }
             _ => {}
         }
         Ok(())
     })?;
-    topics.sort_by_key(|(id, _, _)| *id);
+    topics.sort_by_key(|(id, _)| *id);
     Ok(topics
         .into_iter()
-        .map(|(_, mut t, mut msgs)| {
+        .map(|(_, mut t)| {
             // The sink writes in time order; a stable sort keeps that and orders other files.
-            msgs.sort_by_key(|(ns, _)| *ns);
-            t.messages = msgs
-                .into_iter()
-                .map(|(ns, v)| (ns as f64 * 1e-9, v))
-                .collect();
+            t.messages.sort_by_key(|(ns, _)| *ns);
             t
         })
         .collect())

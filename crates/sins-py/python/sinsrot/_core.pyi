@@ -20,6 +20,8 @@ __all__ = [
     "prediction_columns",
     "plan_sweep",
     "simulate_row_toml",
+    "read_mcap",
+    "read_mcap_metadata",
     "eq_traditional_gyro",
     "eq_traditional_accel",
     "eq_modified_gyro",
@@ -213,3 +215,9 @@ def eq_general_period(
 ) -> _F64: ...
 def eq_rotation_period(omega: float) -> float: ...
 def eq_linearization_bound(tilt: _V3, d_gx: float, d_gy: float) -> float: ...
+def read_mcap(path: str) -> Dict[str, Dict[str, npt.NDArray[Any]]]:
+    """Every topic of the MCAP file at ``path`` as ``{topic: {field: array}}``, JSON or
+    protobuf (see :func:`sinsrot.read_mcap`)."""
+
+def read_mcap_metadata(path: str) -> Dict[str, Dict[str, str]]:
+    """The metadata records of the MCAP file at ``path``: ``{name: {key: value}}``."""

@@ -1,8 +1,10 @@
 //! Sweep throughput over all cores: the paper's three motions at two gyro grades (6 runs,
-//! each with its coincident-frame twin), 10 min each at 50 Hz, with and without MCAP logs.
+//! each with its coincident-frame twin), 10 min each at 50 Hz, with and without MCAP logs
+//! (protobuf, the default).
 //! Reported as IMU samples per second summed over every simulated chain (runs and twins).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use sins_cli::mcap::Encoding;
 use sins_cli::output::Existing;
 use sins_cli::sweep_cmd::{execute, SweepOptions};
 use sins_core::scenario::Shipped;
@@ -38,10 +40,11 @@ fn sweep(c: &mut Criterion) {
                     out: &dir,
                     existing: Existing::Overwrite,
                     jobs: None,
-                    log_rate_hz: 10.0,
+                    log_rate_hz: Some(10.0),
                     imu_full_rate: false,
                     mcap,
                     analytic: false,
+                    encoding: Encoding::Protobuf,
                 };
                 black_box(execute(&spec, &opts).expect("sweep runs"))
             })

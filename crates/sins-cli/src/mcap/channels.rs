@@ -11,8 +11,8 @@ use sins_core::errors::N_QUANTITIES;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum Encoding {
     /// Protobuf messages, each channel's schema a `google.protobuf.FileDescriptorSet`
-    /// (Foxglove's own for its message types): a third of the JSON file, written several
-    /// times faster.
+    /// (Foxglove's own for its message types): the default, with half the JSON encoding's
+    /// writing cost and a slightly smaller file (the README's speed section).
     #[default]
     Protobuf,
     /// JSON messages with JSON schemas.

@@ -55,6 +55,7 @@ fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
             scenario: &scenario,
             name: scenario.name.clone(),
             analytic: a.analytic,
+            encoding: a.log.mcap_encoding,
         })],
         a.log.imu_full_rate,
     )?;
@@ -266,17 +267,20 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
         jobs: Option<u16>,
         analytic: bool,
         mcap: bool,
+        encoding: mcap::Encoding,
     ) -> sweep_cmd::SweepOptions<'_> {
         sweep_cmd::SweepOptions {
             out: dir,
             existing,
             jobs,
-            log_rate_hz: 10.0,
+            log_rate_hz: Some(10.0),
             imu_full_rate: false,
             mcap,
             analytic,
+            encoding,
         }
     }
+    let enc = a.mcap_encoding;
     // Experiment 1 (Figs. 3-6): static, gyros of 1°/h and 0.1°/h.
     let grades = SweepSpec {
         base: Base::Motions(vec![Shipped::Static]),
@@ -286,7 +290,7 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
         ..SweepSpec::default()
     };
     let dir1 = a.out.join("static-grades");
-    let Some(exp1) = sweep_cmd::execute(&grades, &opts(&dir1, sub, a.jobs, a.analytic, true))?
+    let Some(exp1) = sweep_cmd::execute(&grades, &opts(&dir1, sub, a.jobs, a.analytic, true, enc))?
     else {
         return Ok(EXIT_INTERRUPTED);
     };
@@ -298,7 +302,8 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
         ..SweepSpec::default()
     };
     let dir2 = a.out.join("motions");
-    let Some(exp2) = sweep_cmd::execute(&motions, &opts(&dir2, sub, a.jobs, a.analytic, true))?
+    let Some(exp2) =
+        sweep_cmd::execute(&motions, &opts(&dir2, sub, a.jobs, a.analytic, true, enc))?
     else {
         return Ok(EXIT_INTERRUPTED);
     };
@@ -307,7 +312,7 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
     let mut readings_rows = Vec::new();
     for (name, spec) in &readings {
         let dir = a.out.join("interpretations").join(name);
-        let Some(res) = sweep_cmd::execute(spec, &opts(&dir, sub, a.jobs, a.analytic, false))?
+        let Some(res) = sweep_cmd::execute(spec, &opts(&dir, sub, a.jobs, a.analytic, false, enc))?
         else {
             return Ok(EXIT_INTERRUPTED);
         };

@@ -21,6 +21,8 @@ __all__ = [
     "plan_sweep",
     "simulate_row_toml",
     "tolerance",
+    "read_mcap",
+    "read_mcap_metadata",
     "eq_traditional_gyro",
     "eq_traditional_accel",
     "eq_modified_gyro",
@@ -218,3 +220,10 @@ def tolerance(
     scenario: Scenario, budget: str, jobs: Optional[Any] = None
 ) -> Tuple[List[Dict[str, Any]], Dict[str, Any]]:
     """Calibration tolerances: (rows, {budget and baseline})."""
+
+def read_mcap(path: str) -> Dict[str, Dict[str, npt.NDArray[Any]]]:
+    """Every topic of the MCAP file at ``path`` as ``{topic: {field: array}}``, JSON or
+    protobuf (see :func:`sinsrot.read_mcap`)."""
+
+def read_mcap_metadata(path: str) -> Dict[str, Dict[str, str]]:
+    """The metadata records of the MCAP file at ``path``: ``{name: {key: value}}``."""

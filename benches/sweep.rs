@@ -43,6 +43,7 @@ fn sweep(c: &mut Criterion) {
                     log_rate_hz: Some(10.0),
                     imu_full_rate: false,
                     mcap,
+                    log_only_seed: None,
                     analytic: false,
                     encoding: Encoding::Protobuf,
                 };

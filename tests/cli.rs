@@ -1262,3 +1262,70 @@ fn tolerance_reports_confirmed_tolerances_and_refuses_bad_budgets() {
     );
     assert!(!d.join("bad").exists() && !d.join("eq").exists());
 }
+
+/// The sweep log policy: by default only the first Monte Carlo seed of each combination
+/// writes an MCAP log (8 combinations × 3 seeds here: 8 logs, each the log `--logs all`
+/// writes for that run, byte for byte); `--logs all` writes one per run, `--logs none` none;
+/// the summaries are the same whichever policy, and a resumed sweep ends with the same files.
+#[test]
+fn a_sweep_logs_the_first_seed_of_each_combination_by_default() {
+    let d = scratch_dir("cli_sweep_logs");
+    let mcaps = |dir: &str| -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(d.join(dir).join("runs"))
+            .unwrap()
+            .filter_map(|e| e.ok()?.file_name().into_string().ok())
+            .filter(|n| n.ends_with(".mcap"))
+            .collect();
+        v.sort();
+        v
+    };
+    let seeds = ["--runs", "3"];
+    let (c, _, e) = small_sweep(&d, "first", &seeds);
+    assert_eq!(c, 0, "{e}");
+    let (c, _, e) = small_sweep(&d, "all", &[&seeds[..], &["--logs", "all"]].concat());
+    assert_eq!(c, 0, "{e}");
+    let (c, _, e) = small_sweep(&d, "none", &[&seeds[..], &["--logs", "none"]].concat());
+    assert_eq!(c, 0, "{e}");
+    let (first, all) = (mcaps("first"), mcaps("all"));
+    assert_eq!(all.len(), 24, "{all:?}");
+    assert_eq!(first.len(), 8, "{first:?}");
+    assert!(mcaps("none").is_empty());
+    let summary: serde_json::Value =
+        serde_json::from_str(&read(&d.join("first/summary.json"))).unwrap();
+    for run in summary["runs"].as_array().unwrap() {
+        let name = format!("{}.mcap", run["run_id"].as_str().unwrap());
+        assert_eq!(
+            first.contains(&name),
+            run["seed"].as_u64() == Some(0),
+            "{name}"
+        );
+    }
+    for f in &first {
+        let (a, b) = (d.join("first/runs").join(f), d.join("all/runs").join(f));
+        assert!(
+            fs::read(&a).unwrap() == fs::read(&b).unwrap(),
+            "{f} differs"
+        );
+    }
+    for f in ["summary.csv", "summary.json", "table1.md"] {
+        assert_same(&d.join("first").join(f), &d.join("all").join(f));
+        assert_same(&d.join("first").join(f), &d.join("none").join(f));
+    }
+    // Resuming a sweep that lost half its runs writes the same files again.
+    let runs = d.join("first/runs");
+    for (k, e) in fs::read_dir(&runs).unwrap().enumerate() {
+        let p = e.unwrap().path();
+        if k % 2 == 0 && p.extension().is_some_and(|x| x == "json") {
+            let mcap = p.with_extension("mcap");
+            fs::remove_file(&p).unwrap();
+            let _ = fs::remove_file(mcap);
+        }
+    }
+    let (c, _, e) = small_sweep(&d, "first", &[&seeds[..], &["--resume"]].concat());
+    assert_eq!(c, 0, "{e}");
+    assert_eq!(mcaps("first"), first);
+    assert_same(&d.join("first/summary.json"), &d.join("all/summary.json"));
+    let (c, _, e) = small_sweep(&d, "bad", &[&seeds[..], &["--logs", "some"]].concat());
+    assert_eq!(c, 2, "{e}");
+    assert!(e.contains("--logs") && e.contains("first"), "{e}");
+}

@@ -176,8 +176,24 @@ pub struct SweepArgs {
     /// seed).
     #[arg(long)]
     pub analytic: bool,
+    /// Which runs write an MCAP log: `first` (the first Monte Carlo seed of each
+    /// combination: every combination can be plotted, and a 1000-seed sweep does not write
+    /// a thousand logs), `all`, or `none` (as --no-mcap).
+    #[arg(long, value_name = "WHICH", value_enum, default_value_t = Logs::First)]
+    pub logs: Logs,
     #[command(flatten)]
     pub log: LogArgs,
+}
+
+/// Which runs of a sweep write an MCAP log (`sinsrot sweep --logs`).
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Logs {
+    /// The runs of the first seed: one log per combination.
+    First,
+    /// Every run.
+    All,
+    /// None.
+    None,
 }
 
 /// `sinsrot plot`.

@@ -276,6 +276,7 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
             log_rate_hz: Some(10.0),
             imu_full_rate: false,
             mcap,
+            log_only_seed: None,
             analytic,
             encoding,
         }

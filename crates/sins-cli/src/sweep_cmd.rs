@@ -1,6 +1,6 @@
 //! `sinsrot sweep` and the machinery `reproduce` shares with it.
 
-use crate::args::SweepArgs;
+use crate::args::{Logs, SweepArgs};
 use crate::error::{CliError, EXIT_INTERRUPTED};
 use crate::exec::{check_limits, finish_logs, interrupted, log_rate, open_logs, Log};
 use crate::mcap::Encoding;
@@ -84,6 +84,9 @@ pub struct SweepOptions<'a> {
     pub imu_full_rate: bool,
     /// Write MCAP files of the runs.
     pub mcap: bool,
+    /// With `mcap`: log only the runs of this seed (`Some(first seed)`: the first Monte
+    /// Carlo run of each combination), or every run (`None`).
+    pub log_only_seed: Option<u64>,
     /// Predict every run with the analytic model (`pred_` columns, `/analytic` channels).
     pub analytic: bool,
     /// How the MCAP messages are encoded.
@@ -106,7 +109,8 @@ pub fn sweep(a: &SweepArgs) -> Result<i32, CliError> {
         jobs: a.jobs,
         log_rate_hz: a.log.log_rate_hz,
         imu_full_rate: a.log.imu_full_rate,
-        mcap: !a.log.no_mcap,
+        mcap: !a.log.no_mcap && a.logs != Logs::None,
+        log_only_seed: (a.logs == Logs::First).then_some(spec.seed),
         analytic: a.analytic,
         encoding: a.log.mcap_encoding,
     };
@@ -372,7 +376,8 @@ fn chunk(
         .iter()
         .map(|&i| {
             let r = &runs[i];
-            o.mcap.then(|| Log {
+            let logged = o.mcap && o.log_only_seed.is_none_or(|s| r.scenario.seed == s);
+            logged.then(|| Log {
                 path: runs_dir.join(format!("{}.mcap", r.run_id)),
                 scenario: &r.scenario,
                 name: r.run_id.clone(),

@@ -587,8 +587,9 @@ fn sweep_is_identical_for_any_thread_count_and_reports_deltas() {
     }
 
     // With --analytic, two Monte Carlo runs each (they share one prediction): byte-identical
-    // again, logs included; the seed-0 runs are the runs above plus the pred_ columns.
-    let analytic = ["--analytic", "--runs", "2"];
+    // again, logs included (every seed logs with --logs all); the seed-0 runs are the runs
+    // above plus the pred_ columns.
+    let analytic = ["--analytic", "--runs", "2", "--logs", "all"];
     let (c1, out1, e1) = small_sweep(&d, "a1", &[&analytic[..], &["--jobs", "1"]].concat());
     assert_eq!(c1, 0, "{e1}");
     let (c2, out2, e2) = small_sweep(&d, "a2", &[&analytic[..], &["--jobs", "2"]].concat());

@@ -161,15 +161,7 @@ fn aligned_modified_tilt_leaves_the_earth_rate_drift_of_a_non_orthogonal_triad()
             "ε {eps}, first order {lin}"
         );
         let expect = -(eps / OMEGA_IE) * (OMEGA_IE * t).sin() / DEG;
-        let mut start = None;
-        let mut last = 0.0;
-        let mut sink = |s: &Sample| {
-            let h = s.errors.get("heading").unwrap();
-            start.get_or_insert(h);
-            last = h;
-        };
-        run(&cfg, 10.0, &mut sink);
-        let got = last - start.unwrap();
+        let got = heading_drift_deg(&cfg);
         assert!(
             (got - expect).abs() < 0.02 * expect.abs(),
             "heading {heading_deg}°: drift {got}°, theory {expect}° (ε = {} °/h)",

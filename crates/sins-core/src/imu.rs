@@ -298,28 +298,43 @@ impl TurntableImu {
 
     /// ∫ C_g^b dt / T over [t0, t1], split where the table rate changes inside it.
     fn mean_c_g_b(&mut self, t0: f64, t1: f64, th0: f64, th1: f64) -> LinearMap<G, B> {
-        if self.motion.is_linear_on(t0, t1) {
-            let (sc0, sc1) = (self.sin_cos(th0), self.sin_cos(th1));
-            return self.geo.c_g_b_mean_sc(th0, sc0, th1, sc1);
-        }
-        let mut cuts = alloc::vec::Vec::with_capacity(4);
-        self.motion.breakpoints(t0, t1, &mut cuts);
-        cuts.push(t1);
-        let mut acc = nalgebra::Matrix3::zeros();
-        let (mut ta, mut tha) = (t0, th0);
-        for &tb in &cuts {
-            let thb = self.motion.angle(tb);
-            acc += self.geo.c_g_b_mean(tha, thb).matrix() * (tb - ta);
-            (ta, tha) = (tb, thb);
-        }
-        LinearMap::from_matrix(acc / (t1 - t0))
+        LinearMap::from_matrix(self.mean_turning(
+            t0,
+            t1,
+            th0,
+            th1,
+            |g, a, sa, b, sb| g.c_g_b_mean_sc(a, sa, b, sb).matrix(),
+            |g, a, b| g.c_g_b_mean(a, b).matrix(),
+        ))
     }
 
     /// ∫ C_s^b dt / T over [t0, t1], as [`Self::mean_c_g_b`] (for accelerometers on s).
     fn mean_c_s_b(&mut self, t0: f64, t1: f64, th0: f64, th1: f64) -> LinearMap<S, B> {
+        LinearMap::from_matrix(self.mean_turning(
+            t0,
+            t1,
+            th0,
+            th1,
+            |g, a, sa, b, sb| g.c_s_b_mean_sc(a, sa, b, sb).matrix(),
+            |g, a, b| g.c_s_b_mean(a, b).matrix(),
+        ))
+    }
+
+    /// The interval mean of a matrix that turns with the table: `linear` (from the angles and
+    /// their cached sines and cosines) where the rate is constant over [t0, t1], else the
+    /// time-weighted mean of `piece` over the stretches between the rate's breakpoints.
+    fn mean_turning(
+        &mut self,
+        t0: f64,
+        t1: f64,
+        th0: f64,
+        th1: f64,
+        linear: impl Fn(&GeometryMatrices, f64, (f64, f64), f64, (f64, f64)) -> nalgebra::Matrix3<f64>,
+        piece: impl Fn(&GeometryMatrices, f64, f64) -> nalgebra::Matrix3<f64>,
+    ) -> nalgebra::Matrix3<f64> {
         if self.motion.is_linear_on(t0, t1) {
             let (sc0, sc1) = (self.sin_cos(th0), self.sin_cos(th1));
-            return self.geo.c_s_b_mean_sc(th0, sc0, th1, sc1);
+            return linear(&self.geo, th0, sc0, th1, sc1);
         }
         let mut cuts = alloc::vec::Vec::with_capacity(4);
         self.motion.breakpoints(t0, t1, &mut cuts);
@@ -328,10 +343,10 @@ impl TurntableImu {
         let (mut ta, mut tha) = (t0, th0);
         for &tb in &cuts {
             let thb = self.motion.angle(tb);
-            acc += self.geo.c_s_b_mean(tha, thb).matrix() * (tb - ta);
+            acc += piece(&self.geo, tha, thb) * (tb - ta);
             (ta, tha) = (tb, thb);
         }
-        LinearMap::from_matrix(acc / (t1 - t0))
+        acc / (t1 - t0)
     }
 
     /// Each sensor's error over the interval (its output − the true increment along its

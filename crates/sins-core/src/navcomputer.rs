@@ -164,11 +164,7 @@ impl NavComputer {
     fn rebuild_matrices_s(&self, theta: f64) -> (Matrix3<f64>, Matrix3<f64>) {
         let c_f_s: Matrix3<f64> =
             self.geo.c_s_b(theta).matrix().transpose() * self.geo.c_f_b.matrix();
-        let mut m = Matrix3::zeros();
-        m.set_row(0, &c_f_s.row(0));
-        m.set_row(1, &c_f_s.row(1));
-        m[(2, 2)] = 1.0;
-        (c_f_s, m)
+        (c_f_s, measured_rows(&c_f_s))
     }
 
     /// Ĉ_f^g(θ) and the matrix M whose rows are its x and y rows and e_zᵀ, at table angle
@@ -177,11 +173,7 @@ impl NavComputer {
         // Ĉ_f^g(θ) = Ĉ_b^g(θ) Ĉ_f^b.
         let c_f_g: Matrix3<f64> =
             self.geo.c_g_b(theta).matrix().transpose() * self.geo.c_f_b.matrix();
-        let mut m = Matrix3::zeros();
-        m.set_row(0, &c_f_g.row(0));
-        m.set_row(1, &c_f_g.row(1));
-        m[(2, 2)] = 1.0;
-        (c_f_g, m)
+        (c_f_g, measured_rows(&c_f_g))
     }
 
     /// Increments of the navigated g frame: (Δθ^g, Δv^g).
@@ -234,6 +226,17 @@ impl NavComputer {
         };
         Vec3::from_raw(self.c_s_g * v_s)
     }
+}
+
+/// The matrix of what the modified structure's three sensors measure of a fixed-layer vector
+/// w^f: the x and y rows of `c_f_x` (the rotating sensors' axes in f) over e_zᵀ (the fixed z
+/// sensor).
+fn measured_rows(c_f_x: &Matrix3<f64>) -> Matrix3<f64> {
+    let mut m = Matrix3::zeros();
+    m.set_row(0, &c_f_x.row(0));
+    m.set_row(1, &c_f_x.row(1));
+    m[(2, 2)] = 1.0;
+    m
 }
 
 #[cfg(test)]

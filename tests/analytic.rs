@@ -649,7 +649,7 @@ fn calibrated_with_residuals(mut cfg: SimConfig, arcsec: f64) -> SimConfig {
     r.tilt_gs = [arcsec * ARCSEC; 3];
     r.tilt_sf = [-arcsec * ARCSEC, arcsec * ARCSEC, -arcsec * ARCSEC];
     r.fixed_to_body = [arcsec * ARCSEC, -arcsec * ARCSEC, arcsec * ARCSEC];
-    r.encoder = [arcsec * ARCSEC];
+    r.encoder[0] = arcsec * ARCSEC;
     cfg
 }
 
@@ -706,4 +706,32 @@ fn prediction_follows_an_uncalibrated_computer_on_a_slightly_tilted_table() {
     cfg.turntable.geometry.tilt_gs = [0.01 * DEG, 0.015 * DEG, 0.02 * DEG];
     cfg.turntable.geometry.tilt_sf = [0.005 * DEG, -0.005 * DEG, 0.005 * DEG];
     assert_prediction_follows(&cfg);
+}
+
+/// A dual-axis table (PSINS's 8-position sequence on a y-outer gimbal, 180° at 6 °/s, 10 s
+/// dwells) with every angle of its chain tilted, on land for an hour: the prediction follows
+/// within 2% of each peak (the bound of [`assert_prediction_follows`]) in the equivalent mode
+/// and for a physical computer that knows its chain, with and without an outer-axis rate
+/// error of 2e-6 °/s (which, like the inner one, the encoders see). (A computer that takes
+/// this chain for coincident frames errs by the 1.5° tilts, outside the linear regime.)
+#[test]
+fn prediction_follows_a_dual_axis_table() {
+    use sinsrot_workspace::{dual, eight_position, tilt_everything};
+    let steps = eight_position(6.0, 10.0);
+    for (mode, assumed, rate_error) in [
+        (FidelityMode::Equivalent, AssumedGeometry::Nominal, 0.0),
+        (FidelityMode::Physical, AssumedGeometry::True, 0.0),
+        (FidelityMode::Physical, AssumedGeometry::True, 2e-6 * DEG),
+    ] {
+        let mut cfg = tilt_everything(dual(
+            deterministic("land", VerticalChannel::Fixed, 3600.0),
+            &steps,
+        ));
+        cfg.nav.mode = mode;
+        cfg.turntable.assumed = assumed;
+        if let Some(o) = cfg.turntable.outer.as_mut() {
+            o.rate_error_rps = rate_error;
+        }
+        assert_prediction_follows(&cfg);
+    }
 }

@@ -8,7 +8,9 @@ use sins_core::nav::{FidelityMode, NavConfig};
 use sins_core::sensor::ImuErrors;
 use sins_core::sim::{ImuConfig, SimConfig};
 use sins_core::trajectory::{StartState, Trajectory};
-use sins_core::turntable::{Schedule, TurntableConfig};
+use sins_core::turntable::{
+    Geometry, OuterAxis, OuterGimbal, Phase, Schedule, Structure, TurntableConfig,
+};
 
 /// The paper's start point: 20°N, 110°E, 500 m.
 pub fn paper_start(speed_mps: f64) -> StartState {
@@ -109,4 +111,99 @@ pub fn scratch_dir(name: &str) -> std::path::PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("scratch dir");
     d
+}
+
+/// Which gimbal a step turns.
+#[derive(Clone, Copy)]
+pub enum Axis {
+    /// The inner axis (the IMU's z).
+    Inner,
+    /// The outer axis (fixed in f).
+    Outer,
+}
+
+/// The two axes' schedules of a cyclic step list: each step turns one axis by `angle_deg` at
+/// `rate_dps` (the other stands still), then both dwell `dwell_s`.
+pub fn schedules(steps: &[(Axis, f64, f64, f64)]) -> (Schedule, Schedule) {
+    let (mut inner, mut outer) = (Vec::new(), Vec::new());
+    for &(axis, angle_deg, rate_dps, dwell_s) in steps {
+        let d = angle_deg.abs() / rate_dps;
+        let turn = Phase {
+            duration_s: d,
+            rate_rps: (angle_deg.signum() * rate_dps) * DEG,
+        };
+        let still = Phase {
+            duration_s: d,
+            rate_rps: 0.0,
+        };
+        match axis {
+            Axis::Inner => {
+                inner.push(turn);
+                outer.push(still);
+            }
+            Axis::Outer => {
+                inner.push(still);
+                outer.push(turn);
+            }
+        }
+        let dwell = Phase {
+            duration_s: dwell_s,
+            rate_rps: 0.0,
+        };
+        inner.push(dwell);
+        outer.push(dwell);
+    }
+    (
+        Schedule::Cycle { phases: inner },
+        Schedule::Cycle { phases: outer },
+    )
+}
+
+/// PSINS's 8-position sequence (rows about the IMU's body z and y axes) as gimbal steps on a
+/// y-outer table: a body-z row turns the inner axis; a body-y row comes at an inner angle of
+/// 0 or 180° and turns the outer axis by the row's angle times cos θ_i. 180° at `rate_dps`,
+/// `dwell_s` between turns.
+pub fn eight_position(rate_dps: f64, dwell_s: f64) -> Vec<(Axis, f64, f64, f64)> {
+    use Axis::{Inner, Outer};
+    [
+        (Inner, 180.0),
+        (Outer, 180.0),
+        (Inner, 180.0),
+        (Outer, -180.0),
+        (Outer, -180.0),
+        (Inner, 180.0),
+        (Outer, 180.0),
+        (Inner, 180.0),
+    ]
+    .map(|(a, ang)| (a, ang, rate_dps, dwell_s))
+    .to_vec()
+}
+
+/// A dual-axis configuration: every sensor on the inner gimbal, the outer axis along f's y.
+pub fn dual(mut cfg: SimConfig, steps: &[(Axis, f64, f64, f64)]) -> SimConfig {
+    let (inner, outer) = schedules(steps);
+    cfg.turntable.schedule = inner;
+    cfg.turntable.structure = Structure::Traditional;
+    cfg.turntable.outer = Some(OuterGimbal {
+        axis: OuterAxis::Y,
+        tilt: [0.0; 3],
+        schedule: outer,
+        rate_error_rps: 0.0,
+        encoder: Default::default(),
+    });
+    cfg
+}
+
+/// Every angle of the chain non-zero: the g-s tilt, the inner axis's tilt on the outer
+/// gimbal (non-orthogonality), the outer bearing's tilt, the mounting.
+pub fn tilt_everything(mut cfg: SimConfig) -> SimConfig {
+    cfg.turntable.geometry = Geometry {
+        tilt_gs: [1.2 * DEG, 1.3 * DEG, 1.5 * DEG],
+        tilt_sf: [0.3 * DEG, -0.2 * DEG, 0.1 * DEG],
+        fixed_to_body: [0.05 * DEG, 0.1 * DEG, -0.2 * DEG],
+    };
+    if let Some(o) = cfg.turntable.outer.as_mut() {
+        o.tilt = [0.2 * DEG, 0.4 * DEG, -0.3 * DEG];
+    }
+    cfg
 }

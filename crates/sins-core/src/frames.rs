@@ -259,12 +259,14 @@
 //! use sins_core::earth::Position;
 //! use sins_core::frames::{Vec3, G};
 //! use sins_core::mechanization::NavState;
+//! use sins_core::imu::TableReading;
 //! use sins_core::navcomputer::NavComputer;
 //! use sins_core::turntable::{Geometry, Structure};
 //! let c_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n();
 //! let comp = NavComputer::new(Structure::Modified, &Geometry::nominal());
 //! let pos = Position { lat: 0.5, lon: 0.0, height: 0.0 };
-//! let _ = NavState::<G> { q_x_n: comp.sensor_attitude(&c_b_n, 0.3), v_n: Vec3::zeros(), pos };
+//! let reading = TableReading { inner_rad: 0.3, outer_rad: 0.0 };
+//! let _ = NavState::<G> { q_x_n: comp.sensor_attitude(&c_b_n, reading), v_n: Vec3::zeros(), pos };
 //! ```
 //!
 //! **An attitude error compares like with like.** [`crate::attitude::rot_error`] takes the

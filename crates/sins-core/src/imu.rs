@@ -33,12 +33,23 @@
 //!   only the geometric effect of the tilts on the true signal.
 
 use crate::frames::{LinearMap, Rot, Vec3, B, F, G, R, S};
+use crate::gimbal::{Angle, ChainMatrices};
 use crate::sensor::{sensitive_axis, ImuErrors, ImuModel, SensorErrors, SensorModel};
 use crate::truth::TruthInterval;
 use crate::turntable::{
     Encoder, GeometryMatrices, Structure, TableMotion, TiltedSensors, TurntableConfig,
 };
 use nalgebra::Vector3;
+
+/// What the navigation computer reads of the table at one instant: both encoders, rad (the
+/// outer one zero on a single-axis table).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TableReading {
+    /// The inner (single-axis: the only) axis's encoder reading, rad.
+    pub inner_rad: f64,
+    /// The outer axis's encoder reading, rad.
+    pub outer_rad: f64,
+}
 
 /// The six measurements of one interval and the encoder readings at its ends.
 #[derive(Clone, Copy, Debug, Default)]
@@ -49,6 +60,9 @@ pub struct RawImu {
     pub accel: [f64; 3],
     /// Encoder reading at the start and the end of the interval, rad.
     pub encoder: [f64; 2],
+    /// The outer axis's encoder reading at the start and the end of the interval, rad (zero
+    /// on a single-axis table).
+    pub encoder_outer: [f64; 2],
 }
 
 /// True layer-frame increments of one interval. The rotating accelerometers' increment is
@@ -85,6 +99,18 @@ pub struct TurntableImu {
     /// interval's end.
     trig: [(f64, f64, f64); 2],
     dt: f64,
+    /// The outer gimbal of a dual-axis table.
+    dual: Option<DualTable>,
+}
+
+/// The outer gimbal's part of the IMU: the chain's matrices, the axis's true and commanded
+/// motion, its encoder.
+#[derive(Clone, Debug)]
+struct DualTable {
+    chain: ChainMatrices,
+    motion: TableMotion,
+    commanded: TableMotion,
+    encoder: Encoder,
 }
 
 impl TurntableImu {
@@ -105,11 +131,23 @@ impl TurntableImu {
             e.iter()
                 .any(|s| s.scale_factor != 0.0 || s.misalignment != [0.0, 0.0])
         };
+        // A dual-axis table carries every sensor on the inner gimbal, on g.
+        let dual = table.outer.as_ref().map(|o| DualTable {
+            chain: ChainMatrices::new(g, o),
+            motion: TableMotion::new(&o.schedule, o.rate_error_rps),
+            commanded: TableMotion::new(&o.schedule, 0.0),
+            encoder: o.encoder,
+        });
+        let (structure, tilted) = match dual {
+            Some(_) => (Structure::Traditional, TiltedSensors::All),
+            None => (table.structure, table.tilted_sensors),
+        };
         Self {
             trig: [(f64::NAN, 0.0, 0.0); 2],
             input_dependent: [dependent(&errors.gyro), dependent(&errors.accel)],
-            structure: table.structure,
-            tilted: table.tilted_sensors,
+            structure,
+            tilted,
+            dual,
             geo: g.matrices(),
             c_b_f: g.c_f_b().transpose(),
             spin_g: g.spin_axis_g(),
@@ -139,6 +177,115 @@ impl TurntableImu {
     #[inline]
     pub fn encoder_angle(&self, t: f64) -> f64 {
         self.encoder.read(self.motion.angle(t))
+    }
+
+    /// True outer-axis angle at `t`, rad (zero on a single-axis table).
+    #[inline]
+    pub fn outer_angle(&self, t: f64) -> f64 {
+        self.dual.as_ref().map_or(0.0, |d| d.motion.angle(t))
+    }
+
+    /// True outer-axis rate at `t`, rad/s (zero on a single-axis table).
+    #[inline]
+    pub fn outer_rate(&self, t: f64) -> f64 {
+        self.dual.as_ref().map_or(0.0, |d| d.motion.rate(t))
+    }
+
+    /// Outer-axis encoder reading at `t`, rad (zero on a single-axis table).
+    #[inline]
+    pub fn outer_encoder_angle(&self, t: f64) -> f64 {
+        self.dual
+            .as_ref()
+            .map_or(0.0, |d| d.encoder.read(d.motion.angle(t)))
+    }
+
+    /// Both encoders' readings at `t`, rad.
+    #[inline]
+    pub fn readings(&self, t: f64) -> TableReading {
+        TableReading {
+            inner_rad: self.encoder_angle(t),
+            outer_rad: self.outer_encoder_angle(t),
+        }
+    }
+
+    /// The true C_g^b at `t` (both axes).
+    pub fn true_c_g_b(&self, t: f64) -> Rot<G, B> {
+        match &self.dual {
+            Some(d) => d.chain.c_g_b(d.motion.angle(t), self.motion.angle(t)),
+            None => self.geo.c_g_b(self.motion.angle(t)),
+        }
+    }
+
+    /// Dual-axis table: the times in [t0, t1] that bound the stretches on which both axes
+    /// turn at constant rates (t0, the breakpoints of either axis in order, t1).
+    fn dual_cuts(&self, d: &DualTable, t0: f64, t1: f64) -> alloc::vec::Vec<f64> {
+        let mut cuts = alloc::vec::Vec::with_capacity(6);
+        let mut other = alloc::vec::Vec::with_capacity(2);
+        self.motion.breakpoints(t0, t1, &mut cuts);
+        d.motion.breakpoints(t0, t1, &mut other);
+        cuts.extend_from_slice(&other);
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup();
+        cuts.insert(0, t0);
+        cuts.push(t1);
+        cuts
+    }
+
+    /// Dual-axis table: the true increments of g over the interval ending at `iv.end.t`,
+    /// (Δθ^g, Δv^g). The body part by the Simpson rule on the turning C_b^g, as on a single
+    /// axis; the table part exactly, stretch by stretch: C_s^g e_z Δθ_i + ∫ C_o^g u dθ_o,
+    /// the outer axis's direction in g averaged over θ_i on each stretch.
+    fn dual_increments(&self, d: &DualTable, iv: &TruthInterval) -> (Vec3<G>, Vec3<G>) {
+        let t1 = iv.end.t;
+        let t0 = t1 - self.dt;
+        let tm = 0.5 * (t0 + t1);
+        let at = |t: f64| {
+            (
+                Angle::new(d.motion.angle(t)),
+                Angle::new(self.motion.angle(t)),
+            )
+        };
+        let ((o0, i0), (om, im), (o1, i1)) = (at(t0), at(tm), at(t1));
+        let c0 = d.chain.c_g_b_sc(o0.sc, i0.sc).transpose().matrix();
+        let cm = d.chain.c_g_b_sc(om.sc, im.sc).transpose().matrix();
+        let c1 = d.chain.c_g_b_sc(o1.sc, i1.sc).transpose().matrix();
+        let w = self.dt / 6.0;
+        let [w0, _, w1] = iv.omega_ib_b;
+        let [f0, _, f1] = iv.f_b;
+        let body = cm * iv.delta_theta_b.raw() + ((c0 - cm) * w0.raw() + (c1 - cm) * w1.raw()) * w;
+        let dv = cm * iv.delta_v_b.raw() + ((c0 - cm) * f0.raw() + (c1 - cm) * f1.raw()) * w;
+        let mut table = d.chain.spin_axis_g() * (i1.rad - i0.rad);
+        if o1.rad != o0.rad {
+            let cuts = self.dual_cuts(d, t0, t1);
+            let mut a = (o0, i0);
+            for &tb in &cuts[1..] {
+                let b = at(tb);
+                if b.0.rad != a.0.rad {
+                    table += d.chain.outer_axis_g_mean(a.1, b.1) * (b.0.rad - a.0.rad);
+                }
+                a = b;
+            }
+        }
+        (Vec3::from_raw(body) + table, Vec3::from_raw(dv))
+    }
+
+    /// Dual-axis table: ∫ C_g^b dt / T over [t0, t1], exact stretch by stretch.
+    fn dual_mean_c_g_b(&self, d: &DualTable, t0: f64, t1: f64) -> LinearMap<G, B> {
+        let at = |t: f64| {
+            (
+                Angle::new(d.motion.angle(t)),
+                Angle::new(self.motion.angle(t)),
+            )
+        };
+        let cuts = self.dual_cuts(d, t0, t1);
+        let mut acc = nalgebra::Matrix3::zeros();
+        let mut a = at(t0);
+        for pair in cuts.windows(2) {
+            let b = at(pair[1]);
+            acc += d.chain.c_g_b_mean(a.0, b.0, a.1, b.1).matrix() * (pair[1] - pair[0]);
+            a = b;
+        }
+        LinearMap::from_matrix(acc / (t1 - t0))
     }
 
     /// (sin θ, cos θ), remembered for the next interval.
@@ -175,6 +322,12 @@ impl TurntableImu {
             li.dv_f = self.c_b_f * iv.delta_v_b;
         }
         if !(gyro || accel) {
+            return li;
+        }
+        if let Some(d) = &self.dual {
+            let (dtheta_g, dv_g) = self.dual_increments(d, iv);
+            li.dtheta_g = dtheta_g;
+            li.dv_g = dv_g;
             return li;
         }
         let accel_on_s = self.tilted == TiltedSensors::Gyros;
@@ -270,6 +423,10 @@ impl TurntableImu {
         }
         let t1 = iv.end.t;
         out.encoder = [self.encoder_angle(t1 - self.dt), self.encoder_angle(t1)];
+        out.encoder_outer = [
+            self.outer_encoder_angle(t1 - self.dt),
+            self.outer_encoder_angle(t1),
+        ];
         out
     }
 
@@ -287,6 +444,10 @@ impl TurntableImu {
             gyro: nominal_g,
             accel: nominal_a,
             encoder: [self.encoder_angle(t1 - self.dt), self.encoder_angle(t1)],
+            encoder_outer: [
+                self.outer_encoder_angle(t1 - self.dt),
+                self.outer_encoder_angle(t1),
+            ],
         };
         // With the accelerometers on s (`tilted_sensors = "gyros"`), g's true Δv is C_s^g Δv^s.
         let dv_g = match self.tilted {
@@ -366,7 +527,7 @@ impl TurntableImu {
             accel_fix: Vector3::zeros(),
             c_mean: LinearMap::identity(),
             c_mean_s: None,
-            turn_err: 0.0,
+            turn_err_b: None,
         };
         for k in 0..3 {
             let dg = err(&mut self.sensors.gyro[k], along_g[k], nom_g[k]);
@@ -383,6 +544,19 @@ impl TurntableImu {
         let t0 = t1 - self.dt;
         let th0 = self.motion.angle(t0);
         let th1 = self.motion.angle(t1);
+        let turn_err = |c: &TableMotion, a0: f64, a1: f64| (a1 - a0) - (c.angle(t1) - c.angle(t0));
+        if let Some(d) = &self.dual {
+            p.c_mean = self.dual_mean_c_g_b(d, t0, t1);
+            // As on one axis, the computer removes each axis's commanded turn, so each rate
+            // error stays along its axis: the inner one at the mid-interval outer angle.
+            let inner_err = turn_err(&self.commanded, th0, th1);
+            let outer_err = turn_err(&d.commanded, d.motion.angle(t0), d.motion.angle(t1));
+            if inner_err != 0.0 || outer_err != 0.0 {
+                let spin_b = d.chain.spin_axis_b(d.motion.angle(0.5 * (t0 + t1)));
+                p.turn_err_b = Some(spin_b * inner_err + d.chain.outer_axis_b() * outer_err);
+            }
+            return p;
+        }
         p.c_mean = self.mean_c_g_b(t0, t1, th0, th1);
         if self.tilted == TiltedSensors::Gyros {
             p.c_mean_s = Some(self.mean_c_s_b(t0, t1, th0, th1));
@@ -390,7 +564,10 @@ impl TurntableImu {
         if self.structure == Structure::Traditional {
             // Eq. (2): the computer removes the commanded table turn from the rotating z gyro,
             // so the rate error δΩ stays in it, along the spin axis.
-            p.turn_err = (th1 - th0) - (self.commanded.angle(t1) - self.commanded.angle(t0));
+            let e = turn_err(&self.commanded, th0, th1);
+            if e != 0.0 {
+                p.turn_err_b = Some(self.spin_b() * e);
+            }
         }
         p
     }
@@ -404,8 +581,8 @@ impl TurntableImu {
             + p.c_mean * Vec3::<G>::from_raw(p.gyro_rot)
             + c_f_b * Vec3::<F>::from_raw(p.gyro_fix);
         let dv = iv.delta_v_b + p.accel_rot_b() + c_f_b * Vec3::<F>::from_raw(p.accel_fix);
-        if p.turn_err != 0.0 {
-            dtheta += self.spin_b() * p.turn_err;
+        if let Some(e) = p.turn_err_b {
+            dtheta += e;
         }
         (dtheta, dv)
     }
@@ -427,8 +604,8 @@ impl TurntableImu {
         let mut dtheta =
             p.c_mean * Vec3::<G>::from_raw(p.gyro_rot) + c_f_b * Vec3::<F>::from_raw(p.gyro_fix);
         let dv = p.accel_rot_b() + c_f_b * Vec3::<F>::from_raw(p.accel_fix);
-        if p.turn_err != 0.0 {
-            dtheta += self.spin_b() * p.turn_err;
+        if let Some(e) = p.turn_err_b {
+            dtheta += e;
         }
         let mut sensor_to_b = p.c_mean.matrix();
         let mut accel_to_b = p.c_mean_s.map_or(sensor_to_b, |c| c.matrix());
@@ -452,8 +629,8 @@ impl TurntableImu {
 }
 
 /// The sensor errors of one interval by layer, the interval's mean C_g^b (and mean C_s^b for
-/// rotating accelerometers on s) and the table-turn error left in the rotating z gyro
-/// (traditional structure), rad.
+/// rotating accelerometers on s) and the table-turn error left in the rotating gyros
+/// (traditional structure and dual-axis tables), rad in b.
 struct EquivalentParts {
     gyro_rot: Vector3<f64>,
     accel_rot: Vector3<f64>,
@@ -462,7 +639,7 @@ struct EquivalentParts {
     c_mean: LinearMap<G, B>,
     /// `Some` exactly when the rotating accelerometers sit on s (`tilted_sensors = "gyros"`).
     c_mean_s: Option<LinearMap<S, B>>,
-    turn_err: f64,
+    turn_err_b: Option<Vec3<B>>,
 }
 
 impl EquivalentParts {

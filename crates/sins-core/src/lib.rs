@@ -69,6 +69,7 @@ pub mod earth;
 pub mod equivalent;
 pub mod errors;
 pub mod frames;
+pub mod gimbal;
 pub mod imu;
 #[cfg(feature = "std")]
 pub mod limits;

@@ -41,7 +41,8 @@
 //! With a zero g-s tilt, s is g and the two placements give the same numbers.
 
 use crate::frames::{Quat, Rot, Vec3, B, G, N};
-use crate::imu::RawImu;
+use crate::gimbal::ChainMatrices;
+use crate::imu::{RawImu, TableReading};
 use crate::turntable::{Geometry, GeometryMatrices, Structure, TiltedSensors, TurntableConfig};
 use nalgebra::{Matrix3, Vector3};
 
@@ -59,6 +60,10 @@ pub struct NavComputer {
     nominal: bool,
     /// The encoder offset the computer subtracts from each reading, rad.
     encoder_offset_rad: f64,
+    /// Dual-axis table: the chain the computer assumes and the outer encoder offset it
+    /// subtracts, rad. Every sensor then sits on the inner gimbal, so the outputs are the
+    /// g increments and only the reported attitude needs the table.
+    dual: Option<(ChainMatrices, f64)>,
 }
 
 impl NavComputer {
@@ -74,16 +79,28 @@ impl NavComputer {
             spin_g: assumed.spin_axis_g().raw(),
             nominal: *assumed == Geometry::nominal(),
             encoder_offset_rad: 0.0,
+            dual: None,
         }
     }
 
     /// The computer of a turntable's configuration: its structure, the geometry it assumes
     /// and the encoder offset it assumes ([`TurntableConfig::assumed_encoder_offset_rad`]).
     pub fn for_table(table: &TurntableConfig) -> Self {
+        let assumed = table.assumed_geometry();
+        let dual = table
+            .assumed_outer()
+            .map(|o| (ChainMatrices::new(&assumed, &o), o.encoder.bias_rad));
+        if dual.is_some() {
+            return Self {
+                encoder_offset_rad: table.assumed_encoder_offset_rad(),
+                dual,
+                ..Self::new(Structure::Traditional, &assumed)
+            };
+        }
         Self {
             encoder_offset_rad: table.assumed_encoder_offset_rad(),
             tilted: table.tilted_sensors,
-            ..Self::new(table.structure, &table.assumed_geometry())
+            ..Self::new(table.structure, &assumed)
         }
     }
 
@@ -100,21 +117,25 @@ impl NavComputer {
         reading - self.encoder_offset_rad
     }
 
-    /// The assumed C_g^b at encoder reading `reading`.
+    /// The assumed C_g^b at encoder readings `reading`.
     #[inline]
-    pub fn c_g_b(&self, reading: f64) -> Rot<G, B> {
-        self.geo.c_g_b(self.table_angle(reading))
+    pub fn c_g_b(&self, reading: TableReading) -> Rot<G, B> {
+        let inner = self.table_angle(reading.inner_rad);
+        match &self.dual {
+            Some((chain, offset)) => chain.c_g_b(reading.outer_rad - offset, inner),
+            None => self.geo.c_g_b(inner),
+        }
     }
 
-    /// Body attitude from the navigated g-frame attitude and the encoder reading.
+    /// Body attitude from the navigated g-frame attitude and the encoder readings.
     #[inline]
-    pub fn body_attitude(&self, q_g_n: &Quat<G, N>, reading: f64) -> Rot<B, N> {
+    pub fn body_attitude(&self, q_g_n: &Quat<G, N>, reading: TableReading) -> Rot<B, N> {
         q_g_n.to_rot() * self.c_g_b(reading).transpose()
     }
 
     /// The navigated g-frame attitude that corresponds to body attitude `c_b_n` at encoder
-    /// reading `reading` (the `body` initialisation).
-    pub fn sensor_attitude(&self, c_b_n: &Rot<B, N>, reading: f64) -> Quat<G, N> {
+    /// readings `reading` (the `body` initialisation).
+    pub fn sensor_attitude(&self, c_b_n: &Rot<B, N>, reading: TableReading) -> Quat<G, N> {
         (*c_b_n * self.c_g_b(reading)).to_quat()
     }
 
@@ -265,6 +286,7 @@ mod tests {
             gyro: [1e-5, -2e-5, 2.1e-3],
             accel: [0.03, -0.05, 0.196],
             encoder: [0.7, 0.7 + 2.1e-3],
+            encoder_outer: [0.0; 2],
         };
         let delta = [3e-3, -1e-2, 7e-3];
         for structure in [Structure::Modified, Structure::Traditional] {

@@ -182,15 +182,8 @@ impl RunChain {
                 let q = match cfg.nav.init {
                     // An alignment finds the attitude of the frame it navigates: the true g
                     // (turned as the body by any initial attitude error).
-                    Initialisation::Aligned => {
-                        let c_g_b = cfg
-                            .turntable
-                            .geometry
-                            .matrices()
-                            .c_g_b(imu.table_angle(0.0));
-                        (c_b_n * c_g_b).to_quat()
-                    }
-                    Initialisation::Body => comp.sensor_attitude(&c_b_n, imu.encoder_angle(0.0)),
+                    Initialisation::Aligned => (c_b_n * imu.true_c_g_b(0.0)).to_quat(),
+                    Initialisation::Body => comp.sensor_attitude(&c_b_n, imu.readings(0.0)),
                 };
                 Navigator::Physical(
                     Mechanization::new(NavState { q_x_n: q, v_n, pos }, dt, vertical),
@@ -226,8 +219,8 @@ impl RunChain {
             }
             Navigator::Physical(m, comp) => {
                 let s = m.state();
-                let theta = self.imu.encoder_angle(self.truth.t);
-                (comp.body_attitude(&s.q_x_n, theta), s.v_n, s.pos)
+                let reading = self.imu.readings(self.truth.t);
+                (comp.body_attitude(&s.q_x_n, reading), s.v_n, s.pos)
             }
         }
     }

@@ -225,7 +225,12 @@ impl GeometryMatrices {
 /// The means of sin θ and cos θ over θ moving linearly from θ₀ to θ₁, by the chord (see
 /// [`GeometryMatrices::c_g_b_mean_sc`]).
 #[inline]
-fn mean_sin_cos(theta0: f64, sc0: (f64, f64), theta1: f64, sc1: (f64, f64)) -> (f64, f64) {
+pub(crate) fn mean_sin_cos(
+    theta0: f64,
+    sc0: (f64, f64),
+    theta1: f64,
+    sc1: (f64, f64),
+) -> (f64, f64) {
     let d = theta1 - theta0;
     if d.abs() < 1e-6 {
         (0.5 * (sc0.0 + sc1.0), 0.5 * (sc0.1 + sc1.1))
@@ -275,6 +280,12 @@ pub enum Schedule {
         /// Dwell after each step, s (≥ 0).
         dwell_s: f64,
     },
+    /// One axis's part of a scheme: a periodic list of constant-rate phases (a dwell is a
+    /// phase at zero rate), e.g. the inner or the outer axis of a dual-axis sequence.
+    Cycle {
+        /// The phases of one period, each of positive duration.
+        phases: alloc::vec::Vec<Phase>,
+    },
 }
 
 impl Schedule {
@@ -321,6 +332,7 @@ impl Schedule {
                 }
                 p
             }
+            Schedule::Cycle { ref phases } => phases.clone(),
         }
     }
 }
@@ -475,8 +487,10 @@ pub struct Residuals {
     pub tilt_sf: [f64; 3],
     /// Residual of the mounting of f in b [δx, δy, δz], rad.
     pub fixed_to_body: [f64; 3],
-    /// Residual of the encoder offset, one per table axis, rad.
-    pub encoder: [f64; 1],
+    /// Residual of the encoder offset, one per table axis (inner, outer), rad.
+    pub encoder: [f64; 2],
+    /// Residual of the outer axis's bearing tilt against f [δa, δb, δc] (dual-axis), rad.
+    pub tilt_outer: [f64; 3],
 }
 
 impl Residuals {
@@ -486,11 +500,63 @@ impl Residuals {
     }
 }
 
+word_enum! {
+    /// The fixed-layer axis the outer gimbal of a dual-axis table turns about.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum OuterAxis: "outer axes" {
+        /// f's x axis.
+        X => "x",
+        /// f's y axis (PSINS's "Y-Z" table).
+        Y => "y",
+    }
+}
+
+impl OuterAxis {
+    /// The unit vector of the axis in its bearing frame (f's x or y).
+    pub fn unit(self) -> [f64; 3] {
+        match self {
+            OuterAxis::X => [1.0, 0.0, 0.0],
+            OuterAxis::Y => [0.0, 1.0, 0.0],
+        }
+    }
+}
+
+/// The outer gimbal of a dual-axis table: an axis fixed in the fixed layer f (along f's x or
+/// y, its bearing tilted against f) that carries the inner axis. The inner axis is the
+/// single-axis table's z axis: its bearing frame r sits on the outer gimbal o, tilted by
+/// [`Geometry::tilt_sf`] (which, on a dual-axis table, holds the two axes' non-orthogonality),
+/// so that C_g^b = C_f^b · C_ob^f · R_u(θ_o) · C_r^o · R_z(θ_i) · C_g^s (see `gimbal.rs`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct OuterGimbal {
+    /// Which axis of f the outer gimbal turns about.
+    pub axis: OuterAxis,
+    /// Tilt of the outer bearing frame ob against f, [a, b, c] as in the paper's eq. (10),
+    /// rad: C_ob^f = paper_tilt_matrix(a, b, c).
+    pub tilt: [f64; 3],
+    /// The outer axis's commanded motion (same period as the inner schedule).
+    pub schedule: Schedule,
+    /// Rate error of the outer axis, rad/s, added to the magnitude of its commanded rate.
+    pub rate_error_rps: f64,
+    /// The outer axis's encoder.
+    pub encoder: Encoder,
+}
+
+impl OuterGimbal {
+    /// C_ob^f, the outer bearing's tilt.
+    pub fn c_ob_f(&self) -> Matrix3<f64> {
+        let [a, b, c] = self.tilt;
+        paper_tilt_matrix(a, b, c)
+    }
+}
+
 /// Everything about the turntable, SI units.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TurntableConfig {
-    /// Commanded rotation schedule.
+    /// Commanded rotation schedule (of the inner axis on a dual-axis table).
     pub schedule: Schedule,
+    /// The outer gimbal, for a dual-axis table (`None`: a single-axis table). A dual-axis
+    /// table carries every sensor on the inner gimbal ([`Structure::Traditional`]).
+    pub outer: Option<OuterGimbal>,
     /// Rotation-rate error δΩ, rad/s, added to the magnitude of the commanded rate.
     pub rate_error_rps: f64,
     /// Sensor placement.
@@ -512,6 +578,7 @@ impl Default for TurntableConfig {
     fn default() -> Self {
         Self {
             schedule: Schedule::None,
+            outer: None,
             rate_error_rps: 0.0,
             structure: Structure::Modified,
             tilted_sensors: TiltedSensors::All,
@@ -554,11 +621,43 @@ impl TurntableConfig {
         }
     }
 
+    /// The outer gimbal as the computer assumes it: its axis, and its bearing tilt and
+    /// encoder offset as for the inner axis (zero when uncalibrated, true, or true less the
+    /// residuals); `None` for a single-axis table. (The computer's encoder scale factor is
+    /// nominal, as for the inner axis.)
+    pub fn assumed_outer(&self) -> Option<OuterGimbal> {
+        let o = self.outer.as_ref()?;
+        let (tilt, offset) = match self.assumed {
+            AssumedGeometry::Nominal => ([0.0; 3], 0.0),
+            AssumedGeometry::True => (o.tilt, o.encoder.bias_rad),
+            AssumedGeometry::Calibrated => {
+                let r = &self.residuals;
+                (
+                    core::array::from_fn(|k| o.tilt[k] - r.tilt_outer[k]),
+                    o.encoder.bias_rad - r.encoder[1],
+                )
+            }
+        };
+        Some(OuterGimbal {
+            tilt,
+            encoder: Encoder {
+                bias_rad: offset,
+                scale_factor: 0.0,
+            },
+            ..o.clone()
+        })
+    }
+
     /// Whether the computer knows the geometry and the encoder offset exactly (what it
     /// assumes equals the truth), as a perfect calibration does.
     pub fn computer_knows_the_table(&self) -> bool {
+        let outer_known = match (&self.outer, self.assumed_outer()) {
+            (Some(o), Some(a)) => a.tilt == o.tilt && a.encoder.bias_rad == o.encoder.bias_rad,
+            _ => true,
+        };
         self.assumed_geometry() == self.geometry
             && self.assumed_encoder_offset_rad() == self.encoder.bias_rad
+            && outer_known
     }
 }
 

@@ -47,7 +47,6 @@ use crate::navcomputer::NavComputer;
 use crate::sensor::ImuErrors;
 use crate::sim::SimConfig;
 use crate::truth::{TruthInterval, TruthState};
-use crate::turntable::GeometryMatrices;
 use alloc::vec::Vec;
 use nalgebra::{Const, DMatrix, Dyn, Matrix3, OMatrix, SMatrix, SVector, Vector3};
 
@@ -157,11 +156,11 @@ pub struct Predictor {
     imu: TurntableImu,
     /// The navigation computer of the `physical` mode (`None` in the `equivalent` mode).
     computer: Option<NavComputer>,
-    /// The true geometry, when the physical-mode computer does not know it exactly (a
-    /// calibration residual, an uncalibrated tilt or encoder offset, an encoder scale
-    /// factor): its increments then carry a geometric error and its reported body attitude
-    /// a geometric offset, both in the model (see [`Predictor::step`], [`Predictor::report`]).
-    true_geometry: Option<GeometryMatrices>,
+    /// Whether the physical-mode computer does not know its table exactly (a calibration
+    /// residual, an uncalibrated tilt or encoder offset, an encoder scale factor): its
+    /// increments then carry a geometric error and its reported body attitude a geometric
+    /// offset, both in the model (see [`Predictor::step`], [`Predictor::report`]).
+    geometry_error: bool,
     random: Vec<RandomBias>,
     /// diag(N²) of the gyros (rad²/s) and of the accelerometers ((m/s)²/s); `None` for a
     /// triple without white noise.
@@ -343,13 +342,15 @@ impl Predictor {
             FidelityMode::Physical => Some(NavComputer::for_table(&cfg.turntable)),
         };
         let table = &cfg.turntable;
-        let true_geometry = (computer.is_some()
-            && !(table.computer_knows_the_table() && table.encoder.scale_factor == 0.0))
-            .then(|| table.geometry.matrices());
+        let outer_scale = table.outer.as_ref().map_or(0.0, |o| o.encoder.scale_factor);
+        let geometry_error = computer.is_some()
+            && !(table.computer_knows_the_table()
+                && table.encoder.scale_factor == 0.0
+                && outer_scale == 0.0);
         let x = initial_state(&cfg.nav.initial_errors, start, vertical);
         let mut pr = Self {
             computer,
-            true_geometry,
+            geometry_error,
             vertical,
             dt,
             grid,
@@ -388,12 +389,11 @@ impl Predictor {
     /// table nearly) the body attitude is off by C_b^n ε on top of the navigated frame's φ.
     /// Zero when the computer knows its table.
     fn reporting_offset_n(&self, truth: &TruthState) -> Vector3<f64> {
-        let (Some(comp), Some(geo)) = (&self.computer, &self.true_geometry) else {
+        let Some(comp) = self.computer.as_ref().filter(|_| self.geometry_error) else {
             return Vector3::zeros();
         };
-        let theta = self.imu.table_angle(truth.t);
-        let reading = self.imu.encoder_angle(truth.t);
-        let e = geo.c_g_b(theta).matrix() * comp.c_g_b(reading).matrix().transpose();
+        let reading = self.imu.readings(truth.t);
+        let e = self.imu.true_c_g_b(truth.t).matrix() * comp.c_g_b(reading).matrix().transpose();
         // E = exp(r×) ⇒ ε = −r (exact for any size; nalgebra's logarithm of a rotation).
         let r = nalgebra::Rotation3::from_matrix_unchecked(e).scaled_axis();
         truth.euler.to_c_b_n().matrix() * (-r)
@@ -413,7 +413,7 @@ impl Predictor {
             drive.dtheta_b = Vec3::from_raw(map * Vector3::new(e[0], e[1], e[2]));
             drive.dv_b = Vec3::from_raw(amap * Vector3::new(e[3], e[4], e[5]));
             drive.sensor_to_b = map;
-            if self.true_geometry.is_some() {
+            if self.geometry_error {
                 // What the computer's assumed geometry alone does to its increments: its
                 // rebuild of error-free outputs against the true increments of g. The model
                 // is linear in this drive; the drive itself is exact in the geometry error.
@@ -584,7 +584,7 @@ impl Predictor {
     fn report(&self, x: &StateVector, pxx: &StateMatrix, truth: &TruthState) -> PredictionSample {
         let j = report_matrix(truth);
         let mut x = *x;
-        if self.true_geometry.is_some() {
+        if self.geometry_error {
             let off = self.reporting_offset_n(truth);
             for k in 0..3 {
                 x[k] += off[k];

@@ -522,6 +522,7 @@ impl Scenario {
             },
             turntable: TurntableConfig {
                 schedule,
+                outer: None,
                 rate_error_rps: t.rate_error_dps * DEG,
                 structure: t.structure,
                 tilted_sensors: t.tilted_sensors,
@@ -537,7 +538,8 @@ impl Scenario {
                         tilt_gs: c.residual_gs_arcsec.map(|x| x * ARCSEC),
                         tilt_sf: c.residual_sf_arcsec.map(|x| x * ARCSEC),
                         fixed_to_body: c.residual_fixed_to_body_arcsec.map(|x| x * ARCSEC),
-                        encoder: c.residual_encoder_arcsec.map(|x| x * ARCSEC),
+                        encoder: [c.residual_encoder_arcsec[0] * ARCSEC, 0.0],
+                        tilt_outer: [0.0; 3],
                     }
                 },
                 encoder: Encoder {

@@ -86,6 +86,12 @@ pub struct Sample {
     pub table_rate_rps: f64,
     /// Encoder reading, rad.
     pub encoder_rad: f64,
+    /// True outer-axis angle of a dual-axis table, rad (zero on a single-axis table).
+    pub outer_angle_rad: f64,
+    /// True outer-axis rate, rad/s (zero on a single-axis table).
+    pub outer_rate_rps: f64,
+    /// Outer-axis encoder reading, rad (zero on a single-axis table).
+    pub outer_encoder_rad: f64,
     /// Angle increment the mechanization used in the last interval (navigated frame), rad.
     pub delta_theta: [f64; 3],
     /// Velocity increment the mechanization used in the last interval, m/s.
@@ -286,6 +292,9 @@ impl RunChain {
             table_angle_rad: self.imu.table_angle(t),
             table_rate_rps: self.imu.table_rate(t),
             encoder_rad: self.imu.encoder_angle(t),
+            outer_angle_rad: self.imu.outer_angle(t),
+            outer_rate_rps: self.imu.outer_rate(t),
+            outer_encoder_rad: self.imu.outer_encoder_angle(t),
             delta_theta: self.delta_theta,
             delta_v: self.delta_v,
         }

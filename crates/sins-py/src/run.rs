@@ -38,12 +38,22 @@ pub fn series_names() -> Vec<String> {
             names.push(format!("{who}_{col}"));
         }
     }
-    names.extend(["table_angle_deg", "table_rate_dps", "encoder_deg"].map(String::from));
+    names.extend(
+        [
+            "table_angle_deg",
+            "table_rate_dps",
+            "encoder_deg",
+            "outer_angle_deg",
+            "outer_rate_dps",
+            "outer_encoder_deg",
+        ]
+        .map(String::from),
+    );
     names
 }
 
 /// Number of series columns.
-const N_COLUMNS: usize = 1 + N_QUANTITIES + 2 * 9 + 3;
+const N_COLUMNS: usize = 1 + N_QUANTITIES + 2 * 9 + 6;
 
 /// The logged samples of a run, one vector per column (order of [`series_names`]).
 struct Columns {
@@ -92,6 +102,9 @@ impl Columns {
         row[base + 18] = s.table_angle_rad * TO_DEG;
         row[base + 19] = s.table_rate_rps * TO_DEG;
         row[base + 20] = s.encoder_rad * TO_DEG;
+        row[base + 21] = s.outer_angle_rad * TO_DEG;
+        row[base + 22] = s.outer_rate_rps * TO_DEG;
+        row[base + 23] = s.outer_encoder_rad * TO_DEG;
         for (c, x) in self.cols.iter_mut().zip(row) {
             c.push(x);
         }

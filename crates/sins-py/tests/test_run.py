@@ -55,6 +55,7 @@ COLUMNS = (
     + [f"truth_{c}" for c in STATE]
     + [f"nav_{c}" for c in STATE]
     + ["table_angle_deg", "table_rate_dps", "encoder_deg"]
+    + ["outer_angle_deg", "outer_rate_dps", "outer_encoder_deg"]
 )
 
 

@@ -97,6 +97,9 @@ pub fn protobuf_schema(schema_name: &str) -> Option<Vec<u8>> {
                 angle_deg: 0.0,
                 rate_dps: 0.0,
                 encoder_deg: 0.0,
+                outer_angle_deg: 0.0,
+                outer_rate_dps: 0.0,
+                outer_encoder_deg: 0.0,
             },
         ),
         "sinsrot.ImuIncrements" => descriptor_set(

@@ -180,6 +180,9 @@ pub(super) struct Turntable {
     pub(super) angle_deg: f64,
     pub(super) rate_dps: f64,
     pub(super) encoder_deg: f64,
+    pub(super) outer_angle_deg: f64,
+    pub(super) outer_rate_dps: f64,
+    pub(super) outer_encoder_deg: f64,
 }
 
 impl Message for Turntable {
@@ -188,6 +191,9 @@ impl Message for Turntable {
         s.double("angle_deg", 2, self.angle_deg);
         s.double("rate_dps", 3, self.rate_dps);
         s.double("encoder_deg", 4, self.encoder_deg);
+        s.double("outer_angle_deg", 5, self.outer_angle_deg);
+        s.double("outer_rate_dps", 6, self.outer_rate_dps);
+        s.double("outer_encoder_deg", 7, self.outer_encoder_deg);
     }
 }
 
@@ -594,6 +600,9 @@ mod tests {
             angle_deg: 0.0,
             rate_dps: -0.0,
             encoder_deg: f64::NAN,
+            outer_angle_deg: 0.0,
+            outer_rate_dps: 0.0,
+            outer_encoder_deg: 0.0,
         };
         let mut buf = Vec::new();
         encode_protobuf(&mut buf, &t);

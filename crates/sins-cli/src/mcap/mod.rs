@@ -12,7 +12,7 @@
 //! | `/errors` | `sinsrot.Errors` | every error quantity, `<name>_err_<unit>` (Plot panel) |
 //! | `/truth/fix`, `/nav/fix` | `foxglove.LocationFix` | true and navigated track (Map panel) |
 //! | `/truth/pose`, `/nav/pose` | `foxglove.FrameTransform` | attitude and local position (3D panel) |
-//! | `/turntable` | `sinsrot.Turntable` | table angle, rate and encoder reading |
+//! | `/turntable` | `sinsrot.Turntable` | table angle, rate and encoder reading of every axis (`outer_*`: a dual-axis table's outer axis) |
 //! | `/imu` | `sinsrot.ImuIncrements` | the Δθ, Δv the mechanization used |
 //! | `/analytic` | `sinsrot.Analytic` | with `--analytic` only: the predicted mean error and 1σ of every quantity |
 //!

@@ -334,6 +334,9 @@ impl McapSink {
                 angle_deg: s.table_angle_rad * TO_DEG,
                 rate_dps: s.table_rate_rps * TO_DEG,
                 encoder_deg: s.encoder_rad * TO_DEG,
+                outer_angle_deg: s.outer_angle_rad * TO_DEG,
+                outer_rate_dps: s.outer_rate_rps * TO_DEG,
+                outer_encoder_deg: s.outer_encoder_rad * TO_DEG,
             },
         )?;
         self.put(

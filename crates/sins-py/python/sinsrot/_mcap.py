@@ -36,7 +36,8 @@ def read_mcap(path: PathLike) -> Dict[str, Dict[str, np.ndarray]]:
       ``altitude`` (m), ``heading`` (rad, clockwise from north), ``velocity.x/y/z`` (m/s, ENU);
     - ``/truth/pose``, ``/nav/pose``: foxglove.FrameTransform, ``translation`` (m, ENU from the
       start point) and ``rotation`` (quaternion x, y, z, w of C_b^n);
-    - ``/turntable``: ``angle_deg``, ``rate_dps``, ``encoder_deg``;
+    - ``/turntable``: ``angle_deg``, ``rate_dps``, ``encoder_deg`` and ``outer_angle_deg``,
+      ``outer_rate_dps``, ``outer_encoder_deg`` (the outer axis of a dual-axis table);
     - ``/imu``: ``delta_theta_rad``, ``delta_v_mps`` (the increments the mechanization used);
     - ``/analytic`` (``--analytic`` only): the analytic prediction at the ``/errors`` instants,
       ``<name>_err_<unit>`` (predicted mean) and ``<name>_err_<unit>_sigma`` (1σ), the

@@ -24,8 +24,10 @@ def series_columns() -> List[str]:
     ``truth_roll_deg``, ``truth_pitch_deg``, ``truth_heading_deg`` (°, heading clockwise
     from north in [0, 360)), ``truth_vel_east_mps``, ``truth_vel_north_mps``,
     ``truth_vel_up_mps`` (m/s, East-North-Up); the same with ``nav_`` for the navigation
-    solution; ``table_angle_deg`` (true table angle, °, not wrapped), ``table_rate_dps``
-    (°/s) and ``encoder_deg`` (encoder reading, °).
+    solution; ``table_angle_deg`` (true table angle, °, not wrapped; the inner axis of a
+    dual-axis table), ``table_rate_dps`` (°/s) and ``encoder_deg`` (encoder reading, °); and
+    ``outer_angle_deg``, ``outer_rate_dps``, ``outer_encoder_deg``, the same for the outer
+    axis of a dual-axis table (zero on a single-axis table).
     """
     return list(_core.series_columns())
 

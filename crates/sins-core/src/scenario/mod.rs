@@ -239,6 +239,15 @@ pub struct TurntableSpec {
     pub encoder_bias_arcsec: f64,
     /// Encoder scale-factor error, ppm.
     pub encoder_scale_ppm: f64,
+    /// Dual-axis table: tilt of the outer axis's bearing against the fixed layer [a, b, c]
+    /// (as the s-f tilt, eq. 10), °.
+    pub outer_tilt_deg: [f64; 3],
+    /// Dual-axis table: rate error of the outer axis, °/s.
+    pub outer_rate_error_dps: f64,
+    /// Dual-axis table: outer encoder offset, arcsec.
+    pub outer_encoder_bias_arcsec: f64,
+    /// Dual-axis table: outer encoder scale-factor error, ppm.
+    pub outer_encoder_scale_ppm: f64,
 }
 
 /// `[nav]`: fidelity mode, initialisation, assumed geometry and its calibration, vertical
@@ -275,8 +284,12 @@ pub struct CalibrationSpec {
     pub residual_sf_arcsec: [f64; 3],
     /// Residual of the mounting of the fixed layer in the body [δx, δy, δz], arcsec.
     pub residual_fixed_to_body_arcsec: [f64; 3],
-    /// Residual of the encoder offset, one per table axis, arcsec.
+    /// Residual of the encoder offset, arcsec (the inner axis of a dual-axis table).
     pub residual_encoder_arcsec: [f64; 1],
+    /// Dual-axis table: residual of the outer bearing's tilt [δa, δb, δc], arcsec.
+    pub residual_outer_tilt_arcsec: [f64; 3],
+    /// Dual-axis table: residual of the outer encoder's offset, arcsec.
+    pub residual_outer_encoder_arcsec: f64,
 }
 
 impl Default for StartSpec {
@@ -335,6 +348,10 @@ impl Default for TurntableSpec {
             fixed_to_body_deg: [0.0; 3],
             encoder_bias_arcsec: 0.0,
             encoder_scale_ppm: 0.0,
+            outer_tilt_deg: [0.0; 3],
+            outer_rate_error_dps: 0.0,
+            outer_encoder_bias_arcsec: 0.0,
+            outer_encoder_scale_ppm: 0.0,
         }
     }
 }
@@ -538,8 +555,11 @@ impl Scenario {
                         tilt_gs: c.residual_gs_arcsec.map(|x| x * ARCSEC),
                         tilt_sf: c.residual_sf_arcsec.map(|x| x * ARCSEC),
                         fixed_to_body: c.residual_fixed_to_body_arcsec.map(|x| x * ARCSEC),
-                        encoder: [c.residual_encoder_arcsec[0] * ARCSEC, 0.0],
-                        tilt_outer: [0.0; 3],
+                        encoder: [
+                            c.residual_encoder_arcsec[0] * ARCSEC,
+                            c.residual_outer_encoder_arcsec * ARCSEC,
+                        ],
+                        tilt_outer: c.residual_outer_tilt_arcsec.map(|x| x * ARCSEC),
                     }
                 },
                 encoder: Encoder {

@@ -214,6 +214,10 @@ pub(crate) const TURNTABLE_KEYS: &[&str] = &[
     "fixed_to_body_deg",
     "encoder_bias_arcsec",
     "encoder_scale_ppm",
+    "outer_tilt_deg",
+    "outer_rate_error_dps",
+    "outer_encoder_bias_arcsec",
+    "outer_encoder_scale_ppm",
 ];
 pub(crate) const NAV_KEYS: &[&str] = &[
     "mode",
@@ -230,6 +234,8 @@ pub(crate) const CALIBRATION_KEYS: &[&str] = &[
     "residual_sf_arcsec",
     "residual_fixed_to_body_arcsec",
     "residual_encoder_arcsec",
+    "residual_outer_tilt_arcsec",
+    "residual_outer_encoder_arcsec",
 ];
 pub(crate) const OUTPUT_KEYS: &[&str] = &["log_rate_hz"];
 
@@ -770,6 +776,22 @@ fn parse_turntable(s: &Sec) -> Result<TurntableSpec> {
         fixed_to_body_deg: s.arr3("fixed_to_body_deg", d.fixed_to_body_deg, &TILT)?,
         encoder_bias_arcsec: s.num("encoder_bias_arcsec", d.encoder_bias_arcsec, &ENC_BIAS)?,
         encoder_scale_ppm: s.num("encoder_scale_ppm", d.encoder_scale_ppm, &ENC_SCALE)?,
+        outer_tilt_deg: s.arr3_named("outer_tilt_deg", d.outer_tilt_deg, &TILT, "[a, b, c]")?,
+        outer_rate_error_dps: s.num(
+            "outer_rate_error_dps",
+            d.outer_rate_error_dps,
+            &TABLE_RATE_ERR,
+        )?,
+        outer_encoder_bias_arcsec: s.num(
+            "outer_encoder_bias_arcsec",
+            d.outer_encoder_bias_arcsec,
+            &ENC_BIAS,
+        )?,
+        outer_encoder_scale_ppm: s.num(
+            "outer_encoder_scale_ppm",
+            d.outer_encoder_scale_ppm,
+            &ENC_SCALE,
+        )?,
     };
     if t.schedule == ScheduleKind::None {
         return Ok(t);
@@ -896,5 +918,16 @@ fn parse_calibration(s: &Sec) -> Result<CalibrationSpec> {
                 [number(&format!("{key}[0]"), &items[0], &RESIDUAL)?]
             }
         },
+        residual_outer_tilt_arcsec: s.arr3_named(
+            "residual_outer_tilt_arcsec",
+            d.residual_outer_tilt_arcsec,
+            &RESIDUAL,
+            "[δa, δb, δc]",
+        )?,
+        residual_outer_encoder_arcsec: s.num(
+            "residual_outer_encoder_arcsec",
+            d.residual_outer_encoder_arcsec,
+            &RESIDUAL,
+        )?,
     })
 }

@@ -284,6 +284,10 @@ tilt_sf_deg = [0.1, 0.2, 0.3]
 fixed_to_body_deg = [-0.5, 0, 0.5]
 encoder_bias_arcsec = -36000
 encoder_scale_ppm = 1e5
+outer_tilt_deg = [0.5, -10, 10]
+outer_rate_error_dps = -0.5
+outer_encoder_bias_arcsec = 36000
+outer_encoder_scale_ppm = -1e5
 [nav]
 mode = "physical"
 assumed_geometry = "true"
@@ -690,6 +694,26 @@ fn non_finite_and_out_of_range_numbers() {
     assert_eq!(
         e.to_string(),
         "key `imu.gyro.bias_dph[2]`: value -inf is not allowed: expected a finite number in [-3600, 3600] °/h"
+    );
+    err(
+        "[turntable]\nouter_tilt_deg = [0, 10.5, 0]",
+        "turntable.outer_tilt_deg[1]",
+        "10.5",
+    );
+    err(
+        "[turntable]\nouter_rate_error_dps = 2",
+        "turntable.outer_rate_error_dps",
+        "2",
+    );
+    err(
+        "[turntable]\nouter_encoder_scale_ppm = 2e5",
+        "turntable.outer_encoder_scale_ppm",
+        "200000.0",
+    );
+    err(
+        "[nav]\nassumed_geometry = \"calibrated\"\n[nav.calibration]\nresidual_outer_encoder_arcsec = 4000",
+        "nav.calibration.residual_outer_encoder_arcsec",
+        "4000",
     );
     err("duration_s = nan", "duration_s", "nan");
     err("duration_s = inf", "duration_s", "inf");

@@ -4,7 +4,7 @@
 
 use super::literal::{float_literal, fmt_value, string_literal};
 use super::overrides::parse_literal;
-use super::{AccelSpec, GyroSpec, NavSpec, Scenario, TurntableSpec};
+use super::{AccelSpec, CalibrationSpec, GyroSpec, NavSpec, Scenario, TurntableSpec};
 use toml::{Table, Value};
 
 /// Where a section lives in the tree.
@@ -203,6 +203,21 @@ fn sections_with(sc: &Scenario, minimal_imu: bool, every_key: bool) -> Vec<Secti
         ("encoder_bias_arcsec", f(t.encoder_bias_arcsec)),
         ("encoder_scale_ppm", f(t.encoder_scale_ppm)),
     ]);
+    // The outer gimbal's keys came later: written only where they differ from the defaults,
+    // so that a single-axis scenario keeps its id.
+    let dt = TurntableSpec::default();
+    if every_key || t.outer_tilt_deg != dt.outer_tilt_deg {
+        table.push(("outer_tilt_deg", a3(&t.outer_tilt_deg)));
+    }
+    if every_key || t.outer_rate_error_dps != dt.outer_rate_error_dps {
+        table.push(("outer_rate_error_dps", f(t.outer_rate_error_dps)));
+    }
+    if every_key || t.outer_encoder_bias_arcsec != dt.outer_encoder_bias_arcsec {
+        table.push(("outer_encoder_bias_arcsec", f(t.outer_encoder_bias_arcsec)));
+    }
+    if every_key || t.outer_encoder_scale_ppm != dt.outer_encoder_scale_ppm {
+        table.push(("outer_encoder_scale_ppm", f(t.outer_encoder_scale_ppm)));
+    }
     out.push(Section {
         place: Place::Table(&["turntable"]),
         keys: table,
@@ -241,6 +256,20 @@ fn sections_with(sc: &Scenario, minimal_imu: bool, every_key: bool) -> Vec<Secti
                 ),
             ],
         });
+        let keys = &mut out.last_mut().expect("just pushed").keys;
+        let dc = CalibrationSpec::default();
+        if every_key || c.residual_outer_tilt_arcsec != dc.residual_outer_tilt_arcsec {
+            keys.push((
+                "residual_outer_tilt_arcsec",
+                a3(&c.residual_outer_tilt_arcsec),
+            ));
+        }
+        if every_key || c.residual_outer_encoder_arcsec != dc.residual_outer_encoder_arcsec {
+            keys.push((
+                "residual_outer_encoder_arcsec",
+                f(c.residual_outer_encoder_arcsec),
+            ));
+        }
     }
     out.push(Section {
         place: Place::Table(&["output"]),

@@ -65,6 +65,9 @@ pub mod analytic;
 pub mod attitude;
 #[cfg(feature = "std")]
 pub mod batch;
+#[cfg(feature = "std")]
+pub mod compare;
+pub mod cycle;
 pub mod earth;
 pub mod equivalent;
 pub mod errors;

@@ -70,6 +70,21 @@ pub struct ImuErrors {
     pub accel: [SensorErrors; 3],
 }
 
+impl ImuErrors {
+    /// The deterministic part of these errors: the random ones (turn-on bias, Gauss-Markov,
+    /// white noise, bias random walk) set to zero.
+    pub fn deterministic(&self) -> ImuErrors {
+        let mut d = *self;
+        for s in d.gyro.iter_mut().chain(d.accel.iter_mut()) {
+            s.turn_on_sigma = 0.0;
+            s.markov_sigma = 0.0;
+            s.white_density = 0.0;
+            s.bias_rw = 0.0;
+        }
+        d
+    }
+}
+
 impl SensorErrors {
     /// Checks that the parameters describe a sensor: every value finite, the σ's, density
     /// and random-walk coefficient ≥ 0, τ > 0 when the Gauss-Markov term is on (τ = ∞ is

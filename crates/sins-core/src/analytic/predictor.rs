@@ -183,18 +183,6 @@ pub struct Predictor {
     sigma_max: [f64; N_QUANTITIES],
 }
 
-/// The deterministic part of the sensor errors (the random terms off).
-fn deterministic(e: &ImuErrors) -> ImuErrors {
-    let mut d = *e;
-    for s in d.gyro.iter_mut().chain(d.accel.iter_mut()) {
-        s.turn_on_sigma = 0.0;
-        s.markov_sigma = 0.0;
-        s.white_density = 0.0;
-        s.bias_rw = 0.0;
-    }
-    d
-}
-
 /// The random bias states of `e`, their initial variances, and the white-noise densities².
 fn random_states(e: &ImuErrors, dt: f64) -> (Vec<RandomBias>, Vec<f64>, [f64; 6]) {
     let mut states = Vec::new();
@@ -319,7 +307,7 @@ impl Predictor {
     /// on `cfg.seed`: random errors enter only through their statistics.
     pub fn new(cfg: &SimConfig, start: &TruthState) -> Self {
         let dt = cfg.dt_s();
-        let imu = TurntableImu::new(&cfg.turntable, &deterministic(&cfg.imu.errors), dt, 0);
+        let imu = TurntableImu::new(&cfg.turntable, &cfg.imu.errors.deterministic(), dt, 0);
         let (random, var0, white) = random_states(&cfg.imu.errors, dt);
         let white_psd = [0, 3].map(|k| {
             let d = Vector3::new(white[k], white[k + 1], white[k + 2]);

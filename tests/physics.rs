@@ -481,3 +481,45 @@ fn lockstep_group_equals_separate_runs() {
     assert_eq!(bits(&group[0]), bits(&summary(&a)));
     assert_eq!(bits(&group[1]), bits(&summary(&c)));
 }
+
+/// A quantized encoder (resolution q = 20″) on an otherwise perfect physical-mode computer,
+/// static for 1 h at 6 °/s. Traditional structure: the gyros on g measure every turn, and
+/// the encoder enters only the reported body attitude, C_b^n = C_g^n Ĉ_b^g(θ̂); its error
+/// e = θ̂ − θ ∈ [−q/2, q/2] is a turn about the spin axis, so the heading is off by −e and
+/// nothing else is: the largest |heading error| is the largest |e_k| over the samples
+/// θ_k = Ω k T, within the 1e-6° round-off bound of the ideal runs. (θ moves 432″ = 21.6 q a
+/// sample, so e_k/q cycles through 0, 0.4, −0.2, 0.2, −0.4: the largest is 0.4 q, not q/2.)
+/// Roll and pitch see none of it. Modified structure: the rebuilt z
+/// increment adds Δθ̂ = Δθ + e₁ − e₀, which telescopes, and the report subtracts θ̂ again: the
+/// heading error is e(t) − e(0) − e(t) = −e(0) = 0 (θ(0) = 0 reads 0 exactly), so below the
+/// round-off bound.
+#[test]
+fn a_quantized_encoder_costs_half_a_count_of_heading() {
+    use sins_core::math::ARCSEC;
+    use sins_core::turntable::Structure;
+    let q = 20.0 * ARCSEC;
+    for structure in [Structure::Traditional, Structure::Modified] {
+        let mut cfg = with_mode(rotating(base_config(0.0), 6.0), FidelityMode::Physical);
+        cfg.turntable.structure = structure;
+        cfg.turntable.encoder.resolution_rad = q;
+        let s = summary(&cfg);
+        let heading = max_abs(&s, "heading") * DEG;
+        let level = max_abs(&s, "roll").max(max_abs(&s, "pitch"));
+        assert!(level < 1e-6, "{structure:?}: level {level}°");
+        let e_max = (0..=180_000)
+            .map(|k| {
+                let theta = 6.0 * DEG * k as f64 / 50.0;
+                ((theta / q + 0.5).floor() * q - theta).abs()
+            })
+            .fold(0.0, f64::max);
+        match structure {
+            Structure::Traditional => assert!(
+                (heading - e_max).abs() < 1e-6 * DEG,
+                "heading {} arcsec, largest encoder error {} arcsec",
+                heading / ARCSEC,
+                e_max / ARCSEC
+            ),
+            Structure::Modified => assert!(heading < 1e-6 * DEG, "heading {heading} rad"),
+        }
+    }
+}

@@ -451,13 +451,21 @@ pub struct Encoder {
     pub bias_rad: f64,
     /// Scale-factor error of the reading, dimensionless.
     pub scale_factor: f64,
+    /// Resolution (quantization step) of the reading, rad; 0 = a continuous reading.
+    pub resolution_rad: f64,
 }
 
 impl Encoder {
-    /// The reading for true angle `theta`, rad.
+    /// The reading for true angle `theta`, rad: scaled, offset, then rounded to the nearest
+    /// multiple of the resolution (an encoder counts whole lines).
     #[inline]
     pub fn read(&self, theta: f64) -> f64 {
-        theta * (1.0 + self.scale_factor) + self.bias_rad
+        let r = theta * (1.0 + self.scale_factor) + self.bias_rad;
+        if self.resolution_rad > 0.0 {
+            crate::math::floor(r / self.resolution_rad + 0.5) * self.resolution_rad
+        } else {
+            r
+        }
     }
 }
 
@@ -643,6 +651,7 @@ impl TurntableConfig {
             encoder: Encoder {
                 bias_rad: offset,
                 scale_factor: 0.0,
+                resolution_rad: o.encoder.resolution_rad,
             },
             ..o.clone()
         })

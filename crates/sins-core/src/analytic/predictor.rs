@@ -330,11 +330,13 @@ impl Predictor {
             FidelityMode::Physical => Some(NavComputer::for_table(&cfg.turntable)),
         };
         let table = &cfg.turntable;
-        let outer_scale = table.outer.as_ref().map_or(0.0, |o| o.encoder.scale_factor);
-        let geometry_error = computer.is_some()
-            && !(table.computer_knows_the_table()
-                && table.encoder.scale_factor == 0.0
-                && outer_scale == 0.0);
+        // Encoder errors the computer does not know: scale factors and quantization.
+        let exact =
+            |e: &crate::turntable::Encoder| e.scale_factor == 0.0 && e.resolution_rad == 0.0;
+        let encoders_exact =
+            exact(&table.encoder) && table.outer.as_ref().is_none_or(|o| exact(&o.encoder));
+        let geometry_error =
+            computer.is_some() && !(table.computer_knows_the_table() && encoders_exact);
         let x = initial_state(&cfg.nav.initial_errors, start, vertical);
         let mut pr = Self {
             computer,

@@ -239,6 +239,8 @@ pub struct TurntableSpec {
     pub encoder_bias_arcsec: f64,
     /// Encoder scale-factor error, ppm.
     pub encoder_scale_ppm: f64,
+    /// Encoder resolution (quantization step), arcsec; 0 = continuous.
+    pub encoder_resolution_arcsec: f64,
     /// Dual-axis table: tilt of the outer axis's bearing against the fixed layer [a, b, c]
     /// (as the s-f tilt, eq. 10), °.
     pub outer_tilt_deg: [f64; 3],
@@ -248,6 +250,8 @@ pub struct TurntableSpec {
     pub outer_encoder_bias_arcsec: f64,
     /// Dual-axis table: outer encoder scale-factor error, ppm.
     pub outer_encoder_scale_ppm: f64,
+    /// Dual-axis table: outer encoder resolution, arcsec; 0 = continuous.
+    pub outer_encoder_resolution_arcsec: f64,
 }
 
 /// `[nav]`: fidelity mode, initialisation, assumed geometry and its calibration, vertical
@@ -348,10 +352,12 @@ impl Default for TurntableSpec {
             fixed_to_body_deg: [0.0; 3],
             encoder_bias_arcsec: 0.0,
             encoder_scale_ppm: 0.0,
+            encoder_resolution_arcsec: 0.0,
             outer_tilt_deg: [0.0; 3],
             outer_rate_error_dps: 0.0,
             outer_encoder_bias_arcsec: 0.0,
             outer_encoder_scale_ppm: 0.0,
+            outer_encoder_resolution_arcsec: 0.0,
         }
     }
 }
@@ -565,6 +571,7 @@ impl Scenario {
                 encoder: Encoder {
                     bias_rad: t.encoder_bias_arcsec * ARCSEC,
                     scale_factor: t.encoder_scale_ppm * PPM,
+                    resolution_rad: t.encoder_resolution_arcsec * ARCSEC,
                 },
             },
             nav: NavConfig {

@@ -137,6 +137,7 @@ const DWELL: Range = Range::closed(0.0, 3600.0, "s");
 const TILT: Range = Range::sym(10.0, "°");
 const ENC_BIAS: Range = Range::sym(36_000.0, "arcsec");
 const ENC_SCALE: Range = Range::sym(1e5, "ppm");
+const ENC_RESOLUTION: Range = Range::closed(0.0, 3600.0, "arcsec");
 const INIT_ATT: Range = Range::sym(10.0, "°");
 const INIT_VEL: Range = Range::sym(100.0, "m/s");
 const INIT_POS: Range = Range::sym(1e5, "m");
@@ -214,10 +215,12 @@ pub(crate) const TURNTABLE_KEYS: &[&str] = &[
     "fixed_to_body_deg",
     "encoder_bias_arcsec",
     "encoder_scale_ppm",
+    "encoder_resolution_arcsec",
     "outer_tilt_deg",
     "outer_rate_error_dps",
     "outer_encoder_bias_arcsec",
     "outer_encoder_scale_ppm",
+    "outer_encoder_resolution_arcsec",
 ];
 pub(crate) const NAV_KEYS: &[&str] = &[
     "mode",
@@ -776,6 +779,11 @@ fn parse_turntable(s: &Sec) -> Result<TurntableSpec> {
         fixed_to_body_deg: s.arr3("fixed_to_body_deg", d.fixed_to_body_deg, &TILT)?,
         encoder_bias_arcsec: s.num("encoder_bias_arcsec", d.encoder_bias_arcsec, &ENC_BIAS)?,
         encoder_scale_ppm: s.num("encoder_scale_ppm", d.encoder_scale_ppm, &ENC_SCALE)?,
+        encoder_resolution_arcsec: s.num(
+            "encoder_resolution_arcsec",
+            d.encoder_resolution_arcsec,
+            &ENC_RESOLUTION,
+        )?,
         outer_tilt_deg: s.arr3_named("outer_tilt_deg", d.outer_tilt_deg, &TILT, "[a, b, c]")?,
         outer_rate_error_dps: s.num(
             "outer_rate_error_dps",
@@ -791,6 +799,11 @@ fn parse_turntable(s: &Sec) -> Result<TurntableSpec> {
             "outer_encoder_scale_ppm",
             d.outer_encoder_scale_ppm,
             &ENC_SCALE,
+        )?,
+        outer_encoder_resolution_arcsec: s.num(
+            "outer_encoder_resolution_arcsec",
+            d.outer_encoder_resolution_arcsec,
+            &ENC_RESOLUTION,
         )?,
     };
     if t.schedule == ScheduleKind::None {

@@ -206,6 +206,9 @@ fn sections_with(sc: &Scenario, minimal_imu: bool, every_key: bool) -> Vec<Secti
     // The outer gimbal's keys came later: written only where they differ from the defaults,
     // so that a single-axis scenario keeps its id.
     let dt = TurntableSpec::default();
+    if every_key || t.encoder_resolution_arcsec != dt.encoder_resolution_arcsec {
+        table.push(("encoder_resolution_arcsec", f(t.encoder_resolution_arcsec)));
+    }
     if every_key || t.outer_tilt_deg != dt.outer_tilt_deg {
         table.push(("outer_tilt_deg", a3(&t.outer_tilt_deg)));
     }
@@ -217,6 +220,12 @@ fn sections_with(sc: &Scenario, minimal_imu: bool, every_key: bool) -> Vec<Secti
     }
     if every_key || t.outer_encoder_scale_ppm != dt.outer_encoder_scale_ppm {
         table.push(("outer_encoder_scale_ppm", f(t.outer_encoder_scale_ppm)));
+    }
+    if every_key || t.outer_encoder_resolution_arcsec != dt.outer_encoder_resolution_arcsec {
+        table.push((
+            "outer_encoder_resolution_arcsec",
+            f(t.outer_encoder_resolution_arcsec),
+        ));
     }
     out.push(Section {
         place: Place::Table(&["turntable"]),

@@ -14,8 +14,16 @@ use std::path::Path;
 /// Runs `sc` into a log at `path` in `encoding`, as the run command does.
 fn logged(sc: &Scenario, path: &Path, encoding: Encoding) {
     let cfg = sc.to_sim_config();
-    let mut sink = McapSink::create(path, &sc.to_toml(), &sc.name, false, false, encoding)
-        .expect("create the log");
+    let mut sink = McapSink::create(
+        path,
+        &sc.to_toml(),
+        &sc.name,
+        false,
+        false,
+        encoding,
+        &cfg.turntable.geometry,
+    )
+    .expect("create the log");
     black_box(run(&cfg, 10.0, &mut sink));
     sink.finish().expect("finish the log");
 }

@@ -90,6 +90,8 @@ pub fn open_logs(
                         imu_full_rate,
                         l.analytic,
                         l.encoding,
+                        // The truth's geometry, whose frames the log's `/tf` shows.
+                        &l.scenario.to_sim_config().turntable.geometry,
                     )
                 })
                 .transpose()

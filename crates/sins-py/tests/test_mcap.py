@@ -11,7 +11,16 @@ from sinsrot import Scenario
 from support import run_cli
 
 # crates/sins-cli/src/mcap/channels.rs TOPICS
-TOPICS = ["/errors", "/truth/fix", "/nav/fix", "/truth/pose", "/nav/pose", "/turntable", "/imu"]
+TOPICS = [
+    "/errors",
+    "/truth/fix",
+    "/nav/fix",
+    "/truth/pose",
+    "/nav/pose",
+    "/turntable",
+    "/imu",
+    "/tf",
+]
 
 
 @pytest.fixture(scope="module")
@@ -30,10 +39,26 @@ def test_every_topic_and_field(land_mcap):
         assert list(fields)[0] == "log_time_s"
         assert t.shape == (n,) and t.dtype == np.float64, topic
         assert t[0] == 0.0 and t[-1] == 30.0 and np.all(np.diff(t) > 0), topic
+        if topic == "/tf":
+            continue  # its timestamps are in each transform: below
         # Every message's timestamp is its log time.
         sec, nsec = fields["timestamp.sec"], fields["timestamp.nsec"]
         assert sec.dtype == np.int64 and nsec.dtype == np.int64
         np.testing.assert_allclose(sec + nsec * 1e-9, t, rtol=0, atol=1e-9)
+    # /tf: one foxglove.FrameTransforms per instant, the table's chain under the truth's body.
+    tf = m["/tf"]
+    assert list(tf) == ["log_time_s", "transforms"]
+    assert tf["transforms"].shape == (n,) and tf["transforms"].dtype == object
+    for row, t in zip(tf["transforms"], tf["log_time_s"]):
+        assert [(x["parent_frame_id"], x["child_frame_id"]) for x in row] == [
+            ("truth_body", "table_fixed"),
+            ("table_fixed", "table_rotating"),
+            ("table_rotating", "imu"),
+        ]
+        for x in row:
+            assert x["timestamp"]["sec"] + x["timestamp"]["nsec"] * 1e-9 == pytest.approx(t)
+            q = [x["rotation"][k] for k in "xyzw"]
+            assert np.linalg.norm(q) == pytest.approx(1.0, abs=1e-14)
     fix = m["/truth/fix"]
     assert fix["latitude"][0] == 20.0 and fix["longitude"][0] == 110.0
     assert fix["frame_id"].dtype == object and set(fix["frame_id"]) == {"wgs84"}

@@ -58,6 +58,14 @@ pub const ERRORS_SCHEMA: &str = include_str!("../../schemas/Errors.json");
 pub const LOCATION_FIX_SCHEMA: &str = include_str!("../../schemas/LocationFix.json");
 /// Foxglove's `foxglove.FrameTransform` schema, unchanged (MIT, see `schemas/LICENSE-foxglove`).
 pub const FRAME_TRANSFORM_SCHEMA: &str = include_str!("../../schemas/FrameTransform.json");
+/// JSON schema of `/tf`, `foxglove.FrameTransforms`: an array `transforms` of Foxglove's
+/// `foxglove.FrameTransform` (the embedded one above, unchanged), as Foxglove's published
+/// FrameTransforms schema is built, so the two cannot disagree on the element.
+pub const FRAME_TRANSFORMS_SCHEMA: &str = concat!(
+    r#"{"title":"foxglove.FrameTransforms","description":"An array of FrameTransform messages","type":"object","properties":{"transforms":{"type":"array","items":"#,
+    include_str!("../../schemas/FrameTransform.json"),
+    r#","description":"Array of transforms"}},"required":["transforms"]}"#
+);
 /// JSON schema of `/turntable`.
 pub const TURNTABLE_SCHEMA: &str = include_str!("../../schemas/Turntable.json");
 /// JSON schema of `/imu`.
@@ -70,6 +78,9 @@ pub const LOCATION_FIX_DESCRIPTOR: &[u8] = include_bytes!("../../schemas/Locatio
 /// Foxglove's `foxglove.FrameTransform` descriptor set, unchanged (MIT, see
 /// `schemas/LICENSE-foxglove`).
 pub const FRAME_TRANSFORM_DESCRIPTOR: &[u8] = include_bytes!("../../schemas/FrameTransform.bin");
+/// Foxglove's `foxglove.FrameTransforms` descriptor set, unchanged (MIT, see
+/// `schemas/LICENSE-foxglove`).
+pub const FRAME_TRANSFORMS_DESCRIPTOR: &[u8] = include_bytes!("../../schemas/FrameTransforms.bin");
 
 /// The protobuf schema (a serialized `FileDescriptorSet`) of the channels whose schema is
 /// `schema_name`, one of those of [`TOPICS`] and [`ANALYTIC_TOPIC`]: Foxglove's published
@@ -82,6 +93,7 @@ pub fn protobuf_schema(schema_name: &str) -> Option<Vec<u8>> {
     Some(match schema_name {
         "foxglove.LocationFix" => LOCATION_FIX_DESCRIPTOR.to_vec(),
         "foxglove.FrameTransform" => FRAME_TRANSFORM_DESCRIPTOR.to_vec(),
+        "foxglove.FrameTransforms" => FRAME_TRANSFORMS_DESCRIPTOR.to_vec(),
         "sinsrot.Errors" => descriptor_set(
             schema_name,
             &Errors {
@@ -129,7 +141,7 @@ pub fn protobuf_schema(schema_name: &str) -> Option<Vec<u8>> {
 pub const ANALYTIC_TOPIC: (&str, &str, &str) = ("/analytic", "sinsrot.Analytic", ANALYTIC_SCHEMA);
 
 /// Every channel the sink writes: (topic, schema name, JSON schema), in writing order.
-pub const TOPICS: [(&str, &str, &str); 7] = [
+pub const TOPICS: [(&str, &str, &str); 8] = [
     ("/errors", "sinsrot.Errors", ERRORS_SCHEMA),
     ("/truth/fix", "foxglove.LocationFix", LOCATION_FIX_SCHEMA),
     ("/nav/fix", "foxglove.LocationFix", LOCATION_FIX_SCHEMA),
@@ -145,6 +157,8 @@ pub const TOPICS: [(&str, &str, &str); 7] = [
     ),
     ("/turntable", "sinsrot.Turntable", TURNTABLE_SCHEMA),
     ("/imu", "sinsrot.ImuIncrements", IMU_SCHEMA),
+    // Last, so that the other channels keep the ids they had before it existed.
+    ("/tf", "foxglove.FrameTransforms", FRAME_TRANSFORMS_SCHEMA),
 ];
 
 /// `frame_id` of the LocationFix messages (latitude and longitude are WGS-84 geodetic).
@@ -155,6 +169,12 @@ pub const ENU_FRAME_ID: &str = "enu";
 pub const TRUTH_BODY_FRAME_ID: &str = "truth_body";
 /// Child frame of `/nav/pose`.
 pub const NAV_BODY_FRAME_ID: &str = "nav_body";
+/// `child_frame_id` of the table's fixed layer f (parent: the truth's body frame).
+pub const TABLE_FIXED_FRAME_ID: &str = "table_fixed";
+/// `child_frame_id` of the table's rotating layer s (parent: the fixed layer).
+pub const TABLE_ROTATING_FRAME_ID: &str = "table_rotating";
+/// `child_frame_id` of the sensor frame g (parent: the rotating layer).
+pub const IMU_FRAME_ID: &str = "imu";
 
 // Indexes into `TOPICS` (and the writer's channel ids), in its order.
 pub(super) const ERRORS: usize = 0;
@@ -164,3 +184,4 @@ pub(super) const TRUTH_POSE: usize = 3;
 pub(super) const NAV_POSE: usize = 4;
 pub(super) const TURNTABLE: usize = 5;
 pub(super) const IMU: usize = 6;
+pub(super) const TF: usize = 7;

@@ -122,6 +122,24 @@ impl FieldSink for Describe {
         self.1.append(&mut nested.1);
         self.1.insert(type_name.to_string(), nested.0);
     }
+    fn messages<F: Fn(&mut Self, usize)>(
+        &mut self,
+        name: &str,
+        number: u32,
+        type_name: &str,
+        n: usize,
+        body: F,
+    ) {
+        // The element type is described from the first element (a list without one
+        // describes only the repeated field itself).
+        self.push(name, number, true, TYPE_MESSAGE, type_name);
+        if n > 0 {
+            let mut nested = Describe::default();
+            body(&mut nested, 0);
+            self.1.append(&mut nested.1);
+            self.1.insert(type_name.to_string(), nested.0);
+        }
+    }
 }
 
 /// One field of a message's list as a descriptor would state it: name, number, repeated,
@@ -657,7 +675,7 @@ fn parse_field(bytes: &[u8]) -> Result<FieldDef, String> {
 mod tests {
     use super::super::channels::{protobuf_schema, ANALYTIC_TOPIC, TOPICS};
     use super::super::messages::{
-        location_fix, FrameTransform, Quaternion, Vector3, TIMESTAMP_TYPE,
+        location_fix, FrameTransform, FrameTransforms, Quaternion, Vector3, TIMESTAMP_TYPE,
     };
     use super::*;
     use prost::Message as _;
@@ -838,9 +856,13 @@ mod tests {
                 w: 1.0,
             },
         };
+        let poses = [FrameTransform { ..pose }, FrameTransform { ..pose }];
+        let tf = FrameTransforms { transforms: &poses };
         let lists = [
             ("foxglove.LocationFix", described_fields(&fix)),
             ("foxglove.FrameTransform", described_fields(&pose)),
+            // `/tf`: its `transforms` and, nested, the same FrameTransform fields.
+            ("foxglove.FrameTransforms", described_fields(&tf)),
         ];
         for (name, (top, nested)) in lists {
             let set = FileDescriptorSet::decode(&protobuf_schema(name).expect("schema")[..])
@@ -870,6 +892,7 @@ mod tests {
                         let mut probe = Describe::default();
                         match type_name {
                             "foxglove.LocationFix" => fix.fields(&mut probe),
+                            "foxglove.FrameTransforms" => tf.fields(&mut probe),
                             _ => pose.fields(&mut probe),
                         }
                         if let Some(p) = probe.0.iter().find(|p| p.name == *fname) {

@@ -60,6 +60,8 @@ pub(super) const TIMESTAMP_TYPE: &str = "google.protobuf.Timestamp";
 const VECTOR3_TYPE: &str = "foxglove.Vector3";
 /// Full name of Foxglove's quaternion message.
 const QUATERNION_TYPE: &str = "foxglove.Quaternion";
+/// Full name of Foxglove's transform message.
+const FRAME_TRANSFORM_TYPE: &str = "foxglove.FrameTransform";
 
 /// What a message's field list is written to: one method per kind of field, each given the
 /// field's name (the JSON key), its protobuf field number and its value.
@@ -79,6 +81,16 @@ pub(super) trait FieldSink {
     fn enumeration(&mut self, name: &str, number: u32, v: i32);
     /// A nested message of type `type_name`, whose fields `body` writes.
     fn message<F: Fn(&mut Self)>(&mut self, name: &str, number: u32, type_name: &str, body: F);
+    /// A repeated nested message of type `type_name`: `n` elements, `body(s, i)` writing
+    /// the fields of element `i`.
+    fn messages<F: Fn(&mut Self, usize)>(
+        &mut self,
+        name: &str,
+        number: u32,
+        type_name: &str,
+        n: usize,
+        body: F,
+    );
 }
 
 /// A message of a channel.
@@ -170,6 +182,20 @@ impl Message for FrameTransform {
             s.double("y", 2, q.y);
             s.double("z", 3, q.z);
             s.double("w", 4, q.w);
+        });
+    }
+}
+
+/// `foxglove.FrameTransforms`: several transforms of one instant in one message (`/tf`).
+pub(super) struct FrameTransforms<'a> {
+    pub(super) transforms: &'a [FrameTransform],
+}
+
+impl Message for FrameTransforms<'_> {
+    fn fields<S: FieldSink>(&self, s: &mut S) {
+        let ts = self.transforms;
+        s.messages("transforms", 1, FRAME_TRANSFORM_TYPE, ts.len(), |s, i| {
+            ts[i].fields(s)
         });
     }
 }
@@ -344,6 +370,25 @@ impl FieldSink for JsonOut<'_> {
         self.key(name);
         self.object(body);
     }
+
+    fn messages<F: Fn(&mut Self, usize)>(
+        &mut self,
+        name: &str,
+        _: u32,
+        _: &str,
+        n: usize,
+        body: F,
+    ) {
+        self.key(name);
+        self.buf.push(b'[');
+        for i in 0..n {
+            if i > 0 {
+                self.buf.push(b',');
+            }
+            self.object(|o| body(o, i));
+        }
+        self.buf.push(b']');
+    }
 }
 
 /// The protobuf writer. Scalars with implicit presence equal to their default are left
@@ -411,6 +456,22 @@ impl FieldSink for ProtoOut<'_> {
         body(self);
         finish_len_delimited(self.buf, at);
     }
+
+    fn messages<F: Fn(&mut Self, usize)>(
+        &mut self,
+        _: &str,
+        number: u32,
+        _: &str,
+        n: usize,
+        body: F,
+    ) {
+        // Repeated messages are never packed: one length-delimited record per element.
+        for i in 0..n {
+            let at = start_len_delimited(self.buf, number);
+            body(self, i);
+            finish_len_delimited(self.buf, at);
+        }
+    }
 }
 
 /// C_b^n of `euler` as a quaternion (x, y, z, w), with the sign that is nearest `prev`:
@@ -419,23 +480,27 @@ impl FieldSink for ProtoOut<'_> {
 pub(super) fn attitude_quat(euler: &Euler, prev: Option<Quaternion>) -> Quaternion {
     let q = euler.to_c_b_n().to_quat().quaternion();
     let c = &q.as_ref().coords; // nalgebra stores (i, j, k, w)
-    let mut out = Quaternion {
+    let out = Quaternion {
         x: c[0],
         y: c[1],
         z: c[2],
         w: c[3],
     };
-    if let Some(p) = prev {
-        if p.x * out.x + p.y * out.y + p.z * out.z + p.w * out.w < 0.0 {
-            out = Quaternion {
-                x: -out.x,
-                y: -out.y,
-                z: -out.z,
-                w: -out.w,
-            };
-        }
+    nearest_sign(out, prev)
+}
+
+/// `q` or −q (the same rotation), whichever is nearer `prev`: a sign flip between samples
+/// would make viewers that interpolate take the long way round.
+pub(super) fn nearest_sign(q: Quaternion, prev: Option<Quaternion>) -> Quaternion {
+    match prev {
+        Some(p) if p.x * q.x + p.y * q.y + p.z * q.z + p.w * q.w < 0.0 => Quaternion {
+            x: -q.x,
+            y: -q.y,
+            z: -q.z,
+            w: -q.w,
+        },
+        _ => q,
     }
-    out
 }
 
 pub(super) fn location_fix(ts: Time, euler: &Euler, v_n: &Vec3<N>, pos: &Position) -> LocationFix {

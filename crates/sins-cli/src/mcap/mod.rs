@@ -14,6 +14,7 @@
 //! | `/truth/pose`, `/nav/pose` | `foxglove.FrameTransform` | attitude and local position (3D panel) |
 //! | `/turntable` | `sinsrot.Turntable` | table angle, rate and encoder reading |
 //! | `/imu` | `sinsrot.ImuIncrements` | the Δθ, Δv the mechanization used |
+//! | `/tf` | `foxglove.FrameTransforms` | the table's frames under `truth_body`: `table_fixed` (C_f^b), `table_rotating` (C_r^f·R_z(θ)), `imu` (C_g^s), true geometry and angle (3D panel) |
 //! | `/analytic` | `sinsrot.Analytic` | with `--analytic` only: the predicted mean error and 1σ of every quantity |
 //!
 //! `/analytic` has one message per logged instant, with the same log time and `timestamp`
@@ -35,7 +36,7 @@
 //! One idea per file: `channels` (topics, schemas, encodings, frame names), `messages` (each
 //! message's one field list and its JSON and protobuf encodings), `wire` (the protobuf wire
 //! format), `descriptor` (protobuf descriptor sets: built for this project's messages,
-//! parsed to decode any), `writer` ([`McapSink`]), `reader` ([`read_topics`], [`read_log`],
+//! parsed to decode any), `table_frames` (the turntable's chain of frames on `/tf`), `writer` ([`McapSink`]), `reader` ([`read_topics`], [`read_log`],
 //! [`read_metadata`] and their in-memory forms [`topics_from_bytes`], [`log_from_bytes`],
 //! [`metadata_from_bytes`]).
 
@@ -44,6 +45,7 @@ mod container;
 mod descriptor;
 mod messages;
 mod reader;
+mod table_frames;
 mod wire;
 mod writer;
 
@@ -56,9 +58,10 @@ mod tests;
 
 pub use channels::{
     protobuf_schema, Encoding, ANALYTIC_SCHEMA, ANALYTIC_TOPIC, ENU_FRAME_ID, ERRORS_SCHEMA,
-    FIX_FRAME_ID, FRAME_TRANSFORM_DESCRIPTOR, FRAME_TRANSFORM_SCHEMA, IMU_SCHEMA,
-    LOCATION_FIX_DESCRIPTOR, LOCATION_FIX_SCHEMA, MESSAGE_ENCODING, NAV_BODY_FRAME_ID,
-    PROTOBUF_ENCODING, SCHEMA_ENCODING, TOPICS, TRUTH_BODY_FRAME_ID, TURNTABLE_SCHEMA,
+    FIX_FRAME_ID, FRAME_TRANSFORMS_DESCRIPTOR, FRAME_TRANSFORMS_SCHEMA, FRAME_TRANSFORM_DESCRIPTOR,
+    FRAME_TRANSFORM_SCHEMA, IMU_FRAME_ID, IMU_SCHEMA, LOCATION_FIX_DESCRIPTOR, LOCATION_FIX_SCHEMA,
+    MESSAGE_ENCODING, NAV_BODY_FRAME_ID, PROTOBUF_ENCODING, SCHEMA_ENCODING, TABLE_FIXED_FRAME_ID,
+    TABLE_ROTATING_FRAME_ID, TOPICS, TRUTH_BODY_FRAME_ID, TURNTABLE_SCHEMA,
 };
 pub use messages::sim_time_ns;
 pub use reader::{

@@ -35,8 +35,16 @@ pub(super) fn expected_samples(cfg: &SimConfig) -> usize {
 /// given.
 pub(super) fn write_run(path: &Path, encoding: Encoding) -> Vec<Sample> {
     let cfg = config();
-    let mut sink =
-        McapSink::create(path, SCENARIO, &cfg.name, false, false, encoding).expect("create");
+    let mut sink = McapSink::create(
+        path,
+        SCENARIO,
+        &cfg.name,
+        false,
+        false,
+        encoding,
+        &config().turntable.geometry,
+    )
+    .expect("create");
     let mut samples = Vec::new();
     {
         let mut tee = |s: &Sample| {

@@ -2,8 +2,9 @@
 //! samples the sink was given; the sink's failure paths; the embedded schemas.
 
 use super::channels::{
-    protobuf_schema, ANALYTIC_SCHEMA, ANALYTIC_TOPIC, ERRORS_SCHEMA, FRAME_TRANSFORM_DESCRIPTOR,
-    FRAME_TRANSFORM_SCHEMA, LOCATION_FIX_DESCRIPTOR, LOCATION_FIX_SCHEMA, TOPICS,
+    protobuf_schema, ANALYTIC_SCHEMA, ANALYTIC_TOPIC, ERRORS_SCHEMA, FRAME_TRANSFORMS_DESCRIPTOR,
+    FRAME_TRANSFORMS_SCHEMA, FRAME_TRANSFORM_DESCRIPTOR, FRAME_TRANSFORM_SCHEMA,
+    LOCATION_FIX_DESCRIPTOR, LOCATION_FIX_SCHEMA, TOPICS,
 };
 use super::messages::{sim_time_ns, NS_PER_S, TO_DEG};
 use super::schema_check::validate;
@@ -107,11 +108,19 @@ fn round_trip(encoding: Encoding) {
             assert!(*t > last, "{topic}: times increase");
             last = *t;
             validate(v, schema, topic).unwrap_or_else(|err| panic!("{e}: {err}\n{v}"));
-            let ts = &v["timestamp"];
-            let ns =
-                ts["sec"].as_u64().expect("sec") * NS_PER_S + ts["nsec"].as_u64().expect("nsec");
-            assert_eq!(ns, sim_time_ns(samples[i].truth.t), "{topic} timestamp");
-            assert_eq!(*t, ns as f64 * 1e-9, "{topic} log time");
+            // `/tf` has its time in each of its transforms, every other message at the top.
+            let stamped: Vec<&Value> = match v["transforms"].as_array() {
+                Some(list) if topic == "/tf" => list.iter().collect(),
+                _ => vec![v],
+            };
+            assert!(!stamped.is_empty(), "{topic}");
+            for m in stamped {
+                let ts = &m["timestamp"];
+                let ns = ts["sec"].as_u64().expect("sec") * NS_PER_S
+                    + ts["nsec"].as_u64().expect("nsec");
+                assert_eq!(ns, sim_time_ns(samples[i].truth.t), "{topic} timestamp");
+                assert_eq!(*t, ns as f64 * 1e-9, "{topic} log time");
+            }
         }
     }
 
@@ -213,8 +222,16 @@ fn analytic_run(encoding: Encoding) {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("analytic.mcap");
     let cfg = config();
-    let mut sink =
-        McapSink::create(&path, SCENARIO, &cfg.name, false, true, encoding).expect("create");
+    let mut sink = McapSink::create(
+        &path,
+        SCENARIO,
+        &cfg.name,
+        false,
+        true,
+        encoding,
+        &config().turntable.geometry,
+    )
+    .expect("create");
     // The run through the sink; the predicted samples replaced by synthetic ones (the
     // predictor may give zeros), with NaN and ∞ in one of them, which must be left out.
     let mut times = Vec::new();
@@ -317,8 +334,16 @@ fn analytic_run(encoding: Encoding) {
 fn a_prediction_for_a_log_without_the_channel_is_an_error_and_leaves_no_file() {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("plain.mcap");
-    let mut sink =
-        McapSink::create(&path, SCENARIO, "p", false, false, Encoding::Protobuf).expect("create");
+    let mut sink = McapSink::create(
+        &path,
+        SCENARIO,
+        "p",
+        false,
+        false,
+        Encoding::Protobuf,
+        &config().turntable.geometry,
+    )
+    .expect("create");
     sink.prediction(&synthetic_prediction(0.0, 0));
     let e = sink.finish().expect_err("refused");
     assert!(
@@ -364,9 +389,16 @@ fn dropping_an_unfinished_sink_leaves_no_file() {
     let path = dir.path().join("partial.mcap");
     let cfg = config();
     {
-        let mut sink =
-            McapSink::create(&path, SCENARIO, &cfg.name, true, false, Encoding::Protobuf)
-                .expect("create");
+        let mut sink = McapSink::create(
+            &path,
+            SCENARIO,
+            &cfg.name,
+            true,
+            false,
+            Encoding::Protobuf,
+            &config().turntable.geometry,
+        )
+        .expect("create");
         assert!(
             tmp_path(&path).is_file(),
             "written under the temporary name"
@@ -383,7 +415,15 @@ fn dropping_an_unfinished_sink_leaves_no_file() {
 fn create_in_a_missing_directory_fails_naming_the_file() {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("no/such/dir/run.mcap");
-    let e = match McapSink::create(&path, SCENARIO, "x", false, false, Encoding::Protobuf) {
+    let e = match McapSink::create(
+        &path,
+        SCENARIO,
+        "x",
+        false,
+        false,
+        Encoding::Protobuf,
+        &config().turntable.geometry,
+    ) {
         Ok(_) => panic!("created in a missing directory"),
         Err(e) => e,
     };
@@ -397,7 +437,12 @@ fn the_embedded_schemas_are_json_and_named_as_their_channels() {
         let v: Value = serde_json::from_str(text).unwrap_or_else(|e| panic!("{topic}: {e}"));
         assert_eq!(v["title"], name, "{topic}");
         assert_eq!(v["type"], "object", "{topic}");
-        assert!(v["required"]
+        // Every message has its time; `/tf`'s is in each of its transforms.
+        let stamped = match name {
+            "foxglove.FrameTransforms" => &v["properties"]["transforms"]["items"],
+            _ => &v,
+        };
+        assert!(stamped["required"]
             .as_array()
             .expect("required")
             .contains(&Value::from("timestamp")));
@@ -439,7 +484,7 @@ fn the_errors_schema_has_one_number_per_quantity_and_requires_only_the_time() {
 /// LocationFix.bin` and `FrameTransform.bin`, same commit; byte-identical in the `foxglove`
 /// crate 0.30.3) and its `LICENSE`, hashed with `sha256sum`. An embedded copy that differs
 /// from upstream in one byte fails here.
-const FOXGLOVE_SHA256: [(&str, &str); 5] = [
+const FOXGLOVE_SHA256: [(&str, &str); 6] = [
     (
         "LocationFix.json",
         "95f0593820c44c7b573c0038ab17670b972a1843ce1e7267cae68fb622e801c2",
@@ -457,6 +502,10 @@ const FOXGLOVE_SHA256: [(&str, &str); 5] = [
         "9fea4f3a750674751115b9c7c37f1928a1c6a5f768797fe1d570b162166b460c",
     ),
     (
+        "FrameTransforms.bin",
+        "3833358365a105d961c08f949dd1f1d11a79b944856e209fd1aa7bbfe3eecd84",
+    ),
+    (
         "LICENSE",
         "da11235665c17d4c1634072dae92b8ba1b38d6fdde2ccf19a6bbede33253f58d",
     ),
@@ -466,11 +515,12 @@ const FOXGLOVE_SHA256: [(&str, &str); 5] = [
 fn the_foxglove_schemas_are_unchanged() {
     // Foxglove's panels recognise the schemas by name and content: the embedded copies must
     // be byte-identical to the published files.
-    let embedded: [(&str, &[u8]); 5] = [
+    let embedded: [(&str, &[u8]); 6] = [
         ("LocationFix.json", LOCATION_FIX_SCHEMA.as_bytes()),
         ("FrameTransform.json", FRAME_TRANSFORM_SCHEMA.as_bytes()),
         ("LocationFix.bin", LOCATION_FIX_DESCRIPTOR),
         ("FrameTransform.bin", FRAME_TRANSFORM_DESCRIPTOR),
+        ("FrameTransforms.bin", FRAME_TRANSFORMS_DESCRIPTOR),
         ("LICENSE", include_bytes!("../../schemas/LICENSE-foxglove")),
     ];
     for ((file, bytes), (upstream, want)) in embedded.iter().zip(FOXGLOVE_SHA256) {
@@ -555,8 +605,16 @@ fn the_same_run_reads_back_identical_in_both_encodings() {
     let mut topics = Vec::new();
     for encoding in ENCODINGS {
         let path = dir.path().join(format!("{}.mcap", encoding.word()));
-        let mut sink =
-            McapSink::create(&path, SCENARIO, &cfg.name, false, true, encoding).expect("create");
+        let mut sink = McapSink::create(
+            &path,
+            SCENARIO,
+            &cfg.name,
+            false,
+            true,
+            encoding,
+            &config().turntable.geometry,
+        )
+        .expect("create");
         for (i, s) in samples.iter().enumerate() {
             sink.sample(s);
             let mut p = synthetic_prediction(s.truth.t, i);
@@ -612,8 +670,16 @@ fn the_indexes_statistics_and_crcs_of_a_log_are_right() {
     )
     .expect("parses")
     .to_sim_config();
-    let mut sink =
-        McapSink::create(&path, SCENARIO, "x", true, false, Encoding::Protobuf).expect("create");
+    let mut sink = McapSink::create(
+        &path,
+        SCENARIO,
+        "x",
+        true,
+        false,
+        Encoding::Protobuf,
+        &config().turntable.geometry,
+    )
+    .expect("create");
     run(&cfg, cfg.imu.rate_hz, &mut sink);
     sink.finish().expect("finish");
     let bytes = fs::read(&path).expect("read");
@@ -688,4 +754,127 @@ fn the_indexes_statistics_and_crcs_of_a_log_are_right() {
     assert_eq!(bytes[data_end], 0x0F);
     let data_crc = u32::from_le_bytes(bytes[data_end + 9..data_end + 13].try_into().expect("4"));
     assert_eq!(crc32fast::hash(&bytes[..data_end]), data_crc);
+}
+
+/// The test run on a table with every angle of its geometry non-zero (degrees).
+const TILTED: &str = "duration_s = 20\n[turntable]\nschedule = \"continuous\"\n\
+tilt_gs_deg = [1.2, 1.3, 1.5]\ntilt_sf_deg = [0.4, -0.7, 0.9]\n\
+fixed_to_body_deg = [2.0, -3.0, 5.0]\n";
+
+#[test]
+fn tf_is_the_true_table_chain_with_each_rotation_c_child_parent() {
+    // Entries of unit size, ε = 2⁻⁵²: building each link's matrix (sin/cos of ≤ 3 angles,
+    // ≤ 3 products of 3×3 matrices, 3-term sums) is within 12ε of the exact rotation; the
+    // quaternion of it (nalgebra's Shepperd extraction: one sqrt, one division) within 8ε;
+    // the test's own rotation of a unit vector by it (`rotate`, two cross products) 8ε.
+    // 28ε, rounded up to 64ε; the three links composed and compared with sins-core's C_g^b
+    // (its cos θ·A + sin θ·B + D form, ≤ 12ε) three times that, 192ε. The wrong convention
+    // (C_parent^child) differs by about 2 sin(tilt) ≈ 0.03 for these angles.
+    let link_tol = 64.0 * f64::EPSILON;
+    let chain_tol = 192.0 * f64::EPSILON;
+    let sc = sins_core::scenario::Scenario::from_toml_str(TILTED).expect("scenario");
+    let cfg = sc.to_sim_config();
+    let g = cfg.turntable.geometry;
+    assert!(g.tilt_gs.iter().chain(&g.tilt_sf).all(|x| x.abs() > 1e-3));
+    for encoding in ENCODINGS {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("tilted.mcap");
+        let mut sink = McapSink::create(
+            &path,
+            TILTED,
+            &cfg.name,
+            false,
+            false,
+            encoding,
+            &cfg.turntable.geometry,
+        )
+        .expect("create");
+        let mut samples = Vec::new();
+        {
+            let mut tee = |s: &Sample| {
+                sink.sample(s);
+                samples.push(*s);
+            };
+            run(&cfg, LOG_RATE_HZ, &mut tee);
+        }
+        sink.finish().expect("finish");
+        let topics = read_topics(&path).expect("read");
+        let tf = &topics["/tf"];
+        assert_eq!(tf.len(), samples.len());
+        let mut last: Vec<Option<[f64; 4]>> = vec![None; 3];
+        for (i, s) in samples.iter().enumerate() {
+            let th = s.table_angle_rad;
+            // R_z(θ) = C_s^r, written out (active rotation about z by θ).
+            let (sn, cs) = th.sin_cos();
+            let rz = nalgebra::Matrix3::new(cs, -sn, 0.0, sn, cs, 0.0, 0.0, 0.0, 1.0);
+            let want = [
+                ("truth_body", "table_fixed", g.c_f_b().matrix()),
+                ("table_fixed", "table_rotating", g.c_r_f().matrix() * rz),
+                ("table_rotating", "imu", g.c_g_s().matrix()),
+            ];
+            let list = tf[i].1["transforms"].as_array().expect("transforms");
+            assert_eq!(list.len(), want.len(), "{} at {i}", encoding.word());
+            let mut qs = Vec::new();
+            for (k, ((parent, child, m), t)) in want.iter().zip(list).enumerate() {
+                let at = format!("{} sample {i} link {k}", encoding.word());
+                assert_eq!(t["parent_frame_id"], *parent, "{at}");
+                assert_eq!(t["child_frame_id"], *child, "{at}");
+                let tr = &t["translation"];
+                assert_eq!((num(tr, "x"), num(tr, "y"), num(tr, "z")), (0.0, 0.0, 0.0));
+                let r = &t["rotation"];
+                let q = [num(r, "x"), num(r, "y"), num(r, "z"), num(r, "w")];
+                let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+                assert!((n - 1.0).abs() < link_tol, "{at}: |q| = {n}");
+                // q takes child coordinates into parent ones: column j of C_child^parent.
+                for j in 0..3 {
+                    let mut e = [0.0; 3];
+                    e[j] = 1.0;
+                    let v = rotate(q, e);
+                    for row in 0..3 {
+                        let d = (v[row] - m[(row, j)]).abs();
+                        assert!(d < link_tol, "{at}: ({row}, {j}) off by {d:e}");
+                    }
+                }
+                // The sign is kept continuous from sample to sample.
+                if let Some(p) = last[k] {
+                    assert!(
+                        p.iter().zip(&q).map(|(a, b)| a * b).sum::<f64>() > 0.0,
+                        "{at}"
+                    );
+                }
+                last[k] = Some(q);
+                qs.push(q);
+            }
+            // The chain composed: body ← f ← s ← g is the C_g^b the IMU model senses with.
+            let c_g_b = g.matrices().c_g_b(th).matrix();
+            for j in 0..3 {
+                let mut e = [0.0; 3];
+                e[j] = 1.0;
+                let v = rotate(qs[0], rotate(qs[1], rotate(qs[2], e)));
+                for row in 0..3 {
+                    let d = (v[row] - c_g_b[(row, j)]).abs();
+                    assert!(d < chain_tol, "sample {i} C_g^b ({row}, {j}) off by {d:e}");
+                }
+            }
+            // The angle is the one `/turntable` logs.
+            assert!(close(
+                num(&topics["/turntable"][i].1, "angle_deg"),
+                th * TO_DEG,
+                1e-15
+            ));
+        }
+        // The table turned through more than a right angle: the links were checked at
+        // angles of every sign of sin and cos, not near θ = 0 only.
+        assert!(samples.last().expect("samples").table_angle_rad.abs() > 2.0);
+    }
+}
+
+#[test]
+fn the_tf_json_schema_is_an_array_of_the_embedded_frame_transform() {
+    let v: Value = serde_json::from_str(FRAME_TRANSFORMS_SCHEMA).expect("json");
+    assert_eq!(v["title"], "foxglove.FrameTransforms");
+    let item: Value = serde_json::from_str(FRAME_TRANSFORM_SCHEMA).expect("json");
+    assert_eq!(v["properties"]["transforms"]["items"], item);
+    assert_eq!(v["properties"]["transforms"]["type"], "array");
+    assert_eq!(v["required"], serde_json::json!(["transforms"]));
 }

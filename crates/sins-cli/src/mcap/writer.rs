@@ -2,18 +2,21 @@
 
 use super::channels::{
     protobuf_schema, Encoding, ANALYTIC_TOPIC, ENU_FRAME_ID, ERRORS, IMU, NAV_BODY_FRAME_ID,
-    NAV_FIX, NAV_POSE, TOPICS, TRUTH_BODY_FRAME_ID, TRUTH_FIX, TRUTH_POSE, TURNTABLE,
+    NAV_FIX, NAV_POSE, TF, TOPICS, TRUTH_BODY_FRAME_ID, TRUTH_FIX, TRUTH_POSE, TURNTABLE,
 };
 use super::container::{Container, Options};
 use super::messages::{
     attitude_quat, encode_json, encode_protobuf, location_fix, sim_time_ns, Analytic, Errors,
-    FrameTransform, ImuIncrements, Message, Quaternion, Time, Turntable, Vector3, TO_DEG,
+    FrameTransform, FrameTransforms, ImuIncrements, Message, Quaternion, Time, Turntable, Vector3,
+    TO_DEG,
 };
+use super::table_frames::TableFrames;
 use crate::error::CliError;
 use crate::output::AtomicFile;
 use sins_core::analytic::{PredictionSample, PredictionSink};
 use sins_core::local_enu::LocalEnu;
 use sins_core::sim::{Sample, SampleSink};
+use sins_core::turntable::Geometry;
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
@@ -56,6 +59,10 @@ pub struct McapSink {
     origin: Option<LocalEnu>,
     last_truth_q: Option<Quaternion>,
     last_nav_q: Option<Quaternion>,
+    /// The table's chain of frames (`/tf`), of the true geometry.
+    table: TableFrames,
+    /// Reusable list of the `/tf` transforms of one sample.
+    tf: Vec<FrameTransform>,
     /// How the messages are encoded.
     encoding: Encoding,
     /// Reusable serialization buffer.
@@ -174,7 +181,8 @@ impl McapSink {
     /// `imu_full_rate` says that the caller will call `sample` at every IMU interval
     /// rather than at the log rate; it is recorded in the `sinsrot` metadata. `analytic`
     /// adds the `/analytic` channel, which the sink's [`PredictionSink`] side writes.
-    /// `encoding` is how the messages are encoded.
+    /// `encoding` is how the messages are encoded. `geometry` is the run's TRUE table
+    /// geometry (`SimConfig::turntable.geometry`), whose frames `/tf` shows.
     pub fn create(
         path: &Path,
         scenario_toml: &str,
@@ -182,6 +190,7 @@ impl McapSink {
         imu_full_rate: bool,
         analytic: bool,
         encoding: Encoding,
+        geometry: &Geometry,
     ) -> Result<McapSink, CliError> {
         let (target, file) = AtomicFile::create(path)?;
         // On an error `target` is dropped here, and with it the temporary file.
@@ -208,6 +217,8 @@ impl McapSink {
             origin: None,
             last_truth_q: None,
             last_nav_q: None,
+            table: TableFrames::new(geometry),
+            tf: Vec::new(),
             encoding,
             buf: Vec::with_capacity(1024),
         })
@@ -345,6 +356,12 @@ impl McapSink {
                 delta_v_mps: s.delta_v,
             },
         )?;
+        let mut tf = std::mem::take(&mut self.tf);
+        self.table
+            .transforms_into(ts, &[s.table_angle_rad], &mut tf);
+        let r = self.put(TF, ns, &FrameTransforms { transforms: &tf });
+        self.tf = tf;
+        r?;
         self.samples = self.samples.wrapping_add(1);
         Ok(())
     }
@@ -433,9 +450,16 @@ mod tests {
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("failed.mcap");
         let cfg = config();
-        let mut sink =
-            McapSink::create(&path, SCENARIO, &cfg.name, false, false, Encoding::Protobuf)
-                .expect("create");
+        let mut sink = McapSink::create(
+            &path,
+            SCENARIO,
+            &cfg.name,
+            false,
+            false,
+            Encoding::Protobuf,
+            &cfg.turntable.geometry,
+        )
+        .expect("create");
         sink.fail(CliError::failure("first"));
         sink.fail(CliError::failure("second"));
         run(&cfg, LOG_RATE_HZ, &mut sink);
@@ -453,8 +477,16 @@ mod tests {
         let missing = dir.path().join("missing.mcap");
         // An unfinished file: the temporary one of a live sink.
         let partial = dir.path().join("partial.mcap");
-        let mut sink = McapSink::create(&partial, SCENARIO, "p", false, false, Encoding::Protobuf)
-            .expect("create");
+        let mut sink = McapSink::create(
+            &partial,
+            SCENARIO,
+            "p",
+            false,
+            false,
+            Encoding::Protobuf,
+            &config().turntable.geometry,
+        )
+        .expect("create");
         run(&config(), LOG_RATE_HZ, &mut sink);
         let tmp = tmp_path(&partial);
         for p in [&text, &missing, &tmp] {

@@ -38,6 +38,10 @@ def read_mcap(path: PathLike) -> Dict[str, Dict[str, np.ndarray]]:
       start point) and ``rotation`` (quaternion x, y, z, w of C_b^n);
     - ``/turntable``: ``angle_deg``, ``rate_dps``, ``encoder_deg``;
     - ``/imu``: ``delta_theta_rad``, ``delta_v_mps`` (the increments the mechanization used);
+    - ``/tf``: foxglove.FrameTransforms, ``transforms``, per message the list (as dicts, in an
+      object array) of the table's frames: ``truth_body`` → ``table_fixed`` (C_f^b) →
+      ``table_rotating`` (C_r^f·R_z(θ)) → ``imu`` (C_g^s), each ``rotation`` the quaternion of
+      C_child^parent of the true geometry at the true table angle;
     - ``/analytic`` (``--analytic`` only): the analytic prediction at the ``/errors`` instants,
       ``<name>_err_<unit>`` (predicted mean) and ``<name>_err_<unit>_sigma`` (1σ), the
       arrays of :func:`sinsrot.predict`.

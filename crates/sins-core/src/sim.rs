@@ -131,10 +131,6 @@ pub struct RunChain {
     vertical: VerticalChannel,
     summary: Summary,
     lat_trig: LatTrig,
-    /// The Earth quantities of the last truth position evaluated, with that position's
-    /// latitude and height (bits): the errors use only its radii and cos L, which depend on
-    /// nothing else, so while the truth stands still (a static run) they are computed once.
-    truth_earth: Option<(u64, u64, EarthState)>,
     /// The latest instant: truth, navigated attitude, errors and the increments that led to it.
     truth: TruthState,
     nav_euler: Euler,
@@ -208,7 +204,6 @@ impl RunChain {
             vertical,
             summary: Summary::default(),
             lat_trig: LatTrig::new(start.pos.lat),
-            truth_earth: None,
             truth: *start,
             nav_euler: euler,
             errors: ErrorSample {
@@ -242,18 +237,7 @@ impl RunChain {
         self.truth = *truth;
         let (c_b_n, v_n, pos) = self.nav_solution();
         self.nav_euler = Euler::from_c_b_n(&c_b_n);
-        let key = (truth.pos.lat.to_bits(), truth.pos.height.to_bits());
-        // Bit for bit what a new evaluation gives: `LatTrig` at an unchanged latitude returns
-        // the same (sin L, cos L) and keeps its reference (a re-reference is to that very
-        // latitude, whose series then gives (sin L₀, cos L₀) exactly).
-        let earth = match self.truth_earth {
-            Some((lat, h, e)) if (lat, h) == key => e,
-            _ => {
-                let e = self.lat_trig.earth(&truth.pos, &truth.v_n);
-                self.truth_earth = Some((key.0, key.1, e));
-                e
-            }
-        };
+        let earth = self.lat_trig.earth(&truth.pos, &truth.v_n);
         self.errors = ErrorSample::with_earth(
             truth.t,
             &self.nav_euler,

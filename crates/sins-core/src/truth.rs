@@ -384,41 +384,6 @@ impl TruthGenerator {
         }
     }
 
-    /// [`Self::state_of`] the current state at `t`, sharing its attitude trig with the next
-    /// interval's first RK4 stage, which evaluates the same Euler angles: one sine and cosine
-    /// of each angle per interval fewer. The result is bit for bit `state_of`'s: the cached
-    /// trig is used, or stored, only for angles whose normalized form has the same bits
-    /// (`normalized` changes nothing), and the stage cache keeps what it would have had
-    /// where it already holds angles equal to these but not of the same bits (±0).
-    fn end_state(&mut self, t: f64) -> TruthState {
-        let y = self.y;
-        let raw = Euler::new(y.roll, y.pitch, y.heading);
-        let euler = raw.normalized();
-        let bits = |e: &Euler| [e.roll.to_bits(), e.pitch.to_bits(), e.heading.to_bits()];
-        if bits(&euler) != bits(&raw) {
-            return self.state_of(t, &y);
-        }
-        let trig = match &self.cache.euler {
-            Some((last, trig, _)) if bits(last) == bits(&raw) => *trig,
-            Some((last, _, _)) if *last == raw => raw.trig(),
-            _ => {
-                let trig = raw.trig();
-                self.cache.euler = Some((raw, trig, trig.c_b_n()));
-                trig
-            }
-        };
-        TruthState {
-            t,
-            euler,
-            v_n: trig.forward_n() * y.speed,
-            pos: Position {
-                lat: y.lat,
-                lon: y.lon,
-                height: y.h,
-            },
-        }
-    }
-
     /// The piece in force just after `t` and its end time, advancing `self.piece`.
     #[inline]
     fn piece_at(&mut self, t: f64) -> (Piece, f64) {
@@ -497,7 +462,7 @@ impl TruthGenerator {
             ta = tb;
         }
         let out = TruthInterval {
-            end: self.end_state(t1),
+            end: self.state_of(t1, &self.y),
             delta_theta_b: Vec3::from_raw(theta),
             delta_v_b: Vec3::from_raw(vel),
             omega_ib_b: omega_nodes.map(Vec3::from_raw),

@@ -245,9 +245,13 @@ fn run_logs_protobuf_by_default_and_json_on_request() {
     };
     let p = ("protobuf".to_string(), "protobuf".to_string());
     let j = ("jsonschema".to_string(), "json".to_string());
-    assert_eq!(summary("pb"), (vec![p.clone()], 7 * 601));
-    assert_eq!(summary("js"), (vec![j], 7 * 601));
-    assert_eq!(summary("full"), (vec![p], 7 * 3001));
+    // One message per channel per logged instant (`/tf` included: its three transforms are
+    // one foxglove.FrameTransforms).
+    let channels = sins_cli::mcap::TOPICS.len() as u64;
+    assert_eq!(channels, 8);
+    assert_eq!(summary("pb"), (vec![p.clone()], channels * 601));
+    assert_eq!(summary("js"), (vec![j], channels * 601));
+    assert_eq!(summary("full"), (vec![p], channels * 3001));
     let pb = sins_cli::mcap::read_topics(&d.join("pb/static.mcap")).unwrap();
     let js = sins_cli::mcap::read_topics(&d.join("js/static.mcap")).unwrap();
     assert_eq!(pb.keys().collect::<Vec<_>>(), js.keys().collect::<Vec<_>>());

@@ -367,10 +367,14 @@ impl TurntableImu {
             c_mean: LinearMap::identity(),
             c_mean_s: None,
             turn_err: 0.0,
+            nominal: [0.0; 6],
+            along: [0.0; 6],
         };
         for k in 0..3 {
             let dg = err(&mut self.sensors.gyro[k], along_g[k], nom_g[k]);
             let da = err(&mut self.sensors.accel[k], along_a[k], nom_a[k]);
+            (p.nominal[k], p.nominal[k + 3]) = (nom_g[k], nom_a[k]);
+            (p.along[k], p.along[k + 3]) = (along_g[k], along_a[k]);
             if self.on_rotating_layer(k) {
                 p.gyro_rot[k] = dg;
                 p.accel_rot[k] = da;
@@ -427,9 +431,12 @@ impl TurntableImu {
         let mut dtheta =
             p.c_mean * Vec3::<G>::from_raw(p.gyro_rot) + c_f_b * Vec3::<F>::from_raw(p.gyro_fix);
         let dv = p.accel_rot_b() + c_f_b * Vec3::<F>::from_raw(p.accel_fix);
-        if p.turn_err != 0.0 {
-            dtheta += self.spin_b() * p.turn_err;
-        }
+        let table_b = if p.turn_err != 0.0 {
+            self.spin_b() * p.turn_err
+        } else {
+            Vec3::zeros()
+        };
+        dtheta += table_b;
         let mut sensor_to_b = p.c_mean.matrix();
         let mut accel_to_b = p.c_mean_s.map_or(sensor_to_b, |c| c.matrix());
         for k in 0..3 {
@@ -447,6 +454,9 @@ impl TurntableImu {
             accel_to_b,
             sensor_errors: [eg.x, eg.y, eg.z, ea.x, ea.y, ea.z],
             c_mean_g_b: p.c_mean,
+            table_b,
+            nominal: p.nominal,
+            along: p.along,
         }
     }
 }
@@ -463,6 +473,10 @@ struct EquivalentParts {
     /// `Some` exactly when the rotating accelerometers sit on s (`tilted_sensors = "gyros"`).
     c_mean_s: Option<LinearMap<S, B>>,
     turn_err: f64,
+    /// True increment along each sensor's nominal axis, gyros then accelerometers.
+    nominal: [f64; 6],
+    /// True increment along each sensor's (misaligned) sensitive axis.
+    along: [f64; 6],
 }
 
 impl EquivalentParts {
@@ -496,6 +510,16 @@ pub struct EquivalentDrive {
     /// The true C_g^b averaged over the interval (a linear map, not a rotation),
     /// dimensionless.
     pub c_mean_g_b: LinearMap<G, B>,
+    /// The table-rate error's part of `dtheta_b` (the commanded turn the computer removes
+    /// from a rotating z gyro, traditional structure), rad; zero otherwise.
+    pub table_b: Vec3<B>,
+    /// The true increment along each sensor's nominal axis over the interval, gyros x, y, z
+    /// (rad) then accelerometers (m/s): the error budget splits each sensor's error into its
+    /// terms with it. Zero for a triple none of whose sensors has a scale-factor or axis
+    /// error (the inputs are then not computed).
+    pub nominal: [f64; 6],
+    /// The same along each sensor's misaligned sensitive axis.
+    pub along: [f64; 6],
 }
 
 #[cfg(test)]

@@ -65,6 +65,7 @@ pub mod analytic;
 pub mod attitude;
 #[cfg(feature = "std")]
 pub mod batch;
+pub mod budget;
 pub mod earth;
 pub mod equivalent;
 pub mod errors;

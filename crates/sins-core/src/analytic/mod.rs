@@ -28,14 +28,18 @@
 //!   of [`crate::lockstep`] step it beside the runs ([`crate::lockstep::predict`]: one
 //!   scenario's prediction on its own; [`crate::lockstep::run_group`]: runs and predictions
 //!   over one truth).
+//! - [`SourcePredictor`]: the same model with its drive split into one column per error
+//!   source, all propagated in one pass (the error budget's engine, [`crate::budget`]).
 //! - [`closed_form`]: the static responses to constant equivalent drifts and biases.
 
 pub mod closed_form;
 mod model;
 mod predictor;
+mod sources;
 
 pub use model::{State, N_STATES};
 pub use predictor::{Predictor, GRID_S};
+pub use sources::{ColumnStats, Source, SourcePrediction, SourcePredictor};
 
 use crate::errors::{Summary, N_QUANTITIES, QUANTITIES};
 use crate::sim::{NullSink, SampleSink};

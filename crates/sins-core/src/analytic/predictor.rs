@@ -57,9 +57,9 @@ use nalgebra::{Const, DMatrix, Dyn, Matrix3, OMatrix, SMatrix, SVector, Vector3}
 pub const GRID_S: f64 = 1.0;
 
 /// The error state (the layout of [`super::State`]).
-type StateVector = SVector<f64, N_STATES>;
+pub(super) type StateVector = SVector<f64, N_STATES>;
 /// The map from the error state to the twelve reported quantities.
-type Report = SMatrix<f64, N_QUANTITIES, N_STATES>;
+pub(super) type Report = SMatrix<f64, N_QUANTITIES, N_STATES>;
 
 /// A 9 × n_r matrix: one column per random bias state.
 type BiasColumns = OMatrix<f64, Const<N_STATES>, Dyn>;
@@ -185,7 +185,7 @@ pub struct Predictor {
 }
 
 /// The deterministic part of the sensor errors (the random terms off).
-fn deterministic(e: &ImuErrors) -> ImuErrors {
+pub(super) fn deterministic(e: &ImuErrors) -> ImuErrors {
     let mut d = *e;
     for s in d.gyro.iter_mut().chain(d.accel.iter_mut()) {
         s.turn_on_sigma = 0.0;
@@ -257,7 +257,7 @@ fn euler_rate_matrix(e: &Euler) -> Matrix3<f64> {
 /// roll, pitch, heading turns b by E_b δe, so δe = −E_b⁻¹ C_n^b φ (E_b is singular only at
 /// ±90° pitch, where the angles themselves are). Position: north = (R_M + h) δL, east =
 /// (R_N + h) cos L δλ, as the simulation reports them.
-fn report_matrix(truth: &TruthState) -> Report {
+pub(super) fn report_matrix(truth: &TruthState) -> Report {
     let to_deg = 1.0 / DEG;
     let c_b_n = truth.euler.to_c_b_n().matrix();
     let e_b = euler_rate_matrix(&truth.euler);
@@ -282,7 +282,11 @@ fn report_matrix(truth: &TruthState) -> Report {
 
 /// The initial error state of `ie` at the true start `truth` (the inverse of the report map;
 /// see `sim::initial_nav_state`).
-fn initial_state(ie: &InitialErrors, truth: &TruthState, vertical: VerticalChannel) -> StateVector {
+pub(super) fn initial_state(
+    ie: &InitialErrors,
+    truth: &TruthState,
+    vertical: VerticalChannel,
+) -> StateVector {
     let mut x = StateVector::zeros();
     let c_b_n = truth.euler.to_c_b_n().matrix();
     let e_b = euler_rate_matrix(&truth.euler);
@@ -302,8 +306,38 @@ fn initial_state(ie: &InitialErrors, truth: &TruthState, vertical: VerticalChann
     x
 }
 
+/// Zeroes the drive of the states `vertical` holds at zero.
+pub(super) fn held_drive(u: &mut StateVector, vertical: VerticalChannel) {
+    for i in 0..N_STATES {
+        if held(i, vertical) {
+            u[i] = 0.0;
+        }
+    }
+}
+
+/// [`Predictor::reporting_offset_n`] of a computer `comp` that does not know the true
+/// geometry `geo` of the table `imu` sits on.
+pub(super) fn reporting_offset(
+    imu: &TurntableImu,
+    comp: &NavComputer,
+    geo: &GeometryMatrices,
+    truth: &TruthState,
+) -> Vector3<f64> {
+    let theta = imu.table_angle(truth.t);
+    let reading = imu.encoder_angle(truth.t);
+    let e = geo.c_g_b(theta).matrix() * comp.c_g_b(reading).matrix().transpose();
+    // E = exp(r×) ⇒ ε = −r (exact for any size; nalgebra's logarithm of a rotation).
+    let r = nalgebra::Rotation3::from_matrix_unchecked(e).scaled_axis();
+    truth.euler.to_c_b_n().matrix() * (-r)
+}
+
 /// The operating point of a step: the mean of its end states and its mean specific force.
-fn operating_point(a: &TruthState, b: &TruthState, dv_n: &Vector3<f64>, h: f64) -> OperatingPoint {
+pub(super) fn operating_point(
+    a: &TruthState,
+    b: &TruthState,
+    dv_n: &Vector3<f64>,
+    h: f64,
+) -> OperatingPoint {
     OperatingPoint {
         pos: Position {
             lat: 0.5 * (a.pos.lat + b.pos.lat),
@@ -391,12 +425,7 @@ impl Predictor {
         let (Some(comp), Some(geo)) = (&self.computer, &self.true_geometry) else {
             return Vector3::zeros();
         };
-        let theta = self.imu.table_angle(truth.t);
-        let reading = self.imu.encoder_angle(truth.t);
-        let e = geo.c_g_b(theta).matrix() * comp.c_g_b(reading).matrix().transpose();
-        // E = exp(r×) ⇒ ε = −r (exact for any size; nalgebra's logarithm of a rotation).
-        let r = nalgebra::Rotation3::from_matrix_unchecked(e).scaled_axis();
-        truth.euler.to_c_b_n().matrix() * (-r)
+        reporting_offset(&self.imu, comp, geo, truth)
     }
 
     /// Advances by one truth interval.
@@ -500,6 +529,11 @@ impl Predictor {
         let (phi, mean) = transition(&f, h);
         let mut u = StateVector::zeros();
         u.fixed_rows_mut::<6>(0).copy_from(&a.u);
+        // A held vertical velocity takes no drive: the mechanization resets it every IMU
+        // interval, so a vertical specific-force error cannot reach the other states through
+        // it (through F's δv_U column over the step) as it would if it were held only at the
+        // grid points.
+        held_drive(&mut u, self.vertical);
         let mut x = phi * self.x + mean * u;
         let mut p = if self.stochastic {
             self.propagate_covariance(&phi, &mean, h)

@@ -1,0 +1,916 @@
+//! The error budget: what each error source of a scenario, taken alone, contributes to each
+//! error quantity, predicted by the linear model and (on request) confirmed by simulation.
+//! Choices and their reasons: `docs/budget.md`.
+//!
+//! # Sources
+//! Every non-zero error term of the resolved scenario: per sensor, the constant bias, the
+//! scale factor and the axis misalignment (deterministic: a predicted mean), the turn-on
+//! bias, the Gauss-Markov bias, the random walk and the white noise (random: a predicted
+//! 1σ); the table (its rate error in the equivalent mode; in the physical mode each angle
+//! and the encoder offset the computer gets wrong, and the encoder scale factor); each
+//! non-zero initial error.
+//!
+//! # Superposition
+//! Each source is evaluated at the scenario's operating point: on the true table (tilts,
+//! rate error, encoder) seen by the scenario's computer (its assumed geometry), so what the
+//! geometry does to a sensor's error is in that sensor's row. The model is then exactly
+//! linear in the sources but for two kinds of product, each given its own row so that the
+//! rows add up to the full prediction: a sensor's scale factor times its axis error
+//! (`scale factor × misalignment`), and, in the physical mode, the products of the geometry
+//! errors with each other in the exact geometric drive (`geometry interaction`: the full
+//! table's row less the rows of its angles alone). The random sources are independent, so
+//! their variances add exactly.
+//!
+//! One pass of [`SourcePredictor`] propagates every column (shared truth and transition
+//! matrices); a physical-mode geometry angle, whose drive needs a computer of its own, is
+//! one more pass of its own.
+
+use crate::analytic::{ColumnStats, Source, SourcePrediction, SourcePredictor};
+use crate::errors::{field_names, N_QUANTITIES, QUANTITIES};
+use crate::math::{sqrt, ARCSEC, DEG, DPH, UG};
+use crate::nav::{FidelityMode, InitialErrors};
+use crate::sensor::ImuErrors;
+use crate::sim::SimConfig;
+use crate::tolerance::{MapJobs, Series};
+use crate::truth::TruthGenerator;
+use crate::turntable::{AssumedGeometry, Residuals};
+use alloc::format;
+use alloc::string::String;
+use alloc::vec;
+use alloc::vec::Vec;
+
+/// Default number of Monte Carlo runs per random source of `--verify`.
+pub const DEFAULT_RUNS: usize = 50;
+
+/// The two-sided confidence of the χ² interval of a random source's Monte Carlo spread.
+pub const CHI2_CONFIDENCE: f64 = 0.99;
+
+/// The largest difference between a deterministic source simulated alone and its
+/// prediction, as a fraction of the predicted peak, that `--verify` accepts.
+pub const DETERMINISTIC_TOLERANCE: f64 = 0.02;
+
+/// Rate of the simulated series of `--verify`, Hz: the model's own grid, so that the
+/// simulated and predicted statistics are over the same instants.
+pub const LOG_RATE_HZ: f64 = 1.0;
+
+/// What a row of the budget holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// A deterministic source: its predicted mean.
+    Mean,
+    /// A random source: its predicted 1σ.
+    Sigma,
+    /// A product of sources (a mean): what the single-source rows leave out.
+    Interaction,
+}
+
+impl Kind {
+    /// `mean`, `sigma` or `interaction`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Mean => "mean",
+            Kind::Sigma => "sigma",
+            Kind::Interaction => "interaction",
+        }
+    }
+}
+
+/// One source of the budget, before it is predicted.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Entry {
+    /// A short label (`gyro x bias`).
+    pub label: String,
+    /// The scenario key and element (`imu.gyro.bias_dph[0]`), or `—` for an interaction.
+    pub key: String,
+    /// The source's value in the key's unit, as text (`0.1 °/h`).
+    pub value: String,
+    /// Mean, 1σ or interaction.
+    pub kind: Kind,
+}
+
+/// One row of the budget: a source (or an interaction) and its contribution.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BudgetRow {
+    /// What it is.
+    pub entry: Entry,
+    /// The predicted largest |mean| (or largest 1σ) over the run, per quantity (order of
+    /// [`QUANTITIES`]).
+    pub max: [f64; N_QUANTITIES],
+    /// The predicted mean (signed) or 1σ at [`Budget::at_s`].
+    pub at: [f64; N_QUANTITIES],
+    /// The row's share of its total at [`Budget::at_s`]: |mean| over the sum of the rows'
+    /// |mean| for means and interactions, σ² over the total variance for 1σ rows.
+    pub share: [f64; N_QUANTITIES],
+    /// With `--verify`: the simulated largest |error| over the run (deterministic), or
+    /// `None` (a random source, an interaction, the sensor products).
+    pub sim_max: Option<[f64; N_QUANTITIES]>,
+    /// With `--verify`: the simulated value at [`Budget::at_s`] (deterministic), or the
+    /// Monte Carlo spread (sample standard deviation) there (random).
+    pub sim_at: Option<[f64; N_QUANTITIES]>,
+    /// With `--verify`, whether the simulation agrees on the budget's sort quantity: within
+    /// [`DETERMINISTIC_TOLERANCE`] of the predicted peak, or the spread inside the χ²
+    /// interval of [`chi2_interval`].
+    pub agrees: Option<bool>,
+}
+
+/// The error budget of one scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Budget {
+    /// The rows, sorted by their largest contribution to [`Budget::sort`], largest first.
+    pub rows: Vec<BudgetRow>,
+    /// The sum of the means (and interactions): largest |·| over the run and value at `at_s`.
+    pub total_mean: ColumnStats,
+    /// The root-sum-square of the 1σ.
+    pub total_sigma: ColumnStats,
+    /// The instant of the `at` values, s.
+    pub at_s: f64,
+    /// The quantity the rows are sorted by (index into [`QUANTITIES`]).
+    pub sort: usize,
+    /// Monte Carlo runs per random source, when verified.
+    pub runs: Option<usize>,
+    /// The ratio interval s/σ of [`chi2_interval`] for those runs.
+    pub chi2_ratio: Option<(f64, f64)>,
+    /// The largest predicted angle of the totals, rad (see
+    /// [`crate::analytic::largest_predicted_angle_rad`]).
+    pub largest_angle_rad: f64,
+}
+
+/// The quantity named `s` (`horiz` or `horiz_err_m`), for `--sort`.
+pub fn parse_quantity(s: &str) -> Result<usize, String> {
+    let names = field_names();
+    QUANTITIES
+        .iter()
+        .position(|(q, _)| *q == s)
+        .or_else(|| names.iter().position(|n| n == s))
+        .ok_or_else(|| {
+            format!(
+                "--sort: unknown quantity '{s}'; allowed: {}",
+                QUANTITIES
+                    .iter()
+                    .map(|(q, _)| *q)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        })
+}
+
+/// Checks `--at` against the run: a finite time in [0, duration].
+pub fn check_at(cfg: &SimConfig, at_s: f64) -> Result<(), String> {
+    let end = cfg.steps() as f64 * cfg.dt_s();
+    if at_s.is_finite() && (0.0..=end).contains(&at_s) {
+        Ok(())
+    } else {
+        Err(format!(
+            "--at: {at_s} s is outside the run; allowed: a time in [0, {end}] s"
+        ))
+    }
+}
+
+/// Checks `--runs`: at least 2 (a spread needs two runs).
+pub fn check_runs(runs: usize) -> Result<(), String> {
+    if runs >= 2 {
+        Ok(())
+    } else {
+        Err(format!(
+            "--runs: {runs}; allowed: an integer >= 2 (Monte Carlo runs per random source)"
+        ))
+    }
+}
+
+/// `cfg` with no sensor errors and no initial errors: the table alone (the baseline every
+/// deterministic source's simulation is taken against).
+fn table_only(cfg: &SimConfig) -> SimConfig {
+    let mut c = cfg.clone();
+    c.imu.errors = ImuErrors::default();
+    c.nav.initial_errors = InitialErrors::default();
+    c
+}
+
+/// Sensor names and the unit text and scale of each term.
+const SENSOR: [&str; 6] = [
+    "gyro x", "gyro y", "gyro z", "accel x", "accel y", "accel z",
+];
+
+/// A budget source: what it is, and how to predict and simulate it.
+#[derive(Clone, Debug)]
+struct Planned {
+    entry: Entry,
+    /// The column of the main pass, or a pass of its own (a geometry angle: its
+    /// configuration, predicted with one [`Source::Table`] column).
+    how: How,
+    /// The configuration that simulates the source alone (with the table), if any.
+    sim: Option<SimConfig>,
+}
+
+#[derive(Clone, Debug)]
+enum How {
+    Column(usize),
+    Own(SimConfig),
+    /// The table's column less the geometry rows.
+    Interaction,
+}
+
+fn entry(label: String, key: String, value: String, kind: Kind) -> Entry {
+    Entry {
+        label,
+        key,
+        value,
+        kind,
+    }
+}
+
+/// The sources of `cfg` and the columns of its main pass.
+fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
+    let mut cols: Vec<Source> = Vec::new();
+    let mut out: Vec<Planned> = Vec::new();
+    let base = table_only(cfg);
+    let e = &cfg.imu.errors;
+    let push = |cols: &mut Vec<Source>, out: &mut Vec<Planned>, en: Entry, s: Source, sim| {
+        cols.push(s);
+        out.push(Planned {
+            entry: en,
+            how: How::Column(cols.len() - 1),
+            sim,
+        });
+    };
+    let mut any_product = false;
+    for k in 0..6 {
+        let (s, gyro) = if k < 3 {
+            (&e.gyro[k], true)
+        } else {
+            (&e.accel[k - 3], false)
+        };
+        let (tri, i) = (if gyro { "gyro" } else { "accel" }, k % 3);
+        let alone = |f: &dyn Fn(&mut crate::sensor::SensorErrors)| {
+            let mut c = base.clone();
+            let t = if gyro {
+                &mut c.imu.errors.gyro[i]
+            } else {
+                &mut c.imu.errors.accel[i]
+            };
+            f(t);
+            c
+        };
+        let (bias_unit, bias_scale) = if gyro { ("°/h", DPH) } else { ("µg", UG) };
+        let bias_key = if gyro { "bias_dph" } else { "bias_ug" };
+        let name = SENSOR[k];
+        if s.bias != 0.0 {
+            let b = s.bias;
+            push(
+                &mut cols,
+                &mut out,
+                entry(
+                    format!("{name} bias"),
+                    format!("imu.{tri}.{bias_key}[{i}]"),
+                    format!("{} {bias_unit}", g(b / bias_scale)),
+                    Kind::Mean,
+                ),
+                Source::Bias {
+                    sensor: k,
+                    value: b,
+                },
+                Some(alone(&|t| t.bias = b)),
+            );
+        }
+        if s.scale_factor != 0.0 {
+            let v = s.scale_factor;
+            push(
+                &mut cols,
+                &mut out,
+                entry(
+                    format!("{name} scale factor"),
+                    format!("imu.{tri}.scale_factor_ppm[{i}]"),
+                    format!("{} ppm", g(v * 1e6)),
+                    Kind::Mean,
+                ),
+                Source::ScaleFactor {
+                    sensor: k,
+                    value: v,
+                },
+                Some(alone(&|t| t.scale_factor = v)),
+            );
+        }
+        if s.misalignment != [0.0, 0.0] {
+            let m = s.misalignment;
+            any_product |= s.scale_factor != 0.0;
+            push(
+                &mut cols,
+                &mut out,
+                entry(
+                    format!("{name} misalignment"),
+                    format!("imu.{tri}.misalignment_arcsec[{i}]"),
+                    format!("[{}, {}] ″", g(m[0] / ARCSEC), g(m[1] / ARCSEC)),
+                    Kind::Mean,
+                ),
+                Source::Misalignment { sensor: k },
+                Some(alone(&|t| t.misalignment = m)),
+            );
+        }
+        let (sig_unit, on_key, mk_key) = if gyro {
+            ("°/h", "turn_on_dph", "markov_sigma_dph")
+        } else {
+            ("µg", "turn_on_ug", "markov_sigma_ug")
+        };
+        if s.turn_on_sigma != 0.0 {
+            let v = s.turn_on_sigma;
+            push(
+                &mut cols,
+                &mut out,
+                entry(
+                    format!("{name} turn-on bias"),
+                    format!("imu.{tri}.{on_key}[{i}]"),
+                    format!("{} {sig_unit}", g(v / bias_scale)),
+                    Kind::Sigma,
+                ),
+                Source::TurnOn {
+                    sensor: k,
+                    sigma: v,
+                },
+                Some(alone(&|t| t.turn_on_sigma = v)),
+            );
+        }
+        if s.markov_sigma != 0.0 {
+            let (v, tau) = (s.markov_sigma, s.markov_tau_s);
+            push(
+                &mut cols,
+                &mut out,
+                entry(
+                    format!("{name} Gauss-Markov"),
+                    format!("imu.{tri}.{mk_key}[{i}]"),
+                    format!("{} {sig_unit}, τ {} s", g(v / bias_scale), g(tau)),
+                    Kind::Sigma,
+                ),
+                Source::Markov {
+                    sensor: k,
+                    sigma: v,
+                    tau_s: tau,
+                },
+                Some(alone(&|t| {
+                    t.markov_sigma = v;
+                    t.markov_tau_s = tau;
+                })),
+            );
+        }
+        if s.bias_rw != 0.0 {
+            let q = s.bias_rw;
+            let (key, unit, sc) = if gyro {
+                ("bias_rw_dphpsh", "°/h/√h", DPH / 60.0)
+            } else {
+                ("bias_rw_ugpsh", "µg/√h", UG / 60.0)
+            };
+            push(
+                &mut cols,
+                &mut out,
+                entry(
+                    format!("{name} bias random walk"),
+                    format!("imu.{tri}.{key}[{i}]"),
+                    format!("{} {unit}", g(q / sc)),
+                    Kind::Sigma,
+                ),
+                Source::Walk { sensor: k, q },
+                Some(alone(&|t| t.bias_rw = q)),
+            );
+        }
+        if s.white_density != 0.0 {
+            let d = s.white_density;
+            let (label, key, unit, sc) = if gyro {
+                ("angle random walk", "arw_dpsh", "°/√h", DEG / 60.0)
+            } else {
+                ("velocity random walk", "vrw_ugpsHz", "µg/√Hz", UG)
+            };
+            push(
+                &mut cols,
+                &mut out,
+                entry(
+                    format!("{name} {label}"),
+                    format!("imu.{tri}.{key}[{i}]"),
+                    format!("{} {unit}", g(d / sc)),
+                    Kind::Sigma,
+                ),
+                Source::White {
+                    sensor: k,
+                    density: d,
+                },
+                Some(alone(&|t| t.white_density = d)),
+            );
+        }
+    }
+    if any_product {
+        push(
+            &mut cols,
+            &mut out,
+            entry(
+                "scale factor × misalignment".into(),
+                "—".into(),
+                "second order".into(),
+                Kind::Interaction,
+            ),
+            Source::SensorProducts,
+            None,
+        );
+    }
+    // Initial errors, one component at a time.
+    let ie = &cfg.nav.initial_errors;
+    let parts: [(&str, &str, [f64; 3], f64, &str, [&str; 3]); 3] = [
+        (
+            "initial attitude",
+            "nav.init_att_err_deg",
+            ie.attitude_rad,
+            DEG,
+            "°",
+            ["roll", "pitch", "heading"],
+        ),
+        (
+            "initial velocity",
+            "nav.init_vel_err_mps",
+            ie.velocity_mps,
+            1.0,
+            "m/s",
+            ["east", "north", "up"],
+        ),
+        (
+            "initial position",
+            "nav.init_pos_err_m",
+            ie.position_m,
+            1.0,
+            "m",
+            ["north", "east", "up"],
+        ),
+    ];
+    for (p, (label, key, v, sc, unit, comps)) in parts.iter().enumerate() {
+        for i in 0..3 {
+            if v[i] == 0.0 {
+                continue;
+            }
+            let mut one = InitialErrors::default();
+            match p {
+                0 => one.attitude_rad[i] = v[i],
+                1 => one.velocity_mps[i] = v[i],
+                _ => one.position_m[i] = v[i],
+            }
+            let mut sim = base.clone();
+            sim.nav.initial_errors = one;
+            push(
+                &mut cols,
+                &mut out,
+                entry(
+                    format!("{label} {}", comps[i]),
+                    format!("{key}[{i}]"),
+                    format!("{} {unit}", g(v[i] / sc)),
+                    Kind::Mean,
+                ),
+                Source::Initial(one),
+                Some(sim),
+            );
+        }
+    }
+    // The table.
+    let t = &cfg.turntable;
+    match cfg.nav.mode {
+        FidelityMode::Equivalent => {
+            // Perfect sensors on a tilted table navigate exactly in this mode (it leaves out
+            // the tilts' effect on the true signal): the tilts act only through the sensor
+            // rows. The rate error acts alone only in a rotating z gyro (traditional).
+            if t.rate_error_rps != 0.0 && t.structure == crate::turntable::Structure::Traditional {
+                push(
+                    &mut cols,
+                    &mut out,
+                    entry(
+                        "table rate error".into(),
+                        "turntable.rate_error_dps".into(),
+                        format!("{} °/s", g(t.rate_error_rps / DEG)),
+                        Kind::Mean,
+                    ),
+                    Source::Table,
+                    Some(base.clone()),
+                );
+            }
+        }
+        FidelityMode::Physical => {
+            let assumed = t.assumed_geometry();
+            let truth = t.geometry;
+            let mut diffs: Vec<(String, String, f64, Residuals)> = Vec::new();
+            let names = [
+                ("turntable.tilt_gs_deg", ["g-s α", "g-s β", "g-s γ"]),
+                ("turntable.tilt_sf_deg", ["s-f a", "s-f b", "s-f c"]),
+                ("turntable.fixed_to_body_deg", ["f-b x", "f-b y", "f-b z"]),
+            ];
+            for (a, (key, labels)) in names.iter().enumerate() {
+                let (tr, asm) = match a {
+                    0 => (truth.tilt_gs, assumed.tilt_gs),
+                    1 => (truth.tilt_sf, assumed.tilt_sf),
+                    _ => (truth.fixed_to_body, assumed.fixed_to_body),
+                };
+                for i in 0..3 {
+                    let d = tr[i] - asm[i];
+                    if d == 0.0 {
+                        continue;
+                    }
+                    let mut r = Residuals::default();
+                    match a {
+                        0 => r.tilt_gs[i] = d,
+                        1 => r.tilt_sf[i] = d,
+                        _ => r.fixed_to_body[i] = d,
+                    }
+                    diffs.push((labels[i].into(), format!("{key}[{i}]"), d, r));
+                }
+            }
+            let de = t.encoder.bias_rad - t.assumed_encoder_offset_rad();
+            if de != 0.0 {
+                let r = Residuals {
+                    encoder: [de],
+                    ..Residuals::default()
+                };
+                diffs.push((
+                    "encoder offset".into(),
+                    "turntable.encoder_bias_arcsec".into(),
+                    de,
+                    r,
+                ));
+            }
+            let calibrated = t.assumed == AssumedGeometry::Calibrated;
+            let n_geo = diffs.len() + usize::from(t.encoder.scale_factor != 0.0);
+            let mut table_col = None;
+            if n_geo > 0 {
+                cols.push(Source::Table);
+                table_col = Some(cols.len() - 1);
+            }
+            if n_geo == 1 && diffs.is_empty() {
+                // The encoder scale factor alone: the table column is its row.
+                out.push(Planned {
+                    entry: encoder_scale_entry(cfg),
+                    how: How::Column(cols.len() - 1),
+                    sim: Some(base.clone()),
+                });
+                return (out, cols);
+            }
+            for (label, key, d, r) in diffs {
+                let mut c = base.clone();
+                c.turntable.assumed = AssumedGeometry::Calibrated;
+                c.turntable.residuals = r;
+                c.turntable.encoder.scale_factor = 0.0;
+                let what = if calibrated {
+                    "calibration residual"
+                } else {
+                    "uncalibrated"
+                };
+                out.push(Planned {
+                    entry: entry(
+                        format!("{label} ({what})"),
+                        key,
+                        format!("{} ″", g(d / ARCSEC)),
+                        Kind::Mean,
+                    ),
+                    how: How::Own(c.clone()),
+                    sim: Some(c),
+                });
+            }
+            if t.encoder.scale_factor != 0.0 {
+                let mut c = base.clone();
+                c.turntable.assumed = AssumedGeometry::True;
+                out.push(Planned {
+                    entry: encoder_scale_entry(cfg),
+                    how: How::Own(c.clone()),
+                    sim: Some(c),
+                });
+            }
+            if n_geo > 1 {
+                if table_col.is_some() {
+                    out.push(Planned {
+                        entry: entry(
+                            "geometry interaction".into(),
+                            "—".into(),
+                            "second order".into(),
+                            Kind::Interaction,
+                        ),
+                        how: How::Interaction,
+                        sim: None,
+                    });
+                }
+            }
+        }
+    }
+    (out, cols)
+}
+
+fn encoder_scale_entry(cfg: &SimConfig) -> Entry {
+    entry(
+        "encoder scale factor".into(),
+        "turntable.encoder_scale_ppm".into(),
+        format!("{} ppm", g(cfg.turntable.encoder.scale_factor * 1e6)),
+        Kind::Mean,
+    )
+}
+
+/// A value as short text (up to 6 significant digits, no trailing zeros).
+fn g(x: f64) -> String {
+    let s = format!("{x:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.into()
+    }
+}
+
+/// One pass of the model over `cfg`'s truth with `sources` as its columns.
+pub fn predict_sources(cfg: &SimConfig, sources: &[Source], at_s: f64) -> SourcePrediction {
+    let mut truth = TruthGenerator::new(&cfg.trajectory, cfg.dt_s());
+    let start = truth.state();
+    let mut m = SourcePredictor::new(cfg, &start, sources, at_s);
+    for _ in 0..cfg.steps() {
+        let iv = truth.next_interval();
+        m.step(&iv);
+    }
+    m.finish()
+}
+
+/// The χ² interval of s/σ for `n` runs at [`CHI2_CONFIDENCE`] (two-sided, n − 1 degrees of
+/// freedom): s²(n−1)/σ² ~ χ²_{n−1}, so s/σ ∈ [√(χ²_lo/(n−1)), √(χ²_hi/(n−1))]. The quantiles
+/// by Wilson and Hilferty's cube-root approximation, χ²_p ≈ k(1 − 2/(9k) + z_p√(2/(9k)))³,
+/// accurate to ~1% of the quantile for k ≥ 10 and still to a few % at k = 2.
+pub fn chi2_interval(n: usize) -> (f64, f64) {
+    let k = (n.max(2) - 1) as f64;
+    // z of (1 + 0.99)/2.
+    let z = 2.575_829_303_548_901;
+    let q = |z: f64| {
+        let a = 2.0 / (9.0 * k);
+        let c = 1.0 - a + z * sqrt(a);
+        k * c * c * c
+    };
+    (sqrt(q(-z).max(0.0) / k), sqrt(q(z) / k))
+}
+
+/// The simulated series of `cfg` at [`LOG_RATE_HZ`].
+fn simulated(cfg: &SimConfig, stop: &(dyn Fn() -> bool + Sync)) -> Series {
+    let mut out = Vec::new();
+    let mut sink = |s: &crate::sim::Sample| out.push(s.errors.values);
+    crate::lockstep::run_until(cfg, LOG_RATE_HZ, &mut sink, stop).ok()?;
+    Some(out)
+}
+
+/// The index of the sample of a [`LOG_RATE_HZ`] series nearest to `at_s`.
+fn at_index(len: usize, at_s: f64) -> usize {
+    let i = crate::math::floor(at_s * LOG_RATE_HZ + 0.5) as usize;
+    i.min(len.saturating_sub(1))
+}
+
+/// Largest |x| per quantity over a series.
+fn max_abs(s: &[[f64; N_QUANTITIES]]) -> [f64; N_QUANTITIES] {
+    let mut m = [0.0f64; N_QUANTITIES];
+    for v in s {
+        for (a, x) in m.iter_mut().zip(v) {
+            *a = a.max(x.abs());
+        }
+    }
+    m
+}
+
+/// The budget of `cfg` at `at_s` (see [`check_at`]), rows sorted by `sort`; with
+/// `verify = Some(n)`, every deterministic source simulated alone and `n` Monte Carlo runs
+/// per random source, through `map` (their results do not depend on how `map` schedules
+/// them). `None` if `stop` asked to stop.
+pub fn analyse(
+    cfg: &SimConfig,
+    at_s: f64,
+    sort: usize,
+    verify: Option<usize>,
+    map: MapJobs<'_>,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Option<Budget> {
+    let (planned, cols) = plan(cfg);
+    let main = predict_sources(cfg, &cols, at_s);
+    let own: Vec<usize> = planned
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| matches!(p.how, How::Own(_)))
+        .map(|(i, _)| i)
+        .collect();
+    // The passes of their own, through `map` too (a physical-mode geometry angle each):
+    // the Table column's series at the statistics' points, then its value at `at`.
+    let own_series: Vec<Series> = map(own.len(), &|k| {
+        let How::Own(c) = &planned[own[k]].how else {
+            return None;
+        };
+        let mut p = predict_sources(c, &[Source::Table], at_s);
+        p.table_series.push(p.columns[0].at);
+        Some(p.table_series)
+    });
+    if stop() {
+        return None;
+    }
+    let mut rows: Vec<BudgetRow> = Vec::with_capacity(planned.len());
+    for (i, p) in planned.iter().enumerate() {
+        let own_of = |k: usize| -> Option<&Vec<[f64; N_QUANTITIES]>> {
+            own_series[own.iter().position(|&x| x == k)?].as_ref()
+        };
+        let st = match &p.how {
+            How::Column(j) => main.columns[*j],
+            How::Own(_) => {
+                let s = own_of(i)?;
+                let (at, series) = s.split_last()?;
+                ColumnStats {
+                    max_abs: max_abs(series),
+                    at: *at,
+                    last: *series.last()?,
+                }
+            }
+            How::Interaction => {
+                // The table's column less its angles' rows, point by point (the means add;
+                // horiz is recomputed from north and east).
+                let mut series: Vec<[f64; N_QUANTITIES]> = main.table_series.clone();
+                let mut at = main.columns[cols.iter().position(|c| *c == Source::Table)?].at;
+                for (k, q) in planned.iter().enumerate() {
+                    if !matches!(q.how, How::Own(_)) {
+                        continue;
+                    }
+                    let (o_at, o) = own_of(k)?.split_last()?;
+                    for (a, b) in series.iter_mut().zip(o) {
+                        for q in 0..N_QUANTITIES {
+                            a[q] -= b[q];
+                        }
+                    }
+                    for q in 0..N_QUANTITIES {
+                        at[q] -= o_at[q];
+                    }
+                }
+                for v in series.iter_mut().chain([&mut at]) {
+                    v[8] = sqrt(v[5] * v[5] + v[6] * v[6]);
+                }
+                ColumnStats {
+                    max_abs: max_abs(&series),
+                    at,
+                    last: *series.last()?,
+                }
+            }
+        };
+        rows.push(BudgetRow {
+            entry: p.entry.clone(),
+            max: st.max_abs,
+            at: st.at,
+            share: [0.0; N_QUANTITIES],
+            sim_max: None,
+            sim_at: None,
+            agrees: None,
+        });
+    }
+    // The table column is in the main pass's totals, and its angles and interaction split
+    // it; the rows' `at` values add up to the totals' `at`.
+    for q in 0..N_QUANTITIES {
+        let sum_abs: f64 = rows
+            .iter()
+            .filter(|r| r.entry.kind != Kind::Sigma)
+            .map(|r| r.at[q].abs())
+            .sum();
+        let var: f64 = rows
+            .iter()
+            .filter(|r| r.entry.kind == Kind::Sigma)
+            .map(|r| r.at[q] * r.at[q])
+            .sum();
+        for r in rows.iter_mut() {
+            r.share[q] = match r.entry.kind {
+                Kind::Sigma if var > 0.0 => r.at[q] * r.at[q] / var,
+                Kind::Mean | Kind::Interaction if sum_abs > 0.0 => r.at[q].abs() / sum_abs,
+                _ => 0.0,
+            };
+        }
+    }
+    let mut chi2 = None;
+    if let Some(n) = verify {
+        chi2 = Some(chi2_interval(n));
+        verify_rows(cfg, &planned, &mut rows, at_s, sort, n, map, stop)?;
+    }
+    let mut order: Vec<usize> = (0..rows.len()).collect();
+    order.sort_by(|&a, &b| {
+        rows[b].max[sort]
+            .partial_cmp(&rows[a].max[sort])
+            .unwrap_or(core::cmp::Ordering::Equal)
+            .then(a.cmp(&b))
+    });
+    let rows = order.into_iter().map(|i| rows[i].clone()).collect();
+    let mut eps = 0.0f64;
+    for st in [&main.total_mean, &main.total_sigma] {
+        for q in 0..3 {
+            eps = eps.max(st.max_abs[q] * DEG);
+        }
+        eps = eps.max(st.max_abs[8] / 6.371e6);
+    }
+    Some(Budget {
+        rows,
+        total_mean: main.total_mean,
+        total_sigma: main.total_sigma,
+        at_s,
+        sort,
+        runs: verify,
+        chi2_ratio: chi2,
+        largest_angle_rad: eps,
+    })
+}
+
+/// `--verify`: fills each row's simulated values and whether they agree.
+#[allow(clippy::too_many_arguments)]
+fn verify_rows(
+    cfg: &SimConfig,
+    planned: &[Planned],
+    rows: &mut [BudgetRow],
+    at_s: f64,
+    sort: usize,
+    n: usize,
+    map: MapJobs<'_>,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Option<()> {
+    // Jobs: the table-only baseline, then each deterministic source once, then each random
+    // source n times (seed + run index).
+    let base = table_only(cfg);
+    let mut jobs: Vec<(usize, SimConfig, bool)> = vec![(usize::MAX, base, false)];
+    for (i, p) in planned.iter().enumerate() {
+        let Some(sim) = &p.sim else { continue };
+        match p.entry.kind {
+            Kind::Mean => jobs.push((i, sim.clone(), false)),
+            Kind::Sigma => {
+                for r in 0..n {
+                    let mut c = sim.clone();
+                    c.seed = cfg.seed.wrapping_add(r as u64);
+                    jobs.push((i, c, true));
+                }
+            }
+            Kind::Interaction => {}
+        }
+    }
+    let res = map(jobs.len(), &|k| {
+        let (_, c, random) = &jobs[k];
+        let s = simulated(c, stop)?;
+        if *random {
+            // Only the value at `at` is kept of a Monte Carlo run.
+            let i = at_index(s.len(), at_s);
+            Some(vec![s[i]])
+        } else {
+            Some(s)
+        }
+    });
+    if stop() {
+        return None;
+    }
+    let series: Vec<Vec<[f64; N_QUANTITIES]>> = res.into_iter().collect::<Option<_>>()?;
+    let baseline = &series[0];
+    let (lo, hi) = chi2_interval(n);
+    for (i, p) in planned.iter().enumerate() {
+        let row = &mut rows[i];
+        let mine: Vec<&Vec<[f64; N_QUANTITIES]>> = jobs
+            .iter()
+            .zip(&series)
+            .filter(|((j, _, _), _)| *j == i)
+            .map(|(_, s)| s)
+            .collect();
+        if mine.is_empty() {
+            continue;
+        }
+        match p.entry.kind {
+            Kind::Mean => {
+                let s = mine[0];
+                // The source's own errors: its run less the table alone (the same truth and
+                // log instants); a table source is its own run.
+                let own_table = p.entry.key.starts_with("turntable.");
+                let diff: Vec<[f64; N_QUANTITIES]> = s
+                    .iter()
+                    .zip(baseline)
+                    .map(|(a, b)| {
+                        let mut d = *a;
+                        if !own_table {
+                            for q in 0..N_QUANTITIES {
+                                d[q] -= b[q];
+                            }
+                            d[8] = sqrt(d[5] * d[5] + d[6] * d[6]);
+                        }
+                        d
+                    })
+                    .collect();
+                let m = max_abs(&diff);
+                let at = diff[at_index(diff.len(), at_s)];
+                let peak = row.max[sort];
+                let tol = DETERMINISTIC_TOLERANCE * peak;
+                row.agrees =
+                    Some((m[sort] - peak).abs() <= tol && (at[sort] - row.at[sort]).abs() <= tol);
+                row.sim_max = Some(m);
+                row.sim_at = Some(at);
+            }
+            Kind::Sigma => {
+                let k = mine.len() as f64;
+                let mut sd = [0.0; N_QUANTITIES];
+                for (q, s) in sd.iter_mut().enumerate() {
+                    let mean = mine.iter().map(|v| v[0][q]).sum::<f64>() / k;
+                    let ss: f64 = mine.iter().map(|v| (v[0][q] - mean).powi(2)).sum();
+                    *s = sqrt(ss / (k - 1.0));
+                }
+                // As predicted: the horizontal spread from the north and east ones.
+                sd[8] = sqrt(sd[5] * sd[5] + sd[6] * sd[6]);
+                let sigma = row.at[sort];
+                let ratio = sd[sort] / sigma;
+                row.agrees = Some(sigma > 0.0 && ratio >= lo && ratio <= hi);
+                row.sim_at = Some(sd);
+            }
+            Kind::Interaction => {}
+        }
+    }
+    Some(())
+}

@@ -1,0 +1,181 @@
+//! The error budget (`sins_core::budget`): its rows add up to the full prediction, and each
+//! row agrees with its source simulated alone.
+
+use sins_core::analytic::NullPredictionSink;
+use sins_core::budget::{analyse, chi2_interval, Kind};
+use sins_core::errors::{N_QUANTITIES, QUANTITIES};
+use sins_core::lockstep::predict;
+use sins_core::math::{ARCSEC, DEG, DPH, UG};
+use sins_core::nav::FidelityMode;
+use sins_core::sim::SimConfig;
+use sins_core::tolerance::{sequential, Series};
+use sins_core::turntable::{AssumedGeometry, Structure};
+use sinsrot_workspace::{base_config, rotating};
+
+/// A 300-s run on a tilted, rotating table with one of every kind of source, chosen so that
+/// the model is exactly additive in them: no sensor has both a scale factor and an axis
+/// error (their product is the only second-order term of a sensor's error,
+/// k·(y_along − y_nominal)), and in the equivalent mode the geometry enters the drive only
+/// through the maps C_g^b(θ(t)) of the true table, which every source shares (the operating
+/// point). So the rows' means add to the full mean, and the sources being independent, their
+/// variances to the full variance, up to rounding (~1e-13 relative).
+fn additive(structure: Structure) -> SimConfig {
+    let mut c = rotating(base_config(0.0), 6.0);
+    c.duration_s = 300.0;
+    let t = &mut c.turntable;
+    t.structure = structure;
+    t.geometry.tilt_gs = [1.2 * DEG, 1.3 * DEG, 1.5 * DEG];
+    t.geometry.tilt_sf = [0.1 * DEG, -0.2 * DEG, 0.0];
+    t.rate_error_rps = 0.01 * DEG;
+    let e = &mut c.imu.errors;
+    for k in 0..3 {
+        e.gyro[k].bias = (0.1 + 0.05 * k as f64) * DPH;
+        e.accel[k].bias = (100.0 - 40.0 * k as f64) * UG;
+    }
+    e.gyro[0].scale_factor = 30e-6;
+    e.gyro[1].misalignment = [5.0 * ARCSEC, -3.0 * ARCSEC];
+    e.accel[2].scale_factor = 50e-6;
+    e.accel[0].misalignment = [4.0 * ARCSEC, 4.0 * ARCSEC];
+    e.gyro[2].turn_on_sigma = 0.05 * DPH;
+    e.gyro[0].white_density = 0.01 * DEG / 60.0;
+    e.gyro[1].bias_rw = 0.02 * DPH / 60.0;
+    e.accel[0].markov_sigma = 200.0 * UG;
+    e.accel[0].markov_tau_s = 60.0;
+    e.accel[2].white_density = 20.0 * UG;
+    c.nav.initial_errors.attitude_rad = [0.0, 0.0, 0.01 * DEG];
+    c.nav.initial_errors.velocity_mps = [0.05, 0.0, 0.0];
+    c
+}
+
+fn map(n: usize, f: &(dyn Fn(usize) -> Series + Sync)) -> Vec<Series> {
+    sequential(n, f)
+}
+
+/// The budget's totals and rows against the full prediction of [`sins_core::analytic::Predictor`]
+/// (an independent code path: one drive, one joint covariance) at the end.
+fn assert_superposition(cfg: &SimConfig) {
+    let b = analyse(cfg, cfg.duration_s, 8, None, &map, &|| false).unwrap();
+    let full = predict(cfg, 1.0, &mut NullPredictionSink, &|| false).unwrap();
+    let mut sum = [0.0; N_QUANTITIES];
+    let mut var = [0.0; N_QUANTITIES];
+    for r in &b.rows {
+        for q in 0..N_QUANTITIES {
+            match r.entry.kind {
+                Kind::Sigma => var[q] += r.at[q] * r.at[q],
+                _ => sum[q] += r.at[q],
+            }
+        }
+    }
+    for q in 0..N_QUANTITIES {
+        if q == 8 {
+            continue; // horiz is not linear: checked through north and east
+        }
+        let want = full.mean.stats[q].last;
+        let scale = full.mean.stats[q].max.abs().max(1e-300);
+        assert!(
+            (sum[q] - want).abs() <= 1e-9 * scale,
+            "{}: Σ rows {} against the full mean {want}",
+            QUANTITIES[q].0,
+            sum[q]
+        );
+        let s = var[q].sqrt();
+        let want = full.sigma_final[q];
+        assert!(
+            (s - want).abs() <= 1e-9 * want.max(1e-300),
+            "{}: RSS {s} against the full 1σ {want}",
+            QUANTITIES[q].0
+        );
+    }
+}
+
+#[test]
+fn budget_rows_add_up_to_the_full_prediction() {
+    for st in [Structure::Modified, Structure::Traditional] {
+        let cfg = additive(st);
+        let b = analyse(&cfg, 300.0, 8, None, &map, &|| false).unwrap();
+        // The sources: 6 biases, 2 scale factors, 2 misalignments, 5 random, 2 initial,
+        // and the rate error where it acts alone (traditional: the rotating z gyro);
+        // no sensor product row (no sensor has both).
+        let want = 17 + usize::from(st == Structure::Traditional);
+        assert_eq!(
+            b.rows.len(),
+            want,
+            "{:?}",
+            b.rows.iter().map(|r| &r.entry.label).collect::<Vec<_>>()
+        );
+        assert!(b.rows.iter().all(|r| r.entry.kind != Kind::Interaction));
+        // Sorted by the largest horizontal contribution.
+        assert!(b.rows.windows(2).all(|w| w[0].max[8] >= w[1].max[8]));
+        assert_superposition(&cfg);
+    }
+}
+
+/// The physical mode with a calibrated computer and a sensor with both a scale factor and an
+/// axis error: the rows now include the two interaction rows (the sensor products and the
+/// geometry interaction), which make the sum exact again — what this checks is that the
+/// main pass's sensor and table columns split the physical-mode drive of the full
+/// prediction (the computer's maps K(θ̂), its geometric drive and reporting offset).
+#[test]
+fn physical_mode_rows_with_their_interactions_add_up_to_the_full_prediction() {
+    let mut cfg = additive(Structure::Modified);
+    cfg.nav.mode = FidelityMode::Physical;
+    let t = &mut cfg.turntable;
+    t.assumed = AssumedGeometry::Calibrated;
+    t.residuals.tilt_gs = [60.0 * ARCSEC, -40.0 * ARCSEC, 30.0 * ARCSEC];
+    t.residuals.encoder = [20.0 * ARCSEC];
+    cfg.imu.errors.gyro[1].scale_factor = 40e-6;
+    let b = analyse(&cfg, 300.0, 2, None, &map, &|| false).unwrap();
+    let labels: Vec<&str> = b.rows.iter().map(|r| r.entry.label.as_str()).collect();
+    assert!(
+        labels.contains(&"scale factor × misalignment"),
+        "{labels:?}"
+    );
+    assert!(labels.contains(&"geometry interaction"), "{labels:?}");
+    assert!(
+        labels.contains(&"g-s γ (calibration residual)"),
+        "{labels:?}"
+    );
+    // The products are second order: the sensor products are k times the misalignment
+    // row (k = 40 ppm), the geometry interaction the residuals' products, ~r_max = 3e-4 of
+    // the geometry rows (an O(1) coefficient times r; 10× margin).
+    let row = |l: &str| b.rows.iter().find(|r| r.entry.label == l).unwrap();
+    let mis = row("gyro y misalignment").max[2];
+    assert!(row("scale factor × misalignment").max[2] <= 40e-6 * mis * 1.000001 + 1e-15);
+    let geo: f64 = b
+        .rows
+        .iter()
+        .filter(|r| r.entry.key.starts_with("turntable."))
+        .map(|r| r.max[2])
+        .sum();
+    assert!(row("geometry interaction").max[2] <= 10.0 * 60.0 * ARCSEC * geo);
+    assert_superposition(&cfg);
+}
+
+/// `--verify`: each deterministic source simulated alone (less the table alone) agrees with
+/// its prediction within 2% of its peak (the model follows the simulation to ~0.1% in this
+/// regime, tests/analytic.rs), and each random source's spread over 40 seeds lies inside the
+/// 99% χ² interval (39 degrees of freedom) around its predicted σ at the end.
+#[test]
+fn verified_rows_agree_with_their_sources_simulated_alone() {
+    let mut cfg = additive(Structure::Modified);
+    cfg.duration_s = 120.0;
+    // Fewer random sources keep the Monte Carlo short: 2 × 40 runs of 120 s.
+    let e = &mut cfg.imu.errors;
+    e.gyro[0].white_density = 0.0;
+    e.gyro[1].bias_rw = 0.0;
+    e.accel[2].white_density = 0.0;
+    let b = analyse(&cfg, 120.0, 2, Some(40), &map, &|| false).unwrap();
+    let (lo, hi) = chi2_interval(40);
+    assert!(lo > 0.7 && lo < 0.8 && hi > 1.2 && hi < 1.3, "{lo} {hi}");
+    let mut checked = 0;
+    for r in &b.rows {
+        match r.entry.kind {
+            Kind::Interaction => assert_eq!(r.agrees, None),
+            _ => {
+                assert_eq!(r.agrees, Some(true), "{:?}", r);
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, b.rows.len());
+}

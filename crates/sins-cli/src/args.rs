@@ -33,6 +33,66 @@ pub enum Command {
     ImportMotion(ImportArgs),
     /// Calibration tolerances: the largest residual of each turntable angle that keeps an error inside a budget.
     Tolerance(ToleranceArgs),
+    /// The error budget: what each error source, taken alone, contributes to each error.
+    Budget(BudgetArgs),
+}
+
+/// `sinsrot budget`.
+#[derive(Args, Debug)]
+pub struct BudgetArgs {
+    /// The scenario file (TOML), or the name of a shipped scenario: static, land, air.
+    #[arg(value_name = "SCENARIO.toml")]
+    pub scenario: String,
+    /// Override a scenario key (value as a TOML literal).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = key_value)]
+    pub set: Vec<(String, String)>,
+    /// The instant of the `at` values, s [default: the end of the run].
+    #[arg(long = "at", value_name = "SECONDS", value_parser = finite_seconds)]
+    pub at_s: Option<f64>,
+    /// Simulate each deterministic source alone and run `--runs` Monte Carlo seeds per random
+    /// source, beside the prediction.
+    #[arg(long)]
+    pub verify: bool,
+    /// Monte Carlo runs per random source with `--verify`.
+    #[arg(long, value_name = "N", default_value_t = sins_core::budget::DEFAULT_RUNS, value_parser = runs)]
+    pub runs: usize,
+    /// The quantity to sort by and chart (roll, pitch, heading, lat, lon, north, east, up,
+    /// horiz, vel_east, vel_north, vel_up).
+    #[arg(long, value_name = "QUANTITY", default_value = "horiz", value_parser = sort_quantity)]
+    pub sort: usize,
+    /// Worker threads of `--verify` (default: all cores).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub jobs: Option<u16>,
+    /// Output directory.
+    #[arg(long, value_name = "DIR", default_value = "out/budget")]
+    pub out: PathBuf,
+    /// Overwrite a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// A `--sort` value.
+fn sort_quantity(s: &str) -> Result<usize, String> {
+    sins_core::budget::parse_quantity(s)
+}
+
+/// A `--runs` value.
+fn runs(s: &str) -> Result<usize, String> {
+    let n: usize = s
+        .parse()
+        .map_err(|_| format!("--runs: '{s}' is not an integer; allowed: an integer >= 2"))?;
+    sins_core::budget::check_runs(n)?;
+    Ok(n)
+}
+
+/// An `--at` value: a finite number of seconds (checked against the run later).
+fn finite_seconds(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        _ => Err(format!(
+            "--at: '{s}' is not a number of seconds; allowed: a time in [0, duration_s]"
+        )),
+    }
 }
 
 /// `sinsrot tolerance`.

@@ -28,6 +28,7 @@ pub fn dispatch(c: &Command) -> Result<i32, CliError> {
             Ok(0)
         }
         Command::Tolerance(a) => crate::tolerance_cmd::tolerance(a),
+        Command::Budget(a) => crate::budget_cmd::budget(a),
     }
 }
 

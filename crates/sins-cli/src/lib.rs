@@ -14,6 +14,7 @@
 //! | [`mcap`] | a run's MCAP log: channels, messages, writer, reader |
 //! | [`plot`] | SVG figures of error histories |
 //! | [`table1`] | the Table-1 report beside the paper's numbers |
+//! | [`budget_cmd`] | `sinsrot budget`: the error budget, budget.md, .csv, .json and the Pareto chart |
 //! | [`tolerance_cmd`] | `sinsrot tolerance`: calibration tolerances, tolerance.md and .json |
 //! | [`reproduce`] | the readings of the paper's set-up that `reproduce` runs |
 //! | [`import_motion`] | a gnss-ins-sim motion definition as a scenario |
@@ -21,6 +22,7 @@
 //! | [`error`] | the one error type and the exit statuses |
 
 pub mod args;
+pub mod budget_cmd;
 pub mod commands;
 pub mod error;
 pub mod exec;

@@ -914,3 +914,99 @@ fn verify_rows(
     }
     Some(())
 }
+
+/// One cell of [`Budget::table`]: text, or a number (NaN where there is none).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Field {
+    /// Text.
+    Text(String),
+    /// A number.
+    Number(f64),
+}
+
+impl Budget {
+    /// The rows every output writes (the CLI's budget.csv and budget.json, Python's
+    /// DataFrame): each source in the order of [`Budget::rows`], then the two totals. Columns:
+    /// `source`, `key`, `value`, `kind`, then per quantity `<q>_err_<unit>`: `max_…`, `at_…`,
+    /// `share_…`, `sim_max_…`, `sim_at_…`; then `agrees` (`yes`, `no`, or empty).
+    pub fn table(&self) -> Vec<Vec<(String, Field)>> {
+        let names = field_names();
+        let nan = [f64::NAN; N_QUANTITIES];
+        let mut out = Vec::with_capacity(self.rows.len() + 2);
+        let mut one = |label: &str,
+                       key: &str,
+                       value: &str,
+                       kind: &str,
+                       max: &[f64; N_QUANTITIES],
+                       at: &[f64; N_QUANTITIES],
+                       share: &[f64; N_QUANTITIES],
+                       sim_max: &[f64; N_QUANTITIES],
+                       sim_at: &[f64; N_QUANTITIES],
+                       agrees: &str| {
+            let mut r: Vec<(String, Field)> = vec![
+                ("source".into(), Field::Text(label.into())),
+                ("key".into(), Field::Text(key.into())),
+                ("value".into(), Field::Text(value.into())),
+                ("kind".into(), Field::Text(kind.into())),
+            ];
+            for (prefix, v) in [
+                ("max", max),
+                ("at", at),
+                ("share", share),
+                ("sim_max", sim_max),
+                ("sim_at", sim_at),
+            ] {
+                for (n, x) in names.iter().zip(v) {
+                    r.push((format!("{prefix}_{n}"), Field::Number(*x)));
+                }
+            }
+            r.push(("agrees".into(), Field::Text(agrees.into())));
+            out.push(r);
+        };
+        for row in &self.rows {
+            let e = &row.entry;
+            one(
+                &e.label,
+                &e.key,
+                &e.value,
+                e.kind.name(),
+                &row.max,
+                &row.at,
+                &row.share,
+                row.sim_max.as_ref().unwrap_or(&nan),
+                row.sim_at.as_ref().unwrap_or(&nan),
+                match row.agrees {
+                    Some(true) => "yes",
+                    Some(false) => "no",
+                    None => "",
+                },
+            );
+        }
+        let ones = [1.0; N_QUANTITIES];
+        one(
+            "total (sum of means)",
+            "—",
+            "",
+            "total_mean",
+            &self.total_mean.max_abs,
+            &self.total_mean.at,
+            &ones,
+            &nan,
+            &nan,
+            "",
+        );
+        one(
+            "total (RSS of 1σ)",
+            "—",
+            "",
+            "total_sigma",
+            &self.total_sigma.max_abs,
+            &self.total_sigma.at,
+            &ones,
+            &nan,
+            &nan,
+            "",
+        );
+        out
+    }
+}

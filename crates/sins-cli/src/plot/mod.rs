@@ -19,12 +19,14 @@ mod figure;
 mod layout;
 mod lines;
 mod panel;
+mod pareto;
 mod svg;
 #[cfg(test)]
 mod tests;
 
 pub use data::{PredictedSeries, Series};
 pub use layout::FIGURE_FILES;
+pub use pareto::{pareto_svg, Bar};
 
 use crate::error::CliError;
 use crate::output::write_atomic;

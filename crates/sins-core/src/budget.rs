@@ -854,6 +854,10 @@ fn verify_rows(
     let series: Vec<Vec<[f64; N_QUANTITIES]>> = res.into_iter().collect::<Option<_>>()?;
     let baseline = &series[0];
     let (lo, hi) = chi2_interval(n);
+    // What rounding leaves of a source without effect on the sort quantity: 1e-9 of the
+    // largest row (the simulation's errors are differences of ~1e-16-accurate states).
+    let largest = rows.iter().map(|r| r.max[sort]).fold(0.0f64, f64::max);
+    let floor = 1e-9 * largest + 1e-300;
     for (i, p) in planned.iter().enumerate() {
         let row = &mut rows[i];
         let mine: Vec<&Vec<[f64; N_QUANTITIES]>> = jobs
@@ -888,7 +892,8 @@ fn verify_rows(
                 let m = max_abs(&diff);
                 let at = diff[at_index(diff.len(), at_s)];
                 let peak = row.max[sort];
-                let tol = DETERMINISTIC_TOLERANCE * peak;
+                // Plus a rounding floor for a source that does nothing to this quantity.
+                let tol = DETERMINISTIC_TOLERANCE * peak + floor;
                 row.agrees =
                     Some((m[sort] - peak).abs() <= tol && (at[sort] - row.at[sort]).abs() <= tol);
                 row.sim_max = Some(m);
@@ -905,8 +910,13 @@ fn verify_rows(
                 // As predicted: the horizontal spread from the north and east ones.
                 sd[8] = sqrt(sd[5] * sd[5] + sd[6] * sd[6]);
                 let sigma = row.at[sort];
-                let ratio = sd[sort] / sigma;
-                row.agrees = Some(sigma > 0.0 && ratio >= lo && ratio <= hi);
+                row.agrees = Some(if sigma > 0.0 {
+                    let ratio = sd[sort] / sigma;
+                    ratio >= lo && ratio <= hi
+                } else {
+                    // No effect predicted: none may be simulated, to rounding.
+                    sd[sort] <= floor
+                });
                 row.sim_at = Some(sd);
             }
             Kind::Interaction => {}

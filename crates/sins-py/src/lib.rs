@@ -7,6 +7,7 @@
 //! - `sweep`: a `sins_core::sweep::SweepSpec` from Python arguments, expanded by the core;
 //!   simulated on threads, or as one task per run for a cluster (`simulate_row_toml`).
 //! - `tolerance`: calibration tolerances (`sins_core::tolerance`) on threads.
+//! - `budget`: the error budget (`sins_core::budget`), its verification on threads.
 //! - `equivalent`: the paper's equivalent-error functions over NumPy arrays.
 //! - `mcap`: the CLI's MCAP logs (JSON or protobuf) read by the CLI's reader into NumPy
 //!   columns, and their metadata.
@@ -18,6 +19,7 @@
 //! allowed as attributes; its other errors (run limits) a `ValueError` with its message.
 
 mod args;
+mod budget;
 mod convert;
 mod equivalent;
 mod error;
@@ -47,6 +49,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::plan_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::simulate_row_toml, m)?)?;
     m.add_function(wrap_pyfunction!(tolerance::tolerance, m)?)?;
+    m.add_function(wrap_pyfunction!(budget::budget, m)?)?;
     m.add_function(wrap_pyfunction!(mcap::read_mcap, m)?)?;
     m.add_function(wrap_pyfunction!(mcap::read_mcap_metadata, m)?)?;
     for f in [

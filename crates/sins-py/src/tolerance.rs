@@ -14,7 +14,7 @@ use std::time::Duration;
 
 /// Runs job `i` of `n` for every `i` on `threads` threads, while this (the calling) thread
 /// looks for Ctrl-C; results in order (`None` for a job that did not finish).
-fn parallel(
+pub(crate) fn parallel(
     n: usize,
     f: &(dyn Fn(usize) -> Series + Sync),
     threads: usize,

@@ -306,13 +306,22 @@ pub(super) fn initial_state(
     x
 }
 
-/// Zeroes the drive of the states `vertical` holds at zero.
-pub(super) fn held_drive(u: &mut StateVector, vertical: VerticalChannel) {
-    for i in 0..N_STATES {
+/// The map Φ̄ from a step's [φ; δv] drive to the state, with no drive into a state the
+/// vertical channel holds: the mechanization resets a held vertical velocity every IMU
+/// interval, so a vertical specific-force error cannot reach the other states through it
+/// (through F's δv_U column over the step) as it would if it were held only at the grid
+/// points.
+pub(super) fn drive_map(
+    mean: &StateMatrix,
+    vertical: VerticalChannel,
+) -> SMatrix<f64, N_STATES, 6> {
+    let mut m = mean.fixed_view::<N_STATES, 6>(0, 0).into_owned();
+    for i in 0..6 {
         if held(i, vertical) {
-            u[i] = 0.0;
+            m.column_mut(i).fill(0.0);
         }
     }
+    m
 }
 
 /// [`Predictor::reporting_offset_n`] of a computer `comp` that does not know the true
@@ -527,14 +536,7 @@ impl Predictor {
         let op = operating_point(&self.step_start, &self.now, &a.dv_n, h);
         let f: StateMatrix = system_matrix(&op, self.vertical);
         let (phi, mean) = transition(&f, h);
-        let mut u = StateVector::zeros();
-        u.fixed_rows_mut::<6>(0).copy_from(&a.u);
-        // A held vertical velocity takes no drive: the mechanization resets it every IMU
-        // interval, so a vertical specific-force error cannot reach the other states through
-        // it (through F's δv_U column over the step) as it would if it were held only at the
-        // grid points.
-        held_drive(&mut u, self.vertical);
-        let mut x = phi * self.x + mean * u;
+        let mut x = phi * self.x + drive_map(&mean, self.vertical) * a.u;
         let mut p = if self.stochastic {
             self.propagate_covariance(&phi, &mean, h)
         } else {
@@ -559,7 +561,7 @@ impl Predictor {
         let a = &self.acc;
         let p = &self.p;
         // Φ̄ Γ: the bias states' effect on x over the step (Γ has only φ and δv rows).
-        let mean6 = mean.fixed_view::<N_STATES, 6>(0, 0).into_owned();
+        let mean6 = drive_map(mean, self.vertical);
         let b: BiasColumns = mean6 * &a.gamma;
         let c: BiasColumns = phi * &p.xr;
         let b_rr: BiasColumns = &b * &p.rr;

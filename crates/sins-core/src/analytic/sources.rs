@@ -16,7 +16,7 @@
 
 use super::model::{held, system_matrix, transition, StateMatrix, N_STATES};
 use super::predictor::{
-    deterministic, held_drive, initial_state, operating_point, report_matrix, reporting_offset,
+    deterministic, drive_map, initial_state, operating_point, report_matrix, reporting_offset,
     Report, StateVector, GRID_S,
 };
 use crate::errors::N_QUANTITIES;
@@ -520,17 +520,14 @@ impl SourcePredictor {
         let op = operating_point(&self.step_start, &self.now, &self.dv_n, h);
         let f: StateMatrix = system_matrix(&op, self.vertical);
         let (phi, mean) = transition(&f, h);
-        let mean6 = mean.fixed_view::<N_STATES, 6>(0, 0).into_owned();
+        // As `Predictor`: no drive into a held vertical velocity.
+        let mean6 = drive_map(&mean, self.vertical);
         let xs = self
             .x
             .iter()
             .zip(&self.u)
             .map(|(x, u)| {
-                let mut u9 = StateVector::zeros();
-                u9.fixed_rows_mut::<6>(0).copy_from(u);
-                // As `Predictor`: a held vertical velocity takes no drive.
-                held_drive(&mut u9, self.vertical);
-                let mut x = phi * x + mean * u9;
+                let mut x = phi * x + mean6 * u;
                 for i in 0..N_STATES {
                     if held(i, self.vertical) {
                         x[i] = 0.0;

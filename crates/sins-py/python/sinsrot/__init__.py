@@ -16,6 +16,9 @@ The Python face of the sinsrot engine (Rust): the same scenarios, runs and sweep
   a dict of NumPy columns).
 - :func:`tolerance`: calibration tolerances, as ``sinsrot tolerance``: the largest residual of
   each turntable angle that keeps an error inside a budget, each confirmed by simulation.
+- :func:`budget`: the error budget, as ``sinsrot budget``: what each error source alone
+  contributes to each error, predicted in one pass of the linear model, optionally verified
+  by simulation.
 - :func:`read_mcap`: the MCAP logs the CLI writes, as NumPy arrays per topic and field.
 - :mod:`sinsrot.equivalent`: the paper's equivalent-error equations (2)-(12), vectorized
   over NumPy arrays, in SI units (rad, rad/s, m/s², s).
@@ -28,6 +31,7 @@ attributes ``key``, ``value`` and ``allowed``. The engine's other refusals (run 
 """
 
 from . import equivalent
+from ._budget import budget
 from ._core import Scenario, ScenarioError, __version__
 from ._mcap import read_mcap, read_mcap_metadata
 from ._run import Result, predict, prediction_columns, run, series_columns
@@ -39,6 +43,7 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "__version__",
+    "budget",
     "equivalent",
     "predict",
     "prediction_columns",

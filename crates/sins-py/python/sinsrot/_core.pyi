@@ -21,6 +21,7 @@ __all__ = [
     "plan_sweep",
     "simulate_row_toml",
     "tolerance",
+    "budget",
     "read_mcap",
     "read_mcap_metadata",
     "eq_traditional_gyro",
@@ -220,6 +221,16 @@ def tolerance(
     scenario: Scenario, budget: str, jobs: Optional[Any] = None
 ) -> Tuple[List[Dict[str, Any]], Dict[str, Any]]:
     """Calibration tolerances: (rows, {budget and baseline})."""
+
+def budget(
+    scenario: Scenario,
+    at_s: Optional[float] = None,
+    verify: bool = False,
+    runs: int = 50,
+    sort: str = "horiz",
+    jobs: Optional[Any] = None,
+) -> Tuple[List[Dict[str, Any]], Dict[str, Any]]:
+    """The error budget: (rows, {at_s, sort, runs, chi2_ratio_interval, largest_angle_rad})."""
 
 def read_mcap(path: str) -> Dict[str, Dict[str, npt.NDArray[Any]]]:
     """Every topic of the MCAP file at ``path`` as ``{topic: {field: array}}``, JSON or

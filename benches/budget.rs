@@ -1,5 +1,5 @@
 //! The error budget of the shipped static scenario (1 h at 50 Hz, the paper's 0.1°/h preset:
-//! 16 sources and the sensor-product row) without `--verify`: one pass of the linear model
+//! 15 sources and the sensor-product row) without `--verify`: one pass of the linear model
 //! with a column per source (`sins_core::budget::analyse`). The bound is 1 s on one
 //! core; beside it, the full prediction alone (`predict`, the same truth and model).
 

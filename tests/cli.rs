@@ -1330,3 +1330,67 @@ fn a_sweep_logs_the_first_seed_of_each_combination_by_default() {
     assert_eq!(c, 2, "{e}");
     assert!(e.contains("--logs") && e.contains("first"), "{e}");
 }
+
+/// `sinsrot budget`: the four outputs, a verified budget identical whatever the thread count
+/// (each simulation is a job of its own, seeded by its index, so scheduling cannot change
+/// it), every verified row agreeing (the criteria of tests/budget.rs), and bad input refused
+/// with one line naming the flag, the value and what is allowed, writing nothing.
+#[test]
+fn budget_writes_its_outputs_verifies_and_refuses_bad_flags() {
+    let d = scratch_dir("cli_budget");
+    let base = ["budget", "static", "--set", "duration_s=120"];
+    let mut csvs = Vec::new();
+    for jobs in ["1", "2"] {
+        let out = format!("b{jobs}");
+        let (code, stdout, err) = sinsrot(
+            &d,
+            &[
+                &base[..],
+                &["--verify", "--runs", "20", "--jobs", jobs, "--out", &out],
+            ]
+            .concat(),
+        );
+        assert_eq!(code, 0, "{err}");
+        assert!(stdout.contains("total (RSS of 1σ)"), "{stdout}");
+        for f in ["budget.md", "budget.csv", "budget.json", "budget_horiz.svg"] {
+            assert!(d.join(&out).join(f).is_file(), "{f}");
+        }
+        csvs.push(d.join(&out).join("budget.csv"));
+    }
+    assert_same(&csvs[0], &csvs[1]);
+    let doc: serde_json::Value = serde_json::from_str(&read(&d.join("b1/budget.json"))).unwrap();
+    let rows = doc["rows"].as_array().unwrap();
+    // The paper preset's 15 sources (3 gyro biases; 3 accelerometer biases, scale factors,
+    // misalignments and Gauss-Markov biases), the sensor-product row, two totals.
+    let labels: Vec<&str> = rows.iter().map(|r| r["source"].as_str().unwrap()).collect();
+    assert_eq!(rows.len(), 18, "{labels:?}");
+    for r in rows {
+        let agrees = r["agrees"].as_str().unwrap();
+        let kind = r["kind"].as_str().unwrap();
+        match kind {
+            "mean" | "sigma" => assert_eq!(agrees, "yes", "{r}"),
+            _ => assert_eq!(agrees, "", "{r}"),
+        }
+    }
+    let svg = read(&d.join("b1/budget_horiz.svg"));
+    assert!(svg.starts_with("<?xml") && svg.contains("gyro z bias"));
+    for (args, want) in [
+        (
+            &["--sort", "altitude"][..],
+            "--sort: unknown quantity 'altitude'",
+        ),
+        (&["--at", "121"][..], "--at: 121 s is outside the run"),
+        (&["--at=-5"][..], "--at: -5 s is outside the run"),
+        (&["--at", "soon"][..], "--at: 'soon' is not a number"),
+        (&["--verify", "--runs", "0"][..], "--runs: 0"),
+    ] {
+        let (code, _, err) = sinsrot(&d, &[&base[..], args, &["--out", "bad"]].concat());
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(
+            err.contains(want) && err.contains("allowed"),
+            "{args:?}: {err}"
+        );
+    }
+    assert!(!d.join("bad").exists());
+}

@@ -165,8 +165,18 @@ fn verified_rows_agree_with_their_sources_simulated_alone() {
     e.gyro[1].bias_rw = 0.0;
     e.accel[2].white_density = 0.0;
     let b = analyse(&cfg, 120.0, 2, Some(40), &map, &|| false).unwrap();
+    // Against the tabulated quantiles χ²_{0.005, 39} = 19.996 and χ²_{0.995, 39} = 65.476
+    // (Abramowitz & Stegun 26.4): Wilson-Hilferty is within 1% of them at 39 dof.
     let (lo, hi) = chi2_interval(40);
-    assert!(lo > 0.7 && lo < 0.8 && hi > 1.2 && hi < 1.3, "{lo} {hi}");
+    let (want_lo, want_hi) = ((19.996f64 / 39.0).sqrt(), (65.476f64 / 39.0).sqrt());
+    assert!(
+        (lo - want_lo).abs() < 0.01 * want_lo,
+        "{lo} against {want_lo}"
+    );
+    assert!(
+        (hi - want_hi).abs() < 0.01 * want_hi,
+        "{hi} against {want_hi}"
+    );
     let mut checked = 0;
     for r in &b.rows {
         match r.entry.kind {

@@ -9,6 +9,10 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sins_core::budget::{analyse, check_at, check_runs, parse_quantity, Field, DEFAULT_RUNS};
+
+// The signature's literal default (a constant would show as `...` in the text signature the
+// stubs are checked against) is the CLI's.
+const _: () = assert!(DEFAULT_RUNS == 50);
 use sins_core::errors::QUANTITIES;
 use sins_core::tolerance::Series;
 
@@ -17,7 +21,7 @@ use sins_core::tolerance::Series;
 /// (rows as dicts of the CLI's columns, {at_s, sort, runs, chi2_ratio_interval,
 /// largest_angle_rad}).
 #[pyfunction]
-#[pyo3(signature = (scenario, at_s = None, verify = false, runs = DEFAULT_RUNS, sort = "horiz", jobs = None))]
+#[pyo3(signature = (scenario, at_s = None, verify = false, runs = 50, sort = "horiz", jobs = None))]
 pub fn budget<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,

@@ -189,3 +189,34 @@ fn verified_rows_agree_with_their_sources_simulated_alone() {
     }
     assert_eq!(checked, b.rows.len());
 }
+
+/// One geometry error (a calibrated computer with one residual, g-s γ): its row is the main
+/// pass's table column, there is no geometry interaction, and the rows still add up to the
+/// full prediction. δγ turns the reported heading by itself (docs/analytic.md §6.4): at the
+/// end the row's heading is −δγ to first order, within 1% (the remainder is the Earth-rate
+/// coupling of a 300-s attitude error, ~Ω·t ≈ 2e-2 of it at most, with most of it in roll
+/// and pitch; 1% is generous against the ~1e-3 seen in tests/analytic.rs).
+#[test]
+fn a_single_geometry_error_is_its_own_row_without_interaction() {
+    let mut cfg = additive(Structure::Modified);
+    cfg.nav.mode = FidelityMode::Physical;
+    cfg.turntable.assumed = AssumedGeometry::Calibrated;
+    cfg.turntable.residuals.tilt_gs = [0.0, 0.0, 30.0 * ARCSEC];
+    let b = analyse(&cfg, 300.0, 2, None, &map, &|| false).unwrap();
+    assert!(b
+        .rows
+        .iter()
+        .all(|r| r.entry.label != "geometry interaction"));
+    let g = b
+        .rows
+        .iter()
+        .find(|r| r.entry.key == "turntable.tilt_gs_deg[2]")
+        .unwrap();
+    let want = 30.0 / 3600.0;
+    assert!(
+        (g.at[2].abs() - want).abs() < 0.01 * want,
+        "heading {} against ±{want}",
+        g.at[2]
+    );
+    assert_superposition(&cfg);
+}

@@ -205,7 +205,7 @@ struct Planned {
 #[derive(Clone, Debug)]
 enum How {
     Column(usize),
-    Own(SimConfig),
+    Own(alloc::boxed::Box<SimConfig>),
     /// The table's column less the geometry rows.
     Interaction,
 }
@@ -234,7 +234,7 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
         });
     };
     let mut any_product = false;
-    for k in 0..6 {
+    for (k, name) in SENSOR.iter().enumerate() {
         let (s, gyro) = if k < 3 {
             (&e.gyro[k], true)
         } else {
@@ -253,7 +253,6 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
         };
         let (bias_unit, bias_scale) = if gyro { ("°/h", DPH) } else { ("µg", UG) };
         let bias_key = if gyro { "bias_dph" } else { "bias_ug" };
-        let name = SENSOR[k];
         if s.bias != 0.0 {
             let b = s.bias;
             push(
@@ -411,7 +410,9 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
     }
     // Initial errors, one component at a time.
     let ie = &cfg.nav.initial_errors;
-    let parts: [(&str, &str, [f64; 3], f64, &str, [&str; 3]); 3] = [
+    // (label, key, values, unit scale, unit, component names).
+    type Part<'a> = (&'a str, &'a str, [f64; 3], f64, &'a str, [&'a str; 3]);
+    let parts: [Part; 3] = [
         (
             "initial attitude",
             "nav.init_att_err_deg",
@@ -554,6 +555,13 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
                 } else {
                     "uncalibrated"
                 };
+                // A single geometry error is the table column itself (the scenario's own
+                // computer); with several, each needs a computer of its own.
+                let (how, sim) = if n_geo == 1 {
+                    (How::Column(cols.len() - 1), base.clone())
+                } else {
+                    (How::Own(alloc::boxed::Box::new(c.clone())), c)
+                };
                 out.push(Planned {
                     entry: entry(
                         format!("{label} ({what})"),
@@ -561,8 +569,8 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
                         format!("{} ″", g(d / ARCSEC)),
                         Kind::Mean,
                     ),
-                    how: How::Own(c.clone()),
-                    sim: Some(c),
+                    how,
+                    sim: Some(sim),
                 });
             }
             if t.encoder.scale_factor != 0.0 {
@@ -570,23 +578,21 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
                 c.turntable.assumed = AssumedGeometry::True;
                 out.push(Planned {
                     entry: encoder_scale_entry(cfg),
-                    how: How::Own(c.clone()),
+                    how: How::Own(alloc::boxed::Box::new(c.clone())),
                     sim: Some(c),
                 });
             }
-            if n_geo > 1 {
-                if table_col.is_some() {
-                    out.push(Planned {
-                        entry: entry(
-                            "geometry interaction".into(),
-                            "—".into(),
-                            "second order".into(),
-                            Kind::Interaction,
-                        ),
-                        how: How::Interaction,
-                        sim: None,
-                    });
-                }
+            if n_geo > 1 && table_col.is_some() {
+                out.push(Planned {
+                    entry: entry(
+                        "geometry interaction".into(),
+                        "—".into(),
+                        "second order".into(),
+                        Kind::Interaction,
+                    ),
+                    how: How::Interaction,
+                    sim: None,
+                });
             }
         }
     }

@@ -910,7 +910,7 @@ fn verify_rows(
                 let mut sd = [0.0; N_QUANTITIES];
                 for (q, s) in sd.iter_mut().enumerate() {
                     let mean = mine.iter().map(|v| v[0][q]).sum::<f64>() / k;
-                    let ss: f64 = mine.iter().map(|v| (v[0][q] - mean).powi(2)).sum();
+                    let ss: f64 = mine.iter().map(|v| (v[0][q] - mean) * (v[0][q] - mean)).sum();
                     *s = sqrt(ss / (k - 1.0));
                 }
                 // As predicted: the horizontal spread from the north and east ones.

@@ -220,3 +220,47 @@ fn a_single_geometry_error_is_its_own_row_without_interaction() {
     );
     assert_superposition(&cfg);
 }
+
+/// `--verify` in the physical mode with a calibrated computer: each residual alone (a
+/// computer of its own) and each sensor source on the calibrated table (less the table
+/// alone) agree with their predictions within 2% of their peak, as in the equivalent mode
+/// (tests/analytic.rs has the model within ~0.1% of a calibrated physical computer), on the
+/// horizontal error. Not on every quantity: a source that hardly moves one (the gyro y axis
+/// error's heading, 3e-2″) is met there by the product the linear model drops of its own
+/// attitude error (2.4e-5 rad) with the table's (γ's 1.5e-4 rad), ~4e-9 rad = 7e-4″, which
+/// is 2% of that tiny peak (docs/budget.md).
+#[test]
+fn verified_physical_mode_rows_agree_with_their_sources_simulated_alone() {
+    let mut cfg = additive(Structure::Modified);
+    cfg.duration_s = 120.0;
+    cfg.nav.mode = FidelityMode::Physical;
+    let t = &mut cfg.turntable;
+    t.assumed = AssumedGeometry::Calibrated;
+    t.residuals.tilt_gs = [60.0 * ARCSEC, -40.0 * ARCSEC, 30.0 * ARCSEC];
+    t.residuals.encoder = [20.0 * ARCSEC];
+    // Deterministic sources only: the Monte Carlo part is the equivalent-mode test's.
+    for s in cfg
+        .imu
+        .errors
+        .gyro
+        .iter_mut()
+        .chain(cfg.imu.errors.accel.iter_mut())
+    {
+        s.turn_on_sigma = 0.0;
+        s.markov_sigma = 0.0;
+        s.white_density = 0.0;
+        s.bias_rw = 0.0;
+    }
+    let b = analyse(&cfg, 120.0, 8, Some(2), &map, &|| false).unwrap();
+    let geometry = b
+        .rows
+        .iter()
+        .filter(|r| r.entry.key.starts_with("turntable.") && r.entry.kind == Kind::Mean)
+        .count();
+    assert_eq!(geometry, 4, "three g-s residuals and the encoder's");
+    for r in &b.rows {
+        if r.entry.kind == Kind::Mean {
+            assert_eq!(r.agrees, Some(true), "{r:?}");
+        }
+    }
+}

@@ -863,7 +863,21 @@ fn verify_rows(
     // What rounding leaves of a source without effect on the sort quantity: 1e-9 of the
     // largest row (the simulation's errors are differences of ~1e-16-accurate states).
     let largest = rows.iter().map(|r| r.max[sort]).fold(0.0f64, f64::max);
-    let floor = 1e-9 * largest + 1e-300;
+    let mut floor = 1e-9 * largest + 1e-300;
+    if matches!(sort, 3..=6 | 8) {
+        // The simulation's position resolution: a step moves latitude and longitude by
+        // v·dt/R, lost to rounding below half an ulp of the angle, so velocity errors under
+        // ulp·R/(2dt) never reach the position; over the run that is at most
+        // ulp·steps/2 of angle (ulp ≤ |angle|·ε). Met by calibration residuals of a few
+        // arcsec, whose velocity errors are ~1e-8 m/s.
+        let p = &cfg.trajectory.start.position;
+        let ulp = p.lat.abs().max(p.lon.abs()) * f64::EPSILON;
+        let angle = 0.5 * ulp * cfg.steps() as f64;
+        floor += match sort {
+            3 | 4 => angle / DEG,
+            _ => angle * 6.4e6,
+        };
+    }
     for (i, p) in planned.iter().enumerate() {
         let row = &mut rows[i];
         let mine: Vec<&Vec<[f64; N_QUANTITIES]>> = jobs
@@ -910,7 +924,10 @@ fn verify_rows(
                 let mut sd = [0.0; N_QUANTITIES];
                 for (q, s) in sd.iter_mut().enumerate() {
                     let mean = mine.iter().map(|v| v[0][q]).sum::<f64>() / k;
-                    let ss: f64 = mine.iter().map(|v| (v[0][q] - mean) * (v[0][q] - mean)).sum();
+                    let ss: f64 = mine
+                        .iter()
+                        .map(|v| (v[0][q] - mean) * (v[0][q] - mean))
+                        .sum();
                     *s = sqrt(ss / (k - 1.0));
                 }
                 // As predicted: the horizontal spread from the north and east ones.

@@ -186,7 +186,7 @@ fn table_only(cfg: &SimConfig) -> SimConfig {
     c
 }
 
-/// Sensor names and the unit text and scale of each term.
+/// The sensors by index (0..=2 gyros, 3..=5 accelerometers), as the rows name them.
 const SENSOR: [&str; 6] = [
     "gyro x", "gyro y", "gyro z", "accel x", "accel y", "accel z",
 ];

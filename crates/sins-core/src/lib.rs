@@ -65,6 +65,7 @@ pub mod analytic;
 pub mod attitude;
 #[cfg(feature = "std")]
 pub mod batch;
+pub mod budget;
 #[cfg(feature = "std")]
 pub mod compare;
 pub mod cycle;

@@ -56,9 +56,9 @@ use nalgebra::{Const, DMatrix, Dyn, Matrix3, OMatrix, SMatrix, SVector, Vector3}
 pub const GRID_S: f64 = 1.0;
 
 /// The error state (the layout of [`super::State`]).
-type StateVector = SVector<f64, N_STATES>;
+pub(super) type StateVector = SVector<f64, N_STATES>;
 /// The map from the error state to the twelve reported quantities.
-type Report = SMatrix<f64, N_QUANTITIES, N_STATES>;
+pub(super) type Report = SMatrix<f64, N_QUANTITIES, N_STATES>;
 
 /// A 9 × n_r matrix: one column per random bias state.
 type BiasColumns = OMatrix<f64, Const<N_STATES>, Dyn>;
@@ -244,7 +244,7 @@ fn euler_rate_matrix(e: &Euler) -> Matrix3<f64> {
 /// roll, pitch, heading turns b by E_b δe, so δe = −E_b⁻¹ C_n^b φ (E_b is singular only at
 /// ±90° pitch, where the angles themselves are). Position: north = (R_M + h) δL, east =
 /// (R_N + h) cos L δλ, as the simulation reports them.
-fn report_matrix(truth: &TruthState) -> Report {
+pub(super) fn report_matrix(truth: &TruthState) -> Report {
     let to_deg = 1.0 / DEG;
     let c_b_n = truth.euler.to_c_b_n().matrix();
     let e_b = euler_rate_matrix(&truth.euler);
@@ -269,7 +269,11 @@ fn report_matrix(truth: &TruthState) -> Report {
 
 /// The initial error state of `ie` at the true start `truth` (the inverse of the report map;
 /// see `sim::initial_nav_state`).
-fn initial_state(ie: &InitialErrors, truth: &TruthState, vertical: VerticalChannel) -> StateVector {
+pub(super) fn initial_state(
+    ie: &InitialErrors,
+    truth: &TruthState,
+    vertical: VerticalChannel,
+) -> StateVector {
     let mut x = StateVector::zeros();
     let c_b_n = truth.euler.to_c_b_n().matrix();
     let e_b = euler_rate_matrix(&truth.euler);
@@ -289,8 +293,54 @@ fn initial_state(ie: &InitialErrors, truth: &TruthState, vertical: VerticalChann
     x
 }
 
+/// The map Φ̄ from a step's [φ; δv] drive to the state, with no drive into a state the
+/// vertical channel holds: the mechanization resets a held vertical velocity every IMU
+/// interval, so a vertical specific-force error cannot reach the other states through it
+/// (through F's δv_U column over the step) as it would if it were held only at the grid
+/// points.
+pub(super) fn drive_map(
+    mean: &StateMatrix,
+    vertical: VerticalChannel,
+) -> SMatrix<f64, N_STATES, 6> {
+    let mut m = mean.fixed_view::<N_STATES, 6>(0, 0).into_owned();
+    for i in 0..6 {
+        if held(i, vertical) {
+            m.column_mut(i).fill(0.0);
+        }
+    }
+    m
+}
+
+/// Whether a physical-mode computer of `table` errs about it: a geometry or encoder offset it
+/// does not know exactly, or an encoder error it cannot know (scale factor, quantization).
+pub(super) fn misjudges_table(table: &crate::turntable::TurntableConfig) -> bool {
+    let exact = |e: &crate::turntable::Encoder| e.scale_factor == 0.0 && e.resolution_rad == 0.0;
+    let encoders_exact =
+        exact(&table.encoder) && table.outer.as_ref().is_none_or(|o| exact(&o.encoder));
+    !(table.computer_knows_the_table() && encoders_exact)
+}
+
+/// [`Predictor::reporting_offset_n`] of a computer `comp` that does not know the true
+/// geometry of the table `imu` sits on (both axes of a dual-axis table).
+pub(super) fn reporting_offset(
+    imu: &TurntableImu,
+    comp: &NavComputer,
+    truth: &TruthState,
+) -> Vector3<f64> {
+    let reading = imu.readings(truth.t);
+    let e = imu.true_c_g_b(truth.t).matrix() * comp.c_g_b(reading).matrix().transpose();
+    // E = exp(r×) ⇒ ε = −r (exact for any size; nalgebra's logarithm of a rotation).
+    let r = nalgebra::Rotation3::from_matrix_unchecked(e).scaled_axis();
+    truth.euler.to_c_b_n().matrix() * (-r)
+}
+
 /// The operating point of a step: the mean of its end states and its mean specific force.
-fn operating_point(a: &TruthState, b: &TruthState, dv_n: &Vector3<f64>, h: f64) -> OperatingPoint {
+pub(super) fn operating_point(
+    a: &TruthState,
+    b: &TruthState,
+    dv_n: &Vector3<f64>,
+    h: f64,
+) -> OperatingPoint {
     OperatingPoint {
         pos: Position {
             lat: 0.5 * (a.pos.lat + b.pos.lat),
@@ -330,13 +380,7 @@ impl Predictor {
             FidelityMode::Physical => Some(NavComputer::for_table(&cfg.turntable)),
         };
         let table = &cfg.turntable;
-        // Encoder errors the computer does not know: scale factors and quantization.
-        let exact =
-            |e: &crate::turntable::Encoder| e.scale_factor == 0.0 && e.resolution_rad == 0.0;
-        let encoders_exact =
-            exact(&table.encoder) && table.outer.as_ref().is_none_or(|o| exact(&o.encoder));
-        let geometry_error =
-            computer.is_some() && !(table.computer_knows_the_table() && encoders_exact);
+        let geometry_error = computer.is_some() && misjudges_table(table);
         let x = initial_state(&cfg.nav.initial_errors, start, vertical);
         let mut pr = Self {
             computer,
@@ -382,11 +426,7 @@ impl Predictor {
         let Some(comp) = self.computer.as_ref().filter(|_| self.geometry_error) else {
             return Vector3::zeros();
         };
-        let reading = self.imu.readings(truth.t);
-        let e = self.imu.true_c_g_b(truth.t).matrix() * comp.c_g_b(reading).matrix().transpose();
-        // E = exp(r×) ⇒ ε = −r (exact for any size; nalgebra's logarithm of a rotation).
-        let r = nalgebra::Rotation3::from_matrix_unchecked(e).scaled_axis();
-        truth.euler.to_c_b_n().matrix() * (-r)
+        reporting_offset(&self.imu, comp, truth)
     }
 
     /// Advances by one truth interval.
@@ -488,9 +528,7 @@ impl Predictor {
         let op = operating_point(&self.step_start, &self.now, &a.dv_n, h);
         let f: StateMatrix = system_matrix(&op, self.vertical);
         let (phi, mean) = transition(&f, h);
-        let mut u = StateVector::zeros();
-        u.fixed_rows_mut::<6>(0).copy_from(&a.u);
-        let mut x = phi * self.x + mean * u;
+        let mut x = phi * self.x + drive_map(&mean, self.vertical) * a.u;
         let mut p = if self.stochastic {
             self.propagate_covariance(&phi, &mean, h)
         } else {
@@ -515,7 +553,7 @@ impl Predictor {
         let a = &self.acc;
         let p = &self.p;
         // Φ̄ Γ: the bias states' effect on x over the step (Γ has only φ and δv rows).
-        let mean6 = mean.fixed_view::<N_STATES, 6>(0, 0).into_owned();
+        let mean6 = drive_map(mean, self.vertical);
         let b: BiasColumns = mean6 * &a.gamma;
         let c: BiasColumns = phi * &p.xr;
         let b_rr: BiasColumns = &b * &p.rr;

@@ -13,6 +13,7 @@
 //! | the vehicle's commanded motion | [`trajectory`] |
 //! | truth: attitude, velocity, position and exact body increments Δθ, Δv | [`truth`] |
 //! | the Earth: WGS-84 radii, normal gravity, Earth and transport rates | [`earth`] |
+//! | what the table is commanded to do: schemes, presets, each axis's motion, cycle integrals | [`scheme`] |
 //! | the turntable: schedule, rate error, tilts (eq. 6, 10), encoder | [`turntable`] |
 //! | each single-axis sensor's errors | [`sensor`] (noise from [`rng`]) |
 //! | what each sensor on its layer measures; the equivalent-mode body increments | [`imu`] |
@@ -84,6 +85,7 @@ pub mod rng;
 pub mod row;
 #[cfg(feature = "std")]
 pub mod scenario;
+pub mod scheme;
 pub mod sensor;
 pub mod sim;
 #[cfg(feature = "std")]

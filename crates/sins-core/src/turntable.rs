@@ -16,6 +16,7 @@
 use crate::attitude::rot_z;
 use crate::frames::{LinearMap, Rot, Vec3, B, F, G, R, S};
 use crate::math::{sin_cos, sinc};
+use crate::scheme::{AxisProfile, OuterAxis, Scheme, Segment};
 use crate::words::word_enum;
 use nalgebra::Matrix3;
 
@@ -431,6 +432,26 @@ impl TableMotion {
     }
 }
 
+impl AxisProfile {
+    /// The profile of `schedule` with rate error `rate_error_rps`, applied as
+    /// [`TableMotion::new`] applies it (`rate += err·signum(rate)` on every non-zero rate):
+    /// its angle, rate and breakpoints are [`TableMotion`]'s bit for bit.
+    pub fn from_schedule(schedule: &Schedule, rate_error_rps: f64) -> Self {
+        let segments = schedule
+            .phases()
+            .into_iter()
+            .map(|p| {
+                let mut r = p.rate_rps;
+                if r != 0.0 {
+                    r += rate_error_rps * r.signum();
+                }
+                Segment::uniform(p.duration_s, r)
+            })
+            .collect();
+        AxisProfile::new(segments)
+    }
+}
+
 /// Encoder: what the navigation computer reads of the table angle.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -506,6 +527,16 @@ pub struct TurntableConfig {
     pub residuals: Residuals,
     /// Encoder errors.
     pub encoder: Encoder,
+    /// The commanded scheme when the scenario gives one (`turntable.scheme` or
+    /// `[[turntable.steps]]`) instead of `schedule`; `None` = `schedule` alone commands the
+    /// table. A single-axis scheme with unbounded acceleration also sets an equivalent
+    /// `schedule`, which the engine runs today.
+    pub scheme: Option<Scheme>,
+    /// Angular acceleration limit of each gimbal axis, rad/s² (`f64::INFINITY` = a step in
+    /// rate, today's behaviour).
+    pub max_accel_rps2: f64,
+    /// Which axis of the fixed layer the outer gimbal axis lies along (dual-axis schemes).
+    pub outer_axis: OuterAxis,
 }
 
 impl Default for TurntableConfig {
@@ -519,6 +550,9 @@ impl Default for TurntableConfig {
             assumed: AssumedGeometry::Nominal,
             residuals: Residuals::default(),
             encoder: Encoder::default(),
+            scheme: None,
+            max_accel_rps2: f64::INFINITY,
+            outer_axis: OuterAxis::Y,
         }
     }
 }
@@ -613,6 +647,101 @@ mod tests {
         // Rate error adds to the magnitude.
         let err = TableMotion::new(&Schedule::Continuous { rate_rps: -w }, 0.01 * DEG);
         assert!((err.rate(1.0) + w + 0.01 * DEG).abs() < 1e-15);
+    }
+
+    #[test]
+    fn axis_profile_is_table_motion_bit_for_bit() {
+        // AxisProfile::from_schedule must perform TableMotion's float operations exactly, so
+        // the engine can move onto it without changing one result: compare the bits of
+        // angle and rate, is_linear_on/is_uniform_on and the breakpoints at many instants
+        // over several periods (including the instants of phase changes), with and without
+        // a rate error, for every kind of schedule.
+        let w = 6.0 * DEG;
+        let schedules = [
+            Schedule::None,
+            Schedule::Continuous { rate_rps: w },
+            Schedule::Continuous { rate_rps: -w },
+            Schedule::Reciprocating {
+                rate_rps: w,
+                amplitude_rad: 360.0 * DEG,
+            },
+            Schedule::Indexed {
+                rate_rps: w,
+                step_rad: 180.0 * DEG,
+                dwell_s: 0.0,
+            },
+            Schedule::Indexed {
+                rate_rps: -w,
+                step_rad: 90.0 * DEG,
+                dwell_s: 7.3,
+            },
+        ];
+        let mut checked = 0;
+        for sch in &schedules {
+            for err in [0.0, 0.013 * DEG, -0.2 * DEG] {
+                let tm = TableMotion::new(sch, err);
+                let ap = AxisProfile::from_schedule(sch, err);
+                let (mut b1, mut b2) = (alloc::vec::Vec::new(), alloc::vec::Vec::new());
+                for k in 0..20_000 {
+                    // An irrational step (≈ 0.0137 s) over 274 s, plus exact phase ends.
+                    let t = k as f64 * 0.013_7 * core::f64::consts::SQRT_2;
+                    for t in [t, (k / 100) as f64 * 15.0, (k / 100) as f64 * 60.0] {
+                        assert_eq!(tm.angle(t).to_bits(), ap.angle(t).to_bits(), "{sch:?} {t}");
+                        assert_eq!(tm.rate(t).to_bits(), ap.rate(t).to_bits(), "{sch:?} {t}");
+                        assert_eq!(tm.is_linear_on(t, t + 0.01), ap.is_uniform_on(t, t + 0.01));
+                        tm.breakpoints(t, t + 40.0, &mut b1);
+                        ap.breakpoints(t, t + 40.0, &mut b2);
+                        assert_eq!(b1, b2);
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 6 * 3 * 60_000);
+    }
+
+    #[test]
+    fn single_axis_presets_are_their_schedules_bit_for_bit() {
+        // With unbounded acceleration the presets continuous, reciprocating and indexed move
+        // the inner axis exactly as schedule = "continuous", "reciprocating" (±360°) and
+        // "indexed" (180°, no dwell) at the [turntable] defaults (6 °/s), rate error or not.
+        use crate::scheme::{preset, SchemePreset};
+        let w = 6.0 * DEG;
+        let pairs = [
+            (
+                SchemePreset::Continuous,
+                Schedule::Continuous { rate_rps: w },
+            ),
+            (
+                SchemePreset::Reciprocating,
+                Schedule::Reciprocating {
+                    rate_rps: w,
+                    amplitude_rad: 360.0 * DEG,
+                },
+            ),
+            (
+                SchemePreset::Indexed,
+                Schedule::Indexed {
+                    rate_rps: w,
+                    step_rad: 180.0 * DEG,
+                    dwell_s: 0.0,
+                },
+            ),
+        ];
+        for (p, sch) in pairs {
+            for err in [0.0, 0.02 * DEG] {
+                let tm = TableMotion::new(&sch, err);
+                let [inner, outer] = preset(p, OuterAxis::Y)
+                    .profiles([f64::INFINITY; 2], [err, 0.0])
+                    .unwrap();
+                for k in 0..5000 {
+                    let t = k as f64 * 0.173;
+                    assert_eq!(tm.angle(t).to_bits(), inner.angle(t).to_bits(), "{p} {t}");
+                    assert_eq!(tm.rate(t).to_bits(), inner.rate(t).to_bits(), "{p} {t}");
+                    assert_eq!(outer.angle(t), 0.0);
+                }
+            }
+        }
     }
 
     /// A geometry with every tilt of the order of a degree, none zero: the interval-mean tests'

@@ -544,6 +544,7 @@ impl Scenario {
                     bias_rad: t.encoder_bias_arcsec * ARCSEC,
                     scale_factor: t.encoder_scale_ppm * PPM,
                 },
+                ..TurntableConfig::default()
             },
             nav: NavConfig {
                 mode: n.mode,

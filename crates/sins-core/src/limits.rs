@@ -3,6 +3,7 @@
 //! `rate_hz = 1000`, which would otherwise run for days or fill a disk.
 
 use crate::scenario::Scenario;
+pub use crate::scheme::{MAX_TABLE_ACCEL_DPS2, MAX_TABLE_RATE_DPS};
 use std::string::String;
 
 /// Most IMU samples one run may have (≈ 10 minutes of compute at 1.5 M samples/s).
@@ -14,9 +15,52 @@ pub const MAX_LOGGED_PER_RUN: u64 = 2_000_000;
 /// any).
 pub const MAX_RUNS: usize = 100_000;
 
+/// The one-line message (naming the keys) of a scenario the engine cannot simulate yet:
+/// a dual-axis scheme, a bounded acceleration, or a single-axis step list that is not a
+/// continuous, reciprocating or indexed motion. Such scenarios are parsed and validated, but
+/// running one would simulate the wrong table.
+pub fn check_simulable(s: &Scenario) -> Result<(), String> {
+    let t = &s.turntable;
+    let Some(scheme) = t.resolved_scheme() else {
+        if let Some(a) = t.max_accel_dps2 {
+            return Err(format!(
+                "turntable.max_accel_dps2 = {a}: a bounded table acceleration is parsed but not \
+                 simulated yet (leave it out for a step in rate)"
+            ));
+        }
+        return Ok(());
+    };
+    let (key, value) = match t.scheme {
+        Some(p) => ("turntable.scheme", format!("\"{p}\"")),
+        None => ("turntable.steps", "[[turntable.steps]]".to_string()),
+    };
+    if scheme.is_dual() {
+        return Err(format!(
+            "{key} = {value}: dual-axis schemes are parsed but not simulated yet (the engine \
+             drives one axis today)"
+        ));
+    }
+    if let Some(a) = t.max_accel_dps2 {
+        return Err(format!(
+            "turntable.max_accel_dps2 = {a}: a bounded table acceleration is parsed but not \
+             simulated yet (leave it out for a step in rate)"
+        ));
+    }
+    if crate::turntable::Schedule::from_scheme(&scheme).is_none() {
+        return Err(format!(
+            "{key} = {value}: this single-axis step list is parsed but not simulated yet (the \
+             engine runs continuous, reciprocating (+φ then −φ at one rate) and indexed (one \
+             step at a rate, dwell after) schemes today)"
+        ));
+    }
+    Ok(())
+}
+
 /// The number of IMU intervals of `s`, or the one-line message (naming the keys) of a run
-/// beyond [`MAX_STEPS_PER_RUN`].
+/// beyond [`MAX_STEPS_PER_RUN`] or of a scheme the engine cannot simulate yet
+/// ([`check_simulable`]).
 pub fn checked_steps(s: &Scenario) -> Result<u64, String> {
+    check_simulable(s)?;
     let steps = s.to_sim_config().steps();
     if steps > MAX_STEPS_PER_RUN {
         return Err(format!(

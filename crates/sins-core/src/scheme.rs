@@ -291,7 +291,19 @@ pub struct Step {
     pub dwell_after_s: f64,
 }
 
+/// The highest table rate a scheme may command, °/s (the `[turntable]` rate limit).
+pub const MAX_TABLE_RATE_DPS: f64 = 360.0;
+/// The highest angular acceleration a scheme may command, °/s² (a precision table reaches
+/// tens to hundreds; beyond this a value is a unit mistake).
+pub const MAX_TABLE_ACCEL_DPS2: f64 = 1000.0;
+
 impl Step {
+    /// The cruise (or, for a triangular turn, peak) rate magnitude of this step at the
+    /// acceleration limit `max_accel_rps2`, rad/s, or why the step cannot be turned (its index
+    /// given as `index`).
+    pub fn cruise_rate_rps(&self, index: usize, max_accel_rps2: f64) -> Result<f64, SchemeError> {
+        turn_segments(index, self.angle_rad, self.drive, max_accel_rps2).map(|(w, _)| w)
+    }
     /// A step about `axis` by `angle_rad` at cruise rate `rate_rps`, without dwells.
     pub fn at_rate(axis: GimbalAxis, angle_rad: f64, rate_rps: f64) -> Self {
         Self {

@@ -326,6 +326,59 @@ impl Schedule {
     }
 }
 
+impl Schedule {
+    /// The schedule that moves the table exactly as `scheme` does with unbounded
+    /// acceleration, when there is one: a continuous inner rate, `+φ` then `−φ` at one rate
+    /// (reciprocating), or one step at a rate with a dwell after it (indexed). None for a
+    /// dual-axis scheme and for other step lists. The phases are then those of the scheme's
+    /// inner profile, bit for bit.
+    pub fn from_scheme(scheme: &Scheme) -> Option<Schedule> {
+        use crate::scheme::{Drive, GimbalAxis};
+        if scheme.is_dual() {
+            return None;
+        }
+        match scheme {
+            Scheme::Continuous { inner_rps, .. } => Some(if *inner_rps == 0.0 {
+                Schedule::None
+            } else {
+                Schedule::Continuous {
+                    rate_rps: *inner_rps,
+                }
+            }),
+            Scheme::Steps(steps) => {
+                let rate = |k: usize| match steps[k].drive {
+                    Drive::Rate(w) if steps[k].axis == GimbalAxis::Inner => Some(w),
+                    _ => None,
+                };
+                match steps.as_slice() {
+                    [s] if s.dwell_before_s == 0.0 => Some(Schedule::Indexed {
+                        rate_rps: rate(0)? * s.angle_rad.signum(),
+                        step_rad: s.angle_rad.abs(),
+                        dwell_s: s.dwell_after_s,
+                    }),
+                    [a, b]
+                        if a.angle_rad > 0.0
+                            && b.angle_rad == -a.angle_rad
+                            && rate(0)? == rate(1)?
+                            && [
+                                a.dwell_before_s,
+                                a.dwell_after_s,
+                                b.dwell_before_s,
+                                b.dwell_after_s,
+                            ] == [0.0; 4] =>
+                    {
+                        Some(Schedule::Reciprocating {
+                            rate_rps: rate(0)?,
+                            amplitude_rad: a.angle_rad,
+                        })
+                    }
+                    _ => None,
+                }
+            }
+        }
+    }
+}
+
 /// The true motion of the table: the commanded schedule with a rate error.
 ///
 /// θ(t) is evaluated in closed form from the phase list (no accumulation over time), so a

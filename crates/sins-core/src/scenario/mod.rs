@@ -39,6 +39,7 @@ use crate::attitude::Euler;
 use crate::earth::Position;
 use crate::math::{ARCSEC, DEG, DPH, UG};
 use crate::nav::{FidelityMode, InitialErrors, Initialisation, NavConfig, VerticalChannel};
+use crate::scheme::{preset, Drive, OuterAxis, Scheme, SchemePreset, Step};
 use crate::sensor::{ImuErrors, SensorErrors};
 use crate::sim::{ImuConfig, SimConfig};
 use crate::trajectory::{Segment, StartState, Trajectory};
@@ -47,6 +48,8 @@ use crate::turntable::{
     TurntableConfig,
 };
 use crate::words::word_enum;
+
+pub use crate::scheme::GimbalAxis;
 
 /// The canonical form of a key path in override syntax: keys joined by `.`, array indices
 /// in brackets (`segment.2.duration_s` → `segment[2].duration_s`), the form in which errors
@@ -208,8 +211,44 @@ word_enum! {
     }
 }
 
-/// `[turntable]`: schedule, rate error, structure, true geometry and encoder.
+/// `[[turntable.steps]]`: one step of a custom scheme, in file units.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct StepSpec {
+    /// The gimbal axis that turns.
+    pub axis: GimbalAxis,
+    /// The angle, ° (≠ 0; its sign is the sense).
+    pub angle_deg: f64,
+    /// Cruise rate magnitude, °/s (exactly one of `rate_dps` and `duration_s`).
+    pub rate_dps: Option<f64>,
+    /// Duration of the turn, s.
+    pub duration_s: Option<f64>,
+    /// Dwell before the turn, s.
+    pub dwell_before_s: f64,
+    /// Dwell after the turn, s.
+    pub dwell_after_s: f64,
+}
+
+impl StepSpec {
+    /// The step in SI units.
+    pub fn to_step(&self) -> Step {
+        Step {
+            axis: self.axis,
+            angle_rad: self.angle_deg * DEG,
+            drive: match (self.rate_dps, self.duration_s) {
+                (Some(r), _) => Drive::Rate(r * DEG),
+                (None, Some(t)) => Drive::Duration(t),
+                // Validated: one of them is given.
+                (None, None) => Drive::Rate(f64::NAN),
+            },
+            dwell_before_s: self.dwell_before_s,
+            dwell_after_s: self.dwell_after_s,
+        }
+    }
+}
+
+/// `[turntable]`: schedule, rate error, structure, true geometry and encoder.
+#[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TurntableSpec {
     /// Rotation schedule.
@@ -239,6 +278,42 @@ pub struct TurntableSpec {
     pub encoder_bias_arcsec: f64,
     /// Encoder scale-factor error, ppm.
     pub encoder_scale_ppm: f64,
+    /// `scheme`: a named scheme instead of `schedule` (None = not given).
+    pub scheme: Option<SchemePreset>,
+    /// `[[turntable.steps]]`: a custom scheme instead of `schedule` (empty = not given).
+    pub steps: Vec<StepSpec>,
+    /// `max_accel_dps2`: the angular acceleration limit of each gimbal axis, °/s² (None =
+    /// unbounded, a step in rate: today's behaviour).
+    pub max_accel_dps2: Option<f64>,
+    /// `outer_axis`: the fixed-layer axis ("x" or "y") the outer gimbal axis lies along.
+    pub outer_axis: OuterAxis,
+}
+
+impl TurntableSpec {
+    /// The scheme this table is commanded with, resolved (SI): the preset of `scheme`, the
+    /// `[[turntable.steps]]`, or None when `schedule` commands the table.
+    pub fn resolved_scheme(&self) -> Option<Scheme> {
+        match self.scheme {
+            Some(p) => Some(preset(p, self.outer_axis)),
+            None if !self.steps.is_empty() => Some(Scheme::Steps(
+                self.steps.iter().map(StepSpec::to_step).collect(),
+            )),
+            None => None,
+        }
+    }
+    /// What commands the table, as the summary's `scheme` column spells it: the preset's
+    /// name, `custom` for `[[turntable.steps]]`, otherwise the schedule's word.
+    pub fn scheme_label(&self) -> &'static str {
+        match self.scheme {
+            Some(p) => p.as_str(),
+            None if !self.steps.is_empty() => "custom",
+            None => self.schedule.as_str(),
+        }
+    }
+    /// The acceleration limit in rad/s² (`f64::INFINITY` when unbounded).
+    pub fn max_accel_rps2(&self) -> f64 {
+        self.max_accel_dps2.map_or(f64::INFINITY, |a| a * DEG)
+    }
 }
 
 /// `[nav]`: fidelity mode, initialisation, assumed geometry and its calibration, vertical
@@ -335,6 +410,10 @@ impl Default for TurntableSpec {
             fixed_to_body_deg: [0.0; 3],
             encoder_bias_arcsec: 0.0,
             encoder_scale_ppm: 0.0,
+            scheme: None,
+            steps: Vec::new(),
+            max_accel_dps2: None,
+            outer_axis: OuterAxis::Y,
         }
     }
 }
@@ -492,16 +571,22 @@ impl Scenario {
             })
             .collect();
         let t = &self.turntable;
-        let schedule = match t.schedule {
-            ScheduleKind::None => Schedule::None,
-            ScheduleKind::Continuous => Schedule::Continuous {
+        let scheme = t.resolved_scheme();
+        let from_scheme = scheme
+            .as_ref()
+            .filter(|_| t.max_accel_dps2.is_none())
+            .and_then(Schedule::from_scheme);
+        let schedule = match (from_scheme, t.schedule) {
+            (Some(s), _) => s,
+            (None, ScheduleKind::None) => Schedule::None,
+            (None, ScheduleKind::Continuous) => Schedule::Continuous {
                 rate_rps: t.rate_dps * DEG,
             },
-            ScheduleKind::Reciprocating => Schedule::Reciprocating {
+            (None, ScheduleKind::Reciprocating) => Schedule::Reciprocating {
                 rate_rps: t.rate_dps * DEG,
                 amplitude_rad: t.amplitude_deg * DEG,
             },
-            ScheduleKind::Indexed => Schedule::Indexed {
+            (None, ScheduleKind::Indexed) => Schedule::Indexed {
                 rate_rps: t.rate_dps * DEG,
                 step_rad: t.step_deg * DEG,
                 dwell_s: t.dwell_s,
@@ -544,7 +629,9 @@ impl Scenario {
                     bias_rad: t.encoder_bias_arcsec * ARCSEC,
                     scale_factor: t.encoder_scale_ppm * PPM,
                 },
-                ..TurntableConfig::default()
+                scheme,
+                max_accel_rps2: t.max_accel_rps2(),
+                outer_axis: t.outer_axis,
             },
             nav: NavConfig {
                 mode: n.mode,

@@ -6,11 +6,15 @@
 
 use super::error::{suggest, ScenarioError};
 use super::literal::fmt_value;
+use super::StepSpec;
 use super::{
     AccelSpec, CalibrationSpec, GyroSpec, ImuSpec, NavSpec, Scenario, ScheduleKind, SegmentSpec,
     StartSpec, TurntableSpec,
 };
-use crate::turntable::AssumedGeometry;
+use crate::scheme::{
+    GimbalAxis, SchemeError, SchemePreset, MAX_TABLE_ACCEL_DPS2, MAX_TABLE_RATE_DPS,
+};
+use crate::turntable::{AssumedGeometry, Structure};
 use crate::words::{self, Word};
 use toml::{Table, Value};
 
@@ -134,6 +138,11 @@ const TABLE_RATE_ERR: Range = Range::sym(1.0, "°/s");
 const AMPLITUDE: Range = Range::pos(3600.0, "°");
 const STEP: Range = Range::pos(360.0, "°");
 const DWELL: Range = Range::closed(0.0, 3600.0, "s");
+const STEP_ANGLE: Range = Range::sym(3600.0, "°");
+const STEP_RATE: Range = Range::pos(MAX_TABLE_RATE_DPS, "°/s");
+const STEP_DURATION: Range = Range::pos(86_400.0, "s");
+const STEP_DWELL: Range = Range::closed(0.0, 86_400.0, "s");
+const MAX_ACCEL: Range = Range::pos(MAX_TABLE_ACCEL_DPS2, "°/s²");
 const TILT: Range = Range::sym(10.0, "°");
 const ENC_BIAS: Range = Range::sym(36_000.0, "arcsec");
 const ENC_SCALE: Range = Range::sym(1e5, "ppm");
@@ -214,6 +223,18 @@ pub(crate) const TURNTABLE_KEYS: &[&str] = &[
     "fixed_to_body_deg",
     "encoder_bias_arcsec",
     "encoder_scale_ppm",
+    "scheme",
+    "steps",
+    "max_accel_dps2",
+    "outer_axis",
+];
+pub(crate) const STEP_KEYS: &[&str] = &[
+    "axis",
+    "angle_deg",
+    "rate_dps",
+    "duration_s",
+    "dwell_before_s",
+    "dwell_after_s",
 ];
 pub(crate) const NAV_KEYS: &[&str] = &[
     "mode",
@@ -770,7 +791,21 @@ fn parse_turntable(s: &Sec) -> Result<TurntableSpec> {
         fixed_to_body_deg: s.arr3("fixed_to_body_deg", d.fixed_to_body_deg, &TILT)?,
         encoder_bias_arcsec: s.num("encoder_bias_arcsec", d.encoder_bias_arcsec, &ENC_BIAS)?,
         encoder_scale_ppm: s.num("encoder_scale_ppm", d.encoder_scale_ppm, &ENC_SCALE)?,
+        scheme: match s.get("scheme") {
+            None => None,
+            Some(_) => Some(s.word::<SchemePreset>("scheme", SchemePreset::Continuous)?),
+        },
+        steps: parse_steps(s)?,
+        max_accel_dps2: match s.get("max_accel_dps2") {
+            None => None,
+            Some(v) => Some(number(&s.key("max_accel_dps2"), v, &MAX_ACCEL)?),
+        },
+        outer_axis: s.word("outer_axis", d.outer_axis)?,
     };
+    if t.scheme.is_some() || s.get("steps").is_some() {
+        check_scheme(s, &t)?;
+        return Ok(t);
+    }
     if t.schedule == ScheduleKind::None {
         return Ok(t);
     }
@@ -808,6 +843,205 @@ fn parse_turntable(s: &Sec) -> Result<TurntableSpec> {
         ));
     }
     Ok(t)
+}
+
+/// `[[turntable.steps]]`: each step's keys and ranges (the combinations are checked by
+/// [`check_scheme`]).
+fn parse_steps(s: &Sec) -> Result<Vec<StepSpec>> {
+    let Some(v) = s.get("steps") else {
+        return Ok(Vec::new());
+    };
+    let key = s.key("steps");
+    let expected = "an array of tables ([[turntable.steps]] sections), at least one";
+    let Value::Array(items) = v else {
+        return Err(ScenarioError::wrong_type(&key, v, expected));
+    };
+    if items.is_empty() {
+        return Err(ScenarioError::not_allowed(&key, v, expected));
+    }
+    let mut out = Vec::with_capacity(items.len());
+    for (i, item) in items.iter().enumerate() {
+        let path = format!("{key}[{i}]");
+        let Value::Table(t) = item else {
+            return Err(ScenarioError::wrong_type(
+                &path,
+                item,
+                "a table (a [[turntable.steps]] section)",
+            ));
+        };
+        let st = Sec {
+            t: Some(t),
+            label: "[[turntable.steps]]".to_string(),
+            path,
+        };
+        st.check_keys(STEP_KEYS)?;
+        let axis = match st.get("axis") {
+            None => {
+                return Err(ScenarioError::missing(
+                    &st.key("axis"),
+                    format!(
+                        "{} (every step names its gimbal axis)",
+                        one_of(&GimbalAxis::WORDS)
+                    ),
+                ))
+            }
+            Some(_) => st.word("axis", GimbalAxis::Inner)?,
+        };
+        let angle_deg = st.num_required("angle_deg", &STEP_ANGLE, "every step needs one")?;
+        if angle_deg == 0.0 {
+            return Err(ScenarioError::not_allowed(
+                &st.key("angle_deg"),
+                &st.shown("angle_deg", angle_deg),
+                format!(
+                    "a non-zero number in {} (its sign is the sense)",
+                    STEP_ANGLE.interval()
+                ),
+            ));
+        }
+        let opt = |k: &str, r: &Range| -> Result<Option<f64>> {
+            st.get(k).map(|v| number(&st.key(k), v, r)).transpose()
+        };
+        let rate_dps = opt("rate_dps", &STEP_RATE)?;
+        let duration_s = opt("duration_s", &STEP_DURATION)?;
+        if rate_dps.is_some() == duration_s.is_some() {
+            let k = st.key("rate_dps");
+            let why = format!(
+                "exactly one of rate_dps ({}, the cruise rate) and duration_s ({}, the turn's \
+                 time)",
+                STEP_RATE.describe(),
+                STEP_DURATION.describe()
+            );
+            return Err(match st.get("rate_dps") {
+                Some(v) => ScenarioError::not_allowed(&k, v, why),
+                None => ScenarioError::missing(&k, why),
+            });
+        }
+        out.push(StepSpec {
+            axis,
+            angle_deg,
+            rate_dps,
+            duration_s,
+            dwell_before_s: st.num("dwell_before_s", 0.0, &STEP_DWELL)?,
+            dwell_after_s: st.num("dwell_after_s", 0.0, &STEP_DWELL)?,
+        });
+    }
+    Ok(out)
+}
+
+/// The checks of a scheme as a whole: not together with a schedule or with the other way of
+/// giving a scheme; a dual-axis scheme only on a table that carries the whole IMU on its
+/// inner gimbal (`structure = "traditional"`); every step feasible at the acceleration
+/// limit, within the rate limit, and with a positive rate after the rate error.
+fn check_scheme(s: &Sec, t: &TurntableSpec) -> Result<()> {
+    if t.scheme.is_some() && !t.steps.is_empty() {
+        return Err(ScenarioError::not_allowed(
+            &s.key("steps"),
+            s.get("steps").unwrap_or(&Value::Array(Vec::new())),
+            "no [[turntable.steps]] together with turntable.scheme (give one of them)",
+        ));
+    }
+    let (skey, sval) = if t.scheme.is_some() {
+        ("scheme", s.shown_word("scheme", t.scheme_label()))
+    } else {
+        ("steps", Value::String("[[turntable.steps]]".into()))
+    };
+    if t.schedule != ScheduleKind::None {
+        return Err(ScenarioError::not_allowed(
+            &s.key("schedule"),
+            &s.shown_word("schedule", t.schedule.as_str()),
+            format!(
+                "\"none\" (or no schedule key) with turntable.{skey}: the scheme commands the \
+                 table"
+            ),
+        ));
+    }
+    let Some(scheme) = t.resolved_scheme() else {
+        return Ok(());
+    };
+    // Which key an error of step k names: its own key for [[turntable.steps]], the scheme
+    // (or the acceleration limit) for a preset.
+    let step_key = |k: usize, sub: &str| -> (String, Value) {
+        if t.scheme.is_some() {
+            (s.key(skey), sval.clone())
+        } else {
+            let path = format!("{}[{k}].{sub}", s.key("steps"));
+            let v = s
+                .get("steps")
+                .and_then(|v| v.get(k))
+                .and_then(|v| v.get(sub))
+                .cloned()
+                .unwrap_or(Value::String(String::new()));
+            (path, v)
+        }
+    };
+    if scheme.is_dual() && t.structure == Structure::Modified {
+        let k = match &scheme {
+            crate::scheme::Scheme::Steps(st) => st
+                .iter()
+                .position(|x| x.axis == GimbalAxis::Outer)
+                .unwrap_or(0),
+            _ => 0,
+        };
+        let (key, v) = step_key(k, "axis");
+        return Err(ScenarioError::not_allowed(
+            &key,
+            &v,
+            "inner-axis steps only with structure = \"modified\" (a dual-axis table carries \
+             the whole IMU on its inner gimbal: set turntable.structure = \"traditional\")",
+        ));
+    }
+    let accel = t.max_accel_rps2();
+    if let crate::scheme::Scheme::Steps(steps) = &scheme {
+        for (k, st) in steps.iter().enumerate() {
+            let w = match st.cruise_rate_rps(k, accel) {
+                Ok(w) => w,
+                Err(SchemeError::DurationTooShort { min_duration_s, .. }) => {
+                    let (key, v) = step_key(k, "duration_s");
+                    return Err(ScenarioError::not_allowed(
+                        &key,
+                        &v,
+                        format!(
+                            "a duration of at least {min_duration_s:.6} s for step {} ({}°) at \
+                             max_accel_dps2 = {} (A·T² ≥ 4|φ|), or a larger max_accel_dps2",
+                            k + 1,
+                            st.angle_rad / crate::math::DEG,
+                            t.max_accel_dps2.unwrap_or(f64::INFINITY)
+                        ),
+                    ));
+                }
+                Err(e) => {
+                    let (key, v) = step_key(k, "angle_deg");
+                    return Err(ScenarioError::not_allowed(&key, &v, e.to_string()));
+                }
+            };
+            let wd = w / crate::math::DEG;
+            if wd > MAX_TABLE_RATE_DPS {
+                let (key, v) = step_key(k, "duration_s");
+                return Err(ScenarioError::not_allowed(
+                    &key,
+                    &v,
+                    format!(
+                        "a duration that keeps the cruise rate within {MAX_TABLE_RATE_DPS} °/s \
+                         (step {} needs {wd:.6} °/s)",
+                        k + 1
+                    ),
+                ));
+            }
+            if wd + t.rate_error_dps <= 0.0 {
+                return Err(ScenarioError::not_allowed(
+                    &s.key("rate_error_dps"),
+                    &s.shown("rate_error_dps", t.rate_error_dps),
+                    format!(
+                        "{} with every step's cruise rate + rate_error_dps > 0 (step {} \
+                         cruises at {wd} °/s)",
+                        TABLE_RATE_ERR.describe(),
+                        k + 1
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn parse_nav(s: &Sec) -> Result<NavSpec> {

@@ -1245,3 +1245,211 @@ fn tilted_sensors_reads_writes_and_converts() {
         "true",
     );
 }
+
+// ---------------------------------------------------------------- schemes
+
+/// `turntable.scheme`, `[[turntable.steps]]`, `max_accel_dps2` and `outer_axis` are read,
+/// resolved into the scheme of `TurntableConfig`, and written back so that they parse to the
+/// same scenario.
+#[test]
+fn schemes_are_read_resolved_and_written_back() {
+    use crate::scheme::{preset, Drive, OuterAxis, Scheme, SchemePreset, Step};
+    let s = parse(
+        "[turntable]\nscheme = \"16-position\"\nstructure = \"traditional\"\nouter_axis = \"x\"",
+    );
+    assert_eq!(s.turntable.scheme, Some(SchemePreset::SixteenPosition));
+    let c = s.to_sim_config();
+    assert_eq!(
+        c.turntable.scheme,
+        Some(preset(SchemePreset::SixteenPosition, OuterAxis::X))
+    );
+    assert_eq!(c.turntable.outer_axis, OuterAxis::X);
+    assert_eq!(c.turntable.max_accel_rps2, f64::INFINITY);
+    assert_eq!(c.turntable.schedule, Schedule::None);
+    assert_eq!(parse(&s.to_toml()), s);
+    let text = "[turntable]\nmax_accel_dps2 = 2.5\n\
+                [[turntable.steps]]\naxis = \"inner\"\nangle_deg = 90\nrate_dps = 6\ndwell_after_s = 5\n\
+                [[turntable.steps]]\naxis = \"inner\"\nangle_deg = -90\nduration_s = 20\ndwell_before_s = 1.5\n";
+    let s = parse(text);
+    let c = s.to_sim_config();
+    assert_eq!(
+        c.turntable.scheme,
+        Some(Scheme::Steps(vec![
+            Step {
+                dwell_after_s: 5.0,
+                ..Step::at_rate(GimbalAxis::Inner, 90.0 * DEG, 6.0 * DEG)
+            },
+            Step {
+                axis: GimbalAxis::Inner,
+                angle_rad: -90.0 * DEG,
+                drive: Drive::Duration(20.0),
+                dwell_before_s: 1.5,
+                dwell_after_s: 0.0,
+            },
+        ]))
+    );
+    assert_eq!(c.turntable.max_accel_rps2, 2.5 * DEG);
+    assert_eq!(s.turntable.scheme_label(), "custom");
+    assert_eq!(parse(&s.to_toml()), s);
+    // Overrides reach the steps (what `--scheme-file` and sweeps use).
+    let o = s
+        .with_override("turntable.steps[1].duration_s", "30")
+        .unwrap();
+    assert_eq!(o.turntable.steps[1].duration_s, Some(30.0));
+    // A scenario without scheme keys writes none of them: run ids stay as they were.
+    assert!(!parse(STATIC).to_toml().contains("scheme"));
+}
+
+/// A single-axis scheme with unbounded acceleration that is a continuous, reciprocating or
+/// indexed motion becomes that schedule (so today's engine runs it exactly as the schedule);
+/// any other scheme keeps `Schedule::None` and the engine refuses it with one line.
+#[test]
+fn simple_single_axis_schemes_become_their_schedules() {
+    let pairs = [
+        ("scheme = \"continuous\"", "schedule = \"continuous\""),
+        ("scheme = \"reciprocating\"", "schedule = \"reciprocating\""),
+        ("scheme = \"indexed\"", "schedule = \"indexed\""),
+    ];
+    for (a, b) in pairs {
+        let sa = parse(&format!("[turntable]\n{a}")).to_sim_config();
+        let sb = parse(&format!("[turntable]\n{b}")).to_sim_config();
+        assert_eq!(sa.turntable.schedule, sb.turntable.schedule, "{a}");
+        assert_ne!(sa.turntable.schedule, Schedule::None);
+        assert!(crate::limits::check_simulable(&parse(&format!("[turntable]\n{a}"))).is_ok());
+    }
+    let refused = [
+        ("[turntable]\nscheme = \"4-stage\"", "turntable.scheme = \"4-stage\": this single-axis step list is parsed but not simulated yet"),
+        ("[turntable]\nscheme = \"8-position\"\nstructure = \"traditional\"", "turntable.scheme = \"8-position\": dual-axis schemes are parsed but not simulated yet"),
+        ("[turntable]\nscheme = \"continuous\"\nmax_accel_dps2 = 1", "turntable.max_accel_dps2 = 1: a bounded table acceleration is parsed but not simulated yet"),
+    ];
+    for (text, msg) in refused {
+        let s = parse(text);
+        assert_eq!(
+            s.to_sim_config().turntable.schedule,
+            Schedule::None,
+            "{text}"
+        );
+        let e = crate::limits::checked_steps(&s).unwrap_err();
+        assert!(e.starts_with(msg) && !e.contains('\n'), "{e}");
+    }
+}
+
+/// Bad scheme input: one line naming the key, the value and what is allowed.
+#[test]
+fn bad_schemes_name_their_key() {
+    let step = |body: &str| format!("[[turntable.steps]]\n{body}\n");
+    let ok = "axis = \"inner\"\nangle_deg = 180\nrate_dps = 6";
+    // Zero angle.
+    let e = err(
+        &step("axis = \"inner\"\nangle_deg = 0\nrate_dps = 6"),
+        "turntable.steps[0].angle_deg",
+        "0",
+    );
+    assert!(e.to_string().contains("non-zero"), "{e}");
+    // Negative dwell.
+    let e = err(
+        &step(&format!("{ok}\ndwell_after_s = -1")),
+        "turntable.steps[0].dwell_after_s",
+        "-1",
+    );
+    assert!(e.to_string().contains("[0, 86400] s"), "{e}");
+    // Unknown axis.
+    let e = err(
+        &step("axis = \"middle\"\nangle_deg = 180\nrate_dps = 6"),
+        "turntable.steps[0].axis",
+        "\"middle\"",
+    );
+    assert!(e.to_string().contains("\"inner\", \"outer\""), "{e}");
+    // Missing axis; rate and duration both or neither.
+    err(
+        &step("angle_deg = 180\nrate_dps = 6"),
+        "turntable.steps[0].axis",
+        "",
+    );
+    err(
+        &step("axis = \"inner\"\nangle_deg = 180"),
+        "turntable.steps[0].rate_dps",
+        "",
+    );
+    err(
+        &step(&format!("{ok}\nduration_s = 3")),
+        "turntable.steps[0].rate_dps",
+        "6",
+    );
+    // A rate beyond the table's limit, a duration that would need one, an acceleration
+    // beyond its limit, a duration too short at the acceleration limit.
+    let e = err(
+        &step("axis = \"inner\"\nangle_deg = 180\nrate_dps = 400"),
+        "turntable.steps[0].rate_dps",
+        "400",
+    );
+    assert!(e.to_string().contains("(0, 360] °/s"), "{e}");
+    let e = err(
+        &step("axis = \"inner\"\nangle_deg = 180\nduration_s = 0.25"),
+        "turntable.steps[0].duration_s",
+        "0.25",
+    );
+    assert!(e.to_string().contains("within 360 °/s"), "{e}");
+    let e = err(
+        &format!("[turntable]\nmax_accel_dps2 = 5000\n{}", step(ok)),
+        "turntable.max_accel_dps2",
+        "5000",
+    );
+    assert!(e.to_string().contains("(0, 1000] °/s²"), "{e}");
+    let e = err(
+        &format!(
+            "[turntable]\nmax_accel_dps2 = 1\n{}",
+            step("axis = \"inner\"\nangle_deg = 180\nduration_s = 20")
+        ),
+        "turntable.steps[0].duration_s",
+        "20",
+    );
+    assert!(e.to_string().contains("at least 26.832816 s"), "{e}");
+    // An outer-axis step on the single-axis (modified) structure; the same preset.
+    let e = err(
+        &step("axis = \"outer\"\nangle_deg = 180\nrate_dps = 6"),
+        "turntable.steps[0].axis",
+        "\"outer\"",
+    );
+    assert!(e.to_string().contains("structure = \"traditional\""), "{e}");
+    err(
+        "[turntable]\nscheme = \"8-position\"",
+        "turntable.scheme",
+        "\"8-position\"",
+    );
+    assert!(Scenario::from_toml_str(&format!(
+        "[turntable]\nstructure = \"traditional\"\n{}",
+        step("axis = \"outer\"\nangle_deg = 180\nrate_dps = 6")
+    ))
+    .is_ok());
+    // An empty step list; an unknown preset; scheme with schedule; scheme with steps.
+    err("[turntable]\nsteps = []", "turntable.steps", "[]");
+    let e = err(
+        "[turntable]\nscheme = \"4-stages\"",
+        "turntable.scheme",
+        "\"4-stages\"",
+    );
+    assert!(e.to_string().contains("did you mean \"4-stage\""), "{e}");
+    let e = err(
+        "[turntable]\nschedule = \"continuous\"\nscheme = \"4-stage\"",
+        "turntable.schedule",
+        "\"continuous\"",
+    );
+    assert!(e.to_string().contains("\"none\""), "{e}");
+    err(
+        &format!("[turntable]\nscheme = \"4-stage\"\n{}", step(ok)),
+        "turntable.steps",
+        "",
+    );
+    // An unknown key in a step; a bad outer axis.
+    err(
+        &step(&format!("{ok}\nangle_dps = 3")),
+        "turntable.steps[0].angle_dps",
+        "",
+    );
+    err(
+        "[turntable]\nouter_axis = \"z\"",
+        "turntable.outer_axis",
+        "\"z\"",
+    );
+}

@@ -203,6 +203,38 @@ fn sections_with(sc: &Scenario, minimal_imu: bool, every_key: bool) -> Vec<Secti
         ("encoder_bias_arcsec", f(t.encoder_bias_arcsec)),
         ("encoder_scale_ppm", f(t.encoder_scale_ppm)),
     ]);
+    // The scheme keys came after the others: written only when given (or, for
+    // `outer_axis`, when it differs from its default), so that run ids stay as they were.
+    if let Some(p) = t.scheme {
+        table.push(("scheme", s(p.as_str())));
+    }
+    if !t.steps.is_empty() {
+        let steps = t
+            .steps
+            .iter()
+            .map(|st| {
+                let mut m = Table::new();
+                m.insert("axis".into(), s(st.axis.as_str()));
+                m.insert("angle_deg".into(), f(st.angle_deg));
+                if let Some(r) = st.rate_dps {
+                    m.insert("rate_dps".into(), f(r));
+                }
+                if let Some(d) = st.duration_s {
+                    m.insert("duration_s".into(), f(d));
+                }
+                m.insert("dwell_before_s".into(), f(st.dwell_before_s));
+                m.insert("dwell_after_s".into(), f(st.dwell_after_s));
+                Value::Table(m)
+            })
+            .collect();
+        table.push(("steps", Value::Array(steps)));
+    }
+    if let Some(a) = t.max_accel_dps2 {
+        table.push(("max_accel_dps2", f(a)));
+    }
+    if every_key || t.outer_axis != TurntableSpec::default().outer_axis {
+        table.push(("outer_axis", s(t.outer_axis.as_str())));
+    }
     out.push(Section {
         place: Place::Table(&["turntable"]),
         keys: table,

@@ -5,6 +5,7 @@ use crate::mcap::Encoding;
 use clap::{Args, Parser, Subcommand};
 use sins_core::nav::FidelityMode;
 use sins_core::scenario::Shipped;
+use sins_core::scheme::SchemePreset;
 use sins_core::sweep::Axis;
 use sins_core::turntable::Structure;
 use std::path::PathBuf;
@@ -105,6 +106,13 @@ pub struct RunArgs {
     /// in the MCAP log.
     #[arg(long)]
     pub analytic: bool,
+    /// Command the table with a named scheme instead of its schedule (applied before --set).
+    #[arg(long, value_name = "NAME", value_enum, conflicts_with = "scheme_file")]
+    pub scheme: Option<SchemePreset>,
+    /// Command the table with the [[steps]] of a scheme file (the keys of
+    /// [[turntable.steps]]) instead of its schedule (applied before --set).
+    #[arg(long = "scheme-file", value_name = "STEPS.toml")]
+    pub scheme_file: Option<PathBuf>,
     #[command(flatten)]
     pub log: LogArgs,
 }
@@ -136,6 +144,19 @@ pub struct SweepArgs {
     /// Sensor placements: modified, traditional (comma-separated).
     #[arg(long, value_name = "LIST", value_delimiter = ',', value_enum)]
     pub structure: Vec<Structure>,
+    /// Named schemes commanding the table instead of its schedule (comma-separated); a
+    /// `scheme` column of the summary says which.
+    #[arg(
+        long,
+        value_name = "LIST",
+        value_delimiter = ',',
+        value_enum,
+        conflicts_with = "scheme_file"
+    )]
+    pub scheme: Vec<SchemePreset>,
+    /// Command every run's table with the [[steps]] of a scheme file instead of its schedule.
+    #[arg(long = "scheme-file", value_name = "STEPS.toml")]
+    pub scheme_file: Option<PathBuf>,
     /// Monte Carlo runs per combination (seeds SEED, SEED+1, …).
     #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=10000))]
     pub runs: u32,

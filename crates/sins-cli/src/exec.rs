@@ -33,6 +33,27 @@ pub fn effective_log_rate(s: &Scenario, log_rate_hz: Option<f64>) -> f64 {
     log_rate_hz.unwrap_or(DEFAULT_LOG_RATE_HZ.min(s.imu.rate_hz))
 }
 
+/// The overrides of `--scheme NAME` or `--scheme-file FILE` (none without them), to be
+/// applied before `--set`.
+pub fn scheme_flag_overrides(
+    scheme: Option<sins_core::scheme::SchemePreset>,
+    file: Option<&Path>,
+) -> Result<Vec<(String, String)>, CliError> {
+    if let Some(p) = scheme {
+        return Ok(sins_core::scenario::scheme_overrides(p));
+    }
+    let Some(path) = file else {
+        return Ok(Vec::new());
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        CliError::usage(format!(
+            "--scheme-file {}: cannot be read: {e}",
+            path.display()
+        ))
+    })?;
+    Ok(sins_core::scenario::scheme_file_overrides(&text, path)?)
+}
+
 /// Checks a scenario against the run limits and `--log-rate` (if given) against its IMU
 /// rate; the error names the keys or the flag.
 pub fn check_limits(s: &Scenario, log_rate_hz: Option<f64>) -> Result<(), CliError> {

@@ -53,11 +53,16 @@ fn spec_from_args(a: &SweepArgs) -> Result<SweepSpec, CliError> {
         rate_dps: a.rate.clone(),
         modes: a.mode.clone(),
         structures: a.structure.clone(),
+        schemes: a.scheme.clone(),
         runs: a.runs,
         seed: a.seed,
         duration_s: a.duration,
         imu_rate_hz: a.imu_rate,
-        overrides: a.set.clone(),
+        overrides: {
+            let mut o = crate::exec::scheme_flag_overrides(None, a.scheme_file.as_deref())?;
+            o.extend(a.set.iter().cloned());
+            o
+        },
         vary: a.vary.clone(),
     })
 }
@@ -239,6 +244,7 @@ fn sweep_json(spec: &SweepSpec, analytic: bool) -> Value {
         "rate_dps": spec.rate_dps,
         "modes": spec.modes.iter().map(|m| m.as_str()).collect::<Vec<_>>(),
         "structures": spec.structures.iter().map(|m| m.as_str()).collect::<Vec<_>>(),
+        "schemes": spec.schemes.iter().map(|m| m.as_str()).collect::<Vec<_>>(),
         "runs": spec.runs,
         "seed": spec.seed,
         "duration_s": spec.duration_s,

@@ -274,9 +274,9 @@ mod tests {
         };
         let runs = expand(&spec).unwrap();
         let row = simulate(&runs[0], &Options::default(), &|| false).unwrap();
-        assert_eq!(row.len(), 15 + 4 + 48 + 48);
+        assert_eq!(row.len(), 16 + 4 + 48 + 48);
         let keys: Vec<&str> = row.iter().map(|(k, _)| k.as_str()).collect();
-        assert_eq!(keys[..15], PARAMETER_COLUMNS[..]);
+        assert_eq!(keys[..16], PARAMETER_COLUMNS[..]);
         assert_eq!(
             varied_columns(&row),
             [

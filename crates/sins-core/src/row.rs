@@ -40,7 +40,7 @@ impl Cell {
 
 /// The names of the parameter columns that open every summary row, in order: the run's
 /// identity (`run_id`, `motion`), then what a sweep can vary.
-pub const PARAMETER_COLUMNS: [&str; 15] = [
+pub const PARAMETER_COLUMNS: [&str; 16] = [
     "run_id",
     "motion",
     "structure",
@@ -53,6 +53,7 @@ pub const PARAMETER_COLUMNS: [&str; 15] = [
     "tilt_b_deg",
     "tilt_c_deg",
     "rotation_rate_dps",
+    "scheme",
     "imu_rate_hz",
     "duration_s",
     "seed",
@@ -191,6 +192,7 @@ pub fn parameter_cells(run_id: &str, motion: &str, s: &Scenario) -> Vec<(String,
         Cell::Number(sb),
         Cell::Number(sc),
         Cell::Number(rate),
+        Cell::Text(t.scheme_label().to_string()),
         Cell::Number(s.imu.rate_hz),
         Cell::Number(s.duration_s),
         Cell::Integer(s.seed),

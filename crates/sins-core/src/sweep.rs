@@ -5,7 +5,10 @@
 
 use crate::limits::MAX_RUNS;
 use crate::nav::FidelityMode;
-use crate::scenario::{canonical_key, float_literal, Scenario, ScenarioError, Shipped};
+use crate::scenario::{
+    canonical_key, float_literal, scheme_overrides, Scenario, ScenarioError, Shipped,
+};
+use crate::scheme::SchemePreset;
 use crate::turntable::Structure;
 use std::collections::BTreeMap;
 use std::fmt;
@@ -115,6 +118,9 @@ pub struct SweepSpec {
     pub modes: Vec<FidelityMode>,
     /// Sensor placements.
     pub structures: Vec<Structure>,
+    /// Named schemes commanding the table instead of its schedule (`--scheme`; a summary
+    /// column `scheme`).
+    pub schemes: Vec<SchemePreset>,
     /// Monte Carlo runs per combination (seeds `seed`, `seed + 1`, …).
     pub runs: u32,
     /// First seed.
@@ -143,6 +149,7 @@ impl Default for SweepSpec {
             rate_dps: vec![],
             modes: vec![],
             structures: vec![],
+            schemes: vec![],
             runs: 1,
             seed: 0,
             duration_s: None,
@@ -243,6 +250,7 @@ pub fn count(spec: &SweepSpec) -> usize {
         spec.rate_dps.len().max(1),
         spec.modes.len().max(1),
         spec.structures.len().max(1),
+        spec.schemes.len().max(1),
     ]
     .into_iter()
     .chain(spec.vary.iter().map(|a| a.values.len().max(1)))
@@ -300,6 +308,11 @@ fn keys_set_elsewhere(spec: &SweepSpec) -> Vec<(String, String)> {
         !spec.structures.is_empty(),
         &["turntable.structure"],
         "the structures (--structure, structure=)",
+    );
+    put(
+        !spec.schemes.is_empty(),
+        &["turntable.scheme", "turntable.schedule", "turntable.steps"],
+        "the schemes (--scheme, scheme=)",
     );
     put(
         true,
@@ -406,7 +419,7 @@ fn combinations(axes: &[Axis]) -> Vec<Vec<(&str, &str)>> {
 }
 
 /// Expands a sweep into its runs, in a fixed order (base, gyro, tilt, tilt-sf, rate, mode,
-/// structure, the varied axes in their order, seed). A sweep of more than [`MAX_RUNS`] runs
+/// structure, scheme, the varied axes in their order, seed). A sweep of more than [`MAX_RUNS`] runs
 /// ([`count`]) is refused before any run is built. Every value is validated by the scenario
 /// reader, so a bad value (or an unknown varied key) is an error naming the key it went to.
 pub fn expand(spec: &SweepSpec) -> Result<Vec<RunSpec>, SweepError> {
@@ -457,66 +470,77 @@ pub fn expand(spec: &SweepSpec) -> Result<Vec<RunSpec>, SweepError> {
                     for rate in or_keep(&spec.rate_dps) {
                         for mode in or_keep(&spec.modes) {
                             for structure in or_keep(&spec.structures) {
-                                for combo in &combos {
-                                    for k in 0..spec.runs.max(1) {
-                                        let mut s = b.clone();
-                                        let mut set =
+                                for scheme in or_keep(&spec.schemes) {
+                                    for combo in &combos {
+                                        for k in 0..spec.runs.max(1) {
+                                            let mut s = b.clone();
+                                            let mut set =
                                             |key: &str, v: String| -> Result<(), ScenarioError> {
                                                 s = s.with_override(key, &v)?;
                                                 Ok(())
                                             };
-                                        if let Some(g) = gyro {
-                                            set("imu.gyro.bias_dph", triple([g, g, g]))?;
-                                        }
-                                        if let Some(t) = tilt {
-                                            set("turntable.tilt_gs_deg", triple(t))?;
-                                        }
-                                        if let Some(t) = tilt_sf {
-                                            set("turntable.tilt_sf_deg", triple(t))?;
-                                        }
-                                        if let Some(r) = rate {
-                                            if r == 0.0 {
-                                                set("turntable.schedule", "\"none\"".into())?;
-                                            } else {
-                                                set("turntable.schedule", "\"continuous\"".into())?;
-                                                set("turntable.rate_dps", float_literal(r))?;
+                                            if let Some(g) = gyro {
+                                                set("imu.gyro.bias_dph", triple([g, g, g]))?;
                                             }
+                                            if let Some(t) = tilt {
+                                                set("turntable.tilt_gs_deg", triple(t))?;
+                                            }
+                                            if let Some(t) = tilt_sf {
+                                                set("turntable.tilt_sf_deg", triple(t))?;
+                                            }
+                                            if let Some(r) = rate {
+                                                if r == 0.0 {
+                                                    set("turntable.schedule", "\"none\"".into())?;
+                                                } else {
+                                                    set(
+                                                        "turntable.schedule",
+                                                        "\"continuous\"".into(),
+                                                    )?;
+                                                    set("turntable.rate_dps", float_literal(r))?;
+                                                }
+                                            }
+                                            if let Some(m) = mode {
+                                                set("nav.mode", format!("\"{m}\""))?;
+                                            }
+                                            if let Some(st) = structure {
+                                                set("turntable.structure", format!("\"{st}\""))?;
+                                            }
+                                            if let Some(p) = scheme {
+                                                for (k, v) in scheme_overrides(p) {
+                                                    set(&k, v)?;
+                                                }
+                                            }
+                                            for (key, v) in combo {
+                                                set(key, v.to_string())?;
+                                            }
+                                            let seed = spec
+                                                .seed
+                                                .checked_add(u64::from(k))
+                                                .ok_or_else(|| {
+                                                    ScenarioError::custom(
+                                                        "seed",
+                                                        &spec.seed.to_string(),
+                                                        "a seed that leaves room for --runs",
+                                                    )
+                                                })?;
+                                            set("seed", seed.to_string())?;
+                                            let twin = s
+                                                .with_override(
+                                                    "turntable.tilt_gs_deg",
+                                                    "[0.0, 0.0, 0.0]",
+                                                )?
+                                                .with_override(
+                                                    "turntable.tilt_sf_deg",
+                                                    "[0.0, 0.0, 0.0]",
+                                                )?;
+                                            out.push(RunSpec {
+                                                run_id: run_id(motion, &s),
+                                                motion: motion.clone(),
+                                                scenario: s,
+                                                twin,
+                                                varied: varied.clone(),
+                                            });
                                         }
-                                        if let Some(m) = mode {
-                                            set("nav.mode", format!("\"{m}\""))?;
-                                        }
-                                        if let Some(st) = structure {
-                                            set("turntable.structure", format!("\"{st}\""))?;
-                                        }
-                                        for (key, v) in combo {
-                                            set(key, v.to_string())?;
-                                        }
-                                        let seed = spec.seed.checked_add(u64::from(k)).ok_or_else(
-                                            || {
-                                                ScenarioError::custom(
-                                                    "seed",
-                                                    &spec.seed.to_string(),
-                                                    "a seed that leaves room for --runs",
-                                                )
-                                            },
-                                        )?;
-                                        set("seed", seed.to_string())?;
-                                        let twin = s
-                                            .with_override(
-                                                "turntable.tilt_gs_deg",
-                                                "[0.0, 0.0, 0.0]",
-                                            )?
-                                            .with_override(
-                                                "turntable.tilt_sf_deg",
-                                                "[0.0, 0.0, 0.0]",
-                                            )?;
-                                        out.push(RunSpec {
-                                            run_id: run_id(motion, &s),
-                                            motion: motion.clone(),
-                                            scenario: s,
-                                            twin,
-                                            varied: varied.clone(),
-                                        });
                                     }
                                 }
                             }

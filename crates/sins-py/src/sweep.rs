@@ -84,7 +84,8 @@ pub struct SweepPlan {
 #[pyfunction]
 #[pyo3(signature = (
     *, gyro, tilt, tilt_sf, motion, rate_dps, duration_s, runs, seed, overrides,
-    mode, structure, imu_rate_hz, scenario, jobs = None, analytic = None, vary = None
+    mode, structure, imu_rate_hz, scenario, jobs = None, analytic = None, vary = None,
+    scheme = None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan_sweep(
@@ -104,6 +105,7 @@ pub fn plan_sweep(
     jobs: Option<&Bound<'_, PyAny>>,
     analytic: Option<&Bound<'_, PyAny>>,
     vary: Option<&Bound<'_, PyAny>>,
+    scheme: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<SweepPlan> {
     let analytic = args::flag("analytic", analytic)?;
     let motion = args::words("motion", motion)?;
@@ -173,6 +175,13 @@ pub fn plan_sweep(
         .iter()
         .map(|w| read_word("turntable.structure", w, |s| s.turntable.structure))
         .collect::<PyResult<Vec<_>>>()?;
+    let schemes = args::words("scheme", scheme)?
+        .iter()
+        .map(|w| {
+            w.parse::<sins_core::scheme::SchemePreset>()
+                .map_err(|e| PyValueError::new_err(format!("scheme: {e}")))
+        })
+        .collect::<PyResult<Vec<_>>>()?;
     let imu_rate_hz = args::optional_number("imu_rate_hz", "Hz", imu_rate_hz)?;
     let jobs = match jobs {
         None => None,
@@ -192,6 +201,7 @@ pub fn plan_sweep(
         rate_dps,
         modes,
         structures,
+        schemes,
         runs,
         seed,
         duration_s,

@@ -51,6 +51,48 @@ use crate::words::word_enum;
 
 pub use crate::scheme::GimbalAxis;
 
+/// The overrides that command the table with the preset `p` instead of its schedule
+/// (`sinsrot run --scheme`, one value of `sinsrot sweep --scheme`).
+pub fn scheme_overrides(p: SchemePreset) -> Vec<(String, String)> {
+    vec![
+        ("turntable.schedule".into(), "\"none\"".into()),
+        ("turntable.scheme".into(), format!("\"{p}\"")),
+    ]
+}
+
+/// The overrides that command the table with the `[[steps]]` of a scheme file (`text`, read
+/// from `path`; `--scheme-file`): the file holds only `[[steps]]` tables, each with the keys
+/// of `[[turntable.steps]]`, which the scenario reader then validates (as
+/// `turntable.steps[i].…`). A file that is not TOML, or holds other keys, is an error naming
+/// the file and the key.
+pub fn scheme_file_overrides(
+    text: &str,
+    path: &std::path::Path,
+) -> Result<Vec<(String, String)>, ScenarioError> {
+    let tree: toml::Table =
+        toml::from_str(text).map_err(|e| ScenarioError::syntax(text, &e).in_file(path))?;
+    for k in tree.keys() {
+        if k != "steps" {
+            return Err(
+                ScenarioError::unknown_key(k, k, "a scheme file", &["steps"]).in_file(path),
+            );
+        }
+    }
+    let Some(steps) = tree.get("steps") else {
+        return Err(ScenarioError::missing(
+            "steps",
+            "one or more [[steps]] tables (axis, angle_deg, rate_dps or duration_s, \
+             dwell_before_s, dwell_after_s)"
+                .into(),
+        )
+        .in_file(path));
+    };
+    Ok(vec![
+        ("turntable.schedule".into(), "\"none\"".into()),
+        ("turntable.steps".into(), literal::fmt_value(steps)),
+    ])
+}
+
 /// The canonical form of a key path in override syntax: keys joined by `.`, array indices
 /// in brackets (`segment.2.duration_s` → `segment[2].duration_s`), the form in which errors
 /// name keys. A malformed path is an error naming it.
@@ -465,6 +507,9 @@ impl Scenario {
     }
 
     /// This scenario with one key replaced; see [`Scenario::with_overrides`].
+    ///
+    /// (For a scheme see [`scheme_overrides`] and [`scheme_file_overrides`]: they are
+    /// overrides too.)
     pub fn with_override(&self, key_path: &str, value: &str) -> Result<Scenario, ScenarioError> {
         self.with_overrides(&[(key_path.to_string(), value.to_string())])
     }

@@ -154,6 +154,7 @@ def plan_sweep(
     jobs: Optional[Any] = None,
     analytic: Optional[Any] = None,
     vary: Optional[Any] = None,
+    scheme: Optional[Any] = None,
 ) -> SweepPlan:
     """Checks and converts the arguments of ``sinsrot.sweep`` and expands the sweep in the
     core."""

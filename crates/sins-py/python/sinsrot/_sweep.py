@@ -85,6 +85,7 @@ def sweep(
     jobs: Optional[int] = None,
     analytic: bool = False,
     vary: Optional[Mapping[str, Sequence[Any]]] = None,
+    scheme: Union[str, Sequence[str], None] = None,
 ) -> Union["pandas.DataFrame", Dict[str, np.ndarray]]:
     """The Cartesian product of parameter lists, each run with its coincident-frame twin.
 
@@ -123,6 +124,9 @@ def sweep(
             row gains the ``pred_`` columns after the others. Monte Carlo runs of one
             combination share one prediction (it does not depend on the seed); local and
             cluster sweeps give the same rows.
+        scheme: named schemes ("4-stage", "16-position", …) commanding the table instead
+            of its schedule; ``--scheme``. A ``scheme`` column says which (given, the
+            default ``rate_dps`` gives way to it).
         vary: ``{dotted key: [values]}``: any scenario key swept over its values, as
             ``--vary KEY=V1;V2;…`` (values converted as ``overrides`` converts them, so
             ``{"imu.accel.bias_ug": [[10, 10, 10], [100, 100, 100]]}`` or
@@ -158,6 +162,9 @@ def sweep(
             a bool), naming it.
         KeyboardInterrupt: Ctrl-C during a local sweep (every thread stops).
     """
+    if rate_dps is _DEFAULT_RATE and scheme is not None:
+        # A scheme commands the table instead of the schedule that rate_dps sets.
+        rate_dps = None
     if rate_dps is _DEFAULT_RATE and vary is not None:
         keys = vary.keys() if hasattr(vary, "keys") else [k for k, _ in vary]
         if any(isinstance(k, str) and k.strip() in _RATE_KEYS for k in keys):
@@ -179,6 +186,7 @@ def sweep(
         jobs=jobs,
         analytic=analytic,
         vary=vary,
+        scheme=scheme,
     )
     return _table(plan.run() if client is None else _sweep_on(client, plan))
 

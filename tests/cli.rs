@@ -650,8 +650,8 @@ fn sweep_is_identical_for_any_thread_count_and_reports_deltas() {
     }
     let csv = read(&d.join("a1/summary.csv"));
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    assert_eq!(header.len(), 15 + 96 + 72);
-    assert_eq!(header[15 + 96], "pred_max_roll_err_deg");
+    assert_eq!(header.len(), 16 + 96 + 72);
+    assert_eq!(header[16 + 96], "pred_max_roll_err_deg");
     // The plot overlays the predictions.
     let (code, _, err) = sinsrot(&d, &["plot", "a1", "--out", "afigs"]);
     assert_eq!(code, 0, "{err}");
@@ -833,7 +833,7 @@ fn sweep_with_vary_equals_the_runs_one_by_one_with_set() {
     assert_eq!(rows.len(), 4);
     let names: Vec<&str> = rows[0].iter().map(|(k, _)| k.as_str()).collect();
     assert_eq!(
-        names[13..18],
+        names[14..19],
         [
             "duration_s",
             "seed",
@@ -842,7 +842,7 @@ fn sweep_with_vary_equals_the_runs_one_by_one_with_set() {
             "max_roll_err_deg"
         ]
     );
-    assert_eq!(names.len(), 15 + 2 + 96);
+    assert_eq!(names.len(), 16 + 2 + 96);
     let json: serde_json::Value = serde_json::from_str(&read(&d.join("v1/summary.json"))).unwrap();
     assert_eq!(
         json["runs"][3]["imu.accel.bias_ug"],
@@ -1329,4 +1329,191 @@ fn a_sweep_logs_the_first_seed_of_each_combination_by_default() {
     let (c, _, e) = small_sweep(&d, "bad", &[&seeds[..], &["--logs", "some"]].concat());
     assert_eq!(c, 2, "{e}");
     assert!(e.contains("--logs") && e.contains("first"), "{e}");
+}
+
+/// `--scheme continuous` commands the table exactly as the static scenario's own
+/// `schedule = "continuous"` at 6 °/s: every statistic of the summaries is the same text
+/// (shortest round-trip decimals, so the same bits), and the `scheme` column reads
+/// `continuous` in both.
+#[test]
+fn scheme_continuous_is_schedule_continuous_bit_for_bit() {
+    let d = scratch_dir("cli_scheme_same");
+    let short = ["--set", "duration_s=120", "--no-mcap"];
+    let mut a = vec!["run", "static", "--out", "a"];
+    a.extend(short);
+    let mut b = vec!["run", "static", "--scheme", "continuous", "--out", "b"];
+    b.extend(short);
+    for args in [&a, &b] {
+        let (code, _, err) = sinsrot(&d, args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+    }
+    // Every column but the run id (a hash of the scenario's text, which differs).
+    let (ra, rb) = (
+        csv_rows(&d.join("a/summary.csv")),
+        csv_rows(&d.join("b/summary.csv")),
+    );
+    assert_eq!(ra[0][1..], rb[0][1..]);
+    assert_eq!(ra[0].len(), rb[0].len());
+    let get = |k: &str| rb[0].iter().find(|(n, _)| n == k).unwrap().1.clone();
+    assert_eq!(get("scheme"), "continuous");
+    assert_eq!(get("rotation_rate_dps"), "6.0");
+}
+
+/// A sweep over schemes: one run per scheme, the `scheme` column naming each.
+#[test]
+fn sweep_over_schemes_has_a_scheme_column() {
+    let d = scratch_dir("cli_scheme_sweep");
+    let (code, _, err) = sinsrot(
+        &d,
+        &[
+            "sweep",
+            "--motion",
+            "static",
+            "--scheme",
+            "continuous,reciprocating,indexed",
+            "--duration",
+            "60",
+            "--logs",
+            "none",
+            "--out",
+            "s",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let rows = csv_rows(&d.join("s/summary.csv"));
+    let schemes: Vec<&str> = rows
+        .iter()
+        .map(|r| r.iter().find(|(k, _)| k == "scheme").unwrap().1.as_str())
+        .collect();
+    assert_eq!(schemes, ["continuous", "reciprocating", "indexed"]);
+}
+
+/// Bad schemes: exit 2 and one line naming the key, the value and what is allowed; a
+/// dual-axis scheme is refused until the engine drives two axes.
+#[test]
+fn bad_schemes_exit_2_naming_the_key() {
+    let d = scratch_dir("cli_scheme_bad");
+    let step = |body: &str| format!("[[steps]]\n{body}\n");
+    let files = [
+        (
+            "zero.toml",
+            step("axis = \"inner\"\nangle_deg = 0\nrate_dps = 6"),
+            vec!["turntable.steps[0].angle_deg", "0", "non-zero"],
+        ),
+        (
+            "dwell.toml",
+            step("axis = \"inner\"\nangle_deg = 90\nrate_dps = 6\ndwell_before_s = -2"),
+            vec!["turntable.steps[0].dwell_before_s", "-2", "[0, 86400] s"],
+        ),
+        (
+            "axis.toml",
+            step("axis = \"side\"\nangle_deg = 90\nrate_dps = 6"),
+            vec!["turntable.steps[0].axis", "side", "\"inner\", \"outer\""],
+        ),
+        (
+            "rate.toml",
+            step("axis = \"inner\"\nangle_deg = 90\nrate_dps = 720"),
+            vec!["turntable.steps[0].rate_dps", "720", "(0, 360] °/s"],
+        ),
+        (
+            "outer.toml",
+            step("axis = \"outer\"\nangle_deg = 90\nrate_dps = 6"),
+            vec!["turntable.steps[0].axis", "outer", "traditional"],
+        ),
+        (
+            "empty.toml",
+            "steps = []\n".to_string(),
+            vec!["turntable.steps", "[]", "at least one"],
+        ),
+        (
+            "other.toml",
+            "[[step]]\naxis = \"inner\"\n".to_string(),
+            vec!["step", "steps"],
+        ),
+    ];
+    for (name, text, _) in &files {
+        fs::write(d.join(name), text).unwrap();
+    }
+    let mut cases: Vec<(Vec<String>, Vec<&str>)> = files
+        .iter()
+        .map(|(name, _, needles)| {
+            let args = ["run", "static", "--scheme-file", name, "--out", "o"];
+            (
+                args.iter().map(|s| s.to_string()).collect(),
+                needles.clone(),
+            )
+        })
+        .collect();
+    let more: [(&[&str], &[&str]); 4] = [
+        (
+            &[
+                "run",
+                "static",
+                "--scheme",
+                "8-position",
+                "--set",
+                "turntable.structure=traditional",
+                "--out",
+                "o",
+            ],
+            &[
+                "turntable.scheme",
+                "8-position",
+                "dual-axis schemes are parsed but not simulated yet",
+            ],
+        ),
+        (
+            &["run", "static", "--scheme", "8-position", "--out", "o"],
+            &[
+                "turntable.scheme",
+                "8-position",
+                "structure = \"traditional\"",
+            ],
+        ),
+        (
+            &[
+                "run",
+                "static",
+                "--scheme",
+                "continuous",
+                "--set",
+                "turntable.max_accel_dps2=2000",
+                "--out",
+                "o",
+            ],
+            &["turntable.max_accel_dps2", "2000", "(0, 1000] °/s²"],
+        ),
+        (
+            &[
+                "sweep",
+                "--motion",
+                "static",
+                "--scheme",
+                "9-position",
+                "--out",
+                "o",
+            ],
+            &["--scheme", "9-position", "16-position-improved"],
+        ),
+    ];
+    for (args, needles) in more {
+        cases.push((
+            args.iter().map(|s| s.to_string()).collect(),
+            needles.to_vec(),
+        ));
+    }
+    for (args, needles) in &cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, _, err) = sinsrot(&d, &args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert_eq!(
+            err.trim_end().lines().count(),
+            1,
+            "{args:?}: one line, got {err:?}"
+        );
+        for n in needles {
+            assert!(err.contains(n), "{args:?}: `{n}` missing from {err:?}");
+        }
+        assert!(!d.join("o/summary.csv").exists(), "{args:?}: no output");
+    }
 }

@@ -171,9 +171,19 @@ impl core::ops::Deref for Row {
 /// The parameter columns of a run ([`PARAMETER_COLUMNS`]), in the order of the summary table.
 pub fn parameter_cells(run_id: &str, motion: &str, s: &Scenario) -> Vec<(String, Cell)> {
     let t = &s.turntable;
-    let rate = match t.schedule {
-        ScheduleKind::None => 0.0,
-        _ => t.rate_dps,
+    // A scheme reports the rate of the schedule it runs as (continuous, reciprocating,
+    // indexed), 0 otherwise (the `scheme` column says what turns the table).
+    let rate = match (t.resolved_scheme(), t.schedule) {
+        (Some(sch), _) => match crate::turntable::Schedule::from_scheme(&sch) {
+            Some(
+                crate::turntable::Schedule::Continuous { rate_rps }
+                | crate::turntable::Schedule::Reciprocating { rate_rps, .. }
+                | crate::turntable::Schedule::Indexed { rate_rps, .. },
+            ) => rate_rps / crate::math::DEG,
+            _ => 0.0,
+        },
+        (None, ScheduleKind::None) => 0.0,
+        (None, _) => t.rate_dps,
     };
     let [a, b, c] = t.tilt_gs_deg;
     let [sa, sb, sc] = t.tilt_sf_deg;

@@ -62,7 +62,7 @@ def test_small_sweep_equals_the_cli_summary_csv(cli, tmp_path, small_local):
     for row, want in zip(rows, load_json(out / "summary.json")["runs"]):
         assert_same_row(row, want)
     assert [r["gyro_dph"] for r in rows] == [0.1, 1.0]
-    assert len(rows[0]) == 15 + 48 + 48  # parameters, statistics, deltas
+    assert len(rows[0]) == 16 + 48 + 48  # parameters, statistics, deltas
 
 
 def test_scenario_base_and_rates_equal_the_cli(cli, repo, tmp_path):

@@ -890,7 +890,7 @@ fn sweep_with_vary_equals_the_runs_one_by_one_with_set() {
             for (k, v) in &run {
                 assert_eq!(&get(row, k), v, "run {i}: {k}");
             }
-            for (k, v) in &run[15..] {
+            for (k, v) in &run[16..] {
                 let delta: f64 = v.parse::<f64>().unwrap() - get(&twin, k).parse::<f64>().unwrap();
                 assert_eq!(
                     get(row, &format!("delta_{k}")),

@@ -237,8 +237,8 @@ mod tests {
         let keys: Vec<&str> = row.iter().map(|(k, _)| k.as_str()).collect();
         assert_eq!(keys[0], "run_id");
         assert!(keys.contains(&"max_horiz_err_m") && keys.contains(&"delta_max_horiz_err_m"));
-        // 15 parameter columns, 48 statistics, 48 deltas.
-        assert_eq!(row.len(), 15 + 48 + 48);
+        // 16 parameter columns, 48 statistics, 48 deltas.
+        assert_eq!(row.len(), 16 + 48 + 48);
         // A run whose twin is itself has zero deltas.
         let mut same = runs[0].clone();
         same.scenario = same.twin.clone();
@@ -294,7 +294,7 @@ mod tests {
         );
         assert_eq!(row.get("nav.mode"), Some(&Cell::Text("physical".into())));
         assert_eq!(row.get("duration_s"), Some(&Cell::Number(20.0)));
-        assert_eq!(keys[19], "max_roll_err_deg");
+        assert_eq!(keys[20], "max_roll_err_deg");
         // A row without varied keys has none.
         let plain = simulate(&mc_runs()[0], &Options::default(), &|| false).unwrap();
         assert!(varied_columns(&plain).is_empty());
@@ -337,15 +337,15 @@ mod tests {
         want.extend(prediction_cells(&p));
         assert_eq!(texts(&row), texts(&want));
         assert_eq!(texts(&row), texts(&Row::sweep(r, &own, &twin, Some(&p))));
-        // 15 parameters, 48 statistics, 48 deltas, then 48 + 12 + 12 predicted.
-        assert_eq!(row.len(), 15 + 48 + 48 + 72);
+        // 16 parameters, 48 statistics, 48 deltas, then 48 + 12 + 12 predicted.
+        assert_eq!(row.len(), 16 + 48 + 48 + 72);
         assert!(row.has_prediction());
         let keys: Vec<&str> = row.iter().map(|(k, _)| k.as_str()).collect();
-        assert_eq!(keys[111], "pred_max_roll_err_deg");
-        assert_eq!(keys[182], "pred_sigma_max_vel_up_err_mps");
+        assert_eq!(keys[112], "pred_max_roll_err_deg");
+        assert_eq!(keys[183], "pred_sigma_max_vel_up_err_mps");
         // Without the flag: the plain row, no pred_ columns.
         let plain = simulate(r, &Options::default(), &|| false).unwrap();
-        assert_eq!(texts(&plain), texts(&row[..111]));
+        assert_eq!(texts(&plain), texts(&row[..112]));
         assert!(!plain.has_prediction());
     }
 
@@ -482,13 +482,13 @@ mod tests {
             run_with_prediction(&cfg, 1.0, &mut NullSink, &mut NullPredictionSink, &|| false)
                 .unwrap();
         let row = Row::single("mine", &s, &summary, None);
-        assert_eq!(row.len(), 15 + 48);
+        assert_eq!(row.len(), 16 + 48);
         assert!(matches!(row.get("run_id"), Some(Cell::Text(id)) if id.starts_with("mine-")));
         assert_eq!(row.get("motion"), Some(&Cell::Text("mine".into())));
         assert!(!row.iter().any(|(k, _)| k.starts_with("delta_")));
         let with = Row::single("mine", &s, &summary, Some(&p));
-        assert_eq!(texts(&with[..63]), texts(&row));
-        assert_eq!(with.len(), 15 + 48 + 72);
+        assert_eq!(texts(&with[..64]), texts(&row));
+        assert_eq!(with.len(), 16 + 48 + 72);
         assert!(with.has_prediction() && !row.has_prediction());
     }
 }

@@ -70,3 +70,32 @@ pub fn checked_steps(s: &Scenario) -> Result<u64, String> {
     }
     Ok(steps)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What the engine cannot drive yet is refused with one line naming the key and value;
+    /// the single-axis schemes it can drive pass.
+    #[test]
+    fn schemes_the_engine_cannot_drive_are_refused() {
+        let sc = |t: &str| Scenario::from_toml_str(&format!("[turntable]\n{t}")).unwrap();
+        for ok in [
+            "scheme = \"continuous\"",
+            "scheme = \"reciprocating\"",
+            "scheme = \"indexed\"",
+        ] {
+            assert!(check_simulable(&sc(ok)).is_ok(), "{ok}");
+        }
+        let refused = [
+            ("scheme = \"4-stage\"", "turntable.scheme = \"4-stage\": this single-axis step list is parsed but not simulated yet"),
+            ("scheme = \"8-position\"\nstructure = \"traditional\"", "turntable.scheme = \"8-position\": dual-axis schemes are parsed but not simulated yet"),
+            ("scheme = \"continuous\"\nmax_accel_dps2 = 1", "turntable.max_accel_dps2 = 1: a bounded table acceleration is parsed but not simulated yet"),
+            ("schedule = \"continuous\"\nmax_accel_dps2 = 2", "turntable.max_accel_dps2 = 2: a bounded table acceleration is parsed but not simulated yet"),
+        ];
+        for (text, msg) in refused {
+            let e = checked_steps(&sc(text)).unwrap_err();
+            assert!(e.starts_with(msg) && !e.contains('\n'), "{e}");
+        }
+    }
+}

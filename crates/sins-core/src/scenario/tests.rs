@@ -1302,7 +1302,7 @@ fn schemes_are_read_resolved_and_written_back() {
 
 /// A single-axis scheme with unbounded acceleration that is a continuous, reciprocating or
 /// indexed motion becomes that schedule (so today's engine runs it exactly as the schedule);
-/// any other scheme keeps `Schedule::None` and the engine refuses it with one line.
+/// any other scheme keeps `Schedule::None` (and `limits::check_simulable` refuses it).
 #[test]
 fn simple_single_axis_schemes_become_their_schedules() {
     let pairs = [
@@ -1315,22 +1315,17 @@ fn simple_single_axis_schemes_become_their_schedules() {
         let sb = parse(&format!("[turntable]\n{b}")).to_sim_config();
         assert_eq!(sa.turntable.schedule, sb.turntable.schedule, "{a}");
         assert_ne!(sa.turntable.schedule, Schedule::None);
-        assert!(crate::limits::check_simulable(&parse(&format!("[turntable]\n{a}"))).is_ok());
     }
-    let refused = [
-        ("[turntable]\nscheme = \"4-stage\"", "turntable.scheme = \"4-stage\": this single-axis step list is parsed but not simulated yet"),
-        ("[turntable]\nscheme = \"8-position\"\nstructure = \"traditional\"", "turntable.scheme = \"8-position\": dual-axis schemes are parsed but not simulated yet"),
-        ("[turntable]\nscheme = \"continuous\"\nmax_accel_dps2 = 1", "turntable.max_accel_dps2 = 1: a bounded table acceleration is parsed but not simulated yet"),
-    ];
-    for (text, msg) in refused {
-        let s = parse(text);
+    for text in [
+        "[turntable]\nscheme = \"4-stage\"",
+        "[turntable]\nscheme = \"8-position\"\nstructure = \"traditional\"",
+        "[turntable]\nscheme = \"continuous\"\nmax_accel_dps2 = 1",
+    ] {
         assert_eq!(
-            s.to_sim_config().turntable.schedule,
+            parse(text).to_sim_config().turntable.schedule,
             Schedule::None,
             "{text}"
         );
-        let e = crate::limits::checked_steps(&s).unwrap_err();
-        assert!(e.starts_with(msg) && !e.contains('\n'), "{e}");
     }
 }
 

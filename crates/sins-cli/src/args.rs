@@ -109,8 +109,8 @@ pub struct RunArgs {
     /// Command the table with a named scheme instead of its schedule (applied before --set).
     #[arg(long, value_name = "NAME", value_enum, conflicts_with = "scheme_file")]
     pub scheme: Option<SchemePreset>,
-    /// Command the table with the [[steps]] of a scheme file (the keys of
-    /// [[turntable.steps]]) instead of its schedule (applied before --set).
+    /// Command the table with the `[[steps]]` of a scheme file (the keys of
+    /// `[[turntable.steps]]`) instead of its schedule (applied before --set).
     #[arg(long = "scheme-file", value_name = "STEPS.toml")]
     pub scheme_file: Option<PathBuf>,
     #[command(flatten)]
@@ -154,7 +154,7 @@ pub struct SweepArgs {
         conflicts_with = "scheme_file"
     )]
     pub scheme: Vec<SchemePreset>,
-    /// Command every run's table with the [[steps]] of a scheme file instead of its schedule.
+    /// Command every run's table with the `[[steps]]` of a scheme file instead of its schedule.
     #[arg(long = "scheme-file", value_name = "STEPS.toml")]
     pub scheme_file: Option<PathBuf>,
     /// Monte Carlo runs per combination (seeds SEED, SEED+1, …).

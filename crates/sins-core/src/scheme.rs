@@ -524,7 +524,7 @@ impl Scheme {
 
     /// The true motion of each axis, `[inner, outer]`, for the acceleration limit of each
     /// axis (rad/s², `f64::INFINITY` = a step in rate, today's behaviour) and the rate error of
-    /// each axis (rad/s, added to the cruise-rate magnitude, see [`apply_rate_error`]'s rule:
+    /// each axis (rad/s, added to the cruise-rate magnitude, by this rule:
     /// additive on a step in rate, a scale of the whole turn when ramped).
     ///
     /// For a step list both profiles have the same segment durations (the idle axis dwells

@@ -173,7 +173,11 @@ impl AxisProfile {
 
     /// The angle turned per period, rad (0 for a profile that never repeats).
     pub fn angle_per_period_rad(&self) -> f64 {
-        self.angle_per_period
+        if self.period_s.is_finite() {
+            self.angle_per_period
+        } else {
+            0.0
+        }
     }
 
     /// Locates `t` (s, ≥ 0): the segment index, the time into it and the angle at its start

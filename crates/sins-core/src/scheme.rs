@@ -912,7 +912,12 @@ fn cycle_knots(profiles: &[AxisProfile; 2]) -> Result<(f64, Vec<f64>), SchemeErr
         .iter()
         .map(|p| p.period_s())
         .fold(0.0_f64, f64::max);
-    if !(t.is_finite() && t > 0.0) {
+    // Both axes must repeat together (an axis that never turns has period 0), as the
+    // profiles of one scheme do.
+    let same = profiles
+        .iter()
+        .all(|p| p.period_s() == 0.0 || p.period_s() == t);
+    if !(t.is_finite() && t > 0.0 && same) {
         return Err(SchemeError::NotPeriodic);
     }
     let whole_turns = |a: f64| {

@@ -324,6 +324,16 @@ fn cycle_times_are_psins() {
         cycle_s(&preset(SchemePreset::Continuous, y), unbounded()),
         Err(SchemeError::NotPeriodic)
     );
+    // Two axes that do not repeat together have no common cycle; a still axis repeats with
+    // any.
+    let a = AxisProfile::new(vec![Segment::uniform(10.0, PI / 10.0)]);
+    let b = AxisProfile::new(vec![Segment::uniform(7.0, PI / 7.0)]);
+    assert_eq!(
+        cycle_mean_c_g_f(&[a.clone(), b], y),
+        Err(SchemeError::NotPeriodic)
+    );
+    let m = cycle_mean_c_g_f(&[a, AxisProfile::still()], y).unwrap();
+    assert!((m - Matrix3::from_diagonal(&Vector3::z())).abs().max() < E);
 }
 
 #[test]

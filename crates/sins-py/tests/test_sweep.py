@@ -65,6 +65,47 @@ def test_small_sweep_equals_the_cli_summary_csv(cli, tmp_path, small_local):
     assert len(rows[0]) == 16 + 48 + 48  # parameters, statistics, deltas
 
 
+def test_scheme_sweep_equals_the_cli(cli, tmp_path):
+    """`--scheme continuous,reciprocating` as ``scheme=[...]``: the same rows, a ``scheme``
+    column naming each run's scheme (the default rate_dps gives way to it)."""
+    out = tmp_path / "schemes"
+    run_cli(
+        cli,
+        [
+            "sweep",
+            "--motion",
+            "static",
+            "--gyro",
+            "0.1",
+            "--tilt",
+            "1.2,1.3,1.5",
+            "--scheme",
+            "continuous,reciprocating",
+            "--duration",
+            "60",
+            "--no-mcap",
+            "--out",
+            str(out),
+        ],
+        tmp_path,
+    )
+    table = sinsrot.sweep(
+        motion="static",
+        gyro=0.1,
+        tilt=[1.2, 1.3, 1.5],
+        scheme=["continuous", "reciprocating"],
+        duration_s=60,
+    )
+    rows = records(table)
+    cells = load_csv(out / "summary.csv")
+    assert len(rows) == len(cells) == 2
+    for row, want in zip(rows, cells):
+        assert_row_matches_csv(row, want)
+    assert [r["scheme"] for r in rows] == ["continuous", "reciprocating"]
+    with pytest.raises(ValueError, match="4-stag"):
+        sinsrot.sweep(motion="static", gyro=0.1, tilt=None, scheme="4-stag", duration_s=60)
+
+
 def test_scenario_base_and_rates_equal_the_cli(cli, repo, tmp_path):
     """`--scenario FILE --rate 0,6 --runs 2 --seed 5 --mode ... --set ...` as keywords."""
     path = tmp_path / "my_land.toml"
@@ -159,7 +200,7 @@ def test_vary_equals_the_cli(cli, tmp_path):
         assert_row_matches_csv(row, want)
     for row, want in zip(rows, load_json(out / "summary.json")["runs"]):
         assert_same_row(row, want)
-    assert list(rows[0])[15:17] == ["turntable.rate_dps", "imu.accel.bias_ug"]
+    assert list(rows[0])[16:18] == ["turntable.rate_dps", "imu.accel.bias_ug"]
     assert [r["turntable.rate_dps"] for r in rows] == [3.0, 3.0, 6.0, 6.0]
     assert rows[1]["imu.accel.bias_ug"] == "[100.0, 100.0, 100.0]"
     assert str(table["turntable.rate_dps"].dtype) == "float64"
@@ -331,7 +372,7 @@ def test_cli_flag_message_for_gyro_is_the_same_idea(cli, tmp_path):
     assert "[0, 3600] °/h (a gyro grade is a non-negative bias)" in msg
 
 
-TEXT_COLUMNS = ["run_id", "motion", "structure", "mode"]
+TEXT_COLUMNS = ["run_id", "motion", "structure", "mode", "scheme"]
 
 
 def test_sweep_is_a_dataframe(small_local):

@@ -142,8 +142,8 @@ def sweep(
 
     Returns:
         One row per run in expansion order, columns in the order of the CLI's
-        ``summary.csv``: ``run_id``, ``motion``, ``structure``, ``mode``, ``scheme`` (text), ``seed``
-        (int64), every other column float64 (NaN or ±inf where a statistic is not finite;
+        ``summary.csv``: ``run_id``, ``motion``, ``structure``, ``mode``, ``scheme`` (text),
+        ``seed`` (int64), every other column float64 (NaN or ±inf where a statistic is not finite;
         the CLI's ``summary.json`` writes those as null).
 
         With pandas installed, a ``pandas.DataFrame`` with a default integer index. Without

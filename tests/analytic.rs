@@ -717,7 +717,6 @@ fn prediction_follows_an_uncalibrated_computer_on_a_slightly_tilted_table() {
 #[test]
 fn prediction_follows_a_dual_axis_table() {
     use sinsrot_workspace::{dual, eight_position, tilt_everything};
-    let steps = eight_position(6.0, 10.0);
     for (mode, assumed, rate_error) in [
         (FidelityMode::Equivalent, AssumedGeometry::Nominal, 0.0),
         (FidelityMode::Physical, AssumedGeometry::True, 0.0),
@@ -725,13 +724,11 @@ fn prediction_follows_a_dual_axis_table() {
     ] {
         let mut cfg = tilt_everything(dual(
             deterministic("land", VerticalChannel::Fixed, 3600.0),
-            &steps,
+            eight_position(6.0, 10.0),
         ));
         cfg.nav.mode = mode;
         cfg.turntable.assumed = assumed;
-        if let Some(o) = cfg.turntable.outer.as_mut() {
-            o.rate_error_rps = rate_error;
-        }
+        cfg.turntable.outer.rate_error_rps = rate_error;
         assert_prediction_follows(&cfg);
     }
 }

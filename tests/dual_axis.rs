@@ -3,7 +3,9 @@
 
 use sins_core::imu::TurntableImu;
 use sins_core::lockstep::run;
+use sins_core::math::DEG;
 use sins_core::nav::FidelityMode;
+use sins_core::scheme::{GimbalAxis, Scheme, Step};
 use sins_core::sensor::ImuErrors;
 use sins_core::sim::NullSink;
 use sins_core::truth::TruthGenerator;
@@ -31,9 +33,8 @@ use sinsrot_workspace::{base_config, dual, eight_position, tilt_everything};
 /// With the round-off: 5e-3 m and 1.2e-9 rad = 7e-8°, inside the bounds.
 #[test]
 fn ideal_sensors_on_a_dual_axis_table_navigate_onto_truth() {
-    let steps = eight_position(6.0, 10.0);
     for speed in [0.0, 10.0] {
-        let flat = dual(base_config(speed), &steps);
+        let flat = dual(base_config(speed), eight_position(6.0, 10.0));
         let cases = [
             (
                 "equivalent, tilted",
@@ -81,8 +82,7 @@ fn ideal_sensors_on_a_dual_axis_table_navigate_onto_truth() {
 /// = 1.6e-9·T per unit entry; the cycle's sum is T_cycle = 320 s, so 1e-11 of it.
 #[test]
 fn a_dual_axis_cycle_cancels_a_constant_error() {
-    let steps = eight_position(6.0, 10.0);
-    let cfg = dual(base_config(0.0), &steps);
+    let cfg = dual(base_config(0.0), eight_position(6.0, 10.0));
     let dt = cfg.dt_s();
     let cycle_s = 8.0 * (30.0 + 10.0);
     let mut imu = TurntableImu::new(&cfg.turntable, &ImuErrors::default(), dt, 0);
@@ -90,9 +90,18 @@ fn a_dual_axis_cycle_cancels_a_constant_error() {
     let n = (cycle_s / dt).round() as usize;
     let mut sum = nalgebra::Matrix3::zeros();
     let mut single = nalgebra::Matrix3::zeros();
+    // The same inner motion with the outer turns (30 s + 10 s dwell each) as dwells.
+    let inner_only = Scheme::Steps(
+        [50.0, 90.0, 50.0, 10.0]
+            .map(|dwell| Step {
+                dwell_after_s: dwell,
+                ..Step::at_rate(GimbalAxis::Inner, 180.0 * DEG, 6.0 * DEG)
+            })
+            .to_vec(),
+    );
     let mut one_axis = TurntableImu::new(
         &sins_core::turntable::TurntableConfig {
-            outer: None,
+            scheme: Some(inner_only),
             ..cfg.turntable.clone()
         },
         &ImuErrors::default(),

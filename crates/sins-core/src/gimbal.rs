@@ -27,6 +27,7 @@
 
 use crate::frames::{LinearMap, Rot, Vec3, B, G};
 use crate::math::sin_cos;
+use crate::scheme::OuterAxis;
 use crate::turntable::{mean_sin_cos, Geometry, OuterGimbal};
 use nalgebra::{Matrix3, Vector3};
 
@@ -123,12 +124,13 @@ pub struct ChainMatrices {
 }
 
 impl ChainMatrices {
-    /// The chain of `geometry` (the inner axis's tilts and the mounting) with `outer`.
-    pub fn new(geometry: &Geometry, outer: &OuterGimbal) -> Self {
+    /// The chain of `geometry` (the inner axis's tilts and the mounting) with an outer gimbal
+    /// `outer` turning about f's `axis`.
+    pub fn new(geometry: &Geometry, axis: OuterAxis, outer: &OuterGimbal) -> Self {
         let c_ob_b = geometry.c_f_b().matrix() * outer.c_ob_f();
         let c_r_o = geometry.c_r_f().matrix();
         let c_g_s = geometry.c_g_s().matrix();
-        let u = Vector3::from(outer.axis.unit());
+        let u = axis.unit();
         let ez = Vector3::new(0.0, 0.0, 1.0);
         let up = rotation_parts(u);
         let zp = rotation_parts(ez);
@@ -216,32 +218,28 @@ impl ChainMatrices {
 mod tests {
     use super::*;
     use crate::attitude::{rot_x, rot_y, rot_z};
-    use crate::turntable::{OuterAxis, Schedule};
 
-    fn tilted() -> (Geometry, OuterGimbal) {
+    fn tilted() -> (Geometry, OuterGimbal, OuterAxis) {
         let g = Geometry {
             tilt_gs: [0.02, -0.01, 0.03],
             tilt_sf: [0.01, 0.02, -0.02],
             fixed_to_body: [0.001, 0.0, 0.002],
         };
         let o = OuterGimbal {
-            axis: OuterAxis::Y,
             tilt: [0.004, -0.003, 0.005],
-            schedule: Schedule::None,
             rate_error_rps: 0.0,
             encoder: Default::default(),
         };
-        (g, o)
+        (g, o, OuterAxis::Y)
     }
 
     /// The nine-matrix form is the chain's product: the same matrices multiplied in order,
     /// to the rounding of a few 3×3 products of unit-size matrices (1e-15 each; 1e-14).
     #[test]
     fn the_expansion_is_the_chain_product() {
-        let (g, mut o) = tilted();
+        let (g, o, _) = tilted();
         for axis in [OuterAxis::X, OuterAxis::Y] {
-            o.axis = axis;
-            let chain = ChainMatrices::new(&g, &o);
+            let chain = ChainMatrices::new(&g, axis, &o);
             let r_u = |t: f64| match axis {
                 OuterAxis::X => rot_x(t),
                 OuterAxis::Y => rot_y(t),
@@ -272,8 +270,8 @@ mod tests {
     /// in the sum (4.5e-8; assert 5e-8). Exactly the point value when neither turns.
     #[test]
     fn the_mean_map_is_exact_for_linear_angles() {
-        let (g, o) = tilted();
-        let chain = ChainMatrices::new(&g, &o);
+        let (g, o, axis) = tilted();
+        let chain = ChainMatrices::new(&g, axis, &o);
         let (o0, o1, i0, i1) = (0.2, 1.1, -0.4, 1.1);
         let n = 4000;
         let mut acc = Matrix3::zeros();

@@ -34,11 +34,11 @@
 
 use crate::frames::{LinearMap, Rot, Vec3, B, F, G, R, S};
 use crate::gimbal::{Angle, ChainMatrices};
+use crate::math::gauss_legendre_4;
+use crate::scheme::AxisProfile;
 use crate::sensor::{sensitive_axis, ImuErrors, ImuModel, SensorErrors, SensorModel};
 use crate::truth::TruthInterval;
-use crate::turntable::{
-    Encoder, GeometryMatrices, Structure, TableMotion, TiltedSensors, TurntableConfig,
-};
+use crate::turntable::{Encoder, GeometryMatrices, Structure, TiltedSensors, TurntableConfig};
 use nalgebra::Vector3;
 
 /// What the navigation computer reads of the table at one instant: both encoders, rad (the
@@ -85,8 +85,8 @@ pub struct TurntableImu {
     geo: GeometryMatrices,
     c_b_f: Rot<B, F>,
     spin_g: Vec3<G>,
-    motion: TableMotion,
-    commanded: TableMotion,
+    motion: AxisProfile,
+    commanded: AxisProfile,
     encoder: Encoder,
     sensors: ImuModel,
     /// Sensitive axis of each gyro, then each accelerometer, in its layer's frame.
@@ -108,8 +108,8 @@ pub struct TurntableImu {
 #[derive(Clone, Debug)]
 struct DualTable {
     chain: ChainMatrices,
-    motion: TableMotion,
-    commanded: TableMotion,
+    motion: AxisProfile,
+    commanded: AxisProfile,
     encoder: Encoder,
 }
 
@@ -131,12 +131,14 @@ impl TurntableImu {
             e.iter()
                 .any(|s| s.scale_factor != 0.0 || s.misalignment != [0.0, 0.0])
         };
+        let [motion, outer_motion] = table.axis_profiles(true);
+        let [commanded, outer_commanded] = table.axis_profiles(false);
         // A dual-axis table carries every sensor on the inner gimbal, on g.
-        let dual = table.outer.as_ref().map(|o| DualTable {
-            chain: ChainMatrices::new(g, o),
-            motion: TableMotion::new(&o.schedule, o.rate_error_rps),
-            commanded: TableMotion::new(&o.schedule, 0.0),
-            encoder: o.encoder,
+        let dual = table.is_dual().then(|| DualTable {
+            chain: ChainMatrices::new(g, table.outer_axis, &table.outer),
+            motion: outer_motion,
+            commanded: outer_commanded,
+            encoder: table.outer.encoder,
         });
         let (structure, tilted) = match dual {
             Some(_) => (Structure::Traditional, TiltedSensors::All),
@@ -151,8 +153,8 @@ impl TurntableImu {
             geo: g.matrices(),
             c_b_f: g.c_f_b().transpose(),
             spin_g: g.spin_axis_g(),
-            motion: TableMotion::new(&table.schedule, table.rate_error_rps),
-            commanded: TableMotion::new(&table.schedule, 0.0),
+            motion,
+            commanded,
             encoder: table.encoder,
             sensors: ImuModel::new(errors, dt_s, seed),
             axes,
@@ -258,10 +260,22 @@ impl TurntableImu {
         if o1.rad != o0.rad {
             let cuts = self.dual_cuts(d, t0, t1);
             let mut a = (o0, i0);
-            for &tb in &cuts[1..] {
+            for pair in cuts.windows(2) {
+                let (ta, tb) = (pair[0], pair[1]);
                 let b = at(tb);
                 if b.0.rad != a.0.rad {
-                    table += d.chain.outer_axis_g_mean(a.1, b.1) * (b.0.rad - a.0.rad);
+                    let m = 0.5 * (ta + tb);
+                    let inner_still = self.motion.rate(m) == 0.0 && self.motion.accel(m) == 0.0;
+                    if inner_still || (self.motion.accel(m) == 0.0 && d.motion.accel(m) == 0.0) {
+                        // Exact: the outer axis stands in g, or both angles move linearly.
+                        table += d.chain.outer_axis_g_mean(a.1, b.1) * (b.0.rad - a.0.rad);
+                    } else {
+                        // Both turn and one accelerates: ∫ C_o^g u θ̇_o dt by Gauss-Legendre.
+                        for (t, w) in gauss_legendre_4(ta, tb) {
+                            let sc = crate::math::sin_cos(self.motion.angle(t));
+                            table += d.chain.outer_axis_g(sc) * (d.motion.rate(t) * w);
+                        }
+                    }
                 }
                 a = b;
             }
@@ -281,8 +295,21 @@ impl TurntableImu {
         let mut acc = nalgebra::Matrix3::zeros();
         let mut a = at(t0);
         for pair in cuts.windows(2) {
-            let b = at(pair[1]);
-            acc += d.chain.c_g_b_mean(a.0, b.0, a.1, b.1).matrix() * (pair[1] - pair[0]);
+            let (ta, tb) = (pair[0], pair[1]);
+            let b = at(tb);
+            let m = 0.5 * (ta + tb);
+            if self.motion.accel(m) == 0.0 && d.motion.accel(m) == 0.0 {
+                acc += d.chain.c_g_b_mean(a.0, b.0, a.1, b.1).matrix() * (tb - ta);
+            } else {
+                // An accelerating stretch: Gauss-Legendre on the point values.
+                for (t, w) in gauss_legendre_4(ta, tb) {
+                    acc += d
+                        .chain
+                        .c_g_b(d.motion.angle(t), self.motion.angle(t))
+                        .matrix()
+                        * w;
+                }
+            }
             a = b;
         }
         LinearMap::from_matrix(acc / (t1 - t0))
@@ -466,6 +493,7 @@ impl TurntableImu {
             th1,
             |g, a, sa, b, sb| g.c_g_b_mean_sc(a, sa, b, sb).matrix(),
             |g, a, b| g.c_g_b_mean(a, b).matrix(),
+            |g, th| g.c_g_b(th).matrix(),
         ))
     }
 
@@ -478,12 +506,15 @@ impl TurntableImu {
             th1,
             |g, a, sa, b, sb| g.c_s_b_mean_sc(a, sa, b, sb).matrix(),
             |g, a, b| g.c_s_b_mean(a, b).matrix(),
+            |g, th| g.c_s_b(th).matrix(),
         ))
     }
 
     /// The interval mean of a matrix that turns with the table: `linear` (from the angles and
     /// their cached sines and cosines) where the rate is constant over [t0, t1], else the
-    /// time-weighted mean of `piece` over the stretches between the rate's breakpoints.
+    /// time-weighted mean of `piece` over the stretches between the rate's breakpoints, and
+    /// on a stretch where the table accelerates the 4-point Gauss-Legendre rule on `point`.
+    #[allow(clippy::too_many_arguments)]
     fn mean_turning(
         &mut self,
         t0: f64,
@@ -492,8 +523,9 @@ impl TurntableImu {
         th1: f64,
         linear: impl Fn(&GeometryMatrices, f64, (f64, f64), f64, (f64, f64)) -> nalgebra::Matrix3<f64>,
         piece: impl Fn(&GeometryMatrices, f64, f64) -> nalgebra::Matrix3<f64>,
+        point: impl Fn(&GeometryMatrices, f64) -> nalgebra::Matrix3<f64>,
     ) -> nalgebra::Matrix3<f64> {
-        if self.motion.is_linear_on(t0, t1) {
+        if self.motion.is_uniform_on(t0, t1) && self.motion.accel(0.5 * (t0 + t1)) == 0.0 {
             let (sc0, sc1) = (self.sin_cos(th0), self.sin_cos(th1));
             return linear(&self.geo, th0, sc0, th1, sc1);
         }
@@ -504,7 +536,13 @@ impl TurntableImu {
         let (mut ta, mut tha) = (t0, th0);
         for &tb in &cuts {
             let thb = self.motion.angle(tb);
-            acc += piece(&self.geo, tha, thb) * (tb - ta);
+            if self.motion.accel(0.5 * (ta + tb)) == 0.0 {
+                acc += piece(&self.geo, tha, thb) * (tb - ta);
+            } else {
+                for (t, w) in gauss_legendre_4(ta, tb) {
+                    acc += point(&self.geo, self.motion.angle(t)) * w;
+                }
+            }
             (ta, tha) = (tb, thb);
         }
         acc / (t1 - t0)
@@ -548,7 +586,7 @@ impl TurntableImu {
         let t0 = t1 - self.dt;
         let th0 = self.motion.angle(t0);
         let th1 = self.motion.angle(t1);
-        let turn_err = |c: &TableMotion, a0: f64, a1: f64| (a1 - a0) - (c.angle(t1) - c.angle(t0));
+        let turn_err = |c: &AxisProfile, a0: f64, a1: f64| (a1 - a0) - (c.angle(t1) - c.angle(t0));
         if let Some(d) = &self.dual {
             p.c_mean = self.dual_mean_c_g_b(d, t0, t1);
             // As on one axis, the computer removes each axis's commanded turn, so each rate

@@ -3,6 +3,7 @@
 //! `rate_hz = 1000`, which would otherwise run for days or fill a disk.
 
 use crate::scenario::Scenario;
+pub use crate::scheme::{MAX_TABLE_ACCEL_DPS2, MAX_TABLE_RATE_DPS};
 use std::string::String;
 
 /// Most IMU samples one run may have (≈ 10 minutes of compute at 1.5 M samples/s).
@@ -25,4 +26,21 @@ pub fn checked_steps(s: &Scenario) -> Result<u64, String> {
         ));
     }
     Ok(steps)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every preset, a bounded acceleration and a schedule on an accelerating table are
+    /// simulable: the engine drives both axes and accelerating profiles.
+    #[test]
+    fn every_scheme_is_simulable() {
+        let sc = |t: &str| Scenario::from_toml_str(&format!("[turntable]\n{t}")).unwrap();
+        for p in crate::scheme::SchemePreset::ALL {
+            let text = format!("scheme = \"{p}\"\nstructure = \"traditional\"\nmax_accel_dps2 = 2");
+            assert!(checked_steps(&sc(&text)).is_ok(), "{text}");
+        }
+        assert!(checked_steps(&sc("schedule = \"continuous\"\nmax_accel_dps2 = 2")).is_ok());
+    }
 }

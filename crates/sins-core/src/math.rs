@@ -170,3 +170,22 @@ pub fn wrap_pi(x: f64) -> f64 {
     }
     y
 }
+
+/// The nodes and weights of the 4-point Gauss-Legendre rule on [a, b]: ∫ f dt ≈ Σ w_k f(t_k),
+/// exact for polynomials up to degree 7. For f = a sine or cosine of an angle that moves by Δ
+/// over [a, b] its relative error is at most (b − a)·Δ⁸·(4!)⁴/(9·(8!)³) (the remainder
+/// f⁽⁸⁾(ξ)·(b − a)⁹(4!)⁴/(9·(8!)³), with |f⁽⁸⁾| ≤ (Δ/(b − a))⁸ for the sine of a linear angle):
+/// 1e-11 at Δ = 0.6 rad, 1e-27 at the 0.6° a 6 °/s table turns in a 10 Hz interval.
+#[inline]
+pub fn gauss_legendre_4(a: f64, b: f64) -> [(f64, f64); 4] {
+    // Nodes ±√(3/7 ∓ (2/7)√(6/5)), weights (18 ± √30)/36, on [−1, 1].
+    const X: [f64; 2] = [0.339_981_043_584_856_3, 0.861_136_311_594_052_6];
+    const W: [f64; 2] = [0.652_145_154_862_546_1, 0.347_854_845_137_453_9];
+    let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
+    [
+        (m - h * X[1], h * W[1]),
+        (m - h * X[0], h * W[0]),
+        (m + h * X[0], h * W[0]),
+        (m + h * X[1], h * W[1]),
+    ]
+}

@@ -87,9 +87,12 @@ impl NavComputer {
     /// and the encoder offset it assumes ([`TurntableConfig::assumed_encoder_offset_rad`]).
     pub fn for_table(table: &TurntableConfig) -> Self {
         let assumed = table.assumed_geometry();
-        let dual = table
-            .assumed_outer()
-            .map(|o| (ChainMatrices::new(&assumed, &o), o.encoder.bias_rad));
+        let dual = table.assumed_outer().map(|o| {
+            (
+                ChainMatrices::new(&assumed, table.outer_axis, &o),
+                o.encoder.bias_rad,
+            )
+        });
         if dual.is_some() {
             return Self {
                 encoder_offset_rad: table.assumed_encoder_offset_rad(),

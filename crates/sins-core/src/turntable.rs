@@ -16,6 +16,7 @@
 use crate::attitude::rot_z;
 use crate::frames::{LinearMap, Rot, Vec3, B, F, G, R, S};
 use crate::math::{sin_cos, sinc};
+use crate::scheme::{AxisProfile, OuterAxis, Scheme, Segment};
 use crate::words::word_enum;
 use nalgebra::Matrix3;
 
@@ -280,12 +281,6 @@ pub enum Schedule {
         /// Dwell after each step, s (≥ 0).
         dwell_s: f64,
     },
-    /// One axis's part of a scheme: a periodic list of constant-rate phases (a dwell is a
-    /// phase at zero rate), e.g. the inner or the outer axis of a dual-axis sequence.
-    Cycle {
-        /// The phases of one period, each of positive duration.
-        phases: alloc::vec::Vec<Phase>,
-    },
 }
 
 impl Schedule {
@@ -332,7 +327,88 @@ impl Schedule {
                 }
                 p
             }
-            Schedule::Cycle { ref phases } => phases.clone(),
+        }
+    }
+}
+
+impl Schedule {
+    /// The scheme of this schedule, for a table that accelerates at a bounded rate (None for
+    /// a still table): continuous, reciprocating (+A then −A) and indexed (one step, then a
+    /// dwell) as step lists of the inner axis.
+    pub fn to_scheme(&self) -> Option<Scheme> {
+        use crate::scheme::{GimbalAxis::Inner, Step};
+        match *self {
+            Schedule::None => None,
+            Schedule::Continuous { rate_rps } => Some(Scheme::Continuous {
+                inner_rps: rate_rps,
+                outer_rps: 0.0,
+            }),
+            Schedule::Reciprocating {
+                rate_rps,
+                amplitude_rad,
+            } => Some(Scheme::Steps(alloc::vec![
+                Step::at_rate(Inner, amplitude_rad, rate_rps.abs()),
+                Step::at_rate(Inner, -amplitude_rad, rate_rps.abs()),
+            ])),
+            Schedule::Indexed {
+                rate_rps,
+                step_rad,
+                dwell_s,
+            } => Some(Scheme::Steps(alloc::vec![Step {
+                dwell_after_s: dwell_s,
+                ..Step::at_rate(Inner, step_rad * rate_rps.signum(), rate_rps.abs())
+            }])),
+        }
+    }
+
+    /// The schedule that moves the table exactly as `scheme` does with unbounded
+    /// acceleration, when there is one (the inverse of [`Self::to_scheme`]): a continuous
+    /// inner rate, `+φ` then `−φ` at one rate (reciprocating), or one step at a rate with a
+    /// dwell after it (indexed). None for a dual-axis scheme and for other step lists. The
+    /// phases are then those of the scheme's inner profile, bit for bit.
+    pub fn from_scheme(scheme: &Scheme) -> Option<Schedule> {
+        use crate::scheme::{Drive, GimbalAxis};
+        if scheme.is_dual() {
+            return None;
+        }
+        match scheme {
+            Scheme::Continuous { inner_rps, .. } => Some(if *inner_rps == 0.0 {
+                Schedule::None
+            } else {
+                Schedule::Continuous {
+                    rate_rps: *inner_rps,
+                }
+            }),
+            Scheme::Steps(steps) => {
+                let rate = |k: usize| match steps[k].drive {
+                    Drive::Rate(w) if steps[k].axis == GimbalAxis::Inner => Some(w),
+                    _ => None,
+                };
+                match steps.as_slice() {
+                    [s] if s.dwell_before_s == 0.0 => Some(Schedule::Indexed {
+                        rate_rps: rate(0)? * s.angle_rad.signum(),
+                        step_rad: s.angle_rad.abs(),
+                        dwell_s: s.dwell_after_s,
+                    }),
+                    [a, b]
+                        if a.angle_rad > 0.0
+                            && b.angle_rad == -a.angle_rad
+                            && rate(0)? == rate(1)?
+                            && [
+                                a.dwell_before_s,
+                                a.dwell_after_s,
+                                b.dwell_before_s,
+                                b.dwell_after_s,
+                            ] == [0.0; 4] =>
+                    {
+                        Some(Schedule::Reciprocating {
+                            rate_rps: rate(0)?,
+                            amplitude_rad: a.angle_rad,
+                        })
+                    }
+                    _ => None,
+                }
+            }
         }
     }
 }
@@ -443,6 +519,26 @@ impl TableMotion {
     }
 }
 
+impl AxisProfile {
+    /// The profile of `schedule` with rate error `rate_error_rps`, applied as
+    /// [`TableMotion::new`] applies it (`rate += err·signum(rate)` on every non-zero rate):
+    /// its angle, rate and breakpoints are [`TableMotion`]'s bit for bit.
+    pub fn from_schedule(schedule: &Schedule, rate_error_rps: f64) -> Self {
+        let segments = schedule
+            .phases()
+            .into_iter()
+            .map(|p| {
+                let mut r = p.rate_rps;
+                if r != 0.0 {
+                    r += rate_error_rps * r.signum();
+                }
+                Segment::uniform(p.duration_s, r)
+            })
+            .collect();
+        AxisProfile::new(segments)
+    }
+}
+
 /// Encoder: what the navigation computer reads of the table angle.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -508,41 +604,18 @@ impl Residuals {
     }
 }
 
-word_enum! {
-    /// The fixed-layer axis the outer gimbal of a dual-axis table turns about.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-    pub enum OuterAxis: "outer axes" {
-        /// f's x axis.
-        X => "x",
-        /// f's y axis (PSINS's "Y-Z" table).
-        Y => "y",
-    }
-}
-
-impl OuterAxis {
-    /// The unit vector of the axis in its bearing frame (f's x or y).
-    pub fn unit(self) -> [f64; 3] {
-        match self {
-            OuterAxis::X => [1.0, 0.0, 0.0],
-            OuterAxis::Y => [0.0, 1.0, 0.0],
-        }
-    }
-}
-
 /// The outer gimbal of a dual-axis table: an axis fixed in the fixed layer f (along f's x or
-/// y, its bearing tilted against f) that carries the inner axis. The inner axis is the
-/// single-axis table's z axis: its bearing frame r sits on the outer gimbal o, tilted by
-/// [`Geometry::tilt_sf`] (which, on a dual-axis table, holds the two axes' non-orthogonality),
-/// so that C_g^b = C_f^b · C_ob^f · R_u(θ_o) · C_r^o · R_z(θ_i) · C_g^s (see `gimbal.rs`).
-#[derive(Clone, Debug, PartialEq)]
+/// y, [`TurntableConfig::outer_axis`], its bearing tilted against f) that carries the inner
+/// axis. The inner axis is the single-axis table's z axis: its bearing frame r sits on the
+/// outer gimbal o, tilted by [`Geometry::tilt_sf`] (which, on a dual-axis table, holds the two
+/// axes' non-orthogonality), so that C_g^b = C_f^b · C_ob^f · R_u(θ_o) · C_r^o · R_z(θ_i) · C_g^s
+/// (see `gimbal.rs`). Its motion is the outer axis's part of the scheme. A single-axis table
+/// ignores these settings.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct OuterGimbal {
-    /// Which axis of f the outer gimbal turns about.
-    pub axis: OuterAxis,
     /// Tilt of the outer bearing frame ob against f, [a, b, c] as in the paper's eq. (10),
     /// rad: C_ob^f = paper_tilt_matrix(a, b, c).
     pub tilt: [f64; 3],
-    /// The outer axis's commanded motion (same period as the inner schedule).
-    pub schedule: Schedule,
     /// Rate error of the outer axis, rad/s, added to the magnitude of its commanded rate.
     pub rate_error_rps: f64,
     /// The outer axis's encoder.
@@ -562,9 +635,10 @@ impl OuterGimbal {
 pub struct TurntableConfig {
     /// Commanded rotation schedule (of the inner axis on a dual-axis table).
     pub schedule: Schedule,
-    /// The outer gimbal, for a dual-axis table (`None`: a single-axis table). A dual-axis
-    /// table carries every sensor on the inner gimbal ([`Structure::Traditional`]).
-    pub outer: Option<OuterGimbal>,
+    /// The outer gimbal's settings, used when the scheme is dual-axis
+    /// ([`TurntableConfig::is_dual`]). A dual-axis table carries every sensor on the inner
+    /// gimbal ([`Structure::Traditional`]).
+    pub outer: OuterGimbal,
     /// Rotation-rate error δΩ, rad/s, added to the magnitude of the commanded rate.
     pub rate_error_rps: f64,
     /// Sensor placement.
@@ -580,13 +654,23 @@ pub struct TurntableConfig {
     pub residuals: Residuals,
     /// Encoder errors.
     pub encoder: Encoder,
+    /// The commanded scheme when the scenario gives one (`turntable.scheme` or
+    /// `[[turntable.steps]]`) instead of `schedule`; `None` = `schedule` alone commands the
+    /// table. A single-axis scheme with unbounded acceleration also sets an equivalent
+    /// `schedule`, which the engine runs today.
+    pub scheme: Option<Scheme>,
+    /// Angular acceleration limit of each gimbal axis, rad/s² (`f64::INFINITY` = a step in
+    /// rate, today's behaviour).
+    pub max_accel_rps2: f64,
+    /// Which axis of the fixed layer the outer gimbal axis lies along (dual-axis schemes).
+    pub outer_axis: OuterAxis,
 }
 
 impl Default for TurntableConfig {
     fn default() -> Self {
         Self {
             schedule: Schedule::None,
-            outer: None,
+            outer: OuterGimbal::default(),
             rate_error_rps: 0.0,
             structure: Structure::Modified,
             tilted_sensors: TiltedSensors::All,
@@ -594,11 +678,51 @@ impl Default for TurntableConfig {
             assumed: AssumedGeometry::Nominal,
             residuals: Residuals::default(),
             encoder: Encoder::default(),
+            scheme: None,
+            max_accel_rps2: f64::INFINITY,
+            outer_axis: OuterAxis::Y,
         }
     }
 }
 
 impl TurntableConfig {
+    /// Whether the table has two axes: its scheme turns the outer one.
+    pub fn is_dual(&self) -> bool {
+        self.scheme.as_ref().is_some_and(Scheme::is_dual)
+    }
+
+    /// The true (`with_rate_errors`) or commanded motion of the inner and the outer axis: the
+    /// scheme's profiles, or, for a table commanded by its schedule (a scheme that is one of
+    /// the schedules, with unbounded acceleration, runs as that schedule, bit for bit), the
+    /// schedule's profile and a still outer axis. The scenario refuses a scheme whose
+    /// profiles cannot be built ([`Scheme::profiles`]); such a scheme built by hand turns
+    /// neither axis.
+    pub fn axis_profiles(&self, with_rate_errors: bool) -> [AxisProfile; 2] {
+        let (ei, eo) = if with_rate_errors {
+            (self.rate_error_rps, self.outer.rate_error_rps)
+        } else {
+            (0.0, 0.0)
+        };
+        let as_schedule = self
+            .scheme
+            .as_ref()
+            .filter(|_| self.max_accel_rps2.is_infinite())
+            .and_then(Schedule::from_scheme);
+        // A schedule on a table that accelerates at a bounded rate runs as its scheme.
+        let bounded = (self.scheme.is_none() && self.max_accel_rps2.is_finite())
+            .then(|| self.schedule.to_scheme())
+            .flatten();
+        match (self.scheme.as_ref().or(bounded.as_ref()), as_schedule) {
+            (Some(s), None) => s
+                .profiles([self.max_accel_rps2; 2], [ei, eo])
+                .unwrap_or_else(|_| [AxisProfile::still(), AxisProfile::still()]),
+            _ => [
+                AxisProfile::from_schedule(&self.schedule, ei),
+                AxisProfile::still(),
+            ],
+        }
+    }
+
     /// The geometry the navigation computer uses: coincident frames, the true geometry, or
     /// the true geometry less the residuals.
     pub fn assumed_geometry(&self) -> Geometry {
@@ -629,12 +753,15 @@ impl TurntableConfig {
         }
     }
 
-    /// The outer gimbal as the computer assumes it: its axis, and its bearing tilt and
-    /// encoder offset as for the inner axis (zero when uncalibrated, true, or true less the
-    /// residuals); `None` for a single-axis table. (The computer's encoder scale factor is
-    /// nominal, as for the inner axis.)
+    /// The outer gimbal as the computer assumes it: its bearing tilt and encoder offset as
+    /// for the inner axis (zero when uncalibrated, true, or true less the residuals); `None`
+    /// for a single-axis table. (The computer's encoder scale factor is nominal, as for the
+    /// inner axis.)
     pub fn assumed_outer(&self) -> Option<OuterGimbal> {
-        let o = self.outer.as_ref()?;
+        if !self.is_dual() {
+            return None;
+        }
+        let o = &self.outer;
         let (tilt, offset) = match self.assumed {
             AssumedGeometry::Nominal => ([0.0; 3], 0.0),
             AssumedGeometry::True => (o.tilt, o.encoder.bias_rad),
@@ -653,17 +780,17 @@ impl TurntableConfig {
                 scale_factor: 0.0,
                 resolution_rad: o.encoder.resolution_rad,
             },
-            ..o.clone()
+            ..*o
         })
     }
 
     /// Whether the computer knows the geometry and the encoder offset exactly (what it
     /// assumes equals the truth), as a perfect calibration does.
     pub fn computer_knows_the_table(&self) -> bool {
-        let outer_known = match (&self.outer, self.assumed_outer()) {
-            (Some(o), Some(a)) => a.tilt == o.tilt && a.encoder.bias_rad == o.encoder.bias_rad,
-            _ => true,
-        };
+        let o = &self.outer;
+        let outer_known = self
+            .assumed_outer()
+            .is_none_or(|a| a.tilt == o.tilt && a.encoder.bias_rad == o.encoder.bias_rad);
         self.assumed_geometry() == self.geometry
             && self.assumed_encoder_offset_rad() == self.encoder.bias_rad
             && outer_known
@@ -721,6 +848,101 @@ mod tests {
         // Rate error adds to the magnitude.
         let err = TableMotion::new(&Schedule::Continuous { rate_rps: -w }, 0.01 * DEG);
         assert!((err.rate(1.0) + w + 0.01 * DEG).abs() < 1e-15);
+    }
+
+    #[test]
+    fn axis_profile_is_table_motion_bit_for_bit() {
+        // AxisProfile::from_schedule must perform TableMotion's float operations exactly, so
+        // the engine can move onto it without changing one result: compare the bits of
+        // angle and rate, is_linear_on/is_uniform_on and the breakpoints at many instants
+        // over several periods (including the instants of phase changes), with and without
+        // a rate error, for every kind of schedule.
+        let w = 6.0 * DEG;
+        let schedules = [
+            Schedule::None,
+            Schedule::Continuous { rate_rps: w },
+            Schedule::Continuous { rate_rps: -w },
+            Schedule::Reciprocating {
+                rate_rps: w,
+                amplitude_rad: 360.0 * DEG,
+            },
+            Schedule::Indexed {
+                rate_rps: w,
+                step_rad: 180.0 * DEG,
+                dwell_s: 0.0,
+            },
+            Schedule::Indexed {
+                rate_rps: -w,
+                step_rad: 90.0 * DEG,
+                dwell_s: 7.3,
+            },
+        ];
+        let mut checked = 0;
+        for sch in &schedules {
+            for err in [0.0, 0.013 * DEG, -0.2 * DEG] {
+                let tm = TableMotion::new(sch, err);
+                let ap = AxisProfile::from_schedule(sch, err);
+                let (mut b1, mut b2) = (alloc::vec::Vec::new(), alloc::vec::Vec::new());
+                for k in 0..20_000 {
+                    // An irrational step (≈ 0.0137 s) over 274 s, plus exact phase ends.
+                    let t = k as f64 * 0.013_7 * core::f64::consts::SQRT_2;
+                    for t in [t, (k / 100) as f64 * 15.0, (k / 100) as f64 * 60.0] {
+                        assert_eq!(tm.angle(t).to_bits(), ap.angle(t).to_bits(), "{sch:?} {t}");
+                        assert_eq!(tm.rate(t).to_bits(), ap.rate(t).to_bits(), "{sch:?} {t}");
+                        assert_eq!(tm.is_linear_on(t, t + 0.01), ap.is_uniform_on(t, t + 0.01));
+                        tm.breakpoints(t, t + 40.0, &mut b1);
+                        ap.breakpoints(t, t + 40.0, &mut b2);
+                        assert_eq!(b1, b2);
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 6 * 3 * 60_000);
+    }
+
+    #[test]
+    fn single_axis_presets_are_their_schedules_bit_for_bit() {
+        // With unbounded acceleration the presets continuous, reciprocating and indexed move
+        // the inner axis exactly as schedule = "continuous", "reciprocating" (±360°) and
+        // "indexed" (180°, no dwell) at the [turntable] defaults (6 °/s), rate error or not.
+        use crate::scheme::{preset, SchemePreset};
+        let w = 6.0 * DEG;
+        let pairs = [
+            (
+                SchemePreset::Continuous,
+                Schedule::Continuous { rate_rps: w },
+            ),
+            (
+                SchemePreset::Reciprocating,
+                Schedule::Reciprocating {
+                    rate_rps: w,
+                    amplitude_rad: 360.0 * DEG,
+                },
+            ),
+            (
+                SchemePreset::Indexed,
+                Schedule::Indexed {
+                    rate_rps: w,
+                    step_rad: 180.0 * DEG,
+                    dwell_s: 0.0,
+                },
+            ),
+        ];
+        for (p, sch) in pairs {
+            for err in [0.0, 0.02 * DEG] {
+                let tm = TableMotion::new(&sch, err);
+                let [inner, outer] = preset(p, OuterAxis::Y)
+                    .profiles([f64::INFINITY; 2], [err, 0.0])
+                    .unwrap();
+                for k in 0..5000 {
+                    let t = k as f64 * 0.173;
+                    assert_eq!(tm.angle(t).to_bits(), inner.angle(t).to_bits(), "{p} {t}");
+                    assert_eq!(tm.rate(t).to_bits(), inner.rate(t).to_bits(), "{p} {t}");
+                    assert_eq!(outer.angle(t), 0.0);
+                }
+            }
+        }
     }
 
     /// A geometry with every tilt of the order of a degree, none zero: the interval-mean tests'

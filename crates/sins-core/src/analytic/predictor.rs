@@ -315,8 +315,7 @@ pub(super) fn drive_map(
 /// does not know exactly, or an encoder error it cannot know (scale factor, quantization).
 pub(super) fn misjudges_table(table: &crate::turntable::TurntableConfig) -> bool {
     let exact = |e: &crate::turntable::Encoder| e.scale_factor == 0.0 && e.resolution_rad == 0.0;
-    let encoders_exact =
-        exact(&table.encoder) && table.outer.as_ref().is_none_or(|o| exact(&o.encoder));
+    let encoders_exact = exact(&table.encoder) && (!table.is_dual() || exact(&table.outer.encoder));
     !(table.computer_knows_the_table() && encoders_exact)
 }
 

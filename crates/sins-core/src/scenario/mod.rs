@@ -39,14 +39,59 @@ use crate::attitude::Euler;
 use crate::earth::Position;
 use crate::math::{ARCSEC, DEG, DPH, UG};
 use crate::nav::{FidelityMode, InitialErrors, Initialisation, NavConfig, VerticalChannel};
+use crate::scheme::{preset, Drive, OuterAxis, Scheme, SchemePreset, Step};
 use crate::sensor::{ImuErrors, SensorErrors};
 use crate::sim::{ImuConfig, SimConfig};
 use crate::trajectory::{Segment, StartState, Trajectory};
 use crate::turntable::{
-    AssumedGeometry, Encoder, Geometry, Residuals, Schedule, Structure, TiltedSensors,
+    AssumedGeometry, Encoder, Geometry, OuterGimbal, Residuals, Schedule, Structure, TiltedSensors,
     TurntableConfig,
 };
 use crate::words::word_enum;
+
+pub use crate::scheme::GimbalAxis;
+
+/// The overrides that command the table with the preset `p` instead of its schedule
+/// (`sinsrot run --scheme`, one value of `sinsrot sweep --scheme`).
+pub fn scheme_overrides(p: SchemePreset) -> Vec<(String, String)> {
+    vec![
+        ("turntable.schedule".into(), "\"none\"".into()),
+        ("turntable.scheme".into(), format!("\"{p}\"")),
+    ]
+}
+
+/// The overrides that command the table with the `[[steps]]` of a scheme file (`text`, read
+/// from `path`; `--scheme-file`): the file holds only `[[steps]]` tables, each with the keys
+/// of `[[turntable.steps]]`, which the scenario reader then validates (as
+/// `turntable.steps[i].…`). A file that is not TOML, or holds other keys, is an error naming
+/// the file and the key.
+pub fn scheme_file_overrides(
+    text: &str,
+    path: &std::path::Path,
+) -> Result<Vec<(String, String)>, ScenarioError> {
+    let tree: toml::Table =
+        toml::from_str(text).map_err(|e| ScenarioError::syntax(text, &e).in_file(path))?;
+    for k in tree.keys() {
+        if k != "steps" {
+            return Err(
+                ScenarioError::unknown_key(k, k, "a scheme file", &["steps"]).in_file(path),
+            );
+        }
+    }
+    let Some(steps) = tree.get("steps") else {
+        return Err(ScenarioError::missing(
+            "steps",
+            "one or more [[steps]] tables (axis, angle_deg, rate_dps or duration_s, \
+             dwell_before_s, dwell_after_s)"
+                .into(),
+        )
+        .in_file(path));
+    };
+    Ok(vec![
+        ("turntable.schedule".into(), "\"none\"".into()),
+        ("turntable.steps".into(), literal::fmt_value(steps)),
+    ])
+}
 
 /// The canonical form of a key path in override syntax: keys joined by `.`, array indices
 /// in brackets (`segment.2.duration_s` → `segment[2].duration_s`), the form in which errors
@@ -208,8 +253,44 @@ word_enum! {
     }
 }
 
-/// `[turntable]`: schedule, rate error, structure, true geometry and encoder.
+/// `[[turntable.steps]]`: one step of a custom scheme, in file units.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct StepSpec {
+    /// The gimbal axis that turns.
+    pub axis: GimbalAxis,
+    /// The angle, ° (≠ 0; its sign is the sense).
+    pub angle_deg: f64,
+    /// Cruise rate magnitude, °/s (exactly one of `rate_dps` and `duration_s`).
+    pub rate_dps: Option<f64>,
+    /// Duration of the turn, s.
+    pub duration_s: Option<f64>,
+    /// Dwell before the turn, s.
+    pub dwell_before_s: f64,
+    /// Dwell after the turn, s.
+    pub dwell_after_s: f64,
+}
+
+impl StepSpec {
+    /// The step in SI units.
+    pub fn to_step(&self) -> Step {
+        Step {
+            axis: self.axis,
+            angle_rad: self.angle_deg * DEG,
+            drive: match (self.rate_dps, self.duration_s) {
+                (Some(r), _) => Drive::Rate(r * DEG),
+                (None, Some(t)) => Drive::Duration(t),
+                // Validated: one of them is given.
+                (None, None) => Drive::Rate(f64::NAN),
+            },
+            dwell_before_s: self.dwell_before_s,
+            dwell_after_s: self.dwell_after_s,
+        }
+    }
+}
+
+/// `[turntable]`: schedule, rate error, structure, true geometry and encoder.
+#[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TurntableSpec {
     /// Rotation schedule.
@@ -252,6 +333,42 @@ pub struct TurntableSpec {
     pub outer_encoder_scale_ppm: f64,
     /// Dual-axis table: outer encoder resolution, arcsec; 0 = continuous.
     pub outer_encoder_resolution_arcsec: f64,
+    /// `scheme`: a named scheme instead of `schedule` (None = not given).
+    pub scheme: Option<SchemePreset>,
+    /// `[[turntable.steps]]`: a custom scheme instead of `schedule` (empty = not given).
+    pub steps: Vec<StepSpec>,
+    /// `max_accel_dps2`: the angular acceleration limit of each gimbal axis, °/s² (None =
+    /// unbounded, a step in rate: today's behaviour).
+    pub max_accel_dps2: Option<f64>,
+    /// `outer_axis`: the fixed-layer axis ("x" or "y") the outer gimbal axis lies along.
+    pub outer_axis: OuterAxis,
+}
+
+impl TurntableSpec {
+    /// The scheme this table is commanded with, resolved (SI): the preset of `scheme`, the
+    /// `[[turntable.steps]]`, or None when `schedule` commands the table.
+    pub fn resolved_scheme(&self) -> Option<Scheme> {
+        match self.scheme {
+            Some(p) => Some(preset(p, self.outer_axis)),
+            None if !self.steps.is_empty() => Some(Scheme::Steps(
+                self.steps.iter().map(StepSpec::to_step).collect(),
+            )),
+            None => None,
+        }
+    }
+    /// What commands the table, as the summary's `scheme` column spells it: the preset's
+    /// name, `custom` for `[[turntable.steps]]`, otherwise the schedule's word.
+    pub fn scheme_label(&self) -> &'static str {
+        match self.scheme {
+            Some(p) => p.as_str(),
+            None if !self.steps.is_empty() => "custom",
+            None => self.schedule.as_str(),
+        }
+    }
+    /// The acceleration limit in rad/s² (`f64::INFINITY` when unbounded).
+    pub fn max_accel_rps2(&self) -> f64 {
+        self.max_accel_dps2.map_or(f64::INFINITY, |a| a * DEG)
+    }
 }
 
 /// `[nav]`: fidelity mode, initialisation, assumed geometry and its calibration, vertical
@@ -358,6 +475,10 @@ impl Default for TurntableSpec {
             outer_encoder_bias_arcsec: 0.0,
             outer_encoder_scale_ppm: 0.0,
             outer_encoder_resolution_arcsec: 0.0,
+            scheme: None,
+            steps: Vec::new(),
+            max_accel_dps2: None,
+            outer_axis: OuterAxis::Y,
         }
     }
 }
@@ -409,6 +530,9 @@ impl Scenario {
     }
 
     /// This scenario with one key replaced; see [`Scenario::with_overrides`].
+    ///
+    /// (For a scheme see [`scheme_overrides`] and [`scheme_file_overrides`]: they are
+    /// overrides too.)
     pub fn with_override(&self, key_path: &str, value: &str) -> Result<Scenario, ScenarioError> {
         self.with_overrides(&[(key_path.to_string(), value.to_string())])
     }
@@ -515,16 +639,22 @@ impl Scenario {
             })
             .collect();
         let t = &self.turntable;
-        let schedule = match t.schedule {
-            ScheduleKind::None => Schedule::None,
-            ScheduleKind::Continuous => Schedule::Continuous {
+        let scheme = t.resolved_scheme();
+        let from_scheme = scheme
+            .as_ref()
+            .filter(|_| t.max_accel_dps2.is_none())
+            .and_then(Schedule::from_scheme);
+        let schedule = match (from_scheme, t.schedule) {
+            (Some(s), _) => s,
+            (None, ScheduleKind::None) => Schedule::None,
+            (None, ScheduleKind::Continuous) => Schedule::Continuous {
                 rate_rps: t.rate_dps * DEG,
             },
-            ScheduleKind::Reciprocating => Schedule::Reciprocating {
+            (None, ScheduleKind::Reciprocating) => Schedule::Reciprocating {
                 rate_rps: t.rate_dps * DEG,
                 amplitude_rad: t.amplitude_deg * DEG,
             },
-            ScheduleKind::Indexed => Schedule::Indexed {
+            (None, ScheduleKind::Indexed) => Schedule::Indexed {
                 rate_rps: t.rate_dps * DEG,
                 step_rad: t.step_deg * DEG,
                 dwell_s: t.dwell_s,
@@ -545,7 +675,15 @@ impl Scenario {
             },
             turntable: TurntableConfig {
                 schedule,
-                outer: None,
+                outer: OuterGimbal {
+                    tilt: t.outer_tilt_deg.map(|x| x * DEG),
+                    rate_error_rps: t.outer_rate_error_dps * DEG,
+                    encoder: Encoder {
+                        bias_rad: t.outer_encoder_bias_arcsec * ARCSEC,
+                        scale_factor: t.outer_encoder_scale_ppm * PPM,
+                        resolution_rad: t.outer_encoder_resolution_arcsec * ARCSEC,
+                    },
+                },
                 rate_error_rps: t.rate_error_dps * DEG,
                 structure: t.structure,
                 tilted_sensors: t.tilted_sensors,
@@ -573,6 +711,9 @@ impl Scenario {
                     scale_factor: t.encoder_scale_ppm * PPM,
                     resolution_rad: t.encoder_resolution_arcsec * ARCSEC,
                 },
+                scheme,
+                max_accel_rps2: t.max_accel_rps2(),
+                outer_axis: t.outer_axis,
             },
             nav: NavConfig {
                 mode: n.mode,

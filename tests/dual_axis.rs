@@ -7,7 +7,7 @@ use sins_core::math::DEG;
 use sins_core::nav::FidelityMode;
 use sins_core::scheme::{GimbalAxis, Scheme, Step};
 use sins_core::sensor::ImuErrors;
-use sins_core::sim::NullSink;
+use sins_core::sim::{NullSink, Sample, SimConfig};
 use sins_core::truth::TruthGenerator;
 use sins_core::turntable::AssumedGeometry;
 use sinsrot_workspace::{base_config, dual, eight_position, tilt_everything};
@@ -118,4 +118,134 @@ fn a_dual_axis_cycle_cancels_a_constant_error() {
     // column's z entry is the whole cycle, the rest cancels over the inner turns of 720°.
     let spin = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(0.0, 0.0, cycle_s));
     assert!((single - spin).norm() < 1e-11 * cycle_s, "{single}");
+}
+
+/// Every preset, each with a step in rate and with a bounded acceleration of 2 °/s² (so that
+/// every PSINS turn has ramps of 0.3 s and the 6 °/s presets of 3 s), ideal sensors, 1 h at
+/// 50 Hz, static: equivalent mode on the tilted chain, physical mode on it known (`true`).
+/// Bounds 0.01 m and 1e-6° as above. A bounded acceleration only lowers the coning residual
+/// of the steps: the rate is then continuous and piecewise linear, which the two-sample
+/// correction integrates exactly but at the kinks, whose error (T²/12)·|ω_ie|·ΔA·T is below
+/// the step's (T²/12)·|ω_ie|·Ω (ΔA·T ≤ 2 °/s²·0.02 s ≪ Ω). `dual-continuous` turns both axes
+/// at once: g cones at the inner rate Ω_i with the outer rate Ω_o as amplitude, and the
+/// two-sample residual of that coning is (Ω_i T)⁴/960 of its drift Ω_o²/(2Ω_i):
+/// 4e-16 rad/s, 1.4e-12 rad in the hour.
+#[test]
+fn every_preset_navigates_ideal_sensors_onto_truth() {
+    use sins_core::scheme::{preset, OuterAxis, SchemePreset};
+    for p in SchemePreset::ALL {
+        for accel in [f64::INFINITY, 2.0 * DEG] {
+            let mut flat = dual(base_config(0.0), preset(p, OuterAxis::Y));
+            flat.turntable.max_accel_rps2 = accel;
+            let tilted = tilt_everything(flat);
+            for (mode, assumed) in [
+                (FidelityMode::Equivalent, AssumedGeometry::Nominal),
+                (FidelityMode::Physical, AssumedGeometry::True),
+            ] {
+                let mut cfg = tilted.clone();
+                cfg.nav.mode = mode;
+                cfg.turntable.assumed = assumed;
+                let s = run(&cfg, 10.0, &mut NullSink);
+                let h = s.quantity("horiz").unwrap().max.abs();
+                let a = ["roll", "pitch", "heading"]
+                    .iter()
+                    .map(|q| s.quantity(q).unwrap().max.abs())
+                    .fold(0.0, f64::max);
+                assert!(
+                    h < 0.01 && a < 1e-6,
+                    "{p} accel {accel}: {mode:?}: max horiz {h} m, attitude {a}°"
+                );
+            }
+        }
+    }
+}
+
+/// 24 h on a static base with constant biases on every axis (0.01 °/h, 100 µg; PSINS's
+/// demo), the equivalent mode, 10 Hz.
+///
+/// A single-axis scheme (`4-stage`) modulates the horizontal biases and leaves the vertical
+/// drift ε_U = 0.01 °/h unmodulated. The static closed form of docs/analytic.md (§5,
+/// `StaticModel`: z = x_E + i x_N = p₀ + p₁t + p₊e^{iΩt} + p₋e^{−iΩt} + Schuler-Foucault terms,
+/// whose p₁t is the secular drift of the longitude that an up drift leaves) for ε^n =
+/// [0, 0, ε_U] alone must then give the simulated horizontal position within 2% of its peak:
+/// what the modulated biases add is a ripple at the 360 s cycle, ≤ |∇|T²/(4π²) = 3.3 m of
+/// position from the accelerometers and ε_H·T/(2π)·R = 0.6 m from the gyros, 0.05% of the
+/// ~9 km peak.
+///
+/// A dual-axis scheme leaves nothing per cycle (the engine's own cycle mean of the gyro
+/// errors in b is zero to the rounding of 10⁵ interval means, 1e-12 of the bias), so the
+/// static model's secular term p₁t, which only the cycle mean drives, is absent: what is
+/// left is the bounded response to a zero-mean periodic drift, and over the day
+/// `16-position-improved` and `dual-continuous` stay below the single-axis peak. That
+/// comparison is no theorem: the 8-position and original 16-position orders, whose 5047 s
+/// cycle (half-cycle) sits on the 5060 s Schuler period at 20°, are driven at resonance and
+/// exceed it within the day (twice over; `sinsrot compare-schemes` shows them), bounded
+/// only on a longer scale.
+#[test]
+fn a_second_axis_removes_the_secular_error_of_the_vertical_drift() {
+    use sins_core::analytic::closed_form::{StaticInputs, StaticModel, StaticState};
+    use sins_core::cycle::cycle_residue;
+    use sins_core::math::{DPH, UG};
+    use sins_core::scheme::{orientation_cycle_s, preset, OuterAxis, SchemePreset};
+    let biased = |p: SchemePreset| {
+        let mut cfg = dual(base_config(0.0), preset(p, OuterAxis::Y));
+        cfg.duration_s = 86_400.0;
+        cfg.imu.rate_hz = 10.0;
+        for k in 0..3 {
+            cfg.imu.errors.gyro[k].bias = 0.01 * DPH;
+            cfg.imu.errors.accel[k].bias = 100.0 * UG;
+        }
+        cfg
+    };
+    let horizontal = |cfg: &SimConfig| {
+        let mut out = Vec::new();
+        run(cfg, 1.0 / 60.0, &mut |s: &Sample| {
+            out.push((s.errors.t, s.errors.values[5], s.errors.values[6]))
+        });
+        out
+    };
+    // Single axis against the closed form of its vertical drift.
+    let single = biased(SchemePreset::FourStage);
+    let pos = single.trajectory.start.position;
+    let model = StaticModel::new(pos.lat, pos.height);
+    let sol = model.solve(
+        &StaticState::default(),
+        &StaticInputs {
+            drift_n_rps: [0.0, 0.0, 0.01 * DPH],
+            accel_bias_n_mps2: [0.0, 0.0],
+        },
+    );
+    let sim = horizontal(&single);
+    let peak = sim.iter().map(|&(_, n, e)| n.hypot(e)).fold(0.0, f64::max);
+    let worst = sim
+        .iter()
+        .map(|&(t, n, e)| {
+            let [xe, xn] = sol.position_m(t);
+            (n - xn).hypot(e - xe)
+        })
+        .fold(0.0, f64::max);
+    assert!(peak > 1000.0, "single-axis peak {peak} m");
+    assert!(
+        worst < 0.02 * peak,
+        "{worst} m off the closed form, peak {peak} m"
+    );
+    // Two axes: nothing left per cycle, no secular error.
+    for p in [
+        SchemePreset::SixteenPositionImproved,
+        SchemePreset::DualContinuous,
+    ] {
+        let cfg = biased(p);
+        if let Ok(period) = orientation_cycle_s(&cfg.turntable.axis_profiles(false)) {
+            let left = cycle_residue(&cfg, period).gyro_b_rps.norm();
+            assert!(
+                left < 1e-12 * 0.01 * DPH,
+                "{p}: {left} rad/s left per cycle"
+            );
+        }
+        let dual_peak = horizontal(&cfg)
+            .iter()
+            .map(|&(_, n, e)| n.hypot(e))
+            .fold(0.0, f64::max);
+        assert!(dual_peak < peak, "{p}: {dual_peak} m against {peak} m");
+    }
 }

@@ -36,6 +36,38 @@ pub enum Command {
     Tolerance(ToleranceArgs),
     /// The error budget: what each error source, taken alone, contributes to each error.
     Budget(BudgetArgs),
+    /// Every rotation scheme side by side on a static base: biases, scale factors and axis errors, biases with the paper's tilt.
+    CompareSchemes(CompareSchemesArgs),
+}
+
+/// `sinsrot compare-schemes`.
+#[derive(Args, Debug)]
+pub struct CompareSchemesArgs {
+    /// Length of every run, hours.
+    #[arg(long, value_name = "H", value_parser = positive_hours, default_value_t = 24.0)]
+    pub hours: f64,
+    /// Also compare the [[steps]] of these scheme files (labelled by file name).
+    #[arg(long = "scheme-file", value_name = "STEPS.toml")]
+    pub scheme_file: Vec<PathBuf>,
+    /// Output directory.
+    #[arg(long, value_name = "DIR", default_value = "out/compare-schemes")]
+    pub out: PathBuf,
+    /// Overwrite a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub jobs: Option<u16>,
+}
+
+/// A `--hours` value: finite, in (0, 720].
+fn positive_hours(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(h) if h.is_finite() && h > 0.0 && h <= 720.0 => Ok(h),
+        _ => Err(format!(
+            "'{s}' is not allowed: expected a number of hours in (0, 720]"
+        )),
+    }
 }
 
 /// `sinsrot budget`.

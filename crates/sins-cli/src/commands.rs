@@ -29,6 +29,7 @@ pub fn dispatch(c: &Command) -> Result<i32, CliError> {
         }
         Command::Tolerance(a) => crate::tolerance_cmd::tolerance(a),
         Command::Budget(a) => crate::budget_cmd::budget(a),
+        Command::CompareSchemes(a) => crate::compare_cmd::compare_schemes(a),
     }
 }
 

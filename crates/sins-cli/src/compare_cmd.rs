@@ -14,7 +14,7 @@ use sins_core::cycle::{cycle_residue, CycleResidue};
 use sins_core::errors::{field_names, quantity_index};
 use sins_core::math::{DPH, UG};
 use sins_core::scenario::Scenario;
-use sins_core::scheme::{cycle_s, SchemePreset};
+use sins_core::scheme::{orientation_cycle_s, SchemePreset};
 use sins_core::sim::SimConfig;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -56,9 +56,8 @@ pub fn compare_schemes(a: &CompareSchemesArgs) -> Result<i32, CliError> {
     let base = Scenario::shipped("static")?;
     let mut jobs: Vec<(String, Case, SimConfig)> = Vec::new();
     for c in &choices {
-        let with_scheme = base.with_overrides(&c.overrides)?;
         for case in CASES {
-            let sc = case_scenario(&with_scheme, case, a.hours)?;
+            let sc = case_scenario(&base, case, a.hours, &c.overrides)?;
             sins_core::limits::checked_steps(&sc).map_err(CliError::usage)?;
             jobs.push((c.label.clone(), case, sc.to_sim_config()));
         }
@@ -84,16 +83,13 @@ pub fn compare_schemes(a: &CompareSchemesArgs) -> Result<i32, CliError> {
             .map(|(label, case, cfg)| {
                 let r = run(label, *case, cfg, &stop)?;
                 let t = &cfg.turntable;
-                let residue = t
-                    .scheme
-                    .as_ref()
-                    .and_then(|s| cycle_s(s, [t.max_accel_rps2; 2]).ok())
-                    .or_else(|| t.schedule_period_s())
+                let residue = orientation_cycle_s(&t.axis_profiles(false))
+                    .ok()
                     .map(|p| cycle_residue(cfg, p));
                 Some(Line {
                     run: r,
                     residue,
-                    dual: t.outer.is_some(),
+                    dual: t.is_dual(),
                 })
             })
             .collect()

@@ -24,6 +24,7 @@
 pub mod args;
 pub mod budget_cmd;
 pub mod commands;
+pub mod compare_cmd;
 pub mod error;
 pub mod exec;
 pub mod import_motion;

@@ -96,10 +96,16 @@ impl Case {
     }
 }
 
-/// The scenario of one comparison run: `base` (a static scenario, its scheme already set)
-/// with an ideal IMU at [`IMU_RATE_HZ`], the equivalent mode, the traditional structure,
-/// every tilt zero, `hours` long, then the case's errors.
-pub fn case_scenario(base: &Scenario, case: Case, hours: f64) -> Result<Scenario, ScenarioError> {
+/// The scenario of one comparison run: `base` (a static scenario) with an ideal IMU at
+/// [`IMU_RATE_HZ`], the equivalent mode, the traditional structure, every tilt zero, `hours`
+/// long, the case's errors, then `scheme` (the overrides that command the scheme), all
+/// applied together and validated as a whole.
+pub fn case_scenario(
+    base: &Scenario,
+    case: Case,
+    hours: f64,
+    scheme: &[(String, String)],
+) -> Result<Scenario, ScenarioError> {
     let mut pairs: Vec<(String, String)> = [
         ("imu.preset", "\"ideal\"".into()),
         ("imu.rate_hz", format!("{IMU_RATE_HZ}")),
@@ -115,6 +121,7 @@ pub fn case_scenario(base: &Scenario, case: Case, hours: f64) -> Result<Scenario
     .map(|(k, v): (&str, String)| (String::from(k), v))
     .collect();
     pairs.extend(case.overrides());
+    pairs.extend_from_slice(scheme);
     base.with_overrides(&pairs)
 }
 

@@ -904,6 +904,25 @@ fn gauss_legendre_16() -> ([f64; 16], [f64; 16]) {
 /// when k·Θ is a multiple of 2π for both axes (Θ the angle turned per period).
 const MAX_PERIODS_PER_CYCLE: usize = 64;
 
+/// The time after which both axes are back at their starting orientation: the cycle over
+/// which [`cycle_mean_c_g_f`] averages, or 2π/|Ω| for one axis turning at a constant rate Ω
+/// forever (the other still); [`SchemeError::NotPeriodic`] otherwise (two continuous rates,
+/// a continuous rotation that ramps up).
+pub fn orientation_cycle_s(profiles: &[AxisProfile; 2]) -> Result<f64, SchemeError> {
+    let turning: Vec<&AxisProfile> = profiles
+        .iter()
+        .filter(|p| !p.segments().is_empty())
+        .collect();
+    if let [p] = turning[..] {
+        if let [seg] = p.segments() {
+            if seg.duration_s.is_infinite() && seg.accel_rps2 == 0.0 && seg.rate0_rps != 0.0 {
+                return Ok(2.0 * PI / seg.rate0_rps.abs());
+            }
+        }
+    }
+    cycle_knots(profiles).map(|(t, _)| t)
+}
+
 /// The cycle of `profiles` (the shortest whole number k ≤ [`MAX_PERIODS_PER_CYCLE`] of
 /// periods after which both axes are back at their starting orientation, to 1e-9 rad) and
 /// the instants in [0, kT] where either profile changes, sorted, with 0 and kT.

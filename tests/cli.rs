@@ -1457,7 +1457,7 @@ fn sweep_over_schemes_has_a_scheme_column() {
 }
 
 /// Bad schemes: exit 2 and one line naming the key, the value and what is allowed; a
-/// dual-axis scheme is refused until the engine drives two axes.
+/// dual-axis scheme with the accelerometers off the inner gimbal's sensor frame is refused.
 #[test]
 fn bad_schemes_exit_2_naming_the_key() {
     let d = scratch_dir("cli_scheme_bad");
@@ -1521,13 +1521,15 @@ fn bad_schemes_exit_2_naming_the_key() {
                 "8-position",
                 "--set",
                 "turntable.structure=traditional",
+                "--set",
+                "turntable.tilted_sensors=gyros",
                 "--out",
                 "o",
             ],
             &[
-                "turntable.scheme",
-                "8-position",
-                "dual-axis schemes are parsed but not simulated yet",
+                "turntable.tilted_sensors",
+                "gyros",
+                "\"all\" with a dual-axis",
             ],
         ),
         (
@@ -1584,4 +1586,44 @@ fn bad_schemes_exit_2_naming_the_key() {
         }
         assert!(!d.join("o/summary.csv").exists(), "{args:?}: no output");
     }
+}
+
+/// `sinsrot compare-schemes`: every preset under the three cases (24 runs) in compare.md,
+/// compare.json and a set of figures per case; per cycle, a dual-axis scheme leaves nothing
+/// of the constant biases (the engine's cycle mean, exact to the rounding of its 10⁴
+/// interval means: 1e-12 of the 0.01 °/h bias) and a single-axis one the vertical bias
+/// (0.01 °/h along z, within the same rounding); the prediction is beside every run. A bad
+/// `--hours` is refused with one line, writing nothing.
+#[test]
+fn compare_schemes_writes_every_scheme_under_every_case() {
+    let d = scratch_dir("cli_compare");
+    let (code, stdout, err) = sinsrot(&d, &["compare-schemes", "--hours", "0.2", "--out", "c"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("## What it answers"), "{stdout}");
+    let doc: serde_json::Value = serde_json::from_str(&read(&d.join("c/compare.json"))).unwrap();
+    let runs = doc["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 8 * 3);
+    for r in runs.iter().filter(|r| r["case"] == "biases") {
+        let Some(g) = r["cycle_gyro_drift_b_dph"].as_array() else {
+            assert_eq!(r["scheme"], "dual-continuous", "{r}");
+            continue;
+        };
+        let g: Vec<f64> = g.iter().map(|x| x.as_f64().unwrap()).collect();
+        let z = if r["axes"] == 1 { 0.01 } else { 0.0 };
+        let want = [0.0, 0.0, z];
+        for k in 0..3 {
+            assert!((g[k] - want[k]).abs() < 1e-12 * 0.01, "{r}");
+        }
+        assert!(r["pred_max_horiz_err_m"].as_f64().unwrap() > 0.0);
+    }
+    for case in ["biases", "scale-misalignment", "biases-tilted"] {
+        for f in ["horiz_err.svg", "heading_err.svg"] {
+            assert!(d.join("c").join(case).join(f).is_file(), "{case}/{f}");
+        }
+    }
+    let (code, _, err) = sinsrot(&d, &["compare-schemes", "--hours", "0", "--out", "bad"]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("--hours") && err.contains("(0, 720]"), "{err}");
+    assert!(!d.join("bad").exists());
 }

@@ -31,6 +31,8 @@ struct Line {
     run: Run,
     residue: Option<CycleResidue>,
     dual: bool,
+    /// Latitude of the base, rad.
+    lat_rad: f64,
 }
 
 /// `sinsrot compare-schemes`: returns the exit status.
@@ -90,6 +92,7 @@ pub fn compare_schemes(a: &CompareSchemesArgs) -> Result<i32, CliError> {
                     run: r,
                     residue,
                     dual: t.is_dual(),
+                    lat_rad: cfg.trajectory.start.position.lat,
                 })
             })
             .collect()
@@ -157,8 +160,8 @@ fn markdown(lines: &[Line], hours: f64) -> String {
         let _ = write!(
             md,
             "\n## {}\n\n| scheme | axes | max horiz (m) sim | pred | final horiz (m) sim | \
-             max \\|heading\\| (°) sim | pred | final heading (°) | left per cycle: gyro (°/h) | \
-             of it vertical (°/h) | accel (µg) |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+             max \\|heading\\| (°) sim | pred | final heading (°) | cycle (s) | left per cycle: \
+             gyro (°/h) | of it vertical (°/h) | accel (µg) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
             case_title(case)
         );
         for l in lines.iter().filter(|l| l.run.case == case) {
@@ -167,7 +170,7 @@ fn markdown(lines: &[Line], hours: f64) -> String {
             let [g, gz, acc] = residue_cells(l);
             let _ = writeln!(
                 md,
-                "| {} | {} | {:.1} | {:.1} | {:.1} | {:.4} | {:.4} | {:.4} | {g} | {gz} | {acc} |",
+                "| {} | {} | {:.1} | {:.1} | {:.1} | {:.4} | {:.4} | {:.4} | {} | {g} | {gz} | {acc} |",
                 l.run.scheme,
                 if l.dual { 2 } else { 1 },
                 h[0],
@@ -175,12 +178,54 @@ fn markdown(lines: &[Line], hours: f64) -> String {
                 h[1],
                 psi[0],
                 psi[2],
-                psi[1]
+                psi[1],
+                l.residue
+                    .map_or("—".to_string(), |c| format!("{:.1}", c.period_s))
             );
         }
     }
     md.push_str(&answer(lines));
+    md.push_str(&resonance(lines));
     md
+}
+
+/// The schemes whose cycle sits within 1% of the Schuler period (or twice it) at the run's
+/// latitude: their turns drive the Schuler loop at resonance.
+fn resonance(lines: &[Line]) -> String {
+    let Some(first) = lines.first() else {
+        return String::new();
+    };
+    let lat = first.lat_rad;
+    let t_s = 2.0 * std::f64::consts::PI
+        / sins_core::analytic::closed_form::StaticModel::new(lat, 0.0).schuler_rps();
+    let mut near: Vec<String> = Vec::new();
+    for l in lines.iter().filter(|l| l.run.case == Case::Biases) {
+        let Some(c) = l.residue.map(|c| c.period_s) else {
+            continue;
+        };
+        for k in [1.0, 2.0] {
+            let r = c / (k * t_s);
+            if (r - 1.0).abs() < 0.01 {
+                near.push(format!(
+                    "{} (cycle {c:.1} s = {:.3} × {k} Schuler periods)",
+                    l.run.scheme, r
+                ));
+            }
+        }
+    }
+    if near.is_empty() {
+        return String::new();
+    }
+    format!(
+        "\nThe Schuler period at {:.1}° is {t_s:.1} s. Cycles within 1% of one or two Schuler \
+         periods: {}. Such a scheme cancels a constant error over its cycle, but if its \
+         excursions within the cycle have a component at the Schuler frequency, that component \
+         drives the Schuler loop at resonance and builds up over the day, beyond what a single \
+         axis leaves (compare the rows above: an order that reverses its first half in its \
+         second cancels that component).\n",
+        lat.to_degrees(),
+        near.join(", ")
+    )
 }
 
 /// A case's heading.

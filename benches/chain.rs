@@ -31,6 +31,32 @@ fn chain(c: &mut Criterion) {
         }
     }
     group.finish();
+    // One axis against two: the same static run (traditional structure, every sensor on the
+    // rotating gimbal) with PSINS's single-axis 4-stage and dual-axis 16-position schemes.
+    let mut group = c.benchmark_group("chain_axes_1h_50Hz");
+    group.sample_size(10);
+    for scheme in ["4-stage", "16-position-improved"] {
+        for mode in ["equivalent", "physical"] {
+            let path =
+                std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/static.toml");
+            let cfg = Scenario::from_file(&path)
+                .and_then(|s| {
+                    s.with_overrides(&[
+                        ("turntable.structure".into(), "\"traditional\"".into()),
+                        ("turntable.schedule".into(), "\"none\"".into()),
+                        ("turntable.scheme".into(), format!("\"{scheme}\"")),
+                        ("nav.mode".into(), format!("\"{mode}\"")),
+                    ])
+                })
+                .unwrap_or_else(|e| panic!("{e}"))
+                .to_sim_config();
+            group.throughput(Throughput::Elements(cfg.steps()));
+            group.bench_function(format!("{scheme}/{mode}"), |b| {
+                b.iter(|| black_box(run(black_box(&cfg), 10.0, &mut NullSink)))
+            });
+        }
+    }
+    group.finish();
 }
 
 criterion_group!(benches, chain);

@@ -1627,3 +1627,33 @@ fn compare_schemes_writes_every_scheme_under_every_case() {
     assert!(err.contains("--hours") && err.contains("(0, 720]"), "{err}");
     assert!(!d.join("bad").exists());
 }
+
+/// `sinsrot plot` of a sweep over schemes tells the runs apart by their scheme: every
+/// legend names it.
+#[test]
+fn plot_of_a_scheme_sweep_labels_each_scheme() {
+    let d = scratch_dir("cli_scheme_plot");
+    let (code, _, err) = sinsrot(
+        &d,
+        &[
+            "sweep",
+            "--motion",
+            "static",
+            "--scheme",
+            "4-stage,16-position-improved",
+            "--set",
+            "turntable.structure=traditional",
+            "--duration",
+            "60",
+            "--out",
+            "s",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = sinsrot(&d, &["plot", "s", "--out", "p"]);
+    assert_eq!(code, 0, "{err}");
+    let svg = read(&d.join("p/horiz_err.svg"));
+    for scheme in ["4-stage (static-", "16-position-improved (static-"] {
+        assert!(svg.contains(scheme), "{scheme} not in the legend");
+    }
+}

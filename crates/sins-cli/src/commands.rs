@@ -231,17 +231,38 @@ fn error_series(path: &Path, label: &str) -> Result<plot::Series, CliError> {
 /// `sinsrot plot`.
 fn plot_cmd(a: &PlotArgs) -> Result<i32, CliError> {
     let files = mcap_inputs(&a.inputs)?;
-    let mut series = Vec::with_capacity(files.len());
+    let mut labels = Vec::with_capacity(files.len());
+    let mut schemes = Vec::with_capacity(files.len());
     for f in &files {
+        let meta = mcap::read_metadata(f)?;
+        let scenario = meta.get("scenario");
         // The run's name as recorded in the file, else the file name.
-        let label = mcap::read_metadata(f)?
-            .get("scenario")
-            .and_then(|m| m.get("name").cloned())
-            .unwrap_or_else(|| {
-                f.file_stem()
-                    .map(|s| s.to_string_lossy().into_owned())
-                    .unwrap_or_default()
-            });
+        labels.push(
+            scenario
+                .and_then(|m| m.get("name").cloned())
+                .unwrap_or_else(|| {
+                    f.file_stem()
+                        .map(|s| s.to_string_lossy().into_owned())
+                        .unwrap_or_default()
+                }),
+        );
+        // What commands its table (a scheme's name, or the schedule's word).
+        schemes.push(
+            scenario
+                .and_then(|m| m.get("toml"))
+                .and_then(|t| sins_core::scenario::Scenario::from_toml_str(t).ok())
+                .map(|s| s.turntable.scheme_label().to_string()),
+        );
+    }
+    // Runs that differ in their scheme are told apart by it, so a sweep over schemes
+    // (`sweep --scheme …`) plots as a comparison of schemes.
+    let differ = schemes.iter().any(|s| *s != schemes[0]);
+    let mut series = Vec::with_capacity(files.len());
+    for ((f, label), scheme) in files.iter().zip(&labels).zip(&schemes) {
+        let label = match (differ, scheme) {
+            (true, Some(s)) => format!("{s} ({label})"),
+            _ => label.clone(),
+        };
         series.push(error_series(f, &label)?);
     }
     std::fs::create_dir_all(&a.out).map_err(|e| CliError::write(&a.out, &e))?;

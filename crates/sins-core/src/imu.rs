@@ -258,7 +258,15 @@ impl TurntableImu {
         let dv = cm * iv.delta_v_b.raw() + ((c0 - cm) * f0.raw() + (c1 - cm) * f1.raw()) * w;
         let mut table = d.chain.spin_axis_g() * (i1.rad - i0.rad);
         if o1.rad != o0.rad {
-            let cuts = self.dual_cuts(d, t0, t1);
+            let whole = [t0, t1];
+            let split;
+            let cuts: &[f64] =
+                if self.motion.is_uniform_on(t0, t1) && d.motion.is_uniform_on(t0, t1) {
+                    &whole
+                } else {
+                    split = self.dual_cuts(d, t0, t1);
+                    &split
+                };
             let mut a = (o0, i0);
             for pair in cuts.windows(2) {
                 let (ta, tb) = (pair[0], pair[1]);
@@ -291,6 +299,13 @@ impl TurntableImu {
                 Angle::new(self.motion.angle(t)),
             )
         };
+        let uniform = self.motion.is_uniform_on(t0, t1) && d.motion.is_uniform_on(t0, t1);
+        let m = 0.5 * (t0 + t1);
+        if uniform && self.motion.accel(m) == 0.0 && d.motion.accel(m) == 0.0 {
+            // The common case: one stretch, both angles linear (no allocation).
+            let (a, b) = (at(t0), at(t1));
+            return d.chain.c_g_b_mean(a.0, b.0, a.1, b.1);
+        }
         let cuts = self.dual_cuts(d, t0, t1);
         let mut acc = nalgebra::Matrix3::zeros();
         let mut a = at(t0);

@@ -55,6 +55,12 @@ use crate::math::{sin_cos, sinc, sqrt, PI};
 use crate::turntable::{paper_tilt_matrix, Geometry, GeometryMatrices, Structure};
 use nalgebra::{Matrix3, Vector3};
 
+/// What a rotation scheme cancels, for any scheme (the cycle integrals of
+/// [`crate::scheme`]): the cycle mean of the nominal C_g^f(t), which times a constant bias of
+/// g is what the bias leaves per cycle, and of C_g^f δK ω_fg^g, what scale-factor and axis
+/// errors δK leave.
+pub use crate::scheme::{cycle_mean_c_g_f, cycle_mean_scale_misalignment};
+
 /// T = 2π/|Ω|, the period of continuous rotation at rate `omega` (rad/s), in s; `None` when
 /// Ω is zero or not finite (or so small that T overflows), since then there is no period.
 #[inline]

@@ -314,6 +314,74 @@ pub fn eq_general_period<'py>(
         .ok_or_else(|| no_period(omega))
 }
 
+/// The profiles of preset `scheme` on a table whose outer axis lies along f's `outer_axis`,
+/// with the acceleration limit `max_accel_dps2` (None = unbounded); a bad argument is a
+/// ValueError naming it, the value and what is allowed.
+fn scheme_profiles(
+    scheme: &str,
+    outer_axis: &str,
+    max_accel_dps2: Option<f64>,
+) -> PyResult<(
+    [sins_core::scheme::AxisProfile; 2],
+    sins_core::scheme::OuterAxis,
+)> {
+    use sins_core::scheme::{OuterAxis, SchemePreset, MAX_TABLE_ACCEL_DPS2};
+    let p: SchemePreset = scheme
+        .parse()
+        .map_err(|e| PyValueError::new_err(format!("scheme: {e}")))?;
+    let axis: OuterAxis = outer_axis
+        .parse()
+        .map_err(|e| PyValueError::new_err(format!("outer_axis: {e}")))?;
+    let accel = match max_accel_dps2 {
+        None => f64::INFINITY,
+        Some(a) if a.is_finite() && a > 0.0 && a <= MAX_TABLE_ACCEL_DPS2 => a.to_radians(),
+        Some(a) => {
+            return Err(PyValueError::new_err(format!(
+                "max_accel_dps2: {a} is not allowed: expected a number in (0, {MAX_TABLE_ACCEL_DPS2}] °/s², or None"
+            )))
+        }
+    };
+    let profiles = sins_core::scheme::preset(p, axis)
+        .profiles([accel; 2], [0.0; 2])
+        .map_err(|e| PyValueError::new_err(format!("scheme {scheme}: {e}")))?;
+    Ok((profiles, axis))
+}
+
+/// The cycle mean of the nominal C_g^f of a preset scheme, (3, 3).
+#[pyfunction]
+#[pyo3(signature = (scheme, outer_axis = "y", max_accel_dps2 = None))]
+pub fn eq_scheme_cycle_mean<'py>(
+    py: Python<'py>,
+    scheme: &str,
+    outer_axis: &str,
+    max_accel_dps2: Option<f64>,
+) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+    let (profiles, axis) = scheme_profiles(scheme, outer_axis, max_accel_dps2)?;
+    let m = eq::cycle_mean_c_g_f(&profiles, axis)
+        .map_err(|e| PyValueError::new_err(format!("scheme {scheme}: {e}")))?;
+    let rows: Vec<Vec<f64>> = (0..3)
+        .map(|i| (0..3).map(|j| m[(i, j)]).collect())
+        .collect();
+    numpy::PyArray2::from_vec2(py, &rows).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+/// The cycle mean of C_g^f δK ω_fg^g of a preset scheme, (3,) in f.
+#[pyfunction]
+#[pyo3(signature = (scheme, delta_k, outer_axis = "y", max_accel_dps2 = None))]
+pub fn eq_scheme_cycle_scale_misalignment<'py>(
+    py: Python<'py>,
+    scheme: &str,
+    delta_k: &Bound<'py, PyAny>,
+    outer_axis: &str,
+    max_accel_dps2: Option<f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let dk = matrix3("delta_k", Some(delta_k))?.unwrap_or_else(nalgebra::Matrix3::zeros);
+    let (profiles, axis) = scheme_profiles(scheme, outer_axis, max_accel_dps2)?;
+    let v = eq::cycle_mean_scale_misalignment(&profiles, axis, dk)
+        .map_err(|e| PyValueError::new_err(format!("scheme {scheme}: {e}")))?;
+    Ok(vec![v.x, v.y, v.z].into_pyarray(py))
+}
+
 /// T = 2π/|Ω|, s.
 #[pyfunction]
 pub fn eq_rotation_period(omega: f64) -> PyResult<f64> {

@@ -70,6 +70,8 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
         wrap_pyfunction!(equivalent::eq_general_period, m)?,
         wrap_pyfunction!(equivalent::eq_rotation_period, m)?,
         wrap_pyfunction!(equivalent::eq_linearization_bound, m)?,
+        wrap_pyfunction!(equivalent::eq_scheme_cycle_mean, m)?,
+        wrap_pyfunction!(equivalent::eq_scheme_cycle_scale_misalignment, m)?,
     ] {
         m.add_function(f)?;
     }

@@ -175,3 +175,33 @@ def test_arguments_are_checked_once_naming_them():
     with pytest.raises(sinsrot.ScenarioError) as direct:
         sinsrot.Scenario.shipped("static").with_overrides({"turntable.structure": "sideways"})
     assert str(e.value) == str(direct.value) and e.value.key == "turntable.structure"
+
+
+def test_scheme_cycle_integrals_say_what_each_scheme_cancels():
+    # A constant bias: a dual-axis cycle leaves nothing, a single axis its spin axis. The
+    # integrals are exact (closed form, or Gauss-Legendre to 1e-14 on the ramps): 1e-12.
+    for scheme in ["8-position", "16-position", "16-position-improved"]:
+        for accel in [None, 2.0]:
+            m = eq.scheme_cycle_mean(scheme, max_accel_dps2=accel)
+            assert m.shape == (3, 3)
+            assert np.abs(m).max() < 1e-12, (scheme, accel, m)
+    for scheme in ["4-stage", "reciprocating", "indexed"]:
+        m = eq.scheme_cycle_mean(scheme)
+        np.testing.assert_allclose(m, np.diag([0.0, 0.0, 1.0]), atol=1e-12)
+    # Scale factors k: `indexed` (180° steps at 6 °/s, no dwell) turns one way, so the z
+    # scale factor leaves k·Ω along z; the reversing 4-stage leaves nothing.
+    k = 20e-6
+    dk = np.diag([k, k, k])
+    w = 6.0 * math.pi / 180.0
+    np.testing.assert_allclose(
+        eq.scheme_cycle_scale_misalignment("indexed", dk), [0.0, 0.0, k * w], atol=1e-18
+    )
+    assert np.abs(eq.scheme_cycle_scale_misalignment("4-stage", dk)).max() < 1e-18
+    with pytest.raises(ValueError, match="scheme: .*9-position.*16-position-improved"):
+        eq.scheme_cycle_mean("9-position")
+    with pytest.raises(
+        ValueError, match=r"max_accel_dps2: -1 is not allowed: expected .*\(0, 1000\]"
+    ):
+        eq.scheme_cycle_mean("4-stage", max_accel_dps2=-1.0)
+    with pytest.raises(ValueError, match="dual-continuous"):
+        eq.scheme_cycle_mean("dual-continuous")

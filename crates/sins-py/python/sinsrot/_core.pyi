@@ -41,6 +41,8 @@ __all__ = [
     "eq_general_period",
     "eq_rotation_period",
     "eq_linearization_bound",
+    "eq_scheme_cycle_mean",
+    "eq_scheme_cycle_scale_misalignment",
 ]
 
 __version__: str
@@ -218,6 +220,15 @@ def eq_general_period(
 ) -> _F64: ...
 def eq_rotation_period(omega: float) -> float: ...
 def eq_linearization_bound(tilt: _V3, d_gx: float, d_gy: float) -> float: ...
+def eq_scheme_cycle_mean(
+    scheme: str, outer_axis: str = "y", max_accel_dps2: Optional[float] = None
+) -> np.ndarray: ...
+def eq_scheme_cycle_scale_misalignment(
+    scheme: str,
+    delta_k: Any,
+    outer_axis: str = "y",
+    max_accel_dps2: Optional[float] = None,
+) -> np.ndarray: ...
 def tolerance(
     scenario: Scenario, budget: str, jobs: Optional[Any] = None
 ) -> Tuple[List[Dict[str, Any]], Dict[str, Any]]:

@@ -50,6 +50,8 @@ __all__ = [
     "general_period",
     "rotation_period",
     "linearization_bound",
+    "scheme_cycle_mean",
+    "scheme_cycle_scale_misalignment",
 ]
 
 ArrayLike = Union[float, Sequence[float], np.ndarray]
@@ -357,3 +359,39 @@ def linearization_bound(tilt: Vec3, d_gx: float, d_gy: float) -> float:
     errors (rad/s or m/s²); times T it bounds the difference of the period integrals.
     """
     return _core.eq_linearization_bound(tilt, d_gx, d_gy)
+
+
+# --- What a rotation scheme cancels over a cycle ----------------------------------------------
+
+
+def scheme_cycle_mean(
+    scheme: str, outer_axis: str = "y", max_accel_dps2: Optional[float] = None
+) -> np.ndarray:
+    """(1/T)∫ C_g^f dt over one cycle of a preset scheme, shape (3, 3), dimensionless.
+
+    The nominal chain C_g^f = R_o(θ_o)·R_z(θ_i) (outer axis along f's ``outer_axis``, "x" or
+    "y"); times a constant bias of g it is what the bias leaves per cycle (zero for the
+    dual-axis presets, diag(0, 0, 1) for the single-axis ones). ``max_accel_dps2`` (°/s²)
+    ramps every turn; None is a step in rate.
+
+    Raises:
+        ValueError: an unknown scheme or outer axis, an acceleration outside (0, 1000] °/s²
+            (the message names the argument and what is allowed), or a scheme that never
+            repeats (``dual-continuous``).
+    """
+    return _core.eq_scheme_cycle_mean(scheme, outer_axis, max_accel_dps2)
+
+
+def scheme_cycle_scale_misalignment(
+    scheme: str,
+    delta_k: Any,
+    outer_axis: str = "y",
+    max_accel_dps2: Optional[float] = None,
+) -> np.ndarray:
+    """(1/T)∫ C_g^f δK ω_fg^g dt over one cycle of a preset scheme, shape (3,), rad/s in f.
+
+    What scale-factor (diagonal of ``delta_k``, dimensionless) and axis-misalignment errors
+    (off-diagonal, rad) of the gyro triad on g leave per cycle of the table's own rate
+    ω_fg^g; the other arguments as :func:`scheme_cycle_mean`.
+    """
+    return _core.eq_scheme_cycle_scale_misalignment(scheme, delta_k, outer_axis, max_accel_dps2)

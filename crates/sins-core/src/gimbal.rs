@@ -121,6 +121,8 @@ pub struct ChainMatrices {
     outer_b: Vec3<B>,
     /// The inner axis in b at θ_o: C_f^b C_ob^f R_u(θ_o) C_r^o e_z = Σ_j f_j(θ_o) spin_b[j].
     spin_b: [Vector3<f64>; 3],
+    /// C_r^b at θ_o = Σ_j f_j(θ_o) carrier[j]: C_f^b C_ob^f U_j C_r^o.
+    carrier: [Matrix3<f64>; 3],
 }
 
 impl ChainMatrices {
@@ -143,7 +145,9 @@ impl ChainMatrices {
             -(c_g_s.transpose() * zp[2] * w),
         ];
         let spin_b = core::array::from_fn(|j| c_ob_b * up[j] * c_r_o * ez);
+        let carrier = core::array::from_fn(|j| c_ob_b * up[j] * c_r_o);
         Self {
+            carrier,
             k,
             outer_g,
             spin_g: geometry.spin_axis_g(),
@@ -204,6 +208,14 @@ impl ChainMatrices {
     #[inline]
     pub fn outer_axis_b(&self) -> Vec3<B> {
         self.outer_b
+    }
+
+    /// C_r^b at outer angle θ_o: where the inner axis's bearing frame sits in b. With the outer
+    /// gimbal standing still the chain is a single-axis table with this carrier
+    /// ([`crate::turntable::GeometryMatrices::with_carrier`]).
+    pub fn carrier_b(&self, theta_o: f64) -> Rot<crate::frames::R, B> {
+        let (s, c) = sin_cos(theta_o);
+        Rot::from_matrix_unchecked(self.carrier[0] + self.carrier[1] * c + self.carrier[2] * s)
     }
 
     /// The inner axis in b at θ_o.

@@ -108,6 +108,12 @@ pub struct TurntableImu {
 #[derive(Clone, Debug)]
 struct DualTable {
     chain: ChainMatrices,
+    /// C_f^b and C_g^s of the true geometry (for the single-axis matrices at a still outer
+    /// angle).
+    c_f_b: Rot<F, B>,
+    c_g_s: Rot<G, crate::frames::S>,
+    /// The outer angle `geo` was built for (NaN: not yet).
+    geo_outer: f64,
     motion: AxisProfile,
     commanded: AxisProfile,
     encoder: Encoder,
@@ -136,6 +142,9 @@ impl TurntableImu {
         // A dual-axis table carries every sensor on the inner gimbal, on g.
         let dual = table.is_dual().then(|| DualTable {
             chain: ChainMatrices::new(g, table.outer_axis, &table.outer),
+            c_f_b: g.c_f_b(),
+            c_g_s: g.c_g_s(),
+            geo_outer: f64::NAN,
             motion: outer_motion,
             commanded: outer_commanded,
             encoder: table.outer.encoder,
@@ -216,6 +225,27 @@ impl TurntableImu {
             Some(d) => d.chain.c_g_b(d.motion.angle(t), self.motion.angle(t)),
             None => self.geo.c_g_b(self.motion.angle(t)),
         }
+    }
+
+    /// Dual-axis table whose outer gimbal stands still over [t0, t1]: makes `geo` the
+    /// single-axis matrices of the chain at that outer angle (rebuilt only when the angle
+    /// changes) and returns true, so that the single-axis code, exact for this carrier, does
+    /// the interval. False while the outer axis moves (and on a single-axis table).
+    fn outer_still(&mut self, t0: f64, t1: f64) -> bool {
+        let Some(d) = self.dual.as_mut() else {
+            return false;
+        };
+        let m = 0.5 * (t0 + t1);
+        if !(d.motion.is_uniform_on(t0, t1) && d.motion.rate(m) == 0.0 && d.motion.accel(m) == 0.0)
+        {
+            return false;
+        }
+        let theta_o = d.motion.angle(m);
+        if theta_o != d.geo_outer {
+            self.geo = GeometryMatrices::with_carrier(d.chain.carrier_b(theta_o), d.c_f_b, d.c_g_s);
+            d.geo_outer = theta_o;
+        }
+        true
     }
 
     /// Dual-axis table: the times in [t0, t1] that bound the stretches on which both axes
@@ -366,7 +396,8 @@ impl TurntableImu {
         if !(gyro || accel) {
             return li;
         }
-        if let Some(d) = &self.dual {
+        let still = self.outer_still(t0, t1);
+        if let Some(d) = self.dual.as_ref().filter(|_| !still) {
             let (dtheta_g, dv_g) = self.dual_increments(d, iv);
             li.dtheta_g = dtheta_g;
             li.dv_g = dv_g;
@@ -602,7 +633,8 @@ impl TurntableImu {
         let th0 = self.motion.angle(t0);
         let th1 = self.motion.angle(t1);
         let turn_err = |c: &AxisProfile, a0: f64, a1: f64| (a1 - a0) - (c.angle(t1) - c.angle(t0));
-        if let Some(d) = &self.dual {
+        let still = self.outer_still(t0, t1);
+        if let Some(d) = self.dual.as_ref().filter(|_| !still) {
             p.c_mean = self.dual_mean_c_g_b(d, t0, t1);
             // As on one axis, the computer removes each axis's commanded turn, so each rate
             // error stays along its axis: the inner one at the mid-interval outer angle.

@@ -99,8 +99,16 @@ impl Geometry {
     }
     /// Precomputed matrices of this geometry.
     pub fn matrices(&self) -> GeometryMatrices {
-        let c_g_s = self.c_g_s();
         let c_r_b = self.c_f_b() * self.c_r_f();
+        GeometryMatrices::with_carrier(c_r_b, self.c_f_b(), self.c_g_s())
+    }
+}
+
+impl GeometryMatrices {
+    /// The matrices of a table whose bearing frame r sits in b as `c_r_b`: C_f^b C_r^f on a
+    /// single-axis table; on a dual-axis table whose outer gimbal stands still, the chain up
+    /// to the inner bearing at that outer angle (`gimbal::ChainMatrices::carrier_b`).
+    pub fn with_carrier(c_r_b: Rot<R, B>, c_f_b: Rot<F, B>, c_g_s: Rot<G, S>) -> Self {
         // R_z(θ) = cos θ·P + sin θ·Q + e_z e_zᵀ, so C_g^b(θ) = cos θ·A + sin θ·B + D.
         let p = Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0);
         let q = Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
@@ -108,7 +116,7 @@ impl Geometry {
         GeometryMatrices {
             c_g_s,
             c_r_b,
-            c_f_b: self.c_f_b(),
+            c_f_b,
             a: c_r_b.matrix() * p * c_g_s.matrix(),
             b: c_r_b.matrix() * q * c_g_s.matrix(),
             d: c_r_b.matrix() * zz * c_g_s.matrix(),

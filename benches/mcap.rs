@@ -21,7 +21,7 @@ fn logged(sc: &Scenario, path: &Path, encoding: Encoding) {
         false,
         false,
         encoding,
-        &cfg.turntable.geometry,
+        &cfg.turntable,
     )
     .expect("create the log");
     black_box(run(&cfg, 10.0, &mut sink));

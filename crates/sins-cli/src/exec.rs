@@ -111,8 +111,8 @@ pub fn open_logs(
                         imu_full_rate,
                         l.analytic,
                         l.encoding,
-                        // The truth's geometry, whose frames the log's `/tf` shows.
-                        &l.scenario.to_sim_config().turntable.geometry,
+                        // The truth's turntable, whose frames the log's `/tf` shows.
+                        &l.scenario.to_sim_config().turntable,
                     )
                 })
                 .transpose()

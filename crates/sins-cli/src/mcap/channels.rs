@@ -174,7 +174,10 @@ pub const TRUTH_BODY_FRAME_ID: &str = "truth_body";
 pub const NAV_BODY_FRAME_ID: &str = "nav_body";
 /// `child_frame_id` of the table's fixed layer f (parent: the truth's body frame).
 pub const TABLE_FIXED_FRAME_ID: &str = "table_fixed";
-/// `child_frame_id` of the table's rotating layer s (parent: the fixed layer).
+/// `child_frame_id` of a dual-axis table's outer gimbal o (parent: the fixed layer).
+pub const TABLE_OUTER_FRAME_ID: &str = "table_outer";
+/// `child_frame_id` of the table's rotating layer s (parent: the fixed layer, or the outer
+/// gimbal on a dual-axis table).
 pub const TABLE_ROTATING_FRAME_ID: &str = "table_rotating";
 /// `child_frame_id` of the sensor frame g (parent: the rotating layer).
 pub const IMU_FRAME_ID: &str = "imu";

@@ -42,7 +42,7 @@ pub(super) fn write_run(path: &Path, encoding: Encoding) -> Vec<Sample> {
         false,
         false,
         encoding,
-        &config().turntable.geometry,
+        &config().turntable,
     )
     .expect("create");
     let mut samples = Vec::new();

@@ -229,7 +229,7 @@ fn analytic_run(encoding: Encoding) {
         false,
         true,
         encoding,
-        &config().turntable.geometry,
+        &config().turntable,
     )
     .expect("create");
     // The run through the sink; the predicted samples replaced by synthetic ones (the
@@ -341,7 +341,7 @@ fn a_prediction_for_a_log_without_the_channel_is_an_error_and_leaves_no_file() {
         false,
         false,
         Encoding::Protobuf,
-        &config().turntable.geometry,
+        &config().turntable,
     )
     .expect("create");
     sink.prediction(&synthetic_prediction(0.0, 0));
@@ -396,7 +396,7 @@ fn dropping_an_unfinished_sink_leaves_no_file() {
             true,
             false,
             Encoding::Protobuf,
-            &config().turntable.geometry,
+            &config().turntable,
         )
         .expect("create");
         assert!(
@@ -422,7 +422,7 @@ fn create_in_a_missing_directory_fails_naming_the_file() {
         false,
         false,
         Encoding::Protobuf,
-        &config().turntable.geometry,
+        &config().turntable,
     ) {
         Ok(_) => panic!("created in a missing directory"),
         Err(e) => e,
@@ -612,7 +612,7 @@ fn the_same_run_reads_back_identical_in_both_encodings() {
             false,
             true,
             encoding,
-            &config().turntable.geometry,
+            &config().turntable,
         )
         .expect("create");
         for (i, s) in samples.iter().enumerate() {
@@ -677,7 +677,7 @@ fn the_indexes_statistics_and_crcs_of_a_log_are_right() {
         true,
         false,
         Encoding::Protobuf,
-        &config().turntable.geometry,
+        &config().turntable,
     )
     .expect("create");
     run(&cfg, cfg.imu.rate_hz, &mut sink);
@@ -761,6 +761,17 @@ const TILTED: &str = "duration_s = 20\n[turntable]\nschedule = \"continuous\"\n\
 tilt_gs_deg = [1.2, 1.3, 1.5]\ntilt_sf_deg = [0.4, -0.7, 0.9]\n\
 fixed_to_body_deg = [2.0, -3.0, 5.0]\n";
 
+/// A dual-axis table with every tilt of the chain non-zero (the outer bearing's too), turned
+/// inner +180°, outer +180°, inner +180°, outer −180° in 5 s steps: both angles pass through
+/// every quadrant within the 30 s.
+const TILTED_DUAL: &str = "duration_s = 30\n[turntable]\nstructure = \"traditional\"\n\
+tilt_gs_deg = [1.2, 1.3, 1.5]\ntilt_sf_deg = [0.4, -0.7, 0.9]\n\
+fixed_to_body_deg = [2.0, -3.0, 5.0]\nouter_tilt_deg = [0.8, -0.6, 1.1]\n\
+[[turntable.steps]]\naxis = \"inner\"\nangle_deg = 180\nduration_s = 5\ndwell_after_s = 1\n\
+[[turntable.steps]]\naxis = \"outer\"\nangle_deg = 180\nduration_s = 5\ndwell_after_s = 1\n\
+[[turntable.steps]]\naxis = \"inner\"\nangle_deg = 180\nduration_s = 5\n\
+[[turntable.steps]]\naxis = \"outer\"\nangle_deg = -180\nduration_s = 5\n";
+
 #[test]
 fn tf_is_the_true_table_chain_with_each_rotation_c_child_parent() {
     // Entries of unit size, ε = 2⁻⁵²: building each link's matrix (sin/cos of ≤ 3 angles,
@@ -770,25 +781,39 @@ fn tf_is_the_true_table_chain_with_each_rotation_c_child_parent() {
     // 28ε, rounded up to 64ε; the three links composed and compared with sins-core's C_g^b
     // (its cos θ·A + sin θ·B + D form, ≤ 12ε) three times that, 192ε. The wrong convention
     // (C_parent^child) differs by about 2 sin(tilt) ≈ 0.03 for these angles.
-    let link_tol = 64.0 * f64::EPSILON;
-    let chain_tol = 192.0 * f64::EPSILON;
-    let sc = sins_core::scenario::Scenario::from_toml_str(TILTED).expect("scenario");
+    tf_is_the_chain(TILTED, 64.0 * f64::EPSILON, 192.0 * f64::EPSILON);
+}
+
+#[test]
+fn tf_of_a_dual_axis_table_is_the_gimbal_chain_with_the_outer_gimbal_between() {
+    // The links as above, 64ε each (the outer one is C_ob^f · R_u(θ_o), a product of two
+    // matrices built from sin/cos of ≤ 3 angles: within the same 12ε). Four links composed:
+    // 4·64ε = 256ε; sins-core's C_g^b(θ_o, θ_i) is a sum of nine constant matrices, each a
+    // product of seven 3×3 matrices (≤ 7·3ε = 21ε), weighted by products of two sines or
+    // cosines (≤ 1, 2ε): ≤ 9·23ε = 207ε. 463ε, rounded up to 512ε. The wrong convention, or
+    // the outer turn left out or put on the wrong side of a tilt, differs by ≥ 0.01.
+    tf_is_the_chain(TILTED_DUAL, 64.0 * f64::EPSILON, 512.0 * f64::EPSILON);
+}
+
+/// Runs `toml` into a log in every encoding and checks that `/tf` is the true table's chain
+/// at every sample: each link C_child^parent within `link_tol`, and the links composed equal
+/// to the C_g^b the IMU model senses with within `chain_tol`.
+fn tf_is_the_chain(toml: &str, link_tol: f64, chain_tol: f64) {
+    let sc = sins_core::scenario::Scenario::from_toml_str(toml).expect("scenario");
     let cfg = sc.to_sim_config();
-    let g = cfg.turntable.geometry;
+    let table = &cfg.turntable;
+    let g = table.geometry;
+    let dual = table.is_dual();
     assert!(g.tilt_gs.iter().chain(&g.tilt_sf).all(|x| x.abs() > 1e-3));
+    if dual {
+        assert!(table.outer.tilt.iter().all(|x| x.abs() > 1e-3));
+    }
+    let chain = sins_core::gimbal::ChainMatrices::new(&g, table.outer_axis, &table.outer);
     for encoding in ENCODINGS {
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("tilted.mcap");
-        let mut sink = McapSink::create(
-            &path,
-            TILTED,
-            &cfg.name,
-            false,
-            false,
-            encoding,
-            &cfg.turntable.geometry,
-        )
-        .expect("create");
+        let mut sink = McapSink::create(&path, toml, &cfg.name, false, false, encoding, table)
+            .expect("create");
         let mut samples = Vec::new();
         {
             let mut tee = |s: &Sample| {
@@ -801,17 +826,33 @@ fn tf_is_the_true_table_chain_with_each_rotation_c_child_parent() {
         let topics = read_topics(&path).expect("read");
         let tf = &topics["/tf"];
         assert_eq!(tf.len(), samples.len());
-        let mut last: Vec<Option<[f64; 4]>> = vec![None; 3];
+        let mut last: Vec<Option<[f64; 4]>> = vec![None; 4];
         for (i, s) in samples.iter().enumerate() {
             let th = s.table_angle_rad;
+            let tho = s.outer_angle_rad;
             // R_z(θ) = C_s^r, written out (active rotation about z by θ).
             let (sn, cs) = th.sin_cos();
             let rz = nalgebra::Matrix3::new(cs, -sn, 0.0, sn, cs, 0.0, 0.0, 0.0, 1.0);
-            let want = [
-                ("truth_body", "table_fixed", g.c_f_b().matrix()),
-                ("table_fixed", "table_rotating", g.c_r_f().matrix() * rz),
-                ("table_rotating", "imu", g.c_g_s().matrix()),
-            ];
+            let want = if dual {
+                // R_u(θ_o) about the outer axis u, written out: u u^T + cos (I − u u^T)
+                // + sin [u×].
+                let u = table.outer_axis.unit();
+                let (so, co) = tho.sin_cos();
+                let i3 = nalgebra::Matrix3::identity();
+                let ru = u * u.transpose() * (1.0 - co) + i3 * co + u.cross_matrix() * so;
+                vec![
+                    ("truth_body", "table_fixed", g.c_f_b().matrix()),
+                    ("table_fixed", "table_outer", table.outer.c_ob_f() * ru),
+                    ("table_outer", "table_rotating", g.c_r_f().matrix() * rz),
+                    ("table_rotating", "imu", g.c_g_s().matrix()),
+                ]
+            } else {
+                vec![
+                    ("truth_body", "table_fixed", g.c_f_b().matrix()),
+                    ("table_fixed", "table_rotating", g.c_r_f().matrix() * rz),
+                    ("table_rotating", "imu", g.c_g_s().matrix()),
+                ]
+            };
             let list = tf[i].1["transforms"].as_array().expect("transforms");
             assert_eq!(list.len(), want.len(), "{} at {i}", encoding.word());
             let mut qs = Vec::new();
@@ -845,27 +886,34 @@ fn tf_is_the_true_table_chain_with_each_rotation_c_child_parent() {
                 last[k] = Some(q);
                 qs.push(q);
             }
-            // The chain composed: body ← f ← s ← g is the C_g^b the IMU model senses with.
-            let c_g_b = g.matrices().c_g_b(th).matrix();
+            // The chain composed: body ← f (← o) ← s ← g is the C_g^b the IMU model senses
+            // with (sins-core's own expressions of it, not the links above).
+            let c_g_b = if dual {
+                chain.c_g_b(tho, th).matrix()
+            } else {
+                g.matrices().c_g_b(th).matrix()
+            };
             for j in 0..3 {
                 let mut e = [0.0; 3];
                 e[j] = 1.0;
-                let v = rotate(qs[0], rotate(qs[1], rotate(qs[2], e)));
+                let v = qs.iter().rev().fold(e, |v, q| rotate(*q, v));
                 for row in 0..3 {
                     let d = (v[row] - c_g_b[(row, j)]).abs();
                     assert!(d < chain_tol, "sample {i} C_g^b ({row}, {j}) off by {d:e}");
                 }
             }
-            // The angle is the one `/turntable` logs.
-            assert!(close(
-                num(&topics["/turntable"][i].1, "angle_deg"),
-                th * TO_DEG,
-                1e-15
-            ));
+            // The angles are the ones `/turntable` logs.
+            let logged = &topics["/turntable"][i].1;
+            assert!(close(num(logged, "angle_deg"), th * TO_DEG, 1e-15));
+            assert!(close(num(logged, "outer_angle_deg"), tho * TO_DEG, 1e-15));
         }
         // The table turned through more than a right angle: the links were checked at
         // angles of every sign of sin and cos, not near θ = 0 only.
-        assert!(samples.last().expect("samples").table_angle_rad.abs() > 2.0);
+        let max = |f: fn(&Sample) -> f64| samples.iter().map(|s| f(s).abs()).fold(0.0, f64::max);
+        assert!(max(|s| s.table_angle_rad) > 2.0);
+        if dual {
+            assert!(max(|s| s.outer_angle_rad) > 2.0);
+        }
     }
 }
 

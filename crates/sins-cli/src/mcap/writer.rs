@@ -16,7 +16,7 @@ use crate::output::AtomicFile;
 use sins_core::analytic::{PredictionSample, PredictionSink};
 use sins_core::local_enu::LocalEnu;
 use sins_core::sim::{Sample, SampleSink};
-use sins_core::turntable::Geometry;
+use sins_core::turntable::TurntableConfig;
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
@@ -181,8 +181,9 @@ impl McapSink {
     /// `imu_full_rate` says that the caller will call `sample` at every IMU interval
     /// rather than at the log rate; it is recorded in the `sinsrot` metadata. `analytic`
     /// adds the `/analytic` channel, which the sink's [`PredictionSink`] side writes.
-    /// `encoding` is how the messages are encoded. `geometry` is the run's TRUE table
-    /// geometry (`SimConfig::turntable.geometry`), whose frames `/tf` shows.
+    /// `encoding` is how the messages are encoded. `table` is the run's TRUE turntable
+    /// (`SimConfig::turntable`), whose geometry and, on a dual-axis table, outer gimbal give
+    /// the frames `/tf` shows.
     pub fn create(
         path: &Path,
         scenario_toml: &str,
@@ -190,7 +191,7 @@ impl McapSink {
         imu_full_rate: bool,
         analytic: bool,
         encoding: Encoding,
-        geometry: &Geometry,
+        table: &TurntableConfig,
     ) -> Result<McapSink, CliError> {
         let (target, file) = AtomicFile::create(path)?;
         // On an error `target` is dropped here, and with it the temporary file.
@@ -217,7 +218,7 @@ impl McapSink {
             origin: None,
             last_truth_q: None,
             last_nav_q: None,
-            table: TableFrames::new(geometry),
+            table: TableFrames::new(table),
             tf: Vec::new(),
             encoding,
             buf: Vec::with_capacity(1024),
@@ -361,7 +362,7 @@ impl McapSink {
         )?;
         let mut tf = std::mem::take(&mut self.tf);
         self.table
-            .transforms_into(ts, &[s.table_angle_rad], &mut tf);
+            .transforms_into(ts, s.table_angle_rad, s.outer_angle_rad, &mut tf);
         let r = self.put(TF, ns, &FrameTransforms { transforms: &tf });
         self.tf = tf;
         r?;
@@ -460,7 +461,7 @@ mod tests {
             false,
             false,
             Encoding::Protobuf,
-            &cfg.turntable.geometry,
+            &cfg.turntable,
         )
         .expect("create");
         sink.fail(CliError::failure("first"));
@@ -487,7 +488,7 @@ mod tests {
             false,
             false,
             Encoding::Protobuf,
-            &config().turntable.geometry,
+            &config().turntable,
         )
         .expect("create");
         run(&config(), LOG_RATE_HZ, &mut sink);

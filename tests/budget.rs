@@ -10,7 +10,7 @@ use sins_core::nav::FidelityMode;
 use sins_core::sim::SimConfig;
 use sins_core::tolerance::{sequential, Series};
 use sins_core::turntable::{AssumedGeometry, Structure};
-use sinsrot_workspace::{base_config, rotating};
+use sinsrot_workspace::{base_config, dual, eight_position, rotating, tilt_everything};
 
 /// A 300-s run on a tilted, rotating table with one of every kind of source, chosen so that
 /// the model is exactly additive in them: no sensor has both a scale factor and an axis
@@ -261,6 +261,153 @@ fn verified_physical_mode_rows_agree_with_their_sources_simulated_alone() {
     for r in &b.rows {
         if r.entry.kind == Kind::Mean {
             assert_eq!(r.agrees, Some(true), "{r:?}");
+        }
+    }
+}
+
+/// [`additive`]'s sources on a dual-axis table turned by the 8-position sequence (12 s steps:
+/// 180° in 10 s, 2 s dwells; a 96-s cycle), every angle of the chain tilted, and a rate error
+/// on each axis. Still exactly additive in the equivalent mode: both rate errors are parts of
+/// one table drive at the same operating point (each along its own axis,
+/// `imu::EquivalentDrive::table_outer_b`), and the sensor errors are carried by the true
+/// chain's C̄_g^b(θ_o, θ_i), which every source shares.
+fn dual_additive(rate_error_dps: f64) -> SimConfig {
+    let mut c = tilt_everything(dual(
+        additive(Structure::Traditional),
+        eight_position(18.0, 2.0),
+    ));
+    c.turntable.rate_error_rps = rate_error_dps * DEG;
+    c.turntable.outer.rate_error_rps = -0.7 * rate_error_dps * DEG;
+    c
+}
+
+#[test]
+fn dual_axis_rows_with_both_rate_errors_add_up_to_the_full_prediction() {
+    let cfg = dual_additive(0.01);
+    assert!(cfg.turntable.is_dual());
+    let b = analyse(&cfg, 300.0, 8, None, &map, &|| false).unwrap();
+    let labels: Vec<&str> = b.rows.iter().map(|r| r.entry.label.as_str()).collect();
+    // The 17 sensor and initial rows of `additive`, and one rate error per axis.
+    assert_eq!(b.rows.len(), 19, "{labels:?}");
+    assert!(labels.contains(&"table rate error"), "{labels:?}");
+    assert!(labels.contains(&"outer rate error"), "{labels:?}");
+    assert!(b.rows.iter().all(|r| r.entry.kind != Kind::Interaction));
+    // The outer rate error does something: a heading or level error of its own.
+    let outer = b.rows.iter().find(|r| r.entry.label == "outer rate error");
+    assert!(outer.unwrap().max[..3].iter().any(|&x| x > 1e-6));
+    assert_superposition(&cfg);
+}
+
+/// The physical mode on the dual-axis table with a calibrated computer: the outer bearing's
+/// tilt residuals, the outer encoder's offset residual and its scale factor are geometry rows
+/// like the inner axis's (each a computer of its own), and with the geometry interaction the
+/// rows add up to the full prediction.
+fn dual_physical() -> SimConfig {
+    let mut cfg = dual_additive(0.01);
+    cfg.nav.mode = FidelityMode::Physical;
+    let t = &mut cfg.turntable;
+    t.assumed = AssumedGeometry::Calibrated;
+    t.residuals.tilt_gs = [0.0, 0.0, 30.0 * ARCSEC];
+    t.residuals.tilt_outer = [40.0 * ARCSEC, -30.0 * ARCSEC, 20.0 * ARCSEC];
+    t.residuals.encoder[1] = 25.0 * ARCSEC;
+    t.outer.encoder.scale_factor = 30e-6;
+    cfg
+}
+
+#[test]
+fn dual_axis_physical_rows_of_the_outer_gimbal_add_up_to_the_full_prediction() {
+    let cfg = dual_physical();
+    let b = analyse(&cfg, 300.0, 2, None, &map, &|| false).unwrap();
+    let labels: Vec<&str> = b.rows.iter().map(|r| r.entry.label.as_str()).collect();
+    for want in [
+        "outer a (calibration residual)",
+        "outer b (calibration residual)",
+        "outer c (calibration residual)",
+        "outer encoder offset (calibration residual)",
+        "outer encoder scale factor",
+        "g-s γ (calibration residual)",
+        "geometry interaction",
+    ] {
+        assert!(labels.contains(&want), "{want} not in {labels:?}");
+    }
+    // No rate-error rows: the physical computer's encoders measure the real angles.
+    assert!(
+        !labels.iter().any(|l| l.contains("rate error")),
+        "{labels:?}"
+    );
+    // The interaction is second order: the residuals' products, ~r_max = 40″ = 2e-4 of the
+    // geometry rows (an O(1) coefficient times r; 10× margin, as for one axis).
+    let row = |l: &str| b.rows.iter().find(|r| r.entry.label == l).unwrap();
+    let geo: f64 = b
+        .rows
+        .iter()
+        .filter(|r| r.entry.key.starts_with("turntable."))
+        .map(|r| r.max[2])
+        .sum();
+    assert!(row("geometry interaction").max[2] <= 10.0 * 40.0 * ARCSEC * geo);
+    assert_superposition(&cfg);
+}
+
+/// `--verify` of the dual-axis rows, 120 s, deterministic sources only: in the equivalent
+/// mode each rate error simulated with the other axis's off, in the physical mode each outer
+/// gimbal error with a computer of its own, agree with their predictions within 2% of their
+/// peak (the products the model drops: the other axis's rate error moves
+/// the direction of this one's by ≤ 1e-4°/s · 120 s = 0.012°, 2e-4 rad, a 2e-4 relative
+/// change; the residuals' products ~2e-4, as above). Rate errors of 1e-4 °/s keep the attitude
+/// errors at arcseconds, inside the linear regime.
+#[test]
+fn verified_dual_axis_rows_agree_with_their_sources_simulated_alone() {
+    let deterministic = |mut c: SimConfig| {
+        c.duration_s = 120.0;
+        for s in c
+            .imu
+            .errors
+            .gyro
+            .iter_mut()
+            .chain(c.imu.errors.accel.iter_mut())
+        {
+            s.turn_on_sigma = 0.0;
+            s.markov_sigma = 0.0;
+            s.white_density = 0.0;
+            s.bias_rw = 0.0;
+        }
+        c
+    };
+    let mut phys = dual_physical();
+    phys.turntable.rate_error_rps = 1e-4 * DEG;
+    phys.turntable.outer.rate_error_rps = -0.7e-4 * DEG;
+    // Sorted by (and so verified on) the horizontal error in the equivalent mode, by the
+    // heading in the physical one: a traditional computer navigates g with the raw
+    // increments, so there the geometry's errors are in its reported attitude alone. And on
+    // the horizontal error in the physical mode, where the geometry rows predict none: the
+    // simulated runs, less the known table's (`budget::known_table`), show none to rounding
+    // either (without that reference, the rate steps' coning error, ~1e-3 m, would show).
+    let phys = deterministic(phys);
+    for (cfg, want, sort) in [
+        (deterministic(dual_additive(1e-4)), 2, 8),
+        (phys.clone(), 6, 2),
+        (phys, 6, 8),
+    ] {
+        let b = analyse(&cfg, 120.0, sort, Some(2), &map, &|| false).unwrap();
+        let table: Vec<&str> = b
+            .rows
+            .iter()
+            .filter(|r| r.entry.key.starts_with("turntable.") && r.entry.kind == Kind::Mean)
+            .map(|r| r.entry.label.as_str())
+            .collect();
+        assert_eq!(table.len(), want, "{table:?}");
+        for r in &b.rows {
+            if r.entry.key.starts_with("turntable.")
+                && (cfg.nav.mode, sort) != (FidelityMode::Physical, 8)
+            {
+                // Each table row moves the sort quantity well above the floor of 1e-9 of
+                // the largest row: its agreement is a comparison, not the floor.
+                let largest = b.rows.iter().map(|r| r.max[sort]).fold(0.0, f64::max);
+                assert!(r.max[sort] > 1e-6 * largest, "{r:?}");
+            }
+            if r.entry.kind == Kind::Mean {
+                assert_eq!(r.agrees, Some(true), "{r:?}");
+            }
         }
     }
 }

@@ -186,6 +186,31 @@ fn table_only(cfg: &SimConfig) -> SimConfig {
     c
 }
 
+/// `cfg`'s table with nothing wrong with it: no sensor or initial errors, no rate errors
+/// (equivalent mode), a
+/// computer that knows the geometry and both encoder offsets, exact encoder scale factors.
+/// What perfect sensors on it show is the mechanization's own error of the motion: nil for
+/// a single-axis table's steady turn, but on a dual-axis table each start and stop of a
+/// turn is a rate step that the two-sample coning correction misses by ~6e-10 rad
+/// (`tests/dual_axis.rs`), a velocity and position error of its own (1e-3 m in 120 s of
+/// 18 °/s steps) that the linear model leaves out. `--verify` takes a table source's run
+/// less this one there.
+fn known_table(cfg: &SimConfig) -> SimConfig {
+    let mut c = table_only(cfg);
+    let t = &mut c.turntable;
+    t.assumed = AssumedGeometry::True;
+    t.residuals = Residuals::default();
+    t.encoder.scale_factor = 0.0;
+    t.outer.encoder.scale_factor = 0.0;
+    if c.nav.mode == FidelityMode::Equivalent {
+        // Error sources there; in the physical mode part of the true motion the encoders
+        // measure, which every table source's run shares.
+        t.rate_error_rps = 0.0;
+        t.outer.rate_error_rps = 0.0;
+    }
+    c
+}
+
 /// The sensors by index (0..=2 gyros, 3..=5 accelerometers), as the rows name them.
 const SENSOR: [&str; 6] = [
     "gyro x", "gyro y", "gyro z", "accel x", "accel y", "accel z",
@@ -471,8 +496,14 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
         FidelityMode::Equivalent => {
             // Perfect sensors on a tilted table navigate exactly in this mode (it leaves out
             // the tilts' effect on the true signal): the tilts act only through the sensor
-            // rows. The rate error acts alone only in a rotating z gyro (traditional).
+            // rows. The rate error acts alone only in a rotating z gyro (traditional), and a
+            // dual-axis table's outer rate error (all its sensors turn with both gimbals)
+            // along the outer axis. Each row is its axis's part of the table's drive at the
+            // operating point (both true motions), so the two add up exactly; each is
+            // simulated with the other axis's rate error off.
             if t.rate_error_rps != 0.0 && t.structure == crate::turntable::Structure::Traditional {
+                let mut sim = base.clone();
+                sim.turntable.outer.rate_error_rps = 0.0;
                 push(
                     &mut cols,
                     &mut out,
@@ -482,8 +513,24 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
                         format!("{} °/s", g(t.rate_error_rps / DEG)),
                         Kind::Mean,
                     ),
-                    Source::Table,
-                    Some(base.clone()),
+                    Source::RateError { outer: false },
+                    Some(sim),
+                );
+            }
+            if t.is_dual() && t.outer.rate_error_rps != 0.0 {
+                let mut sim = base.clone();
+                sim.turntable.rate_error_rps = 0.0;
+                push(
+                    &mut cols,
+                    &mut out,
+                    entry(
+                        "outer rate error".into(),
+                        "turntable.outer_rate_error_dps".into(),
+                        format!("{} °/s", g(t.outer.rate_error_rps / DEG)),
+                        Kind::Mean,
+                    ),
+                    Source::RateError { outer: true },
+                    Some(sim),
                 );
             }
         }
@@ -529,17 +576,50 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
                     r,
                 ));
             }
+            // A dual-axis table's outer gimbal: its bearing tilt and encoder offset, as the
+            // inner axis's (`Residuals::tilt_outer`, `encoder[1]`).
+            let outer_scale = t.is_dual() && t.outer.encoder.scale_factor != 0.0;
+            if let Some(ao) = t.assumed_outer() {
+                for (i, label) in ["outer a", "outer b", "outer c"].iter().enumerate() {
+                    let d = t.outer.tilt[i] - ao.tilt[i];
+                    if d == 0.0 {
+                        continue;
+                    }
+                    let mut r = Residuals::default();
+                    r.tilt_outer[i] = d;
+                    diffs.push((
+                        (*label).into(),
+                        format!("turntable.outer_tilt_deg[{i}]"),
+                        d,
+                        r,
+                    ));
+                }
+                let de = t.outer.encoder.bias_rad - ao.encoder.bias_rad;
+                if de != 0.0 {
+                    let r = Residuals {
+                        encoder: [0.0, de],
+                        ..Residuals::default()
+                    };
+                    diffs.push((
+                        "outer encoder offset".into(),
+                        "turntable.outer_encoder_bias_arcsec".into(),
+                        de,
+                        r,
+                    ));
+                }
+            }
             let calibrated = t.assumed == AssumedGeometry::Calibrated;
-            let n_geo = diffs.len() + usize::from(t.encoder.scale_factor != 0.0);
+            let n_scale = usize::from(t.encoder.scale_factor != 0.0) + usize::from(outer_scale);
+            let n_geo = diffs.len() + n_scale;
             let mut table_col = None;
             if n_geo > 0 {
                 cols.push(Source::Table);
                 table_col = Some(cols.len() - 1);
             }
             if n_geo == 1 && diffs.is_empty() {
-                // The encoder scale factor alone: the table column is its row.
+                // One encoder scale factor alone: the table column is its row.
                 out.push(Planned {
-                    entry: encoder_scale_entry(cfg),
+                    entry: encoder_scale_entry(cfg, outer_scale),
                     how: How::Column(cols.len() - 1),
                     sim: Some(base.clone()),
                 });
@@ -550,6 +630,7 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
                 c.turntable.assumed = AssumedGeometry::Calibrated;
                 c.turntable.residuals = r;
                 c.turntable.encoder.scale_factor = 0.0;
+                c.turntable.outer.encoder.scale_factor = 0.0;
                 let what = if calibrated {
                     "calibration residual"
                 } else {
@@ -573,11 +654,26 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
                     sim: Some(sim),
                 });
             }
-            if t.encoder.scale_factor != 0.0 {
+            // Each encoder scale factor with a computer that knows the table and the other
+            // encoder exact.
+            for outer in [false, true] {
+                let on = if outer {
+                    outer_scale
+                } else {
+                    t.encoder.scale_factor != 0.0
+                };
+                if !on {
+                    continue;
+                }
                 let mut c = base.clone();
                 c.turntable.assumed = AssumedGeometry::True;
+                if outer {
+                    c.turntable.encoder.scale_factor = 0.0;
+                } else {
+                    c.turntable.outer.encoder.scale_factor = 0.0;
+                }
                 out.push(Planned {
-                    entry: encoder_scale_entry(cfg),
+                    entry: encoder_scale_entry(cfg, outer),
                     how: How::Own(alloc::boxed::Box::new(c.clone())),
                     sim: Some(c),
                 });
@@ -599,11 +695,25 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
     (out, cols)
 }
 
-fn encoder_scale_entry(cfg: &SimConfig) -> Entry {
+/// The row of the inner (`outer = false`) or the outer encoder's scale factor.
+fn encoder_scale_entry(cfg: &SimConfig, outer: bool) -> Entry {
+    let (label, key, e) = if outer {
+        (
+            "outer encoder scale factor",
+            "turntable.outer_encoder_scale_ppm",
+            &cfg.turntable.outer.encoder,
+        )
+    } else {
+        (
+            "encoder scale factor",
+            "turntable.encoder_scale_ppm",
+            &cfg.turntable.encoder,
+        )
+    };
     entry(
-        "encoder scale factor".into(),
-        "turntable.encoder_scale_ppm".into(),
-        format!("{} ppm", g(cfg.turntable.encoder.scale_factor * 1e6)),
+        label.into(),
+        key.into(),
+        format!("{} ppm", g(e.scale_factor * 1e6)),
         Kind::Mean,
     )
 }
@@ -828,7 +938,13 @@ fn verify_rows(
     // Jobs: the table-only baseline, then each deterministic source once, then each random
     // source n times (seed + run index).
     let base = table_only(cfg);
+    let dual = cfg.turntable.is_dual();
     let mut jobs: Vec<(usize, SimConfig, bool)> = vec![(usize::MAX, base, false)];
+    if dual {
+        // A table source's reference on a dual-axis table: the same motion with nothing
+        // wrong (see `known_table`).
+        jobs.push((usize::MAX - 1, known_table(cfg), false));
+    }
     for (i, p) in planned.iter().enumerate() {
         let Some(sim) = &p.sim else { continue };
         match p.entry.kind {
@@ -859,6 +975,7 @@ fn verify_rows(
     }
     let series: Vec<Vec<[f64; N_QUANTITIES]>> = res.into_iter().collect::<Option<_>>()?;
     let baseline = &series[0];
+    let reference = if dual { Some(&series[1]) } else { None };
     let (lo, hi) = chi2_interval(n);
     // What rounding leaves of a source without effect on the sort quantity: 1e-9 of the
     // largest row (the simulation's errors are differences of ~1e-16-accurate states).
@@ -893,22 +1010,25 @@ fn verify_rows(
             Kind::Mean => {
                 let s = mine[0];
                 // The source's own errors: its run less the table alone (the same truth and
-                // log instants); a table source is its own run.
+                // log instants); a table source is its own run, less on a dual-axis table
+                // the run of the known table (`known_table`).
                 let own_table = p.entry.key.starts_with("turntable.");
-                let diff: Vec<[f64; N_QUANTITIES]> = s
-                    .iter()
-                    .zip(baseline)
-                    .map(|(a, b)| {
-                        let mut d = *a;
-                        if !own_table {
+                let less = if own_table { reference } else { Some(baseline) };
+                let diff: Vec<[f64; N_QUANTITIES]> = match less {
+                    None => s.clone(),
+                    Some(less) => s
+                        .iter()
+                        .zip(less)
+                        .map(|(a, b)| {
+                            let mut d = *a;
                             for q in 0..N_QUANTITIES {
                                 d[q] -= b[q];
                             }
                             d[8] = sqrt(d[5] * d[5] + d[6] * d[6]);
-                        }
-                        d
-                    })
-                    .collect();
+                            d
+                        })
+                        .collect(),
+                };
                 let m = max_abs(&diff);
                 let at = diff[at_index(diff.len(), at_s)];
                 let peak = row.max[sort];

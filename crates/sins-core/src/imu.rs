@@ -566,6 +566,7 @@ impl TurntableImu {
             c_mean: LinearMap::identity(),
             c_mean_s: None,
             turn_err_b: None,
+            outer_turn_err_b: Vec3::zeros(),
             nominal: [0.0; 6],
             along: [0.0; 6],
         };
@@ -595,7 +596,9 @@ impl TurntableImu {
             let outer_err = turn_err(&d.commanded, d.motion.angle(t0), d.motion.angle(t1));
             if inner_err != 0.0 || outer_err != 0.0 {
                 let spin_b = d.chain.spin_axis_b(d.motion.angle(0.5 * (t0 + t1)));
-                p.turn_err_b = Some(spin_b * inner_err + d.chain.outer_axis_b() * outer_err);
+                let outer_b = d.chain.outer_axis_b() * outer_err;
+                p.turn_err_b = Some(spin_b * inner_err + outer_b);
+                p.outer_turn_err_b = outer_b;
             }
             return p;
         }
@@ -666,6 +669,7 @@ impl TurntableImu {
             sensor_errors: [eg.x, eg.y, eg.z, ea.x, ea.y, ea.z],
             c_mean_g_b: p.c_mean,
             table_b,
+            table_outer_b: p.outer_turn_err_b,
             nominal: p.nominal,
             along: p.along,
         }
@@ -684,6 +688,8 @@ struct EquivalentParts {
     /// `Some` exactly when the rotating accelerometers sit on s (`tilted_sensors = "gyros"`).
     c_mean_s: Option<LinearMap<S, B>>,
     turn_err_b: Option<Vec3<B>>,
+    /// The outer axis's part of `turn_err_b` (zero on a single-axis table).
+    outer_turn_err_b: Vec3<B>,
     /// True increment along each sensor's nominal axis, gyros then accelerometers.
     nominal: [f64; 6],
     /// True increment along each sensor's (misaligned) sensitive axis.
@@ -724,6 +730,10 @@ pub struct EquivalentDrive {
     /// The table-rate error's part of `dtheta_b` (the commanded turn the computer removes
     /// from a rotating z gyro, traditional structure), rad; zero otherwise.
     pub table_b: Vec3<B>,
+    /// The outer axis's part of `table_b` on a dual-axis table (its rate error, which the
+    /// computer's removal of the commanded outer turn leaves along the outer axis), rad;
+    /// zero on a single-axis table. The inner part is `table_b − table_outer_b`.
+    pub table_outer_b: Vec3<B>,
     /// The true increment along each sensor's nominal axis over the interval, gyros x, y, z
     /// (rad) then accelerometers (m/s): the error budget splits each sensor's error into its
     /// terms with it. Zero for a triple none of whose sensors has a scale-factor or axis

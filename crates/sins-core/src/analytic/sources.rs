@@ -61,6 +61,15 @@ pub enum Source {
     /// computer's assumed geometry and encoder get wrong (its rebuilt increments, the offset
     /// of its reported body attitude, a `body` start).
     Table,
+    /// The rate error of one table axis, as the equivalent mode leaves it in the gyros: the
+    /// inner axis's (`outer = false`; traditional structure, along the spin axis) or a
+    /// dual-axis table's outer axis's (along the outer axis). The two split the equivalent
+    /// mode's [`Source::Table`] column exactly (each at the operating point, the true motion
+    /// of both axes). Nothing in the physical mode, whose encoder measures the real angles.
+    RateError {
+        /// Whether it is the outer axis's.
+        outer: bool,
+    },
     /// Initial errors (one component, typically).
     Initial(InitialErrors),
     /// A turn-on bias of 1σ `sigma`.
@@ -373,13 +382,21 @@ impl SourcePredictor {
     /// Advances by one truth interval.
     pub fn step(&mut self, iv: &TruthInterval) {
         let drive = self.imu.equivalent_errors(iv);
+        // The equivalent mode's table drive, split by axis (zero in the physical mode).
+        let mut rate = [Vector3::zeros(); 2];
         let (sg, sa, table_th, table_v) = match &self.computer {
-            None => (
-                drive.sensor_to_b,
-                drive.accel_to_b,
-                drive.table_b.raw(),
-                Vector3::zeros(),
-            ),
+            None => {
+                rate = [
+                    (drive.table_b - drive.table_outer_b).raw(),
+                    drive.table_outer_b.raw(),
+                ];
+                (
+                    drive.sensor_to_b,
+                    drive.accel_to_b,
+                    drive.table_b.raw(),
+                    Vector3::zeros(),
+                )
+            }
             Some(comp) => {
                 let theta = self.imu.encoder_angle(iv.end.t - 0.5 * self.dt);
                 let c = drive.c_mean_g_b.matrix();
@@ -440,6 +457,12 @@ impl SourcePredictor {
                     for r in 0..3 {
                         u[r] -= th[r];
                         u[3 + r] += v[r];
+                    }
+                }
+                Source::RateError { outer } => {
+                    let th = c * rate[usize::from(outer)];
+                    for r in 0..3 {
+                        u[r] -= th[r];
                     }
                 }
                 Source::Initial(_) => {}

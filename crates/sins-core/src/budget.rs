@@ -6,9 +6,10 @@
 //! Every non-zero error term of the resolved scenario: per sensor, the constant bias, the
 //! scale factor and the axis misalignment (deterministic: a predicted mean), the turn-on
 //! bias, the Gauss-Markov bias, the random walk and the white noise (random: a predicted
-//! 1σ); the table (its rate error in the equivalent mode; in the physical mode each angle
-//! and the encoder offset the computer gets wrong, and the encoder scale factor); each
-//! non-zero initial error.
+//! 1σ); the table (its rate error in the equivalent mode, one row per axis on a dual-axis
+//! table; in the physical mode each angle and the encoder offset the computer gets wrong,
+//! and the encoder scale factor, of both gimbals on a dual-axis table); each non-zero
+//! initial error.
 //!
 //! # Superposition
 //! Each source is evaluated at the scenario's operating point: on the true table (tilts,

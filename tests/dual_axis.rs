@@ -249,3 +249,80 @@ fn a_second_axis_removes_the_secular_error_of_the_vertical_drift() {
         assert!(dual_peak < peak, "{p}: {dual_peak} m against {peak} m");
     }
 }
+
+/// Scale-factor and axis-misalignment errors over one cycle, every periodic preset: the
+/// engine's own cycle mean of the gyro errors in b ([`cycle_residue`], from the sensors'
+/// simulated errors on a static base) against the step lists' closed form
+/// (`scheme::cycle_mean_scale_misalignment`, the table's own rate), nominal chain. The
+/// engine's sensors also feel the Earth rate: for a scale factor k on every gyro that adds
+/// C k Cᵀ ω_ie = k·ω_ie^b exactly, subtracted here; a misalignment m adds at most
+/// |δK|·|ω_ie| ≤ √6·m·7.3e-5 rad/s, the tolerance of that case (plus 1e-12 of the table
+/// part for the rounding of 10⁵ interval means). The equivalent mode carries each interval's
+/// error k∫C_b^g ω dt into b through the interval's mean C̄_g^b, so the Earth-rate part comes
+/// back as C̄ C̄ᵀ k ω_ie instead of k ω_ie: off by (ΩT)²/12 of it, Ω = 6 °/s the fastest
+/// table rate and T = 0.1 s (9e-6 of 20 ppm × 7.3e-5 rad/s = 1.3e-14 rad/s; twice that is the
+/// scale factors' tolerance). Which presets cancel what, from the closed
+/// form: a reversing scheme (reciprocating, 4-stage) and the PSINS dual-axis orders cancel the
+/// table-rate part of both; `continuous` and `indexed`, turning one way, leave k·Ω along z.
+#[test]
+fn scale_factor_and_misalignment_left_per_cycle_match_the_closed_form() {
+    use nalgebra::{Matrix3, Vector3};
+    use sins_core::cycle::cycle_residue;
+    use sins_core::earth::OMEGA_IE;
+    use sins_core::math::ARCSEC;
+    use sins_core::scheme::{
+        cycle_mean_scale_misalignment, orientation_cycle_s, preset, OuterAxis, SchemePreset,
+    };
+    let k = 20e-6;
+    let m = 10.0 * ARCSEC;
+    for p in SchemePreset::ALL {
+        if matches!(p, SchemePreset::DualContinuous | SchemePreset::Continuous) {
+            continue; // no step list: the closed form integrates cycles of steps
+        }
+        for scale in [true, false] {
+            let mut cfg = dual(base_config(0.0), preset(p, OuterAxis::Y));
+            cfg.imu.rate_hz = 10.0;
+            let mut dk = Matrix3::zeros();
+            for a in 0..3 {
+                let g = &mut cfg.imu.errors.gyro[a];
+                if scale {
+                    g.scale_factor = k;
+                    dk[(a, a)] = k;
+                } else {
+                    g.misalignment = [m, -m];
+                }
+            }
+            if !scale {
+                // The sensitive axis of gyro a is e_a + m₁e_{a+1} + m₂e_{a+2} (cyclic), so the
+                // error matrix has row a = [.., m₁ at a+1, m₂ at a+2].
+                for a in 0..3 {
+                    dk[(a, (a + 1) % 3)] = m;
+                    dk[(a, (a + 2) % 3)] = -m;
+                }
+            }
+            let profiles = cfg.turntable.axis_profiles(false);
+            let period = orientation_cycle_s(&profiles).unwrap();
+            let table = cycle_mean_scale_misalignment(&profiles, OuterAxis::Y, dk).unwrap();
+            let got = cycle_residue(&cfg, period).gyro_b_rps;
+            let lat = cfg.trajectory.start.position.lat;
+            let w_ie_b = Vector3::new(0.0, OMEGA_IE * lat.cos(), OMEGA_IE * lat.sin());
+            let (earth, tol) = if scale {
+                let omega_t = (6.0 * DEG) * 0.1;
+                (
+                    w_ie_b * k,
+                    2.0 * omega_t * omega_t / 12.0 * k * OMEGA_IE + 1e-12 * table.norm(),
+                )
+            } else {
+                (
+                    Vector3::zeros(),
+                    6f64.sqrt() * m * OMEGA_IE + 1e-12 * table.norm(),
+                )
+            };
+            let d = (got - earth - table).norm();
+            assert!(
+                d <= tol,
+                "{p} scale {scale}: engine {got:?}, closed form {table:?}, off {d:e} > {tol:e}"
+            );
+        }
+    }
+}

@@ -721,10 +721,15 @@ impl TurntableConfig {
             .then(|| self.schedule.to_scheme())
             .flatten();
         match (self.scheme.as_ref().or(bounded.as_ref()), as_schedule) {
+            // The scheme's own schedule (the scenario also sets it as `schedule`).
+            (_, Some(schedule)) => [
+                AxisProfile::from_schedule(&schedule, ei),
+                AxisProfile::still(),
+            ],
             (Some(s), None) => s
                 .profiles([self.max_accel_rps2; 2], [ei, eo])
                 .unwrap_or_else(|_| [AxisProfile::still(), AxisProfile::still()]),
-            _ => [
+            (None, None) => [
                 AxisProfile::from_schedule(&self.schedule, ei),
                 AxisProfile::still(),
             ],

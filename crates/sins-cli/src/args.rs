@@ -46,7 +46,7 @@ pub struct CompareSchemesArgs {
     /// Length of every run, hours.
     #[arg(long, value_name = "H", value_parser = positive_hours, default_value_t = 24.0)]
     pub hours: f64,
-    /// Also compare the [[steps]] of these scheme files (labelled by file name).
+    /// Also compare the `[[steps]]` of these scheme files (labelled by file name).
     #[arg(long = "scheme-file", value_name = "STEPS.toml")]
     pub scheme_file: Vec<PathBuf>,
     /// Output directory.

@@ -7,7 +7,7 @@
 //! in closed form (no accumulation over time). With an unbounded acceleration
 //! (`f64::INFINITY`) every step is a step in rate, as today's single-axis
 //! [`crate::turntable::Schedule`]s are, and the profile is bit for bit today's
-//! [`crate::turntable::TableMotion`] (see `AxisProfile::from_schedule` in `turntable`).
+//! the single-axis `TableMotion` it replaced (see `AxisProfile::from_schedule` in `turntable`).
 //!
 //! Angles are about the GIMBAL axes. The dual-axis chain is C_g^f(t) = R_o(θ_o(t))·R_z(θ_i(t)):
 //! the outer axis u_o is fixed in the fixed layer f (its x or y, [`OuterAxis`]), the inner axis
@@ -98,7 +98,7 @@ impl Segment {
         }
     }
     /// The angle turned `dt` s into the segment. For a zero acceleration it is exactly
-    /// `rate0·dt`, the operation [`crate::turntable::TableMotion`] performs.
+    /// `rate0·dt`, the operation the single-axis `TableMotion` it replaced performs.
     #[inline]
     fn angle_at(&self, dt: f64) -> f64 {
         if self.accel_rps2 == 0.0 {
@@ -123,7 +123,7 @@ impl Segment {
 ///
 /// θ is evaluated in closed form: t → period index n = floor(t/T), the time into the period,
 /// the segment by a linear scan, then θ = n·Θ + θ_start + ω₀·dt (+ ½·a·dt² when a ≠ 0), the
-/// same floating-point operations as [`crate::turntable::TableMotion`], so a profile of
+/// same floating-point operations as the single-axis `TableMotion` it replaced, so a profile of
 /// zero accelerations gives its results bit for bit.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AxisProfile {

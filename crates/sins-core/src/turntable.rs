@@ -421,116 +421,11 @@ impl Schedule {
     }
 }
 
-/// The true motion of the table: the commanded schedule with a rate error.
-///
-/// θ(t) is evaluated in closed form from the phase list (no accumulation over time), so a
-/// 10-hour run has the same angle accuracy as a 10-second one.
-#[derive(Clone, Debug)]
-pub struct TableMotion {
-    phases: alloc::vec::Vec<Phase>,
-    period_s: f64,
-    angle_per_period: f64,
-    /// Phase start times and start angles within one period.
-    starts: alloc::vec::Vec<(f64, f64)>,
-}
-
-impl TableMotion {
-    /// The true table motion for `schedule` with rate error `rate_error_rps` added to the
-    /// magnitude of every non-zero commanded rate (in the direction of that rate); the phase
-    /// durations are those commanded.
-    pub fn new(schedule: &Schedule, rate_error_rps: f64) -> Self {
-        let mut phases = schedule.phases();
-        for p in phases.iter_mut() {
-            if p.rate_rps != 0.0 {
-                p.rate_rps += rate_error_rps * p.rate_rps.signum();
-            }
-        }
-        let mut starts = alloc::vec::Vec::with_capacity(phases.len());
-        let (mut t, mut a) = (0.0, 0.0);
-        for p in &phases {
-            starts.push((t, a));
-            t += p.duration_s;
-            a += p.duration_s * p.rate_rps;
-        }
-        Self {
-            phases,
-            period_s: t,
-            angle_per_period: a,
-            starts,
-        }
-    }
-
-    /// Locates `t` (s, ≥ 0): the phase index, the time into it and the angle at its start.
-    #[inline]
-    fn locate(&self, t: f64) -> Option<(usize, f64, f64)> {
-        match self.phases.len() {
-            0 => None,
-            1 if self.period_s.is_infinite() => Some((0, t, 0.0)),
-            _ => {
-                let n = crate::math::floor(t / self.period_s);
-                let tp = t - n * self.period_s;
-                let base = n * self.angle_per_period;
-                // A handful of phases: a linear scan is fastest.
-                let mut i = self.phases.len() - 1;
-                for (k, s) in self.starts.iter().enumerate().skip(1) {
-                    if tp < s.0 {
-                        i = k - 1;
-                        break;
-                    }
-                }
-                let (ts, a0) = self.starts[i];
-                Some((i, tp - ts, base + a0))
-            }
-        }
-    }
-
-    /// True table angle θ(t), rad (θ(0) = 0).
-    #[inline]
-    pub fn angle(&self, t: f64) -> f64 {
-        match self.locate(t) {
-            None => 0.0,
-            Some((i, dt, a0)) => a0 + self.phases[i].rate_rps * dt,
-        }
-    }
-
-    /// True table rate θ̇(t), rad/s.
-    #[inline]
-    pub fn rate(&self, t: f64) -> f64 {
-        match self.locate(t) {
-            None => 0.0,
-            Some((i, _, _)) => self.phases[i].rate_rps,
-        }
-    }
-
-    /// Whether θ(t) is linear on [t0, t1] (no phase change strictly inside).
-    pub fn is_linear_on(&self, t0: f64, t1: f64) -> bool {
-        match self.locate(t0) {
-            None => true,
-            Some((i, dt, _)) => dt + (t1 - t0) <= self.phases[i].duration_s + 1e-12,
-        }
-    }
-
-    /// The times in (t0, t1) where the rate changes, in order (at most `out.len()`).
-    pub fn breakpoints(&self, t0: f64, t1: f64, out: &mut alloc::vec::Vec<f64>) {
-        out.clear();
-        let Some((mut i, dt, _)) = self.locate(t0) else {
-            return;
-        };
-        let mut t = t0 - dt + self.phases[i].duration_s;
-        while t < t1 {
-            if t > t0 {
-                out.push(t);
-            }
-            i = (i + 1) % self.phases.len();
-            t += self.phases[i].duration_s;
-        }
-    }
-}
-
 impl AxisProfile {
-    /// The profile of `schedule` with rate error `rate_error_rps`, applied as
-    /// [`TableMotion::new`] applies it (`rate += err·signum(rate)` on every non-zero rate):
-    /// its angle, rate and breakpoints are [`TableMotion`]'s bit for bit.
+    /// The profile of `schedule` with rate error `rate_error_rps` added to the magnitude of
+    /// every non-zero commanded rate (`rate += err·signum(rate)`; the phase durations are
+    /// those commanded). Its angle, rate and breakpoints are bit for bit those of the
+    /// single-axis `TableMotion` it replaced (kept as the oracle in this module's tests).
     pub fn from_schedule(schedule: &Schedule, rate_error_rps: f64) -> Self {
         let segments = schedule
             .phases()
@@ -814,6 +709,114 @@ impl TurntableConfig {
 mod tests {
     use super::*;
     use crate::math::DEG;
+
+    /// The single-axis table motion as the engine had it before [`AxisProfile`]: the oracle
+    /// of the bit-for-bit tests below.
+    /// The true motion of the table: the commanded schedule with a rate error.
+    ///
+    /// θ(t) is evaluated in closed form from the phase list (no accumulation over time), so a
+    /// 10-hour run has the same angle accuracy as a 10-second one.
+    #[derive(Clone, Debug)]
+    struct TableMotion {
+        phases: alloc::vec::Vec<Phase>,
+        period_s: f64,
+        angle_per_period: f64,
+        /// Phase start times and start angles within one period.
+        starts: alloc::vec::Vec<(f64, f64)>,
+    }
+
+    impl TableMotion {
+        /// The true table motion for `schedule` with rate error `rate_error_rps` added to the
+        /// magnitude of every non-zero commanded rate (in the direction of that rate); the phase
+        /// durations are those commanded.
+        fn new(schedule: &Schedule, rate_error_rps: f64) -> Self {
+            let mut phases = schedule.phases();
+            for p in phases.iter_mut() {
+                if p.rate_rps != 0.0 {
+                    p.rate_rps += rate_error_rps * p.rate_rps.signum();
+                }
+            }
+            let mut starts = alloc::vec::Vec::with_capacity(phases.len());
+            let (mut t, mut a) = (0.0, 0.0);
+            for p in &phases {
+                starts.push((t, a));
+                t += p.duration_s;
+                a += p.duration_s * p.rate_rps;
+            }
+            Self {
+                phases,
+                period_s: t,
+                angle_per_period: a,
+                starts,
+            }
+        }
+
+        /// Locates `t` (s, ≥ 0): the phase index, the time into it and the angle at its start.
+        #[inline]
+        fn locate(&self, t: f64) -> Option<(usize, f64, f64)> {
+            match self.phases.len() {
+                0 => None,
+                1 if self.period_s.is_infinite() => Some((0, t, 0.0)),
+                _ => {
+                    let n = crate::math::floor(t / self.period_s);
+                    let tp = t - n * self.period_s;
+                    let base = n * self.angle_per_period;
+                    // A handful of phases: a linear scan is fastest.
+                    let mut i = self.phases.len() - 1;
+                    for (k, s) in self.starts.iter().enumerate().skip(1) {
+                        if tp < s.0 {
+                            i = k - 1;
+                            break;
+                        }
+                    }
+                    let (ts, a0) = self.starts[i];
+                    Some((i, tp - ts, base + a0))
+                }
+            }
+        }
+
+        /// True table angle θ(t), rad (θ(0) = 0).
+        #[inline]
+        fn angle(&self, t: f64) -> f64 {
+            match self.locate(t) {
+                None => 0.0,
+                Some((i, dt, a0)) => a0 + self.phases[i].rate_rps * dt,
+            }
+        }
+
+        /// True table rate θ̇(t), rad/s.
+        #[inline]
+        fn rate(&self, t: f64) -> f64 {
+            match self.locate(t) {
+                None => 0.0,
+                Some((i, _, _)) => self.phases[i].rate_rps,
+            }
+        }
+
+        /// Whether θ(t) is linear on [t0, t1] (no phase change strictly inside).
+        fn is_linear_on(&self, t0: f64, t1: f64) -> bool {
+            match self.locate(t0) {
+                None => true,
+                Some((i, dt, _)) => dt + (t1 - t0) <= self.phases[i].duration_s + 1e-12,
+            }
+        }
+
+        /// The times in (t0, t1) where the rate changes, in order (at most `out.len()`).
+        fn breakpoints(&self, t0: f64, t1: f64, out: &mut alloc::vec::Vec<f64>) {
+            out.clear();
+            let Some((mut i, dt, _)) = self.locate(t0) else {
+                return;
+            };
+            let mut t = t0 - dt + self.phases[i].duration_s;
+            while t < t1 {
+                if t > t0 {
+                    out.push(t);
+                }
+                i = (i + 1) % self.phases.len();
+                t += self.phases[i].duration_s;
+            }
+        }
+    }
 
     #[test]
     fn paper_matrix_is_the_printed_product() {

@@ -5,7 +5,7 @@
 use crate::args::BudgetArgs;
 use crate::error::{CliError, EXIT_INTERRUPTED};
 use crate::exec::{interrupted, load_scenario};
-use crate::output::{json_text, prepare_dir, write_atomic, Existing};
+use crate::output::{json_text, prepare_dir, write_atomic};
 use crate::plot::{pareto_svg, Bar};
 use rayon::prelude::*;
 use serde_json::{json, Map, Value};
@@ -23,21 +23,8 @@ pub fn budget(a: &BudgetArgs) -> Result<i32, CliError> {
     sins_core::limits::checked_steps(&scenario).map_err(CliError::usage)?;
     let at_s = a.at_s.unwrap_or(cfg.steps() as f64 * cfg.dt_s());
     check_at(&cfg, at_s).map_err(CliError::usage)?;
-    prepare_dir(
-        &a.out,
-        if a.force {
-            Existing::Overwrite
-        } else {
-            Existing::Refuse
-        },
-    )?;
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(j) = a.jobs {
-        builder = builder.num_threads(usize::from(j));
-    }
-    let pool = builder
-        .build()
-        .map_err(|e| CliError::failure(format!("cannot start worker threads: {e}")))?;
+    prepare_dir(&a.out, crate::exec::overwrite_if(a.force))?;
+    let pool = crate::exec::worker_pool(a.jobs)?;
     let map = |n: usize, f: &(dyn Fn(usize) -> Series + Sync)| -> Vec<Series> {
         pool.install(|| (0..n).into_par_iter().map(f).collect())
     };

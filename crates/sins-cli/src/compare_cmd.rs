@@ -5,7 +5,7 @@
 use crate::args::CompareSchemesArgs;
 use crate::error::{CliError, EXIT_INTERRUPTED};
 use crate::exec::{interrupted, scheme_flag_overrides};
-use crate::output::{json_text, prepare_dir, write_atomic, Existing};
+use crate::output::{json_text, prepare_dir, write_atomic};
 use crate::plot;
 use rayon::prelude::*;
 use serde_json::{json, Value};
@@ -64,21 +64,8 @@ pub fn compare_schemes(a: &CompareSchemesArgs) -> Result<i32, CliError> {
             jobs.push((c.label.clone(), case, sc.to_sim_config()));
         }
     }
-    prepare_dir(
-        &a.out,
-        if a.force {
-            Existing::Overwrite
-        } else {
-            Existing::Refuse
-        },
-    )?;
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(j) = a.jobs {
-        builder = builder.num_threads(usize::from(j));
-    }
-    let pool = builder
-        .build()
-        .map_err(|e| CliError::failure(format!("cannot start worker threads: {e}")))?;
+    prepare_dir(&a.out, crate::exec::overwrite_if(a.force))?;
+    let pool = crate::exec::worker_pool(a.jobs)?;
     let stop = || interrupted();
     let lines: Vec<Option<Line>> = pool.install(|| {
         jobs.par_iter()

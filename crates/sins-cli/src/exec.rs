@@ -162,3 +162,23 @@ pub fn load_scenario(arg: &str) -> Result<(String, Scenario), CliError> {
         .unwrap_or_else(|| arg.to_string());
     Ok((label, Scenario::from_file(path)?))
 }
+
+/// The worker threads of a command's `--jobs` (default: all cores).
+pub fn worker_pool(jobs: Option<u16>) -> Result<rayon::ThreadPool, CliError> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(j) = jobs {
+        builder = builder.num_threads(usize::from(j));
+    }
+    builder
+        .build()
+        .map_err(|e| CliError::failure(format!("cannot start worker threads: {e}")))
+}
+
+/// What `--force` asks of a non-empty output directory: overwrite it, or refuse.
+pub fn overwrite_if(force: bool) -> crate::output::Existing {
+    if force {
+        crate::output::Existing::Overwrite
+    } else {
+        crate::output::Existing::Refuse
+    }
+}

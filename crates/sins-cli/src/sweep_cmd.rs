@@ -157,13 +157,7 @@ pub fn execute(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Option<SweepRes
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, eta {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(j) = o.jobs {
-        builder = builder.num_threads(usize::from(j));
-    }
-    let pool = builder
-        .build()
-        .map_err(|e| CliError::failure(format!("cannot start worker threads: {e}")))?;
+    let pool = crate::exec::worker_pool(o.jobs)?;
     // Finished runs of an earlier, interrupted sweep are read back.
     let mut done: Vec<Option<Row>> = vec![None; runs.len()];
     if o.existing == Existing::Resume {

@@ -52,6 +52,26 @@ fn deterministic(stem: &str, vertical: VerticalChannel, duration_s: f64) -> SimC
     cfg
 }
 
+/// Runs `cfg` with its prediction: each quantity's simulated peak |error| and the largest
+/// |simulated − predicted|, checking that the prediction is logged at the run's instants.
+fn peaks_and_differences(cfg: &SimConfig) -> ([f64; N_QUANTITIES], [f64; N_QUANTITIES]) {
+    let (sim, pred) = both(cfg);
+    assert_eq!(sim.len(), pred.len());
+    let mut peak = [0.0f64; N_QUANTITIES];
+    let mut diff = [0.0f64; N_QUANTITIES];
+    for (s, p) in sim.iter().zip(pred) {
+        assert_eq!(
+            s.errors.t, p.t,
+            "the prediction is logged at the run's instants"
+        );
+        for q in 0..N_QUANTITIES {
+            peak[q] = peak[q].max(s.errors.values[q].abs());
+            diff[q] = diff[q].max((s.errors.values[q] - p.mean[q]).abs());
+        }
+    }
+    (peak, diff)
+}
+
 /// The largest angular error (rad) for which [`assert_prediction_follows`]'s 2% is expected to
 /// hold (see there).
 const EPS_BOUND_RAD: f64 = 1e-3;
@@ -73,20 +93,7 @@ const EPS_BOUND_RAD: f64 = 1e-3;
 /// C_b^n of an interval (second order in the body's turn per interval), the radii's
 /// dependence on δL (e²·δL).
 fn assert_prediction_follows(cfg: &SimConfig) {
-    let (sim, pred) = both(cfg);
-    assert_eq!(sim.len(), pred.len());
-    let mut peak = [0.0f64; N_QUANTITIES];
-    let mut diff = [0.0f64; N_QUANTITIES];
-    for (s, p) in sim.iter().zip(pred) {
-        assert_eq!(
-            s.errors.t, p.t,
-            "the prediction is logged at the run's instants"
-        );
-        for q in 0..N_QUANTITIES {
-            peak[q] = peak[q].max(s.errors.values[q].abs());
-            diff[q] = diff[q].max((s.errors.values[q] - p.mean[q]).abs());
-        }
-    }
+    let (peak, diff) = peaks_and_differences(cfg);
     for q in 0..N_QUANTITIES {
         let name = QUANTITIES[q].0;
         if peak[q] == 0.0 {
@@ -776,15 +783,7 @@ fn prediction_follows_every_preset_for_a_day() {
 /// 2·ε·X_max (two such products), whichever is larger. Kinds: attitude (roll, pitch,
 /// heading), latitude and longitude, positions, velocities.
 fn assert_prediction_follows_to_second_order(cfg: &SimConfig, what: &str) {
-    let (sim, pred) = both(cfg);
-    let mut peak = [0.0f64; N_QUANTITIES];
-    let mut diff = [0.0f64; N_QUANTITIES];
-    for (s, p) in sim.iter().zip(pred) {
-        for q in 0..N_QUANTITIES {
-            peak[q] = peak[q].max(s.errors.values[q].abs());
-            diff[q] = diff[q].max((s.errors.values[q] - p.mean[q]).abs());
-        }
-    }
+    let (peak, diff) = peaks_and_differences(cfg);
     let ang = ["roll", "pitch", "heading", "lat"]
         .map(|q| peak[quantity_index(q).unwrap()])
         .into_iter()

@@ -12,6 +12,17 @@ use sins_core::truth::TruthGenerator;
 use sins_core::turntable::AssumedGeometry;
 use sinsrot_workspace::{base_config, dual, eight_position, tilt_everything};
 
+/// The largest horizontal error (m) and the largest attitude error (°) of a run of `cfg`.
+fn largest_errors(cfg: &SimConfig) -> (f64, f64) {
+    let s = run(cfg, 10.0, &mut NullSink);
+    let h = s.quantity("horiz").unwrap().max.abs();
+    let a = ["roll", "pitch", "heading"]
+        .iter()
+        .map(|q| s.quantity(q).unwrap().max.abs())
+        .fold(0.0, f64::max);
+    (h, a)
+}
+
 /// Ideal sensors on a dual-axis table navigate back onto the truth: 1 h at 50 Hz, static and
 /// land (10 m/s), the 8-position sequence at 6 °/s with 10 s dwells (a 320 s cycle, so the
 /// hour holds 11 cycles and 180 rate steps); equivalent mode with every angle of the chain
@@ -60,12 +71,7 @@ fn ideal_sensors_on_a_dual_axis_table_navigate_onto_truth() {
             if let Some(a) = assumed {
                 cfg.turntable.assumed = a;
             }
-            let s = run(&cfg, 10.0, &mut NullSink);
-            let h = s.quantity("horiz").unwrap().max.abs();
-            let a = ["roll", "pitch", "heading"]
-                .iter()
-                .map(|q| s.quantity(q).unwrap().max.abs())
-                .fold(0.0, f64::max);
+            let (h, a) = largest_errors(&cfg);
             assert!(
                 h < 0.01 && a < 1e-6,
                 "{speed} m/s, {name}: max horiz {h} m, attitude {a}°"
@@ -145,12 +151,7 @@ fn every_preset_navigates_ideal_sensors_onto_truth() {
                 let mut cfg = tilted.clone();
                 cfg.nav.mode = mode;
                 cfg.turntable.assumed = assumed;
-                let s = run(&cfg, 10.0, &mut NullSink);
-                let h = s.quantity("horiz").unwrap().max.abs();
-                let a = ["roll", "pitch", "heading"]
-                    .iter()
-                    .map(|q| s.quantity(q).unwrap().max.abs())
-                    .fold(0.0, f64::max);
+                let (h, a) = largest_errors(&cfg);
                 assert!(
                     h < 0.01 && a < 1e-6,
                     "{p} accel {accel}: {mode:?}: max horiz {h} m, attitude {a}°"

@@ -242,21 +242,20 @@ fn answer(lines: &[Line]) -> String {
         .iter()
         .filter(|l| l.run.case == Case::BiasesTilted)
         .collect();
-    let worst = |dual: bool| {
-        tilted
+    // The smallest and the largest peak horizontal error, with its scheme, of one or two axes.
+    let range = |dual: bool| {
+        let peaks = tilted
             .iter()
             .filter(|l| l.dual == dual)
-            .map(|l| (stat(&l.run, "horiz")[0], l.run.scheme.as_str()))
-            .fold((f64::NAN, ""), |a, b| if a.0 >= b.0 { a } else { b })
+            .map(|l| (stat(&l.run, "horiz")[0], l.run.scheme.as_str()));
+        let pick = |better: fn(f64, f64) -> bool| {
+            peaks
+                .clone()
+                .fold((f64::NAN, ""), |a, b| if better(a.0, b.0) { a } else { b })
+        };
+        (pick(|a, b| a <= b), pick(|a, b| a >= b))
     };
-    let best = |dual: bool| {
-        tilted
-            .iter()
-            .filter(|l| l.dual == dual)
-            .map(|l| (stat(&l.run, "horiz")[0], l.run.scheme.as_str()))
-            .fold((f64::NAN, ""), |a, b| if a.0 <= b.0 { a } else { b })
-    };
-    let (s_best, s_worst, d_best, d_worst) = (best(false), worst(false), best(true), worst(true));
+    let ((s_best, s_worst), (d_best, d_worst)) = (range(false), range(true));
     let vertical = |dual: bool| {
         tilted
             .iter()

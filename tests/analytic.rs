@@ -759,11 +759,13 @@ fn prediction_follows_every_preset_for_a_day() {
             cfg.duration_s = 86_400.0;
             cfg.imu.rate_hz = 10.0;
             if p == SchemePreset::DualContinuous && mode == FidelityMode::Physical {
-                // Navigating g while both axes turn at once, the physical computer picks up an
-                // algorithm residual of ~1e-5° and a few metres a day at 10 Hz with ideal
-                // sensors (2e-6° at 50 Hz): no sensor error, so not in the model, and larger
-                // than the tiny roll and pitch errors this scheme leaves. Not yet explained.
-                continue;
+                // Navigating g while both axes turn at once, the two-sample coning and sculling
+                // corrections leave a truncation of order (T³/24)·Ω³ per second
+                // (tests/dual_axis.rs): at 10 Hz 1e-5° and 7 m in the day with ideal sensors,
+                // the size of what these biases leave on this scheme, and no sensor error, so
+                // not in the model. At 50 Hz it is 125 times smaller (7.7e-8°, 1.5 cm in the
+                // day), below 2% of every peak, so this case runs at 50 Hz.
+                cfg.imu.rate_hz = 50.0;
             }
             for k in 0..3 {
                 cfg.imu.errors.gyro[k].bias = 0.003 * DPH;

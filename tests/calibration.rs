@@ -242,6 +242,12 @@ type Golden = (
 /// summaries that computer gave for the same two runs (uncalibrated, the shipped
 /// [1.2°, 1.3°, 1.5°] g-s tilt; the second also with an s-f tilt, traditional structure, no
 /// rotation), written in Rust's shortest round-trip form, so equality is bit equality.
+///
+/// The static run's values were re-taken once since, when the table angles were made to
+/// telescope (each interval's start angle the previous interval's end angle, not the angle at
+/// (k+1)·T − T): they moved by at most 1.5e-9° and 4 mm, inside that change's bound of
+/// N·ulp(Ω_T·t) = 3·10⁴ · 7.1e-15 = 2.1e-10 rad (1.2e-8°) of sensor-frame angle in the 600 s
+/// (the land run, without rotation, did not move).
 #[test]
 fn body_initialisation_reproduces_the_earlier_computer() {
     let cases: [Golden; 2] = [
@@ -249,13 +255,13 @@ fn body_initialisation_reproduces_the_earlier_computer() {
             "static",
             vec![("nav.mode", "physical"), ("duration_s", "600")],
             [
-                ("final_roll_err_deg", -0.3684719279344203),
-                ("final_pitch_err_deg", -0.38725074264388926),
-                ("final_heading_err_deg", -1.6671128457520616),
-                ("final_north_err_m", -36957.909682792444),
+                ("final_roll_err_deg", -0.3684719279582023),
+                ("final_pitch_err_deg", -0.38725074263350645),
+                ("final_heading_err_deg", -1.6671128472830026),
+                ("final_north_err_m", -36957.90968279632),
                 ("final_east_err_m", 35598.520471892945),
-                ("max_horiz_err_m", 51314.147638923365),
-                ("rms_vel_east_err_mps", 67.81142408760557),
+                ("max_horiz_err_m", 51314.147638926166),
+                ("rms_vel_east_err_mps", 67.81142408760411),
             ],
         ),
         (

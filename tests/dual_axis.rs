@@ -80,6 +80,38 @@ fn ideal_sensors_on_a_dual_axis_table_navigate_onto_truth() {
     }
 }
 
+/// Every interval's encoder readings start where the previous interval's ended, bit for bit,
+/// on both axes: the table angles telescope, so that the turns the sensors measure add up to
+/// the angles the encoders report however long the run. (Evaluated at (k+1)·T − T instead of
+/// the previous end k·T, the start differs from it in the last bit for many k: a walk of
+/// ulp(Ωt) per interval that became a 4e-5° heading error in a day; tests/physics.rs.)
+/// `dual-continuous` at 10 Hz (T = 0.1 s is not a binary fraction) for 2·10⁵ intervals.
+#[test]
+fn the_table_angles_telescope_from_interval_to_interval() {
+    use sins_core::scheme::{preset, OuterAxis, SchemePreset};
+    let mut cfg = dual(
+        base_config(0.0),
+        preset(SchemePreset::DualContinuous, OuterAxis::Y),
+    );
+    cfg.imu.rate_hz = 10.0;
+    let dt = cfg.dt_s();
+    let mut imu = TurntableImu::new(&cfg.turntable, &ImuErrors::default(), dt, 0);
+    let mut truth = TruthGenerator::new(&cfg.trajectory, dt);
+    let mut prev = imu.sense(&truth.next_interval());
+    for k in 1..200_000 {
+        let raw = imu.sense(&truth.next_interval());
+        assert!(
+            raw.encoder[0] == prev.encoder[1] && raw.encoder_outer[0] == prev.encoder_outer[1],
+            "interval {k}: inner {:?} after {:?}, outer {:?} after {:?}",
+            raw.encoder,
+            prev.encoder,
+            raw.encoder_outer,
+            prev.encoder_outer
+        );
+        prev = raw;
+    }
+}
+
 /// Over one complete 8-position cycle the IMU's interval means of C_g^b add up to zero:
 /// what a constant sensor error leaves per cycle. Nominal chain (the sequence's dwell
 /// orientations and turns cancel exactly; a tilted chain cancels only to first order).
@@ -133,9 +165,15 @@ fn a_dual_axis_cycle_cancels_a_constant_error() {
 /// of the steps: the rate is then continuous and piecewise linear, which the two-sample
 /// correction integrates exactly but at the kinks, whose error (T²/12)·|ω_ie|·ΔA·T is below
 /// the step's (T²/12)·|ω_ie|·Ω (ΔA·T ≤ 2 °/s²·0.02 s ≪ Ω). `dual-continuous` turns both axes
-/// at once: g cones at the inner rate Ω_i with the outer rate Ω_o as amplitude, and the
-/// two-sample residual of that coning is (Ω_i T)⁴/960 of its drift Ω_o²/(2Ω_i):
-/// 4e-16 rad/s, 1.4e-12 rad in the hour.
+/// at once: ω^g = Ω_i e_z + Ω_o u′(t) (+ the Earth rate), u′ = R_z(−Ω_i t) u the outer axis
+/// in g, and the two-sample correction leaves (T⁴/24)·ω × ω̈ per update (tests/physics.rs).
+/// The table's part, ω̈ = −Ω_i²Ω_o u′, gives −(T³/24)·Ω_i³Ω_o·(e_z × u′) per second, a
+/// direction that turns in n about the outer axis at Ω_o, so that its integral stays below
+/// 2·(T³/24)·Ω_i³ = 7.7e-10 rad; the Earth rate's part, which need not turn, is at most
+/// (T³/24)·(Ω_i + Ω_o)³·ω_ie = 1.2e-13 rad/s, 4.3e-10 rad in the hour. Together 1.2e-9 rad,
+/// below the 1e-6° (1.7e-8 rad) bound with the round-off. (At 10 Hz these terms are 125
+/// times larger: over a day they reach 1e-5° and metres, which is why a physical computer
+/// on a `dual-continuous` table needs a higher rate than PSINS's 10 Hz; tests/analytic.rs.)
 #[test]
 fn every_preset_navigates_ideal_sensors_onto_truth() {
     use sins_core::scheme::{preset, OuterAxis, SchemePreset};

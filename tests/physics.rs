@@ -39,11 +39,14 @@ fn paper_position() -> Position {
 /// Ideal sensors navigate back onto the truth: static and land, 1 h at 50 Hz, both fidelity
 /// modes, with and without 6°/s rotation. What is left is round-off, and 0.01 m / 1e-6° bound it.
 ///
-/// Truncation is nil. Navigating b, the body rate and specific force are constant, and the
+/// Truncation is nil navigating b: the body rate and specific force are constant, and the
 /// two-sample coning and sculling corrections are exact for increments linear in time.
-/// Navigating the spinning sensor frame g, the rate Ω_T e_z + R_z(−Ω_T t) ω^b is a steady
-/// coning motion, for which the two-sample algorithm's error is (Ω_T T)⁴/960 of the coning
-/// drift ½(|ω^b_⊥|/Ω_T)²Ω_T: below 1e-20 rad/s.
+/// Navigating the spinning sensor frame g, the rate Ω_T e_z + R_z(−Ω_T t) ω^b_⊥ (+ the
+/// vertical Earth rate) is not linear in time: the two-sample correction leaves (T⁴/24)·ω × ω̈
+/// per update, here −(T⁴/24)·Ω_T³·e_z × ω^b_⊥, an east drift (ω_ie cos L)(Ω_T T)³/24 =
+/// 2.6e-14 rad/s at 50 Hz (its closed form is tested below, in
+/// [`a_turning_sensor_frame_leaves_the_two_sample_truncation_as_an_east_drift`]): 9.5e-11 rad
+/// in the hour, a tenth of the round-off below.
 ///
 /// Round-off, with u = 2⁻⁵³ ≈ 1.1e-16 and N = 3600 s · 50 Hz = 1.8e5 updates of T = 0.02 s:
 /// - attitude: each update passes the unit quaternion through two Hamilton products (four-term
@@ -80,6 +83,73 @@ fn ideal_sensors_static_and_land_navigate_onto_truth() {
             }
         }
     }
+}
+
+/// The one truncation that navigating a turning sensor frame adds, in closed form. With the
+/// table at Ω_T about the vertical, g turns at ω^g = (Ω_T + ω_ie sin L) e_z + R_z(−Ω_T t) a,
+/// a = ω_ie cos L north (in g at t = 0), so ω̈^g = −Ω_T² R_z(−Ω_T t) a and the two-sample
+/// correction (1/12) Δθ₋ × Δθ, exact for a rate linear in time, leaves (T⁴/24) ω × ω̈ =
+/// −(T⁴/24) Ω_T³ e_z × a(t) per update. In n, e_z × a(t) is the fixed east direction, so the
+/// computer sees a constant east drift of −(ω_ie cos L)(Ω_T T)³/24 rad/s (the same follows from
+/// the Baker-Campbell-Hausdorff product of one interval's two rotations: the exact rotation
+/// vector's term −(x/2)(e_z × a)·T, x = Ω_T T, against the increment's −((1 − cos x)/x)(e_z × a)·T).
+/// So a physical computer on a turning table with ideal sensors must make exactly the errors of
+/// a computer without a table whose east gyro has that bias.
+///
+/// 24 h at 10 Hz with Ω_T = 30 °/s (x = 0.052: the drift is 2.3e-9 °/h, a heading error of
+/// ~1e-5 rad). Tolerance 1% of each peak, which covers what the closed form leaves out:
+/// - the next term of the expansion, a north drift (ω_ie cos L)·x⁴/(360 T), x/15 = 0.35% of
+///   the east one;
+/// - terms of second order in the Earth rate, relative ω_ie/Ω_T = 1.4e-4, and the vertical
+///   Earth rate in the spin, 3·ω_ie sin L/Ω_T = 1.4e-4;
+/// - round-off: at most N·c·u = 8.64e5 · 56 · 1.1e-16 = 5.3e-9 rad in a day (the bound of
+///   [`ideal_sensors_static_and_land_navigate_onto_truth`]), 0.05% of the heading peak.
+///
+/// The east position and velocity are not compared: beside the drift's response they carry a
+/// slow secular term (a mean east velocity of about 5e-5 m/s here, 9% of the east position's
+/// peak at 30 °/s and 2% at 6 °/s, so growing like x⁴ per second) that this first-order form
+/// does not hold and that is not yet derived; the attitude and the north channel agree.
+#[test]
+fn a_turning_sensor_frame_leaves_the_two_sample_truncation_as_an_east_drift() {
+    let rate_dps = 30.0;
+    let mut table = with_mode(rotating(base_config(0.0), rate_dps), FidelityMode::Physical);
+    table.duration_s = 86_400.0;
+    table.imu.rate_hz = 10.0;
+    let x = rate_dps * DEG * table.dt_s();
+    let drift = -(OMEGA_IE * (20.0 * DEG).cos()) * x.powi(3) / 24.0;
+    let mut drifting = base_config(0.0);
+    drifting.duration_s = table.duration_s;
+    drifting.imu.rate_hz = table.imu.rate_hz;
+    // Heading north, level: body x is east.
+    drifting.imu.errors.gyro[0].bias = drift;
+    let (with_table, with_drift) = (summary(&table), summary(&drifting));
+    for q in ["roll", "pitch", "heading", "north", "vel_north"] {
+        let (a, b) = (max_abs(&with_table, q), max_abs(&with_drift, q));
+        assert!(
+            (a - b).abs() <= 0.01 * b,
+            "{q}: table {a:.6e}, east drift {drift:.3e} rad/s {b:.6e}"
+        );
+    }
+}
+
+/// A day on a turning table with ideal sensors stays within round-off and the truncation
+/// above: physical mode, 6 °/s, 24 h at 50 Hz (N = 4.32e6 updates). Bounds: round-off
+/// N·c·u = 4.32e6 · 56 · 1.1e-16 = 2.7e-8 rad (the worst case of
+/// [`ideal_sensors_static_and_land_navigate_onto_truth`]); the east drift
+/// (ω_ie cos L)(Ω_T T)³/24 = 2.6e-14 rad/s, whose heading response stays below
+/// 2·drift/(ω_ie cos L) = 7.7e-10 rad. Sum 2.8e-8 rad = 1.6e-6°.
+///
+/// This is where table angles that do not telescope show: when each interval's start angle
+/// was evaluated at (k+1)·T − T rather than at the previous interval's end k·T, the two
+/// differed by up to ulp(Ω_T t) = 1.5e-12 rad late in the day, and the integrated sensor frame
+/// fell behind its encoders by a walk of such steps: a heading error of 4e-5°, 25 times the
+/// bound.
+#[test]
+fn a_day_on_a_turning_table_stays_within_round_off() {
+    let mut cfg = with_mode(rotating(base_config(0.0), 6.0), FidelityMode::Physical);
+    cfg.duration_s = 86_400.0;
+    let a = max_attitude(&summary(&cfg));
+    assert!(a < 1.6e-6, "largest attitude error {a:.3e}°");
 }
 
 /// Every shipped scenario with ideal sensors, in both modes, with and without rotation, and in

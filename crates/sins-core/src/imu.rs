@@ -269,7 +269,7 @@ impl TurntableImu {
     /// the outer axis's direction in g averaged over θ_i on each stretch.
     fn dual_increments(&self, d: &DualTable, iv: &TruthInterval) -> (Vec3<G>, Vec3<G>) {
         let t1 = iv.end.t;
-        let t0 = t1 - self.dt;
+        let t0 = iv.t_start;
         let tm = 0.5 * (t0 + t1);
         let at = |t: f64| {
             (
@@ -377,7 +377,7 @@ impl TurntableImu {
     /// angular ones only if `gyro`, the velocity ones only if `accel` (zero otherwise).
     fn layer_increments(&mut self, iv: &TruthInterval, gyro: bool, accel: bool) -> LayerIncrements {
         let t1 = iv.end.t;
-        let t0 = t1 - self.dt;
+        let t0 = iv.t_start;
         let th0 = self.motion.angle(t0);
         let th1 = self.motion.angle(t1);
         let mut li = LayerIncrements {
@@ -495,9 +495,9 @@ impl TurntableImu {
             out.accel[k] = self.sensors.accel[k].measure(along_a[k]);
         }
         let t1 = iv.end.t;
-        out.encoder = [self.encoder_angle(t1 - self.dt), self.encoder_angle(t1)];
+        out.encoder = [self.encoder_angle(iv.t_start), self.encoder_angle(t1)];
         out.encoder_outer = [
-            self.outer_encoder_angle(t1 - self.dt),
+            self.outer_encoder_angle(iv.t_start),
             self.outer_encoder_angle(t1),
         ];
         out
@@ -516,9 +516,9 @@ impl TurntableImu {
         let raw = RawImu {
             gyro: nominal_g,
             accel: nominal_a,
-            encoder: [self.encoder_angle(t1 - self.dt), self.encoder_angle(t1)],
+            encoder: [self.encoder_angle(iv.t_start), self.encoder_angle(t1)],
             encoder_outer: [
-                self.outer_encoder_angle(t1 - self.dt),
+                self.outer_encoder_angle(iv.t_start),
                 self.outer_encoder_angle(t1),
             ],
         };
@@ -630,7 +630,7 @@ impl TurntableImu {
             }
         }
         let t1 = iv.end.t;
-        let t0 = t1 - self.dt;
+        let t0 = iv.t_start;
         let th0 = self.motion.angle(t0);
         let th1 = self.motion.angle(t1);
         let turn_err = |c: &AxisProfile, a0: f64, a1: f64| (a1 - a0) - (c.angle(t1) - c.angle(t0));

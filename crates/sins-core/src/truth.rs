@@ -40,6 +40,13 @@ pub struct TruthState {
 /// The truth over one IMU interval (t − T, t].
 #[derive(Clone, Copy, Debug)]
 pub struct TruthInterval {
+    /// The time at the start of the interval, s: the previous interval's `end.t`, the same
+    /// float. What is evaluated at both ends of every interval (the table angles, the encoder
+    /// readings) must take it rather than `end.t − T`: k·T and (k+1)·T − T differ in their last
+    /// bit, and table angles that do not telescope from one interval to the next leave the
+    /// integrated sensor frame a random walk of ulp(Ωt) per interval behind its encoders (a
+    /// heading drift of 4e-5° in a day at 50 Hz and 6 °/s, when the end time was used).
+    pub t_start: f64,
     /// The state at the end of the interval.
     pub end: TruthState,
     /// Δθ = ∫ ω_ib^b dt over the interval, rad, in b.
@@ -403,6 +410,7 @@ impl TruthGenerator {
         let at_rest = piece0.keeps_rest(&self.y) && end0 >= t1;
         if at_rest {
             if let Some(mut c) = self.static_cache {
+                c.t_start = t0;
                 c.end.t = t1;
                 return c;
             }
@@ -462,6 +470,7 @@ impl TruthGenerator {
             ta = tb;
         }
         let out = TruthInterval {
+            t_start: t0,
             end: self.state_of(t1, &self.y),
             delta_theta_b: Vec3::from_raw(theta),
             delta_v_b: Vec3::from_raw(vel),

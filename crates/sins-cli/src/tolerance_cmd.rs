@@ -10,7 +10,9 @@ use serde_json::{json, Value};
 use sins_core::analytic::LINEAR_LIMIT_RAD;
 use sins_core::errors::QUANTITIES;
 use sins_core::math::DEG;
-use sins_core::tolerance::{analyse, check, Confirmed, Series, Tolerances, ANGLES, MAX_ARCSEC};
+use sins_core::tolerance::{
+    analyse, check, Confirmed, Series, Tolerances, DUAL_AXIS_ANGLES, MAX_ARCSEC,
+};
 use std::fmt::Write as _;
 
 /// `sinsrot tolerance`: returns the exit status.
@@ -161,10 +163,18 @@ fn markdown(label: &str, t: &Tolerances) -> String {
          model's accuracy. `> 3600` means the budget is not reached inside the residuals' \
          range.\n",
     );
-    if let Some(r) = t.worst.residual_arcsec {
+    if t.probed == &DUAL_AXIS_ANGLES[..] {
+        s.push_str(
+            "\nOn this dual-axis table the s-f tilt is the inner bearing's tilt on the outer \
+             gimbal (inner-outer a, b, c: the two axes' non-orthogonality), and the outer \
+             bearing's tilt against the fixed layer (outer a, b, c) and the outer encoder's \
+             offset are probed too.\n",
+        );
+    }
+    if let Some(r) = &t.worst.residual_arcsec {
         s.push_str("\nThe worst direction found (″):\n\n| angle | residual (″) |\n|---|---:|\n");
-        for (x, (_, _, label)) in r.iter().zip(ANGLES) {
-            let _ = writeln!(s, "| {label} | {x:.2} |");
+        for (x, angle) in r.iter().zip(t.probed) {
+            let _ = writeln!(s, "| {} | {x:.2} |", angle.label);
         }
     }
     let _ = writeln!(
@@ -182,7 +192,7 @@ fn to_json(label: &str, scenario_toml: &str, t: &Tolerances) -> Value {
     let row = |c: &Confirmed| {
         json!({
             "tolerance_arcsec": c.tolerance_arcsec,
-            "residual_arcsec": c.residual_arcsec.map(|r| r.to_vec()),
+            "residual_arcsec": c.residual_arcsec,
             "simulated": c.simulated,
         })
     };
@@ -194,7 +204,7 @@ fn to_json(label: &str, scenario_toml: &str, t: &Tolerances) -> Value {
             "final": t.budget.final_only,
             "limit": t.budget.limit,
         },
-        "angles": t.rows().iter().take(ANGLES.len()).map(|r| {
+        "angles": t.rows().iter().take(t.probed.len()).map(|r| {
             let mut v = row(&r.confirmed);
             v["key"] = json!(r.key);
             v["label"] = json!(r.label);

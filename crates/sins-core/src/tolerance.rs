@@ -29,7 +29,7 @@ use crate::math::{exp, ln, sqrt, ARCSEC};
 use crate::nav::FidelityMode;
 use crate::rng::Stream;
 use crate::sim::SimConfig;
-use crate::turntable::AssumedGeometry;
+use crate::turntable::{AssumedGeometry, Residuals};
 use alloc::format;
 use alloc::string::String;
 use alloc::vec;
@@ -46,23 +46,118 @@ pub const MAX_ARCSEC: f64 = 3600.0;
 /// time).
 pub const RANDOM_DIRECTIONS: usize = 400;
 
-/// The angles of the geometry, in the order of the residual vector: scenario key, element,
-/// and a short label.
-pub const ANGLES: [(&str, usize, &str); N_ANGLES] = [
-    ("nav.calibration.residual_gs_arcsec", 0, "g-s α"),
-    ("nav.calibration.residual_gs_arcsec", 1, "g-s β"),
-    ("nav.calibration.residual_gs_arcsec", 2, "g-s γ"),
-    ("nav.calibration.residual_sf_arcsec", 0, "s-f a"),
-    ("nav.calibration.residual_sf_arcsec", 1, "s-f b"),
-    ("nav.calibration.residual_sf_arcsec", 2, "s-f c"),
-    ("nav.calibration.residual_fixed_to_body_arcsec", 0, "f-b x"),
-    ("nav.calibration.residual_fixed_to_body_arcsec", 1, "f-b y"),
-    ("nav.calibration.residual_fixed_to_body_arcsec", 2, "f-b z"),
-    ("nav.calibration.residual_encoder_arcsec", 0, "encoder"),
+/// Where an angle's residual lives: the field of [`Residuals`] and its element.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Slot {
+    /// [`Residuals::tilt_gs`]`[i]`.
+    TiltGs(usize),
+    /// [`Residuals::tilt_sf`]`[i]` (on a dual-axis table, the inner bearing's tilt on the
+    /// outer gimbal: the two axes' non-orthogonality).
+    TiltSf(usize),
+    /// [`Residuals::fixed_to_body`]`[i]`.
+    FixedToBody(usize),
+    /// [`Residuals::encoder`]`[i]`: 0 the inner (or only) axis, 1 the outer axis.
+    Encoder(usize),
+    /// [`Residuals::tilt_outer`]`[i]` (dual-axis).
+    TiltOuter(usize),
+}
+
+/// One angle of the geometry whose calibration residual is probed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Angle {
+    /// The residual it is.
+    pub slot: Slot,
+    /// A short label (`g-s α`, `outer encoder`).
+    pub label: &'static str,
+}
+
+impl Angle {
+    /// The scenario key of its residual, with the element for an array key
+    /// (`nav.calibration.residual_gs_arcsec[0]`, `nav.calibration.residual_outer_encoder_arcsec`).
+    pub fn key(&self) -> String {
+        let (key, i) = match self.slot {
+            Slot::TiltGs(i) => ("residual_gs_arcsec", Some(i)),
+            Slot::TiltSf(i) => ("residual_sf_arcsec", Some(i)),
+            Slot::FixedToBody(i) => ("residual_fixed_to_body_arcsec", Some(i)),
+            // The inner offset is a one-element array; the outer one a number.
+            Slot::Encoder(0) => ("residual_encoder_arcsec", Some(0)),
+            Slot::Encoder(_) => ("residual_outer_encoder_arcsec", None),
+            Slot::TiltOuter(i) => ("residual_outer_tilt_arcsec", Some(i)),
+        };
+        match i {
+            Some(i) => format!("nav.calibration.{key}[{i}]"),
+            None => format!("nav.calibration.{key}"),
+        }
+    }
+
+    /// Sets its residual in `r` to `rad`.
+    pub fn set(&self, r: &mut Residuals, rad: f64) {
+        match self.slot {
+            Slot::TiltGs(i) => r.tilt_gs[i] = rad,
+            Slot::TiltSf(i) => r.tilt_sf[i] = rad,
+            Slot::FixedToBody(i) => r.fixed_to_body[i] = rad,
+            Slot::Encoder(i) => r.encoder[i] = rad,
+            Slot::TiltOuter(i) => r.tilt_outer[i] = rad,
+        }
+    }
+}
+
+const fn angle(slot: Slot, label: &'static str) -> Angle {
+    Angle { slot, label }
+}
+
+/// The angles of a single-axis table, in the order of the residual vector.
+pub const SINGLE_AXIS_ANGLES: [Angle; 10] = [
+    angle(Slot::TiltGs(0), "g-s α"),
+    angle(Slot::TiltGs(1), "g-s β"),
+    angle(Slot::TiltGs(2), "g-s γ"),
+    angle(Slot::TiltSf(0), "s-f a"),
+    angle(Slot::TiltSf(1), "s-f b"),
+    angle(Slot::TiltSf(2), "s-f c"),
+    angle(Slot::FixedToBody(0), "f-b x"),
+    angle(Slot::FixedToBody(1), "f-b y"),
+    angle(Slot::FixedToBody(2), "f-b z"),
+    angle(Slot::Encoder(0), "encoder"),
 ];
 
-/// Number of angles.
-pub const N_ANGLES: usize = 10;
+/// The angles of a dual-axis table, in the order of the residual vector: the single-axis
+/// ones, with the s-f tilt labelled as what it is there (the inner bearing on the outer
+/// gimbal: the two axes' non-orthogonality, see [`crate::turntable::OuterGimbal`]), then the
+/// outer bearing's tilt against f and the outer encoder's offset.
+pub const DUAL_AXIS_ANGLES: [Angle; 14] = [
+    angle(Slot::TiltGs(0), "g-s α"),
+    angle(Slot::TiltGs(1), "g-s β"),
+    angle(Slot::TiltGs(2), "g-s γ"),
+    angle(Slot::TiltSf(0), "inner-outer a"),
+    angle(Slot::TiltSf(1), "inner-outer b"),
+    angle(Slot::TiltSf(2), "inner-outer c"),
+    angle(Slot::FixedToBody(0), "f-b x"),
+    angle(Slot::FixedToBody(1), "f-b y"),
+    angle(Slot::FixedToBody(2), "f-b z"),
+    angle(Slot::Encoder(0), "inner encoder"),
+    angle(Slot::TiltOuter(0), "outer a"),
+    angle(Slot::TiltOuter(1), "outer b"),
+    angle(Slot::TiltOuter(2), "outer c"),
+    angle(Slot::Encoder(1), "outer encoder"),
+];
+
+/// The angles whose residuals act on `cfg`'s computer, in the order of the residual vector:
+/// [`SINGLE_AXIS_ANGLES`], or on a dual-axis table ([`crate::turntable::TurntableConfig::is_dual`])
+/// [`DUAL_AXIS_ANGLES`], whose outer residuals a single-axis computer never uses.
+pub fn angles(cfg: &SimConfig) -> &'static [Angle] {
+    if cfg.turntable.is_dual() {
+        &DUAL_AXIS_ANGLES
+    } else {
+        &SINGLE_AXIS_ANGLES
+    }
+}
+
+/// The number of predictions [`analyse`] makes for `n` angles, 1 + 2n + n(n−1)/2 (the
+/// probes of [`probes_for`]): 66 for the 10 angles of a single-axis table, 120 for the 14
+/// of a dual-axis one; then n + 1 tolerances are each confirmed by a pair of simulations.
+pub const fn probe_count(n: usize) -> usize {
+    1 + 2 * n + n * n.saturating_sub(1) / 2
+}
 
 /// A budget on one quantity.
 #[derive(Clone, Debug, PartialEq)]
@@ -176,36 +271,40 @@ pub fn check(cfg: &SimConfig) -> Result<(), String> {
     Ok(())
 }
 
-/// `cfg` with a calibrated computer whose residuals are `r` (arcsec, in the order of
-/// [`ANGLES`]).
-pub fn with_residuals(cfg: &SimConfig, r: &[f64; N_ANGLES]) -> SimConfig {
+/// `cfg` with a calibrated computer whose residuals are `r` (arcsec, one per angle of
+/// [`angles`]`(cfg)`, in its order); every other residual is zero.
+pub fn with_residuals(cfg: &SimConfig, r: &[f64]) -> SimConfig {
     let mut c = cfg.clone();
     c.turntable.assumed = AssumedGeometry::Calibrated;
-    let res = &mut c.turntable.residuals;
-    for k in 0..3 {
-        res.tilt_gs[k] = r[k] * ARCSEC;
-        res.tilt_sf[k] = r[3 + k] * ARCSEC;
-        res.fixed_to_body[k] = r[6 + k] * ARCSEC;
+    let mut res = Residuals::default();
+    for (a, x) in angles(cfg).iter().zip(r) {
+        a.set(&mut res, x * ARCSEC);
     }
-    res.encoder[0] = r[9] * ARCSEC;
+    c.turntable.residuals = res;
     c
 }
 
-/// The residual vectors of the probes, arcsec: zero, then +h and −h on each angle, then h on
-/// each pair (i < j), h = [`PROBE_ARCSEC`].
-pub fn probes() -> Vec<[f64; N_ANGLES]> {
+/// The residual vectors of the probes of the 10 angles of a single-axis table
+/// ([`probes_for`]`(10)`).
+pub fn probes() -> Vec<Vec<f64>> {
+    probes_for(SINGLE_AXIS_ANGLES.len())
+}
+
+/// The residual vectors of the probes of `n` angles, arcsec: zero, then +h and −h on each
+/// angle, then h on each pair (i < j), h = [`PROBE_ARCSEC`]; [`probe_count`]`(n)` of them.
+pub fn probes_for(n: usize) -> Vec<Vec<f64>> {
     let h = PROBE_ARCSEC;
-    let mut out = vec![[0.0; N_ANGLES]];
-    for i in 0..N_ANGLES {
+    let mut out = vec![vec![0.0; n]];
+    for i in 0..n {
         for s in [h, -h] {
-            let mut r = [0.0; N_ANGLES];
+            let mut r = vec![0.0; n];
             r[i] = s;
             out.push(r);
         }
     }
-    for i in 0..N_ANGLES {
-        for j in i + 1..N_ANGLES {
-            let mut r = [0.0; N_ANGLES];
+    for i in 0..n {
+        for j in i + 1..n {
+            let mut r = vec![0.0; n];
             r[i] = h;
             r[j] = h;
             out.push(r);
@@ -214,68 +313,108 @@ pub fn probes() -> Vec<[f64; N_ANGLES]> {
     out
 }
 
+/// The number of angles n whose [`probes_for`] number `count` (the inverse of
+/// [`probe_count`]); `None` if no n gives it.
+fn angles_of_probe_count(count: usize) -> Option<usize> {
+    (0..=count).find(|&n| probe_count(n) == count)
+}
+
 /// The quadratic form of the cost, from the probes' predicted series (in the order of
-/// [`probes`], every series at the same instants).
+/// [`probes_for`], every series at the same instants).
 #[derive(Clone, Debug)]
 pub struct Response {
-    /// Per instant and quantity: the linear coefficients a (per arcsec).
-    a: Vec<[[f64; N_ANGLES]; N_QUANTITIES]>,
-    /// Per instant and quantity: the symmetric quadratic coefficients B (per arcsec²).
-    b: Vec<[[[f64; N_ANGLES]; N_ANGLES]; N_QUANTITIES]>,
+    /// The number of angles n.
+    n: usize,
+    /// The linear coefficients a (per arcsec), at `[(t·N_QUANTITIES + k)·n + i]` for instant
+    /// t, quantity k and angle i.
+    a: Vec<f64>,
+    /// The symmetric quadratic coefficients B (per arcsec²), at
+    /// `[((t·N_QUANTITIES + k)·n + i)·n + j]`.
+    b: Vec<f64>,
+    /// The number of instants.
+    n_t: usize,
 }
 
 impl Response {
-    /// From the predicted series of [`probes`] (`series[p][t][k]`).
+    /// From the predicted series of [`probes_for`] (`series[p][t][k]`); the number of
+    /// angles is the one whose probes number `series.len()`.
+    ///
+    /// # Panics
+    /// If `series.len()` is no [`probe_count`] (a programming error: the series are those of
+    /// [`probes_for`]).
     pub fn new(series: &[Vec<[f64; N_QUANTITIES]>]) -> Self {
+        let n = angles_of_probe_count(series.len())
+            .unwrap_or_else(|| panic!("{} series are no probe set", series.len()));
         let h = PROBE_ARCSEC;
         let n_t = series.first().map_or(0, Vec::len);
         let zero = &series[0];
         let plus = |i: usize| &series[1 + 2 * i];
         let minus = |i: usize| &series[2 + 2 * i];
-        let mut pair = [[0usize; N_ANGLES]; N_ANGLES];
-        let mut p = 1 + 2 * N_ANGLES;
-        for (i, row) in pair.iter_mut().enumerate() {
-            for cell in row.iter_mut().skip(i + 1) {
-                *cell = p;
+        let mut pair = vec![0usize; n * n];
+        let mut p = 1 + 2 * n;
+        for i in 0..n {
+            for j in i + 1..n {
+                pair[i * n + j] = p;
                 p += 1;
             }
         }
-        let mut a = vec![[[0.0; N_ANGLES]; N_QUANTITIES]; n_t];
-        let mut b = vec![[[[0.0; N_ANGLES]; N_ANGLES]; N_QUANTITIES]; n_t];
+        let mut a = vec![0.0; n_t * N_QUANTITIES * n];
+        let mut b = vec![0.0; n_t * N_QUANTITIES * n * n];
         for t in 0..n_t {
             for k in 0..N_QUANTITIES {
+                let at = (t * N_QUANTITIES + k) * n;
+                let a = &mut a[at..at + n];
+                let b = &mut b[at * n..(at + n) * n];
                 let x0 = zero[t][k];
-                for i in 0..N_ANGLES {
+                for i in 0..n {
                     let (xp, xm) = (plus(i)[t][k], minus(i)[t][k]);
-                    a[t][k][i] = (xp - xm) / (2.0 * h);
-                    b[t][k][i][i] = (xp + xm - 2.0 * x0) / (2.0 * h * h);
+                    a[i] = (xp - xm) / (2.0 * h);
+                    b[i * n + i] = (xp + xm - 2.0 * x0) / (2.0 * h * h);
                 }
-                for i in 0..N_ANGLES {
-                    for j in i + 1..N_ANGLES {
+                for i in 0..n {
+                    for j in i + 1..n {
                         // c(h eᵢ + h eⱼ) = h(aᵢ + aⱼ) + h²(Bᵢᵢ + Bⱼⱼ + 2Bᵢⱼ).
-                        let c = series[pair[i][j]][t][k] - x0;
-                        let lin = h * (a[t][k][i] + a[t][k][j]);
-                        let diag = h * h * (b[t][k][i][i] + b[t][k][j][j]);
+                        let c = series[pair[i * n + j]][t][k] - x0;
+                        let lin = h * (a[i] + a[j]);
+                        let diag = h * h * (b[i * n + i] + b[j * n + j]);
                         let bij = (c - lin - diag) / (2.0 * h * h);
-                        b[t][k][i][j] = bij;
-                        b[t][k][j][i] = bij;
+                        b[i * n + j] = bij;
+                        b[j * n + i] = bij;
                     }
                 }
             }
         }
-        Self { a, b }
+        Self { n, a, b, n_t }
+    }
+
+    /// The number of angles.
+    pub fn n_angles(&self) -> usize {
+        self.n
+    }
+
+    /// a at instant t, quantity k.
+    fn a_at(&self, t: usize, k: usize) -> &[f64] {
+        let at = (t * N_QUANTITIES + k) * self.n;
+        &self.a[at..at + self.n]
+    }
+
+    /// B at instant t, quantity k (row-major n × n).
+    fn b_at(&self, t: usize, k: usize) -> &[f64] {
+        let n = self.n;
+        let at = (t * N_QUANTITIES + k) * n * n;
+        &self.b[at..at + n * n]
     }
 
     /// Along the unit direction `u`: per instant and quantity, (a·u, uᵀBu).
-    fn along(&self, u: &[f64; N_ANGLES]) -> Vec<[(f64, f64); N_QUANTITIES]> {
-        self.a
-            .iter()
-            .zip(&self.b)
-            .map(|(a, b)| {
+    fn along(&self, u: &[f64]) -> Vec<[(f64, f64); N_QUANTITIES]> {
+        let n = self.n;
+        (0..self.n_t)
+            .map(|t| {
                 core::array::from_fn(|k| {
-                    let lin: f64 = (0..N_ANGLES).map(|i| a[k][i] * u[i]).sum();
-                    let quad: f64 = (0..N_ANGLES)
-                        .map(|i| u[i] * (0..N_ANGLES).map(|j| b[k][i][j] * u[j]).sum::<f64>())
+                    let (a, b) = (self.a_at(t, k), self.b_at(t, k));
+                    let lin: f64 = (0..n).map(|i| a[i] * u[i]).sum();
+                    let quad: f64 = (0..n)
+                        .map(|i| u[i] * (0..n).map(|j| b[i * n + j] * u[j]).sum::<f64>())
                         .sum();
                     (lin, quad)
                 })
@@ -292,11 +431,12 @@ impl Response {
         coef.iter().map(at).fold(0.0, f64::max)
     }
 
-    /// The smallest residual magnitude (arcsec) along unit direction `u` at which the modelled
-    /// cost reaches the budget; `None` if it stays inside up to [`MAX_ARCSEC`]. The cost need
-    /// not grow monotonically (linear and quadratic parts may cancel), so the range is first
-    /// scanned on a fine geometric grid, then the first crossing bisected to 1e-6 relative.
-    pub fn tolerance_along(&self, budget: &Budget, u: &[f64; N_ANGLES]) -> Option<f64> {
+    /// The smallest residual magnitude (arcsec) along unit direction `u` (one entry per
+    /// angle) at which the modelled cost reaches the budget; `None` if it stays inside up to
+    /// [`MAX_ARCSEC`]. The cost need not grow monotonically (linear and quadratic parts may
+    /// cancel), so the range is first scanned on a fine geometric grid, then the first
+    /// crossing bisected to 1e-6 relative.
+    pub fn tolerance_along(&self, budget: &Budget, u: &[f64]) -> Option<f64> {
         let coef = self.along(u);
         let f = |rho: f64| Self::cost_along(budget, &coef, rho);
         let mut lo = 0.0;
@@ -327,17 +467,18 @@ impl Response {
     /// of the linear response a of the budgeted quantity at the instant where it is largest
     /// (and of north and east for `horiz`), the eigenvectors of B at the end, and
     /// [`RANDOM_DIRECTIONS`] pseudo-random ones.
-    fn directions(&self, budget: &Budget) -> Vec<[f64; N_ANGLES]> {
+    fn directions(&self, budget: &Budget) -> Vec<Vec<f64>> {
+        let n = self.n;
         let mut out = Vec::new();
-        let push = |v: [f64; N_ANGLES], out: &mut Vec<[f64; N_ANGLES]>| {
-            let n = sqrt(v.iter().map(|x| x * x).sum::<f64>());
-            if n > 0.0 && n.is_finite() {
-                out.push(v.map(|x| x / n));
-                out.push(v.map(|x| -x / n));
+        let push = |v: Vec<f64>, out: &mut Vec<Vec<f64>>| {
+            let norm = sqrt(v.iter().map(|x| x * x).sum::<f64>());
+            if norm > 0.0 && norm.is_finite() {
+                out.push(v.iter().map(|x| x / norm).collect());
+                out.push(v.iter().map(|x| -x / norm).collect());
             }
         };
-        for i in 0..N_ANGLES {
-            let mut v = [0.0; N_ANGLES];
+        for i in 0..n {
+            let mut v = vec![0.0; n];
             v[i] = 1.0;
             push(v, &mut out);
         }
@@ -350,29 +491,29 @@ impl Response {
             vec![budget.quantity]
         };
         for &k in &ks {
-            let norm =
-                |a: &[[f64; N_ANGLES]; N_QUANTITIES]| a[k].iter().map(|x| x * x).sum::<f64>();
-            if let Some(a) = self.a.iter().max_by(|x, y| norm(x).total_cmp(&norm(y))) {
-                push(a[k], &mut out);
+            let norm = |t: &usize| self.a_at(*t, k).iter().map(|x| x * x).sum::<f64>();
+            if let Some(t) = (0..self.n_t).max_by(|x, y| norm(x).total_cmp(&norm(y))) {
+                push(self.a_at(t, k).to_vec(), &mut out);
             }
-            if let Some(b) = self.b.last() {
-                let m = nalgebra::SMatrix::<f64, N_ANGLES, N_ANGLES>::from_fn(|i, j| b[k][i][j]);
+            if let Some(t) = self.n_t.checked_sub(1) {
+                let b = self.b_at(t, k);
+                let m = nalgebra::DMatrix::<f64>::from_fn(n, n, |i, j| b[i * n + j]);
                 let eig = m.symmetric_eigen();
                 for c in eig.eigenvectors.column_iter() {
-                    push(core::array::from_fn(|i| c[i]), &mut out);
+                    push(c.iter().copied().collect(), &mut out);
                 }
             }
         }
         let mut rng = Stream::new(0x746f6c6572616e63, 0);
         for _ in 0..RANDOM_DIRECTIONS {
-            push(core::array::from_fn(|_| rng.normal()), &mut out);
+            push((0..n).map(|_| rng.normal()).collect(), &mut out);
         }
         out
     }
 
     /// The worst direction: the smallest [`Self::tolerance_along`] over the searched directions,
     /// with its direction; `None` if no searched direction reaches the budget.
-    pub fn worst(&self, budget: &Budget) -> Option<(f64, [f64; N_ANGLES])> {
+    pub fn worst(&self, budget: &Budget) -> Option<(f64, Vec<f64>)> {
         self.directions(budget)
             .into_iter()
             .filter_map(|u| self.tolerance_along(budget, &u).map(|t| (t, u)))
@@ -383,7 +524,7 @@ impl Response {
 /// One angle's tolerance.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AngleTolerance {
-    /// Index into [`ANGLES`].
+    /// Index into the angles ([`angles`]).
     pub angle: usize,
     /// The largest residual magnitude inside the budget, arcsec (`None`: inside up to
     /// [`MAX_ARCSEC`]).
@@ -394,7 +535,8 @@ pub struct AngleTolerance {
 
 /// Each angle's tolerance from the response.
 pub fn per_angle(resp: &Response, budget: &Budget) -> Vec<AngleTolerance> {
-    (0..N_ANGLES)
+    let n = resp.n_angles();
+    (0..n)
         .map(|i| {
             let mut best = AngleTolerance {
                 angle: i,
@@ -402,7 +544,7 @@ pub fn per_angle(resp: &Response, budget: &Budget) -> Vec<AngleTolerance> {
                 sign: 1.0,
             };
             for sign in [1.0, -1.0] {
-                let mut u = [0.0; N_ANGLES];
+                let mut u = vec![0.0; n];
                 u[i] = sign;
                 if let Some(t) = resp.tolerance_along(budget, &u) {
                     if best.tolerance_arcsec.is_none_or(|b| t < b) {
@@ -432,9 +574,9 @@ pub const LOG_RATE_HZ: f64 = 1.0;
 /// A tolerance beside its confirming simulation.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Confirmed {
-    /// The residual vector at the tolerance, arcsec (order of [`ANGLES`]); `None` where the
-    /// budget is not reached up to [`MAX_ARCSEC`].
-    pub residual_arcsec: Option<[f64; N_ANGLES]>,
+    /// The residual vector at the tolerance, arcsec (order of [`Tolerances::probed`]);
+    /// `None` where the budget is not reached up to [`MAX_ARCSEC`].
+    pub residual_arcsec: Option<Vec<f64>>,
     /// Its magnitude, arcsec.
     pub tolerance_arcsec: Option<f64>,
     /// The simulated cost at that residual, in the budget's unit.
@@ -446,7 +588,9 @@ pub struct Confirmed {
 pub struct Tolerances {
     /// The budget.
     pub budget: Budget,
-    /// Per angle (order of [`ANGLES`]).
+    /// The angles probed ([`angles`] of the scenario), in the order of the residual vectors.
+    pub probed: &'static [Angle],
+    /// Per angle (order of [`Self::probed`]).
     pub angles: Vec<Confirmed>,
     /// In the worst direction searched.
     pub worst: Confirmed,
@@ -472,19 +616,20 @@ pub struct ToleranceRow {
 }
 
 impl Tolerances {
-    /// The rows the CLI and Python report: each angle in the order of [`ANGLES`], then the
-    /// worst direction.
+    /// The rows the CLI and Python report: each angle in the order of [`Self::probed`],
+    /// then the worst direction.
     pub fn rows(&self) -> Vec<ToleranceRow> {
         let mut out: Vec<ToleranceRow> = self
             .angles
             .iter()
-            .zip(ANGLES)
+            .zip(self.probed)
             .enumerate()
-            .map(|(i, (c, (key, k, label)))| ToleranceRow {
-                label,
-                key: format!("{key}[{k}]"),
+            .map(|(i, (c, angle))| ToleranceRow {
+                label: angle.label,
+                key: angle.key(),
                 sign: c
                     .residual_arcsec
+                    .as_ref()
                     .map(|r| if r[i] < 0.0 { -1.0 } else { 1.0 }),
                 confirmed: c.clone(),
             })
@@ -510,15 +655,11 @@ fn predicted(cfg: &SimConfig, stop: &(dyn Fn() -> bool + Sync)) -> Series {
 /// The simulated cost series of residual `r`: the run with it less the perfectly calibrated
 /// run, over one truth (the same seed, so the same sensor noise), as a two-element list
 /// [with, without] flattened into one series of `2n` instants.
-fn simulated_pair(
-    cfg: &SimConfig,
-    r: &[f64; N_ANGLES],
-    stop: &(dyn Fn() -> bool + Sync),
-) -> Series {
+fn simulated_pair(cfg: &SimConfig, r: &[f64], stop: &(dyn Fn() -> bool + Sync)) -> Series {
     use crate::analytic::NullPredictionSink;
     use crate::lockstep::{run_group, Run, SplitSink};
     let with = with_residuals(cfg, r);
-    let without = with_residuals(cfg, &[0.0; N_ANGLES]);
+    let without = with_residuals(cfg, &[]);
     let (mut a, mut b) = (Vec::new(), Vec::new());
     let mut sa = |s: &crate::sim::Sample| a.push(s.errors.values);
     let mut sb = |s: &crate::sim::Sample| b.push(s.errors.values);
@@ -548,8 +689,10 @@ fn simulated_pair(
     Some(a)
 }
 
-/// The tolerances of `cfg` (a physical-mode scenario; see [`check`]) for `budget`: the
-/// probes predicted and the tolerances confirmed by simulation, each set through `map`.
+/// The tolerances of `cfg` (a physical-mode scenario; see [`check`]) for `budget`, one per
+/// angle of [`angles`]`(cfg)` and the worst direction: the [`probe_count`] probes predicted
+/// and the tolerances confirmed by simulation, each set through `map` (whose order of work
+/// does not matter: every job is independent and the results are taken in job order).
 /// `None` if `stop` asked to stop.
 pub fn analyse(
     cfg: &SimConfig,
@@ -557,30 +700,35 @@ pub fn analyse(
     map: MapJobs<'_>,
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Option<Tolerances> {
-    let pr = probes();
+    let probed = angles(cfg);
+    let n = probed.len();
+    let pr = probes_for(n);
     let series: Vec<Vec<[f64; N_QUANTITIES]>> =
         map(pr.len(), &|i| predicted(&with_residuals(cfg, &pr[i]), stop))
             .into_iter()
             .collect::<Option<_>>()?;
     let resp = Response::new(&series);
     let base = crate::lockstep::predict(
-        &with_residuals(cfg, &[0.0; N_ANGLES]),
+        &with_residuals(cfg, &[]),
         LOG_RATE_HZ,
         &mut crate::analytic::NullPredictionSink,
         stop,
     )
     .ok()?;
-    let mut points: Vec<Option<[f64; N_ANGLES]>> = per_angle(&resp, budget)
+    let mut points: Vec<Option<Vec<f64>>> = per_angle(&resp, budget)
         .iter()
         .map(|t| {
             t.tolerance_arcsec.map(|m| {
-                let mut r = [0.0; N_ANGLES];
+                let mut r = vec![0.0; n];
                 r[t.angle] = t.sign * m;
                 r
             })
         })
         .collect();
-    points.push(resp.worst(budget).map(|(m, u)| u.map(|x| x * m)));
+    points.push(
+        resp.worst(budget)
+            .map(|(m, u)| u.iter().map(|x| x * m).collect()),
+    );
     let sims = map(points.len(), &|i| match &points[i] {
         Some(r) => simulated_pair(cfg, r, stop),
         None => Some(Vec::new()),
@@ -590,9 +738,11 @@ pub fn analyse(
         let s = s?;
         let (with, without) = s.split_at(s.len() / 2);
         rows.push(Confirmed {
-            residual_arcsec: *p,
-            tolerance_arcsec: p.map(|r| sqrt(r.iter().map(|x| x * x).sum::<f64>())),
-            simulated: p.map(|_| budget.cost(with, without)),
+            residual_arcsec: p.clone(),
+            tolerance_arcsec: p
+                .as_ref()
+                .map(|r| sqrt(r.iter().map(|x| x * x).sum::<f64>())),
+            simulated: p.as_ref().map(|_| budget.cost(with, without)),
         });
     }
     let worst = rows.pop().unwrap_or(Confirmed {
@@ -602,6 +752,7 @@ pub fn analyse(
     });
     Some(Tolerances {
         budget: budget.clone(),
+        probed,
         angles: rows,
         worst,
         baseline_largest_angle_rad: base.largest_angle_rad(),

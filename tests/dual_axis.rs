@@ -327,3 +327,86 @@ fn scale_factor_and_misalignment_left_per_cycle_match_the_closed_form() {
         }
     }
 }
+
+/// `sins_core::tolerance` on a dual-axis table probes 14 angles: the single-axis 10 (the s-f
+/// tilt labelled as the inner/outer non-orthogonality it is there) and the outer gimbal's
+/// bearing tilt (a, b, c) and encoder offset; a single-axis table keeps its 10.
+///
+/// The physics check, in closed form. True frames coincident, outer axis along f's x = body
+/// x (right), level body at heading 0 (C_b^n = I), ideal sensors, aligned start (the
+/// computer navigates the true g): C_g^b = C_ob^f·R_x(θ_o)·R_z(θ_i). A residual r of the
+/// outer encoder offset makes the computer read θ̂_o = θ_o + r, so it reports
+/// Ĉ_b^n = C_g^n·Ĉ_b^g = C_b^n·R_x(θ_o)·R_x(−θ_o − r) = C_b^n·R_x(−r): a rotation about body
+/// x by r whatever both gimbals do, which (C_b^n = R_z(ψ)·R_x(θ)·R_y(φ)) is a pitch error
+/// of exactly |r| and no roll or heading. A residual r of the outer tilt b (the paper's
+/// matrix: b turns about x) gives Ĉ_b^n = C_b^n·C_ob^f·Ĉ_ob^f ᵀ = C_b^n·R_x(±r): the same
+/// pitch error; a and c turn about body y and z and leave the pitch at zero
+/// (pitch = asin m₂₁ = 0 for those rotations). So under pitch_err_deg = B the tolerance of
+/// the outer encoder and the outer b is B/1 (sensitivity 1″ of pitch per ″), 36″ at
+/// B = 0.01°, and outer a and c never reach it. The cost is linear in r, so the quadratic
+/// form holds it to the model's round-off; the search bisects to 1e-6 relative; the
+/// simulated pitch differs from r by the navigation's round-off, ≤ 1.2e-9 rad (the first
+/// test) = 7e-6 of 36″ = 1.75e-4 rad. Bound: 1e-4 relative for both the tolerance and the
+/// simulated cost. Two 320 s cycles of the 8-position sequence at 10 Hz keep it short.
+#[test]
+fn tolerance_probes_the_outer_gimbal_whose_encoder_offset_reads_as_pitch() {
+    use sins_core::scheme::OuterAxis;
+    use sins_core::tolerance::{
+        analyse, angles, sequential, Budget, Slot, DUAL_AXIS_ANGLES, SINGLE_AXIS_ANGLES,
+    };
+    let mut single = base_config(0.0);
+    single.nav.mode = FidelityMode::Physical;
+    assert_eq!(angles(&single), &SINGLE_AXIS_ANGLES[..]);
+    let mut cfg = dual(base_config(0.0), eight_position(6.0, 10.0));
+    cfg.turntable.outer_axis = OuterAxis::X;
+    cfg.nav.mode = FidelityMode::Physical;
+    cfg.duration_s = 640.0;
+    cfg.imu.rate_hz = 10.0;
+    assert_eq!(angles(&cfg), &DUAL_AXIS_ANGLES[..]);
+    let budget = Budget::parse("pitch_err_deg=0.01").unwrap();
+    let t = analyse(&cfg, &budget, &sequential, &|| false).unwrap();
+    let rows = t.rows();
+    assert_eq!(rows.len(), 15, "14 angles and the worst direction");
+    let keys: Vec<&str> = rows.iter().map(|r| r.key.as_str()).collect();
+    for key in [
+        "nav.calibration.residual_outer_tilt_arcsec[0]",
+        "nav.calibration.residual_outer_tilt_arcsec[1]",
+        "nav.calibration.residual_outer_tilt_arcsec[2]",
+        "nav.calibration.residual_outer_encoder_arcsec",
+        "nav.calibration.residual_encoder_arcsec[0]",
+    ] {
+        assert!(keys.contains(&key), "{key} missing from {keys:?}");
+    }
+    assert!(rows.iter().any(|r| r.label == "inner-outer a"), "{keys:?}");
+    let row = |slot: Slot| {
+        let i = t.probed.iter().position(|a| a.slot == slot).unwrap();
+        &rows[i]
+    };
+    let b_arcsec = 0.01 * 3600.0;
+    for slot in [Slot::Encoder(1), Slot::TiltOuter(1)] {
+        let c = &row(slot).confirmed;
+        let tol = c.tolerance_arcsec.unwrap();
+        assert!(
+            (tol - b_arcsec).abs() <= 1e-4 * b_arcsec,
+            "{slot:?}: tolerance {tol}″ against B/1 = {b_arcsec}″"
+        );
+        let sim = c.simulated.unwrap();
+        assert!(
+            (sim - 0.01).abs() <= 1e-4 * 0.01,
+            "{slot:?}: simulated pitch cost {sim}° against 0.01°"
+        );
+    }
+    for slot in [Slot::TiltOuter(0), Slot::TiltOuter(2)] {
+        assert_eq!(row(slot).confirmed.tolerance_arcsec, None, "{slot:?}");
+    }
+    let worst = t.worst.tolerance_arcsec.unwrap();
+    for r in &rows {
+        if let Some(tol) = r.confirmed.tolerance_arcsec {
+            assert!(
+                worst <= tol * (1.0 + 1e-9),
+                "worst {worst}″ above {}: {tol}″",
+                r.label
+            );
+        }
+    }
+}

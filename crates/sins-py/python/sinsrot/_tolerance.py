@@ -22,11 +22,13 @@ def tolerance(
     """How well must each angle of the turntable be calibrated, as ``sinsrot tolerance``.
 
     For each angle of the geometry alone (g-s α, β, γ; s-f a, b, c; the fixed layer's
-    mounting x, y, z; the encoder offset), the largest calibration residual whose own cost
-    (the run with the residual less the perfectly calibrated run, same seed) keeps the
-    budgeted quantity inside the budget; then the largest residual magnitude in the worst
-    direction of all ten together. From the linear model, each confirmed by a simulation at
-    that residual (``simulated``, which equals the budget to the model's accuracy).
+    mounting x, y, z; the encoder offset; on a dual-axis table also the outer bearing's tilt
+    a, b, c and the outer encoder's offset, the s-f tilt being there the inner/outer
+    non-orthogonality), the largest calibration residual whose own cost (the run with the
+    residual less the perfectly calibrated run, same seed) keeps the budgeted quantity inside
+    the budget; then the largest residual magnitude in the worst direction of all of them
+    together. From the linear model, each confirmed by a simulation at that residual
+    (``simulated``, which equals the budget to the model's accuracy).
 
     Args:
         scenario: a :class:`Scenario` in the physical mode (``nav.mode = "physical"``).
@@ -35,8 +37,9 @@ def tolerance(
         jobs: threads (default: all cores); results do not depend on it.
 
     Returns:
-        Eleven rows (the ten angles, then ``"worst direction"``) with columns ``label``,
-        ``key`` (``nav.calibration.residual_gs_arcsec[0]`` …, ``all``), ``sign`` (+1 or −1:
+        One row per angle (10 on a single-axis table, 14 on a dual-axis one), then
+        ``"worst direction"``, with columns ``label``, ``key``
+        (``nav.calibration.residual_gs_arcsec[0]`` …, ``all``), ``sign`` (+1 or −1:
         the residual's sign that reaches the budget first; NaN for the worst direction or
         where it is not reached), ``tolerance_arcsec``, ``simulated`` (the budget's unit) and
         ``simulated_over_budget`` (NaN where the budget is not reached within ±3600″): a

@@ -1,6 +1,8 @@
 //! Calibration tolerances: for each angle of the turntable's geometry, the largest calibration
 //! residual that keeps one error quantity inside a budget, and the largest residual magnitude
-//! that does so in the worst direction of all the angles together.
+//! that does so in the worst direction of all the angles together. The angles are those whose
+//! residuals the scenario's computer uses ([`angles`]): 10 on a single-axis table, 14 on a
+//! dual-axis one (the outer bearing's tilt and the outer encoder's offset added).
 //!
 //! # What is budgeted
 //! The residual's own cost: the errors of the run with the residual less those of the same run

@@ -1,0 +1,426 @@
+//! The commands README.md and scenarios/README.md show, run with the binary of this build and
+//! compared with the output they show, byte for byte.
+//!
+//! A shown command is a line `$ sinsrot …` inside a fenced block; its output is the block's
+//! lines after it up to the next `$ ` line or the end of the block. Lines `$ cargo …`,
+//! `$ bash …` end the output before them and are not run (their output is the machine's).
+//! Each command runs in its own fresh scratch directory, so `--out` paths and default output
+//! directories of different commands do not collide; stdout and stderr go to one file, so the
+//! comparison sees them interleaved as a terminal shows them.
+//!
+//! Files a command reads come from the repository or from the README itself: a relative path
+//! that names a file of the repository (`scenarios/land.toml`) is copied to the same path in
+//! the scratch directory, and a bare `NAME.toml` is the text of a ```toml block earlier in the
+//! same README whose preceding prose names it in backticks (`` `rec.toml` ``). The shown
+//! output decides the exit status: a single line `sinsrot: …` is an error example (bad
+//! input, which the project answers with status 2), anything else must exit 0.
+
+use std::path::{Path, PathBuf};
+
+use sinsrot_workspace::{scratch_dir, sinsrot_bin};
+
+/// A command shown in a README with the output shown under it.
+struct Shown {
+    /// The README, relative to the repository root.
+    file: &'static str,
+    /// 1-based line of the `$ ` line.
+    line: usize,
+    /// The command line after `$ `.
+    command: String,
+    /// The lines shown after the command.
+    output: Vec<String>,
+    /// The ```toml blocks named before this command in the same README: (name, text).
+    files: Vec<(String, String)>,
+}
+
+fn repo_root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The last backtick span of `prose` that is a bare file name ending in `.toml` (no path,
+/// no spaces): the name the text gives the ```toml block after it.
+fn named_toml(prose: &str) -> Option<String> {
+    prose
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .filter(|s| s.ends_with(".toml") && s.len() > 5 && !s.contains(['/', ' ', '\\', '\n']))
+        .last()
+        .map(str::to_owned)
+}
+
+/// Every `$ sinsrot` command of `file` with its shown output and the named files before it.
+fn shown_commands(file: &'static str, text: &str) -> Vec<Shown> {
+    let mut shown: Vec<Shown> = Vec::new();
+    let mut files: Vec<(String, String)> = Vec::new();
+    // The prose since the last fence, to name the next ```toml block.
+    let mut prose = String::new();
+    // Inside a block: its info string and, for a toml block, its name and text.
+    let mut block: Option<(String, Option<String>, String)> = None;
+    // Whether the last `$ ` line of the open block was a checked command (its output follows).
+    let mut collecting = false;
+    for (i, line) in text.lines().enumerate() {
+        let number = i + 1;
+        if let Some(info) = line.strip_prefix("```") {
+            match block.take() {
+                None => {
+                    let info = info.trim().to_owned();
+                    let name = if info == "toml" {
+                        named_toml(&prose)
+                    } else {
+                        None
+                    };
+                    block = Some((info, name, String::new()));
+                }
+                Some((_, name, body)) => {
+                    if let Some(name) = name {
+                        // A later block of the same name replaces the earlier one.
+                        files.retain(|(n, _)| *n != name);
+                        files.push((name, body));
+                    }
+                    prose.clear();
+                }
+            }
+            collecting = false;
+            continue;
+        }
+        let Some((_, _, body)) = block.as_mut() else {
+            prose.push_str(line);
+            prose.push('\n');
+            continue;
+        };
+        body.push_str(line);
+        body.push('\n');
+        if let Some(command) = line.strip_prefix("$ ") {
+            collecting = command.starts_with("sinsrot ");
+            if collecting {
+                shown.push(Shown {
+                    file,
+                    line: number,
+                    command: command.to_owned(),
+                    output: Vec::new(),
+                    files: files.clone(),
+                });
+            }
+        } else if collecting {
+            shown
+                .last_mut()
+                .expect("collecting follows a command")
+                .output
+                .push(line.to_owned());
+        }
+    }
+    assert!(block.is_none(), "{file}: a fenced block is not closed");
+    shown
+}
+
+/// Splits a command line as a POSIX shell would for words and quotes alone: blanks separate
+/// words, '…' is literal, "…" takes `\"`, `\\`, `\$` and `` \` `` as escapes, a backslash
+/// outside quotes escapes the next character. The README shows no pipes, redirections,
+/// variables or globs; one of those unquoted is an error here rather than a silent misreading.
+fn split_words(line: &str) -> Result<Vec<String>, String> {
+    let mut words = Vec::new();
+    let mut word = String::new();
+    // A word has begun (`''` is an empty word, which a blank-only check would lose).
+    let mut started = false;
+    let mut chars = line.chars();
+    while let Some(c) = chars.next() {
+        match c {
+            ' ' | '\t' => {
+                if started {
+                    words.push(std::mem::take(&mut word));
+                    started = false;
+                }
+            }
+            '\'' => {
+                started = true;
+                loop {
+                    match chars.next() {
+                        Some('\'') => break,
+                        Some(c) => word.push(c),
+                        None => return Err("unterminated '…'".into()),
+                    }
+                }
+            }
+            '"' => {
+                started = true;
+                loop {
+                    match chars.next() {
+                        Some('"') => break,
+                        Some('\\') => match chars.next() {
+                            Some(c @ ('"' | '\\' | '$' | '`')) => word.push(c),
+                            Some(c) => {
+                                word.push('\\');
+                                word.push(c);
+                            }
+                            None => return Err("unterminated \"…\"".into()),
+                        },
+                        Some(c @ ('$' | '`')) => {
+                            return Err(format!("unsupported {c} inside \"…\""));
+                        }
+                        Some(c) => word.push(c),
+                        None => return Err("unterminated \"…\"".into()),
+                    }
+                }
+            }
+            '\\' => {
+                started = true;
+                match chars.next() {
+                    Some(c) => word.push(c),
+                    None => return Err("a trailing backslash".into()),
+                }
+            }
+            '|' | '&' | ';' | '<' | '>' | '$' | '`' | '*' | '?' | '(' | ')' | '#' | '~' => {
+                return Err(format!("unquoted {c:?}: not a plain command line"));
+            }
+            c => {
+                started = true;
+                word.push(c);
+            }
+        }
+    }
+    if started {
+        words.push(word);
+    }
+    Ok(words)
+}
+
+/// A unified-diff-like listing of `shown` (the README's lines, the first at README line
+/// `first_line`) against `actual`, with two lines of context around each change.
+fn diff(file: &str, first_line: usize, shown: &[String], actual: &[String]) -> String {
+    // Longest common subsequence by dynamic programming: the outputs are tens of lines.
+    let (n, m) = (shown.len(), actual.len());
+    let mut lcs = vec![vec![0usize; m + 1]; n + 1];
+    for i in (0..n).rev() {
+        for j in (0..m).rev() {
+            lcs[i][j] = if shown[i] == actual[j] {
+                lcs[i + 1][j + 1] + 1
+            } else {
+                lcs[i + 1][j].max(lcs[i][j + 1])
+            };
+        }
+    }
+    // The edit script: (' ' | '-' | '+', README index of the line or of the next shown line, text).
+    let mut ops: Vec<(char, usize, &str)> = Vec::new();
+    let (mut i, mut j) = (0, 0);
+    while i < n || j < m {
+        if i < n && j < m && shown[i] == actual[j] {
+            ops.push((' ', i, &shown[i]));
+            i += 1;
+            j += 1;
+        } else if i < n && (j == m || lcs[i + 1][j] >= lcs[i][j + 1]) {
+            // A changed line reads as `-` shown then `+` printed, as diff -u lists it.
+            ops.push(('-', i, &shown[i]));
+            i += 1;
+        } else {
+            ops.push(('+', i, &actual[j]));
+            j += 1;
+        }
+    }
+    const CONTEXT: usize = 2;
+    let changed: Vec<usize> = (0..ops.len()).filter(|&k| ops[k].0 != ' ').collect();
+    let mut out = String::new();
+    let mut k = 0;
+    while k < changed.len() {
+        // Merge changes whose context windows touch into one hunk.
+        let start = changed[k].saturating_sub(CONTEXT);
+        let mut end = changed[k];
+        while k + 1 < changed.len() && changed[k + 1] <= end + 2 * CONTEXT + 1 {
+            k += 1;
+            end = changed[k];
+        }
+        let end = (end + CONTEXT).min(ops.len() - 1);
+        out.push_str(&format!("@@ {file}:{} @@\n", first_line + ops[start].1));
+        for &(tag, _, text) in &ops[start..=end] {
+            out.push_str(&format!("{tag}{text}\n"));
+        }
+        k += 1;
+    }
+    out
+}
+
+/// Runs one shown command in a fresh directory; `Err` describes how it differs from the README.
+fn check(shown: &Shown) -> Result<(), String> {
+    let at = format!("{}:{}", shown.file, shown.line);
+    let args = split_words(&shown.command).map_err(|e| format!("{at}: {e}"))?;
+    let stem = shown.file.trim_end_matches(".md").replace('/', "-");
+    let dir = scratch_dir(&format!("readme-{stem}-{}", shown.line));
+    for arg in &args[1..] {
+        // `--flag=PATH` names a file as well as `--flag PATH`.
+        let path = arg.rsplit_once('=').map_or(arg.as_str(), |(_, p)| p);
+        if let Some((_, text)) = shown.files.iter().find(|(name, _)| name == path) {
+            std::fs::write(dir.join(path), text).expect("write a README file");
+        } else if Path::new(path).is_relative() && repo_root().join(path).is_file() {
+            let to = dir.join(path);
+            std::fs::create_dir_all(to.parent().expect("a file's directory")).expect("mkdir");
+            std::fs::copy(repo_root().join(path), to).expect("copy a repository file");
+        } else if path.ends_with(".toml") {
+            return Err(format!(
+                "{at}: `{path}` is neither a file of the repository nor a ```toml block \
+                 that the text before it in {} names in backticks",
+                shown.file
+            ));
+        }
+    }
+    // One file for both streams: each write lands at the shared end, in the order made.
+    let log: PathBuf = dir.with_extension("log");
+    let sink = std::fs::File::create(&log).expect("create the output file");
+    let status = std::process::Command::new(sinsrot_bin())
+        .args(&args[1..])
+        .current_dir(&dir)
+        .stdin(std::process::Stdio::null())
+        .stdout(sink.try_clone().expect("clone the output file"))
+        .stderr(sink)
+        .status()
+        .expect("run sinsrot");
+    let printed = std::fs::read_to_string(&log).expect("read the output file");
+    let code = status.code().unwrap_or(-1);
+
+    let mut problems = Vec::new();
+    let error_example = shown.output.len() == 1 && shown.output[0].starts_with("sinsrot: ");
+    let expected_code = if error_example { 2 } else { 0 };
+    if code != expected_code {
+        problems.push(format!(
+            "exit status {code}, expected {expected_code} ({})",
+            if error_example {
+                "the README shows an error line"
+            } else {
+                "the README shows a successful run"
+            }
+        ));
+    }
+    let mut expected = shown.output.join("\n");
+    if !shown.output.is_empty() {
+        expected.push('\n');
+    }
+    if printed != expected {
+        let actual: Vec<String> = printed.lines().map(str::to_owned).collect();
+        let listing = if actual == shown.output {
+            // Same lines, different line ends (a missing final newline, a `\r`).
+            format!("the lines agree, the line ends do not: printed {printed:?}\n")
+        } else {
+            diff(shown.file, shown.line + 1, &shown.output, &actual)
+        };
+        problems.push(format!(
+            "the output differs (- shown in the README, + printed):\n--- {}\n+++ sinsrot \
+             (in {})\n{listing}",
+            shown.file,
+            dir.display()
+        ));
+    }
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{at}: $ {}\n{}",
+            shown.command,
+            problems.join("\n")
+        ))
+    }
+}
+
+/// Checks every shown command of `file` (all of them, then one failure listing each mismatch).
+fn check_file(file: &'static str, at_least: usize) {
+    let text = std::fs::read_to_string(repo_root().join(file)).expect("read the README");
+    let shown = shown_commands(file, &text);
+    // A parser that finds nothing would pass every README: the files show this many today.
+    assert!(
+        shown.len() >= at_least,
+        "{file}: found {} `$ sinsrot` commands in fenced blocks, expected at least {at_least}",
+        shown.len()
+    );
+    let failures: Vec<String> = shown.iter().filter_map(|s| check(s).err()).collect();
+    assert!(
+        failures.is_empty(),
+        "{} of {} commands shown in {file} do not print what it shows (re-run them with \
+         target/release/sinsrot and paste the real output):\n\n{}",
+        failures.len(),
+        shown.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn readme_commands_print_what_readme_shows() {
+    check_file("README.md", 10);
+}
+
+#[test]
+fn scenarios_readme_commands_print_what_it_shows() {
+    check_file("scenarios/README.md", 11);
+}
+
+#[test]
+fn words_split_like_a_shell() {
+    assert_eq!(
+        split_words("sinsrot sweep --vary 'imu.accel.bias_ug=[50,50,50];[500,500,500]' --out o")
+            .unwrap(),
+        [
+            "sinsrot",
+            "sweep",
+            "--vary",
+            "imu.accel.bias_ug=[50,50,50];[500,500,500]",
+            "--out",
+            "o"
+        ]
+    );
+    assert_eq!(
+        split_words(r#"a "b \"c\" d"  e\ f '' x"#).unwrap(),
+        ["a", r#"b "c" d"#, "e f", "", "x"]
+    );
+    assert!(split_words("sinsrot run static | head").is_err());
+    assert!(split_words("sinsrot run 'static").is_err());
+    assert!(split_words("sinsrot run static > out.txt").is_err());
+}
+
+#[test]
+fn blocks_commands_outputs_and_named_files_are_found() {
+    let text = "\
+Prose naming `--scheme-file STEPS.toml` and then `a.toml`:
+
+```toml
+x = 1
+```
+
+```toml
+unnamed = true
+```
+
+```text
+$ sinsrot run static --scheme-file a.toml
+line one
+$ cargo bench
+not sinsrot's
+$ sinsrot sweep --gyro -1
+sinsrot: bad
+```
+
+```sh
+sinsrot run static
+```
+";
+    let shown = shown_commands("T.md", text);
+    assert_eq!(shown.len(), 2);
+    assert_eq!(
+        (shown[0].line, shown[0].command.as_str()),
+        (12, "sinsrot run static --scheme-file a.toml")
+    );
+    assert_eq!(shown[0].output, ["line one"]);
+    assert_eq!(
+        shown[0].files,
+        [("a.toml".to_owned(), "x = 1\n".to_owned())]
+    );
+    assert_eq!(shown[1].output, ["sinsrot: bad"]);
+}
+
+#[test]
+fn the_diff_names_the_readme_line() {
+    let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+    let d = diff(
+        "R.md",
+        10,
+        &s(&["a", "b", "c", "d", "e", "f"]),
+        &s(&["a", "b", "c", "X", "e", "f"]),
+    );
+    assert_eq!(d, "@@ R.md:11 @@\n b\n c\n-d\n+X\n e\n f\n");
+}

@@ -6,7 +6,9 @@
 //! two versions by, run alternately. Unix (`clock_gettime(CLOCK_THREAD_CPUTIME_ID)`); elsewhere it
 //! falls back to wall-clock time and says so.
 //!
-//! `cargo bench --bench chain_cpu` (optionally `-- RUNS`, default 15).
+//! `cargo bench --bench chain_cpu` (optionally `-- RUNS`, default 15). With `-- axes` it
+//! times the `chain_axes` runs of `benches/chain.rs` instead (one axis against two: the static
+//! run, every sensor on the rotating gimbal, PSINS's 4-stage and 16-position-improved schemes).
 
 use sins_core::lockstep::run;
 use sins_core::scenario::Scenario;
@@ -20,6 +22,22 @@ fn config(stem: &str, mode: &str) -> SimConfig {
         .join(format!("{stem}.toml"));
     Scenario::from_file(&path)
         .and_then(|s| s.with_override("nav.mode", mode))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .to_sim_config()
+}
+
+/// The `chain_axes` run of `benches/chain.rs` for one scheme and fidelity mode.
+fn axes_config(scheme: &str, mode: &str) -> SimConfig {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/static.toml");
+    Scenario::from_file(&path)
+        .and_then(|s| {
+            s.with_overrides(&[
+                ("turntable.structure".into(), "\"traditional\"".into()),
+                ("turntable.schedule".into(), "\"none\"".into()),
+                ("turntable.scheme".into(), format!("\"{scheme}\"")),
+                ("nav.mode".into(), format!("\"{mode}\"")),
+            ])
+        })
         .unwrap_or_else(|e| panic!("{e}"))
         .to_sim_config()
 }
@@ -49,11 +67,21 @@ fn main() {
         .skip(1)
         .find_map(|a| a.parse().ok())
         .unwrap_or(15);
+    let axes = std::env::args().any(|a| a == "axes");
     let cpu = thread_cpu_s().is_some();
     let clock = if cpu { "thread CPU" } else { "wall-clock" };
-    for stem in ["static", "air"] {
+    let (name, rows) = if axes {
+        ("chain_axes_cpu", ["4-stage", "16-position-improved"])
+    } else {
+        ("chain_cpu", ["static", "air"])
+    };
+    for stem in rows {
         for mode in ["equivalent", "physical"] {
-            let cfg = config(stem, mode);
+            let cfg = if axes {
+                axes_config(stem, mode)
+            } else {
+                config(stem, mode)
+            };
             let mut best = f64::INFINITY;
             for _ in 0..runs {
                 let (c0, w0) = (thread_cpu_s(), Instant::now());
@@ -65,7 +93,7 @@ fn main() {
                 best = best.min(s);
             }
             println!(
-                "chain_cpu {stem}/{mode}: {:.1} ms ({clock}, least of {runs} runs), {:.2} M samples/s",
+                "{name} {stem}/{mode}: {:.1} ms ({clock}, least of {runs} runs), {:.2} M samples/s",
                 best * 1e3,
                 cfg.steps() as f64 / best / 1e6
             );

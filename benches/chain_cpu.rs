@@ -9,6 +9,8 @@
 //! `cargo bench --bench chain_cpu` (optionally `-- RUNS`, default 15). With `-- axes` it
 //! times the `chain_axes` runs of `benches/chain.rs` instead (one axis against two: the static
 //! run, every sensor on the rotating gimbal, PSINS's 4-stage and 16-position-improved schemes).
+//! An argument with a `/` in it (`static/equivalent`) keeps only the rows whose name contains
+//! it (for a profiler).
 
 use sins_core::lockstep::run;
 use sins_core::scenario::Scenario;
@@ -68,6 +70,7 @@ fn main() {
         .find_map(|a| a.parse().ok())
         .unwrap_or(15);
     let axes = std::env::args().any(|a| a == "axes");
+    let only: Vec<String> = std::env::args().skip(1).filter(|a| a.contains('/')).collect();
     let cpu = thread_cpu_s().is_some();
     let clock = if cpu { "thread CPU" } else { "wall-clock" };
     let (name, rows) = if axes {
@@ -77,6 +80,10 @@ fn main() {
     };
     for stem in rows {
         for mode in ["equivalent", "physical"] {
+            let row = format!("{stem}/{mode}");
+            if !only.is_empty() && !only.iter().any(|o| row.contains(o.as_str())) {
+                continue;
+            }
             let cfg = if axes {
                 axes_config(stem, mode)
             } else {
@@ -93,7 +100,7 @@ fn main() {
                 best = best.min(s);
             }
             println!(
-                "{name} {stem}/{mode}: {:.1} ms ({clock}, least of {runs} runs), {:.2} M samples/s",
+                "{name} {row}: {:.1} ms ({clock}, least of {runs} runs), {:.2} M samples/s",
                 best * 1e3,
                 cfg.steps() as f64 / best / 1e6
             );

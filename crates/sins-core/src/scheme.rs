@@ -24,6 +24,7 @@ use crate::words::word_enum;
 use alloc::string::String;
 use alloc::vec::Vec;
 use alloc::{format, vec};
+use core::sync::atomic::{AtomicU64, AtomicUsize, Ordering::Relaxed};
 use nalgebra::{Matrix3, Vector3};
 
 word_enum! {
@@ -132,6 +133,49 @@ pub struct AxisProfile {
     angle_per_period: f64,
     /// Segment start times and start angles within one period.
     starts: Vec<(f64, f64)>,
+    /// Where the last `locate` landed, to try first.
+    hint: LocateHint,
+}
+
+/// The period index and segment the last [`AxisProfile::locate`] found. A run asks for
+/// nearly the same instant many times per interval (both ends, the middle, rate and
+/// acceleration checks) and steps forward, so the answer is almost always the last one or
+/// its next segment; checking that is a few comparisons against a libm `floor` and a linear
+/// scan over a step scheme's 16-32 segments. The check accepts exactly the answer the full
+/// search gives (see `locate`), so the hint changes no result. Atomics (relaxed: a plain
+/// load and store) rather than `Cell` keep the profile `Sync`; profiles shared between
+/// threads then race only on which valid hint they try first.
+#[derive(Debug, Default)]
+struct LocateHint {
+    /// The period index n as f64 bits (NaN bits before the first call).
+    period: AtomicU64,
+    /// The segment index.
+    segment: AtomicUsize,
+}
+
+impl LocateHint {
+    fn new() -> Self {
+        Self {
+            period: AtomicU64::new(f64::NAN.to_bits()),
+            segment: AtomicUsize::new(0),
+        }
+    }
+}
+
+impl Clone for LocateHint {
+    fn clone(&self) -> Self {
+        Self {
+            period: AtomicU64::new(self.period.load(Relaxed)),
+            segment: AtomicUsize::new(self.segment.load(Relaxed)),
+        }
+    }
+}
+
+/// A hint is no part of a profile's value.
+impl PartialEq for LocateHint {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl AxisProfile {
@@ -152,6 +196,7 @@ impl AxisProfile {
             period_s: t,
             angle_per_period: a,
             starts,
+            hint: LocateHint::new(),
         }
     }
 
@@ -192,20 +237,56 @@ impl AxisProfile {
                     // Run once: no period to fold t into.
                     (t, 0.0)
                 } else {
-                    let n = crate::math::floor(t / self.period_s);
+                    let q = t / self.period_s;
+                    // floor(q) is the hinted n exactly when n ≤ q < n + 1 (n a whole number
+                    // far below 2⁵³, so n + 1 is exact); NaN fails both and takes floor.
+                    let hinted = f64::from_bits(self.hint.period.load(Relaxed));
+                    let n = if hinted <= q && q < hinted + 1.0 {
+                        hinted
+                    } else {
+                        let n = crate::math::floor(q);
+                        self.hint.period.store(n.to_bits(), Relaxed);
+                        n
+                    };
                     (t - n * self.period_s, n * self.angle_per_period)
                 };
-                let mut i = self.segments.len() - 1;
-                for (k, s) in self.starts.iter().enumerate().skip(1) {
-                    if tp < s.0 {
-                        i = k - 1;
-                        break;
-                    }
-                }
+                let i = self.segment_of(tp);
                 let (ts, a0) = self.starts[i];
                 Some((i, tp - ts, base + a0))
             }
         }
+    }
+
+    /// The segment that time `tp` into the period falls in: the last one whose start is at
+    /// or before `tp` (the first when `tp` is before the second's start, the last when after
+    /// every start), as a linear scan for the first start after `tp` finds it. Segment i is
+    /// that answer exactly when (i = 0 or start_i ≤ tp) and (i is the last or tp < start_{i+1}):
+    /// the starts do not decrease, so then no earlier start lies after `tp` and the next one
+    /// does. The hinted segment and its successor are checked so before scanning.
+    #[inline]
+    fn segment_of(&self, tp: f64) -> usize {
+        let n = self.starts.len();
+        let fits = |i: usize| {
+            (i == 0 || self.starts[i].0 <= tp) && (i + 1 == n || tp < self.starts[i + 1].0)
+        };
+        let h = self.hint.segment.load(Relaxed);
+        if h < n && fits(h) {
+            return h;
+        }
+        let next = if h + 1 < n { h + 1 } else { 0 };
+        if fits(next) {
+            self.hint.segment.store(next, Relaxed);
+            return next;
+        }
+        let mut i = n - 1;
+        for (k, s) in self.starts.iter().enumerate().skip(1) {
+            if tp < s.0 {
+                i = k - 1;
+                break;
+            }
+        }
+        self.hint.segment.store(i, Relaxed);
+        i
     }
 
     /// True angle θ(t), rad.

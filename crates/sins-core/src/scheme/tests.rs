@@ -515,3 +515,64 @@ fn which_presets_cancel_scale_factor_and_misalignment() {
         }
     }
 }
+
+/// The segment and period hints of `AxisProfile::locate` change no result: angle, rate and
+/// acceleration of one profile asked in a run's order (forward by 0.02 s with repeats, the
+/// middles and far jumps backward and forward across periods and segment boundaries, which
+/// leave the hint stale) equal bit for bit the full search (floor of t/T, linear scan of
+/// the segment starts) written out here. Exact equality is the claim: the hint only picks
+/// which candidate to check first, and a wrong accept would give another segment's angle
+/// (a jump of up to a turn), so any slip fails.
+#[test]
+fn the_locate_hint_gives_the_full_search_bit_for_bit() {
+    let full = |p: &AxisProfile, t: f64| -> (f64, f64, f64) {
+        let segs = p.segments();
+        let mut starts = Vec::new();
+        let (mut ts, mut a) = (0.0, 0.0);
+        for s in segs {
+            starts.push((ts, a));
+            ts += s.duration_s;
+            a += s.angle_at(s.duration_s);
+        }
+        let n = crate::math::floor(t / p.period_s());
+        let (tp, base) = (t - n * p.period_s(), n * p.angle_per_period);
+        let mut i = segs.len() - 1;
+        for (k, s) in starts.iter().enumerate().skip(1) {
+            if tp < s.0 {
+                i = k - 1;
+                break;
+            }
+        }
+        let (s0, a0) = starts[i];
+        let dt = tp - s0;
+        (
+            base + a0 + segs[i].angle_at(dt),
+            segs[i].rate_at(dt),
+            segs[i].accel_rps2,
+        )
+    };
+    let sch = preset(SchemePreset::SixteenPositionImproved, OuterAxis::Y);
+    let [inner, outer] = sch.profiles([2.0 * DEG; 2], [1e-5; 2]).unwrap();
+    for p in [&inner, &outer] {
+        assert!(p.segments().len() > 16 && p.period_s().is_finite());
+        let period = p.period_s();
+        let mut times = Vec::new();
+        for k in 0..30_000 {
+            let t = 0.02 * k as f64;
+            times.extend([t, t, t + 0.01]);
+        }
+        // Stale hints: back to the start, into later periods, onto boundaries and back.
+        let mut bp = Vec::new();
+        p.breakpoints(0.0, period, &mut bp);
+        for &b in &bp {
+            times.extend([b, 3.0 * period + b, b - 1e-9, 0.0, 7.0 * period - b]);
+        }
+        for t in times {
+            let want = full(p, t);
+            let got = (p.angle(t), p.rate(t), p.accel(t));
+            assert_eq!(got.0.to_bits(), want.0.to_bits(), "angle at {t}");
+            assert_eq!(got.1.to_bits(), want.1.to_bits(), "rate at {t}");
+            assert_eq!(got.2.to_bits(), want.2.to_bits(), "accel at {t}");
+        }
+    }
+}

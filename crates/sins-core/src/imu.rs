@@ -98,6 +98,16 @@ pub struct TurntableImu {
     /// The last two table angles and their (sin, cos): an interval's start is the previous
     /// interval's end.
     trig: [(f64, f64, f64); 2],
+    /// The last interval's end and the encoder readings there: the next interval's start
+    /// readings (`readings` is a function of the time alone).
+    end_readings: (f64, TableReading),
+    /// Whether the commanded motion of each axis, [inner, outer], is the true one (no rate
+    /// error): the commanded turn of an interval is then the true turn to the bit, and the
+    /// rate error it leaves in the gyros exactly zero, so it is not evaluated.
+    commanded_exact: [bool; 2],
+    /// Scratch for the breakpoints of an interval that spans a segment boundary (taken and
+    /// put back, so that no interval allocates).
+    cuts: [alloc::vec::Vec<f64>; 2],
     dt: f64,
     /// The outer gimbal of a dual-axis table.
     dual: Option<DualTable>,
@@ -153,8 +163,15 @@ impl TurntableImu {
             Some(_) => (Structure::Traditional, TiltedSensors::All),
             None => (table.structure, table.tilted_sensors),
         };
+        let commanded_exact = [
+            commanded == motion,
+            dual.as_ref().is_none_or(|d| d.commanded == d.motion),
+        ];
         Self {
             trig: [(f64::NAN, 0.0, 0.0); 2],
+            end_readings: (f64::NAN, TableReading::default()),
+            commanded_exact,
+            cuts: Default::default(),
             input_dependent: [dependent(&errors.gyro), dependent(&errors.accel)],
             structure,
             tilted,
@@ -249,13 +266,19 @@ impl TurntableImu {
     }
 
     /// Dual-axis table: the times in [t0, t1] that bound the stretches on which both axes
-    /// turn at constant rates (t0, the breakpoints of either axis in order, t1).
-    fn dual_cuts(&self, d: &DualTable, t0: f64, t1: f64) -> alloc::vec::Vec<f64> {
-        let mut cuts = alloc::vec::Vec::with_capacity(6);
-        let mut other = alloc::vec::Vec::with_capacity(2);
-        self.motion.breakpoints(t0, t1, &mut cuts);
-        d.motion.breakpoints(t0, t1, &mut other);
-        cuts.extend_from_slice(&other);
+    /// turn at constant rates (t0, the breakpoints of either axis in order, t1), into
+    /// `scratch[0]` (`scratch[1]` is overwritten too).
+    fn dual_cuts<'a>(
+        &self,
+        d: &DualTable,
+        t0: f64,
+        t1: f64,
+        scratch: &'a mut [alloc::vec::Vec<f64>; 2],
+    ) -> &'a [f64] {
+        let [cuts, other] = scratch;
+        self.motion.breakpoints(t0, t1, cuts);
+        d.motion.breakpoints(t0, t1, other);
+        cuts.extend_from_slice(other);
         cuts.sort_by(f64::total_cmp);
         cuts.dedup();
         cuts.insert(0, t0);
@@ -267,7 +290,12 @@ impl TurntableImu {
     /// (Δθ^g, Δv^g). The body part by the Simpson rule on the turning C_b^g, as on a single
     /// axis; the table part exactly, stretch by stretch: C_s^g e_z Δθ_i + ∫ C_o^g u dθ_o,
     /// the outer axis's direction in g averaged over θ_i on each stretch.
-    fn dual_increments(&self, d: &DualTable, iv: &TruthInterval) -> (Vec3<G>, Vec3<G>) {
+    fn dual_increments(
+        &self,
+        d: &DualTable,
+        iv: &TruthInterval,
+        scratch: &mut [alloc::vec::Vec<f64>; 2],
+    ) -> (Vec3<G>, Vec3<G>) {
         let t1 = iv.end.t;
         let t0 = iv.t_start;
         let tm = 0.5 * (t0 + t1);
@@ -289,13 +317,11 @@ impl TurntableImu {
         let mut table = d.chain.spin_axis_g() * (i1.rad - i0.rad);
         if o1.rad != o0.rad {
             let whole = [t0, t1];
-            let split;
             let cuts: &[f64] =
                 if self.motion.is_uniform_on(t0, t1) && d.motion.is_uniform_on(t0, t1) {
                     &whole
                 } else {
-                    split = self.dual_cuts(d, t0, t1);
-                    &split
+                    self.dual_cuts(d, t0, t1, scratch)
                 };
             let mut a = (o0, i0);
             for pair in cuts.windows(2) {
@@ -322,7 +348,13 @@ impl TurntableImu {
     }
 
     /// Dual-axis table: ∫ C_g^b dt / T over [t0, t1], exact stretch by stretch.
-    fn dual_mean_c_g_b(&self, d: &DualTable, t0: f64, t1: f64) -> LinearMap<G, B> {
+    fn dual_mean_c_g_b(
+        &self,
+        d: &DualTable,
+        t0: f64,
+        t1: f64,
+        scratch: &mut [alloc::vec::Vec<f64>; 2],
+    ) -> LinearMap<G, B> {
         let at = |t: f64| {
             (
                 Angle::new(d.motion.angle(t)),
@@ -336,7 +368,7 @@ impl TurntableImu {
             let (a, b) = (at(t0), at(t1));
             return d.chain.c_g_b_mean(a.0, b.0, a.1, b.1);
         }
-        let cuts = self.dual_cuts(d, t0, t1);
+        let cuts = self.dual_cuts(d, t0, t1, scratch);
         let mut acc = nalgebra::Matrix3::zeros();
         let mut a = at(t0);
         for pair in cuts.windows(2) {
@@ -398,7 +430,9 @@ impl TurntableImu {
         }
         let still = self.outer_still(t0, t1);
         if let Some(d) = self.dual.as_ref().filter(|_| !still) {
-            let (dtheta_g, dv_g) = self.dual_increments(d, iv);
+            let mut scratch = core::mem::take(&mut self.cuts);
+            let (dtheta_g, dv_g) = self.dual_increments(d, iv, &mut scratch);
+            self.cuts = scratch;
             li.dtheta_g = dtheta_g;
             li.dv_g = dv_g;
             return li;
@@ -494,13 +528,27 @@ impl TurntableImu {
             out.gyro[k] = self.sensors.gyro[k].measure(along_g[k]);
             out.accel[k] = self.sensors.accel[k].measure(along_a[k]);
         }
-        let t1 = iv.end.t;
-        out.encoder = [self.encoder_angle(iv.t_start), self.encoder_angle(t1)];
-        out.encoder_outer = [
-            self.outer_encoder_angle(iv.t_start),
-            self.outer_encoder_angle(t1),
-        ];
+        let [r0, r1] = self.interval_readings(iv);
+        out.encoder = [r0.inner_rad, r1.inner_rad];
+        out.encoder_outer = [r0.outer_rad, r1.outer_rad];
         out
+    }
+
+    /// The encoder readings at the start and the end of `iv`: [`Self::readings`] at both,
+    /// the start's taken from the previous interval's end when it is the same instant.
+    #[inline]
+    fn interval_readings(&mut self, iv: &TruthInterval) -> [TableReading; 2] {
+        let (t0, t1) = (iv.t_start, iv.end.t);
+        let r0 = match self.end_readings {
+            (t, r) if t == t0 => r,
+            _ => self.readings(t0),
+        };
+        let r1 = match self.end_readings {
+            (t, r) if t == t1 => r,
+            _ => self.readings(t1),
+        };
+        self.end_readings = (t1, r1);
+        [r0, r1]
     }
 
     /// What error-free sensors would output over the interval ending at `iv.end.t` (each
@@ -512,15 +560,12 @@ impl TurntableImu {
     pub fn ideal_sense(&mut self, iv: &TruthInterval) -> (RawImu, Vec3<G>, Vec3<G>) {
         let li = self.layer_increments(iv, true, true);
         let (nominal_g, nominal_a, _, _) = self.inputs(&li);
-        let t1 = iv.end.t;
+        let [r0, r1] = self.interval_readings(iv);
         let raw = RawImu {
             gyro: nominal_g,
             accel: nominal_a,
-            encoder: [self.encoder_angle(iv.t_start), self.encoder_angle(t1)],
-            encoder_outer: [
-                self.outer_encoder_angle(iv.t_start),
-                self.outer_encoder_angle(t1),
-            ],
+            encoder: [r0.inner_rad, r1.inner_rad],
+            encoder_outer: [r0.outer_rad, r1.outer_rad],
         };
         // With the accelerometers on s (`tilted_sensors = "gyros"`), g's true Δv is C_s^g Δv^s.
         let dv_g = match self.tilted {
@@ -575,7 +620,7 @@ impl TurntableImu {
             let (sc0, sc1) = (self.sin_cos(th0), self.sin_cos(th1));
             return linear(&self.geo, th0, sc0, th1, sc1);
         }
-        let mut cuts = alloc::vec::Vec::with_capacity(4);
+        let mut cuts = core::mem::take(&mut self.cuts[0]);
         self.motion.breakpoints(t0, t1, &mut cuts);
         cuts.push(t1);
         let mut acc = nalgebra::Matrix3::zeros();
@@ -591,6 +636,7 @@ impl TurntableImu {
             }
             (ta, tha) = (tb, thb);
         }
+        self.cuts[0] = cuts;
         acc / (t1 - t0)
     }
 
@@ -636,11 +682,22 @@ impl TurntableImu {
         let turn_err = |c: &AxisProfile, a0: f64, a1: f64| (a1 - a0) - (c.angle(t1) - c.angle(t0));
         let still = self.outer_still(t0, t1);
         if let Some(d) = self.dual.as_ref().filter(|_| !still) {
-            p.c_mean = self.dual_mean_c_g_b(d, t0, t1);
+            let mut scratch = core::mem::take(&mut self.cuts);
+            p.c_mean = self.dual_mean_c_g_b(d, t0, t1, &mut scratch);
+            self.cuts = scratch;
             // As on one axis, the computer removes each axis's commanded turn, so each rate
             // error stays along its axis: the inner one at the mid-interval outer angle.
-            let inner_err = turn_err(&self.commanded, th0, th1);
-            let outer_err = turn_err(&d.commanded, d.motion.angle(t0), d.motion.angle(t1));
+            let [inner_exact, outer_exact] = self.commanded_exact;
+            let inner_err = if inner_exact {
+                0.0
+            } else {
+                turn_err(&self.commanded, th0, th1)
+            };
+            let outer_err = if outer_exact {
+                0.0
+            } else {
+                turn_err(&d.commanded, d.motion.angle(t0), d.motion.angle(t1))
+            };
             if inner_err != 0.0 || outer_err != 0.0 {
                 let spin_b = d.chain.spin_axis_b(d.motion.angle(0.5 * (t0 + t1)));
                 let outer_b = d.chain.outer_axis_b() * outer_err;
@@ -653,7 +710,7 @@ impl TurntableImu {
         if self.tilted == TiltedSensors::Gyros {
             p.c_mean_s = Some(self.mean_c_s_b(t0, t1, th0, th1));
         }
-        if self.structure == Structure::Traditional {
+        if self.structure == Structure::Traditional && !self.commanded_exact[0] {
             // Eq. (2): the computer removes the commanded table turn from the rotating z gyro,
             // so the rate error δΩ stays in it, along the spin axis.
             let e = turn_err(&self.commanded, th0, th1);

@@ -70,7 +70,10 @@ fn main() {
         .find_map(|a| a.parse().ok())
         .unwrap_or(15);
     let axes = std::env::args().any(|a| a == "axes");
-    let only: Vec<String> = std::env::args().skip(1).filter(|a| a.contains('/')).collect();
+    let only: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| a.contains('/'))
+        .collect();
     let cpu = thread_cpu_s().is_some();
     let clock = if cpu { "thread CPU" } else { "wall-clock" };
     let (name, rows) = if axes {

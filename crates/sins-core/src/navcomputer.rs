@@ -43,6 +43,7 @@
 use crate::frames::{Quat, Rot, Vec3, B, G, N};
 use crate::gimbal::ChainMatrices;
 use crate::imu::{RawImu, TableReading};
+use crate::math::sin_cos;
 use crate::turntable::{Geometry, GeometryMatrices, Structure, TiltedSensors, TurntableConfig};
 use nalgebra::{Matrix3, Vector3};
 
@@ -64,6 +65,10 @@ pub struct NavComputer {
     /// subtracts, rad. Every sensor then sits on the inner gimbal, so the outputs are the
     /// g increments and only the reported attitude needs the table.
     dual: Option<(ChainMatrices, f64)>,
+    /// An outer angle (reading less offset, rad) and its (sin, cos), kept by
+    /// [`Self::track_outer`]: a step scheme's outer axis stands still most of the time, so
+    /// the attitude of every evaluated sample would otherwise take the same sine again.
+    outer_trig: (f64, (f64, f64)),
 }
 
 impl NavComputer {
@@ -80,6 +85,7 @@ impl NavComputer {
             nominal: *assumed == Geometry::nominal(),
             encoder_offset_rad: 0.0,
             dual: None,
+            outer_trig: (f64::NAN, (0.0, 0.0)),
         }
     }
 
@@ -125,8 +131,29 @@ impl NavComputer {
     pub fn c_g_b(&self, reading: TableReading) -> Rot<G, B> {
         let inner = self.table_angle(reading.inner_rad);
         match &self.dual {
-            Some((chain, offset)) => chain.c_g_b(reading.outer_rad - offset, inner),
+            Some((chain, offset)) => {
+                let outer = reading.outer_rad - offset;
+                // The kept sine is sin_cos of the same angle, so the product is the same.
+                let sc = match self.outer_trig {
+                    (a, sc) if a == outer => sc,
+                    _ => sin_cos(outer),
+                };
+                chain.c_g_b_sc(sc, sin_cos(inner))
+            }
             None => self.geo.c_g_b(inner),
+        }
+    }
+
+    /// Keeps the (sin, cos) of the outer angle of a dual-axis table's encoder reading
+    /// `outer_rad` for [`Self::c_g_b`] (which computes it for any other reading); nothing on a
+    /// single-axis table. A run calls it with each interval's closing reading.
+    #[inline]
+    pub fn track_outer(&mut self, outer_rad: f64) {
+        if let Some((_, offset)) = &self.dual {
+            let outer = outer_rad - offset;
+            if outer != self.outer_trig.0 {
+                self.outer_trig = (outer, sin_cos(outer));
+            }
         }
     }
 

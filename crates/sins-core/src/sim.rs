@@ -13,7 +13,7 @@ use crate::attitude::Euler;
 use crate::earth::{EarthState, LatTrig, Position};
 use crate::errors::{ErrorSample, Summary};
 use crate::frames::{Rot, Vec3, B, G, N};
-use crate::imu::TurntableImu;
+use crate::imu::{TableReading, TurntableImu};
 use crate::mechanization::{HeightReference, Mechanization, NavState};
 use crate::nav::{FidelityMode, Initialisation, NavConfig, VerticalChannel};
 use crate::navcomputer::NavComputer;
@@ -143,6 +143,20 @@ pub struct RunChain {
     errors: ErrorSample,
     delta_theta: [f64; 3],
     delta_v: [f64; 3],
+    /// The encoder readings at the latest instant (physical mode: the closing readings of
+    /// the last interval's `sense`, which are `imu.readings` at its end, so they need not be
+    /// read again for the attitude).
+    reading: TableReading,
+    /// The Earth at the truth's latest latitude, height and velocity (as bits), which a
+    /// vehicle at rest keeps for the whole run: the same inputs give the same state.
+    truth_earth: Option<([u64; 5], EarthState)>,
+}
+
+/// The bits of the inputs of the Earth state at a truth state (longitude does not enter).
+#[inline]
+fn earth_key(truth: &TruthState) -> [u64; 5] {
+    let v = truth.v_n;
+    [truth.pos.lat, truth.pos.height, v.x(), v.y(), v.z()].map(f64::to_bits)
 }
 
 /// Applies the initial errors of `nav` to the true start state.
@@ -173,6 +187,7 @@ impl RunChain {
         let (euler, v_n, pos) = initial_nav_state(start, &cfg.nav);
         let c_b_n = euler.to_c_b_n();
         let vertical = cfg.nav.vertical;
+        let reading = imu.readings(start.t);
         let nav = match cfg.nav.mode {
             FidelityMode::Equivalent => Navigator::Equivalent(Mechanization::new(
                 NavState {
@@ -184,7 +199,8 @@ impl RunChain {
                 vertical,
             )),
             FidelityMode::Physical => {
-                let comp = NavComputer::for_table(&cfg.turntable);
+                let mut comp = NavComputer::for_table(&cfg.turntable);
+                comp.track_outer(reading.outer_rad);
                 let q = match cfg.nav.init {
                     // An alignment finds the attitude of the frame it navigates: the true g
                     // (turned as the body by any initial attitude error).
@@ -211,6 +227,8 @@ impl RunChain {
             },
             delta_theta: [0.0; 3],
             delta_v: [0.0; 3],
+            reading,
+            truth_earth: None,
         };
         chain.evaluate(start);
         chain
@@ -225,8 +243,7 @@ impl RunChain {
             }
             Navigator::Physical(m, comp) => {
                 let s = m.state();
-                let reading = self.imu.readings(self.truth.t);
-                (comp.body_attitude(&s.q_x_n, reading), s.v_n, s.pos)
+                (comp.body_attitude(&s.q_x_n, self.reading), s.v_n, s.pos)
             }
         }
     }
@@ -236,7 +253,15 @@ impl RunChain {
         self.truth = *truth;
         let (c_b_n, v_n, pos) = self.nav_solution();
         self.nav_euler = Euler::from_c_b_n(&c_b_n);
-        let earth = self.lat_trig.earth(&truth.pos, &truth.v_n);
+        let key = earth_key(truth);
+        let earth = match self.truth_earth {
+            Some((k, e)) if k == key => e,
+            _ => {
+                let e = self.lat_trig.earth(&truth.pos, &truth.v_n);
+                self.truth_earth = Some((key, e));
+                e
+            }
+        };
         self.errors = ErrorSample::with_earth(
             truth.t,
             &self.nav_euler,
@@ -268,6 +293,11 @@ impl RunChain {
             }
             Navigator::Physical(m, comp) => {
                 let raw = self.imu.sense(iv);
+                self.reading = TableReading {
+                    inner_rad: raw.encoder[1],
+                    outer_rad: raw.encoder_outer[1],
+                };
+                comp.track_outer(raw.encoder_outer[1]);
                 let (dth, dv) = comp.increments(&raw);
                 m.update(&dth, &dv, reference);
                 (dth.raw(), dv.raw())

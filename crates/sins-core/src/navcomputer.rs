@@ -296,6 +296,61 @@ mod tests {
     use crate::math::DEG;
     use crate::turntable::Schedule;
 
+    /// The outer sine [`NavComputer::track_outer`] keeps changes no attitude: on a dual-axis
+    /// table with every angle of the chain tilted and both encoder offsets assumed, C_g^b of
+    /// a tracking computer equals bit for bit the nine-matrix chain evaluated afresh,
+    /// ChainMatrices::c_g_b(outer − offset, inner − offset), for readings at the tracked outer
+    /// angle and at others (a stale sine must not be used), and a computer that never
+    /// tracked gives the same. Exact equality: the kept value is the same sin_cos of the same
+    /// angle, so anything short of the same bits is a defect.
+    #[test]
+    fn the_kept_outer_sine_gives_the_chain_bit_for_bit() {
+        let geometry = Geometry {
+            tilt_gs: [1.2 * DEG, 1.3 * DEG, 1.5 * DEG],
+            tilt_sf: [0.5 * DEG, -0.3 * DEG, 0.2 * DEG],
+            fixed_to_body: [0.05 * DEG, 0.1 * DEG, -0.2 * DEG],
+        };
+        let mut table = TurntableConfig {
+            scheme: Some(crate::scheme::preset(
+                crate::scheme::SchemePreset::SixteenPositionImproved,
+                crate::scheme::OuterAxis::Y,
+            )),
+            structure: Structure::Traditional,
+            geometry,
+            assumed: crate::turntable::AssumedGeometry::True,
+            ..TurntableConfig::default()
+        };
+        table.encoder.bias_rad = 3e-4;
+        table.outer.encoder.bias_rad = -2e-4;
+        table.outer.tilt = [1e-3, -2e-3, 5e-4];
+        assert!(table.is_dual());
+        let assumed = table.assumed_geometry();
+        let outer = table.assumed_outer().unwrap();
+        let chain = ChainMatrices::new(&assumed, table.outer_axis, &outer);
+        let (off_i, off_o) = (table.assumed_encoder_offset_rad(), outer.encoder.bias_rad);
+        assert!(off_i != 0.0 && off_o != 0.0);
+        let fresh = NavComputer::for_table(&table);
+        let mut tracking = fresh.clone();
+        for tracked in [0.0, 1.3, -2.9] {
+            tracking.track_outer(tracked);
+            for outer_rad in [tracked, tracked + 1e-9, 0.7] {
+                for inner_rad in [0.0, 0.4, -3.1, 2.2] {
+                    let r = TableReading {
+                        inner_rad,
+                        outer_rad,
+                    };
+                    let want = chain.c_g_b(outer_rad - off_o, inner_rad - off_i).matrix();
+                    for (who, comp) in [("tracking", &tracking), ("fresh", &fresh)] {
+                        let got = comp.c_g_b(r).matrix();
+                        for (g, w) in got.iter().zip(want.iter()) {
+                            assert_eq!(g.to_bits(), w.to_bits(), "{who} at {r:?}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     /// The maps the analytic model uses are the computer's own rebuild: the rebuilt
     /// increments are linear in the six outputs (the table-rate term aside), so for any
     /// output perturbation δ, increments(raw + δ) − increments(raw) = K δ with K the gyro map

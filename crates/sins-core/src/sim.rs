@@ -147,16 +147,24 @@ pub struct RunChain {
     /// the last interval's `sense`, which are `imu.readings` at its end, so they need not be
     /// read again for the attitude).
     reading: TableReading,
-    /// The Earth at the truth's latest latitude, height and velocity (as bits), which a
-    /// vehicle at rest keeps for the whole run: the same inputs give the same state.
-    truth_earth: Option<([u64; 5], EarthState)>,
+    /// The Earth at the truth's latest latitude, height and velocity, which a vehicle at
+    /// rest keeps for the whole run: the same inputs give the same state.
+    truth_earth: Option<([f64; 5], EarthState)>,
 }
 
-/// The bits of the inputs of the Earth state at a truth state (longitude does not enter).
+/// The inputs of the Earth state at a truth state (longitude does not enter).
 #[inline]
-fn earth_key(truth: &TruthState) -> [u64; 5] {
+fn earth_key(truth: &TruthState) -> [f64; 5] {
     let v = truth.v_n;
-    [truth.pos.lat, truth.pos.height, v.x(), v.y(), v.z()].map(f64::to_bits)
+    [truth.pos.lat, truth.pos.height, v.x(), v.y(), v.z()]
+}
+
+/// Whether two keys are equal as numbers. Compared as f64 (not as bits, which LLVM turns
+/// into a `memcmp` call): NaN then never matches, and ±0 do, which may flip the sign of a
+/// zero in the Earth rate terms but leaves the radii and cos L the errors read.
+#[inline]
+fn same_key(a: &[f64; 5], b: &[f64; 5]) -> bool {
+    a[0] == b[0] && a[1] == b[1] && a[2] == b[2] && a[3] == b[3] && a[4] == b[4]
 }
 
 /// Applies the initial errors of `nav` to the true start state.
@@ -255,7 +263,7 @@ impl RunChain {
         self.nav_euler = Euler::from_c_b_n(&c_b_n);
         let key = earth_key(truth);
         let earth = match self.truth_earth {
-            Some((k, e)) if k == key => e,
+            Some((k, e)) if same_key(&k, &key) => e,
             _ => {
                 let e = self.lat_trig.earth(&truth.pos, &truth.v_n);
                 self.truth_earth = Some((key, e));

@@ -162,6 +162,12 @@ pub fn sinc(x: f64) -> f64 {
 /// Wraps an angle in radians to (−π, π].
 #[inline]
 pub fn wrap_pi(x: f64) -> f64 {
+    // Every error angle of a run is small: for |x| < 3, (x + π)/2π lies in (0.02, 0.98), so
+    // the floor below is 0 and y = x − 0 = x (for −0 too). Returning x skips the floor, a
+    // library call on baseline x86-64 (three per evaluated sample), with the same bits.
+    if x.abs() < 3.0 {
+        return x;
+    }
     let two_pi = 2.0 * PI;
     let mut y = x - two_pi * floor((x + PI) / two_pi);
     // floor maps x = π to −π; the convention is (−π, π].
@@ -188,4 +194,38 @@ pub fn gauss_legendre_4(a: f64, b: f64) -> [(f64, f64); 4] {
         (m + h * X[0], h * W[0]),
         (m + h * X[1], h * W[1]),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The |x| < 3 shortcut of [`wrap_pi`] returns what the floor formula gives, bit for
+    /// bit: the formula is written out here and compared over a dense sweep of (−3, 3)
+    /// (steps of 1e-3 with offsets of a few ulps), ±0, the tiniest numbers and the values
+    /// next to ±3 on both sides. Exact equality is the claim (the shortcut is x − 2π·0);
+    /// a shortcut range too wide (past π) would return an unwrapped angle and fail.
+    #[test]
+    fn the_small_angle_shortcut_of_wrap_pi_is_the_formula() {
+        let formula = |x: f64| {
+            let two_pi = 2.0 * PI;
+            let mut y = x - two_pi * floor((x + PI) / two_pi);
+            if y <= -PI {
+                y += two_pi;
+            }
+            y
+        };
+        let mut xs = alloc::vec![0.0, -0.0, 5e-324, -5e-324, f64::MIN_POSITIVE];
+        for k in -3000..=3000 {
+            let x = k as f64 * 1e-3;
+            xs.extend([x, f64::from_bits(x.to_bits() + 1), -f64::from_bits(x.to_bits() + 3)]);
+        }
+        for edge in [3.0_f64, -3.0] {
+            let below = f64::from_bits(edge.abs().to_bits() - 1).copysign(edge);
+            xs.extend([edge, below, 3.1 * edge.signum(), PI * edge.signum()]);
+        }
+        for x in xs {
+            assert_eq!(wrap_pi(x).to_bits(), formula(x).to_bits(), "{x:e}");
+        }
+    }
 }

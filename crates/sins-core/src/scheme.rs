@@ -232,29 +232,33 @@ impl AxisProfile {
         match self.segments.len() {
             0 => None,
             1 if self.period_s.is_infinite() => Some((0, t, 0.0)),
-            _ => {
-                let (tp, base) = if self.period_s.is_infinite() {
-                    // Run once: no period to fold t into.
-                    (t, 0.0)
-                } else {
-                    let q = t / self.period_s;
-                    // floor(q) is the hinted n exactly when n ≤ q < n + 1 (n a whole number
-                    // far below 2⁵³, so n + 1 is exact); NaN fails both and takes floor.
-                    let hinted = f64::from_bits(self.hint.period.load(Relaxed));
-                    let n = if hinted <= q && q < hinted + 1.0 {
-                        hinted
-                    } else {
-                        let n = crate::math::floor(q);
-                        self.hint.period.store(n.to_bits(), Relaxed);
-                        n
-                    };
-                    (t - n * self.period_s, n * self.angle_per_period)
-                };
-                let i = self.segment_of(tp);
-                let (ts, a0) = self.starts[i];
-                Some((i, tp - ts, base + a0))
-            }
+            _ => Some(self.locate_in_segments(t)),
         }
+    }
+
+    /// [`Self::locate`] for a profile of several segments or a finite period (out of line,
+    /// so that the two trivial cases above stay inlined where the angle is asked).
+    fn locate_in_segments(&self, t: f64) -> (usize, f64, f64) {
+        let (tp, base) = if self.period_s.is_infinite() {
+            // Run once: no period to fold t into.
+            (t, 0.0)
+        } else {
+            let q = t / self.period_s;
+            // floor(q) is the hinted n exactly when n ≤ q < n + 1 (n a whole number
+            // far below 2⁵³, so n + 1 is exact); NaN fails both and takes floor.
+            let hinted = f64::from_bits(self.hint.period.load(Relaxed));
+            let n = if hinted <= q && q < hinted + 1.0 {
+                hinted
+            } else {
+                let n = crate::math::floor(q);
+                self.hint.period.store(n.to_bits(), Relaxed);
+                n
+            };
+            (t - n * self.period_s, n * self.angle_per_period)
+        };
+        let i = self.segment_of(tp);
+        let (ts, a0) = self.starts[i];
+        (i, tp - ts, base + a0)
     }
 
     /// The segment that time `tp` into the period falls in: the last one whose start is at

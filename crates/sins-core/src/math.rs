@@ -218,7 +218,11 @@ mod tests {
         let mut xs = alloc::vec![0.0, -0.0, 5e-324, -5e-324, f64::MIN_POSITIVE];
         for k in -3000..=3000 {
             let x = k as f64 * 1e-3;
-            xs.extend([x, f64::from_bits(x.to_bits() + 1), -f64::from_bits(x.to_bits() + 3)]);
+            xs.extend([
+                x,
+                f64::from_bits(x.to_bits() + 1),
+                -f64::from_bits(x.to_bits() + 3),
+            ]);
         }
         for edge in [3.0_f64, -3.0] {
             let below = f64::from_bits(edge.abs().to_bits() - 1).copysign(edge);

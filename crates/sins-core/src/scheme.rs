@@ -24,7 +24,7 @@ use crate::words::word_enum;
 use alloc::string::String;
 use alloc::vec::Vec;
 use alloc::{format, vec};
-use core::sync::atomic::{AtomicU64, AtomicUsize, Ordering::Relaxed};
+use core::sync::atomic::{AtomicU32, AtomicUsize, Ordering::Relaxed};
 use nalgebra::{Matrix3, Vector3};
 
 word_enum! {
@@ -144,19 +144,23 @@ pub struct AxisProfile {
 /// scan over a step scheme's 16-32 segments. The check accepts exactly the answer the full
 /// search gives (see `locate`), so the hint changes no result. Atomics (relaxed: a plain
 /// load and store) rather than `Cell` keep the profile `Sync`; profiles shared between
-/// threads then race only on which valid hint they try first.
+/// threads then race only on which valid hint they try first. 32-bit ones, which every
+/// target with atomics has (thumbv7em has no 64-bit atomics).
 #[derive(Debug, Default)]
 struct LocateHint {
-    /// The period index n as f64 bits (NaN bits before the first call).
-    period: AtomicU64,
+    /// The period index n (`NO_PERIOD` before the first call or for an n out of range).
+    period: AtomicU32,
     /// The segment index.
     segment: AtomicUsize,
 }
 
+/// No period index hinted.
+const NO_PERIOD: u32 = u32::MAX;
+
 impl LocateHint {
     fn new() -> Self {
         Self {
-            period: AtomicU64::new(f64::NAN.to_bits()),
+            period: AtomicU32::new(NO_PERIOD),
             segment: AtomicUsize::new(0),
         }
     }
@@ -165,7 +169,7 @@ impl LocateHint {
 impl Clone for LocateHint {
     fn clone(&self) -> Self {
         Self {
-            period: AtomicU64::new(self.period.load(Relaxed)),
+            period: AtomicU32::new(self.period.load(Relaxed)),
             segment: AtomicUsize::new(self.segment.load(Relaxed)),
         }
     }
@@ -244,14 +248,19 @@ impl AxisProfile {
             (t, 0.0)
         } else {
             let q = t / self.period_s;
-            // floor(q) is the hinted n exactly when n ≤ q < n + 1 (n a whole number
-            // far below 2⁵³, so n + 1 is exact); NaN fails both and takes floor.
-            let hinted = f64::from_bits(self.hint.period.load(Relaxed));
-            let n = if hinted <= q && q < hinted + 1.0 {
+            // floor(q) is the hinted n, bits and all, exactly when n ≤ q < n + 1 and q is
+            // not −0 (whose floor is −0): n is a whole number in [0, 2³²), so n + 1 is
+            // exact and floor(q) = +n. NaN fails the comparisons and takes floor.
+            let h = self.hint.period.load(Relaxed);
+            let hinted = f64::from(h);
+            let n = if h != NO_PERIOD && hinted <= q && q < hinted + 1.0 && q.is_sign_positive() {
                 hinted
             } else {
                 let n = crate::math::floor(q);
-                self.hint.period.store(n.to_bits(), Relaxed);
+                let fits = (0.0..f64::from(NO_PERIOD)).contains(&n);
+                self.hint
+                    .period
+                    .store(if fits { n as u32 } else { NO_PERIOD }, Relaxed);
                 n
             };
             (t - n * self.period_s, n * self.angle_per_period)

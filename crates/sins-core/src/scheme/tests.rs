@@ -567,6 +567,8 @@ fn the_locate_hint_gives_the_full_search_bit_for_bit() {
         for &b in &bp {
             times.extend([b, 3.0 * period + b, b - 1e-9, 0.0, 7.0 * period - b]);
         }
+        // −0 after a hint of period 0 (its floor is −0, not the hinted +0).
+        times.extend([0.0, 0.01, -0.0, 0.0]);
         for t in times {
             let want = full(p, t);
             let got = (p.angle(t), p.rate(t), p.accel(t));

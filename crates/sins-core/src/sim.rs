@@ -148,8 +148,9 @@ pub struct RunChain {
     /// read again for the attitude).
     reading: TableReading,
     /// The Earth at the truth's latest latitude, height and velocity, which a vehicle at
-    /// rest keeps for the whole run: the same inputs give the same state.
-    truth_earth: Option<([f64; 5], EarthState)>,
+    /// rest keeps for the whole run: the same inputs give the same state. A NaN key (at the
+    /// start) matches nothing.
+    truth_earth: ([f64; 5], EarthState),
 }
 
 /// The inputs of the Earth state at a truth state (longitude does not enter).
@@ -236,7 +237,7 @@ impl RunChain {
             delta_theta: [0.0; 3],
             delta_v: [0.0; 3],
             reading,
-            truth_earth: None,
+            truth_earth: ([f64::NAN; 5], EarthState::new(&start.pos, &start.v_n)),
         };
         chain.evaluate(start);
         chain
@@ -262,14 +263,10 @@ impl RunChain {
         let (c_b_n, v_n, pos) = self.nav_solution();
         self.nav_euler = Euler::from_c_b_n(&c_b_n);
         let key = earth_key(truth);
-        let earth = match self.truth_earth {
-            Some((k, e)) if same_key(&k, &key) => e,
-            _ => {
-                let e = self.lat_trig.earth(&truth.pos, &truth.v_n);
-                self.truth_earth = Some((key, e));
-                e
-            }
-        };
+        if !same_key(&self.truth_earth.0, &key) {
+            self.truth_earth = (key, self.lat_trig.earth(&truth.pos, &truth.v_n));
+        }
+        let earth = &self.truth_earth.1;
         self.errors = ErrorSample::with_earth(
             truth.t,
             &self.nav_euler,
@@ -278,7 +275,7 @@ impl RunChain {
             &truth.euler,
             &truth.v_n,
             &truth.pos,
-            &earth,
+            earth,
         );
         self.summary.push(&self.errors);
     }

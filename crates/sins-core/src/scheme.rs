@@ -24,6 +24,7 @@ use crate::words::word_enum;
 use alloc::string::String;
 use alloc::vec::Vec;
 use alloc::{format, vec};
+use core::sync::atomic::{AtomicU32, AtomicUsize, Ordering::Relaxed};
 use nalgebra::{Matrix3, Vector3};
 
 word_enum! {
@@ -132,6 +133,53 @@ pub struct AxisProfile {
     angle_per_period: f64,
     /// Segment start times and start angles within one period.
     starts: Vec<(f64, f64)>,
+    /// Where the last `locate` landed, to try first.
+    hint: LocateHint,
+}
+
+/// The period index and segment the last [`AxisProfile::locate`] found. A run asks for
+/// nearly the same instant many times per interval (both ends, the middle, rate and
+/// acceleration checks) and steps forward, so the answer is almost always the last one or
+/// its next segment; checking that is a few comparisons against a libm `floor` and a linear
+/// scan over a step scheme's 16-32 segments. The check accepts exactly the answer the full
+/// search gives (see `locate`), so the hint changes no result. Atomics (relaxed: a plain
+/// load and store) rather than `Cell` keep the profile `Sync`; profiles shared between
+/// threads then race only on which valid hint they try first. 32-bit ones, which every
+/// target with atomics has (thumbv7em has no 64-bit atomics).
+#[derive(Debug, Default)]
+struct LocateHint {
+    /// The period index n (`NO_PERIOD` before the first call or for an n out of range).
+    period: AtomicU32,
+    /// The segment index.
+    segment: AtomicUsize,
+}
+
+/// No period index hinted.
+const NO_PERIOD: u32 = u32::MAX;
+
+impl LocateHint {
+    fn new() -> Self {
+        Self {
+            period: AtomicU32::new(NO_PERIOD),
+            segment: AtomicUsize::new(0),
+        }
+    }
+}
+
+impl Clone for LocateHint {
+    fn clone(&self) -> Self {
+        Self {
+            period: AtomicU32::new(self.period.load(Relaxed)),
+            segment: AtomicUsize::new(self.segment.load(Relaxed)),
+        }
+    }
+}
+
+/// A hint is no part of a profile's value.
+impl PartialEq for LocateHint {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl AxisProfile {
@@ -152,6 +200,7 @@ impl AxisProfile {
             period_s: t,
             angle_per_period: a,
             starts,
+            hint: LocateHint::new(),
         }
     }
 
@@ -187,25 +236,70 @@ impl AxisProfile {
         match self.segments.len() {
             0 => None,
             1 if self.period_s.is_infinite() => Some((0, t, 0.0)),
-            _ => {
-                let (tp, base) = if self.period_s.is_infinite() {
-                    // Run once: no period to fold t into.
-                    (t, 0.0)
-                } else {
-                    let n = crate::math::floor(t / self.period_s);
-                    (t - n * self.period_s, n * self.angle_per_period)
-                };
-                let mut i = self.segments.len() - 1;
-                for (k, s) in self.starts.iter().enumerate().skip(1) {
-                    if tp < s.0 {
-                        i = k - 1;
-                        break;
-                    }
-                }
-                let (ts, a0) = self.starts[i];
-                Some((i, tp - ts, base + a0))
+            _ => Some(self.locate_in_segments(t)),
+        }
+    }
+
+    /// [`Self::locate`] for a profile of several segments or a finite period (out of line,
+    /// so that the two trivial cases above stay inlined where the angle is asked).
+    fn locate_in_segments(&self, t: f64) -> (usize, f64, f64) {
+        let (tp, base) = if self.period_s.is_infinite() {
+            // Run once: no period to fold t into.
+            (t, 0.0)
+        } else {
+            let q = t / self.period_s;
+            // floor(q) is the hinted n, bits and all, exactly when n ≤ q < n + 1 and q is
+            // not −0 (whose floor is −0): n is a whole number in [0, 2³²), so n + 1 is
+            // exact and floor(q) = +n. NaN fails the comparisons and takes floor.
+            let h = self.hint.period.load(Relaxed);
+            let hinted = f64::from(h);
+            let n = if h != NO_PERIOD && hinted <= q && q < hinted + 1.0 && q.is_sign_positive() {
+                hinted
+            } else {
+                let n = crate::math::floor(q);
+                let fits = (0.0..f64::from(NO_PERIOD)).contains(&n);
+                self.hint
+                    .period
+                    .store(if fits { n as u32 } else { NO_PERIOD }, Relaxed);
+                n
+            };
+            (t - n * self.period_s, n * self.angle_per_period)
+        };
+        let i = self.segment_of(tp);
+        let (ts, a0) = self.starts[i];
+        (i, tp - ts, base + a0)
+    }
+
+    /// The segment that time `tp` into the period falls in: the last one whose start is at
+    /// or before `tp` (the first when `tp` is before the second's start, the last when after
+    /// every start), as a linear scan for the first start after `tp` finds it. Segment i is
+    /// that answer exactly when (i = 0 or start_i ≤ tp) and (i is the last or tp < start_{i+1}):
+    /// the starts do not decrease, so then no earlier start lies after `tp` and the next one
+    /// does. The hinted segment and its successor are checked so before scanning.
+    #[inline]
+    fn segment_of(&self, tp: f64) -> usize {
+        let n = self.starts.len();
+        let fits = |i: usize| {
+            (i == 0 || self.starts[i].0 <= tp) && (i + 1 == n || tp < self.starts[i + 1].0)
+        };
+        let h = self.hint.segment.load(Relaxed);
+        if h < n && fits(h) {
+            return h;
+        }
+        let next = if h + 1 < n { h + 1 } else { 0 };
+        if fits(next) {
+            self.hint.segment.store(next, Relaxed);
+            return next;
+        }
+        let mut i = n - 1;
+        for (k, s) in self.starts.iter().enumerate().skip(1) {
+            if tp < s.0 {
+                i = k - 1;
+                break;
             }
         }
+        self.hint.segment.store(i, Relaxed);
+        i
     }
 
     /// True angle θ(t), rad.

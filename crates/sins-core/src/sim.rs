@@ -13,7 +13,7 @@ use crate::attitude::Euler;
 use crate::earth::{EarthState, LatTrig, Position};
 use crate::errors::{ErrorSample, Summary};
 use crate::frames::{Rot, Vec3, B, G, N};
-use crate::imu::TurntableImu;
+use crate::imu::{TableReading, TurntableImu};
 use crate::mechanization::{HeightReference, Mechanization, NavState};
 use crate::nav::{FidelityMode, Initialisation, NavConfig, VerticalChannel};
 use crate::navcomputer::NavComputer;
@@ -143,6 +143,29 @@ pub struct RunChain {
     errors: ErrorSample,
     delta_theta: [f64; 3],
     delta_v: [f64; 3],
+    /// The encoder readings at the latest instant (physical mode: the closing readings of
+    /// the last interval's `sense`, which are `imu.readings` at its end, so they need not be
+    /// read again for the attitude).
+    reading: TableReading,
+    /// The Earth at the truth's latest latitude, height and velocity, which a vehicle at
+    /// rest keeps for the whole run: the same inputs give the same state. A NaN key (at the
+    /// start) matches nothing.
+    truth_earth: ([f64; 5], EarthState),
+}
+
+/// The inputs of the Earth state at a truth state (longitude does not enter).
+#[inline]
+fn earth_key(truth: &TruthState) -> [f64; 5] {
+    let v = truth.v_n;
+    [truth.pos.lat, truth.pos.height, v.x(), v.y(), v.z()]
+}
+
+/// Whether two keys are equal as numbers. Compared as f64 (not as bits, which LLVM turns
+/// into a `memcmp` call): NaN then never matches, and ±0 do, which may flip the sign of a
+/// zero in the Earth rate terms but leaves the radii and cos L the errors read.
+#[inline]
+fn same_key(a: &[f64; 5], b: &[f64; 5]) -> bool {
+    a[0] == b[0] && a[1] == b[1] && a[2] == b[2] && a[3] == b[3] && a[4] == b[4]
 }
 
 /// Applies the initial errors of `nav` to the true start state.
@@ -173,6 +196,7 @@ impl RunChain {
         let (euler, v_n, pos) = initial_nav_state(start, &cfg.nav);
         let c_b_n = euler.to_c_b_n();
         let vertical = cfg.nav.vertical;
+        let reading = imu.readings(start.t);
         let nav = match cfg.nav.mode {
             FidelityMode::Equivalent => Navigator::Equivalent(Mechanization::new(
                 NavState {
@@ -184,7 +208,8 @@ impl RunChain {
                 vertical,
             )),
             FidelityMode::Physical => {
-                let comp = NavComputer::for_table(&cfg.turntable);
+                let mut comp = NavComputer::for_table(&cfg.turntable);
+                comp.track_outer(reading.outer_rad);
                 let q = match cfg.nav.init {
                     // An alignment finds the attitude of the frame it navigates: the true g
                     // (turned as the body by any initial attitude error).
@@ -211,6 +236,8 @@ impl RunChain {
             },
             delta_theta: [0.0; 3],
             delta_v: [0.0; 3],
+            reading,
+            truth_earth: ([f64::NAN; 5], EarthState::new(&start.pos, &start.v_n)),
         };
         chain.evaluate(start);
         chain
@@ -225,8 +252,7 @@ impl RunChain {
             }
             Navigator::Physical(m, comp) => {
                 let s = m.state();
-                let reading = self.imu.readings(self.truth.t);
-                (comp.body_attitude(&s.q_x_n, reading), s.v_n, s.pos)
+                (comp.body_attitude(&s.q_x_n, self.reading), s.v_n, s.pos)
             }
         }
     }
@@ -236,7 +262,11 @@ impl RunChain {
         self.truth = *truth;
         let (c_b_n, v_n, pos) = self.nav_solution();
         self.nav_euler = Euler::from_c_b_n(&c_b_n);
-        let earth = self.lat_trig.earth(&truth.pos, &truth.v_n);
+        let key = earth_key(truth);
+        if !same_key(&self.truth_earth.0, &key) {
+            self.truth_earth = (key, self.lat_trig.earth(&truth.pos, &truth.v_n));
+        }
+        let earth = &self.truth_earth.1;
         self.errors = ErrorSample::with_earth(
             truth.t,
             &self.nav_euler,
@@ -245,7 +275,7 @@ impl RunChain {
             &truth.euler,
             &truth.v_n,
             &truth.pos,
-            &earth,
+            earth,
         );
         self.summary.push(&self.errors);
     }
@@ -268,6 +298,11 @@ impl RunChain {
             }
             Navigator::Physical(m, comp) => {
                 let raw = self.imu.sense(iv);
+                self.reading = TableReading {
+                    inner_rad: raw.encoder[1],
+                    outer_rad: raw.encoder_outer[1],
+                };
+                comp.track_outer(raw.encoder_outer[1]);
                 let (dth, dv) = comp.increments(&raw);
                 m.update(&dth, &dv, reference);
                 (dth.raw(), dv.raw())

@@ -1427,6 +1427,67 @@ fn scheme_continuous_is_schedule_continuous_bit_for_bit() {
     assert_eq!(get("rotation_rate_dps"), "6.0");
 }
 
+/// `tolerance` and `budget` take `--scheme` (and `--scheme-file`) as `run` does, applied before
+/// `--set`: `--scheme 16-position-improved` writes the same files, byte for byte, as its
+/// spelling in keys (`turntable.schedule = "none"`, `turntable.scheme = …`), and a scheme
+/// beside a scheme file is refused with exit 2.
+#[test]
+fn tolerance_and_budget_take_a_scheme_as_run_does() {
+    let d = scratch_dir("cli_scheme_tolerance_budget");
+    let common = [
+        "--set",
+        "duration_s=60",
+        "--set",
+        "turntable.structure=traditional",
+        "--set",
+        "nav.mode=physical",
+    ];
+    let by_flag = ["--scheme", "16-position-improved"];
+    let by_keys = [
+        "--set",
+        "turntable.schedule=none",
+        "--set",
+        "turntable.scheme=16-position-improved",
+    ];
+    for (cmd, extra, file) in [
+        (
+            "tolerance",
+            &["--budget", "heading_err_deg=0.01"][..],
+            "tolerance.json",
+        ),
+        ("budget", &[][..], "budget.csv"),
+    ] {
+        let mut texts = Vec::new();
+        for (out, spelling) in [("flag", &by_flag[..]), ("keys", &by_keys[..])] {
+            let out = format!("{cmd}-{out}");
+            let mut args = vec![cmd, "static", "--out", out.as_str()];
+            args.extend(spelling);
+            args.extend(common);
+            args.extend(extra);
+            let (code, _, err) = sinsrot(&d, &args);
+            assert_eq!(code, 0, "{args:?}: {err}");
+            texts.push(std::fs::read(d.join(&out).join(file)).unwrap());
+        }
+        assert!(
+            texts[0] == texts[1],
+            "{cmd}: {file} differs between --scheme and its keys"
+        );
+        let (code, _, err) = sinsrot(
+            &d,
+            &[
+                cmd,
+                "static",
+                "--scheme",
+                "4-stage",
+                "--scheme-file",
+                "x.toml",
+            ],
+        );
+        assert_eq!(code, 2, "{cmd}: {err}");
+        assert!(err.contains("--scheme-file"), "{cmd}: {err}");
+    }
+}
+
 /// A sweep over schemes: one run per scheme, the `scheme` column naming each.
 #[test]
 fn sweep_over_schemes_has_a_scheme_column() {

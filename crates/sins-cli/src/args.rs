@@ -79,6 +79,8 @@ pub struct BudgetArgs {
     /// Override a scenario key (value as a TOML literal).
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = key_value)]
     pub set: Vec<(String, String)>,
+    #[command(flatten)]
+    pub scheme: SchemeArgs,
     /// The instant of the `at` values, s [default: the end of the run].
     #[arg(long = "at", value_name = "SECONDS", value_parser = finite_seconds)]
     pub at_s: Option<f64>,
@@ -142,6 +144,8 @@ pub struct ToleranceArgs {
     /// Override a scenario key (value as a TOML literal).
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = key_value)]
     pub set: Vec<(String, String)>,
+    #[command(flatten)]
+    pub scheme: SchemeArgs,
     /// Output directory.
     #[arg(long, value_name = "DIR", default_value = "out/tolerance")]
     pub out: PathBuf,
@@ -198,6 +202,16 @@ pub struct RunArgs {
     /// in the MCAP log.
     #[arg(long)]
     pub analytic: bool,
+    #[command(flatten)]
+    pub scheme: SchemeArgs,
+    #[command(flatten)]
+    pub log: LogArgs,
+}
+
+/// `--scheme` and `--scheme-file`: what commands one scenario's table instead of its schedule
+/// (`run`, `tolerance`, `budget`; applied before `--set`).
+#[derive(Args, Debug, Clone, Default)]
+pub struct SchemeArgs {
     /// Command the table with a named scheme instead of its schedule (applied before --set).
     #[arg(long, value_name = "NAME", value_enum, conflicts_with = "scheme_file")]
     pub scheme: Option<SchemePreset>,
@@ -205,8 +219,6 @@ pub struct RunArgs {
     /// `[[turntable.steps]]`) instead of its schedule (applied before --set).
     #[arg(long = "scheme-file", value_name = "STEPS.toml")]
     pub scheme_file: Option<PathBuf>,
-    #[command(flatten)]
-    pub log: LogArgs,
 }
 
 /// `sinsrot sweep`.

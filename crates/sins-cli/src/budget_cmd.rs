@@ -18,7 +18,7 @@ use std::fmt::Write as _;
 /// `sinsrot budget`: returns the exit status.
 pub fn budget(a: &BudgetArgs) -> Result<i32, CliError> {
     let (label, base) = load_scenario(&a.scenario)?;
-    let scenario = base.with_overrides(&a.set)?;
+    let scenario = base.with_overrides(&crate::exec::scheme_then_set(&a.scheme, &a.set)?)?;
     let cfg = scenario.to_sim_config();
     sins_core::limits::checked_steps(&scenario).map_err(CliError::usage)?;
     let at_s = a.at_s.unwrap_or(cfg.steps() as f64 * cfg.dt_s());

@@ -36,9 +36,7 @@ pub fn dispatch(c: &Command) -> Result<i32, CliError> {
 /// `sinsrot run`.
 fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
     let (label, base) = load_scenario(&a.scenario)?;
-    let mut overrides = crate::exec::scheme_flag_overrides(a.scheme, a.scheme_file.as_deref())?;
-    overrides.extend(a.set.iter().cloned());
-    let scenario = base.with_overrides(&overrides)?;
+    let scenario = base.with_overrides(&crate::exec::scheme_then_set(&a.scheme, &a.set)?)?;
     check_limits(&scenario, a.log.log_rate_hz)?;
     let out = a
         .out

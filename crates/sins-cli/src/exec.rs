@@ -54,6 +54,17 @@ pub fn scheme_flag_overrides(
     Ok(sins_core::scenario::scheme_file_overrides(&text, path)?)
 }
 
+/// The overrides of one scenario's `--scheme`/`--scheme-file` and then its `--set`s, in the
+/// order they apply (`run`, `tolerance`, `budget`).
+pub fn scheme_then_set(
+    scheme: &crate::args::SchemeArgs,
+    set: &[(String, String)],
+) -> Result<Vec<(String, String)>, CliError> {
+    let mut overrides = scheme_flag_overrides(scheme.scheme, scheme.scheme_file.as_deref())?;
+    overrides.extend(set.iter().cloned());
+    Ok(overrides)
+}
+
 /// Checks a scenario against the run limits and `--log-rate` (if given) against its IMU
 /// rate; the error names the keys or the flag.
 pub fn check_limits(s: &Scenario, log_rate_hz: Option<f64>) -> Result<(), CliError> {

@@ -18,7 +18,7 @@ use std::fmt::Write as _;
 /// `sinsrot tolerance`: returns the exit status.
 pub fn tolerance(a: &ToleranceArgs) -> Result<i32, CliError> {
     let (label, base) = load_scenario(&a.scenario)?;
-    let scenario = base.with_overrides(&a.set)?;
+    let scenario = base.with_overrides(&crate::exec::scheme_then_set(&a.scheme, &a.set)?)?;
     let cfg = scenario.to_sim_config();
     check(&cfg).map_err(CliError::usage)?;
     sins_core::limits::checked_steps(&scenario).map_err(CliError::usage)?;

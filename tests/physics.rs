@@ -45,7 +45,7 @@ fn paper_position() -> Position {
 /// vertical Earth rate) is not linear in time: the two-sample correction leaves (T⁴/24)·ω × ω̈
 /// per update, here −(T⁴/24)·Ω_T³·e_z × ω^b_⊥, an east drift (ω_ie cos L)(Ω_T T)³/24 =
 /// 2.6e-14 rad/s at 50 Hz (its closed form is tested below, in
-/// [`a_turning_sensor_frame_leaves_the_two_sample_truncation_as_an_east_drift`]): 9.5e-11 rad
+/// [`a_turning_sensor_frame_leaves_the_two_sample_truncation_as_an_east_and_a_north_drift`]): 9.5e-11 rad
 /// in the hour, a tenth of the round-off below.
 ///
 /// Round-off, with u = 2⁻⁵³ ≈ 1.1e-16 and N = 3600 s · 50 Hz = 1.8e5 updates of T = 0.02 s:
@@ -87,47 +87,61 @@ fn ideal_sensors_static_and_land_navigate_onto_truth() {
 
 /// The one truncation that navigating a turning sensor frame adds, in closed form. With the
 /// table at Ω_T about the vertical, g turns at ω^g = (Ω_T + ω_ie sin L) e_z + R_z(−Ω_T t) a,
-/// a = ω_ie cos L north (in g at t = 0), so ω̈^g = −Ω_T² R_z(−Ω_T t) a and the two-sample
-/// correction (1/12) Δθ₋ × Δθ, exact for a rate linear in time, leaves (T⁴/24) ω × ω̈ =
-/// −(T⁴/24) Ω_T³ e_z × a(t) per update. In n, e_z × a(t) is the fixed east direction, so the
-/// computer sees a constant east drift of −(ω_ie cos L)(Ω_T T)³/24 rad/s (the same follows from
-/// the Baker-Campbell-Hausdorff product of one interval's two rotations: the exact rotation
-/// vector's term −(x/2)(e_z × a)·T, x = Ω_T T, against the increment's −((1 − cos x)/x)(e_z × a)·T).
-/// So a physical computer on a turning table with ideal sensors must make exactly the errors of
-/// a computer without a table whose east gyro has that bias.
+/// a = ω_ie cos L north (in g at t = 0). One update's motion is the product of a turn x e_z,
+/// x = Ω_T T, and a small one a′T about the Earth-rate direction a′ in g at the interval's
+/// start; its exact rotation vector (Baker-Campbell-Hausdorff, first order in a′T) is
+/// x e_z + (x/2)cot(x/2)·a′T − (x/2)·w T, w = e_z × a′, while the computer's two-sample vector
+/// Δθ + (1/12)Δθ₋ × Δθ is x e_z + (sin x/x + (1 − cos x)/6)·a′T − ((1 − cos x)/x)·w T. They
+/// differ by δφ = −(x³/24)·w T − (x⁴/360)·a′T: the (T⁴/24)·ω × ω̈ of a rate that is not linear
+/// in time. An error δφ of the rotation vector φ ≈ x e_z is a rotation error J(φ)·δφ,
+/// J ≈ I + ½[φ×] (the Jacobian of the rotation vector), which turns the w part by x/2 into
+/// a′: (x⁴/48)·a′T. In n, w is the fixed west and a′ north, so the computer sees constant
+/// drifts of −(ω_ie cos L)·x³/24 east and −(ω_ie cos L)·(1/48 − 1/360)·x⁴ =
+/// −(13/720)(ω_ie cos L)·x⁴ north, rad/s. So a physical computer on a turning table with ideal
+/// sensors must make exactly the errors of a computer without a table whose east and north
+/// gyros have those biases.
 ///
-/// 24 h at 10 Hz with Ω_T = 30 °/s (x = 0.052: the drift is 2.3e-9 °/h, a heading error of
-/// ~1e-5 rad). Tolerance 1% of each peak, which covers what the closed form leaves out:
-/// - the next term of the expansion, a north drift (ω_ie cos L)·x⁴/(360 T), x/15 = 0.35% of
-///   the east one;
+/// 24 h at 10 Hz with Ω_T = 30 °/s (x = 0.052: the east drift is 2.3e-9 °/h, a heading error
+/// of ~1e-5 rad; the north one, 0.43·x of it, matters through the secular east error it
+/// drives). Tolerance 1% of each peak, which covers what the closed form leaves out:
+/// - the next terms of the expansion, relative x² = 0.27%;
 /// - terms of second order in the Earth rate, relative ω_ie/Ω_T = 1.4e-4, and the vertical
 ///   Earth rate in the spin, 3·ω_ie sin L/Ω_T = 1.4e-4;
 /// - round-off: at most N·c·u = 8.64e5 · 56 · 1.1e-16 = 5.3e-9 rad in a day (the bound of
 ///   [`ideal_sensors_static_and_land_navigate_onto_truth`]), 0.05% of the heading peak.
 ///
-/// The east position and velocity are not compared: beside the drift's response they carry a
-/// slow secular term (a mean east velocity of about 5e-5 m/s here, 9% of the east position's
-/// peak at 30 °/s and 2% at 6 °/s, so growing like x⁴ per second) that this first-order form
-/// does not hold and that is not yet derived; the attitude and the north channel agree.
+/// Without the north drift the east position differs by 9% (16% with its sign turned), so the
+/// test tells it.
 #[test]
-fn a_turning_sensor_frame_leaves_the_two_sample_truncation_as_an_east_drift() {
+fn a_turning_sensor_frame_leaves_the_two_sample_truncation_as_an_east_and_a_north_drift() {
     let rate_dps = 30.0;
     let mut table = with_mode(rotating(base_config(0.0), rate_dps), FidelityMode::Physical);
     table.duration_s = 86_400.0;
     table.imu.rate_hz = 10.0;
     let x = rate_dps * DEG * table.dt_s();
-    let drift = -(OMEGA_IE * (20.0 * DEG).cos()) * x.powi(3) / 24.0;
+    let horizontal_earth_rate = OMEGA_IE * (20.0 * DEG).cos();
+    let east = -horizontal_earth_rate * x.powi(3) / 24.0;
+    let north = -horizontal_earth_rate * (13.0 / 720.0) * x.powi(4);
     let mut drifting = base_config(0.0);
     drifting.duration_s = table.duration_s;
     drifting.imu.rate_hz = table.imu.rate_hz;
-    // Heading north, level: body x is east.
-    drifting.imu.errors.gyro[0].bias = drift;
+    // Heading north, level: body x is east, y north.
+    drifting.imu.errors.gyro[0].bias = east;
+    drifting.imu.errors.gyro[1].bias = north;
     let (with_table, with_drift) = (summary(&table), summary(&drifting));
-    for q in ["roll", "pitch", "heading", "north", "vel_north"] {
+    for q in [
+        "roll",
+        "pitch",
+        "heading",
+        "north",
+        "east",
+        "vel_east",
+        "vel_north",
+    ] {
         let (a, b) = (max_abs(&with_table, q), max_abs(&with_drift, q));
         assert!(
             (a - b).abs() <= 0.01 * b,
-            "{q}: table {a:.6e}, east drift {drift:.3e} rad/s {b:.6e}"
+            "{q}: table {a:.6e}, drifts {east:.3e} east, {north:.3e} north rad/s: {b:.6e}"
         );
     }
 }

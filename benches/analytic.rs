@@ -6,18 +6,8 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use sins_core::analytic::NullPredictionSink;
 use sins_core::lockstep::predict;
-use sins_core::scenario::Scenario;
-use sins_core::sim::SimConfig;
+use sinsrot_workspace::shipped_config;
 use std::hint::black_box;
-
-fn config(stem: &str) -> SimConfig {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios")
-        .join(format!("{stem}.toml"));
-    Scenario::from_file(&path)
-        .unwrap_or_else(|e| panic!("{e}"))
-        .to_sim_config()
-}
 
 fn prediction(c: &mut Criterion) {
     let mut group = c.benchmark_group("predict_1h_50Hz");
@@ -25,7 +15,7 @@ fn prediction(c: &mut Criterion) {
     // At 10 Hz (the CLI's default log rate) nine samples in ten fall between the model's 1-s
     // grid points and propagate a copy there; at 1 Hz (a sweep's rows) none does.
     for stem in ["static", "air"] {
-        let cfg = config(stem);
+        let cfg = shipped_config(stem, &[]);
         group.throughput(Throughput::Elements(cfg.steps()));
         for log_hz in [10.0, 1.0] {
             group.bench_function(format!("{stem}/log_{log_hz}Hz"), |b| {

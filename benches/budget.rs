@@ -7,25 +7,15 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use sins_core::analytic::NullPredictionSink;
 use sins_core::budget::analyse;
 use sins_core::lockstep::predict;
-use sins_core::scenario::Scenario;
-use sins_core::sim::SimConfig;
 use sins_core::tolerance::sequential;
+use sinsrot_workspace::shipped_config;
 use std::hint::black_box;
-
-fn config(stem: &str) -> SimConfig {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios")
-        .join(format!("{stem}.toml"));
-    Scenario::from_file(&path)
-        .unwrap_or_else(|e| panic!("{e}"))
-        .to_sim_config()
-}
 
 fn budget(c: &mut Criterion) {
     let mut group = c.benchmark_group("budget_1h_50Hz");
     group.sample_size(10);
     for stem in ["static", "air"] {
-        let cfg = config(stem);
+        let cfg = shipped_config(stem, &[]);
         group.bench_function(format!("{stem}/budget"), |b| {
             b.iter(|| {
                 black_box(analyse(

@@ -4,26 +4,16 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use sins_core::lockstep::run;
-use sins_core::scenario::Scenario;
-use sins_core::sim::{NullSink, SimConfig};
+use sins_core::sim::NullSink;
+use sinsrot_workspace::{axes_config, shipped_config};
 use std::hint::black_box;
-
-fn config(stem: &str, mode: &str) -> SimConfig {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios")
-        .join(format!("{stem}.toml"));
-    let sc = Scenario::from_file(&path)
-        .and_then(|s| s.with_override("nav.mode", mode))
-        .unwrap_or_else(|e| panic!("{e}"));
-    sc.to_sim_config()
-}
 
 fn chain(c: &mut Criterion) {
     let mut group = c.benchmark_group("chain_1h_50Hz");
     group.sample_size(10);
     for stem in ["static", "air"] {
         for mode in ["equivalent", "physical"] {
-            let cfg = config(stem, mode);
+            let cfg = shipped_config(stem, &[("nav.mode", mode)]);
             group.throughput(Throughput::Elements(cfg.steps()));
             group.bench_function(format!("{stem}/{mode}"), |b| {
                 b.iter(|| black_box(run(black_box(&cfg), 10.0, &mut NullSink)))
@@ -37,19 +27,7 @@ fn chain(c: &mut Criterion) {
     group.sample_size(10);
     for scheme in ["4-stage", "16-position-improved"] {
         for mode in ["equivalent", "physical"] {
-            let path =
-                std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/static.toml");
-            let cfg = Scenario::from_file(&path)
-                .and_then(|s| {
-                    s.with_overrides(&[
-                        ("turntable.structure".into(), "\"traditional\"".into()),
-                        ("turntable.schedule".into(), "\"none\"".into()),
-                        ("turntable.scheme".into(), format!("\"{scheme}\"")),
-                        ("nav.mode".into(), format!("\"{mode}\"")),
-                    ])
-                })
-                .unwrap_or_else(|e| panic!("{e}"))
-                .to_sim_config();
+            let cfg = axes_config(scheme, mode);
             group.throughput(Throughput::Elements(cfg.steps()));
             group.bench_function(format!("{scheme}/{mode}"), |b| {
                 b.iter(|| black_box(run(black_box(&cfg), 10.0, &mut NullSink)))

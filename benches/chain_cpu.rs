@@ -13,36 +13,10 @@
 //! it (for a profiler).
 
 use sins_core::lockstep::run;
-use sins_core::scenario::Scenario;
-use sins_core::sim::{NullSink, SimConfig};
+use sins_core::sim::NullSink;
+use sinsrot_workspace::{axes_config, shipped_config};
 use std::hint::black_box;
 use std::time::Instant;
-
-fn config(stem: &str, mode: &str) -> SimConfig {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenarios")
-        .join(format!("{stem}.toml"));
-    Scenario::from_file(&path)
-        .and_then(|s| s.with_override("nav.mode", mode))
-        .unwrap_or_else(|e| panic!("{e}"))
-        .to_sim_config()
-}
-
-/// The `chain_axes` run of `benches/chain.rs` for one scheme and fidelity mode.
-fn axes_config(scheme: &str, mode: &str) -> SimConfig {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/static.toml");
-    Scenario::from_file(&path)
-        .and_then(|s| {
-            s.with_overrides(&[
-                ("turntable.structure".into(), "\"traditional\"".into()),
-                ("turntable.schedule".into(), "\"none\"".into()),
-                ("turntable.scheme".into(), format!("\"{scheme}\"")),
-                ("nav.mode".into(), format!("\"{mode}\"")),
-            ])
-        })
-        .unwrap_or_else(|e| panic!("{e}"))
-        .to_sim_config()
-}
 
 /// Seconds this thread has run on a CPU (`CLOCK_THREAD_CPUTIME_ID`, exact to the
 /// nanosecond at the call, unlike the tick-updated `/proc` counters).
@@ -90,7 +64,7 @@ fn main() {
             let cfg = if axes {
                 axes_config(stem, mode)
             } else {
-                config(stem, mode)
+                shipped_config(stem, &[("nav.mode", mode)])
             };
             let mut best = f64::INFINITY;
             for _ in 0..runs {

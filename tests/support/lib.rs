@@ -158,3 +158,30 @@ pub fn tilt_everything(mut cfg: SimConfig) -> SimConfig {
     cfg.turntable.outer.tilt = [0.2 * DEG, 0.4 * DEG, -0.3 * DEG];
     cfg
 }
+
+/// A shipped scenario (`static`, `land`, `air`) with `overrides` (values as TOML literals or
+/// bare words, as `--set` takes them): the runs the benches time.
+pub fn shipped_config(stem: &str, overrides: &[(&str, &str)]) -> SimConfig {
+    let pairs: Vec<(String, String)> = overrides
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    sins_core::scenario::Scenario::shipped(stem)
+        .and_then(|s| s.with_overrides(&pairs))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .to_sim_config()
+}
+
+/// One axis against two (`chain_axes`): the static scenario with every sensor on the rotating
+/// gimbal (traditional structure) and its table commanded by `scheme`, in fidelity `mode`.
+pub fn axes_config(scheme: &str, mode: &str) -> SimConfig {
+    shipped_config(
+        "static",
+        &[
+            ("turntable.structure", "traditional"),
+            ("turntable.schedule", "none"),
+            ("turntable.scheme", scheme),
+            ("nav.mode", mode),
+        ],
+    )
+}

@@ -209,6 +209,20 @@ pub fn words(name: &str, v: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<String>> 
         .collect()
 }
 
+/// A `jobs` argument: the number of worker threads, an integer ≥ 1, or None for all cores.
+pub fn jobs(v: Option<&Bound<'_, PyAny>>) -> PyResult<usize> {
+    match v {
+        None => Ok(std::thread::available_parallelism().map_or(1, |p| p.get())),
+        Some(j) => Ok(integer(
+            "jobs",
+            j,
+            1,
+            i64::MAX,
+            "an integer >= 1 (or None: all cores)",
+        )? as usize),
+    }
+}
+
 /// An integer (anything `operator.index` takes) in [`lo`, `hi`]; `allowed` describes the
 /// range in the message.
 pub fn integer(name: &str, v: &Bound<'_, PyAny>, lo: i64, hi: i64, allowed: &str) -> PyResult<i64> {

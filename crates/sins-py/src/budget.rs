@@ -40,16 +40,7 @@ pub fn budget<'py>(
     if verify {
         check_runs(runs).map_err(PyValueError::new_err)?;
     }
-    let threads = match jobs {
-        None => std::thread::available_parallelism().map_or(1, |p| p.get()),
-        Some(j) => args::integer(
-            "jobs",
-            j,
-            1,
-            i64::MAX,
-            "an integer >= 1 (or None: all cores)",
-        )? as usize,
-    };
+    let threads = args::jobs(jobs)?;
     let poll = SignalPoll::new(py)?;
     let result = py.detach(|| {
         let map = |n: usize, f: &(dyn Fn(usize) -> Series + Sync)| parallel(n, f, threads, &poll);

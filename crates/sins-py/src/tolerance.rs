@@ -68,16 +68,7 @@ pub fn tolerance<'py>(
     let cfg = scenario.inner.to_sim_config();
     check(&cfg).map_err(PyValueError::new_err)?;
     sins_core::limits::checked_steps(&scenario.inner).map_err(PyValueError::new_err)?;
-    let threads = match jobs {
-        None => std::thread::available_parallelism().map_or(1, |p| p.get()),
-        Some(j) => args::integer(
-            "jobs",
-            j,
-            1,
-            i64::MAX,
-            "an integer >= 1 (or None: all cores)",
-        )? as usize,
-    };
+    let threads = args::jobs(jobs)?;
     let poll = SignalPoll::new(py)?;
     let result = py.detach(|| {
         let map = |n: usize, f: &(dyn Fn(usize) -> Series + Sync)| parallel(n, f, threads, &poll);

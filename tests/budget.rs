@@ -51,6 +51,28 @@ fn map(n: usize, f: &(dyn Fn(usize) -> Series + Sync)) -> Vec<Series> {
     sequential(n, f)
 }
 
+/// The geometry interaction row's heading peak is at most 10·r_max times the sum of the
+/// geometry rows' (the residuals' products are ~r_max of the rows, an O(1) coefficient times
+/// r; a 10× margin), r_max the largest residual, rad.
+fn assert_geometry_interaction_is_second_order(b: &sins_core::budget::Budget, r_max_rad: f64) {
+    let geo: f64 = b
+        .rows
+        .iter()
+        .filter(|r| r.entry.key.starts_with("turntable."))
+        .map(|r| r.max[2])
+        .sum();
+    let inter = b
+        .rows
+        .iter()
+        .find(|r| r.entry.label == "geometry interaction")
+        .unwrap()
+        .max[2];
+    assert!(
+        inter <= 10.0 * r_max_rad * geo,
+        "{inter} against {geo}·10·{r_max_rad}"
+    );
+}
+
 /// The budget's totals and rows against the full prediction of [`sins_core::analytic::Predictor`]
 /// (an independent code path: one drive, one joint covariance) at the end.
 fn assert_superposition(cfg: &SimConfig) {
@@ -141,13 +163,7 @@ fn physical_mode_rows_with_their_interactions_add_up_to_the_full_prediction() {
     let row = |l: &str| b.rows.iter().find(|r| r.entry.label == l).unwrap();
     let mis = row("gyro y misalignment").max[2];
     assert!(row("scale factor × misalignment").max[2] <= 40e-6 * mis * 1.000001 + 1e-15);
-    let geo: f64 = b
-        .rows
-        .iter()
-        .filter(|r| r.entry.key.starts_with("turntable."))
-        .map(|r| r.max[2])
-        .sum();
-    assert!(row("geometry interaction").max[2] <= 10.0 * 60.0 * ARCSEC * geo);
+    assert_geometry_interaction_is_second_order(&b, 60.0 * ARCSEC);
     assert_superposition(&cfg);
 }
 
@@ -337,14 +353,7 @@ fn dual_axis_physical_rows_of_the_outer_gimbal_add_up_to_the_full_prediction() {
     );
     // The interaction is second order: the residuals' products, ~r_max = 40″ = 2e-4 of the
     // geometry rows (an O(1) coefficient times r; 10× margin, as for one axis).
-    let row = |l: &str| b.rows.iter().find(|r| r.entry.label == l).unwrap();
-    let geo: f64 = b
-        .rows
-        .iter()
-        .filter(|r| r.entry.key.starts_with("turntable."))
-        .map(|r| r.max[2])
-        .sum();
-    assert!(row("geometry interaction").max[2] <= 10.0 * 40.0 * ARCSEC * geo);
+    assert_geometry_interaction_is_second_order(&b, 40.0 * ARCSEC);
     assert_superposition(&cfg);
 }
 

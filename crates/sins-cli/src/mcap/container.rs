@@ -36,9 +36,6 @@ const METADATA_INDEX: u8 = 0x0D;
 const SUMMARY_OFFSET: u8 = 0x0E;
 const DATA_END: u8 = 0x0F;
 
-/// A message record's fixed part: opcode, length, channel id, sequence, log and publish time.
-const MESSAGE_OVERHEAD: usize = 1 + 8 + 2 + 4 + 8 + 8;
-
 /// What shapes the file: compression level and chunk size.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Options {
@@ -89,13 +86,50 @@ impl<W: Write> Counting<W> {
     }
 }
 
-/// A full chunk on its way to the compressor: its records and, per channel id, the
-/// (log time, offset) of each of its messages.
+/// A full chunk on its way to the compressor: its records and, per channel (in the order
+/// of [`Channels::ids`]), the (log time, offset) of each of its messages.
 struct Chunk {
     records: Vec<u8>,
-    index: BTreeMap<u16, Vec<(u64, u64)>>,
+    index: Vec<Vec<(u64, u64)>>,
     start: u64,
     end: u64,
+}
+
+/// The channels of a file in id order, with their message counts, and where each id is:
+/// a message looks its channel up in a table indexed by id rather than in a map (a quarter
+/// of a million lookups per run-hour).
+#[derive(Default)]
+struct Channels {
+    /// Channel ids, ascending.
+    ids: Vec<u16>,
+    /// Messages per channel, in the order of `ids`.
+    counts: Vec<u64>,
+    /// The position in `ids` of each id (`u32::MAX`: none).
+    slot_of: Vec<u32>,
+}
+
+impl Channels {
+    /// Adds channel `id` (a repeated id is counted once).
+    fn add(&mut self, id: u16) {
+        if let Err(at) = self.ids.binary_search(&id) {
+            self.ids.insert(at, id);
+            self.counts.insert(at, 0);
+        }
+        let top = usize::from(*self.ids.last().unwrap_or(&0));
+        self.slot_of = vec![u32::MAX; top + 1];
+        for (slot, &i) in self.ids.iter().enumerate() {
+            self.slot_of[usize::from(i)] = slot as u32;
+        }
+    }
+
+    /// Where channel `id` is in `ids`, if it was added.
+    #[inline]
+    fn slot(&self, id: u16) -> Option<usize> {
+        match self.slot_of.get(usize::from(id)) {
+            Some(&s) if s != u32::MAX => Some(s as usize),
+            _ => None,
+        }
+    }
 }
 
 /// What the compressor thread hands back when the data section is complete.
@@ -109,6 +143,7 @@ struct Written<W> {
 fn compress_chunks<W: Write>(
     mut out: Counting<W>,
     level: i32,
+    ids: Vec<u16>,
     jobs: Receiver<Chunk>,
     done: SyncSender<Chunk>,
 ) -> io::Result<Written<W>> {
@@ -137,7 +172,7 @@ fn compress_chunks<W: Write>(
         // One message index per channel, in channel order.
         let index_start = out.pos;
         let mut offsets = Vec::new();
-        for (&channel, entries) in c.index.iter().filter(|(_, e)| !e.is_empty()) {
+        for (&channel, entries) in ids.iter().zip(&c.index).filter(|(_, e)| !e.is_empty()) {
             offsets.push((channel, out.pos));
             rec.clear();
             rec.push(MESSAGE_INDEX);
@@ -166,7 +201,7 @@ fn compress_chunks<W: Write>(
         ci.extend_from_slice(&(c.records.len() as u64).to_le_bytes());
         chunk_indexes.push(ci);
         c.records.clear();
-        for v in c.index.values_mut() {
+        for v in c.index.iter_mut() {
             v.clear();
         }
         // The writer may be gone (dropped unfinished): nothing to hand back to.
@@ -191,8 +226,8 @@ pub(super) struct Container<W: Write + Send + 'static> {
     channels: Vec<Vec<u8>>,
     /// (offset, length, name) of each metadata record.
     metadata: Vec<(u64, u64, String)>,
-    /// Messages per channel id.
-    counts: BTreeMap<u16, u64>,
+    /// The channels and their message counts.
+    channels_seen: Channels,
     /// First and last log time of the file.
     bounds: Option<(u64, u64)>,
     chunk_count: u32,
@@ -221,14 +256,14 @@ impl<W: Write + Send + 'static> Container<W> {
             thread: None,
             chunk: Chunk {
                 records: Vec::with_capacity(options.chunk_bytes + 4096),
-                index: BTreeMap::new(),
+                index: Vec::new(),
                 start: 0,
                 end: 0,
             },
             schemas: Vec::new(),
             channels: Vec::new(),
             metadata: Vec::new(),
-            counts: BTreeMap::new(),
+            channels_seen: Channels::default(),
             bounds: None,
             chunk_count: 0,
         })
@@ -279,7 +314,7 @@ impl<W: Write + Send + 'static> Container<W> {
         put_record(&mut rec, CHANNEL, &body);
         self.head()?.put(&rec)?;
         self.channels.push(rec);
-        self.counts.insert(id, 0);
+        self.channels_seen.add(id);
         Ok(())
     }
 
@@ -302,40 +337,46 @@ impl<W: Write + Send + 'static> Container<W> {
         Ok(())
     }
 
-    /// Appends a message on `channel` (one written by [`channel`](Self::channel)).
-    pub(super) fn message(
+    /// Appends a message on `channel` (one written by [`channel`](Self::channel)) whose data
+    /// `encode` appends to the buffer it is given, the chunk's own: the message is encoded
+    /// in place, not into a buffer of its own and copied (a copy per message was 3% of a
+    /// logged run's time).
+    pub(super) fn message_with(
         &mut self,
         channel: u16,
         sequence: u32,
         log_time: u64,
         publish_time: u64,
-        data: &[u8],
+        encode: impl FnOnce(&mut Vec<u8>),
     ) -> io::Result<()> {
-        let Some(n) = self.counts.get_mut(&channel) else {
+        let Some(slot) = self.channels_seen.slot(channel) else {
             return Err(io::Error::other(format!(
                 "a message on unknown channel {channel}"
             )));
         };
-        *n += 1;
+        self.channels_seen.counts[slot] += 1;
         let c = &mut self.chunk;
+        if c.index.len() < self.channels_seen.ids.len() {
+            c.index.resize_with(self.channels_seen.ids.len(), Vec::new);
+        }
         if c.records.is_empty() {
             (c.start, c.end) = (log_time, log_time);
         } else {
             c.start = c.start.min(log_time);
             c.end = c.end.max(log_time);
         }
-        c.index
-            .entry(channel)
-            .or_default()
-            .push((log_time, c.records.len() as u64));
+        c.index[slot].push((log_time, c.records.len() as u64));
         let r = &mut c.records;
+        let start = r.len();
         r.push(MESSAGE);
-        r.extend_from_slice(&((MESSAGE_OVERHEAD - 9 + data.len()) as u64).to_le_bytes());
+        r.extend_from_slice(&0u64.to_le_bytes()); // the length, once the data is in
         r.extend_from_slice(&channel.to_le_bytes());
         r.extend_from_slice(&sequence.to_le_bytes());
         r.extend_from_slice(&log_time.to_le_bytes());
         r.extend_from_slice(&publish_time.to_le_bytes());
-        r.extend_from_slice(data);
+        encode(r);
+        let len = (r.len() - start - 9) as u64;
+        r[start + 1..start + 9].copy_from_slice(&len.to_le_bytes());
         self.bounds = Some(match self.bounds {
             None => (log_time, log_time),
             Some((a, b)) => (a.min(log_time), b.max(log_time)),
@@ -357,9 +398,10 @@ impl<W: Write + Send + 'static> Container<W> {
             let (jobs, rx) = sync_channel::<Chunk>(1);
             let (done_tx, done) = sync_channel::<Chunk>(2);
             let level = self.options.level;
+            let ids = self.channels_seen.ids.clone();
             let thread = std::thread::Builder::new()
                 .name("mcap-zstd".into())
-                .spawn(move || compress_chunks(out, level, rx, done_tx))?;
+                .spawn(move || compress_chunks(out, level, ids, rx, done_tx))?;
             (self.jobs, self.done, self.thread) = (Some(jobs), Some(done), Some(thread));
         }
         let empty = self
@@ -368,7 +410,7 @@ impl<W: Write + Send + 'static> Container<W> {
             .and_then(|d| d.try_recv().ok())
             .unwrap_or_else(|| Chunk {
                 records: Vec::with_capacity(self.options.chunk_bytes + 4096),
-                index: BTreeMap::new(),
+                index: Vec::new(),
                 start: 0,
                 end: 0,
             });
@@ -435,7 +477,8 @@ impl<W: Write + Send + 'static> Container<W> {
         group(&mut out, CHANNEL, &self.channels)?;
         let (first, last) = self.bounds.unwrap_or((0, 0));
         let mut st = Vec::new();
-        st.extend_from_slice(&self.counts.values().sum::<u64>().to_le_bytes());
+        let seen = &self.channels_seen;
+        st.extend_from_slice(&seen.counts.iter().sum::<u64>().to_le_bytes());
         st.extend_from_slice(&(self.schemas.len() as u16).to_le_bytes());
         st.extend_from_slice(&(self.channels.len() as u32).to_le_bytes());
         st.extend_from_slice(&0u32.to_le_bytes()); // attachments
@@ -443,8 +486,8 @@ impl<W: Write + Send + 'static> Container<W> {
         st.extend_from_slice(&self.chunk_count.to_le_bytes());
         st.extend_from_slice(&first.to_le_bytes());
         st.extend_from_slice(&last.to_le_bytes());
-        st.extend_from_slice(&((self.counts.len() * 10) as u32).to_le_bytes());
-        for (id, n) in &self.counts {
+        st.extend_from_slice(&((seen.ids.len() * 10) as u32).to_le_bytes());
+        for (id, n) in seen.ids.iter().zip(&seen.counts) {
             st.extend_from_slice(&id.to_le_bytes());
             st.extend_from_slice(&n.to_le_bytes());
         }

@@ -11,7 +11,8 @@
 
 use super::channels::FIX_FRAME_ID;
 use super::wire::{
-    finish_len_delimited, put_tag, put_varint, start_len_delimited, I64, LEN, VARINT,
+    finish_len_delimited, put_tag, put_varint, put_varint_u32, start_len_delimited, I64, LEN,
+    VARINT,
 };
 use serde_json::ser::{CompactFormatter, Formatter};
 use sins_core::analytic::PredictionSample;
@@ -286,9 +287,10 @@ pub(super) fn encode_json<M: Message>(buf: &mut Vec<u8>, msg: &M) {
     buf.push(b'}');
 }
 
-/// Appends the protobuf encoding of `msg` to `buf`.
-pub(super) fn encode_protobuf<M: Message>(buf: &mut Vec<u8>, msg: &M) {
-    msg.fields(&mut ProtoOut { buf });
+/// Appends the protobuf encoding of `msg` to `buf`, reusing the Timestamp encoded last
+/// (`time`) when it is the same.
+pub(super) fn encode_protobuf<M: Message>(buf: &mut Vec<u8>, msg: &M, time: &mut TimeBody) {
+    msg.fields(&mut ProtoOut { buf, time });
 }
 
 /// The JSON writer: `"name":value` pairs, comma-separated.
@@ -402,20 +404,44 @@ impl FieldSink for JsonOut<'_> {
 /// so −0.0 is written and reads back as −0.0.
 struct ProtoOut<'a> {
     buf: &'a mut Vec<u8>,
+    time: &'a mut TimeBody,
+}
+
+/// The encoded body of the last `google.protobuf.Timestamp` (at most two one-byte tags and
+/// two five-byte varints). Every message of a sample carries the same time, the `/tf`
+/// message three or four times over: a log encodes a dozen timestamps per sample and this
+/// encodes one.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct TimeBody {
+    time: Option<Time>,
+    bytes: [u8; 12],
+    len: usize,
+}
+
+impl TimeBody {
+    /// The body of `t`'s Timestamp: `seconds` (field 1) and `nanos` (field 2), each left
+    /// out when zero.
+    fn body(&mut self, t: Time) -> &[u8] {
+        if self.time != Some(t) {
+            let mut n = 0;
+            for (field, v) in [(1u8, t.sec), (2, t.nsec)] {
+                if v != 0 {
+                    self.bytes[n] = (field << 3) | VARINT;
+                    n += 1 + put_varint_u32(&mut self.bytes[n + 1..], v);
+                }
+            }
+            (self.time, self.len) = (Some(t), n);
+        }
+        &self.bytes[..self.len]
+    }
 }
 
 impl FieldSink for ProtoOut<'_> {
     fn time(&mut self, _: &str, number: u32, t: Time) {
-        let at = start_len_delimited(self.buf, number);
-        if t.sec != 0 {
-            put_tag(self.buf, 1, VARINT);
-            put_varint(self.buf, u64::from(t.sec));
-        }
-        if t.nsec != 0 {
-            put_tag(self.buf, 2, VARINT);
-            put_varint(self.buf, u64::from(t.nsec));
-        }
-        finish_len_delimited(self.buf, at);
+        let body = self.time.body(t);
+        put_tag(self.buf, number, LEN);
+        self.buf.push(body.len() as u8);
+        self.buf.extend_from_slice(body);
     }
 
     fn double(&mut self, name: &str, number: u32, x: f64) {
@@ -670,7 +696,7 @@ mod tests {
             outer_encoder_deg: 0.0,
         };
         let mut buf = Vec::new();
-        encode_protobuf(&mut buf, &t);
+        encode_protobuf(&mut buf, &t, &mut TimeBody::default());
         // timestamp: field 1, empty message; rate_dps: field 3 fixed64 −0.0; encoder_deg:
         // field 4 fixed64 NaN; angle_deg (+0.0) not written.
         let mut want = vec![0x0a, 0x00, 0x19];
@@ -678,6 +704,38 @@ mod tests {
         want.push(0x21);
         want.extend_from_slice(&f64::NAN.to_le_bytes());
         assert_eq!(buf, want);
+    }
+
+    #[test]
+    fn a_reused_timestamp_encodes_as_a_fresh_one() {
+        let mut shared = TimeBody::default();
+        for ns in [
+            0,
+            100_000_000,
+            100_000_000,
+            3_600 * NS_PER_S,
+            3_600 * NS_PER_S + 1,
+            0,
+        ] {
+            let t = Turntable {
+                timestamp: Time::from_ns(ns),
+                angle_deg: 1.5,
+                rate_dps: 6.0,
+                encoder_deg: 1.5,
+                outer_angle_deg: 0.0,
+                outer_rate_dps: 0.0,
+                outer_encoder_deg: 0.0,
+            };
+            let (mut reused, mut fresh) = (Vec::new(), Vec::new());
+            encode_protobuf(&mut reused, &t, &mut shared);
+            encode_protobuf(&mut fresh, &t, &mut TimeBody::default());
+            assert_eq!(reused, fresh, "{ns} ns");
+        }
+        // 3600 s + 1 ns: seconds 3600 (varint 0x90 0x1c) and nanos 1.
+        let mut b = Vec::new();
+        let mut tb = TimeBody::default();
+        b.extend_from_slice(tb.body(Time::from_ns(3_600 * NS_PER_S + 1)));
+        assert_eq!(b, [0x08, 0x90, 0x1c, 0x10, 0x01]);
     }
 
     #[test]

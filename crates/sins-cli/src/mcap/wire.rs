@@ -19,6 +19,7 @@ pub(super) const LEN: u8 = 2;
 pub(super) const I32: u8 = 5;
 
 /// Appends `v` as a base-128 varint.
+#[inline]
 pub(super) fn put_varint(buf: &mut Vec<u8>, mut v: u64) {
     while v >= 0x80 {
         buf.push((v as u8) | 0x80);
@@ -28,6 +29,20 @@ pub(super) fn put_varint(buf: &mut Vec<u8>, mut v: u64) {
 }
 
 /// Appends the tag of field `number` with wire type `wire`.
+/// Writes `v` as a varint at the start of `out` (at least 5 bytes long); returns its length.
+#[inline]
+pub(super) fn put_varint_u32(out: &mut [u8], mut v: u32) -> usize {
+    let mut n = 0;
+    while v >= 0x80 {
+        out[n] = (v as u8) | 0x80;
+        v >>= 7;
+        n += 1;
+    }
+    out[n] = v as u8;
+    n + 1
+}
+
+#[inline]
 pub(super) fn put_tag(buf: &mut Vec<u8>, number: u32, wire: u8) {
     put_varint(buf, (u64::from(number) << 3) | u64::from(wire));
 }
@@ -38,6 +53,7 @@ pub(super) fn put_tag(buf: &mut Vec<u8>, number: u32, wire: u8) {
 /// The length is not known until the content is written, so one byte is reserved for it
 /// (every nested message of a log is shorter than 128 bytes) and the content moved on in the
 /// rare case that it needs more.
+#[inline]
 pub(super) fn start_len_delimited(buf: &mut Vec<u8>, number: u32) -> usize {
     put_tag(buf, number, LEN);
     buf.push(0);
@@ -46,15 +62,23 @@ pub(super) fn start_len_delimited(buf: &mut Vec<u8>, number: u32) -> usize {
 
 /// Writes the length of the field started at `at` by [`start_len_delimited`]: everything
 /// appended since.
+// Inlined: a log writes a million of these per run-hour, nearly all of them under 128 bytes.
+#[inline]
 pub(super) fn finish_len_delimited(buf: &mut Vec<u8>, at: usize) {
     let len = buf.len() - at - 1;
     if len < 0x80 {
         buf[at] = len as u8;
     } else {
-        let mut prefix = Vec::with_capacity(10);
-        put_varint(&mut prefix, len as u64);
-        buf.splice(at..at + 1, prefix);
+        widen_len_prefix(buf, at, len);
     }
+}
+
+/// The rare long field: its one-byte length placeholder becomes a varint of `len`.
+#[cold]
+fn widen_len_prefix(buf: &mut Vec<u8>, at: usize, len: usize) {
+    let mut prefix = Vec::with_capacity(10);
+    put_varint(&mut prefix, len as u64);
+    buf.splice(at..at + 1, prefix);
 }
 
 /// Appends a length-delimited field whose content `body` writes.
@@ -168,6 +192,18 @@ impl<'a> Reader<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_stack_varint_writes_the_bytes_of_the_vec_one() {
+        for v in [0, 1, 127, 128, 300, 16_383, 16_384, 999_999_999, u32::MAX] {
+            let mut b = Vec::new();
+            put_varint(&mut b, u64::from(v));
+            let mut out = [0xaa_u8; 6];
+            let n = put_varint_u32(&mut out, v);
+            assert_eq!(&out[..n], &b[..], "{v}");
+            assert_eq!(out[n], 0xaa, "{v}: nothing written past its length");
+        }
+    }
 
     #[test]
     fn varints_round_trip_and_bad_ones_are_errors() {

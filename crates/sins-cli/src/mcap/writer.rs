@@ -7,12 +7,12 @@ use super::channels::{
 use super::container::{Container, Options};
 use super::messages::{
     attitude_quat, encode_json, encode_protobuf, location_fix, sim_time_ns, Analytic, Errors,
-    FrameTransform, FrameTransforms, ImuIncrements, Message, Quaternion, Time, Turntable, Vector3,
-    TO_DEG,
+    FrameTransform, FrameTransforms, ImuIncrements, Message, Quaternion, Time, TimeBody, Turntable,
+    Vector3, TO_DEG,
 };
 use super::table_frames::TableFrames;
 use crate::error::CliError;
-use crate::output::AtomicFile;
+use crate::output::{AtomicFile, WritebackFile};
 use sins_core::analytic::{PredictionSample, PredictionSink};
 use sins_core::local_enu::LocalEnu;
 use sins_core::sim::{Sample, SampleSink};
@@ -28,14 +28,14 @@ use std::path::{Path, PathBuf};
 /// call [`McapSink::finish`]. Memory stays bounded whatever the run length: messages stream
 /// into 1 MiB chunks that a thread of the sink's own compresses and writes out as they fill
 /// (at most three chunks in memory; only one small index entry per chunk is kept until the
-/// end). Each message is encoded into one reused buffer: no allocation per message.
+/// end). Each message is encoded in place into its chunk: no allocation per message.
 ///
 /// Every call to `sample` writes one message on every channel, `/imu` included; how often
 /// it is called is the caller's choice (the log rate, or every IMU interval when the user
 /// asked for full-rate IMU increments, recorded in the `sinsrot` metadata).
 pub struct McapSink {
     /// `None` once finished (or handed back to be discarded).
-    writer: Option<Container<BufWriter<File>>>,
+    writer: Option<Container<BufWriter<WritebackFile>>>,
     /// The final name, used in error messages.
     path: PathBuf,
     /// The file under its temporary name; `None` once renamed. Dropped uncommitted (after an
@@ -65,8 +65,8 @@ pub struct McapSink {
     tf: Vec<FrameTransform>,
     /// How the messages are encoded.
     encoding: Encoding,
-    /// Reusable serialization buffer.
-    buf: Vec<u8>,
+    /// The last protobuf Timestamp, encoded (every message of a sample has the same).
+    time: TimeBody,
 }
 
 /// A writer failure as a CLI error naming the output file.
@@ -112,9 +112,9 @@ fn open_writer(
     imu_full_rate: bool,
     analytic: bool,
     encoding: Encoding,
-) -> std::io::Result<(Container<BufWriter<File>>, Channels)> {
+) -> std::io::Result<(Container<BufWriter<WritebackFile>>, Channels)> {
     let mut w = Container::new(
-        BufWriter::new(file),
+        BufWriter::new(WritebackFile::new(file)),
         &format!("sinsrot/{}", env!("CARGO_PKG_VERSION")),
         Options {
             level: ZSTD_LEVEL,
@@ -126,7 +126,7 @@ fn open_writer(
     // Schema ids from 1 (0 means none), one per schema name; channel ids from 0.
     let mut schema_ids: Vec<&str> = Vec::new();
     let mut next_channel = 0u16;
-    let mut add = |w: &mut Container<BufWriter<File>>,
+    let mut add = |w: &mut Container<BufWriter<WritebackFile>>,
                    (topic, schema_name, schema): (&str, &'static str, &str)|
      -> std::io::Result<u16> {
         let schema_id = match schema_ids.iter().position(|n| *n == schema_name) {
@@ -221,7 +221,7 @@ impl McapSink {
             table: TableFrames::new(table),
             tf: Vec::new(),
             encoding,
-            buf: Vec::with_capacity(1024),
+            time: TimeBody::default(),
         })
     }
 
@@ -241,7 +241,8 @@ impl McapSink {
             .finish()
             .map_err(|e| write_error(&self.path, e))?
             .into_inner()
-            .map_err(|e| CliError::write(&self.path, e.error()))?;
+            .map_err(|e| CliError::write(&self.path, e.error()))?
+            .into_file();
         target.commit(file)
     }
 
@@ -262,22 +263,21 @@ impl McapSink {
         self.put_on(header, msg)
     }
 
-    /// Encodes `msg` into the reused buffer and writes it with `header`.
+    /// Encodes `msg` into the file's current chunk with `header`.
     fn put_on<M: Message>(&mut self, header: MessageHeader, msg: &M) -> Result<(), CliError> {
-        self.buf.clear();
-        match self.encoding {
-            Encoding::Protobuf => encode_protobuf(&mut self.buf, msg),
-            Encoding::Json => encode_json(&mut self.buf, msg),
-        }
         let Some(w) = self.writer.as_mut() else {
             return Ok(());
         };
-        w.message(
+        let (encoding, time) = (self.encoding, &mut self.time);
+        w.message_with(
             header.channel_id,
             header.sequence,
             header.log_time,
             header.log_time,
-            &self.buf,
+            |buf| match encoding {
+                Encoding::Protobuf => encode_protobuf(buf, msg, time),
+                Encoding::Json => encode_json(buf, msg),
+            },
         )
         .map_err(|e| write_error(&self.path, e))
     }

@@ -11,7 +11,7 @@ use sins_core::analytic::LINEAR_LIMIT_RAD;
 use sins_core::errors::QUANTITIES;
 use sins_core::math::DEG;
 use sins_core::tolerance::{
-    analyse, check, Confirmed, Series, Tolerances, DUAL_AXIS_ANGLES, MAX_ARCSEC,
+    analyse, check, Confirmed, Tolerances, Values, DUAL_AXIS_ANGLES, MAX_ARCSEC,
 };
 use std::fmt::Write as _;
 
@@ -24,7 +24,7 @@ pub fn tolerance(a: &ToleranceArgs) -> Result<i32, CliError> {
     sins_core::limits::checked_steps(&scenario).map_err(CliError::usage)?;
     prepare_dir(&a.out, crate::exec::overwrite_if(a.force))?;
     let pool = crate::exec::worker_pool(a.jobs)?;
-    let map = |n: usize, f: &(dyn Fn(usize) -> Series + Sync)| -> Vec<Series> {
+    let map = |n: usize, f: &(dyn Fn(usize) -> Values + Sync)| -> Vec<Values> {
         pool.install(|| (0..n).into_par_iter().map(f).collect())
     };
     let stop = || interrupted();

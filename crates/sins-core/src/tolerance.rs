@@ -233,31 +233,171 @@ impl Budget {
         })
     }
 
+    /// The quantities the budget reads (indices into [`QUANTITIES`]): its own, or north and
+    /// east for `horiz`, in that order. They are all that the tolerances keep of a series
+    /// ([`Kept`]).
+    pub fn quantities(&self) -> Vec<usize> {
+        if QUANTITIES[self.quantity].0 == "horiz" {
+            ["north", "east"]
+                .iter()
+                .filter_map(|q| quantity_index(q))
+                .collect()
+        } else {
+            vec![self.quantity]
+        }
+    }
+
+    /// Appends to `out` the values of [`Self::quantities`] in `sample` (the 12 quantities of
+    /// [`QUANTITIES`]), in their order.
+    pub fn keep(&self, sample: &[f64; N_QUANTITIES], out: &mut Vec<f64>) {
+        out.extend(self.quantities().iter().map(|&k| sample[k]));
+    }
+
     /// The cost of a run's error series against the perfect calibration's, both at the same
-    /// instants (every element the 12 quantities of [`QUANTITIES`]).
-    pub fn cost(&self, with: &[[f64; N_QUANTITIES]], without: &[[f64; N_QUANTITIES]]) -> f64 {
-        let one = |a: &[f64; N_QUANTITIES], b: &[f64; N_QUANTITIES]| self.of(|k| a[k] - b[k]);
+    /// instants, as a [`Kept`] keeps them (every instant [`Self::quantities`] in their
+    /// order; for a `final_` budget, at least the last instant).
+    pub fn cost(&self, with: &[f64], without: &[f64]) -> f64 {
+        let m = self.quantities().len();
+        let one = |a: &[f64], b: &[f64]| self.of(|j| a[j] - b[j]);
+        let (with, without) = (with.chunks_exact(m), without.chunks_exact(m));
         if self.final_only {
             return match (with.last(), without.last()) {
                 (Some(a), Some(b)) => one(a, b),
                 _ => f64::NAN,
             };
         }
-        with.iter()
-            .zip(without)
+        with.zip(without)
             .map(|(a, b)| one(a, b))
             .fold(0.0, |m, v| if v > m || v.is_nan() { v } else { m })
     }
 
-    /// |cost| at one instant from the per-quantity difference `d`.
+    /// |cost| at one instant from the difference `d(j)` of the j-th of [`Self::quantities`].
     fn of(&self, d: impl Fn(usize) -> f64) -> f64 {
         if QUANTITIES[self.quantity].0 == "horiz" {
-            let (n, e) = (quantity_index("north"), quantity_index("east"));
-            let (n, e) = (d(n.unwrap_or(0)), d(e.unwrap_or(0)));
+            let (n, e) = (d(0), d(1));
             return sqrt(n * n + e * e);
         }
-        d(self.quantity).abs()
+        d(0).abs()
     }
+}
+
+/// What the tolerances keep of an error series for one budget: the budget's
+/// [`Budget::quantities`] at every instant, or for a `final_` budget at the last instant only
+/// (so its memory does not grow with the run).
+#[derive(Clone, Debug)]
+pub struct Kept {
+    /// The budget's quantities (indices into [`QUANTITIES`]).
+    quantities: Vec<usize>,
+    /// Whether only the last instant is kept.
+    last_only: bool,
+    /// The values, `[t·m + j]` for kept instant t and the j-th of the m quantities.
+    values: Vec<f64>,
+}
+
+impl Kept {
+    /// Nothing kept yet, for `budget`.
+    pub fn new(budget: &Budget) -> Self {
+        Self {
+            quantities: budget.quantities(),
+            last_only: budget.final_only,
+            values: Vec::new(),
+        }
+    }
+
+    /// Takes the sample of one instant (the 12 quantities of [`QUANTITIES`]), the instants
+    /// in order.
+    pub fn push(&mut self, sample: &[f64; N_QUANTITIES]) {
+        if self.last_only {
+            self.values.clear();
+        }
+        self.values
+            .extend(self.quantities.iter().map(|&k| sample[k]));
+    }
+
+    /// The number of instants kept.
+    pub fn n_instants(&self) -> usize {
+        self.values.len() / self.quantities.len()
+    }
+
+    /// The values kept, `[t·m + j]` for kept instant t and the j-th of the budget's m
+    /// quantities.
+    pub fn into_values(mut self) -> Vec<f64> {
+        // A series grown by doubling holds up to twice its length; the probes' series are
+        // all held together, so give the slack back.
+        self.values.shrink_to_fit();
+        self.values
+    }
+}
+
+/// The linear response a of each of a budget's quantities ([`Budget::quantities`]) at the
+/// instant of the run where |a| is largest (the latest such instant on a tie), tracked as
+/// the probes ±h on each angle are sampled together (see
+/// [`crate::lockstep::predict_together`]), so that a `final_` budget keeps nothing of the
+/// past. It is what [`Response`] finds from all the instants of a full series, bit for bit.
+#[derive(Clone, Debug)]
+pub struct PeakResponse {
+    /// The number of angles n.
+    n: usize,
+    /// The number of quantities m.
+    m: usize,
+    /// Per quantity, the largest |a|² so far.
+    best: Vec<Option<f64>>,
+    /// a at the largest |a| so far, `[j·n + i]`.
+    a: Vec<f64>,
+    /// a at the current instant, one quantity (scratch).
+    now: Vec<f64>,
+}
+
+impl PeakResponse {
+    /// Nothing seen yet, for `n` angles and `budget`.
+    pub fn new(n: usize, budget: &Budget) -> Self {
+        let m = budget.quantities().len();
+        Self {
+            n,
+            m,
+            best: vec![None; m],
+            a: vec![0.0; m * n],
+            now: vec![0.0; n],
+        }
+    }
+
+    /// Takes one instant: `x` the kept values ([`Budget::keep`]) of the 2n probes ±h on each
+    /// angle, in the order of [`probes_for`] (+h on angle 0, −h on angle 0, +h on angle 1,
+    /// …), so `x[(2i + s)·m + j]` for angle i, s = 0 for +h and 1 for −h, quantity j.
+    ///
+    /// # Panics
+    /// If `x` does not have 2·n·m values (a programming error).
+    pub fn sample(&mut self, x: &[f64]) {
+        let (n, m) = (self.n, self.m);
+        assert_eq!(x.len(), 2 * n * m, "{} values are no ± probe set", x.len());
+        let h = PROBE_ARCSEC;
+        for j in 0..m {
+            for i in 0..n {
+                self.now[i] = linear(x[2 * i * m + j], x[(2 * i + 1) * m + j], h);
+            }
+            let norm = norm2(&self.now);
+            // As `Iterator::max_by` does: a later instant replaces an equal one.
+            if self.best[j].is_none_or(|b| b.total_cmp(&norm) != core::cmp::Ordering::Greater) {
+                self.best[j] = Some(norm);
+                self.a[j * n..(j + 1) * n].copy_from_slice(&self.now);
+            }
+        }
+    }
+
+    /// a at the largest |a| of each quantity, `[j·n + i]`; `None` if no instant was taken.
+    pub fn finish(self) -> Option<Vec<f64>> {
+        self.best.iter().all(Option::is_some).then_some(self.a)
+    }
+}
+
+/// The linear coefficient of one angle from its probes' values +h and −h: (x₊ − x₋)/(2h).
+fn linear(xp: f64, xm: f64, h: f64) -> f64 {
+    (xp - xm) / (2.0 * h)
+}
+
+/// |a|², summed in the order of the angles.
+fn norm2(a: &[f64]) -> f64 {
+    a.iter().map(|x| x * x).sum::<f64>()
 }
 
 /// Why a scenario cannot have tolerances, if it cannot: residuals act only on a
@@ -322,36 +462,90 @@ fn angles_of_probe_count(count: usize) -> Option<usize> {
 }
 
 /// The quadratic form of the cost, from the probes' predicted series (in the order of
-/// [`probes_for`], every series at the same instants).
+/// [`probes_for`], every series at the same instants): the full series ([`Self::new`]), or
+/// what a budget keeps of them ([`Self::from_kept`]), which gives the same tolerances for
+/// that budget, bit for bit, in a fraction of the memory.
 #[derive(Clone, Debug)]
 pub struct Response {
     /// The number of angles n.
     n: usize,
-    /// The linear coefficients a (per arcsec), at `[(t·N_QUANTITIES + k)·n + i]` for instant
-    /// t, quantity k and angle i.
+    /// The quantities stored (indices into [`QUANTITIES`]); m of them.
+    quantities: Vec<usize>,
+    /// Whether only the last instant is stored (for a `final_` budget).
+    last_only: bool,
+    /// The linear coefficients a (per arcsec), at `[(t·m + s)·n + i]` for instant t, stored
+    /// quantity s and angle i.
     a: Vec<f64>,
-    /// The symmetric quadratic coefficients B (per arcsec²), at
-    /// `[((t·N_QUANTITIES + k)·n + i)·n + j]`.
+    /// The symmetric quadratic coefficients B (per arcsec²), at `[((t·m + s)·n + i)·n + j]`.
     b: Vec<f64>,
-    /// The number of instants.
+    /// The number of instants stored.
     n_t: usize,
+    /// a of each stored quantity at the instant of the whole run where |a| is largest
+    /// (`[s·n + i]`), where the stored instants are not the whole run; `None`: found from them.
+    peak_a: Option<Vec<f64>>,
 }
 
 impl Response {
-    /// From the predicted series of [`probes_for`] (`series[p][t][k]`); the number of
-    /// angles is the one whose probes number `series.len()`.
+    /// From the full predicted series of [`probes_for`] (`series[p][t][k]`, all 12
+    /// quantities at every instant); the number of angles is the one whose probes number
+    /// `series.len()`.
     ///
     /// # Panics
     /// If `series.len()` is no [`probe_count`] (a programming error: the series are those of
     /// [`probes_for`]).
     pub fn new(series: &[Vec<[f64; N_QUANTITIES]>]) -> Self {
-        let n = angles_of_probe_count(series.len())
-            .unwrap_or_else(|| panic!("{} series are no probe set", series.len()));
-        let h = PROBE_ARCSEC;
         let n_t = series.first().map_or(0, Vec::len);
-        let zero = &series[0];
-        let plus = |i: usize| &series[1 + 2 * i];
-        let minus = |i: usize| &series[2 + 2 * i];
+        Self::build(
+            series.len(),
+            (0..N_QUANTITIES).collect(),
+            false,
+            n_t,
+            |p, t, k| series[p][t][k],
+            None,
+        )
+    }
+
+    /// From what `budget` keeps of the predicted series of [`probes_for`] (`kept[p]`, the
+    /// values of [`Kept::into_values`]); for a `final_` budget, `peak` is the
+    /// [`PeakResponse`] of the whole run (without it, the direction of the linear response at
+    /// its peak is taken at the last instant, which may not be the peak). The tolerances for
+    /// `budget` are those of [`Self::new`] on the full series, bit for bit.
+    ///
+    /// # Panics
+    /// If `kept.len()` is no [`probe_count`], or the series do not all have one length that
+    /// is a whole number of the budget's instants (programming errors).
+    pub fn from_kept(budget: &Budget, kept: &[Vec<f64>], peak: Option<Vec<f64>>) -> Self {
+        let quantities = budget.quantities();
+        let m = quantities.len();
+        let len = kept.first().map_or(0, Vec::len);
+        assert!(
+            len % m == 0 && kept.iter().all(|k| k.len() == len),
+            "the kept series have no common length in instants of {m} values"
+        );
+        Self::build(
+            kept.len(),
+            quantities,
+            budget.final_only,
+            len / m,
+            |p, t, s| kept[p][t * m + s],
+            peak.filter(|_| budget.final_only),
+        )
+    }
+
+    /// From `probes` series whose value of probe p at instant t for stored quantity s is
+    /// `x(p, t, s)`.
+    fn build(
+        probes: usize,
+        quantities: Vec<usize>,
+        last_only: bool,
+        n_t: usize,
+        x: impl Fn(usize, usize, usize) -> f64,
+        peak_a: Option<Vec<f64>>,
+    ) -> Self {
+        let n = angles_of_probe_count(probes)
+            .unwrap_or_else(|| panic!("{probes} series are no probe set"));
+        let m = quantities.len();
+        let h = PROBE_ARCSEC;
         let mut pair = vec![0usize; n * n];
         let mut p = 1 + 2 * n;
         for i in 0..n {
@@ -360,23 +554,23 @@ impl Response {
                 p += 1;
             }
         }
-        let mut a = vec![0.0; n_t * N_QUANTITIES * n];
-        let mut b = vec![0.0; n_t * N_QUANTITIES * n * n];
+        let mut a = vec![0.0; n_t * m * n];
+        let mut b = vec![0.0; n_t * m * n * n];
         for t in 0..n_t {
-            for k in 0..N_QUANTITIES {
-                let at = (t * N_QUANTITIES + k) * n;
+            for k in 0..m {
+                let at = (t * m + k) * n;
                 let a = &mut a[at..at + n];
                 let b = &mut b[at * n..(at + n) * n];
-                let x0 = zero[t][k];
+                let x0 = x(0, t, k);
                 for i in 0..n {
-                    let (xp, xm) = (plus(i)[t][k], minus(i)[t][k]);
-                    a[i] = (xp - xm) / (2.0 * h);
+                    let (xp, xm) = (x(1 + 2 * i, t, k), x(2 + 2 * i, t, k));
+                    a[i] = linear(xp, xm, h);
                     b[i * n + i] = (xp + xm - 2.0 * x0) / (2.0 * h * h);
                 }
                 for i in 0..n {
                     for j in i + 1..n {
                         // c(h eᵢ + h eⱼ) = h(aᵢ + aⱼ) + h²(Bᵢᵢ + Bⱼⱼ + 2Bᵢⱼ).
-                        let c = series[pair[i * n + j]][t][k] - x0;
+                        let c = x(pair[i * n + j], t, k) - x0;
                         let lin = h * (a[i] + a[j]);
                         let diag = h * h * (b[i * n + i] + b[j * n + j]);
                         let bij = (c - lin - diag) / (2.0 * h * h);
@@ -386,7 +580,15 @@ impl Response {
                 }
             }
         }
-        Self { n, a, b, n_t }
+        Self {
+            n,
+            quantities,
+            last_only,
+            a,
+            b,
+            n_t,
+            peak_a,
+        }
     }
 
     /// The number of angles.
@@ -394,43 +596,81 @@ impl Response {
         self.n
     }
 
-    /// a at instant t, quantity k.
-    fn a_at(&self, t: usize, k: usize) -> &[f64] {
-        let at = (t * N_QUANTITIES + k) * self.n;
-        &self.a[at..at + self.n]
+    /// The number of instants stored: every logged instant, or 1 for a `final_` budget's
+    /// [`Self::from_kept`].
+    pub fn n_instants(&self) -> usize {
+        self.n_t
     }
 
-    /// B at instant t, quantity k (row-major n × n).
-    fn b_at(&self, t: usize, k: usize) -> &[f64] {
-        let n = self.n;
-        let at = (t * N_QUANTITIES + k) * n * n;
-        &self.b[at..at + n * n]
+    /// The number of quantities stored: 12 from [`Self::new`], the budget's from
+    /// [`Self::from_kept`] (1, or 2 for `horiz`).
+    pub fn n_quantities(&self) -> usize {
+        self.quantities.len()
     }
 
-    /// Along the unit direction `u`: per instant and quantity, (a·u, uᵀBu).
-    fn along(&self, u: &[f64]) -> Vec<[(f64, f64); N_QUANTITIES]> {
-        let n = self.n;
-        (0..self.n_t)
-            .map(|t| {
-                core::array::from_fn(|k| {
-                    let (a, b) = (self.a_at(t, k), self.b_at(t, k));
-                    let lin: f64 = (0..n).map(|i| a[i] * u[i]).sum();
-                    let quad: f64 = (0..n)
-                        .map(|i| u[i] * (0..n).map(|j| b[i * n + j] * u[j]).sum::<f64>())
-                        .sum();
-                    (lin, quad)
-                })
+    /// Where each of `budget`'s quantities is stored.
+    ///
+    /// # Panics
+    /// If the response does not store them, or stores only the last instant and `budget`
+    /// bounds the whole run (a programming error: it was built for another budget).
+    fn slots(&self, budget: &Budget) -> Vec<usize> {
+        assert!(
+            budget.final_only || !self.last_only,
+            "a response kept for a final_ budget has no run to bound ({})",
+            budget.key
+        );
+        budget
+            .quantities()
+            .iter()
+            .map(|k| {
+                self.quantities
+                    .iter()
+                    .position(|q| q == k)
+                    .unwrap_or_else(|| panic!("the response keeps no {}", QUANTITIES[*k].0))
             })
             .collect()
     }
 
-    /// The modelled cost of residual ρ·u (ρ arcsec) from [`Self::along`]'s coefficients.
-    fn cost_along(budget: &Budget, coef: &[[(f64, f64); N_QUANTITIES]], rho: f64) -> f64 {
-        let at = |c: &[(f64, f64); N_QUANTITIES]| budget.of(|k| c[k].0 * rho + c[k].1 * rho * rho);
-        if budget.final_only {
-            return coef.last().map_or(f64::NAN, at);
+    /// a at instant t, stored quantity s.
+    fn a_at(&self, t: usize, s: usize) -> &[f64] {
+        let at = (t * self.quantities.len() + s) * self.n;
+        &self.a[at..at + self.n]
+    }
+
+    /// B at instant t, stored quantity s (row-major n × n).
+    fn b_at(&self, t: usize, s: usize) -> &[f64] {
+        let n = self.n;
+        let at = (t * self.quantities.len() + s) * n * n;
+        &self.b[at..at + n * n]
+    }
+
+    /// Along the unit direction `u`: per instant from `from` on and stored quantity of
+    /// `slots`, (a·u, uᵀBu), at `[(t − from)·slots.len() + j]`.
+    fn along(&self, u: &[f64], slots: &[usize], from: usize) -> Vec<(f64, f64)> {
+        let n = self.n;
+        let mut out = Vec::with_capacity(self.n_t.saturating_sub(from) * slots.len());
+        for t in from..self.n_t {
+            for &s in slots {
+                let (a, b) = (self.a_at(t, s), self.b_at(t, s));
+                let lin: f64 = (0..n).map(|i| a[i] * u[i]).sum();
+                let quad: f64 = (0..n)
+                    .map(|i| u[i] * (0..n).map(|j| b[i * n + j] * u[j]).sum::<f64>())
+                    .sum();
+                out.push((lin, quad));
+            }
         }
-        coef.iter().map(at).fold(0.0, f64::max)
+        out
+    }
+
+    /// The modelled cost of residual ρ·u (ρ arcsec) from [`Self::along`]'s coefficients
+    /// (`m` per instant, the budget's quantities).
+    fn cost_along(budget: &Budget, coef: &[(f64, f64)], m: usize, rho: f64) -> f64 {
+        let at = |c: &[(f64, f64)]| budget.of(|j| c[j].0 * rho + c[j].1 * rho * rho);
+        let mut per_instant = coef.chunks_exact(m);
+        if budget.final_only {
+            return per_instant.next_back().map_or(f64::NAN, at);
+        }
+        per_instant.map(at).fold(0.0, f64::max)
     }
 
     /// The smallest residual magnitude (arcsec) along unit direction `u` (one entry per
@@ -439,8 +679,15 @@ impl Response {
     /// cancel), so the range is first scanned on a fine geometric grid, then the first
     /// crossing bisected to 1e-6 relative.
     pub fn tolerance_along(&self, budget: &Budget, u: &[f64]) -> Option<f64> {
-        let coef = self.along(u);
-        let f = |rho: f64| Self::cost_along(budget, &coef, rho);
+        let slots = self.slots(budget);
+        // A final_ budget reads the last instant only.
+        let from = if budget.final_only {
+            self.n_t.saturating_sub(1)
+        } else {
+            0
+        };
+        let coef = self.along(u, &slots, from);
+        let f = |rho: f64| Self::cost_along(budget, &coef, slots.len(), rho);
         let mut lo = 0.0;
         let mut hi = None;
         let steps = 200;
@@ -484,21 +731,21 @@ impl Response {
             v[i] = 1.0;
             push(v, &mut out);
         }
-        let ks: Vec<usize> = if QUANTITIES[budget.quantity].0 == "horiz" {
-            ["north", "east"]
-                .iter()
-                .filter_map(|q| quantity_index(q))
-                .collect()
-        } else {
-            vec![budget.quantity]
-        };
-        for &k in &ks {
-            let norm = |t: &usize| self.a_at(*t, k).iter().map(|x| x * x).sum::<f64>();
-            if let Some(t) = (0..self.n_t).max_by(|x, y| norm(x).total_cmp(&norm(y))) {
-                push(self.a_at(t, k).to_vec(), &mut out);
+        for s in self.slots(budget) {
+            let peak = match &self.peak_a {
+                Some(p) => Some(p[s * n..(s + 1) * n].to_vec()),
+                None => {
+                    let norm = |t: &usize| norm2(self.a_at(*t, s));
+                    (0..self.n_t)
+                        .max_by(|x, y| norm(x).total_cmp(&norm(y)))
+                        .map(|t| self.a_at(t, s).to_vec())
+                }
+            };
+            if let Some(v) = peak {
+                push(v, &mut out);
             }
             if let Some(t) = self.n_t.checked_sub(1) {
-                let b = self.b_at(t, k);
+                let b = self.b_at(t, s);
                 let m = nalgebra::DMatrix::<f64>::from_fn(n, n, |i, j| b[i * n + j]);
                 let eig = m.symmetric_eigen();
                 for c in eig.eigenvectors.column_iter() {
@@ -564,9 +811,15 @@ pub fn per_angle(resp: &Response, budget: &Budget) -> Vec<AngleTolerance> {
 /// the work was asked to stop.
 pub type Series = Option<Vec<[f64; N_QUANTITIES]>>;
 
+/// What a job of [`analyse`] keeps of its predictions or simulations (the values of
+/// [`Kept`]s, see the job functions for their order); `None` if the work was asked to stop.
+pub type Values = Option<Vec<f64>>;
+
 /// Runs job `i` of `n` for every `i` and returns the results in order: sequentially, or on
-/// threads (the CLI and Python pass a parallel one; the results do not depend on it).
-pub type MapJobs<'a> = &'a dyn Fn(usize, &(dyn Fn(usize) -> Series + Sync)) -> Vec<Series>;
+/// threads (the CLI and Python pass a parallel one; the results do not depend on it). The
+/// jobs return, by default, a [`Series`] (`sins_core::budget`), or [`Values`] ([`analyse`]).
+pub type MapJobs<'a, T = Vec<[f64; N_QUANTITIES]>> =
+    &'a dyn Fn(usize, &(dyn Fn(usize) -> Option<T> + Sync)) -> Vec<Option<T>>;
 
 /// The logged instants of the probes and confirmations, Hz: the model's own grid
 /// ([`crate::analytic::GRID_S`]), fine enough for the table-rate ripple (60 samples a turn at
@@ -646,25 +899,106 @@ impl Tolerances {
     }
 }
 
-/// The predicted error series of `cfg` at [`LOG_RATE_HZ`].
-fn predicted(cfg: &SimConfig, stop: &(dyn Fn() -> bool + Sync)) -> Series {
-    let mut out = Vec::new();
-    let mut sink = |p: &crate::analytic::PredictionSample| out.push(p.mean);
+/// What `budget` keeps ([`Kept`]) of the predicted error series of `cfg` at
+/// [`LOG_RATE_HZ`].
+fn predicted(cfg: &SimConfig, budget: &Budget, stop: &(dyn Fn() -> bool + Sync)) -> Values {
+    let mut kept = Kept::new(budget);
+    let mut sink = |p: &crate::analytic::PredictionSample| kept.push(&p.mean);
     crate::lockstep::predict(cfg, LOG_RATE_HZ, &mut sink, stop).ok()?;
+    Some(kept.into_values())
+}
+
+/// For a `final_` budget, the 2n probes ±h on each angle (`pr[1..=2n]` of [`probes_for`])
+/// predicted together, so that the linear response is known at every instant without
+/// keeping any: the last instant of each probe's kept series, in probe order (2n·m values),
+/// then the [`PeakResponse`] (n·m values).
+fn predicted_plus_minus(
+    cfg: &SimConfig,
+    pr: &[Vec<f64>],
+    budget: &Budget,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Values {
+    let n = pr.first().map_or(0, Vec::len);
+    let cfgs: Vec<SimConfig> = pr[1..=2 * n]
+        .iter()
+        .map(|r| with_residuals(cfg, r))
+        .collect();
+    let refs: Vec<&SimConfig> = cfgs.iter().collect();
+    let mut last: Vec<Kept> = refs.iter().map(|_| Kept::new(budget)).collect();
+    let mut peak = PeakResponse::new(n, budget);
+    let mut x = Vec::new();
+    let mut log = |samples: &[crate::analytic::PredictionSample]| {
+        x.clear();
+        for (k, p) in last.iter_mut().zip(samples) {
+            k.push(&p.mean);
+            budget.keep(&p.mean, &mut x);
+        }
+        peak.sample(&x);
+    };
+    crate::lockstep::predict_together(&refs, LOG_RATE_HZ, &mut log, stop).ok()?;
+    let mut out: Vec<f64> = last.into_iter().flat_map(Kept::into_values).collect();
+    out.extend(peak.finish().unwrap_or_default());
     Some(out)
 }
 
-/// The simulated cost series of residual `r`: the run with it less the perfectly calibrated
-/// run, over one truth (the same seed, so the same sensor noise), as a two-element list
-/// [with, without] flattened into one series of `2n` instants.
-fn simulated_pair(cfg: &SimConfig, r: &[f64], stop: &(dyn Fn() -> bool + Sync)) -> Series {
+/// What `budget` keeps of the probes' predicted series (in the order of [`probes_for`]) and,
+/// for a `final_` budget, the [`PeakResponse`]: every probe on its own job, or for a `final_`
+/// budget the 2n probes ±h on one job together ([`predicted_plus_minus`]) and the others on
+/// their own.
+fn probe_series(
+    cfg: &SimConfig,
+    pr: &[Vec<f64>],
+    budget: &Budget,
+    map: MapJobs<'_, Vec<f64>>,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Option<(Vec<Vec<f64>>, Option<Vec<f64>>)> {
+    if !budget.final_only {
+        let kept = map(pr.len(), &|i| {
+            predicted(&with_residuals(cfg, &pr[i]), budget, stop)
+        })
+        .into_iter()
+        .collect::<Option<_>>()?;
+        return Some((kept, None));
+    }
+    let n = pr.first().map_or(0, Vec::len);
+    let m = budget.quantities().len();
+    // Job 0 the ± probes together (the longest, so first), job 1 the zero probe, then the
+    // pairs (probes 1 + 2n on).
+    let others = |j: usize| if j == 1 { 0 } else { 2 * n + j - 1 };
+    let mut jobs = map(pr.len() - 2 * n + 1, &|j| match j {
+        0 => predicted_plus_minus(cfg, pr, budget, stop),
+        j => predicted(&with_residuals(cfg, &pr[others(j)]), budget, stop),
+    })
+    .into_iter()
+    .collect::<Option<Vec<_>>>()?;
+    let pm = core::mem::take(&mut jobs[0]);
+    let (last, peak) = pm.split_at((2 * m * n).min(pm.len()));
+    let mut kept = vec![Vec::new(); pr.len()];
+    for (i, k) in last.chunks(m).enumerate() {
+        kept[1 + i] = k.to_vec();
+    }
+    for (j, k) in jobs.into_iter().enumerate().skip(1) {
+        kept[others(j)] = k;
+    }
+    Some((kept, (peak.len() == m * n).then(|| peak.to_vec())))
+}
+
+/// What `budget` keeps of the simulated cost series of residual `r`: the run with it and the
+/// perfectly calibrated run, over one truth (the same seed, so the same sensor noise),
+/// [with, without] one after the other (two [`Kept`]s of equal length).
+fn simulated_pair(
+    cfg: &SimConfig,
+    r: &[f64],
+    budget: &Budget,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Values {
     use crate::analytic::NullPredictionSink;
     use crate::lockstep::{run_group, Run, SplitSink};
     let with = with_residuals(cfg, r);
     let without = with_residuals(cfg, &[]);
-    let (mut a, mut b) = (Vec::new(), Vec::new());
-    let mut sa = |s: &crate::sim::Sample| a.push(s.errors.values);
-    let mut sb = |s: &crate::sim::Sample| b.push(s.errors.values);
+    let (mut a, mut b) = (Kept::new(budget), Kept::new(budget));
+    let mut sa = |s: &crate::sim::Sample| a.push(&s.errors.values);
+    let mut sb = |s: &crate::sim::Sample| b.push(&s.errors.values);
     let (mut na, mut nb) = (NullPredictionSink, NullPredictionSink);
     let mut ka = SplitSink {
         samples: &mut sa,
@@ -687,29 +1021,29 @@ fn simulated_pair(cfg: &SimConfig, r: &[f64], stop: &(dyn Fn() -> bool + Sync)) 
         },
     ];
     run_group(&mut runs, &[], LOG_RATE_HZ, stop).ok()?;
-    a.extend(b);
-    Some(a)
+    let mut out = a.into_values();
+    out.extend(b.into_values());
+    Some(out)
 }
 
 /// The tolerances of `cfg` (a physical-mode scenario; see [`check`]) for `budget`, one per
 /// angle of [`angles`]`(cfg)` and the worst direction: the [`probe_count`] probes predicted
 /// and the tolerances confirmed by simulation, each set through `map` (whose order of work
 /// does not matter: every job is independent and the results are taken in job order).
-/// `None` if `stop` asked to stop.
+/// Only what the budget reads is kept ([`Kept`]): its quantities, and for a `final_` budget
+/// the last instant. `None` if `stop` asked to stop.
 pub fn analyse(
     cfg: &SimConfig,
     budget: &Budget,
-    map: MapJobs<'_>,
+    map: MapJobs<'_, Vec<f64>>,
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Option<Tolerances> {
     let probed = angles(cfg);
     let n = probed.len();
     let pr = probes_for(n);
-    let series: Vec<Vec<[f64; N_QUANTITIES]>> =
-        map(pr.len(), &|i| predicted(&with_residuals(cfg, &pr[i]), stop))
-            .into_iter()
-            .collect::<Option<_>>()?;
-    let resp = Response::new(&series);
+    let (kept, peak) = probe_series(cfg, &pr, budget, map, stop)?;
+    let resp = Response::from_kept(budget, &kept, peak);
+    drop(kept);
     let base = crate::lockstep::predict(
         &with_residuals(cfg, &[]),
         LOG_RATE_HZ,
@@ -731,8 +1065,9 @@ pub fn analyse(
         resp.worst(budget)
             .map(|(m, u)| u.iter().map(|x| x * m).collect()),
     );
+    drop(resp);
     let sims = map(points.len(), &|i| match &points[i] {
-        Some(r) => simulated_pair(cfg, r, stop),
+        Some(r) => simulated_pair(cfg, r, budget, stop),
         None => Some(Vec::new()),
     });
     let mut rows = Vec::with_capacity(points.len());
@@ -762,7 +1097,7 @@ pub fn analyse(
 }
 
 /// Runs the jobs one after the other.
-pub fn sequential(n: usize, f: &(dyn Fn(usize) -> Series + Sync)) -> Vec<Series> {
+pub fn sequential<T>(n: usize, f: &(dyn Fn(usize) -> Option<T> + Sync)) -> Vec<Option<T>> {
     (0..n).map(f).collect()
 }
 
@@ -792,6 +1127,161 @@ mod tests {
                 "{bad}: {e}"
             );
         }
+    }
+
+    /// A synthetic quadratic response of all 12 quantities, distinct per quantity, whose
+    /// linear part turns with time (so |a| peaks before the end, in another direction than
+    /// at the end): c_k(t; r) = Σᵢ sin(0.3(k+1)(i+1) + 0.7t)·rᵢ + (t/10)(r₁² + (k+1)r₀r₂/3)/10⁴,
+    /// at instants t = 0..=10, for every probe of 10 angles.
+    fn synthetic_series() -> Vec<Vec<[f64; N_QUANTITIES]>> {
+        probes()
+            .iter()
+            .map(|r| {
+                (0..=10)
+                    .map(|t| {
+                        let t = t as f64;
+                        core::array::from_fn(|k| {
+                            let lin: f64 = r
+                                .iter()
+                                .enumerate()
+                                .map(|(i, x)| {
+                                    (0.3 * (k + 1) as f64 * (i + 1) as f64 + 0.7 * t).sin() * x
+                                })
+                                .sum();
+                            let quad = (t / 10.0)
+                                * (r[1] * r[1] + (k + 1) as f64 * r[0] * r[2] / 3.0)
+                                / 1e4;
+                            lin + quad
+                        })
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// What `budget` keeps of `series`, as `analyse` keeps it: each probe through a [`Kept`],
+    /// and for a final_ budget the ± probes' kept values at every instant through a
+    /// [`PeakResponse`].
+    fn reduced(budget: &Budget, series: &[Vec<[f64; N_QUANTITIES]>]) -> Response {
+        let kept: Vec<Kept> = series
+            .iter()
+            .map(|s| {
+                let mut k = Kept::new(budget);
+                for x in s {
+                    k.push(x);
+                }
+                k
+            })
+            .collect();
+        let n = SINGLE_AXIS_ANGLES.len();
+        let mut peak = PeakResponse::new(n, budget);
+        let mut x = Vec::new();
+        for t in 0..series[0].len() {
+            x.clear();
+            for p in &series[1..=2 * n] {
+                budget.keep(&p[t], &mut x);
+            }
+            peak.sample(&x);
+        }
+        let instants = if budget.final_only {
+            1
+        } else {
+            series[0].len()
+        };
+        assert!(kept.iter().all(|k| k.n_instants() == instants));
+        let kept: Vec<Vec<f64>> = kept.into_iter().map(Kept::into_values).collect();
+        Response::from_kept(budget, &kept, peak.finish())
+    }
+
+    /// The tolerances from what a budget keeps equal (==, bit for bit) those from the full
+    /// 12-quantity series, for one quantity, for horiz (north and east) and for final_
+    /// budgets, which keep one instant; and the final_ case needs the peak of the linear
+    /// response over the whole run (without it the worst direction found differs, so the
+    /// comparison can tell).
+    #[test]
+    fn the_reduced_response_gives_the_full_responses_tolerances_exactly() {
+        let series = synthetic_series();
+        let full = Response::new(&series);
+        assert_eq!((full.n_instants(), full.n_quantities()), (11, N_QUANTITIES));
+        for (key, instants, quantities) in [
+            ("heading_err_deg=1000", 11, 1),
+            ("horiz_err_m=1000", 11, 2),
+            ("final_heading_err_deg=1000", 1, 1),
+            ("final_horiz_err_m=1000", 1, 2),
+        ] {
+            let budget = Budget::parse(key).unwrap();
+            let kept = reduced(&budget, &series);
+            assert_eq!(
+                (kept.n_instants(), kept.n_quantities()),
+                (instants, quantities),
+                "{key}"
+            );
+            let tol = per_angle(&full, &budget);
+            assert!(tol.iter().any(|t| t.tolerance_arcsec.is_some()), "{key}");
+            assert_eq!(per_angle(&kept, &budget), tol, "{key}");
+            let worst = full.worst(&budget);
+            assert!(worst.is_some(), "{key}");
+            assert_eq!(kept.worst(&budget), worst, "{key}");
+        }
+        // Another quantity's budget reads other values: the comparison is not vacuous.
+        let b = Budget::parse("pitch_err_deg=1000").unwrap();
+        let h = Budget::parse("heading_err_deg=1000").unwrap();
+        assert_ne!(per_angle(&full, &b), per_angle(&full, &h));
+        // A final_ budget with the last instant's a in place of the peak's: another answer.
+        let budget = Budget::parse("final_horiz_err_m=1000").unwrap();
+        let kept: Vec<Vec<f64>> = series
+            .iter()
+            .map(|s| {
+                let mut k = Kept::new(&budget);
+                k.push(s.last().unwrap());
+                k.into_values()
+            })
+            .collect();
+        let last_only = Response::from_kept(&budget, &kept, None);
+        assert_ne!(last_only.worst(&budget), full.worst(&budget));
+    }
+
+    /// The confirmations' cost from the kept values is the cost of the full series: the
+    /// largest (or last) |difference| of the quantity, or the length of north and east's.
+    #[test]
+    fn the_cost_of_kept_series_is_the_cost_of_the_full_ones() {
+        let series = synthetic_series();
+        let (with, without) = (&series[3], &series[0]);
+        let (n, e) = (
+            quantity_index("north").unwrap(),
+            quantity_index("east").unwrap(),
+        );
+        let horiz = |t: usize| {
+            let (dn, de) = (with[t][n] - without[t][n], with[t][e] - without[t][e]);
+            sqrt(dn * dn + de * de)
+        };
+        let heading = |t: usize| (with[t][2] - without[t][2]).abs();
+        let max = |f: &dyn Fn(usize) -> f64| (0..with.len()).map(f).fold(0.0, f64::max);
+        let last = with.len() - 1;
+        for (key, want) in [
+            ("heading_err_deg=1", max(&heading)),
+            ("horiz_err_m=1", max(&horiz)),
+            ("final_heading_err_deg=1", heading(last)),
+            ("final_horiz_err_m=1", horiz(last)),
+        ] {
+            let budget = Budget::parse(key).unwrap();
+            let keep = |s: &[[f64; N_QUANTITIES]]| {
+                let mut k = Kept::new(&budget);
+                s.iter().for_each(|x| k.push(x));
+                k.into_values()
+            };
+            assert_eq!(budget.cost(&keep(with), &keep(without)), want, "{key}");
+        }
+        // The synthetic series differ between instants, so max and last are not one number.
+        assert_ne!(max(&horiz), horiz(last));
+    }
+
+    #[test]
+    #[should_panic(expected = "kept for a final_ budget")]
+    fn a_response_kept_for_a_final_budget_bounds_no_run() {
+        let f = Budget::parse("final_heading_err_deg=1").unwrap();
+        let r = reduced(&f, &synthetic_series());
+        let _ = per_angle(&r, &Budget::parse("heading_err_deg=1").unwrap());
     }
 
     /// A response known in closed form: c(t; r) = t·(2r₀ + r₁²/100) on the heading. The

@@ -7,22 +7,22 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sins_core::errors::QUANTITIES;
-use sins_core::tolerance::{analyse, check, Budget, Series, MAX_ARCSEC};
+use sins_core::tolerance::{analyse, check, Budget, Values, MAX_ARCSEC};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
 
 /// Runs job `i` of `n` for every `i` on `threads` threads, while this (the calling) thread
 /// looks for Ctrl-C; results in order (`None` for a job that did not finish).
-pub(crate) fn parallel(
+pub(crate) fn parallel<T: Send>(
     n: usize,
-    f: &(dyn Fn(usize) -> Series + Sync),
+    f: &(dyn Fn(usize) -> Option<T> + Sync),
     threads: usize,
     poll: &SignalPoll,
-) -> Vec<Series> {
+) -> Vec<Option<T>> {
     let next = AtomicUsize::new(0);
-    let mut out: Vec<Series> = vec![None; n];
-    let (tx, rx) = mpsc::channel::<(usize, Series)>();
+    let mut out: Vec<Option<T>> = (0..n).map(|_| None).collect();
+    let (tx, rx) = mpsc::channel::<(usize, Option<T>)>();
     std::thread::scope(|s| {
         for _ in 0..threads.clamp(1, n.max(1)) {
             let tx = tx.clone();
@@ -71,7 +71,7 @@ pub fn tolerance<'py>(
     let threads = args::jobs(jobs)?;
     let poll = SignalPoll::new(py)?;
     let result = py.detach(|| {
-        let map = |n: usize, f: &(dyn Fn(usize) -> Series + Sync)| parallel(n, f, threads, &poll);
+        let map = |n: usize, f: &(dyn Fn(usize) -> Values + Sync)| parallel(n, f, threads, &poll);
         analyse(&cfg, &budget, &map, &|| poll.stopped())
     });
     let Some(t) = result else {

@@ -25,6 +25,14 @@
 //! pseudo-random ones): an upper bound of the true worst case, tight where one of those
 //! directions is the worst. Each tolerance is then confirmed by simulating the run at that
 //! residual beside the perfectly calibrated one.
+//!
+//! # Memory
+//! Only what the budget reads is kept ([`Kept`]): its quantity (north and east for `horiz`),
+//! in the probes' series, in the [`Response`] and in the confirmations, so a budget over the
+//! run holds a and B of one or two quantities per logged instant; a `final_` budget keeps the
+//! last instant only, and its direction of the linear response at its peak over the run is
+//! tracked as the probes ±h, predicted together, come ([`PeakResponse`]): its memory does not
+//! grow with the run. The tolerances are those of the full series, bit for bit.
 
 use crate::errors::{quantity_index, N_QUANTITIES, QUANTITIES};
 use crate::math::{exp, ln, sqrt, ARCSEC};
@@ -519,7 +527,7 @@ impl Response {
         let m = quantities.len();
         let len = kept.first().map_or(0, Vec::len);
         assert!(
-            len % m == 0 && kept.iter().all(|k| k.len() == len),
+            len.is_multiple_of(m) && kept.iter().all(|k| k.len() == len),
             "the kept series have no common length in instants of {m} values"
         );
         Self::build(
@@ -941,6 +949,10 @@ fn predicted_plus_minus(
     Some(out)
 }
 
+/// What a budget keeps of every probe's series (in the order of [`probes_for`]), and for a
+/// `final_` budget the [`PeakResponse`]: the arguments of [`Response::from_kept`].
+type KeptProbes = (Vec<Vec<f64>>, Option<Vec<f64>>);
+
 /// What `budget` keeps of the probes' predicted series (in the order of [`probes_for`]) and,
 /// for a `final_` budget, the [`PeakResponse`]: every probe on its own job, or for a `final_`
 /// budget the 2n probes ±h on one job together ([`predicted_plus_minus`]) and the others on
@@ -951,7 +963,7 @@ fn probe_series(
     budget: &Budget,
     map: MapJobs<'_, Vec<f64>>,
     stop: &(dyn Fn() -> bool + Sync),
-) -> Option<(Vec<Vec<f64>>, Option<Vec<f64>>)> {
+) -> Option<KeptProbes> {
     if !budget.final_only {
         let kept = map(pr.len(), &|i| {
             predicted(&with_residuals(cfg, &pr[i]), budget, stop)

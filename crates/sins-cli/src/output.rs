@@ -299,7 +299,9 @@ mod tests {
         let (guard, file) = AtomicFile::create(&path).unwrap();
         let mut w = WritebackFile::new(file);
         // 2.5 × WRITEBACK_BYTES in uneven pieces: a request at each full amount.
-        let bytes: Vec<u8> = (0..5 * WRITEBACK_BYTES / 2).map(|i| (i % 251) as u8).collect();
+        let bytes: Vec<u8> = (0..5 * WRITEBACK_BYTES / 2)
+            .map(|i| (i % 251) as u8)
+            .collect();
         for piece in bytes.chunks(65_521) {
             w.write_all(piece).unwrap();
         }

@@ -135,40 +135,6 @@ pub fn predict(
     Ok(predictions.first().copied().unwrap_or_default())
 }
 
-/// Several predictions over one truth stream, generated once: `log` receives, at the
-/// instants [`predict`] samples, the samples of all of them in the order of `cfgs`. Each
-/// prediction and each sample equals, bit for bit, what [`predict`] gives on its own; what
-/// this adds is that a caller sees every prediction at the same instant, so it can combine
-/// them as they come and keep nothing of the past (the tolerances' linear response of a
-/// `final_` budget). `stop` is polled as by [`run_until`].
-///
-/// # Panics
-/// If the configurations do not all share one truth (trajectory, IMU rate and duration): a
-/// mistake of the calling code, which predicts variants of one scenario.
-pub fn predict_together(
-    cfgs: &[&SimConfig],
-    log_rate_hz: f64,
-    log: &mut dyn FnMut(&[PredictionSample]),
-    stop: &dyn Fn() -> bool,
-) -> Result<Vec<Prediction>, Interrupted> {
-    let Some(first) = cfgs.first() else {
-        return Ok(Vec::new());
-    };
-    for (i, c) in cfgs.iter().enumerate() {
-        assert!(
-            shares_truth(first, c),
-            "prediction {i} is on another truth than prediction 0"
-        );
-    }
-    let mut samples: Vec<PredictionSample> = Vec::with_capacity(cfgs.len());
-    let (_, predictions) = lockstep(first, &[], cfgs, log_rate_hz, stop, |_, models| {
-        samples.clear();
-        samples.extend(models.iter().map(Predictor::sample));
-        log(&samples);
-    })?;
-    Ok(predictions)
-}
-
 /// A run of `cfg` and its prediction over one truth stream: `sink` and `psink` receive the
 /// samples of the run and of the prediction at the same instants (the run's first).
 pub fn run_with_prediction(
@@ -465,48 +431,6 @@ mod tests {
             (run_rec.samples, pred_rec.predictions),
             (r2.samples, r2.predictions)
         );
-    }
-
-    #[test]
-    fn predictions_together_equal_each_on_its_own() {
-        let a = config(&[]);
-        let b = config(&[("imu.gyro.bias_dph", "[1.0, 1.0, 1.0]")]);
-        let log_rate = 7.0;
-        let mut together: Vec<Recorder> = (0..2).map(|_| Recorder::default()).collect();
-        let mut instants = 0;
-        let p = predict_together(
-            &[&a, &b],
-            log_rate,
-            &mut |s| {
-                assert_eq!(s.len(), 2);
-                instants += 1;
-                for (r, s) in together.iter_mut().zip(s) {
-                    r.prediction(s);
-                }
-            },
-            &|| false,
-        )
-        .unwrap();
-        for (j, c) in [&a, &b].iter().enumerate() {
-            let mut alone = Recorder::default();
-            let q = predict(c, log_rate, &mut alone, &|| false).unwrap();
-            assert_eq!(stats_bits(&q), stats_bits(&p[j]), "prediction {j}");
-            assert_eq!(alone.predictions, together[j].predictions, "samples {j}");
-        }
-        assert_eq!(instants, together[0].predictions.len());
-        // The two differ (else the comparison above could not tell them apart).
-        assert_ne!(together[0].predictions, together[1].predictions);
-        assert!(predict_together(&[], log_rate, &mut |_| {}, &|| false)
-            .unwrap()
-            .is_empty());
-    }
-
-    #[test]
-    #[should_panic(expected = "prediction 1 is on another truth")]
-    fn predictions_together_on_two_truths_are_a_bug_of_the_caller() {
-        let a = config(&[]);
-        let moving = config(&[("start.speed_mps", "10.0")]);
-        let _ = predict_together(&[&a, &moving], 10.0, &mut |_| {}, &|| false);
     }
 
     #[test]

@@ -29,10 +29,11 @@
 //! # Memory
 //! Only what the budget reads is kept ([`Kept`]): its quantity (north and east for `horiz`),
 //! in the probes' series, in the [`Response`] and in the confirmations, so a budget over the
-//! run holds a and B of one or two quantities per logged instant; a `final_` budget keeps the
-//! last instant only, and its direction of the linear response at its peak over the run is
-//! tracked as the probes ±h, predicted together, come ([`PeakResponse`]): its memory does not
-//! grow with the run. The tolerances are those of the full series, bit for bit.
+//! run holds a and B of one or two quantities per logged instant; a `final_` budget holds them
+//! at the last instant only, and besides, for the direction of the linear response at its peak
+//! over the run ([`peak_linear_response`]), the series of the 2n probes ±h: 2n values of one or
+//! two quantities per logged instant. The tolerances are those of the full series, bit for
+//! bit.
 
 use crate::errors::{quantity_index, N_QUANTITIES, QUANTITIES};
 use crate::math::{exp, ln, sqrt, ARCSEC};
@@ -312,6 +313,15 @@ impl Kept {
         }
     }
 
+    /// Nothing kept yet, for `budget`, keeping every instant even for a `final_` budget (the
+    /// probes ±h, whose series give [`peak_linear_response`]).
+    pub fn every_instant(budget: &Budget) -> Self {
+        Self {
+            last_only: false,
+            ..Self::new(budget)
+        }
+    }
+
     /// Takes the sample of one instant (the 12 quantities of [`QUANTITIES`]), the instants
     /// in order.
     pub fn push(&mut self, sample: &[f64; N_QUANTITIES]) {
@@ -338,64 +348,47 @@ impl Kept {
 }
 
 /// The linear response a of each of a budget's quantities ([`Budget::quantities`]) at the
-/// instant of the run where |a| is largest (the latest such instant on a tie), tracked as
-/// the probes ±h on each angle are sampled together (see
-/// [`crate::lockstep::predict_together`]), so that a `final_` budget keeps nothing of the
-/// past. It is what [`Response`] finds from all the instants of a full series, bit for bit.
-#[derive(Clone, Debug)]
-pub struct PeakResponse {
-    /// The number of angles n.
-    n: usize,
-    /// The number of quantities m.
-    m: usize,
-    /// Per quantity, the largest |a|² so far.
-    best: Vec<Option<f64>>,
-    /// a at the largest |a| so far, `[j·n + i]`.
-    a: Vec<f64>,
-    /// a at the current instant, one quantity (scratch).
-    now: Vec<f64>,
-}
-
-impl PeakResponse {
-    /// Nothing seen yet, for `n` angles and `budget`.
-    pub fn new(n: usize, budget: &Budget) -> Self {
-        let m = budget.quantities().len();
-        Self {
-            n,
-            m,
-            best: vec![None; m],
-            a: vec![0.0; m * n],
-            now: vec![0.0; n],
-        }
+/// instant of the run where |a| is largest (the latest such instant on a tie, as
+/// `Iterator::max_by` takes it), from `plus_minus`, the series the probes ±h on each angle
+/// keep at every instant ([`Kept::every_instant`], in the order of [`probes_for`]: +h on
+/// angle 0, −h on angle 0, +h on angle 1, …): `[s·n + i]` for stored quantity s and angle i,
+/// what [`Response::new`] finds from the full series, bit for bit. `None` if the series are
+/// empty.
+///
+/// # Panics
+/// If `plus_minus` is not 2n series of one length in instants of the budget's quantities (a
+/// programming error).
+pub fn peak_linear_response(budget: &Budget, plus_minus: &[Vec<f64>]) -> Option<Vec<f64>> {
+    let m = budget.quantities().len();
+    let n = plus_minus.len() / 2;
+    let len = plus_minus.first().map_or(0, Vec::len);
+    assert!(
+        plus_minus.len() == 2 * n
+            && len.is_multiple_of(m)
+            && plus_minus.iter().all(|k| k.len() == len),
+        "{} series are no ± probe set of one length",
+        plus_minus.len()
+    );
+    let n_t = len / m;
+    let h = PROBE_ARCSEC;
+    let a_at = |t: usize, s: usize| -> Vec<f64> {
+        (0..n)
+            .map(|i| {
+                linear(
+                    plus_minus[2 * i][t * m + s],
+                    plus_minus[2 * i + 1][t * m + s],
+                    h,
+                )
+            })
+            .collect()
+    };
+    let mut out = Vec::with_capacity(m * n);
+    for s in 0..m {
+        let norm = |t: &usize| norm2(&a_at(*t, s));
+        let t = (0..n_t).max_by(|x, y| norm(x).total_cmp(&norm(y)))?;
+        out.extend(a_at(t, s));
     }
-
-    /// Takes one instant: `x` the kept values ([`Budget::keep`]) of the 2n probes ±h on each
-    /// angle, in the order of [`probes_for`] (+h on angle 0, −h on angle 0, +h on angle 1,
-    /// …), so `x[(2i + s)·m + j]` for angle i, s = 0 for +h and 1 for −h, quantity j.
-    ///
-    /// # Panics
-    /// If `x` does not have 2·n·m values (a programming error).
-    pub fn sample(&mut self, x: &[f64]) {
-        let (n, m) = (self.n, self.m);
-        assert_eq!(x.len(), 2 * n * m, "{} values are no ± probe set", x.len());
-        let h = PROBE_ARCSEC;
-        for j in 0..m {
-            for i in 0..n {
-                self.now[i] = linear(x[2 * i * m + j], x[(2 * i + 1) * m + j], h);
-            }
-            let norm = norm2(&self.now);
-            // As `Iterator::max_by` does: a later instant replaces an equal one.
-            if self.best[j].is_none_or(|b| b.total_cmp(&norm) != core::cmp::Ordering::Greater) {
-                self.best[j] = Some(norm);
-                self.a[j * n..(j + 1) * n].copy_from_slice(&self.now);
-            }
-        }
-    }
-
-    /// a at the largest |a| of each quantity, `[j·n + i]`; `None` if no instant was taken.
-    pub fn finish(self) -> Option<Vec<f64>> {
-        self.best.iter().all(Option::is_some).then_some(self.a)
-    }
+    Some(out)
 }
 
 /// The linear coefficient of one angle from its probes' values +h and −h: (x₊ − x₋)/(2h).
@@ -515,7 +508,7 @@ impl Response {
 
     /// From what `budget` keeps of the predicted series of [`probes_for`] (`kept[p]`, the
     /// values of [`Kept::into_values`]); for a `final_` budget, `peak` is the
-    /// [`PeakResponse`] of the whole run (without it, the direction of the linear response at
+    /// [`peak_linear_response`] of the whole run (without it, the direction of the linear response at
     /// its peak is taken at the last instant, which may not be the peak). The tolerances for
     /// `budget` are those of [`Self::new`] on the full series, bit for bit.
     ///
@@ -907,56 +900,20 @@ impl Tolerances {
     }
 }
 
-/// What `budget` keeps ([`Kept`]) of the predicted error series of `cfg` at
-/// [`LOG_RATE_HZ`].
-fn predicted(cfg: &SimConfig, budget: &Budget, stop: &(dyn Fn() -> bool + Sync)) -> Values {
-    let mut kept = Kept::new(budget);
+/// What `kept` keeps of the predicted error series of `cfg` at [`LOG_RATE_HZ`].
+fn predicted(cfg: &SimConfig, mut kept: Kept, stop: &(dyn Fn() -> bool + Sync)) -> Values {
     let mut sink = |p: &crate::analytic::PredictionSample| kept.push(&p.mean);
     crate::lockstep::predict(cfg, LOG_RATE_HZ, &mut sink, stop).ok()?;
     Some(kept.into_values())
 }
 
-/// For a `final_` budget, the 2n probes ±h on each angle (`pr[1..=2n]` of [`probes_for`])
-/// predicted together, so that the linear response is known at every instant without
-/// keeping any: the last instant of each probe's kept series, in probe order (2n·m values),
-/// then the [`PeakResponse`] (n·m values).
-fn predicted_plus_minus(
-    cfg: &SimConfig,
-    pr: &[Vec<f64>],
-    budget: &Budget,
-    stop: &(dyn Fn() -> bool + Sync),
-) -> Values {
-    let n = pr.first().map_or(0, Vec::len);
-    let cfgs: Vec<SimConfig> = pr[1..=2 * n]
-        .iter()
-        .map(|r| with_residuals(cfg, r))
-        .collect();
-    let refs: Vec<&SimConfig> = cfgs.iter().collect();
-    let mut last: Vec<Kept> = refs.iter().map(|_| Kept::new(budget)).collect();
-    let mut peak = PeakResponse::new(n, budget);
-    let mut x = Vec::new();
-    let mut log = |samples: &[crate::analytic::PredictionSample]| {
-        x.clear();
-        for (k, p) in last.iter_mut().zip(samples) {
-            k.push(&p.mean);
-            budget.keep(&p.mean, &mut x);
-        }
-        peak.sample(&x);
-    };
-    crate::lockstep::predict_together(&refs, LOG_RATE_HZ, &mut log, stop).ok()?;
-    let mut out: Vec<f64> = last.into_iter().flat_map(Kept::into_values).collect();
-    out.extend(peak.finish().unwrap_or_default());
-    Some(out)
-}
-
 /// What a budget keeps of every probe's series (in the order of [`probes_for`]), and for a
-/// `final_` budget the [`PeakResponse`]: the arguments of [`Response::from_kept`].
+/// `final_` budget the [`peak_linear_response`]: the arguments of [`Response::from_kept`].
 type KeptProbes = (Vec<Vec<f64>>, Option<Vec<f64>>);
 
-/// What `budget` keeps of the probes' predicted series (in the order of [`probes_for`]) and,
-/// for a `final_` budget, the [`PeakResponse`]: every probe on its own job, or for a `final_`
-/// budget the 2n probes ±h on one job together ([`predicted_plus_minus`]) and the others on
-/// their own.
+/// What `budget` keeps of the probes' predicted series (in the order of [`probes_for`]),
+/// every probe on its own job, and for a `final_` budget the [`peak_linear_response`] of the
+/// 2n probes ±h, which keep every instant for it until it is found, then their last.
 fn probe_series(
     cfg: &SimConfig,
     pr: &[Vec<f64>],
@@ -964,35 +921,29 @@ fn probe_series(
     map: MapJobs<'_, Vec<f64>>,
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Option<KeptProbes> {
-    if !budget.final_only {
-        let kept = map(pr.len(), &|i| {
-            predicted(&with_residuals(cfg, &pr[i]), budget, stop)
-        })
-        .into_iter()
-        .collect::<Option<_>>()?;
-        return Some((kept, None));
-    }
     let n = pr.first().map_or(0, Vec::len);
-    let m = budget.quantities().len();
-    // Job 0 the ± probes together (the longest, so first), job 1 the zero probe, then the
-    // pairs (probes 1 + 2n on).
-    let others = |j: usize| if j == 1 { 0 } else { 2 * n + j - 1 };
-    let mut jobs = map(pr.len() - 2 * n + 1, &|j| match j {
-        0 => predicted_plus_minus(cfg, pr, budget, stop),
-        j => predicted(&with_residuals(cfg, &pr[others(j)]), budget, stop),
+    let plus_minus = |i: usize| (1..=2 * n).contains(&i);
+    let mut kept: Vec<Vec<f64>> = map(pr.len(), &|i| {
+        let keep = if budget.final_only && plus_minus(i) {
+            Kept::every_instant(budget)
+        } else {
+            Kept::new(budget)
+        };
+        predicted(&with_residuals(cfg, &pr[i]), keep, stop)
     })
     .into_iter()
-    .collect::<Option<Vec<_>>>()?;
-    let pm = core::mem::take(&mut jobs[0]);
-    let (last, peak) = pm.split_at((2 * m * n).min(pm.len()));
-    let mut kept = vec![Vec::new(); pr.len()];
-    for (i, k) in last.chunks(m).enumerate() {
-        kept[1 + i] = k.to_vec();
+    .collect::<Option<_>>()?;
+    if !budget.final_only {
+        return Some((kept, None));
     }
-    for (j, k) in jobs.into_iter().enumerate().skip(1) {
-        kept[others(j)] = k;
+    let peak = peak_linear_response(budget, &kept[1..=2 * n]);
+    let m = budget.quantities().len();
+    for k in &mut kept[1..=2 * n] {
+        let last = k.len().saturating_sub(m);
+        k.drain(..last);
+        k.shrink_to_fit();
     }
-    Some((kept, (peak.len() == m * n).then(|| peak.to_vec())))
+    Some((kept, peak))
 }
 
 /// What `budget` keeps of the simulated cost series of residual `r`: the run with it and the
@@ -1172,29 +1123,26 @@ mod tests {
     }
 
     /// What `budget` keeps of `series`, as `analyse` keeps it: each probe through a [`Kept`],
-    /// and for a final_ budget the ± probes' kept values at every instant through a
-    /// [`PeakResponse`].
+    /// and for a final_ budget the ± probes' kept values at every instant through
+    /// [`peak_linear_response`].
     fn reduced(budget: &Budget, series: &[Vec<[f64; N_QUANTITIES]>]) -> Response {
-        let kept: Vec<Kept> = series
-            .iter()
-            .map(|s| {
-                let mut k = Kept::new(budget);
-                for x in s {
-                    k.push(x);
-                }
-                k
-            })
-            .collect();
         let n = SINGLE_AXIS_ANGLES.len();
-        let mut peak = PeakResponse::new(n, budget);
-        let mut x = Vec::new();
-        for t in 0..series[0].len() {
-            x.clear();
-            for p in &series[1..=2 * n] {
-                budget.keep(&p[t], &mut x);
+        let keep = |s: &Vec<[f64; N_QUANTITIES]>, mut k: Kept| {
+            for x in s {
+                k.push(x);
             }
-            peak.sample(&x);
-        }
+            k
+        };
+        let kept: Vec<Kept> = series.iter().map(|s| keep(s, Kept::new(budget))).collect();
+        let plus_minus: Vec<Vec<f64>> = series[1..=2 * n]
+            .iter()
+            .map(|s| keep(s, Kept::every_instant(budget)).into_values())
+            .collect();
+        assert_eq!(
+            plus_minus[0].len(),
+            series[0].len() * budget.quantities().len()
+        );
+        let peak = peak_linear_response(budget, &plus_minus);
         let instants = if budget.final_only {
             1
         } else {
@@ -1202,7 +1150,7 @@ mod tests {
         };
         assert!(kept.iter().all(|k| k.n_instants() == instants));
         let kept: Vec<Vec<f64>> = kept.into_iter().map(Kept::into_values).collect();
-        Response::from_kept(budget, &kept, peak.finish())
+        Response::from_kept(budget, &kept, peak)
     }
 
     /// The tolerances from what a budget keeps equal (==, bit for bit) those from the full

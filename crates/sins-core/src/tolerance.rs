@@ -391,6 +391,29 @@ pub fn peak_linear_response(budget: &Budget, plus_minus: &[Vec<f64>]) -> Option<
     Some(out)
 }
 
+/// Where B_ij (i ≤ j) of an n × n symmetric matrix is in its upper triangle packed row by
+/// row: row i starts after the n + (n − 1) + … + (n − i + 1) entries of the rows above.
+#[inline]
+fn tri(n: usize, i: usize, j: usize) -> usize {
+    i * (2 * n - i + 1) / 2 + (j - i)
+}
+
+/// A symmetric matrix stored as its packed upper triangle ([`tri`]).
+#[derive(Clone, Copy, Debug)]
+struct Symmetric<'a> {
+    n: usize,
+    upper: &'a [f64],
+}
+
+impl Symmetric<'_> {
+    /// B_ij (= B_ji).
+    #[inline]
+    fn get(&self, i: usize, j: usize) -> f64 {
+        let (i, j) = if i <= j { (i, j) } else { (j, i) };
+        self.upper[tri(self.n, i, j)]
+    }
+}
+
 /// The linear coefficient of one angle from its probes' values +h and −h: (x₊ − x₋)/(2h).
 fn linear(xp: f64, xm: f64, h: f64) -> f64 {
     (xp - xm) / (2.0 * h)
@@ -477,7 +500,9 @@ pub struct Response {
     /// The linear coefficients a (per arcsec), at `[(t·m + s)·n + i]` for instant t, stored
     /// quantity s and angle i.
     a: Vec<f64>,
-    /// The symmetric quadratic coefficients B (per arcsec²), at `[((t·m + s)·n + i)·n + j]`.
+    /// The symmetric quadratic coefficients B (per arcsec²), each B's upper triangle packed
+    /// row by row: B_ij (i ≤ j) at `[(t·m + s)·n(n+1)/2 + tri(n, i, j)]` ([`tri`]), 45% less
+    /// than the full matrices for 10 angles.
     b: Vec<f64>,
     /// The number of instants stored.
     n_t: usize,
@@ -556,12 +581,13 @@ impl Response {
             }
         }
         let mut a = vec![0.0; n_t * m * n];
-        let mut b = vec![0.0; n_t * m * n * n];
+        let packed = n * (n + 1) / 2;
+        let mut b_packed = vec![0.0; n_t * m * packed];
+        let mut b = vec![0.0; n * n];
         for t in 0..n_t {
             for k in 0..m {
                 let at = (t * m + k) * n;
                 let a = &mut a[at..at + n];
-                let b = &mut b[at * n..(at + n) * n];
                 let x0 = x(0, t, k);
                 for i in 0..n {
                     let (xp, xm) = (x(1 + 2 * i, t, k), x(2 + 2 * i, t, k));
@@ -579,6 +605,12 @@ impl Response {
                         b[j * n + i] = bij;
                     }
                 }
+                let at = (t * m + k) * packed;
+                for i in 0..n {
+                    for j in i..n {
+                        b_packed[at + tri(n, i, j)] = b[i * n + j];
+                    }
+                }
             }
         }
         Self {
@@ -586,7 +618,7 @@ impl Response {
             quantities,
             last_only,
             a,
-            b,
+            b: b_packed,
             n_t,
             peak_a,
         }
@@ -638,11 +670,14 @@ impl Response {
         &self.a[at..at + self.n]
     }
 
-    /// B at instant t, stored quantity s (row-major n × n).
-    fn b_at(&self, t: usize, s: usize) -> &[f64] {
-        let n = self.n;
-        let at = (t * self.quantities.len() + s) * n * n;
-        &self.b[at..at + n * n]
+    /// B at instant t, stored quantity s: its packed upper triangle ([`tri`]).
+    fn b_at(&self, t: usize, s: usize) -> Symmetric<'_> {
+        let (n, packed) = (self.n, self.n * (self.n + 1) / 2);
+        let at = (t * self.quantities.len() + s) * packed;
+        Symmetric {
+            n,
+            upper: &self.b[at..at + packed],
+        }
     }
 
     /// Along the unit direction `u`: per instant from `from` on and stored quantity of
@@ -655,7 +690,7 @@ impl Response {
                 let (a, b) = (self.a_at(t, s), self.b_at(t, s));
                 let lin: f64 = (0..n).map(|i| a[i] * u[i]).sum();
                 let quad: f64 = (0..n)
-                    .map(|i| u[i] * (0..n).map(|j| b[i * n + j] * u[j]).sum::<f64>())
+                    .map(|i| u[i] * (0..n).map(|j| b.get(i, j) * u[j]).sum::<f64>())
                     .sum();
                 out.push((lin, quad));
             }
@@ -747,7 +782,7 @@ impl Response {
             }
             if let Some(t) = self.n_t.checked_sub(1) {
                 let b = self.b_at(t, s);
-                let m = nalgebra::DMatrix::<f64>::from_fn(n, n, |i, j| b[i * n + j]);
+                let m = nalgebra::DMatrix::<f64>::from_fn(n, n, |i, j| b.get(i, j));
                 let eig = m.symmetric_eigen();
                 for c in eig.eigenvectors.column_iter() {
                     push(c.iter().copied().collect(), &mut out);
@@ -1067,6 +1102,30 @@ pub fn sequential<T>(n: usize, f: &(dyn Fn(usize) -> Option<T> + Sync)) -> Vec<O
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_packed_triangle_holds_each_entry_of_a_symmetric_matrix_once() {
+        for n in 1..8 {
+            let packed = n * (n + 1) / 2;
+            let mut seen = vec![false; packed];
+            for i in 0..n {
+                for j in i..n {
+                    let k = tri(n, i, j);
+                    assert!(k < packed && !seen[k], "n {n}: ({i}, {j}) at {k}");
+                    seen[k] = true;
+                }
+            }
+            assert!(seen.iter().all(|&x| x), "n {n}: every slot used");
+            let upper: Vec<f64> = (0..packed).map(|k| k as f64).collect();
+            let m = Symmetric { n, upper: &upper };
+            for i in 0..n {
+                for j in 0..n {
+                    assert_eq!(m.get(i, j), m.get(j, i));
+                    assert_eq!(m.get(i, j), tri(n, i.min(j), i.max(j)) as f64);
+                }
+            }
+        }
+    }
 
     #[test]
     fn budgets_parse_and_refuse_with_the_key_the_value_and_what_is_allowed() {

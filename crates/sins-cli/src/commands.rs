@@ -198,7 +198,7 @@ fn field(msgs: &[(f64, serde_json::Value)], key: &str) -> Vec<f64> {
 /// The `/errors` channel of an MCAP file as a plot series, with the `/analytic` channel as
 /// its prediction if the file has one (written with `--analytic`).
 fn error_series(path: &Path, label: &str) -> Result<plot::Series, CliError> {
-    let topics = mcap::read_topics(path)?;
+    let topics = mcap::read_topics_of(path, &["/errors", mcap::ANALYTIC_TOPIC.0])?;
     let msgs = topics.get("/errors").ok_or_else(|| {
         CliError::usage(format!(
             "`{}`: no /errors channel (not written by sinsrot?)",

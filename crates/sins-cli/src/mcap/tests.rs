@@ -926,3 +926,27 @@ fn the_tf_json_schema_is_an_array_of_the_embedded_frame_transform() {
     assert_eq!(v["properties"]["transforms"]["type"], "array");
     assert_eq!(v["required"], serde_json::json!(["transforms"]));
 }
+
+#[test]
+fn reading_some_topics_keeps_exactly_their_messages() {
+    for encoding in ENCODINGS {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("run.mcap");
+        write_run(&path, encoding);
+        let all = read_topics(&path).expect("all topics");
+        let some = super::read_topics_of(&path, &["/errors", "/tf", "/no-such-topic"])
+            .expect("some topics");
+        let mut names: Vec<&String> = some.keys().collect();
+        names.sort();
+        assert_eq!(names, ["/errors", "/tf"], "{}", encoding.word());
+        for t in ["/errors", "/tf"] {
+            assert_eq!(some[t], all[t], "{} {t}", encoding.word());
+        }
+        assert!(all.len() > some.len());
+        // A file that is not MCAP is refused as by read_topics.
+        let text = dir.path().join("notes.txt");
+        fs::write(&text, "not a log").expect("write");
+        let e = super::read_topics_of(&text, &["/errors"]).expect_err("not MCAP");
+        assert_eq!(e.code, crate::error::EXIT_USAGE);
+    }
+}

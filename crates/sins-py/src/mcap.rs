@@ -15,7 +15,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use serde_json::Value;
-use sins_cli::mcap::{log_from_bytes, metadata_from_bytes, TopicLog};
+use sins_cli::mcap::{log_of_topics, metadata_from_bytes, TopicLog};
 use std::collections::HashMap;
 
 /// One field over the messages of a topic.
@@ -222,13 +222,43 @@ fn read<T: Send>(
     }
 }
 
-/// Every topic of the MCAP file at `path` as `{topic: {field: array}}` (see the module
-/// documentation), topics in the order of their channels.
+/// The topics of the MCAP file at `path` as `{topic: {field: array}}` (see the module
+/// documentation), in the order of their channels: every topic, or those of `topics` (each
+/// one the file must have). The file is read once and decoded one topic at a time, so that
+/// only one topic's decoded messages are held beside its arrays: a 1 h log read whole took
+/// 1.5 GB when every topic was decoded at once.
 #[pyfunction]
-pub fn read_mcap<'py>(py: Python<'py>, path: &str) -> PyResult<Bound<'py, PyDict>> {
-    let topics = read(py, path, log_from_bytes)?;
+#[pyo3(signature = (path, topics = None))]
+pub fn read_mcap<'py>(
+    py: Python<'py>,
+    path: &str,
+    topics: Option<Vec<String>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let bytes = py.detach(|| std::fs::read(path)).map_err(PyErr::from)?;
+    let decode = |wanted: &[&str]| -> PyResult<Vec<TopicLog>> {
+        py.detach(|| log_of_topics(&bytes, path, Some(wanted)))
+            .map_err(|e| PyValueError::new_err(e.message))
+    };
+    // The topics the file has (no message decoded), then the ones asked for.
+    let all: Vec<String> = decode(&[])?.into_iter().map(|t| t.topic).collect();
+    let asked = match topics {
+        None => all.clone(),
+        Some(asked) => {
+            if let Some(t) = asked.iter().find(|t| !all.contains(t)) {
+                return Err(PyValueError::new_err(format!(
+                    "topics: `{path}` has no topic `{t}`; it has {}",
+                    all.join(", ")
+                )));
+            }
+            all.iter().filter(|t| asked.contains(t)).cloned().collect()
+        }
+    };
     let out = PyDict::new(py);
-    for t in &topics {
+    for topic in &asked {
+        let log = decode(&[topic.as_str()])?;
+        let Some(t) = log.iter().find(|t| &t.topic == topic) else {
+            continue;
+        };
         let d = PyDict::new(py);
         for (k, c) in columns(t) {
             d.set_item(k, py_column(py, c, t.messages.len())?)?;

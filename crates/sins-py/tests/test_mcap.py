@@ -104,6 +104,29 @@ def test_not_an_mcap_file(tmp_path):
         sinsrot.read_mcap(tmp_path / "missing.mcap")
 
 
+def test_some_topics_read_as_in_the_whole_file(land_mcap):
+    whole = sinsrot.read_mcap(land_mcap)
+    assert list(whole) == TOPICS
+    some = sinsrot.read_mcap(land_mcap, topics=["/tf", "/errors"])
+    # In the file's order, whatever the order asked.
+    assert list(some) == ["/errors", "/tf"]
+    for t in some:
+        assert list(some[t]) == list(whole[t])
+        for k, col in some[t].items():
+            if col.dtype == object:
+                assert list(col) == list(whole[t][k]), (t, k)
+            else:
+                np.testing.assert_array_equal(col, whole[t][k], err_msg=f"{t} {k}")
+    assert sinsrot.read_mcap(land_mcap, topics=[]) == {}
+
+
+def test_a_topic_the_file_lacks_is_refused_naming_it_and_the_topics_it_has(land_mcap):
+    with pytest.raises(ValueError, match=r"topics: .* has no topic `/erors`; it has /errors, "):
+        sinsrot.read_mcap(land_mcap, topics=["/erors"])
+    with pytest.raises(TypeError, match="topics: expected a list"):
+        sinsrot.read_mcap(land_mcap, topics="/errors")
+
+
 @pytest.fixture(scope="module")
 def land_json_mcap(cli, tmp_path_factory):
     out = tmp_path_factory.mktemp("cli_land_json")

@@ -65,7 +65,7 @@ pub use channels::{
 };
 pub use messages::sim_time_ns;
 pub use reader::{
-    log_from_bytes, metadata_from_bytes, read_log, read_metadata, read_topics, read_topics_of,
-    topics_from_bytes, MetadataRecords, TopicLog, Topics,
+    log_from_bytes, log_of_topics, metadata_from_bytes, read_log, read_metadata, read_topics,
+    read_topics_of, topics_from_bytes, MetadataRecords, TopicLog, Topics,
 };
 pub use writer::McapSink;

@@ -79,7 +79,7 @@ pub fn read_topics(path: &Path) -> Result<Topics, CliError> {
 /// of a log whose other channels hold seven messages in eight, which decoded whole took
 /// 0.9 GB for a 1 h log.
 pub fn read_topics_of(path: &Path, wanted: &[&str]) -> Result<Topics, CliError> {
-    topics_of_log(log_of(
+    topics_of_log(log_of_topics(
         &read_file(path)?,
         &path.display().to_string(),
         Some(wanted),
@@ -132,12 +132,17 @@ enum Decoder {
 /// of an unknown channel are errors); the summary after the data end record is not
 /// re-checked.
 pub fn log_from_bytes(bytes: &[u8], name: &str) -> Result<Vec<TopicLog>, CliError> {
-    log_of(bytes, name, None)
+    log_of_topics(bytes, name, None)
 }
 
 /// [`log_from_bytes`], decoding and keeping only the messages of the topics in `wanted`
-/// (all if `None`); every record is checked either way.
-fn log_of(bytes: &[u8], name: &str, wanted: Option<&[&str]>) -> Result<Vec<TopicLog>, CliError> {
+/// (all if `None`; the other topics are listed without messages); every record is checked
+/// either way.
+pub fn log_of_topics(
+    bytes: &[u8],
+    name: &str,
+    wanted: Option<&[&str]>,
+) -> Result<Vec<TopicLog>, CliError> {
     check_chunk_framing(bytes, name)?;
     let mut channels = mcap::read::ChannelAccumulator::default();
     let mut past_data_end = false;

@@ -244,9 +244,11 @@ def budget(
 ) -> Tuple[List[Dict[str, Any]], Dict[str, Any]]:
     """The error budget: (rows, {at_s, sort, runs, chi2_ratio_interval, largest_angle_rad})."""
 
-def read_mcap(path: str) -> Dict[str, Dict[str, npt.NDArray[Any]]]:
-    """Every topic of the MCAP file at ``path`` as ``{topic: {field: array}}``, JSON or
-    protobuf (see :func:`sinsrot.read_mcap`)."""
+def read_mcap(
+    path: str, topics: Optional[List[str]] = None
+) -> Dict[str, Dict[str, npt.NDArray[Any]]]:
+    """The topics of the MCAP file at ``path`` (all, or ``topics``) as
+    ``{topic: {field: array}}``, JSON or protobuf (see :func:`sinsrot.read_mcap`)."""
 
 def read_mcap_metadata(path: str) -> Dict[str, Dict[str, str]]:
     """The metadata records of the MCAP file at ``path``: ``{name: {key: value}}``."""

@@ -8,7 +8,7 @@ or with the default protobuf reads back as the same arrays, every double bit for
 from __future__ import annotations
 
 import os
-from typing import Dict, Union
+from typing import Dict, Optional, Sequence, Union
 
 import numpy as np
 
@@ -19,8 +19,12 @@ __all__ = ["read_mcap", "read_mcap_metadata"]
 PathLike = Union[str, "os.PathLike[str]"]
 
 
-def read_mcap(path: PathLike) -> Dict[str, Dict[str, np.ndarray]]:
-    """Every topic of an MCAP file written by ``sinsrot run`` or ``sinsrot sweep``.
+def read_mcap(
+    path: PathLike, topics: Optional[Sequence[str]] = None
+) -> Dict[str, Dict[str, np.ndarray]]:
+    """Every topic of an MCAP file written by ``sinsrot run`` or ``sinsrot sweep``, or only
+    those in ``topics`` (``read_mcap(path, topics=["/errors"])``: faster, and only what is
+    asked for is held in memory).
 
     Returns ``{topic: {field: numpy.ndarray}}`` with one entry per message in log-time order:
     ``log_time_s`` (the message's log time, simulation time in s), then the message's fields,
@@ -53,11 +57,15 @@ def read_mcap(path: PathLike) -> Dict[str, Dict[str, np.ndarray]]:
     schema declares is a float64 column even where (or when every message) leaves it out.
 
     Raises:
-        ValueError: the file is not a complete MCAP file, or a channel's messages are neither
-            JSON nor protobuf with their descriptor set.
+        ValueError: the file is not a complete MCAP file, a channel's messages are neither
+            JSON nor protobuf with their descriptor set, or a topic of ``topics`` is not in
+            the file.
         OSError: the file cannot be read.
     """
-    out: Dict[str, Dict[str, np.ndarray]] = _core.read_mcap(os.fspath(path))
+    if isinstance(topics, str):
+        raise TypeError(f"topics: expected a list of topic names, got the string {topics!r}")
+    wanted = None if topics is None else [str(t) for t in topics]
+    out: Dict[str, Dict[str, np.ndarray]] = _core.read_mcap(os.fspath(path), wanted)
     return out
 
 

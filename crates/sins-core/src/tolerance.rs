@@ -256,12 +256,6 @@ impl Budget {
         }
     }
 
-    /// Appends to `out` the values of [`Self::quantities`] in `sample` (the 12 quantities of
-    /// [`QUANTITIES`]), in their order.
-    pub fn keep(&self, sample: &[f64; N_QUANTITIES], out: &mut Vec<f64>) {
-        out.extend(self.quantities().iter().map(|&k| sample[k]));
-    }
-
     /// The cost of a run's error series against the perfect calibration's, both at the same
     /// instants, as a [`Kept`] keeps them (every instant [`Self::quantities`] in their
     /// order; for a `final_` budget, at least the last instant).

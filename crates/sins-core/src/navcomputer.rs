@@ -296,6 +296,16 @@ mod tests {
     use crate::math::DEG;
     use crate::turntable::Schedule;
 
+    /// The paper's g-s tilts with the s-f and f-b angles non-zero too, so that every matrix
+    /// of the chain is off the identity.
+    fn every_angle_tilted() -> Geometry {
+        Geometry {
+            tilt_gs: [1.2 * DEG, 1.3 * DEG, 1.5 * DEG],
+            tilt_sf: [0.5 * DEG, -0.3 * DEG, 0.2 * DEG],
+            fixed_to_body: [0.05 * DEG, 0.1 * DEG, -0.2 * DEG],
+        }
+    }
+
     /// The outer sine [`NavComputer::track_outer`] keeps changes no attitude: on a dual-axis
     /// table with every angle of the chain tilted and both encoder offsets assumed, C_g^b of
     /// a tracking computer equals bit for bit the nine-matrix chain evaluated afresh,
@@ -305,11 +315,7 @@ mod tests {
     /// angle, so anything short of the same bits is a defect.
     #[test]
     fn the_kept_outer_sine_gives_the_chain_bit_for_bit() {
-        let geometry = Geometry {
-            tilt_gs: [1.2 * DEG, 1.3 * DEG, 1.5 * DEG],
-            tilt_sf: [0.5 * DEG, -0.3 * DEG, 0.2 * DEG],
-            fixed_to_body: [0.05 * DEG, 0.1 * DEG, -0.2 * DEG],
-        };
+        let geometry = every_angle_tilted();
         let mut table = TurntableConfig {
             scheme: Some(crate::scheme::preset(
                 crate::scheme::SchemePreset::SixteenPositionImproved,
@@ -362,11 +368,7 @@ mod tests {
     /// 1e-12 bounds a hundred times over.
     #[test]
     fn the_error_maps_are_the_rebuild_linearized() {
-        let geometry = Geometry {
-            tilt_gs: [1.2 * DEG, 1.3 * DEG, 1.5 * DEG],
-            tilt_sf: [0.5 * DEG, -0.3 * DEG, 0.2 * DEG],
-            fixed_to_body: [0.05 * DEG, 0.1 * DEG, -0.2 * DEG],
-        };
+        let geometry = every_angle_tilted();
         let raw = RawImu {
             gyro: [1e-5, -2e-5, 2.1e-3],
             accel: [0.03, -0.05, 0.196],

@@ -120,14 +120,32 @@ fn stat(r: &Run, q: &str) -> [f64; 4] {
     [s.max.abs(), s.last, p.max.abs(), p.last]
 }
 
+/// Below these a cycle residue is rounding, and shown as `< floor` rather than by its
+/// digits: the cycle mean of terms that cancel exactly comes out at 1e-17-1e-16 °/h and
+/// 1e-13 µg, and those digits move with the last bit of any sine (or another platform's
+/// libm). The floors are 10⁻⁸ of the smallest errors a scenario may set (1e-4 °/h, 0.1 µg),
+/// and 10⁴ above the rounding.
+const GYRO_FLOOR_DPH: f64 = 1e-12;
+/// See [`GYRO_FLOOR_DPH`], µg.
+const ACCEL_FLOOR_UG: f64 = 1e-9;
+
+/// A residue `x` for the report: `{:.2e}`, or `< floor` below the rounding floor.
+fn residue(x: f64, floor: f64) -> String {
+    if x.abs() < floor {
+        format!("< {floor:.0e}")
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
 /// What the scheme leaves per cycle: |gyro drift| in b (°/h), its vertical part (°/h) and
 /// |accelerometer bias| (µg); dashes for an aperiodic scheme.
 fn residue_cells(l: &Line) -> [String; 3] {
     match &l.residue {
         Some(c) => [
-            format!("{:.2e}", c.gyro_b_rps.norm() / DPH),
-            format!("{:.2e}", c.gyro_b_rps.z / DPH),
-            format!("{:.2e}", c.accel_b_mps2.norm() / UG),
+            residue(c.gyro_b_rps.norm() / DPH, GYRO_FLOOR_DPH),
+            residue(c.gyro_b_rps.z / DPH, GYRO_FLOOR_DPH),
+            residue(c.accel_b_mps2.norm() / UG, ACCEL_FLOOR_UG),
         ],
         None => ["—".into(), "—".into(), "—".into()],
     }
@@ -265,15 +283,15 @@ fn answer(lines: &[Line]) -> String {
     };
     format!(
         "\n## What it answers\n\nWith the g-s tilt, the single-axis schemes leave up to \
-         {:.2e} °/h of vertical drift per cycle and reach {:.1} m ({}) to {:.1} m ({}) of \
-         horizontal error; the dual-axis schemes leave at most {:.2e} °/h and reach {:.1} m \
+         {} °/h of vertical drift per cycle and reach {:.1} m ({}) to {:.1} m ({}) of \
+         horizontal error; the dual-axis schemes leave {} °/h and reach {:.1} m \
          ({}) to {:.1} m ({}).\n",
-        vertical(false),
+        residue(vertical(false), GYRO_FLOOR_DPH),
         s_best.0,
         s_best.1,
         s_worst.0,
         s_worst.1,
-        vertical(true),
+        residue(vertical(true), GYRO_FLOOR_DPH),
         d_best.0,
         d_best.1,
         d_worst.0,
@@ -341,5 +359,22 @@ fn series(r: &Run) -> plot::Series {
                 .map(|(k, n)| (n.clone(), pred(k, true)))
                 .collect(),
         }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A residue at the rounding floor's scale reads as below it; one just above the floor,
+    /// and the single-axis schemes' 1e-2 °/h, keep their digits; the sign of a vertical drift
+    /// stays.
+    #[test]
+    fn residues_below_the_rounding_floor_read_as_such() {
+        assert_eq!(residue(1.54e-16, GYRO_FLOOR_DPH), "< 1e-12");
+        assert_eq!(residue(-3.75e-17, GYRO_FLOOR_DPH), "< 1e-12");
+        assert_eq!(residue(6.53e-13, ACCEL_FLOOR_UG), "< 1e-9");
+        assert_eq!(residue(2e-12, GYRO_FLOOR_DPH), "2.00e-12");
+        assert_eq!(residue(-9.99e-3, GYRO_FLOOR_DPH), "-9.99e-3");
     }
 }

@@ -247,7 +247,11 @@ type Golden = (
 /// telescope (each interval's start angle the previous interval's end angle, not the angle at
 /// (k+1)·T − T): they moved by at most 1.5e-9° and 4 mm, inside that change's bound of
 /// N·ulp(Ω_T·t) = 3·10⁴ · 7.1e-15 = 2.1e-10 rad (1.2e-8°) of sensor-frame angle in the 600 s
-/// (the land run, without rotation, did not move).
+/// (the land run, without rotation, did not move). They were re-taken again when the table
+/// angle's sine and cosine came to be tracked (`SinCosNear`, within 2 ulp of the library's
+/// instead of half an ulp): the reported attitude C_g^n·C_b^g(θ̂) then moves by a few ulp of
+/// its entries, ≲ 4·2.2e-16 rad = 5e-14°; the static run's roll and pitch moved by 4e-16°
+/// and 9e-16°, the land run's heading by 1e-17°, the rest not at all.
 #[test]
 fn body_initialisation_reproduces_the_earlier_computer() {
     let cases: [Golden; 2] = [
@@ -255,8 +259,8 @@ fn body_initialisation_reproduces_the_earlier_computer() {
             "static",
             vec![("nav.mode", "physical"), ("duration_s", "600")],
             [
-                ("final_roll_err_deg", -0.3684719279582023),
-                ("final_pitch_err_deg", -0.38725074263350645),
+                ("final_roll_err_deg", -0.36847192795820194),
+                ("final_pitch_err_deg", -0.38725074263350734),
                 ("final_heading_err_deg", -1.6671128472830026),
                 ("final_north_err_m", -36957.90968279632),
                 ("final_east_err_m", 35598.520471892945),
@@ -276,7 +280,7 @@ fn body_initialisation_reproduces_the_earlier_computer() {
             [
                 ("final_roll_err_deg", -0.3872145703843839),
                 ("final_pitch_err_deg", -0.3365112074782925),
-                ("final_heading_err_deg", 0.07367851626441227),
+                ("final_heading_err_deg", 0.07367851626441228),
                 ("final_north_err_m", -33128.30103031926),
                 ("final_east_err_m", 42649.084060497),
                 ("max_horiz_err_m", 54003.96930184661),

@@ -34,7 +34,7 @@
 
 use crate::frames::{LinearMap, Rot, Vec3, B, F, G, R, S};
 use crate::gimbal::{Angle, ChainMatrices};
-use crate::math::gauss_legendre_4;
+use crate::math::{gauss_legendre_4, SinCosNear};
 use crate::scheme::AxisProfile;
 use crate::sensor::{sensitive_axis, ImuErrors, ImuModel, SensorErrors, SensorModel};
 use crate::truth::TruthInterval;
@@ -98,6 +98,8 @@ pub struct TurntableImu {
     /// The last two table angles and their (sin, cos): an interval's start is the previous
     /// interval's end.
     trig: [(f64, f64, f64); 2],
+    /// The table angle's sine and cosine, tracked from interval to interval.
+    near: SinCosNear,
     /// The last interval's end and the encoder readings there: the next interval's start
     /// readings (`readings` is a function of the time alone).
     end_readings: (f64, TableReading),
@@ -169,6 +171,7 @@ impl TurntableImu {
         ];
         Self {
             trig: [(f64::NAN, 0.0, 0.0); 2],
+            near: SinCosNear::new(),
             end_readings: (f64::NAN, TableReading::default()),
             commanded_exact,
             cuts: Default::default(),
@@ -392,7 +395,8 @@ impl TurntableImu {
         LinearMap::from_matrix(acc / (t1 - t0))
     }
 
-    /// (sin θ, cos θ), remembered for the next interval.
+    /// (sin θ, cos θ) of a table angle, tracked by [`SinCosNear`] and remembered for the next
+    /// interval (whose start is this one's end).
     #[inline]
     fn sin_cos(&mut self, theta: f64) -> (f64, f64) {
         for &(t, s, c) in &self.trig {
@@ -400,7 +404,7 @@ impl TurntableImu {
                 return (s, c);
             }
         }
-        let (s, c) = crate::math::sin_cos(theta);
+        let (s, c) = self.near.sin_cos(theta);
         self.trig = [self.trig[1], (theta, s, c)];
         (s, c)
     }
@@ -439,45 +443,35 @@ impl TurntableImu {
         }
         let accel_on_s = self.tilted == TiltedSensors::Gyros;
         if th0 == th1 {
-            let (s0, c0) = self.sin_cos(th0);
-            let c_b_g = self.geo.c_g_b_sc(s0, c0).transpose();
+            let sc0 = self.sin_cos(th0);
             if gyro {
-                li.dtheta_g = c_b_g * iv.delta_theta_b;
+                li.dtheta_g = self.geo.c_b_g_sum([(sc0, iv.delta_theta_b)]);
             }
             if accel && accel_on_s {
-                li.dv_s = self.geo.c_s_b_sc(s0, c0).transpose() * iv.delta_v_b;
+                li.dv_s = self.geo.c_b_s_sum([(sc0, iv.delta_v_b)]);
             } else if accel {
-                li.dv_g = c_b_g * iv.delta_v_b;
+                li.dv_g = self.geo.c_b_g_sum([(sc0, iv.delta_v_b)]);
             }
         } else {
             let thm = self.motion.angle(0.5 * (t0 + t1));
-            let (s0, k0) = self.sin_cos(th0);
-            let (s1, k1) = self.sin_cos(th1);
-            let (sm, km) = crate::math::sin_cos(thm);
-            let c0 = self.geo.c_g_b_sc(s0, k0).transpose().matrix();
-            let cm = self.geo.c_g_b_sc(sm, km).transpose().matrix();
-            let c1 = self.geo.c_g_b_sc(s1, k1).transpose().matrix();
+            let sc0 = self.sin_cos(th0);
+            let sc1 = self.sin_cos(th1);
+            let scm = self.near.sin_cos(thm);
+            // Simpson's rule C_m Δ + (T/6)[(C₀ − C_m) x₀ + (C₁ − C_m) x₁], regrouped as
+            // C₀ (T/6)x₀ + C₁ (T/6)x₁ + C_m (Δ − (T/6)(x₀ + x₁)) for `c_b_g_sum`.
             let w = self.dt / 6.0;
+            let simpson = |delta: Vec3<B>, [x0, _, x1]: [Vec3<B>; 3]| {
+                let (u0, u1) = (x0 * w, x1 * w);
+                [(sc0, u0), (sc1, u1), (scm, delta - u0 - u1)]
+            };
             if gyro {
-                let [o0, _, o1] = iv.omega_ib_b;
-                let dth =
-                    cm * iv.delta_theta_b.raw() + ((c0 - cm) * o0.raw() + (c1 - cm) * o1.raw()) * w;
-                li.dtheta_g = Vec3::from_raw(dth) + self.spin_g * (th1 - th0);
+                let terms = simpson(iv.delta_theta_b, iv.omega_ib_b);
+                li.dtheta_g = self.geo.c_b_g_sum(terms) + self.spin_g * (th1 - th0);
             }
             if accel && accel_on_s {
-                // The same Simpson rule on the turning C_b^s.
-                let c0 = self.geo.c_s_b_sc(s0, k0).transpose().matrix();
-                let cm = self.geo.c_s_b_sc(sm, km).transpose().matrix();
-                let c1 = self.geo.c_s_b_sc(s1, k1).transpose().matrix();
-                let [f0, _, f1] = iv.f_b;
-                let dv =
-                    cm * iv.delta_v_b.raw() + ((c0 - cm) * f0.raw() + (c1 - cm) * f1.raw()) * w;
-                li.dv_s = Vec3::from_raw(dv);
+                li.dv_s = self.geo.c_b_s_sum(simpson(iv.delta_v_b, iv.f_b));
             } else if accel {
-                let [f0, _, f1] = iv.f_b;
-                let dv =
-                    cm * iv.delta_v_b.raw() + ((c0 - cm) * f0.raw() + (c1 - cm) * f1.raw()) * w;
-                li.dv_g = Vec3::from_raw(dv);
+                li.dv_g = self.geo.c_b_g_sum(simpson(iv.delta_v_b, iv.f_b));
             }
         }
         li

@@ -1,7 +1,7 @@
 //! Elementary functions that work with and without `std`.
 //!
-//! With `std` the platform's libm is used (it is faster); without it the pure-Rust `libm`
-//! crate. Both are correctly rounded to within an ulp, which is far below every tolerance
+//! With `std` the platform's libm is used (it is faster) except for [`atan2`]; without it
+//! the pure-Rust `libm` crate. Both are correctly rounded to within an ulp, which is far below every tolerance
 //! in this crate; results are reproducible for a given build.
 
 /// Sine of `x` (rad).
@@ -121,16 +121,81 @@ pub fn floor(x: f64) -> f64 {
     }
 }
 
-/// Four-quadrant arc tangent of `y/x`, rad.
+/// Four-quadrant arc tangent of `y/x`, rad: the pure-Rust `libm` crate's with and without
+/// `std`, being the faster here (callgrind on x86-64 glibc: 89 instructions a call against
+/// 143 for the platform's, which is correctly rounded where this one is within an ulp).
 #[inline]
 pub fn atan2(y: f64, x: f64) -> f64 {
-    #[cfg(feature = "std")]
-    {
-        y.atan2(x)
+    libm::atan2(y, x)
+}
+
+/// Sine and cosine of an angle that moves in small steps (a table angle, an encoder reading,
+/// a vehicle's Euler angle): from the values at an anchor θ₀ and the series of the step
+/// d = θ − θ₀,
+///
+/// sin θ = s₀ + (c₀ sin d + s₀ (cos d − 1)),  cos θ = c₀ + (−s₀ sin d + c₀ (cos d − 1)),
+///
+/// re-anchored with the library's [`sin_cos`] whenever |d| exceeds [`Self::MAX_STEP`] (and
+/// at the first call). A 6 °/s table sampled at 50 Hz moves 2.1 mrad per interval, so one
+/// library call in about 15 serves; the series costs a quarter of one.
+///
+/// Error: the series to d⁷ and d⁸ leave d⁹/9! and d¹⁰/10!, below 7e-20 for |d| ≤ 1/32. The
+/// bracketed correction is at most 0.032, so its rounding is below 2⁻⁵⁷; what remains is
+/// the anchor's own error (under an ulp) and the final sum's half ulp: within 2 ulp(1) =
+/// 4.4e-16 of the true sine and cosine of the floating-point θ, against half an ulp for the
+/// library. At d = 0 it returns the anchor's values exactly. Deterministic: the result
+/// depends on the sequence of angles asked for, which a run fixes.
+#[derive(Clone, Copy, Debug)]
+pub struct SinCosNear {
+    /// The anchor θ₀, rad (NaN: none yet).
+    anchor: f64,
+    /// sin θ₀, cos θ₀.
+    s0: f64,
+    c0: f64,
+}
+
+impl Default for SinCosNear {
+    fn default() -> Self {
+        Self::new()
     }
-    #[cfg(not(feature = "std"))]
-    {
-        libm::atan2(y, x)
+}
+
+impl SinCosNear {
+    /// Largest step |θ − θ₀| served by the series, rad.
+    pub const MAX_STEP: f64 = 1.0 / 32.0;
+
+    /// A tracker with no anchor yet (the first call sets it).
+    pub const fn new() -> Self {
+        Self {
+            anchor: f64::NAN,
+            s0: f64::NAN,
+            c0: f64::NAN,
+        }
+    }
+
+    /// (sin θ, cos θ) for `theta` (rad), re-anchoring at `theta` if it is further than
+    /// [`Self::MAX_STEP`] from the anchor.
+    #[inline]
+    pub fn sin_cos(&mut self, theta: f64) -> (f64, f64) {
+        let d = theta - self.anchor;
+        // Also re-anchors on the NaN of no anchor (and of a NaN angle).
+        if d.abs() > Self::MAX_STEP || d.is_nan() {
+            let (s, c) = sin_cos(theta);
+            *self = Self {
+                anchor: theta,
+                s0: s,
+                c0: c,
+            };
+            return (s, c);
+        }
+        let d2 = d * d;
+        let sd =
+            d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
+        let cm1 = -d2
+            * 0.5
+            * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
+        let (s0, c0) = (self.s0, self.c0);
+        (s0 + (c0 * sd + s0 * cm1), c0 + (c0 * cm1 - s0 * sd))
     }
 }
 
@@ -205,6 +270,47 @@ mod tests {
     /// (steps of 1e-3 with offsets of a few ulps), ±0, the tiniest numbers and the values
     /// next to ±3 on both sides. Exact equality is the claim (the shortcut is x − 2π·0);
     /// a shortcut range too wide (past π) would return an unwrapped angle and fail.
+    /// [`SinCosNear`] against the library's `sin_cos` along angles that move as a table's,
+    /// an encoder's and a vehicle's do: forward and backward, small and large steps (up to
+    /// MAX_STEP, where the series' truncation is largest, and beyond, which re-anchors),
+    /// angles up to 400 rad (a 6 °/s table after an hour). The bound is the error budget
+    /// of the type's doc, 2 ulp(1), plus the reference's own half ulp: 2.5·EPS. At a step of
+    /// zero the anchor's values come back exactly. A series cut one term short (d⁵ and d⁶)
+    /// would be off by d⁷/7! = 5.6e-15 at MAX_STEP, 25·EPS, so the bound can fail.
+    #[test]
+    fn the_tracked_sine_and_cosine_are_the_librarys_to_two_ulp() {
+        let bound = 2.5 * f64::EPSILON;
+        let mut worst: f64 = 0.0;
+        for (start, step) in [
+            (0.0, 2.1e-3),
+            (-1.0, 7.3e-5),
+            (3.0, -0.0311),
+            (377.0, 0.0125),
+            (-2.0, SinCosNear::MAX_STEP),
+            (1.0, 0.2),
+            (0.5, 1e-17),
+        ] {
+            let mut near = SinCosNear::new();
+            for k in 0..5000 {
+                // A wobble on top of the ramp, so that the step size varies.
+                let theta = start + step * k as f64 + 0.3 * step * sin(0.01 * k as f64);
+                let (s, c) = near.sin_cos(theta);
+                let (rs, rc) = sin_cos(theta);
+                worst = worst.max((s - rs).abs()).max((c - rc).abs());
+                assert!((s - rs).abs() <= bound, "sin {theta}: {s} vs {rs}");
+                assert!((c - rc).abs() <= bound, "cos {theta}: {c} vs {rc}");
+            }
+        }
+        assert!(worst > 0.0, "the series was never used");
+        let mut near = SinCosNear::new();
+        let first = near.sin_cos(0.7);
+        near.sin_cos(0.71);
+        let again = near.sin_cos(0.7);
+        assert_eq!(first, sin_cos(0.7));
+        assert_eq!(again.0.to_bits(), first.0.to_bits());
+        assert_eq!(again.1.to_bits(), first.1.to_bits());
+    }
+
     #[test]
     fn the_small_angle_shortcut_of_wrap_pi_is_the_formula() {
         let formula = |x: f64| {

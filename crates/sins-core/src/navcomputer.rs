@@ -43,7 +43,7 @@
 use crate::frames::{Quat, Rot, Vec3, B, G, N};
 use crate::gimbal::ChainMatrices;
 use crate::imu::{RawImu, TableReading};
-use crate::math::sin_cos;
+use crate::math::{sin_cos, SinCosNear};
 use crate::turntable::{Geometry, GeometryMatrices, Structure, TiltedSensors, TurntableConfig};
 use nalgebra::{Matrix3, Vector3};
 
@@ -69,6 +69,11 @@ pub struct NavComputer {
     /// [`Self::track_outer`]: a step scheme's outer axis stands still most of the time, so
     /// the attitude of every evaluated sample would otherwise take the same sine again.
     outer_trig: (f64, (f64, f64)),
+    /// An inner table angle (reading less offset, rad) and its (sin, cos), kept by
+    /// [`Self::track_inner`] from `inner_near`: the reported attitude of every evaluated
+    /// sample needs them, and the angle moves by a small step per interval.
+    inner_trig: (f64, (f64, f64)),
+    inner_near: SinCosNear,
 }
 
 impl NavComputer {
@@ -86,6 +91,8 @@ impl NavComputer {
             encoder_offset_rad: 0.0,
             dual: None,
             outer_trig: (f64::NAN, (0.0, 0.0)),
+            inner_trig: (f64::NAN, (0.0, 0.0)),
+            inner_near: SinCosNear::new(),
         }
     }
 
@@ -130,6 +137,10 @@ impl NavComputer {
     #[inline]
     pub fn c_g_b(&self, reading: TableReading) -> Rot<G, B> {
         let inner = self.table_angle(reading.inner_rad);
+        let inner_sc = match self.inner_trig {
+            (a, sc) if a == inner => sc,
+            _ => sin_cos(inner),
+        };
         match &self.dual {
             Some((chain, offset)) => {
                 let outer = reading.outer_rad - offset;
@@ -138,9 +149,9 @@ impl NavComputer {
                     (a, sc) if a == outer => sc,
                     _ => sin_cos(outer),
                 };
-                chain.c_g_b_sc(sc, sin_cos(inner))
+                chain.c_g_b_sc(sc, inner_sc)
             }
-            None => self.geo.c_g_b(inner),
+            None => self.geo.c_g_b_sc(inner_sc.0, inner_sc.1),
         }
     }
 
@@ -154,6 +165,19 @@ impl NavComputer {
             if outer != self.outer_trig.0 {
                 self.outer_trig = (outer, sin_cos(outer));
             }
+        }
+    }
+
+    /// Keeps the (sin, cos) of the inner table angle of encoder reading `inner_rad` for
+    /// [`Self::c_g_b`] (which computes it afresh for any other reading), from a
+    /// [`SinCosNear`] that follows the readings: within 2 ulp of the library's, so a C_g^b
+    /// at a tracked reading is within a few ulp of a fresh one. A run calls it with each
+    /// interval's closing reading, before the attitude of that instant is asked for.
+    #[inline]
+    pub fn track_inner(&mut self, inner_rad: f64) {
+        let inner = self.table_angle(inner_rad);
+        if inner != self.inner_trig.0 {
+            self.inner_trig = (inner, self.inner_near.sin_cos(inner));
         }
     }
 

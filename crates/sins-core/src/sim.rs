@@ -303,6 +303,7 @@ impl RunChain {
                     outer_rad: raw.encoder_outer[1],
                 };
                 comp.track_outer(raw.encoder_outer[1]);
+                comp.track_inner(raw.encoder[1]);
                 let (dth, dv) = comp.increments(&raw);
                 m.update(&dth, &dv, reference);
                 (dth.raw(), dv.raw())

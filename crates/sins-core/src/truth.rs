@@ -19,7 +19,7 @@
 use crate::attitude::{Euler, EulerTrig};
 use crate::earth::{LatTrig, Position};
 use crate::frames::{Rot, Vec3, B, N};
-use crate::math::{tan, G0};
+use crate::math::{tan, SinCosNear, G0};
 use crate::trajectory::{Segment, Trajectory};
 use alloc::vec::Vec;
 use nalgebra::Vector3;
@@ -225,10 +225,13 @@ impl Piece {
 }
 
 /// What [`eval`] can reuse between calls: the attitude trig of the last Euler angles (the
-/// two mid-step RK4 stages often share them) and the latitude's trig reference.
+/// two mid-step RK4 stages often share them), the Euler angles' sines and cosines tracked
+/// from stage to stage (each moves by at most its rate times an interval between calls),
+/// and the latitude's trig reference.
 #[derive(Clone, Debug)]
 struct EvalCache {
     euler: Option<(Euler, EulerTrig, Rot<B, N>)>,
+    near: [SinCosNear; 3],
     lat: LatTrig,
 }
 
@@ -240,10 +243,38 @@ impl EvalCache {
                 return (*trig, *c);
             }
         }
-        let trig = e.trig();
+        let trig = self.trig(e);
         let c = trig.c_b_n();
         self.euler = Some((*e, trig, c));
         (trig, c)
+    }
+
+    /// The trig of the state an interval ends in: the last stage's when the attitude did not
+    /// move (a straight leg), else tracked.
+    #[inline]
+    fn end_trig(&mut self, e: &Euler) -> EulerTrig {
+        match &self.euler {
+            Some((last, trig, _)) if last == e => *trig,
+            _ => self.trig(e),
+        }
+    }
+
+    /// The sines and cosines of roll, pitch and heading, from the trackers (within 2 ulp of
+    /// `e.trig()`, see [`SinCosNear`]).
+    #[inline]
+    fn trig(&mut self, e: &Euler) -> EulerTrig {
+        let [r, p, h] = &mut self.near;
+        let (sr, cr) = r.sin_cos(e.roll);
+        let (sp, cp) = p.sin_cos(e.pitch);
+        let (sh, ch) = h.sin_cos(e.heading);
+        EulerTrig {
+            sr,
+            cr,
+            sp,
+            cp,
+            sh,
+            ch,
+        }
     }
 }
 
@@ -361,6 +392,7 @@ impl TruthGenerator {
             static_cache: None,
             cache: EvalCache {
                 euler: None,
+                near: [SinCosNear::new(); 3],
                 lat: LatTrig::new(s.position.lat),
             },
         }
@@ -373,12 +405,16 @@ impl TruthGenerator {
 
     /// The current true state (at the end of the last interval, or the start).
     pub fn state(&self) -> TruthState {
-        self.state_of(self.k as f64 * self.dt, &self.y)
+        let y = &self.y;
+        let trig = Euler::new(y.roll, y.pitch, y.heading).trig();
+        self.state_of(self.k as f64 * self.dt, y, &trig)
     }
 
-    fn state_of(&self, t: f64, y: &Kin) -> TruthState {
+    /// The state at `t` of ODE state `y`, whose Euler angles have the sines and cosines
+    /// `trig` (of the angles as integrated; the reported ones are normalised).
+    fn state_of(&self, t: f64, y: &Kin, trig: &EulerTrig) -> TruthState {
         let euler = Euler::new(y.roll, y.pitch, y.heading).normalized();
-        let v_n = euler.trig().forward_n() * y.speed;
+        let v_n = trig.forward_n() * y.speed;
         TruthState {
             t,
             euler,
@@ -469,9 +505,11 @@ impl TruthGenerator {
             f_nodes[2] = k4.f_b;
             ta = tb;
         }
+        let y = self.y;
+        let end_trig = self.cache.end_trig(&Euler::new(y.roll, y.pitch, y.heading));
         let out = TruthInterval {
             t_start: t0,
-            end: self.state_of(t1, &self.y),
+            end: self.state_of(t1, &self.y, &end_trig),
             delta_theta_b: Vec3::from_raw(theta),
             delta_v_b: Vec3::from_raw(vel),
             omega_ib_b: omega_nodes.map(Vec3::from_raw),

@@ -18,7 +18,7 @@ use crate::frames::{LinearMap, Rot, Vec3, B, F, G, R, S};
 use crate::math::{sin_cos, sinc};
 use crate::scheme::{AxisProfile, OuterAxis, Scheme, Segment};
 use crate::words::word_enum;
-use nalgebra::Matrix3;
+use nalgebra::{Matrix3, Vector3};
 
 /// The paper's tilt matrix, exactly as printed in eq. (6) and (10):
 /// C = [[cos α, 0, −sin α], [0, 1, 0], [sin α, 0, cos α]] · [[1, 0, 0], [0, cos β, sin β],
@@ -178,6 +178,20 @@ impl GeometryMatrices {
     pub fn c_s_b_sc(&self, s: f64, c: f64) -> Rot<S, B> {
         Rot::from_matrix_unchecked(self.a_s * c + self.b_s * s + self.d_s)
     }
+    /// Σⱼ C_b^g(θⱼ) uⱼ for the sines and cosines `sc` = (sin θⱼ, cos θⱼ) of each term:
+    /// C_b^g = C_g^bᵀ = cos θ·Aᵀ + sin θ·Bᵀ + Dᵀ is linear in (cos θ, sin θ), so the sum is
+    /// Aᵀ(Σ cⱼuⱼ) + Bᵀ(Σ sⱼuⱼ) + Dᵀ(Σ uⱼ): three matrix-vector products however many terms,
+    /// where building each C_b^g and applying it costs four per term. (How an interval's
+    /// Simpson rule carries body increments into the turning sensor frame.)
+    #[inline]
+    pub fn c_b_g_sum<const K: usize>(&self, terms: [((f64, f64), Vec3<B>); K]) -> Vec3<G> {
+        Vec3::from_raw(turned_sum(&self.a, &self.b, &self.d, terms))
+    }
+    /// [`Self::c_b_g_sum`] for C_b^s (the untilted rotating layer).
+    #[inline]
+    pub fn c_b_s_sum<const K: usize>(&self, terms: [((f64, f64), Vec3<B>); K]) -> Vec3<S> {
+        Vec3::from_raw(turned_sum(&self.a_s, &self.b_s, &self.d_s, terms))
+    }
     /// C_s^b(θ) = C_r^b R_z(θ).
     #[inline]
     pub fn c_s_b(&self, theta: f64) -> Rot<S, B> {
@@ -229,6 +243,32 @@ impl GeometryMatrices {
         let (s, c) = mean_sin_cos(theta0, sc0, theta1, sc1);
         LinearMap::from_matrix(self.turn(s, c))
     }
+}
+
+/// Aᵀ(Σ cⱼuⱼ) + Bᵀ(Σ sⱼuⱼ) + Dᵀ(Σ uⱼ) for terms ((sⱼ, cⱼ), uⱼ): Σⱼ (cⱼA + sⱼB + D)ᵀ uⱼ.
+/// Written out on arrays: through nalgebra's generic products the same sums took twice the
+/// instructions (callgrind), this being on every interval's path.
+#[inline(always)]
+fn turned_sum<const K: usize>(
+    a: &Matrix3<f64>,
+    b: &Matrix3<f64>,
+    d: &Matrix3<f64>,
+    terms: [((f64, f64), Vec3<B>); K],
+) -> Vector3<f64> {
+    let (mut cu, mut su, mut u) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+    for ((s, c), v) in terms {
+        let v = v.raw();
+        for i in 0..3 {
+            cu[i] += c * v[i];
+            su[i] += s * v[i];
+            u[i] += v[i];
+        }
+    }
+    // (Mᵀx)ᵢ = Σₖ M[k, i] xₖ.
+    let col = |m: &Matrix3<f64>, x: &[f64; 3], i: usize| {
+        m[(0, i)] * x[0] + m[(1, i)] * x[1] + m[(2, i)] * x[2]
+    };
+    Vector3::from_fn(|i, _| col(a, &cu, i) + col(b, &su, i) + col(d, &u, i))
 }
 
 /// The means of sin θ and cos θ over θ moving linearly from θ₀ to θ₁, by the chord (see

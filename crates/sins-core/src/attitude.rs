@@ -200,22 +200,41 @@ pub fn angle_diff(a: f64, b: f64) -> f64 {
 /// The quaternion of a rotation vector `phi` (axis · angle, rad), exact for any angle.
 #[inline]
 pub fn quat_from_rotvec(phi: &Vector3<f64>) -> UnitQuaternion<f64> {
-    let n2 = phi.norm_squared();
-    let (s, c) = if n2 < 1e-4 {
-        // Below 0.01 rad (every IMU interval of a vehicle) the series is exact to well under
-        // an ulp — the first neglected terms are n⁸/(2⁹·9!) and n⁸/(2⁸·8!), < 1e-20 — and
-        // avoids a sine, a cosine and a square root per update.
+    // Halving is exact (a power of two), so this is the same to the bit as evaluating the
+    // series in |φ|² with the constants four times smaller.
+    quat_from_half_rotvec(&(phi * 0.5))
+}
+
+/// The quaternion of the rotation vector 2·`h` (half the angle along the axis, rad): [cos|h|,
+/// (sin|h|/|h|)·h], exact for any angle. Equal to the bit to [`quat_from_rotvec`] of 2h; for a
+/// caller that has the half vector anyway (the strapdown update), it saves the halving and
+/// the factor ½ of sin(|φ|/2)/|φ|.
+#[inline]
+pub fn quat_from_half_rotvec(h: &Vector3<f64>) -> UnitQuaternion<f64> {
+    let n2 = h.norm_squared();
+    let (s, c) = if n2 < 2.5e-5 {
+        // Below |h| = 0.005 rad (|φ| = 0.01 rad: every IMU interval of a vehicle) the series is
+        // exact to well under an ulp — the first neglected terms are |h|⁸/9! and |h|⁸/8!,
+        // < 1e-20 — and avoids a sine, a cosine and a square root per update.
         // (Products by reciprocal constants: a division costs ten times a product here.)
-        let s = 0.5
-            * (1.0 - n2 * (1.0 / 24.0) * (1.0 - n2 * (1.0 / 80.0) * (1.0 - n2 * (1.0 / 168.0))));
-        let c = 1.0 - n2 * 0.125 * (1.0 - n2 * (1.0 / 48.0) * (1.0 - n2 * (1.0 / 120.0)));
+        let s = 1.0 - n2 * (1.0 / 6.0) * (1.0 - n2 * (1.0 / 20.0) * (1.0 - n2 * (1.0 / 42.0)));
+        let c = 1.0 - n2 * 0.5 * (1.0 - n2 * (1.0 / 12.0) * (1.0 - n2 * (1.0 / 30.0)));
         (s, c)
     } else {
-        let n = sqrt(n2);
-        let (sh, ch) = sin_cos(0.5 * n);
-        (sh / n, ch)
+        half_angle_trig(n2)
     };
-    UnitQuaternion::new_unchecked(Quaternion::new(c, s * phi.x, s * phi.y, s * phi.z))
+    UnitQuaternion::new_unchecked(Quaternion::new(c, s * h.x, s * h.y, s * h.z))
+}
+
+/// (sin|h|/|h|, cos|h|) from |h|² by the library's sine and cosine: out of line and cold, so
+/// that the strapdown update, which inlines [`quat_from_half_rotvec`], does not spill its live
+/// values on the common path for this call (see [`crate::earth::LatTrig`]).
+#[cold]
+#[inline(never)]
+fn half_angle_trig(n2: f64) -> (f64, f64) {
+    let n = sqrt(n2);
+    let (sh, ch) = sin_cos(n);
+    (sh / n, ch)
 }
 
 /// The rotation vector of a unit quaternion (inverse of [`quat_from_rotvec`]), angle in [0, π].
@@ -302,6 +321,39 @@ mod tests {
         let computed = tilt.to_rot() * truth;
         assert!((rot_error(&computed, &truth).raw() - phi).norm() < 1e-15);
         assert!(rot_error(&truth, &truth).norm() < 1e-15);
+    }
+
+    #[test]
+    fn half_rotvec_quat_is_the_full_angle_formula_to_the_bit() {
+        // The former evaluation in |φ|² (constants 1/24, 1/80, 1/168, 1/8, 1/48, 1/120 and the
+        // factor ½): scaling by powers of two commutes with rounding, so the half-vector form
+        // must agree in every bit, on both branches and at their common boundary.
+        let full = |phi: Vector3<f64>| {
+            let n2 = phi.norm_squared();
+            let (s, c) = if n2 < 1e-4 {
+                let s = 0.5
+                    * (1.0
+                        - n2 * (1.0 / 24.0)
+                            * (1.0 - n2 * (1.0 / 80.0) * (1.0 - n2 * (1.0 / 168.0))));
+                let c = 1.0 - n2 * 0.125 * (1.0 - n2 * (1.0 / 48.0) * (1.0 - n2 * (1.0 / 120.0)));
+                (s, c)
+            } else {
+                let n = sqrt(n2);
+                let (sh, ch) = sin_cos(0.5 * n);
+                (sh / n, ch)
+            };
+            [c, s * phi.x, s * phi.y, s * phi.z]
+        };
+        for n in [
+            0.0, 1e-12, 3e-7, 1e-4, 3e-3, 9.99e-3, 1e-2, 1.01e-2, 0.3, 2.0, 3.1,
+        ] {
+            for dir in [[0.6, -0.48, 0.64], [-0.1, 0.2, -0.974_679_434_480_896_4]] {
+                let phi = Vector3::new(dir[0], dir[1], dir[2]) * n;
+                let q = quat_from_half_rotvec(&(phi * 0.5));
+                let got = [q.w, q.i, q.j, q.k].map(f64::to_bits);
+                assert_eq!(got, full(phi).map(f64::to_bits), "{n}");
+            }
+        }
     }
 
     #[test]

@@ -144,13 +144,23 @@ impl LatTrig {
         Self { lat0: lat, s0, c0 }
     }
 
+    /// A new reference at `lat`, and its (sin L, cos L). Out of line and cold: the library's
+    /// sine clobbers every vector register, and a caller that inlines [`Self::sin_cos`] should
+    /// not spill its live values on the common path for it (the register allocator places the
+    /// spill code by the branch weights, which `#[cold]` sets).
+    #[cold]
+    #[inline(never)]
+    fn rebase(&mut self, lat: f64) -> (f64, f64) {
+        *self = Self::new(lat);
+        (self.s0, self.c0)
+    }
+
     /// (sin L, cos L).
     #[inline]
     pub fn sin_cos(&mut self, lat: f64) -> (f64, f64) {
         let d = lat - self.lat0;
         if d.abs() > Self::MAX_STEP {
-            *self = Self::new(lat);
-            return (self.s0, self.c0);
+            return self.rebase(lat);
         }
         let d2 = d * d;
         let sd = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0)));

@@ -23,11 +23,12 @@
 //! the reference after every update) or `damped` (a second-order loop on the height
 //! difference to the reference; see [`DAMPING_OMEGA_RPS`]).
 
-use crate::attitude::quat_from_rotvec;
+use crate::attitude::quat_from_half_rotvec;
 use crate::earth::{EarthState, LatTrig, Position};
 use crate::frames::{Frame, Quat, Vec3, N};
+use crate::math::sqrt;
 use crate::nav::VerticalChannel;
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 /// Natural frequency of the damped vertical loop, rad/s (period ≈ 10.5 min).
 pub const DAMPING_OMEGA_RPS: f64 = 0.01;
@@ -67,9 +68,9 @@ pub struct Mechanization<X: Frame> {
     vertical: VerticalChannel,
     /// (Δθ, Δv) of the previous interval in x, rad and m/s, for the two-sample coning and
     /// sculling terms; `None` before the first update.
-    prev_increments: Option<(Vector3<f64>, Vector3<f64>)>,
+    prev_increments: Option<(V, V)>,
     /// Last acceleration of the velocity solution dv/dt, m/s², for extrapolating to mid-step.
-    accel_n: Vector3<f64>,
+    accel_n: V,
     lat_trig: LatTrig,
     /// The reciprocal radii 1/(R_M + h) and 1/((R_N + h)·cos L) at the last mid point, 1/m:
     /// the half step to the next mid point needs them only to first order (a 1e-9 relative
@@ -87,7 +88,7 @@ impl<X: Frame> Mechanization<X> {
             inv_dt: 1.0 / dt_s,
             vertical,
             prev_increments: None,
-            accel_n: Vector3::zeros(),
+            accel_n: [0.0; 3],
             lat_trig: LatTrig::new(init.pos.lat),
             inv_radii: {
                 let e = EarthState::new(&init.pos, &init.v_n);
@@ -106,80 +107,186 @@ impl<X: Frame> Mechanization<X> {
     /// `reference` is required for the `fixed` and `damped` vertical channels (truth at the
     /// end of the interval) and ignored for `free`.
     pub fn update(&mut self, dtheta: &Vec3<X>, dv: &Vec3<X>, reference: Option<HeightReference>) {
-        let t = self.dt;
-        let dth = dtheta.raw();
-        let dvb = dv.raw();
-        let (pth, pdv) = self.prev_increments.unwrap_or((dth, dvb));
-        self.prev_increments = Some((dth, dvb));
-
-        // 1. coning and sculling
-        let phi = dth + pth.cross(&dth) * (1.0 / 12.0);
-        let rot = dth.cross(&dvb);
-        let dv_comp = dvb
-            + rot * 0.5
-            + dth.cross(&rot) * (1.0 / 6.0)
-            + (pth.cross(&dvb) + pdv.cross(&dth)) * (1.0 / 12.0);
+        // Written out on plain f64 triples (see the helpers below): through nalgebra's generic
+        // operators the same arithmetic took 700 instructions per call (callgrind), this being
+        // on every interval's path. Both rotation vectors are carried halved, ½φ and ½ζ: the
+        // quaternions want the half angle, the velocity wants ½ζ×, and the sculling terms
+        // ½Δθ×Δv and (1/6)Δθ×(Δθ×Δv) are ½Δθ×Δv and (2/3)·½Δθ×(½Δθ×Δv). Halving is exact,
+        // so these are the same numbers to the bit as with the whole vectors.
+        // The steps are taken in the order that keeps the fewest values alive at once (the
+        // Earth before the increments are read; the matrix C just for its two products).
+        let (t, half_t, quarter_t) = (self.dt, 0.5 * self.dt, 0.25 * self.dt);
 
         // 2. mid-interval Earth quantities
         let s = &self.state;
-        let v_mid = s.v_n.raw() + self.accel_n * (0.5 * t);
-        let v_half = (s.v_n.raw() + v_mid) * 0.5;
+        let v = arr(s.v_n.raw());
+        let v_mid: V = core::array::from_fn(|i| v[i] + self.accel_n[i] * half_t);
+        // The half step to the mid point at the mean of v and v_mid: ((v + v_mid)/2)·(T/2).
+        let u: V = core::array::from_fn(|i| v[i] + v_mid[i]);
         let (inv_r_mh, inv_lon_radius) = self.inv_radii;
-        let (dl, dlam, dh) = (v_half.y * inv_r_mh, v_half.x * inv_lon_radius, v_half.z);
         let pos_mid = Position {
-            lat: s.pos.lat + 0.5 * t * dl,
-            lon: s.pos.lon + 0.5 * t * dlam,
-            height: s.pos.height + 0.5 * t * dh,
+            lat: s.pos.lat + u[1] * inv_r_mh * quarter_t,
+            lon: s.pos.lon + u[0] * inv_lon_radius * quarter_t,
+            height: s.pos.height + u[2] * quarter_t,
         };
-        let em = self.lat_trig.earth(&pos_mid, &Vec3::from_raw(v_mid));
+        let em = self
+            .lat_trig
+            .earth(&pos_mid, &Vec3::new(v_mid[0], v_mid[1], v_mid[2]));
         self.inv_radii = (em.inv_r_mh, em.inv_lon_radius);
-        let zeta = em.omega_in_n().raw() * t;
+        // ω_ie^n = [0, ω cos L, ω sin L] and g^n = [0, 0, −γ]: their zeros are left out.
+        let (ie, en) = (arr(em.omega_ie_n.raw()), arr(em.omega_en_n.raw()));
+        let half_zeta = [
+            en[0] * half_t,
+            (ie[1] + en[1]) * half_t,
+            (ie[2] + en[2]) * half_t,
+        ];
+        // The velocity's Earth terms [g^n − (2ω_ie^n + ω_en^n) × v_mid]·T.
+        let cor = cross([en[0], ie[1] * 2.0 + en[1], ie[2] * 2.0 + en[2]], v_mid);
+        let earth_dv = [-cor[0] * t, -cor[1] * t, (em.g_n.z() - cor[2]) * t];
+        let q_n = quat(quat_from_half_rotvec(&Vector3::from(half_zeta)));
+
+        // 1. coning and sculling
+        let dth = arr(dtheta.raw());
+        let dvb = arr(dv.raw());
+        let (pth, pdv) = self.prev_increments.unwrap_or((dth, dvb));
+        self.prev_increments = Some((dth, dvb));
+        let hth = scale(dth, 0.5);
+        let cone = cross(pth, hth);
+        let half_phi: V = core::array::from_fn(|i| hth[i] + cone[i] * (1.0 / 12.0));
+        let q_b = quat(quat_from_half_rotvec(&Vector3::from(half_phi)));
+        let rot = cross(hth, dvb);
+        let rot2 = cross(hth, rot);
+        let (sa, sb) = (cross(pth, dvb), cross(pdv, dth));
+        let dv_comp: V = core::array::from_fn(|i| {
+            dvb[i] + rot[i] + rot2[i] * (2.0 / 3.0) + (sa[i] + sb[i]) * (1.0 / 12.0)
+        });
 
         // 3. velocity
-        let c = s.q_x_n.quaternion().to_rotation_matrix();
-        let dv_n = c * dv_comp;
-        let dv_sf = dv_n - zeta.cross_matrix() * (c * dvb) * 0.5;
-        let cor = (em.omega_ie_n.raw() * 2.0 + em.omega_en_n.raw()).cross(&v_mid);
-        let mut v_new = s.v_n.raw() + dv_sf + (em.g_n.raw() - cor) * t;
+        let q = s.q_x_n.quaternion().into_inner().coords;
+        let q = [q.x, q.y, q.z, q.w];
+        let c = rotation_matrix(q);
+        let dv_n = mat_vec(&c, dv_comp);
+        let rz = cross(half_zeta, mat_vec(&c, dvb));
+        // (v + (C Δv′ − ½ζ × C Δv)) + earth_dv, the sums grouped as before (with the zero
+        // components of g^n, (0 − a)·T is −a·T).
+        let mut v_new: V = core::array::from_fn(|i| v[i] + (dv_n[i] - rz[i]) + earth_dv[i]);
 
-        // 4. position (trapezoid), with the radii at the mid point
-        let v_avg = (s.v_n.raw() + v_new) * 0.5;
-        let (dl, dlam, dh) = em.position_rate(&Vec3::from_raw(v_avg));
+        // 4. position (trapezoid), with the radii at the mid point: ((v + v⁺)/2)·T
+        let u: V = core::array::from_fn(|i| v[i] + v_new[i]);
         let mut pos = Position {
-            lat: s.pos.lat + dl * t,
-            lon: s.pos.lon + dlam * t,
-            height: s.pos.height + dh * t,
+            lat: s.pos.lat + u[1] * em.inv_r_mh * half_t,
+            lon: s.pos.lon + u[0] * em.inv_lon_radius * half_t,
+            height: s.pos.height + u[2] * half_t,
         };
 
         // vertical channel
         match (self.vertical, reference) {
             (VerticalChannel::Fixed, Some(r)) => {
                 pos.height = r.height_m;
-                v_new.z = r.v_up_mps;
+                v_new[2] = r.v_up_mps;
             }
             (VerticalChannel::Damped, Some(r)) => {
                 let dh = pos.height - r.height_m;
                 let k1 = 2.0 * DAMPING_ZETA * DAMPING_OMEGA_RPS;
                 let k2 = DAMPING_OMEGA_RPS * DAMPING_OMEGA_RPS;
                 pos.height -= k1 * dh * t;
-                v_new.z -= k2 * dh * t;
+                v_new[2] -= k2 * dh * t;
             }
             _ => {}
         }
 
-        // 5. attitude
-        let q_n = quat_from_rotvec(&(-zeta));
-        let q_b = quat_from_rotvec(&phi);
-        let q = q_n * s.q_x_n.quaternion() * q_b;
-        // Renormalise by one reciprocal and four products (nalgebra's divides four times).
-        let q = q.into_inner();
-        let q = UnitQuaternion::new_unchecked(q * (1.0 / q.norm()));
+        // 5. attitude: q(−ζ) ⊗ q ⊗ q(φ), q(−ζ) being the conjugate of q(ζ)
+        let q = quat_mul(conj_mul(q_n, q), q_b);
+        // Renormalise by one reciprocal and four products (nalgebra's divides four times);
+        // |q|² summed as nalgebra does.
+        let k = 1.0 / sqrt((q[0] * q[0] + q[2] * q[2]) + (q[1] * q[1] + q[3] * q[3]));
+        let q =
+            UnitQuaternion::new_unchecked(Quaternion::new(q[3] * k, q[0] * k, q[1] * k, q[2] * k));
 
-        self.accel_n = (v_new - s.v_n.raw()) * self.inv_dt;
+        let inv_dt = self.inv_dt;
+        self.accel_n = core::array::from_fn(|i| (v_new[i] - v[i]) * inv_dt);
         self.state = NavState {
             q_x_n: Quat::from_unit_unchecked(q),
-            v_n: Vec3::from_raw(v_new),
+            v_n: Vec3::new(v_new[0], v_new[1], v_new[2]),
             pos,
         };
     }
+}
+
+// The small arithmetic of the update on plain triples and quaternions [i, j, k, w], each in
+// nalgebra's order of operations, so that the results are nalgebra's to the bit.
+
+/// A vector's components as a plain triple.
+type V = [f64; 3];
+
+#[inline(always)]
+fn arr(v: Vector3<f64>) -> V {
+    [v.x, v.y, v.z]
+}
+
+#[inline(always)]
+fn scale(a: V, k: f64) -> V {
+    [a[0] * k, a[1] * k, a[2] * k]
+}
+
+/// a × b.
+#[inline(always)]
+fn cross(a: V, b: V) -> V {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// Rows of the rotation matrix of the unit quaternion [i, j, k, w].
+#[inline(always)]
+fn rotation_matrix(q: [f64; 4]) -> [V; 3] {
+    let [i, j, k, w] = q;
+    let (ww, ii, jj, kk) = (w * w, i * i, j * j, k * k);
+    let ij = i * j * 2.0;
+    let wk = w * k * 2.0;
+    let wj = w * j * 2.0;
+    let ik = i * k * 2.0;
+    let jk = j * k * 2.0;
+    let wi = w * i * 2.0;
+    [
+        [ww + ii - jj - kk, ij - wk, wj + ik],
+        [wk + ij, ww - ii + jj - kk, jk - wi],
+        [ik - wj, wi + jk, ww - ii - jj + kk],
+    ]
+}
+
+/// C·x for C given by rows, each row summed left to right.
+#[inline(always)]
+fn mat_vec(c: &[V; 3], x: V) -> V {
+    core::array::from_fn(|r| c[r][0] * x[0] + c[r][1] * x[1] + c[r][2] * x[2])
+}
+
+#[inline(always)]
+fn quat(q: UnitQuaternion<f64>) -> [f64; 4] {
+    [q.i, q.j, q.k, q.w]
+}
+
+/// The Hamilton product a ⊗ b.
+#[inline(always)]
+fn quat_mul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    [
+        a[3] * b[0] + a[0] * b[3] + a[1] * b[2] - a[2] * b[1],
+        a[3] * b[1] - a[0] * b[2] + a[1] * b[3] + a[2] * b[0],
+        a[3] * b[2] + a[0] * b[1] - a[1] * b[0] + a[2] * b[3],
+        a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2],
+    ]
+}
+
+/// a* ⊗ b: [`quat_mul`] with the vector part of a negated (the same bits, the negations
+/// folded into the signs of the sums).
+#[inline(always)]
+fn conj_mul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    [
+        a[3] * b[0] - a[0] * b[3] - a[1] * b[2] + a[2] * b[1],
+        a[3] * b[1] + a[0] * b[2] - a[1] * b[3] - a[2] * b[0],
+        a[3] * b[2] - a[0] * b[1] + a[1] * b[0] - a[2] * b[3],
+        a[3] * b[3] + a[0] * b[0] + a[1] * b[1] + a[2] * b[2],
+    ]
 }

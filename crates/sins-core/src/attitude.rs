@@ -216,9 +216,10 @@ pub fn quat_from_half_rotvec(h: &Vector3<f64>) -> UnitQuaternion<f64> {
         // Below |h| = 0.005 rad (|φ| = 0.01 rad: every IMU interval of a vehicle) the series is
         // exact to well under an ulp — the first neglected terms are |h|⁸/9! and |h|⁸/8!,
         // < 1e-20 — and avoids a sine, a cosine and a square root per update.
-        // (Products by reciprocal constants: a division costs ten times a product here.)
-        let s = 1.0 - n2 * (1.0 / 6.0) * (1.0 - n2 * (1.0 / 20.0) * (1.0 - n2 * (1.0 / 42.0)));
-        let c = 1.0 - n2 * 0.5 * (1.0 - n2 * (1.0 / 12.0) * (1.0 - n2 * (1.0 / 30.0)));
+        // Horner's rule on the Taylor coefficients, three products and three sums each (by
+        // reciprocal constants: a division costs ten times a product here).
+        let s = 1.0 - n2 * (1.0 / 6.0 - n2 * (1.0 / 120.0 - n2 * (1.0 / 5040.0)));
+        let c = 1.0 - n2 * (0.5 - n2 * (1.0 / 24.0 - n2 * (1.0 / 720.0)));
         (s, c)
     } else {
         half_angle_trig(n2)
@@ -324,35 +325,26 @@ mod tests {
     }
 
     #[test]
-    fn half_rotvec_quat_is_the_full_angle_formula_to_the_bit() {
-        // The former evaluation in |φ|² (constants 1/24, 1/80, 1/168, 1/8, 1/48, 1/120 and the
-        // factor ½): scaling by powers of two commutes with rounding, so the half-vector form
-        // must agree in every bit, on both branches and at their common boundary.
-        let full = |phi: Vector3<f64>| {
-            let n2 = phi.norm_squared();
-            let (s, c) = if n2 < 1e-4 {
-                let s = 0.5
-                    * (1.0
-                        - n2 * (1.0 / 24.0)
-                            * (1.0 - n2 * (1.0 / 80.0) * (1.0 - n2 * (1.0 / 168.0))));
-                let c = 1.0 - n2 * 0.125 * (1.0 - n2 * (1.0 / 48.0) * (1.0 - n2 * (1.0 / 120.0)));
-                (s, c)
-            } else {
-                let n = sqrt(n2);
-                let (sh, ch) = sin_cos(0.5 * n);
-                (sh / n, ch)
-            };
-            [c, s * phi.x, s * phi.y, s * phi.z]
-        };
-        for n in [
-            0.0, 1e-12, 3e-7, 1e-4, 3e-3, 9.99e-3, 1e-2, 1.01e-2, 0.3, 2.0, 3.1,
-        ] {
-            for dir in [[0.6, -0.48, 0.64], [-0.1, 0.2, -0.974_679_434_480_896_4]] {
-                let phi = Vector3::new(dir[0], dir[1], dir[2]) * n;
-                let q = quat_from_half_rotvec(&(phi * 0.5));
-                let got = [q.w, q.i, q.j, q.k].map(f64::to_bits);
-                assert_eq!(got, full(phi).map(f64::to_bits), "{n}");
+    fn half_rotvec_quat_matches_the_closed_form_on_both_branches() {
+        // The series' truncation is < 1e-19 relative (see quat_from_half_rotvec), so it agrees
+        // with the library's sine and cosine to their rounding: c = 1 − n²·(…) to half an ulp
+        // of 1 plus the library's ulp, 2ε; s·h to a few roundings of relative ε (the series,
+        // the product, the direction's own rounding), 4ε relative. Both branches and their
+        // boundary (|φ| = 0.01) are visited.
+        for n in [1e-12, 3e-7, 1e-4, 3e-3, 9.99e-3, 1e-2, 1.01e-2, 0.3, 3.1] {
+            let phi = Vector3::new(0.6, -0.48, 0.64) * n;
+            let q = quat_from_half_rotvec(&(phi * 0.5));
+            let (sh, ch) = sin_cos(0.5 * n);
+            assert!(
+                (q.w - ch).abs() <= 2.0 * f64::EPSILON,
+                "{n}: {} vs {ch}",
+                q.w
+            );
+            for (got, d) in [(q.i, 0.6), (q.j, -0.48), (q.k, 0.64)] {
+                let want = d * sh;
+                assert!((got - want).abs() <= 4.0 * f64::EPSILON * want.abs(), "{n}");
             }
+            assert_eq!(quat_from_rotvec(&phi), q);
         }
     }
 

@@ -64,13 +64,15 @@ pub struct HeightReference {
 pub struct Mechanization<X: Frame> {
     state: NavState<X>,
     dt: f64,
-    inv_dt: f64,
     vertical: VerticalChannel,
     /// (Δθ, Δv) of the previous interval in x, rad and m/s, for the two-sample coning and
-    /// sculling terms; `None` before the first update.
-    prev_increments: Option<(V, V)>,
-    /// Last acceleration of the velocity solution dv/dt, m/s², for extrapolating to mid-step.
-    accel_n: V,
+    /// sculling terms; zero before the first update, where the two-sample terms then vanish
+    /// (exactly as with the first interval taken as its own predecessor, which makes them
+    /// a×a and a×b + b×a: zero) without a test on every update.
+    prev_increments: (V, V),
+    /// Half the last velocity change ½(v⁺ − v), m/s: the extrapolation a·T/2 to mid-step with
+    /// the last acceleration a = (v⁺ − v)/T, without forming a (the two differ by rounding).
+    half_dv_n: V,
     lat_trig: LatTrig,
     /// The reciprocal radii 1/(R_M + h) and 1/((R_N + h)·cos L) at the last mid point, 1/m:
     /// the half step to the next mid point needs them only to first order (a 1e-9 relative
@@ -85,10 +87,9 @@ impl<X: Frame> Mechanization<X> {
         Self {
             state: init,
             dt: dt_s,
-            inv_dt: 1.0 / dt_s,
             vertical,
-            prev_increments: None,
-            accel_n: [0.0; 3],
+            prev_increments: ([0.0; 3], [0.0; 3]),
+            half_dv_n: [0.0; 3],
             lat_trig: LatTrig::new(init.pos.lat),
             inv_radii: {
                 let e = EarthState::new(&init.pos, &init.v_n);
@@ -109,18 +110,24 @@ impl<X: Frame> Mechanization<X> {
     pub fn update(&mut self, dtheta: &Vec3<X>, dv: &Vec3<X>, reference: Option<HeightReference>) {
         // Written out on plain f64 triples (see the helpers below): through nalgebra's generic
         // operators the same arithmetic took 700 instructions per call (callgrind), this being
-        // on every interval's path. Both rotation vectors are carried halved, ½φ and ½ζ: the
-        // quaternions want the half angle, the velocity wants ½ζ×, and the sculling terms
-        // ½Δθ×Δv and (1/6)Δθ×(Δθ×Δv) are ½Δθ×Δv and (2/3)·½Δθ×(½Δθ×Δv). Halving is exact,
-        // so these are the same numbers to the bit as with the whole vectors.
+        // on every interval's path; now 590. Both rotation vectors are carried halved, ½φ and
+        // ½ζ: the quaternions want the half angle, the velocity wants ½ζ×, and the sculling
+        // terms ½Δθ×Δv and (1/6)Δθ×(Δθ×Δv) are ½Δθ×Δv and (2/3)·½Δθ×(½Δθ×Δv). Halving is
+        // exact, so these are the same numbers to the bit as with the whole vectors; so are
+        // the conjugate product for q(−ζ), the zero components of ω_ie^n and g^n left out, and
+        // the factors T/2, T/4 of the position steps. Regrouped, changing the rounding by an
+        // ulp or so: C from q in its |q| = 1 form; v_mid as v + ½(v⁺ − v) of the last step
+        // instead of v + a·T/2 with a = (v⁺ − v)/T; 2ω_ie^n + ω_en^n as ω_in^n + ω_ie^n; the
+        // quaternion series by Horner's rule ([`quat_from_half_rotvec`]).
         // The steps are taken in the order that keeps the fewest values alive at once (the
-        // Earth before the increments are read; the matrix C just for its two products).
+        // Earth before the increments are read; the matrix C just for its two products; the
+        // vertical channel's branches last).
         let (t, half_t, quarter_t) = (self.dt, 0.5 * self.dt, 0.25 * self.dt);
 
         // 2. mid-interval Earth quantities
         let s = &self.state;
         let v = arr(s.v_n.raw());
-        let v_mid: V = core::array::from_fn(|i| v[i] + self.accel_n[i] * half_t);
+        let v_mid: V = core::array::from_fn(|i| v[i] + self.half_dv_n[i]);
         // The half step to the mid point at the mean of v and v_mid: ((v + v_mid)/2)·(T/2).
         let u: V = core::array::from_fn(|i| v[i] + v_mid[i]);
         let (inv_r_mh, inv_lon_radius) = self.inv_radii;
@@ -135,21 +142,19 @@ impl<X: Frame> Mechanization<X> {
         self.inv_radii = (em.inv_r_mh, em.inv_lon_radius);
         // ω_ie^n = [0, ω cos L, ω sin L] and g^n = [0, 0, −γ]: their zeros are left out.
         let (ie, en) = (arr(em.omega_ie_n.raw()), arr(em.omega_en_n.raw()));
-        let half_zeta = [
-            en[0] * half_t,
-            (ie[1] + en[1]) * half_t,
-            (ie[2] + en[2]) * half_t,
-        ];
-        // The velocity's Earth terms [g^n − (2ω_ie^n + ω_en^n) × v_mid]·T.
-        let cor = cross([en[0], ie[1] * 2.0 + en[1], ie[2] * 2.0 + en[2]], v_mid);
+        let omega_in = [en[0], ie[1] + en[1], ie[2] + en[2]];
+        let half_zeta = scale(omega_in, half_t);
+        // The velocity's Earth terms [g^n − (2ω_ie^n + ω_en^n) × v_mid]·T, with 2ω_ie^n + ω_en^n
+        // formed as ω_in^n + ω_ie^n.
+        let cor = cross([en[0], omega_in[1] + ie[1], omega_in[2] + ie[2]], v_mid);
         let earth_dv = [-cor[0] * t, -cor[1] * t, (em.g_n.z() - cor[2]) * t];
         let q_n = quat(quat_from_half_rotvec(&Vector3::from(half_zeta)));
 
         // 1. coning and sculling
         let dth = arr(dtheta.raw());
         let dvb = arr(dv.raw());
-        let (pth, pdv) = self.prev_increments.unwrap_or((dth, dvb));
-        self.prev_increments = Some((dth, dvb));
+        let (pth, pdv) = self.prev_increments;
+        self.prev_increments = (dth, dvb);
         let hth = scale(dth, 0.5);
         let cone = cross(pth, hth);
         let half_phi: V = core::array::from_fn(|i| hth[i] + cone[i] * (1.0 / 12.0));
@@ -161,14 +166,13 @@ impl<X: Frame> Mechanization<X> {
             dvb[i] + rot[i] + rot2[i] * (2.0 / 3.0) + (sa[i] + sb[i]) * (1.0 / 12.0)
         });
 
-        // 3. velocity
+        // 3. velocity: (v + (C Δv′ − ½ζ × C Δv)) + earth_dv, the sums grouped as before (with
+        // the zero components of g^n, (0 − a)·T is −a·T)
         let q = s.q_x_n.quaternion().into_inner().coords;
         let q = [q.x, q.y, q.z, q.w];
         let c = rotation_matrix(q);
         let dv_n = mat_vec(&c, dv_comp);
         let rz = cross(half_zeta, mat_vec(&c, dvb));
-        // (v + (C Δv′ − ½ζ × C Δv)) + earth_dv, the sums grouped as before (with the zero
-        // components of g^n, (0 − a)·T is −a·T).
         let mut v_new: V = core::array::from_fn(|i| v[i] + (dv_n[i] - rz[i]) + earth_dv[i]);
 
         // 4. position (trapezoid), with the radii at the mid point: ((v + v⁺)/2)·T
@@ -178,6 +182,14 @@ impl<X: Frame> Mechanization<X> {
             lon: s.pos.lon + u[0] * em.inv_lon_radius * half_t,
             height: s.pos.height + u[2] * half_t,
         };
+
+        // 5. attitude: q(−ζ) ⊗ q ⊗ q(φ), q(−ζ) being the conjugate of q(ζ)
+        let q = quat_mul(conj_mul(q_n, q), q_b);
+        // Renormalise by one reciprocal and four products (nalgebra's divides four times);
+        // |q|² summed as nalgebra does.
+        let k = 1.0 / sqrt((q[0] * q[0] + q[2] * q[2]) + (q[1] * q[1] + q[3] * q[3]));
+        let q =
+            UnitQuaternion::new_unchecked(Quaternion::new(q[3] * k, q[0] * k, q[1] * k, q[2] * k));
 
         // vertical channel
         match (self.vertical, reference) {
@@ -195,16 +207,7 @@ impl<X: Frame> Mechanization<X> {
             _ => {}
         }
 
-        // 5. attitude: q(−ζ) ⊗ q ⊗ q(φ), q(−ζ) being the conjugate of q(ζ)
-        let q = quat_mul(conj_mul(q_n, q), q_b);
-        // Renormalise by one reciprocal and four products (nalgebra's divides four times);
-        // |q|² summed as nalgebra does.
-        let k = 1.0 / sqrt((q[0] * q[0] + q[2] * q[2]) + (q[1] * q[1] + q[3] * q[3]));
-        let q =
-            UnitQuaternion::new_unchecked(Quaternion::new(q[3] * k, q[0] * k, q[1] * k, q[2] * k));
-
-        let inv_dt = self.inv_dt;
-        self.accel_n = core::array::from_fn(|i| (v_new[i] - v[i]) * inv_dt);
+        self.half_dv_n = core::array::from_fn(|i| (v_new[i] - v[i]) * 0.5);
         self.state = NavState {
             q_x_n: Quat::from_unit_unchecked(q),
             v_n: Vec3::new(v_new[0], v_new[1], v_new[2]),
@@ -214,7 +217,8 @@ impl<X: Frame> Mechanization<X> {
 }
 
 // The small arithmetic of the update on plain triples and quaternions [i, j, k, w], each in
-// nalgebra's order of operations, so that the results are nalgebra's to the bit.
+// nalgebra's order of operations (so that the results are nalgebra's to the bit) except where
+// said.
 
 /// A vector's components as a plain triple.
 type V = [f64; 3];
@@ -239,21 +243,21 @@ fn cross(a: V, b: V) -> V {
     ]
 }
 
-/// Rows of the rotation matrix of the unit quaternion [i, j, k, w].
+/// Rows of the rotation matrix of the unit quaternion [i, j, k, w], in the form that uses
+/// |q| = 1 (diagonal 1 − 2(j² + k²), …): 12 products and 12 sums, where nalgebra's (w² + i² −
+/// j² − k², …) takes 16 and 15. The two differ by the rounding of |q|² − 1 (the quaternion is
+/// renormalised every update), a few ulp of the entries.
 #[inline(always)]
 fn rotation_matrix(q: [f64; 4]) -> [V; 3] {
     let [i, j, k, w] = q;
-    let (ww, ii, jj, kk) = (w * w, i * i, j * j, k * k);
-    let ij = i * j * 2.0;
-    let wk = w * k * 2.0;
-    let wj = w * j * 2.0;
-    let ik = i * k * 2.0;
-    let jk = j * k * 2.0;
-    let wi = w * i * 2.0;
+    let (i2, j2, k2) = (i + i, j + j, k + k);
+    let (ii, jj, kk) = (i * i2, j * j2, k * k2);
+    let (ij, ik, jk) = (i * j2, i * k2, j * k2);
+    let (wi, wj, wk) = (w * i2, w * j2, w * k2);
     [
-        [ww + ii - jj - kk, ij - wk, wj + ik],
-        [wk + ij, ww - ii + jj - kk, jk - wi],
-        [ik - wj, wi + jk, ww - ii - jj + kk],
+        [1.0 - (jj + kk), ij - wk, ik + wj],
+        [ij + wk, 1.0 - (ii + kk), jk - wi],
+        [ik - wj, jk + wi, 1.0 - (ii + jj)],
     ]
 }
 

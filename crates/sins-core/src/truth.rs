@@ -17,9 +17,9 @@
 //! ideal sensors navigate back onto this truth.
 
 use crate::attitude::{Euler, EulerTrig};
-use crate::earth::{LatTrig, Position};
-use crate::frames::{Rot, Vec3, B, N};
-use crate::math::{tan, SinCosNear, G0};
+use crate::earth::{EarthState, Position};
+use crate::frames::{Vec3, B, N};
+use crate::math::{sin_cos, tan, SinCosNear, G0};
 use crate::trajectory::{Segment, Trajectory};
 use alloc::vec::Vec;
 use nalgebra::Vector3;
@@ -73,8 +73,9 @@ struct Kin {
 }
 
 impl Kin {
+    /// `self + k·d` for a rate `d` of the state.
     #[inline]
-    fn add(&self, d: &Deriv, k: f64) -> Kin {
+    fn add(&self, d: &Kin, k: f64) -> Kin {
         Kin {
             roll: self.roll + k * d.roll,
             pitch: self.pitch + k * d.pitch,
@@ -87,18 +88,14 @@ impl Kin {
     }
 }
 
-/// Time derivative of [`Kin`] plus the integrands of the increments.
+/// Time derivative of [`Kin`] plus the integrands of the increments (plain arrays: see
+/// [`eval`]).
 #[derive(Clone, Copy, Debug)]
 struct Deriv {
-    roll: f64,
-    pitch: f64,
-    heading: f64,
-    speed: f64,
-    lat: f64,
-    lon: f64,
-    h: f64,
-    omega_ib_b: Vector3<f64>,
-    f_b: Vector3<f64>,
+    /// d/dt of each state component.
+    kin: Kin,
+    omega_ib_b: [f64; 3],
+    f_b: [f64; 3],
 }
 
 /// Duration of the smooth transition between the rates of consecutive segments, s.
@@ -187,7 +184,24 @@ struct Rates {
 }
 
 impl Piece {
+    /// The rates when they depend on neither time nor state (a constant command without a
+    /// coordinated turn, the common case): the sub-step computes them once for its stages.
     #[inline]
+    fn fixed_rates(&self) -> Option<Rates> {
+        match self {
+            Piece::Constant(c) if !c.coordinated => Some(Rates {
+                roll: c.roll_rate,
+                pitch: c.pitch_rate,
+                heading: c.heading_rate,
+                accel: c.accel,
+            }),
+            _ => None,
+        }
+    }
+
+    /// The rates at time `t` in state `y` (out of line: the stages of most sub-steps take
+    /// [`Self::fixed_rates`]).
+    #[inline(never)]
     fn rates(&self, t: f64, y: &Kin) -> Rates {
         match self {
             Piece::Constant(c) => Rates {
@@ -224,95 +238,285 @@ impl Piece {
     }
 }
 
-/// What [`eval`] can reuse between calls: the attitude trig of the last Euler angles (the
-/// two mid-step RK4 stages often share them), the Euler angles' sines and cosines tracked
-/// from stage to stage (each moves by at most its rate times an interval between calls),
-/// and the latitude's trig reference.
-#[derive(Clone, Debug)]
-struct EvalCache {
-    euler: Option<(Euler, EulerTrig, Rot<B, N>)>,
-    near: [SinCosNear; 3],
-    lat: LatTrig,
+/// What [`eval`] needs of one set of Euler angles: their sines and cosines and C_b^n.
+#[derive(Clone, Copy, Debug)]
+struct Attitude {
+    trig: EulerTrig,
+    /// C_b^n by rows (`EulerTrig::c_b_n`'s entries).
+    c: [[f64; 3]; 3],
 }
 
-impl EvalCache {
+impl Attitude {
     #[inline]
-    fn attitude(&mut self, e: &Euler) -> (EulerTrig, Rot<B, N>) {
-        if let Some((last, trig, c)) = &self.euler {
-            if last == e {
-                return (*trig, *c);
-            }
-        }
-        let trig = self.trig(e);
+    fn of(trig: &EulerTrig) -> Self {
         let c = trig.c_b_n();
-        self.euler = Some((*e, trig, c));
-        (trig, c)
+        let m = c.matrix();
+        Self {
+            trig: *trig,
+            c: core::array::from_fn(|i| core::array::from_fn(|j| m[(i, j)])),
+        }
     }
+}
 
-    /// The trig of the state an interval ends in: the last stage's when the attitude did not
-    /// move (a straight leg), else tracked.
-    #[inline]
-    fn end_trig(&mut self, e: &Euler) -> EulerTrig {
-        match &self.euler {
-            Some((last, trig, _)) if last == e => *trig,
-            _ => self.trig(e),
+/// The attitude of the last Euler angles [`eval`] saw (the two mid-step RK4 stages often
+/// share them, every stage does on a straight leg, and the end of an interval is the next
+/// one's first stage), with the Euler angles' sines and cosines tracked from stage to stage
+/// (each moves by at most its rate times an interval between calls).
+#[derive(Clone, Debug)]
+struct AttitudeCache {
+    /// Roll, pitch, heading that `att` is of; NaN (equal to nothing) before the first call.
+    angles: [f64; 3],
+    att: Attitude,
+    near: [SinCosNear; 3],
+}
+
+impl AttitudeCache {
+    fn new() -> Self {
+        let trig = Euler::new(0.0, 0.0, 0.0).trig();
+        Self {
+            angles: [f64::NAN; 3],
+            att: Attitude::of(&trig),
+            near: [SinCosNear::new(); 3],
         }
     }
 
-    /// The sines and cosines of roll, pitch and heading, from the trackers (within 2 ulp of
-    /// `e.trig()`, see [`SinCosNear`]).
-    #[inline]
-    fn trig(&mut self, e: &Euler) -> EulerTrig {
+    /// The attitude at the Euler angles of `y`.
+    #[inline(always)]
+    fn get(&mut self, y: &Kin) -> &Attitude {
+        let angles = [y.roll, y.pitch, y.heading];
+        // Element by element: the array comparison went through a slice loop.
+        let [a, b, c] = self.angles;
+        if !(angles[0] == a && angles[1] == b && angles[2] == c) {
+            self.refresh(angles);
+        }
+        &self.att
+    }
+
+    /// Recomputes the attitude for `angles`, from the trackers' sines and cosines (within
+    /// 2 ulp of `Euler::trig`, see [`SinCosNear`]). Out of line, to keep the hit path short.
+    #[inline(never)]
+    fn refresh(&mut self, angles: [f64; 3]) {
         let [r, p, h] = &mut self.near;
-        let (sr, cr) = r.sin_cos(e.roll);
-        let (sp, cp) = p.sin_cos(e.pitch);
-        let (sh, ch) = h.sin_cos(e.heading);
-        EulerTrig {
+        let (sr, cr) = r.sin_cos(angles[0]);
+        let (sp, cp) = p.sin_cos(angles[1]);
+        let (sh, ch) = h.sin_cos(angles[2]);
+        let trig = EulerTrig {
             sr,
             cr,
             sp,
             cp,
             sh,
             ch,
-        }
+        };
+        self.att = Attitude::of(&trig);
+        self.angles = angles;
     }
 }
 
-/// Evaluates the motion ODE at time `t`.
-#[inline]
-fn eval(piece: &Piece, t: f64, y: &Kin, cache: &mut EvalCache) -> Deriv {
-    let r = piece.rates(t, y);
-    let euler = Euler::new(y.roll, y.pitch, y.heading);
-    let (trig, c) = cache.attitude(&euler);
-    let omega_nb_b = trig.omega_nb_b(r.roll, r.pitch, r.heading);
-    // v^n = s · C e_y; v̇^n = ṡ C e_y + s C (ω_nb^b × e_y).
-    let fwd_n = trig.forward_n().raw();
-    let v_n = Vec3::<N>::from_raw(fwd_n * y.speed);
-    let w = omega_nb_b.raw();
-    // ω × e_y = [−ω_z, 0, ω_x]
-    let turn_b = Vector3::new(-w.z, 0.0, w.x);
-    let vdot_n = fwd_n * r.accel + c.matrix() * turn_b * y.speed;
+/// sin L and cos L at the stages' latitudes, by a short series from an anchor close by.
+///
+/// [`crate::earth::LatTrig`] serves steps up to 1e-3 rad with terms to d⁶. The stages of an
+/// interval, and of the next few, lie much closer: within |d| ≤ 2⁻¹⁷ rad (48 m) of the
+/// anchor, sin d = d − d³/6 and cos d = 1 − d²/2 leave out d⁵/120 < 1e-28 and
+/// d⁴/24 < 1.5e-22, as little as `LatTrig` does (below 2e-22, far under an ulp), with two
+/// thirds of its arithmetic. The small corrections are added to the anchor's values last,
+/// s₀ + (c₀ sd + s₀ (cos d − 1)), so the large term is rounded once. A latitude farther
+/// than that becomes the anchor, with the library's sine and cosine (at 250 m/s due north,
+/// every 10 intervals of 20 ms).
+#[derive(Clone, Copy, Debug)]
+struct LatNear {
+    lat0: f64,
+    s0: f64,
+    c0: f64,
+}
+
+impl LatNear {
+    const MAX_STEP: f64 = 1.0 / 131_072.0;
+
+    fn new(lat: f64) -> Self {
+        let (s0, c0) = sin_cos(lat);
+        Self { lat0: lat, s0, c0 }
+    }
+
+    #[inline(always)]
+    fn sin_cos(&mut self, lat: f64) -> (f64, f64) {
+        let d = lat - self.lat0;
+        // A NaN latitude fails the test and re-anchors (a separate `is_nan` test cost 15
+        // instructions per interval).
+        if d.abs() <= Self::MAX_STEP {
+            let d2 = d * d;
+            let sd = d * (1.0 - d2 * (1.0 / 6.0));
+            let cm1 = d2 * -0.5;
+            let (s0, c0) = (self.s0, self.c0);
+            (s0 + (c0 * sd + s0 * cm1), c0 + (c0 * cm1 - s0 * sd))
+        } else {
+            self.reanchor(lat)
+        }
+    }
+
+    #[inline(never)]
+    fn reanchor(&mut self, lat: f64) -> (f64, f64) {
+        *self = Self::new(lat);
+        (self.s0, self.c0)
+    }
+}
+
+/// What [`eval`] can reuse between calls: the attitude and the latitude's trig anchor.
+#[derive(Clone, Debug)]
+struct EvalCache {
+    att: AttitudeCache,
+    lat: LatNear,
+}
+
+/// Evaluates the motion ODE in state `y` under rates `r`. With `FROZEN` (a straight leg,
+/// see [`rk4`]) the attitude is the cached one and ω_nb^b = 0.
+///
+/// The specific force is taken in b directly, which needs one product with C_n^b where the
+/// form of the module doc needs three (C_b^n for v̇^n, C_n^b for ω_in^n and for f^n). With
+/// v^n = s C e_y (s the speed) and C orthonormal, C_n^b v̇^n = ṡ e_y + s ω_nb^b × e_y and
+/// C_n^b ((ω_ie^n + ω_in^n) × v^n) = s (C_n^b (ω_ie^n + ω_in^n)) × e_y, so
+///
+/// f^b = ṡ e_y + s (ω_ib^b + C_n^b ω_ie^n) × e_y + γ C_n^b e_z,
+///
+/// with ω_ib^b = ω_nb^b + C_n^b ω_in^n (the gyro integrand, computed anyway), C_n^b e_z the
+/// last row of C_b^n and u × e_y = [−u_z, 0, u_x]. This is the module doc's f^b regrouped,
+/// not a different model: the two differ by the rounding of each and by C's departure from
+/// orthonormality, a few ulp of the largest term (γ or s·|ω|; up to 8·EPS·|f^b| over the
+/// `air` scenario, where a pull-down at 180 m/s leaves |f^b| ≈ 2 m/s² of terms near 10 m/s²;
+/// the test `specific_force_in_b_is_the_definitions` bounds it). ω_ib^b is summed exactly
+/// as before. The arithmetic is written out on plain f64 and inlined into the RK step:
+/// through nalgebra's generic operators, with the three products, one call took
+/// 320 instructions and an interval 1825 (callgrind, chain bench `air`); see [`rk4`].
+#[inline(always)]
+fn eval<const FROZEN: bool>(r: &Rates, y: &Kin, cache: &mut EvalCache) -> Deriv {
+    // By reference: a copy of the 15 values cost 24 instructions per call.
+    let Attitude { trig, c } = if FROZEN {
+        &cache.att.att
+    } else {
+        cache.att.get(y)
+    };
+    let w_nb = if FROZEN {
+        [0.0; 3]
+    } else {
+        let w = trig.omega_nb_b(r.roll, r.pitch, r.heading).raw();
+        [w.x, w.y, w.z]
+    };
+    let s = y.speed;
+    // v^n = s · C e_y, the products of `EulerTrig::forward_n`.
+    let v_n = Vec3::<N>::new(c[0][1] * s, c[1][1] * s, c[2][1] * s);
     let pos = Position {
         lat: y.lat,
         lon: y.lon,
         height: y.h,
     };
-    let earth = cache.lat.earth(&pos, &v_n);
+    let (sin_lat, cos_lat) = cache.lat.sin_cos(y.lat);
+    let earth = EarthState::with_sin_cos(&pos, &v_n, sin_lat, cos_lat);
     let (dlat, dlon, dh) = earth.position_rate(&v_n);
-    let omega_in_n = earth.omega_in_n().raw();
-    let cor = (earth.omega_ie_n.raw() * 2.0 + earth.omega_en_n.raw()).cross(&v_n.raw());
-    let f_n = vdot_n + cor - earth.g_n.raw();
-    let ct = c.matrix().transpose();
+    let w_in = earth.omega_in_n().raw();
+    // (C_n^b x)ᵢ = Σₖ C[k][i] xₖ, summed in the order of nalgebra's product.
+    let ct = |x: [f64; 3], i: usize| c[0][i] * x[0] + c[1][i] * x[1] + c[2][i] * x[2];
+    let w_in = [w_in.x, w_in.y, w_in.z];
+    // (A straight leg adds no ω_nb^b: x + 0 = x.)
+    let w_ib: [f64; 3] = core::array::from_fn(|i| {
+        if FROZEN {
+            ct(w_in, i)
+        } else {
+            w_nb[i] + ct(w_in, i)
+        }
+    });
+    // C_n^b ω_ie^n, x and z (ω_ie^n = [0, ω cos L, ω sin L]).
+    let (ie_y, ie_z) = (earth.omega_ie_n.y(), earth.omega_ie_n.z());
+    let ie_x_b = c[1][0] * ie_y + c[2][0] * ie_z;
+    let ie_z_b = c[1][2] * ie_y + c[2][2] * ie_z;
+    let gamma = -earth.g_n.z();
     Deriv {
-        roll: r.roll,
-        pitch: r.pitch,
-        heading: r.heading,
-        speed: r.accel,
-        lat: dlat,
-        lon: dlon,
-        h: dh,
-        omega_ib_b: w + ct * omega_in_n,
-        f_b: ct * f_n,
+        kin: Kin {
+            roll: r.roll,
+            pitch: r.pitch,
+            heading: r.heading,
+            speed: r.accel,
+            lat: dlat,
+            lon: dlon,
+            h: dh,
+        },
+        omega_ib_b: w_ib,
+        f_b: [
+            gamma * c[2][0] - s * (w_ib[2] + ie_z_b),
+            r.accel + gamma * c[2][1],
+            gamma * c[2][2] + s * (w_ib[0] + ie_x_b),
+        ],
+    }
+}
+
+/// One RK4 sub-step: the state at its end, its increments and the integrands at its nodes.
+struct Step {
+    y: Kin,
+    /// This sub-step's Δθ and Δv (the Simpson sums times h/6).
+    theta: [f64; 3],
+    vel: [f64; 3],
+    /// ω_ib^b and f^b at the first stage, the mean of the two mid stages, the last stage.
+    omega: [[f64; 3]; 3],
+    f: [[f64; 3]; 3],
+}
+
+/// The classical RK4 step from `y` at `ta` to `tb` on `piece` (`fixed`: its
+/// [`Piece::fixed_rates`]). With `FROZEN` (fixed rates, all three angular ones zero) the
+/// attitude is that of `y` at every stage, and ω_nb^b = 0.
+///
+/// Each stage's derivative is added into the RK sums as soon as it is known, in the order
+/// and grouping of w·(k₁ + 2k₂ + 2k₃ + k₄) for the state and w·(k₁ + (k₂ + k₃)·2 + k₄) for
+/// the increments, so the sums have the bits of the four-term expressions while fewer
+/// values stay live across the stages.
+///
+/// Everything of a stage is inlined here, the rare paths (rates of blends and coordinated
+/// turns, attitude and latitude re-anchoring) out of line. Per interval (callgrind, chain
+/// bench `air`, straight legs 93 % of the hour): [`eval`] called, with its arguments and
+/// 13 results through memory, 1577 instructions; inlined, 1426; with the running sums and
+/// the straight-leg form, 1160. Inlining `eval` while the rare paths were still in it had
+/// cost more than the call (register spills).
+#[inline(always)]
+fn rk4<const FROZEN: bool>(
+    piece: &Piece,
+    fixed: Option<Rates>,
+    ta: f64,
+    tb: f64,
+    y: &Kin,
+    cache: &mut EvalCache,
+) -> Step {
+    let h = tb - ta;
+    if FROZEN {
+        cache.att.get(y);
+    }
+    let mut stage = |t: f64, y: &Kin| {
+        let r = match fixed {
+            Some(r) => r,
+            None => piece.rates(t, y),
+        };
+        eval::<FROZEN>(&r, y, cache)
+    };
+    let add3 = |a: [f64; 3], b: [f64; 3]| -> [f64; 3] { core::array::from_fn(|i| a[i] + b[i]) };
+    let k1 = stage(ta, y);
+    let mut sum = k1.kin;
+    let (w1, f1) = (k1.omega_ib_b, k1.f_b);
+    let k2 = stage(ta + 0.5 * h, &y.add(&k1.kin, 0.5 * h));
+    sum = sum.add(&k2.kin, 2.0);
+    let k3 = stage(ta + 0.5 * h, &y.add(&k2.kin, 0.5 * h));
+    sum = sum.add(&k3.kin, 2.0);
+    let (w23, f23) = (add3(k2.omega_ib_b, k3.omega_ib_b), add3(k2.f_b, k3.f_b));
+    let k4 = stage(tb, &y.add(&k3.kin, h));
+    // a + 1·d = a + d exactly.
+    sum = sum.add(&k4.kin, 1.0);
+    let w = h / 6.0;
+    let simpson = |a: [f64; 3], bc: [f64; 3], d: [f64; 3]| -> [f64; 3] {
+        core::array::from_fn(|i| (a[i] + bc[i] * 2.0 + d[i]) * w)
+    };
+    let half = |v: [f64; 3]| -> [f64; 3] { core::array::from_fn(|i| v[i] * 0.5) };
+    Step {
+        y: y.add(&sum, w),
+        theta: simpson(w1, w23, k4.omega_ib_b),
+        vel: simpson(f1, f23, k4.f_b),
+        omega: [w1, half(w23), k4.omega_ib_b],
+        f: [f1, half(f23), k4.f_b],
     }
 }
 
@@ -369,6 +573,8 @@ pub struct TruthGenerator {
     /// A vehicle at rest has the same interval every time.
     static_cache: Option<TruthInterval>,
     cache: EvalCache,
+    /// The last end state's Euler angles as integrated and normalised (NaN: none yet).
+    end_euler: ([f64; 3], Euler),
 }
 
 impl TruthGenerator {
@@ -391,10 +597,10 @@ impl TruthGenerator {
             },
             static_cache: None,
             cache: EvalCache {
-                euler: None,
-                near: [SinCosNear::new(); 3],
-                lat: LatTrig::new(s.position.lat),
+                att: AttitudeCache::new(),
+                lat: LatNear::new(s.position.lat),
             },
+            end_euler: ([f64::NAN; 3], Euler::new(0.0, 0.0, 0.0)),
         }
     }
 
@@ -406,14 +612,13 @@ impl TruthGenerator {
     /// The current true state (at the end of the last interval, or the start).
     pub fn state(&self) -> TruthState {
         let y = &self.y;
-        let trig = Euler::new(y.roll, y.pitch, y.heading).trig();
-        self.state_of(self.k as f64 * self.dt, y, &trig)
+        let e = Euler::new(y.roll, y.pitch, y.heading);
+        Self::state_of(self.k as f64 * self.dt, y, &e.trig(), e.normalized())
     }
 
     /// The state at `t` of ODE state `y`, whose Euler angles have the sines and cosines
-    /// `trig` (of the angles as integrated; the reported ones are normalised).
-    fn state_of(&self, t: f64, y: &Kin, trig: &EulerTrig) -> TruthState {
-        let euler = Euler::new(y.roll, y.pitch, y.heading).normalized();
+    /// `trig` (of the angles as integrated) and the normalised form `euler` (reported).
+    fn state_of(t: f64, y: &Kin, trig: &EulerTrig, euler: Euler) -> TruthState {
         let v_n = trig.forward_n() * y.speed;
         TruthState {
             t,
@@ -427,14 +632,26 @@ impl TruthGenerator {
         }
     }
 
-    /// The piece in force just after `t` and its end time, advancing `self.piece`.
+    /// The normalised Euler angles of `y`, kept while the angles do not change (a straight
+    /// leg): normalising a heading beyond 3 rad takes a floor, a library call on baseline
+    /// x86-64.
     #[inline]
-    fn piece_at(&mut self, t: f64) -> (Piece, f64) {
+    fn normalized_euler(&mut self, y: &Kin) -> Euler {
+        let (last, euler) = &self.end_euler;
+        if y.roll == last[0] && y.pitch == last[1] && y.heading == last[2] {
+            return *euler;
+        }
+        let euler = Euler::new(y.roll, y.pitch, y.heading).normalized();
+        self.end_euler = ([y.roll, y.pitch, y.heading], euler);
+        euler
+    }
+
+    /// Advances `self.piece` to the piece in force just after `t`.
+    #[inline]
+    fn advance_piece(&mut self, t: f64) {
         while self.piece + 1 < self.pieces.len() && t >= self.pieces[self.piece].0 - 1e-9 {
             self.piece += 1;
         }
-        let (end, p) = self.pieces[self.piece];
-        (p, end)
     }
 
     /// Integrates the next IMU interval and returns it.
@@ -442,8 +659,9 @@ impl TruthGenerator {
         let t0 = self.k as f64 * self.dt;
         let t1 = (self.k + 1) as f64 * self.dt;
         self.k += 1;
-        let (piece0, end0) = self.piece_at(t0);
-        let at_rest = piece0.keeps_rest(&self.y) && end0 >= t1;
+        self.advance_piece(t0);
+        let (end0, piece0) = &self.pieces[self.piece];
+        let at_rest = piece0.keeps_rest(&self.y) && *end0 >= t1;
         if at_rest {
             if let Some(mut c) = self.static_cache {
                 c.t_start = t0;
@@ -453,79 +671,95 @@ impl TruthGenerator {
         } else {
             self.static_cache = None;
         }
+        let out = self.integrate(t0, t1);
+        if at_rest {
+            self.static_cache = Some(out);
+        }
+        out
+    }
 
-        let mut theta = Vector3::zeros();
-        let mut vel = Vector3::zeros();
-        let mut omega_nodes = [Vector3::zeros(); 3];
-        let mut f_nodes = [Vector3::zeros(); 3];
+    /// Integrates the interval (t0, t1] from the current state. Out of line, so that the
+    /// cached interval of a vehicle at rest is returned without this function's frame (146
+    /// instructions per interval inline, 134 so).
+    #[inline(never)]
+    fn integrate(&mut self, t0: f64, t1: f64) -> TruthInterval {
+        // Plain arrays, as in `eval`.
+        let mut theta = [0.0; 3];
+        let mut vel = [0.0; 3];
+        let mut omega_nodes = [[0.0; 3]; 3];
+        let mut f_nodes = [[0.0; 3]; 3];
         let tm = 0.5 * (t0 + t1);
         let mut ta = t0;
         let mut first = true;
+        let mut frozen = false;
         while ta < t1 - 1e-12 {
-            let (piece, end) = self.piece_at(ta);
-            let tb = if end < t1 - 1e-9 { end } else { t1 };
+            self.advance_piece(ta);
+            let (end, piece) = &self.pieces[self.piece];
+            let tb = if *end < t1 - 1e-9 { *end } else { t1 };
             let h = tb - ta;
             let y = self.y;
+            let fixed = piece.fixed_rates();
+            // A straight leg: every stage has the attitude of `y` (its angles plus h·0).
+            frozen = fixed.is_some_and(|r| r.roll == 0.0 && r.pitch == 0.0 && r.heading == 0.0);
             let c = &mut self.cache;
-            let k1 = eval(&piece, ta, &y, c);
-            let k2 = eval(&piece, ta + 0.5 * h, &y.add(&k1, 0.5 * h), c);
-            let k3 = eval(&piece, ta + 0.5 * h, &y.add(&k2, 0.5 * h), c);
-            let k4 = eval(&piece, tb, &y.add(&k3, h), c);
-            let w = h / 6.0;
-            let rk = |a: f64, b: f64, c: f64, d: f64| w * (a + 2.0 * b + 2.0 * c + d);
-            self.y = Kin {
-                roll: y.roll + rk(k1.roll, k2.roll, k3.roll, k4.roll),
-                pitch: y.pitch + rk(k1.pitch, k2.pitch, k3.pitch, k4.pitch),
-                heading: y.heading + rk(k1.heading, k2.heading, k3.heading, k4.heading),
-                speed: y.speed + rk(k1.speed, k2.speed, k3.speed, k4.speed),
-                lat: y.lat + rk(k1.lat, k2.lat, k3.lat, k4.lat),
-                lon: y.lon + rk(k1.lon, k2.lon, k3.lon, k4.lon),
-                h: y.h + rk(k1.h, k2.h, k3.h, k4.h),
+            let step = if frozen {
+                rk4::<true>(piece, fixed, ta, tb, &y, c)
+            } else {
+                rk4::<false>(piece, fixed, ta, tb, &y, c)
             };
-            theta += (k1.omega_ib_b + (k2.omega_ib_b + k3.omega_ib_b) * 2.0 + k4.omega_ib_b) * w;
-            vel += (k1.f_b + (k2.f_b + k3.f_b) * 2.0 + k4.f_b) * w;
+            self.y = step.y;
+            for i in 0..3 {
+                theta[i] += step.theta[i];
+                vel[i] += step.vel[i];
+            }
             if first {
-                omega_nodes[0] = k1.omega_ib_b;
-                f_nodes[0] = k1.f_b;
+                omega_nodes[0] = step.omega[0];
+                f_nodes[0] = step.f[0];
                 first = false;
             }
             if ta <= tm + 1e-12 && tb >= tm - 1e-12 {
                 if (h - (t1 - t0)).abs() < 1e-12 {
                     // One sub-step over the whole interval: its mid stages are the mid node.
-                    omega_nodes[1] = (k2.omega_ib_b + k3.omega_ib_b) * 0.5;
-                    f_nodes[1] = (k2.f_b + k3.f_b) * 0.5;
+                    omega_nodes[1] = step.omega[1];
+                    f_nodes[1] = step.f[1];
                 } else {
                     // Interpolate linearly within the sub-step that contains the middle.
                     let u = if h > 0.0 { (tm - ta) / h } else { 0.0 };
-                    omega_nodes[1] = k1.omega_ib_b * (1.0 - u) + k4.omega_ib_b * u;
-                    f_nodes[1] = k1.f_b * (1.0 - u) + k4.f_b * u;
+                    let lerp = |a: [f64; 3], b: [f64; 3]| {
+                        core::array::from_fn(|i| a[i] * (1.0 - u) + b[i] * u)
+                    };
+                    omega_nodes[1] = lerp(step.omega[0], step.omega[2]);
+                    f_nodes[1] = lerp(step.f[0], step.f[2]);
                 }
             }
-            omega_nodes[2] = k4.omega_ib_b;
-            f_nodes[2] = k4.f_b;
+            omega_nodes[2] = step.omega[2];
+            f_nodes[2] = step.f[2];
             ta = tb;
         }
+        // The end state's attitude, kept for the next interval's first stage (after a
+        // straight leg it is the one the leg's stages used: the angles did not move).
         let y = self.y;
-        let end_trig = self.cache.end_trig(&Euler::new(y.roll, y.pitch, y.heading));
-        let out = TruthInterval {
-            t_start: t0,
-            end: self.state_of(t1, &self.y, &end_trig),
-            delta_theta_b: Vec3::from_raw(theta),
-            delta_v_b: Vec3::from_raw(vel),
-            omega_ib_b: omega_nodes.map(Vec3::from_raw),
-            f_b: f_nodes.map(Vec3::from_raw),
+        let end_trig = if frozen {
+            self.cache.att.att.trig
+        } else {
+            self.cache.att.get(&y).trig
         };
-        if at_rest {
-            self.static_cache = Some(out);
+        let end_euler = self.normalized_euler(&y);
+        let b = |v: [f64; 3]| Vec3::<B>::from_raw(Vector3::from(v));
+        TruthInterval {
+            t_start: t0,
+            end: Self::state_of(t1, &y, &end_trig, end_euler),
+            delta_theta_b: b(theta),
+            delta_v_b: b(vel),
+            omega_ib_b: omega_nodes.map(b),
+            f_b: f_nodes.map(b),
         }
-        out
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::earth::EarthState;
     use crate::math::DEG;
     use crate::trajectory::StartState;
 
@@ -606,5 +840,143 @@ mod tests {
             "{} vs bound {bound}",
             s.euler.pitch - 10.0 * DEG
         );
+    }
+}
+
+#[cfg(test)]
+mod fast_path_tests {
+    use super::*;
+    use crate::math::DEG;
+
+    /// A spread of values in [lo, hi] from index `k` (deterministic, no generator needed).
+    fn spread(k: usize, salt: f64, lo: f64, hi: f64) -> f64 {
+        let u = crate::math::sin(k as f64 * 12.9898 + salt * 78.233) * 43758.5453;
+        lo + (hi - lo) * (u - libm::floor(u))
+    }
+
+    /// [`LatNear`] against the library's sine and cosine along latitudes that step as the
+    /// stages do, up to its MAX_STEP from the anchor and beyond (which re-anchors). Bound:
+    /// the anchor's values and the reference are each within an ulp of the exact ones (an
+    /// ulp of a value below 1 is at most EPS/2), the final sum rounds by half an ulp, and the
+    /// corrections' own rounding and the series' truncation are below 1e-21 (see the type's
+    /// doc): EPS/2 + EPS/2 + EPS/4 < 1.5·EPS. A missing d²/2 term would be off by
+    /// 3.6e-11 at MAX_STEP, a wrong sign of the sd term by 2·d, so the bound can fail.
+    #[test]
+    fn lat_near_is_the_librarys_sine_and_cosine() {
+        let bound = 1.5 * f64::EPSILON;
+        for (start, step) in [
+            (20.0 * DEG, 4.7e-7),
+            (-33.0 * DEG, -1.3e-6),
+            (0.0, 3.1e-7),
+            (85.0 * DEG, LatNear::MAX_STEP / 3.0),
+            (1.0, 2.0 * LatNear::MAX_STEP),
+        ] {
+            let mut near = LatNear::new(start);
+            for k in 0..3000 {
+                let lat = start + step * k as f64 * (1.0 + 0.3 * crate::math::sin(k as f64));
+                let (s, c) = near.sin_cos(lat);
+                let (s_ref, c_ref) = sin_cos(lat);
+                assert!(
+                    (s - s_ref).abs() < bound && (c - c_ref).abs() < bound,
+                    "lat {lat}: sin {s} vs {s_ref}, cos {c} vs {c_ref}"
+                );
+            }
+        }
+    }
+
+    /// [`eval`]'s specific force, taken in b directly, against the module doc's definition
+    /// f^b = C_n^b (v̇^n + (2ω_ie^n + ω_en^n) × v^n − g^n) evaluated through nalgebra, over
+    /// attitudes, rates, speeds, accelerations, latitudes and heights. The two are the same
+    /// quantity: they differ by the rounding of each (about six operations on terms of size
+    /// M = γ + |ṡ| + s(|ω_nb| + 2|ω_ie| + |ω_en|), ≤ 3·EPS·M each) and by C's departure from
+    /// orthonormality (C is built from sines and cosines rounded once and products rounded
+    /// once or twice: |CᵀC − I| ≤ 3·EPS, times M), so |Δf| ≤ 9·EPS·M; 10·EPS·M is asserted.
+    /// A sign error in any term (the Coriolis one is 2ω s ≈ 0.02 m/s² at 150 m/s) would be
+    /// ten orders of magnitude above it. ω_ib^b, summed as before, must agree to the bit.
+    #[test]
+    fn specific_force_in_b_is_the_definitions() {
+        for k in 0..2000 {
+            let y = Kin {
+                roll: spread(k, 1.0, -1.5, 1.5),
+                pitch: spread(k, 2.0, -1.5, 1.5),
+                heading: spread(k, 3.0, -7.0, 7.0),
+                speed: spread(k, 4.0, 0.0, 400.0),
+                lat: spread(k, 5.0, -1.5, 1.5),
+                lon: 1.0,
+                h: spread(k, 6.0, -100.0, 12_000.0),
+            };
+            let r = Rates {
+                roll: spread(k, 7.0, -0.5, 0.5),
+                pitch: spread(k, 8.0, -0.5, 0.5),
+                heading: spread(k, 9.0, -0.5, 0.5),
+                accel: spread(k, 10.0, -5.0, 5.0),
+            };
+            let mut cache = EvalCache {
+                att: AttitudeCache::new(),
+                lat: LatNear::new(y.lat),
+            };
+            let d = eval::<false>(&r, &y, &mut cache);
+            // The definition, on the same sines and cosines (a fresh tracker anchors at the
+            // angle itself, so it returns the library's values).
+            let trig = Euler::new(y.roll, y.pitch, y.heading).trig();
+            let c = trig.c_b_n();
+            let w_nb = trig.omega_nb_b(r.roll, r.pitch, r.heading).raw();
+            let fwd = trig.forward_n().raw();
+            let v_n = fwd * y.speed;
+            let vdot = fwd * r.accel + c.matrix() * Vector3::new(-w_nb.z, 0.0, w_nb.x) * y.speed;
+            let pos = Position {
+                lat: y.lat,
+                lon: y.lon,
+                height: y.h,
+            };
+            let e = EarthState::new(&pos, &Vec3::from_raw(v_n));
+            let cor = (e.omega_ie_n.raw() * 2.0 + e.omega_en_n.raw()).cross(&v_n);
+            let ct = c.matrix().transpose();
+            let f_def = ct * (vdot + cor - e.g_n.raw());
+            let w_def = w_nb + ct * e.omega_in_n().raw();
+            let m = -e.g_n.z()
+                + r.accel.abs()
+                + y.speed
+                    * (w_nb.norm() + 2.0 * e.omega_ie_n.raw().norm() + e.omega_en_n.raw().norm());
+            let df = (Vector3::from(d.f_b) - f_def).norm();
+            assert!(
+                df <= 10.0 * f64::EPSILON * m,
+                "k {k}: |Δf| = {df:e}, M = {m}"
+            );
+            assert_eq!(Vector3::from(d.omega_ib_b), w_def, "k {k}");
+        }
+    }
+
+    /// The straight-leg step (attitude read once, ω_nb^b taken as zero) is the general
+    /// step's arithmetic without its zero terms: the same bits.
+    #[test]
+    fn straight_leg_step_is_the_general_one() {
+        let piece = Piece::Constant(Command {
+            accel: 0.7,
+            ..Default::default()
+        });
+        let fixed = piece.fixed_rates();
+        for k in 0..200 {
+            let y = Kin {
+                roll: spread(k, 1.0, -1.0, 1.0),
+                pitch: spread(k, 2.0, -1.0, 1.0),
+                heading: spread(k, 3.0, 0.0, 6.3),
+                speed: spread(k, 4.0, 0.0, 300.0),
+                lat: spread(k, 5.0, -1.4, 1.4),
+                lon: 2.0,
+                h: spread(k, 6.0, 0.0, 9000.0),
+            };
+            let new_cache = || EvalCache {
+                att: AttitudeCache::new(),
+                lat: LatNear::new(y.lat),
+            };
+            let a = rk4::<true>(&piece, fixed, 1.0, 1.02, &y, &mut new_cache());
+            let b = rk4::<false>(&piece, fixed, 1.0, 1.02, &y, &mut new_cache());
+            assert_eq!(a.y, b.y);
+            assert_eq!(
+                (a.theta, a.vel, a.omega, a.f),
+                (b.theta, b.vel, b.omega, b.f)
+            );
+        }
     }
 }

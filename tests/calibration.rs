@@ -251,7 +251,10 @@ type Golden = (
 /// angle's sine and cosine came to be tracked (`SinCosNear`, within 2 ulp of the library's
 /// instead of half an ulp): the reported attitude C_g^n·C_b^g(θ̂) then moves by a few ulp of
 /// its entries, ≲ 4·2.2e-16 rad = 5e-14°; the static run's roll and pitch moved by 4e-16°
-/// and 9e-16°, the land run's heading by 1e-17°, the rest not at all.
+/// and 9e-16°, the land run's heading by 1e-17°, the rest not at all. And once more when the
+/// mechanization and the truth were written out on plain f64 (regrouped sums: an ulp or two of
+/// the rotation matrix, of f^b and of sin L): the land run's final roll, pitch and heading
+/// moved by one ulp each (≤ 4.3e-16 relative); nothing else did.
 #[test]
 fn body_initialisation_reproduces_the_earlier_computer() {
     let cases: [Golden; 2] = [
@@ -278,9 +281,9 @@ fn body_initialisation_reproduces_the_earlier_computer() {
                 ("turntable.tilt_sf_deg", "[0.2,-0.1,0.3]"),
             ],
             [
-                ("final_roll_err_deg", -0.3872145703843839),
-                ("final_pitch_err_deg", -0.3365112074782925),
-                ("final_heading_err_deg", 0.07367851626441228),
+                ("final_roll_err_deg", -0.38721457038438406),
+                ("final_pitch_err_deg", -0.33651120747829244),
+                ("final_heading_err_deg", 0.0736785162644123),
                 ("final_north_err_m", -33128.30103031926),
                 ("final_east_err_m", 42649.084060497),
                 ("max_horiz_err_m", 54003.96930184661),

@@ -178,24 +178,31 @@ impl SinCosNear {
     #[inline]
     pub fn sin_cos(&mut self, theta: f64) -> (f64, f64) {
         let d = theta - self.anchor;
-        // Also re-anchors on the NaN of no anchor (and of a NaN angle).
-        if d.abs() > Self::MAX_STEP || d.is_nan() {
-            let (s, c) = sin_cos(theta);
-            *self = Self {
-                anchor: theta,
-                s0: s,
-                c0: c,
-            };
-            return (s, c);
+        // A NaN step (no anchor yet, or a NaN angle) fails the test and re-anchors.
+        if d.abs() <= Self::MAX_STEP {
+            let d2 = d * d;
+            let sd = d
+                * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
+            let cm1 = -d2
+                * 0.5
+                * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
+            let (s0, c0) = (self.s0, self.c0);
+            return (s0 + (c0 * sd + s0 * cm1), c0 + (c0 * cm1 - s0 * sd));
         }
-        let d2 = d * d;
-        let sd =
-            d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
-        let cm1 = -d2
-            * 0.5
-            * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
-        let (s0, c0) = (self.s0, self.c0);
-        (s0 + (c0 * sd + s0 * cm1), c0 + (c0 * cm1 - s0 * sd))
+        self.reanchor(theta)
+    }
+
+    /// Makes `theta` the anchor, with the library's sine and cosine (out of line: one call in
+    /// about fifteen).
+    #[inline(never)]
+    fn reanchor(&mut self, theta: f64) -> (f64, f64) {
+        let (s, c) = sin_cos(theta);
+        *self = Self {
+            anchor: theta,
+            s0: s,
+            c0: c,
+        };
+        (s, c)
     }
 }
 

@@ -363,8 +363,8 @@ pub(crate) fn drive(
         if k % 4096 == 0 && stop() {
             return Err(Interrupted { steps_done: k - 1 });
         }
-        let iv = truth.next_interval();
-        step(&iv, k % decim == 0 || k == n);
+        let iv = truth.advance();
+        step(iv, k % decim == 0 || k == n);
     }
     Ok(())
 }

@@ -570,8 +570,10 @@ pub struct TruthGenerator {
     dt: f64,
     k: u64,
     y: Kin,
-    /// A vehicle at rest has the same interval every time.
-    static_cache: Option<TruthInterval>,
+    /// The last interval [`Self::advance`] returned, and whether it is a vehicle at rest's,
+    /// which has the same interval every time (only its times are then updated).
+    interval: TruthInterval,
+    at_rest: bool,
     cache: EvalCache,
     /// The last end state's Euler angles as integrated and normalised (NaN: none yet).
     end_euler: ([f64; 3], Euler),
@@ -595,7 +597,25 @@ impl TruthGenerator {
                 lon: s.position.lon,
                 h: s.position.height,
             },
-            static_cache: None,
+            // Never returned: `at_rest` is false, so the first interval is integrated.
+            interval: TruthInterval {
+                t_start: 0.0,
+                end: TruthState {
+                    t: 0.0,
+                    euler: Euler::new(0.0, 0.0, 0.0),
+                    v_n: Vec3::zeros(),
+                    pos: Position {
+                        lat: 0.0,
+                        lon: 0.0,
+                        height: 0.0,
+                    },
+                },
+                delta_theta_b: Vec3::zeros(),
+                delta_v_b: Vec3::zeros(),
+                omega_ib_b: [Vec3::zeros(); 3],
+                f_b: [Vec3::zeros(); 3],
+            },
+            at_rest: false,
             cache: EvalCache {
                 att: AttitudeCache::new(),
                 lat: LatNear::new(s.position.lat),
@@ -656,33 +676,35 @@ impl TruthGenerator {
 
     /// Integrates the next IMU interval and returns it.
     pub fn next_interval(&mut self) -> TruthInterval {
+        *self.advance()
+    }
+
+    /// As [`Self::next_interval`], returning the generator's own copy of the interval: a
+    /// vehicle at rest then gets its cached interval with the new times, without a copy of
+    /// its 36 numbers per interval (what the drivers' hot loop calls).
+    #[inline]
+    pub fn advance(&mut self) -> &TruthInterval {
         let t0 = self.k as f64 * self.dt;
         let t1 = (self.k + 1) as f64 * self.dt;
         self.k += 1;
         self.advance_piece(t0);
         let (end0, piece0) = &self.pieces[self.piece];
         let at_rest = piece0.keeps_rest(&self.y) && *end0 >= t1;
-        if at_rest {
-            if let Some(mut c) = self.static_cache {
-                c.t_start = t0;
-                c.end.t = t1;
-                return c;
-            }
+        if at_rest && self.at_rest {
+            self.interval.t_start = t0;
+            self.interval.end.t = t1;
         } else {
-            self.static_cache = None;
+            self.at_rest = at_rest;
+            self.integrate(t0, t1);
         }
-        let out = self.integrate(t0, t1);
-        if at_rest {
-            self.static_cache = Some(out);
-        }
-        out
+        &self.interval
     }
 
-    /// Integrates the interval (t0, t1] from the current state. Out of line, so that the
-    /// cached interval of a vehicle at rest is returned without this function's frame (146
-    /// instructions per interval inline, 134 so).
+    /// Integrates the interval (t0, t1] from the current state into `self.interval`. Out of
+    /// line, so that the cached interval of a vehicle at rest is returned without this
+    /// function's frame (146 instructions per interval inline, 134 so).
     #[inline(never)]
-    fn integrate(&mut self, t0: f64, t1: f64) -> TruthInterval {
+    fn integrate(&mut self, t0: f64, t1: f64) {
         // Plain arrays, as in `eval`.
         let mut theta = [0.0; 3];
         let mut vel = [0.0; 3];
@@ -746,14 +768,14 @@ impl TruthGenerator {
         };
         let end_euler = self.normalized_euler(&y);
         let b = |v: [f64; 3]| Vec3::<B>::from_raw(Vector3::from(v));
-        TruthInterval {
-            t_start: t0,
-            end: Self::state_of(t1, &y, &end_trig, end_euler),
-            delta_theta_b: b(theta),
-            delta_v_b: b(vel),
-            omega_ib_b: omega_nodes.map(b),
-            f_b: f_nodes.map(b),
-        }
+        // Written in place: the drivers read it by reference ([`Self::advance`]).
+        let iv = &mut self.interval;
+        iv.t_start = t0;
+        iv.end = Self::state_of(t1, &y, &end_trig, end_euler);
+        iv.delta_theta_b = b(theta);
+        iv.delta_v_b = b(vel);
+        iv.omega_ib_b = omega_nodes.map(b);
+        iv.f_b = f_nodes.map(b);
     }
 }
 

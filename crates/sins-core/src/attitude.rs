@@ -64,17 +64,11 @@ impl Euler {
     /// The sines and cosines of the three angles (computed once, shared by every use).
     #[inline]
     pub fn trig(&self) -> EulerTrig {
-        let (sr, cr) = sin_cos(self.roll);
-        let (sp, cp) = sin_cos(self.pitch);
-        let (sh, ch) = sin_cos(self.heading);
-        EulerTrig {
-            sr,
-            cr,
-            sp,
-            cp,
-            sh,
-            ch,
-        }
+        EulerTrig::from_sin_cos(
+            sin_cos(self.roll),
+            sin_cos(self.pitch),
+            sin_cos(self.heading),
+        )
     }
 
     /// The same attitude with roll in (−π, π] and heading in [0, 2π); pitch is kept (it is
@@ -143,6 +137,19 @@ pub struct EulerTrig {
 }
 
 impl EulerTrig {
+    /// From the (sin, cos) pairs of roll, pitch and heading, however they were computed.
+    #[inline]
+    pub fn from_sin_cos(roll: (f64, f64), pitch: (f64, f64), heading: (f64, f64)) -> Self {
+        Self {
+            sr: roll.0,
+            cr: roll.1,
+            sp: pitch.0,
+            cp: pitch.1,
+            sh: heading.0,
+            ch: heading.1,
+        }
+    }
+
     /// C_b^n = R_z(−ψ) R_x(θ) R_y(φ).
     #[inline]
     pub fn c_b_n(&self) -> Rot<B, N> {

@@ -297,17 +297,11 @@ impl AttitudeCache {
     #[inline(never)]
     fn refresh(&mut self, angles: [f64; 3]) {
         let [r, p, h] = &mut self.near;
-        let (sr, cr) = r.sin_cos(angles[0]);
-        let (sp, cp) = p.sin_cos(angles[1]);
-        let (sh, ch) = h.sin_cos(angles[2]);
-        let trig = EulerTrig {
-            sr,
-            cr,
-            sp,
-            cp,
-            sh,
-            ch,
-        };
+        let trig = EulerTrig::from_sin_cos(
+            r.sin_cos(angles[0]),
+            p.sin_cos(angles[1]),
+            h.sin_cos(angles[2]),
+        );
         self.att = Attitude::of(&trig);
         self.angles = angles;
     }

@@ -381,6 +381,73 @@ mod tests {
         }
     }
 
+    /// The inner sine [`NavComputer::track_inner`] keeps serves only the reading it was kept
+    /// for, and there it is close to the library's: on a single-axis table with every angle
+    /// tilted and the encoder offset assumed, a computer fed a table's readings (6 °/s at
+    /// 50 Hz, 2.1 mrad a step, across several of [`SinCosNear`]'s re-anchors at 1/32 rad,
+    /// back again and then a jump) gives at each tracked reading a C_g^b within the bound
+    /// below of a computer that never tracked (which takes the library's sin_cos), exactly
+    /// the same at the first reading (the anchor: the library's own values), and bit for bit
+    /// the same at any other reading (a stale sine must never be used).
+    ///
+    /// Bound: C_g^b = A cos θ + B sin θ + D element by element, with |A_ij|, |B_ij|, |D_ij| ≤ 1
+    /// (parts of products of rotations). The tracked (s, c) is within 2 ulp(1) of the true
+    /// values and the library's within half an ulp, so they differ by ≤ 2.5 EPS each and the
+    /// exact results by ≤ (|A_ij| + |B_ij|)·2.5 EPS ≤ 5 EPS; each side's evaluation rounds
+    /// within γ₃ (|A c| + |B s| + |D|) ≤ 3.01 EPS · 3, so the two differ by at most
+    /// 5 EPS + 2·9.03 EPS < 24 EPS. A stale or wrong sine is off by the step, 2.1e-3.
+    #[test]
+    fn the_kept_inner_sine_serves_its_reading_within_a_few_ulp() {
+        let mut table = TurntableConfig {
+            schedule: Schedule::Continuous {
+                rate_rps: 6.0 * DEG,
+            },
+            structure: Structure::Modified,
+            geometry: every_angle_tilted(),
+            assumed: crate::turntable::AssumedGeometry::True,
+            ..TurntableConfig::default()
+        };
+        table.encoder.bias_rad = 3e-4;
+        let fresh = NavComputer::for_table(&table);
+        assert!(fresh.table_angle(1.0) != 1.0, "the offset must be assumed");
+        let mut tracking = fresh.clone();
+        let step = 6.0 * DEG / 50.0;
+        let readings = (0..100)
+            .map(|k| 0.05 + step * f64::from(k))
+            .chain((0..40).map(|k| 0.05 + step * f64::from(100 - k)))
+            .chain([3.1, 3.1 + step]);
+        let bound = 24.0 * f64::EPSILON;
+        let mut worst = 0.0f64;
+        for (k, inner_rad) in readings.enumerate() {
+            tracking.track_inner(inner_rad);
+            let at = |inner_rad| TableReading {
+                inner_rad,
+                outer_rad: 0.0,
+            };
+            let (got, want) = (tracking.c_g_b(at(inner_rad)), fresh.c_g_b(at(inner_rad)));
+            for (g, w) in got.matrix().iter().zip(want.matrix().iter()) {
+                if k == 0 {
+                    assert_eq!(g.to_bits(), w.to_bits(), "the anchor at {inner_rad}");
+                }
+                assert!((g - w).abs() <= bound, "{inner_rad}: {g} against {w}");
+                worst = worst.max((g - w).abs());
+            }
+            for other in [inner_rad + 1e-9, inner_rad - step, 0.0] {
+                let (got, want) = (tracking.c_g_b(at(other)), fresh.c_g_b(at(other)));
+                for (g, w) in got.matrix().iter().zip(want.matrix().iter()) {
+                    assert_eq!(
+                        g.to_bits(),
+                        w.to_bits(),
+                        "untracked {other} after {inner_rad}"
+                    );
+                }
+            }
+        }
+        // The series did serve (some readings are not the library's bits): a tracker that
+        // re-anchored at every reading would pass the checks above without testing them.
+        assert!(worst > 0.0, "every tracked reading was exact");
+    }
+
     /// The maps the analytic model uses are the computer's own rebuild: the rebuilt
     /// increments are linear in the six outputs (the table-rate term aside), so for any
     /// output perturbation δ, increments(raw + δ) − increments(raw) = K δ with K the gyro map

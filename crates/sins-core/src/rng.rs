@@ -251,20 +251,33 @@ const fn build_zig_tables() -> ZigTables {
 /// The ziggurat tables, one copy for the whole program (a `static`, so hot in cache once).
 static ZIG: ZigTables = build_zig_tables();
 
-/// Philox blocks generated per refill of a [`Stream`]'s buffer. Two blocks computed
-/// lane-wise run at the scalar Philox throughput (≈ 5.8 ns per `u64` on a 2.6 GHz Xeon,
-/// ≈ 30 cycles per block); one block at a time, or four and more, measured 20–60 % slower.
-/// The output sequence does not depend on this number.
-const BATCH: usize = 2;
+/// Philox blocks generated per refill of a [`Stream`]'s buffer. On x86_64 the four are
+/// computed together in SSE2 lanes (`sse2::philox4x32_10_x4`, two blocks to a 128-bit
+/// register, one `pmuludq` for two 32×32→64 products): 226 instructions a refill, 28 a
+/// `u64`, against 259 for the two blocks of the scalar pair it replaces (65 a `u64`).
+/// Callgrind, 1 h 50 Hz static physical run (`benches/chain_cpu.rs`): `Stream::refill`
+/// 35.7 M → 15.6 M instructions, the run 552.8 M → 532.8 M, with every output bit the same.
+/// Eight blocks (four registers per word: 16 of state, all the x86_64 has) measured worse:
+/// 535 instructions a refill, 67 a block, the state spilling to the stack; the run 535.7 M.
+/// Elsewhere the scalar code computes the four as two pairs (`SCALAR_LANES`). The output
+/// sequence does not depend on this number.
+const BATCH: usize = 4;
 /// Buffered `u64` values per refill (two per block).
 const BUF: usize = 2 * BATCH;
 
-/// Philox4x32-10 of `BATCH` counters under one key. The state is held word-major
-/// (`w[word][block]`) so that each round is the same operation on `BATCH` independent lanes,
+/// Blocks the scalar fallback computes side by side: two blocks lane-wise ran at the scalar
+/// Philox throughput (≈ 30 cycles a block on a 2.6 GHz Xeon); one block at a time, or four
+/// and more, measured 20–60 % slower (register pressure).
+#[cfg(any(test, not(all(target_arch = "x86_64", target_feature = "sse2"))))]
+const SCALAR_LANES: usize = 2;
+
+/// Philox4x32-10 of `L` counters under one key, in scalar code. The state is held word-major
+/// (`w[word][block]`) so that each round is the same operation on `L` independent lanes,
 /// which the optimiser schedules side by side.
+#[cfg(any(test, not(all(target_arch = "x86_64", target_feature = "sse2"))))]
 #[inline(always)]
-fn philox4x32_10_batch(counters: [[u32; 4]; BATCH], key: [u32; 2]) -> [[u32; 4]; BATCH] {
-    let mut w = [[0u32; BATCH]; 4];
+fn philox4x32_10_lanes<const L: usize>(counters: [[u32; 4]; L], key: [u32; 2]) -> [[u32; 4]; L] {
+    let mut w = [[0u32; L]; 4];
     for (l, c) in counters.iter().enumerate() {
         for j in 0..4 {
             w[j][l] = c[j];
@@ -275,8 +288,8 @@ fn philox4x32_10_batch(counters: [[u32; 4]; BATCH], key: [u32; 2]) -> [[u32; 4];
         if r > 0 {
             k = [k[0].wrapping_add(PHILOX_W0), k[1].wrapping_add(PHILOX_W1)];
         }
-        let mut n = [[0u32; BATCH]; 4];
-        for l in 0..BATCH {
+        let mut n = [[0u32; L]; 4];
+        for l in 0..L {
             let p0 = u64::from(PHILOX_M0) * u64::from(w[0][l]);
             let p1 = u64::from(PHILOX_M1) * u64::from(w[2][l]);
             n[0][l] = (p1 >> 32) as u32 ^ w[1][l] ^ k[0];
@@ -286,7 +299,7 @@ fn philox4x32_10_batch(counters: [[u32; 4]; BATCH], key: [u32; 2]) -> [[u32; 4];
         }
         w = n;
     }
-    let mut out = [[0u32; 4]; BATCH];
+    let mut out = [[0u32; 4]; L];
     for (l, o) in out.iter_mut().enumerate() {
         for j in 0..4 {
             o[j] = w[j][l];
@@ -295,14 +308,173 @@ fn philox4x32_10_batch(counters: [[u32; 4]; BATCH], key: [u32; 2]) -> [[u32; 4];
     out
 }
 
+/// A refill's buffer in scalar code: blocks `block`, `block + 1`, … (wrapping at 2⁶⁴) of
+/// stream `stream` of run `seed`, laid out as [`Stream::next_u64`] documents.
+#[cfg(any(test, not(all(target_arch = "x86_64", target_feature = "sse2"))))]
+#[inline(always)]
+fn philox_blocks_scalar(block: u64, stream: u64, seed: u64) -> [u64; BUF] {
+    let key = [seed as u32, (seed >> 32) as u32];
+    let mut buf = [0u64; BUF];
+    for (g, group) in buf.chunks_exact_mut(2 * SCALAR_LANES).enumerate() {
+        let mut ctr = [[0u32; 4]; SCALAR_LANES];
+        for (j, c) in ctr.iter_mut().enumerate() {
+            // 2⁶⁴ blocks per stream: wrapping can never happen in practice, and must not
+            // panic.
+            let b = block.wrapping_add((g * SCALAR_LANES + j) as u64);
+            *c = [
+                b as u32,
+                (b >> 32) as u32,
+                stream as u32,
+                (stream >> 32) as u32,
+            ];
+        }
+        let out = philox4x32_10_lanes(ctr, key);
+        for (pair, o) in group.chunks_exact_mut(2).zip(out.iter()) {
+            pair[0] = u64::from(o[0]) | (u64::from(o[1]) << 32);
+            pair[1] = u64::from(o[2]) | (u64::from(o[3]) << 32);
+        }
+    }
+    buf
+}
+
+/// Philox4x32-10 in SSE2 lanes, four blocks at once. SSE2 is part of the x86_64 baseline;
+/// the `target_feature` condition only excludes targets built without it (such as a
+/// soft-float kernel target), which take the scalar code.
+#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+mod sse2 {
+    use super::{BUF, PHILOX_M0, PHILOX_M1, PHILOX_W0, PHILOX_W1};
+    use core::arch::x86_64::{
+        __m128i, _mm_add_epi32, _mm_add_epi64, _mm_mul_epu32, _mm_set1_epi64x, _mm_set_epi64x,
+        _mm_shuffle_epi32, _mm_unpackhi_epi32, _mm_unpacklo_epi32, _mm_unpacklo_epi64,
+        _mm_xor_si128,
+    };
+
+    /// `_mm_shuffle_epi32` control moving each 64-bit lane's high word into its low word.
+    const HI_TO_LO: i32 = 0b11_11_01_01;
+
+    /// Two blocks' state: word j of the blocks in the two 64-bit lanes of `w[j]`, in the
+    /// low 32 bits of each lane. The high 32 bits of a lane are don't-care: they never reach
+    /// a low half, as xor is lane-wise and the only word moved down into a low half is a
+    /// product's high word, which `_mm_mul_epu32` computes from the low halves alone.
+    type Pair = [__m128i; 4];
+
+    /// One Philox4x32 round on a [`Pair`], as [`super::philox_round`] lane by lane:
+    /// (hi(M1·c2) ⊕ c1 ⊕ k0, lo(M1·c2), hi(M0·c0) ⊕ c3 ⊕ k1, lo(M0·c0)). `k0`, `k1` hold the
+    /// round key words in the low halves of the 64-bit lanes; `m0`, `m1` the multipliers.
+    #[target_feature(enable = "sse2")]
+    #[inline]
+    fn round(w: Pair, k0: __m128i, k1: __m128i, m0: __m128i, m1: __m128i) -> Pair {
+        let p0 = _mm_mul_epu32(w[0], m0);
+        let p1 = _mm_mul_epu32(w[2], m1);
+        // pshufd copies and shifts in one instruction (psrlq would need a copy first).
+        let h0 = _mm_shuffle_epi32::<HI_TO_LO>(p0);
+        let h1 = _mm_shuffle_epi32::<HI_TO_LO>(p1);
+        [
+            _mm_xor_si128(_mm_xor_si128(h1, w[1]), k0),
+            p1,
+            _mm_xor_si128(_mm_xor_si128(h0, w[3]), k1),
+            p0,
+        ]
+    }
+
+    /// The two blocks of a [`Pair`] as four `u64` in stream order: lane 0's
+    /// `w0 | w1 << 32`, `w2 | w3 << 32`, then lane 1's (a 4×4 transpose of 32-bit words that
+    /// also drops the don't-care halves).
+    #[target_feature(enable = "sse2")]
+    #[inline]
+    fn store(w: Pair) -> [__m128i; 2] {
+        let lo01 = _mm_unpacklo_epi32(w[0], w[1]); // [l0.w0, l0.w1, –, –]
+        let hi01 = _mm_unpackhi_epi32(w[0], w[1]); // [l1.w0, l1.w1, –, –]
+        let lo23 = _mm_unpacklo_epi32(w[2], w[3]);
+        let hi23 = _mm_unpackhi_epi32(w[2], w[3]);
+        [
+            _mm_unpacklo_epi64(lo01, lo23),
+            _mm_unpacklo_epi64(hi01, hi23),
+        ]
+    }
+
+    /// The same buffer as `philox_blocks_scalar`: blocks `block` … `block + 3`
+    /// (wrapping at 2⁶⁴) of stream `stream` of run `seed`, two `u64` each, in stream order.
+    /// Lanes: blocks `block`, `block + 1` in one [`Pair`], `block + 2`, `block + 3` in the
+    /// other. A 64-bit lane holding a 64-bit number has its low word in the low half and
+    /// its high word in the high half, so counter word 0 is the lane's block number itself
+    /// (a carry into the high word is the lane's 64-bit add), word 2 the stream id, and
+    /// `k`, the seed in every lane, is k0 in place, both key words bumped by one 32-bit add
+    /// of (W0, W1); words 1 and 3 and k1 are those high halves moved down.
+    #[target_feature(enable = "sse2")]
+    #[inline]
+    pub(super) fn philox4x32_10_x4(block: u64, stream: u64, seed: u64) -> [u64; BUF] {
+        // The `as i64` casts only reinterpret bits for the intrinsics' signatures.
+        let m0 = _mm_set1_epi64x(i64::from(PHILOX_M0));
+        let m1 = _mm_set1_epi64x(i64::from(PHILOX_M1));
+        let w = _mm_set1_epi64x((u64::from(PHILOX_W0) | u64::from(PHILOX_W1) << 32) as i64);
+        let mut k = _mm_set1_epi64x(seed as i64);
+        let c2 = _mm_set1_epi64x(stream as i64);
+        let c3 = _mm_shuffle_epi32::<HI_TO_LO>(c2);
+        let b01 = _mm_set_epi64x(block.wrapping_add(1) as i64, block as i64);
+        let b23 = _mm_add_epi64(b01, _mm_set1_epi64x(2));
+        let mut a = [b01, _mm_shuffle_epi32::<HI_TO_LO>(b01), c2, c3];
+        let mut b = [b23, _mm_shuffle_epi32::<HI_TO_LO>(b23), c2, c3];
+        let k1 = _mm_shuffle_epi32::<HI_TO_LO>(k);
+        a = round(a, k, k1, m0, m1);
+        b = round(b, k, k1, m0, m1);
+        // Rounds 2 to 10, each after a key bump, written out: as a loop LLVM keeps them
+        // rolled, and the loop-carried registers then cost a copy per word and round (36
+        // instructions a round instead of about 22).
+        macro_rules! bumped_round {
+            () => {
+                // 32-bit lane adds wrap, as `wrapping_add` in the scalar key schedule.
+                k = _mm_add_epi32(k, w);
+                let k1 = _mm_shuffle_epi32::<HI_TO_LO>(k);
+                a = round(a, k, k1, m0, m1);
+                b = round(b, k, k1, m0, m1);
+            };
+        }
+        bumped_round!();
+        bumped_round!();
+        bumped_round!();
+        bumped_round!();
+        bumped_round!();
+        bumped_round!();
+        bumped_round!();
+        bumped_round!();
+        bumped_round!();
+        let [v0, v1] = store(a);
+        let [v2, v3] = store(b);
+        // SAFETY: `[__m128i; 4]` and `[u64; BUF]` are both 64 bytes of plain integer data
+        // (`transmute` checks the sizes at compile time, so BATCH must be 4), every bit
+        // pattern is a valid value of either, and x86_64 is little-endian, so each vector's
+        // 32-bit words [w0, w1, w2, w3] become the `u64` pair (w0 | w1 << 32, w2 | w3 << 32).
+        unsafe { core::mem::transmute::<[__m128i; 4], [u64; BUF]>([v0, v1, v2, v3]) }
+    }
+}
+
+/// A refill's buffer: blocks `block` … `block + BATCH − 1` (wrapping at 2⁶⁴) of stream
+/// `stream` of run `seed`, laid out as [`Stream::next_u64`] documents.
+#[inline(always)]
+fn philox_blocks(block: u64, stream: u64, seed: u64) -> [u64; BUF] {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    {
+        // SAFETY: calling a `target_feature(enable = "sse2")` function is sound when the CPU
+        // has SSE2; this branch is compiled only with SSE2 enabled for the whole build,
+        // which every x86_64 CPU has (it is the architecture's baseline).
+        unsafe { sse2::philox4x32_10_x4(block, stream, seed) }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    {
+        philox_blocks_scalar(block, stream, seed)
+    }
+}
+
 /// One random stream: the Philox4x32-10 outputs for a fixed (seed, stream id), block after
-/// block. Cheap to create (no table, no warm-up; 64 bytes).
+/// block. Cheap to create (no table, no warm-up; 96 bytes, most of it the buffer of `BATCH`
+/// blocks).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Stream {
-    /// Philox key: the run seed's low and high words.
-    key: [u32; 2],
-    /// Counter words 2 and 3: the stream id's low and high words.
-    id: [u32; 2],
+    /// The run seed: the Philox key (low word first).
+    seed: u64,
+    /// The stream id: counter words 2 and 3 (low word first).
+    stream: u64,
     /// Index of the next block to generate (counter words 0 and 1).
     block: u64,
     /// Values of the last `BATCH` blocks, in stream order.
@@ -316,8 +488,8 @@ impl Stream {
     /// its first block.
     pub fn new(seed: u64, stream: u64) -> Self {
         Self {
-            key: [seed as u32, (seed >> 32) as u32],
-            id: [stream as u32, (stream >> 32) as u32],
+            seed,
+            stream,
             block: 0,
             buf: [0; BUF],
             pos: BUF as u8,
@@ -339,19 +511,9 @@ impl Stream {
 
     /// Generates the next `BATCH` blocks into the buffer and returns the first value.
     fn refill(&mut self) -> u64 {
-        let mut ctr = [[0u32; 4]; BATCH];
-        for (j, c) in ctr.iter_mut().enumerate() {
-            // 2⁶⁴ blocks per stream: wrapping can never happen in practice, and must not
-            // panic.
-            let b = self.block.wrapping_add(j as u64);
-            *c = [b as u32, (b >> 32) as u32, self.id[0], self.id[1]];
-        }
-        let out = philox4x32_10_batch(ctr, self.key);
+        self.buf = philox_blocks(self.block, self.stream, self.seed);
+        // 2⁶⁴ blocks per stream: wrapping can never happen in practice, and must not panic.
         self.block = self.block.wrapping_add(BATCH as u64);
-        for (pair, o) in self.buf.chunks_exact_mut(2).zip(out.iter()) {
-            pair[0] = u64::from(o[0]) | (u64::from(o[1]) << 32);
-            pair[1] = u64::from(o[2]) | (u64::from(o[3]) << 32);
-        }
         self.pos = 1;
         self.buf[0]
     }
@@ -470,34 +632,106 @@ mod tests {
         }
     }
 
-    /// The documented mapping of (seed, stream, block) onto Philox key and counter.
+    /// Block `b` of stream `id` under `key` as the module documentation lays it out, built
+    /// from the one-block function: counter (b_lo, b_hi, id_lo, id_hi), two `u64`.
+    fn documented_block(b: u64, id: u64, key: [u32; 2]) -> [u64; 2] {
+        let out = philox4x32_10(
+            [b as u32, (b >> 32) as u32, id as u32, (id >> 32) as u32],
+            key,
+        );
+        [
+            u64::from(out[0]) | (u64::from(out[1]) << 32),
+            u64::from(out[2]) | (u64::from(out[3]) << 32),
+        ]
+    }
+
+    /// The documented mapping of (seed, stream, block) onto Philox key and counter, over
+    /// several refills and across the carries of the block counter.
     #[test]
     fn stream_layout_is_as_documented() {
         let seed = 0x0123_4567_89ab_cdef_u64;
         let id = stream_id(0x1122_3344, 0x5566_7788);
         assert_eq!(id, 0x1122_3344_5566_7788);
-        let mut s = Stream::new(seed, id);
         let key = [0x89ab_cdef, 0x0123_4567];
-        for block in 0u64..11 {
-            let out = philox4x32_10([block as u32, 0, 0x5566_7788, 0x1122_3344], key);
-            assert_eq!(s.next_u64(), u64::from(out[0]) | (u64::from(out[1]) << 32));
-            assert_eq!(s.next_u64(), u64::from(out[2]) | (u64::from(out[3]) << 32));
+        // From block 0 through three refills and into a fourth.
+        let mut s = Stream::new(seed, id);
+        for block in 0..3 * BATCH as u64 + 1 {
+            let want = documented_block(block, id, key);
+            assert_eq!([s.next_u64(), s.next_u64()], want, "block {block}");
         }
-        // Block counter crosses into its high word.
-        let mut s = Stream {
-            block: 0xffff_fffe,
-            ..Stream::new(seed, id)
+        // The counter's low word wrapping (b = 2³² − 1 → 2³²) at every position in a
+        // refill, and the whole counter wrapping at 2⁶⁴, over two refills each.
+        let starts = (1..=BATCH as u64)
+            .map(|k| (1u64 << 32) - k)
+            .chain([u64::MAX - 1]);
+        for start in starts {
+            let mut s = Stream {
+                block: start,
+                ..Stream::new(seed, id)
+            };
+            for j in 0..2 * BATCH as u64 + 1 {
+                let b = start.wrapping_add(j);
+                let want = documented_block(b, id, key);
+                assert_eq!([s.next_u64(), s.next_u64()], want, "block {b:#x}");
+            }
+        }
+    }
+
+    /// The refill kernels (the SSE2 one on x86_64, through `philox_blocks`, and the scalar
+    /// fallback everywhere) against the one-block function, for edge and pseudo-random
+    /// (block, stream id, key) triples: blocks whose low word wraps inside the batch at each
+    /// lane (2³² − k), the 2⁶⁴ wrap, all-ones and high-bit words in the id and the key.
+    #[test]
+    fn batch_kernels_equal_the_block_function() {
+        // SplitMix64 (Steele, Lea, Flood 2014) for the pseudo-random triples: independent of
+        // the generator under test.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut splitmix = move || {
+            state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = state;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^ (z >> 31)
         };
-        for b in [
-            0xffff_fffe_u64,
-            0xffff_ffff,
-            0x1_0000_0000,
-            0x1_0000_0001,
-            0x1_0000_0002,
-        ] {
-            let out = philox4x32_10([b as u32, (b >> 32) as u32, 0x5566_7788, 0x1122_3344], key);
-            assert_eq!(s.next_u64(), u64::from(out[0]) | (u64::from(out[1]) << 32));
-            assert_eq!(s.next_u64(), u64::from(out[2]) | (u64::from(out[3]) << 32));
+        let mut blocks: Vec<u64> = (0..=BATCH as u64)
+            .flat_map(|k| [(1u64 << 32) - k, u64::MAX - k, (0xffff_fffe_u64 << 32) - k])
+            .collect();
+        blocks.extend([0x1_0000_0000, 0x8000_0000_0000_0000, 0x7fff_ffff_ffff_ffff]);
+        let words = [
+            0u64,
+            u64::MAX,
+            0xffff_ffff_0000_0000,
+            0x0000_0000_ffff_ffff,
+            0x8000_0000_8000_0000,
+            0x0123_4567_89ab_cdef,
+        ];
+        let mut triples = Vec::new();
+        for &b in &blocks {
+            for &id in &words {
+                for &k in &words {
+                    triples.push((b, id, k));
+                }
+            }
+        }
+        for _ in 0..2000 {
+            let b = splitmix();
+            // Half of the random blocks just below a low-word wrap.
+            let b = if b & 1 == 0 { b | 0xffff_fff0 } else { b };
+            triples.push((b, splitmix(), splitmix()));
+        }
+        for (block, id, seed) in triples {
+            let key = [seed as u32, (seed >> 32) as u32];
+            let mut want = [0u64; BUF];
+            for (j, pair) in want.chunks_exact_mut(2).enumerate() {
+                pair.copy_from_slice(&documented_block(block.wrapping_add(j as u64), id, key));
+            }
+            let what = format!("block {block:#x} id {id:#x} seed {seed:#x}");
+            assert_eq!(philox_blocks(block, id, seed), want, "{what}");
+            assert_eq!(
+                philox_blocks_scalar(block, id, seed),
+                want,
+                "scalar, {what}"
+            );
         }
     }
 

@@ -92,9 +92,18 @@ impl Euler {
     /// Roll, pitch, heading of C_b^n; heading in [0, 2π), roll in (−π, π].
     pub fn from_c_b_n(c: &Rot<B, N>) -> Self {
         let m = c.matrix();
-        let pitch = asin(m[(2, 1)].clamp(-1.0, 1.0));
-        let roll = atan2(-m[(2, 0)], m[(2, 2)]);
-        let mut heading = atan2(m[(0, 1)], m[(1, 1)]);
+        Self::from_c_b_n_entries(|i, j| m[(i, j)])
+    }
+
+    /// As [`Euler::from_c_b_n`], from a function that returns entry (row `i`, column `j`) of
+    /// C_b^n. The angles read five of the nine entries, (2, 0), (2, 1), (2, 2), (0, 1) and
+    /// (1, 1), each once, so a caller that has C_b^n as a product can compute just those
+    /// (the error evaluation of every IMU sample does).
+    #[inline]
+    pub fn from_c_b_n_entries(c: impl Fn(usize, usize) -> f64) -> Self {
+        let pitch = asin(c(2, 1).clamp(-1.0, 1.0));
+        let roll = atan2(-c(2, 0), c(2, 2));
+        let mut heading = atan2(c(0, 1), c(1, 1));
         if heading < 0.0 {
             heading += 2.0 * PI;
         }

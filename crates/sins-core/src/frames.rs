@@ -475,6 +475,15 @@ impl<From: Frame, To: Frame> Rot<From, To> {
     pub const fn matrix(&self) -> Matrix3<f64> {
         self.m
     }
+    /// Entry (row `i`, column `j`) of the product `self * o.transpose()` (C_from^to ·
+    /// (C_from^f)ᵀ = C_f^to), summed in the order nalgebra's 3×3 product sums it,
+    /// (a_i0·b_j0 + a_i1·b_j1) + a_i2·b_j2, so that it equals that entry of the full product
+    /// to the bit: for a caller that needs only a few entries of a product.
+    #[inline]
+    pub fn mul_transpose_entry<F: Frame>(&self, o: &Rot<From, F>, i: usize, j: usize) -> f64 {
+        let (a, b) = (&self.m, &o.m);
+        a[(i, 0)] * b[(j, 0)] + a[(i, 1)] * b[(j, 1)] + a[(i, 2)] * b[(j, 2)]
+    }
     /// The inverse rotation C_to^from = (C_from^to)ᵀ.
     #[inline]
     pub fn transpose(&self) -> Rot<To, From> {
@@ -646,5 +655,41 @@ mod tests {
                 assert!((n - 1.0).abs() < 4.0 * f64::EPSILON, "{a:?} {angle}");
             }
         }
+    }
+
+    /// Each entry of [`Rot::mul_transpose_entry`] is the bits of that entry of the full
+    /// product `a * b.transpose()`, for rotations with every entry non-zero: the sum must be
+    /// associated exactly as nalgebra's product associates it, which exact equality checks
+    /// (a different order of the three terms moves the last bit of some entry; see the
+    /// reassociated sum below, which must differ somewhere, or the check could not fail).
+    #[test]
+    fn a_product_entry_is_the_products_bits() {
+        let unit = |x: f64, y: f64, z: f64, angle: f64| {
+            let axis = nalgebra::Unit::new_normalize(Vector3::new(x, y, z));
+            *UnitQuaternion::from_axis_angle(&axis, angle)
+                .to_rotation_matrix()
+                .matrix()
+        };
+        let mut reassociated_differs = false;
+        for (k, angle) in [0.3, 1.1, 2.0, 2.9, -0.7].into_iter().enumerate() {
+            let f = k as f64;
+            let a: Rot<G, N> = Rot::from_matrix_unchecked(unit(0.3 + f, -0.5, 0.8, angle));
+            let b: Rot<G, B> = Rot::from_matrix_unchecked(unit(-0.2, 0.9, 0.4 - f, 0.7 * angle));
+            let full = (a * b.transpose()).matrix();
+            for i in 0..3 {
+                for j in 0..3 {
+                    let got = a.mul_transpose_entry(&b, i, j);
+                    assert_eq!(got.to_bits(), full[(i, j)].to_bits(), "({i}, {j})");
+                    let (am, bm) = (a.matrix(), b.matrix());
+                    let other = am[(i, 0)] * bm[(j, 0)]
+                        + (am[(i, 1)] * bm[(j, 1)] + am[(i, 2)] * bm[(j, 2)]);
+                    reassociated_differs |= other.to_bits() != got.to_bits();
+                }
+            }
+        }
+        assert!(
+            reassociated_differs,
+            "the check cannot tell the orders apart"
+        );
     }
 }

@@ -40,6 +40,7 @@
 //! uncalibrated computer thereby ignores the tilt between its gyro and accelerometer triads.
 //! With a zero g-s tilt, s is g and the two placements give the same numbers.
 
+use crate::attitude::Euler;
 use crate::frames::{Quat, Rot, Vec3, B, G, N};
 use crate::gimbal::ChainMatrices;
 use crate::imu::{RawImu, TableReading};
@@ -185,6 +186,16 @@ impl NavComputer {
     #[inline]
     pub fn body_attitude(&self, q_g_n: &Quat<G, N>, reading: TableReading) -> Rot<B, N> {
         q_g_n.to_rot() * self.c_g_b(reading).transpose()
+    }
+
+    /// [`Euler::from_c_b_n`] of [`Self::body_attitude`], to the bit, computing only the five
+    /// entries of the product that the angles read (a run evaluates its errors at every IMU
+    /// sample, and needs no more of the matrix there).
+    #[inline]
+    pub fn body_euler(&self, q_g_n: &Quat<G, N>, reading: TableReading) -> Euler {
+        let c_g_n = q_g_n.to_rot();
+        let c_g_b = self.c_g_b(reading);
+        Euler::from_c_b_n_entries(|i, j| c_g_n.mul_transpose_entry(&c_g_b, i, j))
     }
 
     /// The navigated g-frame attitude that corresponds to body attitude `c_b_n` at encoder
@@ -440,6 +451,67 @@ mod tests {
                     assert!(gap > 0.01, "{what}: {gap}");
                 } else {
                     assert_eq!(gap, 0.0, "{what}");
+                }
+            }
+        }
+    }
+
+    /// [`NavComputer::body_euler`] is the bits of [`Euler::from_c_b_n`] of
+    /// [`NavComputer::body_attitude`] (the five entries it computes are those of the full
+    /// product, summed the same way): for both structures on a single-axis table with every
+    /// angle tilted, and a dual-axis table, at several attitudes and readings (the tracked
+    /// inner sine and fresh ones). Exact equality: the same products of the same numbers,
+    /// so anything short of the same bits is a defect.
+    #[test]
+    fn the_body_angles_are_those_of_the_full_matrix_bit_for_bit() {
+        let geometry = every_angle_tilted();
+        let single = |structure| TurntableConfig {
+            schedule: Schedule::Continuous {
+                rate_rps: 6.0 * DEG,
+            },
+            structure,
+            geometry,
+            assumed: crate::turntable::AssumedGeometry::True,
+            ..TurntableConfig::default()
+        };
+        let dual = TurntableConfig {
+            scheme: Some(crate::scheme::preset(
+                crate::scheme::SchemePreset::SixteenPositionImproved,
+                crate::scheme::OuterAxis::Y,
+            )),
+            ..single(Structure::Traditional)
+        };
+        assert!(dual.is_dual());
+        for table in [
+            single(Structure::Modified),
+            single(Structure::Traditional),
+            dual,
+        ] {
+            let mut comp = NavComputer::for_table(&table);
+            comp.track_inner(0.4);
+            comp.track_outer(1.3);
+            for (r, p, h) in [
+                (0.0, 0.0, 0.0),
+                (0.3, -0.2, 1.0),
+                (-2.9, 1.2, 5.5),
+                (3.0, 0.1, 3.2),
+            ] {
+                let c_g_n = Euler::new(r, p, h).to_c_b_n();
+                let q: Quat<G, N> = Rot::from_matrix_unchecked(c_g_n.matrix()).to_quat();
+                for (inner_rad, outer_rad) in [(0.4, 1.3), (0.0, 0.0), (-3.1, 0.7), (2.2, -2.0)] {
+                    let reading = TableReading {
+                        inner_rad,
+                        outer_rad,
+                    };
+                    let want = Euler::from_c_b_n(&comp.body_attitude(&q, reading));
+                    let got = comp.body_euler(&q, reading);
+                    for (g, w) in [
+                        (got.roll, want.roll),
+                        (got.pitch, want.pitch),
+                        (got.heading, want.heading),
+                    ] {
+                        assert_eq!(g.to_bits(), w.to_bits(), "{table:?} {reading:?}");
+                    }
                 }
             }
         }

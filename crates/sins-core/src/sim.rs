@@ -12,7 +12,7 @@
 use crate::attitude::Euler;
 use crate::earth::{EarthState, LatTrig, Position};
 use crate::errors::{ErrorSample, Summary};
-use crate::frames::{Rot, Vec3, B, G, N};
+use crate::frames::{Vec3, B, G, N};
 use crate::imu::{TableReading, TurntableImu};
 use crate::mechanization::{HeightReference, Mechanization, NavState};
 use crate::nav::{FidelityMode, Initialisation, NavConfig, VerticalChannel};
@@ -243,25 +243,33 @@ impl RunChain {
         chain
     }
 
-    /// The navigated body attitude, velocity and position now.
-    fn nav_solution(&self) -> (Rot<B, N>, Vec3<N>, Position) {
+    /// The navigated body attitude now, as angles (computed from just the entries of C_b^n
+    /// they read: this runs at every IMU sample).
+    #[inline]
+    fn nav_attitude(&self) -> Euler {
         match &self.nav {
             Navigator::Equivalent(m) => {
-                let s = m.state();
-                (s.q_x_n.to_rot(), s.v_n, s.pos)
+                let c = m.state().q_x_n.to_rot().matrix();
+                Euler::from_c_b_n_entries(|i, j| c[(i, j)])
             }
-            Navigator::Physical(m, comp) => {
-                let s = m.state();
-                (comp.body_attitude(&s.q_x_n, self.reading), s.v_n, s.pos)
-            }
+            Navigator::Physical(m, comp) => comp.body_euler(&m.state().q_x_n, self.reading),
+        }
+    }
+
+    /// The navigated velocity and position now.
+    #[inline]
+    fn nav_velocity_position(&self) -> (Vec3<N>, Position) {
+        match &self.nav {
+            Navigator::Equivalent(m) => (m.state().v_n, m.state().pos),
+            Navigator::Physical(m, _) => (m.state().v_n, m.state().pos),
         }
     }
 
     /// Errors against `truth` (the state at the end of the last update) into the statistics.
     fn evaluate(&mut self, truth: &TruthState) {
         self.truth = *truth;
-        let (c_b_n, v_n, pos) = self.nav_solution();
-        self.nav_euler = Euler::from_c_b_n(&c_b_n);
+        self.nav_euler = self.nav_attitude();
+        let (v_n, pos) = self.nav_velocity_position();
         let key = earth_key(truth);
         if !same_key(&self.truth_earth.0, &key) {
             self.truth_earth = (key, self.lat_trig.earth(&truth.pos, &truth.v_n));
@@ -318,7 +326,7 @@ impl RunChain {
     /// The full sample of the latest instant (built on demand: only logged instants need it).
     pub fn sample(&self) -> Sample {
         let t = self.truth.t;
-        let (_, v_n, pos) = self.nav_solution();
+        let (v_n, pos) = self.nav_velocity_position();
         Sample {
             errors: self.errors,
             truth: self.truth,

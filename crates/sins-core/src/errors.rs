@@ -129,6 +129,8 @@ pub struct QuantityStats {
     /// Last value.
     pub last: f64,
     sum_sq: f64,
+    /// The number of samples in `sum_sq`: a copy of [`Summary::samples`], so that
+    /// [`Self::rms`] needs nothing else.
     n: u64,
 }
 
@@ -141,15 +143,18 @@ impl QuantityStats {
             sqrt(self.sum_sq / self.n as f64)
         }
     }
+    /// Adds sample `x` at time `t`, the `n`-th of the summary. The first sample of a summary
+    /// has set `max` to its value already ([`Summary::push`]), so no sample needs to ask
+    /// whether it is the first.
     #[inline]
-    fn push(&mut self, t: f64, x: f64) {
-        if self.n == 0 || x.abs() > self.max.abs() {
+    fn push(&mut self, t: f64, x: f64, n: u64) {
+        if x.abs() > self.max.abs() {
             self.max = x;
             self.time_of_max_s = t;
         }
         self.last = x;
         self.sum_sq += x * x;
-        self.n += 1;
+        self.n = n;
     }
 }
 
@@ -166,10 +171,19 @@ impl Summary {
     /// Adds one sample.
     #[inline]
     pub fn push(&mut self, s: &ErrorSample) {
-        for (st, &x) in self.stats.iter_mut().zip(s.values.iter()) {
-            st.push(s.t, x);
+        // The first sample is every quantity's extreme so far (whatever its sign or size, NaN
+        // included), and stays so unless a later |value| is strictly larger: one test per
+        // sample rather than one per quantity, which runs at every IMU interval.
+        if self.samples == 0 {
+            for (st, &x) in self.stats.iter_mut().zip(s.values.iter()) {
+                st.max = x;
+                st.time_of_max_s = s.t;
+            }
         }
         self.samples += 1;
+        for (st, &x) in self.stats.iter_mut().zip(s.values.iter()) {
+            st.push(s.t, x, self.samples);
+        }
     }
 
     /// The statistics as (key, value) pairs: every `max_…`, then `time_of_max_…`, `final_…`,
@@ -226,5 +240,49 @@ mod tests {
         assert_eq!(s.get("max_roll_err_deg"), Some(-3.0));
         assert_eq!(s.get("time_of_max_horiz_err_s"), Some(0.0));
         assert_eq!(s.entries().len(), 48);
+    }
+
+    /// The summary keeps what the definition of each statistic says, sample by sample: the
+    /// first value is the extreme until a strictly larger |value| (a tie keeps the earlier
+    /// one), and `rms` divides by the samples so far. Checked to the bit against that
+    /// definition written out per quantity, on sequences whose first value is −0, +0, NaN,
+    /// negative or later tied, so that an extreme left at the default (0 at t = 0) or a
+    /// count off by one shows.
+    #[test]
+    fn the_statistics_follow_their_definition_from_the_first_sample() {
+        let firsts = [-0.0, 0.0, f64::NAN, -2.5, 1.0, 1e-300];
+        let rest = [-1.0, 1.0, 0.5, -3.0, 3.0, 2.0];
+        let mut s = Summary::default();
+        // (max, time of max, last, Σx², n) per quantity, as the definition states them.
+        let mut want = [(0.0f64, 0.0f64, 0.0f64, 0.0f64, 0u64); N_QUANTITIES];
+        for step in 0..=rest.len() {
+            let t = 7.0 + step as f64;
+            let mut values = [0.0; N_QUANTITIES];
+            for (q, v) in values.iter_mut().enumerate() {
+                *v = if step == 0 {
+                    firsts[q % firsts.len()]
+                } else {
+                    rest[(q + step) % rest.len()]
+                };
+                let w = &mut want[q];
+                if w.4 == 0 || v.abs() > w.0.abs() {
+                    (w.0, w.1) = (*v, t);
+                }
+                (w.2, w.3, w.4) = (*v, w.3 + *v * *v, w.4 + 1);
+            }
+            s.push(&ErrorSample { t, values });
+            assert_eq!(s.samples, step as u64 + 1);
+            for (q, (st, w)) in s.stats.iter().zip(want.iter()).enumerate() {
+                let rms = sqrt(w.3 / w.4 as f64);
+                let got = [st.max, st.time_of_max_s, st.last, st.rms()];
+                for (g, x) in got.iter().zip([w.0, w.1, w.2, rms]) {
+                    assert_eq!(g.to_bits(), x.to_bits(), "quantity {q} at step {step}");
+                }
+            }
+        }
+        // Quantity 0's extreme is the −3 at t = 10, which the tied +3 at t = 11 leaves.
+        assert_eq!(s.stats[0].time_of_max_s, 10.0);
+        // A NaN first value stays the extreme: nothing compares larger.
+        assert!(s.stats[2].max.is_nan() && s.stats[2].time_of_max_s == 7.0);
     }
 }

@@ -77,8 +77,10 @@ impl ErrorSample {
     }
 
     /// As [`ErrorSample::new`] with the Earth quantities at the true position given.
+    // Always inlined: a run calls it at every IMU sample, and out of line its dozen values
+    // go back through memory (LLVM's budget drops it once wrap_pi takes its floor inline).
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     pub fn with_earth(
         t: f64,
         nav_att: &Euler,

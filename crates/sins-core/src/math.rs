@@ -241,12 +241,34 @@ pub fn wrap_pi(x: f64) -> f64 {
         return x;
     }
     let two_pi = 2.0 * PI;
-    let mut y = x - two_pi * floor((x + PI) / two_pi);
+    let mut y = x - two_pi * floor_inline((x + PI) / two_pi);
     // floor maps x = π to −π; the convention is (−π, π].
     if y <= -PI {
         y += two_pi;
     }
     y
+}
+
+/// [`floor`] without the library call (baseline x86-64 has no rounding instruction), the
+/// same bits for every x: below 2⁵², |x| + 2⁵² − 2⁵² is |x| rounded to an integer (2⁵² + |x|
+/// keeps no fraction bits), given x's sign back (which keeps −0), and one less where that
+/// rounded up. A difference of two headings (one near 0, the other near 2π) takes
+/// [`wrap_pi`] past its shortcut at most samples of a run headed north, and the call, with
+/// the registers saved around it, was the bulk of its cost.
+#[inline]
+fn floor_inline(x: f64) -> f64 {
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    let a = x.abs();
+    if !(a < TWO_52) {
+        // NaN, ±∞ and |x| ≥ 2⁵², which are integers already.
+        return floor(x);
+    }
+    let r = ((a + TWO_52) - TWO_52).copysign(x);
+    if r > x {
+        r - 1.0
+    } else {
+        r
+    }
 }
 
 /// The nodes and weights of the 4-point Gauss-Legendre rule on [a, b]: ∫ f dt ≈ Σ w_k f(t_k),
@@ -272,11 +294,6 @@ pub fn gauss_legendre_4(a: f64, b: f64) -> [(f64, f64); 4] {
 mod tests {
     use super::*;
 
-    /// The |x| < 3 shortcut of [`wrap_pi`] returns what the floor formula gives, bit for
-    /// bit: the formula is written out here and compared over a dense sweep of (−3, 3)
-    /// (steps of 1e-3 with offsets of a few ulps), ±0, the tiniest numbers and the values
-    /// next to ±3 on both sides. Exact equality is the claim (the shortcut is x − 2π·0);
-    /// a shortcut range too wide (past π) would return an unwrapped angle and fail.
     /// [`SinCosNear`] against the library's `sin_cos` along angles that move as a table's,
     /// an encoder's and a vehicle's do: forward and backward, small and large steps (up to
     /// MAX_STEP, where the series' truncation is largest, and beyond, which re-anchors),
@@ -318,6 +335,13 @@ mod tests {
         assert_eq!(again.1.to_bits(), first.1.to_bits());
     }
 
+    /// The |x| < 3 shortcut of [`wrap_pi`] returns what the floor formula gives, bit for
+    /// bit: the formula is written out here and compared over a dense sweep of (−3, 3)
+    /// (steps of 1e-3 with offsets of a few ulps), ±0, the tiniest numbers and the values
+    /// next to ±3 on both sides. Exact equality is the claim (the shortcut is x − 2π·0);
+    /// a shortcut range too wide (past π) would return an unwrapped angle and fail. Beyond
+    /// the shortcut (the floor taken inline), the same over differences of two headings in
+    /// [0, 2π) (up to ±2π), odd multiples of π and their neighbours, and large angles.
     #[test]
     fn the_small_angle_shortcut_of_wrap_pi_is_the_formula() {
         let formula = |x: f64| {
@@ -341,8 +365,79 @@ mod tests {
             let below = f64::from_bits(edge.abs().to_bits() - 1).copysign(edge);
             xs.extend([edge, below, 3.1 * edge.signum(), PI * edge.signum()]);
         }
+        for k in 0..=20000 {
+            let d = k as f64 * (2.0 * PI / 20000.0);
+            xs.extend([
+                d,
+                -d,
+                f64::from_bits(d.to_bits() + 1),
+                -f64::from_bits(d.to_bits() + 2),
+            ]);
+            // A heading just below 2π against one just above 0, and the reverse.
+            xs.extend([
+                (2.0 * PI - 1e-9 * k as f64) - 1e-7,
+                1e-7 - (2.0 * PI - 1e-6),
+            ]);
+        }
+        for m in [1.0, 3.0, 5.0, -1.0, -3.0, -7.0, 1e6 + 1.0] {
+            let x = m * PI;
+            xs.extend([
+                x,
+                f64::from_bits(x.to_bits() + 1),
+                f64::from_bits(x.to_bits() - 1),
+            ]);
+        }
+        xs.extend([400.0, -400.0, 1e15, -1e15, 3e16, -3e16, 1e300, -1e300]);
         for x in xs {
             assert_eq!(wrap_pi(x).to_bits(), formula(x).to_bits(), "{x:e}");
         }
+    }
+
+    /// [`floor_inline`] is [`floor`] to the bit: ±0, the tiniest numbers, values around
+    /// every integer from −5 to 5 (a few ulps off on either side), halves (which round to
+    /// the even integer, up or down), around ±2⁵² and ±2⁶³ (where the rounding trick must
+    /// not be used), ±∞ and NaN. A floor that truncated towards zero, rounded without the
+    /// correction, or lost the sign of −0, fails here.
+    #[test]
+    fn the_inline_floor_is_the_librarys() {
+        let mut xs = alloc::vec![0.0, -0.0, 5e-324, -5e-324, f64::MIN_POSITIVE, 0.5, -0.5];
+        let two52 = 4_503_599_627_370_496.0_f64;
+        for c in [
+            1.0,
+            2.0,
+            3.0,
+            4.0,
+            5.0,
+            two52,
+            2.0 * two52,
+            9.223_372_036_854_775_808e18,
+        ] {
+            for x in [c, -c] {
+                for k in 1..4 {
+                    xs.extend([
+                        x,
+                        f64::from_bits(x.to_bits() + k),
+                        f64::from_bits(x.to_bits() - k),
+                        x + 0.25,
+                        x - 0.75,
+                    ]);
+                }
+            }
+        }
+        // Halves, where rounding to an integer goes to the even one (up or down).
+        for k in -6..6 {
+            xs.push(k as f64 + 0.5);
+        }
+        xs.extend([
+            two52 - 0.5,
+            0.5 - two52,
+            two52 / 2.0 + 0.5,
+            -two52 / 2.0 - 0.5,
+        ]);
+        xs.extend([1e300, -1e300, f64::INFINITY, f64::NEG_INFINITY]);
+        for x in xs {
+            assert_eq!(floor_inline(x).to_bits(), floor(x).to_bits(), "{x:e}");
+        }
+        assert!(floor_inline(f64::NAN).is_nan());
     }
 }

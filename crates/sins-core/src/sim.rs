@@ -243,16 +243,21 @@ impl RunChain {
         chain
     }
 
-    /// The navigated body attitude now, as angles (computed from just the entries of C_b^n
-    /// they read: this runs at every IMU sample).
+    /// The navigated body attitude (as angles), velocity and position now. The angles come
+    /// from just the entries of C_b^n they read: this runs at every IMU sample (and one
+    /// match over the navigator for all three keeps the variant test to one).
     #[inline]
-    fn nav_attitude(&self) -> Euler {
+    fn nav_solution(&self) -> (Euler, Vec3<N>, Position) {
         match &self.nav {
             Navigator::Equivalent(m) => {
-                let c = m.state().q_x_n.to_rot().matrix();
-                Euler::from_c_b_n_entries(|i, j| c[(i, j)])
+                let s = m.state();
+                let c = s.q_x_n.to_rot().matrix();
+                (Euler::from_c_b_n_entries(|i, j| c[(i, j)]), s.v_n, s.pos)
             }
-            Navigator::Physical(m, comp) => comp.body_euler(&m.state().q_x_n, self.reading),
+            Navigator::Physical(m, comp) => {
+                let s = m.state();
+                (comp.body_euler(&s.q_x_n, self.reading), s.v_n, s.pos)
+            }
         }
     }
 
@@ -268,8 +273,8 @@ impl RunChain {
     /// Errors against `truth` (the state at the end of the last update) into the statistics.
     fn evaluate(&mut self, truth: &TruthState) {
         self.truth = *truth;
-        self.nav_euler = self.nav_attitude();
-        let (v_n, pos) = self.nav_velocity_position();
+        let (nav_euler, v_n, pos) = self.nav_solution();
+        self.nav_euler = nav_euler;
         let key = earth_key(truth);
         if !same_key(&self.truth_earth.0, &key) {
             self.truth_earth = (key, self.lat_trig.earth(&truth.pos, &truth.v_n));

@@ -52,6 +52,31 @@ pub fn quantity_index(name: &str) -> Option<usize> {
     QUANTITIES.iter().position(|(n, _)| *n == name)
 }
 
+/// What the position errors read of the Earth at the true position: north = δL·(R_M + h),
+/// east = δλ·(R_N + h)·cos L. It depends on the latitude and height alone (not on the
+/// velocity, as the rest of an [`EarthState`] does).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrueRadii {
+    /// R_M + h, m.
+    pub r_mh: f64,
+    /// R_N + h, m.
+    pub r_nh: f64,
+    /// cos L.
+    pub cos_lat: f64,
+}
+
+impl TrueRadii {
+    /// The radii and cos L of an Earth state.
+    #[inline]
+    pub fn of(e: &EarthState) -> Self {
+        Self {
+            r_mh: e.r_mh,
+            r_nh: e.r_nh,
+            cos_lat: e.cos_lat,
+        }
+    }
+}
+
 /// The errors at one instant, in the reporting units of [`QUANTITIES`] (deg, m, m/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ErrorSample {
@@ -77,10 +102,8 @@ impl ErrorSample {
     }
 
     /// As [`ErrorSample::new`] with the Earth quantities at the true position given.
-    // Always inlined: a run calls it at every IMU sample, and out of line its dozen values
-    // go back through memory (LLVM's budget drops it once wrap_pi takes its floor inline).
     #[allow(clippy::too_many_arguments)]
-    #[inline(always)]
+    #[inline]
     pub fn with_earth(
         t: f64,
         nav_att: &Euler,
@@ -90,6 +113,27 @@ impl ErrorSample {
         true_v: &Vec3<N>,
         true_pos: &Position,
         e: &EarthState,
+    ) -> Self {
+        let radii = TrueRadii::of(e);
+        Self::with_radii(
+            t, nav_att, nav_v, nav_pos, true_att, true_v, true_pos, &radii,
+        )
+    }
+
+    /// As [`ErrorSample::with_earth`] with only the radii and cos L the errors read.
+    // Always inlined: a run calls it at every IMU sample, and out of line its dozen values
+    // go back through memory (LLVM's budget drops it once wrap_pi takes its floor inline).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub fn with_radii(
+        t: f64,
+        nav_att: &Euler,
+        nav_v: &Vec3<N>,
+        nav_pos: &Position,
+        true_att: &Euler,
+        true_v: &Vec3<N>,
+        true_pos: &Position,
+        e: &TrueRadii,
     ) -> Self {
         let dlat = nav_pos.lat - true_pos.lat;
         let dlon = angle_diff(nav_pos.lon, true_pos.lon);

@@ -11,7 +11,7 @@
 
 use crate::attitude::Euler;
 use crate::earth::{EarthState, LatTrig, Position};
-use crate::errors::{ErrorSample, Summary};
+use crate::errors::{ErrorSample, Summary, TrueRadii};
 use crate::frames::{Vec3, B, G, N};
 use crate::imu::{TableReading, TurntableImu};
 use crate::mechanization::{HeightReference, Mechanization, NavState};
@@ -147,25 +147,26 @@ pub struct RunChain {
     /// the last interval's `sense`, which are `imu.readings` at its end, so they need not be
     /// read again for the attitude).
     reading: TableReading,
-    /// The Earth at the truth's latest latitude, height and velocity, which a vehicle at
-    /// rest keeps for the whole run: the same inputs give the same state. A NaN key (at the
-    /// start) matches nothing.
-    truth_earth: ([f64; 5], EarthState),
+    /// The radii and cos L at the truth's latest latitude and height, with that latitude and
+    /// height: a vehicle at rest keeps them for the whole run, and the same inputs give the
+    /// same values. A NaN key (at the start) matches nothing.
+    truth_radii: ([f64; 2], TrueRadii),
 }
 
-/// The inputs of the Earth state at a truth state (longitude does not enter).
+/// The inputs of the radii the errors read at a truth state: latitude and height (velocity
+/// and longitude do not enter).
 #[inline]
-fn earth_key(truth: &TruthState) -> [f64; 5] {
-    let v = truth.v_n;
-    [truth.pos.lat, truth.pos.height, v.x(), v.y(), v.z()]
+fn radii_key(truth: &TruthState) -> [f64; 2] {
+    [truth.pos.lat, truth.pos.height]
 }
 
 /// Whether two keys are equal as numbers. Compared as f64 (not as bits, which LLVM turns
-/// into a `memcmp` call): NaN then never matches, and ±0 do, which may flip the sign of a
-/// zero in the Earth rate terms but leaves the radii and cos L the errors read.
+/// into a `memcmp` call): NaN then never matches, and ±0 do, which give the same radii.
+/// Skipping a latitude equal to the last one leaves the history of [`LatTrig`]'s reference,
+/// and so every later sine, as it was: that latitude would not have moved the reference.
 #[inline]
-fn same_key(a: &[f64; 5], b: &[f64; 5]) -> bool {
-    a[0] == b[0] && a[1] == b[1] && a[2] == b[2] && a[3] == b[3] && a[4] == b[4]
+fn same_key(a: &[f64; 2], b: &[f64; 2]) -> bool {
+    a[0] == b[0] && a[1] == b[1]
 }
 
 /// Applies the initial errors of `nav` to the true start state.
@@ -237,7 +238,10 @@ impl RunChain {
             delta_theta: [0.0; 3],
             delta_v: [0.0; 3],
             reading,
-            truth_earth: ([f64::NAN; 5], EarthState::new(&start.pos, &start.v_n)),
+            truth_radii: (
+                [f64::NAN; 2],
+                TrueRadii::of(&EarthState::new(&start.pos, &start.v_n)),
+            ),
         };
         chain.evaluate(start);
         chain
@@ -275,12 +279,13 @@ impl RunChain {
         self.truth = *truth;
         let (nav_euler, v_n, pos) = self.nav_solution();
         self.nav_euler = nav_euler;
-        let key = earth_key(truth);
-        if !same_key(&self.truth_earth.0, &key) {
-            self.truth_earth = (key, self.lat_trig.earth(&truth.pos, &truth.v_n));
+        let key = radii_key(truth);
+        if !same_key(&self.truth_radii.0, &key) {
+            // Only the radii are kept: the rest of the Earth state is not computed.
+            let earth = self.lat_trig.earth(&truth.pos, &truth.v_n);
+            self.truth_radii = (key, TrueRadii::of(&earth));
         }
-        let earth = &self.truth_earth.1;
-        self.errors = ErrorSample::with_earth(
+        self.errors = ErrorSample::with_radii(
             truth.t,
             &self.nav_euler,
             &v_n,
@@ -288,7 +293,7 @@ impl RunChain {
             &truth.euler,
             &truth.v_n,
             &truth.pos,
-            earth,
+            &self.truth_radii.1,
         );
         self.summary.push(&self.errors);
     }
@@ -392,5 +397,59 @@ pub fn log_decimation(imu_rate_hz: f64, log_rate_hz: f64) -> u64 {
         1
     } else {
         d as u64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The radii cache of [`RunChain::evaluate`] asks [`LatTrig`] only when the latitude or
+    /// height changed, where the Earth state before was recomputed at every change of the
+    /// velocity too: the radii must come out the same bits at every sample either way,
+    /// along latitudes that repeat (a vehicle that stops going north), move in steps that
+    /// cross the reference's reach (so it re-anchors) and heights that change alone. Exact
+    /// equality: the same sines of the same anchors, so anything else is a defect.
+    #[test]
+    fn the_radii_cache_gives_the_bits_of_every_sample() {
+        let mut every = LatTrig::new(0.35);
+        let mut cached = LatTrig::new(0.35);
+        let mut cache: ([f64; 2], Option<TrueRadii>) = ([f64::NAN; 2], None);
+        let mut lat = 0.35;
+        let mut asked = 0;
+        for k in 0..600u32 {
+            // Still for three samples in four; steps of 3e-4 rad re-anchor every few moves.
+            if k % 4 == 0 {
+                lat += 3e-4 * if k < 300 { 1.0 } else { -1.0 };
+            }
+            let pos = Position {
+                lat,
+                lon: 1.9,
+                height: 500.0 + f64::from(k / 7),
+            };
+            let v_n = Vec3::new(f64::from(k), 2.0 - f64::from(k % 5), 0.1);
+            let want = TrueRadii::of(&every.earth(&pos, &v_n));
+            let truth = TruthState {
+                t: f64::from(k),
+                euler: Euler::new(0.0, 0.0, 0.0),
+                v_n,
+                pos,
+            };
+            let key = radii_key(&truth);
+            if !same_key(&cache.0, &key) {
+                cache = (key, Some(TrueRadii::of(&cached.earth(&pos, &v_n))));
+                asked += 1;
+            }
+            let got = cache.1.unwrap();
+            for (g, w) in [
+                (got.r_mh, want.r_mh),
+                (got.r_nh, want.r_nh),
+                (got.cos_lat, want.cos_lat),
+            ] {
+                assert_eq!(g.to_bits(), w.to_bits(), "sample {k}");
+            }
+        }
+        // The cache was used (and the test could tell a stale value).
+        assert!(asked < 400, "{asked}");
     }
 }

@@ -259,15 +259,16 @@ pub fn wrap_pi(x: f64) -> f64 {
 fn floor_inline(x: f64) -> f64 {
     const TWO_52: f64 = 4_503_599_627_370_496.0;
     let a = x.abs();
-    if !(a < TWO_52) {
-        // NaN, ±∞ and |x| ≥ 2⁵², which are integers already.
-        return floor(x);
-    }
-    let r = ((a + TWO_52) - TWO_52).copysign(x);
-    if r > x {
-        r - 1.0
+    if a < TWO_52 {
+        let r = ((a + TWO_52) - TWO_52).copysign(x);
+        if r > x {
+            r - 1.0
+        } else {
+            r
+        }
     } else {
-        r
+        // NaN, ±∞ and |x| ≥ 2⁵², which are integers already.
+        floor(x)
     }
 }
 
@@ -410,7 +411,7 @@ mod tests {
             5.0,
             two52,
             2.0 * two52,
-            9.223_372_036_854_775_808e18,
+            2.0_f64.powi(63),
         ] {
             for x in [c, -c] {
                 for k in 1..4 {

@@ -10,7 +10,7 @@
 //! (right-hand rule): `R_z(a) = [[cos a, −sin a, 0], [sin a, cos a, 0], [0, 0, 1]]`.
 
 use crate::frames::{Frame, Quat, Rot, Vec3, B, N};
-use crate::math::{asin, atan2, sin_cos, sqrt, wrap_pi, PI};
+use crate::math::{asin, atan2, sin_cos, sqrt, wrap_pi, AtanNear, PI};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 /// Active rotation about x by `a` radians.
@@ -43,6 +43,36 @@ pub struct Euler {
     pub pitch: f64,
     /// Heading ψ, rad, clockwise from north.
     pub heading: f64,
+}
+
+/// Euler angles of an attitude that moves in small steps, as [`Euler::from_c_b_n`] gives
+/// them but with roll and heading from an [`AtanNear`] each (pitch keeps the library's
+/// `asin`, a quarter of an `atan2`): within 3.3 EPS of the exact angles of the entries,
+/// against the library's ulp, and the library's own bits at each re-anchoring. A run
+/// evaluates its navigated attitude at every IMU sample, where the two library `atan2` were
+/// the largest cost of the error evaluation.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct EulerNear {
+    roll: AtanNear,
+    heading: AtanNear,
+}
+
+impl EulerNear {
+    /// Trackers with no anchor yet: the first angles are the library's.
+    pub const fn new() -> Self {
+        Self {
+            roll: AtanNear::new(),
+            heading: AtanNear::new(),
+        }
+    }
+
+    /// The angles of the C_b^n whose entry (row `i`, column `j`) `c` returns (see
+    /// [`Euler::from_c_b_n_entries`]).
+    #[inline]
+    pub fn from_c_b_n_entries(&mut self, c: impl Fn(usize, usize) -> f64) -> Euler {
+        let (roll, heading) = (&mut self.roll, &mut self.heading);
+        Euler::from_c_b_n_entries_with(c, |y, x| roll.atan2(y, x), |y, x| heading.atan2(y, x))
+    }
 }
 
 impl Euler {
@@ -101,9 +131,21 @@ impl Euler {
     /// (the error evaluation of every IMU sample does).
     #[inline]
     pub fn from_c_b_n_entries(c: impl Fn(usize, usize) -> f64) -> Self {
+        Self::from_c_b_n_entries_with(c, atan2, atan2)
+    }
+
+    /// As [`Euler::from_c_b_n_entries`], with the arc tangents of roll and of heading given
+    /// (`roll_atan2(y, x)`, `heading_atan2(y, x)`): the one statement of the formula, for
+    /// [`EulerNear`]'s trackers as for the library's [`atan2`].
+    #[inline]
+    pub fn from_c_b_n_entries_with(
+        c: impl Fn(usize, usize) -> f64,
+        roll_atan2: impl FnOnce(f64, f64) -> f64,
+        heading_atan2: impl FnOnce(f64, f64) -> f64,
+    ) -> Self {
         let pitch = asin(c(2, 1).clamp(-1.0, 1.0));
-        let roll = atan2(-c(2, 0), c(2, 2));
-        let mut heading = atan2(c(0, 1), c(1, 1));
+        let roll = roll_atan2(-c(2, 0), c(2, 2));
+        let mut heading = heading_atan2(c(0, 1), c(1, 1));
         if heading < 0.0 {
             heading += 2.0 * PI;
         }
@@ -290,6 +332,45 @@ pub fn quat_b_n(e: &Euler) -> Quat<B, N> {
 mod tests {
     use super::*;
     use crate::math::DEG;
+
+    /// [`EulerNear`] follows an attitude that turns as a vehicle's does (heading through
+    /// north and south, roll through ±π/2, steps up to 3 mrad a sample) within the bounds of
+    /// [`AtanNear`] of [`Euler::from_c_b_n`], and starts on its bits. Roll: 3.3 EPS (the
+    /// tracker's error) + 2 EPS (the library's ulp at |θ| ≤ π) = 5.3 EPS. Heading: the same,
+    /// plus the rounding of the shift into [0, 2π) on each side, ulp(2π)/2 = 2 EPS each, so
+    /// 9.3 EPS, compared modulo 2π (at north one side may land just below 2π and the other
+    /// just above 0: the same direction, as the errors take it). Pitch is the library's
+    /// `asin` in both, so the same bits.
+    #[test]
+    fn tracked_angles_are_the_librarys_to_a_few_ulp() {
+        let mut near = EulerNear::new();
+        let mut worst = 0.0f64;
+        for k in 0..20_000 {
+            let t = k as f64;
+            let e = Euler::new(
+                1.6 * (1e-3 * t).sin(),
+                0.4 * (7e-4 * t).cos(),
+                3e-3 * t + 0.2 * (2e-3 * t).sin(),
+            );
+            let m = e.to_c_b_n().matrix();
+            let got = near.from_c_b_n_entries(|i, j| m[(i, j)]);
+            let want = Euler::from_c_b_n(&e.to_c_b_n());
+            if k == 0 {
+                assert_eq!(got, want, "the first angles are the library's");
+            }
+            assert_eq!(got.pitch.to_bits(), want.pitch.to_bits());
+            let d_roll = (got.roll - want.roll).abs();
+            let d_heading = wrap_pi(got.heading - want.heading).abs();
+            assert!(d_roll <= 5.3 * f64::EPSILON, "roll at {k}: {d_roll:e}");
+            assert!(
+                d_heading <= 9.3 * f64::EPSILON,
+                "heading at {k}: {d_heading:e}"
+            );
+            assert!((0.0..2.0 * PI).contains(&got.heading));
+            worst = worst.max(d_roll).max(d_heading);
+        }
+        assert!(worst > 0.0, "the series was never used");
+    }
 
     #[test]
     fn euler_round_trip_and_axes() {

@@ -206,6 +206,85 @@ impl SinCosNear {
     }
 }
 
+/// The four-quadrant angle atan2(y, x) of a direction that moves in small steps (the
+/// navigated roll and heading, asked for at every IMU sample): from an anchor angle a with
+/// s₀ = sin a, c₀ = cos a, the direction turned back by a,
+///
+/// x' = x c₀ + y s₀,  y' = y c₀ − x s₀,  atan2(y, x) = a + atan(y'/x')  (x' > 0),
+///
+/// with the series of atan to t⁹, re-anchored with the library's [`atan2`] and [`sin_cos`]
+/// whenever |y'/x'| exceeds [`Self::MAX_TAN`] or the sum would leave [−π, π] (and at the first
+/// call). The series costs about a third of a library call; a vehicle at rest keeps one
+/// anchor for the whole run.
+///
+/// Error against the exact angle of (y, x), with r = √(x² + y²) and EPS = 2⁻⁵²: the two
+/// products of y' round within EPS·r/2 each and s₀, c₀ are within EPS/2 of sin a, cos a, so
+/// y' is the exact turned coordinate to within 2 EPS·r (2 EPS in angle; a's own error does not
+/// count, as the turn is by the floating-point a); x', the quotient and the series (|t| ≤ 1/32)
+/// add relative errors of a few EPS to atan(t) ≤ 1/32, under EPS/4; the series leaves out
+/// t¹¹/11 < 2.6e-18 (0.012 EPS); the final sum rounds within ulp(π)/2 = EPS. Within 3.3 EPS in all, against
+/// the library's ulp (≤ 2 EPS for |θ| ≤ π). At y' = 0 (the anchor's own direction) it returns
+/// the anchor exactly. Deterministic: the result depends on the sequence of directions asked
+/// for, which a run fixes.
+#[derive(Clone, Copy, Debug)]
+pub struct AtanNear {
+    /// The anchor a, rad (NaN: none yet).
+    anchor: f64,
+    /// sin a, cos a.
+    s0: f64,
+    c0: f64,
+}
+
+impl Default for AtanNear {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl AtanNear {
+    /// Largest |tan(θ − a)| served by the series.
+    pub const MAX_TAN: f64 = 1.0 / 32.0;
+
+    /// A tracker with no anchor yet (the first call sets it).
+    pub const fn new() -> Self {
+        Self {
+            anchor: f64::NAN,
+            s0: f64::NAN,
+            c0: f64::NAN,
+        }
+    }
+
+    /// atan2(`y`, `x`), rad, in [−π, π].
+    #[inline]
+    pub fn atan2(&mut self, y: f64, x: f64) -> f64 {
+        let (s0, c0) = (self.s0, self.c0);
+        let xr = x * c0 + y * s0;
+        let yr = y * c0 - x * s0;
+        // NaN (no anchor yet, or a NaN direction) fails the test and re-anchors; so does a
+        // direction more than atan(1/32) from the anchor, or behind it (x' ≤ 0).
+        if yr.abs() <= xr * Self::MAX_TAN {
+            let t = yr / xr;
+            let t2 = t * t;
+            let atan_t = t
+                * (1.0 - t2 * (1.0 / 3.0 - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0)))));
+            let theta = self.anchor + atan_t;
+            if theta.abs() <= PI {
+                return theta;
+            }
+        }
+        self.reanchor(y, x)
+    }
+
+    /// Makes the library's atan2(y, x) the anchor (out of line: rare on the common path).
+    #[inline(never)]
+    fn reanchor(&mut self, y: f64, x: f64) -> f64 {
+        let a = atan2(y, x);
+        let (s0, c0) = sin_cos(a);
+        *self = Self { anchor: a, s0, c0 };
+        a
+    }
+}
+
 /// π.
 pub const PI: f64 = core::f64::consts::PI;
 /// Degrees to radians.
@@ -334,6 +413,53 @@ mod tests {
         assert_eq!(first, sin_cos(0.7));
         assert_eq!(again.0.to_bits(), first.0.to_bits());
         assert_eq!(again.1.to_bits(), first.1.to_bits());
+    }
+
+    /// [`AtanNear`] against the library's `atan2` along directions that move as a vehicle's
+    /// roll and heading do: ramps and wobbles in both senses, steps up to atan(MAX_TAN)
+    /// (where the series' truncation is largest) and beyond (which re-anchor), through ±π
+    /// (a heading due south, where the sum would leave [−π, π]), with lengths r from 1e-3 to
+    /// 1e3 (the inputs are entries of a rotation, r = cos pitch, but the type must not
+    /// depend on that). Bound: the type's 3.3 EPS plus the library's ulp (2 EPS for
+    /// |θ| ≤ π) = 5.3 EPS. A series cut one term short (to t⁷) leaves out t⁹/9 = 3.2e-15 =
+    /// 14 EPS at |t| = 1/32, so the bound can fail; at the anchor's direction the anchor comes
+    /// back exactly.
+    #[test]
+    fn the_tracked_angle_is_the_librarys_to_a_few_ulp() {
+        let bound = 5.3 * f64::EPSILON;
+        let mut worst: f64 = 0.0;
+        let near_step = 0.999 * libm::atan(AtanNear::MAX_TAN);
+        for (start, step, r) in [
+            (0.3, 2.1e-3, 1.0),
+            (-1.0, -7.3e-5, 0.97),
+            (3.0, 0.0121, 1e3),
+            (-3.1, -0.0121, 1e-3),
+            (PI - 0.5, near_step, 1.0),
+            (-2.0, -near_step, 0.5),
+            (1.0, 0.2, 1.0),
+            (0.5, 1e-17, 1.0),
+        ] {
+            let mut near = AtanNear::new();
+            for k in 0..5000 {
+                let theta = wrap_pi(start + step * k as f64 + 0.3 * step * sin(0.01 * k as f64));
+                let (s, c) = sin_cos(theta);
+                let (y, x) = (r * s, r * c);
+                let (got, want) = (near.atan2(y, x), atan2(y, x));
+                // Near ±π both ends name the same direction; the tracker must not move off
+                // [−π, π] (it re-anchors instead), so the two agree there as numbers too.
+                assert!(got.abs() <= PI, "{got} out of range");
+                worst = worst.max((got - want).abs());
+                assert!((got - want).abs() <= bound, "{theta}: {got} vs {want}");
+            }
+        }
+        assert!(worst > 0.0, "the series was never used");
+        let mut near = AtanNear::new();
+        let (s, c) = sin_cos(0.7);
+        let first = near.atan2(s, c);
+        assert_eq!(first.to_bits(), atan2(s, c).to_bits());
+        let (s1, c1) = sin_cos(0.71);
+        near.atan2(s1, c1);
+        assert_eq!(near.atan2(s, c).to_bits(), first.to_bits());
     }
 
     /// The |x| < 3 shortcut of [`wrap_pi`] returns what the floor formula gives, bit for

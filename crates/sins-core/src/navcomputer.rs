@@ -40,7 +40,7 @@
 //! uncalibrated computer thereby ignores the tilt between its gyro and accelerometer triads.
 //! With a zero g-s tilt, s is g and the two placements give the same numbers.
 
-use crate::attitude::Euler;
+use crate::attitude::{Euler, EulerNear};
 use crate::frames::{Quat, Rot, Vec3, B, G, N};
 use crate::gimbal::ChainMatrices;
 use crate::imu::{RawImu, TableReading};
@@ -188,14 +188,20 @@ impl NavComputer {
         q_g_n.to_rot() * self.c_g_b(reading).transpose()
     }
 
-    /// [`Euler::from_c_b_n`] of [`Self::body_attitude`], to the bit, computing only the five
-    /// entries of the product that the angles read (a run evaluates its errors at every IMU
-    /// sample, and needs no more of the matrix there).
+    /// The Euler angles of [`Self::body_attitude`] by `angles` ([`EulerNear`]: a fresh one
+    /// gives [`Euler::from_c_b_n`]'s bits), computing only the five entries of the product
+    /// that the angles read, each the bits of that entry of the full product (a run
+    /// evaluates its errors at every IMU sample, and needs no more of the matrix there).
     #[inline]
-    pub fn body_euler(&self, q_g_n: &Quat<G, N>, reading: TableReading) -> Euler {
+    pub fn body_euler(
+        &self,
+        q_g_n: &Quat<G, N>,
+        reading: TableReading,
+        angles: &mut EulerNear,
+    ) -> Euler {
         let c_g_n = q_g_n.to_rot();
         let c_g_b = self.c_g_b(reading);
-        Euler::from_c_b_n_entries(|i, j| c_g_n.mul_transpose_entry(&c_g_b, i, j))
+        angles.from_c_b_n_entries(|i, j| c_g_n.mul_transpose_entry(&c_g_b, i, j))
     }
 
     /// The navigated g-frame attitude that corresponds to body attitude `c_b_n` at encoder
@@ -523,9 +529,10 @@ mod tests {
         }
     }
 
-    /// [`NavComputer::body_euler`] is the bits of [`Euler::from_c_b_n`] of
-    /// [`NavComputer::body_attitude`] (the five entries it computes are those of the full
-    /// product, summed the same way): for both structures on a single-axis table with every
+    /// [`NavComputer::body_euler`] with a fresh [`EulerNear`] is the bits of
+    /// [`Euler::from_c_b_n`] of [`NavComputer::body_attitude`] (the five entries it computes
+    /// are those of the full product, summed the same way, and a fresh tracker takes the
+    /// library's arc tangents): for both structures on a single-axis table with every
     /// angle tilted, and a dual-axis table, at several attitudes and readings (the tracked
     /// inner sine and fresh ones). Exact equality: the same products of the same numbers,
     /// so anything short of the same bits is a defect.
@@ -571,7 +578,8 @@ mod tests {
                         outer_rad,
                     };
                     let want = Euler::from_c_b_n(&comp.body_attitude(&q, reading));
-                    let got = comp.body_euler(&q, reading);
+                    // A fresh tracker anchors at the library's angles.
+                    let got = comp.body_euler(&q, reading, &mut EulerNear::new());
                     for (g, w) in [
                         (got.roll, want.roll),
                         (got.pitch, want.pitch),

@@ -9,7 +9,7 @@
 //! of [`crate::lockstep`] do that, with the analytic predictions beside the runs, on the one
 //! clock of this module.
 
-use crate::attitude::Euler;
+use crate::attitude::{Euler, EulerNear};
 use crate::earth::{EarthState, LatTrig, Position};
 use crate::errors::{ErrorSample, Summary, TrueRadii};
 use crate::frames::{Vec3, B, G, N};
@@ -140,6 +140,8 @@ pub struct RunChain {
     /// The latest instant: truth, navigated attitude, errors and the increments that led to it.
     truth: TruthState,
     nav_euler: Euler,
+    /// Follows the navigated roll and heading from sample to sample, for `nav_euler`.
+    nav_angles: EulerNear,
     errors: ErrorSample,
     delta_theta: [f64; 3],
     delta_v: [f64; 3],
@@ -231,6 +233,7 @@ impl RunChain {
             lat_trig: LatTrig::new(start.pos.lat),
             truth: *start,
             nav_euler: euler,
+            nav_angles: EulerNear::new(),
             errors: ErrorSample {
                 t: 0.0,
                 values: [0.0; crate::errors::N_QUANTITIES],
@@ -251,16 +254,21 @@ impl RunChain {
     /// from just the entries of C_b^n they read: this runs at every IMU sample (and one
     /// match over the navigator for all three keeps the variant test to one).
     #[inline]
-    fn nav_solution(&self) -> (Euler, Vec3<N>, Position) {
+    fn nav_solution(&mut self) -> (Euler, Vec3<N>, Position) {
+        let angles = &mut self.nav_angles;
         match &self.nav {
             Navigator::Equivalent(m) => {
                 let s = m.state();
                 let c = s.q_x_n.to_rot().matrix();
-                (Euler::from_c_b_n_entries(|i, j| c[(i, j)]), s.v_n, s.pos)
+                (angles.from_c_b_n_entries(|i, j| c[(i, j)]), s.v_n, s.pos)
             }
             Navigator::Physical(m, comp) => {
                 let s = m.state();
-                (comp.body_euler(&s.q_x_n, self.reading), s.v_n, s.pos)
+                (
+                    comp.body_euler(&s.q_x_n, self.reading, angles),
+                    s.v_n,
+                    s.pos,
+                )
             }
         }
     }

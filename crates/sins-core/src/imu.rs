@@ -98,6 +98,10 @@ pub struct TurntableImu {
     /// The last two table angles and their (sin, cos): an interval's start is the previous
     /// interval's end.
     trig: [(f64, f64, f64); 2],
+    /// The last two instants asked for through [`Self::angle_at`] and the table angle there,
+    /// (t, θ) (NaN: none yet): an interval's start is the previous interval's end, and the
+    /// encoder reading and the equivalent mode's matrices want the ends' angles again.
+    angles: [(f64, f64); 2],
     /// The table angle's sine and cosine, tracked from interval to interval.
     near: SinCosNear,
     /// The last interval's end and the encoder readings there: the next interval's start
@@ -110,7 +114,8 @@ pub struct TurntableImu {
     /// Scratch for the breakpoints of an interval that spans a segment boundary (taken and
     /// put back, so that no interval allocates).
     cuts: [alloc::vec::Vec<f64>; 2],
-    dt: f64,
+    /// dt/6, the Simpson rule's end weight (divided once, not per interval).
+    dt_6: f64,
     /// The outer gimbal of a dual-axis table.
     dual: Option<DualTable>,
 }
@@ -171,6 +176,7 @@ impl TurntableImu {
         ];
         Self {
             trig: [(f64::NAN, 0.0, 0.0); 2],
+            angles: [(f64::NAN, 0.0); 2],
             near: SinCosNear::new(),
             end_readings: (f64::NAN, TableReading::default()),
             commanded_exact,
@@ -188,7 +194,7 @@ impl TurntableImu {
             sensors: ImuModel::new(errors, dt_s, seed),
             axes,
             aligned,
-            dt: dt_s,
+            dt_6: dt_s / 6.0,
         }
     }
 
@@ -251,7 +257,15 @@ impl TurntableImu {
     /// single-axis matrices of the chain at that outer angle (rebuilt only when the angle
     /// changes) and returns true, so that the single-axis code, exact for this carrier, does
     /// the interval. False while the outer axis moves (and on a single-axis table).
+    #[inline]
     fn outer_still(&mut self, t0: f64, t1: f64) -> bool {
+        // The single-axis answer inline, the dual-axis work out of line.
+        self.dual.is_some() && self.outer_still_dual(t0, t1)
+    }
+
+    /// [`Self::outer_still`] on a dual-axis table.
+    #[inline(never)]
+    fn outer_still_dual(&mut self, t0: f64, t1: f64) -> bool {
         let Some(d) = self.dual.as_mut() else {
             return false;
         };
@@ -312,7 +326,7 @@ impl TurntableImu {
         let c0 = d.chain.c_g_b_sc(o0.sc, i0.sc).transpose().matrix();
         let cm = d.chain.c_g_b_sc(om.sc, im.sc).transpose().matrix();
         let c1 = d.chain.c_g_b_sc(o1.sc, i1.sc).transpose().matrix();
-        let w = self.dt / 6.0;
+        let w = self.dt_6;
         let [w0, _, w1] = iv.omega_ib_b;
         let [f0, _, f1] = iv.f_b;
         let body = cm * iv.delta_theta_b.raw() + ((c0 - cm) * w0.raw() + (c1 - cm) * w1.raw()) * w;
@@ -395,6 +409,21 @@ impl TurntableImu {
         LinearMap::from_matrix(acc / (t1 - t0))
     }
 
+    /// The true table angle at `t`, rad, [`Self::table_angle`] remembered for the next call:
+    /// θ(t) is a function of t alone (the profile's locate hint changes no result), so an
+    /// instant asked for again (the same bits) gets the same bits back.
+    #[inline]
+    fn angle_at(&mut self, t: f64) -> f64 {
+        for &(ta, theta) in &self.angles {
+            if ta.to_bits() == t.to_bits() {
+                return theta;
+            }
+        }
+        let theta = self.motion.angle(t);
+        self.angles = [self.angles[1], (t, theta)];
+        theta
+    }
+
     /// (sin θ, cos θ) of a table angle, tracked by [`SinCosNear`] and remembered for the next
     /// interval (whose start is this one's end).
     #[inline]
@@ -414,8 +443,6 @@ impl TurntableImu {
     fn layer_increments(&mut self, iv: &TruthInterval, gyro: bool, accel: bool) -> LayerIncrements {
         let t1 = iv.end.t;
         let t0 = iv.t_start;
-        let th0 = self.motion.angle(t0);
-        let th1 = self.motion.angle(t1);
         let mut li = LayerIncrements {
             dtheta_g: Vec3::zeros(),
             dv_g: Vec3::zeros(),
@@ -442,6 +469,8 @@ impl TurntableImu {
             return li;
         }
         let accel_on_s = self.tilted == TiltedSensors::Gyros;
+        let th0 = self.angle_at(t0);
+        let th1 = self.angle_at(t1);
         if th0 == th1 {
             let sc0 = self.sin_cos(th0);
             if gyro {
@@ -459,7 +488,7 @@ impl TurntableImu {
             let scm = self.near.sin_cos(thm);
             // Simpson's rule C_m Δ + (T/6)[(C₀ − C_m) x₀ + (C₁ − C_m) x₁], regrouped as
             // C₀ (T/6)x₀ + C₁ (T/6)x₁ + C_m (Δ − (T/6)(x₀ + x₁)) for `c_b_g_sum`.
-            let w = self.dt / 6.0;
+            let w = self.dt_6;
             let simpson = |delta: Vec3<B>, [x0, _, x1]: [Vec3<B>; 3]| {
                 let (u0, u1) = (x0 * w, x1 * w);
                 [(sc0, u0), (sc1, u1), (scm, delta - u0 - u1)]
@@ -535,14 +564,25 @@ impl TurntableImu {
         let (t0, t1) = (iv.t_start, iv.end.t);
         let r0 = match self.end_readings {
             (t, r) if t == t0 => r,
-            _ => self.readings(t0),
+            _ => self.readings_at(t0),
         };
         let r1 = match self.end_readings {
             (t, r) if t == t1 => r,
-            _ => self.readings(t1),
+            _ => self.readings_at(t1),
         };
         self.end_readings = (t1, r1);
         [r0, r1]
+    }
+
+    /// [`Self::readings`] with the inner angle through [`Self::angle_at`] (the interval's
+    /// increments have just asked for it).
+    #[inline]
+    fn readings_at(&mut self, t: f64) -> TableReading {
+        let theta = self.angle_at(t);
+        TableReading {
+            inner_rad: self.encoder.read(theta),
+            outer_rad: self.outer_encoder_angle(t),
+        }
     }
 
     /// What error-free sensors would output over the interval ending at `iv.end.t` (each
@@ -671,8 +711,8 @@ impl TurntableImu {
         }
         let t1 = iv.end.t;
         let t0 = iv.t_start;
-        let th0 = self.motion.angle(t0);
-        let th1 = self.motion.angle(t1);
+        let th0 = self.angle_at(t0);
+        let th1 = self.angle_at(t1);
         let turn_err = |c: &AxisProfile, a0: f64, a1: f64| (a1 - a0) - (c.angle(t1) - c.angle(t0));
         let still = self.outer_still(t0, t1);
         if let Some(d) = self.dual.as_ref().filter(|_| !still) {

@@ -113,13 +113,23 @@ impl GeometryMatrices {
         let p = Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0);
         let q = Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
         let zz = Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+        let (a, b, d) = (
+            c_r_b.matrix() * p * c_g_s.matrix(),
+            c_r_b.matrix() * q * c_g_s.matrix(),
+            c_r_b.matrix() * zz * c_g_s.matrix(),
+        );
         GeometryMatrices {
             c_g_s,
             c_r_b,
             c_f_b,
-            a: c_r_b.matrix() * p * c_g_s.matrix(),
-            b: c_r_b.matrix() * q * c_g_s.matrix(),
-            d: c_r_b.matrix() * zz * c_g_s.matrix(),
+            a,
+            b,
+            d,
+            // SAFETY: calling a `target_feature(enable = "sse2")` function is sound when the
+            // CPU has SSE2; this field exists only in builds with SSE2 enabled throughout,
+            // which every x86_64 CPU has (it is the architecture's baseline).
+            #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+            lanes_g: unsafe { [sse2::lanes(&a), sse2::lanes(&b), sse2::lanes(&d)] },
             a_s: c_r_b.matrix() * p,
             b_s: c_r_b.matrix() * q,
             d_s: c_r_b.matrix() * zz,
@@ -144,6 +154,10 @@ pub struct GeometryMatrices {
     a_s: Matrix3<f64>,
     b_s: Matrix3<f64>,
     d_s: Matrix3<f64>,
+    /// A, B, D entry by entry in both lanes of an SSE2 register, for
+    /// [`Self::c_b_g_sum2`].
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    lanes_g: [sse2::Lanes; 3],
 }
 
 impl GeometryMatrices {
@@ -186,6 +200,33 @@ impl GeometryMatrices {
     #[inline]
     pub fn c_b_g_sum<const K: usize>(&self, terms: [((f64, f64), Vec3<B>); K]) -> Vec3<G> {
         Vec3::from_raw(turned_sum(&self.a, &self.b, &self.d, terms))
+    }
+    /// [`Self::c_b_g_sum`] of two sets of vectors at the same angles, (Σⱼ C_b^g(θⱼ) uⱼ,
+    /// Σⱼ C_b^g(θⱼ) vⱼ) for `terms` ((sin θⱼ, cos θⱼ), uⱼ, vⱼ): an interval's gyro and
+    /// accelerometer increments. Each result has the bits `c_b_g_sum` gives it: on x86_64
+    /// the two sums go side by side in the two lanes of SSE2 registers, each lane doing
+    /// `turned_sum`'s operations in its order (IEEE operations lane by lane are the scalar
+    /// ones), which shares every load of A, B, D and halves the arithmetic instructions;
+    /// elsewhere it is two `c_b_g_sum`.
+    #[inline]
+    pub fn c_b_g_sum2<const K: usize>(
+        &self,
+        terms: [((f64, f64), Vec3<B>, Vec3<B>); K],
+    ) -> (Vec3<G>, Vec3<G>) {
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+        {
+            let raw = terms.map(|(sc, u, v)| (sc, u.raw(), v.raw()));
+            // SAFETY: as for `lanes_g` (an SSE2 function in an SSE2 build).
+            let (u, v) = unsafe { sse2::turned_sum2(&self.lanes_g, raw) };
+            (Vec3::from_raw(u), Vec3::from_raw(v))
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+        {
+            (
+                self.c_b_g_sum(terms.map(|(sc, u, _)| (sc, u))),
+                self.c_b_g_sum(terms.map(|(sc, _, v)| (sc, v))),
+            )
+        }
     }
     /// [`Self::c_b_g_sum`] for C_b^s (the untilted rotating layer).
     #[inline]
@@ -269,6 +310,74 @@ fn turned_sum<const K: usize>(
         m[(0, i)] * x[0] + m[(1, i)] * x[1] + m[(2, i)] * x[2]
     };
     Vector3::from_fn(|i, _| col(a, &cu, i) + col(b, &su, i) + col(d, &u, i))
+}
+
+/// [`turned_sum`] of two sets of vectors in the two lanes of SSE2 registers (see
+/// [`GeometryMatrices::c_b_g_sum2`]). SSE2 is part of the x86_64 baseline; the
+/// `target_feature` condition only excludes targets built without it, which take the scalar
+/// code.
+#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+mod sse2 {
+    use core::arch::x86_64::{
+        __m128d, _mm_add_pd, _mm_cvtsd_f64, _mm_mul_pd, _mm_set1_pd, _mm_set_pd, _mm_setzero_pd,
+        _mm_unpackhi_pd,
+    };
+    use nalgebra::{Matrix3, Vector3};
+
+    /// A 3×3 matrix entry by entry in both lanes: `m[k][i]` = [M[k, i], M[k, i]].
+    pub(super) type Lanes = [[__m128d; 3]; 3];
+
+    /// `m` as [`Lanes`].
+    #[target_feature(enable = "sse2")]
+    pub(super) fn lanes(m: &Matrix3<f64>) -> Lanes {
+        let mut l = [[_mm_setzero_pd(); 3]; 3];
+        for (k, row) in l.iter_mut().enumerate() {
+            for (i, e) in row.iter_mut().enumerate() {
+                *e = _mm_set1_pd(m[(k, i)]);
+            }
+        }
+        l
+    }
+
+    /// `turned_sum(abd, terms (s, c), u)` in lane 0 and `turned_sum(abd, terms (s, c), v)`
+    /// in lane 1, operation for operation (the accumulators start at +0.0 as there, which
+    /// is not a no-op for a −0.0 term).
+    #[target_feature(enable = "sse2")]
+    #[inline]
+    pub(super) fn turned_sum2<const K: usize>(
+        [a, b, d]: &[Lanes; 3],
+        terms: [((f64, f64), Vector3<f64>, Vector3<f64>); K],
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let z = _mm_setzero_pd();
+        let (mut cu, mut su, mut uu) = ([z; 3], [z; 3], [z; 3]);
+        for ((s, c), u, v) in terms {
+            let (s, c) = (_mm_set1_pd(s), _mm_set1_pd(c));
+            for i in 0..3 {
+                // `_mm_set_pd` takes the high lane first.
+                let x = _mm_set_pd(v[i], u[i]);
+                cu[i] = _mm_add_pd(cu[i], _mm_mul_pd(c, x));
+                su[i] = _mm_add_pd(su[i], _mm_mul_pd(s, x));
+                uu[i] = _mm_add_pd(uu[i], x);
+            }
+        }
+        let mut out = [z; 3];
+        for (i, o) in out.iter_mut().enumerate() {
+            // (Mᵀx)ᵢ = Σₖ M[k, i] xₖ, left to right as in `turned_sum`.
+            let col = |m: &Lanes, x: &[__m128d; 3]| {
+                _mm_add_pd(
+                    _mm_add_pd(_mm_mul_pd(m[0][i], x[0]), _mm_mul_pd(m[1][i], x[1])),
+                    _mm_mul_pd(m[2][i], x[2]),
+                )
+            };
+            *o = _mm_add_pd(_mm_add_pd(col(a, &cu), col(b, &su)), col(d, &uu));
+        }
+        let lo = |x: __m128d| _mm_cvtsd_f64(x);
+        let hi = |x: __m128d| _mm_cvtsd_f64(_mm_unpackhi_pd(x, x));
+        (
+            Vector3::new(lo(out[0]), lo(out[1]), lo(out[2])),
+            Vector3::new(hi(out[0]), hi(out[1]), hi(out[2])),
+        )
+    }
 }
 
 /// The means of sin θ and cos θ over θ moving linearly from θ₀ to θ₁, by the chord (see
@@ -1047,5 +1156,88 @@ mod tests {
         assert!((mean.transpose() * mean - Matrix3::identity()).norm() > 0.5 * (1.0 - k * k));
         let dwell = m.c_g_b_mean(t0, t0).matrix();
         assert!((dwell - m.c_g_b(t0).matrix()).norm() < 1e-15);
+    }
+
+    /// `c_b_g_sum2` returns each of its two sums with the bits `c_b_g_sum` gives it alone
+    /// (on x86_64 it runs them in SSE2 lanes): exact equality over 3000 random geometries
+    /// (tilts up to 0.5 rad, so that no entry of A, B, D is special; one in eight coincident
+    /// frames) with one and three terms of random magnitudes (10⁻⁸ to 10⁸, as increments of
+    /// both kinds), signed zeros among the components and the sines, and every fourth single
+    /// term a zero increment. Bit equality is the claim; the test can fail: the same sums
+    /// regrouped, Aᵀ(Σcu) + (Bᵀ(Σsu) + Dᵀ(Σu)), differ in some last bit for these inputs,
+    /// and sums started from the first term instead of +0.0 give −0.0 for the zero
+    /// increments on coincident frames (both checked by hand on the SSE2 code).
+    #[test]
+    fn the_paired_turned_sum_is_two_single_ones_bit_for_bit() {
+        let mut rng = crate::rng::Stream::new(11, 0);
+        // A normal draw times 10^±8, one in eight a zero of its sign.
+        let r = |rng: &mut crate::rng::Stream| {
+            let x = rng.normal() * libm::pow(10.0, 8.0 * (2.0 * rng.uniform() - 1.0));
+            if rng.uniform() < 0.125 {
+                0.0_f64.copysign(x)
+            } else {
+                x
+            }
+        };
+        let bits = |v: Vec3<G>| v.raw().map(f64::to_bits);
+        let mut regrouped_differs = false;
+        for case in 0..3000 {
+            let mut angle = || 0.5 * (2.0 * rng.uniform() - 1.0);
+            let mut geometry = Geometry {
+                tilt_gs: [angle(), angle(), angle()],
+                tilt_sf: [angle(), angle(), angle()],
+                fixed_to_body: [angle(), angle(), angle()],
+            };
+            if case % 8 == 0 {
+                // Coincident frames: A, B, D of zeros and ones, whose products of zero
+                // increments keep the signs of the sums' zeros.
+                geometry = Geometry::nominal();
+            }
+            let m = geometry.matrices();
+            let mut term = || {
+                // sin θ of a zero θ is that zero, sign and all.
+                let sc = crate::math::sin_cos(r(&mut rng) * 1e-8);
+                let mut v = || Vec3::<B>::new(r(&mut rng), r(&mut rng), r(&mut rng));
+                (sc, v(), v())
+            };
+            let mut one = [term()];
+            if case % 4 == 0 {
+                // Zero increments: the sums' +0.0 start decides the signs of the zeros.
+                one[0].1 = Vec3::new(-0.0, -0.0, -0.0);
+                one[0].2 = Vec3::new(0.0, -0.0, 0.0);
+            }
+            let three = [term(), term(), term()];
+            let (u1, v1) = m.c_b_g_sum2(one);
+            assert_eq!(
+                bits(u1),
+                bits(m.c_b_g_sum(one.map(|(sc, u, _)| (sc, u)))),
+                "{case}"
+            );
+            assert_eq!(
+                bits(v1),
+                bits(m.c_b_g_sum(one.map(|(sc, _, v)| (sc, v)))),
+                "{case}"
+            );
+            let (u3, v3) = m.c_b_g_sum2(three);
+            let single_u = m.c_b_g_sum(three.map(|(sc, u, _)| (sc, u)));
+            assert_eq!(bits(u3), bits(single_u), "{case}");
+            assert_eq!(
+                bits(v3),
+                bits(m.c_b_g_sum(three.map(|(sc, _, v)| (sc, v)))),
+                "{case}"
+            );
+            let (mut cu, mut su, mut uu) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+            for ((s, c), u, _) in three {
+                cu += u.raw() * c;
+                su += u.raw() * s;
+                uu += u.raw();
+            }
+            let regrouped = m.a.transpose() * cu + (m.b.transpose() * su + m.d.transpose() * uu);
+            regrouped_differs |= bits(Vec3::from_raw(regrouped)) != bits(single_u);
+        }
+        assert!(
+            regrouped_differs,
+            "the inputs never tell a regrouped sum apart"
+        );
     }
 }

@@ -471,8 +471,14 @@ impl TurntableImu {
         let accel_on_s = self.tilted == TiltedSensors::Gyros;
         let th0 = self.angle_at(t0);
         let th1 = self.angle_at(t1);
+        let both_on_g = gyro && accel && !accel_on_s;
         if th0 == th1 {
             let sc0 = self.sin_cos(th0);
+            if both_on_g {
+                (li.dtheta_g, li.dv_g) =
+                    self.geo.c_b_g_sum2([(sc0, iv.delta_theta_b, iv.delta_v_b)]);
+                return li;
+            }
             if gyro {
                 li.dtheta_g = self.geo.c_b_g_sum([(sc0, iv.delta_theta_b)]);
             }
@@ -493,6 +499,15 @@ impl TurntableImu {
                 let (u0, u1) = (x0 * w, x1 * w);
                 [(sc0, u0), (sc1, u1), (scm, delta - u0 - u1)]
             };
+            if both_on_g {
+                let g = simpson(iv.delta_theta_b, iv.omega_ib_b);
+                let a = simpson(iv.delta_v_b, iv.f_b);
+                let terms = [0, 1, 2].map(|j| (g[j].0, g[j].1, a[j].1));
+                let (dtheta_g, dv_g) = self.geo.c_b_g_sum2(terms);
+                li.dtheta_g = dtheta_g + self.spin_g * (th1 - th0);
+                li.dv_g = dv_g;
+                return li;
+            }
             if gyro {
                 let terms = simpson(iv.delta_theta_b, iv.omega_ib_b);
                 li.dtheta_g = self.geo.c_b_g_sum(terms) + self.spin_g * (th1 - th0);

@@ -440,7 +440,19 @@ impl TurntableImu {
 
     /// The true increments of the two layers over the interval ending at `iv.end.t`; the
     /// angular ones only if `gyro`, the velocity ones only if `accel` (zero otherwise).
+    #[inline(never)]
     fn layer_increments(&mut self, iv: &TruthInterval, gyro: bool, accel: bool) -> LayerIncrements {
+        self.layer_increments_inline(iv, gyro, accel)
+    }
+
+    /// [`Self::layer_increments`] inline (the physical mode's `sense`, every sample).
+    #[inline(always)]
+    fn layer_increments_inline(
+        &mut self,
+        iv: &TruthInterval,
+        gyro: bool,
+        accel: bool,
+    ) -> LayerIncrements {
         let t1 = iv.end.t;
         let t0 = iv.t_start;
         let mut li = LayerIncrements {
@@ -500,10 +512,14 @@ impl TurntableImu {
                 [(sc0, u0), (sc1, u1), (scm, delta - u0 - u1)]
             };
             if both_on_g {
-                let g = simpson(iv.delta_theta_b, iv.omega_ib_b);
-                let a = simpson(iv.delta_v_b, iv.f_b);
-                let terms = [0, 1, 2].map(|j| (g[j].0, g[j].1, a[j].1));
-                let (dtheta_g, dv_g) = self.geo.c_b_g_sum2(terms);
+                let [w0, _, w1] = iv.omega_ib_b;
+                let [f0, _, f1] = iv.f_b;
+                let (dtheta_g, dv_g) = self.geo.c_b_g_simpson2(
+                    [sc0, sc1, scm],
+                    w,
+                    [iv.delta_theta_b, w0, w1],
+                    [iv.delta_v_b, f0, f1],
+                );
                 li.dtheta_g = dtheta_g + self.spin_g * (th1 - th0);
                 li.dv_g = dv_g;
                 return li;
@@ -528,7 +544,7 @@ impl TurntableImu {
     }
 
     /// The true inputs along each sensor's nominal axis and its (misaligned) sensitive axis.
-    #[inline]
+    #[inline(always)]
     fn inputs(&self, li: &LayerIncrements) -> ([f64; 3], [f64; 3], [f64; 3], [f64; 3]) {
         let mut nominal_g = [0.0; 3];
         let mut nominal_a = [0.0; 3];
@@ -559,7 +575,7 @@ impl TurntableImu {
 
     /// Physical mode: the six sensors' outputs and the encoder readings.
     pub fn sense(&mut self, iv: &TruthInterval) -> RawImu {
-        let li = self.layer_increments(iv, true, true);
+        let li = self.layer_increments_inline(iv, true, true);
         let (_, _, along_g, along_a) = self.inputs(&li);
         let mut out = RawImu::default();
         for k in 0..3 {

@@ -228,6 +228,38 @@ impl GeometryMatrices {
             )
         }
     }
+    /// The Simpson rule of an interval for two sets of body increments at once: for each of
+    /// `p` and `q`, (Δ, x₀, x₁) = (the interval's increment, the rate or specific force at
+    /// its start and at its end), [`Self::c_b_g_sum`] of the terms (sc₀, w x₀), (sc₁, w x₁),
+    /// (sc_m, Δ − w x₀ − w x₁), `sc` = [sc₀, sc₁, sc_m] the sines and cosines of the table
+    /// angle at the start, the end and the middle, `w` = T/6. The terms are formed and
+    /// summed lane by lane as in [`Self::c_b_g_sum2`], so each result has the bits of the
+    /// scalar code.
+    #[inline]
+    pub fn c_b_g_simpson2(
+        &self,
+        sc: [(f64, f64); 3],
+        w: f64,
+        p: [Vec3<B>; 3],
+        q: [Vec3<B>; 3],
+    ) -> (Vec3<G>, Vec3<G>) {
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+        {
+            // SAFETY: as for `lanes_g` (an SSE2 function in an SSE2 build).
+            let (u, v) = unsafe {
+                sse2::simpson2(&self.lanes_g, sc, w, p.map(|x| x.raw()), q.map(|x| x.raw()))
+            };
+            (Vec3::from_raw(u), Vec3::from_raw(v))
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+        {
+            let terms = |[delta, x0, x1]: [Vec3<B>; 3]| {
+                let (u0, u1) = (x0 * w, x1 * w);
+                [(sc[0], u0), (sc[1], u1), (sc[2], delta - u0 - u1)]
+            };
+            (self.c_b_g_sum(terms(p)), self.c_b_g_sum(terms(q)))
+        }
+    }
     /// [`Self::c_b_g_sum`] for C_b^s (the untilted rotating layer).
     #[inline]
     pub fn c_b_s_sum<const K: usize>(&self, terms: [((f64, f64), Vec3<B>); K]) -> Vec3<S> {
@@ -320,7 +352,7 @@ fn turned_sum<const K: usize>(
 mod sse2 {
     use core::arch::x86_64::{
         __m128d, _mm_add_pd, _mm_cvtsd_f64, _mm_mul_pd, _mm_set1_pd, _mm_set_pd, _mm_setzero_pd,
-        _mm_unpackhi_pd,
+        _mm_sub_pd, _mm_unpackhi_pd,
     };
     use nalgebra::{Matrix3, Vector3};
 
@@ -339,25 +371,43 @@ mod sse2 {
         l
     }
 
-    /// `turned_sum(abd, terms (s, c), u)` in lane 0 and `turned_sum(abd, terms (s, c), v)`
-    /// in lane 1, operation for operation (the accumulators start at +0.0 as there, which
-    /// is not a no-op for a −0.0 term).
+    /// A pair of vectors as lanes: component i of `u` in lane 0 and of `v` in lane 1.
     #[target_feature(enable = "sse2")]
     #[inline]
-    pub(super) fn turned_sum2<const K: usize>(
+    fn pair(u: &Vector3<f64>, v: &Vector3<f64>) -> [__m128d; 3] {
+        // `_mm_set_pd` takes the high lane first.
+        [0, 1, 2].map(|i| _mm_set_pd(v[i], u[i]))
+    }
+
+    /// Lane 0 and lane 1 of three components as two vectors.
+    #[target_feature(enable = "sse2")]
+    #[inline]
+    fn unpair(x: [__m128d; 3]) -> (Vector3<f64>, Vector3<f64>) {
+        let lo = |x: __m128d| _mm_cvtsd_f64(x);
+        let hi = |x: __m128d| _mm_cvtsd_f64(_mm_unpackhi_pd(x, x));
+        (
+            Vector3::new(lo(x[0]), lo(x[1]), lo(x[2])),
+            Vector3::new(hi(x[0]), hi(x[1]), hi(x[2])),
+        )
+    }
+
+    /// `turned_sum` lane by lane for terms ((s, c), x) whose vectors x are lane pairs,
+    /// operation for operation (the accumulators start at +0.0 as there, which is not a
+    /// no-op for a −0.0 term).
+    #[target_feature(enable = "sse2")]
+    #[inline]
+    fn turned_lanes<const K: usize>(
         [a, b, d]: &[Lanes; 3],
-        terms: [((f64, f64), Vector3<f64>, Vector3<f64>); K],
-    ) -> (Vector3<f64>, Vector3<f64>) {
+        terms: [((f64, f64), [__m128d; 3]); K],
+    ) -> [__m128d; 3] {
         let z = _mm_setzero_pd();
         let (mut cu, mut su, mut uu) = ([z; 3], [z; 3], [z; 3]);
-        for ((s, c), u, v) in terms {
+        for ((s, c), x) in terms {
             let (s, c) = (_mm_set1_pd(s), _mm_set1_pd(c));
             for i in 0..3 {
-                // `_mm_set_pd` takes the high lane first.
-                let x = _mm_set_pd(v[i], u[i]);
-                cu[i] = _mm_add_pd(cu[i], _mm_mul_pd(c, x));
-                su[i] = _mm_add_pd(su[i], _mm_mul_pd(s, x));
-                uu[i] = _mm_add_pd(uu[i], x);
+                cu[i] = _mm_add_pd(cu[i], _mm_mul_pd(c, x[i]));
+                su[i] = _mm_add_pd(su[i], _mm_mul_pd(s, x[i]));
+                uu[i] = _mm_add_pd(uu[i], x[i]);
             }
         }
         let mut out = [z; 3];
@@ -371,12 +421,41 @@ mod sse2 {
             };
             *o = _mm_add_pd(_mm_add_pd(col(a, &cu), col(b, &su)), col(d, &uu));
         }
-        let lo = |x: __m128d| _mm_cvtsd_f64(x);
-        let hi = |x: __m128d| _mm_cvtsd_f64(_mm_unpackhi_pd(x, x));
-        (
-            Vector3::new(lo(out[0]), lo(out[1]), lo(out[2])),
-            Vector3::new(hi(out[0]), hi(out[1]), hi(out[2])),
-        )
+        out
+    }
+
+    /// `turned_sum(abd, terms (s, c), u)` in lane 0 and `turned_sum(abd, terms (s, c), v)`
+    /// in lane 1.
+    #[target_feature(enable = "sse2")]
+    #[inline]
+    pub(super) fn turned_sum2<const K: usize>(
+        abd: &[Lanes; 3],
+        terms: [((f64, f64), Vector3<f64>, Vector3<f64>); K],
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        unpair(turned_lanes(
+            abd,
+            terms.map(|(sc, u, v)| (sc, pair(&u, &v))),
+        ))
+    }
+
+    /// [`super::GeometryMatrices::c_b_g_simpson2`] in lanes: the Simpson terms of `p` in
+    /// lane 0 and of `q` in lane 1, each (Δ, x₀, x₁), formed lane by lane as the scalar
+    /// code forms them.
+    #[target_feature(enable = "sse2")]
+    #[inline]
+    pub(super) fn simpson2(
+        abd: &[Lanes; 3],
+        [sc0, sc1, scm]: [(f64, f64); 3],
+        w: f64,
+        p: [Vector3<f64>; 3],
+        q: [Vector3<f64>; 3],
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let w = _mm_set1_pd(w);
+        let (delta, x0, x1) = (pair(&p[0], &q[0]), pair(&p[1], &q[1]), pair(&p[2], &q[2]));
+        let u0 = x0.map(|x| _mm_mul_pd(x, w));
+        let u1 = x1.map(|x| _mm_mul_pd(x, w));
+        let um = [0, 1, 2].map(|i| _mm_sub_pd(_mm_sub_pd(delta[i], u0[i]), u1[i]));
+        unpair(turned_lanes(abd, [(sc0, u0), (sc1, u1), (scm, um)]))
     }
 }
 
@@ -1159,7 +1238,8 @@ mod tests {
     }
 
     /// `c_b_g_sum2` returns each of its two sums with the bits `c_b_g_sum` gives it alone
-    /// (on x86_64 it runs them in SSE2 lanes): exact equality over 3000 random geometries
+    /// (on x86_64 it runs them in SSE2 lanes), and `c_b_g_simpson2` those of `c_b_g_sum` on
+    /// the Simpson terms formed in scalar code: exact equality over 3000 random geometries
     /// (tilts up to 0.5 rad, so that no entry of A, B, D is special; one in eight coincident
     /// frames) with one and three terms of random magnitudes (10⁻⁸ to 10⁸, as increments of
     /// both kinds), signed zeros among the components and the sines, and every fourth single
@@ -1168,7 +1248,7 @@ mod tests {
     /// and sums started from the first term instead of +0.0 give −0.0 for the zero
     /// increments on coincident frames (both checked by hand on the SSE2 code).
     #[test]
-    fn the_paired_turned_sum_is_two_single_ones_bit_for_bit() {
+    fn the_paired_turned_sums_are_two_single_ones_bit_for_bit() {
         let mut rng = crate::rng::Stream::new(11, 0);
         // A normal draw times 10^±8, one in eight a zero of its sign.
         let r = |rng: &mut crate::rng::Stream| {
@@ -1226,6 +1306,17 @@ mod tests {
                 bits(m.c_b_g_sum(three.map(|(sc, _, v)| (sc, v)))),
                 "{case}"
             );
+            // The Simpson form: (Δ, x₀, x₁) of each set, the weight T/6 of a 50-1000 Hz IMU.
+            let w = (1.0 + 19.0 * rng.uniform()) * 1e-3 / 6.0;
+            let (p, q) = ([0, 1, 2].map(|j| three[j].1), [0, 1, 2].map(|j| three[j].2));
+            let sc = [0, 1, 2].map(|j| three[j].0);
+            let (ps, qs) = m.c_b_g_simpson2(sc, w, p, q);
+            let simpson = |[delta, x0, x1]: [Vec3<B>; 3]| {
+                let (u0, u1) = (x0 * w, x1 * w);
+                [(sc[0], u0), (sc[1], u1), (sc[2], delta - u0 - u1)]
+            };
+            assert_eq!(bits(ps), bits(m.c_b_g_sum(simpson(p))), "{case}");
+            assert_eq!(bits(qs), bits(m.c_b_g_sum(simpson(q))), "{case}");
             let (mut cu, mut su, mut uu) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
             for ((s, c), u, _) in three {
                 cu += u.raw() * c;

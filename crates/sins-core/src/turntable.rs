@@ -137,6 +137,10 @@ impl GeometryMatrices {
     }
 }
 
+/// One term of [`GeometryMatrices::c_b_g_sum2`]: (sin θ, cos θ) and the two body vectors
+/// that C_b^g(θ) turns.
+pub type TurnedPair = ((f64, f64), Vec3<B>, Vec3<B>);
+
 /// The constant matrices of a geometry, so that the per-sample work is one sine and cosine.
 #[derive(Clone, Copy, Debug)]
 pub struct GeometryMatrices {
@@ -209,10 +213,7 @@ impl GeometryMatrices {
     /// ones), which shares every load of A, B, D and halves the arithmetic instructions;
     /// elsewhere it is two `c_b_g_sum`.
     #[inline]
-    pub fn c_b_g_sum2<const K: usize>(
-        &self,
-        terms: [((f64, f64), Vec3<B>, Vec3<B>); K],
-    ) -> (Vec3<G>, Vec3<G>) {
+    pub fn c_b_g_sum2<const K: usize>(&self, terms: [TurnedPair; K]) -> (Vec3<G>, Vec3<G>) {
         #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
         {
             let raw = terms.map(|(sc, u, v)| (sc, u.raw(), v.raw()));
@@ -359,6 +360,9 @@ mod sse2 {
     /// A 3×3 matrix entry by entry in both lanes: `m[k][i]` = [M[k, i], M[k, i]].
     pub(super) type Lanes = [[__m128d; 3]; 3];
 
+    /// A [`super::TurnedPair`] on plain vectors.
+    type RawPair = ((f64, f64), Vector3<f64>, Vector3<f64>);
+
     /// `m` as [`Lanes`].
     #[target_feature(enable = "sse2")]
     pub(super) fn lanes(m: &Matrix3<f64>) -> Lanes {
@@ -430,7 +434,7 @@ mod sse2 {
     #[inline]
     pub(super) fn turned_sum2<const K: usize>(
         abd: &[Lanes; 3],
-        terms: [((f64, f64), Vector3<f64>, Vector3<f64>); K],
+        terms: [RawPair; K],
     ) -> (Vector3<f64>, Vector3<f64>) {
         unpair(turned_lanes(
             abd,

@@ -36,7 +36,7 @@ use crate::frames::{LinearMap, Rot, Vec3, B, F, G, R, S};
 use crate::gimbal::{Angle, ChainMatrices};
 use crate::math::{gauss_legendre_4, SinCosNear};
 use crate::scheme::AxisProfile;
-use crate::sensor::{sensitive_axis, ImuErrors, ImuModel, SensorErrors, SensorModel};
+use crate::sensor::{sensitive_axis, ImuErrors, ImuModel, SensorErrors};
 use crate::truth::TruthInterval;
 use crate::turntable::{Encoder, GeometryMatrices, Structure, TiltedSensors, TurntableConfig};
 use nalgebra::Vector3;
@@ -577,15 +577,14 @@ impl TurntableImu {
     pub fn sense(&mut self, iv: &TruthInterval) -> RawImu {
         let li = self.layer_increments_inline(iv, true, true);
         let (_, _, along_g, along_a) = self.inputs(&li);
-        let mut out = RawImu::default();
-        for k in 0..3 {
-            out.gyro[k] = self.sensors.gyro[k].measure(along_g[k]);
-            out.accel[k] = self.sensors.accel[k].measure(along_a[k]);
-        }
+        let (gyro, accel) = self.sensors.measure(along_g, along_a);
         let [r0, r1] = self.interval_readings(iv);
-        out.encoder = [r0.inner_rad, r1.inner_rad];
-        out.encoder_outer = [r0.outer_rad, r1.outer_rad];
-        out
+        RawImu {
+            gyro,
+            accel,
+            encoder: [r0.inner_rad, r1.inner_rad],
+            encoder_outer: [r0.outer_rad, r1.outer_rad],
+        }
     }
 
     /// The encoder readings at the start and the end of `iv`: [`Self::readings`] at both,
@@ -714,7 +713,7 @@ impl TurntableImu {
         let li = self.layer_increments(iv, self.input_dependent[0], self.input_dependent[1]);
         let (nom_g, nom_a, along_g, along_a) = self.inputs(&li);
         // Each sensor's error = its output − the true increment along its nominal axis.
-        let err = |m: &mut SensorModel, along: f64, nominal: f64| m.measure(along) - nominal;
+        let (out_g, out_a) = self.sensors.measure(along_g, along_a);
         let mut p = EquivalentParts {
             gyro_rot: Vector3::zeros(),
             accel_rot: Vector3::zeros(),
@@ -728,8 +727,7 @@ impl TurntableImu {
             along: [0.0; 6],
         };
         for k in 0..3 {
-            let dg = err(&mut self.sensors.gyro[k], along_g[k], nom_g[k]);
-            let da = err(&mut self.sensors.accel[k], along_a[k], nom_a[k]);
+            let (dg, da) = (out_g[k] - nom_g[k], out_a[k] - nom_a[k]);
             (p.nominal[k], p.nominal[k + 3]) = (nom_g[k], nom_a[k]);
             (p.along[k], p.along[k + 3]) = (along_g[k], along_a[k]);
             if self.on_rotating_layer(k) {

@@ -282,14 +282,24 @@ impl SensorModel {
     /// The stochastic terms of [`Self::measure`], out of line so that the ideal and
     /// deterministic path stays a single multiply-add.
     #[inline(never)]
-    fn add_noise(&mut self, mut y: f64) -> f64 {
+    fn add_noise(&mut self, y: f64) -> f64 {
+        self.noise_terms(y)
+    }
+
+    /// The body of [`Self::add_noise`], for [`ImuModel::measure`] to take inline.
+    #[inline(always)]
+    fn noise_terms(&mut self, mut y: f64) -> f64 {
+        // Each draw first: the arithmetic after it is the same, and fewer values live across
+        // the draw (whose buffer refill is a call) to be saved on the stack.
         if self.gm_on {
+            let n = self.gm_stream.normal();
             y += self.gm * self.dt;
-            self.gm = self.gm_phi * self.gm + self.gm_drive * self.gm_stream.normal();
+            self.gm = self.gm_phi * self.gm + self.gm_drive * n;
         }
         if self.rw_on {
+            let n = self.rw_stream.normal();
             y += self.rw * self.dt;
-            self.rw += self.rw_drive * self.rw_stream.normal();
+            self.rw += self.rw_drive * n;
         }
         if self.white_on {
             y += self.white_sd * self.white_stream.normal();
@@ -341,19 +351,45 @@ impl ImuModel {
 
     /// Measures one interval: `dtheta` are the true angle increments along the three gyros'
     /// sensitive axes (rad), `dv` the true velocity increments along the accelerometers'
-    /// (m/s). Returns the measured (Δθ̃, Δṽ).
+    /// (m/s). Returns the measured (Δθ̃, Δṽ), each sensor's [`SensorModel::measure`].
     #[inline]
     pub fn measure(&mut self, dtheta: [f64; 3], dv: [f64; 3]) -> ([f64; 3], [f64; 3]) {
+        let det = |m: &SensorModel, x: f64| m.scale * x + m.bias_dt;
+        let [g0, g1, g2] = &self.gyro;
+        let [a0, a1, a2] = &self.accel;
+        let mut y = [
+            [det(g0, dtheta[0]), det(g1, dtheta[1]), det(g2, dtheta[2])],
+            [det(a0, dv[0]), det(a1, dv[1]), det(a2, dv[2])],
+        ];
+        if self.gyro.iter().chain(&self.accel).any(|m| m.noisy) {
+            self.add_noise(&mut y);
+        }
+        (y[0], y[1])
+    }
+
+    /// The stochastic terms of every noisy sensor in one call out of line: each sensor
+    /// draws from its own streams, so the order of the sensors changes no number, and one
+    /// call instead of one per sensor saves the calls' register saves and restores.
+    #[inline(never)]
+    fn add_noise(&mut self, y: &mut [[f64; 3]; 2]) {
+        // Written out: as a loop, the test and the index arithmetic per sensor cost more
+        // than the calls saved.
         let [g0, g1, g2] = &mut self.gyro;
         let [a0, a1, a2] = &mut self.accel;
-        (
-            [
-                g0.measure(dtheta[0]),
-                g1.measure(dtheta[1]),
-                g2.measure(dtheta[2]),
-            ],
-            [a0.measure(dv[0]), a1.measure(dv[1]), a2.measure(dv[2])],
-        )
+        let [[y0, y1, y2], [y3, y4, y5]] = y;
+        macro_rules! noise {
+            ($m:ident, $y:ident) => {
+                if $m.noisy {
+                    *$y = $m.noise_terms(*$y);
+                }
+            };
+        }
+        noise!(g0, y0);
+        noise!(g1, y1);
+        noise!(g2, y2);
+        noise!(a0, y3);
+        noise!(a1, y4);
+        noise!(a2, y5);
     }
 }
 

@@ -102,6 +102,11 @@ pub struct TurntableImu {
     /// (t, θ) (NaN: none yet): an interval's start is the previous interval's end, and the
     /// encoder reading and the equivalent mode's matrices want the ends' angles again.
     angles: [(f64, f64); 2],
+    /// The same for the outer axis (dual-axis tables).
+    outer_angles: [(f64, f64); 2],
+    /// Dual-axis table: the last interval's end and both angles there with their sines and
+    /// cosines (outer, inner) (NaN: none yet), the next interval's start.
+    dual_end: (f64, (Angle, Angle)),
     /// The table angle's sine and cosine, tracked from interval to interval.
     near: SinCosNear,
     /// The last interval's end and the encoder readings there: the next interval's start
@@ -177,6 +182,8 @@ impl TurntableImu {
         Self {
             trig: [(f64::NAN, 0.0, 0.0); 2],
             angles: [(f64::NAN, 0.0); 2],
+            outer_angles: [(f64::NAN, 0.0); 2],
+            dual_end: (f64::NAN, (Angle::new(0.0), Angle::new(0.0))),
             near: SinCosNear::new(),
             end_readings: (f64::NAN, TableReading::default()),
             commanded_exact,
@@ -269,12 +276,13 @@ impl TurntableImu {
         let Some(d) = self.dual.as_mut() else {
             return false;
         };
-        let m = 0.5 * (t0 + t1);
-        if !(d.motion.is_uniform_on(t0, t1) && d.motion.rate(m) == 0.0 && d.motion.accel(m) == 0.0)
-        {
+        if !d.motion.is_uniform_on(t0, t1) {
             return false;
         }
-        let theta_o = d.motion.angle(m);
+        let (theta_o, rate, accel) = d.motion.state(0.5 * (t0 + t1));
+        if !(rate == 0.0 && accel == 0.0) {
+            return false;
+        }
         if theta_o != d.geo_outer {
             self.geo = GeometryMatrices::with_carrier(d.chain.carrier_b(theta_o), d.c_f_b, d.c_g_s);
             d.geo_outer = theta_o;
@@ -307,10 +315,12 @@ impl TurntableImu {
     /// (Δθ^g, Δv^g). The body part by the Simpson rule on the turning C_b^g, as on a single
     /// axis; the table part exactly, stretch by stretch: C_s^g e_z Δθ_i + ∫ C_o^g u dθ_o,
     /// the outer axis's direction in g averaged over θ_i on each stretch.
+    /// `ends` are (outer, inner) at the interval's start and end ([`Self::dual_ends`]).
     fn dual_increments(
         &self,
         d: &DualTable,
         iv: &TruthInterval,
+        [(o0, i0), (o1, i1)]: [(Angle, Angle); 2],
         scratch: &mut [alloc::vec::Vec<f64>; 2],
     ) -> (Vec3<G>, Vec3<G>) {
         let t1 = iv.end.t;
@@ -322,7 +332,10 @@ impl TurntableImu {
                 Angle::new(self.motion.angle(t)),
             )
         };
-        let ((o0, i0), (om, im), (o1, i1)) = (at(t0), at(tm), at(t1));
+        // Both axes at the middle, angles with rates and accelerations (one search each).
+        let (theta_om, _, accel_om) = d.motion.state(tm);
+        let (theta_im, rate_im, accel_im) = self.motion.state(tm);
+        let (om, im) = (Angle::new(theta_om), Angle::new(theta_im));
         let c0 = d.chain.c_g_b_sc(o0.sc, i0.sc).transpose().matrix();
         let cm = d.chain.c_g_b_sc(om.sc, im.sc).transpose().matrix();
         let c1 = d.chain.c_g_b_sc(o1.sc, i1.sc).transpose().matrix();
@@ -343,11 +356,22 @@ impl TurntableImu {
             let mut a = (o0, i0);
             for pair in cuts.windows(2) {
                 let (ta, tb) = (pair[0], pair[1]);
-                let b = at(tb);
+                // The last cut is t1 itself.
+                let b = if tb.to_bits() == t1.to_bits() {
+                    (o1, i1)
+                } else {
+                    at(tb)
+                };
                 if b.0.rad != a.0.rad {
                     let m = 0.5 * (ta + tb);
-                    let inner_still = self.motion.rate(m) == 0.0 && self.motion.accel(m) == 0.0;
-                    if inner_still || (self.motion.accel(m) == 0.0 && d.motion.accel(m) == 0.0) {
+                    // A stretch that is the whole interval has its middle at tm.
+                    let ((_, rate_i, accel_i), accel_o) = if m.to_bits() == tm.to_bits() {
+                        ((theta_im, rate_im, accel_im), accel_om)
+                    } else {
+                        (self.motion.state(m), d.motion.accel(m))
+                    };
+                    let inner_still = rate_i == 0.0 && accel_i == 0.0;
+                    if inner_still || (accel_i == 0.0 && accel_o == 0.0) {
                         // Exact: the outer axis stands in g, or both angles move linearly.
                         table += d.chain.outer_axis_g_mean(a.1, b.1) * (b.0.rad - a.0.rad);
                     } else {
@@ -365,11 +389,13 @@ impl TurntableImu {
     }
 
     /// Dual-axis table: ∫ C_g^b dt / T over [t0, t1], exact stretch by stretch.
+    /// `ends` as for [`Self::dual_increments`].
     fn dual_mean_c_g_b(
         &self,
         d: &DualTable,
         t0: f64,
         t1: f64,
+        ends: [(Angle, Angle); 2],
         scratch: &mut [alloc::vec::Vec<f64>; 2],
     ) -> LinearMap<G, B> {
         let at = |t: f64| {
@@ -382,15 +408,19 @@ impl TurntableImu {
         let m = 0.5 * (t0 + t1);
         if uniform && self.motion.accel(m) == 0.0 && d.motion.accel(m) == 0.0 {
             // The common case: one stretch, both angles linear (no allocation).
-            let (a, b) = (at(t0), at(t1));
+            let [a, b] = ends;
             return d.chain.c_g_b_mean(a.0, b.0, a.1, b.1);
         }
         let cuts = self.dual_cuts(d, t0, t1, scratch);
         let mut acc = nalgebra::Matrix3::zeros();
-        let mut a = at(t0);
+        let mut a = ends[0];
         for pair in cuts.windows(2) {
             let (ta, tb) = (pair[0], pair[1]);
-            let b = at(tb);
+            let b = if tb.to_bits() == t1.to_bits() {
+                ends[1]
+            } else {
+                at(tb)
+            };
             let m = 0.5 * (ta + tb);
             if self.motion.accel(m) == 0.0 && d.motion.accel(m) == 0.0 {
                 acc += d.chain.c_g_b_mean(a.0, b.0, a.1, b.1).matrix() * (tb - ta);
@@ -422,6 +452,38 @@ impl TurntableImu {
         let theta = self.motion.angle(t);
         self.angles = [self.angles[1], (t, theta)];
         theta
+    }
+
+    /// The true outer-axis angle at `t`, rad ([`Self::outer_angle`]), remembered as
+    /// [`Self::angle_at`] remembers the inner one.
+    #[inline]
+    fn outer_angle_at(&mut self, t: f64) -> f64 {
+        let Some(d) = self.dual.as_ref() else {
+            return 0.0;
+        };
+        for &(ta, theta) in &self.outer_angles {
+            if ta.to_bits() == t.to_bits() {
+                return theta;
+            }
+        }
+        let theta = d.motion.angle(t);
+        self.outer_angles = [self.outer_angles[1], (t, theta)];
+        theta
+    }
+
+    /// Dual-axis table: (outer, inner) with their sines and cosines at `t0` and `t1`, the
+    /// start's taken from the previous interval's end when it is the same instant (an
+    /// [`Angle`] is a function of its angle alone).
+    fn dual_ends(&mut self, t0: f64, t1: f64) -> [(Angle, Angle); 2] {
+        let at =
+            |s: &mut Self, t: f64| (Angle::new(s.outer_angle_at(t)), Angle::new(s.angle_at(t)));
+        let start = match self.dual_end {
+            (t, e) if t.to_bits() == t0.to_bits() => e,
+            _ => at(self, t0),
+        };
+        let end = at(self, t1);
+        self.dual_end = (t1, end);
+        [start, end]
     }
 
     /// (sin θ, cos θ) of a table angle, tracked by [`SinCosNear`] and remembered for the next
@@ -472,9 +534,11 @@ impl TurntableImu {
             return li;
         }
         let still = self.outer_still(t0, t1);
-        if let Some(d) = self.dual.as_ref().filter(|_| !still) {
+        if self.dual.is_some() && !still {
+            let ends = self.dual_ends(t0, t1);
+            let d = self.dual.as_ref().expect("a dual-axis table");
             let mut scratch = core::mem::take(&mut self.cuts);
-            let (dtheta_g, dv_g) = self.dual_increments(d, iv, &mut scratch);
+            let (dtheta_g, dv_g) = self.dual_increments(d, iv, ends, &mut scratch);
             self.cuts = scratch;
             li.dtheta_g = dtheta_g;
             li.dv_g = dv_g;
@@ -611,8 +675,20 @@ impl TurntableImu {
         let theta = self.angle_at(t);
         TableReading {
             inner_rad: self.encoder.read(theta),
-            outer_rad: self.outer_encoder_angle(t),
+            outer_rad: if self.dual.is_some() {
+                self.outer_reading_at(t)
+            } else {
+                0.0
+            },
         }
+    }
+
+    /// Dual-axis table: the outer encoder's reading at `t` ([`Self::outer_encoder_angle`])
+    /// through [`Self::outer_angle_at`] (out of line, as the rest of the dual-axis work).
+    #[inline(never)]
+    fn outer_reading_at(&mut self, t: f64) -> f64 {
+        let theta = self.outer_angle_at(t);
+        self.dual.as_ref().map_or(0.0, |d| d.encoder.read(theta))
     }
 
     /// What error-free sensors would output over the interval ending at `iv.end.t` (each
@@ -744,9 +820,11 @@ impl TurntableImu {
         let th1 = self.angle_at(t1);
         let turn_err = |c: &AxisProfile, a0: f64, a1: f64| (a1 - a0) - (c.angle(t1) - c.angle(t0));
         let still = self.outer_still(t0, t1);
-        if let Some(d) = self.dual.as_ref().filter(|_| !still) {
+        if self.dual.is_some() && !still {
+            let ends = self.dual_ends(t0, t1);
+            let d = self.dual.as_ref().expect("a dual-axis table");
             let mut scratch = core::mem::take(&mut self.cuts);
-            p.c_mean = self.dual_mean_c_g_b(d, t0, t1, &mut scratch);
+            p.c_mean = self.dual_mean_c_g_b(d, t0, t1, ends, &mut scratch);
             self.cuts = scratch;
             // As on one axis, the computer removes each axis's commanded turn, so each rate
             // error stays along its axis: the inner one at the mid-interval outer angle.

@@ -330,6 +330,19 @@ impl AxisProfile {
         }
     }
 
+    /// (θ(t), θ̇(t), θ̈(t)): [`Self::angle`], [`Self::rate`] and [`Self::accel`] from one
+    /// search for the segment.
+    #[inline]
+    pub fn state(&self, t: f64) -> (f64, f64, f64) {
+        match self.locate(t) {
+            None => (0.0, 0.0, 0.0),
+            Some((i, dt, a0)) => {
+                let s = &self.segments[i];
+                (a0 + s.angle_at(dt), s.rate_at(dt), s.accel_rps2)
+            }
+        }
+    }
+
     /// Whether no segment boundary lies strictly inside [t0, t1] (the acceleration is
     /// constant there; tolerance 1e-12 s as `TableMotion::is_linear_on`).
     pub fn is_uniform_on(&self, t0: f64, t1: f64) -> bool {

@@ -67,7 +67,8 @@ pub struct RawImu {
 
 /// True layer-frame increments of one interval. The rotating accelerometers' increment is
 /// `dv_g` when they sit on g (`tilted_sensors = "all"`), `dv_s` when on s (`"gyros"`); the
-/// other one stays zero.
+/// other one stays zero, as do `dtheta_f` and `dv_f` in the traditional structure (no sensor
+/// on f).
 #[derive(Clone, Copy, Debug)]
 struct LayerIncrements {
     dtheta_g: Vec3<G>,
@@ -524,10 +525,12 @@ impl TurntableImu {
             dtheta_f: Vec3::zeros(),
             dv_f: Vec3::zeros(),
         };
-        if gyro {
+        // Only the modified structure has sensors on f (its z pair).
+        let on_f = self.structure == Structure::Modified;
+        if gyro && on_f {
             li.dtheta_f = self.c_b_f * iv.delta_theta_b;
         }
-        if accel {
+        if accel && on_f {
             li.dv_f = self.c_b_f * iv.delta_v_b;
         }
         if !(gyro || accel) {

@@ -527,10 +527,11 @@ impl TurntableImu {
         };
         // Only the modified structure has sensors on f (its z pair).
         let on_f = self.structure == Structure::Modified;
-        if gyro && on_f {
+        if gyro && accel && on_f {
+            (li.dtheta_f, li.dv_f) = self.geo.c_b_f2(iv.delta_theta_b, iv.delta_v_b);
+        } else if gyro && on_f {
             li.dtheta_f = self.c_b_f * iv.delta_theta_b;
-        }
-        if accel && on_f {
+        } else if accel && on_f {
             li.dv_f = self.c_b_f * iv.delta_v_b;
         }
         if !(gyro || accel) {

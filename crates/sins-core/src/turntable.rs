@@ -130,6 +130,9 @@ impl GeometryMatrices {
             // which every x86_64 CPU has (it is the architecture's baseline).
             #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
             lanes_g: unsafe { [sse2::lanes(&a), sse2::lanes(&b), sse2::lanes(&d)] },
+            // SAFETY: as for `lanes_g`.
+            #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+            lanes_b_f: unsafe { sse2::lanes(&c_f_b.matrix().transpose()) },
             a_s: c_r_b.matrix() * p,
             b_s: c_r_b.matrix() * q,
             d_s: c_r_b.matrix() * zz,
@@ -162,6 +165,10 @@ pub struct GeometryMatrices {
     /// [`Self::c_b_g_sum2`].
     #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
     lanes_g: [sse2::Lanes; 3],
+    /// C_b^f entry by entry in both lanes (`lanes_b_f[i][j]` = C_b^f[i, j]), for
+    /// [`Self::c_b_f2`].
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    lanes_b_f: sse2::Lanes,
 }
 
 impl GeometryMatrices {
@@ -259,6 +266,23 @@ impl GeometryMatrices {
                 [(sc[0], u0), (sc[1], u1), (sc[2], delta - u0 - u1)]
             };
             (self.c_b_g_sum(terms(p)), self.c_b_g_sum(terms(q)))
+        }
+    }
+    /// (C_b^f u, C_b^f v) with the bits of nalgebra's `C_f^bᵀ * u` and `C_f^bᵀ * v`, whose
+    /// component i is (C[i,0] x₀ + C[i,1] x₁) + C[i,2] x₂ (column by column, each added to
+    /// the sum so far): on x86_64 the two products in SSE2 lanes, as [`Self::c_b_g_sum2`].
+    #[inline]
+    pub fn c_b_f2(&self, u: Vec3<B>, v: Vec3<B>) -> (Vec3<F>, Vec3<F>) {
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+        {
+            // SAFETY: as for `lanes_g` (an SSE2 function in an SSE2 build).
+            let (u, v) = unsafe { sse2::rotate2(&self.lanes_b_f, u.raw(), v.raw()) };
+            (Vec3::from_raw(u), Vec3::from_raw(v))
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+        {
+            let c_b_f = self.c_f_b.transpose();
+            (c_b_f * u, c_b_f * v)
         }
     }
     /// [`Self::c_b_g_sum`] for C_b^s (the untilted rotating layer).
@@ -440,6 +464,24 @@ mod sse2 {
             abd,
             terms.map(|(sc, u, v)| (sc, pair(&u, &v))),
         ))
+    }
+
+    /// `m u` in lane 0 and `m v` in lane 1 for `m` as [`Lanes`] by rows (`m[i][j]` =
+    /// M[i, j]), component i as (M[i,0] x₀ + M[i,1] x₁) + M[i,2] x₂.
+    #[target_feature(enable = "sse2")]
+    #[inline]
+    pub(super) fn rotate2(
+        m: &Lanes,
+        u: Vector3<f64>,
+        v: Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let x = pair(&u, &v);
+        unpair([0, 1, 2].map(|i| {
+            _mm_add_pd(
+                _mm_add_pd(_mm_mul_pd(m[i][0], x[0]), _mm_mul_pd(m[i][1], x[1])),
+                _mm_mul_pd(m[i][2], x[2]),
+            )
+        }))
     }
 
     /// [`super::GeometryMatrices::c_b_g_simpson2`] in lanes: the Simpson terms of `p` in
@@ -1242,8 +1284,9 @@ mod tests {
     }
 
     /// `c_b_g_sum2` returns each of its two sums with the bits `c_b_g_sum` gives it alone
-    /// (on x86_64 it runs them in SSE2 lanes), and `c_b_g_simpson2` those of `c_b_g_sum` on
-    /// the Simpson terms formed in scalar code: exact equality over 3000 random geometries
+    /// (on x86_64 it runs them in SSE2 lanes), `c_b_g_simpson2` those of `c_b_g_sum` on the
+    /// Simpson terms formed in scalar code, and `c_b_f2` those of nalgebra's C_b^f products:
+    /// exact equality over 3000 random geometries
     /// (tilts up to 0.5 rad, so that no entry of A, B, D is special; one in eight coincident
     /// frames) with one and three terms of random magnitudes (10⁻⁸ to 10⁸, as increments of
     /// both kinds), signed zeros among the components and the sines, and every fourth single
@@ -1321,6 +1364,12 @@ mod tests {
             };
             assert_eq!(bits(ps), bits(m.c_b_g_sum(simpson(p))), "{case}");
             assert_eq!(bits(qs), bits(m.c_b_g_sum(simpson(q))), "{case}");
+            // The fixed layer's pair against nalgebra's products.
+            let (fu, fv) = m.c_b_f2(p[0], q[0]);
+            let c_b_f = m.c_f_b.transpose();
+            let raw_bits = |v: Vector3<f64>| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
+            assert_eq!(raw_bits(fu.raw()), raw_bits((c_b_f * p[0]).raw()), "{case}");
+            assert_eq!(raw_bits(fv.raw()), raw_bits((c_b_f * q[0]).raw()), "{case}");
             let (mut cu, mut su, mut uu) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
             for ((s, c), u, _) in three {
                 cu += u.raw() * c;

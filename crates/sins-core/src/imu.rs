@@ -36,7 +36,7 @@ use crate::frames::{LinearMap, Rot, Vec3, B, F, G, R, S};
 use crate::gimbal::{Angle, ChainMatrices};
 use crate::math::{gauss_legendre_4, SinCosNear};
 use crate::scheme::AxisProfile;
-use crate::sensor::{sensitive_axis, ImuErrors, ImuModel, SensorErrors, SensorModel};
+use crate::sensor::{sensitive_axis, ImuErrors, ImuModel, SensorErrors};
 use crate::truth::TruthInterval;
 use crate::turntable::{Encoder, GeometryMatrices, Structure, TiltedSensors, TurntableConfig};
 use nalgebra::Vector3;
@@ -67,7 +67,8 @@ pub struct RawImu {
 
 /// True layer-frame increments of one interval. The rotating accelerometers' increment is
 /// `dv_g` when they sit on g (`tilted_sensors = "all"`), `dv_s` when on s (`"gyros"`); the
-/// other one stays zero.
+/// other one stays zero, as do `dtheta_f` and `dv_f` in the traditional structure (no sensor
+/// on f).
 #[derive(Clone, Copy, Debug)]
 struct LayerIncrements {
     dtheta_g: Vec3<G>,
@@ -98,6 +99,15 @@ pub struct TurntableImu {
     /// The last two table angles and their (sin, cos): an interval's start is the previous
     /// interval's end.
     trig: [(f64, f64, f64); 2],
+    /// The last two instants asked for through [`Self::angle_at`] and the table angle there,
+    /// (t, θ) (NaN: none yet): an interval's start is the previous interval's end, and the
+    /// encoder reading and the equivalent mode's matrices want the ends' angles again.
+    angles: [(f64, f64); 2],
+    /// The same for the outer axis (dual-axis tables).
+    outer_angles: [(f64, f64); 2],
+    /// Dual-axis table: the last interval's end and both angles there with their sines and
+    /// cosines (outer, inner) (NaN: none yet), the next interval's start.
+    dual_end: (f64, (Angle, Angle)),
     /// The table angle's sine and cosine, tracked from interval to interval.
     near: SinCosNear,
     /// The last interval's end and the encoder readings there: the next interval's start
@@ -110,7 +120,8 @@ pub struct TurntableImu {
     /// Scratch for the breakpoints of an interval that spans a segment boundary (taken and
     /// put back, so that no interval allocates).
     cuts: [alloc::vec::Vec<f64>; 2],
-    dt: f64,
+    /// dt/6, the Simpson rule's end weight (divided once, not per interval).
+    dt_6: f64,
     /// The outer gimbal of a dual-axis table.
     dual: Option<DualTable>,
 }
@@ -171,6 +182,9 @@ impl TurntableImu {
         ];
         Self {
             trig: [(f64::NAN, 0.0, 0.0); 2],
+            angles: [(f64::NAN, 0.0); 2],
+            outer_angles: [(f64::NAN, 0.0); 2],
+            dual_end: (f64::NAN, (Angle::new(0.0), Angle::new(0.0))),
             near: SinCosNear::new(),
             end_readings: (f64::NAN, TableReading::default()),
             commanded_exact,
@@ -188,7 +202,7 @@ impl TurntableImu {
             sensors: ImuModel::new(errors, dt_s, seed),
             axes,
             aligned,
-            dt: dt_s,
+            dt_6: dt_s / 6.0,
         }
     }
 
@@ -251,16 +265,25 @@ impl TurntableImu {
     /// single-axis matrices of the chain at that outer angle (rebuilt only when the angle
     /// changes) and returns true, so that the single-axis code, exact for this carrier, does
     /// the interval. False while the outer axis moves (and on a single-axis table).
+    #[inline]
     fn outer_still(&mut self, t0: f64, t1: f64) -> bool {
+        // The single-axis answer inline, the dual-axis work out of line.
+        self.dual.is_some() && self.outer_still_dual(t0, t1)
+    }
+
+    /// [`Self::outer_still`] on a dual-axis table.
+    #[inline(never)]
+    fn outer_still_dual(&mut self, t0: f64, t1: f64) -> bool {
         let Some(d) = self.dual.as_mut() else {
             return false;
         };
-        let m = 0.5 * (t0 + t1);
-        if !(d.motion.is_uniform_on(t0, t1) && d.motion.rate(m) == 0.0 && d.motion.accel(m) == 0.0)
-        {
+        if !d.motion.is_uniform_on(t0, t1) {
             return false;
         }
-        let theta_o = d.motion.angle(m);
+        let (theta_o, rate, accel) = d.motion.state(0.5 * (t0 + t1));
+        if !(rate == 0.0 && accel == 0.0) {
+            return false;
+        }
         if theta_o != d.geo_outer {
             self.geo = GeometryMatrices::with_carrier(d.chain.carrier_b(theta_o), d.c_f_b, d.c_g_s);
             d.geo_outer = theta_o;
@@ -293,10 +316,12 @@ impl TurntableImu {
     /// (Δθ^g, Δv^g). The body part by the Simpson rule on the turning C_b^g, as on a single
     /// axis; the table part exactly, stretch by stretch: C_s^g e_z Δθ_i + ∫ C_o^g u dθ_o,
     /// the outer axis's direction in g averaged over θ_i on each stretch.
+    /// `ends` are (outer, inner) at the interval's start and end ([`Self::dual_ends`]).
     fn dual_increments(
         &self,
         d: &DualTable,
         iv: &TruthInterval,
+        [(o0, i0), (o1, i1)]: [(Angle, Angle); 2],
         scratch: &mut [alloc::vec::Vec<f64>; 2],
     ) -> (Vec3<G>, Vec3<G>) {
         let t1 = iv.end.t;
@@ -308,11 +333,14 @@ impl TurntableImu {
                 Angle::new(self.motion.angle(t)),
             )
         };
-        let ((o0, i0), (om, im), (o1, i1)) = (at(t0), at(tm), at(t1));
+        // Both axes at the middle, angles with rates and accelerations (one search each).
+        let (theta_om, _, accel_om) = d.motion.state(tm);
+        let (theta_im, rate_im, accel_im) = self.motion.state(tm);
+        let (om, im) = (Angle::new(theta_om), Angle::new(theta_im));
         let c0 = d.chain.c_g_b_sc(o0.sc, i0.sc).transpose().matrix();
         let cm = d.chain.c_g_b_sc(om.sc, im.sc).transpose().matrix();
         let c1 = d.chain.c_g_b_sc(o1.sc, i1.sc).transpose().matrix();
-        let w = self.dt / 6.0;
+        let w = self.dt_6;
         let [w0, _, w1] = iv.omega_ib_b;
         let [f0, _, f1] = iv.f_b;
         let body = cm * iv.delta_theta_b.raw() + ((c0 - cm) * w0.raw() + (c1 - cm) * w1.raw()) * w;
@@ -329,11 +357,22 @@ impl TurntableImu {
             let mut a = (o0, i0);
             for pair in cuts.windows(2) {
                 let (ta, tb) = (pair[0], pair[1]);
-                let b = at(tb);
+                // The last cut is t1 itself.
+                let b = if tb.to_bits() == t1.to_bits() {
+                    (o1, i1)
+                } else {
+                    at(tb)
+                };
                 if b.0.rad != a.0.rad {
                     let m = 0.5 * (ta + tb);
-                    let inner_still = self.motion.rate(m) == 0.0 && self.motion.accel(m) == 0.0;
-                    if inner_still || (self.motion.accel(m) == 0.0 && d.motion.accel(m) == 0.0) {
+                    // A stretch that is the whole interval has its middle at tm.
+                    let ((_, rate_i, accel_i), accel_o) = if m.to_bits() == tm.to_bits() {
+                        ((theta_im, rate_im, accel_im), accel_om)
+                    } else {
+                        (self.motion.state(m), d.motion.accel(m))
+                    };
+                    let inner_still = rate_i == 0.0 && accel_i == 0.0;
+                    if inner_still || (accel_i == 0.0 && accel_o == 0.0) {
                         // Exact: the outer axis stands in g, or both angles move linearly.
                         table += d.chain.outer_axis_g_mean(a.1, b.1) * (b.0.rad - a.0.rad);
                     } else {
@@ -351,11 +390,13 @@ impl TurntableImu {
     }
 
     /// Dual-axis table: ∫ C_g^b dt / T over [t0, t1], exact stretch by stretch.
+    /// `ends` as for [`Self::dual_increments`].
     fn dual_mean_c_g_b(
         &self,
         d: &DualTable,
         t0: f64,
         t1: f64,
+        ends: [(Angle, Angle); 2],
         scratch: &mut [alloc::vec::Vec<f64>; 2],
     ) -> LinearMap<G, B> {
         let at = |t: f64| {
@@ -368,15 +409,19 @@ impl TurntableImu {
         let m = 0.5 * (t0 + t1);
         if uniform && self.motion.accel(m) == 0.0 && d.motion.accel(m) == 0.0 {
             // The common case: one stretch, both angles linear (no allocation).
-            let (a, b) = (at(t0), at(t1));
+            let [a, b] = ends;
             return d.chain.c_g_b_mean(a.0, b.0, a.1, b.1);
         }
         let cuts = self.dual_cuts(d, t0, t1, scratch);
         let mut acc = nalgebra::Matrix3::zeros();
-        let mut a = at(t0);
+        let mut a = ends[0];
         for pair in cuts.windows(2) {
             let (ta, tb) = (pair[0], pair[1]);
-            let b = at(tb);
+            let b = if tb.to_bits() == t1.to_bits() {
+                ends[1]
+            } else {
+                at(tb)
+            };
             let m = 0.5 * (ta + tb);
             if self.motion.accel(m) == 0.0 && d.motion.accel(m) == 0.0 {
                 acc += d.chain.c_g_b_mean(a.0, b.0, a.1, b.1).matrix() * (tb - ta);
@@ -395,6 +440,53 @@ impl TurntableImu {
         LinearMap::from_matrix(acc / (t1 - t0))
     }
 
+    /// The true table angle at `t`, rad, [`Self::table_angle`] remembered for the next call:
+    /// θ(t) is a function of t alone (the profile's locate hint changes no result), so an
+    /// instant asked for again (the same bits) gets the same bits back.
+    #[inline]
+    fn angle_at(&mut self, t: f64) -> f64 {
+        for &(ta, theta) in &self.angles {
+            if ta.to_bits() == t.to_bits() {
+                return theta;
+            }
+        }
+        let theta = self.motion.angle(t);
+        self.angles = [self.angles[1], (t, theta)];
+        theta
+    }
+
+    /// The true outer-axis angle at `t`, rad ([`Self::outer_angle`]), remembered as
+    /// [`Self::angle_at`] remembers the inner one.
+    #[inline]
+    fn outer_angle_at(&mut self, t: f64) -> f64 {
+        let Some(d) = self.dual.as_ref() else {
+            return 0.0;
+        };
+        for &(ta, theta) in &self.outer_angles {
+            if ta.to_bits() == t.to_bits() {
+                return theta;
+            }
+        }
+        let theta = d.motion.angle(t);
+        self.outer_angles = [self.outer_angles[1], (t, theta)];
+        theta
+    }
+
+    /// Dual-axis table: (outer, inner) with their sines and cosines at `t0` and `t1`, the
+    /// start's taken from the previous interval's end when it is the same instant (an
+    /// [`Angle`] is a function of its angle alone).
+    fn dual_ends(&mut self, t0: f64, t1: f64) -> [(Angle, Angle); 2] {
+        let at =
+            |s: &mut Self, t: f64| (Angle::new(s.outer_angle_at(t)), Angle::new(s.angle_at(t)));
+        let start = match self.dual_end {
+            (t, e) if t.to_bits() == t0.to_bits() => e,
+            _ => at(self, t0),
+        };
+        let end = at(self, t1);
+        self.dual_end = (t1, end);
+        [start, end]
+    }
+
     /// (sin θ, cos θ) of a table angle, tracked by [`SinCosNear`] and remembered for the next
     /// interval (whose start is this one's end).
     #[inline]
@@ -411,11 +503,21 @@ impl TurntableImu {
 
     /// The true increments of the two layers over the interval ending at `iv.end.t`; the
     /// angular ones only if `gyro`, the velocity ones only if `accel` (zero otherwise).
+    #[inline(never)]
     fn layer_increments(&mut self, iv: &TruthInterval, gyro: bool, accel: bool) -> LayerIncrements {
+        self.layer_increments_inline(iv, gyro, accel)
+    }
+
+    /// [`Self::layer_increments`] inline (the physical mode's `sense`, every sample).
+    #[inline(always)]
+    fn layer_increments_inline(
+        &mut self,
+        iv: &TruthInterval,
+        gyro: bool,
+        accel: bool,
+    ) -> LayerIncrements {
         let t1 = iv.end.t;
         let t0 = iv.t_start;
-        let th0 = self.motion.angle(t0);
-        let th1 = self.motion.angle(t1);
         let mut li = LayerIncrements {
             dtheta_g: Vec3::zeros(),
             dv_g: Vec3::zeros(),
@@ -423,27 +525,40 @@ impl TurntableImu {
             dtheta_f: Vec3::zeros(),
             dv_f: Vec3::zeros(),
         };
-        if gyro {
+        // Only the modified structure has sensors on f (its z pair).
+        let on_f = self.structure == Structure::Modified;
+        if gyro && accel && on_f {
+            (li.dtheta_f, li.dv_f) = self.geo.c_b_f2(iv.delta_theta_b, iv.delta_v_b);
+        } else if gyro && on_f {
             li.dtheta_f = self.c_b_f * iv.delta_theta_b;
-        }
-        if accel {
+        } else if accel && on_f {
             li.dv_f = self.c_b_f * iv.delta_v_b;
         }
         if !(gyro || accel) {
             return li;
         }
         let still = self.outer_still(t0, t1);
-        if let Some(d) = self.dual.as_ref().filter(|_| !still) {
+        if self.dual.is_some() && !still {
+            let ends = self.dual_ends(t0, t1);
+            let d = self.dual.as_ref().expect("a dual-axis table");
             let mut scratch = core::mem::take(&mut self.cuts);
-            let (dtheta_g, dv_g) = self.dual_increments(d, iv, &mut scratch);
+            let (dtheta_g, dv_g) = self.dual_increments(d, iv, ends, &mut scratch);
             self.cuts = scratch;
             li.dtheta_g = dtheta_g;
             li.dv_g = dv_g;
             return li;
         }
         let accel_on_s = self.tilted == TiltedSensors::Gyros;
+        let th0 = self.angle_at(t0);
+        let th1 = self.angle_at(t1);
+        let both_on_g = gyro && accel && !accel_on_s;
         if th0 == th1 {
             let sc0 = self.sin_cos(th0);
+            if both_on_g {
+                (li.dtheta_g, li.dv_g) =
+                    self.geo.c_b_g_sum2([(sc0, iv.delta_theta_b, iv.delta_v_b)]);
+                return li;
+            }
             if gyro {
                 li.dtheta_g = self.geo.c_b_g_sum([(sc0, iv.delta_theta_b)]);
             }
@@ -459,11 +574,24 @@ impl TurntableImu {
             let scm = self.near.sin_cos(thm);
             // Simpson's rule C_m Δ + (T/6)[(C₀ − C_m) x₀ + (C₁ − C_m) x₁], regrouped as
             // C₀ (T/6)x₀ + C₁ (T/6)x₁ + C_m (Δ − (T/6)(x₀ + x₁)) for `c_b_g_sum`.
-            let w = self.dt / 6.0;
+            let w = self.dt_6;
             let simpson = |delta: Vec3<B>, [x0, _, x1]: [Vec3<B>; 3]| {
                 let (u0, u1) = (x0 * w, x1 * w);
                 [(sc0, u0), (sc1, u1), (scm, delta - u0 - u1)]
             };
+            if both_on_g {
+                let [w0, _, w1] = iv.omega_ib_b;
+                let [f0, _, f1] = iv.f_b;
+                let (dtheta_g, dv_g) = self.geo.c_b_g_simpson2(
+                    [sc0, sc1, scm],
+                    w,
+                    [iv.delta_theta_b, w0, w1],
+                    [iv.delta_v_b, f0, f1],
+                );
+                li.dtheta_g = dtheta_g + self.spin_g * (th1 - th0);
+                li.dv_g = dv_g;
+                return li;
+            }
             if gyro {
                 let terms = simpson(iv.delta_theta_b, iv.omega_ib_b);
                 li.dtheta_g = self.geo.c_b_g_sum(terms) + self.spin_g * (th1 - th0);
@@ -484,7 +612,7 @@ impl TurntableImu {
     }
 
     /// The true inputs along each sensor's nominal axis and its (misaligned) sensitive axis.
-    #[inline]
+    #[inline(always)]
     fn inputs(&self, li: &LayerIncrements) -> ([f64; 3], [f64; 3], [f64; 3], [f64; 3]) {
         let mut nominal_g = [0.0; 3];
         let mut nominal_a = [0.0; 3];
@@ -515,17 +643,16 @@ impl TurntableImu {
 
     /// Physical mode: the six sensors' outputs and the encoder readings.
     pub fn sense(&mut self, iv: &TruthInterval) -> RawImu {
-        let li = self.layer_increments(iv, true, true);
+        let li = self.layer_increments_inline(iv, true, true);
         let (_, _, along_g, along_a) = self.inputs(&li);
-        let mut out = RawImu::default();
-        for k in 0..3 {
-            out.gyro[k] = self.sensors.gyro[k].measure(along_g[k]);
-            out.accel[k] = self.sensors.accel[k].measure(along_a[k]);
-        }
+        let (gyro, accel) = self.sensors.measure(along_g, along_a);
         let [r0, r1] = self.interval_readings(iv);
-        out.encoder = [r0.inner_rad, r1.inner_rad];
-        out.encoder_outer = [r0.outer_rad, r1.outer_rad];
-        out
+        RawImu {
+            gyro,
+            accel,
+            encoder: [r0.inner_rad, r1.inner_rad],
+            encoder_outer: [r0.outer_rad, r1.outer_rad],
+        }
     }
 
     /// The encoder readings at the start and the end of `iv`: [`Self::readings`] at both,
@@ -535,14 +662,37 @@ impl TurntableImu {
         let (t0, t1) = (iv.t_start, iv.end.t);
         let r0 = match self.end_readings {
             (t, r) if t == t0 => r,
-            _ => self.readings(t0),
+            _ => self.readings_at(t0),
         };
         let r1 = match self.end_readings {
             (t, r) if t == t1 => r,
-            _ => self.readings(t1),
+            _ => self.readings_at(t1),
         };
         self.end_readings = (t1, r1);
         [r0, r1]
+    }
+
+    /// [`Self::readings`] with the inner angle through [`Self::angle_at`] (the interval's
+    /// increments have just asked for it).
+    #[inline]
+    fn readings_at(&mut self, t: f64) -> TableReading {
+        let theta = self.angle_at(t);
+        TableReading {
+            inner_rad: self.encoder.read(theta),
+            outer_rad: if self.dual.is_some() {
+                self.outer_reading_at(t)
+            } else {
+                0.0
+            },
+        }
+    }
+
+    /// Dual-axis table: the outer encoder's reading at `t` ([`Self::outer_encoder_angle`])
+    /// through [`Self::outer_angle_at`] (out of line, as the rest of the dual-axis work).
+    #[inline(never)]
+    fn outer_reading_at(&mut self, t: f64) -> f64 {
+        let theta = self.outer_angle_at(t);
+        self.dual.as_ref().map_or(0.0, |d| d.encoder.read(theta))
     }
 
     /// What error-free sensors would output over the interval ending at `iv.end.t` (each
@@ -643,7 +793,7 @@ impl TurntableImu {
         let li = self.layer_increments(iv, self.input_dependent[0], self.input_dependent[1]);
         let (nom_g, nom_a, along_g, along_a) = self.inputs(&li);
         // Each sensor's error = its output − the true increment along its nominal axis.
-        let err = |m: &mut SensorModel, along: f64, nominal: f64| m.measure(along) - nominal;
+        let (out_g, out_a) = self.sensors.measure(along_g, along_a);
         let mut p = EquivalentParts {
             gyro_rot: Vector3::zeros(),
             accel_rot: Vector3::zeros(),
@@ -657,8 +807,7 @@ impl TurntableImu {
             along: [0.0; 6],
         };
         for k in 0..3 {
-            let dg = err(&mut self.sensors.gyro[k], along_g[k], nom_g[k]);
-            let da = err(&mut self.sensors.accel[k], along_a[k], nom_a[k]);
+            let (dg, da) = (out_g[k] - nom_g[k], out_a[k] - nom_a[k]);
             (p.nominal[k], p.nominal[k + 3]) = (nom_g[k], nom_a[k]);
             (p.along[k], p.along[k + 3]) = (along_g[k], along_a[k]);
             if self.on_rotating_layer(k) {
@@ -671,13 +820,15 @@ impl TurntableImu {
         }
         let t1 = iv.end.t;
         let t0 = iv.t_start;
-        let th0 = self.motion.angle(t0);
-        let th1 = self.motion.angle(t1);
+        let th0 = self.angle_at(t0);
+        let th1 = self.angle_at(t1);
         let turn_err = |c: &AxisProfile, a0: f64, a1: f64| (a1 - a0) - (c.angle(t1) - c.angle(t0));
         let still = self.outer_still(t0, t1);
-        if let Some(d) = self.dual.as_ref().filter(|_| !still) {
+        if self.dual.is_some() && !still {
+            let ends = self.dual_ends(t0, t1);
+            let d = self.dual.as_ref().expect("a dual-axis table");
             let mut scratch = core::mem::take(&mut self.cuts);
-            p.c_mean = self.dual_mean_c_g_b(d, t0, t1, &mut scratch);
+            p.c_mean = self.dual_mean_c_g_b(d, t0, t1, ends, &mut scratch);
             self.cuts = scratch;
             // As on one axis, the computer removes each axis's commanded turn, so each rate
             // error stays along its axis: the inner one at the mid-interval outer angle.

@@ -113,19 +113,36 @@ impl GeometryMatrices {
         let p = Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0);
         let q = Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
         let zz = Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+        let (a, b, d) = (
+            c_r_b.matrix() * p * c_g_s.matrix(),
+            c_r_b.matrix() * q * c_g_s.matrix(),
+            c_r_b.matrix() * zz * c_g_s.matrix(),
+        );
         GeometryMatrices {
             c_g_s,
             c_r_b,
             c_f_b,
-            a: c_r_b.matrix() * p * c_g_s.matrix(),
-            b: c_r_b.matrix() * q * c_g_s.matrix(),
-            d: c_r_b.matrix() * zz * c_g_s.matrix(),
+            a,
+            b,
+            d,
+            // SAFETY: calling a `target_feature(enable = "sse2")` function is sound when the
+            // CPU has SSE2; this field exists only in builds with SSE2 enabled throughout,
+            // which every x86_64 CPU has (it is the architecture's baseline).
+            #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+            lanes_g: unsafe { [sse2::lanes(&a), sse2::lanes(&b), sse2::lanes(&d)] },
+            // SAFETY: as for `lanes_g`.
+            #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+            lanes_b_f: unsafe { sse2::lanes(&c_f_b.matrix().transpose()) },
             a_s: c_r_b.matrix() * p,
             b_s: c_r_b.matrix() * q,
             d_s: c_r_b.matrix() * zz,
         }
     }
 }
+
+/// One term of [`GeometryMatrices::c_b_g_sum2`]: (sin θ, cos θ) and the two body vectors
+/// that C_b^g(θ) turns.
+pub type TurnedPair = ((f64, f64), Vec3<B>, Vec3<B>);
 
 /// The constant matrices of a geometry, so that the per-sample work is one sine and cosine.
 #[derive(Clone, Copy, Debug)]
@@ -144,6 +161,14 @@ pub struct GeometryMatrices {
     a_s: Matrix3<f64>,
     b_s: Matrix3<f64>,
     d_s: Matrix3<f64>,
+    /// A, B, D entry by entry in both lanes of an SSE2 register, for
+    /// [`Self::c_b_g_sum2`].
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    lanes_g: [sse2::Lanes; 3],
+    /// C_b^f entry by entry in both lanes (`lanes_b_f[i][j]` = C_b^f[i, j]), for
+    /// [`Self::c_b_f2`].
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    lanes_b_f: sse2::Lanes,
 }
 
 impl GeometryMatrices {
@@ -186,6 +211,79 @@ impl GeometryMatrices {
     #[inline]
     pub fn c_b_g_sum<const K: usize>(&self, terms: [((f64, f64), Vec3<B>); K]) -> Vec3<G> {
         Vec3::from_raw(turned_sum(&self.a, &self.b, &self.d, terms))
+    }
+    /// [`Self::c_b_g_sum`] of two sets of vectors at the same angles, (Σⱼ C_b^g(θⱼ) uⱼ,
+    /// Σⱼ C_b^g(θⱼ) vⱼ) for `terms` ((sin θⱼ, cos θⱼ), uⱼ, vⱼ): an interval's gyro and
+    /// accelerometer increments. Each result has the bits `c_b_g_sum` gives it: on x86_64
+    /// the two sums go side by side in the two lanes of SSE2 registers, each lane doing
+    /// `turned_sum`'s operations in its order (IEEE operations lane by lane are the scalar
+    /// ones), which shares every load of A, B, D and halves the arithmetic instructions;
+    /// elsewhere it is two `c_b_g_sum`.
+    #[inline]
+    pub fn c_b_g_sum2<const K: usize>(&self, terms: [TurnedPair; K]) -> (Vec3<G>, Vec3<G>) {
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+        {
+            let raw = terms.map(|(sc, u, v)| (sc, u.raw(), v.raw()));
+            // SAFETY: as for `lanes_g` (an SSE2 function in an SSE2 build).
+            let (u, v) = unsafe { sse2::turned_sum2(&self.lanes_g, raw) };
+            (Vec3::from_raw(u), Vec3::from_raw(v))
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+        {
+            (
+                self.c_b_g_sum(terms.map(|(sc, u, _)| (sc, u))),
+                self.c_b_g_sum(terms.map(|(sc, _, v)| (sc, v))),
+            )
+        }
+    }
+    /// The Simpson rule of an interval for two sets of body increments at once: for each of
+    /// `p` and `q`, (Δ, x₀, x₁) = (the interval's increment, the rate or specific force at
+    /// its start and at its end), [`Self::c_b_g_sum`] of the terms (sc₀, w x₀), (sc₁, w x₁),
+    /// (sc_m, Δ − w x₀ − w x₁), `sc` = [sc₀, sc₁, sc_m] the sines and cosines of the table
+    /// angle at the start, the end and the middle, `w` = T/6. The terms are formed and
+    /// summed lane by lane as in [`Self::c_b_g_sum2`], so each result has the bits of the
+    /// scalar code.
+    #[inline]
+    pub fn c_b_g_simpson2(
+        &self,
+        sc: [(f64, f64); 3],
+        w: f64,
+        p: [Vec3<B>; 3],
+        q: [Vec3<B>; 3],
+    ) -> (Vec3<G>, Vec3<G>) {
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+        {
+            // SAFETY: as for `lanes_g` (an SSE2 function in an SSE2 build).
+            let (u, v) = unsafe {
+                sse2::simpson2(&self.lanes_g, sc, w, p.map(|x| x.raw()), q.map(|x| x.raw()))
+            };
+            (Vec3::from_raw(u), Vec3::from_raw(v))
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+        {
+            let terms = |[delta, x0, x1]: [Vec3<B>; 3]| {
+                let (u0, u1) = (x0 * w, x1 * w);
+                [(sc[0], u0), (sc[1], u1), (sc[2], delta - u0 - u1)]
+            };
+            (self.c_b_g_sum(terms(p)), self.c_b_g_sum(terms(q)))
+        }
+    }
+    /// (C_b^f u, C_b^f v) with the bits of nalgebra's `C_f^bᵀ * u` and `C_f^bᵀ * v`, whose
+    /// component i is (C[i,0] x₀ + C[i,1] x₁) + C[i,2] x₂ (column by column, each added to
+    /// the sum so far): on x86_64 the two products in SSE2 lanes, as [`Self::c_b_g_sum2`].
+    #[inline]
+    pub fn c_b_f2(&self, u: Vec3<B>, v: Vec3<B>) -> (Vec3<F>, Vec3<F>) {
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+        {
+            // SAFETY: as for `lanes_g` (an SSE2 function in an SSE2 build).
+            let (u, v) = unsafe { sse2::rotate2(&self.lanes_b_f, u.raw(), v.raw()) };
+            (Vec3::from_raw(u), Vec3::from_raw(v))
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+        {
+            let c_b_f = self.c_f_b.transpose();
+            (c_b_f * u, c_b_f * v)
+        }
     }
     /// [`Self::c_b_g_sum`] for C_b^s (the untilted rotating layer).
     #[inline]
@@ -269,6 +367,142 @@ fn turned_sum<const K: usize>(
         m[(0, i)] * x[0] + m[(1, i)] * x[1] + m[(2, i)] * x[2]
     };
     Vector3::from_fn(|i, _| col(a, &cu, i) + col(b, &su, i) + col(d, &u, i))
+}
+
+/// [`turned_sum`] of two sets of vectors in the two lanes of SSE2 registers (see
+/// [`GeometryMatrices::c_b_g_sum2`]). SSE2 is part of the x86_64 baseline; the
+/// `target_feature` condition only excludes targets built without it, which take the scalar
+/// code.
+#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+mod sse2 {
+    use core::arch::x86_64::{
+        __m128d, _mm_add_pd, _mm_cvtsd_f64, _mm_mul_pd, _mm_set1_pd, _mm_set_pd, _mm_setzero_pd,
+        _mm_sub_pd, _mm_unpackhi_pd,
+    };
+    use nalgebra::{Matrix3, Vector3};
+
+    /// A 3×3 matrix entry by entry in both lanes: `m[k][i]` = [M[k, i], M[k, i]].
+    pub(super) type Lanes = [[__m128d; 3]; 3];
+
+    /// A [`super::TurnedPair`] on plain vectors.
+    type RawPair = ((f64, f64), Vector3<f64>, Vector3<f64>);
+
+    /// `m` as [`Lanes`].
+    #[target_feature(enable = "sse2")]
+    pub(super) fn lanes(m: &Matrix3<f64>) -> Lanes {
+        let mut l = [[_mm_setzero_pd(); 3]; 3];
+        for (k, row) in l.iter_mut().enumerate() {
+            for (i, e) in row.iter_mut().enumerate() {
+                *e = _mm_set1_pd(m[(k, i)]);
+            }
+        }
+        l
+    }
+
+    /// A pair of vectors as lanes: component i of `u` in lane 0 and of `v` in lane 1.
+    #[target_feature(enable = "sse2")]
+    #[inline]
+    fn pair(u: &Vector3<f64>, v: &Vector3<f64>) -> [__m128d; 3] {
+        // `_mm_set_pd` takes the high lane first.
+        [0, 1, 2].map(|i| _mm_set_pd(v[i], u[i]))
+    }
+
+    /// Lane 0 and lane 1 of three components as two vectors.
+    #[target_feature(enable = "sse2")]
+    #[inline]
+    fn unpair(x: [__m128d; 3]) -> (Vector3<f64>, Vector3<f64>) {
+        let lo = |x: __m128d| _mm_cvtsd_f64(x);
+        let hi = |x: __m128d| _mm_cvtsd_f64(_mm_unpackhi_pd(x, x));
+        (
+            Vector3::new(lo(x[0]), lo(x[1]), lo(x[2])),
+            Vector3::new(hi(x[0]), hi(x[1]), hi(x[2])),
+        )
+    }
+
+    /// `turned_sum` lane by lane for terms ((s, c), x) whose vectors x are lane pairs,
+    /// operation for operation (the accumulators start at +0.0 as there, which is not a
+    /// no-op for a −0.0 term).
+    #[target_feature(enable = "sse2")]
+    #[inline]
+    fn turned_lanes<const K: usize>(
+        [a, b, d]: &[Lanes; 3],
+        terms: [((f64, f64), [__m128d; 3]); K],
+    ) -> [__m128d; 3] {
+        let z = _mm_setzero_pd();
+        let (mut cu, mut su, mut uu) = ([z; 3], [z; 3], [z; 3]);
+        for ((s, c), x) in terms {
+            let (s, c) = (_mm_set1_pd(s), _mm_set1_pd(c));
+            for i in 0..3 {
+                cu[i] = _mm_add_pd(cu[i], _mm_mul_pd(c, x[i]));
+                su[i] = _mm_add_pd(su[i], _mm_mul_pd(s, x[i]));
+                uu[i] = _mm_add_pd(uu[i], x[i]);
+            }
+        }
+        let mut out = [z; 3];
+        for (i, o) in out.iter_mut().enumerate() {
+            // (Mᵀx)ᵢ = Σₖ M[k, i] xₖ, left to right as in `turned_sum`.
+            let col = |m: &Lanes, x: &[__m128d; 3]| {
+                _mm_add_pd(
+                    _mm_add_pd(_mm_mul_pd(m[0][i], x[0]), _mm_mul_pd(m[1][i], x[1])),
+                    _mm_mul_pd(m[2][i], x[2]),
+                )
+            };
+            *o = _mm_add_pd(_mm_add_pd(col(a, &cu), col(b, &su)), col(d, &uu));
+        }
+        out
+    }
+
+    /// `turned_sum(abd, terms (s, c), u)` in lane 0 and `turned_sum(abd, terms (s, c), v)`
+    /// in lane 1.
+    #[target_feature(enable = "sse2")]
+    #[inline]
+    pub(super) fn turned_sum2<const K: usize>(
+        abd: &[Lanes; 3],
+        terms: [RawPair; K],
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        unpair(turned_lanes(
+            abd,
+            terms.map(|(sc, u, v)| (sc, pair(&u, &v))),
+        ))
+    }
+
+    /// `m u` in lane 0 and `m v` in lane 1 for `m` as [`Lanes`] by rows (`m[i][j]` =
+    /// M[i, j]), component i as (M[i,0] x₀ + M[i,1] x₁) + M[i,2] x₂.
+    #[target_feature(enable = "sse2")]
+    #[inline]
+    pub(super) fn rotate2(
+        m: &Lanes,
+        u: Vector3<f64>,
+        v: Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let x = pair(&u, &v);
+        unpair([0, 1, 2].map(|i| {
+            _mm_add_pd(
+                _mm_add_pd(_mm_mul_pd(m[i][0], x[0]), _mm_mul_pd(m[i][1], x[1])),
+                _mm_mul_pd(m[i][2], x[2]),
+            )
+        }))
+    }
+
+    /// [`super::GeometryMatrices::c_b_g_simpson2`] in lanes: the Simpson terms of `p` in
+    /// lane 0 and of `q` in lane 1, each (Δ, x₀, x₁), formed lane by lane as the scalar
+    /// code forms them.
+    #[target_feature(enable = "sse2")]
+    #[inline]
+    pub(super) fn simpson2(
+        abd: &[Lanes; 3],
+        [sc0, sc1, scm]: [(f64, f64); 3],
+        w: f64,
+        p: [Vector3<f64>; 3],
+        q: [Vector3<f64>; 3],
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let w = _mm_set1_pd(w);
+        let (delta, x0, x1) = (pair(&p[0], &q[0]), pair(&p[1], &q[1]), pair(&p[2], &q[2]));
+        let u0 = x0.map(|x| _mm_mul_pd(x, w));
+        let u1 = x1.map(|x| _mm_mul_pd(x, w));
+        let um = [0, 1, 2].map(|i| _mm_sub_pd(_mm_sub_pd(delta[i], u0[i]), u1[i]));
+        unpair(turned_lanes(abd, [(sc0, u0), (sc1, u1), (scm, um)]))
+    }
 }
 
 /// The means of sin θ and cos θ over θ moving linearly from θ₀ to θ₁, by the chord (see
@@ -1047,5 +1281,107 @@ mod tests {
         assert!((mean.transpose() * mean - Matrix3::identity()).norm() > 0.5 * (1.0 - k * k));
         let dwell = m.c_g_b_mean(t0, t0).matrix();
         assert!((dwell - m.c_g_b(t0).matrix()).norm() < 1e-15);
+    }
+
+    /// `c_b_g_sum2` returns each of its two sums with the bits `c_b_g_sum` gives it alone
+    /// (on x86_64 it runs them in SSE2 lanes), `c_b_g_simpson2` those of `c_b_g_sum` on the
+    /// Simpson terms formed in scalar code, and `c_b_f2` those of nalgebra's C_b^f products:
+    /// exact equality over 3000 random geometries
+    /// (tilts up to 0.5 rad, so that no entry of A, B, D is special; one in eight coincident
+    /// frames) with one and three terms of random magnitudes (10⁻⁸ to 10⁸, as increments of
+    /// both kinds), signed zeros among the components and the sines, and every fourth single
+    /// term a zero increment. Bit equality is the claim; the test can fail: the same sums
+    /// regrouped, Aᵀ(Σcu) + (Bᵀ(Σsu) + Dᵀ(Σu)), differ in some last bit for these inputs,
+    /// and sums started from the first term instead of +0.0 give −0.0 for the zero
+    /// increments on coincident frames (both checked by hand on the SSE2 code).
+    #[test]
+    fn the_paired_turned_sums_are_two_single_ones_bit_for_bit() {
+        let mut rng = crate::rng::Stream::new(11, 0);
+        // A normal draw times 10^±8, one in eight a zero of its sign.
+        let r = |rng: &mut crate::rng::Stream| {
+            let x = rng.normal() * libm::pow(10.0, 8.0 * (2.0 * rng.uniform() - 1.0));
+            if rng.uniform() < 0.125 {
+                0.0_f64.copysign(x)
+            } else {
+                x
+            }
+        };
+        let bits = |v: Vec3<G>| v.raw().map(f64::to_bits);
+        let mut regrouped_differs = false;
+        for case in 0..3000 {
+            let mut angle = || 0.5 * (2.0 * rng.uniform() - 1.0);
+            let mut geometry = Geometry {
+                tilt_gs: [angle(), angle(), angle()],
+                tilt_sf: [angle(), angle(), angle()],
+                fixed_to_body: [angle(), angle(), angle()],
+            };
+            if case % 8 == 0 {
+                // Coincident frames: A, B, D of zeros and ones, whose products of zero
+                // increments keep the signs of the sums' zeros.
+                geometry = Geometry::nominal();
+            }
+            let m = geometry.matrices();
+            let mut term = || {
+                // sin θ of a zero θ is that zero, sign and all.
+                let sc = crate::math::sin_cos(r(&mut rng) * 1e-8);
+                let mut v = || Vec3::<B>::new(r(&mut rng), r(&mut rng), r(&mut rng));
+                (sc, v(), v())
+            };
+            let mut one = [term()];
+            if case % 4 == 0 {
+                // Zero increments: the sums' +0.0 start decides the signs of the zeros.
+                one[0].1 = Vec3::new(-0.0, -0.0, -0.0);
+                one[0].2 = Vec3::new(0.0, -0.0, 0.0);
+            }
+            let three = [term(), term(), term()];
+            let (u1, v1) = m.c_b_g_sum2(one);
+            assert_eq!(
+                bits(u1),
+                bits(m.c_b_g_sum(one.map(|(sc, u, _)| (sc, u)))),
+                "{case}"
+            );
+            assert_eq!(
+                bits(v1),
+                bits(m.c_b_g_sum(one.map(|(sc, _, v)| (sc, v)))),
+                "{case}"
+            );
+            let (u3, v3) = m.c_b_g_sum2(three);
+            let single_u = m.c_b_g_sum(three.map(|(sc, u, _)| (sc, u)));
+            assert_eq!(bits(u3), bits(single_u), "{case}");
+            assert_eq!(
+                bits(v3),
+                bits(m.c_b_g_sum(three.map(|(sc, _, v)| (sc, v)))),
+                "{case}"
+            );
+            // The Simpson form: (Δ, x₀, x₁) of each set, the weight T/6 of a 50-1000 Hz IMU.
+            let w = (1.0 + 19.0 * rng.uniform()) * 1e-3 / 6.0;
+            let (p, q) = ([0, 1, 2].map(|j| three[j].1), [0, 1, 2].map(|j| three[j].2));
+            let sc = [0, 1, 2].map(|j| three[j].0);
+            let (ps, qs) = m.c_b_g_simpson2(sc, w, p, q);
+            let simpson = |[delta, x0, x1]: [Vec3<B>; 3]| {
+                let (u0, u1) = (x0 * w, x1 * w);
+                [(sc[0], u0), (sc[1], u1), (sc[2], delta - u0 - u1)]
+            };
+            assert_eq!(bits(ps), bits(m.c_b_g_sum(simpson(p))), "{case}");
+            assert_eq!(bits(qs), bits(m.c_b_g_sum(simpson(q))), "{case}");
+            // The fixed layer's pair against nalgebra's products.
+            let (fu, fv) = m.c_b_f2(p[0], q[0]);
+            let c_b_f = m.c_f_b.transpose();
+            let raw_bits = |v: Vector3<f64>| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
+            assert_eq!(raw_bits(fu.raw()), raw_bits((c_b_f * p[0]).raw()), "{case}");
+            assert_eq!(raw_bits(fv.raw()), raw_bits((c_b_f * q[0]).raw()), "{case}");
+            let (mut cu, mut su, mut uu) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+            for ((s, c), u, _) in three {
+                cu += u.raw() * c;
+                su += u.raw() * s;
+                uu += u.raw();
+            }
+            let regrouped = m.a.transpose() * cu + (m.b.transpose() * su + m.d.transpose() * uu);
+            regrouped_differs |= bits(Vec3::from_raw(regrouped)) != bits(single_u);
+        }
+        assert!(
+            regrouped_differs,
+            "the inputs never tell a regrouped sum apart"
+        );
     }
 }

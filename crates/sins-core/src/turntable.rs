@@ -269,8 +269,8 @@ impl GeometryMatrices {
         }
     }
     /// (C_b^f u, C_b^f v) with the bits of nalgebra's `C_f^bᵀ * u` and `C_f^bᵀ * v`, whose
-    /// component i is (C[i,0] x₀ + C[i,1] x₁) + C[i,2] x₂ (column by column, each added to
-    /// the sum so far): on x86_64 the two products in SSE2 lanes, as [`Self::c_b_g_sum2`].
+    /// component i is `(C[i, 0] x₀ + C[i, 1] x₁) + C[i, 2] x₂` (column by column, each added
+    /// to the sum so far): on x86_64 the two products in SSE2 lanes, as [`Self::c_b_g_sum2`].
     #[inline]
     pub fn c_b_f2(&self, u: Vec3<B>, v: Vec3<B>) -> (Vec3<F>, Vec3<F>) {
         #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
@@ -467,7 +467,7 @@ mod sse2 {
     }
 
     /// `m u` in lane 0 and `m v` in lane 1 for `m` as [`Lanes`] by rows (`m[i][j]` =
-    /// M[i, j]), component i as (M[i,0] x₀ + M[i,1] x₁) + M[i,2] x₂.
+    /// M\[i, j\]), component i as `(M[i, 0] x₀ + M[i, 1] x₁) + M[i, 2] x₂`.
     #[target_feature(enable = "sse2")]
     #[inline]
     pub(super) fn rotate2(

@@ -97,30 +97,12 @@ impl ErrorSample {
         true_v: &Vec3<N>,
         true_pos: &Position,
     ) -> Self {
-        let e = EarthState::new(true_pos, true_v);
-        Self::with_earth(t, nav_att, nav_v, nav_pos, true_att, true_v, true_pos, &e)
+        let e = TrueRadii::of(&EarthState::new(true_pos, true_v));
+        Self::with_radii(t, nav_att, nav_v, nav_pos, true_att, true_v, true_pos, &e)
     }
 
-    /// As [`ErrorSample::new`] with the Earth quantities at the true position given.
-    #[allow(clippy::too_many_arguments)]
-    #[inline]
-    pub fn with_earth(
-        t: f64,
-        nav_att: &Euler,
-        nav_v: &Vec3<N>,
-        nav_pos: &Position,
-        true_att: &Euler,
-        true_v: &Vec3<N>,
-        true_pos: &Position,
-        e: &EarthState,
-    ) -> Self {
-        let radii = TrueRadii::of(e);
-        Self::with_radii(
-            t, nav_att, nav_v, nav_pos, true_att, true_v, true_pos, &radii,
-        )
-    }
-
-    /// As [`ErrorSample::with_earth`] with only the radii and cos L the errors read.
+    /// As [`ErrorSample::new`] with the radii and cos L of the true position given (all the
+    /// errors read of the Earth there).
     // Always inlined: a run calls it at every IMU sample, and out of line its dozen values
     // go back through memory (LLVM's budget drops it once wrap_pi takes its floor inline).
     #[allow(clippy::too_many_arguments)]

@@ -65,6 +65,31 @@ pub struct RawImu {
     pub encoder_outer: [f64; 2],
 }
 
+/// The last two (t, θ) a function of time gave, for an instant asked for again (an
+/// interval's start is the previous interval's end): a hit needs the same bits of t, and
+/// returns the value that t gave (NaN times: none yet).
+#[derive(Clone, Copy, Debug)]
+struct LastTwo([(f64, f64); 2]);
+
+impl LastTwo {
+    fn new() -> Self {
+        Self([(f64::NAN, 0.0); 2])
+    }
+
+    /// θ(t), from the two remembered or else by `f`, which is then remembered.
+    #[inline]
+    fn get_or(&mut self, t: f64, f: impl FnOnce(f64) -> f64) -> f64 {
+        for &(ta, theta) in &self.0 {
+            if ta.to_bits() == t.to_bits() {
+                return theta;
+            }
+        }
+        let theta = f(t);
+        self.0 = [self.0[1], (t, theta)];
+        theta
+    }
+}
+
 /// True layer-frame increments of one interval. The rotating accelerometers' increment is
 /// `dv_g` when they sit on g (`tilted_sensors = "all"`), `dv_s` when on s (`"gyros"`); the
 /// other one stays zero, as do `dtheta_f` and `dv_f` in the traditional structure (no sensor
@@ -102,9 +127,9 @@ pub struct TurntableImu {
     /// The last two instants asked for through [`Self::angle_at`] and the table angle there,
     /// (t, θ) (NaN: none yet): an interval's start is the previous interval's end, and the
     /// encoder reading and the equivalent mode's matrices want the ends' angles again.
-    angles: [(f64, f64); 2],
+    angles: LastTwo,
     /// The same for the outer axis (dual-axis tables).
-    outer_angles: [(f64, f64); 2],
+    outer_angles: LastTwo,
     /// Dual-axis table: the last interval's end and both angles there with their sines and
     /// cosines (outer, inner) (NaN: none yet), the next interval's start.
     dual_end: (f64, (Angle, Angle)),
@@ -182,8 +207,8 @@ impl TurntableImu {
         ];
         Self {
             trig: [(f64::NAN, 0.0, 0.0); 2],
-            angles: [(f64::NAN, 0.0); 2],
-            outer_angles: [(f64::NAN, 0.0); 2],
+            angles: LastTwo::new(),
+            outer_angles: LastTwo::new(),
             dual_end: (f64::NAN, (Angle::new(0.0), Angle::new(0.0))),
             near: SinCosNear::new(),
             end_readings: (f64::NAN, TableReading::default()),
@@ -445,14 +470,8 @@ impl TurntableImu {
     /// instant asked for again (the same bits) gets the same bits back.
     #[inline]
     fn angle_at(&mut self, t: f64) -> f64 {
-        for &(ta, theta) in &self.angles {
-            if ta.to_bits() == t.to_bits() {
-                return theta;
-            }
-        }
-        let theta = self.motion.angle(t);
-        self.angles = [self.angles[1], (t, theta)];
-        theta
+        let motion = &self.motion;
+        self.angles.get_or(t, |t| motion.angle(t))
     }
 
     /// The true outer-axis angle at `t`, rad ([`Self::outer_angle`]), remembered as
@@ -462,14 +481,7 @@ impl TurntableImu {
         let Some(d) = self.dual.as_ref() else {
             return 0.0;
         };
-        for &(ta, theta) in &self.outer_angles {
-            if ta.to_bits() == t.to_bits() {
-                return theta;
-            }
-        }
-        let theta = d.motion.angle(t);
-        self.outer_angles = [self.outer_angles[1], (t, theta)];
-        theta
+        self.outer_angles.get_or(t, |t| d.motion.angle(t))
     }
 
     /// Dual-axis table: (outer, inner) with their sines and cosines at `t0` and `t1`, the

@@ -145,18 +145,40 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 /// 4.4e-16 of the true sine and cosine of the floating-point θ, against half an ulp for the
 /// library. At d = 0 it returns the anchor's values exactly. Deterministic: the result
 /// depends on the sequence of angles asked for, which a run fixes.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct SinCosNear {
-    /// The anchor θ₀, rad (NaN: none yet).
-    anchor: f64,
-    /// sin θ₀, cos θ₀.
-    s0: f64,
-    c0: f64,
+    /// The anchor θ₀ with sin θ₀, cos θ₀.
+    a: Anchor,
 }
 
-impl Default for SinCosNear {
+/// An anchor angle of [`SinCosNear`] and [`AtanNear`] with the library's sine and cosine of
+/// it (NaN: none yet, which no step is near).
+#[derive(Clone, Copy, Debug)]
+struct Anchor {
+    /// The angle, rad.
+    angle: f64,
+    s: f64,
+    c: f64,
+}
+
+impl Anchor {
+    const NONE: Self = Self {
+        angle: f64::NAN,
+        s: f64::NAN,
+        c: f64::NAN,
+    };
+
+    /// `angle` (rad) with its sine and cosine.
+    #[inline]
+    fn at(angle: f64) -> Self {
+        let (s, c) = sin_cos(angle);
+        Self { angle, s, c }
+    }
+}
+
+impl Default for Anchor {
     fn default() -> Self {
-        Self::new()
+        Self::NONE
     }
 }
 
@@ -166,18 +188,14 @@ impl SinCosNear {
 
     /// A tracker with no anchor yet (the first call sets it).
     pub const fn new() -> Self {
-        Self {
-            anchor: f64::NAN,
-            s0: f64::NAN,
-            c0: f64::NAN,
-        }
+        Self { a: Anchor::NONE }
     }
 
     /// (sin θ, cos θ) for `theta` (rad), re-anchoring at `theta` if it is further than
     /// [`Self::MAX_STEP`] from the anchor.
     #[inline]
     pub fn sin_cos(&mut self, theta: f64) -> (f64, f64) {
-        let d = theta - self.anchor;
+        let d = theta - self.a.angle;
         // A NaN step (no anchor yet, or a NaN angle) fails the test and re-anchors.
         if d.abs() <= Self::MAX_STEP {
             let d2 = d * d;
@@ -186,7 +204,7 @@ impl SinCosNear {
             let cm1 = -d2
                 * 0.5
                 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
-            let (s0, c0) = (self.s0, self.c0);
+            let (s0, c0) = (self.a.s, self.a.c);
             return (s0 + (c0 * sd + s0 * cm1), c0 + (c0 * cm1 - s0 * sd));
         }
         self.reanchor(theta)
@@ -196,13 +214,8 @@ impl SinCosNear {
     /// about fifteen).
     #[inline(never)]
     fn reanchor(&mut self, theta: f64) -> (f64, f64) {
-        let (s, c) = sin_cos(theta);
-        *self = Self {
-            anchor: theta,
-            s0: s,
-            c0: c,
-        };
-        (s, c)
+        self.a = Anchor::at(theta);
+        (self.a.s, self.a.c)
     }
 }
 
@@ -222,23 +235,14 @@ impl SinCosNear {
 /// y' is the exact turned coordinate to within 2 EPS·r (2 EPS in angle; a's own error does not
 /// count, as the turn is by the floating-point a); x', the quotient and the series (|t| ≤ 1/32)
 /// add relative errors of a few EPS to atan(t) ≤ 1/32, under EPS/4; the series leaves out
-/// t¹¹/11 < 2.6e-18 (0.012 EPS); the final sum rounds within ulp(π)/2 = EPS. Within 3.3 EPS in all, against
-/// the library's ulp (≤ 2 EPS for |θ| ≤ π). At y' = 0 (the anchor's own direction) it returns
+/// t¹¹/11 < 2.6e-18 (0.012 EPS); the final sum rounds within ulp(π)/2 = EPS. Within 3.3 EPS
+/// in all, against the library's ulp (≤ 2 EPS for |θ| ≤ π). At y' = 0 (the anchor's own direction) it returns
 /// the anchor exactly. Deterministic: the result depends on the sequence of directions asked
 /// for, which a run fixes.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct AtanNear {
-    /// The anchor a, rad (NaN: none yet).
-    anchor: f64,
-    /// sin a, cos a.
-    s0: f64,
-    c0: f64,
-}
-
-impl Default for AtanNear {
-    fn default() -> Self {
-        Self::new()
-    }
+    /// The anchor a with sin a, cos a.
+    a: Anchor,
 }
 
 impl AtanNear {
@@ -247,17 +251,13 @@ impl AtanNear {
 
     /// A tracker with no anchor yet (the first call sets it).
     pub const fn new() -> Self {
-        Self {
-            anchor: f64::NAN,
-            s0: f64::NAN,
-            c0: f64::NAN,
-        }
+        Self { a: Anchor::NONE }
     }
 
     /// atan2(`y`, `x`), rad, in [−π, π].
     #[inline]
     pub fn atan2(&mut self, y: f64, x: f64) -> f64 {
-        let (s0, c0) = (self.s0, self.c0);
+        let (s0, c0) = (self.a.s, self.a.c);
         let xr = x * c0 + y * s0;
         let yr = y * c0 - x * s0;
         // NaN (no anchor yet, or a NaN direction) fails the test and re-anchors; so does a
@@ -267,7 +267,7 @@ impl AtanNear {
             let t2 = t * t;
             let atan_t = t
                 * (1.0 - t2 * (1.0 / 3.0 - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0)))));
-            let theta = self.anchor + atan_t;
+            let theta = self.a.angle + atan_t;
             if theta.abs() <= PI {
                 return theta;
             }
@@ -278,10 +278,8 @@ impl AtanNear {
     /// Makes the library's atan2(y, x) the anchor (out of line: rare on the common path).
     #[inline(never)]
     fn reanchor(&mut self, y: f64, x: f64) -> f64 {
-        let a = atan2(y, x);
-        let (s0, c0) = sin_cos(a);
-        *self = Self { anchor: a, s0, c0 };
-        a
+        self.a = Anchor::at(atan2(y, x));
+        self.a.angle
     }
 }
 

@@ -272,11 +272,17 @@ impl SensorModel {
     /// bias processes by one interval.
     #[inline]
     pub fn measure(&mut self, true_increment: f64) -> f64 {
-        let y = self.scale * true_increment + self.bias_dt;
+        let y = self.deterministic(true_increment);
         if !self.noisy {
             return y;
         }
         self.add_noise(y)
+    }
+
+    /// The deterministic part of [`Self::measure`]: (1 + k_sf)·y + b·dt.
+    #[inline(always)]
+    fn deterministic(&self, true_increment: f64) -> f64 {
+        self.scale * true_increment + self.bias_dt
     }
 
     /// The stochastic terms of [`Self::measure`], out of line so that the ideal and
@@ -354,7 +360,7 @@ impl ImuModel {
     /// (m/s). Returns the measured (Δθ̃, Δṽ), each sensor's [`SensorModel::measure`].
     #[inline]
     pub fn measure(&mut self, dtheta: [f64; 3], dv: [f64; 3]) -> ([f64; 3], [f64; 3]) {
-        let det = |m: &SensorModel, x: f64| m.scale * x + m.bias_dt;
+        let det = SensorModel::deterministic;
         let [g0, g1, g2] = &self.gyro;
         let [a0, a1, a2] = &self.accel;
         let mut y = [

@@ -758,18 +758,90 @@ pub fn chi2_interval(n: usize) -> (f64, f64) {
     (sqrt(q(-z).max(0.0) / k), sqrt(q(z) / k))
 }
 
-/// The simulated series of `cfg` at [`LOG_RATE_HZ`].
-fn simulated(cfg: &SimConfig, stop: &(dyn Fn() -> bool + Sync)) -> Series {
-    let mut out = Vec::new();
-    let mut sink = |s: &crate::sim::Sample| out.push(s.errors.values);
-    crate::lockstep::run_until(cfg, LOG_RATE_HZ, &mut sink, stop).ok()?;
-    Some(out)
+/// What `--verify` keeps of a simulated error series as it goes, whatever the run's length:
+/// the largest |x| per quantity and the value at the logged instant nearest `at_s` (the
+/// last, if the run ends before it).
+#[derive(Clone, Copy, Debug)]
+struct Folded {
+    /// Largest |x| so far per quantity (0 before the first instant).
+    max_abs: [f64; N_QUANTITIES],
+    /// The value at instant `target`, once reached.
+    at: Option<[f64; N_QUANTITIES]>,
+    /// The latest value.
+    last: [f64; N_QUANTITIES],
+    /// Instants taken.
+    n: usize,
+    /// The index of the instant nearest `at_s` on the [`LOG_RATE_HZ`] grid.
+    target: usize,
 }
 
-/// The index of the sample of a [`LOG_RATE_HZ`] series nearest to `at_s`.
-fn at_index(len: usize, at_s: f64) -> usize {
-    let i = crate::math::floor(at_s * LOG_RATE_HZ + 0.5) as usize;
-    i.min(len.saturating_sub(1))
+impl Folded {
+    /// Nothing taken yet, for the value at `at_s`.
+    fn new(at_s: f64) -> Self {
+        Self {
+            max_abs: [0.0; N_QUANTITIES],
+            at: None,
+            last: [0.0; N_QUANTITIES],
+            n: 0,
+            target: crate::math::floor(at_s * LOG_RATE_HZ + 0.5) as usize,
+        }
+    }
+
+    /// Takes the next instant's values.
+    fn push(&mut self, v: [f64; N_QUANTITIES]) {
+        for (a, x) in self.max_abs.iter_mut().zip(&v) {
+            *a = a.max(x.abs());
+        }
+        if self.n == self.target {
+            self.at = Some(v);
+        }
+        self.last = v;
+        self.n += 1;
+    }
+
+    /// The value at `at_s`.
+    fn at(&self) -> [f64; N_QUANTITIES] {
+        self.at.unwrap_or(self.last)
+    }
+}
+
+/// A deterministic source's own simulated errors, `[largest |x|, value at at_s]` per
+/// quantity: its run `cfg`, less, point by point, the run `less` over the same truth (the
+/// baseline: the table alone), with the horizontal error recomputed from north and east;
+/// with no `less`, its run itself.
+fn simulated_own(
+    cfg: &SimConfig,
+    less: Option<&SimConfig>,
+    at_s: f64,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Series {
+    let mut f = Folded::new(at_s);
+    match less {
+        None => {
+            let mut sink = |s: &crate::sim::Sample| f.push(s.errors.values);
+            crate::lockstep::run_until(cfg, LOG_RATE_HZ, &mut sink, stop).ok()?;
+        }
+        Some(less) => {
+            let mut sink = |a: &crate::sim::Sample, b: &crate::sim::Sample| {
+                let mut d = a.errors.values;
+                for (x, y) in d.iter_mut().zip(&b.errors.values) {
+                    *x -= y;
+                }
+                d[8] = sqrt(d[5] * d[5] + d[6] * d[6]);
+                f.push(d);
+            };
+            crate::lockstep::run_pair(cfg, less, LOG_RATE_HZ, &mut sink, stop).ok()?;
+        }
+    }
+    Some(vec![f.max_abs, f.at()])
+}
+
+/// A Monte Carlo run's errors at `at_s` (one entry).
+fn simulated_at(cfg: &SimConfig, at_s: f64, stop: &(dyn Fn() -> bool + Sync)) -> Series {
+    let mut f = Folded::new(at_s);
+    let mut sink = |s: &crate::sim::Sample| f.push(s.errors.values);
+    crate::lockstep::run_until(cfg, LOG_RATE_HZ, &mut sink, stop).ok()?;
+    Some(vec![f.at()])
 }
 
 /// Largest |x| per quantity over a series.
@@ -936,47 +1008,50 @@ fn verify_rows(
     map: MapJobs<'_>,
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Option<()> {
-    // Jobs: the table-only baseline, then each deterministic source once, then each random
-    // source n times (seed + run index).
+    // Jobs: each deterministic source once, beside the run it is taken against over the
+    // same truth (the table alone; a table source on a dual-axis table the known table
+    // (`known_table`), on a single axis nothing), then each random source n times
+    // (seed + run index). Each job keeps what its row reads, not its series.
     let base = table_only(cfg);
-    let dual = cfg.turntable.is_dual();
-    let mut jobs: Vec<(usize, SimConfig, bool)> = vec![(usize::MAX, base, false)];
-    if dual {
-        // A table source's reference on a dual-axis table: the same motion with nothing
-        // wrong (see `known_table`).
-        jobs.push((usize::MAX - 1, known_table(cfg), false));
-    }
+    let reference = cfg.turntable.is_dual().then(|| known_table(cfg));
+    let mut jobs: Vec<(usize, SimConfig, Option<&SimConfig>)> = Vec::new();
+    let mut random = Vec::new();
     for (i, p) in planned.iter().enumerate() {
         let Some(sim) = &p.sim else { continue };
         match p.entry.kind {
-            Kind::Mean => jobs.push((i, sim.clone(), false)),
+            Kind::Mean => {
+                let own_table = p.entry.key.starts_with("turntable.");
+                let less = if own_table {
+                    reference.as_ref()
+                } else {
+                    Some(&base)
+                };
+                jobs.push((i, sim.clone(), less));
+                random.push(false);
+            }
             Kind::Sigma => {
                 for r in 0..n {
                     let mut c = sim.clone();
                     c.seed = cfg.seed.wrapping_add(r as u64);
-                    jobs.push((i, c, true));
+                    jobs.push((i, c, None));
+                    random.push(true);
                 }
             }
             Kind::Interaction => {}
         }
     }
     let res = map(jobs.len(), &|k| {
-        let (_, c, random) = &jobs[k];
-        let s = simulated(c, stop)?;
-        if *random {
-            // Only the value at `at` is kept of a Monte Carlo run.
-            let i = at_index(s.len(), at_s);
-            Some(vec![s[i]])
+        let (_, c, less) = &jobs[k];
+        if random[k] {
+            simulated_at(c, at_s, stop)
         } else {
-            Some(s)
+            simulated_own(c, *less, at_s, stop)
         }
     });
     if stop() {
         return None;
     }
     let series: Vec<Vec<[f64; N_QUANTITIES]>> = res.into_iter().collect::<Option<_>>()?;
-    let baseline = &series[0];
-    let reference = if dual { Some(&series[1]) } else { None };
     let (lo, hi) = chi2_interval(n);
     // What rounding leaves of a source without effect on the sort quantity: 1e-9 of the
     // largest row (the simulation's errors are differences of ~1e-16-accurate states).
@@ -1009,29 +1084,8 @@ fn verify_rows(
         }
         match p.entry.kind {
             Kind::Mean => {
-                let s = mine[0];
-                // The source's own errors: its run less the table alone (the same truth and
-                // log instants); a table source is its own run, less on a dual-axis table
-                // the run of the known table (`known_table`).
-                let own_table = p.entry.key.starts_with("turntable.");
-                let less = if own_table { reference } else { Some(baseline) };
-                let diff: Vec<[f64; N_QUANTITIES]> = match less {
-                    None => s.clone(),
-                    Some(less) => s
-                        .iter()
-                        .zip(less)
-                        .map(|(a, b)| {
-                            let mut d = *a;
-                            for q in 0..N_QUANTITIES {
-                                d[q] -= b[q];
-                            }
-                            d[8] = sqrt(d[5] * d[5] + d[6] * d[6]);
-                            d
-                        })
-                        .collect(),
-                };
-                let m = max_abs(&diff);
-                let at = diff[at_index(diff.len(), at_s)];
+                // The source's own errors ([`simulated_own`]): largest |x|, value at `at`.
+                let (m, at) = (mine[0][0], mine[0][1]);
                 let peak = row.max[sort];
                 // Plus a rounding floor for a source that does nothing to this quantity.
                 let tol = DETERMINISTIC_TOLERANCE * peak + floor;

@@ -8,7 +8,8 @@
 //! each model sees the same truth intervals and is sampled at the same instants.
 //!
 //! - [`run`], [`run_until`]: one run; [`predict`]: one prediction on its own;
-//!   [`run_with_prediction`]: a run and its prediction.
+//!   [`run_with_prediction`]: a run and its prediction; [`run_pair`]: two runs over one
+//!   truth, their samples given together (a run and the same run less one error).
 //! - [`run_group`]: several runs and predictions (a sweep's runs, their twins and their
 //!   predictions); those that share a truth go in lockstep, the rest one truth after another.
 
@@ -157,6 +158,28 @@ pub fn run_with_prediction(
         summaries.first().copied().unwrap_or_default(),
         predictions.first().copied().unwrap_or_default(),
     ))
+}
+
+/// Two runs over one truth, stepped in lockstep: `sink` receives their samples together at
+/// every logged instant (as [`run`] logs them), so a caller can fold their difference as
+/// the runs go and keep nothing per instant. Each run equals, bit for bit, what
+/// [`run_until`] gives on its own. `stop` is polled as by [`run_until`].
+///
+/// # Panics
+/// If `a` and `b` do not share a truth (trajectory, IMU rate and duration): a mistake of the
+/// calling code, which pairs a run with the same run less one of its errors.
+pub fn run_pair(
+    a: &SimConfig,
+    b: &SimConfig,
+    log_rate_hz: f64,
+    sink: &mut dyn FnMut(&Sample, &Sample),
+    stop: &dyn Fn() -> bool,
+) -> Result<(Summary, Summary), Interrupted> {
+    assert!(shares_truth(a, b), "a run pair over two truths");
+    let (s, _) = lockstep(a, &[a, b], &[], log_rate_hz, stop, |chains, _| {
+        sink(&chains[0].sample(), &chains[1].sample());
+    })?;
+    Ok((s[0], s[1]))
 }
 
 /// Several runs and several predictions, each run's samples (and, if it takes one, its

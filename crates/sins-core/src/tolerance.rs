@@ -28,12 +28,12 @@
 //!
 //! # Memory
 //! Only what the budget reads is kept ([`Kept`]): its quantity (north and east for `horiz`),
-//! in the probes' series, in the [`Response`] and in the confirmations, so a budget over the
-//! run holds a and B of one or two quantities per logged instant; a `final_` budget holds them
-//! at the last instant only, and besides, for the direction of the linear response at its peak
-//! over the run ([`peak_linear_response`]), the series of the 2n probes ±h: 2n values of one or
-//! two quantities per logged instant. The tolerances are those of the full series, bit for
-//! bit.
+//! in the probes' series and in the [`Response`], so a budget over the run holds a and B of
+//! one or two quantities per logged instant; a `final_` budget holds them at the last instant
+//! only, and besides, for the direction of the linear response at its peak over the run
+//! ([`peak_linear_response`]), the series of the 2n probes ±h: 2n values of one or two
+//! quantities per logged instant. A confirmation keeps one number, its cost folded as its two
+//! runs go ([`Cost`]). The tolerances are those of the full series, bit for bit.
 
 use crate::errors::{quantity_index, N_QUANTITIES, QUANTITIES};
 use crate::math::{exp, ln, sqrt, ARCSEC};
@@ -256,24 +256,6 @@ impl Budget {
         }
     }
 
-    /// The cost of a run's error series against the perfect calibration's, both at the same
-    /// instants, as a [`Kept`] keeps them (every instant [`Self::quantities`] in their
-    /// order; for a `final_` budget, at least the last instant).
-    pub fn cost(&self, with: &[f64], without: &[f64]) -> f64 {
-        let m = self.quantities().len();
-        let one = |a: &[f64], b: &[f64]| self.of(|j| a[j] - b[j]);
-        let (with, without) = (with.chunks_exact(m), without.chunks_exact(m));
-        if self.final_only {
-            return match (with.last(), without.last()) {
-                (Some(a), Some(b)) => one(a, b),
-                _ => f64::NAN,
-            };
-        }
-        with.zip(without)
-            .map(|(a, b)| one(a, b))
-            .fold(0.0, |m, v| if v > m || v.is_nan() { v } else { m })
-    }
-
     /// |cost| at one instant from the difference `d(j)` of the j-th of [`Self::quantities`].
     fn of(&self, d: impl Fn(usize) -> f64) -> f64 {
         if QUANTITIES[self.quantity].0 == "horiz" {
@@ -281,6 +263,50 @@ impl Budget {
             return sqrt(n * n + e * e);
         }
         d(0).abs()
+    }
+}
+
+/// The cost of a run against the same run with a perfect calibration, folded instant by
+/// instant as the two go (the samples of [`crate::lockstep::run_pair`]): the largest |cost|
+/// over the run (NaN once any instant's is), or for a `final_` budget the last instant's. It
+/// keeps one number, whatever the run's length.
+#[derive(Clone, Debug)]
+pub struct Cost {
+    /// The budget costed.
+    budget: Budget,
+    /// Its [`Budget::quantities`].
+    quantities: Vec<usize>,
+    /// The cost so far: 0 before the first instant of a budget over the run, NaN of a
+    /// `final_` one.
+    value: f64,
+}
+
+impl Cost {
+    /// No instant yet, for `budget`.
+    pub fn new(budget: &Budget) -> Self {
+        Self {
+            budget: budget.clone(),
+            quantities: budget.quantities(),
+            value: if budget.final_only { f64::NAN } else { 0.0 },
+        }
+    }
+
+    /// Takes one instant: the errors of the run (`with`) and of the perfectly calibrated run
+    /// (`without`), the 12 quantities of [`QUANTITIES`].
+    pub fn push(&mut self, with: &[f64; N_QUANTITIES], without: &[f64; N_QUANTITIES]) {
+        let q = &self.quantities;
+        let v = self.budget.of(|j| with[q[j]] - without[q[j]]);
+        let m = self.value;
+        self.value = if self.budget.final_only || v > m || v.is_nan() {
+            v
+        } else {
+            m
+        };
+    }
+
+    /// The cost, in the budget's unit.
+    pub fn value(&self) -> f64 {
+        self.value
     }
 }
 
@@ -841,8 +867,8 @@ pub fn per_angle(resp: &Response, budget: &Budget) -> Vec<AngleTolerance> {
 /// the work was asked to stop.
 pub type Series = Option<Vec<[f64; N_QUANTITIES]>>;
 
-/// What a job of [`analyse`] keeps of its predictions or simulations (the values of
-/// [`Kept`]s, see the job functions for their order); `None` if the work was asked to stop.
+/// What a job of [`analyse`] keeps of its predictions or simulations (the values of a
+/// [`Kept`], or a confirmation's [`Cost`]); `None` if the work was asked to stop.
 pub type Values = Option<Vec<f64>>;
 
 /// Runs job `i` of `n` for every `i` and returns the results in order: sequentially, or on
@@ -975,47 +1001,22 @@ fn probe_series(
     Some((kept, peak))
 }
 
-/// What `budget` keeps of the simulated cost series of residual `r`: the run with it and the
-/// perfectly calibrated run, over one truth (the same seed, so the same sensor noise),
-/// [with, without] one after the other (two [`Kept`]s of equal length).
-fn simulated_pair(
+/// The simulated cost of residual `r` ([`Cost`]): the run with it beside the perfectly
+/// calibrated run, over one truth (the same seed, so the same sensor noise), as one value.
+fn simulated_cost(
     cfg: &SimConfig,
     r: &[f64],
     budget: &Budget,
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Values {
-    use crate::analytic::NullPredictionSink;
-    use crate::lockstep::{run_group, Run, SplitSink};
     let with = with_residuals(cfg, r);
     let without = with_residuals(cfg, &[]);
-    let (mut a, mut b) = (Kept::new(budget), Kept::new(budget));
-    let mut sa = |s: &crate::sim::Sample| a.push(&s.errors.values);
-    let mut sb = |s: &crate::sim::Sample| b.push(&s.errors.values);
-    let (mut na, mut nb) = (NullPredictionSink, NullPredictionSink);
-    let mut ka = SplitSink {
-        samples: &mut sa,
-        predictions: &mut na,
+    let mut cost = Cost::new(budget);
+    let mut sink = |a: &crate::sim::Sample, b: &crate::sim::Sample| {
+        cost.push(&a.errors.values, &b.errors.values);
     };
-    let mut kb = SplitSink {
-        samples: &mut sb,
-        predictions: &mut nb,
-    };
-    let mut runs = [
-        Run {
-            cfg: &with,
-            sink: &mut ka,
-            prediction: None,
-        },
-        Run {
-            cfg: &without,
-            sink: &mut kb,
-            prediction: None,
-        },
-    ];
-    run_group(&mut runs, &[], LOG_RATE_HZ, stop).ok()?;
-    let mut out = a.into_values();
-    out.extend(b.into_values());
-    Some(out)
+    crate::lockstep::run_pair(&with, &without, LOG_RATE_HZ, &mut sink, stop).ok()?;
+    Some(vec![cost.value()])
 }
 
 /// The tolerances of `cfg` (a physical-mode scenario; see [`check`]) for `budget`, one per
@@ -1023,7 +1024,7 @@ fn simulated_pair(
 /// and the tolerances confirmed by simulation, each set through `map` (whose order of work
 /// does not matter: every job is independent and the results are taken in job order).
 /// Only what the budget reads is kept ([`Kept`]): its quantities, and for a `final_` budget
-/// the last instant. `None` if `stop` asked to stop.
+/// the last instant; of a confirmation, its [`Cost`]. `None` if `stop` asked to stop.
 pub fn analyse(
     cfg: &SimConfig,
     budget: &Budget,
@@ -1059,19 +1060,18 @@ pub fn analyse(
     );
     drop(resp);
     let sims = map(points.len(), &|i| match &points[i] {
-        Some(r) => simulated_pair(cfg, r, budget, stop),
+        Some(r) => simulated_cost(cfg, r, budget, stop),
         None => Some(Vec::new()),
     });
     let mut rows = Vec::with_capacity(points.len());
     for (p, s) in points.iter().zip(sims) {
         let s = s?;
-        let (with, without) = s.split_at(s.len() / 2);
         rows.push(Confirmed {
             residual_arcsec: p.clone(),
             tolerance_arcsec: p
                 .as_ref()
                 .map(|r| sqrt(r.iter().map(|x| x * x).sum::<f64>())),
-            simulated: p.as_ref().map(|_| budget.cost(with, without)),
+            simulated: p.as_ref().and(s.first().copied()),
         });
     }
     let worst = rows.pop().unwrap_or(Confirmed {
@@ -1254,10 +1254,12 @@ mod tests {
         assert_ne!(last_only.worst(&budget), full.worst(&budget));
     }
 
-    /// The confirmations' cost from the kept values is the cost of the full series: the
-    /// largest (or last) |difference| of the quantity, or the length of north and east's.
+    /// A confirmation's cost, folded instant by instant, is that of the full series: the
+    /// largest (or last) |difference| of the quantity, or the length of north and east's,
+    /// bit for bit; and NaN, once an instant's is, stays (a run gone wrong is not inside
+    /// any budget).
     #[test]
-    fn the_cost_of_kept_series_is_the_cost_of_the_full_ones() {
+    fn the_folded_cost_is_the_cost_of_the_full_series() {
         let series = synthetic_series();
         let (with, without) = (&series[3], &series[0]);
         let (n, e) = (
@@ -1271,6 +1273,11 @@ mod tests {
         let heading = |t: usize| (with[t][2] - without[t][2]).abs();
         let max = |f: &dyn Fn(usize) -> f64| (0..with.len()).map(f).fold(0.0, f64::max);
         let last = with.len() - 1;
+        let folded = |budget: &Budget, with: &[[f64; N_QUANTITIES]]| {
+            let mut c = Cost::new(budget);
+            with.iter().zip(without).for_each(|(a, b)| c.push(a, b));
+            c.value()
+        };
         for (key, want) in [
             ("heading_err_deg=1", max(&heading)),
             ("horiz_err_m=1", max(&horiz)),
@@ -1278,15 +1285,16 @@ mod tests {
             ("final_horiz_err_m=1", horiz(last)),
         ] {
             let budget = Budget::parse(key).unwrap();
-            let keep = |s: &[[f64; N_QUANTITIES]]| {
-                let mut k = Kept::new(&budget);
-                s.iter().for_each(|x| k.push(x));
-                k.into_values()
-            };
-            assert_eq!(budget.cost(&keep(with), &keep(without)), want, "{key}");
+            assert_eq!(folded(&budget, with).to_bits(), want.to_bits(), "{key}");
         }
         // The synthetic series differ between instants, so max and last are not one number.
         assert_ne!(max(&horiz), horiz(last));
+        // A NaN at one instant is the cost of a budget over the run, however large the
+        // instants after it.
+        let mut broken = with.clone();
+        broken[1][2] = f64::NAN;
+        broken[last][2] = 1e9;
+        assert!(folded(&Budget::parse("heading_err_deg=1").unwrap(), &broken).is_nan());
     }
 
     #[test]

@@ -24,7 +24,14 @@
 //!
 //! One pass of [`SourcePredictor`] propagates every column (shared truth and transition
 //! matrices); a physical-mode geometry angle, whose drive needs a computer of its own, is
-//! one more pass of its own.
+//! one more pass of its own, stepped in lockstep with the first over the same truth so that
+//! the interaction row is folded as they go.
+//!
+//! # Memory
+//! Nothing is kept per instant: the passes fold their statistics as they go, and so does
+//! `--verify` (each deterministic source beside its baseline over one truth,
+//! [`crate::lockstep::run_pair`]; each Monte Carlo run its value at `at`). The memory does
+//! not grow with the run.
 
 use crate::analytic::{ColumnStats, Source, SourcePrediction, SourcePredictor};
 use crate::errors::{field_names, N_QUANTITIES, QUANTITIES};
@@ -732,14 +739,116 @@ fn g(x: f64) -> String {
 
 /// One pass of the model over `cfg`'s truth with `sources` as its columns.
 pub fn predict_sources(cfg: &SimConfig, sources: &[Source], at_s: f64) -> SourcePrediction {
+    predict_with_geometry(cfg, sources, &[], at_s).main
+}
+
+/// What [`predict_with_geometry`] gives: the main pass, each geometry angle's own row and
+/// the interaction row.
+struct GeometryPasses {
+    /// The main pass, every column.
+    main: SourcePrediction,
+    /// Per own pass (order given): its Table column over the run.
+    own: Vec<ColumnStats>,
+    /// The main pass's Table column less the own passes', point by point (horiz recomputed
+    /// from north and east); `None` without a Table column in the main pass.
+    interaction: Option<ColumnStats>,
+}
+
+/// The main pass of `cfg` (columns `sources`) and the own passes of the physical-mode
+/// geometry angles (`own`: the scenario with that angle alone wrong, a Table column each),
+/// in lockstep over one truth. The interaction row, the table's column less its angles'
+/// rows, is folded point by point as the passes go, so nothing is kept per point: the
+/// memory does not grow with the run. Each pass is, bit for bit, what it gives alone (one
+/// model per pass, each stepped on the same intervals).
+fn predict_with_geometry(
+    cfg: &SimConfig,
+    sources: &[Source],
+    own: &[&SimConfig],
+    at_s: f64,
+) -> GeometryPasses {
     let mut truth = TruthGenerator::new(&cfg.trajectory, cfg.dt_s());
     let start = truth.state();
-    let mut m = SourcePredictor::new(cfg, &start, sources, at_s);
+    let mut main = SourcePredictor::new(cfg, &start, sources, at_s);
+    let mut passes: Vec<SourcePredictor> = own
+        .iter()
+        .map(|c| SourcePredictor::new(c, &start, &[Source::Table], at_s))
+        .collect();
+    // Largest |x| (0 before the first point) and the latest point: of each own pass's Table
+    // column, and of the interaction.
+    let mut own_max = vec![[0.0f64; N_QUANTITIES]; own.len()];
+    let mut own_last = vec![[0.0f64; N_QUANTITIES]; own.len()];
+    let mut inter_max = [0.0f64; N_QUANTITIES];
+    let mut inter_last = None;
+    let mut fold = |main: &mut SourcePredictor, passes: &mut [SourcePredictor]| {
+        let table = main.take_table_point();
+        let mut inter = table;
+        for (k, p) in passes.iter_mut().enumerate() {
+            let Some(o) = p.take_table_point() else {
+                continue;
+            };
+            for (m, x) in own_max[k].iter_mut().zip(&o) {
+                *m = m.max(x.abs());
+            }
+            own_last[k] = o;
+            if let Some(v) = inter.as_mut() {
+                for (a, b) in v.iter_mut().zip(&o) {
+                    *a -= b;
+                }
+            }
+        }
+        if let Some(mut v) = inter {
+            v[8] = sqrt(v[5] * v[5] + v[6] * v[6]);
+            for (m, x) in inter_max.iter_mut().zip(&v) {
+                *m = m.max(x.abs());
+            }
+            inter_last = Some(v);
+        }
+    };
+    fold(&mut main, &mut passes);
     for _ in 0..cfg.steps() {
         let iv = truth.next_interval();
-        m.step(&iv);
+        main.step(&iv);
+        for p in passes.iter_mut() {
+            p.step(&iv);
+        }
+        fold(&mut main, &mut passes);
     }
-    m.finish()
+    let main_pred = main.finish();
+    let own_preds: Vec<SourcePrediction> = passes.iter_mut().map(SourcePredictor::finish).collect();
+    fold(&mut main, &mut passes);
+    let own_rows: Vec<ColumnStats> = own_preds
+        .iter()
+        .zip(own_max.iter().zip(&own_last))
+        .map(|(p, (max_abs, last))| ColumnStats {
+            max_abs: *max_abs,
+            at: p.columns[0].at,
+            last: *last,
+        })
+        .collect();
+    // The interaction at `at`: the Table column's less the own passes', in their order.
+    let interaction = sources
+        .iter()
+        .position(|c| *c == Source::Table)
+        .zip(inter_last)
+        .map(|(j, last)| {
+            let mut at = main_pred.columns[j].at;
+            for o in &own_rows {
+                for (a, b) in at.iter_mut().zip(&o.at) {
+                    *a -= b;
+                }
+            }
+            at[8] = sqrt(at[5] * at[5] + at[6] * at[6]);
+            ColumnStats {
+                max_abs: inter_max,
+                at,
+                last,
+            }
+        });
+    GeometryPasses {
+        main: main_pred,
+        own: own_rows,
+        interaction,
+    }
 }
 
 /// The χ² interval of s/σ for `n` runs at [`CHI2_CONFIDENCE`] (two-sided, n − 1 degrees of
@@ -844,17 +953,6 @@ fn simulated_at(cfg: &SimConfig, at_s: f64, stop: &(dyn Fn() -> bool + Sync)) ->
     Some(vec![f.at()])
 }
 
-/// Largest |x| per quantity over a series.
-fn max_abs(s: &[[f64; N_QUANTITIES]]) -> [f64; N_QUANTITIES] {
-    let mut m = [0.0f64; N_QUANTITIES];
-    for v in s {
-        for (a, x) in m.iter_mut().zip(v) {
-            *a = a.max(x.abs());
-        }
-    }
-    m
-}
-
 /// The budget of `cfg` at `at_s` (see [`check_at`]), rows sorted by `sort`; with
 /// `verify = Some(n)`, every deterministic source simulated alone and `n` Monte Carlo runs
 /// per random source, through `map` (their results do not depend on how `map` schedules
@@ -868,70 +966,27 @@ pub fn analyse(
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Option<Budget> {
     let (planned, cols) = plan(cfg);
-    let main = predict_sources(cfg, &cols, at_s);
-    let own: Vec<usize> = planned
+    // The passes of their own (a physical-mode geometry angle each), in lockstep with the
+    // main one.
+    let own: Vec<&SimConfig> = planned
         .iter()
-        .enumerate()
-        .filter(|(_, p)| matches!(p.how, How::Own(_)))
-        .map(|(i, _)| i)
+        .filter_map(|p| match &p.how {
+            How::Own(c) => Some(&**c),
+            _ => None,
+        })
         .collect();
-    // The passes of their own, through `map` too (a physical-mode geometry angle each):
-    // the Table column's series at the statistics' points, then its value at `at`.
-    let own_series: Vec<Series> = map(own.len(), &|k| {
-        let How::Own(c) = &planned[own[k]].how else {
-            return None;
-        };
-        let mut p = predict_sources(c, &[Source::Table], at_s);
-        p.table_series.push(p.columns[0].at);
-        Some(p.table_series)
-    });
+    let passes = predict_with_geometry(cfg, &cols, &own, at_s);
+    let main = &passes.main;
     if stop() {
         return None;
     }
     let mut rows: Vec<BudgetRow> = Vec::with_capacity(planned.len());
-    for (i, p) in planned.iter().enumerate() {
-        let own_of = |k: usize| -> Option<&Vec<[f64; N_QUANTITIES]>> {
-            own_series[own.iter().position(|&x| x == k)?].as_ref()
-        };
+    let mut own_rows = passes.own.iter();
+    for p in planned.iter() {
         let st = match &p.how {
             How::Column(j) => main.columns[*j],
-            How::Own(_) => {
-                let s = own_of(i)?;
-                let (at, series) = s.split_last()?;
-                ColumnStats {
-                    max_abs: max_abs(series),
-                    at: *at,
-                    last: *series.last()?,
-                }
-            }
-            How::Interaction => {
-                // The table's column less its angles' rows, point by point (the means add;
-                // horiz is recomputed from north and east).
-                let mut series: Vec<[f64; N_QUANTITIES]> = main.table_series.clone();
-                let mut at = main.columns[cols.iter().position(|c| *c == Source::Table)?].at;
-                for (k, q) in planned.iter().enumerate() {
-                    if !matches!(q.how, How::Own(_)) {
-                        continue;
-                    }
-                    let (o_at, o) = own_of(k)?.split_last()?;
-                    for (a, b) in series.iter_mut().zip(o) {
-                        for q in 0..N_QUANTITIES {
-                            a[q] -= b[q];
-                        }
-                    }
-                    for q in 0..N_QUANTITIES {
-                        at[q] -= o_at[q];
-                    }
-                }
-                for v in series.iter_mut().chain([&mut at]) {
-                    v[8] = sqrt(v[5] * v[5] + v[6] * v[6]);
-                }
-                ColumnStats {
-                    max_abs: max_abs(&series),
-                    at,
-                    last: *series.last()?,
-                }
-            }
+            How::Own(_) => *own_rows.next()?,
+            How::Interaction => passes.interaction?,
         };
         rows.push(BudgetRow {
             entry: p.entry.clone(),
@@ -1216,5 +1271,117 @@ impl Budget {
             "",
         );
         out
+    }
+}
+
+#[cfg(all(test, feature = "std"))]
+mod tests {
+    use super::*;
+    use crate::scenario::Shipped;
+
+    fn bits(c: &ColumnStats) -> Vec<u64> {
+        [c.max_abs, c.at, c.last]
+            .iter()
+            .flatten()
+            .map(|x| x.to_bits())
+            .collect()
+    }
+
+    /// One pass on its own truth, every point of its Table column kept.
+    fn alone(c: &SimConfig, sources: &[Source], at_s: f64) -> (SourcePrediction, Vec<[f64; 12]>) {
+        let mut truth = TruthGenerator::new(&c.trajectory, c.dt_s());
+        let start = truth.state();
+        let mut m = SourcePredictor::new(c, &start, sources, at_s);
+        let mut points = Vec::new();
+        points.extend(m.take_table_point());
+        for _ in 0..c.steps() {
+            m.step(&truth.next_interval());
+            points.extend(m.take_table_point());
+        }
+        let p = m.finish();
+        points.extend(m.take_table_point());
+        (p, points)
+    }
+
+    /// The main pass and the geometry angles' own passes stepped in lockstep, the rows
+    /// folded as they go, are bit for bit the passes run alone with every point kept: each
+    /// own row the largest |x| of its points, its value at `at` and its last point; the
+    /// interaction the table's points less the own passes' (in their order), horiz from
+    /// north and east. So the budget keeps nothing per point and its rows are those of
+    /// the series.
+    #[test]
+    fn lockstep_geometry_passes_fold_the_rows_of_the_separate_series() {
+        let cfg = Shipped::Static
+            .scenario()
+            .unwrap()
+            .with_override("duration_s", "300.0")
+            .unwrap()
+            .with_override("nav.mode", "physical")
+            .unwrap()
+            .with_overrides(&[
+                (
+                    "nav.calibration.residual_gs_arcsec".into(),
+                    "[30.0, -20.0, 10.0]".into(),
+                ),
+                ("nav.assumed_geometry".into(), "\"calibrated\"".into()),
+            ])
+            .unwrap()
+            .to_sim_config();
+        let at_s = 123.0;
+        let (planned, cols) = plan(&cfg);
+        let own: Vec<&SimConfig> = planned
+            .iter()
+            .filter_map(|p| match &p.how {
+                How::Own(c) => Some(&**c),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(own.len(), 3, "one own pass per residual angle");
+        let got = predict_with_geometry(&cfg, &cols, &own, at_s);
+        let (main, table) = alone(&cfg, &cols, at_s);
+        assert_eq!(got.main, main);
+        assert_eq!(table.len(), 301, "a point a second and t = 0");
+        let j = cols.iter().position(|c| *c == Source::Table).unwrap();
+        let (mut inter, mut inter_at) = (table.clone(), main.columns[j].at);
+        for (k, c) in own.iter().enumerate() {
+            let (p, points) = alone(c, &[Source::Table], at_s);
+            let mut max_abs = [0.0f64; 12];
+            for v in &points {
+                for (m, x) in max_abs.iter_mut().zip(v) {
+                    *m = m.max(x.abs());
+                }
+            }
+            let want = ColumnStats {
+                max_abs,
+                at: p.columns[0].at,
+                last: *points.last().unwrap(),
+            };
+            assert_eq!(bits(&got.own[k]), bits(&want), "own pass {k}");
+            for (a, b) in inter.iter_mut().zip(&points) {
+                for q in 0..12 {
+                    a[q] -= b[q];
+                }
+            }
+            for q in 0..12 {
+                inter_at[q] -= p.columns[0].at[q];
+            }
+        }
+        let mut max_abs = [0.0f64; 12];
+        for v in inter.iter_mut().chain([&mut inter_at]) {
+            v[8] = sqrt(v[5] * v[5] + v[6] * v[6]);
+        }
+        for v in &inter {
+            for (m, x) in max_abs.iter_mut().zip(v) {
+                *m = m.max(x.abs());
+            }
+        }
+        let want = ColumnStats {
+            max_abs,
+            at: inter_at,
+            last: *inter.last().unwrap(),
+        };
+        assert_eq!(bits(&got.interaction.unwrap()), bits(&want));
+        // The residuals' products are there: the interaction is not nil.
+        assert!(want.max_abs[2] > 0.0);
     }
 }

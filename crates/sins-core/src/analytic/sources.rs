@@ -152,9 +152,6 @@ pub struct SourcePrediction {
     pub total_mean: ColumnStats,
     /// The root-sum-square of the 1σ.
     pub total_sigma: ColumnStats,
-    /// The mean of the [`Source::Table`] column at every point of the statistics (empty
-    /// without one): the budget subtracts the geometry angles' own passes from it.
-    pub table_series: Vec<[f64; N_QUANTITIES]>,
 }
 
 /// The random part of a column: its covariance and what the step has accumulated.
@@ -274,7 +271,9 @@ pub struct SourcePredictor {
     stats: Vec<ColumnStats>,
     total_mean: ColumnStats,
     total_sigma: ColumnStats,
-    table_series: Vec<[f64; N_QUANTITIES]>,
+    /// The [`Source::Table`] column's mean at the latest point of the statistics, until
+    /// [`SourcePredictor::take_table_point`] takes it.
+    table_point: Option<[f64; N_QUANTITIES]>,
 }
 
 impl SourcePredictor {
@@ -343,7 +342,7 @@ impl SourcePredictor {
             stats: vec![ColumnStats::default(); sources.len()],
             total_mean: ColumnStats::default(),
             total_sigma: ColumnStats::default(),
-            table_series: Vec::new(),
+            table_point: None,
         };
         for (j, s) in sources.iter().enumerate() {
             if let Source::Initial(ie) = s {
@@ -638,7 +637,7 @@ impl SourcePredictor {
             } else {
                 st.record(&v);
                 if self.table == Some(k) {
-                    self.table_series.push(v);
+                    self.table_point = Some(v);
                 }
             }
         }
@@ -677,8 +676,16 @@ impl SourcePredictor {
             columns: self.stats.clone(),
             total_mean: self.total_mean,
             total_sigma: self.total_sigma,
-            table_series: core::mem::take(&mut self.table_series),
         }
+    }
+
+    /// The mean of the [`Source::Table`] column at the point of the statistics reported
+    /// since the last call, if one was (one at most: at the start, after a [`Self::step`]
+    /// that closed a grid step, or in [`Self::finish`]); `None` without a Table column. The
+    /// budget takes each point as it comes, to subtract the geometry angles' own passes
+    /// from it in lockstep (`sins_core::budget`), keeping nothing per point.
+    pub fn take_table_point(&mut self) -> Option<[f64; N_QUANTITIES]> {
+        self.table_point.take()
     }
 }
 

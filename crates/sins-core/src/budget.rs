@@ -1358,12 +1358,12 @@ mod tests {
             };
             assert_eq!(bits(&got.own[k]), bits(&want), "own pass {k}");
             for (a, b) in inter.iter_mut().zip(&points) {
-                for q in 0..12 {
-                    a[q] -= b[q];
+                for (x, y) in a.iter_mut().zip(b) {
+                    *x -= y;
                 }
             }
-            for q in 0..12 {
-                inter_at[q] -= p.columns[0].at[q];
+            for (x, y) in inter_at.iter_mut().zip(&p.columns[0].at) {
+                *x -= y;
             }
         }
         let mut max_abs = [0.0f64; 12];

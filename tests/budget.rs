@@ -420,3 +420,118 @@ fn verified_dual_axis_rows_agree_with_their_sources_simulated_alone() {
         }
     }
 }
+
+/// An encoder's resolution (its quantization step) is an error of the table that no
+/// calibration removes: in the physical mode each encoder's is a row of its own (a computer
+/// that knows the table, the readings quantized), and the rows still add up to the full
+/// prediction, which quantizes (`assert_superposition`: an independent code path). Every
+/// other table row is taken with continuous readings: the residuals' rows are, bit for bit,
+/// those of the same scenario without the resolution. A 6 °/s turn moves 432″ an interval,
+/// no multiple of the 7″ line, so the readings' errors differ from instant to instant and
+/// the row is not nil. And it is finite: a reading within rounding of the true angle
+/// (E = I to rounding) made the reporting offset acos(> 1) = NaN before.
+#[test]
+fn an_encoder_resolution_is_a_row_of_its_own() {
+    let analysed = |cfg: &SimConfig| analyse(cfg, 300.0, 2, None, &map, &|| false).unwrap();
+    let check = |cfg: &SimConfig, want: &[&str], interaction: bool| {
+        let b = analysed(cfg);
+        let labels: Vec<&str> = b.rows.iter().map(|r| r.entry.label.as_str()).collect();
+        for w in want {
+            assert!(labels.contains(w), "{w} not in {labels:?}");
+        }
+        assert_eq!(
+            labels.contains(&"geometry interaction"),
+            interaction,
+            "{labels:?}"
+        );
+        let row = b
+            .rows
+            .iter()
+            .find(|r| r.entry.key == "turntable.encoder_resolution_arcsec")
+            .unwrap();
+        assert_eq!(row.entry.label, "encoder resolution");
+        assert_eq!(row.entry.value, "7 ″");
+        assert!(
+            row.max.iter().chain(&row.at).all(|x| x.is_finite()),
+            "{row:?}"
+        );
+        assert!(row.max[2] > 0.0 && row.max[8] > 0.0, "{row:?}");
+        assert_superposition(cfg);
+        b
+    };
+    // Alone: the table column is its row.
+    let mut cfg = additive(Structure::Modified);
+    cfg.nav.mode = FidelityMode::Physical;
+    cfg.turntable.assumed = AssumedGeometry::True;
+    cfg.turntable.encoder.resolution_rad = 7.0 * ARCSEC;
+    check(&cfg, &["encoder resolution"], false);
+    // Beside two residuals: rows of their own, and the interaction second order.
+    cfg.turntable.assumed = AssumedGeometry::Calibrated;
+    cfg.turntable.residuals.tilt_gs = [60.0 * ARCSEC, 0.0, 30.0 * ARCSEC];
+    let b = check(
+        &cfg,
+        &[
+            "encoder resolution",
+            "g-s α (calibration residual)",
+            "g-s γ (calibration residual)",
+        ],
+        true,
+    );
+    assert_geometry_interaction_is_second_order(&b, 60.0 * ARCSEC);
+    let mut continuous = cfg.clone();
+    continuous.turntable.encoder.resolution_rad = 0.0;
+    let c = analysed(&continuous);
+    for key in ["turntable.tilt_gs_deg[0]", "turntable.tilt_gs_deg[2]"] {
+        let of = |b: &sins_core::budget::Budget| {
+            let r = b.rows.iter().find(|r| r.entry.key == key).unwrap();
+            r.max
+                .iter()
+                .chain(&r.at)
+                .map(|x| x.to_bits())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(of(&b), of(&c), "{key}");
+    }
+}
+
+/// On a dual-axis table each encoder's resolution is a row, the outer one's beside the
+/// outer gimbal's residuals, and the rows add up to the full prediction. The whole IMU sits
+/// on the inner gimbal and the computer navigates its frame, so the readings only turn the
+/// reported attitude: by the reading's error, at most half a line (about the inner axis,
+/// or the outer one), and never the velocity or the position.
+#[test]
+fn dual_axis_encoder_resolutions_are_rows_of_their_own() {
+    let mut cfg = dual_physical();
+    cfg.turntable.encoder.resolution_rad = 5.0 * ARCSEC;
+    cfg.turntable.outer.encoder.resolution_rad = 9.0 * ARCSEC;
+    let b = analyse(&cfg, 300.0, 2, None, &map, &|| false).unwrap();
+    for (key, label, value, line_arcsec) in [
+        (
+            "turntable.encoder_resolution_arcsec",
+            "encoder resolution",
+            "5 ″",
+            5.0,
+        ),
+        (
+            "turntable.outer_encoder_resolution_arcsec",
+            "outer encoder resolution",
+            "9 ″",
+            9.0,
+        ),
+    ] {
+        let row = b.rows.iter().find(|r| r.entry.key == key).unwrap();
+        assert_eq!(
+            (row.entry.label.as_str(), row.entry.value.as_str()),
+            (label, value)
+        );
+        let half_line_deg = 0.5 * line_arcsec / 3600.0;
+        let attitude = row.max[..3].iter().fold(0.0f64, |m, x| m.max(*x));
+        assert!(
+            attitude > 0.0 && attitude <= 1.01 * half_line_deg,
+            "{label}: largest attitude error {attitude}° against half a line {half_line_deg}°"
+        );
+        assert!(row.max[3..].iter().all(|x| *x == 0.0), "{row:?}");
+    }
+    assert_geometry_interaction_is_second_order(&b, 40.0 * ARCSEC);
+    assert_superposition(&cfg);
+}

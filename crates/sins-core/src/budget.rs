@@ -195,8 +195,8 @@ fn table_only(cfg: &SimConfig) -> SimConfig {
 }
 
 /// `cfg`'s table with nothing wrong with it: no sensor or initial errors, no rate errors
-/// (equivalent mode), a
-/// computer that knows the geometry and both encoder offsets, exact encoder scale factors.
+/// (equivalent mode), a computer that knows the geometry and both encoder offsets, exact
+/// encoder scale factors and continuous readings.
 /// What perfect sensors on it show is the mechanization's own error of the motion: nil for
 /// a single-axis table's steady turn, but on a dual-axis table each start and stop of a
 /// turn is a rate step that the two-sample coning correction misses by ~6e-10 rad
@@ -208,8 +208,10 @@ fn known_table(cfg: &SimConfig) -> SimConfig {
     let t = &mut c.turntable;
     t.assumed = AssumedGeometry::True;
     t.residuals = Residuals::default();
-    t.encoder.scale_factor = 0.0;
-    t.outer.encoder.scale_factor = 0.0;
+    for e in [&mut t.encoder, &mut t.outer.encoder] {
+        e.scale_factor = 0.0;
+        e.resolution_rad = 0.0;
+    }
     if c.nav.mode == FidelityMode::Equivalent {
         // Error sources there; in the physical mode part of the true motion the encoders
         // measure, which every table source's run shares.
@@ -618,27 +620,54 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
             }
             let calibrated = t.assumed == AssumedGeometry::Calibrated;
             let n_scale = usize::from(t.encoder.scale_factor != 0.0) + usize::from(outer_scale);
-            let n_geo = diffs.len() + n_scale;
+            // Each encoder's resolution: the computer reads the angle to a line of the code
+            // disc (`turntable::Encoder::read`), a sawtooth error of up to half a line that
+            // no calibration removes.
+            let resolution = [
+                t.encoder.resolution_rad > 0.0,
+                t.is_dual() && t.outer.encoder.resolution_rad > 0.0,
+            ];
+            let n_res = resolution.iter().filter(|&&r| r).count();
+            let n_geo = diffs.len() + n_scale + n_res;
             let mut table_col = None;
             if n_geo > 0 {
                 cols.push(Source::Table);
                 table_col = Some(cols.len() - 1);
             }
             if n_geo == 1 && diffs.is_empty() {
-                // One encoder scale factor alone: the table column is its row.
+                // One encoder scale factor or resolution alone: the table column is its row.
+                let entry = if n_scale == 1 {
+                    encoder_scale_entry(cfg, outer_scale)
+                } else {
+                    encoder_resolution_entry(cfg, resolution[1])
+                };
                 out.push(Planned {
-                    entry: encoder_scale_entry(cfg, outer_scale),
+                    entry,
                     how: How::Column(cols.len() - 1),
                     sim: Some(base.clone()),
                 });
                 return (out, cols);
             }
-            for (label, key, d, r) in diffs {
+            // A computer of its own for one error of the table: `base` with every other one
+            // known or exact (geometry, offsets, scale factors and resolutions), `set` then
+            // putting that one back.
+            let alone = |set: &dyn Fn(&mut crate::turntable::TurntableConfig)| {
                 let mut c = base.clone();
-                c.turntable.assumed = AssumedGeometry::Calibrated;
-                c.turntable.residuals = r;
-                c.turntable.encoder.scale_factor = 0.0;
-                c.turntable.outer.encoder.scale_factor = 0.0;
+                let t = &mut c.turntable;
+                t.assumed = AssumedGeometry::True;
+                t.residuals = Residuals::default();
+                for e in [&mut t.encoder, &mut t.outer.encoder] {
+                    e.scale_factor = 0.0;
+                    e.resolution_rad = 0.0;
+                }
+                set(t);
+                c
+            };
+            for (label, key, d, r) in diffs {
+                let c = alone(&|t| {
+                    t.assumed = AssumedGeometry::Calibrated;
+                    t.residuals = r;
+                });
                 let what = if calibrated {
                     "calibration residual"
                 } else {
@@ -673,15 +702,35 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
                 if !on {
                     continue;
                 }
-                let mut c = base.clone();
-                c.turntable.assumed = AssumedGeometry::True;
-                if outer {
-                    c.turntable.encoder.scale_factor = 0.0;
-                } else {
-                    c.turntable.outer.encoder.scale_factor = 0.0;
-                }
+                let c = alone(&|t| {
+                    let (e, true_e) = if outer {
+                        (&mut t.outer.encoder, cfg.turntable.outer.encoder)
+                    } else {
+                        (&mut t.encoder, cfg.turntable.encoder)
+                    };
+                    e.scale_factor = true_e.scale_factor;
+                });
                 out.push(Planned {
                     entry: encoder_scale_entry(cfg, outer),
+                    how: How::Own(alloc::boxed::Box::new(c.clone())),
+                    sim: Some(c),
+                });
+            }
+            // Each encoder's resolution, likewise.
+            for outer in [false, true] {
+                if !resolution[usize::from(outer)] {
+                    continue;
+                }
+                let c = alone(&|t| {
+                    let (e, true_e) = if outer {
+                        (&mut t.outer.encoder, cfg.turntable.outer.encoder)
+                    } else {
+                        (&mut t.encoder, cfg.turntable.encoder)
+                    };
+                    e.resolution_rad = true_e.resolution_rad;
+                });
+                out.push(Planned {
+                    entry: encoder_resolution_entry(cfg, outer),
                     how: How::Own(alloc::boxed::Box::new(c.clone())),
                     sim: Some(c),
                 });
@@ -701,6 +750,29 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
         }
     }
     (out, cols)
+}
+
+/// The row of the inner (`outer = false`) or the outer encoder's resolution.
+fn encoder_resolution_entry(cfg: &SimConfig, outer: bool) -> Entry {
+    let (label, key, e) = if outer {
+        (
+            "outer encoder resolution",
+            "turntable.outer_encoder_resolution_arcsec",
+            &cfg.turntable.outer.encoder,
+        )
+    } else {
+        (
+            "encoder resolution",
+            "turntable.encoder_resolution_arcsec",
+            &cfg.turntable.encoder,
+        )
+    };
+    entry(
+        label.into(),
+        key.into(),
+        format!("{} ″", g(e.resolution_rad / ARCSEC)),
+        Kind::Mean,
+    )
 }
 
 /// The row of the inner (`outer = false`) or the outer encoder's scale factor.

@@ -328,8 +328,14 @@ pub(super) fn reporting_offset(
 ) -> Vector3<f64> {
     let reading = imu.readings(truth.t);
     let e = imu.true_c_g_b(truth.t).matrix() * comp.c_g_b(reading).matrix().transpose();
-    // E = exp(r×) ⇒ ε = −r (exact for any size; nalgebra's logarithm of a rotation).
-    let r = nalgebra::Rotation3::from_matrix_unchecked(e).scaled_axis();
+    // E = exp(r×) ⇒ ε = −r (exact for any size). The rotation vector through the quaternion
+    // (atan2 of its parts), not the angle acos((tr E − 1)/2) of `Rotation3::scaled_axis`:
+    // near the identity that argument rounds past 1, and acos gives NaN, which a quantized
+    // encoder reading close to the true angle does (a computer that knows its table).
+    let q = nalgebra::UnitQuaternion::from_rotation_matrix(
+        &nalgebra::Rotation3::from_matrix_unchecked(e),
+    );
+    let r = crate::attitude::rotvec_from_quat(&q);
     truth.euler.to_c_b_n().matrix() * (-r)
 }
 

@@ -43,8 +43,16 @@ echo "rust: ${rust_passed} passed, ${rust_failed} failed"
 
 step "fuzz targets, 20 s each (scripts/fuzz.sh)"
 # Optimised builds with overflow checks, seeded with fuzz/corpus and the past crash inputs;
-# the first target builds the instrumented crates (a few minutes). Without the nightly
-# toolchain or cargo-fuzz the step says so and passes.
+# the first target builds the instrumented crates (a few minutes). With the nightly toolchain
+# and no cargo-fuzz, cargo-fuzz is installed first; without the nightly toolchain, or if the
+# install fails, the step says so and passes.
+if rustup toolchain list 2>/dev/null | grep '^nightly' >/dev/null \
+    && ! cargo +nightly fuzz --version >/dev/null 2>&1; then
+  # The nightly toolchain is here but not cargo-fuzz: install it (about a minute and a half).
+  echo "installing cargo-fuzz (cargo install cargo-fuzz --version ^0.13 --locked)"
+  cargo install -q cargo-fuzz --version '^0.13' --locked \
+    || echo "cargo-fuzz could not be installed here"
+fi
 if cargo +nightly fuzz --version >/dev/null 2>&1; then
   for t in fuzz/fuzz_targets/*.rs; do
     bash scripts/fuzz.sh "$(basename "$t" .rs)" 20

@@ -718,22 +718,13 @@ impl Response {
         out
     }
 
-    /// The modelled cost of residual ρ·u (ρ arcsec) from [`Self::along`]'s coefficients
-    /// (`m` per instant, the budget's quantities).
-    fn cost_along(budget: &Budget, coef: &[(f64, f64)], m: usize, rho: f64) -> f64 {
-        let at = |c: &[(f64, f64)]| budget.of(|j| c[j].0 * rho + c[j].1 * rho * rho);
-        let mut per_instant = coef.chunks_exact(m);
-        if budget.final_only {
-            return per_instant.next_back().map_or(f64::NAN, at);
-        }
-        per_instant.map(at).fold(0.0, f64::max)
-    }
-
     /// The smallest residual magnitude (arcsec) along unit direction `u` (one entry per
     /// angle) at which the modelled cost reaches the budget; `None` if it stays inside up to
     /// [`MAX_ARCSEC`]. The cost need not grow monotonically (linear and quadratic parts may
-    /// cancel), so the range is first scanned on a fine geometric grid, then the first
-    /// crossing bisected to 1e-6 relative.
+    /// cancel), so the range is first scanned on a fine geometric grid ([`SCAN_STEPS`]
+    /// steps), then the first crossing bisected to 1e-6 relative. Each step asks only whether
+    /// the largest cost over the run reaches the budget, so it reads only the instants that
+    /// can ([`Reach`]); the answer is that of every instant's, bit for bit.
     pub fn tolerance_along(&self, budget: &Budget, u: &[f64]) -> Option<f64> {
         let slots = self.slots(budget);
         // A final_ budget reads the last instant only.
@@ -743,23 +734,23 @@ impl Response {
             0
         };
         let coef = self.along(u, &slots, from);
-        let f = |rho: f64| Self::cost_along(budget, &coef, slots.len(), rho);
+        let mut reach = Reach::new(budget, &coef, slots.len());
         let mut lo = 0.0;
         let mut hi = None;
-        let steps = 200;
-        for s in 0..=steps {
-            // From 0.01″ to MAX_ARCSEC, geometric.
-            let rho = 0.01 * exp(ln(MAX_ARCSEC / 0.01) * s as f64 / steps as f64);
-            if f(rho) >= budget.limit {
-                hi = Some(rho);
+        for s in 0..=SCAN_STEPS {
+            let rho = scan_rho(s);
+            if reach.reaches(s, rho) {
+                hi = Some((s, rho));
                 break;
             }
             lo = rho;
         }
-        let mut hi = hi?;
+        let (s, mut hi) = hi?;
         while hi - lo > 1e-6 * hi {
             let mid = 0.5 * (lo + hi);
-            if f(mid) >= budget.limit {
+            // Below the grid point `s`, so the instants that can reach the budget there
+            // are all that can at `mid`.
+            if reach.reaches(s, mid) {
                 hi = mid;
             } else {
                 lo = mid;
@@ -823,6 +814,93 @@ impl Response {
             .into_iter()
             .filter_map(|u| self.tolerance_along(budget, &u).map(|t| (t, u)))
             .min_by(|x, y| x.0.total_cmp(&y.0))
+    }
+}
+
+/// The steps of [`Response::tolerance_along`]'s scan from 0.01″ to [`MAX_ARCSEC`].
+pub const SCAN_STEPS: usize = 200;
+
+/// The residual of step `s` of the scan, arcsec: geometric from 0.01″ to [`MAX_ARCSEC`].
+fn scan_rho(s: usize) -> f64 {
+    0.01 * exp(ln(MAX_ARCSEC / 0.01) * s as f64 / SCAN_STEPS as f64)
+}
+
+/// Whether the modelled cost along one direction reaches the budget at ρ (the largest cost
+/// of the instants, or the last instant's for a `final_` budget, ≥ the limit), asked step by
+/// step of the scan. An instant's cost at ρ, |Σ (lⱼρ + qⱼρ²) eⱼ| over the budget's
+/// quantities, is at most ρ|l| + ρ²|q| (the triangle inequality), which grows with ρ: an
+/// instant whose bound stays below the limit up to ρ cannot reach it there, so each step
+/// reads only the instants whose bound has reached the limit by its grid point (found once,
+/// in the order of the first such point). The bound is taken with a margin of 1e-9 relative,
+/// far above the few ulp by which the computed cost and bound can differ from the exact
+/// ones, so the answer is that of all instants, bit for bit (for a `final_` budget, or a
+/// limit that is no positive number, all are read).
+struct Reach<'a> {
+    budget: &'a Budget,
+    /// (a·u, uᵀBu) per instant and quantity ([`Response::along`]).
+    coef: &'a [(f64, f64)],
+    /// The budget's quantities per instant.
+    m: usize,
+    /// The instants by the first scan step at which their bound reaches the limit (none
+    /// that never does), and that step of each.
+    order: Vec<usize>,
+    first: Vec<usize>,
+    /// Whether every instant is read each time.
+    all: bool,
+}
+
+impl<'a> Reach<'a> {
+    fn new(budget: &'a Budget, coef: &'a [(f64, f64)], m: usize) -> Self {
+        let all = budget.final_only || budget.limit.is_nan() || budget.limit <= 0.0;
+        let mut first = Vec::new();
+        let mut order = Vec::new();
+        if !all {
+            let grid: Vec<f64> = (0..=SCAN_STEPS).map(scan_rho).collect();
+            let limit = budget.limit / (1.0 + 1e-9);
+            for c in coef.chunks_exact(m) {
+                let (l2, q2) = c
+                    .iter()
+                    .fold((0.0, 0.0), |(l, q), (a, b)| (l + a * a, q + b * b));
+                let (l, q) = (sqrt(l2), sqrt(q2));
+                let bound = |rho: f64| l * rho + q * rho * rho;
+                // The first grid point where the bound reaches the limit (SCAN_STEPS + 1:
+                // none; a NaN bound never does, as a NaN cost never counts).
+                let k = grid.partition_point(|&rho| {
+                    let b = bound(rho);
+                    b.is_nan() || b < limit
+                });
+                first.push(k);
+            }
+            order = (0..first.len()).collect();
+            order.sort_by_key(|&t| first[t]);
+        }
+        Self {
+            budget,
+            coef,
+            m,
+            order,
+            first,
+            all,
+        }
+    }
+
+    /// Whether the cost at `rho` reaches the limit, `rho` at most scan step `s`'s residual.
+    fn reaches(&mut self, s: usize, rho: f64) -> bool {
+        let (budget, m) = (self.budget, self.m);
+        let cost = |c: &[(f64, f64)]| budget.of(|j| c[j].0 * rho + c[j].1 * rho * rho);
+        if self.all {
+            let mut per_instant = self.coef.chunks_exact(m);
+            let c = if budget.final_only {
+                per_instant.next_back().map_or(f64::NAN, cost)
+            } else {
+                per_instant.map(cost).fold(0.0, f64::max)
+            };
+            return c >= budget.limit;
+        }
+        self.order
+            .iter()
+            .take_while(|&&t| self.first[t] <= s)
+            .any(|&t| cost(&self.coef[t * m..(t + 1) * m]) >= budget.limit)
     }
 }
 
@@ -1252,6 +1330,111 @@ mod tests {
             .collect();
         let last_only = Response::from_kept(&budget, &kept, None);
         assert_ne!(last_only.worst(&budget), full.worst(&budget));
+    }
+
+    /// The search of [`Response::tolerance_along`] as it was, every instant read at every
+    /// step: the largest cost over the run (the last instant's for a final_ budget).
+    fn tolerance_along_reading_every_instant(
+        r: &Response,
+        budget: &Budget,
+        u: &[f64],
+    ) -> Option<f64> {
+        let slots = r.slots(budget);
+        let from = if budget.final_only {
+            r.n_t.saturating_sub(1)
+        } else {
+            0
+        };
+        let coef = r.along(u, &slots, from);
+        let m = slots.len();
+        let f = |rho: f64| {
+            let at = |c: &[(f64, f64)]| budget.of(|j| c[j].0 * rho + c[j].1 * rho * rho);
+            let mut per_instant = coef.chunks_exact(m);
+            if budget.final_only {
+                return per_instant.next_back().map_or(f64::NAN, at);
+            }
+            per_instant.map(at).fold(0.0, f64::max)
+        };
+        let mut lo = 0.0;
+        let mut hi = None;
+        for s in 0..=200 {
+            let rho = 0.01 * exp(ln(MAX_ARCSEC / 0.01) * s as f64 / 200.0);
+            if f(rho) >= budget.limit {
+                hi = Some(rho);
+                break;
+            }
+            lo = rho;
+        }
+        let mut hi = hi?;
+        while hi - lo > 1e-6 * hi {
+            let mid = 0.5 * (lo + hi);
+            if f(mid) >= budget.limit {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Some(hi)
+    }
+
+    /// The search reads only the instants whose bound ρ|l| + ρ²|q| reaches the limit, and
+    /// finds the tolerance of every direction, bit for bit, that reading every instant
+    /// does: over the synthetic response (its linear and quadratic parts of either sign, so
+    /// they cancel along some directions), for one quantity and for horiz, over the run and
+    /// final_, at limits crossed early, late and never, along the axes and 300 random
+    /// directions; and with a NaN instant, which neither counts.
+    #[test]
+    fn the_search_reads_only_the_instants_that_can_reach_the_budget() {
+        let series = synthetic_series();
+        let mut with_nan = series.clone();
+        with_nan[5][4][2] = f64::NAN;
+        let n = SINGLE_AXIS_ANGLES.len();
+        let mut rng = Stream::new(7, 0);
+        let mut dirs: Vec<Vec<f64>> = (0..n)
+            .flat_map(|i| {
+                [1.0, -1.0].map(|s| {
+                    let mut v = vec![0.0; n];
+                    v[i] = s;
+                    v
+                })
+            })
+            .collect();
+        for _ in 0..300 {
+            let v: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+            let norm = sqrt(norm2(&v));
+            dirs.push(v.iter().map(|x| x / norm).collect());
+        }
+        let (mut found, mut missed) = (0, 0);
+        for s in [&series, &with_nan] {
+            let full = Response::new(s);
+            for q in ["heading", "horiz", "final_heading", "final_horiz"] {
+                for limit in ["0.05", "1", "30", "1000", "1e9"] {
+                    let budget = Budget::parse(&format!(
+                        "{q}_err_{}={limit}",
+                        if q.ends_with("horiz") { "m" } else { "deg" }
+                    ))
+                    .unwrap();
+                    for u in &dirs {
+                        let want = tolerance_along_reading_every_instant(&full, &budget, u);
+                        let got = full.tolerance_along(&budget, u);
+                        assert_eq!(
+                            got.map(f64::to_bits),
+                            want.map(f64::to_bits),
+                            "{q} ≤ {limit}"
+                        );
+                        match want {
+                            Some(_) => found += 1,
+                            None => missed += 1,
+                        }
+                    }
+                }
+            }
+        }
+        // Both kinds of answer were compared.
+        assert!(
+            found > 1000 && missed > 1000,
+            "{found} found, {missed} missed"
+        );
     }
 
     /// A confirmation's cost, folded instant by instant, is that of the full series: the

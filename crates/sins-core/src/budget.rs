@@ -811,7 +811,10 @@ fn g(x: f64) -> String {
 
 /// One pass of the model over `cfg`'s truth with `sources` as its columns.
 pub fn predict_sources(cfg: &SimConfig, sources: &[Source], at_s: f64) -> SourcePrediction {
-    predict_with_geometry(cfg, sources, &[], at_s).main
+    // `stop` never asks to stop, so the pass always completes.
+    predict_with_geometry(cfg, sources, &[], at_s, &|| false)
+        .map(|p| p.main)
+        .unwrap_or_else(|| unreachable!("a pass that is never stopped completes"))
 }
 
 /// What [`predict_with_geometry`] gives: the main pass, each geometry angle's own row and
@@ -831,13 +834,15 @@ struct GeometryPasses {
 /// in lockstep over one truth. The interaction row, the table's column less its angles'
 /// rows, is folded point by point as the passes go, so nothing is kept per point: the
 /// memory does not grow with the run. Each pass is, bit for bit, what it gives alone (one
-/// model per pass, each stepped on the same intervals).
+/// model per pass, each stepped on the same intervals). `stop` is polled every 4096
+/// intervals; `None` if it asked to stop.
 fn predict_with_geometry(
     cfg: &SimConfig,
     sources: &[Source],
     own: &[&SimConfig],
     at_s: f64,
-) -> GeometryPasses {
+    stop: &dyn Fn() -> bool,
+) -> Option<GeometryPasses> {
     let mut truth = TruthGenerator::new(&cfg.trajectory, cfg.dt_s());
     let start = truth.state();
     let mut main = SourcePredictor::new(cfg, &start, sources, at_s);
@@ -877,7 +882,10 @@ fn predict_with_geometry(
         }
     };
     fold(&mut main, &mut passes);
-    for _ in 0..cfg.steps() {
+    for i in 0..cfg.steps() {
+        if i % 4096 == 4095 && stop() {
+            return None;
+        }
         let iv = truth.next_interval();
         main.step(&iv);
         for p in passes.iter_mut() {
@@ -916,11 +924,11 @@ fn predict_with_geometry(
                 last,
             }
         });
-    GeometryPasses {
+    Some(GeometryPasses {
         main: main_pred,
         own: own_rows,
         interaction,
-    }
+    })
 }
 
 /// The χ² interval of s/σ for `n` runs at [`CHI2_CONFIDENCE`] (two-sided, n − 1 degrees of
@@ -1047,11 +1055,8 @@ pub fn analyse(
             _ => None,
         })
         .collect();
-    let passes = predict_with_geometry(cfg, &cols, &own, at_s);
+    let passes = predict_with_geometry(cfg, &cols, &own, at_s, stop)?;
     let main = &passes.main;
-    if stop() {
-        return None;
-    }
     let mut rows: Vec<BudgetRow> = Vec::with_capacity(planned.len());
     let mut own_rows = passes.own.iter();
     for p in planned.iter() {
@@ -1409,7 +1414,7 @@ mod tests {
             })
             .collect();
         assert_eq!(own.len(), 3, "one own pass per residual angle");
-        let got = predict_with_geometry(&cfg, &cols, &own, at_s);
+        let got = predict_with_geometry(&cfg, &cols, &own, at_s, &|| false).unwrap();
         let (main, table) = alone(&cfg, &cols, at_s);
         assert_eq!(got.main, main);
         assert_eq!(table.len(), 301, "a point a second and t = 0");

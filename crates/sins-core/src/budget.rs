@@ -994,35 +994,40 @@ impl Folded {
     }
 }
 
-/// A deterministic source's own simulated errors, `[largest |x|, value at at_s]` per
-/// quantity: its run `cfg`, less, point by point, the run `less` over the same truth (the
-/// baseline: the table alone), with the horizontal error recomputed from north and east;
-/// with no `less`, its run itself.
+/// The deterministic sources set beside one reference run in a `--verify` job.
+const BESIDE_PER_JOB: usize = 4;
+
+/// Deterministic sources' own simulated errors, `[largest |x|, value at at_s]` per quantity
+/// for each of `sims` in turn: each run less, point by point, the run `less` over the same
+/// truth (the baseline: the table alone), stepped once beside them all, with the horizontal
+/// error recomputed from north and east; with no `less`, each run itself.
 fn simulated_own(
-    cfg: &SimConfig,
+    sims: &[&SimConfig],
     less: Option<&SimConfig>,
     at_s: f64,
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Series {
-    let mut f = Folded::new(at_s);
+    let mut f = vec![Folded::new(at_s); sims.len()];
     match less {
         None => {
-            let mut sink = |s: &crate::sim::Sample| f.push(s.errors.values);
-            crate::lockstep::run_until(cfg, LOG_RATE_HZ, &mut sink, stop).ok()?;
+            for (c, f) in sims.iter().zip(f.iter_mut()) {
+                let mut sink = |s: &crate::sim::Sample| f.push(s.errors.values);
+                crate::lockstep::run_until(c, LOG_RATE_HZ, &mut sink, stop).ok()?;
+            }
         }
         Some(less) => {
-            let mut sink = |a: &crate::sim::Sample, b: &crate::sim::Sample| {
+            let mut sink = |b: &crate::sim::Sample, i: usize, a: &crate::sim::Sample| {
                 let mut d = a.errors.values;
                 for (x, y) in d.iter_mut().zip(&b.errors.values) {
                     *x -= y;
                 }
                 d[8] = sqrt(d[5] * d[5] + d[6] * d[6]);
-                f.push(d);
+                f[i].push(d);
             };
-            crate::lockstep::run_pair(cfg, less, LOG_RATE_HZ, &mut sink, stop).ok()?;
+            crate::lockstep::run_beside(less, sims, LOG_RATE_HZ, &mut sink, stop).ok()?;
         }
     }
-    Some(vec![f.max_abs, f.at()])
+    Some(f.iter().flat_map(|f| [f.max_abs, f.at()]).collect())
 }
 
 /// A Monte Carlo run's errors at `at_s` (one entry).
@@ -1140,50 +1145,73 @@ fn verify_rows(
     map: MapJobs<'_>,
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Option<()> {
-    // Jobs: each deterministic source once, beside the run it is taken against over the
-    // same truth (the table alone; a table source on a dual-axis table the known table
-    // (`known_table`), on a single axis nothing), then each random source n times
-    // (seed + run index). Each job keeps what its row reads, not its series.
+    // Jobs: the deterministic sources, up to BESIDE_PER_JOB beside one run of what they are
+    // taken against over the same truth (the table alone; a table source on a dual-axis
+    // table the known table (`known_table`), on a single axis nothing: each alone), then each
+    // random source n times (seed + run index). Each job keeps what its rows read, not
+    // their series; how the sources are grouped does not change them (lockstep).
     let base = table_only(cfg);
     let reference = cfg.turntable.is_dual().then(|| known_table(cfg));
-    let mut jobs: Vec<(usize, SimConfig, Option<&SimConfig>)> = Vec::new();
-    let mut random = Vec::new();
+    // The deterministic sources by what they are taken against: the baseline, the known
+    // table, nothing.
+    let mut beside: [Vec<usize>; 3] = Default::default();
+    let mut seeds: Vec<(usize, SimConfig)> = Vec::new();
     for (i, p) in planned.iter().enumerate() {
         let Some(sim) = &p.sim else { continue };
         match p.entry.kind {
             Kind::Mean => {
                 let own_table = p.entry.key.starts_with("turntable.");
-                let less = if own_table {
-                    reference.as_ref()
-                } else {
-                    Some(&base)
+                let less = match (own_table, &reference) {
+                    (false, _) => 0,
+                    (true, Some(_)) => 1,
+                    (true, None) => 2,
                 };
-                jobs.push((i, sim.clone(), less));
-                random.push(false);
+                beside[less].push(i);
             }
             Kind::Sigma => {
                 for r in 0..n {
                     let mut c = sim.clone();
                     c.seed = cfg.seed.wrapping_add(r as u64);
-                    jobs.push((i, c, None));
-                    random.push(true);
+                    seeds.push((i, c));
                 }
             }
             Kind::Interaction => {}
         }
     }
-    let res = map(jobs.len(), &|k| {
-        let (_, c, less) = &jobs[k];
-        if random[k] {
-            simulated_at(c, at_s, stop)
+    let less_of = [Some(&base), reference.as_ref(), None];
+    let mut groups: Vec<(Option<&SimConfig>, &[usize])> = Vec::new();
+    for (k, rows) in beside.iter().enumerate() {
+        let per_job = if less_of[k].is_some() {
+            BESIDE_PER_JOB
         } else {
-            simulated_own(c, *less, at_s, stop)
+            1
+        };
+        groups.extend(rows.chunks(per_job).map(|c| (less_of[k], c)));
+    }
+    let sim_of = |i: usize| planned[i].sim.as_ref();
+    let res = map(groups.len() + seeds.len(), &|k| match groups.get(k) {
+        Some((less, rows)) => {
+            let sims: Vec<&SimConfig> = rows.iter().filter_map(|&i| sim_of(i)).collect();
+            simulated_own(&sims, *less, at_s, stop)
         }
+        None => simulated_at(&seeds[k - groups.len()].1, at_s, stop),
     });
     if stop() {
         return None;
     }
     let series: Vec<Vec<[f64; N_QUANTITIES]>> = res.into_iter().collect::<Option<_>>()?;
+    // Per row: a deterministic source's [largest |x|, value at `at`], a random source's
+    // values at `at`, one per seed.
+    let mut own: Vec<Option<[[f64; N_QUANTITIES]; 2]>> = vec![None; planned.len()];
+    for ((_, rows), s) in groups.iter().zip(&series) {
+        for (&i, v) in rows.iter().zip(s.chunks_exact(2)) {
+            own[i] = Some([v[0], v[1]]);
+        }
+    }
+    let mut at_seeds: Vec<Vec<[f64; N_QUANTITIES]>> = vec![Vec::new(); planned.len()];
+    for ((i, _), s) in seeds.iter().zip(&series[groups.len()..]) {
+        at_seeds[*i].push(s[0]);
+    }
     let (lo, hi) = chi2_interval(n);
     // What rounding leaves of a source without effect on the sort quantity: 1e-9 of the
     // largest row (the simulation's errors are differences of ~1e-16-accurate states).
@@ -1205,19 +1233,10 @@ fn verify_rows(
     }
     for (i, p) in planned.iter().enumerate() {
         let row = &mut rows[i];
-        let mine: Vec<&Vec<[f64; N_QUANTITIES]>> = jobs
-            .iter()
-            .zip(&series)
-            .filter(|((j, _, _), _)| *j == i)
-            .map(|(_, s)| s)
-            .collect();
-        if mine.is_empty() {
-            continue;
-        }
         match p.entry.kind {
             Kind::Mean => {
                 // The source's own errors ([`simulated_own`]): largest |x|, value at `at`.
-                let (m, at) = (mine[0][0], mine[0][1]);
+                let Some([m, at]) = own[i] else { continue };
                 let peak = row.max[sort];
                 // Plus a rounding floor for a source that does nothing to this quantity.
                 let tol = DETERMINISTIC_TOLERANCE * peak + floor;
@@ -1227,14 +1246,15 @@ fn verify_rows(
                 row.sim_at = Some(at);
             }
             Kind::Sigma => {
+                let mine = &at_seeds[i];
+                if mine.is_empty() {
+                    continue;
+                }
                 let k = mine.len() as f64;
                 let mut sd = [0.0; N_QUANTITIES];
                 for (q, s) in sd.iter_mut().enumerate() {
-                    let mean = mine.iter().map(|v| v[0][q]).sum::<f64>() / k;
-                    let ss: f64 = mine
-                        .iter()
-                        .map(|v| (v[0][q] - mean) * (v[0][q] - mean))
-                        .sum();
+                    let mean = mine.iter().map(|v| v[q]).sum::<f64>() / k;
+                    let ss: f64 = mine.iter().map(|v| (v[q] - mean) * (v[q] - mean)).sum();
                     *s = sqrt(ss / (k - 1.0));
                 }
                 // As predicted: the horizontal spread from the north and east ones.

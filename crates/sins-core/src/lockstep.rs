@@ -9,7 +9,9 @@
 //!
 //! - [`run`], [`run_until`]: one run; [`predict`]: one prediction on its own;
 //!   [`run_with_prediction`]: a run and its prediction; [`run_pair`]: two runs over one
-//!   truth, their samples given together (a run and the same run less one error).
+//!   truth, their samples given together (a run and the same run less one error);
+//!   [`run_beside`]: several runs beside one reference run, each sample given with the
+//!   reference's.
 //! - [`run_group`]: several runs and predictions (a sweep's runs, their twins and their
 //!   predictions); those that share a truth go in lockstep, the rest one truth after another.
 
@@ -175,11 +177,48 @@ pub fn run_pair(
     sink: &mut dyn FnMut(&Sample, &Sample),
     stop: &dyn Fn() -> bool,
 ) -> Result<(Summary, Summary), Interrupted> {
-    assert!(shares_truth(a, b), "a run pair over two truths");
-    let (s, _) = lockstep(a, &[a, b], &[], log_rate_hz, stop, |chains, _| {
-        sink(&chains[0].sample(), &chains[1].sample());
+    let (b_summary, a_summary) = run_beside(
+        b,
+        &[a],
+        log_rate_hz,
+        &mut |reference, _, run| sink(run, reference),
+        stop,
+    )?;
+    Ok((a_summary[0], b_summary))
+}
+
+/// Runs beside a reference run over one truth, stepped in lockstep: at every logged instant
+/// (as [`run`] logs them) `sink` receives the reference's sample with each run's, `(i, run
+/// i's sample)` in the order of `runs`, so a caller can fold each run's difference from the
+/// reference as they go, the reference stepped once for all. Each run equals, bit for bit,
+/// what [`run_until`] gives on its own. `stop` is polled as by [`run_until`]. Returns the
+/// reference's summary and the runs'.
+///
+/// # Panics
+/// If a run does not share the reference's truth (trajectory, IMU rate and duration): a
+/// mistake of the calling code, which sets runs beside the same run less their errors.
+pub fn run_beside(
+    reference: &SimConfig,
+    runs: &[&SimConfig],
+    log_rate_hz: f64,
+    sink: &mut dyn FnMut(&Sample, usize, &Sample),
+    stop: &dyn Fn() -> bool,
+) -> Result<(Summary, Vec<Summary>), Interrupted> {
+    assert!(
+        runs.iter().all(|r| shares_truth(reference, r)),
+        "runs beside a reference over another truth"
+    );
+    let mut all = Vec::with_capacity(runs.len() + 1);
+    all.push(reference);
+    all.extend_from_slice(runs);
+    let (mut s, _) = lockstep(reference, &all, &[], log_rate_hz, stop, |chains, _| {
+        let r = chains[0].sample();
+        for (i, c) in chains[1..].iter().enumerate() {
+            sink(&r, i, &c.sample());
+        }
     })?;
-    Ok((s[0], s[1]))
+    let first = s.remove(0);
+    Ok((first, s))
 }
 
 /// Several runs and several predictions, each run's samples (and, if it takes one, its
@@ -340,6 +379,59 @@ mod tests {
             s = s.with_override(k, v).unwrap();
         }
         s.to_sim_config()
+    }
+
+    /// Runs beside a reference, and a pair, are each what they give alone, bit for bit:
+    /// the reference's samples come with every run's, once per run at each instant, and the
+    /// summaries are the runs' own.
+    #[test]
+    fn runs_beside_a_reference_equal_separate_runs() {
+        let reference = config(&[("seed", "1")]);
+        let seed2 = config(&[("seed", "2")]);
+        let twin = config(&[("seed", "1"), ("turntable.tilt_gs_deg", "[0.0, 0.0, 0.0]")]);
+        let log_rate = 7.0;
+        let alone = |c: &SimConfig| {
+            let mut r = Recorder::default();
+            let s = run_until(c, log_rate, &mut r, &|| false).unwrap();
+            (s, r.samples)
+        };
+        let mut seen_ref: Vec<Vec<Vec<u64>>> = vec![Vec::new(); 2];
+        let mut seen: Vec<Vec<Vec<u64>>> = vec![Vec::new(); 2];
+        let (s_ref, s_runs) = run_beside(
+            &reference,
+            &[&seed2, &twin],
+            log_rate,
+            &mut |r, i, s| {
+                seen_ref[i].push(sample_bits(r));
+                seen[i].push(sample_bits(s));
+            },
+            &|| false,
+        )
+        .unwrap();
+        let (want_ref, want_ref_samples) = alone(&reference);
+        assert_eq!(s_ref, want_ref);
+        for (i, c) in [&seed2, &twin].iter().enumerate() {
+            let (want, samples) = alone(c);
+            assert_eq!(s_runs[i], want, "summary of run {i}");
+            assert_eq!(seen[i], samples, "samples of run {i}");
+            assert_eq!(seen_ref[i], want_ref_samples, "reference beside run {i}");
+        }
+        assert!(seen[0].len() > 700, "{} instants", seen[0].len());
+        // A pair: (a, b) as given.
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        let (sa, sb) = run_pair(
+            &seed2,
+            &reference,
+            log_rate,
+            &mut |x, y| {
+                a.push(sample_bits(x));
+                b.push(sample_bits(y));
+            },
+            &|| false,
+        )
+        .unwrap();
+        assert_eq!((sa, a), alone(&seed2));
+        assert_eq!((sb, b), alone(&reference));
     }
 
     #[test]

@@ -704,13 +704,24 @@ impl Response {
     /// `slots`, (a·u, uᵀBu), at `[(t − from)·slots.len() + j]`.
     fn along(&self, u: &[f64], slots: &[usize], from: usize) -> Vec<(f64, f64)> {
         let n = self.n;
+        // Where B_ij is in the packed triangle, for every (i, j): the same entries as
+        // `Symmetric::get`, summed in the same order, without its branch and index sum.
+        let packed_at: Vec<usize> = (0..n * n)
+            .map(|k| {
+                let (i, j) = (k / n, k % n);
+                tri(n, i.min(j), i.max(j))
+            })
+            .collect();
         let mut out = Vec::with_capacity(self.n_t.saturating_sub(from) * slots.len());
         for t in from..self.n_t {
             for &s in slots {
-                let (a, b) = (self.a_at(t, s), self.b_at(t, s));
+                let (a, b) = (self.a_at(t, s), self.b_at(t, s).upper);
                 let lin: f64 = (0..n).map(|i| a[i] * u[i]).sum();
                 let quad: f64 = (0..n)
-                    .map(|i| u[i] * (0..n).map(|j| b.get(i, j) * u[j]).sum::<f64>())
+                    .map(|i| {
+                        let row = &packed_at[i * n..(i + 1) * n];
+                        u[i] * row.iter().zip(u).map(|(&k, uj)| b[k] * uj).sum::<f64>()
+                    })
                     .sum();
                 out.push((lin, quad));
             }
@@ -1330,6 +1341,36 @@ mod tests {
             .collect();
         let last_only = Response::from_kept(&budget, &kept, None);
         assert_ne!(last_only.worst(&budget), full.worst(&budget));
+    }
+
+    /// (a·u, uᵀBu) along a direction through the packed triangle's index table are, bit for
+    /// bit, those summed through `Symmetric::get` (the same entries in the same order).
+    #[test]
+    fn the_quadratic_form_along_a_direction_is_summed_as_through_get() {
+        let full = Response::new(&synthetic_series());
+        let n = full.n_angles();
+        let slots: Vec<usize> = (0..N_QUANTITIES).collect();
+        let mut rng = Stream::new(11, 0);
+        for _ in 0..50 {
+            let u: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+            let mut want = Vec::new();
+            for t in 0..full.n_instants() {
+                for &s in &slots {
+                    let (a, b) = (full.a_at(t, s), full.b_at(t, s));
+                    let lin: f64 = (0..n).map(|i| a[i] * u[i]).sum();
+                    let quad: f64 = (0..n)
+                        .map(|i| u[i] * (0..n).map(|j| b.get(i, j) * u[j]).sum::<f64>())
+                        .sum();
+                    want.push((lin.to_bits(), quad.to_bits()));
+                }
+            }
+            let got: Vec<(u64, u64)> = full
+                .along(&u, &slots, 0)
+                .iter()
+                .map(|(l, q)| (l.to_bits(), q.to_bits()))
+                .collect();
+            assert_eq!(got, want);
+        }
     }
 
     /// The search of [`Response::tolerance_along`] as it was, every instant read at every

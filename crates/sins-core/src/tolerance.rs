@@ -745,7 +745,7 @@ impl Response {
             0
         };
         let coef = self.along(u, &slots, from);
-        let mut reach = Reach::new(budget, &coef, slots.len());
+        let reach = Reach::new(budget, &coef, slots.len());
         let mut lo = 0.0;
         let mut hi = None;
         for s in 0..=SCAN_STEPS {
@@ -896,7 +896,7 @@ impl<'a> Reach<'a> {
     }
 
     /// Whether the cost at `rho` reaches the limit, `rho` at most scan step `s`'s residual.
-    fn reaches(&mut self, s: usize, rho: f64) -> bool {
+    fn reaches(&self, s: usize, rho: f64) -> bool {
         let (budget, m) = (self.budget, self.m);
         let cost = |c: &[(f64, f64)]| budget.of(|j| c[j].0 * rho + c[j].1 * rho * rho);
         if self.all {

@@ -735,7 +735,7 @@ impl Response {
     /// cancel), so the range is first scanned on a fine geometric grid ([`SCAN_STEPS`]
     /// steps), then the first crossing bisected to 1e-6 relative. Each step asks only whether
     /// the largest cost over the run reaches the budget, so it reads only the instants that
-    /// can ([`Reach`]); the answer is that of every instant's, bit for bit.
+    /// can (bounded by ρ|l| + ρ²|q|); the answer is that of every instant's, bit for bit.
     pub fn tolerance_along(&self, budget: &Budget, u: &[f64]) -> Option<f64> {
         let slots = self.slots(budget);
         // A final_ budget reads the last instant only.

@@ -498,7 +498,9 @@ fn an_encoder_resolution_is_a_row_of_its_own() {
 /// outer gimbal's residuals, and the rows add up to the full prediction. The whole IMU sits
 /// on the inner gimbal and the computer navigates its frame, so the readings only turn the
 /// reported attitude: by the reading's error, at most half a line (about the inner axis,
-/// or the outer one), and never the velocity or the position.
+/// or the outer one), and never the velocity or the position. Each Euler angle of a
+/// rotation δ is at most δ to first order; the second-order part is ~δ·(the chain's tilts
+/// and the attitude, ≤ 0.05 rad here), so 1% covers it with room.
 #[test]
 fn dual_axis_encoder_resolutions_are_rows_of_their_own() {
     let mut cfg = dual_physical();

@@ -588,7 +588,6 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
             }
             // A dual-axis table's outer gimbal: its bearing tilt and encoder offset, as the
             // inner axis's (`Residuals::tilt_outer`, `encoder[1]`).
-            let outer_scale = t.is_dual() && t.outer.encoder.scale_factor != 0.0;
             if let Some(ao) = t.assumed_outer() {
                 for (i, label) in ["outer a", "outer b", "outer c"].iter().enumerate() {
                     let d = t.outer.tilt[i] - ao.tilt[i];
@@ -619,30 +618,24 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
                 }
             }
             let calibrated = t.assumed == AssumedGeometry::Calibrated;
-            let n_scale = usize::from(t.encoder.scale_factor != 0.0) + usize::from(outer_scale);
-            // Each encoder's resolution: the computer reads the angle to a line of the code
-            // disc (`turntable::Encoder::read`), a sawtooth error of up to half a line that
-            // no calibration removes.
-            let resolution = [
-                t.encoder.resolution_rad > 0.0,
-                t.is_dual() && t.outer.encoder.resolution_rad > 0.0,
-            ];
-            let n_res = resolution.iter().filter(|&&r| r).count();
-            let n_geo = diffs.len() + n_scale + n_res;
+            // The encoder errors no calibration removes, each encoder's scale factor then each
+            // one's resolution (inner, outer), as [`EncoderError`] finds them.
+            let encoder_errors: Vec<(EncoderError, bool)> =
+                [EncoderError::Scale, EncoderError::Resolution]
+                    .into_iter()
+                    .flat_map(|k| [(k, false), (k, true)])
+                    .filter(|&(k, outer)| k.on(t, outer))
+                    .collect();
+            let n_geo = diffs.len() + encoder_errors.len();
             let mut table_col = None;
             if n_geo > 0 {
                 cols.push(Source::Table);
                 table_col = Some(cols.len() - 1);
             }
-            if n_geo == 1 && diffs.is_empty() {
-                // One encoder scale factor or resolution alone: the table column is its row.
-                let entry = if n_scale == 1 {
-                    encoder_scale_entry(cfg, outer_scale)
-                } else {
-                    encoder_resolution_entry(cfg, resolution[1])
-                };
+            if let ([], [(k, outer)]) = (diffs.as_slice(), encoder_errors.as_slice()) {
+                // One encoder error alone: the table column is its row.
                 out.push(Planned {
-                    entry,
+                    entry: k.entry(cfg, *outer),
                     how: How::Column(cols.len() - 1),
                     sim: Some(base.clone()),
                 });
@@ -691,46 +684,19 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
                     sim: Some(sim),
                 });
             }
-            // Each encoder scale factor with a computer that knows the table and the other
-            // encoder exact.
-            for outer in [false, true] {
-                let on = if outer {
-                    outer_scale
-                } else {
-                    t.encoder.scale_factor != 0.0
-                };
-                if !on {
-                    continue;
-                }
+            // Each encoder error with a computer that knows the table and the other errors
+            // exact.
+            for (k, outer) in encoder_errors {
                 let c = alone(&|t| {
                     let (e, true_e) = if outer {
-                        (&mut t.outer.encoder, cfg.turntable.outer.encoder)
+                        (&mut t.outer.encoder, &cfg.turntable.outer.encoder)
                     } else {
-                        (&mut t.encoder, cfg.turntable.encoder)
+                        (&mut t.encoder, &cfg.turntable.encoder)
                     };
-                    e.scale_factor = true_e.scale_factor;
+                    k.copy(true_e, e);
                 });
                 out.push(Planned {
-                    entry: encoder_scale_entry(cfg, outer),
-                    how: How::Own(alloc::boxed::Box::new(c.clone())),
-                    sim: Some(c),
-                });
-            }
-            // Each encoder's resolution, likewise.
-            for outer in [false, true] {
-                if !resolution[usize::from(outer)] {
-                    continue;
-                }
-                let c = alone(&|t| {
-                    let (e, true_e) = if outer {
-                        (&mut t.outer.encoder, cfg.turntable.outer.encoder)
-                    } else {
-                        (&mut t.encoder, cfg.turntable.encoder)
-                    };
-                    e.resolution_rad = true_e.resolution_rad;
-                });
-                out.push(Planned {
-                    entry: encoder_resolution_entry(cfg, outer),
+                    entry: k.entry(cfg, outer),
                     how: How::Own(alloc::boxed::Box::new(c.clone())),
                     sim: Some(c),
                 });
@@ -752,50 +718,66 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
     (out, cols)
 }
 
-/// The row of the inner (`outer = false`) or the outer encoder's resolution.
-fn encoder_resolution_entry(cfg: &SimConfig, outer: bool) -> Entry {
-    let (label, key, e) = if outer {
-        (
-            "outer encoder resolution",
-            "turntable.outer_encoder_resolution_arcsec",
-            &cfg.turntable.outer.encoder,
-        )
-    } else {
-        (
-            "encoder resolution",
-            "turntable.encoder_resolution_arcsec",
-            &cfg.turntable.encoder,
-        )
-    };
-    entry(
-        label.into(),
-        key.into(),
-        format!("{} ″", g(e.resolution_rad / ARCSEC)),
-        Kind::Mean,
-    )
+/// An encoder error the computer cannot know, a row of its own in the physical mode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum EncoderError {
+    /// The scale factor of the reading.
+    Scale,
+    /// The resolution: the computer reads the angle to a line of the code disc
+    /// (`turntable::Encoder::read`), a sawtooth error of up to half a line.
+    Resolution,
 }
 
-/// The row of the inner (`outer = false`) or the outer encoder's scale factor.
-fn encoder_scale_entry(cfg: &SimConfig, outer: bool) -> Entry {
-    let (label, key, e) = if outer {
-        (
-            "outer encoder scale factor",
-            "turntable.outer_encoder_scale_ppm",
-            &cfg.turntable.outer.encoder,
+impl EncoderError {
+    /// Whether the inner (`outer = false`) or the outer encoder of `t` has it (the outer one
+    /// only on a dual-axis table).
+    fn on(self, t: &crate::turntable::TurntableConfig, outer: bool) -> bool {
+        if outer && !t.is_dual() {
+            return false;
+        }
+        let e = if outer { &t.outer.encoder } else { &t.encoder };
+        match self {
+            Self::Scale => e.scale_factor != 0.0,
+            Self::Resolution => e.resolution_rad > 0.0,
+        }
+    }
+
+    /// Sets it in `to` to that of `from`.
+    fn copy(self, from: &crate::turntable::Encoder, to: &mut crate::turntable::Encoder) {
+        match self {
+            Self::Scale => to.scale_factor = from.scale_factor,
+            Self::Resolution => to.resolution_rad = from.resolution_rad,
+        }
+    }
+
+    /// Its row for the inner (`outer = false`) or the outer encoder of `cfg`.
+    fn entry(self, cfg: &SimConfig, outer: bool) -> Entry {
+        let t = &cfg.turntable;
+        let (e, side) = if outer {
+            (&t.outer.encoder, "outer ")
+        } else {
+            (&t.encoder, "")
+        };
+        let (what, key, value) = match self {
+            Self::Scale => (
+                "scale factor",
+                "scale_ppm",
+                format!("{} ppm", g(e.scale_factor * 1e6)),
+            ),
+            Self::Resolution => (
+                "resolution",
+                "resolution_arcsec",
+                format!("{} ″", g(e.resolution_rad / ARCSEC)),
+            ),
+        };
+        let prefix = if outer { "outer_" } else { "" };
+        entry(
+            format!("{side}encoder {what}"),
+            format!("turntable.{prefix}encoder_{key}"),
+            value,
+            Kind::Mean,
         )
-    } else {
-        (
-            "encoder scale factor",
-            "turntable.encoder_scale_ppm",
-            &cfg.turntable.encoder,
-        )
-    };
-    entry(
-        label.into(),
-        key.into(),
-        format!("{} ppm", g(e.scale_factor * 1e6)),
-        Kind::Mean,
-    )
+    }
 }
 
 /// A value as short text (up to 6 significant digits, no trailing zeros).

@@ -748,8 +748,7 @@ impl Response {
         let reach = Reach::new(budget, &coef, slots.len());
         let mut lo = 0.0;
         let mut hi = None;
-        for s in 0..=SCAN_STEPS {
-            let rho = scan_rho(s);
+        for (s, &rho) in reach.grid.iter().enumerate() {
             if reach.reaches(s, rho) {
                 hi = Some((s, rho));
                 break;
@@ -858,15 +857,17 @@ struct Reach<'a> {
     first: Vec<usize>,
     /// Whether every instant is read each time.
     all: bool,
+    /// The residual of each scan step, arcsec ([`scan_rho`]).
+    grid: Vec<f64>,
 }
 
 impl<'a> Reach<'a> {
     fn new(budget: &'a Budget, coef: &'a [(f64, f64)], m: usize) -> Self {
         let all = budget.final_only || budget.limit.is_nan() || budget.limit <= 0.0;
+        let grid: Vec<f64> = (0..=SCAN_STEPS).map(scan_rho).collect();
         let mut first = Vec::new();
         let mut order = Vec::new();
         if !all {
-            let grid: Vec<f64> = (0..=SCAN_STEPS).map(scan_rho).collect();
             let limit = budget.limit / (1.0 + 1e-9);
             for c in coef.chunks_exact(m) {
                 let (l2, q2) = c
@@ -892,6 +893,7 @@ impl<'a> Reach<'a> {
             order,
             first,
             all,
+            grid,
         }
     }
 

@@ -1,12 +1,21 @@
-//! The commands README.md and scenarios/README.md show, run with the binary of this build and
-//! compared with the output they show, byte for byte.
+//! The commands README.md, scenarios/README.md and every `docs/*.md` show, run with the binary
+//! of this build and compared with the output they show, byte for byte.
 //!
 //! A shown command is a line `$ sinsrot …` inside a fenced block; its output is the block's
-//! lines after it up to the next `$ ` line or the end of the block. Lines `$ cargo …`,
-//! `$ bash …` end the output before them and are not run (their output is the machine's).
-//! Each command runs in its own fresh scratch directory, so `--out` paths and default output
-//! directories of different commands do not collide; stdout and stderr go to one file, so the
-//! comparison sees them interleaved as a terminal shows them.
+//! lines after it up to the next `$ ` line or the end of the block. A shown line that is
+//! exactly `…` stands for any number of printed lines: the shown lines before it must be the
+//! first lines printed, those after it the last (at most one `…` per output). Each command
+//! runs in its own fresh scratch directory, so `--out` paths and default output directories
+//! of different commands do not collide; stdout and stderr go to one file, so the comparison
+//! sees them interleaved as a terminal shows them. A command shown on several pages (the
+//! README's short form of a docs page's full output) runs once.
+//!
+//! Nothing shown goes unchecked without a mark the test reads. A fenced block whose info
+//! string is `console` holds output that depends on the machine (timings of `$ cargo bench`,
+//! `$ bash scripts/…`): its `$ ` lines are not run, and a `$ sinsrot` line may not stand in
+//! one. Anywhere else a `$ ` line must be a `$ sinsrot` command, and a block line that starts
+//! `sinsrot ` without the `$ ` is refused: a command shown must be run. A command too long for
+//! the suite is shown in a short form instead (`--set duration_s=600`, `--duration 600`).
 //!
 //! Files a command reads come from the repository or from the README itself: a relative path
 //! that names a file of the repository (`scenarios/land.toml`) is copied to the same path in
@@ -49,7 +58,8 @@ fn named_toml(prose: &str) -> Option<String> {
         .map(str::to_owned)
 }
 
-/// Every `$ sinsrot` command of `file` with its shown output and the named files before it.
+/// Every `$ sinsrot` command of `file` with its shown output and the named files before it;
+/// panics, naming the line, on a command shown in a way this test would not run (module doc).
 fn shown_commands(file: &'static str, text: &str) -> Vec<Shown> {
     let mut shown: Vec<Shown> = Vec::new();
     let mut files: Vec<(String, String)> = Vec::new();
@@ -91,8 +101,26 @@ fn shown_commands(file: &'static str, text: &str) -> Vec<Shown> {
         };
         body.push_str(line);
         body.push('\n');
+        let console = block.as_ref().is_some_and(|(info, _, _)| info == "console");
+        if line.starts_with("sinsrot ") {
+            panic!(
+                "{file}:{number}: a sinsrot command without `$ ` and its output; show it as \
+                 `$ {line}` with what it prints, so that the suite runs it"
+            );
+        }
         if let Some(command) = line.strip_prefix("$ ") {
-            collecting = command.starts_with("sinsrot ");
+            let sinsrot = command.starts_with("sinsrot ");
+            assert!(
+                !(console && sinsrot),
+                "{file}:{number}: `$ {command}` in a ```console block, whose commands are not \
+                 run; show it in a ```text block"
+            );
+            assert!(
+                console || sinsrot,
+                "{file}:{number}: `$ {command}` is not a sinsrot command; output that depends on \
+                 the machine goes in a ```console block"
+            );
+            collecting = sinsrot;
             if collecting {
                 shown.push(Shown {
                     file,
@@ -239,10 +267,36 @@ fn diff(file: &str, first_line: usize, shown: &[String], actual: &[String]) -> S
     out
 }
 
-/// Runs one shown command in a fresh directory; `Err` describes how it differs from the README.
-fn check(shown: &Shown) -> Result<(), String> {
+/// The line that stands for any number of printed lines.
+const ELISION: &str = "…";
+
+/// Whether `printed` is what `shown` shows: equal line for line, or, with one `…` line,
+/// starting with the shown lines before it and ending with those after it (none of the
+/// printed lines counted twice). `Err` for more than one `…`, which this test does not read.
+fn output_matches(shown: &[String], printed: &[String]) -> Result<bool, String> {
+    let cuts: Vec<usize> = (0..shown.len()).filter(|&i| shown[i] == ELISION).collect();
+    match cuts[..] {
+        [] => Ok(shown == printed),
+        [cut] => {
+            let (head, tail) = (&shown[..cut], &shown[cut + 1..]);
+            Ok(head.len() + tail.len() <= printed.len()
+                && printed.starts_with(head)
+                && printed.ends_with(tail))
+        }
+        _ => Err(format!(
+            "{} lines `{ELISION}` in one output; at most one stands for the lines left out",
+            cuts.len()
+        )),
+    }
+}
+
+/// What one run of a command printed: (exit status, stdout and stderr interleaved, the
+/// directory it ran in).
+type Printed = (i32, String, PathBuf);
+
+/// Runs `shown` in a fresh scratch directory with the files it names.
+fn run_shown(shown: &Shown, args: &[String]) -> Result<Printed, String> {
     let at = format!("{}:{}", shown.file, shown.line);
-    let args = split_words(&shown.command).map_err(|e| format!("{at}: {e}"))?;
     let stem = shown.file.trim_end_matches(".md").replace('/', "-");
     let dir = scratch_dir(&format!("readme-{stem}-{}", shown.line));
     for arg in &args[1..] {
@@ -274,7 +328,37 @@ fn check(shown: &Shown) -> Result<(), String> {
         .status()
         .expect("run sinsrot");
     let printed = std::fs::read_to_string(&log).expect("read the output file");
-    let code = status.code().unwrap_or(-1);
+    Ok((status.code().unwrap_or(-1), printed, dir))
+}
+
+/// The runs made so far, by command line and the text of the README files it names: a
+/// command shown twice (the README's short form, a page's full output) runs once.
+type Runs = std::collections::HashMap<(String, Vec<(String, String)>), Printed>;
+
+/// Runs one shown command (or takes its earlier run from `runs`); `Err` describes how it
+/// differs from what the page shows.
+fn check(shown: &Shown, runs: &mut Runs) -> Result<(), String> {
+    let at = format!("{}:{}", shown.file, shown.line);
+    let args = split_words(&shown.command).map_err(|e| format!("{at}: {e}"))?;
+    // Only the named files the command reads make it a different run.
+    let named: Vec<(String, String)> = shown
+        .files
+        .iter()
+        .filter(|(name, _)| {
+            args.iter()
+                .any(|a| a == name || a.ends_with(&format!("={name}")))
+        })
+        .cloned()
+        .collect();
+    let key = (shown.command.clone(), named);
+    let (code, printed, dir) = match runs.get(&key) {
+        Some(done) => done.clone(),
+        None => {
+            let done = run_shown(shown, &args)?;
+            runs.insert(key, done.clone());
+            done
+        }
+    };
 
     let mut problems = Vec::new();
     let error_example = shown.output.len() == 1 && shown.output[0].starts_with("sinsrot: ");
@@ -290,14 +374,32 @@ fn check(shown: &Shown) -> Result<(), String> {
         ));
     }
     let mut expected = shown.output.join("\n");
+    // `expected` is the unelided output; with a `…` only `output_matches` decides.
     if !shown.output.is_empty() {
         expected.push('\n');
     }
-    if printed != expected {
-        let actual: Vec<String> = printed.lines().map(str::to_owned).collect();
-        let listing = if actual == shown.output {
+    let actual: Vec<String> = printed.lines().map(str::to_owned).collect();
+    // Lines end in `\n` alone, the last one included, as the shown block implies.
+    let line_ends_agree = printed.is_empty() || printed.ends_with('\n') && !printed.contains('\r');
+    let elided = shown.output.iter().any(|l| l == ELISION);
+    let agrees = output_matches(&shown.output, &actual).map_err(|e| format!("{at}: {e}"))?;
+    if !agrees || !line_ends_agree || (!elided && printed != expected) {
+        let listing = if agrees {
             // Same lines, different line ends (a missing final newline, a `\r`).
             format!("the lines agree, the line ends do not: printed {printed:?}\n")
+        } else if elided {
+            // The shown lines against the printed lines they stand for: the head against the
+            // first lines, `…`, the tail against the last lines.
+            let cut = shown.output.iter().position(|l| l == ELISION).expect("elided");
+            let tail = shown.output.len() - cut - 1;
+            let mut stood_for: Vec<String> = actual.iter().take(cut).cloned().collect();
+            stood_for.push(ELISION.to_owned());
+            stood_for.extend(actual.iter().skip(actual.len().saturating_sub(tail).max(cut)).cloned());
+            format!(
+                "printed {} lines; the shown head and tail against the printed ones:\n{}",
+                actual.len(),
+                diff(shown.file, shown.line + 1, &shown.output, &stood_for)
+            )
         } else {
             diff(shown.file, shown.line + 1, &shown.output, &actual)
         };
@@ -319,20 +421,28 @@ fn check(shown: &Shown) -> Result<(), String> {
     }
 }
 
-/// Checks every shown command of `file` (all of them, then one failure listing each mismatch).
-fn check_file(file: &'static str, at_least: usize) {
-    let text = std::fs::read_to_string(repo_root().join(file)).expect("read the README");
-    let shown = shown_commands(file, &text);
-    // A parser that finds nothing would pass every README: the files show this many today.
+/// Checks every shown command of `files` (all of them, then one failure listing each
+/// mismatch); `at_least` is how many they show together today.
+fn check_files(files: &[&'static str], at_least: usize) {
+    let mut shown = Vec::new();
+    for &file in files {
+        let text = std::fs::read_to_string(repo_root().join(file)).expect("read the page");
+        shown.extend(shown_commands(file, &text));
+    }
+    // A parser that finds nothing would pass every page: the files show this many today.
     assert!(
         shown.len() >= at_least,
-        "{file}: found {} `$ sinsrot` commands in fenced blocks, expected at least {at_least}",
+        "{files:?}: found {} `$ sinsrot` commands in fenced blocks, expected at least {at_least}",
         shown.len()
     );
-    let failures: Vec<String> = shown.iter().filter_map(|s| check(s).err()).collect();
+    let mut runs = Runs::new();
+    let failures: Vec<String> = shown
+        .iter()
+        .filter_map(|s| check(s, &mut runs).err())
+        .collect();
     assert!(
         failures.is_empty(),
-        "{} of {} commands shown in {file} do not print what it shows (re-run them with \
+        "{} of {} commands shown in {files:?} do not print what they show (re-run them with \
          target/release/sinsrot and paste the real output):\n\n{}",
         failures.len(),
         shown.len(),
@@ -340,14 +450,33 @@ fn check_file(file: &'static str, at_least: usize) {
     );
 }
 
+/// Every `docs/*.md`, by name, leaked so that a `Shown` can hold it like a literal.
+fn docs_pages() -> Vec<&'static str> {
+    let mut pages: Vec<&'static str> = std::fs::read_dir(repo_root().join("docs"))
+        .expect("read docs/")
+        .map(|e| e.expect("a docs/ entry").file_name().into_string().expect("UTF-8 name"))
+        .filter(|n| n.ends_with(".md"))
+        .map(|n| &*Box::leak(format!("docs/{n}").into_boxed_str()))
+        .collect();
+    pages.sort_unstable();
+    pages
+}
+
 #[test]
 fn readme_commands_print_what_readme_shows() {
-    check_file("README.md", 10);
+    check_files(&["README.md"], 11);
 }
 
 #[test]
 fn scenarios_readme_commands_print_what_it_shows() {
-    check_file("scenarios/README.md", 11);
+    check_files(&["scenarios/README.md"], 11);
+}
+
+#[test]
+fn docs_commands_print_what_the_pages_show() {
+    let pages = docs_pages();
+    assert!(pages.len() >= 8, "docs/ holds only {pages:?}");
+    check_files(&pages, 11);
 }
 
 #[test]
@@ -389,14 +518,13 @@ unnamed = true
 ```text
 $ sinsrot run static --scheme-file a.toml
 line one
-$ cargo bench
-not sinsrot's
 $ sinsrot sweep --gyro -1
 sinsrot: bad
 ```
 
-```sh
-sinsrot run static
+```console
+$ cargo bench
+not sinsrot's
 ```
 ";
     let shown = shown_commands("T.md", text);
@@ -411,6 +539,72 @@ sinsrot run static
         [("a.toml".to_owned(), "x = 1\n".to_owned())]
     );
     assert_eq!(shown[1].output, ["sinsrot: bad"]);
+}
+
+/// Whether `shown_commands` refuses `text` (it panics, naming the line).
+fn refused(text: &str) -> bool {
+    let text = text.to_owned();
+    std::panic::catch_unwind(move || shown_commands("T.md", &text)).is_err()
+}
+
+#[test]
+fn commands_the_test_would_not_run_are_refused() {
+    // A command without `$ ` and output, in any block.
+    assert!(refused("```sh\nsinsrot run static\n```\n"));
+    // Another tool's command outside a ```console block.
+    assert!(refused("```text\n$ cargo bench\nx\n```\n"));
+    // A sinsrot command where the test would not run it.
+    assert!(refused("```console\n$ sinsrot run static\nx\n```\n"));
+    // What is allowed.
+    assert!(!refused("```console\n$ bash scripts/speed.sh\nx\n```\n"));
+    assert!(!refused("```text\n$ sinsrot run static\n```\n`sinsrot run static` in prose\n"));
+}
+
+#[test]
+fn an_elided_output_matches_its_head_and_tail() {
+    let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+    let printed = s(&["a", "b", "c", "d", "e"]);
+    let ok = |shown: &[&str]| output_matches(&s(shown), &printed).unwrap();
+    assert!(ok(&["a", "b", "c", "d", "e"]));
+    assert!(ok(&["a", "…", "e"]));
+    assert!(ok(&["a", "b", "…"]));
+    assert!(ok(&["…", "d", "e"]));
+    assert!(ok(&["…"]));
+    // `…` may stand for no line at all.
+    assert!(ok(&["a", "b", "c", "…", "d", "e"]));
+    // A changed head or tail, lines out of order, a printed line counted twice.
+    assert!(!ok(&["a", "X", "…", "e"]));
+    assert!(!ok(&["a", "…", "X"]));
+    assert!(!ok(&["b", "…", "e"]));
+    assert!(!ok(&["a", "b", "c", "d", "…", "d", "e"]));
+    // Without `…` every line counts.
+    assert!(!ok(&["a", "b", "c", "d"]));
+    assert!(output_matches(&s(&["a", "…", "c", "…"]), &printed).is_err());
+}
+
+#[test]
+fn a_stale_command_or_output_fails() {
+    let shown = |command: &str, output: &[&str]| Shown {
+        file: "T.md",
+        line: 1,
+        command: command.to_owned(),
+        output: output.iter().map(|x| x.to_string()).collect(),
+        files: Vec::new(),
+    };
+    let error = "sinsrot: invalid value '-1' for '--gyro <LIST>': -1 is outside [0, 3600] °/h \
+                 (a gyro grade is a non-negative bias)";
+    let mut runs = Runs::new();
+    assert_eq!(check(&shown("sinsrot sweep --gyro -1", &[error]), &mut runs), Ok(()));
+    // The same command with an output that is not the real one, in full or elided.
+    let stale = check(&shown("sinsrot sweep --gyro -1", &["sinsrot: old text"]), &mut runs);
+    assert!(stale.as_ref().is_err_and(|e| e.contains("-sinsrot: old text")), "{stale:?}");
+    assert!(check(&shown("sinsrot sweep --gyro -1", &["sinsrot: …"]), &mut runs).is_err());
+    // A stale command: a flag the binary no longer has fails on its exit status and output.
+    let gone = check(&shown("sinsrot sweep --no-such-flag", &["…"]), &mut runs);
+    assert!(gone.as_ref().is_err_and(|e| e.contains("exit status 2, expected 0")), "{gone:?}");
+    // A real run, shown elided.
+    let help = shown("sinsrot --version", &["…"]);
+    assert_eq!(check(&help, &mut runs), Ok(()));
 }
 
 #[test]

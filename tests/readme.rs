@@ -390,11 +390,20 @@ fn check(shown: &Shown, runs: &mut Runs) -> Result<(), String> {
         } else if elided {
             // The shown lines against the printed lines they stand for: the head against the
             // first lines, `…`, the tail against the last lines.
-            let cut = shown.output.iter().position(|l| l == ELISION).expect("elided");
+            let cut = shown
+                .output
+                .iter()
+                .position(|l| l == ELISION)
+                .expect("elided");
             let tail = shown.output.len() - cut - 1;
             let mut stood_for: Vec<String> = actual.iter().take(cut).cloned().collect();
             stood_for.push(ELISION.to_owned());
-            stood_for.extend(actual.iter().skip(actual.len().saturating_sub(tail).max(cut)).cloned());
+            stood_for.extend(
+                actual
+                    .iter()
+                    .skip(actual.len().saturating_sub(tail).max(cut))
+                    .cloned(),
+            );
             format!(
                 "printed {} lines; the shown head and tail against the printed ones:\n{}",
                 actual.len(),
@@ -454,7 +463,12 @@ fn check_files(files: &[&'static str], at_least: usize) {
 fn docs_pages() -> Vec<&'static str> {
     let mut pages: Vec<&'static str> = std::fs::read_dir(repo_root().join("docs"))
         .expect("read docs/")
-        .map(|e| e.expect("a docs/ entry").file_name().into_string().expect("UTF-8 name"))
+        .map(|e| {
+            e.expect("a docs/ entry")
+                .file_name()
+                .into_string()
+                .expect("UTF-8 name")
+        })
         .filter(|n| n.ends_with(".md"))
         .map(|n| &*Box::leak(format!("docs/{n}").into_boxed_str()))
         .collect();
@@ -476,7 +490,7 @@ fn scenarios_readme_commands_print_what_it_shows() {
 fn docs_commands_print_what_the_pages_show() {
     let pages = docs_pages();
     assert!(pages.len() >= 8, "docs/ holds only {pages:?}");
-    check_files(&pages, 11);
+    check_files(&pages, 10);
 }
 
 #[test]
@@ -557,7 +571,9 @@ fn commands_the_test_would_not_run_are_refused() {
     assert!(refused("```console\n$ sinsrot run static\nx\n```\n"));
     // What is allowed.
     assert!(!refused("```console\n$ bash scripts/speed.sh\nx\n```\n"));
-    assert!(!refused("```text\n$ sinsrot run static\n```\n`sinsrot run static` in prose\n"));
+    assert!(!refused(
+        "```text\n$ sinsrot run static\n```\n`sinsrot run static` in prose\n"
+    ));
 }
 
 #[test]
@@ -594,14 +610,33 @@ fn a_stale_command_or_output_fails() {
     let error = "sinsrot: invalid value '-1' for '--gyro <LIST>': -1 is outside [0, 3600] °/h \
                  (a gyro grade is a non-negative bias)";
     let mut runs = Runs::new();
-    assert_eq!(check(&shown("sinsrot sweep --gyro -1", &[error]), &mut runs), Ok(()));
+    assert_eq!(
+        check(&shown("sinsrot sweep --gyro -1", &[error]), &mut runs),
+        Ok(())
+    );
     // The same command with an output that is not the real one, in full or elided.
-    let stale = check(&shown("sinsrot sweep --gyro -1", &["sinsrot: old text"]), &mut runs);
-    assert!(stale.as_ref().is_err_and(|e| e.contains("-sinsrot: old text")), "{stale:?}");
-    assert!(check(&shown("sinsrot sweep --gyro -1", &["sinsrot: …"]), &mut runs).is_err());
+    let stale = check(
+        &shown("sinsrot sweep --gyro -1", &["sinsrot: old text"]),
+        &mut runs,
+    );
+    assert!(
+        stale
+            .as_ref()
+            .is_err_and(|e| e.contains("-sinsrot: old text")),
+        "{stale:?}"
+    );
+    assert!(check(
+        &shown("sinsrot sweep --gyro -1", &["sinsrot: …"]),
+        &mut runs
+    )
+    .is_err());
     // A stale command: a flag the binary no longer has fails on its exit status and output.
     let gone = check(&shown("sinsrot sweep --no-such-flag", &["…"]), &mut runs);
-    assert!(gone.as_ref().is_err_and(|e| e.contains("exit status 2, expected 0")), "{gone:?}");
+    assert!(
+        gone.as_ref()
+            .is_err_and(|e| e.contains("exit status 2, expected 0")),
+        "{gone:?}"
+    );
     // A real run, shown elided.
     let help = shown("sinsrot --version", &["…"]);
     assert_eq!(check(&help, &mut runs), Ok(()));

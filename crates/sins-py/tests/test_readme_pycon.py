@@ -1,6 +1,6 @@
-"""The READMEs' Python sessions print what they show.
+"""The READMEs' and docs pages' Python sessions print what they show.
 
-Every ```pycon block of README.md and scenarios/README.md is run as a doctest, in the
+Every ```pycon block of README.md, scenarios/README.md and docs/*.md is run as a doctest, in the
 repository root (the sessions name `scenarios/static.toml`), each block in a fresh namespace
 holding only what its own lines import. Numbers are compared as printed, so a change of the
 engine that moves a shown value fails here until the README shows the real output again —
@@ -15,7 +15,9 @@ import re
 import pytest
 from conftest import REPO
 
-READMES = ["README.md", "scenarios/README.md"]
+READMES = ["README.md", "scenarios/README.md"] + sorted(
+    str(p.relative_to(REPO)) for p in (REPO / "docs").glob("*.md")
+)
 BLOCK = re.compile(r"^```pycon\n(.*?)^```", re.S | re.M)
 
 
@@ -31,7 +33,7 @@ def blocks() -> list[tuple[str, int, str]]:
 
 def test_the_readmes_have_python_sessions() -> None:
     # A parser that finds nothing would let every session go unchecked.
-    assert len(blocks()) >= 5, blocks()
+    assert len(blocks()) >= 6, blocks()
 
 
 @pytest.mark.parametrize("name,line,text", blocks(), ids=lambda v: str(v)[:40])

@@ -20,6 +20,7 @@
 //! positive, pitch nose up positive.
 
 mod error;
+mod keys;
 mod literal;
 mod overrides;
 mod parse;

@@ -5,6 +5,7 @@
 //! found is returned; nothing here can panic on any tree.
 
 use super::error::{suggest, ScenarioError};
+use super::keys::allowed;
 use super::literal::fmt_value;
 use super::StepSpec;
 use super::{
@@ -85,6 +86,11 @@ impl Range {
         lo_ok && hi_ok
     }
 
+    /// (lower bound, whether it is open, upper bound, whether it is open), for the key table.
+    pub(super) fn bounds(&self) -> (f64, bool, f64, bool) {
+        (self.lo, self.lo_open, self.hi, self.hi_open)
+    }
+
     /// "[-3600, 3600] °/h".
     fn interval(&self) -> String {
         let unit = if self.unit.is_empty() {
@@ -107,161 +113,59 @@ impl Range {
     }
 }
 
-// Ranges of every numeric key (scenarios/README.md tabulates the same). Where a quantity has
+// Ranges of every numeric key (`keys::KEYS` tabulates them for scenarios/README.md). Where a quantity has
 // only a natural lower bound (noise densities, turn-on σ, …) a generous upper bound catches
 // unit mistakes (a value in °/s typed into a °/h key) without limiting any real sensor.
-const RUN_DURATION: Range = Range::pos(2_592_000.0, "s");
-const LAT: Range = Range::closed(-89.0, 89.0, "°");
-const LON: Range = Range::closed(-180.0, 180.0, "°");
-const HEIGHT: Range = Range::closed(-1000.0, 100_000.0, "m");
-const ROLL: Range = Range::open_lo(-180.0, 180.0, "°");
-const PITCH: Range = Range::closed(-89.0, 89.0, "°");
-const HEADING: Range = Range::open_hi(0.0, 360.0, "°");
-const SPEED: Range = Range::closed(0.0, 2000.0, "m/s");
-const SEG_DURATION: Range = Range::pos(2_592_000.0, "s");
-const SEG_RATE: Range = Range::sym(200.0, "°/s");
-const SEG_ACCEL: Range = Range::sym(200.0, "m/s²");
-const IMU_RATE: Range = Range::closed(1.0, 10_000.0, "Hz");
-const G_BIAS: Range = Range::sym(3600.0, "°/h");
-const G_SIGMA: Range = Range::closed(0.0, 3600.0, "°/h");
-const G_ARW: Range = Range::closed(0.0, 100.0, "°/√h");
-const G_RW: Range = Range::closed(0.0, 3600.0, "°/h/√h");
-const A_BIAS: Range = Range::sym(1e6, "µg");
-const A_SIGMA: Range = Range::closed(0.0, 1e6, "µg");
-const A_VRW: Range = Range::closed(0.0, 1e5, "µg/√Hz");
-const A_RW: Range = Range::closed(0.0, 1e6, "µg/√h");
-const TAU: Range = Range::closed(0.0, 1e7, "s");
-const SCALE: Range = Range::sym(1e5, "ppm");
-const MISALIGN: Range = Range::sym(36_000.0, "arcsec");
-const TABLE_RATE: Range = Range::sym(360.0, "°/s");
-const TABLE_RATE_ERR: Range = Range::sym(1.0, "°/s");
-const AMPLITUDE: Range = Range::pos(3600.0, "°");
-const STEP: Range = Range::pos(360.0, "°");
-const DWELL: Range = Range::closed(0.0, 3600.0, "s");
-const STEP_ANGLE: Range = Range::sym(3600.0, "°");
-const STEP_RATE: Range = Range::pos(MAX_TABLE_RATE_DPS, "°/s");
-const STEP_DURATION: Range = Range::pos(86_400.0, "s");
-const STEP_DWELL: Range = Range::closed(0.0, 86_400.0, "s");
-const MAX_ACCEL: Range = Range::pos(MAX_TABLE_ACCEL_DPS2, "°/s²");
-const TILT: Range = Range::sym(10.0, "°");
-const ENC_BIAS: Range = Range::sym(36_000.0, "arcsec");
-const ENC_SCALE: Range = Range::sym(1e5, "ppm");
-const ENC_RESOLUTION: Range = Range::closed(0.0, 3600.0, "arcsec");
-const INIT_ATT: Range = Range::sym(10.0, "°");
-const INIT_VEL: Range = Range::sym(100.0, "m/s");
-const INIT_POS: Range = Range::sym(1e5, "m");
+pub(super) const RUN_DURATION: Range = Range::pos(2_592_000.0, "s");
+pub(super) const LAT: Range = Range::closed(-89.0, 89.0, "°");
+pub(super) const LON: Range = Range::closed(-180.0, 180.0, "°");
+pub(super) const HEIGHT: Range = Range::closed(-1000.0, 100_000.0, "m");
+pub(super) const ROLL: Range = Range::open_lo(-180.0, 180.0, "°");
+pub(super) const PITCH: Range = Range::closed(-89.0, 89.0, "°");
+pub(super) const HEADING: Range = Range::open_hi(0.0, 360.0, "°");
+pub(super) const SPEED: Range = Range::closed(0.0, 2000.0, "m/s");
+pub(super) const SEG_DURATION: Range = Range::pos(2_592_000.0, "s");
+pub(super) const SEG_RATE: Range = Range::sym(200.0, "°/s");
+pub(super) const SEG_ACCEL: Range = Range::sym(200.0, "m/s²");
+pub(super) const IMU_RATE: Range = Range::closed(1.0, 10_000.0, "Hz");
+pub(super) const G_BIAS: Range = Range::sym(3600.0, "°/h");
+pub(super) const G_SIGMA: Range = Range::closed(0.0, 3600.0, "°/h");
+pub(super) const G_ARW: Range = Range::closed(0.0, 100.0, "°/√h");
+pub(super) const G_RW: Range = Range::closed(0.0, 3600.0, "°/h/√h");
+pub(super) const A_BIAS: Range = Range::sym(1e6, "µg");
+pub(super) const A_SIGMA: Range = Range::closed(0.0, 1e6, "µg");
+pub(super) const A_VRW: Range = Range::closed(0.0, 1e5, "µg/√Hz");
+pub(super) const A_RW: Range = Range::closed(0.0, 1e6, "µg/√h");
+pub(super) const TAU: Range = Range::closed(0.0, 1e7, "s");
+pub(super) const SCALE: Range = Range::sym(1e5, "ppm");
+pub(super) const MISALIGN: Range = Range::sym(36_000.0, "arcsec");
+pub(super) const TABLE_RATE: Range = Range::sym(360.0, "°/s");
+pub(super) const TABLE_RATE_ERR: Range = Range::sym(1.0, "°/s");
+pub(super) const AMPLITUDE: Range = Range::pos(3600.0, "°");
+pub(super) const STEP: Range = Range::pos(360.0, "°");
+pub(super) const DWELL: Range = Range::closed(0.0, 3600.0, "s");
+pub(super) const STEP_ANGLE: Range = Range::sym(3600.0, "°");
+pub(super) const STEP_RATE: Range = Range::pos(MAX_TABLE_RATE_DPS, "°/s");
+pub(super) const STEP_DURATION: Range = Range::pos(86_400.0, "s");
+pub(super) const STEP_DWELL: Range = Range::closed(0.0, 86_400.0, "s");
+pub(super) const MAX_ACCEL: Range = Range::pos(MAX_TABLE_ACCEL_DPS2, "°/s²");
+pub(super) const TILT: Range = Range::sym(10.0, "°");
+pub(super) const ENC_BIAS: Range = Range::sym(36_000.0, "arcsec");
+pub(super) const ENC_SCALE: Range = Range::sym(1e5, "ppm");
+pub(super) const ENC_RESOLUTION: Range = Range::closed(0.0, 3600.0, "arcsec");
+pub(super) const INIT_ATT: Range = Range::sym(10.0, "°");
+pub(super) const INIT_VEL: Range = Range::sym(100.0, "m/s");
+pub(super) const INIT_POS: Range = Range::sym(1e5, "m");
 // A residual is what a calibration leaves of an angle: arcseconds to arcminutes on a real
 // table. 1° (3600″) is already an uncalibrated tilt (the paper's are 1.2-1.5°), for which
 // `nominal` is the model, and keeps the assumed geometry within a degree of the true one,
 // where the small-angle rebuild stays well conditioned.
-const RESIDUAL: Range = Range::sym(3600.0, "arcsec");
-const LOG_RATE: Range = Range::pos(1000.0, "Hz");
+pub(super) const RESIDUAL: Range = Range::sym(3600.0, "arcsec");
+pub(super) const LOG_RATE: Range = Range::pos(1000.0, "Hz");
 
 /// Slack for the chained segment checks: end states are sums of products such as 2.5 · 4,
 /// exact in binary for the shipped files but not in general.
 const CHAIN_EPS: f64 = 1e-9;
-
-pub(crate) const ROOT_KEYS: &[&str] = &[
-    "name",
-    "duration_s",
-    "seed",
-    "start",
-    "segment",
-    "imu",
-    "turntable",
-    "nav",
-    "output",
-];
-pub(crate) const START_KEYS: &[&str] = &[
-    "lat_deg",
-    "lon_deg",
-    "height_m",
-    "roll_deg",
-    "pitch_deg",
-    "heading_deg",
-    "speed_mps",
-];
-pub(crate) const SEGMENT_KEYS: &[&str] = &[
-    "duration_s",
-    "roll_rate_dps",
-    "pitch_rate_dps",
-    "heading_rate_dps",
-    "accel_mps2",
-    "coordinated_turn",
-];
-pub(crate) const IMU_KEYS: &[&str] = &["rate_hz", "preset", "gyro", "accel"];
-pub(crate) const GYRO_KEYS: &[&str] = &[
-    "bias_dph",
-    "turn_on_dph",
-    "markov_sigma_dph",
-    "markov_tau_s",
-    "arw_dpsh",
-    "bias_rw_dphpsh",
-    "scale_factor_ppm",
-    "misalignment_arcsec",
-];
-pub(crate) const ACCEL_KEYS: &[&str] = &[
-    "bias_ug",
-    "turn_on_ug",
-    "markov_sigma_ug",
-    "markov_tau_s",
-    "vrw_ugpsHz",
-    "bias_rw_ugpsh",
-    "scale_factor_ppm",
-    "misalignment_arcsec",
-];
-pub(crate) const TURNTABLE_KEYS: &[&str] = &[
-    "schedule",
-    "rate_dps",
-    "rate_error_dps",
-    "amplitude_deg",
-    "step_deg",
-    "dwell_s",
-    "structure",
-    "tilted_sensors",
-    "tilt_gs_deg",
-    "tilt_sf_deg",
-    "fixed_to_body_deg",
-    "encoder_bias_arcsec",
-    "encoder_scale_ppm",
-    "encoder_resolution_arcsec",
-    "outer_tilt_deg",
-    "outer_rate_error_dps",
-    "outer_encoder_bias_arcsec",
-    "outer_encoder_scale_ppm",
-    "outer_encoder_resolution_arcsec",
-    "scheme",
-    "steps",
-    "max_accel_dps2",
-    "outer_axis",
-];
-pub(crate) const STEP_KEYS: &[&str] = &[
-    "axis",
-    "angle_deg",
-    "rate_dps",
-    "duration_s",
-    "dwell_before_s",
-    "dwell_after_s",
-];
-pub(crate) const NAV_KEYS: &[&str] = &[
-    "mode",
-    "init",
-    "assumed_geometry",
-    "calibration",
-    "vertical",
-    "init_att_err_deg",
-    "init_vel_err_mps",
-    "init_pos_err_m",
-];
-pub(crate) const CALIBRATION_KEYS: &[&str] = &[
-    "residual_gs_arcsec",
-    "residual_sf_arcsec",
-    "residual_fixed_to_body_arcsec",
-    "residual_encoder_arcsec",
-    "residual_outer_tilt_arcsec",
-    "residual_outer_encoder_arcsec",
-];
-pub(crate) const OUTPUT_KEYS: &[&str] = &["log_rate_hz"];
 
 /// Names of the three axes and of the misalignment pairs, for messages.
 const AXES: &str = "[x, y, z]";
@@ -515,7 +419,7 @@ fn wrap180(x: f64) -> f64 {
 /// Validates the whole tree and builds the scenario.
 pub(crate) fn parse_table(root: &Table) -> Result<Scenario> {
     let top = Sec::root(root);
-    top.check_keys(ROOT_KEYS)?;
+    top.check_keys(&allowed(""))?;
     let d = Scenario::default();
 
     let name = match top.get("name") {
@@ -528,13 +432,13 @@ pub(crate) fn parse_table(root: &Table) -> Result<Scenario> {
         Some(v) => seed_value(v)?,
     };
 
-    let start = parse_start(&top.sub("start", START_KEYS)?)?;
+    let start = parse_start(&top.sub("start", &allowed("start"))?)?;
     let segments = parse_segments(&top, &start)?;
-    let imu = parse_imu(&top.sub("imu", IMU_KEYS)?)?;
-    let turntable = parse_turntable(&top.sub("turntable", TURNTABLE_KEYS)?)?;
-    let nav = parse_nav(&top.sub("nav", NAV_KEYS)?)?;
+    let imu = parse_imu(&top.sub("imu", &allowed("imu"))?)?;
+    let turntable = parse_turntable(&top.sub("turntable", &allowed("turntable"))?)?;
+    let nav = parse_nav(&top.sub("nav", &allowed("nav"))?)?;
 
-    let out = top.sub("output", OUTPUT_KEYS)?;
+    let out = top.sub("output", &allowed("output"))?;
     let log_rate_hz = out.num("log_rate_hz", d.log_rate_hz, &LOG_RATE)?;
     if log_rate_hz > imu.rate_hz {
         return Err(ScenarioError::not_allowed(
@@ -628,7 +532,7 @@ fn parse_segments(top: &Sec, start: &StartSpec) -> Result<Vec<SegmentSpec>> {
             label: "[[segment]]".to_string(),
             path,
         };
-        s.check_keys(SEGMENT_KEYS)?;
+        s.check_keys(&allowed("segment"))?;
         let seg = SegmentSpec {
             duration_s: s.num_required(
                 "duration_s",
@@ -717,7 +621,7 @@ fn parse_imu(s: &Sec) -> Result<ImuSpec> {
     let preset = s.word("preset", d.preset)?;
     // A copy: the preset constants are never touched.
     let base = preset.values();
-    let g = s.sub("gyro", GYRO_KEYS)?;
+    let g = s.sub("gyro", &allowed("imu.gyro"))?;
     let p = base.gyro;
     let gyro = GyroSpec {
         bias_dph: g.arr3("bias_dph", p.bias_dph, &G_BIAS)?,
@@ -735,7 +639,7 @@ fn parse_imu(s: &Sec) -> Result<ImuSpec> {
         &gyro.markov_sigma_dph,
         &gyro.markov_tau_s,
     )?;
-    let a = s.sub("accel", ACCEL_KEYS)?;
+    let a = s.sub("accel", &allowed("imu.accel"))?;
     let p = base.accel;
     let accel = AccelSpec {
         bias_ug: a.arr3("bias_ug", p.bias_ug, &A_BIAS)?,
@@ -909,7 +813,7 @@ fn parse_steps(s: &Sec) -> Result<Vec<StepSpec>> {
             label: "[[turntable.steps]]".to_string(),
             path,
         };
-        st.check_keys(STEP_KEYS)?;
+        st.check_keys(&allowed("turntable.steps"))?;
         let axis = match st.get("axis") {
             None => {
                 return Err(ScenarioError::missing(
@@ -1096,7 +1000,9 @@ fn parse_nav(s: &Sec) -> Result<NavSpec> {
     let assumed_geometry = s.word("assumed_geometry", d.assumed_geometry)?;
     let calibration = match s.get("calibration") {
         None => None,
-        Some(_) => Some(parse_calibration(&s.sub("calibration", CALIBRATION_KEYS)?)?),
+        Some(_) => Some(parse_calibration(
+            &s.sub("calibration", &allowed("nav.calibration"))?,
+        )?),
     };
     let calibrated = assumed_geometry == AssumedGeometry::Calibrated;
     if calibrated && calibration.is_none() {

@@ -9,7 +9,7 @@
 # Usage: bash scripts/bench_vs_pyins.sh    (BENCH_REPEATS=3, BENCH_VENV=.bench-venv)
 set -euo pipefail
 
-# Versions this was run with (README.md "sinsrot against pyins"); pinned so that a rerun
+# Versions this was run with (docs/speed.md, "sinsrot against pyins"); pinned so that a rerun
 # measures the same code.
 PYINS_VERSION=1.0.1
 PIP_PINS=("python-ins==$PYINS_VERSION" "numpy==2.4.6" "pandas==3.1.2" "numba==0.68.1" "scipy==1.17.1")

@@ -37,6 +37,7 @@ pub fn dispatch(c: &Command) -> Result<i32, CliError> {
 fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
     let (label, base) = load_scenario(&a.scenario)?;
     let scenario = base.with_overrides(&crate::exec::scheme_then_set(&a.scheme, &a.set)?)?;
+    a.log.mcap_encoding.check()?;
     check_limits(&scenario, a.log.log_rate_hz)?;
     let out = a
         .out
@@ -57,7 +58,6 @@ fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
             scenario: &scenario,
             name: scenario.name.clone(),
             analytic: a.analytic,
-            encoding: a.log.mcap_encoding,
         })],
         a.log.imu_full_rate,
     )?;
@@ -282,6 +282,7 @@ fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
     };
     // The readings are checked (every value through the scenario reader) before anything
     // runs, so a bad one cannot leave half a report.
+    a.mcap_encoding.check()?;
     let readings = reproduce::sweeps(a.duration)?;
     prepare_dir(&a.out, top)?;
     fn opts(

@@ -52,6 +52,16 @@ impl fmt::Display for CliError {
 
 impl std::error::Error for CliError {}
 
+impl From<sins_mcap::Error> for CliError {
+    /// A log's error with the exit status of its kind.
+    fn from(e: sins_mcap::Error) -> Self {
+        match e.kind {
+            sins_mcap::ErrorKind::Usage => Self::usage(e.message),
+            sins_mcap::ErrorKind::Failure => Self::failure(e.message),
+        }
+    }
+}
+
 impl From<sins_core::scenario::ScenarioError> for CliError {
     fn from(e: sins_core::scenario::ScenarioError) -> Self {
         Self::usage(e.to_string())

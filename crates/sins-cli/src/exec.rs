@@ -1,7 +1,7 @@
 //! Running scenarios: limits, MCAP logs, Ctrl-C.
 
 use crate::error::CliError;
-use crate::mcap::{Encoding, McapSink};
+use crate::mcap::McapSink;
 use sins_core::scenario::{Scenario, Shipped};
 use sins_core::sim::log_decimation;
 use std::path::Path;
@@ -101,8 +101,6 @@ pub struct Log<'a> {
     pub name: String,
     /// Whether the file has the `/analytic` channel (the run's prediction is logged).
     pub analytic: bool,
-    /// How its messages are encoded.
-    pub encoding: Encoding,
 }
 
 /// The sinks of `logs`, in order (`None` where no log is written). A sink that is dropped
@@ -115,16 +113,15 @@ pub fn open_logs(
         .map(|log| {
             log.as_ref()
                 .map(|l| {
-                    McapSink::create(
+                    Ok(McapSink::create(
                         &l.path,
                         &l.scenario.to_toml(),
                         &l.name,
                         imu_full_rate,
                         l.analytic,
-                        l.encoding,
                         // The truth's turntable, whose frames the log's `/tf` shows.
                         &l.scenario.to_sim_config().turntable,
-                    )
+                    )?)
                 })
                 .transpose()
         })

@@ -144,6 +144,7 @@ pub fn interpretations() -> Vec<String> {
 /// Expands and runs a sweep, writing `summary.csv`, `summary.json` and `runs/`; `Ok(None)`
 /// after Ctrl-C (finished runs keep their files; nothing that looks complete is written).
 pub fn execute(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Option<SweepResult>, CliError> {
+    o.encoding.check()?;
     let runs = expand(spec).map_err(|e| CliError::usage(e.to_string()))?;
     for r in &runs {
         check_limits(&r.scenario, o.log_rate_hz)?;
@@ -382,7 +383,6 @@ fn chunk(
                 scenario: &r.scenario,
                 name: r.run_id.clone(),
                 analytic: o.analytic,
-                encoding: o.encoding,
             })
         })
         .collect();

@@ -1,5 +1,5 @@
 //! `read_mcap` and `read_mcap_metadata`: the CLI's logs read by the CLI's own reader
-//! (`sins_cli::mcap`, JSON and protobuf alike) and turned into NumPy columns here, with the
+//! (`sins_mcap`) and turned into NumPy columns here, with the
 //! GIL released while the file is read and decoded.
 //!
 //! The columns follow the rules the package's pure-Python reader had, so that a JSON log
@@ -15,7 +15,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use serde_json::Value;
-use sins_cli::mcap::{log_of_topics, metadata_from_bytes, TopicLog};
+use sins_mcap::{log_of_topics, metadata_from_bytes, TopicLog};
 use std::collections::HashMap;
 
 /// One field over the messages of a topic.
@@ -209,7 +209,7 @@ fn py_column<'py>(py: Python<'py>, c: Column, n: usize) -> PyResult<Bound<'py, P
 fn read<T: Send>(
     py: Python<'_>,
     path: &str,
-    f: impl FnOnce(&[u8], &str) -> Result<T, sins_cli::error::CliError> + Send,
+    f: impl FnOnce(&[u8], &str) -> Result<T, sins_mcap::Error> + Send,
 ) -> PyResult<T> {
     let r = py.detach(|| -> Result<Result<T, String>, std::io::Error> {
         let bytes = std::fs::read(path)?;

@@ -1,23 +1,23 @@
 //! Reading a log back: every message by topic, and the metadata records.
 //!
-//! Messages are read in either encoding the sink writes, JSON or protobuf, into the same
-//! JSON values: a protobuf message is decoded with its channel's descriptor set into the
-//! value its JSON encoding has (see [`Schema::decode`]), so a run logged either way reads
-//! back equal, every double bit for bit.
+//! Protobuf messages are decoded by `prost-reflect` with the descriptor set of their own
+//! channel (so any protobuf log reads, not only this project's) and given as the JSON value
+//! the JSON encoding of earlier versions had (see [`to_json`]); JSON logs of earlier
+//! versions still read, into the same values, every double bit for bit.
 //!
 //! The in-memory forms take any bytes and return an error for anything that is not a
 //! complete MCAP file of JSON or protobuf messages; they do not panic.
 
-use super::channels::{MESSAGE_ENCODING, PROTOBUF_ENCODING, SCHEMA_ENCODING};
-use super::descriptor::Schema;
-use crate::error::CliError;
+use crate::channels::PROTOBUF_ENCODING;
+use crate::error::Error as CliError;
+use prost_reflect::{DescriptorPool, DynamicMessage, Kind, MapKey, MessageDescriptor, ReflectMessage};
+use serde_json::{Map, Value};
 use mcap::records::{op, Record};
 use mcap::sans_io::{LinearReadEvent, LinearReaderOptions};
 use mcap::McapError;
 use std::collections::{BTreeMap, HashMap};
 use std::fs;
 use std::path::Path;
-use std::sync::Arc;
 
 /// Every message of a log by topic: topic → (log time in seconds, message as JSON), in
 /// log-time order.
@@ -115,11 +115,16 @@ pub fn read_log(path: &Path) -> Result<Vec<TopicLog>, CliError> {
     log_from_bytes(&read_file(path)?, &path.display().to_string())
 }
 
+/// Message encoding of the JSON logs earlier versions wrote (`--mcap-encoding json`).
+const MESSAGE_ENCODING: &str = "json";
+/// Schema encoding of those logs.
+const SCHEMA_ENCODING: &str = "jsonschema";
+
 /// How the messages of one channel are decoded.
 enum Decoder {
     Json,
-    /// The descriptor set and the message's full name.
-    Protobuf(Arc<Schema>, String),
+    /// The message's descriptor, from its channel's descriptor set.
+    Protobuf(MessageDescriptor),
     /// Not at all: the error a message on the channel is (a channel without messages is
     /// not an error).
     Refuse(CliError),
@@ -151,7 +156,7 @@ pub fn log_of_topics(
     let mut topic_index: HashMap<String, usize> = HashMap::new();
     // Per channel id: its topic's index and its decoder. Per schema id: the parsed schema.
     let mut decoders: HashMap<u16, (usize, Decoder)> = HashMap::new();
-    let mut schemas: HashMap<u16, Arc<Schema>> = HashMap::new();
+    let mut schemas: HashMap<u16, DescriptorPool> = HashMap::new();
     for_each_record(bytes, name, true, |opcode, body| {
         if past_data_end {
             return Ok(());
@@ -213,13 +218,17 @@ pub fn log_of_topics(
                                 "`{name}`: a message on `{topic}` is not JSON: {e}"
                             ))
                         })?,
-                        Decoder::Protobuf(schema, message) => {
-                            schema.decode(message, &data).map_err(|e| {
-                                CliError::usage(format!(
-                                    "`{name}`: a message on `{topic}` is not a valid \
-                                     protobuf `{message}`: {e}"
-                                ))
-                            })?
+                        Decoder::Protobuf(message) => {
+                            let m = DynamicMessage::decode(message.clone(), &data[..]).map_err(
+                                |e| {
+                                    CliError::usage(format!(
+                                        "`{name}`: a message on `{topic}` is not a valid \
+                                         protobuf `{}`: {e}",
+                                        message.full_name()
+                                    ))
+                                },
+                            )?;
+                            to_json(&m)
                         }
                         Decoder::Refuse(e) => return Err(e.clone()),
                     };
@@ -246,7 +255,7 @@ pub fn log_of_topics(
 /// valid descriptor set.
 fn decoder(
     channel: &mcap::Channel<'_>,
-    schemas: &mut HashMap<u16, Arc<Schema>>,
+    schemas: &mut HashMap<u16, DescriptorPool>,
     name: &str,
 ) -> Result<(Decoder, Vec<String>), CliError> {
     let topic = &channel.topic;
@@ -267,31 +276,131 @@ fn decoder(
                 .as_ref()
                 .filter(|s| s.encoding == PROTOBUF_ENCODING)
                 .ok_or_else(|| bad("protobuf messages without a protobuf schema".into()))?;
-            let schema = match schemas.get(&s.id) {
+            let pool = match schemas.get(&s.id) {
                 Some(p) => p.clone(),
                 None => {
-                    let p =
-                        Arc::new(Schema::parse(&s.data).map_err(|e| {
-                            bad(format!("its schema is not a FileDescriptorSet: {e}"))
-                        })?);
+                    let p = DescriptorPool::decode(&s.data[..]).map_err(|e| {
+                        bad(format!("its schema is not a FileDescriptorSet: {e}"))
+                    })?;
                     schemas.insert(s.id, p.clone());
                     p
                 }
             };
-            if !schema.has(&s.name) {
+            let Some(message) = pool.get_message_by_name(&s.name) else {
                 return Err(bad(format!(
                     "its schema does not define the message `{}`",
                     s.name
                 )));
-            }
-            let numbers = schema.number_fields(&s.name);
-            Ok((Decoder::Protobuf(schema, s.name.clone()), numbers))
+            };
+            let numbers = message
+                .fields()
+                .filter(|f| !f.is_list() && !f.is_map())
+                .filter(|f| matches!(f.kind(), Kind::Double | Kind::Float))
+                .map(|f| f.name().to_string())
+                .collect();
+            Ok((Decoder::Protobuf(message), numbers))
         }
         other => Err(CliError::usage(format!(
             "`{name}`: topic `{topic}` has message encoding `{other}`, expected \
              `{PROTOBUF_ENCODING}` or `{MESSAGE_ENCODING}`"
         ))),
     }
+}
+
+/// A decoded protobuf message as the JSON value the JSON encoding of the same message had:
+///
+/// - fields in declaration order; a proto3 scalar that is absent is its default (0,
+///   false, ""), a field with presence (message, `optional`, one-of member, proto2) that
+///   is absent is left out, and so is a repeated field without elements;
+/// - a double or float that is not finite is left out (JSON has no NaN; the JSON
+///   encoding left it out too), `null` inside a repeated field;
+/// - `google.protobuf.Timestamp` and `Duration` are Foxglove's `{"sec", "nsec"}`;
+/// - 64-bit integers and enums are numbers, bytes base64 text, a map an object.
+fn to_json(m: &DynamicMessage) -> Value {
+    let d = m.descriptor();
+    if matches!(
+        d.full_name(),
+        "google.protobuf.Timestamp" | "google.protobuf.Duration"
+    ) {
+        let get = |field: &str| {
+            m.get_field_by_name(field)
+                .map(|v| value_json(&v).unwrap_or(Value::from(0)))
+                .unwrap_or(Value::from(0))
+        };
+        let mut t = Map::with_capacity(2);
+        t.insert("sec".to_string(), get("seconds"));
+        t.insert("nsec".to_string(), get("nanos"));
+        return Value::Object(t);
+    }
+    let mut out = Map::with_capacity(d.fields().len());
+    for f in d.fields() {
+        if (f.supports_presence() || f.is_list() || f.is_map()) && !m.has_field(&f) {
+            continue;
+        }
+        if let Some(v) = value_json(&m.get_field(&f)) {
+            out.insert(f.name().to_string(), v);
+        }
+    }
+    Value::Object(out)
+}
+
+/// One field's value as JSON; `None` for a double or float that is not finite.
+fn value_json(v: &prost_reflect::Value) -> Option<Value> {
+    use prost_reflect::Value as V;
+    let finite = |x: f64| x.is_finite().then(|| Value::from(x));
+    Some(match v {
+        V::F64(x) => return finite(*x),
+        V::F32(x) => return finite(f64::from(*x)),
+        V::Bool(b) => Value::from(*b),
+        V::I32(x) => Value::from(*x),
+        V::I64(x) => Value::from(*x),
+        V::U32(x) => Value::from(*x),
+        V::U64(x) => Value::from(*x),
+        V::EnumNumber(x) => Value::from(*x),
+        V::String(s) => Value::from(s.as_str()),
+        V::Bytes(b) => Value::from(base64(b)),
+        V::Message(m) => to_json(m),
+        V::List(xs) => Value::Array(
+            xs.iter()
+                .map(|x| value_json(x).unwrap_or(Value::Null))
+                .collect(),
+        ),
+        V::Map(entries) => Value::Object(
+            entries
+                .iter()
+                .map(|(k, x)| {
+                    let key = match k {
+                        MapKey::Bool(b) => b.to_string(),
+                        MapKey::I32(x) => x.to_string(),
+                        MapKey::I64(x) => x.to_string(),
+                        MapKey::U32(x) => x.to_string(),
+                        MapKey::U64(x) => x.to_string(),
+                        MapKey::String(s) => s.clone(),
+                    };
+                    (key, value_json(x).unwrap_or(Value::Null))
+                })
+                .collect(),
+        ),
+    })
+}
+
+/// Standard base64 with padding (how Foxglove's JSON gives bytes fields).
+fn base64(b: &[u8]) -> String {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(b.len().div_ceil(3) * 4);
+    for c in b.chunks(3) {
+        let n = (u32::from(c[0]) << 16)
+            | (u32::from(*c.get(1).unwrap_or(&0)) << 8)
+            | u32::from(*c.get(2).unwrap_or(&0));
+        for k in 0..4 {
+            if k <= c.len() {
+                out.push(char::from(A[(n >> (18 - 6 * k)) as usize & 63]));
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
 }
 
 /// The top-level `"type": "number"` properties of a JSON schema (none if it is not one).

@@ -13,11 +13,13 @@
 //! takes child-frame coordinates into parent-frame ones (v_parent = C_child^parent · v_child).
 //! That is the convention of `/truth/pose`, whose rotation is C_b^n.
 
-use super::channels::{
+use crate::channels::{
     IMU_FRAME_ID, TABLE_FIXED_FRAME_ID, TABLE_OUTER_FRAME_ID, TABLE_ROTATING_FRAME_ID,
     TRUTH_BODY_FRAME_ID,
 };
-use super::messages::{nearest_sign, FrameTransform, Quaternion, Time, Vector3};
+use crate::messages::{nearest_sign, vector3};
+use crate::proto::foxglove::{FrameTransform, FrameTransforms, Quaternion};
+use prost_types::Timestamp;
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion};
 use sins_core::scheme::OuterAxis;
 use sins_core::turntable::{GeometryMatrices, TurntableConfig};
@@ -45,7 +47,7 @@ struct Link {
 /// The table's chain of frames and, per link, the last quaternion written (its sign is kept
 /// continuous from sample to sample, as for the poses).
 #[derive(Clone, Debug)]
-pub(super) struct TableFrames {
+pub(crate) struct TableFrames {
     links: Vec<Link>,
     last: Vec<Option<Quaternion>>,
 }
@@ -56,7 +58,7 @@ impl TableFrames {
     /// On a dual-axis table ([`TurntableConfig::is_dual`]) f → o (C_ob^f · R_u(θ_o), the
     /// outer bearing's tilt then the outer angle) and o → s (C_r^o · R_z(θ_i), the same s-f
     /// tilt matrix, now of the inner axis on the outer gimbal) replace f → s.
-    pub(super) fn new(table: &TurntableConfig) -> Self {
+    pub(crate) fn new(table: &TurntableConfig) -> Self {
         let g = &table.geometry;
         let mut links = vec![Link {
             parent: TRUTH_BODY_FRAME_ID,
@@ -103,17 +105,28 @@ impl TableFrames {
         }
     }
 
-    /// Replaces `out` with the chain's transforms at `ts` for the true inner (table) angle
-    /// `inner` and outer angle `outer` (rad; the outer one is unused on a single-axis table).
-    /// The frames share their origin: no translation.
-    pub(super) fn transforms_into(
+    /// Makes `out` the chain's transforms at `ts` for the true inner (table) angle `inner`
+    /// and outer angle `outer` (rad; the outer one is unused on a single-axis table),
+    /// reusing its frame ids. The frames share their origin: no translation.
+    pub(crate) fn transforms_into(
         &mut self,
-        ts: Time,
+        ts: Timestamp,
         inner: f64,
         outer: f64,
-        out: &mut Vec<FrameTransform>,
+        out: &mut FrameTransforms,
     ) {
-        out.clear();
+        if out.transforms.len() != self.links.len() {
+            out.transforms = self
+                .links
+                .iter()
+                .map(|l| FrameTransform {
+                    parent_frame_id: l.parent.to_string(),
+                    child_frame_id: l.child.to_string(),
+                    translation: Some(vector3([0.0; 3])),
+                    ..FrameTransform::default()
+                })
+                .collect();
+        }
         for i in 0..self.links.len() {
             let m = self.matrix(i, inner, outer);
             let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m));
@@ -128,14 +141,9 @@ impl TableFrames {
                 self.last[i],
             );
             self.last[i] = Some(q);
-            let l = &self.links[i];
-            out.push(FrameTransform {
-                timestamp: ts,
-                parent_frame_id: l.parent,
-                child_frame_id: l.child,
-                translation: Vector3::from([0.0; 3]),
-                rotation: q,
-            });
+            let t = &mut out.transforms[i];
+            t.timestamp = Some(ts);
+            t.rotation = Some(q);
         }
     }
 }

@@ -38,11 +38,11 @@ const DATA_END: u8 = 0x0F;
 
 /// What shapes the file: compression level and chunk size.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Options {
+pub(crate) struct Options {
     /// zstd level of the chunks.
-    pub(super) level: i32,
+    pub(crate) level: i32,
     /// A chunk is closed once its uncompressed records reach this many bytes.
-    pub(super) chunk_bytes: usize,
+    pub(crate) chunk_bytes: usize,
 }
 
 /// Appends `s` as an MCAP string (u32 length, bytes).
@@ -211,7 +211,7 @@ fn compress_chunks<W: Write>(
 }
 
 /// An MCAP file being written to `W`: schemas, channels and metadata first, then messages.
-pub(super) struct Container<W: Write + Send + 'static> {
+pub(crate) struct Container<W: Write + Send + 'static> {
     options: Options,
     /// The data section before the first chunk, while it is written here.
     out: Option<Counting<W>>,
@@ -235,7 +235,7 @@ pub(super) struct Container<W: Write + Send + 'static> {
 
 impl<W: Write + Send + 'static> Container<W> {
     /// Starts a file: magic and header (`library` names the writer).
-    pub(super) fn new(inner: W, library: &str, options: Options) -> io::Result<Self> {
+    pub(crate) fn new(inner: W, library: &str, options: Options) -> io::Result<Self> {
         let mut out = Counting {
             inner,
             pos: 0,
@@ -278,7 +278,7 @@ impl<W: Write + Send + 'static> Container<W> {
     }
 
     /// Writes schema `id`.
-    pub(super) fn schema(
+    pub(crate) fn schema(
         &mut self,
         id: u16,
         name: &str,
@@ -298,7 +298,7 @@ impl<W: Write + Send + 'static> Container<W> {
     }
 
     /// Writes channel `id` of `topic` with schema `schema_id`.
-    pub(super) fn channel(
+    pub(crate) fn channel(
         &mut self,
         id: u16,
         schema_id: u16,
@@ -319,7 +319,7 @@ impl<W: Write + Send + 'static> Container<W> {
     }
 
     /// Writes a metadata record.
-    pub(super) fn metadata(
+    pub(crate) fn metadata(
         &mut self,
         name: &str,
         entries: &BTreeMap<String, String>,
@@ -341,7 +341,7 @@ impl<W: Write + Send + 'static> Container<W> {
     /// `encode` appends to the buffer it is given, the chunk's own: the message is encoded
     /// in place, not into a buffer of its own and copied (a copy per message was 3% of a
     /// logged run's time).
-    pub(super) fn message_with(
+    pub(crate) fn message_with(
         &mut self,
         channel: u16,
         sequence: u32,
@@ -448,7 +448,7 @@ impl<W: Write + Send + 'static> Container<W> {
     }
 
     /// Writes the last chunk, data end and the summary; returns the writer.
-    pub(super) fn finish(mut self) -> io::Result<W> {
+    pub(crate) fn finish(mut self) -> io::Result<W> {
         if !self.chunk.records.is_empty() {
             self.send_chunk()?;
         }

@@ -177,18 +177,8 @@ pub(crate) fn nearest_sign(q: Quaternion, prev: Option<Quaternion>) -> Quaternio
 
 #[cfg(test)]
 mod tests {
-    use super::super::channels::LOCATION_FIX_SCHEMA;
-    use super::super::schema_check::validate;
-    use super::super::test_support::{assert_rotates_like, rotate};
     use super::*;
-    use serde_json::Value;
-    use sins_core::errors::QUANTITIES;
-
-    fn json<M: Message>(m: &M) -> Value {
-        let mut buf = Vec::new();
-        encode_json(&mut buf, m);
-        serde_json::from_slice(&buf).expect("valid JSON")
-    }
+    use crate::test_support::{assert_rotates_like, rotate};
 
     #[test]
     fn the_pose_quaternion_is_c_b_n_and_keeps_its_sign() {
@@ -223,139 +213,19 @@ mod tests {
         // −130° is 230° clockwise from north: the schema wants [0, 2π) radians.
         let euler = Euler::new(1.0 * d, 2.0 * d, -130.0 * d);
         let v = Vec3::<N>::new(1.0, 2.0, 3.0);
-        let f = location_fix(Time::from_ns(0), &euler, &v, &pos);
+        let mut f = LocationFix::default();
+        set_location_fix(&mut f, timestamp(0), &euler, &v, &pos);
         assert!((f.latitude + 33.5).abs() < 1e-12);
         assert!((f.longitude - 151.25).abs() < 1e-12);
         assert_eq!(f.altitude, 12.0);
-        assert!((f.heading - 230.0 * d).abs() < 1e-12, "{}", f.heading);
-        assert_eq!((f.velocity.x, f.velocity.y, f.velocity.z), (1.0, 2.0, 3.0));
-        let schema: Value = serde_json::from_str(LOCATION_FIX_SCHEMA).expect("json");
-        validate(&json(&f), &schema, "fix").expect("valid LocationFix");
-    }
-
-    #[test]
-    fn an_error_that_is_not_finite_is_left_out_of_its_json_message() {
-        let keys: Vec<String> = QUANTITIES
-            .iter()
-            .map(|(q, u)| format!("{q}_err_{u}"))
-            .collect();
-        let mut values = [0.5; N_QUANTITIES];
-        values[2] = f64::NAN;
-        values[7] = f64::NEG_INFINITY;
-        let e = Errors {
-            timestamp: Time::from_ns(1_500_000_000),
-            keys: &keys,
-            values: &values,
-        };
-        let v = json(&e);
-        let m = v.as_object().expect("an object");
-        assert_eq!(m.len(), 1 + N_QUANTITIES - 2);
-        assert!(!m.contains_key("heading_err_deg") && !m.contains_key("up_err_m"));
-        assert_eq!(m["roll_err_deg"], 0.5);
-        assert_eq!(m["timestamp"]["sec"], 1);
-        assert_eq!(m["timestamp"]["nsec"], 500_000_000);
-    }
-
-    #[test]
-    fn json_is_what_serde_json_writes_for_the_same_values() {
-        // The hand-written JSON writer against serde_json's own serialization of the same
-        // object (serde_json::json! builds it independently), byte for byte: the files keep
-        // the form earlier versions wrote with serde.
-        let f = FrameTransform {
-            timestamp: Time { sec: 3, nsec: 7 },
-            parent_frame_id: "enu",
-            child_frame_id: "nav_body",
-            translation: Vector3::from([-0.0, 1e-300, 12345.678]),
-            rotation: Quaternion {
-                x: 0.1,
-                y: -0.2,
-                z: 1.0 / 3.0,
-                w: 0.9,
-            },
-        };
-        let want = serde_json::json!({
-            "timestamp": {"sec": 3, "nsec": 7},
-            "parent_frame_id": "enu",
-            "child_frame_id": "nav_body",
-            "translation": {"x": -0.0, "y": 1e-300, "z": 12345.678},
-            "rotation": {"x": 0.1, "y": -0.2, "z": 1.0 / 3.0, "w": 0.9},
-        });
-        let mut buf = Vec::new();
-        encode_json(&mut buf, &f);
-        assert_eq!(
-            String::from_utf8(buf).expect("utf-8"),
-            serde_json::to_string(&want).expect("serializes")
-        );
-        let imu = ImuIncrements {
-            timestamp: Time { sec: 0, nsec: 0 },
-            delta_theta_rad: [f64::NAN, 2.5, -1e-17],
-            delta_v_mps: [0.0; 3],
-        };
-        let mut buf = Vec::new();
-        encode_json(&mut buf, &imu);
-        let want = serde_json::json!({
-            "timestamp": {"sec": 0, "nsec": 0},
-            "delta_theta_rad": [f64::NAN, 2.5, -1e-17],
-            "delta_v_mps": [0.0, 0.0, 0.0],
-        });
-        assert_eq!(
-            String::from_utf8(buf).expect("utf-8"),
-            serde_json::to_string(&want).expect("serializes")
-        );
-    }
-
-    #[test]
-    fn protobuf_leaves_out_positive_zeros_and_keeps_negative_ones() {
-        let t = Turntable {
-            timestamp: Time { sec: 0, nsec: 0 },
-            angle_deg: 0.0,
-            rate_dps: -0.0,
-            encoder_deg: f64::NAN,
-            outer_angle_deg: 0.0,
-            outer_rate_dps: 0.0,
-            outer_encoder_deg: 0.0,
-        };
-        let mut buf = Vec::new();
-        encode_protobuf(&mut buf, &t, &mut TimeBody::default());
-        // timestamp: field 1, empty message; rate_dps: field 3 fixed64 −0.0; encoder_deg:
-        // field 4 fixed64 NaN; angle_deg (+0.0) not written.
-        let mut want = vec![0x0a, 0x00, 0x19];
-        want.extend_from_slice(&(-0.0f64).to_le_bytes());
-        want.push(0x21);
-        want.extend_from_slice(&f64::NAN.to_le_bytes());
-        assert_eq!(buf, want);
-    }
-
-    #[test]
-    fn a_reused_timestamp_encodes_as_a_fresh_one() {
-        let mut shared = TimeBody::default();
-        for ns in [
-            0,
-            100_000_000,
-            100_000_000,
-            3_600 * NS_PER_S,
-            3_600 * NS_PER_S + 1,
-            0,
-        ] {
-            let t = Turntable {
-                timestamp: Time::from_ns(ns),
-                angle_deg: 1.5,
-                rate_dps: 6.0,
-                encoder_deg: 1.5,
-                outer_angle_deg: 0.0,
-                outer_rate_dps: 0.0,
-                outer_encoder_deg: 0.0,
-            };
-            let (mut reused, mut fresh) = (Vec::new(), Vec::new());
-            encode_protobuf(&mut reused, &t, &mut shared);
-            encode_protobuf(&mut fresh, &t, &mut TimeBody::default());
-            assert_eq!(reused, fresh, "{ns} ns");
-        }
-        // 3600 s + 1 ns: seconds 3600 (varint 0x90 0x1c) and nanos 1.
-        let mut b = Vec::new();
-        let mut tb = TimeBody::default();
-        b.extend_from_slice(tb.body(Time::from_ns(3_600 * NS_PER_S + 1)));
-        assert_eq!(b, [0x08, 0x90, 0x1c, 0x10, 0x01]);
+        let heading = f.heading.expect("a heading");
+        assert!((heading - 230.0 * d).abs() < 1e-12, "{heading}");
+        let v = f.velocity.expect("a velocity");
+        assert_eq!((v.x, v.y, v.z), (1.0, 2.0, 3.0));
+        assert_eq!(f.frame_id, "wgs84");
+        // No covariance to report: left out, of type UNKNOWN (0).
+        assert!(f.position_covariance.is_empty());
+        assert_eq!(f.position_covariance_type, 0);
     }
 
     #[test]
@@ -366,11 +236,13 @@ mod tests {
         assert_eq!(sim_time_ns(0.1), 100_000_000);
         assert_eq!(sim_time_ns(20.0), 20 * NS_PER_S);
         assert_eq!(
-            Time::from_ns(sim_time_ns(3.25)),
-            Time {
-                sec: 3,
-                nsec: 250_000_000
+            timestamp(sim_time_ns(3.25)),
+            Timestamp {
+                seconds: 3,
+                nanos: 250_000_000
             }
         );
+        let ts = timestamp(3_600 * NS_PER_S + 1);
+        assert_eq!((ts.seconds, ts.nanos), (3_600, 1));
     }
 }

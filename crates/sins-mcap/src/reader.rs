@@ -333,7 +333,9 @@ fn to_json(m: &DynamicMessage) -> Value {
         return Value::Object(t);
     }
     let mut out = Map::with_capacity(d.fields().len());
-    for f in d.fields() {
+    // In declaration order, as the JSON encoding wrote them (`fields()` is by number).
+    let declared = d.descriptor_proto().field.iter();
+    for f in declared.filter_map(|f| d.get_field(f.number() as u32)) {
         if (f.supports_presence() || f.is_list() || f.is_map()) && !m.has_field(&f) {
             continue;
         }

@@ -1,7 +1,7 @@
 //! Helpers shared by the MCAP tests: the test run, number comparisons and an independent
 //! quaternion rotation.
 
-use super::{Encoding, McapSink};
+use crate::McapSink;
 use serde_json::Value;
 use sins_core::analytic::PredictionSample;
 use sins_core::attitude::Euler;
@@ -12,12 +12,12 @@ use sins_core::sim::{log_decimation, Sample, SampleSink, SimConfig};
 use std::path::Path;
 
 /// The test run: 20 s of continuous rotation.
-pub(super) const SCENARIO: &str = "duration_s = 20\n[turntable]\nschedule = \"continuous\"\n";
+pub(crate) const SCENARIO: &str = "duration_s = 20\n[turntable]\nschedule = \"continuous\"\n";
 /// Its log rate, Hz.
-pub(super) const LOG_RATE_HZ: f64 = 10.0;
+pub(crate) const LOG_RATE_HZ: f64 = 10.0;
 
 /// The test run's configuration.
-pub(super) fn config() -> SimConfig {
+pub(crate) fn config() -> SimConfig {
     Scenario::from_toml_str(SCENARIO)
         .expect("test scenario parses")
         .to_sim_config()
@@ -25,15 +25,14 @@ pub(super) fn config() -> SimConfig {
 
 /// Samples `run` delivers: the start, every `decim` intervals, and the end if it is not
 /// already one of those.
-pub(super) fn expected_samples(cfg: &SimConfig) -> usize {
+pub(crate) fn expected_samples(cfg: &SimConfig) -> usize {
     let n = cfg.steps();
     let d = log_decimation(cfg.imu.rate_hz, LOG_RATE_HZ);
     1 + (n / d) as usize + usize::from(!n.is_multiple_of(d))
 }
 
-/// Runs the test scenario into `path` in `encoding`, returning the samples the sink was
-/// given.
-pub(super) fn write_run(path: &Path, encoding: Encoding) -> Vec<Sample> {
+/// Runs the test scenario into `path`, returning the samples the sink was given.
+pub(crate) fn write_run(path: &Path) -> Vec<Sample> {
     let cfg = config();
     let mut sink = McapSink::create(
         path,
@@ -41,7 +40,6 @@ pub(super) fn write_run(path: &Path, encoding: Encoding) -> Vec<Sample> {
         &cfg.name,
         false,
         false,
-        encoding,
         &config().turntable,
     )
     .expect("create");
@@ -57,12 +55,56 @@ pub(super) fn write_run(path: &Path, encoding: Encoding) -> Vec<Sample> {
     samples
 }
 
-/// Both encodings, the default first.
-pub(super) const ENCODINGS: [Encoding; 2] = [Encoding::Protobuf, Encoding::Json];
+/// The encodings a log is written in (protobuf only: JSON was retired).
+pub(crate) const ENCODINGS: [&str; 1] = ["protobuf"];
+
+/// The descriptor of message `name` of the log, from its channel's descriptor set.
+pub(crate) fn message_descriptor(name: &str) -> prost_reflect::MessageDescriptor {
+    let set = crate::protobuf_schema(name).unwrap_or_else(|| panic!("no schema {name}"));
+    prost_reflect::DescriptorPool::decode(set)
+        .expect("a FileDescriptorSet")
+        .get_message_by_name(name)
+        .unwrap_or_else(|| panic!("{name} not in its own descriptor set"))
+}
+
+/// (name, number) of every field of message `name`, in declaration order.
+pub(crate) fn proto_fields(name: &str) -> Vec<(String, u32)> {
+    message_descriptor(name)
+        .fields()
+        .map(|f| (f.name().to_string(), f.number()))
+        .collect()
+}
+
+/// Every key of the decoded message `v` is a field of message `name`, and every nested
+/// object one of the field's message (the shape a JSON schema check gave before).
+pub(crate) fn assert_fields_of(v: &Value, name: &str, at: &str) {
+    fn check(v: &Value, d: &prost_reflect::MessageDescriptor, at: &str) {
+        let Value::Object(m) = v else {
+            panic!("{at}: not an object: {v}");
+        };
+        if d.full_name() == "google.protobuf.Timestamp" {
+            assert_eq!(m.keys().collect::<Vec<_>>(), ["sec", "nsec"], "{at}");
+            return;
+        }
+        for (k, x) in m {
+            let f = d
+                .get_field_by_name(k)
+                .unwrap_or_else(|| panic!("{at}: `{k}` is not a field of {}", d.full_name()));
+            if let Some(inner) = f.kind().as_message() {
+                match x {
+                    Value::Array(xs) => xs.iter().for_each(|x| check(x, inner, at)),
+                    _ => check(x, inner, at),
+                }
+            }
+        }
+    }
+    check(v, &message_descriptor(name), at);
+}
 
 /// `a` and `b` are the same JSON value: the same keys in the same order, every number of
-/// the same kind (integer or not) and every double with the same bits (−0.0 is not 0.0).
-pub(super) fn assert_identical(a: &Value, b: &Value, at: &str) {
+/// the same kind (integer or not) and every double with the same bits, but for the sign of
+/// a zero (prost leaves −0.0 out as it does +0.0, so it reads back as 0).
+pub(crate) fn assert_identical(a: &Value, b: &Value, at: &str) {
     match (a, b) {
         (Value::Object(x), Value::Object(y)) => {
             let (kx, ky): (Vec<&String>, Vec<&String>) = (x.keys().collect(), y.keys().collect());
@@ -80,6 +122,7 @@ pub(super) fn assert_identical(a: &Value, b: &Value, at: &str) {
         (Value::Number(x), Value::Number(y)) => {
             assert_eq!(x.is_f64(), y.is_f64(), "{at}: {x} vs {y}");
             match (x.as_f64(), y.as_f64()) {
+                (Some(p), Some(q)) if x.is_f64() && p == 0.0 => assert_eq!(q, 0.0, "{at}"),
                 (Some(p), Some(q)) if x.is_f64() => assert_eq!(p.to_bits(), q.to_bits(), "{at}"),
                 _ => assert_eq!(x, y, "{at}"),
             }
@@ -89,12 +132,12 @@ pub(super) fn assert_identical(a: &Value, b: &Value, at: &str) {
 }
 
 /// `a` within `tol` of `b`, relative above 1 and absolute below.
-pub(super) fn close(a: f64, b: f64, tol: f64) -> bool {
+pub(crate) fn close(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol * (1.0 + b.abs())
 }
 
 /// The number at `key` of a JSON object (a panic naming it otherwise).
-pub(super) fn num(v: &Value, key: &str) -> f64 {
+pub(crate) fn num(v: &Value, key: &str) -> f64 {
     v[key]
         .as_f64()
         .unwrap_or_else(|| panic!("`{key}` not a number in {v}"))
@@ -102,7 +145,7 @@ pub(super) fn num(v: &Value, key: &str) -> f64 {
 
 /// A predicted sample with every value distinct, so that a field written under the
 /// wrong name shows.
-pub(super) fn synthetic_prediction(t: f64, i: usize) -> PredictionSample {
+pub(crate) fn synthetic_prediction(t: f64, i: usize) -> PredictionSample {
     let mut mean = [0.0; N_QUANTITIES];
     let mut sigma = [0.0; N_QUANTITIES];
     for k in 0..N_QUANTITIES {
@@ -114,7 +157,7 @@ pub(super) fn synthetic_prediction(t: f64, i: usize) -> PredictionSample {
 
 /// v rotated by the unit quaternion q = (x, y, z, w), written out so that the test does
 /// not share the code it checks.
-pub(super) fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
+pub(crate) fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
     let [x, y, z, w] = q;
     // v' = v + 2w (u × v) + 2 u × (u × v), u = (x, y, z)
     let u = [x, y, z];
@@ -135,7 +178,7 @@ pub(super) fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
 }
 
 /// `q` is a unit quaternion that takes each body axis to the column of C_b^n.
-pub(super) fn assert_rotates_like(q: [f64; 4], euler: &Euler, what: &str) {
+pub(crate) fn assert_rotates_like(q: [f64; 4], euler: &Euler, what: &str) {
     let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
     assert!((n - 1.0).abs() < 1e-12, "{what}: unit quaternion");
     let c = euler.to_c_b_n().matrix();

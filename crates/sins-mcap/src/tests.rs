@@ -1,16 +1,12 @@
 //! A log end to end: written by a real run, read back, checked against its schemas and the
-//! samples the sink was given; the sink's failure paths; the embedded schemas.
+//! samples the sink was given; the sink's failure paths; the schemas compiled from `proto/`.
 
-use super::channels::{
-    protobuf_schema, ANALYTIC_SCHEMA, ANALYTIC_TOPIC, ERRORS_SCHEMA, FRAME_TRANSFORMS_DESCRIPTOR,
-    FRAME_TRANSFORMS_SCHEMA, FRAME_TRANSFORM_DESCRIPTOR, FRAME_TRANSFORM_SCHEMA,
-    LOCATION_FIX_DESCRIPTOR, LOCATION_FIX_SCHEMA, TOPICS,
-};
-use super::messages::{sim_time_ns, NS_PER_S, TO_DEG};
-use super::schema_check::validate;
-use super::test_support::*;
-use super::{read_metadata, read_topics, Encoding, McapSink};
-use crate::output::tmp_path;
+use crate::channels::{protobuf_schema, ANALYTIC_TOPIC, PROTOBUF_ENCODING, TOPICS};
+use crate::error::ErrorKind;
+use crate::messages::{sim_time_ns, NS_PER_S, TO_DEG};
+use crate::proto;
+use crate::test_support::*;
+use crate::{read_metadata, read_topics, tmp_path, McapSink};
 use serde_json::Value;
 use sha2::{Digest, Sha256};
 use sins_core::analytic::{PredictionSample, PredictionSink};
@@ -24,19 +20,12 @@ use std::collections::BTreeMap;
 use std::fs;
 
 #[test]
-fn a_real_run_round_trips_in_either_encoding() {
-    for encoding in ENCODINGS {
-        round_trip(encoding);
-    }
-}
-
-/// The test run written in `encoding`, read back and checked against the samples.
-fn round_trip(encoding: Encoding) {
+fn a_real_run_round_trips() {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("run.mcap");
-    let samples = write_run(&path, encoding);
+    let samples = write_run(&path);
     let cfg = config();
-    let e = encoding.word();
+    let e = "protobuf";
 
     // Complete file under its final name, no temporary left.
     assert!(path.is_file());
@@ -50,25 +39,20 @@ fn round_trip(encoding: Encoding) {
     let summary = mcap::Summary::read(&bytes)
         .expect("summary parses")
         .expect("has a summary");
-    let mut schemas: BTreeMap<String, Value> = BTreeMap::new();
-    for (topic, name, text) in TOPICS {
+    let mut schemas: BTreeMap<String, &str> = BTreeMap::new();
+    for (topic, name) in TOPICS {
         let ch = summary
             .channels
             .values()
             .find(|c| c.topic == topic)
             .unwrap_or_else(|| panic!("no channel {topic}"));
-        assert_eq!(ch.message_encoding, encoding.message_encoding(), "{topic}");
+        assert_eq!(ch.message_encoding, PROTOBUF_ENCODING, "{topic}");
         let sc = ch.schema.as_ref().expect("channel has a schema");
         assert_eq!(sc.name, name, "{topic}");
-        assert_eq!(sc.encoding, encoding.schema_encoding(), "{topic}");
-        let want = match encoding {
-            Encoding::Json => text.as_bytes().to_vec(),
-            Encoding::Protobuf => protobuf_schema(name).expect("a descriptor set"),
-        };
-        assert_eq!(&sc.data[..], &want[..], "{topic}");
-        // The messages read back are checked against the JSON schema in either encoding:
-        // a protobuf message decodes to the value its JSON encoding has.
-        schemas.insert(topic.into(), serde_json::from_str(text).expect("json"));
+        assert_eq!(sc.encoding, PROTOBUF_ENCODING, "{topic}");
+        let want = protobuf_schema(name).expect("a descriptor set");
+        assert_eq!(&sc.data[..], want, "{topic}");
+        schemas.insert(topic.into(), name);
     }
     assert_eq!(summary.channels.len(), TOPICS.len());
     let stats = summary.stats.as_ref().expect("statistics");
@@ -102,12 +86,12 @@ fn round_trip(encoding: Encoding) {
     let origin = LocalEnu::new(&samples[0].truth.pos);
     for (topic, msgs) in &topics {
         assert_eq!(msgs.len(), n, "{topic}");
-        let schema = &schemas[topic];
+        let schema = schemas[topic];
         let mut last = -1.0;
         for (i, (t, v)) in msgs.iter().enumerate() {
             assert!(*t > last, "{topic}: times increase");
             last = *t;
-            validate(v, schema, topic).unwrap_or_else(|err| panic!("{e}: {err}\n{v}"));
+            assert_fields_of(v, schema, topic);
             // `/tf` has its time in each of its transforms, every other message at the top.
             let stamped: Vec<&Value> = match v["transforms"].as_array() {
                 Some(list) if topic == "/tf" => list.iter().collect(),
@@ -143,7 +127,8 @@ fn round_trip(encoding: Encoding) {
             let h = num(f, "heading");
             assert!((0.0..2.0 * std::f64::consts::PI).contains(&h));
             assert!(angle_diff(h, euler.heading).abs() < 1e-12);
-            assert_eq!(f["position_covariance"], Value::from(vec![0.0; 9]));
+            // The all-zero covariance is left out: empty, of type UNKNOWN.
+            assert!(f.get("position_covariance").is_none(), "{f}");
             assert_eq!(f["position_covariance_type"], 0);
         }
         assert!(close(
@@ -212,12 +197,6 @@ fn round_trip(encoding: Encoding) {
 
 #[test]
 fn an_analytic_run_has_the_prediction_beside_the_errors() {
-    for encoding in ENCODINGS {
-        analytic_run(encoding);
-    }
-}
-
-fn analytic_run(encoding: Encoding) {
     use sins_core::lockstep::run_with_prediction;
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("analytic.mcap");
@@ -228,7 +207,6 @@ fn analytic_run(encoding: Encoding) {
         &cfg.name,
         false,
         true,
-        encoding,
         &config().turntable,
     )
     .expect("create");
@@ -276,22 +254,13 @@ fn analytic_run(encoding: Encoding) {
             sc.encoding.as_str(),
             ch.message_encoding.as_str()
         ),
-        (
-            "sinsrot.Analytic",
-            encoding.schema_encoding(),
-            encoding.message_encoding()
-        )
+        ("sinsrot.Analytic", PROTOBUF_ENCODING, PROTOBUF_ENCODING)
     );
-    let want = match encoding {
-        Encoding::Json => ANALYTIC_SCHEMA.as_bytes().to_vec(),
-        Encoding::Protobuf => protobuf_schema("sinsrot.Analytic").expect("a descriptor set"),
-    };
-    assert_eq!(&sc.data[..], &want[..]);
+    assert_eq!(&sc.data[..], proto::ANALYTIC_FDS);
     assert!(summary
         .channels
         .values()
         .all(|c| c.topic == "/analytic" || c.id < ch.id));
-    let schema: Value = serde_json::from_str(ANALYTIC_SCHEMA).expect("json");
 
     // Same instants as /errors (log time and timestamp); every value as given.
     let topics = read_topics(&path).expect("read_topics");
@@ -302,7 +271,7 @@ fn analytic_run(encoding: Encoding) {
         assert_eq!(t, te, "log time at {i}");
         assert_eq!(v["timestamp"], e["timestamp"], "timestamp at {i}");
         assert_eq!(*t, sim_time_ns(times[i]) as f64 * 1e-9);
-        validate(v, &schema, "/analytic").unwrap_or_else(|e| panic!("{e}\n{v}"));
+        assert_fields_of(v, ANALYTIC_TOPIC.1, "/analytic");
         for (k, (q, u)) in QUANTITIES.iter().enumerate() {
             for (key, x) in [
                 (format!("{q}_err_{u}"), given[i].mean[k]),
@@ -340,7 +309,6 @@ fn a_prediction_for_a_log_without_the_channel_is_an_error_and_leaves_no_file() {
         "p",
         false,
         false,
-        Encoding::Protobuf,
         &config().turntable,
     )
     .expect("create");
@@ -355,35 +323,6 @@ fn a_prediction_for_a_log_without_the_channel_is_an_error_and_leaves_no_file() {
 }
 
 #[test]
-fn the_analytic_schema_has_a_mean_and_a_sigma_per_quantity_in_types_foxglove_reads() {
-    let v: Value = serde_json::from_str(ANALYTIC_SCHEMA).expect("json");
-    assert_eq!(v["title"], ANALYTIC_TOPIC.1);
-    let props = v["properties"].as_object().expect("properties");
-    let mut want = vec!["timestamp".to_string()];
-    want.extend(QUANTITIES.iter().map(|(q, u)| format!("{q}_err_{u}")));
-    want.extend(QUANTITIES.iter().map(|(q, u)| format!("{q}_err_{u}_sigma")));
-    let got: Vec<&String> = props.keys().collect();
-    let mut sorted_want = want.clone();
-    sorted_want.sort();
-    let mut sorted_got: Vec<String> = got.into_iter().cloned().collect();
-    sorted_got.sort();
-    assert_eq!(sorted_got, sorted_want);
-    // Foxglove's JSON-schema reader takes a single type name per field (a list such as
-    // ["number", "null"] makes it reject the channel): NaN is left out instead.
-    for k in &want[1..] {
-        assert_eq!(props[k]["type"], "number", "{k}");
-    }
-    for k in &want[1 + N_QUANTITIES..] {
-        assert_eq!(props[k]["minimum"], 0, "{k}");
-    }
-    assert_eq!(v["required"], serde_json::json!(["timestamp"]));
-    assert_eq!(
-        props["timestamp"],
-        serde_json::from_str::<Value>(ERRORS_SCHEMA).expect("json")["properties"]["timestamp"]
-    );
-}
-
-#[test]
 fn dropping_an_unfinished_sink_leaves_no_file() {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("partial.mcap");
@@ -395,7 +334,6 @@ fn dropping_an_unfinished_sink_leaves_no_file() {
             &cfg.name,
             true,
             false,
-            Encoding::Protobuf,
             &config().turntable,
         )
         .expect("create");
@@ -421,88 +359,32 @@ fn create_in_a_missing_directory_fails_naming_the_file() {
         "x",
         false,
         false,
-        Encoding::Protobuf,
         &config().turntable,
     ) {
         Ok(_) => panic!("created in a missing directory"),
         Err(e) => e,
     };
-    assert_eq!(e.code, crate::error::EXIT_FAILURE);
+    assert_eq!(e.kind, ErrorKind::Failure);
     assert!(e.message.contains("run.mcap"), "{}", e.message);
 }
 
-#[test]
-fn the_embedded_schemas_are_json_and_named_as_their_channels() {
-    for (topic, name, text) in TOPICS.into_iter().chain([ANALYTIC_TOPIC]) {
-        let v: Value = serde_json::from_str(text).unwrap_or_else(|e| panic!("{topic}: {e}"));
-        assert_eq!(v["title"], name, "{topic}");
-        assert_eq!(v["type"], "object", "{topic}");
-        // Every message has its time; `/tf`'s is in each of its transforms.
-        let stamped = match name {
-            "foxglove.FrameTransforms" => &v["properties"]["transforms"]["items"],
-            _ => &v,
-        };
-        assert!(stamped["required"]
-            .as_array()
-            .expect("required")
-            .contains(&Value::from("timestamp")));
-    }
-}
-
-#[test]
-fn the_errors_schema_has_one_number_per_quantity_and_requires_only_the_time() {
-    let v: Value = serde_json::from_str(ERRORS_SCHEMA).expect("json");
-    let props = v["properties"].as_object().expect("properties");
-    let mut want: Vec<String> = QUANTITIES
-        .iter()
-        .map(|(q, u)| format!("{q}_err_{u}"))
-        .collect();
-    for k in &want {
-        assert_eq!(props[k]["type"], "number", "{k}");
-    }
-    want.insert(0, "timestamp".into());
-    let keys: Vec<&String> = props.keys().collect();
-    let mut sorted = want.clone();
-    sorted.sort();
-    let mut got: Vec<String> = keys.into_iter().cloned().collect();
-    got.sort();
-    assert_eq!(got, sorted);
-    let req: Vec<String> = v["required"]
-        .as_array()
-        .expect("required")
-        .iter()
-        .map(|x| x.as_str().expect("string").to_string())
-        .collect();
-    // A value that is not finite is left out of a message (JSON has no NaN).
-    assert_eq!(req, ["timestamp"]);
-}
-
-/// SHA-256 of Foxglove's published files, as hex. They are the JSON schemas of the
-/// foxglove-sdk repository (`schemas/jsonschema/LocationFix.json` and `FrameTransform.json`,
-/// commit ca8a1ced73b2737d03e2e3f282b57359a1a4cb72), the protobuf descriptor sets the
-/// Foxglove SDK writes for the same messages (`rust/foxglove/src/messages/data/
-/// LocationFix.bin` and `FrameTransform.bin`, same commit; byte-identical in the `foxglove`
-/// crate 0.30.3) and its `LICENSE`, hashed with `sha256sum`. An embedded copy that differs
-/// from upstream in one byte fails here.
-const FOXGLOVE_SHA256: [(&str, &str); 6] = [
+/// SHA-256 of Foxglove's published descriptor sets, as hex: those the Foxglove SDK writes
+/// (foxglove-sdk `rust/foxglove/src/messages/data/LocationFix.bin`, `FrameTransform.bin`,
+/// commit ca8a1ced73b2737d03e2e3f282b57359a1a4cb72; `FrameTransforms.bin` of the `foxglove`
+/// crate 0.30.3), and of foxglove-sdk's `LICENSE`, hashed with `sha256sum`. The sets
+/// build.rs compiles from the `.proto` files copied from the same commit must be these
+/// bytes: Foxglove's panels recognise the schemas by name and content.
+const FOXGLOVE_SHA256: [(&str, &str); 4] = [
     (
-        "LocationFix.json",
-        "95f0593820c44c7b573c0038ab17670b972a1843ce1e7267cae68fb622e801c2",
-    ),
-    (
-        "FrameTransform.json",
-        "2e69a6dede05bd8f860ac8492cb482c01ced5038281b7e8909648dab2f203c7a",
-    ),
-    (
-        "LocationFix.bin",
+        "foxglove.LocationFix",
         "a4213392ac9030972d2a9d19df002349840ae37d60786a2fb5ae98336f6de0c5",
     ),
     (
-        "FrameTransform.bin",
+        "foxglove.FrameTransform",
         "9fea4f3a750674751115b9c7c37f1928a1c6a5f768797fe1d570b162166b460c",
     ),
     (
-        "FrameTransforms.bin",
+        "foxglove.FrameTransforms",
         "3833358365a105d961c08f949dd1f1d11a79b944856e209fd1aa7bbfe3eecd84",
     ),
     (
@@ -512,24 +394,60 @@ const FOXGLOVE_SHA256: [(&str, &str); 6] = [
 ];
 
 #[test]
-fn the_foxglove_schemas_are_unchanged() {
-    // Foxglove's panels recognise the schemas by name and content: the embedded copies must
-    // be byte-identical to the published files.
-    let embedded: [(&str, &[u8]); 6] = [
-        ("LocationFix.json", LOCATION_FIX_SCHEMA.as_bytes()),
-        ("FrameTransform.json", FRAME_TRANSFORM_SCHEMA.as_bytes()),
-        ("LocationFix.bin", LOCATION_FIX_DESCRIPTOR),
-        ("FrameTransform.bin", FRAME_TRANSFORM_DESCRIPTOR),
-        ("FrameTransforms.bin", FRAME_TRANSFORMS_DESCRIPTOR),
-        ("LICENSE", include_bytes!("../../schemas/LICENSE-foxglove")),
-    ];
-    for ((file, bytes), (upstream, want)) in embedded.iter().zip(FOXGLOVE_SHA256) {
-        assert_eq!(*file, upstream);
+fn the_foxglove_descriptor_sets_are_the_published_ones() {
+    for (name, want) in FOXGLOVE_SHA256 {
+        let bytes = match name {
+            "LICENSE" => include_bytes!("../proto/foxglove/LICENSE"),
+            _ => protobuf_schema(name).expect("a schema of the log"),
+        };
         let got: String = Sha256::digest(bytes)
             .iter()
             .map(|b| format!("{b:02x}"))
             .collect();
-        assert_eq!(got, want, "{file} differs from Foxglove's published file");
+        assert_eq!(got, want, "{name} differs from Foxglove's published file");
+    }
+}
+
+#[test]
+fn the_errors_and_analytic_protos_list_the_quantities_in_order() {
+    // The `.proto` files are the schemas; sins-core names the quantities. They must agree,
+    // name for name and in order, numbered from 2 after the timestamp.
+    let mut errors = vec!["timestamp".to_string()];
+    errors.extend(sins_core::errors::field_names());
+    assert_eq!(proto_fields("sinsrot.Errors"), numbered(&errors));
+    let mut analytic = errors.clone();
+    analytic.extend(sins_core::analytic::sigma_field_names());
+    assert_eq!(proto_fields("sinsrot.Analytic"), numbered(&analytic));
+    // Every quantity is a double (a NaN is written as it is).
+    for name in ["sinsrot.Errors", "sinsrot.Analytic"] {
+        let d = message_descriptor(name);
+        for f in d.fields().skip(1) {
+            assert_eq!(f.kind(), prost_reflect::Kind::Double, "{name}.{}", f.name());
+            assert!(!f.supports_presence() && !f.is_list(), "{name}.{}", f.name());
+        }
+    }
+}
+
+/// `names` with their field numbers 1, 2, ...
+fn numbered(names: &[String]) -> Vec<(String, u32)> {
+    names.iter().cloned().zip(1..).collect()
+}
+
+#[test]
+fn every_schema_has_its_timestamp_and_a_descriptor_set_of_its_own() {
+    for (topic, name) in TOPICS.into_iter().chain([ANALYTIC_TOPIC]) {
+        let d = message_descriptor(name);
+        // Every message has its time; `/tf`'s is in each of its transforms.
+        let stamped = match name {
+            "foxglove.FrameTransforms" => message_descriptor("foxglove.FrameTransform"),
+            _ => d,
+        };
+        let ts = stamped.get_field_by_name("timestamp").expect("timestamp");
+        assert_eq!(
+            ts.kind().as_message().map(|m| m.full_name().to_string()),
+            Some("google.protobuf.Timestamp".to_string()),
+            "{topic}"
+        );
     }
 }
 
@@ -542,16 +460,10 @@ fn a_sink_can_move_to_a_worker_thread() {
 
 #[test]
 fn the_reader_refuses_mangled_logs_without_panicking() {
-    for encoding in ENCODINGS {
-        mangled(encoding);
-    }
-}
-
-fn mangled(encoding: Encoding) {
-    use super::{metadata_from_bytes, topics_from_bytes};
+    use crate::{metadata_from_bytes, topics_from_bytes};
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("run.mcap");
-    write_run(&path, encoding);
+    write_run(&path);
     let good = fs::read(&path).expect("read back");
     assert!(topics_from_bytes(&good, "run.mcap").is_ok());
     assert_eq!(
@@ -563,7 +475,7 @@ fn mangled(encoding: Encoding) {
     let cuts = (0..n).step_by(257).chain(n.saturating_sub(32)..n);
     for cut in cuts {
         let e = topics_from_bytes(&good[..cut], "cut.mcap").expect_err("a truncated log");
-        assert_eq!(e.code, crate::error::EXIT_USAGE, "{}", e.message);
+        assert_eq!(e.kind, ErrorKind::Usage, "{}", e.message);
         assert!(e.message.contains("`cut.mcap`"), "{}", e.message);
         let _ = metadata_from_bytes(&good[..cut], "cut.mcap");
     }
@@ -584,13 +496,12 @@ fn mangled(encoding: Encoding) {
     }
 }
 
-/// One run written both ways reads back identical: every topic, every message, every key
-/// in the same order, every double bit for bit. The samples are the test run's with values
-/// the encodings treat differently put in: −0.0 (protobuf leaves +0.0 out, not −0.0), NaN
-/// and ±∞ (protobuf writes them, JSON leaves them out of an object and writes `null` in an
-/// array), and a prediction with NaN.
+/// Values proto3 and the reader treat specially come through as the JSON encoding of
+/// earlier versions had them: NaN and ±∞ (written, read as left out of an object and
+/// `null` in an array), −0.0 (left out by prost as +0.0 is, so it reads as 0), and a
+/// prediction with NaN.
 #[test]
-fn the_same_run_reads_back_identical_in_both_encodings() {
+fn special_values_read_back_as_the_json_encoding_had_them() {
     let cfg = config();
     let mut samples = Vec::new();
     run(&cfg, LOG_RATE_HZ, &mut |s: &Sample| samples.push(*s));
@@ -603,15 +514,14 @@ fn the_same_run_reads_back_identical_in_both_encodings() {
     samples[7].nav_v_n = Vec3::new(-0.0, 0.0, f64::NAN);
     let dir = tempfile::tempdir().expect("tempdir");
     let mut topics = Vec::new();
-    for encoding in ENCODINGS {
-        let path = dir.path().join(format!("{}.mcap", encoding.word()));
+    {
+        let path = dir.path().join("special.mcap");
         let mut sink = McapSink::create(
             &path,
             SCENARIO,
             &cfg.name,
             false,
             true,
-            encoding,
             &config().turntable,
         )
         .expect("create");
@@ -627,22 +537,16 @@ fn the_same_run_reads_back_identical_in_both_encodings() {
         sink.finish().expect("finish");
         topics.push(read_topics(&path).expect("read back"));
     }
-    let (pb, js) = (&topics[0], &topics[1]);
-    assert_eq!(pb.keys().collect::<Vec<_>>(), js.keys().collect::<Vec<_>>());
+    let pb = &topics[0];
     assert_eq!(pb.len(), TOPICS.len() + 1);
     for (topic, msgs) in pb {
         assert_eq!(msgs.len(), samples.len(), "{topic}");
-        for (i, ((t, a), (u, b))) in msgs.iter().zip(&js[topic]).enumerate() {
-            assert_eq!(t.to_bits(), u.to_bits(), "{topic}[{i}] time");
-            assert_identical(a, b, &format!("{topic}[{i}]"));
-        }
     }
-    // The values put in came through as each encoding can carry them.
+    // The values put in came through as the JSON encoding carried them.
     let e3 = &pb["/errors"][3].1;
-    assert!(e3["roll_err_deg"]
-        .as_f64()
-        .expect("−0.0")
-        .is_sign_negative());
+    // prost, like every proto3 writer that compares with the default, leaves −0.0 out as it
+    // does +0.0: it reads back as 0 (a change named in docs/mcap.md).
+    assert_eq!(e3["roll_err_deg"].as_f64(), Some(0.0));
     assert!(e3.get("pitch_err_deg").is_none(), "NaN is left out");
     assert!(
         pb["/errors"][4].1.get("heading_err_deg").is_none(),
@@ -676,7 +580,6 @@ fn the_indexes_statistics_and_crcs_of_a_log_are_right() {
         "x",
         true,
         false,
-        Encoding::Protobuf,
         &config().turntable,
     )
     .expect("create");
@@ -812,7 +715,7 @@ fn tf_is_the_chain(toml: &str, link_tol: f64, chain_tol: f64) {
     for encoding in ENCODINGS {
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("tilted.mcap");
-        let mut sink = McapSink::create(&path, toml, &cfg.name, false, false, encoding, table)
+        let mut sink = McapSink::create(&path, toml, &cfg.name, false, false, table)
             .expect("create");
         let mut samples = Vec::new();
         {
@@ -854,10 +757,10 @@ fn tf_is_the_chain(toml: &str, link_tol: f64, chain_tol: f64) {
                 ]
             };
             let list = tf[i].1["transforms"].as_array().expect("transforms");
-            assert_eq!(list.len(), want.len(), "{} at {i}", encoding.word());
+            assert_eq!(list.len(), want.len(), "{} at {i}", encoding);
             let mut qs = Vec::new();
             for (k, ((parent, child, m), t)) in want.iter().zip(list).enumerate() {
-                let at = format!("{} sample {i} link {k}", encoding.word());
+                let at = format!("{} sample {i} link {k}", encoding);
                 assert_eq!(t["parent_frame_id"], *parent, "{at}");
                 assert_eq!(t["child_frame_id"], *child, "{at}");
                 let tr = &t["translation"];
@@ -918,35 +821,88 @@ fn tf_is_the_chain(toml: &str, link_tol: f64, chain_tol: f64) {
 }
 
 #[test]
-fn the_tf_json_schema_is_an_array_of_the_embedded_frame_transform() {
-    let v: Value = serde_json::from_str(FRAME_TRANSFORMS_SCHEMA).expect("json");
-    assert_eq!(v["title"], "foxglove.FrameTransforms");
-    let item: Value = serde_json::from_str(FRAME_TRANSFORM_SCHEMA).expect("json");
-    assert_eq!(v["properties"]["transforms"]["items"], item);
-    assert_eq!(v["properties"]["transforms"]["type"], "array");
-    assert_eq!(v["required"], serde_json::json!(["transforms"]));
-}
-
-#[test]
 fn reading_some_topics_keeps_exactly_their_messages() {
     for encoding in ENCODINGS {
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("run.mcap");
-        write_run(&path, encoding);
+        write_run(&path);
         let all = read_topics(&path).expect("all topics");
-        let some = super::read_topics_of(&path, &["/errors", "/tf", "/no-such-topic"])
+        let some = crate::read_topics_of(&path, &["/errors", "/tf", "/no-such-topic"])
             .expect("some topics");
         let mut names: Vec<&String> = some.keys().collect();
         names.sort();
-        assert_eq!(names, ["/errors", "/tf"], "{}", encoding.word());
+        assert_eq!(names, ["/errors", "/tf"], "{}", encoding);
         for t in ["/errors", "/tf"] {
-            assert_eq!(some[t], all[t], "{} {t}", encoding.word());
+            assert_eq!(some[t], all[t], "{} {t}", encoding);
         }
         assert!(all.len() > some.len());
         // A file that is not MCAP is refused as by read_topics.
         let text = dir.path().join("notes.txt");
         fs::write(&text, "not a log").expect("write");
-        let e = super::read_topics_of(&text, &["/errors"]).expect_err("not MCAP");
-        assert_eq!(e.code, crate::error::EXIT_USAGE);
+        let e = crate::read_topics_of(&text, &["/errors"]).expect_err("not MCAP");
+        assert_eq!(e.kind, ErrorKind::Usage);
+    }
+}
+
+/// The logs of a 5 s run (`duration_s = 5`, continuous rotation, `--analytic`) as the
+/// version before the `.proto` files wrote them, protobuf and JSON (`tests/data/mcap/`).
+const OLD_PROTOBUF_LOG: &[u8] = include_bytes!("../../../tests/data/mcap/v0.1.0-protobuf.mcap");
+const OLD_JSON_LOG: &[u8] = include_bytes!("../../../tests/data/mcap/v0.1.0-json.mcap");
+
+#[test]
+fn a_log_reads_back_as_the_same_run_logged_by_the_previous_version() {
+    // Compatibility: the same run, written now, reads back with the same topics, fields
+    // and values (every double bit for bit) as the previous version's logs of it, in both
+    // of its encodings, save the one change allowed: the all-zero position covariance is
+    // left out.
+    let old_meta = crate::metadata_from_bytes(OLD_PROTOBUF_LOG, "old").expect("metadata");
+    let toml = &old_meta["scenario"]["toml"];
+    let cfg = sins_core::scenario::Scenario::from_toml_str(toml)
+        .expect("parses")
+        .to_sim_config();
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("run.mcap");
+    let mut sink = McapSink::create(&path, toml, &cfg.name, false, true, &cfg.turntable)
+        .expect("create");
+    {
+        let sink = std::cell::RefCell::new(&mut sink);
+        let mut run_side = |s: &Sample| sink.borrow_mut().sample(s);
+        let mut pred_side = |p: &PredictionSample| sink.borrow_mut().prediction(p);
+        sins_core::lockstep::run_with_prediction(
+            &cfg,
+            LOG_RATE_HZ,
+            &mut run_side,
+            &mut pred_side,
+            &|| false,
+        )
+        .expect("runs");
+    }
+    sink.finish().expect("finish");
+    let new = read_topics(&path).expect("new log");
+    let new_meta = read_metadata(&path).expect("new metadata");
+    assert_eq!(new_meta["scenario"], old_meta["scenario"]);
+    for (name, old) in [("protobuf", OLD_PROTOBUF_LOG), ("json", OLD_JSON_LOG)] {
+        let mut old = crate::topics_from_bytes(old, name).expect("old log reads");
+        for fix in ["/truth/fix", "/nav/fix"] {
+            for (_, m) in old.get_mut(fix).expect("fix topic") {
+                let cov = m
+                    .as_object_mut()
+                    .and_then(|o| o.shift_remove("position_covariance"))
+                    .expect("the old log's covariance");
+                assert_eq!(cov, Value::from(vec![0.0; 9]), "{name}");
+            }
+        }
+        assert_eq!(
+            new.keys().collect::<Vec<_>>(),
+            old.keys().collect::<Vec<_>>(),
+            "{name}"
+        );
+        for (topic, msgs) in &new {
+            assert_eq!(msgs.len(), old[topic].len(), "{name} {topic}");
+            for (i, ((t, a), (u, b))) in msgs.iter().zip(&old[topic]).enumerate() {
+                assert_eq!(t.to_bits(), u.to_bits(), "{name} {topic}[{i}] time");
+                assert_identical(a, b, &format!("{name} {topic}[{i}]"));
+            }
+        }
     }
 }

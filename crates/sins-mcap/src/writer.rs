@@ -478,11 +478,10 @@ impl Drop for McapSink {
 
 #[cfg(test)]
 mod tests {
-    use super::super::test_support::{config, LOG_RATE_HZ, SCENARIO};
-    use super::super::{read_metadata, read_topics};
+    use crate::test_support::{config, LOG_RATE_HZ, SCENARIO};
+    use crate::{read_metadata, read_topics, tmp_path};
     use super::*;
-    use crate::output::tmp_path;
-    use sins_core::lockstep::run;
+        use sins_core::lockstep::run;
     use std::fs;
 
     #[test]
@@ -496,12 +495,11 @@ mod tests {
             &cfg.name,
             false,
             false,
-            Encoding::Protobuf,
             &cfg.turntable,
         )
         .expect("create");
-        sink.fail(CliError::failure("first"));
-        sink.fail(CliError::failure("second"));
+        sink.fail(Error::failure("first"));
+        sink.fail(Error::failure("second"));
         run(&cfg, LOG_RATE_HZ, &mut sink);
         assert_eq!(sink.samples, 0, "samples after an error are ignored");
         let e = sink.finish().expect_err("the kept error");
@@ -523,7 +521,6 @@ mod tests {
             "p",
             false,
             false,
-            Encoding::Protobuf,
             &config().turntable,
         )
         .expect("create");
@@ -534,7 +531,7 @@ mod tests {
                 read_topics(p).map(|_| ()).expect_err("topics"),
                 read_metadata(p).map(|_| ()).expect_err("metadata"),
             ] {
-                assert_eq!(e.code, crate::error::EXIT_USAGE, "{}", e.message);
+                assert_eq!(e.kind, crate::ErrorKind::Usage, "{}", e.message);
                 assert!(
                     e.message.contains(&p.display().to_string()),
                     "{}",

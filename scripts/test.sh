@@ -16,7 +16,7 @@ cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --release -- -D warnings
 
 step "API docs (no broken intra-doc links, no malformed doc comments)"
-RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -q -p sins-core -p sins-cli -p sins-py
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -q -p sins-core -p sins-mcap -p sins-cli -p sins-py
 
 step "no_std build of sins-core (alloc only, nalgebra with libm)"
 cargo build -p sins-core --no-default-features --release

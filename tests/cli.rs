@@ -215,15 +215,16 @@ fn run_with_analytic_adds_the_prediction() {
     assert!(!d.join("n/static.mcap").exists());
 }
 
-/// `--mcap-encoding`: protobuf by default, JSON on request, and both read back alike by
-/// the reader `sinsrot plot` uses; `--log-rate` may be the IMU rate itself.
+/// `--mcap-encoding`: protobuf, the default and the one encoding written; `json` (retired:
+/// it would need a second definition of every message) is a usage error naming the flag,
+/// the value and why, leaving no output; `--log-rate` may be the IMU rate itself.
 #[test]
-fn run_logs_protobuf_by_default_and_json_on_request() {
+fn run_logs_protobuf_and_refuses_the_retired_json_encoding() {
     let d = scratch_dir("cli_encodings");
     let base = ["run", "static", "--set", "duration_s=60"];
     for (out, extra) in [
         ("pb", &[][..]),
-        ("js", &["--mcap-encoding", "json"][..]),
+        ("pb2", &["--mcap-encoding", "protobuf"][..]),
         ("full", &["--log-rate", "50"][..]),
     ] {
         let (code, _, err) = sinsrot(&d, &[&base[..], &["--out", out], extra].concat());
@@ -244,25 +245,28 @@ fn run_logs_protobuf_by_default_and_json_on_request() {
         (enc, s.stats.unwrap().message_count)
     };
     let p = ("protobuf".to_string(), "protobuf".to_string());
-    let j = ("jsonschema".to_string(), "json".to_string());
     // One message per channel per logged instant (`/tf` included: its three transforms are
     // one foxglove.FrameTransforms).
     let channels = sins_cli::mcap::TOPICS.len() as u64;
     assert_eq!(channels, 8);
     assert_eq!(summary("pb"), (vec![p.clone()], channels * 601));
-    assert_eq!(summary("js"), (vec![j], channels * 601));
     assert_eq!(summary("full"), (vec![p], channels * 3001));
-    let pb = sins_cli::mcap::read_topics(&d.join("pb/static.mcap")).unwrap();
-    let js = sins_cli::mcap::read_topics(&d.join("js/static.mcap")).unwrap();
-    assert_eq!(pb.keys().collect::<Vec<_>>(), js.keys().collect::<Vec<_>>());
-    for (topic, msgs) in &pb {
-        for (i, ((t, a), (u, b))) in msgs.iter().zip(&js[topic]).enumerate() {
-            assert_eq!(t, u, "{topic}[{i}]");
-            // Text of the values: key order and every digit of every double (−0.0 included).
-            assert_eq!(a.to_string(), b.to_string(), "{topic}[{i}]");
+    // The same run, the same bytes: the writer thread keeps the file deterministic.
+    assert_eq!(
+        fs::read(d.join("pb/static.mcap")).unwrap(),
+        fs::read(d.join("pb2/static.mcap")).unwrap()
+    );
+    for cmd in [&["run", "static"][..], &["sweep", "--gyro", "0.1"][..]] {
+        let args = [cmd, &["--mcap-encoding", "json", "--out", "js"][..]].concat();
+        let (code, out, err) = sinsrot(&d, &args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(out.is_empty(), "{out}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        for part in ["--mcap-encoding json", ".proto", "protobuf"] {
+            assert!(err.contains(part), "{part} in {err}");
         }
+        assert!(!d.join("js").exists(), "no output for a refused run");
     }
-    assert_same(&d.join("pb/summary.json"), &d.join("js/summary.json"));
 }
 
 #[test]

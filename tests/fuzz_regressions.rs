@@ -5,8 +5,8 @@
 
 use sins_cli::error::EXIT_USAGE;
 use sins_cli::import_motion::import_motion_str;
-use sins_cli::mcap::{metadata_from_bytes, topics_from_bytes};
 use sins_core::scenario::Scenario;
+use sins_mcap::{metadata_from_bytes, topics_from_bytes};
 use std::path::Path;
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fuzz");
@@ -47,7 +47,7 @@ fn corrupt_mcap_files_are_usage_errors() {
                 .map(|_| ())
                 .expect_err(name),
         ] {
-            assert_eq!(e.code, EXIT_USAGE, "{name}: {}", e.message);
+            assert_eq!(e.kind, sins_mcap::ErrorKind::Usage, "{name}: {}", e.message);
             assert!(e.message.contains(name.as_str()), "{}", e.message);
         }
     }

@@ -172,6 +172,40 @@ fn sins_cli_modules_form_no_cycle() {
     assert_acyclic("crates/sins-cli");
 }
 
+#[test]
+fn sins_mcap_modules_form_no_cycle() {
+    assert_acyclic("crates/sins-mcap");
+}
+
+/// The crates' own layering: core → log (sins-mcap) → {cli, py}. The log crate and the
+/// Python binding name no crate above them, so the extension module links no CLI (clap,
+/// rayon, indicatif, ctrlc).
+#[test]
+fn the_log_crate_and_the_binding_do_not_depend_on_the_cli() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for (krate, above) in [
+        ("crates/sins-mcap", &["sins-cli", "sins-py", "clap"][..]),
+        ("crates/sins-py", &["sins-cli"][..]),
+        (
+            "crates/sins-core",
+            &["sins-mcap", "sins-cli", "sins-py"][..],
+        ),
+    ] {
+        let manifest = fs::read_to_string(root.join(krate).join("Cargo.toml")).expect("manifest");
+        for line in manifest
+            .lines()
+            .filter(|l| !l.trim_start().starts_with('#'))
+        {
+            for name in above {
+                assert!(
+                    !line.trim_start().starts_with(&format!("{name} ")),
+                    "{krate} depends on {name}: {line}"
+                );
+            }
+        }
+    }
+}
+
 /// The checker itself: it must see a cycle where there is one, and read grouped imports.
 #[test]
 fn the_checker_finds_a_planted_cycle() {

@@ -2,7 +2,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use sins_cli::mcap::{metadata_from_bytes, topics_from_bytes};
+use sins_mcap::{metadata_from_bytes, topics_from_bytes};
 
 fuzz_target!(|data: &[u8]| {
     let _ = topics_from_bytes(data, "fuzz.mcap");

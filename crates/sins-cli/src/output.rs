@@ -23,7 +23,6 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     Ok(guard.commit(file)?)
 }
 
-
 /// How an existing output directory is treated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Existing {
@@ -141,27 +140,6 @@ pub fn json_text(v: &Value) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn a_writeback_file_holds_exactly_the_bytes_written_and_asks_for_writeback_as_it_goes() {
-        let dir = std::env::temp_dir().join(format!("sinsrot-writeback-{}", std::process::id()));
-        fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("log.bin");
-        let (guard, file) = AtomicFile::create(&path).unwrap();
-        let mut w = WritebackFile::new(file);
-        // 2.5 × WRITEBACK_BYTES in uneven pieces: a request at each full amount.
-        let bytes: Vec<u8> = (0..5 * WRITEBACK_BYTES / 2)
-            .map(|i| (i % 251) as u8)
-            .collect();
-        for piece in bytes.chunks(65_521) {
-            w.write_all(piece).unwrap();
-        }
-        assert!(w.requests.is_some(), "the writeback thread started");
-        assert!(w.pending < WRITEBACK_BYTES);
-        guard.commit(w.into_file()).unwrap();
-        assert_eq!(fs::read(&path).unwrap(), bytes);
-        fs::remove_dir_all(&dir).unwrap();
-    }
 
     fn row(cells: &[(&str, Cell)]) -> Row {
         Row::from(

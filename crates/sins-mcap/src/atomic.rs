@@ -44,8 +44,7 @@ impl AtomicFile {
     /// the final name. On an error the temporary file is removed.
     pub fn commit(mut self, file: File) -> Result<(), Error> {
         // On disk before the rename, so that a file with the final name is a complete one.
-        file.sync_all()
-            .map_err(|e| Error::write(&self.path, &e))?;
+        file.sync_all().map_err(|e| Error::write(&self.path, &e))?;
         drop(file);
         fs::rename(&self.tmp, &self.path).map_err(|e| {
             Error::failure(format!(
@@ -158,4 +157,30 @@ pub fn tmp_path(path: &Path) -> PathBuf {
     let mut s = path.as_os_str().to_owned();
     s.push(".tmp");
     PathBuf::from(s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_writeback_file_holds_exactly_the_bytes_written_and_asks_for_writeback_as_it_goes() {
+        let dir = std::env::temp_dir().join(format!("sinsrot-writeback-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("log.bin");
+        let (guard, file) = AtomicFile::create(&path).unwrap();
+        let mut w = WritebackFile::new(file);
+        // 2.5 × WRITEBACK_BYTES in uneven pieces: a request at each full amount.
+        let bytes: Vec<u8> = (0..5 * WRITEBACK_BYTES / 2)
+            .map(|i| (i % 251) as u8)
+            .collect();
+        for piece in bytes.chunks(65_521) {
+            w.write_all(piece).unwrap();
+        }
+        assert!(w.requests.is_some(), "the writeback thread started");
+        assert!(w.pending < WRITEBACK_BYTES);
+        guard.commit(w.into_file()).unwrap();
+        assert_eq!(fs::read(&path).unwrap(), bytes);
+        fs::remove_dir_all(&dir).unwrap();
+    }
 }

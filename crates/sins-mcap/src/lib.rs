@@ -57,8 +57,8 @@ mod tests;
 pub use atomic::{tmp_path, AtomicFile, WritebackFile, WRITEBACK_BYTES};
 pub use channels::{
     protobuf_schema, ANALYTIC_TOPIC, ENU_FRAME_ID, FIX_FRAME_ID, IMU_FRAME_ID, NAV_BODY_FRAME_ID,
-    PROTOBUF_ENCODING, TABLE_FIXED_FRAME_ID, TABLE_OUTER_FRAME_ID, TABLE_ROTATING_FRAME_ID,
-    TOPICS, TRUTH_BODY_FRAME_ID,
+    PROTOBUF_ENCODING, TABLE_FIXED_FRAME_ID, TABLE_OUTER_FRAME_ID, TABLE_ROTATING_FRAME_ID, TOPICS,
+    TRUTH_BODY_FRAME_ID,
 };
 pub use error::{Error, ErrorKind};
 pub use messages::sim_time_ns;

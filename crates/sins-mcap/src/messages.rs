@@ -132,7 +132,7 @@ pub(crate) fn set_location_fix(
     f.altitude = pos.height;
     f.position_covariance.clear();
     f.position_covariance_type = 0; // UNKNOWN
-    // The schema's heading is in radians, clockwise from north: our convention.
+                                    // The schema's heading is in radians, clockwise from north: our convention.
     f.heading = Some(euler.normalized().heading);
     f.velocity = Some(Vector3 {
         x: v_n.x(),

@@ -26,8 +26,7 @@ pub const FRAME_TRANSFORMS_FDS: &[u8] =
 /// The serialized `FileDescriptorSet` of schema `sinsrot.Errors`.
 pub const ERRORS_FDS: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/sinsrot.Errors.fds"));
 /// The serialized `FileDescriptorSet` of schema `sinsrot.Turntable`.
-pub const TURNTABLE_FDS: &[u8] =
-    include_bytes!(concat!(env!("OUT_DIR"), "/sinsrot.Turntable.fds"));
+pub const TURNTABLE_FDS: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/sinsrot.Turntable.fds"));
 /// The serialized `FileDescriptorSet` of schema `sinsrot.ImuIncrements`.
 pub const IMU_INCREMENTS_FDS: &[u8] =
     include_bytes!(concat!(env!("OUT_DIR"), "/sinsrot.ImuIncrements.fds"));

@@ -10,11 +10,13 @@
 
 use crate::channels::PROTOBUF_ENCODING;
 use crate::error::Error as CliError;
-use prost_reflect::{DescriptorPool, DynamicMessage, Kind, MapKey, MessageDescriptor, ReflectMessage};
-use serde_json::{Map, Value};
 use mcap::records::{op, Record};
 use mcap::sans_io::{LinearReadEvent, LinearReaderOptions};
 use mcap::McapError;
+use prost_reflect::{
+    DescriptorPool, DynamicMessage, Kind, MapKey, MessageDescriptor, ReflectMessage,
+};
+use serde_json::{Map, Value};
 use std::collections::{BTreeMap, HashMap};
 use std::fs;
 use std::path::Path;
@@ -279,9 +281,8 @@ fn decoder(
             let pool = match schemas.get(&s.id) {
                 Some(p) => p.clone(),
                 None => {
-                    let p = DescriptorPool::decode(&s.data[..]).map_err(|e| {
-                        bad(format!("its schema is not a FileDescriptorSet: {e}"))
-                    })?;
+                    let p = DescriptorPool::decode(&s.data[..])
+                        .map_err(|e| bad(format!("its schema is not a FileDescriptorSet: {e}")))?;
                     schemas.insert(s.id, p.clone());
                     p
                 }

@@ -19,8 +19,8 @@ use crate::channels::{
 };
 use crate::messages::{nearest_sign, vector3};
 use crate::proto::foxglove::{FrameTransform, FrameTransforms, Quaternion};
-use prost_types::Timestamp;
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion};
+use prost_types::Timestamp;
 use sins_core::scheme::OuterAxis;
 use sins_core::turntable::{GeometryMatrices, TurntableConfig};
 

@@ -34,15 +34,8 @@ pub(crate) fn expected_samples(cfg: &SimConfig) -> usize {
 /// Runs the test scenario into `path`, returning the samples the sink was given.
 pub(crate) fn write_run(path: &Path) -> Vec<Sample> {
     let cfg = config();
-    let mut sink = McapSink::create(
-        path,
-        SCENARIO,
-        &cfg.name,
-        false,
-        false,
-        &config().turntable,
-    )
-    .expect("create");
+    let mut sink = McapSink::create(path, SCENARIO, &cfg.name, false, false, &config().turntable)
+        .expect("create");
     let mut samples = Vec::new();
     {
         let mut tee = |s: &Sample| {

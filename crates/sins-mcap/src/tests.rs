@@ -201,15 +201,8 @@ fn an_analytic_run_has_the_prediction_beside_the_errors() {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("analytic.mcap");
     let cfg = config();
-    let mut sink = McapSink::create(
-        &path,
-        SCENARIO,
-        &cfg.name,
-        false,
-        true,
-        &config().turntable,
-    )
-    .expect("create");
+    let mut sink = McapSink::create(&path, SCENARIO, &cfg.name, false, true, &config().turntable)
+        .expect("create");
     // The run through the sink; the predicted samples replaced by synthetic ones (the
     // predictor may give zeros), with NaN and ∞ in one of them, which must be left out.
     let mut times = Vec::new();
@@ -303,15 +296,8 @@ fn an_analytic_run_has_the_prediction_beside_the_errors() {
 fn a_prediction_for_a_log_without_the_channel_is_an_error_and_leaves_no_file() {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("plain.mcap");
-    let mut sink = McapSink::create(
-        &path,
-        SCENARIO,
-        "p",
-        false,
-        false,
-        &config().turntable,
-    )
-    .expect("create");
+    let mut sink =
+        McapSink::create(&path, SCENARIO, "p", false, false, &config().turntable).expect("create");
     sink.prediction(&synthetic_prediction(0.0, 0));
     let e = sink.finish().expect_err("refused");
     assert!(
@@ -328,15 +314,9 @@ fn dropping_an_unfinished_sink_leaves_no_file() {
     let path = dir.path().join("partial.mcap");
     let cfg = config();
     {
-        let mut sink = McapSink::create(
-            &path,
-            SCENARIO,
-            &cfg.name,
-            true,
-            false,
-            &config().turntable,
-        )
-        .expect("create");
+        let mut sink =
+            McapSink::create(&path, SCENARIO, &cfg.name, true, false, &config().turntable)
+                .expect("create");
         assert!(
             tmp_path(&path).is_file(),
             "written under the temporary name"
@@ -353,14 +333,7 @@ fn dropping_an_unfinished_sink_leaves_no_file() {
 fn create_in_a_missing_directory_fails_naming_the_file() {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("no/such/dir/run.mcap");
-    let e = match McapSink::create(
-        &path,
-        SCENARIO,
-        "x",
-        false,
-        false,
-        &config().turntable,
-    ) {
+    let e = match McapSink::create(&path, SCENARIO, "x", false, false, &config().turntable) {
         Ok(_) => panic!("created in a missing directory"),
         Err(e) => e,
     };
@@ -423,7 +396,11 @@ fn the_errors_and_analytic_protos_list_the_quantities_in_order() {
         let d = message_descriptor(name);
         for f in d.fields().skip(1) {
             assert_eq!(f.kind(), prost_reflect::Kind::Double, "{name}.{}", f.name());
-            assert!(!f.supports_presence() && !f.is_list(), "{name}.{}", f.name());
+            assert!(
+                !f.supports_presence() && !f.is_list(),
+                "{name}.{}",
+                f.name()
+            );
         }
     }
 }
@@ -516,15 +493,9 @@ fn special_values_read_back_as_the_json_encoding_had_them() {
     let mut topics = Vec::new();
     {
         let path = dir.path().join("special.mcap");
-        let mut sink = McapSink::create(
-            &path,
-            SCENARIO,
-            &cfg.name,
-            false,
-            true,
-            &config().turntable,
-        )
-        .expect("create");
+        let mut sink =
+            McapSink::create(&path, SCENARIO, &cfg.name, false, true, &config().turntable)
+                .expect("create");
         for (i, s) in samples.iter().enumerate() {
             sink.sample(s);
             let mut p = synthetic_prediction(s.truth.t, i);
@@ -574,15 +545,8 @@ fn the_indexes_statistics_and_crcs_of_a_log_are_right() {
     )
     .expect("parses")
     .to_sim_config();
-    let mut sink = McapSink::create(
-        &path,
-        SCENARIO,
-        "x",
-        true,
-        false,
-        &config().turntable,
-    )
-    .expect("create");
+    let mut sink =
+        McapSink::create(&path, SCENARIO, "x", true, false, &config().turntable).expect("create");
     run(&cfg, cfg.imu.rate_hz, &mut sink);
     sink.finish().expect("finish");
     let bytes = fs::read(&path).expect("read");
@@ -715,8 +679,8 @@ fn tf_is_the_chain(toml: &str, link_tol: f64, chain_tol: f64) {
     for encoding in ENCODINGS {
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("tilted.mcap");
-        let mut sink = McapSink::create(&path, toml, &cfg.name, false, false, table)
-            .expect("create");
+        let mut sink =
+            McapSink::create(&path, toml, &cfg.name, false, false, table).expect("create");
         let mut samples = Vec::new();
         {
             let mut tee = |s: &Sample| {
@@ -862,8 +826,8 @@ fn a_log_reads_back_as_the_same_run_logged_by_the_previous_version() {
         .to_sim_config();
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("run.mcap");
-    let mut sink = McapSink::create(&path, toml, &cfg.name, false, true, &cfg.turntable)
-        .expect("create");
+    let mut sink =
+        McapSink::create(&path, toml, &cfg.name, false, true, &cfg.turntable).expect("create");
     {
         let sink = std::cell::RefCell::new(&mut sink);
         let mut run_side = |s: &Sample| sink.borrow_mut().sample(s);

@@ -4,14 +4,13 @@
 use crate::atomic::{AtomicFile, WritebackFile};
 use crate::channels::{
     protobuf_schema, ANALYTIC_TOPIC, ENU_FRAME_ID, ERRORS, IMU, NAV_BODY_FRAME_ID, NAV_FIX,
-    NAV_POSE, PROTOBUF_ENCODING, TF, TOPICS, TRUTH_BODY_FRAME_ID, TRUTH_FIX, TRUTH_POSE,
-    TURNTABLE,
+    NAV_POSE, PROTOBUF_ENCODING, TF, TOPICS, TRUTH_BODY_FRAME_ID, TRUTH_FIX, TRUTH_POSE, TURNTABLE,
 };
 use crate::container::{Container, Options};
 use crate::error::Error;
 use crate::messages::{
-    analytic, attitude_quat, errors, set_imu, set_location_fix, sim_time_ns, timestamp,
-    turntable, vector3,
+    analytic, attitude_quat, errors, set_imu, set_location_fix, sim_time_ns, timestamp, turntable,
+    vector3,
 };
 use crate::proto::foxglove::{FrameTransform, FrameTransforms, LocationFix, Quaternion};
 use crate::proto::sinsrot::ImuIncrements;
@@ -196,11 +195,7 @@ struct Encoder {
 }
 
 impl Encoder {
-    fn new(
-        w: Container<Out>,
-        (channels, analytic): Channels,
-        table: &TurntableConfig,
-    ) -> Encoder {
+    fn new(w: Container<Out>, (channels, analytic): Channels, table: &TurntableConfig) -> Encoder {
         let pose = |child: &str| FrameTransform {
             parent_frame_id: ENU_FRAME_ID.to_string(),
             child_frame_id: child.to_string(),
@@ -283,7 +278,13 @@ impl Encoder {
             return Ok(());
         };
         let ns = sim_time_ns(p.t);
-        Self::put(&mut self.w, id, self.predictions, ns, &analytic(timestamp(ns), p))?;
+        Self::put(
+            &mut self.w,
+            id,
+            self.predictions,
+            ns,
+            &analytic(timestamp(ns), p),
+        )?;
         self.predictions = self.predictions.wrapping_add(1);
         Ok(())
     }
@@ -478,10 +479,10 @@ impl Drop for McapSink {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
     use crate::test_support::{config, LOG_RATE_HZ, SCENARIO};
     use crate::{read_metadata, read_topics, tmp_path};
-    use super::*;
-        use sins_core::lockstep::run;
+    use sins_core::lockstep::run;
     use std::fs;
 
     #[test]
@@ -489,15 +490,8 @@ mod tests {
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("failed.mcap");
         let cfg = config();
-        let mut sink = McapSink::create(
-            &path,
-            SCENARIO,
-            &cfg.name,
-            false,
-            false,
-            &cfg.turntable,
-        )
-        .expect("create");
+        let mut sink = McapSink::create(&path, SCENARIO, &cfg.name, false, false, &cfg.turntable)
+            .expect("create");
         sink.fail(Error::failure("first"));
         sink.fail(Error::failure("second"));
         run(&cfg, LOG_RATE_HZ, &mut sink);
@@ -515,15 +509,8 @@ mod tests {
         let missing = dir.path().join("missing.mcap");
         // An unfinished file: the temporary one of a live sink.
         let partial = dir.path().join("partial.mcap");
-        let mut sink = McapSink::create(
-            &partial,
-            SCENARIO,
-            "p",
-            false,
-            false,
-            &config().turntable,
-        )
-        .expect("create");
+        let mut sink = McapSink::create(&partial, SCENARIO, "p", false, false, &config().turntable)
+            .expect("create");
         run(&config(), LOG_RATE_HZ, &mut sink);
         let tmp = tmp_path(&partial);
         for p in [&text, &missing, &tmp] {

@@ -69,7 +69,7 @@ if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q "maturin>=1.9.4,<2" numpy pytest mcap mcap-protobuf-support \
+.venv/bin/python -m pip install -q "maturin>=1.9.4,<2" numpy pytest mcap mcap-protobuf-support grpcio-tools \
   "dask[distributed]" pandas "mypy>=2,<3" "ruff>=0.17,<0.18"
 .venv/bin/python -m pip uninstall -q -y sinsrot >/dev/null 2>&1 || true
 .venv/bin/python -m pip install -q ./crates/sins-py

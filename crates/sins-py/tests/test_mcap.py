@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -62,7 +64,9 @@ def test_every_topic_and_field(land_mcap):
     fix = m["/truth/fix"]
     assert fix["latitude"][0] == 20.0 and fix["longitude"][0] == 110.0
     assert fix["frame_id"].dtype == object and set(fix["frame_id"]) == {"wgs84"}
-    assert fix["position_covariance"].shape == (n, 9)
+    # The all-zero covariance is left out (empty, type UNKNOWN), as Foxglove's schema allows.
+    assert "position_covariance" not in fix
+    assert set(fix["position_covariance_type"]) == {0}
     # Land motion: 10 m/s due north (ENU velocity in m/s).
     np.testing.assert_allclose(fix["velocity.y"], 10.0, rtol=1e-12)
     pose = m["/truth/pose"]
@@ -127,14 +131,6 @@ def test_a_topic_the_file_lacks_is_refused_naming_it_and_the_topics_it_has(land_
         sinsrot.read_mcap(land_mcap, topics="/errors")
 
 
-@pytest.fixture(scope="module")
-def land_json_mcap(cli, tmp_path_factory):
-    out = tmp_path_factory.mktemp("cli_land_json")
-    args = ["run", "land", "--set", "duration_s=30", "--out", str(out), "--force"]
-    run_cli(cli, [*args, "--mcap-encoding", "json"], out)
-    return out / "land.mcap"
-
-
 def encodings(path):
     """{topic: (schema encoding, message encoding)} of a file, read with the mcap package."""
     from mcap.reader import make_reader
@@ -147,12 +143,16 @@ def encodings(path):
     }
 
 
-def test_a_protobuf_log_reads_back_as_its_json_twin(land_mcap, land_json_mcap):
-    """The default log is protobuf; the same run logged as JSON gives the same arrays: the
-    same topics, fields in the same order, dtypes and every double's bits."""
-    assert set(encodings(land_mcap).values()) == {("protobuf", "protobuf")}
-    assert set(encodings(land_json_mcap).values()) == {("jsonschema", "json")}
-    pb, js = sinsrot.read_mcap(land_mcap), sinsrot.read_mcap(land_json_mcap)
+OLD_LOGS = Path(__file__).resolve().parents[3] / "tests" / "data" / "mcap"
+
+
+def test_the_previous_versions_logs_still_read_alike():
+    """The logs of one 5 s run written by the version before the .proto files, protobuf and
+    JSON (``tests/data/mcap/``), read back as the same arrays: the same topics, fields in the
+    same order, dtypes and every double's bits."""
+    pb = sinsrot.read_mcap(OLD_LOGS / "v0.1.0-protobuf.mcap")
+    js = sinsrot.read_mcap(OLD_LOGS / "v0.1.0-json.mcap")
+    assert set(encodings(OLD_LOGS / "v0.1.0-json.mcap").values()) == {("jsonschema", "json")}
     assert list(pb) == list(js)
     for topic in pb:
         assert list(pb[topic]) == list(js[topic]), topic
@@ -162,8 +162,16 @@ def test_a_protobuf_log_reads_back_as_its_json_twin(land_mcap, land_json_mcap):
             if a.dtype == object:
                 assert list(a) == list(b), f"{topic} {k}"
             else:
-                # Bits, so that -0.0 against 0.0 or a last-digit difference would show.
                 assert a.tobytes() == b.tobytes(), f"{topic} {k}"
+
+
+def test_the_json_encoding_is_refused_naming_the_flag(cli, tmp_path):
+    """--mcap-encoding json is retired: exit 2, one line naming the flag, the value and why."""
+    out = tmp_path / "js"
+    args = ["run", "land", "--set", "duration_s=5", "--out", str(out), "--mcap-encoding", "json"]
+    _, err = run_cli(cli, args, tmp_path, expect=2)
+    assert "--mcap-encoding json" in err and ".proto" in err
+    assert not out.exists()
 
 
 def test_a_protobuf_log_decodes_with_googles_protobuf(land_mcap):

@@ -1,4 +1,4 @@
-//! The commands README.md and scenarios/README.md show, run with the binary of this build and
+//! The commands README.md, scenarios/README.md and docs/mcap.md show, run with the binary of this build and
 //! compared with the output they show, byte for byte.
 //!
 //! A shown command is a line `$ sinsrot …` inside a fenced block; its output is the block's
@@ -348,6 +348,11 @@ fn readme_commands_print_what_readme_shows() {
 #[test]
 fn scenarios_readme_commands_print_what_it_shows() {
     check_file("scenarios/README.md", 11);
+}
+
+#[test]
+fn mcap_doc_commands_print_what_it_shows() {
+    check_file("docs/mcap.md", 1);
 }
 
 #[test]

@@ -1,8 +1,8 @@
-"""Reading the MCAP logs that the ``sinsrot`` CLI writes, JSON or protobuf.
+"""Reading the MCAP logs that the ``sinsrot`` CLI writes (protobuf; JSON logs of earlier versions).
 
-Both functions read through the CLI's own MCAP reader in the native module (``sinsrot._core``),
-which decodes either encoding into the same values: a run logged with ``--mcap-encoding json``
-or with the default protobuf reads back as the same arrays, every double bit for bit.
+Both functions read through the log crate's reader (``sins-mcap``) in the native module
+(``sinsrot._core``), the reader the CLI uses: a JSON log of an earlier version and a protobuf
+log of the same run read back as the same arrays, every double bit for bit.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ def read_mcap(
     Returns ``{topic: {field: numpy.ndarray}}`` with one entry per message in log-time order:
     ``log_time_s`` (the message's log time, simulation time in s), then the message's fields,
     nested objects flattened with dots (``timestamp.sec``, ``translation.x``, ``rotation.w``),
-    list fields as 2-D arrays (``position_covariance`` is (N, 9), ``delta_theta_rad`` (N, 3)),
+    list fields as 2-D arrays (``delta_theta_rad`` is (N, 3); an empty list is left out),
     integer fields as int64, string fields (``frame_id``) as object arrays. The fields are the
     JSON encoding's whatever the file's encoding: a protobuf timestamp reads as
     ``timestamp.sec`` and ``timestamp.nsec``, a protobuf message as the JSON one of the same

@@ -133,10 +133,15 @@ def test_predict_columns_units_and_log_rate():
 
 
 def test_read_mcap_fills_a_left_out_prediction_with_nan(repo, tmp_path):
-    """The CLI leaves a non-finite prediction out of its message: it reads back as NaN."""
+    """A JSON log of an earlier version left a non-finite prediction out of its message: it
+    reads back as NaN."""
+    from mcap.reader import make_reader
     from mcap.writer import Writer
 
-    schema = (repo / "crates/sins-cli/schemas/Analytic.json").read_bytes()
+    # The JSON schema those versions wrote, from such a log (tests/data/mcap/).
+    with open(repo / "tests/data/mcap/v0.1.0-json.mcap", "rb") as f:
+        schemas = make_reader(f).get_summary().schemas.values()
+    schema = next(s.data for s in schemas if s.name == "sinsrot.Analytic")
     path = tmp_path / "nan.mcap"
     with open(path, "wb") as f:
         w = Writer(f)

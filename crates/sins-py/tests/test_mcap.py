@@ -12,7 +12,7 @@ from sinsrot import Scenario
 
 from support import run_cli
 
-# crates/sins-cli/src/mcap/channels.rs TOPICS
+# crates/sins-mcap/src/channels.rs TOPICS
 TOPICS = [
     "/errors",
     "/truth/fix",

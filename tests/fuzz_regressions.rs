@@ -59,7 +59,12 @@ fn corrupt_mcap_files_are_usage_errors() {
 #[test]
 fn the_byte_readers_read_a_sinsrot_file() {
     let mut errors = Vec::new();
-    for file in ["static-5s.mcap", "static-5s-protobuf.mcap"] {
+    // JSON and protobuf by earlier versions, and protobuf from the `.proto` files.
+    for file in [
+        "static-5s.mcap",
+        "static-5s-protobuf.mcap",
+        "static-5s-proto-files.mcap",
+    ] {
         let path = format!(
             "{}/fuzz/corpus/mcap_reader/{file}",
             env!("CARGO_MANIFEST_DIR")
@@ -77,10 +82,12 @@ fn the_byte_readers_read_a_sinsrot_file() {
     }
     // The same log instants and timestamps (the values may differ: the JSON seed is from
     // an earlier version of the simulation).
-    assert_eq!(errors[0].len(), errors[1].len());
-    for ((t, a), (u, b)) in errors[0].iter().zip(&errors[1]) {
-        assert_eq!(t, u);
-        assert_eq!(a["timestamp"], b["timestamp"]);
+    for other in &errors[1..] {
+        assert_eq!(errors[0].len(), other.len());
+        for ((t, a), (u, b)) in errors[0].iter().zip(other) {
+            assert_eq!(t, u);
+            assert_eq!(a["timestamp"], b["timestamp"]);
+        }
     }
 }
 

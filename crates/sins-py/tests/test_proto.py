@@ -28,9 +28,7 @@ def generated(tmp_path_factory):
     out = tmp_path_factory.mktemp("generated")
     well_known = Path(grpc_tools.__file__).parent / "_proto"
     files = sorted(str(p.relative_to(PROTO)) for p in PROTO.rglob("*.proto"))
-    code = protoc.main(
-        ["protoc", f"-I{PROTO}", f"-I{well_known}", f"--python_out={out}", *files]
-    )
+    code = protoc.main(["protoc", f"-I{PROTO}", f"-I{well_known}", f"--python_out={out}", *files])
     assert code == 0, files
     sys.path.insert(0, str(out))
     try:
@@ -119,11 +117,17 @@ def test_the_proto_files_decode_a_fresh_log_as_read_mcap_does(generated, log):
                 )
     # Every quantity of /errors is a field of the .proto, in the order read_mcap gives them.
     fields = [f.name for f in generated["Errors"].DESCRIPTOR.fields]
-    quantities = [k for k in m["/errors"] if k not in ("log_time_s", "timestamp.sec", "timestamp.nsec")]
+    quantities = [
+        k for k in m["/errors"] if k not in ("log_time_s", "timestamp.sec", "timestamp.nsec")
+    ]
     assert fields == ["timestamp", *quantities]
     # /tf: every frame id the chain needs, in every message.
     tf = decoded["/tf"]
-    want = [("truth_body", "table_fixed"), ("table_fixed", "table_rotating"), ("table_rotating", "imu")]
+    want = [
+        ("truth_body", "table_fixed"),
+        ("table_fixed", "table_rotating"),
+        ("table_rotating", "imu"),
+    ]
     for x, row in zip(tf, m["/tf"]["transforms"]):
         assert [(t.parent_frame_id, t.child_frame_id) for t in x.transforms] == want
         assert [t.rotation.w for t in x.transforms] == [r["rotation"]["w"] for r in row]

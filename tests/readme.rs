@@ -490,7 +490,7 @@ fn scenarios_readme_commands_print_what_it_shows() {
 fn docs_commands_print_what_the_pages_show() {
     let pages = docs_pages();
     assert!(pages.len() >= 8, "docs/ holds only {pages:?}");
-    check_files(&pages, 10);
+    check_files(&pages, 11);
 }
 
 #[test]

@@ -172,6 +172,13 @@ fn sins_cli_modules_form_no_cycle() {
     assert_acyclic("crates/sins-cli");
 }
 
+/// The Python binding's Rust side (its Python modules are checked by
+/// `crates/sins-py/tests/test_layering.py`).
+#[test]
+fn sins_py_modules_form_no_cycle() {
+    assert_acyclic("crates/sins-py");
+}
+
 /// The checker itself: it must see a cycle where there is one, and read grouped imports.
 #[test]
 fn the_checker_finds_a_planted_cycle() {

@@ -3,7 +3,9 @@
 //! wrong kind, a `ValueError` for one of the right kind that is not allowed. Values bound
 //! for a scenario key are checked by the core's scenario reader ([`read_key`]).
 
-use crate::error::scenario_error;
+// The helpers of messages live in `error`, which `convert` uses too: `args` (which reads a
+// `Scenario` argument) and `convert` (which `scenario` uses) meet there, not in each other.
+use crate::error::{not_allowed, scenario_error, type_name};
 use crate::scenario::PyScenario;
 use nalgebra::Matrix3;
 use numpy::{AllowTypeChange, PyArrayLikeDyn};
@@ -13,25 +15,11 @@ use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBool, PyBytes, PyString, PyType};
 use sins_core::scenario::{string_literal, Scenario, ScenarioError};
 
-/// The name of `v`'s type, for messages.
-pub fn type_name(v: &Bound<'_, PyAny>) -> String {
-    v.get_type()
-        .name()
-        .map(|n| n.to_string())
-        .unwrap_or_else(|_| "object".into())
-}
-
 /// `repr(v)`, for messages (the type's name if `repr` fails).
 fn repr(v: &Bound<'_, PyAny>) -> String {
     v.repr()
         .map(|r| r.to_string())
         .unwrap_or_else(|_| type_name(v))
-}
-
-/// A `ValueError` naming `key`, the value as given and what is allowed: a
-/// `sinsrot.ScenarioError` in the core's words.
-pub fn not_allowed(key: &str, value: &str, allowed: &str) -> PyErr {
-    scenario_error(ScenarioError::custom(key, value, allowed))
 }
 
 /// A `sinsrot.Scenario` argument; `expects` starts the message, e.g. "run() expects".

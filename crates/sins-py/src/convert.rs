@@ -1,7 +1,7 @@
 //! Conversions between Python values and the core's types: TOML literals for overrides,
 //! summary-row cells, and the signal polling that lets Ctrl-C stop a run.
 
-use crate::args::{not_allowed, type_name};
+use crate::error::{not_allowed, type_name};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};

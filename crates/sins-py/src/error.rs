@@ -7,6 +7,20 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use sins_core::scenario::ScenarioError as CoreError;
 
+/// The name of `v`'s type, for messages.
+pub fn type_name(v: &Bound<'_, PyAny>) -> String {
+    v.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "object".into())
+}
+
+/// A `ValueError` naming `key`, the value as given and what is allowed: a
+/// `sinsrot.ScenarioError` in the core's words.
+pub fn not_allowed(key: &str, value: &str, allowed: &str) -> PyErr {
+    scenario_error(CoreError::custom(key, value, allowed))
+}
+
 create_exception!(
     sinsrot,
     ScenarioError,

@@ -1,9 +1,9 @@
 //! `sinsrot.sweep`: a `sins_core::sweep::SweepSpec` from Python arguments, expanded by the
 //! core, simulated here on threads (GIL released) or handed out as TOML tasks for a cluster.
 
-use crate::args::{self, not_allowed, read_key, read_word};
+use crate::args::{self, read_key, read_word};
 use crate::convert::{override_pairs, row_dict, toml_literal, SignalPoll};
-use crate::error::scenario_error;
+use crate::error::{not_allowed, scenario_error, type_name};
 use crate::run::check_steps;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -51,13 +51,13 @@ fn vary_axes(vary: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<Axis>> {
         let key: String = k.extract().map_err(|_| {
             PyTypeError::new_err(format!(
                 "vary: keys are dotted key paths (str), not {}",
-                crate::args::type_name(&k)
+                type_name(&k)
             ))
         })?;
         if !(values.is_instance_of::<PyList>() || values.is_instance_of::<PyTuple>()) {
             return Err(PyTypeError::new_err(format!(
                 "vary: the values of `{key}` must be a list or tuple of values, not {}",
-                crate::args::type_name(&values)
+                type_name(&values)
             )));
         }
         let values = values

@@ -2,10 +2,10 @@
 
     python examples/sweep_and_plot.py [--mcap RUN.mcap] [--duration 3600] [--out sinsrot.png]
 
-Needs matplotlib and pandas (``pip install matplotlib pandas``): the sweep comes back as a
-``pandas.DataFrame``, one row per run. Without ``--mcap`` the script writes one with
-the ``sinsrot`` command (``sinsrot run static``), found on PATH or in the repository's
-``target/release``; pass ``--mcap`` to plot a log you already have.
+Needs matplotlib (``pip install matplotlib``, or the package's ``[plot]`` extra): the sweep
+comes back as a ``pandas.DataFrame`` (pandas comes with sinsrot), one row per run. Without
+``--mcap`` the script writes one with the ``sinsrot`` command (``sinsrot run static``), found
+on PATH or in the repository's ``target/release``; pass ``--mcap`` to plot a log you already have.
 """
 
 from __future__ import annotations

@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import math
 
+import pandas
 import pytest
 
 import sinsrot
@@ -24,6 +25,7 @@ def test_the_rows_are_the_clis(cli, tmp_path):
     with open(out / "budget.csv", newline="") as f:
         want = list(csv.DictReader(f))
     frame = sinsrot.budget(Scenario.shipped("static"), sort="heading", **SET)
+    assert isinstance(frame, pandas.DataFrame) and isinstance(frame.index, pandas.RangeIndex)
     assert list(frame["source"]) == [r["source"] for r in want]
     assert frame.attrs["sort"] == "heading_err_deg" and frame.attrs["at_s"] == 300.0
     for i, row in enumerate(want):

@@ -376,7 +376,8 @@ TEXT_COLUMNS = ["run_id", "motion", "structure", "mode", "scheme"]
 
 
 def test_sweep_is_a_dataframe(small_local):
-    pd = pytest.importorskip("pandas")
+    import pandas as pd
+
     assert isinstance(small_local, pd.DataFrame)
     # One row per run in expansion order (the CSV's column order is checked against the CLI
     # above), under a default index.
@@ -389,20 +390,12 @@ def test_sweep_is_a_dataframe(small_local):
             assert small_local[c].dtype == np.float64, c
 
 
-def test_sweep_without_pandas_is_a_dict_of_columns(small_local, monkeypatch):
-    pd = pytest.importorskip("pandas")
-    with monkeypatch.context() as m:
-        m.setitem(sys.modules, "pandas", None)  # `import pandas` raises ImportError
-        plain = sinsrot.sweep(**SMALL)
-    assert isinstance(plain, dict) and list(plain) == list(small_local.columns)
-    for name, col in plain.items():
-        assert isinstance(col, np.ndarray) and col.shape == (2,), name
-        want = object if name in TEXT_COLUMNS else np.int64 if name == "seed" else np.float64
-        assert col.dtype == want, name
-    assert all(isinstance(x, str) for c in TEXT_COLUMNS for x in plain[c])
-    # The same table: pandas.DataFrame(plain) is the frame a sweep returns with pandas.
-    assert_same_table(plain, {c: small_local[c].to_numpy(dtype=plain[c].dtype) for c in plain})
-    assert_same_table(pd.DataFrame(plain), small_local)
+def test_sweep_without_pandas_says_what_to_install(monkeypatch):
+    # pandas is a dependency (test_package.py); should it be missing all the same, the
+    # error says so instead of a bare ImportError from inside the package.
+    monkeypatch.setitem(sys.modules, "pandas", None)  # `import pandas` raises ImportError
+    with pytest.raises(ImportError, match="sinsrot needs pandas.*pip install pandas"):
+        sinsrot.sweep(**SMALL)
 
 
 def test_scenario_errors_carry_key_value_and_allowed():

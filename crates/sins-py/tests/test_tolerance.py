@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 
+import pandas
 import pytest
 
 import sinsrot
@@ -24,6 +25,7 @@ def test_the_rows_are_the_clis(cli, tmp_path):
     run_cli(cli, args, tmp_path)
     doc = json.loads((out / "tolerance.json").read_text())
     frame = sinsrot.tolerance(Scenario.shipped("static").with_overrides(SET), BUDGET, jobs=1)
+    assert isinstance(frame, pandas.DataFrame) and isinstance(frame.index, pandas.RangeIndex)
     assert list(frame["label"]) == [a["label"] for a in doc["angles"]] + ["worst direction"]
     expected = doc["angles"] + [doc["worst_direction"]]
     for i, want in enumerate(expected):

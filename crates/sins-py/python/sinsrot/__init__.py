@@ -1,7 +1,7 @@
 """sinsrot: error analysis of rotation-modulated strapdown inertial navigation systems.
 
 The Python face of the sinsrot engine (Rust): the same scenarios, runs and sweeps as the
-``sinsrot`` command, with results as dicts and NumPy arrays.
+``sinsrot`` command, with results as pandas DataFrames, dicts and NumPy arrays.
 
 - :class:`Scenario`: a validated scenario (``from_file``, ``from_toml``, ``shipped``,
   ``with_overrides``, ``to_toml``). Scenario values are in the file's units (°, °/h, µg,
@@ -12,13 +12,13 @@ The Python face of the sinsrot engine (Rust): the same scenarios, runs and sweep
 - :func:`predict`: the analytic prediction alone: predicted mean error and 1σ of every
   quantity over time, as the CLI's ``/analytic`` MCAP channel, and its ``pred_`` statistics.
 - :func:`sweep`: the rows of the CLI's ``summary.csv`` for a parameter sweep, on local
-  threads or on a ``dask.distributed`` cluster, as a ``pandas.DataFrame`` (without pandas,
-  a dict of NumPy columns).
+  threads or on a ``dask.distributed`` cluster, as a ``pandas.DataFrame``.
 - :func:`tolerance`: calibration tolerances, as ``sinsrot tolerance``: the largest residual of
-  each turntable angle that keeps an error inside a budget, each confirmed by simulation.
+  each turntable angle that keeps an error inside a budget, each confirmed by simulation, as
+  a ``pandas.DataFrame``.
 - :func:`budget`: the error budget, as ``sinsrot budget``: what each error source alone
   contributes to each error, predicted in one pass of the linear model, optionally verified
-  by simulation.
+  by simulation, as a ``pandas.DataFrame``.
 - :func:`read_mcap`: the MCAP logs the CLI writes, as NumPy arrays per topic and field.
 - :mod:`sinsrot.equivalent`: the paper's equivalent-error equations (2)-(12), vectorized
   over NumPy arrays, in SI units (rad, rad/s, m/s², s).

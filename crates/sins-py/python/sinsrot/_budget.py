@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Dict, Optional, Union
-
-import numpy as np
+from typing import TYPE_CHECKING, Any, Optional
 
 from . import _core
 from ._core import Scenario
-from ._sweep import _columns
+from ._frame import frame
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas  # type: ignore[import-untyped]
@@ -27,7 +25,7 @@ def budget(
     jobs: Optional[int] = None,
     sort: str = "horiz",
     **set: Any,
-) -> Union["pandas.DataFrame", Dict[str, np.ndarray]]:
+) -> "pandas.DataFrame":
     """What each error source of ``scenario``, taken alone, contributes to each error, as
     ``sinsrot budget``.
 
@@ -55,8 +53,7 @@ def budget(
         (``mean``, ``sigma``, ``interaction``, ``total_mean``, ``total_sigma``), per quantity
         ``max_``/``at_``/``share_``/``sim_max_``/``sim_at_<q>_err_<unit>`` (NaN where there
         is none) and ``agrees``: a ``pandas.DataFrame`` whose ``attrs`` hold ``at_s``,
-        ``sort``, ``runs``, ``chi2_ratio_interval`` and ``largest_angle_rad``; without
-        pandas, a dict of NumPy columns.
+        ``sort``, ``runs``, ``chi2_ratio_interval`` and ``largest_angle_rad``.
 
     Raises:
         ValueError: an unknown ``sort``, ``at_s`` outside the run, ``runs`` < 2 with
@@ -68,11 +65,4 @@ def budget(
     if set:
         scenario = scenario.with_overrides(set)
     rows, meta = _core.budget(scenario, at_s, verify, runs, sort, jobs)
-    columns = _columns(rows)
-    try:
-        import pandas as pd
-    except ImportError:
-        return columns
-    frame = pd.DataFrame(columns)
-    frame.attrs.update(meta)
-    return frame
+    return frame(rows, meta)

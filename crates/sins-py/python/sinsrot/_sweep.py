@@ -4,10 +4,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Sequence, Union
 
-import numpy as np
-
 from . import _core
 from ._core import Scenario
+from ._frame import frame
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas  # type: ignore[import-untyped]
@@ -35,37 +34,6 @@ def _simulate_task(
     return _core.simulate_row_toml(run_toml, twin_toml, run_id, motion, analytic, list(varied))
 
 
-def _columns(rows: List[Dict[str, Any]]) -> Dict[str, np.ndarray]:
-    """The rows as one array per column, in the rows' column order.
-
-    Text columns are object arrays of str, the seed int64, every other column float64.
-    """
-    if not rows:
-        return {}
-    out: Dict[str, np.ndarray] = {}
-    for name, first in rows[0].items():
-        values = [r[name] for r in rows]
-        if isinstance(first, str):
-            column = np.empty(len(values), dtype=object)
-            column[:] = values
-        elif isinstance(first, int):
-            column = np.array(values, dtype=np.int64)
-        else:
-            column = np.array(values, dtype=np.float64)
-        out[name] = column
-    return out
-
-
-def _table(rows: List[Dict[str, Any]]) -> Union["pandas.DataFrame", Dict[str, np.ndarray]]:
-    """A DataFrame of the rows if pandas is installed, else their columns."""
-    columns = _columns(rows)
-    try:
-        import pandas as pd
-    except ImportError:
-        return columns
-    return pd.DataFrame(columns)
-
-
 def sweep(
     *,
     gyro: Union[Number, Sequence[Number], None],
@@ -86,7 +54,7 @@ def sweep(
     analytic: bool = False,
     vary: Optional[Mapping[str, Sequence[Any]]] = None,
     scheme: Union[str, Sequence[str], None] = None,
-) -> Union["pandas.DataFrame", Dict[str, np.ndarray]]:
+) -> "pandas.DataFrame":
     """The Cartesian product of parameter lists, each run with its coincident-frame twin.
 
     The rows equal those of the CLI's ``summary.csv`` (and ``summary.json``) for the same
@@ -146,10 +114,10 @@ def sweep(
         ``seed`` (int64), every other column float64 (NaN or ±inf where a statistic is not finite;
         the CLI's ``summary.json`` writes those as null).
 
-        With pandas installed, a ``pandas.DataFrame`` with a default integer index. Without
-        it, the same table as a dict ``{column: numpy.ndarray}`` in column order (text as
-        object arrays of str, ``seed`` int64, the rest float64), which
-        ``pandas.DataFrame(...)`` turns into the same frame.
+        A ``pandas.DataFrame`` with a default integer index (pandas is a dependency of the
+        package: a plain ``pip install`` brings it). ``dict(zip(f.columns, (f[c].to_numpy()
+        for c in f.columns)))`` is the dict of NumPy columns that ``sweep`` returned without
+        pandas before it was required.
 
     Raises:
         ScenarioError: a value the CLI refuses (a ``ValueError``), with the core's message
@@ -188,7 +156,7 @@ def sweep(
         vary=vary,
         scheme=scheme,
     )
-    return _table(plan.run() if client is None else _sweep_on(client, plan))
+    return frame(plan.run() if client is None else _sweep_on(client, plan))
 
 
 def _sweep_on(client: Any, plan: "_core.SweepPlan") -> List[Dict[str, Any]]:

@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Dict, Optional, Union
-
-import numpy as np
+from typing import TYPE_CHECKING, Optional
 
 from . import _core
 from ._core import Scenario
-from ._sweep import _columns
+from ._frame import frame
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas  # type: ignore[import-untyped]
@@ -16,9 +14,7 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["tolerance"]
 
 
-def tolerance(
-    scenario: Scenario, budget: str, *, jobs: Optional[int] = None
-) -> Union["pandas.DataFrame", Dict[str, np.ndarray]]:
+def tolerance(scenario: Scenario, budget: str, *, jobs: Optional[int] = None) -> "pandas.DataFrame":
     """How well must each angle of the turntable be calibrated, as ``sinsrot tolerance``.
 
     For each angle of the geometry alone (g-s α, β, γ; s-f a, b, c; the fixed layer's
@@ -44,8 +40,7 @@ def tolerance(
         where it is not reached), ``tolerance_arcsec``, ``simulated`` (the budget's unit) and
         ``simulated_over_budget`` (NaN where the budget is not reached within ±3600″): a
         ``pandas.DataFrame`` whose ``attrs`` hold the budget (``budget_key``, ``quantity``,
-        ``final``, ``limit``), ``max_arcsec`` and ``baseline_largest_angle_rad``; without
-        pandas, a dict of NumPy columns.
+        ``final``, ``limit``), ``max_arcsec`` and ``baseline_largest_angle_rad``.
 
     Raises:
         ValueError: a budget that is not ``KEY=MAX`` with a known quantity that has a maximum
@@ -55,11 +50,4 @@ def tolerance(
         KeyboardInterrupt: Ctrl-C.
     """
     rows, meta = _core.tolerance(scenario, budget, jobs)
-    columns = _columns(rows)
-    try:
-        import pandas as pd
-    except ImportError:
-        return columns
-    frame = pd.DataFrame(columns)
-    frame.attrs.update(meta)
-    return frame
+    return frame(rows, meta)

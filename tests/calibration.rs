@@ -596,3 +596,80 @@ fn a_residual_on_a_still_table_costs_the_earth_rate_through_it_at_first_order() 
         "δ/10: {tenth}° against {plus}°/10"
     );
 }
+
+/// `sinsrot tolerance` folds its search instant by instant (its memory does not grow with
+/// the run); its answers must be, bit for bit, those of the search over the full series of
+/// every probe, which it once kept: `Response::new` over `lockstep::predict` of each probe,
+/// then `per_angle` and `Response::worst`. Per angle (the residual vector at the tolerance,
+/// with its sign) and in the worst direction, on one axis and two, for budgets over the run
+/// and `final_` ones, reached early (reporting offsets), late, and not at all. Exact
+/// equality: the same arithmetic on the same numbers, so any difference is a defect.
+#[test]
+fn tolerance_streams_the_answers_of_the_full_series() {
+    use sins_core::analytic::PredictionSample;
+    use sins_core::errors::N_QUANTITIES;
+    use sins_core::lockstep::predict;
+    use sins_core::tolerance::{
+        analyse, angles, per_angle, probes_for, sequential, with_residuals, Budget, Response,
+        LOG_RATE_HZ,
+    };
+    let single = sinsrot_workspace::shipped_config(
+        "static",
+        &[("nav.mode", "physical"), ("duration_s", "150")],
+    );
+    let mut dual = sinsrot_workspace::axes_config("16-position-improved", "physical");
+    dual.duration_s = 120.0;
+    let bits = |v: &Option<Vec<f64>>| {
+        v.as_ref()
+            .map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+    };
+    let mut reached = 0;
+    for cfg in [single, dual] {
+        let n = angles(&cfg).len();
+        let series: Vec<Vec<[f64; N_QUANTITIES]>> = probes_for(n)
+            .iter()
+            .map(|r| {
+                let mut s = Vec::new();
+                let mut sink = |p: &PredictionSample| s.push(p.mean);
+                predict(&with_residuals(&cfg, r), LOG_RATE_HZ, &mut sink, &|| false).unwrap();
+                s
+            })
+            .collect();
+        let full = Response::new(&series);
+        for key in [
+            "heading_err_deg=0.01",
+            "horiz_err_m=0.3",
+            "pitch_err_deg=0.0005",
+            "final_horiz_err_m=0.3",
+            "final_heading_err_deg=0.01",
+            "heading_err_deg=1000",
+        ] {
+            let budget = Budget::parse(key).unwrap();
+            let got = analyse(&cfg, &budget, &sequential, &|| false).unwrap();
+            for (t, c) in per_angle(&full, &budget).iter().zip(&got.angles) {
+                let want = t.tolerance_arcsec.map(|m| {
+                    let mut r = vec![0.0; n];
+                    r[t.angle] = t.sign * m;
+                    r
+                });
+                assert_eq!(
+                    bits(&c.residual_arcsec),
+                    bits(&want),
+                    "{key}: angle {}",
+                    t.angle
+                );
+                reached += usize::from(want.is_some());
+            }
+            let want = full
+                .worst(&budget)
+                .map(|(m, u)| u.iter().map(|x| x * m).collect::<Vec<f64>>());
+            assert_eq!(
+                bits(&got.worst.residual_arcsec),
+                bits(&want),
+                "{key}: worst"
+            );
+        }
+    }
+    // The budgets were reached along many axes: the comparison is not of Nones.
+    assert!(reached > 30, "{reached} tolerances reached");
+}

@@ -1185,6 +1185,80 @@ fn a_closed_stdout_pipe_is_not_a_failure() {
     assert!(d.join("o/summary.csv").is_file() && d.join("o/summary.json").is_file());
 }
 
+/// Peak resident memory of `sinsrot args` (run in `dir` to its end, exit status 0), from
+/// the child's own rusage as the kernel reaps it (`wait4`): ru_maxrss, in KiB on Linux.
+#[cfg(unix)]
+fn peak_rss(dir: &Path, args: &[&str]) -> i64 {
+    use std::process::{Command, Stdio};
+    let child = Command::new(sinsrot_workspace::sinsrot_bin())
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start sinsrot");
+    let pid = child.id() as libc::pid_t;
+    let mut status = 0;
+    // SAFETY: `rusage` is plain data (zero is a valid value), and wait4 writes it and the
+    // status for the child spawned above, which nothing else waits for.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    let reaped = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
+    assert_eq!(reaped, pid, "wait4: {}", std::io::Error::last_os_error());
+    assert!(
+        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
+        "sinsrot {args:?}: status {status}"
+    );
+    usage.ru_maxrss
+}
+
+/// `sinsrot tolerance` streams: its peak memory does not grow with the run. A budget over
+/// the run needs the cost along each searched direction at every logged instant (1 Hz);
+/// keeping the probes' series (as it once did) took 7.4 MiB more per run-hour for `horiz`
+/// on one axis, so a 3 h run peaked at ~2.5× a 1 h run; folded instant by instant, the
+/// memory is the stretch of instants in flight and the probes' states, whatever the
+/// length. So the 3 h peak must be within 1.2× the 1 h peak (the brief's bound; a process's
+/// peak varies by a few per cent with the allocator), for a budget over the run and a
+/// final_ one. A 5 Hz IMU keeps the runs short in CPU time; the memory is per logged
+/// instant, which the IMU rate does not change.
+#[cfg(unix)]
+#[test]
+fn tolerance_memory_does_not_grow_with_the_run() {
+    let d = scratch_dir("cli_tolerance_memory");
+    for budget in ["horiz_err_m=20", "final_horiz_err_m=20"] {
+        let peak = |hours: u32| {
+            let duration = format!("duration_s={}", 3600 * hours);
+            let out = format!("out{hours}");
+            peak_rss(
+                &d,
+                &[
+                    "tolerance",
+                    "static",
+                    "--set",
+                    "nav.mode=physical",
+                    "--set",
+                    "imu.rate_hz=5",
+                    "--set",
+                    "output.log_rate_hz=1",
+                    "--set",
+                    &duration,
+                    "--budget",
+                    budget,
+                    "--jobs",
+                    "1",
+                    "--force",
+                    "--out",
+                    &out,
+                ],
+            )
+        };
+        let (one, three) = (peak(1), peak(3));
+        assert!(
+            one > 0 && (three as f64) <= 1.2 * one as f64,
+            "{budget}: peak {three} KiB at 3 h against {one} KiB at 1 h"
+        );
+    }
+}
+
 /// `sinsrot tolerance`: every reported tolerance is confirmed by the simulation at that
 /// residual, whose cost must equal the budget within 5%: the model follows the simulation
 /// within 2% of a quantity's peak in this regime (tests/analytic.rs), and at a tolerance the

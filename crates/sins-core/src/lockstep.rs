@@ -138,6 +138,96 @@ pub fn predict(
     Ok(predictions.first().copied().unwrap_or_default())
 }
 
+/// Predictions over one truth stepped a stretch at a time: [`Self::advance`] goes on until a
+/// number of instants more are logged, and the group can be cloned between stretches and
+/// resumed, so a caller can step many predictions in stretches on threads and fold their
+/// samples instant by instant without keeping their series. Each model's samples are, bit
+/// for bit, those [`predict`] gives at the same instants: the same truth stream (generated
+/// once for the group), the same model, the same clock (t = 0, every
+/// `round(imu_rate / log_rate)`-th interval and the last), `stop` polled at the same
+/// intervals.
+#[derive(Clone, Debug)]
+pub struct PredictionRun {
+    truth: TruthGenerator,
+    models: Vec<Predictor>,
+    /// IMU intervals stepped, of `steps`.
+    done: u64,
+    steps: u64,
+    decim: u64,
+    /// Whether the sample at t = 0 was given.
+    started: bool,
+}
+
+impl PredictionRun {
+    /// The predictions of `cfgs` logged at `log_rate_hz` over the truth of the first, at
+    /// t = 0 with nothing logged yet.
+    ///
+    /// # Panics
+    /// If `cfgs` is empty or they do not share one truth (trajectory, IMU rate, duration): a
+    /// mistake of the calling code, which predicts one scenario with other errors.
+    pub fn new(cfgs: &[&SimConfig], log_rate_hz: f64) -> Self {
+        let first = cfgs[0];
+        assert!(
+            cfgs.iter().all(|c| shares_truth(first, c)),
+            "predictions side by side over another truth"
+        );
+        let truth = TruthGenerator::new(&first.trajectory, first.dt_s());
+        let start = truth.state();
+        Self {
+            models: cfgs.iter().map(|c| Predictor::new(c, &start)).collect(),
+            truth,
+            done: 0,
+            steps: first.steps(),
+            decim: log_decimation(first.imu.rate_hz, log_rate_hz),
+            started: false,
+        }
+    }
+
+    /// Steps on until `logged` more instants are logged (the first call's first is t = 0) or
+    /// the run ends, `sink` receiving each logged sample of each model with the model's
+    /// index, the models in order at each instant; returns whether the run is over. `stop`
+    /// is polled as by [`run_until`].
+    pub fn advance(
+        &mut self,
+        logged: usize,
+        sink: &mut dyn FnMut(usize, &PredictionSample),
+        stop: &dyn Fn() -> bool,
+    ) -> Result<bool, Interrupted> {
+        let mut given = 0;
+        if !self.started && logged > 0 {
+            for (i, m) in self.models.iter().enumerate() {
+                sink(i, &m.sample());
+            }
+            self.started = true;
+            given += 1;
+        }
+        while given < logged && self.done < self.steps {
+            // The clock of `sim::drive`, resumed at interval `done`.
+            let k = self.done + 1;
+            if k % 4096 == 0 && stop() {
+                return Err(Interrupted { steps_done: k - 1 });
+            }
+            let iv = self.truth.advance();
+            for m in self.models.iter_mut() {
+                m.step(iv);
+            }
+            self.done = k;
+            if k % self.decim == 0 || k == self.steps {
+                for (i, m) in self.models.iter().enumerate() {
+                    sink(i, &m.sample());
+                }
+                given += 1;
+            }
+        }
+        Ok(self.is_over())
+    }
+
+    /// Whether every interval is stepped and every instant logged.
+    pub fn is_over(&self) -> bool {
+        self.started && self.done >= self.steps
+    }
+}
+
 /// A run of `cfg` and its prediction over one truth stream: `sink` and `psink` receive the
 /// samples of the run and of the prediction at the same instants (the run's first).
 pub fn run_with_prediction(

@@ -27,20 +27,27 @@
 //! residual beside the perfectly calibrated one.
 //!
 //! # Memory
-//! Only what the budget reads is kept ([`Kept`]): its quantity (north and east for `horiz`),
-//! in the probes' series and in the [`Response`], so a budget over the run holds a and B of
-//! one or two quantities per logged instant; a `final_` budget holds them at the last instant
-//! only, and besides, for the direction of the linear response at its peak over the run
-//! ([`peak_linear_response`]), the series of the 2n probes ±h: 2n values of one or two
-//! quantities per logged instant. A confirmation keeps one number, its cost folded as its two
-//! runs go ([`Cost`]). The tolerances are those of the full series, bit for bit.
+//! None of it grows with the run. The probes are predicted side by side on their jobs, a
+//! stretch of [`STRETCH`] logged instants at a time (each job resumes its probe's
+//! [`PredictionRun`]), and each instant's values are folded before the next stretch. A first
+//! pass finds what is known only at the end: the linear response at its peak over the run
+//! and B at the last instant, whose directions are searched; that is all a `final_` budget
+//! needs. For a budget over the run a second pass folds, along each searched direction, the
+//! scan and bisection of [`Response::tolerance_along`] instant by instant into a few numbers
+//! (`Search`): the first scan step reached, and the smallest bisection result of the
+//! instants whose answers grow with ρ, which are nearly all (the rest are kept whole). A
+//! confirmation keeps one number, its cost folded as its two runs go ([`Cost`]). The
+//! tolerances are those of the full series, bit for bit; the price is the second pass's
+//! predictions.
 
 use crate::errors::{quantity_index, N_QUANTITIES, QUANTITIES};
+use crate::lockstep::PredictionRun;
 use crate::math::{exp, ln, sqrt, ARCSEC};
 use crate::nav::FidelityMode;
 use crate::rng::Stream;
 use crate::sim::SimConfig;
 use crate::turntable::{AssumedGeometry, Residuals};
+use alloc::boxed::Box;
 use alloc::format;
 use alloc::string::String;
 use alloc::vec;
@@ -434,6 +441,17 @@ impl Symmetric<'_> {
     }
 }
 
+/// Where B_ij is in the packed triangle ([`tri`]), for every (i, j) at `[i·n + j]`: the same
+/// entries as `Symmetric::get`, without its branch and index sum.
+fn packed_index(n: usize) -> Vec<usize> {
+    (0..n * n)
+        .map(|k| {
+            let (i, j) = (k / n, k % n);
+            tri(n, i.min(j), i.max(j))
+        })
+        .collect()
+}
+
 /// The linear coefficient of one angle from its probes' values +h and −h: (x₊ − x₋)/(2h).
 fn linear(xp: f64, xm: f64, h: f64) -> f64 {
     (xp - xm) / (2.0 * h)
@@ -703,30 +721,30 @@ impl Response {
     /// Along the unit direction `u`: per instant from `from` on and stored quantity of
     /// `slots`, (a·u, uᵀBu), at `[(t − from)·slots.len() + j]`.
     fn along(&self, u: &[f64], slots: &[usize], from: usize) -> Vec<(f64, f64)> {
-        let n = self.n;
-        // Where B_ij is in the packed triangle, for every (i, j): the same entries as
-        // `Symmetric::get`, summed in the same order, without its branch and index sum.
-        let packed_at: Vec<usize> = (0..n * n)
-            .map(|k| {
-                let (i, j) = (k / n, k % n);
-                tri(n, i.min(j), i.max(j))
-            })
-            .collect();
+        let packed_at = packed_index(self.n);
         let mut out = Vec::with_capacity(self.n_t.saturating_sub(from) * slots.len());
         for t in from..self.n_t {
             for &s in slots {
-                let (a, b) = (self.a_at(t, s), self.b_at(t, s).upper);
-                let lin: f64 = (0..n).map(|i| a[i] * u[i]).sum();
-                let quad: f64 = (0..n)
-                    .map(|i| {
-                        let row = &packed_at[i * n..(i + 1) * n];
-                        u[i] * row.iter().zip(u).map(|(&k, uj)| b[k] * uj).sum::<f64>()
-                    })
-                    .sum();
-                out.push((lin, quad));
+                out.push(self.along_at(t, s, u, &packed_at));
             }
         }
         out
+    }
+
+    /// (a·u, uᵀBu) at instant t for stored quantity s, B read through `packed_at`
+    /// ([`packed_index`]): the one sum of [`Self::along`] and of the streamed search.
+    #[inline]
+    fn along_at(&self, t: usize, s: usize, u: &[f64], packed_at: &[usize]) -> (f64, f64) {
+        let n = self.n;
+        let (a, b) = (self.a_at(t, s), self.b_at(t, s).upper);
+        let lin: f64 = (0..n).map(|i| a[i] * u[i]).sum();
+        let quad: f64 = (0..n)
+            .map(|i| {
+                let row = &packed_at[i * n..(i + 1) * n];
+                u[i] * row.iter().zip(u).map(|(&k, uj)| b[k] * uj).sum::<f64>()
+            })
+            .sum();
+        (lin, quad)
     }
 
     /// The smallest residual magnitude (arcsec) along unit direction `u` (one entry per
@@ -958,9 +976,26 @@ pub fn per_angle(resp: &Response, budget: &Budget) -> Vec<AngleTolerance> {
 /// the work was asked to stop.
 pub type Series = Option<Vec<[f64; N_QUANTITIES]>>;
 
-/// What a job of [`analyse`] keeps of its predictions or simulations (the values of a
-/// [`Kept`], or a confirmation's [`Cost`]); `None` if the work was asked to stop.
-pub type Values = Option<Vec<f64>>;
+/// What a job of [`analyse`] returns: a stretch of one probe's prediction (the values the
+/// budget reads, and the prediction to resume), or a confirmation's [`Cost`]. Opaque: the
+/// callers only carry it from their threads back to [`analyse`].
+#[derive(Clone, Debug)]
+pub struct Job(JobKind);
+
+#[derive(Clone, Debug)]
+enum JobKind {
+    /// A probe's prediction after a stretch, and the budget's quantities at its instants
+    /// (`[t·m + j]`).
+    Stretch {
+        run: Box<PredictionRun>,
+        values: Vec<f64>,
+    },
+    /// A confirmation's cost; `None` where there is nothing to confirm.
+    Cost(Option<f64>),
+}
+
+/// What a job of [`analyse`] returns ([`Job`]); `None` if the work was asked to stop.
+pub type Values = Option<Job>;
 
 /// Runs job `i` of `n` for every `i` and returns the results in order: sequentially, or on
 /// threads (the CLI and Python pass a parallel one; the results do not depend on it). The
@@ -1046,50 +1081,415 @@ impl Tolerances {
     }
 }
 
-/// What `kept` keeps of the predicted error series of `cfg` at [`LOG_RATE_HZ`].
-fn predicted(cfg: &SimConfig, mut kept: Kept, stop: &(dyn Fn() -> bool + Sync)) -> Values {
-    let mut sink = |p: &crate::analytic::PredictionSample| kept.push(&p.mean);
-    crate::lockstep::predict(cfg, LOG_RATE_HZ, &mut sink, stop).ok()?;
-    Some(kept.into_values())
-}
+/// The logged instants each probe's prediction runs on its job before the probes' values
+/// are folded: the memory of the probes' values is STRETCH × probes × the budget's
+/// quantities, whatever the run's length (0.5 MiB for 120 probes of `horiz`), and the jobs
+/// are long enough (STRETCH seconds of the run) for their hand-over to cost nothing.
+const STRETCH: usize = 512;
 
-/// What a budget keeps of every probe's series (in the order of [`probes_for`]), and for a
-/// `final_` budget the [`peak_linear_response`]: the arguments of [`Response::from_kept`].
-type KeptProbes = (Vec<Vec<f64>>, Option<Vec<f64>>);
+/// The probes predicted over one truth on one job ([`PredictionRun`]). One: sharing the
+/// truth among 4 probes saved no measurable CPU (farm-bench, `static` 600 s: 0.996×; the
+/// models, not the truth, are the cost), and one probe a job keeps every core busy.
+const PROBES_PER_JOB: usize = 1;
 
-/// What `budget` keeps of the probes' predicted series (in the order of [`probes_for`]),
-/// every probe on its own job, and for a `final_` budget the [`peak_linear_response`] of the
-/// 2n probes ±h, which keep every instant for it until it is found, then their last.
-fn probe_series(
+/// Steps the predictions of the probes `pr` side by side, [`PROBES_PER_JOB`] of them over
+/// one truth on each job, for a stretch of [`STRETCH`] instants at a time, and gives `each`
+/// every logged instant in order: the values of the budget's quantities for every probe,
+/// `[p·m + j]`. `None` if `stop` asked to stop. The values are, bit for bit, those of
+/// [`crate::lockstep::predict`] of each probe.
+fn probes_side_by_side(
     cfg: &SimConfig,
     pr: &[Vec<f64>],
     budget: &Budget,
-    map: MapJobs<'_, Vec<f64>>,
+    map: MapJobs<'_, Job>,
     stop: &(dyn Fn() -> bool + Sync),
-) -> Option<KeptProbes> {
-    let n = pr.first().map_or(0, Vec::len);
-    let plus_minus = |i: usize| (1..=2 * n).contains(&i);
-    let mut kept: Vec<Vec<f64>> = map(pr.len(), &|i| {
-        let keep = if budget.final_only && plus_minus(i) {
-            Kept::every_instant(budget)
-        } else {
-            Kept::new(budget)
-        };
-        predicted(&with_residuals(cfg, &pr[i]), keep, stop)
-    })
-    .into_iter()
-    .collect::<Option<_>>()?;
-    if !budget.final_only {
-        return Some((kept, None));
+    each: &mut dyn FnMut(&[f64]),
+) -> Option<()> {
+    let quantities = budget.quantities();
+    let m = quantities.len();
+    let cfgs: Vec<SimConfig> = pr.iter().map(|r| with_residuals(cfg, r)).collect();
+    let mut runs: Vec<PredictionRun> = cfgs
+        .chunks(PROBES_PER_JOB)
+        .map(|group| {
+            let group: Vec<&SimConfig> = group.iter().collect();
+            PredictionRun::new(&group, LOG_RATE_HZ)
+        })
+        .collect();
+    drop(cfgs);
+    let mut x = vec![0.0; pr.len() * m];
+    loop {
+        let out = map(runs.len(), &|i| {
+            let mut run = runs[i].clone();
+            // The group's values in its models' order at each instant: `[(t·g + k)·m + j]`.
+            let mut values = Vec::with_capacity(STRETCH * PROBES_PER_JOB * m);
+            let mut sink = |_: usize, p: &crate::analytic::PredictionSample| {
+                values.extend(quantities.iter().map(|&k| p.mean[k]));
+            };
+            run.advance(STRETCH, &mut sink, stop).ok()?;
+            Some(Job(JobKind::Stretch {
+                run: Box::new(run),
+                values,
+            }))
+        });
+        let mut stretch = Vec::with_capacity(runs.len());
+        for (slot, job) in runs.iter_mut().zip(out) {
+            let JobKind::Stretch { run, values } = job?.0 else {
+                return None;
+            };
+            *slot = *run;
+            stretch.push(values);
+        }
+        // Every group runs on one clock: the same instants in every stretch.
+        let group = |g: usize| PROBES_PER_JOB.min(pr.len() - g * PROBES_PER_JOB);
+        let n_t = stretch.first().map_or(0, Vec::len) / (group(0) * m);
+        for t in 0..n_t {
+            for (g, v) in stretch.iter().enumerate() {
+                let size = group(g) * m;
+                let at = g * PROBES_PER_JOB * m;
+                x[at..at + size].copy_from_slice(&v[t * size..(t + 1) * size]);
+            }
+            each(&x);
+        }
+        if n_t == 0 || runs.iter().all(PredictionRun::is_over) {
+            return Some(());
+        }
     }
-    let peak = peak_linear_response(budget, &kept[1..=2 * n]);
+}
+
+/// The quadratic form of one instant from the probes' values there (`x[p·m + j]`, as
+/// [`probes_side_by_side`] gives them), as [`Response::from_kept`] builds each instant: the
+/// same a and B, bit for bit. `peak` is the peak linear response for the directions.
+fn response_at(budget: &Budget, probes: usize, x: &[f64], peak: Option<Vec<f64>>) -> Response {
     let m = budget.quantities().len();
-    for k in &mut kept[1..=2 * n] {
-        let last = k.len().saturating_sub(m);
-        k.drain(..last);
-        k.shrink_to_fit();
+    Response::build(
+        probes,
+        budget.quantities(),
+        budget.final_only,
+        1,
+        |p, _, s| x[p * m + s],
+        peak,
+    )
+}
+
+/// What one pass over the probes gives: the [`peak_linear_response`] of the run (`[s·n +
+/// i]`, folded instant by instant: the latest instant of largest |a|, as `max_by` takes it)
+/// and the probes' values at the last instant.
+struct FirstPass {
+    peak: Vec<f64>,
+    last: Vec<f64>,
+}
+
+/// The pass that finds [`FirstPass`].
+fn first_pass(
+    cfg: &SimConfig,
+    pr: &[Vec<f64>],
+    budget: &Budget,
+    map: MapJobs<'_, Job>,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Option<FirstPass> {
+    let n = pr.first().map_or(0, Vec::len);
+    let m = budget.quantities().len();
+    let h = PROBE_ARCSEC;
+    let mut best: Vec<Option<(f64, Vec<f64>)>> = vec![None; m];
+    let mut last = Vec::new();
+    probes_side_by_side(cfg, pr, budget, map, stop, &mut |x| {
+        for (s, b) in best.iter_mut().enumerate() {
+            let a: Vec<f64> = (0..n)
+                .map(|i| linear(x[(1 + 2 * i) * m + s], x[(2 + 2 * i) * m + s], h))
+                .collect();
+            let norm = norm2(&a);
+            if b.as_ref()
+                .is_none_or(|(top, _)| norm.total_cmp(top) != core::cmp::Ordering::Less)
+            {
+                *b = Some((norm, a));
+            }
+        }
+        last.clear();
+        last.extend_from_slice(x);
+    })?;
+    let mut peak = Vec::with_capacity(m * n);
+    for b in best {
+        peak.extend(b?.1);
     }
-    Some((kept, peak))
+    Some(FirstPass { peak, last })
+}
+
+/// The search of [`Response::tolerance_along`] along one direction, folded instant by
+/// instant: the same answer, bit for bit, from a few numbers instead of every instant's.
+///
+/// The scan asks at each grid point ρ_s whether any instant's cost reaches the budget, so
+/// its first such point is the smallest over the instants of each one's own first point
+/// (`best`). The bisection then asks the same of points inside (ρ_{s−1}, ρ_s]; an instant
+/// whose answer, over the points a bisection can ask (grid points and mid-points, ≥ 5e-7
+/// apart relatively), is "no" up to some point and "yes" from there on (an up-set) adds to
+/// the answers only the points from its own bisection's result on; so the bisection over all
+/// instants ends at the smallest of those results (`walk`), among the instants whose own
+/// first grid point is `best`, as long as every instant is an up-set on [0, ρ_best]. Each
+/// instant is checked to be one ([`certified`]); one that is not is kept whole (`kept`, its
+/// 2m coefficients) and asked at the end beside the others. Kept instants are those whose
+/// cost, linear and quadratic parts of opposite sign, turns down near the budget inside the
+/// range searched; they are few, and none on the scenarios measured.
+#[derive(Clone, Debug)]
+struct Search {
+    /// The first scan step any instant reaches; `SCAN_STEPS + 1`: none yet.
+    best: usize,
+    /// The smallest bisection result at `best` of the up-set instants whose first step it
+    /// is (∞: none).
+    walk: f64,
+    /// The instants kept whole: (a·u, uᵀBu) of each of the budget's quantities.
+    kept: Vec<(f64, f64)>,
+}
+
+/// The scan's grid and the budget, shared by every direction's [`Search`].
+struct Scan<'a> {
+    budget: &'a Budget,
+    m: usize,
+    grid: Vec<f64>,
+    /// The limit with the margin of [`Reach`]'s bound.
+    limit: f64,
+}
+
+impl<'a> Scan<'a> {
+    fn new(budget: &'a Budget) -> Self {
+        Self {
+            budget,
+            m: budget.quantities().len(),
+            grid: (0..=SCAN_STEPS).map(scan_rho).collect(),
+            limit: budget.limit / (1.0 + 1e-9),
+        }
+    }
+
+    /// Whether one instant's cost at `rho` reaches the budget: the cost of
+    /// [`Reach::reaches`], NaN never reaching it.
+    #[inline]
+    fn reaches(&self, c: &[(f64, f64)], rho: f64) -> bool {
+        self.budget.of(|j| c[j].0 * rho + c[j].1 * rho * rho) >= self.budget.limit
+    }
+
+    /// ρ|l| + ρ²|q|, at least the cost at ρ ([`Reach`]).
+    fn bound(c: &[(f64, f64)]) -> (f64, f64) {
+        let (l2, q2) = c
+            .iter()
+            .fold((0.0, 0.0), |(l, q), (a, b)| (l + a * a, q + b * b));
+        (sqrt(l2), sqrt(q2))
+    }
+
+    /// The bisection of [`Response::tolerance_along`] in scan step `s`'s interval, asking
+    /// `reaches`.
+    fn bisect(&self, s: usize, reaches: impl Fn(f64) -> bool) -> f64 {
+        let mut lo = if s == 0 { 0.0 } else { self.grid[s - 1] };
+        let mut hi = self.grid[s];
+        while hi - lo > 1e-6 * hi {
+            let mid = 0.5 * (lo + hi);
+            if reaches(mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        hi
+    }
+
+    /// Whether the instant `c`'s answers are an up-set on [0, `r`] (see [`Search`]). Each
+    /// quantity's cost g(ρ) = lρ + qρ²: with l and q of one sign, |g| computed never
+    /// decreases as ρ grows (every rounding is monotone); of opposite signs, |g| grows up
+    /// to its peak at ρ_p = |l|/(2|q|), falls to 0 at ρ₀ = 2ρ_p and grows after. Up to
+    /// ρ_p(1 − 10⁻³) its slope is at least 10⁻³|l|, so between two points 5e-7 apart it
+    /// grows by ~5e-10|l|ρ, far more than the ~1e-15|l|ρ of its rounding; after ρ₀ it
+    /// grows faster still. So the instant is an up-set if every quantity is of one sign or
+    /// before its peak up to `r`; or else if its largest cost up to z = min(max ρ₀, r),
+    /// bounded from each quantity's largest |g| there (the peak |l|²/(4|q|) or an end),
+    /// stays below the budget (by 1e-6 relative, far above the rounding), after which every
+    /// quantity grows.
+    fn certified(&self, c: &[(f64, f64)], r: f64) -> bool {
+        let one_sign = |l: f64, q: f64| (l >= 0.0 && q >= 0.0) || (l <= 0.0 && q <= 0.0);
+        let rising = |l: f64, q: f64| r <= l.abs() / (2.0 * q.abs()) * (1.0 - 1e-3);
+        let mut z: Option<f64> = None;
+        for &(l, q) in c {
+            if !(l.is_finite() && q.is_finite()) {
+                return false;
+            }
+            if !(one_sign(l, q) || rising(l, q)) {
+                let rho0 = l.abs() / q.abs();
+                z = Some(z.map_or(rho0, |z| z.max(rho0)));
+            }
+        }
+        let Some(z) = z else {
+            return true;
+        };
+        let z = z.min(r);
+        let mut sum = 0.0;
+        for &(l, q) in c {
+            let (a, b) = (l.abs(), q.abs());
+            let reach = a * z + b * z * z;
+            let largest = if one_sign(l, q) || rising(l, q) {
+                reach
+            } else {
+                let end = (a * z - b * z * z).abs();
+                if a / (2.0 * b) <= z {
+                    end.max(a * a / (4.0 * b))
+                } else {
+                    end
+                }
+            };
+            let largest = largest * (1.0 + 1e-9) + 1e-12 * reach;
+            sum += largest * largest;
+        }
+        sqrt(sum) * (1.0 + 1e-6) < self.budget.limit
+    }
+}
+
+impl Search {
+    fn new() -> Self {
+        Self {
+            best: SCAN_STEPS + 1,
+            walk: f64::INFINITY,
+            kept: Vec::new(),
+        }
+    }
+
+    /// Takes one instant: (a·u, uᵀBu) of each of the budget's quantities there.
+    fn push(&mut self, scan: &Scan<'_>, c: &[(f64, f64)]) {
+        if c.iter().any(|(l, q)| l.is_nan() || q.is_nan()) {
+            // Its cost is NaN at every ρ > 0, which never reaches the budget.
+            return;
+        }
+        let top = self.best.min(SCAN_STEPS);
+        let (bl, bq) = Scan::bound(c);
+        let bound = |rho: f64| bl * rho + bq * rho * rho;
+        let below = |rho: f64| {
+            let b = bound(rho);
+            b.is_nan() || b < scan.limit
+        };
+        if below(scan.grid[top]) {
+            // Below the budget at every point up to the step that counts.
+            return;
+        }
+        let first = scan.grid[..=top].partition_point(|&rho| below(rho));
+        // An up-set up to the step that counts is one up to any step below it: its first
+        // step reached is then found by bisecting the grid.
+        let (reached, up_set) = if scan.certified(c, scan.grid[top]) {
+            if !scan.reaches(c, scan.grid[top]) {
+                return;
+            }
+            let k = first + scan.grid[first..top].partition_point(|&rho| !scan.reaches(c, rho));
+            (Some(k), true)
+        } else {
+            let reached = (first..=top).find(|&s| scan.reaches(c, scan.grid[s]));
+            let r = scan.grid[reached.unwrap_or(top)];
+            (reached, scan.certified(c, r))
+        };
+        if let Some(s) = reached {
+            if s < self.best {
+                self.best = s;
+                self.walk = f64::INFINITY;
+                let keep = scan.grid[s];
+                let m = scan.m;
+                let mut kept = Vec::with_capacity(self.kept.len());
+                for k in self.kept.chunks_exact(m) {
+                    let (bl, bq) = Scan::bound(k);
+                    let b = bl * keep + bq * keep * keep;
+                    if !(b < scan.limit) {
+                        kept.extend_from_slice(k);
+                    }
+                }
+                self.kept = kept;
+            }
+            if up_set {
+                // An up-set that does not reach the budget at `walk` (a point a bisection
+                // asks, or the step's end) reaches it at none below: its own bisection
+                // would end above `walk`.
+                if self.walk.is_finite() && !scan.reaches(c, self.walk) {
+                    return;
+                }
+                let w = scan.bisect(s, |rho| scan.reaches(c, rho));
+                self.walk = self.walk.min(w);
+                return;
+            }
+        } else if up_set {
+            // No at every point up to `r`, where the step that counts ends.
+            return;
+        }
+        self.kept.extend_from_slice(c);
+    }
+
+    /// The tolerance along the direction: [`Response::tolerance_along`] over every instant
+    /// taken.
+    fn tolerance(&self, scan: &Scan<'_>) -> Option<f64> {
+        if self.best > SCAN_STEPS {
+            return None;
+        }
+        let walk = self.walk;
+        Some(scan.bisect(self.best, |rho| {
+            rho >= walk || self.kept.chunks_exact(scan.m).any(|c| scan.reaches(c, rho))
+        }))
+    }
+}
+
+/// The per-angle tolerances and the worst direction of a budget over the run, from a
+/// second pass over the probes: the directions of [`per_angle`] and of
+/// [`Response::worst`] (known from the first pass: `dirs` the response of the last
+/// instant with the run's peak linear response), each searched by a [`Search`] folded
+/// instant by instant. The answers of [`per_angle`] and [`Response::worst`] over the
+/// response of every instant, bit for bit.
+fn over_the_run(
+    cfg: &SimConfig,
+    pr: &[Vec<f64>],
+    budget: &Budget,
+    dirs: &Response,
+    map: MapJobs<'_, Job>,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Option<(Vec<AngleTolerance>, Option<(f64, Vec<f64>)>)> {
+    let n = dirs.n_angles();
+    let mut directions: Vec<Vec<f64>> = Vec::new();
+    for i in 0..n {
+        for sign in [1.0, -1.0] {
+            let mut u = vec![0.0; n];
+            u[i] = sign;
+            directions.push(u);
+        }
+    }
+    directions.extend(dirs.directions(budget));
+    let scan = Scan::new(budget);
+    let slots = dirs.slots(budget);
+    let packed_at = packed_index(n);
+    let mut searches = vec![Search::new(); directions.len()];
+    let mut c = vec![(0.0, 0.0); slots.len()];
+    probes_side_by_side(cfg, pr, budget, map, stop, &mut |x| {
+        let r = response_at(budget, pr.len(), x, None);
+        for (u, search) in directions.iter().zip(searches.iter_mut()) {
+            for (cj, &s) in c.iter_mut().zip(&slots) {
+                *cj = r.along_at(0, s, u, &packed_at);
+            }
+            search.push(&scan, &c);
+        }
+    })?;
+    let found: Vec<Option<f64>> = searches.iter().map(|s| s.tolerance(&scan)).collect();
+    let per_angle = (0..n)
+        .map(|i| {
+            let mut best = AngleTolerance {
+                angle: i,
+                tolerance_arcsec: None,
+                sign: 1.0,
+            };
+            for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
+                if let Some(t) = found[2 * i + k] {
+                    if best.tolerance_arcsec.is_none_or(|b| t < b) {
+                        best.tolerance_arcsec = Some(t);
+                        best.sign = sign;
+                    }
+                }
+            }
+            best
+        })
+        .collect();
+    let worst = directions
+        .into_iter()
+        .zip(found)
+        .skip(2 * n)
+        .filter_map(|(u, t)| t.map(|t| (t, u)))
+        .min_by(|x, y| x.0.total_cmp(&y.0));
+    Some((per_angle, worst))
 }
 
 /// The simulated cost of residual `r` ([`Cost`]): the run with it beside the perfectly
@@ -1099,7 +1499,7 @@ fn simulated_cost(
     r: &[f64],
     budget: &Budget,
     stop: &(dyn Fn() -> bool + Sync),
-) -> Values {
+) -> Option<f64> {
     let with = with_residuals(cfg, r);
     let without = with_residuals(cfg, &[]);
     let mut cost = Cost::new(budget);
@@ -1107,27 +1507,39 @@ fn simulated_cost(
         cost.push(&a.errors.values, &b.errors.values);
     };
     crate::lockstep::run_pair(&with, &without, LOG_RATE_HZ, &mut sink, stop).ok()?;
-    Some(vec![cost.value()])
+    Some(cost.value())
 }
 
 /// The tolerances of `cfg` (a physical-mode scenario; see [`check`]) for `budget`, one per
 /// angle of [`angles`]`(cfg)` and the worst direction: the [`probe_count`] probes predicted
 /// and the tolerances confirmed by simulation, each set through `map` (whose order of work
 /// does not matter: every job is independent and the results are taken in job order).
-/// Only what the budget reads is kept ([`Kept`]): its quantities, and for a `final_` budget
-/// the last instant; of a confirmation, its [`Cost`]. `None` if `stop` asked to stop.
+///
+/// The memory does not grow with the run. The probes are predicted side by side, a stretch
+/// of [`STRETCH`] instants at a time, and only what the budget reads is kept of them: a
+/// first pass finds the directions known only at the end (the linear response at its peak,
+/// B at the last instant), which is all a `final_` budget needs; for a budget over the run, a
+/// second pass folds the search along every direction instant by instant ([`Search`]). A
+/// confirmation keeps one number ([`Cost`]). The answers are, bit for bit, those of
+/// [`per_angle`] and [`Response::worst`] over the full series. `None` if `stop` asked to
+/// stop.
 pub fn analyse(
     cfg: &SimConfig,
     budget: &Budget,
-    map: MapJobs<'_, Vec<f64>>,
+    map: MapJobs<'_, Job>,
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Option<Tolerances> {
     let probed = angles(cfg);
     let n = probed.len();
     let pr = probes_for(n);
-    let (kept, peak) = probe_series(cfg, &pr, budget, map, stop)?;
-    let resp = Response::from_kept(budget, &kept, peak);
-    drop(kept);
+    let first = first_pass(cfg, &pr, budget, map, stop)?;
+    let last = response_at(budget, pr.len(), &first.last, Some(first.peak));
+    let (per_angle, worst) = if budget.final_only {
+        (per_angle(&last, budget), last.worst(budget))
+    } else {
+        over_the_run(cfg, &pr, budget, &last, map, stop)?
+    };
+    drop(last);
     let base = crate::lockstep::predict(
         &with_residuals(cfg, &[]),
         LOG_RATE_HZ,
@@ -1135,7 +1547,7 @@ pub fn analyse(
         stop,
     )
     .ok()?;
-    let mut points: Vec<Option<Vec<f64>>> = per_angle(&resp, budget)
+    let mut points: Vec<Option<Vec<f64>>> = per_angle
         .iter()
         .map(|t| {
             t.tolerance_arcsec.map(|m| {
@@ -1145,24 +1557,25 @@ pub fn analyse(
             })
         })
         .collect();
-    points.push(
-        resp.worst(budget)
-            .map(|(m, u)| u.iter().map(|x| x * m).collect()),
-    );
-    drop(resp);
-    let sims = map(points.len(), &|i| match &points[i] {
-        Some(r) => simulated_cost(cfg, r, budget, stop),
-        None => Some(Vec::new()),
+    points.push(worst.map(|(m, u)| u.iter().map(|x| x * m).collect()));
+    let sims = map(points.len(), &|i| {
+        let cost = match &points[i] {
+            Some(r) => Some(simulated_cost(cfg, r, budget, stop)?),
+            None => None,
+        };
+        Some(Job(JobKind::Cost(cost)))
     });
     let mut rows = Vec::with_capacity(points.len());
     for (p, s) in points.iter().zip(sims) {
-        let s = s?;
+        let JobKind::Cost(s) = s?.0 else {
+            return None;
+        };
         rows.push(Confirmed {
             residual_arcsec: p.clone(),
             tolerance_arcsec: p
                 .as_ref()
                 .map(|r| sqrt(r.iter().map(|x| x * x).sum::<f64>())),
-            simulated: p.as_ref().and(s.first().copied()),
+            simulated: p.as_ref().and(s),
         });
     }
     let worst = rows.pop().unwrap_or(Confirmed {
@@ -1521,6 +1934,170 @@ mod tests {
         broken[1][2] = f64::NAN;
         broken[last][2] = 1e9;
         assert!(folded(&Budget::parse("heading_err_deg=1").unwrap(), &broken).is_nan());
+    }
+
+    /// The scan and bisection of [`Response::tolerance_along`] over every instant of `coef`
+    /// ((a·u, uᵀBu) of m quantities per instant), written out plainly: the reference of the
+    /// folded [`Search`].
+    fn search_every_instant(budget: &Budget, coef: &[(f64, f64)], m: usize) -> Option<f64> {
+        let f = |rho: f64| {
+            coef.chunks_exact(m)
+                .map(|c| budget.of(|j| c[j].0 * rho + c[j].1 * rho * rho))
+                .fold(0.0, f64::max)
+        };
+        let mut lo = 0.0;
+        let mut hi = None;
+        for s in 0..=SCAN_STEPS {
+            let rho = scan_rho(s);
+            if f(rho) >= budget.limit {
+                hi = Some(rho);
+                break;
+            }
+            lo = rho;
+        }
+        let mut hi = hi?;
+        while hi - lo > 1e-6 * hi {
+            let mid = 0.5 * (lo + hi);
+            if f(mid) >= budget.limit {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Some(hi)
+    }
+
+    /// `coef` through a [`Search`], instant by instant: its answer and how many instants it
+    /// kept whole.
+    fn folded(budget: &Budget, coef: &[(f64, f64)], m: usize) -> (Option<f64>, usize) {
+        let scan = Scan::new(budget);
+        let mut search = Search::new();
+        for c in coef.chunks_exact(m) {
+            search.push(&scan, c);
+        }
+        (search.tolerance(&scan), search.kept.len() / m)
+    }
+
+    /// The folded search finds, bit for bit, the tolerance of the search over every instant,
+    /// along the axes and 300 random directions of the synthetic response (linear and
+    /// quadratic parts of either sign, cancelling along some directions), with and without
+    /// a NaN instant, for one quantity and for horiz, at limits crossed early, late and never.
+    #[test]
+    fn the_folded_search_finds_the_tolerance_of_every_instant() {
+        let series = synthetic_series();
+        let mut with_nan = series.clone();
+        with_nan[5][4][2] = f64::NAN;
+        let n = SINGLE_AXIS_ANGLES.len();
+        let mut rng = Stream::new(7, 0);
+        let mut dirs: Vec<Vec<f64>> = (0..n)
+            .flat_map(|i| {
+                [1.0, -1.0].map(|s| {
+                    let mut v = vec![0.0; n];
+                    v[i] = s;
+                    v
+                })
+            })
+            .collect();
+        for _ in 0..300 {
+            let v: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+            let norm = sqrt(norm2(&v));
+            dirs.push(v.iter().map(|x| x / norm).collect());
+        }
+        let (mut found, mut missed, mut kept) = (0, 0, 0);
+        for s in [&series, &with_nan] {
+            let full = Response::new(s);
+            for (q, unit) in [("heading", "deg"), ("horiz", "m")] {
+                for limit in ["0.05", "1", "30", "1000", "1e9"] {
+                    let budget = Budget::parse(&format!("{q}_err_{unit}={limit}")).unwrap();
+                    let slots = full.slots(&budget);
+                    for u in &dirs {
+                        let want = full.tolerance_along(&budget, u);
+                        let coef = full.along(u, &slots, 0);
+                        assert_eq!(
+                            search_every_instant(&budget, &coef, slots.len()).map(f64::to_bits),
+                            want.map(f64::to_bits)
+                        );
+                        let (got, k) = folded(&budget, &coef, slots.len());
+                        assert_eq!(
+                            got.map(f64::to_bits),
+                            want.map(f64::to_bits),
+                            "{q} ≤ {limit}"
+                        );
+                        kept += k;
+                        match want {
+                            Some(_) => found += 1,
+                            None => missed += 1,
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            found > 1000 && missed > 1000,
+            "{found} found, {missed} missed"
+        );
+        // Instants kept whole are rare: the fold holds a few numbers per direction.
+        assert!(
+            kept < found / 10,
+            "{kept} instants kept over {found} searches"
+        );
+    }
+
+    /// The instants a fold cannot summarise: costs whose linear and quadratic parts are of
+    /// opposite signs, so that |lρ + qρ²| peaks at ρ_p = |l|/(2|q|) and falls back to zero at
+    /// 2ρ_p, with the peak a hair above or below the limit (a bump the scan's grid can
+    /// miss and a bisection can hit), beside instants that cross the limit in the same scan
+    /// step. Such instants are kept whole, and the answer is still, bit for bit, the search
+    /// over every instant; the planted cases must make the fold keep some (else they test
+    /// nothing).
+    #[test]
+    fn bumps_near_the_budget_are_kept_and_searched_exactly() {
+        let mut rng = Stream::new(23, 0);
+        let mut uniform = || rng.uniform();
+        let (mut kept, mut found, mut missed) = (0, 0, 0);
+        for case in 0..400 {
+            let budget = Budget::parse(if case % 2 == 0 {
+                "heading_err_deg=1"
+            } else {
+                "horiz_err_m=1"
+            })
+            .unwrap();
+            let m = budget.quantities().len();
+            let mut coef = Vec::new();
+            for _ in 0..20 {
+                for j in 0..m {
+                    // A bump at ρ_p in [0.05″, 3000″], its peak within ±1e-3 of the limit, or
+                    // (one time in three) a plain rising cost crossing near ρ_p, or nothing.
+                    let rho_p = 0.05 * exp(ln(3000.0 / 0.05) * uniform());
+                    let peak = 1.0 + 2e-3 * (uniform() - 0.5);
+                    let l = 2.0 * peak / rho_p;
+                    let q = -l / (2.0 * rho_p);
+                    let pair = match (uniform() * 3.0) as u32 {
+                        0 => (l, q),
+                        1 => (l * 0.5, q.abs() * 0.3),
+                        _ => (-l, -q),
+                    };
+                    coef.push(if j == 0 {
+                        pair
+                    } else {
+                        (pair.0 * 0.2, pair.1 * 0.1)
+                    });
+                }
+            }
+            let want = search_every_instant(&budget, &coef, m);
+            let (got, k) = folded(&budget, &coef, m);
+            assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "case {case}");
+            kept += k;
+            match want {
+                Some(_) => found += 1,
+                None => missed += 1,
+            }
+        }
+        // (Tolerances not found are compared in the test above.)
+        assert!(
+            kept > 0 && found > 100,
+            "{kept} kept, {found} found, {missed} missed"
+        );
     }
 
     #[test]

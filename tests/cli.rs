@@ -1188,6 +1188,8 @@ fn a_closed_stdout_pipe_is_not_a_failure() {
 /// Peak resident memory of `sinsrot args` (run in `dir` to its end, exit status 0), from
 /// the child's own rusage as the kernel reaps it (`wait4`): ru_maxrss, in KiB on Linux.
 #[cfg(unix)]
+// The child is reaped by `wait4` below, which gives its rusage (`Child::wait` would not).
+#[allow(clippy::zombie_processes)]
 fn peak_rss(dir: &Path, args: &[&str]) -> i64 {
     use std::process::{Command, Stdio};
     let child = Command::new(sinsrot_workspace::sinsrot_bin())

@@ -204,7 +204,7 @@ impl PredictionRun {
         while given < logged && self.done < self.steps {
             // The clock of `sim::drive`, resumed at interval `done`.
             let k = self.done + 1;
-            if k % 4096 == 0 && stop() {
+            if k.is_multiple_of(4096) && stop() {
                 return Err(Interrupted { steps_done: k - 1 });
             }
             let iv = self.truth.advance();
@@ -212,7 +212,7 @@ impl PredictionRun {
                 m.step(iv);
             }
             self.done = k;
-            if k % self.decim == 0 || k == self.steps {
+            if k.is_multiple_of(self.decim) || k == self.steps {
                 for (i, m) in self.models.iter().enumerate() {
                     sink(i, &m.sample());
                 }

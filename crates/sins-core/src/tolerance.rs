@@ -1389,7 +1389,7 @@ impl Search {
                 for k in self.kept.chunks_exact(m) {
                     let (bl, bq) = Scan::bound(k);
                     let b = bl * keep + bq * keep * keep;
-                    if !(b < scan.limit) {
+                    if b >= scan.limit || b.is_nan() {
                         kept.extend_from_slice(k);
                     }
                 }
@@ -1426,6 +1426,9 @@ impl Search {
     }
 }
 
+/// The per-angle tolerances and the worst direction with its residual magnitude.
+type Found = (Vec<AngleTolerance>, Option<(f64, Vec<f64>)>);
+
 /// The per-angle tolerances and the worst direction of a budget over the run, from a
 /// second pass over the probes: the directions of [`per_angle`] and of
 /// [`Response::worst`] (known from the first pass: `dirs` the response of the last
@@ -1439,7 +1442,7 @@ fn over_the_run(
     dirs: &Response,
     map: MapJobs<'_, Job>,
     stop: &(dyn Fn() -> bool + Sync),
-) -> Option<(Vec<AngleTolerance>, Option<(f64, Vec<f64>)>)> {
+) -> Option<Found> {
     let n = dirs.n_angles();
     let mut directions: Vec<Vec<f64>> = Vec::new();
     for i in 0..n {

@@ -13,7 +13,7 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBool, PyBytes, PyString, PyType};
-use sins_core::scenario::{string_literal, Scenario, ScenarioError};
+use sins_core::scenario::{string_literal, Scenario};
 
 /// `repr(v)`, for messages (the type's name if `repr` fails).
 fn repr(v: &Bound<'_, PyAny>) -> String {

@@ -108,7 +108,9 @@ fn the_checks_catch_what_they_look_for() {
     // A compiled module's first bytes (ELF) and a descriptor set's (field 1, a length, a
     // name) are not text; a plain source line is.
     assert!(!is_text(b"\x7fELF\x02\x01\x01\0\0"));
-    assert!(!is_text(b"\n\x16foxglove/Vector3.proto\x12\x08foxglove\xff"));
+    assert!(!is_text(
+        b"\n\x16foxglove/Vector3.proto\x12\x08foxglove\xff"
+    ));
     assert!(is_text("heading ψ = 90°\n".as_bytes()));
     assert!(is_test_data("fuzz/corpus/scenario/air.toml"));
     assert!(is_test_data("crates/sins-cli/tests/data/motion.csv"));

@@ -3,6 +3,7 @@
 
 use crate::mcap::Encoding;
 use clap::{Args, Parser, Subcommand};
+use sins_core::limits::{MAX_JOBS, MAX_RUNS_PER_COMBINATION};
 use sins_core::nav::FidelityMode;
 use sins_core::scenario::Shipped;
 use sins_core::scheme::SchemePreset;
@@ -17,6 +18,12 @@ pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
+    /// The most any file named on the command line may hold, MiB, instead of its kind's
+    /// limit (scenario and scheme files 4, motion CSV 4, --resume row files 1, an MCAP log
+    /// from a pipe 32; a regular MCAP file is read to its length). See docs/limits.md.
+    #[arg(long = "max-input-mib", value_name = "MIB", global = true,
+          value_parser = clap::value_parser!(u64).range(1..=sins_core::limits::MAX_INPUT_MIB))]
+    pub max_input_mib: Option<u64>,
 }
 
 /// The subcommands.
@@ -56,7 +63,7 @@ pub struct CompareSchemesArgs {
     #[arg(long)]
     pub force: bool,
     /// Worker threads (default: all cores).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=i64::from(MAX_JOBS)))]
     pub jobs: Option<u16>,
 }
 
@@ -96,8 +103,13 @@ pub struct BudgetArgs {
     #[arg(long, value_name = "QUANTITY", default_value = "horiz", value_parser = sort_quantity)]
     pub sort: usize,
     /// Worker threads of `--verify` (default: all cores).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=i64::from(MAX_JOBS)))]
     pub jobs: Option<u16>,
+    /// Start without asking even above 1,000 runs or 1,000 simulated run-hours (needed then
+    /// when stdin is not a terminal; on a terminal the command asks). The count and a
+    /// wall-time estimate are printed first either way (docs/limits.md).
+    #[arg(long)]
+    pub yes: bool,
     /// Output directory.
     #[arg(long, value_name = "DIR", default_value = "out/budget")]
     pub out: PathBuf,
@@ -146,6 +158,11 @@ pub struct ToleranceArgs {
     pub set: Vec<(String, String)>,
     #[command(flatten)]
     pub scheme: SchemeArgs,
+    /// Start without asking even above 1,000 runs or 1,000 simulated run-hours (needed then
+    /// when stdin is not a terminal; on a terminal the command asks). The count and a
+    /// wall-time estimate are printed first either way (docs/limits.md).
+    #[arg(long)]
+    pub yes: bool,
     /// Output directory.
     #[arg(long, value_name = "DIR", default_value = "out/tolerance")]
     pub out: PathBuf,
@@ -153,7 +170,7 @@ pub struct ToleranceArgs {
     #[arg(long)]
     pub force: bool,
     /// Worker threads (default: all cores).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=i64::from(MAX_JOBS)))]
     pub jobs: Option<u16>,
 }
 
@@ -262,13 +279,13 @@ pub struct SweepArgs {
     #[arg(long = "scheme-file", value_name = "STEPS.toml")]
     pub scheme_file: Option<PathBuf>,
     /// Monte Carlo runs per combination (seeds SEED, SEED+1, …).
-    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=10000))]
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_RUNS_PER_COMBINATION)))]
     pub runs: u32,
     /// First random seed.
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub seed: u64,
     /// Worker threads (default: all cores). Results do not depend on it.
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=i64::from(MAX_JOBS)))]
     pub jobs: Option<u16>,
     /// Duration of every run, s.
     #[arg(long, value_name = "S", value_parser = positive_s)]
@@ -289,6 +306,11 @@ pub struct SweepArgs {
     /// Skip runs whose results are already in the output directory.
     #[arg(long, conflicts_with = "force")]
     pub resume: bool,
+    /// Start without asking even above 1,000 runs or 1,000 simulated run-hours (needed then
+    /// when stdin is not a terminal; on a terminal the command asks). The count and a
+    /// wall-time estimate are printed first either way (docs/limits.md).
+    #[arg(long)]
+    pub yes: bool,
     /// Overwrite a non-empty output directory.
     #[arg(long)]
     pub force: bool,
@@ -345,7 +367,7 @@ pub struct ReproduceArgs {
     #[arg(long, conflicts_with = "force")]
     pub resume: bool,
     /// Worker threads (default: all cores).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=i64::from(MAX_JOBS)))]
     pub jobs: Option<u16>,
     /// Duration of every run, s (the paper: 3600).
     #[arg(long, value_name = "S", value_parser = positive_s, default_value_t = 3600.0)]

@@ -23,6 +23,13 @@ pub fn budget(a: &BudgetArgs) -> Result<i32, CliError> {
     sins_core::limits::checked_steps(&scenario).map_err(CliError::usage)?;
     let at_s = a.at_s.unwrap_or(cfg.steps() as f64 * cfg.dt_s());
     check_at(&cfg, at_s).map_err(CliError::usage)?;
+    if a.verify {
+        let runs = sins_core::budget::verify_run_count(&cfg, a.runs);
+        crate::work::announce(
+            &crate::work::of_runs("budget --verify", &cfg, runs, a.jobs),
+            a.yes,
+        )?;
+    }
     prepare_dir(&a.out, crate::exec::overwrite_if(a.force))?;
     let pool = crate::exec::worker_pool(a.jobs)?;
     let map = |n: usize, f: &(dyn Fn(usize) -> Series + Sync)| -> Vec<Series> {

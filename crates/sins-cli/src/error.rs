@@ -52,6 +52,21 @@ impl fmt::Display for CliError {
 
 impl std::error::Error for CliError {}
 
+impl From<sins_core::limits::InputError> for CliError {
+    /// A refused or unreadable input is a user error (exit 2), naming the file and, for a
+    /// limit, the limit and `--max-input-mib`; an interrupted wait for a FIFO's writer
+    /// exits as Ctrl-C does.
+    fn from(e: sins_core::limits::InputError) -> Self {
+        match e {
+            sins_core::limits::InputError::Interrupted { .. } => Self {
+                code: EXIT_INTERRUPTED,
+                message: e.to_string(),
+            },
+            _ => Self::usage(e.to_string()),
+        }
+    }
+}
+
 impl From<sins_core::scenario::ScenarioError> for CliError {
     fn from(e: sins_core::scenario::ScenarioError) -> Self {
         Self::usage(e.to_string())

@@ -2,6 +2,7 @@
 
 use crate::error::CliError;
 use crate::mcap::{Encoding, McapSink};
+use sins_core::limits::{read_bounded_to_string, InputKind};
 use sins_core::scenario::{Scenario, Shipped};
 use sins_core::sim::log_decimation;
 use std::path::Path;
@@ -16,7 +17,11 @@ pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 /// Installs the Ctrl-C handler (once).
 pub fn install_ctrlc() {
     // Failing to install (e.g. a second call) only means Ctrl-C kills the process outright.
-    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+    let _ = ctrlc::set_handler(|| {
+        INTERRUPTED.store(true, Ordering::SeqCst);
+        // A read waiting for a FIFO's writer gives up too.
+        sins_core::limits::interrupt_reads();
+    });
 }
 
 /// Whether Ctrl-C was pressed.
@@ -45,11 +50,10 @@ pub fn scheme_flag_overrides(
     let Some(path) = file else {
         return Ok(Vec::new());
     };
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        CliError::usage(format!(
-            "--scheme-file {}: cannot be read: {e}",
-            path.display()
-        ))
+    let text = read_bounded_to_string(path, InputKind::SchemeFile).map_err(|e| {
+        let mut err = CliError::from(e);
+        err.message = format!("--scheme-file {err}");
+        err
     })?;
     Ok(sins_core::scenario::scheme_file_overrides(&text, path)?)
 }

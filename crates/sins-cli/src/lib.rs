@@ -20,6 +20,7 @@
 //! | [`import_motion`] | a gnss-ins-sim motion definition as a scenario |
 //! | [`output`] | files that appear whole, the output directory, CSV and JSON tables |
 //! | [`error`] | the one error type and the exit statuses |
+//! | [`work`] | big work announced before it starts (`--yes`), and its progress |
 
 pub mod args;
 pub mod budget_cmd;
@@ -35,3 +36,4 @@ pub mod reproduce;
 pub mod sweep_cmd;
 pub mod table1;
 pub mod tolerance_cmd;
+pub mod work;

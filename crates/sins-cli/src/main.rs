@@ -29,12 +29,19 @@ fn main() {
             }
         }
     };
+    sins_core::limits::set_max_input_mib(cli.max_input_mib);
     exec::install_ctrlc();
     let status = match dispatch(&cli.command) {
         Ok(code) => code,
         Err(e) => {
             eprintln!("sinsrot: {e}");
-            e.code
+            // A command that failed after Ctrl-C (e.g. a read waiting for a FIFO's writer
+            // that gave up) exits as interrupted.
+            if exec::interrupted() {
+                sins_cli::error::EXIT_INTERRUPTED
+            } else {
+                e.code
+            }
         }
     };
     std::process::exit(status);

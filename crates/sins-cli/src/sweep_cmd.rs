@@ -6,7 +6,6 @@ use crate::exec::{check_limits, finish_logs, interrupted, log_rate, open_logs, L
 use crate::mcap::Encoding;
 use crate::output::{csv, json_text, prepare_dir, row_from_json, row_json, write_atomic, Existing};
 use crate::table1::{table1_markdown, table1_text, Table1Row, PAPER_TABLE1};
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::{json, Value};
 use sins_core::analytic::RunSink;
@@ -119,7 +118,9 @@ pub fn sweep(a: &SweepArgs) -> Result<i32, CliError> {
         analytic: a.analytic,
         encoding: a.log.mcap_encoding,
     };
-    let Some(result) = execute(&spec, &opts)? else {
+    let runs = plan(&spec, &opts)?;
+    announce_sweep(&runs, &opts, a.yes)?;
+    let Some(result) = execute_runs(&spec, runs, &opts)? else {
         return Ok(EXIT_INTERRUPTED);
     };
     let table = table_rows(&result);
@@ -141,22 +142,58 @@ pub fn interpretations() -> Vec<String> {
     INTERPRETATIONS.iter().map(|s| s.to_string()).collect()
 }
 
-/// Expands and runs a sweep, writing `summary.csv`, `summary.json` and `runs/`; `Ok(None)`
-/// after Ctrl-C (finished runs keep their files; nothing that looks complete is written).
-pub fn execute(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Option<SweepResult>, CliError> {
+/// The runs of a sweep, each checked against the run limits.
+pub fn plan(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Vec<RunSpec>, CliError> {
     let runs = expand(spec).map_err(|e| CliError::usage(e.to_string()))?;
     for r in &runs {
         check_limits(&r.scenario, o.log_rate_hz)?;
     }
+    Ok(runs)
+}
+
+/// Announces the sweep's runs, run-hours and estimated wall time (calibrated on a slice of
+/// its first run with its twin, see [`crate::work`]); above the thresholds it needs `yes`.
+pub fn announce_sweep(runs: &[RunSpec], o: &SweepOptions<'_>, yes: bool) -> Result<(), CliError> {
+    let Some(first) = runs.first() else {
+        return Ok(());
+    };
+    let options = Options {
+        analytic: o.analytic,
+        cache: None,
+    };
+    let (wall_per_sim_s, slice_s) = crate::work::calibrate(first.scenario.duration_s, &|s| {
+        let mut r = first.clone();
+        r.scenario.duration_s = s;
+        r.twin.duration_s = s;
+        let _ = sins_core::batch::simulate(&r, &options, &interrupted);
+    });
+    let work = crate::work::Work {
+        what: "sweep",
+        runs: runs.len(),
+        run_s: runs.iter().map(|r| r.scenario.duration_s).sum(),
+        wall_per_sim_s,
+        slice_s,
+        threads: o.jobs.map_or_else(rayon::current_num_threads, usize::from),
+    };
+    crate::work::announce(&work, yes)
+}
+
+/// Expands and runs a sweep, writing `summary.csv`, `summary.json` and `runs/`; `Ok(None)`
+/// after Ctrl-C (finished runs keep their files; nothing that looks complete is written).
+pub fn execute(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Option<SweepResult>, CliError> {
+    execute_runs(spec, plan(spec, o)?, o)
+}
+
+/// [`execute`] of the runs [`plan`] gave.
+pub fn execute_runs(
+    spec: &SweepSpec,
+    runs: Vec<RunSpec>,
+    o: &SweepOptions<'_>,
+) -> Result<Option<SweepResult>, CliError> {
     prepare_dir(o.out, o.existing)?;
     let runs_dir = o.out.join("runs");
     std::fs::create_dir_all(&runs_dir).map_err(|e| CliError::write(&runs_dir, &e))?;
 
-    let bar = ProgressBar::new(runs.len() as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, eta {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
     let pool = crate::exec::worker_pool(o.jobs)?;
     // Finished runs of an earlier, interrupted sweep are read back.
     let mut done: Vec<Option<Row>> = vec![None; runs.len()];
@@ -167,7 +204,11 @@ pub fn execute(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Option<SweepRes
         check_resumed_rows(&done, o.analytic, &runs_dir)?;
         check_resumed_vary(&done, &runs, &runs_dir)?;
     }
-    bar.inc(done.iter().filter(|d| d.is_some()).count() as u64);
+    let bar = crate::work::Progress::new(
+        "sweep",
+        runs.len() as u64,
+        done.iter().filter(|d| d.is_some()).count() as u64,
+    );
     let chunks = truth_chunks(&runs, &done, pool.current_num_threads());
     let cache = PredictionCache::new();
     let results: Vec<Result<Vec<(usize, Row)>, CliError>> = pool.install(|| {
@@ -180,7 +221,7 @@ pub fn execute(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Option<SweepRes
             })
             .collect()
     });
-    bar.finish_and_clear();
+    bar.finish();
     for r in results {
         for (i, row) in r? {
             done[i] = Some(row);
@@ -320,7 +361,8 @@ fn finished_row(path: &Path) -> Result<Option<Row>, CliError> {
     if !path.exists() {
         return Ok(None);
     }
-    let text = std::fs::read_to_string(path).map_err(|e| CliError::read(path, &e))?;
+    let text =
+        sins_core::limits::read_bounded_to_string(path, sins_core::limits::InputKind::ResumeRow)?;
     Ok(serde_json::from_str::<Value>(&text)
         .ok()
         .as_ref()

@@ -22,6 +22,11 @@ pub fn tolerance(a: &ToleranceArgs) -> Result<i32, CliError> {
     let cfg = scenario.to_sim_config();
     check(&cfg).map_err(CliError::usage)?;
     sins_core::limits::checked_steps(&scenario).map_err(CliError::usage)?;
+    let runs = sins_core::tolerance::run_count(&cfg);
+    crate::work::announce(
+        &crate::work::of_runs("tolerance", &cfg, runs, a.jobs),
+        a.yes,
+    )?;
     prepare_dir(&a.out, crate::exec::overwrite_if(a.force))?;
     let pool = crate::exec::worker_pool(a.jobs)?;
     let map = |n: usize, f: &(dyn Fn(usize) -> Values + Sync)| -> Vec<Values> {

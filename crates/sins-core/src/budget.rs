@@ -1115,6 +1115,22 @@ pub fn analyse(
     })
 }
 
+/// The simulations [`analyse`] runs to verify the budget of `cfg` with `runs` Monte Carlo
+/// seeds per random source: one per deterministic source and `runs` per random one, each
+/// over the whole run (`sinsrot budget --verify` announces this count before it starts).
+pub fn verify_run_count(cfg: &SimConfig, runs: usize) -> usize {
+    plan(cfg)
+        .0
+        .iter()
+        .filter(|p| p.sim.is_some())
+        .map(|p| match p.entry.kind {
+            Kind::Mean => 1,
+            Kind::Sigma => runs,
+            Kind::Interaction => 0,
+        })
+        .sum()
+}
+
 /// `--verify`: fills each row's simulated values and whether they agree.
 #[allow(clippy::too_many_arguments)]
 fn verify_rows(

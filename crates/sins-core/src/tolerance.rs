@@ -170,6 +170,14 @@ pub const fn probe_count(n: usize) -> usize {
     1 + 2 * n + n * n.saturating_sub(1) / 2
 }
 
+/// The passes over the whole run that [`analyse`] makes for `cfg`: the [`probe_count`]
+/// predictions, then a pair of simulations for each of the n + 1 confirmed tolerances
+/// (`sinsrot tolerance` announces this count before it starts).
+pub fn run_count(cfg: &SimConfig) -> usize {
+    let n = angles(cfg).len();
+    probe_count(n) + 2 * (n + 1)
+}
+
 /// A budget on one quantity.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Budget {

@@ -95,9 +95,11 @@ use crate::error::CliError;
 use sins_core::scenario::Scenario;
 use std::path::Path;
 
-/// Reads `path` and converts it; see [`import_motion_str`].
+/// Reads `path` (within [`sins_core::limits::MAX_MOTION_CSV_BYTES`]) and converts it; see
+/// [`import_motion_str`].
 pub fn import_motion(path: &Path) -> Result<String, CliError> {
-    let text = std::fs::read_to_string(path).map_err(|e| CliError::read(path, &e))?;
+    let text =
+        sins_core::limits::read_bounded_to_string(path, sins_core::limits::InputKind::MotionCsv)?;
     import_motion_str(&text, &path.display().to_string())
 }
 

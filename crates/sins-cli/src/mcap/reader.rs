@@ -15,7 +15,6 @@ use mcap::records::{op, Record};
 use mcap::sans_io::{LinearReadEvent, LinearReaderOptions};
 use mcap::McapError;
 use std::collections::{BTreeMap, HashMap};
-use std::fs;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -46,9 +45,14 @@ pub struct TopicLog {
 /// sets no bound there and allocates what a corrupt length declares: exabytes, an abort).
 const MAX_RECORD_BYTES: usize = 64 << 20;
 
-/// The whole file at `path`; an unreadable file is a usage error naming it.
+/// The whole file at `path`, read by the bounded reader (a regular file to its length, a
+/// pipe within `MAX_PIPED_MCAP_BYTES`, a device or directory refused); a refused or
+/// unreadable file is a usage error naming it.
 fn read_file(path: &Path) -> Result<Vec<u8>, CliError> {
-    fs::read(path).map_err(|e| CliError::read(path, &e))
+    Ok(sins_core::limits::read_bounded(
+        path,
+        sins_core::limits::InputKind::Mcap,
+    )?)
 }
 
 /// A usage error unless `bytes` starts like an MCAP file.

@@ -94,13 +94,14 @@ impl ScenarioError {
         Self::custom(key, &e.word, &e.expected())
     }
 
-    /// The file could not be read.
-    pub(crate) fn io(path: &std::path::Path, err: &std::io::Error) -> Self {
+    /// A scenario file the bounded reader refused or could not read; `allowed` holds the
+    /// reason (for a limit: the limit and the flag that raises it).
+    pub(crate) fn input(e: &crate::limits::InputError) -> Self {
         Self {
-            file: Some(path.to_path_buf()),
+            file: Some(e.path().to_path_buf()),
             key: String::new(),
             value: None,
-            allowed: err.to_string(),
+            allowed: e.reason(),
             kind: ScenarioErrorKind::Io,
         }
     }

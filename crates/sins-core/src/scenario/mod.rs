@@ -523,9 +523,12 @@ impl Scenario {
         parse::parse_table(&table)
     }
 
-    /// Reads, parses and validates a scenario file. Every error carries the path.
+    /// Reads (within [`crate::limits::MAX_SCENARIO_BYTES`], see
+    /// [`crate::limits::read_bounded`]), parses and validates a scenario file. Every error
+    /// carries the path.
     pub fn from_file(path: &std::path::Path) -> Result<Scenario, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::io(path, &e))?;
+        let text = crate::limits::read_bounded_to_string(path, crate::limits::InputKind::Scenario)
+            .map_err(|e| ScenarioError::input(&e))?;
         Self::from_toml_str(&text).map_err(|e| e.in_file(path))
     }
 

@@ -110,7 +110,7 @@ impl Range {
 // Ranges of every numeric key (scenarios/README.md tabulates the same). Where a quantity has
 // only a natural lower bound (noise densities, turn-on σ, …) a generous upper bound catches
 // unit mistakes (a value in °/s typed into a °/h key) without limiting any real sensor.
-const RUN_DURATION: Range = Range::pos(2_592_000.0, "s");
+const RUN_DURATION: Range = Range::pos(crate::limits::MAX_DURATION_S, "s");
 const LAT: Range = Range::closed(-89.0, 89.0, "°");
 const LON: Range = Range::closed(-180.0, 180.0, "°");
 const HEIGHT: Range = Range::closed(-1000.0, 100_000.0, "m");
@@ -118,7 +118,7 @@ const ROLL: Range = Range::open_lo(-180.0, 180.0, "°");
 const PITCH: Range = Range::closed(-89.0, 89.0, "°");
 const HEADING: Range = Range::open_hi(0.0, 360.0, "°");
 const SPEED: Range = Range::closed(0.0, 2000.0, "m/s");
-const SEG_DURATION: Range = Range::pos(2_592_000.0, "s");
+const SEG_DURATION: Range = Range::pos(crate::limits::MAX_DURATION_S, "s");
 const SEG_RATE: Range = Range::sym(200.0, "°/s");
 const SEG_ACCEL: Range = Range::sym(200.0, "m/s²");
 const IMU_RATE: Range = Range::closed(1.0, 10_000.0, "Hz");

@@ -21,7 +21,8 @@ use sins_core::tolerance::Series;
 /// (rows as dicts of the CLI's columns, {at_s, sort, runs, chi2_ratio_interval,
 /// largest_angle_rad}).
 #[pyfunction]
-#[pyo3(signature = (scenario, at_s = None, verify = false, runs = 50, sort = "horiz", jobs = None))]
+#[pyo3(signature = (scenario, at_s = None, verify = false, runs = 50, sort = "horiz", jobs = None, yes = false))]
+#[allow(clippy::too_many_arguments)]
 pub fn budget<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
@@ -30,6 +31,7 @@ pub fn budget<'py>(
     runs: usize,
     sort: &str,
     jobs: Option<&Bound<'py, PyAny>>,
+    yes: bool,
 ) -> PyResult<(Vec<Bound<'py, PyDict>>, Bound<'py, PyDict>)> {
     let scenario = args::scenario(scenario, "budget() expects")?;
     let cfg = scenario.inner.to_sim_config();
@@ -39,6 +41,8 @@ pub fn budget<'py>(
     check_at(&cfg, at_s).map_err(PyValueError::new_err)?;
     if verify {
         check_runs(runs).map_err(PyValueError::new_err)?;
+        let n = sins_core::budget::verify_run_count(&cfg, runs);
+        crate::error::check_work("budget(verify=True)", n, n as f64 * cfg.duration_s, yes)?;
     }
     let threads = args::jobs(jobs)?;
     let poll = SignalPoll::new(py)?;

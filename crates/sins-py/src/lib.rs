@@ -12,7 +12,8 @@
 //! - `mcap`: the CLI's MCAP logs (JSON or protobuf) read by the CLI's reader into NumPy
 //!   columns, and their metadata.
 //! - `args`: every Python argument checked and converted, once, naming the argument.
-//! - `error`: `sinsrot.ScenarioError`, the core's scenario error as a `ValueError`.
+//! - `error`: `sinsrot.ScenarioError`, the core's scenario error as a `ValueError`;
+//!   `sinsrot.InputLimitError` and `sinsrot.WorkLimitError`, the limits on files and work.
 //!
 //! The core's scenario errors become `sinsrot.ScenarioError` with the core's one-line
 //! message (the CLI's message without its `sinsrot: ` prefix) and its key, value and what is

@@ -16,6 +16,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use serde_json::Value;
 use sins_cli::mcap::{log_of_topics, metadata_from_bytes, TopicLog};
+use sins_core::limits::{read_bounded, InputError, InputKind};
 use std::collections::HashMap;
 
 /// One field over the messages of a topic.
@@ -204,21 +205,23 @@ fn py_column<'py>(py: Python<'py>, c: Column, n: usize) -> PyResult<Bound<'py, P
     })
 }
 
-/// The file at `path`, read and decoded with the GIL released: an unreadable file is the
-/// `OSError` Python gives for it, a file that is not a complete MCAP log a `ValueError`.
+/// The file at `path`, read (by the bounded reader) and decoded with the GIL released: an
+/// unreadable file is the `OSError` Python gives for it, a device, a directory or a pipe
+/// past its cap `sinsrot.InputLimitError`, a file that is not a complete MCAP log a
+/// `ValueError`.
 fn read<T: Send>(
     py: Python<'_>,
     path: &str,
     f: impl FnOnce(&[u8], &str) -> Result<T, sins_cli::error::CliError> + Send,
 ) -> PyResult<T> {
-    let r = py.detach(|| -> Result<Result<T, String>, std::io::Error> {
-        let bytes = std::fs::read(path)?;
+    let r = py.detach(|| -> Result<Result<T, String>, InputError> {
+        let bytes = read_bounded(std::path::Path::new(path), InputKind::Mcap)?;
         Ok(f(&bytes, path).map_err(|e| e.message))
     });
     match r {
         Ok(Ok(t)) => Ok(t),
         Ok(Err(message)) => Err(PyValueError::new_err(message)),
-        Err(e) => Err(e.into()),
+        Err(e) => Err(crate::error::input_error(e)),
     }
 }
 
@@ -234,7 +237,9 @@ pub fn read_mcap<'py>(
     path: &str,
     topics: Option<Vec<String>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let bytes = py.detach(|| std::fs::read(path)).map_err(PyErr::from)?;
+    let bytes = py
+        .detach(|| read_bounded(std::path::Path::new(path), InputKind::Mcap))
+        .map_err(crate::error::input_error)?;
     let decode = |wanted: &[&str]| -> PyResult<Vec<TopicLog>> {
         py.detach(|| log_of_topics(&bytes, path, Some(wanted)))
             .map_err(|e| PyValueError::new_err(e.message))

@@ -5,7 +5,8 @@ use crate::error::scenario_error;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyType};
-use sins_core::scenario::{Scenario, Shipped};
+use sins_core::limits::{read_bounded_to_string, InputKind};
+use sins_core::scenario::{Scenario, ScenarioError, Shipped};
 use std::hash::{Hash, Hasher};
 use std::path::PathBuf;
 
@@ -44,10 +45,18 @@ type Reduced<'py> = (Bound<'py, PyAny>, (String, Option<String>));
 impl PyScenario {
     /// Reads and validates a scenario file (TOML). The label is the file stem, as for
     /// `sinsrot run FILE`. Raises `sinsrot.ScenarioError` (a ValueError) with the CLI's
-    /// message, which names the file, the key, the value and what is allowed.
+    /// message, which names the file, the key, the value and what is allowed;
+    /// `sinsrot.InputLimitError` (a ValueError) for a file past `MAX_SCENARIO_BYTES`, a
+    /// device or a directory.
     #[staticmethod]
     fn from_file(path: PathBuf) -> PyResult<Self> {
-        let inner = Scenario::from_file(&path).map_err(scenario_error)?;
+        // Read once (a pipe can be read only once), within MAX_SCENARIO_BYTES.
+        let text = match read_bounded_to_string(&path, InputKind::Scenario) {
+            Ok(text) => text,
+            Err(e) if e.limit().is_some() => return Err(crate::error::input_error(e)),
+            Err(e) => return Err(scenario_error(ScenarioError::input(&e))),
+        };
+        let inner = Scenario::from_toml_str(&text).map_err(|e| scenario_error(e.in_file(&path)))?;
         let label = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())

@@ -17,7 +17,7 @@ use std::sync::mpsc;
 use std::time::Duration;
 
 /// Most Monte Carlo runs per combination (the CLI's `--runs` range).
-const MAX_RUNS_PER_COMBINATION: i64 = 10_000;
+const MAX_RUNS_PER_COMBINATION: i64 = sins_core::limits::MAX_RUNS_PER_COMBINATION as i64;
 
 /// Angle triples, °, for the scenario key `key`, each read by the scenario reader (which
 /// checks their length and range) and taken back with `get`.
@@ -85,7 +85,7 @@ pub struct SweepPlan {
 #[pyo3(signature = (
     *, gyro, tilt, tilt_sf, motion, rate_dps, duration_s, runs, seed, overrides,
     mode, structure, imu_rate_hz, scenario, jobs = None, analytic = None, vary = None,
-    scheme = None
+    scheme = None, yes = false
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan_sweep(
@@ -106,6 +106,7 @@ pub fn plan_sweep(
     analytic: Option<&Bound<'_, PyAny>>,
     vary: Option<&Bound<'_, PyAny>>,
     scheme: Option<&Bound<'_, PyAny>>,
+    yes: bool,
 ) -> PyResult<SweepPlan> {
     let analytic = args::flag("analytic", analytic)?;
     let motion = args::words("motion", motion)?;
@@ -217,6 +218,12 @@ pub fn plan_sweep(
     for r in &planned {
         check_steps(&r.scenario)?;
     }
+    crate::error::check_work(
+        "sweep()",
+        planned.len(),
+        planned.iter().map(|r| r.scenario.duration_s).sum(),
+        yes,
+    )?;
     Ok(SweepPlan {
         runs: planned,
         jobs,

@@ -55,12 +55,13 @@ pub(crate) fn parallel<T: Send>(
 /// `key`, `sign` (+1, −1, NaN), `tolerance_arcsec` and `simulated` (NaN where the
 /// budget is not reached up to the residuals' range) and `simulated_over_budget`.
 #[pyfunction]
-#[pyo3(signature = (scenario, budget, jobs = None))]
+#[pyo3(signature = (scenario, budget, jobs = None, yes = false))]
 pub fn tolerance<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
     budget: &str,
     jobs: Option<&Bound<'py, PyAny>>,
+    yes: bool,
 ) -> PyResult<(Vec<Bound<'py, PyDict>>, Bound<'py, PyDict>)> {
     let scenario = args::scenario(scenario, "tolerance() expects")?;
     let budget =
@@ -68,6 +69,8 @@ pub fn tolerance<'py>(
     let cfg = scenario.inner.to_sim_config();
     check(&cfg).map_err(PyValueError::new_err)?;
     sins_core::limits::checked_steps(&scenario.inner).map_err(PyValueError::new_err)?;
+    let runs = sins_core::tolerance::run_count(&cfg);
+    crate::error::check_work("tolerance()", runs, runs as f64 * cfg.duration_s, yes)?;
     let threads = args::jobs(jobs)?;
     let poll = SignalPoll::new(py)?;
     let result = py.detach(|| {

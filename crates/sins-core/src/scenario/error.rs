@@ -96,7 +96,7 @@ impl ScenarioError {
 
     /// A scenario file the bounded reader refused or could not read; `allowed` holds the
     /// reason (for a limit: the limit and the flag that raises it).
-    pub(crate) fn input(e: &crate::limits::InputError) -> Self {
+    pub fn input(e: &crate::limits::InputError) -> Self {
         Self {
             file: Some(e.path().to_path_buf()),
             key: String::new(),
@@ -192,7 +192,7 @@ impl ScenarioError {
     }
 
     /// The same error, attributed to `path`.
-    pub(crate) fn in_file(mut self, path: &std::path::Path) -> Self {
+    pub fn in_file(mut self, path: &std::path::Path) -> Self {
         self.file = Some(path.to_path_buf());
         self
     }

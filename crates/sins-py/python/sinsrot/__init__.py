@@ -27,21 +27,27 @@ A scenario key or argument value that the engine does not allow raises
 :class:`ScenarioError`, a ``ValueError`` with the message the CLI prints (without its
 ``sinsrot: `` prefix), which names the key, the value and what is allowed; the three are its
 attributes ``key``, ``value`` and ``allowed``. The engine's other refusals (run limits) are
-``ValueError``; an argument of the wrong kind is a ``TypeError`` naming it.
+``ValueError``; an argument of the wrong kind is a ``TypeError`` naming it. A file past the
+limit of its kind (a scenario file past 4 MiB, an MCAP log from a pipe past 32 MiB), a device
+or a directory raises :class:`InputLimitError`, and work above 1,000 runs or 1,000 simulated
+run-hours without ``yes=True`` :class:`WorkLimitError`, both ``ValueError`` subclasses naming
+the limit (docs/limits.md).
 """
 
 from . import equivalent
 from ._budget import budget
-from ._core import Scenario, ScenarioError, __version__
+from ._core import InputLimitError, Scenario, ScenarioError, WorkLimitError, __version__
 from ._mcap import read_mcap, read_mcap_metadata
 from ._run import Result, predict, prediction_columns, run, series_columns
 from ._sweep import sweep
 from ._tolerance import tolerance
 
 __all__ = [
+    "InputLimitError",
     "Result",
     "Scenario",
     "ScenarioError",
+    "WorkLimitError",
     "__version__",
     "budget",
     "equivalent",

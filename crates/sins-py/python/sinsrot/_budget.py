@@ -26,6 +26,7 @@ def budget(
     runs: int = DEFAULT_RUNS,
     jobs: Optional[int] = None,
     sort: str = "horiz",
+    yes: bool = False,
     **set: Any,
 ) -> Union["pandas.DataFrame", Dict[str, np.ndarray]]:
     """What each error source of ``scenario``, taken alone, contributes to each error, as
@@ -47,6 +48,8 @@ def budget(
         jobs: threads for ``verify`` (default: all cores); results do not depend on it.
         sort: the quantity the rows are sorted by (``horiz``, ``heading``, … or
             ``horiz_err_m``).
+        yes: with ``verify``, start even above 1,000 simulations or 1,000 simulated
+            run-hours (``--yes``).
         **set: scenario overrides, ``{dotted key: value}`` as
             :meth:`Scenario.with_overrides` (``budget(s, **{"nav.mode": "physical"})``).
 
@@ -62,12 +65,14 @@ def budget(
         ValueError: an unknown ``sort``, ``at_s`` outside the run, ``runs`` < 2 with
             ``verify``, a bad override (each message names the key, the value and what is
             allowed, as the CLI's).
+        WorkLimitError: ``verify`` above 1,000 simulations or 1,000 simulated run-hours
+            without ``yes=True`` (a ``ValueError``; nothing was started).
         TypeError: ``scenario`` is not a :class:`Scenario`.
         KeyboardInterrupt: Ctrl-C.
     """
     if set:
         scenario = scenario.with_overrides(set)
-    rows, meta = _core.budget(scenario, at_s, verify, runs, sort, jobs)
+    rows, meta = _core.budget(scenario, at_s, verify, runs, sort, jobs, yes)
     columns = _columns(rows)
     try:
         import pandas as pd

@@ -11,7 +11,9 @@ __all__ = [
     "MAX_STEPS_PER_RUN",
     "MAX_LOGGED_PER_RUN",
     "MAX_RUNS",
+    "InputLimitError",
     "ScenarioError",
+    "WorkLimitError",
     "Scenario",
     "SweepPlan",
     "run",
@@ -62,6 +64,25 @@ class ScenarioError(ValueError):
     """The offending value in TOML syntax, or None."""
     allowed: str
     """What is allowed (for an unreadable file or a syntax error, the reason)."""
+
+class InputLimitError(ValueError):
+    """A file past the limit of its kind, or a device or directory refused by type; the
+    message names the file, the limit and the flag that raises it."""
+
+    path: str
+    """The file."""
+    limit: str
+    """The limit's name in ``sins_core::limits`` (``MAX_SCENARIO_BYTES``, …)."""
+
+class WorkLimitError(ValueError):
+    """Work above 1,000 runs or 1,000 simulated run-hours without ``yes=True``."""
+
+    limit: str
+    """``MAX_RUNS_WITHOUT_YES`` or ``MAX_RUN_HOURS_WITHOUT_YES``."""
+    runs: int
+    """The runs the call would start."""
+    run_hours: float
+    """Their simulated hours."""
 
 @final
 class Scenario:
@@ -158,6 +179,7 @@ def plan_sweep(
     analytic: Optional[Any] = None,
     vary: Optional[Any] = None,
     scheme: Optional[Any] = None,
+    yes: bool = False,
 ) -> SweepPlan:
     """Checks and converts the arguments of ``sinsrot.sweep`` and expands the sweep in the
     core."""
@@ -230,7 +252,7 @@ def eq_scheme_cycle_scale_misalignment(
     max_accel_dps2: Optional[float] = None,
 ) -> np.ndarray: ...
 def tolerance(
-    scenario: Scenario, budget: str, jobs: Optional[Any] = None
+    scenario: Scenario, budget: str, jobs: Optional[Any] = None, yes: bool = False
 ) -> Tuple[List[Dict[str, Any]], Dict[str, Any]]:
     """Calibration tolerances: (rows, {budget and baseline})."""
 
@@ -241,6 +263,7 @@ def budget(
     runs: int = 50,
     sort: str = "horiz",
     jobs: Optional[Any] = None,
+    yes: bool = False,
 ) -> Tuple[List[Dict[str, Any]], Dict[str, Any]]:
     """The error budget: (rows, {at_s, sort, runs, chi2_ratio_interval, largest_angle_rad})."""
 

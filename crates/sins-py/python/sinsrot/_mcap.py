@@ -60,6 +60,8 @@ def read_mcap(
         ValueError: the file is not a complete MCAP file, a channel's messages are neither
             JSON nor protobuf with their descriptor set, or a topic of ``topics`` is not in
             the file.
+        InputLimitError: a device or a directory, or a pipe past ``MAX_PIPED_MCAP_BYTES``
+            (a ``ValueError`` naming the limit; a regular file is read to its length).
         OSError: the file cannot be read.
     """
     if isinstance(topics, str):
@@ -78,6 +80,7 @@ def read_mcap_metadata(path: PathLike) -> Dict[str, Dict[str, str]]:
 
     Raises:
         ValueError: the file is not a complete MCAP file.
+        InputLimitError: as :func:`read_mcap`.
         OSError: the file cannot be read.
     """
     out: Dict[str, Dict[str, str]] = _core.read_mcap_metadata(os.fspath(path))

@@ -86,6 +86,7 @@ def sweep(
     analytic: bool = False,
     vary: Optional[Mapping[str, Sequence[Any]]] = None,
     scheme: Union[str, Sequence[str], None] = None,
+    yes: bool = False,
 ) -> Union["pandas.DataFrame", Dict[str, np.ndarray]]:
     """The Cartesian product of parameter lists, each run with its coincident-frame twin.
 
@@ -139,6 +140,8 @@ def sweep(
             repeated. A key varied twice, also set by ``overrides`` or by a list given here
             (e.g. ``imu.gyro.bias_dph`` beside ``gyro``), ``seed``, or an empty list of
             values is refused.
+        yes: start even above 1,000 runs or 1,000 simulated run-hours (``--yes``; a
+            typo that multiplies a sweep would otherwise start days of work unseen).
 
     Returns:
         One row per run in expansion order, columns in the order of the CLI's
@@ -158,6 +161,8 @@ def sweep(
             key that is unknown, varied twice or set elsewhere, or has no values).
         ValueError: more than 10⁵ runs, a run beyond the IMU-sample limit, or both
             ``motion`` and ``scenario``.
+        WorkLimitError: above 1,000 runs or 1,000 simulated run-hours without
+            ``yes=True`` (a ``ValueError``; nothing was started).
         TypeError: an argument of the wrong kind (a str where numbers go, ``analytic`` not
             a bool), naming it.
         KeyboardInterrupt: Ctrl-C during a local sweep (every thread stops).
@@ -187,6 +192,7 @@ def sweep(
         analytic=analytic,
         vary=vary,
         scheme=scheme,
+        yes=yes,
     )
     return _table(plan.run() if client is None else _sweep_on(client, plan))
 

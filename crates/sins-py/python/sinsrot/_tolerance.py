@@ -17,7 +17,7 @@ __all__ = ["tolerance"]
 
 
 def tolerance(
-    scenario: Scenario, budget: str, *, jobs: Optional[int] = None
+    scenario: Scenario, budget: str, *, jobs: Optional[int] = None, yes: bool = False
 ) -> Union["pandas.DataFrame", Dict[str, np.ndarray]]:
     """How well must each angle of the turntable be calibrated, as ``sinsrot tolerance``.
 
@@ -35,6 +35,8 @@ def tolerance(
         budget: ``"<q>_err_<unit>=MAX"`` bounds the largest |cost| over the run,
             ``"final_<q>_err_<unit>=MAX"`` the one at the end (e.g. ``"heading_err_deg=0.05"``).
         jobs: threads (default: all cores); results do not depend on it.
+        yes: start even above 1,000 runs or 1,000 simulated run-hours (the predictions
+            and simulations of a long run can pass them; ``--yes``).
 
     Returns:
         One row per angle (10 on a single-axis table, 14 on a dual-axis one), then
@@ -51,10 +53,12 @@ def tolerance(
         ValueError: a budget that is not ``KEY=MAX`` with a known quantity that has a maximum
             and a finite bound > 0, a scenario not in the physical mode, a run too long (each
             message names the key, the value and what is allowed, as the CLI's).
+        WorkLimitError: above 1,000 runs or 1,000 simulated run-hours without
+            ``yes=True`` (a ``ValueError``; nothing was started).
         TypeError: ``scenario`` is not a :class:`Scenario`, ``jobs`` not an integer.
         KeyboardInterrupt: Ctrl-C.
     """
-    rows, meta = _core.tolerance(scenario, budget, jobs)
+    rows, meta = _core.tolerance(scenario, budget, jobs, yes)
     columns = _columns(rows)
     try:
         import pandas as pd

@@ -14,6 +14,10 @@
 //! same README whose preceding prose names it in backticks (`` `rec.toml` ``). The shown
 //! output decides the exit status: a single line `sinsrot: …` is an error example (bad
 //! input, which the project answers with status 2), anything else must exit 0.
+//!
+//! The lines whose numbers depend on the machine's speed, the announcement of big work
+//! (`sinsrot: sweep: 2 runs, …, about 3 s of wall time …`) and the plain progress lines
+//! (`sins_cli::work::is_timing_line`), are left out of what is compared.
 
 use std::path::{Path, PathBuf};
 
@@ -274,6 +278,11 @@ fn check(shown: &Shown) -> Result<(), String> {
         .status()
         .expect("run sinsrot");
     let printed = std::fs::read_to_string(&log).expect("read the output file");
+    // Without the lines that depend on the machine's speed (see the module doc).
+    let printed: String = printed
+        .split_inclusive('\n')
+        .filter(|l| !sins_cli::work::is_timing_line(l.trim_end_matches('\n')))
+        .collect();
     let code = status.code().unwrap_or(-1);
 
     let mut problems = Vec::new();

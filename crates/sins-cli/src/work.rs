@@ -91,6 +91,28 @@ pub fn duration_text(s: f64) -> String {
     }
 }
 
+/// Whether `line` (as printed on stderr) is one of this module's lines, whose numbers depend
+/// on the machine's speed: the announcement and the plain progress lines. (A test that
+/// compares a command's whole output with the one a document shows leaves them out.)
+pub fn is_timing_line(line: &str) -> bool {
+    let Some(rest) = line.strip_prefix("sinsrot: ") else {
+        return false;
+    };
+    ["sweep: ", "budget --verify: ", "tolerance: "]
+        .iter()
+        .filter_map(|w| rest.strip_prefix(w))
+        .any(|r| {
+            let count = r.split(' ').next().unwrap_or("");
+            let numeric = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+            let announced = numeric(count) && r.contains(" runs, ") && r.contains("of wall time");
+            let progress = count
+                .split_once('/')
+                .is_some_and(|(d, t)| numeric(d) && numeric(t))
+                && r.contains(" runs done, ");
+            announced || progress
+        })
+}
+
 /// Wall seconds per simulated second of a representative run, and the simulated seconds of
 /// the slice that measured it: `slice(s)` simulates the first `s` seconds of the run, in
 /// slices of 10 s, then 4× longer, until one takes 50 ms of wall time or reaches
@@ -302,5 +324,13 @@ mod tests {
             .contains("2 runs, 1.0 simulated run-hours"));
         assert_eq!(duration_text(30.0), "30 s");
         assert_eq!(duration_text(7200.0), "2.0 h");
+        assert!(is_timing_line(&format!("sinsrot: {}", work(3, 1.0).line())));
+        assert!(is_timing_line(
+            "sinsrot: sweep: 12/6000 runs done, 10 s elapsed, about 1.2 h left"
+        ));
+        assert!(!is_timing_line("sinsrot: sweep: bad value"));
+        assert!(!is_timing_line(
+            "sweep: 2 runs, 1 simulated run-hours, about 1 s of wall time"
+        ));
     }
 }

@@ -52,7 +52,7 @@ pub fn scheme_flag_overrides(
     };
     let text = read_bounded_to_string(path, InputKind::SchemeFile).map_err(|e| {
         let mut err = CliError::from(e);
-        err.message = format!("--scheme-file {err}");
+        err.message = format!("--scheme-file: {err}");
         err
     })?;
     Ok(sins_core::scenario::scheme_file_overrides(&text, path)?)

@@ -49,9 +49,10 @@ impl PyScenario {
     /// `sinsrot.InputLimitError` (a ValueError) for a file past `MAX_SCENARIO_BYTES`, a
     /// device or a directory.
     #[staticmethod]
-    fn from_file(path: PathBuf) -> PyResult<Self> {
-        // Read once (a pipe can be read only once), within MAX_SCENARIO_BYTES.
-        let text = match read_bounded_to_string(&path, InputKind::Scenario) {
+    fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        // Read once (a pipe can be read only once), within MAX_SCENARIO_BYTES, with the GIL
+        // released (a FIFO waits for its writer, which may be another Python thread).
+        let text = match py.detach(|| read_bounded_to_string(&path, InputKind::Scenario)) {
             Ok(text) => text,
             Err(e) if e.limit().is_some() => return Err(crate::error::input_error(e)),
             Err(e) => return Err(scenario_error(ScenarioError::input(&e))),

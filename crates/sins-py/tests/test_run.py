@@ -244,7 +244,7 @@ INTERRUPTED = {
     "sweep": """
         print("started", flush=True)
         sinsrot.sweep(motion="air", gyro=[0.1, 0.2, 0.3], tilt=[1.2, 1.3, 1.5],
-                      duration_s=2000000)
+                      duration_s=2000000, yes=True)
     """,
 }
 

@@ -119,8 +119,8 @@ pub fn sweep(a: &SweepArgs) -> Result<i32, CliError> {
         encoding: a.log.mcap_encoding,
     };
     let runs = plan(&spec, &opts)?;
-    announce_sweep(&runs, &opts, a.yes)?;
-    let Some(result) = execute_runs(&spec, runs, &opts)? else {
+    let announce = |todo: &[&RunSpec]| announce_sweep(todo, &opts, a.yes);
+    let Some(result) = execute_runs(&spec, runs, &opts, Some(&announce))? else {
         return Ok(EXIT_INTERRUPTED);
     };
     let table = table_rows(&result);
@@ -151,10 +151,11 @@ pub fn plan(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Vec<RunSpec>, CliE
     Ok(runs)
 }
 
-/// Announces the sweep's runs, run-hours and estimated wall time (calibrated on a slice of
-/// its first run with its twin, see [`crate::work`]); above the thresholds it needs `yes`.
-pub fn announce_sweep(runs: &[RunSpec], o: &SweepOptions<'_>, yes: bool) -> Result<(), CliError> {
-    let Some(first) = runs.first() else {
+/// Announces the sweep's runs to do, their run-hours and the estimated wall time
+/// (calibrated on a slice of the first with its twin, see [`crate::work`]); above the
+/// thresholds it needs `yes`.
+pub fn announce_sweep(runs: &[&RunSpec], o: &SweepOptions<'_>, yes: bool) -> Result<(), CliError> {
+    let Some(&first) = runs.first() else {
         return Ok(());
     };
     let options = Options {
@@ -181,15 +182,24 @@ pub fn announce_sweep(runs: &[RunSpec], o: &SweepOptions<'_>, yes: bool) -> Resu
 /// Expands and runs a sweep, writing `summary.csv`, `summary.json` and `runs/`; `Ok(None)`
 /// after Ctrl-C (finished runs keep their files; nothing that looks complete is written).
 pub fn execute(spec: &SweepSpec, o: &SweepOptions<'_>) -> Result<Option<SweepResult>, CliError> {
-    execute_runs(spec, plan(spec, o)?, o)
+    execute_runs(spec, plan(spec, o)?, o, None)
 }
 
-/// [`execute`] of the runs [`plan`] gave.
+/// The announcement of a sweep's runs to do, which may refuse them ([`announce_sweep`]).
+pub type Announce<'a> = &'a dyn Fn(&[&RunSpec]) -> Result<(), CliError>;
+
+/// [`execute`] of the runs [`plan`] gave; `announce` (if any) is called before anything is
+/// written, or with `--resume` once the finished runs are read back and checked, with the
+/// runs still to do.
 pub fn execute_runs(
     spec: &SweepSpec,
     runs: Vec<RunSpec>,
     o: &SweepOptions<'_>,
+    announce: Option<Announce<'_>>,
 ) -> Result<Option<SweepResult>, CliError> {
+    if let (Some(f), false) = (announce, o.existing == Existing::Resume) {
+        f(&runs.iter().collect::<Vec<_>>())?;
+    }
     prepare_dir(o.out, o.existing)?;
     let runs_dir = o.out.join("runs");
     std::fs::create_dir_all(&runs_dir).map_err(|e| CliError::write(&runs_dir, &e))?;
@@ -203,6 +213,15 @@ pub fn execute_runs(
         }
         check_resumed_rows(&done, o.analytic, &runs_dir)?;
         check_resumed_vary(&done, &runs, &runs_dir)?;
+        if let Some(f) = announce {
+            let todo: Vec<&RunSpec> = runs
+                .iter()
+                .zip(&done)
+                .filter(|(_, d)| d.is_none())
+                .map(|(r, _)| r)
+                .collect();
+            f(&todo)?;
+        }
     }
     let bar = crate::work::Progress::new(
         "sweep",

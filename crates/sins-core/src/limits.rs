@@ -9,7 +9,6 @@
 //! and the flag that raises it (`--max-input-mib`), holding nothing beyond the cap. The CLI
 //! and the Python package both enforce them.
 
-use crate::scenario::Scenario;
 pub use crate::scheme::{MAX_TABLE_ACCEL_DPS2, MAX_TABLE_RATE_DPS};
 use std::fmt;
 use std::fs::File;
@@ -633,14 +632,26 @@ pub fn read_bounded_to_string(path: &Path, kind: InputKind) -> Result<String, In
     })
 }
 
+/// What [`checked_steps`] reads of a run (the scenario implements it; a trait, so that this
+/// module, which the scenario reader uses, does not import the scenario back).
+pub trait RunSize {
+    /// The run's IMU intervals.
+    fn imu_steps(&self) -> u64;
+    /// Its `duration_s`.
+    fn run_duration_s(&self) -> f64;
+    /// Its `imu.rate_hz`.
+    fn imu_rate_hz(&self) -> f64;
+}
+
 /// The number of IMU intervals of `s`, or the one-line message (naming the keys) of a run
 /// beyond [`MAX_STEPS_PER_RUN`].
-pub fn checked_steps(s: &Scenario) -> Result<u64, String> {
-    let steps = s.to_sim_config().steps();
+pub fn checked_steps(s: &impl RunSize) -> Result<u64, String> {
+    let steps = s.imu_steps();
     if steps > MAX_STEPS_PER_RUN {
         return Err(format!(
             "duration_s × imu.rate_hz = {} × {} = {steps} IMU samples: more than the limit of {MAX_STEPS_PER_RUN} per run",
-            s.duration_s, s.imu.rate_hz
+            s.run_duration_s(),
+            s.imu_rate_hz()
         ));
     }
     Ok(steps)
@@ -649,18 +660,6 @@ pub fn checked_steps(s: &Scenario) -> Result<u64, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Every preset, a bounded acceleration and a schedule on an accelerating table are
-    /// simulable: the engine drives both axes and accelerating profiles.
-    #[test]
-    fn every_scheme_is_simulable() {
-        let sc = |t: &str| Scenario::from_toml_str(&format!("[turntable]\n{t}")).unwrap();
-        for p in crate::scheme::SchemePreset::ALL {
-            let text = format!("scheme = \"{p}\"\nstructure = \"traditional\"\nmax_accel_dps2 = 2");
-            assert!(checked_steps(&sc(&text)).is_ok(), "{text}");
-        }
-        assert!(checked_steps(&sc("schedule = \"continuous\"\nmax_accel_dps2 = 2")).is_ok());
-    }
 
     fn temp(name: &str, bytes: &[u8]) -> PathBuf {
         let dir = std::env::temp_dir().join(format!("sins-limits-{}", std::process::id()));

@@ -498,6 +498,18 @@ impl Default for NavSpec {
     }
 }
 
+impl crate::limits::RunSize for Scenario {
+    fn imu_steps(&self) -> u64 {
+        self.to_sim_config().steps()
+    }
+    fn run_duration_s(&self) -> f64 {
+        self.duration_s
+    }
+    fn imu_rate_hz(&self) -> f64 {
+        self.imu.rate_hz
+    }
+}
+
 impl Default for Scenario {
     /// The scenario of an empty file: every key at its default.
     fn default() -> Self {

@@ -1472,3 +1472,16 @@ fn bad_schemes_name_their_key() {
         "\"z\"",
     );
 }
+
+/// Every preset, a bounded acceleration and a schedule on an accelerating table are
+/// simulable: the engine drives both axes and accelerating profiles.
+#[test]
+fn every_scheme_is_simulable() {
+    use crate::limits::checked_steps;
+    let sc = |t: &str| Scenario::from_toml_str(&format!("[turntable]\n{t}")).unwrap();
+    for p in crate::scheme::SchemePreset::ALL {
+        let text = format!("scheme = \"{p}\"\nstructure = \"traditional\"\nmax_accel_dps2 = 2");
+        assert!(checked_steps(&sc(&text)).is_ok(), "{text}");
+    }
+    assert!(checked_steps(&sc("schedule = \"continuous\"\nmax_accel_dps2 = 2")).is_ok());
+}

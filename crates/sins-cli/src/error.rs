@@ -58,6 +58,25 @@ impl From<sins_mcap::Error> for CliError {
         match e.kind {
             sins_mcap::ErrorKind::Usage => Self::usage(e.message),
             sins_mcap::ErrorKind::Failure => Self::failure(e.message),
+            sins_mcap::ErrorKind::Interrupted => Self {
+                code: EXIT_INTERRUPTED,
+                message: e.message,
+            },
+        }
+    }
+}
+
+impl From<sins_core::limits::InputError> for CliError {
+    /// A refused or unreadable input is a user error (exit 2), naming the file and, for a
+    /// limit, the limit and `--max-input-mib`; an interrupted wait for a FIFO's writer
+    /// exits as Ctrl-C does.
+    fn from(e: sins_core::limits::InputError) -> Self {
+        match e {
+            sins_core::limits::InputError::Interrupted { .. } => Self {
+                code: EXIT_INTERRUPTED,
+                message: e.to_string(),
+            },
+            _ => Self::usage(e.to_string()),
         }
     }
 }

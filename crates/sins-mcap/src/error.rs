@@ -10,6 +10,8 @@ pub enum ErrorKind {
     Usage,
     /// Not the user's: a write that failed, a writer thread that died.
     Failure,
+    /// The user's Ctrl-C, while the reader waited for a FIFO's writer.
+    Interrupted,
 }
 
 /// An error of the log, with a message naming the file and what is wrong.
@@ -56,3 +58,18 @@ impl fmt::Display for Error {
 }
 
 impl std::error::Error for Error {}
+
+impl From<sins_core::limits::InputError> for Error {
+    /// A refused or unreadable input file is the user's error (it names the file and, for a
+    /// limit, the limit and the flag that raises it); an interrupted wait is its own kind.
+    fn from(e: sins_core::limits::InputError) -> Self {
+        let kind = match e {
+            sins_core::limits::InputError::Interrupted { .. } => ErrorKind::Interrupted,
+            _ => ErrorKind::Usage,
+        };
+        Self {
+            kind,
+            message: e.to_string(),
+        }
+    }
+}

@@ -9,7 +9,7 @@
 //! complete MCAP file of JSON or protobuf messages; they do not panic.
 
 use crate::channels::PROTOBUF_ENCODING;
-use crate::error::Error as CliError;
+use crate::error::Error;
 use mcap::records::{op, Record};
 use mcap::sans_io::{LinearReadEvent, LinearReaderOptions};
 use mcap::McapError;
@@ -18,7 +18,6 @@ use prost_reflect::{
 };
 use serde_json::{Map, Value};
 use std::collections::{BTreeMap, HashMap};
-use std::fs;
 use std::path::Path;
 
 /// Every message of a log by topic: topic → (log time in seconds, message as JSON), in
@@ -48,31 +47,33 @@ pub struct TopicLog {
 /// sets no bound there and allocates what a corrupt length declares: exabytes, an abort).
 const MAX_RECORD_BYTES: usize = 64 << 20;
 
-/// The whole file at `path`; an unreadable file is a usage error naming it.
-fn read_file(path: &Path) -> Result<Vec<u8>, CliError> {
-    fs::read(path).map_err(|e| CliError::read(path, &e))
+/// The whole file at `path`, read by the bounded reader (a regular file to its length, a
+/// pipe within `MAX_PIPED_MCAP_BYTES`, a device or directory refused); a refused or
+/// unreadable file is a usage error naming it.
+fn read_file(path: &Path) -> Result<Vec<u8>, Error> {
+    sins_core::limits::read_bounded(path, sins_core::limits::InputKind::Mcap).map_err(Error::from)
 }
 
 /// A usage error unless `bytes` starts like an MCAP file.
-fn check_magic(bytes: &[u8], name: &str) -> Result<(), CliError> {
+fn check_magic(bytes: &[u8], name: &str) -> Result<(), Error> {
     if bytes.starts_with(mcap::MAGIC) {
         Ok(())
     } else {
-        Err(CliError::usage(format!(
+        Err(Error::usage(format!(
             "`{name}` is not a complete MCAP file: it does not begin with the MCAP magic bytes"
         )))
     }
 }
 
-fn invalid(name: &str, e: McapError) -> CliError {
-    CliError::usage(format!("`{name}` is not a complete MCAP file: {e}"))
+fn invalid(name: &str, e: McapError) -> Error {
+    Error::usage(format!("`{name}` is not a complete MCAP file: {e}"))
 }
 
 /// Every message of an MCAP file written by [`McapSink`](super::McapSink), by topic (see
 /// [`Topics`]). The file is read whole. A file that is not MCAP, is incomplete, or has a
 /// message that is neither JSON nor protobuf with its descriptor set is a usage error
 /// naming it.
-pub fn read_topics(path: &Path) -> Result<Topics, CliError> {
+pub fn read_topics(path: &Path) -> Result<Topics, Error> {
     topics_from_bytes(&read_file(path)?, &path.display().to_string())
 }
 
@@ -80,7 +81,7 @@ pub fn read_topics(path: &Path) -> Result<Topics, CliError> {
 /// file is checked as by [`read_topics`]): `sinsrot plot` reads `/errors` and `/analytic`
 /// of a log whose other channels hold seven messages in eight, which decoded whole took
 /// 0.9 GB for a 1 h log.
-pub fn read_topics_of(path: &Path, wanted: &[&str]) -> Result<Topics, CliError> {
+pub fn read_topics_of(path: &Path, wanted: &[&str]) -> Result<Topics, Error> {
     topics_of_log(log_of_topics(
         &read_file(path)?,
         &path.display().to_string(),
@@ -91,12 +92,12 @@ pub fn read_topics_of(path: &Path, wanted: &[&str]) -> Result<Topics, CliError> 
 /// [`read_topics`] of a log held in memory; `name` names it in errors. Any bytes are
 /// accepted: what is not a complete MCAP file of JSON or protobuf messages is an error, not
 /// a panic.
-pub fn topics_from_bytes(bytes: &[u8], name: &str) -> Result<Topics, CliError> {
+pub fn topics_from_bytes(bytes: &[u8], name: &str) -> Result<Topics, Error> {
     topics_of_log(log_from_bytes(bytes, name)?)
 }
 
 /// The topics with messages of a log, their times in seconds.
-fn topics_of_log(log: Vec<TopicLog>) -> Result<Topics, CliError> {
+fn topics_of_log(log: Vec<TopicLog>) -> Result<Topics, Error> {
     Ok(log
         .into_iter()
         .filter(|t| !t.messages.is_empty())
@@ -113,7 +114,7 @@ fn topics_of_log(log: Vec<TopicLog>) -> Result<Topics, CliError> {
 
 /// Every topic of an MCAP file (see [`TopicLog`]), in the order of their first channel's
 /// id, a topic without messages included. Errors as [`read_topics`].
-pub fn read_log(path: &Path) -> Result<Vec<TopicLog>, CliError> {
+pub fn read_log(path: &Path) -> Result<Vec<TopicLog>, Error> {
     log_from_bytes(&read_file(path)?, &path.display().to_string())
 }
 
@@ -129,7 +130,7 @@ enum Decoder {
     Protobuf(MessageDescriptor),
     /// Not at all: the error a message on the channel is (a channel without messages is
     /// not an error).
-    Refuse(CliError),
+    Refuse(Error),
 }
 
 /// [`read_log`] of a log held in memory; `name` names it in errors. Any bytes are accepted.
@@ -138,7 +139,7 @@ enum Decoder {
 /// (a schema or channel redefined differently, a channel of an unknown schema, a message
 /// of an unknown channel are errors); the summary after the data end record is not
 /// re-checked.
-pub fn log_from_bytes(bytes: &[u8], name: &str) -> Result<Vec<TopicLog>, CliError> {
+pub fn log_from_bytes(bytes: &[u8], name: &str) -> Result<Vec<TopicLog>, Error> {
     log_of_topics(bytes, name, None)
 }
 
@@ -149,7 +150,7 @@ pub fn log_of_topics(
     bytes: &[u8],
     name: &str,
     wanted: Option<&[&str]>,
-) -> Result<Vec<TopicLog>, CliError> {
+) -> Result<Vec<TopicLog>, Error> {
     check_chunk_framing(bytes, name)?;
     let mut channels = mcap::read::ChannelAccumulator::default();
     let mut past_data_end = false;
@@ -216,14 +217,14 @@ pub fn log_of_topics(
                     }
                     let v = match decoder {
                         Decoder::Json => serde_json::from_slice(&data).map_err(|e| {
-                            CliError::usage(format!(
+                            Error::usage(format!(
                                 "`{name}`: a message on `{topic}` is not JSON: {e}"
                             ))
                         })?,
                         Decoder::Protobuf(message) => {
                             let m = DynamicMessage::decode(message.clone(), &data[..]).map_err(
                                 |e| {
-                                    CliError::usage(format!(
+                                    Error::usage(format!(
                                         "`{name}`: a message on `{topic}` is not a valid \
                                          protobuf `{}`: {e}",
                                         message.full_name()
@@ -259,7 +260,7 @@ fn decoder(
     channel: &mcap::Channel<'_>,
     schemas: &mut HashMap<u16, DescriptorPool>,
     name: &str,
-) -> Result<(Decoder, Vec<String>), CliError> {
+) -> Result<(Decoder, Vec<String>), Error> {
     let topic = &channel.topic;
     match channel.message_encoding.as_str() {
         MESSAGE_ENCODING => {
@@ -272,7 +273,7 @@ fn decoder(
             Ok((Decoder::Json, numbers))
         }
         PROTOBUF_ENCODING => {
-            let bad = |why: String| CliError::usage(format!("`{name}`: topic `{topic}`: {why}"));
+            let bad = |why: String| Error::usage(format!("`{name}`: topic `{topic}`: {why}"));
             let s = channel
                 .schema
                 .as_ref()
@@ -301,7 +302,7 @@ fn decoder(
                 .collect();
             Ok((Decoder::Protobuf(message), numbers))
         }
-        other => Err(CliError::usage(format!(
+        other => Err(Error::usage(format!(
             "`{name}`: topic `{topic}` has message encoding `{other}`, expected \
              `{PROTOBUF_ENCODING}` or `{MESSAGE_ENCODING}`"
         ))),
@@ -427,13 +428,13 @@ fn json_number_fields(schema: &[u8]) -> Vec<String> {
 
 /// The metadata records of an MCAP file (see [`MetadataRecords`]; a later record with the same name
 /// replaces an earlier one). A file that is not MCAP is a usage error naming it.
-pub fn read_metadata(path: &Path) -> Result<MetadataRecords, CliError> {
+pub fn read_metadata(path: &Path) -> Result<MetadataRecords, Error> {
     metadata_from_bytes(&read_file(path)?, &path.display().to_string())
 }
 
 /// [`read_metadata`] of a log held in memory; `name` names it in errors. Any bytes are
 /// accepted: what is not a complete MCAP file is an error, not a panic.
-pub fn metadata_from_bytes(bytes: &[u8], name: &str) -> Result<MetadataRecords, CliError> {
+pub fn metadata_from_bytes(bytes: &[u8], name: &str) -> Result<MetadataRecords, Error> {
     let mut out = BTreeMap::new();
     for_each_record(bytes, name, false, |opcode, body| {
         if opcode == op::METADATA {
@@ -464,8 +465,8 @@ fn for_each_record(
     bytes: &[u8],
     name: &str,
     flatten: bool,
-    mut f: impl FnMut(u8, &[u8]) -> Result<(), CliError>,
-) -> Result<(), CliError> {
+    mut f: impl FnMut(u8, &[u8]) -> Result<(), Error>,
+) -> Result<(), Error> {
     check_magic(bytes, name)?;
     let options = LinearReaderOptions::default()
         .with_record_length_limit(bytes.len().max(MAX_RECORD_BYTES))
@@ -491,7 +492,7 @@ fn for_each_record(
 /// its chunk. mcap's sans-io reader, flattening a chunk, subtracts each such record's length
 /// from what is left of the chunk unchecked (an overflow on a corrupt file), so this is
 /// checked first, on the chunks whole.
-fn check_chunk_framing(bytes: &[u8], name: &str) -> Result<(), CliError> {
+fn check_chunk_framing(bytes: &[u8], name: &str) -> Result<(), Error> {
     // Each record: opcode (1 byte), length (u64 LE), body.
     const OPCODE_LEN: usize = 9;
     for_each_record(bytes, name, false, |opcode, body| {
@@ -510,7 +511,7 @@ fn check_chunk_framing(bytes: &[u8], name: &str) -> Result<(), CliError> {
                 .map(u64::from_le_bytes)
                 .filter(|&len| len <= (rest.len() - OPCODE_LEN) as u64);
             let Some(len) = len else {
-                return Err(CliError::usage(format!(
+                return Err(Error::usage(format!(
                     "`{name}` is not a complete MCAP file: a record runs past the end of its \
                      uncompressed chunk"
                 )));

@@ -116,7 +116,7 @@ impl Range {
 // Ranges of every numeric key (`keys::KEYS` tabulates them for scenarios/README.md). Where a quantity has
 // only a natural lower bound (noise densities, turn-on σ, …) a generous upper bound catches
 // unit mistakes (a value in °/s typed into a °/h key) without limiting any real sensor.
-pub(super) const RUN_DURATION: Range = Range::pos(2_592_000.0, "s");
+pub(super) const RUN_DURATION: Range = Range::pos(crate::limits::MAX_DURATION_S, "s");
 pub(super) const LAT: Range = Range::closed(-89.0, 89.0, "°");
 pub(super) const LON: Range = Range::closed(-180.0, 180.0, "°");
 pub(super) const HEIGHT: Range = Range::closed(-1000.0, 100_000.0, "m");
@@ -124,7 +124,7 @@ pub(super) const ROLL: Range = Range::open_lo(-180.0, 180.0, "°");
 pub(super) const PITCH: Range = Range::closed(-89.0, 89.0, "°");
 pub(super) const HEADING: Range = Range::open_hi(0.0, 360.0, "°");
 pub(super) const SPEED: Range = Range::closed(0.0, 2000.0, "m/s");
-pub(super) const SEG_DURATION: Range = Range::pos(2_592_000.0, "s");
+pub(super) const SEG_DURATION: Range = Range::pos(crate::limits::MAX_DURATION_S, "s");
 pub(super) const SEG_RATE: Range = Range::sym(200.0, "°/s");
 pub(super) const SEG_ACCEL: Range = Range::sym(200.0, "m/s²");
 pub(super) const IMU_RATE: Range = Range::closed(1.0, 10_000.0, "Hz");

@@ -28,7 +28,7 @@
 //!
 //! # Memory
 //! None of it grows with the run. The probes are predicted side by side on their jobs, a
-//! stretch of [`STRETCH`] logged instants at a time (each job resumes its probe's
+//! stretch of `STRETCH` logged instants at a time (each job resumes its probe's
 //! [`PredictionRun`]), and each instant's values are folded before the next stretch. A first
 //! pass finds what is known only at the end: the linear response at its peak over the run
 //! and B at the last instant, whose directions are searched; that is all a `final_` budget
@@ -1527,10 +1527,10 @@ fn simulated_cost(
 /// does not matter: every job is independent and the results are taken in job order).
 ///
 /// The memory does not grow with the run. The probes are predicted side by side, a stretch
-/// of [`STRETCH`] instants at a time, and only what the budget reads is kept of them: a
+/// of `STRETCH` instants at a time, and only what the budget reads is kept of them: a
 /// first pass finds the directions known only at the end (the linear response at its peak,
 /// B at the last instant), which is all a `final_` budget needs; for a budget over the run, a
-/// second pass folds the search along every direction instant by instant ([`Search`]). A
+/// second pass folds the search along every direction instant by instant (`Search`). A
 /// confirmation keeps one number ([`Cost`]). The answers are, bit for bit, those of
 /// [`per_angle`] and [`Response::worst`] over the full series. `None` if `stop` asked to
 /// stop.

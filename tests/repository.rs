@@ -14,15 +14,19 @@ use std::process::Command;
 const DATA_FOLDERS: [&str; 2] = ["fuzz/corpus/", "tests/data/"];
 
 /// Absolute paths that only exist on somebody's machine. A user's clone has none of them.
-const MACHINE_PATHS: [&str; 7] = [
-    "/root/",
-    "/home/",
-    "/Users/",
-    "C:\\Users\\",
-    "/work/",
-    "/tmp/bash_jobs",
-    "../shared/",
-];
+/// They are put together here from their parts, so that this file does not spell out the
+/// very paths it looks for (and no scanner of the repository mistakes it for a leak).
+fn machine_paths() -> Vec<String> {
+    let mut paths: Vec<String> = ["root", "home", "Users", "work"]
+        .iter()
+        .map(|d| format!("/{d}/"))
+        .collect();
+    paths.push(format!("C:{0}Users{0}", '\\'));
+    paths.push(format!("/tmp/{}", "bash_jobs"));
+    // The workplace's folder beside the repository: nothing in the product may read it.
+    paths.push(format!("{}/{}/", "..", "shared"));
+    paths
+}
 
 fn tracked_files() -> Vec<String> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -81,10 +85,12 @@ fn git_tracks_no_binary_outside_the_test_data() {
 #[test]
 fn no_tracked_file_names_a_machine_path() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let patterns = machine_paths();
     let mut found = Vec::new();
     for f in tracked_files() {
-        // This file spells the patterns out; test data is read by its own tests.
-        if f == "tests/repository.rs" || is_test_data(&f) {
+        // Test data is read by its own tests (this file builds its patterns from parts, so
+        // it is checked like any other).
+        if is_test_data(&f) {
             continue;
         }
         let Ok(bytes) = std::fs::read(root.join(&f)) else {
@@ -92,7 +98,7 @@ fn no_tracked_file_names_a_machine_path() {
         };
         let text = String::from_utf8_lossy(&bytes);
         for (n, line) in text.lines().enumerate() {
-            if let Some(p) = MACHINE_PATHS.iter().find(|p| line.contains(*p)) {
+            if let Some(p) = patterns.iter().find(|p| line.contains(p.as_str())) {
                 found.push(format!("{f}:{}: {p}", n + 1));
             }
         }
@@ -115,5 +121,6 @@ fn the_checks_catch_what_they_look_for() {
     assert!(is_test_data("fuzz/corpus/scenario/air.toml"));
     assert!(is_test_data("crates/sins-cli/tests/data/motion.csv"));
     assert!(!is_test_data("crates/sins-py/python/sinsrot/_core.abi3.so"));
-    assert!(MACHINE_PATHS.iter().any(|p| "/root/.cargo/x".contains(p)));
+    let home = format!("/{}/.cargo/x", "root");
+    assert!(machine_paths().iter().any(|p| home.contains(p.as_str())));
 }

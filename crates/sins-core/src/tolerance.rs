@@ -1664,6 +1664,27 @@ mod tests {
     /// linear part turns with time (so |a| peaks before the end, in another direction than
     /// at the end): c_k(t; r) = Σᵢ sin(0.3(k+1)(i+1) + 0.7t)·rᵢ + (t/10)(r₁² + (k+1)r₀r₂/3)/10⁴,
     /// at instants t = 0..=10, for every probe of 10 angles.
+    /// The directions the search tests run along: ± every axis of the `n` angles, then 300
+    /// random unit vectors (a fixed seed, so a failure is reproducible).
+    fn test_directions(n: usize) -> Vec<Vec<f64>> {
+        let mut rng = Stream::new(7, 0);
+        let mut dirs: Vec<Vec<f64>> = (0..n)
+            .flat_map(|i| {
+                [1.0, -1.0].map(|s| {
+                    let mut v = vec![0.0; n];
+                    v[i] = s;
+                    v
+                })
+            })
+            .collect();
+        for _ in 0..300 {
+            let v: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
+            let norm = sqrt(norm2(&v));
+            dirs.push(v.iter().map(|x| x / norm).collect());
+        }
+        dirs
+    }
+
     fn synthetic_series() -> Vec<Vec<[f64; N_QUANTITIES]>> {
         probes()
             .iter()
@@ -1855,22 +1876,7 @@ mod tests {
         let series = synthetic_series();
         let mut with_nan = series.clone();
         with_nan[5][4][2] = f64::NAN;
-        let n = SINGLE_AXIS_ANGLES.len();
-        let mut rng = Stream::new(7, 0);
-        let mut dirs: Vec<Vec<f64>> = (0..n)
-            .flat_map(|i| {
-                [1.0, -1.0].map(|s| {
-                    let mut v = vec![0.0; n];
-                    v[i] = s;
-                    v
-                })
-            })
-            .collect();
-        for _ in 0..300 {
-            let v: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
-            let norm = sqrt(norm2(&v));
-            dirs.push(v.iter().map(|x| x / norm).collect());
-        }
+        let dirs = test_directions(SINGLE_AXIS_ANGLES.len());
         let (mut found, mut missed) = (0, 0);
         for s in [&series, &with_nan] {
             let full = Response::new(s);
@@ -1998,22 +2004,7 @@ mod tests {
         let series = synthetic_series();
         let mut with_nan = series.clone();
         with_nan[5][4][2] = f64::NAN;
-        let n = SINGLE_AXIS_ANGLES.len();
-        let mut rng = Stream::new(7, 0);
-        let mut dirs: Vec<Vec<f64>> = (0..n)
-            .flat_map(|i| {
-                [1.0, -1.0].map(|s| {
-                    let mut v = vec![0.0; n];
-                    v[i] = s;
-                    v
-                })
-            })
-            .collect();
-        for _ in 0..300 {
-            let v: Vec<f64> = (0..n).map(|_| rng.normal()).collect();
-            let norm = sqrt(norm2(&v));
-            dirs.push(v.iter().map(|x| x / norm).collect());
-        }
+        let dirs = test_directions(SINGLE_AXIS_ANGLES.len());
         let (mut found, mut missed, mut kept) = (0, 0, 0);
         for s in [&series, &with_nan] {
             let full = Response::new(s);

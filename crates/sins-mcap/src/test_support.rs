@@ -33,23 +33,25 @@ pub(crate) fn expected_samples(cfg: &SimConfig) -> usize {
 
 /// Runs the test scenario into `path`, returning the samples the sink was given.
 pub(crate) fn write_run(path: &Path) -> Vec<Sample> {
-    let cfg = config();
-    let mut sink = McapSink::create(path, SCENARIO, &cfg.name, false, false, &config().turntable)
-        .expect("create");
+    write_run_of(path, SCENARIO, &config())
+}
+
+/// Runs `cfg` (made from `toml`, which the log keeps as metadata) into `path`, returning the
+/// samples the sink was given.
+pub(crate) fn write_run_of(path: &Path, toml: &str, cfg: &SimConfig) -> Vec<Sample> {
+    let mut sink =
+        McapSink::create(path, toml, &cfg.name, false, false, &cfg.turntable).expect("create");
     let mut samples = Vec::new();
     {
         let mut tee = |s: &Sample| {
             sink.sample(s);
             samples.push(*s);
         };
-        run(&cfg, LOG_RATE_HZ, &mut tee);
+        run(cfg, LOG_RATE_HZ, &mut tee);
     }
     sink.finish().expect("finish");
     samples
 }
-
-/// The encodings a log is written in (protobuf only: JSON was retired).
-pub(crate) const ENCODINGS: [&str; 1] = ["protobuf"];
 
 /// The descriptor of message `name` of the log, from its channel's descriptor set.
 pub(crate) fn message_descriptor(name: &str) -> prost_reflect::MessageDescriptor {

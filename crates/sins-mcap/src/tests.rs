@@ -662,7 +662,7 @@ fn tf_of_a_dual_axis_table_is_the_gimbal_chain_with_the_outer_gimbal_between() {
     tf_is_the_chain(TILTED_DUAL, 64.0 * f64::EPSILON, 512.0 * f64::EPSILON);
 }
 
-/// Runs `toml` into a log in every encoding and checks that `/tf` is the true table's chain
+/// Runs `toml` into a log and checks that `/tf` is the true table's chain
 /// at every sample: each link C_child^parent within `link_tol`, and the links composed equal
 /// to the C_g^b the IMU model senses with within `chain_tol`.
 fn tf_is_the_chain(toml: &str, link_tol: f64, chain_tol: f64) {
@@ -676,136 +676,122 @@ fn tf_is_the_chain(toml: &str, link_tol: f64, chain_tol: f64) {
         assert!(table.outer.tilt.iter().all(|x| x.abs() > 1e-3));
     }
     let chain = sins_core::gimbal::ChainMatrices::new(&g, table.outer_axis, &table.outer);
-    for encoding in ENCODINGS {
-        let dir = tempfile::tempdir().expect("tempdir");
-        let path = dir.path().join("tilted.mcap");
-        let mut sink =
-            McapSink::create(&path, toml, &cfg.name, false, false, table).expect("create");
-        let mut samples = Vec::new();
-        {
-            let mut tee = |s: &Sample| {
-                sink.sample(s);
-                samples.push(*s);
-            };
-            run(&cfg, LOG_RATE_HZ, &mut tee);
-        }
-        sink.finish().expect("finish");
-        let topics = read_topics(&path).expect("read");
-        let tf = &topics["/tf"];
-        assert_eq!(tf.len(), samples.len());
-        let mut last: Vec<Option<[f64; 4]>> = vec![None; 4];
-        for (i, s) in samples.iter().enumerate() {
-            let th = s.table_angle_rad;
-            let tho = s.outer_angle_rad;
-            // R_z(θ) = C_s^r, written out (active rotation about z by θ).
-            let (sn, cs) = th.sin_cos();
-            let rz = nalgebra::Matrix3::new(cs, -sn, 0.0, sn, cs, 0.0, 0.0, 0.0, 1.0);
-            let want = if dual {
-                // R_u(θ_o) about the outer axis u, written out: u u^T + cos (I − u u^T)
-                // + sin [u×].
-                let u = table.outer_axis.unit();
-                let (so, co) = tho.sin_cos();
-                let i3 = nalgebra::Matrix3::identity();
-                let ru = u * u.transpose() * (1.0 - co) + i3 * co + u.cross_matrix() * so;
-                vec![
-                    ("truth_body", "table_fixed", g.c_f_b().matrix()),
-                    ("table_fixed", "table_outer", table.outer.c_ob_f() * ru),
-                    ("table_outer", "table_rotating", g.c_r_f().matrix() * rz),
-                    ("table_rotating", "imu", g.c_g_s().matrix()),
-                ]
-            } else {
-                vec![
-                    ("truth_body", "table_fixed", g.c_f_b().matrix()),
-                    ("table_fixed", "table_rotating", g.c_r_f().matrix() * rz),
-                    ("table_rotating", "imu", g.c_g_s().matrix()),
-                ]
-            };
-            let list = tf[i].1["transforms"].as_array().expect("transforms");
-            assert_eq!(list.len(), want.len(), "{} at {i}", encoding);
-            let mut qs = Vec::new();
-            for (k, ((parent, child, m), t)) in want.iter().zip(list).enumerate() {
-                let at = format!("{} sample {i} link {k}", encoding);
-                assert_eq!(t["parent_frame_id"], *parent, "{at}");
-                assert_eq!(t["child_frame_id"], *child, "{at}");
-                let tr = &t["translation"];
-                assert_eq!((num(tr, "x"), num(tr, "y"), num(tr, "z")), (0.0, 0.0, 0.0));
-                let r = &t["rotation"];
-                let q = [num(r, "x"), num(r, "y"), num(r, "z"), num(r, "w")];
-                let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-                assert!((n - 1.0).abs() < link_tol, "{at}: |q| = {n}");
-                // q takes child coordinates into parent ones: column j of C_child^parent.
-                for j in 0..3 {
-                    let mut e = [0.0; 3];
-                    e[j] = 1.0;
-                    let v = rotate(q, e);
-                    for row in 0..3 {
-                        let d = (v[row] - m[(row, j)]).abs();
-                        assert!(d < link_tol, "{at}: ({row}, {j}) off by {d:e}");
-                    }
-                }
-                // The sign is kept continuous from sample to sample.
-                if let Some(p) = last[k] {
-                    assert!(
-                        p.iter().zip(&q).map(|(a, b)| a * b).sum::<f64>() > 0.0,
-                        "{at}"
-                    );
-                }
-                last[k] = Some(q);
-                qs.push(q);
-            }
-            // The chain composed: body ← f (← o) ← s ← g is the C_g^b the IMU model senses
-            // with (sins-core's own expressions of it, not the links above).
-            let c_g_b = if dual {
-                chain.c_g_b(tho, th).matrix()
-            } else {
-                g.matrices().c_g_b(th).matrix()
-            };
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("tilted.mcap");
+    let samples = write_run_of(&path, toml, &cfg);
+    let topics = read_topics(&path).expect("read");
+    let tf = &topics["/tf"];
+    assert_eq!(tf.len(), samples.len());
+    let mut last: Vec<Option<[f64; 4]>> = vec![None; 4];
+    for (i, s) in samples.iter().enumerate() {
+        let th = s.table_angle_rad;
+        let tho = s.outer_angle_rad;
+        // R_z(θ) = C_s^r, written out (active rotation about z by θ).
+        let (sn, cs) = th.sin_cos();
+        let rz = nalgebra::Matrix3::new(cs, -sn, 0.0, sn, cs, 0.0, 0.0, 0.0, 1.0);
+        let want = if dual {
+            // R_u(θ_o) about the outer axis u, written out: u u^T + cos (I − u u^T)
+            // + sin [u×].
+            let u = table.outer_axis.unit();
+            let (so, co) = tho.sin_cos();
+            let i3 = nalgebra::Matrix3::identity();
+            let ru = u * u.transpose() * (1.0 - co) + i3 * co + u.cross_matrix() * so;
+            vec![
+                ("truth_body", "table_fixed", g.c_f_b().matrix()),
+                ("table_fixed", "table_outer", table.outer.c_ob_f() * ru),
+                ("table_outer", "table_rotating", g.c_r_f().matrix() * rz),
+                ("table_rotating", "imu", g.c_g_s().matrix()),
+            ]
+        } else {
+            vec![
+                ("truth_body", "table_fixed", g.c_f_b().matrix()),
+                ("table_fixed", "table_rotating", g.c_r_f().matrix() * rz),
+                ("table_rotating", "imu", g.c_g_s().matrix()),
+            ]
+        };
+        let list = tf[i].1["transforms"].as_array().expect("transforms");
+        assert_eq!(list.len(), want.len(), "at {i}");
+        let mut qs = Vec::new();
+        for (k, ((parent, child, m), t)) in want.iter().zip(list).enumerate() {
+            let at = format!("sample {i} link {k}");
+            assert_eq!(t["parent_frame_id"], *parent, "{at}");
+            assert_eq!(t["child_frame_id"], *child, "{at}");
+            let tr = &t["translation"];
+            assert_eq!((num(tr, "x"), num(tr, "y"), num(tr, "z")), (0.0, 0.0, 0.0));
+            let r = &t["rotation"];
+            let q = [num(r, "x"), num(r, "y"), num(r, "z"), num(r, "w")];
+            let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+            assert!((n - 1.0).abs() < link_tol, "{at}: |q| = {n}");
+            // q takes child coordinates into parent ones: column j of C_child^parent.
             for j in 0..3 {
                 let mut e = [0.0; 3];
                 e[j] = 1.0;
-                let v = qs.iter().rev().fold(e, |v, q| rotate(*q, v));
+                let v = rotate(q, e);
                 for row in 0..3 {
-                    let d = (v[row] - c_g_b[(row, j)]).abs();
-                    assert!(d < chain_tol, "sample {i} C_g^b ({row}, {j}) off by {d:e}");
+                    let d = (v[row] - m[(row, j)]).abs();
+                    assert!(d < link_tol, "{at}: ({row}, {j}) off by {d:e}");
                 }
             }
-            // The angles are the ones `/turntable` logs.
-            let logged = &topics["/turntable"][i].1;
-            assert!(close(num(logged, "angle_deg"), th * TO_DEG, 1e-15));
-            assert!(close(num(logged, "outer_angle_deg"), tho * TO_DEG, 1e-15));
+            // The sign is kept continuous from sample to sample.
+            if let Some(p) = last[k] {
+                assert!(
+                    p.iter().zip(&q).map(|(a, b)| a * b).sum::<f64>() > 0.0,
+                    "{at}"
+                );
+            }
+            last[k] = Some(q);
+            qs.push(q);
         }
-        // The table turned through more than a right angle: the links were checked at
-        // angles of every sign of sin and cos, not near θ = 0 only.
-        let max = |f: fn(&Sample) -> f64| samples.iter().map(|s| f(s).abs()).fold(0.0, f64::max);
-        assert!(max(|s| s.table_angle_rad) > 2.0);
-        if dual {
-            assert!(max(|s| s.outer_angle_rad) > 2.0);
+        // The chain composed: body ← f (← o) ← s ← g is the C_g^b the IMU model senses
+        // with (sins-core's own expressions of it, not the links above).
+        let c_g_b = if dual {
+            chain.c_g_b(tho, th).matrix()
+        } else {
+            g.matrices().c_g_b(th).matrix()
+        };
+        for j in 0..3 {
+            let mut e = [0.0; 3];
+            e[j] = 1.0;
+            let v = qs.iter().rev().fold(e, |v, q| rotate(*q, v));
+            for row in 0..3 {
+                let d = (v[row] - c_g_b[(row, j)]).abs();
+                assert!(d < chain_tol, "sample {i} C_g^b ({row}, {j}) off by {d:e}");
+            }
         }
+        // The angles are the ones `/turntable` logs.
+        let logged = &topics["/turntable"][i].1;
+        assert!(close(num(logged, "angle_deg"), th * TO_DEG, 1e-15));
+        assert!(close(num(logged, "outer_angle_deg"), tho * TO_DEG, 1e-15));
+    }
+    // The table turned through more than a right angle: the links were checked at
+    // angles of every sign of sin and cos, not near θ = 0 only.
+    let max = |f: fn(&Sample) -> f64| samples.iter().map(|s| f(s).abs()).fold(0.0, f64::max);
+    assert!(max(|s| s.table_angle_rad) > 2.0);
+    if dual {
+        assert!(max(|s| s.outer_angle_rad) > 2.0);
     }
 }
 
 #[test]
 fn reading_some_topics_keeps_exactly_their_messages() {
-    for encoding in ENCODINGS {
-        let dir = tempfile::tempdir().expect("tempdir");
-        let path = dir.path().join("run.mcap");
-        write_run(&path);
-        let all = read_topics(&path).expect("all topics");
-        let some = crate::read_topics_of(&path, &["/errors", "/tf", "/no-such-topic"])
-            .expect("some topics");
-        let mut names: Vec<&String> = some.keys().collect();
-        names.sort();
-        assert_eq!(names, ["/errors", "/tf"], "{}", encoding);
-        for t in ["/errors", "/tf"] {
-            assert_eq!(some[t], all[t], "{} {t}", encoding);
-        }
-        assert!(all.len() > some.len());
-        // A file that is not MCAP is refused as by read_topics.
-        let text = dir.path().join("notes.txt");
-        fs::write(&text, "not a log").expect("write");
-        let e = crate::read_topics_of(&text, &["/errors"]).expect_err("not MCAP");
-        assert_eq!(e.kind, ErrorKind::Usage);
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("run.mcap");
+    write_run(&path);
+    let all = read_topics(&path).expect("all topics");
+    let some =
+        crate::read_topics_of(&path, &["/errors", "/tf", "/no-such-topic"]).expect("some topics");
+    let mut names: Vec<&String> = some.keys().collect();
+    names.sort();
+    assert_eq!(names, ["/errors", "/tf"]);
+    for t in ["/errors", "/tf"] {
+        assert_eq!(some[t], all[t], "{t}");
     }
+    assert!(all.len() > some.len());
+    // A file that is not MCAP is refused as by read_topics.
+    let text = dir.path().join("notes.txt");
+    fs::write(&text, "not a log").expect("write");
+    let e = crate::read_topics_of(&text, &["/errors"]).expect_err("not MCAP");
+    assert_eq!(e.kind, ErrorKind::Usage);
 }
 
 /// The logs of a 5 s run (`duration_s = 5`, continuous rotation, `--analytic`) as the

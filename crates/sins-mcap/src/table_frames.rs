@@ -128,6 +128,12 @@ impl TableFrames {
                 .collect();
         }
         for i in 0..self.links.len() {
+            let t = &mut out.transforms[i];
+            t.timestamp = Some(ts);
+            // A link that does not turn (f in b, g in s) keeps the rotation it was given.
+            if matches!(self.links[i].turn, Turn::Still) && t.rotation.is_some() {
+                continue;
+            }
             let m = self.matrix(i, inner, outer);
             let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m));
             let c = &q.as_ref().coords; // nalgebra stores (i, j, k, w)
@@ -141,9 +147,7 @@ impl TableFrames {
                 self.last[i],
             );
             self.last[i] = Some(q);
-            let t = &mut out.transforms[i];
-            t.timestamp = Some(ts);
-            t.rotation = Some(q);
+            out.transforms[i].rotation = Some(q);
         }
     }
 }

@@ -48,7 +48,7 @@ impl Work {
     }
     /// Whether the work is above the thresholds that need `--yes`.
     pub fn needs_yes(&self) -> bool {
-        self.runs > MAX_RUNS_WITHOUT_YES || self.run_hours() > MAX_RUN_HOURS_WITHOUT_YES
+        sins_core::limits::work_limit_passed(self.runs, self.run_s).is_some()
     }
     /// The announcement line (without the `sinsrot: ` prefix).
     pub fn line(&self) -> String {

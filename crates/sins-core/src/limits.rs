@@ -59,6 +59,19 @@ pub const MAX_RUNS_WITHOUT_YES: usize = 1_000;
 /// Most simulated run-hours (the sum of every run's `duration_s`) a command starts without
 /// `--yes` (Python: `yes=True`) when stdin is not a terminal.
 pub const MAX_RUN_HOURS_WITHOUT_YES: f64 = 1_000.0;
+/// The limit that `runs` runs of `run_s` simulated seconds in all pass, by its name
+/// (`"MAX_RUNS_WITHOUT_YES"`, `"MAX_RUN_HOURS_WITHOUT_YES"`), or `None` within both: the one
+/// rule the command line's `--yes` and Python's `yes=True` apply.
+pub fn work_limit_passed(runs: usize, run_s: f64) -> Option<&'static str> {
+    if runs > MAX_RUNS_WITHOUT_YES {
+        Some("MAX_RUNS_WITHOUT_YES")
+    } else if run_s / 3600.0 > MAX_RUN_HOURS_WITHOUT_YES {
+        Some("MAX_RUN_HOURS_WITHOUT_YES")
+    } else {
+        None
+    }
+}
+
 /// Seconds between the plain progress lines printed when stderr is not a terminal (a log
 /// file gets a line every few seconds, not a bar redrawn many times a second).
 pub const PROGRESS_INTERVAL_S: u64 = 5;
@@ -734,6 +747,25 @@ mod tests {
             b"abc"
         );
         assert!(read_capped(&b"abcd"[..], 3, Vec::new()).unwrap().is_none());
+    }
+
+    #[test]
+    fn work_limits_start_past_their_values_not_at_them() {
+        // At each limit the work still starts; one run or a second of run-hours past it
+        // names the limit passed (the runs' first, when both are).
+        assert_eq!(work_limit_passed(MAX_RUNS_WITHOUT_YES, 3.6e6), None);
+        assert_eq!(
+            work_limit_passed(MAX_RUNS_WITHOUT_YES + 1, 0.0),
+            Some("MAX_RUNS_WITHOUT_YES")
+        );
+        assert_eq!(
+            work_limit_passed(1, 3.6e6 + 1.0),
+            Some("MAX_RUN_HOURS_WITHOUT_YES")
+        );
+        assert_eq!(
+            work_limit_passed(MAX_RUNS_WITHOUT_YES + 1, 3.6e6 + 1.0),
+            Some("MAX_RUNS_WITHOUT_YES")
+        );
     }
 
     /// `docs/limits.md` holds the current table (regenerate with `SINSROT_BLESS=1 cargo

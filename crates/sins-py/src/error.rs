@@ -6,7 +6,9 @@
 use pyo3::create_exception;
 use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
-use sins_core::limits::{InputError, MAX_RUNS_WITHOUT_YES, MAX_RUN_HOURS_WITHOUT_YES};
+use sins_core::limits::{
+    work_limit_passed, InputError, MAX_RUNS_WITHOUT_YES, MAX_RUN_HOURS_WITHOUT_YES,
+};
 use sins_core::scenario::ScenarioError as CoreError;
 
 /// The name of `v`'s type, for messages.
@@ -83,16 +85,9 @@ pub fn input_error(e: InputError) -> PyErr {
 /// limits that need `yes=True` (`what` names the call in the message).
 pub fn check_work(what: &str, runs: usize, run_s: f64, yes: bool) -> PyResult<()> {
     let hours = run_s / 3600.0;
-    let limit = if runs > MAX_RUNS_WITHOUT_YES {
-        "MAX_RUNS_WITHOUT_YES"
-    } else if hours > MAX_RUN_HOURS_WITHOUT_YES {
-        "MAX_RUN_HOURS_WITHOUT_YES"
-    } else {
+    let Some(limit) = work_limit_passed(runs, run_s).filter(|_| !yes) else {
         return Ok(());
     };
-    if yes {
-        return Ok(());
-    }
     Python::attach(|py| {
         let err = WorkLimitError::new_err(format!(
             "yes: {what} would start {runs} runs, {hours:.1} simulated run-hours: above the limit of {MAX_RUNS_WITHOUT_YES} runs or {MAX_RUN_HOURS_WITHOUT_YES} simulated run-hours ({limit}) that needs yes=True; nothing was started"

@@ -48,7 +48,7 @@ pub const MAX_ROW_BYTES: u64 = MIB;
 /// has no length, and this cap keeps what a pipe fed forever can make the reader hold.
 pub const MAX_PIPED_MCAP_BYTES: u64 = 32 * MIB;
 /// Longest MCAP record the log reader accepts when the file is longer, bytes (the reader's
-/// own bound on what a corrupt length can make it allocate; it keeps its copy of this value).
+/// own bound on what a corrupt length can make it allocate).
 pub const MAX_MCAP_RECORD_BYTES: u64 = 64 * MIB;
 /// Largest `--max-input-mib` value, MiB: 64 GiB.
 pub const MAX_INPUT_MIB: u64 = 65_536;

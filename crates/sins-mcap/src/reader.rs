@@ -45,7 +45,7 @@ pub struct TopicLog {
 /// about a kilobyte and other writers chunks of a few MiB, so 64 MiB passes every real log
 /// and bounds what a corrupt length can make the reader allocate (mcap's `MessageStream`
 /// sets no bound there and allocates what a corrupt length declares: exabytes, an abort).
-const MAX_RECORD_BYTES: usize = 64 << 20;
+const MAX_RECORD_BYTES: usize = sins_core::limits::MAX_MCAP_RECORD_BYTES as usize;
 
 /// The whole file at `path`, read by the bounded reader (a regular file to its length, a
 /// pipe within `MAX_PIPED_MCAP_BYTES`, a device or directory refused); a refused or

@@ -149,3 +149,32 @@ fn a_row_that_ends_within_the_longest_run_is_kept_and_one_past_it_is_refused() {
         e.message
     );
 }
+
+/// A crash input that is a sound log with a mangled descriptor set in a schema record: it
+/// made prost-reflect panic (an index out of bounds while it built its error) when the
+/// reader decoded with the file's own descriptors. The reader now decodes with this build's
+/// descriptor set of the schema the channel names, so the file reads: every channel of a
+/// logged run with its prediction, each with messages, and its metadata.
+#[test]
+fn a_log_with_a_mangled_descriptor_set_reads_through_the_known_schemas() {
+    let name = "mangled-descriptor-set.mcap";
+    let bytes = std::fs::read(format!("{DATA}/mcap_reader_readable/{name}")).expect("input");
+    let topics = topics_from_bytes(&bytes, name).expect("reads");
+    let mut names: Vec<&str> = topics.keys().map(String::as_str).collect();
+    names.sort_unstable();
+    assert_eq!(
+        names,
+        [
+            "/analytic",
+            "/errors",
+            "/imu",
+            "/nav/fix",
+            "/nav/pose",
+            "/truth/fix",
+            "/truth/pose",
+            "/turntable"
+        ]
+    );
+    assert!(topics.values().all(|t| !t.is_empty()), "{topics:?}");
+    metadata_from_bytes(&bytes, name).expect("metadata reads");
+}

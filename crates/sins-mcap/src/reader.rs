@@ -1,14 +1,15 @@
 //! Reading a log back: every message by topic, and the metadata records.
 //!
-//! Protobuf messages are decoded by `prost-reflect` with the descriptor set of their own
-//! channel (so any protobuf log reads, not only this project's) and given as the JSON value
+//! Protobuf messages are decoded by `prost-reflect` with this build's descriptor set of the
+//! schema their channel names (one of a sinsrot log's; the file's own set is not trusted:
+//! a malformed one could make the decoder panic) and given as the JSON value
 //! the JSON encoding of earlier versions had (see [`to_json`]); JSON logs of earlier
 //! versions still read, into the same values, every double bit for bit.
 //!
 //! The in-memory forms take any bytes and return an error for anything that is not a
 //! complete MCAP file of JSON or protobuf messages; they do not panic.
 
-use crate::channels::PROTOBUF_ENCODING;
+use crate::channels::{protobuf_schema, ANALYTIC_TOPIC, PROTOBUF_ENCODING, TOPICS};
 use crate::error::Error;
 use mcap::records::{op, Record};
 use mcap::sans_io::{LinearReadEvent, LinearReaderOptions};
@@ -279,11 +280,23 @@ fn decoder(
                 .as_ref()
                 .filter(|s| s.encoding == PROTOBUF_ENCODING)
                 .ok_or_else(|| bad("protobuf messages without a protobuf schema".into()))?;
+            // The messages are decoded with this build's own descriptor set of the schema the
+            // channel names, never with the one the file carries: a descriptor set is code
+            // for the decoder, and a malformed one can make prost-reflect panic (the fuzzer
+            // found an index out of bounds in its error path). A log of this or an earlier
+            // version names one of these schemas, whose field numbers have never changed.
             let pool = match schemas.get(&s.id) {
                 Some(p) => p.clone(),
                 None => {
-                    let p = DescriptorPool::decode(&s.data[..])
-                        .map_err(|e| bad(format!("its schema is not a FileDescriptorSet: {e}")))?;
+                    let set = protobuf_schema(&s.name).ok_or_else(|| {
+                        bad(format!(
+                            "schema `{}` is not one of a sinsrot log's ({})",
+                            s.name,
+                            known_schemas()
+                        ))
+                    })?;
+                    let p = DescriptorPool::decode(set)
+                        .map_err(|e| bad(format!("this build's schema `{}`: {e}", s.name)))?;
                     schemas.insert(s.id, p.clone());
                     p
                 }
@@ -307,6 +320,18 @@ fn decoder(
              `{PROTOBUF_ENCODING}` or `{MESSAGE_ENCODING}`"
         ))),
     }
+}
+
+/// The schema names a sinsrot log uses, for an error message.
+fn known_schemas() -> String {
+    let mut names: Vec<&str> = TOPICS
+        .iter()
+        .chain(core::iter::once(&ANALYTIC_TOPIC))
+        .map(|(_, schema)| *schema)
+        .collect();
+    names.sort_unstable();
+    names.dedup();
+    names.join(", ")
 }
 
 /// A decoded protobuf message as the JSON value the JSON encoding of the same message had:

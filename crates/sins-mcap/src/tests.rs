@@ -856,3 +856,34 @@ fn a_log_reads_back_as_the_same_run_logged_by_the_previous_version() {
         }
     }
 }
+
+/// A protobuf channel whose schema is not one of a sinsrot log's is refused, naming the
+/// schema and the ones the reader reads: the reader decodes with this build's own
+/// descriptor sets, never with the file's (a malformed set made prost-reflect panic).
+#[test]
+fn a_schema_the_reader_does_not_know_is_a_usage_error_naming_it() {
+    let mut out = std::io::Cursor::new(Vec::new());
+    {
+        let mut w = mcap::Writer::new(&mut out).expect("writer");
+        let schema = w
+            .add_schema("other.Thing", PROTOBUF_ENCODING, b"\x0a\xff\xff")
+            .expect("schema");
+        let channel = w
+            .add_channel(schema, "/thing", PROTOBUF_ENCODING, &Default::default())
+            .expect("channel");
+        let header = mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence: 0,
+            log_time: 0,
+            publish_time: 0,
+        };
+        w.write_to_known_channel(&header, b"\x08\x01")
+            .expect("message");
+        w.finish().expect("finish");
+    }
+    let e = crate::topics_from_bytes(out.get_ref(), "other.mcap").expect_err("unknown schema");
+    assert_eq!(e.kind, ErrorKind::Usage);
+    for part in ["other.mcap", "/thing", "other.Thing", "sinsrot.Errors"] {
+        assert!(e.message.contains(part), "{part}: {}", e.message);
+    }
+}

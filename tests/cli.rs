@@ -246,11 +246,12 @@ fn run_logs_protobuf_and_refuses_the_retired_json_encoding() {
     };
     let p = ("protobuf".to_string(), "protobuf".to_string());
     // One message per channel per logged instant (`/tf` included: its three transforms are
-    // one foxglove.FrameTransforms).
+    // one foxglove.FrameTransforms), but once a second on `/truth/fix`, `/nav/fix` and `/tf`
+    // (t = 0, 1, ..., 60 s: 61 instants; docs/mcap.md).
     let channels = sins_cli::mcap::TOPICS.len() as u64;
     assert_eq!(channels, 8);
-    assert_eq!(summary("pb"), (vec![p.clone()], channels * 601));
-    assert_eq!(summary("full"), (vec![p], channels * 3001));
+    assert_eq!(summary("pb"), (vec![p.clone()], 5 * 601 + 3 * 61));
+    assert_eq!(summary("full"), (vec![p], 5 * 3001 + 3 * 61));
     // The same run, the same bytes: the writer thread keeps the file deterministic.
     assert_eq!(
         fs::read(d.join("pb/static.mcap")).unwrap(),

@@ -65,3 +65,22 @@ pub(crate) const NAV_POSE: usize = 4;
 pub(crate) const TURNTABLE: usize = 5;
 pub(crate) const IMU: usize = 6;
 pub(crate) const TF: usize = 7;
+
+/// Channels written at most once a second (at the first sample of each second of simulation
+/// time, and at the run's last sample) rather than at every logged sample: the tracks of the
+/// Map panel (`/truth/fix`, `/nav/fix`) and the table's frames (`/tf`). Why a user does not
+/// miss them is in `docs/mcap.md`; every other channel has every sample.
+// The writer's `fixes` and `frames` are these channels; the tests read the list.
+#[cfg_attr(not(test), allow(dead_code))]
+pub(crate) const ONCE_A_SECOND: [usize; 3] = [TRUTH_FIX, NAV_FIX, TF];
+
+/// Period of the channels of [`ONCE_A_SECOND`], ns.
+pub(crate) const SLOW_PERIOD_NS: u64 = 1_000_000_000;
+
+/// Whether the sample at log time `ns` carries the channels of [`ONCE_A_SECOND`], when the
+/// last one that did was at `last` (`None`: none yet): the first sample, and the first of
+/// each new second. (The run's last sample carries them too; the writer sees that at
+/// `finish`.)
+pub(crate) fn once_a_second_due(ns: u64, last: Option<u64>) -> bool {
+    last.is_none_or(|l| ns / SLOW_PERIOD_NS > l / SLOW_PERIOD_NS)
+}

@@ -189,3 +189,36 @@ pub(crate) fn assert_rotates_like(q: [f64; 4], euler: &Euler, what: &str) {
         }
     }
 }
+
+/// The indexes of the samples a log's channel `topic` has a message of, for samples at
+/// log times `ns` (in order): every one, or on a channel of
+/// [`ONCE_A_SECOND`](crate::channels::ONCE_A_SECOND) the first of each second and the last.
+pub(crate) fn carried(topic: &str, ns: &[u64]) -> Vec<usize> {
+    use crate::channels::{once_a_second_due, ONCE_A_SECOND, TOPICS};
+    let slow = ONCE_A_SECOND.iter().any(|&k| TOPICS[k].0 == topic);
+    if !slow {
+        return (0..ns.len()).collect();
+    }
+    let mut out = Vec::new();
+    let mut last = None;
+    for (i, &t) in ns.iter().enumerate() {
+        if once_a_second_due(t, last) {
+            out.push(i);
+            last = Some(t);
+        }
+    }
+    if let Some(end) = ns.len().checked_sub(1) {
+        if out.last() != Some(&end) {
+            out.push(end);
+        }
+    }
+    out
+}
+
+/// The log times of `samples`, ns.
+pub(crate) fn times_ns(samples: &[Sample]) -> Vec<u64> {
+    samples
+        .iter()
+        .map(|s| crate::sim_time_ns(s.truth.t))
+        .collect()
+}

@@ -56,7 +56,13 @@ fn a_real_run_round_trips() {
     }
     assert_eq!(summary.channels.len(), TOPICS.len());
     let stats = summary.stats.as_ref().expect("statistics");
-    assert_eq!(stats.message_count, (n * TOPICS.len()) as u64);
+    // Every sample on each channel, but once a second (and at the end) on the
+    // once-a-second ones: 201 samples, 21 of those (t = 0, 1, ..., 20 s).
+    let ns = times_ns(&samples);
+    let carried_by = |topic: &str| carried(topic, &ns);
+    assert_eq!(carried_by("/tf").len(), 21);
+    let want: usize = TOPICS.iter().map(|(t, _)| carried_by(t).len()).sum();
+    assert_eq!(stats.message_count, want as u64);
     assert!(stats.chunk_count >= 1);
     assert!(summary
         .chunk_indexes
@@ -74,7 +80,9 @@ fn a_real_run_round_trips() {
         ));
     }
     for (topic, hs) in &per_topic {
-        for (i, &(log, publish, seq)) in hs.iter().enumerate() {
+        let idx = carried_by(topic);
+        assert_eq!(hs.len(), idx.len(), "{topic}");
+        for (&(log, publish, seq), &i) in hs.iter().zip(&idx) {
             assert_eq!(log, publish, "{e} {topic}");
             assert_eq!(log, sim_time_ns(samples[i].truth.t), "{topic}");
             assert_eq!(seq as usize, i, "{topic}");
@@ -85,10 +93,11 @@ fn a_real_run_round_trips() {
     assert_eq!(topics.len(), TOPICS.len());
     let origin = LocalEnu::new(&samples[0].truth.pos);
     for (topic, msgs) in &topics {
-        assert_eq!(msgs.len(), n, "{topic}");
+        let idx = carried_by(topic);
+        assert_eq!(msgs.len(), idx.len(), "{topic}");
         let schema = schemas[topic];
         let mut last = -1.0;
-        for (i, (t, v)) in msgs.iter().enumerate() {
+        for ((t, v), &i) in msgs.iter().zip(&idx) {
             assert!(*t > last, "{topic}: times increase");
             last = *t;
             assert_fields_of(v, schema, topic);
@@ -108,8 +117,11 @@ fn a_real_run_round_trips() {
         }
     }
 
-    // Contents against the samples the sink was given.
+    // Contents against the samples the sink was given (`k`: the sample's message on a
+    // once-a-second channel, if it has one).
+    let fix_idx = carried_by("/truth/fix");
     for (i, s) in samples.iter().enumerate() {
+        let k = fix_idx.iter().position(|&j| j == i);
         let e = &topics["/errors"][i].1;
         for (k, (q, u)) in QUANTITIES.iter().enumerate() {
             let got = num(e, &format!("{q}_err_{u}"));
@@ -119,7 +131,8 @@ fn a_real_run_round_trips() {
             ("/truth/fix", s.truth.pos, s.truth.euler),
             ("/nav/fix", s.nav_pos, s.nav_euler),
         ] {
-            let f = &topics[topic][i].1;
+            let Some(k) = k else { continue };
+            let f = &topics[topic][k].1;
             assert_eq!(f["frame_id"], "wgs84");
             assert!(close(num(f, "latitude"), pos.lat * TO_DEG, 1e-15));
             assert!(close(num(f, "longitude"), pos.lon * TO_DEG, 1e-15));
@@ -131,11 +144,13 @@ fn a_real_run_round_trips() {
             assert!(f.get("position_covariance").is_none(), "{f}");
             assert_eq!(f["position_covariance_type"], 0);
         }
-        assert!(close(
-            num(&topics["/truth/fix"][i].1["velocity"], "x"),
-            s.truth.v_n.x(),
-            1e-15
-        ));
+        if let Some(k) = k {
+            assert!(close(
+                num(&topics["/truth/fix"][k].1["velocity"], "x"),
+                s.truth.v_n.x(),
+                1e-15
+            ));
+        }
         for (topic, child, pos, euler) in [
             ("/truth/pose", "truth_body", s.truth.pos, s.truth.euler),
             ("/nav/pose", "nav_body", s.nav_pos, s.nav_euler),
@@ -510,8 +525,9 @@ fn special_values_read_back_as_the_json_encoding_had_them() {
     }
     let pb = &topics[0];
     assert_eq!(pb.len(), TOPICS.len() + 1);
+    let ns = times_ns(&samples);
     for (topic, msgs) in pb {
-        assert_eq!(msgs.len(), samples.len(), "{topic}");
+        assert_eq!(msgs.len(), carried(topic, &ns).len(), "{topic}");
     }
     // The values put in came through as the JSON encoding carried them.
     let e3 = &pb["/errors"][3].1;
@@ -596,7 +612,8 @@ fn the_indexes_statistics_and_crcs_of_a_log_are_right() {
     assert_eq!(total, stats.message_count);
     assert_eq!(counted, stats.channel_message_counts);
     assert_eq!(stats.chunk_count as usize, summary.chunk_indexes.len());
-    assert_eq!(stats.message_count, TOPICS.len() as u64 * (cfg.steps() + 1));
+    // 6001 samples on five channels, 121 + 1 on the three once-a-second ones.
+    assert_eq!(stats.message_count, 5 * (cfg.steps() + 1) + 3 * 121);
     // Every message read in file order, with each chunk's CRC checked.
     let streamed = mcap::MessageStream::new(&bytes).expect("stream").count();
     assert_eq!(streamed as u64, stats.message_count);
@@ -681,9 +698,11 @@ fn tf_is_the_chain(toml: &str, link_tol: f64, chain_tol: f64) {
     let samples = write_run_of(&path, toml, &cfg);
     let topics = read_topics(&path).expect("read");
     let tf = &topics["/tf"];
-    assert_eq!(tf.len(), samples.len());
+    let idx = carried("/tf", &times_ns(&samples));
+    assert_eq!(tf.len(), idx.len());
     let mut last: Vec<Option<[f64; 4]>> = vec![None; 4];
-    for (i, s) in samples.iter().enumerate() {
+    for (m, &i) in idx.iter().enumerate() {
+        let s = &samples[i];
         let th = s.table_angle_rad;
         let tho = s.outer_angle_rad;
         // R_z(θ) = C_s^r, written out (active rotation about z by θ).
@@ -709,7 +728,7 @@ fn tf_is_the_chain(toml: &str, link_tol: f64, chain_tol: f64) {
                 ("table_rotating", "imu", g.c_g_s().matrix()),
             ]
         };
-        let list = tf[i].1["transforms"].as_array().expect("transforms");
+        let list = tf[m].1["transforms"].as_array().expect("transforms");
         assert_eq!(list.len(), want.len(), "at {i}");
         let mut qs = Vec::new();
         for (k, ((parent, child, m), t)) in want.iter().zip(list).enumerate() {
@@ -803,8 +822,8 @@ const OLD_JSON_LOG: &[u8] = include_bytes!("../../../tests/data/mcap/v0.1.0-json
 fn a_log_reads_back_as_the_same_run_logged_by_the_previous_version() {
     // Compatibility: the same run, written now, reads back with the same topics, fields
     // and values (every double bit for bit) as the previous version's logs of it, in both
-    // of its encodings, save the one change allowed: the all-zero position covariance is
-    // left out.
+    // of its encodings, save the changes allowed: the all-zero position covariance is
+    // left out, and the fixes and `/tf` are once a second.
     let old_meta = crate::metadata_from_bytes(OLD_PROTOBUF_LOG, "old").expect("metadata");
     let toml = &old_meta["scenario"]["toml"];
     let cfg = sins_core::scenario::Scenario::from_toml_str(toml)
@@ -840,6 +859,19 @@ fn a_log_reads_back_as_the_same_run_logged_by_the_previous_version() {
                     .and_then(|o| o.shift_remove("position_covariance"))
                     .expect("the old log's covariance");
                 assert_eq!(cov, Value::from(vec![0.0; 9]), "{name}");
+            }
+        }
+        // The other allowed change: the once-a-second channels keep the messages of the
+        // first sample of each second and of the last one.
+        let ns: Vec<u64> = old["/errors"]
+            .iter()
+            .map(|(t, _)| (t * 1e9).round() as u64)
+            .collect();
+        for topic in ["/truth/fix", "/nav/fix", "/tf"] {
+            let keep = carried(topic, &ns);
+            if let Some(msgs) = old.get_mut(topic) {
+                assert_eq!(msgs.len(), ns.len(), "{name} {topic}");
+                *msgs = keep.iter().map(|&i| msgs[i].clone()).collect();
             }
         }
         assert_eq!(
@@ -886,4 +918,41 @@ fn a_schema_the_reader_does_not_know_is_a_usage_error_naming_it() {
     for part in ["other.mcap", "/thing", "other.Thing", "sinsrot.Errors"] {
         assert!(e.message.contains(part), "{part}: {}", e.message);
     }
+}
+
+/// A run that ends between two whole seconds still has its last instant on the
+/// once-a-second channels: the tracks and the table's frames end where the run ends.
+#[test]
+fn the_once_a_second_channels_have_the_first_of_each_second_and_the_last_sample() {
+    let mut samples = Vec::new();
+    run(&config(), LOG_RATE_HZ, &mut |s: &Sample| samples.push(*s));
+    samples.truncate(14); // t = 0, 0.1, ..., 1.3 s
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("short.mcap");
+    let mut sink = McapSink::create(&path, SCENARIO, "short", false, false, &config().turntable)
+        .expect("create");
+    for s in &samples {
+        sink.sample(s);
+    }
+    sink.finish().expect("finish");
+    let topics = read_topics(&path).expect("read back");
+    for (topic, _) in TOPICS {
+        let times: Vec<f64> = topics[topic].iter().map(|(t, _)| *t).collect();
+        if ["/truth/fix", "/nav/fix", "/tf"].contains(&topic) {
+            assert_eq!(times.len(), 3, "{topic}: {times:?}");
+            assert_eq!(times[0], 0.0, "{topic}");
+            assert!((times[1] - 1.0).abs() < 1e-9, "{topic}: {times:?}");
+            assert!((times[2] - 1.3).abs() < 1e-9, "{topic}: {times:?}");
+        } else {
+            assert_eq!(times.len(), 14, "{topic}");
+        }
+    }
+    // The last sample's fix is that sample's, not the one of the second before.
+    let last = &samples[13];
+    let fix = &topics["/nav/fix"][2].1;
+    assert!(close(
+        num(fix, "latitude"),
+        last.nav_pos.lat * TO_DEG,
+        1e-15
+    ));
 }

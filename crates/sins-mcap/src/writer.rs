@@ -3,8 +3,9 @@
 
 use crate::atomic::{AtomicFile, WritebackFile};
 use crate::channels::{
-    protobuf_schema, ANALYTIC_TOPIC, ENU_FRAME_ID, ERRORS, IMU, NAV_BODY_FRAME_ID, NAV_FIX,
-    NAV_POSE, PROTOBUF_ENCODING, TF, TOPICS, TRUTH_BODY_FRAME_ID, TRUTH_FIX, TRUTH_POSE, TURNTABLE,
+    once_a_second_due, protobuf_schema, ANALYTIC_TOPIC, ENU_FRAME_ID, ERRORS, IMU,
+    NAV_BODY_FRAME_ID, NAV_FIX, NAV_POSE, PROTOBUF_ENCODING, TF, TOPICS, TRUTH_BODY_FRAME_ID,
+    TRUTH_FIX, TRUTH_POSE, TURNTABLE,
 };
 use crate::container::{Container, Options};
 use crate::error::Error;
@@ -186,6 +187,12 @@ struct Encoder {
     last_nav_q: Option<Quaternion>,
     /// The table's chain of frames (`/tf`), of the true geometry.
     table: TableFrames,
+    /// Log time of the last sample that carried the once-a-second channels
+    /// ([`crate::channels::ONCE_A_SECOND`]).
+    last_slow_ns: Option<u64>,
+    /// The last sample and its sequence number if it did not carry them: written by
+    /// `finish`, so that the tracks and frames end where the run ends.
+    tail: Option<(u32, Sample)>,
     truth_fix: LocationFix,
     nav_fix: LocationFix,
     truth_pose: FrameTransform,
@@ -211,6 +218,8 @@ impl Encoder {
             last_truth_q: None,
             last_nav_q: None,
             table: TableFrames::new(table),
+            last_slow_ns: None,
+            tail: None,
             truth_fix: LocationFix::default(),
             nav_fix: LocationFix::default(),
             truth_pose: pose(TRUTH_BODY_FRAME_ID),
@@ -232,7 +241,8 @@ impl Encoder {
         w.message_with(id, seq, ns, ns, |buf| msg.encode_raw(buf))
     }
 
-    /// Writes every channel's message for one sample.
+    /// Writes every channel's message for one sample; those of the once-a-second channels
+    /// only if it is due ([`once_a_second_due`]), else it is kept as the possible last.
     fn sample(&mut self, s: &Sample) -> std::io::Result<()> {
         let ns = sim_time_ns(s.truth.t);
         let ts = timestamp(ns);
@@ -240,15 +250,14 @@ impl Encoder {
         let origin = *self
             .origin
             .get_or_insert_with(|| LocalEnu::new(&s.truth.pos));
+        let slow = once_a_second_due(ns, self.last_slow_ns);
         let w = &mut self.w;
         Self::put(w, ch[ERRORS], seq, ns, &errors(ts, &s.errors.values))?;
-
+        if slow {
+            self.fixes(seq, ns, s)?;
+        }
+        let w = &mut self.w;
         let t = &s.truth;
-        set_location_fix(&mut self.truth_fix, ts, &t.euler, &t.v_n, &t.pos);
-        Self::put(w, ch[TRUTH_FIX], seq, ns, &self.truth_fix)?;
-        set_location_fix(&mut self.nav_fix, ts, &s.nav_euler, &s.nav_v_n, &s.nav_pos);
-        Self::put(w, ch[NAV_FIX], seq, ns, &self.nav_fix)?;
-
         let q = attitude_quat(&t.euler, self.last_truth_q);
         self.last_truth_q = Some(q);
         let p = &mut self.truth_pose;
@@ -265,10 +274,46 @@ impl Encoder {
         Self::put(w, ch[TURNTABLE], seq, ns, &turntable(ts, s))?;
         set_imu(&mut self.imu, ts, s);
         Self::put(w, ch[IMU], seq, ns, &self.imu)?;
-        self.table
-            .transforms_into(ts, s.table_angle_rad, s.outer_angle_rad, &mut self.tf);
-        Self::put(w, ch[TF], seq, ns, &self.tf)?;
+        if slow {
+            self.frames(seq, ns, s)?;
+            self.last_slow_ns = Some(ns);
+            self.tail = None;
+        } else {
+            self.tail = Some((seq, *s));
+        }
         self.samples = self.samples.wrapping_add(1);
+        Ok(())
+    }
+
+    /// Writes `/truth/fix` and `/nav/fix` of sample `s`.
+    fn fixes(&mut self, seq: u32, ns: u64, s: &Sample) -> std::io::Result<()> {
+        let (ts, ch, w) = (timestamp(ns), self.channels, &mut self.w);
+        let t = &s.truth;
+        set_location_fix(&mut self.truth_fix, ts, &t.euler, &t.v_n, &t.pos);
+        Self::put(w, ch[TRUTH_FIX], seq, ns, &self.truth_fix)?;
+        set_location_fix(&mut self.nav_fix, ts, &s.nav_euler, &s.nav_v_n, &s.nav_pos);
+        Self::put(w, ch[NAV_FIX], seq, ns, &self.nav_fix)
+    }
+
+    /// Writes `/tf` of sample `s`.
+    fn frames(&mut self, seq: u32, ns: u64, s: &Sample) -> std::io::Result<()> {
+        self.table.transforms_into(
+            timestamp(ns),
+            s.table_angle_rad,
+            s.outer_angle_rad,
+            &mut self.tf,
+        );
+        Self::put(&mut self.w, self.channels[TF], seq, ns, &self.tf)
+    }
+
+    /// Writes the once-a-second channels of the run's last sample if it did not carry
+    /// them (after its `/analytic` message, at the same log time).
+    fn finish_tail(&mut self) -> std::io::Result<()> {
+        if let Some((seq, s)) = self.tail.take() {
+            let ns = sim_time_ns(s.truth.t);
+            self.fixes(seq, ns, &s)?;
+            self.frames(seq, ns, &s)?;
+        }
         Ok(())
     }
 
@@ -321,6 +366,7 @@ fn write_batches(
             path.display()
         )));
     }
+    enc.finish_tail().map_err(|e| write_error(&path, e))?;
     enc.w.finish().map_err(|e| write_error(&path, e))
 }
 

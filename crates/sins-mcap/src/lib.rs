@@ -40,6 +40,8 @@
 #![warn(missing_docs)]
 
 mod atomic;
+#[doc(hidden)]
+pub mod bench_support;
 mod channels;
 mod container;
 mod error;

@@ -93,10 +93,12 @@ fn write_error(path: &Path, e: std::io::Error) -> Error {
     Error::write(path, &e)
 }
 
-/// zstd level of the chunks. Level 1 one-shot (measured on a 1 h log, 29 MB of records):
-/// 380 MB/s to 8.6 MB; level 3 is 2.5 times slower for a 1% larger file, and the negative
-/// (fast) levels trade 5-20% more file for less time that the compressor thread hides anyway.
-const ZSTD_LEVEL: i32 = 1;
+/// zstd level of the chunks: −3, one of zstd's fast (negative) levels. Measured by
+/// `cargo bench --bench mcap` on the 1 h static log (18.6 MB of message records, figures in
+/// `docs/mcap.md`): level 1 takes 1.4 times its CPU for a 6% smaller file, level 3 4.6
+/// times; −5 saves another tenth of the CPU for a 5% larger file. The file stays well under
+/// 16 MB per run-hour.
+const ZSTD_LEVEL: i32 = -3;
 
 /// A chunk is closed at 1 MiB of records (the `mcap` crate's default): large enough for
 /// zstd, small enough that the last chunk, which nothing overlaps, is compressed in a few

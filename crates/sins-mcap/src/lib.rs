@@ -16,6 +16,9 @@
 //! | `/tf` | `foxglove.FrameTransforms` | the table's frames under `truth_body`: `table_fixed` (C_f^b), `table_rotating` (C_r^f·R_z(θ)), `imu` (C_g^s), true geometry and angle (3D panel) |
 //! | `/analytic` | `sinsrot.Analytic` | with `analytic` only: the predicted mean error and 1σ of every quantity |
 //!
+//! Every channel has a message at every logged instant except `/truth/fix`, `/nav/fix` and
+//! `/tf`, which have one at the first instant of each second and at the last
+//! (`channels::ONCE_A_SECOND`; `docs/mcap.md` says why).
 //! `/analytic` has one message per logged instant, with the same log time and `timestamp`
 //! as `/errors`: `<name>_err_<unit>` (mean) and `<name>_err_<unit>_sigma` (1σ). A value that
 //! is not finite is written as it is.

@@ -36,10 +36,13 @@ def test_every_topic_and_field(land_mcap):
     m = sinsrot.read_mcap(land_mcap)
     assert sorted(m) == sorted(TOPICS)
     n = 1 + 30 * 10  # t = 0 and 10 Hz for 30 s
+    # The fixes and /tf are once a second, at t = 0, 1, ..., 30 s (docs/mcap.md).
+    once_a_second = {"/truth/fix", "/nav/fix", "/tf"}
     for topic, fields in m.items():
         t = fields["log_time_s"]
         assert list(fields)[0] == "log_time_s"
-        assert t.shape == (n,) and t.dtype == np.float64, topic
+        want = 31 if topic in once_a_second else n
+        assert t.shape == (want,) and t.dtype == np.float64, topic
         assert t[0] == 0.0 and t[-1] == 30.0 and np.all(np.diff(t) > 0), topic
         if topic == "/tf":
             continue  # its timestamps are in each transform: below
@@ -47,10 +50,10 @@ def test_every_topic_and_field(land_mcap):
         sec, nsec = fields["timestamp.sec"], fields["timestamp.nsec"]
         assert sec.dtype == np.int64 and nsec.dtype == np.int64
         np.testing.assert_allclose(sec + nsec * 1e-9, t, rtol=0, atol=1e-9)
-    # /tf: one foxglove.FrameTransforms per instant, the table's chain under the truth's body.
+    # /tf: one foxglove.FrameTransforms a second, the table's chain under the truth's body.
     tf = m["/tf"]
     assert list(tf) == ["log_time_s", "transforms"]
-    assert tf["transforms"].shape == (n,) and tf["transforms"].dtype == object
+    assert tf["transforms"].shape == (31,) and tf["transforms"].dtype == object
     for row, t in zip(tf["transforms"], tf["log_time_s"]):
         assert [(x["parent_frame_id"], x["child_frame_id"]) for x in row] == [
             ("truth_body", "table_fixed"),

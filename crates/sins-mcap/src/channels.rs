@@ -77,10 +77,73 @@ pub(crate) const ONCE_A_SECOND: [usize; 3] = [TRUTH_FIX, NAV_FIX, TF];
 /// Period of the channels of [`ONCE_A_SECOND`], ns.
 pub(crate) const SLOW_PERIOD_NS: u64 = 1_000_000_000;
 
-/// Whether the sample at log time `ns` carries the channels of [`ONCE_A_SECOND`], when the
-/// last one that did was at `last` (`None`: none yet): the first sample, and the first of
-/// each new second. (The run's last sample carries them too; the writer sees that at
-/// `finish`.)
-pub(crate) fn once_a_second_due(ns: u64, last: Option<u64>) -> bool {
-    last.is_none_or(|l| ns / SLOW_PERIOD_NS > l / SLOW_PERIOD_NS)
+/// Largest turn of a table axis between two `/tf` messages, rad (10°). Foxglove interpolates
+/// a transform between messages along the shorter way, so a table turning more than 180°
+/// between them would be drawn turning backwards. With this bound, two messages are at most
+/// 10° plus one logged sample's turn apart, so the drawn rotation is the true one whenever
+/// the log itself samples the table finer than 170° a sample. At the shipped 6 °/s the table
+/// turns 6° a second, and the rule adds no message.
+pub(crate) const MAX_TURN_BETWEEN_FRAMES_RAD: f64 = 10.0 * core::f64::consts::PI / 180.0;
+
+/// The last sample that carried the channels of [`ONCE_A_SECOND`]: its log time (ns) and
+/// the table's inner and outer angles (rad).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SlowMark {
+    pub(crate) ns: u64,
+    pub(crate) inner_rad: f64,
+    pub(crate) outer_rad: f64,
+}
+
+/// Whether the sample at log time `ns` with table angles `inner_rad`, `outer_rad` carries
+/// the channels of [`ONCE_A_SECOND`], when the last one that did is `last` (`None`: none
+/// yet): the first sample, the first of each new second, and any sample at which a table
+/// axis has turned more than [`MAX_TURN_BETWEEN_FRAMES_RAD`] since the last. (The run's last
+/// sample carries them too; the writer sees that at `finish`.)
+pub(crate) fn once_a_second_due(
+    ns: u64,
+    inner_rad: f64,
+    outer_rad: f64,
+    last: Option<SlowMark>,
+) -> bool {
+    last.is_none_or(|l| {
+        ns / SLOW_PERIOD_NS > l.ns / SLOW_PERIOD_NS
+            || (inner_rad - l.inner_rad).abs() > MAX_TURN_BETWEEN_FRAMES_RAD
+            || (outer_rad - l.outer_rad).abs() > MAX_TURN_BETWEEN_FRAMES_RAD
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The samples (10 Hz) at which the frames go out, for a table turning `step_rad` a
+    /// sample; checks that two messages are never more than 10° plus one step apart.
+    fn due_samples(step_rad: f64, n: u64) -> Vec<u64> {
+        let mut last: Option<SlowMark> = None;
+        let mut due = Vec::new();
+        for k in 0..n {
+            let (ns, inner_rad) = (k * 100_000_000, k as f64 * step_rad);
+            if once_a_second_due(ns, inner_rad, 0.0, last) {
+                if let Some(l) = last {
+                    assert!(inner_rad - l.inner_rad <= MAX_TURN_BETWEEN_FRAMES_RAD + step_rad);
+                }
+                due.push(k);
+                last = Some(SlowMark {
+                    ns,
+                    inner_rad,
+                    outer_rad: 0.0,
+                });
+            }
+        }
+        due
+    }
+
+    /// A table turning at 90 °/s logged at 10 Hz turns 9° a sample: the frames go out at
+    /// every second sample (18° > 10° since the last); a still table only at each new
+    /// second.
+    #[test]
+    fn frames_are_due_within_ten_degrees_of_turn() {
+        assert_eq!(due_samples(9f64.to_radians(), 10), [0, 2, 4, 6, 8]);
+        assert_eq!(due_samples(0.0, 25), [0, 10, 20]);
+    }
 }

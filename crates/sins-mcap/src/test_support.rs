@@ -190,24 +190,29 @@ pub(crate) fn assert_rotates_like(q: [f64; 4], euler: &Euler, what: &str) {
     }
 }
 
-/// The indexes of the samples a log's channel `topic` has a message of, for samples at
-/// log times `ns` (in order): every one, or on a channel of
-/// [`ONCE_A_SECOND`](crate::channels::ONCE_A_SECOND) the first of each second and the last.
-pub(crate) fn carried(topic: &str, ns: &[u64]) -> Vec<usize> {
-    use crate::channels::{once_a_second_due, ONCE_A_SECOND, TOPICS};
+/// The indexes of the samples a log's channel `topic` has a message of, for samples with
+/// `marks` (log time ns, inner and outer table angle rad; in order): every one, or on a
+/// channel of [`ONCE_A_SECOND`](crate::channels::ONCE_A_SECOND) the first of each second,
+/// any at which the table has turned more than 10° since the last, and the last.
+pub(crate) fn carried(topic: &str, marks: &[(u64, f64, f64)]) -> Vec<usize> {
+    use crate::channels::{once_a_second_due, SlowMark, ONCE_A_SECOND, TOPICS};
     let slow = ONCE_A_SECOND.iter().any(|&k| TOPICS[k].0 == topic);
     if !slow {
-        return (0..ns.len()).collect();
+        return (0..marks.len()).collect();
     }
     let mut out = Vec::new();
     let mut last = None;
-    for (i, &t) in ns.iter().enumerate() {
-        if once_a_second_due(t, last) {
+    for (i, &(ns, inner_rad, outer_rad)) in marks.iter().enumerate() {
+        if once_a_second_due(ns, inner_rad, outer_rad, last) {
             out.push(i);
-            last = Some(t);
+            last = Some(SlowMark {
+                ns,
+                inner_rad,
+                outer_rad,
+            });
         }
     }
-    if let Some(end) = ns.len().checked_sub(1) {
+    if let Some(end) = marks.len().checked_sub(1) {
         if out.last() != Some(&end) {
             out.push(end);
         }
@@ -215,10 +220,16 @@ pub(crate) fn carried(topic: &str, ns: &[u64]) -> Vec<usize> {
     out
 }
 
-/// The log times of `samples`, ns.
-pub(crate) fn times_ns(samples: &[Sample]) -> Vec<u64> {
+/// The log times (ns) and table angles (rad) of `samples`, as [`carried`] takes them.
+pub(crate) fn times_ns(samples: &[Sample]) -> Vec<(u64, f64, f64)> {
     samples
         .iter()
-        .map(|s| crate::sim_time_ns(s.truth.t))
+        .map(|s| {
+            (
+                crate::sim_time_ns(s.truth.t),
+                s.table_angle_rad,
+                s.outer_angle_rad,
+            )
+        })
         .collect()
 }

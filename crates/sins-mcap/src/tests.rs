@@ -862,10 +862,15 @@ fn a_log_reads_back_as_the_same_run_logged_by_the_previous_version() {
             }
         }
         // The other allowed change: the once-a-second channels keep the messages of the
-        // first sample of each second and of the last one.
-        let ns: Vec<u64> = old["/errors"]
+        // first sample of each second, of any after a 10° turn, and of the last one.
+        let deg = |m: &Value, key: &str| m[key].as_f64().unwrap_or(0.0).to_radians();
+        let ns: Vec<(u64, f64, f64)> = old["/errors"]
             .iter()
-            .map(|(t, _)| (t * 1e9).round() as u64)
+            .zip(&old["/turntable"])
+            .map(|((t, _), (_, table))| {
+                let ns = (t * 1e9).round() as u64;
+                (ns, deg(table, "angle_deg"), deg(table, "outer_angle_deg"))
+            })
             .collect();
         for topic in ["/truth/fix", "/nav/fix", "/tf"] {
             let keep = carried(topic, &ns);

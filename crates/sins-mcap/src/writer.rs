@@ -3,7 +3,7 @@
 
 use crate::atomic::{AtomicFile, WritebackFile};
 use crate::channels::{
-    once_a_second_due, protobuf_schema, ANALYTIC_TOPIC, ENU_FRAME_ID, ERRORS, IMU,
+    once_a_second_due, protobuf_schema, SlowMark, ANALYTIC_TOPIC, ENU_FRAME_ID, ERRORS, IMU,
     NAV_BODY_FRAME_ID, NAV_FIX, NAV_POSE, PROTOBUF_ENCODING, TF, TOPICS, TRUTH_BODY_FRAME_ID,
     TRUTH_FIX, TRUTH_POSE, TURNTABLE,
 };
@@ -189,9 +189,9 @@ struct Encoder {
     last_nav_q: Option<Quaternion>,
     /// The table's chain of frames (`/tf`), of the true geometry.
     table: TableFrames,
-    /// Log time of the last sample that carried the once-a-second channels
+    /// The last sample that carried the once-a-second channels
     /// ([`crate::channels::ONCE_A_SECOND`]).
-    last_slow_ns: Option<u64>,
+    last_slow: Option<SlowMark>,
     /// The last sample and its sequence number if it did not carry them: written by
     /// `finish`, so that the tracks and frames end where the run ends.
     tail: Option<(u32, Sample)>,
@@ -220,7 +220,7 @@ impl Encoder {
             last_truth_q: None,
             last_nav_q: None,
             table: TableFrames::new(table),
-            last_slow_ns: None,
+            last_slow: None,
             tail: None,
             truth_fix: LocationFix::default(),
             nav_fix: LocationFix::default(),
@@ -252,7 +252,7 @@ impl Encoder {
         let origin = *self
             .origin
             .get_or_insert_with(|| LocalEnu::new(&s.truth.pos));
-        let slow = once_a_second_due(ns, self.last_slow_ns);
+        let slow = once_a_second_due(ns, s.table_angle_rad, s.outer_angle_rad, self.last_slow);
         let w = &mut self.w;
         Self::put(w, ch[ERRORS], seq, ns, &errors(ts, &s.errors.values))?;
         if slow {
@@ -278,7 +278,11 @@ impl Encoder {
         Self::put(w, ch[IMU], seq, ns, &self.imu)?;
         if slow {
             self.frames(seq, ns, s)?;
-            self.last_slow_ns = Some(ns);
+            self.last_slow = Some(SlowMark {
+                ns,
+                inner_rad: s.table_angle_rad,
+                outer_rad: s.outer_angle_rad,
+            });
             self.tail = None;
         } else {
             self.tail = Some((seq, *s));

@@ -5,33 +5,24 @@
 //! the navigation error against truth. It follows Zhang, Lai, Liu and Lü, "Analysis of
 //! un-coincide coordinate error in single-axis rotating fiber optic SINS" (Trans. NUAA, 2011).
 //!
-//! ## The chain, one module per idea
-//! Data flows one way, one IMU interval at a time, with memory independent of duration:
+//! ## The floors, one folder each
+//! Data flows one way, one IMU interval at a time, with memory independent of duration. The
+//! source folders are the floors of the chain, from the ground up; each imports only the floors
+//! below it (a test, `tests/layering.rs`, holds them to that):
 //!
-//! | step | module |
-//! |---|---|
-//! | the vehicle's commanded motion | [`trajectory`] |
-//! | truth: attitude, velocity, position and exact body increments Δθ, Δv | [`truth`] |
-//! | the Earth: WGS-84 radii, normal gravity, Earth and transport rates | [`earth`] |
-//! | what the table is commanded to do: schemes, presets, each axis's motion, cycle integrals | [`scheme`] |
-//! | the turntable: schedule, rate error, tilts (eq. 6, 10), encoder | [`turntable`] |
-//! | each single-axis sensor's errors | [`sensor`] (noise from [`rng`]) |
-//! | what each sensor on its layer measures; the equivalent-mode body increments | [`imu`] |
-//! | the navigation computer: encoder + assumed geometry → navigated-frame increments | [`navcomputer`] |
-//! | strapdown update in ENU | [`mechanization`] |
-//! | errors against truth and their running statistics | [`errors`] |
-//! | one run downstream of the truth, its samples and sinks, the one clock | [`sim`] |
-//! | the paper's equivalent-error equations (2)-(12) | [`equivalent`] |
-//! | the prediction beside the run: linear error model, covariance, static closed form (eq. 13) | [`analytic`] |
-//! | the drivers: runs and predictions stepped in lockstep over one truth | [`lockstep`] |
-//! | the words of the word-valued settings (mode, structure, schedule, …) | [`words`] |
-//! | TOML scenarios, presets, overrides, the shipped scenarios (with `std`) | `scenario` |
-//! | the limits a run and a sweep are held to (with `std`) | `limits` |
-//! | sweeps: the parameter lists, their expansion into runs and twins, run ids (with `std`) | `sweep` |
-//! | the summary row of a run (with `std`) | `row` |
-//! | sweep runs to summary rows, predictions shared by Monte Carlo runs (with `std`) | `batch` |
-//! | beside the chain: a local ENU tangent plane at a fixed origin (the poses of a run's log) | [`local_enu`] |
-//! | beside the chain: gnss-ins-sim's command controller (importing its motion definitions) | [`motion_def`] |
+//! | floor | folder | what it holds |
+//! |---|---|---|
+//! | 1 | `model/` | typed frames, maths and units, attitude, the Earth (WGS-84 radii, gravity, rates), random streams, the words of the word-valued settings, a local ENU plane |
+//! | 2 | `truth/` | the vehicle's commanded motion, gnss-ins-sim's motion definitions, and truth: attitude, velocity, position and exact body increments Δθ, Δv |
+//! | 2 | `table/` | the turntable: schemes and presets, each axis's motion, rate error, tilts (eq. 6, 10), encoder, the gimbal's matrices |
+//! | 3 | `sensors/` | each single-axis sensor's errors, what each sensor on its layer measures, the paper's equivalent-error equations (2)-(12) |
+//! | 3 | `limits.rs` | the limits a run and a sweep are held to (with `std`) |
+//! | 4 | `nav/` | the navigation computer (encoder + assumed geometry → navigated-frame increments), the strapdown update in ENU, errors against truth and their statistics |
+//! | 5 | `sim/` | one run downstream of the truth, its samples and sinks, the one clock; cycle integrals |
+//! | 6 | `analytic/` | the prediction beside the run: linear error model, covariance, static closed form (eq. 13) |
+//! | 6 | `scenario/` | TOML scenarios, presets, overrides, the shipped scenarios, a scenario's run id (with `std`) |
+//! | 7 | `lockstep.rs` | the drivers: runs and predictions stepped in lockstep over one truth |
+//! | 8 | `analysis/` | sweeps and their summary rows, the error budget, the calibration tolerances, the paper's comparison |
 //!
 //! *Where does the turntable rate get into the x gyro?* In [`imu`]: a rotating-layer sensor
 //! feels its layer's rate ω_ig^g = C_b^g ω_ib^b + C_s^g [0, 0, θ̇]ᵀ, and with a g-s tilt the
@@ -62,41 +53,27 @@
 #![warn(missing_docs)]
 extern crate alloc;
 
+// The floors, from the ground up: each imports only the floors below it.
+mod analysis;
 pub mod analytic;
-pub mod attitude;
-#[cfg(feature = "std")]
-pub mod batch;
-pub mod budget;
-#[cfg(feature = "std")]
-pub mod compare;
-pub mod cycle;
-pub mod earth;
-pub mod equivalent;
-pub mod errors;
-pub mod frames;
-pub mod gimbal;
-pub mod imu;
 #[cfg(feature = "std")]
 pub mod limits;
-pub mod local_enu;
 pub mod lockstep;
-pub mod math;
-pub mod mechanization;
-pub mod motion_def;
+mod model;
 pub mod nav;
-pub mod navcomputer;
-pub mod rng;
-#[cfg(feature = "std")]
-pub mod row;
 #[cfg(feature = "std")]
 pub mod scenario;
-pub mod scheme;
-pub mod sensor;
+mod sensors;
 pub mod sim;
-#[cfg(feature = "std")]
-pub mod sweep;
-pub mod tolerance;
-pub mod trajectory;
+mod table;
 pub mod truth;
-pub mod turntable;
-pub mod words;
+
+#[cfg(feature = "std")]
+pub use analysis::{batch, compare, row, sweep};
+pub use analysis::{budget, tolerance};
+pub use model::{attitude, earth, frames, local_enu, math, rng, words};
+pub use nav::{errors, mechanization, navcomputer};
+pub use sensors::{equivalent, imu, sensor};
+pub use sim::cycle;
+pub use table::{gimbal, scheme, turntable};
+pub use truth::{motion_def, trajectory};

@@ -9,7 +9,7 @@
 //! and the flag that raises it (`--max-input-mib`), holding nothing beyond the cap. The CLI
 //! and the Python package both enforce them.
 
-pub use crate::scheme::{MAX_TABLE_ACCEL_DPS2, MAX_TABLE_RATE_DPS};
+pub use crate::table::scheme::{MAX_TABLE_ACCEL_DPS2, MAX_TABLE_RATE_DPS};
 use std::fmt;
 use std::fs::File;
 use std::io::{self, Read};
@@ -27,7 +27,7 @@ pub const MAX_STEPS_PER_RUN: u64 = 1_000_000_000;
 /// Most logged instants one run may keep (an MCAP file or a Python series of that many
 /// samples is already gigabytes).
 pub const MAX_LOGGED_PER_RUN: u64 = 2_000_000;
-/// Most runs one sweep may expand to ([`crate::sweep::expand`] refuses more before it builds
+/// Most runs one sweep may expand to ([`crate::analysis::sweep::expand`] refuses more before it builds
 /// any).
 pub const MAX_RUNS: usize = 100_000;
 /// Most Monte Carlo runs per combination of a sweep (`sinsrot sweep --runs`, Python's

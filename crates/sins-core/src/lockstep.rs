@@ -16,7 +16,7 @@
 //!   predictions); those that share a truth go in lockstep, the rest one truth after another.
 
 use crate::analytic::{Prediction, PredictionSample, PredictionSink, Predictor, RunSink};
-use crate::errors::Summary;
+use crate::nav::errors::Summary;
 use crate::sim::{drive, log_decimation, Interrupted, RunChain, Sample, SampleSink, SimConfig};
 use crate::truth::TruthGenerator;
 use alloc::vec;

@@ -7,7 +7,7 @@
 //! [`crate::analytic`]: n = East-North-Up, errors = navigated − true,
 //! C̃_b^n = (I − φ×) C_b^n, drift ε^n = C_b^n δω^b and bias ∇^n = C_b^n δf^b with δω, δf =
 //! measured − true. With a spherical Earth of radius R = √(R_M R_N) + h (the radius of
-//! [`crate::earth::schuler_frequency`]) and ω_s² = g/R the equations are
+//! [`crate::model::earth::schuler_frequency`]) and ω_s² = g/R the equations are
 //! ```text
 //! φ̇ = −ω_ie × φ + δω_ie + δω_en − ε,      ω_ie = Ω[0, cos L, sin L],
 //!      δω_ie = Ω[0, −sin L δL, cos L δL],  δω_en = [−δv_N, δv_E, δv_E tan L]/R,
@@ -29,10 +29,10 @@
 //!
 //! Units: SI throughout (rad, rad/s, m/s², m, m/s, s). Every function is `no_std`.
 
-use crate::earth::{gravity, EarthState, Position, OMEGA_IE};
-use crate::equivalent::EquivalentError;
-use crate::frames::{Rot, Vec3, B, N};
-use crate::math::{sin_cos, sqrt};
+use crate::model::earth::{gravity, EarthState, Position, OMEGA_IE};
+use crate::model::frames::{Rot, Vec3, B, N};
+use crate::model::math::{sin_cos, sqrt};
+use crate::sensors::equivalent::EquivalentError;
 use nalgebra::{Matrix3, Vector3};
 use num_complex::Complex64;
 
@@ -40,7 +40,7 @@ use num_complex::Complex64;
 // The horizontal oscillator in complex form (z = x_E + i x_N), with num-complex's Complex64.
 // ---------------------------------------------------------------------------------------
 
-/// e^{iθ}, with the crate's own sine and cosine ([`crate::math`] picks std or libm) rather
+/// e^{iθ}, with the crate's own sine and cosine ([`crate::model::math`] picks std or libm) rather
 /// than num-complex's `cis`, which needs a float backend feature of its own without std.
 #[inline]
 fn cis(theta: f64) -> Complex64 {
@@ -191,7 +191,7 @@ impl StaticState {
 ///
 /// Valid for |L| < 90° (δλ divides by cos L) and for inputs small enough that the error
 /// equations are linear. The Earth is a sphere of radius R = √(R_M R_N) + h with the
-/// normal gravity g = [`crate::earth::gravity`]`(L, h)`.
+/// normal gravity g = [`crate::model::earth::gravity`]`(L, h)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StaticModel {
     lat: f64,
@@ -251,7 +251,7 @@ impl StaticModel {
     pub fn earth_rate_rps(&self) -> f64 {
         self.w_ie
     }
-    /// Schuler frequency ω_s = √(g/R), rad/s (equal to [`crate::earth::schuler_frequency`]).
+    /// Schuler frequency ω_s = √(g/R), rad/s (equal to [`crate::model::earth::schuler_frequency`]).
     pub fn schuler_rps(&self) -> f64 {
         self.w_s
     }
@@ -481,7 +481,7 @@ impl StaticSolution {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::{DEG, DPH, UG};
+    use crate::model::math::{DEG, DPH, UG};
     extern crate std;
     use std::println;
 
@@ -623,8 +623,8 @@ mod tests {
         let m = StaticModel::new(LAT, 500.0);
         let init = StaticState {
             phi_rad: [
-                20.0 * crate::math::ARCSEC,
-                -15.0 * crate::math::ARCSEC,
+                20.0 * crate::model::math::ARCSEC,
+                -15.0 * crate::model::math::ARCSEC,
                 0.1 * DEG,
             ],
             d_vel_mps: [0.05, -0.02],
@@ -883,10 +883,10 @@ mod tests {
         // The exact and the linear third rows differ by (α + β)γ ≈ 1.1e-3 °/h per °/h of
         // δω_gx = δω_gy, far beyond one_period_bound (≈ 3e-3 of |ε|T): the response follows the
         // exact row, and for δω_fz = 0 it is visibly not the printed one.
-        use crate::equivalent::{
+        use crate::sensors::equivalent::{
             case1_period_exact, case1_period_linear, linearization_bound, rotation_period,
         };
-        use crate::turntable::{Geometry, Structure};
+        use crate::table::turntable::{Geometry, Structure};
         let tilt = [1.2 * DEG, 1.3 * DEG, 1.5 * DEG];
         let geo = Geometry {
             tilt_gs: tilt,
@@ -936,8 +936,10 @@ mod tests {
         // Case 2 (s-f tilts a, b, c; g-s none): EquivalentError::mean = [0, 0, δω_fz] exactly,
         // so after one period φ(T) = −T·δω_fz e_U (eq. 12) to within one_period_bound, whatever
         // δω_gx, δω_gy and the tilts; with δω_fz = 0 there is no response at all.
-        use crate::equivalent::{case2_period_exact, case2_period_linear, rotation_period};
-        use crate::turntable::{Geometry, Structure};
+        use crate::sensors::equivalent::{
+            case2_period_exact, case2_period_linear, rotation_period,
+        };
+        use crate::table::turntable::{Geometry, Structure};
         let geo = Geometry {
             tilt_sf: [1.2 * DEG, 1.3 * DEG, 1.5 * DEG],
             ..Geometry::nominal()
@@ -1061,9 +1063,9 @@ mod tests {
         // 3ω_s p₁, tilt 1.1·v₁/(Rω_s) + 2Ω|m₁| + 3p₁/R, heading the tilt bound·(1 + tan L)
         // (observed: up to ≈ 0.85 of each). The signal (the Schuler oscillation of the 13″ start
         // tilt) is ≈ 800 m and ≈ 6e-5 rad: leaving the offset out fails by ~100 times these.
-        use crate::attitude::Euler;
-        use crate::equivalent::rotation_period;
-        use crate::turntable::{Geometry, Structure};
+        use crate::model::attitude::Euler;
+        use crate::sensors::equivalent::rotation_period;
+        use crate::table::turntable::{Geometry, Structure};
         let m = StaticModel::new(LAT, 500.0);
         let geo = Geometry {
             tilt_gs: [1.2 * DEG, 1.3 * DEG, 1.5 * DEG],
@@ -1157,7 +1159,7 @@ mod tests {
     #[test]
     fn body_errors_are_carried_into_n() {
         // Heading 90° (body forward = east, right = south): C_b^n maps b-x to −N, b-y to E.
-        use crate::attitude::Euler;
+        use crate::model::attitude::Euler;
         let c_b_n = Euler::new(0.0, 0.0, 90.0 * DEG).to_c_b_n();
         let inp =
             StaticInputs::from_body(&c_b_n, &Vec3::new(1.0, 2.0, 3.0), &Vec3::new(4.0, 5.0, 6.0));
@@ -1196,8 +1198,10 @@ mod tests {
         // §3.2), body level, heading 0 (ε^n = ε^b). The numbers printed here are the ones
         // quoted in docs/analytic.md §5 (run with --nocapture); the asserts pin them to the
         // quoted digits (relative 5e-3 unless said), so the document cannot drift from the code.
-        use crate::equivalent::{case1_period_exact, case1_period_linear, EquivalentError};
-        use crate::turntable::{Geometry, Structure};
+        use crate::sensors::equivalent::{
+            case1_period_exact, case1_period_linear, EquivalentError,
+        };
+        use crate::table::turntable::{Geometry, Structure};
         let pin = |x: f64, want: f64, what: &str| {
             assert!(
                 (x / want - 1.0).abs() < 5e-3,
@@ -1259,7 +1263,7 @@ mod tests {
             ("linear + δω_fz", lin + DPH),
             ("exact + δω_fz", exact + DPH),
         ];
-        let lb = crate::equivalent::linearization_bound(tilt, DPH, DPH) / DPH;
+        let lb = crate::sensors::equivalent::linearization_bound(tilt, DPH, DPH) / DPH;
         println!(
             "linearization bound {lb:.4e} °/h; exact − linear {:.4e} °/h",
             (exact - lin) / DPH
@@ -1377,10 +1381,10 @@ mod tests {
         println!(
             "start offset: tilt {:.3e} rad = {:.2}″, peak horizontal position over 24 h {:.1} m",
             tilt0,
-            tilt0 / crate::math::ARCSEC,
+            tilt0 / crate::model::math::ARCSEC,
             peak_m
         );
-        pin(tilt0 / crate::math::ARCSEC, 13.50, "start tilt");
+        pin(tilt0 / crate::model::math::ARCSEC, 13.50, "start tilt");
         pin(peak_m, 831.1, "start offset position");
         pin(0.0025 * DEG * m.radius_m(), 277.6, "0.0025° in m");
         pin(0.002 * DEG * m.radius_m(), 222.1, "0.002° in m");

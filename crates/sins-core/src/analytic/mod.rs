@@ -18,7 +18,7 @@
 //! turntable model, C_g^b(θ(t))·δ^g for the rotating layer and C_f^b·δ^f for the fixed one,
 //! computed by the same code as the `equivalent` fidelity mode, so the modulation is in it.
 //! In the `physical` mode the drive is the error of the computer's rebuilt sensor-frame
-//! increments, C_b^n C_g^b K(θ̂) e (see [`crate::navcomputer::NavComputer::error_map`]), plus,
+//! increments, C_b^n C_g^b K(θ̂) e (see [`crate::nav::navcomputer::NavComputer::error_map`]), plus,
 //! when the computer does not know its table exactly (calibration residuals, an uncalibrated
 //! tilt or encoder offset, an encoder scale factor), the error its assumed geometry alone
 //! makes in the increments it rebuilds and the offset it puts in the body attitude it
@@ -29,7 +29,7 @@
 //!   scenario's prediction on its own; [`crate::lockstep::run_group`]: runs and predictions
 //!   over one truth).
 //! - [`SourcePredictor`]: the same model with its drive split into one column per error
-//!   source, all propagated in one pass (the error budget's engine, [`crate::budget`]).
+//!   source, all propagated in one pass (the error budget's engine, [`crate::analysis::budget`]).
 //! - [`closed_form`]: the static responses to constant equivalent drifts and biases.
 
 pub mod closed_form;
@@ -41,7 +41,7 @@ pub use model::{State, N_STATES};
 pub use predictor::{Predictor, GRID_S};
 pub use sources::{ColumnStats, Source, SourcePrediction, SourcePredictor};
 
-use crate::errors::{Summary, N_QUANTITIES, QUANTITIES};
+use crate::nav::errors::{Summary, N_QUANTITIES, QUANTITIES};
 use crate::sim::{NullSink, SampleSink};
 use alloc::format;
 use alloc::string::String;
@@ -61,10 +61,10 @@ pub struct PredictionSample {
 }
 
 /// The field name of each quantity's predicted 1σ, `<name>_err_<unit>_sigma`, in the order of
-/// [`QUANTITIES`] (the means are [`crate::errors::field_names`]): the `/analytic` MCAP fields
+/// [`QUANTITIES`] (the means are [`crate::nav::errors::field_names`]): the `/analytic` MCAP fields
 /// and the Python prediction columns.
 pub fn sigma_field_names() -> Vec<String> {
-    crate::errors::field_names()
+    crate::nav::errors::field_names()
         .into_iter()
         .map(|k| format!("{k}_sigma"))
         .collect()
@@ -153,7 +153,7 @@ pub fn largest_predicted_angle_rad(get: impl Fn(&str) -> Option<f64>) -> f64 {
     for kind in ["max", "sigma_max"] {
         for q in ["roll", "pitch", "heading"] {
             let v = get(&format!("pred_{kind}_{q}_err_deg")).unwrap_or(0.0);
-            eps = eps.max(v.abs() * crate::math::DEG);
+            eps = eps.max(v.abs() * crate::model::math::DEG);
         }
         let h = get(&format!("pred_{kind}_horiz_err_m")).unwrap_or(0.0);
         eps = eps.max(h.abs() / EARTH_RADIUS_M);
@@ -184,8 +184,8 @@ pub fn outside_linear_regime(eps_rad: f64) -> Option<String> {
              angle), past the linear model's regime of {:.2}°: the products of errors it \
              neglects exceed 2% there, so compare with the simulation rather than the \
              prediction",
-            eps_rad / crate::math::DEG,
-            LINEAR_LIMIT_RAD / crate::math::DEG
+            eps_rad / crate::model::math::DEG,
+            LINEAR_LIMIT_RAD / crate::model::math::DEG
         )
     })
 }

@@ -10,12 +10,12 @@
 //!
 //! (the change of the radii with latitude is of the order e²·δL against 1 and is left out,
 //! as in every textbook form). δg^n = [0, 0, −(∂γ/∂L δL + ∂γ/∂h δh)] with γ the normal
-//! gravity of [`crate::earth::gravity`]: the free-air term −∂γ/∂h ≈ 2γ/R makes the free
+//! gravity of [`crate::model::earth::gravity`]: the free-air term −∂γ/∂h ≈ 2γ/R makes the free
 //! vertical channel unstable with time constant √(R/2g).
 
-use crate::earth::{gravity, EarthState, Position};
-use crate::frames::{Vec3, N};
-use crate::mechanization::{DAMPING_OMEGA_RPS, DAMPING_ZETA};
+use crate::model::earth::{gravity, EarthState, Position};
+use crate::model::frames::{Vec3, N};
+use crate::nav::mechanization::{DAMPING_OMEGA_RPS, DAMPING_ZETA};
 use crate::nav::VerticalChannel;
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
@@ -94,7 +94,7 @@ pub fn system_matrix(op: &OperatingPoint, vertical: VerticalChannel) -> StateMat
     let tan_l = s / c;
     let sec_l = 1.0 / c;
     let (ve, vn) = (op.v_n.x(), op.v_n.y());
-    let w = crate::earth::OMEGA_IE;
+    let w = crate::model::earth::OMEGA_IE;
 
     // ∂δω_en/∂δv and ∂(δω_ie, δω_en)/∂(δL, δλ, δh).
     let m_v = Matrix3::new(
@@ -198,7 +198,7 @@ pub fn transition(f: &StateMatrix, h: f64) -> (StateMatrix, StateMatrix) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::DEG;
+    use crate::model::math::DEG;
 
     fn at_rest(lat_deg: f64) -> OperatingPoint {
         let pos = Position {
@@ -233,7 +233,7 @@ mod tests {
         let e = f6.clone().complex_eigenvalues();
         let mut w: alloc::vec::Vec<f64> = e.iter().map(|z| z.im.abs()).collect();
         w.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        let om = crate::earth::OMEGA_IE;
+        let om = crate::model::earth::OMEGA_IE;
         let wf = om * (20.0 * DEG).sin();
         let g = gravity(op.pos.lat, 0.0);
         let st = EarthState::new(&op.pos, &op.v_n);

@@ -36,15 +36,15 @@ use super::model::{
     held, system_matrix, transition, OperatingPoint, StateMatrix, N_STATES, POS, VEL,
 };
 use super::{Prediction, PredictionSample};
-use crate::attitude::Euler;
-use crate::earth::{EarthState, Position};
-use crate::errors::{ErrorSample, Summary, N_QUANTITIES};
-use crate::frames::{Vec3, N};
-use crate::imu::TurntableImu;
-use crate::math::{sqrt, DEG};
+use crate::model::attitude::Euler;
+use crate::model::earth::{EarthState, Position};
+use crate::model::frames::{Vec3, N};
+use crate::model::math::{sqrt, DEG};
+use crate::nav::errors::{ErrorSample, Summary, N_QUANTITIES};
+use crate::nav::navcomputer::NavComputer;
 use crate::nav::{FidelityMode, InitialErrors, Initialisation, VerticalChannel};
-use crate::navcomputer::NavComputer;
-use crate::sensor::ImuErrors;
+use crate::sensors::imu::TurntableImu;
+use crate::sensors::sensor::ImuErrors;
 use crate::sim::SimConfig;
 use crate::truth::{TruthInterval, TruthState};
 use alloc::vec::Vec;
@@ -200,7 +200,7 @@ fn random_states(e: &ImuErrors, dt: f64) -> (Vec<RandomBias>, Vec<f64>, [f64; 6]
             var0.push(s.turn_on_sigma * s.turn_on_sigma);
         }
         if s.markov_sigma != 0.0 {
-            let phi = crate::math::exp(-dt / s.markov_tau_s);
+            let phi = crate::model::math::exp(-dt / s.markov_tau_s);
             states.push(RandomBias {
                 sensor: k,
                 kind: BiasKind::Markov {
@@ -313,8 +313,9 @@ pub(super) fn drive_map(
 
 /// Whether a physical-mode computer of `table` errs about it: a geometry or encoder offset it
 /// does not know exactly, or an encoder error it cannot know (scale factor, quantization).
-pub(super) fn misjudges_table(table: &crate::turntable::TurntableConfig) -> bool {
-    let exact = |e: &crate::turntable::Encoder| e.scale_factor == 0.0 && e.resolution_rad == 0.0;
+pub(super) fn misjudges_table(table: &crate::table::turntable::TurntableConfig) -> bool {
+    let exact =
+        |e: &crate::table::turntable::Encoder| e.scale_factor == 0.0 && e.resolution_rad == 0.0;
     let encoders_exact = exact(&table.encoder) && (!table.is_dual() || exact(&table.outer.encoder));
     !(table.computer_knows_the_table() && encoders_exact)
 }
@@ -335,7 +336,7 @@ pub(super) fn reporting_offset(
     let q = nalgebra::UnitQuaternion::from_rotation_matrix(
         &nalgebra::Rotation3::from_matrix_unchecked(e),
     );
-    let r = crate::attitude::rotvec_from_quat(&q);
+    let r = crate::model::attitude::rotvec_from_quat(&q);
     truth.euler.to_c_b_n().matrix() * (-r)
 }
 
@@ -378,7 +379,7 @@ impl Predictor {
             p.rr[(j, j)] = *v;
         }
         let stochastic = !random.is_empty() || white.iter().any(|&w| w != 0.0);
-        let grid = crate::math::floor(GRID_S / dt + 0.5).max(1.0) as u32;
+        let grid = crate::model::math::floor(GRID_S / dt + 0.5).max(1.0) as u32;
         let vertical = cfg.nav.vertical;
         let computer = match cfg.nav.mode {
             FidelityMode::Equivalent => None,
@@ -572,7 +573,7 @@ impl Predictor {
         for (j, rb) in self.random.iter().enumerate() {
             if let BiasKind::Markov { tau_s, .. } = rb.kind {
                 // The start values decay over the step (D = e^{−h/τ} = φ^m).
-                let d = crate::math::exp(-h / tau_s);
+                let d = crate::model::math::exp(-h / tau_s);
                 xr.column_mut(j).scale_mut(d);
                 rr.row_mut(j).scale_mut(d);
                 rr.column_mut(j).scale_mut(d);

@@ -1,5 +1,5 @@
 //! The linear model with one drive per error source, all propagated in one pass: the error
-//! budget's engine (see [`crate::budget`] and `docs/budget.md`).
+//! budget's engine (see [`crate::analysis::budget`] and `docs/budget.md`).
 //!
 //! The model is linear in its drive, so the response of the full scenario is the sum of the
 //! responses of the parts of its drive. [`SourcePredictor`] splits the drive of
@@ -19,11 +19,11 @@ use super::predictor::{
     drive_map, initial_state, misjudges_table, operating_point, report_matrix, reporting_offset,
     Report, StateVector, GRID_S,
 };
-use crate::errors::N_QUANTITIES;
-use crate::imu::TurntableImu;
-use crate::math::sqrt;
+use crate::model::math::sqrt;
+use crate::nav::errors::N_QUANTITIES;
+use crate::nav::navcomputer::NavComputer;
 use crate::nav::{FidelityMode, InitialErrors, Initialisation, VerticalChannel};
-use crate::navcomputer::NavComputer;
+use crate::sensors::imu::TurntableImu;
 use crate::sim::SimConfig;
 use crate::truth::{TruthInterval, TruthState};
 use alloc::vec;
@@ -31,7 +31,7 @@ use alloc::vec::Vec;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 /// One column of the drive. Sensor indices: 0..=2 gyros x, y, z; 3..=5 accelerometers.
-/// Values in SI (rad/s, m/s², rad/√s, …), as [`crate::sensor::SensorErrors`].
+/// Values in SI (rad/s, m/s², rad/√s, …), as [`crate::sensors::sensor::SensorErrors`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Source {
     /// A constant bias of one sensor.
@@ -118,7 +118,7 @@ impl Source {
 }
 
 /// The statistics of one column (a mean for a deterministic source, a 1σ for a random one),
-/// per quantity in the order of [`crate::errors::QUANTITIES`], over the model's grid points
+/// per quantity in the order of [`crate::nav::errors::QUANTITIES`], over the model's grid points
 /// and the end.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ColumnStats {
@@ -219,7 +219,7 @@ impl RandomColumn {
         let mut xr = c + b_rr;
         let mut rr = self.rr;
         if let Some(tau) = self.tau_s {
-            let d = crate::math::exp(-h / tau);
+            let d = crate::model::math::exp(-h / tau);
             xr *= d;
             rr *= d * d;
         }
@@ -305,7 +305,7 @@ impl SourcePredictor {
                     Some(RandomColumn::new(sigma * sigma, 1.0, 0.0, None))
                 }
                 Source::Markov { sigma, tau_s, .. } => {
-                    let phi = crate::math::exp(-dt / tau_s);
+                    let phi = crate::model::math::exp(-dt / tau_s);
                     Some(RandomColumn::new(
                         sigma * sigma,
                         phi,
@@ -323,7 +323,7 @@ impl SourcePredictor {
             sources: sources.to_vec(),
             vertical,
             dt,
-            grid: crate::math::floor(GRID_S / dt + 0.5).max(1.0) as u32,
+            grid: crate::model::math::floor(GRID_S / dt + 0.5).max(1.0) as u32,
             imu,
             computer,
             geometry_error,

@@ -1,7 +1,7 @@
 //! The scenario error: one line naming the key path, the value as written and what is allowed.
 
 use super::literal::fmt_value;
-use crate::words::UnknownWord;
+use crate::model::words::UnknownWord;
 use std::fmt;
 use std::path::PathBuf;
 use toml::Value;

@@ -18,10 +18,10 @@ use super::parse::{
     TABLE_RATE, TABLE_RATE_ERR, TAU, TILT,
 };
 use super::{Preset, ScheduleKind};
+use crate::model::words::Word;
 use crate::nav::{FidelityMode, Initialisation, VerticalChannel};
-use crate::scheme::{GimbalAxis, OuterAxis, SchemePreset};
-use crate::turntable::{AssumedGeometry, Structure, TiltedSensors};
-use crate::words::Word;
+use crate::table::scheme::{GimbalAxis, OuterAxis, SchemePreset};
+use crate::table::turntable::{AssumedGeometry, Structure, TiltedSensors};
 use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;

@@ -36,21 +36,21 @@ pub use literal::{float_literal, string_literal};
 pub use presets::{Preset, PresetValues};
 pub use shipped::Shipped;
 
-use crate::attitude::Euler;
-use crate::earth::Position;
-use crate::math::{ARCSEC, DEG, DPH, UG};
+use crate::model::attitude::Euler;
+use crate::model::earth::Position;
+use crate::model::math::{ARCSEC, DEG, DPH, UG};
+use crate::model::words::word_enum;
 use crate::nav::{FidelityMode, InitialErrors, Initialisation, NavConfig, VerticalChannel};
-use crate::scheme::{preset, Drive, OuterAxis, Scheme, SchemePreset, Step};
-use crate::sensor::{ImuErrors, SensorErrors};
+use crate::sensors::sensor::{ImuErrors, SensorErrors};
 use crate::sim::{ImuConfig, SimConfig};
-use crate::trajectory::{Segment, StartState, Trajectory};
-use crate::turntable::{
+use crate::table::scheme::{preset, Drive, OuterAxis, Scheme, SchemePreset, Step};
+use crate::table::turntable::{
     AssumedGeometry, Encoder, Geometry, OuterGimbal, Residuals, Schedule, Structure, TiltedSensors,
     TurntableConfig,
 };
-use crate::words::word_enum;
+use crate::truth::trajectory::{Segment, StartState, Trajectory};
 
-pub use crate::scheme::GimbalAxis;
+pub use crate::table::scheme::GimbalAxis;
 
 /// The overrides that command the table with the preset `p` instead of its schedule
 /// (`sinsrot run --scheme`, one value of `sinsrot sweep --scheme`).
@@ -598,6 +598,14 @@ impl Scenario {
     /// `s`.
     pub fn to_toml(&self) -> String {
         write::to_toml(self)
+    }
+
+    /// The scenario's stable identifier, `<label>-<16 hex digits>`: the label, then a hash of
+    /// [`Scenario::to_toml`]. Sweeps name their runs and `--resume` finds finished runs by it,
+    /// so its value is fixed: a scenario's identity is all of its resolved values, not only
+    /// those a sweep varies (two runs that differ in any key must get two ids).
+    pub fn run_id(&self, label: &str) -> String {
+        format!("{label}-{:016x}", write::fnv1a(self.to_toml().as_bytes()))
     }
 
     /// Flat `(dotted key, value)` pairs of every key, in file order, for summary rows. The

@@ -12,11 +12,11 @@ use super::{
     AccelSpec, CalibrationSpec, GyroSpec, ImuSpec, NavSpec, Scenario, ScheduleKind, SegmentSpec,
     StartSpec, TurntableSpec,
 };
-use crate::scheme::{
+use crate::model::words::{self, Word};
+use crate::table::scheme::{
     GimbalAxis, SchemeError, SchemePreset, MAX_TABLE_ACCEL_DPS2, MAX_TABLE_RATE_DPS,
 };
-use crate::turntable::{AssumedGeometry, Structure, TiltedSensors};
-use crate::words::{self, Word};
+use crate::table::turntable::{AssumedGeometry, Structure, TiltedSensors};
 use toml::{Table, Value};
 
 type Result<T> = core::result::Result<T, ScenarioError>;
@@ -915,7 +915,7 @@ fn check_scheme(s: &Sec, t: &TurntableSpec) -> Result<()> {
     };
     if scheme.is_dual() && t.structure == Structure::Modified {
         let k = match &scheme {
-            crate::scheme::Scheme::Steps(st) => st
+            crate::table::scheme::Scheme::Steps(st) => st
                 .iter()
                 .position(|x| x.axis == GimbalAxis::Outer)
                 .unwrap_or(0),
@@ -940,7 +940,7 @@ fn check_scheme(s: &Sec, t: &TurntableSpec) -> Result<()> {
         ));
     }
     let accel = t.max_accel_rps2();
-    if let crate::scheme::Scheme::Steps(steps) = &scheme {
+    if let crate::table::scheme::Scheme::Steps(steps) = &scheme {
         for (k, st) in steps.iter().enumerate() {
             let w = match st.cruise_rate_rps(k, accel) {
                 Ok(w) => w,
@@ -953,7 +953,7 @@ fn check_scheme(s: &Sec, t: &TurntableSpec) -> Result<()> {
                             "a duration of at least {min_duration_s:.6} s for step {} ({}°) at \
                              max_accel_dps2 = {} (A·T² ≥ 4|φ|), or a larger max_accel_dps2",
                             k + 1,
-                            st.angle_rad / crate::math::DEG,
+                            st.angle_rad / crate::model::math::DEG,
                             t.max_accel_dps2.unwrap_or(f64::INFINITY)
                         ),
                     ));
@@ -963,7 +963,7 @@ fn check_scheme(s: &Sec, t: &TurntableSpec) -> Result<()> {
                     return Err(ScenarioError::not_allowed(&key, &v, e.to_string()));
                 }
             };
-            let wd = w / crate::math::DEG;
+            let wd = w / crate::model::math::DEG;
             if wd > MAX_TABLE_RATE_DPS {
                 let (key, v) = step_key(k, "duration_s");
                 return Err(ScenarioError::not_allowed(

@@ -8,7 +8,7 @@
 //! rounded; they are meant for trade studies, not as the specification of a product.
 
 use super::{AccelSpec, GyroSpec};
-use crate::words::word_enum;
+use crate::model::words::word_enum;
 
 word_enum! {
     /// A named IMU error set.

@@ -2,7 +2,7 @@
 //! any directory (`scenarios/*.toml` in the repository are the same files).
 
 use super::{Scenario, ScenarioError};
-use crate::words::word_enum;
+use crate::model::words::word_enum;
 
 word_enum! {
     /// A scenario shipped with sinsrot, by the name that `sinsrot run`, `--motion` and the

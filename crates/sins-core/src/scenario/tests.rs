@@ -1,7 +1,7 @@
 //! Tests of the scenario reader, writer, overrides, error messages and unit conversions.
 
 use super::*;
-use crate::turntable::Schedule;
+use crate::table::turntable::Schedule;
 
 const STATIC: &str = include_str!("../../../../scenarios/static.toml");
 const LAND: &str = include_str!("../../../../scenarios/land.toml");
@@ -234,8 +234,11 @@ fn empty_file_gives_every_default() {
     // The engine defaults agree with the file defaults.
     let c = Scenario::default().to_sim_config();
     assert_eq!(c.nav, crate::nav::NavConfig::default());
-    assert_eq!(c.turntable, crate::turntable::TurntableConfig::default());
-    assert_eq!(c.imu.errors, crate::sensor::ImuErrors::default());
+    assert_eq!(
+        c.turntable,
+        crate::table::turntable::TurntableConfig::default()
+    );
+    assert_eq!(c.imu.errors, crate::sensors::sensor::ImuErrors::default());
 }
 
 /// A scenario with every key away from its default and awkward floats.
@@ -772,7 +775,7 @@ fn non_finite_and_out_of_range_numbers() {
 /// below, quote them as the file does).
 #[test]
 fn every_word_reads_back() {
-    use crate::words::{parse as word, Word};
+    use crate::model::words::{parse as word, Word};
     fn check<T: Word + PartialEq + core::fmt::Debug + core::fmt::Display>() {
         assert_eq!(T::ALL.len(), T::WORDS.len());
         for (&v, &w) in T::ALL.iter().zip(T::WORDS) {
@@ -1217,8 +1220,8 @@ fn value_at_reports_the_value_in_force() {
 /// error naming the key, the value and the allowed words.
 #[test]
 fn tilted_sensors_reads_writes_and_converts() {
-    use crate::turntable::TiltedSensors;
-    use crate::words::{parse as word, Word};
+    use crate::model::words::{parse as word, Word};
+    use crate::table::turntable::TiltedSensors;
     assert_eq!(TiltedSensors::WORDS, ["all", "gyros"]);
     assert_eq!(word::<TiltedSensors>("gyros"), Ok(TiltedSensors::Gyros));
     assert_eq!(
@@ -1277,7 +1280,7 @@ fn tilted_sensors_reads_writes_and_converts() {
 /// same scenario.
 #[test]
 fn schemes_are_read_resolved_and_written_back() {
-    use crate::scheme::{preset, Drive, OuterAxis, Scheme, SchemePreset, Step};
+    use crate::table::scheme::{preset, Drive, OuterAxis, Scheme, SchemePreset, Step};
     let s = parse(
         "[turntable]\nscheme = \"16-position\"\nstructure = \"traditional\"\nouter_axis = \"x\"",
     );
@@ -1479,7 +1482,7 @@ fn bad_schemes_name_their_key() {
 fn every_scheme_is_simulable() {
     use crate::limits::checked_steps;
     let sc = |t: &str| Scenario::from_toml_str(&format!("[turntable]\n{t}")).unwrap();
-    for p in crate::scheme::SchemePreset::ALL {
+    for p in crate::table::scheme::SchemePreset::ALL {
         let text = format!("scheme = \"{p}\"\nstructure = \"traditional\"\nmax_accel_dps2 = 2");
         assert!(checked_steps(&sc(&text)).is_ok(), "{text}");
     }

@@ -437,3 +437,13 @@ fn param_value(v: &Value) -> String {
         other => fmt_value(other),
     }
 }
+
+/// FNV-1a, 64 bit: a stable hash (the std hasher may change between releases).
+pub(super) fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}

@@ -5,7 +5,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use sins_core::analytic::NullPredictionSink;
-use sins_core::lockstep::predict;
+use sins_core::predict;
 use sinsrot_workspace::shipped_config;
 use std::hint::black_box;
 

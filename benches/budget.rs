@@ -6,7 +6,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use sins_core::analytic::NullPredictionSink;
 use sins_core::budget::analyse;
-use sins_core::lockstep::predict;
+use sins_core::predict;
 use sins_core::tolerance::sequential;
 use sinsrot_workspace::shipped_config;
 use std::hint::black_box;

@@ -3,8 +3,8 @@
 //! fidelity modes. Reported as IMU samples per second (criterion's "elements").
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use sins_core::lockstep::run;
-use sins_core::sim::NullSink;
+use sins_core::run;
+use sins_core::NullSink;
 use sinsrot_workspace::{axes_config, shipped_config};
 use std::hint::black_box;
 

@@ -12,8 +12,8 @@
 //! An argument with a `/` in it (`static/equivalent`) keeps only the rows whose name contains
 //! it (for a profiler).
 
-use sins_core::lockstep::run;
-use sins_core::sim::NullSink;
+use sins_core::run;
+use sins_core::NullSink;
 use sinsrot_workspace::{axes_config, shipped_config};
 use std::hint::black_box;
 use std::time::Instant;

@@ -4,9 +4,9 @@
 //! samples per second; the file sizes are printed once before the measurements.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use sins_core::lockstep::run;
+use sins_core::run;
 use sins_core::scenario::Scenario;
-use sins_core::sim::NullSink;
+use sins_core::NullSink;
 use sins_mcap::McapSink;
 use std::hint::black_box;
 use std::path::Path;

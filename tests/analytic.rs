@@ -3,13 +3,13 @@
 //! linearization holds, and its covariance must predict the Monte Carlo spread.
 
 use sins_core::analytic::{NullPredictionSink, PredictionSample};
-use sins_core::errors::{quantity_index, N_QUANTITIES, QUANTITIES};
-use sins_core::lockstep::{predict, run_until, run_with_prediction};
-use sins_core::math::{ARCSEC, DEG, DPH, UG};
-use sins_core::nav::{FidelityMode, VerticalChannel};
 use sins_core::scenario::Scenario;
-use sins_core::sim::{NullSink, Sample, SimConfig};
-use sins_core::turntable::AssumedGeometry;
+use sins_core::AssumedGeometry;
+use sins_core::{predict, run_until, run_with_prediction};
+use sins_core::{quantity_index, N_QUANTITIES, QUANTITIES};
+use sins_core::{FidelityMode, VerticalChannel};
+use sins_core::{NullSink, Sample, SimConfig};
+use sins_core::{ARCSEC, DEG, DPH, UG};
 use sinsrot_workspace::scenario_text;
 
 /// Runs `cfg` and its prediction over one truth, both logged at 1 Hz.
@@ -148,7 +148,7 @@ fn prediction_follows_the_air_simulation_through_its_manoeuvres() {
 
 #[test]
 fn prediction_follows_the_traditional_structure_and_other_schedules() {
-    use sins_core::turntable::{Schedule, Structure};
+    use sins_core::{Schedule, Structure};
     // The traditional structure (all sensors rotating) with a 2e-6 °/s table-rate error and
     // 1 ppm gyro scale factors (both leak into z along the spin axis, eq. 2), and the
     // reciprocating (±360° at 6°/s) and indexed (90° steps, 10 s dwell) schedules whose
@@ -181,7 +181,7 @@ fn prediction_follows_the_traditional_structure_and_other_schedules() {
 
 #[test]
 fn prediction_follows_initial_errors() {
-    use sins_core::nav::InitialErrors;
+    use sins_core::InitialErrors;
     // Initial attitude, velocity and position errors at a non-zero attitude (land profile,
     // heading north, with the sensor errors above): the model starts from the same state as
     // the navigation (Euler offsets → φ₀ = −C_b^n E_b δe, metres → δL, δλ).
@@ -266,7 +266,7 @@ fn the_prediction_does_not_depend_on_the_seed_or_the_log_rate() {
 
 #[test]
 fn prediction_follows_accelerometers_on_the_untilted_layer() {
-    use sins_core::turntable::{Structure, TiltedSensors};
+    use sins_core::{Structure, TiltedSensors};
     // With `tilted_sensors = "gyros"` the rotating accelerometers sit on s: the equivalent
     // mode carries their errors through C̄_s^b, a calibrated physical computer through
     // C̄_g^b Ĉ_s^g (and, in the modified structure, the s rebuild of the fixed z), and the
@@ -446,9 +446,9 @@ fn monte_carlo_spread_of_a_cli_sweep_lies_in_the_predicted_confidence_interval()
 #[test]
 fn the_static_closed_form_agrees_with_the_linear_model() {
     use sins_core::analytic::closed_form::{StaticInputs, StaticModel, StaticState};
-    use sins_core::earth::EarthState;
     use sins_core::equivalent::EquivalentError;
     use sins_core::frames::{Rot, Vec3};
+    use sins_core::EarthState;
     // The paper's static case (level, heading 0, 20°N, 6°/s from θ₀ = 0, tilts [1.2°, 1.3°,
     // 1.5°], modified structure) with constant biases only: the closed form is driven by
     // their unmodulated part (eq. 9's exact row and the fixed z gyro) from the start offset
@@ -599,7 +599,7 @@ fn a_calibrated_physical_computer_removes_the_eq9_leak_and_the_model_says_so() {
     )
     .mean
     .z;
-    let w = sins_core::earth::OMEGA_IE;
+    let w = sins_core::OMEGA_IE;
     let t = cfg.duration_s;
     let leak_deg = -(eps_u / w) * (w * t).sin() / DEG;
     for (what, d) in [
@@ -615,7 +615,7 @@ fn a_calibrated_physical_computer_removes_the_eq9_leak_and_the_model_says_so() {
 
 #[test]
 fn a_gauss_markov_bias_shorter_than_the_model_step_is_predicted_too() {
-    use sins_core::lockstep::run;
+    use sins_core::run;
     // τ = 0.2 s against the predictor's 1-s step and 50-ms IMU interval: the bias decorrelates
     // many times inside a step, so what it does to x comes from the noise it receives inside
     // the step, accumulated interval by interval as the sensor draws it. Static, level, 20 min,
@@ -669,7 +669,7 @@ fn calibrated_with_residuals(mut cfg: SimConfig, arcsec: f64) -> SimConfig {
 /// heading ~1° in the hour, past that derivation's ε < 1e-3 rad: it is left out there.
 #[test]
 fn prediction_follows_a_calibrated_computer_with_residuals() {
-    use sins_core::turntable::Structure;
+    use sins_core::Structure;
     for stem in ["static", "air"] {
         for structure in [Structure::Modified, Structure::Traditional] {
             let mut cfg = calibrated_with_residuals(
@@ -689,7 +689,7 @@ fn prediction_follows_a_calibrated_computer_with_residuals() {
         deterministic("static", VerticalChannel::Fixed, 3600.0),
         60.0,
     );
-    cfg.turntable.tilted_sensors = sins_core::turntable::TiltedSensors::Gyros;
+    cfg.turntable.tilted_sensors = sins_core::TiltedSensors::Gyros;
     assert_prediction_follows(&cfg);
 }
 
@@ -709,7 +709,7 @@ fn prediction_follows_an_uncalibrated_computer_on_a_slightly_tilted_table() {
     // starts from, so the reported attitude starts at zero error and g is misaligned by the
     // tilt, which the Schuler loop then works on: the level error swings to about twice the
     // tilt, so half the tilts keep ε < 1e-3 rad.
-    cfg.nav.init = sins_core::nav::Initialisation::Body;
+    cfg.nav.init = sins_core::Initialisation::Body;
     cfg.turntable.geometry.tilt_gs = [0.01 * DEG, 0.015 * DEG, 0.02 * DEG];
     cfg.turntable.geometry.tilt_sf = [0.005 * DEG, -0.005 * DEG, 0.005 * DEG];
     assert_prediction_follows(&cfg);
@@ -748,7 +748,7 @@ fn prediction_follows_a_dual_axis_table() {
 /// physical computer that knows its chain (but for `dual-continuous`, see below).
 #[test]
 fn prediction_follows_every_preset_for_a_day() {
-    use sins_core::scheme::{preset, OuterAxis, SchemePreset};
+    use sins_core::{preset, OuterAxis, SchemePreset};
     use sinsrot_workspace::{base_config, dual, tilt_everything};
     for p in SchemePreset::ALL {
         for (mode, assumed) in [

@@ -3,13 +3,13 @@
 
 use sins_core::analytic::NullPredictionSink;
 use sins_core::budget::{analyse, chi2_interval, Kind};
-use sins_core::errors::{N_QUANTITIES, QUANTITIES};
-use sins_core::lockstep::predict;
-use sins_core::math::{ARCSEC, DEG, DPH, UG};
-use sins_core::nav::FidelityMode;
-use sins_core::sim::SimConfig;
+use sins_core::predict;
 use sins_core::tolerance::{sequential, Series};
-use sins_core::turntable::{AssumedGeometry, Structure};
+use sins_core::FidelityMode;
+use sins_core::SimConfig;
+use sins_core::{AssumedGeometry, Structure};
+use sins_core::{ARCSEC, DEG, DPH, UG};
+use sins_core::{N_QUANTITIES, QUANTITIES};
 use sinsrot_workspace::{base_config, dual, eight_position, rotating, tilt_everything};
 
 /// A 300-s run on a tilted, rotating table with one of every kind of source, chosen so that
@@ -73,7 +73,7 @@ fn assert_geometry_interaction_is_second_order(b: &sins_core::budget::Budget, r_
     );
 }
 
-/// The budget's totals and rows against the full prediction of [`sins_core::analytic::Predictor`]
+/// The budget's totals and rows against the full prediction of [`sins_core::analytic` predictor
 /// (an independent code path: one drive, one joint covariance) at the end.
 fn assert_superposition(cfg: &SimConfig) {
     let b = analyse(cfg, cfg.duration_s, 8, None, &map, &|| false).unwrap();

@@ -2,16 +2,16 @@
 //! assumes (`nav.assumed_geometry = "calibrated"` with `[nav.calibration]` residuals). Every
 //! tolerance is derived from the theory stated beside it.
 
-use sins_core::attitude::Euler;
-use sins_core::earth::OMEGA_IE;
-use sins_core::errors::Summary;
 use sins_core::frames::{Rot, Vec3, B, N};
-use sins_core::lockstep::run;
-use sins_core::math::DEG;
-use sins_core::nav::{FidelityMode, Initialisation};
+use sins_core::run;
 use sins_core::scenario::Scenario;
-use sins_core::sim::{NullSink, Sample, SimConfig};
-use sins_core::turntable::{AssumedGeometry, Structure};
+use sins_core::Euler;
+use sins_core::Summary;
+use sins_core::DEG;
+use sins_core::OMEGA_IE;
+use sins_core::{AssumedGeometry, Structure};
+use sins_core::{FidelityMode, Initialisation};
+use sins_core::{NullSink, Sample, SimConfig};
 use sinsrot_workspace::{base_config, with_mode};
 
 fn summary(cfg: &SimConfig) -> Summary {
@@ -165,7 +165,7 @@ fn aligned_modified_tilt_leaves_the_earth_rate_drift_of_a_non_orthogonal_triad()
         assert!(
             (got - expect).abs() < 0.02 * expect.abs(),
             "heading {heading_deg}°: drift {got}°, theory {expect}° (ε = {} °/h)",
-            eps / sins_core::math::DPH
+            eps / sins_core::DPH
         );
     }
 }
@@ -607,12 +607,12 @@ fn a_residual_on_a_still_table_costs_the_earth_rate_through_it_at_first_order() 
 #[test]
 fn tolerance_streams_the_answers_of_the_full_series() {
     use sins_core::analytic::PredictionSample;
-    use sins_core::errors::N_QUANTITIES;
-    use sins_core::lockstep::predict;
+    use sins_core::predict;
     use sins_core::tolerance::{
         analyse, angles, per_angle, probes_for, sequential, with_residuals, Budget, Response,
         LOG_RATE_HZ,
     };
+    use sins_core::N_QUANTITIES;
     let single = sinsrot_workspace::shipped_config(
         "static",
         &[("nav.mode", "physical"), ("duration_s", "150")],

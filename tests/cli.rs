@@ -97,8 +97,8 @@ fn run_writes_summary_and_mcap() {
 #[test]
 fn run_with_analytic_adds_the_prediction() {
     use sins_core::analytic::PredictionSample;
-    use sins_core::errors::QUANTITIES;
-    use sins_core::lockstep::predict;
+    use sins_core::predict;
+    use sins_core::QUANTITIES;
     let d = scratch_dir("cli_run_analytic");
     let base = ["run", "static", "--set", "duration_s=60", "--log-rate", "5"];
     let (code, plain_out, err) = sinsrot(&d, &[&base[..], &["--out", "plain"]].concat());

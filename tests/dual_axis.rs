@@ -1,15 +1,11 @@
 //! The dual-axis table: the gimbal chain in the whole chain (truth → sensors on the inner
 //! gimbal → computer → mechanization). Every tolerance is derived from the theory beside it.
 
-use sins_core::imu::TurntableImu;
-use sins_core::lockstep::run;
-use sins_core::math::DEG;
-use sins_core::nav::FidelityMode;
-use sins_core::scheme::{GimbalAxis, Scheme, Step};
-use sins_core::sensor::ImuErrors;
-use sins_core::sim::{NullSink, Sample, SimConfig};
-use sins_core::truth::TruthGenerator;
-use sins_core::turntable::AssumedGeometry;
+use sins_core::run;
+use sins_core::AssumedGeometry;
+use sins_core::FidelityMode;
+use sins_core::DEG;
+use sins_core::{NullSink, Sample, SimConfig};
 use sinsrot_workspace::{base_config, dual, eight_position, tilt_everything};
 
 /// The largest horizontal error (m) and the largest attitude error (°) of a run of `cfg`.
@@ -80,84 +76,6 @@ fn ideal_sensors_on_a_dual_axis_table_navigate_onto_truth() {
     }
 }
 
-/// Every interval's encoder readings start where the previous interval's ended, bit for bit,
-/// on both axes: the table angles telescope, so that the turns the sensors measure add up to
-/// the angles the encoders report however long the run. (Evaluated at (k+1)·T − T instead of
-/// the previous end k·T, the start differs from it in the last bit for many k: a walk of
-/// ulp(Ωt) per interval that became a 4e-5° heading error in a day; tests/physics.rs.)
-/// `dual-continuous` at 10 Hz (T = 0.1 s is not a binary fraction) for 2·10⁵ intervals.
-#[test]
-fn the_table_angles_telescope_from_interval_to_interval() {
-    use sins_core::scheme::{preset, OuterAxis, SchemePreset};
-    let mut cfg = dual(
-        base_config(0.0),
-        preset(SchemePreset::DualContinuous, OuterAxis::Y),
-    );
-    cfg.imu.rate_hz = 10.0;
-    let dt = cfg.dt_s();
-    let mut imu = TurntableImu::new(&cfg.turntable, &ImuErrors::default(), dt, 0);
-    let mut truth = TruthGenerator::new(&cfg.trajectory, dt);
-    let mut prev = imu.sense(&truth.next_interval());
-    for k in 1..200_000 {
-        let raw = imu.sense(&truth.next_interval());
-        assert!(
-            raw.encoder[0] == prev.encoder[1] && raw.encoder_outer[0] == prev.encoder_outer[1],
-            "interval {k}: inner {:?} after {:?}, outer {:?} after {:?}",
-            raw.encoder,
-            prev.encoder,
-            raw.encoder_outer,
-            prev.encoder_outer
-        );
-        prev = raw;
-    }
-}
-
-/// Over one complete 8-position cycle the IMU's interval means of C_g^b add up to zero:
-/// what a constant sensor error leaves per cycle. Nominal chain (the sequence's dwell
-/// orientations and turns cancel exactly; a tilted chain cancels only to first order).
-/// Bound: N = 16 000 intervals, each mean exact to a few ε (the chord form, ε/Δ relative
-/// with Δ = 2.1e-3 rad: 1e-13) and its sum rounded by ε per addition: N·(1e-13 + ε)·T
-/// = 1.6e-9·T per unit entry; the cycle's sum is T_cycle = 320 s, so 1e-11 of it.
-#[test]
-fn a_dual_axis_cycle_cancels_a_constant_error() {
-    let cfg = dual(base_config(0.0), eight_position(6.0, 10.0));
-    let dt = cfg.dt_s();
-    let cycle_s = 8.0 * (30.0 + 10.0);
-    let mut imu = TurntableImu::new(&cfg.turntable, &ImuErrors::default(), dt, 0);
-    let mut truth = TruthGenerator::new(&cfg.trajectory, dt);
-    let n = (cycle_s / dt).round() as usize;
-    let mut sum = nalgebra::Matrix3::zeros();
-    let mut single = nalgebra::Matrix3::zeros();
-    // The same inner motion with the outer turns (30 s + 10 s dwell each) as dwells.
-    let inner_only = Scheme::Steps(
-        [50.0, 90.0, 50.0, 10.0]
-            .map(|dwell| Step {
-                dwell_after_s: dwell,
-                ..Step::at_rate(GimbalAxis::Inner, 180.0 * DEG, 6.0 * DEG)
-            })
-            .to_vec(),
-    );
-    let mut one_axis = TurntableImu::new(
-        &sins_core::turntable::TurntableConfig {
-            scheme: Some(inner_only),
-            ..cfg.turntable.clone()
-        },
-        &ImuErrors::default(),
-        dt,
-        0,
-    );
-    for _ in 0..n {
-        let iv = truth.next_interval();
-        sum += imu.equivalent_errors(&iv).c_mean_g_b.matrix() * dt;
-        single += one_axis.equivalent_errors(&iv).c_mean_g_b.matrix() * dt;
-    }
-    assert!(sum.norm() < 1e-11 * cycle_s, "{sum}");
-    // The inner axis alone (same inner motion, outer still) leaves its spin axis: the z
-    // column's z entry is the whole cycle, the rest cancels over the inner turns of 720°.
-    let spin = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(0.0, 0.0, cycle_s));
-    assert!((single - spin).norm() < 1e-11 * cycle_s, "{single}");
-}
-
 /// Every preset, each with a step in rate and with a bounded acceleration of 2 °/s² (so that
 /// every PSINS turn has ramps of 0.3 s and the 6 °/s presets of 3 s), ideal sensors, 1 h at
 /// 50 Hz, static: equivalent mode on the tilted chain, physical mode on it known (`true`).
@@ -176,7 +94,7 @@ fn a_dual_axis_cycle_cancels_a_constant_error() {
 /// on a `dual-continuous` table needs a higher rate than PSINS's 10 Hz; tests/analytic.rs.)
 #[test]
 fn every_preset_navigates_ideal_sensors_onto_truth() {
-    use sins_core::scheme::{preset, OuterAxis, SchemePreset};
+    use sins_core::{preset, OuterAxis, SchemePreset};
     for p in SchemePreset::ALL {
         for accel in [f64::INFINITY, 2.0 * DEG] {
             let mut flat = dual(base_config(0.0), preset(p, OuterAxis::Y));
@@ -223,9 +141,9 @@ fn every_preset_navigates_ideal_sensors_onto_truth() {
 #[test]
 fn a_second_axis_removes_the_secular_error_of_the_vertical_drift() {
     use sins_core::analytic::closed_form::{StaticInputs, StaticModel, StaticState};
-    use sins_core::cycle::cycle_residue;
-    use sins_core::math::{DPH, UG};
-    use sins_core::scheme::{orientation_cycle_s, preset, OuterAxis, SchemePreset};
+    use sins_core::cycle_residue;
+    use sins_core::{orientation_cycle_s, preset, OuterAxis, SchemePreset};
+    use sins_core::{DPH, UG};
     let biased = |p: SchemePreset| {
         let mut cfg = dual(base_config(0.0), preset(p, OuterAxis::Y));
         cfg.duration_s = 86_400.0;
@@ -306,12 +224,11 @@ fn a_second_axis_removes_the_secular_error_of_the_vertical_drift() {
 #[test]
 fn scale_factor_and_misalignment_left_per_cycle_match_the_closed_form() {
     use nalgebra::{Matrix3, Vector3};
-    use sins_core::cycle::cycle_residue;
-    use sins_core::earth::OMEGA_IE;
-    use sins_core::math::ARCSEC;
-    use sins_core::scheme::{
-        cycle_mean_scale_misalignment, orientation_cycle_s, preset, OuterAxis, SchemePreset,
-    };
+    use sins_core::cycle_residue;
+    use sins_core::equivalent::cycle_mean_scale_misalignment;
+    use sins_core::ARCSEC;
+    use sins_core::OMEGA_IE;
+    use sins_core::{orientation_cycle_s, preset, OuterAxis, SchemePreset};
     let k = 20e-6;
     let m = 10.0 * ARCSEC;
     for p in SchemePreset::ALL {
@@ -388,10 +305,10 @@ fn scale_factor_and_misalignment_left_per_cycle_match_the_closed_form() {
 /// simulated cost. Two 320 s cycles of the 8-position sequence at 10 Hz keep it short.
 #[test]
 fn tolerance_probes_the_outer_gimbal_whose_encoder_offset_reads_as_pitch() {
-    use sins_core::scheme::OuterAxis;
     use sins_core::tolerance::{
         analyse, angles, sequential, Budget, Slot, DUAL_AXIS_ANGLES, SINGLE_AXIS_ANGLES,
     };
+    use sins_core::OuterAxis;
     let mut single = base_config(0.0);
     single.nav.mode = FidelityMode::Physical;
     assert_eq!(angles(&single), &SINGLE_AXIS_ANGLES[..]);

@@ -4,7 +4,7 @@
 //! every `frame:<id>` and `followTf` a frame of `/tf` or the poses.
 
 use serde_json::Value;
-use sins_core::lockstep::run;
+use sins_core::run;
 use sins_core::scenario::Scenario;
 use sins_mcap::{read_topics, McapSink};
 use std::collections::BTreeSet;

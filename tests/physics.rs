@@ -2,15 +2,15 @@
 //! errors). Every tolerance is derived from the theory stated beside it, never from the
 //! output under test.
 
-use sins_core::earth::{gravity, EarthState, Position, OMEGA_IE};
-use sins_core::errors::Summary;
 use sins_core::frames::Vec3;
-use sins_core::lockstep::run;
-use sins_core::math::{DEG, DPH, UG};
-use sins_core::nav::FidelityMode;
+use sins_core::run;
 use sins_core::scenario::Scenario;
-use sins_core::sim::{NullSink, Sample, SimConfig};
-use sins_core::turntable::AssumedGeometry;
+use sins_core::AssumedGeometry;
+use sins_core::FidelityMode;
+use sins_core::Summary;
+use sins_core::{gravity, EarthState, Position, OMEGA_IE};
+use sins_core::{NullSink, Sample, SimConfig};
+use sins_core::{DEG, DPH, UG};
 use sinsrot_workspace::{base_config, rotating, scenario_text, with_mode};
 
 fn summary(cfg: &SimConfig) -> Summary {
@@ -362,7 +362,7 @@ fn physical_mode_without_tilts_matches_equivalent_mode() {
         cfg.imu.errors.gyro[k].bias = 0.1 * DPH;
         cfg.imu.errors.accel[k].bias = 500.0 * UG;
         cfg.imu.errors.accel[k].scale_factor = 50e-6;
-        cfg.imu.errors.accel[k].misalignment = [4.0 * sins_core::math::ARCSEC; 2];
+        cfg.imu.errors.accel[k].misalignment = [4.0 * sins_core::ARCSEC; 2];
     }
     let eq = summary(&cfg);
     let ph = summary(&with_mode(cfg, FidelityMode::Physical));
@@ -462,7 +462,7 @@ fn same_seed_gives_bit_identical_summaries() {
 /// residue of modulated x/y errors — zero here, as the sensors are ideal — so below 1e-6°.
 #[test]
 fn rotation_rate_error_leaks_into_z_only_in_the_traditional_structure() {
-    use sins_core::turntable::Structure;
+    use sins_core::Structure;
     let d_omega = 0.1 * DPH;
     let t = 3600.0;
     let mut cfg = rotating(base_config(0.0), 6.0);
@@ -487,7 +487,7 @@ fn rotation_rate_error_leaks_into_z_only_in_the_traditional_structure() {
 /// b/ω₀² — 2 m — and the fixed channel none at all.
 #[test]
 fn vertical_channel_modes() {
-    use sins_core::nav::VerticalChannel;
+    use sins_core::VerticalChannel;
     let b = 20.0 * UG;
     let mut cfg = base_config(0.0);
     cfg.duration_s = 1800.0;
@@ -504,7 +504,7 @@ fn vertical_channel_modes() {
         "free: {got} m, theory {expect} m"
     );
     cfg.nav.vertical = VerticalChannel::Damped;
-    let omega0 = sins_core::mechanization::DAMPING_OMEGA_RPS;
+    let omega0 = sins_core::DAMPING_OMEGA_RPS;
     let steady = b / (omega0 * omega0 - k * k);
     let got = summary(&cfg).quantity("up").unwrap().last;
     assert!(
@@ -519,7 +519,7 @@ fn vertical_channel_modes() {
 /// sees the same truth intervals as alone, so the summaries are bit-identical.
 #[test]
 fn lockstep_group_equals_separate_runs() {
-    use sins_core::lockstep::{run_group, Run};
+    use sins_core::{run_group, Run};
     let mut a = rotating(base_config(10.0), 6.0);
     a.duration_s = 300.0;
     a.imu.errors.gyro[0].bias = 0.1 * DPH;
@@ -579,8 +579,8 @@ fn lockstep_group_equals_separate_runs() {
 /// round-off bound.
 #[test]
 fn a_quantized_encoder_costs_half_a_count_of_heading() {
-    use sins_core::math::ARCSEC;
-    use sins_core::turntable::Structure;
+    use sins_core::Structure;
+    use sins_core::ARCSEC;
     let q = 20.0 * ARCSEC;
     for structure in [Structure::Traditional, Structure::Modified] {
         let mut cfg = with_mode(rotating(base_config(0.0), 6.0), FidelityMode::Physical);

@@ -3,15 +3,15 @@
 //! tolerance is derived from the theory stated beside it.
 
 use sins_core::analytic::NullPredictionSink;
-use sins_core::earth::{EarthState, Position};
-use sins_core::errors::Summary;
 use sins_core::frames::Vec3;
-use sins_core::lockstep::{predict, run};
-use sins_core::math::DEG;
-use sins_core::nav::{FidelityMode, Initialisation};
 use sins_core::scenario::Scenario;
-use sins_core::sim::{NullSink, Sample, SimConfig};
-use sins_core::turntable::{paper_tilt_matrix, AssumedGeometry, Structure, TiltedSensors};
+use sins_core::Summary;
+use sins_core::DEG;
+use sins_core::{paper_tilt_matrix, AssumedGeometry, Structure, TiltedSensors};
+use sins_core::{predict, run};
+use sins_core::{EarthState, Position};
+use sins_core::{FidelityMode, Initialisation};
+use sins_core::{NullSink, Sample, SimConfig};
 use sinsrot_workspace::{base_config, scenario_text, with_mode};
 
 fn summary(cfg: &SimConfig) -> Summary {
@@ -178,10 +178,10 @@ fn accelerometers_on_s_read_gravity_through_the_tilt() {
         height: 500.0,
     };
     let e = EarthState::new(&pos, &Vec3::zeros());
-    let g = sins_core::earth::gravity(pos.lat, pos.height);
+    let g = sins_core::gravity(pos.lat, pos.height);
     let r = (e.r_m * e.r_n).sqrt() + pos.height;
     let ws = (g / r).sqrt();
-    let wf = sins_core::earth::OMEGA_IE * pos.lat.sin();
+    let wf = sins_core::OMEGA_IE * pos.lat.sin();
     let w = (ws * ws + wf * wf).sqrt();
     let t_peak = std::f64::consts::PI / w;
     assert!(

@@ -1,15 +1,15 @@
 //! Helpers shared by the end-to-end tests: configurations built in code, and the shipped
 //! scenarios read from `scenarios/`.
 
-use sins_core::attitude::Euler;
-use sins_core::earth::Position;
-use sins_core::math::DEG;
-use sins_core::nav::{FidelityMode, NavConfig};
-use sins_core::scheme::{OuterAxis, Scheme, Step};
-use sins_core::sensor::ImuErrors;
-use sins_core::sim::{ImuConfig, SimConfig};
-use sins_core::trajectory::{StartState, Trajectory};
-use sins_core::turntable::{Geometry, Schedule, Structure, TurntableConfig};
+use sins_core::Euler;
+use sins_core::ImuErrors;
+use sins_core::Position;
+use sins_core::DEG;
+use sins_core::{FidelityMode, NavConfig};
+use sins_core::{Geometry, Schedule, Structure, TurntableConfig};
+use sins_core::{ImuConfig, SimConfig};
+use sins_core::{OuterAxis, Scheme, Step};
+use sins_core::{StartState, Trajectory};
 
 /// The paper's start point: 20°N, 110°E, 500 m.
 pub fn paper_start(speed_mps: f64) -> StartState {
@@ -117,7 +117,7 @@ pub fn scratch_dir(name: &str) -> std::path::PathBuf {
 /// inner axis; a body-y row comes at an inner angle of 0 or 180° and turns the outer axis by
 /// the row's angle times cos θ_i (the `8-position` preset's mapping, at PSINS's timing).
 pub fn eight_position(rate_dps: f64, dwell_s: f64) -> Scheme {
-    use sins_core::scheme::GimbalAxis::{Inner, Outer};
+    use sins_core::GimbalAxis::{Inner, Outer};
     Scheme::Steps(
         [
             (Inner, 180.0),

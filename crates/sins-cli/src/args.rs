@@ -4,11 +4,11 @@
 use crate::mcap::Encoding;
 use clap::{Args, Parser, Subcommand};
 use sins_core::limits::{MAX_JOBS, MAX_RUNS_PER_COMBINATION};
-use sins_core::nav::FidelityMode;
 use sins_core::scenario::Shipped;
-use sins_core::scheme::SchemePreset;
 use sins_core::sweep::Axis;
-use sins_core::turntable::Structure;
+use sins_core::FidelityMode;
+use sins_core::SchemePreset;
+use sins_core::Structure;
 use std::path::PathBuf;
 
 /// Rotation-modulated strapdown INS error analysis.

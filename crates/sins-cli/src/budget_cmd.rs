@@ -11,8 +11,8 @@ use rayon::prelude::*;
 use serde_json::{json, Map, Value};
 use sins_core::analytic::LINEAR_LIMIT_RAD;
 use sins_core::budget::{analyse, check_at, Budget, Field, Kind, DETERMINISTIC_TOLERANCE};
-use sins_core::errors::QUANTITIES;
 use sins_core::tolerance::Series;
+use sins_core::QUANTITIES;
 use std::fmt::Write as _;
 
 /// `sinsrot budget`: returns the exit status.

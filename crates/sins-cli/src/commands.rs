@@ -8,12 +8,12 @@ use crate::exec::{
 use crate::output::{csv, json_text, prepare_dir, row_json, write_atomic, Existing};
 use crate::{import_motion, mcap, output, plot, reproduce, sweep_cmd, table1};
 use sins_core::analytic::{Prediction, RunSink};
-use sins_core::errors::{Summary, QUANTITIES};
-use sins_core::lockstep::{run_group, Run};
 use sins_core::row::Row;
 use sins_core::scenario::Shipped;
-use sins_core::sim::NullSink;
 use sins_core::sweep::{Base, SweepSpec};
+use sins_core::NullSink;
+use sins_core::{run_group, Run};
+use sins_core::{Summary, QUANTITIES};
 use std::path::{Path, PathBuf};
 
 /// Runs a parsed command; returns the exit status.
@@ -205,7 +205,7 @@ fn error_series(path: &Path, label: &str) -> Result<plot::Series, CliError> {
             path.display()
         ))
     })?;
-    let names = sins_core::errors::field_names();
+    let names = sins_core::field_names();
     let sigmas = sins_core::analytic::sigma_field_names();
     let prediction = topics
         .get(mcap::ANALYTIC_TOPIC.0)

@@ -3,8 +3,8 @@
 use crate::error::CliError;
 use crate::mcap::McapSink;
 use sins_core::limits::{read_bounded_to_string, InputKind};
+use sins_core::log_decimation;
 use sins_core::scenario::{Scenario, Shipped};
-use sins_core::sim::log_decimation;
 use std::path::Path;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -41,7 +41,7 @@ pub fn effective_log_rate(s: &Scenario, log_rate_hz: Option<f64>) -> f64 {
 /// The overrides of `--scheme NAME` or `--scheme-file FILE` (none without them), to be
 /// applied before `--set`.
 pub fn scheme_flag_overrides(
-    scheme: Option<sins_core::scheme::SchemePreset>,
+    scheme: Option<sins_core::SchemePreset>,
     file: Option<&Path>,
 ) -> Result<Vec<(String, String)>, CliError> {
     if let Some(p) = scheme {

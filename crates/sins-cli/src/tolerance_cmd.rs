@@ -8,11 +8,11 @@ use crate::output::{json_text, prepare_dir, write_atomic};
 use rayon::prelude::*;
 use serde_json::{json, Value};
 use sins_core::analytic::LINEAR_LIMIT_RAD;
-use sins_core::errors::QUANTITIES;
-use sins_core::math::DEG;
 use sins_core::tolerance::{
     analyse, check, Confirmed, Tolerances, Values, DUAL_AXIS_ANGLES, MAX_ARCSEC,
 };
+use sins_core::DEG;
+use sins_core::QUANTITIES;
 use std::fmt::Write as _;
 
 /// `sinsrot tolerance`: returns the exit status.

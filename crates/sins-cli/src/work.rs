@@ -133,20 +133,20 @@ pub fn calibrate(duration_s: f64, slice: &dyn Fn(f64)) -> (f64, f64) {
 /// The [`Work`] of `runs` whole runs of `cfg`, calibrated on a slice of `cfg` itself.
 pub fn of_runs(
     what: &'static str,
-    cfg: &sins_core::sim::SimConfig,
+    cfg: &sins_core::SimConfig,
     runs: usize,
     jobs: Option<u16>,
 ) -> Work {
     let (wall_per_sim_s, slice_s) = calibrate(cfg.duration_s, &|s| {
         let mut c = cfg.clone();
         c.duration_s = s;
-        let mut sink = sins_core::sim::NullSink;
-        let mut group = [sins_core::lockstep::Run {
+        let mut sink = sins_core::NullSink;
+        let mut group = [sins_core::Run {
             cfg: &c,
             sink: &mut sink,
             prediction: None,
         }];
-        let _ = sins_core::lockstep::run_group(&mut group, &[], 1.0, &crate::exec::interrupted);
+        let _ = sins_core::run_group(&mut group, &[], 1.0, &crate::exec::interrupted);
     });
     Work {
         what,

@@ -53,27 +53,56 @@
 #![warn(missing_docs)]
 extern crate alloc;
 
-// The floors, from the ground up: each imports only the floors below it.
+// The floors, from the ground up: each imports only the floors below it. They are private;
+// what a caller needs is re-exported below, so that the interior can change without
+// breaking the library (`tests/public_api.rs` holds the public face to its snapshot).
 mod analysis;
 pub mod analytic;
 #[cfg(feature = "std")]
 pub mod limits;
-pub mod lockstep;
+mod lockstep;
 mod model;
-pub mod nav;
+mod nav;
 #[cfg(feature = "std")]
 pub mod scenario;
 mod sensors;
-pub mod sim;
+mod sim;
 mod table;
-pub mod truth;
+mod truth;
 
+// The analyses, each a module of its own: their names would clash at the root.
 #[cfg(feature = "std")]
 pub use analysis::{batch, compare, row, sweep};
 pub use analysis::{budget, tolerance};
-pub use model::{attitude, earth, frames, local_enu, math, rng, words};
-pub use nav::{errors, mechanization, navcomputer};
-pub use sensors::{equivalent, imu, sensor};
-pub use sim::cycle;
-pub use table::{gimbal, scheme, turntable};
-pub use truth::{motion_def, trajectory};
+// Typed frames and vectors, and the paper's equivalent-error equations (functions of the
+// geometry that the Python binding maps over arrays).
+pub use model::frames;
+pub use sensors::equivalent;
+
+// Units and the Earth.
+pub use model::attitude::{angle_diff, Euler};
+pub use model::earth::{gravity, EarthState, Position, OMEGA_IE};
+pub use model::local_enu::LocalEnu;
+pub use model::math::{ARCSEC, DEG, DPH, UG};
+// The vehicle's motion.
+pub use truth::motion_def::{steps, Controller, SIM_RATE_HZ};
+pub use truth::trajectory::{StartState, Trajectory};
+// The table and its scheme.
+pub use table::scheme::{
+    orientation_cycle_s, preset, AxisProfile, GimbalAxis, OuterAxis, Scheme, SchemePreset, Step,
+    MAX_TABLE_ACCEL_DPS2,
+};
+pub use table::turntable::{
+    paper_tilt_matrix, AssumedGeometry, Geometry, GeometryMatrices, Schedule, Structure,
+    TiltedSensors, TurntableConfig,
+};
+// The sensors and the navigation computer's settings.
+pub use nav::errors::{field_names, quantity_index, Summary, N_QUANTITIES, QUANTITIES};
+pub use nav::mechanization::DAMPING_OMEGA_RPS;
+pub use nav::{FidelityMode, InitialErrors, Initialisation, NavConfig, VerticalChannel};
+pub use sensors::sensor::ImuErrors;
+// One run: its configuration, its samples and their sinks, the cycle integrals.
+pub use sim::cycle::{cycle_residue, CycleResidue};
+pub use sim::{log_decimation, ImuConfig, Interrupted, NullSink, Sample, SampleSink, SimConfig};
+// The entry points: runs and predictions over one truth.
+pub use lockstep::{predict, run, run_group, run_until, run_with_prediction, Run};

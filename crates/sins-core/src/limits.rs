@@ -42,7 +42,7 @@ pub const MAX_SCENARIO_BYTES: u64 = 4 * MIB;
 pub const MAX_MOTION_CSV_BYTES: u64 = 4 * MIB;
 /// Largest finished-run row file `sweep --resume` reads back, bytes (sinsrot writes about
 /// 10 KiB; a bigger one was not written by it).
-pub const MAX_ROW_BYTES: u64 = MIB;
+pub(crate) const MAX_ROW_BYTES: u64 = MIB;
 /// Largest MCAP log read from a pipe or process substitution, bytes. A regular file is read
 /// to its real length (known before reading, so nothing endless can come from it); a pipe
 /// has no length, and this cap keeps what a pipe fed forever can make the reader hold.
@@ -77,7 +77,7 @@ pub fn work_limit_passed(runs: usize, run_s: f64) -> Option<&'static str> {
 pub const PROGRESS_INTERVAL_S: u64 = 5;
 /// Seconds a FIFO may wait for a writer before a note on stderr says so (Unix's open waits
 /// for one; the note keeps it from looking like a hang).
-pub const FIFO_NOTE_AFTER_S: u64 = 2;
+pub(crate) const FIFO_NOTE_AFTER_S: u64 = 2;
 /// Longest run, and longest motion segment, s: 30 days (the scenario reader's range of
 /// `duration_s` and `segment.duration_s`, and `import-motion`'s).
 pub const MAX_DURATION_S: f64 = 2_592_000.0;
@@ -86,7 +86,8 @@ pub const MAX_JOBS: u16 = 1024;
 
 /// One row of [`LIMITS`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Limit {
+#[cfg(test)]
+pub(crate) struct Limit {
     /// The constant's name in this module.
     pub name: &'static str,
     /// Its value, in `unit`.
@@ -100,7 +101,8 @@ pub struct Limit {
 }
 
 /// Every limit of the tool, from which `docs/limits.md` is generated ([`limits_markdown`]).
-pub const LIMITS: &[Limit] = &[
+#[cfg(test)]
+pub(crate) const LIMITS: &[Limit] = &[
     Limit {
         name: "MAX_SCENARIO_BYTES",
         value: MAX_SCENARIO_BYTES as f64,
@@ -247,7 +249,8 @@ fn value_text(x: f64) -> String {
 }
 
 /// The generated table of `docs/limits.md`: one row per [`LIMITS`] entry.
-pub fn limits_markdown() -> String {
+#[cfg(test)]
+pub(crate) fn limits_markdown() -> String {
     let mut s =
         String::from("| limit | value | unit | raised by | reason |\n|---|---:|---|---|---|\n");
     for l in LIMITS {

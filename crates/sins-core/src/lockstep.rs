@@ -33,27 +33,6 @@ pub struct Run<'a> {
     pub prediction: Option<usize>,
 }
 
-/// A run's sample sink and a prediction sink, taken together as one [`RunSink`] (two
-/// closures, say, where a group wants one sink per run).
-pub struct SplitSink<'a> {
-    /// Receives the run's samples.
-    pub samples: &'a mut dyn SampleSink,
-    /// Receives the predicted samples.
-    pub predictions: &'a mut dyn PredictionSink,
-}
-
-impl SampleSink for SplitSink<'_> {
-    fn sample(&mut self, s: &Sample) {
-        self.samples.sample(s);
-    }
-}
-
-impl PredictionSink for SplitSink<'_> {
-    fn prediction(&mut self, p: &PredictionSample) {
-        self.predictions.prediction(p);
-    }
-}
-
 /// What [`run_group`] returns: the runs' summaries and the predictions, in the order given.
 pub type GroupResults = (Vec<Summary>, Vec<Prediction>);
 
@@ -147,7 +126,7 @@ pub fn predict(
 /// `round(imu_rate / log_rate)`-th interval and the last), `stop` polled at the same
 /// intervals.
 #[derive(Clone, Debug)]
-pub struct PredictionRun {
+pub(crate) struct PredictionRun {
     truth: TruthGenerator,
     models: Vec<Predictor>,
     /// IMU intervals stepped, of `steps`.
@@ -676,34 +655,5 @@ mod tests {
         }];
         let r = run_group(&mut runs, &[&a], 10.0, &|| true);
         assert_eq!(r.unwrap_err(), Interrupted { steps_done: 4095 });
-    }
-
-    /// A split sink passes each kind of sample to its own side.
-    #[test]
-    fn a_split_sink_is_a_run_sink() {
-        let a = config(&[]);
-        let (mut samples, mut predictions) = (Recorder::default(), Recorder::default());
-        let mut both = Recorder::default();
-        {
-            let mut split = SplitSink {
-                samples: &mut samples,
-                predictions: &mut predictions,
-            };
-            let mut runs = [Run {
-                cfg: &a,
-                sink: &mut split,
-                prediction: Some(0),
-            }];
-            run_group(&mut runs, &[&a], 3.0, &|| false).unwrap();
-        }
-        let mut runs = [Run {
-            cfg: &a,
-            sink: &mut both,
-            prediction: Some(0),
-        }];
-        run_group(&mut runs, &[&a], 3.0, &|| false).unwrap();
-        assert_eq!(samples.samples, both.samples);
-        assert_eq!(predictions.predictions, both.predictions);
-        assert!(samples.predictions.is_empty() && predictions.samples.is_empty());
     }
 }

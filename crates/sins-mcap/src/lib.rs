@@ -1,6 +1,6 @@
 //! The MCAP log of one sinsrot run, viewable in Foxglove, and a reader for it.
 //!
-//! [`McapSink`] is a [`SampleSink`](sins_core::sim::SampleSink): every logged instant becomes
+//! [`McapSink`] is a [`SampleSink`](sins_core::SampleSink): every logged instant becomes
 //! one protobuf message on each of these channels, in zstd-compressed chunks. Each channel's
 //! schema is a serialized `google.protobuf.FileDescriptorSet` compiled from the `.proto` files
 //! under this crate's `proto/` (Foxglove's, copied from foxglove-sdk, and this project's

@@ -10,11 +10,11 @@ use crate::proto::foxglove::{LocationFix, Quaternion, Vector3};
 use crate::proto::sinsrot::{Analytic, Errors, ImuIncrements, Turntable};
 use prost_types::Timestamp;
 use sins_core::analytic::PredictionSample;
-use sins_core::attitude::Euler;
-use sins_core::earth::Position;
-use sins_core::errors::N_QUANTITIES;
 use sins_core::frames::{Vec3, N};
-use sins_core::sim::Sample;
+use sins_core::Euler;
+use sins_core::Position;
+use sins_core::Sample;
+use sins_core::N_QUANTITIES;
 
 /// Degrees per radian.
 pub(crate) const TO_DEG: f64 = 180.0 / std::f64::consts::PI;
@@ -41,7 +41,7 @@ pub(crate) fn timestamp(ns: u64) -> Timestamp {
     }
 }
 
-/// `/errors` of values `v` (in the order of [`sins_core::errors::QUANTITIES`]).
+/// `/errors` of values `v` (in the order of [`sins_core::QUANTITIES`]).
 pub(crate) fn errors(ts: Timestamp, v: &[f64; N_QUANTITIES]) -> Errors {
     Errors {
         timestamp: Some(ts),

@@ -21,8 +21,8 @@ use crate::messages::{nearest_sign, vector3};
 use crate::proto::foxglove::{FrameTransform, FrameTransforms, Quaternion};
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion};
 use prost_types::Timestamp;
-use sins_core::scheme::OuterAxis;
-use sins_core::turntable::{GeometryMatrices, TurntableConfig};
+use sins_core::OuterAxis;
+use sins_core::{GeometryMatrices, TurntableConfig};
 
 /// How a link turns.
 #[derive(Clone, Copy, Debug)]

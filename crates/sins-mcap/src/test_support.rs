@@ -4,11 +4,11 @@
 use crate::McapSink;
 use serde_json::Value;
 use sins_core::analytic::PredictionSample;
-use sins_core::attitude::Euler;
-use sins_core::errors::N_QUANTITIES;
-use sins_core::lockstep::run;
+use sins_core::run;
 use sins_core::scenario::Scenario;
-use sins_core::sim::{log_decimation, Sample, SampleSink, SimConfig};
+use sins_core::Euler;
+use sins_core::N_QUANTITIES;
+use sins_core::{log_decimation, Sample, SampleSink, SimConfig};
 use std::path::Path;
 
 /// The test run: 20 s of continuous rotation.

@@ -10,12 +10,12 @@ use crate::{read_metadata, read_topics, tmp_path, McapSink};
 use serde_json::Value;
 use sha2::{Digest, Sha256};
 use sins_core::analytic::{PredictionSample, PredictionSink};
-use sins_core::attitude::angle_diff;
-use sins_core::errors::{N_QUANTITIES, QUANTITIES};
+use sins_core::angle_diff;
 use sins_core::frames::Vec3;
-use sins_core::local_enu::LocalEnu;
-use sins_core::lockstep::run;
-use sins_core::sim::{Sample, SampleSink};
+use sins_core::run;
+use sins_core::LocalEnu;
+use sins_core::{Sample, SampleSink};
+use sins_core::{N_QUANTITIES, QUANTITIES};
 use std::collections::BTreeMap;
 use std::fs;
 
@@ -197,7 +197,7 @@ fn a_real_run_round_trips() {
 
 #[test]
 fn an_analytic_run_has_the_prediction_beside_the_errors() {
-    use sins_core::lockstep::run_with_prediction;
+    use sins_core::run_with_prediction;
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("analytic.mcap");
     let cfg = config();
@@ -386,7 +386,7 @@ fn the_errors_and_analytic_protos_list_the_quantities_in_order() {
     // The `.proto` files are the schemas; sins-core names the quantities. They must agree,
     // name for name and in order, numbered from 2 after the timestamp.
     let mut errors = vec!["timestamp".to_string()];
-    errors.extend(sins_core::errors::field_names());
+    errors.extend(sins_core::field_names());
     assert_eq!(proto_fields("sinsrot.Errors"), numbered(&errors));
     let mut analytic = errors.clone();
     analytic.extend(sins_core::analytic::sigma_field_names());
@@ -675,7 +675,6 @@ fn tf_is_the_chain(toml: &str, link_tol: f64, chain_tol: f64) {
     if dual {
         assert!(table.outer.tilt.iter().all(|x| x.abs() > 1e-3));
     }
-    let chain = sins_core::gimbal::ChainMatrices::new(&g, table.outer_axis, &table.outer);
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("tilted.mcap");
     let samples = write_run_of(&path, toml, &cfg);
@@ -745,7 +744,7 @@ fn tf_is_the_chain(toml: &str, link_tol: f64, chain_tol: f64) {
         // The chain composed: body ← f (← o) ← s ← g is the C_g^b the IMU model senses
         // with (sins-core's own expressions of it, not the links above).
         let c_g_b = if dual {
-            chain.c_g_b(tho, th).matrix()
+            table.c_g_b(tho, th).matrix()
         } else {
             g.matrices().c_g_b(th).matrix()
         };
@@ -818,14 +817,8 @@ fn a_log_reads_back_as_the_same_run_logged_by_the_previous_version() {
         let sink = std::cell::RefCell::new(&mut sink);
         let mut run_side = |s: &Sample| sink.borrow_mut().sample(s);
         let mut pred_side = |p: &PredictionSample| sink.borrow_mut().prediction(p);
-        sins_core::lockstep::run_with_prediction(
-            &cfg,
-            LOG_RATE_HZ,
-            &mut run_side,
-            &mut pred_side,
-            &|| false,
-        )
-        .expect("runs");
+        sins_core::run_with_prediction(&cfg, LOG_RATE_HZ, &mut run_side, &mut pred_side, &|| false)
+            .expect("runs");
     }
     sink.finish().expect("finish");
     let new = read_topics(&path).expect("new log");

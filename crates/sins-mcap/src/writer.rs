@@ -17,9 +17,9 @@ use crate::proto::sinsrot::ImuIncrements;
 use crate::table_frames::TableFrames;
 use prost::Message;
 use sins_core::analytic::{PredictionSample, PredictionSink};
-use sins_core::local_enu::LocalEnu;
-use sins_core::sim::{Sample, SampleSink};
-use sins_core::turntable::TurntableConfig;
+use sins_core::LocalEnu;
+use sins_core::TurntableConfig;
+use sins_core::{Sample, SampleSink};
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
@@ -51,7 +51,7 @@ const QUEUED_BATCHES: usize = 4;
 
 /// Where a run's MCAP file is being written.
 ///
-/// Create it with [`McapSink::create`], pass it to `sins_core::lockstep::run` as the sink,
+/// Create it with [`McapSink::create`], pass it to `sins_core::run` as the sink,
 /// then call [`McapSink::finish`]. The simulation thread only copies each sample (a few
 /// hundred bytes of plain values) into a batch and hands full batches to a bounded channel;
 /// a writer thread of the sink's own encodes the messages (prost, straight into the chunk
@@ -482,7 +482,7 @@ mod tests {
     use super::*;
     use crate::test_support::{config, LOG_RATE_HZ, SCENARIO};
     use crate::{read_metadata, read_topics, tmp_path};
-    use sins_core::lockstep::run;
+    use sins_core::run;
     use std::fs;
 
     #[test]

@@ -13,8 +13,8 @@ use sins_core::budget::{analyse, check_at, check_runs, parse_quantity, Field, DE
 // The signature's literal default (a constant would show as `...` in the text signature the
 // stubs are checked against) is the CLI's.
 const _: () = assert!(DEFAULT_RUNS == 50);
-use sins_core::errors::QUANTITIES;
 use sins_core::tolerance::Series;
+use sins_core::QUANTITIES;
 
 /// The budget of `scenario` at `at_s` (None: the end), sorted by `sort`; with `verify`,
 /// `runs` Monte Carlo runs per random source on `jobs` threads (None: all cores):

@@ -9,7 +9,7 @@ use numpy::{IntoPyArray, PyArray1, PyArrayDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use sins_core::equivalent as eq;
-use sins_core::turntable::{Geometry, Structure};
+use sins_core::{Geometry, Structure};
 
 /// Three (3,) vectors: mean, cos θ and sin θ coefficients.
 type Terms<'py> = (
@@ -321,11 +321,8 @@ fn scheme_profiles(
     scheme: &str,
     outer_axis: &str,
     max_accel_dps2: Option<f64>,
-) -> PyResult<(
-    [sins_core::scheme::AxisProfile; 2],
-    sins_core::scheme::OuterAxis,
-)> {
-    use sins_core::scheme::{OuterAxis, SchemePreset, MAX_TABLE_ACCEL_DPS2};
+) -> PyResult<([sins_core::AxisProfile; 2], sins_core::OuterAxis)> {
+    use sins_core::{OuterAxis, SchemePreset, MAX_TABLE_ACCEL_DPS2};
     let p: SchemePreset = scheme
         .parse()
         .map_err(|e| PyValueError::new_err(format!("scheme: {e}")))?;
@@ -341,7 +338,7 @@ fn scheme_profiles(
             )))
         }
     };
-    let profiles = sins_core::scheme::preset(p, axis)
+    let profiles = sins_core::preset(p, axis)
         .profiles([accel; 2], [0.0; 2])
         .map_err(|e| PyValueError::new_err(format!("scheme {scheme}: {e}")))?;
     Ok((profiles, axis))

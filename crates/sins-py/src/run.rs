@@ -8,21 +8,21 @@ use pyo3::exceptions::{PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sins_core::analytic::{Prediction, PredictionSample};
-use sins_core::errors::N_QUANTITIES;
-use sins_core::lockstep::{predict as core_predict, run_until, run_with_prediction};
 use sins_core::row::{prediction_cells, Row};
 use sins_core::scenario::Scenario;
-use sins_core::sim::{log_decimation, Sample, SimConfig};
+use sins_core::N_QUANTITIES;
+use sins_core::{log_decimation, Sample, SimConfig};
+use sins_core::{predict as core_predict, run_until, run_with_prediction};
 use std::ffi::CString;
 
 /// Radians to degrees, as the CLI's MCAP writer converts (so the series equal its fields).
 const TO_DEG: f64 = 180.0 / std::f64::consts::PI;
 
 /// Names of the series, in column order: time, the error quantities of
-/// `sins_core::errors::QUANTITIES`, truth, navigation, turntable.
+/// `sins_core::QUANTITIES`, truth, navigation, turntable.
 pub fn series_names() -> Vec<String> {
     let mut names = vec!["time_s".to_string()];
-    names.extend(sins_core::errors::field_names());
+    names.extend(sins_core::field_names());
     for who in ["truth", "nav"] {
         for col in [
             "lat_deg",
@@ -112,11 +112,11 @@ impl Columns {
 }
 
 /// Names of the predicted series, in column order: time, the predicted mean of every
-/// quantity of `sins_core::errors::QUANTITIES`, then its 1σ (the fields of the CLI's
+/// quantity of `sins_core::QUANTITIES`, then its 1σ (the fields of the CLI's
 /// `/analytic` channel).
 pub fn prediction_names() -> Vec<String> {
     let mut names = vec!["time_s".to_string()];
-    names.extend(sins_core::errors::field_names());
+    names.extend(sins_core::field_names());
     names.extend(sins_core::analytic::sigma_field_names());
     names
 }
@@ -205,7 +205,7 @@ type RunOutput<'py> = (
 
 /// Runs `scenario`, logging a sample about every 1/`log_rate_hz` s (and at t = 0 and the
 /// end; None: 10 Hz), with the GIL released; Ctrl-C stops it with KeyboardInterrupt. With
-/// `analytic`, the analytic prediction runs over the same truth (`sins_core::lockstep::
+/// `analytic`, the analytic prediction runs over the same truth (`sins_core::
 /// run_with_prediction`): the summary gains the `pred_` columns (as `sinsrot run
 /// --analytic`) and the predicted series come back at the same instants.
 #[pyfunction]
@@ -261,7 +261,7 @@ pub fn run<'py>(
     Ok((row_dict(py, &row)?, series, prediction))
 }
 
-/// The analytic prediction of `scenario` on its own (`sins_core::lockstep::predict`), with a
+/// The analytic prediction of `scenario` on its own (`sins_core::predict`), with a
 /// sample at the instants `run` would log at `log_rate_hz` (None: 10 Hz), with the GIL
 /// released; Ctrl-C stops it with KeyboardInterrupt. Returns ({pred_ key: value}, {column:
 /// float64 array}).

@@ -179,7 +179,7 @@ pub fn plan_sweep(
     let schemes = args::words("scheme", scheme)?
         .iter()
         .map(|w| {
-            w.parse::<sins_core::scheme::SchemePreset>()
+            w.parse::<sins_core::SchemePreset>()
                 .map_err(|e| PyValueError::new_err(format!("scheme: {e}")))
         })
         .collect::<PyResult<Vec<_>>>()?;
@@ -232,7 +232,7 @@ pub fn plan_sweep(
 }
 
 /// One finished run: its index in the plan and its row (or the stop).
-type Finished = (usize, Result<Row, sins_core::sim::Interrupted>);
+type Finished = (usize, Result<Row, sins_core::Interrupted>);
 
 #[pymethods]
 impl SweepPlan {

@@ -4,7 +4,7 @@
 use super::csv::{MotionFile, MAX_DURATION_S};
 use super::literal::fmt_num;
 use crate::error::CliError;
-use sins_core::motion_def::{steps, Controller, SIM_RATE_HZ};
+use sins_core::{steps, Controller, SIM_RATE_HZ};
 use std::f64::consts::PI;
 
 /// attitude.py `D2R`.

@@ -163,7 +163,7 @@ pub fn simulate_all(
 /// The key under which runs share one analytic prediction: the resolved scenario with the
 /// seed set to 0. The prediction does not depend on the seed (the random errors enter it
 /// only through their statistics), so the Monte Carlo runs of one combination have one key.
-pub fn prediction_key(s: &Scenario) -> String {
+pub(crate) fn prediction_key(s: &Scenario) -> String {
     let mut s = s.clone();
     s.seed = 0;
     s.to_toml()

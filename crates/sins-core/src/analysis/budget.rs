@@ -797,14 +797,6 @@ fn g(x: f64) -> String {
     }
 }
 
-/// One pass of the model over `cfg`'s truth with `sources` as its columns.
-pub fn predict_sources(cfg: &SimConfig, sources: &[Source], at_s: f64) -> SourcePrediction {
-    // `stop` never asks to stop, so the pass always completes.
-    predict_with_geometry(cfg, sources, &[], at_s, &|| false)
-        .map(|p| p.main)
-        .unwrap_or_else(|| unreachable!("a pass that is never stopped completes"))
-}
-
 /// What [`predict_with_geometry`] gives: the main pass, each geometry angle's own row and
 /// the interaction row.
 struct GeometryPasses {

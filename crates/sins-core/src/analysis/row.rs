@@ -169,7 +169,7 @@ impl core::ops::Deref for Row {
 }
 
 /// The parameter columns of a run ([`PARAMETER_COLUMNS`]), in the order of the summary table.
-pub fn parameter_cells(run_id: &str, motion: &str, s: &Scenario) -> Vec<(String, Cell)> {
+pub(crate) fn parameter_cells(run_id: &str, motion: &str, s: &Scenario) -> Vec<(String, Cell)> {
     let t = &s.turntable;
     // A scheme reports the rate of the schedule it runs as (continuous, reciprocating,
     // indexed), 0 otherwise (the `scheme` column says what turns the table).

@@ -58,7 +58,7 @@ impl Axis {
 /// `[…]` and `{…}`, so that `["a;b"];[1, 2]` is two values; each is trimmed. An empty text
 /// gives no values; an empty item (`3;;6`, a trailing `;`) stays, as an empty string, for
 /// the sweep to refuse by name.
-pub fn split_values(text: &str) -> Vec<String> {
+pub(crate) fn split_values(text: &str) -> Vec<String> {
     if text.trim().is_empty() {
         return Vec::new();
     }

@@ -173,7 +173,7 @@ pub fn angles(cfg: &SimConfig) -> &'static [Angle] {
 /// The number of predictions [`analyse`] makes for `n` angles, 1 + 2n + n(n−1)/2 (the
 /// probes of [`probes_for`]): 66 for the 10 angles of a single-axis table, 120 for the 14
 /// of a dual-axis one; then n + 1 tolerances are each confirmed by a pair of simulations.
-pub const fn probe_count(n: usize) -> usize {
+pub(crate) const fn probe_count(n: usize) -> usize {
     1 + 2 * n + n * n.saturating_sub(1) / 2
 }
 
@@ -258,8 +258,7 @@ impl Budget {
     }
 
     /// The quantities the budget reads (indices into [`QUANTITIES`]): its own, or north and
-    /// east for `horiz`, in that order. They are all that the tolerances keep of a series
-    /// ([`Kept`]).
+    /// east for `horiz`, in that order. They are all that the tolerances keep of a series.
     pub fn quantities(&self) -> Vec<usize> {
         if QUANTITIES[self.quantity].0 == "horiz" {
             ["north", "east"]
@@ -323,107 +322,6 @@ impl Cost {
     pub fn value(&self) -> f64 {
         self.value
     }
-}
-
-/// What the tolerances keep of an error series for one budget: the budget's
-/// [`Budget::quantities`] at every instant, or for a `final_` budget at the last instant only
-/// (so its memory does not grow with the run).
-#[derive(Clone, Debug)]
-pub struct Kept {
-    /// The budget's quantities (indices into [`QUANTITIES`]).
-    quantities: Vec<usize>,
-    /// Whether only the last instant is kept.
-    last_only: bool,
-    /// The values, `[t·m + j]` for kept instant t and the j-th of the m quantities.
-    values: Vec<f64>,
-}
-
-impl Kept {
-    /// Nothing kept yet, for `budget`.
-    pub fn new(budget: &Budget) -> Self {
-        Self {
-            quantities: budget.quantities(),
-            last_only: budget.final_only,
-            values: Vec::new(),
-        }
-    }
-
-    /// Nothing kept yet, for `budget`, keeping every instant even for a `final_` budget (the
-    /// probes ±h, whose series give [`peak_linear_response`]).
-    pub fn every_instant(budget: &Budget) -> Self {
-        Self {
-            last_only: false,
-            ..Self::new(budget)
-        }
-    }
-
-    /// Takes the sample of one instant (the 12 quantities of [`QUANTITIES`]), the instants
-    /// in order.
-    pub fn push(&mut self, sample: &[f64; N_QUANTITIES]) {
-        if self.last_only {
-            self.values.clear();
-        }
-        self.values
-            .extend(self.quantities.iter().map(|&k| sample[k]));
-    }
-
-    /// The number of instants kept.
-    pub fn n_instants(&self) -> usize {
-        self.values.len() / self.quantities.len()
-    }
-
-    /// The values kept, `[t·m + j]` for kept instant t and the j-th of the budget's m
-    /// quantities.
-    pub fn into_values(mut self) -> Vec<f64> {
-        // A series grown by doubling holds up to twice its length; the probes' series are
-        // all held together, so give the slack back.
-        self.values.shrink_to_fit();
-        self.values
-    }
-}
-
-/// The linear response a of each of a budget's quantities ([`Budget::quantities`]) at the
-/// instant of the run where |a| is largest (the latest such instant on a tie, as
-/// `Iterator::max_by` takes it), from `plus_minus`, the series the probes ±h on each angle
-/// keep at every instant ([`Kept::every_instant`], in the order of [`probes_for`]: +h on
-/// angle 0, −h on angle 0, +h on angle 1, …): `[s·n + i]` for stored quantity s and angle i,
-/// what [`Response::new`] finds from the full series, bit for bit. `None` if the series are
-/// empty.
-///
-/// # Panics
-/// If `plus_minus` is not 2n series of one length in instants of the budget's quantities (a
-/// programming error).
-pub fn peak_linear_response(budget: &Budget, plus_minus: &[Vec<f64>]) -> Option<Vec<f64>> {
-    let m = budget.quantities().len();
-    let n = plus_minus.len() / 2;
-    let len = plus_minus.first().map_or(0, Vec::len);
-    assert!(
-        plus_minus.len() == 2 * n
-            && len.is_multiple_of(m)
-            && plus_minus.iter().all(|k| k.len() == len),
-        "{} series are no ± probe set of one length",
-        plus_minus.len()
-    );
-    let n_t = len / m;
-    let h = PROBE_ARCSEC;
-    let a_at = |t: usize, s: usize| -> Vec<f64> {
-        (0..n)
-            .map(|i| {
-                linear(
-                    plus_minus[2 * i][t * m + s],
-                    plus_minus[2 * i + 1][t * m + s],
-                    h,
-                )
-            })
-            .collect()
-    };
-    let mut out = Vec::with_capacity(m * n);
-    for s in 0..m {
-        let norm = |t: &usize| norm2(&a_at(*t, s));
-        let t = (0..n_t).max_by(|x, y| norm(x).total_cmp(&norm(y)))?;
-        out.extend(a_at(t, s));
-    }
-    Some(out)
 }
 
 /// Where B_ij (i ≤ j) of an n × n symmetric matrix is in its upper triangle packed row by
@@ -533,8 +431,8 @@ fn angles_of_probe_count(count: usize) -> Option<usize> {
 
 /// The quadratic form of the cost, from the probes' predicted series (in the order of
 /// [`probes_for`], every series at the same instants): the full series ([`Self::new`]), or
-/// what a budget keeps of them ([`Self::from_kept`]), which gives the same tolerances for
-/// that budget, bit for bit, in a fraction of the memory.
+/// one instant of a budget's quantities (the streaming pass, `response_at`), which gives
+/// the same tolerances for that budget, bit for bit, in a fraction of the memory.
 #[derive(Clone, Debug)]
 pub struct Response {
     /// The number of angles n.
@@ -574,33 +472,6 @@ impl Response {
             n_t,
             |p, t, k| series[p][t][k],
             None,
-        )
-    }
-
-    /// From what `budget` keeps of the predicted series of [`probes_for`] (`kept[p]`, the
-    /// values of [`Kept::into_values`]); for a `final_` budget, `peak` is the
-    /// [`peak_linear_response`] of the whole run (without it, the direction of the linear response at
-    /// its peak is taken at the last instant, which may not be the peak). The tolerances for
-    /// `budget` are those of [`Self::new`] on the full series, bit for bit.
-    ///
-    /// # Panics
-    /// If `kept.len()` is no [`probe_count`], or the series do not all have one length that
-    /// is a whole number of the budget's instants (programming errors).
-    pub fn from_kept(budget: &Budget, kept: &[Vec<f64>], peak: Option<Vec<f64>>) -> Self {
-        let quantities = budget.quantities();
-        let m = quantities.len();
-        let len = kept.first().map_or(0, Vec::len);
-        assert!(
-            len.is_multiple_of(m) && kept.iter().all(|k| k.len() == len),
-            "the kept series have no common length in instants of {m} values"
-        );
-        Self::build(
-            kept.len(),
-            quantities,
-            budget.final_only,
-            len / m,
-            |p, t, s| kept[p][t * m + s],
-            peak.filter(|_| budget.final_only),
         )
     }
 
@@ -675,14 +546,13 @@ impl Response {
         self.n
     }
 
-    /// The number of instants stored: every logged instant, or 1 for a `final_` budget's
-    /// [`Self::from_kept`].
+    /// The number of instants stored: every logged instant, or 1 for one instant's form.
     pub fn n_instants(&self) -> usize {
         self.n_t
     }
 
-    /// The number of quantities stored: 12 from [`Self::new`], the budget's from
-    /// [`Self::from_kept`] (1, or 2 for `horiz`).
+    /// The number of quantities stored: 12 from [`Self::new`], the budget's for one
+    /// instant's form (1, or 2 for `horiz`).
     pub fn n_quantities(&self) -> usize {
         self.quantities.len()
     }
@@ -762,7 +632,7 @@ impl Response {
     /// steps), then the first crossing bisected to 1e-6 relative. Each step asks only whether
     /// the largest cost over the run reaches the budget, so it reads only the instants that
     /// can (bounded by ρ|l| + ρ²|q|); the answer is that of every instant's, bit for bit.
-    pub fn tolerance_along(&self, budget: &Budget, u: &[f64]) -> Option<f64> {
+    pub(crate) fn tolerance_along(&self, budget: &Budget, u: &[f64]) -> Option<f64> {
         let slots = self.slots(budget);
         // A final_ budget reads the last instant only.
         let from = if budget.final_only {
@@ -854,7 +724,7 @@ impl Response {
 }
 
 /// The steps of [`Response::tolerance_along`]'s scan from 0.01″ to [`MAX_ARCSEC`].
-pub const SCAN_STEPS: usize = 200;
+pub(crate) const SCAN_STEPS: usize = 200;
 
 /// The residual of step `s` of the scan, arcsec: geometric from 0.01″ to [`MAX_ARCSEC`].
 fn scan_rho(s: usize) -> f64 {
@@ -1008,7 +878,7 @@ pub type Values = Option<Job>;
 /// Runs job `i` of `n` for every `i` and returns the results in order: sequentially, or on
 /// threads (the CLI and Python pass a parallel one; the results do not depend on it). The
 /// jobs return, by default, a [`Series`] (`sins_core::budget`), or [`Values`] ([`analyse`]).
-pub type MapJobs<'a, T = Vec<[f64; N_QUANTITIES]>> =
+pub(crate) type MapJobs<'a, T = Vec<[f64; N_QUANTITIES]>> =
     &'a dyn Fn(usize, &(dyn Fn(usize) -> Option<T> + Sync)) -> Vec<Option<T>>;
 
 /// The logged instants of the probes and confirmations, Hz: the model's own grid
@@ -1165,7 +1035,7 @@ fn probes_side_by_side(
 }
 
 /// The quadratic form of one instant from the probes' values there (`x[p·m + j]`, as
-/// [`probes_side_by_side`] gives them), as [`Response::from_kept`] builds each instant: the
+/// [`probes_side_by_side`] gives them), as [`Response::new`] builds each instant: the
 /// same a and B, bit for bit. `peak` is the peak linear response for the directions.
 fn response_at(budget: &Budget, probes: usize, x: &[f64], peak: Option<Vec<f64>>) -> Response {
     let m = budget.quantities().len();
@@ -1179,7 +1049,7 @@ fn response_at(budget: &Budget, probes: usize, x: &[f64], peak: Option<Vec<f64>>
     )
 }
 
-/// What one pass over the probes gives: the [`peak_linear_response`] of the run (`[s·n +
+/// What one pass over the probes gives: the peak linear response of the run (`[s·n +
 /// i]`, folded instant by instant: the latest instant of largest |a|, as `max_by` takes it)
 /// and the probes' values at the last instant.
 struct FirstPass {
@@ -1711,85 +1581,6 @@ mod tests {
             .collect()
     }
 
-    /// What `budget` keeps of `series`, as `analyse` keeps it: each probe through a [`Kept`],
-    /// and for a final_ budget the ± probes' kept values at every instant through
-    /// [`peak_linear_response`].
-    fn reduced(budget: &Budget, series: &[Vec<[f64; N_QUANTITIES]>]) -> Response {
-        let n = SINGLE_AXIS_ANGLES.len();
-        let keep = |s: &Vec<[f64; N_QUANTITIES]>, mut k: Kept| {
-            for x in s {
-                k.push(x);
-            }
-            k
-        };
-        let kept: Vec<Kept> = series.iter().map(|s| keep(s, Kept::new(budget))).collect();
-        let plus_minus: Vec<Vec<f64>> = series[1..=2 * n]
-            .iter()
-            .map(|s| keep(s, Kept::every_instant(budget)).into_values())
-            .collect();
-        assert_eq!(
-            plus_minus[0].len(),
-            series[0].len() * budget.quantities().len()
-        );
-        let peak = peak_linear_response(budget, &plus_minus);
-        let instants = if budget.final_only {
-            1
-        } else {
-            series[0].len()
-        };
-        assert!(kept.iter().all(|k| k.n_instants() == instants));
-        let kept: Vec<Vec<f64>> = kept.into_iter().map(Kept::into_values).collect();
-        Response::from_kept(budget, &kept, peak)
-    }
-
-    /// The tolerances from what a budget keeps equal (==, bit for bit) those from the full
-    /// 12-quantity series, for one quantity, for horiz (north and east) and for final_
-    /// budgets, which keep one instant; and the final_ case needs the peak of the linear
-    /// response over the whole run (without it the worst direction found differs, so the
-    /// comparison can tell).
-    #[test]
-    fn the_reduced_response_gives_the_full_responses_tolerances_exactly() {
-        let series = synthetic_series();
-        let full = Response::new(&series);
-        assert_eq!((full.n_instants(), full.n_quantities()), (11, N_QUANTITIES));
-        for (key, instants, quantities) in [
-            ("heading_err_deg=1000", 11, 1),
-            ("horiz_err_m=1000", 11, 2),
-            ("final_heading_err_deg=1000", 1, 1),
-            ("final_horiz_err_m=1000", 1, 2),
-        ] {
-            let budget = Budget::parse(key).unwrap();
-            let kept = reduced(&budget, &series);
-            assert_eq!(
-                (kept.n_instants(), kept.n_quantities()),
-                (instants, quantities),
-                "{key}"
-            );
-            let tol = per_angle(&full, &budget);
-            assert!(tol.iter().any(|t| t.tolerance_arcsec.is_some()), "{key}");
-            assert_eq!(per_angle(&kept, &budget), tol, "{key}");
-            let worst = full.worst(&budget);
-            assert!(worst.is_some(), "{key}");
-            assert_eq!(kept.worst(&budget), worst, "{key}");
-        }
-        // Another quantity's budget reads other values: the comparison is not vacuous.
-        let b = Budget::parse("pitch_err_deg=1000").unwrap();
-        let h = Budget::parse("heading_err_deg=1000").unwrap();
-        assert_ne!(per_angle(&full, &b), per_angle(&full, &h));
-        // A final_ budget with the last instant's a in place of the peak's: another answer.
-        let budget = Budget::parse("final_horiz_err_m=1000").unwrap();
-        let kept: Vec<Vec<f64>> = series
-            .iter()
-            .map(|s| {
-                let mut k = Kept::new(&budget);
-                k.push(s.last().unwrap());
-                k.into_values()
-            })
-            .collect();
-        let last_only = Response::from_kept(&budget, &kept, None);
-        assert_ne!(last_only.worst(&budget), full.worst(&budget));
-    }
-
     /// (a·u, uᵀBu) along a direction through the packed triangle's index table are, bit for
     /// bit, those summed through `Symmetric::get` (the same entries in the same order).
     #[test]
@@ -2106,7 +1897,13 @@ mod tests {
     #[should_panic(expected = "kept for a final_ budget")]
     fn a_response_kept_for_a_final_budget_bounds_no_run() {
         let f = Budget::parse("final_heading_err_deg=1").unwrap();
-        let r = reduced(&f, &synthetic_series());
+        let series = synthetic_series();
+        let quantities = f.quantities();
+        let x: Vec<f64> = series
+            .iter()
+            .flat_map(|s| quantities.iter().map(|&k| s.last().unwrap()[k]))
+            .collect();
+        let r = response_at(&f, series.len(), &x, None);
         let _ = per_angle(&r, &Budget::parse("heading_err_deg=1").unwrap());
     }
 

@@ -105,7 +105,7 @@ impl StaticInputs {
 /// ε^n = C_b^n δω^b: a body-frame equivalent drift `drift_b` (rad/s) resolved in n (ENU),
 /// rad/s, as [ε_E, ε_N, ε_U].
 #[inline]
-pub fn drift_to_n(c_b_n: &Rot<B, N>, drift_b: &Vec3<B>) -> [f64; 3] {
+pub(crate) fn drift_to_n(c_b_n: &Rot<B, N>, drift_b: &Vec3<B>) -> [f64; 3] {
     let v = *c_b_n * *drift_b;
     [v.x(), v.y(), v.z()]
 }
@@ -114,7 +114,7 @@ pub fn drift_to_n(c_b_n: &Rot<B, N>, drift_b: &Vec3<B>) -> [f64; 3] {
 /// `bias_b` (m/s²), m/s². The up part is dropped (the static model holds the vertical
 /// channel).
 #[inline]
-pub fn bias_to_n(c_b_n: &Rot<B, N>, bias_b: &Vec3<B>) -> [f64; 2] {
+pub(crate) fn bias_to_n(c_b_n: &Rot<B, N>, bias_b: &Vec3<B>) -> [f64; 2] {
     let v = *c_b_n * *bias_b;
     [v.x(), v.y()]
 }
@@ -272,7 +272,7 @@ impl StaticModel {
 
     /// R(−Ωt) = uuᵀ + cos Ωt (I − uuᵀ) − sin Ωt [u×]: the transition of ψ̇ = −ω_ie × ψ over
     /// `t_s` seconds (the n frame turns with the Earth, ψ stays fixed in inertial space).
-    pub fn earth_rotation(&self, t_s: f64) -> Matrix3<f64> {
+    pub(crate) fn earth_rotation(&self, t_s: f64) -> Matrix3<f64> {
         let u = self.axis();
         let uu = u * u.transpose();
         let (s, c) = sin_cos(self.w_ie * t_s);
@@ -282,7 +282,7 @@ impl StaticModel {
     /// K(t) = ∫₀ᵗ R(−Ωs) ds = t uuᵀ + (sin Ωt/Ω)(I − uuᵀ) − ((1 − cos Ωt)/Ω)[u×], s: a
     /// constant drift ε^n (rad/s) moves ψ by −K(t)ε^n (rad) in `t_s` seconds. 1 − cos is
     /// evaluated as 2 sin²(Ωt/2), so K is accurate also for Ωt ≪ 1, where K ≈ t·I.
-    pub fn drift_kernel(&self, t_s: f64) -> Matrix3<f64> {
+    pub(crate) fn drift_kernel(&self, t_s: f64) -> Matrix3<f64> {
         let u = self.axis();
         let uu = u * u.transpose();
         let w = self.w_ie;
@@ -379,7 +379,8 @@ impl StaticModel {
     /// form is bounded in the tests (`classical_form_is_the_first_order_of_the_exact_one`):
     /// terms of order |ε|Ω/ω_s², (ω_f/ω_s)|∇|/g and the phase drift (ω₀ − ω_s)t ≈
     /// ω_f² t/(2ω_s) of the Schuler oscillation.
-    pub fn classical(&self, inp: &StaticInputs, t_s: f64) -> StaticState {
+    #[cfg(test)]
+    pub(crate) fn classical(&self, inp: &StaticInputs, t_s: f64) -> StaticState {
         let (r, ws, wf) = (self.radius, self.w_s, self.w_f);
         let eps = Vector3::from(inp.drift_n_rps);
         let psi = -(self.drift_kernel(t_s) * eps);

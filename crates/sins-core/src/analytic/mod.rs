@@ -37,9 +37,9 @@ mod model;
 mod predictor;
 mod sources;
 
-pub use model::{State, N_STATES};
-pub use predictor::{Predictor, GRID_S};
-pub use sources::{ColumnStats, Source, SourcePrediction, SourcePredictor};
+pub(crate) use predictor::Predictor;
+pub use sources::Source;
+pub(crate) use sources::{ColumnStats, SourcePrediction, SourcePredictor};
 
 use crate::nav::errors::{Summary, N_QUANTITIES, QUANTITIES};
 use crate::sim::{NullSink, SampleSink};

@@ -22,29 +22,6 @@ use nalgebra::{Matrix3, SMatrix, Vector3};
 /// Number of error states.
 pub const N_STATES: usize = 9;
 
-/// The error states, in the order of the state vector.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum State {
-    /// Attitude error about East, rad.
-    PhiEast = 0,
-    /// Attitude error about North, rad.
-    PhiNorth = 1,
-    /// Attitude error about Up, rad.
-    PhiUp = 2,
-    /// East velocity error, m/s.
-    VelEast = 3,
-    /// North velocity error, m/s.
-    VelNorth = 4,
-    /// Up velocity error, m/s.
-    VelUp = 5,
-    /// Latitude error δL, rad.
-    Lat = 6,
-    /// Longitude error δλ, rad.
-    Lon = 7,
-    /// Height error δh, m.
-    Height = 8,
-}
-
 /// A 9×9 matrix over the error state.
 pub type StateMatrix = SMatrix<f64, N_STATES, N_STATES>;
 

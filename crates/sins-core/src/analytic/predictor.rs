@@ -55,7 +55,7 @@ use nalgebra::{Const, DMatrix, Dyn, Matrix3, OMatrix, SMatrix, SVector, Vector3}
 /// damped vertical loop) a second is tiny; the drive is summed interval by interval anyway.
 pub const GRID_S: f64 = 1.0;
 
-/// The error state (the layout of [`super::State`]).
+/// The error state: attitude, velocity, position (from `PHI`, `VEL`, `POS` of the model).
 pub(super) type StateVector = SVector<f64, N_STATES>;
 /// The map from the error state to the twelve reported quantities.
 pub(super) type Report = SMatrix<f64, N_QUANTITIES, N_STATES>;

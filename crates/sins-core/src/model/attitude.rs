@@ -9,7 +9,9 @@
 //! `R_x`, `R_y`, `R_z` here are *active* rotations by a positive angle about the axis
 //! (right-hand rule): `R_z(a) = [[cos a, −sin a, 0], [sin a, cos a, 0], [0, 0, 1]]`.
 
-use crate::model::frames::{Frame, Quat, Rot, Vec3, B, N};
+#[cfg(test)]
+use crate::model::frames::{Frame, Quat};
+use crate::model::frames::{Rot, Vec3, B, N};
 use crate::model::math::{asin, atan2, sin_cos, sqrt, wrap_pi, AtanNear, PI};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
@@ -52,7 +54,7 @@ pub struct Euler {
 /// evaluates its navigated attitude at every IMU sample, where the two library `atan2` were
 /// the largest cost of the error evaluation.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct EulerNear {
+pub(crate) struct EulerNear {
     roll: AtanNear,
     heading: AtanNear,
 }
@@ -257,6 +259,7 @@ pub fn angle_diff(a: f64, b: f64) -> f64 {
 
 /// The quaternion of a rotation vector `phi` (axis · angle, rad), exact for any angle.
 #[inline]
+#[cfg(test)]
 pub fn quat_from_rotvec(phi: &Vector3<f64>) -> UnitQuaternion<f64> {
     // Halving is exact (a power of two), so this is the same to the bit as evaluating the
     // series in |φ|² with the constants four times smaller.
@@ -315,17 +318,13 @@ pub fn rotvec_from_quat(q: &UnitQuaternion<f64>) -> Vector3<f64> {
 /// The small-angle attitude error φ of a computed rotation against the true one, resolved in
 /// the destination frame: `C_computed = (I − φ×) C_true` to first order (φ = rotation vector of
 /// C_true · C_computedᵀ).
+#[cfg(test)]
 pub fn rot_error<From: Frame, To: Frame>(
     computed: &Rot<From, To>,
     truth: &Rot<From, To>,
 ) -> Vec3<To> {
     let c: Rot<To, To> = *truth * computed.transpose();
     Vec3::from_raw(rotvec_from_quat(&c.to_quat().quaternion()))
-}
-
-/// Builds a tagged attitude quaternion from roll/pitch/heading.
-pub fn quat_b_n(e: &Euler) -> Quat<B, N> {
-    e.to_c_b_n().to_quat()
 }
 
 #[cfg(test)]

@@ -199,6 +199,7 @@ pub fn gravity(lat: f64, h: f64) -> f64 {
 
 /// Schuler angular frequency √(g/R) at `lat`, `h`, with R the geometric mean radius
 /// √(R_M R_N) + h, rad/s.
+#[cfg(test)]
 pub fn schuler_frequency(lat: f64, h: f64) -> f64 {
     let st = EarthState::new(
         &Position {

@@ -480,7 +480,12 @@ impl<From: Frame, To: Frame> Rot<From, To> {
     /// (a_i0·b_j0 + a_i1·b_j1) + a_i2·b_j2, so that it equals that entry of the full product
     /// to the bit: for a caller that needs only a few entries of a product.
     #[inline]
-    pub fn mul_transpose_entry<F: Frame>(&self, o: &Rot<From, F>, i: usize, j: usize) -> f64 {
+    pub(crate) fn mul_transpose_entry<F: Frame>(
+        &self,
+        o: &Rot<From, F>,
+        i: usize,
+        j: usize,
+    ) -> f64 {
         let (a, b) = (&self.m, &o.m);
         a[(i, 0)] * b[(j, 0)] + a[(i, 1)] * b[(j, 1)] + a[(i, 2)] * b[(j, 2)]
     }

@@ -146,7 +146,7 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 /// library. At d = 0 it returns the anchor's values exactly. Deterministic: the result
 /// depends on the sequence of angles asked for, which a run fixes.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct SinCosNear {
+pub(crate) struct SinCosNear {
     /// The anchor θ₀ with sin θ₀, cos θ₀.
     a: Anchor,
 }
@@ -240,7 +240,7 @@ impl SinCosNear {
 /// the anchor exactly. Deterministic: the result depends on the sequence of directions asked
 /// for, which a run fixes.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct AtanNear {
+pub(crate) struct AtanNear {
     /// The anchor a with sin a, cos a.
     a: Anchor,
 }

@@ -38,6 +38,7 @@ const PHILOX_W1: u32 = 0xBB67_AE85;
 
 /// High and low halves of the 64-bit product of two 32-bit words.
 #[inline(always)]
+#[cfg(test)]
 fn mulhilo(a: u32, b: u32) -> (u32, u32) {
     let p = u64::from(a) * u64::from(b);
     ((p >> 32) as u32, p as u32)
@@ -45,6 +46,7 @@ fn mulhilo(a: u32, b: u32) -> (u32, u32) {
 
 /// One Philox4x32 S-P round (Random123 `_philox4x32round`).
 #[inline(always)]
+#[cfg(test)]
 fn philox_round(c: [u32; 4], k: [u32; 2]) -> [u32; 4] {
     let (hi0, lo0) = mulhilo(PHILOX_M0, c[0]);
     let (hi1, lo1) = mulhilo(PHILOX_M1, c[2]);
@@ -54,6 +56,7 @@ fn philox_round(c: [u32; 4], k: [u32; 2]) -> [u32; 4] {
 /// Philox4x32 with `R` rounds; the key is bumped before every round but the first, exactly
 /// as Random123's `philox4x32_R`.
 #[inline(always)]
+#[cfg(test)]
 fn philox4x32_rounds<const R: usize>(counter: [u32; 4], key: [u32; 2]) -> [u32; 4] {
     let mut c = counter;
     let mut k = key;
@@ -69,6 +72,7 @@ fn philox4x32_rounds<const R: usize>(counter: [u32; 4], key: [u32; 2]) -> [u32; 
 /// The Philox4x32-10 block function: the 128-bit output block for `counter` under `key`
 /// (word order as in Random123's `philox4x32_ctr_t` / `philox4x32_key_t`).
 #[inline]
+#[cfg(test)]
 pub fn philox4x32_10(counter: [u32; 4], key: [u32; 2]) -> [u32; 4] {
     philox4x32_rounds::<10>(counter, key)
 }

@@ -56,7 +56,7 @@ pub fn quantity_index(name: &str) -> Option<usize> {
 /// east = δλ·(R_N + h)·cos L. It depends on the latitude and height alone (not on the
 /// velocity, as the rest of an [`EarthState`] does).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TrueRadii {
+pub(crate) struct TrueRadii {
     /// R_M + h, m.
     pub r_mh: f64,
     /// R_N + h, m.
@@ -107,7 +107,7 @@ impl ErrorSample {
     // go back through memory (LLVM's budget drops it once wrap_pi takes its floor inline).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    pub fn with_radii(
+    pub(crate) fn with_radii(
         t: f64,
         nav_att: &Euler,
         nav_v: &Vec3<N>,

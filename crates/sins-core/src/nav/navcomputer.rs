@@ -186,6 +186,7 @@ impl NavComputer {
 
     /// Body attitude from the navigated g-frame attitude and the encoder readings.
     #[inline]
+    #[cfg(test)]
     pub fn body_attitude(&self, q_g_n: &Quat<G, N>, reading: TableReading) -> Rot<B, N> {
         q_g_n.to_rot() * self.c_g_b(reading).transpose()
     }
@@ -195,7 +196,7 @@ impl NavComputer {
     /// that the angles read, each the bits of that entry of the full product (a run
     /// evaluates its errors at every IMU sample, and needs no more of the matrix there).
     #[inline]
-    pub fn body_euler(
+    pub(crate) fn body_euler(
         &self,
         q_g_n: &Quat<G, N>,
         reading: TableReading,

@@ -97,7 +97,7 @@ pub fn scheme_file_overrides(
 /// The canonical form of a key path in override syntax: keys joined by `.`, array indices
 /// in brackets (`segment.2.duration_s` → `segment[2].duration_s`), the form in which errors
 /// name keys. A malformed path is an error naming it.
-pub fn canonical_key(key_path: &str) -> Result<String, ScenarioError> {
+pub(crate) fn canonical_key(key_path: &str) -> Result<String, ScenarioError> {
     overrides::canonical(key_path)
 }
 
@@ -274,7 +274,7 @@ pub struct StepSpec {
 
 impl StepSpec {
     /// The step in SI units.
-    pub fn to_step(&self) -> Step {
+    pub(crate) fn to_step(&self) -> Step {
         Step {
             axis: self.axis,
             angle_rad: self.angle_deg * DEG,
@@ -348,7 +348,7 @@ pub struct TurntableSpec {
 impl TurntableSpec {
     /// The scheme this table is commanded with, resolved (SI): the preset of `scheme`, the
     /// `[[turntable.steps]]`, or None when `schedule` commands the table.
-    pub fn resolved_scheme(&self) -> Option<Scheme> {
+    pub(crate) fn resolved_scheme(&self) -> Option<Scheme> {
         match self.scheme {
             Some(p) => Some(preset(p, self.outer_axis)),
             None if !self.steps.is_empty() => Some(Scheme::Steps(
@@ -619,7 +619,7 @@ impl Scenario {
     /// `imu.accel.bias_ug[2]`), as a summary cell shows it: a number as a number, a word
     /// as the word, anything else (an array, a table, a boolean) as its TOML literal text.
     /// An error names the key if the scenario has no such key.
-    pub fn value_at(&self, key_path: &str) -> Result<KeyValue, ScenarioError> {
+    pub(crate) fn value_at(&self, key_path: &str) -> Result<KeyValue, ScenarioError> {
         let full = write::to_table_every_key(self);
         let v = overrides::get(&full, key_path).ok_or_else(|| {
             ScenarioError::bad_path(key_path, "the scenario has no such key".to_string())

@@ -51,7 +51,9 @@
 //! that is C·s²·max|δω| with C = (√2/2)(1 + s/3) ≈ 0.72 for s ≤ 0.1 rad.
 
 use crate::model::attitude::rot_z;
-use crate::model::math::{sin_cos, sinc, sqrt, PI};
+#[cfg(test)]
+use crate::model::math::sinc;
+use crate::model::math::{sin_cos, sqrt, PI};
 use crate::table::turntable::{paper_tilt_matrix, Geometry, GeometryMatrices, Structure};
 use nalgebra::{Matrix3, Vector3};
 
@@ -413,7 +415,13 @@ impl EquivalentError {
     /// sin θ₀) = d cos θ_m sinc(Δ/2) and likewise for sin. Finite for Δ → 0 (a dwell), unlike
     /// the (sin θ₁ − sin θ₀)/Ω form. Units: rad (gyro) or m/s (accelerometer).
     #[inline]
-    pub fn interval_integral(&self, theta0: f64, theta1: f64, duration: f64) -> Vector3<f64> {
+    #[cfg(test)]
+    pub(crate) fn interval_integral(
+        &self,
+        theta0: f64,
+        theta1: f64,
+        duration: f64,
+    ) -> Vector3<f64> {
         let (s, c) = sin_cos(0.5 * (theta0 + theta1));
         let k = sinc(0.5 * (theta1 - theta0));
         (self.mean + (self.cos_coef * c + self.sin_coef * s) * k) * duration

@@ -5,3 +5,6 @@
 pub mod equivalent;
 pub mod imu;
 pub mod sensor;
+
+#[cfg(test)]
+mod tests;

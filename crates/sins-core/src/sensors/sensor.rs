@@ -174,8 +174,10 @@ pub struct SensorModel {
     /// exactly.
     bias_dt: f64,
     /// Constant + turn-on bias, unit.
+    #[cfg(test)]
     bias_fixed: f64,
     /// Turn-on bias drawn at construction, unit.
+    #[cfg(test)]
     turn_on: f64,
     /// dt, s.
     dt: f64,
@@ -247,7 +249,9 @@ impl SensorModel {
         Self {
             scale: 1.0 + p.scale_factor,
             bias_dt: if bias_dt == 0.0 { -0.0 } else { bias_dt },
+            #[cfg(test)]
             bias_fixed,
+            #[cfg(test)]
             turn_on,
             dt: dt_s,
             noisy: gm_on || rw_on || white_on,
@@ -271,6 +275,7 @@ impl SensorModel {
     /// (1 + k_sf)·y + b·dt + N√dt·n, b taken at the start of the interval; then advances the
     /// bias processes by one interval.
     #[inline]
+    #[cfg(test)]
     pub fn measure(&mut self, true_increment: f64) -> f64 {
         let y = self.deterministic(true_increment);
         if !self.noisy {
@@ -288,6 +293,7 @@ impl SensorModel {
     /// The stochastic terms of [`Self::measure`], out of line so that the ideal and
     /// deterministic path stays a single multiply-add.
     #[inline(never)]
+    #[cfg(test)]
     fn add_noise(&mut self, y: f64) -> f64 {
         self.noise_terms(y)
     }
@@ -316,20 +322,16 @@ impl SensorModel {
     /// The total bias b that the next [`Self::measure`] applies, unit (rad/s or m/s²):
     /// constant + turn-on + Gauss-Markov + random walk.
     #[inline]
+    #[cfg(test)]
     pub fn bias_now(&self) -> f64 {
         self.bias_fixed + self.gm + self.rw
     }
 
     /// The turn-on bias drawn for this run, unit (rad/s or m/s²).
     #[inline]
+    #[cfg(test)]
     pub fn turn_on_bias(&self) -> f64 {
         self.turn_on
-    }
-
-    /// The interval length dt, s.
-    #[inline]
-    pub fn dt(&self) -> f64 {
-        self.dt
     }
 }
 

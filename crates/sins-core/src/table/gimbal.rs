@@ -28,7 +28,7 @@
 use crate::model::frames::{LinearMap, Rot, Vec3, B, G};
 use crate::model::math::sin_cos;
 use crate::table::scheme::OuterAxis;
-use crate::table::turntable::{mean_sin_cos, Geometry, OuterGimbal};
+use crate::table::turntable::{mean_sin_cos, Geometry, OuterGimbal, TurntableConfig};
 use nalgebra::{Matrix3, Vector3};
 
 /// The three constant matrices of a rotation about unit axis `u`: R_u(θ) = m[0] + cos θ·m[1]
@@ -104,6 +104,15 @@ impl Angle {
             rad: self.rad - o.rad,
             sc: (sa * cb - ca * sb, ca * cb + sa * sb),
         }
+    }
+}
+
+impl TurntableConfig {
+    /// C_g^b with the outer gimbal at `theta_o` and the inner axis at `theta_i` (rad): the
+    /// matrices the IMU model senses with (for a single-axis table, `theta_o` does not
+    /// matter). The log's published frames are checked against it.
+    pub fn c_g_b(&self, theta_o: f64, theta_i: f64) -> Rot<G, B> {
+        ChainMatrices::new(&self.geometry, self.outer_axis, &self.outer).c_g_b(theta_o, theta_i)
     }
 }
 

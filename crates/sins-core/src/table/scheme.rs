@@ -22,8 +22,8 @@ use crate::model::attitude::{rot_x, rot_y, rot_z};
 use crate::model::math::{sin_cos, sinc, sqrt, DEG, PI};
 use crate::model::words::word_enum;
 use alloc::string::String;
+use alloc::vec;
 use alloc::vec::Vec;
-use alloc::{format, vec};
 use core::sync::atomic::{AtomicU32, AtomicUsize, Ordering::Relaxed};
 use nalgebra::{Matrix3, Vector3};
 
@@ -956,6 +956,7 @@ pub fn preset(p: SchemePreset, outer_axis: OuterAxis) -> Scheme {
 
 /// The cycle time of a scheme's step list with unbounded acceleration, s (None for a
 /// continuous rotation).
+#[cfg(test)]
 pub fn cycle_s(scheme: &Scheme, max_accel_rps2: [f64; 2]) -> Result<f64, SchemeError> {
     match scheme {
         Scheme::Continuous { .. } => Err(SchemeError::NotPeriodic),
@@ -1203,37 +1204,6 @@ pub fn cycle_mean_scale_misalignment(
         }
     }
     Ok(acc / t)
-}
-
-/// Describes a scheme's steps in one line each, for documentation and error messages:
-/// `inner +180° in 30 s, dwell 30 s + 30 s`.
-pub fn describe(scheme: &Scheme) -> Vec<String> {
-    match scheme {
-        Scheme::Continuous {
-            inner_rps,
-            outer_rps,
-        } => vec![format!(
-            "continuous: inner {} °/s, outer {} °/s",
-            inner_rps / DEG,
-            outer_rps / DEG
-        )],
-        Scheme::Steps(steps) => steps
-            .iter()
-            .map(|s| {
-                let how = match s.drive {
-                    Drive::Rate(w) => format!("at {} °/s", w / DEG),
-                    Drive::Duration(t) => format!("in {t} s"),
-                };
-                format!(
-                    "{} {:+}° {how}, dwell {} s before, {} s after",
-                    s.axis,
-                    s.angle_rad / DEG,
-                    s.dwell_before_s,
-                    s.dwell_after_s
-                )
-            })
-            .collect(),
-    }
 }
 
 #[cfg(test)]

@@ -621,11 +621,6 @@ impl TruthGenerator {
         }
     }
 
-    /// The IMU interval, s.
-    pub fn dt(&self) -> f64 {
-        self.dt
-    }
-
     /// The current true state (at the end of the last interval, or the start).
     pub fn state(&self) -> TruthState {
         let y = &self.y;

@@ -24,15 +24,15 @@
 //! | 7 | `lockstep.rs` | the drivers: runs and predictions stepped in lockstep over one truth |
 //! | 8 | `analysis/` | sweeps and their summary rows, the error budget, the calibration tolerances, the paper's comparison |
 //!
-//! *Where does the turntable rate get into the x gyro?* In [`imu`]: a rotating-layer sensor
+//! *Where does the turntable rate get into the x gyro?* In `imu`: a rotating-layer sensor
 //! feels its layer's rate ω_ig^g = C_b^g ω_ib^b + C_s^g [0, 0, θ̇]ᵀ, and with a g-s tilt the
-//! second term has x and y components ([`turntable::Geometry::spin_axis_g`]).
+//! second term has x and y components (`turntable::Geometry::spin_axis_g`).
 //!
 //! ## Frames and conventions
 //! Frames are types ([`frames`]): `Rot<G, S>` is C_g^s and only takes a `Vec3<G>`. The
 //! navigation frame n is East-North-Up; the body b is right-forward-up; the turntable adds
 //! f (fixed layer), r (bearing), s (rotating layer) and g (sensor frame). Attitude is reported
-//! as roll, pitch and heading (clockwise from north), see [`attitude`]. Everything inside is SI
+//! as roll, pitch and heading (clockwise from north), see `attitude`. Everything inside is SI
 //! (rad, m, s); human units (°, °/h, µg, ppm, arcsec) exist only in the scenario files and in
 //! the reported statistics, whose names carry their unit (`max_heading_err_deg`).
 //!

@@ -1,5 +1,5 @@
 //! Every limit sinsrot holds its inputs and its work to, in one place, each with its reason
-//! ([`LIMITS`] is the table `docs/limits.md` is generated from), and the one bounded reader
+//! (`LIMITS` is the table `docs/limits.md` is generated from), and the one bounded reader
 //! of the files a user names ([`read_bounded`]).
 //!
 //! The run limits guard against a typo such as `duration_s = 3600000` with `rate_hz = 1000`,
@@ -300,7 +300,7 @@ impl InputKind {
             Self::Mcap => "an MCAP log read from a pipe",
         }
     }
-    /// The [`LIMITS`] entry of its cap.
+    /// The `LIMITS` entry of its cap.
     pub fn limit_name(self) -> &'static str {
         match self {
             Self::Scenario | Self::SchemeFile => "MAX_SCENARIO_BYTES",
@@ -407,7 +407,7 @@ impl InputError {
             | Self::Interrupted { path } => path,
         }
     }
-    /// The name of the [`LIMITS`] entry the error is about, if it is about one (a limit
+    /// The name of the `LIMITS` entry the error is about, if it is about one (a limit
     /// passed, or a device or directory refused by type).
     pub fn limit(&self) -> Option<&'static str> {
         match self {
@@ -578,7 +578,7 @@ fn read_capped(reader: impl Read, cap: u64, mut out: Vec<u8>) -> io::Result<Opti
 /// - A pipe (a FIFO, a process substitution `<(…)`) is read up to the cap and refused as
 ///   soon as one byte more arrives ([`InputError::TooLarge`]): a pipe fed forever ends the
 ///   read at once, holding at most the cap. A FIFO without a writer waits for one, as Unix
-///   does, with a note on stderr after [`FIFO_NOTE_AFTER_S`] s.
+///   does, with a note on stderr after `FIFO_NOTE_AFTER_S` s.
 /// - An MCAP log's first 8 bytes are read first and must be the MCAP magic
 ///   ([`InputError::NotMcap`]).
 pub fn read_bounded(path: &Path, kind: InputKind) -> Result<Vec<u8>, InputError> {

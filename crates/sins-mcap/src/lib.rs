@@ -21,7 +21,7 @@
 //! is not finite is written as it is.
 //! Log and publish times are the simulation time in nanoseconds, and every message's
 //! `timestamp` is the same instant, so the file's timeline is the run's.
-//! The poses are in the tangent plane at the run's true start ([`sins_core::local_enu`]).
+//! The poses are in the tangent plane at the run's true start ([`sins_core::LocalEnu`]).
 //! Two metadata records describe the run: `scenario` (`toml`, `name`) and `sinsrot`
 //! (`version`, `imu_full_rate`).
 //!

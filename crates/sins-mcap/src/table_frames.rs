@@ -2,7 +2,7 @@
 //! sensor frame g of the TRUE geometry, turned by the true table angle, so that Foxglove's 3D
 //! panel shows the IMU turning on its table inside the vehicle. On a dual-axis table the
 //! outer gimbal o is one more frame between f and s: body → f (C_f^b) → o (C_ob^f · R_u(θ_o))
-//! → s (C_r^o · R_z(θ_i)) → g (C_g^s), the chain of [`sins_core::gimbal`].
+//! → s (C_r^o · R_z(θ_i)) → g (C_g^s), the chain of [`sins_core::TurntableConfig::c_g_b`].
 //!
 //! The chain is a list of links (parent, child, rotation), each rotation a constant matrix
 //! optionally followed by a turn by one of the sample's table angles: about its own z axis

@@ -103,7 +103,7 @@ def test_series_shapes_and_units(static_120):
     _, r = static_120
     s = r.series
     assert list(s) == COLUMNS == sinsrot.series_columns()
-    # sins_core::sim::log_decimation: round(50 Hz / 10 Hz) = 5 intervals per sample; the
+    # sins_core::log_decimation: round(50 Hz / 10 Hz) = 5 intervals per sample; the
     # 6000 intervals give t = 0 plus 1200 samples, the last at the end.
     steps = int(DURATION_S * IMU_HZ)
     decim = 5

@@ -1,5 +1,5 @@
 //! Sweep runs to summary rows: each run with its coincident-frame twin and, with the
-//! analytic prediction, its prediction, driven over one truth ([`crate::lockstep`]), the
+//! analytic prediction, its prediction, driven over one truth (`crate::lockstep`), the
 //! predictions shared between Monte Carlo runs through a [`PredictionCache`]. The CLI's
 //! sweeps and the Python package's go through here, so their rows are the same.
 
@@ -59,7 +59,7 @@ enum Source {
 
 /// Simulates several sweep runs and returns their rows, in order: the runs, their twins
 /// (each distinct twin once: the twins of runs that differ only in their tilts coincide)
-/// and, with [`Options::analytic`], one prediction per [`prediction_key`] (Monte Carlo runs
+/// and, with [`Options::analytic`], one prediction per `prediction_key` (Monte Carlo runs
 /// of one combination share it), taken from the cache for runs that are not logged. Runs
 /// that share a truth go in lockstep over it; a logged run's samples, and its prediction's,
 /// go to its sink at about `log_rate_hz`. The rows do not depend on the log rate, on the
@@ -169,7 +169,7 @@ pub(crate) fn prediction_key(s: &Scenario) -> String {
     s.to_toml()
 }
 
-/// The predictions a sweep has made so far, by [`prediction_key`], shared by its worker
+/// The predictions a sweep has made so far, by `prediction_key`, shared by its worker
 /// threads so that Monte Carlo runs of one combination compute their prediction once.
 /// A value is the same whoever computed it, so the results do not depend on which thread
 /// got there first (at worst two threads compute the same prediction at the same time).

@@ -22,7 +22,7 @@
 //! table's row less the rows of its angles alone). The random sources are independent, so
 //! their variances add exactly.
 //!
-//! One pass of [`SourcePredictor`] propagates every column (shared truth and transition
+//! One pass of `SourcePredictor` propagates every column (shared truth and transition
 //! matrices); a physical-mode geometry angle, whose drive needs a computer of its own, is
 //! one more pass of its own, stepped in lockstep with the first over the same truth so that
 //! the interaction row is folded as they go.
@@ -30,7 +30,7 @@
 //! # Memory
 //! Nothing is kept per instant: the passes fold their statistics as they go, and so does
 //! `--verify` (each deterministic source beside its baseline over one truth,
-//! [`crate::lockstep::run_pair`]; each Monte Carlo run its value at `at`). The memory does
+//! `crate::lockstep::run_pair`; each Monte Carlo run its value at `at`). The memory does
 //! not grow with the run.
 
 use crate::analysis::tolerance::{MapJobs, Series};

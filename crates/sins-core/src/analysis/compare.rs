@@ -12,7 +12,7 @@
 //! structure (every sensor on the rotating layer, as on the inner gimbal of a dual-axis table
 //! and in PSINS's single-axis demo), an ideal IMU but for the case's errors, and a fixed
 //! vertical channel. Besides the simulation, each run carries its analytic prediction and what
-//! one cycle of its scheme leaves of the case's errors ([`crate::sim::cycle`]).
+//! one cycle of its scheme leaves of the case's errors (`crate::sim::cycle`).
 
 use crate::analytic::{Prediction, PredictionSample};
 use crate::lockstep::run_with_prediction;

@@ -215,8 +215,8 @@ pub(crate) fn parameter_cells(run_id: &str, motion: &str, s: &Scenario) -> Vec<(
 }
 
 /// The columns of a sweep's varied keys (canonical key paths, see
-/// [`crate::scenario::canonical_key`]), in order: each named after its key and holding the
-/// value in force ([`Scenario::value_at`]): a number as a number, anything else as text (a
+/// `crate::scenario::canonical_key`), in order: each named after its key and holding the
+/// value in force (`Scenario::value_at`): a number as a number, anything else as text (a
 /// word as the word, an array or a table as its TOML literal). A key that is a parameter
 /// column already (`duration_s`) is not repeated.
 pub fn varied_cells(s: &Scenario, varied: &[String]) -> Vec<(String, Cell)> {

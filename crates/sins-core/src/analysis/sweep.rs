@@ -42,7 +42,7 @@ pub struct Axis {
 
 impl Axis {
     /// An axis from `KEY=V1;V2;…`: the values split at each `;` that is outside a quoted
-    /// string and outside brackets or braces (see [`split_values`]).
+    /// string and outside brackets or braces (see `split_values`).
     pub fn parse(text: &str) -> Result<Axis, String> {
         match text.split_once('=') {
             Some((k, v)) if !k.trim().is_empty() => Ok(Axis {
@@ -171,7 +171,7 @@ pub struct RunSpec {
     pub scenario: Scenario,
     /// The same run with every tilt zero: what the misalignment itself costs is run − twin.
     pub twin: Scenario,
-    /// The sweep's varied keys in canonical form ([`canonical_key`]), in axis order: the
+    /// The sweep's varied keys in canonical form (`canonical_key`), in axis order: the
     /// row shows each one's value in force after the parameter columns.
     pub varied: Vec<String>,
 }

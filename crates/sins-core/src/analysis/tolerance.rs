@@ -29,11 +29,11 @@
 //! # Memory
 //! None of it grows with the run. The probes are predicted side by side on their jobs, a
 //! stretch of `STRETCH` logged instants at a time (each job resumes its probe's
-//! [`PredictionRun`]), and each instant's values are folded before the next stretch. A first
+//! `PredictionRun`), and each instant's values are folded before the next stretch. A first
 //! pass finds what is known only at the end: the linear response at its peak over the run
 //! and B at the last instant, whose directions are searched; that is all a `final_` budget
 //! needs. For a budget over the run a second pass folds, along each searched direction, the
-//! scan and bisection of [`Response::tolerance_along`] instant by instant into a few numbers
+//! scan and bisection of `Response::tolerance_along` instant by instant into a few numbers
 //! (`Search`): the first scan step reached, and the smallest bisection result of the
 //! instants whose answers grow with ρ, which are nearly all (the rest are kept whole). A
 //! confirmation keeps one number, its cost folded as its two runs go ([`Cost`]). The
@@ -64,19 +64,19 @@ pub const MAX_ARCSEC: f64 = 3600.0;
 /// time).
 pub const RANDOM_DIRECTIONS: usize = 400;
 
-/// Where an angle's residual lives: the field of [`Residuals`] and its element.
+/// Where an angle's residual lives: the field of `Residuals` and its element.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Slot {
-    /// [`Residuals::tilt_gs`]`[i]`.
+    /// `Residuals::tilt_gs``[i]`.
     TiltGs(usize),
-    /// [`Residuals::tilt_sf`]`[i]` (on a dual-axis table, the inner bearing's tilt on the
+    /// `Residuals::tilt_sf``[i]` (on a dual-axis table, the inner bearing's tilt on the
     /// outer gimbal: the two axes' non-orthogonality).
     TiltSf(usize),
-    /// [`Residuals::fixed_to_body`]`[i]`.
+    /// `Residuals::fixed_to_body``[i]`.
     FixedToBody(usize),
-    /// [`Residuals::encoder`]`[i]`: 0 the inner (or only) axis, 1 the outer axis.
+    /// `Residuals::encoder``[i]`: 0 the inner (or only) axis, 1 the outer axis.
     Encoder(usize),
-    /// [`Residuals::tilt_outer`]`[i]` (dual-axis).
+    /// `Residuals::tilt_outer``[i]` (dual-axis).
     TiltOuter(usize),
 }
 
@@ -140,7 +140,7 @@ pub const SINGLE_AXIS_ANGLES: [Angle; 10] = [
 
 /// The angles of a dual-axis table, in the order of the residual vector: the single-axis
 /// ones, with the s-f tilt labelled as what it is there (the inner bearing on the outer
-/// gimbal: the two axes' non-orthogonality, see [`crate::table::turntable::OuterGimbal`]), then the
+/// gimbal: the two axes' non-orthogonality, see `crate::table::turntable::OuterGimbal`), then the
 /// outer bearing's tilt against f and the outer encoder's offset.
 pub const DUAL_AXIS_ANGLES: [Angle; 14] = [
     angle(Slot::TiltGs(0), "g-s α"),
@@ -177,7 +177,7 @@ pub(crate) const fn probe_count(n: usize) -> usize {
     1 + 2 * n + n * n.saturating_sub(1) / 2
 }
 
-/// The passes over the whole run that [`analyse`] makes for `cfg`: the [`probe_count`]
+/// The passes over the whole run that [`analyse`] makes for `cfg`: the `probe_count`
 /// predictions, then a pair of simulations for each of the n + 1 confirmed tolerances
 /// (`sinsrot tolerance` announces this count before it starts).
 pub fn run_count(cfg: &SimConfig) -> usize {
@@ -281,7 +281,7 @@ impl Budget {
 }
 
 /// The cost of a run against the same run with a perfect calibration, folded instant by
-/// instant as the two go (the samples of [`crate::lockstep::run_pair`]): the largest |cost|
+/// instant as the two go (the samples of `crate::lockstep::run_pair`): the largest |cost|
 /// over the run (NaN once any instant's is), or for a `final_` budget the last instant's. It
 /// keeps one number, whatever the run's length.
 #[derive(Clone, Debug)]
@@ -401,7 +401,7 @@ pub fn probes() -> Vec<Vec<f64>> {
 }
 
 /// The residual vectors of the probes of `n` angles, arcsec: zero, then +h and −h on each
-/// angle, then h on each pair (i < j), h = [`PROBE_ARCSEC`]; [`probe_count`]`(n)` of them.
+/// angle, then h on each pair (i < j), h = [`PROBE_ARCSEC`]; `probe_count``(n)` of them.
 pub fn probes_for(n: usize) -> Vec<Vec<f64>> {
     let h = PROBE_ARCSEC;
     let mut out = vec![vec![0.0; n]];
@@ -461,7 +461,7 @@ impl Response {
     /// `series.len()`.
     ///
     /// # Panics
-    /// If `series.len()` is no [`probe_count`] (a programming error: the series are those of
+    /// If `series.len()` is no `probe_count` (a programming error: the series are those of
     /// [`probes_for`]).
     pub fn new(series: &[Vec<[f64; N_QUANTITIES]>]) -> Self {
         let n_t = series.first().map_or(0, Vec::len);
@@ -713,7 +713,7 @@ impl Response {
         out
     }
 
-    /// The worst direction: the smallest [`Self::tolerance_along`] over the searched directions,
+    /// The worst direction: the smallest `Self::tolerance_along` over the searched directions,
     /// with its direction; `None` if no searched direction reaches the budget.
     pub fn worst(&self, budget: &Budget) -> Option<(f64, Vec<f64>)> {
         self.directions(budget)
@@ -882,7 +882,7 @@ pub(crate) type MapJobs<'a, T = Vec<[f64; N_QUANTITIES]>> =
     &'a dyn Fn(usize, &(dyn Fn(usize) -> Option<T> + Sync)) -> Vec<Option<T>>;
 
 /// The logged instants of the probes and confirmations, Hz: the model's own grid
-/// ([`crate::analytic::GRID_S`]), fine enough for the table-rate ripple (60 samples a turn at
+/// (`crate::analytic::GRID_S`), fine enough for the table-rate ripple (60 samples a turn at
 /// 6°/s).
 pub const LOG_RATE_HZ: f64 = 1.0;
 
@@ -1392,7 +1392,7 @@ fn simulated_cost(
 }
 
 /// The tolerances of `cfg` (a physical-mode scenario; see [`check`]) for `budget`, one per
-/// angle of [`angles`]`(cfg)` and the worst direction: the [`probe_count`] probes predicted
+/// angle of [`angles`]`(cfg)` and the worst direction: the `probe_count` probes predicted
 /// and the tolerances confirmed by simulation, each set through `map` (whose order of work
 /// does not matter: every job is independent and the results are taken in job order).
 ///

@@ -7,7 +7,7 @@
 //! [`crate::analytic`]: n = East-North-Up, errors = navigated − true,
 //! C̃_b^n = (I − φ×) C_b^n, drift ε^n = C_b^n δω^b and bias ∇^n = C_b^n δf^b with δω, δf =
 //! measured − true. With a spherical Earth of radius R = √(R_M R_N) + h (the radius of
-//! [`crate::model::earth::schuler_frequency`]) and ω_s² = g/R the equations are
+//! `crate::model::earth::schuler_frequency`) and ω_s² = g/R the equations are
 //! ```text
 //! φ̇ = −ω_ie × φ + δω_ie + δω_en − ε,      ω_ie = Ω[0, cos L, sin L],
 //!      δω_ie = Ω[0, −sin L δL, cos L δL],  δω_en = [−δv_N, δv_E, δv_E tan L]/R,
@@ -19,7 +19,7 @@
 //! With the position-error angle δθ = [−δL, δλ cos L, δλ sin L] and ψ = φ − δθ:
 //! - ψ̇ = −ω_ie × ψ − ε, so ψ(t) = R(−Ωt) ψ₀ − K(t) ε with R(θ) the rotation by θ about
 //!   u = [0, cos L, sin L] and K(t) = ∫₀ᵗ R(−Ωs) ds = t uuᵀ + (sin Ωt/Ω)(I − uuᵀ)
-//!   − ((1 − cos Ωt)/Ω)[u×] ([`StaticModel::drift_kernel`]);
+//!   − ((1 − cos Ωt)/Ω)[u×] (`StaticModel::drift_kernel`);
 //! - z = x_E + i x_N (x_E = R cos L δλ, x_N = R δL, metres) obeys the Schuler-Foucault
 //!   oscillator z̈ + 2iω_f ż + ω_s² z = i g (ψ_E + iψ_N) + (∇_E + i∇_N), ω_f = Ω sin L, whose
 //!   forcing is a combination of 1, t and e^{±iΩt}: each term has an exact particular solution
@@ -76,8 +76,8 @@ pub struct StaticInputs {
 }
 
 impl StaticInputs {
-    /// The inputs from body-frame errors: ε^n = C_b^n δω^b ([`drift_to_n`]) and the horizontal
-    /// part of C_b^n δf^b ([`bias_to_n`]). `drift_b` in rad/s, `bias_b` in m/s².
+    /// The inputs from body-frame errors: ε^n = C_b^n δω^b (`drift_to_n`) and the horizontal
+    /// part of C_b^n δf^b (`bias_to_n`). `drift_b` in rad/s, `bias_b` in m/s².
     pub fn from_body(c_b_n: &Rot<B, N>, drift_b: &Vec3<B>, bias_b: &Vec3<B>) -> Self {
         Self {
             drift_n_rps: drift_to_n(c_b_n, drift_b),
@@ -251,7 +251,7 @@ impl StaticModel {
     pub fn earth_rate_rps(&self) -> f64 {
         self.w_ie
     }
-    /// Schuler frequency ω_s = √(g/R), rad/s (equal to [`crate::model::earth::schuler_frequency`]).
+    /// Schuler frequency ω_s = √(g/R), rad/s (equal to `crate::model::earth::schuler_frequency`).
     pub fn schuler_rps(&self) -> f64 {
         self.w_s
     }

@@ -18,17 +18,17 @@
 //! turntable model, C_g^b(θ(t))·δ^g for the rotating layer and C_f^b·δ^f for the fixed one,
 //! computed by the same code as the `equivalent` fidelity mode, so the modulation is in it.
 //! In the `physical` mode the drive is the error of the computer's rebuilt sensor-frame
-//! increments, C_b^n C_g^b K(θ̂) e (see [`crate::nav::navcomputer::NavComputer::error_map`]), plus,
+//! increments, C_b^n C_g^b K(θ̂) e (see `crate::nav::navcomputer::NavComputer::error_map`), plus,
 //! when the computer does not know its table exactly (calibration residuals, an uncalibrated
 //! tilt or encoder offset, an encoder scale factor), the error its assumed geometry alone
 //! makes in the increments it rebuilds and the offset it puts in the body attitude it
 //! reports. Whether a prediction is inside the linear regime: [`outside_linear_regime`].
 //!
-//! - [`Predictor`]: the model stepped along a truth stream, interval by interval; the drivers
-//!   of [`crate::lockstep`] step it beside the runs ([`crate::lockstep::predict`]: one
+//! - `Predictor`: the model stepped along a truth stream, interval by interval; the drivers
+//!   of `crate::lockstep` step it beside the runs ([`crate::lockstep::predict`]: one
 //!   scenario's prediction on its own; [`crate::lockstep::run_group`]: runs and predictions
 //!   over one truth).
-//! - [`SourcePredictor`]: the same model with its drive split into one column per error
+//! - `SourcePredictor`: the same model with its drive split into one column per error
 //!   source, all propagated in one pass (the error budget's engine, [`crate::analysis::budget`]).
 //! - [`closed_form`]: the static responses to constant equivalent drifts and biases.
 

@@ -31,7 +31,7 @@ use alloc::vec::Vec;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 /// One column of the drive. Sensor indices: 0..=2 gyros x, y, z; 3..=5 accelerometers.
-/// Values in SI (rad/s, m/s², rad/√s, …), as [`crate::sensors::sensor::SensorErrors`].
+/// Values in SI (rad/s, m/s², rad/√s, …), as `crate::sensors::sensor::SensorErrors`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Source {
     /// A constant bias of one sensor.

@@ -138,7 +138,7 @@ impl Euler {
 
     /// As [`Euler::from_c_b_n_entries`], with the arc tangents of roll and of heading given
     /// (`roll_atan2(y, x)`, `heading_atan2(y, x)`): the one statement of the formula, for
-    /// [`EulerNear`]'s trackers as for the library's [`atan2`].
+    /// `EulerNear`'s trackers as for the library's `atan2`.
     #[inline]
     pub fn from_c_b_n_entries_with(
         c: impl Fn(usize, usize) -> f64,

@@ -68,7 +68,7 @@ impl EarthState {
         Self::with_sin_cos(pos, v_n, s, c)
     }
 
-    /// As [`EarthState::new`] with sin L and cos L already known (see [`LatTrig`]).
+    /// As [`EarthState::new`] with sin L and cos L already known (see `LatTrig`).
     #[inline]
     pub fn with_sin_cos(pos: &Position, v_n: &Vec3<N>, s: f64, c: f64) -> Self {
         // Evaluated several times per IMU interval: four divisions and one square root.

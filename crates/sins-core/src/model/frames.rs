@@ -21,7 +21,7 @@
 //! - [`Vec3<In>`]: the components of a vector along the axes of frame `In`.
 //! - [`Rot<From, To>`]: a proper rotation, the direction cosine matrix written C_from^to in
 //!   the literature: `v_to = C · v_from`. It is orthonormal by construction (built from
-//!   angles in [`crate::model::attitude`] and [`crate::table::turntable`], from a unit quaternion, or by
+//!   angles in `crate::model::attitude` and `crate::table::turntable`, from a unit quaternion, or by
 //!   [`Rot::from_matrix_unchecked`], whose caller promises it), so its inverse is its
 //!   transpose ([`Rot::transpose`] gives `Rot<To, From>`) and it has a quaternion.
 //! - [`Quat<From, To>`]: the same rotation as a unit quaternion.
@@ -43,14 +43,14 @@
 //! body rate is in b:
 //! ```compile_fail,E0277
 //! use sins_core::frames::{Vec3, B, S};
-//! use sins_core::turntable::Geometry;
+//! use sins_core::Geometry;
 //! let geo = Geometry { tilt_gs: [1e-3, 2e-3, 3e-3], ..Geometry::nominal() };
 //! let omega_ib_b = Vec3::<B>::new(0.0, 0.0, 1e-4);
 //! let _: Vec3<S> = geo.c_g_s() * omega_ib_b;
 //! ```
 //! ```
 //! use sins_core::frames::{Vec3, G, S};
-//! use sins_core::turntable::Geometry;
+//! use sins_core::Geometry;
 //! let geo = Geometry { tilt_gs: [1e-3, 2e-3, 3e-3], ..Geometry::nominal() };
 //! let omega_ig_g = Vec3::<G>::new(0.0, 0.0, 1e-4);
 //! let _: Vec3<S> = geo.c_g_s() * omega_ig_g;
@@ -60,13 +60,13 @@
 //! fixed-layer sensors (f) into b, not the rotating ones (g):
 //! ```compile_fail,E0277
 //! use sins_core::frames::{Vec3, B, G};
-//! use sins_core::turntable::Geometry;
+//! use sins_core::Geometry;
 //! let gm = Geometry::nominal().matrices();
 //! let _: Vec3<B> = gm.c_f_b * Vec3::<G>::new(0.0, 0.0, 1e-9);
 //! ```
 //! ```
 //! use sins_core::frames::{Vec3, B, F};
-//! use sins_core::turntable::Geometry;
+//! use sins_core::Geometry;
 //! let gm = Geometry::nominal().matrices();
 //! let _: Vec3<B> = gm.c_f_b * Vec3::<F>::new(0.0, 0.0, 1e-9);
 //! ```
@@ -74,17 +74,17 @@
 //! **Composing in the wrong order.** C_s^n = C_b^n · C_s^b; the product C_s^b · C_b^n has
 //! no meaning (its inner frames s… b, b… n do not meet):
 //! ```compile_fail,E0277
-//! use sins_core::attitude::Euler;
-//! use sins_core::turntable::{Geometry, GeometryMatrices};
+//! use sins_core::Euler;
+//! use sins_core::{Geometry, GeometryMatrices};
 //! let gm = Geometry::nominal().matrices();
 //! let c_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n();
 //! let c_s_b = gm.c_r_b * GeometryMatrices::c_s_r(0.5);
 //! let _ = c_s_b * c_b_n;
 //! ```
 //! ```
-//! use sins_core::attitude::Euler;
+//! use sins_core::Euler;
 //! use sins_core::frames::{Rot, N, S};
-//! use sins_core::turntable::{Geometry, GeometryMatrices};
+//! use sins_core::{Geometry, GeometryMatrices};
 //! let gm = Geometry::nominal().matrices();
 //! let c_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n();
 //! let c_s_b = gm.c_r_b * GeometryMatrices::c_s_r(0.5);
@@ -94,14 +94,14 @@
 //! **The turntable chain out of order.** C_g^b(θ) = C_f^b C_r^f R_z(θ) C_g^s: the table turn
 //! R_z(θ) = C_s^r acts between r and s, so it cannot follow C_g^s:
 //! ```compile_fail,E0277
-//! use sins_core::turntable::{Geometry, GeometryMatrices};
+//! use sins_core::{Geometry, GeometryMatrices};
 //! let geo = Geometry::nominal();
 //! let c_s_r = GeometryMatrices::c_s_r(0.5);
 //! let _ = geo.c_f_b() * geo.c_r_f() * geo.c_g_s() * c_s_r;
 //! ```
 //! ```
 //! use sins_core::frames::{Rot, B, G};
-//! use sins_core::turntable::{Geometry, GeometryMatrices};
+//! use sins_core::{Geometry, GeometryMatrices};
 //! let geo = Geometry::nominal();
 //! let c_s_r = GeometryMatrices::c_s_r(0.5);
 //! let _: Rot<G, B> = geo.c_f_b() * geo.c_r_f() * c_s_r * geo.c_g_s();
@@ -109,16 +109,16 @@
 //!
 //! **Quaternions compose in the same order.** q_g^n = q_b^n ⊗ q_g^b, not q_g^b ⊗ q_b^n:
 //! ```compile_fail,E0308
-//! use sins_core::attitude::Euler;
-//! use sins_core::turntable::Geometry;
+//! use sins_core::Euler;
+//! use sins_core::Geometry;
 //! let q_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n().to_quat();
 //! let q_g_b = Geometry::nominal().matrices().c_g_b(0.5).to_quat();
 //! let _ = q_g_b * q_b_n;
 //! ```
 //! ```
-//! use sins_core::attitude::Euler;
+//! use sins_core::Euler;
 //! use sins_core::frames::{Quat, G, N};
-//! use sins_core::turntable::Geometry;
+//! use sins_core::Geometry;
 //! let q_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n().to_quat();
 //! let q_g_b = Geometry::nominal().matrices().c_g_b(0.5).to_quat();
 //! let _: Quat<G, N> = q_b_n * q_g_b;
@@ -128,21 +128,21 @@
 //! kept as a `Rot<G, S>`,
 //! ```compile_fail,E0308
 //! use sins_core::frames::{Rot, G, S};
-//! use sins_core::turntable::Geometry;
+//! use sins_core::Geometry;
 //! let c_g_s = Geometry::nominal().c_g_s();
 //! let _: Rot<G, S> = c_g_s.transpose();
 //! ```
 //! nor applied to a vector in g;
 //! ```compile_fail,E0277
 //! use sins_core::frames::{Vec3, G};
-//! use sins_core::turntable::Geometry;
+//! use sins_core::Geometry;
 //! let c_g_s = Geometry::nominal().c_g_s();
 //! let _ = c_g_s.transpose() * Vec3::<G>::new(0.0, 0.0, 1.0);
 //! ```
 //! it takes vectors in s, as the spin axis [`crate::table::turntable::Geometry::spin_axis_g`] needs:
 //! ```
 //! use sins_core::frames::{Rot, Vec3, G, S};
-//! use sins_core::turntable::Geometry;
+//! use sins_core::Geometry;
 //! let c_g_s = Geometry::nominal().c_g_s();
 //! let c_s_g: Rot<S, G> = c_g_s.transpose();
 //! let _: Vec3<G> = c_s_g * Vec3::<S>::new(0.0, 0.0, 1.0);
@@ -152,26 +152,26 @@
 //! table turns has shortened columns: it cannot be kept as a rotation,
 //! ```compile_fail,E0308
 //! use sins_core::frames::{Rot, B, G};
-//! use sins_core::turntable::Geometry;
+//! use sins_core::Geometry;
 //! let gm = Geometry::nominal().matrices();
 //! let _: Rot<G, B> = gm.c_g_b_mean(0.0, 0.5);
 //! ```
 //! nor inverted by its transpose,
 //! ```compile_fail,E0599
-//! use sins_core::turntable::Geometry;
+//! use sins_core::Geometry;
 //! let gm = Geometry::nominal().matrices();
 //! let _ = gm.c_g_b_mean(0.0, 0.5).transpose();
 //! ```
 //! nor turned into a quaternion;
 //! ```compile_fail,E0599
-//! use sins_core::turntable::Geometry;
+//! use sins_core::Geometry;
 //! let gm = Geometry::nominal().matrices();
 //! let _ = gm.c_g_b_mean(0.0, 0.5).to_quat();
 //! ```
 //! it carries a constant sensor error of g into b, and a rotation can be used as a linear map:
 //! ```
 //! use sins_core::frames::{LinearMap, Vec3, B, G};
-//! use sins_core::turntable::Geometry;
+//! use sins_core::Geometry;
 //! let gm = Geometry::nominal().matrices();
 //! let drift_g = Vec3::<G>::new(1e-8, 0.0, 0.0);
 //! let _: Vec3<B> = gm.c_g_b_mean(0.0, 0.5) * drift_g;
@@ -181,15 +181,15 @@
 //! **Vectors of different frames do not add or cross.** ω_nb^b = ω_ib^b − C_n^b ω_in^n: the
 //! Earth and transport rates must be brought into b first,
 //! ```compile_fail,E0308
-//! use sins_core::earth::{EarthState, Position};
+//! use sins_core::{EarthState, Position};
 //! use sins_core::frames::{Vec3, B};
 //! let earth = EarthState::new(&Position { lat: 0.5, lon: 0.0, height: 0.0 }, &Vec3::zeros());
 //! let omega_ib_b = Vec3::<B>::new(0.0, 0.0, 1e-4);
 //! let _ = omega_ib_b - earth.omega_in_n();
 //! ```
 //! ```
-//! use sins_core::attitude::Euler;
-//! use sins_core::earth::{EarthState, Position};
+//! use sins_core::Euler;
+//! use sins_core::{EarthState, Position};
 //! use sins_core::frames::{Vec3, B};
 //! let earth = EarthState::new(&Position { lat: 0.5, lon: 0.0, height: 0.0 }, &Vec3::zeros());
 //! let c_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n();
@@ -198,29 +198,34 @@
 //! ```
 //! and the Coriolis term (2ω_ie^n + ω_en^n) × v^n needs the velocity in n:
 //! ```compile_fail,E0308
-//! use sins_core::earth::{EarthState, Position};
+//! use sins_core::{EarthState, Position};
 //! use sins_core::frames::{Vec3, B};
 //! let earth = EarthState::new(&Position { lat: 0.5, lon: 0.0, height: 0.0 }, &Vec3::zeros());
 //! let v_b = Vec3::<B>::new(0.0, 10.0, 0.0);
 //! let _ = (earth.omega_ie_n * 2.0 + earth.omega_en_n).cross(&v_b);
 //! ```
 //! ```
-//! use sins_core::attitude::Euler;
-//! use sins_core::earth::{EarthState, Position};
+//! use sins_core::Euler;
+//! use sins_core::{EarthState, Position};
 //! use sins_core::frames::{Vec3, B, N};
 //! let earth = EarthState::new(&Position { lat: 0.5, lon: 0.0, height: 0.0 }, &Vec3::zeros());
 //! let v_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n() * Vec3::<B>::new(0.0, 10.0, 0.0);
 //! let _: Vec3<N> = (earth.omega_ie_n * 2.0 + earth.omega_en_n).cross(&v_n);
 //! ```
 //!
-//! **The mechanization of b takes increments in b.** [`crate::nav::mechanization::Mechanization`]
+//! The three rules below are about the crate's interior (the mechanization, its state, the
+//! navigation computer, the attitude error), whose types are not public: the examples show
+//! the code the compiler refuses and the code it takes; the latter are unit tests of
+//! `nav::mechanization`, `nav::navcomputer` and `model::attitude`.
+//!
+//! **The mechanization of b takes increments in b.** `Mechanization`
 //! is generic over the navigated frame: the one of the equivalent mode navigates b and does not
 //! take the increments of the sensor frame g,
-//! ```compile_fail,E0308
-//! use sins_core::earth::Position;
+//! ```text
+//! use sins_core::Position;
 //! use sins_core::frames::{Quat, Vec3, B, G};
-//! use sins_core::mechanization::{Mechanization, NavState};
-//! use sins_core::nav::VerticalChannel;
+//! use sins_core::{Mechanization, NavState};
+//! use sins_core::VerticalChannel;
 //! let pos = Position { lat: 0.5, lon: 0.0, height: 0.0 };
 //! let init = NavState::<B> { q_x_n: Quat::identity(), v_n: Vec3::zeros(), pos };
 //! let mut mech = Mechanization::new(init, 0.02, VerticalChannel::Free);
@@ -228,11 +233,11 @@
 //! mech.update(&dtheta_g, &dv_g, None);
 //! ```
 //! while the one of the physical mode navigates g and takes them:
-//! ```
-//! use sins_core::earth::Position;
+//! ```text
+//! use sins_core::Position;
 //! use sins_core::frames::{Quat, Vec3, B, G};
-//! use sins_core::mechanization::{Mechanization, NavState};
-//! use sins_core::nav::VerticalChannel;
+//! use sins_core::{Mechanization, NavState};
+//! use sins_core::VerticalChannel;
 //! let pos = Position { lat: 0.5, lon: 0.0, height: 0.0 };
 //! let init = NavState::<G> { q_x_n: Quat::identity(), v_n: Vec3::zeros(), pos };
 //! let mut mech = Mechanization::new(init, 0.02, VerticalChannel::Free);
@@ -245,23 +250,23 @@
 //!
 //! **The sensor frame does not start at the body attitude.** The physical mode navigates g,
 //! whose attitude is C_g^n = C_b^n C_g^b(θ̂), not C_b^n:
-//! ```compile_fail,E0308
-//! use sins_core::attitude::Euler;
-//! use sins_core::earth::Position;
+//! ```text
+//! use sins_core::Euler;
+//! use sins_core::Position;
 //! use sins_core::frames::{Vec3, G};
-//! use sins_core::mechanization::NavState;
+//! use sins_core::NavState;
 //! let c_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n();
 //! let pos = Position { lat: 0.5, lon: 0.0, height: 0.0 };
 //! let _ = NavState::<G> { q_x_n: c_b_n.to_quat(), v_n: Vec3::zeros(), pos };
 //! ```
-//! ```
-//! use sins_core::attitude::Euler;
-//! use sins_core::earth::Position;
+//! ```text
+//! use sins_core::Euler;
+//! use sins_core::Position;
 //! use sins_core::frames::{Vec3, G};
-//! use sins_core::mechanization::NavState;
-//! use sins_core::imu::TableReading;
-//! use sins_core::navcomputer::NavComputer;
-//! use sins_core::turntable::{Geometry, Structure};
+//! use sins_core::NavState;
+//! use sins_core::TableReading;
+//! use sins_core::NavComputer;
+//! use sins_core::{Geometry, Structure};
 //! let c_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n();
 //! let comp = NavComputer::new(Structure::Modified, &Geometry::nominal());
 //! let pos = Position { lat: 0.5, lon: 0.0, height: 0.0 };
@@ -269,17 +274,17 @@
 //! let _ = NavState::<G> { q_x_n: comp.sensor_attitude(&c_b_n, reading), v_n: Vec3::zeros(), pos };
 //! ```
 //!
-//! **An attitude error compares like with like.** [`crate::model::attitude::rot_error`] takes the
+//! **An attitude error compares like with like.** `rot_error` takes the
 //! computed and the true rotation between the same two frames:
-//! ```compile_fail,E0308
-//! use sins_core::attitude::{rot_error, Euler};
-//! use sins_core::turntable::Geometry;
+//! ```text
+//! use sins_core::{rot_error, Euler};
+//! use sins_core::Geometry;
 //! let c_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n();
 //! let c_g_n = c_b_n * Geometry::nominal().matrices().c_g_b(0.5);
 //! let _ = rot_error(&c_g_n, &c_b_n);
 //! ```
-//! ```
-//! use sins_core::attitude::{rot_error, Euler};
+//! ```text
+//! use sins_core::{rot_error, Euler};
 //! use sins_core::frames::{Vec3, N};
 //! let computed = Euler::new(0.0, 0.0, 1.0 + 1e-6).to_c_b_n();
 //! let truth = Euler::new(0.0, 0.0, 1.0).to_c_b_n();

@@ -19,7 +19,7 @@ const TO_DEG: f64 = 1.0 / DEG;
 /// Number of error quantities.
 pub const N_QUANTITIES: usize = 12;
 
-/// The error quantities: (name, unit) in the order of [`ErrorSample::values`]. Summary keys
+/// The error quantities: (name, unit) in the order of `ErrorSample::values`. Summary keys
 /// are `max_<name>_err_<unit>`, `time_of_max_<name>_err_s`, `final_<name>_err_<unit>` and
 /// `rms_<name>_err_<unit>`.
 pub const QUANTITIES: [(&str, &str); N_QUANTITIES] = [

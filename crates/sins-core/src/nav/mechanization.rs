@@ -294,3 +294,34 @@ fn conj_mul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
         a[3] * b[3] + a[0] * b[0] + a[1] * b[1] + a[2] * b[2],
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::frames::{B, G};
+
+    /// The mechanization of the physical mode navigates g and takes g's increments; the one
+    /// of the equivalent mode navigates b (the frame rules of `model::frames`).
+    #[test]
+    fn each_mechanization_takes_the_increments_of_its_frame() {
+        let pos = Position {
+            lat: 0.5,
+            lon: 0.0,
+            height: 0.0,
+        };
+        let init = NavState::<G> {
+            q_x_n: Quat::identity(),
+            v_n: Vec3::zeros(),
+            pos,
+        };
+        let mut mech = Mechanization::new(init, 0.02, VerticalChannel::Free);
+        mech.update(&Vec3::<G>::new(0.0, 0.0, 1e-6), &Vec3::<G>::zeros(), None);
+        let init_b = NavState::<B> {
+            q_x_n: Quat::identity(),
+            v_n: Vec3::zeros(),
+            pos,
+        };
+        let mut mech_b = Mechanization::new(init_b, 0.02, VerticalChannel::Free);
+        mech_b.update(&Vec3::<B>::zeros(), &Vec3::<B>::zeros(), None);
+    }
+}

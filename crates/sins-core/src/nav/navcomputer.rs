@@ -337,6 +337,32 @@ fn measured_rows(c_f_x: &Matrix3<f64>) -> Matrix3<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The sensor frame starts at C_g^n = C_b^n C_g^b(θ̂), not at the body attitude (the
+    /// frame rules of `model::frames`).
+    #[test]
+    fn the_sensor_frame_starts_at_the_sensor_attitude() {
+        use crate::model::attitude::Euler;
+        use crate::model::earth::Position;
+        use crate::model::frames::{Vec3, G};
+        use crate::nav::mechanization::NavState;
+        let c_b_n = Euler::new(0.0, 0.0, 1.0).to_c_b_n();
+        let comp = NavComputer::new(Structure::Modified, &Geometry::nominal());
+        let pos = Position {
+            lat: 0.5,
+            lon: 0.0,
+            height: 0.0,
+        };
+        let reading = TableReading {
+            inner_rad: 0.3,
+            outer_rad: 0.0,
+        };
+        let _ = NavState::<G> {
+            q_x_n: comp.sensor_attitude(&c_b_n, reading),
+            v_n: Vec3::zeros(),
+            pos,
+        };
+    }
     use crate::model::math::DEG;
     use crate::table::turntable::Schedule;
 

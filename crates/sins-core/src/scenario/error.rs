@@ -89,7 +89,7 @@ impl ScenarioError {
     }
 
     /// A word (a flag's or a list's, mapped to `key`) that is not one of the allowed words:
-    /// the word as given, and the allowed words as [`UnknownWord::expected`] lists them.
+    /// the word as given, and the allowed words as `UnknownWord::expected` lists them.
     pub fn unknown_word(key: &str, e: &UnknownWord) -> Self {
         Self::custom(key, &e.word, &e.expected())
     }

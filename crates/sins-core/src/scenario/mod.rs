@@ -101,7 +101,7 @@ pub(crate) fn canonical_key(key_path: &str) -> Result<String, ScenarioError> {
     overrides::canonical(key_path)
 }
 
-/// A key's value in force as [`Scenario::value_at`] gives it.
+/// A key's value in force as `Scenario::value_at` gives it.
 #[derive(Clone, Debug, PartialEq)]
 pub enum KeyValue {
     /// A number.
@@ -212,7 +212,7 @@ pub struct GyroSpec {
     /// Scale-factor error, ppm.
     pub scale_factor_ppm: [f64; 3],
     /// Axis misalignment, arcsec: for sensor k the tilt towards axis (k+1)%3 then (k+2)%3,
-    /// i.e. `[[xy, xz], [yz, yx], [zx, zy]]` (as [`SensorErrors::misalignment`]).
+    /// i.e. `[[xy, xz], [yz, yx], [zx, zy]]` (as `SensorErrors::misalignment`).
     pub misalignment_arcsec: [[f64; 2]; 3],
 }
 

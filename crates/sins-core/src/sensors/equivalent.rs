@@ -8,11 +8,11 @@
 //! callers can map them over many times; [`EquivalentError`] precomputes the whole model for
 //! one configuration as a first-degree trigonometric polynomial in θ and fills slices.
 //!
-//! # Frames and matrices (see [`crate::model::frames`], [`crate::table::turntable`])
+//! # Frames and matrices (see [`crate::model::frames`], `crate::table::turntable`)
 //! - g: sensor frame on the rotating layer; s: rotating layer; r: bearing frame (fixed to f,
 //!   the table turns about its z axis); f: fixed layer (carries the z sensors in the modified
 //!   structure); b: body.
-//! - C_s^r(θ) = [`rot_z`]`(θ)`, eq. (1). In the paper's case 1 r and f coincide, so this is
+//! - C_s^r(θ) = `rot_z``(θ)`, eq. (1). In the paper's case 1 r and f coincide, so this is
 //!   also the C_s^f(Ωt) of eq. (6)-(7).
 //! - C_g^s(α, β, γ) = [`paper_tilt_matrix`]`(α, β, γ)`, eq. (6); C_r^f(a, b, c) =
 //!   [`paper_tilt_matrix`]`(a, b, c)`, eq. (10), both exactly as printed. Call the product
@@ -58,7 +58,7 @@ use crate::table::turntable::{paper_tilt_matrix, Geometry, GeometryMatrices, Str
 use nalgebra::{Matrix3, Vector3};
 
 /// What a rotation scheme cancels, for any scheme (the cycle integrals of
-/// [`crate::table::scheme`]): the cycle mean of the nominal C_g^f(t), which times a constant bias of
+/// `crate::table::scheme`): the cycle mean of the nominal C_g^f(t), which times a constant bias of
 /// g is what the bias leaves per cycle, and of C_g^f δK ω_fg^g, what scale-factor and axis
 /// errors δK leave.
 pub use crate::table::scheme::{cycle_mean_c_g_f, cycle_mean_scale_misalignment};

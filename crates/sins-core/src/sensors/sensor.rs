@@ -124,7 +124,7 @@ impl SensorErrors {
 }
 
 impl ImuErrors {
-    /// [`SensorErrors::validate`] for all six sensors; on failure returns the sensor index
+    /// `SensorErrors::validate` for all six sensors; on failure returns the sensor index
     /// (0..=2 gyros x, y, z, 3..=5 accelerometers x, y, z) and the field name.
     pub fn validate(&self) -> Result<(), (usize, &'static str)> {
         for (i, e) in self.gyro.iter().chain(self.accel.iter()).enumerate() {

@@ -927,8 +927,8 @@ pub fn psins_rows(p: SchemePreset, outer_axis: OuterAxis) -> Option<Vec<BodyRow>
 }
 
 /// The scheme of a preset for a table whose outer axis is `outer_axis` (single-axis presets
-/// do not depend on it). The PSINS presets are derived from [`psins_rows`] through
-/// [`body_rows_to_steps`].
+/// do not depend on it). The PSINS presets are derived from `psins_rows` through
+/// `body_rows_to_steps`.
 pub fn preset(p: SchemePreset, outer_axis: OuterAxis) -> Scheme {
     let w = PRESET_RATE_RPS;
     let inner = GimbalAxis::Inner;
@@ -1014,7 +1014,7 @@ const MAX_PERIODS_PER_CYCLE: usize = 64;
 
 /// The time after which both axes are back at their starting orientation: the cycle over
 /// which [`cycle_mean_c_g_f`] averages, or 2π/|Ω| for one axis turning at a constant rate Ω
-/// forever (the other still); [`SchemeError::NotPeriodic`] otherwise (two continuous rates,
+/// forever (the other still); `SchemeError::NotPeriodic` otherwise (two continuous rates,
 /// a continuous rotation that ramps up).
 pub fn orientation_cycle_s(profiles: &[AxisProfile; 2]) -> Result<f64, SchemeError> {
     let turning: Vec<&AxisProfile> = profiles

@@ -536,7 +536,7 @@ pub struct Phase {
 
 /// The commanded rotation of the table.
 ///
-/// Every schedule is a periodic sequence of constant-rate [`Phase`]s, so θ(t) is piecewise
+/// Every schedule is a periodic sequence of constant-rate `Phase`s, so θ(t) is piecewise
 /// linear and the engine needs no special case for any of them. A two-axis sequence will add
 /// a second axis with its own phases; the single-axis interface stays as it is.
 #[derive(Clone, Debug, PartialEq)]
@@ -927,7 +927,7 @@ impl TurntableConfig {
     }
 
     /// The encoder offset the navigation computer subtracts from each reading, rad: none when
-    /// uncalibrated, the true offset ([`Encoder::bias_rad`]) when calibrated exactly, the true
+    /// uncalibrated, the true offset (`Encoder::bias_rad`) when calibrated exactly, the true
     /// offset less its residual otherwise. (The encoder scale-factor error is not calibrated.)
     pub fn assumed_encoder_offset_rad(&self) -> f64 {
         match self.assumed {

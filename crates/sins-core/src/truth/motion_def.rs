@@ -134,8 +134,8 @@ impl Controller {
         (k, complete)
     }
 
-    /// pathgen's completion test: attitude within [`ATT_TOL_RAD`] (Euclidean norm of the
-    /// Euler-angle differences) and velocity within [`VEL_TOL_MPS`] of the target.
+    /// pathgen's completion test: attitude within `ATT_TOL_RAD` (Euclidean norm of the
+    /// Euler-angle differences) and velocity within `VEL_TOL_MPS` of the target.
     pub fn within(&self, att_com: [f64; 3], vel_com: f64) -> bool {
         let e2: f64 = (0..3)
             .map(|i| {

@@ -4,9 +4,9 @@
 //! Reported as IMU samples per second summed over every simulated chain (runs and twins).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use sins_cli::commands::sweep::{execute, SweepOptions};
 use sins_cli::mcap::Encoding;
 use sins_cli::output::Existing;
-use sins_cli::sweep_cmd::{execute, SweepOptions};
 use sins_core::scenario::Shipped;
 use sins_core::sweep::{expand, Base, SweepSpec};
 use std::hint::black_box;

@@ -3,8 +3,8 @@
 //! are files under tests/data/fuzz/mcap_reader/ (scripts/fuzz.sh also seeds the fuzzer
 //! with them); the motion definitions are written out here.
 
+use sins_cli::commands::import_motion::import_motion_str;
 use sins_cli::error::EXIT_USAGE;
-use sins_cli::import_motion::import_motion_str;
 use sins_core::scenario::Scenario;
 use sins_mcap::{metadata_from_bytes, topics_from_bytes};
 use std::path::Path;

@@ -11,7 +11,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    match sins_cli::import_motion::import_motion_str(text, "fuzz.csv") {
+    match sins_cli::commands::import_motion::import_motion_str(text, "fuzz.csv") {
         Ok(toml) => {
             if let Err(e) = Scenario::from_toml_str(&toml) {
                 panic!("the imported scenario does not parse: {e}\n{toml}");

@@ -45,7 +45,7 @@
 //! the remaining time will not be used and the next command will be executed immediately. If
 //! the command cannot be finished within max time, the next command will be executed after
 //! max time" (README). How pathgen steers towards the target, and so how long a command takes,
-//! is emulated by [`sins_core::motion_def`].
+//! is emulated by [`sins_core::Controller`].
 //!
 //! # The mapping (what this writes)
 //!
@@ -65,7 +65,7 @@
 //!   low-pass); non-zero vy/vz accelerations are rejected.
 //! - Types 2-5 → one constant-rate segment (all angles and the speed changing together) that
 //!   reaches the row's target in the time gnss-ins-sim takes to complete the command. That
-//!   time comes from running pathgen's controller ([`sins_core::motion_def`]), at
+//!   time comes from running pathgen's controller ([`sins_core::Controller`]), at
 //!   gnss-ins-sim's default mobility and the demos' 100 Hz, over the whole file (so a command inherits the
 //!   rates an earlier one left, as in pathgen); it is a whole number of 10 ms steps, at most
 //!   the row's duration. Relative targets are taken from the attitude and speed the imported

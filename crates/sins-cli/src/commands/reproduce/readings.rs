@@ -8,13 +8,13 @@
 //! frames (aligned, or initialised from the body attitude); each with the tilt on every
 //! rotating sensor and on the gyros only. The readings are two generic sweep axes (`nav` as
 //! a whole table, `turntable.tilted_sensors`) over the shipped motions and over the land
-//! motion with turns, so they run in parallel through [`crate::sweep_cmd::execute`], are
+//! motion with turns, so they run in parallel through [`crate::commands::sweep::execute`], are
 //! named by the hash of their resolved scenarios and resume like any sweep.
 
+use crate::commands::sweep::SweepResult;
 use crate::error::CliError;
-use crate::sweep_cmd::SweepResult;
 use crate::table1::InterpretationRow;
-use sins_core::row::{Cell, Row};
+use sins_core::row::Row;
 use sins_core::scenario::{NavSpec, Scenario, Shipped};
 use sins_core::sweep::{Axis, Base, SweepSpec};
 
@@ -173,17 +173,12 @@ fn motion_of(motion: &str) -> Option<(&'static str, usize)> {
     }
 }
 
-fn number(row: &Row, key: &str) -> f64 {
-    match row.get(key) {
-        Some(Cell::Number(x)) => *x,
-        _ => f64::NAN,
-    }
-}
-
 /// The five Table-1 maxima of a row, with `prefix` (`""` or `"pred_"`).
 fn maxima(row: &Row, prefix: &str) -> [f64; 5] {
-    ["roll", "pitch", "heading", "lat", "lon"]
-        .map(|q| number(row, &format!("{prefix}max_{q}_err_deg")))
+    ["roll", "pitch", "heading", "lat", "lon"].map(|q| {
+        row.number(&format!("{prefix}max_{q}_err_deg"))
+            .unwrap_or(f64::NAN)
+    })
 }
 
 /// The interpretation rows of a sweep of [`sweeps`]: each run's reading is recognised by its

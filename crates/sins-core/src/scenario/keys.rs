@@ -10,7 +10,7 @@
 // reference page's, rendered by this module's test, which compares and blesses the page.
 #![cfg_attr(not(test), allow(dead_code))]
 
-use super::parse::{
+use super::ranges::{
     Range, AMPLITUDE, A_BIAS, A_RW, A_SIGMA, A_VRW, DWELL, ENC_BIAS, ENC_RESOLUTION, ENC_SCALE,
     G_ARW, G_BIAS, G_RW, G_SIGMA, HEADING, HEIGHT, IMU_RATE, INIT_ATT, INIT_POS, INIT_VEL, LAT,
     LOG_RATE, LON, MAX_ACCEL, MISALIGN, PITCH, RESIDUAL, ROLL, RUN_DURATION, SCALE, SEG_ACCEL,

@@ -25,6 +25,7 @@ mod literal;
 mod overrides;
 mod parse;
 mod presets;
+mod ranges;
 mod shipped;
 mod write;
 

@@ -7,161 +7,18 @@
 use super::error::{suggest, ScenarioError};
 use super::keys::allowed;
 use super::literal::fmt_value;
+use super::ranges::*;
 use super::StepSpec;
 use super::{
     AccelSpec, CalibrationSpec, GyroSpec, ImuSpec, NavSpec, Scenario, ScheduleKind, SegmentSpec,
     StartSpec, TurntableSpec,
 };
 use crate::model::words::{self, Word};
-use crate::table::scheme::{
-    GimbalAxis, SchemeError, SchemePreset, MAX_TABLE_ACCEL_DPS2, MAX_TABLE_RATE_DPS,
-};
+use crate::table::scheme::{GimbalAxis, SchemeError, SchemePreset, MAX_TABLE_RATE_DPS};
 use crate::table::turntable::{AssumedGeometry, Structure, TiltedSensors};
 use toml::{Table, Value};
 
 type Result<T> = core::result::Result<T, ScenarioError>;
-
-/// An interval of allowed values with its unit, for checks and for messages.
-#[derive(Clone, Copy)]
-pub(crate) struct Range {
-    lo: f64,
-    lo_open: bool,
-    hi: f64,
-    hi_open: bool,
-    unit: &'static str,
-}
-
-impl Range {
-    const fn closed(lo: f64, hi: f64, unit: &'static str) -> Self {
-        Self {
-            lo,
-            lo_open: false,
-            hi,
-            hi_open: false,
-            unit,
-        }
-    }
-    const fn sym(hi: f64, unit: &'static str) -> Self {
-        Self::closed(-hi, hi, unit)
-    }
-    const fn pos(hi: f64, unit: &'static str) -> Self {
-        Self {
-            lo: 0.0,
-            lo_open: true,
-            hi,
-            hi_open: false,
-            unit,
-        }
-    }
-    const fn open_hi(lo: f64, hi: f64, unit: &'static str) -> Self {
-        Self {
-            lo,
-            lo_open: false,
-            hi,
-            hi_open: true,
-            unit,
-        }
-    }
-    const fn open_lo(lo: f64, hi: f64, unit: &'static str) -> Self {
-        Self {
-            lo,
-            lo_open: true,
-            hi,
-            hi_open: false,
-            unit,
-        }
-    }
-
-    fn contains(&self, x: f64) -> bool {
-        let lo_ok = if self.lo_open {
-            x > self.lo
-        } else {
-            x >= self.lo
-        };
-        let hi_ok = if self.hi_open {
-            x < self.hi
-        } else {
-            x <= self.hi
-        };
-        lo_ok && hi_ok
-    }
-
-    /// (lower bound, whether it is open, upper bound, whether it is open), for the key table.
-    pub(super) fn bounds(&self) -> (f64, bool, f64, bool) {
-        (self.lo, self.lo_open, self.hi, self.hi_open)
-    }
-
-    /// "[-3600, 3600] °/h".
-    fn interval(&self) -> String {
-        let unit = if self.unit.is_empty() {
-            String::new()
-        } else {
-            format!(" {}", self.unit)
-        };
-        format!(
-            "{}{}, {}{}{unit}",
-            if self.lo_open { "(" } else { "[" },
-            self.lo,
-            self.hi,
-            if self.hi_open { ")" } else { "]" },
-        )
-    }
-
-    /// "a finite number in [-3600, 3600] °/h".
-    fn describe(&self) -> String {
-        format!("a finite number in {}", self.interval())
-    }
-}
-
-// Ranges of every numeric key (`keys::KEYS` tabulates them for scenarios/README.md). Where a quantity has
-// only a natural lower bound (noise densities, turn-on σ, …) a generous upper bound catches
-// unit mistakes (a value in °/s typed into a °/h key) without limiting any real sensor.
-pub(super) const RUN_DURATION: Range = Range::pos(crate::limits::MAX_DURATION_S, "s");
-pub(super) const LAT: Range = Range::closed(-89.0, 89.0, "°");
-pub(super) const LON: Range = Range::closed(-180.0, 180.0, "°");
-pub(super) const HEIGHT: Range = Range::closed(-1000.0, 100_000.0, "m");
-pub(super) const ROLL: Range = Range::open_lo(-180.0, 180.0, "°");
-pub(super) const PITCH: Range = Range::closed(-89.0, 89.0, "°");
-pub(super) const HEADING: Range = Range::open_hi(0.0, 360.0, "°");
-pub(super) const SPEED: Range = Range::closed(0.0, 2000.0, "m/s");
-pub(super) const SEG_DURATION: Range = Range::pos(crate::limits::MAX_DURATION_S, "s");
-pub(super) const SEG_RATE: Range = Range::sym(200.0, "°/s");
-pub(super) const SEG_ACCEL: Range = Range::sym(200.0, "m/s²");
-pub(super) const IMU_RATE: Range = Range::closed(1.0, 10_000.0, "Hz");
-pub(super) const G_BIAS: Range = Range::sym(3600.0, "°/h");
-pub(super) const G_SIGMA: Range = Range::closed(0.0, 3600.0, "°/h");
-pub(super) const G_ARW: Range = Range::closed(0.0, 100.0, "°/√h");
-pub(super) const G_RW: Range = Range::closed(0.0, 3600.0, "°/h/√h");
-pub(super) const A_BIAS: Range = Range::sym(1e6, "µg");
-pub(super) const A_SIGMA: Range = Range::closed(0.0, 1e6, "µg");
-pub(super) const A_VRW: Range = Range::closed(0.0, 1e5, "µg/√Hz");
-pub(super) const A_RW: Range = Range::closed(0.0, 1e6, "µg/√h");
-pub(super) const TAU: Range = Range::closed(0.0, 1e7, "s");
-pub(super) const SCALE: Range = Range::sym(1e5, "ppm");
-pub(super) const MISALIGN: Range = Range::sym(36_000.0, "arcsec");
-pub(super) const TABLE_RATE: Range = Range::sym(360.0, "°/s");
-pub(super) const TABLE_RATE_ERR: Range = Range::sym(1.0, "°/s");
-pub(super) const AMPLITUDE: Range = Range::pos(3600.0, "°");
-pub(super) const STEP: Range = Range::pos(360.0, "°");
-pub(super) const DWELL: Range = Range::closed(0.0, 3600.0, "s");
-pub(super) const STEP_ANGLE: Range = Range::sym(3600.0, "°");
-pub(super) const STEP_RATE: Range = Range::pos(MAX_TABLE_RATE_DPS, "°/s");
-pub(super) const STEP_DURATION: Range = Range::pos(86_400.0, "s");
-pub(super) const STEP_DWELL: Range = Range::closed(0.0, 86_400.0, "s");
-pub(super) const MAX_ACCEL: Range = Range::pos(MAX_TABLE_ACCEL_DPS2, "°/s²");
-pub(super) const TILT: Range = Range::sym(10.0, "°");
-pub(super) const ENC_BIAS: Range = Range::sym(36_000.0, "arcsec");
-pub(super) const ENC_SCALE: Range = Range::sym(1e5, "ppm");
-pub(super) const ENC_RESOLUTION: Range = Range::closed(0.0, 3600.0, "arcsec");
-pub(super) const INIT_ATT: Range = Range::sym(10.0, "°");
-pub(super) const INIT_VEL: Range = Range::sym(100.0, "m/s");
-pub(super) const INIT_POS: Range = Range::sym(1e5, "m");
-// A residual is what a calibration leaves of an angle: arcseconds to arcminutes on a real
-// table. 1° (3600″) is already an uncalibrated tilt (the paper's are 1.2-1.5°), for which
-// `nominal` is the model, and keeps the assumed geometry within a degree of the true one,
-// where the small-angle rebuild stays well conditioned.
-pub(super) const RESIDUAL: Range = Range::sym(3600.0, "arcsec");
-pub(super) const LOG_RATE: Range = Range::pos(1000.0, "Hz");
 
 /// Slack for the chained segment checks: end states are sums of products such as 2.5 · 4,
 /// exact in binary for the shipped files but not in general.

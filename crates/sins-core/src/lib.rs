@@ -53,8 +53,9 @@
 #![warn(missing_docs)]
 extern crate alloc;
 
-// The floors, from the ground up: each imports only the floors below it. They are private;
-// what a caller needs is re-exported below, so that the interior can change without
+// The floors (the table above orders them from the ground up; each imports only the floors
+// below it). They are private but for the modules a caller names; what a caller needs is
+// re-exported below, so that the interior can change without
 // breaking the library (`tests/public_api.rs` holds the public face to its snapshot).
 mod analysis;
 pub mod analytic;

@@ -71,7 +71,7 @@ impl EulerNear {
     /// The angles of the C_b^n whose entry (row `i`, column `j`) `c` returns (see
     /// [`Euler::from_c_b_n_entries`]).
     #[inline]
-    pub fn from_c_b_n_entries(&mut self, c: impl Fn(usize, usize) -> f64) -> Euler {
+    pub fn euler_from_c_b_n_entries(&mut self, c: impl Fn(usize, usize) -> f64) -> Euler {
         let (roll, heading) = (&mut self.roll, &mut self.heading);
         Euler::from_c_b_n_entries_with(c, |y, x| roll.atan2(y, x), |y, x| heading.atan2(y, x))
     }
@@ -352,7 +352,7 @@ mod tests {
                 3e-3 * t + 0.2 * (2e-3 * t).sin(),
             );
             let m = e.to_c_b_n().matrix();
-            let got = near.from_c_b_n_entries(|i, j| m[(i, j)]);
+            let got = near.euler_from_c_b_n_entries(|i, j| m[(i, j)]);
             let want = Euler::from_c_b_n(&e.to_c_b_n());
             if k == 0 {
                 assert_eq!(got, want, "the first angles are the library's");

@@ -204,7 +204,7 @@ impl NavComputer {
     ) -> Euler {
         let c_g_n = q_g_n.to_rot();
         let c_g_b = self.c_g_b(reading);
-        angles.from_c_b_n_entries(|i, j| c_g_n.mul_transpose_entry(&c_g_b, i, j))
+        angles.euler_from_c_b_n_entries(|i, j| c_g_n.mul_transpose_entry(&c_g_b, i, j))
     }
 
     /// The navigated g-frame attitude that corresponds to body attitude `c_b_n` at encoder

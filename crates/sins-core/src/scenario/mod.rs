@@ -275,7 +275,7 @@ pub struct StepSpec {
 
 impl StepSpec {
     /// The step in SI units.
-    pub(crate) fn to_step(&self) -> Step {
+    pub(crate) fn to_step(self) -> Step {
         Step {
             axis: self.axis,
             angle_rad: self.angle_deg * DEG,
@@ -353,7 +353,7 @@ impl TurntableSpec {
         match self.scheme {
             Some(p) => Some(preset(p, self.outer_axis)),
             None if !self.steps.is_empty() => Some(Scheme::Steps(
-                self.steps.iter().map(StepSpec::to_step).collect(),
+                self.steps.iter().copied().map(StepSpec::to_step).collect(),
             )),
             None => None,
         }

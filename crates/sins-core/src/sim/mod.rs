@@ -262,7 +262,11 @@ impl RunChain {
             Navigator::Equivalent(m) => {
                 let s = m.state();
                 let c = s.q_x_n.to_rot().matrix();
-                (angles.from_c_b_n_entries(|i, j| c[(i, j)]), s.v_n, s.pos)
+                (
+                    angles.euler_from_c_b_n_entries(|i, j| c[(i, j)]),
+                    s.v_n,
+                    s.pos,
+                )
             }
             Navigator::Physical(m, comp) => {
                 let s = m.state();

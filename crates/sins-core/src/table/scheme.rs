@@ -403,6 +403,7 @@ pub struct Step {
 }
 
 /// The highest table rate a scheme may command, °/s (the `[turntable]` rate limit).
+#[cfg(feature = "std")]
 pub const MAX_TABLE_RATE_DPS: f64 = 360.0;
 /// The highest angular acceleration a scheme may command, °/s² (a precision table reaches
 /// tens to hundreds; beyond this a value is a unit mistake).

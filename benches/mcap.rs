@@ -17,9 +17,9 @@
 
 use criterion::{Criterion, Throughput};
 use mcap::records::MessageHeader;
-use sins_core::lockstep::run;
+use sins_core::run;
 use sins_core::scenario::Scenario;
-use sins_core::sim::NullSink;
+use sins_core::NullSink;
 use sins_mcap::bench_support::{write_with_container, LogRecords};
 use sins_mcap::McapSink;
 use std::collections::BTreeMap;

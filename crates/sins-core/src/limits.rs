@@ -1,5 +1,5 @@
 //! Every limit sinsrot holds its inputs and its work to, in one place, each with its reason
-//! ([`LIMITS`] is the table `docs/limits.md` is generated from), and the one bounded reader
+//! (`LIMITS` is the table `docs/limits.md` is generated from), and the one bounded reader
 //! of the files a user names ([`read_bounded`]).
 //!
 //! The run limits guard against a typo such as `duration_s = 3600000` with `rate_hz = 1000`,
@@ -9,7 +9,7 @@
 //! and the flag that raises it (`--max-input-mib`), holding nothing beyond the cap. The CLI
 //! and the Python package both enforce them.
 
-pub use crate::scheme::{MAX_TABLE_ACCEL_DPS2, MAX_TABLE_RATE_DPS};
+pub use crate::table::scheme::{MAX_TABLE_ACCEL_DPS2, MAX_TABLE_RATE_DPS};
 use std::fmt;
 use std::fs::File;
 use std::io::{self, Read};
@@ -27,7 +27,7 @@ pub const MAX_STEPS_PER_RUN: u64 = 1_000_000_000;
 /// Most logged instants one run may keep (an MCAP file or a Python series of that many
 /// samples is already gigabytes).
 pub const MAX_LOGGED_PER_RUN: u64 = 2_000_000;
-/// Most runs one sweep may expand to ([`crate::sweep::expand`] refuses more before it builds
+/// Most runs one sweep may expand to ([`crate::analysis::sweep::expand`] refuses more before it builds
 /// any).
 pub const MAX_RUNS: usize = 100_000;
 /// Most Monte Carlo runs per combination of a sweep (`sinsrot sweep --runs`, Python's
@@ -42,7 +42,7 @@ pub const MAX_SCENARIO_BYTES: u64 = 4 * MIB;
 pub const MAX_MOTION_CSV_BYTES: u64 = 4 * MIB;
 /// Largest finished-run row file `sweep --resume` reads back, bytes (sinsrot writes about
 /// 10 KiB; a bigger one was not written by it).
-pub const MAX_ROW_BYTES: u64 = MIB;
+pub(crate) const MAX_ROW_BYTES: u64 = MIB;
 /// Largest MCAP log read from a pipe or process substitution, bytes. A regular file is read
 /// to its real length (known before reading, so nothing endless can come from it); a pipe
 /// has no length, and this cap keeps what a pipe fed forever can make the reader hold.
@@ -77,7 +77,7 @@ pub fn work_limit_passed(runs: usize, run_s: f64) -> Option<&'static str> {
 pub const PROGRESS_INTERVAL_S: u64 = 5;
 /// Seconds a FIFO may wait for a writer before a note on stderr says so (Unix's open waits
 /// for one; the note keeps it from looking like a hang).
-pub const FIFO_NOTE_AFTER_S: u64 = 2;
+pub(crate) const FIFO_NOTE_AFTER_S: u64 = 2;
 /// Longest run, and longest motion segment, s: 30 days (the scenario reader's range of
 /// `duration_s` and `segment.duration_s`, and `import-motion`'s).
 pub const MAX_DURATION_S: f64 = 2_592_000.0;
@@ -86,7 +86,8 @@ pub const MAX_JOBS: u16 = 1024;
 
 /// One row of [`LIMITS`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Limit {
+#[cfg(test)]
+pub(crate) struct Limit {
     /// The constant's name in this module.
     pub name: &'static str,
     /// Its value, in `unit`.
@@ -100,7 +101,8 @@ pub struct Limit {
 }
 
 /// Every limit of the tool, from which `docs/limits.md` is generated ([`limits_markdown`]).
-pub const LIMITS: &[Limit] = &[
+#[cfg(test)]
+pub(crate) const LIMITS: &[Limit] = &[
     Limit {
         name: "MAX_SCENARIO_BYTES",
         value: MAX_SCENARIO_BYTES as f64,
@@ -247,7 +249,8 @@ fn value_text(x: f64) -> String {
 }
 
 /// The generated table of `docs/limits.md`: one row per [`LIMITS`] entry.
-pub fn limits_markdown() -> String {
+#[cfg(test)]
+pub(crate) fn limits_markdown() -> String {
     let mut s =
         String::from("| limit | value | unit | raised by | reason |\n|---|---:|---|---|---|\n");
     for l in LIMITS {
@@ -297,7 +300,7 @@ impl InputKind {
             Self::Mcap => "an MCAP log read from a pipe",
         }
     }
-    /// The [`LIMITS`] entry of its cap.
+    /// The `LIMITS` entry of its cap.
     pub fn limit_name(self) -> &'static str {
         match self {
             Self::Scenario | Self::SchemeFile => "MAX_SCENARIO_BYTES",
@@ -404,7 +407,7 @@ impl InputError {
             | Self::Interrupted { path } => path,
         }
     }
-    /// The name of the [`LIMITS`] entry the error is about, if it is about one (a limit
+    /// The name of the `LIMITS` entry the error is about, if it is about one (a limit
     /// passed, or a device or directory refused by type).
     pub fn limit(&self) -> Option<&'static str> {
         match self {
@@ -575,7 +578,7 @@ fn read_capped(reader: impl Read, cap: u64, mut out: Vec<u8>) -> io::Result<Opti
 /// - A pipe (a FIFO, a process substitution `<(…)`) is read up to the cap and refused as
 ///   soon as one byte more arrives ([`InputError::TooLarge`]): a pipe fed forever ends the
 ///   read at once, holding at most the cap. A FIFO without a writer waits for one, as Unix
-///   does, with a note on stderr after [`FIFO_NOTE_AFTER_S`] s.
+///   does, with a note on stderr after `FIFO_NOTE_AFTER_S` s.
 /// - An MCAP log's first 8 bytes are read first and must be the MCAP magic
 ///   ([`InputError::NotMcap`]).
 pub fn read_bounded(path: &Path, kind: InputKind) -> Result<Vec<u8>, InputError> {

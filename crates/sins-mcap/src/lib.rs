@@ -1,6 +1,6 @@
 //! The MCAP log of one sinsrot run, viewable in Foxglove, and a reader for it.
 //!
-//! [`McapSink`] is a [`SampleSink`](sins_core::sim::SampleSink): every logged instant becomes
+//! [`McapSink`] is a [`SampleSink`](sins_core::SampleSink): every logged instant becomes
 //! one protobuf message on each of these channels, in zstd-compressed chunks. Each channel's
 //! schema is a serialized `google.protobuf.FileDescriptorSet` compiled from the `.proto` files
 //! under this crate's `proto/` (Foxglove's, copied from foxglove-sdk, and this project's
@@ -24,7 +24,7 @@
 //! is not finite is written as it is.
 //! Log and publish times are the simulation time in nanoseconds, and every message's
 //! `timestamp` is the same instant, so the file's timeline is the run's.
-//! The poses are in the tangent plane at the run's true start ([`sins_core::local_enu`]).
+//! The poses are in the tangent plane at the run's true start ([`sins_core::LocalEnu`]).
 //! Two metadata records describe the run: `scenario` (`toml`, `name`) and `sinsrot`
 //! (`version`, `imu_full_rate`).
 //!

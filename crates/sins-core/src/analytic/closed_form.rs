@@ -7,7 +7,7 @@
 //! [`crate::analytic`]: n = East-North-Up, errors = navigated − true,
 //! C̃_b^n = (I − φ×) C_b^n, drift ε^n = C_b^n δω^b and bias ∇^n = C_b^n δf^b with δω, δf =
 //! measured − true. With a spherical Earth of radius R = √(R_M R_N) + h (the radius of
-//! [`crate::earth::schuler_frequency`]) and ω_s² = g/R the equations are
+//! `crate::model::earth::schuler_frequency`) and ω_s² = g/R the equations are
 //! ```text
 //! φ̇ = −ω_ie × φ + δω_ie + δω_en − ε,      ω_ie = Ω[0, cos L, sin L],
 //!      δω_ie = Ω[0, −sin L δL, cos L δL],  δω_en = [−δv_N, δv_E, δv_E tan L]/R,
@@ -19,7 +19,7 @@
 //! With the position-error angle δθ = [−δL, δλ cos L, δλ sin L] and ψ = φ − δθ:
 //! - ψ̇ = −ω_ie × ψ − ε, so ψ(t) = R(−Ωt) ψ₀ − K(t) ε with R(θ) the rotation by θ about
 //!   u = [0, cos L, sin L] and K(t) = ∫₀ᵗ R(−Ωs) ds = t uuᵀ + (sin Ωt/Ω)(I − uuᵀ)
-//!   − ((1 − cos Ωt)/Ω)[u×] ([`StaticModel::drift_kernel`]);
+//!   − ((1 − cos Ωt)/Ω)[u×] (`StaticModel::drift_kernel`);
 //! - z = x_E + i x_N (x_E = R cos L δλ, x_N = R δL, metres) obeys the Schuler-Foucault
 //!   oscillator z̈ + 2iω_f ż + ω_s² z = i g (ψ_E + iψ_N) + (∇_E + i∇_N), ω_f = Ω sin L, whose
 //!   forcing is a combination of 1, t and e^{±iΩt}: each term has an exact particular solution
@@ -29,10 +29,10 @@
 //!
 //! Units: SI throughout (rad, rad/s, m/s², m, m/s, s). Every function is `no_std`.
 
-use crate::earth::{gravity, EarthState, Position, OMEGA_IE};
-use crate::equivalent::EquivalentError;
-use crate::frames::{Rot, Vec3, B, N};
-use crate::math::{sin_cos, sqrt};
+use crate::model::earth::{gravity, EarthState, Position, OMEGA_IE};
+use crate::model::frames::{Rot, Vec3, B, N};
+use crate::model::math::{sin_cos, sqrt};
+use crate::sensors::equivalent::EquivalentError;
 use nalgebra::{Matrix3, Vector3};
 use num_complex::Complex64;
 
@@ -40,7 +40,7 @@ use num_complex::Complex64;
 // The horizontal oscillator in complex form (z = x_E + i x_N), with num-complex's Complex64.
 // ---------------------------------------------------------------------------------------
 
-/// e^{iθ}, with the crate's own sine and cosine ([`crate::math`] picks std or libm) rather
+/// e^{iθ}, with the crate's own sine and cosine ([`crate::model::math`] picks std or libm) rather
 /// than num-complex's `cis`, which needs a float backend feature of its own without std.
 #[inline]
 fn cis(theta: f64) -> Complex64 {
@@ -76,8 +76,8 @@ pub struct StaticInputs {
 }
 
 impl StaticInputs {
-    /// The inputs from body-frame errors: ε^n = C_b^n δω^b ([`drift_to_n`]) and the horizontal
-    /// part of C_b^n δf^b ([`bias_to_n`]). `drift_b` in rad/s, `bias_b` in m/s².
+    /// The inputs from body-frame errors: ε^n = C_b^n δω^b (`drift_to_n`) and the horizontal
+    /// part of C_b^n δf^b (`bias_to_n`). `drift_b` in rad/s, `bias_b` in m/s².
     pub fn from_body(c_b_n: &Rot<B, N>, drift_b: &Vec3<B>, bias_b: &Vec3<B>) -> Self {
         Self {
             drift_n_rps: drift_to_n(c_b_n, drift_b),
@@ -105,7 +105,7 @@ impl StaticInputs {
 /// ε^n = C_b^n δω^b: a body-frame equivalent drift `drift_b` (rad/s) resolved in n (ENU),
 /// rad/s, as [ε_E, ε_N, ε_U].
 #[inline]
-pub fn drift_to_n(c_b_n: &Rot<B, N>, drift_b: &Vec3<B>) -> [f64; 3] {
+pub(crate) fn drift_to_n(c_b_n: &Rot<B, N>, drift_b: &Vec3<B>) -> [f64; 3] {
     let v = *c_b_n * *drift_b;
     [v.x(), v.y(), v.z()]
 }
@@ -114,7 +114,7 @@ pub fn drift_to_n(c_b_n: &Rot<B, N>, drift_b: &Vec3<B>) -> [f64; 3] {
 /// `bias_b` (m/s²), m/s². The up part is dropped (the static model holds the vertical
 /// channel).
 #[inline]
-pub fn bias_to_n(c_b_n: &Rot<B, N>, bias_b: &Vec3<B>) -> [f64; 2] {
+pub(crate) fn bias_to_n(c_b_n: &Rot<B, N>, bias_b: &Vec3<B>) -> [f64; 2] {
     let v = *c_b_n * *bias_b;
     [v.x(), v.y()]
 }
@@ -191,7 +191,7 @@ impl StaticState {
 ///
 /// Valid for |L| < 90° (δλ divides by cos L) and for inputs small enough that the error
 /// equations are linear. The Earth is a sphere of radius R = √(R_M R_N) + h with the
-/// normal gravity g = [`crate::earth::gravity`]`(L, h)`.
+/// normal gravity g = [`crate::model::earth::gravity`]`(L, h)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StaticModel {
     lat: f64,
@@ -251,7 +251,7 @@ impl StaticModel {
     pub fn earth_rate_rps(&self) -> f64 {
         self.w_ie
     }
-    /// Schuler frequency ω_s = √(g/R), rad/s (equal to [`crate::earth::schuler_frequency`]).
+    /// Schuler frequency ω_s = √(g/R), rad/s (equal to `crate::model::earth::schuler_frequency`).
     pub fn schuler_rps(&self) -> f64 {
         self.w_s
     }
@@ -272,7 +272,7 @@ impl StaticModel {
 
     /// R(−Ωt) = uuᵀ + cos Ωt (I − uuᵀ) − sin Ωt [u×]: the transition of ψ̇ = −ω_ie × ψ over
     /// `t_s` seconds (the n frame turns with the Earth, ψ stays fixed in inertial space).
-    pub fn earth_rotation(&self, t_s: f64) -> Matrix3<f64> {
+    pub(crate) fn earth_rotation(&self, t_s: f64) -> Matrix3<f64> {
         let u = self.axis();
         let uu = u * u.transpose();
         let (s, c) = sin_cos(self.w_ie * t_s);
@@ -282,7 +282,7 @@ impl StaticModel {
     /// K(t) = ∫₀ᵗ R(−Ωs) ds = t uuᵀ + (sin Ωt/Ω)(I − uuᵀ) − ((1 − cos Ωt)/Ω)[u×], s: a
     /// constant drift ε^n (rad/s) moves ψ by −K(t)ε^n (rad) in `t_s` seconds. 1 − cos is
     /// evaluated as 2 sin²(Ωt/2), so K is accurate also for Ωt ≪ 1, where K ≈ t·I.
-    pub fn drift_kernel(&self, t_s: f64) -> Matrix3<f64> {
+    pub(crate) fn drift_kernel(&self, t_s: f64) -> Matrix3<f64> {
         let u = self.axis();
         let uu = u * u.transpose();
         let w = self.w_ie;
@@ -379,7 +379,8 @@ impl StaticModel {
     /// form is bounded in the tests (`classical_form_is_the_first_order_of_the_exact_one`):
     /// terms of order |ε|Ω/ω_s², (ω_f/ω_s)|∇|/g and the phase drift (ω₀ − ω_s)t ≈
     /// ω_f² t/(2ω_s) of the Schuler oscillation.
-    pub fn classical(&self, inp: &StaticInputs, t_s: f64) -> StaticState {
+    #[cfg(test)]
+    pub(crate) fn classical(&self, inp: &StaticInputs, t_s: f64) -> StaticState {
         let (r, ws, wf) = (self.radius, self.w_s, self.w_f);
         let eps = Vector3::from(inp.drift_n_rps);
         let psi = -(self.drift_kernel(t_s) * eps);
@@ -481,7 +482,7 @@ impl StaticSolution {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::{DEG, DPH, UG};
+    use crate::model::math::{DEG, DPH, UG};
     extern crate std;
     use std::println;
 
@@ -623,8 +624,8 @@ mod tests {
         let m = StaticModel::new(LAT, 500.0);
         let init = StaticState {
             phi_rad: [
-                20.0 * crate::math::ARCSEC,
-                -15.0 * crate::math::ARCSEC,
+                20.0 * crate::model::math::ARCSEC,
+                -15.0 * crate::model::math::ARCSEC,
                 0.1 * DEG,
             ],
             d_vel_mps: [0.05, -0.02],
@@ -883,10 +884,10 @@ mod tests {
         // The exact and the linear third rows differ by (α + β)γ ≈ 1.1e-3 °/h per °/h of
         // δω_gx = δω_gy, far beyond one_period_bound (≈ 3e-3 of |ε|T): the response follows the
         // exact row, and for δω_fz = 0 it is visibly not the printed one.
-        use crate::equivalent::{
+        use crate::sensors::equivalent::{
             case1_period_exact, case1_period_linear, linearization_bound, rotation_period,
         };
-        use crate::turntable::{Geometry, Structure};
+        use crate::table::turntable::{Geometry, Structure};
         let tilt = [1.2 * DEG, 1.3 * DEG, 1.5 * DEG];
         let geo = Geometry {
             tilt_gs: tilt,
@@ -936,8 +937,10 @@ mod tests {
         // Case 2 (s-f tilts a, b, c; g-s none): EquivalentError::mean = [0, 0, δω_fz] exactly,
         // so after one period φ(T) = −T·δω_fz e_U (eq. 12) to within one_period_bound, whatever
         // δω_gx, δω_gy and the tilts; with δω_fz = 0 there is no response at all.
-        use crate::equivalent::{case2_period_exact, case2_period_linear, rotation_period};
-        use crate::turntable::{Geometry, Structure};
+        use crate::sensors::equivalent::{
+            case2_period_exact, case2_period_linear, rotation_period,
+        };
+        use crate::table::turntable::{Geometry, Structure};
         let geo = Geometry {
             tilt_sf: [1.2 * DEG, 1.3 * DEG, 1.5 * DEG],
             ..Geometry::nominal()
@@ -1061,9 +1064,9 @@ mod tests {
         // 3ω_s p₁, tilt 1.1·v₁/(Rω_s) + 2Ω|m₁| + 3p₁/R, heading the tilt bound·(1 + tan L)
         // (observed: up to ≈ 0.85 of each). The signal (the Schuler oscillation of the 13″ start
         // tilt) is ≈ 800 m and ≈ 6e-5 rad: leaving the offset out fails by ~100 times these.
-        use crate::attitude::Euler;
-        use crate::equivalent::rotation_period;
-        use crate::turntable::{Geometry, Structure};
+        use crate::model::attitude::Euler;
+        use crate::sensors::equivalent::rotation_period;
+        use crate::table::turntable::{Geometry, Structure};
         let m = StaticModel::new(LAT, 500.0);
         let geo = Geometry {
             tilt_gs: [1.2 * DEG, 1.3 * DEG, 1.5 * DEG],
@@ -1157,7 +1160,7 @@ mod tests {
     #[test]
     fn body_errors_are_carried_into_n() {
         // Heading 90° (body forward = east, right = south): C_b^n maps b-x to −N, b-y to E.
-        use crate::attitude::Euler;
+        use crate::model::attitude::Euler;
         let c_b_n = Euler::new(0.0, 0.0, 90.0 * DEG).to_c_b_n();
         let inp =
             StaticInputs::from_body(&c_b_n, &Vec3::new(1.0, 2.0, 3.0), &Vec3::new(4.0, 5.0, 6.0));
@@ -1196,8 +1199,10 @@ mod tests {
         // §3.2), body level, heading 0 (ε^n = ε^b). The numbers printed here are the ones
         // quoted in docs/analytic.md §5 (run with --nocapture); the asserts pin them to the
         // quoted digits (relative 5e-3 unless said), so the document cannot drift from the code.
-        use crate::equivalent::{case1_period_exact, case1_period_linear, EquivalentError};
-        use crate::turntable::{Geometry, Structure};
+        use crate::sensors::equivalent::{
+            case1_period_exact, case1_period_linear, EquivalentError,
+        };
+        use crate::table::turntable::{Geometry, Structure};
         let pin = |x: f64, want: f64, what: &str| {
             assert!(
                 (x / want - 1.0).abs() < 5e-3,
@@ -1259,7 +1264,7 @@ mod tests {
             ("linear + δω_fz", lin + DPH),
             ("exact + δω_fz", exact + DPH),
         ];
-        let lb = crate::equivalent::linearization_bound(tilt, DPH, DPH) / DPH;
+        let lb = crate::sensors::equivalent::linearization_bound(tilt, DPH, DPH) / DPH;
         println!(
             "linearization bound {lb:.4e} °/h; exact − linear {:.4e} °/h",
             (exact - lin) / DPH
@@ -1377,10 +1382,10 @@ mod tests {
         println!(
             "start offset: tilt {:.3e} rad = {:.2}″, peak horizontal position over 24 h {:.1} m",
             tilt0,
-            tilt0 / crate::math::ARCSEC,
+            tilt0 / crate::model::math::ARCSEC,
             peak_m
         );
-        pin(tilt0 / crate::math::ARCSEC, 13.50, "start tilt");
+        pin(tilt0 / crate::model::math::ARCSEC, 13.50, "start tilt");
         pin(peak_m, 831.1, "start offset position");
         pin(0.0025 * DEG * m.radius_m(), 277.6, "0.0025° in m");
         pin(0.002 * DEG * m.radius_m(), 222.1, "0.002° in m");

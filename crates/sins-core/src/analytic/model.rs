@@ -10,40 +10,17 @@
 //!
 //! (the change of the radii with latitude is of the order e²·δL against 1 and is left out,
 //! as in every textbook form). δg^n = [0, 0, −(∂γ/∂L δL + ∂γ/∂h δh)] with γ the normal
-//! gravity of [`crate::earth::gravity`]: the free-air term −∂γ/∂h ≈ 2γ/R makes the free
+//! gravity of [`crate::model::earth::gravity`]: the free-air term −∂γ/∂h ≈ 2γ/R makes the free
 //! vertical channel unstable with time constant √(R/2g).
 
-use crate::earth::{gravity, EarthState, Position};
-use crate::frames::{Vec3, N};
-use crate::mechanization::{DAMPING_OMEGA_RPS, DAMPING_ZETA};
+use crate::model::earth::{gravity, EarthState, Position};
+use crate::model::frames::{Vec3, N};
+use crate::nav::mechanization::{DAMPING_OMEGA_RPS, DAMPING_ZETA};
 use crate::nav::VerticalChannel;
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
 /// Number of error states.
 pub const N_STATES: usize = 9;
-
-/// The error states, in the order of the state vector.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum State {
-    /// Attitude error about East, rad.
-    PhiEast = 0,
-    /// Attitude error about North, rad.
-    PhiNorth = 1,
-    /// Attitude error about Up, rad.
-    PhiUp = 2,
-    /// East velocity error, m/s.
-    VelEast = 3,
-    /// North velocity error, m/s.
-    VelNorth = 4,
-    /// Up velocity error, m/s.
-    VelUp = 5,
-    /// Latitude error δL, rad.
-    Lat = 6,
-    /// Longitude error δλ, rad.
-    Lon = 7,
-    /// Height error δh, m.
-    Height = 8,
-}
 
 /// A 9×9 matrix over the error state.
 pub type StateMatrix = SMatrix<f64, N_STATES, N_STATES>;
@@ -94,7 +71,7 @@ pub fn system_matrix(op: &OperatingPoint, vertical: VerticalChannel) -> StateMat
     let tan_l = s / c;
     let sec_l = 1.0 / c;
     let (ve, vn) = (op.v_n.x(), op.v_n.y());
-    let w = crate::earth::OMEGA_IE;
+    let w = crate::model::earth::OMEGA_IE;
 
     // ∂δω_en/∂δv and ∂(δω_ie, δω_en)/∂(δL, δλ, δh).
     let m_v = Matrix3::new(
@@ -198,7 +175,7 @@ pub fn transition(f: &StateMatrix, h: f64) -> (StateMatrix, StateMatrix) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::DEG;
+    use crate::model::math::DEG;
 
     fn at_rest(lat_deg: f64) -> OperatingPoint {
         let pos = Position {
@@ -233,7 +210,7 @@ mod tests {
         let e = f6.clone().complex_eigenvalues();
         let mut w: alloc::vec::Vec<f64> = e.iter().map(|z| z.im.abs()).collect();
         w.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        let om = crate::earth::OMEGA_IE;
+        let om = crate::model::earth::OMEGA_IE;
         let wf = om * (20.0 * DEG).sin();
         let g = gravity(op.pos.lat, 0.0);
         let st = EarthState::new(&op.pos, &op.v_n);

@@ -1,7 +1,7 @@
 //! The scenario error: one line naming the key path, the value as written and what is allowed.
 
 use super::literal::fmt_value;
-use crate::words::UnknownWord;
+use crate::model::words::UnknownWord;
 use std::fmt;
 use std::path::PathBuf;
 use toml::Value;
@@ -89,7 +89,7 @@ impl ScenarioError {
     }
 
     /// A word (a flag's or a list's, mapped to `key`) that is not one of the allowed words:
-    /// the word as given, and the allowed words as [`UnknownWord::expected`] lists them.
+    /// the word as given, and the allowed words as `UnknownWord::expected` lists them.
     pub fn unknown_word(key: &str, e: &UnknownWord) -> Self {
         Self::custom(key, &e.word, &e.expected())
     }

@@ -10,7 +10,7 @@
 // reference page's, rendered by this module's test, which compares and blesses the page.
 #![cfg_attr(not(test), allow(dead_code))]
 
-use super::parse::{
+use super::ranges::{
     Range, AMPLITUDE, A_BIAS, A_RW, A_SIGMA, A_VRW, DWELL, ENC_BIAS, ENC_RESOLUTION, ENC_SCALE,
     G_ARW, G_BIAS, G_RW, G_SIGMA, HEADING, HEIGHT, IMU_RATE, INIT_ATT, INIT_POS, INIT_VEL, LAT,
     LOG_RATE, LON, MAX_ACCEL, MISALIGN, PITCH, RESIDUAL, ROLL, RUN_DURATION, SCALE, SEG_ACCEL,
@@ -18,10 +18,10 @@ use super::parse::{
     TABLE_RATE, TABLE_RATE_ERR, TAU, TILT,
 };
 use super::{Preset, ScheduleKind};
+use crate::model::words::Word;
 use crate::nav::{FidelityMode, Initialisation, VerticalChannel};
-use crate::scheme::{GimbalAxis, OuterAxis, SchemePreset};
-use crate::turntable::{AssumedGeometry, Structure, TiltedSensors};
-use crate::words::Word;
+use crate::table::scheme::{GimbalAxis, OuterAxis, SchemePreset};
+use crate::table::turntable::{AssumedGeometry, Structure, TiltedSensors};
 use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;

@@ -25,6 +25,7 @@ mod literal;
 mod overrides;
 mod parse;
 mod presets;
+mod ranges;
 mod shipped;
 mod write;
 
@@ -36,21 +37,21 @@ pub use literal::{float_literal, string_literal};
 pub use presets::{Preset, PresetValues};
 pub use shipped::Shipped;
 
-use crate::attitude::Euler;
-use crate::earth::Position;
-use crate::math::{ARCSEC, DEG, DPH, UG};
+use crate::model::attitude::Euler;
+use crate::model::earth::Position;
+use crate::model::math::{ARCSEC, DEG, DPH, UG};
+use crate::model::words::word_enum;
 use crate::nav::{FidelityMode, InitialErrors, Initialisation, NavConfig, VerticalChannel};
-use crate::scheme::{preset, Drive, OuterAxis, Scheme, SchemePreset, Step};
-use crate::sensor::{ImuErrors, SensorErrors};
+use crate::sensors::sensor::{ImuErrors, SensorErrors};
 use crate::sim::{ImuConfig, SimConfig};
-use crate::trajectory::{Segment, StartState, Trajectory};
-use crate::turntable::{
+use crate::table::scheme::{preset, Drive, OuterAxis, Scheme, SchemePreset, Step};
+use crate::table::turntable::{
     AssumedGeometry, Encoder, Geometry, OuterGimbal, Residuals, Schedule, Structure, TiltedSensors,
     TurntableConfig,
 };
-use crate::words::word_enum;
+use crate::truth::trajectory::{Segment, StartState, Trajectory};
 
-pub use crate::scheme::GimbalAxis;
+pub use crate::table::scheme::GimbalAxis;
 
 /// The overrides that command the table with the preset `p` instead of its schedule
 /// (`sinsrot run --scheme`, one value of `sinsrot sweep --scheme`).
@@ -97,11 +98,11 @@ pub fn scheme_file_overrides(
 /// The canonical form of a key path in override syntax: keys joined by `.`, array indices
 /// in brackets (`segment.2.duration_s` → `segment[2].duration_s`), the form in which errors
 /// name keys. A malformed path is an error naming it.
-pub fn canonical_key(key_path: &str) -> Result<String, ScenarioError> {
+pub(crate) fn canonical_key(key_path: &str) -> Result<String, ScenarioError> {
     overrides::canonical(key_path)
 }
 
-/// A key's value in force as [`Scenario::value_at`] gives it.
+/// A key's value in force as `Scenario::value_at` gives it.
 #[derive(Clone, Debug, PartialEq)]
 pub enum KeyValue {
     /// A number.
@@ -212,7 +213,7 @@ pub struct GyroSpec {
     /// Scale-factor error, ppm.
     pub scale_factor_ppm: [f64; 3],
     /// Axis misalignment, arcsec: for sensor k the tilt towards axis (k+1)%3 then (k+2)%3,
-    /// i.e. `[[xy, xz], [yz, yx], [zx, zy]]` (as [`SensorErrors::misalignment`]).
+    /// i.e. `[[xy, xz], [yz, yx], [zx, zy]]` (as `SensorErrors::misalignment`).
     pub misalignment_arcsec: [[f64; 2]; 3],
 }
 
@@ -274,7 +275,7 @@ pub struct StepSpec {
 
 impl StepSpec {
     /// The step in SI units.
-    pub fn to_step(&self) -> Step {
+    pub(crate) fn to_step(self) -> Step {
         Step {
             axis: self.axis,
             angle_rad: self.angle_deg * DEG,
@@ -348,11 +349,11 @@ pub struct TurntableSpec {
 impl TurntableSpec {
     /// The scheme this table is commanded with, resolved (SI): the preset of `scheme`, the
     /// `[[turntable.steps]]`, or None when `schedule` commands the table.
-    pub fn resolved_scheme(&self) -> Option<Scheme> {
+    pub(crate) fn resolved_scheme(&self) -> Option<Scheme> {
         match self.scheme {
             Some(p) => Some(preset(p, self.outer_axis)),
             None if !self.steps.is_empty() => Some(Scheme::Steps(
-                self.steps.iter().map(StepSpec::to_step).collect(),
+                self.steps.iter().copied().map(StepSpec::to_step).collect(),
             )),
             None => None,
         }
@@ -600,6 +601,14 @@ impl Scenario {
         write::to_toml(self)
     }
 
+    /// The scenario's stable identifier, `<label>-<16 hex digits>`: the label, then a hash of
+    /// [`Scenario::to_toml`]. Sweeps name their runs and `--resume` finds finished runs by it,
+    /// so its value is fixed: a scenario's identity is all of its resolved values, not only
+    /// those a sweep varies (two runs that differ in any key must get two ids).
+    pub fn run_id(&self, label: &str) -> String {
+        format!("{label}-{:016x}", write::fnv1a(self.to_toml().as_bytes()))
+    }
+
     /// Flat `(dotted key, value)` pairs of every key, in file order, for summary rows. The
     /// keys use the override syntax (`segment.0.duration_s`) and the values are valid
     /// override values (numbers in shortest exact form, words unquoted).
@@ -611,7 +620,7 @@ impl Scenario {
     /// `imu.accel.bias_ug[2]`), as a summary cell shows it: a number as a number, a word
     /// as the word, anything else (an array, a table, a boolean) as its TOML literal text.
     /// An error names the key if the scenario has no such key.
-    pub fn value_at(&self, key_path: &str) -> Result<KeyValue, ScenarioError> {
+    pub(crate) fn value_at(&self, key_path: &str) -> Result<KeyValue, ScenarioError> {
         let full = write::to_table_every_key(self);
         let v = overrides::get(&full, key_path).ok_or_else(|| {
             ScenarioError::bad_path(key_path, "the scenario has no such key".to_string())

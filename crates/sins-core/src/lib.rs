@@ -62,6 +62,7 @@
 #![warn(missing_docs)]
 extern crate alloc;
 
+pub(crate) mod align;
 pub mod analytic;
 pub mod attitude;
 #[cfg(feature = "std")]

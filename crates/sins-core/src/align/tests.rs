@@ -1,0 +1,437 @@
+//! Tests derived from theory. Sensor increments come from closed forms written here,
+//! independent of the code under test; every tolerance states its formula.
+
+use super::analysis::{coarse_closed_form, initial_error, phi_of, FineAnalysis, TruthNoise};
+use super::*;
+use crate::earth::{gravity, OMEGA_IE};
+use crate::frames::{Rot, Vec3, B, N};
+use crate::math::{cos, sin, sqrt, tan, ARCSEC, DEG, DPH, PI, UG};
+use crate::rng::Stream;
+use nalgebra::{Matrix3, Vector3};
+
+const LAT: f64 = 34.0 * DEG;
+const H: f64 = 100.0;
+const DT: f64 = 0.01;
+
+fn omega_ie_n() -> Vector3<f64> {
+    Vector3::new(0.0, OMEGA_IE * cos(LAT), OMEGA_IE * sin(LAT))
+}
+fn f_n() -> Vector3<f64> {
+    Vector3::new(0.0, 0.0, gravity(LAT, H))
+}
+
+/// Rotation by `a` rad about unit `u` (Rodrigues), written out here for independence.
+fn rot(u: &Vector3<f64>, a: f64) -> Matrix3<f64> {
+    let k = Matrix3::new(0.0, -u.z, u.y, u.z, 0.0, -u.x, -u.y, u.x, 0.0);
+    Matrix3::identity() + k * sin(a) + k * k * (1.0 - cos(a))
+}
+
+/// C_b^n of a right-forward-up body in ENU from roll, pitch and heading (clockwise from
+/// north), rad: C_b^n = R_z(−ψ)·R_x(θ)·R_y(φ).
+fn c_b_n(roll: f64, pitch: f64, heading: f64) -> Matrix3<f64> {
+    let x = Vector3::x();
+    let y = Vector3::y();
+    let z = Vector3::z();
+    rot(&z, -heading) * rot(&x, pitch) * rot(&y, roll)
+}
+
+/// φ of `computed` against `truth` in the convention C_n^{n'} = I − [φ×]:
+/// E = computed·truthᵀ, φ = −vee((E − Eᵀ)/2), exact to O(|φ|³).
+fn phi(computed: &Matrix3<f64>, truth: &Matrix3<f64>) -> Vector3<f64> {
+    let e = computed * truth.transpose();
+    -Vector3::new(
+        e[(2, 1)] - e[(1, 2)],
+        e[(0, 2)] - e[(2, 0)],
+        e[(1, 0)] - e[(0, 1)],
+    ) * 0.5
+}
+
+/// A still sensor frame with attitude `c`: ω^s = C_n^s ω_ie^n, f^s = C_n^s [0, 0, g], both
+/// constant, so Δθ = ω^s dt and Δv = f^s dt are exact (no coning or sculling).
+fn still(c: &Matrix3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    (
+        c.transpose() * omega_ie_n() * DT,
+        c.transpose() * f_n() * DT,
+    )
+}
+
+/// A table turning at `rate` rad/s about the unit axis `u` fixed in a still base b with
+/// attitude `cb`: C_s^b(t) = R(u, Ωt), C_s^n(t) = C_b^n R(u, Ωt).
+/// ω^s = R(u,Ωt)ᵀ w + Ω u with w = C_n^b ω_ie^n; f^s = R(u,Ωt)ᵀ C_n^b f^n.
+/// ∫_{t0}^{t1} R(u,Ωτ)ᵀ dτ = (t1−t0)(u uᵀ) + [(sin a1 − sin a0)/Ω](I − u uᵀ)
+///                            − [(cos a0 − cos a1)/Ω][u×] , a = Ωτ (Rᵀ = I − sin[u×] + (1−cos)[u×]²).
+/// Δθ = ∫ω^s is the rate integral; the rotation vector differs by the coning term, of order
+/// (dt²/12)Ω²|ω_ie| rad/s (5e-12 rad/s at 6 °/s and 100 Hz, 4e-3″ in an hour), neglected;
+/// sculling likewise (dt²/12)Ω²g·… ≈ 1e-7 m/s² relative 1e-8 of g.
+struct Turning {
+    cb: Matrix3<f64>,
+    u: Vector3<f64>,
+    rate: f64,
+}
+impl Turning {
+    fn c_s_n(&self, t: f64) -> Matrix3<f64> {
+        self.cb * rot(&self.u, self.rate * t)
+    }
+    fn increments(&self, t0: f64, t1: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let (a0, a1) = (self.rate * t0, self.rate * t1);
+        let uu = self.u * self.u.transpose();
+        let k = Matrix3::new(
+            0.0, -self.u.z, self.u.y, self.u.z, 0.0, -self.u.x, -self.u.y, self.u.x, 0.0,
+        );
+        let int_rt = uu * (t1 - t0)
+            + (Matrix3::identity() - uu) * ((sin(a1) - sin(a0)) / self.rate)
+            - k * ((cos(a0) - cos(a1)) / self.rate);
+        let w = self.cb.transpose() * omega_ie_n();
+        let fb = self.cb.transpose() * f_n();
+        (int_rt * w + self.u * (self.rate * (t1 - t0)), int_rt * fb)
+    }
+}
+
+fn cfg(duration: f64, coarse: f64, method: Method) -> AlignmentConfig {
+    AlignmentConfig {
+        duration_s: duration,
+        coarse_s: coarse,
+        method,
+        ..AlignmentConfig::default()
+    }
+}
+
+/// Runs an aligner of `Sen = B` over `n` samples; `inc(k)` gives sample k's increments and
+/// `truth(t)` the true C_s^n at t. Returns the result and the 1 Hz (t, φ_true, record).
+fn run(
+    c: &AlignmentConfig,
+    method: CoarseMethod,
+    init: Option<Matrix3<f64>>,
+    mut inc: impl FnMut(u64) -> (Vector3<f64>, Vector3<f64>),
+    truth: impl Fn(f64) -> Matrix3<f64>,
+) -> (AlignmentResult<B>, Vec<(f64, Vector3<f64>, AlignRecord<B>)>) {
+    let mut a = Aligner::<B>::new(c, method, DT, LAT, H).expect("valid config");
+    if let Some(m) = init {
+        a = a.with_initial_attitude(&Rot::from_matrix_unchecked(m));
+    }
+    let mut hist = Vec::new();
+    for k in 0..a.samples_needed() {
+        let (dth, dv) = inc(k);
+        let mut sink = |r: &AlignRecord<B>| {
+            if let Some(cs) = r.c_s_n {
+                hist.push((r.t_s, phi(&cs.matrix(), &truth(r.t_s)), *r));
+            }
+        };
+        a.push(&Vec3::from_raw(dth), &Vec3::from_raw(dv), &mut sink)
+            .expect("alignment runs");
+    }
+    (a.finish().expect("finished"), hist)
+}
+
+fn arcsec(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x / ARCSEC, v.y / ARCSEC, v.z / ARCSEC]
+}
+
+#[test]
+fn config_defaults_are_the_issues_and_bad_values_name_their_key() {
+    let d = AlignmentConfig::default();
+    assert_eq!(
+        (d.duration_s, d.coarse_s, d.method),
+        (300.0, 60.0, Method::Kalman)
+    );
+    assert_eq!(d.feedback, Feedback::Attitude);
+    assert!((d.gyro_bias_sigma / DPH - 0.01).abs() < 1e-15);
+    assert!((d.accel_bias_sigma / UG - 100.0).abs() < 1e-12);
+    assert!(d.validate(DT).is_ok());
+    let key = |c: AlignmentConfig| match c.validate(DT) {
+        Err(AlignConfigError::OutOfRange { key, .. }) => key,
+        Ok(()) => "ok",
+    };
+    assert_eq!(
+        key(AlignmentConfig {
+            duration_s: 60.0,
+            ..d
+        }),
+        "alignment.duration_s"
+    );
+    assert_eq!(
+        key(AlignmentConfig {
+            duration_s: 30.0,
+            ..d
+        }),
+        "alignment.duration_s"
+    );
+    assert_eq!(
+        key(AlignmentConfig {
+            gyro_bias_sigma: -1e-9,
+            ..d
+        }),
+        "alignment.gyro_bias_sigma_dph"
+    );
+    assert_eq!(
+        key(AlignmentConfig {
+            attitude_sigma: [1.0, -1.0, 1.0],
+            ..d
+        }),
+        "alignment.attitude_sigma_deg[1]"
+    );
+    assert_eq!(
+        key(AlignmentConfig { vrw: f64::NAN, ..d }),
+        "alignment.vrw_ugpsHz"
+    );
+    assert_eq!(
+        key(AlignmentConfig {
+            zupt_sigma: 0.0,
+            ..d
+        }),
+        "alignment.zupt_sigma_mps"
+    );
+    assert_eq!(
+        key(AlignmentConfig {
+            sway_period_s: 2.0 * DT,
+            ..d
+        }),
+        "alignment.sway_period_s"
+    );
+    assert_eq!(
+        key(AlignmentConfig {
+            sway_period_s: 2.0 * DT * 1.001,
+            ..d
+        }),
+        "ok"
+    );
+    // The value is reported in the key's unit.
+    match (AlignmentConfig {
+        accel_bias_sigma: -5.0 * UG,
+        ..d
+    })
+    .validate(DT)
+    {
+        Err(AlignConfigError::OutOfRange { value, .. }) => assert!((value + 5.0).abs() < 1e-9),
+        other => panic!("{other:?}"),
+    }
+    // The coarse method alone may use the whole duration.
+    assert_eq!(
+        key(AlignmentConfig {
+            duration_s: 60.0,
+            method: Method::Coarse,
+            ..d
+        }),
+        "ok"
+    );
+    assert!(matches!(
+        Aligner::<B>::new(
+            &AlignmentConfig {
+                coarse_s: -1.0,
+                ..d
+            },
+            CoarseMethod::Analytic,
+            DT,
+            LAT,
+            H
+        ),
+        Err(AlignError::Config(_))
+    ));
+}
+
+/// Still frame, biases only, no noise: the analytic coarse alignment gives the closed forms.
+/// Tolerance max(1%·|closed form|, 0.5″): the closed forms are first order in φ, ε/ω, ∇/g;
+/// the neglected second-order terms are |φ|·|φ| ≈ 1e-3 of each (φ ≲ 10′), far below 1%.
+#[test]
+fn coarse_on_a_still_frame_gives_the_closed_forms() {
+    for (att, eps, nab) in [
+        (
+            (2.0, -1.0, 30.0),
+            [0.01, -0.02, 0.015],
+            [100.0, -50.0, 80.0],
+        ),
+        ((0.0, 0.0, 0.0), [0.01, 0.0, 0.0], [0.0, 100.0, 0.0]),
+        (
+            (-5.0, 3.0, 250.0),
+            [-0.03, 0.01, 0.05],
+            [-70.0, 20.0, 300.0],
+        ),
+    ] {
+        let c = c_b_n(att.0 * DEG, att.1 * DEG, att.2 * DEG);
+        let eps = Vector3::from(eps) * DPH;
+        let nab = Vector3::from(nab) * UG;
+        let (dth, dv) = still(&c);
+        let (res, _) = run(
+            &cfg(60.0, 60.0, Method::Coarse),
+            CoarseMethod::Analytic,
+            None,
+            |_| (dth + eps * DT, dv + nab * DT),
+            |_| c,
+        );
+        let got = phi(&res.c_s_n.matrix(), &c);
+        let cf = coarse_closed_form::<B>(
+            &Rot::from_matrix_unchecked(c),
+            &Vec3::from_raw(eps),
+            &Vec3::from_raw(nab),
+            LAT,
+            H,
+        )
+        .raw();
+        for i in 0..3 {
+            let tol = (0.01 * cf[i].abs()).max(0.5 * ARCSEC);
+            assert!(
+                (got[i] - cf[i]).abs() <= tol,
+                "axis {i}: got {:?}″ closed form {:?}″",
+                arcsec(&got),
+                arcsec(&cf)
+            );
+        }
+    }
+}
+
+/// Ideal sensors: φ at the round-off floor. Each of the N samples rounds the attitude
+/// quaternion product, the velocity sum and the coarse sums by a few ulps; at most ~8 ulps
+/// of angle per sample (two quaternion products, normalisation, the rotation vector), all
+/// summed in the worst case: |φ| ≤ 8·N·ε_mach rad, N = 30 000, ε_mach = 2.2e-16 → 5.3e-11 rad
+/// (1e-5″). The heading from gyrocompassing divides the rate sum's rounding by cos L: the
+/// bound is kept with 1/cos L.
+#[test]
+fn ideal_sensors_align_at_the_round_off_floor() {
+    let c = c_b_n(1.0 * DEG, -2.0 * DEG, 123.0 * DEG);
+    let (dth, dv) = still(&c);
+    let d = AlignmentConfig::default();
+    let (res, _) = run(&d, CoarseMethod::Analytic, None, |_| (dth, dv), |_| c);
+    let got = phi(&res.c_s_n.matrix(), &c);
+    let bound = 8.0 * 30_000.0 * f64::EPSILON / cos(LAT);
+    assert!(
+        got.amax() <= bound,
+        "φ = {:e} rad, bound {bound:e}",
+        got.amax()
+    );
+    // The same with the table turning and the i0 coarse method. The strapdown's velocity
+    // increment C(Δv + ½Δθ×Δv) is exact to O(dt²); for a constant turn Ω about u with f at
+    // an angle β from u its O(dt³) residual is (1/12)Ω²dt³·f⊥ per interval (expand
+    // ∫R(u,Ωτ)ᵀdτ·f to third order), f⊥ = g sin β fixed in the base: an n-fixed horizontal
+    // accelerometer error a = (1/12)Ω²dt² g sin β. It levels the frame off by a/g and, by
+    // the closed form, turns the heading by tan L·a/g. The coning of Ωu with ω_ie is
+    // corrected to O(dt⁴) by the two-sample term and left out of the bound.
+    let tt = Turning {
+        cb: c,
+        u: Vector3::z(),
+        rate: 6.0 * DEG,
+    };
+    let (res, _) = run(
+        &d,
+        CoarseMethod::Inertial,
+        None,
+        |k| tt.increments(k as f64 * DT, (k + 1) as f64 * DT),
+        |t| tt.c_s_n(t),
+    );
+    let got = phi(&res.c_s_n.matrix(), &tt.c_s_n(res.t_s));
+    let f_b = c.transpose() * Vector3::z();
+    let sin_beta = f_b.cross(&Vector3::z()).norm();
+    let a_over_g = DT * DT / 12.0 * (6.0 * DEG) * (6.0 * DEG) * sin_beta;
+    let tol = bound + a_over_g * 1f64.max(tan(LAT));
+    assert!(
+        got.amax() <= tol,
+        "turning: φ = {:?} rad, bound {tol:e}",
+        got
+    );
+}
+
+/// The Kalman alignment's φ against truth, and the linear analysis's deterministic
+/// response Ψ·e₀ on the same schedule, for a still frame with biases only.
+/// Returns (t, φ_kalman, φ_linear) at each logged second of the fine stage.
+fn still_kalman_vs_analysis(
+    c: &Matrix3<f64>,
+    eps: &Vector3<f64>,
+    nab: &Vector3<f64>,
+    duration: f64,
+) -> Vec<(f64, Vector3<f64>, Vector3<f64>)> {
+    let d = AlignmentConfig {
+        duration_s: duration,
+        ..AlignmentConfig::default()
+    };
+    let (dth, dv) = still(c);
+    let (_, hist) = run(
+        &d,
+        CoarseMethod::Analytic,
+        None,
+        |_| (dth + eps * DT, dv + nab * DT),
+        |_| *c,
+    );
+    let rc = Rot::<B, N>::from_matrix_unchecked(*c);
+    let (e, n) = (Vec3::<B>::from_raw(*eps), Vec3::<B>::from_raw(*nab));
+    let phi0 = coarse_closed_form(&rc, &e, &n, LAT, H);
+    let e0 = initial_error(&phi0, &e, &n);
+    let noise = TruthNoise {
+        arw: 0.0,
+        vrw: 0.0,
+        zupt_sigma: 0.0,
+    };
+    let mut an = FineAnalysis::new(&d, DT, LAT, H, &noise, &M12::zeros());
+    let mut lin = Vec::new();
+    let total = (duration / DT).round() as u64;
+    for _ in 0..total {
+        an.push(&rc, &rc, &mut |r: &AnalysisRecord| {
+            lin.push((r.t_s, phi_of(&r.transfer, &e0).raw()))
+        });
+    }
+    let kf: Vec<_> = hist
+        .iter()
+        .filter(|h| h.2.stage == Stage::Fine && h.0 > d.coarse_s + 1e-9)
+        .collect();
+    assert_eq!(kf.len(), lin.len());
+    kf.iter()
+        .zip(lin.iter())
+        .map(|(k, l)| {
+            assert!((k.0 - l.0).abs() < 1e-9);
+            (k.0, k.1, l.1)
+        })
+        .collect()
+}
+
+/// Still frame, biases only: the Kalman φ follows the linear error analysis of the same
+/// filter at every logged second, within max(2%·|φ_lin|, 0.5″). The analysis is first order:
+/// it starts from the coarse closed form (itself within 1% of the coarse result, second
+/// order |φ|² ≈ 1e-3 relative) and runs its gains on the true attitude instead of the computed
+/// one (a difference of order |φ|·‖Φ‖), so 2% holds the neglected terms with margin.
+/// The gap to the closed forms at 300/600/1800/3600 s is printed for docs/alignment.md.
+#[test]
+fn kalman_follows_the_linear_analysis_on_a_still_frame() {
+    let c = c_b_n(1.0 * DEG, -2.0 * DEG, 30.0 * DEG);
+    let eps = Vector3::new(0.01, -0.008, 0.006) * DPH;
+    let nab = Vector3::new(100.0, -60.0, 50.0) * UG;
+    let rows = still_kalman_vs_analysis(&c, &eps, &nab, 3600.0);
+    for (t, k, l) in &rows {
+        for i in 0..3 {
+            let tol = (0.02 * l[i].abs()).max(0.5 * ARCSEC);
+            assert!(
+                (k[i] - l[i]).abs() <= tol,
+                "t = {t} s axis {i}: kalman {:?}″ linear {:?}″",
+                arcsec(k),
+                arcsec(l)
+            );
+        }
+    }
+    let cf = coarse_closed_form::<B>(
+        &Rot::from_matrix_unchecked(c),
+        &Vec3::from_raw(eps),
+        &Vec3::from_raw(nab),
+        LAT,
+        H,
+    )
+    .raw();
+    println!("closed form φ (E, N, U) = {:.2?}″", arcsec(&cf));
+    for want in [300.0, 600.0, 1800.0, 3600.0] {
+        let (t, k, l) = rows
+            .iter()
+            .find(|r| (r.0 - want).abs() < 1e-6)
+            .expect("logged");
+        println!(
+            "t = {t:6.0} s  kalman {:.2?}″  linear {:.2?}″  kalman − closed form {:.2?}″",
+            arcsec(k),
+            arcsec(l),
+            arcsec(&(k - cf))
+        );
+        // The issue's expectation at 600 s: within about 10% of the closed forms.
+        if want == 600.0 {
+            for i in 0..3 {
+                assert!(
+                    (k[i] - cf[i]).abs() <= (0.1 * cf[i].abs()).max(0.5 * ARCSEC),
+                    "axis {i}"
+                );
+            }
+        }
+    }
+}

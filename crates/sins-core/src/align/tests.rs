@@ -435,3 +435,208 @@ fn kalman_follows_the_linear_analysis_on_a_still_frame() {
         }
     }
 }
+
+/// The Kalman alignment (i0 coarse) on a table turning at 6 °/s about `u` in a base `cb`,
+/// biases only. Returns the result and φ at the end.
+fn turning_run(
+    cb: &Matrix3<f64>,
+    u: &Vector3<f64>,
+    eps: &Vector3<f64>,
+    nab: &Vector3<f64>,
+    duration: f64,
+) -> (AlignmentResult<B>, Vector3<f64>) {
+    let tt = Turning {
+        cb: *cb,
+        u: *u,
+        rate: 6.0 * DEG,
+    };
+    let d = AlignmentConfig {
+        duration_s: duration,
+        ..AlignmentConfig::default()
+    };
+    let (res, _) = run(
+        &d,
+        CoarseMethod::Inertial,
+        None,
+        |k| {
+            let (a, b) = tt.increments(k as f64 * DT, (k + 1) as f64 * DT);
+            (a + eps * DT, b + nab * DT)
+        },
+        |t| tt.c_s_n(t),
+    );
+    let p = phi(&res.c_s_n.matrix(), &tt.c_s_n(res.t_s));
+    (res, p)
+}
+
+/// Continuous rotation about the vertical modulates the horizontal gyro biases: their
+/// heading error, −ε_E/(ω_ie cos L) on a still table, averages out. Over whole turns the
+/// modulated bias leaves an attitude ripple of amplitude |ε|/Ω (1e-7 of the still value at
+/// 6 °/s), so 5% of the still value is a loose bound on what the rotation leaves.
+/// The horizontal accelerometer biases become observable (a tilt stays fixed in n, a bias
+/// turns with the table) and are estimated within 5%; the horizontal gyro biases are not
+/// (their only trace is that ripple), and heading no longer needs them.
+#[test]
+fn continuous_rotation_removes_the_horizontal_gyro_heading_error_and_finds_the_accel_biases() {
+    let cb = c_b_n(0.5 * DEG, -0.3 * DEG, 30.0 * DEG);
+    let eps = Vector3::new(0.01, 0.01, 0.0) * DPH;
+    let still_cf = coarse_closed_form::<B>(
+        &Rot::from_matrix_unchecked(cb),
+        &Vec3::from_raw(eps),
+        &Vec3::zeros(),
+        LAT,
+        H,
+    )
+    .raw();
+    let (res, p) = turning_run(&cb, &Vector3::z(), &eps, &Vector3::zeros(), 300.0);
+    println!(
+        "horizontal gyro biases: still closed-form heading {:.2}″, turning {:.4}″; ε̂ = {:.4?} °/h (true {:.3?})",
+        still_cf.z / ARCSEC,
+        p.z / ARCSEC,
+        [0, 1, 2].map(|i| res.gyro_bias_estimate.raw()[i] / DPH),
+        [eps.x / DPH, eps.y / DPH, 0.0]
+    );
+    assert!(
+        p.z.abs() < 0.05 * still_cf.z.abs(),
+        "turning heading {:e} rad",
+        p.z
+    );
+
+    let nab = Vector3::new(100.0, -80.0, 0.0) * UG;
+    let (res, p) = turning_run(&cb, &Vector3::z(), &Vector3::zeros(), &nab, 300.0);
+    let est = res.accel_bias_estimate.raw();
+    println!(
+        "horizontal accel biases: ∇̂ = {:.2?} µg (true [100, −80]), φ = {:.3?}″",
+        [est.x / UG, est.y / UG],
+        arcsec(&p)
+    );
+    for i in 0..2 {
+        assert!(
+            (est[i] - nab[i]).abs() < 0.05 * nab[i].abs(),
+            "axis {i}: {} µg",
+            est[i] / UG
+        );
+    }
+}
+
+/// The bias of the gyro along the rotation axis is not modulated. Through the axis's east
+/// component u_E it acts as an east gyro bias ε_z·u_E, which gyrocompassing turns into the
+/// heading error −ε_z·u_E/(ω_ie cos L) (the closed form's east term). Its vertical part
+/// ε_z·u_U drifts the heading alike in a tilted and a level run (u_U differs by 1 − cos 4°
+/// = 0.24%), so the difference tilted − level isolates the east term; tolerance 2% of it.
+#[test]
+fn a_tilted_axis_turns_the_axial_gyro_bias_into_heading() {
+    let cb = Matrix3::identity(); // level base, heading north: u^n = u^b
+    let tilt = 4.0 * DEG; // about north, so u_E = sin 4° = 0.0698 ≥ 0.05
+    let u_tilted = Vector3::new(sin(tilt), 0.0, cos(tilt));
+    let eps_z = 0.01 * DPH;
+    let eps = Vector3::new(0.0, 0.0, eps_z); // in s = along the axis u
+    let expect = -eps_z * u_tilted.x / (OMEGA_IE * cos(LAT));
+    for duration in [300.0, 600.0] {
+        let (_, p_t) = turning_run(&cb, &u_tilted, &eps, &Vector3::zeros(), duration);
+        let (_, p_l) = turning_run(&cb, &Vector3::z(), &eps, &Vector3::zeros(), duration);
+        let diff = p_t.z - p_l.z;
+        println!(
+            "{duration} s: tilted − level heading {:.3}″, expected −ε_z u_E/(ω cos L) = {:.3}″ (level run φ_U {:.3}″)",
+            diff / ARCSEC,
+            expect / ARCSEC,
+            p_l.z / ARCSEC
+        );
+        if duration == 300.0 {
+            assert!((diff - expect).abs() < 0.02 * expect.abs());
+        }
+    }
+}
+
+/// A base swaying in roll, pitch and yaw (1° each, 10 s period, phases 0, 1, 2 rad, about
+/// the sensor point, so no translation). Increments from closed-form rates, integrated by
+/// 4-point Gauss–Legendre per interval (error ~ (ω dt)⁸, nil): with C_b^n = R_z(−ψ)R_x(θ)R_y(φ),
+/// ω_nb^b = R_y(φ)ᵀR_x(θ)ᵀ(−ψ̇ z) + R_y(φ)ᵀ(θ̇ x) + φ̇ y, ω_ib^b = C_n^b ω_ie^n + ω_nb^b,
+/// f^b = C_n^b [0, 0, g]. Roll and pitch out of phase are a coning motion: the strapdown's
+/// two-sample coning term handles it to O(dt⁴).
+/// The i0 coarse alignment converges; the analytic one, which assumes a still frame, does not.
+#[test]
+fn the_inertial_coarse_alignment_converges_on_a_swaying_base() {
+    let amp = 1.0 * DEG;
+    let period = 10.0;
+    let w = 2.0 * PI / period;
+    let psi0 = 40.0 * DEG;
+    let ang = |t: f64| {
+        (
+            amp * sin(w * t),
+            amp * sin(w * t + 1.0),
+            psi0 + amp * sin(w * t + 2.0),
+            amp * w * cos(w * t),
+            amp * w * cos(w * t + 1.0),
+            amp * w * cos(w * t + 2.0),
+        )
+    };
+    let c_t = |t: f64| {
+        let a = ang(t);
+        c_b_n(a.0, a.1, a.2)
+    };
+    let omega_b = |t: f64| {
+        let (r, p, _, rd, pd, yd) = ang(t);
+        let d = rot(&Vector3::y(), r);
+        let b = rot(&Vector3::x(), p);
+        let nb = d.transpose() * b.transpose() * Vector3::new(0.0, 0.0, -yd)
+            + d.transpose() * Vector3::new(pd, 0.0, 0.0)
+            + Vector3::new(0.0, rd, 0.0);
+        c_t(t).transpose() * omega_ie_n() + nb
+    };
+    let inc = |k: u64| {
+        let (t0, t1) = (k as f64 * DT, (k + 1) as f64 * DT);
+        let (mut dth, mut dv) = (Vector3::zeros(), Vector3::zeros());
+        for (tau, wgt) in crate::math::gauss_legendre_4(t0, t1) {
+            dth += omega_b(tau) * wgt;
+            dv += c_t(tau).transpose() * f_n() * wgt;
+        }
+        (dth, dv)
+    };
+    let mut heading = Vec::new();
+    for (duration, method) in [
+        (30.0, CoarseMethod::Inertial),
+        (60.0, CoarseMethod::Inertial),
+        (120.0, CoarseMethod::Inertial),
+        (60.0, CoarseMethod::Analytic),
+    ] {
+        let d = AlignmentConfig {
+            duration_s: duration,
+            coarse_s: duration,
+            method: Method::Coarse,
+            sway_amplitude: [amp; 3],
+            sway_period_s: period,
+            ..AlignmentConfig::default()
+        };
+        let (res, _) = run(&d, method, None, inc, c_t);
+        let p = phi(&res.c_s_n.matrix(), &c_t(res.t_s));
+        println!(
+            "sway, {method:?} coarse over {duration} s: φ = {:.4?}″",
+            arcsec(&p)
+        );
+        if method == CoarseMethod::Inertial {
+            heading.push(p.z.abs());
+            // Ideal sensors: levelling is exact to the integration's O(dt²) terms.
+            assert!(p.x.abs().max(p.y.abs()) < 0.05 * ARCSEC, "{:?}", arcsec(&p));
+        } else {
+            assert!(
+                p.amax() > 60.0 * ARCSEC,
+                "the analytic method should fail under sway"
+            );
+        }
+    }
+    // The i0 heading comes from the Earth's turn of the gravity integral: the part of V(t₁)
+    // across V(t₂) is V₁⊥ ≈ g·t₁·½ω_ie cos L·(t₂ − t₁). The velocity integration
+    // C(Δv + ½Δθ×Δv) leaves −(1/12)α×f·dt³ per interval (α the sway's angular
+    // acceleration), which sums to the bounded (1/12)dt²·(ω(t) − ω(0))×f: zero when t₁ and
+    // t₂ are whole sway periods (60 s, 120 s here), at most δV = (1/6)dt²·|ω|max·g when t₁ is
+    // a half period (30 s: t₁ = 15 s). The heading error is then at most δV/V₁⊥.
+    let omega_max = amp * w * sqrt(3.0);
+    let dv = DT * DT / 6.0 * omega_max * gravity(LAT, H);
+    let v1_perp = gravity(LAT, H) * 15.0 * 0.5 * OMEGA_IE * cos(LAT) * 15.0;
+    println!("sway heading bound at 30 s: {:.2}″", dv / v1_perp / ARCSEC);
+    assert!(heading[0] < dv / v1_perp, "{heading:?}");
+    assert!(
+        heading[1] < 0.01 * ARCSEC && heading[2] < 0.01 * ARCSEC,
+        "{heading:?}"
+    );
+}

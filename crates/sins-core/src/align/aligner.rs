@@ -361,14 +361,14 @@ impl<Sen: Frame> Aligner<Sen> {
             let (c0, c1) = fine.nav.step(&dth_c, &dv_c);
             fine.sums.push(&c0, &c1, dt);
             let since = self.k - self.n_coarse;
-            if since % self.n_filter == 0 || self.k == self.n_total {
+            if since.is_multiple_of(self.n_filter) || self.k == self.n_total {
                 self.update()?;
             }
         }
         if self.k == self.n_coarse && self.cfg.method == Method::Kalman {
             self.start_fine()?;
         }
-        if self.k % self.n_history == 0 {
+        if self.k.is_multiple_of(self.n_history) {
             let rec = self.record();
             sink.record(&rec);
         }

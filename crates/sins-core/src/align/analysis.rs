@@ -127,10 +127,10 @@ impl FineAnalysis {
         if self.k > self.sch.n_coarse && self.k <= self.sch.n_total {
             self.sums.push(&c0.matrix(), &c1.matrix(), self.dt);
             let since = self.k - self.sch.n_coarse;
-            if since % self.sch.n_filter == 0 || self.k == self.sch.n_total {
+            if since.is_multiple_of(self.sch.n_filter) || self.k == self.sch.n_total {
                 self.update();
             }
-            if self.k % self.sch.n_history == 0 {
+            if self.k.is_multiple_of(self.sch.n_history) {
                 sink(&self.record());
             }
         }

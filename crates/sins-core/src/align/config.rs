@@ -158,7 +158,7 @@ impl AlignmentConfig {
                 "must be at least alignment.coarse_s",
             );
         }
-        if self.method == Method::Kalman && !(self.duration_s > self.coarse_s) {
+        if self.method == Method::Kalman && self.duration_s <= self.coarse_s {
             return bad(
                 "alignment.duration_s",
                 self.duration_s,

@@ -21,22 +21,6 @@ pub(crate) fn quat_from_rotvec(v: &Vector3<f64>) -> UnitQuaternion<f64> {
     UnitQuaternion::new_unchecked(Quaternion::new(c, k * v.x, k * v.y, k * v.z))
 }
 
-/// The rotation vector (rad) of a unit quaternion, the angle taken in (−π, π].
-#[inline]
-pub(crate) fn rotvec_from_quat(q: &UnitQuaternion<f64>) -> Vector3<f64> {
-    let q = q.quaternion();
-    let (w, v) = if q.w < 0.0 {
-        (-q.w, -q.vector())
-    } else {
-        (q.w, q.vector().into_owned())
-    };
-    let s = sqrt(v.norm_squared());
-    // angle = 2·atan2(s, w); the factor angle/s stays finite as s → 0.
-    let angle = 2.0 * crate::math::atan2(s, w);
-    let k = if s > 1e-300 { angle / s } else { 2.0 / w };
-    v * k
-}
-
 /// Rodrigues: the matrix of the rotation by `angle` (rad) about the unit axis `u`,
 /// I + sin a [u×] + (1 − cos a)[u×]².
 #[inline]
@@ -78,7 +62,7 @@ pub(crate) fn triad(
         let c = v1.cross(v2);
         let nc = sqrt(c.norm_squared());
         // Relative test: a second vector within 1e-12 rad of the first carries no direction.
-        if !(n1 > 0.0) || !(nc > 1e-12 * n1 * sqrt(v2.norm_squared())) {
+        if !(n1 > 0.0 && nc > 1e-12 * n1 * sqrt(v2.norm_squared())) {
             return None;
         }
         let t1 = v1 / n1;
@@ -96,12 +80,4 @@ pub(crate) fn triad(
 pub(crate) fn orthonormal(m: &Matrix3<f64>) -> UnitQuaternion<f64> {
     let r = nalgebra::Rotation3::from_matrix_unchecked(*m);
     UnitQuaternion::new_normalize(UnitQuaternion::from_rotation_matrix(&r).into_inner())
-}
-
-/// The misalignment φ of a computed rotation against the true one in the PSINS /
-/// Titterton–Weston convention: C_n^{n'} = C_computed·C_trueᵀ = exp(−[φ×]) ≈ I − [φ×], so
-/// φ is minus the rotation vector of C_computed·C_trueᵀ (rad, in the "to" frame).
-pub(crate) fn misalignment(c_computed: &Matrix3<f64>, c_true: &Matrix3<f64>) -> Vector3<f64> {
-    let e = c_computed * c_true.transpose();
-    -rotvec_from_quat(&orthonormal(&e))
 }

@@ -94,8 +94,6 @@ pub(crate) struct StepMatrices {
     pub(crate) phi: M12,
     /// Gain K (12×3).
     pub(crate) k: SMatrix<f64, 12, 3>,
-    /// Qd over the interval.
-    pub(crate) qd: M12,
 }
 
 impl Filter {
@@ -180,14 +178,11 @@ impl Filter {
                 return Err(FilterFailure::Covariance);
             }
         }
-        Ok(StepMatrices { phi, k, qd })
+        Ok(StepMatrices { phi, k })
     }
 
     /// 1σ of state `i` (its unit).
     pub(crate) fn sigma(&self, i: usize) -> f64 {
         crate::math::sqrt(self.p[(i, i)])
-    }
-    pub(crate) fn model(&self) -> &FilterModel {
-        &self.model
     }
 }

@@ -1,7 +1,6 @@
 //! Tests derived from theory. Sensor increments come from closed forms written here,
 //! independent of the code under test; every tolerance states its formula.
 
-use super::analysis::{coarse_closed_form, initial_error, phi_of, FineAnalysis, TruthNoise};
 use super::*;
 use crate::earth::{gravity, OMEGA_IE};
 use crate::frames::{Rot, Vec3, B, N};
@@ -98,13 +97,15 @@ fn cfg(duration: f64, coarse: f64, method: Method) -> AlignmentConfig {
 
 /// Runs an aligner of `Sen = B` over `n` samples; `inc(k)` gives sample k's increments and
 /// `truth(t)` the true C_s^n at t. Returns the result and the 1 Hz (t, φ_true, record).
+type History = Vec<(f64, Vector3<f64>, AlignRecord<B>)>;
+
 fn run(
     c: &AlignmentConfig,
     method: CoarseMethod,
     init: Option<Matrix3<f64>>,
     mut inc: impl FnMut(u64) -> (Vector3<f64>, Vector3<f64>),
     truth: impl Fn(f64) -> Matrix3<f64>,
-) -> (AlignmentResult<B>, Vec<(f64, Vector3<f64>, AlignRecord<B>)>) {
+) -> (AlignmentResult<B>, History) {
     let mut a = Aligner::<B>::new(c, method, DT, LAT, H).expect("valid config");
     if let Some(m) = init {
         a = a.with_initial_attitude(&Rot::from_matrix_unchecked(m));
@@ -213,6 +214,18 @@ fn config_defaults_are_the_issues_and_bad_values_name_their_key() {
             ..d
         }),
         "ok"
+    );
+    assert_eq!(
+        CoarseMethod::for_motion(false, false),
+        CoarseMethod::Analytic
+    );
+    assert_eq!(
+        CoarseMethod::for_motion(true, false),
+        CoarseMethod::Inertial
+    );
+    assert_eq!(
+        CoarseMethod::for_motion(false, true),
+        CoarseMethod::Inertial
     );
     assert!(matches!(
         Aligner::<B>::new(
@@ -639,4 +652,200 @@ fn the_inertial_coarse_alignment_converges_on_a_swaying_base() {
         heading[1] < 0.01 * ARCSEC && heading[2] < 0.01 * ARCSEC,
         "{heading:?}"
     );
+}
+
+/// Noise drawn from exactly the filter's assumptions: φ₀ from its attitude prior, turn-on
+/// biases from its bias priors, white ARW/VRW per sample (σ = arw·√dt, vrw·√dt), and white
+/// zero-velocity measurement noise of σ = zupt_sigma at each update (a still base has none,
+/// so it is injected as the telescoping Δv increments C_n^s(n_j − n_{j−1}) on the last sample
+/// before update j, which makes the computed velocity at update j carry exactly n_j).
+/// Over M = 200 seeds the RMS of the final φ estimates σ with relative standard error
+/// 1/√(2M) = 5%, so the band 0.85–1.15 is 3 standard errors. The analysis's σ, on the true
+/// attitude with the same noise (δv₀ = 0: the strapdown starts at the true zero velocity),
+/// must agree as well.
+/// The prior φ is kept small ([0.05, 0.05, 0.2]°) so that the nonlinearity |φ|² stays
+/// below 0.1% and the linear filter's σ is the right yardstick; fine stage 300 s as the
+/// default, after a 1 s coarse stage skipped by starting from the drawn attitude.
+#[test]
+fn monte_carlo_spread_matches_the_filter_and_the_analysis_sigma() {
+    let c = c_b_n(1.0 * DEG, -2.0 * DEG, 30.0 * DEG);
+    let d = AlignmentConfig {
+        duration_s: 301.0,
+        coarse_s: 1.0,
+        attitude_sigma: [0.05 * DEG, 0.05 * DEG, 0.2 * DEG],
+        ..AlignmentConfig::default()
+    };
+    let (dth0, dv0) = still(&c);
+    let m = 200u64;
+    let mut sum2 = Vector3::zeros();
+    let mut sig2 = Vector3::zeros();
+    let n_coarse = (d.coarse_s / DT).round() as u64;
+    let n_filter = (FILTER_INTERVAL_S / DT).round() as u64;
+    for seed in 0..m {
+        let mut rng = Stream::new(1000 + seed, 7);
+        let mut g3 = |s: f64| Vector3::new(rng.normal() * s, rng.normal() * s, rng.normal() * s);
+        let p0 = Vector3::new(
+            d.attitude_sigma[0],
+            d.attitude_sigma[1],
+            d.attitude_sigma[2],
+        )
+        .component_mul(&g3(1.0));
+        let init = rot(&p0.normalize(), -p0.norm()) * c;
+        let eps = g3(d.gyro_bias_sigma);
+        let nab = g3(d.accel_bias_sigma);
+        let mut prev_n = Vector3::zeros();
+        let (res, _) = run(
+            &d,
+            CoarseMethod::Analytic,
+            Some(init),
+            |k| {
+                let mut dv = dv0 + nab * DT + g3(d.vrw * sqrt(DT));
+                let dth = dth0 + eps * DT + g3(d.arw * sqrt(DT));
+                if k + 1 > n_coarse && (k + 1 - n_coarse).is_multiple_of(n_filter) {
+                    let nj = g3(d.zupt_sigma);
+                    dv += c.transpose() * (nj - prev_n);
+                    prev_n = nj;
+                }
+                (dth, dv)
+            },
+            |_| c,
+        );
+        let p = phi(&res.c_s_n.matrix(), &c);
+        sum2 += p.component_mul(&p);
+        let s = res.phi_sigma.expect("kalman");
+        sig2 += Vector3::new(s[0] * s[0], s[1] * s[1], s[2] * s[2]);
+    }
+    let rms = (sum2 / m as f64).map(sqrt);
+    let sigma = (sig2 / m as f64).map(sqrt);
+    // The analysis on the true attitude, driven by the same noise.
+    let noise = TruthNoise {
+        arw: d.arw,
+        vrw: d.vrw,
+        zupt_sigma: d.zupt_sigma,
+    };
+    let mut p0 = M12::zeros();
+    for i in 0..3 {
+        p0[(i, i)] = d.attitude_sigma[i] * d.attitude_sigma[i];
+        p0[(6 + i, 6 + i)] = d.gyro_bias_sigma * d.gyro_bias_sigma;
+        p0[(9 + i, 9 + i)] = d.accel_bias_sigma * d.accel_bias_sigma;
+    }
+    let mut an = FineAnalysis::new(&d, DT, LAT, H, &noise, &p0);
+    let rc = Rot::<B, N>::from_matrix_unchecked(c);
+    for _ in 0..(d.duration_s / DT).round() as u64 {
+        an.push(&rc, &rc, &mut |_: &AnalysisRecord| {});
+    }
+    let rec = an.record();
+    let lin = rec.phi_sigma;
+    // The analysis's own filter σ is the filter's P on the true attitude: it must equal the
+    // aligner's σ to first order in φ (|φ| ≲ 0.2°: 0.4%; plus the seeds' spread of P, nil).
+    for i in 0..3 {
+        assert!(
+            (rec.phi_sigma_filter[i] / sigma[i] - 1.0).abs() < 0.01,
+            "axis {i}"
+        );
+    }
+    println!(
+        "Monte Carlo ({m} seeds, 300 s): RMS φ {:.3?}″, filter σ {:.3?}″, analysis σ {:.3?}″",
+        arcsec(&rms),
+        arcsec(&sigma),
+        [lin[0] / ARCSEC, lin[1] / ARCSEC, lin[2] / ARCSEC]
+    );
+    for i in 0..3 {
+        let r = rms[i] / sigma[i];
+        assert!((0.85..=1.15).contains(&r), "axis {i}: RMS/filter σ = {r}");
+        let r = rms[i] / lin[i];
+        assert!((0.85..=1.15).contains(&r), "axis {i}: RMS/analysis σ = {r}");
+    }
+}
+
+/// A covariance that is not positive definite is a typed failure, never a NaN: an
+/// innovation covariance with a negative velocity variance fails the Cholesky factor.
+#[test]
+fn a_covariance_that_loses_positive_definiteness_is_an_error() {
+    use super::kalman::{Filter, FilterFailure, IntervalSums};
+    let d = AlignmentConfig::default();
+    let mut f = Filter::new(
+        super::aligner::filter_model(&d),
+        &omega_ie_n(),
+        gravity(LAT, H),
+    );
+    f.p[(3, 3)] = -1.0;
+    let mut s = IntervalSums::new();
+    s.push(&Matrix3::identity(), &Matrix3::identity(), DT);
+    assert_eq!(
+        f.step(&s, &Vector3::zeros()).err(),
+        Some(FilterFailure::Innovation)
+    );
+    // A non-finite increment is refused before it reaches the filter.
+    let mut a = Aligner::<B>::new(&d, CoarseMethod::Analytic, DT, LAT, H).unwrap();
+    let bad = Vec3::new(f64::NAN, 0.0, 0.0);
+    assert_eq!(
+        a.push(&bad, &Vec3::zeros(), &mut NoSink),
+        Err(AlignError::NonFiniteInput { sample: 0 })
+    );
+    assert!(matches!(
+        a.finish(),
+        Err(AlignError::WrongSampleCount { .. })
+    ));
+}
+
+/// `feedback = "attitude-and-biases"` on a turning table: the biases move into the
+/// compensation, the result says so, and the estimates are those of the attitude-only
+/// feedback (the same filter; what moves is only where the estimate is kept) within 5%.
+/// Also the history's bookkeeping: one record per second, the stage, the sink trait.
+#[test]
+fn bias_feedback_keeps_the_estimates_and_the_history_is_one_record_a_second() {
+    struct Count(u64, f64);
+    impl AlignSink<B> for Count {
+        fn record(&mut self, r: &AlignRecord<B>) {
+            self.0 += 1;
+            if r.stage == Stage::Fine {
+                self.1 = self.1.max(r.phi_estimate.norm());
+            }
+        }
+    }
+    let tt = Turning {
+        cb: c_b_n(0.0, 0.0, 10.0 * DEG),
+        u: Vector3::z(),
+        rate: 6.0 * DEG,
+    };
+    let nab = Vector3::new(100.0, -80.0, 0.0) * UG;
+    let mut out = Vec::new();
+    for feedback in [Feedback::Attitude, Feedback::AttitudeAndBiases] {
+        let d = AlignmentConfig {
+            feedback,
+            ..AlignmentConfig::default()
+        };
+        let mut a = Aligner::<B>::new(&d, CoarseMethod::Inertial, DT, LAT, H).unwrap();
+        assert_eq!(a.coarse_samples(), 6000);
+        let mut sink = Count(0, 0.0);
+        let mut k = 0u64;
+        while !a.is_done() {
+            let (dth, dv) = tt.increments(k as f64 * DT, (k + 1) as f64 * DT);
+            a.push(
+                &Vec3::from_raw(dth),
+                &Vec3::from_raw(dv + nab * DT),
+                &mut sink,
+            )
+            .unwrap();
+            k += 1;
+        }
+        let r = a.finish().unwrap();
+        assert_eq!(sink.0, (d.duration_s / HISTORY_INTERVAL_S) as u64);
+        assert!(sink.1 > 0.0, "the fine stage fed a correction back");
+        assert_eq!(r.compensate_biases, feedback == Feedback::AttitudeAndBiases);
+        // The residual velocity is what the last update left: below 3σ of the measurement.
+        assert!(r.v_n.norm() < 3.0 * d.zupt_sigma);
+        // Observable horizontal accel biases: σ well below the prior; the vertical gyro's not.
+        assert!(r.accel_bias_sigma[0] < 0.1 * d.accel_bias_sigma);
+        assert!(r.gyro_bias_sigma[2] > 0.5 * d.gyro_bias_sigma);
+        out.push(r.accel_bias_estimate.raw());
+    }
+    for i in 0..2 {
+        assert!((out[1][i] - nab[i]).abs() < 0.05 * nab[i].abs(), "axis {i}");
+        assert!(
+            (out[1][i] - out[0][i]).abs() < 0.05 * nab[i].abs(),
+            "axis {i}"
+        );
+    }
 }

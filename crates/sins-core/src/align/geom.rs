@@ -15,7 +15,14 @@ pub(crate) fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 #[inline]
 pub(crate) fn quat_from_rotvec(v: &Vector3<f64>) -> UnitQuaternion<f64> {
     let half = 0.5 * sqrt(v.norm_squared());
-    let c = cos(half);
+    // Series below 1e-2 (an IMU interval's angle): the first neglected term h⁸/8! < 3e-21,
+    // and no libm call on the per-sample path.
+    let c = if half < 1e-2 {
+        let h2 = half * half;
+        1.0 - h2 * 0.5 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0))
+    } else {
+        cos(half)
+    };
     // sin(half)/|v| = 0.5·sinc(half): exact at zero, no division by a small norm.
     let k = 0.5 * sinc(half);
     UnitQuaternion::new_unchecked(Quaternion::new(c, k * v.x, k * v.y, k * v.z))

@@ -33,7 +33,9 @@ pub(crate) struct FixedPointStrapdown {
     q_earth_step: UnitQuaternion<f64>,
     /// ½ω_ie^n dt, rad.
     half_earth_dt: Vector3<f64>,
-    /// The previous interval's Δθ (rad) and Δv (m/s), for coning and sculling.
+    /// C_s^n as a matrix, kept with `q_s_n` so that each step converts once.
+    c_s_n: Matrix3<f64>,
+    /// The previous interval's Δθ (rad), for the coning term.
     prev: Option<(Vector3<f64>, Vector3<f64>)>,
     /// g^n·dt, m/s.
     g_dt: Vector3<f64>,
@@ -41,8 +43,10 @@ pub(crate) struct FixedPointStrapdown {
 
 impl FixedPointStrapdown {
     pub(crate) fn new(c_s_n: &Matrix3<f64>, omega_ie_n: &Vector3<f64>, g: f64, dt: f64) -> Self {
+        let q = super::geom::orthonormal(c_s_n);
         Self {
-            q_s_n: super::geom::orthonormal(c_s_n),
+            c_s_n: q.to_rotation_matrix().into_inner(),
+            q_s_n: q,
             v_n: Vector3::zeros(),
             q_earth_step: quat_from_rotvec(&(-omega_ie_n * dt)),
             half_earth_dt: omega_ie_n * (0.5 * dt),
@@ -58,7 +62,7 @@ impl FixedPointStrapdown {
         delta_theta: &Vector3<f64>,
         delta_v: &Vector3<f64>,
     ) -> (Matrix3<f64>, Matrix3<f64>) {
-        let c0 = self.q_s_n.to_rotation_matrix().into_inner();
+        let c0 = self.c_s_n;
         let (rotvec, dv_s) = match self.prev {
             Some((pth, _)) => (delta_theta + pth.cross(delta_theta) / 12.0, *delta_v),
             None => (*delta_theta, *delta_v),
@@ -70,7 +74,8 @@ impl FixedPointStrapdown {
             + self.g_dt;
         let q = self.q_earth_step * self.q_s_n * quat_from_rotvec(&rotvec);
         self.q_s_n = UnitQuaternion::new_normalize(q.into_inner());
-        (c0, self.q_s_n.to_rotation_matrix().into_inner())
+        self.c_s_n = self.q_s_n.to_rotation_matrix().into_inner();
+        (c0, self.c_s_n)
     }
 
     /// Closed-loop correction with an estimated misalignment φ̂ (rad, n) and velocity error
@@ -78,6 +83,7 @@ impl FixedPointStrapdown {
     pub(crate) fn correct(&mut self, phi: &Vector3<f64>, dv: &Vector3<f64>) {
         let q = quat_from_rotvec(phi) * self.q_s_n;
         self.q_s_n = UnitQuaternion::new_normalize(q.into_inner());
+        self.c_s_n = self.q_s_n.to_rotation_matrix().into_inner();
         self.v_n -= dv;
     }
 }

@@ -426,6 +426,53 @@ fn kalman_follows_the_linear_analysis_on_a_still_frame() {
     )
     .raw();
     println!("closed form φ (E, N, U) = {:.2?}″", arcsec(&cf));
+    // Per-source breakdown of the linear response (for docs/alignment.md): the response of φ
+    // to each n-frame bias component, Ψ_φε·C_n^s, and to the initial φ₀.
+    {
+        let d = AlignmentConfig {
+            duration_s: 3600.0,
+            ..AlignmentConfig::default()
+        };
+        let rc = Rot::<B, N>::from_matrix_unchecked(c);
+        let noise = TruthNoise {
+            arw: 0.0,
+            vrw: 0.0,
+            zupt_sigma: 0.0,
+        };
+        let mut an = FineAnalysis::new(&d, DT, LAT, H, &noise, &M12::zeros());
+        let eps_n = c * eps;
+        let nab_n = c * nab;
+        let mut k = 0u64;
+        for _ in 0..360_000u64 {
+            an.push(&rc, &rc, &mut |r: &AnalysisRecord| {
+                k += 1;
+                if [300.0, 600.0, 1800.0, 3600.0].iter().any(|t| (r.t_s - t).abs() < 1e-6) {
+                    let pe = r.transfer.fixed_view::<3, 3>(0, 6) * c.transpose();
+                    let pn = r.transfer.fixed_view::<3, 3>(0, 9) * c.transpose();
+                    let p0 = r.transfer.fixed_view::<3, 3>(0, 0);
+                    let phi0 = Vector3::new(cf.x, cf.y, cf.z);
+                    println!(
+                        "t = {:6.0} s  φ_U from ε_E {:.2}″ ε_N {:.2}″ ε_U {:.2}″ ∇_E {:.2}″ φ₀ {:.2}″; φ_E from ∇_N {:.2}″ ε_N {:.2}″ ε_U {:.2}″ φ₀ {:.2}″",
+                        r.t_s,
+                        pe[(2, 0)] * eps_n.x / ARCSEC,
+                        pe[(2, 1)] * eps_n.y / ARCSEC,
+                        pe[(2, 2)] * eps_n.z / ARCSEC,
+                        pn[(2, 0)] * nab_n.x / ARCSEC,
+                        (p0 * phi0).z / ARCSEC,
+                        pn[(0, 1)] * nab_n.y / ARCSEC,
+                        pe[(0, 1)] * eps_n.y / ARCSEC,
+                        pe[(0, 2)] * eps_n.z / ARCSEC,
+                        (p0 * phi0).x / ARCSEC,
+                    );
+                }
+            });
+        }
+        println!(
+            "ε^n = {:.4?} °/h, ∇^n = {:.1?} µg",
+            (eps_n / DPH).as_slice(),
+            (nab_n / UG).as_slice()
+        );
+    }
     for want in [300.0, 600.0, 1800.0, 3600.0] {
         let (t, k, l) = rows
             .iter()
@@ -848,4 +895,27 @@ fn bias_feedback_keeps_the_estimates_and_the_history_is_one_record_a_second() {
             "axis {i}"
         );
     }
+}
+
+/// Throughput of a default 300 s alignment at 100 Hz on one core (the bench target is
+/// ≥ 1 M samples/s). Timing on a shared machine is not a pass/fail test: run by hand with
+/// `--ignored --nocapture`.
+#[test]
+#[ignore]
+fn throughput_of_a_300_s_alignment() {
+    let c = c_b_n(1.0 * DEG, -2.0 * DEG, 30.0 * DEG);
+    let (dth, dv) = still(&c);
+    let d = AlignmentConfig::default();
+    let t0 = std::time::Instant::now();
+    let reps = 10;
+    for _ in 0..reps {
+        let mut a = Aligner::<B>::new(&d, CoarseMethod::Analytic, DT, LAT, H).unwrap();
+        let (th, v) = (Vec3::from_raw(dth), Vec3::from_raw(dv));
+        while !a.is_done() {
+            a.push(&th, &v, &mut NoSink).unwrap();
+        }
+        std::hint::black_box(a.finish().unwrap());
+    }
+    let n = reps as f64 * 30_000.0;
+    println!("{:.2} M samples/s", n / t0.elapsed().as_secs_f64() / 1e6);
 }

@@ -74,9 +74,9 @@ pub(crate) struct InertialCoarse {
     v_s0: Vector3<f64>,
     /// V^{s0} at the midpoint sample, m/s.
     v_s0_mid: Option<Vector3<f64>>,
-    /// The previous Δθ (rad) and Δv (m/s), for the coning and sculling terms (as in
+    /// The previous Δθ (rad), for the two-sample coning term (as in
     /// [`super::strapdown::FixedPointStrapdown`]).
-    prev: Option<(Vector3<f64>, Vector3<f64>)>,
+    prev: Option<Vector3<f64>>,
     /// Samples taken, and the index at which the midpoint is kept.
     n: u64,
     n_mid: u64,
@@ -104,12 +104,12 @@ impl InertialCoarse {
     }
     #[inline]
     pub(crate) fn push(&mut self, delta_theta: &Vector3<f64>, delta_v: &Vector3<f64>) {
-        let (rotvec, dv_s) = match self.prev {
-            Some((pth, _)) => (delta_theta + pth.cross(delta_theta) / 12.0, *delta_v),
-            None => (*delta_theta, *delta_v),
+        let rotvec = match self.prev {
+            Some(pth) => delta_theta + pth.cross(delta_theta) / 12.0,
+            None => *delta_theta,
         };
-        self.prev = Some((*delta_theta, *delta_v));
-        let dv = dv_s + 0.5 * delta_theta.cross(delta_v);
+        self.prev = Some(*delta_theta);
+        let dv = delta_v + 0.5 * delta_theta.cross(delta_v);
         self.v_s0 += self.q_s_s0 * dv;
         self.q_s_s0 =
             UnitQuaternion::new_normalize((self.q_s_s0 * quat_from_rotvec(&rotvec)).into_inner());

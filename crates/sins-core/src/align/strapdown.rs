@@ -14,11 +14,15 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 /// - C_s^n(k) = C_{n(k−1)}^{n(k)}·C_s^n(k−1)·R(Δθ), where C_{n(k−1)}^{n(k)} = R(−ω_ie^n dt)
 ///   removes the turn of n with the Earth (ω_in^n = ω_ie^n at a fixed point).
 ///
-/// Δθ and Δv are the rate and specific-force integrals the sensors give; the rotation
-/// vector and the velocity increment get the two-sample coning and sculling terms
-/// (1/12)Δθ_{k−1} × Δθ_k and (1/12)(Δθ_{k−1} × Δv_k + Δv_{k−1} × Δθ_k), which remove the
-/// O(dt³) error of a turning table ((dt²/12)Ω²|ω_ie⊥| rad/s of drift without them, 2e-9 rad
+/// Δθ and Δv are the rate and specific-force integrals the sensors give. The rotation vector
+/// gets the two-sample coning term (1/12)Δθ_{k−1} × Δθ_k, which removes the O(dt³) coning of
+/// the table's turn with the Earth rate ((dt²/12)Ω²|ω_ie⊥| rad/s of drift without it, 2e-9 rad
 /// in 300 s at 6 °/s and 100 Hz; the first sample has no predecessor and goes uncorrected).
+/// The velocity gets no two-sample sculling term: for a constant turn Ω about u with f at an
+/// angle β from u, C(Δv + ½Δθ×Δv) leaves +(1/12)Ω²dt³·f⊥ per interval and the standard
+/// sculling term adds the same again (it omits the ½∫θ×(θ×f) term that offsets it). The
+/// residual, an Earth-fixed horizontal error (1/12)Ω²dt²·g sin β (3e-9 g at 6 °/s, 100 Hz,
+/// β = 2°), is kept and bounded in the tests.
 ///
 /// No Coriolis term: the true velocity is zero and the computed one stays at centimetres per
 /// second, so −2ω_ie × v is below 1e-6 m/s² and, left out of both the strapdown and the
@@ -36,7 +40,7 @@ pub(crate) struct FixedPointStrapdown {
     /// C_s^n as a matrix, kept with `q_s_n` so that each step converts once.
     c_s_n: Matrix3<f64>,
     /// The previous interval's Δθ (rad), for the coning term.
-    prev: Option<(Vector3<f64>, Vector3<f64>)>,
+    prev: Option<Vector3<f64>>,
     /// g^n·dt, m/s.
     g_dt: Vector3<f64>,
 }
@@ -63,12 +67,12 @@ impl FixedPointStrapdown {
         delta_v: &Vector3<f64>,
     ) -> (Matrix3<f64>, Matrix3<f64>) {
         let c0 = self.c_s_n;
-        let (rotvec, dv_s) = match self.prev {
-            Some((pth, _)) => (delta_theta + pth.cross(delta_theta) / 12.0, *delta_v),
-            None => (*delta_theta, *delta_v),
+        let rotvec = match self.prev {
+            Some(pth) => delta_theta + pth.cross(delta_theta) / 12.0,
+            None => *delta_theta,
         };
-        self.prev = Some((*delta_theta, *delta_v));
-        let dv_n = c0 * dv_s;
+        self.prev = Some(*delta_theta);
+        let dv_n = c0 * delta_v;
         self.v_n += dv_n + c0 * (0.5 * delta_theta.cross(delta_v))
             - self.half_earth_dt.cross(&dv_n)
             + self.g_dt;

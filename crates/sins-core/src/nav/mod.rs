@@ -2,6 +2,7 @@
 //! mechanization ([`crate::nav::mechanization`]), how the computer is initialised and the initial
 //! navigation errors.
 
+pub(crate) mod align;
 pub mod errors;
 pub mod mechanization;
 pub mod navcomputer;

@@ -1190,32 +1190,22 @@ fn a_closed_stdout_pipe_is_not_a_failure() {
     assert!(d.join("o/summary.csv").is_file() && d.join("o/summary.json").is_file());
 }
 
-/// Peak resident memory of `sinsrot args` (run in `dir` to its end, exit status 0), from
-/// the child's own rusage as the kernel reaps it (`wait4`): ru_maxrss, in KiB on Linux.
-#[cfg(unix)]
-// The child is reaped by `wait4` below, which gives its rusage (`Child::wait` would not).
-#[allow(clippy::zombie_processes)]
+/// Peak resident memory of `sinsrot args` (run in `dir` to its end, exit status 0), KiB:
+/// ru_maxrss as the kernel reaps it, measured by the `peak-rss` tool of this package. Not by
+/// a `wait4` here: a child of this test process inherits its peak across exec, and that grows
+/// with the tests running beside it (`tests/support/peak_rss.rs`).
 fn peak_rss(dir: &Path, args: &[&str]) -> i64 {
-    use std::process::{Command, Stdio};
-    let child = Command::new(sinsrot_workspace::sinsrot_bin())
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_peak-rss"))
+        .arg(sinsrot_workspace::sinsrot_bin())
         .args(args)
         .current_dir(dir)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("start sinsrot");
-    let pid = child.id() as libc::pid_t;
-    let mut status = 0;
-    // SAFETY: `rusage` is plain data (zero is a valid value), and wait4 writes it and the
-    // status for the child spawned above, which nothing else waits for.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    let reaped = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
-    assert_eq!(reaped, pid, "wait4: {}", std::io::Error::last_os_error());
-    assert!(
-        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
-        "sinsrot {args:?}: status {status}"
-    );
-    usage.ru_maxrss
+        .output()
+        .expect("start peak-rss");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "peak-rss sinsrot {args:?}: {text}");
+    let (kib, status) = text.trim().split_once(' ').expect("`KIB STATUS`");
+    assert_eq!(status, "0", "sinsrot {args:?}: status {status}");
+    kib.parse().expect("a peak in KiB")
 }
 
 /// `sinsrot tolerance` streams: its peak memory does not grow with the run. A budget over

@@ -137,12 +137,22 @@ def test_series_equal_the_cli_mcap(static_120):
     np.testing.assert_allclose(m["/errors"]["log_time_s"], r.series["time_s"], rtol=0, atol=1e-9)
     for c in ERROR_COLUMNS:
         np.testing.assert_array_equal(m["/errors"][c], r.series[c], err_msg=c)
+    # The fixes are logged once a second and at the last instant (docs/mcap.md): 0, 1, ...,
+    # 120 s of the 10 Hz series, at the same instants and with the same values.
+    t = np.asarray(r.series["time_s"])
     for who in ("truth", "nav"):
         fix = m[f"/{who}/fix"]
-        np.testing.assert_array_equal(fix["latitude"], r.series[f"{who}_lat_deg"])
-        np.testing.assert_array_equal(fix["longitude"], r.series[f"{who}_lon_deg"])
-        np.testing.assert_array_equal(fix["altitude"], r.series[f"{who}_height_m"])
-        np.testing.assert_array_equal(fix["velocity.y"], r.series[f"{who}_vel_north_mps"])
+        kept = np.searchsorted(t, np.asarray(fix["log_time_s"]) - 1e-9)
+        assert len(kept) == 121, who
+        np.testing.assert_allclose(t[kept], fix["log_time_s"], rtol=0, atol=1e-9)
+        np.testing.assert_allclose(t[kept], np.arange(121.0), rtol=0, atol=1e-9)
+        for field, column in [
+            ("latitude", f"{who}_lat_deg"),
+            ("longitude", f"{who}_lon_deg"),
+            ("altitude", f"{who}_height_m"),
+            ("velocity.y", f"{who}_vel_north_mps"),
+        ]:
+            np.testing.assert_array_equal(fix[field], np.asarray(r.series[column])[kept], field)
     tt = m["/turntable"]
     np.testing.assert_array_equal(tt["angle_deg"], r.series["table_angle_deg"])
     np.testing.assert_array_equal(tt["rate_dps"], r.series["table_rate_dps"])

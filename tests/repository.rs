@@ -22,7 +22,7 @@ fn machine_paths() -> Vec<String> {
         .map(|d| format!("/{d}/"))
         .collect();
     paths.push(format!("C:{0}Users{0}", '\\'));
-    paths.push(format!("/tmp/{}", "bash_jobs"));
+    paths.push(format!("/{}/{}", "tmp", "bash_jobs"));
     // The workplace's folder beside the repository: nothing in the product may read it.
     paths.push(format!("{}/{}/", "..", "shared"));
     paths

@@ -1,8 +1,9 @@
 //! Small rotation helpers local to the alignment (kept here so that the module stays
 //! self-contained while the rest of the crate is being reorganised).
 
-use crate::model::math::{cos, sin, sinc, sqrt};
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use crate::model::attitude::quat_from_half_rotvec;
+use crate::model::math::{cos, sin, sqrt};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 /// The cross-product matrix [v×], so that `skew(a) * b = a × b`.
 #[inline]
@@ -10,22 +11,12 @@ pub(crate) fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
 }
 
-/// The unit quaternion of the rotation vector `v` (rad): angle |v| about v/|v|. Accurate at
-/// |v| → 0 through sinc (no division by a small norm).
+/// The unit quaternion of the rotation vector `v` (rad): the navigation's own
+/// [`quat_from_half_rotvec`] of v/2 (halving is exact), so the alignment and the navigation
+/// that follows it turn an increment into a rotation the same way.
 #[inline]
 pub(crate) fn quat_from_rotvec(v: &Vector3<f64>) -> UnitQuaternion<f64> {
-    let half = 0.5 * sqrt(v.norm_squared());
-    // Series below 1e-2 (an IMU interval's angle): the first neglected term h⁸/8! < 3e-21,
-    // and no libm call on the per-sample path.
-    let c = if half < 1e-2 {
-        let h2 = half * half;
-        1.0 - h2 * 0.5 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0))
-    } else {
-        cos(half)
-    };
-    // sin(half)/|v| = 0.5·sinc(half): exact at zero, no division by a small norm.
-    let k = 0.5 * sinc(half);
-    UnitQuaternion::new_unchecked(Quaternion::new(c, k * v.x, k * v.y, k * v.z))
+    quat_from_half_rotvec(&(v * 0.5))
 }
 
 /// Rodrigues: the matrix of the rotation by `angle` (rad) about the unit axis `u`,

@@ -1,6 +1,6 @@
 //! Every limit sinsrot holds its inputs and its work to, in one place, each with its reason
-//! (`LIMITS` is the table `docs/limits.md` is generated from), and the one bounded reader
-//! of the files a user names ([`read_bounded`]).
+//! (the tests' `LIMITS` is the table `docs/limits.md` is generated from, and checked
+//! against), and the one bounded reader of the files a user names ([`read_bounded`]).
 //!
 //! The run limits guard against a typo such as `duration_s = 3600000` with `rate_hz = 1000`,
 //! which would otherwise run for days or fill a disk; the input limits against a file that
@@ -84,155 +84,8 @@ pub const MAX_DURATION_S: f64 = 2_592_000.0;
 /// Most worker threads `--jobs` may ask for.
 pub const MAX_JOBS: u16 = 1024;
 
-/// One row of [`LIMITS`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg(test)]
-pub(crate) struct Limit {
-    /// The constant's name in this module.
-    pub name: &'static str,
-    /// Its value, in `unit`.
-    pub value: f64,
-    /// The unit of `value`.
-    pub unit: &'static str,
-    /// The flag or argument that raises it, if one does.
-    pub raised_by: &'static str,
-    /// Why it is there.
-    pub reason: &'static str,
-}
-
-/// Every limit of the tool, from which `docs/limits.md` is generated ([`limits_markdown`]).
-#[cfg(test)]
-pub(crate) const LIMITS: &[Limit] = &[
-    Limit {
-        name: "MAX_SCENARIO_BYTES",
-        value: MAX_SCENARIO_BYTES as f64,
-        unit: "bytes",
-        raised_by: "--max-input-mib",
-        reason: "a scenario or scheme file (TOML); real ones are a few KiB, so a longer read is a wrong file or an endless one",
-    },
-    Limit {
-        name: "MAX_MOTION_CSV_BYTES",
-        value: MAX_MOTION_CSV_BYTES as f64,
-        unit: "bytes",
-        raised_by: "--max-input-mib",
-        reason: "a motion definition (CSV) for import-motion; gnss-ins-sim's are a few KiB",
-    },
-    Limit {
-        name: "MAX_ROW_BYTES",
-        value: MAX_ROW_BYTES as f64,
-        unit: "bytes",
-        raised_by: "--max-input-mib",
-        reason: "a finished run's row file that sweep --resume reads back (sinsrot writes about 10 KiB)",
-    },
-    Limit {
-        name: "MAX_PIPED_MCAP_BYTES",
-        value: MAX_PIPED_MCAP_BYTES as f64,
-        unit: "bytes",
-        raised_by: "--max-input-mib",
-        reason: "an MCAP log read from a pipe, which has no length; a regular MCAP file is read to its real length",
-    },
-    Limit {
-        name: "MAX_MCAP_RECORD_BYTES",
-        value: MAX_MCAP_RECORD_BYTES as f64,
-        unit: "bytes",
-        raised_by: "",
-        reason: "one MCAP record, if the file is longer: bounds what a corrupt length can make the reader allocate",
-    },
-    Limit {
-        name: "MAX_STEPS_PER_RUN",
-        value: MAX_STEPS_PER_RUN as f64,
-        unit: "IMU samples",
-        raised_by: "",
-        reason: "duration_s × imu.rate_hz of one run: about 10 minutes of compute; more is a typo",
-    },
-    Limit {
-        name: "MAX_DURATION_S",
-        value: MAX_DURATION_S,
-        unit: "s",
-        raised_by: "",
-        reason: "duration_s and segment.duration_s (30 days)",
-    },
-    Limit {
-        name: "MAX_LOGGED_PER_RUN",
-        value: MAX_LOGGED_PER_RUN as f64,
-        unit: "samples",
-        raised_by: "",
-        reason: "logged instants of one run (duration × --log-rate): that many samples are already gigabytes of MCAP or of Python series",
-    },
-    Limit {
-        name: "MAX_RUNS",
-        value: MAX_RUNS as f64,
-        unit: "runs",
-        raised_by: "",
-        reason: "runs one sweep may expand to, refused before any is built",
-    },
-    Limit {
-        name: "MAX_RUNS_PER_COMBINATION",
-        value: MAX_RUNS_PER_COMBINATION as f64,
-        unit: "runs",
-        raised_by: "",
-        reason: "Monte Carlo runs per sweep combination (--runs)",
-    },
-    Limit {
-        name: "MAX_RUNS_WITHOUT_YES",
-        value: MAX_RUNS_WITHOUT_YES as f64,
-        unit: "runs",
-        raised_by: "--yes (Python: yes=True)",
-        reason: "sweep, budget --verify and tolerance start more only with --yes when stdin is not a terminal (on a terminal they ask)",
-    },
-    Limit {
-        name: "MAX_RUN_HOURS_WITHOUT_YES",
-        value: MAX_RUN_HOURS_WITHOUT_YES,
-        unit: "simulated run-hours",
-        raised_by: "--yes (Python: yes=True)",
-        reason: "as MAX_RUNS_WITHOUT_YES, for the sum of the runs' durations",
-    },
-    Limit {
-        name: "MAX_TABLE_RATE_DPS",
-        value: MAX_TABLE_RATE_DPS,
-        unit: "°/s",
-        raised_by: "",
-        reason: "a turntable rate: beyond a real table's, and the IMU rate must sample the rotation",
-    },
-    Limit {
-        name: "MAX_TABLE_ACCEL_DPS2",
-        value: MAX_TABLE_ACCEL_DPS2,
-        unit: "°/s²",
-        raised_by: "",
-        reason: "a turntable's angular acceleration (turntable.max_accel_dps2)",
-    },
-    Limit {
-        name: "MAX_JOBS",
-        value: MAX_JOBS as f64,
-        unit: "threads",
-        raised_by: "",
-        reason: "worker threads of --jobs",
-    },
-    Limit {
-        name: "MAX_INPUT_MIB",
-        value: MAX_INPUT_MIB as f64,
-        unit: "MiB",
-        raised_by: "",
-        reason: "the largest --max-input-mib",
-    },
-    Limit {
-        name: "PROGRESS_INTERVAL_S",
-        value: PROGRESS_INTERVAL_S as f64,
-        unit: "s",
-        raised_by: "",
-        reason: "between plain progress lines when stderr is not a terminal",
-    },
-    Limit {
-        name: "FIFO_NOTE_AFTER_S",
-        value: FIFO_NOTE_AFTER_S as f64,
-        unit: "s",
-        raised_by: "",
-        reason: "a FIFO without a writer: after this long a note on stderr says the read waits for one",
-    },
-];
-
-/// A value of [`LIMITS`] as the page writes it: an integer with thousands separators, or
-/// the number as it is.
+/// A value as `docs/limits.md` and the messages write it: an integer with thousands
+/// separators, or the number as it is.
 fn value_text(x: f64) -> String {
     if x.fract() != 0.0 || x.abs() >= 1e15 {
         return format!("{x}");
@@ -246,29 +99,6 @@ fn value_text(x: f64) -> String {
         out.push(c);
     }
     out
-}
-
-/// The generated table of `docs/limits.md`: one row per [`LIMITS`] entry.
-#[cfg(test)]
-pub(crate) fn limits_markdown() -> String {
-    let mut s =
-        String::from("| limit | value | unit | raised by | reason |\n|---|---:|---|---|---|\n");
-    for l in LIMITS {
-        let by = if l.raised_by.is_empty() {
-            "—"
-        } else {
-            l.raised_by
-        };
-        s.push_str(&format!(
-            "| `{}` | {} | {} | {} | {} |\n",
-            l.name,
-            value_text(l.value),
-            l.unit,
-            by,
-            l.reason
-        ));
-    }
-    s
 }
 
 /// What kind of file a user named: each has its own cap and its own words in messages.
@@ -676,6 +506,173 @@ pub fn checked_steps(s: &impl RunSize) -> Result<u64, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// One row of [`LIMITS`].
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    struct Limit {
+        /// The constant's name in this module.
+        pub name: &'static str,
+        /// Its value, in `unit`.
+        pub value: f64,
+        /// The unit of `value`.
+        pub unit: &'static str,
+        /// The flag or argument that raises it, if one does.
+        pub raised_by: &'static str,
+        /// Why it is there.
+        pub reason: &'static str,
+    }
+
+    /// Every limit of the tool, from which `docs/limits.md` is generated ([`limits_markdown`]).
+    const LIMITS: &[Limit] = &[
+    Limit {
+        name: "MAX_SCENARIO_BYTES",
+        value: MAX_SCENARIO_BYTES as f64,
+        unit: "bytes",
+        raised_by: "--max-input-mib",
+        reason: "a scenario or scheme file (TOML); real ones are a few KiB, so a longer read is a wrong file or an endless one",
+    },
+    Limit {
+        name: "MAX_MOTION_CSV_BYTES",
+        value: MAX_MOTION_CSV_BYTES as f64,
+        unit: "bytes",
+        raised_by: "--max-input-mib",
+        reason: "a motion definition (CSV) for import-motion; gnss-ins-sim's are a few KiB",
+    },
+    Limit {
+        name: "MAX_ROW_BYTES",
+        value: MAX_ROW_BYTES as f64,
+        unit: "bytes",
+        raised_by: "--max-input-mib",
+        reason: "a finished run's row file that sweep --resume reads back (sinsrot writes about 10 KiB)",
+    },
+    Limit {
+        name: "MAX_PIPED_MCAP_BYTES",
+        value: MAX_PIPED_MCAP_BYTES as f64,
+        unit: "bytes",
+        raised_by: "--max-input-mib",
+        reason: "an MCAP log read from a pipe, which has no length; a regular MCAP file is read to its real length",
+    },
+    Limit {
+        name: "MAX_MCAP_RECORD_BYTES",
+        value: MAX_MCAP_RECORD_BYTES as f64,
+        unit: "bytes",
+        raised_by: "",
+        reason: "one MCAP record, if the file is longer: bounds what a corrupt length can make the reader allocate",
+    },
+    Limit {
+        name: "MAX_STEPS_PER_RUN",
+        value: MAX_STEPS_PER_RUN as f64,
+        unit: "IMU samples",
+        raised_by: "",
+        reason: "duration_s × imu.rate_hz of one run: about 10 minutes of compute; more is a typo",
+    },
+    Limit {
+        name: "MAX_DURATION_S",
+        value: MAX_DURATION_S,
+        unit: "s",
+        raised_by: "",
+        reason: "duration_s and segment.duration_s (30 days)",
+    },
+    Limit {
+        name: "MAX_LOGGED_PER_RUN",
+        value: MAX_LOGGED_PER_RUN as f64,
+        unit: "samples",
+        raised_by: "",
+        reason: "logged instants of one run (duration × --log-rate): that many samples are already gigabytes of MCAP or of Python series",
+    },
+    Limit {
+        name: "MAX_RUNS",
+        value: MAX_RUNS as f64,
+        unit: "runs",
+        raised_by: "",
+        reason: "runs one sweep may expand to, refused before any is built",
+    },
+    Limit {
+        name: "MAX_RUNS_PER_COMBINATION",
+        value: MAX_RUNS_PER_COMBINATION as f64,
+        unit: "runs",
+        raised_by: "",
+        reason: "Monte Carlo runs per sweep combination (--runs)",
+    },
+    Limit {
+        name: "MAX_RUNS_WITHOUT_YES",
+        value: MAX_RUNS_WITHOUT_YES as f64,
+        unit: "runs",
+        raised_by: "--yes (Python: yes=True)",
+        reason: "sweep, budget --verify and tolerance start more only with --yes when stdin is not a terminal (on a terminal they ask)",
+    },
+    Limit {
+        name: "MAX_RUN_HOURS_WITHOUT_YES",
+        value: MAX_RUN_HOURS_WITHOUT_YES,
+        unit: "simulated run-hours",
+        raised_by: "--yes (Python: yes=True)",
+        reason: "as MAX_RUNS_WITHOUT_YES, for the sum of the runs' durations",
+    },
+    Limit {
+        name: "MAX_TABLE_RATE_DPS",
+        value: MAX_TABLE_RATE_DPS,
+        unit: "°/s",
+        raised_by: "",
+        reason: "a turntable rate: beyond a real table's, and the IMU rate must sample the rotation",
+    },
+    Limit {
+        name: "MAX_TABLE_ACCEL_DPS2",
+        value: MAX_TABLE_ACCEL_DPS2,
+        unit: "°/s²",
+        raised_by: "",
+        reason: "a turntable's angular acceleration (turntable.max_accel_dps2)",
+    },
+    Limit {
+        name: "MAX_JOBS",
+        value: MAX_JOBS as f64,
+        unit: "threads",
+        raised_by: "",
+        reason: "worker threads of --jobs",
+    },
+    Limit {
+        name: "MAX_INPUT_MIB",
+        value: MAX_INPUT_MIB as f64,
+        unit: "MiB",
+        raised_by: "",
+        reason: "the largest --max-input-mib",
+    },
+    Limit {
+        name: "PROGRESS_INTERVAL_S",
+        value: PROGRESS_INTERVAL_S as f64,
+        unit: "s",
+        raised_by: "",
+        reason: "between plain progress lines when stderr is not a terminal",
+    },
+    Limit {
+        name: "FIFO_NOTE_AFTER_S",
+        value: FIFO_NOTE_AFTER_S as f64,
+        unit: "s",
+        raised_by: "",
+        reason: "a FIFO without a writer: after this long a note on stderr says the read waits for one",
+    },
+];
+
+    /// The generated table of `docs/limits.md`: one row per [`LIMITS`] entry.
+    fn limits_markdown() -> String {
+        let mut s =
+            String::from("| limit | value | unit | raised by | reason |\n|---|---:|---|---|---|\n");
+        for l in LIMITS {
+            let by = if l.raised_by.is_empty() {
+                "—"
+            } else {
+                l.raised_by
+            };
+            s.push_str(&format!(
+                "| `{}` | {} | {} | {} | {} |\n",
+                l.name,
+                value_text(l.value),
+                l.unit,
+                by,
+                l.reason
+            ));
+        }
+        s
+    }
 
     fn temp(name: &str, bytes: &[u8]) -> PathBuf {
         let dir = std::env::temp_dir().join(format!("sins-limits-{}", std::process::id()));

@@ -38,7 +38,7 @@ use crate::analytic::{ColumnStats, Source, SourcePrediction, SourcePredictor};
 use crate::model::math::{sqrt, ARCSEC, DEG, DPH, UG};
 use crate::nav::errors::{field_names, N_QUANTITIES, QUANTITIES};
 use crate::nav::{FidelityMode, InitialErrors};
-use crate::sensors::sensor::ImuErrors;
+use crate::sensors::sensor::{ImuErrors, SensorErrors};
 use crate::sim::SimConfig;
 use crate::table::turntable::{AssumedGeometry, Residuals};
 use crate::truth::TruthGenerator;
@@ -226,6 +226,139 @@ const SENSOR: [&str; 6] = [
     "gyro x", "gyro y", "gyro z", "accel x", "accel y", "accel z",
 ];
 
+/// One error term of a sensor: a row of the budget for each sensor that has it.
+struct SensorTerm {
+    /// The row's label after the sensor's name: a gyro's, an accelerometer's.
+    label: [&'static str; 2],
+    /// The scenario key under `imu.gyro.` and `imu.accel.`.
+    key: [&'static str; 2],
+    kind: Kind,
+    /// Whether the sensor has it.
+    on: fn(&SensorErrors) -> bool,
+    /// Its value in the key's unit, as text (of a gyro if `true`).
+    text: fn(&SensorErrors, bool) -> String,
+    /// Its column of the main pass, for sensor `k` (0..=2 gyros, 3..=5 accelerometers).
+    source: fn(usize, &SensorErrors) -> Source,
+    /// Sets it in the second to that of the first.
+    copy: fn(&SensorErrors, &mut SensorErrors),
+}
+
+/// `x` in a gyro's unit or an accelerometer's, `units` being (unit, its size in SI) of each.
+fn in_unit(x: f64, gyro: bool, units: [(&str, f64); 2]) -> String {
+    let (unit, size) = units[usize::from(!gyro)];
+    format!("{} {unit}", g(x / size))
+}
+
+/// A bias's units: °/h and µg.
+const BIAS_UNITS: [(&str, f64); 2] = [("°/h", DPH), ("µg", UG)];
+
+/// The sensor terms in the order of their rows.
+const SENSOR_TERMS: [SensorTerm; 7] = [
+    SensorTerm {
+        label: ["bias"; 2],
+        key: ["bias_dph", "bias_ug"],
+        kind: Kind::Mean,
+        on: |s| s.bias != 0.0,
+        text: |s, gyro| in_unit(s.bias, gyro, BIAS_UNITS),
+        source: |sensor, s| Source::Bias {
+            sensor,
+            value: s.bias,
+        },
+        copy: |f, t| t.bias = f.bias,
+    },
+    SensorTerm {
+        label: ["scale factor"; 2],
+        key: ["scale_factor_ppm"; 2],
+        kind: Kind::Mean,
+        on: |s| s.scale_factor != 0.0,
+        text: |s, _| format!("{} ppm", g(s.scale_factor * 1e6)),
+        source: |sensor, s| Source::ScaleFactor {
+            sensor,
+            value: s.scale_factor,
+        },
+        copy: |f, t| t.scale_factor = f.scale_factor,
+    },
+    SensorTerm {
+        label: ["misalignment"; 2],
+        key: ["misalignment_arcsec"; 2],
+        kind: Kind::Mean,
+        on: |s| s.misalignment != [0.0, 0.0],
+        text: |s, _| {
+            let m = s.misalignment;
+            format!("[{}, {}] ″", g(m[0] / ARCSEC), g(m[1] / ARCSEC))
+        },
+        source: |sensor, _| Source::Misalignment { sensor },
+        copy: |f, t| t.misalignment = f.misalignment,
+    },
+    SensorTerm {
+        label: ["turn-on bias"; 2],
+        key: ["turn_on_dph", "turn_on_ug"],
+        kind: Kind::Sigma,
+        on: |s| s.turn_on_sigma != 0.0,
+        text: |s, gyro| in_unit(s.turn_on_sigma, gyro, BIAS_UNITS),
+        source: |sensor, s| Source::TurnOn {
+            sensor,
+            sigma: s.turn_on_sigma,
+        },
+        copy: |f, t| t.turn_on_sigma = f.turn_on_sigma,
+    },
+    SensorTerm {
+        label: ["Gauss-Markov"; 2],
+        key: ["markov_sigma_dph", "markov_sigma_ug"],
+        kind: Kind::Sigma,
+        on: |s| s.markov_sigma != 0.0,
+        text: |s, gyro| {
+            let sigma = in_unit(s.markov_sigma, gyro, BIAS_UNITS);
+            format!("{sigma}, τ {} s", g(s.markov_tau_s))
+        },
+        source: |sensor, s| Source::Markov {
+            sensor,
+            sigma: s.markov_sigma,
+            tau_s: s.markov_tau_s,
+        },
+        copy: |f, t| {
+            t.markov_sigma = f.markov_sigma;
+            t.markov_tau_s = f.markov_tau_s;
+        },
+    },
+    SensorTerm {
+        label: ["bias random walk"; 2],
+        key: ["bias_rw_dphpsh", "bias_rw_ugpsh"],
+        kind: Kind::Sigma,
+        on: |s| s.bias_rw != 0.0,
+        text: |s, gyro| {
+            in_unit(
+                s.bias_rw,
+                gyro,
+                [("°/h/√h", DPH / 60.0), ("µg/√h", UG / 60.0)],
+            )
+        },
+        source: |sensor, s| Source::Walk {
+            sensor,
+            q: s.bias_rw,
+        },
+        copy: |f, t| t.bias_rw = f.bias_rw,
+    },
+    SensorTerm {
+        label: ["angle random walk", "velocity random walk"],
+        key: ["arw_dpsh", "vrw_ugpsHz"],
+        kind: Kind::Sigma,
+        on: |s| s.white_density != 0.0,
+        text: |s, gyro| {
+            in_unit(
+                s.white_density,
+                gyro,
+                [("°/√h", DEG / 60.0), ("µg/√Hz", UG)],
+            )
+        },
+        source: |sensor, s| Source::White {
+            sensor,
+            density: s.white_density,
+        },
+        copy: |f, t| t.white_density = f.white_density,
+    },
+];
+
 /// A budget source: what it is, and how to predict and simulate it.
 #[derive(Clone, Debug)]
 struct Planned {
@@ -270,162 +403,36 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
     };
     let mut any_product = false;
     for (k, name) in SENSOR.iter().enumerate() {
-        let (s, gyro) = if k < 3 {
-            (&e.gyro[k], true)
+        let (gyro, i) = (k < 3, k % 3);
+        let (tri, s) = if gyro {
+            ("gyro", &e.gyro[i])
         } else {
-            (&e.accel[k - 3], false)
+            ("accel", &e.accel[i])
         };
-        let (tri, i) = (if gyro { "gyro" } else { "accel" }, k % 3);
-        let alone = |f: &dyn Fn(&mut crate::sensors::sensor::SensorErrors)| {
-            let mut c = base.clone();
+        any_product |= s.scale_factor != 0.0 && s.misalignment != [0.0, 0.0];
+        for term in &SENSOR_TERMS {
+            if !(term.on)(s) {
+                continue;
+            }
+            let mut sim = base.clone();
             let t = if gyro {
-                &mut c.imu.errors.gyro[i]
+                &mut sim.imu.errors.gyro[i]
             } else {
-                &mut c.imu.errors.accel[i]
+                &mut sim.imu.errors.accel[i]
             };
-            f(t);
-            c
-        };
-        let (bias_unit, bias_scale) = if gyro { ("°/h", DPH) } else { ("µg", UG) };
-        let bias_key = if gyro { "bias_dph" } else { "bias_ug" };
-        if s.bias != 0.0 {
-            let b = s.bias;
+            (term.copy)(s, t);
+            let g_or_a = usize::from(!gyro);
             push(
                 &mut cols,
                 &mut out,
                 entry(
-                    format!("{name} bias"),
-                    format!("imu.{tri}.{bias_key}[{i}]"),
-                    format!("{} {bias_unit}", g(b / bias_scale)),
-                    Kind::Mean,
+                    format!("{name} {}", term.label[g_or_a]),
+                    format!("imu.{tri}.{}[{i}]", term.key[g_or_a]),
+                    (term.text)(s, gyro),
+                    term.kind,
                 ),
-                Source::Bias {
-                    sensor: k,
-                    value: b,
-                },
-                Some(alone(&|t| t.bias = b)),
-            );
-        }
-        if s.scale_factor != 0.0 {
-            let v = s.scale_factor;
-            push(
-                &mut cols,
-                &mut out,
-                entry(
-                    format!("{name} scale factor"),
-                    format!("imu.{tri}.scale_factor_ppm[{i}]"),
-                    format!("{} ppm", g(v * 1e6)),
-                    Kind::Mean,
-                ),
-                Source::ScaleFactor {
-                    sensor: k,
-                    value: v,
-                },
-                Some(alone(&|t| t.scale_factor = v)),
-            );
-        }
-        if s.misalignment != [0.0, 0.0] {
-            let m = s.misalignment;
-            any_product |= s.scale_factor != 0.0;
-            push(
-                &mut cols,
-                &mut out,
-                entry(
-                    format!("{name} misalignment"),
-                    format!("imu.{tri}.misalignment_arcsec[{i}]"),
-                    format!("[{}, {}] ″", g(m[0] / ARCSEC), g(m[1] / ARCSEC)),
-                    Kind::Mean,
-                ),
-                Source::Misalignment { sensor: k },
-                Some(alone(&|t| t.misalignment = m)),
-            );
-        }
-        let (sig_unit, on_key, mk_key) = if gyro {
-            ("°/h", "turn_on_dph", "markov_sigma_dph")
-        } else {
-            ("µg", "turn_on_ug", "markov_sigma_ug")
-        };
-        if s.turn_on_sigma != 0.0 {
-            let v = s.turn_on_sigma;
-            push(
-                &mut cols,
-                &mut out,
-                entry(
-                    format!("{name} turn-on bias"),
-                    format!("imu.{tri}.{on_key}[{i}]"),
-                    format!("{} {sig_unit}", g(v / bias_scale)),
-                    Kind::Sigma,
-                ),
-                Source::TurnOn {
-                    sensor: k,
-                    sigma: v,
-                },
-                Some(alone(&|t| t.turn_on_sigma = v)),
-            );
-        }
-        if s.markov_sigma != 0.0 {
-            let (v, tau) = (s.markov_sigma, s.markov_tau_s);
-            push(
-                &mut cols,
-                &mut out,
-                entry(
-                    format!("{name} Gauss-Markov"),
-                    format!("imu.{tri}.{mk_key}[{i}]"),
-                    format!("{} {sig_unit}, τ {} s", g(v / bias_scale), g(tau)),
-                    Kind::Sigma,
-                ),
-                Source::Markov {
-                    sensor: k,
-                    sigma: v,
-                    tau_s: tau,
-                },
-                Some(alone(&|t| {
-                    t.markov_sigma = v;
-                    t.markov_tau_s = tau;
-                })),
-            );
-        }
-        if s.bias_rw != 0.0 {
-            let q = s.bias_rw;
-            let (key, unit, sc) = if gyro {
-                ("bias_rw_dphpsh", "°/h/√h", DPH / 60.0)
-            } else {
-                ("bias_rw_ugpsh", "µg/√h", UG / 60.0)
-            };
-            push(
-                &mut cols,
-                &mut out,
-                entry(
-                    format!("{name} bias random walk"),
-                    format!("imu.{tri}.{key}[{i}]"),
-                    format!("{} {unit}", g(q / sc)),
-                    Kind::Sigma,
-                ),
-                Source::Walk { sensor: k, q },
-                Some(alone(&|t| t.bias_rw = q)),
-            );
-        }
-        if s.white_density != 0.0 {
-            let d = s.white_density;
-            let (label, key, unit, sc) = if gyro {
-                ("angle random walk", "arw_dpsh", "°/√h", DEG / 60.0)
-            } else {
-                ("velocity random walk", "vrw_ugpsHz", "µg/√Hz", UG)
-            };
-            push(
-                &mut cols,
-                &mut out,
-                entry(
-                    format!("{name} {label}"),
-                    format!("imu.{tri}.{key}[{i}]"),
-                    format!("{} {unit}", g(d / sc)),
-                    Kind::Sigma,
-                ),
-                Source::White {
-                    sensor: k,
-                    density: d,
-                },
-                Some(alone(&|t| t.white_density = d)),
+                (term.source)(k, s),
+                Some(sim),
             );
         }
     }
@@ -1368,113 +1375,4 @@ impl Budget {
 }
 
 #[cfg(all(test, feature = "std"))]
-mod tests {
-    use super::*;
-    use crate::scenario::Shipped;
-
-    fn bits(c: &ColumnStats) -> Vec<u64> {
-        [c.max_abs, c.at, c.last]
-            .iter()
-            .flatten()
-            .map(|x| x.to_bits())
-            .collect()
-    }
-
-    /// One pass on its own truth, every point of its Table column kept.
-    fn alone(c: &SimConfig, sources: &[Source], at_s: f64) -> (SourcePrediction, Vec<[f64; 12]>) {
-        let mut truth = TruthGenerator::new(&c.trajectory, c.dt_s());
-        let start = truth.state();
-        let mut m = SourcePredictor::new(c, &start, sources, at_s);
-        let mut points = Vec::new();
-        points.extend(m.take_table_point());
-        for _ in 0..c.steps() {
-            m.step(&truth.next_interval());
-            points.extend(m.take_table_point());
-        }
-        let p = m.finish();
-        points.extend(m.take_table_point());
-        (p, points)
-    }
-
-    /// The main pass and the geometry angles' own passes stepped in lockstep, the rows
-    /// folded as they go, are bit for bit the passes run alone with every point kept: each
-    /// own row the largest |x| of its points, its value at `at` and its last point; the
-    /// interaction the table's points less the own passes' (in their order), horiz from
-    /// north and east. So the budget keeps nothing per point and its rows are those of
-    /// the series.
-    #[test]
-    fn lockstep_geometry_passes_fold_the_rows_of_the_separate_series() {
-        let cfg = Shipped::Static
-            .scenario()
-            .unwrap()
-            .with_override("duration_s", "300.0")
-            .unwrap()
-            .with_override("nav.mode", "physical")
-            .unwrap()
-            .with_overrides(&[
-                (
-                    "nav.calibration.residual_gs_arcsec".into(),
-                    "[30.0, -20.0, 10.0]".into(),
-                ),
-                ("nav.assumed_geometry".into(), "\"calibrated\"".into()),
-            ])
-            .unwrap()
-            .to_sim_config();
-        let at_s = 123.0;
-        let (planned, cols) = plan(&cfg);
-        let own: Vec<&SimConfig> = planned
-            .iter()
-            .filter_map(|p| match &p.how {
-                How::Own(c) => Some(&**c),
-                _ => None,
-            })
-            .collect();
-        assert_eq!(own.len(), 3, "one own pass per residual angle");
-        let got = predict_with_geometry(&cfg, &cols, &own, at_s, &|| false).unwrap();
-        let (main, table) = alone(&cfg, &cols, at_s);
-        assert_eq!(got.main, main);
-        assert_eq!(table.len(), 301, "a point a second and t = 0");
-        let j = cols.iter().position(|c| *c == Source::Table).unwrap();
-        let (mut inter, mut inter_at) = (table.clone(), main.columns[j].at);
-        for (k, c) in own.iter().enumerate() {
-            let (p, points) = alone(c, &[Source::Table], at_s);
-            let mut max_abs = [0.0f64; 12];
-            for v in &points {
-                for (m, x) in max_abs.iter_mut().zip(v) {
-                    *m = m.max(x.abs());
-                }
-            }
-            let want = ColumnStats {
-                max_abs,
-                at: p.columns[0].at,
-                last: *points.last().unwrap(),
-            };
-            assert_eq!(bits(&got.own[k]), bits(&want), "own pass {k}");
-            for (a, b) in inter.iter_mut().zip(&points) {
-                for (x, y) in a.iter_mut().zip(b) {
-                    *x -= y;
-                }
-            }
-            for (x, y) in inter_at.iter_mut().zip(&p.columns[0].at) {
-                *x -= y;
-            }
-        }
-        let mut max_abs = [0.0f64; 12];
-        for v in inter.iter_mut().chain([&mut inter_at]) {
-            v[8] = sqrt(v[5] * v[5] + v[6] * v[6]);
-        }
-        for v in &inter {
-            for (m, x) in max_abs.iter_mut().zip(v) {
-                *m = m.max(x.abs());
-            }
-        }
-        let want = ColumnStats {
-            max_abs,
-            at: inter_at,
-            last: *inter.last().unwrap(),
-        };
-        assert_eq!(bits(&got.interaction.unwrap()), bits(&want));
-        // The residuals' products are there: the interaction is not nil.
-        assert!(want.max_abs[2] > 0.0);
-    }
-}
+mod tests;

@@ -42,78 +42,51 @@ fn a32(x: &[[f64; 2]; 3]) -> Value {
     )
 }
 
-/// The gyro keys; with `skip` = the preset's values, keys equal to them are left out.
-fn gyro_keys(g: &GyroSpec, skip: Option<&GyroSpec>) -> Vec<(&'static str, Value)> {
-    let mut k = Vec::new();
-    let mut put3 = |name, v: &[f64; 3], p: Option<&[f64; 3]>| {
-        if p != Some(v) {
-            k.push((name, a3(v)));
-        }
-    };
-    put3("bias_dph", &g.bias_dph, skip.map(|p| &p.bias_dph));
-    put3("turn_on_dph", &g.turn_on_dph, skip.map(|p| &p.turn_on_dph));
-    put3(
-        "markov_sigma_dph",
-        &g.markov_sigma_dph,
-        skip.map(|p| &p.markov_sigma_dph),
-    );
-    put3(
-        "markov_tau_s",
-        &g.markov_tau_s,
-        skip.map(|p| &p.markov_tau_s),
-    );
-    put3("arw_dpsh", &g.arw_dpsh, skip.map(|p| &p.arw_dpsh));
-    put3(
-        "bias_rw_dphpsh",
-        &g.bias_rw_dphpsh,
-        skip.map(|p| &p.bias_rw_dphpsh),
-    );
-    put3(
-        "scale_factor_ppm",
-        &g.scale_factor_ppm,
-        skip.map(|p| &p.scale_factor_ppm),
-    );
-    if skip.map(|p| &p.misalignment_arcsec) != Some(&g.misalignment_arcsec) {
-        k.push(("misalignment_arcsec", a32(&g.misalignment_arcsec)));
+/// The keys of a triad's IMU errors, `spec`'s: its three-vectors (`threes`) in file order,
+/// then its misalignment; with `skip` = the preset's values, keys equal to them are left out.
+fn triad_keys<T>(
+    spec: &T,
+    skip: Option<&T>,
+    threes: fn(&T) -> [(&'static str, [f64; 3]); 7],
+    misalignment: fn(&T) -> [[f64; 2]; 3],
+) -> Vec<(&'static str, Value)> {
+    let preset = skip.map(threes);
+    let mut k: Vec<_> = threes(spec)
+        .into_iter()
+        .enumerate()
+        .filter(|(i, (_, v))| preset.map(|p| p[*i].1) != Some(*v))
+        .map(|(_, (name, v))| (name, a3(&v)))
+        .collect();
+    if skip.map(misalignment) != Some(misalignment(spec)) {
+        k.push(("misalignment_arcsec", a32(&misalignment(spec))));
     }
     k
 }
 
-/// As [`gyro_keys`] for the accelerometers.
-fn accel_keys(a: &AccelSpec, skip: Option<&AccelSpec>) -> Vec<(&'static str, Value)> {
-    let mut k = Vec::new();
-    let mut put3 = |name, v: &[f64; 3], p: Option<&[f64; 3]>| {
-        if p != Some(v) {
-            k.push((name, a3(v)));
-        }
-    };
-    put3("bias_ug", &a.bias_ug, skip.map(|p| &p.bias_ug));
-    put3("turn_on_ug", &a.turn_on_ug, skip.map(|p| &p.turn_on_ug));
-    put3(
-        "markov_sigma_ug",
-        &a.markov_sigma_ug,
-        skip.map(|p| &p.markov_sigma_ug),
-    );
-    put3(
-        "markov_tau_s",
-        &a.markov_tau_s,
-        skip.map(|p| &p.markov_tau_s),
-    );
-    put3("vrw_ugpsHz", &a.vrw_ugpshz, skip.map(|p| &p.vrw_ugpshz));
-    put3(
-        "bias_rw_ugpsh",
-        &a.bias_rw_ugpsh,
-        skip.map(|p| &p.bias_rw_ugpsh),
-    );
-    put3(
-        "scale_factor_ppm",
-        &a.scale_factor_ppm,
-        skip.map(|p| &p.scale_factor_ppm),
-    );
-    if skip.map(|p| &p.misalignment_arcsec) != Some(&a.misalignment_arcsec) {
-        k.push(("misalignment_arcsec", a32(&a.misalignment_arcsec)));
-    }
-    k
+/// The gyro three-vector keys, in file order.
+fn gyro_threes(g: &GyroSpec) -> [(&'static str, [f64; 3]); 7] {
+    [
+        ("bias_dph", g.bias_dph),
+        ("turn_on_dph", g.turn_on_dph),
+        ("markov_sigma_dph", g.markov_sigma_dph),
+        ("markov_tau_s", g.markov_tau_s),
+        ("arw_dpsh", g.arw_dpsh),
+        ("bias_rw_dphpsh", g.bias_rw_dphpsh),
+        ("scale_factor_ppm", g.scale_factor_ppm),
+    ]
+}
+
+/// The accelerometer three-vector keys, in file order.
+fn accel_threes(a: &AccelSpec) -> [(&'static str, [f64; 3]); 7] {
+    [
+        ("bias_ug", a.bias_ug),
+        ("turn_on_ug", a.turn_on_ug),
+        ("markov_sigma_ug", a.markov_sigma_ug),
+        ("markov_tau_s", a.markov_tau_s),
+        ("vrw_ugpsHz", a.vrw_ugpshz),
+        ("bias_rw_ugpsh", a.bias_rw_ugpsh),
+        ("scale_factor_ppm", a.scale_factor_ppm),
+    ]
 }
 
 /// Every section in file order. With `minimal_imu`, IMU error keys equal to the preset's
@@ -175,11 +148,21 @@ fn sections_with(sc: &Scenario, minimal_imu: bool, every_key: bool) -> Vec<Secti
     });
     out.push(Section {
         place: Place::Table(&["imu", "gyro"]),
-        keys: gyro_keys(&sc.imu.gyro, minimal_imu.then_some(&preset.gyro)),
+        keys: triad_keys(
+            &sc.imu.gyro,
+            minimal_imu.then_some(&preset.gyro),
+            gyro_threes,
+            |g| g.misalignment_arcsec,
+        ),
     });
     out.push(Section {
         place: Place::Table(&["imu", "accel"]),
-        keys: accel_keys(&sc.imu.accel, minimal_imu.then_some(&preset.accel)),
+        keys: triad_keys(
+            &sc.imu.accel,
+            minimal_imu.then_some(&preset.accel),
+            accel_threes,
+            |a| a.misalignment_arcsec,
+        ),
     });
     let t = &sc.turntable;
     let mut table = vec![

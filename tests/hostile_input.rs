@@ -2,8 +2,8 @@
 //!
 //! Every command that takes a file is given `/dev/zero`, `/dev/urandom`, a FIFO fed by an
 //! endless writer and a 100 MB file of valid-looking text. Each must end with exit status 2
-//! and one line naming the file, with a peak RSS of at most 64 MiB, measured here from the
-//! child's own rusage (`wait4`). The time is bounded by a watchdog that kills the child
+//! and one line naming the file, with a peak RSS of at most 64 MiB, measured by the
+//! `peak-rss` tool (`wait4` in a small parent of its own). The time is bounded by a watchdog that kills the child
 //! after [`TIMEOUT`] and fails the test (generous: the machine may be busy; the bounded
 //! reader ends each of these reads within milliseconds).
 
@@ -25,15 +25,6 @@ const TIMEOUT: Duration = Duration::from_secs(20);
 /// The most a command may hold at its peak, KiB (the 64 MiB).
 const MAX_RSS_KIB: i64 = 64 * 1024;
 
-/// Held by each test for its whole run: the tests run one at a time, so that no other
-/// test's work is in this process's memory when a child is forked (see [`run_measured`]).
-static ONE_TEST: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
-/// The lock of [`ONE_TEST`] (a test that failed while holding it does not stop the others).
-fn one_test() -> std::sync::MutexGuard<'static, ()> {
-    ONE_TEST.lock().unwrap_or_else(|e| e.into_inner())
-}
-
 /// What a finished child did.
 struct Outcome {
     code: i32,
@@ -42,28 +33,24 @@ struct Outcome {
     wall: Duration,
 }
 
-/// Runs sinsrot with `args` in `dir` (stdin empty, not a terminal; stdout and stderr to
-/// files), killed after `timeout`; its exit status, stderr and peak RSS from `wait4`.
+/// Runs sinsrot with `args` in `dir` (stdin empty, not a terminal; stderr to a file) under
+/// the `peak-rss` tool, killed after `timeout`; its exit status, stderr and peak RSS. Not
+/// measured from this process: a child inherits the test binary's peak across `exec`
+/// (`tests/support/peak_rss.rs`), which grows with the other tests running beside it.
 fn run_measured(dir: &Path, args: &[String], timeout: Duration) -> Outcome {
     let err_path = dir.join(format!("stderr-{}.txt", std::process::id()));
-    let mut command = Command::new(sinsrot_bin());
+    let mut command = Command::new(env!("CARGO_BIN_EXE_peak-rss"));
     command
+        .arg(sinsrot_bin())
         .args(args)
         .current_dir(dir)
         .stdin(Stdio::null())
-        .stdout(Stdio::null())
+        .stdout(Stdio::piped())
         .stderr(std::fs::File::create(&err_path).expect("stderr file"));
-    // A `pre_exec` hook makes std fork rather than vfork: a vfork child runs on this test
-    // process's memory until its exec, and its reported peak would be this process's own
-    // high-water mark. A forked child starts from this process's current RSS (a few MiB,
-    // the tests running one at a time), which its peak then includes: an upper bound.
-    // SAFETY: the hook calls nothing (async-signal-safe).
-    unsafe {
-        use std::os::unix::process::CommandExt;
-        command.pre_exec(|| Ok(()));
-    }
-    let child = command.spawn().expect("run sinsrot");
-    let pid = child.id() as libc::pid_t;
+    // A group of its own, so that the watchdog kills sinsrot with the tool.
+    std::os::unix::process::CommandExt::process_group(&mut command, 0);
+    let child = command.spawn().expect("run peak-rss");
+    let pgid = child.id() as libc::pid_t;
     let done = Arc::new(AtomicBool::new(false));
     let killed = Arc::new(AtomicBool::new(false));
     {
@@ -78,38 +65,27 @@ fn run_measured(dir: &Path, args: &[String], timeout: Duration) -> Outcome {
             }
             if !done.load(Ordering::SeqCst) {
                 killed.store(true, Ordering::SeqCst);
-                // SAFETY: kill(2) on the child's pid, which is not reaped until wait4 below
-                // returns (so the pid cannot have been reused).
-                unsafe { libc::kill(pid, libc::SIGKILL) };
+                // SAFETY: kill(2) on the group led by our child, which is not reaped until
+                // wait_with_output below returns (so the id cannot have been reused).
+                unsafe { libc::kill(-pgid, libc::SIGKILL) };
             }
         });
     }
     let start = Instant::now();
-    let mut status = 0;
-    // SAFETY: an all-zero rusage is a valid value of the plain C struct.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    // SAFETY: wait4 writes the status and the rusage of our own child into our locals.
-    let r = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
+    let out = child.wait_with_output().expect("wait for peak-rss");
     done.store(true, Ordering::SeqCst);
     let wall = start.elapsed();
-    assert_eq!(r, pid, "wait4 failed");
-    // The child is reaped; the std handle must not wait for it again.
-    std::mem::forget(child);
     let stderr = std::fs::read_to_string(&err_path).unwrap_or_default();
     assert!(
         !killed.load(Ordering::SeqCst),
         "sinsrot {args:?} did not end within {TIMEOUT:?}; stderr: {stderr}"
     );
-    let code = if libc::WIFEXITED(status) {
-        libc::WEXITSTATUS(status)
-    } else {
-        -1
-    };
+    let text = String::from_utf8_lossy(&out.stdout);
+    let (kib, code) = text.trim().split_once(' ').expect("peak-rss: `KIB STATUS`");
     Outcome {
-        code,
+        code: code.parse().expect("a status"),
         stderr,
-        // Linux reports ru_maxrss in KiB.
-        max_rss_kib: usage.ru_maxrss,
+        max_rss_kib: kib.parse().expect("a peak in KiB"),
         wall,
     }
 }
@@ -287,7 +263,6 @@ fn with_file(args: &[&str], file: &Path) -> Vec<String> {
 /// names the limit, and the command holds nothing.
 #[test]
 fn devices_are_refused_by_every_command() {
-    let _one = one_test();
     let d = scratch_dir("hostile_devices");
     for dev in ["/dev/zero", "/dev/urandom"] {
         for (args, _) in commands() {
@@ -313,7 +288,6 @@ fn devices_are_refused_by_every_command() {
 /// 32 MiB for an MCAP log from a pipe), with the limit and `--max-input-mib` named.
 #[test]
 fn an_endless_fifo_is_cut_at_the_cap_by_every_command() {
-    let _one = one_test();
     let d = scratch_dir("hostile_fifo");
     for (k, (args, text)) in commands().into_iter().enumerate() {
         let fifo = d.join(format!("endless-{k}"));
@@ -336,7 +310,6 @@ fn an_endless_fifo_is_cut_at_the_cap_by_every_command() {
 /// by its first bytes, which are not the MCAP magic), without being read.
 #[test]
 fn a_100_mb_file_is_refused_by_every_command() {
-    let _one = one_test();
     let d = scratch_dir("hostile_big");
     let toml = d.join("big.toml");
     let (h, l) = Text::Toml.content();
@@ -362,7 +335,6 @@ fn a_100_mb_file_is_refused_by_every_command() {
 /// a 100 MB file is refused the same way.
 #[test]
 fn resume_rows_are_read_bounded() {
-    let _one = one_test();
     let d = scratch_dir("hostile_resume");
     let sweep = [
         "sweep",
@@ -403,7 +375,6 @@ fn resume_rows_are_read_bounded() {
 /// A scenario through process substitution is read like the file: the same summary.
 #[test]
 fn a_scenario_through_process_substitution_gives_the_files_summary() {
-    let _one = one_test();
     let d = scratch_dir("hostile_pipe");
     let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/static.toml");
     let bin = sinsrot_bin();
@@ -444,7 +415,6 @@ fn a_scenario_through_process_substitution_gives_the_files_summary() {
 /// prints plain progress lines to a stderr that is not a terminal.
 #[test]
 fn a_big_sweep_is_announced_and_needs_yes() {
-    let _one = one_test();
     let d = scratch_dir("hostile_big_sweep");
     let gyro: Vec<String> = (1..=2000)
         .map(|i| format!("{}", i as f64 / 1000.0))

@@ -1,6 +1,6 @@
-//! `peak-rss COMMAND [ARGS]...`: runs COMMAND to its end (its stdout and stderr discarded)
-//! and prints its peak resident memory and exit status on stdout, as `KIB STATUS`
-//! (`ru_maxrss` from `wait4`, KiB on Linux; STATUS −1 if a signal ended it).
+//! `peak-rss COMMAND [ARGS]...`: runs COMMAND to its end (its stdout discarded, its stderr
+//! this tool's own) and prints its peak resident memory and exit status on stdout, as
+//! `KIB STATUS` (`ru_maxrss` from `wait4`, KiB on Linux; STATUS −1 if a signal ended it).
 //!
 //! Why a process of its own: Linux carries a process's peak RSS across `exec` from the
 //! address space it had before (exec records the old one's high-water mark), and a child
@@ -23,7 +23,6 @@ fn main() {
     let child = match Command::new(&program)
         .args(args)
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
         .spawn()
     {
         Ok(child) => child,

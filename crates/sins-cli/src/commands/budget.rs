@@ -154,45 +154,12 @@ fn rows(b: &Budget) -> (Vec<String>, Vec<Vec<String>>) {
     (head, out)
 }
 
-/// The terminal table.
+/// The terminal table: text columns left-aligned, numbers right-aligned, a rule before the
+/// totals.
 fn text(b: &Budget) -> String {
     let (head, rows) = rows(b);
-    let n = head.len();
-    let w: Vec<usize> = (0..n)
-        .map(|c| {
-            rows.iter()
-                .map(|r| r[c].chars().count())
-                .chain([head[c].chars().count()])
-                .max()
-                .unwrap_or(0)
-        })
-        .collect();
-    let mut s = String::new();
-    let line = |s: &mut String, r: &[String]| {
-        for c in 0..n {
-            let pad = w[c] - r[c].chars().count();
-            if c < 3 {
-                let _ = write!(s, "{}{}  ", r[c], " ".repeat(pad));
-            } else {
-                let _ = write!(s, "{}{}  ", " ".repeat(pad), r[c]);
-            }
-        }
-        let t = s.trim_end().len();
-        s.truncate(t);
-        s.push('\n');
-    };
-    line(&mut s, &head);
-    s.push_str(&"-".repeat(w.iter().sum::<usize>() + 2 * (n - 1)));
-    s.push('\n');
-    let split = rows.len() - 2;
-    for (i, r) in rows.iter().enumerate() {
-        if i == split {
-            s.push_str(&"-".repeat(w.iter().sum::<usize>() + 2 * (n - 1)));
-            s.push('\n');
-        }
-        line(&mut s, r);
-    }
-    s
+    let totals = rows.len() - 2;
+    crate::output::aligned(&head, &rows, |c| c < 3, Some(totals))
 }
 
 /// budget.md.

@@ -104,31 +104,8 @@ const HEAD: [&str; 4] = [
 
 /// The terminal table.
 fn text(t: &Tolerances) -> String {
-    let rows = rows(t);
-    let w: Vec<usize> = (0..4)
-        .map(|c| {
-            rows.iter()
-                .map(|r| r[c].chars().count())
-                .chain([HEAD[c].chars().count()])
-                .max()
-                .unwrap_or(0)
-        })
-        .collect();
     let mut s = format!("budget: {} ≤ {}\n", t.budget.key, t.budget.limit);
-    let line = |s: &mut String, r: [&str; 4]| {
-        let _ = write!(s, "{:<w0$}", r[0], w0 = w[0]);
-        for c in 1..4 {
-            let pad = w[c] - r[c].chars().count();
-            let _ = write!(s, "  {}{}", " ".repeat(pad), r[c]);
-        }
-        s.push('\n');
-    };
-    line(&mut s, HEAD);
-    s.push_str(&"-".repeat(w.iter().sum::<usize>() + 6));
-    s.push('\n');
-    for r in &rows {
-        line(&mut s, [&r[0], &r[1], &r[2], &r[3]]);
-    }
+    s.push_str(&crate::output::aligned(&HEAD, &rows(t), |c| c == 0, None));
     s
 }
 

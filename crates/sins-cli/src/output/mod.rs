@@ -14,7 +14,7 @@ use std::path::Path;
 pub use sins_mcap::{tmp_path, AtomicFile, WritebackFile, WRITEBACK_BYTES};
 
 pub mod tables;
-pub use tables::{csv, json_text, row_from_json, row_json};
+pub use tables::{aligned, csv, json_text, row_from_json, row_json};
 
 /// Writes `bytes` to `path` through an [`AtomicFile`].
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {

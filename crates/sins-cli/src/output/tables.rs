@@ -1,4 +1,5 @@
-//! The summary tables of runs: a row as CSV and as JSON, and back from JSON (`--resume`).
+//! The summary tables of runs: a row as CSV and as JSON, and back from JSON (`--resume`);
+//! and the aligned text tables the commands print.
 
 use serde_json::{Map, Value};
 use sins_core::row::{Cell, Row};
@@ -60,6 +61,48 @@ pub fn csv(rows: &[Row]) -> String {
     // into_inner only flushes into the Vec; the fields were UTF-8 and CSV adds only ASCII.
     let bytes = w.into_inner().unwrap_or_default();
     String::from_utf8(bytes).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
+}
+
+/// An aligned text table for the terminal: `head`, a rule of dashes, then `rows`, with a
+/// second rule before row `rule_before` if given. Columns are two spaces apart, left-aligned
+/// where `left(column)` says so and right-aligned elsewhere, widths in chars ("°" is two
+/// bytes); no line ends in spaces.
+pub fn aligned<S: AsRef<str>, R: AsRef<[String]>>(
+    head: &[S],
+    rows: &[R],
+    left: impl Fn(usize) -> bool,
+    rule_before: Option<usize>,
+) -> String {
+    let mut width: Vec<usize> = head.iter().map(|h| h.as_ref().chars().count()).collect();
+    for r in rows {
+        for (w, c) in width.iter_mut().zip(r.as_ref()) {
+            *w = (*w).max(c.chars().count());
+        }
+    }
+    let mut s = String::new();
+    let line = |s: &mut String, cells: &mut dyn Iterator<Item = &str>| {
+        for (c, (cell, w)) in cells.zip(&width).enumerate() {
+            let pad = " ".repeat(w - cell.chars().count());
+            let sep = if c == 0 { "" } else { "  " };
+            if left(c) {
+                s.push_str(&format!("{sep}{cell}{pad}"));
+            } else {
+                s.push_str(&format!("{sep}{pad}{cell}"));
+            }
+        }
+        s.truncate(s.trim_end().len());
+        s.push('\n');
+    };
+    let rule = "-".repeat(width.iter().sum::<usize>() + 2 * width.len().saturating_sub(1)) + "\n";
+    line(&mut s, &mut head.iter().map(AsRef::as_ref));
+    s.push_str(&rule);
+    for (i, r) in rows.iter().enumerate() {
+        if rule_before == Some(i) {
+            s.push_str(&rule);
+        }
+        line(&mut s, &mut r.as_ref().iter().map(String::as_str));
+    }
+    s
 }
 
 /// Pretty JSON text with a trailing newline.

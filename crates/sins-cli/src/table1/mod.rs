@@ -279,74 +279,18 @@ pub fn table1_text(ours: &[Table1Row]) -> String {
             ]
         })
         .collect();
-    // Widths in chars, not bytes: "°" is two bytes.
-    let mut width = HEAD.map(|h| h.chars().count());
-    for row in &rows {
-        for (w, cell) in width.iter_mut().zip(row) {
-            *w = (*w).max(cell.chars().count());
-        }
-    }
-    let line = |cells: &[&str]| -> String {
-        let mut l = String::new();
-        for (c, (cell, w)) in cells.iter().zip(width).enumerate() {
-            let pad = " ".repeat(w - cell.chars().count());
-            if c == 0 {
-                let _ = write!(l, "{cell}{pad}");
-            } else {
-                let _ = write!(l, "  {pad}{cell}");
-            }
-        }
-        l.push('\n');
-        l
-    };
-    let mut s = line(&HEAD);
-    let total: usize = width.iter().sum::<usize>() + 2 * (width.len() - 1);
-    s.push_str(&"-".repeat(total));
-    s.push('\n');
-    for row in &rows {
-        s.push_str(&line(&row.each_ref().map(String::as_str)));
-    }
-    s
+    crate::output::aligned(&HEAD, &rows, |c| c == 0, None)
 }
 
 /// An aligned text table: the first column left-aligned, the others right-aligned, except the
 /// last when it is text (left-aligned too); widths in chars ("°" is two bytes).
 fn aligned(head: &[String], rows: &[Vec<String>]) -> String {
     let n = head.len();
-    let mut width: Vec<usize> = head.iter().map(|h| h.chars().count()).collect();
-    for r in rows {
-        for (w, c) in width.iter_mut().zip(r) {
-            *w = (*w).max(c.chars().count());
-        }
-    }
     let text_last = rows.iter().any(|r| {
         r.last()
             .is_some_and(|c| c.parse::<f64>().is_err() && !c.is_empty())
     });
-    let line = |cells: &[String]| {
-        let mut l = String::new();
-        for (c, (cell, w)) in cells.iter().zip(&width).enumerate() {
-            let pad = " ".repeat(w - cell.chars().count());
-            if c == 0 {
-                let _ = write!(l, "{cell}{pad}");
-            } else if c == n - 1 && text_last {
-                let _ = write!(l, "  {cell}{pad}");
-            } else {
-                let _ = write!(l, "  {pad}{cell}");
-            }
-        }
-        l.truncate(l.trim_end().len());
-        l.push('\n');
-        l
-    };
-    let mut s = line(head);
-    let total: usize = width.iter().sum::<usize>() + 2 * (n.saturating_sub(1));
-    s.push_str(&"-".repeat(total));
-    s.push('\n');
-    for r in rows {
-        s.push_str(&line(r));
-    }
-    s
+    crate::output::aligned(head, rows, |c| c == 0 || (c + 1 == n && text_last), None)
 }
 
 #[cfg(test)]

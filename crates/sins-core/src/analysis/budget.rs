@@ -1294,83 +1294,56 @@ impl Budget {
     /// `share_…`, `sim_max_…`, `sim_at_…`; then `agrees` (`yes`, `no`, or empty).
     pub fn table(&self) -> Vec<Vec<(String, Field)>> {
         let names = field_names();
-        let nan = [f64::NAN; N_QUANTITIES];
-        let mut out = Vec::with_capacity(self.rows.len() + 2);
-        let mut one = |label: &str,
-                       key: &str,
-                       value: &str,
-                       kind: &str,
-                       max: &[f64; N_QUANTITIES],
-                       at: &[f64; N_QUANTITIES],
-                       share: &[f64; N_QUANTITIES],
-                       sim_max: &[f64; N_QUANTITIES],
-                       sim_at: &[f64; N_QUANTITIES],
-                       agrees: &str| {
-            let mut r: Vec<(String, Field)> = vec![
-                ("source".into(), Field::Text(label.into())),
-                ("key".into(), Field::Text(key.into())),
-                ("value".into(), Field::Text(value.into())),
-                ("kind".into(), Field::Text(kind.into())),
-            ];
-            for (prefix, v) in [
-                ("max", max),
-                ("at", at),
-                ("share", share),
-                ("sim_max", sim_max),
-                ("sim_at", sim_at),
-            ] {
-                for (n, x) in names.iter().zip(v) {
-                    r.push((format!("{prefix}_{n}"), Field::Number(*x)));
-                }
-            }
-            r.push(("agrees".into(), Field::Text(agrees.into())));
-            out.push(r);
-        };
-        for row in &self.rows {
-            let e = &row.entry;
-            one(
-                &e.label,
-                &e.key,
-                &e.value,
-                e.kind.name(),
-                &row.max,
-                &row.at,
-                &row.share,
-                row.sim_max.as_ref().unwrap_or(&nan),
-                row.sim_at.as_ref().unwrap_or(&nan),
-                match row.agrees {
+        let (nan, ones) = ([f64::NAN; N_QUANTITIES], [1.0; N_QUANTITIES]);
+        // Per row: source, key, value, kind and agrees; then max, at, share, sim_max, sim_at.
+        type Cells<'a> = ([&'a str; 5], [&'a [f64; N_QUANTITIES]; 5]);
+        let mut rows: Vec<Cells> = self
+            .rows
+            .iter()
+            .map(|r| {
+                let e = &r.entry;
+                let agrees = match r.agrees {
                     Some(true) => "yes",
                     Some(false) => "no",
                     None => "",
-                },
-            );
+                };
+                let sim_max = r.sim_max.as_ref().unwrap_or(&nan);
+                let sim_at = r.sim_at.as_ref().unwrap_or(&nan);
+                (
+                    [&e.label, &e.key, &e.value, e.kind.name(), agrees],
+                    [&r.max, &r.at, &r.share, sim_max, sim_at],
+                )
+            })
+            .collect();
+        for (label, kind, t) in [
+            ("total (sum of means)", "total_mean", &self.total_mean),
+            ("total (RSS of 1σ)", "total_sigma", &self.total_sigma),
+        ] {
+            rows.push((
+                [label, "—", "", kind, ""],
+                [&t.max_abs, &t.at, &ones, &nan, &nan],
+            ));
         }
-        let ones = [1.0; N_QUANTITIES];
-        one(
-            "total (sum of means)",
-            "—",
-            "",
-            "total_mean",
-            &self.total_mean.max_abs,
-            &self.total_mean.at,
-            &ones,
-            &nan,
-            &nan,
-            "",
-        );
-        one(
-            "total (RSS of 1σ)",
-            "—",
-            "",
-            "total_sigma",
-            &self.total_sigma.max_abs,
-            &self.total_sigma.at,
-            &ones,
-            &nan,
-            &nan,
-            "",
-        );
-        out
+        let text = |k: &str, t: &str| (k.to_string(), Field::Text(t.into()));
+        rows.into_iter()
+            .map(|(words, numbers)| {
+                let mut r: Vec<(String, Field)> = ["source", "key", "value", "kind"]
+                    .iter()
+                    .zip(words)
+                    .map(|(k, t)| text(k, t))
+                    .collect();
+                for (prefix, v) in ["max", "at", "share", "sim_max", "sim_at"]
+                    .iter()
+                    .zip(numbers)
+                {
+                    for (n, x) in names.iter().zip(v) {
+                        r.push((format!("{prefix}_{n}"), Field::Number(*x)));
+                    }
+                }
+                r.push(text("agrees", words[4]));
+                r
+            })
+            .collect()
     }
 }
 

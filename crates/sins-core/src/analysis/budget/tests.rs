@@ -204,3 +204,82 @@ fn every_source_has_its_row_and_its_own_simulation() {
         assert_eq!(format!("{c:?}"), format!("{base:?}"), "{label}");
     }
 }
+
+/// Budget::table's rows: each source's label, key, value and kind, its max, at, share,
+/// sim_max and sim_at per quantity (NaN where not simulated) and whether it agrees; then
+/// the two totals, with shares of 1.
+#[test]
+fn the_table_rows_are_the_sources_then_the_totals() {
+    let cfg = every_source();
+    let mut b = analyse(
+        &cfg,
+        30.0,
+        8,
+        None,
+        &|n, f| (0..n).map(f).collect(),
+        &|| false,
+    )
+    .unwrap();
+    b.rows[0].sim_max = Some([2.0; N_QUANTITIES]);
+    b.rows[0].sim_at = Some([3.0; N_QUANTITIES]);
+    b.rows[0].agrees = Some(true);
+    b.rows[1].agrees = Some(false);
+    let t = b.table();
+    assert_eq!(t.len(), b.rows.len() + 2);
+    let names = field_names();
+    for (i, r) in t.iter().enumerate() {
+        let keys: Vec<&str> = r.iter().map(|(k, _)| k.as_str()).collect();
+        assert_eq!(keys.len(), 4 + 5 * N_QUANTITIES + 1);
+        assert_eq!(keys[..4], ["source", "key", "value", "kind"]);
+        assert_eq!(keys[4], format!("max_{}", names[0]));
+        assert_eq!(keys[4 + 4 * N_QUANTITIES], format!("sim_at_{}", names[0]));
+        assert_eq!(keys[4 + 5 * N_QUANTITIES], "agrees");
+        let number = |k: usize| match r[k].1 {
+            Field::Number(x) => x,
+            Field::Text(_) => panic!("{}: not a number", r[k].0),
+        };
+        let text = |k: usize| match &r[k].1 {
+            Field::Text(t) => t.clone(),
+            Field::Number(_) => panic!("{}: not text", r[k].0),
+        };
+        let Some(row) = b.rows.get(i) else {
+            let (label, kind) = [
+                ("total (sum of means)", "total_mean"),
+                ("total (RSS of 1σ)", "total_sigma"),
+            ][i - b.rows.len()];
+            let total = [&b.total_mean, &b.total_sigma][i - b.rows.len()];
+            assert_eq!([text(0), text(1), text(2), text(3)], [label, "—", "", kind]);
+            assert_eq!(number(4 + 8).to_bits(), total.max_abs[8].to_bits());
+            assert_eq!(
+                number(4 + N_QUANTITIES + 8).to_bits(),
+                total.at[8].to_bits()
+            );
+            assert_eq!(number(4 + 2 * N_QUANTITIES + 8), 1.0);
+            assert!(number(4 + 3 * N_QUANTITIES).is_nan());
+            assert_eq!(text(4 + 5 * N_QUANTITIES), "");
+            continue;
+        };
+        let e = &row.entry;
+        assert_eq!(
+            [text(0), text(1), text(2), text(3)],
+            [&*e.label, &*e.key, &*e.value, e.kind.name()]
+        );
+        for q in 0..N_QUANTITIES {
+            assert_eq!(number(4 + q).to_bits(), row.max[q].to_bits());
+            assert_eq!(number(4 + N_QUANTITIES + q).to_bits(), row.at[q].to_bits());
+            assert_eq!(
+                number(4 + 2 * N_QUANTITIES + q).to_bits(),
+                row.share[q].to_bits()
+            );
+            let sim = [row.sim_max, row.sim_at].map(|v| v.map_or(f64::NAN, |v| v[q]));
+            assert_eq!(number(4 + 3 * N_QUANTITIES + q).to_bits(), sim[0].to_bits());
+            assert_eq!(number(4 + 4 * N_QUANTITIES + q).to_bits(), sim[1].to_bits());
+        }
+        let agrees = ["", "yes", "no"][match row.agrees {
+            None => 0,
+            Some(true) => 1,
+            Some(false) => 2,
+        }];
+        assert_eq!(text(4 + 5 * N_QUANTITIES), agrees);
+    }
+}

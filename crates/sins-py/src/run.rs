@@ -8,10 +8,11 @@ use pyo3::exceptions::{PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sins_core::analytic::{Prediction, PredictionSample};
+use sins_core::frames::{Vec3, N};
 use sins_core::row::{prediction_cells, Row};
 use sins_core::scenario::Scenario;
 use sins_core::N_QUANTITIES;
-use sins_core::{log_decimation, Sample, SimConfig};
+use sins_core::{log_decimation, Euler, Position, Sample, SimConfig};
 use sins_core::{predict as core_predict, run_until, run_with_prediction};
 use std::ffi::CString;
 
@@ -55,6 +56,22 @@ pub fn series_names() -> Vec<String> {
 /// Number of series columns.
 const N_COLUMNS: usize = 1 + N_QUANTITIES + 2 * 9 + 6;
 
+/// Position (°, m), attitude (°) and velocity (m/s) as the truth and nav columns hold them.
+fn pose(pos: &Position, euler: &Euler, v_n: &Vec3<N>) -> [f64; 9] {
+    let e = euler.normalized();
+    [
+        pos.lat * TO_DEG,
+        pos.lon * TO_DEG,
+        pos.height,
+        e.roll * TO_DEG,
+        e.pitch * TO_DEG,
+        e.heading * TO_DEG,
+        v_n.x(),
+        v_n.y(),
+        v_n.z(),
+    ]
+}
+
 /// The logged samples of a run, one vector per column (order of [`series_names`]).
 struct Columns {
     cols: Vec<Vec<f64>>,
@@ -69,36 +86,12 @@ impl Columns {
 
     fn push(&mut self, s: &Sample) {
         let t = &s.truth;
-        let te = t.euler.normalized();
-        let ne = s.nav_euler.normalized();
         let mut row = [0.0; N_COLUMNS];
         row[0] = s.errors.t;
         row[1..=N_QUANTITIES].copy_from_slice(&s.errors.values);
         let base = 1 + N_QUANTITIES;
-        let truth = [
-            t.pos.lat * TO_DEG,
-            t.pos.lon * TO_DEG,
-            t.pos.height,
-            te.roll * TO_DEG,
-            te.pitch * TO_DEG,
-            te.heading * TO_DEG,
-            t.v_n.x(),
-            t.v_n.y(),
-            t.v_n.z(),
-        ];
-        let nav = [
-            s.nav_pos.lat * TO_DEG,
-            s.nav_pos.lon * TO_DEG,
-            s.nav_pos.height,
-            ne.roll * TO_DEG,
-            ne.pitch * TO_DEG,
-            ne.heading * TO_DEG,
-            s.nav_v_n.x(),
-            s.nav_v_n.y(),
-            s.nav_v_n.z(),
-        ];
-        row[base..base + 9].copy_from_slice(&truth);
-        row[base + 9..base + 18].copy_from_slice(&nav);
+        row[base..base + 9].copy_from_slice(&pose(&t.pos, &t.euler, &t.v_n));
+        row[base + 9..base + 18].copy_from_slice(&pose(&s.nav_pos, &s.nav_euler, &s.nav_v_n));
         row[base + 18] = s.table_angle_rad * TO_DEG;
         row[base + 19] = s.table_rate_rps * TO_DEG;
         row[base + 20] = s.encoder_rad * TO_DEG;

@@ -100,7 +100,7 @@ pub struct BudgetArgs {
     pub runs: usize,
     /// The quantity to sort by and chart (roll, pitch, heading, lat, lon, north, east, up,
     /// horiz, vel_east, vel_north, vel_up).
-    #[arg(long, value_name = "QUANTITY", default_value = "horiz", value_parser = sort_quantity)]
+    #[arg(long, value_name = "QUANTITY", default_value = "horiz", value_parser = sins_core::budget::parse_quantity)]
     pub sort: usize,
     /// Worker threads of `--verify` (default: all cores).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=i64::from(MAX_JOBS)))]
@@ -116,11 +116,6 @@ pub struct BudgetArgs {
     /// Overwrite a non-empty output directory.
     #[arg(long)]
     pub force: bool,
-}
-
-/// A `--sort` value.
-fn sort_quantity(s: &str) -> Result<usize, String> {
-    sins_core::budget::parse_quantity(s)
 }
 
 /// A `--runs` value.
@@ -151,7 +146,7 @@ pub struct ToleranceArgs {
     pub scenario: String,
     /// The budget: `<q>_err_<unit>=MAX` bounds the largest |error| over the run that the
     /// residual adds, `final_<q>_err_<unit>=MAX` the one at the end (e.g. heading_err_deg=0.05).
-    #[arg(long, value_name = "KEY=MAX", value_parser = budget)]
+    #[arg(long, value_name = "KEY=MAX", value_parser = sins_core::tolerance::Budget::parse)]
     pub budget: sins_core::tolerance::Budget,
     /// Override a scenario key (value as a TOML literal).
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = key_value)]
@@ -172,11 +167,6 @@ pub struct ToleranceArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=i64::from(MAX_JOBS)))]
     pub jobs: Option<u16>,
-}
-
-/// A `--budget` value.
-fn budget(s: &str) -> Result<sins_core::tolerance::Budget, String> {
-    sins_core::tolerance::Budget::parse(s)
 }
 
 /// Options shared by the commands that write MCAP logs.

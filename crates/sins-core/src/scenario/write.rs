@@ -42,12 +42,15 @@ fn a32(x: &[[f64; 2]; 3]) -> Value {
     )
 }
 
+/// A triad's three-vector error keys and their values, in file order.
+type Threes = [(&'static str, [f64; 3]); 7];
+
 /// The keys of a triad's IMU errors, `spec`'s: its three-vectors (`threes`) in file order,
 /// then its misalignment; with `skip` = the preset's values, keys equal to them are left out.
 fn triad_keys<T>(
     spec: &T,
     skip: Option<&T>,
-    threes: fn(&T) -> [(&'static str, [f64; 3]); 7],
+    threes: fn(&T) -> Threes,
     misalignment: fn(&T) -> [[f64; 2]; 3],
 ) -> Vec<(&'static str, Value)> {
     let preset = skip.map(threes);
@@ -64,7 +67,7 @@ fn triad_keys<T>(
 }
 
 /// The gyro three-vector keys, in file order.
-fn gyro_threes(g: &GyroSpec) -> [(&'static str, [f64; 3]); 7] {
+fn gyro_threes(g: &GyroSpec) -> Threes {
     [
         ("bias_dph", g.bias_dph),
         ("turn_on_dph", g.turn_on_dph),
@@ -77,7 +80,7 @@ fn gyro_threes(g: &GyroSpec) -> [(&'static str, [f64; 3]); 7] {
 }
 
 /// The accelerometer three-vector keys, in file order.
-fn accel_threes(a: &AccelSpec) -> [(&'static str, [f64; 3]); 7] {
+fn accel_threes(a: &AccelSpec) -> Threes {
     [
         ("bias_ug", a.bias_ug),
         ("turn_on_ug", a.turn_on_ug),

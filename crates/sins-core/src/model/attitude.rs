@@ -12,7 +12,7 @@
 #[cfg(test)]
 use crate::model::frames::{Frame, Quat};
 use crate::model::frames::{Rot, Vec3, B, N};
-use crate::model::math::{asin, atan2, sin_cos, sqrt, wrap_pi, AtanNear, PI};
+use crate::model::math::{asin, atan2, sin_cos, sqrt, wrap_pi, Near, PI};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 /// Active rotation about x by `a` radians.
@@ -48,23 +48,23 @@ pub struct Euler {
 }
 
 /// Euler angles of an attitude that moves in small steps, as [`Euler::from_c_b_n`] gives
-/// them but with roll and heading from an [`AtanNear`] each (pitch keeps the library's
+/// them but with roll and heading from a [`Near`] each (pitch keeps the library's
 /// `asin`, a quarter of an `atan2`): within 3.3 EPS of the exact angles of the entries,
 /// against the library's ulp, and the library's own bits at each re-anchoring. A run
 /// evaluates its navigated attitude at every IMU sample, where the two library `atan2` were
 /// the largest cost of the error evaluation.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct EulerNear {
-    roll: AtanNear,
-    heading: AtanNear,
+    roll: Near,
+    heading: Near,
 }
 
 impl EulerNear {
     /// Trackers with no anchor yet: the first angles are the library's.
     pub const fn new() -> Self {
         Self {
-            roll: AtanNear::new(),
-            heading: AtanNear::new(),
+            roll: Near::new(),
+            heading: Near::new(),
         }
     }
 
@@ -290,7 +290,7 @@ pub fn quat_from_half_rotvec(h: &Vector3<f64>) -> UnitQuaternion<f64> {
 
 /// (sin|h|/|h|, cos|h|) from |h|² by the library's sine and cosine: out of line and cold, so
 /// that the strapdown update, which inlines [`quat_from_half_rotvec`], does not spill its live
-/// values on the common path for this call (see [`crate::model::earth::LatTrig`]).
+/// values on the common path for this call (as [`Near`]'s anchoring).
 #[cold]
 #[inline(never)]
 fn half_angle_trig(n2: f64) -> (f64, f64) {
@@ -334,7 +334,7 @@ mod tests {
 
     /// [`EulerNear`] follows an attitude that turns as a vehicle's does (heading through
     /// north and south, roll through ±π/2, steps up to 3 mrad a sample) within the bounds of
-    /// [`AtanNear`] of [`Euler::from_c_b_n`], and starts on its bits. Roll: 3.3 EPS (the
+    /// [`Near::atan2`] of [`Euler::from_c_b_n`], and starts on its bits. Roll: 3.3 EPS (the
     /// tracker's error) + 2 EPS (the library's ulp at |θ| ≤ π) = 5.3 EPS. Heading: the same,
     /// plus the rounding of the shift into [0, 2π) on each side, ulp(2π)/2 = 2 EPS each, so
     /// 9.3 EPS, compared modulo 2π (at north one side may land just below 2π and the other
@@ -368,7 +368,8 @@ mod tests {
             assert!((0.0..2.0 * PI).contains(&got.heading));
             worst = worst.max(d_roll).max(d_heading);
         }
-        assert!(worst > 0.0, "the series was never used");
+        // The series differs from the library somewhere; `reference-math` is the library.
+        assert_eq!(worst > 0.0, !cfg!(feature = "reference-math"), "{worst:e}");
     }
 
     #[test]

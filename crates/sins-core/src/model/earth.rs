@@ -5,7 +5,7 @@
 //! sensors navigate back onto the truth; it is not a model of the real gravity field.
 
 use crate::model::frames::{Vec3, N};
-use crate::model::math::{sin_cos, sqrt};
+use crate::model::math::{sin_cos, sqrt, Near};
 
 /// WGS-84 semi-major axis a, m.
 pub const A_M: f64 = 6_378_137.0;
@@ -68,7 +68,16 @@ impl EarthState {
         Self::with_sin_cos(pos, v_n, s, c)
     }
 
-    /// As [`EarthState::new`] with sin L and cos L already known (see `LatTrig`).
+    /// As [`EarthState::new`] with the latitude's sine and cosine from `lat`, which follows
+    /// the latitudes of one caller (navigation and truth evaluate the Earth several times
+    /// per IMU interval at latitudes within 1e-6 rad of each other).
+    #[inline]
+    pub(crate) fn near(pos: &Position, v_n: &Vec3<N>, lat: &mut Near) -> Self {
+        let (s, c) = lat.sin_cos(pos.lat);
+        Self::with_sin_cos(pos, v_n, s, c)
+    }
+
+    /// As [`EarthState::new`] with sin L and cos L already known.
     #[inline]
     pub fn with_sin_cos(pos: &Position, v_n: &Vec3<N>, s: f64, c: f64) -> Self {
         // Evaluated several times per IMU interval: four divisions and one square root.
@@ -116,63 +125,6 @@ impl EarthState {
             v_n.x() * self.inv_lon_radius,
             v_n.z(),
         )
-    }
-}
-
-/// sin L and cos L for latitudes that change little from call to call.
-///
-/// Navigation and truth evaluate the Earth several times per IMU interval at latitudes that
-/// differ by less than 1e-6 rad; a full sine and cosine each time dominated the run time.
-/// From a reference L₀ the values follow by the addition theorem with the Taylor series of
-/// sin d and cos d, d = L − L₀; for |d| ≤ 1e-3 the first neglected terms (d⁷/5040, d⁶/720) are
-/// below 2e-22, far under one ulp, so the result is as exact as a direct evaluation. A farther
-/// latitude becomes the new reference.
-#[derive(Clone, Copy, Debug)]
-pub struct LatTrig {
-    lat0: f64,
-    s0: f64,
-    c0: f64,
-}
-
-impl LatTrig {
-    /// Largest |L − L₀| served by the series, rad.
-    const MAX_STEP: f64 = 1e-3;
-
-    /// A reference at latitude `lat` (rad).
-    pub fn new(lat: f64) -> Self {
-        let (s0, c0) = sin_cos(lat);
-        Self { lat0: lat, s0, c0 }
-    }
-
-    /// A new reference at `lat`, and its (sin L, cos L). Out of line and cold: the library's
-    /// sine clobbers every vector register, and a caller that inlines [`Self::sin_cos`] should
-    /// not spill its live values on the common path for it (the register allocator places the
-    /// spill code by the branch weights, which `#[cold]` sets).
-    #[cold]
-    #[inline(never)]
-    fn rebase(&mut self, lat: f64) -> (f64, f64) {
-        *self = Self::new(lat);
-        (self.s0, self.c0)
-    }
-
-    /// (sin L, cos L).
-    #[inline]
-    pub fn sin_cos(&mut self, lat: f64) -> (f64, f64) {
-        let d = lat - self.lat0;
-        if d.abs() > Self::MAX_STEP {
-            return self.rebase(lat);
-        }
-        let d2 = d * d;
-        let sd = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0)));
-        let cd = 1.0 - d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0)));
-        (self.s0 * cd + self.c0 * sd, self.c0 * cd - self.s0 * sd)
-    }
-
-    /// The Earth quantities at `pos` and `v_n`, using this reference for the latitude's trig.
-    #[inline]
-    pub fn earth(&mut self, pos: &Position, v_n: &Vec3<N>) -> EarthState {
-        let (s, c) = self.sin_cos(pos.lat);
-        EarthState::with_sin_cos(pos, v_n, s, c)
     }
 }
 
@@ -236,21 +188,6 @@ mod tests {
         );
         assert!((st.r_n - A_M).abs() < 1e-6);
         assert!((st.r_m - A_M * (1.0 - E2)).abs() < 1e-6);
-    }
-
-    #[test]
-    fn lat_trig_matches_direct_evaluation() {
-        // Within the series' range the result is the correctly rounded value to a few ulps.
-        let mut t = LatTrig::new(0.35);
-        for k in 0..200 {
-            let lat = 0.35 + (k as f64 - 100.0) * 1e-5;
-            let (s, c) = t.sin_cos(lat);
-            assert!((s - lat.sin()).abs() < 4.0 * f64::EPSILON);
-            assert!((c - lat.cos()).abs() < 4.0 * f64::EPSILON);
-        }
-        // A far latitude rebases.
-        let (s, _) = t.sin_cos(1.2);
-        assert_eq!(s, 1.2f64.sin());
     }
 
     #[test]

@@ -129,157 +129,113 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     libm::atan2(y, x)
 }
 
-/// Sine and cosine of an angle that moves in small steps (a table angle, an encoder reading,
-/// a vehicle's Euler angle): from the values at an anchor θ₀ and the series of the step
-/// d = θ − θ₀,
+/// The sine, cosine and four-quadrant angle of a quantity that moves in small steps (a
+/// table angle, an encoder reading, a latitude, a vehicle's Euler angle or the direction its
+/// roll and heading are read from): the one anchored series of the crate. It keeps an anchor
+/// angle a with the library's s₀ = sin a, c₀ = cos a and answers from them:
 ///
-/// sin θ = s₀ + (c₀ sin d + s₀ (cos d − 1)),  cos θ = c₀ + (−s₀ sin d + c₀ (cos d − 1)),
+/// - [`Self::sin_cos`]: with d = θ − a, sin θ = s₀ + (c₀ sin d + s₀ (cos d − 1)) and
+///   cos θ = c₀ + (c₀ (cos d − 1) − s₀ sin d), the series to d⁷ and d⁸, for |d| ≤ 1/32;
+/// - [`Self::atan2`]: with the direction turned back by a, x' = x c₀ + y s₀,
+///   y' = y c₀ − x s₀, atan2(y, x) = a + atan(y'/x'), the series of atan to t⁹, for x' > 0
+///   and |y'/x'| ≤ 1/32;
 ///
-/// re-anchored with the library's [`sin_cos`] whenever |d| exceeds [`Self::MAX_STEP`] (and
-/// at the first call). A 6 °/s table sampled at 50 Hz moves 2.1 mrad per interval, so one
-/// library call in about 15 serves; the series costs a quarter of one.
+/// and re-anchors with the library's [`sin_cos`] (and [`atan2`]) anywhere else, and at the
+/// first call. The feature `reference-math` makes both the library's functions at every
+/// call (the plain formula the series stands for).
 ///
-/// Error: the series to d⁷ and d⁸ leave d⁹/9! and d¹⁰/10!, below 7e-20 for |d| ≤ 1/32. The
-/// bracketed correction is at most 0.032, so its rounding is below 2⁻⁵⁷; what remains is
+/// Error of `sin_cos`: the series leaves out d⁹/9! and d¹⁰/10!, below 7e-20 for |d| ≤ 1/32;
+/// the bracketed correction is at most 0.032, so its rounding is below 2⁻⁵⁷; what remains is
 /// the anchor's own error (under an ulp) and the final sum's half ulp: within 2 ulp(1) =
 /// 4.4e-16 of the true sine and cosine of the floating-point θ, against half an ulp for the
-/// library. At d = 0 it returns the anchor's values exactly. Deterministic: the result
-/// depends on the sequence of angles asked for, which a run fixes.
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct SinCosNear {
-    /// The anchor θ₀ with sin θ₀, cos θ₀.
-    a: Anchor,
-}
-
-/// An anchor angle of [`SinCosNear`] and [`AtanNear`] with the library's sine and cosine of
-/// it (NaN: none yet, which no step is near).
+/// library. Error of `atan2`, with r = √(x² + y²) and EPS = 2⁻⁵²: y' is the exact turned
+/// coordinate to within 2 EPS·r (2 EPS in angle; a's own error does not count, as the turn
+/// is by the floating-point a); x', the quotient and the series add under EPS/4; the series
+/// leaves out t¹¹/11 < 2.6e-18; the final sum rounds within ulp(π)/2 = EPS: within 3.3 EPS
+/// of the exact angle, against the library's ulp (≤ 2 EPS for |θ| ≤ π). At d = 0 (y' = 0)
+/// each returns the anchor's values exactly. Deterministic: a result depends on the
+/// sequence of arguments asked for, which a run fixes. One tracker serves one quantity, and
+/// one kind of query (the anchor an `atan2` sets is the angle it returned).
 #[derive(Clone, Copy, Debug)]
-struct Anchor {
-    /// The angle, rad.
+pub(crate) struct Near {
+    /// The anchor angle, rad (NaN: none yet, which no step is near).
     angle: f64,
     s: f64,
     c: f64,
 }
 
-impl Anchor {
-    const NONE: Self = Self {
-        angle: f64::NAN,
-        s: f64::NAN,
-        c: f64::NAN,
-    };
-
-    /// `angle` (rad) with its sine and cosine.
-    #[inline]
-    fn at(angle: f64) -> Self {
-        let (s, c) = sin_cos(angle);
-        Self { angle, s, c }
-    }
-}
-
-impl Default for Anchor {
+impl Default for Near {
     fn default() -> Self {
-        Self::NONE
+        Self::new()
     }
 }
 
-impl SinCosNear {
-    /// Largest step |θ − θ₀| served by the series, rad.
+impl Near {
+    /// Largest step |θ − a| (and |tan(θ − a)|) served by the series.
     pub const MAX_STEP: f64 = 1.0 / 32.0;
 
     /// A tracker with no anchor yet (the first call sets it).
     pub const fn new() -> Self {
-        Self { a: Anchor::NONE }
+        Self {
+            angle: f64::NAN,
+            s: f64::NAN,
+            c: f64::NAN,
+        }
     }
 
-    /// (sin θ, cos θ) for `theta` (rad), re-anchoring at `theta` if it is further than
-    /// [`Self::MAX_STEP`] from the anchor.
+    /// (sin θ, cos θ) for `theta` (rad).
     #[inline]
     pub fn sin_cos(&mut self, theta: f64) -> (f64, f64) {
-        let d = theta - self.a.angle;
+        let d = theta - self.angle;
         // A NaN step (no anchor yet, or a NaN angle) fails the test and re-anchors.
-        if d.abs() <= Self::MAX_STEP {
+        if !cfg!(feature = "reference-math") && d.abs() <= Self::MAX_STEP {
             let d2 = d * d;
             let sd = d
                 * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
             let cm1 = -d2
                 * 0.5
                 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
-            let (s0, c0) = (self.a.s, self.a.c);
+            let (s0, c0) = (self.s, self.c);
             return (s0 + (c0 * sd + s0 * cm1), c0 + (c0 * cm1 - s0 * sd));
         }
-        self.reanchor(theta)
-    }
-
-    /// Makes `theta` the anchor, with the library's sine and cosine (out of line: one call in
-    /// about fifteen).
-    #[inline(never)]
-    fn reanchor(&mut self, theta: f64) -> (f64, f64) {
-        self.a = Anchor::at(theta);
-        (self.a.s, self.a.c)
-    }
-}
-
-/// The four-quadrant angle atan2(y, x) of a direction that moves in small steps (the
-/// navigated roll and heading, asked for at every IMU sample): from an anchor angle a with
-/// s₀ = sin a, c₀ = cos a, the direction turned back by a,
-///
-/// x' = x c₀ + y s₀,  y' = y c₀ − x s₀,  atan2(y, x) = a + atan(y'/x')  (x' > 0),
-///
-/// with the series of atan to t⁹, re-anchored with the library's [`atan2`] and [`sin_cos`]
-/// whenever |y'/x'| exceeds [`Self::MAX_TAN`] or the sum would leave [−π, π] (and at the first
-/// call). The series costs about a third of a library call; a vehicle at rest keeps one
-/// anchor for the whole run.
-///
-/// Error against the exact angle of (y, x), with r = √(x² + y²) and EPS = 2⁻⁵²: the two
-/// products of y' round within EPS·r/2 each and s₀, c₀ are within EPS/2 of sin a, cos a, so
-/// y' is the exact turned coordinate to within 2 EPS·r (2 EPS in angle; a's own error does not
-/// count, as the turn is by the floating-point a); x', the quotient and the series (|t| ≤ 1/32)
-/// add relative errors of a few EPS to atan(t) ≤ 1/32, under EPS/4; the series leaves out
-/// t¹¹/11 < 2.6e-18 (0.012 EPS); the final sum rounds within ulp(π)/2 = EPS. Within 3.3 EPS
-/// in all, against the library's ulp (≤ 2 EPS for |θ| ≤ π). At y' = 0 (the anchor's own direction) it returns
-/// the anchor exactly. Deterministic: the result depends on the sequence of directions asked
-/// for, which a run fixes.
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct AtanNear {
-    /// The anchor a with sin a, cos a.
-    a: Anchor,
-}
-
-impl AtanNear {
-    /// Largest |tan(θ − a)| served by the series.
-    pub const MAX_TAN: f64 = 1.0 / 32.0;
-
-    /// A tracker with no anchor yet (the first call sets it).
-    pub const fn new() -> Self {
-        Self { a: Anchor::NONE }
+        self.anchor(theta);
+        (self.s, self.c)
     }
 
     /// atan2(`y`, `x`), rad, in [−π, π].
     #[inline]
     pub fn atan2(&mut self, y: f64, x: f64) -> f64 {
-        let (s0, c0) = (self.a.s, self.a.c);
+        if cfg!(feature = "reference-math") {
+            return atan2(y, x);
+        }
+        let (s0, c0) = (self.s, self.c);
         let xr = x * c0 + y * s0;
         let yr = y * c0 - x * s0;
         // NaN (no anchor yet, or a NaN direction) fails the test and re-anchors; so does a
         // direction more than atan(1/32) from the anchor, or behind it (x' ≤ 0).
-        if yr.abs() <= xr * Self::MAX_TAN {
+        if yr.abs() <= xr * Self::MAX_STEP {
             let t = yr / xr;
             let t2 = t * t;
             let atan_t = t
                 * (1.0 - t2 * (1.0 / 3.0 - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0)))));
-            let theta = self.a.angle + atan_t;
+            let theta = self.angle + atan_t;
             if theta.abs() <= PI {
                 return theta;
             }
         }
-        self.reanchor(y, x)
+        self.anchor(atan2(y, x));
+        self.angle
     }
 
-    /// Makes the library's atan2(y, x) the anchor (out of line: rare on the common path).
+    /// Makes `angle` the anchor, with the library's sine and cosine. Out of line and cold:
+    /// the library's sine clobbers every vector register, and a caller that inlines the
+    /// series should not spill its live values on the common path for it (the register
+    /// allocator places the spill code by the branch weights, which `#[cold]` sets).
+    #[cold]
     #[inline(never)]
-    fn reanchor(&mut self, y: f64, x: f64) -> f64 {
-        self.a = Anchor::at(atan2(y, x));
-        self.a.angle
+    fn anchor(&mut self, angle: f64) {
+        let (s, c) = sin_cos(angle);
+        *self = Self { angle, s, c };
     }
 }
 
@@ -372,7 +328,7 @@ pub fn gauss_legendre_4(a: f64, b: f64) -> [(f64, f64); 4] {
 mod tests {
     use super::*;
 
-    /// [`SinCosNear`] against the library's `sin_cos` along angles that move as a table's,
+    /// [`Near::sin_cos`] against the library's `sin_cos` along angles that move as a table's,
     /// an encoder's and a vehicle's do: forward and backward, small and large steps (up to
     /// MAX_STEP, where the series' truncation is largest, and beyond, which re-anchors),
     /// angles up to 400 rad (a 6 °/s table after an hour). The bound is the error budget
@@ -388,11 +344,11 @@ mod tests {
             (-1.0, 7.3e-5),
             (3.0, -0.0311),
             (377.0, 0.0125),
-            (-2.0, SinCosNear::MAX_STEP),
+            (-2.0, Near::MAX_STEP),
             (1.0, 0.2),
             (0.5, 1e-17),
         ] {
-            let mut near = SinCosNear::new();
+            let mut near = Near::new();
             for k in 0..5000 {
                 // A wobble on top of the ramp, so that the step size varies.
                 let theta = start + step * k as f64 + 0.3 * step * sin(0.01 * k as f64);
@@ -403,8 +359,9 @@ mod tests {
                 assert!((c - rc).abs() <= bound, "cos {theta}: {c} vs {rc}");
             }
         }
-        assert!(worst > 0.0, "the series was never used");
-        let mut near = SinCosNear::new();
+        // The series differs from the library somewhere; `reference-math` is the library.
+        assert_eq!(worst > 0.0, !cfg!(feature = "reference-math"), "{worst:e}");
+        let mut near = Near::new();
         let first = near.sin_cos(0.7);
         near.sin_cos(0.71);
         let again = near.sin_cos(0.7);
@@ -413,7 +370,7 @@ mod tests {
         assert_eq!(again.1.to_bits(), first.1.to_bits());
     }
 
-    /// [`AtanNear`] against the library's `atan2` along directions that move as a vehicle's
+    /// [`Near::atan2`] against the library's `atan2` along directions that move as a vehicle's
     /// roll and heading do: ramps and wobbles in both senses, steps up to atan(MAX_TAN)
     /// (where the series' truncation is largest) and beyond (which re-anchor), through ±π
     /// (a heading due south, where the sum would leave [−π, π]), with lengths r from 1e-3 to
@@ -426,7 +383,7 @@ mod tests {
     fn the_tracked_angle_is_the_librarys_to_a_few_ulp() {
         let bound = 5.3 * f64::EPSILON;
         let mut worst: f64 = 0.0;
-        let near_step = 0.999 * libm::atan(AtanNear::MAX_TAN);
+        let near_step = 0.999 * libm::atan(Near::MAX_STEP);
         for (start, step, r) in [
             (0.3, 2.1e-3, 1.0),
             (-1.0, -7.3e-5, 0.97),
@@ -437,7 +394,7 @@ mod tests {
             (1.0, 0.2, 1.0),
             (0.5, 1e-17, 1.0),
         ] {
-            let mut near = AtanNear::new();
+            let mut near = Near::new();
             for k in 0..5000 {
                 let theta = wrap_pi(start + step * k as f64 + 0.3 * step * sin(0.01 * k as f64));
                 let (s, c) = sin_cos(theta);
@@ -450,8 +407,9 @@ mod tests {
                 assert!((got - want).abs() <= bound, "{theta}: {got} vs {want}");
             }
         }
-        assert!(worst > 0.0, "the series was never used");
-        let mut near = AtanNear::new();
+        // The series differs from the library somewhere; `reference-math` is the library.
+        assert_eq!(worst > 0.0, !cfg!(feature = "reference-math"), "{worst:e}");
+        let mut near = Near::new();
         let (s, c) = sin_cos(0.7);
         let first = near.atan2(s, c);
         assert_eq!(first.to_bits(), atan2(s, c).to_bits());

@@ -30,11 +30,11 @@
 use crate::model::math::{exp, ln};
 
 /// Philox4x32 round multipliers (Salmon et al., table 2; Random123 `PHILOX_M4x32_0/1`).
-const PHILOX_M0: u32 = 0xD251_1F53;
-const PHILOX_M1: u32 = 0xCD9E_8D57;
+pub(crate) const PHILOX_M0: u32 = 0xD251_1F53;
+pub(crate) const PHILOX_M1: u32 = 0xCD9E_8D57;
 /// Philox key-schedule Weyl increments: golden ratio and √3 − 1 (Random123 `PHILOX_W32_0/1`).
-const PHILOX_W0: u32 = 0x9E37_79B9;
-const PHILOX_W1: u32 = 0xBB67_AE85;
+pub(crate) const PHILOX_W0: u32 = 0x9E37_79B9;
+pub(crate) const PHILOX_W1: u32 = 0xBB67_AE85;
 
 /// High and low halves of the 64-bit product of two 32-bit words.
 #[inline(always)]
@@ -256,7 +256,7 @@ const fn build_zig_tables() -> ZigTables {
 static ZIG: ZigTables = build_zig_tables();
 
 /// Philox blocks generated per refill of a [`Stream`]'s buffer. On x86_64 the four are
-/// computed together in SSE2 lanes (`sse2::philox4x32_10_x4`, two blocks to a 128-bit
+/// computed together in SSE2 lanes (`crate::model::simd::philox::philox4x32_10_x4`, two blocks to a 128-bit
 /// register, one `pmuludq` for two 32×32→64 products): 226 instructions a refill, 28 a
 /// `u64`, against 259 for the two blocks of the scalar pair it replaces (65 a `u64`).
 /// Callgrind, 1 h 50 Hz static physical run (`benches/chain_cpu.rs`): `Stream::refill`
@@ -267,18 +267,32 @@ static ZIG: ZigTables = build_zig_tables();
 /// sequence does not depend on this number.
 const BATCH: usize = 4;
 /// Buffered `u64` values per refill (two per block).
-const BUF: usize = 2 * BATCH;
+pub(crate) const BUF: usize = 2 * BATCH;
 
 /// Blocks the scalar fallback computes side by side: two blocks lane-wise ran at the scalar
 /// Philox throughput (≈ 30 cycles a block on a 2.6 GHz Xeon); one block at a time, or four
 /// and more, measured 20–60 % slower (register pressure).
-#[cfg(any(test, not(all(target_arch = "x86_64", target_feature = "sse2"))))]
+#[cfg(any(
+    test,
+    not(all(
+        target_arch = "x86_64",
+        target_feature = "sse2",
+        not(feature = "reference-math")
+    ))
+))]
 const SCALAR_LANES: usize = 2;
 
 /// Philox4x32-10 of `L` counters under one key, in scalar code. The state is held word-major
 /// (`w[word][block]`) so that each round is the same operation on `L` independent lanes,
 /// which the optimiser schedules side by side.
-#[cfg(any(test, not(all(target_arch = "x86_64", target_feature = "sse2"))))]
+#[cfg(any(
+    test,
+    not(all(
+        target_arch = "x86_64",
+        target_feature = "sse2",
+        not(feature = "reference-math")
+    ))
+))]
 #[inline(always)]
 fn philox4x32_10_lanes<const L: usize>(counters: [[u32; 4]; L], key: [u32; 2]) -> [[u32; 4]; L] {
     let mut w = [[0u32; L]; 4];
@@ -314,9 +328,16 @@ fn philox4x32_10_lanes<const L: usize>(counters: [[u32; 4]; L], key: [u32; 2]) -
 
 /// A refill's buffer in scalar code: blocks `block`, `block + 1`, … (wrapping at 2⁶⁴) of
 /// stream `stream` of run `seed`, laid out as [`Stream::next_u64`] documents.
-#[cfg(any(test, not(all(target_arch = "x86_64", target_feature = "sse2"))))]
+#[cfg(any(
+    test,
+    not(all(
+        target_arch = "x86_64",
+        target_feature = "sse2",
+        not(feature = "reference-math")
+    ))
+))]
 #[inline(always)]
-fn philox_blocks_scalar(block: u64, stream: u64, seed: u64) -> [u64; BUF] {
+pub(crate) fn philox_blocks_scalar(block: u64, stream: u64, seed: u64) -> [u64; BUF] {
     let key = [seed as u32, (seed >> 32) as u32];
     let mut buf = [0u64; BUF];
     for (g, group) in buf.chunks_exact_mut(2 * SCALAR_LANES).enumerate() {
@@ -341,130 +362,23 @@ fn philox_blocks_scalar(block: u64, stream: u64, seed: u64) -> [u64; BUF] {
     buf
 }
 
-/// Philox4x32-10 in SSE2 lanes, four blocks at once. SSE2 is part of the x86_64 baseline;
-/// the `target_feature` condition only excludes targets built without it (such as a
-/// soft-float kernel target), which take the scalar code.
-#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-mod sse2 {
-    use super::{BUF, PHILOX_M0, PHILOX_M1, PHILOX_W0, PHILOX_W1};
-    use core::arch::x86_64::{
-        __m128i, _mm_add_epi32, _mm_add_epi64, _mm_mul_epu32, _mm_set1_epi64x, _mm_set_epi64x,
-        _mm_shuffle_epi32, _mm_unpackhi_epi32, _mm_unpacklo_epi32, _mm_unpacklo_epi64,
-        _mm_xor_si128,
-    };
-
-    /// `_mm_shuffle_epi32` control moving each 64-bit lane's high word into its low word.
-    const HI_TO_LO: i32 = 0b11_11_01_01;
-
-    /// Two blocks' state: word j of the blocks in the two 64-bit lanes of `w[j]`, in the
-    /// low 32 bits of each lane. The high 32 bits of a lane are don't-care: they never reach
-    /// a low half, as xor is lane-wise and the only word moved down into a low half is a
-    /// product's high word, which `_mm_mul_epu32` computes from the low halves alone.
-    type Pair = [__m128i; 4];
-
-    /// One Philox4x32 round on a [`Pair`], as [`super::philox_round`] lane by lane:
-    /// (hi(M1·c2) ⊕ c1 ⊕ k0, lo(M1·c2), hi(M0·c0) ⊕ c3 ⊕ k1, lo(M0·c0)). `k0`, `k1` hold the
-    /// round key words in the low halves of the 64-bit lanes; `m0`, `m1` the multipliers.
-    #[target_feature(enable = "sse2")]
-    #[inline]
-    fn round(w: Pair, k0: __m128i, k1: __m128i, m0: __m128i, m1: __m128i) -> Pair {
-        let p0 = _mm_mul_epu32(w[0], m0);
-        let p1 = _mm_mul_epu32(w[2], m1);
-        // pshufd copies and shifts in one instruction (psrlq would need a copy first).
-        let h0 = _mm_shuffle_epi32::<HI_TO_LO>(p0);
-        let h1 = _mm_shuffle_epi32::<HI_TO_LO>(p1);
-        [
-            _mm_xor_si128(_mm_xor_si128(h1, w[1]), k0),
-            p1,
-            _mm_xor_si128(_mm_xor_si128(h0, w[3]), k1),
-            p0,
-        ]
-    }
-
-    /// The two blocks of a [`Pair`] as four `u64` in stream order: lane 0's
-    /// `w0 | w1 << 32`, `w2 | w3 << 32`, then lane 1's (a 4×4 transpose of 32-bit words that
-    /// also drops the don't-care halves).
-    #[target_feature(enable = "sse2")]
-    #[inline]
-    fn store(w: Pair) -> [__m128i; 2] {
-        let lo01 = _mm_unpacklo_epi32(w[0], w[1]); // [l0.w0, l0.w1, –, –]
-        let hi01 = _mm_unpackhi_epi32(w[0], w[1]); // [l1.w0, l1.w1, –, –]
-        let lo23 = _mm_unpacklo_epi32(w[2], w[3]);
-        let hi23 = _mm_unpackhi_epi32(w[2], w[3]);
-        [
-            _mm_unpacklo_epi64(lo01, lo23),
-            _mm_unpacklo_epi64(hi01, hi23),
-        ]
-    }
-
-    /// The same buffer as `philox_blocks_scalar`: blocks `block` … `block + 3`
-    /// (wrapping at 2⁶⁴) of stream `stream` of run `seed`, two `u64` each, in stream order.
-    /// Lanes: blocks `block`, `block + 1` in one [`Pair`], `block + 2`, `block + 3` in the
-    /// other. A 64-bit lane holding a 64-bit number has its low word in the low half and
-    /// its high word in the high half, so counter word 0 is the lane's block number itself
-    /// (a carry into the high word is the lane's 64-bit add), word 2 the stream id, and
-    /// `k`, the seed in every lane, is k0 in place, both key words bumped by one 32-bit add
-    /// of (W0, W1); words 1 and 3 and k1 are those high halves moved down.
-    #[target_feature(enable = "sse2")]
-    #[inline]
-    pub(super) fn philox4x32_10_x4(block: u64, stream: u64, seed: u64) -> [u64; BUF] {
-        // The `as i64` casts only reinterpret bits for the intrinsics' signatures.
-        let m0 = _mm_set1_epi64x(i64::from(PHILOX_M0));
-        let m1 = _mm_set1_epi64x(i64::from(PHILOX_M1));
-        let w = _mm_set1_epi64x((u64::from(PHILOX_W0) | u64::from(PHILOX_W1) << 32) as i64);
-        let mut k = _mm_set1_epi64x(seed as i64);
-        let c2 = _mm_set1_epi64x(stream as i64);
-        let c3 = _mm_shuffle_epi32::<HI_TO_LO>(c2);
-        let b01 = _mm_set_epi64x(block.wrapping_add(1) as i64, block as i64);
-        let b23 = _mm_add_epi64(b01, _mm_set1_epi64x(2));
-        let mut a = [b01, _mm_shuffle_epi32::<HI_TO_LO>(b01), c2, c3];
-        let mut b = [b23, _mm_shuffle_epi32::<HI_TO_LO>(b23), c2, c3];
-        let k1 = _mm_shuffle_epi32::<HI_TO_LO>(k);
-        a = round(a, k, k1, m0, m1);
-        b = round(b, k, k1, m0, m1);
-        // Rounds 2 to 10, each after a key bump, written out: as a loop LLVM keeps them
-        // rolled, and the loop-carried registers then cost a copy per word and round (36
-        // instructions a round instead of about 22).
-        macro_rules! bumped_round {
-            () => {
-                // 32-bit lane adds wrap, as `wrapping_add` in the scalar key schedule.
-                k = _mm_add_epi32(k, w);
-                let k1 = _mm_shuffle_epi32::<HI_TO_LO>(k);
-                a = round(a, k, k1, m0, m1);
-                b = round(b, k, k1, m0, m1);
-            };
-        }
-        bumped_round!();
-        bumped_round!();
-        bumped_round!();
-        bumped_round!();
-        bumped_round!();
-        bumped_round!();
-        bumped_round!();
-        bumped_round!();
-        bumped_round!();
-        let [v0, v1] = store(a);
-        let [v2, v3] = store(b);
-        // SAFETY: `[__m128i; 4]` and `[u64; BUF]` are both 64 bytes of plain integer data
-        // (`transmute` checks the sizes at compile time, so BATCH must be 4), every bit
-        // pattern is a valid value of either, and x86_64 is little-endian, so each vector's
-        // 32-bit words [w0, w1, w2, w3] become the `u64` pair (w0 | w1 << 32, w2 | w3 << 32).
-        unsafe { core::mem::transmute::<[__m128i; 4], [u64; BUF]>([v0, v1, v2, v3]) }
-    }
-}
-
 /// A refill's buffer: blocks `block` … `block + BATCH − 1` (wrapping at 2⁶⁴) of stream
 /// `stream` of run `seed`, laid out as [`Stream::next_u64`] documents.
 #[inline(always)]
 fn philox_blocks(block: u64, stream: u64, seed: u64) -> [u64; BUF] {
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    #[cfg(all(
+        target_arch = "x86_64",
+        target_feature = "sse2",
+        not(feature = "reference-math")
+    ))]
     {
-        // SAFETY: calling a `target_feature(enable = "sse2")` function is sound when the CPU
-        // has SSE2; this branch is compiled only with SSE2 enabled for the whole build,
-        // which every x86_64 CPU has (it is the architecture's baseline).
-        unsafe { sse2::philox4x32_10_x4(block, stream, seed) }
+        crate::model::simd::philox::philox4x32_10_x4(block, stream, seed)
     }
-    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    #[cfg(not(all(
+        target_arch = "x86_64",
+        target_feature = "sse2",
+        not(feature = "reference-math")
+    )))]
     {
         philox_blocks_scalar(block, stream, seed)
     }

@@ -24,9 +24,9 @@
 //! difference to the reference; see [`DAMPING_OMEGA_RPS`]).
 
 use crate::model::attitude::quat_from_half_rotvec;
-use crate::model::earth::{EarthState, LatTrig, Position};
+use crate::model::earth::{EarthState, Position};
 use crate::model::frames::{Frame, Quat, Vec3, N};
-use crate::model::math::sqrt;
+use crate::model::math::{sqrt, Near};
 use crate::nav::VerticalChannel;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
@@ -73,7 +73,8 @@ pub struct Mechanization<X: Frame> {
     /// Half the last velocity change ½(v⁺ − v), m/s: the extrapolation a·T/2 to mid-step with
     /// the last acceleration a = (v⁺ − v)/T, without forming a (the two differ by rounding).
     half_dv_n: V,
-    lat_trig: LatTrig,
+    /// Follows the mid-step latitude, for its sine and cosine.
+    lat: Near,
     /// The reciprocal radii 1/(R_M + h) and 1/((R_N + h)·cos L) at the last mid point, 1/m:
     /// the half step to the next mid point needs them only to first order (a 1e-9 relative
     /// change per step shifts the mid point by nanometres), which saves an Earth evaluation
@@ -90,7 +91,7 @@ impl<X: Frame> Mechanization<X> {
             vertical,
             prev_increments: ([0.0; 3], [0.0; 3]),
             half_dv_n: [0.0; 3],
-            lat_trig: LatTrig::new(init.pos.lat),
+            lat: Near::new(),
             inv_radii: {
                 let e = EarthState::new(&init.pos, &init.v_n);
                 (e.inv_r_mh, e.inv_lon_radius)
@@ -136,9 +137,11 @@ impl<X: Frame> Mechanization<X> {
             lon: s.pos.lon + u[0] * inv_lon_radius * quarter_t,
             height: s.pos.height + u[2] * quarter_t,
         };
-        let em = self
-            .lat_trig
-            .earth(&pos_mid, &Vec3::new(v_mid[0], v_mid[1], v_mid[2]));
+        let em = EarthState::near(
+            &pos_mid,
+            &Vec3::new(v_mid[0], v_mid[1], v_mid[2]),
+            &mut self.lat,
+        );
         self.inv_radii = (em.inv_r_mh, em.inv_lon_radius);
         // ω_ie^n = [0, ω cos L, ω sin L] and g^n = [0, 0, −γ]: their zeros are left out.
         let (ie, en) = (arr(em.omega_ie_n.raw()), arr(em.omega_en_n.raw()));

@@ -42,7 +42,7 @@
 
 use crate::model::attitude::{Euler, EulerNear};
 use crate::model::frames::{Quat, Rot, Vec3, B, G, N};
-use crate::model::math::{sin_cos, SinCosNear};
+use crate::model::math::{sin_cos, Near};
 use crate::sensors::imu::{RawImu, TableReading};
 use crate::table::gimbal::ChainMatrices;
 use crate::table::turntable::{
@@ -76,7 +76,7 @@ pub struct NavComputer {
     /// [`Self::track_inner`] from `inner_near`: the reported attitude of every evaluated
     /// sample needs them, and the angle moves by a small step per interval.
     inner_trig: (f64, (f64, f64)),
-    inner_near: SinCosNear,
+    inner_near: Near,
 }
 
 impl NavComputer {
@@ -95,7 +95,7 @@ impl NavComputer {
             dual: None,
             outer_trig: (f64::NAN, (0.0, 0.0)),
             inner_trig: (f64::NAN, (0.0, 0.0)),
-            inner_near: SinCosNear::new(),
+            inner_near: Near::new(),
         }
     }
 
@@ -173,7 +173,7 @@ impl NavComputer {
 
     /// Keeps the (sin, cos) of the inner table angle of encoder reading `inner_rad` for
     /// [`Self::c_g_b`] (which computes it afresh for any other reading), from a
-    /// [`SinCosNear`] that follows the readings: within 2 ulp of the library's, so a C_g^b
+    /// [`Near`] that follows the readings: within 2 ulp of the library's, so a C_g^b
     /// at a tracked reading is within a few ulp of a fresh one. A run calls it with each
     /// interval's closing reading, before the attitude of that instant is asked for.
     #[inline]
@@ -430,7 +430,7 @@ mod tests {
     /// The inner sine [`NavComputer::track_inner`] keeps serves only the reading it was kept
     /// for, and there it is close to the library's: on a single-axis table with every angle
     /// tilted and the encoder offset assumed, a computer fed a table's readings (6 °/s at
-    /// 50 Hz, 2.1 mrad a step, across several of [`SinCosNear`]'s re-anchors at 1/32 rad,
+    /// 50 Hz, 2.1 mrad a step, across several of [`Near`]'s re-anchors at 1/32 rad,
     /// back again and then a jump) gives at each tracked reading a C_g^b within the bound
     /// below of a computer that never tracked (which takes the library's sin_cos), exactly
     /// the same at the first reading (the anchor: the library's own values), and bit for bit

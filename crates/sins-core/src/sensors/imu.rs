@@ -33,7 +33,7 @@
 //!   only the geometric effect of the tilts on the true signal.
 
 use crate::model::frames::{LinearMap, Rot, Vec3, B, F, G, R, S};
-use crate::model::math::{gauss_legendre_4, SinCosNear};
+use crate::model::math::{gauss_legendre_4, Near};
 use crate::sensors::sensor::{sensitive_axis, ImuErrors, ImuModel, SensorErrors};
 use crate::table::gimbal::{Angle, ChainMatrices};
 use crate::table::scheme::AxisProfile;
@@ -136,7 +136,7 @@ pub struct TurntableImu {
     /// cosines (outer, inner) (NaN: none yet), the next interval's start.
     dual_end: (f64, (Angle, Angle)),
     /// The table angle's sine and cosine, tracked from interval to interval.
-    near: SinCosNear,
+    near: Near,
     /// The last interval's end and the encoder readings there: the next interval's start
     /// readings (`readings` is a function of the time alone).
     end_readings: (f64, TableReading),
@@ -212,7 +212,7 @@ impl TurntableImu {
             angles: LastTwo::new(),
             outer_angles: LastTwo::new(),
             dual_end: (f64::NAN, (Angle::new(0.0), Angle::new(0.0))),
-            near: SinCosNear::new(),
+            near: Near::new(),
             end_readings: (f64::NAN, TableReading::default()),
             commanded_exact,
             cuts: Default::default(),
@@ -501,7 +501,7 @@ impl TurntableImu {
         [start, end]
     }
 
-    /// (sin θ, cos θ) of a table angle, tracked by [`SinCosNear`] and remembered for the next
+    /// (sin θ, cos θ) of a table angle, tracked by [`Near`] and remembered for the next
     /// interval (whose start is this one's end).
     #[inline]
     fn sin_cos(&mut self, theta: f64) -> (f64, f64) {

@@ -12,7 +12,7 @@
 pub mod cycle;
 
 use crate::model::attitude::{Euler, EulerNear};
-use crate::model::earth::{EarthState, LatTrig, Position};
+use crate::model::earth::{EarthState, Position};
 use crate::model::frames::{Vec3, B, G, N};
 use crate::nav::errors::{ErrorSample, Summary, TrueRadii};
 use crate::nav::mechanization::{HeightReference, Mechanization, NavState};
@@ -138,7 +138,6 @@ pub struct RunChain {
     nav: Navigator,
     vertical: VerticalChannel,
     summary: Summary,
-    lat_trig: LatTrig,
     /// The latest instant: truth, navigated attitude, errors and the increments that led to it.
     truth: TruthState,
     nav_euler: Euler,
@@ -166,8 +165,6 @@ fn radii_key(truth: &TruthState) -> [f64; 2] {
 
 /// Whether two keys are equal as numbers. Compared as f64 (not as bits, which LLVM turns
 /// into a `memcmp` call): NaN then never matches, and ±0 do, which give the same radii.
-/// Skipping a latitude equal to the last one leaves the history of [`LatTrig`]'s reference,
-/// and so every later sine, as it was: that latitude would not have moved the reference.
 #[inline]
 fn same_key(a: &[f64; 2], b: &[f64; 2]) -> bool {
     a[0] == b[0] && a[1] == b[1]
@@ -232,7 +229,6 @@ impl RunChain {
             nav,
             vertical,
             summary: Summary::default(),
-            lat_trig: LatTrig::new(start.pos.lat),
             truth: *start,
             nav_euler: euler,
             nav_angles: EulerNear::new(),
@@ -296,7 +292,7 @@ impl RunChain {
         let key = radii_key(truth);
         if !same_key(&self.truth_radii.0, &key) {
             // Only the radii are kept: the rest of the Earth state is not computed.
-            let earth = self.lat_trig.earth(&truth.pos, &truth.v_n);
+            let earth = EarthState::new(&truth.pos, &truth.v_n);
             self.truth_radii = (key, TrueRadii::of(&earth));
         }
         self.errors = ErrorSample::with_radii(
@@ -418,21 +414,19 @@ pub fn log_decimation(imu_rate_hz: f64, log_rate_hz: f64) -> u64 {
 mod tests {
     use super::*;
 
-    /// The radii cache of [`RunChain::evaluate`] asks [`LatTrig`] only when the latitude or
-    /// height changed, where the Earth state before was recomputed at every change of the
+    /// The radii cache of [`RunChain::evaluate`] computes the Earth state only when the
+    /// latitude or height changed, where it was once recomputed at every change of the
     /// velocity too: the radii must come out the same bits at every sample either way,
-    /// along latitudes that repeat (a vehicle that stops going north), move in steps that
-    /// cross the reference's reach (so it re-anchors) and heights that change alone. Exact
-    /// equality: the same sines of the same anchors, so anything else is a defect.
+    /// along latitudes that repeat (a vehicle that stops going north) and heights that change
+    /// alone. Exact equality: the same function of the same inputs, so anything else (a
+    /// stale entry, a key missing an input) is a defect.
     #[test]
     fn the_radii_cache_gives_the_bits_of_every_sample() {
-        let mut every = LatTrig::new(0.35);
-        let mut cached = LatTrig::new(0.35);
         let mut cache: ([f64; 2], Option<TrueRadii>) = ([f64::NAN; 2], None);
         let mut lat = 0.35;
         let mut asked = 0;
         for k in 0..600u32 {
-            // Still for three samples in four; steps of 3e-4 rad re-anchor every few moves.
+            // Still for three samples in four.
             if k % 4 == 0 {
                 lat += 3e-4 * if k < 300 { 1.0 } else { -1.0 };
             }
@@ -442,7 +436,7 @@ mod tests {
                 height: 500.0 + f64::from(k / 7),
             };
             let v_n = Vec3::new(f64::from(k), 2.0 - f64::from(k % 5), 0.1);
-            let want = TrueRadii::of(&every.earth(&pos, &v_n));
+            let want = TrueRadii::of(&EarthState::new(&pos, &v_n));
             let truth = TruthState {
                 t: f64::from(k),
                 euler: Euler::new(0.0, 0.0, 0.0),
@@ -451,7 +445,7 @@ mod tests {
             };
             let key = radii_key(&truth);
             if !same_key(&cache.0, &key) {
-                cache = (key, Some(TrueRadii::of(&cached.earth(&pos, &v_n))));
+                cache = (key, Some(TrueRadii::of(&EarthState::new(&pos, &v_n))));
                 asked += 1;
             }
             let got = cache.1.unwrap();

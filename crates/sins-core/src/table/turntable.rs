@@ -127,14 +127,22 @@ impl GeometryMatrices {
             a,
             b,
             d,
-            // SAFETY: calling a `target_feature(enable = "sse2")` function is sound when the
-            // CPU has SSE2; this field exists only in builds with SSE2 enabled throughout,
-            // which every x86_64 CPU has (it is the architecture's baseline).
-            #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-            lanes_g: unsafe { [sse2::lanes(&a), sse2::lanes(&b), sse2::lanes(&d)] },
-            // SAFETY: as for `lanes_g`.
-            #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-            lanes_b_f: unsafe { sse2::lanes(&c_f_b.matrix().transpose()) },
+            #[cfg(all(
+                target_arch = "x86_64",
+                target_feature = "sse2",
+                not(feature = "reference-math")
+            ))]
+            lanes_g: [
+                crate::model::simd::turned::lanes(&a),
+                crate::model::simd::turned::lanes(&b),
+                crate::model::simd::turned::lanes(&d),
+            ],
+            #[cfg(all(
+                target_arch = "x86_64",
+                target_feature = "sse2",
+                not(feature = "reference-math")
+            ))]
+            lanes_b_f: crate::model::simd::turned::lanes(&c_f_b.matrix().transpose()),
             a_s: c_r_b.matrix() * p,
             b_s: c_r_b.matrix() * q,
             d_s: c_r_b.matrix() * zz,
@@ -165,12 +173,20 @@ pub struct GeometryMatrices {
     d_s: Matrix3<f64>,
     /// A, B, D entry by entry in both lanes of an SSE2 register, for
     /// [`Self::c_b_g_sum2`].
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-    lanes_g: [sse2::Lanes; 3],
+    #[cfg(all(
+        target_arch = "x86_64",
+        target_feature = "sse2",
+        not(feature = "reference-math")
+    ))]
+    lanes_g: [crate::model::simd::turned::Lanes; 3],
     /// C_b^f entry by entry in both lanes (`lanes_b_f[i][j]` = C_b^f[i, j]), for
     /// [`Self::c_b_f2`].
-    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-    lanes_b_f: sse2::Lanes,
+    #[cfg(all(
+        target_arch = "x86_64",
+        target_feature = "sse2",
+        not(feature = "reference-math")
+    ))]
+    lanes_b_f: crate::model::simd::turned::Lanes,
 }
 
 impl GeometryMatrices {
@@ -223,14 +239,21 @@ impl GeometryMatrices {
     /// elsewhere it is two `c_b_g_sum`.
     #[inline]
     pub fn c_b_g_sum2<const K: usize>(&self, terms: [TurnedPair; K]) -> (Vec3<G>, Vec3<G>) {
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+        #[cfg(all(
+            target_arch = "x86_64",
+            target_feature = "sse2",
+            not(feature = "reference-math")
+        ))]
         {
             let raw = terms.map(|(sc, u, v)| (sc, u.raw(), v.raw()));
-            // SAFETY: as for `lanes_g` (an SSE2 function in an SSE2 build).
-            let (u, v) = unsafe { sse2::turned_sum2(&self.lanes_g, raw) };
+            let (u, v) = crate::model::simd::turned::turned_sum2(&self.lanes_g, raw);
             (Vec3::from_raw(u), Vec3::from_raw(v))
         }
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+        #[cfg(not(all(
+            target_arch = "x86_64",
+            target_feature = "sse2",
+            not(feature = "reference-math")
+        )))]
         {
             (
                 self.c_b_g_sum(terms.map(|(sc, u, _)| (sc, u))),
@@ -253,15 +276,26 @@ impl GeometryMatrices {
         p: [Vec3<B>; 3],
         q: [Vec3<B>; 3],
     ) -> (Vec3<G>, Vec3<G>) {
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+        #[cfg(all(
+            target_arch = "x86_64",
+            target_feature = "sse2",
+            not(feature = "reference-math")
+        ))]
         {
-            // SAFETY: as for `lanes_g` (an SSE2 function in an SSE2 build).
-            let (u, v) = unsafe {
-                sse2::simpson2(&self.lanes_g, sc, w, p.map(|x| x.raw()), q.map(|x| x.raw()))
-            };
+            let (u, v) = crate::model::simd::turned::simpson2(
+                &self.lanes_g,
+                sc,
+                w,
+                p.map(|x| x.raw()),
+                q.map(|x| x.raw()),
+            );
             (Vec3::from_raw(u), Vec3::from_raw(v))
         }
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+        #[cfg(not(all(
+            target_arch = "x86_64",
+            target_feature = "sse2",
+            not(feature = "reference-math")
+        )))]
         {
             let terms = |[delta, x0, x1]: [Vec3<B>; 3]| {
                 let (u0, u1) = (x0 * w, x1 * w);
@@ -275,13 +309,20 @@ impl GeometryMatrices {
     /// to the sum so far): on x86_64 the two products in SSE2 lanes, as [`Self::c_b_g_sum2`].
     #[inline]
     pub fn c_b_f2(&self, u: Vec3<B>, v: Vec3<B>) -> (Vec3<F>, Vec3<F>) {
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+        #[cfg(all(
+            target_arch = "x86_64",
+            target_feature = "sse2",
+            not(feature = "reference-math")
+        ))]
         {
-            // SAFETY: as for `lanes_g` (an SSE2 function in an SSE2 build).
-            let (u, v) = unsafe { sse2::rotate2(&self.lanes_b_f, u.raw(), v.raw()) };
+            let (u, v) = crate::model::simd::turned::rotate2(&self.lanes_b_f, u.raw(), v.raw());
             (Vec3::from_raw(u), Vec3::from_raw(v))
         }
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+        #[cfg(not(all(
+            target_arch = "x86_64",
+            target_feature = "sse2",
+            not(feature = "reference-math")
+        )))]
         {
             let c_b_f = self.c_f_b.transpose();
             (c_b_f * u, c_b_f * v)
@@ -369,142 +410,6 @@ fn turned_sum<const K: usize>(
         m[(0, i)] * x[0] + m[(1, i)] * x[1] + m[(2, i)] * x[2]
     };
     Vector3::from_fn(|i, _| col(a, &cu, i) + col(b, &su, i) + col(d, &u, i))
-}
-
-/// [`turned_sum`] of two sets of vectors in the two lanes of SSE2 registers (see
-/// [`GeometryMatrices::c_b_g_sum2`]). SSE2 is part of the x86_64 baseline; the
-/// `target_feature` condition only excludes targets built without it, which take the scalar
-/// code.
-#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
-mod sse2 {
-    use core::arch::x86_64::{
-        __m128d, _mm_add_pd, _mm_cvtsd_f64, _mm_mul_pd, _mm_set1_pd, _mm_set_pd, _mm_setzero_pd,
-        _mm_sub_pd, _mm_unpackhi_pd,
-    };
-    use nalgebra::{Matrix3, Vector3};
-
-    /// A 3×3 matrix entry by entry in both lanes: `m[k][i]` = [M[k, i], M[k, i]].
-    pub(super) type Lanes = [[__m128d; 3]; 3];
-
-    /// A [`super::TurnedPair`] on plain vectors.
-    type RawPair = ((f64, f64), Vector3<f64>, Vector3<f64>);
-
-    /// `m` as [`Lanes`].
-    #[target_feature(enable = "sse2")]
-    pub(super) fn lanes(m: &Matrix3<f64>) -> Lanes {
-        let mut l = [[_mm_setzero_pd(); 3]; 3];
-        for (k, row) in l.iter_mut().enumerate() {
-            for (i, e) in row.iter_mut().enumerate() {
-                *e = _mm_set1_pd(m[(k, i)]);
-            }
-        }
-        l
-    }
-
-    /// A pair of vectors as lanes: component i of `u` in lane 0 and of `v` in lane 1.
-    #[target_feature(enable = "sse2")]
-    #[inline]
-    fn pair(u: &Vector3<f64>, v: &Vector3<f64>) -> [__m128d; 3] {
-        // `_mm_set_pd` takes the high lane first.
-        [0, 1, 2].map(|i| _mm_set_pd(v[i], u[i]))
-    }
-
-    /// Lane 0 and lane 1 of three components as two vectors.
-    #[target_feature(enable = "sse2")]
-    #[inline]
-    fn unpair(x: [__m128d; 3]) -> (Vector3<f64>, Vector3<f64>) {
-        let lo = |x: __m128d| _mm_cvtsd_f64(x);
-        let hi = |x: __m128d| _mm_cvtsd_f64(_mm_unpackhi_pd(x, x));
-        (
-            Vector3::new(lo(x[0]), lo(x[1]), lo(x[2])),
-            Vector3::new(hi(x[0]), hi(x[1]), hi(x[2])),
-        )
-    }
-
-    /// `turned_sum` lane by lane for terms ((s, c), x) whose vectors x are lane pairs,
-    /// operation for operation (the accumulators start at +0.0 as there, which is not a
-    /// no-op for a −0.0 term).
-    #[target_feature(enable = "sse2")]
-    #[inline]
-    fn turned_lanes<const K: usize>(
-        [a, b, d]: &[Lanes; 3],
-        terms: [((f64, f64), [__m128d; 3]); K],
-    ) -> [__m128d; 3] {
-        let z = _mm_setzero_pd();
-        let (mut cu, mut su, mut uu) = ([z; 3], [z; 3], [z; 3]);
-        for ((s, c), x) in terms {
-            let (s, c) = (_mm_set1_pd(s), _mm_set1_pd(c));
-            for i in 0..3 {
-                cu[i] = _mm_add_pd(cu[i], _mm_mul_pd(c, x[i]));
-                su[i] = _mm_add_pd(su[i], _mm_mul_pd(s, x[i]));
-                uu[i] = _mm_add_pd(uu[i], x[i]);
-            }
-        }
-        let mut out = [z; 3];
-        for (i, o) in out.iter_mut().enumerate() {
-            // (Mᵀx)ᵢ = Σₖ M[k, i] xₖ, left to right as in `turned_sum`.
-            let col = |m: &Lanes, x: &[__m128d; 3]| {
-                _mm_add_pd(
-                    _mm_add_pd(_mm_mul_pd(m[0][i], x[0]), _mm_mul_pd(m[1][i], x[1])),
-                    _mm_mul_pd(m[2][i], x[2]),
-                )
-            };
-            *o = _mm_add_pd(_mm_add_pd(col(a, &cu), col(b, &su)), col(d, &uu));
-        }
-        out
-    }
-
-    /// `turned_sum(abd, terms (s, c), u)` in lane 0 and `turned_sum(abd, terms (s, c), v)`
-    /// in lane 1.
-    #[target_feature(enable = "sse2")]
-    #[inline]
-    pub(super) fn turned_sum2<const K: usize>(
-        abd: &[Lanes; 3],
-        terms: [RawPair; K],
-    ) -> (Vector3<f64>, Vector3<f64>) {
-        unpair(turned_lanes(
-            abd,
-            terms.map(|(sc, u, v)| (sc, pair(&u, &v))),
-        ))
-    }
-
-    /// `m u` in lane 0 and `m v` in lane 1 for `m` as [`Lanes`] by rows (`m[i][j]` =
-    /// M\[i, j\]), component i as `(M[i, 0] x₀ + M[i, 1] x₁) + M[i, 2] x₂`.
-    #[target_feature(enable = "sse2")]
-    #[inline]
-    pub(super) fn rotate2(
-        m: &Lanes,
-        u: Vector3<f64>,
-        v: Vector3<f64>,
-    ) -> (Vector3<f64>, Vector3<f64>) {
-        let x = pair(&u, &v);
-        unpair([0, 1, 2].map(|i| {
-            _mm_add_pd(
-                _mm_add_pd(_mm_mul_pd(m[i][0], x[0]), _mm_mul_pd(m[i][1], x[1])),
-                _mm_mul_pd(m[i][2], x[2]),
-            )
-        }))
-    }
-
-    /// [`super::GeometryMatrices::c_b_g_simpson2`] in lanes: the Simpson terms of `p` in
-    /// lane 0 and of `q` in lane 1, each (Δ, x₀, x₁), formed lane by lane as the scalar
-    /// code forms them.
-    #[target_feature(enable = "sse2")]
-    #[inline]
-    pub(super) fn simpson2(
-        abd: &[Lanes; 3],
-        [sc0, sc1, scm]: [(f64, f64); 3],
-        w: f64,
-        p: [Vector3<f64>; 3],
-        q: [Vector3<f64>; 3],
-    ) -> (Vector3<f64>, Vector3<f64>) {
-        let w = _mm_set1_pd(w);
-        let (delta, x0, x1) = (pair(&p[0], &q[0]), pair(&p[1], &q[1]), pair(&p[2], &q[2]));
-        let u0 = x0.map(|x| _mm_mul_pd(x, w));
-        let u1 = x1.map(|x| _mm_mul_pd(x, w));
-        let um = [0, 1, 2].map(|i| _mm_sub_pd(_mm_sub_pd(delta[i], u0[i]), u1[i]));
-        unpair(turned_lanes(abd, [(sc0, u0), (sc1, u1), (scm, um)]))
-    }
 }
 
 /// The means of sin θ and cos θ over θ moving linearly from θ₀ to θ₁, by the chord (see

@@ -22,7 +22,7 @@ pub mod trajectory;
 use crate::model::attitude::{Euler, EulerTrig};
 use crate::model::earth::{EarthState, Position};
 use crate::model::frames::{Vec3, B, N};
-use crate::model::math::{sin_cos, tan, SinCosNear, G0};
+use crate::model::math::{tan, Near, G0};
 use crate::truth::trajectory::{Segment, Trajectory};
 use alloc::vec::Vec;
 use nalgebra::Vector3;
@@ -263,23 +263,19 @@ impl Attitude {
 
 /// The attitude of the last Euler angles [`eval`] saw (the two mid-step RK4 stages often
 /// share them, every stage does on a straight leg, and the end of an interval is the next
-/// one's first stage), with the Euler angles' sines and cosines tracked from stage to stage
-/// (each moves by at most its rate times an interval between calls).
+/// one's first stage).
 #[derive(Clone, Debug)]
 struct AttitudeCache {
     /// Roll, pitch, heading that `att` is of; NaN (equal to nothing) before the first call.
     angles: [f64; 3],
     att: Attitude,
-    near: [SinCosNear; 3],
 }
 
 impl AttitudeCache {
     fn new() -> Self {
-        let trig = Euler::new(0.0, 0.0, 0.0).trig();
         Self {
             angles: [f64::NAN; 3],
-            att: Attitude::of(&trig),
-            near: [SinCosNear::new(); 3],
+            att: Attitude::of(&Euler::new(0.0, 0.0, 0.0).trig()),
         }
     }
 
@@ -295,66 +291,11 @@ impl AttitudeCache {
         &self.att
     }
 
-    /// Recomputes the attitude for `angles`, from the trackers' sines and cosines (within
-    /// 2 ulp of `Euler::trig`, see [`SinCosNear`]). Out of line, to keep the hit path short.
+    /// Recomputes the attitude for `angles`. Out of line, to keep the hit path short.
     #[inline(never)]
-    fn refresh(&mut self, angles: [f64; 3]) {
-        let [r, p, h] = &mut self.near;
-        let trig = EulerTrig::from_sin_cos(
-            r.sin_cos(angles[0]),
-            p.sin_cos(angles[1]),
-            h.sin_cos(angles[2]),
-        );
-        self.att = Attitude::of(&trig);
-        self.angles = angles;
-    }
-}
-
-/// sin L and cos L at the stages' latitudes, by a short series from an anchor close by.
-///
-/// [`crate::model::earth::LatTrig`] serves steps up to 1e-3 rad with terms to d⁶. The stages of an
-/// interval, and of the next few, lie much closer: within |d| ≤ 2⁻¹⁷ rad (48 m) of the
-/// anchor, sin d = d − d³/6 and cos d = 1 − d²/2 leave out d⁵/120 < 1e-28 and
-/// d⁴/24 < 1.5e-22, as little as `LatTrig` does (below 2e-22, far under an ulp), with two
-/// thirds of its arithmetic. The small corrections are added to the anchor's values last,
-/// s₀ + (c₀ sd + s₀ (cos d − 1)), so the large term is rounded once. A latitude farther
-/// than that becomes the anchor, with the library's sine and cosine (at 250 m/s due north,
-/// every 10 intervals of 20 ms).
-#[derive(Clone, Copy, Debug)]
-struct LatNear {
-    lat0: f64,
-    s0: f64,
-    c0: f64,
-}
-
-impl LatNear {
-    const MAX_STEP: f64 = 1.0 / 131_072.0;
-
-    fn new(lat: f64) -> Self {
-        let (s0, c0) = sin_cos(lat);
-        Self { lat0: lat, s0, c0 }
-    }
-
-    #[inline(always)]
-    fn sin_cos(&mut self, lat: f64) -> (f64, f64) {
-        let d = lat - self.lat0;
-        // A NaN latitude fails the test and re-anchors (a separate `is_nan` test cost 15
-        // instructions per interval).
-        if d.abs() <= Self::MAX_STEP {
-            let d2 = d * d;
-            let sd = d * (1.0 - d2 * (1.0 / 6.0));
-            let cm1 = d2 * -0.5;
-            let (s0, c0) = (self.s0, self.c0);
-            (s0 + (c0 * sd + s0 * cm1), c0 + (c0 * cm1 - s0 * sd))
-        } else {
-            self.reanchor(lat)
-        }
-    }
-
-    #[inline(never)]
-    fn reanchor(&mut self, lat: f64) -> (f64, f64) {
-        *self = Self::new(lat);
-        (self.s0, self.c0)
+    fn refresh(&mut self, [roll, pitch, heading]: [f64; 3]) {
+        self.att = Attitude::of(&Euler::new(roll, pitch, heading).trig());
+        self.angles = [roll, pitch, heading];
     }
 }
 
@@ -362,7 +303,7 @@ impl LatNear {
 #[derive(Clone, Debug)]
 struct EvalCache {
     att: AttitudeCache,
-    lat: LatNear,
+    lat: Near,
 }
 
 /// Evaluates the motion ODE in state `y` under rates `r`. With `FROZEN` (a straight leg,
@@ -406,8 +347,7 @@ fn eval<const FROZEN: bool>(r: &Rates, y: &Kin, cache: &mut EvalCache) -> Deriv 
         lon: y.lon,
         height: y.h,
     };
-    let (sin_lat, cos_lat) = cache.lat.sin_cos(y.lat);
-    let earth = EarthState::with_sin_cos(&pos, &v_n, sin_lat, cos_lat);
+    let earth = EarthState::near(&pos, &v_n, &mut cache.lat);
     let (dlat, dlon, dh) = earth.position_rate(&v_n);
     let w_in = earth.omega_in_n().raw();
     // (C_n^b x)ᵢ = Σₖ C[k][i] xₖ, summed in the order of nalgebra's product.
@@ -615,7 +555,7 @@ impl TruthGenerator {
             at_rest: false,
             cache: EvalCache {
                 att: AttitudeCache::new(),
-                lat: LatNear::new(s.position.lat),
+                lat: Near::new(),
             },
             end_euler: ([f64::NAN; 3], Euler::new(0.0, 0.0, 0.0)),
         }
@@ -860,42 +800,11 @@ mod tests {
 #[cfg(test)]
 mod fast_path_tests {
     use super::*;
-    use crate::model::math::DEG;
 
     /// A spread of values in [lo, hi] from index `k` (deterministic, no generator needed).
     fn spread(k: usize, salt: f64, lo: f64, hi: f64) -> f64 {
         let u = crate::model::math::sin(k as f64 * 12.9898 + salt * 78.233) * 43758.5453;
         lo + (hi - lo) * (u - libm::floor(u))
-    }
-
-    /// [`LatNear`] against the library's sine and cosine along latitudes that step as the
-    /// stages do, up to its MAX_STEP from the anchor and beyond (which re-anchors). Bound:
-    /// the anchor's values and the reference are each within an ulp of the exact ones (an
-    /// ulp of a value below 1 is at most EPS/2), the final sum rounds by half an ulp, and the
-    /// corrections' own rounding and the series' truncation are below 1e-21 (see the type's
-    /// doc): EPS/2 + EPS/2 + EPS/4 < 1.5·EPS. A missing d²/2 term would be off by
-    /// 3.6e-11 at MAX_STEP, a wrong sign of the sd term by 2·d, so the bound can fail.
-    #[test]
-    fn lat_near_is_the_librarys_sine_and_cosine() {
-        let bound = 1.5 * f64::EPSILON;
-        for (start, step) in [
-            (20.0 * DEG, 4.7e-7),
-            (-33.0 * DEG, -1.3e-6),
-            (0.0, 3.1e-7),
-            (85.0 * DEG, LatNear::MAX_STEP / 3.0),
-            (1.0, 2.0 * LatNear::MAX_STEP),
-        ] {
-            let mut near = LatNear::new(start);
-            for k in 0..3000 {
-                let lat = start + step * k as f64 * (1.0 + 0.3 * crate::model::math::sin(k as f64));
-                let (s, c) = near.sin_cos(lat);
-                let (s_ref, c_ref) = sin_cos(lat);
-                assert!(
-                    (s - s_ref).abs() < bound && (c - c_ref).abs() < bound,
-                    "lat {lat}: sin {s} vs {s_ref}, cos {c} vs {c_ref}"
-                );
-            }
-        }
     }
 
     /// [`eval`]'s specific force, taken in b directly, against the module doc's definition
@@ -927,7 +836,7 @@ mod fast_path_tests {
             };
             let mut cache = EvalCache {
                 att: AttitudeCache::new(),
-                lat: LatNear::new(y.lat),
+                lat: Near::new(),
             };
             let d = eval::<false>(&r, &y, &mut cache);
             // The definition, on the same sines and cosines (a fresh tracker anchors at the
@@ -982,7 +891,7 @@ mod fast_path_tests {
             };
             let new_cache = || EvalCache {
                 att: AttitudeCache::new(),
-                lat: LatNear::new(y.lat),
+                lat: Near::new(),
             };
             let a = rk4::<true>(&piece, fixed, 1.0, 1.02, &y, &mut new_cache());
             let b = rk4::<false>(&piece, fixed, 1.0, 1.02, &y, &mut new_cache());

@@ -491,7 +491,8 @@ mod tests {
         }
         // The series did serve (some readings are not the library's bits): a tracker that
         // re-anchored at every reading would pass the checks above without testing them.
-        assert!(worst > 0.0, "every tracked reading was exact");
+        // Under `reference-math` it is the library at every reading, exactly.
+        assert_eq!(worst > 0.0, !cfg!(feature = "reference-math"), "{worst:e}");
     }
 
     /// The maps the analytic model uses are the computer's own rebuild: the rebuilt

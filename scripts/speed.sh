@@ -4,7 +4,8 @@
 # (benches/chain_cpu.rs, one and two axes), criterion's medians of the prediction, the error
 # budget and a sweep over both cores (benches/analytic.rs, budget.rs, sweep.rs), and, unless
 # --no-pyins, the comparison with pyins (scripts/bench_vs_pyins.sh, which needs the network).
-# The cost of the MCAP log (benches/mcap.rs) is in docs/mcap.md.
+# The cost of the MCAP log (benches/mcap.rs) is in docs/mcap.md. The fast paths' table is
+# scripts/numerics_cost.md, written by scripts/numerics_cost.sh (callgrind, ten minutes).
 #
 # Usage: bash scripts/speed.sh [--quick] [--no-pyins] [--out FILE]
 #   --quick     one chain run per row and criterion's shortest measurement: a check that the
@@ -163,6 +164,25 @@ for mode in ["equivalent", "physical"]:
     if a and b:
         w(f"In the {mode} mode a dual-axis sample costs {b[1] / a[1]:.2f}× a single-axis one.")
 # (one paragraph: the sentences above follow each other)
+w("")
+w("## Fast paths")
+w("")
+w("A fast path of the numerics stays only where it saves at least 3% of a whole run's")
+w("instructions on the shipped presets, with its plain formula beside it behind the feature")
+w("`reference-math` (scripts/test.sh runs the physics tests under both). The anchored series")
+w("is one type, `model::math::Near` (sine and cosine, or atan2, of an angle that moves in")
+w("small steps, from an anchor with the library's values); the SSE2 kernels are the one")
+w("`unsafe` module, `model::simd`. Removed, each saving less than 3% of an air run when")
+w("measured before removal: the truth attitude's series and the error evaluation's latitude")
+w("series (cached while the latitude stands still); the separate latitude series `LatTrig`")
+w("and `LatNear` became `Near`. A series value is within 2 ulp(1) (sine, cosine) or 3.3 EPS")
+w("(atan2) of the exact value, against the library's half ulp, so results move only by")
+w("rounding. The table: instructions saved per whole run, millions (share of the run).")
+w("")
+cost = pathlib.Path("scripts/numerics_cost.md")
+if not cost.exists():
+    sys.exit("speed.sh: scripts/numerics_cost.md is missing (bash scripts/numerics_cost.sh)")
+w(cost.read_text().rstrip())
 w("")
 w("## Prediction, budget and sweep (criterion)")
 w("")

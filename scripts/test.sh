@@ -41,6 +41,25 @@ cargo bench --no-run -q
 echo
 echo "rust: ${rust_passed} passed, ${rust_failed} failed"
 
+step "physics tests under reference-math (the plain formulas in place of the fast paths)"
+# The fast paths (model::math::Near's anchored series, model::simd's SSE2 kernels) against
+# the formulas they stand for: the core's unit tests and the end-to-end physics tests must
+# hold with the same theory-derived tolerances under both (docs/speed.md, "Fast paths").
+# Built into target/, beside the shipped build; about three minutes.
+cargo test --release -q -p sins-core --lib --features reference-math
+cargo test --release -q --features reference-math --test physics --test tilted_sensors \
+  --test dual_axis
+
+step "miri on the unsafe module (model::simd)"
+# The SSE2 kernels are the crate's only unsafe code; miri checks them on their tests. Needs
+# the nightly toolchain with the miri component, else skipped as the fuzz step is.
+if cargo +nightly miri --version >/dev/null 2>&1; then
+  cargo +nightly miri test -p sins-core --lib model::simd
+else
+  echo "skipped: miri needs the nightly toolchain with miri" \
+    "(rustup +nightly component add miri)"
+fi
+
 step "fuzz targets, 20 s each (scripts/fuzz.sh)"
 # Optimised builds with overflow checks, seeded with fuzz/corpus and the past crash inputs;
 # the first target builds the instrumented crates (a few minutes). With the nightly toolchain

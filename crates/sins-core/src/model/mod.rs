@@ -8,10 +8,6 @@ pub mod frames;
 pub mod local_enu;
 pub mod math;
 pub mod rng;
-#[cfg(all(
-    target_arch = "x86_64",
-    target_feature = "sse2",
-    not(feature = "reference-math")
-))]
+#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
 pub(crate) mod simd;
 pub mod words;

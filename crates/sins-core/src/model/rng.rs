@@ -272,27 +272,11 @@ pub(crate) const BUF: usize = 2 * BATCH;
 /// Blocks the scalar fallback computes side by side: two blocks lane-wise ran at the scalar
 /// Philox throughput (≈ 30 cycles a block on a 2.6 GHz Xeon); one block at a time, or four
 /// and more, measured 20–60 % slower (register pressure).
-#[cfg(any(
-    test,
-    not(all(
-        target_arch = "x86_64",
-        target_feature = "sse2",
-        not(feature = "reference-math")
-    ))
-))]
 const SCALAR_LANES: usize = 2;
 
 /// Philox4x32-10 of `L` counters under one key, in scalar code. The state is held word-major
 /// (`w[word][block]`) so that each round is the same operation on `L` independent lanes,
 /// which the optimiser schedules side by side.
-#[cfg(any(
-    test,
-    not(all(
-        target_arch = "x86_64",
-        target_feature = "sse2",
-        not(feature = "reference-math")
-    ))
-))]
 #[inline(always)]
 fn philox4x32_10_lanes<const L: usize>(counters: [[u32; 4]; L], key: [u32; 2]) -> [[u32; 4]; L] {
     let mut w = [[0u32; L]; 4];
@@ -328,14 +312,6 @@ fn philox4x32_10_lanes<const L: usize>(counters: [[u32; 4]; L], key: [u32; 2]) -
 
 /// A refill's buffer in scalar code: blocks `block`, `block + 1`, … (wrapping at 2⁶⁴) of
 /// stream `stream` of run `seed`, laid out as [`Stream::next_u64`] documents.
-#[cfg(any(
-    test,
-    not(all(
-        target_arch = "x86_64",
-        target_feature = "sse2",
-        not(feature = "reference-math")
-    ))
-))]
 #[inline(always)]
 pub(crate) fn philox_blocks_scalar(block: u64, stream: u64, seed: u64) -> [u64; BUF] {
     let key = [seed as u32, (seed >> 32) as u32];
@@ -366,22 +342,11 @@ pub(crate) fn philox_blocks_scalar(block: u64, stream: u64, seed: u64) -> [u64; 
 /// `stream` of run `seed`, laid out as [`Stream::next_u64`] documents.
 #[inline(always)]
 fn philox_blocks(block: u64, stream: u64, seed: u64) -> [u64; BUF] {
-    #[cfg(all(
-        target_arch = "x86_64",
-        target_feature = "sse2",
-        not(feature = "reference-math")
-    ))]
-    {
-        crate::model::simd::philox::philox4x32_10_x4(block, stream, seed)
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    if !cfg!(feature = "reference-math") {
+        return crate::model::simd::philox::philox4x32_10_x4(block, stream, seed);
     }
-    #[cfg(not(all(
-        target_arch = "x86_64",
-        target_feature = "sse2",
-        not(feature = "reference-math")
-    )))]
-    {
-        philox_blocks_scalar(block, stream, seed)
-    }
+    philox_blocks_scalar(block, stream, seed)
 }
 
 /// One random stream: the Philox4x32-10 outputs for a fixed (seed, stream id), block after

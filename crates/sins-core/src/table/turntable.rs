@@ -127,21 +127,13 @@ impl GeometryMatrices {
             a,
             b,
             d,
-            #[cfg(all(
-                target_arch = "x86_64",
-                target_feature = "sse2",
-                not(feature = "reference-math")
-            ))]
+            #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
             lanes_g: [
                 crate::model::simd::turned::lanes(&a),
                 crate::model::simd::turned::lanes(&b),
                 crate::model::simd::turned::lanes(&d),
             ],
-            #[cfg(all(
-                target_arch = "x86_64",
-                target_feature = "sse2",
-                not(feature = "reference-math")
-            ))]
+            #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
             lanes_b_f: crate::model::simd::turned::lanes(&c_f_b.matrix().transpose()),
             a_s: c_r_b.matrix() * p,
             b_s: c_r_b.matrix() * q,
@@ -173,19 +165,11 @@ pub struct GeometryMatrices {
     d_s: Matrix3<f64>,
     /// A, B, D entry by entry in both lanes of an SSE2 register, for
     /// [`Self::c_b_g_sum2`].
-    #[cfg(all(
-        target_arch = "x86_64",
-        target_feature = "sse2",
-        not(feature = "reference-math")
-    ))]
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
     lanes_g: [crate::model::simd::turned::Lanes; 3],
     /// C_b^f entry by entry in both lanes (`lanes_b_f[i][j]` = C_b^f[i, j]), for
     /// [`Self::c_b_f2`].
-    #[cfg(all(
-        target_arch = "x86_64",
-        target_feature = "sse2",
-        not(feature = "reference-math")
-    ))]
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
     lanes_b_f: crate::model::simd::turned::Lanes,
 }
 
@@ -239,27 +223,16 @@ impl GeometryMatrices {
     /// elsewhere it is two `c_b_g_sum`.
     #[inline]
     pub fn c_b_g_sum2<const K: usize>(&self, terms: [TurnedPair; K]) -> (Vec3<G>, Vec3<G>) {
-        #[cfg(all(
-            target_arch = "x86_64",
-            target_feature = "sse2",
-            not(feature = "reference-math")
-        ))]
-        {
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+        if !cfg!(feature = "reference-math") {
             let raw = terms.map(|(sc, u, v)| (sc, u.raw(), v.raw()));
             let (u, v) = crate::model::simd::turned::turned_sum2(&self.lanes_g, raw);
-            (Vec3::from_raw(u), Vec3::from_raw(v))
+            return (Vec3::from_raw(u), Vec3::from_raw(v));
         }
-        #[cfg(not(all(
-            target_arch = "x86_64",
-            target_feature = "sse2",
-            not(feature = "reference-math")
-        )))]
-        {
-            (
-                self.c_b_g_sum(terms.map(|(sc, u, _)| (sc, u))),
-                self.c_b_g_sum(terms.map(|(sc, _, v)| (sc, v))),
-            )
-        }
+        (
+            self.c_b_g_sum(terms.map(|(sc, u, _)| (sc, u))),
+            self.c_b_g_sum(terms.map(|(sc, _, v)| (sc, v))),
+        )
     }
     /// The Simpson rule of an interval for two sets of body increments at once: for each of
     /// `p` and `q`, (Δ, x₀, x₁) = (the interval's increment, the rate or specific force at
@@ -276,12 +249,8 @@ impl GeometryMatrices {
         p: [Vec3<B>; 3],
         q: [Vec3<B>; 3],
     ) -> (Vec3<G>, Vec3<G>) {
-        #[cfg(all(
-            target_arch = "x86_64",
-            target_feature = "sse2",
-            not(feature = "reference-math")
-        ))]
-        {
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+        if !cfg!(feature = "reference-math") {
             let (u, v) = crate::model::simd::turned::simpson2(
                 &self.lanes_g,
                 sc,
@@ -289,44 +258,26 @@ impl GeometryMatrices {
                 p.map(|x| x.raw()),
                 q.map(|x| x.raw()),
             );
-            (Vec3::from_raw(u), Vec3::from_raw(v))
+            return (Vec3::from_raw(u), Vec3::from_raw(v));
         }
-        #[cfg(not(all(
-            target_arch = "x86_64",
-            target_feature = "sse2",
-            not(feature = "reference-math")
-        )))]
-        {
-            let terms = |[delta, x0, x1]: [Vec3<B>; 3]| {
-                let (u0, u1) = (x0 * w, x1 * w);
-                [(sc[0], u0), (sc[1], u1), (sc[2], delta - u0 - u1)]
-            };
-            (self.c_b_g_sum(terms(p)), self.c_b_g_sum(terms(q)))
-        }
+        let terms = |[delta, x0, x1]: [Vec3<B>; 3]| {
+            let (u0, u1) = (x0 * w, x1 * w);
+            [(sc[0], u0), (sc[1], u1), (sc[2], delta - u0 - u1)]
+        };
+        (self.c_b_g_sum(terms(p)), self.c_b_g_sum(terms(q)))
     }
     /// (C_b^f u, C_b^f v) with the bits of nalgebra's `C_f^bᵀ * u` and `C_f^bᵀ * v`, whose
     /// component i is `(C[i, 0] x₀ + C[i, 1] x₁) + C[i, 2] x₂` (column by column, each added
     /// to the sum so far): on x86_64 the two products in SSE2 lanes, as [`Self::c_b_g_sum2`].
     #[inline]
     pub fn c_b_f2(&self, u: Vec3<B>, v: Vec3<B>) -> (Vec3<F>, Vec3<F>) {
-        #[cfg(all(
-            target_arch = "x86_64",
-            target_feature = "sse2",
-            not(feature = "reference-math")
-        ))]
-        {
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+        if !cfg!(feature = "reference-math") {
             let (u, v) = crate::model::simd::turned::rotate2(&self.lanes_b_f, u.raw(), v.raw());
-            (Vec3::from_raw(u), Vec3::from_raw(v))
+            return (Vec3::from_raw(u), Vec3::from_raw(v));
         }
-        #[cfg(not(all(
-            target_arch = "x86_64",
-            target_feature = "sse2",
-            not(feature = "reference-math")
-        )))]
-        {
-            let c_b_f = self.c_f_b.transpose();
-            (c_b_f * u, c_b_f * v)
-        }
+        let c_b_f = self.c_f_b.transpose();
+        (c_b_f * u, c_b_f * v)
     }
     /// [`Self::c_b_g_sum`] for C_b^s (the untilted rotating layer).
     #[inline]

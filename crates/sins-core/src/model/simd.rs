@@ -1,7 +1,7 @@
 //! The crate's SSE2 kernels, its only `unsafe` code: the fast paths that each save more than
 //! 3% of a whole run's instructions (callgrind, docs/speed.md), the Philox generator of
 //! [`crate::model::rng`] four blocks at once and the paired turned sums of
-//! [`crate::table::turntable::GeometryMatrices`]. Each returns the bits of the scalar code
+//! the turntable's `GeometryMatrices`. Each returns the bits of the scalar code
 //! beside its caller, which the feature `reference-math` (or a target without SSE2) uses
 //! instead; their tests run under miri (scripts/test.sh). SSE2 is part of the x86_64
 //! baseline: the `target_feature` condition only excludes targets built without it.
@@ -136,7 +136,7 @@ pub(crate) mod turned {
     /// A 3×3 matrix entry by entry in both lanes: `m[k][i]` = [M[k, i], M[k, i]].
     pub(crate) type Lanes = [[__m128d; 3]; 3];
 
-    /// A [`crate::table::turntable::TurnedPair`] on plain vectors.
+    /// A turned pair ((sin θ, cos θ), u, v) on plain vectors.
     pub(crate) type RawPair = ((f64, f64), Vector3<f64>, Vector3<f64>);
 
     /// `m` as [`Lanes`].
@@ -232,7 +232,7 @@ pub(crate) mod turned {
         }))
     }
 
-    /// [`crate::table::turntable::GeometryMatrices::c_b_g_simpson2`] in lanes: the Simpson terms of `p` in
+    /// The turntable's `GeometryMatrices::c_b_g_simpson2` in lanes: the Simpson terms of `p` in
     /// lane 0 and of `q` in lane 1, each (Δ, x₀, x₁), formed lane by lane as the scalar
     /// code forms them.
     #[target_feature(enable = "sse2")]
@@ -298,8 +298,6 @@ pub(crate) mod turned {
 /// fuller sweeps are the tests of `model::rng` and `table::turntable`.
 #[cfg(test)]
 mod tests {
-    use crate::model::frames::{Vec3, B};
-    use crate::table::turntable::Geometry;
 
     /// Philox blocks at counters that carry into the high word and wrap at 2⁶⁴, two seeds.
     #[test]
@@ -316,44 +314,53 @@ mod tests {
         }
     }
 
-    /// The paired sums on a tilted geometry, one and three terms, against two single ones.
+    /// The paired kernels against the scalar operations they pair, written out here in the
+    /// turntable's order (accumulators from +0.0, (Mᵀx)ᵢ = (M₀ᵢx₀ + M₁ᵢx₁) + M₂ᵢx₂), on
+    /// matrices and vectors of mixed signs and magnitudes, a −0.0 among them.
     #[test]
     fn turned_pairs_are_the_scalar_code() {
-        let m = Geometry {
-            tilt_gs: [0.1, -0.2, 0.3],
-            tilt_sf: [-0.05, 0.07, 0.2],
-            fixed_to_body: [0.01, -0.4, 0.25],
-        }
-        .matrices();
-        let bits = |v: nalgebra::Vector3<f64>| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
-        let sc = [(0.3f64.sin(), 0.3f64.cos()), (1e-9, 1.0), (-0.6, -0.8)];
-        let (p, q) = (
-            [0, 1, 2].map(|j| Vec3::<B>::new(1.0 + j as f64, -0.5, 3e-7)),
-            [0, 1, 2].map(|j| Vec3::<B>::new(-2e5, 0.25 * j as f64, 9.81)),
-        );
-        let terms = [0, 1, 2].map(|j| (sc[j], p[j], q[j]));
-        let (u, v) = m.c_b_g_sum2(terms);
-        assert_eq!(
-            bits(u.raw()),
-            bits(m.c_b_g_sum(terms.map(|(s, u, _)| (s, u))).raw())
-        );
-        assert_eq!(
-            bits(v.raw()),
-            bits(m.c_b_g_sum(terms.map(|(s, _, v)| (s, v))).raw())
-        );
-        let (u1, _) = m.c_b_g_sum2([terms[0]]);
-        assert_eq!(bits(u1.raw()), bits(m.c_b_g_sum([(sc[0], p[0])]).raw()));
-        let w = 0.02 / 6.0;
-        let (ps, qs) = m.c_b_g_simpson2(sc, w, p, q);
-        let simpson = |[delta, x0, x1]: [Vec3<B>; 3]| {
-            let (u0, u1) = (x0 * w, x1 * w);
-            [(sc[0], u0), (sc[1], u1), (sc[2], delta - u0 - u1)]
+        use super::turned::{lanes, rotate2, simpson2, turned_sum2};
+        use nalgebra::{Matrix3, Vector3};
+        let m = |k: f64| {
+            Matrix3::from_fn(|i, j| (k + (3 * i + j) as f64).sin() * 10f64.powi(j as i32 - 1))
         };
-        assert_eq!(bits(ps.raw()), bits(m.c_b_g_sum(simpson(p)).raw()));
-        assert_eq!(bits(qs.raw()), bits(m.c_b_g_sum(simpson(q)).raw()));
-        let (fu, fv) = m.c_b_f2(p[0], q[0]);
-        let c_b_f = m.c_f_b.transpose();
-        assert_eq!(bits(fu.raw()), bits((c_b_f * p[0]).raw()));
-        assert_eq!(bits(fv.raw()), bits((c_b_f * q[0]).raw()));
+        let (a, b, d) = (m(0.3), m(1.7), m(-2.9));
+        let abd = [lanes(&a), lanes(&b), lanes(&d)];
+        let col = |m: &Matrix3<f64>, x: &[f64; 3], i: usize| {
+            m[(0, i)] * x[0] + m[(1, i)] * x[1] + m[(2, i)] * x[2]
+        };
+        let scalar = |terms: &[((f64, f64), Vector3<f64>)]| {
+            let (mut cu, mut su, mut u) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+            for &((s, c), v) in terms {
+                for i in 0..3 {
+                    cu[i] += c * v[i];
+                    su[i] += s * v[i];
+                    u[i] += v[i];
+                }
+            }
+            Vector3::from_fn(|i, _| col(&a, &cu, i) + col(&b, &su, i) + col(&d, &u, i))
+        };
+        let bits = |v: Vector3<f64>| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
+        let sc = [(0.3f64.sin(), 0.3f64.cos()), (1e-9, 1.0), (-0.6, -0.8)];
+        let p = [0, 1, 2].map(|j| Vector3::new(1.0 + j as f64, -0.0, 3e-7));
+        let q = [0, 1, 2].map(|j| Vector3::new(-2e5, 0.25 * j as f64, 9.81));
+        let (u, v) = turned_sum2(&abd, [0, 1, 2].map(|j| (sc[j], p[j], q[j])));
+        assert_eq!(bits(u), bits(scalar(&[0, 1, 2].map(|j| (sc[j], p[j])))));
+        assert_eq!(bits(v), bits(scalar(&[0, 1, 2].map(|j| (sc[j], q[j])))));
+        let w = 0.02 / 6.0;
+        let simpson = |[delta, x0, x1]: [Vector3<f64>; 3]| {
+            let (u0, u1) = (x0 * w, x1 * w);
+            scalar(&[(sc[0], u0), (sc[1], u1), (sc[2], delta - u0 - u1)])
+        };
+        let (ps, qs) = simpson2(&abd, sc, w, p, q);
+        assert_eq!(bits(ps), bits(simpson(p)));
+        assert_eq!(bits(qs), bits(simpson(q)));
+        let rows = lanes(&a);
+        let (fu, fv) = rotate2(&rows, p[0], q[0]);
+        let row = |x: Vector3<f64>| {
+            Vector3::from_fn(|i, _| (a[(i, 0)] * x[0] + a[(i, 1)] * x[1]) + a[(i, 2)] * x[2])
+        };
+        assert_eq!(bits(fu), bits(row(p[0])));
+        assert_eq!(bits(fv), bits(row(q[0])));
     }
 }

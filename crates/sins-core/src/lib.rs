@@ -101,7 +101,13 @@ pub use table::turntable::{
 pub use nav::errors::{field_names, quantity_index, Summary, N_QUANTITIES, QUANTITIES};
 pub use nav::mechanization::DAMPING_OMEGA_RPS;
 pub use nav::{FidelityMode, InitialErrors, Initialisation, NavConfig, VerticalChannel};
+// The self-alignment (`nav.init = "self-align"`): its settings, its errors, its report.
+pub use nav::align::{
+    AlignConfigError, AlignError, AlignTable, AlignmentConfig, Feedback as AlignFeedback,
+    Method as AlignMethod, SelfAlignment,
+};
 pub use sensors::sensor::ImuErrors;
+pub use sim::align::{align, AlignOutcome, AlignSample};
 // One run: its configuration, its samples and their sinks, the cycle integrals.
 pub use sim::cycle::{cycle_residue, CycleResidue};
 pub use sim::{log_decimation, ImuConfig, Interrupted, NullSink, Sample, SampleSink, SimConfig};

@@ -49,6 +49,10 @@ word_enum! {
         /// C_g^n(0) = C_b^n(0)·Ĉ_g^b(θ̂(0)): an uncalibrated computer starts g misaligned by
         /// the geometry error.
         Body => "body",
+        /// The computer aligns itself from its own sensors, standing at the start point for
+        /// `alignment.duration_s` before the run (`[alignment]`, `docs/alignment.md`): both
+        /// modes, g in the physical mode and b in the equivalent mode.
+        SelfAlign => "self-align",
     }
 }
 
@@ -75,6 +79,9 @@ pub struct NavConfig {
     pub init: Initialisation,
     /// Initial errors, applied on top of either initialisation.
     pub initial_errors: InitialErrors,
+    /// The self-alignment before the run, with `init` = [`Initialisation::SelfAlign`]
+    /// (`None` there means the defaults).
+    pub alignment: Option<align::SelfAlignment>,
 }
 
 impl Default for NavConfig {
@@ -84,6 +91,7 @@ impl Default for NavConfig {
             vertical: VerticalChannel::Fixed,
             init: Initialisation::Aligned,
             initial_errors: InitialErrors::default(),
+            alignment: None,
         }
     }
 }

@@ -11,14 +11,15 @@
 #![cfg_attr(not(test), allow(dead_code))]
 
 use super::ranges::{
-    Range, AMPLITUDE, A_BIAS, A_RW, A_SIGMA, A_VRW, DWELL, ENC_BIAS, ENC_RESOLUTION, ENC_SCALE,
-    G_ARW, G_BIAS, G_RW, G_SIGMA, HEADING, HEIGHT, IMU_RATE, INIT_ATT, INIT_POS, INIT_VEL, LAT,
-    LOG_RATE, LON, MAX_ACCEL, MISALIGN, PITCH, RESIDUAL, ROLL, RUN_DURATION, SCALE, SEG_ACCEL,
-    SEG_DURATION, SEG_RATE, SPEED, STEP, STEP_ANGLE, STEP_DURATION, STEP_DWELL, STEP_RATE,
-    TABLE_RATE, TABLE_RATE_ERR, TAU, TILT,
+    Range, ALIGN_ATT_SIGMA, ALIGN_DURATION, AMPLITUDE, A_BIAS, A_RW, A_SIGMA, A_VRW, DWELL,
+    ENC_BIAS, ENC_RESOLUTION, ENC_SCALE, G_ARW, G_BIAS, G_RW, G_SIGMA, HEADING, HEIGHT, IMU_RATE,
+    INIT_ATT, INIT_POS, INIT_VEL, LAT, LOG_RATE, LON, MAX_ACCEL, MISALIGN, PITCH, RESIDUAL, ROLL,
+    RUN_DURATION, SCALE, SEG_ACCEL, SEG_DURATION, SEG_RATE, SPEED, STEP, STEP_ANGLE, STEP_DURATION,
+    STEP_DWELL, STEP_RATE, SWAY, SWAY_PERIOD, TABLE_RATE, TABLE_RATE_ERR, TAU, TILT, ZUPT_SIGMA,
 };
 use super::{Preset, ScheduleKind};
 use crate::model::words::Word;
+use crate::nav::align::{AlignTable, Feedback as AlignFeedback, Method as AlignMethod};
 use crate::nav::{FidelityMode, Initialisation, VerticalChannel};
 use crate::table::scheme::{GimbalAxis, OuterAxis, SchemePreset};
 use crate::table::turntable::{AssumedGeometry, Structure, TiltedSensors};
@@ -91,6 +92,7 @@ pub(crate) const SECTIONS: &[(&str, &str)] = &[
     ("turntable.steps", "range"),
     ("nav", "range"),
     ("nav.calibration", "range (each element)"),
+    ("alignment", "range"),
     ("output", "range"),
 ];
 
@@ -125,6 +127,7 @@ pub(crate) const KEYS: &[KeyDoc] = &[
     KeyDoc::sub_table("", "imu"),
     KeyDoc::sub_table("", "turntable"),
     KeyDoc::sub_table("", "nav"),
+    KeyDoc::sub_table("", "alignment"),
     KeyDoc::sub_table("", "output"),
     KeyDoc {
         section: "start",
@@ -712,6 +715,118 @@ pub(crate) const KEYS: &[KeyDoc] = &[
         range: Lim::Num(&RESIDUAL, ""),
         default: "0",
         meaning: "dual-axis table: residual of `turntable.outer_encoder_bias_arcsec`",
+    },
+    KeyDoc {
+        section: "alignment",
+        key: "duration_s",
+        unit: "s",
+        range: Lim::Num(&ALIGN_DURATION, "; above `coarse_s` with `method = kalman`, at least it with `coarse`"),
+        default: "300",
+        meaning: "the whole alignment: the vehicle stands at its start point this long before the run, whose segments and error histories (t = 0) begin at the hand-over",
+    },
+    KeyDoc {
+        section: "alignment",
+        key: "coarse_s",
+        unit: "s",
+        range: Lim::Num(&ALIGN_DURATION, ""),
+        default: "60",
+        meaning: "the coarse stage (analytic on a still table, inertial-frame i0 when it turns); `method = coarse` aligns coarse over the whole `duration_s`",
+    },
+    KeyDoc {
+        section: "alignment",
+        key: "method",
+        unit: "–",
+        range: Lim::Words(<AlignMethod as Word>::WORDS, ""),
+        default: "`kalman`",
+        meaning: "`kalman` = coarse, then the 12-state zero-velocity Kalman fine alignment (φ, δvⁿ, ε, ∇); `coarse` = the coarse alignment alone",
+    },
+    KeyDoc {
+        section: "alignment",
+        key: "table",
+        unit: "–",
+        range: Lim::Words(<AlignTable as Word>::WORDS, "; a dual-axis table only `scheme`"),
+        default: "`scheme`",
+        meaning: "what the turntable does meanwhile: stand at its zero, turn its inner axis continuously at `rate_dps`, or run the navigation's scheme; at the hand-over it returns to its zero and starts the navigation's scheme",
+    },
+    KeyDoc {
+        section: "alignment",
+        key: "rate_dps",
+        unit: "°/s",
+        range: Lim::Num(&TABLE_RATE, "; non-zero"),
+        default: "`turntable.rate_dps`",
+        meaning: "the rate of a `continuous` table",
+    },
+    KeyDoc {
+        section: "alignment",
+        key: "sway_deg",
+        unit: "°",
+        range: Lim::Num(&SWAY, " each; only [0, 0, 0] in a run yet"),
+        default: "[0, 0, 0]",
+        meaning: "base sway amplitudes [roll, pitch, yaw] of a parked vehicle (the core's aligner handles sway; the run's truth does not generate it yet)",
+    },
+    KeyDoc {
+        section: "alignment",
+        key: "sway_period_s",
+        unit: "s",
+        range: Lim::Num(&SWAY_PERIOD, ", above two IMU intervals"),
+        default: "10",
+        meaning: "base sway period",
+    },
+    KeyDoc {
+        section: "alignment",
+        key: "attitude_sigma_deg",
+        unit: "°",
+        range: Lim::Num(&ALIGN_ATT_SIGMA, " each"),
+        default: "[1.5, 1.5, 3]",
+        meaning: "the filter's prior 1σ of φ [E, N, U] after the coarse stage",
+    },
+    KeyDoc {
+        section: "alignment",
+        key: "gyro_bias_sigma_dph",
+        unit: "°/h",
+        range: Lim::Num(&G_SIGMA, ""),
+        default: "0.01",
+        meaning: "the filter's prior 1σ of each gyro bias",
+    },
+    KeyDoc {
+        section: "alignment",
+        key: "accel_bias_sigma_ug",
+        unit: "µg",
+        range: Lim::Num(&A_SIGMA, ""),
+        default: "100",
+        meaning: "the filter's prior 1σ of each accelerometer bias",
+    },
+    KeyDoc {
+        section: "alignment",
+        key: "arw_dpsh",
+        unit: "°/√h",
+        range: Lim::Num(&G_ARW, ""),
+        default: "0.001",
+        meaning: "the filter's angle random walk",
+    },
+    KeyDoc {
+        section: "alignment",
+        key: "vrw_ugpsHz",
+        unit: "µg/√Hz",
+        range: Lim::Num(&A_VRW, ""),
+        default: "1",
+        meaning: "the filter's velocity random walk",
+    },
+    KeyDoc {
+        section: "alignment",
+        key: "zupt_sigma_mps",
+        unit: "m/s",
+        range: Lim::Num(&ZUPT_SIGMA, ""),
+        default: "0.01",
+        meaning: "1σ of the zero-velocity measurement",
+    },
+    KeyDoc {
+        section: "alignment",
+        key: "feedback",
+        unit: "–",
+        range: Lim::Words(<AlignFeedback as Word>::WORDS, ""),
+        default: "`attitude`",
+        meaning: "what the fine alignment feeds back: the attitude only, or also the estimated biases, which the navigation then subtracts from every increment (in the sensor frame)",
     },
     KeyDoc {
         section: "output",

@@ -32,6 +32,7 @@ mod write;
 #[cfg(test)]
 mod tests;
 
+pub use crate::nav::align::{AlignTable, Feedback as AlignFeedback, Method as AlignMethod};
 pub use error::{ScenarioError, ScenarioErrorKind};
 pub use literal::{float_literal, string_literal};
 pub use presets::{Preset, PresetValues};
@@ -41,6 +42,7 @@ use crate::model::attitude::Euler;
 use crate::model::earth::Position;
 use crate::model::math::{ARCSEC, DEG, DPH, UG};
 use crate::model::words::word_enum;
+use crate::nav::align::{AlignmentConfig, SelfAlignment};
 use crate::nav::{FidelityMode, InitialErrors, Initialisation, NavConfig, VerticalChannel};
 use crate::sensors::sensor::{ImuErrors, SensorErrors};
 use crate::sim::{ImuConfig, SimConfig};
@@ -137,6 +139,9 @@ pub struct Scenario {
     pub turntable: TurntableSpec,
     /// `[nav]`.
     pub nav: NavSpec,
+    /// `[alignment]`: the self-alignment before the run; read and written only with
+    /// `nav.init = "self-align"` (the defaults otherwise).
+    pub alignment: AlignmentSpec,
     /// `[output] log_rate_hz`: rate of the logged (MCAP) records, Hz. Not part of
     /// [`SimConfig`]: the sinks read it from here.
     pub log_rate_hz: f64,
@@ -396,6 +401,88 @@ pub struct NavSpec {
     pub init_pos_err_m: [f64; 3],
 }
 
+/// `[alignment]`: the self-alignment of `nav.init = "self-align"` in file units
+/// (`docs/alignment.md`; the filter's defaults are PSINS's `alignvn`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct AlignmentSpec {
+    /// The whole alignment, s.
+    pub duration_s: f64,
+    /// Its coarse stage, s.
+    pub coarse_s: f64,
+    /// Coarse then Kalman, or the coarse alignment alone.
+    pub method: AlignMethod,
+    /// What the turntable does meanwhile.
+    pub table: AlignTable,
+    /// The rate of a `continuous` table, °/s (None: `turntable.rate_dps`).
+    pub rate_dps: Option<f64>,
+    /// Base sway amplitudes (roll, pitch, yaw), °.
+    pub sway_deg: [f64; 3],
+    /// Base sway period, s.
+    pub sway_period_s: f64,
+    /// The filter's prior 1σ of φ (E, N, U), °.
+    pub attitude_sigma_deg: [f64; 3],
+    /// The filter's prior 1σ of each gyro bias, °/h.
+    pub gyro_bias_sigma_dph: f64,
+    /// The filter's prior 1σ of each accelerometer bias, µg.
+    pub accel_bias_sigma_ug: f64,
+    /// The filter's angle random walk, °/√h.
+    pub arw_dpsh: f64,
+    /// The filter's velocity random walk, µg/√Hz (file key `vrw_ugpsHz`).
+    #[cfg_attr(feature = "serde", serde(rename = "vrw_ugpsHz"))]
+    pub vrw_ugpshz: f64,
+    /// The zero-velocity measurement's 1σ, m/s.
+    pub zupt_sigma_mps: f64,
+    /// What the fine alignment feeds back, and so what the navigation compensates.
+    pub feedback: AlignFeedback,
+}
+
+impl Default for AlignmentSpec {
+    fn default() -> Self {
+        Self {
+            duration_s: 300.0,
+            coarse_s: 60.0,
+            method: AlignMethod::Kalman,
+            table: AlignTable::Scheme,
+            rate_dps: None,
+            sway_deg: [0.0; 3],
+            sway_period_s: 10.0,
+            attitude_sigma_deg: [1.5, 1.5, 3.0],
+            gyro_bias_sigma_dph: 0.01,
+            accel_bias_sigma_ug: 100.0,
+            arw_dpsh: 0.001,
+            vrw_ugpshz: 1.0,
+            zupt_sigma_mps: 0.01,
+            feedback: AlignFeedback::Attitude,
+        }
+    }
+}
+
+impl AlignmentSpec {
+    /// The settings in SI, with `table_rate_dps` (`turntable.rate_dps`) for a continuous
+    /// table without a rate of its own.
+    pub(crate) fn to_si(&self, table_rate_dps: f64) -> SelfAlignment {
+        SelfAlignment {
+            config: AlignmentConfig {
+                duration_s: self.duration_s,
+                coarse_s: self.coarse_s,
+                method: self.method,
+                attitude_sigma: self.attitude_sigma_deg.map(|x| x * DEG),
+                gyro_bias_sigma: self.gyro_bias_sigma_dph * DPH,
+                accel_bias_sigma: self.accel_bias_sigma_ug * UG,
+                arw: self.arw_dpsh * DEG / SQRT_HOUR_S,
+                vrw: self.vrw_ugpshz * UG,
+                zupt_sigma: self.zupt_sigma_mps,
+                feedback: self.feedback,
+                sway_amplitude: self.sway_deg.map(|x| x * DEG),
+                sway_period_s: self.sway_period_s,
+            },
+            table: self.table,
+            rate_rps: self.rate_dps.unwrap_or(table_rate_dps) * DEG,
+        }
+    }
+}
+
 /// `[nav.calibration]`: what the calibration left of each angle, arcsec (assumed = true −
 /// residual).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -524,6 +611,7 @@ impl Default for Scenario {
             imu: ImuSpec::default(),
             turntable: TurntableSpec::default(),
             nav: NavSpec::default(),
+            alignment: AlignmentSpec::default(),
             log_rate_hz: 10.0,
         }
     }
@@ -749,6 +837,8 @@ impl Scenario {
                     velocity_mps: n.init_vel_err_mps,
                     position_m: n.init_pos_err_m,
                 },
+                alignment: (n.init == Initialisation::SelfAlign)
+                    .then(|| self.alignment.to_si(t.rate_dps)),
             },
         }
     }

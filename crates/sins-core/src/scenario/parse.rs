@@ -10,10 +10,12 @@ use super::literal::fmt_value;
 use super::ranges::*;
 use super::StepSpec;
 use super::{
-    AccelSpec, CalibrationSpec, GyroSpec, ImuSpec, NavSpec, Scenario, ScheduleKind, SegmentSpec,
-    StartSpec, TurntableSpec,
+    AccelSpec, AlignmentSpec, CalibrationSpec, GyroSpec, ImuSpec, NavSpec, Scenario, ScheduleKind,
+    SegmentSpec, StartSpec, TurntableSpec,
 };
 use crate::model::words::{self, Word};
+use crate::nav::align::AlignTable;
+use crate::nav::Initialisation;
 use crate::table::scheme::{GimbalAxis, SchemeError, SchemePreset, MAX_TABLE_RATE_DPS};
 use crate::table::turntable::{AssumedGeometry, Structure, TiltedSensors};
 use toml::{Table, Value};
@@ -294,6 +296,7 @@ pub(crate) fn parse_table(root: &Table) -> Result<Scenario> {
     let imu = parse_imu(&top.sub("imu", &allowed("imu"))?)?;
     let turntable = parse_turntable(&top.sub("turntable", &allowed("turntable"))?)?;
     let nav = parse_nav(&top.sub("nav", &allowed("nav"))?)?;
+    let alignment = parse_alignment(&top, &nav, &start, &imu, &turntable)?;
 
     let out = top.sub("output", &allowed("output"))?;
     let log_rate_hz = out.num("log_rate_hz", d.log_rate_hz, &LOG_RATE)?;
@@ -318,6 +321,7 @@ pub(crate) fn parse_table(root: &Table) -> Result<Scenario> {
         imu,
         turntable,
         nav,
+        alignment,
         log_rate_hz,
     })
 }
@@ -904,6 +908,117 @@ fn parse_nav(s: &Sec) -> Result<NavSpec> {
             "[north, east, up]",
         )?,
     })
+}
+
+/// `[alignment]`: read only with `nav.init = "self-align"`, and then checked against the
+/// rest of the scenario (a vehicle that stands, a table that can do what it is told) and by
+/// the aligner's own check ([`crate::nav::align::AlignmentConfig::validate`]).
+fn parse_alignment(
+    top: &Sec,
+    nav: &NavSpec,
+    start: &StartSpec,
+    imu: &ImuSpec,
+    turntable: &TurntableSpec,
+) -> Result<AlignmentSpec> {
+    let d = AlignmentSpec::default();
+    if nav.init != Initialisation::SelfAlign {
+        if top.get("alignment").is_some() {
+            return Err(ScenarioError::not_allowed_text(
+                "nav.init",
+                format!("\"{}\"", nav.init.as_str()),
+                "\"self-align\" when an [alignment] table is given (its settings apply only \
+                 to a run that aligns itself; remove the table otherwise)"
+                    .to_string(),
+            ));
+        }
+        return Ok(d);
+    }
+    let s = top.sub("alignment", &allowed("alignment"))?;
+    let a = AlignmentSpec {
+        duration_s: s.num("duration_s", d.duration_s, &ALIGN_DURATION)?,
+        coarse_s: s.num("coarse_s", d.coarse_s, &ALIGN_DURATION)?,
+        method: s.word("method", d.method)?,
+        table: s.word("table", d.table)?,
+        rate_dps: match s.get("rate_dps") {
+            None => None,
+            Some(v) => Some(number(&s.key("rate_dps"), v, &TABLE_RATE)?),
+        },
+        sway_deg: s.arr3_named("sway_deg", d.sway_deg, &SWAY, "[roll, pitch, yaw]")?,
+        sway_period_s: s.num("sway_period_s", d.sway_period_s, &SWAY_PERIOD)?,
+        attitude_sigma_deg: s.arr3_named(
+            "attitude_sigma_deg",
+            d.attitude_sigma_deg,
+            &ALIGN_ATT_SIGMA,
+            "[E, N, U]",
+        )?,
+        gyro_bias_sigma_dph: s.num("gyro_bias_sigma_dph", d.gyro_bias_sigma_dph, &G_SIGMA)?,
+        accel_bias_sigma_ug: s.num("accel_bias_sigma_ug", d.accel_bias_sigma_ug, &A_SIGMA)?,
+        arw_dpsh: s.num("arw_dpsh", d.arw_dpsh, &G_ARW)?,
+        vrw_ugpshz: s.num("vrw_ugpsHz", d.vrw_ugpshz, &A_VRW)?,
+        zupt_sigma_mps: s.num("zupt_sigma_mps", d.zupt_sigma_mps, &ZUPT_SIGMA)?,
+        feedback: s.word("feedback", d.feedback)?,
+    };
+    if start.speed_mps != 0.0 {
+        return Err(ScenarioError::not_allowed_text(
+            "start.speed_mps",
+            format!("{}", start.speed_mps),
+            "0 with nav.init = \"self-align\" (the vehicle stands at its start point while \
+             it aligns, and the run starts from rest)"
+                .to_string(),
+        ));
+    }
+    if a.rate_dps == Some(0.0) {
+        return Err(ScenarioError::not_allowed(
+            &s.key("rate_dps"),
+            &s.shown("rate_dps", 0.0),
+            format!(
+                "{}, non-zero (a continuous table that does not turn is `table = \"still\"`)",
+                TABLE_RATE.describe()
+            ),
+        ));
+    }
+    if a.table == AlignTable::Continuous && a.rate_dps.is_none() && turntable.rate_dps == 0.0 {
+        return Err(ScenarioError::missing(
+            &s.key("rate_dps"),
+            "a non-zero rate for `table = \"continuous\"` (turntable.rate_dps, its default, \
+             is 0)"
+                .to_string(),
+        ));
+    }
+    if a.table != AlignTable::Scheme && turntable.resolved_scheme().is_some_and(|sc| sc.is_dual()) {
+        return Err(ScenarioError::not_allowed(
+            &s.key("table"),
+            &s.shown_word("table", a.table.as_str()),
+            "\"scheme\" for a dual-axis table (\"still\" and \"continuous\" move the inner \
+             axis of a single-axis table)",
+        ));
+    }
+    if a.sway_deg != [0.0; 3] {
+        return Err(ScenarioError::not_allowed(
+            &s.key("sway_deg"),
+            s.get("sway_deg").unwrap_or(&Value::Float(0.0)),
+            "[0, 0, 0] in a run: the run's truth does not generate a swaying base yet \
+             (the core's aligner handles one; docs/alignment.md)",
+        ));
+    }
+    let si = a.to_si(turntable.rate_dps);
+    if let Err(crate::nav::align::AlignConfigError::OutOfRange {
+        key,
+        value,
+        allowed,
+    }) = si.config.validate(1.0 / imu.rate_hz)
+    {
+        let mut allowed = allowed.to_string();
+        if key == "alignment.sway_period_s" {
+            allowed = format!("{allowed} (2/imu.rate_hz = {} s)", 2.0 / imu.rate_hz);
+        }
+        return Err(ScenarioError::not_allowed_text(
+            key,
+            format!("{value}"),
+            allowed,
+        ));
+    }
+    Ok(a)
 }
 
 fn parse_calibration(s: &Sec) -> Result<CalibrationSpec> {

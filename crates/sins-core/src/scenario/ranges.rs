@@ -146,3 +146,10 @@ pub(super) const INIT_POS: Range = Range::sym(1e5, "m");
 // where the small-angle rebuild stays well conditioned.
 pub(super) const RESIDUAL: Range = Range::sym(3600.0, "arcsec");
 pub(super) const LOG_RATE: Range = Range::pos(1000.0, "Hz");
+// The self-alignment (`[alignment]`). A day bounds its duration (an alignment is minutes);
+// a filter σ has only its natural lower bound, with the IMU keys' generous upper bounds.
+pub(super) const ALIGN_DURATION: Range = Range::pos(86_400.0, "s");
+pub(super) const ALIGN_ATT_SIGMA: Range = Range::closed(0.0, 180.0, "°");
+pub(super) const ZUPT_SIGMA: Range = Range::pos(100.0, "m/s");
+pub(super) const SWAY: Range = Range::closed(0.0, 30.0, "°");
+pub(super) const SWAY_PERIOD: Range = Range::pos(3600.0, "s");

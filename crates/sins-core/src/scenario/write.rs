@@ -5,6 +5,7 @@
 use super::literal::{float_literal, fmt_value, string_literal};
 use super::overrides::parse_literal;
 use super::{AccelSpec, CalibrationSpec, GyroSpec, NavSpec, Scenario, TurntableSpec};
+use crate::nav::Initialisation;
 use toml::{Table, Value};
 
 /// Where a section lives in the tree.
@@ -311,6 +312,35 @@ fn sections_with(sc: &Scenario, minimal_imu: bool, every_key: bool) -> Vec<Secti
                 f(c.residual_outer_encoder_arcsec),
             ));
         }
+    }
+    // Only a run that aligns itself has the table, so the text (and the run id) of every
+    // other scenario is what it was.
+    if n.init == Initialisation::SelfAlign {
+        let a = &sc.alignment;
+        let mut keys = vec![
+            ("duration_s", f(a.duration_s)),
+            ("coarse_s", f(a.coarse_s)),
+            ("method", s(a.method.as_str())),
+            ("table", s(a.table.as_str())),
+        ];
+        if let Some(r) = a.rate_dps {
+            keys.push(("rate_dps", f(r)));
+        }
+        keys.extend([
+            ("sway_deg", a3(&a.sway_deg)),
+            ("sway_period_s", f(a.sway_period_s)),
+            ("attitude_sigma_deg", a3(&a.attitude_sigma_deg)),
+            ("gyro_bias_sigma_dph", f(a.gyro_bias_sigma_dph)),
+            ("accel_bias_sigma_ug", f(a.accel_bias_sigma_ug)),
+            ("arw_dpsh", f(a.arw_dpsh)),
+            ("vrw_ugpsHz", f(a.vrw_ugpshz)),
+            ("zupt_sigma_mps", f(a.zupt_sigma_mps)),
+            ("feedback", s(a.feedback.as_str())),
+        ]);
+        out.push(Section {
+            place: Place::Table(&["alignment"]),
+            keys,
+        });
     }
     out.push(Section {
         place: Place::Table(&["output"]),

@@ -233,6 +233,17 @@ impl TurntableImu {
         }
     }
 
+    /// The same sensors, their random streams and error states where they are, on the
+    /// table `table` with its clock at zero: what a self-alignment hands to the navigation
+    /// after it (`sim::align`), the table returned to its zero to start its scheme.
+    pub(crate) fn on_table(self, table: &TurntableConfig, errors: &ImuErrors, dt_s: f64) -> Self {
+        let sensors = self.sensors;
+        // The throwaway model's seed is irrelevant: its streams are replaced at once.
+        let mut next = Self::new(table, errors, dt_s, 0);
+        next.sensors = sensors;
+        next
+    }
+
     /// True table angle at `t`, rad.
     #[inline]
     pub fn table_angle(&self, t: f64) -> f64 {

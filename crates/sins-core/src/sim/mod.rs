@@ -9,6 +9,7 @@
 //! of [`crate::lockstep`] do that, with the analytic predictions beside the runs, on the one
 //! clock of this module.
 
+pub mod align;
 pub mod cycle;
 
 use crate::model::attitude::{Euler, EulerNear};
@@ -24,6 +25,7 @@ use crate::table::turntable::TurntableConfig;
 use crate::truth::trajectory::Trajectory;
 use crate::truth::{TruthGenerator, TruthInterval, TruthState};
 use alloc::string::String;
+use nalgebra::Vector3;
 
 /// IMU settings.
 #[derive(Clone, Debug, PartialEq)]
@@ -155,6 +157,11 @@ pub struct RunChain {
     /// height: a vehicle at rest keeps them for the whole run, and the same inputs give the
     /// same values. A NaN key (at the start) matches nothing.
     truth_radii: ([f64; 2], TrueRadii),
+    /// After a self-alignment with `feedback = "attitude-and-biases"`: the estimated bias
+    /// increments (ε̂·dt, ∇̂·dt) subtracted from every increment of the navigated frame.
+    compensation: Option<(Vector3<f64>, Vector3<f64>)>,
+    /// The self-alignment's outcome, or why it failed (`None`: the run starts from truth).
+    alignment: Option<Result<align::AlignOutcome, crate::nav::align::AlignError>>,
 }
 
 /// The inputs of the radii the errors read at a truth state: latitude and height (velocity
@@ -197,9 +204,42 @@ impl RunChain {
     /// A chain for `cfg`, starting from the true state `start` (t = 0).
     pub fn new(cfg: &SimConfig, start: &TruthState) -> Self {
         let dt = cfg.dt_s();
-        let imu = TurntableImu::new(&cfg.turntable, &cfg.imu.errors, dt, cfg.seed);
         let (euler, v_n, pos) = initial_nav_state(start, &cfg.nav);
-        let c_b_n = euler.to_c_b_n();
+        // A self-alignment runs first, on the run's own IMU, and hands it over with the
+        // attitude it found (`align`); it is never a NaN: a failed alignment is reported
+        // through `alignment` and the run then starts as `aligned` does.
+        let (imu, aligned, compensation, alignment) = match cfg.nav.init {
+            Initialisation::SelfAlign => match align::self_align(cfg, &mut |_| {}) {
+                Ok(h) => (
+                    h.imu,
+                    Some(h.c_b_n),
+                    h.compensation.map(|(e, d)| (e * dt, d * dt)),
+                    Some(Ok(h.outcome)),
+                ),
+                Err(e) => (
+                    TurntableImu::new(&cfg.turntable, &cfg.imu.errors, dt, cfg.seed),
+                    None,
+                    None,
+                    Some(Err(e)),
+                ),
+            },
+            _ => (
+                TurntableImu::new(&cfg.turntable, &cfg.imu.errors, dt, cfg.seed),
+                None,
+                None,
+                None,
+            ),
+        };
+        let (c_b_n, euler) = match aligned {
+            // The initial attitude error applies on top of the aligned attitude too.
+            Some(c) => {
+                let e = Euler::from_c_b_n(&c);
+                let ie = &cfg.nav.initial_errors.attitude_rad;
+                let e = Euler::new(e.roll + ie[0], e.pitch + ie[1], e.heading + ie[2]);
+                (e.to_c_b_n(), e)
+            }
+            None => (euler.to_c_b_n(), euler),
+        };
         let vertical = cfg.nav.vertical;
         let reading = imu.readings(start.t);
         let nav = match cfg.nav.mode {
@@ -215,11 +255,18 @@ impl RunChain {
             FidelityMode::Physical => {
                 let mut comp = NavComputer::for_table(&cfg.turntable);
                 comp.track_outer(reading.outer_rad);
-                let q = match cfg.nav.init {
+                let q = match (cfg.nav.init, aligned) {
+                    // The aligned body attitude through the encoders and the geometry the
+                    // computer assumes, as the alignment handed it over.
+                    (Initialisation::SelfAlign, Some(_)) => {
+                        comp.sensor_attitude(&c_b_n, imu.readings(0.0))
+                    }
                     // An alignment finds the attitude of the frame it navigates: the true g
                     // (turned as the body by any initial attitude error).
-                    Initialisation::Aligned => (c_b_n * imu.true_c_g_b(0.0)).to_quat(),
-                    Initialisation::Body => comp.sensor_attitude(&c_b_n, imu.readings(0.0)),
+                    (Initialisation::Aligned | Initialisation::SelfAlign, _) => {
+                        (c_b_n * imu.true_c_g_b(0.0)).to_quat()
+                    }
+                    (Initialisation::Body, _) => comp.sensor_attitude(&c_b_n, imu.readings(0.0)),
                 };
                 Navigator::Physical(
                     Mechanization::new(NavState { q_x_n: q, v_n, pos }, dt, vertical),
@@ -247,6 +294,8 @@ impl RunChain {
                 [f64::NAN; 2],
                 TrueRadii::of(&EarthState::new(&start.pos, &start.v_n)),
             ),
+            compensation,
+            alignment,
         };
         chain.evaluate(start);
         chain
@@ -324,7 +373,11 @@ impl RunChain {
         };
         let (dth, dv) = match &mut self.nav {
             Navigator::Equivalent(m) => {
-                let (dth, dv) = self.imu.equivalent_body_increments(iv);
+                let (mut dth, mut dv) = self.imu.equivalent_body_increments(iv);
+                if let Some((e, d)) = &self.compensation {
+                    dth -= Vec3::from_raw(*e);
+                    dv -= Vec3::from_raw(*d);
+                }
                 m.update(&dth, &dv, reference);
                 (dth.raw(), dv.raw())
             }
@@ -336,7 +389,11 @@ impl RunChain {
                 };
                 comp.track_outer(raw.encoder_outer[1]);
                 comp.track_inner(raw.encoder[1]);
-                let (dth, dv) = comp.increments(&raw);
+                let (mut dth, mut dv) = comp.increments(&raw);
+                if let Some((e, d)) = &self.compensation {
+                    dth -= Vec3::from_raw(*e);
+                    dv -= Vec3::from_raw(*d);
+                }
                 m.update(&dth, &dv, reference);
                 (dth.raw(), dv.raw())
             }
@@ -371,6 +428,11 @@ impl RunChain {
     /// The statistics so far.
     pub fn summary(&self) -> &Summary {
         &self.summary
+    }
+
+    /// The self-alignment's outcome, or why it failed; `None` for a run started from truth.
+    pub fn alignment(&self) -> Option<&Result<align::AlignOutcome, crate::nav::align::AlignError>> {
+        self.alignment.as_ref()
     }
 }
 

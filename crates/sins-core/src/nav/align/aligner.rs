@@ -43,6 +43,7 @@ pub struct AlignRecord<Sen: Frame> {
     /// The filter's 1σ of φ (E, N, U), rad; `None` in the coarse stage.
     pub phi_sigma: Option<[f64; 3]>,
     /// The last correction φ̂ fed back (E, N, U), rad; zero in the coarse stage.
+    #[cfg_attr(not(test), allow(dead_code))] // used by the tests only
     pub phi_estimate: Vec3<N>,
     /// The gyro bias estimate ε̂ in `Sen`, rad/s.
     pub gyro_bias_estimate: Vec3<Sen>,
@@ -61,6 +62,7 @@ pub trait AlignSink<Sen: Frame> {
 }
 
 /// A sink that drops the history.
+#[cfg_attr(not(test), allow(dead_code))] // used by the tests only
 pub struct NoSink;
 impl<Sen: Frame> AlignSink<Sen> for NoSink {
     fn record(&mut self, _rec: &AlignRecord<Sen>) {}
@@ -135,8 +137,11 @@ pub struct AlignmentResult<Sen: Frame> {
     /// The aligned attitude C_s^n of the sensor-carrying frame `Sen`, at `t_s`.
     pub c_s_n: Rot<Sen, N>,
     /// The residual computed velocity v^n, m/s (ENU; zero after the coarse method alone).
+    #[cfg_attr(not(test), allow(dead_code))]
+    // read by the tests; the run hands over zero velocity
     pub v_n: Vec3<N>,
     /// Time at the end of the alignment, s.
+    #[cfg_attr(not(test), allow(dead_code))] // used by the tests only
     pub t_s: f64,
     /// The filter's 1σ of φ (E, N, U), rad; `None` for the coarse method alone.
     pub phi_sigma: Option<[f64; 3]>,
@@ -286,6 +291,7 @@ impl<Sen: Frame> Aligner<Sen> {
     /// stage (its samples are still counted). For a caller that has an attitude from
     /// elsewhere, and for the consistency test, which must start from an error drawn from
     /// the filter's own prior.
+    #[cfg_attr(not(test), allow(dead_code))] // used by the tests only
     pub fn with_initial_attitude(mut self, c_s_n: &Rot<Sen, N>) -> Self {
         self.coarse_c = Some(c_s_n.matrix());
         self
@@ -296,10 +302,12 @@ impl<Sen: Frame> Aligner<Sen> {
         self.n_total
     }
     /// Samples of the coarse stage.
+    #[cfg_attr(not(test), allow(dead_code))] // used by the tests only
     pub fn coarse_samples(&self) -> u64 {
         self.n_coarse
     }
     /// Whether all samples are in.
+    #[cfg_attr(not(test), allow(dead_code))] // used by the tests only
     pub fn is_done(&self) -> bool {
         self.k >= self.n_total
     }

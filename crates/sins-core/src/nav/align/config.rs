@@ -3,26 +3,45 @@
 //! Held in SI inside; the human units live only in the key names, converted once here.
 
 use crate::model::math::{DEG, DPH, UG};
+use crate::model::words::word_enum;
 
-/// What the alignment does after the coarse stage.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Method {
-    /// Coarse alignment over `coarse_s`, then the 12-state Kalman fine alignment up to
-    /// `duration_s` (the default).
-    Kalman,
-    /// The coarse alignment alone, over the whole `duration_s`.
-    Coarse,
+word_enum! {
+    /// What the alignment does after the coarse stage (`alignment.method`).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum Method: "alignment methods" {
+        /// Coarse alignment over `coarse_s`, then the 12-state Kalman fine alignment up to
+        /// `duration_s` (the default).
+        Kalman => "kalman",
+        /// The coarse alignment alone, over the whole `duration_s`.
+        Coarse => "coarse",
+    }
 }
 
-/// What the fine alignment feeds back into the strapdown at each filter update.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Feedback {
-    /// The attitude (and the velocity) only; the bias estimates are kept in the state
-    /// (the default, PSINS's `alignvn` practice).
-    Attitude,
-    /// The attitude, the velocity and the biases: the estimated ε, ∇ are subtracted from the
-    /// increments from then on.
-    AttitudeAndBiases,
+word_enum! {
+    /// What the fine alignment feeds back into the strapdown at each filter update
+    /// (`alignment.feedback`).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum Feedback: "alignment feedbacks" {
+        /// The attitude (and the velocity) only; the bias estimates are kept in the state
+        /// (the default, PSINS's `alignvn` practice).
+        Attitude => "attitude",
+        /// The attitude, the velocity and the biases: the estimated ε, ∇ are subtracted from
+        /// the increments from then on, in the alignment and in the navigation after it.
+        AttitudeAndBiases => "attitude-and-biases",
+    }
+}
+
+word_enum! {
+    /// What the turntable does while the system aligns (`alignment.table`).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum AlignTable: "alignment tables" {
+        /// The table stands at its zero.
+        Still => "still",
+        /// The inner axis turns continuously at `alignment.rate_dps`.
+        Continuous => "continuous",
+        /// The table runs the navigation's own scheme (the default).
+        Scheme => "scheme",
+    }
 }
 
 /// Which coarse method the aligner uses. The aligner does not know the turntable, so the
@@ -80,6 +99,30 @@ pub struct AlignmentConfig {
     pub sway_amplitude: [f64; 3],
     /// Base sway period, s (`sway_period_s`, default 10).
     pub sway_period_s: f64,
+}
+
+/// A self-alignment as a run performs it before it navigates (`nav.init = "self-align"`):
+/// the filter's settings, what the table does meanwhile and its rate when it turns
+/// continuously.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SelfAlignment {
+    /// The aligner's settings.
+    pub config: AlignmentConfig,
+    /// What the turntable does while the system aligns.
+    pub table: AlignTable,
+    /// The inner axis's rate for [`AlignTable::Continuous`], rad/s.
+    pub rate_rps: f64,
+}
+
+impl Default for SelfAlignment {
+    /// The defaults: 300 s, coarse 60 s then Kalman, the table on its scheme.
+    fn default() -> Self {
+        Self {
+            config: AlignmentConfig::default(),
+            table: AlignTable::Scheme,
+            rate_rps: 6.0 * DEG,
+        }
+    }
 }
 
 /// °/√h to rad/√s: 1°/√h = (π/180) rad / √(3600 s).

@@ -1,9 +1,9 @@
 //! Self-alignment at a fixed, known position (issue #24): the INS finds the attitude of the
 //! frame that carries its sensors from the sensors themselves, still or turning.
 //!
-//! **Not yet wired into the run** (issue #24): no scenario keys, no `sinsrot align`, no
-//! Python; the later wiring feeds this module the increments of the navigated frame and
-//! turns its result into the body attitude. Model and matrices: `docs/alignment.md`.
+//! A run with `nav.init = "self-align"` feeds this module the increments of the frame it
+//! navigates and turns its result into the body attitude (`crate::sim::align`). Model and
+//! matrices: `docs/alignment.md`.
 //!
 //! | idea | file |
 //! |---|---|
@@ -17,24 +17,31 @@
 //!
 //! The aligner does not know the turntable: it aligns the frame its increments are in (g in
 //! the physical mode, b in the equivalent mode), named by the type parameter `Sen`.
-#![cfg_attr(not(test), allow(dead_code, unused_imports))]
 
 mod aligner;
+// The linear error analysis belongs to the predictor (issue #24's analytic side, not wired
+// yet): until then only the tests run it, and the filter's parts that only it reads.
+#[cfg_attr(not(test), allow(dead_code))]
 mod analysis;
 mod coarse;
 mod config;
 mod geom;
+#[cfg_attr(not(test), allow(dead_code))]
 mod kalman;
 mod strapdown;
 #[cfg(test)]
 mod tests;
 
+pub use aligner::AlignError;
+pub(crate) use aligner::{AlignRecord, Aligner, Stage};
+#[cfg(test)]
 pub(crate) use aligner::{
-    AlignError, AlignRecord, AlignSink, Aligner, AlignmentResult, NoSink, Stage, FILTER_INTERVAL_S,
-    HISTORY_INTERVAL_S,
+    AlignSink, AlignmentResult, NoSink, FILTER_INTERVAL_S, HISTORY_INTERVAL_S,
 };
-pub(crate) use analysis::{
-    coarse_closed_form, initial_error, phi_of, AnalysisRecord, FineAnalysis, TruthNoise,
-};
-pub(crate) use config::{AlignConfigError, AlignmentConfig, CoarseMethod, Feedback, Method};
+pub(crate) use analysis::coarse_closed_form;
+#[cfg(test)]
+pub(crate) use analysis::{initial_error, phi_of, AnalysisRecord, FineAnalysis, TruthNoise};
+pub(crate) use config::CoarseMethod;
+pub use config::{AlignConfigError, AlignTable, AlignmentConfig, Feedback, Method, SelfAlignment};
+#[cfg(test)]
 pub(crate) use kalman::M12;

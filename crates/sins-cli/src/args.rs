@@ -45,6 +45,29 @@ pub enum Command {
     Budget(BudgetArgs),
     /// Every rotation scheme side by side on a static base: biases, scale factors and axis errors, biases with the paper's tilt.
     CompareSchemes(CompareSchemesArgs),
+    /// The self-alignment alone: the final attitude error against truth, the filter's 1σ, the bias estimates; align.json, align.csv, align.svg.
+    Align(AlignArgs),
+}
+
+/// `sinsrot align`.
+#[derive(Args, Debug)]
+pub struct AlignArgs {
+    /// The scenario file (TOML), or the name of a shipped scenario: static, land, air. It is
+    /// aligned with `nav.init = "self-align"` (set before `--set`).
+    #[arg(value_name = "SCENARIO.toml")]
+    pub scenario: String,
+    /// Override a scenario key, e.g. `--set alignment.table=still` (value as a TOML literal).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = key_value)]
+    pub set: Vec<(String, String)>,
+    /// Align with the table still, turning continuously and on its scheme, side by side.
+    #[arg(long = "compare-table")]
+    pub compare_table: bool,
+    /// Output directory.
+    #[arg(long, value_name = "DIR", default_value = "out/align")]
+    pub out: PathBuf,
+    /// Overwrite a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `sinsrot compare-schemes`.

@@ -1,6 +1,7 @@
 //! The commands of `sinsrot`, one room each: [`dispatch`] hands a parsed command to its
 //! function.
 
+pub mod align;
 pub mod budget;
 pub mod compare_schemes;
 pub mod import_motion;
@@ -28,5 +29,6 @@ pub fn dispatch(c: &Command) -> Result<i32, CliError> {
         Command::Tolerance(a) => tolerance::tolerance(a),
         Command::Budget(a) => budget::budget(a),
         Command::CompareSchemes(a) => compare_schemes::compare_schemes(a),
+        Command::Align(a) => align::align_cmd(a),
     }
 }

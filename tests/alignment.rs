@@ -1,0 +1,312 @@
+//! Self-alignment wired into the run (`nav.init = "self-align"`, issue #24), end to end:
+//! scenario keys → the run's own IMU, table, encoders and assumed geometry → the aligner →
+//! the hand-over. Every tolerance comes from the theory stated beside it (docs/alignment.md
+//! §3, §7, §10). Conventions: n = ENU, C_n^{n′} = I − [φ×]; for a level vehicle the heading
+//! error is +φ_U.
+
+use nalgebra::{Matrix3, Vector3};
+use sins_core::scenario::Scenario;
+use sins_core::{
+    align, gravity, AlignOutcome, Geometry, SimConfig, ARCSEC, DEG, DPH, OMEGA_IE, UG,
+};
+
+/// The static scenario aligning itself, with `overrides` (as `--set` takes them).
+fn scenario(overrides: &[(&str, &str)]) -> Scenario {
+    let mut pairs = vec![("nav.init".to_string(), "self-align".to_string())];
+    pairs.extend(
+        overrides
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string())),
+    );
+    Scenario::shipped("static")
+        .and_then(|s| s.with_overrides(&pairs))
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn config(overrides: &[(&str, &str)]) -> SimConfig {
+    scenario(overrides).to_sim_config()
+}
+
+fn aligned(cfg: &SimConfig) -> AlignOutcome {
+    align(cfg, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Ideal sensors, the computer knowing its table (no geometry error in the rebuilt
+/// increments), a tilted and turned vehicle, then `extra`.
+fn clean<'a>(extra: &[(&'a str, &'a str)]) -> Vec<(&'a str, &'a str)> {
+    let mut v = vec![
+        ("imu.preset", "ideal"),
+        ("nav.assumed_geometry", "true"),
+        ("start.roll_deg", "1.0"),
+        ("start.pitch_deg", "-2.0"),
+        ("start.heading_deg", "30.0"),
+    ];
+    v.extend_from_slice(extra);
+    v
+}
+
+/// C_b^n of the scenario's start attitude.
+fn c_b_n(s: &Scenario) -> Matrix3<f64> {
+    sins_core::Euler::new(
+        s.start.roll_deg * DEG,
+        s.start.pitch_deg * DEG,
+        s.start.heading_deg * DEG,
+    )
+    .to_c_b_n()
+    .matrix()
+}
+
+/// The coarse closed forms (docs/alignment.md §3.1) for biases ε (rad/s), ∇ (m/s²) already in
+/// n: φ_E = −∇_N/g, φ_N = ∇_E/g, φ_U = −ε_E/(ω cos L) + tan L·∇_E/g.
+fn closed_form(eps_n: &Vector3<f64>, nabla_n: &Vector3<f64>, lat: f64, h: f64) -> [f64; 3] {
+    let g = gravity(lat, h);
+    [
+        -nabla_n.y / g,
+        nabla_n.x / g,
+        -eps_n.x / (OMEGA_IE * lat.cos()) + lat.tan() * nabla_n.x / g,
+    ]
+}
+
+fn arcsec(v: [f64; 3]) -> [f64; 3] {
+    v.map(|x| x / ARCSEC)
+}
+
+/// Still table, biases only, noise off, the coarse method over the whole alignment: φ equals
+/// the closed forms with ε, ∇ projected into n by the true attitude, in both modes. With zero
+/// tilts and the table at its zero, g = b, so ε^n = C_b^n ε. The neglected terms are second
+/// order, |φ|²: about 1e-3 of each term for errors of arcminutes, so 1 % (or 0.5″, the issue's
+/// floor where a term is smaller) is a bound, not a fit.
+#[test]
+fn a_still_coarse_alignment_gives_the_closed_forms_in_both_modes() {
+    let eps = Vector3::new(0.01, -0.008, 0.006) * DPH;
+    let nabla = Vector3::new(100.0, -60.0, 50.0) * UG;
+    for mode in ["equivalent", "physical"] {
+        let s = scenario(&clean(&[
+            ("nav.mode", mode),
+            ("turntable.tilt_gs_deg", "[0.0, 0.0, 0.0]"),
+            ("imu.gyro.bias_dph", "[0.01, -0.008, 0.006]"),
+            ("imu.accel.bias_ug", "[100.0, -60.0, 50.0]"),
+            ("alignment.table", "still"),
+            ("alignment.method", "coarse"),
+        ]));
+        let c = c_b_n(&s);
+        let (lat, h) = (s.start.lat_deg * DEG, s.start.height_m);
+        let want = closed_form(&(c * eps), &(c * nabla), lat, h);
+        let got = aligned(&s.to_sim_config()).last.phi_rad;
+        eprintln!(
+            "{mode}: φ {:.3?}″, closed form {:.3?}″",
+            arcsec(got),
+            arcsec(want)
+        );
+        for i in 0..3 {
+            let tol = (0.01 * want[i].abs()).max(0.5 * ARCSEC);
+            assert!(
+                (got[i] - want[i]).abs() <= tol,
+                "{mode} axis {i}: {:?}″ against the closed form {:?}″",
+                arcsec(got),
+                arcsec(want)
+            );
+        }
+        // The engine's own closed form of the increments' mean errors is the same.
+        let own = aligned(&s.to_sim_config())
+            .closed_form_rad
+            .expect("still table");
+        for i in 0..3 {
+            assert!((own[i] - want[i]).abs() < 1e-3 * want[i].abs().max(ARCSEC));
+        }
+    }
+}
+
+/// Ideal sensors align at the round-off floor, still (analytic coarse, then Kalman) and in
+/// both modes, the physical one with the paper's tilts on a computer that knows them. Bound:
+/// each of N = 15 000 samples (300 s at 50 Hz) rounds the attitude by a few ε_mach, and the
+/// gyrocompass divides the heading's share by cos L: 8·N·ε_mach/cos L ≈ 2.8e-11 rad.
+#[test]
+fn ideal_sensors_align_at_the_round_off_floor() {
+    let n = 15_000.0;
+    let bound = 8.0 * n * f64::EPSILON / (20.0 * DEG).cos();
+    for mode in ["equivalent", "physical"] {
+        let cfg = config(&clean(&[("nav.mode", mode), ("alignment.table", "still")]));
+        let o = aligned(&cfg);
+        for (what, v) in [("phi", o.last.phi_rad), ("body", o.last.body_phi_rad)] {
+            for x in v {
+                assert!(x.abs() < bound, "{mode} {what}: {v:?} rad, bound {bound:e}");
+            }
+        }
+    }
+}
+
+/// A pure geometry residual: ideal sensors on the traditional structure (every sensor on g,
+/// so the rebuilt increments are g's own and the aligned g is exact), the computer calibrated
+/// with a g-s residual. The body attitude it hands over is C_g^n·Ĉ_b^g, so its error is the
+/// residual carried into n: with M = C_g^b·Ĉ_g^bᵀ = I + [ψ×], C_b^{n′} = C_b^n M, and
+/// C_n^{n′} = I − [φ×] gives φ = −C_b^n ψ. Second-order terms |ψ|² ≈ (60″)² = 8e-8 rad: the
+/// tolerance is 0.02″. The run's heading error at t = 0 is the hand-over's, to round-off.
+#[test]
+fn a_geometry_residual_is_the_body_attitude_error_at_the_hand_over() {
+    let residual = [20.0, -30.0, 40.0];
+    let s = scenario(&clean(&[
+        ("nav.mode", "physical"),
+        ("turntable.structure", "traditional"),
+        ("nav.assumed_geometry", "calibrated"),
+        ("nav.calibration.residual_gs_arcsec", "[20.0, -30.0, 40.0]"),
+        ("alignment.table", "still"),
+        ("duration_s", "10.0"),
+    ]));
+    let tilt = s.turntable.tilt_gs_deg.map(|x| x * DEG);
+    let geometry = |t: [f64; 3]| Geometry {
+        tilt_gs: t,
+        tilt_sf: [0.0; 3],
+        fixed_to_body: [0.0; 3],
+    };
+    let assumed = core::array::from_fn(|i| tilt[i] - residual[i] * ARCSEC);
+    let c_true: Matrix3<f64> = geometry(tilt).matrices().c_g_b(0.0).matrix();
+    let c_hat: Matrix3<f64> = geometry(assumed).matrices().c_g_b(0.0).matrix();
+    let m = c_true * c_hat.transpose();
+    let psi = Vector3::new(
+        m[(2, 1)] - m[(1, 2)],
+        m[(0, 2)] - m[(2, 0)],
+        m[(1, 0)] - m[(0, 1)],
+    ) * 0.5;
+    let want = -(c_b_n(&s) * psi);
+    let cfg = s.to_sim_config();
+    let o = aligned(&cfg);
+    let got = o.last.body_phi_rad;
+    for i in 0..3 {
+        assert!(
+            (got[i] - want[i]).abs() < 0.02 * ARCSEC,
+            "body φ {:?}″ against the residual carried into n {:?}″",
+            arcsec(got),
+            arcsec(want.into())
+        );
+        // The aligned g itself is exact.
+        assert!(o.last.phi_rad[i].abs() < 1e-9, "{:?}", o.last.phi_rad);
+    }
+    // The run starts from it: its heading error at t = 0 is the hand-over's.
+    let mut first = None;
+    sins_core::run(&cfg, 1.0, &mut |smp: &sins_core::Sample| {
+        first.get_or_insert(smp.errors.values[sins_core::quantity_index("heading").unwrap()]);
+    });
+    let h0 = first.expect("a sample at t = 0") * DEG;
+    assert!(
+        (h0 - o.heading_err_rad).abs() < 1e-12,
+        "run {h0:e} rad, hand-over {:e} rad",
+        o.heading_err_rad
+    );
+}
+
+/// Turning the table continuously modulates the horizontal gyro biases: their heading error,
+/// −ε_E/(ω cos L) on a still table, falls below 5 % of that value (issue #24), in both modes.
+/// The vehicle is level and north-pointing and the frames coincide, so ε^n = ε on the still
+/// table.
+#[test]
+fn a_turning_table_removes_the_horizontal_gyro_heading_error() {
+    for mode in ["equivalent", "physical"] {
+        let base = [
+            ("imu.preset", "ideal"),
+            ("nav.assumed_geometry", "true"),
+            ("nav.mode", mode),
+            ("turntable.tilt_gs_deg", "[0.0, 0.0, 0.0]"),
+            ("imu.gyro.bias_dph", "[0.01, 0.01, 0.0]"),
+        ];
+        let still = {
+            let mut v = base.to_vec();
+            v.push(("alignment.table", "still"));
+            aligned(&config(&v)).last.phi_rad[2]
+        };
+        let want_still = -0.01 * DPH / (OMEGA_IE * (20.0 * DEG).cos());
+        // The still table's heading is the closed form's to the Kalman gap of §8 (10 %).
+        assert!(
+            (still - want_still).abs() < 0.1 * want_still.abs(),
+            "{mode}: still {}″, closed form {}″",
+            still / ARCSEC,
+            want_still / ARCSEC
+        );
+        let mut v = base.to_vec();
+        v.push(("alignment.table", "continuous"));
+        let turning = aligned(&config(&v)).last.phi_rad[2];
+        eprintln!(
+            "{mode}: heading still {:.3}″ (closed form {:.3}″), turning {:.4}″",
+            still / ARCSEC,
+            want_still / ARCSEC,
+            turning / ARCSEC
+        );
+        assert!(
+            turning.abs() < 0.05 * want_still.abs(),
+            "{mode}: turning {}″ against still {}″",
+            turning / ARCSEC,
+            want_still / ARCSEC
+        );
+    }
+}
+
+/// The bias of the gyro along the rotation axis is not modulated. Through the axis's east
+/// component u_E it adds −ε_z·u_E/(ω cos L) to the heading (the gyrocompass reads it as an
+/// east gyro bias ε_E = ε_z·u_E); its vertical part is the same for a level and a tilted run
+/// to (1 − cos 4°) ≈ 0.2 %. So tilted − level = −ε_z·u_E/(ω cos L) within 2 %, with
+/// u_E = (C_b^n e_z)_E = sin 4° ≈ 0.07 for a 4° roll, north-pointing.
+#[test]
+fn a_tilted_axis_turns_the_axial_gyro_bias_into_heading() {
+    for mode in ["equivalent", "physical"] {
+        let run = |roll: &'static str| {
+            let s = scenario(&[
+                ("imu.preset", "ideal"),
+                ("nav.assumed_geometry", "true"),
+                ("nav.mode", mode),
+                ("turntable.tilt_gs_deg", "[0.0, 0.0, 0.0]"),
+                ("turntable.structure", "traditional"),
+                ("imu.gyro.bias_dph", "[0.0, 0.0, 0.01]"),
+                ("start.roll_deg", roll),
+                ("alignment.table", "continuous"),
+            ]);
+            let u_e = (c_b_n(&s) * Vector3::z()).x;
+            (aligned(&s.to_sim_config()).last.phi_rad[2], u_e)
+        };
+        let (level, _) = run("0.0");
+        let (tilted, u_e) = run("4.0");
+        assert!(u_e.abs() >= 0.05, "u_E = {u_e}");
+        let want = -0.01 * DPH * u_e / (OMEGA_IE * (20.0 * DEG).cos());
+        let got = tilted - level;
+        eprintln!(
+            "{mode}: tilted − level {:.3}″, −ε_z·u_E/(ω cos L) {:.3}″ (u_E = {u_e:.4})",
+            got / ARCSEC,
+            want / ARCSEC
+        );
+        assert!(
+            (got - want).abs() < 0.02 * want.abs(),
+            "{mode}: tilted − level {}″, −ε_z·u_E/(ω cos L) {}″",
+            got / ARCSEC,
+            want / ARCSEC
+        );
+    }
+}
+
+/// Existing initialisations are untouched: a scenario that does not align itself has no
+/// [alignment] table in its resolved text (so its run id is what it was), and an [alignment]
+/// table without `self-align` is refused naming `nav.init`.
+#[test]
+fn only_a_self_aligning_scenario_carries_the_table() {
+    let s = Scenario::shipped("static").unwrap();
+    assert!(!s.to_toml().contains("[alignment]"));
+    let a = scenario(&[]);
+    assert!(a
+        .to_toml()
+        .contains("[alignment]\nduration_s = 300.0\ncoarse_s = 60.0\n"));
+    assert_eq!(Scenario::from_toml_str(&a.to_toml()).unwrap(), a);
+    let e = s.with_override("alignment.duration_s", "600").unwrap_err();
+    assert_eq!(e.key, "nav.init");
+    for (key, value, named) in [
+        ("alignment.duration_s", "60", "alignment.duration_s"),
+        (
+            "alignment.gyro_bias_sigma_dph",
+            "-1",
+            "alignment.gyro_bias_sigma_dph",
+        ),
+        ("alignment.sway_period_s", "0.03", "alignment.sway_period_s"),
+        ("alignment.table", "spin", "alignment.table"),
+        ("alignment.method", "ekf", "alignment.method"),
+    ] {
+        let e = scenario(&[]).with_override(key, value).unwrap_err();
+        assert_eq!(e.key, named, "{key} = {value}: {e}");
+    }
+}

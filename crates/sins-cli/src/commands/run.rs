@@ -44,6 +44,12 @@ pub(super) fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
     )?;
     // With --analytic the run's own scenario is predicted over the run's truth.
     let cfg = scenario.to_sim_config();
+    // A self-alignment whose filter fails is reported before anything runs (the run itself
+    // would start from truth instead).
+    if scenario.nav.init == sins_core::Initialisation::SelfAlign {
+        sins_core::align(&cfg, &mut |_| {})
+            .map_err(|e| CliError::failure(format!("self-alignment: {e}")))?;
+    }
     let predicted = if a.analytic { vec![&cfg] } else { Vec::new() };
     let rate = log_rate(&[&scenario], a.log.log_rate_hz, a.log.imu_full_rate);
     let result = {

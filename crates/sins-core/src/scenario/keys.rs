@@ -625,7 +625,7 @@ pub(crate) const KEYS: &[KeyDoc] = &[
         unit: "–",
         range: Lim::Words(<Initialisation as Word>::WORDS, ""),
         default: "`aligned`",
-        meaning: "physical mode: how the computer starts the sensor frame g it navigates. `aligned` = as an initial alignment does, at g's true attitude C_b^n(0)·C_g^b(true geometry, θ(0)) with the true velocity and position, so geometry errors act only through what the computer does afterwards (the body attitude it reports, the increments it rebuilds); `body` = the true body attitude taken through the assumed geometry, C_b^n(0)·Ĉ_g^b(θ̂(0)), so an uncalibrated computer starts g misaligned by the geometry error. The `init_*_err` keys apply on top of either. No effect in the equivalent mode, nor for a computer that knows its table (`true`, or zero residuals)",
+        meaning: "physical mode: how the computer starts the sensor frame g it navigates. `aligned` = as an initial alignment does, at g's true attitude C_b^n(0)·C_g^b(true geometry, θ(0)) with the true velocity and position, so geometry errors act only through what the computer does afterwards (the body attitude it reports, the increments it rebuilds); `body` = the true body attitude taken through the assumed geometry, C_b^n(0)·Ĉ_g^b(θ̂(0)), so an uncalibrated computer starts g misaligned by the geometry error; `self-align` = the computer aligns itself first from its own sensors, standing at the start point for `alignment.duration_s` (`[alignment]`, both modes: g in the physical mode, b in the equivalent mode). The `init_*_err` keys apply on top of each. `aligned` and `body` have no effect in the equivalent mode, nor for a computer that knows its table (`true`, or zero residuals)",
     },
     KeyDoc {
         section: "nav",

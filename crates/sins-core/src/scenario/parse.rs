@@ -1008,7 +1008,11 @@ fn parse_alignment(
         allowed,
     }) = si.config.validate(1.0 / imu.rate_hz)
     {
-        let mut allowed = allowed.to_string();
+        // The aligner's words say what a value "must" be; a scenario message says what is
+        // expected.
+        let mut allowed = allowed
+            .replacen("must be ", "", 1)
+            .replacen("must exceed ", "above ", 1);
         if key == "alignment.sway_period_s" {
             allowed = format!("{allowed} (2/imu.rate_hz = {} s)", 2.0 / imu.rate_hz);
         }

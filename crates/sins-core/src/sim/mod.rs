@@ -160,8 +160,6 @@ pub struct RunChain {
     /// After a self-alignment with `feedback = "attitude-and-biases"`: the estimated bias
     /// increments (ε̂·dt, ∇̂·dt) subtracted from every increment of the navigated frame.
     compensation: Option<(Vector3<f64>, Vector3<f64>)>,
-    /// The self-alignment's outcome, or why it failed (`None`: the run starts from truth).
-    alignment: Option<Result<align::AlignOutcome, crate::nav::align::AlignError>>,
 }
 
 /// The inputs of the radii the errors read at a truth state: latitude and height (velocity
@@ -206,29 +204,20 @@ impl RunChain {
         let dt = cfg.dt_s();
         let (euler, v_n, pos) = initial_nav_state(start, &cfg.nav);
         // A self-alignment runs first, on the run's own IMU, and hands it over with the
-        // attitude it found (`align`); it is never a NaN: a failed alignment is reported
-        // through `alignment` and the run then starts as `aligned` does.
-        let (imu, aligned, compensation, alignment) = match cfg.nav.init {
+        // attitude it found (`align`). It never gives a NaN: a filter that fails is an error
+        // of `align::align`, which `sinsrot run` asks first; a chain built regardless starts
+        // as `aligned` does.
+        let fresh = || TurntableImu::new(&cfg.turntable, &cfg.imu.errors, dt, cfg.seed);
+        let (imu, aligned, compensation) = match cfg.nav.init {
             Initialisation::SelfAlign => match align::self_align(cfg, &mut |_| {}) {
                 Ok(h) => (
                     h.imu,
                     Some(h.c_b_n),
                     h.compensation.map(|(e, d)| (e * dt, d * dt)),
-                    Some(Ok(h.outcome)),
                 ),
-                Err(e) => (
-                    TurntableImu::new(&cfg.turntable, &cfg.imu.errors, dt, cfg.seed),
-                    None,
-                    None,
-                    Some(Err(e)),
-                ),
+                Err(_) => (fresh(), None, None),
             },
-            _ => (
-                TurntableImu::new(&cfg.turntable, &cfg.imu.errors, dt, cfg.seed),
-                None,
-                None,
-                None,
-            ),
+            _ => (fresh(), None, None),
         };
         let (c_b_n, euler) = match aligned {
             // The initial attitude error applies on top of the aligned attitude too.
@@ -295,7 +284,6 @@ impl RunChain {
                 TrueRadii::of(&EarthState::new(&start.pos, &start.v_n)),
             ),
             compensation,
-            alignment,
         };
         chain.evaluate(start);
         chain
@@ -428,11 +416,6 @@ impl RunChain {
     /// The statistics so far.
     pub fn summary(&self) -> &Summary {
         &self.summary
-    }
-
-    /// The self-alignment's outcome, or why it failed; `None` for a run started from truth.
-    pub fn alignment(&self) -> Option<&Result<align::AlignOutcome, crate::nav::align::AlignError>> {
-        self.alignment.as_ref()
     }
 }
 

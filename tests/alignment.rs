@@ -293,6 +293,16 @@ fn only_a_self_aligning_scenario_carries_the_table() {
         .to_toml()
         .contains("[alignment]\nduration_s = 300.0\ncoarse_s = 60.0\n"));
     assert_eq!(Scenario::from_toml_str(&a.to_toml()).unwrap(), a);
+    // The summary row gains the alignment's columns only for a run that aligns itself, and
+    // they are the alignment's own numbers.
+    let none = sins_core::row::Row::single("static", &s, &sins_core::Summary::default(), None);
+    assert!(none.get("align_heading_arcsec").is_none());
+    let row = sins_core::row::Row::single("static", &a, &sins_core::Summary::default(), None);
+    let o = aligned(&a.to_sim_config());
+    assert_eq!(
+        row.number("align_heading_arcsec"),
+        Some(o.heading_err_rad / ARCSEC)
+    );
     let e = s.with_override("alignment.duration_s", "600").unwrap_err();
     assert_eq!(e.key, "nav.init");
     for (key, value, named) in [

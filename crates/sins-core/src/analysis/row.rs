@@ -126,6 +126,7 @@ impl Row {
         if let Some(p) = prediction {
             row.extend(prediction_cells(p));
         }
+        row.extend(alignment_cells(scenario));
         Row(row)
     }
 
@@ -258,4 +259,36 @@ pub fn prediction_cells(p: &Prediction) -> Vec<(String, Cell)> {
         .into_iter()
         .map(|(k, v)| (k, Cell::Number(v)))
         .collect()
+}
+
+/// The alignment's columns of a run that aligns itself (none otherwise, so the rows of every
+/// other scenario are what they were): φ (E, N, U) of the aligned frame at the hand-over,
+/// the heading error handed over and the filter's heading 1σ, arcsec. The alignment is the
+/// run's own (the first samples of its seeded streams), computed again here: it is
+/// deterministic and costs a few milliseconds. A filter that failed gives NaN cells
+/// (`sinsrot run` reports the failure before it runs).
+fn alignment_cells(scenario: &Scenario) -> Vec<(String, Cell)> {
+    if scenario.nav.init != crate::nav::Initialisation::SelfAlign {
+        return Vec::new();
+    }
+    let arcsec = crate::model::math::ARCSEC;
+    let o = crate::sim::align::align(&scenario.to_sim_config(), &mut |_| {}).ok();
+    let phi = o.map_or([f64::NAN; 3], |o| o.last.phi_rad);
+    let mut cells: Vec<(String, Cell)> = ["e", "n", "u"]
+        .iter()
+        .zip(phi)
+        .map(|(a, x)| (format!("align_phi_{a}_arcsec"), Cell::Number(x / arcsec)))
+        .collect();
+    cells.push((
+        "align_heading_arcsec".into(),
+        Cell::Number(o.map_or(f64::NAN, |o| o.heading_err_rad / arcsec)),
+    ));
+    cells.push((
+        "align_sigma_u_arcsec".into(),
+        Cell::Number(
+            o.and_then(|o| o.last.sigma_rad)
+                .map_or(f64::NAN, |s| s[2] / arcsec),
+        ),
+    ));
+    cells
 }

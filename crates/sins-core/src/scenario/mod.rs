@@ -461,7 +461,7 @@ impl Default for AlignmentSpec {
 impl AlignmentSpec {
     /// The settings in SI, with `table_rate_dps` (`turntable.rate_dps`) for a continuous
     /// table without a rate of its own.
-    pub(crate) fn to_si(&self, table_rate_dps: f64) -> SelfAlignment {
+    pub(crate) fn to_si(self, table_rate_dps: f64) -> SelfAlignment {
         SelfAlignment {
             config: AlignmentConfig {
                 duration_s: self.duration_s,

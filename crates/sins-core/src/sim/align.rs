@@ -74,6 +74,9 @@ pub struct AlignOutcome {
     pub heading_err_rad: f64,
 }
 
+/// The bias estimates a navigation subtracts, (ε̂ rad/s, ∇̂ m/s²) in the navigated frame.
+pub(crate) type Compensation = (Vector3<f64>, Vector3<f64>);
+
 /// The navigation's start after a self-alignment.
 pub(crate) struct Handover {
     /// The run's IMU, its streams where the alignment left them, on the navigation's table.
@@ -82,7 +85,7 @@ pub(crate) struct Handover {
     pub c_b_n: Rot<B, N>,
     /// The bias estimates the navigation subtracts (`feedback = "attitude-and-biases"`), in
     /// the navigated frame, rad/s and m/s².
-    pub compensation: Option<(Vector3<f64>, Vector3<f64>)>,
+    pub compensation: Option<Compensation>,
     /// The report.
     pub outcome: AlignOutcome,
 }
@@ -295,14 +298,7 @@ fn finish<Sen: Frame>(
     h: f64,
     truth: &Truths,
     body: &dyn Fn(Matrix3<f64>) -> Matrix3<f64>,
-) -> Result<
-    (
-        AlignOutcome,
-        Matrix3<f64>,
-        Option<(Vector3<f64>, Vector3<f64>)>,
-    ),
-    AlignError,
-> {
+) -> Result<(AlignOutcome, Matrix3<f64>, Option<Compensation>), AlignError> {
     let r = s.aligner.finish()?;
     let c = r.c_s_n.matrix();
     let c_b_n = body(c);

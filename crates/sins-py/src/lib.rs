@@ -8,6 +8,7 @@
 //!   simulated on threads, or as one task per run for a cluster (`simulate_row_toml`).
 //! - `tolerance`: calibration tolerances (`sins_core::tolerance`) on threads.
 //! - `budget`: the error budget (`sins_core::budget`), its verification on threads.
+//! - `align`: the self-alignment alone (`sins_core::align`), its 1 Hz history.
 //! - `equivalent`: the paper's equivalent-error functions over NumPy arrays.
 //! - `mcap`: the CLI's MCAP logs (JSON or protobuf) read by the CLI's reader into NumPy
 //!   columns, and their metadata.
@@ -19,6 +20,7 @@
 //! message (the CLI's message without its `sinsrot: ` prefix) and its key, value and what is
 //! allowed as attributes; its other errors (run limits) a `ValueError` with its message.
 
+mod align;
 mod args;
 mod budget;
 mod convert;
@@ -51,6 +53,7 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::simulate_row_toml, m)?)?;
     m.add_function(wrap_pyfunction!(tolerance::tolerance, m)?)?;
     m.add_function(wrap_pyfunction!(budget::budget, m)?)?;
+    m.add_function(wrap_pyfunction!(align::align, m)?)?;
     m.add_function(wrap_pyfunction!(mcap::read_mcap, m)?)?;
     m.add_function(wrap_pyfunction!(mcap::read_mcap_metadata, m)?)?;
     for f in [

@@ -19,6 +19,8 @@ The Python face of the sinsrot engine (Rust): the same scenarios, runs and sweep
 - :func:`budget`: the error budget, as ``sinsrot budget``: what each error source alone
   contributes to each error, predicted in one pass of the linear model, optionally verified
   by simulation, as a ``pandas.DataFrame``.
+- :func:`align`: the self-alignment alone, as ``sinsrot align``: its 1 Hz history as a
+  ``pandas.DataFrame``, the final values in its ``attrs``.
 - :func:`read_mcap`: the MCAP logs the CLI writes, as NumPy arrays per topic and field.
 - :mod:`sinsrot.equivalent`: the paper's equivalent-error equations (2)-(12), vectorized
   over NumPy arrays, in SI units (rad, rad/s, m/s², s).
@@ -35,6 +37,7 @@ the limit (docs/limits.md).
 """
 
 from . import equivalent
+from ._align import align
 from ._budget import budget
 from ._core import InputLimitError, Scenario, ScenarioError, WorkLimitError, __version__
 from ._mcap import read_mcap, read_mcap_metadata
@@ -49,6 +52,7 @@ __all__ = [
     "ScenarioError",
     "WorkLimitError",
     "__version__",
+    "align",
     "budget",
     "equivalent",
     "predict",

@@ -24,6 +24,7 @@ __all__ = [
     "simulate_row_toml",
     "tolerance",
     "budget",
+    "align",
     "read_mcap",
     "read_mcap_metadata",
     "eq_traditional_gyro",
@@ -266,6 +267,9 @@ def budget(
     yes: bool = False,
 ) -> Tuple[List[Dict[str, Any]], Dict[str, Any]]:
     """The error budget: (rows, {at_s, sort, runs, chi2_ratio_interval, largest_angle_rad})."""
+
+def align(scenario: Scenario) -> Tuple[List[Dict[str, Any]], Dict[str, Any]]:
+    """The self-alignment alone: (1 Hz rows, final values in align.json's names)."""
 
 def read_mcap(
     path: str, topics: Optional[List[str]] = None

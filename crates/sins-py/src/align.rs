@@ -60,7 +60,10 @@ pub fn align<'py>(
     fin.set_item("phi_arcsec", arc(o.last.phi_rad).to_vec())?;
     fin.set_item("body_phi_arcsec", arc(o.last.body_phi_rad).to_vec())?;
     fin.set_item("sigma_arcsec", o.last.sigma_rad.map(|v| arc(v).to_vec()))?;
-    fin.set_item("closed_form_arcsec", o.closed_form_rad.map(|v| arc(v).to_vec()))?;
+    fin.set_item(
+        "closed_form_arcsec",
+        o.closed_form_rad.map(|v| arc(v).to_vec()),
+    )?;
     fin.set_item(
         "gyro_bias_estimate_dph",
         per(o.last.gyro_bias_estimate_rps, DPH).to_vec(),

@@ -320,3 +320,31 @@ fn only_a_self_aligning_scenario_carries_the_table() {
         assert_eq!(e.key, named, "{key} = {value}: {e}");
     }
 }
+
+/// In the physical mode the aligner works in g, which turns with the table: the horizontal
+/// accelerometer biases of g are constant there and the rotation makes them observable
+/// (docs/alignment.md §7), so the filter finds them within 5 % (the bound), and with
+/// `feedback = "attitude-and-biases"` the navigation starts compensating exactly those
+/// estimates. Traditional structure, so every sensor sits on g and ∇^g is the sensors' own.
+#[test]
+fn a_turning_sensor_frame_finds_the_horizontal_accelerometer_biases() {
+    let s = scenario(&[
+        ("imu.preset", "ideal"),
+        ("nav.assumed_geometry", "true"),
+        ("nav.mode", "physical"),
+        ("turntable.structure", "traditional"),
+        ("imu.accel.bias_ug", "[100.0, -80.0, 0.0]"),
+        ("alignment.table", "continuous"),
+        ("alignment.feedback", "attitude-and-biases"),
+    ]);
+    let o = aligned(&s.to_sim_config());
+    let est = o.last.accel_bias_estimate_mps2.map(|x| x / UG);
+    eprintln!("accelerometer bias estimate {est:.3?} µg for [100, −80, 0]");
+    for (i, want) in [(0, 100.0), (1, -80.0)] {
+        assert!(
+            (est[i] - want).abs() < 0.05 * f64::abs(want),
+            "axis {i}: {} µg for {want}",
+            est[i]
+        );
+    }
+}

@@ -195,6 +195,53 @@ fn a_geometry_residual_is_the_body_attitude_error_at_the_hand_over() {
     );
 }
 
+/// The table's return to its zero at the hand-over carries the navigated frame g as the
+/// gyros would (docs/alignment.md §9), not the body attitude. With a g-s residual ψ_s, the
+/// body error at angle θ is the residual turned by the table, −C_b^n·R(θ)ψ_s, so it differs
+/// between the end angle and zero. Ideal sensors on a table turning 6 °/s for 290 s end at
+/// θ = 300°; the navigation then starts at θ = 0 with the error of angle 0, the still
+/// table's −C_b^n·ψ (same 0.02″ second-order bound as above, plus the turning i0 floor of
+/// docs/alignment.md §7, 3.4e-9 rad). Carrying the body attitude instead would leave the end
+/// angle's error, |ψ_s,xy|·2 sin(150°) ≈ 36″ away.
+#[test]
+fn the_return_to_zero_carries_the_navigated_frame_not_the_end_angles_geometry_error() {
+    let common = [
+        ("nav.mode", "physical"),
+        ("turntable.structure", "traditional"),
+        ("nav.assumed_geometry", "calibrated"),
+        ("nav.calibration.residual_gs_arcsec", "[20.0, -30.0, 40.0]"),
+        ("duration_s", "10.0"),
+        ("alignment.duration_s", "290.0"),
+    ];
+    let body_phi_at_zero = |table: &str| {
+        let mut v = common.to_vec();
+        v.push(("alignment.table", table));
+        let cfg = config(&clean(&v));
+        let o = aligned(&cfg);
+        let mut first = None;
+        sins_core::run(&cfg, 1.0, &mut |smp: &sins_core::Sample| {
+            first.get_or_insert(smp.errors.values[sins_core::quantity_index("heading").unwrap()]);
+        });
+        let h0 = first.expect("a sample at t = 0") * DEG;
+        assert!(
+            (h0 - o.heading_err_rad).abs() < 1e-12,
+            "run {h0:e} rad, hand-over {:e} rad",
+            o.heading_err_rad
+        );
+        o.last.body_phi_rad
+    };
+    let still = body_phi_at_zero("still");
+    let turned = body_phi_at_zero("continuous");
+    for i in 0..3 {
+        assert!(
+            (turned[i] - still[i]).abs() < 0.02 * ARCSEC + 3.4e-9,
+            "after the return {:?}″, the still table's {:?}″",
+            arcsec(turned),
+            arcsec(still)
+        );
+    }
+}
+
 /// Turning the table continuously modulates the horizontal gyro biases: their heading error,
 /// −ε_E/(ω cos L) on a still table, falls below 5 % of that value (issue #24), in both modes.
 /// The vehicle is level and north-pointing and the frames coincide, so ε^n = ε on the still

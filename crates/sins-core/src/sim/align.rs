@@ -11,9 +11,9 @@
 //! Clock: the alignment's own time runs from 0 to its duration, and the run's error histories
 //! start at t = 0 at the hand-over. The table does what `alignment.table` says meanwhile, on
 //! its own clock from 0; at the hand-over it returns to its zero and starts the navigation's
-//! scheme from its beginning, as a run started from truth does. The computer carries the
-//! attitude across that return through its encoders and assumed geometry: it hands over the
-//! body attitude C_s^n·Ĉ_b^s and starts the navigated frame from it at the new readings.
+//! scheme from its beginning, as a run started from truth does. The computer carries its
+//! navigated frame across that return as its gyros would, and re-reads the body attitude
+//! through the encoders and the assumed geometry at the new angle ([`return_home`]).
 
 use crate::model::attitude::{angle_diff, Euler};
 use crate::model::frames::{Frame, Rot, Vec3, B, G, N};
@@ -159,7 +159,7 @@ pub(crate) fn self_align(
     let mut comp = NavComputer::for_table(&table);
     comp.track_outer(imu.readings(0.0).outer_rad);
     comp.track_inner(imu.readings(0.0).inner_rad);
-    let (outcome, c_b_n, comp_s) = match cfg.nav.mode {
+    let ((outcome, c_b_n, comp_s), c_hat_g_b_end) = match cfg.nav.mode {
         FidelityMode::Equivalent => {
             let mut s = Stream::<B> {
                 aligner: Aligner::new(&a.config, coarse, dt, lat, h)?,
@@ -185,7 +185,7 @@ pub(crate) fn self_align(
                 c_s_n: c_b_n,
                 c_b_n,
             };
-            finish(&s, &a, dt, lat, h, &tr, &|c| c)?
+            (finish(&s, &a, dt, lat, h, &tr, &|c| c)?, None)
         }
         FidelityMode::Physical => {
             let still_table = !turns;
@@ -226,16 +226,58 @@ pub(crate) fn self_align(
                 c_s_n: c_b_n * c_g_b,
                 c_b_n,
             };
-            finish(&s, &a, dt, lat, h, &tr, &move |c| c * c_hat_g_b.transpose())?
+            let body = move |c: Matrix3<f64>| c * c_hat_g_b.transpose();
+            (finish(&s, &a, dt, lat, h, &tr, &body)?, Some(c_hat_g_b))
         }
     };
+    let c_g_b_end = imu.true_c_g_b(truth.state().t).matrix();
     let imu = imu.on_table(&cfg.turntable, &cfg.imu.errors, dt);
+    let (c_b_n, outcome) = match c_hat_g_b_end {
+        None => (c_b_n, outcome),
+        Some(c_hat_g_b) => {
+            let c_g_n_end = c_b_n * c_hat_g_b;
+            return_home(cfg, &imu, &c_g_n_end, &c_g_b_end, outcome)
+        }
+    };
     Ok(Handover {
         imu,
         c_b_n: Rot::from_matrix_unchecked(c_b_n),
         compensation: comp_s,
         outcome,
     })
+}
+
+/// The table's return to its zero at the hand-over (physical mode). A real computer keeps
+/// integrating its gyros while the table drives home, so the error of its navigated frame g
+/// is carried through the turn unchanged, while the body attitude it reports is re-read
+/// through the encoders and the assumed geometry at the new angle. Here the return is
+/// instantaneous and its gyros ideal (it lasts a few seconds; their errors over it are left
+/// out): Ĉ_g^n at the new angle is the aligned Ĉ_g^n turned by the true rotation between
+/// the two table angles, C_{g₁}^n = C_{g₀}^n·(C_{g₀}^b)ᵀ·C_{g₁}^b. Carrying the body attitude
+/// instead would move the geometry error of the end angle into g, an error no real return
+/// makes. On a table back at its zero (still, or whole turns) nothing changes.
+///
+/// Returns the body attitude the navigation starts from, Ĉ_g^n·Ĉ_b^g(θ̂(0)), and the report
+/// with the body error and heading of that attitude.
+fn return_home(
+    cfg: &SimConfig,
+    imu: &TurntableImu,
+    c_g_n_end: &Matrix3<f64>,
+    c_g_b_end: &Matrix3<f64>,
+    mut outcome: AlignOutcome,
+) -> (Matrix3<f64>, AlignOutcome) {
+    let mut comp = NavComputer::for_table(&cfg.turntable);
+    let reading = imu.readings(0.0);
+    comp.track_outer(reading.outer_rad);
+    comp.track_inner(reading.inner_rad);
+    let c_g_n = c_g_n_end * c_g_b_end.transpose() * imu.true_c_g_b(0.0).matrix();
+    let c_b_n = c_g_n * comp.c_g_b(reading).matrix().transpose();
+    let truth = cfg.trajectory.start.attitude.to_c_b_n().matrix();
+    outcome.last.body_phi_rad = phi_between(&c_b_n, &truth);
+    let est = Euler::from_c_b_n(&Rot::from_matrix_unchecked(c_b_n));
+    let tru = Euler::from_c_b_n(&Rot::from_matrix_unchecked(truth));
+    outcome.heading_err_rad = angle_diff(est.heading, tru.heading);
+    (c_b_n, outcome)
 }
 
 /// Pushes one interval and turns a history record into an [`AlignSample`].

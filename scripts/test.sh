@@ -52,7 +52,15 @@ cargo test --release -q --features reference-math --test physics --test tilted_s
 
 step "miri on the unsafe module (model::simd)"
 # The SSE2 kernels are the crate's only unsafe code; miri checks them on their tests. Needs
-# the nightly toolchain with the miri component, else skipped as the fuzz step is.
+# the nightly toolchain with the miri component: with nightly and no miri, the component is
+# added first (a download of a few tens of MB); without nightly, or if that fails, skipped as
+# the fuzz step is. The first run builds miri's sysroot (a few minutes).
+if rustup toolchain list 2>/dev/null | grep '^nightly' >/dev/null \
+    && ! cargo +nightly miri --version >/dev/null 2>&1; then
+  echo "adding miri (rustup component add --toolchain nightly miri)"
+  rustup component add --toolchain nightly miri rust-src >/dev/null 2>&1 \
+    || echo "miri could not be added here"
+fi
 if cargo +nightly miri --version >/dev/null 2>&1; then
   cargo +nightly miri test -p sins-core --lib model::simd
 else

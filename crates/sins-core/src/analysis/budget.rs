@@ -1324,7 +1324,7 @@ impl Budget {
                 [&t.max_abs, &t.at, &ones, &nan, &nan],
             ));
         }
-        let text = |k: &str, t: &str| (k.to_string(), Field::Text(t.into()));
+        let text = |k: &str, t: &str| (String::from(k), Field::Text(t.into()));
         rows.into_iter()
             .map(|(words, numbers)| {
                 let mut r: Vec<(String, Field)> = ["source", "key", "value", "kind"]

@@ -254,7 +254,10 @@ type Golden = (
 /// and 9e-16°, the land run's heading by 1e-17°, the rest not at all. And once more when the
 /// mechanization and the truth were written out on plain f64 (regrouped sums: an ulp or two of
 /// the rotation matrix, of f^b and of sin L): the land run's final roll, pitch and heading
-/// moved by one ulp each (≤ 4.3e-16 relative); nothing else did.
+/// moved by one ulp each (≤ 4.3e-16 relative); nothing else did. And once more when the
+/// anchored series merged into `model::math::Near` and the truth attitude went back to the
+/// library's sine and cosine (each value within 2.5 ε of the library's, docs/speed.md): the
+/// land run's final heading moved by 5e-17° (7e-16 relative, a few ulp); nothing else did.
 #[test]
 fn body_initialisation_reproduces_the_earlier_computer() {
     let cases: [Golden; 2] = [
@@ -283,7 +286,7 @@ fn body_initialisation_reproduces_the_earlier_computer() {
             [
                 ("final_roll_err_deg", -0.38721457038438406),
                 ("final_pitch_err_deg", -0.33651120747829244),
-                ("final_heading_err_deg", 0.0736785162644123),
+                ("final_heading_err_deg", 0.07367851626441235),
                 ("final_north_err_m", -33128.30103031926),
                 ("final_east_err_m", 42649.084060497),
                 ("max_horiz_err_m", 54003.96930184661),

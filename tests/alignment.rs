@@ -56,6 +56,15 @@ fn c_b_n(s: &Scenario) -> Matrix3<f64> {
     .matrix()
 }
 
+/// The run's heading error at t = 0, rad (its first logged sample).
+fn heading_at_start(cfg: &SimConfig) -> f64 {
+    let mut first = None;
+    sins_core::run(cfg, 1.0, &mut |smp: &sins_core::Sample| {
+        first.get_or_insert(smp.errors.values[sins_core::quantity_index("heading").unwrap()]);
+    });
+    first.expect("a sample at t = 0") * DEG
+}
+
 /// The coarse closed forms (docs/alignment.md §3.1) for biases ε (rad/s), ∇ (m/s²) already in
 /// n: φ_E = −∇_N/g, φ_N = ∇_E/g, φ_U = −ε_E/(ω cos L) + tan L·∇_E/g.
 fn closed_form(eps_n: &Vector3<f64>, nabla_n: &Vector3<f64>, lat: f64, h: f64) -> [f64; 3] {
@@ -183,11 +192,7 @@ fn a_geometry_residual_is_the_body_attitude_error_at_the_hand_over() {
         assert!(o.last.phi_rad[i].abs() < 1e-9, "{:?}", o.last.phi_rad);
     }
     // The run starts from it: its heading error at t = 0 is the hand-over's.
-    let mut first = None;
-    sins_core::run(&cfg, 1.0, &mut |smp: &sins_core::Sample| {
-        first.get_or_insert(smp.errors.values[sins_core::quantity_index("heading").unwrap()]);
-    });
-    let h0 = first.expect("a sample at t = 0") * DEG;
+    let h0 = heading_at_start(&cfg);
     assert!(
         (h0 - o.heading_err_rad).abs() < 1e-12,
         "run {h0:e} rad, hand-over {:e} rad",
@@ -200,9 +205,12 @@ fn a_geometry_residual_is_the_body_attitude_error_at_the_hand_over() {
 /// body error at angle θ is the residual turned by the table, −C_b^n·R(θ)ψ_s, so it differs
 /// between the end angle and zero. Ideal sensors on a table turning 6 °/s for 290 s end at
 /// θ = 300°; the navigation then starts at θ = 0 with the error of angle 0, the still
-/// table's −C_b^n·ψ (same 0.02″ second-order bound as above, plus the turning i0 floor of
-/// docs/alignment.md §7, 3.4e-9 rad). Carrying the body attitude instead would leave the end
-/// angle's error, |ψ_s,xy|·2 sin(150°) ≈ 36″ away.
+/// table's −C_b^n·ψ. The two differ by the second-order terms of the geometry test above
+/// (0.02″) and by what turning adds to the alignment of g (docs/alignment.md §7): the
+/// strapdown's O(dt³) velocity residual, an n-fixed accelerometer error
+/// a/g = (1/12)Ω²dt² sin β, which levels by a/g and turns the heading by tan L·a/g, β being
+/// the angle between f and the table axis (≤ |roll| + |pitch| + |tilt_gs| here). Carrying the
+/// body attitude instead would leave the end angle's error, |ψ_s,xy|·2 sin(150°) ≈ 36″ away.
 #[test]
 fn the_return_to_zero_carries_the_navigated_frame_not_the_end_angles_geometry_error() {
     let common = [
@@ -218,11 +226,7 @@ fn the_return_to_zero_carries_the_navigated_frame_not_the_end_angles_geometry_er
         v.push(("alignment.table", table));
         let cfg = config(&clean(&v));
         let o = aligned(&cfg);
-        let mut first = None;
-        sins_core::run(&cfg, 1.0, &mut |smp: &sins_core::Sample| {
-            first.get_or_insert(smp.errors.values[sins_core::quantity_index("heading").unwrap()]);
-        });
-        let h0 = first.expect("a sample at t = 0") * DEG;
+        let h0 = heading_at_start(&cfg);
         assert!(
             (h0 - o.heading_err_rad).abs() < 1e-12,
             "run {h0:e} rad, hand-over {:e} rad",
@@ -232,9 +236,21 @@ fn the_return_to_zero_carries_the_navigated_frame_not_the_end_angles_geometry_er
     };
     let still = body_phi_at_zero("still");
     let turned = body_phi_at_zero("continuous");
+    let s = scenario(&clean(&common));
+    let tilt_deg = s
+        .turntable
+        .tilt_gs_deg
+        .iter()
+        .map(|x| x * x)
+        .sum::<f64>()
+        .sqrt();
+    let beta = (s.start.roll_deg.abs() + s.start.pitch_deg.abs() + tilt_deg) * DEG;
+    let (rate, dt) = (s.turntable.rate_dps * DEG, 1.0 / s.imu.rate_hz);
+    let a_over_g = rate * rate * dt * dt / 12.0 * beta.sin();
+    let tol = 0.02 * ARCSEC + a_over_g * 1f64.max((s.start.lat_deg * DEG).tan());
     for i in 0..3 {
         assert!(
-            (turned[i] - still[i]).abs() < 0.02 * ARCSEC + 3.4e-9,
+            (turned[i] - still[i]).abs() < tol,
             "after the return {:?}″, the still table's {:?}″",
             arcsec(turned),
             arcsec(still)

@@ -1025,6 +1025,18 @@ fn simulated_at(cfg: &SimConfig, at_s: f64, stop: &(dyn Fn() -> bool + Sync)) ->
     Some(vec![f.at()])
 }
 
+/// The planned passes of their own (a physical-mode geometry angle each), run in lockstep
+/// with the main one.
+fn own_passes(planned: &[Planned]) -> Vec<&SimConfig> {
+    planned
+        .iter()
+        .filter_map(|p| match &p.how {
+            How::Own(c) => Some(&**c),
+            _ => None,
+        })
+        .collect()
+}
+
 /// The budget of `cfg` at `at_s` (see [`check_at`]), rows sorted by `sort`; with
 /// `verify = Some(n)`, every deterministic source simulated alone and `n` Monte Carlo runs
 /// per random source, through `map` (their results do not depend on how `map` schedules
@@ -1038,15 +1050,7 @@ pub fn analyse(
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Option<Budget> {
     let (planned, cols) = plan(cfg);
-    // The passes of their own (a physical-mode geometry angle each), in lockstep with the
-    // main one.
-    let own: Vec<&SimConfig> = planned
-        .iter()
-        .filter_map(|p| match &p.how {
-            How::Own(c) => Some(&**c),
-            _ => None,
-        })
-        .collect();
+    let own = own_passes(&planned);
     let passes = predict_with_geometry(cfg, &cols, &own, at_s, stop)?;
     let main = &passes.main;
     let mut rows: Vec<BudgetRow> = Vec::with_capacity(planned.len());

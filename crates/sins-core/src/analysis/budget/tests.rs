@@ -53,13 +53,7 @@ fn lockstep_geometry_passes_fold_the_rows_of_the_separate_series() {
         .to_sim_config();
     let at_s = 123.0;
     let (planned, cols) = plan(&cfg);
-    let own: Vec<&SimConfig> = planned
-        .iter()
-        .filter_map(|p| match &p.how {
-            How::Own(c) => Some(&**c),
-            _ => None,
-        })
-        .collect();
+    let own = own_passes(&planned);
     assert_eq!(own.len(), 3, "one own pass per residual angle");
     let got = predict_with_geometry(&cfg, &cols, &own, at_s, &|| false).unwrap();
     let (main, table) = alone(&cfg, &cols, at_s);

@@ -384,30 +384,39 @@ fn only_a_self_aligning_scenario_carries_the_table() {
     }
 }
 
-/// In the physical mode the aligner works in g, which turns with the table: the horizontal
-/// accelerometer biases of g are constant there and the rotation makes them observable
-/// (docs/alignment.md §7), so the filter finds them within 5 % (the bound), and with
-/// `feedback = "attitude-and-biases"` the navigation starts compensating exactly those
-/// estimates. Traditional structure, so every sensor sits on g and ∇^g is the sensors' own.
+/// The sensors turn with the table, so their horizontal accelerometer biases are constant
+/// along their own axes and modulated in n: the rotation makes them observable
+/// (docs/alignment.md §7), and the filter finds them within 5 % (the bound). In the
+/// physical mode the aligner works in g, which carries the sensors; in the equivalent mode it
+/// integrates body increments and keeps each bias along its sensor, mapped into b by where
+/// the sensor points (a bias state fixed in b could not hold a bias the table turns: before
+/// that mapping this run estimated −2286 µg for 500 µg). Both structures: in the modified one
+/// the z accelerometer sits on the fixed layer.
 #[test]
 fn a_turning_sensor_frame_finds_the_horizontal_accelerometer_biases() {
-    let s = scenario(&[
-        ("imu.preset", "ideal"),
-        ("nav.assumed_geometry", "true"),
-        ("nav.mode", "physical"),
-        ("turntable.structure", "traditional"),
-        ("imu.accel.bias_ug", "[100.0, -80.0, 0.0]"),
-        ("alignment.table", "continuous"),
-        ("alignment.feedback", "attitude-and-biases"),
-    ]);
-    let o = aligned(&s.to_sim_config());
-    let est = o.last.accel_bias_estimate_mps2.map(|x| x / UG);
-    eprintln!("accelerometer bias estimate {est:.3?} µg for [100, −80, 0]");
-    for (i, want) in [(0, 100.0), (1, -80.0)] {
-        assert!(
-            (est[i] - want).abs() < 0.05 * f64::abs(want),
-            "axis {i}: {} µg for {want}",
-            est[i]
-        );
+    for mode in ["physical", "equivalent"] {
+        for structure in ["traditional", "modified"] {
+            let s = scenario(&[
+                ("imu.preset", "ideal"),
+                ("nav.assumed_geometry", "true"),
+                ("nav.mode", mode),
+                ("turntable.structure", structure),
+                ("imu.accel.bias_ug", "[100.0, -80.0, 0.0]"),
+                ("alignment.table", "continuous"),
+                ("alignment.feedback", "attitude-and-biases"),
+            ]);
+            let o = aligned(&s.to_sim_config());
+            let est = o.last.accel_bias_estimate_mps2.map(|x| x / UG);
+            eprintln!(
+                "{mode} {structure}: accelerometer bias estimate {est:.3?} µg for [100, −80, 0]"
+            );
+            for (i, want) in [(0, 100.0), (1, -80.0)] {
+                assert!(
+                    (est[i] - want).abs() < 0.05 * f64::abs(want),
+                    "{mode} {structure}, axis {i}: {} µg for {want}",
+                    est[i]
+                );
+            }
+        }
     }
 }

@@ -895,6 +895,12 @@ impl TurntableImu {
     /// the true geometry. Returns (Δθ^b, Δv^b) as the navigation computer receives them.
     pub fn equivalent_body_increments(&mut self, iv: &TruthInterval) -> (Vec3<B>, Vec3<B>) {
         let p = self.equivalent_parts(iv);
+        self.body_increments(iv, &p)
+    }
+
+    /// The body increments of `iv` with the errors of `p` added.
+    #[inline]
+    fn body_increments(&self, iv: &TruthInterval, p: &EquivalentParts) -> (Vec3<B>, Vec3<B>) {
         let c_f_b = self.geo.c_f_b;
         let mut dtheta = iv.delta_theta_b
             + p.c_mean * Vec3::<G>::from_raw(p.gyro_rot)
@@ -904,6 +910,46 @@ impl TurntableImu {
             dtheta += e;
         }
         (dtheta, dv)
+    }
+
+    /// The equivalent body increments of [`Self::equivalent_body_increments`] (the same
+    /// values), with where the sensors' axes point in b over the interval and each sensor's
+    /// own error. A self-alignment in the equivalent mode keeps its bias states along the
+    /// sensors with them.
+    pub(crate) fn equivalent_body_increments_on_axes(
+        &mut self,
+        iv: &TruthInterval,
+    ) -> IncrementsOnAxes {
+        let p = self.equivalent_parts(iv);
+        let (gyro_axes_b, accel_axes_b) = self.sensor_axes_b(&p);
+        let (dtheta_b, dv_b) = self.body_increments(iv, &p);
+        IncrementsOnAxes {
+            dtheta_b,
+            dv_b,
+            gyro_axes_b,
+            accel_axes_b,
+            gyro_errors: p.gyro_rot + p.gyro_fix,
+            accel_errors: p.accel_rot + p.accel_fix,
+        }
+    }
+
+    /// Where each sensor's axis points in b over the interval of `p` (column k of each map:
+    /// the interval's mean C̄_g^b e_k, or C̄_s^b e_k for a rotating accelerometer on s, on the
+    /// rotating layer, and C_f^b e_k on the fixed one), gyros' then accelerometers'.
+    fn sensor_axes_b(
+        &self,
+        p: &EquivalentParts,
+    ) -> (nalgebra::Matrix3<f64>, nalgebra::Matrix3<f64>) {
+        let c_f_b = self.geo.c_f_b.matrix();
+        let mut gyro = p.c_mean.matrix();
+        let mut accel = p.c_mean_s.map_or(gyro, |c| c.matrix());
+        for k in 0..3 {
+            if !self.on_rotating_layer(k) {
+                gyro.set_column(k, &c_f_b.column(k));
+                accel.set_column(k, &c_f_b.column(k));
+            }
+        }
+        (gyro, accel)
     }
 
     /// The spin axis in b, C_r^b e_z.
@@ -925,14 +971,7 @@ impl TurntableImu {
         let dv = p.accel_rot_b() + c_f_b * Vec3::<F>::from_raw(p.accel_fix);
         let table_b = p.turn_err_b.unwrap_or_else(Vec3::zeros);
         dtheta += table_b;
-        let mut sensor_to_b = p.c_mean.matrix();
-        let mut accel_to_b = p.c_mean_s.map_or(sensor_to_b, |c| c.matrix());
-        for k in 0..3 {
-            if !self.on_rotating_layer(k) {
-                sensor_to_b.set_column(k, &c_f_b.matrix().column(k));
-                accel_to_b.set_column(k, &c_f_b.matrix().column(k));
-            }
-        }
+        let (sensor_to_b, accel_to_b) = self.sensor_axes_b(&p);
         let e = |a: Vector3<f64>, b: Vector3<f64>| a + b;
         let (eg, ea) = (e(p.gyro_rot, p.gyro_fix), e(p.accel_rot, p.accel_fix));
         EquivalentDrive {
@@ -979,6 +1018,24 @@ impl EquivalentParts {
             Some(c) => c * Vec3::<S>::from_raw(self.accel_rot),
         }
     }
+}
+
+/// One interval's equivalent body increments with the sensors' axes in b (see
+/// [`TurntableImu::equivalent_body_increments_on_axes`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct IncrementsOnAxes {
+    /// Δθ^b, rad, as the navigation computer receives it.
+    pub dtheta_b: Vec3<B>,
+    /// Δv^b, m/s.
+    pub dv_b: Vec3<B>,
+    /// Column k: gyro k's axis in b, the interval's mean (as [`EquivalentDrive::sensor_to_b`]).
+    pub gyro_axes_b: nalgebra::Matrix3<f64>,
+    /// Column k: accelerometer k's axis in b (as [`EquivalentDrive::accel_to_b`]).
+    pub accel_axes_b: nalgebra::Matrix3<f64>,
+    /// Each gyro's own error over the interval along its axis, rad.
+    pub gyro_errors: Vector3<f64>,
+    /// Each accelerometer's own error over the interval along its axis, m/s.
+    pub accel_errors: Vector3<f64>,
 }
 
 /// What the equivalent mode adds to one interval's body increments (see

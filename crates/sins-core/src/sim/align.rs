@@ -16,10 +16,10 @@
 //! through the encoders and the assumed geometry at the new angle ([`return_home`]).
 
 use crate::model::attitude::{angle_diff, Euler};
-use crate::model::frames::{Frame, Rot, Vec3, B, G, N};
+use crate::model::frames::{Frame, Rot, B, G, N};
 use crate::nav::align::{
-    coarse_closed_form, AlignError, AlignRecord, AlignTable, Aligner, CoarseMethod, SelfAlignment,
-    Stage,
+    coarse_closed_form_n, AlignError, AlignRecord, AlignTable, Aligner, CoarseMethod,
+    SelfAlignment, SensorAxes, Stage,
 };
 use crate::nav::navcomputer::NavComputer;
 use crate::nav::FidelityMode;
@@ -46,9 +46,9 @@ pub struct AlignSample {
     pub body_phi_rad: [f64; 3],
     /// The filter's 1σ of φ, rad (`None` in the coarse stage).
     pub sigma_rad: Option<[f64; 3]>,
-    /// The gyro bias estimate in the aligned frame, rad/s.
+    /// The gyro bias estimate along each gyro's own axis (the sensor frame), rad/s.
     pub gyro_bias_estimate_rps: [f64; 3],
-    /// The accelerometer bias estimate in the aligned frame, m/s².
+    /// The accelerometer bias estimate along each accelerometer's axis, m/s².
     pub accel_bias_estimate_mps2: [f64; 3],
 }
 
@@ -59,13 +59,14 @@ pub struct AlignOutcome {
     pub duration_s: f64,
     /// The state at the hand-over.
     pub last: AlignSample,
-    /// 1σ of the bias estimates per axis of the aligned frame, rad/s and m/s².
+    /// 1σ of the bias estimates per sensor axis, rad/s and m/s².
     pub gyro_bias_sigma_rps: [f64; 3],
     /// See `gyro_bias_sigma_rps`.
     pub accel_bias_sigma_mps2: [f64; 3],
-    /// The mean error of the increments over the alignment in the aligned frame (what the
-    /// sensors' biases are as the aligner sees them), rad/s and m/s²; `None` where the ideal
-    /// increments of that frame are not at hand (the physical mode on a turning table).
+    /// Each sensor's mean error over the alignment along its own axis (what its bias is as
+    /// the aligner sees it), rad/s and m/s²: in the equivalent mode the sensors' own errors,
+    /// in the physical mode on a still table the errors of the g increments; `None` where
+    /// neither is at hand (the physical mode on a turning table).
     pub true_bias: Option<([f64; 3], [f64; 3])>,
     /// The coarse closed form φ (E, N, U) of those mean errors at the true attitude, rad, for
     /// a still table: φ_E = −∇_N/g, φ_N = ∇_E/g, φ_U = −ε_E/(ω cos L) + tan L·∇_E/g.
@@ -74,7 +75,8 @@ pub struct AlignOutcome {
     pub heading_err_rad: f64,
 }
 
-/// The bias estimates a navigation subtracts, (ε̂ rad/s, ∇̂ m/s²) in the navigated frame.
+/// The bias estimates a navigation subtracts, (ε̂ rad/s, ∇̂ m/s²) along the sensors' axes
+/// (g's in the physical mode).
 pub(crate) type Compensation = (Vector3<f64>, Vector3<f64>);
 
 /// The navigation's start after a self-alignment.
@@ -124,10 +126,11 @@ pub(crate) fn phi_between(computed: &Matrix3<f64>, truth: &Matrix3<f64>) -> [f64
     ]
 }
 
-/// The aligner of the frame `Sen` and the sums of its increments' errors (their means are
-/// the biases as the aligner sees them, where the ideal increments are known).
-struct Stream<Sen: Frame> {
-    aligner: Aligner<Sen>,
+/// The aligner of the frame `Sen` (bias states along the sensor axes `Est`) and the sums of
+/// the sensors' errors (their means are the biases as the aligner sees them, where they are
+/// known).
+struct Stream<Sen: Frame, Est: Frame = Sen> {
+    aligner: Aligner<Sen, Est>,
     sum_dth_err: Vector3<f64>,
     sum_dv_err: Vector3<f64>,
     ideal_known: bool,
@@ -161,29 +164,43 @@ pub(crate) fn self_align(
     comp.track_inner(imu.readings(0.0).inner_rad);
     let ((outcome, c_b_n, comp_s), c_hat_g_b_end) = match cfg.nav.mode {
         FidelityMode::Equivalent => {
-            let mut s = Stream::<B> {
+            // The computer integrates body increments, but its sensors turn with the table:
+            // the filter keeps each bias along its own sensor and maps it into b by where
+            // that sensor points over each interval (the geometry the equivalent mode
+            // carries the errors through), as a real system's filter does with its encoder.
+            // A bias state fixed in b would meet a bias the table turns, which no constant
+            // state fits.
+            let mut s = Stream::<B, G> {
                 aligner: Aligner::new(&a.config, coarse, dt, lat, h)?,
                 sum_dth_err: Vector3::zeros(),
                 sum_dv_err: Vector3::zeros(),
                 ideal_known: true,
             };
             let n = s.aligner.samples_needed();
+            let mut axes_n = (Matrix3::identity(), Matrix3::identity());
             for _ in 0..n {
                 let iv = *truth.advance();
-                let (dth, dv) = imu.equivalent_body_increments(&iv);
-                s.sum_dth_err += dth.raw() - iv.delta_theta_b.raw();
-                s.sum_dv_err += dv.raw() - iv.delta_v_b.raw();
+                let inc = imu.equivalent_body_increments_on_axes(&iv);
+                s.sum_dth_err += inc.gyro_errors;
+                s.sum_dv_err += inc.accel_errors;
+                let (gyro, accel) = (inc.gyro_axes_b, inc.accel_axes_b);
+                let (dth, dv) = (inc.dtheta_b, inc.dv_b);
                 let c_b_n = c_b_n_of(&iv.end);
+                axes_n = (c_b_n * gyro, c_b_n * accel);
                 let tr = Truths {
                     c_s_n: c_b_n,
                     c_b_n,
+                    axes_n,
                 };
-                push(&mut s.aligner, &dth, &dv, &tr, &|c| c, sink)?;
+                let axes = SensorAxes { gyro, accel };
+                let mut out = recorder(&tr, &|c| c, sink);
+                s.aligner.push_on_table(&dth, &dv, &axes, &mut out)?;
             }
             let c_b_n = c_b_n_of(&truth.state());
             let tr = Truths {
                 c_s_n: c_b_n,
                 c_b_n,
+                axes_n,
             };
             (finish(&s, &a, dt, lat, h, &tr, &|c| c)?, None)
         }
@@ -210,22 +227,17 @@ pub(crate) fn self_align(
                     s.sum_dv_err += dv.raw() - c_g_b.transpose() * iv.delta_v_b.raw();
                 }
                 let c_b_n = c_b_n_of(&iv.end);
-                let tr = Truths {
-                    c_s_n: c_b_n * c_g_b,
-                    c_b_n,
-                };
+                let tr = Truths::of_sensor_frame(c_b_n * c_g_b, c_b_n);
                 let c_hat_g_b = comp.c_g_b(imu.readings(iv.end.t)).matrix();
                 let body = move |c: Matrix3<f64>| c * c_hat_g_b.transpose();
-                push(&mut s.aligner, &dth, &dv, &tr, &body, sink)?;
+                let mut out = recorder(&tr, &body, sink);
+                s.aligner.push(&dth, &dv, &mut out)?;
             }
             let end = truth.state();
             let c_g_b = imu.true_c_g_b(end.t).matrix();
             let c_hat_g_b = comp.c_g_b(imu.readings(end.t)).matrix();
             let c_b_n = c_b_n_of(&end);
-            let tr = Truths {
-                c_s_n: c_b_n * c_g_b,
-                c_b_n,
-            };
+            let tr = Truths::of_sensor_frame(c_b_n * c_g_b, c_b_n);
             let body = move |c: Matrix3<f64>| c * c_hat_g_b.transpose();
             (finish(&s, &a, dt, lat, h, &tr, &body)?, Some(c_hat_g_b))
         }
@@ -280,29 +292,37 @@ fn return_home(
     (c_b_n, outcome)
 }
 
-/// Pushes one interval and turns a history record into an [`AlignSample`].
-#[allow(clippy::too_many_arguments)]
-fn push<Sen: Frame>(
-    aligner: &mut Aligner<Sen>,
-    dth: &Vec3<Sen>,
-    dv: &Vec3<Sen>,
-    truth: &Truths,
-    body: &dyn Fn(Matrix3<f64>) -> Matrix3<f64>,
-    sink: &mut dyn FnMut(&AlignSample),
-) -> Result<(), AlignError> {
-    let mut out = |rec: &AlignRecord<Sen>| sink(&sample_of(rec, truth, body));
-    aligner.push(dth, dv, &mut out)
+/// What turns the aligner's history records into [`AlignSample`]s for `sink`.
+fn recorder<'a, Sen: Frame, Est: Frame>(
+    truth: &'a Truths,
+    body: &'a dyn Fn(Matrix3<f64>) -> Matrix3<f64>,
+    sink: &'a mut dyn FnMut(&AlignSample),
+) -> impl FnMut(&AlignRecord<Sen, Est>) + 'a {
+    move |rec| sink(&sample_of(rec, truth, body))
 }
 
-/// The truth of an instant: C_s^n of the aligned frame and the body's C_b^n.
+/// The truth of an instant: C_s^n of the aligned frame, the body's C_b^n, and where the
+/// gyros' and the accelerometers' axes point in n (column k: sensor k).
 #[derive(Clone, Copy)]
 struct Truths {
     c_s_n: Matrix3<f64>,
     c_b_n: Matrix3<f64>,
+    axes_n: (Matrix3<f64>, Matrix3<f64>),
 }
 
-fn sample_of<Sen: Frame>(
-    rec: &AlignRecord<Sen>,
+impl Truths {
+    /// The truth when the aligned frame is the one the sensors sit in.
+    fn of_sensor_frame(c_s_n: Matrix3<f64>, c_b_n: Matrix3<f64>) -> Self {
+        Self {
+            c_s_n,
+            c_b_n,
+            axes_n: (c_s_n, c_s_n),
+        }
+    }
+}
+
+fn sample_of<Sen: Frame, Est: Frame>(
+    rec: &AlignRecord<Sen, Est>,
     truth: &Truths,
     body: &dyn Fn(Matrix3<f64>) -> Matrix3<f64>,
 ) -> AlignSample {
@@ -332,8 +352,8 @@ fn sample_of<Sen: Frame>(
 
 /// The aligned state and the report at the end.
 #[allow(clippy::too_many_arguments)]
-fn finish<Sen: Frame>(
-    s: &Stream<Sen>,
+fn finish<Sen: Frame, Est: Frame>(
+    s: &Stream<Sen, Est>,
     a: &SelfAlignment,
     dt: f64,
     lat: f64,
@@ -353,15 +373,9 @@ fn finish<Sen: Frame>(
     let closed_form_rad = true_bias
         .filter(|_| still)
         .map(|(e, d): ([f64; 3], [f64; 3])| {
-            let cs = Rot::<Sen, N>::from_matrix_unchecked(truth.c_s_n);
-            let p = coarse_closed_form(
-                &cs,
-                &Vec3::from_raw(Vector3::from(e)),
-                &Vec3::from_raw(Vector3::from(d)),
-                lat,
-                h,
-            );
-            p.raw().into()
+            let eps_n = truth.axes_n.0 * Vector3::from(e);
+            let nabla_n = truth.axes_n.1 * Vector3::from(d);
+            coarse_closed_form_n(&eps_n, &nabla_n, lat, h).raw().into()
         });
     let last = AlignSample {
         t_s: t,

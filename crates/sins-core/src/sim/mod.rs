@@ -157,7 +157,9 @@ pub struct RunChain {
     /// same values. A NaN key (at the start) matches nothing.
     truth_radii: ([f64; 2], TrueRadii),
     /// After a self-alignment with `feedback = "attitude-and-biases"`: the estimated bias
-    /// increments (ε̂·dt, ∇̂·dt) subtracted from every increment of the navigated frame.
+    /// increments (ε̂·dt, ∇̂·dt) subtracted from every increment of the navigated frame, along
+    /// the sensors' axes (those of g in the physical mode; in the equivalent mode mapped into
+    /// b by where each sensor points over the interval).
     compensation: Option<(Vector3<f64>, Vector3<f64>)>,
 }
 
@@ -357,11 +359,17 @@ impl RunChain {
         };
         let (dth, dv) = match &mut self.nav {
             Navigator::Equivalent(m) => {
-                let (mut dth, mut dv) = self.imu.equivalent_body_increments(iv);
-                if let Some((e, d)) = &self.compensation {
-                    dth -= Vec3::from_raw(*e);
-                    dv -= Vec3::from_raw(*d);
-                }
+                let (dth, dv) = match &self.compensation {
+                    None => self.imu.equivalent_body_increments(iv),
+                    // The estimates are along the sensors' axes, which the table turns in b.
+                    Some((e, d)) => {
+                        let inc = self.imu.equivalent_body_increments_on_axes(iv);
+                        (
+                            inc.dtheta_b - Vec3::from_raw(inc.gyro_axes_b * e),
+                            inc.dv_b - Vec3::from_raw(inc.accel_axes_b * d),
+                        )
+                    }
+                };
                 m.update(&dth, &dv, reference);
                 (dth.raw(), dv.raw())
             }

@@ -3,7 +3,7 @@
 
 use super::coarse::{AnalyticCoarse, InertialCoarse};
 use super::config::{AlignConfigError, AlignmentConfig, CoarseMethod, Feedback, Method};
-use super::kalman::{Filter, FilterFailure, FilterModel, IntervalSums};
+use super::kalman::{Filter, FilterFailure, FilterModel, IntervalSums, SensorAxes};
 use super::strapdown::FixedPointStrapdown;
 use crate::model::earth::{gravity, OMEGA_IE};
 use crate::model::frames::{Frame, Rot, Vec3, N};
@@ -30,9 +30,10 @@ pub enum Stage {
     Fine,
 }
 
-/// One line of the 1 Hz history. `Sen` is the frame that carries the sensors (g or b).
+/// One line of the 1 Hz history. `Sen` is the frame the increments are in (g or b), `Est`
+/// the sensors' axes that the bias estimates are along.
 #[derive(Clone, Copy, Debug)]
-pub struct AlignRecord<Sen: Frame> {
+pub struct AlignRecord<Sen: Frame, Est: Frame = Sen> {
     /// Time since the alignment began, s.
     pub t_s: f64,
     /// The stage.
@@ -46,9 +47,9 @@ pub struct AlignRecord<Sen: Frame> {
     #[cfg_attr(not(test), allow(dead_code))] // used by the tests only
     pub phi_estimate: Vec3<N>,
     /// The gyro bias estimate ε̂ in `Sen`, rad/s.
-    pub gyro_bias_estimate: Vec3<Sen>,
+    pub gyro_bias_estimate: Vec3<Est>,
     /// The accelerometer bias estimate ∇̂ in `Sen`, m/s².
-    pub accel_bias_estimate: Vec3<Sen>,
+    pub accel_bias_estimate: Vec3<Est>,
     /// 1σ of ε̂ per axis of `Sen`, rad/s; of ∇̂, m/s² (zero in the coarse stage).
     pub gyro_bias_sigma: [f64; 3],
     /// See `gyro_bias_sigma`.
@@ -56,19 +57,19 @@ pub struct AlignRecord<Sen: Frame> {
 }
 
 /// Where the history goes: bounded memory is the sink's business.
-pub trait AlignSink<Sen: Frame> {
+pub trait AlignSink<Sen: Frame, Est: Frame = Sen> {
     /// One record, in time order.
-    fn record(&mut self, rec: &AlignRecord<Sen>);
+    fn record(&mut self, rec: &AlignRecord<Sen, Est>);
 }
 
 /// A sink that drops the history.
 #[cfg_attr(not(test), allow(dead_code))] // used by the tests only
 pub struct NoSink;
-impl<Sen: Frame> AlignSink<Sen> for NoSink {
-    fn record(&mut self, _rec: &AlignRecord<Sen>) {}
+impl<Sen: Frame, Est: Frame> AlignSink<Sen, Est> for NoSink {
+    fn record(&mut self, _rec: &AlignRecord<Sen, Est>) {}
 }
-impl<Sen: Frame, F: FnMut(&AlignRecord<Sen>)> AlignSink<Sen> for F {
-    fn record(&mut self, rec: &AlignRecord<Sen>) {
+impl<Sen: Frame, Est: Frame, F: FnMut(&AlignRecord<Sen, Est>)> AlignSink<Sen, Est> for F {
+    fn record(&mut self, rec: &AlignRecord<Sen, Est>) {
         self(rec)
     }
 }
@@ -133,7 +134,7 @@ impl core::fmt::Display for AlignError {
 
 /// The aligned state handed to navigation.
 #[derive(Clone, Copy, Debug)]
-pub struct AlignmentResult<Sen: Frame> {
+pub struct AlignmentResult<Sen: Frame, Est: Frame = Sen> {
     /// The aligned attitude C_s^n of the sensor-carrying frame `Sen`, at `t_s`.
     pub c_s_n: Rot<Sen, N>,
     /// The residual computed velocity v^n, m/s (ENU; zero after the coarse method alone).
@@ -146,9 +147,9 @@ pub struct AlignmentResult<Sen: Frame> {
     /// The filter's 1σ of φ (E, N, U), rad; `None` for the coarse method alone.
     pub phi_sigma: Option<[f64; 3]>,
     /// The gyro bias estimate in `Sen`, rad/s (zero for the coarse method).
-    pub gyro_bias_estimate: Vec3<Sen>,
+    pub gyro_bias_estimate: Vec3<Est>,
     /// The accelerometer bias estimate in `Sen`, m/s².
-    pub accel_bias_estimate: Vec3<Sen>,
+    pub accel_bias_estimate: Vec3<Est>,
     /// 1σ of the bias estimates per axis, rad/s and m/s².
     pub gyro_bias_sigma: [f64; 3],
     /// See `gyro_bias_sigma`.
@@ -185,7 +186,7 @@ struct Fine {
 /// The streaming aligner of the frame `Sen` that carries the sensors, at a fixed known
 /// position. Push every IMU interval's Δθ (rad) and Δv (m/s) in `Sen`; after
 /// [`Aligner::samples_needed`] of them, [`Aligner::finish`] gives the aligned state.
-pub struct Aligner<Sen: Frame> {
+pub struct Aligner<Sen: Frame, Est: Frame = Sen> {
     cfg: AlignmentConfig,
     dt: f64,
     g: f64,
@@ -198,7 +199,7 @@ pub struct Aligner<Sen: Frame> {
     coarse: CoarseState,
     fine: Option<Fine>,
     coarse_c: Option<Matrix3<f64>>,
-    _f: PhantomData<Sen>,
+    _f: PhantomData<(Sen, Est)>,
 }
 
 /// The nearest whole number of `dt` in `t` (both s), at least one.
@@ -249,7 +250,7 @@ pub(crate) fn filter_model(cfg: &AlignmentConfig) -> FilterModel {
     }
 }
 
-impl<Sen: Frame> Aligner<Sen> {
+impl<Sen: Frame, Est: Frame> Aligner<Sen, Est> {
     /// An aligner for IMU interval `imu_dt_s` (s) at latitude `lat` (rad) and height
     /// `height` (m), with the coarse method `coarse` (see [`CoarseMethod::for_motion`]).
     pub fn new(
@@ -333,12 +334,24 @@ impl<Sen: Frame> Aligner<Sen> {
         Ok(())
     }
 
-    /// One IMU interval: Δθ (rad) and Δv (m/s) in `Sen`. Records to `sink` at each whole
-    /// second of alignment time.
-    pub fn push<K: AlignSink<Sen>>(
+    /// One IMU interval: Δθ (rad) and Δv (m/s) in `Sen`, from sensors whose axes point as
+    /// `axes` says in `Sen` over the interval (the bias states are along those axes, the
+    /// frame `Est`). Records to `sink` at each whole second of alignment time.
+    pub fn push_on_table<K: AlignSink<Sen, Est>>(
         &mut self,
         delta_theta: &Vec3<Sen>,
         delta_v: &Vec3<Sen>,
+        axes: &SensorAxes,
+        sink: &mut K,
+    ) -> Result<(), AlignError> {
+        self.push_with(delta_theta, delta_v, Some(axes), sink)
+    }
+
+    fn push_with<K: AlignSink<Sen, Est>>(
+        &mut self,
+        delta_theta: &Vec3<Sen>,
+        delta_v: &Vec3<Sen>,
+        axes: Option<&SensorAxes>,
         sink: &mut K,
     ) -> Result<(), AlignError> {
         if self.k >= self.n_total {
@@ -364,10 +377,15 @@ impl<Sen: Frame> Aligner<Sen> {
                 .fine
                 .as_mut()
                 .expect("fine stage started at the coarse end");
-            let dth_c = dth - fine.eps_comp * dt;
-            let dv_c = dv - fine.nabla_comp * dt;
+            // The compensated biases act along their sensors' axes.
+            let (eps, nab) = match axes {
+                None => (fine.eps_comp, fine.nabla_comp),
+                Some(m) => (m.gyro * fine.eps_comp, m.accel * fine.nabla_comp),
+            };
+            let dth_c = dth - eps * dt;
+            let dv_c = dv - nab * dt;
             let (c0, c1) = fine.nav.step(&dth_c, &dv_c);
-            fine.sums.push(&c0, &c1, dt);
+            fine.sums.push(&c0, &c1, axes, dt);
             let since = self.k - self.n_coarse;
             if since.is_multiple_of(self.n_filter) || self.k == self.n_total {
                 self.update()?;
@@ -408,7 +426,7 @@ impl<Sen: Frame> Aligner<Sen> {
         Ok(())
     }
 
-    fn record(&self) -> AlignRecord<Sen> {
+    fn record(&self) -> AlignRecord<Sen, Est> {
         let t_s = self.k as f64 * self.dt;
         match &self.fine {
             None => AlignRecord {
@@ -451,7 +469,7 @@ impl<Sen: Frame> Aligner<Sen> {
     }
 
     /// The aligned state, after exactly [`Aligner::samples_needed`] samples.
-    pub fn finish(&self) -> Result<AlignmentResult<Sen>, AlignError> {
+    pub fn finish(&self) -> Result<AlignmentResult<Sen, Est>, AlignError> {
         if self.k != self.n_total {
             return Err(AlignError::WrongSampleCount {
                 pushed: self.k,
@@ -477,5 +495,19 @@ impl<Sen: Frame> Aligner<Sen> {
             accel_bias_sigma: rec.accel_bias_sigma,
             compensate_biases: self.cfg.feedback == Feedback::AttitudeAndBiases,
         })
+    }
+}
+
+impl<Sen: Frame> Aligner<Sen> {
+    /// One IMU interval: Δθ (rad) and Δv (m/s) in `Sen`, the frame the sensors sit in (the
+    /// bias states are along its axes). Records to `sink` at each whole second of alignment
+    /// time.
+    pub fn push<K: AlignSink<Sen>>(
+        &mut self,
+        delta_theta: &Vec3<Sen>,
+        delta_v: &Vec3<Sen>,
+        sink: &mut K,
+    ) -> Result<(), AlignError> {
+        self.push_with(delta_theta, delta_v, None, sink)
     }
 }

@@ -31,13 +31,25 @@ pub fn coarse_closed_form<Sen: Frame>(
     lat: f64,
     height: f64,
 ) -> Vec3<N> {
-    let g = gravity(lat, height);
     let eps = *c_s_n * *gyro_bias;
     let nab = *c_s_n * *accel_bias;
+    coarse_closed_form_n(&eps.raw(), &nab.raw(), lat, height)
+}
+
+/// [`coarse_closed_form`] of the biases already projected into n (rad/s, m/s²): where the
+/// sensors do not share one frame (a turning table's layers), each is projected along its
+/// own axis.
+pub fn coarse_closed_form_n(
+    eps_n: &Vector3<f64>,
+    nabla_n: &Vector3<f64>,
+    lat: f64,
+    height: f64,
+) -> Vec3<N> {
+    let g = gravity(lat, height);
     Vec3::new(
-        -nab.y() / g,
-        nab.x() / g,
-        -eps.x() / (OMEGA_IE * cos(lat)) + tan(lat) * nab.x() / g,
+        -nabla_n.y / g,
+        nabla_n.x / g,
+        -eps_n.x / (OMEGA_IE * cos(lat)) + tan(lat) * nabla_n.x / g,
     )
 }
 
@@ -125,7 +137,7 @@ impl FineAnalysis {
     ) {
         self.k += 1;
         if self.k > self.sch.n_coarse && self.k <= self.sch.n_total {
-            self.sums.push(&c0.matrix(), &c1.matrix(), self.dt);
+            self.sums.push(&c0.matrix(), &c1.matrix(), None, self.dt);
             let since = self.k - self.sch.n_coarse;
             if since.is_multiple_of(self.sch.n_filter) || self.k == self.sch.n_total {
                 self.update();

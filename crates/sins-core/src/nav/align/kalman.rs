@@ -4,11 +4,16 @@
 //!
 //! State x = [φ, δvⁿ, ε, ∇] (rad, m/s, rad/s, m/s²): φ the misalignment of the computed n′
 //! (C_n^{n′} = I − [φ×], ENU), δvⁿ the computed velocity (truth is zero), ε and ∇ the gyro
-//! and accelerometer biases in the sensor frame s.
+//! and accelerometer biases along the sensors' own axes.
 //!
-//! Continuous model at a fixed point, C = C_s^n(t):
-//! φ̇ = −[ω_ie^n×]φ − C ε − C w_g,  δv̇ = [f^n×]φ + C ∇ + C w_a,  ε̇ = 0,  ∇̇ = 0,
-//! f^n = [0, 0, g], w_g and w_a white with densities arw² and vrw².
+//! Continuous model at a fixed point, with C_g = C_s^n(t) M_g(t) and C_a = C_s^n(t) M_a(t):
+//! φ̇ = −[ω_ie^n×]φ − C_g ε − C_s^n w_g,  δv̇ = [f^n×]φ + C_a ∇ + C_s^n w_a,  ε̇ = 0,  ∇̇ = 0,
+//! f^n = [0, 0, g], w_g and w_a white with densities arw² and vrw². C_s^n is the attitude of
+//! the frame s whose increments the strapdown integrates, and M_g, M_a map the gyros' and the
+//! accelerometers' axes into s (column k: where sensor k points in s). When s is the frame
+//! the sensors sit in, M = I. When the strapdown integrates body increments from sensors on
+//! a turning table (the equivalent mode), M is the table's C_g^b(θ(t)), column by column for
+//! the layer each sensor is on, so a bias that is constant along its sensor stays one state.
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
@@ -44,12 +49,22 @@ pub(crate) enum FilterFailure {
 /// time-varying C_s^n, summed per IMU interval at its midpoint attitude.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct IntervalSums {
-    /// S₁ = Σ C_mid dt (s).
+    /// S₁ = Σ C_g,mid dt (s), the gyros' coupling.
     s1: Matrix3<f64>,
-    /// S₂ = Σ τ_mid C_mid dt (s²), τ the time since the interval began.
+    /// S₂ = Σ τ_mid C_g,mid dt (s²), τ the time since the interval began.
     s2: Matrix3<f64>,
+    /// S₁ₐ = Σ C_a,mid dt (s), the accelerometers' coupling.
+    s1a: Matrix3<f64>,
     /// T = Σ dt (s).
     t: f64,
+}
+
+/// Where the sensors' axes point in the strapdown's frame over one IMU interval: the gyros'
+/// map M_g and the accelerometers' M_a (column k: sensor k's axis), each the interval's mean.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SensorAxes {
+    pub(crate) gyro: Matrix3<f64>,
+    pub(crate) accel: Matrix3<f64>,
 }
 
 impl IntervalSums {
@@ -57,18 +72,31 @@ impl IntervalSums {
         Self {
             s1: Matrix3::zeros(),
             s2: Matrix3::zeros(),
+            s1a: Matrix3::zeros(),
             t: 0.0,
         }
     }
-    /// One IMU interval of `dt` s with C_s^n `c0` at its start and `c1` at its end. The
-    /// midpoint (c0 + c1)/2 is where both biases enter the strapdown (the rotation
-    /// compensation ½Δθ×Δv and the right Jacobian of R(Δθ) put them there), to O((Ω dt)²).
+    /// One IMU interval of `dt` s with C_s^n `c0` at its start and `c1` at its end, the
+    /// sensors' axes `axes` in s (`None`: they are s's own). The midpoint (c0 + c1)/2 is where
+    /// both biases enter the strapdown (the rotation compensation ½Δθ×Δv and the right
+    /// Jacobian of R(Δθ) put them there), to O((Ω dt)²).
     #[inline]
-    pub(crate) fn push(&mut self, c0: &Matrix3<f64>, c1: &Matrix3<f64>, dt: f64) {
+    pub(crate) fn push(
+        &mut self,
+        c0: &Matrix3<f64>,
+        c1: &Matrix3<f64>,
+        axes: Option<&SensorAxes>,
+        dt: f64,
+    ) {
         let c = (c0 + c1) * (0.5 * dt);
+        let (cg, ca) = match axes {
+            None => (c, c),
+            Some(m) => (c * m.gyro, c * m.accel),
+        };
         let tau_mid = self.t + 0.5 * dt;
-        self.s1 += c;
-        self.s2 += c * tau_mid;
+        self.s1 += cg;
+        self.s2 += cg * tau_mid;
+        self.s1a += ca;
         self.t += dt;
     }
     pub(crate) fn duration(&self) -> f64 {
@@ -116,7 +144,7 @@ impl Filter {
 
     /// Φ over one filter interval from its sums:
     /// Φ_φφ = I + A T + (A T)²/2, Φ_φε = −(S₁ + A(T S₁ − S₂)),
-    /// Φ_vφ = F_v(T I + A T²/2), Φ_vε = −F_v(T S₁ − S₂), Φ_v∇ = S₁, identity elsewhere.
+    /// Φ_vφ = F_v(T I + A T²/2), Φ_vε = −F_v(T S₁ − S₂), Φ_v∇ = S₁ₐ, identity elsewhere.
     /// Neglected: (ω_ie T)³ in Φ_φφ, the A-terms of Φ_vε (relative ω_ie T ≈ 7e-6).
     pub(crate) fn transition(&self, s: &IntervalSums) -> M12 {
         let t = s.t;
@@ -131,7 +159,7 @@ impl Filter {
             .copy_from(&(self.fv * (Matrix3::identity() * t + self.a * (0.5 * t * t))));
         phi.fixed_view_mut::<3, 3>(3, 6)
             .copy_from(&(-(self.fv * w)));
-        phi.fixed_view_mut::<3, 3>(3, 9).copy_from(&s.s1);
+        phi.fixed_view_mut::<3, 3>(3, 9).copy_from(&s.s1a);
         phi
     }
 

@@ -16,7 +16,12 @@
 //! | small rotation helpers | `geom` |
 //!
 //! The aligner does not know the turntable: it aligns the frame its increments are in (g in
-//! the physical mode, b in the equivalent mode), named by the type parameter `Sen`.
+//! the physical mode, b in the equivalent mode), named by the type parameter `Sen`. Its bias
+//! states are along the sensors' own axes, named `Est`: the same frame when the increments
+//! are the sensors' (`Aligner::push`), or, for body increments from sensors on a turning
+//! table, the sensor axes that the caller maps into `Sen` sample by sample
+//! (`Aligner::push_on_table`), so that a bias constant along its sensor stays a constant
+//! state while the table turns it in b.
 
 mod aligner;
 // The linear error analysis belongs to the predictor (issue #24's analytic side, not wired
@@ -38,10 +43,13 @@ pub(crate) use aligner::{AlignRecord, Aligner, Stage};
 pub(crate) use aligner::{
     AlignSink, AlignmentResult, NoSink, FILTER_INTERVAL_S, HISTORY_INTERVAL_S,
 };
+#[cfg(test)]
 pub(crate) use analysis::coarse_closed_form;
+pub(crate) use analysis::coarse_closed_form_n;
 #[cfg(test)]
 pub(crate) use analysis::{initial_error, phi_of, AnalysisRecord, FineAnalysis, TruthNoise};
 pub(crate) use config::CoarseMethod;
 pub use config::{AlignConfigError, AlignTable, AlignmentConfig, Feedback, Method, SelfAlignment};
+pub(crate) use kalman::SensorAxes;
 #[cfg(test)]
 pub(crate) use kalman::M12;

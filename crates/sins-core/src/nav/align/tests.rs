@@ -818,7 +818,7 @@ fn a_covariance_that_loses_positive_definiteness_is_an_error() {
     );
     f.p[(3, 3)] = -1.0;
     let mut s = IntervalSums::new();
-    s.push(&Matrix3::identity(), &Matrix3::identity(), DT);
+    s.push(&Matrix3::identity(), &Matrix3::identity(), None, DT);
     assert_eq!(
         f.step(&s, &Vector3::zeros()).err(),
         Some(FilterFailure::Innovation)

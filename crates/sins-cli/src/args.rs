@@ -205,9 +205,9 @@ pub struct LogArgs {
     /// Write no MCAP files.
     #[arg(long = "no-mcap")]
     pub no_mcap: bool,
-    /// How the MCAP messages are encoded: protobuf (Foxglove's schemas for the fixes and
-    /// poses; the smaller, faster log) or json (JSON schemas). Both open in Foxglove and read
-    /// back alike.
+    /// How the MCAP messages are encoded: protobuf, the one encoding written (json was
+    /// retired, and asking for it is an error that says why). Logs written as JSON by
+    /// earlier versions still read.
     #[arg(long = "mcap-encoding", value_name = "ENCODING", value_enum, default_value_t = Encoding::Protobuf)]
     pub mcap_encoding: Encoding,
 }

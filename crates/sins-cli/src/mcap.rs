@@ -15,7 +15,8 @@ pub enum Encoding {
     /// compiled from the `.proto` files (Foxglove's own for its message types).
     #[default]
     Protobuf,
-    /// Retired: JSON messages with JSON schemas (an error, see [`Encoding::check`]).
+    /// Retired: JSON messages would need a second definition of every message beside the
+    /// `.proto` files, so asking for them is an error.
     Json,
 }
 

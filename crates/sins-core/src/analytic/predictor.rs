@@ -35,7 +35,7 @@
 use super::model::{
     held, system_matrix, transition, OperatingPoint, StateMatrix, N_STATES, POS, VEL,
 };
-use super::{Prediction, PredictionSample};
+use super::{Prediction, PredictionSample, Source};
 use crate::model::attitude::Euler;
 use crate::model::earth::{EarthState, Position};
 use crate::model::frames::{Vec3, N};
@@ -43,7 +43,7 @@ use crate::model::math::{sqrt, DEG};
 use crate::nav::errors::{ErrorSample, Summary, N_QUANTITIES};
 use crate::nav::navcomputer::NavComputer;
 use crate::nav::{FidelityMode, InitialErrors, Initialisation, VerticalChannel};
-use crate::sensors::imu::TurntableImu;
+use crate::sensors::imu::{EquivalentDrive, TurntableImu};
 use crate::sensors::sensor::ImuErrors;
 use crate::sim::SimConfig;
 use crate::truth::{TruthInterval, TruthState};
@@ -62,6 +62,8 @@ pub(super) type Report = SMatrix<f64, N_QUANTITIES, N_STATES>;
 
 /// A 9 × n_r matrix: one column per random bias state.
 type BiasColumns = OMatrix<f64, Const<N_STATES>, Dyn>;
+/// A 6 × n_r matrix: the [φ; δv] rows' noise covariance with each bias state's noise.
+type BiasNoise = OMatrix<f64, Const<6>, Dyn>;
 
 /// The covariance of the augmented state [x, r] by blocks.
 #[derive(Clone, Debug)]
@@ -74,93 +76,252 @@ struct Covariance {
     rr: DMatrix<f64>,
 }
 
-/// What a random bias state does between steps.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum BiasKind {
-    /// A random constant (turn-on bias).
-    Constant,
-    /// First-order Gauss-Markov with stationary σ (unit) and correlation time τ (s).
-    Markov { sigma: f64, tau_s: f64 },
-    /// Random walk.
-    Walk,
-}
-
-/// One random bias state: of sensor `sensor` (0..=2 gyros, 3..=5 accelerometers).
-#[derive(Clone, Copy, Debug)]
+/// One random bias state of the joint covariance: of sensor `sensor` (0..=2 gyros, 3..=5
+/// accelerometers), with its part of the step being accumulated.
+#[derive(Clone, Debug)]
 struct RandomBias {
     sensor: usize,
-    kind: BiasKind,
+    step: BiasStep,
+}
+
+/// A random bias state's part of the step being accumulated (see the module documentation),
+/// the same in both models: its drive column Γ_j per unit bias ([φ; δv] rows), its decay
+/// ρ_j^i since the step began, the covariance of the rows' noise part with the noise n_j the
+/// state received since the step began, and the variance of n_j.
+#[derive(Clone, Debug)]
+pub(super) struct BiasStep {
     /// Decay over one IMU interval, φ (1 unless Gauss-Markov).
     decay_dt: f64,
     /// Variance of the noise the state receives per interval, unit²: σ²(1 − φ²) for a
     /// Gauss-Markov state, q²dt for a random walk, 0 for a turn-on bias (as the sensor model
     /// draws them).
     noise_dt: f64,
+    /// The correlation time of a Gauss-Markov state, s (its start value decays over a step).
+    pub(super) tau_s: Option<f64>,
+    pub(super) gamma: SVector<f64, 6>,
+    weight: f64,
+    pub(super) noise_xr: SVector<f64, 6>,
+    pub(super) noise_rr: f64,
 }
 
-/// What the intervals since the last grid point contribute.
-#[derive(Clone, Debug)]
-struct Accumulator {
-    intervals: u32,
-    /// Deterministic drive [φ; δv] rows, rad and m/s.
-    u: SVector<f64, 6>,
-    /// Drive columns of the random bias states ([φ; δv] rows, per unit bias).
-    gamma: DMatrix<f64>,
-    /// The decay ρ_j^i of each bias state since the step began.
-    weight: Vec<f64>,
-    /// White-noise covariance of the attitude and velocity rows, plus the effect of the
-    /// noise the bias states received inside the step (see [`Predictor::step`]).
-    w: SMatrix<f64, 6, 6>,
-    /// Per bias state: the covariance of the [φ; δv] rows' noise part with the state's noise
-    /// part n_j (the noise received since the step began), and the variance of n_j.
-    noise_xr: OMatrix<f64, Const<6>, Dyn>,
-    noise_rr: Vec<f64>,
-    /// Σ C_b^n Δv^b, m/s.
-    dv_n: Vector3<f64>,
-}
-
-impl Accumulator {
-    /// Empties the accumulator for the next step, keeping its storage.
-    fn reset(&mut self) {
-        self.intervals = 0;
-        self.u.fill(0.0);
-        self.gamma.fill(0.0);
-        self.weight.fill(1.0);
-        self.w.fill(0.0);
-        self.noise_xr.fill(0.0);
-        self.noise_rr.fill(0.0);
-        self.dv_n.fill(0.0);
+impl BiasStep {
+    /// The state of a random [`Source`] over IMU intervals of `dt` s, with its initial
+    /// variance (unit²); `None` for a deterministic source. A white noise has no state: its
+    /// step only collects the noise's covariance.
+    pub(super) fn of(source: &Source, dt: f64) -> Option<(f64, Self)> {
+        let (var0, decay_dt, noise_dt, tau_s) = match *source {
+            Source::TurnOn { sigma, .. } => (sigma * sigma, 1.0, 0.0, None),
+            Source::Markov { sigma, tau_s, .. } => {
+                let phi = crate::model::math::exp(-dt / tau_s);
+                // The sensor starts the process stationary.
+                let noise = sigma * sigma * (1.0 - phi * phi).max(0.0);
+                (sigma * sigma, phi, noise, Some(tau_s))
+            }
+            Source::Walk { q, .. } => (0.0, 1.0, q * q * dt, None),
+            Source::White { .. } => (0.0, 1.0, 0.0, None),
+            _ => return None,
+        };
+        let step = Self {
+            decay_dt,
+            noise_dt,
+            tau_s,
+            gamma: SVector::zeros(),
+            weight: 1.0,
+            noise_xr: SVector::zeros(),
+            noise_rr: 0.0,
+        };
+        Some((var0, step))
     }
 
-    fn new(n_random: usize) -> Self {
-        Self {
-            intervals: 0,
-            u: SVector::zeros(),
-            gamma: DMatrix::zeros(6, n_random),
-            weight: alloc::vec![1.0; n_random],
-            w: SMatrix::zeros(),
-            noise_xr: OMatrix::<f64, Const<6>, Dyn>::zeros(n_random),
-            noise_rr: alloc::vec![0.0; n_random],
-            dv_n: Vector3::zeros(),
+    /// Empties the step for the next one.
+    pub(super) fn reset(&mut self) {
+        self.gamma.fill(0.0);
+        self.weight = 1.0;
+        self.noise_xr.fill(0.0);
+        self.noise_rr = 0.0;
+    }
+
+    /// Adds an interval in which the state drives rows `row..row + 3` of [φ; δv] by `g` per
+    /// unit bias (the sensor applies the bias at the start of the interval), and the effect
+    /// of the noise it receives inside the step to the rows' noise covariance `w`.
+    pub(super) fn interval(&mut self, row: usize, g: Vector3<f64>, w: &mut SMatrix<f64, 6, 6>) {
+        let mut gamma = self.gamma.fixed_rows_mut::<3>(row);
+        gamma += g * self.weight;
+        self.weight *= self.decay_dt;
+        if self.noise_dt != 0.0 {
+            // The bias is m = (decayed start value) + n, n the noise received inside the
+            // step; the sensor applies m_k this interval, then m_{k+1} = φ m_k + w_k. So x's
+            // noise part e gains g·n: Cov(e) += g c̃ᵀ + c̃ gᵀ + g gᵀ Var(n), with
+            // c̃ = Cov(e, n); then c̃ ← φ(c̃ + g Var(n)), Var(n) ← φ² Var(n) + noise.
+            let vn = self.noise_rr;
+            let c: Vector3<f64> = self.noise_xr.fixed_rows::<3>(row).into_owned();
+            let mut wb = w.fixed_view_mut::<3, 3>(row, row);
+            wb += g * c.transpose() + c * g.transpose() + g * g.transpose() * vn;
+            self.noise_xr
+                .fixed_rows_mut::<3>(row)
+                .copy_from(&((c + g * vn) * self.decay_dt));
+            self.noise_rr = self.decay_dt * self.decay_dt * vn + self.noise_dt;
         }
+    }
+}
+
+/// What both models ([`Predictor`], [`super::SourcePredictor`]) do alike each interval: the
+/// equivalent drive of the sensors on the true table, the physical-mode computer's view of
+/// it, the mean attitude over the interval, and the step's bookkeeping up to its transition.
+#[derive(Clone, Debug)]
+pub(super) struct Stepper {
+    pub(super) vertical: VerticalChannel,
+    pub(super) dt: f64,
+    grid: u32,
+    /// The sensors with their deterministic errors only, on the true turntable.
+    imu: TurntableImu,
+    /// The navigation computer of the `physical` mode (`None` in the `equivalent` mode).
+    pub(super) computer: Option<NavComputer>,
+    /// Whether the physical-mode computer does not know its table exactly (a calibration
+    /// residual, an uncalibrated tilt or encoder offset, an encoder scale factor): its
+    /// increments then carry a geometric error and its reported body attitude a geometric
+    /// offset, both in the models (see [`Stepper::physical`],
+    /// [`Stepper::reporting_offset_n`]).
+    pub(super) geometry_error: bool,
+    /// IMU intervals since the last grid point.
+    pub(super) intervals: u32,
+    /// Σ C_b^n Δv^b over them, m/s.
+    dv_n: Vector3<f64>,
+    /// Truth at the last grid point and now.
+    step_start: TruthState,
+    pub(super) now: TruthState,
+    /// The attitude and C_b^n at the end of the last interval.
+    euler_prev: Euler,
+    c_b_n_prev: Matrix3<f64>,
+}
+
+impl Stepper {
+    /// The common part of the models of `cfg`, from the true state `start` (t = 0).
+    pub(super) fn new(cfg: &SimConfig, start: &TruthState) -> Self {
+        let dt = cfg.dt_s();
+        let computer = match cfg.nav.mode {
+            FidelityMode::Equivalent => None,
+            FidelityMode::Physical => Some(NavComputer::for_table(&cfg.turntable)),
+        };
+        Self {
+            vertical: cfg.nav.vertical,
+            dt,
+            grid: crate::model::math::floor(GRID_S / dt + 0.5).max(1.0) as u32,
+            imu: TurntableImu::new(&cfg.turntable, &cfg.imu.errors.deterministic(), dt, 0),
+            geometry_error: computer.is_some() && misjudges_table(&cfg.turntable),
+            computer,
+            intervals: 0,
+            dv_n: Vector3::zeros(),
+            step_start: *start,
+            now: *start,
+            euler_prev: start.euler,
+            c_b_n_prev: start.euler.to_c_b_n().matrix(),
+        }
+    }
+
+    /// Begins the interval `iv`: the equivalent drive of the deterministic errors, and
+    /// C_b^n over the interval, the mean of its ends (second order in the turn per
+    /// interval).
+    pub(super) fn begin(&mut self, iv: &TruthInterval) -> (EquivalentDrive, Matrix3<f64>) {
+        let drive = self.imu.equivalent_errors(iv);
+        // A vehicle at rest keeps its attitude: skip the six sines and cosines.
+        let c_end = if iv.end.euler == self.euler_prev {
+            self.c_b_n_prev
+        } else {
+            iv.end.euler.to_c_b_n().matrix()
+        };
+        self.euler_prev = iv.end.euler;
+        let c = (self.c_b_n_prev + c_end) * 0.5;
+        self.c_b_n_prev = c_end;
+        self.dv_n += c * iv.delta_v_b.raw();
+        (drive, c)
+    }
+
+    /// Physical mode (`None` in the equivalent one): the maps from the gyro and from the
+    /// accelerometer errors to the errors of the computer's rebuilt increments in b,
+    /// C̄_g^b K(θ̂) (the table-rate error is no sensor error there: the encoder measures the
+    /// real angle); and, if `geometry` and the computer misjudges its table, what its assumed
+    /// geometry alone does to its increments in b (Δθ, Δv): its rebuild of error-free outputs
+    /// against the true increments of g (else zero). The models are linear in this drive; the
+    /// drive itself is exact in the geometry error.
+    #[allow(clippy::type_complexity)]
+    pub(super) fn physical(
+        &mut self,
+        iv: &TruthInterval,
+        drive: &EquivalentDrive,
+        geometry: bool,
+    ) -> Option<(Matrix3<f64>, Matrix3<f64>, Vector3<f64>, Vector3<f64>)> {
+        let comp = self.computer.as_ref()?;
+        let theta = self.imu.encoder_angle(iv.end.t - 0.5 * self.dt);
+        let c = drive.c_mean_g_b.matrix();
+        let (mut th, mut v) = (Vector3::zeros(), Vector3::zeros());
+        if geometry && self.geometry_error {
+            let (raw, dth_g, dv_g) = self.imu.ideal_sense(iv);
+            let (dth, dv) = comp.increments(&raw);
+            th = c * (dth - dth_g).raw();
+            v = c * (dv - dv_g).raw();
+        }
+        Some((
+            c * comp.error_map(theta),
+            c * comp.accel_error_map(theta),
+            th,
+            v,
+        ))
+    }
+
+    /// Ends the interval `iv`; whether it closes a step (a grid point).
+    pub(super) fn end(&mut self, iv: &TruthInterval) -> bool {
+        self.intervals += 1;
+        self.now = iv.end;
+        self.intervals >= self.grid
+    }
+
+    /// The step from the last grid point over the accumulated intervals (at least one): its
+    /// length h (s), Φ at its mean operating point, and the map Φ̄ of its drive
+    /// ([`drive_map`]).
+    pub(super) fn transition(&self) -> (f64, StateMatrix, SMatrix<f64, N_STATES, 6>) {
+        let h = self.intervals as f64 * self.dt;
+        let op = operating_point(&self.step_start, &self.now, &self.dv_n, h);
+        let f: StateMatrix = system_matrix(&op, self.vertical);
+        let (phi, mean) = transition(&f, h);
+        (h, phi, drive_map(&mean, self.vertical))
+    }
+
+    /// Starts the next step at the current instant.
+    pub(super) fn close(&mut self) {
+        self.intervals = 0;
+        self.dv_n.fill(0.0);
+        self.step_start = self.now;
+    }
+
+    /// The geometric part of the reported body attitude's error at the true state `truth`,
+    /// as an attitude error in n (rad): the computer reports C̃_b^n = C̃_g^n Ĉ_b^g(θ̂), so
+    /// with E = C_g^b(θ) Ĉ_b^g(θ̂) = I − ε× (a small rotation when the computer knows its
+    /// table nearly) the body attitude is off by C_b^n ε on top of the navigated frame's φ.
+    /// Zero when the computer knows its table.
+    pub(super) fn reporting_offset_n(&self, truth: &TruthState) -> Vector3<f64> {
+        let Some(comp) = self.computer.as_ref().filter(|_| self.geometry_error) else {
+            return Vector3::zeros();
+        };
+        let reading = self.imu.readings(truth.t);
+        let e = self.imu.true_c_g_b(truth.t).matrix() * comp.c_g_b(reading).matrix().transpose();
+        // E = exp(r×) ⇒ ε = −r (exact for any size). The rotation vector through the
+        // quaternion (atan2 of its parts), not the angle acos((tr E − 1)/2) of
+        // `Rotation3::scaled_axis`: near the identity that argument rounds past 1, and acos
+        // gives NaN, which a quantized encoder reading close to the true angle does (a
+        // computer that knows its table).
+        let q = nalgebra::UnitQuaternion::from_rotation_matrix(
+            &nalgebra::Rotation3::from_matrix_unchecked(e),
+        );
+        let r = crate::model::attitude::rotvec_from_quat(&q);
+        truth.euler.to_c_b_n().matrix() * (-r)
     }
 }
 
 /// The error-state model of one configuration, stepped interval by interval along the truth.
 #[derive(Clone, Debug)]
 pub struct Predictor {
-    vertical: VerticalChannel,
-    dt: f64,
-    grid: u32,
-    /// The sensors with their deterministic errors only, on the true turntable.
-    imu: TurntableImu,
-    /// The navigation computer of the `physical` mode (`None` in the `equivalent` mode).
-    computer: Option<NavComputer>,
-    /// Whether the physical-mode computer does not know its table exactly (a calibration
-    /// residual, an uncalibrated tilt or encoder offset, an encoder scale factor): its
-    /// increments then carry a geometric error and its reported body attitude a geometric
-    /// offset, both in the model (see [`Predictor::step`], [`Predictor::report`]).
-    geometry_error: bool,
+    st: Stepper,
     random: Vec<RandomBias>,
     /// diag(N²) of the gyros (rad²/s) and of the accelerometers ((m/s)²/s); `None` for a
     /// triple without white noise.
@@ -171,13 +332,11 @@ pub struct Predictor {
     x: StateVector,
     /// Covariance of [x, r] at the last grid point.
     p: Covariance,
-    acc: Accumulator,
-    /// Truth at the last grid point and now.
-    step_start: TruthState,
-    now: TruthState,
-    /// The attitude and C_b^n at the end of the last interval.
-    euler_prev: Euler,
-    c_b_n_prev: Matrix3<f64>,
+    /// The step's deterministic drive [φ; δv] rows, rad and m/s.
+    u: SVector<f64, 6>,
+    /// The step's white-noise covariance of the attitude and velocity rows, plus the effect
+    /// of the noise the bias states received inside it (see [`BiasStep::interval`]).
+    w: SMatrix<f64, 6, 6>,
     summary: Summary,
     sigma_final: [f64; N_QUANTITIES],
     sigma_max: [f64; N_QUANTITIES],
@@ -188,39 +347,23 @@ fn random_states(e: &ImuErrors, dt: f64) -> (Vec<RandomBias>, Vec<f64>, [f64; 6]
     let mut states = Vec::new();
     let mut var0 = Vec::new();
     let mut white = [0.0; 6];
-    for (k, s) in e.gyro.iter().chain(e.accel.iter()).enumerate() {
-        white[k] = s.white_density * s.white_density;
-        if s.turn_on_sigma != 0.0 {
-            states.push(RandomBias {
-                sensor: k,
-                kind: BiasKind::Constant,
-                decay_dt: 1.0,
-                noise_dt: 0.0,
-            });
-            var0.push(s.turn_on_sigma * s.turn_on_sigma);
-        }
-        if s.markov_sigma != 0.0 {
-            let phi = crate::model::math::exp(-dt / s.markov_tau_s);
-            states.push(RandomBias {
-                sensor: k,
-                kind: BiasKind::Markov {
-                    sigma: s.markov_sigma,
-                    tau_s: s.markov_tau_s,
-                },
-                decay_dt: phi,
-                noise_dt: s.markov_sigma * s.markov_sigma * (1.0 - phi * phi).max(0.0),
-            });
-            // The sensor starts the process stationary.
-            var0.push(s.markov_sigma * s.markov_sigma);
-        }
-        if s.bias_rw != 0.0 {
-            states.push(RandomBias {
-                sensor: k,
-                kind: BiasKind::Walk,
-                decay_dt: 1.0,
-                noise_dt: s.bias_rw * s.bias_rw * dt,
-            });
-            var0.push(0.0);
+    for (sensor, s) in e.gyro.iter().chain(e.accel.iter()).enumerate() {
+        white[sensor] = s.white_density * s.white_density;
+        let (sigma, tau_s, q) = (s.turn_on_sigma, s.markov_tau_s, s.bias_rw);
+        let markov = Source::Markov {
+            sensor,
+            sigma: s.markov_sigma,
+            tau_s,
+        };
+        let kinds = [
+            (sigma != 0.0, Source::TurnOn { sensor, sigma }),
+            (s.markov_sigma != 0.0, markov),
+            (q != 0.0, Source::Walk { sensor, q }),
+        ];
+        for (_, source) in kinds.iter().filter(|(on, _)| *on) {
+            let (v, step) = BiasStep::of(source, dt).expect("a random source");
+            states.push(RandomBias { sensor, step });
+            var0.push(v);
         }
     }
     (states, var0, white)
@@ -320,26 +463,6 @@ pub(super) fn misjudges_table(table: &crate::table::turntable::TurntableConfig) 
     !(table.computer_knows_the_table() && encoders_exact)
 }
 
-/// [`Predictor::reporting_offset_n`] of a computer `comp` that does not know the true
-/// geometry of the table `imu` sits on (both axes of a dual-axis table).
-pub(super) fn reporting_offset(
-    imu: &TurntableImu,
-    comp: &NavComputer,
-    truth: &TruthState,
-) -> Vector3<f64> {
-    let reading = imu.readings(truth.t);
-    let e = imu.true_c_g_b(truth.t).matrix() * comp.c_g_b(reading).matrix().transpose();
-    // E = exp(r×) ⇒ ε = −r (exact for any size). The rotation vector through the quaternion
-    // (atan2 of its parts), not the angle acos((tr E − 1)/2) of `Rotation3::scaled_axis`:
-    // near the identity that argument rounds past 1, and acos gives NaN, which a quantized
-    // encoder reading close to the true angle does (a computer that knows its table).
-    let q = nalgebra::UnitQuaternion::from_rotation_matrix(
-        &nalgebra::Rotation3::from_matrix_unchecked(e),
-    );
-    let r = crate::model::attitude::rotvec_from_quat(&q);
-    truth.euler.to_c_b_n().matrix() * (-r)
-}
-
 /// The operating point of a step: the mean of its end states and its mean specific force.
 pub(super) fn operating_point(
     a: &TruthState,
@@ -362,9 +485,8 @@ impl Predictor {
     /// The model of `cfg` starting from the true state `start` (t = 0). It does not depend
     /// on `cfg.seed`: random errors enter only through their statistics.
     pub fn new(cfg: &SimConfig, start: &TruthState) -> Self {
-        let dt = cfg.dt_s();
-        let imu = TurntableImu::new(&cfg.turntable, &cfg.imu.errors.deterministic(), dt, 0);
-        let (random, var0, white) = random_states(&cfg.imu.errors, dt);
+        let st = Stepper::new(cfg, start);
+        let (random, var0, white) = random_states(&cfg.imu.errors, st.dt);
         let white_psd = [0, 3].map(|k| {
             let d = Vector3::new(white[k], white[k + 1], white[k + 2]);
             (d != Vector3::zeros()).then(|| Matrix3::from_diagonal(&d))
@@ -379,146 +501,78 @@ impl Predictor {
             p.rr[(j, j)] = *v;
         }
         let stochastic = !random.is_empty() || white.iter().any(|&w| w != 0.0);
-        let grid = crate::model::math::floor(GRID_S / dt + 0.5).max(1.0) as u32;
-        let vertical = cfg.nav.vertical;
-        let computer = match cfg.nav.mode {
-            FidelityMode::Equivalent => None,
-            FidelityMode::Physical => Some(NavComputer::for_table(&cfg.turntable)),
-        };
-        let table = &cfg.turntable;
-        let geometry_error = computer.is_some() && misjudges_table(table);
-        let x = initial_state(&cfg.nav.initial_errors, start, vertical);
-        let mut pr = Self {
-            computer,
-            geometry_error,
-            vertical,
-            dt,
-            grid,
-            imu,
-            white_psd,
-            stochastic,
-            x,
-            p,
-            acc: Accumulator::new(random.len()),
-            random,
-            step_start: *start,
-            now: *start,
-            euler_prev: start.euler,
-            c_b_n_prev: start.euler.to_c_b_n().matrix(),
-            summary: Summary::default(),
-            sigma_final: [0.0; N_QUANTITIES],
-            sigma_max: [0.0; N_QUANTITIES],
-        };
+        let mut x = initial_state(&cfg.nav.initial_errors, start, st.vertical);
         if cfg.nav.init == Initialisation::Body {
             // The `body` start takes g through the assumed geometry, Ĉ_g^n = C_b^n Ĉ_g^b(θ̂):
             // with E = C_g^b Ĉ_b^g = I − ε×, that is (I − φ×) C_g^n with φ = −C_b^n ε, which
             // the reported body attitude then shows as zero error at t = 0.
-            let off = pr.reporting_offset_n(start);
+            let off = st.reporting_offset_n(start);
             for k in 0..3 {
-                pr.x[k] -= off[k];
+                x[k] -= off[k];
             }
         }
+        let mut pr = Self {
+            st,
+            white_psd,
+            stochastic,
+            x,
+            p,
+            u: SVector::zeros(),
+            w: SMatrix::zeros(),
+            random,
+            summary: Summary::default(),
+            sigma_final: [0.0; N_QUANTITIES],
+            sigma_max: [0.0; N_QUANTITIES],
+        };
         let s = pr.report(&pr.x, &pr.p.xx, start);
         pr.record(&s);
         pr
     }
 
-    /// The geometric part of the reported body attitude's error at the true state `truth`,
-    /// as an attitude error in n (rad): the computer reports C̃_b^n = C̃_g^n Ĉ_b^g(θ̂), so
-    /// with E = C_g^b(θ) Ĉ_b^g(θ̂) = I − ε× (a small rotation when the computer knows its
-    /// table nearly) the body attitude is off by C_b^n ε on top of the navigated frame's φ.
-    /// Zero when the computer knows its table.
-    fn reporting_offset_n(&self, truth: &TruthState) -> Vector3<f64> {
-        let Some(comp) = self.computer.as_ref().filter(|_| self.geometry_error) else {
-            return Vector3::zeros();
-        };
-        reporting_offset(&self.imu, comp, truth)
-    }
-
     /// Advances by one truth interval.
     pub fn step(&mut self, iv: &TruthInterval) {
-        let mut drive = self.imu.equivalent_errors(iv);
-        if let Some(comp) = &self.computer {
+        let (mut drive, c) = self.st.begin(iv);
+        if let Some((map, amap, th, v)) = self.st.physical(iv, &drive, true) {
             // Physical mode: the computer navigates g with its rebuilt increments, whose errors
-            // are K(θ̂)·e; in n they are C_b^n C̄_g^b K e (the table-rate error is no sensor
-            // error there: the encoder measures the real angle).
-            let theta = self.imu.encoder_angle(iv.end.t - 0.5 * self.dt);
-            let map = drive.c_mean_g_b.matrix() * comp.error_map(theta);
-            let amap = drive.c_mean_g_b.matrix() * comp.accel_error_map(theta);
+            // are K(θ̂)·e, plus what its assumed geometry alone does to them.
             let e = &drive.sensor_errors;
             drive.dtheta_b = Vec3::from_raw(map * Vector3::new(e[0], e[1], e[2]));
             drive.dv_b = Vec3::from_raw(amap * Vector3::new(e[3], e[4], e[5]));
             drive.sensor_to_b = map;
-            if self.geometry_error {
-                // What the computer's assumed geometry alone does to its increments: its
-                // rebuild of error-free outputs against the true increments of g. The model
-                // is linear in this drive; the drive itself is exact in the geometry error.
-                let (raw, dth_g, dv_g) = self.imu.ideal_sense(iv);
-                let (dth, dv) = comp.increments(&raw);
-                let c = drive.c_mean_g_b;
-                drive.dtheta_b += c * (dth - dth_g);
-                drive.dv_b += c * (dv - dv_g);
+            if self.st.geometry_error {
+                drive.dtheta_b += Vec3::from_raw(th);
+                drive.dv_b += Vec3::from_raw(v);
             }
             drive.accel_to_b = amap;
         }
-        // A vehicle at rest keeps its attitude: skip the six sines and cosines.
-        let c_end = if iv.end.euler == self.euler_prev {
-            self.c_b_n_prev
-        } else {
-            iv.end.euler.to_c_b_n().matrix()
-        };
-        self.euler_prev = iv.end.euler;
-        // C_b^n over the interval: the mean of its ends (second order in the turn per interval).
-        let c = (self.c_b_n_prev + c_end) * 0.5;
-        self.c_b_n_prev = c_end;
-        let a = &mut self.acc;
         let dth_n = c * drive.dtheta_b.raw();
         let dv_n = c * drive.dv_b.raw();
         for k in 0..3 {
-            a.u[k] -= dth_n[k];
-            a.u[3 + k] += dv_n[k];
+            self.u[k] -= dth_n[k];
+            self.u[3 + k] += dv_n[k];
         }
-        a.dv_n += c * iv.delta_v_b.raw();
         if self.stochastic {
             let cs = c * drive.sensor_to_b;
             let ca = c * drive.accel_to_b;
-            for (j, rb) in self.random.iter().enumerate() {
+            for rb in self.random.iter_mut() {
                 // The state's drive this interval, per unit bias: ±C_b^n S e_k dt, in the φ
                 // rows for a gyro, the δv rows for an accelerometer (and nowhere else).
                 let (row, sign) = if rb.sensor < 3 { (0, -1.0) } else { (3, 1.0) };
                 let map = if rb.sensor < 3 { &cs } else { &ca };
-                let g = map.column(rb.sensor % 3) * (sign * self.dt);
-                let mut gamma = a.gamma.fixed_view_mut::<3, 1>(row, j);
-                gamma += g * a.weight[j];
-                a.weight[j] *= rb.decay_dt;
-                if rb.noise_dt != 0.0 {
-                    // The bias is m = (decayed start value) + n, n the noise received inside
-                    // the step; the sensor applies m_k this interval, then m_{k+1} = φ m_k + w_k.
-                    // So x's noise part e gains g·n: Cov(e) += g c̃ᵀ + c̃ gᵀ + g gᵀ Var(n), with
-                    // c̃ = Cov(e, n); then c̃ ← φ(c̃ + g Var(n)), Var(n) ← φ² Var(n) + noise.
-                    let vn = a.noise_rr[j];
-                    let c: Vector3<f64> = a.noise_xr.fixed_view::<3, 1>(row, j).into_owned();
-                    let mut w = a.w.fixed_view_mut::<3, 3>(row, row);
-                    w += g * c.transpose() + c * g.transpose() + g * g.transpose() * vn;
-                    a.noise_xr
-                        .fixed_view_mut::<3, 1>(row, j)
-                        .copy_from(&((c + g * vn) * rb.decay_dt));
-                    a.noise_rr[j] = rb.decay_dt * rb.decay_dt * vn + rb.noise_dt;
-                }
+                let g = map.column(rb.sensor % 3) * (sign * self.st.dt);
+                rb.step.interval(row, g, &mut self.w);
             }
             for (block, d, m) in [
                 (0usize, &self.white_psd[0], &cs),
                 (3, &self.white_psd[1], &ca),
             ] {
                 if let Some(d) = d {
-                    let mut v = a.w.fixed_view_mut::<3, 3>(block, block);
-                    v += m * d * m.transpose() * self.dt;
+                    let mut v = self.w.fixed_view_mut::<3, 3>(block, block);
+                    v += m * d * m.transpose() * self.st.dt;
                 }
             }
         }
-        a.intervals += 1;
-        self.now = iv.end;
-        if a.intervals >= self.grid {
+        if self.st.end(iv) {
             self.close_step();
         }
     }
@@ -526,22 +580,18 @@ impl Predictor {
     /// Propagates the state and covariance from the last grid point over the accumulated
     /// intervals.
     fn propagated(&self) -> (StateVector, Covariance) {
-        let a = &self.acc;
-        if a.intervals == 0 {
+        if self.st.intervals == 0 {
             return (self.x, self.p.clone());
         }
-        let h = a.intervals as f64 * self.dt;
-        let op = operating_point(&self.step_start, &self.now, &a.dv_n, h);
-        let f: StateMatrix = system_matrix(&op, self.vertical);
-        let (phi, mean) = transition(&f, h);
-        let mut x = phi * self.x + drive_map(&mean, self.vertical) * a.u;
+        let (h, phi, mean6) = self.st.transition();
+        let mut x = phi * self.x + mean6 * self.u;
         let mut p = if self.stochastic {
-            self.propagate_covariance(&phi, &mean, h)
+            self.propagate_covariance(&phi, &mean6, h)
         } else {
             self.p.clone()
         };
         for i in 0..N_STATES {
-            if held(i, self.vertical) {
+            if held(i, self.st.vertical) {
                 x[i] = 0.0;
                 p.xx.row_mut(i).fill(0.0);
                 p.xx.column_mut(i).fill(0.0);
@@ -555,23 +605,29 @@ impl Predictor {
     /// A = [[Φ, B], [0, D]], B = Φ̄Γ and D diagonal,
     /// P_xx ← Φ P_xx Φᵀ + C Bᵀ + B Cᵀ + B P_rr Bᵀ, P_xr ← (C + B P_rr) D, P_rr ← D P_rr D,
     /// C = Φ P_xr (each plus its part of Q).
-    fn propagate_covariance(&self, phi: &StateMatrix, mean: &StateMatrix, h: f64) -> Covariance {
-        let a = &self.acc;
+    fn propagate_covariance(
+        &self,
+        phi: &StateMatrix,
+        mean6: &SMatrix<f64, N_STATES, 6>,
+        h: f64,
+    ) -> Covariance {
         let p = &self.p;
+        let nr = self.random.len();
+        let gamma = DMatrix::from_fn(6, nr, |r, j| self.random[j].step.gamma[r]);
+        let noise_xr = BiasNoise::from_fn(nr, |r, j| self.random[j].step.noise_xr[r]);
         // Φ̄ Γ: the bias states' effect on x over the step (Γ has only φ and δv rows).
-        let mean6 = drive_map(mean, self.vertical);
-        let b: BiasColumns = mean6 * &a.gamma;
+        let b: BiasColumns = mean6 * &gamma;
         let c: BiasColumns = phi * &p.xr;
         let b_rr: BiasColumns = &b * &p.rr;
         let mut xx = phi * p.xx * phi.transpose()
             + &c * b.transpose()
             + &b * c.transpose()
             + &b_rr * b.transpose()
-            + mean6 * a.w * mean6.transpose();
+            + mean6 * self.w * mean6.transpose();
         let mut xr = c + b_rr;
         let mut rr = p.rr.clone();
         for (j, rb) in self.random.iter().enumerate() {
-            if let BiasKind::Markov { tau_s, .. } = rb.kind {
+            if let Some(tau_s) = rb.step.tau_s {
                 // The start values decay over the step (D = e^{−h/τ} = φ^m).
                 let d = crate::model::math::exp(-h / tau_s);
                 xr.column_mut(j).scale_mut(d);
@@ -579,10 +635,10 @@ impl Predictor {
                 rr.column_mut(j).scale_mut(d);
             }
             // The noise the state received inside the step, exactly as accumulated; its
-            // effect on x is in a.w, hence in Φ̄ W Φ̄ᵀ above.
-            rr[(j, j)] += a.noise_rr[j];
+            // effect on x is in w, hence in Φ̄ W Φ̄ᵀ above.
+            rr[(j, j)] += rb.step.noise_rr;
         }
-        xr += mean6 * &a.noise_xr;
+        xr += mean6 * &noise_xr;
         // Keep P symmetric against rounding.
         xx = (xx + xx.transpose()) * 0.5;
         rr = (&rr + rr.transpose()) * 0.5;
@@ -594,9 +650,13 @@ impl Predictor {
         let (x, p) = self.propagated();
         self.x = x;
         self.p = p;
-        self.acc.reset();
-        self.step_start = self.now;
-        let s = self.report(&x, &self.p.xx, &self.now);
+        self.u.fill(0.0);
+        self.w.fill(0.0);
+        for rb in self.random.iter_mut() {
+            rb.step.reset();
+        }
+        self.st.close();
+        let s = self.report(&x, &self.p.xx, &self.st.now);
         self.record(&s);
     }
 
@@ -618,14 +678,13 @@ impl Predictor {
     fn report(&self, x: &StateVector, pxx: &StateMatrix, truth: &TruthState) -> PredictionSample {
         let j = report_matrix(truth);
         let mut x = *x;
-        if self.geometry_error {
-            let off = self.reporting_offset_n(truth);
+        if self.st.geometry_error {
+            let off = self.st.reporting_offset_n(truth);
             for k in 0..3 {
                 x[k] += off[k];
             }
         }
-        let mut mean: [f64; N_QUANTITIES] = (j * x).into();
-        mean[8] = sqrt(mean[5] * mean[5] + mean[6] * mean[6]);
+        let mean = mean_of(&j, &x);
         let mut sigma = [0.0; N_QUANTITIES];
         if self.stochastic {
             for (i, s) in sigma.iter_mut().enumerate() {
@@ -646,17 +705,17 @@ impl Predictor {
 
     /// The prediction at the end of the last interval.
     pub fn sample(&self) -> PredictionSample {
-        if self.acc.intervals == 0 {
+        if self.st.intervals == 0 {
             // At a grid point: nothing to propagate (and no copy to make).
-            return self.report(&self.x, &self.p.xx, &self.now);
+            return self.report(&self.x, &self.p.xx, &self.st.now);
         }
         let (x, p) = self.propagated();
-        self.report(&x, &p.xx, &self.now)
+        self.report(&x, &p.xx, &self.st.now)
     }
 
     /// The statistics of the prediction over the run so far, the current instant included.
     pub fn finish(&mut self) -> Prediction {
-        if self.acc.intervals > 0 {
+        if self.st.intervals > 0 {
             self.close_step();
         }
         Prediction {
@@ -665,4 +724,11 @@ impl Predictor {
             sigma_max: self.sigma_max,
         }
     }
+}
+
+/// The reported mean of state `x` through `j` (horiz from north and east).
+pub(super) fn mean_of(j: &Report, x: &StateVector) -> [f64; N_QUANTITIES] {
+    let mut m: [f64; N_QUANTITIES] = (j * x).into();
+    m[8] = sqrt(m[5] * m[5] + m[6] * m[6]);
+    m
 }

@@ -14,21 +14,18 @@
 //!   noise), propagated exactly as [`super::Predictor`] propagates the joint one. The sources
 //!   are independent, so the joint covariance is the sum of the columns'.
 
-use super::model::{held, system_matrix, transition, StateMatrix, N_STATES};
+use super::model::{held, StateMatrix, N_STATES};
 use super::predictor::{
-    drive_map, initial_state, misjudges_table, operating_point, report_matrix, reporting_offset,
-    Report, StateVector, GRID_S,
+    initial_state, mean_of, report_matrix, BiasStep, Report, StateVector, Stepper,
 };
 use crate::model::math::sqrt;
 use crate::nav::errors::N_QUANTITIES;
-use crate::nav::navcomputer::NavComputer;
-use crate::nav::{FidelityMode, InitialErrors, Initialisation, VerticalChannel};
-use crate::sensors::imu::TurntableImu;
+use crate::nav::{InitialErrors, Initialisation};
 use crate::sim::SimConfig;
 use crate::truth::{TruthInterval, TruthState};
 use alloc::vec;
 use alloc::vec::Vec;
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use nalgebra::{SMatrix, SVector, Vector3};
 
 /// One column of the drive. Sensor indices: 0..=2 gyros x, y, z; 3..=5 accelerometers.
 /// Values in SI (rad/s, m/s², rad/√s, …), as `crate::sensors::sensor::SensorErrors`.
@@ -161,54 +158,22 @@ struct RandomColumn {
     xx: StateMatrix,
     xr: StateVector,
     rr: f64,
-    /// Decay of the bias state per interval, noise variance per interval.
-    decay_dt: f64,
-    noise_dt: f64,
-    tau_s: Option<f64>,
-    /// Drive column (per unit bias) of the step, its decay since the step began, the
-    /// step's noise covariance of the [φ; δv] rows, their covariance with the state's noise,
-    /// the variance of that noise.
-    gamma: SVector<f64, 6>,
-    weight: f64,
+    /// The step's noise covariance of the [φ; δv] rows.
     w: SMatrix<f64, 6, 6>,
-    noise_xr: SVector<f64, 6>,
-    noise_rr: f64,
+    /// The bias state's part of the step (unused by a white noise).
+    bias: BiasStep,
 }
 
 impl RandomColumn {
-    fn new(var0: f64, decay_dt: f64, noise_dt: f64, tau_s: Option<f64>) -> Self {
-        Self {
-            xx: StateMatrix::zeros(),
-            xr: StateVector::zeros(),
-            rr: var0,
-            decay_dt,
-            noise_dt,
-            tau_s,
-            gamma: SVector::zeros(),
-            weight: 1.0,
-            w: SMatrix::zeros(),
-            noise_xr: SVector::zeros(),
-            noise_rr: 0.0,
-        }
-    }
-
-    fn reset(&mut self) {
-        self.gamma.fill(0.0);
-        self.weight = 1.0;
-        self.w.fill(0.0);
-        self.noise_xr.fill(0.0);
-        self.noise_rr = 0.0;
-    }
-
     /// P ← A P Aᵀ + Q over the step, as `Predictor::propagate_covariance` with one state.
     fn propagated(
         &self,
         phi: &StateMatrix,
         mean6: &SMatrix<f64, N_STATES, 6>,
         h: f64,
-        vertical: VerticalChannel,
+        st: &Stepper,
     ) -> (StateMatrix, StateVector, f64) {
-        let b = mean6 * self.gamma;
+        let b = mean6 * self.bias.gamma;
         let c = phi * self.xr;
         let b_rr = b * self.rr;
         let mut xx = phi * self.xx * phi.transpose()
@@ -218,16 +183,16 @@ impl RandomColumn {
             + mean6 * self.w * mean6.transpose();
         let mut xr = c + b_rr;
         let mut rr = self.rr;
-        if let Some(tau) = self.tau_s {
+        if let Some(tau) = self.bias.tau_s {
             let d = crate::model::math::exp(-h / tau);
             xr *= d;
             rr *= d * d;
         }
-        rr += self.noise_rr;
-        xr += mean6 * self.noise_xr;
+        rr += self.bias.noise_rr;
+        xr += mean6 * self.bias.noise_xr;
         xx = (xx + xx.transpose()) * 0.5;
         for i in 0..N_STATES {
-            if held(i, vertical) {
+            if held(i, st.vertical) {
                 xx.row_mut(i).fill(0.0);
                 xx.column_mut(i).fill(0.0);
                 xr[i] = 0.0;
@@ -242,15 +207,7 @@ impl RandomColumn {
 #[derive(Clone, Debug)]
 pub struct SourcePredictor {
     sources: Vec<Source>,
-    vertical: VerticalChannel,
-    dt: f64,
-    grid: u32,
-    /// The sensors with the scenario's deterministic errors, on the true table.
-    imu: TurntableImu,
-    computer: Option<NavComputer>,
-    /// Whether the physical-mode computer errs about its table (see
-    /// [`super::predictor::misjudges_table`]).
-    geometry_error: bool,
+    st: Stepper,
     /// Index of the [`Source::Table`] column, if any: it carries the reporting offset.
     table: Option<usize>,
     /// Scale factors of the six sensors (for [`Source::SensorProducts`]).
@@ -260,11 +217,6 @@ pub struct SourcePredictor {
     /// The step's deterministic drive of every column.
     u: Vec<SVector<f64, 6>>,
     random: Vec<Option<RandomColumn>>,
-    intervals: u32,
-    dv_n: Vector3<f64>,
-    step_start: TruthState,
-    now: TruthState,
-    c_b_n_prev: Matrix3<f64>,
     /// The instant of [`ColumnStats::at`], s, and whether it has been recorded.
     at_s: f64,
     at_done: bool,
@@ -280,15 +232,8 @@ impl SourcePredictor {
     /// The model of `cfg` with one column per source, from the true state `start`; `at_s`
     /// is the instant of [`ColumnStats::at`] (clamped to the run; the end if past it).
     pub fn new(cfg: &SimConfig, start: &TruthState, sources: &[Source], at_s: f64) -> Self {
-        let dt = cfg.dt_s();
-        let imu = TurntableImu::new(&cfg.turntable, &cfg.imu.errors.deterministic(), dt, 0);
-        let computer = match cfg.nav.mode {
-            FidelityMode::Equivalent => None,
-            FidelityMode::Physical => Some(NavComputer::for_table(&cfg.turntable)),
-        };
-        let table = &cfg.turntable;
-        let geometry_error = computer.is_some() && misjudges_table(table);
-        let vertical = cfg.nav.vertical;
+        let st = Stepper::new(cfg, start);
+        let dt = st.dt;
         let e = &cfg.imu.errors;
         let scale: [f64; 6] = core::array::from_fn(|k| {
             if k < 3 {
@@ -300,43 +245,25 @@ impl SourcePredictor {
         let mut x = vec![StateVector::zeros(); sources.len()];
         let random = sources
             .iter()
-            .map(|s| match *s {
-                Source::TurnOn { sigma, .. } => {
-                    Some(RandomColumn::new(sigma * sigma, 1.0, 0.0, None))
-                }
-                Source::Markov { sigma, tau_s, .. } => {
-                    let phi = crate::model::math::exp(-dt / tau_s);
-                    Some(RandomColumn::new(
-                        sigma * sigma,
-                        phi,
-                        sigma * sigma * (1.0 - phi * phi).max(0.0),
-                        Some(tau_s),
-                    ))
-                }
-                Source::Walk { q, .. } => Some(RandomColumn::new(0.0, 1.0, q * q * dt, None)),
-                Source::White { .. } => Some(RandomColumn::new(0.0, 1.0, 0.0, None)),
-                _ => None,
+            .map(|s| {
+                BiasStep::of(s, dt).map(|(rr, bias)| RandomColumn {
+                    xx: StateMatrix::zeros(),
+                    xr: StateVector::zeros(),
+                    rr,
+                    w: SMatrix::zeros(),
+                    bias,
+                })
             })
             .collect();
         let table_col = sources.iter().position(|s| *s == Source::Table);
         let mut pr = Self {
             sources: sources.to_vec(),
-            vertical,
-            dt,
-            grid: crate::model::math::floor(GRID_S / dt + 0.5).max(1.0) as u32,
-            imu,
-            computer,
-            geometry_error,
+            st,
             table: table_col,
             scale,
             x: Vec::new(),
             u: vec![SVector::zeros(); sources.len()],
             random,
-            intervals: 0,
-            dv_n: Vector3::zeros(),
-            step_start: *start,
-            now: *start,
-            c_b_n_prev: start.euler.to_c_b_n().matrix(),
             at_s,
             at_done: false,
             stats: vec![ColumnStats::default(); sources.len()],
@@ -346,14 +273,14 @@ impl SourcePredictor {
         };
         for (j, s) in sources.iter().enumerate() {
             if let Source::Initial(ie) = s {
-                x[j] = initial_state(ie, start, vertical);
+                x[j] = initial_state(ie, start, pr.st.vertical);
             }
         }
         if let Some(j) = table_col {
             if cfg.nav.init == Initialisation::Body {
                 // As `Predictor::new`: the `body` start puts the geometric reporting offset
                 // into the navigated frame at t = 0.
-                let off = pr.offset(start);
+                let off = pr.st.reporting_offset_n(start);
                 for k in 0..3 {
                     x[j][k] -= off[k];
                 }
@@ -370,54 +297,23 @@ impl SourcePredictor {
         pr
     }
 
-    /// The geometric reporting offset in n at `truth` (zero when the computer knows its table).
-    fn offset(&self, truth: &TruthState) -> Vector3<f64> {
-        match &self.computer {
-            Some(c) if self.geometry_error => reporting_offset(&self.imu, c, truth),
-            _ => Vector3::zeros(),
-        }
-    }
-
     /// Advances by one truth interval.
     pub fn step(&mut self, iv: &TruthInterval) {
-        let drive = self.imu.equivalent_errors(iv);
+        let (drive, c) = self.st.begin(iv);
         // The equivalent mode's table drive, split by axis (zero in the physical mode).
         let mut rate = [Vector3::zeros(); 2];
-        let (sg, sa, table_th, table_v) = match &self.computer {
-            None => {
-                rate = [
-                    (drive.table_b - drive.table_outer_b).raw(),
-                    drive.table_outer_b.raw(),
-                ];
-                (
-                    drive.sensor_to_b,
-                    drive.accel_to_b,
-                    drive.table_b.raw(),
-                    Vector3::zeros(),
-                )
-            }
-            Some(comp) => {
-                let theta = self.imu.encoder_angle(iv.end.t - 0.5 * self.dt);
-                let c = drive.c_mean_g_b.matrix();
-                let map = c * comp.error_map(theta);
-                let amap = c * comp.accel_error_map(theta);
-                let (mut th, mut v) = (Vector3::zeros(), Vector3::zeros());
-                if self.geometry_error && self.table.is_some() {
-                    let (raw, dth_g, dv_g) = self.imu.ideal_sense(iv);
-                    let (dth, dv) = comp.increments(&raw);
-                    th = c * (dth - dth_g).raw();
-                    v = c * (dv - dv_g).raw();
-                }
-                (map, amap, th, v)
-            }
-        };
-        let c_end = iv.end.euler.to_c_b_n().matrix();
-        let c = (self.c_b_n_prev + c_end) * 0.5;
-        self.c_b_n_prev = c_end;
+        let physical = self.st.physical(iv, &drive, self.table.is_some());
+        let (sg, sa, table_th, table_v) = physical.unwrap_or_else(|| {
+            rate = [
+                (drive.table_b - drive.table_outer_b).raw(),
+                drive.table_outer_b.raw(),
+            ];
+            let table = drive.table_b.raw();
+            (drive.sensor_to_b, drive.accel_to_b, table, Vector3::zeros())
+        });
         let cs = c * sg;
         let ca = c * sa;
-        self.dv_n += c * iv.delta_v_b.raw();
-        let dt = self.dt;
+        let dt = self.st.dt;
         // The drive in n of an error `e` of sensor `k` (rad or m/s over the interval).
         let sensor_drive = |k: usize, e: f64, u: &mut SVector<f64, 6>| {
             if k < 3 {
@@ -478,20 +374,7 @@ impl SourcePredictor {
                     } else {
                         (3, 1.0, ca.column(sensor - 3).into_owned())
                     };
-                    let g: Vector3<f64> = col * (sign * dt);
-                    let mut gamma = rc.gamma.fixed_rows_mut::<3>(row);
-                    gamma += g * rc.weight;
-                    rc.weight *= rc.decay_dt;
-                    if rc.noise_dt != 0.0 {
-                        let vn = rc.noise_rr;
-                        let cc: Vector3<f64> = rc.noise_xr.fixed_rows::<3>(row).into_owned();
-                        let mut w = rc.w.fixed_view_mut::<3, 3>(row, row);
-                        w += g * cc.transpose() + cc * g.transpose() + g * g.transpose() * vn;
-                        rc.noise_xr
-                            .fixed_rows_mut::<3>(row)
-                            .copy_from(&((cc + g * vn) * rc.decay_dt));
-                        rc.noise_rr = rc.decay_dt * rc.decay_dt * vn + rc.noise_dt;
-                    }
+                    rc.bias.interval(row, col * (sign * dt), &mut rc.w);
                 }
                 Source::White { sensor, density } => {
                     let Some(rc) = self.random[j].as_mut() else {
@@ -507,15 +390,14 @@ impl SourcePredictor {
                 }
             }
         }
-        self.intervals += 1;
-        self.now = iv.end;
+        let closes = self.st.end(iv);
         if !self.at_done && iv.end.t >= self.at_s - 0.5 * dt {
             let (xs, rs) = self.propagated();
             let ps: Vec<Option<StateMatrix>> = rs.iter().map(|r| r.map(|r| r.0)).collect();
-            let now = self.now;
+            let now = self.st.now;
             self.report(&xs, &ps, &now, true);
         }
-        if self.intervals >= self.grid {
+        if closes {
             self.close_step();
         }
     }
@@ -528,7 +410,7 @@ impl SourcePredictor {
         Vec<StateVector>,
         Vec<Option<(StateMatrix, StateVector, f64)>>,
     ) {
-        if self.intervals == 0 {
+        if self.st.intervals == 0 {
             return (
                 self.x.clone(),
                 self.random
@@ -537,12 +419,7 @@ impl SourcePredictor {
                     .collect(),
             );
         }
-        let h = self.intervals as f64 * self.dt;
-        let op = operating_point(&self.step_start, &self.now, &self.dv_n, h);
-        let f: StateMatrix = system_matrix(&op, self.vertical);
-        let (phi, mean) = transition(&f, h);
-        // As `Predictor`: no drive into a held vertical velocity.
-        let mean6 = drive_map(&mean, self.vertical);
+        let (h, phi, mean6) = self.st.transition();
         let xs = self
             .x
             .iter()
@@ -550,7 +427,7 @@ impl SourcePredictor {
             .map(|(x, u)| {
                 let mut x = phi * x + mean6 * u;
                 for i in 0..N_STATES {
-                    if held(i, self.vertical) {
+                    if held(i, self.st.vertical) {
                         x[i] = 0.0;
                     }
                 }
@@ -560,10 +437,7 @@ impl SourcePredictor {
         let rs = self
             .random
             .iter()
-            .map(|r| {
-                r.as_ref()
-                    .map(|r| r.propagated(&phi, &mean6, h, self.vertical))
-            })
+            .map(|r| r.as_ref().map(|r| r.propagated(&phi, &mean6, h, &self.st)))
             .collect();
         (xs, rs)
     }
@@ -576,18 +450,17 @@ impl SourcePredictor {
                 rc.xx = *xx;
                 rc.xr = *xr;
                 rc.rr = *rr;
-                rc.reset();
+                rc.w.fill(0.0);
+                rc.bias.reset();
             }
         }
         for u in self.u.iter_mut() {
             u.fill(0.0);
         }
         self.x = xs.clone();
-        self.intervals = 0;
-        self.dv_n.fill(0.0);
-        self.step_start = self.now;
+        self.st.close();
         let ps: Vec<Option<StateMatrix>> = rs.iter().map(|r| r.map(|r| r.0)).collect();
-        let now = self.now;
+        let now = self.st.now;
         self.report(&xs, &ps, &now, false);
     }
 
@@ -601,7 +474,7 @@ impl SourcePredictor {
         at: bool,
     ) {
         let j: Report = report_matrix(truth);
-        let off = self.table.map(|_| self.offset(truth));
+        let off = self.table.map(|_| self.st.reporting_offset_n(truth));
         let mut sum = StateVector::zeros();
         let mut var_total = [0.0; N_QUANTITIES];
         let mut any_mean = false;
@@ -660,7 +533,7 @@ impl SourcePredictor {
 
     /// The statistics of every column and of the totals; closes the last step.
     pub fn finish(&mut self) -> SourcePrediction {
-        if self.intervals > 0 {
+        if self.st.intervals > 0 {
             self.close_step();
         }
         if !self.at_done {
@@ -687,11 +560,4 @@ impl SourcePredictor {
     pub fn take_table_point(&mut self) -> Option<[f64; N_QUANTITIES]> {
         self.table_point.take()
     }
-}
-
-/// The reported mean of state `x` through `j` (horiz from north and east).
-fn mean_of(j: &Report, x: &StateVector) -> [f64; N_QUANTITIES] {
-    let mut m: [f64; N_QUANTITIES] = (j * x).into();
-    m[8] = sqrt(m[5] * m[5] + m[6] * m[6]);
-    m
 }

@@ -81,6 +81,10 @@ impl LastTwo {
     /// θ(t), from the two remembered or else by `f`, which is then remembered.
     #[inline]
     fn get_or(&mut self, t: f64, f: impl FnOnce(f64) -> f64) -> f64 {
+        if cfg!(feature = "reference-math") {
+            // The plain formula at every instant (the memo saves 5% of an equivalent run).
+            return f(t);
+        }
         for &(ta, theta) in &self.0 {
             if ta.to_bits() == t.to_bits() {
                 return theta;
@@ -130,16 +134,8 @@ pub struct TurntableImu {
     /// (t, θ) (NaN: none yet): an interval's start is the previous interval's end, and the
     /// encoder reading and the equivalent mode's matrices want the ends' angles again.
     angles: LastTwo,
-    /// The same for the outer axis (dual-axis tables).
-    outer_angles: LastTwo,
-    /// Dual-axis table: the last interval's end and both angles there with their sines and
-    /// cosines (outer, inner) (NaN: none yet), the next interval's start.
-    dual_end: (f64, (Angle, Angle)),
     /// The table angle's sine and cosine, tracked from interval to interval.
     near: Near,
-    /// The last interval's end and the encoder readings there: the next interval's start
-    /// readings (`readings` is a function of the time alone).
-    end_readings: (f64, TableReading),
     /// Whether the commanded motion of each axis, [inner, outer], is the true one (no rate
     /// error): the commanded turn of an interval is then the true turn to the bit, and the
     /// rate error it leaves in the gyros exactly zero, so it is not evaluated.
@@ -210,10 +206,7 @@ impl TurntableImu {
         Self {
             trig: [(f64::NAN, 0.0, 0.0); 2],
             angles: LastTwo::new(),
-            outer_angles: LastTwo::new(),
-            dual_end: (f64::NAN, (Angle::new(0.0), Angle::new(0.0))),
             near: Near::new(),
-            end_readings: (f64::NAN, TableReading::default()),
             commanded_exact,
             cuts: Default::default(),
             input_dependent: [dependent(&errors.gyro), dependent(&errors.accel)],
@@ -487,29 +480,16 @@ impl TurntableImu {
         self.angles.get_or(t, |t| motion.angle(t))
     }
 
-    /// The true outer-axis angle at `t`, rad ([`Self::outer_angle`]), remembered as
-    /// [`Self::angle_at`] remembers the inner one.
-    #[inline]
-    fn outer_angle_at(&mut self, t: f64) -> f64 {
-        let Some(d) = self.dual.as_ref() else {
-            return 0.0;
-        };
-        self.outer_angles.get_or(t, |t| d.motion.angle(t))
-    }
-
-    /// Dual-axis table: (outer, inner) with their sines and cosines at `t0` and `t1`, the
-    /// start's taken from the previous interval's end when it is the same instant (an
-    /// [`Angle`] is a function of its angle alone).
+    /// Dual-axis table: (outer, inner) with their sines and cosines at `t0` and `t1` (the outer
+    /// angle not remembered as the inner one is, nor the start taken from the previous
+    /// interval's end: only dual-axis tables ask, none of the README's presets).
     fn dual_ends(&mut self, t0: f64, t1: f64) -> [(Angle, Angle); 2] {
-        let at =
-            |s: &mut Self, t: f64| (Angle::new(s.outer_angle_at(t)), Angle::new(s.angle_at(t)));
-        let start = match self.dual_end {
-            (t, e) if t.to_bits() == t0.to_bits() => e,
-            _ => at(self, t0),
-        };
-        let end = at(self, t1);
-        self.dual_end = (t1, end);
-        [start, end]
+        [t0, t1].map(|t| {
+            (
+                Angle::new(self.outer_angle(t)),
+                Angle::new(self.angle_at(t)),
+            )
+        })
     }
 
     /// (sin θ, cos θ) of a table angle, tracked by [`Near`] and remembered for the next
@@ -680,21 +660,12 @@ impl TurntableImu {
         }
     }
 
-    /// The encoder readings at the start and the end of `iv`: [`Self::readings`] at both,
-    /// the start's taken from the previous interval's end when it is the same instant.
+    /// The encoder readings at the start and the end of `iv`: [`Self::readings`] at both
+    /// (read again at the start, the previous interval's end: remembering them saved 0.7% of
+    /// a physical run's instructions, under issue #23's 3%).
     #[inline]
     fn interval_readings(&mut self, iv: &TruthInterval) -> [TableReading; 2] {
-        let (t0, t1) = (iv.t_start, iv.end.t);
-        let r0 = match self.end_readings {
-            (t, r) if t == t0 => r,
-            _ => self.readings_at(t0),
-        };
-        let r1 = match self.end_readings {
-            (t, r) if t == t1 => r,
-            _ => self.readings_at(t1),
-        };
-        self.end_readings = (t1, r1);
-        [r0, r1]
+        [self.readings_at(iv.t_start), self.readings_at(iv.end.t)]
     }
 
     /// [`Self::readings`] with the inner angle through [`Self::angle_at`] (the interval's
@@ -704,20 +675,8 @@ impl TurntableImu {
         let theta = self.angle_at(t);
         TableReading {
             inner_rad: self.encoder.read(theta),
-            outer_rad: if self.dual.is_some() {
-                self.outer_reading_at(t)
-            } else {
-                0.0
-            },
+            outer_rad: self.outer_encoder_angle(t),
         }
-    }
-
-    /// Dual-axis table: the outer encoder's reading at `t` ([`Self::outer_encoder_angle`])
-    /// through [`Self::outer_angle_at`] (out of line, as the rest of the dual-axis work).
-    #[inline(never)]
-    fn outer_reading_at(&mut self, t: f64) -> f64 {
-        let theta = self.outer_angle_at(t);
-        self.dual.as_ref().map_or(0.0, |d| d.encoder.read(theta))
     }
 
     /// What error-free sensors would output over the interval ending at `iv.end.t` (each

@@ -327,7 +327,9 @@ impl RunChain {
         let (nav_euler, v_n, pos) = self.nav_solution();
         self.nav_euler = nav_euler;
         let key = radii_key(truth);
-        if !same_key(&self.truth_radii.0, &key) {
+        // `reference-math`: the plain formula at every sample (the memo saves 5% of a run at
+        // rest).
+        if cfg!(feature = "reference-math") || !same_key(&self.truth_radii.0, &key) {
             // Only the radii are kept: the rest of the Earth state is not computed.
             let earth = EarthState::new(&truth.pos, &truth.v_n);
             self.truth_radii = (key, TrueRadii::of(&earth));

@@ -15,10 +15,10 @@
 # builds differ by otherwise (the equivalent rows, which never pair, show that part).
 # Two bit-keyed memos are under `reference-math` too and have no row of their own (they are
 # inlined, so no caller tree shows them); they fall in the rest: the last two table angles
-# (`TurntableImu::angle_at`, 5.2% of static/equivalent, 3.4% of air/equivalent, 0.9% and 0.6%
-# of the physical rows) and the truth's radii at an unchanged latitude and height
-# (`RunChain::evaluate`, 5.4% and 5.6% of the static rows, none of the moving ones), each measured as
-# the whole run built with and without it.
+# (`TurntableImu::angle_at`, 5.2% of static/equivalent, 3.4% of air/equivalent, 0.9% and
+# 0.6% of the physical rows) and the truth's radii at an unchanged latitude and height
+# (`RunChain::evaluate`, 5.4% and 5.6% of the static rows, none of the moving ones), each
+# measured as the whole run built with and without it.
 #
 # Usage: bash scripts/numerics_cost.sh [--out FILE]
 set -euo pipefail

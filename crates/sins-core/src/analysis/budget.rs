@@ -564,28 +564,30 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
             let assumed = t.assumed_geometry();
             let truth = t.geometry;
             let mut diffs: Vec<(String, String, f64, Residuals)> = Vec::new();
-            let angles: [Angles; 3] = [
-                (
-                    "turntable.tilt_gs_deg",
-                    ["g-s α", "g-s β", "g-s γ"],
-                    |r| &mut r.tilt_gs,
-                ),
-                ("turntable.tilt_sf_deg", ["s-f a", "s-f b", "s-f c"], |r| {
-                    &mut r.tilt_sf
-                }),
-                (
-                    "turntable.fixed_to_body_deg",
-                    ["f-b x", "f-b y", "f-b z"],
-                    |r| &mut r.fixed_to_body,
-                ),
+            let names = [
+                ("turntable.tilt_gs_deg", ["g-s α", "g-s β", "g-s γ"]),
+                ("turntable.tilt_sf_deg", ["s-f a", "s-f b", "s-f c"]),
+                ("turntable.fixed_to_body_deg", ["f-b x", "f-b y", "f-b z"]),
             ];
-            let pairs = [
-                (truth.tilt_gs, assumed.tilt_gs),
-                (truth.tilt_sf, assumed.tilt_sf),
-                (truth.fixed_to_body, assumed.fixed_to_body),
-            ];
-            for (a, (tr, asm)) in angles.iter().zip(pairs) {
-                angle_diffs(&mut diffs, a, tr, asm);
+            for (a, (key, labels)) in names.iter().enumerate() {
+                let (tr, asm) = match a {
+                    0 => (truth.tilt_gs, assumed.tilt_gs),
+                    1 => (truth.tilt_sf, assumed.tilt_sf),
+                    _ => (truth.fixed_to_body, assumed.fixed_to_body),
+                };
+                for i in 0..3 {
+                    let d = tr[i] - asm[i];
+                    if d == 0.0 {
+                        continue;
+                    }
+                    let mut r = Residuals::default();
+                    match a {
+                        0 => r.tilt_gs[i] = d,
+                        1 => r.tilt_sf[i] = d,
+                        _ => r.fixed_to_body[i] = d,
+                    }
+                    diffs.push((labels[i].into(), format!("{key}[{i}]"), d, r));
+                }
             }
             let de = t.encoder.bias_rad - t.assumed_encoder_offset_rad();
             if de != 0.0 {
@@ -603,12 +605,20 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
             // A dual-axis table's outer gimbal: its bearing tilt and encoder offset, as the
             // inner axis's (`Residuals::tilt_outer`, `encoder[1]`).
             if let Some(ao) = t.assumed_outer() {
-                let outer: Angles = (
-                    "turntable.outer_tilt_deg",
-                    ["outer a", "outer b", "outer c"],
-                    |r| &mut r.tilt_outer,
-                );
-                angle_diffs(&mut diffs, &outer, t.outer.tilt, ao.tilt);
+                for (i, label) in ["outer a", "outer b", "outer c"].iter().enumerate() {
+                    let d = t.outer.tilt[i] - ao.tilt[i];
+                    if d == 0.0 {
+                        continue;
+                    }
+                    let mut r = Residuals::default();
+                    r.tilt_outer[i] = d;
+                    diffs.push((
+                        (*label).into(),
+                        format!("turntable.outer_tilt_deg[{i}]"),
+                        d,
+                        r,
+                    ));
+                }
                 let de = t.outer.encoder.bias_rad - ao.encoder.bias_rad;
                 if de != 0.0 {
                     let r = Residuals {
@@ -715,32 +725,6 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
         }
     }
     (out, cols)
-}
-
-/// Three geometry angles of the table: their scenario key, the rows' labels, and where a
-/// residual of theirs goes.
-type Angles = (
-    &'static str,
-    [&'static str; 3],
-    fn(&mut Residuals) -> &mut [f64; 3],
-);
-
-/// Adds to `diffs` a (label, key, difference, residual) row for each of the angles `a`
-/// (true `tr`, assumed `asm`) the computer does not know exactly.
-fn angle_diffs(
-    diffs: &mut Vec<(String, String, f64, Residuals)>,
-    (key, labels, slot): &Angles,
-    tr: [f64; 3],
-    asm: [f64; 3],
-) {
-    for i in 0..3 {
-        let d = tr[i] - asm[i];
-        if d != 0.0 {
-            let mut r = Residuals::default();
-            slot(&mut r)[i] = d;
-            diffs.push((labels[i].into(), format!("{key}[{i}]"), d, r));
-        }
-    }
 }
 
 /// An encoder error the computer cannot know, a row of its own in the physical mode.

@@ -204,6 +204,19 @@ fn table_only(cfg: &SimConfig) -> SimConfig {
 /// 18 °/s steps) that the linear model leaves out. `--verify` takes a table source's run
 /// less this one there.
 fn known_table(cfg: &SimConfig) -> SimConfig {
+    let mut c = exact_computer(cfg);
+    if c.nav.mode == FidelityMode::Equivalent {
+        // Error sources there; in the physical mode part of the true motion the encoders
+        // measure, which every table source's run shares.
+        c.turntable.rate_error_rps = 0.0;
+        c.turntable.outer.rate_error_rps = 0.0;
+    }
+    c
+}
+
+/// [`table_only`] with a computer that knows the geometry and both encoder offsets, and
+/// exact encoder scale factors and continuous readings.
+fn exact_computer(cfg: &SimConfig) -> SimConfig {
     let mut c = table_only(cfg);
     let t = &mut c.turntable;
     t.assumed = AssumedGeometry::True;
@@ -211,12 +224,6 @@ fn known_table(cfg: &SimConfig) -> SimConfig {
     for e in [&mut t.encoder, &mut t.outer.encoder] {
         e.scale_factor = 0.0;
         e.resolution_rad = 0.0;
-    }
-    if c.nav.mode == FidelityMode::Equivalent {
-        // Error sources there; in the physical mode part of the true motion the encoders
-        // measure, which every table source's run shares.
-        t.rate_error_rps = 0.0;
-        t.outer.rate_error_rps = 0.0;
     }
     c
 }
@@ -650,19 +657,12 @@ fn plan(cfg: &SimConfig) -> (Vec<Planned>, Vec<Source>) {
                 });
                 return (out, cols);
             }
-            // A computer of its own for one error of the table: `base` with every other one
-            // known or exact (geometry, offsets, scale factors and resolutions), `set` then
-            // putting that one back.
+            // A computer of its own for one error of the table: every other one known or
+            // exact (geometry, offsets, scale factors and resolutions), `set` then putting
+            // that one back.
             let alone = |set: &dyn Fn(&mut crate::table::turntable::TurntableConfig)| {
-                let mut c = base.clone();
-                let t = &mut c.turntable;
-                t.assumed = AssumedGeometry::True;
-                t.residuals = Residuals::default();
-                for e in [&mut t.encoder, &mut t.outer.encoder] {
-                    e.scale_factor = 0.0;
-                    e.resolution_rad = 0.0;
-                }
-                set(t);
+                let mut c = exact_computer(cfg);
+                set(&mut c.turntable);
                 c
             };
             for (label, key, d, r) in diffs {

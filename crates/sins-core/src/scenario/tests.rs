@@ -1488,3 +1488,75 @@ fn every_scheme_is_simulable() {
     }
     assert!(checked_steps(&sc("schedule = \"continuous\"\nmax_accel_dps2 = 2")).is_ok());
 }
+
+/// Every written form of a scenario (the text whose hash is the run id, the override tree,
+/// the every-key tree of `value_at`, the summary parameters) for scenarios that reach every
+/// written key: the shipped three, a dual-axis calibrated table with steps, a self-aligning
+/// run and an indexed table whose accelerometers are untilted. Pinned as one FNV-1a hash of
+/// them all, because a changed byte moves run ids (and `--resume` would no longer find
+/// finished runs): the hash is that of the text the writer produced when it was pinned.
+#[test]
+fn written_forms_are_pinned() {
+    const DUAL: &str = r#"
+name = "pin"
+[imu]
+preset = "mems"
+[imu.gyro]
+bias_dph = [1, 2, 3]
+[turntable]
+structure = "traditional"
+steps = [{ axis = "inner", angle_deg = 90, rate_dps = 10, dwell_after_s = 5 },
+         { axis = "outer", angle_deg = -90, duration_s = 9 }]
+max_accel_dps2 = 50
+outer_axis = "x"
+outer_tilt_deg = [0.01, 0.0, 0.02]
+outer_encoder_scale_ppm = 3
+encoder_resolution_arcsec = 0.5
+[nav]
+mode = "physical"
+init = "body"
+assumed_geometry = "calibrated"
+[nav.calibration]
+residual_gs_arcsec = [1, 2, 3]
+residual_encoder_arcsec = [4]
+residual_outer_encoder_arcsec = 2
+"#;
+    const ALIGN: &str = r#"
+[nav]
+init = "self-align"
+[alignment]
+table = "continuous"
+rate_dps = 10
+method = "coarse"
+duration_s = 100
+coarse_s = 100
+"#;
+    const INDEXED: &str = r#"
+[turntable]
+schedule = "indexed"
+rate_dps = 10
+dwell_s = 2
+tilted_sensors = "gyros"
+"#;
+    let mut all = String::new();
+    for text in [STATIC, LAND, AIR, DUAL, ALIGN, INDEXED] {
+        let s = parse(text);
+        let tactical = s.with_override("imu.preset", "tactical").expect("a preset");
+        for t in [&s, &tactical] {
+            all.push_str(&t.to_toml());
+            all.push_str(&literal::fmt_value(&toml::Value::Table(write::to_table(
+                t, true,
+            ))));
+            let every = write::to_table_every_key(t);
+            all.push_str(&literal::fmt_value(&toml::Value::Table(every)));
+            for (k, v) in t.parameters() {
+                all.push_str(&format!("{k}={v}\n"));
+            }
+        }
+    }
+    assert_eq!(
+        format!("{:016x}", write::fnv1a(all.as_bytes())),
+        "144350d4ebf4ffd4",
+        "{all}"
+    );
+}

@@ -20,6 +20,7 @@
 //! positive, pitch nose up positive.
 
 mod error;
+mod fields;
 mod keys;
 mod literal;
 mod overrides;

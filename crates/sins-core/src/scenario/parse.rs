@@ -5,13 +5,14 @@
 //! found is returned; nothing here can panic on any tree.
 
 use super::error::{suggest, ScenarioError};
+use super::fields::{self, Visit};
 use super::keys::allowed;
 use super::literal::fmt_value;
 use super::ranges::*;
 use super::StepSpec;
 use super::{
-    AccelSpec, AlignmentSpec, CalibrationSpec, GyroSpec, ImuSpec, NavSpec, Scenario, ScheduleKind,
-    SegmentSpec, StartSpec, TurntableSpec,
+    AlignmentSpec, CalibrationSpec, ImuSpec, NavSpec, Scenario, ScheduleKind, SegmentSpec,
+    StartSpec, TurntableSpec,
 };
 use crate::model::words::{self, Word};
 use crate::nav::align::AlignTable;
@@ -26,8 +27,7 @@ type Result<T> = core::result::Result<T, ScenarioError>;
 /// exact in binary for the shipped files but not in general.
 const CHAIN_EPS: f64 = 1e-9;
 
-/// Names of the three axes and of the misalignment pairs, for messages.
-const AXES: &str = "[x, y, z]";
+/// Names of the misalignment pairs, for messages.
 const PAIRS: &str = "[[xy, xz], [yz, yx], [zx, zy]]";
 
 /// A section of the tree being read: its table (absent = all defaults), its dotted path
@@ -119,16 +119,8 @@ impl<'a> Sec<'a> {
         }
     }
 
-    /// A per-axis `[x, y, z]` array with a default.
-    fn arr3(&self, k: &str, default: [f64; 3], r: &Range) -> Result<[f64; 3]> {
-        match self.get(k) {
-            None => Ok(default),
-            Some(v) => array3(&self.key(k), v, r, AXES),
-        }
-    }
-
     /// A three-element array whose elements are named `names` in messages.
-    fn arr3_named(&self, k: &str, default: [f64; 3], r: &Range, names: &str) -> Result<[f64; 3]> {
+    fn arr3(&self, k: &str, default: [f64; 3], r: &Range, names: &str) -> Result<[f64; 3]> {
         match self.get(k) {
             None => Ok(default),
             Some(v) => array3(&self.key(k), v, r, names),
@@ -203,6 +195,61 @@ impl<'a> Sec<'a> {
             _ => Value::Float(x),
         }
     }
+}
+
+/// Reads a section's plain keys ([`fields`]) into its spec, an absent key keeping the spec's
+/// value (its default); the first error is kept and the keys after it are not read.
+struct Reader<'s, 'a> {
+    sec: &'s Sec<'a>,
+    err: Option<ScenarioError>,
+}
+
+impl Reader<'_, '_> {
+    fn set<T>(&mut self, x: &mut T, read: impl FnOnce(&Sec) -> Result<T>) {
+        if self.err.is_none() {
+            match read(self.sec) {
+                Ok(v) => *x = v,
+                Err(e) => self.err = Some(e),
+            }
+        }
+    }
+}
+
+impl Visit for Reader<'_, '_> {
+    fn num(&mut self, k: &'static str, x: &mut f64, r: &Range) {
+        let d = *x;
+        self.set(x, |s| s.num(k, d, r));
+    }
+    fn opt_num(&mut self, k: &'static str, x: &mut Option<f64>, r: &Range) {
+        self.set(x, |s| s.get(k).map(|v| number(&s.key(k), v, r)).transpose());
+    }
+    fn arr3(&mut self, k: &'static str, x: &mut [f64; 3], r: &Range, names: &str) {
+        let d = *x;
+        self.set(x, |s| s.arr3(k, d, r, names));
+    }
+    fn pairs3(&mut self, k: &'static str, x: &mut [[f64; 2]; 3], r: &Range) {
+        let d = *x;
+        self.set(x, |s| s.pairs3(k, d, r));
+    }
+    fn word<T: Word>(&mut self, k: &'static str, x: &mut T) {
+        let d = *x;
+        self.set(x, |s| s.word(k, d));
+    }
+    fn boolean(&mut self, k: &'static str, x: &mut bool) {
+        let d = *x;
+        self.set(x, |s| s.boolean(k, d));
+    }
+}
+
+/// `spec` with the plain keys of `s` that `keys` (one of [`fields`]' lists) names read in.
+fn read<'s, 'a, T>(
+    s: &'s Sec<'a>,
+    mut spec: T,
+    keys: fn(&mut Reader<'s, 'a>, &mut T),
+) -> Result<T> {
+    let mut r = Reader { sec: s, err: None };
+    keys(&mut r, &mut spec);
+    r.err.map_or(Ok(spec), Err)
 }
 
 /// `"a", "b" or "c"` → `one of "a", "b", "c"`.
@@ -291,7 +338,11 @@ pub(crate) fn parse_table(root: &Table) -> Result<Scenario> {
         Some(v) => seed_value(v)?,
     };
 
-    let start = parse_start(&top.sub("start", &allowed("start"))?)?;
+    let start = read(
+        &top.sub("start", &allowed("start"))?,
+        StartSpec::default(),
+        fields::start,
+    )?;
     let segments = parse_segments(&top, &start)?;
     let imu = parse_imu(&top.sub("imu", &allowed("imu"))?)?;
     let turntable = parse_turntable(&top.sub("turntable", &allowed("turntable"))?)?;
@@ -352,19 +403,6 @@ fn seed_value(v: &Value) -> Result<u64> {
     }
 }
 
-fn parse_start(s: &Sec) -> Result<StartSpec> {
-    let d = StartSpec::default();
-    Ok(StartSpec {
-        lat_deg: s.num("lat_deg", d.lat_deg, &LAT)?,
-        lon_deg: s.num("lon_deg", d.lon_deg, &LON)?,
-        height_m: s.num("height_m", d.height_m, &HEIGHT)?,
-        roll_deg: s.num("roll_deg", d.roll_deg, &ROLL)?,
-        pitch_deg: s.num("pitch_deg", d.pitch_deg, &PITCH)?,
-        heading_deg: s.num("heading_deg", d.heading_deg, &HEADING)?,
-        speed_mps: s.num("speed_mps", d.speed_mps, &SPEED)?,
-    })
-}
-
 /// The `[[segment]]` array, and the checks that need the state along the trajectory: pitch
 /// stays within ±89°, speed within [0, 2000] m/s, and a coordinated turn has no heading
 /// rate of its own, speed > 0 and |roll| < 89° throughout. Within a segment pitch, roll
@@ -394,18 +432,13 @@ fn parse_segments(top: &Sec, start: &StartSpec) -> Result<Vec<SegmentSpec>> {
             path,
         };
         s.check_keys(&allowed("segment"))?;
-        let seg = SegmentSpec {
-            duration_s: s.num_required(
-                "duration_s",
-                &SEG_DURATION,
-                "every [[segment]] needs one",
-            )?,
-            roll_rate_dps: s.num("roll_rate_dps", 0.0, &SEG_RATE)?,
-            pitch_rate_dps: s.num("pitch_rate_dps", 0.0, &SEG_RATE)?,
-            heading_rate_dps: s.num("heading_rate_dps", 0.0, &SEG_RATE)?,
-            accel_mps2: s.num("accel_mps2", 0.0, &SEG_ACCEL)?,
-            coordinated_turn: s.boolean("coordinated_turn", false)?,
+        let duration_s =
+            s.num_required("duration_s", &SEG_DURATION, "every [[segment]] needs one")?;
+        let zero = SegmentSpec {
+            duration_s,
+            ..SegmentSpec::default()
         };
+        let seg = read(&s, zero, fields::segment)?;
         let dt = seg.duration_s;
 
         if seg.coordinated_turn && seg.heading_rate_dps != 0.0 {
@@ -477,23 +510,12 @@ fn parse_segments(top: &Sec, start: &StartSpec) -> Result<Vec<SegmentSpec>> {
 }
 
 fn parse_imu(s: &Sec) -> Result<ImuSpec> {
-    let d = ImuSpec::default();
-    let rate_hz = s.num("rate_hz", d.rate_hz, &IMU_RATE)?;
-    let preset = s.word("preset", d.preset)?;
+    let mut imu = read(s, ImuSpec::default(), fields::imu)?;
     // A copy: the preset constants are never touched.
-    let base = preset.values();
+    let base = imu.preset.values();
     let g = s.sub("gyro", &allowed("imu.gyro"))?;
-    let p = base.gyro;
-    let gyro = GyroSpec {
-        bias_dph: g.arr3("bias_dph", p.bias_dph, &G_BIAS)?,
-        turn_on_dph: g.arr3("turn_on_dph", p.turn_on_dph, &G_SIGMA)?,
-        markov_sigma_dph: g.arr3("markov_sigma_dph", p.markov_sigma_dph, &G_SIGMA)?,
-        markov_tau_s: g.arr3("markov_tau_s", p.markov_tau_s, &TAU)?,
-        arw_dpsh: g.arr3("arw_dpsh", p.arw_dpsh, &G_ARW)?,
-        bias_rw_dphpsh: g.arr3("bias_rw_dphpsh", p.bias_rw_dphpsh, &G_RW)?,
-        scale_factor_ppm: g.arr3("scale_factor_ppm", p.scale_factor_ppm, &SCALE)?,
-        misalignment_arcsec: g.pairs3("misalignment_arcsec", p.misalignment_arcsec, &MISALIGN)?,
-    };
+    imu.gyro = read(&g, base.gyro, fields::gyro)?;
+    let gyro = &imu.gyro;
     check_tau(
         &g,
         "markov_sigma_dph",
@@ -501,29 +523,15 @@ fn parse_imu(s: &Sec) -> Result<ImuSpec> {
         &gyro.markov_tau_s,
     )?;
     let a = s.sub("accel", &allowed("imu.accel"))?;
-    let p = base.accel;
-    let accel = AccelSpec {
-        bias_ug: a.arr3("bias_ug", p.bias_ug, &A_BIAS)?,
-        turn_on_ug: a.arr3("turn_on_ug", p.turn_on_ug, &A_SIGMA)?,
-        markov_sigma_ug: a.arr3("markov_sigma_ug", p.markov_sigma_ug, &A_SIGMA)?,
-        markov_tau_s: a.arr3("markov_tau_s", p.markov_tau_s, &TAU)?,
-        vrw_ugpshz: a.arr3("vrw_ugpsHz", p.vrw_ugpshz, &A_VRW)?,
-        bias_rw_ugpsh: a.arr3("bias_rw_ugpsh", p.bias_rw_ugpsh, &A_RW)?,
-        scale_factor_ppm: a.arr3("scale_factor_ppm", p.scale_factor_ppm, &SCALE)?,
-        misalignment_arcsec: a.pairs3("misalignment_arcsec", p.misalignment_arcsec, &MISALIGN)?,
-    };
+    imu.accel = read(&a, base.accel, fields::accel)?;
+    let accel = &imu.accel;
     check_tau(
         &a,
         "markov_sigma_ug",
         &accel.markov_sigma_ug,
         &accel.markov_tau_s,
     )?;
-    Ok(ImuSpec {
-        rate_hz,
-        preset,
-        gyro,
-        accel,
-    })
+    Ok(imu)
 }
 
 /// τ > 0 on every axis whose Markov σ is > 0 (τ = 0 would be white noise of infinite power).
@@ -550,58 +558,17 @@ fn check_tau(s: &Sec, sigma_key: &str, sigma: &[f64; 3], tau: &[f64; 3]) -> Resu
 }
 
 fn parse_turntable(s: &Sec) -> Result<TurntableSpec> {
-    let d = TurntableSpec::default();
-    let t = TurntableSpec {
-        schedule: s.word("schedule", d.schedule)?,
-        rate_dps: s.num("rate_dps", d.rate_dps, &TABLE_RATE)?,
-        rate_error_dps: s.num("rate_error_dps", d.rate_error_dps, &TABLE_RATE_ERR)?,
-        amplitude_deg: s.num("amplitude_deg", d.amplitude_deg, &AMPLITUDE)?,
-        step_deg: s.num("step_deg", d.step_deg, &STEP)?,
-        dwell_s: s.num("dwell_s", d.dwell_s, &DWELL)?,
-        structure: s.word("structure", d.structure)?,
-        tilted_sensors: s.word("tilted_sensors", d.tilted_sensors)?,
-        tilt_gs_deg: s.arr3_named("tilt_gs_deg", d.tilt_gs_deg, &TILT, "[α, β, γ]")?,
-        tilt_sf_deg: s.arr3_named("tilt_sf_deg", d.tilt_sf_deg, &TILT, "[a, b, c]")?,
-        fixed_to_body_deg: s.arr3("fixed_to_body_deg", d.fixed_to_body_deg, &TILT)?,
-        encoder_bias_arcsec: s.num("encoder_bias_arcsec", d.encoder_bias_arcsec, &ENC_BIAS)?,
-        encoder_scale_ppm: s.num("encoder_scale_ppm", d.encoder_scale_ppm, &ENC_SCALE)?,
-        encoder_resolution_arcsec: s.num(
-            "encoder_resolution_arcsec",
-            d.encoder_resolution_arcsec,
-            &ENC_RESOLUTION,
-        )?,
-        outer_tilt_deg: s.arr3_named("outer_tilt_deg", d.outer_tilt_deg, &TILT, "[a, b, c]")?,
-        outer_rate_error_dps: s.num(
-            "outer_rate_error_dps",
-            d.outer_rate_error_dps,
-            &TABLE_RATE_ERR,
-        )?,
-        outer_encoder_bias_arcsec: s.num(
-            "outer_encoder_bias_arcsec",
-            d.outer_encoder_bias_arcsec,
-            &ENC_BIAS,
-        )?,
-        outer_encoder_scale_ppm: s.num(
-            "outer_encoder_scale_ppm",
-            d.outer_encoder_scale_ppm,
-            &ENC_SCALE,
-        )?,
-        outer_encoder_resolution_arcsec: s.num(
-            "outer_encoder_resolution_arcsec",
-            d.outer_encoder_resolution_arcsec,
-            &ENC_RESOLUTION,
-        )?,
-        scheme: match s.get("scheme") {
-            None => None,
-            Some(_) => Some(s.word::<SchemePreset>("scheme", SchemePreset::Continuous)?),
-        },
-        steps: parse_steps(s)?,
-        max_accel_dps2: match s.get("max_accel_dps2") {
-            None => None,
-            Some(v) => Some(number(&s.key("max_accel_dps2"), v, &MAX_ACCEL)?),
-        },
-        outer_axis: s.word("outer_axis", d.outer_axis)?,
+    let mut t = read(s, TurntableSpec::default(), fields::turntable)?;
+    t.scheme = match s.get("scheme") {
+        None => None,
+        Some(_) => Some(s.word::<SchemePreset>("scheme", SchemePreset::Continuous)?),
     };
+    t.steps = parse_steps(s)?;
+    t.max_accel_dps2 = match s.get("max_accel_dps2") {
+        None => None,
+        Some(v) => Some(number(&s.key("max_accel_dps2"), v, &MAX_ACCEL)?),
+    };
+    t.outer_axis = s.word("outer_axis", t.outer_axis)?;
     if t.scheme.is_some() || s.get("steps").is_some() {
         check_scheme(s, &t)?;
         return Ok(t);
@@ -855,18 +822,15 @@ fn check_scheme(s: &Sec, t: &TurntableSpec) -> Result<()> {
 }
 
 fn parse_nav(s: &Sec) -> Result<NavSpec> {
-    let d = NavSpec::default();
-    let mode = s.word("mode", d.mode)?;
-    let init = s.word("init", d.init)?;
-    let assumed_geometry = s.word("assumed_geometry", d.assumed_geometry)?;
-    let calibration = match s.get("calibration") {
+    let mut n = read(s, NavSpec::default(), fields::nav_head)?;
+    n.calibration = match s.get("calibration") {
         None => None,
         Some(_) => Some(parse_calibration(
             &s.sub("calibration", &allowed("nav.calibration"))?,
         )?),
     };
-    let calibrated = assumed_geometry == AssumedGeometry::Calibrated;
-    if calibrated && calibration.is_none() {
+    let calibrated = n.assumed_geometry == AssumedGeometry::Calibrated;
+    if calibrated && n.calibration.is_none() {
         return Err(ScenarioError::missing(
             &s.key("calibration"),
             "a [nav.calibration] table of residuals in arcsec (residual_gs_arcsec, \
@@ -875,39 +839,15 @@ fn parse_nav(s: &Sec) -> Result<NavSpec> {
                 .to_string(),
         ));
     }
-    if !calibrated && calibration.is_some() {
+    if !calibrated && n.calibration.is_some() {
         return Err(ScenarioError::not_allowed(
             &s.key("assumed_geometry"),
-            &s.shown_word("assumed_geometry", assumed_geometry.as_str()),
+            &s.shown_word("assumed_geometry", n.assumed_geometry.as_str()),
             "\"calibrated\" when a [nav.calibration] table is given (its residuals apply only \
              to a calibrated computer; remove the table for another assumed geometry)",
         ));
     }
-    Ok(NavSpec {
-        mode,
-        init,
-        assumed_geometry,
-        calibration,
-        vertical: s.word("vertical", d.vertical)?,
-        init_att_err_deg: s.arr3_named(
-            "init_att_err_deg",
-            d.init_att_err_deg,
-            &INIT_ATT,
-            "[roll, pitch, heading]",
-        )?,
-        init_vel_err_mps: s.arr3_named(
-            "init_vel_err_mps",
-            d.init_vel_err_mps,
-            &INIT_VEL,
-            "[east, north, up]",
-        )?,
-        init_pos_err_m: s.arr3_named(
-            "init_pos_err_m",
-            d.init_pos_err_m,
-            &INIT_POS,
-            "[north, east, up]",
-        )?,
-    })
+    read(s, n, fields::nav_tail)
 }
 
 /// `[alignment]`: read only with `nav.init = "self-align"`, and then checked against the
@@ -934,30 +874,7 @@ fn parse_alignment(
         return Ok(d);
     }
     let s = top.sub("alignment", &allowed("alignment"))?;
-    let a = AlignmentSpec {
-        duration_s: s.num("duration_s", d.duration_s, &ALIGN_DURATION)?,
-        coarse_s: s.num("coarse_s", d.coarse_s, &ALIGN_DURATION)?,
-        method: s.word("method", d.method)?,
-        table: s.word("table", d.table)?,
-        rate_dps: match s.get("rate_dps") {
-            None => None,
-            Some(v) => Some(number(&s.key("rate_dps"), v, &TABLE_RATE)?),
-        },
-        sway_deg: s.arr3_named("sway_deg", d.sway_deg, &SWAY, "[roll, pitch, yaw]")?,
-        sway_period_s: s.num("sway_period_s", d.sway_period_s, &SWAY_PERIOD)?,
-        attitude_sigma_deg: s.arr3_named(
-            "attitude_sigma_deg",
-            d.attitude_sigma_deg,
-            &ALIGN_ATT_SIGMA,
-            "[E, N, U]",
-        )?,
-        gyro_bias_sigma_dph: s.num("gyro_bias_sigma_dph", d.gyro_bias_sigma_dph, &G_SIGMA)?,
-        accel_bias_sigma_ug: s.num("accel_bias_sigma_ug", d.accel_bias_sigma_ug, &A_SIGMA)?,
-        arw_dpsh: s.num("arw_dpsh", d.arw_dpsh, &G_ARW)?,
-        vrw_ugpshz: s.num("vrw_ugpsHz", d.vrw_ugpshz, &A_VRW)?,
-        zupt_sigma_mps: s.num("zupt_sigma_mps", d.zupt_sigma_mps, &ZUPT_SIGMA)?,
-        feedback: s.word("feedback", d.feedback)?,
-    };
+    let a = read(&s, d, fields::alignment)?;
     if start.speed_mps != 0.0 {
         return Err(ScenarioError::not_allowed_text(
             "start.speed_mps",
@@ -1026,47 +943,15 @@ fn parse_alignment(
 }
 
 fn parse_calibration(s: &Sec) -> Result<CalibrationSpec> {
-    let d = CalibrationSpec::default();
-    Ok(CalibrationSpec {
-        residual_gs_arcsec: s.arr3_named(
-            "residual_gs_arcsec",
-            d.residual_gs_arcsec,
-            &RESIDUAL,
-            "[δα, δβ, δγ]",
-        )?,
-        residual_sf_arcsec: s.arr3_named(
-            "residual_sf_arcsec",
-            d.residual_sf_arcsec,
-            &RESIDUAL,
-            "[δa, δb, δc]",
-        )?,
-        residual_fixed_to_body_arcsec: s.arr3(
-            "residual_fixed_to_body_arcsec",
-            d.residual_fixed_to_body_arcsec,
-            &RESIDUAL,
-        )?,
-        residual_encoder_arcsec: match s.get("residual_encoder_arcsec") {
-            None => d.residual_encoder_arcsec,
-            Some(v) => {
-                let key = s.key("residual_encoder_arcsec");
-                let expected = format!(
-                    "an array of 1 number (one per table axis), {}",
-                    RESIDUAL.describe()
-                );
-                let items = fixed_array(&key, v, 1, &expected)?;
-                [number(&format!("{key}[0]"), &items[0], &RESIDUAL)?]
-            }
-        },
-        residual_outer_tilt_arcsec: s.arr3_named(
-            "residual_outer_tilt_arcsec",
-            d.residual_outer_tilt_arcsec,
-            &RESIDUAL,
-            "[δa, δb, δc]",
-        )?,
-        residual_outer_encoder_arcsec: s.num(
-            "residual_outer_encoder_arcsec",
-            d.residual_outer_encoder_arcsec,
-            &RESIDUAL,
-        )?,
-    })
+    let mut c = read(s, CalibrationSpec::default(), fields::calibration_head)?;
+    if let Some(v) = s.get("residual_encoder_arcsec") {
+        let key = s.key("residual_encoder_arcsec");
+        let expected = format!(
+            "an array of 1 number (one per table axis), {}",
+            RESIDUAL.describe()
+        );
+        let items = fixed_array(&key, v, 1, &expected)?;
+        c.residual_encoder_arcsec = [number(&format!("{key}[0]"), &items[0], &RESIDUAL)?];
+    }
+    read(s, c, fields::calibration_tail)
 }

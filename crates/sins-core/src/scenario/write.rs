@@ -2,9 +2,12 @@
 //! `(key, value)` parameters. All three come from one list of sections, so they cannot
 //! disagree about a key's name or order.
 
+use super::fields::{self, Visit};
 use super::literal::{float_literal, fmt_value, string_literal};
 use super::overrides::parse_literal;
-use super::{AccelSpec, CalibrationSpec, GyroSpec, NavSpec, Scenario, TurntableSpec};
+use super::ranges::Range;
+use super::{CalibrationSpec, NavSpec, Scenario, TurntableSpec};
+use crate::model::words::Word;
 use crate::nav::Initialisation;
 use toml::{Table, Value};
 
@@ -43,54 +46,70 @@ fn a32(x: &[[f64; 2]; 3]) -> Value {
     )
 }
 
-/// A triad's three-vector error keys and their values, in file order.
-type Threes = [(&'static str, [f64; 3]); 7];
+/// Writes a section's plain keys ([`fields`]) as `(key, value)` pairs, in file order.
+struct Writer(Vec<(&'static str, Value)>);
 
-/// The keys of a triad's IMU errors, `spec`'s: its three-vectors (`threes`) in file order,
-/// then its misalignment; with `skip` = the preset's values, keys equal to them are left out.
-fn triad_keys<T>(
-    spec: &T,
-    skip: Option<&T>,
-    threes: fn(&T) -> Threes,
-    misalignment: fn(&T) -> [[f64; 2]; 3],
-) -> Vec<(&'static str, Value)> {
-    let preset = skip.map(threes);
-    let mut k: Vec<_> = threes(spec)
-        .into_iter()
-        .enumerate()
-        .filter(|(i, (_, v))| preset.map(|p| p[*i].1) != Some(*v))
-        .map(|(_, (name, v))| (name, a3(&v)))
-        .collect();
-    if skip.map(misalignment) != Some(misalignment(spec)) {
-        k.push(("misalignment_arcsec", a32(&misalignment(spec))));
+impl Visit for Writer {
+    fn num(&mut self, k: &'static str, x: &mut f64, _: &Range) {
+        self.0.push((k, f(*x)));
     }
-    k
+    fn opt_num(&mut self, k: &'static str, x: &mut Option<f64>, _: &Range) {
+        if let Some(x) = x {
+            self.0.push((k, f(*x)));
+        }
+    }
+    fn arr3(&mut self, k: &'static str, x: &mut [f64; 3], _: &Range, _: &str) {
+        self.0.push((k, a3(x)));
+    }
+    fn pairs3(&mut self, k: &'static str, x: &mut [[f64; 2]; 3], _: &Range) {
+        self.0.push((k, a32(x)));
+    }
+    fn word<T: Word>(&mut self, k: &'static str, x: &mut T) {
+        self.0.push((k, s(x.word())));
+    }
+    fn boolean(&mut self, k: &'static str, x: &mut bool) {
+        self.0.push((k, Value::Boolean(*x)));
+    }
 }
 
-/// The gyro three-vector keys, in file order.
-fn gyro_threes(g: &GyroSpec) -> Threes {
-    [
-        ("bias_dph", g.bias_dph),
-        ("turn_on_dph", g.turn_on_dph),
-        ("markov_sigma_dph", g.markov_sigma_dph),
-        ("markov_tau_s", g.markov_tau_s),
-        ("arw_dpsh", g.arw_dpsh),
-        ("bias_rw_dphpsh", g.bias_rw_dphpsh),
-        ("scale_factor_ppm", g.scale_factor_ppm),
-    ]
+/// The plain keys of `spec` that `visit` (one of [`fields`]' lists) names.
+fn keys<T: Clone>(spec: &T, visit: fn(&mut Writer, &mut T)) -> Vec<(&'static str, Value)> {
+    let mut w = Writer(Vec::new());
+    visit(&mut w, &mut spec.clone());
+    w.0
 }
 
-/// The accelerometer three-vector keys, in file order.
-fn accel_threes(a: &AccelSpec) -> Threes {
+/// As [`keys`], less the keys for which `optional` holds whose value equals `reference`'s
+/// (with a reference).
+fn keys_unless<T: Clone>(
+    spec: &T,
+    visit: fn(&mut Writer, &mut T),
+    reference: Option<&T>,
+    optional: fn(&str) -> bool,
+) -> Vec<(&'static str, Value)> {
+    let mut out = keys(spec, visit);
+    if let Some(r) = reference.map(|r| keys(r, visit)) {
+        out.retain(|kv| !(optional(kv.0) && r.contains(kv)));
+    }
+    out
+}
+
+/// The keys that came after the others: written only where they differ from their defaults,
+/// so that the text (and the run id, its hash) of a scenario without them stays what it was.
+fn later(key: &str) -> bool {
     [
-        ("bias_ug", a.bias_ug),
-        ("turn_on_ug", a.turn_on_ug),
-        ("markov_sigma_ug", a.markov_sigma_ug),
-        ("markov_tau_s", a.markov_tau_s),
-        ("vrw_ugpsHz", a.vrw_ugpshz),
-        ("bias_rw_ugpsh", a.bias_rw_ugpsh),
-        ("scale_factor_ppm", a.scale_factor_ppm),
+        "tilted_sensors",
+        "encoder_resolution_arcsec",
+        "outer_tilt_deg",
+        "outer_rate_error_dps",
+        "outer_encoder_bias_arcsec",
+        "outer_encoder_scale_ppm",
+        "outer_encoder_resolution_arcsec",
+        "init",
+        "residual_outer_tilt_arcsec",
+        "residual_outer_encoder_arcsec",
     ]
+    .contains(&key)
 }
 
 /// Every section in file order. With `minimal_imu`, IMU error keys equal to the preset's
@@ -102,7 +121,6 @@ fn sections(sc: &Scenario, minimal_imu: bool) -> Vec<Section> {
 /// As [`sections`]; with `every_key`, also the keys written only where they differ from
 /// their defaults (for [`Scenario::value_at`], which reports the value in force of any key).
 fn sections_with(sc: &Scenario, minimal_imu: bool, every_key: bool) -> Vec<Section> {
-    let st = &sc.start;
     let mut out = vec![
         Section {
             place: Place::Root,
@@ -118,102 +136,44 @@ fn sections_with(sc: &Scenario, minimal_imu: bool, every_key: bool) -> Vec<Secti
         },
         Section {
             place: Place::Table(&["start"]),
-            keys: vec![
-                ("lat_deg", f(st.lat_deg)),
-                ("lon_deg", f(st.lon_deg)),
-                ("height_m", f(st.height_m)),
-                ("roll_deg", f(st.roll_deg)),
-                ("pitch_deg", f(st.pitch_deg)),
-                ("heading_deg", f(st.heading_deg)),
-                ("speed_mps", f(st.speed_mps)),
-            ],
+            keys: keys(&sc.start, fields::start),
         },
     ];
     for (i, g) in sc.segments.iter().enumerate() {
         out.push(Section {
             place: Place::Segment(i),
-            keys: vec![
-                ("duration_s", f(g.duration_s)),
-                ("roll_rate_dps", f(g.roll_rate_dps)),
-                ("pitch_rate_dps", f(g.pitch_rate_dps)),
-                ("heading_rate_dps", f(g.heading_rate_dps)),
-                ("accel_mps2", f(g.accel_mps2)),
-                ("coordinated_turn", Value::Boolean(g.coordinated_turn)),
-            ],
+            keys: [("duration_s", f(g.duration_s))]
+                .into_iter()
+                .chain(keys(g, fields::segment))
+                .collect(),
         });
     }
     let preset = sc.imu.preset.values();
     out.push(Section {
         place: Place::Table(&["imu"]),
-        keys: vec![
-            ("rate_hz", f(sc.imu.rate_hz)),
-            ("preset", s(sc.imu.preset.as_str())),
-        ],
+        keys: keys(&sc.imu, fields::imu),
     });
     out.push(Section {
         place: Place::Table(&["imu", "gyro"]),
-        keys: triad_keys(
+        keys: keys_unless(
             &sc.imu.gyro,
+            fields::gyro,
             minimal_imu.then_some(&preset.gyro),
-            gyro_threes,
-            |g| g.misalignment_arcsec,
+            |_| true,
         ),
     });
     out.push(Section {
         place: Place::Table(&["imu", "accel"]),
-        keys: triad_keys(
+        keys: keys_unless(
             &sc.imu.accel,
+            fields::accel,
             minimal_imu.then_some(&preset.accel),
-            accel_threes,
-            |a| a.misalignment_arcsec,
+            |_| true,
         ),
     });
     let t = &sc.turntable;
-    let mut table = vec![
-        ("schedule", s(t.schedule.as_str())),
-        ("rate_dps", f(t.rate_dps)),
-        ("rate_error_dps", f(t.rate_error_dps)),
-        ("amplitude_deg", f(t.amplitude_deg)),
-        ("step_deg", f(t.step_deg)),
-        ("dwell_s", f(t.dwell_s)),
-        ("structure", s(t.structure.as_str())),
-    ];
-    // Written only where it differs from its default, like `nav.init` below: run ids hash
-    // this text.
-    if every_key || t.tilted_sensors != TurntableSpec::default().tilted_sensors {
-        table.push(("tilted_sensors", s(t.tilted_sensors.as_str())));
-    }
-    table.extend([
-        ("tilt_gs_deg", a3(&t.tilt_gs_deg)),
-        ("tilt_sf_deg", a3(&t.tilt_sf_deg)),
-        ("fixed_to_body_deg", a3(&t.fixed_to_body_deg)),
-        ("encoder_bias_arcsec", f(t.encoder_bias_arcsec)),
-        ("encoder_scale_ppm", f(t.encoder_scale_ppm)),
-    ]);
-    // The outer gimbal's keys came later: written only where they differ from the defaults,
-    // so that a single-axis scenario keeps its id.
     let dt = TurntableSpec::default();
-    if every_key || t.encoder_resolution_arcsec != dt.encoder_resolution_arcsec {
-        table.push(("encoder_resolution_arcsec", f(t.encoder_resolution_arcsec)));
-    }
-    if every_key || t.outer_tilt_deg != dt.outer_tilt_deg {
-        table.push(("outer_tilt_deg", a3(&t.outer_tilt_deg)));
-    }
-    if every_key || t.outer_rate_error_dps != dt.outer_rate_error_dps {
-        table.push(("outer_rate_error_dps", f(t.outer_rate_error_dps)));
-    }
-    if every_key || t.outer_encoder_bias_arcsec != dt.outer_encoder_bias_arcsec {
-        table.push(("outer_encoder_bias_arcsec", f(t.outer_encoder_bias_arcsec)));
-    }
-    if every_key || t.outer_encoder_scale_ppm != dt.outer_encoder_scale_ppm {
-        table.push(("outer_encoder_scale_ppm", f(t.outer_encoder_scale_ppm)));
-    }
-    if every_key || t.outer_encoder_resolution_arcsec != dt.outer_encoder_resolution_arcsec {
-        table.push((
-            "outer_encoder_resolution_arcsec",
-            f(t.outer_encoder_resolution_arcsec),
-        ));
-    }
+    let mut table = keys_unless(t, fields::turntable, (!every_key).then_some(&dt), later);
     // The scheme keys came after the others: written only when given (or, for
     // `outer_axis`, when it differs from its default), so that run ids stay as they were.
     if let Some(p) = t.scheme {
@@ -243,7 +203,7 @@ fn sections_with(sc: &Scenario, minimal_imu: bool, every_key: bool) -> Vec<Secti
     if let Some(a) = t.max_accel_dps2 {
         table.push(("max_accel_dps2", f(a)));
     }
-    if every_key || t.outer_axis != TurntableSpec::default().outer_axis {
+    if every_key || t.outer_axis != dt.outer_axis {
         table.push(("outer_axis", s(t.outer_axis.as_str())));
     }
     out.push(Section {
@@ -251,81 +211,35 @@ fn sections_with(sc: &Scenario, minimal_imu: bool, every_key: bool) -> Vec<Secti
         keys: table,
     });
     let n = &sc.nav;
-    let mut nav = vec![("mode", s(n.mode.as_str()))];
-    // Run ids hash this text: the keys that came after the others are written only where they
-    // differ from their defaults, so that a scenario without them keeps its id.
-    if every_key || n.init != NavSpec::default().init {
-        nav.push(("init", s(n.init.as_str())));
-    }
-    nav.extend([
-        ("assumed_geometry", s(n.assumed_geometry.as_str())),
-        ("vertical", s(n.vertical.as_str())),
-        ("init_att_err_deg", a3(&n.init_att_err_deg)),
-        ("init_vel_err_mps", a3(&n.init_vel_err_mps)),
-        ("init_pos_err_m", a3(&n.init_pos_err_m)),
-    ]);
+    let dn = NavSpec::default();
+    let mut nav = keys_unless(n, fields::nav_head, (!every_key).then_some(&dn), later);
+    nav.extend(keys(n, fields::nav_tail));
     out.push(Section {
         place: Place::Table(&["nav"]),
         keys: nav,
     });
     if let Some(c) = &n.calibration {
+        let mut cal = keys(c, fields::calibration_head);
+        let v = c.residual_encoder_arcsec.iter().map(|v| f(*v)).collect();
+        cal.push(("residual_encoder_arcsec", Value::Array(v)));
+        let dc = CalibrationSpec::default();
+        cal.extend(keys_unless(
+            c,
+            fields::calibration_tail,
+            (!every_key).then_some(&dc),
+            later,
+        ));
         out.push(Section {
             place: Place::Table(&["nav", "calibration"]),
-            keys: vec![
-                ("residual_gs_arcsec", a3(&c.residual_gs_arcsec)),
-                ("residual_sf_arcsec", a3(&c.residual_sf_arcsec)),
-                (
-                    "residual_fixed_to_body_arcsec",
-                    a3(&c.residual_fixed_to_body_arcsec),
-                ),
-                (
-                    "residual_encoder_arcsec",
-                    Value::Array(c.residual_encoder_arcsec.iter().map(|v| f(*v)).collect()),
-                ),
-            ],
+            keys: cal,
         });
-        let keys = &mut out.last_mut().expect("just pushed").keys;
-        let dc = CalibrationSpec::default();
-        if every_key || c.residual_outer_tilt_arcsec != dc.residual_outer_tilt_arcsec {
-            keys.push((
-                "residual_outer_tilt_arcsec",
-                a3(&c.residual_outer_tilt_arcsec),
-            ));
-        }
-        if every_key || c.residual_outer_encoder_arcsec != dc.residual_outer_encoder_arcsec {
-            keys.push((
-                "residual_outer_encoder_arcsec",
-                f(c.residual_outer_encoder_arcsec),
-            ));
-        }
     }
     // Only a run that aligns itself has the table, so the text (and the run id) of every
     // other scenario is what it was.
     if n.init == Initialisation::SelfAlign {
-        let a = &sc.alignment;
-        let mut keys = vec![
-            ("duration_s", f(a.duration_s)),
-            ("coarse_s", f(a.coarse_s)),
-            ("method", s(a.method.as_str())),
-            ("table", s(a.table.as_str())),
-        ];
-        if let Some(r) = a.rate_dps {
-            keys.push(("rate_dps", f(r)));
-        }
-        keys.extend([
-            ("sway_deg", a3(&a.sway_deg)),
-            ("sway_period_s", f(a.sway_period_s)),
-            ("attitude_sigma_deg", a3(&a.attitude_sigma_deg)),
-            ("gyro_bias_sigma_dph", f(a.gyro_bias_sigma_dph)),
-            ("accel_bias_sigma_ug", f(a.accel_bias_sigma_ug)),
-            ("arw_dpsh", f(a.arw_dpsh)),
-            ("vrw_ugpsHz", f(a.vrw_ugpshz)),
-            ("zupt_sigma_mps", f(a.zupt_sigma_mps)),
-            ("feedback", s(a.feedback.as_str())),
-        ]);
         out.push(Section {
             place: Place::Table(&["alignment"]),
-            keys,
+            keys: keys(&sc.alignment, fields::alignment),
         });
     }
     out.push(Section {

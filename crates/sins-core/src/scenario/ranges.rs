@@ -16,57 +16,35 @@ pub(crate) struct Range {
 }
 
 impl Range {
-    pub(super) const fn closed(lo: f64, hi: f64, unit: &'static str) -> Self {
+    const fn new(lo: f64, lo_open: bool, hi: f64, hi_open: bool, unit: &'static str) -> Self {
         Self {
             lo,
-            lo_open: false,
+            lo_open,
             hi,
-            hi_open: false,
+            hi_open,
             unit,
         }
+    }
+    pub(super) const fn closed(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Self::new(lo, false, hi, false, unit)
     }
     pub(super) const fn sym(hi: f64, unit: &'static str) -> Self {
         Self::closed(-hi, hi, unit)
     }
     pub(super) const fn pos(hi: f64, unit: &'static str) -> Self {
-        Self {
-            lo: 0.0,
-            lo_open: true,
-            hi,
-            hi_open: false,
-            unit,
-        }
+        Self::new(0.0, true, hi, false, unit)
     }
     pub(super) const fn open_hi(lo: f64, hi: f64, unit: &'static str) -> Self {
-        Self {
-            lo,
-            lo_open: false,
-            hi,
-            hi_open: true,
-            unit,
-        }
+        Self::new(lo, false, hi, true, unit)
     }
     pub(super) const fn open_lo(lo: f64, hi: f64, unit: &'static str) -> Self {
-        Self {
-            lo,
-            lo_open: true,
-            hi,
-            hi_open: false,
-            unit,
-        }
+        Self::new(lo, true, hi, false, unit)
     }
 
     pub(super) fn contains(&self, x: f64) -> bool {
-        let lo_ok = if self.lo_open {
-            x > self.lo
-        } else {
-            x >= self.lo
-        };
-        let hi_ok = if self.hi_open {
-            x < self.hi
-        } else {
-            x <= self.hi
-        };
+        // Beyond a bound, or on an open one.
+        let lo_ok = x > self.lo || (x == self.lo && !self.lo_open);
+        let hi_ok = x < self.hi || (x == self.hi && !self.hi_open);
         lo_ok && hi_ok
     }
 

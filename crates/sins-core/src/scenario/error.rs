@@ -67,10 +67,15 @@ const MAX_KEY_CHARS: usize = 120;
 
 impl ScenarioError {
     fn new(kind: ScenarioErrorKind, key: &str, value: Option<&Value>, allowed: String) -> Self {
+        Self::raw(kind, key, value.map(fmt_value_short), allowed)
+    }
+
+    /// As [`ScenarioError::new`] with the value already written out.
+    fn raw(kind: ScenarioErrorKind, key: &str, value: Option<String>, allowed: String) -> Self {
         Self {
             file: None,
             key: key.to_string(),
-            value: value.map(fmt_value_short),
+            value,
             allowed,
             kind,
         }
@@ -79,13 +84,7 @@ impl ScenarioError {
     /// A value given outside a file (a sweep list, a command-line flag mapped to `key`) that
     /// is not allowed: `value` as the user wrote it, `allowed` what would be.
     pub fn custom(key: &str, value: &str, allowed: &str) -> Self {
-        Self {
-            file: None,
-            key: key.to_string(),
-            value: Some(value.to_string()),
-            allowed: allowed.to_string(),
-            kind: ScenarioErrorKind::NotAllowed,
-        }
+        Self::not_allowed_text(key, value.to_string(), allowed.to_string())
     }
 
     /// A word (a flag's or a list's, mapped to `key`) that is not one of the allowed words:
@@ -97,13 +96,7 @@ impl ScenarioError {
     /// A scenario file the bounded reader refused or could not read; `allowed` holds the
     /// reason (for a limit: the limit and the flag that raises it).
     pub fn input(e: &crate::limits::InputError) -> Self {
-        Self {
-            file: Some(e.path().to_path_buf()),
-            key: String::new(),
-            value: None,
-            allowed: e.reason(),
-            kind: ScenarioErrorKind::Io,
-        }
+        Self::raw(ScenarioErrorKind::Io, "", None, e.reason()).in_file(e.path())
     }
 
     /// A TOML syntax error, located from the parser's byte span in `text`.
@@ -119,13 +112,7 @@ impl ScenarioError {
             .filter(|l| !l.is_empty())
             .collect::<Vec<_>>()
             .join("; ");
-        Self {
-            file: None,
-            key: String::new(),
-            value: None,
-            allowed: msg,
-            kind: ScenarioErrorKind::Syntax { line, column },
-        }
+        Self::raw(ScenarioErrorKind::Syntax { line, column }, "", None, msg)
     }
 
     /// `key` is not one of `allowed` in `section` (e.g. "[imu.gyro]" or "the top level").
@@ -172,13 +159,7 @@ impl ScenarioError {
     /// As [`ScenarioError::not_allowed`] for a value that is not a TOML value (e.g. a
     /// `u64` seed of a hand-built scenario beyond the range of TOML integers).
     pub(crate) fn not_allowed_text(key: &str, value: String, expected: String) -> Self {
-        Self {
-            file: None,
-            key: key.to_string(),
-            value: Some(value),
-            allowed: expected,
-            kind: ScenarioErrorKind::NotAllowed,
-        }
+        Self::raw(ScenarioErrorKind::NotAllowed, key, Some(value), expected)
     }
 
     /// The required `key` is absent.

@@ -100,6 +100,40 @@ impl<'a> Sec<'a> {
         Ok(s)
     }
 
+    /// The elements of the array of tables `k` (`[[name]]` sections), `None` if it is absent;
+    /// each is then read with [`Sec::element`].
+    fn tables(&self, k: &str, name: &str, at_least_one: bool) -> Result<Option<&'a [Value]>> {
+        let Some(v) = self.get(k) else {
+            return Ok(None);
+        };
+        let at_least = if at_least_one { ", at least one" } else { "" };
+        let expected = format!("an array of tables ([[{name}]] sections){at_least}");
+        match v {
+            Value::Array(a) if a.is_empty() && at_least_one => {
+                Err(ScenarioError::not_allowed(&self.key(k), v, expected))
+            }
+            Value::Array(a) => Ok(Some(a)),
+            _ => Err(ScenarioError::wrong_type(&self.key(k), v, expected)),
+        }
+    }
+
+    /// Element `i` (`item`) of the array of tables `k`, its keys checked against those of
+    /// `[[name]]`.
+    fn element(&self, k: &str, name: &str, i: usize, item: &'a Value) -> Result<Sec<'a>> {
+        let path = format!("{}[{i}]", self.key(k));
+        let Value::Table(t) = item else {
+            let expected = format!("a table (a [[{name}]] section)");
+            return Err(ScenarioError::wrong_type(&path, item, expected));
+        };
+        let s = Sec {
+            t: Some(t),
+            label: format!("[[{name}]]"),
+            path,
+        };
+        s.check_keys(&allowed(name))?;
+        Ok(s)
+    }
+
     /// A number with a default.
     fn num(&self, k: &str, default: f64, r: &Range) -> Result<f64> {
         match self.get(k) {
@@ -205,9 +239,10 @@ struct Reader<'s, 'a> {
 }
 
 impl Reader<'_, '_> {
-    fn set<T>(&mut self, x: &mut T, read: impl FnOnce(&Sec) -> Result<T>) {
+    /// `x` read by `read` from the section with `x`'s value as the default.
+    fn set<T: Copy>(&mut self, x: &mut T, read: impl FnOnce(&Sec, T) -> Result<T>) {
         if self.err.is_none() {
-            match read(self.sec) {
+            match read(self.sec, *x) {
                 Ok(v) => *x = v,
                 Err(e) => self.err = Some(e),
             }
@@ -217,27 +252,24 @@ impl Reader<'_, '_> {
 
 impl Visit for Reader<'_, '_> {
     fn num(&mut self, k: &'static str, x: &mut f64, r: &Range) {
-        let d = *x;
-        self.set(x, |s| s.num(k, d, r));
+        self.set(x, |s, d| s.num(k, d, r));
     }
     fn opt_num(&mut self, k: &'static str, x: &mut Option<f64>, r: &Range) {
-        self.set(x, |s| s.get(k).map(|v| number(&s.key(k), v, r)).transpose());
+        self.set(x, |s, _| {
+            s.get(k).map(|v| number(&s.key(k), v, r)).transpose()
+        });
     }
     fn arr3(&mut self, k: &'static str, x: &mut [f64; 3], r: &Range, names: &str) {
-        let d = *x;
-        self.set(x, |s| s.arr3(k, d, r, names));
+        self.set(x, |s, d| s.arr3(k, d, r, names));
     }
     fn pairs3(&mut self, k: &'static str, x: &mut [[f64; 2]; 3], r: &Range) {
-        let d = *x;
-        self.set(x, |s| s.pairs3(k, d, r));
+        self.set(x, |s, d| s.pairs3(k, d, r));
     }
     fn word<T: Word>(&mut self, k: &'static str, x: &mut T) {
-        let d = *x;
-        self.set(x, |s| s.word(k, d));
+        self.set(x, |s, d| s.word(k, d));
     }
     fn boolean(&mut self, k: &'static str, x: &mut bool) {
-        let d = *x;
-        self.set(x, |s| s.boolean(k, d));
+        self.set(x, |s, d| s.boolean(k, d));
     }
 }
 
@@ -408,30 +440,13 @@ fn seed_value(v: &Value) -> Result<u64> {
 /// rate of its own, speed > 0 and |roll| < 89° throughout. Within a segment pitch, roll
 /// and speed are linear in time, so checking both ends of each segment covers every instant.
 fn parse_segments(top: &Sec, start: &StartSpec) -> Result<Vec<SegmentSpec>> {
-    let Some(v) = top.get("segment") else {
+    let Some(items) = top.tables("segment", "segment", false)? else {
         return Ok(Vec::new());
-    };
-    let expected = "an array of tables ([[segment]] sections)";
-    let Value::Array(items) = v else {
-        return Err(ScenarioError::wrong_type("segment", v, expected));
     };
     let (mut pitch, mut roll, mut speed) = (start.pitch_deg, start.roll_deg, start.speed_mps);
     let mut out = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
-        let path = format!("segment[{i}]");
-        let Value::Table(t) = item else {
-            return Err(ScenarioError::wrong_type(
-                &path,
-                item,
-                "a table (a [[segment]] section)",
-            ));
-        };
-        let s = Sec {
-            t: Some(t),
-            label: "[[segment]]".to_string(),
-            path,
-        };
-        s.check_keys(&allowed("segment"))?;
+        let s = top.element("segment", "segment", i, item)?;
         let duration_s =
             s.num_required("duration_s", &SEG_DURATION, "every [[segment]] needs one")?;
         let zero = SegmentSpec {
@@ -615,33 +630,12 @@ fn parse_turntable(s: &Sec) -> Result<TurntableSpec> {
 /// `[[turntable.steps]]`: each step's keys and ranges (the combinations are checked by
 /// [`check_scheme`]).
 fn parse_steps(s: &Sec) -> Result<Vec<StepSpec>> {
-    let Some(v) = s.get("steps") else {
+    let Some(items) = s.tables("steps", "turntable.steps", true)? else {
         return Ok(Vec::new());
     };
-    let key = s.key("steps");
-    let expected = "an array of tables ([[turntable.steps]] sections), at least one";
-    let Value::Array(items) = v else {
-        return Err(ScenarioError::wrong_type(&key, v, expected));
-    };
-    if items.is_empty() {
-        return Err(ScenarioError::not_allowed(&key, v, expected));
-    }
     let mut out = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
-        let path = format!("{key}[{i}]");
-        let Value::Table(t) = item else {
-            return Err(ScenarioError::wrong_type(
-                &path,
-                item,
-                "a table (a [[turntable.steps]] section)",
-            ));
-        };
-        let st = Sec {
-            t: Some(t),
-            label: "[[turntable.steps]]".to_string(),
-            path,
-        };
-        st.check_keys(&allowed("turntable.steps"))?;
+        let st = s.element("steps", "turntable.steps", i, item)?;
         let axis = match st.get("axis") {
             None => {
                 return Err(ScenarioError::missing(

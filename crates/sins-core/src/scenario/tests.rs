@@ -1560,3 +1560,40 @@ tilted_sensors = "gyros"
         "{all}"
     );
 }
+
+/// The whole messages of the arrays of tables (`[[segment]]`, `[[turntable.steps]]`), which
+/// one reader builds for both: what is wrong with the array, with an element, with a key.
+#[test]
+fn array_of_tables_messages() {
+    let msg = |text: &str| Scenario::from_toml_str(text).unwrap_err().to_string();
+    let table_of = |what: &str| format!("is an integer: expected a table (a [[{what}]] section)");
+    assert_eq!(
+        msg("segment = 1"),
+        "key `segment`: value 1 is an integer: expected an array of tables ([[segment]] sections)"
+    );
+    assert_eq!(
+        msg("segment = [1]"),
+        format!("key `segment[0]`: value 1 {}", table_of("segment"))
+    );
+    assert_eq!(
+        msg("[[segment]]\nduration_s = 1\nfoo = 1"),
+        "key `segment[0].foo`: unknown key; allowed keys in [[segment]]: duration_s, \
+         roll_rate_dps, pitch_rate_dps, heading_rate_dps, accel_mps2, coordinated_turn"
+    );
+    let steps = "an array of tables ([[turntable.steps]] sections), at least one";
+    assert_eq!(
+        msg("[turntable]\nsteps = []"),
+        format!("key `turntable.steps`: value [] is not allowed: expected {steps}")
+    );
+    assert_eq!(
+        msg("[turntable]\nsteps = 1"),
+        format!("key `turntable.steps`: value 1 is an integer: expected {steps}")
+    );
+    assert_eq!(
+        msg("[turntable]\nsteps = [1]"),
+        format!(
+            "key `turntable.steps[0]`: value 1 {}",
+            table_of("turntable.steps")
+        )
+    );
+}

@@ -42,7 +42,7 @@ impl Range {
     }
 
     pub(super) fn contains(&self, x: f64) -> bool {
-        // Beyond a bound, or on an open one.
+        // Inside a bound, or on it if it is closed.
         let lo_ok = x > self.lo || (x == self.lo && !self.lo_open);
         let hi_ok = x < self.hi || (x == self.hi && !self.hi_open);
         lo_ok && hi_ok

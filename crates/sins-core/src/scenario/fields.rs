@@ -1,9 +1,10 @@
 //! The plain keys of each section (a number, a per-axis array, a word, a flag) and the spec
-//! field each one fills, listed once: the reader ([`super::parse`]) and the writer
-//! ([`super::write`]) both walk these lists, so the two cannot disagree about a key's name,
-//! range, field or place in the file. The irregular keys (name, seed, segments' required
-//! duration, steps, schemes, the one-element encoder residual) stay with the reader and
-//! writer, which handle them by hand at the same place in the order.
+//! field each one fills, listed once: the reader (`parse.rs`) and the writer (`write.rs`)
+//! both walk these lists, so the two cannot disagree about a key's name, range, field or
+//! place in the file. The irregular keys (name, seed, segments' required duration, steps,
+//! schemes, the one-element encoder residual) stay with the reader and writer, which handle
+//! them by hand at the same place in the order. The reference table (`keys.rs`) states each
+//! range again for the page; a test below checks that it states these.
 
 use super::ranges::*;
 use super::{
@@ -32,6 +33,7 @@ pub(crate) trait Visit {
     fn boolean(&mut self, key: &'static str, x: &mut bool);
 }
 
+/// `[start]`.
 pub(crate) fn start(v: &mut impl Visit, s: &mut StartSpec) {
     v.num("lat_deg", &mut s.lat_deg, &LAT);
     v.num("lon_deg", &mut s.lon_deg, &LON);
@@ -57,6 +59,7 @@ pub(crate) fn imu(v: &mut impl Visit, m: &mut ImuSpec) {
     v.word("preset", &mut m.preset);
 }
 
+/// `[imu.gyro]`.
 pub(crate) fn gyro(v: &mut impl Visit, g: &mut GyroSpec) {
     v.arr3("bias_dph", &mut g.bias_dph, &G_BIAS, AXES);
     v.arr3("turn_on_dph", &mut g.turn_on_dph, &G_SIGMA, AXES);
@@ -68,6 +71,7 @@ pub(crate) fn gyro(v: &mut impl Visit, g: &mut GyroSpec) {
     v.pairs3("misalignment_arcsec", &mut g.misalignment_arcsec, &MISALIGN);
 }
 
+/// `[imu.accel]`.
 pub(crate) fn accel(v: &mut impl Visit, a: &mut AccelSpec) {
     v.arr3("bias_ug", &mut a.bias_ug, &A_BIAS, AXES);
     v.arr3("turn_on_ug", &mut a.turn_on_ug, &A_SIGMA, AXES);
@@ -171,6 +175,7 @@ pub(crate) fn calibration_tail(v: &mut impl Visit, c: &mut CalibrationSpec) {
     v.num("residual_outer_encoder_arcsec", x, &RESIDUAL);
 }
 
+/// `[alignment]`.
 pub(crate) fn alignment(v: &mut impl Visit, a: &mut AlignmentSpec) {
     v.num("duration_s", &mut a.duration_s, &ALIGN_DURATION);
     v.num("coarse_s", &mut a.coarse_s, &ALIGN_DURATION);
@@ -187,4 +192,79 @@ pub(crate) fn alignment(v: &mut impl Visit, a: &mut AlignmentSpec) {
     v.num("vrw_ugpsHz", &mut a.vrw_ugpshz, &A_VRW);
     v.num("zupt_sigma_mps", &mut a.zupt_sigma_mps, &ZUPT_SIGMA);
     v.word("feedback", &mut a.feedback);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::keys::{Lim, KEYS};
+    use crate::scenario::Scenario;
+
+    /// Each visited key with its range (`None` for a word or a flag).
+    struct Ranges(Vec<(&'static str, Option<Range>)>);
+
+    impl Visit for Ranges {
+        fn num(&mut self, k: &'static str, _: &mut f64, r: &Range) {
+            self.0.push((k, Some(*r)));
+        }
+        fn opt_num(&mut self, k: &'static str, _: &mut Option<f64>, r: &Range) {
+            self.0.push((k, Some(*r)));
+        }
+        fn arr3(&mut self, k: &'static str, _: &mut [f64; 3], r: &Range, _: &str) {
+            self.0.push((k, Some(*r)));
+        }
+        fn pairs3(&mut self, k: &'static str, _: &mut [[f64; 2]; 3], r: &Range) {
+            self.0.push((k, Some(*r)));
+        }
+        fn word<T: Word>(&mut self, k: &'static str, _: &mut T) {
+            self.0.push((k, None));
+        }
+        fn boolean(&mut self, k: &'static str, _: &mut bool) {
+            self.0.push((k, None));
+        }
+    }
+
+    #[test]
+    fn the_key_table_states_the_ranges_the_reader_applies() {
+        let mut sc = Scenario::default();
+        let mut cal = CalibrationSpec::default();
+        let mut seg = SegmentSpec::default();
+        let mut visits: Vec<(&str, Ranges)> = Vec::new();
+        let mut visit = |section, f: &mut dyn FnMut(&mut Ranges)| {
+            let mut r = Ranges(Vec::new());
+            f(&mut r);
+            visits.push((section, r));
+        };
+        visit("start", &mut |v| start(v, &mut sc.start));
+        visit("segment", &mut |v| segment(v, &mut seg));
+        visit("imu", &mut |v| imu(v, &mut sc.imu));
+        visit("imu.gyro", &mut |v| gyro(v, &mut sc.imu.gyro));
+        visit("imu.accel", &mut |v| accel(v, &mut sc.imu.accel));
+        visit("turntable", &mut |v| turntable(v, &mut sc.turntable));
+        visit("nav", &mut |v| nav_head(v, &mut sc.nav));
+        visit("nav", &mut |v| nav_tail(v, &mut sc.nav));
+        visit("nav.calibration", &mut |v| calibration_head(v, &mut cal));
+        visit("nav.calibration", &mut |v| calibration_tail(v, &mut cal));
+        visit("alignment", &mut |v| alignment(v, &mut sc.alignment));
+        let mut n = 0;
+        for (section, keys) in &visits {
+            for (key, range) in &keys.0 {
+                let doc = KEYS
+                    .iter()
+                    .find(|d| d.section == *section && d.key == *key)
+                    .unwrap_or_else(|| panic!("[{section}] {key} is not in the key table"));
+                match (doc.range, range) {
+                    (Lim::Num(shown, _), Some(read)) => {
+                        assert_eq!(shown.describe(), read.describe(), "[{section}] {key}");
+                        assert_eq!(shown.bounds(), read.bounds(), "[{section}] {key}");
+                    }
+                    (Lim::Words(..) | Lim::Text(_), None) => {}
+                    _ => panic!("[{section}] {key}: the table's range column is of another kind"),
+                }
+                n += 1;
+            }
+        }
+        // Every plain key (all but name, seed, the sub-tables and the irregular keys).
+        assert_eq!(n, 75);
+    }
 }

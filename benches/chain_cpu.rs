@@ -69,7 +69,9 @@ fn main() {
             let mut best = f64::INFINITY;
             for _ in 0..runs {
                 let (c0, w0) = (thread_cpu_s(), Instant::now());
-                black_box(run(black_box(&cfg), 10.0, &mut NullSink));
+                black_box(
+                    run(black_box(&cfg), 10.0, &mut NullSink).expect("no self-alignment to fail"),
+                );
                 let s = match (c0, thread_cpu_s()) {
                     (Some(a), Some(b)) if cpu => b - a,
                     _ => w0.elapsed().as_secs_f64(),

@@ -36,7 +36,7 @@ fn logged(sc: &Scenario, path: &Path) {
     let cfg = sc.to_sim_config();
     let mut sink = McapSink::create(path, &sc.to_toml(), &sc.name, false, false, &cfg.turntable)
         .expect("create the log");
-    black_box(run(&cfg, 10.0, &mut sink));
+    black_box(run(&cfg, 10.0, &mut sink).expect("no self-alignment to fail"));
     sink.finish().expect("finish the log");
 }
 

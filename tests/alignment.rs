@@ -61,7 +61,8 @@ fn heading_at_start(cfg: &SimConfig) -> f64 {
     let mut first = None;
     sins_core::run(cfg, 1.0, &mut |smp: &sins_core::Sample| {
         first.get_or_insert(smp.errors.values[sins_core::quantity_index("heading").unwrap()]);
-    });
+    })
+    .expect("the alignment converges");
     first.expect("a sample at t = 0") * DEG
 }
 
@@ -357,15 +358,30 @@ fn only_a_self_aligning_scenario_carries_the_table() {
         .contains("[alignment]\nduration_s = 300.0\ncoarse_s = 60.0\n"));
     assert_eq!(Scenario::from_toml_str(&a.to_toml()).unwrap(), a);
     // The summary row gains the alignment's columns only for a run that aligns itself, and
-    // they are the alignment's own numbers.
-    let none = sins_core::row::Row::single("static", &s, &sins_core::Summary::default(), None);
-    assert!(none.get("align_heading_arcsec").is_none());
-    let row = sins_core::row::Row::single("static", &a, &sins_core::Summary::default(), None);
+    // they are the numbers of the alignment the run ran (kept in its summary), which is the
+    // alignment `align` runs alone: the same streams, so the same bits.
+    let short = |s: &Scenario| {
+        let s = s.with_override("duration_s", "10").unwrap();
+        let summary = sins_core::run(&s.to_sim_config(), 1.0, &mut sins_core::NullSink)
+            .expect("the alignment converges");
+        sins_core::row::Row::single("static", &s, &summary, None)
+    };
+    assert!(short(&s).get("align_heading_arcsec").is_none());
+    let row = short(&a);
     let o = aligned(&a.to_sim_config());
-    assert_eq!(
-        row.number("align_heading_arcsec"),
-        Some(o.heading_err_rad / ARCSEC)
-    );
+    let cells = [
+        ("align_phi_e_arcsec", o.last.phi_rad[0] / ARCSEC),
+        ("align_phi_n_arcsec", o.last.phi_rad[1] / ARCSEC),
+        ("align_phi_u_arcsec", o.last.phi_rad[2] / ARCSEC),
+        ("align_heading_arcsec", o.heading_err_rad / ARCSEC),
+        (
+            "align_sigma_u_arcsec",
+            o.last.sigma_rad.unwrap()[2] / ARCSEC,
+        ),
+    ];
+    for (k, want) in cells {
+        assert_eq!(row.number(k).map(f64::to_bits), Some(want.to_bits()), "{k}");
+    }
     let e = s.with_override("alignment.duration_s", "600").unwrap_err();
     assert_eq!(e.key, "nav.init");
     for (key, value, named) in [
@@ -409,5 +425,80 @@ fn a_turning_sensor_frame_finds_the_horizontal_accelerometer_biases() {
             "axis {i}: {} µg for {want}",
             est[i]
         );
+    }
+}
+
+/// A filter that loses positive definiteness is an error of the run, never a NaN result nor
+/// a start from truth (issue #24). An assumption the validation admits but no filter
+/// survives: zupt_sigma = 1e-300 m/s (its square underflows to R = 0), no accelerometer
+/// bias and no VRW. The up-velocity innovation variance is then H P Hᵀ + R = 0 exactly
+/// (nothing drives δv_U: its prior σ is zupt_sigma, and F_v = [f×] with f = [0, 0, g] has
+/// no up row), so the Cholesky factor of the first update, at the first filter interval
+/// after the 60 s coarse stage, does not exist. The error reaches every entry point: the
+/// alignment alone, a run (no sample given), a group naming its run, and the CLI's `run` and
+/// `sweep` (a message and exit 1, no summary written).
+#[test]
+fn a_filter_that_fails_is_an_error_of_the_run() {
+    let bad = [
+        ("alignment.zupt_sigma_mps", "1e-300"),
+        ("alignment.vrw_ugpsHz", "0"),
+        ("alignment.accel_bias_sigma_ug", "0"),
+        ("duration_s", "60"),
+    ];
+    let cfg = config(&bad);
+    // The first update: one filter interval (0.1 s) after the coarse stage.
+    let at = |e: sins_core::AlignError| match e {
+        sins_core::AlignError::NotPositiveDefinite { t_s } => t_s,
+        other => panic!("{other}"),
+    };
+    let t_s = at(align(&cfg, &mut |_| {}).unwrap_err());
+    assert!((t_s - 60.1).abs() < 1e-9, "{t_s}");
+    let mut given = 0;
+    let e = sins_core::run_until(&cfg, 1.0, &mut |_: &sins_core::Sample| given += 1, &|| {
+        false
+    })
+    .unwrap_err();
+    assert_eq!(given, 0, "a run whose alignment failed gives no sample");
+    match e {
+        sins_core::RunError::Align { run: 0, error } => assert_eq!(at(error), t_s),
+        other => panic!("{other}"),
+    }
+    assert!(e.to_string().contains("positive definiteness"), "{e}");
+    // In a group, the failing run is named by its index.
+    let good = config(&[("duration_s", "60")]);
+    let (mut n0, mut n1) = (sins_core::NullSink, sins_core::NullSink);
+    let mut runs = [
+        sins_core::Run {
+            cfg: &good,
+            sink: &mut n0,
+            prediction: None,
+        },
+        sins_core::Run {
+            cfg: &cfg,
+            sink: &mut n1,
+            prediction: None,
+        },
+    ];
+    let e = sins_core::run_group(&mut runs, &[], 1.0, &|| false).unwrap_err();
+    assert!(
+        matches!(e, sins_core::RunError::Align { run: 1, .. }),
+        "{e}"
+    );
+    // The command line: a message naming the failure, exit 1, nothing written.
+    let d = sinsrot_workspace::scratch_dir("align_fails");
+    let mut set: Vec<String> = vec!["nav.init=self-align".into()];
+    set.extend(bad.iter().map(|(k, v)| format!("{k}={v}")));
+    let sets: Vec<&str> = set.iter().flat_map(|kv| ["--set", kv.as_str()]).collect();
+    for cmd in [&["run", "static"][..], &["sweep", "--motion", "static"][..]] {
+        let args = [cmd, &sets, &["--out", "o", "--no-mcap", "--force"][..]].concat();
+        let (code, _, err) = sinsrot_workspace::sinsrot(&d, &args);
+        assert_eq!(code, 1, "{args:?}: {err}");
+        assert!(
+            err.contains(
+                "self-alignment: alignment filter lost positive definiteness at t = 60.1 s"
+            ),
+            "{err}"
+        );
+        assert!(!d.join("o/summary.csv").exists(), "{cmd:?}");
     }
 }

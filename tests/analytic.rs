@@ -637,7 +637,7 @@ fn a_gauss_markov_bias_shorter_than_the_model_step_is_predicted_too() {
     // Seeds 1000, 1001, … as in the sweep test (RANDOM_SCENARIO).
     for seed in 0..N as u64 {
         cfg.seed = 1000 + seed;
-        let s = run(&cfg, 1.0, &mut NullSink);
+        let s = run(&cfg, 1.0, &mut NullSink).expect("no self-alignment to fail");
         for (f, q) in finals.iter_mut().zip(MC_QUANTITIES) {
             f.push(s.quantity(q).unwrap().last);
         }

@@ -15,7 +15,7 @@ use sins_core::{NullSink, Sample, SimConfig};
 use sinsrot_workspace::{base_config, with_mode};
 
 fn summary(cfg: &SimConfig) -> Summary {
-    run(cfg, 10.0, &mut NullSink)
+    run(cfg, 10.0, &mut NullSink).expect("no self-alignment to fail")
 }
 
 fn bits(s: &Summary) -> Vec<(String, u64)> {
@@ -79,7 +79,7 @@ fn aligned_traditional_tilt_on_a_still_table_costs_only_the_reported_attitude() 
             worst = worst.max((e[k] - exact[k]).abs());
         }
     };
-    let s = run(&cfg, 10.0, &mut sink);
+    let s = run(&cfg, 10.0, &mut sink).expect("no self-alignment to fail");
     assert!(
         worst < 1e-6,
         "attitude error off the exact tilt by {worst}°"
@@ -454,7 +454,7 @@ fn heading_drift_deg(cfg: &SimConfig) -> f64 {
         start.get_or_insert(h);
         last = h;
     };
-    run(cfg, 10.0, &mut sink);
+    run(cfg, 10.0, &mut sink).expect("no self-alignment to fail");
     last - start.unwrap()
 }
 

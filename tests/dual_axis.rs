@@ -10,7 +10,7 @@ use sinsrot_workspace::{base_config, dual, eight_position, tilt_everything};
 
 /// The largest horizontal error (m) and the largest attitude error (°) of a run of `cfg`.
 fn largest_errors(cfg: &SimConfig) -> (f64, f64) {
-    let s = run(cfg, 10.0, &mut NullSink);
+    let s = run(cfg, 10.0, &mut NullSink).expect("no self-alignment to fail");
     let h = s.quantity("horiz").unwrap().max.abs();
     let a = ["roll", "pitch", "heading"]
         .iter()
@@ -158,7 +158,8 @@ fn a_second_axis_removes_the_secular_error_of_the_vertical_drift() {
         let mut out = Vec::new();
         run(cfg, 1.0 / 60.0, &mut |s: &Sample| {
             out.push((s.errors.t, s.errors.values[5], s.errors.values[6]))
-        });
+        })
+        .expect("no self-alignment to fail");
         out
     };
     // Single axis against the closed form of its vertical drift.

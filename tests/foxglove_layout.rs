@@ -38,7 +38,7 @@ fn every_topic_field_and_frame_the_layout_names_is_in_a_fresh_log() {
         .expect("create");
     let mut short = cfg.clone();
     short.duration_s = 2.0;
-    run(&short, 10.0, &mut sink);
+    run(&short, 10.0, &mut sink).expect("no self-alignment to fail");
     sink.finish().expect("finish");
     let topics = read_topics(&path).expect("reads");
     let _ = std::fs::remove_dir_all(&dir);

@@ -14,7 +14,7 @@ use sins_core::{DEG, DPH, UG};
 use sinsrot_workspace::{base_config, rotating, scenario_text, with_mode};
 
 fn summary(cfg: &SimConfig) -> Summary {
-    run(cfg, 10.0, &mut NullSink)
+    run(cfg, 10.0, &mut NullSink).expect("no self-alignment to fail")
 }
 
 fn max_abs(s: &Summary, q: &str) -> f64 {
@@ -253,7 +253,7 @@ fn accelerometer_bias_gives_the_schuler_oscillation() {
             peak_t = s.errors.t;
         }
     };
-    let s = run(&cfg, 50.0, &mut sink);
+    let s = run(&cfg, 50.0, &mut sink).expect("no self-alignment to fail");
     let pos = paper_position();
     let e = EarthState::new(&pos, &Vec3::zeros());
     let g = gravity(pos.lat, pos.height);
@@ -409,7 +409,7 @@ fn uncalibrated_tilt_makes_level_oscillation_at_table_rate() {
         pmin = pmin.min(p);
         pmax = pmax.max(p);
     };
-    run(&cfg, 50.0, &mut sink);
+    run(&cfg, 50.0, &mut sink).expect("no self-alignment to fail");
     let amp = (alpha * alpha + beta * beta).sqrt() / DEG;
     for (name, lo, hi) in [("roll", rmin, rmax), ("pitch", pmin, pmax)] {
         let a = 0.5 * (hi - lo);

@@ -15,7 +15,7 @@ use sins_core::{NullSink, Sample, SimConfig};
 use sinsrot_workspace::{base_config, scenario_text, with_mode};
 
 fn summary(cfg: &SimConfig) -> Summary {
-    run(cfg, 10.0, &mut NullSink)
+    run(cfg, 10.0, &mut NullSink).expect("no self-alignment to fail")
 }
 
 fn bits(entries: Vec<(String, f64)>) -> Vec<(String, u64)> {
@@ -171,7 +171,7 @@ fn accelerometers_on_s_read_gravity_through_the_tilt() {
             peak_t = s.errors.t;
         }
     };
-    run(&cfg, 50.0, &mut sink);
+    run(&cfg, 50.0, &mut sink).expect("no self-alignment to fail");
     let pos = Position {
         lat: 20.0 * DEG,
         lon: 110.0 * DEG,

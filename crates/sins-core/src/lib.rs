@@ -103,13 +103,15 @@ pub use nav::mechanization::DAMPING_OMEGA_RPS;
 pub use nav::{FidelityMode, InitialErrors, Initialisation, NavConfig, VerticalChannel};
 // The self-alignment (`nav.init = "self-align"`): its settings, its errors, its report.
 pub use nav::align::{
-    AlignConfigError, AlignError, AlignTable, AlignmentConfig, Feedback as AlignFeedback,
-    Method as AlignMethod, SelfAlignment,
+    AlignConfigError, AlignError, AlignOutcome, AlignSample, AlignTable, AlignmentConfig,
+    Feedback as AlignFeedback, Method as AlignMethod, SelfAlignment,
 };
 pub use sensors::sensor::ImuErrors;
-pub use sim::align::{align, AlignOutcome, AlignSample};
+pub use sim::align::align;
 // One run: its configuration, its samples and their sinks, the cycle integrals.
 pub use sim::cycle::{cycle_residue, CycleResidue};
-pub use sim::{log_decimation, ImuConfig, Interrupted, NullSink, Sample, SampleSink, SimConfig};
+pub use sim::{
+    log_decimation, ImuConfig, Interrupted, NullSink, RunError, Sample, SampleSink, SimConfig,
+};
 // The entry points: runs and predictions over one truth.
 pub use lockstep::{predict, run, run_group, run_until, run_with_prediction, Run};

@@ -16,8 +16,11 @@
 //!   predictions); those that share a truth go in lockstep, the rest one truth after another.
 
 use crate::analytic::{Prediction, PredictionSample, PredictionSink, Predictor, RunSink};
+use crate::nav::align::AlignError;
 use crate::nav::errors::Summary;
-use crate::sim::{drive, log_decimation, Interrupted, RunChain, Sample, SampleSink, SimConfig};
+use crate::sim::{
+    drive, log_decimation, Interrupted, RunChain, RunError, Sample, SampleSink, SimConfig,
+};
 use crate::truth::TruthGenerator;
 use alloc::vec;
 use alloc::vec::Vec;
@@ -41,20 +44,36 @@ fn shares_truth(a: &SimConfig, b: &SimConfig) -> bool {
     a.trajectory == b.trajectory && a.imu.rate_hz == b.imu.rate_hz && a.duration_s == b.duration_s
 }
 
-/// The one loop every driver runs: the truth of `first` (which `runs` and `predicted` must
-/// share), a chain per run and a model per prediction started on its first state, all
-/// stepped interval by interval; `log` is given them at t = 0 and at every logged instant.
+/// The truth of `first` at its start and a chain per run of `runs` started on it (each
+/// self-alignment runs here, before the loop): a failing alignment is the error, with the
+/// index of its run.
+fn start(first: &SimConfig, runs: &[&SimConfig]) -> Result<Started, RunError> {
+    let truth = TruthGenerator::new(&first.trajectory, first.dt_s());
+    let start = truth.state();
+    let chains = runs
+        .iter()
+        .enumerate()
+        .map(|(run, c)| RunChain::new(c, &start).map_err(|error| RunError::Align { run, error }))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((truth, chains))
+}
+
+/// What [`start`] gives: the truth and the runs' chains.
+type Started = (TruthGenerator, Vec<RunChain>);
+
+/// The one loop every driver runs: the truth and chains of [`start`] (whose runs, and
+/// `predicted`, must share the truth of `first`) and a model per prediction started on the
+/// truth's first state, all stepped interval by interval; `log` is given them at t = 0 and
+/// at every logged instant.
 fn lockstep(
     first: &SimConfig,
-    runs: &[&SimConfig],
+    (mut truth, mut chains): Started,
     predicted: &[&SimConfig],
     log_rate_hz: f64,
     stop: &dyn Fn() -> bool,
     mut log: impl FnMut(&[RunChain], &[Predictor]),
 ) -> Result<GroupResults, Interrupted> {
-    let mut truth = TruthGenerator::new(&first.trajectory, first.dt_s());
     let start = truth.state();
-    let mut chains: Vec<RunChain> = runs.iter().map(|c| RunChain::new(c, &start)).collect();
     let mut models: Vec<Predictor> = predicted
         .iter()
         .map(|c| Predictor::new(c, &start))
@@ -79,20 +98,30 @@ fn lockstep(
 }
 
 /// Runs `cfg` to the end; `sink` receives a sample at t = 0, about every 1/`log_rate_hz`
-/// seconds, and at the end.
-pub fn run(cfg: &SimConfig, log_rate_hz: f64, sink: &mut dyn SampleSink) -> Summary {
-    // `stop` never asks to stop, so the run always completes.
-    run_until(cfg, log_rate_hz, sink, &|| false).unwrap_or_default()
+/// seconds, and at the end. The error is a self-alignment that failed (nothing ran).
+pub fn run(
+    cfg: &SimConfig,
+    log_rate_hz: f64,
+    sink: &mut dyn SampleSink,
+) -> Result<Summary, AlignError> {
+    // `stop` never asks to stop, so the only error left is the alignment's.
+    match run_until(cfg, log_rate_hz, sink, &|| false) {
+        Ok(s) => Ok(s),
+        Err(RunError::Align { error, .. }) => Err(error),
+        Err(RunError::Interrupted(_)) => Ok(Summary::default()),
+    }
 }
 
-/// As [`run`], polling `stop` every 4096 intervals; returns `Err` if it asked to stop.
+/// As [`run`], polling `stop` every 4096 intervals; returns `Err` if it asked to stop or
+/// the run's self-alignment failed.
 pub fn run_until(
     cfg: &SimConfig,
     log_rate_hz: f64,
     sink: &mut dyn SampleSink,
     stop: &dyn Fn() -> bool,
-) -> Result<Summary, Interrupted> {
-    let (summaries, _) = lockstep(cfg, &[cfg], &[], log_rate_hz, stop, |chains, _| {
+) -> Result<Summary, RunError> {
+    let started = start(cfg, &[cfg])?;
+    let (summaries, _) = lockstep(cfg, started, &[], log_rate_hz, stop, |chains, _| {
         for c in chains {
             sink.sample(&c.sample());
         }
@@ -109,11 +138,19 @@ pub fn predict(
     sink: &mut dyn PredictionSink,
     stop: &dyn Fn() -> bool,
 ) -> Result<Prediction, Interrupted> {
-    let (_, predictions) = lockstep(cfg, &[], &[cfg], log_rate_hz, stop, |_, models| {
-        for m in models {
-            sink.prediction(&m.sample());
-        }
-    })?;
+    let truth = TruthGenerator::new(&cfg.trajectory, cfg.dt_s());
+    let (_, predictions) = lockstep(
+        cfg,
+        (truth, Vec::new()),
+        &[cfg],
+        log_rate_hz,
+        stop,
+        |_, models| {
+            for m in models {
+                sink.prediction(&m.sample());
+            }
+        },
+    )?;
     Ok(predictions.first().copied().unwrap_or_default())
 }
 
@@ -215,9 +252,10 @@ pub fn run_with_prediction(
     sink: &mut dyn SampleSink,
     psink: &mut dyn PredictionSink,
     stop: &dyn Fn() -> bool,
-) -> Result<(Summary, Prediction), Interrupted> {
+) -> Result<(Summary, Prediction), RunError> {
+    let started = start(cfg, &[cfg])?;
     let (summaries, predictions) =
-        lockstep(cfg, &[cfg], &[cfg], log_rate_hz, stop, |chains, models| {
+        lockstep(cfg, started, &[cfg], log_rate_hz, stop, |chains, models| {
             for c in chains {
                 sink.sample(&c.sample());
             }
@@ -239,20 +277,30 @@ pub fn run_with_prediction(
 /// # Panics
 /// If `a` and `b` do not share a truth (trajectory, IMU rate and duration): a mistake of the
 /// calling code, which pairs a run with the same run less one of its errors.
+///
+/// A failed self-alignment names run 0 for `a`, 1 for `b`.
 pub fn run_pair(
     a: &SimConfig,
     b: &SimConfig,
     log_rate_hz: f64,
     sink: &mut dyn FnMut(&Sample, &Sample),
     stop: &dyn Fn() -> bool,
-) -> Result<(Summary, Summary), Interrupted> {
+) -> Result<(Summary, Summary), RunError> {
     let (b_summary, a_summary) = run_beside(
         b,
         &[a],
         log_rate_hz,
         &mut |reference, _, run| sink(run, reference),
         stop,
-    )?;
+    )
+    .map_err(|e| match e {
+        // `run_beside` counts the reference (b) first.
+        RunError::Align { run, error } => RunError::Align {
+            run: 1 - run,
+            error,
+        },
+        e => e,
+    })?;
     Ok((a_summary[0], b_summary))
 }
 
@@ -263,6 +311,8 @@ pub fn run_pair(
 /// what [`run_until`] gives on its own. `stop` is polled as by [`run_until`]. Returns the
 /// reference's summary and the runs'.
 ///
+/// A failed self-alignment names run 0 for the reference, i + 1 for `runs[i]`.
+///
 /// # Panics
 /// If a run does not share the reference's truth (trajectory, IMU rate and duration): a
 /// mistake of the calling code, which sets runs beside the same run less their errors.
@@ -272,7 +322,7 @@ pub fn run_beside(
     log_rate_hz: f64,
     sink: &mut dyn FnMut(&Sample, usize, &Sample),
     stop: &dyn Fn() -> bool,
-) -> Result<(Summary, Vec<Summary>), Interrupted> {
+) -> Result<(Summary, Vec<Summary>), RunError> {
     assert!(
         runs.iter().all(|r| shares_truth(reference, r)),
         "runs beside a reference over another truth"
@@ -280,7 +330,8 @@ pub fn run_beside(
     let mut all = Vec::with_capacity(runs.len() + 1);
     all.push(reference);
     all.extend_from_slice(runs);
-    let (mut s, _) = lockstep(reference, &all, &[], log_rate_hz, stop, |chains, _| {
+    let started = start(reference, &all)?;
+    let (mut s, _) = lockstep(reference, started, &[], log_rate_hz, stop, |chains, _| {
         let r = chains[0].sample();
         for (i, c) in chains[1..].iter().enumerate() {
             sink(&r, i, &c.sample());
@@ -301,7 +352,9 @@ pub fn run_beside(
 ///
 /// Returns the runs' summaries and the predictions, in the order of `runs` and `predicted`;
 /// each equals, bit for bit, what [`run_until`] and [`predict`] give on their own. `stop` is
-/// polled as by [`run_until`]; after a stop nothing is returned.
+/// polled as by [`run_until`]; after a stop nothing is returned, nor after a failed
+/// self-alignment (which names its run's index in `runs`; its group runs nothing, and no
+/// later group runs).
 ///
 /// # Panics
 /// If a run's `prediction` is not an index into `predicted`, or names a prediction whose
@@ -312,7 +365,7 @@ pub fn run_group(
     predicted: &[&SimConfig],
     log_rate_hz: f64,
     stop: &dyn Fn() -> bool,
-) -> Result<GroupResults, Interrupted> {
+) -> Result<GroupResults, RunError> {
     // The truth groups, in order of first appearance: a representative configuration, then
     // the indices of its runs and of its predictions.
     let mut groups: Vec<(&SimConfig, Vec<usize>, Vec<usize>)> = Vec::new();
@@ -370,21 +423,36 @@ pub fn run_group(
         // it), once per logged instant however many sinks take it.
         let wanted: Vec<bool> = (0..pcfgs.len()).map(|m| local.contains(&Some(m))).collect();
         let mut samples: Vec<Option<PredictionSample>> = Vec::with_capacity(pcfgs.len());
-        let (s, p) = lockstep(first, &cfgs, &pcfgs, log_rate_hz, stop, |chains, models| {
-            samples.clear();
-            samples.extend(
-                models
-                    .iter()
-                    .zip(&wanted)
-                    .map(|(m, &w)| w.then(|| m.sample())),
-            );
-            for ((chain, run), m) in chains.iter().zip(members.iter_mut()).zip(&local) {
-                run.sink.sample(&chain.sample());
-                if let Some(p) = m.and_then(|m| samples[m].as_ref()) {
-                    run.sink.prediction(p);
-                }
-            }
+        // A failed alignment names its run among all the runs given.
+        let started = start(first, &cfgs).map_err(|e| match e {
+            RunError::Align { run, error } => RunError::Align {
+                run: run_ids[run],
+                error,
+            },
+            e => e,
         })?;
+        let (s, p) = lockstep(
+            first,
+            started,
+            &pcfgs,
+            log_rate_hz,
+            stop,
+            |chains, models| {
+                samples.clear();
+                samples.extend(
+                    models
+                        .iter()
+                        .zip(&wanted)
+                        .map(|(m, &w)| w.then(|| m.sample())),
+                );
+                for ((chain, run), m) in chains.iter().zip(members.iter_mut()).zip(&local) {
+                    run.sink.sample(&chain.sample());
+                    if let Some(p) = m.and_then(|m| samples[m].as_ref()) {
+                        run.sink.prediction(p);
+                    }
+                }
+            },
+        )?;
         for (&i, s) in run_ids.iter().zip(s) {
             summaries[i] = s;
         }
@@ -654,6 +722,9 @@ mod tests {
             prediction: Some(0),
         }];
         let r = run_group(&mut runs, &[&a], 10.0, &|| true);
-        assert_eq!(r.unwrap_err(), Interrupted { steps_done: 4095 });
+        assert_eq!(
+            r.unwrap_err(),
+            RunError::Interrupted(Interrupted { steps_done: 4095 })
+        );
     }
 }

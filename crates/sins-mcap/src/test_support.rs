@@ -47,7 +47,7 @@ pub(crate) fn write_run_of(path: &Path, toml: &str, cfg: &SimConfig) -> Vec<Samp
             sink.sample(s);
             samples.push(*s);
         };
-        run(cfg, LOG_RATE_HZ, &mut tee);
+        run(cfg, LOG_RATE_HZ, &mut tee).expect("no self-alignment to fail");
     }
     sink.finish().expect("finish");
     samples

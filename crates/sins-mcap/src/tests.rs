@@ -337,7 +337,7 @@ fn dropping_an_unfinished_sink_leaves_no_file() {
             "written under the temporary name"
         );
         assert!(!path.exists(), "the final name only once finished");
-        run(&cfg, LOG_RATE_HZ, &mut sink);
+        run(&cfg, LOG_RATE_HZ, &mut sink).expect("no self-alignment to fail");
     }
     assert!(!tmp_path(&path).exists());
     assert!(!path.exists());
@@ -496,7 +496,7 @@ fn the_reader_refuses_mangled_logs_without_panicking() {
 fn special_values_read_back_as_the_json_encoding_had_them() {
     let cfg = config();
     let mut samples = Vec::new();
-    run(&cfg, LOG_RATE_HZ, &mut |s: &Sample| samples.push(*s));
+    run(&cfg, LOG_RATE_HZ, &mut |s: &Sample| samples.push(*s)).expect("no self-alignment to fail");
     samples[3].errors.values[0] = -0.0;
     samples[3].errors.values[1] = f64::NAN;
     samples[4].errors.values[2] = f64::INFINITY;
@@ -563,7 +563,7 @@ fn the_indexes_statistics_and_crcs_of_a_log_are_right() {
     .to_sim_config();
     let mut sink =
         McapSink::create(&path, SCENARIO, "x", true, false, &config().turntable).expect("create");
-    run(&cfg, cfg.imu.rate_hz, &mut sink);
+    run(&cfg, cfg.imu.rate_hz, &mut sink).expect("no self-alignment to fail");
     sink.finish().expect("finish");
     let bytes = fs::read(&path).expect("read");
     let summary = mcap::Summary::read(&bytes)
@@ -923,7 +923,8 @@ fn a_schema_the_reader_does_not_know_is_a_usage_error_naming_it() {
 #[test]
 fn the_once_a_second_channels_have_the_first_of_each_second_and_the_last_sample() {
     let mut samples = Vec::new();
-    run(&config(), LOG_RATE_HZ, &mut |s: &Sample| samples.push(*s));
+    run(&config(), LOG_RATE_HZ, &mut |s: &Sample| samples.push(*s))
+        .expect("no self-alignment to fail");
     samples.truncate(14); // t = 0, 0.1, ..., 1.3 s
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("short.mcap");

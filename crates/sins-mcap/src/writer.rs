@@ -546,7 +546,7 @@ mod tests {
             .expect("create");
         sink.fail(Error::failure("first"));
         sink.fail(Error::failure("second"));
-        run(&cfg, LOG_RATE_HZ, &mut sink);
+        run(&cfg, LOG_RATE_HZ, &mut sink).expect("no self-alignment to fail");
         assert_eq!(sink.samples, 0, "samples after an error are ignored");
         let e = sink.finish().expect_err("the kept error");
         assert_eq!(e.message, "first");
@@ -563,7 +563,7 @@ mod tests {
         let partial = dir.path().join("partial.mcap");
         let mut sink = McapSink::create(&partial, SCENARIO, "p", false, false, &config().turntable)
             .expect("create");
-        run(&config(), LOG_RATE_HZ, &mut sink);
+        run(&config(), LOG_RATE_HZ, &mut sink).expect("no self-alignment to fail");
         let tmp = tmp_path(&partial);
         for p in [&text, &missing, &tmp] {
             for e in [

@@ -2,7 +2,7 @@
 //! summary-row cells, and the signal polling that lets Ctrl-C stop a run.
 
 use crate::error::{not_allowed, type_name};
-use pyo3::exceptions::{PyKeyboardInterrupt, PyTypeError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use sins_core::row::Cell;
@@ -219,5 +219,14 @@ impl SignalPoll {
             .unwrap_or_else(|e| e.into_inner())
             .take()
             .unwrap_or_else(|| PyKeyboardInterrupt::new_err("interrupted"))
+    }
+}
+
+/// The exception of a run that gave no result: the stop's (see [`SignalPoll::take_error`]),
+/// or a `RuntimeError` for a self-alignment that failed, as `align()` raises it.
+pub fn run_error(e: sins_core::RunError, poll: &SignalPoll) -> PyErr {
+    match e {
+        sins_core::RunError::Interrupted(_) => poll.take_error(),
+        e @ sins_core::RunError::Align { .. } => PyRuntimeError::new_err(e.to_string()),
     }
 }

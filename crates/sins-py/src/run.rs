@@ -2,7 +2,7 @@
 //! its analytic prediction over the same truth); `sinsrot.predict`: the prediction alone.
 
 use crate::args;
-use crate::convert::{row_dict, SignalPoll, MAX_LOGGED_PER_RUN};
+use crate::convert::{row_dict, run_error, SignalPoll, MAX_LOGGED_PER_RUN};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyUserWarning, PyValueError};
 use pyo3::prelude::*;
@@ -230,7 +230,7 @@ pub fn run<'py>(
         };
         (r, columns, predicted)
     });
-    let (summary, prediction) = result.map_err(|_| poll.take_error())?;
+    let (summary, prediction) = result.map_err(|e| run_error(e, &poll))?;
     if let Some(p) = &prediction {
         warn_outside_model(py, p)?;
     }

@@ -2,10 +2,10 @@
 //! core, simulated here on threads (GIL released) or handed out as TOML tasks for a cluster.
 
 use crate::args::{self, read_key, read_word};
-use crate::convert::{override_pairs, row_dict, toml_literal, SignalPoll};
+use crate::convert::{override_pairs, row_dict, run_error, toml_literal, SignalPoll};
 use crate::error::{not_allowed, scenario_error, type_name};
 use crate::run::check_steps;
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use sins_core::batch::{simulate, Options, PredictionCache};
@@ -232,7 +232,7 @@ pub fn plan_sweep(
 }
 
 /// One finished run: its index in the plan and its row (or the stop).
-type Finished = (usize, Result<Row, sins_core::Interrupted>);
+type Finished = (usize, Result<Row, sins_core::RunError>);
 
 #[pymethods]
 impl SweepPlan {
@@ -289,6 +289,8 @@ impl SweepPlan {
         let poll = SignalPoll::new(py)?;
         let runs = &self.runs;
         let cache = PredictionCache::new();
+        // The first run whose self-alignment failed, which fails the sweep.
+        let mut failed: Option<(usize, sins_core::RunError)> = None;
         let rows = py.detach(|| {
             let next = AtomicUsize::new(0);
             let mut rows: Vec<Option<Row>> = vec![None; n];
@@ -320,6 +322,9 @@ impl SweepPlan {
                 loop {
                     match rx.recv_timeout(Duration::from_millis(20)) {
                         Ok((i, Ok(row))) => rows[i] = Some(row),
+                        Ok((i, Err(e @ sins_core::RunError::Align { .. }))) => {
+                            failed = failed.or(Some((i, e)));
+                        }
                         Ok((_, Err(_))) => {}
                         Err(mpsc::RecvTimeoutError::Timeout) => {}
                         Err(mpsc::RecvTimeoutError::Disconnected) => break,
@@ -329,6 +334,12 @@ impl SweepPlan {
             });
             rows
         });
+        if let Some((i, e)) = failed {
+            return Err(PyRuntimeError::new_err(format!(
+                "run {}: {e}",
+                self.runs[i].run_id
+            )));
+        }
         if poll.stopped() {
             return Err(poll.take_error());
         }
@@ -376,6 +387,6 @@ pub fn simulate_row_toml<'py>(
             };
             simulate(&spec, &options, &|| poll.poll())
         })
-        .map_err(|_| poll.take_error())?;
+        .map_err(|e| run_error(e, &poll))?;
     row_dict(py, &row)
 }

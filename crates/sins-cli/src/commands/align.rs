@@ -9,8 +9,8 @@ use crate::error::CliError;
 use crate::exec::{load_scenario, overwrite_if};
 use crate::output::{json_text, prepare_dir, write_atomic};
 use serde_json::{json, Value};
-use sins_core::scenario::{AlignTable, Scenario};
-use sins_core::{AlignOutcome, AlignSample, ARCSEC, DPH, UG};
+use sins_core::scenario::Scenario;
+use sins_core::{AlignOutcome, AlignSample, AlignTable, ARCSEC, DPH, UG};
 use std::fmt::Write as _;
 
 /// One alignment: its label, its scenario, its history and its outcome.

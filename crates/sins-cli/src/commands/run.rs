@@ -10,7 +10,7 @@ use crate::output::{self, csv, json_text, prepare_dir, row_json, write_atomic, E
 use sins_core::analytic::{Prediction, RunSink};
 use sins_core::row::Row;
 use sins_core::NullSink;
-use sins_core::{run_group, Run};
+use sins_core::{run_group, Run, RunError};
 use sins_core::{Summary, QUANTITIES};
 use std::path::PathBuf;
 
@@ -44,12 +44,6 @@ pub(super) fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
     )?;
     // With --analytic the run's own scenario is predicted over the run's truth.
     let cfg = scenario.to_sim_config();
-    // A self-alignment whose filter fails is reported before anything runs (the run itself
-    // would start from truth instead).
-    if scenario.nav.init == sins_core::Initialisation::SelfAlign {
-        sins_core::align(&cfg, &mut |_| {})
-            .map_err(|e| CliError::failure(format!("self-alignment: {e}")))?;
-    }
     let predicted = if a.analytic { vec![&cfg] } else { Vec::new() };
     let rate = log_rate(&[&scenario], a.log.log_rate_hz, a.log.imu_full_rate);
     let result = {
@@ -65,10 +59,15 @@ pub(super) fn run_cmd(a: &RunArgs) -> Result<i32, CliError> {
         }];
         run_group(&mut runs, &predicted, rate, &interrupted)
     };
-    let Ok((summaries, predictions)) = result else {
-        // Dropping the log removes its temporary file.
-        eprintln!("interrupted: nothing written");
-        return Ok(EXIT_INTERRUPTED);
+    // Dropping the log removes its temporary file.
+    let (summaries, predictions) = match result {
+        Ok(r) => r,
+        Err(RunError::Interrupted(_)) => {
+            eprintln!("interrupted: nothing written");
+            return Ok(EXIT_INTERRUPTED);
+        }
+        // The run's self-alignment failed before it navigated: nothing ran.
+        Err(e @ RunError::Align { .. }) => return Err(CliError::failure(format!("{e}"))),
     };
     finish_logs(logs)?;
     let summary = &summaries[0];

@@ -8,7 +8,7 @@ use crate::analysis::sweep::RunSpec;
 use crate::analytic::{Prediction, RunSink};
 use crate::lockstep::{run_group, Run};
 use crate::scenario::Scenario;
-use crate::sim::{Interrupted, NullSink, SimConfig};
+use crate::sim::{NullSink, RunError, SimConfig};
 use std::collections::BTreeMap;
 use std::string::String;
 use std::sync::Mutex;
@@ -42,7 +42,7 @@ pub fn simulate(
     run: &RunSpec,
     options: &Options<'_>,
     stop: &dyn Fn() -> bool,
-) -> Result<Row, Interrupted> {
+) -> Result<Row, RunError> {
     let mut rows = simulate_all(&mut [Job { run, sink: None }], options, 1.0, stop)?;
     Ok(rows.pop().unwrap_or_default())
 }
@@ -63,13 +63,14 @@ enum Source {
 /// of one combination share it), taken from the cache for runs that are not logged. Runs
 /// that share a truth go in lockstep over it; a logged run's samples, and its prediction's,
 /// go to its sink at about `log_rate_hz`. The rows do not depend on the log rate, on the
-/// cache, nor on which runs are simulated together.
+/// cache, nor on which runs are simulated together. A failed self-alignment (of a run or
+/// of its twin) is the error, naming the index of the first job it belongs to.
 pub fn simulate_all(
     jobs: &mut [Job<'_>],
     options: &Options<'_>,
     log_rate_hz: f64,
     stop: &dyn Fn() -> bool,
-) -> Result<Vec<Row>, Interrupted> {
+) -> Result<Vec<Row>, RunError> {
     // The scenarios to run: each run's own, then its twin unless another member is it.
     let mut members: Vec<&Scenario> = Vec::new();
     // For each job: the index of its own member and of its twin's.
@@ -138,7 +139,17 @@ pub fn simulate_all(
                 prediction,
             })
             .collect();
-        run_group(&mut runs, &pcfg_refs, log_rate_hz, stop)?
+        run_group(&mut runs, &pcfg_refs, log_rate_hz, stop).map_err(|e| match e {
+            // From the member's index to its job's.
+            RunError::Align { run, error } => RunError::Align {
+                run: slots
+                    .iter()
+                    .position(|&(own, twin)| own == run || twin == run)
+                    .unwrap_or(run),
+                error,
+            },
+            e => e,
+        })?
     };
     if let Some(cache) = options.cache {
         for (k, p) in keys.into_iter().zip(&predictions) {

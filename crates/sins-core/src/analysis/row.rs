@@ -126,7 +126,7 @@ impl Row {
         if let Some(p) = prediction {
             row.extend(prediction_cells(p));
         }
-        row.extend(alignment_cells(scenario));
+        row.extend(alignment_cells(summary));
         Row(row)
     }
 
@@ -261,34 +261,29 @@ pub fn prediction_cells(p: &Prediction) -> Vec<(String, Cell)> {
         .collect()
 }
 
-/// The alignment's columns of a run that aligns itself (none otherwise, so the rows of every
-/// other scenario are what they were): φ (E, N, U) of the aligned frame at the hand-over,
-/// the heading error handed over and the filter's heading 1σ, arcsec. The alignment is the
-/// run's own (the first samples of its seeded streams), computed again here: it is
-/// deterministic and costs a few milliseconds. A filter that failed gives NaN cells
-/// (`sinsrot run` reports the failure before it runs).
-fn alignment_cells(scenario: &Scenario) -> Vec<(String, Cell)> {
-    if scenario.nav.init != crate::nav::Initialisation::SelfAlign {
+/// The alignment's columns of a run that aligned itself (none otherwise, so the rows of
+/// every other scenario are what they were): φ (E, N, U) of the aligned frame at the
+/// hand-over, the heading error handed over and the filter's heading 1σ, arcsec. They come
+/// from the alignment the run ran, kept in its summary: a run aligns once, and one whose
+/// filter failed has no summary (the drivers return the error). The 1σ is NaN only for
+/// `alignment.method = "coarse"`, which has no filter.
+fn alignment_cells(summary: &Summary) -> Vec<(String, Cell)> {
+    let Some(o) = summary.alignment else {
         return Vec::new();
-    }
+    };
     let arcsec = crate::model::math::ARCSEC;
-    let o = crate::sim::align::align(&scenario.to_sim_config(), &mut |_| {}).ok();
-    let phi = o.map_or([f64::NAN; 3], |o| o.last.phi_rad);
     let mut cells: Vec<(String, Cell)> = ["e", "n", "u"]
         .iter()
-        .zip(phi)
+        .zip(o.last.phi_rad)
         .map(|(a, x)| (format!("align_phi_{a}_arcsec"), Cell::Number(x / arcsec)))
         .collect();
     cells.push((
         "align_heading_arcsec".into(),
-        Cell::Number(o.map_or(f64::NAN, |o| o.heading_err_rad / arcsec)),
+        Cell::Number(o.heading_err_rad / arcsec),
     ));
     cells.push((
         "align_sigma_u_arcsec".into(),
-        Cell::Number(
-            o.and_then(|o| o.last.sigma_rad)
-                .map_or(f64::NAN, |s| s[2] / arcsec),
-        ),
+        Cell::Number(o.last.sigma_rad.map_or(f64::NAN, |s| s[2] / arcsec)),
     ));
     cells
 }

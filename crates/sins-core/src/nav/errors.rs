@@ -9,6 +9,7 @@ use crate::model::attitude::{angle_diff, Euler};
 use crate::model::earth::{EarthState, Position};
 use crate::model::frames::{Vec3, N};
 use crate::model::math::{sqrt, DEG};
+use crate::nav::align::AlignOutcome;
 use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
@@ -193,6 +194,10 @@ pub struct Summary {
     pub stats: [QuantityStats; N_QUANTITIES],
     /// Number of samples that entered the statistics (the start and every IMU interval).
     pub samples: u64,
+    /// The self-alignment the run ran before it navigated (`nav.init = "self-align"`), as
+    /// it handed over; `None` for a run started otherwise. The summary row's `align_`
+    /// columns read it here: the run aligns once.
+    pub alignment: Option<AlignOutcome>,
 }
 
 impl Summary {

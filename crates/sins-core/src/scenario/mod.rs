@@ -32,7 +32,8 @@ mod write;
 #[cfg(test)]
 mod tests;
 
-pub use crate::nav::align::{AlignTable, Feedback as AlignFeedback, Method as AlignMethod};
+// The alignment's words, exported once, at the crate's root.
+use crate::nav::align::{AlignTable, Feedback as AlignFeedback, Method as AlignMethod};
 pub use error::{ScenarioError, ScenarioErrorKind};
 pub use literal::{float_literal, string_literal};
 pub use presets::{Preset, PresetValues};

@@ -18,8 +18,8 @@
 use crate::model::attitude::{angle_diff, Euler};
 use crate::model::frames::{Frame, Rot, Vec3, B, G, N};
 use crate::nav::align::{
-    coarse_closed_form, AlignError, AlignRecord, AlignTable, Aligner, CoarseMethod, SelfAlignment,
-    Stage,
+    coarse_closed_form, AlignError, AlignOutcome, AlignRecord, AlignSample, AlignTable, Aligner,
+    CoarseMethod, SelfAlignment, Stage,
 };
 use crate::nav::navcomputer::NavComputer;
 use crate::nav::FidelityMode;
@@ -29,50 +29,6 @@ use crate::table::turntable::{Schedule, TurntableConfig};
 use crate::truth::trajectory::Trajectory;
 use crate::truth::{TruthGenerator, TruthInterval};
 use nalgebra::{Matrix3, Vector3};
-
-/// One second of the alignment as a run reports it (SI: rad, rad/s, m/s²).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AlignSample {
-    /// Time since the alignment began, s.
-    pub t_s: f64,
-    /// Whether the Kalman fine stage is running (false: coarse).
-    pub fine: bool,
-    /// φ (E, N, U) of the frame the computer aligns (g in the physical mode, b in the
-    /// equivalent mode) against its truth, C_n^{n′} = I − [φ×], rad; NaN while the inertial
-    /// coarse method has no attitude yet.
-    pub phi_rad: [f64; 3],
-    /// φ of the body attitude the computer would hand over now (its aligned frame through
-    /// the encoders and the assumed geometry), rad.
-    pub body_phi_rad: [f64; 3],
-    /// The filter's 1σ of φ, rad (`None` in the coarse stage).
-    pub sigma_rad: Option<[f64; 3]>,
-    /// The gyro bias estimate in the aligned frame, rad/s.
-    pub gyro_bias_estimate_rps: [f64; 3],
-    /// The accelerometer bias estimate in the aligned frame, m/s².
-    pub accel_bias_estimate_mps2: [f64; 3],
-}
-
-/// What a self-alignment hands to the navigation, for reports.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AlignOutcome {
-    /// The alignment's duration, s (whole IMU intervals).
-    pub duration_s: f64,
-    /// The state at the hand-over.
-    pub last: AlignSample,
-    /// 1σ of the bias estimates per axis of the aligned frame, rad/s and m/s².
-    pub gyro_bias_sigma_rps: [f64; 3],
-    /// See `gyro_bias_sigma_rps`.
-    pub accel_bias_sigma_mps2: [f64; 3],
-    /// The mean error of the increments over the alignment in the aligned frame (what the
-    /// sensors' biases are as the aligner sees them), rad/s and m/s²; `None` where the ideal
-    /// increments of that frame are not at hand (the physical mode on a turning table).
-    pub true_bias: Option<([f64; 3], [f64; 3])>,
-    /// The coarse closed form φ (E, N, U) of those mean errors at the true attitude, rad, for
-    /// a still table: φ_E = −∇_N/g, φ_N = ∇_E/g, φ_U = −ε_E/(ω cos L) + tan L·∇_E/g.
-    pub closed_form_rad: Option<[f64; 3]>,
-    /// The body heading error handed over (navigated − true, clockwise), rad.
-    pub heading_err_rad: f64,
-}
 
 /// The bias estimates a navigation subtracts, (ε̂ rad/s, ∇̂ m/s²) in the navigated frame.
 pub(crate) type Compensation = (Vector3<f64>, Vector3<f64>);

@@ -15,6 +15,7 @@ pub mod cycle;
 use crate::model::attitude::{Euler, EulerNear};
 use crate::model::earth::{EarthState, Position};
 use crate::model::frames::{Vec3, B, G, N};
+use crate::nav::align::AlignError;
 use crate::nav::errors::{ErrorSample, Summary, TrueRadii};
 use crate::nav::mechanization::{HeightReference, Mechanization, NavState};
 use crate::nav::navcomputer::NavComputer;
@@ -196,25 +197,29 @@ fn initial_nav_state(truth: &TruthState, nav: &NavConfig) -> (Euler, Vec3<N>, Po
 }
 
 impl RunChain {
-    /// A chain for `cfg`, starting from the true state `start` (t = 0).
-    pub fn new(cfg: &SimConfig, start: &TruthState) -> Self {
+    /// A chain for `cfg`, starting from the true state `start` (t = 0). With
+    /// `nav.init = "self-align"` the alignment runs first, on the run's own IMU, and the
+    /// chain starts from what it found; its outcome is in the chain's [`Summary`]
+    /// (`alignment`). A filter that fails is the error, never a start from truth.
+    pub fn new(cfg: &SimConfig, start: &TruthState) -> Result<Self, AlignError> {
         let dt = cfg.dt_s();
         let (euler, v_n, pos) = initial_nav_state(start, &cfg.nav);
-        // A self-alignment runs first, on the run's own IMU, and hands it over with the
-        // attitude it found (`align`). It never gives a NaN: a filter that fails is an error
-        // of `align::align`, which `sinsrot run` asks first; a chain built regardless starts
-        // as `aligned` does.
-        let fresh = || TurntableImu::new(&cfg.turntable, &cfg.imu.errors, dt, cfg.seed);
-        let (imu, aligned, compensation) = match cfg.nav.init {
-            Initialisation::SelfAlign => match align::self_align(cfg, &mut |_| {}) {
-                Ok(h) => (
+        let (imu, aligned, compensation, outcome) = match cfg.nav.init {
+            Initialisation::SelfAlign => {
+                let h = align::self_align(cfg, &mut |_| {})?;
+                (
                     h.imu,
                     Some(h.c_b_n),
                     h.compensation.map(|(e, d)| (e * dt, d * dt)),
-                ),
-                Err(_) => (fresh(), None, None),
-            },
-            _ => (fresh(), None, None),
+                    Some(h.outcome),
+                )
+            }
+            _ => (
+                TurntableImu::new(&cfg.turntable, &cfg.imu.errors, dt, cfg.seed),
+                None,
+                None,
+                None,
+            ),
         };
         let (c_b_n, euler) = match aligned {
             // The initial attitude error applies on top of the aligned attitude too.
@@ -241,18 +246,16 @@ impl RunChain {
             FidelityMode::Physical => {
                 let mut comp = NavComputer::for_table(&cfg.turntable);
                 comp.track_outer(reading.outer_rad);
-                let q = match (cfg.nav.init, aligned) {
-                    // The aligned body attitude through the encoders and the geometry the
-                    // computer assumes, as the alignment handed it over.
-                    (Initialisation::SelfAlign, Some(_)) => {
-                        comp.sensor_attitude(&c_b_n, imu.readings(0.0))
-                    }
+                let q = match cfg.nav.init {
                     // An alignment finds the attitude of the frame it navigates: the true g
                     // (turned as the body by any initial attitude error).
-                    (Initialisation::Aligned | Initialisation::SelfAlign, _) => {
-                        (c_b_n * imu.true_c_g_b(0.0)).to_quat()
+                    Initialisation::Aligned => (c_b_n * imu.true_c_g_b(0.0)).to_quat(),
+                    // The body attitude through the encoders and the geometry the computer
+                    // assumes: the true one, or the aligned one as the alignment handed it
+                    // over.
+                    Initialisation::Body | Initialisation::SelfAlign => {
+                        comp.sensor_attitude(&c_b_n, imu.readings(0.0))
                     }
-                    (Initialisation::Body, _) => comp.sensor_attitude(&c_b_n, imu.readings(0.0)),
                 };
                 Navigator::Physical(
                     Mechanization::new(NavState { q_x_n: q, v_n, pos }, dt, vertical),
@@ -264,7 +267,10 @@ impl RunChain {
             imu,
             nav,
             vertical,
-            summary: Summary::default(),
+            summary: Summary {
+                alignment: outcome,
+                ..Summary::default()
+            },
             truth: *start,
             nav_euler: euler,
             nav_angles: EulerNear::new(),
@@ -282,7 +288,7 @@ impl RunChain {
             compensation,
         };
         chain.evaluate(start);
-        chain
+        Ok(chain)
     }
 
     /// The navigated body attitude (as angles), velocity and position now. The angles come
@@ -420,6 +426,38 @@ impl RunChain {
 pub struct Interrupted {
     /// IMU intervals completed.
     pub steps_done: u64,
+}
+
+/// Why a run gave no result: it was asked to stop, or its self-alignment failed before it
+/// navigated (a filter that lost positive definiteness, say), which a run reports rather
+/// than navigating from truth or giving NaN.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RunError {
+    /// `stop` asked to stop.
+    Interrupted(Interrupted),
+    /// The self-alignment of the run `run` (its index among the runs given, in order)
+    /// failed.
+    Align {
+        /// The failing run's index.
+        run: usize,
+        /// What failed.
+        error: AlignError,
+    },
+}
+
+impl From<Interrupted> for RunError {
+    fn from(e: Interrupted) -> Self {
+        Self::Interrupted(e)
+    }
+}
+
+impl core::fmt::Display for RunError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Interrupted(i) => write!(f, "interrupted after {} IMU intervals", i.steps_done),
+            Self::Align { error, .. } => write!(f, "self-alignment: {error}"),
+        }
+    }
 }
 
 /// The clock of every driver of this crate: `n` intervals of `truth`, `stop` polled every

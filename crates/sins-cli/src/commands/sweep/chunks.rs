@@ -10,6 +10,7 @@ use sins_core::batch::{simulate_all, Job, Options, PredictionCache};
 use sins_core::row::Row;
 use sins_core::scenario::Scenario;
 use sins_core::sweep::RunSpec;
+use sins_core::RunError;
 use std::path::Path;
 
 /// Most runs driven over one truth: enough to amortise it, few enough to keep every core busy.
@@ -93,8 +94,15 @@ pub(super) fn chunk(
         simulate_all(&mut jobs, &options, rate, &interrupted)
     };
     // After Ctrl-C: dropping the logs removes their temporary files.
-    let Ok(rows) = rows else {
-        return Ok(Vec::new());
+    let rows = match rows {
+        Ok(rows) => rows,
+        Err(RunError::Interrupted(_)) => return Ok(Vec::new()),
+        // A run whose self-alignment failed fails the sweep, as a row that cannot be
+        // written does: the rows finished so far stay for `--resume`.
+        Err(e @ RunError::Align { run, .. }) => {
+            let id = indices.get(run).map_or("?", |&i| runs[i].run_id.as_str());
+            return Err(CliError::failure(format!("run {id}: {e}")));
+        }
     };
     finish_logs(sinks)?;
     let mut out = Vec::with_capacity(indices.len());

@@ -13,6 +13,7 @@
 //! | the 12-state filter: model, interval transition, Joseph update | `kalman` |
 //! | the streaming aligner (coarse → fine, feedback, 1 Hz history) | `aligner` |
 //! | closed forms and the linear error analysis | `analysis` |
+//! | what an alignment reports: its history and its hand-over | `outcome` |
 //! | small rotation helpers | `geom` |
 //!
 //! The aligner does not know the turntable: it aligns the frame its increments are in (g in
@@ -28,6 +29,7 @@ mod config;
 mod geom;
 #[cfg_attr(not(test), allow(dead_code))]
 mod kalman;
+mod outcome;
 mod strapdown;
 #[cfg(test)]
 mod tests;
@@ -45,3 +47,4 @@ pub(crate) use config::CoarseMethod;
 pub use config::{AlignConfigError, AlignTable, AlignmentConfig, Feedback, Method, SelfAlignment};
 #[cfg(test)]
 pub(crate) use kalman::M12;
+pub use outcome::{AlignOutcome, AlignSample};

@@ -435,8 +435,8 @@ fn a_turning_sensor_frame_finds_the_horizontal_accelerometer_biases() {
 /// (nothing drives δv_U: its prior σ is zupt_sigma, and F_v = [f×] with f = [0, 0, g] has
 /// no up row), so the Cholesky factor of the first update, at the first filter interval
 /// after the 60 s coarse stage, does not exist. The error reaches every entry point: the
-/// alignment alone, a run (no sample given), a group naming its run, and the CLI's `run` and
-/// `sweep` (a message and exit 1, no summary written).
+/// alignment alone, a run (no sample given), a group naming its run, and the CLI's `run`,
+/// `sweep`, `budget --verify` and `tolerance` (a message and exit 1, no summary written).
 #[test]
 fn a_filter_that_fails_is_an_error_of_the_run() {
     let bad = [
@@ -489,8 +489,19 @@ fn a_filter_that_fails_is_an_error_of_the_run() {
     let mut set: Vec<String> = vec!["nav.init=self-align".into()];
     set.extend(bad.iter().map(|(k, v)| format!("{k}={v}")));
     let sets: Vec<&str> = set.iter().flat_map(|kv| ["--set", kv.as_str()]).collect();
-    for cmd in [&["run", "static"][..], &["sweep", "--motion", "static"][..]] {
-        let args = [cmd, &sets, &["--out", "o", "--no-mcap", "--force"][..]].concat();
+    let physical = ["--set", "nav.mode=physical"];
+    for cmd in [
+        &["run", "static", "--no-mcap"][..],
+        &["sweep", "--motion", "static", "--no-mcap"][..],
+        // The analyses that simulate runs: their `None` is not a stop here.
+        &["budget", "static", "--verify", "--runs", "2"][..],
+        &[
+            &["tolerance", "static", "--budget", "heading_err_deg=1"][..],
+            &physical,
+        ]
+        .concat(),
+    ] {
+        let args = [cmd, &sets, &["--out", "o", "--force"][..]].concat();
         let (code, _, err) = sinsrot_workspace::sinsrot(&d, &args);
         assert_eq!(code, 1, "{args:?}: {err}");
         assert!(

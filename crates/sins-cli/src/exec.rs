@@ -29,6 +29,27 @@ pub fn interrupted() -> bool {
     INTERRUPTED.load(Ordering::SeqCst)
 }
 
+/// What a command says when its analysis of `cfgs` gave no result (`budget`, `tolerance`,
+/// `compare-schemes`): Ctrl-C (exit 130, nothing written), or else a run that failed, which
+/// only a self-alignment does (the analyses give `None` for both). The runs they simulate
+/// differ from `cfgs` in sensor errors or geometry, not in the filter's assumptions that
+/// make it fail, so the first of `cfgs` whose own alignment fails names the failure; they
+/// are aligned only on this path.
+pub fn no_result(cfgs: &[&sins_core::SimConfig]) -> Result<i32, CliError> {
+    if interrupted() {
+        eprintln!("interrupted: nothing written");
+        return Ok(crate::error::EXIT_INTERRUPTED);
+    }
+    let failure = cfgs
+        .iter()
+        .filter(|c| c.nav.init == sins_core::Initialisation::SelfAlign)
+        .find_map(|c| sins_core::align(c, &mut |_| {}).err());
+    Err(CliError::failure(match failure {
+        Some(e) => format!("self-alignment: {e}"),
+        None => "self-alignment: a simulated run's alignment failed".to_string(),
+    }))
+}
+
 /// The log rate when `--log-rate` is not given, Hz (or the IMU rate if that is slower).
 pub const DEFAULT_LOG_RATE_HZ: f64 = 10.0;
 

@@ -53,7 +53,7 @@ pub fn budget<'py>(
         })
     });
     let Some(b) = result else {
-        return Err(poll.take_error());
+        return Err(crate::convert::no_result(&cfg, &poll));
     };
     let rows = b
         .table()

@@ -222,6 +222,21 @@ impl SignalPoll {
     }
 }
 
+/// The exception of an analysis of `cfg` that gave no result (`budget`, `tolerance`): the
+/// stop's, or else a `RuntimeError` for a run whose self-alignment failed, the only other
+/// cause (the runs it simulates differ from `cfg` in sensor errors or geometry, not in the
+/// filter's assumptions, so `cfg`'s own alignment, aligned only on this path, names it).
+pub fn no_result(cfg: &sins_core::SimConfig, poll: &SignalPoll) -> PyErr {
+    let aligns = cfg.nav.init == sins_core::Initialisation::SelfAlign;
+    match (aligns && !poll.stopped())
+        .then(|| sins_core::align(cfg, &mut |_| {}).err())
+        .flatten()
+    {
+        Some(e) => PyRuntimeError::new_err(format!("self-alignment: {e}")),
+        None => poll.take_error(),
+    }
+}
+
 /// The exception of a run that gave no result: the stop's (see [`SignalPoll::take_error`]),
 /// or a `RuntimeError` for a self-alignment that failed, as `align()` raises it.
 pub fn run_error(e: sins_core::RunError, poll: &SignalPoll) -> PyErr {

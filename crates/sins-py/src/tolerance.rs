@@ -78,7 +78,7 @@ pub fn tolerance<'py>(
         analyse(&cfg, &budget, &map, &|| poll.stopped())
     });
     let Some(t) = result else {
-        return Err(poll.take_error());
+        return Err(crate::convert::no_result(&cfg, &poll));
     };
     let nan = f64::NAN;
     let rows = t

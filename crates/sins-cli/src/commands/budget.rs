@@ -3,7 +3,7 @@
 //! `--verify` runs its simulations on all cores.
 
 use crate::args::BudgetArgs;
-use crate::error::{CliError, EXIT_INTERRUPTED};
+use crate::error::CliError;
 use crate::exec::{interrupted, load_scenario};
 use crate::output::{json_text, prepare_dir, write_atomic};
 use crate::plot::{pareto_svg, Bar};
@@ -38,8 +38,7 @@ pub fn budget(a: &BudgetArgs) -> Result<i32, CliError> {
     let stop = || interrupted();
     let verify = a.verify.then_some(a.runs);
     let Some(b) = analyse(&cfg, at_s, a.sort, verify, &map, &stop) else {
-        eprintln!("interrupted: nothing written");
-        return Ok(EXIT_INTERRUPTED);
+        return crate::exec::no_result(&[&cfg]);
     };
     if b.largest_angle_rad > LINEAR_LIMIT_RAD {
         eprintln!(

@@ -3,7 +3,7 @@
 //! terminal table, `compare.md`, `compare.json` and figures of each case.
 
 use crate::args::CompareSchemesArgs;
-use crate::error::{CliError, EXIT_INTERRUPTED};
+use crate::error::CliError;
 use crate::exec::{interrupted, scheme_flag_overrides};
 use crate::output::{json_text, prepare_dir, write_atomic};
 use crate::plot;
@@ -85,8 +85,8 @@ pub fn compare_schemes(a: &CompareSchemesArgs) -> Result<i32, CliError> {
             .collect()
     });
     let Some(lines) = lines.into_iter().collect::<Option<Vec<Line>>>() else {
-        eprintln!("interrupted: nothing written");
-        return Ok(EXIT_INTERRUPTED);
+        let cfgs: Vec<&sins_core::SimConfig> = jobs.iter().map(|(_, _, c)| c).collect();
+        return crate::exec::no_result(&cfgs);
     };
     let md = markdown(&lines, a.hours);
     write_atomic(&a.out.join("compare.md"), md.as_bytes())?;

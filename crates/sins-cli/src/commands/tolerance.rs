@@ -2,7 +2,7 @@
 //! computed on all cores, as a terminal table, `tolerance.md` and `tolerance.json`.
 
 use crate::args::ToleranceArgs;
-use crate::error::{CliError, EXIT_INTERRUPTED};
+use crate::error::CliError;
 use crate::exec::{interrupted, load_scenario};
 use crate::output::{json_text, prepare_dir, write_atomic};
 use rayon::prelude::*;
@@ -34,8 +34,7 @@ pub fn tolerance(a: &ToleranceArgs) -> Result<i32, CliError> {
     };
     let stop = || interrupted();
     let Some(t) = analyse(&cfg, &a.budget, &map, &stop) else {
-        eprintln!("interrupted: nothing written");
-        return Ok(EXIT_INTERRUPTED);
+        return crate::exec::no_result(&[&cfg]);
     };
     if t.baseline_largest_angle_rad > LINEAR_LIMIT_RAD {
         eprintln!(

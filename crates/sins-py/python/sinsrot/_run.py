@@ -139,6 +139,8 @@ def run(
             bad ``log_rate_hz``.
         TypeError: ``scenario`` is not a :class:`Scenario`, ``analytic`` not a bool,
             ``log_rate_hz`` not a number.
+        RuntimeError: the run's self-alignment (``nav.init = "self-align"``) failed, e.g.
+            its filter lost positive definiteness; nothing ran.
         KeyboardInterrupt: Ctrl-C.
 
     Warns:

@@ -10,7 +10,7 @@
 //! the physics behind them is tested with derived tolerances in tests/alignment.rs.
 
 use sins_core::scenario::Scenario;
-use sins_core::{align, run, NullSink, ARCSEC};
+use sins_core::{run, NullSink, ARCSEC};
 
 const PAGE: &str = "docs/alignment.md";
 const README: &str = "README.md";
@@ -79,16 +79,8 @@ fn scenario(case: &Case, start: Start) -> Scenario {
 
 fn measure(case: &Case, start: Start) -> Row {
     let cfg = scenario(case, start).to_sim_config();
-    let heading_handover_arcsec = match start {
-        Start::Truth => 0.0,
-        _ => {
-            align(&cfg, &mut |_| {})
-                .unwrap_or_else(|e| panic!("{e}"))
-                .heading_err_rad
-                / ARCSEC
-        }
-    };
-    let s = run(&cfg, 1.0, &mut NullSink);
+    let s = run(&cfg, 1.0, &mut NullSink).unwrap_or_else(|e| panic!("{e}"));
+    let heading_handover_arcsec = s.alignment.map_or(0.0, |o| o.heading_err_rad / ARCSEC);
     let get = |k: &str| s.get(k).unwrap_or_else(|| panic!("summary has no {k}"));
     Row {
         heading_handover_arcsec,

@@ -18,8 +18,8 @@
 use crate::model::attitude::{angle_diff, Euler};
 use crate::model::frames::{Frame, Rot, B, G, N};
 use crate::nav::align::{
-    coarse_closed_form_n, AlignError, AlignOutcome, AlignRecord, AlignSample, AlignTable,
-    Aligner, CoarseMethod, SelfAlignment, SensorAxes, Stage,
+    coarse_closed_form_n, AlignError, AlignOutcome, AlignRecord, AlignSample, AlignTable, Aligner,
+    CoarseMethod, SelfAlignment, SensorAxes, Stage,
 };
 use crate::nav::navcomputer::NavComputer;
 use crate::nav::FidelityMode;

@@ -76,6 +76,11 @@ fn run_writes_summary_and_mcap() {
         err.contains("not empty") && err.contains("--force"),
         "{err}"
     );
+    // `run` has no --resume, so its refusal does not offer it; a sweep's does.
+    assert!(!err.contains("--resume"), "{err}");
+    let (code, _, err) = sinsrot(&d, &["sweep", "--gyro", "0.1", "--out", "r"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--resume to continue it"), "{err}");
     let (code, _, _) = sinsrot(
         &d,
         &[

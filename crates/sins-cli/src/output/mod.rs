@@ -27,8 +27,10 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
 /// How an existing output directory is treated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Existing {
-    /// Refuse a non-empty directory.
+    /// Refuse a non-empty directory (a command with `--force` only).
     Refuse,
+    /// Refuse it, and say that `--resume` continues it (sweep, reproduce).
+    RefuseResumable,
     /// Write into it anyway (`--force`).
     Overwrite,
     /// Keep what is there and add to it (`--resume`).
@@ -48,9 +50,14 @@ pub fn prepare_dir(dir: &Path, existing: Existing) -> Result<(), CliError> {
             .map_err(|e| CliError::read(dir, &e))?
             .next()
             .is_some();
-        if non_empty && existing == Existing::Refuse {
+        let resume = match existing {
+            Existing::Refuse => Some(""),
+            Existing::RefuseResumable => Some(", or --resume to continue it"),
+            Existing::Overwrite | Existing::Resume => None,
+        };
+        if let (true, Some(resume)) = (non_empty, resume) {
             return Err(CliError::usage(format!(
-                "--out `{}`: directory is not empty; allowed: an empty or new directory, or --force to overwrite, or --resume to continue a sweep",
+                "--out `{}`: directory is not empty; allowed: an empty or new directory, or --force to overwrite{resume}",
                 dir.display()
             )));
         }

@@ -21,7 +21,7 @@ pub(super) fn reproduce_cmd(a: &ReproduceArgs) -> Result<i32, CliError> {
     } else if a.force {
         (Existing::Overwrite, Existing::Overwrite)
     } else {
-        (Existing::Refuse, Existing::Overwrite)
+        (Existing::RefuseResumable, Existing::Overwrite)
     };
     // The readings are checked (every value through the scenario reader) before anything
     // runs, so a bad one cannot leave half a report.

@@ -101,7 +101,7 @@ pub fn sweep(a: &SweepArgs) -> Result<i32, CliError> {
     } else if a.force {
         Existing::Overwrite
     } else {
-        Existing::Refuse
+        Existing::RefuseResumable
     };
     let opts = SweepOptions {
         out: &a.out,
